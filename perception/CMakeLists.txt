@@ -1,0 +1,6 @@
+add_library(cairn_perception
+  src/ultrasonic_ring.cc
+)
+add_library(cairn::perception ALIAS cairn_perception)
+target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE cairn_warnings)

@@ -1,0 +1,22 @@
+#pragma once
+// Outcomes of a path query, returned as values (OMPL's PlannerStatus habit): an expected failure
+// such as an unreachable goal is a status, never an exception.
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace cairn::planning {
+
+enum class PathStatus {
+  kOk = 0,
+  kInvalidRequest = 1,
+  kStartInCollision = 2,
+  kGoalInCollision = 3,
+  kNoPath = 4,
+};
+
+/// Wire names: "OK", "INVALID_REQUEST", "START_IN_COLLISION", "GOAL_IN_COLLISION", "NO_PATH".
+std::string_view ToString(PathStatus status);
+std::optional<PathStatus> PathStatusFromString(std::string_view name);
+
+}  // namespace cairn::planning

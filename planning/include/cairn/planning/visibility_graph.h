@@ -1,0 +1,54 @@
+#pragma once
+// Reduced visibility graph among grown obstacles, searched with A* (Crane & Nease 2A/1,
+// "Off-line path planning"): the cost of a candidate move-to point is the distance travelled to
+// reach it plus the straight-line distance to the goal, and the search stops as soon as the goal
+// can be reached directly by a straight segment. Because that straight-line heuristic is exact
+// for a directly visible goal, the stopping rule keeps A*'s optimality: when node n is popped
+// with the smallest f and sees the goal, no path can be shorter than g(n) + |n goal| = f(n).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cairn/planning/obstacle_map.h"
+#include "cairn/planning/path_status.h"
+
+namespace cairn::planning {
+
+struct PathResult {
+  PathStatus status = PathStatus::kInvalidRequest;
+  std::string message;
+  std::vector<Vec2> path;  // start ... goal when status is kOk
+  double length = 0.0;
+  int expanded_nodes = 0;
+};
+
+struct VisibilityGraphOptions {
+  /// Threads used to build the graph (0 = hardware concurrency).
+  int threads = 0;
+};
+
+class VisibilityGraph {
+ public:
+  /// Builds the graph once for a crater set; queries only link start and goal.
+  explicit VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options = {});
+
+  const ObstacleMap& map() const { return map_; }
+  int num_nodes() const { return static_cast<int>(nodes_.size()); }
+  int num_edges() const { return static_cast<int>(adjacency_.size() / 2); }
+  /// Obstacle-vertex index of graph node k.
+  int node_vertex(int k) const { return nodes_[k]; }
+  /// Undirected edges as pairs of obstacle-vertex indices (for rendering).
+  std::vector<std::pair<int, int>> Edges() const;
+
+  /// Shortest path from start to goal. Thread-safe (const; no shared scratch state).
+  PathResult Query(Vec2 start, Vec2 goal) const;
+
+ private:
+  ObstacleMap map_;
+  std::vector<int> nodes_;            // convex obstacle vertices
+  std::vector<int> adjacency_start_;  // CSR over nodes_
+  std::vector<int> adjacency_;        // neighbour node indices
+  std::vector<double> weights_;
+};
+
+}  // namespace cairn::planning

@@ -1,0 +1,169 @@
+#include "cairn/planning/visibility_graph.h"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <thread>
+
+namespace cairn::planning {
+namespace {
+
+using geometry::Distance;
+
+struct OpenEntry {
+  double f;
+  double g;
+  int node;
+  bool from_start_unverified;  // lazily checked start edge (LazyPRM-style)
+  bool operator>(const OpenEntry& o) const { return f > o.f; }
+};
+
+}  // namespace
+
+VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options)
+    : map_(std::move(map)) {
+  for (int v = 0; v < map_.num_vertices(); ++v) {
+    if (map_.IsConvex(v)) nodes_.push_back(v);
+  }
+  const int n = num_nodes();
+  int threads = options.threads > 0 ? options.threads
+                                    : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::max(1, n / 64 + 1));
+
+  // Each worker takes rows i = w, w + T, ... and tests pairs (i, j > i); results are merged.
+  std::vector<std::vector<std::pair<int, int>>> found(threads);
+  auto work = [&](int w) {
+    auto& out = found[w];
+    for (int i = w; i < n; i += threads) {
+      const int vi = nodes_[i];
+      const Vec2 pi = map_.vertex(vi);
+      for (int j = i + 1; j < n; ++j) {
+        const int vj = nodes_[j];
+        const Vec2 pj = map_.vertex(vj);
+        if (pi == pj) continue;
+        if (!map_.IsTangent(vi, pj) || !map_.IsTangent(vj, pi)) continue;
+        if (map_.SegmentClear(pi, pj, vi, vj)) out.emplace_back(i, j);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+
+  std::vector<int> degree(n + 1, 0);
+  for (const auto& list : found)
+    for (const auto& [i, j] : list) {
+      ++degree[i + 1];
+      ++degree[j + 1];
+    }
+  for (int k = 0; k < n; ++k) degree[k + 1] += degree[k];
+  adjacency_start_ = degree;
+  adjacency_.assign(degree.back(), -1);
+  weights_.assign(degree.back(), 0.0);
+  std::vector<int> fill(degree.begin(), degree.end() - 1);
+  for (const auto& list : found)
+    for (const auto& [i, j] : list) {
+      const double w = Distance(map_.vertex(nodes_[i]), map_.vertex(nodes_[j]));
+      adjacency_[fill[i]] = j;
+      weights_[fill[i]++] = w;
+      adjacency_[fill[j]] = i;
+      weights_[fill[j]++] = w;
+    }
+}
+
+std::vector<std::pair<int, int>> VisibilityGraph::Edges() const {
+  std::vector<std::pair<int, int>> edges;
+  for (int i = 0; i < num_nodes(); ++i)
+    for (int k = adjacency_start_[i]; k < adjacency_start_[i + 1]; ++k)
+      if (adjacency_[k] > i) edges.emplace_back(nodes_[i], nodes_[adjacency_[k]]);
+  return edges;
+}
+
+PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
+  PathResult result;
+  if (!geometry::IsFinite(start) || !geometry::IsFinite(goal)) {
+    result.status = PathStatus::kInvalidRequest;
+    result.message = "start and goal must be finite: start " + geometry::FullPrecision(start) +
+                     ", goal " + geometry::FullPrecision(goal);
+    return result;
+  }
+  if (map_.Contains(start)) {
+    result.status = PathStatus::kStartInCollision;
+    result.message = "start " + geometry::FullPrecision(start) + " lies inside a grown obstacle";
+    return result;
+  }
+  if (map_.Contains(goal)) {
+    result.status = PathStatus::kGoalInCollision;
+    result.message = "goal " + geometry::FullPrecision(goal) + " lies inside a grown obstacle";
+    return result;
+  }
+  if (map_.SegmentClear(start, goal)) {
+    result.status = PathStatus::kOk;
+    result.message = "goal directly visible from start";
+    result.path = {start, goal};
+    result.length = Distance(start, goal);
+    return result;
+  }
+
+  const int n = num_nodes();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr int kFromStart = -1;
+  std::vector<double> g(n, kInf);
+  std::vector<int> parent(n, kFromStart);
+  std::vector<char> closed(n, 0);
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
+  auto h = [&](int k) { return Distance(map_.vertex(nodes_[k]), goal); };
+
+  // Start edges are evaluated lazily: pushed with their optimistic cost and checked for
+  // visibility only when popped. Most are never popped, so a query costs far less than n rays.
+  for (int k = 0; k < n; ++k) {
+    const Vec2 p = map_.vertex(nodes_[k]);
+    if (p == start || !map_.IsTangent(nodes_[k], start)) continue;
+    const double d = Distance(start, p);
+    open.push({d + h(k), d, k, true});
+  }
+  while (!open.empty()) {
+    const OpenEntry top = open.top();
+    open.pop();
+    const int k = top.node;
+    if (closed[k] || top.g > g[k]) continue;
+    const int vk = nodes_[k];
+    const Vec2 pk = map_.vertex(vk);
+    if (top.from_start_unverified) {
+      if (!map_.SegmentClear(start, pk, -1, vk)) continue;
+      g[k] = top.g;
+      parent[k] = kFromStart;
+    }
+    closed[k] = 1;
+    ++result.expanded_nodes;
+    // The paper's stopping rule: the goal is reachable from here by a straight segment.
+    if (map_.IsTangent(vk, goal) && map_.SegmentClear(pk, goal, vk, -1)) {
+      std::vector<Vec2> reversed = {goal};
+      for (int c = k; c != kFromStart; c = parent[c]) reversed.push_back(map_.vertex(nodes_[c]));
+      reversed.push_back(start);
+      result.path.assign(reversed.rbegin(), reversed.rend());
+      result.length = g[k] + Distance(pk, goal);
+      result.status = PathStatus::kOk;
+      result.message = "shortest path found";
+      return result;
+    }
+    for (int e = adjacency_start_[k]; e < adjacency_start_[k + 1]; ++e) {
+      const int m = adjacency_[e];
+      if (closed[m]) continue;
+      // A path that turns at k must wrap around k's obstacle: both edges tangent at k.
+      const double ng = g[k] + weights_[e];
+      if (ng < g[m]) {
+        g[m] = ng;
+        parent[m] = k;
+        open.push({ng + h(m), ng, m, false});
+      }
+    }
+  }
+  result.status = PathStatus::kNoPath;
+  result.message = "goal " + geometry::FullPrecision(goal) + " is not reachable from start " +
+                   geometry::FullPrecision(start) + ": they are separated by grown obstacles";
+  return result;
+}
+
+}  // namespace cairn::planning

@@ -1,0 +1,26 @@
+add_library(cairn_services
+  src/json_codec.cc
+  src/world.cc
+  src/path_handler.cc
+  src/dds_config.cc
+  src/dds_server.cc
+  src/dds_client.cc
+  src/detail/dds_common.cc
+  src/simulation.cc
+  src/render.cc
+  src/runway.cc
+)
+add_library(cairn::services ALIAS cairn_services)
+target_include_directories(cairn_services
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cairn_services
+  PUBLIC cairn::planning cairn::perception
+  PRIVATE cairn_proto nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
+target_compile_definitions(cairn_services PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(cairn app/cairn_main.cc app/commands.cc)
+target_link_libraries(cairn PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog
+  nlohmann_json::nlohmann_json cairn_warnings)
+add_executable(cairnd app/cairnd_main.cc)
+target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)

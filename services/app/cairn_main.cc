@@ -1,0 +1,77 @@
+// `cairn`: embedded queries, demo, simulation, rendering, and a DDS client for cairnd.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <spdlog/spdlog.h>
+
+#include "commands.h"
+#include "dds_flags.h"
+
+int main(int argc, char** argv) {
+  using namespace cairn::app;
+  CLI::App app{"cairn: world-model and geometry queries for field robots"};
+  app.require_subcommand(1);
+  spdlog::set_level(spdlog::level::warn);
+
+  QueryArgs query;
+  DdsFlags query_dds;
+  auto* q = app.add_subcommand("query", "answer a JSON request (see docs/queries.md)");
+  q->add_option("file", query.file, "request JSON file, or - for stdin")->required();
+  q->add_flag("--server", query.server, "send the request to a running cairnd over DDS");
+  q->add_option("--craters", query.craters_file,
+                "world crater set for embedded queries (default: bundled runway)");
+  q->add_option("--timeout-ms", query.timeout_ms, "DDS reply timeout");
+  query_dds.Add(q);
+
+  DemoArgs demo;
+  auto* d = app.add_subcommand("demo", "plan and drive the bundled runway, write out/");
+  d->add_option("--data", demo.data_dir, "runway data directory (default: data/runway)");
+  d->add_option("--out", demo.out_dir, "output directory");
+
+  SimulateArgs sim;
+  auto* s = app.add_subcommand("simulate", "drive a route by carrot navigation with sonar");
+  s->add_option("--data", sim.data_dir, "runway data directory (default: data/runway)");
+  s->add_option("--route", sim.route, "route name in scenario.json (paper, end_to_end)");
+  bool no_obstacles = false;
+  s->add_flag("--no-obstacles", no_obstacles, "drive without the unexpected obstacles");
+  s->add_option("--out", sim.out_dir, "output directory for trace CSV and pictures");
+
+  RenderArgs render;
+  auto* r = app.add_subcommand("render", "draw craters, grown obstacles, paths to SVG+PNG");
+  r->add_option("--craters", render.craters_file, "crater JSON (default: bundled runway)");
+  r->add_option("--reply", render.reply_files, "path reply JSON files to draw");
+  r->add_option("--trace", render.trace_file, "trace CSV from simulate");
+  r->add_option("--radius", render.robot_radius, "grow obstacles by this radius [m]");
+  r->add_flag("--edges", render.edges, "draw the visibility graph");
+  r->add_option("--out", render.out_stem, "output path without extension");
+
+  PublishArgs publish;
+  DdsFlags publish_dds;
+  auto* w = app.add_subcommand("world", "world state over DDS");
+  w->require_subcommand(1);
+  auto* wp = w->add_subcommand("publish", "publish a crater set on cairn/world/craters");
+  wp->add_option("file", publish.craters_file, "crater JSON")->required();
+  wp->add_option("--world-id", publish.world_id, "world key");
+  wp->add_option("--version", publish.version, "crater set version (> current)");
+  wp->add_option("--linger-ms", publish.linger_ms, "stay alive this long after publishing");
+  publish_dds.Add(wp);
+
+  CLI11_PARSE(app, argc, argv);
+  std::string error;
+  if (q->parsed()) {
+    auto config = query_dds.Resolve(&error);
+    if (!config) return std::cerr << "cairn: " << error << "\n", 1;
+    return RunQuery(query, *config);
+  }
+  if (d->parsed()) return RunDemo(demo);
+  if (s->parsed()) {
+    sim.obstacles = !no_obstacles;
+    return RunSimulate(sim);
+  }
+  if (r->parsed()) return RunRender(render);
+  if (wp->parsed()) {
+    auto config = publish_dds.Resolve(&error);
+    if (!config) return std::cerr << "cairn: " << error << "\n", 1;
+    return RunPublish(publish, *config);
+  }
+  return 1;
+}

@@ -1,0 +1,79 @@
+// `cairnd`: the long-running Cairn service on Fast DDS.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
+#include "cairn/services/dds_server.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/runway.h"
+#include "dds_flags.h"
+
+int main(int argc, char** argv) {
+  using namespace cairn;
+  CLI::App app{"cairnd: Cairn world-model and geometry service (Fast DDS)"};
+  app::DdsFlags dds_flags;
+  dds_flags.Add(&app);
+  std::string craters_file;
+  bool empty_world = false;
+  services::ServerOptions options;
+  std::string log_level = "info";
+  app.add_option("--craters", craters_file, "initial crater set (default: bundled runway)");
+  app.add_flag("--empty", empty_world, "start with no craters");
+  app.add_option("--world-id", options.world_id, "key of the crater set on cairn/world/craters");
+  app.add_option("--workers", options.worker_threads, "query worker threads")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  std::string error;
+  auto config = dds_flags.Resolve(&error);
+  if (!config) {
+    std::cerr << "cairnd: " << error << "\n";
+    return 1;
+  }
+  options.dds = *config;
+
+  services::World world;
+  if (!empty_world) {
+    const std::string file =
+        craters_file.empty() ? services::DefaultRunwayDir() + "/craters.json" : craters_file;
+    std::vector<geometry::Ring> craters;
+    auto text = services::ReadFile(file, &error);
+    if (!text || !services::ParseCraters(*text, &craters, &error)) {
+      std::cerr << "cairnd: " << error << "\n";
+      return 1;
+    }
+    if (auto bad = world.SetCraters(std::move(craters), 1)) {
+      std::cerr << "cairnd: " << file << ": " << *bad << "\n";
+      return 1;
+    }
+  }
+
+  // Block the termination signals in every thread (DDS threads inherit the mask) and wait for
+  // them here, so shutdown runs on the main thread in a well-defined order.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  auto server = services::DdsServer::Start(options, world, &error);
+  if (!server) {
+    std::cerr << "cairnd: " << error << "\n";
+    return 1;
+  }
+  server->PublishWorldCraters();
+  std::cout << "cairnd ready: domain " << options.dds.domain_id << ", profile "
+            << (options.dds.profile == services::TransportProfile::kLoopback ? "loopback"
+                                                                             : "deployment")
+            << ", " << world.craters().size() << " craters" << std::endl;
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  spdlog::info("signal {} received, shutting down", signal_number);
+  server->Stop();
+  std::cout << "cairnd stopped after " << server->requests_served() << " requests" << std::endl;
+  return 0;
+}

@@ -1,0 +1,232 @@
+#include "commands.h"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "cairn/services/dds_client.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/path_handler.h"
+#include "cairn/services/render.h"
+#include "cairn/services/runway.h"
+#include "cairn/services/simulation.h"
+
+namespace cairn::app {
+
+using namespace cairn::services;
+using geometry::Vec2;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitStatus = 3;  // a reply was produced but its status is not OK
+
+int Fail(const std::string& message) {
+  std::cerr << "cairn: " << message << "\n";
+  return kExitError;
+}
+
+std::string DataDir(const std::string& given) { return given.empty() ? DefaultRunwayDir() : given; }
+
+bool EnsureDir(const std::string& dir, std::string* error) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) *error = "cannot create " + dir + ": " + ec.message();
+  return !ec;
+}
+
+Scene PlanScene(const std::vector<geometry::Ring>& craters, double radius, bool edges) {
+  Scene scene;
+  scene.craters = craters;
+  planning::PreparedWorld world(craters, {radius, 0.02});
+  scene.grown = world.graph().map().regions();
+  if (edges) {
+    for (const auto& [a, b] : world.graph().Edges())
+      scene.visibility_edges.emplace_back(world.graph().map().vertex(a),
+                                          world.graph().map().vertex(b));
+  }
+  return scene;
+}
+
+}  // namespace
+
+int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
+  std::string error;
+  auto text = args.file == "-" ? std::optional<std::string>(std::string(
+                                     std::istreambuf_iterator<char>(std::cin), {}))
+                               : ReadFile(args.file, &error);
+  if (!text) return Fail(error);
+  PathReplyMsg reply;
+  PathRequestMsg request;
+  auto type = RequestType(*text, &error);
+  if (!type) {
+    reply.message = error;
+    ParsePathRequest(*text, &request, &error);  // recover the id if there is one
+    reply.id = request.id;
+  } else if (*type != "path") {
+    reply.message = "unknown query type \"" + *type + "\"; known: path";
+  } else if (!ParsePathRequest(*text, &request, &error)) {
+    reply.id = request.id;
+    reply.message = error;
+  } else if (args.server) {
+    auto client = DdsClient::Create(dds, &error);
+    if (!client) return Fail(error);
+    auto answer = client->Path(request, std::chrono::milliseconds(args.timeout_ms), &error);
+    if (!answer) return Fail(error);
+    reply = *answer;
+  } else {
+    World world;
+    std::vector<geometry::Ring> craters;
+    if (!request.craters) {
+      const std::string file =
+          args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
+      auto crater_text = ReadFile(file, &error);
+      if (!crater_text || !ParseCraters(*crater_text, &craters, &error)) return Fail(error);
+      if (auto bad = world.SetCraters(std::move(craters), 1)) return Fail(file + ": " + *bad);
+    }
+    reply = HandlePath(request, world);
+  }
+  std::cout << PathReplyToJson(reply) << std::endl;
+  return reply.status == planning::PathStatus::kOk ? kExitOk : kExitStatus;
+}
+
+int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacles,
+                        const std::string& out_dir, SimulationResult* out) {
+  SimulationScenario scenario;
+  scenario.craters = data.craters;
+  scenario.start = route.start;
+  scenario.goal = route.goal;
+  scenario.vehicle = data.vehicle;
+  if (obstacles) scenario.obstacles = data.obstacles;
+  *out = RunSimulation(scenario);
+  std::string error;
+  const std::string stem = out_dir + "/drive_" + route.name;
+  if (!WriteTraceCsv(*out, stem + ".csv", &error)) return Fail(error);
+  Scene scene = PlanScene(data.craters, data.vehicle.radius + scenario.tracking_margin, false);
+  scene.paths = out->plans;
+  for (const auto& row : out->trace) scene.trace.push_back({row.x, row.y});
+  for (const auto& o : scenario.obstacles) scene.obstacles.push_back(ObstacleAt(o, out->time));
+  scene.title = "drive " + route.name + ": " + out->message + ", " +
+                std::to_string(out->replans) + " replans";
+  if (!RenderScene(scene, stem, &error)) return Fail(error);
+  std::printf(
+      "drive %-10s %s in %.1f s, %d replans, min crater clearance %.3f m, min obstacle "
+      "clearance %.3f m -> %s.csv/.svg/.png\n",
+      route.name.c_str(), out->reached_goal ? "reached goal" : "FAILED", out->time, out->replans,
+      out->min_crater_clearance, scenario.obstacles.empty() ? 0.0 : out->min_obstacle_clearance,
+      stem.c_str());
+  return out->reached_goal ? kExitOk : kExitStatus;
+}
+
+int RunDemo(const DemoArgs& args) {
+  std::string error;
+  auto data = LoadRunway(DataDir(args.data_dir), &error);
+  if (!data) return Fail(error);
+  if (!EnsureDir(args.out_dir, &error)) return Fail(error);
+  const double radius = data->vehicle.radius + SimulationScenario{}.tracking_margin;
+  World world;
+  if (auto bad = world.SetCraters(data->craters, 1)) return Fail(*bad);
+  std::printf("runway: %zu craters, vehicle radius %.2f m, planning radius %.2f m\n",
+              data->craters.size(), data->vehicle.radius, radius);
+  int code = kExitOk;
+  for (const Route& route : data->routes) {
+    PathRequestMsg request;
+    request.id = "demo-" + route.name;
+    request.query = {route.start, route.goal, radius, 0.02};
+    const auto t0 = std::chrono::steady_clock::now();
+    const PathReplyMsg reply = HandlePath(request, world);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::ofstream(args.out_dir + "/path_" + route.name + ".json") << PathReplyToJson(reply) << "\n";
+    std::printf("path  %-10s (%.2f, %.2f) -> (%.2f, %.2f): %s, %zu vertices, length %.3f m "
+                "(%.1f ms incl. graph build)\n",
+                route.name.c_str(), route.start.x, route.start.y, route.goal.x, route.goal.y,
+                std::string(planning::ToString(reply.status)).c_str(), reply.path.size(),
+                reply.length, ms);
+    if (reply.status != planning::PathStatus::kOk) code = kExitStatus;
+    Scene scene = PlanScene(data->craters, radius, true);
+    scene.paths = {reply.path};
+    scene.title = "path " + route.name + ": length " + std::to_string(reply.length) + " m";
+    if (!RenderScene(scene, args.out_dir + "/path_" + route.name, &error)) return Fail(error);
+  }
+  SimulationResult result;
+  const int sim = RunSimulateScenario(*data, data->routes[1], true, args.out_dir, &result);
+  if (sim != kExitOk) code = sim;
+  SimulationResult paper;
+  const int sim2 = RunSimulateScenario(*data, data->routes[0], false, args.out_dir, &paper);
+  if (sim2 != kExitOk) code = sim2;
+  std::printf("outputs in %s/\n", args.out_dir.c_str());
+  return code;
+}
+
+int RunSimulate(const SimulateArgs& args) {
+  std::string error;
+  auto data = LoadRunway(DataDir(args.data_dir), &error);
+  if (!data) return Fail(error);
+  if (!EnsureDir(args.out_dir, &error)) return Fail(error);
+  for (const Route& route : data->routes) {
+    if (route.name != args.route) continue;
+    SimulationResult result;
+    return RunSimulateScenario(*data, route, args.obstacles, args.out_dir, &result);
+  }
+  return Fail("no route named '" + args.route + "' in the scenario");
+}
+
+int RunRender(const RenderArgs& args) {
+  std::string error;
+  const std::string file =
+      args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
+  auto text = ReadFile(file, &error);
+  std::vector<geometry::Ring> craters;
+  if (!text || !ParseCraters(*text, &craters, &error)) return Fail(error);
+  if (auto bad = planning::ValidateCraters(craters, {})) return Fail(file + ": " + *bad);
+  Scene scene = PlanScene(craters, args.robot_radius, args.edges);
+  for (const auto& reply_file : args.reply_files) {
+    auto reply_text = ReadFile(reply_file, &error);
+    PathReplyMsg reply;
+    if (!reply_text || !ParsePathReply(*reply_text, &reply, &error)) return Fail(error);
+    scene.paths.push_back(reply.path);
+  }
+  if (!args.trace_file.empty()) {
+    std::ifstream in(args.trace_file);
+    if (!in) return Fail("cannot open " + args.trace_file);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string t, x, y;
+      if (std::getline(ss, t, ',') && std::getline(ss, x, ',') && std::getline(ss, y, ','))
+        scene.trace.push_back({std::stod(x), std::stod(y)});
+    }
+  }
+  const auto parent = std::filesystem::path(args.out_stem).parent_path();
+  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
+  if (!RenderScene(scene, args.out_stem, &error)) return Fail(error);
+  std::printf("wrote %s.svg and %s.png\n", args.out_stem.c_str(), args.out_stem.c_str());
+  return kExitOk;
+}
+
+int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
+  std::string error;
+  auto text = ReadFile(args.craters_file, &error);
+  std::vector<geometry::Ring> craters;
+  if (!text || !ParseCraters(*text, &craters, &error)) return Fail(error);
+  auto client = DdsClient::Create(dds, &error);
+  if (!client) return Fail(error);
+  if (!client->PublishCraters(args.world_id, args.version, craters, &error)) return Fail(error);
+  // Transient-local: the sample is served to late joiners while we are alive; cairnd republishes
+  // it once it has accepted it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(args.linger_ms));
+  std::printf("published %zu craters as version %llu of world '%s'\n", craters.size(),
+              args.version, args.world_id.c_str());
+  return kExitOk;
+}
+
+}  // namespace cairn::app

@@ -1,0 +1,50 @@
+#pragma once
+// Subcommands of the `cairn` CLI; each returns the process exit code.
+#include <string>
+#include <vector>
+
+#include "cairn/services/dds_config.h"
+
+namespace cairn::app {
+
+struct QueryArgs {
+  std::string file;
+  bool server = false;
+  std::string craters_file;  // world crater set for embedded queries (default: bundled runway)
+  int timeout_ms = 10000;
+};
+int RunQuery(const QueryArgs& args, const services::DdsConfig& dds);
+
+struct DemoArgs {
+  std::string data_dir;
+  std::string out_dir = "out";
+};
+int RunDemo(const DemoArgs& args);
+
+struct SimulateArgs {
+  std::string data_dir;
+  std::string route = "end_to_end";
+  bool obstacles = true;
+  std::string out_dir = "out";
+};
+int RunSimulate(const SimulateArgs& args);
+
+struct RenderArgs {
+  std::string craters_file;
+  std::vector<std::string> reply_files;
+  std::string trace_file;
+  double robot_radius = 0.0;
+  bool edges = false;
+  std::string out_stem = "out/render";
+};
+int RunRender(const RenderArgs& args);
+
+struct PublishArgs {
+  std::string craters_file;
+  std::string world_id = "runway";
+  unsigned long long version = 1;
+  int linger_ms = 2000;
+};
+int RunPublish(const PublishArgs& args, const services::DdsConfig& dds);
+
+}  // namespace cairn::app

@@ -1,0 +1,39 @@
+#pragma once
+// DDS flags shared by `cairn` and `cairnd`: --config FILE, --domain N, --profile NAME.
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "cairn/services/dds_config.h"
+
+namespace cairn::app {
+
+struct DdsFlags {
+  std::string config_file;
+  std::optional<int> domain;
+  std::string profile;
+
+  void Add(CLI::App* app) {
+    app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
+    app->add_option("--domain", domain, "DDS domain id (overrides the config file)")
+        ->check(CLI::Range(0, 232));
+    app->add_option("--profile", profile,
+                    "transport profile: loopback (default, nothing leaves this host) or "
+                    "deployment (Fast DDS defaults, real interfaces)")
+        ->check(CLI::IsMember({"loopback", "deployment"}));
+  }
+
+  std::optional<services::DdsConfig> Resolve(std::string* error) const {
+    services::DdsConfig config;
+    if (!config_file.empty()) {
+      auto loaded = services::LoadDdsConfig(config_file, error);
+      if (!loaded) return std::nullopt;
+      config = *loaded;
+    }
+    if (domain) config.domain_id = *domain;
+    if (!profile.empty()) config.profile = *services::ParseProfile(profile);
+    return config;
+  }
+};
+
+}  // namespace cairn::app

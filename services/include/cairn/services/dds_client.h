@@ -1,0 +1,42 @@
+#pragma once
+// Client side of the query topics, used by `cairn query --server`, tests and benchmarks.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/services/dds_config.h"
+#include "cairn/services/messages.h"
+
+namespace cairn::services {
+
+class DdsClient {
+ public:
+  static std::unique_ptr<DdsClient> Create(const DdsConfig& config, std::string* error);
+  ~DdsClient();
+
+  /// Waits until a server's request reader and reply writer have matched ours.
+  bool WaitForServer(std::chrono::milliseconds timeout);
+
+  /// Sends the request and waits for the reply with the same id (an empty id gets a fresh
+  /// unique one). Resends with the same id if discovery was still settling. nullopt on timeout.
+  std::optional<PathReplyMsg> Path(PathRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
+
+  /// Publishes a crater set on cairn/world/craters.
+  bool PublishCraters(const std::string& world_id, uint64_t version,
+                      const std::vector<geometry::Ring>& craters, std::string* error);
+
+  /// Waits for a crater set with version >= min_version on cairn/world/craters (late joiners
+  /// receive the last one thanks to transient-local durability).
+  std::optional<std::vector<geometry::Ring>> WaitCraters(uint64_t min_version,
+                                                         std::chrono::milliseconds timeout);
+
+ private:
+  struct Impl;
+  explicit DdsClient(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn::services

@@ -1,0 +1,34 @@
+#pragma once
+// How cairnd and its clients join DDS. The default profile keeps every packet on this machine:
+// built-in transports off; UDPv4 bound to 127.0.0.1 only, unicast metatraffic and initial peers on
+// 127.0.0.1 (no multicast anywhere); plus shared memory. The "deployment" profile uses Fast DDS's
+// defaults (every interface, multicast discovery) and must be chosen explicitly.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cairn::services {
+
+enum class TransportProfile { kLoopback, kDeployment };
+
+struct DdsConfig {
+  int domain_id = 42;
+  TransportProfile profile = TransportProfile::kLoopback;
+  /// Extra unicast initial peers (IPv4 addresses) for the deployment profile.
+  std::vector<std::string> initial_peers;
+  /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
+  int max_initial_peers_range = 32;
+  std::string participant_name = "cairn";
+};
+
+/// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
+/// "max_initial_peers_range": 32}; missing fields keep their defaults.
+std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error);
+std::optional<TransportProfile> ParseProfile(const std::string& name);
+
+/// Topic names (part of the interface contract).
+inline constexpr const char* kPathRequestTopic = "cairn/path/request";
+inline constexpr const char* kPathReplyTopic = "cairn/path/reply";
+inline constexpr const char* kCratersTopic = "cairn/world/craters";
+
+}  // namespace cairn::services

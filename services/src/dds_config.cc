@@ -1,0 +1,45 @@
+#include "cairn/services/dds_config.h"
+
+#include <nlohmann/json.hpp>
+
+#include "cairn/services/json_codec.h"
+
+namespace cairn::services {
+
+std::optional<TransportProfile> ParseProfile(const std::string& name) {
+  if (name == "loopback") return TransportProfile::kLoopback;
+  if (name == "deployment") return TransportProfile::kDeployment;
+  return std::nullopt;
+}
+
+std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error) {
+  auto text = ReadFile(path, error);
+  if (!text) return std::nullopt;
+  DdsConfig config;
+  try {
+    const auto j = nlohmann::json::parse(*text);
+    if (j.contains("domain_id")) config.domain_id = j["domain_id"].get<int>();
+    if (j.contains("profile")) {
+      auto profile = ParseProfile(j["profile"].get<std::string>());
+      if (!profile) {
+        *error = path + ": profile must be \"loopback\" or \"deployment\"";
+        return std::nullopt;
+      }
+      config.profile = *profile;
+    }
+    if (j.contains("initial_peers"))
+      config.initial_peers = j["initial_peers"].get<std::vector<std::string>>();
+    if (j.contains("max_initial_peers_range"))
+      config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    *error = path + ": " + e.what();
+    return std::nullopt;
+  }
+  if (config.domain_id < 0 || config.domain_id > 232) {
+    *error = path + ": domain_id must be in [0, 232]";
+    return std::nullopt;
+  }
+  return config;
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,170 @@
+#include "detail/dds_common.h"
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <cmath>
+
+namespace cairn::services::detail {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+namespace {
+Locator_t Udp4(const std::string& address, uint32_t port = 0) {
+  Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(locator, address);
+  locator.port = port;
+  return locator;
+}
+}  // namespace
+
+dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
+  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(config.participant_name);
+  if (config.profile == TransportProfile::kDeployment) {
+    for (const auto& peer : config.initial_peers)
+      qos.wire_protocol().builtin.initialPeersList.push_back(Udp4(peer));
+    return qos;  // Fast DDS defaults: all interfaces, multicast SPDP.
+  }
+  // Loopback profile: nothing may leave this machine.
+  qos.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  udp->maxInitialPeersRange = static_cast<uint32_t>(config.max_initial_peers_range);
+  qos.transport().user_transports.push_back(udp);
+  qos.transport().user_transports.push_back(
+      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.metatrafficMulticastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.clear();
+  builtin.metatrafficUnicastLocatorList.push_back(Udp4("127.0.0.1"));
+  builtin.initialPeersList.clear();
+  builtin.initialPeersList.push_back(Udp4("127.0.0.1"));
+  qos.wire_protocol().default_multicast_locator_list.clear();
+  // Faster settling for short-lived CLI clients.
+  builtin.discovery_config.initial_announcements.count = 5;
+  builtin.discovery_config.initial_announcements.period = {0, 100000000};
+  return qos;
+}
+
+dds::DataWriterQos RequestReplyWriterQos() {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 64;
+  qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;  // large (fragmented) samples
+  return qos;
+}
+
+dds::DataReaderQos RequestReplyReaderQos() {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 256;
+  return qos;
+}
+
+dds::DataWriterQos WorldStateWriterQos() {
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+dds::DataReaderQos WorldStateReaderQos() {
+  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+namespace {
+proto::Point2 P(geometry::Vec2 p) {
+  proto::Point2 out;
+  out.x(p.x);
+  out.y(p.y);
+  return out;
+}
+geometry::Vec2 V(const proto::Point2& p) { return {p.x(), p.y()}; }
+}  // namespace
+
+std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters) {
+  std::vector<proto::Polygon2> out;
+  out.reserve(craters.size());
+  for (const auto& ring : craters) {
+    proto::Polygon2 poly;
+    poly.vertices().reserve(ring.size());
+    for (const auto& p : ring) poly.vertices().push_back(P(p));
+    out.push_back(std::move(poly));
+  }
+  return out;
+}
+
+std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons) {
+  std::vector<geometry::Ring> out;
+  out.reserve(polygons.size());
+  for (const auto& poly : polygons) {
+    geometry::Ring ring;
+    ring.reserve(poly.vertices().size());
+    for (const auto& p : poly.vertices()) ring.push_back(V(p));
+    out.push_back(std::move(ring));
+  }
+  return out;
+}
+
+proto::PathRequest ToIdl(const PathRequestMsg& msg) {
+  proto::PathRequest idl;
+  idl.id(msg.id);
+  idl.start(P(msg.query.start));
+  idl.goal(P(msg.query.goal));
+  idl.robot_radius(msg.query.robot_radius);
+  idl.chord_tolerance(msg.query.chord_tolerance);
+  idl.has_craters(msg.craters.has_value());
+  if (msg.craters) idl.craters(ToIdl(*msg.craters));
+  return idl;
+}
+
+PathRequestMsg FromIdl(const proto::PathRequest& idl) {
+  PathRequestMsg msg;
+  msg.id = idl.id();
+  msg.query.start = V(idl.start());
+  msg.query.goal = V(idl.goal());
+  msg.query.robot_radius = idl.robot_radius();
+  // 0 on the wire means "not set" (IDL has no optional); anything else is validated as given.
+  msg.query.chord_tolerance = idl.chord_tolerance() == 0.0 ? 0.02 : idl.chord_tolerance();
+  if (idl.has_craters()) msg.craters = FromIdl(idl.craters());
+  return msg;
+}
+
+proto::PathReply ToIdl(const PathReplyMsg& msg) {
+  proto::PathReply idl;
+  idl.id(msg.id);
+  idl.status(static_cast<proto::PathStatus>(static_cast<uint32_t>(msg.status)));
+  idl.message(msg.message);
+  for (const auto& p : msg.path) idl.path().push_back(P(p));
+  idl.length(msg.length);
+  return idl;
+}
+
+PathReplyMsg FromIdl(const proto::PathReply& idl) {
+  PathReplyMsg msg;
+  msg.id = idl.id();
+  msg.status = static_cast<planning::PathStatus>(static_cast<uint32_t>(idl.status()));
+  msg.message = idl.message();
+  for (const auto& p : idl.path()) msg.path.push_back(V(p));
+  msg.length = idl.length();
+  return msg;
+}
+
+}  // namespace cairn::services::detail

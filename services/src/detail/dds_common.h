@@ -1,0 +1,30 @@
+#pragma once
+// Internal: Fast DDS participant set-up and IDL <-> message conversions.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "cairn/proto/cairnPubSubTypes.h"
+#include "cairn/services/dds_config.h"
+#include "cairn/services/messages.h"
+
+namespace cairn::services::detail {
+
+eprosima::fastdds::dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config);
+
+/// Reliable, volatile request/reply endpoints.
+eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();
+eprosima::fastdds::dds::DataReaderQos RequestReplyReaderQos();
+/// Reliable, transient-local, one sample per key.
+eprosima::fastdds::dds::DataWriterQos WorldStateWriterQos();
+eprosima::fastdds::dds::DataReaderQos WorldStateReaderQos();
+
+proto::PathRequest ToIdl(const PathRequestMsg& msg);
+PathRequestMsg FromIdl(const proto::PathRequest& idl);
+proto::PathReply ToIdl(const PathReplyMsg& msg);
+PathReplyMsg FromIdl(const proto::PathReply& idl);
+std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
+std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
+
+}  // namespace cairn::services::detail

@@ -1,0 +1,212 @@
+#include "cairn/services/json_codec.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+
+bool ToNumber(const json& j, double* out) {
+  if (j.is_number()) {
+    *out = j.get<double>();
+    return true;
+  }
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "NaN" || s == "nan") *out = std::numeric_limits<double>::quiet_NaN();
+    else if (s == "Infinity" || s == "inf") *out = std::numeric_limits<double>::infinity();
+    else if (s == "-Infinity" || s == "-inf") *out = -std::numeric_limits<double>::infinity();
+    else return false;
+    return true;
+  }
+  return false;
+}
+
+bool ToPoint(const json& j, geometry::Vec2* p, const std::string& what, std::string* error) {
+  if (!j.is_array() || j.size() != 2 || !ToNumber(j[0], &p->x) || !ToNumber(j[1], &p->y)) {
+    *error = what + " must be an array [x, y] of two numbers, got " + j.dump();
+    if (error->size() > 300) error->resize(300);
+    return false;
+  }
+  return true;
+}
+
+bool ToCraters(const json& j, std::vector<geometry::Ring>* out, std::string* error) {
+  if (!j.is_array()) {
+    *error = "craters must be an array of polygons";
+    return false;
+  }
+  out->clear();
+  out->reserve(j.size());
+  for (size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_array()) {
+      *error = "crater " + std::to_string(i) + " must be an array of [x, y] vertices";
+      return false;
+    }
+    geometry::Ring ring;
+    ring.reserve(j[i].size());
+    for (size_t k = 0; k < j[i].size(); ++k) {
+      geometry::Vec2 p;
+      if (!ToPoint(j[i][k], &p, "crater " + std::to_string(i) + " vertex " + std::to_string(k),
+                   error))
+        return false;
+      ring.push_back(p);
+    }
+    out->push_back(std::move(ring));
+  }
+  return true;
+}
+
+json PointJson(geometry::Vec2 p) { return json::array({p.x, p.y}); }
+
+bool Parse(std::string_view text, json* j, std::string* error) {
+  try {
+    *j = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    *error = std::string("malformed JSON: ") + e.what();
+    return false;
+  }
+  if (!j->is_object()) {
+    *error = "request must be a JSON object";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::string> RequestType(std::string_view text, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return std::nullopt;
+  if (!j.contains("type") || !j["type"].is_string()) {
+    *error = "request needs a string field \"type\" (e.g. \"path\")";
+    return std::nullopt;
+  }
+  return j["type"].get<std::string>();
+}
+
+bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  *out = PathRequestMsg{};
+  if (j.contains("id")) {
+    if (!j["id"].is_string()) {
+      *error = "id must be a string";
+      return false;
+    }
+    out->id = j["id"].get<std::string>();
+  }
+  if (j.contains("type") && j["type"] != "path") {
+    *error = "not a path request: type " + j["type"].dump();
+    return false;
+  }
+  if (!j.contains("start") || !ToPoint(j["start"], &out->query.start, "start", error)) {
+    if (error->empty()) *error = "missing start";
+    if (!j.contains("start")) *error = "missing field start";
+    return false;
+  }
+  if (!j.contains("goal") || !ToPoint(j["goal"], &out->query.goal, "goal", error)) {
+    if (!j.contains("goal")) *error = "missing field goal";
+    return false;
+  }
+  if (!j.contains("robot_radius") || !ToNumber(j["robot_radius"], &out->query.robot_radius)) {
+    *error = "robot_radius must be a number";
+    return false;
+  }
+  if (j.contains("chord_tolerance") &&
+      !ToNumber(j["chord_tolerance"], &out->query.chord_tolerance)) {
+    *error = "chord_tolerance must be a number";
+    return false;
+  }
+  if (j.contains("craters")) {
+    std::vector<geometry::Ring> craters;
+    if (!ToCraters(j["craters"], &craters, error)) return false;
+    out->craters = std::move(craters);
+  }
+  return true;
+}
+
+std::string PathRequestToJson(const PathRequestMsg& r) {
+  json j;
+  j["type"] = "path";
+  j["id"] = r.id;
+  j["start"] = PointJson(r.query.start);
+  j["goal"] = PointJson(r.query.goal);
+  j["robot_radius"] = r.query.robot_radius;
+  j["chord_tolerance"] = r.query.chord_tolerance;
+  if (r.craters) j["craters"] = json::parse(CratersToJson(*r.craters))["craters"];
+  return j.dump();
+}
+
+std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(planning::ToString(r.status));
+  j["message"] = r.message;
+  j["path"] = json::array();
+  for (const auto& p : r.path) j["path"].push_back(PointJson(p));
+  j["length"] = r.length;
+  return j.dump(indent);
+}
+
+bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  try {
+    out->id = j.at("id").get<std::string>();
+    auto status = planning::PathStatusFromString(j.at("status").get<std::string>());
+    if (!status) {
+      *error = "unknown status " + j.at("status").dump();
+      return false;
+    }
+    out->status = *status;
+    out->message = j.at("message").get<std::string>();
+    out->path.clear();
+    for (const auto& p : j.at("path")) out->path.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    out->length = j.at("length").get<double>();
+  } catch (const json::exception& e) {
+    *error = std::string("bad path reply: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool ParseCraters(std::string_view text, std::vector<geometry::Ring>* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  if (!j.contains("craters")) {
+    *error = "crater file needs a field \"craters\"";
+    return false;
+  }
+  return ToCraters(j["craters"], out, error);
+}
+
+std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
+  json arr = json::array();
+  for (const auto& ring : craters) {
+    json poly = json::array();
+    for (const auto& p : ring) poly.push_back(PointJson(p));
+    arr.push_back(std::move(poly));
+  }
+  json j;
+  j["craters"] = std::move(arr);
+  return j.dump();
+}
+
+std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open " + path;
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace cairn::services
