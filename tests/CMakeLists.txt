@@ -1,1 +1,31 @@
+include(GoogleTest)
 
+function(cairn_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cairn_warnings ${CAIRN_TEST_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+set(CAIRN_TEST_LIBS cairn::geometry)
+cairn_test(polygon_test geometry/polygon_test.cc)
+cairn_test(obstacle_growth_test geometry/obstacle_growth_test.cc)
+
+set(CAIRN_TEST_LIBS cairn::planning)
+cairn_test(obstacle_map_test planning/obstacle_map_test.cc)
+cairn_test(visibility_graph_test planning/visibility_graph_test.cc)
+cairn_test(path_follower_test planning/path_follower_test.cc)
+
+set(CAIRN_TEST_LIBS cairn::perception)
+cairn_test(ultrasonic_ring_test perception/ultrasonic_ring_test.cc)
+
+set(CAIRN_TEST_LIBS cairn::services)
+cairn_test(json_codec_test services/json_codec_test.cc)
+cairn_test(simulation_test services/simulation_test.cc)
+cairn_test(path_handler_test services/path_handler_test.cc)
+
+set(CAIRN_TEST_LIBS cairn::services)
+cairn_test(cairnd_integration_test integration/cairnd_integration_test.cc)
+target_compile_definitions(cairnd_integration_test PRIVATE
+  CAIRND_PATH="$<TARGET_FILE:cairnd>" CAIRN_PATH="$<TARGET_FILE:cairn>")
+add_dependencies(cairnd_integration_test cairnd cairn)

@@ -171,13 +171,13 @@ std::optional<std::string> ValidatePolygon(const Ring& ring, int index) {
              std::to_string(j) + " are both " + FullPrecision(ring[i]);
     }
   }
-  const double area = SignedArea(ring);
-  if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
-    return name + " is degenerate: signed area " + FullPrecision(area);
-  }
   if (auto hit = FindSelfIntersection(ring)) {
     return name + " is self-intersecting: " + EdgeText(ring, hit->first) + " meets " +
            EdgeText(ring, hit->second);
+  }
+  const double area = SignedArea(ring);
+  if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
+    return name + " is degenerate: signed area " + FullPrecision(area);
   }
   return std::nullopt;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 
 namespace cairn::services {
 
@@ -53,7 +54,7 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
   std::vector<Echo> echoes;
   std::vector<double> ranges(sc.sonar.count, sc.sonar.max_range);
   double next_firing = 0.0;
-  double front_range = sc.sonar.max_range;
+  double front_range = std::numeric_limits<double>::infinity();  // nearest echo ahead
   bool hold = false;
   const double period = 1.0 / sc.sonar.rate_hz;
 
@@ -64,7 +65,7 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
       std::vector<perception::Disc> discs;
       for (const auto& o : sc.obstacles) discs.push_back(ObstacleAt(o, t));
       const auto readings = perception::SimulateRing(state.p_WV, state.yaw_WV, sc.sonar, discs);
-      front_range = sc.sonar.max_range;
+      front_range = std::numeric_limits<double>::infinity();
       echoes.erase(std::remove_if(echoes.begin(), echoes.end(),
                                   [&](const Echo& e) { return t - e.time > sc.echo_memory; }),
                    echoes.end());

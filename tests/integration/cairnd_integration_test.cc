@@ -1,0 +1,246 @@
+// Integration tests against a real cairnd over real Fast DDS on loopback. Each test starts its
+// own server on a domain derived from the test process id and stops it itself.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "cairn/services/dds_client.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/path_handler.h"
+#include "cairn/services/runway.h"
+#include "common/random_field.h"
+#include "integration/cairnd_process.h"
+
+namespace cairn::services {
+namespace {
+
+using namespace std::chrono_literals;
+using geometry::Ring;
+
+int TestDomain() { return 100 + static_cast<int>(getpid() % 120); }
+
+DdsConfig Config() {
+  DdsConfig c;
+  c.domain_id = TestDomain();
+  return c;
+}
+
+class CairndTest : public ::testing::Test {
+ protected:
+  void StartServer(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"--domain", std::to_string(TestDomain())};
+    args.insert(args.end(), extra.begin(), extra.end());
+    ASSERT_TRUE(server_.Start(args, 15s)) << server_.output();
+  }
+  std::unique_ptr<DdsClient> Client() {
+    std::string error;
+    auto client = DdsClient::Create(Config(), &error);
+    EXPECT_TRUE(client) << error;
+    return client;
+  }
+  void TearDown() override {
+    if (server_.pid() > 0) EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+  }
+  testing::CairndProcess server_;
+};
+
+PathRequestMsg Request(const std::string& id, geometry::Vec2 start, geometry::Vec2 goal,
+                       double radius) {
+  PathRequestMsg r;
+  r.id = id;
+  r.query = {start, goal, radius, 0.02};
+  return r;
+}
+
+void ExpectSameReply(const PathReplyMsg& a, const PathReplyMsg& b) {
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.status, b.status) << a.message << " | " << b.message;
+  EXPECT_EQ(a.length, b.length);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+}
+
+TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
+  StartServer({"--empty"});
+  const auto craters = cairn::testing::RandomCraterField(21, 15, 60.0, 1.5, 6.0);
+  auto publisher = Client();
+  std::string error;
+  ASSERT_TRUE(publisher->PublishCraters("runway", 5, craters, &error)) << error;
+  ASSERT_TRUE(server_.WaitForOutput("crater set version 5 installed", 15s)) << server_.output();
+
+  World embedded;
+  ASSERT_EQ(embedded.SetCraters(craters, 5), std::nullopt);
+  std::vector<PathRequestMsg> requests;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-5, 65);
+  for (int i = 0; i < 12; ++i)
+    requests.push_back(Request("two-" + std::to_string(i), {u(rng), u(rng)}, {u(rng), u(rng)}, 0.9));
+
+  auto run = [&](int offset, std::vector<PathReplyMsg>* out) {
+    auto client = Client();
+    ASSERT_TRUE(client->WaitForServer(15s));
+    for (size_t i = offset; i < requests.size(); i += 2) {
+      std::string e;
+      auto reply = client->Path(requests[i], 15s, &e);
+      ASSERT_TRUE(reply) << e;
+      out->push_back(*reply);
+    }
+  };
+  std::vector<PathReplyMsg> a, b;
+  std::thread ta(run, 0, &a), tb(run, 1, &b);
+  ta.join();
+  tb.join();
+  ASSERT_EQ(a.size() + b.size(), requests.size());
+  int ok = 0;
+  for (const auto* list : {&a, &b}) {
+    for (const PathReplyMsg& reply : *list) {
+      const int index = std::stoi(reply.id.substr(4));
+      const PathReplyMsg expected = HandlePath(requests[index], embedded);
+      ExpectSameReply(reply, expected);
+      ok += reply.status == planning::PathStatus::kOk;
+    }
+  }
+  EXPECT_GT(ok, 4);  // the field is not so dense that nothing is reachable
+}
+
+TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) {
+  StartServer();
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<PathRequestMsg> hostile;
+  hostile.push_back(Request("nan-start", {nan, 0}, {30, 30}, 2.45));
+  hostile.push_back(Request("inf-radius", {0, 0}, {30, 30}, std::numeric_limits<double>::infinity()));
+  hostile.push_back(Request("neg-radius", {0, 0}, {30, 30}, -1));
+  PathRequestMsg bowtie = Request("self-intersecting", {0, 0}, {30, 30}, 1);
+  bowtie.craters = std::vector<Ring>{{{10, 10}, {20, 20}, {20, 10}, {10, 20}}};
+  hostile.push_back(bowtie);
+  PathRequestMsg empty = Request("empty-polygon", {0, 0}, {30, 30}, 1);
+  empty.craters = std::vector<Ring>{Ring{}};
+  hostile.push_back(empty);
+  PathRequestMsg nan_vertex = Request("nan-vertex", {0, 0}, {30, 30}, 1);
+  nan_vertex.craters = std::vector<Ring>{{{10, 10}, {nan, 20}, {20, 10}}};
+  hostile.push_back(nan_vertex);
+  PathRequestMsg huge = Request("million-vertices", {0, 0}, {30, 30}, 1);
+  Ring ring;
+  for (int i = 0; i < 1000000; ++i) {
+    const double a = 2 * M_PI * i / 1000000;
+    ring.push_back({15 + 5 * std::cos(a), 15 + 5 * std::sin(a)});
+  }
+  huge.craters = std::vector<Ring>{std::move(ring)};
+  hostile.push_back(std::move(huge));
+
+  for (const PathRequestMsg& r : hostile) {
+    std::string error;
+    auto reply = client->Path(r, 60s, &error);
+    ASSERT_TRUE(reply) << r.id << ": " << error;
+    EXPECT_EQ(reply->id, r.id);
+    EXPECT_EQ(reply->status, planning::PathStatus::kInvalidRequest) << r.id;
+    EXPECT_FALSE(reply->message.empty()) << r.id;
+    EXPECT_TRUE(reply->path.empty());
+  }
+  // Still serving, and still with the bundled crater set.
+  std::string error;
+  auto ok = client->Path(Request("after", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  ASSERT_TRUE(ok) << error;
+  EXPECT_EQ(ok->status, planning::PathStatus::kOk) << ok->message;
+}
+
+TEST_F(CairndTest, InvalidCraterSetIsRejectedAndTheMapIsUnchanged) {
+  StartServer();
+  auto client = Client();
+  std::string error;
+  auto before = client->Path(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  ASSERT_TRUE(before) << error;
+  ASSERT_TRUE(client->PublishCraters("runway", 7, {{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}, &error));
+  ASSERT_TRUE(server_.WaitForOutput("rejected crater set version 7", 15s)) << server_.output();
+  EXPECT_NE(server_.output().find("self-intersecting"), std::string::npos);
+  auto after = client->Path(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  ASSERT_TRUE(after) << error;
+  ExpectSameReply(*before, *after);
+}
+
+TEST_F(CairndTest, LateJoinerReceivesTheCraterSet) {
+  StartServer();
+  std::this_thread::sleep_for(200ms);
+  auto client = Client();  // joins after the server published
+  auto craters = client->WaitCraters(1, 15s);
+  ASSERT_TRUE(craters);
+  std::string error;
+  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  ASSERT_TRUE(data) << error;
+  ASSERT_EQ(craters->size(), data->craters.size());
+  for (size_t i = 0; i < craters->size(); ++i) EXPECT_EQ((*craters)[i].size(), data->craters[i].size());
+}
+
+TEST_F(CairndTest, EveryUdpSocketIsBoundToLoopback) {
+  StartServer();
+  // Sockets owned by cairnd, by inode.
+  std::vector<std::string> inodes;
+  const std::string fd_dir = "/proc/" + std::to_string(server_.pid()) + "/fd";
+  DIR* dir = opendir(fd_dir.c_str());
+  ASSERT_NE(dir, nullptr);
+  while (dirent* e = readdir(dir)) {
+    char target[256] = {0};
+    const std::string link = fd_dir + "/" + e->d_name;
+    if (readlink(link.c_str(), target, sizeof target - 1) > 0 &&
+        std::string(target).rfind("socket:[", 0) == 0)
+      inodes.push_back(std::string(target).substr(8, std::string(target).size() - 9));
+  }
+  closedir(dir);
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);
+  int found = 0;
+  while (std::getline(udp, line)) {
+    std::istringstream ss(line);
+    std::string slot, local, remote, st, queues, tr, retr, uid, timeout, inode;
+    ss >> slot >> local >> remote >> st >> queues >> tr >> retr >> uid >> timeout >> inode;
+    if (std::find(inodes.begin(), inodes.end(), inode) == inodes.end()) continue;
+    ++found;
+    EXPECT_EQ(local.substr(0, 8), "0100007F") << "cairnd UDP socket bound to " << local;
+  }
+  EXPECT_GE(found, 2);  // metatraffic and user traffic
+}
+
+TEST_F(CairndTest, SigintStopsCleanly) {
+  StartServer();
+  EXPECT_EQ(server_.Stop(SIGINT, 10s), 0) << server_.output();
+  EXPECT_NE(server_.output().find("cairnd stopped"), std::string::npos);
+}
+
+TEST(CairnCliTest, QueryServerMatchesEmbedded) {
+  testing::CairndProcess server;
+  ASSERT_TRUE(server.Start({"--domain", std::to_string(TestDomain())}, 15s)) << server.output();
+  const std::string request = "/tmp/cairn_cli_" + std::to_string(getpid()) + ".json";
+  std::ofstream(request) << R"({"type":"path","id":"cli-1","start":[0,0],"goal":[30.48,30.48],)"
+                         << R"("robot_radius":2.45})";
+  auto run = [&](const std::string& extra) {
+    const std::string cmd = std::string(CAIRN_PATH) + " query " + extra + " " + request;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    EXPECT_EQ(pclose(p), 0) << cmd << "\n" << out;
+    return out;
+  };
+  const std::string embedded = run("");
+  const std::string remote = run("--server --domain " + std::to_string(TestDomain()));
+  EXPECT_EQ(embedded, remote);
+  PathReplyMsg reply;
+  std::string error;
+  ASSERT_TRUE(ParsePathReply(embedded, &reply, &error)) << error;
+  EXPECT_EQ(reply.id, "cli-1");
+  EXPECT_EQ(reply.status, planning::PathStatus::kOk);
+  std::remove(request.c_str());
+  EXPECT_EQ(server.Stop(SIGTERM, 10s), 0);
+}
+
+}  // namespace
+}  // namespace cairn::services
