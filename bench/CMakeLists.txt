@@ -1,1 +1,12 @@
+function(cairn_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark cairn_warnings ${CAIRN_BENCH_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+endfunction()
 
+set(CAIRN_BENCH_LIBS cairn::planning)
+cairn_bench(visibility_graph_bench visibility_graph_bench.cc)
+set(CAIRN_BENCH_LIBS cairn::services)
+cairn_bench(dds_roundtrip_bench dds_roundtrip_bench.cc)
+target_compile_definitions(dds_roundtrip_bench PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>")
+add_dependencies(dds_roundtrip_bench cairnd)

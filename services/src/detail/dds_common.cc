@@ -57,7 +57,7 @@ dds::DataWriterQos RequestReplyWriterQos() {
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 64;
-  qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;  // large (fragmented) samples
+  qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // lowest latency; 2.x fragments too
   return qos;
 }
 

@@ -1,0 +1,91 @@
+// Round trip of a path query through a real cairnd over Fast DDS on loopback (p50, p99), next
+// to the same query answered embedded, in one run.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "cairn/services/dds_client.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/path_handler.h"
+#include "cairn/services/runway.h"
+#include "integration/cairnd_process.h"
+
+namespace cairn::services {
+namespace {
+
+using namespace std::chrono_literals;
+constexpr int kDomain = 231;
+
+PathRequestMsg PaperQuery() {
+  PathRequestMsg r;
+  r.query = {{0, 0}, {100 * kFoot, 100 * kFoot}, 2.45, 0.02};
+  return r;
+}
+
+void SetPercentiles(benchmark::State& state, std::vector<double>& us) {
+  if (us.empty()) return;
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+}
+
+void BM_PathQueryEmbedded(benchmark::State& state) {
+  std::string error;
+  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  World world;
+  world.SetCraters(data->craters, 1);
+  PathRequestMsg r = PaperQuery();
+  HandlePath(r, world);  // build the graph once, as cairnd does on first use
+  std::vector<double> us;
+  int i = 0;
+  for (auto _ : state) {
+    r.id = "e" + std::to_string(i++);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = HandlePath(r, world);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(reply.length);
+  }
+  SetPercentiles(state, us);
+}
+
+void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
+  testing::CairndProcess server;
+  if (!server.Start({"--domain", std::to_string(kDomain), "--log-level", "warn"}, 15s)) {
+    state.SkipWithError("cairnd did not start");
+    return;
+  }
+  DdsConfig config;
+  config.domain_id = kDomain;
+  std::string error;
+  auto client = DdsClient::Create(config, &error);
+  if (!client || !client->WaitForServer(15s)) {
+    state.SkipWithError("no DDS match with cairnd");
+    return;
+  }
+  PathRequestMsg r = PaperQuery();
+  r.id = "warm";
+  client->Path(r, 10s, &error);  // graph build + discovery settle
+  std::vector<double> us;
+  int i = 0;
+  for (auto _ : state) {
+    r.id = "b" + std::to_string(i++);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = client->Path(r, 10s, &error);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (!reply) {
+      state.SkipWithError(error.c_str());
+      break;
+    }
+  }
+  SetPercentiles(state, us);
+  server.Stop(SIGTERM, 10s);
+}
+
+BENCHMARK(BM_PathQueryEmbedded)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+BENCHMARK(BM_PathQueryDdsRoundTrip)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+
+}  // namespace
+}  // namespace cairn::services
+
+BENCHMARK_MAIN();
