@@ -1,15 +1,22 @@
 include(GoogleTest)
 
+# One executable per test file; every TEST becomes its own ctest entry (own process).
+# Integration tests share the DDS loopback and run one at a time (RESOURCE_LOCK).
 function(cairn_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cairn_warnings ${CAIRN_TEST_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(name MATCHES "integration")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 set(CAIRN_TEST_LIBS cairn::geometry)
 cairn_test(polygon_test geometry/polygon_test.cc)
 cairn_test(obstacle_growth_test geometry/obstacle_growth_test.cc)
+cairn_test(stewart_test geometry/stewart_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::planning)
 cairn_test(obstacle_map_test planning/obstacle_map_test.cc)

@@ -45,7 +45,9 @@ class CairndTest : public ::testing::Test {
     return client;
   }
   void TearDown() override {
-    if (server_.pid() > 0) EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+    if (server_.pid() > 0) {
+      EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+    }
   }
   testing::CairndProcess server_;
 };

@@ -131,7 +131,9 @@ TEST(VisibilityGraphTest, MatchesBruteForceAndBeatsFineGridOnRandomFields) {
       if (q < 2) {
         const double grid = GridPathLength(map, start, goal, 30.0, 0.5);
         EXPECT_LE(fast.length, grid + 1e-9) << "seed " << seed;
-        if (std::isfinite(grid)) EXPECT_LT(grid, 1.25 * fast.length + 2.0);
+        if (std::isfinite(grid)) {
+          EXPECT_LT(grid, 1.25 * fast.length + 2.0);
+        }
       }
     }
   }
