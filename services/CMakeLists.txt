@@ -6,9 +6,12 @@ add_library(cairn_services
   src/dds_server.cc
   src/dds_client.cc
   src/detail/dds_common.cc
+  src/detail/dds_stewart.cc
   src/simulation.cc
   src/render.cc
   src/runway.cc
+  src/stewart_handler.cc
+  src/stewart_json.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

@@ -30,6 +30,7 @@ set(CAIRN_TEST_LIBS cairn::services)
 cairn_test(json_codec_test services/json_codec_test.cc)
 cairn_test(simulation_test services/simulation_test.cc)
 cairn_test(path_handler_test services/path_handler_test.cc)
+cairn_test(stewart_json_test services/stewart_json_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_test(cairnd_integration_test integration/cairnd_integration_test.cc)

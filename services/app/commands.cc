@@ -16,6 +16,7 @@
 #include "cairn/services/render.h"
 #include "cairn/services/runway.h"
 #include "cairn/services/simulation.h"
+#include "cairn/services/stewart_messages.h"
 
 namespace cairn::app {
 
@@ -57,21 +58,68 @@ Scene PlanScene(const std::vector<geometry::Ring>& craters, double radius, bool 
 
 }  // namespace
 
+namespace {
+
+// Stewart queries share one shape: parse, answer embedded or through cairnd, print.
+template <typename Req, typename Rep, typename Parse, typename Embedded, typename Remote,
+          typename ToJson>
+int RunStewartQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds,
+                    Parse parse, Embedded embedded, Remote remote, ToJson to_json) {
+  Req request;
+  std::string error;
+  if (!parse(text, &request, &error)) {
+    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+    return kExitStatus;
+  }
+  Rep reply;
+  if (args.server) {
+    auto client = DdsClient::Create(dds, &error);
+    if (!client) return Fail(error);
+    auto answer = remote(*client, request, std::chrono::milliseconds(args.timeout_ms), &error);
+    if (!answer) return Fail(error);
+    reply = *answer;
+  } else {
+    reply = embedded(request);
+  }
+  std::cout << to_json(reply) << std::endl;
+  return reply.status == QueryStatus::kOk ? kExitOk : kExitStatus;
+}
+
+}  // namespace
+
 int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   std::string error;
   auto text = args.file == "-" ? std::optional<std::string>(std::string(
                                      std::istreambuf_iterator<char>(std::cin), {}))
                                : ReadFile(args.file, &error);
   if (!text) return Fail(error);
+  auto type = RequestType(*text, &error);
+  if (type && *type == "stewart_check") {
+    return RunStewartQuery<StewartCheckRequestMsg, StewartCheckReplyMsg>(
+        *text, args, dds, ParseStewartCheckRequest, HandleStewartCheck,
+        [](DdsClient& c, const StewartCheckRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.StewartCheck(r, t, e); },
+        StewartCheckReplyToJson);
+  }
+  if (type && *type == "stewart_fk") {
+    return RunStewartQuery<StewartFkRequestMsg, StewartFkReplyMsg>(
+        *text, args, dds, ParseStewartFkRequest, HandleStewartFk,
+        [](DdsClient& c, const StewartFkRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.StewartFk(r, t, e); },
+        StewartFkReplyToJson);
+  }
   PathReplyMsg reply;
   PathRequestMsg request;
-  auto type = RequestType(*text, &error);
   if (!type) {
     reply.message = error;
     ParsePathRequest(*text, &request, &error);  // recover the id if there is one
     reply.id = request.id;
   } else if (*type != "path") {
-    reply.message = "unknown query type \"" + *type + "\"; known: path";
+    ParsePathRequest(*text, &request, &error);
+    std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
+                                                  "\"; known: path, stewart_check, stewart_fk")
+              << std::endl;
+    return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {
     reply.id = request.id;
     reply.message = error;

@@ -25,6 +25,104 @@ namespace cairn::services {
 namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+// Client side of one request/reply topic pair: replies are kept by id until their caller takes
+// them; replies nobody waits for are dropped (they belong to other clients).
+template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub>
+class Endpoint : public dds::DataReaderListener {
+ public:
+  bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
+            const std::string& query) {
+    req_type_.reset(new ReqPubSub());
+    rep_type_.reset(new RepPubSub());
+    req_type_.register_type(participant);
+    rep_type_.register_type(participant);
+    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
+                                                req_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
+                                                rep_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!req_topic || !rep_topic) return false;
+    writer_ = pub->create_datawriter(req_topic, detail::RequestReplyWriterQos());
+    reader_ = sub->create_datareader(rep_topic, detail::RequestReplyReaderQos(), this);
+    return writer_ && reader_;
+  }
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    RepIdl sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_.count(sample.id())) replies_[sample.id()] = sample;
+      cv_.notify_all();
+    }
+  }
+
+  bool WaitMatched(Clock::time_point deadline) {
+    while (Clock::now() < deadline) {
+      dds::PublicationMatchedStatus pub;
+      dds::SubscriptionMatchedStatus sub;
+      writer_->get_publication_matched_status(pub);
+      reader_->get_subscription_matched_status(sub);
+      if (pub.current_count > 0 && sub.current_count > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  std::optional<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout, std::string* error) {
+    const auto deadline = Clock::now() + timeout;
+    const std::string id = request.id();
+    if (!WaitMatched(deadline)) {
+      *error = "no cairnd answered on the request/reply topics within " +
+               std::to_string(timeout.count()) + " ms";
+      return std::nullopt;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    ++pending_[id];
+    auto resend = std::chrono::milliseconds(1000);
+    std::optional<RepIdl> result;
+    while (!result) {
+      lock.unlock();
+      const bool written = writer_->write(&request);
+      lock.lock();
+      if (!written) {
+        *error = "DDS write of the request failed";
+        break;
+      }
+      // The first write can race the server's discovery of our reply reader; resend (same id)
+      // if nothing came back after a while. Queries are idempotent.
+      const auto wake = std::min(deadline, Clock::now() + resend);
+      cv_.wait_until(lock, wake, [&] { return replies_.count(id) > 0; });
+      if (auto it = replies_.find(id); it != replies_.end()) {
+        result = it->second;
+      } else if (Clock::now() >= deadline) {
+        *error = "no reply for request id '" + id + "' within " + std::to_string(timeout.count()) +
+                 " ms";
+        break;
+      }
+      resend *= 2;
+    }
+    if (--pending_[id] == 0) {
+      pending_.erase(id);
+      replies_.erase(id);
+    }
+    return result;
+  }
+
+ private:
+  dds::TypeSupport req_type_, rep_type_;
+  dds::DataWriter* writer_ = nullptr;
+  dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::string, int> pending_;
+  std::map<std::string, RepIdl> replies_;
+};
+
+}  // namespace
+
 struct DdsClient::Impl : public dds::DataReaderListener {
   ~Impl() override {
     if (participant) {
@@ -40,24 +138,15 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
       return false;
     }
-    request_type.register_type(participant);
-    reply_type.register_type(participant);
-    craters_type.register_type(participant);
-    auto* req_topic = participant->create_topic(kPathRequestTopic, request_type.get_type_name(),
-                                                dds::TOPIC_QOS_DEFAULT);
-    auto* rep_topic = participant->create_topic(kPathReplyTopic, reply_type.get_type_name(),
-                                                dds::TOPIC_QOS_DEFAULT);
-    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
     publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (!req_topic || !rep_topic || !craters_topic || !publisher || !subscriber) {
-      *error = "cannot create DDS topics";
-      return false;
-    }
-    request_writer = publisher->create_datawriter(req_topic, detail::RequestReplyWriterQos());
-    reply_reader = subscriber->create_datareader(rep_topic, detail::RequestReplyReaderQos(), this);
-    if (!request_writer || !reply_reader) {
+    craters_type.register_type(participant);
+    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
+                                              dds::TOPIC_QOS_DEFAULT);
+    if (!publisher || !subscriber || !craters_topic ||
+        !path.Init(participant, publisher, subscriber, "path") ||
+        !stewart_check.Init(participant, publisher, subscriber, "stewart_check") ||
+        !stewart_fk.Init(participant, publisher, subscriber, "stewart_fk")) {
       *error = "cannot create DDS endpoints";
       return false;
     }
@@ -66,48 +155,42 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     return true;
   }
 
+  std::string NextId() { return id_prefix + std::to_string(counter++); }
+
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
-    if (reader == reply_reader) {
-      proto::PathReply sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (pending.count(sample.id())) replies[sample.id()] = detail::FromIdl(sample);
-        cv.notify_all();
+    proto::CraterSet sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!latest_craters || sample.version() >= latest_version) {
+        latest_version = sample.version();
+        latest_craters = detail::FromIdl(sample.craters());
       }
-    } else if (reader == craters_reader) {
-      proto::CraterSet sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!latest_craters || sample.version() >= latest_version) {
-          latest_version = sample.version();
-          latest_craters = detail::FromIdl(sample.craters());
-        }
-        cv.notify_all();
-      }
+      cv.notify_all();
     }
   }
 
   dds::DomainParticipant* participant = nullptr;
-  dds::TypeSupport request_type{new proto::PathRequestPubSubType()};
-  dds::TypeSupport reply_type{new proto::PathReplyPubSubType()};
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
   dds::Topic* craters_topic = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
-  dds::DataWriter* request_writer = nullptr;
   dds::DataWriter* craters_writer = nullptr;
-  dds::DataReader* reply_reader = nullptr;
   dds::DataReader* craters_reader = nullptr;
+  Endpoint<proto::PathRequest, proto::PathReply, proto::PathRequestPubSubType,
+           proto::PathReplyPubSubType>
+      path;
+  Endpoint<proto::StewartCheckRequest, proto::StewartCheckReply,
+           proto::StewartCheckRequestPubSubType, proto::StewartCheckReplyPubSubType>
+      stewart_check;
+  Endpoint<proto::StewartFkRequest, proto::StewartFkReply, proto::StewartFkRequestPubSubType,
+           proto::StewartFkReplyPubSubType>
+      stewart_fk;
   std::string id_prefix;
   std::atomic<uint64_t> counter{0};
-
   std::mutex mutex;
   std::condition_variable cv;
-  std::map<std::string, int> pending;  // ids we wait for (count of waiters)
-  std::map<std::string, PathReplyMsg> replies;
   std::optional<std::vector<geometry::Ring>> latest_craters;
   uint64_t latest_version = 0;
 };
@@ -122,59 +205,33 @@ std::unique_ptr<DdsClient> DdsClient::Create(const DdsConfig& config, std::strin
 }
 
 bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) {
-  const auto deadline = Clock::now() + timeout;
-  while (Clock::now() < deadline) {
-    dds::PublicationMatchedStatus pub;
-    dds::SubscriptionMatchedStatus sub;
-    impl_->request_writer->get_publication_matched_status(pub);
-    impl_->reply_reader->get_subscription_matched_status(sub);
-    if (pub.current_count > 0 && sub.current_count > 0) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
+  return impl_->path.WaitMatched(Clock::now() + timeout);
 }
 
 std::optional<PathReplyMsg> DdsClient::Path(PathRequestMsg request,
-                                            std::chrono::milliseconds timeout,
-                                            std::string* error) {
-  const auto deadline = Clock::now() + timeout;
-  if (request.id.empty()) request.id = impl_->id_prefix + std::to_string(impl_->counter++);
-  if (!WaitForServer(timeout)) {
-    *error = "no cairnd answered on the request/reply topics within " +
-             std::to_string(timeout.count()) + " ms";
-    return std::nullopt;
-  }
-  proto::PathRequest idl = detail::ToIdl(request);
-  std::unique_lock<std::mutex> lock(impl_->mutex);
-  ++impl_->pending[request.id];
-  auto resend_interval = std::chrono::milliseconds(1000);
-  std::optional<PathReplyMsg> result;
-  while (!result) {
-    lock.unlock();
-    const bool written = impl_->request_writer->write(&idl);
-    lock.lock();
-    if (!written) {
-      *error = "DDS write of the request failed";
-      break;
-    }
-    // The first write can race the server's discovery of our reply reader; resend (same id)
-    // if nothing came back after a while. Path queries are idempotent.
-    const auto wake = std::min(deadline, Clock::now() + resend_interval);
-    impl_->cv.wait_until(lock, wake, [&] { return impl_->replies.count(request.id) > 0; });
-    if (auto it = impl_->replies.find(request.id); it != impl_->replies.end()) {
-      result = it->second;
-    } else if (Clock::now() >= deadline) {
-      *error = "no reply for request id '" + request.id + "' within " +
-               std::to_string(timeout.count()) + " ms";
-      break;
-    }
-    resend_interval *= 2;
-  }
-  if (--impl_->pending[request.id] == 0) {
-    impl_->pending.erase(request.id);
-    impl_->replies.erase(request.id);
-  }
-  return result;
+                                            std::chrono::milliseconds timeout, std::string* error) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  auto reply = impl_->path.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
+}
+
+std::optional<StewartCheckReplyMsg> DdsClient::StewartCheck(StewartCheckRequestMsg request,
+                                                            std::chrono::milliseconds timeout,
+                                                            std::string* error) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  auto reply = impl_->stewart_check.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
+}
+
+std::optional<StewartFkReplyMsg> DdsClient::StewartFk(StewartFkRequestMsg request,
+                                                      std::chrono::milliseconds timeout,
+                                                      std::string* error) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  auto reply = impl_->stewart_fk.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
 }
 
 bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,

@@ -13,11 +13,14 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
+#include <map>
 #include <mutex>
 #include <spdlog/spdlog.h>
 #include <thread>
 
 #include "cairn/services/path_handler.h"
+#include "cairn/services/stewart_messages.h"
 #include "detail/dds_common.h"
 
 namespace cairn::services {
@@ -28,6 +31,44 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
   ~Impl() override { Shutdown(); }
 
+  // One request/reply topic pair: samples taken on the listener thread become jobs for the
+  // workers, which run the shared handler and write the reply.
+  template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub,
+            typename Handler>
+  bool AddEndpoint(const std::string& query, Handler handler) {
+    dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
+    req_type.register_type(participant);
+    rep_type.register_type(participant);
+    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
+                                                req_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
+                                                rep_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!req_topic || !rep_topic) return false;
+    dds::DataWriter* writer = publisher->create_datawriter(rep_topic, detail::RequestReplyWriterQos());
+    if (!writer) return false;
+    auto drain = [this, writer, handler, query](dds::DataReader* reader) {
+      dds::SampleInfo info;
+      ReqIdl sample;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        Enqueue([this, writer, handler, query, sample = std::move(sample)]() {
+          RepIdl reply = handler(sample);
+          if (!writer->write(&reply)) spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
+          served.fetch_add(1);
+        });
+      }
+    };
+    // The reader is created last, with the drain registered first, so no sample is missed.
+    std::lock_guard<std::mutex> lock(drain_mutex);
+    dds::DataReader* reader =
+        subscriber->create_datareader(req_topic, detail::RequestReplyReaderQos(), nullptr);
+    if (!reader) return false;
+    drains_[reader] = drain;
+    readers_.push_back(reader);
+    reader->set_listener(this);
+    return true;
+  }
+
   bool Init(std::string* error) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     DdsConfig config = options.dds;
@@ -37,81 +78,101 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
       return false;
     }
-    request_type.register_type(participant);
-    reply_type.register_type(participant);
-    craters_type.register_type(participant);
-    request_topic = participant->create_topic(kPathRequestTopic, request_type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
-    reply_topic = participant->create_topic(kPathReplyTopic, reply_type.get_type_name(),
-                                            dds::TOPIC_QOS_DEFAULT);
-    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
     publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    if (!request_topic || !reply_topic || !craters_topic || !publisher || !subscriber) {
-      *error = "cannot create DDS topics";
+    craters_type.register_type(participant);
+    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
+                                              dds::TOPIC_QOS_DEFAULT);
+    if (!publisher || !subscriber || !craters_topic) {
+      *error = "cannot create DDS publisher/subscriber/topics";
       return false;
     }
-    reply_writer = publisher->create_datawriter(reply_topic, detail::RequestReplyWriterQos());
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
     for (int i = 0; i < std::max(1, options.worker_threads); ++i)
       workers.emplace_back([this] { WorkLoop(); });
-    request_reader =
-        subscriber->create_datareader(request_topic, detail::RequestReplyReaderQos(), this);
+    const bool ok =
+        AddEndpoint<proto::PathRequest, proto::PathReply, proto::PathRequestPubSubType,
+                    proto::PathReplyPubSubType>(
+            "path",
+            [this](const proto::PathRequest& r) {
+              return detail::ToIdl(HandlePath(detail::FromIdl(r), world));
+            }) &&
+        AddEndpoint<proto::StewartCheckRequest, proto::StewartCheckReply,
+                    proto::StewartCheckRequestPubSubType, proto::StewartCheckReplyPubSubType>(
+            "stewart_check",
+            [](const proto::StewartCheckRequest& r) {
+              return detail::ToIdl(HandleStewartCheck(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::StewartFkRequest, proto::StewartFkReply,
+                    proto::StewartFkRequestPubSubType, proto::StewartFkReplyPubSubType>(
+            "stewart_fk", [](const proto::StewartFkRequest& r) {
+              return detail::ToIdl(HandleStewartFk(detail::FromIdl(r)));
+            });
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);
-    if (!reply_writer || !craters_writer || !request_reader || !craters_reader) {
+    if (!ok || !craters_writer || !craters_reader) {
       *error = "cannot create DDS readers/writers";
       return false;
     }
     return true;
   }
 
+  void Enqueue(std::function<void()> job) {
+    std::lock_guard<std::mutex> lock(mutex);
+    queue.push_back(std::move(job));
+    cv.notify_one();
+  }
+
   void on_data_available(dds::DataReader* reader) override {
+    if (reader == craters_reader) {
+      OnCraters(reader);
+      return;
+    }
+    std::function<void(dds::DataReader*)> drain;
+    {
+      std::lock_guard<std::mutex> lock(drain_mutex);
+      auto it = drains_.find(reader);
+      if (it == drains_.end()) return;
+      drain = it->second;
+    }
+    drain(reader);
+  }
+
+  void OnCraters(dds::DataReader* reader) {
     dds::SampleInfo info;
-    if (reader == request_reader) {
-      proto::PathRequest sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        queue.push_back(std::move(sample));
-        cv.notify_one();
+    proto::CraterSet sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const bool own = info.publication_handle == craters_writer->get_instance_handle();
+      if (own || sample.world_id() != options.world_id) continue;
+      if (sample.version() == world.version()) continue;
+      auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
+      if (error) {
+        spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
+                      sample.world_id(), *error);
+        continue;
       }
-    } else if (reader == craters_reader) {
-      proto::CraterSet sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const bool own = info.publication_handle == craters_writer->get_instance_handle();
-        if (own || sample.world_id() != options.world_id) continue;
-        if (sample.version() == world.version()) continue;
-        auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
-        if (error) {
-          spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
-                        sample.world_id(), *error);
-          continue;
-        }
-        spdlog::info("crater set version {} installed ({} craters)", sample.version(),
-                     sample.craters().size());
-        PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
-      }
+      spdlog::info("crater set version {} installed ({} craters)", sample.version(),
+                   sample.craters().size());
+      PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
     }
   }
 
   void WorkLoop() {
     for (;;) {
-      proto::PathRequest sample;
+      std::function<void()> job;
       {
         std::unique_lock<std::mutex> lock(mutex);
         cv.wait(lock, [this] { return stopping || !queue.empty(); });
         if (stopping) return;
-        sample = std::move(queue.front());
+        job = std::move(queue.front());
         queue.pop_front();
       }
-      const PathReplyMsg reply = HandlePath(detail::FromIdl(sample), world);
-      proto::PathReply idl = detail::ToIdl(reply);
-      if (!reply_writer->write(&idl)) spdlog::warn("failed to write reply for id '{}'", reply.id);
-      served.fetch_add(1);
-      spdlog::debug("path '{}' -> {}", reply.id, planning::ToString(reply.status));
+      try {
+        job();
+      } catch (const std::exception& e) {
+        spdlog::error("query failed with an internal error: {}", e.what());
+      }
     }
   }
 
@@ -134,9 +195,10 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     cv.notify_all();
     if (participant) {
       // Readers first, so no listener callback runs while the rest goes away.
-      if (request_reader) subscriber->delete_datareader(request_reader);
+      for (auto* r : readers_) subscriber->delete_datareader(r);
+      readers_.clear();
       if (craters_reader) subscriber->delete_datareader(craters_reader);
-      request_reader = craters_reader = nullptr;
+      craters_reader = nullptr;
     }
     for (auto& t : workers) t.join();
     workers.clear();
@@ -150,22 +212,19 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   ServerOptions options;
   World& world;
   dds::DomainParticipant* participant = nullptr;
-  dds::TypeSupport request_type{new proto::PathRequestPubSubType()};
-  dds::TypeSupport reply_type{new proto::PathReplyPubSubType()};
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
-  dds::Topic* request_topic = nullptr;
-  dds::Topic* reply_topic = nullptr;
   dds::Topic* craters_topic = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
-  dds::DataWriter* reply_writer = nullptr;
   dds::DataWriter* craters_writer = nullptr;
-  dds::DataReader* request_reader = nullptr;
   dds::DataReader* craters_reader = nullptr;
+  std::vector<dds::DataReader*> readers_;
+  std::mutex drain_mutex;
+  std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;
 
   std::mutex mutex, publish_mutex;
   std::condition_variable cv;
-  std::deque<proto::PathRequest> queue;
+  std::deque<std::function<void()>> queue;
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;
   std::atomic<uint64_t> served{0};

@@ -14,6 +14,7 @@
 #include "cairn/services/json_codec.h"
 #include "cairn/services/path_handler.h"
 #include "cairn/services/runway.h"
+#include "cairn/services/stewart_messages.h"
 #include "common/random_field.h"
 #include "integration/cairnd_process.h"
 
@@ -242,6 +243,92 @@ TEST(CairnCliTest, QueryServerMatchesEmbedded) {
   EXPECT_EQ(reply.status, planning::PathStatus::kOk);
   std::remove(request.c_str());
   EXPECT_EQ(server.Stop(SIGTERM, 10s), 0);
+}
+
+}  // namespace
+}  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
+  StartServer();
+  auto client = Client();
+  const auto platform = geometry::SpaceEmulatorPlatform();
+  std::string error;
+
+  StewartCheckRequestMsg check;
+  check.id = "check-1";
+  check.platform = {"space_emulator", platform};
+  geometry::PlatformTrajectory t;
+  t.from = platform.home;
+  t.to = platform.home;
+  t.to.p_BP.z() += 0.6;
+  t.duration = 2.0;
+  t.accel_time = 0.5;
+  check.trajectory = t;
+  auto remote = client->StewartCheck(check, 15s, &error);
+  ASSERT_TRUE(remote) << error;
+  const auto local = HandleStewartCheck(check);
+  EXPECT_EQ(remote->id, "check-1");
+  EXPECT_EQ(remote->status, QueryStatus::kOk);
+  EXPECT_FALSE(remote->feasible);
+  ASSERT_EQ(remote->violations.size(), local.violations.size());
+  EXPECT_EQ(remote->violations[0].time, local.violations[0].time);
+  EXPECT_EQ(remote->leg_lengths, local.leg_lengths);
+
+  StewartFkRequestMsg fk;
+  fk.id = "fk-1";
+  fk.platform = {"space_emulator", platform};
+  geometry::PlatformPose pose = platform.home;
+  pose.p_BP.x() += 0.05;
+  pose.rpy.y() = 0.1;
+  const auto legs = geometry::LegLengths(platform, pose);
+  fk.leg_lengths.assign(legs.data(), legs.data() + 6);
+  auto fk_reply = client->StewartFk(fk, 15s, &error);
+  ASSERT_TRUE(fk_reply) << error;
+  ASSERT_EQ(fk_reply->status, QueryStatus::kOk) << fk_reply->message;
+  EXPECT_LT((fk_reply->poses[0].pose.p_BP - pose.p_BP).norm(), 1e-9);
+
+  // Bad input: each gets INVALID_REQUEST with a message; the service keeps answering.
+  StewartFkRequestMsg five = fk;
+  five.id = "five-legs";
+  five.leg_lengths.pop_back();
+  StewartFkRequestMsg unknown = fk;
+  unknown.id = "unknown-preset";
+  unknown.platform.preset = "no_such_platform";
+  StewartCheckRequestMsg nan_pose = check;
+  nan_pose.id = "nan-pose";
+  nan_pose.trajectory.reset();
+  nan_pose.pose = platform.home;
+  nan_pose.pose->rpy.x() = std::nan("");
+  StewartCheckRequestMsg collinear = nan_pose;
+  collinear.id = "collinear";
+  collinear.pose = platform.home;
+  collinear.platform.preset.clear();
+  for (int i = 0; i < 6; ++i) collinear.platform.platform.p_BBi[i] = Eigen::Vector3d(0.1 * i, 0, 0);
+  for (const auto& r : {five, unknown}) {
+    auto reply = client->StewartFk(r, 15s, &error);
+    ASSERT_TRUE(reply) << error;
+    EXPECT_EQ(reply->id, r.id);
+    EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
+    EXPECT_FALSE(reply->message.empty());
+  }
+  for (const auto& r : {nan_pose, collinear}) {
+    auto reply = client->StewartCheck(r, 15s, &error);
+    ASSERT_TRUE(reply) << error;
+    EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
+    EXPECT_FALSE(reply->message.empty());
+  }
+  StewartFkRequestMsg unreachable = fk;
+  unreachable.id = "unreachable";
+  unreachable.leg_lengths.assign(6, 0.01);
+  auto none = client->StewartFk(unreachable, 15s, &error);
+  ASSERT_TRUE(none) << error;
+  EXPECT_EQ(none->status, QueryStatus::kNoSolution);
+  auto again = client->StewartFk(fk, 15s, &error);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, QueryStatus::kOk);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "cairn/proto/cairnPubSubTypes.h"
 #include "cairn/services/dds_config.h"
 #include "cairn/services/messages.h"
+#include "cairn/services/stewart_messages.h"
 
 namespace cairn::services::detail {
 
@@ -26,5 +27,14 @@ proto::PathReply ToIdl(const PathReplyMsg& msg);
 PathReplyMsg FromIdl(const proto::PathReply& idl);
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
 std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
+
+proto::StewartCheckRequest ToIdl(const StewartCheckRequestMsg& msg);
+StewartCheckRequestMsg FromIdl(const proto::StewartCheckRequest& idl);
+proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& msg);
+StewartCheckReplyMsg FromIdl(const proto::StewartCheckReply& idl);
+proto::StewartFkRequest ToIdl(const StewartFkRequestMsg& msg);
+StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& idl);
+proto::StewartFkReply ToIdl(const StewartFkReplyMsg& msg);
+StewartFkReplyMsg FromIdl(const proto::StewartFkReply& idl);
 
 }  // namespace cairn::services::detail

@@ -8,6 +8,7 @@
 
 #include "cairn/services/dds_config.h"
 #include "cairn/services/messages.h"
+#include "cairn/services/stewart_messages.h"
 
 namespace cairn::services {
 
@@ -23,6 +24,12 @@ class DdsClient {
   /// unique one). Resends with the same id if discovery was still settling. nullopt on timeout.
   std::optional<PathReplyMsg> Path(PathRequestMsg request, std::chrono::milliseconds timeout,
                                    std::string* error);
+
+  std::optional<StewartCheckReplyMsg> StewartCheck(StewartCheckRequestMsg request,
+                                                   std::chrono::milliseconds timeout,
+                                                   std::string* error);
+  std::optional<StewartFkReplyMsg> StewartFk(StewartFkRequestMsg request,
+                                             std::chrono::milliseconds timeout, std::string* error);
 
   /// Publishes a crater set on cairn/world/craters.
   bool PublishCraters(const std::string& world_id, uint64_t version,

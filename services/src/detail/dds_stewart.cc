@@ -1,0 +1,198 @@
+// IDL <-> message conversions for the Stewart-platform queries.
+#include <string>
+
+#include "detail/dds_common.h"
+
+namespace cairn::services::detail {
+namespace {
+
+proto::Vec3 V3(const Eigen::Vector3d& v) {
+  proto::Vec3 out;
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+  return out;
+}
+Eigen::Vector3d E3(const proto::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+proto::Pose6 P6(const geometry::PlatformPose& p) {
+  proto::Pose6 out;
+  out.position(V3(p.p_BP));
+  out.rpy(V3(p.rpy));
+  return out;
+}
+geometry::PlatformPose FromP6(const proto::Pose6& p) { return {E3(p.position()), E3(p.rpy())}; }
+
+proto::StewartPlatformSpec Spec(const StewartPlatformMsg& m) {
+  proto::StewartPlatformSpec s;
+  s.preset(m.preset);
+  if (!m.preset.empty()) return s;
+  for (int i = 0; i < 6; ++i) {
+    s.base().push_back(V3(m.platform.p_BBi[i]));
+    s.plate().push_back(V3(m.platform.p_PPi[i]));
+  }
+  s.leg_min(m.platform.leg_min);
+  s.leg_max(m.platform.leg_max);
+  s.base_joint_max(m.platform.base_joint_max);
+  s.plate_joint_max(m.platform.plate_joint_max);
+  s.leg_diameter(m.platform.leg_diameter);
+  s.interference_clearance(m.platform.interference_clearance);
+  return s;
+}
+
+// A spec that cannot be resolved yields a platform that fails ValidatePlatform, so the handler
+// answers INVALID_REQUEST with a message rather than the service guessing.
+StewartPlatformMsg FromSpec(const proto::StewartPlatformSpec& s) {
+  StewartPlatformMsg m;
+  m.preset = s.preset();
+  if (!m.preset.empty()) {
+    if (auto p = geometry::PlatformPreset(m.preset)) m.platform = *p;
+    else m.platform.leg_min = m.platform.leg_max = -1;  // invalid: unknown preset
+    return m;
+  }
+  auto& p = m.platform;
+  p.name = "custom";
+  if (s.base().size() != 6 || s.plate().size() != 6) {
+    p.leg_min = p.leg_max = -1;
+    return m;
+  }
+  for (int i = 0; i < 6; ++i) {
+    p.p_BBi[i] = E3(s.base()[i]);
+    p.p_PPi[i] = E3(s.plate()[i]);
+    p.base_axis_B[i] = Eigen::Vector3d::UnitZ();
+    p.plate_axis_P[i] = -Eigen::Vector3d::UnitZ();
+  }
+  p.leg_min = s.leg_min();
+  p.leg_max = s.leg_max();
+  p.base_joint_max = s.base_joint_max();
+  p.plate_joint_max = s.plate_joint_max();
+  p.leg_diameter = s.leg_diameter();
+  p.interference_clearance = s.interference_clearance();
+  return m;
+}
+
+}  // namespace
+
+proto::StewartCheckRequest ToIdl(const StewartCheckRequestMsg& m) {
+  proto::StewartCheckRequest r;
+  r.id(m.id);
+  r.platform(Spec(m.platform));
+  r.has_trajectory(m.trajectory.has_value());
+  if (m.pose) r.pose(P6(*m.pose));
+  if (m.trajectory) {
+    proto::StewartTrajectory t;
+    t.from(P6(m.trajectory->from));
+    t.to(P6(m.trajectory->to));
+    t.duration(m.trajectory->duration);
+    t.accel_time(m.trajectory->accel_time);
+    t.period(m.trajectory->period);
+    for (const auto& p : m.trajectory->poses) t.poses().push_back(P6(p));
+    r.trajectory(t);
+  }
+  return r;
+}
+
+StewartCheckRequestMsg FromIdl(const proto::StewartCheckRequest& r) {
+  StewartCheckRequestMsg m;
+  m.id = r.id();
+  m.platform = FromSpec(r.platform());
+  if (r.has_trajectory()) {
+    geometry::PlatformTrajectory t;
+    t.from = FromP6(r.trajectory().from());
+    t.to = FromP6(r.trajectory().to());
+    t.duration = r.trajectory().duration();
+    t.accel_time = r.trajectory().accel_time();
+    t.period = r.trajectory().period();
+    for (const auto& p : r.trajectory().poses()) t.poses.push_back(FromP6(p));
+    m.trajectory = t;
+  } else {
+    m.pose = FromP6(r.pose());
+  }
+  return m;
+}
+
+proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& m) {
+  proto::StewartCheckReply r;
+  r.id(m.id);
+  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.message(m.message);
+  r.feasible(m.feasible);
+  r.leg_lengths(m.leg_lengths);
+  for (const auto& v : m.violations) {
+    proto::StewartViolation x;
+    x.constraint(v.constraint);
+    for (int leg : v.legs) x.legs().push_back(leg);
+    x.margin(v.margin);
+    x.time(v.time);
+    r.violations().push_back(x);
+  }
+  r.samples(m.samples);
+  return r;
+}
+
+StewartCheckReplyMsg FromIdl(const proto::StewartCheckReply& r) {
+  StewartCheckReplyMsg m;
+  m.id = r.id();
+  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.message = r.message();
+  m.feasible = r.feasible();
+  m.leg_lengths = r.leg_lengths();
+  for (const auto& v : r.violations()) {
+    geometry::ConstraintViolation x;
+    x.constraint = v.constraint();
+    for (int leg : v.legs()) x.legs.push_back(leg);
+    x.margin = v.margin();
+    x.time = v.time();
+    m.violations.push_back(x);
+  }
+  m.samples = r.samples();
+  return m;
+}
+
+proto::StewartFkRequest ToIdl(const StewartFkRequestMsg& m) {
+  proto::StewartFkRequest r;
+  r.id(m.id);
+  r.platform(Spec(m.platform));
+  std::vector<double> legs(m.leg_lengths.begin(),
+                           m.leg_lengths.begin() + std::min<size_t>(6, m.leg_lengths.size()));
+  r.leg_lengths(legs);
+  r.has_initial_pose(m.initial_pose.has_value());
+  if (m.initial_pose) r.initial_pose(P6(*m.initial_pose));
+  r.all(m.all);
+  return r;
+}
+
+StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& r) {
+  StewartFkRequestMsg m;
+  m.id = r.id();
+  m.platform = FromSpec(r.platform());
+  m.leg_lengths = r.leg_lengths();
+  if (r.has_initial_pose()) m.initial_pose = FromP6(r.initial_pose());
+  m.all = r.all();
+  return m;
+}
+
+proto::StewartFkReply ToIdl(const StewartFkReplyMsg& m) {
+  proto::StewartFkReply r;
+  r.id(m.id);
+  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.message(m.message);
+  for (const auto& s : m.poses) {
+    proto::StewartFkSolution x;
+    x.pose(P6(s.pose));
+    x.residual(s.residual);
+    r.poses().push_back(x);
+  }
+  return r;
+}
+
+StewartFkReplyMsg FromIdl(const proto::StewartFkReply& r) {
+  StewartFkReplyMsg m;
+  m.id = r.id();
+  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.message = r.message();
+  for (const auto& s : r.poses()) m.poses.push_back({FromP6(s.pose()), s.residual(), 0});
+  return m;
+}
+
+}  // namespace cairn::services::detail

@@ -1,0 +1,189 @@
+// JSON forms of stewart_check and stewart_fk (docs/queries.md).
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "cairn/services/stewart_messages.h"
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+
+struct ParseError {
+  std::string message;
+};
+
+double Number(const json& j, const std::string& what) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
+    if (s == "Infinity") return std::numeric_limits<double>::infinity();
+    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
+  }
+  throw ParseError{what + " must be a number, got " + j.dump().substr(0, 80)};
+}
+
+Eigen::Vector3d Vec3(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 3) throw ParseError{what + " must be [x, y, z]"};
+  return {Number(j[0], what), Number(j[1], what), Number(j[2], what)};
+}
+
+const json& Field(const json& j, const char* name, const std::string& where) {
+  if (!j.is_object() || !j.contains(name))
+    throw ParseError{where + (where.empty() ? "" : ": ") + "missing field " + name};
+  return j.at(name);
+}
+
+geometry::PlatformPose Pose(const json& j, const std::string& what) {
+  if (!j.is_object()) throw ParseError{what + " must be {\"position\": [...], \"rpy\": [...]}"};
+  geometry::PlatformPose pose;
+  pose.p_BP = Vec3(Field(j, "position", what), what + ".position");
+  pose.rpy = j.contains("rpy") ? Vec3(j["rpy"], what + ".rpy") : Eigen::Vector3d::Zero();
+  return pose;
+}
+
+StewartPlatformMsg Platform(const json& j) {
+  StewartPlatformMsg out;
+  if (j.is_string()) {
+    out.preset = j.get<std::string>();
+    auto p = geometry::PlatformPreset(out.preset);
+    if (!p) throw ParseError{"unknown platform preset \"" + out.preset +
+                             "\"; known: space_emulator, calibration_study"};
+    out.platform = *p;
+    return out;
+  }
+  if (!j.is_object()) throw ParseError{"platform must be a preset name or an object"};
+  auto& p = out.platform;
+  p.name = "custom";
+  const json& base = Field(j, "base", "platform");
+  const json& plate = Field(j, "plate", "platform");
+  if (!base.is_array() || base.size() != 6 || !plate.is_array() || plate.size() != 6)
+    throw ParseError{"platform.base and platform.plate must each list 6 points [x, y, z]"};
+  for (int i = 0; i < 6; ++i) {
+    p.p_BBi[i] = Vec3(base[i], "platform.base[" + std::to_string(i) + "]");
+    p.p_PPi[i] = Vec3(plate[i], "platform.plate[" + std::to_string(i) + "]");
+    p.base_axis_B[i] = Eigen::Vector3d::UnitZ();
+    p.plate_axis_P[i] = -Eigen::Vector3d::UnitZ();
+  }
+  p.leg_min = Number(Field(j, "leg_min", "platform"), "platform.leg_min");
+  p.leg_max = Number(Field(j, "leg_max", "platform"), "platform.leg_max");
+  p.base_joint_max = j.contains("base_joint_max") ? Number(j["base_joint_max"], "base_joint_max") : M_PI;
+  p.plate_joint_max =
+      j.contains("plate_joint_max") ? Number(j["plate_joint_max"], "plate_joint_max") : M_PI;
+  p.leg_diameter = j.contains("leg_diameter") ? Number(j["leg_diameter"], "leg_diameter") : 0.0;
+  p.interference_clearance =
+      j.contains("interference_clearance") ? Number(j["interference_clearance"], "interference_clearance") : 0.0;
+  return out;
+}
+
+json PoseJson(const geometry::PlatformPose& p) {
+  return {{"position", {p.p_BP.x(), p.p_BP.y(), p.p_BP.z()}}, {"rpy", {p.rpy.x(), p.rpy.y(), p.rpy.z()}}};
+}
+
+template <typename Fn>
+bool Guarded(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
+  json j;
+  try {
+    j = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    *error = std::string("malformed JSON: ") + e.what();
+    return false;
+  }
+  if (!j.is_object()) {
+    *error = "request must be a JSON object";
+    return false;
+  }
+  if (j.contains("id") && j["id"].is_string()) *id = j["id"].get<std::string>();
+  try {
+    fn(j);
+  } catch (const ParseError& e) {
+    *error = e.message;
+    return false;
+  } catch (const json::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ParseStewartCheckRequest(std::string_view text, StewartCheckRequestMsg* out, std::string* error) {
+  *out = StewartCheckRequestMsg{};
+  return Guarded(text, &out->id, error, [&](const json& j) {
+    out->platform = Platform(Field(j, "platform", ""));
+    if (j.contains("pose")) out->pose = Pose(j["pose"], "pose");
+    if (j.contains("trajectory")) {
+      const json& t = j["trajectory"];
+      geometry::PlatformTrajectory traj;
+      if (t.contains("period")) traj.period = Number(t["period"], "trajectory.period");
+      if (t.contains("poses")) {
+        if (!t["poses"].is_array()) throw ParseError{"trajectory.poses must be an array of poses"};
+        for (size_t k = 0; k < t["poses"].size(); ++k)
+          traj.poses.push_back(Pose(t["poses"][k], "trajectory.poses[" + std::to_string(k) + "]"));
+        if (traj.poses.empty()) throw ParseError{"trajectory.poses is empty"};
+      } else {
+        traj.from = Pose(Field(t, "from", "trajectory"), "trajectory.from");
+        traj.to = Pose(Field(t, "to", "trajectory"), "trajectory.to");
+        traj.duration = Number(Field(t, "duration", "trajectory"), "trajectory.duration");
+        traj.accel_time = t.contains("accel_time") ? Number(t["accel_time"], "trajectory.accel_time")
+                                                   : 0.25 * traj.duration;
+      }
+      out->trajectory = traj;
+    }
+  });
+}
+
+bool ParseStewartFkRequest(std::string_view text, StewartFkRequestMsg* out, std::string* error) {
+  *out = StewartFkRequestMsg{};
+  return Guarded(text, &out->id, error, [&](const json& j) {
+    out->platform = Platform(Field(j, "platform", ""));
+    const json& legs = Field(j, "leg_lengths", "");
+    if (!legs.is_array()) throw ParseError{"leg_lengths must be an array of 6 numbers"};
+    for (size_t i = 0; i < legs.size(); ++i)
+      out->leg_lengths.push_back(Number(legs[i], "leg_lengths[" + std::to_string(i) + "]"));
+    if (j.contains("initial_pose")) out->initial_pose = Pose(j["initial_pose"], "initial_pose");
+    if (j.contains("all")) out->all = j["all"].get<bool>();
+  });
+}
+
+std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& r) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(ToString(r.status));
+  j["message"] = r.message;
+  j["feasible"] = r.feasible;
+  j["leg_lengths"] = r.leg_lengths;
+  j["samples"] = r.samples;
+  j["violations"] = json::array();
+  for (const auto& v : r.violations)
+    j["violations"].push_back({{"constraint", v.constraint}, {"legs", v.legs}, {"margin", v.margin},
+                               {"time", v.time}});
+  return j.dump(2);
+}
+
+std::string StewartFkReplyToJson(const StewartFkReplyMsg& r) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(ToString(r.status));
+  j["message"] = r.message;
+  j["poses"] = json::array();
+  for (const auto& s : r.poses) {
+    json p = PoseJson(s.pose);
+    p["residual"] = s.residual;
+    j["poses"].push_back(p);
+  }
+  return j.dump(2);
+}
+
+std::string QueryErrorToJson(const std::string& id, const std::string& message) {
+  json j;
+  j["id"] = id;
+  j["status"] = "INVALID_REQUEST";
+  j["message"] = message;
+  return j.dump(2);
+}
+
+}  // namespace cairn::services
