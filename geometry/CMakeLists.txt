@@ -5,6 +5,7 @@ add_library(cairn_geometry
   src/stewart_constraints.cc
   src/stewart_fk.cc
   src/stewart_calibration.cc
+  src/stewart_workspace.cc
 )
 add_library(cairn::geometry ALIAS cairn_geometry)
 target_include_directories(cairn_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -18,6 +18,7 @@ cairn_test(polygon_test geometry/polygon_test.cc)
 cairn_test(obstacle_growth_test geometry/obstacle_growth_test.cc)
 cairn_test(stewart_test geometry/stewart_test.cc)
 cairn_test(stewart_calibration_test geometry/stewart_calibration_test.cc)
+cairn_test(stewart_workspace_test geometry/stewart_workspace_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::planning)
 cairn_test(obstacle_map_test planning/obstacle_map_test.cc)
