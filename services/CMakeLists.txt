@@ -1,3 +1,4 @@
+find_package(octomap REQUIRED)
 add_library(cairn_services
   src/json_codec.cc
   src/world.cc
@@ -12,14 +13,15 @@ add_library(cairn_services
   src/runway.cc
   src/stewart_handler.cc
   src/stewart_json.cc
+  src/workspace_output.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(cairn_services
   PUBLIC cairn::planning cairn::perception
-  PRIVATE cairn_proto nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
+  PRIVATE cairn_proto ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
 target_compile_definitions(cairn_services PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(cairn app/cairn_main.cc app/commands.cc)

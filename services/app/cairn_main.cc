@@ -44,6 +44,13 @@ int main(int argc, char** argv) {
   r->add_flag("--edges", render.edges, "draw the visibility graph");
   r->add_option("--out", render.out_stem, "output path without extension");
 
+  WorkspaceArgs workspace;
+  auto* ws = app.add_subcommand("workspace",
+                                "Stewart workspace: answer a stewart_workspace request and write "
+                                "PNG slices and an OctoMap .bt");
+  ws->add_option("file", workspace.file, "stewart_workspace request JSON")->required();
+  ws->add_option("--out", workspace.out_stem, "output path without extension");
+
   PublishArgs publish;
   DdsFlags publish_dds;
   auto* w = app.add_subcommand("world", "world state over DDS");
@@ -68,6 +75,7 @@ int main(int argc, char** argv) {
     return RunSimulate(sim);
   }
   if (r->parsed()) return RunRender(render);
+  if (ws->parsed()) return RunWorkspace(workspace);
   if (wp->parsed()) {
     auto config = publish_dds.Resolve(&error);
     if (!config) return std::cerr << "cairn: " << error << "\n", 1;

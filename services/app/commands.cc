@@ -17,6 +17,7 @@
 #include "cairn/services/runway.h"
 #include "cairn/services/simulation.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/workspace_output.h"
 
 namespace cairn::app {
 
@@ -108,6 +109,20 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
            std::string* e) { return c.StewartFk(r, t, e); },
         StewartFkReplyToJson);
   }
+  if (type && *type == "stewart_calibrate") {
+    return RunStewartQuery<StewartCalibrateRequestMsg, StewartCalibrateReplyMsg>(
+        *text, args, dds, ParseStewartCalibrateRequest, HandleStewartCalibrate,
+        [](DdsClient& c, const StewartCalibrateRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.StewartCalibrate(r, t, e); },
+        StewartCalibrateReplyToJson);
+  }
+  if (type && *type == "stewart_workspace") {
+    return RunStewartQuery<StewartWorkspaceRequestMsg, StewartWorkspaceReplyMsg>(
+        *text, args, dds, ParseStewartWorkspaceRequest, HandleStewartWorkspace,
+        [](DdsClient& c, const StewartWorkspaceRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.StewartWorkspace(r, t, e); },
+        StewartWorkspaceReplyToJson);
+  }
   PathReplyMsg reply;
   PathRequestMsg request;
   if (!type) {
@@ -117,7 +132,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   } else if (*type != "path") {
     ParsePathRequest(*text, &request, &error);
     std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk")
+                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace")
               << std::endl;
     return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {
@@ -258,6 +273,26 @@ int RunRender(const RenderArgs& args) {
   if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
   if (!RenderScene(scene, args.out_stem, &error)) return Fail(error);
   std::printf("wrote %s.svg and %s.png\n", args.out_stem.c_str(), args.out_stem.c_str());
+  return kExitOk;
+}
+
+int RunWorkspace(const WorkspaceArgs& args) {
+  std::string error;
+  auto text = ReadFile(args.file, &error);
+  if (!text) return Fail(error);
+  StewartWorkspaceRequestMsg request;
+  if (!ParseStewartWorkspaceRequest(*text, &request, &error)) {
+    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+    return kExitStatus;
+  }
+  const StewartWorkspaceReplyMsg reply = HandleStewartWorkspace(request);
+  std::cout << StewartWorkspaceReplyToJson(reply) << std::endl;
+  if (reply.status != QueryStatus::kOk) return kExitStatus;
+  const auto parent = std::filesystem::path(args.out_stem).parent_path();
+  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
+  if (!WriteWorkspaceFiles(reply.grid, args.out_stem, &error)) return Fail(error);
+  std::fprintf(stderr, "wrote %s_xy.png, %s_xz.png, %s.bt\n", args.out_stem.c_str(),
+               args.out_stem.c_str(), args.out_stem.c_str());
   return kExitOk;
 }
 

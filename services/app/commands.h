@@ -39,6 +39,12 @@ struct RenderArgs {
 };
 int RunRender(const RenderArgs& args);
 
+struct WorkspaceArgs {
+  std::string file;
+  std::string out_stem = "out/workspace";
+};
+int RunWorkspace(const WorkspaceArgs& args);
+
 struct PublishArgs {
   std::string craters_file;
   std::string world_id = "runway";

@@ -146,7 +146,9 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     if (!publisher || !subscriber || !craters_topic ||
         !path.Init(participant, publisher, subscriber, "path") ||
         !stewart_check.Init(participant, publisher, subscriber, "stewart_check") ||
-        !stewart_fk.Init(participant, publisher, subscriber, "stewart_fk")) {
+        !stewart_fk.Init(participant, publisher, subscriber, "stewart_fk") ||
+        !stewart_calibrate.Init(participant, publisher, subscriber, "stewart_calibrate") ||
+        !stewart_workspace.Init(participant, publisher, subscriber, "stewart_workspace")) {
       *error = "cannot create DDS endpoints";
       return false;
     }
@@ -187,6 +189,12 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   Endpoint<proto::StewartFkRequest, proto::StewartFkReply, proto::StewartFkRequestPubSubType,
            proto::StewartFkReplyPubSubType>
       stewart_fk;
+  Endpoint<proto::StewartCalibrateRequest, proto::StewartCalibrateReply,
+           proto::StewartCalibrateRequestPubSubType, proto::StewartCalibrateReplyPubSubType>
+      stewart_calibrate;
+  Endpoint<proto::StewartWorkspaceRequest, proto::StewartWorkspaceReply,
+           proto::StewartWorkspaceRequestPubSubType, proto::StewartWorkspaceReplyPubSubType>
+      stewart_workspace;
   std::string id_prefix;
   std::atomic<uint64_t> counter{0};
   std::mutex mutex;
@@ -230,6 +238,22 @@ std::optional<StewartFkReplyMsg> DdsClient::StewartFk(StewartFkRequestMsg reques
                                                       std::string* error) {
   if (request.id.empty()) request.id = impl_->NextId();
   auto reply = impl_->stewart_fk.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
+}
+
+std::optional<StewartCalibrateReplyMsg> DdsClient::StewartCalibrate(
+    StewartCalibrateRequestMsg request, std::chrono::milliseconds timeout, std::string* error) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  auto reply = impl_->stewart_calibrate.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
+}
+
+std::optional<StewartWorkspaceReplyMsg> DdsClient::StewartWorkspace(
+    StewartWorkspaceRequestMsg request, std::chrono::milliseconds timeout, std::string* error) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  auto reply = impl_->stewart_workspace.Call(detail::ToIdl(request), timeout, error);
   if (!reply) return std::nullopt;
   return detail::FromIdl(*reply);
 }

@@ -105,8 +105,22 @@ struct DdsServer::Impl : public dds::DataReaderListener {
             }) &&
         AddEndpoint<proto::StewartFkRequest, proto::StewartFkReply,
                     proto::StewartFkRequestPubSubType, proto::StewartFkReplyPubSubType>(
-            "stewart_fk", [](const proto::StewartFkRequest& r) {
+            "stewart_fk",
+            [](const proto::StewartFkRequest& r) {
               return detail::ToIdl(HandleStewartFk(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::StewartCalibrateRequest, proto::StewartCalibrateReply,
+                    proto::StewartCalibrateRequestPubSubType,
+                    proto::StewartCalibrateReplyPubSubType>(
+            "stewart_calibrate",
+            [](const proto::StewartCalibrateRequest& r) {
+              return detail::ToIdl(HandleStewartCalibrate(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::StewartWorkspaceRequest, proto::StewartWorkspaceReply,
+                    proto::StewartWorkspaceRequestPubSubType,
+                    proto::StewartWorkspaceReplyPubSubType>(
+            "stewart_workspace", [](const proto::StewartWorkspaceRequest& r) {
+              return detail::ToIdl(HandleStewartWorkspace(detail::FromIdl(r)));
             });
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);

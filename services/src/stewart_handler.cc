@@ -1,4 +1,5 @@
 #include <cmath>
+#include <tuple>
 
 #include "cairn/geometry/polygon.h"
 #include "cairn/services/stewart_messages.h"
@@ -118,6 +119,100 @@ StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   reply.status = QueryStatus::kOk;
   reply.message = std::to_string(reply.poses.size()) + " assembl" +
                   (reply.poses.size() == 1 ? "y" : "ies") + ", nearest first";
+  return reply;
+}
+
+StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request) {
+  StewartCalibrateReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (request.measurements.size() < 7 || request.measurements.size() > 10000) {
+    reply.message = "need 7 to 10000 measurements (42 parameters, 6 equations per pose), got " +
+                    std::to_string(request.measurements.size());
+    return reply;
+  }
+  for (size_t k = 0; k < request.measurements.size(); ++k) {
+    const auto& m = request.measurements[k];
+    if (auto e = geometry::ValidatePose(m.pose)) {
+      reply.message = "measurement " + std::to_string(k) + ": " + *e;
+      return reply;
+    }
+    if (!m.readings.allFinite() || (m.readings.array() <= 0).any()) {
+      reply.message = "measurement " + std::to_string(k) + ": leg_lengths must be finite and > 0";
+      return reply;
+    }
+  }
+  if (request.max_iterations < 1 || request.max_iterations > 100) {
+    reply.message = "max_iterations must be in [1, 100]";
+    return reply;
+  }
+  geometry::CalibrationResult r;
+  if (request.method == "leg_residual") {
+    r = geometry::CalibrateLegResiduals(p, request.measurements, request.max_iterations);
+  } else if (request.method == "perturbation") {
+    r = geometry::CalibratePerturbation(p, request.measurements, request.max_iterations);
+  } else {
+    reply.message = "method must be \"leg_residual\" or \"perturbation\", got \"" + request.method + "\"";
+    return reply;
+  }
+  reply.params = r.params;
+  reply.iterations = r.iterations;
+  reply.converged = r.converged;
+  reply.rms_history = r.rms_history;
+  reply.forward_solves = r.forward_solves;
+  if (!reply.params.ToVector().allFinite() || r.rms_history.empty()) {
+    reply.status = QueryStatus::kNoSolution;
+    reply.message = "identification failed (forward kinematics did not converge at a measured pose)";
+    return reply;
+  }
+  reply.status = QueryStatus::kOk;
+  reply.message = std::string(r.converged ? "converged" : "iteration limit reached") + " after " +
+                  std::to_string(r.iterations) + " iterations, final RMS " +
+                  FullPrecision(r.rms_history.back());
+  return reply;
+}
+
+StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg& request) {
+  StewartWorkspaceReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (!request.rpy.allFinite()) {
+    reply.message = "rpy must be finite";
+    return reply;
+  }
+  if (!(std::isfinite(request.resolution) && request.resolution > 0)) {
+    reply.message = "resolution must be finite and > 0, got " + FullPrecision(request.resolution);
+    return reply;
+  }
+  Eigen::Vector3d lo, hi;
+  geometry::DefaultWorkspaceBox(p, &lo, &hi);
+  if (request.box) std::tie(lo, hi) = *request.box;
+  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() <= 0) {
+    reply.message = "box must be finite with min < max on every axis";
+    return reply;
+  }
+  reply.grid = geometry::ReachablePositions(p, request.rpy, lo, hi, request.resolution);
+  if (reply.grid.nx == 0) {
+    reply.message = "grid too large: more than 4e6 cells; coarsen the resolution or shrink the box";
+    return reply;
+  }
+  if (request.orientation_at) {
+    if (!request.orientation_at->allFinite()) {
+      reply.message = "orientation_at must be finite";
+      return reply;
+    }
+    reply.orientation_range = geometry::OrientationRangeAt(p, *request.orientation_at);
+  }
+  reply.status = QueryStatus::kOk;
+  reply.message = std::to_string(reply.grid.count) + " reachable cells";
   return reply;
 }
 

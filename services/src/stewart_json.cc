@@ -149,6 +149,86 @@ bool ParseStewartFkRequest(std::string_view text, StewartFkRequestMsg* out, std:
   });
 }
 
+bool ParseStewartCalibrateRequest(std::string_view text, StewartCalibrateRequestMsg* out,
+                                  std::string* error) {
+  *out = StewartCalibrateRequestMsg{};
+  return Guarded(text, &out->id, error, [&](const json& j) {
+    out->platform = Platform(Field(j, "platform", ""));
+    const json& ms = Field(j, "measurements", "");
+    if (!ms.is_array()) throw ParseError{"measurements must be an array"};
+    for (size_t k = 0; k < ms.size(); ++k) {
+      const std::string where = "measurements[" + std::to_string(k) + "]";
+      geometry::PoseMeasurement m;
+      m.pose = Pose(Field(ms[k], "pose", where), where + ".pose");
+      const json& legs = Field(ms[k], "leg_lengths", where);
+      if (!legs.is_array() || legs.size() != 6) throw ParseError{where + ".leg_lengths must have 6 numbers"};
+      for (int i = 0; i < 6; ++i) m.readings[i] = Number(legs[i], where + ".leg_lengths");
+      out->measurements.push_back(m);
+    }
+    if (j.contains("method")) out->method = j["method"].get<std::string>();
+    if (j.contains("max_iterations")) out->max_iterations = j["max_iterations"].get<int>();
+  });
+}
+
+bool ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequestMsg* out,
+                                  std::string* error) {
+  *out = StewartWorkspaceRequestMsg{};
+  return Guarded(text, &out->id, error, [&](const json& j) {
+    out->platform = Platform(Field(j, "platform", ""));
+    if (j.contains("rpy")) out->rpy = Vec3(j["rpy"], "rpy");
+    if (j.contains("resolution")) out->resolution = Number(j["resolution"], "resolution");
+    if (j.contains("box")) {
+      out->box = std::make_pair(Vec3(Field(j["box"], "min", "box"), "box.min"),
+                                Vec3(Field(j["box"], "max", "box"), "box.max"));
+    }
+    if (j.contains("orientation_at")) out->orientation_at = Vec3(j["orientation_at"], "orientation_at");
+  });
+}
+
+std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& r) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(ToString(r.status));
+  j["message"] = r.message;
+  if (r.status == QueryStatus::kOk) {
+    j["base"] = json::array();
+    j["plate"] = json::array();
+    for (int i = 0; i < 6; ++i) {
+      j["base"].push_back({r.params.b[i].x(), r.params.b[i].y(), r.params.b[i].z()});
+      j["plate"].push_back({r.params.p[i].x(), r.params.p[i].y(), r.params.p[i].z()});
+    }
+    j["offsets"] = std::vector<double>(r.params.offset.begin(), r.params.offset.end());
+  }
+  j["iterations"] = r.iterations;
+  j["converged"] = r.converged;
+  j["rms_history"] = r.rms_history;
+  j["forward_solves"] = r.forward_solves;
+  return j.dump(2);
+}
+
+std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(ToString(r.status));
+  j["message"] = r.message;
+  if (r.status == QueryStatus::kOk) {
+    const auto& g = r.grid;
+    j["volume"] = g.volume;
+    j["reachable_cells"] = g.count;
+    j["cells"] = {g.nx, g.ny, g.nz};
+    j["resolution"] = g.resolution;
+    j["box"] = {{"min", {g.min_corner.x(), g.min_corner.y(), g.min_corner.z()}},
+                {"max", {g.max_corner.x(), g.max_corner.y(), g.max_corner.z()}}};
+    if (r.orientation_range) {
+      const auto& o = *r.orientation_range;
+      j["orientation_range"] = {{"feasible_at_zero", o.feasible_at_zero},
+                                {"min", {o.min_angle.x(), o.min_angle.y(), o.min_angle.z()}},
+                                {"max", {o.max_angle.x(), o.max_angle.y(), o.max_angle.z()}}};
+    }
+  }
+  return j.dump(2);
+}
+
 std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& r) {
   json j;
   j["id"] = r.id;

@@ -333,3 +333,50 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 
 }  // namespace
 }  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
+  StartServer();
+  auto client = Client();
+  std::string error;
+  const auto nominal = geometry::CalibrationStudyPlatform();
+  geometry::CampaignOptions options;
+  options.poses = 10;
+  const auto campaign = geometry::SimulateCampaign(nominal, options);
+  StewartCalibrateRequestMsg cal;
+  cal.id = "cal-1";
+  cal.platform = {"calibration_study", nominal};
+  cal.measurements = campaign.measurements;
+  auto remote = client->StewartCalibrate(cal, 30s, &error);
+  ASSERT_TRUE(remote) << error;
+  ASSERT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+  const auto local = HandleStewartCalibrate(cal);
+  EXPECT_EQ(remote->params.ToVector(), local.params.ToVector());
+  EXPECT_LT((remote->params.ToVector() - campaign.truth.ToVector()).norm(), 1e-8);
+
+  StewartCalibrateRequestMsg too_few = cal;
+  too_few.id = "cal-few";
+  too_few.measurements.resize(3);
+  auto rejected = client->StewartCalibrate(too_few, 30s, &error);
+  ASSERT_TRUE(rejected) << error;
+  EXPECT_EQ(rejected->status, QueryStatus::kInvalidRequest);
+
+  StewartWorkspaceRequestMsg ws;
+  ws.id = "ws-1";
+  ws.platform = {"space_emulator", geometry::SpaceEmulatorPlatform()};
+  ws.resolution = 0.1;
+  ws.orientation_at = ws.platform.platform.home.p_BP;
+  auto remote_ws = client->StewartWorkspace(ws, 30s, &error);
+  ASSERT_TRUE(remote_ws) << error;
+  const auto local_ws = HandleStewartWorkspace(ws);
+  ASSERT_EQ(remote_ws->status, QueryStatus::kOk);
+  EXPECT_EQ(remote_ws->grid.count, local_ws.grid.count);
+  EXPECT_GT(remote_ws->grid.count, 0);
+  ASSERT_TRUE(remote_ws->orientation_range);
+  EXPECT_EQ(remote_ws->orientation_range->max_angle, local_ws.orientation_range->max_angle);
+}
+
+}  // namespace
+}  // namespace cairn::services

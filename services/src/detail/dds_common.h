@@ -36,5 +36,13 @@ proto::StewartFkRequest ToIdl(const StewartFkRequestMsg& msg);
 StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& idl);
 proto::StewartFkReply ToIdl(const StewartFkReplyMsg& msg);
 StewartFkReplyMsg FromIdl(const proto::StewartFkReply& idl);
+proto::StewartCalibrateRequest ToIdl(const StewartCalibrateRequestMsg& msg);
+StewartCalibrateRequestMsg FromIdl(const proto::StewartCalibrateRequest& idl);
+proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& msg);
+StewartCalibrateReplyMsg FromIdl(const proto::StewartCalibrateReply& idl);
+proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& msg);
+StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& idl);
+proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& msg);
+StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& idl);
 
 }  // namespace cairn::services::detail

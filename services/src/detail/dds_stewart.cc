@@ -195,4 +195,143 @@ StewartFkReplyMsg FromIdl(const proto::StewartFkReply& r) {
   return m;
 }
 
+proto::StewartCalibrateRequest ToIdl(const StewartCalibrateRequestMsg& m) {
+  proto::StewartCalibrateRequest r;
+  r.id(m.id);
+  r.platform(Spec(m.platform));
+  for (const auto& x : m.measurements) {
+    proto::PoseMeasurement pm;
+    pm.pose(P6(x.pose));
+    pm.leg_lengths(std::vector<double>(x.readings.data(), x.readings.data() + 6));
+    r.measurements().push_back(pm);
+  }
+  r.method(m.method);
+  r.max_iterations(m.max_iterations);
+  return r;
+}
+
+StewartCalibrateRequestMsg FromIdl(const proto::StewartCalibrateRequest& r) {
+  StewartCalibrateRequestMsg m;
+  m.id = r.id();
+  m.platform = FromSpec(r.platform());
+  for (const auto& x : r.measurements()) {
+    geometry::PoseMeasurement pm;
+    pm.pose = FromP6(x.pose());
+    // A short reading list cannot be rejected by type here; mark it invalid for the handler.
+    pm.readings.setConstant(-1);
+    for (size_t i = 0; i < std::min<size_t>(6, x.leg_lengths().size()); ++i)
+      pm.readings[i] = x.leg_lengths()[i];
+    m.measurements.push_back(pm);
+  }
+  m.method = r.method().empty() ? "leg_residual" : r.method();
+  m.max_iterations = r.max_iterations() <= 0 ? 20 : r.max_iterations();
+  return m;
+}
+
+proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& m) {
+  proto::StewartCalibrateReply r;
+  r.id(m.id);
+  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.message(m.message);
+  for (int i = 0; i < 6; ++i) {
+    r.base().push_back(V3(m.params.b[i]));
+    r.plate().push_back(V3(m.params.p[i]));
+    r.offsets().push_back(m.params.offset[i]);
+  }
+  r.iterations(m.iterations);
+  r.converged(m.converged);
+  r.rms_history(m.rms_history);
+  r.forward_solves(m.forward_solves);
+  return r;
+}
+
+StewartCalibrateReplyMsg FromIdl(const proto::StewartCalibrateReply& r) {
+  StewartCalibrateReplyMsg m;
+  m.id = r.id();
+  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.message = r.message();
+  for (size_t i = 0; i < 6 && i < r.base().size() && i < r.plate().size() && i < r.offsets().size(); ++i) {
+    m.params.b[i] = E3(r.base()[i]);
+    m.params.p[i] = E3(r.plate()[i]);
+    m.params.offset[i] = r.offsets()[i];
+  }
+  m.iterations = r.iterations();
+  m.converged = r.converged();
+  m.rms_history = r.rms_history();
+  m.forward_solves = r.forward_solves();
+  return m;
+}
+
+proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& m) {
+  proto::StewartWorkspaceRequest r;
+  r.id(m.id);
+  r.platform(Spec(m.platform));
+  r.rpy(V3(m.rpy));
+  r.resolution(m.resolution);
+  r.has_box(m.box.has_value());
+  if (m.box) {
+    r.box_min(V3(m.box->first));
+    r.box_max(V3(m.box->second));
+  }
+  r.has_orientation_at(m.orientation_at.has_value());
+  if (m.orientation_at) r.orientation_at(V3(*m.orientation_at));
+  return r;
+}
+
+StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& r) {
+  StewartWorkspaceRequestMsg m;
+  m.id = r.id();
+  m.platform = FromSpec(r.platform());
+  m.rpy = E3(r.rpy());
+  m.resolution = r.resolution();
+  if (r.has_box()) m.box = std::make_pair(E3(r.box_min()), E3(r.box_max()));
+  if (r.has_orientation_at()) m.orientation_at = E3(r.orientation_at());
+  return m;
+}
+
+proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& m) {
+  proto::StewartWorkspaceReply r;
+  r.id(m.id);
+  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.message(m.message);
+  r.volume(m.grid.volume);
+  r.reachable_cells(m.grid.count);
+  r.cells({m.grid.nx, m.grid.ny, m.grid.nz});
+  r.resolution(m.grid.resolution);
+  r.box_min(V3(m.grid.min_corner));
+  r.box_max(V3(m.grid.max_corner));
+  r.has_orientation_range(m.orientation_range.has_value());
+  if (m.orientation_range) {
+    r.feasible_at_zero(m.orientation_range->feasible_at_zero);
+    r.orientation_min(V3(m.orientation_range->min_angle));
+    r.orientation_max(V3(m.orientation_range->max_angle));
+  }
+  return r;
+}
+
+StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& r) {
+  StewartWorkspaceReplyMsg m;
+  m.id = r.id();
+  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.message = r.message();
+  m.grid.volume = r.volume();
+  m.grid.count = r.reachable_cells();
+  if (r.cells().size() == 3) {
+    m.grid.nx = r.cells()[0];
+    m.grid.ny = r.cells()[1];
+    m.grid.nz = r.cells()[2];
+  }
+  m.grid.resolution = r.resolution();
+  m.grid.min_corner = E3(r.box_min());
+  m.grid.max_corner = E3(r.box_max());
+  if (r.has_orientation_range()) {
+    geometry::OrientationRange o;
+    o.feasible_at_zero = r.feasible_at_zero();
+    o.min_angle = E3(r.orientation_min());
+    o.max_angle = E3(r.orientation_max());
+    m.orientation_range = o;
+  }
+  return m;
+}
+
 }  // namespace cairn::services::detail

@@ -31,6 +31,13 @@ class DdsClient {
   std::optional<StewartFkReplyMsg> StewartFk(StewartFkRequestMsg request,
                                              std::chrono::milliseconds timeout, std::string* error);
 
+  std::optional<StewartCalibrateReplyMsg> StewartCalibrate(StewartCalibrateRequestMsg request,
+                                                           std::chrono::milliseconds timeout,
+                                                           std::string* error);
+  std::optional<StewartWorkspaceReplyMsg> StewartWorkspace(StewartWorkspaceRequestMsg request,
+                                                           std::chrono::milliseconds timeout,
+                                                           std::string* error);
+
   /// Publishes a crater set on cairn/world/craters.
   bool PublishCraters(const std::string& world_id, uint64_t version,
                       const std::vector<geometry::Ring>& craters, std::string* error);
