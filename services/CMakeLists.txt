@@ -14,6 +14,7 @@ add_library(cairn_services
   src/stewart_handler.cc
   src/stewart_json.cc
   src/workspace_output.cc
+  src/platform_render.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

@@ -51,6 +51,13 @@ int main(int argc, char** argv) {
   ws->add_option("file", workspace.file, "stewart_workspace request JSON")->required();
   ws->add_option("--out", workspace.out_stem, "output path without extension");
 
+  RenderPlatformArgs render_platform;
+  auto* rp = app.add_subcommand("render-platform",
+                                "draw a Stewart platform in a pose (stewart_check request), "
+                                "violated legs in red");
+  rp->add_option("file", render_platform.file, "stewart_check request JSON with a pose")->required();
+  rp->add_option("--out", render_platform.out_stem, "output path without extension");
+
   PublishArgs publish;
   DdsFlags publish_dds;
   auto* w = app.add_subcommand("world", "world state over DDS");
@@ -76,6 +83,7 @@ int main(int argc, char** argv) {
   }
   if (r->parsed()) return RunRender(render);
   if (ws->parsed()) return RunWorkspace(workspace);
+  if (rp->parsed()) return RunRenderPlatform(render_platform);
   if (wp->parsed()) {
     auto config = publish_dds.Resolve(&error);
     if (!config) return std::cerr << "cairn: " << error << "\n", 1;

@@ -18,6 +18,7 @@
 #include "cairn/services/simulation.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/workspace_output.h"
+#include "cairn/services/platform_render.h"
 
 namespace cairn::app {
 
@@ -293,6 +294,25 @@ int RunWorkspace(const WorkspaceArgs& args) {
   if (!WriteWorkspaceFiles(reply.grid, args.out_stem, &error)) return Fail(error);
   std::fprintf(stderr, "wrote %s_xy.png, %s_xz.png, %s.bt\n", args.out_stem.c_str(),
                args.out_stem.c_str(), args.out_stem.c_str());
+  return kExitOk;
+}
+
+int RunRenderPlatform(const RenderPlatformArgs& args) {
+  std::string error;
+  auto text = ReadFile(args.file, &error);
+  if (!text) return Fail(error);
+  StewartCheckRequestMsg request;
+  if (!ParseStewartCheckRequest(*text, &request, &error)) return Fail(error);
+  if (!request.pose) return Fail("render-platform needs a stewart_check request with a pose");
+  const StewartCheckReplyMsg reply = HandleStewartCheck(request);
+  if (reply.status != QueryStatus::kOk) return Fail(reply.message);
+  const auto parent = std::filesystem::path(args.out_stem).parent_path();
+  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
+  if (!RenderPlatform(request.platform.platform, *request.pose, reply.violations, args.out_stem,
+                      &error))
+    return Fail(error);
+  std::printf("wrote %s.png and %s.svg (%zu violations)\n", args.out_stem.c_str(),
+              args.out_stem.c_str(), reply.violations.size());
   return kExitOk;
 }
 

@@ -45,6 +45,12 @@ struct WorkspaceArgs {
 };
 int RunWorkspace(const WorkspaceArgs& args);
 
+struct RenderPlatformArgs {
+  std::string file;  // a stewart_check request with a pose
+  std::string out_stem = "out/platform";
+};
+int RunRenderPlatform(const RenderPlatformArgs& args);
+
 struct PublishArgs {
   std::string craters_file;
   std::string world_id = "runway";
