@@ -301,7 +301,147 @@ void AddUnique(std::vector<ForwardSolution>* out, const ForwardSolution& s) {
 
 }  // namespace
 
+// ---- Special 6-6 (Griffis & Duffy 1A/2, U.S. patent 5,179,525) --------------------------------
+// Three base "vertices" B_a and three plate vertices T_k; every leg joins a vertex of one side to
+// a point on an edge line of the other side's triangle. By Stewart's theorem a leg from B_a to
+// P = (1 - l) T_k + l T_m satisfies (1 - l)|B_a T_k|^2 + l |B_a T_m|^2 = L^2 + l (1 - l)|T_k T_m|^2
+// (and symmetrically for a plate vertex to a base edge point): six linear equations in the
+// squared vertex-to-vertex distances. When they involve exactly six (base, plate) vertex pairs in
+// the octahedral cycle, they fix those distances, i.e. the leg lengths of an equivalent
+// octahedron, which the closed form above solves: the paper's "eighth degree polynomial".
+namespace {
+
+struct SpecialSixSix {
+  std::array<Eigen::Vector3d, 3> base, top;  // vertex triangles
+  // Per leg: which end is the vertex, its index, the edge (two vertex indices) and ratio.
+  struct Leg {
+    bool base_vertex;  // true: base vertex to plate edge point
+    int vertex;
+    int edge_a, edge_b;
+    double ratio;      // point = (1 - ratio) * edge_a + ratio * edge_b
+  };
+  std::array<Leg, 6> legs;
+  std::array<std::pair<int, int>, 6> pairs;  // (base vertex, plate vertex) unknowns
+};
+
+// Finds three points among `pts` such that every other point lies on a line through two of them
+// (strictly between is not required); returns vertex indices and, per point, its edge and ratio.
+bool TriangleWithEdgePoints(const std::array<Eigen::Vector3d, 6>& pts, std::array<int, 3>* vertex,
+                            std::array<std::array<double, 3>, 6>* edge_of) {
+  for (int a = 0; a < 6; ++a)
+    for (int b = a + 1; b < 6; ++b)
+      for (int c = b + 1; c < 6; ++c) {
+        const Eigen::Vector3d A = pts[a], B = pts[b], C = pts[c];
+        if ((B - A).cross(C - A).norm() < 1e-9) continue;
+        const std::array<int, 3> v = {a, b, c};
+        bool ok = true;
+        for (int i = 0; i < 6 && ok; ++i) {
+          if (i == a || i == b || i == c) {
+            (*edge_of)[i] = {-1, -1, 0};
+            continue;
+          }
+          bool found = false;
+          for (int e = 0; e < 3 && !found; ++e) {
+            const int p = v[e], q = v[(e + 1) % 3];
+            const Eigen::Vector3d d = pts[q] - pts[p];
+            const double t = (pts[i] - pts[p]).dot(d) / d.squaredNorm();
+            if ((pts[p] + t * d - pts[i]).norm() < 1e-9 && std::abs(t) > 1e-9 &&
+                std::abs(t - 1) > 1e-9) {
+              (*edge_of)[i] = {double(e), double((e + 1) % 3), t};
+              found = true;
+            }
+          }
+          ok = found;
+        }
+        if (ok) {
+          *vertex = v;
+          return true;
+        }
+      }
+  return false;
+}
+
+std::optional<SpecialSixSix> FindSpecialSixSix(const StewartPlatform& p) {
+  std::array<int, 3> bv, tv;
+  std::array<std::array<double, 3>, 6> be, te;
+  if (!TriangleWithEdgePoints(p.p_BBi, &bv, &be) || !TriangleWithEdgePoints(p.p_PPi, &tv, &te))
+    return std::nullopt;
+  auto index_of = [](const std::array<int, 3>& v, int i) {
+    for (int k = 0; k < 3; ++k)
+      if (v[k] == i) return k;
+    return -1;
+  };
+  SpecialSixSix s;
+  for (int k = 0; k < 3; ++k) s.base[k] = p.p_BBi[bv[k]], s.top[k] = p.p_PPi[tv[k]];
+  std::vector<std::pair<int, int>> unknowns;
+  for (int i = 0; i < 6; ++i) {
+    const int b = index_of(bv, i), t = index_of(tv, i);
+    if ((b >= 0) == (t >= 0)) return std::nullopt;  // vertex-vertex or edge-edge leg
+    SpecialSixSix::Leg leg;
+    leg.base_vertex = b >= 0;
+    leg.vertex = leg.base_vertex ? b : t;
+    const auto& e = leg.base_vertex ? te[i] : be[i];
+    leg.edge_a = static_cast<int>(e[0]);
+    leg.edge_b = static_cast<int>(e[1]);
+    leg.ratio = e[2];
+    s.legs[i] = leg;
+    for (int end : {leg.edge_a, leg.edge_b}) {
+      const auto pair = leg.base_vertex ? std::make_pair(leg.vertex, end) : std::make_pair(end, leg.vertex);
+      if (std::find(unknowns.begin(), unknowns.end(), pair) == unknowns.end()) unknowns.push_back(pair);
+    }
+  }
+  if (unknowns.size() != 6) return std::nullopt;
+  for (int k = 0; k < 6; ++k) s.pairs[k] = unknowns[k];
+  // Octahedral cycle: every base and every plate vertex in exactly two pairs.
+  std::array<int, 3> nb = {0, 0, 0}, nt = {0, 0, 0};
+  for (const auto& [a, k] : s.pairs) ++nb[a], ++nt[k];
+  for (int k = 0; k < 3; ++k)
+    if (nb[k] != 2 || nt[k] != 2) return std::nullopt;
+  return s;
+}
+
+// Equivalent octahedron leg lengths from the special 6-6 legs; nullopt if the linear system is
+// singular or a squared distance comes out non-positive (no assembly).
+std::optional<std::pair<StewartPlatform, LegVector>> EquivalentOctahedron(
+    const StewartPlatform& p, const SpecialSixSix& s, const LegVector& legs) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> rhs;
+  auto unknown = [&](int a, int k) {
+    for (int u = 0; u < 6; ++u)
+      if (s.pairs[u] == std::make_pair(a, k)) return u;
+    return -1;
+  };
+  for (int i = 0; i < 6; ++i) {
+    const auto& leg = s.legs[i];
+    const double l = leg.ratio;
+    const auto& other = leg.base_vertex ? s.top : s.base;
+    const double edge2 = (other[leg.edge_a] - other[leg.edge_b]).squaredNorm();
+    const int ua = leg.base_vertex ? unknown(leg.vertex, leg.edge_a) : unknown(leg.edge_a, leg.vertex);
+    const int ub = leg.base_vertex ? unknown(leg.vertex, leg.edge_b) : unknown(leg.edge_b, leg.vertex);
+    A(i, ua) += 1 - l;
+    A(i, ub) += l;
+    rhs[i] = legs[i] * legs[i] + l * (1 - l) * edge2;
+  }
+  Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(A);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::Matrix<double, 6, 1> d2 = lu.solve(rhs);
+  StewartPlatform octa = p;
+  LegVector octa_legs;
+  for (int u = 0; u < 6; ++u) {
+    if (!(d2[u] > 0)) return std::nullopt;
+    octa.p_BBi[u] = s.base[s.pairs[u].first];
+    octa.p_PPi[u] = s.top[s.pairs[u].second];
+    octa_legs[u] = std::sqrt(d2[u]);
+  }
+  return std::make_pair(octa, octa_legs);
+}
+
+}  // namespace
+
 bool IsOctahedral(const StewartPlatform& platform) { return FindOctahedron(platform).has_value(); }
+bool IsSpecialSixSix(const StewartPlatform& platform) {
+  return FindSpecialSixSix(platform).has_value();
+}
 
 namespace {
 void SortByDistance(std::vector<ForwardSolution>* out, const PlatformPose& reference) {
@@ -334,11 +474,20 @@ std::vector<ForwardSolution> ForwardMultiStart(const StewartPlatform& platform,
 std::vector<ForwardSolution> ForwardAll(const StewartPlatform& platform, const LegVector& legs,
                                         const PlatformPose& reference, int starts) {
   if (!legs.allFinite() || (legs.array() <= 0).any()) return {};
-  auto octahedron = FindOctahedron(platform);
-  if (!octahedron) return ForwardMultiStart(platform, legs, reference, starts);
   std::vector<ForwardSolution> out;
-  for (const PlatformPose& guess : OctahedronAssemblies(platform, *octahedron, legs, 0.3)) {
-    if (auto polished = ForwardNewton(platform, legs, guess, 20)) AddUnique(&out, *polished);
+  if (auto octahedron = FindOctahedron(platform)) {
+    for (const PlatformPose& guess : OctahedronAssemblies(platform, *octahedron, legs, 0.3))
+      if (auto polished = ForwardNewton(platform, legs, guess, 20)) AddUnique(&out, *polished);
+  } else if (auto special = FindSpecialSixSix(platform)) {
+    if (auto equivalent = EquivalentOctahedron(platform, *special, legs)) {
+      const auto& [octa, octa_legs] = *equivalent;
+      if (auto o = FindOctahedron(octa)) {
+        for (const PlatformPose& guess : OctahedronAssemblies(octa, *o, octa_legs, 0.3))
+          if (auto polished = ForwardNewton(platform, legs, guess, 20)) AddUnique(&out, *polished);
+      }
+    }
+  } else {
+    return ForwardMultiStart(platform, legs, reference, starts);
   }
   SortByDistance(&out, reference);
   return out;

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   r->add_option("--radius", render.robot_radius, "grow obstacles by this radius [m]");
   r->add_flag("--edges", render.edges, "draw the visibility graph");
   r->add_option("--out", render.out_stem, "output path without extension");
+  std::string render_stewart;
+  r->add_option("--stewart", render_stewart,
+                "instead: draw the Stewart platform of this stewart_check request (with a pose), "
+                "violated legs in red");
 
   WorkspaceArgs workspace;
   auto* ws = app.add_subcommand("workspace",
@@ -81,6 +85,8 @@ int main(int argc, char** argv) {
     sim.obstacles = !no_obstacles;
     return RunSimulate(sim);
   }
+  if (r->parsed() && !render_stewart.empty())
+    return RunRenderPlatform({render_stewart, render.out_stem});
   if (r->parsed()) return RunRender(render);
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);

@@ -228,6 +228,52 @@ TEST(StewartForwardTest, OctahedralClosedFormFindsEveryAssembly) {
   }
 }
 
+// The special 6-6 of 1A/2: six distinct joints per side, each leg from a vertex of one triangle
+// to a point on an edge of the other, cycling like the octahedron's legs.
+StewartPlatform SpecialSixSix() {
+  StewartPlatform p = Octahedral();
+  std::array<Eigen::Vector3d, 3> B, T;
+  for (int k = 0; k < 3; ++k) {
+    const double a = 2 * M_PI * k / 3, b = a + M_PI / 3 + 0.2;
+    B[k] = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+    T[k] = Eigen::Vector3d(0.5 * std::cos(b), 0.5 * std::sin(b), 0);
+  }
+  const double l = 0.3, m = 0.35;
+  for (int k = 0; k < 3; ++k) {
+    const int n = (k + 1) % 3;
+    p.p_BBi[2 * k] = B[k];                          // base vertex ...
+    p.p_PPi[2 * k] = (1 - l) * T[k] + l * T[n];     // ... to a plate edge point
+    p.p_BBi[2 * k + 1] = (1 - m) * B[k] + m * B[n]; // base edge point ...
+    p.p_PPi[2 * k + 1] = T[n];                      // ... to a plate vertex
+  }
+  return p;
+}
+
+TEST(StewartForwardTest, SpecialSixSixReducesToTheOctahedron) {
+  const StewartPlatform p = SpecialSixSix();
+  ASSERT_EQ(ValidatePlatform(p), std::nullopt);
+  EXPECT_TRUE(IsSpecialSixSix(p));
+  EXPECT_FALSE(IsOctahedral(p));
+  EXPECT_FALSE(IsSpecialSixSix(SpaceEmulatorPlatform()));
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 8; ++trial) {
+    const PlatformPose pose = RandomPoseNear(rng, p.home, 0.15, 0.25);
+    const LegVector L = LegLengths(p, pose);
+    const auto all = ForwardAll(p, L, pose);
+    ASSERT_GE(all.size(), 2u) << "trial " << trial;
+    EXPECT_LT((all[0].pose.p_BP - pose.p_BP).norm(), 1e-8);
+    for (const auto& s : all) EXPECT_LT((LegLengths(p, s.pose) - L).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_EQ(all.size() % 2, 0u);
+    for (const auto& ms : ForwardMultiStart(p, L, pose, 300)) {
+      double best = 1e9;
+      for (const auto& s : all)
+        best = std::min(best, (s.pose.p_BP - ms.pose.p_BP).norm() +
+                                  (RotationFromRpy(s.pose.rpy) - RotationFromRpy(ms.pose.rpy)).norm());
+      EXPECT_LT(best, 1e-6) << "multi-start found an assembly the closed form missed";
+    }
+  }
+}
+
 TEST(StewartForwardTest, GeneralSixSixMultiStartIncludesTheTruePose) {
   const StewartPlatform p = SpaceEmulatorPlatform();
   std::mt19937 rng(8);

@@ -120,9 +120,13 @@ std::optional<ForwardSolution> ForwardNewton(const StewartPlatform& platform,
 /// True if the layout is octahedral (3 distinct base and 3 distinct plate points, legs forming
 /// one 6-cycle), where the closed form applies.
 bool IsOctahedral(const StewartPlatform& platform);
+/// True for the special 6-6 of Griffis & Duffy (1A/2): three vertices per side, every leg from a
+/// vertex of one triangle to a point on an edge line of the other, in the octahedral cycle. Its
+/// forward kinematics reduces exactly to an equivalent octahedron (Stewart's theorem).
+bool IsSpecialSixSix(const StewartPlatform& platform);
 
-/// All real assemblies. Octahedral: closed form (resultant polynomial + back substitution, each
-/// polished by Newton). Otherwise: seeded multi-start Newton (`starts` starts), deduplicated.
+/// All real assemblies. Octahedral and special 6-6: closed form (resultant polynomial + back
+/// substitution, each polished by Newton). Otherwise: seeded multi-start Newton (`starts` starts), deduplicated.
 /// Every returned pose satisfies the leg lengths to 1e-9 m. Sorted by distance to `reference`.
 std::vector<ForwardSolution> ForwardAll(const StewartPlatform& platform, const LegVector& legs,
                                         const PlatformPose& reference, int starts = 400);
