@@ -27,6 +27,7 @@ cairn_test(path_follower_test planning/path_follower_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::perception)
 cairn_test(ultrasonic_ring_test perception/ultrasonic_ring_test.cc)
+cairn_test(arc_length_filter_test perception/arc_length_filter_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_test(json_codec_test services/json_codec_test.cc)
