@@ -5,6 +5,7 @@ add_library(cairn_planning
   src/brute_force_planner.cc
   src/path_planner.cc
   src/path_follower.cc
+  src/interception.cc
 )
 add_library(cairn::planning ALIAS cairn_planning)
 target_include_directories(cairn_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -8,6 +8,7 @@ add_library(cairn_services
   src/dds_client.cc
   src/detail/dds_common.cc
   src/detail/dds_stewart.cc
+  src/detail/dds_tracking.cc
   src/simulation.cc
   src/render.cc
   src/runway.cc
@@ -15,6 +16,7 @@ add_library(cairn_services
   src/stewart_json.cc
   src/workspace_output.cc
   src/platform_render.cc
+  src/tracking_queries.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

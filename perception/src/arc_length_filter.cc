@@ -201,10 +201,27 @@ std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, 
   const auto [last, theta_last] = propagate(anchor, theta + 0.5 * out.curvature * out.s0,
                                             samples.back().t - centre);
   out.filtered_last = last;
+  out.heading_last = theta_last;
+  out.speed = out.s0 / T;
+  out.vz = vz;
+  out.t_last = samples.back().t;
   const auto [ahead, theta_ahead] = propagate(last, theta_last, horizon);
   out.position = ahead;
   const double v = out.s0 / T;
   out.velocity = Eigen::Vector3d(v * std::cos(theta_ahead), v * std::sin(theta_ahead), vz);
+  return out;
+}
+
+Eigen::Vector3d Extrapolate(const Prediction& p, double tau) {
+  const double len = p.speed * tau, k = p.curvature, th = p.heading_last;
+  Eigen::Vector3d out = p.filtered_last;
+  if (std::abs(k) < 1e-12) {
+    out.head<2>() += len * Eigen::Vector2d(std::cos(th), std::sin(th));
+  } else {
+    out.x() += (std::sin(th + k * len) - std::sin(th)) / k;
+    out.y() += (std::cos(th) - std::cos(th + k * len)) / k;
+  }
+  out.z() += p.vz * tau;
   return out;
 }
 

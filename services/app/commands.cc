@@ -17,6 +17,7 @@
 #include "cairn/services/runway.h"
 #include "cairn/services/simulation.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
 #include "cairn/services/workspace_output.h"
 #include "cairn/services/platform_render.h"
 
@@ -124,6 +125,27 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
            std::string* e) { return c.StewartWorkspace(r, t, e); },
         StewartWorkspaceReplyToJson);
   }
+  if (type && *type == "arc_length_estimate") {
+    return RunStewartQuery<ArcLengthRequestMsg, ArcLengthReplyMsg>(
+        *text, args, dds, ParseArcLengthRequest, HandleArcLength,
+        [](DdsClient& c, const ArcLengthRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.ArcLength(r, t, e); },
+        ArcLengthReplyToJson);
+  }
+  if (type && *type == "predict") {
+    return RunStewartQuery<PredictRequestMsg, PredictReplyMsg>(
+        *text, args, dds, ParsePredictRequest, HandlePredict,
+        [](DdsClient& c, const PredictRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.Predict(r, t, e); },
+        PredictReplyToJson);
+  }
+  if (type && *type == "predict_intercept") {
+    return RunStewartQuery<InterceptRequestMsg, InterceptReplyMsg>(
+        *text, args, dds, ParseInterceptRequest, HandleIntercept,
+        [](DdsClient& c, const InterceptRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.Intercept(r, t, e); },
+        InterceptReplyToJson);
+  }
   PathReplyMsg reply;
   PathRequestMsg request;
   if (!type) {
@@ -133,7 +155,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   } else if (*type != "path") {
     ParsePathRequest(*text, &request, &error);
     std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace")
+                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept")
               << std::endl;
     return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {

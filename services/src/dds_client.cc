@@ -148,7 +148,10 @@ struct DdsClient::Impl : public dds::DataReaderListener {
         !stewart_check.Init(participant, publisher, subscriber, "stewart_check") ||
         !stewart_fk.Init(participant, publisher, subscriber, "stewart_fk") ||
         !stewart_calibrate.Init(participant, publisher, subscriber, "stewart_calibrate") ||
-        !stewart_workspace.Init(participant, publisher, subscriber, "stewart_workspace")) {
+        !stewart_workspace.Init(participant, publisher, subscriber, "stewart_workspace") ||
+        !arc_length.Init(participant, publisher, subscriber, "arc_length_estimate") ||
+        !predict.Init(participant, publisher, subscriber, "predict") ||
+        !intercept.Init(participant, publisher, subscriber, "predict_intercept")) {
       *error = "cannot create DDS endpoints";
       return false;
     }
@@ -195,6 +198,15 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   Endpoint<proto::StewartWorkspaceRequest, proto::StewartWorkspaceReply,
            proto::StewartWorkspaceRequestPubSubType, proto::StewartWorkspaceReplyPubSubType>
       stewart_workspace;
+  Endpoint<proto::ArcLengthRequest, proto::ArcLengthReply, proto::ArcLengthRequestPubSubType,
+           proto::ArcLengthReplyPubSubType>
+      arc_length;
+  Endpoint<proto::PredictRequest, proto::PredictReply, proto::PredictRequestPubSubType,
+           proto::PredictReplyPubSubType>
+      predict;
+  Endpoint<proto::InterceptRequest, proto::InterceptReply, proto::InterceptRequestPubSubType,
+           proto::InterceptReplyPubSubType>
+      intercept;
   std::string id_prefix;
   std::atomic<uint64_t> counter{0};
   std::mutex mutex;
@@ -256,6 +268,34 @@ std::optional<StewartWorkspaceReplyMsg> DdsClient::StewartWorkspace(
   auto reply = impl_->stewart_workspace.Call(detail::ToIdl(request), timeout, error);
   if (!reply) return std::nullopt;
   return detail::FromIdl(*reply);
+}
+
+namespace {
+template <typename Msg, typename Endpoint>
+auto CallWith(Endpoint& endpoint, Msg request, std::string id, std::chrono::milliseconds timeout,
+              std::string* error) -> std::optional<decltype(detail::FromIdl(
+    *endpoint.Call(detail::ToIdl(request), timeout, error)))> {
+  if (request.id.empty()) request.id = std::move(id);
+  auto reply = endpoint.Call(detail::ToIdl(request), timeout, error);
+  if (!reply) return std::nullopt;
+  return detail::FromIdl(*reply);
+}
+}  // namespace
+
+std::optional<ArcLengthReplyMsg> DdsClient::ArcLength(ArcLengthRequestMsg request,
+                                                      std::chrono::milliseconds timeout,
+                                                      std::string* error) {
+  return CallWith(impl_->arc_length, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<PredictReplyMsg> DdsClient::Predict(PredictRequestMsg request,
+                                                  std::chrono::milliseconds timeout,
+                                                  std::string* error) {
+  return CallWith(impl_->predict, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<InterceptReplyMsg> DdsClient::Intercept(InterceptRequestMsg request,
+                                                      std::chrono::milliseconds timeout,
+                                                      std::string* error) {
+  return CallWith(impl_->intercept, std::move(request), impl_->NextId(), timeout, error);
 }
 
 bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,

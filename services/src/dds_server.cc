@@ -21,6 +21,7 @@
 
 #include "cairn/services/path_handler.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
 #include "detail/dds_common.h"
 
 namespace cairn::services {
@@ -119,8 +120,26 @@ struct DdsServer::Impl : public dds::DataReaderListener {
         AddEndpoint<proto::StewartWorkspaceRequest, proto::StewartWorkspaceReply,
                     proto::StewartWorkspaceRequestPubSubType,
                     proto::StewartWorkspaceReplyPubSubType>(
-            "stewart_workspace", [](const proto::StewartWorkspaceRequest& r) {
+            "stewart_workspace",
+            [](const proto::StewartWorkspaceRequest& r) {
               return detail::ToIdl(HandleStewartWorkspace(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::ArcLengthRequest, proto::ArcLengthReply,
+                    proto::ArcLengthRequestPubSubType, proto::ArcLengthReplyPubSubType>(
+            "arc_length_estimate",
+            [](const proto::ArcLengthRequest& r) {
+              return detail::ToIdl(HandleArcLength(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::PredictRequest, proto::PredictReply, proto::PredictRequestPubSubType,
+                    proto::PredictReplyPubSubType>(
+            "predict",
+            [](const proto::PredictRequest& r) {
+              return detail::ToIdl(HandlePredict(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::InterceptRequest, proto::InterceptReply,
+                    proto::InterceptRequestPubSubType, proto::InterceptReplyPubSubType>(
+            "predict_intercept", [](const proto::InterceptRequest& r) {
+              return detail::ToIdl(HandleIntercept(detail::FromIdl(r)));
             });
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);

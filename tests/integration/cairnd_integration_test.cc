@@ -15,6 +15,7 @@
 #include "cairn/services/path_handler.h"
 #include "cairn/services/runway.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
 #include "common/random_field.h"
 #include "integration/cairnd_process.h"
 
@@ -376,6 +377,37 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   EXPECT_GT(remote_ws->grid.count, 0);
   ASSERT_TRUE(remote_ws->orientation_range);
   EXPECT_EQ(remote_ws->orientation_range->max_angle, local_ws.orientation_range->max_angle);
+}
+
+}  // namespace
+}  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
+  StartServer();
+  auto client = Client();
+  std::string error;
+  auto a = client->ArcLength({"arc", 0.4 * perception::RiceMeanFactor(2.5), std::sqrt(1.32)}, 15s, &error);
+  ASSERT_TRUE(a) << error;
+  EXPECT_EQ(a->status, QueryStatus::kOk);
+  EXPECT_NEAR(a->s0, 1.0, 1e-9);
+  PredictRequestMsg p;
+  p.id = "pred";
+  for (int k = 0; k < 60; ++k) {
+    const double t = k / 60.0, ang = 0.3 * t;
+    p.samples.push_back({t, {0.5 * std::cos(ang), 0.5 * std::sin(ang), 0.0}});
+  }
+  p.horizon = 0.5;
+  auto remote = client->Predict(p, 15s, &error);
+  ASSERT_TRUE(remote) << error;
+  const auto local = HandlePredict(p);
+  EXPECT_EQ(remote->prediction.position, local.prediction.position);
+  EXPECT_EQ(remote->prediction.curvature, local.prediction.curvature);
+  auto bad = client->ArcLength({"bad", -1, 1}, 15s, &error);
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "cairn/services/dds_config.h"
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
 
 namespace cairn::services::detail {
 
@@ -44,5 +45,17 @@ proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& msg);
 StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& idl);
 proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& msg);
 StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& idl);
+proto::ArcLengthRequest ToIdl(const ArcLengthRequestMsg& msg);
+ArcLengthRequestMsg FromIdl(const proto::ArcLengthRequest& idl);
+proto::ArcLengthReply ToIdl(const ArcLengthReplyMsg& msg);
+ArcLengthReplyMsg FromIdl(const proto::ArcLengthReply& idl);
+proto::PredictRequest ToIdl(const PredictRequestMsg& msg);
+PredictRequestMsg FromIdl(const proto::PredictRequest& idl);
+proto::PredictReply ToIdl(const PredictReplyMsg& msg);
+PredictReplyMsg FromIdl(const proto::PredictReply& idl);
+proto::InterceptRequest ToIdl(const InterceptRequestMsg& msg);
+InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
+proto::InterceptReply ToIdl(const InterceptReplyMsg& msg);
+InterceptReplyMsg FromIdl(const proto::InterceptReply& idl);
 
 }  // namespace cairn::services::detail

@@ -47,7 +47,14 @@ struct Prediction {
   double s0 = 0, sigma = 0, phi0 = 0;
   Eigen::Vector3d filtered_last;       // filtered position at the last sample time
   int stride = 1;                      // samples per chord used (T = stride * sample period)
+  double heading_last = 0;             // direction of motion at the last sample [rad]
+  double speed = 0;                    // v = s0 / T [m/s]
+  double vz = 0;                       // [m/s]
+  double t_last = 0;
 };
+
+/// Position `tau` seconds after the last sample on the predicted constant-curvature arc.
+Eigen::Vector3d Extrapolate(const Prediction& prediction, double tau);
 
 /// The whole chain on samples (uniform period assumed, the mean spacing is used): per-step arc
 /// length s, squared arc length and bending phi in the XY plane (z as a Cartesian rate),

@@ -9,6 +9,7 @@
 #include "cairn/services/dds_config.h"
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
 
 namespace cairn::services {
 
@@ -37,6 +38,13 @@ class DdsClient {
   std::optional<StewartWorkspaceReplyMsg> StewartWorkspace(StewartWorkspaceRequestMsg request,
                                                            std::chrono::milliseconds timeout,
                                                            std::string* error);
+
+  std::optional<ArcLengthReplyMsg> ArcLength(ArcLengthRequestMsg request,
+                                             std::chrono::milliseconds timeout, std::string* error);
+  std::optional<PredictReplyMsg> Predict(PredictRequestMsg request,
+                                         std::chrono::milliseconds timeout, std::string* error);
+  std::optional<InterceptReplyMsg> Intercept(InterceptRequestMsg request,
+                                             std::chrono::milliseconds timeout, std::string* error);
 
   /// Publishes a crater set on cairn/world/craters.
   bool PublishCraters(const std::string& world_id, uint64_t version,

@@ -1,0 +1,62 @@
+#pragma once
+// Moving-object queries (Allen, Timcenko, Yoshimi & Michelman 1991): arc_length_estimate,
+// predict and predict_intercept. JSON forms in docs/queries.md; IDL in proto/cairn.idl.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cairn/perception/arc_length_filter.h"
+#include "cairn/services/stewart_messages.h"  // QueryStatus
+
+namespace cairn::services {
+
+struct ArcLengthRequestMsg {
+  std::string id;
+  double s1 = 0, s2 = 0;  // E[s] and sqrt(E[s^2])
+};
+struct ArcLengthReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  double s0 = 0, sigma = 0;
+};
+
+struct PredictRequestMsg {
+  std::string id;
+  std::vector<perception::TrackSample> samples;
+  double horizon = 0;
+  double attenuation = 30, transition = 0.05;  // Kaiser design (the paper's A, dw)
+};
+struct PredictReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  perception::Prediction prediction;
+};
+
+struct InterceptRequestMsg {
+  std::string id;
+  std::vector<perception::TrackSample> samples;
+  Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  double max_speed = 0, horizon = 10;
+};
+struct InterceptReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  double time = 0, robot_speed = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& request);
+PredictReplyMsg HandlePredict(const PredictRequestMsg& request);
+InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& request);
+
+bool ParseArcLengthRequest(std::string_view json, ArcLengthRequestMsg* out, std::string* error);
+bool ParsePredictRequest(std::string_view json, PredictRequestMsg* out, std::string* error);
+bool ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out, std::string* error);
+std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& reply);
+std::string PredictReplyToJson(const PredictReplyMsg& reply);
+std::string InterceptReplyToJson(const InterceptReplyMsg& reply);
+
+}  // namespace cairn::services

@@ -1,0 +1,213 @@
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/planning/interception.h"
+#include "cairn/services/tracking_messages.h"
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+using geometry::FullPrecision;
+
+struct Bad {
+  std::string message;
+};
+
+double Num(const json& j, const std::string& what) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const auto& s = j.get_ref<const std::string&>();
+    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
+    if (s == "Infinity") return std::numeric_limits<double>::infinity();
+    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
+  }
+  throw Bad{what + " must be a number"};
+}
+
+const json& Req(const json& j, const char* name) {
+  if (!j.contains(name)) throw Bad{std::string("missing field ") + name};
+  return j.at(name);
+}
+
+std::vector<perception::TrackSample> Samples(const json& j) {
+  if (!j.is_array()) throw Bad{"samples must be an array of [t, x, y, z]"};
+  if (j.size() > 100000) throw Bad{"more than 100000 samples"};
+  std::vector<perception::TrackSample> out;
+  for (size_t k = 0; k < j.size(); ++k) {
+    const std::string what = "samples[" + std::to_string(k) + "]";
+    if (!j[k].is_array() || j[k].size() != 4) throw Bad{what + " must be [t, x, y, z]"};
+    out.push_back({Num(j[k][0], what), {Num(j[k][1], what), Num(j[k][2], what), Num(j[k][3], what)}});
+  }
+  return out;
+}
+
+template <typename Fn>
+bool Guard(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
+  json j;
+  try {
+    j = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    *error = std::string("malformed JSON: ") + e.what();
+    return false;
+  }
+  if (!j.is_object()) {
+    *error = "request must be a JSON object";
+    return false;
+  }
+  if (j.contains("id") && j["id"].is_string()) *id = j["id"].get<std::string>();
+  try {
+    fn(j);
+  } catch (const Bad& b) {
+    *error = b.message;
+    return false;
+  } catch (const json::exception& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+json V3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+json Header(const std::string& id, QueryStatus status, const std::string& message) {
+  return {{"id", id}, {"status", std::string(ToString(status))}, {"message", message}};
+}
+
+}  // namespace
+
+ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& r) {
+  ArcLengthReplyMsg out;
+  out.id = r.id;
+  if (!(std::isfinite(r.s1) && std::isfinite(r.s2) && r.s1 > 0 && r.s2 > 0)) {
+    out.message = "s1 and s2 must be finite and > 0, got " + FullPrecision(r.s1) + ", " +
+                  FullPrecision(r.s2);
+    return out;
+  }
+  if (r.s2 < r.s1) {
+    out.message = "s2 = sqrt(E[s^2]) cannot be below s1 = E[s]: got s1 " + FullPrecision(r.s1) +
+                  ", s2 " + FullPrecision(r.s2);
+    return out;
+  }
+  const auto e = perception::EstimateArcLength(r.s1, r.s2);
+  out.s0 = e->s0;
+  out.sigma = e->sigma;
+  out.status = QueryStatus::kOk;
+  out.message = r.s2 / r.s1 >= 2 / std::sqrt(M_PI) ? "moment ratio at or above 2/sqrt(pi): s0 = 0"
+                                                   : "inverted eq. 16-18";
+  return out;
+}
+
+PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
+  PredictReplyMsg out;
+  out.id = r.id;
+  if (!(r.attenuation > 0 && r.attenuation < 200 && r.transition > 0.001 && r.transition < 1)) {
+    out.message = "attenuation must be in (0, 200) dB and transition in (0.001, 1)";
+    return out;
+  }
+  std::string error;
+  auto p = perception::PredictTrack(r.samples, r.horizon,
+                                    perception::DesignKaiser(r.attenuation, r.transition), &error);
+  if (!p) {
+    out.message = error;
+    return out;
+  }
+  out.prediction = *p;
+  out.status = QueryStatus::kOk;
+  out.message = "predicted " + FullPrecision(r.horizon) + " s ahead";
+  return out;
+}
+
+InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
+  InterceptReplyMsg out;
+  out.id = r.id;
+  if (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed) ||
+      !(r.horizon > 0 && r.horizon <= 3600)) {
+    out.message = "robot must be finite, max_speed > 0 and horizon in (0, 3600] s";
+    return out;
+  }
+  std::string error;
+  auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05), &error);
+  if (!p) {
+    out.message = error;
+    return out;
+  }
+  const auto meet = planning::EarliestInterception(
+      [&](double t) { return perception::Extrapolate(*p, t); }, r.robot, r.max_speed, r.horizon);
+  if (!meet.found) {
+    out.status = QueryStatus::kNoSolution;
+    out.message = "the object stays out of reach within " + FullPrecision(r.horizon) + " s";
+    return out;
+  }
+  out.status = QueryStatus::kOk;
+  out.time = meet.time;
+  out.point = meet.point;
+  out.robot_speed = meet.robot_speed;
+  out.message = "earliest interception";
+  return out;
+}
+
+bool ParseArcLengthRequest(std::string_view text, ArcLengthRequestMsg* out, std::string* error) {
+  *out = {};
+  return Guard(text, &out->id, error, [&](const json& j) {
+    out->s1 = Num(Req(j, "s1"), "s1");
+    out->s2 = Num(Req(j, "s2"), "s2");
+  });
+}
+
+bool ParsePredictRequest(std::string_view text, PredictRequestMsg* out, std::string* error) {
+  *out = {};
+  return Guard(text, &out->id, error, [&](const json& j) {
+    out->samples = Samples(Req(j, "samples"));
+    out->horizon = Num(Req(j, "horizon"), "horizon");
+    if (j.contains("attenuation")) out->attenuation = Num(j["attenuation"], "attenuation");
+    if (j.contains("transition")) out->transition = Num(j["transition"], "transition");
+  });
+}
+
+bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std::string* error) {
+  *out = {};
+  return Guard(text, &out->id, error, [&](const json& j) {
+    out->samples = Samples(Req(j, "samples"));
+    const json& r = Req(j, "robot");
+    if (!r.is_array() || r.size() != 3) throw Bad{"robot must be [x, y, z]"};
+    out->robot = {Num(r[0], "robot"), Num(r[1], "robot"), Num(r[2], "robot")};
+    out->max_speed = Num(Req(j, "max_speed"), "max_speed");
+    if (j.contains("horizon")) out->horizon = Num(j["horizon"], "horizon");
+  });
+}
+
+std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& r) {
+  json j = Header(r.id, r.status, r.message);
+  if (r.status == QueryStatus::kOk) j["s0"] = r.s0, j["sigma"] = r.sigma;
+  return j.dump(2);
+}
+
+std::string PredictReplyToJson(const PredictReplyMsg& r) {
+  json j = Header(r.id, r.status, r.message);
+  if (r.status == QueryStatus::kOk) {
+    const auto& p = r.prediction;
+    j["position"] = V3(p.position);
+    j["velocity"] = V3(p.velocity);
+    j["curvature"] = p.curvature;
+    j["s0"] = p.s0;
+    j["sigma"] = p.sigma;
+    j["phi0"] = p.phi0;
+    j["stride"] = p.stride;
+  }
+  return j.dump(2);
+}
+
+std::string InterceptReplyToJson(const InterceptReplyMsg& r) {
+  json j = Header(r.id, r.status, r.message);
+  if (r.status == QueryStatus::kOk) {
+    j["time"] = r.time;
+    j["point"] = V3(r.point);
+    j["robot_speed"] = r.robot_speed;
+  }
+  return j.dump(2);
+}
+
+}  // namespace cairn::services
