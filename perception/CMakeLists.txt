@@ -1,6 +1,7 @@
 add_library(cairn_perception
   src/ultrasonic_ring.cc
   src/arc_length_filter.cc
+  src/motion_energy.cc
 )
 add_library(cairn::perception ALIAS cairn_perception)
 target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

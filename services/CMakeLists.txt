@@ -17,6 +17,7 @@ add_library(cairn_services
   src/workspace_output.cc
   src/platform_render.cc
   src/tracking_queries.cc
+  src/track_simulation.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "dds_flags.h"
+#include "cairn/services/track_simulation.h"
 
 int main(int argc, char** argv) {
   using namespace cairn::app;
@@ -62,6 +63,18 @@ int main(int argc, char** argv) {
   rp->add_option("file", render_platform.file, "stewart_check request JSON with a pose")->required();
   rp->add_option("--out", render_platform.out_stem, "output path without extension");
 
+  cairn::services::TrackSimulationOptions track;
+  std::string track_out = "out";
+  bool track_no_shadow = false;
+  auto* st = app.add_subcommand("simulate-track",
+                                "model train on an oval seen by two cameras (Allen et al. 1991): "
+                                "motion energy, triangulation, the paper's filter vs Kalman");
+  st->add_option("--seconds", track.seconds, "simulated time");
+  st->add_option("--speed", track.speed, "train speed [m/s]");
+  st->add_option("--seed", track.seed, "random seed");
+  st->add_flag("--no-shadow", track_no_shadow, "no moving shadow");
+  st->add_option("--out", track_out, "output directory");
+
   PublishArgs publish;
   DdsFlags publish_dds;
   auto* w = app.add_subcommand("world", "world state over DDS");
@@ -90,6 +103,10 @@ int main(int argc, char** argv) {
   if (r->parsed()) return RunRender(render);
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);
+  if (st->parsed()) {
+    track.shadow = !track_no_shadow;
+    return RunSimulateTrack(track, track_out);
+  }
   if (wp->parsed()) {
     auto config = publish_dds.Resolve(&error);
     if (!config) return std::cerr << "cairn: " << error << "\n", 1;

@@ -338,6 +338,21 @@ int RunRenderPlatform(const RenderPlatformArgs& args) {
   return kExitOk;
 }
 
+int RunSimulateTrack(const TrackSimulationOptions& options, const std::string& out_dir) {
+  std::string error;
+  if (!EnsureDir(out_dir, &error)) return Fail(error);
+  const TrackSimulationResult r = SimulateTrack(options);
+  if (!WriteTrackOutputs(r, out_dir, &error)) return Fail(error);
+  std::printf("%d frames, %d measurements (%d missed), triangulation RMS %.2f mm\n", r.frames,
+              r.measurements, r.missed, 1e3 * r.rms_triangulation);
+  std::printf("position error now (after %.2f s latency), RMS: raw %.2f mm, paper's filter %.2f mm, "
+              "Kalman CV %.2f mm (best q %g), Kalman CA %.2f mm (best q %g)\n",
+              options.delay, 1e3 * r.rms_raw, 1e3 * r.rms_paper, 1e3 * r.rms_cv, r.cv_q,
+              1e3 * r.rms_ca, r.ca_q);
+  std::printf("wrote %s/track.csv, track_s.png, track_xy.png\n", out_dir.c_str());
+  return kExitOk;
+}
+
 int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
   std::string error;
   auto text = ReadFile(args.craters_file, &error);

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cairn/services/dds_config.h"
+#include "cairn/services/track_simulation.h"
 
 namespace cairn::app {
 
@@ -50,6 +51,8 @@ struct RenderPlatformArgs {
   std::string out_stem = "out/platform";
 };
 int RunRenderPlatform(const RenderPlatformArgs& args);
+
+int RunSimulateTrack(const services::TrackSimulationOptions& options, const std::string& out_dir);
 
 struct PublishArgs {
   std::string craters_file;
