@@ -12,3 +12,5 @@ target_compile_definitions(dds_roundtrip_bench PRIVATE CAIRND_PATH="$<TARGET_FIL
 add_dependencies(dds_roundtrip_bench cairnd)
 set(CAIRN_BENCH_LIBS cairn::geometry)
 cairn_bench(stewart_bench stewart_bench.cc)
+set(CAIRN_BENCH_LIBS cairn::services)
+cairn_bench(tracking_bench tracking_bench.cc)

@@ -45,25 +45,31 @@ std::optional<ArcLengthEstimate> EstimateArcLength(double s1, double s2) {
     for (double x = 0; x <= 60.0001; x += 0.05) t.emplace_back(x, RiceMomentRatio(x));
     return t;
   }();
-  double x;
+  double x, slope;
   if (p < table.back().second) {
     x = table.back().first;
+    slope = (table.back().second - table[table.size() - 2].second) / 0.05;
   } else {
     auto it = std::lower_bound(table.begin(), table.end(), p,
                                [](const auto& e, double v) { return e.second > v; });
     if (it == table.begin()) ++it;
     const auto& [x1, u1b] = *it;
     const auto& [x0, u1a] = *(it - 1);
-    x = x0 + (p - u1a) / (u1b - u1a) * (x1 - x0);
+    slope = (u1b - u1a) / (x1 - x0);
+    x = x0 + (p - u1a) / slope;
   }
-  for (int k = 0; k < 30; ++k) {
-    const double h = 1e-6 * std::max(1.0, x);
-    const double f = RiceMomentRatio(x) - p;
-    const double df = (RiceMomentRatio(x + h) - RiceMomentRatio(x - h)) / (2 * h);
-    if (df == 0) break;
-    const double step = f / df;
+  // Secant refinement with the table's local slope: each step costs two Bessel evaluations, and
+  // the interpolated start is already within ~1e-4, so a few steps reach rounding level.
+  const bool beyond_table = p < table.back().second;  // s0/sigma > 60: rare, use full Newton
+  for (int k = 0; k < (beyond_table ? 60 : 8); ++k) {
+    if (beyond_table) {
+      const double h = 1e-6 * std::max(1.0, x);
+      slope = (RiceMomentRatio(x + h) - RiceMomentRatio(x - h)) / (2 * h);
+      if (slope == 0) break;
+    }
+    const double step = (RiceMomentRatio(x) - p) / slope;
     x = std::max(0.0, x - step);
-    if (std::abs(step) < 1e-14 * std::max(1.0, x)) break;
+    if (std::abs(step) < 1e-13 * std::max(1.0, x)) break;
   }
   // Eq. 17-18.
   return ArcLengthEstimate{s2 * x / std::sqrt(2 + x * x), s2 / std::sqrt(2 + x * x)};
@@ -126,13 +132,20 @@ std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, 
   };
   std::vector<double> s, s_sq, phi, dz, heading;
   size_t stride = 1;
-  for (;; ++stride) {
-    signals(stride, &s, &s_sq, &dz, &heading);
+  for (;; ++stride) {  // moments only (no atan2) while choosing the stride
     double m1 = 0, m2 = 0;
-    for (size_t i = 0; i < s.size(); ++i) m1 += s[i] / s.size(), m2 += s_sq[i] / s.size();
+    for (size_t k = stride; k < n; ++k) {
+      const double d2 = (samples[k].p_W - samples[k - stride].p_W).head<2>().squaredNorm();
+      m1 += std::sqrt(d2);
+      m2 += d2;
+    }
+    const double count = static_cast<double>(n - stride);
+    m1 /= count;
+    m2 /= count;
     if (m1 > 0 && std::sqrt(m2) / m1 <= 1.02) break;
     if (3 * (stride + 1) > n) break;
   }
+  signals(stride, &s, &s_sq, &dz, &heading);
   const double T = stride * T_sample;
   for (size_t k = stride; k < heading.size(); ++k)
     phi.push_back(std::remainder(heading[k] - heading[k - stride], 2 * M_PI));
