@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <fstream>
@@ -216,10 +217,13 @@ TrackSimulationResult SimulateTrack(const TrackSimulationOptions& o) {
     row.raw = samples.back().p_W;
     row.paper = pred->position;
     row.s0 = pred->s0;
+    // Raw mean chord length over the most recent (up to) 31 chords, the paper's s1.
+    const size_t stride = static_cast<size_t>(pred->stride);
+    const size_t first = std::max(stride, recent.size() > 31 ? recent.size() - 31 : size_t{0});
     double s1 = 0;
-    for (size_t i = recent.size() - 31; i < recent.size(); ++i)
-      s1 += (recent[i].p_W - recent[i - pred->stride].p_W).head<2>().norm() / 31;
-    row.s1 = s1;
+    for (size_t i = first; i < recent.size(); ++i)
+      s1 += (recent[i].p_W - recent[i - stride].p_W).head<2>().norm();
+    row.s1 = first < recent.size() ? s1 / (recent.size() - first) : 0.0;
     res.rows.push_back(row);
     se_raw += (row.raw - truth).squaredNorm();
     se_paper += (row.paper - truth).squaredNorm();
