@@ -18,6 +18,7 @@ add_library(cairn_services
   src/platform_render.cc
   src/tracking_queries.cc
   src/track_simulation.cc
+  src/tracker.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

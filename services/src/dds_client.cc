@@ -164,6 +164,25 @@ struct DdsClient::Impl : public dds::DataReaderListener {
 
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
+    if (reader == tracks_reader) {
+      proto::Track t;
+      while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        TrackMsg m;
+        m.object_id = t.object_id();
+        m.t = t.t();
+        m.position = {t.position().x(), t.position().y(), t.position().z()};
+        m.velocity = {t.velocity().x(), t.velocity().y(), t.velocity().z()};
+        m.curvature = t.curvature();
+        m.s0 = t.s0();
+        m.sigma = t.sigma();
+        m.samples = t.samples();
+        std::lock_guard<std::mutex> lock(mutex);
+        tracks[m.object_id] = m;
+        cv.notify_all();
+      }
+      return;
+    }
     proto::CraterSet sample;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -213,6 +232,11 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   std::condition_variable cv;
   std::optional<std::vector<geometry::Ring>> latest_craters;
   uint64_t latest_version = 0;
+  dds::TypeSupport points_type{new proto::TrackPointPubSubType()};
+  dds::TypeSupport tracks_type{new proto::TrackPubSubType()};
+  dds::DataWriter* points_writer = nullptr;
+  dds::DataReader* tracks_reader = nullptr;
+  std::map<std::string, TrackMsg> tracks;
 };
 
 DdsClient::DdsClient(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -296,6 +320,64 @@ std::optional<InterceptReplyMsg> DdsClient::Intercept(InterceptRequestMsg reques
                                                       std::chrono::milliseconds timeout,
                                                       std::string* error) {
   return CallWith(impl_->intercept, std::move(request), impl_->NextId(), timeout, error);
+}
+
+bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
+                                  std::string* error) {
+  if (!impl_->points_writer) {
+    impl_->points_type.register_type(impl_->participant);
+    auto* topic = impl_->participant->create_topic(
+        "cairn/sensors/track_points", impl_->points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (topic) {
+      dds::DataWriterQos qos = detail::RequestReplyWriterQos();
+      qos.history().depth = 1000;  // a burst of points must not overwrite unsent ones
+      impl_->points_writer = impl_->publisher->create_datawriter(topic, qos);
+    }
+    if (!impl_->points_writer) {
+      *error = "cannot create the track point writer";
+      return false;
+    }
+    // Give discovery a moment so the first points reach cairnd (volatile topic).
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    dds::PublicationMatchedStatus status;
+    do {
+      impl_->points_writer->get_publication_matched_status(status);
+      if (status.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (Clock::now() < deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  proto::TrackPoint point;
+  point.object_id(object_id);
+  point.t(t);
+  proto::Vec3 v;
+  v.x(p.x()), v.y(p.y()), v.z(p.z());
+  point.position(v);
+  if (!impl_->points_writer->write(&point)) {
+    *error = "DDS write of the track point failed";
+    return false;
+  }
+  return true;
+}
+
+std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int min_samples,
+                                             std::chrono::milliseconds timeout) {
+  if (!impl_->tracks_reader) {
+    impl_->tracks_type.register_type(impl_->participant);
+    auto* topic = impl_->participant->create_topic("cairn/tracks", impl_->tracks_type.get_type_name(),
+                                                   dds::TOPIC_QOS_DEFAULT);
+    if (!topic) return std::nullopt;
+    impl_->tracks_reader =
+        impl_->subscriber->create_datareader(topic, detail::WorldStateReaderQos(), impl_.get());
+    if (!impl_->tracks_reader) return std::nullopt;
+  }
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  const bool ok = impl_->cv.wait_for(lock, timeout, [&] {
+    auto it = impl_->tracks.find(object_id);
+    return it != impl_->tracks.end() && it->second.samples >= min_samples;
+  });
+  if (!ok) return std::nullopt;
+  return impl_->tracks[object_id];
 }
 
 bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,

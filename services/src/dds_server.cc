@@ -22,6 +22,7 @@
 #include "cairn/services/path_handler.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
+#include "cairn/services/tracker.h"
 #include "detail/dds_common.h"
 
 namespace cairn::services {
@@ -143,7 +144,20 @@ struct DdsServer::Impl : public dds::DataReaderListener {
             });
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);
-    if (!ok || !craters_writer || !craters_reader) {
+    // Moving objects: raw points in, filtered tracks out.
+    points_type.register_type(participant);
+    tracks_type.register_type(participant);
+    auto* points_topic = participant->create_topic("cairn/sensors/track_points",
+                                                   points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* tracks_topic =
+        participant->create_topic("cairn/tracks", tracks_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (points_topic && tracks_topic) {
+      dds::DataWriterQos track_qos = detail::WorldStateWriterQos();
+      tracks_writer = publisher->create_datawriter(tracks_topic, track_qos);
+      dds::DataReaderQos points_qos = detail::RequestReplyReaderQos();
+      points_reader = subscriber->create_datareader(points_topic, points_qos, this);
+    }
+    if (!ok || !craters_writer || !craters_reader || !tracks_writer || !points_reader) {
       *error = "cannot create DDS readers/writers";
       return false;
     }
@@ -159,6 +173,10 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     if (reader == craters_reader) {
       OnCraters(reader);
+      return;
+    }
+    if (reader == points_reader) {
+      OnTrackPoints(reader);
       return;
     }
     std::function<void(dds::DataReader*)> drain;
@@ -188,6 +206,35 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
                    sample.craters().size());
       PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
+    }
+  }
+
+  // Taken on the listener thread so that each object's points stay in time order.
+  void OnTrackPoints(dds::DataReader* reader) {
+    dds::SampleInfo info;
+    proto::TrackPoint sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::string error;
+      const Eigen::Vector3d p(sample.position().x(), sample.position().y(), sample.position().z());
+      auto track = tracker.Add(sample.object_id(), sample.t(), p, &error);
+      if (!track) {
+        if (!error.empty()) spdlog::warn("track point rejected: {}", error);
+        continue;
+      }
+      proto::Track out;
+      out.object_id(track->object_id);
+      out.t(track->t);
+      proto::Vec3 v;
+      v.x(track->position.x()), v.y(track->position.y()), v.z(track->position.z());
+      out.position(v);
+      v.x(track->velocity.x()), v.y(track->velocity.y()), v.z(track->velocity.z());
+      out.velocity(v);
+      out.curvature(track->curvature);
+      out.s0(track->s0);
+      out.sigma(track->sigma);
+      out.samples(track->samples);
+      tracks_writer->write(&out);
     }
   }
 
@@ -231,7 +278,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       for (auto* r : readers_) subscriber->delete_datareader(r);
       readers_.clear();
       if (craters_reader) subscriber->delete_datareader(craters_reader);
-      craters_reader = nullptr;
+      if (points_reader) subscriber->delete_datareader(points_reader);
+      craters_reader = points_reader = nullptr;
     }
     for (auto& t : workers) t.join();
     workers.clear();
@@ -251,6 +299,11 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   dds::Subscriber* subscriber = nullptr;
   dds::DataWriter* craters_writer = nullptr;
   dds::DataReader* craters_reader = nullptr;
+  dds::TypeSupport points_type{new proto::TrackPointPubSubType()};
+  dds::TypeSupport tracks_type{new proto::TrackPubSubType()};
+  dds::DataReader* points_reader = nullptr;
+  dds::DataWriter* tracks_writer = nullptr;
+  Tracker tracker;
   std::vector<dds::DataReader*> readers_;
   std::mutex drain_mutex;
   std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;

@@ -16,6 +16,7 @@
 #include "cairn/services/runway.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
+#include "cairn/services/tracker.h"
 #include "common/random_field.h"
 #include "integration/cairnd_process.h"
 
@@ -408,6 +409,37 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   auto bad = client->ArcLength({"bad", -1, 1}, 15s, &error);
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
+}
+
+}  // namespace
+}  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+TEST_F(CairndTest, TrackPointsBecomeTracksOnCairnTracks) {
+  StartServer();
+  auto client = Client();
+  std::string error;
+  const double R = 0.5, v = 0.15;
+  Tracker local;
+  std::optional<TrackMsg> expected;
+  for (int k = 0; k < 60; ++k) {
+    const double t = k / 60.0, a = v * t / R;
+    const Eigen::Vector3d p(R * std::cos(a), R * std::sin(a), 0.05);
+    ASSERT_TRUE(client->PublishTrackPoint("train", t, p, &error)) << error;
+    if (auto m = local.Add("train", t, p, &error)) expected = m;
+  }
+  // A point out of time order is rejected by cairnd (logged) and does not disturb the track.
+  ASSERT_TRUE(client->PublishTrackPoint("train", 0.5, Eigen::Vector3d(9, 9, 9), &error));
+  auto track = client->WaitTrack("train", 60, 15s);
+  ASSERT_TRUE(track);
+  ASSERT_TRUE(expected);
+  EXPECT_EQ(track->samples, 60);
+  EXPECT_EQ(track->position, expected->position);
+  EXPECT_NEAR(track->curvature, 1 / R, 0.05 / R);
+  EXPECT_NEAR(track->velocity.head<2>().norm(), v, 0.01);
+  ASSERT_TRUE(server_.WaitForOutput("not later than the previous one", 5s)) << server_.output();
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
+#include "cairn/services/tracker.h"
 
 namespace cairn::services {
 
@@ -45,6 +46,13 @@ class DdsClient {
                                          std::chrono::milliseconds timeout, std::string* error);
   std::optional<InterceptReplyMsg> Intercept(InterceptRequestMsg request,
                                              std::chrono::milliseconds timeout, std::string* error);
+
+  /// Publishes one triangulated point of a moving object on cairn/sensors/track_points.
+  bool PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
+                         std::string* error);
+  /// Waits for a track of `object_id` on cairn/tracks built from at least `min_samples` points.
+  std::optional<TrackMsg> WaitTrack(const std::string& object_id, int min_samples,
+                                    std::chrono::milliseconds timeout);
 
   /// Publishes a crater set on cairn/world/craters.
   bool PublishCraters(const std::string& world_id, uint64_t version,
