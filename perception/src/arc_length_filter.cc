@@ -39,37 +39,59 @@ std::optional<ArcLengthEstimate> EstimateArcLength(double s1, double s2) {
   const double p_max = 2 / std::sqrt(M_PI);
   if (p >= p_max) return ArcLengthEstimate{0.0, s2 / std::sqrt(2.0)};  // x0 = 0
   if (p <= 1.0) return ArcLengthEstimate{s2, 0.0};                      // x0 = infinity
-  // Offline table of u1 on x in [0, 60] (u1 decreasing), then interpolation and Newton.
-  static const std::vector<std::pair<double, double>> table = [] {
-    std::vector<std::pair<double, double>> t;
-    for (double x = 0; x <= 60.0001; x += 0.05) t.emplace_back(x, RiceMomentRatio(x));
+  // Offline table of u1 and its slope on x in [0, 60] (u1 decreasing). A query inverts the cubic
+  // Hermite interpolant on its segment (no Bessel evaluations), then takes one secant step on the
+  // true u1 with the interpolant's slope for full precision.
+  struct Entry {
+    double x, u, du;
+  };
+  static const std::vector<Entry> table = [] {
+    std::vector<Entry> t;
+    for (int i = 0; i <= 6000; ++i) {
+      const double x = 0.01 * i, h = 1e-5;
+      t.push_back({x, RiceMomentRatio(x),
+                   (RiceMomentRatio(x + h) - RiceMomentRatio(std::max(0.0, x - h))) /
+                       (x + h - std::max(0.0, x - h))});
+    }
     return t;
   }();
   double x, slope;
-  if (p < table.back().second) {
-    x = table.back().first;
-    slope = (table.back().second - table[table.size() - 2].second) / 0.05;
-  } else {
-    auto it = std::lower_bound(table.begin(), table.end(), p,
-                               [](const auto& e, double v) { return e.second > v; });
-    if (it == table.begin()) ++it;
-    const auto& [x1, u1b] = *it;
-    const auto& [x0, u1a] = *(it - 1);
-    slope = (u1b - u1a) / (x1 - x0);
-    x = x0 + (p - u1a) / slope;
-  }
-  // Secant refinement with the table's local slope: each step costs two Bessel evaluations, and
-  // the interpolated start is already within ~1e-4, so a few steps reach rounding level.
-  const bool beyond_table = p < table.back().second;  // s0/sigma > 60: rare, use full Newton
-  for (int k = 0; k < (beyond_table ? 60 : 8); ++k) {
-    if (beyond_table) {
+  if (p < table.back().u) {
+    // s0/sigma > 60: rare; plain Newton with numeric derivatives from the table's end.
+    x = table.back().x;
+    for (int k = 0; k < 60; ++k) {
       const double h = 1e-6 * std::max(1.0, x);
       slope = (RiceMomentRatio(x + h) - RiceMomentRatio(x - h)) / (2 * h);
       if (slope == 0) break;
+      const double step = (RiceMomentRatio(x) - p) / slope;
+      x = std::max(0.0, x - step);
+      if (std::abs(step) < 1e-13 * std::max(1.0, x)) break;
     }
-    const double step = (RiceMomentRatio(x) - p) / slope;
-    x = std::max(0.0, x - step);
-    if (std::abs(step) < 1e-13 * std::max(1.0, x)) break;
+  } else {
+    auto it = std::lower_bound(table.begin(), table.end(), p,
+                               [](const Entry& e, double v) { return e.u > v; });
+    if (it == table.begin()) ++it;
+    const Entry& a = *(it - 1);
+    const Entry& b = *it;
+    const double h = b.x - a.x;
+    // Hermite basis on t in [0, 1].
+    auto hermite = [&](double t, double* dvalue) {
+      const double t2 = t * t, t3 = t2 * t;
+      const double value = (2 * t3 - 3 * t2 + 1) * a.u + (t3 - 2 * t2 + t) * h * a.du +
+                           (-2 * t3 + 3 * t2) * b.u + (t3 - t2) * h * b.du;
+      *dvalue = ((6 * t2 - 6 * t) * a.u + (3 * t2 - 4 * t + 1) * h * a.du +
+                 (-6 * t2 + 6 * t) * b.u + (3 * t2 - 2 * t) * h * b.du) / h;
+      return value;
+    };
+    double t = (p - a.u) / (b.u - a.u);
+    for (int k = 0; k < 4; ++k) {
+      double d;
+      const double f = hermite(t, &d) - p;
+      t = std::clamp(t - f / (d * h), 0.0, 1.0);
+    }
+    x = a.x + t * h;
+    hermite(t, &slope);
+    x = std::max(0.0, x - (RiceMomentRatio(x) - p) / slope);
   }
   // Eq. 17-18.
   return ArcLengthEstimate{s2 * x / std::sqrt(2 + x * x), s2 / std::sqrt(2 + x * x)};
