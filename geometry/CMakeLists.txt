@@ -6,6 +6,7 @@ add_library(cairn_geometry
   src/stewart_fk.cc
   src/stewart_calibration.cc
   src/stewart_workspace.cc
+  src/generalized_inverse.cc
 )
 add_library(cairn::geometry ALIAS cairn_geometry)
 target_include_directories(cairn_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

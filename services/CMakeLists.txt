@@ -19,6 +19,7 @@ add_library(cairn_services
   src/tracking_queries.cc
   src/track_simulation.cc
   src/tracker.cc
+  src/ginv_query.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

@@ -18,6 +18,7 @@
 #include "cairn/services/simulation.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
+#include "cairn/services/ginv_messages.h"
 #include "cairn/services/workspace_output.h"
 #include "cairn/services/platform_render.h"
 
@@ -125,6 +126,14 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
            std::string* e) { return c.StewartWorkspace(r, t, e); },
         StewartWorkspaceReplyToJson);
   }
+  if (type && *type == "ginv") {
+    if (args.server) return Fail("ginv is answered embedded only so far (no DDS topic yet)");
+    return RunStewartQuery<GinvRequestMsg, GinvReplyMsg>(
+        *text, args, dds, ParseGinvRequest, HandleGinv,
+        [](DdsClient&, const GinvRequestMsg&, std::chrono::milliseconds,
+           std::string*) -> std::optional<GinvReplyMsg> { return std::nullopt; },
+        GinvReplyToJson);
+  }
   if (type && *type == "arc_length_estimate") {
     return RunStewartQuery<ArcLengthRequestMsg, ArcLengthReplyMsg>(
         *text, args, dds, ParseArcLengthRequest, HandleArcLength,
@@ -155,7 +164,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   } else if (*type != "path") {
     ParsePathRequest(*text, &request, &error);
     std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept")
+                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv")
               << std::endl;
     return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {

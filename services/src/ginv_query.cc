@@ -1,0 +1,112 @@
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "cairn/geometry/generalized_inverse.h"
+#include "cairn/services/ginv_messages.h"
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+
+struct Bad {
+  std::string message;
+};
+
+Eigen::MatrixXd Matrix(const json& j, const std::string& what) {
+  if (!j.is_array() || j.empty() || !j[0].is_array() || j[0].empty())
+    throw Bad{what + " must be a non-empty array of rows"};
+  const size_t rows = j.size(), cols = j[0].size();
+  if (rows > 1000 || cols > 1000) throw Bad{what + " is larger than 1000 x 1000"};
+  Eigen::MatrixXd M(rows, cols);
+  for (size_t r = 0; r < rows; ++r) {
+    if (!j[r].is_array() || j[r].size() != cols)
+      throw Bad{what + " row " + std::to_string(r) + " must have " + std::to_string(cols) + " entries"};
+    for (size_t c = 0; c < cols; ++c) {
+      const json& v = j[r][c];
+      if (v.is_number()) M(r, c) = v.get<double>();
+      else if (v == "NaN") M(r, c) = std::numeric_limits<double>::quiet_NaN();
+      else if (v == "Infinity") M(r, c) = std::numeric_limits<double>::infinity();
+      else if (v == "-Infinity") M(r, c) = -std::numeric_limits<double>::infinity();
+      else throw Bad{what + "[" + std::to_string(r) + "][" + std::to_string(c) + "] must be a number"};
+    }
+  }
+  return M;
+}
+
+}  // namespace
+
+GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
+  GinvReplyMsg out;
+  out.id = r.id;
+  const int m = static_cast<int>(r.matrix.rows()), n = static_cast<int>(r.matrix.cols());
+  if (m == 0 || n == 0) {
+    out.message = "matrix is empty";
+    return out;
+  }
+  if (!r.matrix.allFinite()) {
+    out.message = "matrix is not finite";
+    return out;
+  }
+  const Eigen::MatrixXd Mq = r.metric_domain.value_or(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::MatrixXd Mv = r.metric_range.value_or(Eigen::MatrixXd::Identity(m, m));
+  if (auto e = geometry::ValidateMetric(Mq, n, "metric_domain")) {
+    out.message = *e;
+    return out;
+  }
+  if (auto e = geometry::ValidateMetric(Mv, m, "metric_range")) {
+    out.message = *e;
+    return out;
+  }
+  const bool weighted = r.metric_domain || r.metric_range;
+  const auto g = weighted ? geometry::WeightedInverse(r.matrix, Mq, Mv) : geometry::PseudoInverse(r.matrix);
+  out.inverse = g.inverse;
+  out.rank = g.rank;
+  out.status = QueryStatus::kOk;
+  out.message = std::string(weighted ? "weighted generalized inverse" : "Moore-Penrose pseudo-inverse") +
+                ", rank " + std::to_string(g.rank) + " (relative pivot tolerance 1e-10)";
+  return out;
+}
+
+bool ParseGinvRequest(std::string_view text, GinvRequestMsg* out, std::string* error) {
+  *out = {};
+  json j;
+  try {
+    j = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    *error = std::string("malformed JSON: ") + e.what();
+    return false;
+  }
+  if (!j.is_object()) {
+    *error = "request must be a JSON object";
+    return false;
+  }
+  if (j.contains("id") && j["id"].is_string()) out->id = j["id"].get<std::string>();
+  try {
+    if (!j.contains("matrix")) throw Bad{"missing field matrix"};
+    out->matrix = Matrix(j["matrix"], "matrix");
+    if (j.contains("metric_domain")) out->metric_domain = Matrix(j["metric_domain"], "metric_domain");
+    if (j.contains("metric_range")) out->metric_range = Matrix(j["metric_range"], "metric_range");
+  } catch (const Bad& b) {
+    *error = b.message;
+    return false;
+  }
+  return true;
+}
+
+std::string GinvReplyToJson(const GinvReplyMsg& r) {
+  json j = {{"id", r.id}, {"status", std::string(ToString(r.status))}, {"message", r.message}};
+  if (r.status == QueryStatus::kOk) {
+    j["rank"] = r.rank;
+    j["inverse"] = json::array();
+    for (int i = 0; i < r.inverse.rows(); ++i) {
+      json row = json::array();
+      for (int k = 0; k < r.inverse.cols(); ++k) row.push_back(r.inverse(i, k));
+      j["inverse"].push_back(row);
+    }
+  }
+  return j.dump(2);
+}
+
+}  // namespace cairn::services
