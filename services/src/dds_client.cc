@@ -171,8 +171,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
         TrackMsg m;
         m.object_id = t.object_id();
         m.t = t.t();
-        m.position = {t.position().x(), t.position().y(), t.position().z()};
-        m.velocity = {t.velocity().x(), t.velocity().y(), t.velocity().z()};
+        m.position = detail::FromIdl(t.position());
+        m.velocity = detail::FromIdl(t.velocity());
         m.curvature = t.curvature();
         m.s0 = t.s0();
         m.sigma = t.sigma();
@@ -350,9 +350,7 @@ bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const 
   proto::TrackPoint point;
   point.object_id(object_id);
   point.t(t);
-  proto::Vec3 v;
-  v.x(p.x()), v.y(p.y()), v.z(p.z());
-  point.position(v);
+  point.position(detail::ToIdl(p));
   if (!impl_->points_writer->write(&point)) {
     *error = "DDS write of the track point failed";
     return false;

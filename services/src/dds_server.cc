@@ -216,8 +216,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::string error;
-      const Eigen::Vector3d p(sample.position().x(), sample.position().y(), sample.position().z());
-      auto track = tracker.Add(sample.object_id(), sample.t(), p, &error);
+      auto track = tracker.Add(sample.object_id(), sample.t(), detail::FromIdl(sample.position()), &error);
       if (!track) {
         if (!error.empty()) spdlog::warn("track point rejected: {}", error);
         continue;
@@ -225,11 +224,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       proto::Track out;
       out.object_id(track->object_id);
       out.t(track->t);
-      proto::Vec3 v;
-      v.x(track->position.x()), v.y(track->position.y()), v.z(track->position.z());
-      out.position(v);
-      v.x(track->velocity.x()), v.y(track->velocity.y()), v.z(track->velocity.z());
-      out.velocity(v);
+      out.position(detail::ToIdl(track->position));
+      out.velocity(detail::ToIdl(track->velocity));
       out.curvature(track->curvature);
       out.s0(track->s0);
       out.sigma(track->sigma);

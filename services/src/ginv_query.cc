@@ -1,18 +1,16 @@
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "cairn/geometry/generalized_inverse.h"
 #include "cairn/services/ginv_messages.h"
+#include "detail/json_request.h"
 
 namespace cairn::services {
 namespace {
 
 using nlohmann::json;
 
-struct Bad {
-  std::string message;
-};
+using Bad = detail::JsonError;
 
 Eigen::MatrixXd Matrix(const json& j, const std::string& what) {
   if (!j.is_array() || j.empty() || !j[0].is_array() || j[0].empty())
@@ -24,12 +22,7 @@ Eigen::MatrixXd Matrix(const json& j, const std::string& what) {
     if (!j[r].is_array() || j[r].size() != cols)
       throw Bad{what + " row " + std::to_string(r) + " must have " + std::to_string(cols) + " entries"};
     for (size_t c = 0; c < cols; ++c) {
-      const json& v = j[r][c];
-      if (v.is_number()) M(r, c) = v.get<double>();
-      else if (v == "NaN") M(r, c) = std::numeric_limits<double>::quiet_NaN();
-      else if (v == "Infinity") M(r, c) = std::numeric_limits<double>::infinity();
-      else if (v == "-Infinity") M(r, c) = -std::numeric_limits<double>::infinity();
-      else throw Bad{what + "[" + std::to_string(r) + "][" + std::to_string(c) + "] must be a number"};
+      M(r, c) = detail::RequireNumber(j[r][c], what + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
     }
   }
   return M;
@@ -71,28 +64,11 @@ GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
 
 bool ParseGinvRequest(std::string_view text, GinvRequestMsg* out, std::string* error) {
   *out = {};
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
-  }
-  if (!j.is_object()) {
-    *error = "request must be a JSON object";
-    return false;
-  }
-  if (j.contains("id") && j["id"].is_string()) out->id = j["id"].get<std::string>();
-  try {
-    if (!j.contains("matrix")) throw Bad{"missing field matrix"};
-    out->matrix = Matrix(j["matrix"], "matrix");
+  return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    out->matrix = Matrix(detail::RequireField(j, "matrix"), "matrix");
     if (j.contains("metric_domain")) out->metric_domain = Matrix(j["metric_domain"], "metric_domain");
     if (j.contains("metric_range")) out->metric_range = Matrix(j["metric_range"], "metric_range");
-  } catch (const Bad& b) {
-    *error = b.message;
-    return false;
-  }
-  return true;
+  });
 }
 
 std::string GinvReplyToJson(const GinvReplyMsg& r) {

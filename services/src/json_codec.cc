@@ -1,5 +1,7 @@
 #include "cairn/services/json_codec.h"
 
+#include "detail/json_request.h"
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -11,21 +13,7 @@ namespace {
 
 using nlohmann::json;
 
-bool ToNumber(const json& j, double* out) {
-  if (j.is_number()) {
-    *out = j.get<double>();
-    return true;
-  }
-  if (j.is_string()) {
-    const auto& s = j.get_ref<const std::string&>();
-    if (s == "NaN" || s == "nan") *out = std::numeric_limits<double>::quiet_NaN();
-    else if (s == "Infinity" || s == "inf") *out = std::numeric_limits<double>::infinity();
-    else if (s == "-Infinity" || s == "-inf") *out = -std::numeric_limits<double>::infinity();
-    else return false;
-    return true;
-  }
-  return false;
-}
+bool ToNumber(const json& j, double* out) { return detail::JsonNumber(j, out); }
 
 bool ToPoint(const json& j, geometry::Vec2* p, const std::string& what, std::string* error) {
   if (!j.is_array() || j.size() != 2 || !ToNumber(j[0], &p->x) || !ToNumber(j[1], &p->y)) {

@@ -1,29 +1,19 @@
 // JSON forms of stewart_check and stewart_fk (docs/queries.md).
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "cairn/services/stewart_messages.h"
+#include "detail/json_request.h"
 
 namespace cairn::services {
 namespace {
 
 using nlohmann::json;
 
-struct ParseError {
-  std::string message;
-};
+using detail::JsonError;
+using ParseError = detail::JsonError;
 
-double Number(const json& j, const std::string& what) {
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) {
-    const auto& s = j.get_ref<const std::string&>();
-    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
-    if (s == "Infinity") return std::numeric_limits<double>::infinity();
-    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
-  }
-  throw ParseError{what + " must be a number, got " + j.dump().substr(0, 80)};
-}
+double Number(const json& j, const std::string& what) { return detail::RequireNumber(j, what); }
 
 Eigen::Vector3d Vec3(const json& j, const std::string& what) {
   if (!j.is_array() || j.size() != 3) throw ParseError{what + " must be [x, y, z]"};
@@ -31,9 +21,7 @@ Eigen::Vector3d Vec3(const json& j, const std::string& what) {
 }
 
 const json& Field(const json& j, const char* name, const std::string& where) {
-  if (!j.is_object() || !j.contains(name))
-    throw ParseError{where + (where.empty() ? "" : ": ") + "missing field " + name};
-  return j.at(name);
+  return detail::RequireField(j, name, where);
 }
 
 geometry::PlatformPose Pose(const json& j, const std::string& what) {
@@ -84,28 +72,7 @@ json PoseJson(const geometry::PlatformPose& p) {
 
 template <typename Fn>
 bool Guarded(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
-  }
-  if (!j.is_object()) {
-    *error = "request must be a JSON object";
-    return false;
-  }
-  if (j.contains("id") && j["id"].is_string()) *id = j["id"].get<std::string>();
-  try {
-    fn(j);
-  } catch (const ParseError& e) {
-    *error = e.message;
-    return false;
-  } catch (const json::exception& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
 }
 
 }  // namespace

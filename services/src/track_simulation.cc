@@ -35,6 +35,8 @@ Eigen::Vector3d OvalAt(double s) {
   return {-L / 2 + R * std::cos(a), R * std::sin(a), 0.05};
 }
 
+constexpr double kFocalPixels = 300.0;
+
 struct Camera {
   perception::CameraMatrix P;
   Eigen::Vector3d eye;
@@ -44,7 +46,7 @@ GrayImage Render(const Camera& cam, const GrayImage& background, const Eigen::Ve
                  const Eigen::Vector3d& shadow, bool with_shadow, double noise, std::mt19937& rng) {
   GrayImage img = background;
   std::normal_distribution<float> n(0.0f, static_cast<float>(noise));
-  const double focal = cam.P.block<3, 3>(0, 0).row(2).norm() > 0 ? 300.0 : 300.0;
+  constexpr double focal = kFocalPixels;
   auto blob = [&](const Eigen::Vector3d& X, double radius, float value, bool striped) {
     const Eigen::Vector2d u = perception::Project(cam.P, X);
     const double depth = (X - cam.eye).norm();
@@ -134,7 +136,7 @@ TrackSimulationResult SimulateTrack(const TrackSimulationOptions& o) {
   const Eigen::Vector3d target(0, 0, 0.05);
   for (int c = 0; c < 2; ++c) {
     const Eigen::Vector3d eye(c == 0 ? -1.2 : 1.2, -1.6, 1.3);
-    cams[c] = {perception::LookAtCamera(eye, target, 300, 128, 128), eye};
+    cams[c] = {perception::LookAtCamera(eye, target, kFocalPixels, 128, 128), eye};
   }
   // Static textured backgrounds.
   std::array<GrayImage, 2> background;

@@ -1,10 +1,10 @@
 #include <cmath>
-#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "cairn/geometry/polygon.h"
 #include "cairn/planning/interception.h"
 #include "cairn/services/tracking_messages.h"
+#include "detail/json_request.h"
 
 namespace cairn::services {
 namespace {
@@ -12,25 +12,10 @@ namespace {
 using nlohmann::json;
 using geometry::FullPrecision;
 
-struct Bad {
-  std::string message;
-};
+using Bad = detail::JsonError;
 
-double Num(const json& j, const std::string& what) {
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) {
-    const auto& s = j.get_ref<const std::string&>();
-    if (s == "NaN") return std::numeric_limits<double>::quiet_NaN();
-    if (s == "Infinity") return std::numeric_limits<double>::infinity();
-    if (s == "-Infinity") return -std::numeric_limits<double>::infinity();
-  }
-  throw Bad{what + " must be a number"};
-}
-
-const json& Req(const json& j, const char* name) {
-  if (!j.contains(name)) throw Bad{std::string("missing field ") + name};
-  return j.at(name);
-}
+double Num(const json& j, const std::string& what) { return detail::RequireNumber(j, what); }
+const json& Req(const json& j, const char* name) { return detail::RequireField(j, name); }
 
 std::vector<perception::TrackSample> Samples(const json& j) {
   if (!j.is_array()) throw Bad{"samples must be an array of [t, x, y, z]"};
@@ -46,28 +31,7 @@ std::vector<perception::TrackSample> Samples(const json& j) {
 
 template <typename Fn>
 bool Guard(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
-  }
-  if (!j.is_object()) {
-    *error = "request must be a JSON object";
-    return false;
-  }
-  if (j.contains("id") && j["id"].is_string()) *id = j["id"].get<std::string>();
-  try {
-    fn(j);
-  } catch (const Bad& b) {
-    *error = b.message;
-    return false;
-  } catch (const json::exception& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
 }
 
 json V3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }

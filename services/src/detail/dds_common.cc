@@ -99,6 +99,19 @@ proto::Point2 P(geometry::Vec2 p) {
 geometry::Vec2 V(const proto::Point2& p) { return {p.x(), p.y()}; }
 }  // namespace
 
+proto::Vec3 ToIdl(const Eigen::Vector3d& v) {
+  proto::Vec3 out;
+  out.x(v.x());
+  out.y(v.y());
+  out.z(v.z());
+  return out;
+}
+Eigen::Vector3d FromIdl(const proto::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+proto::QueryStatus ToIdl(QueryStatus s) {
+  return static_cast<proto::QueryStatus>(static_cast<uint32_t>(s));
+}
+QueryStatus FromIdl(proto::QueryStatus s) { return static_cast<QueryStatus>(static_cast<uint32_t>(s)); }
+
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters) {
   std::vector<proto::Polygon2> out;
   out.reserve(craters.size());

@@ -22,6 +22,11 @@ eprosima::fastdds::dds::DataReaderQos RequestReplyReaderQos();
 eprosima::fastdds::dds::DataWriterQos WorldStateWriterQos();
 eprosima::fastdds::dds::DataReaderQos WorldStateReaderQos();
 
+proto::Vec3 ToIdl(const Eigen::Vector3d& v);
+Eigen::Vector3d FromIdl(const proto::Vec3& v);
+proto::QueryStatus ToIdl(QueryStatus status);
+QueryStatus FromIdl(proto::QueryStatus status);
+
 proto::PathRequest ToIdl(const PathRequestMsg& msg);
 PathRequestMsg FromIdl(const proto::PathRequest& idl);
 proto::PathReply ToIdl(const PathReplyMsg& msg);

@@ -6,14 +6,8 @@
 namespace cairn::services::detail {
 namespace {
 
-proto::Vec3 V3(const Eigen::Vector3d& v) {
-  proto::Vec3 out;
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-  return out;
-}
-Eigen::Vector3d E3(const proto::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+proto::Vec3 V3(const Eigen::Vector3d& v) { return ToIdl(v); }
+Eigen::Vector3d E3(const proto::Vec3& v) { return FromIdl(v); }
 
 proto::Pose6 P6(const geometry::PlatformPose& p) {
   proto::Pose6 out;
@@ -114,7 +108,7 @@ StewartCheckRequestMsg FromIdl(const proto::StewartCheckRequest& r) {
 proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& m) {
   proto::StewartCheckReply r;
   r.id(m.id);
-  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   r.feasible(m.feasible);
   r.leg_lengths(m.leg_lengths);
@@ -133,7 +127,7 @@ proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& m) {
 StewartCheckReplyMsg FromIdl(const proto::StewartCheckReply& r) {
   StewartCheckReplyMsg m;
   m.id = r.id();
-  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.status = FromIdl(r.status());
   m.message = r.message();
   m.feasible = r.feasible();
   m.leg_lengths = r.leg_lengths();
@@ -175,7 +169,7 @@ StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& r) {
 proto::StewartFkReply ToIdl(const StewartFkReplyMsg& m) {
   proto::StewartFkReply r;
   r.id(m.id);
-  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   for (const auto& s : m.poses) {
     proto::StewartFkSolution x;
@@ -189,7 +183,7 @@ proto::StewartFkReply ToIdl(const StewartFkReplyMsg& m) {
 StewartFkReplyMsg FromIdl(const proto::StewartFkReply& r) {
   StewartFkReplyMsg m;
   m.id = r.id();
-  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.status = FromIdl(r.status());
   m.message = r.message();
   for (const auto& s : r.poses()) m.poses.push_back({FromP6(s.pose()), s.residual(), 0});
   return m;
@@ -231,7 +225,7 @@ StewartCalibrateRequestMsg FromIdl(const proto::StewartCalibrateRequest& r) {
 proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& m) {
   proto::StewartCalibrateReply r;
   r.id(m.id);
-  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   for (int i = 0; i < 6; ++i) {
     r.base().push_back(V3(m.params.b[i]));
@@ -248,7 +242,7 @@ proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& m) {
 StewartCalibrateReplyMsg FromIdl(const proto::StewartCalibrateReply& r) {
   StewartCalibrateReplyMsg m;
   m.id = r.id();
-  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.status = FromIdl(r.status());
   m.message = r.message();
   for (size_t i = 0; i < 6 && i < r.base().size() && i < r.plate().size() && i < r.offsets().size(); ++i) {
     m.params.b[i] = E3(r.base()[i]);
@@ -292,7 +286,7 @@ StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& r) {
 proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& m) {
   proto::StewartWorkspaceReply r;
   r.id(m.id);
-  r.status(static_cast<proto::QueryStatus>(static_cast<uint32_t>(m.status)));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   r.volume(m.grid.volume);
   r.reachable_cells(m.grid.count);
@@ -312,7 +306,7 @@ proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& m) {
 StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& r) {
   StewartWorkspaceReplyMsg m;
   m.id = r.id();
-  m.status = static_cast<QueryStatus>(static_cast<uint32_t>(r.status()));
+  m.status = FromIdl(r.status());
   m.message = r.message();
   m.grid.volume = r.volume();
   m.grid.count = r.reachable_cells();

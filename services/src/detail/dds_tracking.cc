@@ -3,17 +3,8 @@
 
 namespace cairn::services::detail {
 namespace {
-proto::Vec3 V3(const Eigen::Vector3d& v) {
-  proto::Vec3 out;
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-  return out;
-}
-Eigen::Vector3d E3(const proto::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-template <typename Status>
-proto::QueryStatus S(Status s) { return static_cast<proto::QueryStatus>(static_cast<uint32_t>(s)); }
-QueryStatus S(proto::QueryStatus s) { return static_cast<QueryStatus>(static_cast<uint32_t>(s)); }
+proto::Vec3 V3(const Eigen::Vector3d& v) { return ToIdl(v); }
+Eigen::Vector3d E3(const proto::Vec3& v) { return FromIdl(v); }
 std::vector<proto::TrackSample4> Track(const std::vector<perception::TrackSample>& in) {
   std::vector<proto::TrackSample4> out;
   for (const auto& s : in) {
@@ -42,14 +33,14 @@ ArcLengthRequestMsg FromIdl(const proto::ArcLengthRequest& r) { return {r.id(), 
 proto::ArcLengthReply ToIdl(const ArcLengthReplyMsg& m) {
   proto::ArcLengthReply r;
   r.id(m.id);
-  r.status(S(m.status));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   r.s0(m.s0);
   r.sigma(m.sigma);
   return r;
 }
 ArcLengthReplyMsg FromIdl(const proto::ArcLengthReply& r) {
-  return {r.id(), S(r.status()), r.message(), r.s0(), r.sigma()};
+  return {r.id(), FromIdl(r.status()), r.message(), r.s0(), r.sigma()};
 }
 
 proto::PredictRequest ToIdl(const PredictRequestMsg& m) {
@@ -73,7 +64,7 @@ PredictRequestMsg FromIdl(const proto::PredictRequest& r) {
 proto::PredictReply ToIdl(const PredictReplyMsg& m) {
   proto::PredictReply r;
   r.id(m.id);
-  r.status(S(m.status));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   r.position(V3(m.prediction.position));
   r.velocity(V3(m.prediction.velocity));
@@ -87,7 +78,7 @@ proto::PredictReply ToIdl(const PredictReplyMsg& m) {
 PredictReplyMsg FromIdl(const proto::PredictReply& r) {
   PredictReplyMsg m;
   m.id = r.id();
-  m.status = S(r.status());
+  m.status = FromIdl(r.status());
   m.message = r.message();
   m.prediction.position = E3(r.position());
   m.prediction.velocity = E3(r.velocity());
@@ -120,7 +111,7 @@ InterceptRequestMsg FromIdl(const proto::InterceptRequest& r) {
 proto::InterceptReply ToIdl(const InterceptReplyMsg& m) {
   proto::InterceptReply r;
   r.id(m.id);
-  r.status(S(m.status));
+  r.status(ToIdl(m.status));
   r.message(m.message);
   r.time(m.time);
   r.point(V3(m.point));
@@ -130,7 +121,7 @@ proto::InterceptReply ToIdl(const InterceptReplyMsg& m) {
 InterceptReplyMsg FromIdl(const proto::InterceptReply& r) {
   InterceptReplyMsg m;
   m.id = r.id();
-  m.status = S(r.status());
+  m.status = FromIdl(r.status());
   m.message = r.message();
   m.time = r.time();
   m.point = E3(r.point());
