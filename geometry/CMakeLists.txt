@@ -8,6 +8,7 @@ add_library(cairn_geometry
   src/stewart_workspace.cc
   src/generalized_inverse.cc
   src/serial_chain.cc
+  src/arm_presets.cc
   src/state_transfer.cc
   src/singularity.cc
   src/detail/symbolic_singularity.cc

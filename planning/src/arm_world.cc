@@ -1,0 +1,92 @@
+#include "cairn/planning/arm_world.h"
+
+#include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/octree/octree.h>
+#include <octomap/OcTree.h>
+
+#include <limits>
+
+namespace cairn::planning {
+
+struct ArmWorld::Impl {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+};
+
+ArmWorld::ArmWorld() : impl_(std::make_unique<Impl>()) {}
+ArmWorld::~ArmWorld() = default;
+ArmWorld::ArmWorld(ArmWorld&&) noexcept = default;
+ArmWorld& ArmWorld::operator=(ArmWorld&&) noexcept = default;
+
+void ArmWorld::AddSphere(const SphereObstacle& s) {
+  auto geom = std::make_shared<fcl::Sphered>(s.radius);
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.translation() = s.center_0;
+  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, X));
+}
+
+void ArmWorld::AddBox(const BoxObstacle& b) {
+  auto geom = std::make_shared<fcl::Boxd>(b.size);
+  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d(b.X_0B.matrix())));
+}
+
+std::optional<std::string> ArmWorld::LoadOctree(const std::string& path) {
+  auto tree = std::make_shared<octomap::OcTree>(0.1);
+  if (!tree->readBinary(path)) return "cannot read OctoMap binary tree '" + path + "'";
+  auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d::Identity()));
+  return std::nullopt;
+}
+
+int ArmWorld::size() const { return static_cast<int>(impl_->objects.size()); }
+
+namespace {
+
+// Link i's capsule: around the segment from frame i-1's origin to frame i's origin.
+std::unique_ptr<fcl::CollisionObjectd> LinkCapsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                   double radius) {
+  const Eigen::Vector3d axis = b - a;
+  const double len = axis.norm();
+  fcl::Transform3d X = fcl::Transform3d::Identity();
+  X.translation() = 0.5 * (a + b);
+  if (len > 1e-12)
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / len).toRotationMatrix();
+  std::shared_ptr<fcl::CollisionGeometryd> geom;
+  if (len > 1e-9) geom = std::make_shared<fcl::Capsuled>(radius, len);
+  else geom = std::make_shared<fcl::Sphered>(std::max(radius, 1e-6));
+  return std::make_unique<fcl::CollisionObjectd>(geom, X);
+}
+
+}  // namespace
+
+std::vector<ObstaclePoint> ArmWorld::ObstaclePoints(const geometry::SerialChain& chain,
+                                                    const std::vector<Eigen::Isometry3d>& X_0F, double max_range,
+                                                    double default_radius) const {
+  std::vector<ObstaclePoint> out;
+  for (int link = 1; link <= chain.dof(); ++link) {
+    const double r = chain.capsules.empty() ? default_radius : chain.capsules[link - 1].radius;
+    const auto capsule = LinkCapsule(X_0F[link - 1].translation(), X_0F[link].translation(), r);
+    for (const auto& obj : impl_->objects) {
+      fcl::DistanceRequestd request(true);
+      fcl::DistanceResultd result;
+      fcl::distance(capsule.get(), obj.get(), request, result);
+      if (!(result.min_distance < max_range)) continue;
+      ObstaclePoint o;
+      o.link = link;
+      o.p_0 = result.nearest_points[0];
+      o.obstacle_0 = result.nearest_points[1];
+      o.distance = result.min_distance;
+      out.push_back(o);
+    }
+  }
+  return out;
+}
+
+double ArmWorld::MinClearance(const geometry::SerialChain& chain, const std::vector<Eigen::Isometry3d>& X_0F,
+                              double default_radius) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& o : ObstaclePoints(chain, X_0F, std::numeric_limits<double>::infinity(), default_radius))
+    best = std::min(best, o.distance);
+  return best;
+}
+
+}  // namespace cairn::planning

@@ -1,0 +1,121 @@
+#include "cairn/planning/null_space_avoidance.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace cairn::planning {
+namespace {
+
+std::string Full(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+Eigen::MatrixXd WidePseudoInverse(const Eigen::MatrixXd& A, double reference_scale) {
+  const Eigen::MatrixXd AAt = A * A.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(AAt);
+  const Eigen::VectorXd& l = es.eigenvalues();
+  const double lmax = std::max(l.size() ? l.maxCoeff() : 0.0, reference_scale * reference_scale);
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(l.size());
+  for (int i = 0; i < l.size(); ++i)
+    if (l[i] > 1e-12 * lmax && l[i] > 0) inv[i] = 1.0 / l[i];
+  const Eigen::MatrixXd& V = es.eigenvectors();
+  return A.transpose() * (V * inv.asDiagonal() * V.transpose());
+}
+
+Eigen::VectorXd RedundancyResolution(const Eigen::MatrixXd& J, const Eigen::VectorXd& xe, const Eigen::VectorXd& z) {
+  const Eigen::MatrixXd Jp = WidePseudoInverse(J);
+  return Jp * xe + z - Jp * (J * z);
+}
+
+std::vector<ObstaclePoint> ObstaclePointsFromSkin(const geometry::SerialChain&,
+                                                  const std::vector<Eigen::Isometry3d>& X_0F,
+                                                  const std::vector<SkinReading>& readings, double max_range) {
+  std::vector<ObstaclePoint> out;
+  for (const auto& r : readings) {
+    if (!(r.range < max_range)) continue;
+    const Eigen::Isometry3d& X = X_0F[r.link];
+    ObstaclePoint o;
+    o.link = r.link;
+    o.p_0 = X * r.p_L;
+    o.obstacle_0 = o.p_0 + X.linear() * r.n_L.normalized() * r.range;
+    o.distance = r.range;
+    out.push_back(o);
+  }
+  return out;
+}
+
+std::optional<std::string> ValidateAvoidance(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                                             const Eigen::VectorXd& xe, TaskKind task,
+                                             const std::vector<ObstaclePoint>& obstacles,
+                                             const AvoidanceGains& g) {
+  if (auto e = geometry::ValidateChain(chain)) return e;
+  if (auto e = geometry::ValidateJointVector(chain, q)) return e;
+  const int m = task == TaskKind::kPosition ? 3 : 6;
+  if (xe.size() != m)
+    return "desired end-effector velocity has " + std::to_string(xe.size()) + " entries, the task needs " +
+           std::to_string(m);
+  if (!xe.allFinite()) return "desired end-effector velocity is not finite";
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const auto& o = obstacles[i];
+    if (o.link < 1 || o.link > chain.dof())
+      return "obstacle " + std::to_string(i) + ": link " + std::to_string(o.link) + " is not in 1.." +
+             std::to_string(chain.dof());
+    if (!o.p_0.allFinite() || !o.obstacle_0.allFinite() || !std::isfinite(o.distance))
+      return "obstacle " + std::to_string(i) + " has non-finite coordinates or distance";
+  }
+  for (auto [name, v] : {std::pair<const char*, double>{"sensing_range", g.sensing_range},
+                         {"threshold", g.threshold}, {"avoid_speed", g.avoid_speed}, {"k_gain", g.k_gain}})
+    if (!std::isfinite(v) || v < 0) return std::string(name) + " = " + Full(v) + " must be finite and >= 0";
+  if (!(g.threshold < g.sensing_range))
+    return "threshold " + Full(g.threshold) + " must be below sensing_range " + Full(g.sensing_range);
+  return std::nullopt;
+}
+
+NullSpaceStep ComputeNullSpaceStep(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& xe, TaskKind task,
+                                   const std::vector<ObstaclePoint>& obstacles, const AvoidanceGains& g) {
+  const int n = chain.dof();
+  const auto X_0F = geometry::FramePoses(chain, q);
+  const Eigen::MatrixXd J_full = geometry::JacobianFromFrames(chain, X_0F, n, 0);
+  const Eigen::MatrixXd Je = task == TaskKind::kPosition ? Eigen::MatrixXd(J_full.topRows(3)) : J_full;
+  const Eigen::MatrixXd Je_pinv = WidePseudoInverse(Je);
+  const Eigen::VectorXd q_task = Je_pinv * xe;  // eq. 3, minimum-norm part
+  Eigen::MatrixXd N = -Je_pinv * Je;            // I - Je+ Je
+  N.diagonal().array() += 1.0;
+
+  NullSpaceStep out;
+  out.qdot = q_task;
+  out.min_clearance = std::numeric_limits<double>::infinity();
+  for (const auto& o : obstacles) {
+    out.min_clearance = std::min(out.min_clearance, o.distance);
+    if (!(o.distance < g.sensing_range)) continue;
+    ++out.obstacles_used;
+    // xo: away from the obstacle, with a magnitude that grows as the reading does (1D/1).
+    Eigen::Vector3d away = o.p_0 - o.obstacle_0;
+    const double len = away.norm();
+    away = len > 1e-12 ? Eigen::Vector3d(away / len) : Eigen::Vector3d::UnitZ();
+    const double closeness = std::clamp((g.sensing_range - o.distance) / g.sensing_range, 0.0, 1.0);
+    const Eigen::Vector3d xo = g.avoid_speed * closeness * away;
+    const Eigen::MatrixXd Jo = geometry::PointJacobian(chain, X_0F, o.link, o.p_0);
+    const Eigen::Vector3d residual = xo - Jo * q_task;
+    out.qdot += WidePseudoInverse(Jo * N, Jo.norm()) * residual;  // eqs. 8, 10
+    if (o.distance < g.threshold) {                    // eq. 9: mode 3
+      const double k = g.k_gain * (g.threshold - o.distance) / g.threshold;
+      out.qdot += k * Jo.transpose() * residual;
+      out.mode = AvoidanceMode::kAvoid;
+    } else if (out.mode == AvoidanceMode::kMoveToGoal) {
+      out.mode = AvoidanceMode::kUseRedundancy;
+    }
+  }
+  out.task_residual = (Je * out.qdot - xe).norm();
+  return out;
+}
+
+}  // namespace cairn::planning
