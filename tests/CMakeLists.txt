@@ -23,6 +23,7 @@ cairn_test(generalized_inverse_test geometry/generalized_inverse_test.cc)
 cairn_test(serial_chain_test geometry/serial_chain_test.cc)
 cairn_test(state_transfer_test geometry/state_transfer_test.cc)
 cairn_test(singularity_test geometry/singularity_test.cc)
+cairn_test(manipulability_map_test geometry/manipulability_map_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::planning)
 cairn_test(obstacle_map_test planning/obstacle_map_test.cc)
