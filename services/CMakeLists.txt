@@ -20,6 +20,9 @@ add_library(cairn_services
   src/track_simulation.cc
   src/tracker.cc
   src/ginv_query.cc
+  src/arm_queries.cc
+  src/arm_json.cc
+  src/detail/dds_arm.cc
 )
 add_library(cairn::services ALIAS cairn_services)
 target_include_directories(cairn_services

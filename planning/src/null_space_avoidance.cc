@@ -29,6 +29,20 @@ Eigen::MatrixXd WidePseudoInverse(const Eigen::MatrixXd& A, double reference_sca
   return A.transpose() * (V * inv.asDiagonal() * V.transpose());
 }
 
+Eigen::MatrixXd DampedWidePseudoInverse(const Eigen::MatrixXd& A, double sigma0, double lambda_max) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A * A.transpose());
+  const Eigen::VectorXd& l = es.eigenvalues();
+  Eigen::VectorXd inv = Eigen::VectorXd::Zero(l.size());
+  const double s0sq = sigma0 * sigma0;
+  for (int i = 0; i < l.size(); ++i) {
+    const double sig2 = std::max(l[i], 0.0);
+    const double lambda2 = sig2 < s0sq ? (1.0 - sig2 / s0sq) * lambda_max * lambda_max : 0.0;
+    if (sig2 + lambda2 > 0) inv[i] = 1.0 / (sig2 + lambda2);
+  }
+  const Eigen::MatrixXd& V = es.eigenvectors();
+  return A.transpose() * (V * inv.asDiagonal() * V.transpose());
+}
+
 Eigen::VectorXd RedundancyResolution(const Eigen::MatrixXd& J, const Eigen::VectorXd& xe, const Eigen::VectorXd& z) {
   const Eigen::MatrixXd Jp = WidePseudoInverse(J);
   return Jp * xe + z - Jp * (J * z);
@@ -71,7 +85,8 @@ std::optional<std::string> ValidateAvoidance(const geometry::SerialChain& chain,
       return "obstacle " + std::to_string(i) + " has non-finite coordinates or distance";
   }
   for (auto [name, v] : {std::pair<const char*, double>{"sensing_range", g.sensing_range},
-                         {"threshold", g.threshold}, {"avoid_speed", g.avoid_speed}, {"k_gain", g.k_gain}})
+                         {"threshold", g.threshold}, {"avoid_speed", g.avoid_speed}, {"k_gain", g.k_gain},
+                         {"damping_sigma", g.damping_sigma}, {"damping_max", g.damping_max}})
     if (!std::isfinite(v) || v < 0) return std::string(name) + " = " + Full(v) + " must be finite and >= 0";
   if (!(g.threshold < g.sensing_range))
     return "threshold " + Full(g.threshold) + " must be below sensing_range " + Full(g.sensing_range);
@@ -105,7 +120,7 @@ NullSpaceStep ComputeNullSpaceStep(const geometry::SerialChain& chain, const Eig
     const Eigen::Vector3d xo = g.avoid_speed * closeness * away;
     const Eigen::MatrixXd Jo = geometry::PointJacobian(chain, X_0F, o.link, o.p_0);
     const Eigen::Vector3d residual = xo - Jo * q_task;
-    out.qdot += WidePseudoInverse(Jo * N, Jo.norm()) * residual;  // eqs. 8, 10
+    out.qdot += DampedWidePseudoInverse(Jo * N, g.damping_sigma, g.damping_max) * residual;  // eqs. 8, 10
     if (o.distance < g.threshold) {                    // eq. 9: mode 3
       const double k = g.k_gain * (g.threshold - o.distance) / g.threshold;
       out.qdot += k * Jo.transpose() * residual;

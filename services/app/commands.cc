@@ -19,6 +19,7 @@
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/services/arm_messages.h"
 #include "cairn/services/workspace_output.h"
 #include "cairn/services/platform_render.h"
 
@@ -127,12 +128,39 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
         StewartWorkspaceReplyToJson);
   }
   if (type && *type == "ginv") {
-    if (args.server) return Fail("ginv is answered embedded only so far (no DDS topic yet)");
     return RunStewartQuery<GinvRequestMsg, GinvReplyMsg>(
         *text, args, dds, ParseGinvRequest, HandleGinv,
-        [](DdsClient&, const GinvRequestMsg&, std::chrono::milliseconds,
-           std::string*) -> std::optional<GinvReplyMsg> { return std::nullopt; },
+        [](DdsClient& c, const GinvRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.Ginv(r, t, e); },
         GinvReplyToJson);
+  }
+  if (type && *type == "state_transfer") {
+    return RunStewartQuery<StateTransferRequestMsg, StateTransferReplyMsg>(
+        *text, args, dds, ParseStateTransferRequest, HandleStateTransfer,
+        [](DdsClient& c, const StateTransferRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.StateTransfer(r, t, e); },
+        StateTransferReplyToJson);
+  }
+  if (type && *type == "null_space_step") {
+    return RunStewartQuery<NullSpaceStepRequestMsg, NullSpaceStepReplyMsg>(
+        *text, args, dds, ParseNullSpaceStepRequest, HandleNullSpaceStep,
+        [](DdsClient& c, const NullSpaceStepRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.NullSpaceStep(r, t, e); },
+        NullSpaceStepReplyToJson);
+  }
+  if (type && *type == "singularity") {
+    return RunStewartQuery<SingularityRequestMsg, SingularityReplyMsg>(
+        *text, args, dds, ParseSingularityRequest, HandleSingularity,
+        [](DdsClient& c, const SingularityRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.Singularity(r, t, e); },
+        SingularityReplyToJson);
+  }
+  if (type && *type == "workspace_map") {
+    return RunStewartQuery<WorkspaceMapRequestMsg, WorkspaceMapReplyMsg>(
+        *text, args, dds, ParseWorkspaceMapRequest, HandleWorkspaceMap,
+        [](DdsClient& c, const WorkspaceMapRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.WorkspaceMap(r, t, e); },
+        WorkspaceMapReplyToJson);
   }
   if (type && *type == "arc_length_estimate") {
     return RunStewartQuery<ArcLengthRequestMsg, ArcLengthReplyMsg>(
@@ -164,7 +192,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   } else if (*type != "path") {
     ParsePathRequest(*text, &request, &error);
     std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv")
+                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv, state_transfer, null_space_step, singularity, workspace_map")
               << std::endl;
     return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {

@@ -151,7 +151,12 @@ struct DdsClient::Impl : public dds::DataReaderListener {
         !stewart_workspace.Init(participant, publisher, subscriber, "stewart_workspace") ||
         !arc_length.Init(participant, publisher, subscriber, "arc_length_estimate") ||
         !predict.Init(participant, publisher, subscriber, "predict") ||
-        !intercept.Init(participant, publisher, subscriber, "predict_intercept")) {
+        !intercept.Init(participant, publisher, subscriber, "predict_intercept") ||
+        !ginv.Init(participant, publisher, subscriber, "ginv") ||
+        !state_transfer.Init(participant, publisher, subscriber, "state_transfer") ||
+        !null_space_step.Init(participant, publisher, subscriber, "null_space_step") ||
+        !singularity.Init(participant, publisher, subscriber, "singularity") ||
+        !workspace_map.Init(participant, publisher, subscriber, "workspace_map")) {
       *error = "cannot create DDS endpoints";
       return false;
     }
@@ -226,6 +231,21 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   Endpoint<proto::InterceptRequest, proto::InterceptReply, proto::InterceptRequestPubSubType,
            proto::InterceptReplyPubSubType>
       intercept;
+  Endpoint<proto::GinvRequest, proto::GinvReply, proto::GinvRequestPubSubType,
+           proto::GinvReplyPubSubType>
+      ginv;
+  Endpoint<proto::StateTransferRequest, proto::StateTransferReply, proto::StateTransferRequestPubSubType,
+           proto::StateTransferReplyPubSubType>
+      state_transfer;
+  Endpoint<proto::NullSpaceStepRequest, proto::NullSpaceStepReply, proto::NullSpaceStepRequestPubSubType,
+           proto::NullSpaceStepReplyPubSubType>
+      null_space_step;
+  Endpoint<proto::SingularityRequest, proto::SingularityReply, proto::SingularityRequestPubSubType,
+           proto::SingularityReplyPubSubType>
+      singularity;
+  Endpoint<proto::WorkspaceMapRequest, proto::WorkspaceMapReply, proto::WorkspaceMapRequestPubSubType,
+           proto::WorkspaceMapReplyPubSubType>
+      workspace_map;
   std::string id_prefix;
   std::atomic<uint64_t> counter{0};
   std::mutex mutex;
@@ -320,6 +340,27 @@ std::optional<InterceptReplyMsg> DdsClient::Intercept(InterceptRequestMsg reques
                                                       std::chrono::milliseconds timeout,
                                                       std::string* error) {
   return CallWith(impl_->intercept, std::move(request), impl_->NextId(), timeout, error);
+}
+
+std::optional<GinvReplyMsg> DdsClient::Ginv(GinvRequestMsg request, std::chrono::milliseconds timeout,
+                                                std::string* error) {
+  return CallWith(impl_->ginv, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<StateTransferReplyMsg> DdsClient::StateTransfer(StateTransferRequestMsg request, std::chrono::milliseconds timeout,
+                                                std::string* error) {
+  return CallWith(impl_->state_transfer, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<NullSpaceStepReplyMsg> DdsClient::NullSpaceStep(NullSpaceStepRequestMsg request, std::chrono::milliseconds timeout,
+                                                std::string* error) {
+  return CallWith(impl_->null_space_step, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<SingularityReplyMsg> DdsClient::Singularity(SingularityRequestMsg request, std::chrono::milliseconds timeout,
+                                                std::string* error) {
+  return CallWith(impl_->singularity, std::move(request), impl_->NextId(), timeout, error);
+}
+std::optional<WorkspaceMapReplyMsg> DdsClient::WorkspaceMap(WorkspaceMapRequestMsg request, std::chrono::milliseconds timeout,
+                                                std::string* error) {
+  return CallWith(impl_->workspace_map, std::move(request), impl_->NextId(), timeout, error);
 }
 
 bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,

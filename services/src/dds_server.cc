@@ -141,6 +141,31 @@ struct DdsServer::Impl : public dds::DataReaderListener {
                     proto::InterceptRequestPubSubType, proto::InterceptReplyPubSubType>(
             "predict_intercept", [](const proto::InterceptRequest& r) {
               return detail::ToIdl(HandleIntercept(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::GinvRequest, proto::GinvReply, proto::GinvRequestPubSubType,
+                    proto::GinvReplyPubSubType>(
+            "ginv", [](const proto::GinvRequest& r) {
+              return detail::ToIdl(HandleGinv(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::StateTransferRequest, proto::StateTransferReply, proto::StateTransferRequestPubSubType,
+                    proto::StateTransferReplyPubSubType>(
+            "state_transfer", [](const proto::StateTransferRequest& r) {
+              return detail::ToIdl(HandleStateTransfer(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::NullSpaceStepRequest, proto::NullSpaceStepReply, proto::NullSpaceStepRequestPubSubType,
+                    proto::NullSpaceStepReplyPubSubType>(
+            "null_space_step", [](const proto::NullSpaceStepRequest& r) {
+              return detail::ToIdl(HandleNullSpaceStep(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::SingularityRequest, proto::SingularityReply, proto::SingularityRequestPubSubType,
+                    proto::SingularityReplyPubSubType>(
+            "singularity", [](const proto::SingularityRequest& r) {
+              return detail::ToIdl(HandleSingularity(detail::FromIdl(r)));
+            }) &&
+        AddEndpoint<proto::WorkspaceMapRequest, proto::WorkspaceMapReply, proto::WorkspaceMapRequestPubSubType,
+                    proto::WorkspaceMapReplyPubSubType>(
+            "workspace_map", [](const proto::WorkspaceMapRequest& r) {
+              return detail::ToIdl(HandleWorkspaceMap(detail::FromIdl(r)));
             });
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);

@@ -12,21 +12,7 @@ using nlohmann::json;
 
 using Bad = detail::JsonError;
 
-Eigen::MatrixXd Matrix(const json& j, const std::string& what) {
-  if (!j.is_array() || j.empty() || !j[0].is_array() || j[0].empty())
-    throw Bad{what + " must be a non-empty array of rows"};
-  const size_t rows = j.size(), cols = j[0].size();
-  if (rows > 1000 || cols > 1000) throw Bad{what + " is larger than 1000 x 1000"};
-  Eigen::MatrixXd M(rows, cols);
-  for (size_t r = 0; r < rows; ++r) {
-    if (!j[r].is_array() || j[r].size() != cols)
-      throw Bad{what + " row " + std::to_string(r) + " must have " + std::to_string(cols) + " entries"};
-    for (size_t c = 0; c < cols; ++c) {
-      M(r, c) = detail::RequireNumber(j[r][c], what + "[" + std::to_string(r) + "][" + std::to_string(c) + "]");
-    }
-  }
-  return M;
-}
+Eigen::MatrixXd Matrix(const json& j, const std::string& what) { return detail::RequireMatrix(j, what); }
 
 }  // namespace
 
@@ -75,12 +61,7 @@ std::string GinvReplyToJson(const GinvReplyMsg& r) {
   json j = {{"id", r.id}, {"status", std::string(ToString(r.status))}, {"message", r.message}};
   if (r.status == QueryStatus::kOk) {
     j["rank"] = r.rank;
-    j["inverse"] = json::array();
-    for (int i = 0; i < r.inverse.rows(); ++i) {
-      json row = json::array();
-      for (int k = 0; k < r.inverse.cols(); ++k) row.push_back(r.inverse(i, k));
-      j["inverse"].push_back(row);
-    }
+    j["inverse"] = detail::ToJson(r.inverse);
   }
   return j.dump(2);
 }

@@ -10,7 +10,9 @@
 #include <sstream>
 #include <thread>
 
+#include "cairn/services/arm_messages.h"
 #include "cairn/services/dds_client.h"
+#include "cairn/services/ginv_messages.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/path_handler.h"
 #include "cairn/services/runway.h"
@@ -440,6 +442,115 @@ TEST_F(CairndTest, TrackPointsBecomeTracksOnCairnTracks) {
   EXPECT_NEAR(track->curvature, 1 / R, 0.05 / R);
   EXPECT_NEAR(track->velocity.head<2>().norm(), v, 0.01);
   ASSERT_TRUE(server_.WaitForOutput("not later than the previous one", 5s)) << server_.output();
+}
+
+}  // namespace
+}  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+std::string Example(const std::string& name) {
+  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every arm query answered by cairnd equals the embedded answer, field for field in the JSON form.
+TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
+  StartServer({"--empty"});
+  auto client = Client();
+  std::string error;
+  const auto t = 20s;
+  {
+    GinvRequestMsg r;
+    ASSERT_TRUE(ParseGinvRequest(Example("ginv.json"), &r, &error)) << error;
+    auto remote = client->Ginv(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(GinvReplyToJson(*remote), GinvReplyToJson(HandleGinv(r)));
+  }
+  {
+    StateTransferRequestMsg r;
+    ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
+    auto remote = client->StateTransfer(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+    EXPECT_EQ(StateTransferReplyToJson(*remote), StateTransferReplyToJson(HandleStateTransfer(r)));
+  }
+  {
+    NullSpaceStepRequestMsg r;
+    ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
+    auto remote = client->NullSpaceStep(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+    EXPECT_EQ(NullSpaceStepReplyToJson(*remote), NullSpaceStepReplyToJson(HandleNullSpaceStep(r)));
+  }
+  for (const char* name : {"singularity_rrrp.json", "singularity_stanford.json"}) {
+    SingularityRequestMsg r;
+    ASSERT_TRUE(ParseSingularityRequest(Example(name), &r, &error)) << error;
+    auto remote = client->Singularity(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+    EXPECT_EQ(SingularityReplyToJson(*remote), SingularityReplyToJson(HandleSingularity(r))) << name;
+  }
+  {
+    WorkspaceMapRequestMsg r;
+    ASSERT_TRUE(ParseWorkspaceMapRequest(Example("workspace_map_laser_tracker.json"), &r, &error)) << error;
+    auto remote = client->WorkspaceMap(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+    EXPECT_EQ(WorkspaceMapReplyToJson(*remote), WorkspaceMapReplyToJson(HandleWorkspaceMap(r)));
+  }
+  // Bad input: clear INVALID_REQUEST, id echoed, and the service keeps answering.
+  {
+    GinvRequestMsg r;
+    r.id = "indefinite";
+    r.matrix = Eigen::MatrixXd::Identity(2, 3);
+    r.metric_domain = -Eigen::MatrixXd::Identity(3, 3);
+    auto remote = client->Ginv(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->id, "indefinite");
+    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+    r.metric_domain = Eigen::MatrixXd::Identity(2, 2);  // wrong size
+    remote = client->Ginv(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+  }
+  {
+    SingularityRequestMsg r;
+    r.id = "no-joints";
+    r.q = Eigen::VectorXd();
+    auto remote = client->Singularity(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+    EXPECT_NE(remote->message.find("no joints"), std::string::npos) << remote->message;
+  }
+  {
+    NullSpaceStepRequestMsg r;
+    ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
+    r.id = "nan-q";
+    r.q[2] = std::numeric_limits<double>::quiet_NaN();
+    auto remote = client->NullSpaceStep(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->id, "nan-q");
+    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+    EXPECT_NE(remote->message.find("q[2]"), std::string::npos) << remote->message;
+  }
+  {
+    StateTransferRequestMsg r;
+    ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
+    r.id = "non-square-metric";
+    r.metric_state = Eigen::MatrixXd::Identity(4, 3);
+    auto remote = client->StateTransfer(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+  }
+  SingularityRequestMsg ok;
+  ASSERT_TRUE(ParseSingularityRequest(Example("singularity_stanford.json"), &ok, &error)) << error;
+  auto after = client->Singularity(ok, t, &error);
+  ASSERT_TRUE(after) << error;
+  EXPECT_EQ(after->status, QueryStatus::kOk);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
+#include <Eigen/SVD>
 #include <random>
 
 #include "cairn/geometry/arm_presets.h"
@@ -50,27 +51,53 @@ TEST(NullSpace, Mode1IsThePseudoInverseSolution) {
   EXPECT_LT(s.task_residual, 1e-10);
 }
 
-// Mode 2: the end-effector velocity stays exact and, with 4 spare joints, the obstacle point moves
-// exactly as requested (eq. 8).
+// Mode 2 (eq. 8): the end-effector velocity stays exact, and the obstacle point's velocity matches
+// the request along every direction the redundancy can reach without damping.
 TEST(NullSpace, Mode2KeepsTheTaskAndMovesTheObstaclePointAsRequested) {
   const auto c = geometry::RoboticsResearch1207();
   const AvoidanceGains g;
   const Eigen::Vector3d xe(0.05, -0.02, 0.03);
-  for (int link = 2; link <= 5; ++link) {
+  const auto X = geometry::FramePoses(c, Q7());
+  const Eigen::MatrixXd Je = geometry::Jacobian(c, Q7(), 7, 0).topRows(3);
+  const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(7, 7) - WidePseudoInverse(Je) * Je;
+  int checked = 0;
+  for (int link = 2; link <= 7; ++link) {
     const auto o = PointOnLink(c, Q7(), link, 0.2);
     const auto s = ComputeNullSpaceStep(c, Q7(), xe, TaskKind::kPosition, {o}, g);
     EXPECT_EQ(s.mode, AvoidanceMode::kUseRedundancy);
     EXPECT_LT(s.task_residual, 1e-9);
-    const auto X = geometry::FramePoses(c, Q7());
-    const Eigen::Vector3d v = geometry::PointJacobian(c, X, link, o.p_0) * s.qdot;
+    const Eigen::MatrixXd Jo = geometry::PointJacobian(c, X, link, o.p_0);
+    const Eigen::Vector3d v = Jo * s.qdot;
     const Eigen::Vector3d xo = g.avoid_speed * (g.sensing_range - 0.2) / g.sensing_range *
                                (o.p_0 - o.obstacle_0).normalized();
-    if (link >= 4) {
-      EXPECT_LT((v - xo).norm(), 1e-8) << "link " << link;
-    } else {
-      EXPECT_GT(v.dot(xo), 0) << "link " << link;  // partial: still moving away
-    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jo * N, Eigen::ComputeFullU);
+    for (int i = 0; i < 3; ++i)
+      if (svd.singularValues()[i] >= g.damping_sigma) {
+        EXPECT_NEAR(svd.matrixU().col(i).dot(v - xo), 0, 1e-9) << "link " << link << " direction " << i;
+        ++checked;
+      }
   }
+  EXPECT_GE(checked, 6);
+}
+
+// Without damping, a full-rank [Jo (I - Je+ Je)] reproduces the requested velocity exactly (eq. 8).
+TEST(NullSpace, UndampedFullRankObstacleVelocityIsExact) {
+  const auto c = geometry::RoboticsResearch1207();
+  AvoidanceGains g;
+  g.damping_sigma = 0;
+  const Eigen::Vector3d xe(0.05, -0.02, 0.03);
+  const auto o = PointOnLink(c, Q7(), 5, 0.2);
+  const auto s = ComputeNullSpaceStep(c, Q7(), xe, TaskKind::kPosition, {o}, g);
+  const auto X = geometry::FramePoses(c, Q7());
+  const Eigen::Vector3d v = geometry::PointJacobian(c, X, 5, o.p_0) * s.qdot;
+  const Eigen::Vector3d xo = g.avoid_speed * (g.sensing_range - 0.2) / g.sensing_range *
+                             (o.p_0 - o.obstacle_0).normalized();
+  EXPECT_LT((v - xo).norm(), 1e-8);
+  EXPECT_LT(s.task_residual, 1e-9);
+  // Damped, the rates stay bounded (the undamped ones are large because sigma_3 is small).
+  const auto d = ComputeNullSpaceStep(c, Q7(), xe, TaskKind::kPosition, {o}, AvoidanceGains{});
+  EXPECT_LT(d.qdot.norm(), s.qdot.norm());
+  EXPECT_LT(d.task_residual, 1e-9);
 }
 
 TEST(NullSpace, Mode2WithSeveralPointsAndAPoseTaskStillKeepsTheTask) {

@@ -70,7 +70,44 @@ bool IsName(const std::string& t) {
   return true;
 }
 
+// GiNaC orders terms by symbol hashes, which differ between calls; print canonically instead
+// (terms and factors sorted as text) so equal expressions always give equal strings.
 std::string Str(const ex& e) {
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    std::vector<std::string> terms;
+    for (size_t i = 0; i < e.nops(); ++i) terms.push_back(Str(e.op(i)));
+    std::sort(terms.begin(), terms.end());
+    std::string out;
+    for (const auto& t : terms) out += out.empty() || t[0] == '-' ? t : "+" + t;
+    return out;
+  }
+  if (GiNaC::is_a<GiNaC::mul>(e)) {
+    GiNaC::numeric coefficient = 1;
+    std::vector<std::string> factors;
+    for (size_t i = 0; i < e.nops(); ++i) {
+      const ex f = e.op(i);
+      if (GiNaC::is_a<GiNaC::numeric>(f)) {
+        coefficient *= GiNaC::ex_to<GiNaC::numeric>(f);
+        continue;
+      }
+      const std::string t = Str(f);
+      factors.push_back(GiNaC::is_a<GiNaC::add>(f) ? "(" + t + ")" : t);
+    }
+    std::sort(factors.begin(), factors.end());
+    std::string body;
+    for (const auto& f : factors) body += (body.empty() ? "" : "*") + f;
+    if (coefficient == 1) return body;
+    if (coefficient == -1) return "-" + body;
+    return Str(coefficient) + "*" + body;
+  }
+  if (GiNaC::is_a<GiNaC::power>(e)) {
+    const ex base = e.op(0), exponent = e.op(1);
+    std::string b = Str(base), x = Str(exponent);
+    if (!GiNaC::is_a<GiNaC::symbol>(base) && !GiNaC::is_a<GiNaC::function>(base)) b = "(" + b + ")";
+    if (!(GiNaC::is_a<GiNaC::numeric>(exponent) && GiNaC::ex_to<GiNaC::numeric>(exponent).is_pos_integer()))
+      x = "(" + x + ")";
+    return b + "^" + x;
+  }
   std::ostringstream o;
   o << e;
   return o.str();

@@ -10,6 +10,8 @@
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
+#include "cairn/services/arm_messages.h"
+#include "cairn/services/ginv_messages.h"
 
 namespace cairn::services::detail {
 
@@ -62,5 +64,26 @@ proto::InterceptRequest ToIdl(const InterceptRequestMsg& msg);
 InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
 proto::InterceptReply ToIdl(const InterceptReplyMsg& msg);
 InterceptReplyMsg FromIdl(const proto::InterceptReply& idl);
+
+proto::GinvRequest ToIdl(const GinvRequestMsg& msg);
+GinvRequestMsg FromIdl(const proto::GinvRequest& idl);
+proto::GinvReply ToIdl(const GinvReplyMsg& msg);
+GinvReplyMsg FromIdl(const proto::GinvReply& idl);
+proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& msg);
+StateTransferRequestMsg FromIdl(const proto::StateTransferRequest& idl);
+proto::StateTransferReply ToIdl(const StateTransferReplyMsg& msg);
+StateTransferReplyMsg FromIdl(const proto::StateTransferReply& idl);
+proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& msg);
+NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& idl);
+proto::NullSpaceStepReply ToIdl(const NullSpaceStepReplyMsg& msg);
+NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& idl);
+proto::SingularityRequest ToIdl(const SingularityRequestMsg& msg);
+SingularityRequestMsg FromIdl(const proto::SingularityRequest& idl);
+proto::SingularityReply ToIdl(const SingularityReplyMsg& msg);
+SingularityReplyMsg FromIdl(const proto::SingularityReply& idl);
+proto::WorkspaceMapRequest ToIdl(const WorkspaceMapRequestMsg& msg);
+WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& idl);
+proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& msg);
+WorkspaceMapReplyMsg FromIdl(const proto::WorkspaceMapReply& idl);
 
 }  // namespace cairn::services::detail

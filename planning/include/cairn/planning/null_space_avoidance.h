@@ -43,6 +43,12 @@ struct AvoidanceGains {
   double threshold = 0.08;       // m: closer is mode 3
   double avoid_speed = 0.2;      // m/s: |xo| at zero distance, falling linearly to 0 at range
   double k_gain = 5.0;           // eq. 9 gain per unit of (threshold - d) / threshold
+  /// Near-singular [Jo (I - Je+ Je)] (the obstacle point can hardly move without moving the tool)
+  /// would ask for unbounded joint rates; singular values below `damping_sigma` (m/rad) are
+  /// damped smoothly up to `damping_max` (Chiaverini's selective damping; not in 1D/1). Above it
+  /// the solution is exact.
+  double damping_sigma = 0.05;
+  double damping_max = 0.05;
 };
 
 enum class AvoidanceMode { kMoveToGoal = 1, kUseRedundancy = 2, kAvoid = 3 };
@@ -79,5 +85,9 @@ Eigen::VectorXd RedundancyResolution(const Eigen::MatrixXd& J, const Eigen::Vect
 /// A A^T; singular values below 1e-6 of max(largest, `reference_scale`) are dropped (the
 /// control-rate tolerance; the reference keeps round-off of a nearly-zero A from being inverted).
 Eigen::MatrixXd WidePseudoInverse(const Eigen::MatrixXd& A, double reference_scale = 0);
+
+/// A^T (A A^T + lambda(sigma)^2)^-1 per singular direction, lambda^2 = (1 - (sigma/sigma0)^2) lmax^2
+/// below sigma0 and 0 above: exact where A is well conditioned, bounded near singularities.
+Eigen::MatrixXd DampedWidePseudoInverse(const Eigen::MatrixXd& A, double sigma0, double lambda_max);
 
 }  // namespace cairn::planning

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "cairn/services/dds_config.h"
+#include "cairn/services/arm_messages.h"
+#include "cairn/services/ginv_messages.h"
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
@@ -46,6 +48,17 @@ class DdsClient {
                                          std::chrono::milliseconds timeout, std::string* error);
   std::optional<InterceptReplyMsg> Intercept(InterceptRequestMsg request,
                                              std::chrono::milliseconds timeout, std::string* error);
+
+  std::optional<GinvReplyMsg> Ginv(GinvRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
+  std::optional<StateTransferReplyMsg> StateTransfer(StateTransferRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
+  std::optional<NullSpaceStepReplyMsg> NullSpaceStep(NullSpaceStepRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
+  std::optional<SingularityReplyMsg> Singularity(SingularityRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
+  std::optional<WorkspaceMapReplyMsg> WorkspaceMap(WorkspaceMapRequestMsg request, std::chrono::milliseconds timeout,
+                                   std::string* error);
 
   /// Publishes one triangulated point of a moving object on cairn/sensors/track_points.
   bool PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
