@@ -1,0 +1,139 @@
+// The arm queries' JSON contract: what is accepted, what is rejected and why.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cairn/services/arm_messages.h"
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+
+template <typename Req, typename Parse, typename Handle, typename ToJson>
+json Run(const std::string& text, Parse parse, Handle handle, ToJson to_json) {
+  Req r;
+  std::string error;
+  if (!parse(text, &r, &error)) return json{{"status", "PARSE_ERROR"}, {"message", error}};
+  return json::parse(to_json(handle(r)));
+}
+json Singularity(const std::string& t) {
+  return Run<SingularityRequestMsg>(t, ParseSingularityRequest, HandleSingularity, SingularityReplyToJson);
+}
+json NullSpace(const std::string& t) {
+  return Run<NullSpaceStepRequestMsg>(t, ParseNullSpaceStepRequest, HandleNullSpaceStep, NullSpaceStepReplyToJson);
+}
+json Transfer(const std::string& t) {
+  return Run<StateTransferRequestMsg>(t, ParseStateTransferRequest, HandleStateTransfer, StateTransferReplyToJson);
+}
+json Map(const std::string& t) {
+  return Run<WorkspaceMapRequestMsg>(t, ParseWorkspaceMapRequest, HandleWorkspaceMap, WorkspaceMapReplyToJson);
+}
+
+const char* kPlanar2R = R"({"dh": [{"joint": "R", "a": 1.0}, {"joint": "R", "a": 0.5}]})";
+
+TEST(ArmQueries, SingularityOfPlanar2RAtStretchedAndBent) {
+  const std::string chain = kPlanar2R;
+  auto j = Singularity(R"({"type":"singularity","id":"s","chain":)" + chain + R"(,"q":[0.3,0.0]})");
+  EXPECT_EQ(j["status"], "OK");
+  EXPECT_EQ(j["id"], "s");
+  // In twist space the wz row keeps rank 2 (no manipulator singularity), but the position task
+  // space vx-vy loses rank when stretched (2B/1: task-space related singularity).
+  EXPECT_EQ(j["rank"], 2);
+  EXPECT_EQ(j["singular"], false);
+  EXPECT_EQ(j["minors"].size(), 15u);
+  for (const auto& m : j["minors"]) {
+    if (m["rows"] == json::array({"vx", "vy"})) {
+      EXPECT_EQ(m["singular"], true);
+    }
+  }
+  j = Singularity(R"({"type":"singularity","chain":)" + chain + R"(,"q":[0.3,0.8]})");
+  EXPECT_EQ(j["rank"], 2);
+  EXPECT_EQ(j["singular"], false);
+  // The vx-vy minor of the base-frame Jacobian at the tool is a1 a2 sin(theta2).
+  for (const auto& m : j["minors"]) {
+    if (m["rows"] == json::array({"vx", "vy"})) {
+      EXPECT_NEAR(m["det"].get<double>(), 0.5 * std::sin(0.8), 1e-12);
+    }
+  }
+  j = Singularity(R"({"type":"singularity","chain":)" + chain + R"(,"symbolic":true})");
+  EXPECT_EQ(j["status"], "OK") << j.dump();
+  EXPECT_EQ(j["surface"], "none") << j.dump();
+  bool found = false;
+  for (const auto& m : j["minors"]) {
+    if (m["rows"] == json::array({"vx", "vy"})) {
+      found = true;
+      EXPECT_EQ(m["expr"], "1/2*s2") << m.dump();
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(ArmQueries, SingularityRejectsBadInput) {
+  for (const std::string body : {
+           R"("chain":{"dh":[]},"q":[])",                                       // 0 joints
+           R"("chain":{"dh":[{"joint":"X"}]},"q":[0])",                         // joint type
+           R"("chain":{"dh":[{"joint":"R","a":"NaN"}]},"q":[0])",               // NaN parameter
+           R"("chain":{"dh":[{"joint":"R"}]},"q":["NaN"])",                     // NaN q
+           R"("chain":{"dh":[{"joint":"R"}]},"q":[0, 1])",                      // q size
+           R"("chain":{"dh":[{"joint":"R"}]})",                                 // no q, numeric
+           R"("chain":{"dh":[{"joint":"R","a":"a1"}]},"q":[0])",                // names need symbolic
+           R"("chain":{"dh":[{"joint":"R"}]},"q":[0],"frame":5)",               // frame
+           R"("chain":{"dh":[{"joint":"R"}]},"q":[0],"weights":[1,1,1,1,1,-1])",  // weights
+           R"("chain":"no_such_arm","q":[0])"}) {
+    const auto j = Singularity(R"({"type":"singularity","id":"bad",)" + body + "}");
+    EXPECT_TRUE(j["status"] == "INVALID_REQUEST" || j["status"] == "PARSE_ERROR") << body << " -> " << j.dump();
+    EXPECT_FALSE(j["message"].get<std::string>().empty());
+  }
+}
+
+TEST(ArmQueries, NullSpaceStepModesAndValidation) {
+  const std::string head = R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],)";
+  auto j = NullSpace(head + R"("velocity":[0.05,0,0]})");
+  EXPECT_EQ(j["status"], "OK");
+  EXPECT_EQ(j["mode"], 1);
+  EXPECT_EQ(j["min_clearance"], "Infinity");
+  EXPECT_LT(j["task_residual"].get<double>(), 1e-9);
+  j = NullSpace(head + R"("target":[0.4,0.3,0.5],"spheres":[{"center":[2,2,2],"radius":0.1}]})");
+  EXPECT_EQ(j["mode"], 1);
+  EXPECT_GT(j["min_clearance"].get<double>(), 1.0);
+  for (const std::string bad : {R"("velocity":[0.05,0]})", R"("velocity":["NaN",0,0]})", R"("skin":[{"link":9,"position":[0,0,0],"normal":[0,0,1],"range":0.1}],"velocity":[0,0,0]})",
+                                R"("velocity":[0,0,0],"gains":{"threshold":0.5}})", R"("velocity":[0,0,0],"spheres":[{"center":[0,0,0],"radius":-1}]})",
+                                R"("velocity":[0,0,0],"octree":"/nonexistent.bt"})", R"("task":"orbit","velocity":[0,0,0]})", "}"}) {
+    j = NullSpace(head + bad);
+    EXPECT_TRUE(j["status"] == "INVALID_REQUEST" || j["status"] == "PARSE_ERROR") << bad << " -> " << j.dump();
+  }
+}
+
+TEST(ArmQueries, StateTransferNoSolutionWhenUncontrollable) {
+  // A double integrator driven only on position cannot set velocity in one step.
+  auto j = Transfer(R"({"type":"state_transfer","Ad":[[1,1],[0,1]],"Bd":[[1],[0]],"x0":[0,0],"xf":[1,1],"steps":1})");
+  EXPECT_EQ(j["status"], "NO_SOLUTION") << j.dump();
+  EXPECT_EQ(j["rank"], 1);
+  j = Transfer(R"({"type":"state_transfer","Ad":[[1,1],[0,1]],"Bd":[[0.5],[1]],"x0":[0,0],"xf":[1,0],"steps":2})");
+  EXPECT_EQ(j["status"], "OK");
+  for (const std::string bad : {R"("A":[[0,1],[0,0]],"B":[[0],[1]],"T":0,"x0":[0,0],"xf":[1,0],"steps":2)",
+                                R"("Ad":[[1,1],[0,1]],"Bd":[[0.5],[1]],"x0":[0,0],"xf":[1,0],"steps":2,"metric_state":[[1,2],[2,1]])",
+                                R"("Ad":[[1,1],[0,1]],"Bd":[[0.5],[1]],"x0":[0,0],"xf":[1,0],"steps":2,"inverse":"magic")",
+                                R"("Ad":[[1,1],[0,1]],"Bd":[[0.5],[1]],"x0":[0,0],"xf":[1,0],"steps":1.5)"}) {
+    j = Transfer(R"({"type":"state_transfer",)" + bad + "}");
+    EXPECT_TRUE(j["status"] == "INVALID_REQUEST" || j["status"] == "PARSE_ERROR") << bad << " -> " << j.dump();
+  }
+}
+
+TEST(ArmQueries, WorkspaceMapShapesAndValidation) {
+  auto j = Map(R"({"type":"workspace_map","chain":)" + std::string(kPlanar2R) +
+               R"(,"cells":[40,30],"task":"planar","measure":"manipulability"})");
+  ASSERT_EQ(j["status"], "OK") << j.dump();
+  EXPECT_EQ(j["values"].size(), 30u);
+  EXPECT_EQ(j["values"][0].size(), 40u);
+  EXPECT_NEAR(j["max"].get<double>(), 0.5, 0.01);  // a1 a2 |sin theta2| <= 0.5
+  for (const std::string bad : {R"("cells":[1,30])", R"("joints":[0,0])", R"("ranges":[[1,0],[0,1]])", R"("measure":"beauty")",
+                                R"("rows":["vq"])", R"("q":[0])"}) {
+    j = Map(R"({"type":"workspace_map","chain":)" + std::string(kPlanar2R) + "," + bad + "}");
+    EXPECT_TRUE(j["status"] == "INVALID_REQUEST" || j["status"] == "PARSE_ERROR") << bad << " -> " << j.dump();
+  }
+}
+
+}  // namespace
+}  // namespace cairn::services
