@@ -22,6 +22,8 @@ add_library(cairn_services
   src/ginv_query.cc
   src/arm_queries.cc
   src/arm_json.cc
+  src/arm_simulation.cc
+  src/arm_map_output.cc
   src/detail/dds_arm.cc
 )
 add_library(cairn::services ALIAS cairn_services)

@@ -67,6 +67,7 @@ std::vector<ObstaclePoint> ArmWorld::ObstaclePoints(const geometry::SerialChain&
     const auto capsule = LinkCapsule(X_0F[link - 1].translation(), X_0F[link].translation(), r);
     for (const auto& obj : impl_->objects) {
       fcl::DistanceRequestd request(true);
+      request.enable_signed_distance = true;  // penetration depth instead of FCL's -1
       fcl::DistanceResultd result;
       fcl::distance(capsule.get(), obj.get(), request, result);
       if (!(result.min_distance < max_range)) continue;

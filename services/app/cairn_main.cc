@@ -75,6 +75,26 @@ int main(int argc, char** argv) {
   st->add_flag("--no-shadow", track_no_shadow, "no moving shadow");
   st->add_option("--out", track_out, "output directory");
 
+  cairn::app::SimulateArmArgs arm_sim;
+  auto* sa = app.add_subcommand("simulate-arm",
+                                "redundant arms (planar PUMA 600, RR-1207 class) reaching targets among "
+                                "moving spheres with a simulated sensor skin (Wegerif et al. 1D/1)");
+  sa->add_option("--arm", arm_sim.arm, "planar3r, rr1207 or all");
+  sa->add_flag("--no-skin", arm_sim.no_skin, "disable the skin (shows the collisions it prevents)");
+  sa->add_option("--seconds", arm_sim.seconds, "simulated time per arm");
+  sa->add_option("--frame-every", arm_sim.frame_every, "write a PNG frame every N steps (10 ms)");
+  sa->add_option("--out", arm_sim.out_dir, "output directory");
+
+  cairn::app::ArmMapArgs arm_map;
+  auto* am = app.add_subcommand("arm-map",
+                                "dexterity map over two joints with singular curves (workspace_map request) "
+                                "-> PNG + CSV, optionally the reachable set as .bt");
+  am->add_option("file", arm_map.file, "workspace_map request JSON")->required();
+  am->add_option("--out", arm_map.out_stem, "output path without extension");
+  am->add_option("--clip", arm_map.clip, "condition numbers above are drawn as this (2B/2 uses 100)");
+  am->add_option("--reachable", arm_map.reachable, "also sample N configurations into STEM.bt");
+  am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]");
+
   PublishArgs publish;
   DdsFlags publish_dds;
   auto* w = app.add_subcommand("world", "world state over DDS");
@@ -103,6 +123,8 @@ int main(int argc, char** argv) {
   if (r->parsed()) return RunRender(render);
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);
+  if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
+  if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (st->parsed()) {
     track.shadow = !track_no_shadow;
     return RunSimulateTrack(track, track_out);

@@ -19,7 +19,9 @@
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/services/arm_map_output.h"
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/arm_simulation.h"
 #include "cairn/services/workspace_output.h"
 #include "cairn/services/platform_render.h"
 
@@ -387,6 +389,59 @@ int RunSimulateTrack(const TrackSimulationOptions& options, const std::string& o
               options.delay, 1e3 * r.rms_raw, 1e3 * r.rms_paper, 1e3 * r.rms_cv, r.cv_q,
               1e3 * r.rms_ca, r.ca_q);
   std::printf("wrote %s/track.csv, track_s.png, track_xy.png\n", out_dir.c_str());
+  return kExitOk;
+}
+
+int RunSimulateArm(const SimulateArmArgs& args) {
+  std::vector<std::string> arms;
+  if (args.arm == "all") arms = {"planar3r", "rr1207"};
+  else if (args.arm == "planar3r" || args.arm == "rr1207") arms = {args.arm};
+  else return Fail("--arm must be planar3r, rr1207 or all");
+  if (!(args.seconds > 0) || args.seconds > 600) return Fail("--seconds must be in (0, 600]");
+  for (const auto& name : arms) {
+    ArmSimConfig cfg = ArmScenario(name);
+    cfg.skin_enabled = !args.no_skin;
+    cfg.duration = args.seconds;
+    const ArmSimResult r = SimulateArm(cfg);
+    std::string error;
+    if (!WriteArmSimFiles(cfg, r, args.out_dir, name, args.frame_every, &error)) return Fail(error);
+    std::printf("%s: skin %s (%d elements), %zu steps, min clearance %.4f m, targets reached %d/%zu, "
+                "task error mean %.4f m final %.4f m, steps in mode 1/2/3: %d/%d/%d\n",
+                name.c_str(), cfg.skin_enabled ? "on" : "off", r.skin_elements, r.trace.size(), r.min_clearance,
+                r.targets_reached, cfg.targets.size(), r.mean_task_error, r.final_task_error, r.steps_mode[1],
+                r.steps_mode[2], r.steps_mode[3]);
+  }
+  std::printf("wrote %s/<arm>.csv and <arm>_NNNN.png frames\n", args.out_dir.c_str());
+  return kExitOk;
+}
+
+int RunArmMap(const ArmMapArgs& args) {
+  std::string error;
+  auto text = ReadFile(args.file, &error);
+  if (!text) return Fail(error);
+  WorkspaceMapRequestMsg request;
+  if (!ParseWorkspaceMapRequest(*text, &request, &error)) {
+    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+    return kExitStatus;
+  }
+  const auto reply = HandleWorkspaceMap(request);
+  if (reply.status != QueryStatus::kOk) {
+    std::cout << WorkspaceMapReplyToJson(reply) << std::endl;
+    return kExitStatus;
+  }
+  const auto dir = std::filesystem::path(args.out_stem).parent_path();
+  if (!dir.empty() && !EnsureDir(dir.string(), &error)) return Fail(error);
+  if (!WriteJointMapFiles(reply.map, args.out_stem, args.clip, &error)) return Fail(error);
+  std::printf("%s\nwrote %s.png and %s.csv\n", reply.message.c_str(), args.out_stem.c_str(), args.out_stem.c_str());
+  if (args.reachable > 0) {
+    if (!request.chain) return Fail("--reachable needs a chain (not the laser tracker)");
+    ArmChainMsg chain = *request.chain;
+    if (!ResolveArmChain(&chain, &error)) return Fail(error);
+    const auto samples = geometry::SampleReachableSet(chain.chain, request.rows, request.measure, args.reachable, 1993);
+    if (!WriteReachableSet(samples, args.resolution, args.out_stem + ".bt", &error)) return Fail(error);
+    std::printf("wrote %s.bt (%d seeded samples at %.3f m) and %s.bt.csv\n", args.out_stem.c_str(), args.reachable,
+                args.resolution, args.out_stem.c_str());
+  }
   return kExitOk;
 }
 

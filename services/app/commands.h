@@ -54,6 +54,24 @@ int RunRenderPlatform(const RenderPlatformArgs& args);
 
 int RunSimulateTrack(const services::TrackSimulationOptions& options, const std::string& out_dir);
 
+struct SimulateArmArgs {
+  std::string arm = "all";  // planar3r | rr1207 | all
+  bool no_skin = false;
+  double seconds = 20;
+  int frame_every = 100;
+  std::string out_dir = "out/arm";
+};
+int RunSimulateArm(const SimulateArmArgs& args);
+
+struct ArmMapArgs {
+  std::string file;          // workspace_map request
+  std::string out_stem = "out/arm_map";
+  double clip = 100;         // condition numbers above are drawn as this (2B/2)
+  int reachable = 0;         // > 0: also sample this many configurations into out_stem.bt
+  double resolution = 0.05;
+};
+int RunArmMap(const ArmMapArgs& args);
+
 struct PublishArgs {
   std::string craters_file;
   std::string world_id = "runway";

@@ -1,0 +1,94 @@
+#include "cairn/services/arm_map_output.h"
+
+#include <cairo.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace cairn::services {
+
+namespace {
+// Dark blue (poor) -> yellow (good) for the normalised "goodness" g in [0, 1].
+void Color(double g, double* r, double* gr, double* b) {
+  g = std::clamp(g, 0.0, 1.0);
+  *r = g;
+  *gr = 0.2 + 0.7 * g;
+  *b = 0.6 * (1 - g) + 0.1;
+}
+}  // namespace
+
+bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem, double clip, std::string* error) {
+  const int ni = m.spec.cells_i, nj = m.spec.cells_j;
+  std::ofstream csv(stem + ".csv");
+  if (!csv) {
+    *error = "cannot write " + stem + ".csv";
+    return false;
+  }
+  csv << "q_i,q_j," << geometry::ToString(m.spec.measure) << ",sigma_ratio\n";
+  csv.precision(10);
+  double vmax = 0;
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
+      const double qi = m.spec.lo_i + (a + 0.5) * (m.spec.hi_i - m.spec.lo_i) / ni;
+      const double qj = m.spec.lo_j + (b + 0.5) * (m.spec.hi_j - m.spec.lo_j) / nj;
+      csv << qi << "," << qj << "," << m.value(b, a) << "," << m.sigma_ratio(b, a) << "\n";
+      if (std::isfinite(m.value(b, a))) vmax = std::max(vmax, m.value(b, a));
+    }
+  const int px = std::max(2, 600 / ni), W = ni * px + 80, H = nj * px + 60;
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const bool condition = m.spec.measure == geometry::DexterityMeasure::kConditionNumber;
+  for (int b = 0; b < nj; ++b)
+    for (int a = 0; a < ni; ++a) {
+      const double v = m.value(b, a);
+      const double g = condition ? 1.0 - std::log(std::clamp(std::isfinite(v) ? v : clip, 1.0, clip)) / std::log(clip)
+                                 : (vmax > 0 ? v / vmax : 0);
+      double r, gr, bl;
+      Color(g, &r, &gr, &bl);
+      cairo_set_source_rgb(cr, r, gr, bl);
+      cairo_rectangle(cr, 50 + a * px, 20 + (nj - 1 - b) * px, px, px);
+      cairo_fill(cr);
+    }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  for (auto [a, b] : m.singular_cells) {
+    cairo_rectangle(cr, 50 + a * px, 20 + (nj - 1 - b) * px, px, px);
+    cairo_fill(cr);
+  }
+  cairo_set_font_size(cr, 13);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "%s over q%d in [%.2f, %.2f] (x), q%d in [%.2f, %.2f] (y); black: singular",
+                geometry::ToString(m.spec.measure), m.spec.joint_i, m.spec.lo_i, m.spec.hi_i, m.spec.joint_j,
+                m.spec.lo_j, m.spec.hi_j);
+  cairo_move_to(cr, 50, H - 20);
+  cairo_show_text(cr, buf);
+  const auto st = cairo_surface_write_to_png(surf, (stem + ".png").c_str());
+  cairo_destroy(cr);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    *error = "cannot write " + stem + ".png";
+    return false;
+  }
+  return true;
+}
+
+bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
+                       const std::string& path, std::string* error) {
+  octomap::OcTree tree(resolution);
+  std::ofstream csv(path + ".csv");
+  csv << "x,y,z,value\n";
+  for (const auto& s : samples) {
+    tree.updateNode(octomap::point3d(s.p_0.x(), s.p_0.y(), s.p_0.z()), true);
+    csv << s.p_0.x() << "," << s.p_0.y() << "," << s.p_0.z() << "," << s.value << "\n";
+  }
+  tree.updateInnerOccupancy();
+  if (!tree.writeBinary(path)) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace cairn::services
