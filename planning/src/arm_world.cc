@@ -67,9 +67,13 @@ std::vector<ObstaclePoint> ArmWorld::ObstaclePoints(const geometry::SerialChain&
     const auto capsule = LinkCapsule(X_0F[link - 1].translation(), X_0F[link].translation(), r);
     for (const auto& obj : impl_->objects) {
       fcl::DistanceRequestd request(true);
-      request.enable_signed_distance = true;  // penetration depth instead of FCL's -1
       fcl::DistanceResultd result;
       fcl::distance(capsule.get(), obj.get(), request, result);
+      if (result.min_distance < 0) {  // in contact: FCL says -1; ask for the penetration depth
+        request.enable_signed_distance = true;
+        result.clear();
+        fcl::distance(capsule.get(), obj.get(), request, result);
+      }
       if (!(result.min_distance < max_range)) continue;
       ObstaclePoint o;
       o.link = link;

@@ -17,7 +17,30 @@ std::string Full(double v) {
 
 }  // namespace
 
+namespace {
+
+// Three-row case (every point and position task): closed-form 3x3 eigen-decomposition.
+template <typename InvertEigenvalue>
+Eigen::MatrixXd ThreeRowInverse(const Eigen::MatrixXd& A, InvertEigenvalue invert) {
+  const Eigen::Matrix3d AAt = A * A.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(AAt);
+  const Eigen::Vector3d l = es.eigenvalues();
+  const Eigen::Vector3d inv(invert(l[0], l.maxCoeff()), invert(l[1], l.maxCoeff()), invert(l[2], l.maxCoeff()));
+  const Eigen::Matrix3d& V = es.eigenvectors();
+  return A.transpose() * (V * inv.asDiagonal() * V.transpose());
+}
+
+}  // namespace
+
 Eigen::MatrixXd WidePseudoInverse(const Eigen::MatrixXd& A, double reference_scale) {
+  if (A.rows() == 3) {
+    const double ref2 = reference_scale * reference_scale;
+    return ThreeRowInverse(A, [ref2](double l, double lmax) {
+      lmax = std::max(lmax, ref2);
+      return l > 1e-12 * lmax && l > 0 ? 1.0 / l : 0.0;
+    });
+  }
   const Eigen::MatrixXd AAt = A * A.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(AAt);
   const Eigen::VectorXd& l = es.eigenvalues();
@@ -30,15 +53,19 @@ Eigen::MatrixXd WidePseudoInverse(const Eigen::MatrixXd& A, double reference_sca
 }
 
 Eigen::MatrixXd DampedWidePseudoInverse(const Eigen::MatrixXd& A, double sigma0, double lambda_max) {
+  const double s0sq = sigma0 * sigma0, lm2 = lambda_max * lambda_max;
+  auto invert = [s0sq, lm2](double l, double lmax) {
+    const double sig2 = std::max(l, 0.0);
+    const double lambda2 = sig2 < s0sq ? (1.0 - sig2 / s0sq) * lm2 : 0.0;
+    // Undamped directions at round-off level of A are dropped, as in WidePseudoInverse.
+    if (lambda2 == 0 && !(sig2 > 1e-12 * lmax)) return 0.0;
+    return sig2 + lambda2 > 0 ? 1.0 / (sig2 + lambda2) : 0.0;
+  };
+  if (A.rows() == 3) return ThreeRowInverse(A, invert);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(A * A.transpose());
   const Eigen::VectorXd& l = es.eigenvalues();
   Eigen::VectorXd inv = Eigen::VectorXd::Zero(l.size());
-  const double s0sq = sigma0 * sigma0;
-  for (int i = 0; i < l.size(); ++i) {
-    const double sig2 = std::max(l[i], 0.0);
-    const double lambda2 = sig2 < s0sq ? (1.0 - sig2 / s0sq) * lambda_max * lambda_max : 0.0;
-    if (sig2 + lambda2 > 0) inv[i] = 1.0 / (sig2 + lambda2);
-  }
+  for (int i = 0; i < l.size(); ++i) inv[i] = invert(l[i], l.maxCoeff());
   const Eigen::MatrixXd& V = es.eigenvectors();
   return A.transpose() * (V * inv.asDiagonal() * V.transpose());
 }
