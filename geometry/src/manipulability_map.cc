@@ -40,6 +40,10 @@ double Dexterity(const Eigen::MatrixXd& J, DexterityMeasure m) {
   return 0;
 }
 
+namespace {
+constexpr double kValleyRatio = 0.05;
+}  // namespace
+
 JointGridMap ComputeJointGridMap(const TaskJacobianFn& jacobian, const Eigen::VectorXd& q_fixed,
                                  const JointGridSpec& spec) {
   JointGridMap out;
@@ -69,11 +73,18 @@ JointGridMap ComputeJointGridMap(const TaskJacobianFn& jacobian, const Eigen::Ve
   }
   for (int b = 0; b < spec.cells_j; ++b)
     for (int a = 0; a < spec.cells_i; ++a) {
-      bool singular = out.sigma_ratio(b, a) < 1e-9;
+      const auto& r = out.sigma_ratio;
+      bool singular = r(b, a) < 1e-9;
       if (square) {
         const double d = det(b, a);
         if (a + 1 < spec.cells_i && d * det(b, a + 1) < 0) singular = true;
         if (b + 1 < spec.cells_j && d * det(b + 1, a) < 0) singular = true;
+      } else if (r(b, a) < kValleyRatio) {
+        // No determinant to change sign: a singular curve between grid points shows as a valley
+        // of sigma_min / sigma_max across it.
+        const bool valley_i = a > 0 && a + 1 < spec.cells_i && r(b, a) <= r(b, a - 1) && r(b, a) <= r(b, a + 1);
+        const bool valley_j = b > 0 && b + 1 < spec.cells_j && r(b, a) <= r(b - 1, a) && r(b, a) <= r(b + 1, a);
+        singular = singular || valley_i || valley_j;
       }
       if (singular) out.singular_cells.push_back({a, b});
     }

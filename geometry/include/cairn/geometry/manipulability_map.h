@@ -36,7 +36,8 @@ struct JointGridMap {
   Eigen::MatrixXd value;        // cells_j x cells_i (row = j index), cell centres
   Eigen::MatrixXd sigma_ratio;  // sigma_min / sigma_max per cell
   /// Cells crossed by the singular curve: where det of the (square) task Jacobian changes sign
-  /// against a neighbour, or sigma_min/sigma_max < 1e-9 (non-square tasks).
+  /// against a neighbour; for non-square tasks, valleys of sigma_min/sigma_max below 0.05 (a
+  /// local minimum across i or j); and anywhere sigma_min/sigma_max < 1e-9.
   std::vector<std::pair<int, int>> singular_cells;  // (i, j)
 };
 
