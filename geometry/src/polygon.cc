@@ -182,4 +182,42 @@ std::optional<std::string> ValidatePolygon(const Ring& ring, int index) {
   return std::nullopt;
 }
 
+std::vector<std::array<int, 3>> TriangulateSimplePolygon(const Ring& ring_in) {
+  const Ring ring = CounterClockwise(ring_in);
+  const bool flipped = SignedArea(ring_in) < 0;
+  const int n = static_cast<int>(ring.size());
+  auto original = [&](int i) { return flipped ? n - 1 - i : i; };  // CounterClockwise reverses
+  std::vector<int> idx(n);
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  std::vector<std::array<int, 3>> out;
+  auto cross = [](Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); };
+  int guard = 0;
+  while (idx.size() > 3 && guard++ < 10 * n * n) {
+    bool clipped = false;
+    const int m = static_cast<int>(idx.size());
+    for (int k = 0; k < m; ++k) {
+      const int i0 = idx[(k + m - 1) % m], i1 = idx[k], i2 = idx[(k + 1) % m];
+      const Vec2 a = ring[i0], b = ring[i1], c = ring[i2];
+      if (cross(a, b, c) <= 0) continue;  // reflex or degenerate corner
+      bool empty = true;
+      for (int j : idx) {
+        if (j == i0 || j == i1 || j == i2) continue;
+        const Vec2 p = ring[j];
+        if (cross(a, b, p) >= 0 && cross(b, c, p) >= 0 && cross(c, a, p) >= 0) {
+          empty = false;
+          break;
+        }
+      }
+      if (!empty) continue;
+      out.push_back({original(i0), original(i1), original(i2)});
+      idx.erase(idx.begin() + k);
+      clipped = true;
+      break;
+    }
+    if (!clipped) break;  // numerically degenerate remainder: fan it
+  }
+  for (size_t k = 1; k + 1 < idx.size(); ++k) out.push_back({original(idx[0]), original(idx[k]), original(idx[k + 1])});
+  return out;
+}
+
 }  // namespace cairn::geometry

@@ -1,10 +1,14 @@
 #include "cairn/planning/arm_world.h"
 
 #include <fcl/narrowphase/distance.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/octree/octree.h>
+#include <fcl/math/bv/OBBRSS.h>
 #include <octomap/OcTree.h>
 
 #include <limits>
+
+#include "cairn/geometry/polygon.h"
 
 namespace cairn::planning {
 
@@ -27,6 +31,30 @@ void ArmWorld::AddSphere(const SphereObstacle& s) {
 void ArmWorld::AddBox(const BoxObstacle& b) {
   auto geom = std::make_shared<fcl::Boxd>(b.size);
   impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d(b.X_0B.matrix())));
+}
+
+void ArmWorld::AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo, double z_hi) {
+  geometry::Ring ring;
+  for (const auto& p : polygon) ring.push_back({p.x(), p.y()});
+  const int n = static_cast<int>(ring.size());
+  std::vector<fcl::Vector3d> vertices;
+  for (const auto& p : ring) vertices.emplace_back(p.x, p.y, z_lo);
+  for (const auto& p : ring) vertices.emplace_back(p.x, p.y, z_hi);
+  std::vector<fcl::Triangle> triangles;
+  for (const auto& t : geometry::TriangulateSimplePolygon(ring)) {
+    triangles.emplace_back(t[0], t[2], t[1]);          // bottom cap
+    triangles.emplace_back(n + t[0], n + t[1], n + t[2]);  // top cap
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    triangles.emplace_back(i, j, n + j);
+    triangles.emplace_back(i, n + j, n + i);
+  }
+  auto mesh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  mesh->beginModel();
+  mesh->addSubModel(vertices, triangles);
+  mesh->endModel();
+  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(mesh, fcl::Transform3d::Identity()));
 }
 
 std::optional<std::string> ArmWorld::LoadOctree(const std::string& path) {

@@ -186,6 +186,21 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
         b.size = Vec3(RequireField(o, "size", w), w + ".size");
         out->boxes.push_back(b);
       }
+    if (j.contains("craters"))
+      for (size_t i = 0; i < j["craters"].size(); ++i) {
+        const json& o = j["craters"][i];
+        const std::string w = "craters[" + std::to_string(i) + "]";
+        NullSpaceStepRequestMsg::CraterColumn c;
+        const json& poly = RequireField(o, "polygon", w);
+        if (!poly.is_array() || poly.size() > 10000) throw JsonError{w + ".polygon must be an array of [x, y]"};
+        for (size_t k = 0; k < poly.size(); ++k) {
+          const Eigen::VectorXd v = RequireVector(poly[k], w + ".polygon[" + std::to_string(k) + "]", 2);
+          c.polygon.emplace_back(v[0], v[1]);
+        }
+        if (o.contains("z_lo")) c.z_lo = RequireNumber(o["z_lo"], w + ".z_lo");
+        if (o.contains("z_hi")) c.z_hi = RequireNumber(o["z_hi"], w + ".z_hi");
+        out->craters.push_back(c);
+      }
     if (j.contains("octree")) out->octree = j["octree"].get<std::string>();
     if (j.contains("gains")) {
       const json& g = j["gains"];

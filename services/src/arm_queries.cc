@@ -6,6 +6,7 @@
 
 #include "cairn/geometry/arm_presets.h"
 #include "cairn/geometry/generalized_inverse.h"
+#include "cairn/geometry/polygon.h"
 #include "cairn/geometry/singularity.h"
 #include "cairn/geometry/state_transfer.h"
 #include "cairn/services/arm_messages.h"
@@ -143,6 +144,16 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
     if (!r.boxes[i].X_0B.matrix().allFinite() || !(r.boxes[i].size.minCoeff() > 0) || !r.boxes[i].size.allFinite())
       return Invalid<Reply>(r.id, "boxes[" + std::to_string(i) + "] needs a finite centre and positive size");
     world.AddBox(r.boxes[i]);
+  }
+  for (size_t i = 0; i < r.craters.size(); ++i) {
+    const auto& c = r.craters[i];
+    geometry::Ring ring;
+    for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
+    if (auto e = geometry::ValidatePolygon(ring, static_cast<int>(i))) return Invalid<Reply>(r.id, "craters: " + *e);
+    if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
+      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + Full(c.z_lo) +
+                                      ", " + Full(c.z_hi));
+    world.AddPrism(c.polygon, c.z_lo, c.z_hi);
   }
   if (!r.octree.empty())
     if (auto e = world.LoadOctree(r.octree)) return Invalid<Reply>(r.id, *e);

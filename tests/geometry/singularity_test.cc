@@ -189,3 +189,45 @@ TEST(SymbolicSingularity, RejectsBadInput) {
 
 }  // namespace
 }  // namespace cairn::geometry
+
+namespace cairn::geometry {
+namespace {
+
+// PUMA 560 (standard DH as in Corke's toolbox): singular at the wrist (s5 = 0), at the elbow
+// (a3 s3 + d4 c3 = 0: forearm and wrist offset in line with the upper arm) and at the shoulder (wrist centre on
+// axis 1) — its known singular configurations.
+TEST(Singularity, Puma560KnownSingularConfigurations) {
+  const double a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318;
+  SerialChain c;
+  c.joints = {{R::kRevolute, 0, 0, 0, k90},        {R::kRevolute, 0, 0, a2, 0},
+              {R::kRevolute, d3, 0, a3, -k90},     {R::kRevolute, d4, 0, 0, k90},
+              {R::kRevolute, 0, 0, 0, -k90},       {R::kRevolute, 0, 0, 0, 0}};
+  Eigen::VectorXd q(6);
+  q << 0.3, -0.7, 0.4, 0.2, 0.8, -0.5;
+  EXPECT_FALSE(AnalyzeSingularity(Jacobian(c, q, 6, 0)).singular);
+  Eigen::VectorXd wrist = q;
+  wrist[4] = 0;
+  EXPECT_TRUE(AnalyzeSingularity(Jacobian(c, wrist, 6, 0)).singular);
+  Eigen::VectorXd elbow = q;
+  elbow[2] = -std::atan2(d4, a3);  // a3 s3 + d4 c3 = 0 in this DH sign convention
+  const auto e = AnalyzeSingularity(Jacobian(c, elbow, 4, 4));
+  EXPECT_TRUE(e.singular) << e.sigma_min;
+  // Shoulder: the wrist centre's projection reaches axis 1 (with the d3 offset it stays d3 away):
+  // a2 c2 + a3 c23 - d4 s23 = 0, solved for theta2 by bisection.
+  auto f = [&](double t2) { return a2 * std::cos(t2) + a3 * std::cos(t2 + q[2]) - d4 * std::sin(t2 + q[2]); };
+  double lo = 0.0, hi = 1.5;
+  ASSERT_LT(f(lo) * f(hi), 0);
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (f(lo) * f(mid) <= 0) hi = mid;
+    else lo = mid;
+  }
+  Eigen::VectorXd shoulder = q;
+  shoulder[1] = 0.5 * (lo + hi);
+  const auto sh = AnalyzeSingularity(Jacobian(c, shoulder, 4, 4));
+  EXPECT_TRUE(sh.singular) << "theta2 " << shoulder[1] << " sigma_min " << sh.sigma_min;
+
+}
+
+}  // namespace
+}  // namespace cairn::geometry

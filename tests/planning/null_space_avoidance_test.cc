@@ -7,6 +7,7 @@
 #include <random>
 
 #include "cairn/geometry/arm_presets.h"
+#include "cairn/geometry/polygon.h"
 #include "cairn/planning/arm_world.h"
 
 namespace cairn::planning {
@@ -190,6 +191,46 @@ TEST(ArmWorld, CapsuleSphereDistancesMatchGeometry) {
   }
   EXPECT_NEAR(world.MinClearance(c, X), std::min({pts[0].distance, pts[1].distance, pts[2].distance}), 1e-12);
   EXPECT_TRUE(world.LoadOctree("/nonexistent.bt").has_value());
+}
+
+}  // namespace
+}  // namespace cairn::planning
+
+namespace cairn::planning {
+namespace {
+
+// A concave crater column as an FCL mesh: the clearance of a capsule above it and beside its notch.
+TEST(ArmWorld, CraterColumnDistances) {
+  geometry::SerialChain c;
+  c.joints = {{geometry::JointType::kRevolute, 0, 0, 1.0, 0}};
+  c.capsules = {{0.05}};
+  ArmWorld world;
+  // An L-shaped (concave) crater from z = -0.5 to 0; the arm's link lies 0.3 m above it.
+  world.AddPrism({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, -0.5, 0.0);
+  auto X = geometry::FramePoses(c, Eigen::VectorXd::Zero(1));
+  for (auto& x : X) x.translation() += Eigen::Vector3d(0.2, 0.5, 0.3);
+  EXPECT_NEAR(world.MinClearance(c, X), 0.3 - 0.05, 1e-6);
+  // In the notch (outside the L, x in (1, 2), y in (1, 2)) at z = -0.25, link from (1.5, 1.2) to
+  // (1.5, 2.2): the nearest wall is y = 1, 0.2 m from the link's start; the inner wall x = 1 is 0.5 m.
+  X = geometry::FramePoses(c, Eigen::VectorXd::Constant(1, M_PI / 2));
+  for (auto& x : X) x.translation() += Eigen::Vector3d(1.5, 1.2, -0.25);
+  EXPECT_NEAR(world.MinClearance(c, X), 0.2 - 0.05, 1e-6);
+}
+
+TEST(Polygon, EarClippingCoversTheArea) {
+  const geometry::Ring l_shape = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  for (const auto& ring : {l_shape, geometry::Ring(l_shape.rbegin(), l_shape.rend())}) {
+    const auto tris = geometry::TriangulateSimplePolygon(ring);
+    ASSERT_EQ(tris.size(), ring.size() - 2);
+    double area = 0;
+    for (const auto& t : tris) {
+      const auto a = ring[t[0]], b = ring[t[1]], p = ring[t[2]];
+      const double s = 0.5 * ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x));
+      EXPECT_GT(s, 0);  // counter-clockwise
+      area += s;
+    }
+    EXPECT_NEAR(area, 3.0, 1e-12);
+  }
 }
 
 }  // namespace

@@ -236,6 +236,18 @@ proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
     p.size(ToIdl(b.size));
     r.boxes().push_back(p);
   }
+  for (const auto& c : m.craters) {
+    proto::CraterColumnIdl x;
+    for (const auto& p : c.polygon) {
+      proto::Point2 q;
+      q.x(p.x());
+      q.y(p.y());
+      x.polygon().vertices().push_back(q);
+    }
+    x.z_lo(c.z_lo);
+    x.z_hi(c.z_hi);
+    r.craters().push_back(x);
+  }
   r.octree(m.octree);
   r.sensing_range(m.gains.sensing_range);
   r.threshold(m.gains.threshold);
@@ -267,6 +279,13 @@ NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& r) {
     x.X_0B.translation() = FromIdl(b.center());
     x.size = FromIdl(b.size());
     m.boxes.push_back(x);
+  }
+  for (const auto& c : r.craters()) {
+    NullSpaceStepRequestMsg::CraterColumn x;
+    for (const auto& p : c.polygon().vertices()) x.polygon.emplace_back(p.x(), p.y());
+    x.z_lo = c.z_lo();
+    x.z_hi = c.z_hi();
+    m.craters.push_back(x);
   }
   m.octree = r.octree();
   if (r.sensing_range() > 0) m.gains.sensing_range = r.sensing_range();

@@ -1,5 +1,6 @@
 #pragma once
 // Crater polygons: representation, validation and basic measures.
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,10 @@ std::optional<std::string> ValidatePolygon(const Ring& ring, int index);
 Ring CounterClockwise(Ring ring);
 
 /// Formats a double with round-trip precision (17 significant digits), for error messages.
+/// Ear-clipping triangulation of a simple polygon (any orientation): n - 2 triangles as index
+/// triples into `ring`, counter-clockwise. Requires a polygon that passed ValidatePolygon.
+std::vector<std::array<int, 3>> TriangulateSimplePolygon(const Ring& ring);
+
 std::string FullPrecision(double v);
 std::string FullPrecision(Vec2 p);
 

@@ -32,6 +32,9 @@ class ArmWorld {
 
   void AddSphere(const SphereObstacle& s);
   void AddBox(const BoxObstacle& b);
+  /// A crater column (foundation issue): the polygon (base-frame x, y; validated, may be concave)
+  /// extruded from z_lo to z_hi, as an FCL triangle mesh.
+  void AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo, double z_hi);
   /// Loads an OctoMap binary tree; occupied leaves become obstacles. Returns an error message.
   std::optional<std::string> LoadOctree(const std::string& path);
   int size() const;

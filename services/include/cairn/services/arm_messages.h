@@ -59,6 +59,11 @@ struct NullSpaceStepRequestMsg {
   std::vector<planning::SkinReading> skin;
   std::vector<planning::SphereObstacle> spheres;
   std::vector<planning::BoxObstacle> boxes;
+  struct CraterColumn {
+    std::vector<Eigen::Vector2d> polygon;
+    double z_lo = -0.5, z_hi = 0;
+  };
+  std::vector<CraterColumn> craters;  // crater polygons as columns (foundation issue's craters)
   std::string octree;  // path to a .bt map; its occupied voxels are obstacles
   planning::AvoidanceGains gains;
 };
