@@ -88,6 +88,53 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
     *error = "cannot write " + path;
     return false;
   }
+  if (samples.empty()) return true;
+  const double z0 = samples[0].p_0.z();
+  for (const auto& s : samples)
+    if (std::abs(s.p_0.z() - z0) > 1e-9) return true;  // spatial arm: the tree is the answer
+  // Planar arm: a 2-D grid of the reachable cells with the best measure in each.
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, vmax = 0;
+  for (const auto& s : samples) {
+    x0 = std::min(x0, s.p_0.x()), x1 = std::max(x1, s.p_0.x());
+    y0 = std::min(y0, s.p_0.y()), y1 = std::max(y1, s.p_0.y());
+    if (std::isfinite(s.value)) vmax = std::max(vmax, s.value);
+  }
+  const int nx = static_cast<int>((x1 - x0) / resolution) + 1, ny = static_cast<int>((y1 - y0) / resolution) + 1;
+  if (nx > 4000 || ny > 4000) return true;
+  std::vector<double> best(static_cast<size_t>(nx) * ny, -1);
+  std::vector<int> count(best.size(), 0);
+  for (const auto& s : samples) {
+    const int i = static_cast<int>((s.p_0.x() - x0) / resolution), j = static_cast<int>((s.p_0.y() - y0) / resolution);
+    const size_t k = static_cast<size_t>(j) * nx + i;
+    best[k] = std::max(best[k], std::isfinite(s.value) ? s.value : 0.0);
+    ++count[k];
+  }
+  std::ofstream grid(path + ".grid.csv");
+  grid << "x,y,samples,best\n";
+  const int px = std::max(1, 600 / std::max(nx, ny));
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, nx * px, ny * px);
+  cairo_t* cr = cairo_create(surf);
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const size_t k = static_cast<size_t>(j) * nx + i;
+      if (!count[k]) continue;
+      grid << x0 + (i + 0.5) * resolution << "," << y0 + (j + 0.5) * resolution << "," << count[k] << "," << best[k]
+           << "\n";
+      double r, g, b;
+      Color(vmax > 0 ? best[k] / vmax : 0, &r, &g, &b);
+      cairo_set_source_rgb(cr, r, g, b);
+      cairo_rectangle(cr, i * px, (ny - 1 - j) * px, px, px);
+      cairo_fill(cr);
+    }
+  const auto st = cairo_surface_write_to_png(surf, (path + ".grid.png").c_str());
+  cairo_destroy(cr);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) {
+    *error = "cannot write " + path + ".grid.png";
+    return false;
+  }
   return true;
 }
 

@@ -14,7 +14,8 @@ bool WriteJointMapFiles(const geometry::JointGridMap& map, const std::string& st
                         std::string* error);
 
 /// `path` (.bt): one occupied voxel per reached cell at `resolution`; also `path`.csv with
-/// x, y, z, value per sample.
+/// x, y, z, value per sample. When every sample lies in one z plane (a planar arm) it also
+/// writes the 2-D grid `path`.grid.csv (cell centre, samples, best value) and `path`.grid.png.
 bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
                        const std::string& path, std::string* error);
 
