@@ -8,6 +8,7 @@
 #include <random>
 
 #include "cairn/perception/arc_length_filter.h"
+#include "cairn/perception/streaming_track_filter.h"
 #include "cairn/services/track_simulation.h"
 
 namespace {
@@ -34,6 +35,31 @@ void BM_FilterChainPerSample(benchmark::State& state) {
   }
 }
 
+// The same chain streaming: one new chord per sample, the stride re-chosen every 30 samples.
+void BM_StreamingFilterPerSample(benchmark::State& state) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0.0, 0.002);
+  std::vector<perception::TrackSample> track;
+  for (int k = 0; k < 200000; ++k) {
+    const double t = k / 60.0, a = 0.3 * t;
+    track.push_back({t, {0.5 * std::cos(a) + n(rng), 0.5 * std::sin(a) + n(rng), 0.05}});
+  }
+  perception::StreamingTrackFilter filter(perception::DesignKaiser(30, 0.05), 90, 30);
+  std::string error;
+  for (size_t k = 0; k < 90; ++k) filter.Add(track[k], 0.25, &error);
+  size_t k = 90;
+  for (auto _ : state) {
+    auto p = filter.Add(track[k], 0.25, &error);
+    benchmark::DoNotOptimize(p);
+    if (++k >= track.size()) {
+      state.PauseTiming();
+      filter = perception::StreamingTrackFilter(perception::DesignKaiser(30, 0.05), 90, 30);
+      for (k = 0; k < 90; ++k) filter.Add({track[k].t, track[k].p_W}, 0.25, &error);
+      state.ResumeTiming();
+    }
+  }
+}
+
 void TrackingError(benchmark::State& state, bool shadow) {
   services::TrackSimulationOptions o;
   o.seconds = 20;
@@ -50,6 +76,7 @@ void BM_TrackingErrorWithShadow(benchmark::State& s) { TrackingError(s, true); }
 void BM_TrackingErrorNoShadow(benchmark::State& s) { TrackingError(s, false); }
 
 BENCHMARK(BM_FilterChainPerSample)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamingFilterPerSample)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackingErrorWithShadow)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_TrackingErrorNoShadow)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -9,6 +9,7 @@ add_library(cairn_geometry
   src/generalized_inverse.cc
   src/serial_chain.cc
   src/arm_presets.cc
+  src/inverse_kinematics.cc
   src/manipulability_map.cc
   src/state_transfer.cc
   src/singularity.cc

@@ -1,8 +1,9 @@
 add_library(cairn_perception
   src/ultrasonic_ring.cc
   src/arc_length_filter.cc
+  src/streaming_track_filter.cc
   src/motion_energy.cc
 )
 add_library(cairn::perception ALIAS cairn_perception)
-target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE cairn_warnings)

@@ -8,6 +8,7 @@ add_library(cairn_planning
   src/interception.cc
   src/null_space_avoidance.cc
   src/arm_world.cc
+  src/arm_interception.cc
 )
 add_library(cairn::planning ALIAS cairn_planning)
 target_include_directories(cairn_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

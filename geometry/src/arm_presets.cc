@@ -39,7 +39,19 @@ SerialChain StanfordArm() {
   return c;
 }
 
+SerialChain Puma560() {
+  SerialChain c;
+  c.joints = {{JointType::kRevolute, 0, 0, 0, k90},           {JointType::kRevolute, 0, 0, 0.4318, 0},
+              {JointType::kRevolute, 0.15005, 0, 0.0203, -k90}, {JointType::kRevolute, 0.4318, 0, 0, k90},
+              {JointType::kRevolute, 0, 0, 0, -k90},           {JointType::kRevolute, 0, 0, 0, 0}};
+  c.limits = {{-160 * kDeg, 160 * kDeg}, {-225 * kDeg, 45 * kDeg}, {-45 * kDeg, 225 * kDeg},
+              {-110 * kDeg, 170 * kDeg}, {-100 * kDeg, 100 * kDeg}, {-266 * kDeg, 266 * kDeg}};
+  c.capsules = {{0.1}, {0.08}, {0.06}, {0.05}, {0.04}, {0.03}};
+  return c;
+}
+
 std::optional<SerialChain> ArmPreset(const std::string& name) {
+  if (name == "puma560") return Puma560();
   if (name == "puma600_planar") return Puma600Planar();
   if (name == "rr1207") return RoboticsResearch1207();
   if (name == "stanford") return StanfordArm();

@@ -1,4 +1,5 @@
 #include "cairn/perception/arc_length_filter.h"
+#include "detail/track_chords.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -115,6 +116,128 @@ KaiserWindow DesignKaiser(double A, double dw) {
   return w;
 }
 
+namespace detail {
+
+size_t ChooseStride(const TrackSample* samples, size_t n) {
+  // Chords over `stride` samples. At 60 Hz a slow object moves less per frame than the
+  // triangulation noise, and per-frame bending is then mostly noise; the model of section 4.1
+  // holds for any sampling interval, so we lengthen it (T -> stride T) until the moment ratio
+  // p = s2/s1 says s0/sigma >= ~5 (p <= 1.02), or a third of the track.
+  size_t stride = 1;
+  for (;; ++stride) {  // moments only (no atan2) while choosing the stride
+    double m1 = 0, m2 = 0;
+    for (size_t k = stride; k < n; ++k) {
+      const double d2 = (samples[k].p_W - samples[k - stride].p_W).head<2>().squaredNorm();
+      m1 += std::sqrt(d2);
+      m2 += d2;
+    }
+    const double count = static_cast<double>(n - stride);
+    m1 /= count;
+    m2 /= count;
+    if (m1 > 0 && std::sqrt(m2) / m1 <= 1.02) break;
+    if (3 * (stride + 1) > n) break;
+  }
+  return stride;
+}
+
+void AppendChord(const TrackSample* samples, size_t k, size_t stride, ChordSignals* c) {
+  const Eigen::Vector3d d = samples[k].p_W - samples[k - stride].p_W;
+  const double d2 = d.head<2>().squaredNorm();
+  c->s.push_back(std::sqrt(d2));
+  c->s_sq.push_back(d2);
+  c->dz.push_back(d.z());
+  c->heading.push_back(std::atan2(d.y(), d.x()));
+  const size_t h = c->heading.size();
+  if (h > stride) c->phi.push_back(std::remainder(c->heading[h - 1] - c->heading[h - 1 - stride], 2 * M_PI));
+}
+
+void BuildChords(const TrackSample* samples, size_t n, size_t stride, ChordSignals* c) {
+  c->s.clear(), c->s_sq.clear(), c->dz.clear(), c->heading.clear(), c->phi.clear();
+  for (size_t k = stride; k < n; ++k) AppendChord(samples, k, stride, c);
+}
+
+std::optional<Prediction> PredictFromChords(const TrackSample* samples, size_t n, size_t stride,
+                                            const ChordSignals& c, double horizon, const KaiserWindow& window,
+                                            std::string* error) {
+  const double T_sample = (samples[n - 1].t - samples[0].t) / (n - 1);
+  const double T = stride * T_sample;
+  const std::vector<double>& wts = window.weights;
+  // Kaiser moving average over the most recent taps (fewer if the track is short).
+  auto smooth = [&](const std::vector<double>& v) {
+    const size_t taps = std::min(v.size(), wts.size());
+    double acc = 0, wsum = 0;
+    for (size_t i = 0; i < taps; ++i) {
+      const double w = wts[wts.size() - taps + i];
+      acc += w * v[v.size() - taps + i];
+      wsum += w;
+    }
+    return acc / wsum;
+  };
+  const double s1 = smooth(c.s), s2 = std::sqrt(smooth(c.s_sq));
+  Prediction out;
+  const auto est = EstimateArcLength(s1, s2);
+  if (!est) {
+    *error = "the track does not move (zero arc length)";
+    return std::nullopt;
+  }
+  out.s0 = est->s0;
+  out.sigma = est->sigma;
+  out.phi0 = c.phi.empty() ? 0.0 : smooth(c.phi);
+  const double vz = smooth(c.dz) / T;
+  out.stride = static_cast<int>(stride);
+  out.curvature = out.s0 > 0 ? std::tan(out.phi0) / out.s0 : 0.0;
+  // Anchor: the window-weighted mean position and heading, which lag the newest sample by the
+  // window's centre of mass; propagate the local frame (eq. 6) from there to the last sample.
+  const size_t taps = std::min(n, wts.size());
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+  double centre = 0, wsum = 0;
+  for (size_t i = 0; i < taps; ++i) {
+    const double w = wts[wts.size() - taps + i];
+    anchor += w * samples[n - taps + i].p_W;
+    centre += w * samples[n - taps + i].t;
+    wsum += w;
+  }
+  anchor /= wsum;
+  centre /= wsum;
+  // Heading at the anchor: smoothed headings, unwrapped relative to the newest one.
+  const std::vector<double>& heading = c.heading;
+  double theta = 0, hw = 0;
+  const size_t htaps = std::min(heading.size(), wts.size());
+  for (size_t i = 0; i < htaps; ++i) {
+    const double w = wts[wts.size() - htaps + i];
+    theta += w * std::remainder(heading[heading.size() - htaps + i] - heading.back(), 2 * M_PI);
+    hw += w;
+  }
+  theta = heading.back() + theta / hw;
+  auto propagate = [&](Eigen::Vector3d p, double th, double duration) {
+    // Continuous version of repeated Rot(z, phi0) Trans(x, s0): an arc of curvature kappa.
+    const double v = out.s0 / T, len = v * duration, k = out.curvature;
+    if (std::abs(k) < 1e-12) {
+      p.head<2>() += len * Eigen::Vector2d(std::cos(th), std::sin(th));
+    } else {
+      p.x() += (std::sin(th + k * len) - std::sin(th)) / k;
+      p.y() += (std::cos(th) - std::cos(th + k * len)) / k;
+    }
+    p.z() += vz * duration;
+    return std::make_pair(p, th + k * len);
+  };
+  // A chord's heading belongs to its midpoint, half a chord before its end sample.
+  const auto [last, theta_last] =
+      propagate(anchor, theta + 0.5 * out.curvature * out.s0, samples[n - 1].t - centre);
+  out.filtered_last = last;
+  out.heading_last = theta_last;
+  out.speed = out.s0 / T;
+  out.vz = vz;
+  out.t_last = samples[n - 1].t;
+  const auto [ahead, theta_ahead] = propagate(last, theta_last, horizon);
+  out.position = ahead;
+  const double v = out.s0 / T;
+  out.velocity = Eigen::Vector3d(v * std::cos(theta_ahead), v * std::sin(theta_ahead), vz);
+  return out;
+}
+
+}  // namespace detail
+
 std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, double horizon,
                                        const KaiserWindow& window, std::string* error) {
   const size_t n = samples.size();
@@ -136,115 +259,10 @@ std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, 
     *error = "horizon must be finite and >= 0";
     return std::nullopt;
   }
-  const double T_sample = (samples.back().t - samples.front().t) / (n - 1);
-  // Chords over `stride` samples. At 60 Hz a slow object moves less per frame than the
-  // triangulation noise, and per-frame bending is then mostly noise; the model of section 4.1
-  // holds for any sampling interval, so we lengthen it (T -> stride T) until the moment ratio
-  // p = s2/s1 says s0/sigma >= ~5 (p <= 1.02), or a third of the track.
-  auto signals = [&](size_t stride, std::vector<double>* s, std::vector<double>* s_sq,
-                     std::vector<double>* dz, std::vector<double>* heading) {
-    s->clear(), s_sq->clear(), dz->clear(), heading->clear();
-    for (size_t k = stride; k < n; ++k) {
-      const Eigen::Vector3d d = samples[k].p_W - samples[k - stride].p_W;
-      s->push_back(d.head<2>().norm());
-      s_sq->push_back(d.head<2>().squaredNorm());
-      dz->push_back(d.z());
-      heading->push_back(std::atan2(d.y(), d.x()));
-    }
-  };
-  std::vector<double> s, s_sq, phi, dz, heading;
-  size_t stride = 1;
-  for (;; ++stride) {  // moments only (no atan2) while choosing the stride
-    double m1 = 0, m2 = 0;
-    for (size_t k = stride; k < n; ++k) {
-      const double d2 = (samples[k].p_W - samples[k - stride].p_W).head<2>().squaredNorm();
-      m1 += std::sqrt(d2);
-      m2 += d2;
-    }
-    const double count = static_cast<double>(n - stride);
-    m1 /= count;
-    m2 /= count;
-    if (m1 > 0 && std::sqrt(m2) / m1 <= 1.02) break;
-    if (3 * (stride + 1) > n) break;
-  }
-  signals(stride, &s, &s_sq, &dz, &heading);
-  const double T = stride * T_sample;
-  for (size_t k = stride; k < heading.size(); ++k)
-    phi.push_back(std::remainder(heading[k] - heading[k - stride], 2 * M_PI));
-  // Kaiser moving average over the most recent taps (fewer if the track is short).
-  auto smooth = [&](const std::vector<double>& v) {
-    const size_t taps = std::min(v.size(), window.weights.size());
-    double acc = 0, wsum = 0;
-    for (size_t i = 0; i < taps; ++i) {
-      const double w = window.weights[window.weights.size() - taps + i];
-      acc += w * v[v.size() - taps + i];
-      wsum += w;
-    }
-    return acc / wsum;
-  };
-  const double s1 = smooth(s), s2 = std::sqrt(smooth(s_sq));
-  Prediction out;
-  const auto est = EstimateArcLength(s1, s2);
-  if (!est) {
-    *error = "the track does not move (zero arc length)";
-    return std::nullopt;
-  }
-  out.s0 = est->s0;
-  out.sigma = est->sigma;
-  out.phi0 = phi.empty() ? 0.0 : smooth(phi);
-  const double vz = smooth(dz) / T;
-  out.stride = static_cast<int>(stride);
-  out.curvature = out.s0 > 0 ? std::tan(out.phi0) / out.s0 : 0.0;
-  // Anchor: the window-weighted mean position and heading, which lag the newest sample by the
-  // window's centre of mass; propagate the local frame (eq. 6) from there to the last sample.
-  const size_t taps = std::min(n, window.weights.size());
-  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
-  double centre = 0, wsum = 0;
-  for (size_t i = 0; i < taps; ++i) {
-    const double w = window.weights[window.weights.size() - taps + i];
-    anchor += w * samples[n - taps + i].p_W;
-    centre += w * samples[n - taps + i].t;
-    wsum += w;
-  }
-  anchor /= wsum;
-  centre /= wsum;
-  // Heading at the anchor: smoothed headings, unwrapped relative to the newest one.
-  double theta = 0, hw = 0;
-  const size_t htaps = std::min(heading.size(), window.weights.size());
-  for (size_t i = 0; i < htaps; ++i) {
-    const double w = window.weights[window.weights.size() - htaps + i];
-    theta += w * std::remainder(heading[heading.size() - htaps + i] - heading.back(), 2 * M_PI);
-    hw += w;
-  }
-  theta = heading.back() + theta / hw;
-  auto propagate = [&](Eigen::Vector3d p, double th, double duration) {
-    // Continuous version of repeated Rot(z, phi0) Trans(x, s0): an arc of curvature kappa.
-    const double v = out.s0 / T, len = v * duration, k = out.curvature;
-    // The smoothed heading belongs to mid-step; advance half a bend first.
-    if (std::abs(k) < 1e-12) {
-      p.head<2>() += len * Eigen::Vector2d(std::cos(th), std::sin(th));
-    } else {
-      p.x() += (std::sin(th + k * len) - std::sin(th)) / k;
-      p.y() += (std::cos(th) - std::cos(th + k * len)) / k;
-    }
-    p.z() += vz * duration;
-    return std::make_pair(p, th + k * len);
-  };
-  // Headings are per step (between samples): the smoothed one belongs to the step's midpoint,
-  // i.e. half a period before the anchor time of positions.
-  // A chord's heading belongs to its midpoint, half a chord before its end sample.
-  const auto [last, theta_last] = propagate(anchor, theta + 0.5 * out.curvature * out.s0,
-                                            samples.back().t - centre);
-  out.filtered_last = last;
-  out.heading_last = theta_last;
-  out.speed = out.s0 / T;
-  out.vz = vz;
-  out.t_last = samples.back().t;
-  const auto [ahead, theta_ahead] = propagate(last, theta_last, horizon);
-  out.position = ahead;
-  const double v = out.s0 / T;
-  out.velocity = Eigen::Vector3d(v * std::cos(theta_ahead), v * std::sin(theta_ahead), vz);
-  return out;
+  const size_t stride = detail::ChooseStride(samples.data(), n);
+  detail::ChordSignals chords;
+  detail::BuildChords(samples.data(), n, stride, &chords);
+  return detail::PredictFromChords(samples.data(), n, stride, chords, horizon, window, error);
 }
 
 Eigen::Vector3d Extrapolate(const Prediction& p, double tau) {

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cairn/services/arm_messages.h"
+#include "detail/arm_json.h"
 #include "detail/json_request.h"
 
 namespace cairn::services {
@@ -113,6 +114,8 @@ json Header(const std::string& id, QueryStatus status, const std::string& messag
 }
 
 }  // namespace
+
+ArmChainMsg detail::ParseArmChain(const json& j) { return ParseChain(j); }
 
 bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* out, std::string* error) {
   *out = {};

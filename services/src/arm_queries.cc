@@ -42,7 +42,7 @@ bool ResolveArmChain(ArmChainMsg* m, std::string* error) {
   if (!m->preset.empty()) {
     auto preset = geometry::ArmPreset(m->preset);
     if (!preset) {
-      *error = "unknown arm preset \"" + m->preset + "\" (known: puma600_planar, rr1207, stanford)";
+      *error = "unknown arm preset \"" + m->preset + "\" (known: puma600_planar, rr1207, stanford, puma560)";
       return false;
     }
     m->chain = *preset;

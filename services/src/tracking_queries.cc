@@ -2,7 +2,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/geometry/polygon.h"
+#include "cairn/geometry/stewart.h"
+#include "cairn/planning/arm_interception.h"
 #include "cairn/planning/interception.h"
+#include "detail/arm_json.h"
 #include "cairn/services/tracking_messages.h"
 #include "detail/json_request.h"
 
@@ -84,11 +87,83 @@ PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
   return out;
 }
 
+namespace {
+
+Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  X.linear() = geometry::RotationFromRpy(rpy);
+  return X;
+}
+
+// Figure 11 interception with an arm: Obj(t) from the predicted arc, x along its tangent.
+InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perception::Prediction& pred) {
+  InterceptReplyMsg out;
+  out.id = r.id;
+  InterceptArmMsg arm = *r.arm;
+  std::string error;
+  if (!ResolveArmChain(&arm.chain, &error)) {
+    out.message = "arm." + error;
+    return out;
+  }
+  if (auto e = geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q")) {
+    out.message = *e;
+    return out;
+  }
+  for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
+                                   &arm.grasp_position, &arm.grasp_rpy})
+    if (!v->allFinite()) {
+      out.message = "arm base, tool and grasp poses must be finite";
+      return out;
+    }
+  if (!(arm.max_joint_speed > 0) || !std::isfinite(arm.max_joint_speed)) {
+    out.message = "arm.max_joint_speed must be positive, got " + FullPrecision(arm.max_joint_speed);
+    return out;
+  }
+  planning::ArmInterceptProblem p;
+  p.chain = arm.chain.chain;
+  p.q_now = arm.q;
+  p.X_WS = PoseOf(arm.base_position, arm.base_rpy);
+  p.X_MT = PoseOf(arm.tool_position, arm.tool_rpy);
+  p.X_OG = PoseOf(arm.grasp_position, arm.grasp_rpy);
+  p.max_joint_speed = arm.max_joint_speed;
+  p.horizon = r.horizon;
+  auto object_at = [&](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = perception::Extrapolate(pred, t);
+    const double heading = pred.heading_last + pred.curvature * pred.speed * t;
+    X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return X;
+  };
+  const auto meet = planning::EarliestArmInterception(object_at, p);
+  if (!meet.found) {
+    out.status = QueryStatus::kNoSolution;
+    out.message = meet.reason;
+    return out;
+  }
+  out.status = QueryStatus::kOk;
+  out.arm = true;
+  out.time = meet.time;
+  out.point = meet.X_WO.translation();
+  out.joint_solution = meet.q;
+  out.T6 = meet.T6.matrix();
+  out.gripper_yaw = meet.gripper_yaw;
+  out.sigma_min = meet.sigma_min;
+  out.joint_time = meet.joint_time;
+  out.message = "earliest arm interception (Figure 11: T6 = Base^-1 Obj Grasp Tool^-1), gripper aligned with the tangent";
+  return out;
+}
+
+}  // namespace
+
 InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
   InterceptReplyMsg out;
   out.id = r.id;
-  if (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed) ||
-      !(r.horizon > 0 && r.horizon <= 3600)) {
+  if (!(r.horizon > 0 && r.horizon <= 3600)) {
+    out.message = "horizon must be in (0, 3600] s";
+    return out;
+  }
+  if (!r.arm && (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed))) {
     out.message = "robot must be finite, max_speed > 0 and horizon in (0, 3600] s";
     return out;
   }
@@ -98,6 +173,7 @@ InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
     out.message = error;
     return out;
   }
+  if (r.arm) return InterceptWithArm(r, *p);
   const auto meet = planning::EarliestInterception(
       [&](double t) { return perception::Extrapolate(*p, t); }, r.robot, r.max_speed, r.horizon);
   if (!meet.found) {
@@ -135,10 +211,28 @@ bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std:
   *out = {};
   return Guard(text, &out->id, error, [&](const json& j) {
     out->samples = Samples(Req(j, "samples"));
-    const json& r = Req(j, "robot");
-    if (!r.is_array() || r.size() != 3) throw Bad{"robot must be [x, y, z]"};
-    out->robot = {Num(r[0], "robot"), Num(r[1], "robot"), Num(r[2], "robot")};
-    out->max_speed = Num(Req(j, "max_speed"), "max_speed");
+    if (j.contains("arm")) {
+      const json& a = j["arm"];
+      InterceptArmMsg arm;
+      arm.chain = detail::ParseArmChain(Req(a, "chain"));
+      arm.q = detail::RequireVector(Req(a, "q"), "arm.q", 0, 64);
+      auto pose = [&](const char* name, Eigen::Vector3d* p, Eigen::Vector3d* rpy) {
+        if (!a.contains(name)) return;
+        const json& x = a[name];
+        if (x.contains("position")) *p = detail::RequireVector(x["position"], std::string("arm.") + name + ".position", 3);
+        if (x.contains("rpy")) *rpy = detail::RequireVector(x["rpy"], std::string("arm.") + name + ".rpy", 3);
+      };
+      pose("base", &arm.base_position, &arm.base_rpy);
+      pose("tool", &arm.tool_position, &arm.tool_rpy);
+      pose("grasp", &arm.grasp_position, &arm.grasp_rpy);
+      if (a.contains("max_joint_speed")) arm.max_joint_speed = Num(a["max_joint_speed"], "arm.max_joint_speed");
+      out->arm = arm;
+    } else {
+      const json& r = Req(j, "robot");
+      if (!r.is_array() || r.size() != 3) throw Bad{"robot must be [x, y, z]"};
+      out->robot = {Num(r[0], "robot"), Num(r[1], "robot"), Num(r[2], "robot")};
+      out->max_speed = Num(Req(j, "max_speed"), "max_speed");
+    }
     if (j.contains("horizon")) out->horizon = Num(j["horizon"], "horizon");
   });
 }
@@ -169,7 +263,15 @@ std::string InterceptReplyToJson(const InterceptReplyMsg& r) {
   if (r.status == QueryStatus::kOk) {
     j["time"] = r.time;
     j["point"] = V3(r.point);
-    j["robot_speed"] = r.robot_speed;
+    if (r.arm) {
+      j["joint_solution"] = detail::ToJson(r.joint_solution);
+      j["T6"] = detail::ToJson(Eigen::MatrixXd(r.T6));
+      j["gripper_yaw"] = r.gripper_yaw;
+      j["sigma_min"] = r.sigma_min;
+      j["joint_time"] = r.joint_time;
+    } else {
+      j["robot_speed"] = r.robot_speed;
+    }
   }
   return j.dump(2);
 }

@@ -502,6 +502,14 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(WorkspaceMapReplyToJson(*remote), WorkspaceMapReplyToJson(HandleWorkspaceMap(r)));
   }
+  {
+    InterceptRequestMsg r;
+    ASSERT_TRUE(ParseInterceptRequest(Example("predict_intercept_arm.json"), &r, &error)) << error;
+    auto remote = client->Intercept(r, t, &error);
+    ASSERT_TRUE(remote) << error;
+    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+    EXPECT_EQ(InterceptReplyToJson(*remote), InterceptReplyToJson(HandleIntercept(r)));
+  }
   // Bad input: clear INVALID_REQUEST, id echoed, and the service keeps answering.
   {
     GinvRequestMsg r;

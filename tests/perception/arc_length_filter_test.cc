@@ -127,3 +127,71 @@ TEST(AlphaBetaGammaTest, BridgesDroppedSamples) {
 
 }  // namespace
 }  // namespace cairn::perception
+
+#include "cairn/perception/streaming_track_filter.h"
+
+namespace cairn::perception {
+namespace {
+
+std::vector<TrackSample> NoisyCircle(int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::vector<TrackSample> track;
+  for (int k = 0; k < count; ++k) {
+    const double t = k / 60.0, a = 0.3 * t;
+    track.push_back({t, {0.5 * std::cos(a) + noise(rng), 0.5 * std::sin(a) + noise(rng), 0.05 + 0.01 * t}});
+  }
+  return track;
+}
+
+// With the stride re-chosen every sample the streaming chain is PredictTrack on the same window.
+TEST(StreamingTrackFilter, EqualsTheBatchChainOnTheSameWindow) {
+  const auto track = NoisyCircle(400, 3);
+  const auto w = DesignKaiser(30, 0.05);
+  StreamingTrackFilter f(w, 90, 1);
+  std::string error;
+  int compared = 0;
+  for (size_t k = 0; k < track.size(); ++k) {
+    const auto s = f.Add(track[k], 0.25, &error);
+    const size_t lo = k + 1 > 90 ? k + 1 - 90 : 0;
+    const std::vector<TrackSample> window(track.begin() + lo, track.begin() + k + 1);
+    std::string e2;
+    const auto b = PredictTrack(window, 0.25, w, &e2);
+    ASSERT_EQ(s.has_value(), b.has_value()) << k;
+    if (!s) continue;
+    EXPECT_EQ(s->stride, b->stride) << k;
+    EXPECT_LT((s->position - b->position).norm(), 1e-12) << k;
+    EXPECT_NEAR(s->curvature, b->curvature, 1e-12) << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 390);
+}
+
+// Restriding only every 30 samples changes nothing while the stride stays put, and the filter
+// still predicts a constant-curvature track within the noise.
+TEST(StreamingTrackFilter, AmortisedRestrideStaysAccurate) {
+  const auto track = NoisyCircle(600, 4);
+  const auto w = DesignKaiser(30, 0.05);
+  StreamingTrackFilter f(w, 90, 30);
+  std::string error;
+  double worst = 0, worst_batch = 0;
+  for (size_t k = 0; k < track.size(); ++k) {
+    const auto p = f.Add(track[k], 0.25, &error);
+    if (!p || k < 120) continue;
+    const double t = track[k].t + 0.25, a = 0.3 * t;
+    const Eigen::Vector3d truth(0.5 * std::cos(a), 0.5 * std::sin(a), 0.05 + 0.01 * t);
+    worst = std::max(worst, (p->position - truth).norm());
+    const std::vector<TrackSample> window(track.begin() + (k + 1 - 90), track.begin() + k + 1);
+    const auto b = PredictTrack(window, 0.25, w, &error);
+    worst_batch = std::max(worst_batch, (b->position - truth).norm());
+  }
+  // 2 mm noise, 0.25 s ahead: within a few noise sigmas, and no worse than the batch chain.
+  EXPECT_LT(worst, 0.015);
+  EXPECT_LE(worst, 1.05 * worst_batch) << worst << " vs batch " << worst_batch;
+  EXPECT_FALSE(f.Add({track.back().t, {0, 0, 0}}, 0.25, &error));  // time must increase
+  EXPECT_FALSE(f.Add({track.back().t + 1, {NAN, 0, 0}}, 0.25, &error));
+  EXPECT_EQ(f.size(), 90);
+}
+
+}  // namespace
+}  // namespace cairn::perception

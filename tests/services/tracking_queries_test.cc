@@ -59,3 +59,82 @@ TEST(TrackingQueriesTest, PredictAndInterceptContracts) {
 
 }  // namespace
 }  // namespace cairn::services
+
+#include <fstream>
+#include <sstream>
+
+#include "cairn/geometry/arm_presets.h"
+#include "cairn/geometry/stewart.h"
+
+namespace cairn::services {
+namespace {
+
+std::string ReadExample(const std::string& name) {
+  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  X.linear() = geometry::RotationFromRpy(rpy);
+  return X;
+}
+
+// The PUMA 560 meets the predicted train: Base * T6 * Tool puts the grasp frame on the object at
+// the reported point, jaws along the tangent (Allen et al. Figure 11 and section 6).
+TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
+  InterceptRequestMsg r;
+  std::string error;
+  ASSERT_TRUE(ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r, &error)) << error;
+  ASSERT_TRUE(r.arm.has_value());
+  const auto reply = HandleIntercept(r);
+  ASSERT_EQ(reply.status, QueryStatus::kOk) << reply.message;
+  EXPECT_TRUE(reply.arm);
+  const auto& a = *r.arm;
+  const auto chain = geometry::Puma560();
+  const Eigen::Isometry3d X_WT = PoseOf(a.base_position, a.base_rpy) *
+                                 geometry::ForwardKinematics(chain, reply.joint_solution) *
+                                 PoseOf(a.tool_position, a.tool_rpy);
+  Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
+  X_WO.translation() = reply.point;
+  X_WO.linear() = Eigen::AngleAxisd(reply.gripper_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Isometry3d X_WG = X_WO * PoseOf(a.grasp_position, a.grasp_rpy);
+  EXPECT_LT((X_WT.translation() - X_WG.translation()).norm(), 1e-5);
+  EXPECT_LT((X_WT.linear() - X_WG.linear()).norm(), 1e-4);
+  EXPECT_LE(reply.joint_time, reply.time);
+  EXPECT_GT(reply.sigma_min, 1e-3);
+  // The train moves along +y at the meeting point (heading near 90 degrees on this arc).
+  EXPECT_NEAR(reply.gripper_yaw, M_PI / 2, 0.3);
+  // The point robot variant of the same request is still answered.
+  InterceptRequestMsg point = r;
+  point.arm.reset();
+  point.robot = Eigen::Vector3d(0.4, 0, 0);
+  point.max_speed = 0.5;
+  EXPECT_EQ(HandleIntercept(point).status, QueryStatus::kOk);
+}
+
+TEST(TrackingQueriesTest, ArmInterceptionRejectsBadArms) {
+  InterceptRequestMsg r;
+  std::string error;
+  ASSERT_TRUE(ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r, &error)) << error;
+  auto bad = r;
+  bad.arm->q = Eigen::VectorXd::Zero(5);
+  EXPECT_EQ(HandleIntercept(bad).status, QueryStatus::kInvalidRequest);
+  bad = r;
+  bad.arm->chain.preset = "robbie";
+  EXPECT_EQ(HandleIntercept(bad).status, QueryStatus::kInvalidRequest);
+  bad = r;
+  bad.arm->max_joint_speed = 0;
+  EXPECT_EQ(HandleIntercept(bad).status, QueryStatus::kInvalidRequest);
+  bad = r;
+  bad.arm->base_position = Eigen::Vector3d(10, 0, 0);  // far from the train
+  const auto far = HandleIntercept(bad);
+  EXPECT_EQ(far.status, QueryStatus::kNoSolution);
+  EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;
+}
+
+}  // namespace
+}  // namespace cairn::services

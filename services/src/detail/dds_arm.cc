@@ -42,7 +42,9 @@ bool IsNumber(const std::string& s, double* v) {
   return !s.empty() && end && *end == '\0';
 }
 
-proto::ArmChain Chain(const ArmChainMsg& m) {
+}  // namespace
+
+proto::ArmChain ToIdl(const ArmChainMsg& m) {
   proto::ArmChain c;
   c.preset(m.preset);
   if (!m.preset.empty()) return c;
@@ -72,14 +74,16 @@ proto::ArmChain Chain(const ArmChainMsg& m) {
   return c;
 }
 
+namespace {
 std::string Full(double v) {
   std::ostringstream s;
   s.precision(17);
   s << v;
   return s.str();
 }
+}  // namespace
 
-ArmChainMsg Chain(const proto::ArmChain& c) {
+ArmChainMsg FromIdl(const proto::ArmChain& c) {
   ArmChainMsg m;
   m.preset = c.preset();
   if (!m.preset.empty()) return m;
@@ -101,7 +105,8 @@ ArmChainMsg Chain(const proto::ArmChain& c) {
   return m;
 }
 
-}  // namespace
+proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m) { return M(m); }
+Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
 
 proto::GinvRequest ToIdl(const GinvRequestMsg& m) {
   proto::GinvRequest r;
@@ -201,7 +206,7 @@ StateTransferReplyMsg FromIdl(const proto::StateTransferReply& r) {
 proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
   proto::NullSpaceStepRequest r;
   r.id(m.id);
-  r.chain(Chain(m.chain));
+  r.chain(ToIdl(m.chain));
   r.q(V(m.q));
   r.task(m.task == planning::TaskKind::kPose ? "pose" : "position");
   if (m.velocity) r.velocity(V(*m.velocity));
@@ -258,7 +263,7 @@ proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
 NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& r) {
   NullSpaceStepRequestMsg m;
   m.id = r.id();
-  m.chain = Chain(r.chain());
+  m.chain = FromIdl(r.chain());
   m.q = V(r.q());
   m.task = r.task() == "pose" ? planning::TaskKind::kPose : planning::TaskKind::kPosition;
   if (!r.velocity().empty()) m.velocity = V(r.velocity());
@@ -322,7 +327,7 @@ NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& r) {
 proto::SingularityRequest ToIdl(const SingularityRequestMsg& m) {
   proto::SingularityRequest r;
   r.id(m.id);
-  r.chain(Chain(m.chain));
+  r.chain(ToIdl(m.chain));
   if (m.q) r.q(V(*m.q));
   r.frame(m.frame.value_or(-1));
   r.symbolic(m.symbolic);
@@ -332,7 +337,7 @@ proto::SingularityRequest ToIdl(const SingularityRequestMsg& m) {
 SingularityRequestMsg FromIdl(const proto::SingularityRequest& r) {
   SingularityRequestMsg m;
   m.id = r.id();
-  m.chain = Chain(r.chain());
+  m.chain = FromIdl(r.chain());
   if (!r.q().empty()) m.q = V(r.q());
   if (r.frame() >= 0) m.frame = r.frame();
   m.symbolic = r.symbolic();
@@ -397,7 +402,7 @@ proto::WorkspaceMapRequest ToIdl(const WorkspaceMapRequestMsg& m) {
   r.laser_tracker(m.laser_tracker_bi.has_value());
   if (m.laser_tracker_bi) r.b_i(ToIdl(*m.laser_tracker_bi));
   r.l(m.laser_length);
-  if (m.chain) r.chain(Chain(*m.chain));
+  if (m.chain) r.chain(ToIdl(*m.chain));
   r.joint_i(m.joint_i);
   r.joint_j(m.joint_j);
   r.lo_i(m.lo_i);
@@ -415,7 +420,7 @@ WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& r) {
   WorkspaceMapRequestMsg m;
   m.id = r.id();
   if (r.laser_tracker()) m.laser_tracker_bi = FromIdl(r.b_i());
-  else m.chain = Chain(r.chain());
+  else m.chain = FromIdl(r.chain());
   m.laser_length = r.l();
   m.joint_i = r.joint_i();
   m.joint_j = r.joint_j();

@@ -65,6 +65,10 @@ InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
 proto::InterceptReply ToIdl(const InterceptReplyMsg& msg);
 InterceptReplyMsg FromIdl(const proto::InterceptReply& idl);
 
+proto::ArmChain ToIdl(const ArmChainMsg& msg);
+ArmChainMsg FromIdl(const proto::ArmChain& idl);
+proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m);
+Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
 proto::GinvRequest ToIdl(const GinvRequestMsg& msg);
 GinvRequestMsg FromIdl(const proto::GinvRequest& idl);
 proto::GinvReply ToIdl(const GinvReplyMsg& msg);

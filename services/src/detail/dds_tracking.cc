@@ -97,6 +97,21 @@ proto::InterceptRequest ToIdl(const InterceptRequestMsg& m) {
   r.robot(V3(m.robot));
   r.max_speed(m.max_speed);
   r.horizon(m.horizon);
+  r.has_arm(m.arm.has_value());
+  if (m.arm) {
+    r.arm_chain(ToIdl(m.arm->chain));
+    r.arm_q(std::vector<double>(m.arm->q.data(), m.arm->q.data() + m.arm->q.size()));
+    auto pose = [](const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
+      proto::Pose6 x;
+      x.position(V3(p));
+      x.rpy(V3(rpy));
+      return x;
+    };
+    r.base(pose(m.arm->base_position, m.arm->base_rpy));
+    r.tool(pose(m.arm->tool_position, m.arm->tool_rpy));
+    r.grasp(pose(m.arm->grasp_position, m.arm->grasp_rpy));
+    r.max_joint_speed(m.arm->max_joint_speed);
+  }
   return r;
 }
 InterceptRequestMsg FromIdl(const proto::InterceptRequest& r) {
@@ -106,6 +121,16 @@ InterceptRequestMsg FromIdl(const proto::InterceptRequest& r) {
   m.robot = E3(r.robot());
   m.max_speed = r.max_speed();
   m.horizon = r.horizon() <= 0 ? 10 : r.horizon();
+  if (r.has_arm()) {
+    InterceptArmMsg a;
+    a.chain = FromIdl(r.arm_chain());
+    a.q = r.arm_q().empty() ? Eigen::VectorXd() : Eigen::Map<const Eigen::VectorXd>(r.arm_q().data(), r.arm_q().size());
+    a.base_position = E3(r.base().position()), a.base_rpy = E3(r.base().rpy());
+    a.tool_position = E3(r.tool().position()), a.tool_rpy = E3(r.tool().rpy());
+    a.grasp_position = E3(r.grasp().position()), a.grasp_rpy = E3(r.grasp().rpy());
+    a.max_joint_speed = r.max_joint_speed();
+    m.arm = a;
+  }
   return m;
 }
 proto::InterceptReply ToIdl(const InterceptReplyMsg& m) {
@@ -116,6 +141,12 @@ proto::InterceptReply ToIdl(const InterceptReplyMsg& m) {
   r.time(m.time);
   r.point(V3(m.point));
   r.robot_speed(m.robot_speed);
+  r.arm(m.arm);
+  r.joint_solution(std::vector<double>(m.joint_solution.data(), m.joint_solution.data() + m.joint_solution.size()));
+  r.T6(ToIdl(Eigen::MatrixXd(m.T6)));
+  r.gripper_yaw(m.gripper_yaw);
+  r.sigma_min(m.sigma_min);
+  r.joint_time(m.joint_time);
   return r;
 }
 InterceptReplyMsg FromIdl(const proto::InterceptReply& r) {
@@ -126,6 +157,15 @@ InterceptReplyMsg FromIdl(const proto::InterceptReply& r) {
   m.time = r.time();
   m.point = E3(r.point());
   m.robot_speed = r.robot_speed();
+  m.arm = r.arm();
+  m.joint_solution = r.joint_solution().empty()
+                         ? Eigen::VectorXd()
+                         : Eigen::Map<const Eigen::VectorXd>(r.joint_solution().data(), r.joint_solution().size());
+  const Eigen::MatrixXd T6 = FromIdl(r.T6());
+  if (T6.rows() == 4 && T6.cols() == 4) m.T6 = T6;
+  m.gripper_yaw = r.gripper_yaw();
+  m.sigma_min = r.sigma_min();
+  m.joint_time = r.joint_time();
   return m;
 }
 

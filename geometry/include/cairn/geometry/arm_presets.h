@@ -20,7 +20,11 @@ SerialChain RoboticsResearch1207();
 /// 2B/3's Stanford arm (d1 = 0.412, d2 = 0.154, d6 = 0.263 m; joint 3 prismatic).
 SerialChain StanfordArm();
 
-/// By name: "puma600_planar", "rr1207", "stanford".
+/// The PUMA 560 of Allen et al. 1991 (standard DH as in Corke's toolbox: a2 = 0.4318,
+/// a3 = 0.0203, d3 = 0.15005, d4 = 0.4318 m), with its joint limits.
+SerialChain Puma560();
+
+/// By name: "puma600_planar", "rr1207", "stanford", "puma560".
 std::optional<SerialChain> ArmPreset(const std::string& name);
 
 }  // namespace cairn::geometry
