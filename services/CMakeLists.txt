@@ -24,6 +24,7 @@ add_library(cairn_services
   src/arm_json.cc
   src/arm_simulation.cc
   src/arm_map_output.cc
+  src/moving_obstacles.cc
   src/detail/dds_arm.cc
 )
 add_library(cairn::services ALIAS cairn_services)

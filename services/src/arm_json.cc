@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/json_codec.h"
 #include "detail/arm_json.h"
 #include "detail/json_request.h"
 
@@ -205,6 +206,13 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
         out->craters.push_back(c);
       }
     if (j.contains("octree")) out->octree = j["octree"].get<std::string>();
+    if (j.contains("moving_obstacles")) {
+      std::string e;
+      if (!ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles, &e)) throw JsonError{e};
+    }
+    if (j.contains("use_tracks")) out->use_tracks = j["use_tracks"].get<bool>();
+    if (j.contains("moving_horizon")) out->moving_horizon = RequireNumber(j["moving_horizon"], "moving_horizon");
+    if (j.contains("track_radius")) out->track_radius = RequireNumber(j["track_radius"], "track_radius");
     if (j.contains("gains")) {
       const json& g = j["gains"];
       if (g.contains("sensing_range")) out->gains.sensing_range = RequireNumber(g["sensing_range"], "gains.sensing_range");

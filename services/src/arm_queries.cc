@@ -157,6 +157,13 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
   }
   if (!r.octree.empty())
     if (auto e = world.LoadOctree(r.octree)) return Invalid<Reply>(r.id, *e);
+  if (!(r.moving_horizon >= 0 && r.moving_horizon <= 60))
+    return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + Full(r.moving_horizon));
+  for (size_t i = 0; i < r.moving_obstacles.size(); ++i) {
+    if (auto e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i))) return Invalid<Reply>(r.id, *e);
+    for (double tau = 0; tau <= r.moving_horizon + 1e-9; tau += 0.1)
+      world.AddSphere({PredictMovingObstacle(r.moving_obstacles[i], tau), r.moving_obstacles[i].radius});
+  }
   std::vector<planning::ObstaclePoint> points = r.obstacles;
   for (auto& o : points)
     if (o.distance == 0 && o.p_0.allFinite() && o.obstacle_0.allFinite()) o.distance = (o.p_0 - o.obstacle_0).norm();

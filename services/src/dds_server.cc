@@ -154,8 +154,14 @@ struct DdsServer::Impl : public dds::DataReaderListener {
             }) &&
         AddEndpoint<proto::NullSpaceStepRequest, proto::NullSpaceStepReply, proto::NullSpaceStepRequestPubSubType,
                     proto::NullSpaceStepReplyPubSubType>(
-            "null_space_step", [](const proto::NullSpaceStepRequest& r) {
-              return detail::ToIdl(HandleNullSpaceStep(detail::FromIdl(r)));
+            "null_space_step", [this](const proto::NullSpaceStepRequest& r) {
+              NullSpaceStepRequestMsg m = detail::FromIdl(r);
+              if (m.use_tracks)
+                for (auto o : world.moving_obstacles()) {
+                  o.radius = m.track_radius;
+                  m.moving_obstacles.push_back(o);
+                }
+              return detail::ToIdl(HandleNullSpaceStep(m));
             }) &&
         AddEndpoint<proto::SingularityRequest, proto::SingularityReply, proto::SingularityRequestPubSubType,
                     proto::SingularityReplyPubSubType>(
@@ -256,6 +262,14 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       out.sigma(track->sigma);
       out.samples(track->samples);
       tracks_writer->write(&out);
+      // The track is a moving obstacle of the world model from now on.
+      MovingObstacleMsg moving;
+      moving.id = track->object_id;
+      moving.t = track->t;
+      moving.position = track->position;
+      moving.velocity = track->velocity;
+      moving.curvature = track->curvature;
+      world.UpdateMovingObstacle(moving);
     }
   }
 

@@ -78,6 +78,38 @@ std::optional<std::string> RequestType(std::string_view text, std::string* error
   return j["type"].get<std::string>();
 }
 
+bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, std::string* error) {
+  if (!j.is_array() || j.size() > 1000) {
+    *error = "moving_obstacles must be an array of at most 1000 objects";
+    return false;
+  }
+  for (size_t i = 0; i < j.size(); ++i) {
+    const json& o = j[i];
+    const std::string w = "moving_obstacles[" + std::to_string(i) + "]";
+    MovingObstacleMsg m;
+    auto vec3 = [&](const char* name, Eigen::Vector3d* v, bool required) {
+      if (!o.contains(name)) return !required;
+      const json& a = o[name];
+      if (!a.is_array() || a.size() != 3) return false;
+      for (int k = 0; k < 3; ++k)
+        if (!ToNumber(a[k], &(*v)[k])) return false;
+      return true;
+    };
+    if (!o.is_object() || !vec3("position", &m.position, true) || !vec3("velocity", &m.velocity, false)) {
+      *error = w + " needs \"position\": [x, y, z] and optionally \"velocity\": [vx, vy, vz]";
+      return false;
+    }
+    if (o.contains("id") && o["id"].is_string()) m.id = o["id"].get<std::string>();
+    if ((o.contains("curvature") && !ToNumber(o["curvature"], &m.curvature)) ||
+        (o.contains("radius") && !ToNumber(o["radius"], &m.radius))) {
+      *error = w + ": curvature and radius must be numbers";
+      return false;
+    }
+    out->push_back(m);
+  }
+  return true;
+}
+
 bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* error) {
   json j;
   if (!Parse(text, &j, error)) return false;
@@ -115,6 +147,24 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     std::vector<geometry::Ring> craters;
     if (!ToCraters(j["craters"], &craters, error)) return false;
     out->craters = std::move(craters);
+  }
+  if (j.contains("moving_obstacles") &&
+      !ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles, error))
+    return false;
+  if (j.contains("use_tracks")) {
+    if (!j["use_tracks"].is_boolean()) {
+      *error = "use_tracks must be true or false";
+      return false;
+    }
+    out->use_tracks = j["use_tracks"].get<bool>();
+  }
+  if (j.contains("moving_horizon") && !ToNumber(j["moving_horizon"], &out->moving_horizon)) {
+    *error = "moving_horizon must be a number";
+    return false;
+  }
+  if (j.contains("track_radius") && !ToNumber(j["track_radius"], &out->track_radius)) {
+    *error = "track_radius must be a number";
+    return false;
   }
   return true;
 }

@@ -41,4 +41,17 @@ std::shared_ptr<const planning::PreparedWorld> World::Prepared(
   return prepared;
 }
 
+void World::UpdateMovingObstacle(const MovingObstacleMsg& obstacle) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (moving_.size() >= 10000 && !moving_.count(obstacle.id)) return;
+  moving_[obstacle.id] = obstacle;
+}
+
+std::vector<MovingObstacleMsg> World::moving_obstacles() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<MovingObstacleMsg> out;
+  for (const auto& [id, m] : moving_) out.push_back(m);
+  return out;
+}
+
 }  // namespace cairn::services

@@ -14,6 +14,7 @@
 #include "cairn/services/dds_client.h"
 #include "cairn/services/ginv_messages.h"
 #include "cairn/services/json_codec.h"
+#include "cairn/services/moving_obstacles.h"
 #include "cairn/services/path_handler.h"
 #include "cairn/services/runway.h"
 #include "cairn/services/stewart_messages.h"
@@ -442,6 +443,45 @@ TEST_F(CairndTest, TrackPointsBecomeTracksOnCairnTracks) {
   EXPECT_NEAR(track->curvature, 1 / R, 0.05 / R);
   EXPECT_NEAR(track->velocity.head<2>().norm(), v, 0.01);
   ASSERT_TRUE(server_.WaitForOutput("not later than the previous one", 5s)) << server_.output();
+}
+
+// Tracks become moving obstacles of cairnd's world model: a path query with use_tracks keeps
+// clear of the walker's predicted footprint, the same query without it walks straight through.
+TEST_F(CairndTest, PathQueriesAvoidTrackedMovingObstacles) {
+  StartServer({"--empty"});
+  auto client = Client();
+  std::string error;
+  std::mt19937 rng(6);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  for (int k = 0; k < 60; ++k) {
+    const double t = k / 60.0;
+    const Eigen::Vector3d p(10 + noise(rng), -4 + 1.2 * t + noise(rng), 0.9);
+    ASSERT_TRUE(client->PublishTrackPoint("walker", t, p, &error)) << error;
+  }
+  auto track = client->WaitTrack("walker", 60, 15s);
+  ASSERT_TRUE(track);
+  PathRequestMsg r = Request("cross", {0, 0}, {20, 0}, 0.5);
+  r.moving_horizon = 8;
+  auto straight = client->Path(r, 15s, &error);
+  ASSERT_TRUE(straight) << error;
+  EXPECT_NEAR(straight->length, 20.0, 1e-9);
+  r.use_tracks = true;
+  r.track_radius = 0.6;
+  auto around = client->Path(r, 15s, &error);
+  ASSERT_TRUE(around) << error;
+  ASSERT_EQ(around->status, planning::PathStatus::kOk) << around->message;
+  EXPECT_GT(around->length, 20.0 + 1e-3);
+  MovingObstacleMsg m;
+  m.position = track->position;
+  m.velocity = track->velocity;
+  m.curvature = track->curvature;
+  m.radius = 0.6;
+  for (double t = 0; t <= 8; t += 0.05) {
+    const Eigen::Vector3d c = PredictMovingObstacle(m, t);
+    for (size_t i = 0; i + 1 < around->path.size(); ++i)
+      EXPECT_GE(geometry::SegmentSegmentDistance(around->path[i], around->path[i + 1], {c.x(), c.y()}, {c.x(), c.y()}),
+                1.1 - 1e-6);
+  }
 }
 
 }  // namespace

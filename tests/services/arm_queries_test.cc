@@ -105,6 +105,21 @@ TEST(ArmQueries, NullSpaceStepModesAndValidation) {
   }
 }
 
+// A moving obstacle heading for the arm is seen through its predicted positions.
+TEST(ArmQueries, NullSpaceStepSeesPredictedMovingObstacles) {
+  const std::string head = R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],)";
+  // Now 0.6 m from the elbow region, closing at 1 m/s: within range of the skin model in 0.5 s.
+  auto j = NullSpace(head + R"("moving_obstacles":[{"position":[0.25,0.65,0.72],"velocity":[0,-1,0],"radius":0.05}],"moving_horizon":0.0})");
+  ASSERT_EQ(j["status"], "OK") << j.dump();
+  EXPECT_EQ(j["mode"], 1);
+  j = NullSpace(head + R"("moving_obstacles":[{"position":[0.25,0.65,0.72],"velocity":[0,-1,0],"radius":0.05}],"moving_horizon":0.5})");
+  ASSERT_EQ(j["status"], "OK") << j.dump();
+  EXPECT_GE(j["mode"].get<int>(), 2);
+  EXPECT_LT(j["min_clearance"].get<double>(), 0.35);
+  j = NullSpace(head + R"("moving_obstacles":[{"position":[0.25,0.65,0.72],"radius":-1}]})");
+  EXPECT_EQ(j["status"], "INVALID_REQUEST");
+}
+
 TEST(ArmQueries, StateTransferNoSolutionWhenUncontrollable) {
   // A double integrator driven only on position cannot set velocity in one step.
   auto j = Transfer(R"({"type":"state_transfer","Ad":[[1,1],[0,1]],"Bd":[[1],[0]],"x0":[0,0],"xf":[1,1],"steps":1})");

@@ -254,6 +254,10 @@ proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
     r.craters().push_back(x);
   }
   r.octree(m.octree);
+  for (const auto& o : m.moving_obstacles) r.moving_obstacles().push_back(ToIdl(o));
+  r.use_tracks(m.use_tracks);
+  r.moving_horizon(m.moving_horizon);
+  r.track_radius(m.track_radius);
   r.sensing_range(m.gains.sensing_range);
   r.threshold(m.gains.threshold);
   r.avoid_speed(m.gains.avoid_speed);
@@ -293,6 +297,10 @@ NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& r) {
     m.craters.push_back(x);
   }
   m.octree = r.octree();
+  for (const auto& o : r.moving_obstacles()) m.moving_obstacles.push_back(FromIdl(o));
+  m.use_tracks = r.use_tracks();
+  m.moving_horizon = r.moving_horizon() < 0 ? 0.5 : r.moving_horizon();
+  m.track_radius = r.track_radius() <= 0 ? 0.1 : r.track_radius();
   if (r.sensing_range() > 0) m.gains.sensing_range = r.sensing_range();
   if (r.threshold() > 0) m.gains.threshold = r.threshold();
   if (r.avoid_speed() > 0) m.gains.avoid_speed = r.avoid_speed();

@@ -145,7 +145,33 @@ proto::PathRequest ToIdl(const PathRequestMsg& msg) {
   idl.chord_tolerance(msg.query.chord_tolerance);
   idl.has_craters(msg.craters.has_value());
   if (msg.craters) idl.craters(ToIdl(*msg.craters));
+  for (const auto& m : msg.moving_obstacles) idl.moving_obstacles().push_back(ToIdl(m));
+  idl.use_tracks(msg.use_tracks);
+  idl.moving_horizon(msg.moving_horizon);
+  idl.track_radius(msg.track_radius);
   return idl;
+}
+
+proto::MovingObstacle ToIdl(const MovingObstacleMsg& m) {
+  proto::MovingObstacle o;
+  o.id(m.id);
+  o.t(m.t);
+  o.x(m.position.x()), o.y(m.position.y()), o.z(m.position.z());
+  o.vx(m.velocity.x()), o.vy(m.velocity.y()), o.vz(m.velocity.z());
+  o.curvature(m.curvature);
+  o.radius(m.radius);
+  return o;
+}
+
+MovingObstacleMsg FromIdl(const proto::MovingObstacle& o) {
+  MovingObstacleMsg m;
+  m.id = o.id();
+  m.t = o.t();
+  m.position = Eigen::Vector3d(o.x(), o.y(), o.z());
+  m.velocity = Eigen::Vector3d(o.vx(), o.vy(), o.vz());
+  m.curvature = o.curvature();
+  m.radius = o.radius();
+  return m;
 }
 
 PathRequestMsg FromIdl(const proto::PathRequest& idl) {
@@ -157,6 +183,10 @@ PathRequestMsg FromIdl(const proto::PathRequest& idl) {
   // 0 on the wire means "not set" (IDL has no optional); anything else is validated as given.
   msg.query.chord_tolerance = idl.chord_tolerance() == 0.0 ? 0.02 : idl.chord_tolerance();
   if (idl.has_craters()) msg.craters = FromIdl(idl.craters());
+  for (const auto& m : idl.moving_obstacles()) msg.moving_obstacles.push_back(FromIdl(m));
+  msg.use_tracks = idl.use_tracks();
+  msg.moving_horizon = idl.moving_horizon() <= 0 ? 5.0 : idl.moving_horizon();
+  msg.track_radius = idl.track_radius() <= 0 ? 0.5 : idl.track_radius();
   return msg;
 }
 

@@ -29,6 +29,8 @@ Eigen::Vector3d FromIdl(const proto::Vec3& v);
 proto::QueryStatus ToIdl(QueryStatus status);
 QueryStatus FromIdl(proto::QueryStatus status);
 
+proto::MovingObstacle ToIdl(const MovingObstacleMsg& msg);
+MovingObstacleMsg FromIdl(const proto::MovingObstacle& idl);
 proto::PathRequest ToIdl(const PathRequestMsg& msg);
 PathRequestMsg FromIdl(const proto::PathRequest& idl);
 proto::PathReply ToIdl(const PathReplyMsg& msg);

@@ -12,6 +12,7 @@
 #include "cairn/geometry/symbolic_singularity.h"
 #include "cairn/planning/arm_world.h"
 #include "cairn/planning/null_space_avoidance.h"
+#include "cairn/services/moving_obstacles.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {
@@ -65,6 +66,11 @@ struct NullSpaceStepRequestMsg {
   };
   std::vector<CraterColumn> craters;  // crater polygons as columns (foundation issue's craters)
   std::string octree;  // path to a .bt map; its occupied voxels are obstacles
+  /// Moving obstacles as spheres at their predicted positions over `moving_horizon` seconds
+  /// (every 0.1 s); `use_tracks` adds cairnd's tracks (radius `track_radius`).
+  std::vector<MovingObstacleMsg> moving_obstacles;
+  bool use_tracks = false;
+  double moving_horizon = 0.5, track_radius = 0.1;
   planning::AvoidanceGains gains;
 };
 

@@ -3,6 +3,7 @@
 // "Infinity" and "-Infinity" so that non-finite inputs can be expressed (and rejected).
 #include <optional>
 #include <string>
+#include <nlohmann/json_fwd.hpp>
 #include <string_view>
 #include <vector>
 
@@ -16,6 +17,9 @@ std::optional<std::string> RequestType(std::string_view json_text, std::string* 
 /// Parses a path request. On failure returns false and sets `error`; `out->id` is filled
 /// whenever the document has a string id, so the error reply can still echo it.
 bool ParsePathRequest(std::string_view json_text, PathRequestMsg* out, std::string* error);
+
+/// `[{"id": "...", "position": [x, y, z], "velocity": [...], "curvature": k, "radius": r}, ...]`
+bool ParseMovingObstacles(const nlohmann::json& j, std::vector<MovingObstacleMsg>* out, std::string* error);
 std::string PathRequestToJson(const PathRequestMsg& request);
 std::string PathReplyToJson(const PathReplyMsg& reply, int indent = 2);
 bool ParsePathReply(std::string_view json_text, PathReplyMsg* out, std::string* error);

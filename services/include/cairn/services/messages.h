@@ -7,6 +7,7 @@
 
 #include "cairn/geometry/polygon.h"
 #include "cairn/planning/path_planner.h"
+#include "cairn/services/moving_obstacles.h"
 
 namespace cairn::services {
 
@@ -15,6 +16,13 @@ struct PathRequestMsg {
   planning::PathQuery query;
   /// nullopt: plan among the world's crater set.
   std::optional<std::vector<geometry::Ring>> craters;
+  /// Moving obstacles to keep clear of: their predicted footprints over `moving_horizon` seconds
+  /// are added to the craters for this query. `use_tracks`: also every track cairnd holds
+  /// (footprint radius `track_radius`).
+  std::vector<MovingObstacleMsg> moving_obstacles;
+  bool use_tracks = false;
+  double moving_horizon = 5.0;
+  double track_radius = 0.5;
 };
 
 struct PathReplyMsg {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cairn/planning/path_planner.h"
+#include "cairn/services/moving_obstacles.h"
 
 namespace cairn::services {
 
@@ -29,6 +30,10 @@ class World {
   /// and cached; the snapshot stays valid even if the crater set is replaced meanwhile).
   std::shared_ptr<const planning::PreparedWorld> Prepared(const geometry::GrowthOptions& growth);
 
+  /// Moving obstacles (tracks): the latest estimate per id replaces the previous one.
+  void UpdateMovingObstacle(const MovingObstacleMsg& obstacle);
+  std::vector<MovingObstacleMsg> moving_obstacles() const;
+
  private:
   planning::PlanningLimits limits_;
   mutable std::mutex mutex_;
@@ -36,6 +41,7 @@ class World {
   std::shared_ptr<const std::vector<geometry::Ring>> craters_ =
       std::make_shared<std::vector<geometry::Ring>>();
   std::map<std::pair<double, double>, std::shared_ptr<const planning::PreparedWorld>> cache_;
+  std::map<std::string, MovingObstacleMsg> moving_;
 };
 
 }  // namespace cairn::services
