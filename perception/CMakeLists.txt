@@ -2,8 +2,14 @@ add_library(cairn_perception
   src/ultrasonic_ring.cc
   src/arc_length_filter.cc
   src/streaming_track_filter.cc
+  src/world_model.cc
+  src/point_cloud_io.cc
+  src/range_sensor_models.cc
   src/motion_energy.cc
 )
 add_library(cairn::perception ALIAS cairn_perception)
 target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE cairn_warnings)
+find_package(octomap REQUIRED)
+target_include_directories(cairn_perception SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+find_package(Threads REQUIRED)
+target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads cairn_warnings)

@@ -25,6 +25,10 @@ add_library(cairn_services
   src/arm_simulation.cc
   src/arm_map_output.cc
   src/moving_obstacles.cc
+  src/sensor_log.cc
+  src/map_service.cc
+  src/map_query.cc
+  src/detail/dds_map.cc
   src/detail/dds_arm.cc
 )
 add_library(cairn::services ALIAS cairn_services)

@@ -19,6 +19,7 @@
 #include <spdlog/spdlog.h>
 #include <thread>
 
+#include "cairn/services/map_service.h"
 #include "cairn/services/path_handler.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
@@ -69,6 +70,106 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     readers_.push_back(reader);
     reader->set_listener(this);
     return true;
+  }
+
+  // A sensor topic of the world map: each sample is converted, accepted by the MapService
+  // (validated, logged with fdatasync, applied) and acknowledged on cairn/sensors/ack; the voxels
+  // it changed go out on cairn/world/map_updates. Runs on the listener thread, so samples are
+  // applied in arrival order.
+  template <typename Idl, typename PubSub>
+  bool AddSensorTopic(const std::string& name) {
+    dds::TypeSupport type(new PubSub());
+    type.register_type(participant);
+    auto* topic = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!topic) return false;
+    auto drain = [this, name](dds::DataReader* reader) {
+      dds::SampleInfo info;
+      Idl sample;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::string error;
+        const auto seq = options.map->Accept(detail::FromIdl(sample), &error);
+        proto::SensorAck ack;
+        ack.sample_id(sample.sample_id());
+        ack.accepted(seq.has_value());
+        ack.seq(seq.value_or(0));
+        ack.message(seq ? "accepted" : error);
+        if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), error);
+        ack_writer->write(&ack);
+        if (seq) PublishMapUpdate(*seq);
+      }
+    };
+    dds::DataReaderQos qos = detail::RequestReplyReaderQos();
+    qos.history().depth = 1000;
+    std::lock_guard<std::mutex> lock(drain_mutex);
+    dds::DataReader* reader = subscriber->create_datareader(topic, qos, nullptr);
+    if (!reader) return false;
+    drains_[reader] = drain;
+    readers_.push_back(reader);
+    reader->set_listener(this);
+    return true;
+  }
+
+  void PublishMapUpdate(uint64_t seq) {
+    proto::MapUpdate u;
+    u.seq(seq);
+    options.map->Read([&](const perception::WorldModel& m) {
+      u.resolution(m.resolution());
+      return 0;
+    });
+    // Changes are collected under the writer's exclusive section of the map (TakeChanges mutates).
+    for (const auto& c : options.map->TakeChanges()) {
+      proto::VoxelUpdate v;
+      v.center(detail::ToIdl(c.center));
+      v.log_odds(c.log_odds);
+      u.voxels().push_back(v);
+    }
+    if (map_updates_writer) map_updates_writer->write(&u);
+  }
+
+  bool InitMap() {
+    if (!options.map) return true;
+    ack_type.register_type(participant);
+    updates_type.register_type(participant);
+    auto* ack_topic = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* upd_topic =
+        participant->create_topic("cairn/world/map_updates", updates_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!ack_topic || !upd_topic) return false;
+    dds::DataWriterQos ack_qos = detail::RequestReplyWriterQos();
+    ack_qos.history().depth = 1000;
+    ack_writer = publisher->create_datawriter(ack_topic, ack_qos);
+    map_updates_writer = publisher->create_datawriter(upd_topic, ack_qos);
+    if (!ack_writer || !map_updates_writer) return false;
+    return AddEndpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType>(
+               "map",
+               [this](const proto::MapRequest& r) {
+                 proto::MapReply out;
+                 out.id(r.id());
+                 options.map->Read([&](const perception::WorldModel& m) {
+                   const std::string bytes = m.BinaryBytes();
+                   out.data(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+                   out.resolution(m.resolution());
+                   return 0;
+                 });
+                 out.seq(options.map->last_seq());
+                 out.tree_id("OcTree");
+                 out.binary(true);
+                 out.status(proto::QUERY_OK);
+                 out.message("binary OctoMap stream (maximum likelihood)");
+                 return out;
+               }) &&
+           AddEndpoint<proto::MapQueryRequest, proto::MapQueryReply, proto::MapQueryRequestPubSubType,
+                       proto::MapQueryReplyPubSubType>(
+               "map_query",
+               [this](const proto::MapQueryRequest& r) {
+                 const auto req = detail::FromIdl(r);
+                 auto reply = options.map->Read([&](const perception::WorldModel& m) { return HandleMapQuery(req, m); });
+                 reply.seq = options.map->last_seq();
+                 return detail::ToIdl(reply);
+               }) &&
+           AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
+           AddSensorTopic<proto::RangeSample, proto::RangeSamplePubSubType>("cairn/sensors/ultrasonic") &&
+           AddSensorTopic<proto::SkinSample, proto::SkinSamplePubSubType>("cairn/sensors/skin");
   }
 
   bool Init(std::string* error) {
@@ -190,6 +291,10 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     }
     if (!ok || !craters_writer || !craters_reader || !tracks_writer || !points_reader) {
       *error = "cannot create DDS readers/writers";
+      return false;
+    }
+    if (!InitMap()) {
+      *error = "cannot create the world-map DDS topics";
       return false;
     }
     return true;
@@ -339,6 +444,10 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   dds::DataReader* points_reader = nullptr;
   dds::DataWriter* tracks_writer = nullptr;
   Tracker tracker;
+  dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  dds::TypeSupport updates_type{new proto::MapUpdatePubSubType()};
+  dds::DataWriter* ack_writer = nullptr;
+  dds::DataWriter* map_updates_writer = nullptr;
   std::vector<dds::DataReader*> readers_;
   std::mutex drain_mutex;
   std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;

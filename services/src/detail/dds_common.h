@@ -12,6 +12,8 @@
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/services/map_messages.h"
+#include "cairn/services/sensor_log.h"
 
 namespace cairn::services::detail {
 
@@ -71,6 +73,16 @@ proto::ArmChain ToIdl(const ArmChainMsg& msg);
 ArmChainMsg FromIdl(const proto::ArmChain& idl);
 proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m);
 Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
+SensorSample FromIdl(const proto::PointCloudSample& idl);
+SensorSample FromIdl(const proto::RangeSample& idl);
+SensorSample FromIdl(const proto::SkinSample& idl);
+proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
+proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
+proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
+proto::MapQueryRequest ToIdl(const MapQueryRequestMsg& msg);
+MapQueryRequestMsg FromIdl(const proto::MapQueryRequest& idl);
+proto::MapQueryReply ToIdl(const MapQueryReplyMsg& msg);
+MapQueryReplyMsg FromIdl(const proto::MapQueryReply& idl);
 proto::GinvRequest ToIdl(const GinvRequestMsg& msg);
 GinvRequestMsg FromIdl(const proto::GinvRequest& idl);
 proto::GinvReply ToIdl(const GinvReplyMsg& msg);

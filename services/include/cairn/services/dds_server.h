@@ -9,10 +9,15 @@
 
 namespace cairn::services {
 
+class MapService;
+
 struct ServerOptions {
   DdsConfig dds;
   int worker_threads = 2;
   std::string world_id = "runway";
+  /// The world map fed by cairn/sensors/* and served on cairn/map, cairn/map_query and
+  /// cairn/world/map_updates (not owned; nullptr: no world-map topics).
+  MapService* map = nullptr;
 };
 
 class DdsServer {

@@ -1,0 +1,16 @@
+#pragma once
+// Point clouds on disk: PCD (ASCII or binary, fields x y z first), PLY (ASCII or binary little
+// endian, float/double x y z), and text with one "x y z" per line (.xyz, .txt, .dat); any of them
+// bzip2-compressed (.bz2, through bzcat). Writing: PCD (binary) and PLY (binary).
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cairn::perception {
+
+std::optional<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path, std::string* error);
+bool WritePcd(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
+bool WritePly(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
+
+}  // namespace cairn::perception

@@ -1,0 +1,120 @@
+#pragma once
+// Cairn's 3-D world model: an OctoMap occupancy octree (Hornung et al.) fused from range sensors,
+// plus the crater polygons of the foundation issue as a 2-D layer and as occupied columns.
+// OctoMap stays behind this interface (one translation unit includes it).
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/geometry/polygon.h"
+
+namespace cairn::perception {
+
+/// Per-sensor inverse model (OctoMap's log-odds update). Defaults are OctoMap's.
+struct SensorModel {
+  double prob_hit = 0.7, prob_miss = 0.4;
+  double clamp_min = 0.1192, clamp_max = 0.971;
+};
+std::optional<std::string> ValidateSensorModel(const SensorModel& m);
+
+enum class Occupancy { kUnknown = -1, kFree = 0, kOccupied = 1 };
+
+struct MapStats {
+  double resolution = 0;
+  size_t nodes = 0, leaves = 0, occupied_leaves = 0, free_leaves = 0;
+  size_t memory_bytes = 0;
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+  int craters = 0;
+};
+
+/// 2-D occupancy slice like nav_msgs/OccupancyGrid: row-major from (x0, y0), -1 unknown, 0..100.
+struct OccupancyGrid {
+  double x0 = 0, y0 = 0, resolution = 0;
+  int width = 0, height = 0;
+  std::vector<int8_t> data;
+};
+
+/// A changed voxel (incremental map updates, like octomap_msgs updates).
+struct VoxelChange {
+  Eigen::Vector3d center;
+  float log_odds;
+};
+
+class WorldModel {
+ public:
+  explicit WorldModel(double resolution = 0.1, SensorModel model = {});
+  ~WorldModel();
+  WorldModel(WorldModel&&) noexcept;
+  WorldModel& operator=(WorldModel&&) noexcept;
+  WorldModel Clone() const;
+
+  double resolution() const;
+  const SensorModel& sensor_model() const;
+
+  /// Point cloud from `origin` (OctoMap's insertPointCloud semantics: rays clear free space,
+  /// endpoints are occupied, occupied wins within one cloud; max_range < 0: unlimited). `fast`
+  /// uses Cairn's insertion (two threads, sorted keys, lazy inner updates) with the same
+  /// resulting occupancy; false calls OctoMap's own insertPointCloud.
+  /// Invalid input (non-finite origin or points, > 50 million points) is refused with a message
+  /// and the map stays as it was.
+  std::optional<std::string> InsertPointCloud(const std::vector<Eigen::Vector3d>& points_W,
+                                              const Eigen::Vector3d& origin_W, double max_range = -1,
+                                              bool fast = true, const SensorModel* model = nullptr);
+
+  /// OctoMap ScanGraph log (.graph), inserted as graph2tree does: each scan transformed by its
+  /// pose, sensor origin at the pose, insertPointCloud per scan. `progress(done, total)` is called
+  /// after every scan. Returns the number of scans inserted, or an error (the map then holds the
+  /// scans inserted before the failure).
+  std::optional<int> InsertScanGraph(const std::string& path, double max_range, bool fast,
+                                     const std::function<void(int, int)>& progress, std::string* error);
+
+  /// Explicit per-voxel updates (sensor models that are not point clouds: sonar cones, skins).
+  void UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const std::vector<Eigen::Vector3d>& occupied_W,
+                    const SensorModel& model);
+
+  /// Crater polygons (validated): kept as a 2-D layer and written into the map as occupied
+  /// columns from z = -depth to 0.
+  std::optional<std::string> SetCraters(const std::vector<geometry::Ring>& craters, double depth = 0.5);
+  bool InCrater(geometry::Vec2 p) const;
+  /// The crater layer after loading a snapshot: polygons and column bookkeeping, the tree as is.
+  void RestoreCraterLayer(const std::vector<geometry::Ring>& craters, double depth);
+  const std::vector<geometry::Ring>& craters() const;
+  double crater_depth() const;
+
+  Occupancy At(const Eigen::Vector3d& p_W, double* probability = nullptr) const;
+  /// First occupied voxel centre along the ray within max_range (unknown space passes).
+  std::optional<Eigen::Vector3d> CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                         double max_range) const;
+  std::vector<Eigen::Vector3d> OccupiedInBox(const Eigen::Vector3d& min_W, const Eigen::Vector3d& max_W,
+                                             size_t limit = 1000000) const;
+  /// Horizontal slice at height z over the box, cells of the map resolution.
+  OccupancyGrid Slice(double z, double x0, double y0, double x1, double y1) const;
+  MapStats Stats() const;
+
+  /// Every occupied leaf centre (for export) with its size.
+  std::vector<std::pair<Eigen::Vector3d, double>> OccupiedLeaves() const;
+  /// Leaves changed since the last call (for incremental map updates).
+  std::vector<VoxelChange> TakeChanges();
+
+  /// Files and streams hold the sensor tree with the crater columns written in.
+  bool WriteBinary(const std::string& path, std::string* error) const;  // .bt
+  bool WriteFull(const std::string& path, std::string* error) const;    // .ot
+  std::string BinaryBytes() const;                                      // .bt stream
+  std::string FullBytes() const;  // .ot stream of the sensor tree only (snapshots; craters apart)
+  static std::optional<WorldModel> FromFullBytes(const std::string& bytes, std::string* error);
+  static std::optional<WorldModel> Read(const std::string& path, std::string* error);  // .bt or .ot
+  static std::optional<WorldModel> FromBinaryBytes(const std::string& bytes, std::string* error);
+
+  /// Compares the occupancy of every voxel (unknown / free / occupied, and the log-odds within
+  /// `tolerance`) with another map of the same resolution; `diff` names the first difference.
+  bool SameOccupancy(const WorldModel& other, double tolerance, std::string* diff) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn::perception

@@ -1,0 +1,255 @@
+#include "cairn/perception/point_cloud_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+namespace cairn::perception {
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::optional<std::string> Slurp(const std::string& path, std::string* error) {
+  if (EndsWith(path, ".bz2")) {
+    // Quote for the shell; paths with single quotes are refused.
+    if (path.find('\'') != std::string::npos) {
+      *error = "path contains a quote: " + path;
+      return std::nullopt;
+    }
+    std::unique_ptr<FILE, int (*)(FILE*)> p(popen(("bzcat -- '" + path + "' 2>/dev/null").c_str(), "r"), pclose);
+    if (!p) {
+      *error = "cannot run bzcat on " + path;
+      return std::nullopt;
+    }
+    std::string out;
+    char buf[1 << 16];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) out.append(buf, n);
+    if (out.empty()) {
+      *error = "cannot decompress " + path;
+      return std::nullopt;
+    }
+    return out;
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open " + path;
+    return std::nullopt;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::optional<std::vector<Eigen::Vector3d>> ParseText(const std::string& text, std::string* error) {
+  std::vector<Eigen::Vector3d> out;
+  std::istringstream in(text);
+  std::string line;
+  size_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    double x, y, z;
+    if (!(ls >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+      *error = "line " + std::to_string(n) + " is not three finite numbers: '" + line.substr(0, 80) + "'";
+      return std::nullopt;
+    }
+    out.emplace_back(x, y, z);
+  }
+  return out;
+}
+
+std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, std::string* error) {
+  std::istringstream in(data);
+  std::string line, format;
+  size_t points = 0;
+  std::vector<std::string> fields, types;
+  std::vector<int> sizes;
+  size_t header_end = 0;
+  while (std::getline(in, line)) {
+    header_end = static_cast<size_t>(in.tellg());
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "FIELDS") for (std::string f; ls >> f;) fields.push_back(f);
+    else if (key == "SIZE") for (int s; ls >> s;) sizes.push_back(s);
+    else if (key == "TYPE") for (std::string t; ls >> t;) types.push_back(t);
+    else if (key == "POINTS") ls >> points;
+    else if (key == "DATA") {
+      ls >> format;
+      break;
+    }
+  }
+  if (fields.size() < 3 || fields[0] != "x" || fields[1] != "y" || fields[2] != "z" || sizes.size() != fields.size()) {
+    *error = "PCD needs FIELDS x y z ... with matching SIZE";
+    return std::nullopt;
+  }
+  std::vector<Eigen::Vector3d> out;
+  if (format == "ascii") {
+    for (size_t i = 0; i < points && std::getline(in, line); ++i) {
+      std::istringstream ls(line);
+      double x, y, z;
+      if (!(ls >> x >> y >> z)) {
+        *error = "PCD point " + std::to_string(i) + " is malformed";
+        return std::nullopt;
+      }
+      out.emplace_back(x, y, z);
+    }
+  } else if (format == "binary") {
+    size_t stride = 0;
+    for (int s : sizes) stride += s;
+    if (data.size() < header_end + points * stride) {
+      *error = "PCD is truncated: " + std::to_string(points) + " points announced";
+      return std::nullopt;
+    }
+    const char* p = data.data() + header_end;
+    for (size_t i = 0; i < points; ++i, p += stride) {
+      double v[3];
+      size_t off = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (sizes[k] == 4) {
+          float f;
+          std::memcpy(&f, p + off, 4);
+          v[k] = f;
+        } else {
+          std::memcpy(&v[k], p + off, 8);
+        }
+        off += sizes[k];
+      }
+      out.emplace_back(v[0], v[1], v[2]);
+    }
+  } else {
+    *error = "PCD DATA " + format + " is not supported (ascii, binary)";
+    return std::nullopt;
+  }
+  if (out.size() != points) {
+    *error = "PCD has " + std::to_string(out.size()) + " of " + std::to_string(points) + " points";
+    return std::nullopt;
+  }
+  return out;
+}
+
+std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, std::string* error) {
+  std::istringstream in(data);
+  std::string line, format;
+  size_t vertices = 0;
+  std::vector<std::pair<std::string, std::string>> props;  // type, name of vertex properties
+  bool in_vertex = false;
+  size_t header_end = 0;
+  while (std::getline(in, line)) {
+    header_end = static_cast<size_t>(in.tellg());
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "format") ls >> format;
+    else if (key == "element") {
+      std::string name;
+      ls >> name;
+      in_vertex = name == "vertex";
+      if (in_vertex) ls >> vertices;
+    } else if (key == "property" && in_vertex) {
+      std::string type, name;
+      ls >> type >> name;
+      props.push_back({type, name});
+    } else if (key == "end_header") break;
+  }
+  if (props.size() < 3 || props[0].second != "x" || props[1].second != "y" || props[2].second != "z") {
+    *error = "PLY vertices need properties x y z first";
+    return std::nullopt;
+  }
+  auto size_of = [](const std::string& t) {
+    if (t == "double" || t == "float64") return 8;
+    if (t == "float" || t == "float32" || t == "int" || t == "uint" || t == "int32" || t == "uint32") return 4;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    return 1;
+  };
+  std::vector<Eigen::Vector3d> out;
+  if (format == "ascii") {
+    for (size_t i = 0; i < vertices && std::getline(in, line); ++i) {
+      std::istringstream ls(line);
+      double x, y, z;
+      if (!(ls >> x >> y >> z)) {
+        *error = "PLY vertex " + std::to_string(i) + " is malformed";
+        return std::nullopt;
+      }
+      out.emplace_back(x, y, z);
+    }
+  } else if (format == "binary_little_endian") {
+    size_t stride = 0;
+    for (const auto& p : props) stride += size_of(p.first);
+    if (data.size() < header_end + vertices * stride) {
+      *error = "PLY is truncated";
+      return std::nullopt;
+    }
+    const char* p = data.data() + header_end;
+    for (size_t i = 0; i < vertices; ++i, p += stride) {
+      double v[3];
+      size_t off = 0;
+      for (int k = 0; k < 3; ++k) {
+        if (size_of(props[k].first) == 8) {
+          std::memcpy(&v[k], p + off, 8);
+        } else {
+          float f;
+          std::memcpy(&f, p + off, 4);
+          v[k] = f;
+        }
+        off += size_of(props[k].first);
+      }
+      out.emplace_back(v[0], v[1], v[2]);
+    }
+  } else {
+    *error = "PLY format " + format + " is not supported";
+    return std::nullopt;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path, std::string* error) {
+  auto data = Slurp(path, error);
+  if (!data) return std::nullopt;
+  const std::string base = EndsWith(path, ".bz2") ? path.substr(0, path.size() - 4) : path;
+  if (EndsWith(base, ".pcd")) return ParsePcd(*data, error);
+  if (EndsWith(base, ".ply")) return ParsePly(*data, error);
+  return ParseText(*data, error);
+}
+
+bool WritePcd(const std::vector<Eigen::Vector3d>& pts, const std::string& path, std::string* error) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  out << "# .PCD v0.7 - Point Cloud Data file format (written by Cairn)\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
+      << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << pts.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
+      << pts.size() << "\nDATA binary\n";
+  for (const auto& p : pts) {
+    const float v[3] = {float(p.x()), float(p.y()), float(p.z())};
+    out.write(reinterpret_cast<const char*>(v), sizeof v);
+  }
+  return static_cast<bool>(out);
+}
+
+bool WritePly(const std::vector<Eigen::Vector3d>& pts, const std::string& path, std::string* error) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  out << "ply\nformat binary_little_endian 1.0\ncomment written by Cairn\nelement vertex " << pts.size()
+      << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (const auto& p : pts) {
+    const float v[3] = {float(p.x()), float(p.y()), float(p.z())};
+    out.write(reinterpret_cast<const char*>(v), sizeof v);
+  }
+  return static_cast<bool>(out);
+}
+
+}  // namespace cairn::perception

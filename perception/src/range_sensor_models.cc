@@ -1,0 +1,155 @@
+#include "cairn/perception/range_sensor_models.h"
+
+#include <cmath>
+
+namespace cairn::perception {
+
+std::optional<std::string> ValidateCone(const ConeReading& r, const UltrasonicModel& m) {
+  if (!r.origin_W.allFinite() || !r.axis_W.allFinite() || !(r.axis_W.norm() > 1e-9))
+    return "sonar origin and axis must be finite, axis non-zero";
+  if (!std::isfinite(r.range) || r.range < 0) return "sonar range must be finite and >= 0";
+  if (!(m.max_range > 0) || !(m.half_angle > 0 && m.half_angle < M_PI / 2) || !(m.range_resolution > 0))
+    return "sonar model needs max_range > 0, half_angle in (0, pi/2), range_resolution > 0";
+  return std::nullopt;
+}
+
+void ConeUpdate(const ConeReading& r, const UltrasonicModel& m, double voxel, std::vector<Eigen::Vector3d>* free_W,
+                std::vector<Eigen::Vector3d>* occupied_W) {
+  const Eigen::Vector3d a = r.axis_W.normalized();
+  const bool hit = r.range < m.max_range;
+  // Half-thickness of the occupied arc: the range resolution, but never thinner than a voxel's
+  // half-diagonal, so every voxel the echo sphere passes through is marked.
+  const double half = std::max(m.range_resolution / 2, 0.87 * voxel);
+  const double reach = hit ? r.range + half : m.max_range;
+  const double clear = hit ? r.range - half : m.max_range;
+  const double cos_half = std::cos(m.half_angle), radius = reach * std::sin(m.half_angle);
+  // Scan the cone's bounding box on the voxel grid (cell centres).
+  Eigen::Vector3d lo = r.origin_W.cwiseMin(r.origin_W + reach * a) - Eigen::Vector3d::Constant(radius);
+  Eigen::Vector3d hi = r.origin_W.cwiseMax(r.origin_W + reach * a) + Eigen::Vector3d::Constant(radius);
+  auto first = [&](double v) { return (std::floor(v / voxel) + 0.5) * voxel; };
+  for (double x = first(lo.x()); x <= hi.x(); x += voxel)
+    for (double y = first(lo.y()); y <= hi.y(); y += voxel)
+      for (double z = first(lo.z()); z <= hi.z(); z += voxel) {
+        const Eigen::Vector3d c(x, y, z), d = c - r.origin_W;
+        const double dist = d.norm();
+        if (dist > reach || dist < 1e-9) continue;
+        if (d.dot(a) < cos_half * dist) continue;  // outside the cone
+        if (dist < clear) free_W->push_back(c);
+        else if (hit) occupied_W->push_back(c);
+      }
+}
+
+std::optional<SensorSkin> SensorSkin::Create(std::vector<SkinCellSpec> cells, SkinCalibration cal, std::string* error) {
+  SensorSkin s;
+  if (cells.size() > 1023) {
+    *error = "a skin has at most 1023 sensorCells, got " + std::to_string(cells.size());
+    return std::nullopt;
+  }
+  if (cal.table.size() < 2) {
+    *error = "the calibration needs at least two (amplitude, range) pairs";
+    return std::nullopt;
+  }
+  for (size_t i = 1; i < cal.table.size(); ++i)
+    if (!(cal.table[i].first < cal.table[i - 1].first) || !(cal.table[i].second > cal.table[i - 1].second)) {
+      *error = "calibration amplitudes must fall and ranges rise (pair " + std::to_string(i) + ")";
+      return std::nullopt;
+    }
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const auto& c = cells[i];
+    if (c.address < 0 || c.address > 1022 || s.index_[c.address] >= 0) {
+      *error = "sensorCell address " + std::to_string(c.address) + " is out of 0..1022 or repeated";
+      return std::nullopt;
+    }
+    if (c.set < 0 || c.set > 255) {
+      *error = "sensorCell " + std::to_string(c.address) + ": set must be in 0..255";
+      return std::nullopt;
+    }
+    if (c.elements.empty() || c.elements.size() > 16) {
+      *error = "sensorCell " + std::to_string(c.address) + " has " + std::to_string(c.elements.size()) +
+               " elements (1..16)";
+      return std::nullopt;
+    }
+    for (const auto& e : c.elements)
+      if (!e.p_L.allFinite() || !e.n_L.allFinite() || !(e.n_L.norm() > 0) || e.link < 1) {
+        *error = "sensorCell " + std::to_string(c.address) + " has an element with a bad pose";
+        return std::nullopt;
+      }
+    s.index_[c.address] = static_cast<int>(i);
+  }
+  s.cells_ = std::move(cells);
+  s.calibration_ = std::move(cal);
+  return s;
+}
+
+void SensorSkin::EnableSet(int set, bool enabled) {
+  if (set >= 0 && set < 256) set_enabled_[set] = enabled;
+}
+bool SensorSkin::SetEnabled(int set) const { return set >= 0 && set < 256 && set_enabled_[set]; }
+int SensorSkin::elements() const {
+  int n = 0;
+  for (const auto& c : cells_) n += static_cast<int>(c.elements.size());
+  return n;
+}
+
+std::optional<double> SensorSkin::Range(double amplitude) const {
+  const auto& t = calibration_.table;
+  if (!(amplitude >= t.back().first)) return std::nullopt;
+  if (amplitude >= t.front().first) return t.front().second;
+  for (size_t i = 1; i < t.size(); ++i)
+    if (amplitude >= t[i].first) {
+      const double u = (amplitude - t[i].first) / (t[i - 1].first - t[i].first);
+      return t[i].second + u * (t[i - 1].second - t[i].second);
+    }
+  return std::nullopt;
+}
+
+std::optional<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry::SerialChain& chain,
+                                                                 const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WB,
+                                                                 const std::vector<SkinReadingSample>& readings,
+                                                                 std::string* error) const {
+  if (auto e = geometry::ValidateJointVector(chain, q)) {
+    *error = *e;
+    return std::nullopt;
+  }
+  const auto X_BF = geometry::FramePoses(chain, q);
+  std::vector<Hit> hits;
+  for (const auto& r : readings) {
+    if (r.address < 0 || r.address > 1022 || index_[r.address] < 0) {
+      *error = "unknown sensorCell address " + std::to_string(r.address);
+      return std::nullopt;
+    }
+    const auto& cell = cells_[index_[r.address]];
+    if (r.element < 0 || r.element >= static_cast<int>(cell.elements.size())) {
+      *error = "sensorCell " + std::to_string(r.address) + " has no element " + std::to_string(r.element);
+      return std::nullopt;
+    }
+    if (!std::isfinite(r.amplitude)) {
+      *error = "sensorCell " + std::to_string(r.address) + " element " + std::to_string(r.element) +
+               ": amplitude is not finite";
+      return std::nullopt;
+    }
+    if (!set_enabled_[cell.set]) continue;
+    const auto& e = cell.elements[r.element];
+    if (e.link > chain.dof()) {
+      *error = "sensorCell " + std::to_string(r.address) + " is mounted on link " + std::to_string(e.link) +
+               " of a " + std::to_string(chain.dof()) + "-link arm";
+      return std::nullopt;
+    }
+    const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
+    const auto range = Range(r.amplitude);
+    hits.push_back({r.address, r.element, e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized(),
+                    range.value_or(calibration_.max_range), range.has_value()});
+  }
+  return hits;
+}
+
+void SkinUpdate(const std::vector<SensorSkin::Hit>& hits, double voxel, std::vector<Eigen::Vector3d>* free_W,
+                std::vector<Eigen::Vector3d>* occupied_W) {
+  for (const auto& h : hits) {
+    const double clear = h.seen ? std::max(0.0, h.range - voxel / 2) : h.range;
+    for (double s = voxel / 2; s < clear; s += voxel / 2) free_W->push_back(h.p_W + s * h.n_W);
+    if (h.seen) occupied_W->push_back(h.p_W + h.range * h.n_W);
+  }
+}
+
+}  // namespace cairn::perception

@@ -1,0 +1,518 @@
+// The only translation unit of the world model that includes OctoMap.
+#include "cairn/perception/world_model.h"
+
+#include <octomap/OcTree.h>
+#include <octomap/ScanGraph.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace cairn::perception {
+namespace {
+
+octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
+Eigen::Vector3d E(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
+
+void Apply(octomap::OcTree& t, const SensorModel& m) {
+  t.setProbHit(m.prob_hit);
+  t.setProbMiss(m.prob_miss);
+  t.setClampingThresMin(m.clamp_min);
+  t.setClampingThresMax(m.clamp_max);
+}
+
+// Morton code of a key (3 x 16 bits): sorting by it makes consecutive updates share tree paths.
+uint64_t Spread(uint64_t x) {
+  x &= 0xffff;
+  x = (x | (x << 16)) & 0x0000ff0000ffULL;
+  x = (x | (x << 8)) & 0x00f00f00f00fULL;
+  x = (x | (x << 4)) & 0x0c30c30c30c3ULL;
+  x = (x | (x << 2)) & 0x249249249249ULL;
+  return x;
+}
+uint64_t Compact(uint64_t x) {
+  x &= 0x249249249249ULL;
+  x = (x | (x >> 2)) & 0x0c30c30c30c3ULL;
+  x = (x | (x >> 4)) & 0x00f00f00f00fULL;
+  x = (x | (x >> 8)) & 0x0000ff0000ffULL;
+  x = (x | (x >> 16)) & 0xffff;
+  return x;
+}
+uint64_t Code(const octomap::OcTreeKey& k) { return Spread(k[0]) | (Spread(k[1]) << 1) | (Spread(k[2]) << 2); }
+octomap::OcTreeKey Key(uint64_t c) {
+  return octomap::OcTreeKey(static_cast<octomap::key_type>(Compact(c)), static_cast<octomap::key_type>(Compact(c >> 1)),
+                            static_cast<octomap::key_type>(Compact(c >> 2)));
+}
+
+// The key sets of OctoMap's computeUpdate (non-discretised), computed on two threads into sorted
+// vectors: rays to every endpoint are free, endpoints occupied, occupied wins.
+void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
+                         const octomap::point3d& origin, double maxrange, std::vector<uint64_t>* free_out,
+                         std::vector<uint64_t>* occupied_out) {
+  const unsigned threads = points.size() > 2000 ? 2 : 1;
+  std::vector<std::vector<uint64_t>> free(threads), occupied(threads);
+  auto work = [&](unsigned t) {
+    octomap::KeyRay ray;
+    const size_t lo = points.size() * t / threads, hi = points.size() * (t + 1) / threads;
+    for (size_t i = lo; i < hi; ++i) {
+      const octomap::point3d p = P(points[i]);
+      if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
+        if (tree.computeRayKeys(origin, p, ray))
+          for (const auto& k : ray) free[t].push_back(Code(k));
+        octomap::OcTreeKey key;
+        if (tree.coordToKeyChecked(p, key)) occupied[t].push_back(Code(key));
+      } else {
+        const octomap::point3d dir = (p - origin).normalized();
+        const octomap::point3d end = origin + dir * float(maxrange);
+        if (tree.computeRayKeys(origin, end, ray))
+          for (const auto& k : ray) free[t].push_back(Code(k));
+      }
+    }
+    std::sort(free[t].begin(), free[t].end());
+    free[t].erase(std::unique(free[t].begin(), free[t].end()), free[t].end());
+    std::sort(occupied[t].begin(), occupied[t].end());
+    occupied[t].erase(std::unique(occupied[t].begin(), occupied[t].end()), occupied[t].end());
+  };
+  if (threads == 2) {
+    std::thread second(work, 1u);
+    work(0);
+    second.join();
+  } else {
+    work(0);
+  }
+  auto merge = [&](std::vector<std::vector<uint64_t>>& parts, std::vector<uint64_t>* out) {
+    if (parts.size() == 1) {
+      *out = std::move(parts[0]);
+      return;
+    }
+    out->clear();
+    out->reserve(parts[0].size() + parts[1].size());
+    std::set_union(parts[0].begin(), parts[0].end(), parts[1].begin(), parts[1].end(), std::back_inserter(*out));
+  };
+  std::vector<uint64_t> all_free;
+  merge(occupied, occupied_out);
+  merge(free, &all_free);
+  free_out->clear();
+  free_out->reserve(all_free.size());
+  std::set_difference(all_free.begin(), all_free.end(), occupied_out->begin(), occupied_out->end(),
+                      std::back_inserter(*free_out));
+}
+
+std::string Full(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
+  for (double v : {m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max})
+    if (!(v > 0 && v < 1)) return "sensor model probabilities must lie in (0, 1), got " + Full(v);
+  if (!(m.prob_miss < 0.5 && m.prob_hit > 0.5))
+    return "sensor model needs prob_miss < 0.5 < prob_hit (got " + Full(m.prob_miss) + ", " + Full(m.prob_hit) + ")";
+  if (!(m.clamp_min < m.clamp_max)) return "clamp_min must be below clamp_max";
+  return std::nullopt;
+}
+
+struct WorldModel::Impl {
+  std::unique_ptr<octomap::OcTree> tree;
+  SensorModel model;
+  std::vector<geometry::Ring> craters;
+  std::vector<octomap::OcTreeKey> crater_keys;
+  double crater_depth = 0.5;
+
+  bool InColumn(const octomap::point3d& p) const {
+    if (craters.empty()) return false;
+    octomap::OcTreeKey k;
+    if (!tree->coordToKeyChecked(p, k)) return false;
+    const octomap::point3d c = tree->keyToCoord(k);
+    if (!(c.z() > -crater_depth && c.z() < 0)) return false;
+    for (const auto& ring : craters)
+      if (geometry::RingContains(ring, {c.x(), c.y()})) return true;
+    return false;
+  }
+
+  // The sensor tree with the crater columns written in (exports, comparisons).
+  std::unique_ptr<octomap::OcTree> Composed() const {
+    auto t = std::make_unique<octomap::OcTree>(*tree);
+    if (crater_keys.empty()) return t;
+    for (const auto& k : crater_keys) t->setNodeValue(k, t->getClampingThresMaxLog(), true);
+    t->updateInnerOccupancy();
+    return t;
+  }
+
+  // Voxels of the crater columns (cell centres inside a polygon, z from -depth to 0).
+  std::vector<octomap::OcTreeKey> ColumnKeys(const std::vector<geometry::Ring>& craters, double depth) const {
+    std::vector<octomap::OcTreeKey> keys;
+    const double r = tree->getResolution();
+    for (const auto& ring : craters) {
+      double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+      for (const auto& v : ring) x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+      for (double x = std::floor(x0 / r) * r + r / 2; x <= x1; x += r)
+        for (double y = std::floor(y0 / r) * r + r / 2; y <= y1; y += r) {
+          if (!geometry::RingContains(ring, {x, y})) continue;
+          for (double z = -depth + r / 2; z < 0; z += r) {
+            octomap::OcTreeKey k;
+            if (tree->coordToKeyChecked(octomap::point3d(float(x), float(y), float(z)), k)) keys.push_back(k);
+          }
+        }
+    }
+    return keys;
+  }
+};
+
+WorldModel::WorldModel(double resolution, SensorModel model) : impl_(std::make_unique<Impl>()) {
+  impl_->tree = std::make_unique<octomap::OcTree>(resolution);
+  impl_->model = model;
+  Apply(*impl_->tree, model);
+  impl_->tree->enableChangeDetection(true);
+}
+WorldModel::~WorldModel() = default;
+WorldModel::WorldModel(WorldModel&&) noexcept = default;
+WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
+
+WorldModel WorldModel::Clone() const {
+  WorldModel w(resolution(), impl_->model);
+  w.impl_->tree = std::make_unique<octomap::OcTree>(*impl_->tree);
+  w.impl_->tree->enableChangeDetection(true);
+  w.impl_->craters = impl_->craters;
+  w.impl_->crater_keys = impl_->crater_keys;
+  return w;
+}
+
+double WorldModel::resolution() const { return impl_->tree->getResolution(); }
+const SensorModel& WorldModel::sensor_model() const { return impl_->model; }
+
+std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
+                                                        const Eigen::Vector3d& origin, double max_range, bool fast,
+                                                        const SensorModel* model) {
+  if (!origin.allFinite()) return "sensor origin is not finite";
+  if (points.size() > 50000000) return "more than 50 million points in one cloud";
+  for (size_t i = 0; i < points.size(); ++i)
+    if (!points[i].allFinite()) return "point " + std::to_string(i) + " is not finite";
+  if (std::isnan(max_range)) return "max_range is NaN";
+  if (model)
+    if (auto e = ValidateSensorModel(*model)) return e;
+  auto& t = *impl_->tree;
+  if (model) Apply(t, *model);
+  if (!fast) {
+    octomap::Pointcloud cloud;
+    cloud.reserve(points.size());
+    for (const auto& p : points) cloud.push_back(P(p));
+    t.insertPointCloud(cloud, P(origin), max_range, false, false);
+  } else {
+    std::vector<uint64_t> free, occupied;
+    ComputeUpdateSorted(t, points, P(origin), max_range, &free, &occupied);
+    for (uint64_t c : free) t.updateNode(Key(c), false, true);
+    for (uint64_t c : occupied) t.updateNode(Key(c), true, true);
+    t.updateInnerOccupancy();
+  }
+  if (model) Apply(t, impl_->model);
+  return std::nullopt;
+}
+
+std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
+                                               const std::function<void(int, int)>& progress, std::string* error) {
+  octomap::ScanGraph graph;
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) {
+    *error = "cannot open " + path;
+    return std::nullopt;
+  }
+  probe.close();
+  if (!graph.readBinary(path)) {
+    *error = "cannot read OctoMap ScanGraph " + path;
+    return std::nullopt;
+  }
+  const int total = static_cast<int>(graph.size());
+  int done = 0;
+  for (auto it = graph.begin(); it != graph.end(); ++it) {
+    // graph2tree: transform the scan into the global frame; the sensor sits at the pose.
+    const octomath::Pose6D pose = (*it)->pose;
+    (*it)->scan->transform(pose);
+    const octomap::point3d origin = pose.trans();
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve((*it)->scan->size());
+    for (const auto& p : *(*it)->scan) pts.push_back(E(p));
+    if (auto e = InsertPointCloud(pts, E(origin), max_range, fast)) {
+      *error = "scan " + std::to_string(done) + ": " + *e;
+      return std::nullopt;
+    }
+    ++done;
+    if (progress) progress(done, total);
+  }
+  return done;
+}
+
+void WorldModel::UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const std::vector<Eigen::Vector3d>& occ_W,
+                              const SensorModel& model) {
+  auto& t = *impl_->tree;
+  Apply(t, model);
+  // One update per voxel per reading, occupied winning (as in a point cloud).
+  std::vector<uint64_t> free, occupied;
+  octomap::OcTreeKey k;
+  for (const auto& p : occ_W)
+    if (t.coordToKeyChecked(P(p), k)) occupied.push_back(Code(k));
+  for (const auto& p : free_W)
+    if (t.coordToKeyChecked(P(p), k)) free.push_back(Code(k));
+  std::sort(occupied.begin(), occupied.end());
+  occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
+  std::sort(free.begin(), free.end());
+  free.erase(std::unique(free.begin(), free.end()), free.end());
+  std::vector<uint64_t> only_free;
+  std::set_difference(free.begin(), free.end(), occupied.begin(), occupied.end(), std::back_inserter(only_free));
+  for (uint64_t c : only_free) t.updateNode(Key(c), false, true);
+  for (uint64_t c : occupied) t.updateNode(Key(c), true, true);
+  t.updateInnerOccupancy();
+  Apply(t, impl_->model);
+}
+
+std::optional<std::string> WorldModel::SetCraters(const std::vector<geometry::Ring>& craters, double depth) {
+  if (!(depth > 0) || !std::isfinite(depth)) return "crater depth must be positive, got " + Full(depth);
+  for (size_t i = 0; i < craters.size(); ++i)
+    if (auto e = geometry::ValidatePolygon(craters[i], static_cast<int>(i))) return e;
+  // Columns are a layer over the sensor tree, composed on export and consulted by every query,
+  // so replacing craters never has to delete tree nodes (OctoMap's deleteNode asserts on
+  // emptied inner nodes).
+  impl_->crater_keys = impl_->ColumnKeys(craters, depth);
+  impl_->craters = craters;
+  impl_->crater_depth = depth;
+  return std::nullopt;
+}
+
+void WorldModel::RestoreCraterLayer(const std::vector<geometry::Ring>& craters, double depth) {
+  impl_->craters = craters;
+  impl_->crater_depth = depth;
+  impl_->crater_keys = impl_->ColumnKeys(craters, depth);
+}
+const std::vector<geometry::Ring>& WorldModel::craters() const { return impl_->craters; }
+double WorldModel::crater_depth() const { return impl_->crater_depth; }
+
+bool WorldModel::InCrater(geometry::Vec2 p) const {
+  for (const auto& ring : impl_->craters)
+    if (geometry::RingContains(ring, p)) return true;
+  return false;
+}
+
+Occupancy WorldModel::At(const Eigen::Vector3d& p, double* probability) const {
+  if (impl_->InColumn(P(p))) {
+    if (probability) *probability = impl_->tree->getClampingThresMax();
+    return Occupancy::kOccupied;
+  }
+  const octomap::OcTreeNode* n = impl_->tree->search(P(p));
+  if (!n) {
+    if (probability) *probability = 0.5;
+    return Occupancy::kUnknown;
+  }
+  if (probability) *probability = n->getOccupancy();
+  return impl_->tree->isNodeOccupied(n) ? Occupancy::kOccupied : Occupancy::kFree;
+}
+
+std::optional<Eigen::Vector3d> WorldModel::CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                                   double max_range) const {
+  std::optional<Eigen::Vector3d> best;
+  octomap::point3d end;
+  if (impl_->tree->castRay(P(origin), P(direction), end, true, max_range)) best = E(end);
+  if (!impl_->craters.empty()) {
+    const Eigen::Vector3d d = direction.normalized();
+    const double step = resolution() / 4, limit = best ? (*best - origin).norm() : max_range;
+    for (double s = 0; s <= limit; s += step)
+      if (impl_->InColumn(P(origin + s * d))) {
+        octomap::OcTreeKey k;
+        impl_->tree->coordToKeyChecked(P(origin + s * d), k);
+        return E(impl_->tree->keyToCoord(k));
+      }
+  }
+  return best;
+}
+
+std::vector<Eigen::Vector3d> WorldModel::OccupiedInBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                                       size_t limit) const {
+  std::vector<Eigen::Vector3d> out;
+  auto& t = *impl_->tree;
+  for (auto it = t.begin_leafs_bbx(P(lo), P(hi)), end = t.end_leafs_bbx(); it != end && out.size() < limit; ++it)
+    if (t.isNodeOccupied(*it) && !impl_->InColumn(it.getCoordinate())) out.push_back(E(it.getCoordinate()));
+  for (const auto& k : impl_->crater_keys) {
+    const Eigen::Vector3d c = E(t.keyToCoord(k));
+    if (out.size() < limit && (c.array() >= lo.array()).all() && (c.array() <= hi.array()).all()) out.push_back(c);
+  }
+  return out;
+}
+
+OccupancyGrid WorldModel::Slice(double z, double x0, double y0, double x1, double y1) const {
+  OccupancyGrid g;
+  const double r = resolution();
+  g.resolution = r;
+  g.x0 = std::floor(x0 / r) * r;
+  g.y0 = std::floor(y0 / r) * r;
+  g.width = std::max(1, static_cast<int>(std::ceil((x1 - g.x0) / r)));
+  g.height = std::max(1, static_cast<int>(std::ceil((y1 - g.y0) / r)));
+  g.data.assign(static_cast<size_t>(g.width) * g.height, -1);
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const octomap::point3d q(float(g.x0 + (i + 0.5) * r), float(g.y0 + (j + 0.5) * r), float(z));
+      const auto* n = impl_->tree->search(q);
+      if (impl_->InColumn(q)) g.data[static_cast<size_t>(j) * g.width + i] = 100;
+      else if (n) g.data[static_cast<size_t>(j) * g.width + i] = static_cast<int8_t>(std::lround(100 * n->getOccupancy()));
+    }
+  return g;
+}
+
+MapStats WorldModel::Stats() const {
+  MapStats s;
+  const auto composed = impl_->crater_keys.empty() ? nullptr : impl_->Composed();
+  auto& t = composed ? *composed : *impl_->tree;
+  s.resolution = t.getResolution();
+  s.nodes = t.size();
+  s.memory_bytes = t.memoryUsage();
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it) {
+    ++s.leaves;
+    if (t.isNodeOccupied(*it)) ++s.occupied_leaves;
+    else ++s.free_leaves;
+  }
+  if (s.leaves) {
+    double x, y, z;
+    t.getMetricMin(x, y, z);
+    s.min = {x, y, z};
+    t.getMetricMax(x, y, z);
+    s.max = {x, y, z};
+  }
+  s.craters = static_cast<int>(impl_->craters.size());
+  return s;
+}
+
+std::vector<std::pair<Eigen::Vector3d, double>> WorldModel::OccupiedLeaves() const {
+  std::vector<std::pair<Eigen::Vector3d, double>> out;
+  const auto composed = impl_->Composed();
+  auto& t = *composed;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+    if (t.isNodeOccupied(*it)) out.push_back({E(it.getCoordinate()), it.getSize()});
+  return out;
+}
+
+std::vector<VoxelChange> WorldModel::TakeChanges() {
+  std::vector<VoxelChange> out;
+  auto& t = *impl_->tree;
+  for (auto it = t.changedKeysBegin(); it != t.changedKeysEnd(); ++it) {
+    const auto* n = t.search(it->first);
+    out.push_back({E(t.keyToCoord(it->first)), n ? n->getLogOdds() : 0.0f});
+  }
+  t.resetChangeDetection();
+  return out;
+}
+
+bool WorldModel::WriteBinary(const std::string& path, std::string* error) const {
+  auto copy = impl_->Composed();  // writeBinary converts to maximum likelihood in place
+  if (!copy->writeBinary(path)) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+bool WorldModel::WriteFull(const std::string& path, std::string* error) const {
+  if (!impl_->Composed()->write(path)) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+std::string WorldModel::BinaryBytes() const {
+  auto copy = impl_->Composed();
+  std::ostringstream s;
+  copy->writeBinary(s);
+  return s.str();
+}
+
+std::string WorldModel::FullBytes() const {
+  std::ostringstream s;
+  impl_->tree->write(s);  // the sensor tree; the crater layer travels separately (snapshots)
+  return s.str();
+}
+
+std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, std::string* error) {
+  std::istringstream s(bytes);
+  std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
+  auto* t = dynamic_cast<octomap::OcTree*>(a.get());
+  if (!t) {
+    *error = "not an OctoMap OcTree stream";
+    return std::nullopt;
+  }
+  a.release();
+  WorldModel w(t->getResolution());
+  w.impl_->tree.reset(t);
+  w.impl_->model = {t->getProbHit(), t->getProbMiss(), t->getClampingThresMin(), t->getClampingThresMax()};
+  w.impl_->tree->enableChangeDetection(true);
+  return w;
+}
+
+std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string* error) {
+  const bool binary = path.size() > 3 && path.substr(path.size() - 3) == ".bt";
+  WorldModel w(0.1);
+  if (binary) {
+    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    if (!tree->readBinary(path)) {
+      *error = "cannot read OctoMap binary tree " + path;
+      return std::nullopt;
+    }
+    w.impl_->tree = std::move(tree);
+  } else {
+    std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(path));
+    auto* t = dynamic_cast<octomap::OcTree*>(a.get());
+    if (!t) {
+      *error = "cannot read " + path + " as an OcTree (.ot)";
+      return std::nullopt;
+    }
+    a.release();
+    w.impl_->tree.reset(t);
+  }
+  w.impl_->model = {w.impl_->tree->getProbHit(), w.impl_->tree->getProbMiss(), w.impl_->tree->getClampingThresMin(),
+                    w.impl_->tree->getClampingThresMax()};
+  w.impl_->tree->enableChangeDetection(true);
+  return w;
+}
+
+std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, std::string* error) {
+  WorldModel w(0.1);
+  std::istringstream s(bytes);
+  if (!w.impl_->tree->readBinary(s)) {
+    *error = "not an OctoMap binary stream";
+    return std::nullopt;
+  }
+  w.impl_->tree->enableChangeDetection(true);
+  return w;
+}
+
+bool WorldModel::SameOccupancy(const WorldModel& other, double tol, std::string* diff) const {
+  const auto ca = impl_->Composed(), cb = other.impl_->Composed();
+  const auto& a = *ca;
+  const auto& b = *cb;
+  if (a.getResolution() != b.getResolution()) {
+    *diff = "resolutions differ";
+    return false;
+  }
+  auto check = [&](const octomap::OcTree& x, const octomap::OcTree& y, const char* name) {
+    for (auto it = x.begin_leafs(), end = x.end_leafs(); it != end; ++it) {
+      const auto* n = y.search(it.getCoordinate());
+      if (!n) {
+        *diff = std::string("voxel at ") + Full(it.getX()) + ", " + Full(it.getY()) + ", " + Full(it.getZ()) +
+                " is known in the " + name + " map only";
+        return false;
+      }
+      if (std::abs(n->getLogOdds() - it->getLogOdds()) > tol) {
+        *diff = std::string("voxel at ") + Full(it.getX()) + ", " + Full(it.getY()) + ", " + Full(it.getZ()) +
+                ": log-odds " + Full(it->getLogOdds()) + " vs " + Full(n->getLogOdds());
+        return false;
+      }
+    }
+    return true;
+  };
+  return check(a, b, "first") && check(b, a, "second");
+}
+
+}  // namespace cairn::perception

@@ -1,0 +1,67 @@
+#pragma once
+// cairnd's world map: every accepted sensor sample is validated, numbered, appended to the sensor
+// log (fdatasync) and only then applied and acknowledged; snapshots (map + crater layer + the last
+// applied sequence number) are written atomically (temporary file, fsync, rename, fsync of the
+// directory). At start-up the last snapshot is loaded and the log after it replayed, so a map
+// survives kill -9. Readers hold a shared lock: they never see a half-applied sample.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <shared_mutex>
+#include <string>
+
+#include "cairn/perception/world_model.h"
+#include "cairn/services/sensor_log.h"
+
+namespace cairn::services {
+
+class MapService {
+ public:
+  struct Options {
+    std::string data_dir;        // empty: in memory only (no log, no snapshots)
+    double resolution = 0.1;
+    int snapshot_every = 100;    // samples between snapshots (0: never)
+    bool sync = true;            // fdatasync every record before acknowledging
+  };
+
+  /// Creates the directory if needed and recovers its snapshot + log.
+  static std::unique_ptr<MapService> Open(const Options& options, std::string* error);
+
+  /// Validates, logs, applies. Returns the sample's sequence number, or an error (map unchanged).
+  std::optional<uint64_t> Accept(SensorSample sample, std::string* error);
+
+  /// Runs f(const WorldModel&) under the shared lock.
+  template <typename F>
+  auto Read(F&& f) const {
+    std::shared_lock<std::shared_mutex> lock(mutex_);
+    return f(map_);
+  }
+
+  /// Voxels changed since the last call (exclusive lock).
+  std::vector<perception::VoxelChange> TakeChanges();
+  uint64_t last_seq() const;
+  int recovered_samples() const { return recovered_; }
+  bool Snapshot(std::string* error);
+  std::string log_path() const;
+
+ private:
+  MapService(const Options& o) : options_(o), map_(o.resolution) {}
+  Options options_;
+  mutable std::shared_mutex mutex_;
+  perception::WorldModel map_;
+  std::unique_ptr<SensorLogWriter> log_;
+  uint64_t seq_ = 0;
+  int since_snapshot_ = 0;
+  int recovered_ = 0;
+};
+
+/// Offline: applies every good record of a log to a fresh map (`cairn build-map`).
+struct LogBuildResult {
+  int applied = 0;
+  std::string stop_reason;  // non-empty if the log ended in a torn/corrupt record
+  size_t good_bytes = 0, file_bytes = 0;
+};
+std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
+                                              const std::function<void(int, int)>& progress, std::string* error);
+
+}  // namespace cairn::services

@@ -1,0 +1,85 @@
+#pragma once
+// Cairn's sensor log: an append-only file of the sensor samples the world model accepted, in the
+// order it applied them (docs/world_model.md). Crash-tolerant: every record carries its length
+// and a CRC-32, a reader stops cleanly at the first torn or corrupt record and says where, and a
+// writer appending after a crash first cuts the file back to its last good record.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/perception/range_sensor_models.h"
+#include "cairn/perception/world_model.h"
+
+namespace cairn::services {
+
+struct CloudSample {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double max_range = -1;
+  std::vector<Eigen::Vector3f> points;  // world frame (OctoMap keeps float precision)
+};
+
+struct SonarSample {
+  perception::ConeReading reading;
+  perception::UltrasonicModel model;
+};
+
+struct SkinRaySample {
+  std::vector<perception::SensorSkin::Hit> hits;  // world-frame rays after the arm's FK
+};
+
+struct CraterSample {
+  std::vector<geometry::Ring> craters;
+  double depth = 0.5;
+};
+
+enum class SampleKind : uint8_t { kCloud = 1, kSonar = 2, kSkin = 3, kCraters = 4 };
+
+struct SensorSample {
+  uint64_t seq = 0;  // assigned by the world model, strictly increasing
+  double t = 0;      // sensor time stamp [s]
+  SampleKind kind = SampleKind::kCloud;
+  CloudSample cloud;
+  SonarSample sonar;
+  SkinRaySample skin;
+  CraterSample craters;
+};
+
+/// Validates a sample (sizes, finiteness, models); the message names the problem.
+std::optional<std::string> ValidateSample(const SensorSample& s);
+
+/// Applies a (valid) sample to the map with the sensor models of docs/world_model.md.
+void ApplySample(const SensorSample& s, perception::WorldModel* map);
+
+std::string EncodeRecord(const SensorSample& s);
+/// Inverse of EncodeRecord (checks marker, length and CRC).
+std::optional<SensorSample> DecodeRecord(const std::string& record);
+
+class SensorLogWriter {
+ public:
+  /// Opens for appending (creating the file with its header); a torn tail is truncated first.
+  static std::unique_ptr<SensorLogWriter> Open(const std::string& path, std::string* error);
+  ~SensorLogWriter();
+  /// Appends and, with `sync`, fdatasyncs before returning (the acknowledgement point).
+  bool Append(const SensorSample& s, bool sync, std::string* error);
+  uint64_t last_seq() const { return last_seq_; }
+
+ private:
+  int fd_ = -1;
+  uint64_t last_seq_ = 0;
+};
+
+struct LogReadResult {
+  std::vector<SensorSample> samples;
+  size_t good_bytes = 0;  // offset after the last good record
+  size_t file_bytes = 0;
+  std::string stop_reason;  // empty: clean end of file
+};
+
+/// Reads every good record; stops at the first bad one (reported, not an exception).
+std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error);
+
+}  // namespace cairn::services

@@ -1,0 +1,184 @@
+#include "cairn/services/map_service.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+namespace cairn::services {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string* error) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    *error = "cannot create " + tmp;
+    return false;
+  }
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n <= 0) {
+      ::close(fd);
+      *error = "cannot write " + tmp;
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    *error = "cannot sync " + tmp;
+    return false;
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    *error = "cannot rename " + tmp + " to " + path;
+    return false;
+  }
+  const int dir = ::open(fs::path(path).parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  return true;
+}
+
+// Snapshot file: "CAIRNSNAP1\n", u64 seq, u32 .ot length, .ot bytes, then the crater layer as a
+// log record (or nothing).
+constexpr char kSnapHeader[] = "CAIRNSNAP1\n";
+
+std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq) {
+  std::string out(kSnapHeader, 11);
+  out.append(reinterpret_cast<const char*>(&seq), 8);
+  const std::string ot = map.FullBytes();
+  const uint32_t n = static_cast<uint32_t>(ot.size());
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  out += ot;
+  SensorSample craters;
+  craters.kind = SampleKind::kCraters;
+  craters.seq = seq == 0 ? 1 : seq;
+  craters.craters = {map.craters(), map.crater_depth()};
+  out += EncodeRecord(craters);
+  return out;
+}
+
+}  // namespace
+
+std::string MapService::log_path() const { return options_.data_dir + "/sensors.cairnlog"; }
+
+std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* error) {
+  if (!(o.resolution > 0.001 && o.resolution < 100)) {
+    *error = "map resolution must be in (0.001, 100) m";
+    return nullptr;
+  }
+  auto m = std::unique_ptr<MapService>(new MapService(o));
+  if (o.data_dir.empty()) return m;
+  std::error_code ec;
+  fs::create_directories(o.data_dir, ec);
+  const std::string snap = o.data_dir + "/snapshot.bin";
+  if (fs::exists(snap)) {
+    std::ifstream in(snap, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string b = ss.str();
+    uint64_t seq = 0;
+    uint32_t n = 0;
+    if (b.size() < 23 || b.compare(0, 11, kSnapHeader) != 0) {
+      *error = snap + " is not a Cairn snapshot";
+      return nullptr;
+    }
+    std::memcpy(&seq, b.data() + 11, 8);
+    std::memcpy(&n, b.data() + 19, 4);
+    if (b.size() < 23 + static_cast<size_t>(n)) {
+      *error = snap + " is truncated";
+      return nullptr;
+    }
+    auto map = perception::WorldModel::FromFullBytes(b.substr(23, n), error);
+    if (!map) return nullptr;
+    if (map->resolution() != o.resolution) {
+      *error = "snapshot resolution " + std::to_string(map->resolution()) + " differs from --resolution";
+      return nullptr;
+    }
+    m->map_ = std::move(*map);
+    // The crater layer follows the tree as one log record.
+    if (auto craters = DecodeRecord(b.substr(23 + n)))
+      m->map_.RestoreCraterLayer(craters->craters.craters, craters->craters.depth);
+    m->seq_ = seq;
+  }
+  if (fs::exists(m->log_path())) {
+    auto r = ReadSensorLog(m->log_path(), error);
+    if (!r) return nullptr;
+    for (const auto& s : r->samples) {
+      if (s.seq <= m->seq_) continue;
+      ApplySample(s, &m->map_);
+      m->seq_ = s.seq;
+      ++m->recovered_;
+    }
+  }
+  m->log_ = SensorLogWriter::Open(m->log_path(), error);
+  if (!m->log_) return nullptr;
+  m->seq_ = std::max(m->seq_, m->log_->last_seq());
+  m->map_.TakeChanges();
+  return m;
+}
+
+std::optional<uint64_t> MapService::Accept(SensorSample s, std::string* error) {
+  if (auto e = ValidateSample(s)) {
+    *error = *e;
+    return std::nullopt;
+  }
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  s.seq = seq_ + 1;
+  if (log_ && !log_->Append(s, options_.sync, error)) return std::nullopt;
+  ApplySample(s, &map_);
+  seq_ = s.seq;
+  if (options_.snapshot_every > 0 && log_ && ++since_snapshot_ >= options_.snapshot_every) {
+    since_snapshot_ = 0;
+    std::string e;
+    WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_), &e);
+  }
+  return seq_;
+}
+
+std::vector<perception::VoxelChange> MapService::TakeChanges() {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  return map_.TakeChanges();
+}
+
+uint64_t MapService::last_seq() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return seq_;
+}
+
+bool MapService::Snapshot(std::string* error) {
+  if (options_.data_dir.empty()) {
+    *error = "no data directory";
+    return false;
+  }
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_), error);
+}
+
+std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
+                                              const std::function<void(int, int)>& progress, std::string* error) {
+  auto r = ReadSensorLog(path, error);
+  if (!r) return std::nullopt;
+  LogBuildResult out;
+  const int total = static_cast<int>(r->samples.size());
+  for (const auto& s : r->samples) {
+    if (ValidateSample(s)) continue;  // cannot happen for records cairnd wrote
+    ApplySample(s, map);
+    ++out.applied;
+    if (progress) progress(out.applied, total);
+  }
+  out.stop_reason = r->stop_reason;
+  out.good_bytes = r->good_bytes;
+  out.file_bytes = r->file_bytes;
+  return out;
+}
+
+}  // namespace cairn::services

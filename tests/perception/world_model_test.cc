@@ -1,0 +1,255 @@
+#include "cairn/perception/world_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "cairn/geometry/arm_presets.h"
+#include "cairn/perception/point_cloud_io.h"
+#include "cairn/perception/range_sensor_models.h"
+
+namespace cairn::perception {
+namespace {
+
+const std::string kData = "/work/shared/data/octomap/";
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::vector<Eigen::Vector3d>& ScanDat() {
+  static const std::vector<Eigen::Vector3d> pts = [] {
+    std::string error;
+    auto p = ReadPointCloud(kData + "scan.dat.bz2", &error);
+    EXPECT_TRUE(p) << error;
+    return p.value_or(std::vector<Eigen::Vector3d>{});
+  }();
+  return pts;
+}
+
+// Cairn's insertion gives OctoMap's insertPointCloud occupancy, voxel for voxel, at 10 and 5 cm.
+TEST(WorldModel, FastInsertionEqualsOctomapOnScanDat) {
+  ASSERT_GT(ScanDat().size(), 80000u);
+  for (double res : {0.1, 0.05}) {
+    WorldModel fast(res), plain(res);
+    ASSERT_FALSE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, true));
+    ASSERT_FALSE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, false));
+    std::string diff;
+    EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << res << ": " << diff;
+    EXPECT_EQ(fast.BinaryBytes(), plain.BinaryBytes()) << res;
+    EXPECT_GT(fast.Stats().occupied_leaves, 1000u);
+  }
+}
+
+TEST(WorldModel, MaxRangeClipsRaysLikeOctomap) {
+  WorldModel fast(0.1), plain(0.1);
+  ASSERT_FALSE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, true));
+  ASSERT_FALSE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, false));
+  std::string diff;
+  EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << diff;
+}
+
+TEST(WorldModel, BinaryRoundTripIsBitIdentical) {
+  WorldModel w(0.1);
+  ASSERT_FALSE(w.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()));
+  std::string error;
+  const std::string path = ::testing::TempDir() + "/round.bt";
+  ASSERT_TRUE(w.WriteBinary(path, &error)) << error;
+  auto back = WorldModel::Read(path, &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(back->BinaryBytes(), Bytes(path));
+  const std::string again = ::testing::TempDir() + "/round2.bt";
+  ASSERT_TRUE(back->WriteBinary(again, &error));
+  EXPECT_EQ(Bytes(again), Bytes(path));
+  // .ot keeps the log-odds.
+  const std::string ot = ::testing::TempDir() + "/round.ot";
+  ASSERT_TRUE(w.WriteFull(ot, &error)) << error;
+  auto full = WorldModel::Read(ot, &error);
+  ASSERT_TRUE(full) << error;
+  std::string diff;
+  EXPECT_TRUE(full->SameOccupancy(w, 1e-6, &diff)) << diff;
+}
+
+// The .graph build matches OctoMap's own graph2tree (octomap-tools) byte for byte.
+TEST(WorldModel, ScanGraphBuildMatchesGraph2tree) {
+  const std::string out = ::testing::TempDir() + "/g2t.bt";
+  const std::string cmd = "graph2tree -i " + kData + "spherical_scan.graph -o " + out + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << "graph2tree (Debian octomap-tools) must be installed";
+  WorldModel w(0.1);
+  std::string error;
+  int calls = 0;
+  auto n = w.InsertScanGraph(kData + "spherical_scan.graph", -1, true, [&](int, int) { ++calls; }, &error);
+  ASSERT_TRUE(n) << error;
+  EXPECT_EQ(calls, *n);
+  EXPECT_GE(*n, 1);
+  EXPECT_EQ(w.BinaryBytes(), Bytes(out));
+  EXPECT_FALSE(w.InsertScanGraph("/nonexistent.graph", -1, true, nullptr, &error));
+}
+
+TEST(WorldModel, BadInputLeavesTheMapUnchanged) {
+  WorldModel w(0.1);
+  ASSERT_FALSE(w.InsertPointCloud({{1, 0, 0}, {0, 1, 0}}, Eigen::Vector3d::Zero()));
+  const std::string before = w.BinaryBytes();
+  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}, {NAN, 1, 0}}, Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d(INFINITY, 0, 0)));
+  SensorModel bad;
+  bad.prob_hit = 0.3;
+  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d::Zero(), -1, true, &bad));
+  EXPECT_TRUE(w.SetCraters({{{0, 0}, {1, 1}, {1, 0}, {0, 1}}}));  // self-intersecting
+  EXPECT_EQ(w.BinaryBytes(), before);
+}
+
+TEST(WorldModel, CratersAreColumnsAndALayer) {
+  WorldModel w(0.1);
+  const geometry::Ring l_shape = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
+  ASSERT_FALSE(w.SetCraters({l_shape}, 0.5));
+  EXPECT_TRUE(w.InCrater({0.5, 1.5}));
+  EXPECT_FALSE(w.InCrater({1.5, 1.5}));  // the notch
+  EXPECT_EQ(w.At({0.55, 1.55, -0.25}), Occupancy::kOccupied);
+  EXPECT_EQ(w.At({1.55, 1.55, -0.25}), Occupancy::kUnknown);
+  EXPECT_EQ(w.At({0.55, 1.55, 0.25}), Occupancy::kUnknown);
+  // Replacing the craters removes the old columns.
+  ASSERT_FALSE(w.SetCraters({{{5, 5}, {6, 5}, {6, 6}}}, 0.5));
+  EXPECT_EQ(w.At({0.55, 1.55, -0.25}), Occupancy::kUnknown);
+  EXPECT_EQ(w.Stats().craters, 1);
+}
+
+TEST(WorldModel, QueriesSliceRayBoxStats) {
+  WorldModel w(0.1);
+  std::vector<Eigen::Vector3d> wall;
+  for (double y = -1; y <= 1; y += 0.05)
+    for (double z = 0; z <= 1; z += 0.05) wall.emplace_back(3.0, y, z);
+  ASSERT_FALSE(w.InsertPointCloud(wall, Eigen::Vector3d(0, 0, 0.5)));
+  EXPECT_EQ(w.At({3.0, 0, 0.5}), Occupancy::kOccupied);
+  EXPECT_EQ(w.At({1.5, 0, 0.5}), Occupancy::kFree);
+  EXPECT_EQ(w.At({4.5, 0, 0.5}), Occupancy::kUnknown);
+  const auto hit = w.CastRay({0, 0, 0.5}, {1, 0, 0}, 10);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->x(), 3.05, 0.051);
+  EXPECT_FALSE(w.CastRay({0, 0, 0.5}, {-1, 0, 0}, 10));
+  EXPECT_GT(w.OccupiedInBox({2.9, -1.1, -0.1}, {3.1, 1.1, 1.1}).size(), 100u);
+  EXPECT_TRUE(w.OccupiedInBox({0, -1, 0}, {2, 1, 1}).empty());
+  const auto g = w.Slice(0.55, -0.5, -1.5, 4.5, 1.5);
+  int unknown = 0, occupied = 0, free = 0;
+  for (int8_t v : g.data) (v < 0 ? unknown : v > 50 ? occupied : free)++;
+  EXPECT_GT(unknown, 0);
+  EXPECT_GT(occupied, 10);
+  EXPECT_GT(free, 100);
+  const auto s = w.Stats();
+  EXPECT_EQ(s.resolution, 0.1);
+  EXPECT_GT(s.memory_bytes, 0u);
+  EXPECT_GT(w.TakeChanges().size(), 100u);
+  EXPECT_TRUE(w.TakeChanges().empty());
+}
+
+// A sonar cone clears what is in front of the echo, marks the arc, and leaves what is behind it.
+TEST(Ultrasonic, ConeClearsMarksAndStopsAtTheEcho) {
+  WorldModel w(0.1);
+  ConeReading r{{0, 0, 0.5}, {1, 0, 0}, 3.0};
+  UltrasonicModel m;
+  std::vector<Eigen::Vector3d> f, o;
+  ConeUpdate(r, m, 0.1, &f, &o);
+  w.UpdateVoxels(f, o, SensorModel{0.7, 0.4, 0.12, 0.97});
+  EXPECT_EQ(w.At({1.55, 0.05, 0.55}), Occupancy::kFree);
+  EXPECT_EQ(w.At({3.05, 0.05, 0.55}), Occupancy::kOccupied);
+  EXPECT_EQ(w.At({3.55, 0.05, 0.55}), Occupancy::kUnknown);        // behind the hit
+  EXPECT_EQ(w.At({1.55, 1.55, 0.55}), Occupancy::kUnknown);        // outside the cone
+  // The object goes away: max-range readings clear the arc within a bounded number of scans
+  // (log-odds from the clamp max down past 0 at log(0.4/0.6) per scan: 9 scans).
+  int scans = 0;
+  while (w.At({3.05, 0.05, 0.55}) != Occupancy::kFree && scans < 50) {
+    std::vector<Eigen::Vector3d> f2, o2;
+    ConeUpdate({{0, 0, 0.5}, {1, 0, 0}, 7.5}, m, 0.1, &f2, &o2);
+    EXPECT_TRUE(o2.empty());
+    w.UpdateVoxels(f2, o2, SensorModel{0.7, 0.4, 0.12, 0.97});
+    ++scans;
+  }
+  EXPECT_LE(scans, 9);
+  EXPECT_GE(scans, 2);
+  EXPECT_TRUE(ValidateCone({{0, 0, 0}, {0, 0, 0}, 1}, m));
+  EXPECT_TRUE(ValidateCone({{0, 0, 0}, {1, 0, 0}, NAN}, m));
+}
+
+std::optional<SensorSkin> TwoCellSkin(std::string* error) {
+  SkinCellSpec a{5, 1, {{2, {-0.2, 0.05, 0}, {0, 1, 0}}, {2, {-0.1, 0.05, 0}, {0, 1, 0}}}};
+  SkinCellSpec b{37, 2, {{3, {-0.05, 0.03, 0}, {0, 1, 0}}}};
+  return SensorSkin::Create({a, b}, SkinCalibration{}, error);
+}
+
+TEST(SensorSkin, ReadingsBecomeWorldPointsThroughTheArm) {
+  std::string error;
+  auto skin = TwoCellSkin(&error);
+  ASSERT_TRUE(skin) << error;
+  EXPECT_EQ(skin->elements(), 3);
+  ASSERT_TRUE(skin->Range(0.2));
+  EXPECT_NEAR(*skin->Range(0.2), 0.12, 1e-12);
+  EXPECT_NEAR(*skin->Range(0.35), 0.085, 1e-12);
+  EXPECT_FALSE(skin->Range(0.01));
+  const auto arm = geometry::Puma600Planar();
+  const Eigen::Vector3d q(0.3, 0.5, -0.4);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(1, 2, 0.8);
+  auto hits = skin->Evaluate(arm, q, X_WB, {{5, 0, 0.2}, {5, 1, 0.01}, {37, 0, 0.5}}, &error);
+  ASSERT_TRUE(hits) << error;
+  ASSERT_EQ(hits->size(), 3u);
+  const Eigen::Isometry3d X_WL = X_WB * geometry::FramePoses(arm, q)[2];
+  EXPECT_LT(((*hits)[0].p_W - X_WL * Eigen::Vector3d(-0.2, 0.05, 0)).norm(), 1e-12);
+  EXPECT_TRUE((*hits)[0].seen);
+  EXPECT_FALSE((*hits)[1].seen);
+  WorldModel w(0.02);
+  std::vector<Eigen::Vector3d> f, o;
+  SkinUpdate(*hits, 0.02, &f, &o);
+  w.UpdateVoxels(f, o, SensorModel{0.9, 0.3, 0.12, 0.97});
+  const Eigen::Vector3d obstacle = (*hits)[0].p_W + 0.12 * (*hits)[0].n_W;
+  EXPECT_EQ(w.At(obstacle), Occupancy::kOccupied);
+  EXPECT_EQ(w.At((*hits)[0].p_W + 0.06 * (*hits)[0].n_W), Occupancy::kFree);
+  // A disabled set is skipped; bad readings are errors.
+  skin->EnableSet(2, false);
+  EXPECT_EQ(skin->Evaluate(arm, q, X_WB, {{37, 0, 0.5}}, &error)->size(), 0u);
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{99, 0, 0.5}}, &error));
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 7, 0.5}}, &error));
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 0, NAN}}, &error));
+}
+
+TEST(SensorSkin, CreationValidatesAddressesSetsAndElements) {
+  std::string error;
+  EXPECT_FALSE(SensorSkin::Create({{1023, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
+  EXPECT_FALSE(SensorSkin::Create({{3, 256, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
+  EXPECT_FALSE(SensorSkin::Create({{3, 0, std::vector<SkinElementSpec>(17)}}, {}, &error));
+  EXPECT_FALSE(SensorSkin::Create({{3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}, {3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
+  std::vector<SkinCellSpec> full;
+  for (int a = 0; a < 1023; ++a) full.push_back({a, a % 256, std::vector<SkinElementSpec>(16, {1, {0, 0, 0}, {0, 0, 1}})});
+  auto skin = SensorSkin::Create(full, {}, &error);
+  ASSERT_TRUE(skin) << error;
+  EXPECT_EQ(skin->elements(), 1023 * 16);
+}
+
+TEST(PointCloudIo, PcdAndPlyRoundTripAndErrors) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-5, 5);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 1000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  std::string error;
+  for (const char* ext : {".pcd", ".ply"}) {
+    const std::string path = ::testing::TempDir() + "/cloud" + ext;
+    ASSERT_TRUE(std::string(ext) == ".pcd" ? WritePcd(pts, path, &error) : WritePly(pts, path, &error)) << error;
+    auto back = ReadPointCloud(path, &error);
+    ASSERT_TRUE(back) << error;
+    ASSERT_EQ(back->size(), pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) EXPECT_LT(((*back)[i] - pts[i]).norm(), 1e-5);
+  }
+  const std::string bad = ::testing::TempDir() + "/bad.xyz";
+  std::ofstream(bad) << "1 2 3\n4 five 6\n";
+  EXPECT_FALSE(ReadPointCloud(bad, &error));
+  EXPECT_NE(error.find("line 2"), std::string::npos) << error;
+  EXPECT_FALSE(ReadPointCloud("/nonexistent.pcd", &error));
+}
+
+}  // namespace
+}  // namespace cairn::perception
