@@ -40,8 +40,8 @@ target_link_libraries(cairn_services
   PRIVATE cairn_proto ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
 target_compile_definitions(cairn_services PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(cairn app/cairn_main.cc app/commands.cc)
+add_executable(cairn app/cairn_main.cc app/commands.cc app/map_commands.cc)
 target_link_libraries(cairn PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog
-  nlohmann_json::nlohmann_json cairn_warnings)
+  nlohmann_json::nlohmann_json PkgConfig::CAIRO cairn_warnings)
 add_executable(cairnd app/cairnd_main.cc)
 target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)

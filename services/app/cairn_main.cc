@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "commands.h"
+#include "map_commands.h"
 #include "dds_flags.h"
 #include "cairn/services/track_simulation.h"
 
@@ -44,6 +45,10 @@ int main(int argc, char** argv) {
   r->add_option("--radius", render.robot_radius, "grow obstacles by this radius [m]");
   r->add_flag("--edges", render.edges, "draw the visibility graph");
   r->add_option("--out", render.out_stem, "output path without extension");
+  cairn::app::RenderMapArgs render_map;
+  r->add_option("--map", render_map.map, "instead: draw a 2-D slice of this OctoMap (.bt/.ot)");
+  r->add_option("--z", render_map.z, "slice height for --map [m]");
+  r->add_flag("--top", render_map.top, "top view of --map (highest occupied voxel per column)");
   std::string render_stewart;
   r->add_option("--stewart", render_stewart,
                 "instead: draw the Stewart platform of this stewart_check request (with a pose), "
@@ -74,6 +79,24 @@ int main(int argc, char** argv) {
   st->add_option("--seed", track.seed, "random seed");
   st->add_flag("--no-shadow", track_no_shadow, "no moving shadow");
   st->add_option("--out", track_out, "output directory");
+
+  cairn::app::BuildMapArgs build_map;
+  auto* bm = app.add_subcommand("build-map",
+                                "build an OctoMap offline from a Cairn sensor log (.cairnlog), an OctoMap "
+                                "ScanGraph (.graph) or one point cloud (.pcd .ply .xyz .txt .dat, .bz2)");
+  bm->add_option("input", build_map.input, "log or point cloud")->required();
+  bm->add_option("--out", build_map.out, "map file (.bt or .ot)");
+  bm->add_option("--res", build_map.resolution, "voxel size [m]");
+  bm->add_option("--origin", build_map.origin, "sensor origin x,y,z of a single point cloud");
+  bm->add_option("--max-range", build_map.max_range, "maximum ray length [m] (< 0: unlimited)");
+  bm->add_flag("--plain", build_map.plain, "use OctoMap's insertPointCloud instead of Cairn's insertion");
+  bm->add_flag("--quiet", build_map.quiet, "no progress bar");
+
+  cairn::app::MapExportArgs map_export;
+  auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
+  me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
+  me->add_option("--pcd", map_export.pcd, "PCD output");
+  me->add_option("--ply", map_export.ply, "PLY output");
 
   cairn::app::SimulateArmArgs arm_sim;
   auto* sa = app.add_subcommand("simulate-arm",
@@ -118,12 +141,18 @@ int main(int argc, char** argv) {
     sim.obstacles = !no_obstacles;
     return RunSimulate(sim);
   }
+  if (r->parsed() && !render_map.map.empty()) {
+    if (render.out_stem != RenderArgs{}.out_stem) render_map.out_stem = render.out_stem;
+    return cairn::app::RunRenderMap(render_map);
+  }
   if (r->parsed() && !render_stewart.empty())
     return RunRenderPlatform({render_stewart, render.out_stem});
   if (r->parsed()) return RunRender(render);
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);
   if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
+  if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
+  if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (st->parsed()) {
     track.shadow = !track_no_shadow;

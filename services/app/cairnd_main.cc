@@ -7,6 +7,7 @@
 
 #include "cairn/services/dds_server.h"
 #include "cairn/services/json_codec.h"
+#include "cairn/services/map_service.h"
 #include "cairn/services/runway.h"
 #include "dds_flags.h"
 
@@ -25,6 +26,14 @@ int main(int argc, char** argv) {
   app.add_option("--workers", options.worker_threads, "query worker threads")
       ->check(CLI::Range(1, 64));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  services::MapService::Options map_options;
+  bool no_map = false;
+  app.add_option("--data-dir", map_options.data_dir,
+                 "world map directory: sensor log + snapshots, recovered at start (default: map in memory only)");
+  app.add_option("--map-resolution", map_options.resolution, "world map voxel size [m]");
+  app.add_option("--snapshot-every", map_options.snapshot_every, "accepted samples between map snapshots")
+      ->check(CLI::Range(0, 1000000));
+  app.add_flag("--no-map", no_map, "do not serve the world map topics");
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::from_str(log_level));
 
@@ -60,6 +69,18 @@ int main(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
+  std::unique_ptr<services::MapService> map;
+  if (!no_map) {
+    map = services::MapService::Open(map_options, &error);
+    if (!map) {
+      std::cerr << "cairnd: " << error << "\n";
+      return 1;
+    }
+    options.map = map.get();
+    if (!map_options.data_dir.empty())
+      spdlog::info("world map: {} (resolution {} m), {} samples recovered, last seq {}", map_options.data_dir,
+                   map_options.resolution, map->recovered_samples(), map->last_seq());
+  }
   auto server = services::DdsServer::Start(options, world, &error);
   if (!server) {
     std::cerr << "cairnd: " << error << "\n";
@@ -69,7 +90,8 @@ int main(int argc, char** argv) {
   std::cout << "cairnd ready: domain " << options.dds.domain_id << ", profile "
             << (options.dds.profile == services::TransportProfile::kLoopback ? "loopback"
                                                                              : "deployment")
-            << ", " << world.craters().size() << " craters" << std::endl;
+            << ", " << world.craters().size() << " craters"
+            << (map ? ", world map seq " + std::to_string(map->last_seq()) : std::string()) << std::endl;
   int signal_number = 0;
   sigwait(&signals, &signal_number);
   spdlog::info("signal {} received, shutting down", signal_number);

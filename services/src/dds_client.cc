@@ -156,7 +156,9 @@ struct DdsClient::Impl : public dds::DataReaderListener {
         !state_transfer.Init(participant, publisher, subscriber, "state_transfer") ||
         !null_space_step.Init(participant, publisher, subscriber, "null_space_step") ||
         !singularity.Init(participant, publisher, subscriber, "singularity") ||
-        !workspace_map.Init(participant, publisher, subscriber, "workspace_map")) {
+        !workspace_map.Init(participant, publisher, subscriber, "workspace_map") ||
+        !map.Init(participant, publisher, subscriber, "map") ||
+        !map_query.Init(participant, publisher, subscriber, "map_query")) {
       *error = "cannot create DDS endpoints";
       return false;
     }
@@ -169,6 +171,16 @@ struct DdsClient::Impl : public dds::DataReaderListener {
 
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
+    if (reader == ack_reader) {
+      proto::SensorAck a;
+      while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()};
+        cv.notify_all();
+      }
+      return;
+    }
     if (reader == tracks_reader) {
       proto::Track t;
       while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
@@ -231,6 +243,56 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   Endpoint<proto::InterceptRequest, proto::InterceptReply, proto::InterceptRequestPubSubType,
            proto::InterceptReplyPubSubType>
       intercept;
+  Endpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType> map;
+  Endpoint<proto::MapQueryRequest, proto::MapQueryReply, proto::MapQueryRequestPubSubType,
+           proto::MapQueryReplyPubSubType>
+      map_query;
+  // Sensor writers and the acknowledgement reader, created on first use.
+  dds::TypeSupport cloud_type{new proto::PointCloudSamplePubSubType()};
+  dds::TypeSupport range_type{new proto::RangeSamplePubSubType()};
+  dds::TypeSupport skin_type{new proto::SkinSamplePubSubType()};
+  dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  std::map<std::string, dds::DataWriter*> sensor_writers;
+  dds::DataReader* ack_reader = nullptr;
+  std::map<std::string, DdsClient::Ack> acks;
+
+  dds::DataWriter* SensorWriter(const std::string& topic_name, dds::TypeSupport& type, std::string* error) {
+    auto it = sensor_writers.find(topic_name);
+    if (it != sensor_writers.end()) return it->second;
+    if (!ack_reader) {
+      ack_type.register_type(participant);
+      auto* t = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      dds::DataReaderQos q = detail::RequestReplyReaderQos();
+      q.history().depth = 1000;
+      ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
+      if (!ack_reader) {
+        *error = "cannot create the acknowledgement reader";
+        return nullptr;
+      }
+    }
+    type.register_type(participant);
+    auto* topic = participant->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::DataWriterQos qos = detail::RequestReplyWriterQos();
+    qos.history().depth = 1000;
+    dds::DataWriter* w = topic ? publisher->create_datawriter(topic, qos) : nullptr;
+    if (!w) {
+      *error = "cannot create the writer for " + topic_name;
+      return nullptr;
+    }
+    // Volatile topic: wait until cairnd's reader and our ack reader are matched.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    dds::PublicationMatchedStatus pub;
+    dds::SubscriptionMatchedStatus sub;
+    do {
+      w->get_publication_matched_status(pub);
+      ack_reader->get_subscription_matched_status(sub);
+      if (pub.current_count > 0 && sub.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (std::chrono::steady_clock::now() < deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    sensor_writers[topic_name] = w;
+    return w;
+  }
   Endpoint<proto::GinvRequest, proto::GinvReply, proto::GinvRequestPubSubType,
            proto::GinvReplyPubSubType>
       ginv;
@@ -361,6 +423,62 @@ std::optional<SingularityReplyMsg> DdsClient::Singularity(SingularityRequestMsg 
 std::optional<WorkspaceMapReplyMsg> DdsClient::WorkspaceMap(WorkspaceMapRequestMsg request, std::chrono::milliseconds timeout,
                                                 std::string* error) {
   return CallWith(impl_->workspace_map, std::move(request), impl_->NextId(), timeout, error);
+}
+
+bool DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud, std::string* error) {
+  auto* w = impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type, error);
+  if (!w) return false;
+  auto m = detail::ToIdl(cloud, id, stamp);
+  if (!w->write(&m)) {
+    *error = "DDS write of the point cloud failed";
+    return false;
+  }
+  return true;
+}
+
+bool DdsClient::PublishSonar(const std::string& id, double stamp, const SonarSample& sonar, std::string* error) {
+  auto* w = impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type, error);
+  if (!w) return false;
+  auto m = detail::ToIdl(sonar, id, stamp);
+  if (!w->write(&m)) {
+    *error = "DDS write of the range sample failed";
+    return false;
+  }
+  return true;
+}
+
+bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySample& skin, std::string* error) {
+  auto* w = impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type, error);
+  if (!w) return false;
+  auto m = detail::ToIdl(skin, id, stamp);
+  if (!w->write(&m)) {
+    *error = "DDS write of the skin sample failed";
+    return false;
+  }
+  return true;
+}
+
+std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->acks.count(id) > 0; })) return std::nullopt;
+  return impl_->acks[id];
+}
+
+std::optional<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout, std::string* error) {
+  proto::MapRequest r;
+  r.id(impl_->NextId());
+  auto reply = impl_->map.Call(r, timeout, error);
+  if (!reply) return std::nullopt;
+  MapSnapshotMsg m;
+  m.bytes.assign(reply->data().begin(), reply->data().end());
+  m.resolution = reply->resolution();
+  m.seq = reply->seq();
+  return m;
+}
+
+std::optional<MapQueryReplyMsg> DdsClient::MapQuery(MapQueryRequestMsg request, std::chrono::milliseconds timeout,
+                                                    std::string* error) {
+  return CallWith(impl_->map_query, std::move(request), impl_->NextId(), timeout, error);
 }
 
 bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,

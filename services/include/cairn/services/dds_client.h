@@ -9,6 +9,8 @@
 #include "cairn/services/dds_config.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/services/map_messages.h"
+#include "cairn/services/sensor_log.h"
 #include "cairn/services/messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
@@ -59,6 +61,28 @@ class DdsClient {
                                    std::string* error);
   std::optional<WorkspaceMapReplyMsg> WorkspaceMap(WorkspaceMapRequestMsg request, std::chrono::milliseconds timeout,
                                    std::string* error);
+
+  // ---- World map (docs/world_model.md)
+  /// Publishes a sensor sample on cairn/sensors/{pointcloud,ultrasonic,skin}; `sample_id` comes
+  /// back in its acknowledgement.
+  bool PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud, std::string* error);
+  bool PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar, std::string* error);
+  bool PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin, std::string* error);
+  struct Ack {
+    bool accepted = false;
+    uint64_t seq = 0;
+    std::string message;
+  };
+  /// Waits for cairnd's acknowledgement of `sample_id` (accepted = in the log and applied).
+  std::optional<Ack> WaitAck(const std::string& sample_id, std::chrono::milliseconds timeout);
+  struct MapSnapshotMsg {
+    std::string bytes;  // binary OctoMap stream (.bt)
+    double resolution = 0;
+    uint64_t seq = 0;
+  };
+  std::optional<MapSnapshotMsg> Map(std::chrono::milliseconds timeout, std::string* error);
+  std::optional<MapQueryReplyMsg> MapQuery(MapQueryRequestMsg request, std::chrono::milliseconds timeout,
+                                           std::string* error);
 
   /// Publishes one triangulated point of a moving object on cairn/sensors/track_points.
   bool PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,

@@ -1,0 +1,158 @@
+#include "map_commands.h"
+
+#include <cairo.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/perception/point_cloud_io.h"
+#include "cairn/perception/world_model.h"
+#include "cairn/services/map_service.h"
+
+namespace cairn::app {
+namespace {
+
+constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
+
+int Fail(const std::string& m) {
+  std::cerr << "cairn: " << m << "\n";
+  return kExitFail;
+}
+
+bool EndsWith(const std::string& s, const std::string& x) {
+  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+}
+
+// A one-line progress bar on stderr (only when stderr is a terminal or asked for).
+void Progress(int done, int total, bool quiet) {
+  if (quiet || total <= 0) return;
+  const int width = 40, filled = static_cast<int>(width * static_cast<double>(done) / total);
+  std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
+               total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+nlohmann::json StatsJson(const perception::MapStats& s) {
+  return {{"resolution", s.resolution}, {"nodes", s.nodes}, {"leaves", s.leaves},
+          {"occupied_leaves", s.occupied_leaves}, {"free_leaves", s.free_leaves},
+          {"memory_bytes", s.memory_bytes}, {"bytes_per_node", s.nodes ? double(s.memory_bytes) / s.nodes : 0.0},
+          {"min", {s.min.x(), s.min.y(), s.min.z()}}, {"max", {s.max.x(), s.max.y(), s.max.z()}}};
+}
+
+}  // namespace
+
+int RunBuildMap(const BuildMapArgs& a) {
+  if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
+  if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
+  perception::WorldModel map(a.resolution);
+  nlohmann::json report = {{"input", a.input}};
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string error;
+  int status = kExitOk;
+  auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
+  if (EndsWith(a.input, ".graph")) {
+    auto n = map.InsertScanGraph(a.input, a.max_range, !a.plain, progress, &error);
+    if (!n) return Fail(error);
+    report["kind"] = "scan_graph";
+    report["scans"] = *n;
+  } else if (EndsWith(a.input, ".cairnlog")) {
+    auto r = services::BuildMapFromLog(a.input, &map, progress, &error);
+    if (!r) return Fail(error);
+    report["kind"] = "cairn_log";
+    report["samples"] = r->applied;
+    report["good_bytes"] = r->good_bytes;
+    report["file_bytes"] = r->file_bytes;
+    if (!r->stop_reason.empty()) {
+      report["stopped"] = r->stop_reason;
+      std::cerr << "cairn: log ends early: " << r->stop_reason << "; built from the " << r->applied
+                << " good records (" << r->good_bytes << " of " << r->file_bytes << " bytes)\n";
+      status = kExitPartial;
+    }
+  } else {
+    Eigen::Vector3d origin;
+    char c1, c2;
+    std::istringstream os(a.origin);
+    if (!(os >> origin.x() >> c1 >> origin.y() >> c2 >> origin.z()) || c1 != ',' || c2 != ',' || !origin.allFinite())
+      return Fail("--origin must be x,y,z");
+    auto pts = perception::ReadPointCloud(a.input, &error);
+    if (!pts) return Fail(error);
+    if (auto e = map.InsertPointCloud(*pts, origin, a.max_range, !a.plain)) return Fail(*e);
+    Progress(1, 1, a.quiet);
+    report["kind"] = "point_cloud";
+    report["points"] = pts->size();
+  }
+  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
+  const bool ok = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out, &error) : map.WriteFull(a.out, &error);
+  if (!ok) return Fail(error);
+  report["out"] = a.out;
+  report["stats"] = StatsJson(map.Stats());
+  std::cout << report.dump(2) << std::endl;
+  return status;
+}
+
+int RunMapExport(const MapExportArgs& a) {
+  std::string error;
+  auto map = perception::WorldModel::Read(a.map, &error);
+  if (!map) return Fail(error);
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& [c, size] : map->OccupiedLeaves()) pts.push_back(c);
+  if (a.pcd.empty() && a.ply.empty()) return Fail("give --pcd FILE and/or --ply FILE");
+  if (!a.pcd.empty() && !perception::WritePcd(pts, a.pcd, &error)) return Fail(error);
+  if (!a.ply.empty() && !perception::WritePly(pts, a.ply, &error)) return Fail(error);
+  std::cout << "exported " << pts.size() << " occupied voxel centres" << std::endl;
+  return kExitOk;
+}
+
+int RunRenderMap(const RenderMapArgs& a) {
+  std::string error;
+  auto map = perception::WorldModel::Read(a.map, &error);
+  if (!map) return Fail(error);
+  const auto s = map->Stats();
+  if (s.leaves == 0) return Fail("the map is empty");
+  const double r = map->resolution();
+  perception::OccupancyGrid g;
+  if (a.top) {
+    // Top view: each column coloured by its highest occupied voxel.
+    g = map->Slice(s.max.z() - r / 2, s.min.x(), s.min.y(), s.max.x(), s.max.y());
+    std::fill(g.data.begin(), g.data.end(), -1);
+    for (const auto& [c, size] : map->OccupiedLeaves()) {
+      const int i0 = static_cast<int>((c.x() - size / 2 - g.x0) / r), j0 = static_cast<int>((c.y() - size / 2 - g.y0) / r);
+      const int n = std::max(1, static_cast<int>(size / r + 0.5));
+      const int8_t v = static_cast<int8_t>(std::clamp(100.0 * (c.z() - s.min.z()) / std::max(1e-9, s.max.z() - s.min.z()), 1.0, 100.0));
+      for (int j = j0; j < j0 + n; ++j)
+        for (int i = i0; i < i0 + n; ++i)
+          if (i >= 0 && j >= 0 && i < g.width && j < g.height) {
+            auto& cell = g.data[static_cast<size_t>(j) * g.width + i];
+            cell = std::max(cell, v);
+          }
+    }
+  } else {
+    g = map->Slice(a.z, s.min.x(), s.min.y(), s.max.x(), s.max.y());
+  }
+  const int px = std::max(1, 800 / std::max(g.width, g.height));
+  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, g.width * px, g.height * px);
+  cairo_t* cr = cairo_create(surf);
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const int v = g.data[static_cast<size_t>(j) * g.width + i];
+      double shade = v < 0 ? 0.75 : 1.0 - v / 100.0;  // unknown grey, free white, occupied black
+      if (a.top && v > 0) shade = 0.1 + 0.6 * (1.0 - v / 100.0);
+      cairo_set_source_rgb(cr, shade, shade, v < 0 ? 0.78 : shade);
+      cairo_rectangle(cr, i * px, (g.height - 1 - j) * px, px, px);
+      cairo_fill(cr);
+    }
+  const std::string png = a.out_stem + ".png";
+  const auto st = cairo_surface_write_to_png(surf, png.c_str());
+  cairo_destroy(cr);
+  cairo_surface_destroy(surf);
+  if (st != CAIRO_STATUS_SUCCESS) return Fail("cannot write " + png);
+  std::cout << "wrote " << png << " (" << g.width << " x " << g.height << " cells of " << r << " m, "
+            << (a.top ? "top view" : "slice at z = " + std::to_string(a.z)) << ")" << std::endl;
+  return kExitOk;
+}
+
+}  // namespace cairn::app

@@ -1,0 +1,32 @@
+#pragma once
+// CLI commands of the world model: build-map, map-export, render --map.
+#include <string>
+
+namespace cairn::app {
+
+struct BuildMapArgs {
+  std::string input;          // .graph | .cairnlog | point cloud (.pcd .ply .xyz .txt .dat, .bz2)
+  std::string out = "map.bt";  // .bt or .ot
+  double resolution = 0.1;
+  std::string origin = "0,0,0";  // sensor origin for a single point cloud
+  double max_range = -1;
+  bool plain = false;         // OctoMap's insertPointCloud instead of Cairn's insertion
+  bool quiet = false;         // no progress bar
+};
+int RunBuildMap(const BuildMapArgs& args);
+
+struct MapExportArgs {
+  std::string map;
+  std::string pcd, ply;
+};
+int RunMapExport(const MapExportArgs& args);
+
+struct RenderMapArgs {
+  std::string map;
+  double z = 0;
+  std::string out_stem = "out/map_slice";
+  bool top = false;  // top view: highest occupied voxel per column instead of a slice
+};
+int RunRenderMap(const RenderMapArgs& args);
+
+}  // namespace cairn::app
