@@ -603,3 +603,152 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 
 }  // namespace
 }  // namespace cairn::services
+
+#include <filesystem>
+
+#include "cairn/services/map_service.h"
+
+namespace cairn::services {
+namespace {
+
+std::vector<std::pair<std::string, SensorSample>> MapStream(int n) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<std::pair<std::string, SensorSample>> out;
+  for (int k = 0; k < n; ++k) {
+    SensorSample s;
+    s.t = 0.1 * k;
+    if (k % 5 == 4) {
+      s.kind = SampleKind::kSonar;
+      s.sonar.reading = {{0, 0, 0.3}, Eigen::Vector3d(1, 0.3 * u(rng), 0).normalized(), 2.5 + u(rng)};
+    } else if (k % 9 == 7) {
+      s.kind = SampleKind::kSkin;
+      s.skin.hits.push_back({3, 0, 2, {0.5, 0.5 + 0.01 * k, 0.5}, {0, 0, 1}, 0.2, true});
+    } else {
+      s.kind = SampleKind::kCloud;
+      s.cloud.origin = Eigen::Vector3d(0, 0.02 * k, 0.5);
+      for (int i = 0; i < 300; ++i) s.cloud.points.emplace_back(3 + 0.05 * (k % 6), float(2 * u(rng)), float(0.5 + 0.5 * u(rng)));
+    }
+    out.push_back({"s" + std::to_string(k), s});
+  }
+  return out;
+}
+
+bool Publish(DdsClient& c, const std::string& id, const SensorSample& s, std::string* error) {
+  switch (s.kind) {
+    case SampleKind::kCloud: return c.PublishCloud(id, s.t, s.cloud, error);
+    case SampleKind::kSonar: return c.PublishSonar(id, s.t, s.sonar, error);
+    case SampleKind::kSkin: return c.PublishSkin(id, s.t, s.skin, error);
+    default: return false;
+  }
+}
+
+std::string FreshDataDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+// Sensors stream into cairnd over DDS; a second client reads the map back and gets exactly what an
+// offline `cairn build-map` of cairnd's sensor log produces. Bad samples are refused and change
+// nothing; map queries over DDS answer like the embedded ones.
+TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
+  const std::string dir = FreshDataDir("stream");
+  StartServer({"--empty", "--data-dir", dir});
+  auto sensors = Client();
+  std::string error;
+  const auto stream = MapStream(40);
+  for (const auto& [id, s] : stream) {
+    ASSERT_TRUE(Publish(*sensors, id, s, &error)) << error;
+    auto ack = sensors->WaitAck(id, 15s);
+    ASSERT_TRUE(ack) << id;
+    EXPECT_TRUE(ack->accepted) << ack->message;
+  }
+  SensorSample bad;
+  bad.kind = SampleKind::kCloud;
+  bad.cloud.points = {{1, std::numeric_limits<float>::quiet_NaN(), 0}};
+  ASSERT_TRUE(sensors->PublishCloud("bad-cloud", 9, bad.cloud, &error));
+  auto nack = sensors->WaitAck("bad-cloud", 15s);
+  ASSERT_TRUE(nack);
+  EXPECT_FALSE(nack->accepted);
+  EXPECT_NE(nack->message.find("not finite"), std::string::npos) << nack->message;
+  SonarSample bad_sonar;
+  bad_sonar.reading.range = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(sensors->PublishSonar("bad-sonar", 9, bad_sonar, &error));
+  auto nack2 = sensors->WaitAck("bad-sonar", 15s);
+  ASSERT_TRUE(nack2);
+  EXPECT_FALSE(nack2->accepted);
+
+  auto reader = Client();
+  auto map = reader->Map(20s, &error);
+  ASSERT_TRUE(map) << error;
+  EXPECT_EQ(map->seq, 40u);
+  EXPECT_EQ(map->resolution, 0.1);
+  const std::string out = dir + "/offline.bt";
+  const std::string cmd = std::string(CAIRN_PATH) + " build-map " + dir + "/sensors.cairnlog --out " + out +
+                          " --quiet > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream f(out, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  EXPECT_EQ(map->bytes, ss.str());
+  // map_query over DDS = embedded on the offline map.
+  MapQueryRequestMsg q;
+  q.kind = "raycast";
+  q.point = Eigen::Vector3d(0, 0, 0.5);
+  q.direction = Eigen::Vector3d(1, 0, 0);
+  q.max_range = 10;
+  q.map = out;
+  auto remote = reader->MapQuery(q, 15s, &error);
+  ASSERT_TRUE(remote) << error;
+  const auto local = HandleMapQueryFile(q);
+  EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+  EXPECT_TRUE(remote->hit);
+  EXPECT_EQ(remote->hit, local.hit);
+  EXPECT_LT((remote->hit_point - local.hit_point).norm(), 1e-9);
+  q.kind = "bogus";
+  remote = reader->MapQuery(q, 15s, &error);
+  ASSERT_TRUE(remote) << error;
+  EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+}
+
+// kill -9 in the middle of a stream: after a restart the map equals an offline build of every
+// sample that reached the log, which includes every acknowledged one.
+TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
+  const std::string dir = FreshDataDir("crash");
+  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5"});
+  auto sensors = Client();
+  std::string error;
+  const auto stream = MapStream(40);
+  size_t acked = 0;
+  for (size_t k = 0; k < 15; ++k) {
+    ASSERT_TRUE(Publish(*sensors, stream[k].first, stream[k].second, &error)) << error;
+    auto ack = sensors->WaitAck(stream[k].first, 15s);
+    ASSERT_TRUE(ack && ack->accepted);
+    acked = k + 1;
+  }
+  for (size_t k = 15; k < 40; ++k) ASSERT_TRUE(Publish(*sensors, stream[k].first, stream[k].second, &error));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  server_.Stop(SIGKILL, 10s);  // mid-stream: the last samples are still on their way
+  for (size_t k = 15; k < 40; ++k) {  // acknowledgements that arrived before the kill
+    auto ack = sensors->WaitAck(stream[k].first, std::chrono::milliseconds(1));
+    if (!ack) break;
+    acked = k + 1;
+  }
+  sensors.reset();
+  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5"});
+  auto reader = Client();
+  auto map = reader->Map(20s, &error);
+  ASSERT_TRUE(map) << error;
+  EXPECT_GE(map->seq, acked);
+  EXPECT_LE(map->seq, 40u);
+  std::printf("killed with %zu acknowledged; %llu samples recovered from snapshot + log\n", acked,
+              static_cast<unsigned long long>(map->seq));
+  // Offline build of exactly the first `seq` samples of the stream (one publisher: seq = order).
+  perception::WorldModel offline(0.1);
+  for (size_t k = 0; k < map->seq; ++k) ApplySample(stream[k].second, &offline);
+  EXPECT_EQ(map->bytes, offline.BinaryBytes()) << "seq " << map->seq << ", acked " << acked;
+}
+
+}  // namespace
+}  // namespace cairn::services

@@ -1,0 +1,142 @@
+#include "cairn/services/map_service.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace cairn::services {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A seeded stream of mixed samples: point clouds of a wall that moves, sonar cones, skin rays,
+// craters (the same stream always).
+std::vector<SensorSample> Stream(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<SensorSample> out;
+  for (int k = 0; k < n; ++k) {
+    SensorSample s;
+    s.t = 0.1 * k;
+    if (k % 4 == 3) {
+      s.kind = SampleKind::kSonar;
+      s.sonar.reading = {{0, 0, 0.3}, Eigen::Vector3d(1, 0.2 * u(rng), 0).normalized(), 2.0 + u(rng)};
+    } else if (k % 7 == 5) {
+      s.kind = SampleKind::kSkin;
+      s.skin.hits.push_back({3, 0, 2, {0.5, 0.5, 0.5}, {0, 0, 1}, 0.2, true});
+    } else if (k == 10) {
+      s.kind = SampleKind::kCraters;
+      s.craters.craters = {{{1, 1}, {2, 1}, {2, 2}, {1, 2}}};
+    } else {
+      s.kind = SampleKind::kCloud;
+      s.cloud.origin = Eigen::Vector3d(0, 0, 0.5);
+      const double x = 3 + 0.05 * k;
+      for (int i = 0; i < 200; ++i) s.cloud.points.emplace_back(x, float(u(rng)), float(0.5 + 0.5 * u(rng)));
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(SensorLog, RoundTripAndTornTail) {
+  const std::string dir = FreshDir("log");
+  const std::string path = dir + "/s.cairnlog";
+  std::string error;
+  {
+    auto w = SensorLogWriter::Open(path, &error);
+    ASSERT_TRUE(w) << error;
+    uint64_t seq = 0;
+    for (auto s : Stream(20, 1)) {
+      s.seq = ++seq;
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+    }
+    SensorSample old;
+    old.seq = 3;  // not increasing
+    EXPECT_FALSE(w->Append(old, false, &error));
+  }
+  auto r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->samples.size(), 20u);
+  EXPECT_TRUE(r->stop_reason.empty());
+  EXPECT_EQ(r->samples[10].kind, SampleKind::kCraters);
+  EXPECT_EQ(r->samples[0].cloud.points.size(), 200u);
+  // Tear the last record in half: the reader stops at it and says where; the writer cuts it.
+  const auto size = fs::file_size(path);
+  fs::resize_file(path, size - 10);
+  r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->samples.size(), 19u);
+  EXPECT_NE(r->stop_reason.find("torn record"), std::string::npos) << r->stop_reason;
+  {
+    auto w = SensorLogWriter::Open(path, &error);
+    ASSERT_TRUE(w) << error;
+    EXPECT_EQ(w->last_seq(), 19u);
+  }
+  EXPECT_EQ(fs::file_size(path), r->good_bytes);
+  // A flipped byte is caught by the CRC.
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(r->good_bytes / 2));
+    f.put('\x5a');
+  }
+  r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r);
+  EXPECT_LT(r->samples.size(), 19u);
+  EXPECT_FALSE(r->stop_reason.empty());
+  EXPECT_FALSE(ReadSensorLog(dir + "/missing.cairnlog", &error));
+}
+
+// Snapshot + log replay = the live map = an offline build of the log, byte for byte.
+TEST(MapService, RecoveryEqualsTheLiveMapAndTheOfflineBuild) {
+  const std::string dir = FreshDir("map");
+  MapService::Options o;
+  o.data_dir = dir;
+  o.snapshot_every = 7;
+  o.sync = false;
+  std::string error, live;
+  {
+    auto m = MapService::Open(o, &error);
+    ASSERT_TRUE(m) << error;
+    for (const auto& s : Stream(30, 2)) ASSERT_TRUE(m->Accept(s, &error)) << error;
+    // Bad samples are refused and change nothing.
+    const std::string before = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
+    SensorSample bad;
+    bad.kind = SampleKind::kCloud;
+    bad.cloud.points = {{1, 2, NAN}};
+    EXPECT_FALSE(m->Accept(bad, &error));
+    bad.kind = SampleKind::kSonar;
+    bad.sonar.reading.range = -1;
+    EXPECT_FALSE(m->Accept(bad, &error));
+    bad.kind = SampleKind::kCraters;
+    bad.craters.craters = {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}};
+    EXPECT_FALSE(m->Accept(bad, &error));
+    EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), before);
+    EXPECT_EQ(m->last_seq(), 30u);
+    live = before;
+  }
+  ASSERT_TRUE(fs::exists(dir + "/snapshot.bin"));
+  auto again = MapService::Open(o, &error);
+  ASSERT_TRUE(again) << error;
+  EXPECT_EQ(again->last_seq(), 30u);
+  EXPECT_EQ(again->recovered_samples(), 30 - 28);  // snapshot at 28, two replayed
+  EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
+  perception::WorldModel offline(0.1);
+  auto r = BuildMapFromLog(again->log_path(), &offline, nullptr, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->applied, 30);
+  EXPECT_EQ(offline.BinaryBytes(), live);
+  // New samples continue the numbering.
+  EXPECT_EQ(*again->Accept(Stream(1, 3)[0], &error), 31u);
+}
+
+}  // namespace
+}  // namespace cairn::services
