@@ -5,6 +5,8 @@
 #include <octomap/ScanGraph.h>
 
 #include <algorithm>
+#include <array>
+#include <unordered_map>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -46,6 +48,51 @@ octomap::OcTreeKey Key(uint64_t c) {
                             static_cast<octomap::key_type>(Compact(c >> 2)));
 }
 
+// Open-addressing set of Morton codes (code + 1 stored, 0 = empty): ray casting visits the
+// same voxels near the sensor many times, so duplicates are dropped before any sorting.
+class CodeSet {
+ public:
+  explicit CodeSet(size_t expected) {
+    size_t cap = 1024;
+    while (cap < 2 * expected) cap <<= 1;
+    slots_.assign(cap, 0);
+    mask_ = cap - 1;
+  }
+  void Insert(uint64_t code) {
+    const uint64_t v = code + 1;
+    size_t i = static_cast<size_t>((v * 0x9E3779B97F4A7C15ULL) >> 24) & mask_;
+    while (slots_[i] != 0) {
+      if (slots_[i] == v) return;
+      i = (i + 1) & mask_;
+    }
+    slots_[i] = v;
+    if (++size_ * 2 > slots_.size()) Grow();
+  }
+  /// The members converted by `f` (packed key -> Morton code), sorted.
+  template <typename F>
+  std::vector<uint64_t> Sorted(F f) const {
+    std::vector<uint64_t> out;
+    out.reserve(size_);
+    for (uint64_t v : slots_)
+      if (v) out.push_back(f(v - 1));
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  void Grow() {
+    std::vector<uint64_t> old;
+    old.swap(slots_);
+    slots_.assign(old.size() * 2, 0);
+    mask_ = slots_.size() - 1;
+    size_ = 0;
+    for (uint64_t v : old)
+      if (v) Insert(v - 1);
+  }
+  std::vector<uint64_t> slots_;
+  size_t mask_ = 0, size_ = 0;
+};
+
 // The key sets of OctoMap's computeUpdate (non-discretised), computed on two threads into sorted
 // vectors: rays to every endpoint are free, endpoints occupied, occupied wins.
 void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
@@ -56,24 +103,30 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
   auto work = [&](unsigned t) {
     octomap::KeyRay ray;
     const size_t lo = points.size() * t / threads, hi = points.size() * (t + 1) / threads;
+    // Deduplicate on the plainly packed key (cheap), convert the survivors to Morton codes.
+    auto pack = [](const octomap::OcTreeKey& k) {
+      return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32);
+    };
+    auto morton = [](uint64_t p) {
+      return Spread(p & 0xffff) | (Spread((p >> 16) & 0xffff) << 1) | (Spread((p >> 32) & 0xffff) << 2);
+    };
+    CodeSet free_set((hi - lo) * 4), occupied_set(hi - lo);
     for (size_t i = lo; i < hi; ++i) {
       const octomap::point3d p = P(points[i]);
       if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
         if (tree.computeRayKeys(origin, p, ray))
-          for (const auto& k : ray) free[t].push_back(Code(k));
+          for (const auto& k : ray) free_set.Insert(pack(k));
         octomap::OcTreeKey key;
-        if (tree.coordToKeyChecked(p, key)) occupied[t].push_back(Code(key));
+        if (tree.coordToKeyChecked(p, key)) occupied_set.Insert(pack(key));
       } else {
         const octomap::point3d dir = (p - origin).normalized();
         const octomap::point3d end = origin + dir * float(maxrange);
         if (tree.computeRayKeys(origin, end, ray))
-          for (const auto& k : ray) free[t].push_back(Code(k));
+          for (const auto& k : ray) free_set.Insert(pack(k));
       }
     }
-    std::sort(free[t].begin(), free[t].end());
-    free[t].erase(std::unique(free[t].begin(), free[t].end()), free[t].end());
-    std::sort(occupied[t].begin(), occupied[t].end());
-    occupied[t].erase(std::unique(occupied[t].begin(), occupied[t].end()), occupied[t].end());
+    free[t] = free_set.Sorted(morton);
+    occupied[t] = occupied_set.Sorted(morton);
   };
   if (threads == 2) {
     std::thread second(work, 1u);
@@ -107,6 +160,66 @@ std::string Full(double v) {
   return s.str();
 }
 
+// OctoMap's updateNode(key, occupied, lazy_eval = true) for a sorted run of keys: consecutive
+// Morton codes share the top of their root-to-leaf path, so the descent restarts only where they
+// differ. Same node creation, expansion of pruned leaves and log-odds update (with clamping) as
+// OccupancyOcTreeBase::updateNodeRecurs; changed keys are reported as OctoMap's change detection
+// would (created: true; occupancy flipped: toggled).
+void BulkUpdate(octomap::OcTree& t, const std::vector<uint64_t>& codes, bool occupied,
+                std::unordered_map<uint64_t, bool>* changes) {
+  if (codes.empty()) return;
+  size_t start = 0;
+  if (!t.getRoot()) {  // only updateNode can create the root
+    t.updateNode(Key(codes[0]), occupied, true);
+    if (changes) (*changes)[codes[0]] = true;
+    start = 1;
+  }
+  const float update = occupied ? t.getProbHitLog() : t.getProbMissLog();
+  constexpr int D = 16;
+  std::array<octomap::OcTreeNode*, D + 1> path{};
+  std::array<bool, D + 1> fresh{};  // node created during the current descent
+  path[0] = t.getRoot();
+  uint64_t prev = 0;
+  bool have_prev = false;
+  for (size_t i = start; i < codes.size(); ++i) {
+    const uint64_t c = codes[i];
+    int d0 = 0;
+    if (have_prev) {
+      const uint64_t diff = c ^ prev;
+      if (diff == 0) continue;
+      const int h = 63 - __builtin_clzll(diff);
+      d0 = D - 1 - h / 3;  // levels 0..d0 of the path are shared
+    }
+    std::fill(fresh.begin() + d0 + 1, fresh.end(), false);
+    for (int d = d0; d < D; ++d) {
+      octomap::OcTreeNode* node = path[d];
+      const unsigned idx = static_cast<unsigned>((c >> (3 * (D - 1 - d))) & 7);
+      if (!t.nodeChildExists(node, idx)) {
+        if (!t.nodeHasChildren(node) && !fresh[d] && node != t.getRoot()) {
+          t.expandNode(node);  // a pruned leaf: its children take its value
+        } else {
+          t.createNodeChild(node, idx);
+          fresh[d + 1] = true;
+        }
+      }
+      path[d + 1] = t.getNodeChild(node, idx);
+    }
+    octomap::OcTreeNode* leaf = path[D];
+    const bool before = t.isNodeOccupied(leaf);
+    t.updateNodeLogOdds(leaf, update);
+    if (!changes) {
+    } else if (fresh[D]) {
+      (*changes)[c] = true;
+    } else if (before != t.isNodeOccupied(leaf)) {
+      auto it = changes->find(c);
+      if (it == changes->end()) (*changes)[c] = false;
+      else if (!it->second) changes->erase(it);
+    }
+    prev = c;
+    have_prev = true;
+  }
+}
+
 }  // namespace
 
 std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
@@ -124,6 +237,8 @@ struct WorldModel::Impl {
   std::vector<geometry::Ring> craters;
   std::vector<octomap::OcTreeKey> crater_keys;
   double crater_depth = 0.5;
+  std::unordered_map<uint64_t, bool> changes;  // change detection of the bulk insertion path
+  bool track_changes = false;
 
   bool InColumn(const octomap::point3d& p) const {
     if (craters.empty()) return false;
@@ -169,7 +284,7 @@ WorldModel::WorldModel(double resolution, SensorModel model) : impl_(std::make_u
   impl_->tree = std::make_unique<octomap::OcTree>(resolution);
   impl_->model = model;
   Apply(*impl_->tree, model);
-  impl_->tree->enableChangeDetection(true);
+  impl_->tree->enableChangeDetection(false);
 }
 WorldModel::~WorldModel() = default;
 WorldModel::WorldModel(WorldModel&&) noexcept = default;
@@ -178,7 +293,7 @@ WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 WorldModel WorldModel::Clone() const {
   WorldModel w(resolution(), impl_->model);
   w.impl_->tree = std::make_unique<octomap::OcTree>(*impl_->tree);
-  w.impl_->tree->enableChangeDetection(true);
+  w.EnableChangeTracking(impl_->track_changes);
   w.impl_->craters = impl_->craters;
   w.impl_->crater_keys = impl_->crater_keys;
   return w;
@@ -207,9 +322,10 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
   } else {
     std::vector<uint64_t> free, occupied;
     ComputeUpdateSorted(t, points, P(origin), max_range, &free, &occupied);
-    for (uint64_t c : free) t.updateNode(Key(c), false, true);
-    for (uint64_t c : occupied) t.updateNode(Key(c), true, true);
+    BulkUpdate(t, free, false, impl_->track_changes ? &impl_->changes : nullptr);
+    BulkUpdate(t, occupied, true, impl_->track_changes ? &impl_->changes : nullptr);
     t.updateInnerOccupancy();
+    t.prune();  // OctoMap prunes as it goes; we prune once (same occupancy, same memory)
   }
   if (model) Apply(t, impl_->model);
   return std::nullopt;
@@ -394,14 +510,24 @@ std::vector<std::pair<Eigen::Vector3d, double>> WorldModel::OccupiedLeaves() con
   return out;
 }
 
+void WorldModel::EnableChangeTracking(bool on) {
+  impl_->track_changes = on;
+  impl_->tree->enableChangeDetection(on);
+  if (!on) impl_->changes.clear();
+}
+
 std::vector<VoxelChange> WorldModel::TakeChanges() {
   std::vector<VoxelChange> out;
   auto& t = *impl_->tree;
-  for (auto it = t.changedKeysBegin(); it != t.changedKeysEnd(); ++it) {
-    const auto* n = t.search(it->first);
-    out.push_back({E(t.keyToCoord(it->first)), n ? n->getLogOdds() : 0.0f});
+  std::unordered_map<uint64_t, bool> all = impl_->changes;
+  for (auto it = t.changedKeysBegin(); it != t.changedKeysEnd(); ++it) all[Code(it->first)] = it->second;
+  for (const auto& [code, created] : all) {
+    const octomap::OcTreeKey k = Key(code);
+    const auto* n = t.search(k);
+    out.push_back({E(t.keyToCoord(k)), n ? n->getLogOdds() : 0.0f});
   }
   t.resetChangeDetection();
+  impl_->changes.clear();
   return out;
 }
 
@@ -447,7 +573,7 @@ std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, st
   WorldModel w(t->getResolution());
   w.impl_->tree.reset(t);
   w.impl_->model = {t->getProbHit(), t->getProbMiss(), t->getClampingThresMin(), t->getClampingThresMax()};
-  w.impl_->tree->enableChangeDetection(true);
+  w.impl_->tree->enableChangeDetection(false);
   return w;
 }
 
@@ -473,7 +599,6 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
   }
   w.impl_->model = {w.impl_->tree->getProbHit(), w.impl_->tree->getProbMiss(), w.impl_->tree->getClampingThresMin(),
                     w.impl_->tree->getClampingThresMax()};
-  w.impl_->tree->enableChangeDetection(true);
   return w;
 }
 
@@ -484,7 +609,7 @@ std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, 
     *error = "not an OctoMap binary stream";
     return std::nullopt;
   }
-  w.impl_->tree->enableChangeDetection(true);
+  w.impl_->tree->enableChangeDetection(false);
   return w;
 }
 

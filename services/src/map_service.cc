@@ -76,7 +76,10 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
     return nullptr;
   }
   auto m = std::unique_ptr<MapService>(new MapService(o));
-  if (o.data_dir.empty()) return m;
+  if (o.data_dir.empty()) {
+    m->map_.EnableChangeTracking(true);
+    return m;
+  }
   std::error_code ec;
   fs::create_directories(o.data_dir, ec);
   const std::string snap = o.data_dir + "/snapshot.bin";
@@ -122,7 +125,7 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
   m->log_ = SensorLogWriter::Open(m->log_path(), error);
   if (!m->log_) return nullptr;
   m->seq_ = std::max(m->seq_, m->log_->last_seq());
-  m->map_.TakeChanges();
+  m->map_.EnableChangeTracking(true);  // cairn/world/map_updates
   return m;
 }
 

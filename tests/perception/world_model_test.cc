@@ -47,6 +47,21 @@ TEST(WorldModel, FastInsertionEqualsOctomapOnScanDat) {
   }
 }
 
+// Several scans in a row (pruned nodes re-expanded, clamping reached): still voxel for voxel.
+TEST(WorldModel, RepeatedScansFromMovingOriginsEqualOctomap) {
+  WorldModel fast(0.1), plain(0.1);
+  std::vector<Eigen::Vector3d> part(ScanDat().begin(), ScanDat().begin() + 30000);
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d origin(0.3 * k, -0.2 * k, 0.05 * k);
+    ASSERT_FALSE(fast.InsertPointCloud(part, origin, 8.0, true));
+    ASSERT_FALSE(plain.InsertPointCloud(part, origin, 8.0, false));
+  }
+  std::string diff;
+  EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << diff;
+  EXPECT_EQ(fast.BinaryBytes(), plain.BinaryBytes());
+  EXPECT_EQ(fast.Stats().nodes, plain.Stats().nodes);
+}
+
 TEST(WorldModel, MaxRangeClipsRaysLikeOctomap) {
   WorldModel fast(0.1), plain(0.1);
   ASSERT_FALSE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, true));
@@ -122,6 +137,7 @@ TEST(WorldModel, CratersAreColumnsAndALayer) {
 
 TEST(WorldModel, QueriesSliceRayBoxStats) {
   WorldModel w(0.1);
+  w.EnableChangeTracking(true);
   std::vector<Eigen::Vector3d> wall;
   for (double y = -1; y <= 1; y += 0.05)
     for (double z = 0; z <= 1; z += 0.05) wall.emplace_back(3.0, y, z);

@@ -96,7 +96,9 @@ class WorldModel {
 
   /// Every occupied leaf centre (for export) with its size.
   std::vector<std::pair<Eigen::Vector3d, double>> OccupiedLeaves() const;
-  /// Leaves changed since the last call (for incremental map updates).
+  /// Change tracking (off by default: it costs a hash-map entry per touched voxel). When on,
+  /// TakeChanges returns the leaves changed since the last call (incremental map updates).
+  void EnableChangeTracking(bool on);
   std::vector<VoxelChange> TakeChanges();
 
   /// Files and streams hold the sensor tree with the crater columns written in.
