@@ -157,6 +157,13 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
            std::string* e) { return c.Singularity(r, t, e); },
         SingularityReplyToJson);
   }
+  if (type && *type == "map_query") {
+    return RunStewartQuery<MapQueryRequestMsg, MapQueryReplyMsg>(
+        *text, args, dds, ParseMapQueryRequest, HandleMapQueryFile,
+        [](DdsClient& c, const MapQueryRequestMsg& r, std::chrono::milliseconds t,
+           std::string* e) { return c.MapQuery(r, t, e); },
+        MapQueryReplyToJson);
+  }
   if (type && *type == "workspace_map") {
     return RunStewartQuery<WorkspaceMapRequestMsg, WorkspaceMapReplyMsg>(
         *text, args, dds, ParseWorkspaceMapRequest, HandleWorkspaceMap,
@@ -194,7 +201,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   } else if (*type != "path") {
     ParsePathRequest(*text, &request, &error);
     std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv, state_transfer, null_space_step, singularity, workspace_map")
+                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv, state_transfer, null_space_step, singularity, workspace_map, map_query")
               << std::endl;
     return kExitStatus;
   } else if (!ParsePathRequest(*text, &request, &error)) {
