@@ -5,6 +5,7 @@ add_library(cairn_perception
   src/world_model.cc
   src/point_cloud_io.cc
   src/range_sensor_models.cc
+  src/walsh_stereo.cc
   src/motion_energy.cc
 )
 add_library(cairn::perception ALIAS cairn_perception)

@@ -28,6 +28,7 @@ add_library(cairn_services
   src/sensor_log.cc
   src/map_service.cc
   src/map_query.cc
+  src/image_io.cc
   src/detail/dds_map.cc
   src/detail/dds_arm.cc
 )

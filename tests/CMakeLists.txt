@@ -53,6 +53,7 @@ cairn_test(arm_queries_test services/arm_queries_test.cc)
 cairn_test(arm_simulation_test services/arm_simulation_test.cc)
 cairn_test(moving_obstacles_test services/moving_obstacles_test.cc)
 cairn_test(map_service_test services/map_service_test.cc)
+cairn_test(stereo_test services/stereo_test.cc)
 cairn_test(track_simulation_test services/track_simulation_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::services)

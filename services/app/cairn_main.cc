@@ -92,6 +92,21 @@ int main(int argc, char** argv) {
   bm->add_flag("--plain", build_map.plain, "use OctoMap's insertPointCloud instead of Cairn's insertion");
   bm->add_flag("--quiet", build_map.quiet, "no progress bar");
 
+  cairn::app::StereoArgs stereo;
+  auto* so = app.add_subcommand("stereo",
+                                "Walsh-coefficient stereo matching (Adjouadi et al. 2D/2) of a rectified pair "
+                                "-> float disparity PFM (0 = no match) and JSON statistics");
+  so->add_option("left", stereo.left, "left PNG")->required();
+  so->add_option("right", stereo.right, "right PNG")->required();
+  so->add_option("--max-disparity", stereo.max_disparity, "largest disparity searched [px]")->required();
+  so->add_option("--sigma", stereo.sigma, "Gaussian pre-filter sigma [px]");
+  so->add_option("--window", stereo.window, "Walsh window n (4, 8, 16)");
+  so->add_option("--epsilon", stereo.epsilon, "consistency tolerance [px]");
+  so->add_option("--threshold", stereo.threshold, "feature threshold: |a1| >= threshold * n");
+  so->add_option("--out", stereo.out, "disparity image (.pfm)");
+  so->add_option("--ground-truth", stereo.ground_truth, "disparity PNG to evaluate against (0 = unknown)");
+  so->add_option("--mask", stereo.mask, "evaluate only where this PNG is non-zero");
+
   cairn::app::MapExportArgs map_export;
   auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
   me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
@@ -153,6 +168,7 @@ int main(int argc, char** argv) {
   if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
   if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
+  if (so->parsed()) return cairn::app::RunStereo(stereo);
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (st->parsed()) {
     track.shadow = !track_no_shadow;

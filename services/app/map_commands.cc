@@ -10,6 +10,7 @@
 
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
+#include "cairn/services/image_io.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::app {
@@ -152,6 +153,50 @@ int RunRenderMap(const RenderMapArgs& a) {
   if (st != CAIRO_STATUS_SUCCESS) return Fail("cannot write " + png);
   std::cout << "wrote " << png << " (" << g.width << " x " << g.height << " cells of " << r << " m, "
             << (a.top ? "top view" : "slice at z = " + std::to_string(a.z)) << ")" << std::endl;
+  return kExitOk;
+}
+
+int RunStereo(const StereoArgs& a) {
+  std::string error;
+  auto L = services::LoadGrayPng(a.left, &error);
+  if (!L) return Fail(error);
+  auto R = services::LoadGrayPng(a.right, &error);
+  if (!R) return Fail(error);
+  perception::WalshStereoOptions o;
+  o.window = a.window;
+  o.sigma = a.sigma;
+  o.max_disparity = a.max_disparity;
+  o.epsilon = a.epsilon;
+  o.feature_threshold = a.threshold;
+  if (auto e = perception::ValidateStereo(*L, *R, o)) return Fail(*e);
+  const auto r = perception::MatchWalshStereo(*L, *R, o);
+  if (!services::WritePfm(r.disparity, a.out, &error)) return Fail(error);
+  nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.out},
+                      {"features_left", r.stats.features_left}, {"features_right", r.stats.features_right},
+                      {"matches", r.stats.matches},
+                      {"matched_share", double(r.stats.matches) / std::max(1, std::min(r.stats.features_left, r.stats.features_right))},
+                      {"milliseconds", r.stats.milliseconds},
+                      {"options", {{"window", o.window}, {"sigma", o.sigma}, {"max_disparity", o.max_disparity},
+                                   {"epsilon", o.epsilon}, {"feature_threshold", o.feature_threshold}}}};
+  if (!a.ground_truth.empty()) {
+    auto G = services::LoadGrayPng(a.ground_truth, &error);
+    if (!G || G->width != r.disparity.width || G->height != r.disparity.height) return Fail("bad ground truth: " + error);
+    std::optional<perception::GrayImage> M;
+    if (!a.mask.empty()) M = services::LoadGrayPng(a.mask, &error);
+    int evaluated = 0, w1 = 0, w2 = 0;
+    for (size_t i = 0; i < r.disparity.data.size(); ++i) {
+      const float d = r.disparity.data[i];
+      if (d <= 0 || G->data[i] <= 0 || (M && M->data[i] <= 0)) continue;
+      ++evaluated;
+      const float err = std::abs(d - G->data[i]);
+      w1 += err <= 1;
+      w2 += err <= 2;
+    }
+    j["evaluated"] = evaluated;
+    j["within_1px"] = evaluated ? double(w1) / evaluated : 0.0;
+    j["within_2px"] = evaluated ? double(w2) / evaluated : 0.0;
+  }
+  std::cout << j.dump(2) << std::endl;
   return kExitOk;
 }
 

@@ -29,4 +29,12 @@ struct RenderMapArgs {
 };
 int RunRenderMap(const RenderMapArgs& args);
 
+struct StereoArgs {
+  std::string left, right, out = "out/disparity.pfm";
+  int max_disparity = 64, window = 8;
+  double sigma = 1.0, epsilon = 1.0, threshold = 1.0;
+  std::string ground_truth, mask;  // optional: Middlebury-style evaluation
+};
+int RunStereo(const StereoArgs& args);
+
 }  // namespace cairn::app

@@ -1,0 +1,250 @@
+#include "cairn/perception/walsh_stereo.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace cairn::perception {
+namespace {
+
+GrayImage Gaussian(const GrayImage& in, double sigma) {
+  if (sigma <= 0) return in;
+  const int r = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
+  std::vector<float> k(2 * r + 1);
+  float sum = 0;
+  for (int i = -r; i <= r; ++i) sum += k[i + r] = std::exp(-0.5f * i * i / float(sigma * sigma));
+  for (float& v : k) v /= sum;
+  GrayImage tmp = in, out = in;
+  const int W = in.width, H = in.height;
+  const float* src = in.data.data();
+  float* mid = tmp.data.data();
+  for (int y = 0; y < H; ++y) {  // horizontal pass; clamped only near the borders
+    const float* row = src + static_cast<size_t>(y) * W;
+    float* dst = mid + static_cast<size_t>(y) * W;
+    for (int x = 0; x < W; ++x) {
+      float acc = 0;
+      if (x >= r && x + r < W) {
+        for (int i = -r; i <= r; ++i) acc += k[i + r] * row[x + i];
+      } else {
+        for (int i = -r; i <= r; ++i) acc += k[i + r] * row[std::clamp(x + i, 0, W - 1)];
+      }
+      dst[x] = acc;
+    }
+  }
+  float* dst = out.data.data();
+  for (int y = 0; y < H; ++y) {  // vertical pass, row by row for cache locality
+    float* o = dst + static_cast<size_t>(y) * W;
+    std::fill(o, o + W, 0.0f);
+    for (int i = -r; i <= r; ++i) {
+      const float* m = mid + static_cast<size_t>(std::clamp(y + i, 0, H - 1)) * W;
+      const float w = k[i + r];
+      for (int x = 0; x < W; ++x) o[x] += w * m[x];
+    }
+  }
+  return out;
+}
+
+struct Feature {
+  int xi;       // window start; the feature sits at xi + n/2
+  float a1;     // first coefficient (strength)
+  std::array<float, 16> a;  // all n coefficients
+  bool used = false;
+};
+
+// Features of one row: |a1| peaks where a2 crosses zero (2D/2 §6.1). a1 and a2 come from prefix
+// sums in O(1) per position; the full coefficient vector only at features (fast transform).
+std::vector<Feature> RowFeatures(const GrayImage& img, int y, const WalshStereoOptions& o, std::vector<double>* prefix) {
+  const int W = img.width, n = o.window;
+  auto& S = *prefix;
+  S.assign(W + 1, 0.0);
+  for (int x = 0; x < W; ++x) S[x + 1] = S[x] + img.at(x, y);
+  auto sum = [&](int a, int b) { return S[b] - S[a]; };
+  const int m = W - n + 1;
+  std::vector<double> a1(m), a2(m);
+  for (int xi = 0; xi < m; ++xi) {
+    a1[xi] = sum(xi, xi + n / 2) - sum(xi + n / 2, xi + n);                                         // ++++----
+    a2[xi] = sum(xi, xi + n / 4) - sum(xi + n / 4, xi + 3 * n / 4) + sum(xi + 3 * n / 4, xi + n);  // ++----++
+  }
+  std::vector<Feature> out;
+  const double threshold = o.feature_threshold * n;
+  std::vector<double> window(n);
+  for (int xi = 1; xi + 1 < m; ++xi) {
+    const double v = std::abs(a1[xi]);
+    if (v < threshold || v < std::abs(a1[xi - 1]) || v <= std::abs(a1[xi + 1])) continue;
+    if (a2[xi - 1] * a2[xi + 1] > 0) continue;  // no zero crossing of the second derivative
+    for (int j = 0; j < n; ++j) window[j] = img.at(xi + j, y);
+    const auto w = SequencyWalsh(window);
+    Feature f{xi, static_cast<float>(a1[xi]), {}, false};
+    for (int i = 0; i < n; ++i) f.a[i] = static_cast<float>(w[i]);
+    out.push_back(f);
+  }
+  return out;
+}
+
+float Psi(const Feature& a, const Feature& b, int n) {
+  float s = 0;
+  for (int i = 0; i < n; ++i) s += std::abs(a.a[i] - b.a[i]);
+  return s;
+}
+
+}  // namespace
+
+int WalshKernel(int n, int i, int j) {
+  // Sequency order: row i of the Hadamard matrix in bit-reversed Gray-code order.
+  int bits = 0;
+  while ((1 << bits) < n) ++bits;
+  const int g = i ^ (i >> 1);  // Gray code of i
+  int h = 0;                   // bit reversal of g
+  for (int b = 0; b < bits; ++b)
+    if (g & (1 << b)) h |= 1 << (bits - 1 - b);
+  return __builtin_popcount(static_cast<unsigned>(h & j)) % 2 ? -1 : 1;
+}
+
+std::vector<double> SequencyWalsh(const std::vector<double>& x) {
+  const int n = static_cast<int>(x.size());
+  std::vector<double> h = x;
+  for (int len = 1; len < n; len <<= 1)  // fast Walsh-Hadamard transform (natural order)
+    for (int i = 0; i < n; i += 2 * len)
+      for (int j = i; j < i + len; ++j) {
+        const double a = h[j], b = h[j + len];
+        h[j] = a + b;
+        h[j + len] = a - b;
+      }
+  int bits = 0;
+  while ((1 << bits) < n) ++bits;
+  std::vector<double> out(n);
+  for (int i = 0; i < n; ++i) {
+    const int g = i ^ (i >> 1);
+    int r = 0;
+    for (int b = 0; b < bits; ++b)
+      if (g & (1 << b)) r |= 1 << (bits - 1 - b);
+    out[i] = h[r];
+  }
+  return out;
+}
+
+std::optional<std::string> ValidateStereo(const GrayImage& l, const GrayImage& r, const WalshStereoOptions& o) {
+  if (l.width <= 0 || l.height <= 0 || l.data.size() != static_cast<size_t>(l.width) * l.height)
+    return "left image is empty or malformed";
+  if (l.width != r.width || l.height != r.height || r.data.size() != l.data.size())
+    return "left and right images differ in size (" + std::to_string(l.width) + "x" + std::to_string(l.height) +
+           " vs " + std::to_string(r.width) + "x" + std::to_string(r.height) + ")";
+  if (o.window != 4 && o.window != 8 && o.window != 16) return "window must be 4, 8 or 16";
+  if (l.width < 2 * o.window) return "images are narrower than two windows";
+  if (!(o.sigma >= 0 && o.sigma <= 20)) return "sigma must be in [0, 20]";
+  if (o.max_disparity < 1 || o.max_disparity >= l.width) return "max_disparity must be in 1..width-1";
+  if (!(o.epsilon >= 0) || !(o.feature_threshold >= 0)) return "epsilon and feature_threshold must be >= 0";
+  for (float v : l.data)
+    if (!std::isfinite(v)) return "left image has non-finite pixels";
+  for (float v : r.data)
+    if (!std::isfinite(v)) return "right image has non-finite pixels";
+  return std::nullopt;
+}
+
+StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_in, const WalshStereoOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GrayImage L = Gaussian(left_in, o.sigma), R = Gaussian(right_in, o.sigma);
+  StereoResult res;
+  res.disparity.width = L.width;
+  res.disparity.height = L.height;
+  res.disparity.data.assign(L.data.size(), 0.0f);
+  const int n = o.window, half = n / 2;
+  std::vector<double> prefix;
+  for (int y = 0; y < L.height; ++y) {
+    auto fl = RowFeatures(L, y, o, &prefix);
+    auto fr = RowFeatures(R, y, o, &prefix);
+    res.stats.features_left += static_cast<int>(fl.size());
+    res.stats.features_right += static_cast<int>(fr.size());
+    // Step 1: the reference row has fewer features.
+    const bool left_ref = fl.size() <= fr.size();
+    auto& ref = left_ref ? fl : fr;
+    auto& other = left_ref ? fr : fl;
+    std::vector<int> order(ref.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(ref[a].a1) > std::abs(ref[b].a1); });
+    // Best unused partner in the other row within the disparity range (step 3, eqs. 13-15).
+    // `other` is in increasing xi: only the disparity window is scanned.
+    auto best = [&](const Feature& f) {
+      int arg = -1;
+      float min_psi = INFINITY;
+      const int lo_xi = left_ref ? f.xi - o.max_disparity : f.xi;
+      const int hi_xi = left_ref ? f.xi : f.xi + o.max_disparity;
+      auto first = std::lower_bound(other.begin(), other.end(), lo_xi,
+                                    [](const Feature& a, int v) { return a.xi < v; });
+      for (size_t j = static_cast<size_t>(first - other.begin()); j < other.size() && other[j].xi <= hi_xi; ++j) {
+        if (other[j].used) continue;
+        const int d = left_ref ? f.xi - other[j].xi : other[j].xi - f.xi;  // x_left - x_right
+        if (d < 0 || d > o.max_disparity) continue;
+        const float p = Psi(f, other[j], n);
+        if (p < min_psi) min_psi = p, arg = static_cast<int>(j);
+      }
+      return arg;
+    };
+    // Step 2: the two strongest remaining features; step 4: consistency of their spacing.
+    int last_ref = -1, last_other = -1;  // the previous accepted pair stands in for max2 at the end
+    std::vector<std::pair<int, int>> accepted;  // (ref index, other index)
+    for (size_t k = 0; k < order.size(); ++k) {
+      Feature& m1 = ref[order[k]];
+      const int p1 = best(m1);
+      if (p1 < 0) continue;
+      int q_ref = -1, q_other = -1;
+      for (size_t k2 = k + 1; k2 < order.size() && q_ref < 0; ++k2) {
+        const int cand = best(ref[order[k2]]);
+        if (cand >= 0 && cand != p1) q_ref = order[k2], q_other = cand;
+      }
+      if (q_ref < 0) q_ref = last_ref, q_other = last_other;
+      if (q_ref < 0) continue;  // nothing to check consistency against
+      const int d_ref = std::abs(m1.xi - ref[q_ref].xi);
+      const int d_other = std::abs(other[p1].xi - other[q_other].xi);
+      if (std::abs(d_ref - d_other) > o.epsilon) continue;  // inconsistent: max1 stays unmatched
+      // Step 5: the disparity of the matched pair; matched features are removed (uniqueness).
+      m1.used = true;
+      other[p1].used = true;
+      last_ref = order[k];
+      last_other = p1;
+      const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
+      res.disparity.data[static_cast<size_t>(y) * L.width + xl] = static_cast<float>(std::max(xl - xr, 0));
+      if (xl - xr == 0) res.disparity.data[static_cast<size_t>(y) * L.width + xl] = 0;  // d = 0: at infinity
+      ++res.stats.matches;
+      accepted.push_back({order[k], p1});
+    }
+    // Second pass (where 2D/2 is silent about a failed consistency check): an unmatched feature
+    // gets a second chance against the nearest accepted pair of the row, strongest first.
+    for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {
+      Feature& m1 = ref[order[k]];
+      if (m1.used) continue;
+      const int p1 = best(m1);
+      if (p1 < 0) continue;
+      const std::pair<int, int>* anchor = nullptr;
+      int nearest = 1 << 30;
+      for (const auto& a : accepted)
+        if (std::abs(ref[a.first].xi - m1.xi) < nearest) nearest = std::abs(ref[a.first].xi - m1.xi), anchor = &a;
+      const int d_ref = std::abs(m1.xi - ref[anchor->first].xi);
+      const int d_other = std::abs(other[p1].xi - other[anchor->second].xi);
+      if (std::abs(d_ref - d_other) > o.epsilon) continue;
+      m1.used = true;
+      other[p1].used = true;
+      const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
+      if (xl - xr > 0) res.disparity.data[static_cast<size_t>(y) * L.width + xl] = static_cast<float>(xl - xr);
+      ++res.stats.matches;
+      accepted.push_back({order[k], p1});
+    }
+  }
+  res.stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+std::vector<std::array<double, 3>> DisparityToPoints(const GrayImage& d, const StereoCamera& c) {
+  std::vector<std::array<double, 3>> out;
+  for (int y = 0; y < d.height; ++y)
+    for (int x = 0; x < d.width; ++x) {
+      const double v = d.at(x, y);
+      if (v <= 0) continue;
+      const double Z = c.focal_px * c.baseline_m / v;
+      out.push_back({(x - c.cx) * Z / c.focal_px, (y - c.cy) * Z / c.focal_px, Z});
+    }
+  return out;
+}
+
+}  // namespace cairn::perception
