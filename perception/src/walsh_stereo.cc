@@ -15,8 +15,8 @@ GrayImage Gaussian(const GrayImage& in, double sigma) {
   float sum = 0;
   for (int i = -r; i <= r; ++i) sum += k[i + r] = std::exp(-0.5f * i * i / float(sigma * sigma));
   for (float& v : k) v /= sum;
-  GrayImage tmp = in, out = in;
   const int W = in.width, H = in.height;
+  GrayImage tmp{W, H, std::vector<float>(in.data.size())}, out{W, H, std::vector<float>(in.data.size())};
   const float* src = in.data.data();
   float* mid = tmp.data.data();
   for (int y = 0; y < H; ++y) {  // horizontal pass; clamped only near the borders
@@ -68,15 +68,33 @@ std::vector<Feature> RowFeatures(const GrayImage& img, int y, const WalshStereoO
   }
   std::vector<Feature> out;
   const double threshold = o.feature_threshold * n;
-  std::vector<double> window(n);
+  int bits = 0;
+  while ((1 << bits) < n) ++bits;
+  std::array<int, 16> sequency_to_natural{};
+  for (int i = 0; i < n; ++i) {
+    const int g = i ^ (i >> 1);
+    int r = 0;
+    for (int b = 0; b < bits; ++b)
+      if (g & (1 << b)) r |= 1 << (bits - 1 - b);
+    sequency_to_natural[i] = r;
+  }
+  const float* row = img.data.data() + static_cast<size_t>(y) * W;
   for (int xi = 1; xi + 1 < m; ++xi) {
     const double v = std::abs(a1[xi]);
     if (v < threshold || v < std::abs(a1[xi - 1]) || v <= std::abs(a1[xi + 1])) continue;
     if (a2[xi - 1] * a2[xi + 1] > 0) continue;  // no zero crossing of the second derivative
-    for (int j = 0; j < n; ++j) window[j] = img.at(xi + j, y);
-    const auto w = SequencyWalsh(window);
+    // Fast Walsh-Hadamard transform of the window, read out in sequency order (= SequencyWalsh).
+    std::array<float, 16> h{};
+    for (int j = 0; j < n; ++j) h[j] = row[xi + j];
+    for (int len = 1; len < n; len <<= 1)
+      for (int i = 0; i < n; i += 2 * len)
+        for (int j = i; j < i + len; ++j) {
+          const float a = h[j], b = h[j + len];
+          h[j] = a + b;
+          h[j + len] = a - b;
+        }
     Feature f{xi, static_cast<float>(a1[xi]), {}, false};
-    for (int i = 0; i < n; ++i) f.a[i] = static_cast<float>(w[i]);
+    for (int i = 0; i < n; ++i) f.a[i] = h[sequency_to_natural[i]];
     out.push_back(f);
   }
   return out;
@@ -181,16 +199,23 @@ StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_i
       }
       return arg;
     };
+    // The candidate set only shrinks (matched features are removed), so a cached best partner
+    // stays the best until it is itself taken.
+    std::vector<int> cache(ref.size(), -2);
+    auto best_of = [&](int i) {
+      if (cache[i] == -2 || (cache[i] >= 0 && other[cache[i]].used)) cache[i] = best(ref[i]);
+      return cache[i];
+    };
     // Step 2: the two strongest remaining features; step 4: consistency of their spacing.
     int last_ref = -1, last_other = -1;  // the previous accepted pair stands in for max2 at the end
     std::vector<std::pair<int, int>> accepted;  // (ref index, other index)
     for (size_t k = 0; k < order.size(); ++k) {
       Feature& m1 = ref[order[k]];
-      const int p1 = best(m1);
+      const int p1 = best_of(order[k]);
       if (p1 < 0) continue;
       int q_ref = -1, q_other = -1;
       for (size_t k2 = k + 1; k2 < order.size() && q_ref < 0; ++k2) {
-        const int cand = best(ref[order[k2]]);
+        const int cand = best_of(order[k2]);
         if (cand >= 0 && cand != p1) q_ref = order[k2], q_other = cand;
       }
       if (q_ref < 0) q_ref = last_ref, q_other = last_other;
@@ -214,7 +239,7 @@ StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_i
     for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {
       Feature& m1 = ref[order[k]];
       if (m1.used) continue;
-      const int p1 = best(m1);
+      const int p1 = best_of(order[k]);
       if (p1 < 0) continue;
       const std::pair<int, int>* anchor = nullptr;
       int nearest = 1 << 30;
