@@ -10,7 +10,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -252,6 +254,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   dds::TypeSupport range_type{new proto::RangeSamplePubSubType()};
   dds::TypeSupport skin_type{new proto::SkinSamplePubSubType()};
   dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  dds::TypeSupport stereo_type{new proto::StereoSamplePubSubType()};
   std::map<std::string, dds::DataWriter*> sensor_writers;
   dds::DataReader* ack_reader = nullptr;
   std::map<std::string, DdsClient::Ack> acks;
@@ -453,6 +456,38 @@ bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySa
   auto m = detail::ToIdl(skin, id, stamp);
   if (!w->write(&m)) {
     *error = "DDS write of the skin sample failed";
+    return false;
+  }
+  return true;
+}
+
+bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p, std::string* error) {
+  auto* w = impl_->SensorWriter("cairn/sensors/stereo", impl_->stereo_type, error);
+  if (!w) return false;
+  proto::StereoSample m;
+  m.sample_id(id);
+  m.stamp(stamp);
+  m.width(static_cast<uint32_t>(p.left.width));
+  m.height(static_cast<uint32_t>(p.left.height));
+  auto bytes = [](const perception::GrayImage& g) {
+    std::vector<uint8_t> out(g.data.size());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<uint8_t>(std::clamp(std::lround(g.data[i]), 0L, 255L));
+    return out;
+  };
+  m.left(bytes(p.left));
+  m.right(bytes(p.right));
+  m.focal_px(p.camera.focal_px);
+  m.baseline(p.camera.baseline_m);
+  m.cx(p.camera.cx);
+  m.cy(p.camera.cy);
+  m.camera_position(detail::ToIdl(p.position));
+  m.camera_rpy(detail::ToIdl(p.rpy));
+  m.max_disparity(p.max_disparity);
+  m.window(p.window);
+  m.sigma(p.sigma);
+  m.max_range(p.max_range);
+  if (!w->write(&m)) {
+    *error = "DDS write of the stereo pair failed";
     return false;
   }
   return true;

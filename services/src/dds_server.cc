@@ -18,6 +18,7 @@
 #include <mutex>
 #include <spdlog/spdlog.h>
 #include <thread>
+#include <type_traits>
 
 #include "cairn/services/map_service.h"
 #include "cairn/services/path_handler.h"
@@ -88,7 +89,12 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         std::string error;
-        const auto seq = options.map->Accept(detail::FromIdl(sample), &error);
+        std::optional<uint64_t> seq;
+        if constexpr (std::is_same_v<Idl, proto::StereoSample>) {
+          if (auto s = detail::FromIdl(sample, &error)) seq = options.map->Accept(std::move(*s), &error);
+        } else {
+          seq = options.map->Accept(detail::FromIdl(sample), &error);
+        }
         proto::SensorAck ack;
         ack.sample_id(sample.sample_id());
         ack.accepted(seq.has_value());
@@ -169,7 +175,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
                }) &&
            AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
            AddSensorTopic<proto::RangeSample, proto::RangeSamplePubSubType>("cairn/sensors/ultrasonic") &&
-           AddSensorTopic<proto::SkinSample, proto::SkinSamplePubSubType>("cairn/sensors/skin");
+           AddSensorTopic<proto::SkinSample, proto::SkinSamplePubSubType>("cairn/sensors/skin") &&
+           AddSensorTopic<proto::StereoSample, proto::StereoSamplePubSubType>("cairn/sensors/stereo");
   }
 
   bool Init(std::string* error) {

@@ -606,6 +606,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 
 #include <filesystem>
 
+#include "cairn/services/image_io.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::services {
@@ -710,6 +711,40 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   remote = reader->MapQuery(q, 15s, &error);
   ASSERT_TRUE(remote) << error;
   EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
+}
+
+// A stereo pair on cairn/sensors/stereo is matched by cairnd (Walsh, 2D/2) and lands in the map as
+// the cloud of its disparities; malformed pairs are refused.
+TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
+  StartServer({"--empty"});
+  auto client = Client();
+  std::string error;
+  const std::string d = "/work/shared/data/stereo/cones/";
+  DdsClient::StereoPairMsg pair;
+  auto L = LoadGrayPng(d + "cones_left.png", &error);
+  auto R = LoadGrayPng(d + "cones_right.png", &error);
+  ASSERT_TRUE(L && R) << error;
+  pair.left = *L;
+  pair.right = *R;
+  pair.camera = {400, 0.16, 225, 187};
+  pair.position = Eigen::Vector3d(0, 0, 1);
+  ASSERT_TRUE(client->PublishStereo("cones", 1.0, pair, &error)) << error;
+  auto ack = client->WaitAck("cones", 20s);
+  ASSERT_TRUE(ack);
+  EXPECT_TRUE(ack->accepted) << ack->message;
+  MapQueryRequestMsg q;
+  q.kind = "stats";
+  auto stats = client->MapQuery(q, 15s, &error);
+  ASSERT_TRUE(stats) << error;
+  EXPECT_GT(stats->stats.occupied_leaves, 1000u);
+  EXPECT_EQ(stats->seq, 1u);
+  pair.right.width = 10;  // malformed
+  pair.right.data.resize(10 * pair.right.height);
+  ASSERT_TRUE(client->PublishStereo("bad", 2.0, pair, &error));
+  auto nack = client->WaitAck("bad", 20s);
+  ASSERT_TRUE(nack);
+  EXPECT_FALSE(nack->accepted);
+  EXPECT_NE(nack->message.find("mono8"), std::string::npos) << nack->message;
 }
 
 // kill -9 in the middle of a stream: after a restart the map equals an offline build of every

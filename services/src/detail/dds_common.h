@@ -76,6 +76,8 @@ Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
 SensorSample FromIdl(const proto::PointCloudSample& idl);
 SensorSample FromIdl(const proto::RangeSample& idl);
 SensorSample FromIdl(const proto::SkinSample& idl);
+/// Runs the Walsh matcher: nullopt (with the reason) for malformed images or cameras.
+std::optional<SensorSample> FromIdl(const proto::StereoSample& idl, std::string* error);
 proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
 proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
 proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);

@@ -1,5 +1,8 @@
 // IDL <-> message conversions for the world-model topics.
+#include <Eigen/Geometry>
 #include <cmath>
+
+#include "cairn/perception/walsh_stereo.h"
 
 #include "detail/dds_common.h"
 
@@ -15,6 +18,47 @@ SensorSample FromIdl(const proto::PointCloudSample& m) {
   s.cloud.points.reserve(xyz.size() / 3);
   for (size_t i = 0; i + 2 < xyz.size(); i += 3) s.cloud.points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
   if (xyz.size() % 3 != 0) s.cloud.points.emplace_back(NAN, NAN, NAN);  // rejected by validation
+  return s;
+}
+
+std::optional<SensorSample> FromIdl(const proto::StereoSample& m, std::string* error) {
+  const size_t n = static_cast<size_t>(m.width()) * m.height();
+  if (m.width() == 0 || m.height() == 0 || m.width() > 8192 || m.height() > 8192 || m.left().size() != n ||
+      m.right().size() != n) {
+    *error = "stereo images must be width x height mono8 (" + std::to_string(m.width()) + " x " +
+             std::to_string(m.height()) + ", got " + std::to_string(m.left().size()) + " and " +
+             std::to_string(m.right().size()) + " bytes)";
+    return std::nullopt;
+  }
+  if (!(m.focal_px() > 0) || !(m.baseline() > 0) || !std::isfinite(m.cx()) || !std::isfinite(m.cy()) ||
+      !FromIdl(m.camera_position()).allFinite() || !FromIdl(m.camera_rpy()).allFinite()) {
+    *error = "stereo camera needs focal_px > 0, baseline > 0 and a finite pose";
+    return std::nullopt;
+  }
+  perception::GrayImage L{int(m.width()), int(m.height()), std::vector<float>(m.left().begin(), m.left().end())};
+  perception::GrayImage R{int(m.width()), int(m.height()), std::vector<float>(m.right().begin(), m.right().end())};
+  perception::WalshStereoOptions o;
+  o.max_disparity = m.max_disparity();
+  if (m.window() > 0) o.window = m.window();
+  if (m.sigma() >= 0) o.sigma = m.sigma();
+  if (auto e = perception::ValidateStereo(L, R, o)) {
+    *error = *e;
+    return std::nullopt;
+  }
+  const auto d = perception::MatchWalshStereo(L, R, o);
+  const auto pts = perception::DisparityToPoints(d.disparity, {m.focal_px(), m.baseline(), m.cx(), m.cy()});
+  const Eigen::Vector3d rpy = FromIdl(m.camera_rpy());
+  const Eigen::Matrix3d R_WC = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
+  const Eigen::Vector3d p_W = FromIdl(m.camera_position());
+  SensorSample s;
+  s.kind = SampleKind::kCloud;  // logged as the cloud it produced
+  s.t = m.stamp();
+  s.cloud.origin = p_W;
+  s.cloud.max_range = m.max_range();
+  for (const auto& p : pts) s.cloud.points.push_back((p_W + R_WC * Eigen::Vector3d(p[0], p[1], p[2])).cast<float>());
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include "cairn/services/dds_config.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/perception/walsh_stereo.h"
 #include "cairn/services/map_messages.h"
 #include "cairn/services/sensor_log.h"
 #include "cairn/services/messages.h"
@@ -68,6 +69,14 @@ class DdsClient {
   bool PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud, std::string* error);
   bool PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar, std::string* error);
   bool PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin, std::string* error);
+  struct StereoPairMsg {
+    perception::GrayImage left, right;  // gray levels 0..255 (sent as mono8)
+    perception::StereoCamera camera;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();  // world <- camera
+    int max_disparity = 64, window = 8;
+    double sigma = 1.0, max_range = -1;
+  };
+  bool PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair, std::string* error);
   struct Ack {
     bool accepted = false;
     uint64_t seq = 0;
