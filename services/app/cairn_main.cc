@@ -107,6 +107,14 @@ int main(int argc, char** argv) {
   so->add_option("--ground-truth", stereo.ground_truth, "disparity PNG to evaluate against (0 = unknown)");
   so->add_option("--mask", stereo.mask, "evaluate only where this PNG is non-zero");
 
+  cairn::app::RecordArgs record;
+  cairn::app::DdsFlags record_dds;
+  auto* rec = app.add_subcommand("record", "write the live sensor topics (cairn/sensors/*) into a Cairn sensor log");
+  rec->add_option("--out", record.out, "log file (.cairnlog; appended to if it exists)");
+  rec->add_option("--seconds", record.seconds, "how long to record");
+  rec->add_option("--max-samples", record.max_samples, "stop after this many samples (0: no limit)");
+  record_dds.Add(rec);
+
   cairn::app::MapExportArgs map_export;
   auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
   me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
@@ -169,6 +177,15 @@ int main(int argc, char** argv) {
   if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (so->parsed()) return cairn::app::RunStereo(stereo);
+  if (rec->parsed()) {
+    std::string error;
+    auto cfg = record_dds.Resolve(&error);
+    if (!cfg) {
+      std::cerr << "cairn: " << error << "\n";
+      return 1;
+    }
+    return cairn::app::RunRecord(record, *cfg);
+  }
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (st->parsed()) {
     track.shadow = !track_no_shadow;

@@ -10,6 +10,7 @@
 
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
+#include "cairn/services/dds_client.h"
 #include "cairn/services/image_io.h"
 #include "cairn/services/map_service.h"
 
@@ -197,6 +198,19 @@ int RunStereo(const StereoArgs& a) {
     j["within_2px"] = evaluated ? double(w2) / evaluated : 0.0;
   }
   std::cout << j.dump(2) << std::endl;
+  return kExitOk;
+}
+
+int RunRecord(const RecordArgs& a, const services::DdsConfig& dds) {
+  if (!(a.seconds > 0 && a.seconds <= 86400)) return Fail("--seconds must be in (0, 86400]");
+  std::string error;
+  auto client = services::DdsClient::Create(dds, &error);
+  if (!client) return Fail(error);
+  std::cerr << "recording cairn/sensors/* into " << a.out << " for " << a.seconds << " s" << std::endl;
+  auto n = client->Record(a.out, std::chrono::milliseconds(static_cast<int64_t>(a.seconds * 1000)), a.max_samples,
+                          &error);
+  if (!n) return Fail(error);
+  std::cout << "{\"out\": \"" << a.out << "\", \"samples\": " << *n << "}" << std::endl;
   return kExitOk;
 }
 

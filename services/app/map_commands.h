@@ -2,6 +2,8 @@
 // CLI commands of the world model: build-map, map-export, render --map.
 #include <string>
 
+#include "cairn/services/dds_config.h"
+
 namespace cairn::app {
 
 struct BuildMapArgs {
@@ -36,5 +38,12 @@ struct StereoArgs {
   std::string ground_truth, mask;  // optional: Middlebury-style evaluation
 };
 int RunStereo(const StereoArgs& args);
+
+struct RecordArgs {
+  std::string out = "out/recorded.cairnlog";
+  double seconds = 10;
+  int max_samples = 0;
+};
+int RunRecord(const RecordArgs& args, const services::DdsConfig& dds);
 
 }  // namespace cairn::app

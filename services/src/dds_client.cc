@@ -461,6 +461,104 @@ bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySa
   return true;
 }
 
+namespace {
+
+// Listener of the recorder's readers: converts, validates and appends under one lock.
+struct RecorderListener : public dds::DataReaderListener {
+  std::mutex mutex;
+  SensorLogWriter* log = nullptr;
+  uint64_t seq = 0;
+  int written = 0, rejected = 0;
+  std::map<dds::DataReader*, int> kind;  // 0 cloud, 1 sonar, 2 skin, 3 stereo
+
+  void Append(std::optional<SensorSample> s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::string error;
+    if (!s || ValidateSample(*s)) {
+      ++rejected;
+      return;
+    }
+    s->seq = ++seq;
+    if (log->Append(*s, true, &error)) ++written;
+  }
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    switch (kind[reader]) {
+      case 0: {
+        proto::PointCloudSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      case 1: {
+        proto::RangeSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      case 2: {
+        proto::SkinSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      default: {
+        proto::StereoSample m;
+        std::string error;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m, &error));
+        break;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::optional<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
+                                     std::string* error) {
+  auto log = SensorLogWriter::Open(path, error);
+  if (!log) return std::nullopt;
+  RecorderListener listener;
+  listener.log = log.get();
+  listener.seq = log->last_seq();
+  std::vector<dds::DataReader*> readers;
+  const std::pair<const char*, dds::TypeSupport*> topics[] = {{"cairn/sensors/pointcloud", &impl_->cloud_type},
+                                                             {"cairn/sensors/ultrasonic", &impl_->range_type},
+                                                             {"cairn/sensors/skin", &impl_->skin_type},
+                                                             {"cairn/sensors/stereo", &impl_->stereo_type}};
+  int k = 0;
+  for (const auto& [name, type] : topics) {
+    type->register_type(impl_->participant);
+    dds::Topic* topic = dynamic_cast<dds::Topic*>(impl_->participant->lookup_topicdescription(name));
+    if (!topic) topic = impl_->participant->create_topic(name, type->get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::DataReaderQos q = detail::RequestReplyReaderQos();
+    q.history().depth = 1000;
+    auto* r = topic ? impl_->subscriber->create_datareader(topic, q, nullptr) : nullptr;
+    if (!r) {
+      *error = std::string("cannot subscribe to ") + name;
+      return std::nullopt;
+    }
+    listener.kind[r] = k++;
+    readers.push_back(r);
+  }
+  for (auto* r : readers) r->set_listener(&listener);
+  const auto deadline = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(listener.mutex);
+      if (max_samples > 0 && listener.written >= max_samples) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto* r : readers) {
+    r->set_listener(nullptr);
+    impl_->subscriber->delete_datareader(r);
+  }
+  std::lock_guard<std::mutex> lock(listener.mutex);
+  return listener.written;
+}
+
 bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p, std::string* error) {
   auto* w = impl_->SensorWriter("cairn/sensors/stereo", impl_->stereo_type, error);
   if (!w) return false;

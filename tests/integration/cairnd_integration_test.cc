@@ -713,6 +713,41 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
 }
 
+// `cairn record` captures the live sensor topics; an offline build of its log is the map cairnd
+// serves to a second client.
+TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
+  const std::string dir = FreshDataDir("record");
+  std::filesystem::create_directories(dir);
+  StartServer({"--empty"});
+  const std::string log = dir + "/rec.cairnlog";
+  const auto stream = MapStream(12);
+  const std::string cmd = std::string(CAIRN_PATH) + " record --domain " + std::to_string(TestDomain()) + " --out " +
+                          log + " --seconds 60 --max-samples " + std::to_string(stream.size()) + " 2>/dev/null";
+  FILE* recorder = popen(cmd.c_str(), "r");
+  ASSERT_TRUE(recorder);
+  std::this_thread::sleep_for(2s);  // let the recorder discover the topics
+  auto sensors = Client();
+  std::string error;
+  for (const auto& [id, s] : stream) {
+    ASSERT_TRUE(Publish(*sensors, id, s, &error)) << error;
+    auto ack = sensors->WaitAck(id, 15s);
+    ASSERT_TRUE(ack && ack->accepted) << id;
+  }
+  char buf[256] = {0};
+  std::string out;
+  while (fgets(buf, sizeof buf, recorder)) out += buf;
+  EXPECT_EQ(pclose(recorder), 0);
+  EXPECT_NE(out.find("\"samples\": 12"), std::string::npos) << out;
+  auto reader = Client();
+  auto map = reader->Map(20s, &error);
+  ASSERT_TRUE(map) << error;
+  perception::WorldModel offline(0.1);
+  auto built = BuildMapFromLog(log, &offline, nullptr, &error);
+  ASSERT_TRUE(built) << error;
+  EXPECT_EQ(built->applied, 12);
+  EXPECT_EQ(map->bytes, offline.BinaryBytes());
+}
+
 // A stereo pair on cairn/sensors/stereo is matched by cairnd (Walsh, 2D/2) and lands in the map as
 // the cloud of its disparities; malformed pairs are refused.
 TEST_F(CairndTest, StereoPairsBecomeMapPoints) {

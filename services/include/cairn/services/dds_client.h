@@ -69,6 +69,11 @@ class DdsClient {
   bool PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud, std::string* error);
   bool PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar, std::string* error);
   bool PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin, std::string* error);
+  /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and appends every valid
+  /// sample to a Cairn sensor log at `path` (numbered in arrival order; stereo pairs matched and
+  /// logged as their clouds) for `duration` or until `max_samples`. Returns the samples written.
+  std::optional<int> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
+                            std::string* error);
   struct StereoPairMsg {
     perception::GrayImage left, right;  // gray levels 0..255 (sent as mono8)
     perception::StereoCamera camera;
