@@ -591,6 +591,26 @@ bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoP
   return true;
 }
 
+bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {
+  std::string error;
+  dds::TypeSupport* type = kind == "pointcloud"   ? &impl_->cloud_type
+                           : kind == "ultrasonic" ? &impl_->range_type
+                           : kind == "skin"       ? &impl_->skin_type
+                           : kind == "stereo"     ? &impl_->stereo_type
+                                                  : nullptr;
+  if (!type) return false;
+  auto* w = impl_->SensorWriter("cairn/sensors/" + kind, *type, &error);
+  if (!w) return false;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  dds::PublicationMatchedStatus st;
+  do {
+    w->get_publication_matched_status(st);
+    if (st.current_count >= readers) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
 std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->acks.count(id) > 0; })) return std::nullopt;

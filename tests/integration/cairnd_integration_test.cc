@@ -725,9 +725,11 @@ TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
                           log + " --seconds 60 --max-samples " + std::to_string(stream.size()) + " 2>/dev/null";
   FILE* recorder = popen(cmd.c_str(), "r");
   ASSERT_TRUE(recorder);
-  std::this_thread::sleep_for(2s);  // let the recorder discover the topics
   auto sensors = Client();
   std::string error;
+  // cairnd and the recorder must both be subscribed before anything is sent (volatile topics).
+  for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
+    ASSERT_TRUE(sensors->WaitForSensorReaders(kind, 2, 60s)) << kind;
   for (const auto& [id, s] : stream) {
     ASSERT_TRUE(Publish(*sensors, id, s, &error)) << error;
     auto ack = sensors->WaitAck(id, 15s);

@@ -82,6 +82,9 @@ class DdsClient {
     double sigma = 1.0, max_range = -1;
   };
   bool PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair, std::string* error);
+  /// Creates the writer of cairn/sensors/<kind> ("pointcloud", "ultrasonic", "skin", "stereo") and
+  /// waits until `readers` subscribers (cairnd, recorders) are matched. False on timeout.
+  bool WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout);
   struct Ack {
     bool accepted = false;
     uint64_t seq = 0;
