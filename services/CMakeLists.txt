@@ -1,4 +1,5 @@
 find_package(octomap REQUIRED)
+find_package(embree 3 REQUIRED)
 add_library(cairn_services
   src/json_codec.cc
   src/world.cc
@@ -29,6 +30,7 @@ add_library(cairn_services
   src/map_service.cc
   src/map_query.cc
   src/image_io.cc
+  src/embree_scene.cc
   src/detail/dds_map.cc
   src/detail/dds_arm.cc
 )
@@ -38,7 +40,7 @@ target_include_directories(cairn_services
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(cairn_services
   PUBLIC cairn::planning cairn::perception
-  PRIVATE cairn_proto ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
+  PRIVATE cairn_proto embree ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
 target_compile_definitions(cairn_services PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(cairn app/cairn_main.cc app/commands.cc app/map_commands.cc)

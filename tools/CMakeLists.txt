@@ -3,3 +3,5 @@ target_link_libraries(make_runway PRIVATE cairn::services CLI11::CLI11 cairn_war
 add_executable(make_stewart_campaign make_stewart_campaign.cc)
 target_link_libraries(make_stewart_campaign PRIVATE cairn::geometry CLI11::CLI11
   nlohmann_json::nlohmann_json cairn_warnings)
+add_executable(make_world_log make_world_log.cc)
+target_link_libraries(make_world_log PRIVATE cairn::services CLI11::CLI11 cairn_warnings)

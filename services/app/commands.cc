@@ -19,7 +19,9 @@
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/perception/world_model.h"
 #include "cairn/services/arm_map_output.h"
+#include "cairn/services/map_service.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/arm_simulation.h"
 #include "cairn/services/workspace_output.h"
@@ -295,6 +297,19 @@ int RunDemo(const DemoArgs& args) {
   const int sim2 = RunSimulateScenario(*data, data->routes[0], false, args.out_dir, &paper);
   if (sim2 != kExitOk) code = sim2;
   std::printf("outputs in %s/\n", args.out_dir.c_str());
+  // The world model: rebuild the bundled simulated drive (tools/make_world_log, Embree) into a map.
+  {
+    const std::string log = DataDir(args.data_dir) + "/../world/sensors.cairnlog";
+    perception::WorldModel map(0.1);
+    auto built = BuildMapFromLog(log, &map, nullptr, &error);
+    if (!built) return Fail(error);
+    if (!map.WriteBinary(args.out_dir + "/world.bt", &error)) return Fail(error);
+    const auto st = map.Stats();
+    std::printf("world %d sensor samples (sonar ring + Walsh stereo, simulated with Embree) -> %s/world.bt: "
+                "%zu occupied / %zu free leaves at %.2f m, %zu craters as columns\n",
+                built->applied, args.out_dir.c_str(), st.occupied_leaves, st.free_leaves, st.resolution,
+                map.craters().size());
+  }
   return code;
 }
 

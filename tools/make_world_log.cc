@@ -1,0 +1,96 @@
+// Generates data/world/: a Cairn sensor log recorded by a simulated vehicle driving down the bundled
+// runway (data/runway), its sensors ray-cast with Embree against a scene of the runway surface with
+// crater depressions and two boxes — a 16-sonar ring at every metre and a forward stereo pair
+// (Walsh-matched into a cloud) every 5 m. Deterministic: `make_world_log --out data/world`.
+#include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <iostream>
+
+#include "cairn/perception/walsh_stereo.h"
+#include "cairn/services/embree_scene.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/runway.h"
+#include "cairn/services/sensor_log.h"
+
+int main(int argc, char** argv) {
+  using namespace cairn;
+  CLI::App app{"make_world_log: simulated sensor log of the bundled runway (Embree)"};
+  std::string out = "data/world", craters_file;
+  double depth = 0.5;
+  app.add_option("--out", out, "output directory");
+  app.add_option("--craters", craters_file, "crater JSON (default: bundled runway)");
+  app.add_option("--depth", depth, "crater depth [m]");
+  CLI11_PARSE(app, argc, argv);
+  std::string error;
+  const std::string file = craters_file.empty() ? services::DefaultRunwayDir() + "/craters.json" : craters_file;
+  auto text = services::ReadFile(file, &error);
+  std::vector<geometry::Ring> craters;
+  if (!text || !services::ParseCraters(*text, &craters, &error)) {
+    std::cerr << "make_world_log: " << error << "\n";
+    return 1;
+  }
+  services::EmbreeScene scene;
+  scene.AddRunway(-2, -2, 33, 33, 0.25, craters, depth, 1);
+  scene.AddBox({12, 4, 0.5}, {1.0, 1.0, 1.0}, 2);   // a crate by the route
+  scene.AddBox({22, 1, 0.75}, {0.6, 0.6, 1.5}, 3);  // a post ahead
+  scene.Commit();
+  std::filesystem::create_directories(out);
+  const std::string path = out + "/sensors.cairnlog";
+  std::filesystem::remove(path);
+  auto log = services::SensorLogWriter::Open(path, &error);
+  if (!log) {
+    std::cerr << "make_world_log: " << error << "\n";
+    return 1;
+  }
+  uint64_t seq = 0;
+  int sonar = 0, stereo = 0;
+  size_t points = 0;
+  const perception::StereoCamera cam{160, 0.3, 80, 60};
+  services::SensorSample craters_sample;
+  craters_sample.kind = services::SampleKind::kCraters;
+  craters_sample.seq = ++seq;
+  craters_sample.craters = {craters, depth};
+  log->Append(craters_sample, false, &error);
+  for (int step = 0; step <= 28; ++step) {
+    const Eigen::Vector3d base(1.0 + step, 1.5, 0.0);
+    const double t = step * 1.0;
+    for (int k = 0; k < 16; ++k) {  // the ring of 2A/1, 0.5 m up
+      const double a = 2 * M_PI * k / 16;
+      services::SensorSample s;
+      s.kind = services::SampleKind::kSonar;
+      s.seq = ++seq;
+      s.t = t;
+      s.sonar.reading.origin_W = base + Eigen::Vector3d(0, 0, 0.5);
+      s.sonar.reading.axis_W = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+      s.sonar.reading.range = scene.SonarRange(s.sonar.reading.origin_W, s.sonar.reading.axis_W,
+                                               s.sonar.model.half_angle, s.sonar.model.max_range);
+      log->Append(s, false, &error);
+      ++sonar;
+    }
+    if (step % 5 == 0) {  // forward stereo pair, 1.2 m up, pitched 20 degrees down
+      Eigen::Matrix3d R_WC;
+      R_WC << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // camera z forward = world x, camera x right = world -y
+      R_WC = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix() * R_WC;  // nose down
+      const Eigen::Vector3d p = base + Eigen::Vector3d(0, 0, 1.2);
+      const auto [L, R] = scene.RenderStereo(p, R_WC, cam, 160, 120);
+      perception::WalshStereoOptions o;
+      o.max_disparity = 48;
+      const auto d = perception::MatchWalshStereo(L, R, o);
+      services::SensorSample s;
+      s.kind = services::SampleKind::kCloud;
+      s.seq = ++seq;
+      s.t = t;
+      s.cloud.origin = p;
+      s.cloud.max_range = 12;
+      for (const auto& q : perception::DisparityToPoints(d.disparity, cam))
+        s.cloud.points.push_back((p + R_WC * Eigen::Vector3d(q[0], q[1], q[2])).cast<float>());
+      points += s.cloud.points.size();
+      log->Append(s, false, &error);
+      ++stereo;
+    }
+  }
+  std::cout << "wrote " << path << ": 1 crater set, " << sonar << " sonar readings, " << stereo
+            << " stereo clouds (" << points << " points), " << seq << " records\n";
+  return 0;
+}
