@@ -1,19 +1,10 @@
 #include "cairn/geometry/serial_chain.h"
+#include "cairn/geometry/polygon.h"
 
 #include <cmath>
 #include <sstream>
 
 namespace cairn::geometry {
-namespace {
-
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
 
 std::optional<std::string> ValidateChain(const SerialChain& c) {
   if (c.joints.empty()) return "chain has no joints";
@@ -21,8 +12,8 @@ std::optional<std::string> ValidateChain(const SerialChain& c) {
   for (size_t i = 0; i < c.joints.size(); ++i) {
     const auto& j = c.joints[i];
     if (!std::isfinite(j.d) || !std::isfinite(j.theta) || !std::isfinite(j.a) || !std::isfinite(j.alpha))
-      return "joint " + std::to_string(i) + " has a non-finite DH parameter (d=" + Full(j.d) +
-             ", theta=" + Full(j.theta) + ", a=" + Full(j.a) + ", alpha=" + Full(j.alpha) + ")";
+      return "joint " + std::to_string(i) + " has a non-finite DH parameter (d=" + FullPrecision(j.d) +
+             ", theta=" + FullPrecision(j.theta) + ", a=" + FullPrecision(j.a) + ", alpha=" + FullPrecision(j.alpha) + ")";
   }
   if (!c.limits.empty()) {
     if (c.limits.size() != c.joints.size())
@@ -31,7 +22,7 @@ std::optional<std::string> ValidateChain(const SerialChain& c) {
     for (size_t i = 0; i < c.limits.size(); ++i) {
       const auto [lo, hi] = c.limits[i];
       if (std::isnan(lo) || std::isnan(hi) || lo > hi)
-        return "limits[" + std::to_string(i) + "] = [" + Full(lo) + ", " + Full(hi) + "] is not an interval";
+        return "limits[" + std::to_string(i) + "] = [" + FullPrecision(lo) + ", " + FullPrecision(hi) + "] is not an interval";
     }
   }
   if (!c.capsules.empty()) {
@@ -40,7 +31,7 @@ std::optional<std::string> ValidateChain(const SerialChain& c) {
              std::to_string(c.joints.size()) + " links";
     for (size_t i = 0; i < c.capsules.size(); ++i)
       if (!std::isfinite(c.capsules[i].radius) || c.capsules[i].radius < 0)
-        return "capsules[" + std::to_string(i) + "].radius = " + Full(c.capsules[i].radius) + " must be >= 0";
+        return "capsules[" + std::to_string(i) + "].radius = " + FullPrecision(c.capsules[i].radius) + " must be >= 0";
   }
   return std::nullopt;
 }
@@ -50,7 +41,7 @@ std::optional<std::string> ValidateJointVector(const SerialChain& c, const Eigen
   if (q.size() != c.dof())
     return name + " has " + std::to_string(q.size()) + " entries for " + std::to_string(c.dof()) + " joints";
   for (int i = 0; i < q.size(); ++i)
-    if (!std::isfinite(q[i])) return name + "[" + std::to_string(i) + "] = " + Full(q[i]) + " is not finite";
+    if (!std::isfinite(q[i])) return name + "[" + std::to_string(i) + "] = " + FullPrecision(q[i]) + " is not finite";
   return std::nullopt;
 }
 

@@ -1,5 +1,6 @@
 // The only translation unit of the world model that includes OctoMap.
 #include "cairn/perception/world_model.h"
+#include "cairn/geometry/polygon.h"
 
 #include <octomap/OcTree.h>
 #include <octomap/ScanGraph.h>
@@ -153,13 +154,6 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
                       std::back_inserter(*free_out));
 }
 
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 // OctoMap's updateNode(key, occupied, lazy_eval = true) for a sorted run of keys: consecutive
 // Morton codes share the top of their root-to-leaf path, so the descent restarts only where they
 // differ. Same node creation, expansion of pruned leaves and log-odds update (with clamping) as
@@ -224,9 +218,9 @@ void BulkUpdate(octomap::OcTree& t, const std::vector<uint64_t>& codes, bool occ
 
 std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
   for (double v : {m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max})
-    if (!(v > 0 && v < 1)) return "sensor model probabilities must lie in (0, 1), got " + Full(v);
+    if (!(v > 0 && v < 1)) return "sensor model probabilities must lie in (0, 1), got " + geometry::FullPrecision(v);
   if (!(m.prob_miss < 0.5 && m.prob_hit > 0.5))
-    return "sensor model needs prob_miss < 0.5 < prob_hit (got " + Full(m.prob_miss) + ", " + Full(m.prob_hit) + ")";
+    return "sensor model needs prob_miss < 0.5 < prob_hit (got " + geometry::FullPrecision(m.prob_miss) + ", " + geometry::FullPrecision(m.prob_hit) + ")";
   if (!(m.clamp_min < m.clamp_max)) return "clamp_min must be below clamp_max";
   return std::nullopt;
 }
@@ -388,7 +382,7 @@ void WorldModel::UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const 
 }
 
 std::optional<std::string> WorldModel::SetCraters(const std::vector<geometry::Ring>& craters, double depth) {
-  if (!(depth > 0) || !std::isfinite(depth)) return "crater depth must be positive, got " + Full(depth);
+  if (!(depth > 0) || !std::isfinite(depth)) return "crater depth must be positive, got " + geometry::FullPrecision(depth);
   for (size_t i = 0; i < craters.size(); ++i)
     if (auto e = geometry::ValidatePolygon(craters[i], static_cast<int>(i))) return e;
   // Columns are a layer over the sensor tree, composed on export and consulted by every query,
@@ -625,13 +619,13 @@ bool WorldModel::SameOccupancy(const WorldModel& other, double tol, std::string*
     for (auto it = x.begin_leafs(), end = x.end_leafs(); it != end; ++it) {
       const auto* n = y.search(it.getCoordinate());
       if (!n) {
-        *diff = std::string("voxel at ") + Full(it.getX()) + ", " + Full(it.getY()) + ", " + Full(it.getZ()) +
+        *diff = std::string("voxel at ") + geometry::FullPrecision(it.getX()) + ", " + geometry::FullPrecision(it.getY()) + ", " + geometry::FullPrecision(it.getZ()) +
                 " is known in the " + name + " map only";
         return false;
       }
       if (std::abs(n->getLogOdds() - it->getLogOdds()) > tol) {
-        *diff = std::string("voxel at ") + Full(it.getX()) + ", " + Full(it.getY()) + ", " + Full(it.getZ()) +
-                ": log-odds " + Full(it->getLogOdds()) + " vs " + Full(n->getLogOdds());
+        *diff = std::string("voxel at ") + geometry::FullPrecision(it.getX()) + ", " + geometry::FullPrecision(it.getY()) + ", " + geometry::FullPrecision(it.getZ()) +
+                ": log-odds " + geometry::FullPrecision(it->getLogOdds()) + " vs " + geometry::FullPrecision(n->getLogOdds());
         return false;
       }
     }

@@ -1,4 +1,5 @@
 #include "cairn/planning/null_space_avoidance.h"
+#include "cairn/geometry/polygon.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -6,17 +7,6 @@
 #include <sstream>
 
 namespace cairn::planning {
-namespace {
-
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-}  // namespace
-
 namespace {
 
 // Three-row case (every point and position task): closed-form 3x3 eigen-decomposition.
@@ -114,9 +104,9 @@ std::optional<std::string> ValidateAvoidance(const geometry::SerialChain& chain,
   for (auto [name, v] : {std::pair<const char*, double>{"sensing_range", g.sensing_range},
                          {"threshold", g.threshold}, {"avoid_speed", g.avoid_speed}, {"k_gain", g.k_gain},
                          {"damping_sigma", g.damping_sigma}, {"damping_max", g.damping_max}})
-    if (!std::isfinite(v) || v < 0) return std::string(name) + " = " + Full(v) + " must be finite and >= 0";
+    if (!std::isfinite(v) || v < 0) return std::string(name) + " = " + geometry::FullPrecision(v) + " must be finite and >= 0";
   if (!(g.threshold < g.sensing_range))
-    return "threshold " + Full(g.threshold) + " must be below sensing_range " + Full(g.sensing_range);
+    return "threshold " + geometry::FullPrecision(g.threshold) + " must be below sensing_range " + geometry::FullPrecision(g.sensing_range);
   return std::nullopt;
 }
 

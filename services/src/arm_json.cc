@@ -6,6 +6,7 @@
 #include "cairn/services/json_codec.h"
 #include "detail/arm_json.h"
 #include "detail/json_request.h"
+#include "cairn/geometry/polygon.h"
 
 namespace cairn::services {
 namespace {
@@ -19,19 +20,12 @@ using detail::RequireVector;
 
 Eigen::Vector3d Vec3(const json& j, const std::string& what) { return RequireVector(j, what, 3); }
 
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 /// A DH entry: a number, or (symbolic mode) a parameter name.
 double DhEntry(const json& j, const std::string& what, std::string* text, bool* named) {
   if (j.is_string()) {
     double v;
     if (detail::JsonNumber(j, &v)) {
-      *text = Full(v);
+      *text = geometry::FullPrecision(v);
       return v;
     }
     *text = j.get<std::string>();
@@ -39,7 +33,7 @@ double DhEntry(const json& j, const std::string& what, std::string* text, bool* 
     return 0;
   }
   const double v = RequireNumber(j, what);
-  *text = Full(v);
+  *text = geometry::FullPrecision(v);
   return v;
 }
 

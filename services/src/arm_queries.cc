@@ -14,13 +14,6 @@
 namespace cairn::services {
 namespace {
 
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 template <typename Reply>
 Reply Invalid(const std::string& id, const std::string& message) {
   Reply r;
@@ -32,7 +25,7 @@ Reply Invalid(const std::string& id, const std::string& message) {
 
 std::vector<geometry::SymbolicDhJoint> TextOf(const geometry::SerialChain& c) {
   std::vector<geometry::SymbolicDhJoint> out;
-  for (const auto& j : c.joints) out.push_back({j.type, Full(j.d), Full(j.theta), Full(j.a), Full(j.alpha)});
+  for (const auto& j : c.joints) out.push_back({j.type, geometry::FullPrecision(j.d), geometry::FullPrecision(j.theta), geometry::FullPrecision(j.a), geometry::FullPrecision(j.alpha)});
   return out;
 }
 
@@ -63,7 +56,7 @@ StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
   if (r.Ad && r.Bd) {
     p.system = {*r.Ad, *r.Bd};
   } else if (r.A && r.B) {
-    if (!(r.T > 0) || !std::isfinite(r.T)) return Invalid<Reply>(r.id, "T must be a positive sampling time, got " + Full(r.T));
+    if (!(r.T > 0) || !std::isfinite(r.T)) return Invalid<Reply>(r.id, "T must be a positive sampling time, got " + geometry::FullPrecision(r.T));
     if (r.A->rows() != r.A->cols() || r.B->rows() != r.A->rows() || r.A->rows() == 0 || r.B->cols() == 0)
       return Invalid<Reply>(r.id, "A must be square and B must have as many rows as A");
     if (!r.A->allFinite() || !r.B->allFinite()) return Invalid<Reply>(r.id, "A and B must be finite");
@@ -93,12 +86,12 @@ StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
   if (s.rank < n) {
     out.status = QueryStatus::kNoSolution;
     out.message = "not controllable in " + std::to_string(r.steps) + " steps (rank " + std::to_string(s.rank) +
-                  " < " + std::to_string(n) + "): inputs are the least-squares answer, missing xf by " + Full(miss);
+                  " < " + std::to_string(n) + "): inputs are the least-squares answer, missing xf by " + geometry::FullPrecision(miss);
   } else {
     out.status = QueryStatus::kOk;
     out.message = std::string(p.inverse == geometry::InverseKind::kWeighted ? "weighted generalized inverse"
                                                                              : "pseudo-inverse") +
-                  ", rank " + std::to_string(s.rank) + ", |x(k1) - xf| = " + Full(miss);
+                  ", rank " + std::to_string(s.rank) + ", |x(k1) - xf| = " + geometry::FullPrecision(miss);
   }
   return out;
 }
@@ -132,7 +125,7 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
         !std::isfinite(s.range) || s.range < 0)
       return Invalid<Reply>(r.id, "skin[" + std::to_string(i) + "]: needs link in 1.." + std::to_string(c.dof()) +
                                       ", finite position, non-zero normal and range >= 0 (got range " +
-                                      Full(s.range) + ")");
+                                      geometry::FullPrecision(s.range) + ")");
   }
   planning::ArmWorld world;
   for (size_t i = 0; i < r.spheres.size(); ++i) {
@@ -151,14 +144,14 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
     for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
     if (auto e = geometry::ValidatePolygon(ring, static_cast<int>(i))) return Invalid<Reply>(r.id, "craters: " + *e);
     if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
-      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + Full(c.z_lo) +
-                                      ", " + Full(c.z_hi));
+      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) +
+                                      ", " + geometry::FullPrecision(c.z_hi));
     world.AddPrism(c.polygon, c.z_lo, c.z_hi);
   }
   if (!r.octree.empty())
     if (auto e = world.LoadOctree(r.octree)) return Invalid<Reply>(r.id, *e);
   if (!(r.moving_horizon >= 0 && r.moving_horizon <= 60))
-    return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + Full(r.moving_horizon));
+    return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + geometry::FullPrecision(r.moving_horizon));
   for (size_t i = 0; i < r.moving_obstacles.size(); ++i) {
     if (auto e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i))) return Invalid<Reply>(r.id, *e);
     for (double tau = 0; tau <= r.moving_horizon + 1e-9; tau += 0.1)

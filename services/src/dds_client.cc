@@ -428,37 +428,32 @@ std::optional<WorkspaceMapReplyMsg> DdsClient::WorkspaceMap(WorkspaceMapRequestM
   return CallWith(impl_->workspace_map, std::move(request), impl_->NextId(), timeout, error);
 }
 
-bool DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud, std::string* error) {
-  auto* w = impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type, error);
+namespace {
+// Writes one sensor sample on its topic (writer created on first use).
+template <typename Idl>
+bool WriteSensor(dds::DataWriter* w, Idl sample, const char* what, std::string* error) {
   if (!w) return false;
-  auto m = detail::ToIdl(cloud, id, stamp);
-  if (!w->write(&m)) {
-    *error = "DDS write of the point cloud failed";
+  if (!w->write(&sample)) {
+    *error = std::string("DDS write of the ") + what + " failed";
     return false;
   }
   return true;
+}
+}  // namespace
+
+bool DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud, std::string* error) {
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type, error),
+                     detail::ToIdl(cloud, id, stamp), "point cloud", error);
 }
 
 bool DdsClient::PublishSonar(const std::string& id, double stamp, const SonarSample& sonar, std::string* error) {
-  auto* w = impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type, error);
-  if (!w) return false;
-  auto m = detail::ToIdl(sonar, id, stamp);
-  if (!w->write(&m)) {
-    *error = "DDS write of the range sample failed";
-    return false;
-  }
-  return true;
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type, error),
+                     detail::ToIdl(sonar, id, stamp), "range sample", error);
 }
 
 bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySample& skin, std::string* error) {
-  auto* w = impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type, error);
-  if (!w) return false;
-  auto m = detail::ToIdl(skin, id, stamp);
-  if (!w->write(&m)) {
-    *error = "DDS write of the skin sample failed";
-    return false;
-  }
-  return true;
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type, error),
+                     detail::ToIdl(skin, id, stamp), "skin sample", error);
 }
 
 namespace {
@@ -584,11 +579,7 @@ bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoP
   m.window(p.window);
   m.sigma(p.sigma);
   m.max_range(p.max_range);
-  if (!w->write(&m)) {
-    *error = "DDS write of the stereo pair failed";
-    return false;
-  }
-  return true;
+  return WriteSensor(w, std::move(m), "stereo pair", error);
 }
 
 bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {

@@ -1,4 +1,5 @@
 #include "cairn/services/sensor_log.h"
+#include "cairn/geometry/polygon.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -169,13 +170,6 @@ std::optional<SensorSample> Decode(const char* p, size_t n) {
   return s;
 }
 
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 std::optional<std::string> ValidateSample(const SensorSample& s) {
@@ -195,7 +189,7 @@ std::optional<std::string> ValidateSample(const SensorSample& s) {
       for (const auto& h : s.skin.hits)
         if (!h.p_W.allFinite() || !h.n_W.allFinite() || !(h.n_W.norm() > 0) || !std::isfinite(h.range) || h.range < 0 ||
             h.range > 10)
-          return "skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + Full(h.range) + ")";
+          return "skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + geometry::FullPrecision(h.range) + ")";
       return std::nullopt;
     case SampleKind::kCraters:
       if (!(s.craters.depth > 0) || !std::isfinite(s.craters.depth)) return "crater depth must be positive";

@@ -2,6 +2,7 @@
 #include <sstream>
 
 #include "detail/dds_common.h"
+#include "cairn/geometry/polygon.h"
 
 namespace cairn::services::detail {
 namespace {
@@ -74,15 +75,6 @@ proto::ArmChain ToIdl(const ArmChainMsg& m) {
   return c;
 }
 
-namespace {
-std::string Full(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-}  // namespace
-
 ArmChainMsg FromIdl(const proto::ArmChain& c) {
   ArmChainMsg m;
   m.preset = c.preset();
@@ -90,7 +82,7 @@ ArmChainMsg FromIdl(const proto::ArmChain& c) {
   for (const auto& d : c.dh()) {
     const auto type = d.prismatic() ? geometry::JointType::kPrismatic : geometry::JointType::kRevolute;
     m.chain.joints.push_back({type, d.d(), d.theta(), d.a(), d.alpha()});
-    geometry::SymbolicDhJoint t{type, Full(d.d()), Full(d.theta()), Full(d.a()), Full(d.alpha())};
+    geometry::SymbolicDhJoint t{type, geometry::FullPrecision(d.d()), geometry::FullPrecision(d.theta()), geometry::FullPrecision(d.a()), geometry::FullPrecision(d.alpha())};
     if (!d.d_name().empty()) t.d = d.d_name(), m.has_names = true;
     if (!d.theta_name().empty()) t.theta = d.theta_name(), m.has_names = true;
     if (!d.a_name().empty()) t.a = d.a_name(), m.has_names = true;
