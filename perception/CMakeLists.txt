@@ -4,6 +4,7 @@ add_library(cairn_perception
   src/streaming_track_filter.cc
   src/world_model.cc
   src/point_cloud_io.cc
+  src/point_cloud_filters.cc
   src/range_sensor_models.cc
   src/walsh_stereo.cc
   src/motion_energy.cc
@@ -13,4 +14,8 @@ target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 find_package(octomap REQUIRED)
 target_include_directories(cairn_perception SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 find_package(Threads REQUIRED)
+# Only the components used: io and visualization would drag in VTK (and MPI).
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
+target_include_directories(cairn_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(cairn_perception PRIVATE ${PCL_LIBRARIES})
 target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads cairn_warnings)

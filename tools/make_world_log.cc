@@ -1,13 +1,16 @@
 // Generates data/world/: a Cairn sensor log recorded by a simulated vehicle driving down the bundled
 // runway (data/runway), its sensors ray-cast with Embree against a scene of the runway surface with
 // crater depressions and two boxes — a 16-sonar ring at every metre and a forward stereo pair
-// (Walsh-matched into a cloud) every 5 m. Deterministic: `make_world_log --out data/world`.
+// (Walsh-matched into a cloud) every 5 m — and a PUMA 560 by the crate sweeping its sensor skin
+// (1D/1) past the crate's face. Deterministic: `make_world_log --out data/world`.
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <iostream>
 
+#include "cairn/geometry/arm_presets.h"
 #include "cairn/perception/walsh_stereo.h"
+#include "cairn/services/arm_simulation.h"
 #include "cairn/services/embree_scene.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/runway.h"
@@ -90,7 +93,40 @@ int main(int argc, char** argv) {
       ++stereo;
     }
   }
+  // The arm stands 0.6 m in front of the crate's south face (y = 3.5) and turns its shoulder
+  // through 60 degrees; every element that sees the face within 35 cm marks it.
+  const auto arm = geometry::Puma560();
+  const auto skin = services::MakeSensorSkin(arm, 24, false);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() = Eigen::Vector3d(12.0, 2.9, 0.0);
+  int skin_samples = 0, skin_hits = 0;
+  for (int k = 0; k <= 12; ++k) {
+    Eigen::VectorXd q(6);
+    q << M_PI / 2 - M_PI / 6 + k * M_PI / 36, -0.3, 0.2, 0.0, 0.6, 0.0;
+    auto readings = scene.ReadSkin(skin, arm, q, X_WB, &error);
+    auto hits = readings ? skin.Evaluate(arm, q, X_WB, *readings, &error) : std::nullopt;
+    if (!hits) {
+      std::cerr << "make_world_log: " << error << "\n";
+      return 1;
+    }
+    services::SensorSample s;
+    s.kind = services::SampleKind::kSkin;
+    s.seq = ++seq;
+    s.t = 29.0 + 0.5 * k;
+    s.skin.hits = *hits;
+    for (const auto& h : *hits) {
+      skin_hits += h.seen;
+      const Eigen::Vector3d d = (h.p_W - Eigen::Vector3d(12, 4, 0.5)).cwiseAbs();
+      if (d.maxCoeff() < 0.5) {  // the scene has no arm in it: a link inside the crate is a bad pose
+        std::cerr << "make_world_log: skin element " << h.address << "/" << h.element << " is inside the crate\n";
+        return 1;
+      }
+    }
+    log->Append(s, false, &error);
+    ++skin_samples;
+  }
   std::cout << "wrote " << path << ": 1 crater set, " << sonar << " sonar readings, " << stereo
-            << " stereo clouds (" << points << " points), " << seq << " records\n";
+            << " stereo clouds (" << points << " points), " << skin_samples << " skin samples (" << skin_hits
+            << " elements seeing the crate), " << seq << " records\n";
   return 0;
 }

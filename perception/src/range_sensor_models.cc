@@ -103,6 +103,44 @@ std::optional<double> SensorSkin::Range(double amplitude) const {
   return std::nullopt;
 }
 
+double SensorSkin::Amplitude(double range) const {
+  const auto& t = calibration_.table;
+  if (!(range <= std::min(t.back().second, calibration_.max_range))) return 0.0;  // also NaN
+  if (range <= t.front().second) return t.front().first;
+  for (size_t i = 1; i < t.size(); ++i)
+    if (range <= t[i].second) {
+      const double u = (range - t[i - 1].second) / (t[i].second - t[i - 1].second);
+      return t[i - 1].first + u * (t[i].first - t[i - 1].first);
+    }
+  return 0.0;
+}
+
+std::optional<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geometry::SerialChain& chain,
+                                                                           const Eigen::VectorXd& q,
+                                                                           const Eigen::Isometry3d& X_WB,
+                                                                           std::string* error) const {
+  if (auto e = geometry::ValidateJointVector(chain, q)) {
+    *error = *e;
+    return std::nullopt;
+  }
+  const auto X_BF = geometry::FramePoses(chain, q);
+  std::vector<ElementRay> rays;
+  for (const auto& cell : cells_) {
+    if (!set_enabled_[cell.set]) continue;
+    for (size_t k = 0; k < cell.elements.size(); ++k) {
+      const auto& e = cell.elements[k];
+      if (e.link > chain.dof()) {
+        *error = "sensorCell " + std::to_string(cell.address) + " is mounted on link " + std::to_string(e.link) +
+                 " of a " + std::to_string(chain.dof()) + "-link arm";
+        return std::nullopt;
+      }
+      const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
+      rays.push_back({cell.address, static_cast<int>(k), e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized()});
+    }
+  }
+  return rays;
+}
+
 std::optional<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry::SerialChain& chain,
                                                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WB,
                                                                  const std::vector<SkinReadingSample>& readings,

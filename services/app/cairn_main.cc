@@ -91,6 +91,9 @@ int main(int argc, char** argv) {
   bm->add_option("--max-range", build_map.max_range, "maximum ray length [m] (< 0: unlimited)");
   bm->add_flag("--plain", build_map.plain, "use OctoMap's insertPointCloud instead of Cairn's insertion");
   bm->add_flag("--quiet", build_map.quiet, "no progress bar");
+  bm->add_option("--voxel", build_map.voxel, "point cloud: PCL voxel-grid leaf [m] before insertion (0: off)");
+  bm->add_option("--outlier-k", build_map.outlier_k, "point cloud: PCL statistical outlier removal, neighbours (0: off)");
+  bm->add_option("--outlier-std", build_map.outlier_std, "... and its stddev multiplier");
 
   cairn::app::StereoArgs stereo;
   auto* so = app.add_subcommand("stereo",
@@ -106,6 +109,14 @@ int main(int argc, char** argv) {
   so->add_option("--out", stereo.out, "disparity image (.pfm)");
   so->add_option("--ground-truth", stereo.ground_truth, "disparity PNG to evaluate against (0 = unknown)");
   so->add_option("--mask", stereo.mask, "evaluate only where this PNG is non-zero");
+  so->add_option("--cloud", stereo.cloud, "write the matches as a point cloud (.pcd or .ply), left-camera frame");
+  so->add_option("--focal", stereo.focal, "focal length [px] (for --cloud)");
+  so->add_option("--baseline", stereo.baseline, "baseline [m] (for --cloud)");
+  so->add_option("--cx", stereo.cx, "principal point x [px] (default: image centre)");
+  so->add_option("--cy", stereo.cy, "principal point y [px] (default: image centre)");
+  so->add_option("--voxel", stereo.voxel, "PCL voxel-grid leaf for the cloud [m] (0: off)");
+  so->add_option("--outlier-k", stereo.outlier_k, "PCL statistical outlier removal for the cloud, neighbours (0: off)");
+  so->add_option("--outlier-std", stereo.outlier_std, "... and its stddev multiplier");
 
   cairn::app::RecordArgs record;
   cairn::app::DdsFlags record_dds;

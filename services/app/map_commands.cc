@@ -3,11 +3,13 @@
 #include <cairo.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/perception/point_cloud_filters.h"
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/dds_client.h"
@@ -81,10 +83,18 @@ int RunBuildMap(const BuildMapArgs& a) {
       return Fail("--origin must be x,y,z");
     auto pts = perception::ReadPointCloud(a.input, &error);
     if (!pts) return Fail(error);
-    if (auto e = map.InsertPointCloud(*pts, origin, a.max_range, !a.plain)) return Fail(*e);
-    Progress(1, 1, a.quiet);
     report["kind"] = "point_cloud";
     report["points"] = pts->size();
+    perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
+    if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
+      std::vector<Eigen::Vector3d> kept;
+      perception::FilterStats fs;
+      if (auto e = perception::FilterPointCloud(*pts, filter, &kept, &fs)) return Fail(*e);
+      report["filtered"] = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
+      *pts = std::move(kept);
+    }
+    if (auto e = map.InsertPointCloud(*pts, origin, a.max_range, !a.plain)) return Fail(*e);
+    Progress(1, 1, a.quiet);
   }
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
@@ -170,6 +180,13 @@ int RunStereo(const StereoArgs& a) {
   o.epsilon = a.epsilon;
   o.feature_threshold = a.threshold;
   if (auto e = perception::ValidateStereo(*L, *R, o)) return Fail(*e);
+  const perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
+  if (!a.cloud.empty()) {
+    if (!(std::isfinite(a.focal) && a.focal > 0 && std::isfinite(a.baseline) && a.baseline > 0))
+      return Fail("--cloud needs --focal (pixels) and --baseline (m), both > 0");
+    if (!EndsWith(a.cloud, ".pcd") && !EndsWith(a.cloud, ".ply")) return Fail("--cloud must end in .pcd or .ply");
+    if (auto e = perception::ValidateFilterOptions(filter)) return Fail(*e);
+  }
   const auto r = perception::MatchWalshStereo(*L, *R, o);
   if (!services::WritePfm(r.disparity, a.out, &error)) return Fail(error);
   nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.out},
@@ -179,6 +196,20 @@ int RunStereo(const StereoArgs& a) {
                       {"milliseconds", r.stats.milliseconds},
                       {"options", {{"window", o.window}, {"sigma", o.sigma}, {"max_disparity", o.max_disparity},
                                    {"epsilon", o.epsilon}, {"feature_threshold", o.feature_threshold}}}};
+  if (!a.cloud.empty()) {
+    const perception::StereoCamera cam{a.focal, a.baseline, a.cx >= 0 ? a.cx : (L->width - 1) / 2.0,
+                                       a.cy >= 0 ? a.cy : (L->height - 1) / 2.0};
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto& p : perception::DisparityToPoints(r.disparity, cam)) pts.emplace_back(p[0], p[1], p[2]);
+    std::vector<Eigen::Vector3d> kept;
+    perception::FilterStats fs;
+    if (auto e = perception::FilterPointCloud(pts, filter, &kept, &fs)) return Fail(*e);
+    const bool ok = EndsWith(a.cloud, ".pcd") ? perception::WritePcd(kept, a.cloud, &error)
+                                              : perception::WritePly(kept, a.cloud, &error);
+    if (!ok) return Fail(error);
+    j["cloud"] = {{"file", a.cloud}, {"points", fs.input}, {"after_voxel", fs.after_voxel},
+                  {"after_outliers", fs.after_outliers}};
+  }
   if (!a.ground_truth.empty()) {
     auto G = services::LoadGrayPng(a.ground_truth, &error);
     if (!G || G->width != r.disparity.width || G->height != r.disparity.height) return Fail("bad ground truth: " + error);

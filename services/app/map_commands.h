@@ -14,6 +14,10 @@ struct BuildMapArgs {
   double max_range = -1;
   bool plain = false;         // OctoMap's insertPointCloud instead of Cairn's insertion
   bool quiet = false;         // no progress bar
+  // PCL clean-up of a single point cloud before insertion (0: off).
+  double voxel = 0;
+  int outlier_k = 0;
+  double outlier_std = 1.0;
 };
 int RunBuildMap(const BuildMapArgs& args);
 
@@ -36,6 +40,13 @@ struct StereoArgs {
   int max_disparity = 64, window = 8;
   double sigma = 1.0, epsilon = 1.0, threshold = 1.0;
   std::string ground_truth, mask;  // optional: Middlebury-style evaluation
+  // Optional point cloud of the matches (left-camera frame: x right, y down, z forward).
+  std::string cloud;                // .pcd or .ply
+  double focal = 0, baseline = 0;   // pixels, metres: both needed for --cloud
+  double cx = -1, cy = -1;          // principal point (default: image centre)
+  double voxel = 0;                 // PCL voxel filter leaf [m] (0: off)
+  int outlier_k = 0;                // PCL statistical outlier removal: neighbours (0: off)
+  double outlier_std = 1.0;         // ... and the stddev multiplier
 };
 int RunStereo(const StereoArgs& args);
 

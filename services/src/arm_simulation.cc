@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 
 #include "cairn/geometry/arm_presets.h"
 #include "cairn/planning/arm_world.h"
@@ -70,6 +71,22 @@ std::vector<SkinElement> MakeSkin(const geometry::SerialChain& c, int per_link, 
     skin.push_back({link, b_L + r * u, u});
   }
   return skin;
+}
+
+perception::SensorSkin MakeSensorSkin(const geometry::SerialChain& chain, int per_link, bool planar) {
+  std::vector<perception::SkinCellSpec> cells;
+  int last_link = 0, in_row = 0;
+  for (const auto& e : MakeSkin(chain, per_link, planar)) {
+    if (e.link != last_link) last_link = e.link, in_row = 0;
+    if (cells.empty() || cells.back().elements.size() == 16 || cells.back().set != e.link) {
+      cells.push_back({32 * e.link + in_row++, e.link, {}});
+    }
+    cells.back().elements.push_back({e.link, e.p_L, e.n_L});
+  }
+  std::string error;
+  auto skin = perception::SensorSkin::Create(std::move(cells), {}, &error);
+  if (!skin) throw std::logic_error("MakeSensorSkin: " + error);  // a bug here, not bad input
+  return std::move(*skin);
 }
 
 std::vector<planning::SkinReading> ReadSkin(const geometry::SerialChain&, const std::vector<Eigen::Isometry3d>& X_0F,

@@ -162,4 +162,18 @@ double EmbreeScene::SonarRange(const Eigen::Vector3d& o, const Eigen::Vector3d& 
   return best;
 }
 
+std::optional<std::vector<perception::SkinReadingSample>> EmbreeScene::ReadSkin(
+    const perception::SensorSkin& skin, const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+    const Eigen::Isometry3d& X_WB, std::string* error) const {
+  auto rays = skin.ElementRays(chain, q, X_WB, error);
+  if (!rays) return std::nullopt;
+  std::vector<perception::SkinReadingSample> out;
+  out.reserve(rays->size());
+  for (const auto& r : *rays) {
+    const auto hit = Cast(r.p_W, r.n_W, skin.max_range());
+    out.push_back({r.address, r.element, hit ? skin.Amplitude(hit->distance) : 0.0});
+  }
+  return out;
+}
+
 }  // namespace cairn::services

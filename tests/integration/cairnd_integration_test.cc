@@ -606,6 +606,9 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
+#include "cairn/perception/point_cloud_io.h"
 #include "cairn/services/image_io.h"
 #include "cairn/services/map_service.h"
 
@@ -633,6 +636,57 @@ std::vector<std::pair<std::string, SensorSample>> MapStream(int n) {
     out.push_back({"s" + std::to_string(k), s});
   }
   return out;
+}
+
+std::pair<int, std::string> RunCli(const std::string& args) {
+  const std::string cmd = std::string(CAIRN_PATH) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// `cairn stereo --cloud`: Cones matched, turned into a left-camera cloud, voxel-filtered and
+// outlier-filtered by PCL; the file holds what the JSON says, every point in front of the camera
+// and at the depth of its disparity's range. Bad camera options are refused before matching.
+TEST(CairnCliTest, StereoWritesAFilteredPointCloud) {
+  const std::string d = "/work/shared/data/stereo/cones/";
+  const std::string pcd = ::testing::TempDir() + "/cones_" + std::to_string(getpid()) + ".pcd";
+  const std::string base = "stereo " + d + "cones_left.png " + d + "cones_right.png --max-disparity 64 --out " +
+                           ::testing::TempDir() + "/cones.pfm --cloud " + pcd;
+  // Middlebury 2003 quarter-size: f = 3740 px / 4 ~ 935 px is the full-size focal over 4; B = 0.16 m.
+  auto [code, out] = RunCli(base + " --focal 935 --baseline 0.16 --voxel 0.1 --outlier-k 8 --outlier-std 1");
+  ASSERT_EQ(code, 0) << out;
+  const auto j = nlohmann::json::parse(out.substr(out.find('{')));
+  const auto& c = j["cloud"];
+  // One point per matched pixel (a match at disparity 0 has no depth and no point).
+  EXPECT_LE(c["points"].get<int>(), j["matches"].get<int>());
+  EXPECT_GE(c["points"].get<int>(), j["matches"].get<int>() * 99 / 100);
+  EXPECT_LT(c["after_voxel"].get<int>(), c["points"].get<int>());
+  EXPECT_LT(c["after_outliers"].get<int>(), c["after_voxel"].get<int>());
+  EXPECT_GT(c["after_outliers"].get<int>(), c["after_voxel"].get<int>() / 2);
+  // A leaf too small for the cloud's extent (disparity 1 px = 150 m away) is refused, not skipped.
+  auto [code4, out4] = RunCli(base + " --focal 935 --baseline 0.16 --voxel 0.01");
+  EXPECT_NE(code4, 0);
+  EXPECT_NE(out4.find("2^31"), std::string::npos) << out4;
+  std::string error;
+  auto pts = perception::ReadPointCloud(pcd, &error);
+  ASSERT_TRUE(pts) << error;
+  EXPECT_EQ(static_cast<int>(pts->size()), c["after_outliers"].get<int>());
+  const double z_min = 935 * 0.16 / 64, z_max = 935 * 0.16 / 1;  // disparities 1..64 px
+  for (const auto& p : *pts) {
+    EXPECT_GE(p.z(), z_min - 0.01);
+    EXPECT_LE(p.z(), z_max + 0.01);
+  }
+  auto [code2, out2] = RunCli(base + " --baseline 0.16");
+  EXPECT_NE(code2, 0);
+  EXPECT_NE(out2.find("--focal"), std::string::npos) << out2;
+  auto [code3, out3] = RunCli(base + " --focal 935 --baseline 0.16 --voxel -1");
+  EXPECT_NE(code3, 0);
+  EXPECT_NE(out3.find("voxel_leaf"), std::string::npos) << out3;
+  std::remove(pcd.c_str());
 }
 
 bool Publish(DdsClient& c, const std::string& id, const SensorSample& s, std::string* error) {

@@ -65,6 +65,10 @@ class SensorSkin {
 
   /// Calibrated range for an amplitude; nullopt when below the calibration (nothing seen).
   std::optional<double> Range(double amplitude) const;
+  /// The inverse of Range: the amplitude a surface at `range` reflects (0 beyond the calibrated
+  /// range). Simulated skins (Embree) use it to turn a ray-cast distance into a reading.
+  double Amplitude(double range) const;
+  double max_range() const { return calibration_.max_range; }
 
   struct Hit {
     int address, element, link;
@@ -72,6 +76,14 @@ class SensorSkin {
     double range;              // calibrated; max_range when nothing seen
     bool seen;
   };
+  struct ElementRay {
+    int address, element, link;
+    Eigen::Vector3d p_W, n_W;
+  };
+  /// Every element of an enabled set, placed in the world through the arm's FK (X_WB: arm base).
+  std::optional<std::vector<ElementRay>> ElementRays(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                                                     const Eigen::Isometry3d& X_WB, std::string* error) const;
+
   /// Readings + joint angles -> element rays in the world frame (through the arm's FK from the
   /// arm base pose X_WB). Readings of disabled sets are skipped; unknown addresses/elements and
   /// NaN amplitudes give an error and no hits.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cairn/geometry/serial_chain.h"
+#include "cairn/perception/range_sensor_models.h"
 #include "cairn/planning/null_space_avoidance.h"
 
 namespace cairn::services {
@@ -60,6 +61,10 @@ struct ArmSimResult {
 
 /// Elements spaced along each link capsule, pointing outward (in the arm's plane when planar).
 std::vector<SkinElement> MakeSkin(const geometry::SerialChain& chain, int per_link, bool planar);
+
+/// The same elements as a 1D/1 sensor skin: sensorCells of up to 16 elements, the cells of link
+/// i at addresses 32 i, 32 i + 1, ... (row i of the 32 x 32 grid) and in set i.
+perception::SensorSkin MakeSensorSkin(const geometry::SerialChain& chain, int per_link, bool planar);
 
 /// Ray-cast readings of `skin` against the spheres at time t (range >= max_range: nothing seen).
 std::vector<planning::SkinReading> ReadSkin(const geometry::SerialChain& chain,

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "cairn/geometry/polygon.h"
+#include "cairn/geometry/serial_chain.h"
+#include "cairn/perception/range_sensor_models.h"
 #include "cairn/perception/walsh_stereo.h"
 
 namespace cairn::services {
@@ -53,6 +55,15 @@ class EmbreeScene {
   /// An ultrasonic reading: the nearest hit among rays spread over the cone (max_range if none).
   double SonarRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis, double half_angle,
                     double max_range) const;
+  /// A sensor-skin sample (1D/1) of the arm at joint angles q with base pose X_WB: one ray along
+  /// each enabled element's normal, its hit distance turned into a reflected amplitude through
+  /// the skin's calibration (amplitude 0 when nothing lies within range). The arm itself is not
+  /// part of the scene. nullopt (with `error`) for a bad joint vector.
+  std::optional<std::vector<perception::SkinReadingSample>> ReadSkin(const perception::SensorSkin& skin,
+                                                                      const geometry::SerialChain& chain,
+                                                                      const Eigen::VectorXd& q,
+                                                                      const Eigen::Isometry3d& X_WB,
+                                                                      std::string* error) const;
 
  private:
   struct Impl;
