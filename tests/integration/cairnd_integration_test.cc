@@ -863,15 +863,8 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   }
   sensors.reset();
   StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5"});
-  // Known issue: under heavy load (ASan, both cores busy) the first request to a cairnd restarted
-  // after SIGKILL once went unanswered for 20 s (suspected: Fast DDS recovering the dead process's
-  // shared-memory port). A client retries with a fresh participant, as a real one would.
-  std::optional<DdsClient::MapSnapshotMsg> map;
-  for (int attempt = 0; attempt < 3 && !map; ++attempt) {
-    auto reader = Client();
-    map = reader->Map(20s, &error);
-    if (!map) std::printf("map request attempt %d: %s\n", attempt + 1, error.c_str());
-  }
+  auto reader = Client();
+  auto map = reader->Map(20s, &error);
   ASSERT_TRUE(map) << error;
   EXPECT_GE(map->seq, acked);
   EXPECT_LE(map->seq, 40u);

@@ -1,15 +1,23 @@
 #pragma once
 // Starts and stops a real cairnd for integration tests: fork/exec, stdout+stderr captured
 // through a pipe, readiness taken from its "cairnd ready" line.
+//
+// A reader thread drains the pipe for the whole life of the process. Reading it only while
+// waiting for a line is not enough: a server that logs more than the pipe holds (64 KiB) blocks
+// in write() and stops answering — which is what made a restarted cairnd look "deaf" in the
+// crash test. Each Start() begins a fresh transcript, so a restart waits for its own "ready".
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
-#include <thread>
+#include <condition_variable>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace cairn::testing {
@@ -23,11 +31,19 @@ class CairndProcess {
     if (pid_ > 0) {
       kill(pid_, SIGKILL);
       waitpid(pid_, nullptr, 0);
+      pid_ = -1;
     }
-    if (fd_ >= 0) close(fd_);
+    JoinReader();
   }
 
   bool Start(const std::vector<std::string>& args, std::chrono::milliseconds timeout) {
+    if (pid_ > 0) return false;  // one process at a time
+    JoinReader();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      output_.clear();
+      eof_ = false;
+    }
     int fds[2];
     if (pipe(fds) != 0) return false;
     pid_ = fork();
@@ -44,26 +60,31 @@ class CairndProcess {
       _exit(127);
     }
     close(fds[1]);
-    fd_ = fds[0];
-    fcntl(fd_, F_SETFL, O_NONBLOCK);
+    const int fd = fds[0];
+    reader_ = std::thread([this, fd] {
+      char buf[4096];
+      for (;;) {
+        const ssize_t n = read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (n <= 0) {
+          eof_ = true;
+          changed_.notify_all();
+          break;
+        }
+        output_.append(buf, static_cast<size_t>(n));
+        changed_.notify_all();
+      }
+      close(fd);
+    });
     return WaitForOutput("cairnd ready", timeout);
   }
 
-  /// Reads output until `needle` appears (or timeout / process exit).
+  /// Waits until `needle` appears in this run's output (false on timeout or process exit).
   bool WaitForOutput(const std::string& needle, std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (output_.find(needle) == std::string::npos) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) return false;
-      pollfd p{fd_, POLLIN, 0};
-      if (poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
-      char buf[4096];
-      const ssize_t n = read(fd_, buf, sizeof buf);
-      if (n == 0) return output_.find(needle) != std::string::npos;  // exited
-      if (n > 0) output_.append(buf, static_cast<size_t>(n));
-    }
-    return true;
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, timeout, [&] { return output_.find(needle) != std::string::npos || eof_; });
+    return output_.find(needle) != std::string::npos;
   }
 
   /// Sends `sig` and waits for exit; returns the exit code, or -1 on timeout / abnormal end.
@@ -76,7 +97,7 @@ class CairndProcess {
       const pid_t r = waitpid(pid_, &status, WNOHANG);
       if (r == pid_) {
         pid_ = -1;
-        WaitForOutput("\x01never", std::chrono::milliseconds(50));  // drain
+        JoinReader();  // the pipe closes with the process: all output is in
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -85,12 +106,22 @@ class CairndProcess {
   }
 
   pid_t pid() const { return pid_; }
-  const std::string& output() const { return output_; }
+  std::string output() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return output_;
+  }
 
  private:
+  void JoinReader() {
+    if (reader_.joinable()) reader_.join();
+  }
+
   pid_t pid_ = -1;
-  int fd_ = -1;
+  std::thread reader_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
   std::string output_;
+  bool eof_ = false;
 };
 
 }  // namespace cairn::testing
