@@ -3,6 +3,7 @@
 // run (issue target: >= 3x on this 2-core machine, same occupancy: tests check it voxel for voxel).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "cairn/perception/point_cloud_io.h"
@@ -44,8 +45,18 @@ void Insert(benchmark::State& state, bool fast) {
 void BM_Insert_Cairn(benchmark::State& s) { Insert(s, true); }
 void BM_Insert_OctomapInsertPointCloud(benchmark::State& s) { Insert(s, false); }
 
-BENCHMARK(BM_Insert_Cairn)->Arg(10)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Insert_OctomapInsertPointCloud)->Arg(10)->Arg(5)->Unit(benchmark::kMillisecond)->Iterations(3);
+// Five repetitions of one insertion each, Cairn and OctoMap alternating per resolution; the
+// first repetition of a process pays the kernel's page faults for the tree's memory, later ones
+// reuse freed memory as a long-running cairnd does. Reported: mean, median, min (the README
+// quotes medians and the first, cold, repetition).
+void Configure(benchmark::internal::Benchmark* b, int cm) {
+  b->Arg(cm)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(false);
+  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+}
+BENCHMARK(BM_Insert_Cairn)->Apply([](benchmark::internal::Benchmark* b) { Configure(b, 10); });
+BENCHMARK(BM_Insert_OctomapInsertPointCloud)->Apply([](benchmark::internal::Benchmark* b) { Configure(b, 10); });
+BENCHMARK(BM_Insert_Cairn)->Apply([](benchmark::internal::Benchmark* b) { Configure(b, 5); });
+BENCHMARK(BM_Insert_OctomapInsertPointCloud)->Apply([](benchmark::internal::Benchmark* b) { Configure(b, 5); });
 
 }  // namespace
 

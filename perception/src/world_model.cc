@@ -13,6 +13,11 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/mman.h>
+
+#include <cstdlib>
+#include <new>
+
 namespace cairn::perception {
 namespace {
 
@@ -49,6 +54,75 @@ octomap::OcTreeKey Key(uint64_t c) {
                             static_cast<octomap::key_type>(Compact(c >> 2)));
 }
 
+// LSD radix sort of 48-bit codes in passes of 12 bits, skipping a pass whose digit is the same for
+// every code (the high digits of a local scan's Morton codes usually are).
+void RadixSort48(std::vector<uint64_t>* v) {
+  constexpr int kBits = 12;
+  constexpr size_t kBuckets = size_t(1) << kBits;
+  std::vector<uint64_t> tmp(v->size());
+  std::vector<size_t> count(kBuckets);
+  for (int shift = 0; shift < 48; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (uint64_t x : *v) ++count[(x >> shift) & (kBuckets - 1)];
+    if (!v->empty() && count[((*v)[0] >> shift) & (kBuckets - 1)] == v->size()) continue;
+    size_t sum = 0;
+    for (auto& c : count) {
+      const size_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (uint64_t x : *v) tmp[count[(x >> shift) & (kBuckets - 1)]++] = x;
+    v->swap(tmp);
+  }
+}
+
+// Zero-filled memory for the hash table below, from mmap with transparent huge pages requested
+// (Debian's default THP mode is "madvise"): the table is probed at random, and with 4 KiB pages
+// nearly every probe of a 64 MiB table also misses the TLB.
+class ZeroedTable {
+ public:
+  ZeroedTable() = default;
+  explicit ZeroedTable(size_t n) : size_(n) {
+    const size_t bytes = n * sizeof(uint64_t);
+    if (bytes < kHugeFrom) {  // small clouds: a 2 MiB mapping per scan would cost more than it saves
+      data_ = static_cast<uint64_t*>(std::calloc(n, sizeof(uint64_t)));
+      if (!data_) throw std::bad_alloc();
+      return;
+    }
+    bytes_ = RoundUp(bytes);
+    void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    madvise(p, bytes_, MADV_HUGEPAGE);  // advisory: without THP it is a plain mapping
+    data_ = static_cast<uint64_t*>(p);
+  }
+  ~ZeroedTable() {
+    if (!data_) return;
+    if (bytes_) munmap(data_, bytes_);
+    else std::free(data_);
+  }
+  ZeroedTable(ZeroedTable&& o) noexcept { *this = std::move(o); }
+  ZeroedTable& operator=(ZeroedTable&& o) noexcept {
+    std::swap(data_, o.data_);
+    std::swap(size_, o.size_);
+    std::swap(bytes_, o.bytes_);
+    return *this;
+  }
+  uint64_t& operator[](size_t i) { return data_[i]; }
+  uint64_t operator[](size_t i) const { return data_[i]; }
+  size_t size() const { return size_; }
+  const uint64_t* begin() const { return data_; }
+  const uint64_t* end() const { return data_ + size_; }
+
+ private:
+  static constexpr size_t kHugeFrom = size_t(4) << 20;
+  static size_t RoundUp(size_t b) {
+    constexpr size_t kHuge = size_t(2) << 20;
+    return (b + kHuge - 1) / kHuge * kHuge;
+  }
+  uint64_t* data_ = nullptr;
+  size_t size_ = 0, bytes_ = 0;
+};
+
 // Open-addressing set of Morton codes (code + 1 stored, 0 = empty): ray casting visits the
 // same voxels near the sensor many times, so duplicates are dropped before any sorting.
 class CodeSet {
@@ -56,7 +130,7 @@ class CodeSet {
   explicit CodeSet(size_t expected) {
     size_t cap = 1024;
     while (cap < 2 * expected) cap <<= 1;
-    slots_.assign(cap, 0);
+    slots_ = ZeroedTable(cap);
     mask_ = cap - 1;
   }
   void Insert(uint64_t code) {
@@ -76,21 +150,20 @@ class CodeSet {
     out.reserve(size_);
     for (uint64_t v : slots_)
       if (v) out.push_back(f(v - 1));
-    std::sort(out.begin(), out.end());
+    RadixSort48(&out);
     return out;
   }
 
  private:
   void Grow() {
-    std::vector<uint64_t> old;
-    old.swap(slots_);
-    slots_.assign(old.size() * 2, 0);
+    ZeroedTable old(slots_.size() * 2);
+    std::swap(old, slots_);
     mask_ = slots_.size() - 1;
     size_ = 0;
     for (uint64_t v : old)
       if (v) Insert(v - 1);
   }
-  std::vector<uint64_t> slots_;
+  ZeroedTable slots_;
   size_t mask_ = 0, size_ = 0;
 };
 
@@ -103,7 +176,9 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
   std::vector<std::vector<uint64_t>> free(threads), occupied(threads);
   auto work = [&](unsigned t) {
     octomap::KeyRay ray;
-    const size_t lo = points.size() * t / threads, hi = points.size() * (t + 1) / threads;
+    // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
+    // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
+    constexpr size_t kBlock = 256;
     // Deduplicate on the plainly packed key (cheap), convert the survivors to Morton codes.
     auto pack = [](const octomap::OcTreeKey& k) {
       return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32);
@@ -111,8 +186,21 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     auto morton = [](uint64_t p) {
       return Spread(p & 0xffff) | (Spread((p >> 16) & 0xffff) << 1) | (Spread((p >> 32) & 0xffff) << 2);
     };
-    CodeSet free_set((hi - lo) * 4), occupied_set(hi - lo);
-    for (size_t i = lo; i < hi; ++i) {
+    // Size the free set once: half the voxels this thread's rays cross (scan.dat: 2.7 ray voxels
+    // per distinct one) instead of growing it, which re-inserts everything at each doubling.
+    double crossed = 0;
+    for (size_t b = t * kBlock; b < points.size(); b += threads * kBlock)
+      for (size_t i = b; i < std::min(points.size(), b + kBlock); ++i) {
+        const double len = (P(points[i]) - origin).norm();
+        crossed += (maxrange < 0.0 ? len : std::min(len, maxrange)) / tree.getResolution() + 1;
+      }
+    const size_t share = points.size() / threads + kBlock;
+    CodeSet free_set(std::max(share, static_cast<size_t>(crossed / 2))), occupied_set(share);
+    for (size_t i = t * kBlock; i < points.size(); ++i) {
+      if (i % kBlock == 0 && (i / kBlock) % threads != t) {
+        i += kBlock - 1;  // another thread's block
+        continue;
+      }
       const octomap::point3d p = P(points[i]);
       if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
         if (tree.computeRayKeys(origin, p, ray))
