@@ -8,31 +8,47 @@
 namespace cairn::perception {
 namespace {
 
-GrayImage Gaussian(const GrayImage& in, double sigma) {
-  if (sigma <= 0) return in;
+// Cloned for AVX2 with run-time dispatch (GCC target_clones): twice the vector width for the
+// two separable passes. AVX2 only, no FMA, so both clones round exactly alike.
+// `mid` and `out` are caller-owned buffers reused from pair to pair (fresh megabyte vectors come
+// from mmap as zeroed pages each time, which cost a quarter of the matcher's run time).
+__attribute__((target_clones("avx2", "default"))) void Gaussian(const GrayImage& in, double sigma,
+                                                                 std::vector<float>* mid_buffer,
+                                                                 std::vector<float>* out_buffer) {
   const int r = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
   std::vector<float> k(2 * r + 1);
   float sum = 0;
   for (int i = -r; i <= r; ++i) sum += k[i + r] = std::exp(-0.5f * i * i / float(sigma * sigma));
   for (float& v : k) v /= sum;
   const int W = in.width, H = in.height;
-  GrayImage tmp{W, H, std::vector<float>(in.data.size())}, out{W, H, std::vector<float>(in.data.size())};
+  mid_buffer->resize(in.data.size());
+  out_buffer->resize(in.data.size());
   const float* src = in.data.data();
-  float* mid = tmp.data.data();
+  float* mid = mid_buffer->data();
   for (int y = 0; y < H; ++y) {  // horizontal pass; clamped only near the borders
     const float* row = src + static_cast<size_t>(y) * W;
     float* dst = mid + static_cast<size_t>(y) * W;
-    for (int x = 0; x < W; ++x) {
+    const int lo = std::min(r, W), hi = std::max(lo, W - r);  // interior: x in [lo, hi)
+    for (int x = 0; x < lo; ++x) {
       float acc = 0;
-      if (x >= r && x + r < W) {
-        for (int i = -r; i <= r; ++i) acc += k[i + r] * row[x + i];
-      } else {
-        for (int i = -r; i <= r; ++i) acc += k[i + r] * row[std::clamp(x + i, 0, W - 1)];
-      }
+      for (int i = -r; i <= r; ++i) acc += k[i + r] * row[std::clamp(x + i, 0, W - 1)];
       dst[x] = acc;
     }
+    for (int x = hi; x < W; ++x) {
+      float acc = 0;
+      for (int i = -r; i <= r; ++i) acc += k[i + r] * row[std::clamp(x + i, 0, W - 1)];
+      dst[x] = acc;
+    }
+    // Interior with the taps outside and x inside, so the compiler vectorises over x; the sums
+    // are accumulated in the same order as above, so the result is bit-for-bit the same.
+    std::fill(dst + lo, dst + hi, 0.0f);
+    for (int i = -r; i <= r; ++i) {
+      const float w = k[i + r];
+      const float* s = row + i;
+      for (int x = lo; x < hi; ++x) dst[x] += w * s[x];
+    }
   }
-  float* dst = out.data.data();
+  float* dst = out_buffer->data();
   for (int y = 0; y < H; ++y) {  // vertical pass, row by row for cache locality
     float* o = dst + static_cast<size_t>(y) * W;
     std::fill(o, o + W, 0.0f);
@@ -42,7 +58,6 @@ GrayImage Gaussian(const GrayImage& in, double sigma) {
       for (int x = 0; x < W; ++x) o[x] += w * m[x];
     }
   }
-  return out;
 }
 
 struct Feature {
@@ -52,21 +67,54 @@ struct Feature {
   bool used = false;
 };
 
+// In-place fast Walsh-Hadamard transform of N samples (natural order). N is a template parameter
+// so the butterflies unroll: the transform runs once per feature, tens of thousands per pair.
+template <int N>
+void Fwht(std::array<float, 16>& h) {
+#pragma GCC unroll 4
+  for (int len = 1; len < N; len <<= 1)
+#pragma GCC unroll 8
+    for (int i = 0; i < N; i += 2 * len)
+#pragma GCC unroll 8
+      for (int j = i; j < i + len; ++j) {
+        const float a = h[j], b = h[j + len];
+        h[j] = a + b;
+        h[j + len] = a - b;
+      }
+}
+
+// a1 (++++----) and a2 (++----++) of every window start from the row's prefix sums S, in the same
+// arithmetic as a direct evaluation (so results do not depend on the clone that runs).
+__attribute__((target_clones("avx2", "default"))) void FirstCoefficients(const double* S, int m, int n, double* a1,
+                                                                          double* a2) {
+  const int q = n / 4, h = n / 2, t = 3 * n / 4;
+  for (int xi = 0; xi < m; ++xi) {
+    a1[xi] = (S[xi + h] - S[xi]) - (S[xi + n] - S[xi + h]);
+    a2[xi] = ((S[xi + q] - S[xi]) - (S[xi + t] - S[xi + q])) + (S[xi + n] - S[xi + t]);
+  }
+}
+
 // Features of one row: |a1| peaks where a2 crosses zero (2D/2 §6.1). a1 and a2 come from prefix
 // sums in O(1) per position; the full coefficient vector only at features (fast transform).
-std::vector<Feature> RowFeatures(const GrayImage& img, int y, const WalshStereoOptions& o, std::vector<double>* prefix) {
-  const int W = img.width, n = o.window;
-  auto& S = *prefix;
-  S.assign(W + 1, 0.0);
-  for (int x = 0; x < W; ++x) S[x + 1] = S[x] + img.at(x, y);
-  auto sum = [&](int a, int b) { return S[b] - S[a]; };
+struct RowScratch {
+  std::vector<double> prefix, a1, a2;
+};
+
+template <int N>
+void RowFeatures(const float* row, int W, const WalshStereoOptions& o, RowScratch* scratch, std::vector<Feature>* features) {
+  const int n = N;
+  auto& S = scratch->prefix;
+  S.resize(W + 1);
+  S[0] = 0.0;
+  for (int x = 0; x < W; ++x) S[x + 1] = S[x] + row[x];
   const int m = W - n + 1;
-  std::vector<double> a1(m), a2(m);
-  for (int xi = 0; xi < m; ++xi) {
-    a1[xi] = sum(xi, xi + n / 2) - sum(xi + n / 2, xi + n);                                         // ++++----
-    a2[xi] = sum(xi, xi + n / 4) - sum(xi + n / 4, xi + 3 * n / 4) + sum(xi + 3 * n / 4, xi + n);  // ++----++
-  }
-  std::vector<Feature> out;
+  auto& a1 = scratch->a1;
+  auto& a2 = scratch->a2;
+  a1.resize(m);
+  a2.resize(m);
+  FirstCoefficients(S.data(), m, n, a1.data(), a2.data());
+  std::vector<Feature>& out = *features;
+  out.clear();
   const double threshold = o.feature_threshold * n;
   int bits = 0;
   while ((1 << bits) < n) ++bits;
@@ -78,7 +126,6 @@ std::vector<Feature> RowFeatures(const GrayImage& img, int y, const WalshStereoO
       if (g & (1 << b)) r |= 1 << (bits - 1 - b);
     sequency_to_natural[i] = r;
   }
-  const float* row = img.data.data() + static_cast<size_t>(y) * W;
   for (int xi = 1; xi + 1 < m; ++xi) {
     const double v = std::abs(a1[xi]);
     if (v < threshold || v < std::abs(a1[xi - 1]) || v <= std::abs(a1[xi + 1])) continue;
@@ -86,23 +133,18 @@ std::vector<Feature> RowFeatures(const GrayImage& img, int y, const WalshStereoO
     // Fast Walsh-Hadamard transform of the window, read out in sequency order (= SequencyWalsh).
     std::array<float, 16> h{};
     for (int j = 0; j < n; ++j) h[j] = row[xi + j];
-    for (int len = 1; len < n; len <<= 1)
-      for (int i = 0; i < n; i += 2 * len)
-        for (int j = i; j < i + len; ++j) {
-          const float a = h[j], b = h[j + len];
-          h[j] = a + b;
-          h[j + len] = a - b;
-        }
+    Fwht<N>(h);
     Feature f{xi, static_cast<float>(a1[xi]), {}, false};
     for (int i = 0; i < n; ++i) f.a[i] = h[sequency_to_natural[i]];
     out.push_back(f);
   }
-  return out;
 }
 
-float Psi(const Feature& a, const Feature& b, int n) {
+template <int N>
+float Psi(const Feature& a, const Feature& b) {
   float s = 0;
-  for (int i = 0; i < n; ++i) s += std::abs(a.a[i] - b.a[i]);
+#pragma GCC unroll 16
+  for (int i = 0; i < N; ++i) s += std::abs(a.a[i] - b.a[i]);
   return s;
 }
 
@@ -160,18 +202,33 @@ std::optional<std::string> ValidateStereo(const GrayImage& l, const GrayImage& r
   return std::nullopt;
 }
 
-StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_in, const WalshStereoOptions& o) {
+namespace {
+
+// The matcher for window N (a template so the per-feature transform and psi unroll).
+template <int N>
+StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const WalshStereoOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const GrayImage L = Gaussian(left_in, o.sigma), R = Gaussian(right_in, o.sigma);
+  // Buffers kept per thread from one pair to the next (see Gaussian).
+  thread_local std::vector<float> mid, smooth_left, smooth_right;
+  thread_local RowScratch row_scratch;
+  thread_local std::vector<Feature> fl, fr;
+  const float* left = left_in.data.data();
+  const float* right = right_in.data.data();
+  if (o.sigma > 0) {
+    Gaussian(left_in, o.sigma, &mid, &smooth_left);
+    Gaussian(right_in, o.sigma, &mid, &smooth_right);
+    left = smooth_left.data();
+    right = smooth_right.data();
+  }
+  const int W = left_in.width;
   StereoResult res;
-  res.disparity.width = L.width;
-  res.disparity.height = L.height;
-  res.disparity.data.assign(L.data.size(), 0.0f);
-  const int n = o.window, half = n / 2;
-  std::vector<double> prefix;
-  for (int y = 0; y < L.height; ++y) {
-    auto fl = RowFeatures(L, y, o, &prefix);
-    auto fr = RowFeatures(R, y, o, &prefix);
+  res.disparity.width = W;
+  res.disparity.height = left_in.height;
+  res.disparity.data.assign(left_in.data.size(), 0.0f);
+  const int half = N / 2;
+  for (int y = 0; y < left_in.height; ++y) {
+    RowFeatures<N>(left + static_cast<size_t>(y) * W, W, o, &row_scratch, &fl);
+    RowFeatures<N>(right + static_cast<size_t>(y) * W, W, o, &row_scratch, &fr);
     res.stats.features_left += static_cast<int>(fl.size());
     res.stats.features_right += static_cast<int>(fr.size());
     // Step 1: the reference row has fewer features.
@@ -194,7 +251,7 @@ StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_i
         if (other[j].used) continue;
         const int d = left_ref ? f.xi - other[j].xi : other[j].xi - f.xi;  // x_left - x_right
         if (d < 0 || d > o.max_disparity) continue;
-        const float p = Psi(f, other[j], n);
+        const float p = Psi<N>(f, other[j]);
         if (p < min_psi) min_psi = p, arg = static_cast<int>(j);
       }
       return arg;
@@ -229,35 +286,63 @@ StereoResult MatchWalshStereo(const GrayImage& left_in, const GrayImage& right_i
       last_ref = order[k];
       last_other = p1;
       const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
-      res.disparity.data[static_cast<size_t>(y) * L.width + xl] = static_cast<float>(std::max(xl - xr, 0));
-      if (xl - xr == 0) res.disparity.data[static_cast<size_t>(y) * L.width + xl] = 0;  // d = 0: at infinity
+      res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(std::max(xl - xr, 0));
+      if (xl - xr == 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = 0;  // d = 0: at infinity
       ++res.stats.matches;
       accepted.push_back({order[k], p1});
     }
     // Second pass (where 2D/2 is silent about a failed consistency check): an unmatched feature
     // gets a second chance against the nearest accepted pair of the row, strongest first.
+    std::vector<std::pair<int, int>> by_xi;
+    for (size_t i = 0; i < accepted.size(); ++i) by_xi.push_back({ref[accepted[i].first].xi, static_cast<int>(i)});
+    std::sort(by_xi.begin(), by_xi.end());
     for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {
       Feature& m1 = ref[order[k]];
       if (m1.used) continue;
       const int p1 = best_of(order[k]);
       if (p1 < 0) continue;
+      // The nearest accepted pair by reference position; of equally near ones the earliest
+      // accepted (binary search in `by_xi`, which holds (xi, accepted index) sorted).
+      const auto it = std::lower_bound(by_xi.begin(), by_xi.end(), std::make_pair(m1.xi, -1));
       const std::pair<int, int>* anchor = nullptr;
-      int nearest = 1 << 30;
-      for (const auto& a : accepted)
-        if (std::abs(ref[a.first].xi - m1.xi) < nearest) nearest = std::abs(ref[a.first].xi - m1.xi), anchor = &a;
+      int nearest = 1 << 30, anchor_index = 1 << 30;
+      auto consider = [&](std::vector<std::pair<int, int>>::const_iterator c) {
+        const int dist = std::abs(c->first - m1.xi);
+        if (dist < nearest || (dist == nearest && c->second < anchor_index))
+          nearest = dist, anchor_index = c->second, anchor = &accepted[static_cast<size_t>(c->second)];
+      };
+      // Every entry at the nearest distance on either side (equal xi can repeat).
+      for (auto c = it; c != by_xi.end() && c->first - m1.xi <= nearest; ++c) consider(c);
+      for (auto c = it; c != by_xi.begin();) {
+        --c;
+        if (m1.xi - c->first > nearest) break;
+        consider(c);
+      }
       const int d_ref = std::abs(m1.xi - ref[anchor->first].xi);
       const int d_other = std::abs(other[p1].xi - other[anchor->second].xi);
       if (std::abs(d_ref - d_other) > o.epsilon) continue;
       m1.used = true;
       other[p1].used = true;
       const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
-      if (xl - xr > 0) res.disparity.data[static_cast<size_t>(y) * L.width + xl] = static_cast<float>(xl - xr);
+      if (xl - xr > 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(xl - xr);
       ++res.stats.matches;
+      const std::pair<int, int> entry{m1.xi, static_cast<int>(accepted.size())};
+      by_xi.insert(std::upper_bound(by_xi.begin(), by_xi.end(), entry), entry);
       accepted.push_back({order[k], p1});
     }
   }
   res.stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+}  // namespace
+
+StereoResult MatchWalshStereo(const GrayImage& left, const GrayImage& right, const WalshStereoOptions& o) {
+  switch (o.window) {
+    case 4: return Match<4>(left, right, o);
+    case 8: return Match<8>(left, right, o);
+    default: return Match<16>(left, right, o);  // ValidateStereo admits 4, 8 and 16 only
+  }
 }
 
 std::vector<std::array<double, 3>> DisparityToPoints(const GrayImage& d, const StereoCamera& c) {
