@@ -5,6 +5,7 @@ add_library(cairn_perception
   src/world_model.cc
   src/point_cloud_io.cc
   src/point_cloud_filters.cc
+  src/map_footprints.cc
   src/range_sensor_models.cc
   src/walsh_stereo.cc
   src/motion_energy.cc

@@ -42,6 +42,7 @@ cairn_test(arc_length_filter_test perception/arc_length_filter_test.cc)
 cairn_test(motion_energy_test perception/motion_energy_test.cc)
 cairn_test(world_model_test perception/world_model_test.cc)
 cairn_test(point_cloud_filters_test perception/point_cloud_filters_test.cc)
+cairn_test(map_footprints_test perception/map_footprints_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_test(json_codec_test services/json_codec_test.cc)

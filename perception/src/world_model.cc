@@ -592,6 +592,21 @@ std::vector<std::pair<Eigen::Vector3d, double>> WorldModel::OccupiedLeaves() con
   return out;
 }
 
+std::vector<std::pair<Eigen::Vector3d, double>> WorldModel::SensorOccupiedLeaves(const Eigen::Vector3d& lo,
+                                                                                 const Eigen::Vector3d& hi) const {
+  std::vector<std::pair<Eigen::Vector3d, double>> out;
+  auto& t = *impl_->tree;
+  if (t.size() == 0) return out;
+  double x0, y0, z0, x1, y1, z1;
+  t.getMetricMin(x0, y0, z0);
+  t.getMetricMax(x1, y1, z1);
+  const Eigen::Vector3d a = lo.cwiseMax(Eigen::Vector3d(x0, y0, z0)), b = hi.cwiseMin(Eigen::Vector3d(x1, y1, z1));
+  if ((a.array() > b.array()).any()) return out;
+  for (auto it = t.begin_leafs_bbx(P(a), P(b)), end = t.end_leafs_bbx(); it != end; ++it)
+    if (t.isNodeOccupied(*it)) out.push_back({E(it.getCoordinate()), it.getSize()});
+  return out;
+}
+
 void WorldModel::EnableChangeTracking(bool on) {
   impl_->track_changes = on;
   impl_->tree->enableChangeDetection(on);

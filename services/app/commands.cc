@@ -225,7 +225,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
       if (!crater_text || !ParseCraters(*crater_text, &craters, &error)) return Fail(error);
       if (auto bad = world.SetCraters(std::move(craters), 1)) return Fail(file + ": " + *bad);
     }
-    reply = HandlePath(request, world);
+    reply = HandlePath(request, world, MapFileFootprints(request.map));
   }
   std::cout << PathReplyToJson(reply) << std::endl;
   return reply.status == planning::PathStatus::kOk ? kExitOk : kExitStatus;
@@ -305,7 +305,7 @@ int RunDemo(const DemoArgs& args) {
     if (!built) return Fail(error);
     if (!map.WriteBinary(args.out_dir + "/world.bt", &error)) return Fail(error);
     const auto st = map.Stats();
-    std::printf("world %d sensor samples (sonar ring + Walsh stereo, simulated with Embree) -> %s/world.bt: "
+    std::printf("world %d sensor samples (sonar ring, Walsh stereo and a PUMA 560 skin, simulated with Embree) -> %s/world.bt: "
                 "%zu occupied / %zu free leaves at %.2f m, %zu craters as columns\n",
                 built->applied, args.out_dir.c_str(), st.occupied_leaves, st.free_leaves, st.resolution,
                 map.craters().size());

@@ -205,7 +205,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
                     proto::PathReplyPubSubType>(
             "path",
             [this](const proto::PathRequest& r) {
-              return detail::ToIdl(HandlePath(detail::FromIdl(r), world));
+              MapFootprintSource map_source;
+              if (options.map)
+                map_source = [this](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) {
+                  return options.map->Read(
+                      [&](const perception::WorldModel& m) { return perception::MapFootprints(m, o, out); });
+                };
+              return detail::ToIdl(HandlePath(detail::FromIdl(r), world, map_source));
             }) &&
         AddEndpoint<proto::StewartCheckRequest, proto::StewartCheckReply,
                     proto::StewartCheckRequestPubSubType, proto::StewartCheckReplyPubSubType>(

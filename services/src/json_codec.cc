@@ -166,6 +166,28 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     *error = "track_radius must be a number";
     return false;
   }
+  if (j.contains("use_map")) {
+    if (!j["use_map"].is_boolean()) {
+      *error = "use_map must be true or false";
+      return false;
+    }
+    out->use_map = j["use_map"].get<bool>();
+  }
+  if (j.contains("map_z_min") && !ToNumber(j["map_z_min"], &out->map_z_min)) {
+    *error = "map_z_min must be a number";
+    return false;
+  }
+  if (j.contains("map_z_max") && !ToNumber(j["map_z_max"], &out->map_z_max)) {
+    *error = "map_z_max must be a number";
+    return false;
+  }
+  if (j.contains("map")) {
+    if (!j["map"].is_string()) {
+      *error = "map must be a file name";
+      return false;
+    }
+    out->map = j["map"].get<std::string>();
+  }
   return true;
 }
 
@@ -178,6 +200,12 @@ std::string PathRequestToJson(const PathRequestMsg& r) {
   j["robot_radius"] = r.query.robot_radius;
   j["chord_tolerance"] = r.query.chord_tolerance;
   if (r.craters) j["craters"] = json::parse(CratersToJson(*r.craters))["craters"];
+  if (r.use_map) {
+    j["use_map"] = true;
+    j["map_z_min"] = r.map_z_min;
+    j["map_z_max"] = r.map_z_max;
+    if (!r.map.empty()) j["map"] = r.map;
+  }
   return j.dump();
 }
 

@@ -5,7 +5,17 @@
 
 namespace cairn::services {
 
-PathReplyMsg HandlePath(const PathRequestMsg& request, World& world) {
+MapFootprintSource MapFileFootprints(const std::string& path) {
+  return [path](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) -> std::optional<std::string> {
+    if (path.empty()) return "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)";
+    std::string error;
+    auto map = perception::WorldModel::Read(path, &error);
+    if (!map) return error;
+    return perception::MapFootprints(*map, o, out);
+  };
+}
+
+PathReplyMsg HandlePath(const PathRequestMsg& request, World& world, const MapFootprintSource& map_source) {
   PathReplyMsg reply;
   reply.id = request.id;
   reply.status = planning::PathStatus::kInvalidRequest;
@@ -34,6 +44,20 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, World& world) {
   std::vector<geometry::Ring> footprints;
   for (const auto& m : moving)
     for (auto& ring : FootprintPolygons(m, request.moving_horizon)) footprints.push_back(std::move(ring));
+  size_t map_obstacles = 0;
+  if (request.use_map) {
+    if (!map_source) {
+      reply.message = "use_map: this cairnd keeps no world map (started with --no-map)";
+      return reply;
+    }
+    std::vector<geometry::Ring> from_map;
+    if (auto error = map_source({request.map_z_min, request.map_z_max, 1.0, 10000}, &from_map)) {
+      reply.message = "use_map: " + *error;
+      return reply;
+    }
+    map_obstacles = from_map.size();
+    for (auto& ring : from_map) footprints.push_back(std::move(ring));
+  }
   try {
     std::shared_ptr<const planning::PreparedWorld> prepared;
     if (!footprints.empty()) {
@@ -45,7 +69,7 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, World& world) {
         }
       craters.insert(craters.end(), footprints.begin(), footprints.end());
       if (auto error = planning::ValidateCraters(craters, world.limits())) {
-        reply.message = "with the moving obstacles' footprints: " + *error;
+        reply.message = "with the moving obstacles' and the map's footprints: " + *error;
         return reply;
       }
       prepared = std::make_shared<const planning::PreparedWorld>(std::move(craters), growth);
@@ -63,10 +87,11 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, World& world) {
     reply.message = result.message;
     reply.path = result.path;
     reply.length = result.length;
-    if (!footprints.empty())
+    if (!moving.empty())
       reply.message += " (" + std::to_string(moving.size()) + " moving obstacles, " +
-                       std::to_string(footprints.size()) + " footprint polygons over " +
+                       std::to_string(footprints.size() - map_obstacles) + " footprint polygons over " +
                        geometry::FullPrecision(request.moving_horizon) + " s)";
+    if (request.use_map) reply.message += " (" + std::to_string(map_obstacles) + " obstacles from the map)";
   } catch (const std::exception& e) {
     // A broken invariant inside a library: report it, keep serving.
     reply.status = planning::PathStatus::kInvalidRequest;

@@ -838,6 +838,72 @@ TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
   EXPECT_NE(nack->message.find("mono8"), std::string::npos) << nack->message;
 }
 
+// Path queries over the live map: a wall streamed into cairnd blocks the straight line; with
+// use_map the path goes around it, clear of every wall voxel by the robot radius, and the
+// embedded query on the map cairnd serves gives the same path.
+TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
+  const std::string dir = FreshDataDir("mappath");
+  StartServer({"--empty", "--data-dir", dir});
+  auto client = Client();
+  std::string error;
+  CloudSample wall;
+  wall.origin = Eigen::Vector3d(0, 0, 0.5);
+  for (double y = -1.5; y <= 1.5; y += 0.05)
+    for (double z = 0.3; z <= 1.2; z += 0.05) wall.points.emplace_back(5.02f, float(y), float(z));
+  ASSERT_TRUE(client->PublishCloud("wall", 1.0, wall, &error)) << error;
+  auto ack = client->WaitAck("wall", 15s);
+  ASSERT_TRUE(ack && ack->accepted);
+  PathRequestMsg r = Request("straight", {0, 0}, {10, 0}, 0.3);
+  auto straight = client->Path(r, 20s, &error);
+  ASSERT_TRUE(straight) << error;
+  ASSERT_EQ(straight->status, planning::PathStatus::kOk) << straight->message;
+  EXPECT_NEAR(straight->length, 10.0, 1e-9);  // the craters alone: nothing in the way
+  r.id = "around";
+  r.use_map = true;
+  auto around = client->Path(r, 20s, &error);
+  ASSERT_TRUE(around) << error;
+  ASSERT_EQ(around->status, planning::PathStatus::kOk) << around->message;
+  EXPECT_EQ(around->id, "around");
+  EXPECT_NE(around->message.find("4 obstacles from the map"), std::string::npos) << around->message;  // 3 m of wall in 1 m tiles (y = -1.5 .. 1.5)
+  EXPECT_GT(around->length, 10.2);
+  // Clear of every occupied wall voxel: the hull covers each voxel's cell, grown by the radius.
+  auto map = client->Map(20s, &error);
+  ASSERT_TRUE(map) << error;
+  const std::string bt = dir + "/served.bt";
+  std::ofstream(bt, std::ios::binary) << map->bytes;
+  auto served = perception::WorldModel::Read(bt, &error);
+  ASSERT_TRUE(served) << error;
+  int checked = 0;
+  for (const auto& [c, size] : served->OccupiedLeaves()) {
+    if (c.z() < 0.15 || c.z() > 2.0) continue;
+    ++checked;
+    for (size_t i = 0; i + 1 < around->path.size(); ++i) {
+      const geometry::Vec2 v{c.x(), c.y()};
+      EXPECT_GE(geometry::SegmentSegmentDistance(around->path[i], around->path[i + 1], v, v), 0.3 + 0.05 - 0.02)
+          << "voxel " << c.transpose() << " segment " << i;
+    }
+  }
+  EXPECT_GT(checked, 20);
+  // Embedded on the served map: the same answer.
+  const std::string request = dir + "/around.json";
+  std::ofstream(request) << R"({"type":"path","id":"around","start":[0,0],"goal":[10,0],"robot_radius":0.3,)"
+                         << R"("use_map":true,"map":")" << bt << R"(","craters":[]})";
+  auto [code, out] = RunCli("query " + request);
+  EXPECT_EQ(code, 0) << out;
+  PathReplyMsg embedded;
+  ASSERT_TRUE(ParsePathReply(out.substr(out.find('{')), &embedded, &error)) << error << out;  // after OctoMap's stderr line
+  ExpectSameReply(embedded, *around);
+  // A bad band is refused with the values.
+  r.id = "bad-band";
+  r.map_z_min = 1.0;
+  r.map_z_max = 0.5;
+  auto bad = client->Path(r, 20s, &error);
+  ASSERT_TRUE(bad) << error;
+  EXPECT_EQ(bad->status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(bad->id, "bad-band");
+  EXPECT_NE(bad->message.find("map_z_min must be below map_z_max"), std::string::npos) << bad->message;
+}
+
 // kill -9 in the middle of a stream: after a restart the map equals an offline build of every
 // sample that reached the log, which includes every acknowledged one.
 TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {

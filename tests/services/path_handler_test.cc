@@ -76,5 +76,33 @@ TEST(PathHandlerTest, HostileInputsAreInvalidRequests) {
   EXPECT_EQ(HandlePath(r, world).status, planning::PathStatus::kInvalidRequest);
 }
 
+// Map footprints join the craters; without a map the request is refused, not planned blind.
+TEST(PathHandlerTest, UseMapPlansAroundMapFootprintsOrRefuses) {
+  World world;
+  PathRequestMsg r = Request("m1");
+  r.use_map = true;
+  PathReplyMsg reply = HandlePath(r, world);
+  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.id, "m1");
+  EXPECT_NE(reply.message.find("no world map"), std::string::npos) << reply.message;
+  reply = HandlePath(r, world, MapFileFootprints(""));
+  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_NE(reply.message.find("\"map\""), std::string::npos) << reply.message;
+  reply = HandlePath(r, world, MapFileFootprints("/nonexistent/map.bt"));
+  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  // A source with the square as the map's one obstacle: the same answer as the square as a crater.
+  const MapFootprintSource square = [](const perception::FootprintOptions&, std::vector<Ring>* out) {
+    *out = {kSquare};
+    return std::optional<std::string>();
+  };
+  reply = HandlePath(r, world, square);
+  ASSERT_EQ(reply.status, planning::PathStatus::kOk) << reply.message;
+  World with_crater;
+  ASSERT_EQ(with_crater.SetCraters({kSquare}, 1), std::nullopt);
+  const PathReplyMsg expected = HandlePath(Request("m1"), with_crater);
+  EXPECT_DOUBLE_EQ(reply.length, expected.length);
+  EXPECT_EQ(reply.path, expected.path);
+}
+
 }  // namespace
 }  // namespace cairn::services

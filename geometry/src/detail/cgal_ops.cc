@@ -3,13 +3,16 @@
 // overlapping and touching craters; results are rounded to double at the end.
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
+#include <CGAL/convex_hull_2.h>
 #include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
 #include <CGAL/minkowski_sum_2.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "cairn/geometry/obstacle_growth.h"
@@ -80,6 +83,19 @@ Ring CircumscribedRegularPolygon(double apothem, int sides) {
     const double a = (2.0 * k + 1.0) * M_PI / sides;  // edge midpoints at angles 2k*pi/N
     ring.push_back({corner * std::cos(a), corner * std::sin(a)});
   }
+  return ring;
+}
+
+Ring ConvexHull(const std::vector<Vec2>& points) {
+  // Inexact constructions suffice: the hull only selects input points.
+  using IK = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<IK::Point_2> in, out;
+  in.reserve(points.size());
+  for (const auto& p : points) in.emplace_back(p.x, p.y);
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(out));
+  Ring ring;
+  ring.reserve(out.size());
+  for (const auto& p : out) ring.push_back({p.x(), p.y()});
   return ring;
 }
 

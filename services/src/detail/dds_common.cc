@@ -149,6 +149,9 @@ proto::PathRequest ToIdl(const PathRequestMsg& msg) {
   idl.use_tracks(msg.use_tracks);
   idl.moving_horizon(msg.moving_horizon);
   idl.track_radius(msg.track_radius);
+  idl.use_map(msg.use_map);
+  idl.map_z_min(msg.map_z_min);
+  idl.map_z_max(msg.map_z_max);
   return idl;
 }
 
@@ -187,6 +190,9 @@ PathRequestMsg FromIdl(const proto::PathRequest& idl) {
   msg.use_tracks = idl.use_tracks();
   msg.moving_horizon = idl.moving_horizon() <= 0 ? 5.0 : idl.moving_horizon();
   msg.track_radius = idl.track_radius() <= 0 ? 0.5 : idl.track_radius();
+  msg.use_map = idl.use_map();
+  // Both 0 on the wire: not set (defaults). Anything else is validated as given.
+  if (idl.map_z_min() != 0.0 || idl.map_z_max() != 0.0) msg.map_z_min = idl.map_z_min(), msg.map_z_max = idl.map_z_max();
   return msg;
 }
 

@@ -26,6 +26,10 @@ int OffsetPolygonSides(const GrowthOptions& options);
 /// `apothem`, with `sides` sides.
 Ring CircumscribedRegularPolygon(double apothem, int sides);
 
+/// Convex hull of a point set (CGAL convex_hull_2), counter-clockwise, without collinear points.
+/// Fewer than three distinct non-collinear points give fewer than three vertices.
+Ring ConvexHull(const std::vector<Vec2>& points);
+
 /// Union of simple polygons (any orientation). The result's regions are disjoint.
 std::vector<PolygonWithHoles> UnionPolygons(const std::vector<Ring>& polygons);
 

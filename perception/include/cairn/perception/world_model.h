@@ -96,6 +96,10 @@ class WorldModel {
 
   /// Every occupied leaf centre (for export) with its size.
   std::vector<std::pair<Eigen::Vector3d, double>> OccupiedLeaves() const;
+  /// Occupied leaves (centre, edge length) of the sensor layer only — no crater columns — that
+  /// overlap the box [lo, hi]; infinite bounds mean "the whole map" along that axis.
+  std::vector<std::pair<Eigen::Vector3d, double>> SensorOccupiedLeaves(const Eigen::Vector3d& lo,
+                                                                       const Eigen::Vector3d& hi) const;
   /// Change tracking (off by default: it costs a hash-map entry per touched voxel). When on,
   /// TakeChanges returns the leaves changed since the last call (incremental map updates).
   void EnableChangeTracking(bool on);

@@ -23,6 +23,12 @@ struct PathRequestMsg {
   bool use_tracks = false;
   double moving_horizon = 5.0;
   double track_radius = 0.5;
+  /// `use_map`: the live map's obstacles join the craters — occupied voxels between `map_z_min`
+  /// and `map_z_max` as convex footprints (perception/map_footprints.h). cairnd uses its world
+  /// map; an embedded `cairn query` reads the map file named by `map`.
+  bool use_map = false;
+  double map_z_min = 0.15, map_z_max = 2.0;
+  std::string map;
 };
 
 struct PathReplyMsg {
