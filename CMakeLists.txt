@@ -31,6 +31,11 @@ endif()
 if(CAIRN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen switches to its own over-allocating aligned malloc when it sees __SANITIZE_ADDRESS__,
+  # but Debian's libpcl was built without ASan (plain glibc malloc): PCL clouds allocated on one
+  # side and freed on the other then hit the wrong free(). Every TU must agree (Eigen's inline
+  # allocator functions are shared across the program), so the choice is made globally.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Threads REQUIRED)

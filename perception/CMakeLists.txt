@@ -19,9 +19,4 @@ find_package(Threads REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
 target_include_directories(cairn_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cairn_perception PRIVATE ${PCL_LIBRARIES})
-# PCL's clouds are allocated on one side of the library boundary and freed on the other, so
-# Eigen's aligned allocator must be configured as in Debian's libpcl (plain glibc malloc).
-# Eigen switches to its own over-allocating scheme when it sees __SANITIZE_ADDRESS__, which made
-# the ASan build free PCL's buffers with the wrong function.
-set_source_files_properties(src/point_cloud_filters.cc PROPERTIES COMPILE_DEFINITIONS EIGEN_MALLOC_ALREADY_ALIGNED=1)
 target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads cairn_warnings)
