@@ -115,6 +115,20 @@ double SensorSkin::Amplitude(double range) const {
   return 0.0;
 }
 
+std::optional<SensorSkin::ElementRay> SensorSkin::PlaceElement(const SkinCellSpec& cell, int k, int dof,
+                                                               const Eigen::Isometry3d& X_WB,
+                                                               const std::vector<Eigen::Isometry3d>& X_BF,
+                                                               std::string* error) const {
+  const auto& e = cell.elements[static_cast<size_t>(k)];
+  if (e.link > dof) {
+    *error = "sensorCell " + std::to_string(cell.address) + " is mounted on link " + std::to_string(e.link) +
+             " of a " + std::to_string(dof) + "-link arm";
+    return std::nullopt;
+  }
+  const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
+  return ElementRay{cell.address, k, e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized()};
+}
+
 std::optional<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geometry::SerialChain& chain,
                                                                            const Eigen::VectorXd& q,
                                                                            const Eigen::Isometry3d& X_WB,
@@ -128,14 +142,9 @@ std::optional<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const
   for (const auto& cell : cells_) {
     if (!set_enabled_[cell.set]) continue;
     for (size_t k = 0; k < cell.elements.size(); ++k) {
-      const auto& e = cell.elements[k];
-      if (e.link > chain.dof()) {
-        *error = "sensorCell " + std::to_string(cell.address) + " is mounted on link " + std::to_string(e.link) +
-                 " of a " + std::to_string(chain.dof()) + "-link arm";
-        return std::nullopt;
-      }
-      const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
-      rays.push_back({cell.address, static_cast<int>(k), e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized()});
+      auto ray = PlaceElement(cell, static_cast<int>(k), chain.dof(), X_WB, X_BF, error);
+      if (!ray) return std::nullopt;
+      rays.push_back(*ray);
     }
   }
   return rays;
@@ -167,16 +176,11 @@ std::optional<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry:
       return std::nullopt;
     }
     if (!set_enabled_[cell.set]) continue;
-    const auto& e = cell.elements[r.element];
-    if (e.link > chain.dof()) {
-      *error = "sensorCell " + std::to_string(r.address) + " is mounted on link " + std::to_string(e.link) +
-               " of a " + std::to_string(chain.dof()) + "-link arm";
-      return std::nullopt;
-    }
-    const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
+    const auto ray = PlaceElement(cell, r.element, chain.dof(), X_WB, X_BF, error);
+    if (!ray) return std::nullopt;
     const auto range = Range(r.amplitude);
-    hits.push_back({r.address, r.element, e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized(),
-                    range.value_or(calibration_.max_range), range.has_value()});
+    hits.push_back({r.address, r.element, ray->link, ray->p_W, ray->n_W, range.value_or(calibration_.max_range),
+                    range.has_value()});
   }
   return hits;
 }

@@ -92,6 +92,11 @@ class SensorSkin {
                                            const std::vector<SkinReadingSample>& readings, std::string* error) const;
 
  private:
+  /// Element `k` of `cell` in the world frame (X_BF: the arm's frame poses), or nullopt with
+  /// `error` when it is mounted on a link the arm does not have.
+  std::optional<ElementRay> PlaceElement(const SkinCellSpec& cell, int k, int dof, const Eigen::Isometry3d& X_WB,
+                                         const std::vector<Eigen::Isometry3d>& X_BF, std::string* error) const;
+
   std::vector<SkinCellSpec> cells_;
   SkinCalibration calibration_;
   std::vector<bool> set_enabled_ = std::vector<bool>(256, true);
