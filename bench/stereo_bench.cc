@@ -22,7 +22,7 @@ struct Cones {
 const Cones& Data() {
   static const Cones c = [] {
     Cones c;
-    std::string e, d = "/work/shared/data/stereo/cones/";
+    std::string e, d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
     c.L = *services::LoadGrayPng(d + "cones_left.png", &e);
     c.R = *services::LoadGrayPng(d + "cones_right.png", &e);
     c.G = *services::LoadGrayPng(d + "cones_gt.png", &e);

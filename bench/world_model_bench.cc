@@ -16,7 +16,7 @@ using namespace cairn::perception;
 const std::vector<Eigen::Vector3d>& Scan() {
   static const std::vector<Eigen::Vector3d> pts = [] {
     std::string error;
-    auto p = ReadPointCloud("/work/shared/data/octomap/scan.dat.bz2", &error);
+    auto p = ReadPointCloud(std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2", &error);
     if (!p) std::fprintf(stderr, "%s\n", error.c_str());
     return p.value_or(std::vector<Eigen::Vector3d>{});
   }();

@@ -41,7 +41,6 @@ target_include_directories(cairn_services
 target_link_libraries(cairn_services
   PUBLIC cairn::planning cairn::perception
   PRIVATE cairn_proto embree ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
-target_compile_definitions(cairn_services PUBLIC CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(cairn app/cairn_main.cc app/commands.cc app/map_commands.cc)
 target_link_libraries(cairn PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog

@@ -39,8 +39,8 @@ int main(int argc, char** argv) {
     truth["plate"].push_back({c.truth.p[i].x(), c.truth.p[i].y(), c.truth.p[i].z()});
     truth["offsets"].push_back(c.truth.offset[i]);
   }
-  std::ofstream(out) << j.dump(1) << "\n";
-  std::ofstream(out + ".truth.json") << truth.dump(1) << "\n";
+  std::ofstream(out) << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  std::ofstream(out + ".truth.json") << truth.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::printf("wrote %s (%d poses) and %s.truth.json\n", out.c_str(), o.poses, out.c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "cairn/geometry/polygon.h"
@@ -14,6 +15,10 @@ namespace cairn::planning {
 
 struct ArmWorld::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  // Spheres are measured in closed form (segment-point distance): FCL answers a capsule deep
+  // inside a sphere through EPA, which took seconds for a 100 m sphere and, at extreme radii,
+  // looped or tripped its GJK assertions. The closed form is exact, signed and cheap.
+  std::vector<SphereObstacle> spheres;
 };
 
 ArmWorld::ArmWorld() : impl_(std::make_unique<Impl>()) {}
@@ -21,12 +26,7 @@ ArmWorld::~ArmWorld() = default;
 ArmWorld::ArmWorld(ArmWorld&&) noexcept = default;
 ArmWorld& ArmWorld::operator=(ArmWorld&&) noexcept = default;
 
-void ArmWorld::AddSphere(const SphereObstacle& s) {
-  auto geom = std::make_shared<fcl::Sphered>(s.radius);
-  fcl::Transform3d X = fcl::Transform3d::Identity();
-  X.translation() = s.center_0;
-  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, X));
-}
+void ArmWorld::AddSphere(const SphereObstacle& s) { impl_->spheres.push_back(s); }
 
 void ArmWorld::AddBox(const BoxObstacle& b) {
   auto geom = std::make_shared<fcl::Boxd>(b.size);
@@ -65,7 +65,7 @@ std::optional<std::string> ArmWorld::LoadOctree(const std::string& path) {
   return std::nullopt;
 }
 
-int ArmWorld::size() const { return static_cast<int>(impl_->objects.size()); }
+int ArmWorld::size() const { return static_cast<int>(impl_->objects.size() + impl_->spheres.size()); }
 
 namespace {
 
@@ -92,7 +92,27 @@ std::vector<ObstaclePoint> ArmWorld::ObstaclePoints(const geometry::SerialChain&
   std::vector<ObstaclePoint> out;
   for (int link = 1; link <= chain.dof(); ++link) {
     const double r = chain.capsules.empty() ? default_radius : chain.capsules[link - 1].radius;
-    const auto capsule = LinkCapsule(X_0F[link - 1].translation(), X_0F[link].translation(), r);
+    const Eigen::Vector3d& a = X_0F[link - 1].translation();
+    const Eigen::Vector3d& b = X_0F[link].translation();
+    for (const auto& sphere : impl_->spheres) {
+      // Nearest point of the link's axis segment to the centre, then out along the joining line.
+      const Eigen::Vector3d ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((sphere.center_0 - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      const Eigen::Vector3d axis_point = a + t * ab;
+      Eigen::Vector3d n = sphere.center_0 - axis_point;
+      const double centre_distance = n.norm();
+      n = centre_distance > 1e-12 ? Eigen::Vector3d(n / centre_distance) : Eigen::Vector3d::UnitZ();
+      const double distance = centre_distance - r - sphere.radius;
+      if (!(distance < max_range)) continue;
+      ObstaclePoint o;
+      o.link = link;
+      o.p_0 = axis_point + r * n;
+      o.obstacle_0 = sphere.center_0 - sphere.radius * n;
+      o.distance = distance;
+      out.push_back(o);
+    }
+    const auto capsule = LinkCapsule(a, b, r);
     for (const auto& obj : impl_->objects) {
       fcl::DistanceRequestd request(true);
       fcl::DistanceResultd result;

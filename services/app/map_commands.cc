@@ -102,7 +102,7 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (!ok) return Fail(error);
   report["out"] = a.out;
   report["stats"] = StatsJson(map.Stats());
-  std::cout << report.dump(2) << std::endl;
+  std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   return status;
 }
 
@@ -228,7 +228,7 @@ int RunStereo(const StereoArgs& a) {
     j["within_1px"] = evaluated ? double(w1) / evaluated : 0.0;
     j["within_2px"] = evaluated ? double(w2) / evaluated : 0.0;
   }
-  std::cout << j.dump(2) << std::endl;
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   return kExitOk;
 }
 

@@ -44,6 +44,7 @@ ArmChainMsg ParseChain(const json& j) {
     return m;
   }
   if (!j.is_object()) throw JsonError{"chain must be an object {\"dh\": [...]} or a preset name"};
+  detail::CheckKeys(j, {"preset", "dh", "limits", "capsules"}, "chain");
   if (j.contains("preset")) {
     m.preset = j["preset"].get<std::string>();
     return m;
@@ -54,6 +55,7 @@ ArmChainMsg ParseChain(const json& j) {
     const std::string w = "chain.dh[" + std::to_string(i) + "]";
     const json& e = dh[i];
     if (!e.is_object()) throw JsonError{w + " must be an object"};
+    detail::CheckKeys(e, {"joint", "d", "theta", "a", "alpha"}, w);
     geometry::DhJoint joint;
     geometry::SymbolicDhJoint text;
     const std::string type = e.value("joint", std::string("R"));
@@ -98,7 +100,7 @@ std::vector<int> ParseRows(const json& j) {
     int k = -1;
     for (int i = 0; i < 6; ++i)
       if (e.is_string() && e.get<std::string>() == kNames[i]) k = i;
-    if (k < 0) throw JsonError{"unknown twist row " + e.dump() + " (use vx vy vz wx wy wz)"};
+    if (k < 0) throw JsonError{"unknown twist row " + e.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + " (use vx vy vz wx wy wz)"};
     rows.push_back(k);
   }
   return rows;
@@ -115,6 +117,8 @@ ArmChainMsg detail::ParseArmChain(const json& j) { return ParseChain(j); }
 bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "A", "B", "T", "Ad", "Bd", "x0", "xf", "steps", "metric_state", "metric_input",
+                          "inverse"});
     if (j.contains("Ad") || j.contains("Bd")) {
       out->Ad = RequireMatrix(RequireField(j, "Ad"), "Ad");
       out->Bd = RequireMatrix(RequireField(j, "Bd"), "Bd");
@@ -137,6 +141,9 @@ bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* o
 bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "chain", "q", "task", "velocity", "target", "target_gain", "max_speed", "obstacles",
+                          "skin", "spheres", "boxes", "craters", "octree", "moving_obstacles", "use_tracks",
+                          "moving_horizon", "track_radius", "gains"});
     out->chain = ParseChain(RequireField(j, "chain"));
     out->q = RequireVector(RequireField(j, "q"), "q", 0, 64);
     const std::string task = j.value("task", std::string("position"));
@@ -151,8 +158,9 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       for (size_t i = 0; i < j["obstacles"].size(); ++i) {
         const json& o = j["obstacles"][i];
         const std::string w = "obstacles[" + std::to_string(i) + "]";
+        detail::CheckKeys(o, {"link", "point", "obstacle"}, w);
         planning::ObstaclePoint p;
-        p.link = static_cast<int>(RequireNumber(RequireField(o, "link", w), w + ".link"));
+        p.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
         p.p_0 = Vec3(RequireField(o, "point", w), w + ".point");
         p.obstacle_0 = Vec3(RequireField(o, "obstacle", w), w + ".obstacle");
         out->obstacles.push_back(p);
@@ -161,8 +169,9 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       for (size_t i = 0; i < j["skin"].size(); ++i) {
         const json& o = j["skin"][i];
         const std::string w = "skin[" + std::to_string(i) + "]";
+        detail::CheckKeys(o, {"link", "position", "normal", "range"}, w);
         planning::SkinReading s;
-        s.link = static_cast<int>(RequireNumber(RequireField(o, "link", w), w + ".link"));
+        s.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
         s.p_L = Vec3(RequireField(o, "position", w), w + ".position");
         s.n_L = Vec3(RequireField(o, "normal", w), w + ".normal");
         s.range = RequireNumber(RequireField(o, "range", w), w + ".range");
@@ -172,6 +181,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       for (size_t i = 0; i < j["spheres"].size(); ++i) {
         const json& o = j["spheres"][i];
         const std::string w = "spheres[" + std::to_string(i) + "]";
+        detail::CheckKeys(o, {"center", "radius"}, w);
         out->spheres.push_back({Vec3(RequireField(o, "center", w), w + ".center"),
                                 RequireNumber(RequireField(o, "radius", w), w + ".radius")});
       }
@@ -179,6 +189,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       for (size_t i = 0; i < j["boxes"].size(); ++i) {
         const json& o = j["boxes"][i];
         const std::string w = "boxes[" + std::to_string(i) + "]";
+        detail::CheckKeys(o, {"center", "size"}, w);
         planning::BoxObstacle b;
         b.X_0B.translation() = Vec3(RequireField(o, "center", w), w + ".center");
         b.size = Vec3(RequireField(o, "size", w), w + ".size");
@@ -188,6 +199,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       for (size_t i = 0; i < j["craters"].size(); ++i) {
         const json& o = j["craters"][i];
         const std::string w = "craters[" + std::to_string(i) + "]";
+        detail::CheckKeys(o, {"polygon", "z_lo", "z_hi"}, w);
         NullSpaceStepRequestMsg::CraterColumn c;
         const json& poly = RequireField(o, "polygon", w);
         if (!poly.is_array() || poly.size() > 10000) throw JsonError{w + ".polygon must be an array of [x, y]"};
@@ -209,6 +221,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
     if (j.contains("track_radius")) out->track_radius = RequireNumber(j["track_radius"], "track_radius");
     if (j.contains("gains")) {
       const json& g = j["gains"];
+      detail::CheckKeys(g, {"sensing_range", "threshold", "avoid_speed", "k_gain"}, "gains");
       if (g.contains("sensing_range")) out->gains.sensing_range = RequireNumber(g["sensing_range"], "gains.sensing_range");
       if (g.contains("threshold")) out->gains.threshold = RequireNumber(g["threshold"], "gains.threshold");
       if (g.contains("avoid_speed")) out->gains.avoid_speed = RequireNumber(g["avoid_speed"], "gains.avoid_speed");
@@ -220,6 +233,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
 bool ParseSingularityRequest(std::string_view text, SingularityRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "chain", "q", "frame", "symbolic", "weights"});
     out->chain = ParseChain(RequireField(j, "chain"));
     if (j.contains("q")) out->q = RequireVector(j["q"], "q", 0, 64);
     if (j.contains("frame")) {
@@ -235,8 +249,11 @@ bool ParseSingularityRequest(std::string_view text, SingularityRequestMsg* out, 
 bool ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "laser_tracker", "chain", "joints", "ranges", "cells", "q", "measure", "task",
+                          "rows"});
     if (j.contains("laser_tracker")) {
       const json& lt = j["laser_tracker"];
+      detail::CheckKeys(lt, {"b_i", "l"}, "laser_tracker");
       out->laser_tracker_bi = lt.contains("b_i") ? Vec3(lt["b_i"], "laser_tracker.b_i") : Eigen::Vector3d(1, 0, 1);
       if (lt.contains("l")) out->laser_length = RequireNumber(lt["l"], "laser_tracker.l");
       out->joint_i = 1;  // theta1, theta2 of q = [l, theta1, theta2]
@@ -246,10 +263,10 @@ bool ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* out
       out->chain = ParseChain(RequireField(j, "chain"));
     }
     if (j.contains("joints")) {
-      const Eigen::VectorXd v = RequireVector(j["joints"], "joints", 2);
-      out->joint_i = static_cast<int>(v[0]);
-      out->joint_j = static_cast<int>(v[1]);
-      if (v[0] != out->joint_i || v[1] != out->joint_j) throw JsonError{"joints must be integers"};
+      const json& v = j["joints"];
+      if (!v.is_array() || v.size() != 2) throw JsonError{"joints must have 2 entries"};
+      out->joint_i = detail::RequireInt(v[0], "joints[0]", -1000, 1000);
+      out->joint_j = detail::RequireInt(v[1], "joints[1]", -1000, 1000);
     }
     if (j.contains("ranges")) {
       const Eigen::MatrixXd r = RequireMatrix(j["ranges"], "ranges");
@@ -284,7 +301,7 @@ std::string StateTransferReplyToJson(const StateTransferReplyMsg& r) {
     j["rank"] = r.rank;
     j["x_final"] = detail::ToJson(r.x_final);
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& r) {
@@ -296,12 +313,12 @@ std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& r) {
     j["min_clearance"] = detail::NumberToJson(r.min_clearance);
     j["obstacles_used"] = r.obstacles_used;
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string SingularityReplyToJson(const SingularityReplyMsg& r) {
   json j = Header(r.id, r.status, r.message);
-  if (r.status != QueryStatus::kOk) return j.dump(2);
+  if (r.status != QueryStatus::kOk) return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   if (r.numeric) {
     j["rank"] = r.rank;
     j["singular"] = r.singular;
@@ -325,12 +342,12 @@ std::string SingularityReplyToJson(const SingularityReplyMsg& r) {
     j["det_weighted_expr"] = r.det_weighted_expr;
     j["jacobian_expr"] = r.jacobian_expr;
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string WorkspaceMapReplyToJson(const WorkspaceMapReplyMsg& r) {
   json j = Header(r.id, r.status, r.message);
-  if (r.status != QueryStatus::kOk) return j.dump(2);
+  if (r.status != QueryStatus::kOk) return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   const auto& m = r.map;
   j["measure"] = geometry::ToString(m.spec.measure);
   j["joints"] = {m.spec.joint_i, m.spec.joint_j};
@@ -351,7 +368,7 @@ std::string WorkspaceMapReplyToJson(const WorkspaceMapReplyMsg& r) {
   j["max"] = detail::NumberToJson(hi);
   j["singular_cells"] = json::array();
   for (auto [a, b] : m.singular_cells) j["singular_cells"].push_back({a, b});
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cairn::services

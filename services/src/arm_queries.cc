@@ -127,15 +127,31 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
                                       ", finite position, non-zero normal and range >= 0 (got range " +
                                       geometry::FullPrecision(s.range) + ")");
   }
+  // Work and range limits (docs/queries.md): FCL's GJK/EPA asserts on shapes many orders of
+  // magnitude apart (a sphere of radius 1e300 next to a 5 cm capsule), so sizes and positions are
+  // bounded here, before any shape reaches FCL; counts bound the work of one step.
+  constexpr double kMaxShapeSize = 1000, kMaxShapeCoordinate = 1e5;
+  constexpr size_t kMaxShapes = 10000;
+  const size_t predicted = r.moving_obstacles.size() * static_cast<size_t>(std::max(0.0, std::min(r.moving_horizon, 60.0)) / 0.1 + 1);
+  if (r.spheres.size() + r.boxes.size() + r.craters.size() + predicted > kMaxShapes)
+    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle shapes (spheres + boxes + craters + " +
+                                    "moving obstacles x horizon / 0.1 s), got " +
+                                    std::to_string(r.spheres.size() + r.boxes.size() + r.craters.size() + predicted));
+  if (r.obstacles.size() > kMaxShapes)
+    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle points");
   planning::ArmWorld world;
   for (size_t i = 0; i < r.spheres.size(); ++i) {
-    if (!r.spheres[i].center_0.allFinite() || !(r.spheres[i].radius >= 0) || !std::isfinite(r.spheres[i].radius))
-      return Invalid<Reply>(r.id, "spheres[" + std::to_string(i) + "] needs a finite centre and radius >= 0");
-    world.AddSphere(r.spheres[i]);
+    const auto& sphere = r.spheres[i];
+    if (!sphere.center_0.allFinite() || !(sphere.radius >= 0) || !(sphere.radius <= kMaxShapeSize) ||
+        !(sphere.center_0.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "spheres[" + std::to_string(i) + "] needs a finite centre within 1e5 m and radius in [0, 1000] m, got radius " +
+                                      geometry::FullPrecision(sphere.radius));
+    world.AddSphere(sphere);
   }
   for (size_t i = 0; i < r.boxes.size(); ++i) {
-    if (!r.boxes[i].X_0B.matrix().allFinite() || !(r.boxes[i].size.minCoeff() > 0) || !r.boxes[i].size.allFinite())
-      return Invalid<Reply>(r.id, "boxes[" + std::to_string(i) + "] needs a finite centre and positive size");
+    if (!r.boxes[i].X_0B.matrix().allFinite() || !(r.boxes[i].size.minCoeff() > 0) || !(r.boxes[i].size.maxCoeff() <= kMaxShapeSize) ||
+        !(r.boxes[i].X_0B.translation().cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "boxes[" + std::to_string(i) + "] needs a finite centre within 1e5 m and sizes in (0, 1000] m");
     world.AddBox(r.boxes[i]);
   }
   for (size_t i = 0; i < r.craters.size(); ++i) {
@@ -143,6 +159,12 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
     geometry::Ring ring;
     for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
     if (auto e = geometry::ValidatePolygon(ring, static_cast<int>(i))) return Invalid<Reply>(r.id, "craters: " + *e);
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+    for (const auto& p : c.polygon) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
+    if (!((hi - lo).maxCoeff() <= kMaxShapeSize) || !(lo.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) ||
+        !(hi.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) || !(c.z_hi - c.z_lo <= kMaxShapeSize) ||
+        !(std::abs(c.z_lo) <= kMaxShapeCoordinate) || !(std::abs(c.z_hi) <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: extent must stay within 1000 m and coordinates within 1e5 m");
     if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
       return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) +
                                       ", " + geometry::FullPrecision(c.z_hi));

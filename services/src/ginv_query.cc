@@ -51,6 +51,7 @@ GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
 bool ParseGinvRequest(std::string_view text, GinvRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "matrix", "metric_domain", "metric_range"});
     out->matrix = Matrix(detail::RequireField(j, "matrix"), "matrix");
     if (j.contains("metric_domain")) out->metric_domain = Matrix(j["metric_domain"], "metric_domain");
     if (j.contains("metric_range")) out->metric_range = Matrix(j["metric_range"], "metric_range");
@@ -63,7 +64,7 @@ std::string GinvReplyToJson(const GinvReplyMsg& r) {
     j["rank"] = r.rank;
     j["inverse"] = detail::ToJson(r.inverse);
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cairn::services

@@ -17,7 +17,7 @@ bool ToNumber(const json& j, double* out) { return detail::JsonNumber(j, out); }
 
 bool ToPoint(const json& j, geometry::Vec2* p, const std::string& what, std::string* error) {
   if (!j.is_array() || j.size() != 2 || !ToNumber(j[0], &p->x) || !ToNumber(j[1], &p->y)) {
-    *error = what + " must be an array [x, y] of two numbers, got " + j.dump();
+    *error = what + " must be an array [x, y] of two numbers, got " + j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     if (error->size() > 300) error->resize(300);
     return false;
   }
@@ -50,15 +50,21 @@ bool ToCraters(const json& j, std::vector<geometry::Ring>* out, std::string* err
   return true;
 }
 
+bool KnownKeys(const json& j, std::initializer_list<std::string_view> known, const std::string& where,
+               std::string* error) {
+  try {
+    detail::CheckKeys(j, known, where);
+    return true;
+  } catch (const detail::JsonError& e) {
+    *error = e.message;
+    return false;
+  }
+}
+
 json PointJson(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
 bool Parse(std::string_view text, json* j, std::string* error) {
-  try {
-    *j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
-  }
+  if (!detail::ParseJsonDocument(text, j, error)) return false;
   if (!j->is_object()) {
     *error = "request must be a JSON object";
     return false;
@@ -86,6 +92,7 @@ bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, st
   for (size_t i = 0; i < j.size(); ++i) {
     const json& o = j[i];
     const std::string w = "moving_obstacles[" + std::to_string(i) + "]";
+    if (!KnownKeys(o, {"id", "position", "velocity", "curvature", "radius"}, w, error)) return false;
     MovingObstacleMsg m;
     auto vec3 = [&](const char* name, Eigen::Vector3d* v, bool required) {
       if (!o.contains(name)) return !required;
@@ -121,8 +128,13 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     }
     out->id = j["id"].get<std::string>();
   }
+  if (!KnownKeys(j,
+                 {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
+                  "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map"},
+                 "", error))
+    return false;
   if (j.contains("type") && j["type"] != "path") {
-    *error = "not a path request: type " + j["type"].dump();
+    *error = "not a path request: type " + j["type"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     return false;
   }
   if (!j.contains("start") || !ToPoint(j["start"], &out->query.start, "start", error)) {
@@ -206,7 +218,7 @@ std::string PathRequestToJson(const PathRequestMsg& r) {
     j["map_z_max"] = r.map_z_max;
     if (!r.map.empty()) j["map"] = r.map;
   }
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
@@ -217,7 +229,7 @@ std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
   j["path"] = json::array();
   for (const auto& p : r.path) j["path"].push_back(PointJson(p));
   j["length"] = r.length;
-  return j.dump(indent);
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error) {
@@ -227,7 +239,7 @@ bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error
     out->id = j.at("id").get<std::string>();
     auto status = planning::PathStatusFromString(j.at("status").get<std::string>());
     if (!status) {
-      *error = "unknown status " + j.at("status").dump();
+      *error = "unknown status " + j.at("status").dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
       return false;
     }
     out->status = *status;
@@ -261,7 +273,7 @@ std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
   }
   json j;
   j["craters"] = std::move(arr);
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::optional<std::string> ReadFile(const std::string& path, std::string* error) {

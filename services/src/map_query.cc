@@ -72,6 +72,7 @@ MapQueryReplyMsg HandleMapQueryFile(const MapQueryRequestMsg& r) {
 bool ParseMapQueryRequest(std::string_view text, MapQueryRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "kind", "map", "point", "direction", "max_range", "min", "max", "z"});
     out->kind = detail::RequireField(j, "kind").get<std::string>();
     if (j.contains("map")) out->map = j["map"].get<std::string>();
     if (j.contains("point")) out->point = detail::RequireVector(j["point"], "point", 3);
@@ -85,7 +86,7 @@ bool ParseMapQueryRequest(std::string_view text, MapQueryRequestMsg* out, std::s
 
 std::string MapQueryReplyToJson(const MapQueryReplyMsg& r) {
   json j = {{"id", r.id}, {"status", std::string(ToString(r.status))}, {"message", r.message}};
-  if (r.status != QueryStatus::kOk) return j.dump(2);
+  if (r.status != QueryStatus::kOk) return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   j["occupancy"] = r.occupancy;
   j["probability"] = r.probability;
   j["hit"] = r.hit;
@@ -103,7 +104,7 @@ std::string MapQueryReplyToJson(const MapQueryReplyMsg& r) {
                 {"memory_bytes", r.stats.memory_bytes}, {"min", V3(r.stats.min)}, {"max", V3(r.stats.max)},
                 {"craters", r.stats.craters}};
   j["seq"] = r.seq;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cairn::services

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <spdlog/spdlog.h>
+
 namespace cairn::services {
 namespace {
 
@@ -117,9 +119,18 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
     if (!r) return nullptr;
     for (const auto& s : r->samples) {
       if (s.seq <= m->seq_) continue;
-      ApplySample(s, &m->map_);
       m->seq_ = s.seq;
-      ++m->recovered_;
+      // Replay re-validates: a record that is invalid or fails to apply is skipped, never a
+      // reason for the restart to fail (the log stays as it is).
+      std::string why;
+      if (auto e = ValidateSample(s, o.resolution)) why = *e;
+      else if (!TryApplySample(s, &m->map_, &why)) {}
+      else {
+        ++m->recovered_;
+        continue;
+      }
+      ++m->skipped_;
+      spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, why);
     }
   }
   m->log_ = SensorLogWriter::Open(m->log_path(), error);
@@ -130,15 +141,15 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
 }
 
 std::optional<uint64_t> MapService::Accept(SensorSample s, std::string* error) {
-  if (auto e = ValidateSample(s)) {
+  if (auto e = ValidateSample(s, options_.resolution)) {
     *error = *e;
     return std::nullopt;
   }
   std::unique_lock<std::shared_mutex> lock(mutex_);
   s.seq = seq_ + 1;
   if (log_ && !log_->Append(s, options_.sync, error)) return std::nullopt;
-  ApplySample(s, &map_);
-  seq_ = s.seq;
+  seq_ = s.seq;  // logged: the sequence number is used even if applying fails
+  if (!TryApplySample(s, &map_, error)) return std::nullopt;
   if (options_.snapshot_every > 0 && log_ && ++since_snapshot_ >= options_.snapshot_every) {
     since_snapshot_ = 0;
     std::string e;
@@ -173,8 +184,11 @@ std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perceptio
   LogBuildResult out;
   const int total = static_cast<int>(r->samples.size());
   for (const auto& s : r->samples) {
-    if (ValidateSample(s)) continue;  // cannot happen for records cairnd wrote
-    ApplySample(s, map);
+    std::string why;
+    if (ValidateSample(s, map->resolution()) || !TryApplySample(s, map, &why)) {
+      ++out.skipped;  // the same records cairnd skips at replay
+      continue;
+    }
     ++out.applied;
     if (progress) progress(out.applied, total);
   }

@@ -9,8 +9,9 @@ std::optional<std::string> ValidateMovingObstacle(const MovingObstacleMsg& m, in
   const std::string name = "moving_obstacles[" + std::to_string(i) + "]";
   if (!std::isfinite(m.t) || !m.position.allFinite() || !m.velocity.allFinite() || !std::isfinite(m.curvature))
     return name + " has non-finite values";
-  if (!(m.radius > 0) || !std::isfinite(m.radius))
-    return name + ".radius must be positive, got " + geometry::FullPrecision(m.radius);
+  if (!(m.radius > 0) || !(m.radius <= 1000))
+    return name + ".radius must be in (0, 1000] m, got " + geometry::FullPrecision(m.radius);
+  if (m.position.cwiseAbs().maxCoeff() > 1e7) return name + ".position lies beyond 1e7 m";
   if (m.velocity.norm() > 1000) return name + " moves faster than 1000 m/s";
   return std::nullopt;
 }

@@ -1,6 +1,8 @@
 #include "cairn/services/runway.h"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -110,7 +112,7 @@ bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* err
     json j = json::parse(CratersToJson(data.craters));
     j["units"] = "m";
     j["generator"] = "tools/make_runway --seed " + std::to_string(data.spec.seed);
-    out << j.dump(1) << "\n";
+    out << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!out) {
       *error = "cannot write " + dir + "/craters.json";
       return false;
@@ -131,7 +133,7 @@ bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* err
                   {"wheelbase", data.vehicle.wheelbase},
                   {"max_speed", data.vehicle.max_speed}};
   std::ofstream out(dir + "/scenario.json");
-  out << s.dump(1) << "\n";
+  out << s.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!out) {
     *error = "cannot write " + dir + "/scenario.json";
     return false;
@@ -170,6 +172,23 @@ std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error)
   return data;
 }
 
-std::string DefaultRunwayDir() { return std::string(CAIRN_SOURCE_DIR) + "/data/runway"; }
+std::string DefaultDataDir() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("CAIRN_DATA_DIR"); env && *env) return env;
+  // No source-tree path is compiled in: the data is found from where the executable lies, in a
+  // build tree (build/bin/cairn -> data/) or an install prefix (bin/cairn -> share/cairn/data/).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (fs::path dir = exe.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+      for (const fs::path& candidate : {dir / "data", dir / "share" / "cairn" / "data"})
+        if (fs::exists(candidate / "runway" / "craters.json", ec)) return candidate.string();
+      if (dir == dir.root_path()) break;
+    }
+  }
+  return "data";  // relative to the working directory, as a last resort
+}
+
+std::string DefaultRunwayDir() { return DefaultDataDir() + "/runway"; }
 
 }  // namespace cairn::services

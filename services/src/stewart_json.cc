@@ -26,6 +26,7 @@ const json& Field(const json& j, const char* name, const std::string& where) {
 
 geometry::PlatformPose Pose(const json& j, const std::string& what) {
   if (!j.is_object()) throw ParseError{what + " must be {\"position\": [...], \"rpy\": [...]}"};
+  detail::CheckKeys(j, {"position", "rpy"}, what);
   geometry::PlatformPose pose;
   pose.p_BP = Vec3(Field(j, "position", what), what + ".position");
   pose.rpy = j.contains("rpy") ? Vec3(j["rpy"], what + ".rpy") : Eigen::Vector3d::Zero();
@@ -43,6 +44,9 @@ StewartPlatformMsg Platform(const json& j) {
     return out;
   }
   if (!j.is_object()) throw ParseError{"platform must be a preset name or an object"};
+  detail::CheckKeys(j, {"base", "plate", "leg_min", "leg_max", "base_joint_max", "plate_joint_max", "leg_diameter",
+                        "interference_clearance"},
+                    "platform");
   auto& p = out.platform;
   p.name = "custom";
   const json& base = Field(j, "base", "platform");
@@ -80,10 +84,12 @@ bool Guarded(std::string_view text, std::string* id, std::string* error, Fn&& fn
 bool ParseStewartCheckRequest(std::string_view text, StewartCheckRequestMsg* out, std::string* error) {
   *out = StewartCheckRequestMsg{};
   return Guarded(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "platform", "pose", "trajectory"});
     out->platform = Platform(Field(j, "platform", ""));
     if (j.contains("pose")) out->pose = Pose(j["pose"], "pose");
     if (j.contains("trajectory")) {
       const json& t = j["trajectory"];
+      detail::CheckKeys(t, {"from", "to", "duration", "accel_time", "period", "poses"}, "trajectory");
       geometry::PlatformTrajectory traj;
       if (t.contains("period")) traj.period = Number(t["period"], "trajectory.period");
       if (t.contains("poses")) {
@@ -106,6 +112,7 @@ bool ParseStewartCheckRequest(std::string_view text, StewartCheckRequestMsg* out
 bool ParseStewartFkRequest(std::string_view text, StewartFkRequestMsg* out, std::string* error) {
   *out = StewartFkRequestMsg{};
   return Guarded(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "platform", "leg_lengths", "initial_pose", "all"});
     out->platform = Platform(Field(j, "platform", ""));
     const json& legs = Field(j, "leg_lengths", "");
     if (!legs.is_array()) throw ParseError{"leg_lengths must be an array of 6 numbers"};
@@ -120,11 +127,13 @@ bool ParseStewartCalibrateRequest(std::string_view text, StewartCalibrateRequest
                                   std::string* error) {
   *out = StewartCalibrateRequestMsg{};
   return Guarded(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "platform", "measurements", "method", "max_iterations"});
     out->platform = Platform(Field(j, "platform", ""));
     const json& ms = Field(j, "measurements", "");
     if (!ms.is_array()) throw ParseError{"measurements must be an array"};
     for (size_t k = 0; k < ms.size(); ++k) {
       const std::string where = "measurements[" + std::to_string(k) + "]";
+      detail::CheckKeys(ms[k], {"pose", "leg_lengths"}, where);
       geometry::PoseMeasurement m;
       m.pose = Pose(Field(ms[k], "pose", where), where + ".pose");
       const json& legs = Field(ms[k], "leg_lengths", where);
@@ -133,7 +142,7 @@ bool ParseStewartCalibrateRequest(std::string_view text, StewartCalibrateRequest
       out->measurements.push_back(m);
     }
     if (j.contains("method")) out->method = j["method"].get<std::string>();
-    if (j.contains("max_iterations")) out->max_iterations = j["max_iterations"].get<int>();
+    if (j.contains("max_iterations")) out->max_iterations = detail::RequireInt(j["max_iterations"], "max_iterations", 0, 1000);
   });
 }
 
@@ -141,10 +150,12 @@ bool ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequest
                                   std::string* error) {
   *out = StewartWorkspaceRequestMsg{};
   return Guarded(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "platform", "rpy", "resolution", "box", "orientation_at"});
     out->platform = Platform(Field(j, "platform", ""));
     if (j.contains("rpy")) out->rpy = Vec3(j["rpy"], "rpy");
     if (j.contains("resolution")) out->resolution = Number(j["resolution"], "resolution");
     if (j.contains("box")) {
+      detail::CheckKeys(j["box"], {"min", "max"}, "box");
       out->box = std::make_pair(Vec3(Field(j["box"], "min", "box"), "box.min"),
                                 Vec3(Field(j["box"], "max", "box"), "box.max"));
     }
@@ -170,7 +181,7 @@ std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& r) {
   j["converged"] = r.converged;
   j["rms_history"] = r.rms_history;
   j["forward_solves"] = r.forward_solves;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
@@ -193,7 +204,7 @@ std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
                                 {"max", {o.max_angle.x(), o.max_angle.y(), o.max_angle.z()}}};
     }
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& r) {
@@ -208,7 +219,7 @@ std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& r) {
   for (const auto& v : r.violations)
     j["violations"].push_back({{"constraint", v.constraint}, {"legs", v.legs}, {"margin", v.margin},
                                {"time", v.time}});
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string StewartFkReplyToJson(const StewartFkReplyMsg& r) {
@@ -222,7 +233,7 @@ std::string StewartFkReplyToJson(const StewartFkReplyMsg& r) {
     p["residual"] = s.residual;
     j["poses"].push_back(p);
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string QueryErrorToJson(const std::string& id, const std::string& message) {
@@ -230,7 +241,7 @@ std::string QueryErrorToJson(const std::string& id, const std::string& message) 
   j["id"] = id;
   j["status"] = "INVALID_REQUEST";
   j["message"] = message;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cairn::services

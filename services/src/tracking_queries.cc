@@ -192,6 +192,7 @@ InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
 bool ParseArcLengthRequest(std::string_view text, ArcLengthRequestMsg* out, std::string* error) {
   *out = {};
   return Guard(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "s1", "s2"});
     out->s1 = Num(Req(j, "s1"), "s1");
     out->s2 = Num(Req(j, "s2"), "s2");
   });
@@ -200,6 +201,7 @@ bool ParseArcLengthRequest(std::string_view text, ArcLengthRequestMsg* out, std:
 bool ParsePredictRequest(std::string_view text, PredictRequestMsg* out, std::string* error) {
   *out = {};
   return Guard(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "samples", "horizon", "attenuation", "transition"});
     out->samples = Samples(Req(j, "samples"));
     out->horizon = Num(Req(j, "horizon"), "horizon");
     if (j.contains("attenuation")) out->attenuation = Num(j["attenuation"], "attenuation");
@@ -210,15 +212,18 @@ bool ParsePredictRequest(std::string_view text, PredictRequestMsg* out, std::str
 bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std::string* error) {
   *out = {};
   return Guard(text, &out->id, error, [&](const json& j) {
+    detail::CheckKeys(j, {"type", "id", "samples", "arm", "robot", "max_speed", "horizon"});
     out->samples = Samples(Req(j, "samples"));
     if (j.contains("arm")) {
       const json& a = j["arm"];
+      detail::CheckKeys(a, {"chain", "q", "base", "tool", "grasp", "max_joint_speed"}, "arm");
       InterceptArmMsg arm;
       arm.chain = detail::ParseArmChain(Req(a, "chain"));
       arm.q = detail::RequireVector(Req(a, "q"), "arm.q", 0, 64);
       auto pose = [&](const char* name, Eigen::Vector3d* p, Eigen::Vector3d* rpy) {
         if (!a.contains(name)) return;
         const json& x = a[name];
+        detail::CheckKeys(x, {"position", "rpy"}, std::string("arm.") + name);
         if (x.contains("position")) *p = detail::RequireVector(x["position"], std::string("arm.") + name + ".position", 3);
         if (x.contains("rpy")) *rpy = detail::RequireVector(x["rpy"], std::string("arm.") + name + ".rpy", 3);
       };
@@ -240,7 +245,7 @@ bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std:
 std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& r) {
   json j = Header(r.id, r.status, r.message);
   if (r.status == QueryStatus::kOk) j["s0"] = r.s0, j["sigma"] = r.sigma;
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string PredictReplyToJson(const PredictReplyMsg& r) {
@@ -255,7 +260,7 @@ std::string PredictReplyToJson(const PredictReplyMsg& r) {
     j["phi0"] = p.phi0;
     j["stride"] = p.stride;
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string InterceptReplyToJson(const InterceptReplyMsg& r) {
@@ -273,7 +278,7 @@ std::string InterceptReplyToJson(const InterceptReplyMsg& r) {
       j["robot_speed"] = r.robot_speed;
     }
   }
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace cairn::services

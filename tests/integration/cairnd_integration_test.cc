@@ -652,7 +652,7 @@ std::pair<int, std::string> RunCli(const std::string& args) {
 // outlier-filtered by PCL; the file holds what the JSON says, every point in front of the camera
 // and at the depth of its disparity's range. Bad camera options are refused before matching.
 TEST(CairnCliTest, StereoWritesAFilteredPointCloud) {
-  const std::string d = "/work/shared/data/stereo/cones/";
+  const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   const std::string pcd = ::testing::TempDir() + "/cones_" + std::to_string(getpid()) + ".pcd";
   const std::string base = "stereo " + d + "cones_left.png " + d + "cones_right.png --max-disparity 64 --out " +
                            ::testing::TempDir() + "/cones.pfm --cloud " + pcd;
@@ -810,7 +810,7 @@ TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
   StartServer({"--empty"});
   auto client = Client();
   std::string error;
-  const std::string d = "/work/shared/data/stereo/cones/";
+  const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   DdsClient::StereoPairMsg pair;
   auto L = LoadGrayPng(d + "cones_left.png", &error);
   auto R = LoadGrayPng(d + "cones_right.png", &error);

@@ -14,7 +14,7 @@
 namespace cairn::perception {
 namespace {
 
-const std::string kData = "/work/shared/data/octomap/";
+const std::string kData = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/";
 
 std::string Bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

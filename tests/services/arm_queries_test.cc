@@ -150,5 +150,63 @@ TEST(ArmQueries, WorkspaceMapShapesAndValidation) {
   }
 }
 
+
+// Issue "Hostile input": a sphere of radius 1e300 reached an FCL GJK/EPA assertion and, over DDS,
+// aborted cairnd. Sizes and positions are bounded before any shape reaches FCL.
+TEST(ArmQueriesHostile, HugeObstaclesAreRefusedBeforeFcl) {
+  const std::string head = R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],)";
+  for (const std::string tail : {R"("spheres":[{"center":[0.5,0,0.5],"radius":1e300}]})",
+                                 R"("spheres":[{"center":[1e200,0,0.5],"radius":0.1}]})",
+                                 R"("boxes":[{"center":[0.5,0,0.5],"size":[1e300,1,1]}]})",
+                                 R"("moving_obstacles":[{"position":[0.5,0,0.5],"radius":1e300}]})"}) {
+    const json r = NullSpace(head + tail);
+    EXPECT_EQ(r["status"], "INVALID_REQUEST") << tail << " -> " << r.dump();
+  }
+  // The largest allowed sphere still gets a real answer.
+  const json ok = NullSpace(head + R"("spheres":[{"center":[5,0,0.5],"radius":1000}]})");
+  EXPECT_EQ(ok["status"], "OK") << ok.dump();
+}
+
+TEST(ArmQueriesHostile, ObstacleCountsAreBounded) {
+  std::string spheres;
+  for (int i = 0; i < 10001; ++i) spheres += std::string(i ? "," : "") + R"({"center":[3,0,0],"radius":0.1})";
+  const json r = NullSpace(R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],"spheres":[)" +
+                           spheres + "]}");
+  EXPECT_EQ(r["status"], "INVALID_REQUEST");
+  EXPECT_NE(r["message"].get<std::string>().find("10000"), std::string::npos) << r.dump();
+}
+
+// A symbolic singularity of a 6-joint chain whose a and d are all names swelled GiNaC's
+// expressions until cairnd died (SIGSEGV). The work budget refuses it at once.
+TEST(ArmQueriesHostile, SymbolicSwellIsRefused) {
+  std::string dh;
+  for (int i = 1; i <= 6; ++i)
+    dh += std::string(i > 1 ? "," : "") + R"({"joint":"R","d":"d)" + std::to_string(i) + R"(","a":"a)" +
+          std::to_string(i) + R"(","alpha":1.5707963267948966})";
+  const json r = Singularity(R"({"type":"singularity","chain":{"dh":[)" + dh + R"(]},"symbolic":true})");
+  EXPECT_EQ(r["status"], "INVALID_REQUEST") << r.dump();
+  EXPECT_NE(r["message"].get<std::string>().find("work limit"), std::string::npos) << r.dump();
+}
+
+// Integers come from JSON numbers; an 80-digit one (or 1e300) must not be cast to int.
+TEST(ArmQueriesHostile, HugeIntegersAreRejectedByName) {
+  const json r = NullSpace(R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],)"
+                           R"("obstacles":[{"link":100000000000000000000000000000000000000000000000000000000000000000000000000000000,"point":[0,0,0],"obstacle":[1,0,0]}]})");
+  EXPECT_EQ(r["status"], "PARSE_ERROR");
+  EXPECT_NE(r["message"].get<std::string>().find("obstacles[0].link"), std::string::npos) << r.dump();
+  const json w = Map(R"({"type":"workspace_map","chain":"rr1207","joints":[1e300,2]})");
+  EXPECT_EQ(w["status"], "PARSE_ERROR") << w.dump();
+}
+
+// Unknown fields are errors naming the nearest known one (they used to be ignored).
+TEST(ArmQueriesJson, UnknownFieldsAreNamed) {
+  const json r = NullSpace(R"({"type":"null_space_step","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],"spheres":[{"centre":[1,0,0],"radius":0.1}]})");
+  EXPECT_EQ(r["status"], "PARSE_ERROR");
+  EXPECT_NE(r["message"].get<std::string>().find("unknown field spheres[0].centre; did you mean center?"), std::string::npos)
+      << r.dump();
+  const json s = Singularity(R"({"type":"singularity","chain":"rr1207","q":[0,0,0,0,0,0,0],"symbolik":true})");
+  EXPECT_NE(s["message"].get<std::string>().find("did you mean symbolic?"), std::string::npos) << s.dump();
+}
+
 }  // namespace
 }  // namespace cairn::services

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 namespace cairn::services {
 namespace {
@@ -70,6 +73,51 @@ TEST(JsonCodecTest, ReplyRoundTrips) {
   EXPECT_EQ(back.status, planning::PathStatus::kNoPath);
   EXPECT_EQ(back.path[1].x, 1.0 / 3.0);  // full precision survives
   EXPECT_EQ(back.length, 1.0 / 7.0);
+}
+
+
+// Issue "Hostile input": each of these once crashed `cairn query` (uncaught nlohmann exceptions at
+// parse or when the error reply was printed, or the recursive parser's stack).
+TEST(JsonCodecTest, HostileDocumentsGetCleanErrors) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::vector<std::string> hostile = {
+      "{\"type\":\"path\",\"id\":\"\xff\",\"start\":[0,0],\"goal\":[1,1],\"robot_radius\":1}",
+      "{\"type\":\"path\",\"id\":\"a\xC3\",\"start\":[0,0]}",
+      R"({"type":"path","id":"big","start":[1e999,0],"goal":[1,1],"robot_radius":1})",
+      R"({"type":"path","id":"small","start":[-1e999,0],"goal":[1,1],"robot_radius":1})",
+      R"({"type":"path","id":"deep","start":)" + deep + "}",
+      deep,
+  };
+  for (const auto& text : hostile) {
+    PathRequestMsg r;
+    std::string error;
+    EXPECT_FALSE(ParsePathRequest(text, &r, &error));
+    EXPECT_FALSE(error.empty());
+    PathReplyMsg reply;
+    reply.id = r.id;
+    reply.message = error;
+    std::string printed;
+    ASSERT_NO_THROW(printed = PathReplyToJson(reply));
+    EXPECT_TRUE(nlohmann::json::accept(printed)) << printed;  // valid UTF-8 JSON
+  }
+  std::string error;
+  PathRequestMsg r;
+  EXPECT_FALSE(ParsePathRequest(R"({"type":"path","id":"big","start":[1e999,0]})", &r, &error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  EXPECT_EQ(r.id, "");  // the document never parsed, so no id could be recovered
+}
+
+TEST(JsonCodecTest, MisspelledFieldsAreErrorsNamingTheNearestField) {
+  PathRequestMsg r;
+  std::string error;
+  EXPECT_FALSE(ParsePathRequest(
+      R"({"type":"path","id":"typo","start":[0,0],"goal":[1,1],"robot_radius":1,"chord_tolerence":0.1})", &r, &error));
+  EXPECT_EQ(error, "unknown field chord_tolerence; did you mean chord_tolerance?");
+  EXPECT_EQ(r.id, "typo");
+  EXPECT_FALSE(ParsePathRequest(
+      R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"moving_obstacles":[{"position":[0,0,0],"radius":1,"velocty":[1,0,0]}]})",
+      &r, &error));
+  EXPECT_NE(error.find("moving_obstacles[0].velocty; did you mean velocity?"), std::string::npos) << error;
 }
 
 }  // namespace

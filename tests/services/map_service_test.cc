@@ -138,5 +138,94 @@ TEST(MapService, RecoveryEqualsTheLiveMapAndTheOfflineBuild) {
   EXPECT_EQ(*again->Accept(Stream(1, 3)[0], &error), 31u);
 }
 
+
+// Issue "Hostile input": one cloud of 100,000 finite points 3 km away used to exhaust memory
+// (bad_alloc) after it had been logged, so every restart died on it too. It is now refused before
+// the log, and the data dir keeps serving every earlier sample.
+TEST(MapService, PoisonPillCloudIsRefusedBeforeTheLogAndARestartServesEverything) {
+  const std::string dir = FreshDir("poison");
+  MapService::Options o;
+  o.data_dir = dir;
+  o.snapshot_every = 0;
+  o.sync = false;
+  std::string error, live;
+  {
+    auto m = MapService::Open(o, &error);
+    ASSERT_TRUE(m) << error;
+    for (const auto& s : Stream(12, 4)) ASSERT_TRUE(m->Accept(s, &error)) << error;
+    live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
+    SensorSample pill;
+    pill.kind = SampleKind::kCloud;
+    std::mt19937 rng(15);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 100000; ++i) pill.cloud.points.emplace_back(3000.f, 100 * u(rng), 100 * u(rng));
+    EXPECT_FALSE(m->Accept(pill, &error));
+    EXPECT_NE(error.find("voxels"), std::string::npos) << error;
+    SensorSample far_sonar;  // the origin (1e17, 0, 0.5) once stalled the whole server
+    far_sonar.kind = SampleKind::kSonar;
+    far_sonar.sonar.reading = {{1e17, 0, 0.5}, {1, 0, 0}, 2.0};
+    EXPECT_FALSE(m->Accept(far_sonar, &error));
+    EXPECT_NE(error.find("extent"), std::string::npos) << error;
+    SensorSample huge_cone;  // a range of 1e300 with max_range 1e300 once hung start-up
+    huge_cone.kind = SampleKind::kSonar;
+    huge_cone.sonar.reading = {{0, 0, 0.5}, {1, 0, 0}, 1e300};
+    huge_cone.sonar.model.max_range = 1e300;
+    EXPECT_FALSE(m->Accept(huge_cone, &error));
+    EXPECT_EQ(m->last_seq(), 12u);
+    EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
+  }
+  auto again = MapService::Open(o, &error);
+  ASSERT_TRUE(again) << error;
+  EXPECT_EQ(again->last_seq(), 12u);
+  EXPECT_EQ(again->recovered_samples(), 12);
+  EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
+}
+
+// A record that is valid CRC-wise but invalid under today's limits (a NaN or out-of-extent sonar
+// written by an older or foreign writer) is skipped at replay: the restart comes up with the rest.
+TEST(MapService, ReplaySkipsInvalidRecordsAndComesUp) {
+  const std::string dir = FreshDir("replay_invalid");
+  const auto stream = Stream(8, 5);
+  std::string error;
+  {
+    auto w = SensorLogWriter::Open(dir + "/sensors.cairnlog", &error);
+    ASSERT_TRUE(w) << error;
+    uint64_t seq = 0;
+    for (size_t k = 0; k < stream.size(); ++k) {
+      SensorSample s = stream[k];
+      s.seq = ++seq;
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      if (k == 3) {
+        SensorSample bad;
+        bad.kind = SampleKind::kSonar;
+        bad.seq = ++seq;
+        bad.sonar.reading = {{NAN, 0, 0.5}, {1, 0, 0}, 2.0};
+        ASSERT_TRUE(w->Append(bad, false, &error)) << error;
+        SensorSample far = bad;
+        far.seq = ++seq;
+        far.sonar.reading.origin_W = {1e17, 0, 0.5};
+        ASSERT_TRUE(w->Append(far, false, &error)) << error;
+      }
+    }
+  }
+  MapService::Options o;
+  o.data_dir = dir;
+  o.sync = false;
+  auto m = MapService::Open(o, &error);
+  ASSERT_TRUE(m) << error;
+  EXPECT_EQ(m->recovered_samples(), 8);
+  EXPECT_EQ(m->skipped_samples(), 2);
+  EXPECT_EQ(m->last_seq(), 10u);
+  perception::WorldModel expected(0.1);
+  for (const auto& s : stream) ApplySample(s, &expected);
+  EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), expected.BinaryBytes());
+  perception::WorldModel offline(0.1);
+  auto r = BuildMapFromLog(m->log_path(), &offline, nullptr, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->applied, 8);
+  EXPECT_EQ(r->skipped, 2);
+  EXPECT_EQ(offline.BinaryBytes(), expected.BinaryBytes());
+}
+
 }  // namespace
 }  // namespace cairn::services

@@ -107,7 +107,7 @@ TEST(WalshStereo, RenderedPairGivesDepthWithinQuantisationAtTheEdges) {
 // row's features matched, 92.9 % of evaluated matches within 1 px, 94.3 % within 2 px of the
 // ground truth (non-occluded pixels with known disparity). Floors a little below.
 TEST(WalshStereo, MiddleburyConesAgainstGroundTruth) {
-  const std::string d = "/work/shared/data/stereo/cones/";
+  const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   std::string error;
   auto L = services::LoadGrayPng(d + "cones_left.png", &error);
   auto R = services::LoadGrayPng(d + "cones_right.png", &error);

@@ -204,6 +204,21 @@ std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
     *error = "frame must be in 0.." + std::to_string(n);
     return std::nullopt;
   }
+  // Work budget: expressions swell with every named constant (a 6-joint chain with all a, d named
+  // ran GiNaC out of stack). Joints plus named constants stay within kMaxSymbolicUnknowns, which
+  // every example of 2B/1 and the Stanford arm (6 joints, d1 d2 d6) meet.
+  std::set<std::string> names;
+  for (const auto& j : joints) {
+    const bool revolute = j.type == JointType::kRevolute;
+    for (const std::string* t : {revolute ? &j.d : &j.theta, &j.a, &j.alpha})
+      if (IsName(*t)) names.insert(*t);
+  }
+  if (n + static_cast<int>(names.size()) > kMaxSymbolicUnknowns) {
+    *error = "symbolic analysis of " + std::to_string(n) + " joints with " + std::to_string(names.size()) +
+             " named constants exceeds the work limit (joints + named constants <= " +
+             std::to_string(kMaxSymbolicUnknowns) + "); give some constants as numbers";
+    return std::nullopt;
+  }
   Context ctx;
   ctx.d_var.resize(n);
   ctx.cos_var.resize(n);

@@ -1,11 +1,14 @@
 #pragma once
 // Internal: shared parsing of JSON request documents (number forms, error reporting, id recovery).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cairn::services::detail {
 
@@ -34,8 +37,65 @@ inline bool JsonNumber(const nlohmann::json& j, double* out) {
 /// JsonNumber or throw JsonError naming `what`.
 inline double RequireNumber(const nlohmann::json& j, const std::string& what) {
   double v;
-  if (!JsonNumber(j, &v)) throw JsonError{what + " must be a number, got " + j.dump().substr(0, 80)};
+  if (!JsonNumber(j, &v)) throw JsonError{what + " must be a number, got " + j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).substr(0, 80)};
   return v;
+}
+
+/// An integer in [lo, hi] (given as a JSON number without fraction); throws JsonError naming `what`
+/// otherwise, so no out-of-range double is ever converted to int.
+inline int RequireInt(const nlohmann::json& j, const std::string& what, int lo, int hi) {
+  const double v = RequireNumber(j, what);
+  if (!(v == std::floor(v)) || v < lo || v > hi)
+    throw JsonError{what + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                    j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).substr(0, 80)};
+  return static_cast<int>(v);
+}
+
+/// Edit distance between two field names (for "did you mean").
+inline size_t EditDistance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t k = 0; k <= b.size(); ++k) row[k] = k;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t k = 1; k <= b.size(); ++k) {
+      const size_t above = row[k];
+      row[k] = std::min({row[k] + 1, row[k - 1] + 1, diagonal + (a[i - 1] == b[k - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// Rejects a key of object `j` that is not in `known` (a misspelled optional field would otherwise
+/// be ignored silently), naming the nearest known key: `"chord_tolerence"` -> "unknown field
+/// chord_tolerence; did you mean chord_tolerance?". `where` prefixes nested objects ("chain").
+inline void CheckKeys(const nlohmann::json& j, std::initializer_list<std::string_view> known,
+                      const std::string& where = "") {
+  if (!j.is_object()) return;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    bool found = false;
+    std::string_view nearest;
+    size_t best = std::string::npos;
+    for (std::string_view k : known) {
+      if (k == key) {
+        found = true;
+        break;
+      }
+      const size_t d = EditDistance(key, k);
+      if (d < best) best = d, nearest = k;
+    }
+    if (found) continue;
+    std::string message = "unknown field " + (where.empty() ? "" : where + ".") + key;
+    if (!nearest.empty() && best <= std::max<size_t>(2, key.size() / 3))
+      message += "; did you mean " + std::string(nearest) + "?";
+    else {
+      message += "; known fields:";
+      for (std::string_view k : known) message += " " + std::string(k);
+    }
+    throw JsonError{message};
+  }
 }
 
 inline const nlohmann::json& RequireField(const nlohmann::json& j, const char* name,
@@ -97,17 +157,58 @@ inline nlohmann::json NumberToJson(double v) {
   return v > 0 ? "Infinity" : "-Infinity";
 }
 
+/// Limits of a request document (docs/queries.md, "Limits"): checked before the parser runs, so
+/// neither deep nesting (recursion) nor size can exhaust the process.
+inline constexpr size_t kMaxJsonBytes = 64u << 20;
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses a whole JSON document within the limits above. Every failure — malformed text, invalid
+/// UTF-8, a number outside double's range (1e999), nesting deeper than kMaxJsonDepth — becomes
+/// `*error`; nothing is thrown.
+inline bool ParseJsonDocument(std::string_view text, nlohmann::json* out, std::string* error) {
+  if (text.size() > kMaxJsonBytes) {
+    *error = "request document has " + std::to_string(text.size()) + " bytes, more than the limit of " +
+             std::to_string(kMaxJsonBytes);
+    return false;
+  }
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) {
+        *error = "request document nests deeper than " + std::to_string(kMaxJsonDepth) + " levels (byte " +
+                 std::to_string(i) + ")";
+        return false;
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  try {
+    *out = nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::out_of_range& e) {
+    *error = std::string("number out of range: ") + e.what();
+    return false;
+  } catch (const nlohmann::json::exception& e) {
+    *error = std::string("malformed JSON: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
 /// Parses `text` as a JSON object, copies a string "id" into `*id` (so an error reply can echo
 /// it), and runs `fill(json)`; a JsonError or json exception becomes `*error`.
 template <typename Fill>
 bool ParseRequestObject(std::string_view text, std::string* id, std::string* error, Fill&& fill) {
   nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
-  }
+  if (!ParseJsonDocument(text, &j, error)) return false;
   if (!j.is_object()) {
     *error = "request must be a JSON object";
     return false;
@@ -120,6 +221,9 @@ bool ParseRequestObject(std::string_view text, std::string* id, std::string* err
     return false;
   } catch (const nlohmann::json::exception& e) {
     *error = e.what();
+    return false;
+  } catch (const std::exception& e) {
+    *error = std::string("request could not be read: ") + e.what();
     return false;
   }
   return true;

@@ -39,6 +39,10 @@ struct SymbolicSingularity {
   std::vector<std::vector<std::string>> surface_sets;  // the factors that vanish together
 };
 
+/// Joints + distinct named constants a chain may have for symbolic analysis (a work budget:
+/// GiNaC's expressions swell with every name).
+inline constexpr int kMaxSymbolicUnknowns = 10;
+
 /// `limits` (optional, per joint, on q) exclude factors that cannot vanish (e.g. d2 = 0 when
 /// joint 2 is prismatic with q in [0.2, 1]). `point_frame`/`expressed_frame` as in Jacobian().
 /// Returns nullopt and sets *error for chains it cannot handle (n > 6, bad expressions).

@@ -1,7 +1,8 @@
 #pragma once
 // The arm's surroundings for clearance queries: spheres, boxes and an optional OctoMap (.bt), with
-// distances from the link capsules computed by FCL (fcl::Capsule against fcl::Sphere, fcl::Box and
-// fcl::OcTree). The obstacle points of 1D/1 are the nearest point pairs.
+// distances from the link capsules computed by FCL (fcl::Capsule against fcl::Box, prisms and
+// fcl::OcTree) and, for spheres, in closed form (exact and signed at any size, where FCL's EPA
+// was slow or asserted for deep penetration). The obstacle points of 1D/1 are the nearest pairs.
 #include <Eigen/Geometry>
 #include <memory>
 #include <optional>

@@ -41,6 +41,8 @@ class MapService {
   std::vector<perception::VoxelChange> TakeChanges();
   uint64_t last_seq() const;
   int recovered_samples() const { return recovered_; }
+  /// Log records skipped at start-up: invalid under today's limits, or failed to apply.
+  int skipped_samples() const { return skipped_; }
   bool Snapshot(std::string* error);
   std::string log_path() const;
 
@@ -53,11 +55,13 @@ class MapService {
   uint64_t seq_ = 0;
   int since_snapshot_ = 0;
   int recovered_ = 0;
+  int skipped_ = 0;
 };
 
 /// Offline: applies every good record of a log to a fresh map (`cairn build-map`).
 struct LogBuildResult {
   int applied = 0;
+  int skipped = 0;          // records invalid under today's limits or failed to apply
   std::string stop_reason;  // non-empty if the log ended in a torn/corrupt record
   size_t good_bytes = 0, file_bytes = 0;
 };

@@ -40,7 +40,10 @@ RunwayData GenerateRunway(const RunwaySpec& spec);
 bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* error);
 std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error);
 
-/// data/runway in the source tree (compiled-in default for `cairn demo` and friends).
+/// Cairn's data directory: $CAIRN_DATA_DIR, else the nearest `data/` (build tree) or
+/// `share/cairn/data/` (install prefix) above the running executable that holds a runway.
+std::string DefaultDataDir();
+/// DefaultDataDir() + "/runway" (default for `cairn demo` and friends).
 std::string DefaultRunwayDir();
 
 }  // namespace cairn::services

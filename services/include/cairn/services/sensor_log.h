@@ -48,11 +48,19 @@ struct SensorSample {
   CraterSample craters;
 };
 
-/// Validates a sample (sizes, finiteness, models); the message names the problem.
-std::optional<std::string> ValidateSample(const SensorSample& s);
+/// Work budget of one sample (docs/world_model.md, "Limits"): every coordinate inside the octree's
+/// addressable cube (|x| < 32767 voxels), and at most this many voxels traversed by its rays or
+/// scanned in its cones, so one sample can neither exhaust memory nor stall the map's writer.
+inline constexpr double kMaxSampleVoxels = 4e7;
+
+/// Validates a sample (sizes, finiteness, models, extent and work at map `resolution` [m]); the
+/// message names the problem. Runs before a sample is logged and again at replay.
+std::optional<std::string> ValidateSample(const SensorSample& s, double resolution = 0.1);
 
 /// Applies a (valid) sample to the map with the sensor models of docs/world_model.md.
 void ApplySample(const SensorSample& s, perception::WorldModel* map);
+/// ApplySample that reports instead of throwing (allocation failure, a library's exception).
+bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error);
 
 std::string EncodeRecord(const SensorSample& s);
 /// Inverse of EncodeRecord (checks marker, length and CRC).

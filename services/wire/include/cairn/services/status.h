@@ -1,0 +1,78 @@
+#pragma once
+// One outcome vocabulary for every query (OMPL's PlannerStatus habit): an expected failure is a
+// status in the reply, never an exception. The names are the wire names (JSON strings, IDL enum
+// proto::QueryStatus in the same order); the path statuses keep the names they always had.
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+
+#include "cairn/planning/path_status.h"
+
+namespace cairn::services {
+
+enum class QueryStatus {
+  kOk = 0,
+  kInvalidRequest = 1,
+  kStartInCollision = 2,  // path
+  kGoalInCollision = 3,   // path
+  kNoPath = 4,            // path
+  kNoSolution = 5,        // forward kinematics, identification, interception, ...
+  kInternalError = 6,     // the handler failed (a bug or a library's exception); the reply still comes
+  kTimeout = 7,           // the request's deadline passed
+};
+
+/// "OK", "INVALID_REQUEST", "START_IN_COLLISION", "GOAL_IN_COLLISION", "NO_PATH", "NO_SOLUTION",
+/// "INTERNAL_ERROR", "TIMEOUT".
+std::string_view ToString(QueryStatus status);
+std::optional<QueryStatus> QueryStatusFromString(std::string_view name);
+/// The planner's outcome under its wire name.
+QueryStatus FromPlanner(planning::PathStatus status);
+
+/// Why something could not be done; the message names the input at full precision.
+struct Error {
+  std::string message;
+};
+
+/// A value or an Error (what `std::optional<T>` + `std::string* error` used to say in two places).
+template <typename T>
+class Result {
+ public:
+  Result(T value) : v_(std::move(value)) {}  // NOLINT: implicit, like std::optional
+  Result(Error error) : v_(std::move(error)) {}  // NOLINT
+  explicit operator bool() const { return v_.index() == 0; }
+  bool ok() const { return v_.index() == 0; }
+  const T& value() const& { return std::get<0>(v_); }
+  T& value() & { return std::get<0>(v_); }
+  T&& value() && { return std::get<0>(std::move(v_)); }
+  const T& operator*() const& { return value(); }
+  T& operator*() & { return value(); }
+  const T* operator->() const { return &value(); }
+  T* operator->() { return &value(); }
+  /// The error's message; empty when the result holds a value.
+  const std::string& message() const {
+    static const std::string kNone;
+    return v_.index() == 1 ? std::get<1>(v_).message : kNone;
+  }
+
+ private:
+  std::variant<T, Error> v_;
+};
+
+}  // namespace cairn::services
+
+/// A caller's precondition (a frame index, a size): checked, never indexed blindly. Throws
+/// std::invalid_argument with the condition and location; a query's handler turns that into an
+/// INTERNAL_ERROR reply.
+#define CAIRN_THROW_UNLESS(condition)                                                              \
+  do {                                                                                             \
+    if (!(condition)) {                                                                            \
+      std::ostringstream cairn_throw_unless_message;                                              \
+      cairn_throw_unless_message << "precondition failed: " #condition " at " << __FILE__ << ":" \
+                                 << __LINE__;                                                      \
+      throw std::invalid_argument(cairn_throw_unless_message.str());                               \
+    }                                                                                              \
+  } while (false)
