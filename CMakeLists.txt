@@ -38,11 +38,16 @@ if(CAIRN_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# Every package is found once, here; modules link imported targets (PUBLIC where a public header
+# includes the package).
 find_package(Threads REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
 find_package(fcl REQUIRED)
 find_package(octomap REQUIRED)
-find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
+# Only the components used: io and visualization would drag in VTK (and MPI).
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -50,21 +55,32 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+pkg_check_modules(KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
+# Dependencies point one way (scripts/check_layers checks the includes):
+#   geometry <- perception, planning <- render, services/wire <- services/world
+#   <- services/queries <- services/dds; sim (simulators, Embree) and render (cairo) sit beside
+#   the service: cairnd links neither.
 add_subdirectory(geometry)
 add_subdirectory(perception)
 add_subdirectory(planning)
+add_subdirectory(render)
 add_subdirectory(proto)
 add_subdirectory(services)
+add_subdirectory(sim)
+add_subdirectory(services/app)
 add_subdirectory(tools)
 
 if(CAIRN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+  add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
 endif()
 if(CAIRN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core calib3d)
   add_subdirectory(bench)
 endif()

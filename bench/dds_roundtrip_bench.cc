@@ -7,11 +7,13 @@
 
 #include "cairn/services/dds_client.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/path_handler.h"
-#include "cairn/services/runway.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/sim/runway.h"
 #include "integration/cairnd_process.h"
 
 namespace cairn::services {
+using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
+
 namespace {
 
 using namespace std::chrono_literals;
@@ -65,13 +67,13 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   }
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
-  client->Path(r, 10s, &error);  // graph build + discovery settle
+  client->Call<PathQuery>(r, 10s);  // graph build + discovery settle
   std::vector<double> us;
   int i = 0;
   for (auto _ : state) {
     r.id = "b" + std::to_string(i++);
     const auto t0 = std::chrono::steady_clock::now();
-    auto reply = client->Path(r, 10s, &error);
+    auto reply = client->Call<PathQuery>(r, 10s);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
     if (!reply) {
       state.SkipWithError(error.c_str());

@@ -9,7 +9,7 @@
 
 #include "cairn/perception/arc_length_filter.h"
 #include "cairn/perception/streaming_track_filter.h"
-#include "cairn/services/track_simulation.h"
+#include "cairn/sim/track_simulation.h"
 
 namespace {
 
@@ -61,11 +61,11 @@ void BM_StreamingFilterPerSample(benchmark::State& state) {
 }
 
 void TrackingError(benchmark::State& state, bool shadow) {
-  services::TrackSimulationOptions o;
+  sim::TrackSimulationOptions o;
   o.seconds = 20;
   o.shadow = shadow;
-  services::TrackSimulationResult r;
-  for (auto _ : state) r = services::SimulateTrack(o);
+  sim::TrackSimulationResult r;
+  for (auto _ : state) r = sim::SimulateTrack(o);
   state.counters["rms_raw_mm"] = 1e3 * r.rms_raw;
   state.counters["rms_paper_mm"] = 1e3 * r.rms_paper;
   state.counters["rms_kalman_cv_mm"] = 1e3 * r.rms_cv;

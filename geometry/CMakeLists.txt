@@ -17,10 +17,6 @@ add_library(cairn_geometry
 )
 add_library(cairn::geometry ALIAS cairn_geometry)
 target_include_directories(cairn_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(fcl REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 target_link_libraries(cairn_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fcl PkgConfig::GINAC cairn_warnings)
 # CGAL 5 is header-only; its exact kernel needs GMP/MPFR, pulled in by CGAL::CGAL.
 

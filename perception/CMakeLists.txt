@@ -12,11 +12,7 @@ add_library(cairn_perception
 )
 add_library(cairn::perception ALIAS cairn_perception)
 target_include_directories(cairn_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-find_package(octomap REQUIRED)
 target_include_directories(cairn_perception SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-find_package(Threads REQUIRED)
-# Only the components used: io and visualization would drag in VTK (and MPI).
-find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
 target_include_directories(cairn_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(cairn_perception PRIVATE ${PCL_LIBRARIES})
 target_link_libraries(cairn_perception PUBLIC cairn::geometry PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads cairn_warnings)

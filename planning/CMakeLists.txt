@@ -9,11 +9,9 @@ add_library(cairn_planning
   src/null_space_avoidance.cc
   src/arm_world.cc
   src/arm_interception.cc
+  src/moving_obstacles.cc
 )
 add_library(cairn::planning ALIAS cairn_planning)
 target_include_directories(cairn_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(fcl REQUIRED)
-find_package(octomap REQUIRED)
 target_include_directories(cairn_planning SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(cairn_planning PUBLIC cairn::geometry Threads::Threads PRIVATE fcl ${OCTOMAP_LIBRARIES} cairn_warnings)

@@ -1,49 +1,68 @@
-find_package(octomap REQUIRED)
-find_package(embree 3 REQUIRED)
-add_library(cairn_services
-  src/json_codec.cc
-  src/world.cc
-  src/path_handler.cc
-  src/dds_config.cc
-  src/dds_server.cc
-  src/dds_client.cc
-  src/detail/dds_common.cc
-  src/detail/dds_stewart.cc
-  src/detail/dds_tracking.cc
-  src/simulation.cc
-  src/render.cc
-  src/runway.cc
-  src/stewart_handler.cc
-  src/stewart_json.cc
-  src/workspace_output.cc
-  src/platform_render.cc
-  src/tracking_queries.cc
-  src/track_simulation.cc
-  src/tracker.cc
-  src/ginv_query.cc
-  src/arm_queries.cc
-  src/arm_json.cc
-  src/arm_simulation.cc
-  src/arm_map_output.cc
-  src/moving_obstacles.cc
-  src/sensor_log.cc
-  src/map_service.cc
-  src/map_query.cc
-  src/image_io.cc
-  src/embree_scene.cc
-  src/detail/dds_map.cc
-  src/detail/dds_arm.cc
-)
-add_library(cairn::services ALIAS cairn_services)
-target_include_directories(cairn_services
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(cairn_services
-  PUBLIC cairn::planning cairn::perception
-  PRIVATE cairn_proto embree ${OCTOMAP_LIBRARIES} nlohmann_json::nlohmann_json spdlog::spdlog PkgConfig::CAIRO cairn_warnings)
+# The service, in four targets whose names say what they hold (dependencies point down the list):
+#   wire     messages, status, JSON and IDL forms, the query registry
+#   world    world state, map service, sensor log, tracker, data paths
+#   queries  one handler per query (no Fast DDS, no JSON)
+#   dds      Fast DDS server, client and configuration
+# cairn and cairnd (app/) are added from the top level, after sim/.
 
-add_executable(cairn app/cairn_main.cc app/commands.cc app/map_commands.cc)
-target_link_libraries(cairn PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog
-  nlohmann_json::nlohmann_json PkgConfig::CAIRO cairn_warnings)
-add_executable(cairnd app/cairnd_main.cc)
-target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)
+add_library(cairn_wire
+  wire/src/status.cc
+  wire/src/sensor_samples.cc
+  wire/src/path_json.cc
+  wire/src/stewart_json.cc
+  wire/src/tracking_json.cc
+  wire/src/arm_json.cc
+  wire/src/ginv_json.cc
+  wire/src/map_json.cc
+  wire/src/path_idl.cc
+  wire/src/stewart_idl.cc
+  wire/src/tracking_idl.cc
+  wire/src/arm_idl.cc
+  wire/src/map_idl.cc
+)
+add_library(cairn::wire ALIAS cairn_wire)
+target_include_directories(cairn_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/wire/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/wire/src)
+target_link_libraries(cairn_wire PUBLIC cairn::planning cairn::perception cairn_proto
+  PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+
+add_library(cairn_world
+  world/src/world.cc
+  world/src/map_service.cc
+  world/src/sensor_log.cc
+  world/src/tracker.cc
+  world/src/data_paths.cc
+)
+add_library(cairn::world ALIAS cairn_world)
+target_include_directories(cairn_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/world/include)
+target_link_libraries(cairn_world PUBLIC cairn::wire PRIVATE spdlog::spdlog cairn_warnings)
+
+add_library(cairn_queries
+  queries/src/query_context.cc
+  queries/src/path_queries.cc
+  queries/src/stewart_queries.cc
+  queries/src/tracking_queries.cc
+  queries/src/arm_queries.cc
+  queries/src/ginv_queries.cc
+  queries/src/map_queries.cc
+)
+add_library(cairn::queries ALIAS cairn_queries)
+target_include_directories(cairn_queries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/queries/include)
+target_link_libraries(cairn_queries PUBLIC cairn::world PRIVATE cairn_warnings)
+
+add_library(cairn_dds
+  dds/src/dds_config.cc
+  dds/src/dds_server.cc
+  dds/src/dds_client.cc
+  dds/src/detail/participant.cc
+)
+add_library(cairn::dds ALIAS cairn_dds)
+target_include_directories(cairn_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/src)
+target_link_libraries(cairn_dds PUBLIC cairn::queries PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json
+  spdlog::spdlog cairn_warnings)
+
+# Everything the service offers, for the CLI, tests and benchmarks.
+add_library(cairn_services INTERFACE)
+add_library(cairn::services ALIAS cairn_services)
+target_link_libraries(cairn_services INTERFACE cairn::dds)

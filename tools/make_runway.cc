@@ -3,20 +3,20 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cairn/services/runway.h"
+#include "cairn/sim/runway.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"make_runway: generate a seeded bomb-damaged runway for the Cairn demo"};
-  cairn::services::RunwaySpec spec;
-  std::string out_dir = cairn::services::DefaultRunwayDir();
+  cairn::sim::RunwaySpec spec;
+  std::string out_dir = cairn::sim::DefaultRunwayDir();
   app.add_option("--seed", spec.seed, "random seed");
   app.add_option("--craters", spec.craters, "number of craters");
   app.add_option("--out", out_dir, "output directory");
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out_dir);
-  const auto data = cairn::services::GenerateRunway(spec);
+  const auto data = cairn::sim::GenerateRunway(spec);
   std::string error;
-  if (!cairn::services::SaveRunway(data, out_dir, &error)) {
+  if (!cairn::sim::SaveRunway(data, out_dir, &error)) {
     std::fprintf(stderr, "make_runway: %s\n", error.c_str());
     return 1;
   }

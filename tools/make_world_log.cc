@@ -10,10 +10,10 @@
 
 #include "cairn/geometry/arm_presets.h"
 #include "cairn/perception/walsh_stereo.h"
-#include "cairn/services/arm_simulation.h"
-#include "cairn/services/embree_scene.h"
+#include "cairn/sim/arm_simulation.h"
+#include "cairn/sim/embree_scene.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/runway.h"
+#include "cairn/sim/runway.h"
 #include "cairn/services/sensor_log.h"
 
 int main(int argc, char** argv) {
@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     std::cerr << "make_world_log: " << error << "\n";
     return 1;
   }
-  services::EmbreeScene scene;
+  sim::EmbreeScene scene;
   scene.AddRunway(-2, -2, 33, 33, 0.25, craters, depth, 1);
   scene.AddBox({12, 4, 0.5}, {1.0, 1.0, 1.0}, 2);   // a crate by the route
   scene.AddBox({22, 1, 0.75}, {0.6, 0.6, 1.5}, 3);  // a post ahead
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
   // The arm stands 0.6 m in front of the crate's south face (y = 3.5) and turns its shoulder
   // through 60 degrees; every element that sees the face within 35 cm marks it.
   const auto arm = geometry::Puma560();
-  const auto skin = services::MakeSensorSkin(arm, 24, false);
+  const auto skin = sim::MakeSensorSkin(arm, 24, false);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(12.0, 2.9, 0.0);
   int skin_samples = 0, skin_hits = 0;

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "map_commands.h"
 #include "dds_flags.h"
-#include "cairn/services/track_simulation.h"
+#include "cairn/sim/track_simulation.h"
 
 int main(int argc, char** argv) {
   using namespace cairn::app;
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   rp->add_option("file", render_platform.file, "stewart_check request JSON with a pose")->required();
   rp->add_option("--out", render_platform.out_stem, "output path without extension");
 
-  cairn::services::TrackSimulationOptions track;
+  cairn::sim::TrackSimulationOptions track;
   std::string track_out = "out";
   bool track_no_shadow = false;
   auto* st = app.add_subcommand("simulate-track",

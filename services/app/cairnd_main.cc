@@ -8,7 +8,7 @@
 #include "cairn/services/dds_server.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/map_service.h"
-#include "cairn/services/runway.h"
+#include "cairn/services/data_paths.h"
 #include "dds_flags.h"
 
 int main(int argc, char** argv) {

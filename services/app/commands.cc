@@ -9,27 +9,36 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <type_traits>
 
+#include "cairn/services/arm_queries.h"
 #include "cairn/services/dds_client.h"
+#include "cairn/services/ginv_queries.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/path_handler.h"
-#include "cairn/services/render.h"
-#include "cairn/services/runway.h"
-#include "cairn/services/simulation.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracking_queries.h"
+#include "cairn/render/scene_render.h"
+#include "cairn/sim/runway.h"
+#include "cairn/sim/simulation.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/ginv_messages.h"
 #include "cairn/perception/world_model.h"
-#include "cairn/services/arm_map_output.h"
+#include "cairn/render/dexterity_map_render.h"
 #include "cairn/services/map_service.h"
 #include "cairn/services/arm_messages.h"
-#include "cairn/services/arm_simulation.h"
-#include "cairn/services/workspace_output.h"
-#include "cairn/services/platform_render.h"
+#include "cairn/sim/arm_simulation.h"
+#include "cairn/render/workspace_render.h"
+#include "cairn/render/platform_render.h"
 
 namespace cairn::app {
 
 using namespace cairn::services;
+using namespace cairn::sim;
+using namespace cairn::render;
 using geometry::Vec2;
 
 namespace {
@@ -69,29 +78,54 @@ Scene PlanScene(const std::vector<geometry::Ring>& craters, double radius, bool 
 
 namespace {
 
-// Stewart queries share one shape: parse, answer embedded or through cairnd, print.
-template <typename Req, typename Rep, typename Parse, typename Embedded, typename Remote,
-          typename ToJson>
-int RunStewartQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds,
-                    Parse parse, Embedded embedded, Remote remote, ToJson to_json) {
-  Req request;
+// Embedded answers use the same handlers as cairnd; the context holds the CLI's world (the
+// bundled runway or --craters, for path queries without craters of their own) and lets requests
+// name map files.
+template <typename Q>
+Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, const QueryArgs& args) {
+  QueryContext context;
+  World world;
+  if constexpr (std::is_same_v<Q, PathQuery>) {
+    if (!request.craters) {
+      std::string error;
+      const std::string file = args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
+      std::vector<geometry::Ring> craters;
+      auto crater_text = ReadFile(file, &error);
+      if (!crater_text || !ParseCraters(*crater_text, &craters, &error)) return Error{error};
+      if (auto bad = world.SetCraters(std::move(craters), 1)) return Error{file + ": " + *bad};
+    }
+  }
+  context.world = &world;
+  return Handle(request, context);
+}
+
+// One request document, answered embedded or by cairnd; prints the reply (JSON) and returns the
+// exit code.
+template <typename Q>
+int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
+  typename Q::Request request;
   std::string error;
-  if (!parse(text, &request, &error)) {
-    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+  if (!Q::ParseJson(text, &request, &error)) {
+    std::cout << Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error)) << std::endl;
     return kExitStatus;
   }
-  Rep reply;
-  if (args.server) {
-    auto client = DdsClient::Create(dds, &error);
-    if (!client) return Fail(error);
-    auto answer = remote(*client, request, std::chrono::milliseconds(args.timeout_ms), &error);
-    if (!answer) return Fail(error);
-    reply = *answer;
-  } else {
-    reply = embedded(request);
+  std::unique_ptr<DdsClient> own;
+  if (args.server && !client) {
+    own = DdsClient::Create(dds, &error);
+    if (!own) return Fail(error);
+    client = own.get();
   }
-  std::cout << to_json(reply) << std::endl;
-  return reply.status == QueryStatus::kOk ? kExitOk : kExitStatus;
+  auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
+                           : AnswerEmbedded<Q>(request, args);
+  if (!reply) return Fail(reply.message());
+  std::cout << Q::ToJson(*reply) << std::endl;
+  return reply->status == QueryStatus::kOk ? kExitOk : kExitStatus;
+}
+
+std::string KnownQueryList() {
+  std::string out;
+  for (const auto& name : QueryNames()) out += (out.empty() ? "" : ", ") + name;
+  return out;
 }
 
 }  // namespace
@@ -103,132 +137,24 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
                                : ReadFile(args.file, &error);
   if (!text) return Fail(error);
   auto type = RequestType(*text, &error);
-  if (type && *type == "stewart_check") {
-    return RunStewartQuery<StewartCheckRequestMsg, StewartCheckReplyMsg>(
-        *text, args, dds, ParseStewartCheckRequest, HandleStewartCheck,
-        [](DdsClient& c, const StewartCheckRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.StewartCheck(r, t, e); },
-        StewartCheckReplyToJson);
-  }
-  if (type && *type == "stewart_fk") {
-    return RunStewartQuery<StewartFkRequestMsg, StewartFkReplyMsg>(
-        *text, args, dds, ParseStewartFkRequest, HandleStewartFk,
-        [](DdsClient& c, const StewartFkRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.StewartFk(r, t, e); },
-        StewartFkReplyToJson);
-  }
-  if (type && *type == "stewart_calibrate") {
-    return RunStewartQuery<StewartCalibrateRequestMsg, StewartCalibrateReplyMsg>(
-        *text, args, dds, ParseStewartCalibrateRequest, HandleStewartCalibrate,
-        [](DdsClient& c, const StewartCalibrateRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.StewartCalibrate(r, t, e); },
-        StewartCalibrateReplyToJson);
-  }
-  if (type && *type == "stewart_workspace") {
-    return RunStewartQuery<StewartWorkspaceRequestMsg, StewartWorkspaceReplyMsg>(
-        *text, args, dds, ParseStewartWorkspaceRequest, HandleStewartWorkspace,
-        [](DdsClient& c, const StewartWorkspaceRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.StewartWorkspace(r, t, e); },
-        StewartWorkspaceReplyToJson);
-  }
-  if (type && *type == "ginv") {
-    return RunStewartQuery<GinvRequestMsg, GinvReplyMsg>(
-        *text, args, dds, ParseGinvRequest, HandleGinv,
-        [](DdsClient& c, const GinvRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.Ginv(r, t, e); },
-        GinvReplyToJson);
-  }
-  if (type && *type == "state_transfer") {
-    return RunStewartQuery<StateTransferRequestMsg, StateTransferReplyMsg>(
-        *text, args, dds, ParseStateTransferRequest, HandleStateTransfer,
-        [](DdsClient& c, const StateTransferRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.StateTransfer(r, t, e); },
-        StateTransferReplyToJson);
-  }
-  if (type && *type == "null_space_step") {
-    return RunStewartQuery<NullSpaceStepRequestMsg, NullSpaceStepReplyMsg>(
-        *text, args, dds, ParseNullSpaceStepRequest, HandleNullSpaceStep,
-        [](DdsClient& c, const NullSpaceStepRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.NullSpaceStep(r, t, e); },
-        NullSpaceStepReplyToJson);
-  }
-  if (type && *type == "singularity") {
-    return RunStewartQuery<SingularityRequestMsg, SingularityReplyMsg>(
-        *text, args, dds, ParseSingularityRequest, HandleSingularity,
-        [](DdsClient& c, const SingularityRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.Singularity(r, t, e); },
-        SingularityReplyToJson);
-  }
-  if (type && *type == "map_query") {
-    return RunStewartQuery<MapQueryRequestMsg, MapQueryReplyMsg>(
-        *text, args, dds, ParseMapQueryRequest, HandleMapQueryFile,
-        [](DdsClient& c, const MapQueryRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.MapQuery(r, t, e); },
-        MapQueryReplyToJson);
-  }
-  if (type && *type == "workspace_map") {
-    return RunStewartQuery<WorkspaceMapRequestMsg, WorkspaceMapReplyMsg>(
-        *text, args, dds, ParseWorkspaceMapRequest, HandleWorkspaceMap,
-        [](DdsClient& c, const WorkspaceMapRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.WorkspaceMap(r, t, e); },
-        WorkspaceMapReplyToJson);
-  }
-  if (type && *type == "arc_length_estimate") {
-    return RunStewartQuery<ArcLengthRequestMsg, ArcLengthReplyMsg>(
-        *text, args, dds, ParseArcLengthRequest, HandleArcLength,
-        [](DdsClient& c, const ArcLengthRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.ArcLength(r, t, e); },
-        ArcLengthReplyToJson);
-  }
-  if (type && *type == "predict") {
-    return RunStewartQuery<PredictRequestMsg, PredictReplyMsg>(
-        *text, args, dds, ParsePredictRequest, HandlePredict,
-        [](DdsClient& c, const PredictRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.Predict(r, t, e); },
-        PredictReplyToJson);
-  }
-  if (type && *type == "predict_intercept") {
-    return RunStewartQuery<InterceptRequestMsg, InterceptReplyMsg>(
-        *text, args, dds, ParseInterceptRequest, HandleIntercept,
-        [](DdsClient& c, const InterceptRequestMsg& r, std::chrono::milliseconds t,
-           std::string* e) { return c.Intercept(r, t, e); },
-        InterceptReplyToJson);
-  }
-  PathReplyMsg reply;
-  PathRequestMsg request;
   if (!type) {
-    reply.message = error;
-    ParsePathRequest(*text, &request, &error);  // recover the id if there is one
-    reply.id = request.id;
-  } else if (*type != "path") {
-    ParsePathRequest(*text, &request, &error);
-    std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type +
-                                                  "\"; known: path, stewart_check, stewart_fk, stewart_calibrate, stewart_workspace, arc_length_estimate, predict, predict_intercept, ginv, state_transfer, null_space_step, singularity, workspace_map, map_query")
+    // Not even a typed object: answer in the common reply shape, echoing an id if one is readable.
+    PathRequestMsg request;
+    std::string ignored;
+    ParsePathRequest(*text, &request, &ignored);
+    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+    return kExitStatus;
+  }
+  int code = kExitError;
+  const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(*text, args, dds, nullptr); });
+  if (!known) {
+    PathRequestMsg request;
+    ParsePathRequest(*text, &request, &error);  // recover the id
+    std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type + "\"; known: " + KnownQueryList())
               << std::endl;
     return kExitStatus;
-  } else if (!ParsePathRequest(*text, &request, &error)) {
-    reply.id = request.id;
-    reply.message = error;
-  } else if (args.server) {
-    auto client = DdsClient::Create(dds, &error);
-    if (!client) return Fail(error);
-    auto answer = client->Path(request, std::chrono::milliseconds(args.timeout_ms), &error);
-    if (!answer) return Fail(error);
-    reply = *answer;
-  } else {
-    World world;
-    std::vector<geometry::Ring> craters;
-    if (!request.craters) {
-      const std::string file =
-          args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
-      auto crater_text = ReadFile(file, &error);
-      if (!crater_text || !ParseCraters(*crater_text, &craters, &error)) return Fail(error);
-      if (auto bad = world.SetCraters(std::move(craters), 1)) return Fail(file + ": " + *bad);
-    }
-    reply = HandlePath(request, world, MapFileFootprints(request.map));
   }
-  std::cout << PathReplyToJson(reply) << std::endl;
-  return reply.status == planning::PathStatus::kOk ? kExitOk : kExitStatus;
+  return code;
 }
 
 int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacles,
@@ -282,9 +208,9 @@ int RunDemo(const DemoArgs& args) {
     std::printf("path  %-10s (%.2f, %.2f) -> (%.2f, %.2f): %s, %zu vertices, length %.3f m "
                 "(%.1f ms incl. graph build)\n",
                 route.name.c_str(), route.start.x, route.start.y, route.goal.x, route.goal.y,
-                std::string(planning::ToString(reply.status)).c_str(), reply.path.size(),
+                std::string(ToString(reply.status)).c_str(), reply.path.size(),
                 reply.length, ms);
-    if (reply.status != planning::PathStatus::kOk) code = kExitStatus;
+    if (reply.status != QueryStatus::kOk) code = kExitStatus;
     Scene scene = PlanScene(data->craters, radius, true);
     scene.paths = {reply.path};
     scene.title = "path " + route.name + ": length " + std::to_string(reply.length) + " m";

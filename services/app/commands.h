@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "cairn/services/dds_config.h"
-#include "cairn/services/track_simulation.h"
+#include "cairn/sim/track_simulation.h"
 
 namespace cairn::app {
 
@@ -52,7 +52,7 @@ struct RenderPlatformArgs {
 };
 int RunRenderPlatform(const RenderPlatformArgs& args);
 
-int RunSimulateTrack(const services::TrackSimulationOptions& options, const std::string& out_dir);
+int RunSimulateTrack(const sim::TrackSimulationOptions& options, const std::string& out_dir);
 
 struct SimulateArmArgs {
   std::string arm = "all";  // planar3r | rr1207 | all

@@ -13,7 +13,7 @@
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/dds_client.h"
-#include "cairn/services/image_io.h"
+#include "cairn/render/image_io.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::app {
@@ -169,9 +169,9 @@ int RunRenderMap(const RenderMapArgs& a) {
 
 int RunStereo(const StereoArgs& a) {
   std::string error;
-  auto L = services::LoadGrayPng(a.left, &error);
+  auto L = render::LoadGrayPng(a.left, &error);
   if (!L) return Fail(error);
-  auto R = services::LoadGrayPng(a.right, &error);
+  auto R = render::LoadGrayPng(a.right, &error);
   if (!R) return Fail(error);
   perception::WalshStereoOptions o;
   o.window = a.window;
@@ -188,7 +188,7 @@ int RunStereo(const StereoArgs& a) {
     if (auto e = perception::ValidateFilterOptions(filter)) return Fail(*e);
   }
   const auto r = perception::MatchWalshStereo(*L, *R, o);
-  if (!services::WritePfm(r.disparity, a.out, &error)) return Fail(error);
+  if (!render::WritePfm(r.disparity, a.out, &error)) return Fail(error);
   nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.out},
                       {"features_left", r.stats.features_left}, {"features_right", r.stats.features_right},
                       {"matches", r.stats.matches},
@@ -211,10 +211,10 @@ int RunStereo(const StereoArgs& a) {
                   {"after_outliers", fs.after_outliers}};
   }
   if (!a.ground_truth.empty()) {
-    auto G = services::LoadGrayPng(a.ground_truth, &error);
+    auto G = render::LoadGrayPng(a.ground_truth, &error);
     if (!G || G->width != r.disparity.width || G->height != r.disparity.height) return Fail("bad ground truth: " + error);
     std::optional<perception::GrayImage> M;
-    if (!a.mask.empty()) M = services::LoadGrayPng(a.mask, &error);
+    if (!a.mask.empty()) M = render::LoadGrayPng(a.mask, &error);
     int evaluated = 0, w1 = 0, w2 = 0;
     for (size_t i = 0; i < r.disparity.data.size(); ++i) {
       const float d = r.disparity.data[i];

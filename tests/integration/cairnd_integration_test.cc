@@ -10,13 +10,19 @@
 #include <sstream>
 #include <thread>
 
+#include "cairn/render/image_io.h"
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracking_queries.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/ginv_messages.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/moving_obstacles.h"
-#include "cairn/services/path_handler.h"
-#include "cairn/services/runway.h"
+#include "cairn/planning/moving_obstacles.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/sim/runway.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/tracker.h"
@@ -24,6 +30,9 @@
 #include "integration/cairnd_process.h"
 
 namespace cairn::services {
+using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
+using namespace cairn::render;  // NOLINT: LoadGrayPng
+
 namespace {
 
 using namespace std::chrono_literals;
@@ -95,7 +104,7 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
     ASSERT_TRUE(client->WaitForServer(15s));
     for (size_t i = offset; i < requests.size(); i += 2) {
       std::string e;
-      auto reply = client->Path(requests[i], 15s, &e);
+      auto reply = client->Call<PathQuery>(requests[i], 15s);
       ASSERT_TRUE(reply) << e;
       out->push_back(*reply);
     }
@@ -111,7 +120,7 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
       const int index = std::stoi(reply.id.substr(4));
       const PathReplyMsg expected = HandlePath(requests[index], embedded);
       ExpectSameReply(reply, expected);
-      ok += reply.status == planning::PathStatus::kOk;
+      ok += reply.status == QueryStatus::kOk;
     }
   }
   EXPECT_GT(ok, 4);  // the field is not so dense that nothing is reachable
@@ -146,30 +155,30 @@ TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) 
 
   for (const PathRequestMsg& r : hostile) {
     std::string error;
-    auto reply = client->Path(r, 60s, &error);
+    auto reply = client->Call<PathQuery>(r, 60s);
     ASSERT_TRUE(reply) << r.id << ": " << error;
     EXPECT_EQ(reply->id, r.id);
-    EXPECT_EQ(reply->status, planning::PathStatus::kInvalidRequest) << r.id;
+    EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty()) << r.id;
     EXPECT_TRUE(reply->path.empty());
   }
   // Still serving, and still with the bundled crater set.
   std::string error;
-  auto ok = client->Path(Request("after", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  auto ok = client->Call<PathQuery>(Request("after", {0, 0}, {30.48, 30.48}, 2.45), 15s);
   ASSERT_TRUE(ok) << error;
-  EXPECT_EQ(ok->status, planning::PathStatus::kOk) << ok->message;
+  EXPECT_EQ(ok->status, QueryStatus::kOk) << ok->message;
 }
 
 TEST_F(CairndTest, InvalidCraterSetIsRejectedAndTheMapIsUnchanged) {
   StartServer();
   auto client = Client();
   std::string error;
-  auto before = client->Path(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  auto before = client->Call<PathQuery>(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s);
   ASSERT_TRUE(before) << error;
   ASSERT_TRUE(client->PublishCraters("runway", 7, {{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}, &error));
   ASSERT_TRUE(server_.WaitForOutput("rejected crater set version 7", 15s)) << server_.output();
   EXPECT_NE(server_.output().find("self-intersecting"), std::string::npos);
-  auto after = client->Path(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s, &error);
+  auto after = client->Call<PathQuery>(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s);
   ASSERT_TRUE(after) << error;
   ExpectSameReply(*before, *after);
 }
@@ -245,7 +254,7 @@ TEST(CairnCliTest, QueryServerMatchesEmbedded) {
   std::string error;
   ASSERT_TRUE(ParsePathReply(embedded, &reply, &error)) << error;
   EXPECT_EQ(reply.id, "cli-1");
-  EXPECT_EQ(reply.status, planning::PathStatus::kOk);
+  EXPECT_EQ(reply.status, QueryStatus::kOk);
   std::remove(request.c_str());
   EXPECT_EQ(server.Stop(SIGTERM, 10s), 0);
 }
@@ -272,7 +281,7 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   t.duration = 2.0;
   t.accel_time = 0.5;
   check.trajectory = t;
-  auto remote = client->StewartCheck(check, 15s, &error);
+  auto remote = client->Call<StewartCheckQuery>(check, 15s);
   ASSERT_TRUE(remote) << error;
   const auto local = HandleStewartCheck(check);
   EXPECT_EQ(remote->id, "check-1");
@@ -290,7 +299,7 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   pose.rpy.y() = 0.1;
   const auto legs = geometry::LegLengths(platform, pose);
   fk.leg_lengths.assign(legs.data(), legs.data() + 6);
-  auto fk_reply = client->StewartFk(fk, 15s, &error);
+  auto fk_reply = client->Call<StewartFkQuery>(fk, 15s);
   ASSERT_TRUE(fk_reply) << error;
   ASSERT_EQ(fk_reply->status, QueryStatus::kOk) << fk_reply->message;
   EXPECT_LT((fk_reply->poses[0].pose.p_BP - pose.p_BP).norm(), 1e-9);
@@ -313,14 +322,14 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   collinear.platform.preset.clear();
   for (int i = 0; i < 6; ++i) collinear.platform.platform.p_BBi[i] = Eigen::Vector3d(0.1 * i, 0, 0);
   for (const auto& r : {five, unknown}) {
-    auto reply = client->StewartFk(r, 15s, &error);
+    auto reply = client->Call<StewartFkQuery>(r, 15s);
     ASSERT_TRUE(reply) << error;
     EXPECT_EQ(reply->id, r.id);
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty());
   }
   for (const auto& r : {nan_pose, collinear}) {
-    auto reply = client->StewartCheck(r, 15s, &error);
+    auto reply = client->Call<StewartCheckQuery>(r, 15s);
     ASSERT_TRUE(reply) << error;
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty());
@@ -328,10 +337,10 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   StewartFkRequestMsg unreachable = fk;
   unreachable.id = "unreachable";
   unreachable.leg_lengths.assign(6, 0.01);
-  auto none = client->StewartFk(unreachable, 15s, &error);
+  auto none = client->Call<StewartFkQuery>(unreachable, 15s);
   ASSERT_TRUE(none) << error;
   EXPECT_EQ(none->status, QueryStatus::kNoSolution);
-  auto again = client->StewartFk(fk, 15s, &error);
+  auto again = client->Call<StewartFkQuery>(fk, 15s);
   ASSERT_TRUE(again);
   EXPECT_EQ(again->status, QueryStatus::kOk);
 }
@@ -354,7 +363,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   cal.id = "cal-1";
   cal.platform = {"calibration_study", nominal};
   cal.measurements = campaign.measurements;
-  auto remote = client->StewartCalibrate(cal, 30s, &error);
+  auto remote = client->Call<StewartCalibrateQuery>(cal, 30s);
   ASSERT_TRUE(remote) << error;
   ASSERT_EQ(remote->status, QueryStatus::kOk) << remote->message;
   const auto local = HandleStewartCalibrate(cal);
@@ -364,7 +373,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   StewartCalibrateRequestMsg too_few = cal;
   too_few.id = "cal-few";
   too_few.measurements.resize(3);
-  auto rejected = client->StewartCalibrate(too_few, 30s, &error);
+  auto rejected = client->Call<StewartCalibrateQuery>(too_few, 30s);
   ASSERT_TRUE(rejected) << error;
   EXPECT_EQ(rejected->status, QueryStatus::kInvalidRequest);
 
@@ -373,7 +382,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   ws.platform = {"space_emulator", geometry::SpaceEmulatorPlatform()};
   ws.resolution = 0.1;
   ws.orientation_at = ws.platform.platform.home.p_BP;
-  auto remote_ws = client->StewartWorkspace(ws, 30s, &error);
+  auto remote_ws = client->Call<StewartWorkspaceQuery>(ws, 30s);
   ASSERT_TRUE(remote_ws) << error;
   const auto local_ws = HandleStewartWorkspace(ws);
   ASSERT_EQ(remote_ws->status, QueryStatus::kOk);
@@ -393,7 +402,7 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   StartServer();
   auto client = Client();
   std::string error;
-  auto a = client->ArcLength({"arc", 0.4 * perception::RiceMeanFactor(2.5), std::sqrt(1.32)}, 15s, &error);
+  auto a = client->Call<ArcLengthQuery>({"arc", 0.4 * perception::RiceMeanFactor(2.5), std::sqrt(1.32)}, 15s);
   ASSERT_TRUE(a) << error;
   EXPECT_EQ(a->status, QueryStatus::kOk);
   EXPECT_NEAR(a->s0, 1.0, 1e-9);
@@ -404,12 +413,12 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
     p.samples.push_back({t, {0.5 * std::cos(ang), 0.5 * std::sin(ang), 0.0}});
   }
   p.horizon = 0.5;
-  auto remote = client->Predict(p, 15s, &error);
+  auto remote = client->Call<PredictQuery>(p, 15s);
   ASSERT_TRUE(remote) << error;
   const auto local = HandlePredict(p);
   EXPECT_EQ(remote->prediction.position, local.prediction.position);
   EXPECT_EQ(remote->prediction.curvature, local.prediction.curvature);
-  auto bad = client->ArcLength({"bad", -1, 1}, 15s, &error);
+  auto bad = client->Call<ArcLengthQuery>({"bad", -1, 1}, 15s);
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
 }
@@ -462,14 +471,14 @@ TEST_F(CairndTest, PathQueriesAvoidTrackedMovingObstacles) {
   ASSERT_TRUE(track);
   PathRequestMsg r = Request("cross", {0, 0}, {20, 0}, 0.5);
   r.moving_horizon = 8;
-  auto straight = client->Path(r, 15s, &error);
+  auto straight = client->Call<PathQuery>(r, 15s);
   ASSERT_TRUE(straight) << error;
   EXPECT_NEAR(straight->length, 20.0, 1e-9);
   r.use_tracks = true;
   r.track_radius = 0.6;
-  auto around = client->Path(r, 15s, &error);
+  auto around = client->Call<PathQuery>(r, 15s);
   ASSERT_TRUE(around) << error;
-  ASSERT_EQ(around->status, planning::PathStatus::kOk) << around->message;
+  ASSERT_EQ(around->status, QueryStatus::kOk) << around->message;
   EXPECT_GT(around->length, 20.0 + 1e-3);
   MovingObstacleMsg m;
   m.position = track->position;
@@ -506,14 +515,14 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   {
     GinvRequestMsg r;
     ASSERT_TRUE(ParseGinvRequest(Example("ginv.json"), &r, &error)) << error;
-    auto remote = client->Ginv(r, t, &error);
+    auto remote = client->Call<GinvQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(GinvReplyToJson(*remote), GinvReplyToJson(HandleGinv(r)));
   }
   {
     StateTransferRequestMsg r;
     ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
-    auto remote = client->StateTransfer(r, t, &error);
+    auto remote = client->Call<StateTransferQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(StateTransferReplyToJson(*remote), StateTransferReplyToJson(HandleStateTransfer(r)));
@@ -521,7 +530,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   {
     NullSpaceStepRequestMsg r;
     ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
-    auto remote = client->NullSpaceStep(r, t, &error);
+    auto remote = client->Call<NullSpaceStepQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(NullSpaceStepReplyToJson(*remote), NullSpaceStepReplyToJson(HandleNullSpaceStep(r)));
@@ -529,7 +538,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   for (const char* name : {"singularity_rrrp.json", "singularity_stanford.json"}) {
     SingularityRequestMsg r;
     ASSERT_TRUE(ParseSingularityRequest(Example(name), &r, &error)) << error;
-    auto remote = client->Singularity(r, t, &error);
+    auto remote = client->Call<SingularityQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(SingularityReplyToJson(*remote), SingularityReplyToJson(HandleSingularity(r))) << name;
@@ -537,7 +546,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   {
     WorkspaceMapRequestMsg r;
     ASSERT_TRUE(ParseWorkspaceMapRequest(Example("workspace_map_laser_tracker.json"), &r, &error)) << error;
-    auto remote = client->WorkspaceMap(r, t, &error);
+    auto remote = client->Call<WorkspaceMapQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(WorkspaceMapReplyToJson(*remote), WorkspaceMapReplyToJson(HandleWorkspaceMap(r)));
@@ -545,7 +554,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   {
     InterceptRequestMsg r;
     ASSERT_TRUE(ParseInterceptRequest(Example("predict_intercept_arm.json"), &r, &error)) << error;
-    auto remote = client->Intercept(r, t, &error);
+    auto remote = client->Call<InterceptQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(InterceptReplyToJson(*remote), InterceptReplyToJson(HandleIntercept(r)));
@@ -556,12 +565,12 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     r.id = "indefinite";
     r.matrix = Eigen::MatrixXd::Identity(2, 3);
     r.metric_domain = -Eigen::MatrixXd::Identity(3, 3);
-    auto remote = client->Ginv(r, t, &error);
+    auto remote = client->Call<GinvQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->id, "indefinite");
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
     r.metric_domain = Eigen::MatrixXd::Identity(2, 2);  // wrong size
-    remote = client->Ginv(r, t, &error);
+    remote = client->Call<GinvQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
   }
@@ -569,7 +578,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     SingularityRequestMsg r;
     r.id = "no-joints";
     r.q = Eigen::VectorXd();
-    auto remote = client->Singularity(r, t, &error);
+    auto remote = client->Call<SingularityQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
     EXPECT_NE(remote->message.find("no joints"), std::string::npos) << remote->message;
@@ -579,7 +588,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
     r.id = "nan-q";
     r.q[2] = std::numeric_limits<double>::quiet_NaN();
-    auto remote = client->NullSpaceStep(r, t, &error);
+    auto remote = client->Call<NullSpaceStepQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->id, "nan-q");
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
@@ -590,13 +599,13 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
     r.id = "non-square-metric";
     r.metric_state = Eigen::MatrixXd::Identity(4, 3);
-    auto remote = client->StateTransfer(r, t, &error);
+    auto remote = client->Call<StateTransferQuery>(r, t);
     ASSERT_TRUE(remote) << error;
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
   }
   SingularityRequestMsg ok;
   ASSERT_TRUE(ParseSingularityRequest(Example("singularity_stanford.json"), &ok, &error)) << error;
-  auto after = client->Singularity(ok, t, &error);
+  auto after = client->Call<SingularityQuery>(ok, t);
   ASSERT_TRUE(after) << error;
   EXPECT_EQ(after->status, QueryStatus::kOk);
 }
@@ -609,7 +618,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 #include <nlohmann/json.hpp>
 
 #include "cairn/perception/point_cloud_io.h"
-#include "cairn/services/image_io.h"
+#include "cairn/render/image_io.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::services {
@@ -754,7 +763,7 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   q.direction = Eigen::Vector3d(1, 0, 0);
   q.max_range = 10;
   q.map = out;
-  auto remote = reader->MapQuery(q, 15s, &error);
+  auto remote = reader->Call<MapQueryQuery>(q, 15s);
   ASSERT_TRUE(remote) << error;
   const auto local = HandleMapQueryFile(q);
   EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
@@ -762,7 +771,7 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   EXPECT_EQ(remote->hit, local.hit);
   EXPECT_LT((remote->hit_point - local.hit_point).norm(), 1e-9);
   q.kind = "bogus";
-  remote = reader->MapQuery(q, 15s, &error);
+  remote = reader->Call<MapQueryQuery>(q, 15s);
   ASSERT_TRUE(remote) << error;
   EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
 }
@@ -825,7 +834,7 @@ TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
   EXPECT_TRUE(ack->accepted) << ack->message;
   MapQueryRequestMsg q;
   q.kind = "stats";
-  auto stats = client->MapQuery(q, 15s, &error);
+  auto stats = client->Call<MapQueryQuery>(q, 15s);
   ASSERT_TRUE(stats) << error;
   EXPECT_GT(stats->stats.occupied_leaves, 1000u);
   EXPECT_EQ(stats->seq, 1u);
@@ -854,15 +863,15 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   auto ack = client->WaitAck("wall", 15s);
   ASSERT_TRUE(ack && ack->accepted);
   PathRequestMsg r = Request("straight", {0, 0}, {10, 0}, 0.3);
-  auto straight = client->Path(r, 20s, &error);
+  auto straight = client->Call<PathQuery>(r, 20s);
   ASSERT_TRUE(straight) << error;
-  ASSERT_EQ(straight->status, planning::PathStatus::kOk) << straight->message;
+  ASSERT_EQ(straight->status, QueryStatus::kOk) << straight->message;
   EXPECT_NEAR(straight->length, 10.0, 1e-9);  // the craters alone: nothing in the way
   r.id = "around";
   r.use_map = true;
-  auto around = client->Path(r, 20s, &error);
+  auto around = client->Call<PathQuery>(r, 20s);
   ASSERT_TRUE(around) << error;
-  ASSERT_EQ(around->status, planning::PathStatus::kOk) << around->message;
+  ASSERT_EQ(around->status, QueryStatus::kOk) << around->message;
   EXPECT_EQ(around->id, "around");
   EXPECT_NE(around->message.find("4 obstacles from the map"), std::string::npos) << around->message;  // 3 m of wall in 1 m tiles (y = -1.5 .. 1.5)
   EXPECT_GT(around->length, 10.2);
@@ -897,9 +906,9 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   r.id = "bad-band";
   r.map_z_min = 1.0;
   r.map_z_max = 0.5;
-  auto bad = client->Path(r, 20s, &error);
+  auto bad = client->Call<PathQuery>(r, 20s);
   ASSERT_TRUE(bad) << error;
-  EXPECT_EQ(bad->status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
   EXPECT_EQ(bad->id, "bad-band");
   EXPECT_NE(bad->message.find("map_z_min must be below map_z_max"), std::string::npos) << bad->message;
 }

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/services/arm_queries.h"
 #include "cairn/services/arm_messages.h"
 
 namespace cairn::services {

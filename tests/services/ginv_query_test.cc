@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "cairn/services/ginv_queries.h"
 #include "cairn/services/ginv_messages.h"
 
 namespace cairn::services {

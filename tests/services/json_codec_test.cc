@@ -62,7 +62,7 @@ TEST(JsonCodecTest, MalformedInputGivesMessagesAndKeepsTheId) {
 TEST(JsonCodecTest, ReplyRoundTrips) {
   PathReplyMsg reply;
   reply.id = "r";
-  reply.status = planning::PathStatus::kNoPath;
+  reply.status = QueryStatus::kNoPath;
   reply.message = "m";
   reply.path = {{0.1, 0.2}, {1.0 / 3.0, 2}};
   reply.length = 1.0 / 7.0;
@@ -70,7 +70,7 @@ TEST(JsonCodecTest, ReplyRoundTrips) {
   std::string error;
   ASSERT_TRUE(ParsePathReply(PathReplyToJson(reply), &back, &error)) << error;
   EXPECT_EQ(back.id, "r");
-  EXPECT_EQ(back.status, planning::PathStatus::kNoPath);
+  EXPECT_EQ(back.status, QueryStatus::kNoPath);
   EXPECT_EQ(back.path[1].x, 1.0 / 3.0);  // full precision survives
   EXPECT_EQ(back.length, 1.0 / 7.0);
 }

@@ -1,8 +1,8 @@
-#include "cairn/services/moving_obstacles.h"
+#include "cairn/planning/moving_obstacles.h"
 
 #include <gtest/gtest.h>
 
-#include "cairn/services/path_handler.h"
+#include "cairn/services/path_queries.h"
 
 namespace cairn::services {
 namespace {
@@ -54,12 +54,12 @@ TEST(MovingObstacles, PathAvoidsThePredictedFootprint) {
   r.id = "walk";
   r.query = {{0, 0}, {20, 0}, 0.5, 0.02};
   const auto plain = HandlePath(r, world);
-  ASSERT_EQ(plain.status, planning::PathStatus::kOk) << plain.message;
+  ASSERT_EQ(plain.status, QueryStatus::kOk) << plain.message;
   EXPECT_NEAR(plain.length, 20.0, 1e-9);
   r.moving_obstacles = {Walker()};
   r.moving_horizon = 8;
   const auto avoid = HandlePath(r, world);
-  ASSERT_EQ(avoid.status, planning::PathStatus::kOk) << avoid.message;
+  ASSERT_EQ(avoid.status, QueryStatus::kOk) << avoid.message;
   EXPECT_GT(avoid.length, 20.0 + 1e-3);
   // Every segment stays robot_radius + radius away from every predicted centre.
   for (double t = 0; t <= 8; t += 0.02) {
@@ -89,14 +89,14 @@ TEST(MovingObstacles, BadMovingObstaclesAreRejected) {
   auto m = Walker();
   m.radius = 0;
   r.moving_obstacles = {m};
-  EXPECT_EQ(HandlePath(r, world).status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
   m = Walker();
   m.velocity.x() = NAN;
   r.moving_obstacles = {m};
-  EXPECT_EQ(HandlePath(r, world).status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
   r.moving_obstacles = {Walker()};
   r.moving_horizon = -1;
-  EXPECT_EQ(HandlePath(r, world).status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
 }
 
 }  // namespace

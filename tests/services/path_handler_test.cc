@@ -1,4 +1,4 @@
-#include "cairn/services/path_handler.h"
+#include "cairn/services/path_queries.h"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ TEST(PathHandlerTest, EchoesIdAndUsesWorldCraters) {
   ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
   const PathReplyMsg reply = HandlePath(Request("q1"), world);
   EXPECT_EQ(reply.id, "q1");
-  EXPECT_EQ(reply.status, planning::PathStatus::kOk);
+  EXPECT_EQ(reply.status, QueryStatus::kOk);
   EXPECT_GT(reply.length, 20.0);
 }
 
@@ -50,7 +50,7 @@ TEST(PathHandlerTest, HostileInputsAreInvalidRequests) {
   PathRequestMsg r = Request("h");
   r.query.goal.x = std::numeric_limits<double>::quiet_NaN();
   PathReplyMsg reply = HandlePath(r, world);
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_EQ(reply.id, "h");
   EXPECT_NE(reply.message.find("goal is not finite"), std::string::npos) << reply.message;
 
@@ -62,18 +62,18 @@ TEST(PathHandlerTest, HostileInputsAreInvalidRequests) {
   }
   r.craters = std::vector<Ring>{huge};
   reply = HandlePath(r, world);
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("too many crater vertices: 1000000"), std::string::npos);
 
   r = Request("empty");
   r.craters = std::vector<Ring>{Ring{}};
   reply = HandlePath(r, world);
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("crater 0 has 0 vertices"), std::string::npos) << reply.message;
 
   r = Request("inf-radius");
   r.query.robot_radius = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(HandlePath(r, world).status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
 }
 
 // Map footprints join the craters; without a map the request is refused, not planned blind.
@@ -82,21 +82,21 @@ TEST(PathHandlerTest, UseMapPlansAroundMapFootprintsOrRefuses) {
   PathRequestMsg r = Request("m1");
   r.use_map = true;
   PathReplyMsg reply = HandlePath(r, world);
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_EQ(reply.id, "m1");
   EXPECT_NE(reply.message.find("no world map"), std::string::npos) << reply.message;
   reply = HandlePath(r, world, MapFileFootprints(""));
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("\"map\""), std::string::npos) << reply.message;
   reply = HandlePath(r, world, MapFileFootprints("/nonexistent/map.bt"));
-  EXPECT_EQ(reply.status, planning::PathStatus::kInvalidRequest);
+  EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   // A source with the square as the map's one obstacle: the same answer as the square as a crater.
   const MapFootprintSource square = [](const perception::FootprintOptions&, std::vector<Ring>* out) {
     *out = {kSquare};
     return std::optional<std::string>();
   };
   reply = HandlePath(r, world, square);
-  ASSERT_EQ(reply.status, planning::PathStatus::kOk) << reply.message;
+  ASSERT_EQ(reply.status, QueryStatus::kOk) << reply.message;
   World with_crater;
   ASSERT_EQ(with_crater.SetCraters({kSquare}, 1), std::nullopt);
   const PathReplyMsg expected = HandlePath(Request("m1"), with_crater);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "cairn/services/stewart_queries.h"
 #include "cairn/services/stewart_messages.h"
 
 namespace cairn::services {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "cairn/services/tracking_queries.h"
 #include "cairn/services/tracking_messages.h"
 
 namespace cairn::services {

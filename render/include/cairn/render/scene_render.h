@@ -1,0 +1,25 @@
+#pragma once
+// Pictures of a crater field, its grown obstacles, the visibility graph, planned paths and a
+// driven trace, as SVG and PNG (cairo).
+#include <string>
+#include <vector>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/perception/ultrasonic_ring.h"
+
+namespace cairn::render {
+
+struct Scene {
+  std::vector<geometry::Ring> craters;
+  std::vector<geometry::PolygonWithHoles> grown;
+  std::vector<std::pair<geometry::Vec2, geometry::Vec2>> visibility_edges;
+  std::vector<std::vector<geometry::Vec2>> paths;  // first drawn boldest
+  std::vector<geometry::Vec2> trace;
+  std::vector<perception::Disc> obstacles;
+  std::string title;
+};
+
+/// Writes `stem`.svg and `stem`.png; returns false and sets `error` on failure.
+bool RenderScene(const Scene& scene, const std::string& stem, std::string* error);
+
+}  // namespace cairn::render

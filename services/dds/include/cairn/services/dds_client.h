@@ -1,0 +1,92 @@
+#pragma once
+// Client side of the query topics, used by `cairn query --server`, tests and benchmarks.
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/perception/walsh_stereo.h"
+#include "cairn/services/dds_config.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/sensor_samples.h"
+#include "cairn/services/status.h"
+#include "cairn/services/tracker.h"
+
+namespace cairn::services {
+
+class DdsClient {
+ public:
+  static std::unique_ptr<DdsClient> Create(const DdsConfig& config, std::string* error);
+  ~DdsClient();
+
+  /// Waits until a server's request reader and reply writer have matched ours.
+  bool WaitForServer(std::chrono::milliseconds timeout);
+
+  /// Sends query Q's request (one of CAIRN_QUERIES, cairn/services/query_registry.h) and waits
+  /// for its reply: `client.Call<PathQuery>(request, 5s)`. An empty id gets a fresh unique one.
+  /// Resends with the same id if discovery was still settling. The reply is matched to this
+  /// client's request (sample identity), never to another client's request with the same id.
+  /// An Error when no reply came in time.
+  template <typename Q>
+  Result<typename Q::Reply> Call(typename Q::Request request, std::chrono::milliseconds timeout);
+
+  // ---- World map (docs/world_model.md)
+  /// Publishes a sensor sample on cairn/sensors/{pointcloud,ultrasonic,skin}; `sample_id` comes
+  /// back in its acknowledgement.
+  bool PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud, std::string* error);
+  bool PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar, std::string* error);
+  bool PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin, std::string* error);
+  /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and appends every valid
+  /// sample to a Cairn sensor log at `path` (numbered in arrival order; stereo pairs matched and
+  /// logged as their clouds) for `duration` or until `max_samples`. Returns the samples written.
+  std::optional<int> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
+                            std::string* error);
+  struct StereoPairMsg {
+    perception::GrayImage left, right;  // gray levels 0..255 (sent as mono8)
+    perception::StereoCamera camera;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();  // world <- camera
+    int max_disparity = 64, window = 8;
+    double sigma = 1.0, max_range = -1;
+  };
+  bool PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair, std::string* error);
+  /// Creates the writer of cairn/sensors/<kind> ("pointcloud", "ultrasonic", "skin", "stereo") and
+  /// waits until `readers` subscribers (cairnd, recorders) are matched. False on timeout.
+  bool WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout);
+  struct Ack {
+    bool accepted = false;
+    uint64_t seq = 0;
+    std::string message;
+  };
+  /// Waits for cairnd's acknowledgement of `sample_id` (accepted = in the log and applied).
+  std::optional<Ack> WaitAck(const std::string& sample_id, std::chrono::milliseconds timeout);
+  struct MapSnapshotMsg {
+    std::string bytes;  // binary OctoMap stream (.bt)
+    double resolution = 0;
+    uint64_t seq = 0;
+  };
+  std::optional<MapSnapshotMsg> Map(std::chrono::milliseconds timeout, std::string* error);
+
+  /// Publishes one triangulated point of a moving object on cairn/sensors/track_points.
+  bool PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
+                         std::string* error);
+  /// Waits for a track of `object_id` on cairn/tracks built from at least `min_samples` points.
+  std::optional<TrackMsg> WaitTrack(const std::string& object_id, int min_samples,
+                                    std::chrono::milliseconds timeout);
+
+  /// Publishes a crater set on cairn/world/craters.
+  bool PublishCraters(const std::string& world_id, uint64_t version,
+                      const std::vector<geometry::Ring>& craters, std::string* error);
+
+  /// Waits for a crater set with version >= min_version on cairn/world/craters (late joiners
+  /// receive the last one thanks to transient-local durability).
+  std::optional<std::vector<geometry::Ring>> WaitCraters(uint64_t min_version,
+                                                         std::chrono::milliseconds timeout);
+
+ private:
+  struct Impl;
+  explicit DdsClient(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cairn::services

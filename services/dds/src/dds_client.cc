@@ -1,0 +1,602 @@
+#include "cairn/services/dds_client.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <random>
+#include <thread>
+#include <unistd.h>
+
+#include "cairn/services/detail/query_idl.h"
+#include "cairn/services/sensor_log.h"
+#include "detail/participant.h"
+
+namespace cairn::services {
+
+namespace dds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Client side of one request/reply topic pair: replies are kept by id until their caller takes
+// them; replies nobody waits for are dropped (they belong to other clients).
+template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub>
+class Endpoint : public dds::DataReaderListener {
+ public:
+  bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
+            const std::string& query) {
+    req_type_.reset(new ReqPubSub());
+    rep_type_.reset(new RepPubSub());
+    req_type_.register_type(participant);
+    rep_type_.register_type(participant);
+    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
+                                                req_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
+                                                rep_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!req_topic || !rep_topic) return false;
+    writer_ = pub->create_datawriter(req_topic, detail::RequestReplyWriterQos());
+    reader_ = sub->create_datareader(rep_topic, detail::RequestReplyReaderQos(), this);
+    return writer_ && reader_;
+  }
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    RepIdl sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      // Replies are correlated by the request's sample identity, which cairnd echoes as the
+      // reply's related sample identity: another client's reply with the same id is not ours.
+      if (info.related_sample_identity.writer_guid() != writer_->guid()) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_.count(sample.id())) replies_[sample.id()] = sample;
+      cv_.notify_all();
+    }
+  }
+
+  bool WaitMatched(Clock::time_point deadline) {
+    while (Clock::now() < deadline) {
+      dds::PublicationMatchedStatus pub;
+      dds::SubscriptionMatchedStatus sub;
+      writer_->get_publication_matched_status(pub);
+      reader_->get_subscription_matched_status(sub);
+      if (pub.current_count > 0 && sub.current_count > 0) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  std::optional<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout, std::string* error) {
+    const auto deadline = Clock::now() + timeout;
+    const std::string id = request.id();
+    if (!WaitMatched(deadline)) {
+      *error = "no cairnd answered on the request/reply topics within " +
+               std::to_string(timeout.count()) + " ms";
+      return std::nullopt;
+    }
+    std::unique_lock<std::mutex> lock(mutex_);
+    ++pending_[id];
+    auto resend = std::chrono::milliseconds(1000);
+    std::optional<RepIdl> result;
+    while (!result) {
+      lock.unlock();
+      const bool written = writer_->write(&request);
+      lock.lock();
+      if (!written) {
+        *error = "DDS write of the request failed";
+        break;
+      }
+      // The first write can race the server's discovery of our reply reader; resend (same id)
+      // if nothing came back after a while. Queries are idempotent.
+      const auto wake = std::min(deadline, Clock::now() + resend);
+      cv_.wait_until(lock, wake, [&] { return replies_.count(id) > 0; });
+      if (auto it = replies_.find(id); it != replies_.end()) {
+        result = it->second;
+      } else if (Clock::now() >= deadline) {
+        *error = "no reply for request id '" + id + "' within " + std::to_string(timeout.count()) +
+                 " ms";
+        break;
+      }
+      resend *= 2;
+    }
+    if (--pending_[id] == 0) {
+      pending_.erase(id);
+      replies_.erase(id);
+    }
+    return result;
+  }
+
+ private:
+  dds::TypeSupport req_type_, rep_type_;
+  dds::DataWriter* writer_ = nullptr;
+  dds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::string, int> pending_;
+  std::map<std::string, RepIdl> replies_;
+};
+
+template <typename Q>
+using QueryEndpoint = Endpoint<typename detail::QueryIdl<Q>::Request, typename detail::QueryIdl<Q>::Reply,
+                               typename detail::QueryIdl<Q>::RequestPubSub, typename detail::QueryIdl<Q>::ReplyPubSub>;
+
+}  // namespace
+
+struct DdsClient::Impl : public dds::DataReaderListener {
+  ~Impl() override {
+    if (participant) {
+      participant->delete_contained_entities();
+      dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+    }
+  }
+
+  bool Init(const DdsConfig& config, std::string* error) {
+    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
+        config.domain_id, detail::MakeParticipantQos(config));
+    if (!participant) {
+      *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
+      return false;
+    }
+    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    craters_type.register_type(participant);
+    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
+                                              dds::TOPIC_QOS_DEFAULT);
+    bool endpoints = publisher && subscriber && craters_topic;
+    ForEachQuery([&](auto q) {
+      using Q = decltype(q);
+      endpoints = endpoints && Get(q).Init(participant, publisher, subscriber, Q::kName);
+    });
+    endpoints = endpoints && map.Init(participant, publisher, subscriber, "map");
+    if (!endpoints) {
+      *error = "cannot create DDS endpoints";
+      return false;
+    }
+    std::random_device rd;
+    id_prefix = "c" + std::to_string(getpid()) + "-" + std::to_string(rd() % 1000000) + "-";
+    return true;
+  }
+
+  std::string NextId() { return id_prefix + std::to_string(counter++); }
+
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    if (reader == ack_reader) {
+      proto::SensorAck a;
+      while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()};
+        cv.notify_all();
+      }
+      return;
+    }
+    if (reader == tracks_reader) {
+      proto::Track t;
+      while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        TrackMsg m;
+        m.object_id = t.object_id();
+        m.t = t.t();
+        m.position = detail::FromIdl(t.position());
+        m.velocity = detail::FromIdl(t.velocity());
+        m.curvature = t.curvature();
+        m.s0 = t.s0();
+        m.sigma = t.sigma();
+        m.samples = t.samples();
+        std::lock_guard<std::mutex> lock(mutex);
+        tracks[m.object_id] = m;
+        cv.notify_all();
+      }
+      return;
+    }
+    proto::CraterSet sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!latest_craters || sample.version() >= latest_version) {
+        latest_version = sample.version();
+        latest_craters = detail::FromIdl(sample.craters());
+      }
+      cv.notify_all();
+    }
+  }
+
+  dds::DomainParticipant* participant = nullptr;
+  dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
+  dds::Topic* craters_topic = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  dds::DataWriter* craters_writer = nullptr;
+  dds::DataReader* craters_reader = nullptr;
+  // One endpoint per registered query (CAIRN_QUERIES), reached through Get(Trait{}).
+#define CAIRN_CLIENT_ENDPOINT(Trait, name, Stem)                                      \
+  QueryEndpoint<Trait> Stem##_endpoint;                                             \
+  QueryEndpoint<Trait>& Get(Trait) { return Stem##_endpoint; }
+  CAIRN_QUERIES(CAIRN_CLIENT_ENDPOINT)
+#undef CAIRN_CLIENT_ENDPOINT
+  Endpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType> map;
+  // Sensor writers and the acknowledgement reader, created on first use.
+  dds::TypeSupport cloud_type{new proto::PointCloudSamplePubSubType()};
+  dds::TypeSupport range_type{new proto::RangeSamplePubSubType()};
+  dds::TypeSupport skin_type{new proto::SkinSamplePubSubType()};
+  dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  dds::TypeSupport stereo_type{new proto::StereoSamplePubSubType()};
+  std::map<std::string, dds::DataWriter*> sensor_writers;
+  dds::DataReader* ack_reader = nullptr;
+  std::map<std::string, DdsClient::Ack> acks;
+
+  dds::DataWriter* SensorWriter(const std::string& topic_name, dds::TypeSupport& type, std::string* error) {
+    auto it = sensor_writers.find(topic_name);
+    if (it != sensor_writers.end()) return it->second;
+    if (!ack_reader) {
+      ack_type.register_type(participant);
+      auto* t = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      dds::DataReaderQos q = detail::RequestReplyReaderQos();
+      q.history().depth = 1000;
+      ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
+      if (!ack_reader) {
+        *error = "cannot create the acknowledgement reader";
+        return nullptr;
+      }
+    }
+    type.register_type(participant);
+    auto* topic = participant->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::DataWriterQos qos = detail::RequestReplyWriterQos();
+    qos.history().depth = 1000;
+    dds::DataWriter* w = topic ? publisher->create_datawriter(topic, qos) : nullptr;
+    if (!w) {
+      *error = "cannot create the writer for " + topic_name;
+      return nullptr;
+    }
+    // Volatile topic: wait until cairnd's reader and our ack reader are matched.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    dds::PublicationMatchedStatus pub;
+    dds::SubscriptionMatchedStatus sub;
+    do {
+      w->get_publication_matched_status(pub);
+      ack_reader->get_subscription_matched_status(sub);
+      if (pub.current_count > 0 && sub.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (std::chrono::steady_clock::now() < deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    sensor_writers[topic_name] = w;
+    return w;
+  }
+  std::string id_prefix;
+  std::atomic<uint64_t> counter{0};
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::optional<std::vector<geometry::Ring>> latest_craters;
+  uint64_t latest_version = 0;
+  dds::TypeSupport points_type{new proto::TrackPointPubSubType()};
+  dds::TypeSupport tracks_type{new proto::TrackPubSubType()};
+  dds::DataWriter* points_writer = nullptr;
+  dds::DataReader* tracks_reader = nullptr;
+  std::map<std::string, TrackMsg> tracks;
+};
+
+DdsClient::DdsClient(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DdsClient::~DdsClient() = default;
+
+std::unique_ptr<DdsClient> DdsClient::Create(const DdsConfig& config, std::string* error) {
+  auto impl = std::make_unique<Impl>();
+  if (!impl->Init(config, error)) return nullptr;
+  return std::unique_ptr<DdsClient>(new DdsClient(std::move(impl)));
+}
+
+bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) {
+  return impl_->Get(PathQuery{}).WaitMatched(Clock::now() + timeout);
+}
+
+template <typename Q>
+Result<typename Q::Reply> DdsClient::Call(typename Q::Request request, std::chrono::milliseconds timeout) {
+  if (request.id.empty()) request.id = impl_->NextId();
+  std::string error;
+  auto reply = impl_->Get(Q{}).Call(detail::ToIdl(request), timeout, &error);
+  if (!reply) return Error{error};
+  return detail::FromIdl(*reply);
+}
+
+#define CAIRN_INSTANTIATE_CALL(Trait, name, Stem) \
+  template Result<Trait::Reply> DdsClient::Call<Trait>(Trait::Request, std::chrono::milliseconds);
+CAIRN_QUERIES(CAIRN_INSTANTIATE_CALL)
+#undef CAIRN_INSTANTIATE_CALL
+
+namespace {
+// Writes one sensor sample on its topic (writer created on first use).
+template <typename Idl>
+bool WriteSensor(dds::DataWriter* w, Idl sample, const char* what, std::string* error) {
+  if (!w) return false;
+  if (!w->write(&sample)) {
+    *error = std::string("DDS write of the ") + what + " failed";
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+bool DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud, std::string* error) {
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type, error),
+                     detail::ToIdl(cloud, id, stamp), "point cloud", error);
+}
+
+bool DdsClient::PublishSonar(const std::string& id, double stamp, const SonarSample& sonar, std::string* error) {
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type, error),
+                     detail::ToIdl(sonar, id, stamp), "range sample", error);
+}
+
+bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySample& skin, std::string* error) {
+  return WriteSensor(impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type, error),
+                     detail::ToIdl(skin, id, stamp), "skin sample", error);
+}
+
+namespace {
+
+// Listener of the recorder's readers: converts, validates and appends under one lock.
+struct RecorderListener : public dds::DataReaderListener {
+  std::mutex mutex;
+  SensorLogWriter* log = nullptr;
+  uint64_t seq = 0;
+  int written = 0, rejected = 0;
+  std::map<dds::DataReader*, int> kind;  // 0 cloud, 1 sonar, 2 skin, 3 stereo
+
+  void Append(std::optional<SensorSample> s) {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::string error;
+    if (!s || ValidateSample(*s)) {
+      ++rejected;
+      return;
+    }
+    s->seq = ++seq;
+    if (log->Append(*s, true, &error)) ++written;
+  }
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    switch (kind[reader]) {
+      case 0: {
+        proto::PointCloudSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      case 1: {
+        proto::RangeSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      case 2: {
+        proto::SkinSample m;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m));
+        break;
+      }
+      default: {
+        proto::StereoSample m;
+        std::string error;
+        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+          if (info.valid_data) Append(detail::FromIdl(m, &error));
+        break;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::optional<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
+                                     std::string* error) {
+  auto log = SensorLogWriter::Open(path, error);
+  if (!log) return std::nullopt;
+  RecorderListener listener;
+  listener.log = log.get();
+  listener.seq = log->last_seq();
+  std::vector<dds::DataReader*> readers;
+  const std::pair<const char*, dds::TypeSupport*> topics[] = {{"cairn/sensors/pointcloud", &impl_->cloud_type},
+                                                             {"cairn/sensors/ultrasonic", &impl_->range_type},
+                                                             {"cairn/sensors/skin", &impl_->skin_type},
+                                                             {"cairn/sensors/stereo", &impl_->stereo_type}};
+  int k = 0;
+  for (const auto& [name, type] : topics) {
+    type->register_type(impl_->participant);
+    dds::Topic* topic = dynamic_cast<dds::Topic*>(impl_->participant->lookup_topicdescription(name));
+    if (!topic) topic = impl_->participant->create_topic(name, type->get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    dds::DataReaderQos q = detail::RequestReplyReaderQos();
+    q.history().depth = 1000;
+    auto* r = topic ? impl_->subscriber->create_datareader(topic, q, nullptr) : nullptr;
+    if (!r) {
+      *error = std::string("cannot subscribe to ") + name;
+      return std::nullopt;
+    }
+    listener.kind[r] = k++;
+    readers.push_back(r);
+  }
+  for (auto* r : readers) r->set_listener(&listener);
+  const auto deadline = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(listener.mutex);
+      if (max_samples > 0 && listener.written >= max_samples) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto* r : readers) {
+    r->set_listener(nullptr);
+    impl_->subscriber->delete_datareader(r);
+  }
+  std::lock_guard<std::mutex> lock(listener.mutex);
+  return listener.written;
+}
+
+bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p, std::string* error) {
+  auto* w = impl_->SensorWriter("cairn/sensors/stereo", impl_->stereo_type, error);
+  if (!w) return false;
+  proto::StereoSample m;
+  m.sample_id(id);
+  m.stamp(stamp);
+  m.width(static_cast<uint32_t>(p.left.width));
+  m.height(static_cast<uint32_t>(p.left.height));
+  auto bytes = [](const perception::GrayImage& g) {
+    std::vector<uint8_t> out(g.data.size());
+    for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<uint8_t>(std::clamp(std::lround(g.data[i]), 0L, 255L));
+    return out;
+  };
+  m.left(bytes(p.left));
+  m.right(bytes(p.right));
+  m.focal_px(p.camera.focal_px);
+  m.baseline(p.camera.baseline_m);
+  m.cx(p.camera.cx);
+  m.cy(p.camera.cy);
+  m.camera_position(detail::ToIdl(p.position));
+  m.camera_rpy(detail::ToIdl(p.rpy));
+  m.max_disparity(p.max_disparity);
+  m.window(p.window);
+  m.sigma(p.sigma);
+  m.max_range(p.max_range);
+  return WriteSensor(w, std::move(m), "stereo pair", error);
+}
+
+bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {
+  std::string error;
+  dds::TypeSupport* type = kind == "pointcloud"   ? &impl_->cloud_type
+                           : kind == "ultrasonic" ? &impl_->range_type
+                           : kind == "skin"       ? &impl_->skin_type
+                           : kind == "stereo"     ? &impl_->stereo_type
+                                                  : nullptr;
+  if (!type) return false;
+  auto* w = impl_->SensorWriter("cairn/sensors/" + kind, *type, &error);
+  if (!w) return false;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  dds::PublicationMatchedStatus st;
+  do {
+    w->get_publication_matched_status(st);
+    if (st.current_count >= readers) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (std::chrono::steady_clock::now() < deadline);
+  return false;
+}
+
+std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->acks.count(id) > 0; })) return std::nullopt;
+  return impl_->acks[id];
+}
+
+std::optional<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout, std::string* error) {
+  proto::MapRequest r;
+  r.id(impl_->NextId());
+  auto reply = impl_->map.Call(r, timeout, error);
+  if (!reply) return std::nullopt;
+  MapSnapshotMsg m;
+  m.bytes.assign(reply->data().begin(), reply->data().end());
+  m.resolution = reply->resolution();
+  m.seq = reply->seq();
+  return m;
+}
+
+bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
+                                  std::string* error) {
+  if (!impl_->points_writer) {
+    impl_->points_type.register_type(impl_->participant);
+    auto* topic = impl_->participant->create_topic(
+        "cairn/sensors/track_points", impl_->points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (topic) {
+      dds::DataWriterQos qos = detail::RequestReplyWriterQos();
+      qos.history().depth = 1000;  // a burst of points must not overwrite unsent ones
+      impl_->points_writer = impl_->publisher->create_datawriter(topic, qos);
+    }
+    if (!impl_->points_writer) {
+      *error = "cannot create the track point writer";
+      return false;
+    }
+    // Give discovery a moment so the first points reach cairnd (volatile topic).
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    dds::PublicationMatchedStatus status;
+    do {
+      impl_->points_writer->get_publication_matched_status(status);
+      if (status.current_count > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (Clock::now() < deadline);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  proto::TrackPoint point;
+  point.object_id(object_id);
+  point.t(t);
+  point.position(detail::ToIdl(p));
+  if (!impl_->points_writer->write(&point)) {
+    *error = "DDS write of the track point failed";
+    return false;
+  }
+  return true;
+}
+
+std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int min_samples,
+                                             std::chrono::milliseconds timeout) {
+  if (!impl_->tracks_reader) {
+    impl_->tracks_type.register_type(impl_->participant);
+    auto* topic = impl_->participant->create_topic("cairn/tracks", impl_->tracks_type.get_type_name(),
+                                                   dds::TOPIC_QOS_DEFAULT);
+    if (!topic) return std::nullopt;
+    impl_->tracks_reader =
+        impl_->subscriber->create_datareader(topic, detail::WorldStateReaderQos(), impl_.get());
+    if (!impl_->tracks_reader) return std::nullopt;
+  }
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  const bool ok = impl_->cv.wait_for(lock, timeout, [&] {
+    auto it = impl_->tracks.find(object_id);
+    return it != impl_->tracks.end() && it->second.samples >= min_samples;
+  });
+  if (!ok) return std::nullopt;
+  return impl_->tracks[object_id];
+}
+
+bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
+                               const std::vector<geometry::Ring>& craters, std::string* error) {
+  if (!impl_->craters_writer) {
+    impl_->craters_writer =
+        impl_->publisher->create_datawriter(impl_->craters_topic, detail::WorldStateWriterQos());
+    if (!impl_->craters_writer) {
+      *error = "cannot create crater writer";
+      return false;
+    }
+  }
+  proto::CraterSet set;
+  set.world_id(world_id);
+  set.version(version);
+  set.craters(detail::ToIdl(craters));
+  if (!impl_->craters_writer->write(&set)) {
+    *error = "DDS write of the crater set failed";
+    return false;
+  }
+  return true;
+}
+
+std::optional<std::vector<geometry::Ring>> DdsClient::WaitCraters(uint64_t min_version,
+                                                                  std::chrono::milliseconds timeout) {
+  if (!impl_->craters_reader) {
+    impl_->craters_reader = impl_->subscriber->create_datareader(
+        impl_->craters_topic, detail::WorldStateReaderQos(), impl_.get());
+    if (!impl_->craters_reader) return std::nullopt;
+  }
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  const bool ok = impl_->cv.wait_for(lock, timeout, [&] {
+    return impl_->latest_craters && impl_->latest_version >= min_version;
+  });
+  if (!ok) return std::nullopt;
+  return impl_->latest_craters;
+}
+
+}  // namespace cairn::services

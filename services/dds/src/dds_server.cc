@@ -1,0 +1,433 @@
+#include "cairn/services/dds_server.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/WriteParams.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <mutex>
+#include <spdlog/spdlog.h>
+#include <thread>
+#include <type_traits>
+
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/detail/query_idl.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/map_service.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracker.h"
+#include "cairn/services/tracking_queries.h"
+#include "detail/participant.h"
+
+namespace cairn::services {
+
+namespace dds = eprosima::fastdds::dds;
+
+struct DdsServer::Impl : public dds::DataReaderListener {
+  Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
+  ~Impl() override { Shutdown(); }
+
+  // One request/reply topic pair: samples taken on the listener thread become jobs for the
+  // workers, which run the shared handler and write the reply.
+  template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub,
+            typename Handler>
+  bool AddEndpoint(const std::string& query, Handler handler) {
+    dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
+    req_type.register_type(participant);
+    rep_type.register_type(participant);
+    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
+                                                req_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
+                                                rep_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!req_topic || !rep_topic) return false;
+    dds::DataWriter* writer = publisher->create_datawriter(rep_topic, detail::RequestReplyWriterQos());
+    if (!writer) return false;
+    auto drain = [this, writer, handler, query](dds::DataReader* reader) {
+      dds::SampleInfo info;
+      ReqIdl sample;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
+        Enqueue([this, writer, handler, query, request_identity, sample = std::move(sample)]() {
+          RepIdl reply = handler(sample);
+          // The client matches its replies by this identity, not by the id alone.
+          eprosima::fastrtps::rtps::WriteParams params;
+          params.related_sample_identity(request_identity);
+          if (!writer->write(&reply, params)) spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
+          served.fetch_add(1);
+        });
+      }
+    };
+    // The reader is created last, with the drain registered first, so no sample is missed.
+    std::lock_guard<std::mutex> lock(drain_mutex);
+    dds::DataReader* reader =
+        subscriber->create_datareader(req_topic, detail::RequestReplyReaderQos(), nullptr);
+    if (!reader) return false;
+    drains_[reader] = drain;
+    readers_.push_back(reader);
+    reader->set_listener(this);
+    return true;
+  }
+
+  // A registered query (CAIRN_QUERIES): IDL in, the shared handler, IDL out. A handler that
+  // throws (a bug, a library's exception) still answers, at once, with INTERNAL_ERROR.
+  template <typename Q>
+  bool AddQuery() {
+    using Idl = detail::QueryIdl<Q>;
+    return AddEndpoint<typename Idl::Request, typename Idl::Reply, typename Idl::RequestPubSub,
+                       typename Idl::ReplyPubSub>(Q::kName, [this](const typename Idl::Request& r) {
+      try {
+        if (options.fault_queries.count(Q::kName)) throw std::runtime_error("fault injected by --inject-fault");
+        return detail::ToIdl(Handle(detail::FromIdl(r), context));
+      } catch (const std::exception& e) {
+        spdlog::error("{} '{}': internal error: {}", Q::kName, r.id(), e.what());
+        return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, std::string("internal error: ") + e.what()));
+      } catch (...) {
+        spdlog::error("{} '{}': internal error (unknown exception)", Q::kName, r.id());
+        return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, "internal error: unknown exception"));
+      }
+    });
+  }
+
+  // A sensor topic of the world map: each sample is converted, accepted by the MapService
+  // (validated, logged with fdatasync, applied) and acknowledged on cairn/sensors/ack; the voxels
+  // it changed go out on cairn/world/map_updates. Runs on the listener thread, so samples are
+  // applied in arrival order.
+  template <typename Idl, typename PubSub>
+  bool AddSensorTopic(const std::string& name) {
+    dds::TypeSupport type(new PubSub());
+    type.register_type(participant);
+    auto* topic = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!topic) return false;
+    auto drain = [this, name](dds::DataReader* reader) {
+      dds::SampleInfo info;
+      Idl sample;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::string error;
+        std::optional<uint64_t> seq;
+        if constexpr (std::is_same_v<Idl, proto::StereoSample>) {
+          if (auto s = detail::FromIdl(sample, &error)) seq = options.map->Accept(std::move(*s), &error);
+        } else {
+          seq = options.map->Accept(detail::FromIdl(sample), &error);
+        }
+        proto::SensorAck ack;
+        ack.sample_id(sample.sample_id());
+        ack.accepted(seq.has_value());
+        ack.seq(seq.value_or(0));
+        ack.message(seq ? "accepted" : error);
+        if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), error);
+        ack_writer->write(&ack);
+        if (seq) PublishMapUpdate(*seq);
+      }
+    };
+    dds::DataReaderQos qos = detail::RequestReplyReaderQos();
+    qos.history().depth = 1000;
+    std::lock_guard<std::mutex> lock(drain_mutex);
+    dds::DataReader* reader = subscriber->create_datareader(topic, qos, nullptr);
+    if (!reader) return false;
+    drains_[reader] = drain;
+    readers_.push_back(reader);
+    reader->set_listener(this);
+    return true;
+  }
+
+  void PublishMapUpdate(uint64_t seq) {
+    proto::MapUpdate u;
+    u.seq(seq);
+    options.map->Read([&](const perception::WorldModel& m) {
+      u.resolution(m.resolution());
+      return 0;
+    });
+    // Changes are collected under the writer's exclusive section of the map (TakeChanges mutates).
+    for (const auto& c : options.map->TakeChanges()) {
+      proto::VoxelUpdate v;
+      v.center(detail::ToIdl(c.center));
+      v.log_odds(c.log_odds);
+      u.voxels().push_back(v);
+    }
+    if (map_updates_writer) map_updates_writer->write(&u);
+  }
+
+  bool InitMap() {
+    if (!options.map) return true;
+    ack_type.register_type(participant);
+    updates_type.register_type(participant);
+    auto* ack_topic = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* upd_topic =
+        participant->create_topic("cairn/world/map_updates", updates_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!ack_topic || !upd_topic) return false;
+    dds::DataWriterQos ack_qos = detail::RequestReplyWriterQos();
+    ack_qos.history().depth = 1000;
+    ack_writer = publisher->create_datawriter(ack_topic, ack_qos);
+    map_updates_writer = publisher->create_datawriter(upd_topic, ack_qos);
+    if (!ack_writer || !map_updates_writer) return false;
+    return AddEndpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType>(
+               "map",
+               [this](const proto::MapRequest& r) {
+                 proto::MapReply out;
+                 out.id(r.id());
+                 options.map->Read([&](const perception::WorldModel& m) {
+                   const std::string bytes = m.BinaryBytes();
+                   out.data(std::vector<uint8_t>(bytes.begin(), bytes.end()));
+                   out.resolution(m.resolution());
+                   return 0;
+                 });
+                 out.seq(options.map->last_seq());
+                 out.tree_id("OcTree");
+                 out.binary(true);
+                 out.status(proto::OK);
+                 out.message("binary OctoMap stream (maximum likelihood)");
+                 return out;
+               }) &&
+           AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
+           AddSensorTopic<proto::RangeSample, proto::RangeSamplePubSubType>("cairn/sensors/ultrasonic") &&
+           AddSensorTopic<proto::SkinSample, proto::SkinSamplePubSubType>("cairn/sensors/skin") &&
+           AddSensorTopic<proto::StereoSample, proto::StereoSamplePubSubType>("cairn/sensors/stereo");
+  }
+
+  bool Init(std::string* error) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    DdsConfig config = options.dds;
+    config.participant_name = "cairnd";
+    participant = factory->create_participant(config.domain_id, detail::MakeParticipantQos(config));
+    if (!participant) {
+      *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
+      return false;
+    }
+    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    craters_type.register_type(participant);
+    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
+                                              dds::TOPIC_QOS_DEFAULT);
+    if (!publisher || !subscriber || !craters_topic) {
+      *error = "cannot create DDS publisher/subscriber/topics";
+      return false;
+    }
+    craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
+    for (int i = 0; i < std::max(1, options.worker_threads); ++i)
+      workers.emplace_back([this] { WorkLoop(); });
+    context.world = &world;
+    context.map = options.map;
+    context.open_client_files = false;
+    context.maps_dir = options.maps_dir;
+    bool ok = true;
+    ForEachQuery([&](auto q) { ok = ok && AddQuery<decltype(q)>(); });
+    craters_reader =
+        subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);
+    // Moving objects: raw points in, filtered tracks out.
+    points_type.register_type(participant);
+    tracks_type.register_type(participant);
+    auto* points_topic = participant->create_topic("cairn/sensors/track_points",
+                                                   points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* tracks_topic =
+        participant->create_topic("cairn/tracks", tracks_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (points_topic && tracks_topic) {
+      dds::DataWriterQos track_qos = detail::WorldStateWriterQos();
+      tracks_writer = publisher->create_datawriter(tracks_topic, track_qos);
+      dds::DataReaderQos points_qos = detail::RequestReplyReaderQos();
+      points_reader = subscriber->create_datareader(points_topic, points_qos, this);
+    }
+    if (!ok || !craters_writer || !craters_reader || !tracks_writer || !points_reader) {
+      *error = "cannot create DDS readers/writers";
+      return false;
+    }
+    if (!InitMap()) {
+      *error = "cannot create the world-map DDS topics";
+      return false;
+    }
+    return true;
+  }
+
+  void Enqueue(std::function<void()> job) {
+    std::lock_guard<std::mutex> lock(mutex);
+    queue.push_back(std::move(job));
+    cv.notify_one();
+  }
+
+  void on_data_available(dds::DataReader* reader) override {
+    if (reader == craters_reader) {
+      OnCraters(reader);
+      return;
+    }
+    if (reader == points_reader) {
+      OnTrackPoints(reader);
+      return;
+    }
+    std::function<void(dds::DataReader*)> drain;
+    {
+      std::lock_guard<std::mutex> lock(drain_mutex);
+      auto it = drains_.find(reader);
+      if (it == drains_.end()) return;
+      drain = it->second;
+    }
+    drain(reader);
+  }
+
+  void OnCraters(dds::DataReader* reader) {
+    dds::SampleInfo info;
+    proto::CraterSet sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const bool own = info.publication_handle == craters_writer->get_instance_handle();
+      if (own || sample.world_id() != options.world_id) continue;
+      if (sample.version() == world.version()) continue;
+      auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
+      if (error) {
+        spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
+                      sample.world_id(), *error);
+        continue;
+      }
+      spdlog::info("crater set version {} installed ({} craters)", sample.version(),
+                   sample.craters().size());
+      PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
+    }
+  }
+
+  // Taken on the listener thread so that each object's points stay in time order.
+  void OnTrackPoints(dds::DataReader* reader) {
+    dds::SampleInfo info;
+    proto::TrackPoint sample;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::string error;
+      auto track = tracker.Add(sample.object_id(), sample.t(), detail::FromIdl(sample.position()), &error);
+      if (!track) {
+        if (!error.empty()) spdlog::warn("track point rejected: {}", error);
+        continue;
+      }
+      proto::Track out;
+      out.object_id(track->object_id);
+      out.t(track->t);
+      out.position(detail::ToIdl(track->position));
+      out.velocity(detail::ToIdl(track->velocity));
+      out.curvature(track->curvature);
+      out.s0(track->s0);
+      out.sigma(track->sigma);
+      out.samples(track->samples);
+      tracks_writer->write(&out);
+      // The track is a moving obstacle of the world model from now on.
+      MovingObstacleMsg moving;
+      moving.id = track->object_id;
+      moving.t = track->t;
+      moving.position = track->position;
+      moving.velocity = track->velocity;
+      moving.curvature = track->curvature;
+      world.UpdateMovingObstacle(moving);
+    }
+  }
+
+  void WorkLoop() {
+    for (;;) {
+      std::function<void()> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        cv.wait(lock, [this] { return stopping || !queue.empty(); });
+        if (stopping) return;
+        job = std::move(queue.front());
+        queue.pop_front();
+      }
+      try {
+        job();
+      } catch (const std::exception& e) {
+        spdlog::error("query failed with an internal error: {}", e.what());
+      }
+    }
+  }
+
+  bool PublishWorldCraters() {
+    std::lock_guard<std::mutex> lock(publish_mutex);
+    proto::CraterSet set;
+    set.world_id(options.world_id);
+    set.version(world.version());
+    set.craters(detail::ToIdl(world.craters()));
+    return craters_writer && craters_writer->write(&set);
+  }
+
+  void Shutdown() {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (stopped) return;
+      stopping = true;
+      stopped = true;
+    }
+    cv.notify_all();
+    if (participant) {
+      // Readers first, so no listener callback runs while the rest goes away.
+      for (auto* r : readers_) subscriber->delete_datareader(r);
+      readers_.clear();
+      if (craters_reader) subscriber->delete_datareader(craters_reader);
+      if (points_reader) subscriber->delete_datareader(points_reader);
+      craters_reader = points_reader = nullptr;
+    }
+    for (auto& t : workers) t.join();
+    workers.clear();
+    if (participant) {
+      participant->delete_contained_entities();
+      dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+      participant = nullptr;
+    }
+  }
+
+  ServerOptions options;
+  World& world;
+  QueryContext context;
+  dds::DomainParticipant* participant = nullptr;
+  dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
+  dds::Topic* craters_topic = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  dds::DataWriter* craters_writer = nullptr;
+  dds::DataReader* craters_reader = nullptr;
+  dds::TypeSupport points_type{new proto::TrackPointPubSubType()};
+  dds::TypeSupport tracks_type{new proto::TrackPubSubType()};
+  dds::DataReader* points_reader = nullptr;
+  dds::DataWriter* tracks_writer = nullptr;
+  Tracker tracker;
+  dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  dds::TypeSupport updates_type{new proto::MapUpdatePubSubType()};
+  dds::DataWriter* ack_writer = nullptr;
+  dds::DataWriter* map_updates_writer = nullptr;
+  std::vector<dds::DataReader*> readers_;
+  std::mutex drain_mutex;
+  std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;
+
+  std::mutex mutex, publish_mutex;
+  std::condition_variable cv;
+  std::deque<std::function<void()>> queue;
+  bool stopping = false, stopped = false;
+  std::vector<std::thread> workers;
+  std::atomic<uint64_t> served{0};
+};
+
+DdsServer::DdsServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DdsServer::~DdsServer() { Stop(); }
+
+std::unique_ptr<DdsServer> DdsServer::Start(const ServerOptions& options, World& world,
+                                            std::string* error) {
+  auto impl = std::make_unique<Impl>(options, world);
+  if (!impl->Init(error)) return nullptr;
+  return std::unique_ptr<DdsServer>(new DdsServer(std::move(impl)));
+}
+
+bool DdsServer::PublishWorldCraters() { return impl_->PublishWorldCraters(); }
+void DdsServer::Stop() {
+  if (impl_) impl_->Shutdown();
+}
+uint64_t DdsServer::requests_served() const { return impl_->served.load(); }
+
+}  // namespace cairn::services

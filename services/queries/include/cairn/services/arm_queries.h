@@ -1,0 +1,24 @@
+#pragma once
+// Arm query handlers: Doty 1B/1 and 2B/1, Wegerif et al. 1D/1, Zhuang et al. 2B/2.
+#include "cairn/services/arm_messages.h"
+#include "cairn/services/query_context.h"
+
+namespace cairn::services {
+
+/// "R"/"P" DH table, limits, capsules -> chain (validated) or an error: the arm family's one
+/// place for presets and defaults.
+bool ResolveArmChain(ArmChainMsg* chain, std::string* error);
+
+StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& request);
+/// Obstacles exactly as the request gives them (an `octree` path is opened as is).
+NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& request);
+SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& request);
+WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& request);
+
+inline StateTransferReplyMsg Handle(const StateTransferRequestMsg& r, const QueryContext&) { return HandleStateTransfer(r); }
+/// Adds the context's tracks for `use_tracks` and opens `octree` only under the context's file policy.
+NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const QueryContext& context);
+inline SingularityReplyMsg Handle(const SingularityRequestMsg& r, const QueryContext&) { return HandleSingularity(r); }
+inline WorkspaceMapReplyMsg Handle(const WorkspaceMapRequestMsg& r, const QueryContext&) { return HandleWorkspaceMap(r); }
+
+}  // namespace cairn::services

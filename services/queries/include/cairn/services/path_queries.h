@@ -1,0 +1,29 @@
+#pragma once
+// One handler per query type, shared by cairnd and `cairn query` so both give the same answer.
+#include <functional>
+
+#include "cairn/perception/map_footprints.h"
+#include "cairn/services/path_messages.h"
+#include "cairn/services/query_context.h"
+#include "cairn/services/world.h"
+
+namespace cairn::services {
+
+/// Where `use_map` requests get their map obstacles: fills the footprints or says why not. cairnd
+/// computes them under the map's shared lock, so planning itself never holds it.
+using MapFootprintSource =
+    std::function<std::optional<std::string>(const perception::FootprintOptions&, std::vector<geometry::Ring>*)>;
+
+/// Never throws for bad input: every outcome is a status in the reply, which echoes request.id.
+/// Without a `map_source`, a `use_map` request is answered INVALID_REQUEST.
+PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world,
+                        const MapFootprintSource& map_source = nullptr);
+
+/// The embedded source: the map file named in the request (`"map"`).
+MapFootprintSource MapFileFootprints(const std::string& path);
+
+/// The registry's entry: the live map of `context.map` when there is one, else the request's
+/// map file if the context allows client files.
+PathReplyMsg Handle(const PathRequestMsg& request, const QueryContext& context);
+
+}  // namespace cairn::services

@@ -1,0 +1,30 @@
+#pragma once
+// What a query handler may read besides its request. Handlers never patch requests and never
+// reach into the transport: cairnd and `cairn query` build a context and call the same handler.
+#include <string>
+
+namespace cairn::services {
+
+class World;
+class MapService;
+
+struct QueryContext {
+  /// The crater set and the tracks (cairnd's live world, or the CLI's runway). Thread-safe; its
+  /// prepared-graph cache is the only state a query changes. Null: no world (requests must
+  /// carry their craters; use_tracks sees no tracks).
+  const World* world = nullptr;
+  /// cairnd's live world map, read under its shared lock. Null: embedded, or cairnd --no-map.
+  const MapService* map = nullptr;
+  /// Embedded (`cairn query`): requests may name map files (`map`, `octree`) to read. In cairnd
+  /// this is false: a served query never opens a path a client sends; only plain file names
+  /// inside `maps_dir` (the operator's --maps-dir) are opened.
+  bool open_client_files = true;
+  std::string maps_dir;
+};
+
+/// Resolves a map file named by a request under the context's policy: the path itself when
+/// client files may be opened, else `maps_dir/name` for a plain name of a regular file inside it
+/// (no '/', no "..", no symlink out). Returns the path, or an error message in `*error`.
+bool ResolveMapFile(const QueryContext& context, const std::string& name, std::string* path, std::string* error);
+
+}  // namespace cairn::services

@@ -1,0 +1,317 @@
+// Handlers of the arm queries: validation first (INVALID_REQUEST with the reason), then the
+// geometry/planning call.
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "cairn/geometry/arm_presets.h"
+#include "cairn/geometry/generalized_inverse.h"
+#include "cairn/geometry/polygon.h"
+#include "cairn/geometry/singularity.h"
+#include "cairn/geometry/state_transfer.h"
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/world.h"
+
+namespace cairn::services {
+namespace {
+
+template <typename Reply>
+Reply Invalid(const std::string& id, const std::string& message) {
+  Reply r;
+  r.id = id;
+  r.status = QueryStatus::kInvalidRequest;
+  r.message = message;
+  return r;
+}
+
+std::vector<geometry::SymbolicDhJoint> TextOf(const geometry::SerialChain& c) {
+  std::vector<geometry::SymbolicDhJoint> out;
+  for (const auto& j : c.joints) out.push_back({j.type, geometry::FullPrecision(j.d), geometry::FullPrecision(j.theta), geometry::FullPrecision(j.a), geometry::FullPrecision(j.alpha)});
+  return out;
+}
+
+}  // namespace
+
+bool ResolveArmChain(ArmChainMsg* m, std::string* error) {
+  if (!m->preset.empty()) {
+    auto preset = geometry::ArmPreset(m->preset);
+    if (!preset) {
+      *error = "unknown arm preset \"" + m->preset + "\" (known: puma600_planar, rr1207, stanford, puma560)";
+      return false;
+    }
+    m->chain = *preset;
+    m->text = TextOf(m->chain);
+    m->has_names = false;
+  }
+  if (m->text.size() != m->chain.joints.size()) m->text = TextOf(m->chain);
+  if (auto e = geometry::ValidateChain(m->chain)) {
+    *error = "chain: " + *e;
+    return false;
+  }
+  return true;
+}
+
+StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
+  using Reply = StateTransferReplyMsg;
+  geometry::StateTransferProblem p;
+  if (r.Ad && r.Bd) {
+    p.system = {*r.Ad, *r.Bd};
+  } else if (r.A && r.B) {
+    if (!(r.T > 0) || !std::isfinite(r.T)) return Invalid<Reply>(r.id, "T must be a positive sampling time, got " + geometry::FullPrecision(r.T));
+    if (r.A->rows() != r.A->cols() || r.B->rows() != r.A->rows() || r.A->rows() == 0 || r.B->cols() == 0)
+      return Invalid<Reply>(r.id, "A must be square and B must have as many rows as A");
+    if (!r.A->allFinite() || !r.B->allFinite()) return Invalid<Reply>(r.id, "A and B must be finite");
+    p.system = geometry::ZeroOrderHold(*r.A, *r.B, r.T);
+  } else {
+    return Invalid<Reply>(r.id, "give A, B and T (continuous) or Ad and Bd (discrete)");
+  }
+  p.x0 = r.x0;
+  p.xf = r.xf;
+  p.steps = r.steps;
+  p.metric_state = r.metric_state;
+  p.metric_input = r.metric_input;
+  if (r.inverse == "weighted") p.inverse = geometry::InverseKind::kWeighted;
+  else if (r.inverse == "pseudo") p.inverse = geometry::InverseKind::kPseudo;
+  else return Invalid<Reply>(r.id, "inverse must be \"weighted\" or \"pseudo\", got \"" + r.inverse + "\"");
+  if (auto e = geometry::ValidateStateTransfer(p)) return Invalid<Reply>(r.id, *e);
+  const auto s = geometry::SolveStateTransfer(p);
+  Reply out;
+  out.id = r.id;
+  out.inputs = s.inputs;
+  out.Ad = p.system.Ad;
+  out.Bd = p.system.Bd;
+  out.rank = s.rank;
+  out.x_final = s.x_final;
+  const double miss = (s.x_final - r.xf).norm();
+  const int n = static_cast<int>(p.system.Ad.rows());
+  if (s.rank < n) {
+    out.status = QueryStatus::kNoSolution;
+    out.message = "not controllable in " + std::to_string(r.steps) + " steps (rank " + std::to_string(s.rank) +
+                  " < " + std::to_string(n) + "): inputs are the least-squares answer, missing xf by " + geometry::FullPrecision(miss);
+  } else {
+    out.status = QueryStatus::kOk;
+    out.message = std::string(p.inverse == geometry::InverseKind::kWeighted ? "weighted generalized inverse"
+                                                                             : "pseudo-inverse") +
+                  ", rank " + std::to_string(s.rank) + ", |x(k1) - xf| = " + geometry::FullPrecision(miss);
+  }
+  return out;
+}
+
+NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
+  using Reply = NullSpaceStepReplyMsg;
+  NullSpaceStepRequestMsg r = req;
+  std::string error;
+  if (!ResolveArmChain(&r.chain, &error)) return Invalid<Reply>(r.id, error);
+  const auto& c = r.chain.chain;
+  if (auto e = geometry::ValidateJointVector(c, r.q)) return Invalid<Reply>(r.id, *e);
+  const auto X_0F = geometry::FramePoses(c, r.q);
+  Eigen::VectorXd xe;
+  const int m = r.task == planning::TaskKind::kPosition ? 3 : 6;
+  if (r.velocity) {
+    xe = *r.velocity;
+  } else if (r.target) {
+    if (!r.target->allFinite()) return Invalid<Reply>(r.id, "target is not finite");
+    if (!(r.target_gain > 0) || !(r.max_speed > 0) || !std::isfinite(r.target_gain) || !std::isfinite(r.max_speed))
+      return Invalid<Reply>(r.id, "target_gain and max_speed must be positive");
+    Eigen::Vector3d v = r.target_gain * (*r.target - X_0F.back().translation());
+    if (v.norm() > r.max_speed) v *= r.max_speed / v.norm();
+    xe = Eigen::VectorXd::Zero(m);
+    xe.head<3>() = v;
+  } else {
+    return Invalid<Reply>(r.id, "give the desired tool \"velocity\" or a \"target\" position");
+  }
+  for (size_t i = 0; i < r.skin.size(); ++i) {
+    const auto& s = r.skin[i];
+    if (s.link < 1 || s.link > c.dof() || !s.p_L.allFinite() || !s.n_L.allFinite() || !(s.n_L.norm() > 0) ||
+        !std::isfinite(s.range) || s.range < 0)
+      return Invalid<Reply>(r.id, "skin[" + std::to_string(i) + "]: needs link in 1.." + std::to_string(c.dof()) +
+                                      ", finite position, non-zero normal and range >= 0 (got range " +
+                                      geometry::FullPrecision(s.range) + ")");
+  }
+  // Work and range limits (docs/queries.md): FCL's GJK/EPA asserts on shapes many orders of
+  // magnitude apart (a sphere of radius 1e300 next to a 5 cm capsule), so sizes and positions are
+  // bounded here, before any shape reaches FCL; counts bound the work of one step.
+  constexpr double kMaxShapeSize = 1000, kMaxShapeCoordinate = 1e5;
+  constexpr size_t kMaxShapes = 10000;
+  const size_t predicted = r.moving_obstacles.size() * static_cast<size_t>(std::max(0.0, std::min(r.moving_horizon, 60.0)) / 0.1 + 1);
+  if (r.spheres.size() + r.boxes.size() + r.craters.size() + predicted > kMaxShapes)
+    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle shapes (spheres + boxes + craters + " +
+                                    "moving obstacles x horizon / 0.1 s), got " +
+                                    std::to_string(r.spheres.size() + r.boxes.size() + r.craters.size() + predicted));
+  if (r.obstacles.size() > kMaxShapes)
+    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle points");
+  planning::ArmWorld world;
+  for (size_t i = 0; i < r.spheres.size(); ++i) {
+    const auto& sphere = r.spheres[i];
+    if (!sphere.center_0.allFinite() || !(sphere.radius >= 0) || !(sphere.radius <= kMaxShapeSize) ||
+        !(sphere.center_0.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "spheres[" + std::to_string(i) + "] needs a finite centre within 1e5 m and radius in [0, 1000] m, got radius " +
+                                      geometry::FullPrecision(sphere.radius));
+    world.AddSphere(sphere);
+  }
+  for (size_t i = 0; i < r.boxes.size(); ++i) {
+    if (!r.boxes[i].X_0B.matrix().allFinite() || !(r.boxes[i].size.minCoeff() > 0) || !(r.boxes[i].size.maxCoeff() <= kMaxShapeSize) ||
+        !(r.boxes[i].X_0B.translation().cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "boxes[" + std::to_string(i) + "] needs a finite centre within 1e5 m and sizes in (0, 1000] m");
+    world.AddBox(r.boxes[i]);
+  }
+  for (size_t i = 0; i < r.craters.size(); ++i) {
+    const auto& c = r.craters[i];
+    geometry::Ring ring;
+    for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
+    if (auto e = geometry::ValidatePolygon(ring, static_cast<int>(i))) return Invalid<Reply>(r.id, "craters: " + *e);
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+    for (const auto& p : c.polygon) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
+    if (!((hi - lo).maxCoeff() <= kMaxShapeSize) || !(lo.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) ||
+        !(hi.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) || !(c.z_hi - c.z_lo <= kMaxShapeSize) ||
+        !(std::abs(c.z_lo) <= kMaxShapeCoordinate) || !(std::abs(c.z_hi) <= kMaxShapeCoordinate))
+      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: extent must stay within 1000 m and coordinates within 1e5 m");
+    if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
+      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) +
+                                      ", " + geometry::FullPrecision(c.z_hi));
+    world.AddPrism(c.polygon, c.z_lo, c.z_hi);
+  }
+  if (!r.octree.empty())
+    if (auto e = world.LoadOctree(r.octree)) return Invalid<Reply>(r.id, *e);
+  if (!(r.moving_horizon >= 0 && r.moving_horizon <= 60))
+    return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + geometry::FullPrecision(r.moving_horizon));
+  for (size_t i = 0; i < r.moving_obstacles.size(); ++i) {
+    if (auto e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i))) return Invalid<Reply>(r.id, *e);
+    for (double tau = 0; tau <= r.moving_horizon + 1e-9; tau += 0.1)
+      world.AddSphere({PredictMovingObstacle(r.moving_obstacles[i], tau), r.moving_obstacles[i].radius});
+  }
+  std::vector<planning::ObstaclePoint> points = r.obstacles;
+  for (auto& o : points)
+    if (o.distance == 0 && o.p_0.allFinite() && o.obstacle_0.allFinite()) o.distance = (o.p_0 - o.obstacle_0).norm();
+  const auto skin = planning::ObstaclePointsFromSkin(c, X_0F, r.skin, r.gains.sensing_range);
+  points.insert(points.end(), skin.begin(), skin.end());
+  const auto shapes = world.ObstaclePoints(c, X_0F, r.gains.sensing_range);
+  points.insert(points.end(), shapes.begin(), shapes.end());
+  if (auto e = planning::ValidateAvoidance(c, r.q, xe, r.task, points, r.gains)) return Invalid<Reply>(r.id, *e);
+  const auto step = planning::ComputeNullSpaceStep(c, r.q, xe, r.task, points, r.gains);
+  Reply out;
+  out.id = r.id;
+  out.status = QueryStatus::kOk;
+  out.joint_rates = step.qdot;
+  out.mode = static_cast<int>(step.mode);
+  out.task_residual = step.task_residual;
+  out.min_clearance = world.size() ? std::min(step.min_clearance, world.MinClearance(c, X_0F)) : step.min_clearance;
+  out.obstacles_used = step.obstacles_used;
+  static const char* kModes[4] = {"", "mode 1: no obstacle in range, moving to the goal",
+                                  "mode 2: obstacle in range, task kept, redundancy used",
+                                  "mode 3: obstacle too close, task given up as needed"};
+  out.message = kModes[out.mode];
+  return out;
+}
+
+NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const QueryContext& context) {
+  NullSpaceStepRequestMsg r = request;
+  if (r.use_tracks && context.world)
+    for (auto o : context.world->moving_obstacles()) {
+      o.radius = r.track_radius;
+      r.moving_obstacles.push_back(o);
+    }
+  if (!r.octree.empty()) {
+    std::string error;
+    if (!ResolveMapFile(context, request.octree, &r.octree, &error)) return Invalid<NullSpaceStepReplyMsg>(r.id, "octree: " + error);
+  }
+  return HandleNullSpaceStep(r);
+}
+
+SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
+  using Reply = SingularityReplyMsg;
+  SingularityRequestMsg r = req;
+  std::string error;
+  if (!ResolveArmChain(&r.chain, &error)) return Invalid<Reply>(r.id, error);
+  const auto& c = r.chain.chain;
+  const int n = c.dof();
+  const int frame = r.frame.value_or(n);
+  if (frame < 0 || frame > n) return Invalid<Reply>(r.id, "frame must be in 0.." + std::to_string(n) + ", got " + std::to_string(frame));
+  if (r.weights && (r.weights->size() != 6 || !r.weights->allFinite() || !(r.weights->minCoeff() > 0)))
+    return Invalid<Reply>(r.id, "weights must be six positive numbers (the diagonal of S)");
+  if (!r.symbolic && !r.q) return Invalid<Reply>(r.id, "q is required (or set \"symbolic\": true)");
+  if (r.chain.has_names && !r.symbolic)
+    return Invalid<Reply>(r.id, "the chain names symbolic parameters; set \"symbolic\": true");
+  if (r.symbolic && n > 6) return Invalid<Reply>(r.id, "symbolic analysis is for non-redundant chains (n <= 6), got " + std::to_string(n));
+  Reply out;
+  out.id = r.id;
+  if (r.q && !r.chain.has_names) {
+    if (auto e = geometry::ValidateJointVector(c, *r.q)) return Invalid<Reply>(r.id, *e);
+    out.jacobian = geometry::Jacobian(c, *r.q, frame, frame);
+    const auto a = geometry::AnalyzeSingularity(out.jacobian, r.weights.value_or(Eigen::VectorXd()));
+    out.numeric = true;
+    out.rank = a.rank;
+    out.singular = a.singular;
+    out.det_weighted = a.det_weighted;
+    for (const auto& m : a.minors) out.minors.push_back({m.rows, m.det, m.singular, ""});
+  }
+  if (r.symbolic) {
+    const auto s = geometry::AnalyzeSingularitySymbolic(r.chain.text, c.limits, frame, frame, &error);
+    if (!s) return Invalid<Reply>(r.id, error);
+    out.jacobian_expr = s->jacobian;
+    out.det_weighted_expr = s->det_weighted;
+    out.surface = s->surface;
+    if (out.minors.empty())
+      for (const auto& m : s->minors) out.minors.push_back({m.rows, 0, false, m.expr});
+    else
+      for (size_t k = 0; k < s->minors.size() && k < out.minors.size(); ++k) out.minors[k].expr = s->minors[k].expr;
+  }
+  out.status = QueryStatus::kOk;
+  out.message = std::string("Jacobian at frame ") + std::to_string(frame) +
+                (out.numeric ? ", rank " + std::to_string(out.rank) + (out.singular ? " (singular)" : " (regular)") : "") +
+                (r.symbolic ? ", surface of singularity: " + out.surface : "");
+  return out;
+}
+
+WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
+  using Reply = WorkspaceMapReplyMsg;
+  WorkspaceMapRequestMsg r = req;
+  std::string error;
+  geometry::TaskJacobianFn J;
+  int dof = 0;
+  if (r.laser_tracker_bi) {
+    const Eigen::Vector3d bi = *r.laser_tracker_bi;
+    if (!bi.allFinite() || !(bi.norm() > 0)) return Invalid<Reply>(r.id, "laser_tracker.b_i must be a finite non-zero vector");
+    if (!(r.laser_length > 0) || !std::isfinite(r.laser_length)) return Invalid<Reply>(r.id, "laser_tracker.l must be positive");
+    const Eigen::Vector3d b = bi.normalized();
+    J = [b](const Eigen::VectorXd& q) { return Eigen::MatrixXd(geometry::LaserTrackerJacobian(q, b)); };
+    dof = 3;
+    if (!r.q) r.q = Eigen::Vector3d(r.laser_length, 0, 0);
+  } else if (r.chain) {
+    if (!ResolveArmChain(&*r.chain, &error)) return Invalid<Reply>(r.id, error);
+    for (int row : r.rows)
+      if (row < 0 || row > 5) return Invalid<Reply>(r.id, "rows must name twist rows 0..5 (vx vy vz wx wy wz)");
+    if (r.rows.empty()) return Invalid<Reply>(r.id, "rows must not be empty");
+    J = geometry::ChainTaskJacobian(r.chain->chain, r.rows);
+    dof = r.chain->chain.dof();
+    if (!r.q) r.q = Eigen::VectorXd::Zero(dof);
+  } else {
+    return Invalid<Reply>(r.id, "give a \"chain\" or a \"laser_tracker\" model");
+  }
+  if (r.q->size() != dof || !r.q->allFinite())
+    return Invalid<Reply>(r.id, "q must have " + std::to_string(dof) + " finite entries");
+  if (r.joint_i < 0 || r.joint_i >= dof || r.joint_j < 0 || r.joint_j >= dof || r.joint_i == r.joint_j)
+    return Invalid<Reply>(r.id, "joints must be two different indices in 0.." + std::to_string(dof - 1));
+  if (r.cells_i < 2 || r.cells_j < 2 || r.cells_i > 2000 || r.cells_j > 2000)
+    return Invalid<Reply>(r.id, "cells must be 2..2000 per axis");
+  for (double v : {r.lo_i, r.hi_i, r.lo_j, r.hi_j})
+    if (!std::isfinite(v)) return Invalid<Reply>(r.id, "ranges must be finite");
+  if (!(r.lo_i < r.hi_i) || !(r.lo_j < r.hi_j)) return Invalid<Reply>(r.id, "ranges must be [lo, hi] with lo < hi");
+  geometry::JointGridSpec spec;
+  spec.joint_i = r.joint_i;
+  spec.joint_j = r.joint_j;
+  spec.lo_i = r.lo_i, spec.hi_i = r.hi_i, spec.lo_j = r.lo_j, spec.hi_j = r.hi_j;
+  spec.cells_i = r.cells_i, spec.cells_j = r.cells_j;
+  spec.measure = r.measure;
+  Reply out;
+  out.id = r.id;
+  out.map = geometry::ComputeJointGridMap(J, *r.q, spec);
+  out.status = QueryStatus::kOk;
+  out.message = std::to_string(spec.cells_i) + " x " + std::to_string(spec.cells_j) + " " +
+                geometry::ToString(spec.measure) + " map over joints " + std::to_string(spec.joint_i) + ", " +
+                std::to_string(spec.joint_j) + "; " + std::to_string(out.map.singular_cells.size()) +
+                " cells on singular curves";
+  return out;
+}
+
+}  // namespace cairn::services

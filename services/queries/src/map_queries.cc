@@ -1,0 +1,83 @@
+// The map_query handler: occupancy, ray casts, boxes, slices and statistics of an OctoMap.
+#include <cmath>
+
+#include "cairn/services/map_queries.h"
+#include "cairn/services/map_service.h"
+
+namespace cairn::services {
+namespace {
+
+MapQueryReplyMsg Invalid(const std::string& id, const std::string& m) {
+  MapQueryReplyMsg r;
+  r.id = id;
+  r.message = m;
+  return r;
+}
+
+}  // namespace
+
+MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::WorldModel& map) {
+  MapQueryReplyMsg out;
+  out.id = r.id;
+  for (const Eigen::Vector3d* v : {&r.point, &r.direction, &r.min, &r.max})
+    if (!v->allFinite()) return Invalid(r.id, "query coordinates must be finite");
+  if (!std::isfinite(r.z) || !std::isfinite(r.max_range)) return Invalid(r.id, "z and max_range must be finite");
+  if (r.kind == "occupancy") {
+    double p = 0.5;
+    out.occupancy = static_cast<int>(map.At(r.point, &p));
+    out.probability = p;
+    out.message = out.occupancy < 0 ? "unknown" : out.occupancy ? "occupied" : "free";
+  } else if (r.kind == "raycast") {
+    if (!(r.direction.norm() > 0)) return Invalid(r.id, "raycast direction must be non-zero");
+    if (!(r.max_range > 0) || r.max_range > 1e4) return Invalid(r.id, "raycast max_range must be in (0, 1e4] m");
+    if (auto hit = map.CastRay(r.point, r.direction.normalized(), r.max_range)) {
+      out.hit = true;
+      out.hit_point = *hit;
+      out.message = "hit an occupied voxel";
+    } else {
+      out.message = "no occupied voxel within max_range";
+    }
+  } else if (r.kind == "box") {
+    if (!(r.min.array() <= r.max.array()).all()) return Invalid(r.id, "box needs min <= max");
+    if (((r.max - r.min) / map.resolution()).prod() > 1e9) return Invalid(r.id, "box is larger than 1e9 voxels");
+    out.voxels = map.OccupiedInBox(r.min, r.max, 1000000);
+    out.message = std::to_string(out.voxels.size()) + " occupied voxels";
+  } else if (r.kind == "slice") {
+    if (!(r.min.head<2>().array() < r.max.head<2>().array()).all()) return Invalid(r.id, "slice needs min.xy < max.xy");
+    if (((r.max - r.min).head<2>() / map.resolution()).prod() > 4e7) return Invalid(r.id, "slice larger than 4e7 cells");
+    out.grid = map.Slice(r.z, r.min.x(), r.min.y(), r.max.x(), r.max.y());
+    out.message = std::to_string(out.grid.width) + " x " + std::to_string(out.grid.height) + " occupancy grid";
+  } else if (r.kind == "stats") {
+    out.message = "map statistics";
+  } else {
+    return Invalid(r.id, "kind must be occupancy, raycast, box, slice or stats, got \"" + r.kind + "\"");
+  }
+  out.stats = map.Stats();
+  out.status = QueryStatus::kOk;
+  return out;
+}
+
+MapQueryReplyMsg HandleMapQueryFile(const MapQueryRequestMsg& r) {
+  if (r.map.empty()) return Invalid(r.id, "embedded map_query needs \"map\": a .bt or .ot file (or use --server)");
+  std::string error;
+  auto map = perception::WorldModel::Read(r.map, &error);
+  if (!map) return Invalid(r.id, error);
+  return HandleMapQuery(r, *map);
+}
+
+MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& context) {
+  if (context.map) {
+    MapQueryReplyMsg reply =
+        context.map->Read([&](const perception::WorldModel& m) { return HandleMapQuery(request, m); });
+    reply.seq = context.map->last_seq();
+    return reply;
+  }
+  if (request.map.empty() && !context.open_client_files)
+    return Invalid(request.id, "this cairnd keeps no world map (started with --no-map)");
+  MapQueryRequestMsg r = request;
+  std::string error;
+  if (!ResolveMapFile(context, request.map, &r.map, &error)) return Invalid(request.id, "map: " + error);
+  return HandleMapQueryFile(r);
+}
+
+}  // namespace cairn::services

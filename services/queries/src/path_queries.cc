@@ -1,0 +1,128 @@
+#include "cairn/services/path_queries.h"
+
+#include "cairn/services/map_service.h"
+
+#include <cmath>
+#include <exception>
+
+namespace cairn::services {
+
+MapFootprintSource MapFileFootprints(const std::string& path) {
+  return [path](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) -> std::optional<std::string> {
+    if (path.empty()) return "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)";
+    std::string error;
+    auto map = perception::WorldModel::Read(path, &error);
+    if (!map) return error;
+    return perception::MapFootprints(*map, o, out);
+  };
+}
+
+PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const MapFootprintSource& map_source) {
+  PathReplyMsg reply;
+  reply.id = request.id;
+  reply.status = QueryStatus::kInvalidRequest;
+  if (auto error = planning::ValidateQuery(request.query, world.limits())) {
+    reply.message = *error;
+    return reply;
+  }
+  const geometry::GrowthOptions growth{request.query.robot_radius, request.query.chord_tolerance};
+  // Moving obstacles: their predicted footprints join the craters for this query.
+  std::vector<MovingObstacleMsg> moving = request.moving_obstacles;
+  for (size_t i = 0; i < moving.size(); ++i)
+    if (auto error = ValidateMovingObstacle(moving[i], static_cast<int>(i))) {
+      reply.message = *error;
+      return reply;
+    }
+  if (!(request.moving_horizon >= 0 && request.moving_horizon <= 600) ||
+      !(request.track_radius > 0 && std::isfinite(request.track_radius))) {
+    reply.message = "moving_horizon must be in [0, 600] s and track_radius positive";
+    return reply;
+  }
+  if (request.use_tracks)
+    for (auto m : world.moving_obstacles()) {
+      m.radius = request.track_radius;
+      moving.push_back(m);
+    }
+  std::vector<geometry::Ring> footprints;
+  for (const auto& m : moving)
+    for (auto& ring : FootprintPolygons(m, request.moving_horizon)) footprints.push_back(std::move(ring));
+  size_t map_obstacles = 0;
+  if (request.use_map) {
+    if (!map_source) {
+      reply.message = "use_map: this cairnd keeps no world map (started with --no-map)";
+      return reply;
+    }
+    std::vector<geometry::Ring> from_map;
+    if (auto error = map_source({request.map_z_min, request.map_z_max, 1.0, 10000}, &from_map)) {
+      reply.message = "use_map: " + *error;
+      return reply;
+    }
+    map_obstacles = from_map.size();
+    for (auto& ring : from_map) footprints.push_back(std::move(ring));
+  }
+  try {
+    std::shared_ptr<const planning::PreparedWorld> prepared;
+    if (!footprints.empty()) {
+      std::vector<geometry::Ring> craters = request.craters ? *request.craters : world.craters();
+      if (request.craters)
+        if (auto error = planning::ValidateCraters(craters, world.limits())) {
+          reply.message = *error;
+          return reply;
+        }
+      craters.insert(craters.end(), footprints.begin(), footprints.end());
+      if (auto error = planning::ValidateCraters(craters, world.limits())) {
+        reply.message = "with the moving obstacles' and the map's footprints: " + *error;
+        return reply;
+      }
+      prepared = std::make_shared<const planning::PreparedWorld>(std::move(craters), growth);
+    } else if (request.craters) {
+      if (auto error = planning::ValidateCraters(*request.craters, world.limits())) {
+        reply.message = *error;
+        return reply;
+      }
+      prepared = std::make_shared<const planning::PreparedWorld>(*request.craters, growth);
+    } else {
+      prepared = world.Prepared(growth);
+    }
+    const planning::PathResult result = prepared->Query(request.query.start, request.query.goal);
+    reply.status = FromPlanner(result.status);
+    reply.message = result.message;
+    reply.path = result.path;
+    reply.length = result.length;
+    if (!moving.empty())
+      reply.message += " (" + std::to_string(moving.size()) + " moving obstacles, " +
+                       std::to_string(footprints.size() - map_obstacles) + " footprint polygons over " +
+                       geometry::FullPrecision(request.moving_horizon) + " s)";
+    if (request.use_map) reply.message += " (" + std::to_string(map_obstacles) + " obstacles from the map)";
+  } catch (const std::exception& e) {
+    // A broken invariant inside a library: report it, keep serving.
+    reply.status = QueryStatus::kInternalError;
+    reply.message = std::string("internal error while planning: ") + e.what();
+  }
+  return reply;
+}
+
+PathReplyMsg Handle(const PathRequestMsg& request, const QueryContext& context) {
+  static const World kNoWorld;
+  const World& world = context.world ? *context.world : kNoWorld;
+  MapFootprintSource source;
+  if (context.map) {
+    source = [map = context.map](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) {
+      return map->Read([&](const perception::WorldModel& m) { return perception::MapFootprints(m, o, out); });
+    };
+  } else if (request.use_map && !request.map.empty()) {
+    std::string path, error;
+    if (!ResolveMapFile(context, request.map, &path, &error)) {
+      PathReplyMsg reply;
+      reply.id = request.id;
+      reply.message = "use_map: " + error;
+      return reply;
+    }
+    source = MapFileFootprints(path);
+  } else if (context.open_client_files) {
+    source = MapFileFootprints(request.map);
+  }
+  return HandlePath(request, world, source);
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,44 @@
+#include "cairn/services/query_context.h"
+
+#include <sys/stat.h>
+
+#include <filesystem>
+
+namespace cairn::services {
+
+bool ResolveMapFile(const QueryContext& context, const std::string& name, std::string* path, std::string* error) {
+  if (context.open_client_files) {
+    *path = name;
+    return true;
+  }
+  if (context.maps_dir.empty()) {
+    *error = "cairnd does not open files named by clients; its operator can offer maps by name with --maps-dir";
+    return false;
+  }
+  if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." ||
+      name.find('\0') != std::string::npos) {
+    *error = "map name \"" + name + "\" must be a plain file name inside cairnd's --maps-dir";
+    return false;
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::canonical(context.maps_dir, ec);
+  if (ec) {
+    *error = "cairnd's --maps-dir is not readable";
+    return false;
+  }
+  const fs::path candidate = fs::canonical(dir / name, ec);  // resolves symlinks
+  if (ec || candidate.parent_path() != dir) {
+    *error = "no map named \"" + name + "\" in cairnd's --maps-dir";
+    return false;
+  }
+  struct stat st {};
+  if (::stat(candidate.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
+    *error = "map \"" + name + "\" is not a regular file";
+    return false;
+  }
+  *path = candidate.string();
+  return true;
+}
+
+}  // namespace cairn::services

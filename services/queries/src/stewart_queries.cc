@@ -1,0 +1,204 @@
+#include <cmath>
+#include <tuple>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/services/stewart_queries.h"
+
+namespace cairn::services {
+
+using geometry::FullPrecision;
+
+namespace {
+// A plausible guess for Newton when the caller gives none: the preset's home, else the plate
+// centred above the base at mid-stroke height.
+geometry::PlatformPose DefaultGuess(const geometry::StewartPlatform& p) {
+  if (p.home.p_BP.norm() > 0) return p.home;
+  geometry::PlatformPose guess;
+  guess.p_BP.z() = 0.5 * (p.leg_min + p.leg_max);
+  return guess;
+}
+}  // namespace
+
+StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
+  StewartCheckReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (request.pose.has_value() == request.trajectory.has_value()) {
+    reply.message = "give exactly one of pose and trajectory";
+    return reply;
+  }
+  if (request.pose) {
+    if (auto e = geometry::ValidatePose(*request.pose)) {
+      reply.message = *e;
+      return reply;
+    }
+    const auto L = geometry::LegLengths(p, *request.pose);
+    reply.leg_lengths.assign(L.data(), L.data() + 6);
+    reply.violations = geometry::CheckPose(p, *request.pose);
+    reply.samples = 1;
+  } else {
+    if (auto e = geometry::ValidateTrajectory(*request.trajectory)) {
+      reply.message = *e;
+      return reply;
+    }
+    const auto check = geometry::CheckTrajectory(p, *request.trajectory);
+    reply.violations = check.violations;
+    reply.samples = check.samples;
+    const double t = check.feasible ? geometry::TrajectoryDuration(*request.trajectory)
+                                    : check.violations.front().time;
+    const auto L = geometry::LegLengths(p, geometry::TrajectoryPose(*request.trajectory, t));
+    reply.leg_lengths.assign(L.data(), L.data() + 6);
+  }
+  reply.feasible = reply.violations.empty();
+  reply.status = QueryStatus::kOk;
+  reply.message = reply.feasible ? "all constraints satisfied"
+                                 : std::to_string(reply.violations.size()) + " constraint(s) violated";
+  return reply;
+}
+
+StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
+  StewartFkReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (request.leg_lengths.size() != 6) {
+    reply.message = "leg_lengths must have 6 entries, got " + std::to_string(request.leg_lengths.size());
+    return reply;
+  }
+  geometry::LegVector legs;
+  for (int i = 0; i < 6; ++i) {
+    legs[i] = request.leg_lengths[i];
+    if (!std::isfinite(legs[i]) || legs[i] <= 0) {
+      reply.message = "leg_lengths[" + std::to_string(i) + "] must be finite and > 0, got " +
+                      FullPrecision(legs[i]);
+      return reply;
+    }
+  }
+  geometry::PlatformPose guess = DefaultGuess(p);
+  if (request.initial_pose) {
+    if (auto e = geometry::ValidatePose(*request.initial_pose)) {
+      reply.message = "initial_pose: " + *e;
+      return reply;
+    }
+    guess = *request.initial_pose;
+  }
+  if (request.all) {
+    reply.poses = geometry::ForwardAll(p, legs, guess);
+  } else if (auto s = geometry::ForwardNewton(p, legs, guess)) {
+    reply.poses = {*s};
+  }
+  if (reply.poses.empty()) {
+    reply.status = QueryStatus::kNoSolution;
+    reply.message = request.all ? "no real assembly has these leg lengths"
+                                : "Newton did not converge from the initial pose (no assembly "
+                                  "nearby, or none at all); try \"all\": true";
+    return reply;
+  }
+  reply.status = QueryStatus::kOk;
+  reply.message = std::to_string(reply.poses.size()) + " assembl" +
+                  (reply.poses.size() == 1 ? "y" : "ies") + ", nearest first";
+  return reply;
+}
+
+StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request) {
+  StewartCalibrateReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (request.measurements.size() < 7 || request.measurements.size() > 10000) {
+    reply.message = "need 7 to 10000 measurements (42 parameters, 6 equations per pose), got " +
+                    std::to_string(request.measurements.size());
+    return reply;
+  }
+  for (size_t k = 0; k < request.measurements.size(); ++k) {
+    const auto& m = request.measurements[k];
+    if (auto e = geometry::ValidatePose(m.pose)) {
+      reply.message = "measurement " + std::to_string(k) + ": " + *e;
+      return reply;
+    }
+    if (!m.readings.allFinite() || (m.readings.array() <= 0).any()) {
+      reply.message = "measurement " + std::to_string(k) + ": leg_lengths must be finite and > 0";
+      return reply;
+    }
+  }
+  if (request.max_iterations < 1 || request.max_iterations > 100) {
+    reply.message = "max_iterations must be in [1, 100]";
+    return reply;
+  }
+  geometry::CalibrationResult r;
+  if (request.method == "leg_residual") {
+    r = geometry::CalibrateLegResiduals(p, request.measurements, request.max_iterations);
+  } else if (request.method == "perturbation") {
+    r = geometry::CalibratePerturbation(p, request.measurements, request.max_iterations);
+  } else {
+    reply.message = "method must be \"leg_residual\" or \"perturbation\", got \"" + request.method + "\"";
+    return reply;
+  }
+  reply.params = r.params;
+  reply.iterations = r.iterations;
+  reply.converged = r.converged;
+  reply.rms_history = r.rms_history;
+  reply.forward_solves = r.forward_solves;
+  if (!reply.params.ToVector().allFinite() || r.rms_history.empty()) {
+    reply.status = QueryStatus::kNoSolution;
+    reply.message = "identification failed (forward kinematics did not converge at a measured pose)";
+    return reply;
+  }
+  reply.status = QueryStatus::kOk;
+  reply.message = std::string(r.converged ? "converged" : "iteration limit reached") + " after " +
+                  std::to_string(r.iterations) + " iterations, final RMS " +
+                  FullPrecision(r.rms_history.back());
+  return reply;
+}
+
+StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg& request) {
+  StewartWorkspaceReplyMsg reply;
+  reply.id = request.id;
+  const auto& p = request.platform.platform;
+  if (auto e = geometry::ValidatePlatform(p)) {
+    reply.message = "platform: " + *e;
+    return reply;
+  }
+  if (!request.rpy.allFinite()) {
+    reply.message = "rpy must be finite";
+    return reply;
+  }
+  if (!(std::isfinite(request.resolution) && request.resolution > 0)) {
+    reply.message = "resolution must be finite and > 0, got " + FullPrecision(request.resolution);
+    return reply;
+  }
+  Eigen::Vector3d lo, hi;
+  geometry::DefaultWorkspaceBox(p, &lo, &hi);
+  if (request.box) std::tie(lo, hi) = *request.box;
+  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() <= 0) {
+    reply.message = "box must be finite with min < max on every axis";
+    return reply;
+  }
+  reply.grid = geometry::ReachablePositions(p, request.rpy, lo, hi, request.resolution);
+  if (reply.grid.nx == 0) {
+    reply.message = "grid too large: more than 4e6 cells; coarsen the resolution or shrink the box";
+    return reply;
+  }
+  if (request.orientation_at) {
+    if (!request.orientation_at->allFinite()) {
+      reply.message = "orientation_at must be finite";
+      return reply;
+    }
+    reply.orientation_range = geometry::OrientationRangeAt(p, *request.orientation_at);
+  }
+  reply.status = QueryStatus::kOk;
+  reply.message = std::to_string(reply.grid.count) + " reachable cells";
+  return reply;
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,158 @@
+// Moving-object query handlers (Allen et al. 1991): arc_length_estimate, predict, predict_intercept.
+#include <cmath>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/geometry/stewart.h"
+#include "cairn/planning/arm_interception.h"
+#include "cairn/planning/interception.h"
+#include "cairn/services/tracking_queries.h"
+
+namespace cairn::services {
+
+using geometry::FullPrecision;
+
+ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& r) {
+  ArcLengthReplyMsg out;
+  out.id = r.id;
+  if (!(std::isfinite(r.s1) && std::isfinite(r.s2) && r.s1 > 0 && r.s2 > 0)) {
+    out.message = "s1 and s2 must be finite and > 0, got " + FullPrecision(r.s1) + ", " +
+                  FullPrecision(r.s2);
+    return out;
+  }
+  if (r.s2 < r.s1) {
+    out.message = "s2 = sqrt(E[s^2]) cannot be below s1 = E[s]: got s1 " + FullPrecision(r.s1) +
+                  ", s2 " + FullPrecision(r.s2);
+    return out;
+  }
+  const auto e = perception::EstimateArcLength(r.s1, r.s2);
+  out.s0 = e->s0;
+  out.sigma = e->sigma;
+  out.status = QueryStatus::kOk;
+  out.message = r.s2 / r.s1 >= 2 / std::sqrt(M_PI) ? "moment ratio at or above 2/sqrt(pi): s0 = 0"
+                                                   : "inverted eq. 16-18";
+  return out;
+}
+
+PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
+  PredictReplyMsg out;
+  out.id = r.id;
+  if (!(r.attenuation > 0 && r.attenuation < 200 && r.transition > 0.001 && r.transition < 1)) {
+    out.message = "attenuation must be in (0, 200) dB and transition in (0.001, 1)";
+    return out;
+  }
+  std::string error;
+  auto p = perception::PredictTrack(r.samples, r.horizon,
+                                    perception::DesignKaiser(r.attenuation, r.transition), &error);
+  if (!p) {
+    out.message = error;
+    return out;
+  }
+  out.prediction = *p;
+  out.status = QueryStatus::kOk;
+  out.message = "predicted " + FullPrecision(r.horizon) + " s ahead";
+  return out;
+}
+
+namespace {
+
+Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  X.linear() = geometry::RotationFromRpy(rpy);
+  return X;
+}
+
+// Figure 11 interception with an arm: Obj(t) from the predicted arc, x along its tangent.
+InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perception::Prediction& pred) {
+  InterceptReplyMsg out;
+  out.id = r.id;
+  InterceptArmMsg arm = *r.arm;
+  std::string error;
+  if (!ResolveArmChain(&arm.chain, &error)) {
+    out.message = "arm." + error;
+    return out;
+  }
+  if (auto e = geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q")) {
+    out.message = *e;
+    return out;
+  }
+  for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
+                                   &arm.grasp_position, &arm.grasp_rpy})
+    if (!v->allFinite()) {
+      out.message = "arm base, tool and grasp poses must be finite";
+      return out;
+    }
+  if (!(arm.max_joint_speed > 0) || !std::isfinite(arm.max_joint_speed)) {
+    out.message = "arm.max_joint_speed must be positive, got " + FullPrecision(arm.max_joint_speed);
+    return out;
+  }
+  planning::ArmInterceptProblem p;
+  p.chain = arm.chain.chain;
+  p.q_now = arm.q;
+  p.X_WS = PoseOf(arm.base_position, arm.base_rpy);
+  p.X_MT = PoseOf(arm.tool_position, arm.tool_rpy);
+  p.X_OG = PoseOf(arm.grasp_position, arm.grasp_rpy);
+  p.max_joint_speed = arm.max_joint_speed;
+  p.horizon = r.horizon;
+  auto object_at = [&](double t) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = perception::Extrapolate(pred, t);
+    const double heading = pred.heading_last + pred.curvature * pred.speed * t;
+    X.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return X;
+  };
+  const auto meet = planning::EarliestArmInterception(object_at, p);
+  if (!meet.found) {
+    out.status = QueryStatus::kNoSolution;
+    out.message = meet.reason;
+    return out;
+  }
+  out.status = QueryStatus::kOk;
+  out.arm = true;
+  out.time = meet.time;
+  out.point = meet.X_WO.translation();
+  out.joint_solution = meet.q;
+  out.T6 = meet.T6.matrix();
+  out.gripper_yaw = meet.gripper_yaw;
+  out.sigma_min = meet.sigma_min;
+  out.joint_time = meet.joint_time;
+  out.message = "earliest arm interception (Figure 11: T6 = Base^-1 Obj Grasp Tool^-1), gripper aligned with the tangent";
+  return out;
+}
+
+}  // namespace
+
+InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
+  InterceptReplyMsg out;
+  out.id = r.id;
+  if (!(r.horizon > 0 && r.horizon <= 3600)) {
+    out.message = "horizon must be in (0, 3600] s";
+    return out;
+  }
+  if (!r.arm && (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed))) {
+    out.message = "robot must be finite, max_speed > 0 and horizon in (0, 3600] s";
+    return out;
+  }
+  std::string error;
+  auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05), &error);
+  if (!p) {
+    out.message = error;
+    return out;
+  }
+  if (r.arm) return InterceptWithArm(r, *p);
+  const auto meet = planning::EarliestInterception(
+      [&](double t) { return perception::Extrapolate(*p, t); }, r.robot, r.max_speed, r.horizon);
+  if (!meet.found) {
+    out.status = QueryStatus::kNoSolution;
+    out.message = "the object stays out of reach within " + FullPrecision(r.horizon) + " s";
+    return out;
+  }
+  out.status = QueryStatus::kOk;
+  out.time = meet.time;
+  out.point = meet.point;
+  out.robot_speed = meet.robot_speed;
+  out.message = "earliest interception";
+  return out;
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,150 @@
+#pragma once
+// Plain C++ forms of the arm queries (proto/cairn.idl: StateTransfer*, NullSpaceStep*,
+// Singularity*, WorkspaceMap*): Doty 1B/1 and 2B/1, Wegerif et al. 1D/1, Zhuang et al. 2B/2.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cairn/geometry/manipulability_map.h"
+#include "cairn/geometry/serial_chain.h"
+#include "cairn/geometry/symbolic_singularity.h"
+#include "cairn/planning/arm_world.h"
+#include "cairn/planning/null_space_avoidance.h"
+#include "cairn/services/path_messages.h"  // MovingObstacleMsg
+#include "cairn/services/stewart_messages.h"  // QueryStatus
+
+namespace cairn::services {
+
+/// The `chain` object shared by every arm query: a DH table (numbers; names allowed in symbolic
+/// singularity mode), optional limits and capsule radii, or a preset name.
+struct ArmChainMsg {
+  std::string preset;
+  geometry::SerialChain chain;
+  std::vector<geometry::SymbolicDhJoint> text;  // the same table as text (names kept)
+  bool has_names = false;                        // some DH entry is a parameter name
+};
+
+struct StateTransferRequestMsg {
+  std::string id;
+  std::optional<Eigen::MatrixXd> A, B;    // continuous, with T > 0 ...
+  double T = 0;
+  std::optional<Eigen::MatrixXd> Ad, Bd;  // ... or already discrete
+  Eigen::VectorXd x0, xf;
+  int steps = 1;
+  std::optional<Eigen::MatrixXd> metric_state, metric_input;
+  std::string inverse = "weighted";  // "weighted" | "pseudo"
+};
+
+struct StateTransferReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  std::vector<Eigen::VectorXd> inputs;  // time order u(k0) .. u(k1-1)
+  Eigen::MatrixXd Ad, Bd;
+  int rank = 0;
+  Eigen::VectorXd x_final;
+};
+
+struct NullSpaceStepRequestMsg {
+  std::string id;
+  ArmChainMsg chain;
+  Eigen::VectorXd q;
+  planning::TaskKind task = planning::TaskKind::kPosition;
+  std::optional<Eigen::VectorXd> velocity;  // desired tool velocity (3 or 6, base frame) ...
+  std::optional<Eigen::Vector3d> target;    // ... or a tool position to move toward
+  double target_gain = 1.0;                 // 1/s: xe = gain * (target - p), capped at max_speed
+  double max_speed = 0.25;                  // m/s
+  std::vector<planning::ObstaclePoint> obstacles;
+  std::vector<planning::SkinReading> skin;
+  std::vector<planning::SphereObstacle> spheres;
+  std::vector<planning::BoxObstacle> boxes;
+  struct CraterColumn {
+    std::vector<Eigen::Vector2d> polygon;
+    double z_lo = -0.5, z_hi = 0;
+  };
+  std::vector<CraterColumn> craters;  // crater polygons as columns (foundation issue's craters)
+  std::string octree;  // path to a .bt map; its occupied voxels are obstacles
+  /// Moving obstacles as spheres at their predicted positions over `moving_horizon` seconds
+  /// (every 0.1 s); `use_tracks` adds cairnd's tracks (radius `track_radius`).
+  std::vector<MovingObstacleMsg> moving_obstacles;
+  bool use_tracks = false;
+  double moving_horizon = 0.5, track_radius = 0.1;
+  planning::AvoidanceGains gains;
+};
+
+struct NullSpaceStepReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  Eigen::VectorXd joint_rates;
+  int mode = 0;  // 1, 2, 3 as in 1D/1
+  double task_residual = 0;
+  double min_clearance = 0;  // inf when no obstacle was given
+  int obstacles_used = 0;
+};
+
+struct SingularityRequestMsg {
+  std::string id;
+  ArmChainMsg chain;
+  std::optional<Eigen::VectorXd> q;  // required unless symbolic
+  std::optional<int> frame;          // default: the end frame n
+  bool symbolic = false;
+  std::optional<Eigen::VectorXd> weights;  // the six xi_i of S (default 1)
+};
+
+struct SingularityMinorMsg {
+  std::vector<int> rows;
+  double det = 0;
+  bool singular = false;
+  std::string expr;  // symbolic mode
+};
+
+struct SingularityReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  bool numeric = false;  // rank/singular/det fields valid
+  int rank = 0;
+  bool singular = false;
+  double det_weighted = 0;
+  std::vector<SingularityMinorMsg> minors;
+  Eigen::MatrixXd jacobian;
+  std::vector<std::vector<std::string>> jacobian_expr;  // symbolic mode
+  std::string det_weighted_expr, surface;                // symbolic mode
+};
+
+struct WorkspaceMapRequestMsg {
+  std::string id;
+  std::optional<ArmChainMsg> chain;       // a chain ...
+  std::optional<Eigen::Vector3d> laser_tracker_bi;  // ... or 2B/2's laser tracker with this b_i
+  double laser_length = 1.0;              // l for the tracker
+  int joint_i = 0, joint_j = 1;
+  double lo_i = -M_PI, hi_i = M_PI, lo_j = -M_PI, hi_j = M_PI;
+  int cells_i = 200, cells_j = 200;
+  std::optional<Eigen::VectorXd> q;  // the joints not swept (default 0)
+  geometry::DexterityMeasure measure = geometry::DexterityMeasure::kConditionNumber;
+  std::vector<int> rows = {0, 1, 2};  // task rows for chains
+};
+
+struct WorkspaceMapReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  geometry::JointGridMap map;
+};
+
+
+bool ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out, std::string* error);
+bool ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out, std::string* error);
+bool ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out, std::string* error);
+bool ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out, std::string* error);
+
+std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply);
+std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& reply);
+std::string SingularityReplyToJson(const SingularityReplyMsg& reply);
+std::string WorkspaceMapReplyToJson(const WorkspaceMapReplyMsg& reply);
+
+
+}  // namespace cairn::services

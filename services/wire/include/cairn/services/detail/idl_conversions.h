@@ -1,0 +1,95 @@
+#pragma once
+// Internal to services/: IDL <-> message conversions (the wire forms of proto/cairn.idl), used by
+// the DDS server and client. Not part of the client library's API.
+#include "cairn/proto/cairnPubSubTypes.h"
+#include "cairn/services/path_messages.h"
+#include "cairn/services/stewart_messages.h"
+#include "cairn/services/tracking_messages.h"
+#include "cairn/services/arm_messages.h"
+#include "cairn/services/ginv_messages.h"
+#include "cairn/services/map_messages.h"
+#include "cairn/services/sensor_samples.h"
+
+namespace cairn::services::detail {
+
+proto::Vec3 ToIdl(const Eigen::Vector3d& v);
+Eigen::Vector3d FromIdl(const proto::Vec3& v);
+proto::QueryStatus ToIdl(QueryStatus status);
+QueryStatus FromIdl(proto::QueryStatus status);
+
+proto::MovingObstacle ToIdl(const MovingObstacleMsg& msg);
+MovingObstacleMsg FromIdl(const proto::MovingObstacle& idl);
+proto::PathRequest ToIdl(const PathRequestMsg& msg);
+PathRequestMsg FromIdl(const proto::PathRequest& idl);
+proto::PathReply ToIdl(const PathReplyMsg& msg);
+PathReplyMsg FromIdl(const proto::PathReply& idl);
+std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
+std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
+
+proto::StewartCheckRequest ToIdl(const StewartCheckRequestMsg& msg);
+StewartCheckRequestMsg FromIdl(const proto::StewartCheckRequest& idl);
+proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& msg);
+StewartCheckReplyMsg FromIdl(const proto::StewartCheckReply& idl);
+proto::StewartFkRequest ToIdl(const StewartFkRequestMsg& msg);
+StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& idl);
+proto::StewartFkReply ToIdl(const StewartFkReplyMsg& msg);
+StewartFkReplyMsg FromIdl(const proto::StewartFkReply& idl);
+proto::StewartCalibrateRequest ToIdl(const StewartCalibrateRequestMsg& msg);
+StewartCalibrateRequestMsg FromIdl(const proto::StewartCalibrateRequest& idl);
+proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& msg);
+StewartCalibrateReplyMsg FromIdl(const proto::StewartCalibrateReply& idl);
+proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& msg);
+StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& idl);
+proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& msg);
+StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& idl);
+proto::ArcLengthRequest ToIdl(const ArcLengthRequestMsg& msg);
+ArcLengthRequestMsg FromIdl(const proto::ArcLengthRequest& idl);
+proto::ArcLengthReply ToIdl(const ArcLengthReplyMsg& msg);
+ArcLengthReplyMsg FromIdl(const proto::ArcLengthReply& idl);
+proto::PredictRequest ToIdl(const PredictRequestMsg& msg);
+PredictRequestMsg FromIdl(const proto::PredictRequest& idl);
+proto::PredictReply ToIdl(const PredictReplyMsg& msg);
+PredictReplyMsg FromIdl(const proto::PredictReply& idl);
+proto::InterceptRequest ToIdl(const InterceptRequestMsg& msg);
+InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
+proto::InterceptReply ToIdl(const InterceptReplyMsg& msg);
+InterceptReplyMsg FromIdl(const proto::InterceptReply& idl);
+
+proto::ArmChain ToIdl(const ArmChainMsg& msg);
+ArmChainMsg FromIdl(const proto::ArmChain& idl);
+proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m);
+Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
+SensorSample FromIdl(const proto::PointCloudSample& idl);
+SensorSample FromIdl(const proto::RangeSample& idl);
+SensorSample FromIdl(const proto::SkinSample& idl);
+/// Runs the Walsh matcher: nullopt (with the reason) for malformed images or cameras.
+std::optional<SensorSample> FromIdl(const proto::StereoSample& idl, std::string* error);
+proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
+proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
+proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
+proto::MapQueryRequest ToIdl(const MapQueryRequestMsg& msg);
+MapQueryRequestMsg FromIdl(const proto::MapQueryRequest& idl);
+proto::MapQueryReply ToIdl(const MapQueryReplyMsg& msg);
+MapQueryReplyMsg FromIdl(const proto::MapQueryReply& idl);
+proto::GinvRequest ToIdl(const GinvRequestMsg& msg);
+GinvRequestMsg FromIdl(const proto::GinvRequest& idl);
+proto::GinvReply ToIdl(const GinvReplyMsg& msg);
+GinvReplyMsg FromIdl(const proto::GinvReply& idl);
+proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& msg);
+StateTransferRequestMsg FromIdl(const proto::StateTransferRequest& idl);
+proto::StateTransferReply ToIdl(const StateTransferReplyMsg& msg);
+StateTransferReplyMsg FromIdl(const proto::StateTransferReply& idl);
+proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& msg);
+NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& idl);
+proto::NullSpaceStepReply ToIdl(const NullSpaceStepReplyMsg& msg);
+NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& idl);
+proto::SingularityRequest ToIdl(const SingularityRequestMsg& msg);
+SingularityRequestMsg FromIdl(const proto::SingularityRequest& idl);
+proto::SingularityReply ToIdl(const SingularityReplyMsg& msg);
+SingularityReplyMsg FromIdl(const proto::SingularityReply& idl);
+proto::WorkspaceMapRequest ToIdl(const WorkspaceMapRequestMsg& msg);
+WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& idl);
+proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& msg);
+WorkspaceMapReplyMsg FromIdl(const proto::WorkspaceMapReply& idl);
+
+}  // namespace cairn::services::detail

@@ -1,0 +1,49 @@
+#pragma once
+// Plain C++ forms of the wire messages in proto/cairn.idl, shared by the DDS service and the
+// embedded CLI so both answer through the same handler.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/planning/path_planner.h"
+#include "cairn/planning/moving_obstacles.h"
+#include "cairn/services/status.h"
+
+namespace cairn::services {
+
+/// A moving obstacle as path and arm queries carry it (planning/moving_obstacles.h).
+using MovingObstacleMsg = planning::MovingObstacle;
+using planning::FootprintPolygons;
+using planning::PredictMovingObstacle;
+using planning::ValidateMovingObstacle;
+
+struct PathRequestMsg {
+  std::string id;
+  planning::PathQuery query;
+  /// nullopt: plan among the world's crater set.
+  std::optional<std::vector<geometry::Ring>> craters;
+  /// Moving obstacles to keep clear of: their predicted footprints over `moving_horizon` seconds
+  /// are added to the craters for this query. `use_tracks`: also every track cairnd holds
+  /// (footprint radius `track_radius`).
+  std::vector<MovingObstacleMsg> moving_obstacles;
+  bool use_tracks = false;
+  double moving_horizon = 5.0;
+  double track_radius = 0.5;
+  /// `use_map`: the live map's obstacles join the craters — occupied voxels between `map_z_min`
+  /// and `map_z_max` as convex footprints (perception/map_footprints.h). cairnd uses its world
+  /// map; an embedded `cairn query` reads the map file named by `map`.
+  bool use_map = false;
+  double map_z_min = 0.15, map_z_max = 2.0;
+  std::string map;
+};
+
+struct PathReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  std::vector<geometry::Vec2> path;
+  double length = 0.0;
+};
+
+}  // namespace cairn::services

@@ -1,0 +1,56 @@
+#pragma once
+// The sensor samples of the world map (topics cairn/sensors/*, docs/world_model.md), as the map
+// service validates, logs and applies them.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/geometry/polygon.h"
+#include "cairn/perception/range_sensor_models.h"
+
+namespace cairn::services {
+
+struct CloudSample {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  double max_range = -1;
+  std::vector<Eigen::Vector3f> points;  // world frame (OctoMap keeps float precision)
+};
+
+struct SonarSample {
+  perception::ConeReading reading;
+  perception::UltrasonicModel model;
+};
+
+struct SkinRaySample {
+  std::vector<perception::SensorSkin::Hit> hits;  // world-frame rays after the arm's FK
+};
+
+struct CraterSample {
+  std::vector<geometry::Ring> craters;
+  double depth = 0.5;
+};
+
+enum class SampleKind : uint8_t { kCloud = 1, kSonar = 2, kSkin = 3, kCraters = 4 };
+
+struct SensorSample {
+  uint64_t seq = 0;  // assigned by the world model, strictly increasing
+  double t = 0;      // sensor time stamp [s]
+  SampleKind kind = SampleKind::kCloud;
+  CloudSample cloud;
+  SonarSample sonar;
+  SkinRaySample skin;
+  CraterSample craters;
+};
+
+/// Work budget of one sample (docs/world_model.md, "Limits"): every coordinate inside the octree's
+/// addressable cube (|x| < 32767 voxels), and at most this many voxels traversed by its rays or
+/// scanned in its cones, so one sample can neither exhaust memory nor stall the map's writer.
+inline constexpr double kMaxSampleVoxels = 4e7;
+
+/// Validates a sample (sizes, finiteness, models, extent and work at map `resolution` [m]); the
+/// message names the problem. Runs before a sample is logged and again at replay.
+std::optional<std::string> ValidateSample(const SensorSample& s, double resolution = 0.1);
+
+}  // namespace cairn::services

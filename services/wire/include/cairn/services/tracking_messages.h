@@ -1,0 +1,79 @@
+#pragma once
+// Moving-object queries (Allen, Timcenko, Yoshimi & Michelman 1991): arc_length_estimate,
+// predict and predict_intercept. JSON forms in docs/queries.md; IDL in proto/cairn.idl.
+#include <cmath>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cairn/perception/arc_length_filter.h"
+#include "cairn/services/arm_messages.h"
+#include "cairn/services/stewart_messages.h"  // QueryStatus
+
+namespace cairn::services {
+
+struct ArcLengthRequestMsg {
+  std::string id;
+  double s1 = 0, s2 = 0;  // E[s] and sqrt(E[s^2])
+};
+struct ArcLengthReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  double s0 = 0, sigma = 0;
+};
+
+struct PredictRequestMsg {
+  std::string id;
+  std::vector<perception::TrackSample> samples;
+  double horizon = 0;
+  double attenuation = 30, transition = 0.05;  // Kaiser design (the paper's A, dw)
+};
+struct PredictReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  perception::Prediction prediction;
+};
+
+/// The arm of Allen et al.'s Figure 11: Base (W -> shoulder), Tool (flange -> gripper) and Grasp
+/// (object -> grasp frame) as position + rpy (R = Rz(yaw) Ry(pitch) Rx(roll)).
+struct InterceptArmMsg {
+  ArmChainMsg chain;
+  Eigen::VectorXd q;
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero(), base_rpy = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tool_position = Eigen::Vector3d::Zero(), tool_rpy = Eigen::Vector3d::Zero();
+  Eigen::Vector3d grasp_position = Eigen::Vector3d::Zero(), grasp_rpy = Eigen::Vector3d(M_PI, 0, 0);
+  double max_joint_speed = 1.0;
+};
+
+struct InterceptRequestMsg {
+  std::string id;
+  std::vector<perception::TrackSample> samples;
+  Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  double max_speed = 0, horizon = 10;
+  std::optional<InterceptArmMsg> arm;  // set: intercept with this arm instead of a point robot
+};
+struct InterceptReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  double time = 0, robot_speed = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  // Arm interception only:
+  bool arm = false;
+  Eigen::VectorXd joint_solution;
+  Eigen::Matrix4d T6 = Eigen::Matrix4d::Identity();
+  double gripper_yaw = 0, sigma_min = 0, joint_time = 0;
+};
+
+
+bool ParseArcLengthRequest(std::string_view json, ArcLengthRequestMsg* out, std::string* error);
+bool ParsePredictRequest(std::string_view json, PredictRequestMsg* out, std::string* error);
+bool ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out, std::string* error);
+std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& reply);
+std::string PredictReplyToJson(const PredictReplyMsg& reply);
+std::string InterceptReplyToJson(const InterceptReplyMsg& reply);
+
+}  // namespace cairn::services

@@ -1,0 +1,470 @@
+// IDL <-> message conversions for the arm queries.
+#include <sstream>
+
+#include "cairn/services/detail/idl_conversions.h"
+#include "cairn/geometry/polygon.h"
+
+namespace cairn::services::detail {
+namespace {
+
+proto::DenseMatrix M(const Eigen::MatrixXd& m) {
+  proto::DenseMatrix out;
+  out.rows(static_cast<int32_t>(m.rows()));
+  out.cols(static_cast<int32_t>(m.cols()));
+  std::vector<double> data;
+  data.reserve(m.size());
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) data.push_back(m(r, c));
+  out.data(std::move(data));
+  return out;
+}
+proto::DenseMatrix M(const std::optional<Eigen::MatrixXd>& m) { return m ? M(*m) : proto::DenseMatrix(); }
+// A matrix whose data does not match rows x cols comes back empty (the handler rejects it).
+Eigen::MatrixXd E(const proto::DenseMatrix& m) {
+  if (m.rows() <= 0 || m.cols() <= 0 || m.data().size() != static_cast<size_t>(m.rows()) * m.cols())
+    return Eigen::MatrixXd();
+  Eigen::MatrixXd out(m.rows(), m.cols());
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) out(r, c) = m.data()[static_cast<size_t>(r) * m.cols() + c];
+  return out;
+}
+std::optional<Eigen::MatrixXd> OptE(const proto::DenseMatrix& m) {
+  if (m.rows() == 0 && m.cols() == 0 && m.data().empty()) return std::nullopt;
+  return E(m);
+}
+std::vector<double> V(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Eigen::VectorXd V(const std::vector<double>& v) {
+  return v.empty() ? Eigen::VectorXd() : Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
+}
+
+bool IsNumber(const std::string& s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0';
+}
+
+}  // namespace
+
+proto::ArmChain ToIdl(const ArmChainMsg& m) {
+  proto::ArmChain c;
+  c.preset(m.preset);
+  if (!m.preset.empty()) return c;
+  for (size_t i = 0; i < m.chain.joints.size(); ++i) {
+    const auto& j = m.chain.joints[i];
+    proto::DhJoint d;
+    d.prismatic(j.type == geometry::JointType::kPrismatic);
+    d.d(j.d);
+    d.theta(j.theta);
+    d.a(j.a);
+    d.alpha(j.alpha);
+    if (i < m.text.size()) {
+      double v;
+      const auto& t = m.text[i];
+      if (!IsNumber(t.d, &v)) d.d_name(t.d);
+      if (!IsNumber(t.theta, &v)) d.theta_name(t.theta);
+      if (!IsNumber(t.a, &v)) d.a_name(t.a);
+      if (!IsNumber(t.alpha, &v)) d.alpha_name(t.alpha);
+    }
+    c.dh().push_back(d);
+  }
+  for (const auto& [lo, hi] : m.chain.limits) {
+    c.limit_lo().push_back(lo);
+    c.limit_hi().push_back(hi);
+  }
+  for (const auto& cap : m.chain.capsules) c.capsule_radius().push_back(cap.radius);
+  return c;
+}
+
+ArmChainMsg FromIdl(const proto::ArmChain& c) {
+  ArmChainMsg m;
+  m.preset = c.preset();
+  if (!m.preset.empty()) return m;
+  for (const auto& d : c.dh()) {
+    const auto type = d.prismatic() ? geometry::JointType::kPrismatic : geometry::JointType::kRevolute;
+    m.chain.joints.push_back({type, d.d(), d.theta(), d.a(), d.alpha()});
+    geometry::SymbolicDhJoint t{type, geometry::FullPrecision(d.d()), geometry::FullPrecision(d.theta()), geometry::FullPrecision(d.a()), geometry::FullPrecision(d.alpha())};
+    if (!d.d_name().empty()) t.d = d.d_name(), m.has_names = true;
+    if (!d.theta_name().empty()) t.theta = d.theta_name(), m.has_names = true;
+    if (!d.a_name().empty()) t.a = d.a_name(), m.has_names = true;
+    if (!d.alpha_name().empty()) t.alpha = d.alpha_name(), m.has_names = true;
+    m.text.push_back(t);
+  }
+  // Mismatched limit sequences surface as a chain validation error (sizes differ).
+  for (size_t i = 0; i < std::max(c.limit_lo().size(), c.limit_hi().size()); ++i)
+    m.chain.limits.push_back({i < c.limit_lo().size() ? c.limit_lo()[i] : NAN,
+                              i < c.limit_hi().size() ? c.limit_hi()[i] : NAN});
+  for (double r : c.capsule_radius()) m.chain.capsules.push_back({r});
+  return m;
+}
+
+proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m) { return M(m); }
+Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
+
+proto::GinvRequest ToIdl(const GinvRequestMsg& m) {
+  proto::GinvRequest r;
+  r.id(m.id);
+  r.matrix(M(m.matrix));
+  r.metric_domain(M(m.metric_domain));
+  r.metric_range(M(m.metric_range));
+  return r;
+}
+GinvRequestMsg FromIdl(const proto::GinvRequest& r) {
+  GinvRequestMsg m;
+  m.id = r.id();
+  m.matrix = E(r.matrix());
+  m.metric_domain = OptE(r.metric_domain());
+  m.metric_range = OptE(r.metric_range());
+  return m;
+}
+proto::GinvReply ToIdl(const GinvReplyMsg& m) {
+  proto::GinvReply r;
+  r.id(m.id);
+  r.status(ToIdl(m.status));
+  r.message(m.message);
+  r.inverse(M(m.inverse));
+  r.rank(m.rank);
+  return r;
+}
+GinvReplyMsg FromIdl(const proto::GinvReply& r) {
+  GinvReplyMsg m;
+  m.id = r.id();
+  m.status = FromIdl(r.status());
+  m.message = r.message();
+  m.inverse = E(r.inverse());
+  m.rank = r.rank();
+  return m;
+}
+
+proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& m) {
+  proto::StateTransferRequest r;
+  r.id(m.id);
+  r.A(M(m.A));
+  r.B(M(m.B));
+  r.T(m.T);
+  r.Ad(M(m.Ad));
+  r.Bd(M(m.Bd));
+  r.x0(V(m.x0));
+  r.xf(V(m.xf));
+  r.steps(m.steps);
+  r.metric_state(M(m.metric_state));
+  r.metric_input(M(m.metric_input));
+  r.inverse(m.inverse);
+  return r;
+}
+StateTransferRequestMsg FromIdl(const proto::StateTransferRequest& r) {
+  StateTransferRequestMsg m;
+  m.id = r.id();
+  m.A = OptE(r.A());
+  m.B = OptE(r.B());
+  m.T = r.T();
+  m.Ad = OptE(r.Ad());
+  m.Bd = OptE(r.Bd());
+  m.x0 = V(r.x0());
+  m.xf = V(r.xf());
+  m.steps = r.steps();
+  m.metric_state = OptE(r.metric_state());
+  m.metric_input = OptE(r.metric_input());
+  m.inverse = r.inverse().empty() ? "weighted" : r.inverse();
+  return m;
+}
+proto::StateTransferReply ToIdl(const StateTransferReplyMsg& m) {
+  proto::StateTransferReply r;
+  r.id(m.id);
+  r.status(ToIdl(m.status));
+  r.message(m.message);
+  Eigen::MatrixXd U(m.inputs.size(), m.inputs.empty() ? 0 : m.inputs[0].size());
+  for (size_t i = 0; i < m.inputs.size(); ++i) U.row(i) = m.inputs[i].transpose();
+  r.inputs(M(U));
+  r.Ad(M(m.Ad));
+  r.Bd(M(m.Bd));
+  r.rank(m.rank);
+  r.x_final(V(m.x_final));
+  return r;
+}
+StateTransferReplyMsg FromIdl(const proto::StateTransferReply& r) {
+  StateTransferReplyMsg m;
+  m.id = r.id();
+  m.status = FromIdl(r.status());
+  m.message = r.message();
+  const Eigen::MatrixXd U = E(r.inputs());
+  for (int i = 0; i < U.rows(); ++i) m.inputs.push_back(U.row(i).transpose());
+  m.Ad = E(r.Ad());
+  m.Bd = E(r.Bd());
+  m.rank = r.rank();
+  m.x_final = V(r.x_final());
+  return m;
+}
+
+proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
+  proto::NullSpaceStepRequest r;
+  r.id(m.id);
+  r.chain(ToIdl(m.chain));
+  r.q(V(m.q));
+  r.task(m.task == planning::TaskKind::kPose ? "pose" : "position");
+  if (m.velocity) r.velocity(V(*m.velocity));
+  r.has_target(m.target.has_value());
+  if (m.target) r.target(ToIdl(*m.target));
+  r.target_gain(m.target_gain);
+  r.max_speed(m.max_speed);
+  for (const auto& o : m.obstacles) {
+    proto::ObstaclePointIdl p;
+    p.link(o.link);
+    p.point(ToIdl(o.p_0));
+    p.obstacle(ToIdl(o.obstacle_0));
+    r.obstacles().push_back(p);
+  }
+  for (const auto& s : m.skin) {
+    proto::SkinReadingIdl p;
+    p.link(s.link);
+    p.position(ToIdl(s.p_L));
+    p.normal(ToIdl(s.n_L));
+    p.range(s.range);
+    r.skin().push_back(p);
+  }
+  for (const auto& s : m.spheres) {
+    proto::SphereIdl p;
+    p.center(ToIdl(s.center_0));
+    p.radius(s.radius);
+    r.spheres().push_back(p);
+  }
+  for (const auto& b : m.boxes) {
+    proto::BoxIdl p;
+    p.center(ToIdl(Eigen::Vector3d(b.X_0B.translation())));
+    p.size(ToIdl(b.size));
+    r.boxes().push_back(p);
+  }
+  for (const auto& c : m.craters) {
+    proto::CraterColumnIdl x;
+    for (const auto& p : c.polygon) {
+      proto::Point2 q;
+      q.x(p.x());
+      q.y(p.y());
+      x.polygon().vertices().push_back(q);
+    }
+    x.z_lo(c.z_lo);
+    x.z_hi(c.z_hi);
+    r.craters().push_back(x);
+  }
+  r.octree(m.octree);
+  for (const auto& o : m.moving_obstacles) r.moving_obstacles().push_back(ToIdl(o));
+  r.use_tracks(m.use_tracks);
+  r.moving_horizon(m.moving_horizon);
+  r.track_radius(m.track_radius);
+  r.sensing_range(m.gains.sensing_range);
+  r.threshold(m.gains.threshold);
+  r.avoid_speed(m.gains.avoid_speed);
+  r.k_gain(m.gains.k_gain);
+  return r;
+}
+NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& r) {
+  NullSpaceStepRequestMsg m;
+  m.id = r.id();
+  m.chain = FromIdl(r.chain());
+  m.q = V(r.q());
+  m.task = r.task() == "pose" ? planning::TaskKind::kPose : planning::TaskKind::kPosition;
+  if (!r.velocity().empty()) m.velocity = V(r.velocity());
+  if (r.has_target()) m.target = FromIdl(r.target());
+  if (r.target_gain() > 0) m.target_gain = r.target_gain();
+  if (r.max_speed() > 0) m.max_speed = r.max_speed();
+  for (const auto& o : r.obstacles()) {
+    planning::ObstaclePoint p;
+    p.link = o.link();
+    p.p_0 = FromIdl(o.point());
+    p.obstacle_0 = FromIdl(o.obstacle());
+    m.obstacles.push_back(p);
+  }
+  for (const auto& s : r.skin()) m.skin.push_back({s.link(), FromIdl(s.position()), FromIdl(s.normal()), s.range()});
+  for (const auto& s : r.spheres()) m.spheres.push_back({FromIdl(s.center()), s.radius()});
+  for (const auto& b : r.boxes()) {
+    planning::BoxObstacle x;
+    x.X_0B.translation() = FromIdl(b.center());
+    x.size = FromIdl(b.size());
+    m.boxes.push_back(x);
+  }
+  for (const auto& c : r.craters()) {
+    NullSpaceStepRequestMsg::CraterColumn x;
+    for (const auto& p : c.polygon().vertices()) x.polygon.emplace_back(p.x(), p.y());
+    x.z_lo = c.z_lo();
+    x.z_hi = c.z_hi();
+    m.craters.push_back(x);
+  }
+  m.octree = r.octree();
+  for (const auto& o : r.moving_obstacles()) m.moving_obstacles.push_back(FromIdl(o));
+  m.use_tracks = r.use_tracks();
+  m.moving_horizon = r.moving_horizon() < 0 ? 0.5 : r.moving_horizon();
+  m.track_radius = r.track_radius() <= 0 ? 0.1 : r.track_radius();
+  if (r.sensing_range() > 0) m.gains.sensing_range = r.sensing_range();
+  if (r.threshold() > 0) m.gains.threshold = r.threshold();
+  if (r.avoid_speed() > 0) m.gains.avoid_speed = r.avoid_speed();
+  if (r.k_gain() > 0) m.gains.k_gain = r.k_gain();
+  return m;
+}
+proto::NullSpaceStepReply ToIdl(const NullSpaceStepReplyMsg& m) {
+  proto::NullSpaceStepReply r;
+  r.id(m.id);
+  r.status(ToIdl(m.status));
+  r.message(m.message);
+  r.joint_rates(V(m.joint_rates));
+  r.mode(m.mode);
+  r.task_residual(m.task_residual);
+  r.min_clearance(m.min_clearance);
+  r.obstacles_used(m.obstacles_used);
+  return r;
+}
+NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& r) {
+  NullSpaceStepReplyMsg m;
+  m.id = r.id();
+  m.status = FromIdl(r.status());
+  m.message = r.message();
+  m.joint_rates = V(r.joint_rates());
+  m.mode = r.mode();
+  m.task_residual = r.task_residual();
+  m.min_clearance = r.min_clearance();
+  m.obstacles_used = r.obstacles_used();
+  return m;
+}
+
+proto::SingularityRequest ToIdl(const SingularityRequestMsg& m) {
+  proto::SingularityRequest r;
+  r.id(m.id);
+  r.chain(ToIdl(m.chain));
+  if (m.q) r.q(V(*m.q));
+  r.frame(m.frame.value_or(-1));
+  r.symbolic(m.symbolic);
+  if (m.weights) r.weights(V(*m.weights));
+  return r;
+}
+SingularityRequestMsg FromIdl(const proto::SingularityRequest& r) {
+  SingularityRequestMsg m;
+  m.id = r.id();
+  m.chain = FromIdl(r.chain());
+  if (!r.q().empty()) m.q = V(r.q());
+  if (r.frame() >= 0) m.frame = r.frame();
+  m.symbolic = r.symbolic();
+  if (!r.weights().empty()) m.weights = V(r.weights());
+  return m;
+}
+proto::SingularityReply ToIdl(const SingularityReplyMsg& m) {
+  proto::SingularityReply r;
+  r.id(m.id);
+  r.status(ToIdl(m.status));
+  r.message(m.message);
+  r.numeric(m.numeric);
+  r.rank(m.rank);
+  r.singular(m.singular);
+  r.det_weighted(m.det_weighted);
+  for (const auto& x : m.minors) {
+    proto::SingularityMinor s;
+    for (int row : x.rows) s.rows().push_back(geometry::TwistRowName(row));
+    s.det(x.det);
+    s.singular(x.singular);
+    s.expr(x.expr);
+    r.minors().push_back(s);
+  }
+  r.jacobian(M(m.jacobian));
+  for (const auto& row : m.jacobian_expr)
+    for (const auto& e : row) r.jacobian_expr().push_back(e);
+  r.det_weighted_expr(m.det_weighted_expr);
+  r.surface(m.surface);
+  return r;
+}
+SingularityReplyMsg FromIdl(const proto::SingularityReply& r) {
+  SingularityReplyMsg m;
+  m.id = r.id();
+  m.status = FromIdl(r.status());
+  m.message = r.message();
+  m.numeric = r.numeric();
+  m.rank = r.rank();
+  m.singular = r.singular();
+  m.det_weighted = r.det_weighted();
+  for (const auto& s : r.minors()) {
+    SingularityMinorMsg x;
+    for (const auto& name : s.rows())
+      for (int k = 0; k < 6; ++k)
+        if (name == geometry::TwistRowName(k)) x.rows.push_back(k);
+    x.det = s.det();
+    x.singular = s.singular();
+    x.expr = s.expr();
+    m.minors.push_back(x);
+  }
+  m.jacobian = E(r.jacobian());
+  const size_t n = r.jacobian_expr().size() / 6;
+  for (size_t row = 0; row < 6 && n > 0; ++row)
+    m.jacobian_expr.emplace_back(r.jacobian_expr().begin() + row * n, r.jacobian_expr().begin() + (row + 1) * n);
+  m.det_weighted_expr = r.det_weighted_expr();
+  m.surface = r.surface();
+  return m;
+}
+
+proto::WorkspaceMapRequest ToIdl(const WorkspaceMapRequestMsg& m) {
+  proto::WorkspaceMapRequest r;
+  r.id(m.id);
+  r.laser_tracker(m.laser_tracker_bi.has_value());
+  if (m.laser_tracker_bi) r.b_i(ToIdl(*m.laser_tracker_bi));
+  r.l(m.laser_length);
+  if (m.chain) r.chain(ToIdl(*m.chain));
+  r.joint_i(m.joint_i);
+  r.joint_j(m.joint_j);
+  r.lo_i(m.lo_i);
+  r.hi_i(m.hi_i);
+  r.lo_j(m.lo_j);
+  r.hi_j(m.hi_j);
+  r.cells_i(m.cells_i);
+  r.cells_j(m.cells_j);
+  if (m.q) r.q(V(*m.q));
+  r.measure(geometry::ToString(m.measure));
+  for (int row : m.rows) r.rows().push_back(row);
+  return r;
+}
+WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& r) {
+  WorkspaceMapRequestMsg m;
+  m.id = r.id();
+  if (r.laser_tracker()) m.laser_tracker_bi = FromIdl(r.b_i());
+  else m.chain = FromIdl(r.chain());
+  m.laser_length = r.l();
+  m.joint_i = r.joint_i();
+  m.joint_j = r.joint_j();
+  m.lo_i = r.lo_i(), m.hi_i = r.hi_i(), m.lo_j = r.lo_j(), m.hi_j = r.hi_j();
+  m.cells_i = r.cells_i();
+  m.cells_j = r.cells_j();
+  if (!r.q().empty()) m.q = V(r.q());
+  m.measure = geometry::ParseDexterityMeasure(r.measure()).value_or(geometry::DexterityMeasure::kConditionNumber);
+  m.rows.assign(r.rows().begin(), r.rows().end());
+  return m;
+}
+proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& m) {
+  proto::WorkspaceMapReply r;
+  r.id(m.id);
+  r.status(ToIdl(m.status));
+  r.message(m.message);
+  const auto& s = m.map.spec;
+  r.measure(geometry::ToString(s.measure));
+  r.joint_i(s.joint_i);
+  r.joint_j(s.joint_j);
+  r.lo_i(s.lo_i), r.hi_i(s.hi_i), r.lo_j(s.lo_j), r.hi_j(s.hi_j);
+  r.values(M(m.map.value));
+  for (auto [a, b] : m.map.singular_cells) {
+    r.singular_i().push_back(a);
+    r.singular_j().push_back(b);
+  }
+  return r;
+}
+WorkspaceMapReplyMsg FromIdl(const proto::WorkspaceMapReply& r) {
+  WorkspaceMapReplyMsg m;
+  m.id = r.id();
+  m.status = FromIdl(r.status());
+  m.message = r.message();
+  auto& s = m.map.spec;
+  s.measure = geometry::ParseDexterityMeasure(r.measure()).value_or(geometry::DexterityMeasure::kConditionNumber);
+  s.joint_i = r.joint_i();
+  s.joint_j = r.joint_j();
+  s.lo_i = r.lo_i(), s.hi_i = r.hi_i(), s.lo_j = r.lo_j(), s.hi_j = r.hi_j();
+  m.map.value = E(r.values());
+  s.cells_i = static_cast<int>(m.map.value.cols());
+  s.cells_j = static_cast<int>(m.map.value.rows());
+  for (size_t k = 0; k < std::min(r.singular_i().size(), r.singular_j().size()); ++k)
+    m.map.singular_cells.push_back({r.singular_i()[k], r.singular_j()[k]});
+  return m;
+}
+
+}  // namespace cairn::services::detail

@@ -1,0 +1,290 @@
+#include "cairn/services/json_codec.h"
+
+#include "detail/json_request.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace cairn::services {
+namespace {
+
+using nlohmann::json;
+
+bool ToNumber(const json& j, double* out) { return detail::JsonNumber(j, out); }
+
+bool ToPoint(const json& j, geometry::Vec2* p, const std::string& what, std::string* error) {
+  if (!j.is_array() || j.size() != 2 || !ToNumber(j[0], &p->x) || !ToNumber(j[1], &p->y)) {
+    *error = what + " must be an array [x, y] of two numbers, got " + j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (error->size() > 300) error->resize(300);
+    return false;
+  }
+  return true;
+}
+
+bool ToCraters(const json& j, std::vector<geometry::Ring>* out, std::string* error) {
+  if (!j.is_array()) {
+    *error = "craters must be an array of polygons";
+    return false;
+  }
+  out->clear();
+  out->reserve(j.size());
+  for (size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_array()) {
+      *error = "crater " + std::to_string(i) + " must be an array of [x, y] vertices";
+      return false;
+    }
+    geometry::Ring ring;
+    ring.reserve(j[i].size());
+    for (size_t k = 0; k < j[i].size(); ++k) {
+      geometry::Vec2 p;
+      if (!ToPoint(j[i][k], &p, "crater " + std::to_string(i) + " vertex " + std::to_string(k),
+                   error))
+        return false;
+      ring.push_back(p);
+    }
+    out->push_back(std::move(ring));
+  }
+  return true;
+}
+
+bool KnownKeys(const json& j, std::initializer_list<std::string_view> known, const std::string& where,
+               std::string* error) {
+  try {
+    detail::CheckKeys(j, known, where);
+    return true;
+  } catch (const detail::JsonError& e) {
+    *error = e.message;
+    return false;
+  }
+}
+
+json PointJson(geometry::Vec2 p) { return json::array({p.x, p.y}); }
+
+bool Parse(std::string_view text, json* j, std::string* error) {
+  if (!detail::ParseJsonDocument(text, j, error)) return false;
+  if (!j->is_object()) {
+    *error = "request must be a JSON object";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::string> RequestType(std::string_view text, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return std::nullopt;
+  if (!j.contains("type") || !j["type"].is_string()) {
+    *error = "request needs a string field \"type\" (e.g. \"path\")";
+    return std::nullopt;
+  }
+  return j["type"].get<std::string>();
+}
+
+bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, std::string* error) {
+  if (!j.is_array() || j.size() > 1000) {
+    *error = "moving_obstacles must be an array of at most 1000 objects";
+    return false;
+  }
+  for (size_t i = 0; i < j.size(); ++i) {
+    const json& o = j[i];
+    const std::string w = "moving_obstacles[" + std::to_string(i) + "]";
+    if (!KnownKeys(o, {"id", "position", "velocity", "curvature", "radius"}, w, error)) return false;
+    MovingObstacleMsg m;
+    auto vec3 = [&](const char* name, Eigen::Vector3d* v, bool required) {
+      if (!o.contains(name)) return !required;
+      const json& a = o[name];
+      if (!a.is_array() || a.size() != 3) return false;
+      for (int k = 0; k < 3; ++k)
+        if (!ToNumber(a[k], &(*v)[k])) return false;
+      return true;
+    };
+    if (!o.is_object() || !vec3("position", &m.position, true) || !vec3("velocity", &m.velocity, false)) {
+      *error = w + " needs \"position\": [x, y, z] and optionally \"velocity\": [vx, vy, vz]";
+      return false;
+    }
+    if (o.contains("id") && o["id"].is_string()) m.id = o["id"].get<std::string>();
+    if ((o.contains("curvature") && !ToNumber(o["curvature"], &m.curvature)) ||
+        (o.contains("radius") && !ToNumber(o["radius"], &m.radius))) {
+      *error = w + ": curvature and radius must be numbers";
+      return false;
+    }
+    out->push_back(m);
+  }
+  return true;
+}
+
+bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  *out = PathRequestMsg{};
+  if (j.contains("id")) {
+    if (!j["id"].is_string()) {
+      *error = "id must be a string";
+      return false;
+    }
+    out->id = j["id"].get<std::string>();
+  }
+  if (!KnownKeys(j,
+                 {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
+                  "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map"},
+                 "", error))
+    return false;
+  if (j.contains("type") && j["type"] != "path") {
+    *error = "not a path request: type " + j["type"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return false;
+  }
+  if (!j.contains("start") || !ToPoint(j["start"], &out->query.start, "start", error)) {
+    if (error->empty()) *error = "missing start";
+    if (!j.contains("start")) *error = "missing field start";
+    return false;
+  }
+  if (!j.contains("goal") || !ToPoint(j["goal"], &out->query.goal, "goal", error)) {
+    if (!j.contains("goal")) *error = "missing field goal";
+    return false;
+  }
+  if (!j.contains("robot_radius") || !ToNumber(j["robot_radius"], &out->query.robot_radius)) {
+    *error = "robot_radius must be a number";
+    return false;
+  }
+  if (j.contains("chord_tolerance") &&
+      !ToNumber(j["chord_tolerance"], &out->query.chord_tolerance)) {
+    *error = "chord_tolerance must be a number";
+    return false;
+  }
+  if (j.contains("craters")) {
+    std::vector<geometry::Ring> craters;
+    if (!ToCraters(j["craters"], &craters, error)) return false;
+    out->craters = std::move(craters);
+  }
+  if (j.contains("moving_obstacles") &&
+      !ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles, error))
+    return false;
+  if (j.contains("use_tracks")) {
+    if (!j["use_tracks"].is_boolean()) {
+      *error = "use_tracks must be true or false";
+      return false;
+    }
+    out->use_tracks = j["use_tracks"].get<bool>();
+  }
+  if (j.contains("moving_horizon") && !ToNumber(j["moving_horizon"], &out->moving_horizon)) {
+    *error = "moving_horizon must be a number";
+    return false;
+  }
+  if (j.contains("track_radius") && !ToNumber(j["track_radius"], &out->track_radius)) {
+    *error = "track_radius must be a number";
+    return false;
+  }
+  if (j.contains("use_map")) {
+    if (!j["use_map"].is_boolean()) {
+      *error = "use_map must be true or false";
+      return false;
+    }
+    out->use_map = j["use_map"].get<bool>();
+  }
+  if (j.contains("map_z_min") && !ToNumber(j["map_z_min"], &out->map_z_min)) {
+    *error = "map_z_min must be a number";
+    return false;
+  }
+  if (j.contains("map_z_max") && !ToNumber(j["map_z_max"], &out->map_z_max)) {
+    *error = "map_z_max must be a number";
+    return false;
+  }
+  if (j.contains("map")) {
+    if (!j["map"].is_string()) {
+      *error = "map must be a file name";
+      return false;
+    }
+    out->map = j["map"].get<std::string>();
+  }
+  return true;
+}
+
+std::string PathRequestToJson(const PathRequestMsg& r) {
+  json j;
+  j["type"] = "path";
+  j["id"] = r.id;
+  j["start"] = PointJson(r.query.start);
+  j["goal"] = PointJson(r.query.goal);
+  j["robot_radius"] = r.query.robot_radius;
+  j["chord_tolerance"] = r.query.chord_tolerance;
+  if (r.craters) j["craters"] = json::parse(CratersToJson(*r.craters))["craters"];
+  if (r.use_map) {
+    j["use_map"] = true;
+    j["map_z_min"] = r.map_z_min;
+    j["map_z_max"] = r.map_z_max;
+    if (!r.map.empty()) j["map"] = r.map;
+  }
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
+  json j;
+  j["id"] = r.id;
+  j["status"] = std::string(ToString(r.status));
+  j["message"] = r.message;
+  j["path"] = json::array();
+  for (const auto& p : r.path) j["path"].push_back(PointJson(p));
+  j["length"] = r.length;
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  try {
+    out->id = j.at("id").get<std::string>();
+    auto status = QueryStatusFromString(j.at("status").get<std::string>());
+    if (!status) {
+      *error = "unknown status " + j.at("status").dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      return false;
+    }
+    out->status = *status;
+    out->message = j.at("message").get<std::string>();
+    out->path.clear();
+    for (const auto& p : j.at("path")) out->path.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+    out->length = j.at("length").get<double>();
+  } catch (const json::exception& e) {
+    *error = std::string("bad path reply: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+bool ParseCraters(std::string_view text, std::vector<geometry::Ring>* out, std::string* error) {
+  json j;
+  if (!Parse(text, &j, error)) return false;
+  if (!j.contains("craters")) {
+    *error = "crater file needs a field \"craters\"";
+    return false;
+  }
+  return ToCraters(j["craters"], out, error);
+}
+
+std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
+  json arr = json::array();
+  for (const auto& ring : craters) {
+    json poly = json::array();
+    for (const auto& p : ring) poly.push_back(PointJson(p));
+    arr.push_back(std::move(poly));
+  }
+  json j;
+  j["craters"] = std::move(arr);
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = "cannot open " + path;
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace cairn::services

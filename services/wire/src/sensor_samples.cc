@@ -1,0 +1,95 @@
+#include "cairn/services/sensor_samples.h"
+
+#include <cmath>
+
+namespace cairn::services {
+
+namespace {
+
+// OctoMap keys are 16 bits centred on the origin: coordinates beyond 32768 voxels wrap around.
+bool InsideOctree(const Eigen::Vector3d& p, double resolution) {
+  return p.allFinite() && p.cwiseAbs().maxCoeff() < 32767.0 * resolution;
+}
+
+std::string Where(const Eigen::Vector3d& p) {
+  return "(" + geometry::FullPrecision(p.x()) + ", " + geometry::FullPrecision(p.y()) + ", " +
+         geometry::FullPrecision(p.z()) + ")";
+}
+
+std::string OverBudget(double voxels, double resolution) {
+  return "sample would touch about " + geometry::FullPrecision(std::ceil(voxels)) + " voxels at " +
+         geometry::FullPrecision(resolution) + " m, more than the limit of " +
+         geometry::FullPrecision(kMaxSampleVoxels);
+}
+
+}  // namespace
+
+std::optional<std::string> ValidateSample(const SensorSample& s, double resolution) {
+  if (!std::isfinite(s.t)) return "time stamp is not finite";
+  if (!(resolution > 0) || !std::isfinite(resolution)) return "map resolution must be positive";
+  const double extent = 32767.0 * resolution;
+  switch (s.kind) {
+    case SampleKind::kCloud: {
+      if (!s.cloud.origin.allFinite()) return "cloud origin is not finite";
+      if (!InsideOctree(s.cloud.origin, resolution))
+        return "cloud origin " + Where(s.cloud.origin) + " is outside the map's extent of +-" +
+               geometry::FullPrecision(extent) + " m";
+      if (std::isnan(s.cloud.max_range)) return "cloud max_range is NaN";
+      if (s.cloud.points.size() > 10000000) return "cloud has more than 10 million points";
+      // Each ray is walked up to its end point or max_range, one voxel per step (Amanatides-Woo).
+      double voxels = 0;
+      for (size_t i = 0; i < s.cloud.points.size(); ++i) {
+        const Eigen::Vector3d p = s.cloud.points[i].cast<double>();
+        if (!p.allFinite()) return "cloud point " + std::to_string(i) + " is not finite";
+        double length = (p - s.cloud.origin).norm();
+        if (s.cloud.max_range > 0) length = std::min(length, s.cloud.max_range);
+        else if (!InsideOctree(p, resolution))
+          return "cloud point " + std::to_string(i) + " " + Where(p) +
+                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m";
+        voxels += 1.0 + 1.8 * length / resolution;  // at most |dx|+|dy|+|dz| <= sqrt(3) L steps
+      }
+      if (voxels > kMaxSampleVoxels) return OverBudget(voxels, resolution);
+      return std::nullopt;
+    }
+    case SampleKind::kSonar: {
+      if (auto e = perception::ValidateCone(s.sonar.reading, s.sonar.model)) return e;
+      const auto& m = s.sonar.model;
+      const double reach = std::min(s.sonar.reading.range, m.max_range) + std::max(m.range_resolution, resolution);
+      const Eigen::Vector3d a = s.sonar.reading.axis_W.normalized();
+      if (!std::isfinite(reach) || !InsideOctree(s.sonar.reading.origin_W, resolution) ||
+          !InsideOctree(s.sonar.reading.origin_W + reach * a, resolution))
+        return "sonar cone from " + Where(s.sonar.reading.origin_W) + " reaching " +
+               geometry::FullPrecision(reach) + " m leaves the map's extent of +-" +
+               geometry::FullPrecision(extent) + " m";
+      // The cone is scanned over its bounding box (perception::ConeUpdate).
+      const double side = 2 * reach * std::sin(m.half_angle) + 2 * resolution;
+      const double voxels = std::pow(side / resolution, 2) * (reach / resolution + 2);
+      if (!(voxels <= kMaxSampleVoxels)) return OverBudget(voxels, resolution);
+      return std::nullopt;
+    }
+    case SampleKind::kSkin:
+      if (s.skin.hits.size() > 1023 * 16) return "more skin rays than 1023 cells x 16 elements";
+      for (const auto& h : s.skin.hits) {
+        if (!h.p_W.allFinite() || !h.n_W.allFinite() || !(h.n_W.norm() > 0) || !std::isfinite(h.range) || h.range < 0 ||
+            h.range > 10)
+          return "skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + geometry::FullPrecision(h.range) + ")";
+        if (!InsideOctree(h.p_W, resolution) || !InsideOctree(h.p_W + h.range * h.n_W.normalized(), resolution))
+          return "skin ray of cell " + std::to_string(h.address) + " at " + Where(h.p_W) +
+                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m";
+      }
+      return std::nullopt;
+    case SampleKind::kCraters:
+      if (!(s.craters.depth > 0) || !std::isfinite(s.craters.depth)) return "crater depth must be positive";
+      for (size_t i = 0; i < s.craters.craters.size(); ++i) {
+        if (auto e = geometry::ValidatePolygon(s.craters.craters[i], static_cast<int>(i))) return e;
+        for (const auto& v : s.craters.craters[i])
+          if (!InsideOctree({v.x, v.y, 0}, resolution))
+            return "crater " + std::to_string(i) + " vertex (" + geometry::FullPrecision(v.x) + ", " +
+                   geometry::FullPrecision(v.y) + ") is outside the map's extent";
+      }
+      return std::nullopt;
+  }
+  return "unknown sample kind";
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,341 @@
+#include "cairn/services/sensor_log.h"
+#include "cairn/geometry/polygon.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace cairn::services {
+namespace {
+
+constexpr char kHeader[] = "CAIRNLOG1\n";  // 10 bytes
+constexpr size_t kHeaderSize = 10;
+constexpr uint32_t kMagic = 0x4c4e5243;  // "CRNL"
+constexpr uint32_t kMaxRecord = 512u << 20;
+
+uint32_t Crc32(const char* data, size_t n) {
+  static const std::array<uint32_t, 256> table = [] {
+    std::array<uint32_t, 256> t{};
+    for (uint32_t i = 0; i < 256; ++i) {
+      uint32_t c = i;
+      for (int k = 0; k < 8; ++k) c = c & 1 ? 0xedb88320u ^ (c >> 1) : c >> 1;
+      t[i] = c;
+    }
+    return t;
+  }();
+  uint32_t c = 0xffffffffu;
+  for (size_t i = 0; i < n; ++i) c = table[(c ^ static_cast<uint8_t>(data[i])) & 0xff] ^ (c >> 8);
+  return c ^ 0xffffffffu;
+}
+
+// Little-endian binary helpers.
+struct Out {
+  std::string b;
+  template <typename T>
+  void Put(T v) {
+    b.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void Vec(const Eigen::Vector3d& v) { Put(v.x()), Put(v.y()), Put(v.z()); }
+};
+struct In {
+  const char* p;
+  const char* end;
+  bool ok = true;
+  template <typename T>
+  T Get() {
+    T v{};
+    if (end - p < static_cast<std::ptrdiff_t>(sizeof v)) {
+      ok = false;
+      return v;
+    }
+    std::memcpy(&v, p, sizeof v);
+    p += sizeof v;
+    return v;
+  }
+  Eigen::Vector3d Vec() {
+    const double x = Get<double>(), y = Get<double>(), z = Get<double>();
+    return {x, y, z};
+  }
+};
+
+std::string Payload(const SensorSample& s) {
+  Out o;
+  o.Put(static_cast<uint8_t>(s.kind));
+  o.Put(s.seq);
+  o.Put(s.t);
+  switch (s.kind) {
+    case SampleKind::kCloud:
+      o.Vec(s.cloud.origin);
+      o.Put(s.cloud.max_range);
+      o.Put(static_cast<uint32_t>(s.cloud.points.size()));
+      for (const auto& p : s.cloud.points) o.Put(p.x()), o.Put(p.y()), o.Put(p.z());
+      break;
+    case SampleKind::kSonar:
+      o.Vec(s.sonar.reading.origin_W);
+      o.Vec(s.sonar.reading.axis_W);
+      o.Put(s.sonar.reading.range);
+      o.Put(s.sonar.model.max_range);
+      o.Put(s.sonar.model.half_angle);
+      o.Put(s.sonar.model.range_resolution);
+      break;
+    case SampleKind::kSkin:
+      o.Put(static_cast<uint32_t>(s.skin.hits.size()));
+      for (const auto& h : s.skin.hits) {
+        o.Put(static_cast<int32_t>(h.address)), o.Put(static_cast<int32_t>(h.element)), o.Put(static_cast<int32_t>(h.link));
+        o.Vec(h.p_W);
+        o.Vec(h.n_W);
+        o.Put(h.range);
+        o.Put(static_cast<uint8_t>(h.seen));
+      }
+      break;
+    case SampleKind::kCraters:
+      o.Put(s.craters.depth);
+      o.Put(static_cast<uint32_t>(s.craters.craters.size()));
+      for (const auto& ring : s.craters.craters) {
+        o.Put(static_cast<uint32_t>(ring.size()));
+        for (const auto& v : ring) o.Put(v.x), o.Put(v.y);
+      }
+      break;
+  }
+  return o.b;
+}
+
+std::optional<SensorSample> Decode(const char* p, size_t n) {
+  In in{p, p + n};
+  SensorSample s;
+  s.kind = static_cast<SampleKind>(in.Get<uint8_t>());
+  s.seq = in.Get<uint64_t>();
+  s.t = in.Get<double>();
+  switch (s.kind) {
+    case SampleKind::kCloud: {
+      s.cloud.origin = in.Vec();
+      s.cloud.max_range = in.Get<double>();
+      const uint32_t count = in.Get<uint32_t>();
+      if (!in.ok || count > n / 12) return std::nullopt;
+      s.cloud.points.resize(count);
+      for (auto& q : s.cloud.points) {
+        const float x = in.Get<float>(), y = in.Get<float>(), z = in.Get<float>();
+        q = Eigen::Vector3f(x, y, z);
+      }
+      break;
+    }
+    case SampleKind::kSonar:
+      s.sonar.reading.origin_W = in.Vec();
+      s.sonar.reading.axis_W = in.Vec();
+      s.sonar.reading.range = in.Get<double>();
+      s.sonar.model.max_range = in.Get<double>();
+      s.sonar.model.half_angle = in.Get<double>();
+      s.sonar.model.range_resolution = in.Get<double>();
+      break;
+    case SampleKind::kSkin: {
+      const uint32_t count = in.Get<uint32_t>();
+      if (!in.ok || count > n / 40) return std::nullopt;
+      for (uint32_t i = 0; i < count; ++i) {
+        perception::SensorSkin::Hit h{};
+        h.address = in.Get<int32_t>(), h.element = in.Get<int32_t>(), h.link = in.Get<int32_t>();
+        h.p_W = in.Vec();
+        h.n_W = in.Vec();
+        h.range = in.Get<double>();
+        h.seen = in.Get<uint8_t>() != 0;
+        s.skin.hits.push_back(h);
+      }
+      break;
+    }
+    case SampleKind::kCraters: {
+      s.craters.depth = in.Get<double>();
+      const uint32_t count = in.Get<uint32_t>();
+      if (!in.ok || count > n / 4) return std::nullopt;
+      for (uint32_t i = 0; i < count && in.ok; ++i) {
+        const uint32_t m = in.Get<uint32_t>();
+        if (!in.ok || m > n / 16) return std::nullopt;
+        geometry::Ring ring;
+        for (uint32_t k = 0; k < m; ++k) {
+          const double x = in.Get<double>(), y = in.Get<double>();
+          ring.push_back({x, y});
+        }
+        s.craters.craters.push_back(ring);
+      }
+      break;
+    }
+    default:
+      return std::nullopt;
+  }
+  if (!in.ok || in.p != in.end) return std::nullopt;
+  return s;
+}
+
+}  // namespace
+
+void ApplySample(const SensorSample& s, perception::WorldModel* map) {
+  switch (s.kind) {
+    case SampleKind::kCloud: {
+      std::vector<Eigen::Vector3d> pts;
+      pts.reserve(s.cloud.points.size());
+      for (const auto& p : s.cloud.points) pts.push_back(p.cast<double>());
+      map->InsertPointCloud(pts, s.cloud.origin, s.cloud.max_range);
+      break;
+    }
+    case SampleKind::kSonar: {
+      std::vector<Eigen::Vector3d> f, o;
+      perception::ConeUpdate(s.sonar.reading, s.sonar.model, map->resolution(), &f, &o);
+      // Sonar is a poor sensor: softer hit/miss than the default model (docs/world_model.md).
+      map->UpdateVoxels(f, o, perception::SensorModel{0.65, 0.45, 0.1192, 0.971});
+      break;
+    }
+    case SampleKind::kSkin: {
+      std::vector<Eigen::Vector3d> f, o;
+      perception::SkinUpdate(s.skin.hits, map->resolution(), &f, &o);
+      map->UpdateVoxels(f, o, perception::SensorModel{0.8, 0.35, 0.1192, 0.971});
+      break;
+    }
+    case SampleKind::kCraters:
+      map->SetCraters(s.craters.craters, s.craters.depth);
+      break;
+  }
+}
+
+bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error) {
+  try {
+    ApplySample(s, map);
+    return true;
+  } catch (const std::exception& e) {
+    *error = std::string("sample could not be applied: ") + e.what();
+  } catch (...) {
+    *error = "sample could not be applied: unknown exception";
+  }
+  return false;
+}
+
+std::string EncodeRecord(const SensorSample& s) {
+  const std::string payload = Payload(s);
+  Out o;
+  o.Put(kMagic);
+  o.Put(static_cast<uint32_t>(payload.size()));
+  o.Put(Crc32(payload.data(), payload.size()));
+  return o.b + payload;
+}
+
+std::optional<SensorSample> DecodeRecord(const std::string& rec) {
+  if (rec.size() < 12) return std::nullopt;
+  uint32_t magic, len, crc;
+  std::memcpy(&magic, rec.data(), 4);
+  std::memcpy(&len, rec.data() + 4, 4);
+  std::memcpy(&crc, rec.data() + 8, 4);
+  if (magic != kMagic || rec.size() != 12 + static_cast<size_t>(len) || Crc32(rec.data() + 12, len) != crc)
+    return std::nullopt;
+  return Decode(rec.data() + 12, len);
+}
+
+std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    *error = "cannot open log " + path;
+    return std::nullopt;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string data = ss.str();
+  LogReadResult r;
+  r.file_bytes = data.size();
+  if (data.size() < kHeaderSize || data.compare(0, kHeaderSize, kHeader) != 0) {
+    *error = path + " is not a Cairn sensor log (header CAIRNLOG1 missing)";
+    return std::nullopt;
+  }
+  size_t off = kHeaderSize;
+  r.good_bytes = off;
+  uint64_t last_seq = 0;
+  while (off < data.size()) {
+    if (data.size() - off < 12) {
+      r.stop_reason = "torn record header at byte " + std::to_string(off);
+      break;
+    }
+    uint32_t magic, len, crc;
+    std::memcpy(&magic, data.data() + off, 4);
+    std::memcpy(&len, data.data() + off + 4, 4);
+    std::memcpy(&crc, data.data() + off + 8, 4);
+    if (magic != kMagic || len > kMaxRecord) {
+      r.stop_reason = "bad record marker at byte " + std::to_string(off);
+      break;
+    }
+    if (data.size() - off - 12 < len) {
+      r.stop_reason = "torn record at byte " + std::to_string(off) + " (" + std::to_string(len) + " bytes announced, " +
+                      std::to_string(data.size() - off - 12) + " present)";
+      break;
+    }
+    const char* payload = data.data() + off + 12;
+    if (Crc32(payload, len) != crc) {
+      r.stop_reason = "CRC mismatch in the record at byte " + std::to_string(off);
+      break;
+    }
+    auto s = Decode(payload, len);
+    if (!s || s->seq <= last_seq) {
+      r.stop_reason = "undecodable record at byte " + std::to_string(off);
+      break;
+    }
+    last_seq = s->seq;
+    r.samples.push_back(std::move(*s));
+    off += 12 + len;
+    r.good_bytes = off;
+  }
+  return r;
+}
+
+std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, std::string* error) {
+  auto w = std::unique_ptr<SensorLogWriter>(new SensorLogWriter());
+  struct stat st {};
+  const bool exists = ::stat(path.c_str(), &st) == 0 && st.st_size > 0;
+  if (exists) {
+    auto r = ReadSensorLog(path, error);
+    if (!r) return nullptr;
+    if (r->good_bytes < r->file_bytes && ::truncate(path.c_str(), static_cast<off_t>(r->good_bytes)) != 0) {
+      *error = "cannot cut the torn tail of " + path;
+      return nullptr;
+    }
+    if (!r->samples.empty()) w->last_seq_ = r->samples.back().seq;
+  }
+  w->fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (w->fd_ < 0) {
+    *error = "cannot open " + path + " for appending";
+    return nullptr;
+  }
+  if (!exists && ::write(w->fd_, kHeader, kHeaderSize) != static_cast<ssize_t>(kHeaderSize)) {
+    *error = "cannot write the log header of " + path;
+    return nullptr;
+  }
+  return w;
+}
+
+SensorLogWriter::~SensorLogWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool SensorLogWriter::Append(const SensorSample& s, bool sync, std::string* error) {
+  if (s.seq <= last_seq_) {
+    *error = "sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")";
+    return false;
+  }
+  const std::string rec = EncodeRecord(s);
+  size_t done = 0;
+  while (done < rec.size()) {
+    const ssize_t n = ::write(fd_, rec.data() + done, rec.size() - done);
+    if (n <= 0) {
+      *error = "cannot append to the sensor log";
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (sync && ::fdatasync(fd_) != 0) {
+    *error = "cannot sync the sensor log";
+    return false;
+  }
+  last_seq_ = s.seq;
+  return true;
+}
+
+}  // namespace cairn::services

@@ -1,0 +1,158 @@
+#include "cairn/sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+
+namespace cairn::sim {
+
+using geometry::Ring;
+using geometry::Vec2;
+
+perception::Disc ObstacleAt(const MovingObstacle& o, double t) {
+  return {o.disc.center + t * o.velocity, o.disc.radius};
+}
+
+namespace {
+
+struct Echo {
+  Ring region;
+  double time;
+};
+
+// Does the remaining path pass within `clearance` of an echo region?
+bool PathBlocked(Vec2 from, const std::vector<Vec2>& remaining, const std::vector<Echo>& echoes,
+                 double clearance) {
+  Vec2 a = from;
+  for (const Vec2& b : remaining) {
+    for (const Echo& e : echoes)
+      if (geometry::SegmentDistanceToPolygon(e.region, a, b) < clearance) return true;
+    a = b;
+  }
+  return false;
+}
+
+}  // namespace
+
+SimulationResult RunSimulation(const SimulationScenario& sc) {
+  SimulationResult result;
+  const double plan_radius = sc.vehicle.radius + sc.tracking_margin;
+  planning::PathQuery query{sc.start, sc.goal, plan_radius, 0.02};
+  planning::PathResult plan = planning::PlanPath(query, sc.craters);
+  if (plan.status != planning::PathStatus::kOk) {
+    result.message = "initial plan failed: " + std::string(planning::ToString(plan.status)) +
+                     ": " + plan.message;
+    return result;
+  }
+  result.plans.push_back(plan.path);
+  planning::CarrotFollower follower(sc.vehicle, sc.carrot);
+  follower.SetPath(plan.path);
+
+  planning::VehicleState state{sc.start, sc.start_yaw, 0.0};
+  std::vector<Echo> echoes;
+  std::vector<double> ranges(sc.sonar.count, sc.sonar.max_range);
+  double next_firing = 0.0;
+  double front_range = std::numeric_limits<double>::infinity();  // nearest echo ahead
+  bool hold = false;
+  const double period = 1.0 / sc.sonar.rate_hz;
+
+  for (double t = 0.0; t <= sc.max_time; t += sc.dt) {
+    std::string event;
+    if (t + 1e-9 >= next_firing) {
+      next_firing += period;
+      std::vector<perception::Disc> discs;
+      for (const auto& o : sc.obstacles) discs.push_back(ObstacleAt(o, t));
+      const auto readings = perception::SimulateRing(state.p_WV, state.yaw_WV, sc.sonar, discs);
+      front_range = std::numeric_limits<double>::infinity();
+      echoes.erase(std::remove_if(echoes.begin(), echoes.end(),
+                                  [&](const Echo& e) { return t - e.time > sc.echo_memory; }),
+                   echoes.end());
+      for (size_t i = 0; i < readings.size(); ++i) {
+        ranges[i] = readings[i].range;
+        if (readings[i].range >= sc.sonar.max_range) continue;
+        auto reading = readings[i];
+        reading.range = std::max(reading.range, 0.05);
+        echoes.push_back({perception::EchoRegion(reading, sc.sonar, sc.echo_thickness), t});
+        const double off = std::remainder(reading.bearing_W - state.yaw_WV, 2 * M_PI);
+        if (std::abs(off) <= M_PI / 4 + 1e-9) front_range = std::min(front_range, reading.range);
+      }
+      const bool blocked =
+          PathBlocked(state.p_WV, follower.RemainingPath(), echoes, plan_radius - 1e-6);
+      if (blocked || hold) {
+        std::vector<Ring> obstacles = sc.craters;
+        for (const Echo& e : echoes) obstacles.push_back(e.region);
+        planning::PathResult replan;
+        // Try the full clearance first, then only the vehicle radius (tight squeeze), else wait.
+        for (double r : {plan_radius, sc.vehicle.radius + 0.1}) {
+          replan = planning::PlanPath({state.p_WV, sc.goal, r, 0.02}, obstacles);
+          if (replan.status == planning::PathStatus::kOk) break;
+        }
+        if (replan.status == planning::PathStatus::kOk) {
+          follower.SetPath(replan.path);
+          result.plans.push_back(replan.path);
+          ++result.replans;
+          hold = false;
+          event = "replan";
+        } else {
+          hold = true;
+          event = std::string("hold:") + std::string(planning::ToString(replan.status));
+        }
+      }
+    }
+
+    const planning::FollowerCommand cmd = follower.Update(state, sc.dt);
+    if (cmd.done) {
+      result.reached_goal = true;
+      result.time = t;
+      result.message = "goal reached";
+      break;
+    }
+    double target = cmd.target_speed;
+    // Braking-distance limit on what the front sonars see.
+    const double free = std::max(0.0, front_range - 1.0);
+    target = std::min(target, std::sqrt(2.0 * 0.5 * sc.vehicle.max_brake * free));
+    if (hold) target = 0.0;
+    state = planning::StepVehicle(state, cmd.steer, target, sc.vehicle, sc.dt);
+
+    for (const Ring& crater : sc.craters)
+      result.min_crater_clearance =
+          std::min(result.min_crater_clearance,
+                   geometry::DistanceToPolygon(crater, state.p_WV) - sc.vehicle.radius);
+    for (const auto& o : sc.obstacles) {
+      const auto d = ObstacleAt(o, t + sc.dt);
+      result.min_obstacle_clearance =
+          std::min(result.min_obstacle_clearance,
+                   geometry::Distance(state.p_WV, d.center) - d.radius - sc.vehicle.radius);
+    }
+    result.trace.push_back({t + sc.dt, state.p_WV.x, state.p_WV.y, state.yaw_WV, state.speed,
+                            cmd.steer, cmd.carrot.x, cmd.carrot.y, ranges, event});
+  }
+  if (!result.reached_goal) {
+    result.time = sc.max_time;
+    result.message = "goal not reached within " + std::to_string(sc.max_time) + " s";
+  }
+  return result;
+}
+
+bool WriteTraceCsv(const SimulationResult& result, const std::string& path, std::string* error) {
+  std::ofstream out(path);
+  if (!out) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  out << "t,x,y,yaw,speed,steer,carrot_x,carrot_y";
+  const size_t n = result.trace.empty() ? 0 : result.trace.front().ranges.size();
+  for (size_t i = 0; i < n; ++i) out << ",sonar" << i;
+  out << ",event\n" << std::setprecision(9);
+  for (const auto& r : result.trace) {
+    out << r.t << ',' << r.x << ',' << r.y << ',' << r.yaw << ',' << r.speed << ',' << r.steer
+        << ',' << r.carrot_x << ',' << r.carrot_y;
+    for (double v : r.ranges) out << ',' << v;
+    out << ',' << r.event << '\n';
+  }
+  return static_cast<bool>(out);
+}
+
+}  // namespace cairn::sim

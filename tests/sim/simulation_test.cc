@@ -1,0 +1,95 @@
+#include "cairn/sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include "cairn/sim/runway.h"
+
+namespace cairn::sim {
+
+using namespace cairn::services;
+namespace {
+
+using geometry::Ring;
+
+SimulationScenario TwoCraters() {
+  SimulationScenario s;
+  s.craters = {Ring{{10, -4}, {16, -4}, {16, 3}, {13, 1}, {10, 3}},  // concave
+               Ring{{24, -2}, {30, -2}, {30, 6}, {24, 6}}};
+  s.start = {0, 0};
+  s.goal = {40, 2};
+  return s;
+}
+
+TEST(SimulationTest, ReachesGoalWithoutEnteringCraters) {
+  const SimulationResult r = RunSimulation(TwoCraters());
+  EXPECT_TRUE(r.reached_goal) << r.message;
+  EXPECT_GE(r.min_crater_clearance, 0.0);
+  EXPECT_EQ(r.replans, 0);
+  ASSERT_FALSE(r.trace.empty());
+  EXPECT_NEAR(r.trace.back().x, 40, 0.5);
+}
+
+TEST(SimulationTest, AvoidsAStationaryObstacleOnThePath) {
+  SimulationScenario s;
+  s.start = {0, 0};
+  s.goal = {40, 0};
+  s.obstacles = {{{{20, 0}, 0.8}, {0, 0}}};
+  const SimulationResult r = RunSimulation(s);
+  EXPECT_TRUE(r.reached_goal) << r.message;
+  EXPECT_GE(r.replans, 1);
+  EXPECT_GT(r.min_obstacle_clearance, 0.0);
+}
+
+// A walker timed to meet the vehicle: from a blind drive, find when the vehicle passes x = 34
+// and start the walker so that it arrives at exactly that point at that time.
+SimulationScenario Crossing() {
+  SimulationScenario s = TwoCraters();
+  const SimulationResult blind = RunSimulation(s);
+  double t_meet = 0, y_meet = 0;
+  for (const auto& row : blind.trace) {
+    if (row.x >= 34.0) {
+      t_meet = row.t;
+      y_meet = row.y;
+      break;
+    }
+  }
+  const double speed = 0.8;
+  s.obstacles = {{{{34, y_meet - speed * t_meet}, 0.5}, {0, speed}}};
+  return s;
+}
+
+TEST(SimulationTest, AvoidsAMovingObstacle) {
+  const SimulationResult r = RunSimulation(Crossing());
+  EXPECT_TRUE(r.reached_goal) << r.message;
+  EXPECT_GT(r.min_obstacle_clearance, 0.0);
+  EXPECT_GE(r.min_crater_clearance, 0.0);
+}
+
+TEST(SimulationTest, CrossingScenarioCollidesWhenTheSonarIsBlind) {
+  // Control for the test above: with no sonar the walker does hit the vehicle, so the
+  // avoidance test is not passing by luck of timing.
+  SimulationScenario s = Crossing();
+  s.sonar.max_range = 0.01;
+  const SimulationResult r = RunSimulation(s);
+  EXPECT_LT(r.min_obstacle_clearance, 0.0);
+}
+
+TEST(SimulationTest, BundledRunwayDriveWithUnexpectedObstacles) {
+  std::string error;
+  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  ASSERT_TRUE(data) << error;
+  SimulationScenario s;
+  s.craters = data->craters;
+  s.start = data->routes[1].start;
+  s.goal = data->routes[1].goal;
+  s.obstacles = data->obstacles;
+  s.vehicle = data->vehicle;
+  const SimulationResult r = RunSimulation(s);
+  EXPECT_TRUE(r.reached_goal) << r.message;
+  EXPECT_GE(r.min_crater_clearance, 0.0);
+  EXPECT_GT(r.min_obstacle_clearance, 0.0);
+  EXPECT_GE(r.replans, 1);
+}
+
+}  // namespace
+}  // namespace cairn::sim
