@@ -70,6 +70,9 @@ cairn_test(track_simulation_test sim/track_simulation_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::services cairn::sim cairn::render)
 cairn_test(cairnd_integration_test integration/cairnd_integration_test.cc)
+cairn_test(examples_integration_test integration/examples_integration_test.cc)
+target_compile_definitions(examples_integration_test PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>")
+add_dependencies(examples_integration_test cairnd)
 target_compile_definitions(cairnd_integration_test PRIVATE
   CAIRND_PATH="$<TARGET_FILE:cairnd>" CAIRN_PATH="$<TARGET_FILE:cairn>")
 add_dependencies(cairnd_integration_test cairnd cairn)

@@ -9,6 +9,7 @@
 #include "cairn/services/json_codec.h"
 #include "cairn/services/map_service.h"
 #include "cairn/services/data_paths.h"
+#include "cairn/services/query_registry.h"
 #include "dds_flags.h"
 
 int main(int argc, char** argv) {
@@ -34,7 +35,16 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot-every", map_options.snapshot_every, "accepted samples between map snapshots")
       ->check(CLI::Range(0, 1000000));
   app.add_flag("--no-map", no_map, "do not serve the world map topics");
+  app.add_option("--maps-dir", options.maps_dir,
+                 "directory of map files (.bt/.ot) that queries may name by plain file name (default: none; "
+                 "cairnd never opens a path a client sends)")
+      ->check(CLI::ExistingDirectory);
+  std::vector<std::string> faults;
+  app.add_option("--inject-fault", faults,
+                 "testing: make this query's handler throw, to exercise INTERNAL_ERROR replies (repeatable)")
+      ->check(CLI::IsMember(services::QueryNames()));
   CLI11_PARSE(app, argc, argv);
+  options.fault_queries.insert(faults.begin(), faults.end());
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   std::string error;

@@ -951,5 +951,127 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   EXPECT_EQ(map->bytes, offline.BinaryBytes()) << "seq " << map->seq << ", acked " << acked;
 }
 
+
+// ---- "One query, declared once" and "Hostile input" over DDS
+
+// A handler that throws answers INTERNAL_ERROR at once (it used to log and send nothing, so the
+// client waited out its timeout); the other queries keep serving.
+TEST_F(CairndTest, AThrowingHandlerAnswersInternalErrorAtOnce) {
+  StartServer({"--inject-fault", "ginv"});
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  GinvRequestMsg g;
+  g.id = "boom";
+  g.matrix = Eigen::MatrixXd::Identity(2, 2);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto reply = client->Call<GinvQuery>(g, 10s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(reply) << reply.message();
+  EXPECT_EQ(reply->status, QueryStatus::kInternalError);
+  EXPECT_EQ(reply->id, "boom");
+  EXPECT_NE(reply->message.find("injected"), std::string::npos) << reply->message;
+  EXPECT_LT(seconds, 1.0);
+  auto path = client->Call<PathQuery>(Request("after-fault", {0, 0}, {30.48, 30.48}, 2.45), 15s);
+  ASSERT_TRUE(path) << path.message();
+  EXPECT_EQ(path->status, QueryStatus::kOk);
+}
+
+// Two clients using the same id each get their own answer (replies used to be matched by id
+// alone, so one client could receive the other's path).
+TEST_F(CairndTest, TwoClientsWithTheSameIdGetTheirOwnAnswers) {
+  StartServer();
+  auto a = Client(), b = Client();
+  ASSERT_TRUE(a->WaitForServer(15s) && b->WaitForServer(15s));
+  PathRequestMsg ra = Request("x", {0, 0}, {30.48, 30.48}, 2.45);
+  PathRequestMsg rb = Request("x", {0, 0}, {10, 0}, 0.5);
+  rb.craters = std::vector<Ring>{};  // an empty field: the straight line
+  auto solo = a->Call<PathQuery>(ra, 15s);
+  ASSERT_TRUE(solo && solo->status == QueryStatus::kOk);
+  ASSERT_GT(solo->length, 43.2);  // around the runway's craters: longer than the 43.1 m diagonal
+  for (int round = 0; round < 10; ++round) {
+    std::optional<Result<PathReplyMsg>> ya, yb;
+    std::thread ta([&] { ya = a->Call<PathQuery>(ra, 15s); });
+    std::thread tb([&] { yb = b->Call<PathQuery>(rb, 15s); });
+    ta.join();
+    tb.join();
+    ASSERT_TRUE(*ya && *yb);
+    EXPECT_EQ((**ya).length, solo->length) << "round " << round;
+    EXPECT_NEAR((**yb).length, 10.0, 1e-9) << "round " << round;
+  }
+}
+
+// The requests that killed cairnd (an FCL assertion, GiNaC's expression swell) get
+// INVALID_REQUEST, and cairnd never opens a file a client names.
+TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
+  StartServer();
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  NullSpaceStepRequestMsg n;
+  std::string error;
+  ASSERT_TRUE(ParseNullSpaceStepRequest(
+      R"({"type":"null_space_step","id":"huge","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],"spheres":[{"center":[0.5,0,0.5],"radius":1e300}]})",
+      &n, &error))
+      << error;
+  auto huge = client->Call<NullSpaceStepQuery>(n, 15s);
+  ASSERT_TRUE(huge) << huge.message();
+  EXPECT_EQ(huge->status, QueryStatus::kInvalidRequest) << huge->message;
+  n.spheres.clear();
+  n.id = "fifo";
+  n.octree = "/dev/zero";
+  auto file = client->Call<NullSpaceStepQuery>(n, 15s);
+  ASSERT_TRUE(file) << file.message();
+  EXPECT_EQ(file->status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(file->message.find("does not open files named by clients"), std::string::npos) << file->message;
+  SingularityRequestMsg s;
+  std::string dh;
+  for (int i = 1; i <= 6; ++i)
+    dh += std::string(i > 1 ? "," : "") + R"({"joint":"R","d":"d)" + std::to_string(i) + R"(","a":"a)" + std::to_string(i) +
+          R"(","alpha":"al)" + std::to_string(i) + R"("})";
+  ASSERT_TRUE(ParseSingularityRequest(R"({"type":"singularity","id":"swell","chain":{"dh":[)" + dh + R"(]},"symbolic":true})",
+                                      &s, &error))
+      << error;
+  auto swell = client->Call<SingularityQuery>(s, 15s);
+  ASSERT_TRUE(swell) << swell.message();
+  EXPECT_EQ(swell->status, QueryStatus::kInvalidRequest) << swell->message;
+  auto ok = client->Call<PathQuery>(Request("still-here", {0, 0}, {30.48, 30.48}, 2.45), 15s);
+  ASSERT_TRUE(ok) << ok.message();
+  EXPECT_EQ(ok->status, QueryStatus::kOk);
+  EXPECT_GT(server_.pid(), 0);
+}
+
+// The poison pill: 100,000 points 3 km away once killed cairnd after being logged, so every
+// restart died too. It is refused before the log; a restart serves every earlier sample.
+TEST_F(CairndTest, PoisonPillCloudIsRefusedAndARestartServesEveryEarlierSample) {
+  const std::string dir = FreshDataDir("poison");
+  StartServer({"--empty", "--data-dir", dir});
+  auto client = Client();
+  std::string error;
+  CloudSample wall;
+  wall.origin = Eigen::Vector3d(0, 0, 0.5);
+  for (double y = -1.5; y <= 1.5; y += 0.1) wall.points.emplace_back(5.02f, float(y), 0.8f);
+  ASSERT_TRUE(client->PublishCloud("good", 1.0, wall, &error)) << error;
+  auto ack = client->WaitAck("good", 15s);
+  ASSERT_TRUE(ack && ack->accepted);
+  CloudSample pill;
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<float> u(-100, 100);
+  for (int i = 0; i < 100000; ++i) pill.points.emplace_back(3000.f, u(rng), u(rng));
+  ASSERT_TRUE(client->PublishCloud("pill", 2.0, pill, &error)) << error;
+  auto nack = client->WaitAck("pill", 30s);
+  ASSERT_TRUE(nack);
+  EXPECT_FALSE(nack->accepted);
+  EXPECT_NE(nack->message.find("voxels"), std::string::npos) << nack->message;
+  auto before = client->Map(20s, &error);
+  ASSERT_TRUE(before) << error;
+  client.reset();
+  ASSERT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+  StartServer({"--empty", "--data-dir", dir});
+  auto again = Client();
+  auto after = again->Map(20s, &error);
+  ASSERT_TRUE(after) << error;
+  EXPECT_EQ(after->seq, before->seq);
+  EXPECT_EQ(after->bytes, before->bytes);
+}
+
 }  // namespace
 }  // namespace cairn::services

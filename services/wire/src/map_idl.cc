@@ -171,6 +171,11 @@ proto::MapQueryReply ToIdl(const MapQueryReplyMsg& m) {
   r.leaves(m.stats.leaves);
   r.occupied_leaves(m.stats.occupied_leaves);
   r.memory_bytes(m.stats.memory_bytes);
+  r.free_leaves(m.stats.free_leaves);
+  r.resolution(m.stats.resolution);
+  r.min(ToIdl(m.stats.min));
+  r.max(ToIdl(m.stats.max));
+  r.craters(m.stats.craters);
   r.seq(m.seq);
   return r;
 }
@@ -194,6 +199,11 @@ MapQueryReplyMsg FromIdl(const proto::MapQueryReply& r) {
   m.stats.leaves = r.leaves();
   m.stats.occupied_leaves = r.occupied_leaves();
   m.stats.memory_bytes = r.memory_bytes();
+  m.stats.free_leaves = r.free_leaves();
+  m.stats.resolution = r.resolution();
+  m.stats.min = FromIdl(r.min());
+  m.stats.max = FromIdl(r.max());
+  m.stats.craters = r.craters();
   m.seq = r.seq();
   return m;
 }

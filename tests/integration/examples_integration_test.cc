@@ -1,0 +1,156 @@
+// Every request in docs/examples/ (acceptance of "One query, declared once"), driven by the query
+// registry: it parses; its message survives message -> IDL -> message unchanged; the embedded
+// reply survives reply -> IDL -> reply unchanged in its JSON form; and a real cairnd over DDS
+// gives exactly the embedded reply. The map examples run against one map: the bundled drive log,
+// built offline for the embedded side and replayed by cairnd from its --data-dir.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/dds_client.h"
+#include "cairn/services/detail/query_idl.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/map_service.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracking_queries.h"
+#include "integration/cairnd_process.h"
+
+namespace cairn::services {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const std::string kExamples = std::string(CAIRN_SOURCE_DIR) + "/docs/examples";
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The request examples: every JSON file with a string "type" (the DDS profile files have none).
+std::vector<std::string> RequestExamples() {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(kExamples)) {
+    if (e.path().extension() != ".json") continue;  // NOLINT
+    const auto j = nlohmann::json::parse(Slurp(e.path().string()), nullptr, false);
+    if (j.is_object() && j.contains("type") && j["type"].is_string()) names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+int TestDomain() { return 100 + static_cast<int>((getpid() + 60) % 120); }
+
+class ExampleTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "/examples_" + std::to_string(getpid());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ + "/data");
+    // One map for both sides: the bundled drive log.
+    const std::string log = std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog";
+    fs::copy_file(log, dir_ + "/data/sensors.cairnlog");
+    std::string error;
+    const auto built = BuildMapFromLog(log, &map_, nullptr, &error);
+    ASSERT_TRUE(built) << error;
+    log_seq_ = static_cast<uint64_t>(built->applied);
+    map_file_ = dir_ + "/world.bt";
+    ASSERT_TRUE(map_.WriteBinary(map_file_, &error)) << error;
+    ASSERT_TRUE(server_.Start({"--domain", std::to_string(TestDomain()), "--data-dir", dir_ + "/data"}, 20s))
+        << server_.output();
+    DdsConfig config;
+    config.domain_id = TestDomain();
+    client_ = DdsClient::Create(config, &error);
+    ASSERT_TRUE(client_) << error;
+    ASSERT_TRUE(client_->WaitForServer(15s));
+  }
+  void TearDown() override {
+    client_.reset();
+    if (server_.pid() > 0) {
+      EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+    }
+    fs::remove_all(dir_);
+  }
+
+  template <typename Q>
+  void Check(const std::string& text) {
+    typename Q::Request request;
+    std::string error;
+    ASSERT_TRUE(Q::ParseJson(text, &request, &error)) << error;
+    // Message -> IDL -> message keeps everything the IDL carries.
+    const auto idl = detail::ToIdl(request);
+    EXPECT_TRUE(detail::ToIdl(detail::FromIdl(idl)) == idl) << "request IDL round trip";
+    // Embedded: the CLI's context (bundled runway, files allowed), the map examples on our map.
+    World world;
+    std::vector<geometry::Ring> craters;
+    auto crater_text = ReadFile(std::string(CAIRN_SOURCE_DIR) + "/data/runway/craters.json", &error);
+    ASSERT_TRUE(crater_text && ParseCraters(*crater_text, &craters, &error)) << error;
+    ASSERT_EQ(world.SetCraters(craters, 1), std::nullopt);
+    QueryContext context;
+    context.world = &world;
+    auto embedded_request = request;
+    if constexpr (std::is_same_v<Q, PathQuery>) {
+      if (!embedded_request.map.empty()) embedded_request.map = map_file_;
+    }
+    auto embedded = Handle(embedded_request, context);
+    if constexpr (std::is_same_v<Q, MapQueryQuery>) {
+      // The map as built in memory (a .bt file does not carry the crater layer), at the
+      // sequence number cairnd reports after replaying the same log.
+      embedded = HandleMapQuery(request, map_);
+      embedded.seq = log_seq_;
+    }
+    const std::string expected = Q::ToJson(embedded);
+    EXPECT_EQ(Q::ToJson(detail::FromIdl(detail::ToIdl(embedded))), expected) << "reply IDL round trip";
+    // cairnd over DDS: the same reply.
+    auto remote = client_->template Call<Q>(request, 60s);
+    ASSERT_TRUE(remote) << remote.message();
+    EXPECT_EQ(Q::ToJson(*remote), expected);
+  }
+
+  std::string dir_, map_file_;
+  perception::WorldModel map_{0.1};
+  uint64_t log_seq_ = 0;
+  testing::CairndProcess server_;
+  std::unique_ptr<DdsClient> client_;
+};
+
+TEST_P(ExampleTest, ParsesRoundTripsAndCairndAgreesWithEmbedded) {
+  const std::string text = Slurp(kExamples + "/" + GetParam());
+  std::string type_error;
+  const auto type = RequestType(text, &type_error);
+  ASSERT_TRUE(type) << type_error;
+  const bool known = VisitQuery(*type, [&](auto q) { Check<decltype(q)>(text); });
+  EXPECT_TRUE(known) << "unknown type " << *type;
+}
+
+INSTANTIATE_TEST_SUITE_P(DocsExamples, ExampleTest, ::testing::ValuesIn(RequestExamples()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param.substr(0, info.param.size() - 5);
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+// Every query in the registry has at least one example (so the test above covers all of them).
+TEST(Examples, EveryRegisteredQueryHasAnExample) {
+  std::set<std::string> covered;
+  for (const auto& name : RequestExamples()) {
+    std::string error;
+    if (auto type = RequestType(Slurp(kExamples + "/" + name), &error)) covered.insert(*type);
+  }
+  for (const auto& q : QueryNames()) EXPECT_TRUE(covered.count(q)) << "no docs/examples request of type " << q;
+}
+
+}  // namespace
+}  // namespace cairn::services
