@@ -1,23 +1,41 @@
-add_library(cairn_geometry
+# Three sub-targets (Drake's habit of splitting big components), one include tree:
+#   core     polygons and their validation, CGAL union and growth (the one CGAL TU)
+#   stewart  Stewart platforms: kinematics, constraints (FCL), forward kinematics, workspace,
+#            calibration (1A/2, 1A/3, 2C/2)
+#   arms     serial chains, presets, IK, generalized inverses, state transfer, singularities
+#            (GiNaC TU), dexterity maps (1B/1, 2B/1, 2B/2, 2B/3)
+# cairn::geometry is all three.
+add_library(cairn_geometry_core
   src/polygon.cc
   src/detail/cgal_ops.cc
+)
+target_include_directories(cairn_geometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cairn_geometry_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL cairn_warnings)
+
+add_library(cairn_geometry_stewart
   src/stewart.cc
   src/stewart_constraints.cc
   src/stewart_fk.cc
   src/stewart_calibration.cc
   src/stewart_workspace.cc
-  src/generalized_inverse.cc
+)
+target_link_libraries(cairn_geometry_stewart PUBLIC cairn_geometry_core PRIVATE fcl cairn_warnings)
+
+add_library(cairn_geometry_arms
   src/serial_chain.cc
   src/arm_presets.cc
   src/inverse_kinematics.cc
-  src/manipulability_map.cc
+  src/generalized_inverse.cc
   src/state_transfer.cc
   src/singularity.cc
   src/detail/symbolic_singularity.cc
+  src/manipulability_map.cc
 )
+target_link_libraries(cairn_geometry_arms PUBLIC cairn_geometry_core PRIVATE PkgConfig::GINAC cairn_warnings)
+
+add_library(cairn_geometry INTERFACE)
 add_library(cairn::geometry ALIAS cairn_geometry)
-target_include_directories(cairn_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cairn_geometry PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL fcl PkgConfig::GINAC cairn_warnings)
+target_link_libraries(cairn_geometry INTERFACE cairn_geometry_core cairn_geometry_stewart cairn_geometry_arms)
 # CGAL 5 is header-only; its exact kernel needs GMP/MPFR, pulled in by CGAL::CGAL.
 
 # CGAL's templates dominate compile time; sanitizing them buys nothing for our thin wrapper and

@@ -1,5 +1,5 @@
 # The service, in four targets whose names say what they hold (dependencies point down the list):
-#   wire     messages, status, JSON and IDL forms, the query registry
+#   wire     messages, status, JSON forms, the query registry (+ wire_idl: the IDL forms)
 #   world    world state, map service, sensor log, tracker, data paths
 #   queries  one handler per query (no Fast DDS, no JSON)
 #   dds      Fast DDS server, client and configuration
@@ -14,17 +14,23 @@ add_library(cairn_wire
   wire/src/arm_json.cc
   wire/src/ginv_json.cc
   wire/src/map_json.cc
+)
+add_library(cairn::wire ALIAS cairn_wire)
+target_include_directories(cairn_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/wire/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/wire/src)
+target_link_libraries(cairn_wire PUBLIC cairn::planning cairn::perception
+  PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+
+# The IDL forms (fastddsgen types <-> messages), a room of wire with its own target: only the DDS
+# side and tests link it.
+add_library(cairn_wire_idl
   wire/src/path_idl.cc
   wire/src/stewart_idl.cc
   wire/src/tracking_idl.cc
   wire/src/arm_idl.cc
   wire/src/map_idl.cc
 )
-add_library(cairn::wire ALIAS cairn_wire)
-target_include_directories(cairn_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/wire/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/wire/src)
-target_link_libraries(cairn_wire PUBLIC cairn::planning cairn::perception cairn_proto
-  PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+target_link_libraries(cairn_wire_idl PUBLIC cairn_wire cairn_proto PRIVATE cairn_warnings)
 
 add_library(cairn_world
   world/src/world.cc
@@ -59,7 +65,7 @@ add_library(cairn_dds
 add_library(cairn::dds ALIAS cairn_dds)
 target_include_directories(cairn_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/src)
-target_link_libraries(cairn_dds PUBLIC cairn::queries PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json
+target_link_libraries(cairn_dds PUBLIC cairn::queries cairn_wire_idl PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json
   spdlog::spdlog cairn_warnings)
 
 # Everything the service offers, for the CLI, tests and benchmarks.
