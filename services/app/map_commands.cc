@@ -69,12 +69,17 @@ int RunBuildMap(const BuildMapArgs& a) {
     report["samples"] = r->applied;
     report["good_bytes"] = r->good_bytes;
     report["file_bytes"] = r->file_bytes;
+    report["skipped"] = r->skipped;
+    report["unreadable_regions"] = r->unreadable_regions;
+    report["unreadable_bytes"] = r->unreadable_bytes;
     if (!r->stop_reason.empty()) {
       report["stopped"] = r->stop_reason;
-      std::cerr << "cairn: log ends early: " << r->stop_reason << "; built from the " << r->applied
-                << " good records (" << r->good_bytes << " of " << r->file_bytes << " bytes)\n";
+      std::cerr << "cairn: log has " << r->unreadable_regions << " unreadable region(s), " << r->unreadable_bytes
+                << " bytes (first: " << r->stop_reason << "); built from the " << r->applied
+                << " good records behind and around them\n";
       status = kExitPartial;
     }
+    if (r->skipped > 0) std::cerr << "cairn: " << r->skipped << " records skipped (invalid under today's limits)\n";
   } else {
     Eigen::Vector3d origin;
     char c1, c2;

@@ -227,5 +227,88 @@ TEST(MapService, ReplaySkipsInvalidRecordsAndComesUp) {
   EXPECT_EQ(offline.BinaryBytes(), expected.BinaryBytes());
 }
 
+
+// Issue "Hostile input": a CRC error in the first record used to make cairnd cut the log back to
+// its header at start, deleting every good record behind it. Recovery now scans past it,
+// quarantines the bad bytes and keeps the 19 good records.
+TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
+  const std::string dir = FreshDir("corrupt_first");
+  const std::string path = dir + "/sensors.cairnlog";
+  const auto stream = Stream(20, 6);
+  std::string error;
+  {
+    auto w = SensorLogWriter::Open(path, &error);
+    ASSERT_TRUE(w) << error;
+    uint64_t seq = 0;
+    for (auto s : stream) {
+      s.seq = ++seq;
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+    }
+  }
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(10 + 12 + 5);  // inside the first record's payload
+    f.put('\x5a');
+  }
+  MapService::Options o;
+  o.data_dir = dir;
+  o.sync = false;
+  std::string live;
+  {
+    auto m = MapService::Open(o, &error);
+    ASSERT_TRUE(m) << error;
+    EXPECT_EQ(m->recovered_samples(), 19);
+    EXPECT_GT(m->quarantined_bytes(), 0u);
+    EXPECT_EQ(m->last_seq(), 20u);
+    perception::WorldModel expected(0.1);
+    for (size_t k = 1; k < stream.size(); ++k) ApplySample(stream[k], &expected);
+    live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
+    EXPECT_EQ(live, expected.BinaryBytes());
+    EXPECT_EQ(*m->Accept(Stream(1, 7)[0], &error), 21u);
+  }
+  EXPECT_TRUE(fs::exists(path + ".quarantine"));
+  // The log was rewritten from its good records: it now reads clean, 19 + 1 records.
+  auto r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_TRUE(r->bad_ranges.empty()) << r->stop_reason;
+  EXPECT_EQ(r->samples.size(), 20u);
+  EXPECT_EQ(r->samples.front().seq, 2u);
+  EXPECT_EQ(r->samples.back().seq, 21u);
+}
+
+// A flipped byte in the middle costs exactly the record it hit.
+TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
+  const std::string dir = FreshDir("resync");
+  const std::string path = dir + "/s.cairnlog";
+  std::string error;
+  {
+    auto w = SensorLogWriter::Open(path, &error);
+    ASSERT_TRUE(w) << error;
+    uint64_t seq = 0;
+    for (auto s : Stream(30, 8)) {
+      s.seq = ++seq;
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+    }
+  }
+  auto clean = ReadSensorLog(path, &error);
+  ASSERT_TRUE(clean) << error;
+  ASSERT_EQ(clean->record_ranges.size(), 30u);
+  const auto [at, n] = clean->record_ranges[12];
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(at + n / 2));
+    f.put('\x00');
+    f.put('\x7f');
+  }
+  auto r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->samples.size(), 29u);
+  ASSERT_EQ(r->bad_ranges.size(), 1u);
+  EXPECT_EQ(r->bad_ranges[0].first, at);
+  EXPECT_EQ(r->bad_ranges[0].second, n);
+  EXPECT_NE(r->stop_reason.find("CRC mismatch"), std::string::npos) << r->stop_reason;
+  EXPECT_EQ(r->samples[12].seq, 14u);
+}
+
 }  // namespace
 }  // namespace cairn::services

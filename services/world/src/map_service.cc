@@ -121,17 +121,21 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
       if (s.seq <= m->seq_) continue;
       m->seq_ = s.seq;
       // Replay re-validates: a record that is invalid or fails to apply is skipped, never a
-      // reason for the restart to fail (the log stays as it is).
+      // reason for the restart to fail.
       std::string why;
-      if (auto e = ValidateSample(s, o.resolution)) why = *e;
-      else if (!TryApplySample(s, &m->map_, &why)) {}
-      else {
+      const auto invalid = ValidateSample(s, o.resolution);
+      if (!invalid && TryApplySample(s, &m->map_, &why)) {
         ++m->recovered_;
         continue;
       }
       ++m->skipped_;
-      spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, why);
+      spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, invalid ? *invalid : why);
     }
+    for (const auto& [at, n] : r->bad_ranges) m->quarantined_bytes_ += n;
+    if (!r->bad_ranges.empty())
+      spdlog::warn("{}: {} unreadable region(s), {} bytes, moved to {}.quarantine ({}); {} good records kept",
+                   m->log_path(), r->bad_ranges.size(), m->quarantined_bytes_, m->log_path(), r->stop_reason,
+                   r->samples.size());
   }
   m->log_ = SensorLogWriter::Open(m->log_path(), error);
   if (!m->log_) return nullptr;
@@ -193,6 +197,8 @@ std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perceptio
     if (progress) progress(out.applied, total);
   }
   out.stop_reason = r->stop_reason;
+  out.unreadable_regions = static_cast<int>(r->bad_ranges.size());
+  for (const auto& [at, n] : r->bad_ranges) out.unreadable_bytes += n;
   out.good_bytes = r->good_bytes;
   out.file_bytes = r->file_bytes;
   return out;

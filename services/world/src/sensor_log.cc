@@ -232,6 +232,41 @@ std::optional<SensorSample> DecodeRecord(const std::string& rec) {
   return Decode(rec.data() + 12, len);
 }
 
+namespace {
+
+// Checks the record that would start at `off`: empty when it is whole, carries its marker, its CRC
+// matches, it decodes and its sequence number follows `last_seq`; else why not.
+std::string CheckRecordAt(const std::string& data, size_t off, uint64_t last_seq, SensorSample* out, uint32_t* len_out) {
+  if (data.size() - off < 12) return "torn record header at byte " + std::to_string(off);
+  uint32_t magic, len, crc;
+  std::memcpy(&magic, data.data() + off, 4);
+  std::memcpy(&len, data.data() + off + 4, 4);
+  std::memcpy(&crc, data.data() + off + 8, 4);
+  if (magic != kMagic || len > kMaxRecord) return "bad record marker at byte " + std::to_string(off);
+  if (data.size() - off - 12 < len)
+    return "torn record at byte " + std::to_string(off) + " (" + std::to_string(len) + " bytes announced, " +
+           std::to_string(data.size() - off - 12) + " present)";
+  const char* payload = data.data() + off + 12;
+  if (Crc32(payload, len) != crc) return "CRC mismatch in the record at byte " + std::to_string(off);
+  auto s = Decode(payload, len);
+  if (!s || s->seq <= last_seq) return "undecodable record at byte " + std::to_string(off);
+  *out = std::move(*s);
+  *len_out = len;
+  return "";
+}
+
+bool WriteAll(int fd, const char* p, size_t n) {
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<size_t>(k);
+  }
+  return true;
+}
+
+}  // namespace
+
 std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
@@ -250,38 +285,37 @@ std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string*
   size_t off = kHeaderSize;
   r.good_bytes = off;
   uint64_t last_seq = 0;
+  const std::string marker(reinterpret_cast<const char*>(&kMagic), 4);
   while (off < data.size()) {
-    if (data.size() - off < 12) {
-      r.stop_reason = "torn record header at byte " + std::to_string(off);
-      break;
+    SensorSample s;
+    uint32_t len = 0;
+    const std::string why = CheckRecordAt(data, off, last_seq, &s, &len);
+    if (why.empty()) {
+      last_seq = s.seq;
+      r.samples.push_back(std::move(s));
+      r.record_ranges.emplace_back(off, 12 + len);
+      off += 12 + len;
+      r.good_bytes = off;
+      continue;
     }
-    uint32_t magic, len, crc;
-    std::memcpy(&magic, data.data() + off, 4);
-    std::memcpy(&len, data.data() + off + 4, 4);
-    std::memcpy(&crc, data.data() + off + 8, 4);
-    if (magic != kMagic || len > kMaxRecord) {
-      r.stop_reason = "bad record marker at byte " + std::to_string(off);
-      break;
+    if (r.stop_reason.empty()) r.stop_reason = why;
+    // A corrupt record is never a reason to drop the good ones behind it: resynchronise on the
+    // next marker that starts a whole, CRC-clean record with a later sequence number.
+    size_t next = off + 1;
+    bool found = false;
+    while ((next = data.find(marker, next)) != std::string::npos) {
+      SensorSample probe;
+      uint32_t probe_len = 0;
+      if (CheckRecordAt(data, next, last_seq, &probe, &probe_len).empty()) {
+        found = true;
+        break;
+      }
+      ++next;
     }
-    if (data.size() - off - 12 < len) {
-      r.stop_reason = "torn record at byte " + std::to_string(off) + " (" + std::to_string(len) + " bytes announced, " +
-                      std::to_string(data.size() - off - 12) + " present)";
-      break;
-    }
-    const char* payload = data.data() + off + 12;
-    if (Crc32(payload, len) != crc) {
-      r.stop_reason = "CRC mismatch in the record at byte " + std::to_string(off);
-      break;
-    }
-    auto s = Decode(payload, len);
-    if (!s || s->seq <= last_seq) {
-      r.stop_reason = "undecodable record at byte " + std::to_string(off);
-      break;
-    }
-    last_seq = s->seq;
-    r.samples.push_back(std::move(*s));
-    off += 12 + len;
-    r.good_bytes = off;
+    const size_t end = found ? next : data.size();
+    r.bad_ranges.emplace_back(off, end - off);
+    if (!found) break;  // the rest is a torn tail (a crash while appending)
+    off = next;
   }
   return r;
 }
@@ -293,9 +327,47 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
   if (exists) {
     auto r = ReadSensorLog(path, error);
     if (!r) return nullptr;
-    if (r->good_bytes < r->file_bytes && ::truncate(path.c_str(), static_cast<off_t>(r->good_bytes)) != 0) {
-      *error = "cannot cut the torn tail of " + path;
-      return nullptr;
+    if (!r->bad_ranges.empty()) {
+      // Unreadable bytes move to <log>.quarantine (each region after a line "offset N length M"),
+      // where they can be inspected; the log keeps exactly its good records.
+      std::ifstream in(path, std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      const std::string data = ss.str();
+      const int q = ::open((path + ".quarantine").c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+      if (q < 0) {
+        *error = "cannot open " + path + ".quarantine";
+        return nullptr;
+      }
+      for (const auto& [at, n] : r->bad_ranges) {
+        const std::string head = "offset " + std::to_string(at) + " length " + std::to_string(n) + "\n";
+        if (!WriteAll(q, head.data(), head.size()) || !WriteAll(q, data.data() + at, n)) {
+          ::close(q);
+          *error = "cannot write " + path + ".quarantine";
+          return nullptr;
+        }
+      }
+      ::fsync(q);
+      ::close(q);
+      const bool only_tail = r->bad_ranges.size() == 1 && r->bad_ranges[0].first == r->good_bytes;
+      if (only_tail) {
+        if (::truncate(path.c_str(), static_cast<off_t>(r->good_bytes)) != 0) {
+          *error = "cannot cut the torn tail of " + path;
+          return nullptr;
+        }
+      } else {
+        // Corruption inside the log: rewrite it from its good records, atomically.
+        const std::string tmp = path + ".tmp";
+        const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        bool ok = fd >= 0 && WriteAll(fd, kHeader, kHeaderSize);
+        for (const auto& [at, n] : r->record_ranges) ok = ok && WriteAll(fd, data.data() + at, n);
+        ok = ok && ::fsync(fd) == 0;
+        if (fd >= 0) ::close(fd);
+        if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+          *error = "cannot rewrite " + path + " without its corrupt records";
+          return nullptr;
+        }
+      }
     }
     if (!r->samples.empty()) w->last_seq_ = r->samples.back().seq;
   }

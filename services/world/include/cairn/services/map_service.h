@@ -43,6 +43,8 @@ class MapService {
   int recovered_samples() const { return recovered_; }
   /// Log records skipped at start-up: invalid under today's limits, or failed to apply.
   int skipped_samples() const { return skipped_; }
+  /// Bytes of the log found unreadable at start-up and moved to <log>.quarantine.
+  size_t quarantined_bytes() const { return quarantined_bytes_; }
   bool Snapshot(std::string* error);
   std::string log_path() const;
 
@@ -56,13 +58,16 @@ class MapService {
   int since_snapshot_ = 0;
   int recovered_ = 0;
   int skipped_ = 0;
+  size_t quarantined_bytes_ = 0;
 };
 
 /// Offline: applies every good record of a log to a fresh map (`cairn build-map`).
 struct LogBuildResult {
   int applied = 0;
   int skipped = 0;          // records invalid under today's limits or failed to apply
-  std::string stop_reason;  // non-empty if the log ended in a torn/corrupt record
+  std::string stop_reason;  // the first torn/corrupt record met (the build read on past it)
+  int unreadable_regions = 0;
+  size_t unreadable_bytes = 0;
   size_t good_bytes = 0, file_bytes = 0;
 };
 std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cairn/perception/world_model.h"
@@ -26,7 +27,9 @@ std::optional<SensorSample> DecodeRecord(const std::string& record);
 
 class SensorLogWriter {
  public:
-  /// Opens for appending (creating the file with its header); a torn tail is truncated first.
+  /// Opens for appending (creating the file with its header). Unreadable regions are moved to
+  /// `<path>.quarantine` first: a torn tail is cut; corruption inside the log makes it rewritten
+  /// (atomically) from its good records.
   static std::unique_ptr<SensorLogWriter> Open(const std::string& path, std::string* error);
   ~SensorLogWriter();
   /// Appends and, with `sync`, fdatasyncs before returning (the acknowledgement point).
@@ -40,12 +43,17 @@ class SensorLogWriter {
 
 struct LogReadResult {
   std::vector<SensorSample> samples;
+  std::vector<std::pair<size_t, size_t>> record_ranges;  // (offset, length) of each good record
+  /// (offset, length) of each unreadable region; the reader resynchronises after it on the next
+  /// whole record, so a corrupt record never hides the good ones behind it. A last region that
+  /// runs to the end of the file is a torn tail.
+  std::vector<std::pair<size_t, size_t>> bad_ranges;
   size_t good_bytes = 0;  // offset after the last good record
   size_t file_bytes = 0;
-  std::string stop_reason;  // empty: clean end of file
+  std::string stop_reason;  // the first problem met; empty: every byte was a good record
 };
 
-/// Reads every good record; stops at the first bad one (reported, not an exception).
+/// Reads every good record (reported, not an exception), past corrupt ones.
 std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error);
 
 }  // namespace cairn::services
