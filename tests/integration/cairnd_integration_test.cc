@@ -1073,5 +1073,39 @@ TEST_F(CairndTest, PoisonPillCloudIsRefusedAndARestartServesEveryEarlierSample) 
   EXPECT_EQ(after->bytes, before->bytes);
 }
 
+
+// One client flooding cairnd with slow requests cannot starve another: work is taken round-robin
+// per client, so a second client's path query is answered before the flood has drained (with one
+// FIFO queue it came after every queued request of the first). An order property, not a timing.
+TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
+  StartServer({"--workers", "1"});
+  auto flood = Client(), other = Client();
+  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
+  WorkspaceMapRequestMsg slow;
+  std::string error;
+  ASSERT_TRUE(ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[300,300],"measure":"condition"})", &slow, &error))
+      << error;
+  using Clock = std::chrono::steady_clock;
+  std::vector<Clock::time_point> flood_done(6);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 6; ++k)
+    threads.emplace_back([&, k] {
+      WorkspaceMapRequestMsg r = slow;
+      r.id = "slow-" + std::to_string(k);
+      auto reply = flood->Call<WorkspaceMapQuery>(r, 120s);
+      EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << reply.message();
+      flood_done[k] = Clock::now();
+    });
+  std::this_thread::sleep_for(300ms);  // the flood is queued
+  auto path = other->Call<PathQuery>(Request("fair", {0, 0}, {30.48, 30.48}, 2.45), 120s);
+  const auto path_done = Clock::now();
+  for (auto& t : threads) t.join();
+  ASSERT_TRUE(path) << path.message();
+  EXPECT_EQ(path->status, QueryStatus::kOk);
+  const auto last_flood = *std::max_element(flood_done.begin(), flood_done.end());
+  EXPECT_LT(path_done, last_flood) << "the path query waited for the whole flood";
+}
+
 }  // namespace
 }  // namespace cairn::services

@@ -16,6 +16,8 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <mutex>
 #include <spdlog/spdlog.h>
@@ -44,8 +46,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   // One request/reply topic pair: samples taken on the listener thread become jobs for the
   // workers, which run the shared handler and write the reply.
   template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub,
-            typename Handler>
-  bool AddEndpoint(const std::string& query, Handler handler) {
+            typename Handler, typename Reject>
+  bool AddEndpoint(const std::string& query, Handler handler, Reject reject) {
     dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
     req_type.register_type(participant);
     rep_type.register_type(participant);
@@ -56,20 +58,31 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     if (!req_topic || !rep_topic) return false;
     dds::DataWriter* writer = publisher->create_datawriter(rep_topic, detail::RequestReplyWriterQos());
     if (!writer) return false;
-    auto drain = [this, writer, handler, query](dds::DataReader* reader) {
+    auto drain = [this, writer, handler, reject, query](dds::DataReader* reader) {
       dds::SampleInfo info;
       ReqIdl sample;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
-        Enqueue([this, writer, handler, query, request_identity, sample = std::move(sample)]() {
-          RepIdl reply = handler(sample);
-          // The client matches its replies by this identity, not by the id alone.
+        // The client matches its replies by this identity, not by the id alone.
+        auto send = [this, writer, query, request_identity](RepIdl& reply) {
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
           if (!writer->write(&reply, params)) spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
           served.fetch_add(1);
+        };
+        std::ostringstream client, key;
+        client << request_identity.writer_guid().guidPrefix;
+        key << request_identity.writer_guid() << '/' << query << '/' << sample.id();
+        const auto admitted = Enqueue(client.str(), key.str(), [handler, send, sample]() mutable {
+          RepIdl reply = handler(sample);
+          send(reply);
         });
+        if (admitted == Admission::kClientBusy) {
+          RepIdl reply = reject(sample, "more than " + std::to_string(kMaxQueuedPerClient) +
+                                            " requests of this client are waiting; retry when some are answered");
+          send(reply);
+        }
       }
     };
     // The reader is created last, with the drain registered first, so no sample is missed.
@@ -100,6 +113,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
         spdlog::error("{} '{}': internal error (unknown exception)", Q::kName, r.id());
         return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, "internal error: unknown exception"));
       }
+    },
+    [](const typename Idl::Request& r, const std::string& why) {
+      return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInvalidRequest, why));
     });
   }
 
@@ -193,6 +209,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
                  out.status(proto::OK);
                  out.message("binary OctoMap stream (maximum likelihood)");
                  return out;
+               },
+               [](const proto::MapRequest& r, const std::string& why) {
+                 proto::MapReply out;
+                 out.id(r.id());
+                 out.status(proto::INVALID_REQUEST);
+                 out.message(why);
+                 return out;
                }) &&
            AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
            AddSensorTopic<proto::RangeSample, proto::RangeSamplePubSubType>("cairn/sensors/ultrasonic") &&
@@ -253,10 +276,23 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     return true;
   }
 
-  void Enqueue(std::function<void()> job) {
+  // Work is queued per client (the requesting participant) and taken round-robin, so one client
+  // flooding cairnd with slow requests delays only itself: every other client's next request is
+  // at most one job per busy client behind. A resend of a request still in flight (same writer,
+  // same id) is not computed twice; the one reply answers both.
+  enum class Admission { kQueued, kDuplicate, kClientBusy };
+  static constexpr size_t kMaxQueuedPerClient = 64;
+
+  Admission Enqueue(const std::string& client, const std::string& key, std::function<void()> job) {
     std::lock_guard<std::mutex> lock(mutex);
-    queue.push_back(std::move(job));
+    if (in_flight.count(key)) return Admission::kDuplicate;
+    auto& q = queues[client];
+    if (q.size() >= kMaxQueuedPerClient) return Admission::kClientBusy;
+    if (q.empty()) order.push_back(client);
+    in_flight.insert(key);
+    q.push_back({key, std::move(job)});
     cv.notify_one();
+    return Admission::kQueued;
   }
 
   void on_data_available(dds::DataReader* reader) override {
@@ -285,7 +321,12 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       if (!info.valid_data) continue;
       const bool own = info.publication_handle == craters_writer->get_instance_handle();
       if (own || sample.world_id() != options.world_id) continue;
-      if (sample.version() == world.version()) continue;
+      if (sample.version() == world.version()) continue;  // our own set, echoed back
+      if (sample.version() < world.version()) {
+        spdlog::error("rejected crater set version {} for world '{}': versions must increase (current {})",
+                      sample.version(), sample.world_id(), world.version());
+        continue;
+      }
       auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
       if (error) {
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
@@ -333,19 +374,26 @@ struct DdsServer::Impl : public dds::DataReaderListener {
 
   void WorkLoop() {
     for (;;) {
-      std::function<void()> job;
+      Job job;
       {
         std::unique_lock<std::mutex> lock(mutex);
-        cv.wait(lock, [this] { return stopping || !queue.empty(); });
+        cv.wait(lock, [this] { return stopping || !order.empty(); });
         if (stopping) return;
-        job = std::move(queue.front());
-        queue.pop_front();
+        const std::string client = std::move(order.front());
+        order.pop_front();
+        auto& q = queues[client];
+        job = std::move(q.front());
+        q.pop_front();
+        if (q.empty()) queues.erase(client);
+        else order.push_back(client);  // its next job waits for every other client's turn
       }
       try {
-        job();
+        job.run();
       } catch (const std::exception& e) {
         spdlog::error("query failed with an internal error: {}", e.what());
       }
+      std::lock_guard<std::mutex> lock(mutex);
+      in_flight.erase(job.key);
     }
   }
 
@@ -408,7 +456,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
 
   std::mutex mutex, publish_mutex;
   std::condition_variable cv;
-  std::deque<std::function<void()>> queue;
+  struct Job {
+    std::string key;
+    std::function<void()> run;
+  };
+  std::map<std::string, std::deque<Job>> queues;  // per client
+  std::deque<std::string> order;                   // clients with queued work, round-robin
+  std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;
   std::atomic<uint64_t> served{0};
