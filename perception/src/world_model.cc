@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +21,27 @@
 
 namespace cairn::perception {
 namespace {
+
+// Debian's liboctomap is built with its debug messages on: readers print "Reading binary octree
+// type OcTree" and " done." on the standard streams. Cairn's commands print JSON there, so the
+// chatter is swallowed for the length of a read.
+class QuietOctoMap {
+ public:
+  QuietOctoMap() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
+  ~QuietOctoMap() {
+    std::cout.rdbuf(out_);
+    std::cerr.rdbuf(err_);
+  }
+  QuietOctoMap(const QuietOctoMap&) = delete;
+  QuietOctoMap& operator=(const QuietOctoMap&) = delete;
+
+ private:
+  struct NullBuffer : std::streambuf {
+    int overflow(int c) override { return c; }
+  } null_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+};
 
 octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
 Eigen::Vector3d E(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
@@ -422,7 +444,12 @@ std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double m
     return std::nullopt;
   }
   probe.close();
-  if (!graph.readBinary(path)) {
+  bool read = false;
+  {
+    QuietOctoMap quiet;
+    read = graph.readBinary(path);
+  }
+  if (!read) {
     *error = "cannot read OctoMap ScanGraph " + path;
     return std::nullopt;
   }
@@ -660,6 +687,7 @@ std::string WorldModel::FullBytes() const {
 
 std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, std::string* error) {
   std::istringstream s(bytes);
+  QuietOctoMap quiet;
   std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
   auto* t = dynamic_cast<octomap::OcTree*>(a.get());
   if (!t) {
@@ -679,12 +707,14 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
   WorldModel w(0.1);
   if (binary) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
+    QuietOctoMap quiet;
     if (!tree->readBinary(path)) {
       *error = "cannot read OctoMap binary tree " + path;
       return std::nullopt;
     }
     w.impl_->tree = std::move(tree);
   } else {
+    QuietOctoMap quiet;
     std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(path));
     auto* t = dynamic_cast<octomap::OcTree*>(a.get());
     if (!t) {
@@ -702,6 +732,7 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
 std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, std::string* error) {
   WorldModel w(0.1);
   std::istringstream s(bytes);
+  QuietOctoMap quiet;
   if (!w.impl_->tree->readBinary(s)) {
     *error = "not an OctoMap binary stream";
     return std::nullopt;

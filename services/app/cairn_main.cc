@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   auto* st = app.add_subcommand("simulate-track",
                                 "model train on an oval seen by two cameras (Allen et al. 1991): "
                                 "motion energy, triangulation, the paper's filter vs Kalman");
-  st->add_option("--seconds", track.seconds, "simulated time");
+  st->add_option("--seconds", track.seconds, "simulated time")->check(CLI::Range(0.1, 3600.0));
   st->add_option("--speed", track.speed, "train speed [m/s]");
   st->add_option("--seed", track.seed, "random seed");
   st->add_flag("--no-shadow", track_no_shadow, "no moving shadow");
@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
   so->add_option("--window", stereo.window, "Walsh window n (4, 8, 16)");
   so->add_option("--epsilon", stereo.epsilon, "consistency tolerance [px]");
   so->add_option("--threshold", stereo.threshold, "feature threshold: |a1| >= threshold * n");
-  so->add_option("--out", stereo.out, "disparity image (.pfm)");
+  so->add_option("--out", stereo.out, "disparity image (.pfm)")
+      ->check([](const std::string& v) { return v.size() > 4 && v.substr(v.size() - 4) == ".pfm" ? "" : "must end in .pfm (the disparity is written as a PFM)"; });
   so->add_option("--ground-truth", stereo.ground_truth, "disparity PNG to evaluate against (0 = unknown)");
   so->add_option("--mask", stereo.mask, "evaluate only where this PNG is non-zero");
   so->add_option("--cloud", stereo.cloud, "write the matches as a point cloud (.pcd or .ply), left-camera frame");
@@ -122,7 +123,7 @@ int main(int argc, char** argv) {
   cairn::app::DdsFlags record_dds;
   auto* rec = app.add_subcommand("record", "write the live sensor topics (cairn/sensors/*) into a Cairn sensor log");
   rec->add_option("--out", record.out, "log file (.cairnlog; appended to if it exists)");
-  rec->add_option("--seconds", record.seconds, "how long to record");
+  rec->add_option("--seconds", record.seconds, "how long to record")->check(CLI::Range(0.001, 86400.0));
   rec->add_option("--max-samples", record.max_samples, "stop after this many samples (0: no limit)");
   record_dds.Add(rec);
 
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
                                 "moving spheres with a simulated sensor skin (Wegerif et al. 1D/1)");
   sa->add_option("--arm", arm_sim.arm, "planar3r, rr1207 or all");
   sa->add_flag("--no-skin", arm_sim.no_skin, "disable the skin (shows the collisions it prevents)");
-  sa->add_option("--seconds", arm_sim.seconds, "simulated time per arm");
+  sa->add_option("--seconds", arm_sim.seconds, "simulated time per arm")->check(CLI::Range(0.01, 600.0));
   sa->add_option("--frame-every", arm_sim.frame_every, "write a PNG frame every N steps (10 ms)");
   sa->add_option("--out", arm_sim.out_dir, "output directory");
 
@@ -149,7 +150,8 @@ int main(int argc, char** argv) {
   am->add_option("file", arm_map.file, "workspace_map request JSON")->required();
   am->add_option("--out", arm_map.out_stem, "output path without extension");
   am->add_option("--clip", arm_map.clip, "condition numbers above are drawn as this (2B/2 uses 100)");
-  am->add_option("--reachable", arm_map.reachable, "also sample N configurations into STEM.bt");
+  am->add_option("--reachable", arm_map.reachable, "also sample N configurations into STEM.bt")
+      ->check(CLI::Range(0, 10000000));
   am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]");
 
   PublishArgs publish;
@@ -163,6 +165,19 @@ int main(int argc, char** argv) {
   wp->add_option("--linger-ms", publish.linger_ms, "stay alive this long after publishing");
   publish_dds.Add(wp);
 
+  // An unknown command is named (CLI11 would only say that a subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      known = known || sub->check_name(argv[1]);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "cairn: unknown command '" << argv[1] << "'; commands: " << names << "\n";
+      return 109;  // CLI11's ExtrasError code
+    }
+  }
   CLI11_PARSE(app, argc, argv);
   std::string error;
   if (q->parsed()) {

@@ -157,6 +157,25 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   return code;
 }
 
+namespace {
+
+std::string FormatMetres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f m", v);
+  return buf;
+}
+
+// Commands that read one kind of request file refuse another kind by name.
+bool CheckType(const std::string& text, const char* expected, const std::string& command, std::string* error) {
+  auto type = RequestType(text, error);
+  if (!type) return false;
+  if (*type == expected) return true;
+  *error = command + " needs a \"" + expected + "\" request, got \"" + *type + "\"";
+  return false;
+}
+
+}  // namespace
+
 int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacles,
                         const std::string& out_dir, SimulationResult* out) {
   SimulationScenario scenario;
@@ -177,10 +196,11 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
                 std::to_string(out->replans) + " replans";
   if (!RenderScene(scene, stem, &error)) return Fail(error);
   std::printf(
-      "drive %-10s %s in %.1f s, %d replans, min crater clearance %.3f m, min obstacle "
-      "clearance %.3f m -> %s.csv/.svg/.png\n",
+      "drive %-10s %s in %.1f s, %d replans, min crater clearance %.3f m, %s -> %s.csv/.svg/.png\n",
       route.name.c_str(), out->reached_goal ? "reached goal" : "FAILED", out->time, out->replans,
-      out->min_crater_clearance, scenario.obstacles.empty() ? 0.0 : out->min_obstacle_clearance,
+      out->min_crater_clearance,
+      scenario.obstacles.empty() ? "no obstacles"
+                                 : ("min obstacle clearance " + FormatMetres(out->min_obstacle_clearance)).c_str(),
       stem.c_str());
   return out->reached_goal ? kExitOk : kExitStatus;
 }
@@ -290,6 +310,7 @@ int RunWorkspace(const WorkspaceArgs& args) {
   std::string error;
   auto text = ReadFile(args.file, &error);
   if (!text) return Fail(error);
+  if (!CheckType(*text, "stewart_workspace", "cairn workspace", &error)) return Fail(error);
   StewartWorkspaceRequestMsg request;
   if (!ParseStewartWorkspaceRequest(*text, &request, &error)) {
     std::cout << QueryErrorToJson(request.id, error) << std::endl;
@@ -310,6 +331,7 @@ int RunRenderPlatform(const RenderPlatformArgs& args) {
   std::string error;
   auto text = ReadFile(args.file, &error);
   if (!text) return Fail(error);
+  if (!CheckType(*text, "stewart_check", "cairn render --stewart", &error)) return Fail(error);
   StewartCheckRequestMsg request;
   if (!ParseStewartCheckRequest(*text, &request, &error)) return Fail(error);
   if (!request.pose) return Fail("render-platform needs a stewart_check request with a pose");
@@ -367,6 +389,7 @@ int RunArmMap(const ArmMapArgs& args) {
   std::string error;
   auto text = ReadFile(args.file, &error);
   if (!text) return Fail(error);
+  if (!CheckType(*text, "workspace_map", "cairn arm-map", &error)) return Fail(error);
   WorkspaceMapRequestMsg request;
   if (!ParseWorkspaceMapRequest(*text, &request, &error)) {
     std::cout << QueryErrorToJson(request.id, error) << std::endl;

@@ -1107,5 +1107,61 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
   EXPECT_LT(path_done, last_flood) << "the path query waited for the whole flood";
 }
 
+
+// ---- "First contact": commands that lied or crashed
+
+std::pair<int, std::string> RunCliStdout(const std::string& args) {
+  const std::string cmd = std::string(CAIRN_PATH) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {
+  auto [code, out] = RunCli("frobnicate");
+  EXPECT_NE(code, 0);
+  EXPECT_NE(out.find("unknown command 'frobnicate'"), std::string::npos) << out;
+  EXPECT_NE(out.find("query"), std::string::npos) << out;  // the known commands are listed
+  const std::string ex = std::string(CAIRN_SOURCE_DIR) + "/docs/examples/";
+  auto [c1, o1] = RunCli("simulate-track --seconds -1");
+  EXPECT_NE(c1, 0);
+  EXPECT_NE(o1.find("--seconds"), std::string::npos) << o1;
+  auto [c2, o2] = RunCli("arm-map " + ex + "workspace_map_rr1207.json --reachable -5");
+  EXPECT_NE(c2, 0);
+  EXPECT_NE(o2.find("--reachable"), std::string::npos) << o2;
+  const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
+  auto [c3, o3] = RunCli("stereo " + d + "cones_left.png " + d + "cones_right.png --max-disparity 64 --out d.png");
+  EXPECT_NE(c3, 0);
+  EXPECT_NE(o3.find(".pfm"), std::string::npos) << o3;
+  // A request file of another kind is refused by name, not run as something else.
+  auto [c4, o4] = RunCli("workspace " + ex + "stewart_fk.json --out " + ::testing::TempDir() + "/ws");
+  EXPECT_EQ(c4, 1);
+  EXPECT_NE(o4.find("needs a \"stewart_workspace\" request, got \"stewart_fk\""), std::string::npos) << o4;
+}
+
+// OctoMap's own chatter ("Reading binary octree type OcTree") no longer lands in the JSON.
+TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
+  const std::string request = ::testing::TempDir() + "/mq_" + std::to_string(getpid()) + ".json";
+  std::ofstream(request) << R"({"type":"map_query","id":"geb","kind":"stats","map":")" << CAIRN_SOURCE_DIR
+                         << R"(/data/external/octomap/geb079.bt"})";
+  auto [code, out] = RunCli("query " + request);  // stdout and stderr: nothing but the JSON
+  EXPECT_EQ(code, 0) << out;
+  const auto j = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  EXPECT_EQ(j["status"], "OK");
+  EXPECT_GT(j["stats"]["occupied_leaves"].get<int>(), 1000);
+}
+
+TEST(CairnCliTest, ADriveWithoutObstaclesSaysSo) {
+  const std::string dir = ::testing::TempDir() + "/drive_" + std::to_string(getpid());
+  auto [code, out] = RunCliStdout("simulate --route paper --no-obstacles --out " + dir);
+  EXPECT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("no obstacles"), std::string::npos) << out;
+  EXPECT_EQ(out.find("min obstacle clearance 0.000"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace cairn::services
