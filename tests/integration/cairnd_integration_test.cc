@@ -647,8 +647,9 @@ std::vector<std::pair<std::string, SensorSample>> MapStream(int n) {
   return out;
 }
 
-std::pair<int, std::string> RunCli(const std::string& args) {
-  const std::string cmd = std::string(CAIRN_PATH) + " " + args + " 2>&1";
+// Runs `cairn ARGS`; its exit code and what it printed (stderr too unless `stdout_only`).
+std::pair<int, std::string> RunCli(const std::string& args, bool stdout_only = false) {
+  const std::string cmd = std::string(CAIRN_PATH) + " " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -1110,16 +1111,6 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
 
 // ---- "First contact": commands that lied or crashed
 
-std::pair<int, std::string> RunCliStdout(const std::string& args) {
-  const std::string cmd = std::string(CAIRN_PATH) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
 TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {
   auto [code, out] = RunCli("frobnicate");
   EXPECT_NE(code, 0);
@@ -1157,7 +1148,7 @@ TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
 
 TEST(CairnCliTest, ADriveWithoutObstaclesSaysSo) {
   const std::string dir = ::testing::TempDir() + "/drive_" + std::to_string(getpid());
-  auto [code, out] = RunCliStdout("simulate --route paper --no-obstacles --out " + dir);
+  auto [code, out] = RunCli("simulate --route paper --no-obstacles --out " + dir, /*stdout_only=*/true);
   EXPECT_EQ(code, 0) << out;
   EXPECT_NE(out.find("no obstacles"), std::string::npos) << out;
   EXPECT_EQ(out.find("min obstacle clearance 0.000"), std::string::npos) << out;
