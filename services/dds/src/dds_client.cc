@@ -143,18 +143,14 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   }
 
   bool Init(const DdsConfig& config, std::string* error) {
-    participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-        config.domain_id, detail::MakeParticipantQos(config));
-    if (!participant) {
-      *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
-      return false;
-    }
-    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    craters_type.register_type(participant);
-    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
-    bool endpoints = publisher && subscriber && craters_topic;
+    detail::ParticipantParts parts;
+    const bool created = detail::CreateParticipant(config, craters_type, &parts, error);
+    participant = parts.participant;
+    publisher = parts.publisher;
+    subscriber = parts.subscriber;
+    craters_topic = parts.craters_topic;
+    if (!created) return false;
+    bool endpoints = true;
     ForEachQuery([&](auto q) {
       using Q = decltype(q);
       endpoints = endpoints && Get(q).Init(participant, publisher, subscriber, Q::kName);

@@ -224,23 +224,15 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   }
 
   bool Init(std::string* error) {
-    auto* factory = dds::DomainParticipantFactory::get_instance();
     DdsConfig config = options.dds;
     config.participant_name = "cairnd";
-    participant = factory->create_participant(config.domain_id, detail::MakeParticipantQos(config));
-    if (!participant) {
-      *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
-      return false;
-    }
-    publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-    subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-    craters_type.register_type(participant);
-    craters_topic = participant->create_topic(kCratersTopic, craters_type.get_type_name(),
-                                              dds::TOPIC_QOS_DEFAULT);
-    if (!publisher || !subscriber || !craters_topic) {
-      *error = "cannot create DDS publisher/subscriber/topics";
-      return false;
-    }
+    detail::ParticipantParts parts;
+    const bool created = detail::CreateParticipant(config, craters_type, &parts, error);
+    participant = parts.participant;
+    publisher = parts.publisher;
+    subscriber = parts.subscriber;
+    craters_topic = parts.craters_topic;
+    if (!created) return false;
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
     for (int i = 0; i < std::max(1, options.worker_threads); ++i)
       workers.emplace_back([this] { WorkLoop(); });

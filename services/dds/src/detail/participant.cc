@@ -3,6 +3,10 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
 
 namespace cairn::services::detail {
 
@@ -85,6 +89,26 @@ dds::DataReaderQos WorldStateReaderQos() {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   return qos;
+}
+
+bool CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out,
+                       std::string* error) {
+  out->participant =
+      dds::DomainParticipantFactory::get_instance()->create_participant(config.domain_id, MakeParticipantQos(config));
+  if (!out->participant) {
+    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
+    return false;
+  }
+  out->publisher = out->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  out->subscriber = out->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  craters_type.register_type(out->participant);
+  out->craters_topic =
+      out->participant->create_topic(kCratersTopic, craters_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (!out->publisher || !out->subscriber || !out->craters_topic) {
+    *error = "cannot create DDS publisher/subscriber/topics";
+    return false;
+  }
+  return true;
 }
 
 }  // namespace cairn::services::detail

@@ -4,12 +4,26 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <string>
 
 #include "cairn/services/dds_config.h"
 
 namespace cairn::services::detail {
 
 eprosima::fastdds::dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config);
+
+/// What the server and every client start with: a participant under `config`'s profile, one
+/// publisher, one subscriber and the crater-set topic. False (with the reason) if any is missing.
+struct ParticipantParts {
+  eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
+  eprosima::fastdds::dds::Topic* craters_topic = nullptr;
+};
+bool CreateParticipant(const DdsConfig& config, eprosima::fastdds::dds::TypeSupport& craters_type,
+                       ParticipantParts* out, std::string* error);
 
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();
