@@ -6,6 +6,7 @@
 # cairn::perception is both.
 add_library(cairn_perception_map
   src/world_model.cc
+  src/bounded_file.cc
   src/point_cloud_io.cc
   src/point_cloud_filters.cc
   src/map_footprints.cc

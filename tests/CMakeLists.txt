@@ -46,6 +46,7 @@ cairn_test(motion_energy_test perception/motion_energy_test.cc)
 cairn_test(world_model_test perception/world_model_test.cc)
 cairn_test(point_cloud_filters_test perception/point_cloud_filters_test.cc)
 cairn_test(map_footprints_test perception/map_footprints_test.cc)
+cairn_test(bounded_file_test perception/bounded_file_test.cc)
 
 cairn_test(stereo_test perception/stereo_test.cc)
 target_link_libraries(stereo_test PRIVATE cairn::render)

@@ -1,5 +1,7 @@
 #include "cairn/perception/point_cloud_io.h"
 
+#include "cairn/perception/bounded_file.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -17,6 +19,10 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 std::optional<std::string> Slurp(const std::string& path, std::string* error) {
   if (EndsWith(path, ".bz2")) {
     // Quote for the shell; paths with single quotes are refused.
+    if (auto e = CheckRegularFile(path, kMaxInputFileBytes)) {
+      *error = *e;
+      return std::nullopt;
+    }
     if (path.find('\'') != std::string::npos) {
       *error = "path contains a quote: " + path;
       return std::nullopt;
@@ -29,21 +35,20 @@ std::optional<std::string> Slurp(const std::string& path, std::string* error) {
     std::string out;
     char buf[1 << 16];
     size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) out.append(buf, n);
+    while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) {
+      out.append(buf, n);
+      if (out.size() > kMaxInputFileBytes) {
+        *error = path + " decompresses to more than " + std::to_string(kMaxInputFileBytes) + " bytes";
+        return std::nullopt;
+      }
+    }
     if (out.empty()) {
       *error = "cannot decompress " + path;
       return std::nullopt;
     }
     return out;
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = "cannot open " + path;
-    return std::nullopt;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ReadRegularFile(path, kMaxInputFileBytes, error);
 }
 
 std::optional<std::vector<Eigen::Vector3d>> ParseText(const std::string& text, std::string* error) {

@@ -1,5 +1,7 @@
 // The only translation unit of the world model that includes OctoMap.
 #include "cairn/perception/world_model.h"
+
+#include "cairn/perception/bounded_file.h"
 #include "cairn/geometry/polygon.h"
 
 #include <octomap/OcTree.h>
@@ -438,12 +440,11 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
 std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
                                                const std::function<void(int, int)>& progress, std::string* error) {
   octomap::ScanGraph graph;
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe) {
-    *error = "cannot open " + path;
+  // OctoMap's reader asserts on a truncated graph and reserves whatever a count says.
+  if (auto e = CheckScanGraphFile(path)) {
+    *error = *e;
     return std::nullopt;
   }
-  probe.close();
   bool read = false;
   {
     QuietOctoMap quiet;
@@ -686,6 +687,10 @@ std::string WorldModel::FullBytes() const {
 }
 
 std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, std::string* error) {
+  if (auto e = CheckOctreeHeader(bytes)) {
+    *error = *e;
+    return std::nullopt;
+  }
   std::istringstream s(bytes);
   QuietOctoMap quiet;
   std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
@@ -704,18 +709,27 @@ std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, st
 
 std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string* error) {
   const bool binary = path.size() > 3 && path.substr(path.size() - 3) == ".bt";
+  // Read through the bounded reader (no FIFO, no device, capped size) and check the header
+  // before OctoMap allocates from it; OctoMap then parses from memory.
+  auto bytes = ReadRegularFile(path, kMaxInputFileBytes, error);
+  if (!bytes) return std::nullopt;
+  if (auto e = CheckOctreeHeader(*bytes)) {
+    *error = path + ": " + *e;
+    return std::nullopt;
+  }
   WorldModel w(0.1);
+  std::istringstream s(*bytes);
   if (binary) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     QuietOctoMap quiet;
-    if (!tree->readBinary(path)) {
+    if (!tree->readBinary(s)) {
       *error = "cannot read OctoMap binary tree " + path;
       return std::nullopt;
     }
     w.impl_->tree = std::move(tree);
   } else {
     QuietOctoMap quiet;
-    std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(path));
+    std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
     auto* t = dynamic_cast<octomap::OcTree*>(a.get());
     if (!t) {
       *error = "cannot read " + path + " as an OcTree (.ot)";
@@ -730,6 +744,10 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
 }
 
 std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, std::string* error) {
+  if (auto e = CheckOctreeHeader(bytes)) {
+    *error = *e;
+    return std::nullopt;
+  }
   WorldModel w(0.1);
   std::istringstream s(bytes);
   QuietOctoMap quiet;

@@ -9,13 +9,14 @@ std::string_view ToString(PathStatus status) {
     case PathStatus::kStartInCollision: return "START_IN_COLLISION";
     case PathStatus::kGoalInCollision: return "GOAL_IN_COLLISION";
     case PathStatus::kNoPath: return "NO_PATH";
+    case PathStatus::kTimeout: return "TIMEOUT";
   }
   return "INVALID_REQUEST";
 }
 
 std::optional<PathStatus> PathStatusFromString(std::string_view name) {
   for (PathStatus s : {PathStatus::kOk, PathStatus::kInvalidRequest, PathStatus::kStartInCollision,
-                       PathStatus::kGoalInCollision, PathStatus::kNoPath}) {
+                       PathStatus::kGoalInCollision, PathStatus::kNoPath, PathStatus::kTimeout}) {
     if (ToString(s) == name) return s;
   }
   return std::nullopt;

@@ -1,6 +1,7 @@
 #include "cairn/planning/visibility_graph.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <queue>
 #include <thread>
@@ -32,9 +33,18 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
 
   // Each worker takes rows i = w, w + T, ... and tests pairs (i, j > i); results are merged.
   std::vector<std::vector<std::pair<int, int>>> found(threads);
+  const bool has_deadline = options.deadline != std::chrono::steady_clock::time_point::max();
+  std::atomic<bool> late{has_deadline && std::chrono::steady_clock::now() > options.deadline};
+  std::atomic<int> rows{0};
   auto work = [&](int w) {
     auto& out = found[w];
     for (int i = w; i < n; i += threads) {
+      if (has_deadline && (late.load(std::memory_order_relaxed) ||
+                           std::chrono::steady_clock::now() > options.deadline)) {
+        late = true;
+        return;
+      }
+      rows.fetch_add(1, std::memory_order_relaxed);
       const int vi = nodes_[i];
       const Vec2 pi = map_.vertex(vi);
       for (int j = i + 1; j < n; ++j) {
@@ -47,9 +57,16 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
     }
   };
   std::vector<std::thread> pool;
-  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-  work(0);
+  if (!late) {
+    for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+    work(0);
+  }
   for (auto& t : pool) t.join();
+  rows_done_ = rows.load();
+  if (late) {
+    complete_ = false;  // a partial graph could return a longer path as "shortest": keep none
+    return;
+  }
 
   std::vector<int> degree(n + 1, 0);
   for (const auto& list : found)
@@ -82,6 +99,17 @@ std::vector<std::pair<int, int>> VisibilityGraph::Edges() const {
 
 PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
   PathResult result;
+  if (!complete_) {
+    result.status = PathStatus::kTimeout;
+    result.message =
+        num_nodes() == 0 && rows_done_ == 0
+            ? std::string("the craters were not grown (CGAL Minkowski sums) before the deadline")
+            : "the visibility graph of " + std::to_string(num_nodes()) +
+                  " convex grown-obstacle vertices was not built before the deadline (" +
+                  std::to_string(rows_done_) + " of " + std::to_string(num_nodes()) + " rows)";
+    result.message += "; give a larger deadline_ms, or fewer or coarser craters";
+    return result;
+  }
   if (!geometry::IsFinite(start) || !geometry::IsFinite(goal)) {
     result.status = PathStatus::kInvalidRequest;
     result.message = "start and goal must be finite: start " + geometry::FullPrecision(start) +

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
                  "directory of map files (.bt/.ot) that queries may name by plain file name (default: none; "
                  "cairnd never opens a path a client sends)")
       ->check(CLI::ExistingDirectory);
+  app.add_option("--deadline-ms", options.default_deadline_ms,
+                 "time a query may take when its request gives no deadline_ms, queueing included [ms]; "
+                 "past it the reply is TIMEOUT (0: none)")
+      ->check(CLI::Range(0, services::kMaxDeadlineMs));
   std::vector<std::string> faults;
   app.add_option("--inject-fault", faults,
                  "testing: make this query's handler throw, to exercise INTERNAL_ERROR replies (repeatable)")

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <limits>
@@ -1109,6 +1110,32 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
 }
 
 
+// A path whose graph would take far longer than the server's --deadline-ms answers TIMEOUT soon
+// after the deadline (the first CGAL union of a large input is not interruptible: about 1 s here),
+// frees its worker, caches nothing, and a request giving its own deadline_ms is served normally.
+TEST_F(CairndTest, APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker) {
+  StartServer({"--workers", "1", "--deadline-ms", "300"});
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  PathRequestMsg heavy = Request("heavy", {-5, -5}, {1005, 1005}, 0.3);
+  heavy.craters = cairn::testing::RandomCraterField(16, 3000, 1000.0, 1.0, 4.0);
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto late = client->Call<PathQuery>(heavy, 60s);
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_TRUE(late) << late.message();
+  EXPECT_EQ(late->status, QueryStatus::kTimeout) << late->message;
+  EXPECT_EQ(late->id, "heavy");
+  EXPECT_NE(late->message.find("deadline"), std::string::npos) << late->message;
+  EXPECT_LT(seconds, 8.0);
+  PathRequestMsg ok = Request("runway", {0, 0}, {30.48, 30.48}, 2.45);
+  ok.deadline_ms = 60000;  // the runway graph's first build may take longer than 300 ms
+  auto served = client->Call<PathQuery>(ok, 60s);
+  ASSERT_TRUE(served) << served.message();
+  EXPECT_EQ(served->status, QueryStatus::kOk) << served->message;
+  EXPECT_GT(served->length, 43.2);
+}
+
 // ---- "First contact": commands that lied or crashed
 
 TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {
@@ -1131,6 +1158,30 @@ TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {
   auto [c4, o4] = RunCli("workspace " + ex + "stewart_fk.json --out " + ::testing::TempDir() + "/ws");
   EXPECT_EQ(c4, 1);
   EXPECT_NE(o4.find("needs a \"stewart_workspace\" request, got \"stewart_fk\""), std::string::npos) << o4;
+}
+
+// A truncated ScanGraph used to abort build-map inside OctoMap (assertion, rc 134); a FIFO named
+// as a map used to block the reader forever. Both are clean errors now.
+TEST(CairnCliTest, TruncatedGraphsAndFifosAreCleanErrors) {
+  const std::string whole = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/spherical_scan.graph";
+  const std::string cut = ::testing::TempDir() + "/cut_" + std::to_string(getpid()) + ".graph";
+  {
+    std::ifstream in(whole, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, 100000);
+  }
+  auto [code, out] = RunCli("build-map " + cut + " --out " + cut + ".bt");
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("not a complete OctoMap ScanGraph"), std::string::npos) << out;
+  const std::string fifo = ::testing::TempDir() + "/fifo_" + std::to_string(getpid()) + ".bt";
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string request = ::testing::TempDir() + "/mqf_" + std::to_string(getpid()) + ".json";
+  std::ofstream(request) << R"({"type":"map_query","id":"fifo","kind":"stats","map":")" << fifo << R"("})";
+  auto [c2, o2] = RunCli("query " + request);
+  EXPECT_EQ(c2, 3) << o2;
+  EXPECT_NE(o2.find("not a regular file"), std::string::npos) << o2;
+  ::unlink(fifo.c_str());
 }
 
 // OctoMap's own chatter ("Reading binary octree type OcTree") no longer lands in the JSON.

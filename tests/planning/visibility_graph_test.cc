@@ -170,6 +170,41 @@ TEST(VisibilityGraphTest, ThreadCountDoesNotChangeTheGraph) {
   EXPECT_GT(one.num_edges(), 50);
 }
 
+// A build that passes its deadline keeps no partial graph (it could call a longer path the
+// shortest): every query says TIMEOUT. A generous deadline changes nothing.
+TEST(VisibilityGraphTest, ADeadlineInThePastGivesTimeoutAndAFarOneChangesNothing) {
+  const auto craters = testing::RandomCraterField(8, 30, 60.0, 1.0, 6.0);
+  const auto grown = geometry::GrowObstacles(craters, {0.5, 0.02});
+  VisibilityGraphOptions late;
+  late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  VisibilityGraph timed_out(ObstacleMap(grown), late);
+  EXPECT_FALSE(timed_out.complete());
+  const PathResult r = timed_out.Query({-5, -5}, {65, 65});
+  EXPECT_EQ(r.status, PathStatus::kTimeout);
+  EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.path.empty());
+
+  VisibilityGraphOptions generous;
+  generous.deadline = std::chrono::steady_clock::now() + std::chrono::hours(1);
+  VisibilityGraph bounded(ObstacleMap(grown), generous);
+  VisibilityGraph unbounded{ObstacleMap(grown)};
+  EXPECT_TRUE(bounded.complete());
+  EXPECT_EQ(bounded.Edges(), unbounded.Edges());
+  EXPECT_EQ(bounded.Query({-5, -5}, {65, 65}).length, unbounded.Query({-5, -5}, {65, 65}).length);
+}
+
+TEST(PlanPathTest, GrowthPastTheDeadlineGivesTimeout) {
+  const auto craters = testing::RandomCraterField(9, 200, 300.0, 1.0, 8.0);
+  VisibilityGraphOptions late;
+  late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  PreparedWorld world(craters, {0.5, 0.02}, late);
+  const PathResult r = world.Query({-5, -5}, {305, 305});
+  EXPECT_EQ(r.status, PathStatus::kTimeout);
+  EXPECT_NE(r.message.find("not grown"), std::string::npos) << r.message;
+  EXPECT_EQ(ToString(PathStatus::kTimeout), "TIMEOUT");
+  EXPECT_EQ(PathStatusFromString("TIMEOUT"), PathStatus::kTimeout);
+}
+
 // Length of the shortest path from p to g wrapping around a disc (c, r) on the side away from
 // the smaller angle pcg (the crater corner sits in that smaller angle).
 double AroundDisc(Vec2 p, Vec2 g, Vec2 c, double r) {

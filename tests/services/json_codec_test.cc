@@ -120,5 +120,20 @@ TEST(JsonCodecTest, MisspelledFieldsAreErrorsNamingTheNearestField) {
   EXPECT_NE(error.find("moving_obstacles[0].velocty; did you mean velocity?"), std::string::npos) << error;
 }
 
+TEST(JsonCodecTest, DeadlineIsWholeMillisecondsWithinAnHour) {
+  PathRequestMsg r;
+  std::string error;
+  const std::string head = R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"deadline_ms":)";
+  ASSERT_TRUE(ParsePathRequest(head + "250}", &r, &error)) << error;
+  EXPECT_EQ(r.deadline_ms, 250);
+  PathRequestMsg back;
+  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &back, &error)) << error;
+  EXPECT_EQ(back.deadline_ms, 250);
+  for (const char* bad : {"0", "-5", "1.5", "3600001", "\"10\"", "1e300"}) {
+    EXPECT_FALSE(ParsePathRequest(head + bad + "}", &r, &error)) << bad;
+    EXPECT_NE(error.find("deadline_ms must be a whole number"), std::string::npos) << bad << ": " << error;
+  }
+}
+
 }  // namespace
 }  // namespace cairn::services

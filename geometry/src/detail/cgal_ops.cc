@@ -108,11 +108,13 @@ std::vector<PolygonWithHoles> UnionPolygons(const std::vector<Ring>& polygons) {
   return Extract(set);
 }
 
-std::vector<PolygonWithHoles> GrowObstacles(const std::vector<Ring>& polygons,
-                                            const GrowthOptions& options) {
+std::optional<std::vector<PolygonWithHoles>> GrowObstaclesBefore(
+    const std::vector<Ring>& polygons, const GrowthOptions& options,
+    std::chrono::steady_clock::time_point deadline) {
   if (!(options.radius >= 0.0) || !std::isfinite(options.radius)) {
     throw std::invalid_argument("GrowObstacles: radius must be finite and >= 0");
   }
+  auto late = [&] { return std::chrono::steady_clock::now() > deadline; };
   std::vector<CPolygon> cgal_polygons;
   for (const Ring& ring : polygons) cgal_polygons.push_back(ToCgal(ring));
   CPolygonSet merged;
@@ -127,10 +129,19 @@ std::vector<PolygonWithHoles> GrowObstacles(const std::vector<Ring>& polygons,
   merged.polygons_with_holes(std::back_inserter(regions));
   std::vector<CPolygonWithHoles> grown;
   grown.reserve(regions.size());
-  for (const CPolygonWithHoles& region : regions) grown.push_back(CGAL::minkowski_sum_2(region, disc));
+  for (const CPolygonWithHoles& region : regions) {
+    if (late()) return std::nullopt;
+    grown.push_back(CGAL::minkowski_sum_2(region, disc));
+  }
+  if (late()) return std::nullopt;
   CPolygonSet result;
   result.join(grown.begin(), grown.end());
   return Extract(result);
+}
+
+std::vector<PolygonWithHoles> GrowObstacles(const std::vector<Ring>& polygons,
+                                            const GrowthOptions& options) {
+  return *GrowObstaclesBefore(polygons, options, std::chrono::steady_clock::time_point::max());
 }
 
 }  // namespace cairn::geometry

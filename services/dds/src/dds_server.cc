@@ -1,5 +1,6 @@
 #include "cairn/services/dds_server.h"
 
+#include <chrono>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -12,6 +13,7 @@
 #include <fastdds/rtps/common/WriteParams.h>
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -74,8 +76,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
         std::ostringstream client, key;
         client << request_identity.writer_guid().guidPrefix;
         key << request_identity.writer_guid() << '/' << query << '/' << sample.id();
-        const auto admitted = Enqueue(client.str(), key.str(), [handler, send, sample]() mutable {
-          RepIdl reply = handler(sample);
+        const auto received = std::chrono::steady_clock::now();  // deadlines count queueing too
+        const auto admitted = Enqueue(client.str(), key.str(), [handler, send, sample, received]() mutable {
+          RepIdl reply = handler(sample, received);
           send(reply);
         });
         if (admitted == Admission::kClientBusy) {
@@ -102,10 +105,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   bool AddQuery() {
     using Idl = detail::QueryIdl<Q>;
     return AddEndpoint<typename Idl::Request, typename Idl::Reply, typename Idl::RequestPubSub,
-                       typename Idl::ReplyPubSub>(Q::kName, [this](const typename Idl::Request& r) {
+                       typename Idl::ReplyPubSub>(Q::kName, [this](const typename Idl::Request& r,
+                                                                   std::chrono::steady_clock::time_point received) {
       try {
         if (options.fault_queries.count(Q::kName)) throw std::runtime_error("fault injected by --inject-fault");
-        return detail::ToIdl(Handle(detail::FromIdl(r), context));
+        QueryContext request_context = context;
+        request_context.received = received;
+        return detail::ToIdl(Handle(detail::FromIdl(r), request_context));
       } catch (const std::exception& e) {
         spdlog::error("{} '{}': internal error: {}", Q::kName, r.id(), e.what());
         return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, std::string("internal error: ") + e.what()));
@@ -194,7 +200,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     if (!ack_writer || !map_updates_writer) return false;
     return AddEndpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType>(
                "map",
-               [this](const proto::MapRequest& r) {
+               [this](const proto::MapRequest& r, std::chrono::steady_clock::time_point) {
                  proto::MapReply out;
                  out.id(r.id());
                  options.map->Read([&](const perception::WorldModel& m) {
@@ -240,6 +246,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     context.map = options.map;
     context.open_client_files = false;
     context.maps_dir = options.maps_dir;
+    context.default_deadline_ms = options.default_deadline_ms;
     bool ok = true;
     ForEachQuery([&](auto q) { ok = ok && AddQuery<decltype(q)>(); });
     craters_reader =

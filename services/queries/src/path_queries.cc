@@ -17,7 +17,8 @@ MapFootprintSource MapFileFootprints(const std::string& path) {
   };
 }
 
-PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const MapFootprintSource& map_source) {
+PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const MapFootprintSource& map_source,
+                        std::chrono::steady_clock::time_point deadline) {
   PathReplyMsg reply;
   reply.id = request.id;
   reply.status = QueryStatus::kInvalidRequest;
@@ -61,6 +62,8 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     for (auto& ring : from_map) footprints.push_back(std::move(ring));
   }
   try {
+    planning::VisibilityGraphOptions graph_options;
+    graph_options.deadline = deadline;
     std::shared_ptr<const planning::PreparedWorld> prepared;
     if (!footprints.empty()) {
       std::vector<geometry::Ring> craters = request.craters ? *request.craters : world.craters();
@@ -74,15 +77,15 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
         reply.message = "with the moving obstacles' and the map's footprints: " + *error;
         return reply;
       }
-      prepared = std::make_shared<const planning::PreparedWorld>(std::move(craters), growth);
+      prepared = std::make_shared<const planning::PreparedWorld>(std::move(craters), growth, graph_options);
     } else if (request.craters) {
       if (auto error = planning::ValidateCraters(*request.craters, world.limits())) {
         reply.message = *error;
         return reply;
       }
-      prepared = std::make_shared<const planning::PreparedWorld>(*request.craters, growth);
+      prepared = std::make_shared<const planning::PreparedWorld>(*request.craters, growth, graph_options);
     } else {
-      prepared = world.Prepared(growth);
+      prepared = world.Prepared(growth, deadline);
     }
     const planning::PathResult result = prepared->Query(request.query.start, request.query.goal);
     reply.status = FromPlanner(result.status);
@@ -122,7 +125,7 @@ PathReplyMsg Handle(const PathRequestMsg& request, const QueryContext& context) 
   } else if (context.open_client_files) {
     source = MapFileFootprints(request.map);
   }
-  return HandlePath(request, world, source);
+  return HandlePath(request, world, source, Deadline(context, request.deadline_ms));
 }
 
 }  // namespace cairn::services

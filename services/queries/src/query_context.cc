@@ -41,4 +41,10 @@ bool ResolveMapFile(const QueryContext& context, const std::string& name, std::s
   return true;
 }
 
+std::chrono::steady_clock::time_point Deadline(const QueryContext& context, int request_deadline_ms) {
+  const int ms = request_deadline_ms > 0 ? request_deadline_ms : context.default_deadline_ms;
+  if (ms <= 0) return std::chrono::steady_clock::time_point::max();
+  return context.received + std::chrono::milliseconds(ms);
+}
+
 }  // namespace cairn::services

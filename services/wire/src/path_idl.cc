@@ -75,6 +75,7 @@ proto::PathRequest ToIdl(const PathRequestMsg& msg) {
   idl.use_map(msg.use_map);
   idl.map_z_min(msg.map_z_min);
   idl.map_z_max(msg.map_z_max);
+  idl.deadline_ms(msg.deadline_ms);
   return idl;
 }
 
@@ -116,6 +117,7 @@ PathRequestMsg FromIdl(const proto::PathRequest& idl) {
   msg.use_map = idl.use_map();
   // Both 0 on the wire: not set (defaults). Anything else is validated as given.
   if (idl.map_z_min() != 0.0 || idl.map_z_max() != 0.0) msg.map_z_min = idl.map_z_min(), msg.map_z_max = idl.map_z_max();
+  msg.deadline_ms = idl.deadline_ms() > 0 ? idl.deadline_ms() : 0;
   return msg;
 }
 

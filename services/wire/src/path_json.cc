@@ -1,5 +1,6 @@
 #include "cairn/services/json_codec.h"
 
+#include "cairn/perception/bounded_file.h"
 #include "detail/json_request.h"
 
 #include <cmath>
@@ -130,7 +131,8 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
   }
   if (!KnownKeys(j,
                  {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
-                  "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map"},
+                  "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map",
+                  "deadline_ms"},
                  "", error))
     return false;
   if (j.contains("type") && j["type"] != "path") {
@@ -200,6 +202,14 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     }
     out->map = j["map"].get<std::string>();
   }
+  if (j.contains("deadline_ms")) {
+    double ms = 0;
+    if (!ToNumber(j["deadline_ms"], &ms) || !(ms >= 1 && ms <= kMaxDeadlineMs) || ms != std::floor(ms)) {
+      *error = "deadline_ms must be a whole number of milliseconds in [1, " + std::to_string(kMaxDeadlineMs) + "]";
+      return false;
+    }
+    out->deadline_ms = static_cast<int>(ms);
+  }
   return true;
 }
 
@@ -218,6 +228,7 @@ std::string PathRequestToJson(const PathRequestMsg& r) {
     j["map_z_max"] = r.map_z_max;
     if (!r.map.empty()) j["map"] = r.map;
   }
+  if (r.deadline_ms > 0) j["deadline_ms"] = r.deadline_ms;
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -277,14 +288,8 @@ std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
 }
 
 std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = "cannot open " + path;
-    return std::nullopt;
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Request documents are at most kMaxJsonBytes; a FIFO or device is refused, not read forever.
+  return perception::ReadRegularFile(path, detail::kMaxJsonBytes, error);
 }
 
 }  // namespace cairn::services

@@ -29,6 +29,7 @@ QueryStatus FromPlanner(planning::PathStatus status) {
     case planning::PathStatus::kStartInCollision: return QueryStatus::kStartInCollision;
     case planning::PathStatus::kGoalInCollision: return QueryStatus::kGoalInCollision;
     case planning::PathStatus::kNoPath: return QueryStatus::kNoPath;
+    case planning::PathStatus::kTimeout: return QueryStatus::kTimeout;
   }
   return QueryStatus::kInternalError;
 }

@@ -23,7 +23,7 @@ std::vector<geometry::Ring> World::craters() const {
 }
 
 std::shared_ptr<const planning::PreparedWorld> World::Prepared(
-    const geometry::GrowthOptions& growth) const {
+    const geometry::GrowthOptions& growth, std::chrono::steady_clock::time_point deadline) const {
   std::shared_ptr<const std::vector<geometry::Ring>> craters;
   const auto key = std::make_pair(growth.radius, growth.chord_tolerance);
   {
@@ -33,7 +33,10 @@ std::shared_ptr<const planning::PreparedWorld> World::Prepared(
     craters = craters_;
   }
   // Build outside the lock; two racing builders just build the same thing twice.
-  auto prepared = std::make_shared<const planning::PreparedWorld>(*craters, growth);
+  planning::VisibilityGraphOptions options;
+  options.deadline = deadline;
+  auto prepared = std::make_shared<const planning::PreparedWorld>(*craters, growth, options);
+  if (!prepared->graph().complete()) return prepared;
   std::lock_guard<std::mutex> lock(mutex_);
   if (craters_ != craters) return prepared;  // crater set replaced meanwhile: don't cache stale
   if (cache_.size() >= 16) cache_.clear();

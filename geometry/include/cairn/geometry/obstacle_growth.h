@@ -1,4 +1,6 @@
 #pragma once
+#include <chrono>
+#include <optional>
 // Union and growth of crater polygons (Crane & Nease 2A/1, "Off-line path planning": obstacles
 // are expanded by the radius of the circle that circumscribes the vehicle, which is then treated
 // as a point). Implemented with CGAL's exact Boolean set operations and Minkowski sums; CGAL is
@@ -37,5 +39,11 @@ std::vector<PolygonWithHoles> UnionPolygons(const std::vector<Ring>& polygons);
 /// then unioned again. Input polygons must already be valid (see ValidatePolygon).
 std::vector<PolygonWithHoles> GrowObstacles(const std::vector<Ring>& polygons,
                                             const GrowthOptions& options);
+
+/// As GrowObstacles, but gives up once `deadline` has passed (checked between the per-region
+/// Minkowski sums, the slow part: CGAL's exact arithmetic) and returns nullopt.
+std::optional<std::vector<PolygonWithHoles>> GrowObstaclesBefore(
+    const std::vector<Ring>& polygons, const GrowthOptions& options,
+    std::chrono::steady_clock::time_point deadline);
 
 }  // namespace cairn::geometry

@@ -13,9 +13,10 @@ enum class PathStatus {
   kStartInCollision = 2,
   kGoalInCollision = 3,
   kNoPath = 4,
+  kTimeout = 7,  // the request's deadline passed (services' QueryStatus numbering)
 };
 
-/// Wire names: "OK", "INVALID_REQUEST", "START_IN_COLLISION", "GOAL_IN_COLLISION", "NO_PATH".
+/// Wire names: "OK", "INVALID_REQUEST", "START_IN_COLLISION", "GOAL_IN_COLLISION", "NO_PATH", "TIMEOUT".
 std::string_view ToString(PathStatus status);
 std::optional<PathStatus> PathStatusFromString(std::string_view name);
 

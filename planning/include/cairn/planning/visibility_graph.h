@@ -5,6 +5,7 @@
 // can be reached directly by a straight segment. Because that straight-line heuristic is exact
 // for a directly visible goal, the stopping rule keeps A*'s optimality: when node n is popped
 // with the smallest f and sees the goal, no path can be shorter than g(n) + |n goal| = f(n).
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,11 @@ struct PathResult {
 struct VisibilityGraphOptions {
   /// Threads used to build the graph (0 = hardware concurrency).
   int threads = 0;
+  /// The build stops at this time (checked once per graph row) and the graph answers every query
+  /// with TIMEOUT: the pair loop is quadratic in convex vertices (about 20 s for 16,000 on one
+  /// core), so a served request bounds it by time rather than by a vertex count that would
+  /// forbid large offline benchmarks.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 };
 
 class VisibilityGraph {
@@ -40,6 +46,9 @@ class VisibilityGraph {
   /// Undirected edges as pairs of obstacle-vertex indices (for rendering).
   std::vector<std::pair<int, int>> Edges() const;
 
+  /// False when the build passed its deadline; Query then returns kTimeout.
+  bool complete() const { return complete_; }
+
   /// Shortest path from start to goal. Thread-safe (const; no shared scratch state).
   PathResult Query(Vec2 start, Vec2 goal) const;
 
@@ -49,6 +58,8 @@ class VisibilityGraph {
   std::vector<int> adjacency_start_;  // CSR over nodes_
   std::vector<int> adjacency_;        // neighbour node indices
   std::vector<double> weights_;
+  bool complete_ = true;
+  int rows_done_ = 0;
 };
 
 }  // namespace cairn::planning

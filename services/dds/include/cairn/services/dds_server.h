@@ -22,6 +22,9 @@ struct ServerOptions {
   /// Directory of map files that queries may name (`octree`, `map`) by plain file name; empty:
   /// none. cairnd never opens a path a client sends.
   std::string maps_dir;
+  /// Time a request may take when it gives no `deadline_ms` [ms], counted from its arrival
+  /// (queueing included); past it the reply is TIMEOUT. 0: no default.
+  int default_deadline_ms = 10000;
   /// Queries whose handler throws on purpose (testing the INTERNAL_ERROR path: `--inject-fault`).
   std::set<std::string> fault_queries;
 };

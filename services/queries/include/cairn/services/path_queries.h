@@ -1,4 +1,5 @@
 #pragma once
+#include <chrono>
 // One handler per query type, shared by cairnd and `cairn query` so both give the same answer.
 #include <functional>
 
@@ -16,8 +17,10 @@ using MapFootprintSource =
 
 /// Never throws for bad input: every outcome is a status in the reply, which echoes request.id.
 /// Without a `map_source`, a `use_map` request is answered INVALID_REQUEST.
+/// Past `deadline` the reply is TIMEOUT (the graph build checks it; see VisibilityGraphOptions).
 PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world,
-                        const MapFootprintSource& map_source = nullptr);
+                        const MapFootprintSource& map_source = nullptr,
+                        std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max());
 
 /// The embedded source: the map file named in the request (`"map"`).
 MapFootprintSource MapFileFootprints(const std::string& path);

@@ -36,6 +36,9 @@ struct PathRequestMsg {
   bool use_map = false;
   double map_z_min = 0.15, map_z_max = 2.0;
   std::string map;
+  /// Time allowed for the work [ms]; 0: the server's default (cairnd --deadline-ms, 10 s), or
+  /// none embedded. Past it the reply is TIMEOUT.
+  int deadline_ms = 0;
 };
 
 struct PathReplyMsg {

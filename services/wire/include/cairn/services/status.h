@@ -29,6 +29,9 @@ enum class QueryStatus {
 /// "INTERNAL_ERROR", "TIMEOUT".
 std::string_view ToString(QueryStatus status);
 std::optional<QueryStatus> QueryStatusFromString(std::string_view name);
+/// Largest `deadline_ms` a request may give (one hour).
+inline constexpr int kMaxDeadlineMs = 3600 * 1000;
+
 /// The planner's outcome under its wire name.
 QueryStatus FromPlanner(planning::PathStatus status);
 

@@ -2,6 +2,7 @@
 // The service's world state: the current crater set and, per robot radius, its prepared
 // visibility graph. Writers replace the crater set atomically; queries hold an immutable
 // snapshot, so a query never sees a half-applied update and a rejected update changes nothing.
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -27,8 +28,11 @@ class World {
   const planning::PlanningLimits& limits() const { return limits_; }
 
   /// The prepared graph for the current crater set and these growth options (built on first use
-  /// and cached; the snapshot stays valid even if the crater set is replaced meanwhile).
-  std::shared_ptr<const planning::PreparedWorld> Prepared(const geometry::GrowthOptions& growth) const;
+  /// and cached; the snapshot stays valid even if the crater set is replaced meanwhile). A build
+  /// that passes `deadline` is returned (its queries answer TIMEOUT) but not cached.
+  std::shared_ptr<const planning::PreparedWorld> Prepared(
+      const geometry::GrowthOptions& growth,
+      std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max()) const;
 
   /// Moving obstacles (tracks): the latest estimate per id replaces the previous one.
   void UpdateMovingObstacle(const MovingObstacleMsg& obstacle);

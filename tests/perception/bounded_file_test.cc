@@ -1,0 +1,104 @@
+// Files a user or a request names are read without trusting them (Hostile input, item 3).
+#include "cairn/perception/bounded_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "cairn/perception/world_model.h"
+
+namespace cairn::perception {
+namespace {
+
+const std::string kData = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/";
+
+std::string Temp(const std::string& name) { return ::testing::TempDir() + "/bf_" + std::to_string(getpid()) + "_" + name; }
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void Write(const std::string& path, const std::string& bytes) { std::ofstream(path, std::ios::binary) << bytes; }
+
+TEST(BoundedFileTest, RefusesFifosDevicesDirectoriesAndOversizedFiles) {
+  const std::string fifo = Temp("fifo");
+  ::unlink(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string error;
+  EXPECT_FALSE(ReadRegularFile(fifo, 1 << 20, &error));  // returns at once: no writer is awaited
+  EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
+  EXPECT_FALSE(ReadRegularFile("/dev/zero", 1 << 20, &error));
+  EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
+  EXPECT_FALSE(ReadRegularFile(::testing::TempDir(), 1 << 20, &error));
+  const std::string small = Temp("small");
+  Write(small, "0123456789");
+  EXPECT_FALSE(ReadRegularFile(small, 9, &error));
+  EXPECT_NE(error.find("the limit is 9"), std::string::npos) << error;
+  auto ok = ReadRegularFile(small, 10, &error);
+  ASSERT_TRUE(ok) << error;
+  EXPECT_EQ(*ok, "0123456789");
+  std::string map_error;
+  EXPECT_FALSE(WorldModel::Read(fifo, &map_error));
+  EXPECT_NE(map_error.find("not a regular file"), std::string::npos) << map_error;
+  ::unlink(fifo.c_str());
+}
+
+// OctoMap's reader asserts (`pc_size == this->size()`) on a truncated ScanGraph; every prefix
+// of the bundled graph is refused by the walk instead, and the whole file passes it.
+TEST(BoundedFileTest, ScanGraphWalkAcceptsTheBundledGraphAndRefusesEveryTruncation) {
+  const std::string whole = Slurp(kData + "spherical_scan.graph");
+  ASSERT_GT(whole.size(), 1000u);
+  EXPECT_EQ(CheckScanGraphFile(kData + "spherical_scan.graph"), std::nullopt);
+  const std::string cut = Temp("cut.graph");
+  for (size_t n : {size_t{0}, size_t{3}, size_t{8}, size_t{100}, whole.size() / 2, whole.size() - 70, whole.size() - 1}) {
+    Write(cut, whole.substr(0, n));
+    const auto e = CheckScanGraphFile(cut);
+    ASSERT_TRUE(e) << "prefix of " << n << " bytes accepted";
+    EXPECT_NE(e->find("not a complete OctoMap ScanGraph"), std::string::npos) << *e;
+  }
+  // A point count far larger than the file: refused before anything is reserved.
+  std::string huge = whole;
+  const uint32_t claim = 0x7fffffff;
+  std::memcpy(&huge[4], &claim, 4);
+  Write(cut, huge);
+  const auto e = CheckScanGraphFile(cut);
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("claims 2147483647 points"), std::string::npos) << *e;
+  WorldModel model(0.1);
+  std::string error;
+  Write(cut, whole.substr(0, whole.size() / 2));
+  EXPECT_FALSE(model.InsertScanGraph(cut, -1, false, nullptr, &error));
+  EXPECT_NE(error.find("not a complete OctoMap ScanGraph"), std::string::npos) << error;
+}
+
+TEST(BoundedFileTest, OctreeHeadersAreCheckedBeforeOctoMapReadsThem) {
+  const std::string bt = Slurp(kData + "geb079.bt");
+  EXPECT_EQ(CheckOctreeHeader(bt), std::nullopt);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    std::string s = bt;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const std::string res = bt.substr(bt.find("res "), bt.find('\n', bt.find("res ")) - bt.find("res "));
+  for (const std::string& bad : {replace(res, "res 0"), replace(res, "res nan"), replace(res, "res -1"),
+                                 replace("data\n", "dat\n"), std::string("not a map"),
+                                 bt.substr(0, bt.find("data\n") + 5) + "xy"}) {
+    EXPECT_TRUE(CheckOctreeHeader(bad)) << bad.substr(0, 120);
+    std::string error;
+    EXPECT_FALSE(WorldModel::FromBinaryBytes(bad, &error));
+  }
+  std::string error;
+  auto map = WorldModel::Read(kData + "geb079.bt", &error);
+  ASSERT_TRUE(map) << error;
+}
+
+}  // namespace
+}  // namespace cairn::perception
