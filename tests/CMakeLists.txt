@@ -59,6 +59,7 @@ cairn_test(tracking_queries_test services/tracking_queries_test.cc)
 cairn_test(ginv_query_test services/ginv_query_test.cc)
 cairn_test(arm_queries_test services/arm_queries_test.cc)
 cairn_test(moving_obstacles_test services/moving_obstacles_test.cc)
+cairn_test(work_budget_test services/work_budget_test.cc)
 cairn_test(map_service_test services/map_service_test.cc)
 
 set(CAIRN_TEST_LIBS cairn::sim)

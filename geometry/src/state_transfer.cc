@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "cairn/geometry/generalized_inverse.h"
+#include "cairn/geometry/polygon.h"
 
 namespace cairn::geometry {
 
@@ -27,6 +28,11 @@ std::optional<std::string> ValidateStateTransfer(const StateTransferProblem& pr)
     return "x0 and xf must have " + std::to_string(n) + " entries (the state size)";
   if (!pr.x0.allFinite() || !pr.xf.allFinite()) return "x0 and xf must be finite";
   if (pr.steps < 1 || pr.steps > 1000) return "steps must be in 1..1000, got " + std::to_string(pr.steps);
+  // Building P takes steps products of n x n by n x (n + p); its inverse is of the same order.
+  const double work = double(pr.steps) * n * n * (n + double(Bd.cols()));
+  if (work > kMaxStateTransferWork)
+    return "state transfer work, steps x n^2 x (n + inputs) = " + FullPrecision(work) + ", exceeds " +
+           FullPrecision(kMaxStateTransferWork) + "; use fewer states, inputs or steps";
   if (pr.metric_state)
     if (auto e = ValidateMetric(*pr.metric_state, n, "metric_state")) return e;
   if (pr.metric_input)

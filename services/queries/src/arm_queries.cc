@@ -263,6 +263,10 @@ SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
   return out;
 }
 
+namespace {
+constexpr double kMaxWorkspaceMapWork = 2.5e7;
+}  // namespace
+
 WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
   using Reply = WorkspaceMapReplyMsg;
   WorkspaceMapRequestMsg r = req;
@@ -297,6 +301,12 @@ WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
   for (double v : {r.lo_i, r.hi_i, r.lo_j, r.hi_j})
     if (!std::isfinite(v)) return Invalid<Reply>(r.id, "ranges must be finite");
   if (!(r.lo_i < r.hi_i) || !(r.lo_j < r.hi_j)) return Invalid<Reply>(r.id, "ranges must be [lo, hi] with lo < hi");
+  // Each cell evaluates a Jacobian of `rows` x dof and its SVD: 2000 x 2000 cells of rr1207 (7 dof,
+  // 3 rows) took 9 s, so the bound below is about 3 s.
+  const double work = double(r.cells_i) * r.cells_j * dof * (r.chain ? std::max<size_t>(r.rows.size(), 1) : 3);
+  if (work > kMaxWorkspaceMapWork)
+    return Invalid<Reply>(r.id, "workspace_map work, cells x dof x rows = " + geometry::FullPrecision(work) + ", exceeds " +
+                                    geometry::FullPrecision(kMaxWorkspaceMapWork) + " (about 3 s); use fewer cells");
   geometry::JointGridSpec spec;
   spec.joint_i = r.joint_i;
   spec.joint_j = r.joint_j;

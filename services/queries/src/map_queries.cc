@@ -44,7 +44,11 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
     out.message = std::to_string(out.voxels.size()) + " occupied voxels";
   } else if (r.kind == "slice") {
     if (!(r.min.head<2>().array() < r.max.head<2>().array()).all()) return Invalid(r.id, "slice needs min.xy < max.xy");
-    if (((r.max - r.min).head<2>() / map.resolution()).prod() > 4e7) return Invalid(r.id, "slice larger than 4e7 cells");
+    // One byte per cell on the wire and about three in JSON: 4e6 cells is a 2000 x 2000 picture.
+    const double cells = ((r.max - r.min).head<2>() / map.resolution()).prod();
+    if (!(cells <= 4e6))
+      return Invalid(r.id, "slice of " + geometry::FullPrecision(cells) + " cells is larger than 4e6 cells (2000 x 2000 at " +
+                               geometry::FullPrecision(map.resolution()) + " m); shrink min/max");
     out.grid = map.Slice(r.z, r.min.x(), r.min.y(), r.max.x(), r.max.y());
     out.message = std::to_string(out.grid.width) + " x " + std::to_string(out.grid.height) + " occupancy grid";
   } else if (r.kind == "stats") {

@@ -107,6 +107,10 @@ StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   return reply;
 }
 
+namespace {
+constexpr double kMaxPerturbationWork = 50000;
+}  // namespace
+
 StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request) {
   StewartCalibrateReplyMsg reply;
   reply.id = request.id;
@@ -139,6 +143,15 @@ StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg
   if (request.method == "leg_residual") {
     r = geometry::CalibrateLegResiduals(p, request.measurements, request.max_iterations);
   } else if (request.method == "perturbation") {
+    // The paper's scheme solves the forward kinematics of every pose in every iteration: about
+    // 0.1 ms per pose-iteration here, so 10,000 poses x 100 iterations took 103 s.
+    const double work = static_cast<double>(request.measurements.size()) * request.max_iterations;
+    if (work > kMaxPerturbationWork) {
+      reply.message = "perturbation calibration work, measurements x max_iterations = " +
+                      geometry::FullPrecision(work) + ", exceeds " + geometry::FullPrecision(kMaxPerturbationWork) +
+                      " (about 5 s); give fewer measurements or iterations, or method \"leg_residual\"";
+      return reply;
+    }
     r = geometry::CalibratePerturbation(p, request.measurements, request.max_iterations);
   } else {
     reply.message = "method must be \"leg_residual\" or \"perturbation\", got \"" + request.method + "\"";

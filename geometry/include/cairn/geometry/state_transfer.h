@@ -36,7 +36,10 @@ struct StateTransferResult {
   Eigen::VectorXd x_final;              // the state the inputs actually reach
 };
 
-/// nullopt if sizes, finiteness, step count (1..1000) and metrics are valid.
+/// Bound on steps x n^2 x (n + inputs), the order of the work of one solve (about 2 s here).
+inline constexpr double kMaxStateTransferWork = 2e9;
+
+/// nullopt if sizes, finiteness, step count (1..1000), the work bound and metrics are valid.
 std::optional<std::string> ValidateStateTransfer(const StateTransferProblem& problem);
 
 /// Requires a valid problem (see ValidateStateTransfer).
