@@ -11,6 +11,7 @@ endif()
 
 option(CAIRN_WERROR "Treat warnings as errors" OFF)
 option(CAIRN_SANITIZE "Build with ASan+UBSan" OFF)
+option(CAIRN_FUZZ "Also build the libFuzzer harnesses (clang; every library gets -fsanitize=fuzzer-no-link)" OFF)
 option(CAIRN_BUILD_TESTS "Build tests" ON)
 option(CAIRN_BUILD_BENCH "Build benchmarks" ON)
 
@@ -36,6 +37,13 @@ if(CAIRN_SANITIZE)
   # side and freed on the other then hit the wrong free(). Every TU must agree (Eigen's inline
   # allocator functions are shared across the program), so the choice is made globally.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+if(CAIRN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CAIRN_SANITIZE)
+    message(FATAL_ERROR "CAIRN_FUZZ needs clang (CXX=clang++) and CAIRN_SANITIZE=ON")
+  endif()
+  # Coverage instrumentation in every library, so the fuzzers see inside the handlers.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Every package is found once, here; modules link imported targets (PUBLIC where a public header
@@ -78,6 +86,9 @@ if(CAIRN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
   add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
+endif()
+if(CAIRN_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(CAIRN_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -43,8 +43,8 @@ target_link_libraries(cairn_geometry INTERFACE cairn_geometry_core cairn_geometr
 # GCC 12 reports false maybe-uninitialized warnings inside CGAL/Boost templates at -O2.
 if(CAIRN_SANITIZE)
   set_source_files_properties(src/detail/cgal_ops.cc PROPERTIES
-    COMPILE_OPTIONS "-fno-sanitize=all;-g0;-Wno-maybe-uninitialized")
+    COMPILE_OPTIONS "-fno-sanitize=all;-g0;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 else()
   set_source_files_properties(src/detail/cgal_ops.cc PROPERTIES
-    COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+    COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
 endif()

@@ -53,7 +53,7 @@ std::optional<std::string> ValidateQuery(const PathQuery& q, const PlanningLimit
 PreparedWorld::PreparedWorld(std::vector<geometry::Ring> craters, geometry::GrowthOptions growth,
                              VisibilityGraphOptions graph_options)
     : craters_(std::move(craters)), growth_(growth) {
-  auto grown = geometry::GrowObstaclesBefore(craters_, growth_, graph_options.deadline);
+  auto grown = geometry::GrowObstaclesBefore(craters_, growth_, graph_options.deadline, graph_options.cancel);
   // Past the deadline already: an empty graph marked incomplete, so every query says TIMEOUT.
   if (!grown) graph_options.deadline = std::chrono::steady_clock::time_point::min();
   graph_ = std::make_unique<VisibilityGraph>(ObstacleMap(grown ? std::move(*grown) : std::vector<geometry::PolygonWithHoles>{}),

@@ -33,14 +33,17 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
 
   // Each worker takes rows i = w, w + T, ... and tests pairs (i, j > i); results are merged.
   std::vector<std::vector<std::pair<int, int>>> found(threads);
-  const bool has_deadline = options.deadline != std::chrono::steady_clock::time_point::max();
-  std::atomic<bool> late{has_deadline && std::chrono::steady_clock::now() > options.deadline};
+  const bool has_deadline = options.deadline != std::chrono::steady_clock::time_point::max() || options.cancel;
+  auto past = [&] {
+    return (options.cancel && options.cancel->load(std::memory_order_relaxed)) ||
+           std::chrono::steady_clock::now() > options.deadline;
+  };
+  std::atomic<bool> late{has_deadline && past()};
   std::atomic<int> rows{0};
   auto work = [&](int w) {
     auto& out = found[w];
     for (int i = w; i < n; i += threads) {
-      if (has_deadline && (late.load(std::memory_order_relaxed) ||
-                           std::chrono::steady_clock::now() > options.deadline)) {
+      if (has_deadline && (late.load(std::memory_order_relaxed) || past())) {
         late = true;
         return;
       }

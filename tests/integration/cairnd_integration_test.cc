@@ -1136,6 +1136,41 @@ TEST_F(CairndTest, APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker) {
   EXPECT_GT(served->length, 43.2);
 }
 
+// A new crater set is prepared off the query path: after it is installed, cairnd builds the graph
+// for the robot radius queries used before, so a query whose deadline is far shorter than that
+// build is answered from the prepared graph (without the background build every such query
+// would answer TIMEOUT, each rebuilding from scratch), and the answer is the embedded one.
+TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
+  StartServer({"--empty", "--deadline-ms", "60000"});
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  PathRequestMsg probe = Request("probe", {-5, -5}, {505, 505}, 0.7);
+  probe.deadline_ms = 60000;
+  auto first = client->Call<PathQuery>(probe, 60s);  // the empty world: records radius 0.7 as used
+  ASSERT_TRUE(first && first->status == QueryStatus::kOk) << first.message();
+  const auto craters = cairn::testing::RandomCraterField(17, 1200, 500.0, 1.0, 5.0);
+  std::string error;
+  ASSERT_TRUE(client->PublishCraters("runway", 2, craters, &error)) << error;
+  ASSERT_TRUE(server_.WaitForOutput("crater set version 2 installed", 30s)) << server_.output();
+  World embedded;
+  ASSERT_EQ(embedded.SetCraters(craters, 2), std::nullopt);
+  const auto t0 = std::chrono::steady_clock::now();
+  const PathReplyMsg expected = HandlePath(probe, embedded);
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(expected.status, QueryStatus::kOk) << expected.message;
+  ASSERT_GT(build_s, 0.2) << "the field must take longer to prepare than the short deadline below";
+  probe.deadline_ms = 100;
+  std::optional<Result<PathReplyMsg>> quick;
+  for (int attempt = 0; attempt < 300; ++attempt) {  // the background build: at most 60 s
+    quick = client->Call<PathQuery>(probe, 15s);
+    ASSERT_TRUE(*quick) << quick->message();
+    if ((**quick).status != QueryStatus::kTimeout) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  ASSERT_EQ((**quick).status, QueryStatus::kOk) << (**quick).message;
+  ExpectSameReply(**quick, expected);
+}
+
 // ---- "First contact": commands that lied or crashed
 
 TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {

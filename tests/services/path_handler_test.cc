@@ -35,6 +35,28 @@ TEST(PathHandlerTest, RequestCratersOverrideTheWorld) {
   EXPECT_DOUBLE_EQ(HandlePath(r, world).length, 20.0);
 }
 
+// PrepareRecent builds the new set's graph for the growth options used before, so a query with
+// a deadline already past is still answered from it; without it that query says TIMEOUT.
+TEST(PathHandlerTest, PrepareRecentBuildsTheNewSetForRadiiUsedBefore) {
+  World world;
+  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_EQ(HandlePath(Request("used"), world).status, QueryStatus::kOk);  // radius 1.0 now "recent"
+  const Ring moved = {{2, 2}, {12, 2}, {12, 12}, {2, 12}};
+  ASSERT_EQ(world.SetCraters({moved}, 2), std::nullopt);
+  const auto past = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  EXPECT_EQ(HandlePath(Request("late"), world, nullptr, past).status, QueryStatus::kTimeout);
+  world.PrepareRecent(nullptr);
+  const PathReplyMsg prepared = HandlePath(Request("prepared"), world, nullptr, past);
+  ASSERT_EQ(prepared.status, QueryStatus::kOk) << prepared.message;
+  World fresh;
+  ASSERT_EQ(fresh.SetCraters({moved}, 2), std::nullopt);
+  EXPECT_EQ(prepared.length, HandlePath(Request("fresh"), fresh).length);
+  std::atomic<bool> cancel{true};
+  ASSERT_EQ(world.SetCraters({kSquare}, 3), std::nullopt);
+  world.PrepareRecent(&cancel);  // cancelled: nothing built, nothing cached
+  EXPECT_EQ(HandlePath(Request("still-late"), world, nullptr, past).status, QueryStatus::kTimeout);
+}
+
 TEST(PathHandlerTest, RejectedCraterSetLeavesTheWorldUnchanged) {
   World world;
   ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);

@@ -110,11 +110,12 @@ std::vector<PolygonWithHoles> UnionPolygons(const std::vector<Ring>& polygons) {
 
 std::optional<std::vector<PolygonWithHoles>> GrowObstaclesBefore(
     const std::vector<Ring>& polygons, const GrowthOptions& options,
-    std::chrono::steady_clock::time_point deadline) {
+    std::chrono::steady_clock::time_point deadline, const std::atomic<bool>* cancel) {
   if (!(options.radius >= 0.0) || !std::isfinite(options.radius)) {
     throw std::invalid_argument("GrowObstacles: radius must be finite and >= 0");
   }
-  auto late = [&] { return std::chrono::steady_clock::now() > deadline; };
+  auto late = [&] { return (cancel && cancel->load()) || std::chrono::steady_clock::now() > deadline; };
+  if (late()) return std::nullopt;
   std::vector<CPolygon> cgal_polygons;
   for (const Ring& ring : polygons) cgal_polygons.push_back(ToCgal(ring));
   CPolygonSet merged;

@@ -242,6 +242,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
     for (int i = 0; i < std::max(1, options.worker_threads); ++i)
       workers.emplace_back([this] { WorkLoop(); });
+    preparer = std::thread([this] { PrepareLoop(); });
     context.world = &world;
     context.map = options.map;
     context.open_client_files = false;
@@ -334,6 +335,11 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       }
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
                    sample.craters().size());
+      {
+        std::lock_guard<std::mutex> lock(prepare_mutex);
+        prepare_wanted = true;
+      }
+      prepare_cv.notify_one();
       PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
     }
   }
@@ -413,6 +419,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       stopped = true;
     }
     cv.notify_all();
+    cancel_builds = true;  // a background graph build stops at its next check
+    prepare_cv.notify_all();
+    if (preparer.joinable()) preparer.join();
     if (participant) {
       // Readers first, so no listener callback runs while the rest goes away.
       for (auto* r : readers_) subscriber->delete_datareader(r);
@@ -464,6 +473,24 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;
+  // Builds the graphs of a newly installed crater set off the query path (World::PrepareRecent).
+  std::thread preparer;
+  std::mutex prepare_mutex;
+  std::condition_variable prepare_cv;
+  bool prepare_wanted = false;
+  std::atomic<bool> cancel_builds{false};
+
+  void PrepareLoop() {
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(prepare_mutex);
+        prepare_cv.wait(lock, [this] { return prepare_wanted || cancel_builds.load(); });
+        if (cancel_builds) return;
+        prepare_wanted = false;
+      }
+      world.PrepareRecent(&cancel_builds);
+    }
+  }
   std::atomic<uint64_t> served{0};
 };
 

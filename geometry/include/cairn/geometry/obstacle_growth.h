@@ -1,4 +1,5 @@
 #pragma once
+#include <atomic>
 #include <chrono>
 #include <optional>
 // Union and growth of crater polygons (Crane & Nease 2A/1, "Off-line path planning": obstacles
@@ -40,10 +41,11 @@ std::vector<PolygonWithHoles> UnionPolygons(const std::vector<Ring>& polygons);
 std::vector<PolygonWithHoles> GrowObstacles(const std::vector<Ring>& polygons,
                                             const GrowthOptions& options);
 
-/// As GrowObstacles, but gives up once `deadline` has passed (checked between the per-region
-/// Minkowski sums, the slow part: CGAL's exact arithmetic) and returns nullopt.
+/// As GrowObstacles, but gives up once `deadline` has passed or `*cancel` is set (checked before
+/// the first union and between the per-region Minkowski sums, the slow part: CGAL's exact
+/// arithmetic) and returns nullopt.
 std::optional<std::vector<PolygonWithHoles>> GrowObstaclesBefore(
     const std::vector<Ring>& polygons, const GrowthOptions& options,
-    std::chrono::steady_clock::time_point deadline);
+    std::chrono::steady_clock::time_point deadline, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace cairn::geometry

@@ -5,6 +5,7 @@
 // can be reached directly by a straight segment. Because that straight-line heuristic is exact
 // for a directly visible goal, the stopping rule keeps A*'s optimality: when node n is popped
 // with the smallest f and sees the goal, no path can be shorter than g(n) + |n goal| = f(n).
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -31,6 +32,8 @@ struct VisibilityGraphOptions {
   /// core), so a served request bounds it by time rather than by a vertex count that would
   /// forbid large offline benchmarks.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Set by another thread to stop the build the same way (cairnd's shutdown).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 class VisibilityGraph {

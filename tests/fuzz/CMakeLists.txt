@@ -1,0 +1,27 @@
+# libFuzzer harnesses (clang only; configured with -DCAIRN_FUZZ=ON, which also builds every library
+# with -fsanitize=fuzzer-no-link). scripts/fuzz builds and runs them; tests/fuzz/corpus/ holds the
+# seed inputs and every input that once found a bug (regression inputs).
+function(cairn_fuzzer name)
+  add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${ARGN} cairn_warnings)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+endfunction()
+
+cairn_fuzzer(query_json_fuzzer cairn::services nlohmann_json::nlohmann_json)
+cairn_fuzzer(query_idl_fuzzer cairn::services cairn_wire_idl)
+cairn_fuzzer(sensor_sample_fuzzer cairn::services cairn_wire_idl)
+cairn_fuzzer(file_reader_fuzzer cairn::services)
+
+# Not a fuzzer: writes the seed corpora (scripts/fuzz --seeds).
+add_executable(make_fuzz_seeds make_fuzz_seeds.cc)
+target_include_directories(make_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(make_fuzz_seeds SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(make_fuzz_seeds PRIVATE cairn::services cairn_wire_idl ${OCTOMAP_LIBRARIES} cairn_warnings)
+
+# Replaying the committed corpus (seeds + every input that once found a bug) is a test: ctest in
+# build-san fails if any regression input crashes again.
+foreach(h query_json query_idl sensor_sample file_reader)
+  add_test(NAME fuzz_corpus_${h}
+    COMMAND ${h}_fuzzer -runs=0 -timeout=60 -rss_limit_mb=2048 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
+endforeach()

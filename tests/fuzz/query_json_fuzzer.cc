@@ -1,0 +1,37 @@
+// Every registered query's JSON decoder + handler + reply encoder, as `cairn query` runs them
+// (Hostile input, item 5). A finding is a crash, a sanitizer report, an exception escaping, a
+// reply that is not valid JSON, or a reply that does not echo the request's id.
+#include <nlohmann/json.hpp>
+
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracking_queries.h"
+#include "fuzz/fuzz_support.h"
+
+using namespace cairn::services;  // NOLINT
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  std::string error;
+  const auto type = RequestType(text, &error);
+  if (!type) return 0;
+  VisitQuery(*type, [&](auto q) {
+    using Q = decltype(q);
+    typename Q::Request request;
+    std::string out;
+    if (!Q::ParseJson(text, &request, &error)) {
+      out = Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error));
+    } else {
+      const auto reply = Handle(request, cairn::fuzz::ServedContext());
+      if (reply.id != request.id) cairn::fuzz::Fail();
+      out = Q::ToJson(reply);
+    }
+    if (!nlohmann::json::accept(out)) cairn::fuzz::Fail();
+  });
+  return 0;
+}
