@@ -3,9 +3,12 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <thread>
 
 #include "cairn/services/dds_client.h"
+#include "cairn/services/arm_messages.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/path_queries.h"
 #include "cairn/sim/runway.h"
@@ -84,8 +87,66 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   server.Stop(SIGTERM, 10s);
 }
 
+// The same round trip while a second client floods cairnd (2 workers) with maximal requests:
+// 1000 x 1000 workspace maps (near the work budget, about 2 s each), four in flight at all
+// times. The flooding client holds at most one worker, so the path queries keep the other.
+// Hostile input, acceptance: p99 under flood <= 3x the idle p99 above (same run).
+void BM_PathQueryDdsUnderFlood(benchmark::State& state) {
+  testing::CairndProcess server;
+  if (!server.Start({"--domain", std::to_string(kDomain + 1), "--log-level", "warn", "--workers", "2"}, 15s)) {
+    state.SkipWithError("cairnd did not start");
+    return;
+  }
+  DdsConfig config;
+  config.domain_id = kDomain + 1;
+  std::string error;
+  auto client = DdsClient::Create(config, &error);
+  auto flooder = DdsClient::Create(config, &error);
+  if (!client || !flooder || !client->WaitForServer(15s) || !flooder->WaitForServer(15s)) {
+    state.SkipWithError("no DDS match with cairnd");
+    return;
+  }
+  PathRequestMsg r = PaperQuery();
+  r.id = "warm";
+  client->Call<PathQuery>(r, 10s);
+  WorkspaceMapRequestMsg heavy;
+  ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &heavy, &error);
+  std::atomic<bool> stop{false};
+  std::atomic<int> flood_replies{0};
+  std::vector<std::thread> flood;
+  for (int k = 0; k < 4; ++k)
+    flood.emplace_back([&, k] {
+      for (int n = 0; !stop; ++n) {
+        WorkspaceMapRequestMsg m = heavy;
+        m.id = "flood-" + std::to_string(k) + "-" + std::to_string(n);
+        if (flooder->Call<WorkspaceMapQuery>(m, 120s)) ++flood_replies;
+      }
+    });
+  std::this_thread::sleep_for(500ms);  // the flood is running
+  std::vector<double> us;
+  int i = 0;
+  for (auto _ : state) {
+    r.id = "f" + std::to_string(i++);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = client->Call<PathQuery>(r, 10s);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (!reply || reply->status != QueryStatus::kOk) {
+      state.SkipWithError("path query failed under flood");
+      break;
+    }
+    std::this_thread::sleep_for(5ms);  // spread the samples over several flood requests
+  }
+  stop = true;
+  for (auto& t : flood) t.join();
+  SetPercentiles(state, us);
+  state.counters["flood_replies"] = flood_replies.load();
+  server.Stop(SIGTERM, 10s);
+}
+
 BENCHMARK(BM_PathQueryEmbedded)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 BENCHMARK(BM_PathQueryDdsRoundTrip)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+BENCHMARK(BM_PathQueryDdsUnderFlood)->Unit(benchmark::kMicrosecond)->Iterations(1000);
 
 }  // namespace
 }  // namespace cairn::services

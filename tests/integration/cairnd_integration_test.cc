@@ -1171,6 +1171,41 @@ TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
   ExpectSameReply(**quick, expected);
 }
 
+// With two workers, one client's slow requests occupy at most one of them: another client's path
+// query starts at once and is answered while the first slow request is still running (with no
+// per-client share both workers ran slow requests and the path query waited for one to finish).
+TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
+  StartServer({"--workers", "2"});
+  auto flood = Client(), other = Client();
+  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
+  auto warm = other->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
+  ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
+  WorkspaceMapRequestMsg slow;
+  std::string error;
+  ASSERT_TRUE(ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &slow, &error))
+      << error;
+  using Clock = std::chrono::steady_clock;
+  std::vector<Clock::time_point> flood_done(3);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 3; ++k)
+    threads.emplace_back([&, k] {
+      WorkspaceMapRequestMsg r = slow;
+      r.id = "slow-" + std::to_string(k);
+      auto reply = flood->Call<WorkspaceMapQuery>(r, 120s);
+      EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << reply.message();
+      flood_done[k] = Clock::now();
+    });
+  std::this_thread::sleep_for(300ms);  // the flood is queued and running
+  auto path = other->Call<PathQuery>(Request("share", {0, 0}, {30.48, 30.48}, 2.45), 120s);
+  const auto path_done = Clock::now();
+  for (auto& t : threads) t.join();
+  ASSERT_TRUE(path) << path.message();
+  EXPECT_EQ(path->status, QueryStatus::kOk);
+  const auto first_flood = *std::min_element(flood_done.begin(), flood_done.end());
+  EXPECT_LT(path_done, first_flood) << "the path query waited for a slow request to finish";
+}
+
 // ---- "First contact": commands that lied or crashed
 
 TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {

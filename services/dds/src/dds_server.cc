@@ -291,7 +291,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     if (q.empty()) order.push_back(client);
     in_flight.insert(key);
     q.push_back({key, std::move(job)});
-    cv.notify_one();
+    cv.notify_all();  // a woken worker may be held back by a client's share; wake them all
     return Admission::kQueued;
   }
 
@@ -377,28 +377,46 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     }
   }
 
+  // A worker takes the next client in round-robin order that is below its share of the workers
+  // (all but one of them, at least one): one client's slow requests can never occupy every worker,
+  // so another client's query starts at once instead of waiting for them.
   void WorkLoop() {
+    const int share = std::max(1, std::max(1, options.worker_threads) - 1);
     for (;;) {
       Job job;
+      std::string client;
       {
         std::unique_lock<std::mutex> lock(mutex);
-        cv.wait(lock, [this] { return stopping || !order.empty(); });
+        std::deque<std::string>::iterator pick;
+        cv.wait(lock, [&] {
+          if (stopping) return true;
+          pick = std::find_if(order.begin(), order.end(), [&](const std::string& c) {
+            auto r = running.find(c);
+            return r == running.end() || r->second < share;
+          });
+          return pick != order.end();
+        });
         if (stopping) return;
-        const std::string client = std::move(order.front());
-        order.pop_front();
+        client = std::move(*pick);
+        order.erase(pick);
         auto& q = queues[client];
         job = std::move(q.front());
         q.pop_front();
         if (q.empty()) queues.erase(client);
         else order.push_back(client);  // its next job waits for every other client's turn
+        ++running[client];
       }
       try {
         job.run();
       } catch (const std::exception& e) {
         spdlog::error("query failed with an internal error: {}", e.what());
       }
-      std::lock_guard<std::mutex> lock(mutex);
-      in_flight.erase(job.key);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        in_flight.erase(job.key);
+        if (--running[client] <= 0) running.erase(client);
+      }
+      cv.notify_all();  // a worker held back by this client's share may take its next job now
     }
   }
 
@@ -471,6 +489,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   std::map<std::string, std::deque<Job>> queues;  // per client
   std::deque<std::string> order;                   // clients with queued work, round-robin
   std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
+  std::map<std::string, int> running;              // client -> jobs its workers run now
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;
   // Builds the graphs of a newly installed crater set off the query path (World::PrepareRecent).
