@@ -1,0 +1,172 @@
+// Service-level hostile test (Hostile input, item 7): generated hostile variants of every docs
+// example are sent to one real cairnd over DDS in batches; after every batch cairnd must be alive,
+// its resident memory bounded, and a second client's valid path query answered correctly (equal
+// to the embedded answer) within its usual time.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "cairn/services/arm_queries.h"
+#include "cairn/services/dds_client.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/path_queries.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/stewart_queries.h"
+#include "cairn/services/tracking_queries.h"
+#include "cairn/sim/runway.h"
+#include "integration/cairnd_process.h"
+
+namespace cairn::services {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using nlohmann::json;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every number leaf, as a JSON pointer.
+void NumberLeaves(const json& j, const json::json_pointer& at, std::vector<json::json_pointer>* out) {
+  if (j.is_number()) out->push_back(at);
+  if (j.is_array())
+    for (size_t i = 0; i < j.size(); ++i) NumberLeaves(j[i], at / i, out);
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it) NumberLeaves(it.value(), at / it.key(), out);
+}
+
+// Array values, to be grown.
+void Arrays(const json& j, const json::json_pointer& at, std::vector<json::json_pointer>* out) {
+  if (j.is_array() && !j.empty()) out->push_back(at);
+  if (j.is_array())
+    for (size_t i = 0; i < j.size(); ++i) Arrays(j[i], at / i, out);
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it) Arrays(it.value(), at / it.key(), out);
+}
+
+// Seeded mutations of one example: one number replaced by an extreme, or one array grown.
+std::vector<std::string> Variants(const std::string& text, std::mt19937& rng, int count) {
+  const json doc = json::parse(text);
+  std::vector<json::json_pointer> leaves, arrays;
+  NumberLeaves(doc, json::json_pointer(), &leaves);
+  Arrays(doc, json::json_pointer(), &arrays);
+  const std::vector<json> extremes = {0, -1, 1e300, -1e300, 1e-300, 1e6, 2147483647, -2147483647, 0.5, 64, "NaN", "Infinity"};
+  std::vector<std::string> out;
+  for (int k = 0; k < count; ++k) {
+    json v = doc;
+    if (!arrays.empty() && (leaves.empty() || rng() % 4 == 0)) {
+      const auto& at = arrays[rng() % arrays.size()];
+      const json item = v[at][0];
+      const size_t grow = std::vector<size_t>{10, 100, 2000}[rng() % 3];
+      for (size_t i = 0; i < grow; ++i) v[at].push_back(item);
+    } else if (!leaves.empty()) {
+      v[leaves[rng() % leaves.size()]] = extremes[rng() % extremes.size()];
+    }
+    out.push_back(v.dump());
+  }
+  return out;
+}
+
+long RssKiB(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlockCairnd) {
+  const int domain = 100 + static_cast<int>(getpid() % 120);
+  testing::CairndProcess server;
+  ASSERT_TRUE(server.Start({"--domain", std::to_string(domain), "--workers", "2", "--log-level", "error"}, 15s))
+      << server.output();
+  DdsConfig config;
+  config.domain_id = domain;
+  std::string error;
+  auto hostile = DdsClient::Create(config, &error);
+  auto probe = DdsClient::Create(config, &error);
+  ASSERT_TRUE(hostile && probe) << error;
+  ASSERT_TRUE(hostile->WaitForServer(15s) && probe->WaitForServer(15s));
+
+  // The probe: the paper's path on the bundled runway, whose embedded answer is known.
+  auto runway = sim::LoadRunway(sim::DefaultRunwayDir(), &error);
+  ASSERT_TRUE(runway) << error;
+  World world;
+  ASSERT_EQ(world.SetCraters(runway->craters, 1), std::nullopt);
+  PathRequestMsg path;
+  path.query = {{0, 0}, {100 * sim::kFoot, 100 * sim::kFoot}, 2.45, 0.02};
+  const PathReplyMsg expected = HandlePath(path, world);
+  ASSERT_EQ(expected.status, QueryStatus::kOk);
+  auto warm = probe->Call<PathQuery>(path, 30s);
+  ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
+
+  std::mt19937 rng(15);
+  std::vector<std::pair<std::string, std::string>> requests;  // (type, text)
+  for (const auto& e : fs::directory_iterator(std::string(CAIRN_SOURCE_DIR) + "/docs/examples")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".json" || name.rfind("dds_", 0) == 0) continue;
+    const std::string text = Slurp(e.path().string());
+    auto type = RequestType(text, &error);
+    ASSERT_TRUE(type) << name;
+    for (auto& v : Variants(text, rng, 40)) requests.emplace_back(*type, v);
+  }
+  std::shuffle(requests.begin(), requests.end(), rng);
+  ASSERT_GT(requests.size(), 800u);
+
+  int sent = 0, answered = 0, refused_locally = 0;
+  long peak_kib = 0;
+  constexpr size_t kBatch = 40;
+  for (size_t start = 0; start < requests.size(); start += kBatch) {
+    for (size_t i = start; i < std::min(requests.size(), start + kBatch); ++i) {
+      const auto& [type, text] = requests[i];
+      VisitQuery(type, [&](auto q) {
+        using Q = decltype(q);
+        typename Q::Request request;
+        std::string why;
+        if (!Q::ParseJson(text, &request, &why)) {
+          ++refused_locally;  // never leaves the client: the JSON boundary refused it
+          return;
+        }
+        request.id = "hostile-" + std::to_string(i);
+        ++sent;
+        auto reply = hostile->Call<Q>(request, 60s);
+        ASSERT_TRUE(reply) << type << " got no reply: " << text.substr(0, 300);
+        EXPECT_EQ(reply->id, request.id);
+        EXPECT_NE(reply->status, QueryStatus::kInternalError) << type << ": " << reply->message;
+        ++answered;
+      });
+    }
+    // After every batch: alive, memory bounded, and the probe answered as embedded, promptly.
+    ASSERT_GT(server.pid(), 0);
+    ASSERT_EQ(kill(server.pid(), 0), 0) << "cairnd died after batch " << start / kBatch << "\n" << server.output();
+    const long rss = RssKiB(server.pid());
+    peak_kib = std::max(peak_kib, rss);
+    EXPECT_LT(rss, 1536 * 1024) << "cairnd RSS " << rss << " KiB after batch " << start / kBatch;
+    path.id = "probe-" + std::to_string(start);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = probe->Call<PathQuery>(path, 30s);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(reply) << reply.message();
+    EXPECT_EQ(reply->status, QueryStatus::kOk);
+    EXPECT_EQ(reply->length, expected.length);
+    EXPECT_LT(seconds, 5.0) << "the probe waited behind the hostile batch";
+  }
+  EXPECT_EQ(answered, sent);
+  std::cout << "hostile requests: " << requests.size() << " generated, " << refused_locally
+            << " refused by the JSON boundary, " << sent << " sent over DDS, " << answered
+            << " answered; cairnd peak RSS " << peak_kib / 1024 << " MiB\n";
+  EXPECT_EQ(server.Stop(SIGTERM, 20s), 0) << server.output();
+}
+
+}  // namespace
+}  // namespace cairn::services
