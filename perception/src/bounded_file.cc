@@ -67,6 +67,47 @@ bool VectorField(Walker& w, uint32_t expected) {
 
 bool Pose(Walker& w) { return VectorField(w, 3) && VectorField(w, 4); }
 
+// OctoMap's tree readers recurse on what the stream says with no depth limit, and keep recursing
+// after the stream fails (the child bits keep their last value): a truncated or crafted stream
+// overflows the stack. These walks mirror the two encodings byte for byte, bounded by the tree
+// depth, before OctoMap reads anything.
+constexpr int kTreeDepth = 16;
+
+// .bt (OccupancyOcTreeBase::readBinaryNode): 2 bytes per inner node, 2 bits per child
+// ((1,0) free leaf, (0,1) occupied leaf, (1,1) inner), then the inner children in order.
+bool WalkBinaryNode(const std::string& b, size_t* pos, int depth, uint64_t* nodes) {
+  if (b.size() - *pos < 2) return false;
+  const uint8_t bytes[2] = {static_cast<uint8_t>(b[*pos]), static_cast<uint8_t>(b[*pos + 1])};
+  *pos += 2;
+  int inner = 0;
+  for (int i = 0; i < 8; ++i) {
+    const int j = i % 4;
+    const bool b0 = (bytes[i / 4] >> (2 * j)) & 1, b1 = (bytes[i / 4] >> (2 * j + 1)) & 1;
+    if (b0 || b1) ++*nodes;
+    if (b0 && b1) ++inner;
+  }
+  if (inner > 0 && depth + 1 >= kTreeDepth) return false;  // below depth 16 there are only leaves
+  for (int k = 0; k < inner; ++k)
+    if (!WalkBinaryNode(b, pos, depth + 1, nodes)) return false;
+  return true;
+}
+
+// .ot (OcTreeBaseImpl::readNodesRecurs): a float value and one byte of child-exists bits per
+// node, then every child in order.
+bool WalkFullNode(const std::string& b, size_t* pos, int depth, uint64_t* nodes) {
+  if (b.size() - *pos < 5) return false;
+  float value;
+  std::memcpy(&value, b.data() + *pos, 4);
+  const uint8_t children = static_cast<uint8_t>(b[*pos + 4]);
+  *pos += 5;
+  ++*nodes;
+  if (!std::isfinite(value)) return false;
+  if (children != 0 && depth >= kTreeDepth) return false;
+  for (int i = 0; i < 8; ++i)
+    if (((children >> i) & 1) && !WalkFullNode(b, pos, depth + 1, nodes)) return false;
+  return true;
+}
+
 }  // namespace
 
 std::optional<std::string> CheckRegularFile(const std::string& path, size_t max_bytes) {
@@ -133,9 +174,11 @@ std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
   std::string line;
   if (!std::getline(s, line) || line.rfind("# Octomap OcTree", 0) != 0)
     return std::string("not an OctoMap tree: the first line is not \"# Octomap OcTree ...\"");
+  const bool binary = line.rfind("# Octomap OcTree binary file", 0) == 0;
   bool has_res = false, has_size = false, data = false;
   double res = 0;
   uint64_t nodes = 0;
+  std::string id;
   for (int lines = 0; lines < 64 && std::getline(s, line); ++lines) {
     if (!line.empty() && line[0] == '#') continue;
     std::istringstream ls(line);
@@ -145,8 +188,9 @@ std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
       data = true;
       break;
     }
-    if (key == "id") continue;
-    if (key == "res") {
+    if (key == "id") {
+      ls >> id;
+    } else if (key == "res") {
       has_res = static_cast<bool>(ls >> res);
     } else if (key == "size") {
       long long n = -1;
@@ -157,14 +201,20 @@ std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
     }
   }
   if (!data) return std::string("OctoMap tree header has no \"data\" line within 64 lines");
+  if (!binary && id != "OcTree") return "only OcTree maps are read, not \"" + id.substr(0, 40) + "\"";
   if (!has_res || !std::isfinite(res) || !(res >= 1e-4 && res <= 1e4))
     return "OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + std::to_string(res);
-  const auto pos = s.tellg();
-  const uint64_t left = pos < 0 ? 0 : bytes.size() - static_cast<size_t>(pos);
-  // A node takes at least two bits in a .bt stream (more in .ot): 4 nodes per byte bounds both.
-  if (has_size && nodes > 4 * left + 1)
-    return "OctoMap tree header claims " + std::to_string(nodes) + " nodes but only " + std::to_string(left) +
-           " data bytes follow";
+  if (!has_size) return std::string("OctoMap tree header has no size line");
+  const auto at = s.tellg();
+  if (at < 0 || nodes == 0) return std::nullopt;  // an empty tree carries no data
+  size_t pos = static_cast<size_t>(at);
+  uint64_t walked = binary ? 1 : 0;  // a .bt stream does not encode its root
+  const bool whole = binary ? WalkBinaryNode(bytes, &pos, 0, &walked) : WalkFullNode(bytes, &pos, 0, &walked);
+  if (!whole)
+    return std::string("OctoMap tree data is truncated or malformed (a node past the end of the file, deeper than ") +
+           std::to_string(kTreeDepth) + " levels, or a non-finite value)";
+  if (walked != nodes)
+    return "OctoMap tree header says " + std::to_string(nodes) + " nodes but the data holds " + std::to_string(walked);
   return std::nullopt;
 }
 

@@ -51,6 +51,13 @@ std::optional<std::string> Slurp(const std::string& path, std::string* error) {
   return ReadRegularFile(path, kMaxInputFileBytes, error);
 }
 
+// Whether `count` records of `stride` bytes fit in data after `offset`, without the overflow of
+// offset + count * stride that a crafted header count (2^63) would cause.
+bool RecordsFit(const std::string& data, size_t offset, size_t count, size_t stride) {
+  if (offset > data.size() || stride == 0) return false;
+  return count <= (data.size() - offset) / stride;
+}
+
 std::optional<std::vector<Eigen::Vector3d>> ParseText(const std::string& text, std::string* error) {
   std::vector<Eigen::Vector3d> out;
   std::istringstream in(text);
@@ -108,8 +115,14 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, st
     }
   } else if (format == "binary") {
     size_t stride = 0;
-    for (int s : sizes) stride += s;
-    if (data.size() < header_end + points * stride) {
+    for (size_t k = 0; k < sizes.size(); ++k) {
+      if (sizes[k] < 1 || sizes[k] > 8 || (k < 3 && sizes[k] != 4 && sizes[k] != 8)) {
+        *error = "PCD SIZE of field " + fields[k] + " must be 1..8 bytes (x, y, z: 4 or 8), got " + std::to_string(sizes[k]);
+        return std::nullopt;
+      }
+      stride += static_cast<size_t>(sizes[k]);
+    }
+    if (!RecordsFit(data, header_end, points, stride)) {
       *error = "PCD is truncated: " + std::to_string(points) + " points announced";
       return std::nullopt;
     }
@@ -188,7 +201,12 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, st
   } else if (format == "binary_little_endian") {
     size_t stride = 0;
     for (const auto& p : props) stride += size_of(p.first);
-    if (data.size() < header_end + vertices * stride) {
+    for (int k = 0; k < 3; ++k)
+      if (size_of(props[k].first) != 4 && size_of(props[k].first) != 8) {
+        *error = "PLY x, y, z must be float or double";
+        return std::nullopt;
+      }
+    if (!RecordsFit(data, header_end, vertices, stride)) {
       *error = "PLY is truncated";
       return std::nullopt;
     }

@@ -188,9 +188,11 @@ std::optional<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry:
 void SkinUpdate(const std::vector<SensorSkin::Hit>& hits, double voxel, std::vector<Eigen::Vector3d>* free_W,
                 std::vector<Eigen::Vector3d>* occupied_W) {
   for (const auto& h : hits) {
+    // n_W is a direction: a non-unit one (from the wire) must not scale the ray.
+    const Eigen::Vector3d n = h.n_W.normalized();
     const double clear = h.seen ? std::max(0.0, h.range - voxel / 2) : h.range;
-    for (double s = voxel / 2; s < clear; s += voxel / 2) free_W->push_back(h.p_W + s * h.n_W);
-    if (h.seen) occupied_W->push_back(h.p_W + h.range * h.n_W);
+    for (double s = voxel / 2; s < clear; s += voxel / 2) free_W->push_back(h.p_W + s * n);
+    if (h.seen) occupied_W->push_back(h.p_W + h.range * n);
   }
 }
 

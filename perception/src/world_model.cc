@@ -48,6 +48,16 @@ class QuietOctoMap {
 octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
 Eigen::Vector3d E(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
+// OctoMap's coordToKeyChecked converts resolution_factor * coordinate to int before its range
+// check: undefined for NaN, inf or anything beyond int's range. Every coordinate that comes from
+// outside is tested here first (inside the tree's addressable cube of +-32768 voxels).
+bool InsideTree(const octomap::OcTree& t, const octomap::point3d& p) {
+  const double extent = 32767.0 * t.getResolution();
+  for (int i = 0; i < 3; ++i)
+    if (!(std::abs(double(p(i))) < extent)) return false;
+  return true;
+}
+
 void Apply(octomap::OcTree& t, const SensorModel& m) {
   t.setProbHit(m.prob_hit);
   t.setProbMiss(m.prob_miss);
@@ -347,7 +357,7 @@ struct WorldModel::Impl {
   bool track_changes = false;
 
   bool InColumn(const octomap::point3d& p) const {
-    if (craters.empty()) return false;
+    if (craters.empty() || !InsideTree(*tree, p)) return false;
     octomap::OcTreeKey k;
     if (!tree->coordToKeyChecked(p, k)) return false;
     const octomap::point3d c = tree->keyToCoord(k);
@@ -419,6 +429,21 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
   if (model)
     if (auto e = ValidateSensorModel(*model)) return e;
   auto& t = *impl_->tree;
+  // Every ray end must lie in the addressable cube (InsideTree): OctoMap's key conversion is
+  // undefined beyond it. With a max range the rays are cut at origin + max_range.
+  const double extent = 32767.0 * t.getResolution();
+  if (!InsideTree(t, P(origin))) return "sensor origin is outside the map's extent of +-" + std::to_string(extent) + " m";
+  if (max_range > 0) {
+    if (!(max_range < extent)) return "max_range " + std::to_string(max_range) + " m exceeds the map's extent";
+    for (int k = 0; k < 3; ++k)
+      if (!(std::abs(origin[k]) + max_range < extent))
+        return "rays of max_range " + std::to_string(max_range) + " m from the origin leave the map's extent";
+  } else {
+    for (size_t i = 0; i < points.size(); ++i)
+      if (!InsideTree(t, P(points[i])))
+        return "point " + std::to_string(i) + " is outside the map's extent of +-" + std::to_string(extent) +
+               " m (give a max_range to cut such rays)";
+  }
   if (model) Apply(t, *model);
   if (!fast) {
     octomap::Pointcloud cloud;
@@ -482,9 +507,9 @@ void WorldModel::UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const 
   std::vector<uint64_t> free, occupied;
   octomap::OcTreeKey k;
   for (const auto& p : occ_W)
-    if (t.coordToKeyChecked(P(p), k)) occupied.push_back(Code(k));
+    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) occupied.push_back(Code(k));
   for (const auto& p : free_W)
-    if (t.coordToKeyChecked(P(p), k)) free.push_back(Code(k));
+    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) free.push_back(Code(k));
   std::sort(occupied.begin(), occupied.end());
   occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
   std::sort(free.begin(), free.end());
@@ -525,6 +550,10 @@ bool WorldModel::InCrater(geometry::Vec2 p) const {
 }
 
 Occupancy WorldModel::At(const Eigen::Vector3d& p, double* probability) const {
+  if (!InsideTree(*impl_->tree, P(p))) {
+    if (probability) *probability = 0.5;
+    return Occupancy::kUnknown;  // outside the addressable cube: never observed
+  }
   if (impl_->InColumn(P(p))) {
     if (probability) *probability = impl_->tree->getClampingThresMax();
     return Occupancy::kOccupied;
@@ -541,6 +570,7 @@ Occupancy WorldModel::At(const Eigen::Vector3d& p, double* probability) const {
 std::optional<Eigen::Vector3d> WorldModel::CastRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                                    double max_range) const {
   std::optional<Eigen::Vector3d> best;
+  if (!InsideTree(*impl_->tree, P(origin)) || !direction.allFinite() || !(direction.norm() > 0)) return best;
   octomap::point3d end;
   if (impl_->tree->castRay(P(origin), P(direction), end, true, max_range)) best = E(end);
   if (!impl_->craters.empty()) {

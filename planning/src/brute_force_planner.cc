@@ -55,7 +55,8 @@ PathResult BruteForcePlanner::Query(Vec2 start, Vec2 goal) const {
   dist[s] = 0.0;
   open.push({0.0, s});
   while (!open.empty()) {
-    auto [d, u] = open.top();
+    const double d = open.top().first;  // not a structured binding: the lambda below captures u
+    const int u = open.top().second;
     open.pop();
     if (d > dist[u]) continue;
     if (u == t) break;

@@ -17,7 +17,7 @@ cairn_fuzzer(file_reader_fuzzer cairn::services)
 add_executable(make_fuzz_seeds make_fuzz_seeds.cc)
 target_include_directories(make_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_include_directories(make_fuzz_seeds SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(make_fuzz_seeds PRIVATE cairn::services cairn_wire_idl ${OCTOMAP_LIBRARIES} cairn_warnings)
+target_link_libraries(make_fuzz_seeds PRIVATE cairn::services cairn_wire_idl nlohmann_json::nlohmann_json ${OCTOMAP_LIBRARIES} cairn_warnings)
 
 # Replaying the committed corpus (seeds + every input that once found a bug) is a test: ctest in
 # build-san fails if any regression input crashes again.

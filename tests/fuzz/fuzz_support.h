@@ -9,7 +9,9 @@
 #include <fstream>
 #include <string>
 
+#include "cairn/services/arm_messages.h"
 #include "cairn/services/query_context.h"
+#include "cairn/services/stewart_messages.h"
 #include "cairn/services/world.h"
 
 namespace cairn::fuzz {
@@ -22,6 +24,21 @@ inline services::QueryContext ServedContext() {
   context.default_deadline_ms = 2000;
   context.received = std::chrono::steady_clock::now();
   return context;
+}
+
+/// Grids and iterations that are inside the work budgets (a few seconds in Release) but take
+/// minutes under ASan + UBSan + coverage (about 100x slower): decoded and validated, not run.
+/// The budgets themselves are tested in tests/services/work_budget_test.cc.
+template <typename Request>
+bool TooSlowUnderSanitizers(const Request&) {
+  return false;
+}
+inline bool TooSlowUnderSanitizers(const services::WorkspaceMapRequestMsg& r) {
+  return double(r.cells_i) * r.cells_j > 2500;
+}
+inline bool TooSlowUnderSanitizers(const services::StewartWorkspaceRequestMsg& r) { return !(r.resolution >= 0.1); }
+inline bool TooSlowUnderSanitizers(const services::StewartCalibrateRequestMsg& r) {
+  return double(r.measurements.size()) * r.max_iterations > 2000;
 }
 
 /// Writes `size` bytes to this process's scratch file with the given suffix and returns its path.

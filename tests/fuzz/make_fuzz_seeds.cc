@@ -7,8 +7,10 @@
 
 #include <dirent.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <iostream>
 #include <sstream>
 
@@ -58,7 +60,11 @@ int main(int argc, char** argv) {
   for (dirent* e; dir && (e = ::readdir(dir));) {
     const std::string name = e->d_name;
     if (name.size() < 6 || name.substr(name.size() - 5) != ".json" || name.rfind("dds_", 0) == 0) continue;
-    const std::string text = Slurp(examples + name);
+    // Seeds stay small enough to replay in seconds under the sanitizers.
+    nlohmann::json doc = nlohmann::json::parse(Slurp(examples + name));
+    if (doc["type"] == "stewart_workspace") doc["resolution"] = 0.12;
+    if (doc["type"] == "workspace_map") doc["cells"] = {20, 20};
+    const std::string text = doc.dump(1);
     Put(out + "/query_json/" + name, text);
     std::string error;
     auto type = RequestType(text, &error);

@@ -15,7 +15,7 @@
 using namespace cairn::services;  // NOLINT
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  if (size < 1) return 0;
+  if (size < 2) return 0;  // a query byte and at least one payload byte
   const size_t pick = data[0] % QueryNames().size();
   size_t k = 0;
   ForEachQuery([&](auto q) {
@@ -35,6 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (!decoded) return;
     const auto request = detail::FromIdl(idl);
+    if (cairn::fuzz::TooSlowUnderSanitizers(request)) return;
     const auto reply = Handle(request, cairn::fuzz::ServedContext());
     if (reply.id != request.id) cairn::fuzz::Fail();
     (void)detail::ToIdl(reply);

@@ -27,6 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!Q::ParseJson(text, &request, &error)) {
       out = Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error));
     } else {
+      if (cairn::fuzz::TooSlowUnderSanitizers(request)) return;
       const auto reply = Handle(request, cairn::fuzz::ServedContext());
       if (reply.id != request.id) cairn::fuzz::Fail();
       out = Q::ToJson(reply);

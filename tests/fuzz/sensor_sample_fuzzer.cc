@@ -13,6 +13,7 @@ namespace {
 
 template <typename PubSub, typename Idl>
 bool Decode(const uint8_t* data, size_t size, Idl* out) {
+  if (size == 0) return false;
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(size));
   std::memcpy(payload.data, data, size);

@@ -128,7 +128,8 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
   constexpr size_t kBatch = 40;
   for (size_t start = 0; start < requests.size(); start += kBatch) {
     for (size_t i = start; i < std::min(requests.size(), start + kBatch); ++i) {
-      const auto& [type, text] = requests[i];
+      const std::string& type = requests[i].first;  // not structured bindings: captured below
+      const std::string& text = requests[i].second;
       VisitQuery(type, [&](auto q) {
         using Q = decltype(q);
         typename Q::Request request;

@@ -70,7 +70,9 @@ std::optional<std::string> ValidateSample(const SensorSample& s, double resoluti
     case SampleKind::kSkin:
       if (s.skin.hits.size() > 1023 * 16) return "more skin rays than 1023 cells x 16 elements";
       for (const auto& h : s.skin.hits) {
-        if (!h.p_W.allFinite() || !h.n_W.allFinite() || !(h.n_W.norm() > 0) || !std::isfinite(h.range) || h.range < 0 ||
+        // A direction: its norm must be well inside double's range, so normalising it is exact.
+        if (!h.p_W.allFinite() || !h.n_W.allFinite() || !(h.n_W.norm() > 1e-9) || !(h.n_W.norm() < 1e9) ||
+            !std::isfinite(h.range) || h.range < 0 ||
             h.range > 10)
           return "skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + geometry::FullPrecision(h.range) + ")";
         if (!InsideOctree(h.p_W, resolution) || !InsideOctree(h.p_W + h.range * h.n_W.normalized(), resolution))
