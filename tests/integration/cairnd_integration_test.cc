@@ -1076,6 +1076,39 @@ TEST_F(CairndTest, PoisonPillCloudIsRefusedAndARestartServesEveryEarlierSample) 
 }
 
 
+// `count` slow workspace maps (`cells` x `cells`) from one client, then, once they are queued,
+// one path query from another; returns when each finished.
+struct FloodTimes {
+  std::vector<std::chrono::steady_clock::time_point> flood_done;
+  std::chrono::steady_clock::time_point path_done;
+};
+FloodTimes FloodThenProbe(DdsClient* flood, DdsClient* other, int count, int cells) {
+  WorkspaceMapRequestMsg slow;
+  std::string error;
+  EXPECT_TRUE(ParseWorkspaceMapRequest(R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[)" +
+                                           std::to_string(cells) + "," + std::to_string(cells) +
+                                           R"(],"measure":"condition"})",
+                                       &slow, &error))
+      << error;
+  FloodTimes times;
+  times.flood_done.resize(count);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < count; ++k)
+    threads.emplace_back([&, k] {
+      WorkspaceMapRequestMsg r = slow;
+      r.id = "slow-" + std::to_string(k);
+      auto reply = flood->Call<WorkspaceMapQuery>(r, 120s);
+      EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << reply.message();
+      times.flood_done[k] = std::chrono::steady_clock::now();
+    });
+  std::this_thread::sleep_for(300ms);  // the flood is queued and running
+  auto path = other->Call<PathQuery>(Request("probe", {0, 0}, {30.48, 30.48}, 2.45), 120s);
+  times.path_done = std::chrono::steady_clock::now();
+  for (auto& t : threads) t.join();
+  EXPECT_TRUE(path && path->status == QueryStatus::kOk) << path.message();
+  return times;
+}
+
 // One client flooding cairnd with slow requests cannot starve another: work is taken round-robin
 // per client, so a second client's path query is answered before the flood has drained (with one
 // FIFO queue it came after every queued request of the first). An order property, not a timing.
@@ -1083,30 +1116,23 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
   StartServer({"--workers", "1"});
   auto flood = Client(), other = Client();
   ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
-  WorkspaceMapRequestMsg slow;
-  std::string error;
-  ASSERT_TRUE(ParseWorkspaceMapRequest(
-      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[300,300],"measure":"condition"})", &slow, &error))
-      << error;
-  using Clock = std::chrono::steady_clock;
-  std::vector<Clock::time_point> flood_done(6);
-  std::vector<std::thread> threads;
-  for (int k = 0; k < 6; ++k)
-    threads.emplace_back([&, k] {
-      WorkspaceMapRequestMsg r = slow;
-      r.id = "slow-" + std::to_string(k);
-      auto reply = flood->Call<WorkspaceMapQuery>(r, 120s);
-      EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << reply.message();
-      flood_done[k] = Clock::now();
-    });
-  std::this_thread::sleep_for(300ms);  // the flood is queued
-  auto path = other->Call<PathQuery>(Request("fair", {0, 0}, {30.48, 30.48}, 2.45), 120s);
-  const auto path_done = Clock::now();
-  for (auto& t : threads) t.join();
-  ASSERT_TRUE(path) << path.message();
-  EXPECT_EQ(path->status, QueryStatus::kOk);
-  const auto last_flood = *std::max_element(flood_done.begin(), flood_done.end());
-  EXPECT_LT(path_done, last_flood) << "the path query waited for the whole flood";
+  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 6, 300);
+  EXPECT_LT(t.path_done, *std::max_element(t.flood_done.begin(), t.flood_done.end()))
+      << "the path query waited for the whole flood";
+}
+
+// With two workers, one client's slow requests occupy at most one of them: another client's path
+// query starts at once and is answered while the first slow request is still running (with no
+// per-client share both workers ran slow requests and the path query waited for one to finish).
+TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
+  StartServer({"--workers", "2"});
+  auto flood = Client(), other = Client();
+  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
+  auto warm = other->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
+  ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
+  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 3, 1000);
+  EXPECT_LT(t.path_done, *std::min_element(t.flood_done.begin(), t.flood_done.end()))
+      << "the path query waited for a slow request to finish";
 }
 
 
@@ -1171,40 +1197,6 @@ TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
   ExpectSameReply(**quick, expected);
 }
 
-// With two workers, one client's slow requests occupy at most one of them: another client's path
-// query starts at once and is answered while the first slow request is still running (with no
-// per-client share both workers ran slow requests and the path query waited for one to finish).
-TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
-  StartServer({"--workers", "2"});
-  auto flood = Client(), other = Client();
-  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
-  auto warm = other->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
-  ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
-  WorkspaceMapRequestMsg slow;
-  std::string error;
-  ASSERT_TRUE(ParseWorkspaceMapRequest(
-      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &slow, &error))
-      << error;
-  using Clock = std::chrono::steady_clock;
-  std::vector<Clock::time_point> flood_done(3);
-  std::vector<std::thread> threads;
-  for (int k = 0; k < 3; ++k)
-    threads.emplace_back([&, k] {
-      WorkspaceMapRequestMsg r = slow;
-      r.id = "slow-" + std::to_string(k);
-      auto reply = flood->Call<WorkspaceMapQuery>(r, 120s);
-      EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << reply.message();
-      flood_done[k] = Clock::now();
-    });
-  std::this_thread::sleep_for(300ms);  // the flood is queued and running
-  auto path = other->Call<PathQuery>(Request("share", {0, 0}, {30.48, 30.48}, 2.45), 120s);
-  const auto path_done = Clock::now();
-  for (auto& t : threads) t.join();
-  ASSERT_TRUE(path) << path.message();
-  EXPECT_EQ(path->status, QueryStatus::kOk);
-  const auto first_flood = *std::min_element(flood_done.begin(), flood_done.end());
-  EXPECT_LT(path_done, first_flood) << "the path query waited for a slow request to finish";
-}
 
 // ---- "First contact": commands that lied or crashed
 
