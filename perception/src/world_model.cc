@@ -2,6 +2,11 @@
 #include "cairn/perception/world_model.h"
 
 #include "cairn/perception/bounded_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include "cairn/geometry/polygon.h"
 
 #include <octomap/OcTree.h>
@@ -43,6 +48,32 @@ class QuietOctoMap {
   } null_;
   std::streambuf* out_;
   std::streambuf* err_;
+};
+
+// OCTOMAP_DEBUG writes with fprintf(stderr) ("reading 1 nodes from binary file...", " done."),
+// past QuietOctoMap's stream buffers. File reads and writes that only the CLI performs silence
+// file descriptor 2 itself for their duration (process-wide, so never on cairnd's paths).
+class QuietStderrFd {
+ public:
+  QuietStderrFd() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderrFd() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderrFd(const QuietStderrFd&) = delete;
+  QuietStderrFd& operator=(const QuietStderrFd&) = delete;
+
+ private:
+  int saved_ = -1;
 };
 
 octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
@@ -473,6 +504,7 @@ std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double m
   bool read = false;
   {
     QuietOctoMap quiet;
+    QuietStderrFd quiet_fd;
     read = graph.readBinary(path);
   }
   if (!read) {
@@ -688,6 +720,7 @@ std::vector<VoxelChange> WorldModel::TakeChanges() {
 
 bool WorldModel::WriteBinary(const std::string& path, std::string* error) const {
   auto copy = impl_->Composed();  // writeBinary converts to maximum likelihood in place
+  QuietStderrFd quiet_fd;
   if (!copy->writeBinary(path)) {
     *error = "cannot write " + path;
     return false;
@@ -696,6 +729,7 @@ bool WorldModel::WriteBinary(const std::string& path, std::string* error) const 
 }
 
 bool WorldModel::WriteFull(const std::string& path, std::string* error) const {
+  QuietStderrFd quiet_fd;
   if (!impl_->Composed()->write(path)) {
     *error = "cannot write " + path;
     return false;

@@ -1259,6 +1259,18 @@ TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
   EXPECT_GT(j["stats"]["occupied_leaves"].get<int>(), 1000);
 }
 
+// `--quiet` means quiet: OctoMap's fprintf chatter while reading a ScanGraph and writing the map
+// (" done.") no longer reaches the terminal; what remains is the JSON report.
+TEST(CairnCliTest, QuietBuildMapPrintsOnlyItsReport) {
+  const std::string out = ::testing::TempDir() + "/quiet_" + std::to_string(getpid()) + ".bt";
+  auto [code, text] = RunCli("build-map " + std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/spherical_scan.graph --out " +
+                             out + " --quiet");
+  EXPECT_EQ(code, 0) << text;
+  const auto j = nlohmann::json::parse(text, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << text;
+  EXPECT_NE(text.find("spherical_scan.graph"), std::string::npos);
+}
+
 TEST(CairnCliTest, ADriveWithoutObstaclesSaysSo) {
   const std::string dir = ::testing::TempDir() + "/drive_" + std::to_string(getpid());
   auto [code, out] = RunCli("simulate --route paper --no-obstacles --out " + dir, /*stdout_only=*/true);
