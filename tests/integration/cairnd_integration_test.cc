@@ -28,6 +28,7 @@
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/tracker.h"
 #include "common/random_field.h"
+#include "common/sanitizers.h"
 #include "integration/cairnd_process.h"
 
 namespace cairn::services {
@@ -1116,7 +1117,7 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
   StartServer({"--workers", "1"});
   auto flood = Client(), other = Client();
   ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
-  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 6, 300);
+  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 6, cairn::testing::kUnderSanitizers ? 60 : 300);
   EXPECT_LT(t.path_done, *std::max_element(t.flood_done.begin(), t.flood_done.end()))
       << "the path query waited for the whole flood";
 }
@@ -1130,7 +1131,7 @@ TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
   ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
   auto warm = other->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
   ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
-  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 3, 1000);
+  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 3, cairn::testing::kUnderSanitizers ? 150 : 1000);
   EXPECT_LT(t.path_done, *std::min_element(t.flood_done.begin(), t.flood_done.end()))
       << "the path query waited for a slow request to finish";
 }
@@ -1153,7 +1154,7 @@ TEST_F(CairndTest, APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker) {
   EXPECT_EQ(late->status, QueryStatus::kTimeout) << late->message;
   EXPECT_EQ(late->id, "heavy");
   EXPECT_NE(late->message.find("deadline"), std::string::npos) << late->message;
-  EXPECT_LT(seconds, 8.0);
+  EXPECT_LT(seconds, cairn::testing::kUnderSanitizers ? 30.0 : 8.0);
   PathRequestMsg ok = Request("runway", {0, 0}, {30.48, 30.48}, 2.45);
   ok.deadline_ms = 60000;  // the runway graph's first build may take longer than 300 ms
   auto served = client->Call<PathQuery>(ok, 60s);

@@ -20,6 +20,7 @@
 #include "cairn/services/stewart_queries.h"
 #include "cairn/services/tracking_queries.h"
 #include "cairn/sim/runway.h"
+#include "common/sanitizers.h"
 #include "integration/cairnd_process.h"
 
 namespace cairn::services {
@@ -118,10 +119,10 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     const std::string text = Slurp(e.path().string());
     auto type = RequestType(text, &error);
     ASSERT_TRUE(type) << name;
-    for (auto& v : Variants(text, rng, 40)) requests.emplace_back(*type, v);
+    for (auto& v : Variants(text, rng, cairn::testing::kUnderSanitizers ? 10 : 40)) requests.emplace_back(*type, v);
   }
   std::shuffle(requests.begin(), requests.end(), rng);
-  ASSERT_GT(requests.size(), 800u);
+  ASSERT_GT(requests.size(), cairn::testing::kUnderSanitizers ? 200u : 800u);
 
   int sent = 0, answered = 0, refused_locally = 0;
   long peak_kib = 0;
@@ -160,7 +161,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     ASSERT_TRUE(reply) << reply.message();
     EXPECT_EQ(reply->status, QueryStatus::kOk);
     EXPECT_EQ(reply->length, expected.length);
-    EXPECT_LT(seconds, 5.0) << "the probe waited behind the hostile batch";
+    EXPECT_LT(seconds, cairn::testing::kUnderSanitizers ? 60.0 : 5.0) << "the probe waited behind the hostile batch";
   }
   EXPECT_EQ(answered, sent);
   std::cout << "hostile requests: " << requests.size() << " generated, " << refused_locally
