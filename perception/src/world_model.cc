@@ -469,7 +469,19 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
     for (int k = 0; k < 3; ++k)
       if (!(std::abs(origin[k]) + max_range < extent))
         return "rays of max_range " + std::to_string(max_range) + " m from the origin leave the map's extent";
-  } else {
+  }
+  // OctoMap's KeyRay holds at most 100,000 keys and asserts past that (computeRayKeys). Its 3-D
+  // DDA visits up to |dx| + |dy| + |dz| voxels, and a diagonal across the addressable cube is
+  // 196,000 of them: rays (cut at max_range) over 90,000 voxels in that L1 sense are refused.
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d d = points[i] - origin;
+    const double length = d.norm();
+    const double scale = (max_range > 0 && length > max_range) ? max_range / length : 1.0;
+    const double steps = scale * d.lpNorm<1>() / t.getResolution();
+    if (!(steps < 90000))
+      return "ray " + std::to_string(i) + " crosses " + std::to_string(steps) + " voxels; at most 90000 (OctoMap's KeyRay)";
+  }
+  if (max_range <= 0) {
     for (size_t i = 0; i < points.size(); ++i)
       if (!InsideTree(t, P(points[i])))
         return "point " + std::to_string(i) + " is outside the map's extent of +-" + std::to_string(extent) +
