@@ -480,6 +480,11 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
     const double steps = scale * d.lpNorm<1>() / t.getResolution();
     if (!(steps < 90000))
       return "ray " + std::to_string(i) + " crosses " + std::to_string(steps) + " voxels; at most 90000 (OctoMap's KeyRay)";
+    // OctoMap normalises the ray in float: a ray of a few float ulps (near 0) has norm 0 there, its
+    // direction becomes NaN and the DDA never ends (the KeyRay assertion). Such rays are refused.
+    const octomap::point3d df = P(points[i]) - P(origin);
+    if (df.norm() < 1e-6f && !(P(points[i]) == P(origin)))
+      return "ray " + std::to_string(i) + " is shorter than 1 micrometre but not empty";
   }
   if (max_range <= 0) {
     for (size_t i = 0; i < points.size(); ++i)
