@@ -61,6 +61,9 @@ cairn_test(arm_queries_test services/arm_queries_test.cc)
 cairn_test(moving_obstacles_test services/moving_obstacles_test.cc)
 cairn_test(work_budget_test services/work_budget_test.cc)
 cairn_test(map_service_test services/map_service_test.cc)
+cairn_test(dds_config_test services/dds_config_test.cc)
+target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dds/src)
+target_link_libraries(dds_config_test PRIVATE fastrtps)
 
 set(CAIRN_TEST_LIBS cairn::sim)
 cairn_test(simulation_test sim/simulation_test.cc)
@@ -77,6 +80,7 @@ target_compile_definitions(examples_integration_test PRIVATE CAIRND_PATH="$<TARG
 add_dependencies(examples_integration_test cairnd)
 cairn_test(hostile_integration_test integration/hostile_integration_test.cc)
 target_compile_definitions(hostile_integration_test PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>")
+target_include_directories(hostile_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(hostile_integration_test cairnd)
 target_compile_definitions(cairnd_integration_test PRIVATE
   CAIRND_PATH="$<TARGET_FILE:cairnd>" CAIRN_PATH="$<TARGET_FILE:cairn>")

@@ -12,6 +12,7 @@ struct DdsFlags {
   std::string config_file;
   std::optional<int> domain;
   std::string profile;
+  bool no_shm = false;
 
   void Add(CLI::App* app) {
     app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
@@ -21,6 +22,9 @@ struct DdsFlags {
                     "transport profile: loopback (default, nothing leaves this host) or "
                     "deployment (Fast DDS defaults, real interfaces)")
         ->check(CLI::IsMember({"loopback", "deployment"}));
+    app->add_flag("--no-shm", no_shm,
+                  "loopback profile: UDPv4 on 127.0.0.1 only, no shared memory (Fast DDS 2.9's shared "
+                  "memory does not survive a peer killed with kill -9)");
   }
 
   std::optional<services::DdsConfig> Resolve(std::string* error) const {
@@ -32,6 +36,7 @@ struct DdsFlags {
     }
     if (domain) config.domain_id = *domain;
     if (!profile.empty()) config.profile = *services::ParseProfile(profile);
+    if (no_shm) config.shared_memory = false;
     return config;
   }
 };

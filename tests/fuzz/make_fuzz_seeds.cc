@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     b.seq = 2;
     b.kind = SampleKind::kSonar;
     b.sonar = sonar;
-    if (log) log->Append(a, false, &error), log->Append(b, false, &error);
+    if (log) log->Append(a, false, &error), log->Append(b, false, &error), log->MarkFailed(2, "seed", false, &error);
   }
   Put(out + "/file_reader/log.seed", std::string(1, '\0') + Slurp(tmp + ".cairnlog"));
   std::vector<Eigen::Vector3d> pts = {{1, 2, 3}, {4, 5, 6}, {0.5, 0.25, -1}};

@@ -918,11 +918,17 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
 
 // kill -9 in the middle of a stream: after a restart the map equals an offline build of every
 // sample that reached the log, which includes every acknowledged one.
+// UDP only (--no-shm, shared_memory = false): Fast DDS 2.9's shared-memory transport can crash a
+// surviving peer when the other side dies by kill -9 (eProsima/Fast-DDS#3759, fixed in 2.10);
+// this test is about cairnd's log, not about that transport (CI saw one SIGSEGV here).
 TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   const std::string dir = FreshDataDir("crash");
-  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5"});
-  auto sensors = Client();
+  DdsConfig udp = Config();
+  udp.shared_memory = false;
   std::string error;
+  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5", "--no-shm"});
+  auto sensors = DdsClient::Create(udp, &error);
+  ASSERT_TRUE(sensors) << error;
   const auto stream = MapStream(40);
   size_t acked = 0;
   for (size_t k = 0; k < 15; ++k) {
@@ -940,8 +946,9 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
     acked = k + 1;
   }
   sensors.reset();
-  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5"});
-  auto reader = Client();
+  StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5", "--no-shm"});
+  auto reader = DdsClient::Create(udp, &error);
+  ASSERT_TRUE(reader) << error;
   auto map = reader->Map(20s, &error);
   ASSERT_TRUE(map) << error;
   EXPECT_GE(map->seq, acked);

@@ -22,6 +22,7 @@
 #include "cairn/sim/runway.h"
 #include "common/sanitizers.h"
 #include "integration/cairnd_process.h"
+#include "tools/hostile_variants.h"
 
 namespace cairn::services {
 namespace {
@@ -35,47 +36,6 @@ std::string Slurp(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-// Every number leaf, as a JSON pointer.
-void NumberLeaves(const json& j, const json::json_pointer& at, std::vector<json::json_pointer>* out) {
-  if (j.is_number()) out->push_back(at);
-  if (j.is_array())
-    for (size_t i = 0; i < j.size(); ++i) NumberLeaves(j[i], at / i, out);
-  if (j.is_object())
-    for (auto it = j.begin(); it != j.end(); ++it) NumberLeaves(it.value(), at / it.key(), out);
-}
-
-// Array values, to be grown.
-void Arrays(const json& j, const json::json_pointer& at, std::vector<json::json_pointer>* out) {
-  if (j.is_array() && !j.empty()) out->push_back(at);
-  if (j.is_array())
-    for (size_t i = 0; i < j.size(); ++i) Arrays(j[i], at / i, out);
-  if (j.is_object())
-    for (auto it = j.begin(); it != j.end(); ++it) Arrays(it.value(), at / it.key(), out);
-}
-
-// Seeded mutations of one example: one number replaced by an extreme, or one array grown.
-std::vector<std::string> Variants(const std::string& text, std::mt19937& rng, int count) {
-  const json doc = json::parse(text);
-  std::vector<json::json_pointer> leaves, arrays;
-  NumberLeaves(doc, json::json_pointer(), &leaves);
-  Arrays(doc, json::json_pointer(), &arrays);
-  const std::vector<json> extremes = {0, -1, 1e300, -1e300, 1e-300, 1e6, 2147483647, -2147483647, 0.5, 64, "NaN", "Infinity"};
-  std::vector<std::string> out;
-  for (int k = 0; k < count; ++k) {
-    json v = doc;
-    if (!arrays.empty() && (leaves.empty() || rng() % 4 == 0)) {
-      const auto& at = arrays[rng() % arrays.size()];
-      const json item = v[at][0];
-      const size_t grow = std::vector<size_t>{10, 100, 2000}[rng() % 3];
-      for (size_t i = 0; i < grow; ++i) v[at].push_back(item);
-    } else if (!leaves.empty()) {
-      v[leaves[rng() % leaves.size()]] = extremes[rng() % extremes.size()];
-    }
-    out.push_back(v.dump());
-  }
-  return out;
 }
 
 long RssKiB(int pid) {
@@ -119,7 +79,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     const std::string text = Slurp(e.path().string());
     auto type = RequestType(text, &error);
     ASSERT_TRUE(type) << name;
-    for (auto& v : Variants(text, rng, cairn::testing::kUnderSanitizers ? 10 : 40)) requests.emplace_back(*type, v);
+    for (auto& v : tools::HostileVariants(text, rng, cairn::testing::kUnderSanitizers ? 10 : 40)) requests.emplace_back(*type, v);
   }
   std::shuffle(requests.begin(), requests.end(), rng);
   ASSERT_GT(requests.size(), cairn::testing::kUnderSanitizers ? 200u : 800u);

@@ -310,5 +310,106 @@ TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
   EXPECT_EQ(r->samples[12].seq, 14u);
 }
 
+// Issue "Hostile input", item 6: a sample that was logged but failed to apply live is marked in
+// the log, and replay skips it instead of meeting the failure again (or, worse, applying it now
+// so the restarted map differs from the one clients saw). The fault is injected: real input is
+// validated so that it cannot fail to apply on demand.
+TEST(MapService, ASampleThatFailedToApplyLiveIsMarkedAndSkippedAtReplay) {
+  const std::string dir = FreshDir("marked");
+  const auto stream = Stream(12, 9);
+  MapService::Options o;
+  o.data_dir = dir;
+  o.snapshot_every = 0;  // every sample comes back through replay
+  o.sync = false;
+  std::string error, live;
+  {
+    MapService::Options faulty = o;
+    faulty.inject_apply_fault = [&](const SensorSample& s) {
+      if (s.seq == 5 || s.seq == 9) throw std::bad_alloc();
+    };
+    auto m = MapService::Open(faulty, &error);
+    ASSERT_TRUE(m) << error;
+    for (size_t k = 0; k < stream.size(); ++k) {
+      const auto seq = m->Accept(stream[k], &error);
+      if (k == 4 || k == 8) {
+        EXPECT_FALSE(seq) << k;
+        EXPECT_NE(error.find("could not be applied"), std::string::npos) << error;
+      } else {
+        ASSERT_TRUE(seq) << error;
+      }
+    }
+    EXPECT_EQ(m->last_seq(), 12u);
+    live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
+  }
+  auto r = ReadSensorLog(dir + "/sensors.cairnlog", &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_TRUE(r->bad_ranges.empty()) << r->stop_reason;
+  ASSERT_EQ(r->marked_failed.size(), 2u);
+  EXPECT_EQ(r->marked_failed[0].first, 5u);
+  EXPECT_EQ(r->marked_failed[1].first, 9u);
+  EXPECT_NE(r->marked_failed[0].second.find("bad_alloc"), std::string::npos) << r->marked_failed[0].second;
+  EXPECT_EQ(r->samples.size(), 10u);
+  EXPECT_EQ(r->last_seq, 12u);
+  // No fault now: without the marks, replay would apply samples 5 and 9.
+  auto again = MapService::Open(o, &error);
+  ASSERT_TRUE(again) << error;
+  EXPECT_EQ(again->recovered_samples(), 10);
+  EXPECT_EQ(again->skipped_samples(), 2);
+  EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
+  perception::WorldModel offline(0.1);
+  auto built = BuildMapFromLog(again->log_path(), &offline, nullptr, &error);
+  ASSERT_TRUE(built) << error;
+  EXPECT_EQ(built->applied, 10);
+  EXPECT_EQ(built->skipped, 2);
+  EXPECT_EQ(offline.BinaryBytes(), live);
+  EXPECT_EQ(*again->Accept(stream[0], &error), 13u);
+}
+
+TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
+  const std::string dir = FreshDir("marker");
+  const std::string path = dir + "/s.cairnlog";
+  std::string error;
+  {
+    auto w = SensorLogWriter::Open(path, &error);
+    ASSERT_TRUE(w) << error;
+    EXPECT_FALSE(w->MarkFailed(1, "nothing appended yet", false, &error));
+    uint64_t seq = 0;
+    for (auto s : Stream(4, 10)) {
+      s.seq = ++seq;
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+    }
+    EXPECT_FALSE(w->MarkFailed(3, "not the last", false, &error));
+    EXPECT_NE(error.find("seq 3, last 4"), std::string::npos) << error;
+    ASSERT_TRUE(w->MarkFailed(4, "injected", false, &error)) << error;
+    EXPECT_FALSE(w->MarkFailed(4, "twice", false, &error));
+  }
+  auto r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->samples.size(), 3u);
+  ASSERT_EQ(r->marked_failed.size(), 1u);
+  EXPECT_EQ(r->marked_failed[0].second, "injected");
+  // A marker copied in front of the samples names no sample: it is an unreadable region, and the
+  // samples behind it are all kept.
+  const auto [at, n] = r->record_ranges.back();
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string marker = bytes.substr(at, n);
+  bytes.insert(10, marker);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  r = ReadSensorLog(path, &error);
+  ASSERT_TRUE(r) << error;
+  EXPECT_EQ(r->samples.size(), 3u);
+  EXPECT_EQ(r->marked_failed.size(), 1u);
+  ASSERT_EQ(r->bad_ranges.size(), 1u);
+  EXPECT_EQ(r->bad_ranges[0].first, 10u);
+  EXPECT_NE(r->stop_reason.find("failure marker"), std::string::npos) << r->stop_reason;
+}
+
 }  // namespace
 }  // namespace cairn::services

@@ -167,9 +167,13 @@ struct DdsClient::Impl : public dds::DataReaderListener {
 
   std::string NextId() { return id_prefix + std::to_string(counter++); }
 
+  // Dispatch by topic, not by comparing with the reader pointers: a reader of a transient-local
+  // topic (tracks, craters) can fire before create_datareader has returned its pointer, and taking
+  // a Track sample into a CraterSet would corrupt memory.
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
-    if (reader == ack_reader) {
+    const std::string topic = reader->get_topicdescription()->get_name();
+    if (topic == kSensorAckTopic) {
       proto::SensorAck a;
       while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
@@ -179,7 +183,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       }
       return;
     }
-    if (reader == tracks_reader) {
+    if (topic == kTracksTopic) {
       proto::Track t;
       while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
@@ -198,6 +202,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       }
       return;
     }
+    if (topic != kCratersTopic) return;
     proto::CraterSet sample;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -239,7 +244,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     if (it != sensor_writers.end()) return it->second;
     if (!ack_reader) {
       ack_type.register_type(participant);
-      auto* t = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      auto* t = participant->create_topic(kSensorAckTopic, ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       dds::DataReaderQos q = detail::RequestReplyReaderQos();
       q.history().depth = 1000;
       ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
@@ -508,7 +513,7 @@ bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const 
   if (!impl_->points_writer) {
     impl_->points_type.register_type(impl_->participant);
     auto* topic = impl_->participant->create_topic(
-        "cairn/sensors/track_points", impl_->points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+        kTrackPointsTopic, impl_->points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (topic) {
       dds::DataWriterQos qos = detail::RequestReplyWriterQos();
       qos.history().depth = 1000;  // a burst of points must not overwrite unsent ones
@@ -543,7 +548,7 @@ std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int m
                                              std::chrono::milliseconds timeout) {
   if (!impl_->tracks_reader) {
     impl_->tracks_type.register_type(impl_->participant);
-    auto* topic = impl_->participant->create_topic("cairn/tracks", impl_->tracks_type.get_type_name(),
+    auto* topic = impl_->participant->create_topic(kTracksTopic, impl_->tracks_type.get_type_name(),
                                                    dds::TOPIC_QOS_DEFAULT);
     if (!topic) return std::nullopt;
     impl_->tracks_reader =

@@ -31,6 +31,7 @@ std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* err
       config.initial_peers = j["initial_peers"].get<std::vector<std::string>>();
     if (j.contains("max_initial_peers_range"))
       config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
+    if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
   } catch (const nlohmann::json::exception& e) {
     *error = path + ": " + e.what();
     return std::nullopt;

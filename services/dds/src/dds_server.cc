@@ -189,7 +189,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     if (!options.map) return true;
     ack_type.register_type(participant);
     updates_type.register_type(participant);
-    auto* ack_topic = participant->create_topic("cairn/sensors/ack", ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    auto* ack_topic = participant->create_topic(kSensorAckTopic, ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     auto* upd_topic =
         participant->create_topic("cairn/world/map_updates", updates_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!ack_topic || !upd_topic) return false;
@@ -255,10 +255,10 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     // Moving objects: raw points in, filtered tracks out.
     points_type.register_type(participant);
     tracks_type.register_type(participant);
-    auto* points_topic = participant->create_topic("cairn/sensors/track_points",
+    auto* points_topic = participant->create_topic(kTrackPointsTopic,
                                                    points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     auto* tracks_topic =
-        participant->create_topic("cairn/tracks", tracks_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+        participant->create_topic(kTracksTopic, tracks_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (points_topic && tracks_topic) {
       dds::DataWriterQos track_qos = detail::WorldStateWriterQos();
       tracks_writer = publisher->create_datawriter(tracks_topic, track_qos);
@@ -295,12 +295,15 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     return Admission::kQueued;
   }
 
+  // Dispatch by topic: a reader of a transient-local topic (craters) can fire before
+  // create_datareader has returned its pointer.
   void on_data_available(dds::DataReader* reader) override {
-    if (reader == craters_reader) {
+    const std::string topic = reader->get_topicdescription()->get_name();
+    if (topic == kCratersTopic) {
       OnCraters(reader);
       return;
     }
-    if (reader == points_reader) {
+    if (topic == kTrackPointsTopic) {
       OnTrackPoints(reader);
       return;
     }

@@ -117,8 +117,9 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
   if (fs::exists(m->log_path())) {
     auto r = ReadSensorLog(m->log_path(), error);
     if (!r) return nullptr;
+    const uint64_t snapshot_seq = m->seq_;
     for (const auto& s : r->samples) {
-      if (s.seq <= m->seq_) continue;
+      if (s.seq <= snapshot_seq) continue;
       m->seq_ = s.seq;
       // Replay re-validates: a record that is invalid or fails to apply is skipped, never a
       // reason for the restart to fail.
@@ -131,6 +132,12 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
       ++m->skipped_;
       spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, invalid ? *invalid : why);
     }
+    for (const auto& [seq, why] : r->marked_failed) {
+      if (seq <= snapshot_seq) continue;
+      ++m->skipped_;
+      spdlog::warn("{}: record seq {} skipped at replay: it failed to apply when live ({})", m->log_path(), seq, why);
+    }
+    m->seq_ = std::max(m->seq_, r->last_seq);
     for (const auto& [at, n] : r->bad_ranges) m->quarantined_bytes_ += n;
     if (!r->bad_ranges.empty())
       spdlog::warn("{}: {} unreadable region(s), {} bytes, moved to {}.quarantine ({}); {} good records kept",
@@ -153,13 +160,30 @@ std::optional<uint64_t> MapService::Accept(SensorSample s, std::string* error) {
   s.seq = seq_ + 1;
   if (log_ && !log_->Append(s, options_.sync, error)) return std::nullopt;
   seq_ = s.seq;  // logged: the sequence number is used even if applying fails
-  if (!TryApplySample(s, &map_, error)) return std::nullopt;
+  if (!Apply(s, error)) {
+    // Marked in the log, so a restart skips it instead of meeting the same failure at replay.
+    std::string e;
+    if (log_ && !log_->MarkFailed(s.seq, *error, options_.sync, &e)) *error += "; " + e;
+    return std::nullopt;
+  }
   if (options_.snapshot_every > 0 && log_ && ++since_snapshot_ >= options_.snapshot_every) {
     since_snapshot_ = 0;
     std::string e;
     WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_), &e);
   }
   return seq_;
+}
+
+bool MapService::Apply(const SensorSample& s, std::string* error) {
+  if (options_.inject_apply_fault) {
+    try {
+      options_.inject_apply_fault(s);
+    } catch (const std::exception& e) {
+      *error = std::string("sample could not be applied: ") + e.what();
+      return false;
+    }
+  }
+  return TryApplySample(s, &map_, error);
 }
 
 std::vector<perception::VoxelChange> MapService::TakeChanges() {
@@ -196,6 +220,7 @@ std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perceptio
     ++out.applied;
     if (progress) progress(out.applied, total);
   }
+  out.skipped += static_cast<int>(r->marked_failed.size());  // marked as failed when live
   out.stop_reason = r->stop_reason;
   out.unreadable_regions = static_cast<int>(r->bad_ranges.size());
   for (const auto& [at, n] : r->bad_ranges) out.unreadable_bytes += n;

@@ -170,6 +170,38 @@ std::optional<SensorSample> Decode(const char* p, size_t n) {
   return s;
 }
 
+// A failure marker: the sample with this sequence number was logged but could not be applied
+// live, so replay skips it instead of trying again (docs/world_model.md, "The log").
+constexpr uint8_t kFailureMarkerKind = 0x7f;
+constexpr uint32_t kMaxMarkerReason = 4096;
+
+std::string MarkerPayload(uint64_t seq, const std::string& reason) {
+  Out o;
+  o.Put(kFailureMarkerKind);
+  o.Put(seq);
+  const std::string r = reason.substr(0, kMaxMarkerReason);
+  o.Put(static_cast<uint32_t>(r.size()));
+  o.b += r;
+  return o.b;
+}
+
+std::optional<std::pair<uint64_t, std::string>> DecodeMarker(const char* p, size_t n) {
+  In in{p, p + n};
+  if (in.Get<uint8_t>() != kFailureMarkerKind) return std::nullopt;
+  const uint64_t seq = in.Get<uint64_t>();
+  const uint32_t len = in.Get<uint32_t>();
+  if (!in.ok || len > kMaxMarkerReason || static_cast<size_t>(in.end - in.p) != len) return std::nullopt;
+  return std::make_pair(seq, std::string(in.p, len));
+}
+
+std::string Frame(const std::string& payload) {
+  Out o;
+  o.Put(kMagic);
+  o.Put(static_cast<uint32_t>(payload.size()));
+  o.Put(Crc32(payload.data(), payload.size()));
+  return o.b + payload;
+}
+
 }  // namespace
 
 void ApplySample(const SensorSample& s, perception::WorldModel* map) {
@@ -212,14 +244,7 @@ bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::str
   return false;
 }
 
-std::string EncodeRecord(const SensorSample& s) {
-  const std::string payload = Payload(s);
-  Out o;
-  o.Put(kMagic);
-  o.Put(static_cast<uint32_t>(payload.size()));
-  o.Put(Crc32(payload.data(), payload.size()));
-  return o.b + payload;
-}
+std::string EncodeRecord(const SensorSample& s) { return Frame(Payload(s)); }
 
 std::optional<SensorSample> DecodeRecord(const std::string& rec) {
   if (rec.size() < 12) return std::nullopt;
@@ -234,9 +259,18 @@ std::optional<SensorSample> DecodeRecord(const std::string& rec) {
 
 namespace {
 
+// One good record: a sample, or the failure marker of the sample just before it.
+struct Record {
+  SensorSample sample;
+  bool is_marker = false;
+  std::string reason;  // of a marker
+};
+
 // Checks the record that would start at `off`: empty when it is whole, carries its marker, its CRC
-// matches, it decodes and its sequence number follows `last_seq`; else why not.
-std::string CheckRecordAt(const std::string& data, size_t off, uint64_t last_seq, SensorSample* out, uint32_t* len_out) {
+// matches, it decodes and its sequence number follows `last_seq` (a failure marker repeats the
+// sequence number of the unmarked sample it follows); else why not.
+std::string CheckRecordAt(const std::string& data, size_t off, uint64_t last_seq, bool can_mark, Record* out,
+                          uint32_t* len_out) {
   if (data.size() - off < 12) return "torn record header at byte " + std::to_string(off);
   uint32_t magic, len, crc;
   std::memcpy(&magic, data.data() + off, 4);
@@ -248,9 +282,18 @@ std::string CheckRecordAt(const std::string& data, size_t off, uint64_t last_seq
            std::to_string(data.size() - off - 12) + " present)";
   const char* payload = data.data() + off + 12;
   if (Crc32(payload, len) != crc) return "CRC mismatch in the record at byte " + std::to_string(off);
-  auto s = Decode(payload, len);
-  if (!s || s->seq <= last_seq) return "undecodable record at byte " + std::to_string(off);
-  *out = std::move(*s);
+  if (len > 0 && static_cast<uint8_t>(payload[0]) == kFailureMarkerKind) {
+    auto m = DecodeMarker(payload, len);
+    if (!m || !can_mark || m->first != last_seq) return "undecodable failure marker at byte " + std::to_string(off);
+    out->is_marker = true;
+    out->sample.seq = m->first;
+    out->reason = std::move(m->second);
+  } else {
+    auto s = Decode(payload, len);
+    if (!s || s->seq <= last_seq) return "undecodable record at byte " + std::to_string(off);
+    out->is_marker = false;
+    out->sample = std::move(*s);
+  }
   *len_out = len;
   return "";
 }
@@ -285,14 +328,22 @@ std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string*
   size_t off = kHeaderSize;
   r.good_bytes = off;
   uint64_t last_seq = 0;
+  bool can_mark = false;  // the last record read is a sample that no marker follows yet
   const std::string marker(reinterpret_cast<const char*>(&kMagic), 4);
   while (off < data.size()) {
-    SensorSample s;
+    Record rec;
     uint32_t len = 0;
-    const std::string why = CheckRecordAt(data, off, last_seq, &s, &len);
+    const std::string why = CheckRecordAt(data, off, last_seq, can_mark, &rec, &len);
     if (why.empty()) {
-      last_seq = s.seq;
-      r.samples.push_back(std::move(s));
+      if (rec.is_marker) {
+        r.marked_failed.emplace_back(rec.sample.seq, std::move(rec.reason));
+        r.samples.pop_back();  // the marked sample is not replayed
+        can_mark = false;
+      } else {
+        last_seq = rec.sample.seq;
+        r.samples.push_back(std::move(rec.sample));
+        can_mark = true;
+      }
       r.record_ranges.emplace_back(off, 12 + len);
       off += 12 + len;
       r.good_bytes = off;
@@ -304,19 +355,21 @@ std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string*
     size_t next = off + 1;
     bool found = false;
     while ((next = data.find(marker, next)) != std::string::npos) {
-      SensorSample probe;
+      Record probe;
       uint32_t probe_len = 0;
-      if (CheckRecordAt(data, next, last_seq, &probe, &probe_len).empty()) {
+      if (CheckRecordAt(data, next, last_seq, false, &probe, &probe_len).empty()) {
         found = true;
         break;
       }
       ++next;
     }
+    can_mark = false;  // a marker never reaches back over an unreadable region
     const size_t end = found ? next : data.size();
     r.bad_ranges.emplace_back(off, end - off);
     if (!found) break;  // the rest is a torn tail (a crash while appending)
     off = next;
   }
+  r.last_seq = last_seq;
   return r;
 }
 
@@ -369,7 +422,7 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
         }
       }
     }
-    if (!r->samples.empty()) w->last_seq_ = r->samples.back().seq;
+    w->last_seq_ = r->last_seq;
   }
   w->fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (w->fd_ < 0) {
@@ -387,26 +440,37 @@ SensorLogWriter::~SensorLogWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool SensorLogWriter::Append(const SensorSample& s, bool sync, std::string* error) {
-  if (s.seq <= last_seq_) {
-    *error = "sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")";
+bool SensorLogWriter::Write(const std::string& rec, bool sync, std::string* error) {
+  if (!WriteAll(fd_, rec.data(), rec.size())) {
+    *error = "cannot append to the sensor log";
     return false;
-  }
-  const std::string rec = EncodeRecord(s);
-  size_t done = 0;
-  while (done < rec.size()) {
-    const ssize_t n = ::write(fd_, rec.data() + done, rec.size() - done);
-    if (n <= 0) {
-      *error = "cannot append to the sensor log";
-      return false;
-    }
-    done += static_cast<size_t>(n);
   }
   if (sync && ::fdatasync(fd_) != 0) {
     *error = "cannot sync the sensor log";
     return false;
   }
+  return true;
+}
+
+bool SensorLogWriter::Append(const SensorSample& s, bool sync, std::string* error) {
+  if (s.seq <= last_seq_) {
+    *error = "sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")";
+    return false;
+  }
+  if (!Write(EncodeRecord(s), sync, error)) return false;
   last_seq_ = s.seq;
+  can_mark_ = true;
+  return true;
+}
+
+bool SensorLogWriter::MarkFailed(uint64_t seq, const std::string& reason, bool sync, std::string* error) {
+  if (!can_mark_ || seq != last_seq_) {
+    *error = "only the sample appended last can be marked failed (seq " + std::to_string(seq) + ", last " +
+             std::to_string(last_seq_) + ")";
+    return false;
+  }
+  if (!Write(Frame(MarkerPayload(seq, reason)), sync, error)) return false;
+  can_mark_ = false;
   return true;
 }
 

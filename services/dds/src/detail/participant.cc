@@ -38,8 +38,9 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   udp->maxInitialPeersRange = static_cast<uint32_t>(config.max_initial_peers_range);
   qos.transport().user_transports.push_back(udp);
-  qos.transport().user_transports.push_back(
-      std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  if (config.shared_memory)
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   auto& builtin = qos.wire_protocol().builtin;
   builtin.metatrafficMulticastLocatorList.clear();
   builtin.metatrafficUnicastLocatorList.clear();

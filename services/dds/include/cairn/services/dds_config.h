@@ -18,11 +18,16 @@ struct DdsConfig {
   std::vector<std::string> initial_peers;
   /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
   int max_initial_peers_range = 32;
+  /// Loopback profile: also use Fast DDS's shared-memory transport (same-host peers). Off, every
+  /// packet goes over UDPv4 on 127.0.0.1. Fast DDS 2.9's shared memory is not robust to a peer that
+  /// dies without cleaning up (kill -9; fixed upstream in 2.10+, eProsima/Fast-DDS#3759): a site
+  /// that expects such crashes, and the kill -9 test, turn it off.
+  bool shared_memory = true;
   std::string participant_name = "cairn";
 };
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
-/// "max_initial_peers_range": 32}; missing fields keep their defaults.
+/// "max_initial_peers_range": 32, "shared_memory": true}; missing fields keep their defaults.
 std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
 
@@ -30,5 +35,8 @@ std::optional<TransportProfile> ParseProfile(const std::string& name);
 inline constexpr const char* kPathRequestTopic = "cairn/path/request";
 inline constexpr const char* kPathReplyTopic = "cairn/path/reply";
 inline constexpr const char* kCratersTopic = "cairn/world/craters";
+inline constexpr const char* kSensorAckTopic = "cairn/sensors/ack";
+inline constexpr const char* kTrackPointsTopic = "cairn/sensors/track_points";
+inline constexpr const char* kTracksTopic = "cairn/tracks";
 
 }  // namespace cairn::services

@@ -22,6 +22,10 @@ class MapService {
     double resolution = 0.1;
     int snapshot_every = 100;    // samples between snapshots (0: never)
     bool sync = true;            // fdatasync every record before acknowledging
+    /// Tests only: called before each sample is applied; an exception it throws is an apply
+    /// failure (the sample stays logged, marked failed). Faults that real input cannot be made to
+    /// cause on demand (allocation failure inside OctoMap).
+    std::function<void(const SensorSample&)> inject_apply_fault;
   };
 
   /// Creates the directory if needed and recovers its snapshot + log.
@@ -41,7 +45,8 @@ class MapService {
   std::vector<perception::VoxelChange> TakeChanges();
   uint64_t last_seq() const;
   int recovered_samples() const { return recovered_; }
-  /// Log records skipped at start-up: invalid under today's limits, or failed to apply.
+  /// Log records skipped at start-up: invalid under today's limits, failed to apply, or marked
+  /// in the log as having failed to apply when live.
   int skipped_samples() const { return skipped_; }
   /// Bytes of the log found unreadable at start-up and moved to <log>.quarantine.
   size_t quarantined_bytes() const { return quarantined_bytes_; }
@@ -49,6 +54,7 @@ class MapService {
   std::string log_path() const;
 
  private:
+  bool Apply(const SensorSample& s, std::string* error);
   MapService(const Options& o) : options_(o), map_(o.resolution) {}
   Options options_;
   mutable std::shared_mutex mutex_;
@@ -64,7 +70,7 @@ class MapService {
 /// Offline: applies every good record of a log to a fresh map (`cairn build-map`).
 struct LogBuildResult {
   int applied = 0;
-  int skipped = 0;          // records invalid under today's limits or failed to apply
+  int skipped = 0;          // records invalid under today's limits, failed to apply, or marked failed
   std::string stop_reason;  // the first torn/corrupt record met (the build read on past it)
   int unreadable_regions = 0;
   size_t unreadable_bytes = 0;

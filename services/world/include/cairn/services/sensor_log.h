@@ -34,15 +34,23 @@ class SensorLogWriter {
   ~SensorLogWriter();
   /// Appends and, with `sync`, fdatasyncs before returning (the acknowledgement point).
   bool Append(const SensorSample& s, bool sync, std::string* error);
+  /// Appends a failure marker for the sample appended last (`seq`): it was logged but could not
+  /// be applied, so replay skips it rather than trying it again.
+  bool MarkFailed(uint64_t seq, const std::string& reason, bool sync, std::string* error);
   uint64_t last_seq() const { return last_seq_; }
 
  private:
+  bool Write(const std::string& record, bool sync, std::string* error);
   int fd_ = -1;
   uint64_t last_seq_ = 0;
+  bool can_mark_ = false;
 };
 
 struct LogReadResult {
-  std::vector<SensorSample> samples;
+  std::vector<SensorSample> samples;  // to replay: every good sample record that no marker follows
+  /// (seq, why) of every sample marked as failed to apply when it was live; not in `samples`.
+  std::vector<std::pair<uint64_t, std::string>> marked_failed;
+  uint64_t last_seq = 0;  // of the last good sample record, marked or not
   std::vector<std::pair<size_t, size_t>> record_ranges;  // (offset, length) of each good record
   /// (offset, length) of each unreadable region; the reader resynchronises after it on the next
   /// whole record, so a corrupt record never hides the good ones behind it. A last region that
