@@ -1,5 +1,6 @@
 // The only translation unit of the world model that includes OctoMap.
 #include "cairn/perception/world_model.h"
+#include "cairn/perception/point_cloud_io.h"
 
 #include "cairn/perception/bounded_file.h"
 
@@ -510,8 +511,7 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
   return std::nullopt;
 }
 
-std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
-                                               const std::function<void(int, int)>& progress, std::string* error) {
+std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std::string* error) {
   octomap::ScanGraph graph;
   // OctoMap's reader asserts on a truncated graph and reserves whatever a count says.
   if (auto e = CheckScanGraphFile(path)) {
@@ -528,20 +528,33 @@ std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double m
     *error = "cannot read OctoMap ScanGraph " + path;
     return std::nullopt;
   }
-  const int total = static_cast<int>(graph.size());
-  int done = 0;
+  std::vector<GraphScan> scans;
+  scans.reserve(graph.size());
   for (auto it = graph.begin(); it != graph.end(); ++it) {
     // graph2tree: transform the scan into the global frame; the sensor sits at the pose.
     const octomath::Pose6D pose = (*it)->pose;
     (*it)->scan->transform(pose);
-    const octomap::point3d origin = pose.trans();
-    std::vector<Eigen::Vector3d> pts;
-    pts.reserve((*it)->scan->size());
-    for (const auto& p : *(*it)->scan) pts.push_back(E(p));
-    if (auto e = InsertPointCloud(pts, E(origin), max_range, fast)) {
+    GraphScan s;
+    s.origin_W = E(pose.trans());
+    s.points_W.reserve((*it)->scan->size());
+    for (const auto& p : *(*it)->scan) s.points_W.push_back(E(p));
+    scans.push_back(std::move(s));
+  }
+  return scans;
+}
+
+std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
+                                               const std::function<void(int, int)>& progress, std::string* error) {
+  auto scans = ReadScanGraph(path, error);
+  if (!scans) return std::nullopt;
+  const int total = static_cast<int>(scans->size());
+  int done = 0;
+  for (auto& scan : *scans) {
+    if (auto e = InsertPointCloud(scan.points_W, scan.origin_W, max_range, fast)) {
       *error = "scan " + std::to_string(done) + ": " + *e;
       return std::nullopt;
     }
+    std::vector<Eigen::Vector3d>().swap(scan.points_W);  // release as we go: the tree grows, the scans shrink
     ++done;
     if (progress) progress(done, total);
   }

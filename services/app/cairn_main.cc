@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   QueryArgs query;
   DdsFlags query_dds;
   auto* q = app.add_subcommand("query", "answer a JSON request (see docs/queries.md)");
-  q->add_option("file", query.file, "request JSON file, or - for stdin")->required();
+  q->add_option("files", query.files, "request JSON files (answered in order, one reply line each), or - for stdin");
+  q->add_option("--lines", query.lines, "JSON lines: one request per line, one reply per line, in order (- for stdin)");
   q->add_flag("--server", query.server, "send the request to a running cairnd over DDS");
   q->add_option("--craters", query.craters_file,
                 "world crater set for embedded queries (default: bundled runway)");
@@ -127,6 +128,20 @@ int main(int argc, char** argv) {
   rec->add_option("--max-samples", record.max_samples, "stop after this many samples (0: no limit)");
   record_dds.Add(rec);
 
+  cairn::app::PlayArgs play;
+  cairn::app::DdsFlags play_dds;
+  auto* pl = app.add_subcommand("play", "publish a sensor log, ScanGraph or point cloud onto cairn/sensors/* and count the acknowledgements");
+  pl->add_option("input", play.input, "sensor log (.cairnlog), OctoMap ScanGraph (.graph) or point cloud (.pcd .ply .xyz .txt .dat, .bz2)")->required();
+  pl->add_option("--rate", play.rate, "time scale of the recorded stamps (2: twice as fast; 0: as fast as acknowledged)")
+      ->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  pl->add_flag("--loop", play.loop, "start over at the end, until SIGINT/SIGTERM");
+  pl->add_option("--origin", play.origin, "sensor origin x,y,z of a single point cloud [m]")->capture_default_str();
+  pl->add_option("--max-range", play.max_range, "max range of a graph's or cloud's rays [m] (-1: none)")->capture_default_str();
+  pl->add_option("--ack-timeout", play.ack_timeout, "seconds to wait for each acknowledgement")
+      ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
+  pl->add_option("--world-id", play.world_id, "world key of the crater sets in a log")->capture_default_str();
+  play_dds.Add(pl);
+
   cairn::app::MapExportArgs map_export;
   auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
   me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
@@ -161,8 +176,11 @@ int main(int argc, char** argv) {
   auto* wp = w->add_subcommand("publish", "publish a crater set on cairn/world/craters");
   wp->add_option("file", publish.craters_file, "crater JSON")->required();
   wp->add_option("--world-id", publish.world_id, "world key");
-  wp->add_option("--version", publish.version, "crater set version (> current)");
-  wp->add_option("--linger-ms", publish.linger_ms, "stay alive this long after publishing");
+  wp->add_option("--version", publish.version, "crater set version (> current)")->capture_default_str();
+  wp->add_option("--linger-ms", publish.linger_ms, "stay alive this long after cairnd answered")
+      ->check(CLI::Range(0, 3600000))->capture_default_str();
+  wp->add_option("--timeout", publish.timeout, "seconds to wait for cairnd's answer (exit 4 without one)")
+      ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
   publish_dds.Add(wp);
 
   // An unknown command is named (CLI11 would only say that a subcommand is required).
@@ -211,6 +229,15 @@ int main(int argc, char** argv) {
       return 1;
     }
     return cairn::app::RunRecord(record, *cfg);
+  }
+  if (pl->parsed()) {
+    std::string error;
+    auto cfg = play_dds.Resolve(&error);
+    if (!cfg) {
+      std::cerr << "cairn: " << error << "\n";
+      return 1;
+    }
+    return cairn::app::RunPlay(play, *cfg);
   }
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (st->parsed()) {

@@ -11,6 +11,8 @@
 #include <thread>
 #include <type_traits>
 
+#include <nlohmann/json.hpp>
+
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/ginv_queries.h"
@@ -99,6 +101,13 @@ Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, con
   return Handle(request, context);
 }
 
+// Replies as the handlers format them, or on one line (--lines: one reply per line).
+std::string Print(const std::string& json, const QueryArgs& args) {
+  if (!args.compact) return json;
+  const auto j = nlohmann::json::parse(json, nullptr, false);
+  return j.is_discarded() ? json : j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // One request document, answered embedded or by cairnd; prints the reply (JSON) and returns the
 // exit code.
 template <typename Q>
@@ -106,7 +115,7 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
   typename Q::Request request;
   std::string error;
   if (!Q::ParseJson(text, &request, &error)) {
-    std::cout << Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error)) << std::endl;
+    std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error)), args) << std::endl;
     return kExitStatus;
   }
   std::unique_ptr<DdsClient> own;
@@ -117,8 +126,14 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
   }
   auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
                            : AnswerEmbedded<Q>(request, args);
-  if (!reply) return Fail(reply.message());
-  std::cout << Q::ToJson(*reply) << std::endl;
+  if (!reply) {
+    if (!args.compact) return Fail(reply.message());
+    // A JSON-lines caller reads one reply per request, so a transport failure is a reply too.
+    std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInternalError, reply.message())), args)
+              << std::endl;
+    return kExitError;
+  }
+  std::cout << Print(Q::ToJson(*reply), args) << std::endl;
   return reply->status == QueryStatus::kOk ? kExitOk : kExitStatus;
 }
 
@@ -130,29 +145,81 @@ std::string KnownQueryList() {
 
 }  // namespace
 
-int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
+namespace {
+
+// One request document: its reply on one line of stdout; the exit code it earns.
+int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
   std::string error;
-  auto text = args.file == "-" ? std::optional<std::string>(std::string(
-                                     std::istreambuf_iterator<char>(std::cin), {}))
-                               : ReadFile(args.file, &error);
-  if (!text) return Fail(error);
-  auto type = RequestType(*text, &error);
+  auto type = RequestType(text, &error);
   if (!type) {
     // Not even a typed object: answer in the common reply shape, echoing an id if one is readable.
     PathRequestMsg request;
     std::string ignored;
-    ParsePathRequest(*text, &request, &ignored);
-    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+    ParsePathRequest(text, &request, &ignored);
+    std::cout << Print(QueryErrorToJson(request.id, error), args) << std::endl;
     return kExitStatus;
   }
   int code = kExitError;
-  const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(*text, args, dds, nullptr); });
+  const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(text, args, dds, client); });
   if (!known) {
     PathRequestMsg request;
-    ParsePathRequest(*text, &request, &error);  // recover the id
-    std::cout << QueryErrorToJson(request.id, "unknown query type \"" + *type + "\"; known: " + KnownQueryList())
+    ParsePathRequest(text, &request, &error);  // recover the id
+    std::cout << Print(QueryErrorToJson(request.id, "unknown query type \"" + *type + "\"; known: " + KnownQueryList()),
+                       args)
               << std::endl;
     return kExitStatus;
+  }
+  return code;
+}
+
+// The exit code of several answers: an error (1) outranks a non-OK status (3), which outranks 0.
+int Worst(int a, int b) {
+  if (a == kExitError || b == kExitError) return kExitError;
+  return std::max(a, b);
+}
+
+}  // namespace
+
+int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
+  std::string error;
+  if (args.files.empty() && args.lines.empty()) return Fail("give request files, or --lines FILE|-");
+  if (!args.lines.empty() && !args.files.empty()) return Fail("give request files or --lines, not both");
+  // One DDS participant for every request: discovery is paid once, not per request.
+  std::unique_ptr<DdsClient> client;
+  if (args.server) {
+    client = DdsClient::Create(dds, &error);
+    if (!client) return Fail(error);
+  }
+  int code = kExitOk;
+  if (!args.lines.empty()) {
+    std::istringstream file;
+    if (args.lines != "-") {
+      // ReadFile refuses FIFOs and devices like every other reader (no request may wedge the CLI).
+      auto text = ReadFile(args.lines, &error);
+      if (!text) return Fail(error);
+      file.str(std::move(*text));
+    }
+    std::istream& in = args.lines == "-" ? std::cin : file;
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines are not requests
+      QueryArgs one_line = args;
+      one_line.compact = true;
+      code = Worst(code, AnswerDocument(line, one_line, dds, client.get()));
+    }
+    if (n == 0) return Fail(args.lines + " holds no requests");
+    return code;
+  }
+  for (const auto& f : args.files) {
+    auto text = f == "-" ? std::optional<std::string>(std::string(std::istreambuf_iterator<char>(std::cin), {}))
+                         : ReadFile(f, &error);
+    if (!text) {
+      code = Worst(code, Fail(error));
+      continue;
+    }
+    code = Worst(code, AnswerDocument(*text, args, dds, client.get()));
   }
   return code;
 }
@@ -417,19 +484,35 @@ int RunArmMap(const ArmMapArgs& args) {
 }
 
 int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
+  constexpr int kExitNoServer = 4;
+  if (!(args.timeout > 0 && args.timeout <= 3600)) return Fail("--timeout must be in (0, 3600] s");
   std::string error;
   auto text = ReadFile(args.craters_file, &error);
   std::vector<geometry::Ring> craters;
   if (!text || !ParseCraters(*text, &craters, &error)) return Fail(error);
   auto client = DdsClient::Create(dds, &error);
   if (!client) return Fail(error);
-  if (!client->PublishCraters(args.world_id, args.version, craters, &error)) return Fail(error);
-  // Transient-local: the sample is served to late joiners while we are alive; cairnd republishes
-  // it once it has accepted it.
-  std::this_thread::sleep_for(std::chrono::milliseconds(args.linger_ms));
-  std::printf("published %zu craters as version %llu of world '%s'\n", craters.size(),
-              args.version, args.world_id.c_str());
-  return kExitOk;
+  const auto wait = std::chrono::milliseconds(static_cast<int64_t>(args.timeout * 1000));
+  if (!client->PublishCraters(args.world_id, args.version, craters, &error, wait)) return Fail(error);
+  nlohmann::json report = {{"world_id", args.world_id}, {"version", args.version}, {"craters", craters.size()}};
+  int code = kExitOk;
+  if (const auto ack = client->WaitCraterAck(args.world_id, args.version, wait)) {
+    report["status"] = ack->accepted ? "accepted" : "rejected";
+    report["message"] = ack->message;
+    code = ack->accepted ? kExitOk : kExitStatus;
+  } else {
+    report["status"] = "no_server";
+    report["message"] = client->CraterServerPresent()
+                            ? "cairnd did not answer within " + geometry::FullPrecision(args.timeout) + " s"
+                            : "no cairnd serves cairn/world/craters on this domain (waited " +
+                                  geometry::FullPrecision(args.timeout) + " s)";
+    code = kExitNoServer;
+  }
+  std::cout << report.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  // Transient-local: the set is served to late joiners while we are alive; cairnd republishes an
+  // installed set itself, so lingering is only for sets nobody has installed yet.
+  if (args.linger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(args.linger_ms));
+  return code;
 }
 
 }  // namespace cairn::app

@@ -9,10 +9,12 @@
 namespace cairn::app {
 
 struct QueryArgs {
-  std::string file;
+  std::vector<std::string> files;  // each a request document ("-": stdin), answered in order
+  std::string lines;               // JSON lines (one request per line; "-": stdin)
   bool server = false;
   std::string craters_file;  // world crater set for embedded queries (default: bundled runway)
   int timeout_ms = 10000;
+  bool compact = false;  // each reply on one line (set for --lines)
 };
 int RunQuery(const QueryArgs& args, const services::DdsConfig& dds);
 
@@ -76,8 +78,10 @@ struct PublishArgs {
   std::string craters_file;
   std::string world_id = "runway";
   unsigned long long version = 1;
-  int linger_ms = 2000;
+  int linger_ms = 0;     // stay alive after cairnd answered (the set stays served while we live)
+  double timeout = 10;   // seconds to wait for cairnd's answer
 };
+/// Exit codes: 0 installed, 3 refused by cairnd (its reason printed), 4 no cairnd answered.
 int RunPublish(const PublishArgs& args, const services::DdsConfig& dds);
 
 }  // namespace cairn::app

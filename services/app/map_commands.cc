@@ -2,8 +2,15 @@
 
 #include <cairo.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <deque>
+#include <optional>
+#include <set>
+#include <thread>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -37,6 +44,15 @@ void Progress(int done, int total, bool quiet) {
   std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
                total);
   if (done == total) std::fprintf(stderr, "\n");
+}
+
+std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text) {
+  Eigen::Vector3d origin;
+  char c1, c2;
+  std::istringstream os(text);
+  if (!(os >> origin.x() >> c1 >> origin.y() >> c2 >> origin.z()) || c1 != ',' || c2 != ',' || !origin.allFinite())
+    return std::nullopt;
+  return origin;
 }
 
 nlohmann::json StatsJson(const perception::MapStats& s) {
@@ -81,11 +97,8 @@ int RunBuildMap(const BuildMapArgs& a) {
     }
     if (r->skipped > 0) std::cerr << "cairn: " << r->skipped << " records skipped (invalid under today's limits)\n";
   } else {
-    Eigen::Vector3d origin;
-    char c1, c2;
-    std::istringstream os(a.origin);
-    if (!(os >> origin.x() >> c1 >> origin.y() >> c2 >> origin.z()) || c1 != ',' || c2 != ',' || !origin.allFinite())
-      return Fail("--origin must be x,y,z");
+    const auto origin = ParseOrigin(a.origin);
+    if (!origin) return Fail("--origin must be x,y,z");
     auto pts = perception::ReadPointCloud(a.input, &error);
     if (!pts) return Fail(error);
     report["kind"] = "point_cloud";
@@ -98,7 +111,7 @@ int RunBuildMap(const BuildMapArgs& a) {
       report["filtered"] = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
       *pts = std::move(kept);
     }
-    if (auto e = map.InsertPointCloud(*pts, origin, a.max_range, !a.plain)) return Fail(*e);
+    if (auto e = map.InsertPointCloud(*pts, *origin, a.max_range, !a.plain)) return Fail(*e);
     Progress(1, 1, a.quiet);
   }
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -248,6 +261,150 @@ int RunRecord(const RecordArgs& a, const services::DdsConfig& dds) {
   if (!n) return Fail(error);
   std::cout << "{\"out\": \"" << a.out << "\", \"samples\": " << *n << "}" << std::endl;
   return kExitOk;
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_play = 0;
+extern "C" void StopPlay(int) { g_stop_play = 1; }
+
+// What `cairn play` sends, in order: log records as they are, a graph's scans and a single cloud
+// as point-cloud samples stamped one second apart.
+std::optional<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a, std::string* error) {
+  std::vector<services::SensorSample> out;
+  if (EndsWith(a.input, ".cairnlog")) {
+    auto r = services::ReadSensorLog(a.input, error);
+    if (!r) return std::nullopt;
+    if (!r->stop_reason.empty())
+      std::cerr << "cairn: " << a.input << ": " << r->bad_ranges.size() << " unreadable region(s) (first: "
+                << r->stop_reason << "); playing the good records\n";
+    return std::move(r->samples);
+  }
+  auto cloud = [&](std::vector<Eigen::Vector3d> pts, const Eigen::Vector3d& origin, double t) {
+    services::SensorSample s;
+    s.kind = services::SampleKind::kCloud;
+    s.t = t;
+    s.cloud.origin = origin;
+    s.cloud.max_range = a.max_range;
+    s.cloud.points.reserve(pts.size());
+    for (const auto& p : pts) s.cloud.points.push_back(p.cast<float>());
+    out.push_back(std::move(s));
+  };
+  if (EndsWith(a.input, ".graph")) {
+    auto scans = perception::ReadScanGraph(a.input, error);
+    if (!scans) return std::nullopt;
+    for (size_t k = 0; k < scans->size(); ++k) cloud(std::move((*scans)[k].points_W), (*scans)[k].origin_W, double(k));
+    return out;
+  }
+  const auto origin = ParseOrigin(a.origin);
+  if (!origin) {
+    *error = "--origin must be x,y,z";
+    return std::nullopt;
+  }
+  auto pts = perception::ReadPointCloud(a.input, error);
+  if (!pts) return std::nullopt;
+  cloud(std::move(*pts), *origin, 0.0);
+  return out;
+}
+
+}  // namespace
+
+int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
+  if (!(a.rate >= 0 && a.rate <= 1e6)) return Fail("--rate must be in [0, 1e6] (0: as fast as acknowledged)");
+  if (!(a.ack_timeout > 0 && a.ack_timeout <= 3600)) return Fail("--ack-timeout must be in (0, 3600] s");
+  std::string error;
+  auto samples = PlayableSamples(a, &error);
+  if (!samples) return Fail(error);
+  if (samples->empty()) return Fail(a.input + " holds no samples to play");
+  auto client = services::DdsClient::Create(dds, &error);
+  if (!client) return Fail(error);
+  // Volatile topics: cairnd's readers must be there before the first sample goes out.
+  const auto wait = std::chrono::milliseconds(static_cast<int64_t>(a.ack_timeout * 1000));
+  std::set<std::string> kinds;
+  for (const auto& s : *samples) {
+    if (s.kind == services::SampleKind::kCloud) kinds.insert("pointcloud");
+    if (s.kind == services::SampleKind::kSonar) kinds.insert("ultrasonic");
+    if (s.kind == services::SampleKind::kSkin) kinds.insert("skin");
+  }
+  for (const auto& kind : kinds)
+    if (!client->WaitForSensorReaders(kind, 1, wait))
+      return Fail("no cairnd is reading cairn/sensors/" + kind + " (waited " + std::to_string(a.ack_timeout) + " s)");
+  std::signal(SIGINT, StopPlay);
+  std::signal(SIGTERM, StopPlay);
+
+  const std::string prefix = "play-" + std::to_string(::getpid()) + "-";
+  int sent = 0, acked = 0, rejected = 0, unanswered = 0, crater_sets = 0, rounds = 0;
+  std::string first_rejection;
+  const auto t0 = std::chrono::steady_clock::now();
+  uint64_t crater_version = static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  // Up to kWindow samples in flight: cairnd fdatasyncs each record before acknowledging it, so
+  // waiting for every acknowledgement before the next sample would play at the disk's sync rate.
+  constexpr size_t kWindow = 32;
+  std::deque<std::pair<std::string, int>> pending;  // (sample id, index in the round)
+  auto settle = [&](size_t keep) {
+    while (pending.size() > keep) {
+      const auto [id, index] = pending.front();
+      pending.pop_front();
+      const auto ack = client->WaitAck(id, wait);
+      if (!ack) {
+        ++unanswered;
+      } else if (ack->accepted) {
+        ++acked;
+      } else {
+        ++rejected;
+        if (first_rejection.empty()) first_rejection = "sample " + std::to_string(index) + ": " + ack->message;
+      }
+    }
+  };
+  do {
+    const auto round_start = std::chrono::steady_clock::now();
+    const double stamp0 = samples->front().t;
+    int index = 0;
+    for (const auto& s : *samples) {
+      if (g_stop_play) break;
+      ++index;
+      if (a.rate > 0 && std::isfinite(s.t - stamp0)) {
+        const double at = std::max(0.0, (s.t - stamp0) / a.rate);
+        std::this_thread::sleep_until(round_start + std::chrono::microseconds(static_cast<int64_t>(std::min(at, 1e9) * 1e6)));
+      }
+      ++sent;
+      if (s.kind == services::SampleKind::kCraters) {
+        // Crater sets are answered on cairn/world/craters_ack (installed, or refused and why).
+        settle(0);  // in order with the samples before it
+        const uint64_t version = ++crater_version;
+        if (!client->PublishCraters(a.world_id, version, s.craters.craters, &error, wait)) return Fail(error);
+        ++crater_sets;
+        const auto ack = client->WaitCraterAck(a.world_id, version, wait);
+        if (!ack) {
+          ++unanswered;
+        } else if (ack->accepted) {
+          ++acked;
+        } else {
+          ++rejected;
+          if (first_rejection.empty()) first_rejection = "crater set " + std::to_string(index) + ": " + ack->message;
+        }
+        continue;
+      }
+      const std::string id = prefix + std::to_string(sent);
+      bool written = false;
+      if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud, &error);
+      if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar, &error);
+      if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin, &error);
+      if (!written) return Fail(error);
+      pending.emplace_back(id, index);
+      settle(kWindow - 1);
+    }
+    settle(0);
+    ++rounds;
+  } while (a.loop && !g_stop_play);
+  nlohmann::json report = {{"input", a.input}, {"samples", samples->size()}, {"rounds", rounds},
+                           {"sent", sent}, {"acknowledged", acked}, {"rejected", rejected},
+                           {"unanswered", unanswered}, {"crater_sets", crater_sets},
+                           {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  if (!first_rejection.empty()) report["first_rejection"] = first_rejection;
+  std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  return rejected + unanswered == 0 ? kExitOk : kExitPartial;
 }
 
 }  // namespace cairn::app

@@ -57,4 +57,16 @@ struct RecordArgs {
 };
 int RunRecord(const RecordArgs& args, const services::DdsConfig& dds);
 
+// `cairn play`: a sensor log, ScanGraph or point cloud onto cairn/sensors/* (like a bag player).
+struct PlayArgs {
+  std::string input;             // .cairnlog | .graph | point cloud
+  double rate = 1.0;             // time scale of the recorded stamps (0: as fast as acknowledged)
+  bool loop = false;             // start over at the end until SIGINT/SIGTERM
+  std::string origin = "0,0,0";  // sensor origin of a single point cloud
+  double max_range = -1;         // of a graph's or cloud's rays (-1: none)
+  double ack_timeout = 10;       // seconds to wait for each acknowledgement
+  std::string world_id = "runway";  // key of crater sets (log records of craters)
+};
+int RunPlay(const PlayArgs& args, const services::DdsConfig& dds);
+
 }  // namespace cairn::app

@@ -1206,6 +1206,172 @@ TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
 }
 
 
+// ---- "First contact": cairn play
+
+// The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same
+// log (bytes, and the stats a user asks for: resolution, crater count); a sample cairnd refuses is
+// counted and turns the exit code to 3.
+TEST_F(CairndTest, PlayingTheDemoLogGivesTheOfflineMap) {
+  const std::string dir = FreshDataDir("play");
+  StartServer({"--empty", "--data-dir", dir});
+  const std::string log = std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog";
+  auto [code, out] =
+      RunCli("play " + log + " --rate 0 --domain " + std::to_string(TestDomain()), /*stdout_only=*/true);
+  ASSERT_EQ(code, 0) << out;
+  const auto report = nlohmann::json::parse(out);
+  perception::WorldModel offline(0.1);
+  std::string error;
+  const auto built = BuildMapFromLog(log, &offline, nullptr, &error);
+  ASSERT_TRUE(built) << error;
+  EXPECT_EQ(report["samples"], built->applied);
+  EXPECT_EQ(report["acknowledged"], built->applied);
+  EXPECT_EQ(report["rejected"], 0);
+  EXPECT_EQ(report["crater_sets"], 1);
+  auto client = Client();
+  MapQueryRequestMsg stats;
+  stats.id = "stats";
+  stats.kind = "stats";
+  auto served = client->Call<MapQueryQuery>(stats, 20s);
+  ASSERT_TRUE(served) << served.message();
+  ASSERT_EQ(served->status, QueryStatus::kOk) << served->message;
+  const auto expected = offline.Stats();
+  EXPECT_EQ(served->stats.resolution, 0.1);
+  EXPECT_EQ(served->stats.craters, expected.craters);
+  EXPECT_GT(expected.craters, 0);
+  EXPECT_EQ(served->stats.occupied_leaves, expected.occupied_leaves);
+  EXPECT_EQ(served->stats.free_leaves, expected.free_leaves);
+  EXPECT_EQ(served->seq, static_cast<uint64_t>(built->applied));
+  auto map = client->Map(20s, &error);
+  ASSERT_TRUE(map) << error;
+  EXPECT_EQ(map->bytes, offline.BinaryBytes());
+
+  // A log with a sample cairnd refuses (a NaN sonar range, written past validation).
+  const std::string bad = dir + "_bad.cairnlog";
+  std::filesystem::remove(bad);
+  {
+    auto w = SensorLogWriter::Open(bad, &error);
+    ASSERT_TRUE(w) << error;
+    auto stream = MapStream(5);
+    uint64_t seq = 0;
+    for (auto& [id, s] : stream) {
+      s.seq = ++seq;
+      if (seq == 3) {
+        s.kind = SampleKind::kSonar;
+        s.sonar.reading.range = std::numeric_limits<double>::quiet_NaN();
+      }
+      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+    }
+  }
+  auto [code2, out2] = RunCli("play " + bad + " --rate 0 --domain " + std::to_string(TestDomain()), true);
+  EXPECT_EQ(code2, 3) << out2;
+  const auto report2 = nlohmann::json::parse(out2);
+  EXPECT_EQ(report2["acknowledged"], 4);
+  EXPECT_EQ(report2["rejected"], 1);
+  EXPECT_NE(report2["first_rejection"].get<std::string>().find("sample 3"), std::string::npos) << out2;
+  // No cairnd on the domain: a clear error, not a hang.
+  auto [code3, out3] = RunCli("play " + bad + " --ack-timeout 1 --domain " + std::to_string(TestDomain() + 1));
+  EXPECT_EQ(code3, 1) << out3;
+  EXPECT_NE(out3.find("no cairnd is reading"), std::string::npos) << out3;
+}
+
+// `cairn world publish` used to print "published", rc 0, when cairnd rejected the set, when no
+// cairnd ran, and when the version was not newer. It now waits for cairnd's answer.
+TEST_F(CairndTest, WorldPublishReportsAcceptedRejectedAndNoServer) {
+  StartServer();
+  const std::string dir = FreshDataDir("publish");
+  std::filesystem::create_directories(dir);
+  const std::string good = dir + "/good.json", bad = dir + "/bad.json";
+  std::ofstream(good) << R"({"craters": [[[1, 1], [3, 1], [3, 3], [1, 3]], [[10, 10], [12, 10], [11, 12]]]})";
+  std::ofstream(bad) << R"({"craters": [[[0, 0], [2, 2], [2, 0], [0, 2]]]})";  // a bow tie
+  const std::string domain = " --domain " + std::to_string(TestDomain());
+  auto [c1, o1] = RunCli("world publish " + good + " --version 5" + domain, true);
+  EXPECT_EQ(c1, 0) << o1;
+  auto r1 = nlohmann::json::parse(o1);
+  EXPECT_EQ(r1["status"], "accepted") << o1;
+  EXPECT_NE(r1["message"].get<std::string>().find("installed 2 craters as version 5"), std::string::npos) << o1;
+  // The installed set is what cairnd now serves, and it is in the world map's crater layer.
+  auto client = Client();
+  auto served = client->WaitCraters(5, 15s);
+  ASSERT_TRUE(served);
+  EXPECT_EQ(served->size(), 2u);
+  MapQueryRequestMsg stats;
+  stats.id = "stats";
+  stats.kind = "stats";
+  auto s = client->Call<MapQueryQuery>(stats, 15s);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ(s->stats.craters, 2);
+  // Not newer; not simple: refused with cairnd's reason, exit 3, the old set kept.
+  auto [c2, o2] = RunCli("world publish " + good + " --version 4" + domain, true);
+  EXPECT_EQ(c2, 3) << o2;
+  EXPECT_NE(o2.find("versions must increase (current 5)"), std::string::npos) << o2;
+  auto [c3, o3] = RunCli("world publish " + bad + " --version 6" + domain, true);
+  EXPECT_EQ(c3, 3) << o3;
+  EXPECT_NE(o3.find("\"rejected\""), std::string::npos) << o3;
+  EXPECT_NE(o3.find("self-intersect"), std::string::npos) << o3;
+  auto kept = client->Call<MapQueryQuery>(stats, 15s);  // (the topic itself also carries the refused sets)
+  ASSERT_TRUE(kept) << kept.message();
+  EXPECT_EQ(kept->stats.craters, 2);
+  EXPECT_EQ(kept->seq, s->seq);
+  // Nobody on the domain: exit 4, said so.
+  auto [c4, o4] = RunCli("world publish " + good + " --version 7 --timeout 1 --domain " + std::to_string(TestDomain() + 1),
+                         true);
+  EXPECT_EQ(c4, 4) << o4;
+  EXPECT_NE(o4.find("no_server"), std::string::npos) << o4;
+}
+
+// `cairn query --lines`: one request per line, one reply per line in order (garbage and unknown
+// types answered in place, blank lines skipped), embedded and through one cairnd participant, the
+// same replies both ways; several files answered in order. Exit code: the worst answer's.
+TEST_F(CairndTest, QueryLinesAnswersOneReplyPerRequestInOrder) {
+  StartServer();
+  const std::string dir = FreshDataDir("lines");
+  std::filesystem::create_directories(dir);
+  const std::string ex = std::string(CAIRN_SOURCE_DIR) + "/docs/examples/";
+  auto compact = [&](const std::string& name) {
+    std::ifstream in(ex + name);
+    return nlohmann::json::parse(in).dump();
+  };
+  const std::string lines = dir + "/requests.jsonl";
+  {
+    std::ofstream out(lines);
+    out << compact("path.json") << "\n"
+        << compact("ginv.json") << "\n"
+        << "\n"  // blank: not a request
+        << R"({"type":"ginv","id":"broken","matrix":[[1,2],[3)" << "\n"
+        << R"({"type":"teleport","id":"nope"})" << "\n"
+        << compact("stewart_fk.json") << "\n";
+  }
+  auto ids = [](const std::string& out, std::vector<std::string>* statuses) {
+    std::vector<std::string> got;
+    std::istringstream in(out);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line, nullptr, false);
+      EXPECT_FALSE(j.is_discarded()) << "not one JSON reply per line: " << line;
+      if (j.is_discarded()) continue;
+      got.push_back(j.value("id", std::string("?")));
+      statuses->push_back(j.value("status", std::string("?")));
+    }
+    return got;
+  };
+  auto [c1, embedded] = RunCli("query --lines " + lines, /*stdout_only=*/true);
+  auto [c2, remote] = RunCli("query --server --lines " + lines + " --domain " + std::to_string(TestDomain()), true);
+  EXPECT_EQ(c1, 3) << embedded;  // two lines were not answerable
+  EXPECT_EQ(c2, 3) << remote;
+  std::vector<std::string> s1, s2;
+  const auto got1 = ids(embedded, &s1), got2 = ids(remote, &s2);
+  ASSERT_EQ(got1.size(), 5u) << embedded;
+  EXPECT_EQ(got1, got2);
+  EXPECT_EQ(got1[3], "nope");
+  EXPECT_EQ(s1, (std::vector<std::string>{"OK", "OK", "INVALID_REQUEST", "INVALID_REQUEST", "OK"})) << embedded;
+  EXPECT_EQ(embedded, remote);
+  // Several files: answered in order, exit 0 when every reply is OK.
+  auto [c3, two] = RunCli("query " + ex + "ginv.json " + ex + "stewart_fk.json", true);
+  EXPECT_EQ(c3, 0) << two;
+  EXPECT_LT(two.find(nlohmann::json::parse(std::ifstream(ex + "ginv.json"))["id"].get<std::string>()),
+            two.find(nlohmann::json::parse(std::ifstream(ex + "stewart_fk.json"))["id"].get<std::string>()));
+}
+
 // ---- "First contact": commands that lied or crashed
 
 TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {

@@ -52,7 +52,9 @@ std::vector<std::string> RequestExamples() {
 
 int TestDomain() { return 100 + static_cast<int>((getpid() + 60) % 120); }
 
-class ExampleTest : public ::testing::TestWithParam<std::string> {
+// One cairnd (and one map) for every example: starting a server per example cost ~3 s each in
+// Release and ~40 s under the sanitizers, most of the test command's time.
+class ExamplesTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = ::testing::TempDir() + "/examples_" + std::to_string(getpid());
@@ -125,22 +127,19 @@ class ExampleTest : public ::testing::TestWithParam<std::string> {
   std::unique_ptr<DdsClient> client_;
 };
 
-TEST_P(ExampleTest, ParsesRoundTripsAndCairndAgreesWithEmbedded) {
-  const std::string text = Slurp(kExamples + "/" + GetParam());
-  std::string type_error;
-  const auto type = RequestType(text, &type_error);
-  ASSERT_TRUE(type) << type_error;
-  const bool known = VisitQuery(*type, [&](auto q) { Check<decltype(q)>(text); });
-  EXPECT_TRUE(known) << "unknown type " << *type;
+TEST_F(ExamplesTest, EachParsesRoundTripsAndCairndAgreesWithEmbedded) {
+  const auto names = RequestExamples();
+  ASSERT_GE(names.size(), QueryNames().size());
+  for (const auto& name : names) {
+    SCOPED_TRACE(name);  // a failure names its example
+    const std::string text = Slurp(kExamples + "/" + name);
+    std::string type_error;
+    const auto type = RequestType(text, &type_error);
+    ASSERT_TRUE(type) << type_error;
+    const bool known = VisitQuery(*type, [&](auto q) { Check<decltype(q)>(text); });
+    EXPECT_TRUE(known) << "unknown type " << *type;
+  }
 }
-
-INSTANTIATE_TEST_SUITE_P(DocsExamples, ExampleTest, ::testing::ValuesIn(RequestExamples()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name = info.param.substr(0, info.param.size() - 5);
-                           for (char& c : name)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
 
 // Every query in the registry has at least one example (so the test above covers all of them).
 TEST(Examples, EveryRegisteredQueryHasAnExample) {

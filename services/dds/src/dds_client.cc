@@ -183,6 +183,16 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       }
       return;
     }
+    if (topic == kCratersAckTopic) {
+      proto::CraterSetAck a;
+      while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        crater_acks[{a.world_id(), a.version()}] = {a.accepted(), a.message()};
+        cv.notify_all();
+      }
+      return;
+    }
     if (topic == kTracksTopic) {
       proto::Track t;
       while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
@@ -206,6 +216,9 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     proto::CraterSet sample;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      // Our own set echoed back is not cairnd's state (WaitCraters is how a publisher learns that
+      // cairnd installed its set).
+      if (auto* w = craters_writer.load(); w && info.publication_handle == w->get_instance_handle()) continue;
       std::lock_guard<std::mutex> lock(mutex);
       if (!latest_craters || sample.version() >= latest_version) {
         latest_version = sample.version();
@@ -220,7 +233,10 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   dds::Topic* craters_topic = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
-  dds::DataWriter* craters_writer = nullptr;
+  std::atomic<dds::DataWriter*> craters_writer{nullptr};  // read by the listener thread
+  dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};
+  dds::DataReader* craters_ack_reader = nullptr;
+  std::map<std::pair<std::string, uint64_t>, DdsClient::CraterAck> crater_acks;
   dds::DataReader* craters_reader = nullptr;
   // One endpoint per registered query (CAIRN_QUERIES), reached through Get(Trait{}).
 #define CAIRN_CLIENT_ENDPOINT(Trait, name, Stem)                                      \
@@ -239,7 +255,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   dds::DataReader* ack_reader = nullptr;
   std::map<std::string, DdsClient::Ack> acks;
 
-  dds::DataWriter* SensorWriter(const std::string& topic_name, dds::TypeSupport& type, std::string* error) {
+  dds::DataWriter* SensorWriter(const std::string& topic_name, dds::TypeSupport& type, std::string* error,
+                                std::chrono::milliseconds match_wait = std::chrono::seconds(10)) {
     auto it = sensor_writers.find(topic_name);
     if (it != sensor_writers.end()) return it->second;
     if (!ack_reader) {
@@ -263,7 +280,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       return nullptr;
     }
     // Volatile topic: wait until cairnd's reader and our ack reader are matched.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    const auto deadline = std::chrono::steady_clock::now() + match_wait;
     dds::PublicationMatchedStatus pub;
     dds::SubscriptionMatchedStatus sub;
     do {
@@ -478,7 +495,7 @@ bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::
                            : kind == "stereo"     ? &impl_->stereo_type
                                                   : nullptr;
   if (!type) return false;
-  auto* w = impl_->SensorWriter("cairn/sensors/" + kind, *type, &error);
+  auto* w = impl_->SensorWriter("cairn/sensors/" + kind, *type, &error, timeout);
   if (!w) return false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   dds::PublicationMatchedStatus st;
@@ -565,7 +582,22 @@ std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int m
 }
 
 bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
-                               const std::vector<geometry::Ring>& craters, std::string* error) {
+                               const std::vector<geometry::Ring>& craters, std::string* error,
+                               std::chrono::milliseconds match_wait) {
+  if (!impl_->craters_ack_reader) {
+    impl_->craters_ack_type.register_type(impl_->participant);
+    auto* t = impl_->participant->create_topic(kCratersAckTopic, impl_->craters_ack_type.get_type_name(),
+                                               dds::TOPIC_QOS_DEFAULT);
+    impl_->craters_ack_reader =
+        t ? impl_->subscriber->create_datareader(t, detail::RequestReplyReaderQos(), impl_.get()) : nullptr;
+    if (!impl_->craters_ack_reader) {
+      *error = "cannot create the crater acknowledgement reader";
+      return false;
+    }
+    // Volatile answers: be matched before the (transient-local) set can reach cairnd.
+    const auto deadline = Clock::now() + match_wait;
+    while (!CraterServerPresent() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   if (!impl_->craters_writer) {
     impl_->craters_writer =
         impl_->publisher->create_datawriter(impl_->craters_topic, detail::WorldStateWriterQos());
@@ -578,11 +610,26 @@ bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
   set.world_id(world_id);
   set.version(version);
   set.craters(detail::ToIdl(craters));
-  if (!impl_->craters_writer->write(&set)) {
+  if (!impl_->craters_writer.load()->write(&set)) {
     *error = "DDS write of the crater set failed";
     return false;
   }
   return true;
+}
+
+bool DdsClient::CraterServerPresent() {
+  if (!impl_->craters_ack_reader) return false;
+  dds::SubscriptionMatchedStatus st;
+  impl_->craters_ack_reader->get_subscription_matched_status(st);
+  return st.current_count > 0;
+}
+
+std::optional<DdsClient::CraterAck> DdsClient::WaitCraterAck(const std::string& world_id, uint64_t version,
+                                                             std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  const auto key = std::make_pair(world_id, version);
+  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->crater_acks.count(key) > 0; })) return std::nullopt;
+  return impl_->crater_acks[key];
 }
 
 std::optional<std::vector<geometry::Ring>> DdsClient::WaitCraters(uint64_t min_version,

@@ -250,6 +250,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     context.default_deadline_ms = options.default_deadline_ms;
     bool ok = true;
     ForEachQuery([&](auto q) { ok = ok && AddQuery<decltype(q)>(); });
+    craters_ack_type.register_type(participant);
+    if (auto* t = participant->create_topic(kCratersAckTopic, craters_ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT))
+      craters_ack_writer = publisher->create_datawriter(t, detail::RequestReplyWriterQos());
     craters_reader =
         subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);
     // Moving objects: raw points in, filtered tracks out.
@@ -265,7 +268,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       dds::DataReaderQos points_qos = detail::RequestReplyReaderQos();
       points_reader = subscriber->create_datareader(points_topic, points_qos, this);
     }
-    if (!ok || !craters_writer || !craters_reader || !tracks_writer || !points_reader) {
+    if (!ok || !craters_writer || !craters_ack_writer || !craters_reader || !tracks_writer || !points_reader) {
       *error = "cannot create DDS readers/writers";
       return false;
     }
@@ -324,20 +327,29 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       if (!info.valid_data) continue;
       const bool own = info.publication_handle == craters_writer->get_instance_handle();
       if (own || sample.world_id() != options.world_id) continue;
-      if (sample.version() == world.version()) continue;  // our own set, echoed back
+      if (sample.version() == world.version()) {  // a set we installed, served again
+        AckCraters(sample, true, "version " + std::to_string(sample.version()) + " is installed");
+        continue;
+      }
       if (sample.version() < world.version()) {
-        spdlog::error("rejected crater set version {} for world '{}': versions must increase (current {})",
-                      sample.version(), sample.world_id(), world.version());
+        const std::string why = "versions must increase (current " + std::to_string(world.version()) + ")";
+        spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(), sample.world_id(), why);
+        AckCraters(sample, false, why);
         continue;
       }
       auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
       if (error) {
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
                       sample.world_id(), *error);
+        AckCraters(sample, false, *error);
         continue;
       }
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
                    sample.craters().size());
+      const std::string fused = FuseCratersIntoMap(world.craters());
+      AckCraters(sample, true,
+                 "installed " + std::to_string(sample.craters().size()) + " craters as version " +
+                     std::to_string(sample.version()) + fused);
       {
         std::lock_guard<std::mutex> lock(prepare_mutex);
         prepare_wanted = true;
@@ -345,6 +357,37 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       prepare_cv.notify_one();
       PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
     }
+  }
+
+  void AckCraters(const proto::CraterSet& set, bool accepted, const std::string& message) {
+    if (!craters_ack_writer) return;
+    proto::CraterSetAck ack;
+    ack.world_id(set.world_id());
+    ack.version(set.version());
+    ack.accepted(accepted);
+    ack.message(message);
+    craters_ack_writer->write(&ack);
+  }
+
+  // Known craters are part of the world model (brief: "fused from ... known crater polygons"): an
+  // installed set also becomes the map's crater layer, through the log like any sensor sample, so
+  // it survives a restart and `cairn build-map` of the log sees it too. The layer keeps the map's
+  // crater depth (CraterSet carries none).
+  // Returns what to add to the acknowledgement ("" when fused or there is no map).
+  std::string FuseCratersIntoMap(const std::vector<geometry::Ring>& craters) {
+    if (!options.map) return "";
+    SensorSample s;
+    s.kind = SampleKind::kCraters;
+    s.t = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+    s.craters.craters = craters;
+    s.craters.depth = options.map->Read([](const perception::WorldModel& m) { return m.crater_depth(); });
+    std::string error;
+    if (auto seq = options.map->Accept(std::move(s), &error)) {
+      PublishMapUpdate(*seq);
+      return "";
+    }
+    spdlog::warn("crater set installed for planning but not in the world map: {}", error);
+    return "; not in the world map: " + error;
   }
 
   // Taken on the listener thread so that each object's points stay in time order.
@@ -476,6 +519,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   dds::DataWriter* tracks_writer = nullptr;
   Tracker tracker;
   dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
+  dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};
+  dds::DataWriter* craters_ack_writer = nullptr;
   dds::TypeSupport updates_type{new proto::MapUpdatePubSubType()};
   dds::DataWriter* ack_writer = nullptr;
   dds::DataWriter* map_updates_writer = nullptr;

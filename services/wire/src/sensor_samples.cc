@@ -80,16 +80,28 @@ std::optional<std::string> ValidateSample(const SensorSample& s, double resoluti
                  " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m";
       }
       return std::nullopt;
-    case SampleKind::kCraters:
+    case SampleKind::kCraters: {
       if (!(s.craters.depth > 0) || !std::isfinite(s.craters.depth)) return "crater depth must be positive";
+      // The crater layer rasterises each crater's bounding box at the map resolution, testing every
+      // cell against the ring and filling a column `depth` deep: bound that work like a cloud's.
+      double voxels = 0;
+      const double depth_cells = std::ceil(s.craters.depth / resolution);
       for (size_t i = 0; i < s.craters.craters.size(); ++i) {
         if (auto e = geometry::ValidatePolygon(s.craters.craters[i], static_cast<int>(i))) return e;
-        for (const auto& v : s.craters.craters[i])
+        Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+        for (const auto& v : s.craters.craters[i]) {
           if (!InsideOctree({v.x, v.y, 0}, resolution))
             return "crater " + std::to_string(i) + " vertex (" + geometry::FullPrecision(v.x) + ", " +
                    geometry::FullPrecision(v.y) + ") is outside the map's extent";
+          lo = lo.cwiseMin(Eigen::Vector2d(v.x, v.y));
+          hi = hi.cwiseMax(Eigen::Vector2d(v.x, v.y));
+        }
+        const Eigen::Vector2d cells = ((hi - lo) / resolution).array().ceil() + 1;
+        voxels += cells.prod() * (depth_cells + static_cast<double>(s.craters.craters[i].size()));
+        if (voxels > kMaxSampleVoxels) return "crater layer: " + OverBudget(voxels, resolution);
       }
       return std::nullopt;
+    }
   }
   return "unknown sample kind";
 }

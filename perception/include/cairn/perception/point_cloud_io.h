@@ -13,4 +13,14 @@ std::optional<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& pa
 bool WritePcd(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
 bool WritePly(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
 
+/// One scan of an OctoMap ScanGraph in the world frame, as graph2tree inserts it: the node's scan
+/// transformed by its pose, the sensor at the pose.
+struct GraphScan {
+  Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> points_W;
+};
+/// Every scan of an OctoMap binary ScanGraph (.graph); a truncated or inflated file is an error
+/// naming it (checked before OctoMap's reader, which asserts). Implemented with the tree code.
+std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std::string* error);
+
 }  // namespace cairn::perception

@@ -74,9 +74,21 @@ class DdsClient {
   std::optional<TrackMsg> WaitTrack(const std::string& object_id, int min_samples,
                                     std::chrono::milliseconds timeout);
 
-  /// Publishes a crater set on cairn/world/craters.
+  /// Publishes a crater set on cairn/world/craters. The acknowledgement reader is created (and
+  /// matched, if a cairnd answers within `match_wait`) before the set goes out, so WaitCraterAck
+  /// cannot miss cairnd's answer.
   bool PublishCraters(const std::string& world_id, uint64_t version,
-                      const std::vector<geometry::Ring>& craters, std::string* error);
+                      const std::vector<geometry::Ring>& craters, std::string* error,
+                      std::chrono::milliseconds match_wait = std::chrono::seconds(2));
+  /// cairnd's answer to a crater set (cairn/world/craters_ack): installed, or refused and why.
+  struct CraterAck {
+    bool accepted = false;
+    std::string message;
+  };
+  std::optional<CraterAck> WaitCraterAck(const std::string& world_id, uint64_t version,
+                                         std::chrono::milliseconds timeout);
+  /// True once a cairnd's crater acknowledgement writer is matched (someone will answer).
+  bool CraterServerPresent();
 
   /// Waits for a crater set with version >= min_version on cairn/world/craters (late joiners
   /// receive the last one thanks to transient-local durability).

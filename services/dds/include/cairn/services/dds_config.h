@@ -35,6 +35,7 @@ std::optional<TransportProfile> ParseProfile(const std::string& name);
 inline constexpr const char* kPathRequestTopic = "cairn/path/request";
 inline constexpr const char* kPathReplyTopic = "cairn/path/reply";
 inline constexpr const char* kCratersTopic = "cairn/world/craters";
+inline constexpr const char* kCratersAckTopic = "cairn/world/craters_ack";
 inline constexpr const char* kSensorAckTopic = "cairn/sensors/ack";
 inline constexpr const char* kTrackPointsTopic = "cairn/sensors/track_points";
 inline constexpr const char* kTracksTopic = "cairn/tracks";
