@@ -52,6 +52,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)  # omplConfig.cmake: OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 find_package(octomap REQUIRED)
 find_package(embree 3 REQUIRED)
 # Only the components used: io and visualization would drag in VTK (and MPI).

@@ -1,0 +1,37 @@
+#pragma once
+// OMPL as a second backend of crater-path queries (issue "Planner benchmarks"): sampling planners
+// on the same grown obstacles as the visibility graph, with exact validity — a state is valid when
+// it is not strictly inside a grown obstacle, a motion when ObstacleMap::SegmentClear holds for the
+// whole segment (the predicate the visibility graph itself uses), not OMPL's discretised checking —
+// so every OMPL path keeps the full robot radius from every crater, like the exact one. OMPL stays
+// behind this header (no OMPL types in it).
+#include <string>
+#include <vector>
+
+#include "cairn/planning/obstacle_map.h"
+#include "cairn/planning/visibility_graph.h"
+
+namespace cairn::planning {
+
+struct SamplingPlannerOptions {
+  std::string planner = "RRTConnect";  // one of SamplingPlannerNames()
+  double time_limit = 1.0;             // wall time OMPL may spend [s], (0, 3600]
+  unsigned seed = 1;                   // OMPL's RNG seed (> 0)
+  bool simplify = false;               // OMPL's PathSimplifier (shortcuts + smoothing) on the result
+};
+
+/// The OMPL geometric planners a path query may name.
+const std::vector<std::string>& SamplingPlannerNames();
+/// "RRTConnect, RRTstar, ..." for error messages.
+std::string SamplingPlannerList();
+
+/// Plans start -> goal among `map`'s obstacles in R² (bounds: the obstacles, start and goal, with a
+/// margin). OK with an exact solution; TIMEOUT (best length found in the message) when OMPL found
+/// none, or only an approximate one, within the time limit — sampling cannot prove NO_PATH; the
+/// collision statuses for a start or goal inside an obstacle; INVALID_REQUEST for an unknown
+/// planner or bad options. Reproducible for a given seed when the planner stops at its first
+/// solution (RRTConnect, PRM-first, ...); anytime planners return what they reached at the time
+/// limit. OMPL's global RNG seeding is not thread-safe, so calls are serialised.
+PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const SamplingPlannerOptions& options);
+
+}  // namespace cairn::planning
