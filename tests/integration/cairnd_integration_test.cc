@@ -1206,6 +1206,33 @@ TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
 }
 
 
+// Planner benchmarks, item 3 over DDS: a seeded OMPL planner that stops at its first solution
+// gives cairnd's client exactly the embedded path; the reply names the planner.
+TEST_F(CairndTest, ASeededOmplPathOverDdsEqualsTheEmbeddedOne) {
+  StartServer();
+  auto client = Client();
+  PathRequestMsg r = Request("rrt-connect", {0, 0}, {30.48, 30.48}, 2.45);
+  r.planner = "RRTConnect";
+  r.time_limit = 5;
+  r.seed = 42;
+  std::string error;
+  auto runway = LoadRunway(DefaultRunwayDir(), &error);
+  ASSERT_TRUE(runway) << error;
+  World embedded_world;
+  ASSERT_EQ(embedded_world.SetCraters(runway->craters, 1), std::nullopt);
+  const PathReplyMsg embedded = HandlePath(r, embedded_world);
+  ASSERT_EQ(embedded.status, QueryStatus::kOk) << embedded.message;
+  auto remote = client->Call<PathQuery>(r, 30s);
+  ASSERT_TRUE(remote) << remote.message();
+  ASSERT_EQ(remote->status, QueryStatus::kOk) << remote->message;
+  EXPECT_EQ(remote->planner, "RRTConnect");
+  EXPECT_GT(remote->planning_time, 0.0);
+  EXPECT_EQ(remote->path, embedded.path);
+  EXPECT_EQ(remote->length, embedded.length);
+  const PathReplyMsg exact = HandlePath(Request("exact", {0, 0}, {30.48, 30.48}, 2.45), embedded_world);
+  EXPECT_GE(remote->length, exact.length - 1e-9);
+}
+
 // ---- "First contact": cairn play
 
 // The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same

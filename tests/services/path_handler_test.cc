@@ -4,6 +4,8 @@
 
 #include <limits>
 
+#include "cairn/services/json_codec.h"
+
 namespace cairn::services {
 namespace {
 
@@ -124,6 +126,56 @@ TEST(PathHandlerTest, UseMapPlansAroundMapFootprintsOrRefuses) {
   const PathReplyMsg expected = HandlePath(Request("m1"), with_crater);
   EXPECT_DOUBLE_EQ(reply.length, expected.length);
   EXPECT_EQ(reply.path, expected.path);
+}
+
+// Planner benchmarks, item 3: `planner` picks OMPL on the same grown obstacles; the reply names
+// the planner and its time; the JSON and IDL forms carry the new fields; bad names and limits are
+// INVALID_REQUEST naming the choices.
+TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
+  World world;
+  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  const PathReplyMsg exact = HandlePath(Request("exact"), world);
+  ASSERT_EQ(exact.status, QueryStatus::kOk);
+  EXPECT_EQ(exact.planner, "visibility_graph");
+  EXPECT_EQ(exact.planning_time, 0.0);
+  PathRequestMsg r = Request("rrt");
+  r.planner = "RRTConnect";
+  r.time_limit = 2.0;
+  r.seed = 9;
+  r.simplify = true;
+  const PathReplyMsg a = HandlePath(r, world), b = HandlePath(r, world);
+  ASSERT_EQ(a.status, QueryStatus::kOk) << a.message;
+  EXPECT_EQ(a.planner, "RRTConnect");
+  EXPECT_GT(a.planning_time, 0.0);
+  EXPECT_GE(a.length, exact.length - 1e-9);
+  EXPECT_EQ(a.path, b.path) << "seeded";
+  // Through JSON and IDL unchanged.
+  PathRequestMsg parsed;
+  std::string error;
+  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &parsed, &error)) << error;
+  EXPECT_EQ(parsed.planner, "RRTConnect");
+  EXPECT_EQ(parsed.time_limit, 2.0);
+  EXPECT_EQ(parsed.seed, 9u);
+  EXPECT_TRUE(parsed.simplify);
+  PathReplyMsg back;
+  ASSERT_TRUE(ParsePathReply(PathReplyToJson(a), &back, &error)) << error;
+  EXPECT_EQ(back.planner, "RRTConnect");
+  EXPECT_EQ(back.planning_time, a.planning_time);
+  // Refusals.
+  r.planner = "Dijkstra";
+  PathReplyMsg bad = HandlePath(r, world);
+  EXPECT_EQ(bad.status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(bad.message.find("known: visibility_graph, ABITstar"), std::string::npos) << bad.message;
+  r.planner = "PRMstar";
+  r.time_limit = -1;
+  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  for (const char* text : {R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"seed":0})",
+                           R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"seed":1.5})",
+                           R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"planner":7})",
+                           R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"simplify":"yes"})"}) {
+    PathRequestMsg m;
+    EXPECT_FALSE(ParsePathRequest(text, &m, &error)) << text;
+  }
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 
 #include "cairn/services/map_service.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
+
+#include "cairn/planning/sampling_planner.h"
 
 namespace cairn::services {
 
@@ -24,6 +27,17 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
   reply.status = QueryStatus::kInvalidRequest;
   if (auto error = planning::ValidateQuery(request.query, world.limits())) {
     reply.message = *error;
+    return reply;
+  }
+  const bool exact = request.planner == "visibility_graph";
+  const auto& names = planning::SamplingPlannerNames();
+  if (!exact && std::find(names.begin(), names.end(), request.planner) == names.end()) {
+    reply.message = "unknown planner \"" + request.planner + "\"; known: visibility_graph, " +
+                    planning::SamplingPlannerList();
+    return reply;
+  }
+  if (!exact && !(request.time_limit > 0 && request.time_limit <= 3600)) {
+    reply.message = "time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(request.time_limit);
     return reply;
   }
   const geometry::GrowthOptions growth{request.query.robot_radius, request.query.chord_tolerance};
@@ -87,7 +101,19 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     } else {
       prepared = world.Prepared(growth, deadline);
     }
-    const planning::PathResult result = prepared->Query(request.query.start, request.query.goal);
+    planning::PathResult result;
+    reply.planner = request.planner;
+    if (exact || !prepared->graph().complete()) {
+      result = prepared->Query(request.query.start, request.query.goal);  // (an unfinished build: TIMEOUT)
+    } else {
+      // OMPL on the same grown obstacles, within what is left of the request's deadline.
+      planning::SamplingPlannerOptions o{request.planner, request.time_limit, request.seed, request.simplify};
+      const auto now = std::chrono::steady_clock::now();
+      if (deadline != std::chrono::steady_clock::time_point::max())
+        o.time_limit = std::min(o.time_limit, std::max(1e-3, std::chrono::duration<double>(deadline - now).count()));
+      result = planning::PlanWithOmpl(prepared->graph().map(), request.query.start, request.query.goal, o);
+      reply.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+    }
     reply.status = FromPlanner(result.status);
     reply.message = result.message;
     reply.path = result.path;

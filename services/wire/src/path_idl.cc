@@ -76,6 +76,10 @@ proto::PathRequest ToIdl(const PathRequestMsg& msg) {
   idl.map_z_min(msg.map_z_min);
   idl.map_z_max(msg.map_z_max);
   idl.deadline_ms(msg.deadline_ms);
+  idl.planner(msg.planner);
+  idl.time_limit(msg.time_limit);
+  idl.seed(msg.seed);
+  idl.simplify(msg.simplify);
   return idl;
 }
 
@@ -118,6 +122,10 @@ PathRequestMsg FromIdl(const proto::PathRequest& idl) {
   // Both 0 on the wire: not set (defaults). Anything else is validated as given.
   if (idl.map_z_min() != 0.0 || idl.map_z_max() != 0.0) msg.map_z_min = idl.map_z_min(), msg.map_z_max = idl.map_z_max();
   msg.deadline_ms = idl.deadline_ms() > 0 ? idl.deadline_ms() : 0;
+  if (!idl.planner().empty()) msg.planner = idl.planner();
+  msg.time_limit = idl.time_limit() <= 0 ? 1.0 : idl.time_limit();
+  msg.seed = idl.seed() == 0 ? 1 : idl.seed();
+  msg.simplify = idl.simplify();
   return msg;
 }
 
@@ -128,6 +136,8 @@ proto::PathReply ToIdl(const PathReplyMsg& msg) {
   idl.message(msg.message);
   for (const auto& p : msg.path) idl.path().push_back(P(p));
   idl.length(msg.length);
+  idl.planner(msg.planner);
+  idl.planning_time(msg.planning_time);
   return idl;
 }
 
@@ -138,6 +148,8 @@ PathReplyMsg FromIdl(const proto::PathReply& idl) {
   msg.message = idl.message();
   for (const auto& p : idl.path()) msg.path.push_back(V(p));
   msg.length = idl.length();
+  msg.planner = idl.planner();
+  msg.planning_time = idl.planning_time();
   return msg;
 }
 

@@ -132,7 +132,7 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
   if (!KnownKeys(j,
                  {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
                   "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map",
-                  "deadline_ms"},
+                  "deadline_ms", "planner", "time_limit", "seed", "simplify"},
                  "", error))
     return false;
   if (j.contains("type") && j["type"] != "path") {
@@ -210,6 +210,32 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     }
     out->deadline_ms = static_cast<int>(ms);
   }
+  if (j.contains("planner")) {
+    if (!j["planner"].is_string()) {
+      *error = "planner must be a planner name";
+      return false;
+    }
+    out->planner = j["planner"].get<std::string>();
+  }
+  if (j.contains("time_limit") && !ToNumber(j["time_limit"], &out->time_limit)) {
+    *error = "time_limit must be a number of seconds";
+    return false;
+  }
+  if (j.contains("seed")) {
+    double seed = 0;
+    if (!ToNumber(j["seed"], &seed) || !(seed >= 1 && seed <= 4294967295.0) || seed != std::floor(seed)) {
+      *error = "seed must be a whole number in [1, 4294967295]";
+      return false;
+    }
+    out->seed = static_cast<unsigned>(seed);
+  }
+  if (j.contains("simplify")) {
+    if (!j["simplify"].is_boolean()) {
+      *error = "simplify must be true or false";
+      return false;
+    }
+    out->simplify = j["simplify"].get<bool>();
+  }
   return true;
 }
 
@@ -229,6 +255,12 @@ std::string PathRequestToJson(const PathRequestMsg& r) {
     if (!r.map.empty()) j["map"] = r.map;
   }
   if (r.deadline_ms > 0) j["deadline_ms"] = r.deadline_ms;
+  if (r.planner != "visibility_graph") {
+    j["planner"] = r.planner;
+    j["time_limit"] = r.time_limit;
+    j["seed"] = r.seed;
+    j["simplify"] = r.simplify;
+  }
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -240,6 +272,8 @@ std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
   j["path"] = json::array();
   for (const auto& p : r.path) j["path"].push_back(PointJson(p));
   j["length"] = r.length;
+  if (!r.planner.empty()) j["planner"] = r.planner;
+  if (r.planning_time > 0) j["planning_time"] = r.planning_time;
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -258,6 +292,8 @@ bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error
     out->path.clear();
     for (const auto& p : j.at("path")) out->path.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
     out->length = j.at("length").get<double>();
+    out->planner = j.value("planner", std::string());
+    out->planning_time = j.value("planning_time", 0.0);
   } catch (const json::exception& e) {
     *error = std::string("bad path reply: ") + e.what();
     return false;

@@ -39,6 +39,13 @@ struct PathRequestMsg {
   /// Time allowed for the work [ms]; 0: the server's default (cairnd --deadline-ms, 10 s), or
   /// none embedded. Past it the reply is TIMEOUT.
   int deadline_ms = 0;
+  /// "visibility_graph" (the exact planner of 2A/1) or an OMPL planner by name
+  /// (planning/sampling_planner.h) on the same grown obstacles, with OMPL's `time_limit` [s],
+  /// `seed` and optional `simplify`.
+  std::string planner = "visibility_graph";
+  double time_limit = 1.0;
+  unsigned seed = 1;
+  bool simplify = false;
 };
 
 struct PathReplyMsg {
@@ -47,6 +54,8 @@ struct PathReplyMsg {
   std::string message;
   std::vector<geometry::Vec2> path;
   double length = 0.0;
+  std::string planner;         // the planner that answered
+  double planning_time = 0.0;  // OMPL planners: seconds spent [s] (0 for the visibility graph)
 };
 
 }  // namespace cairn::services
