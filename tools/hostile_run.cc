@@ -5,6 +5,10 @@
 // fails the run, and its input is kept in --keep for a regression test.
 //
 //   build/bin/hostile_run --cairn build/bin/cairn --per-example 250 --jobs 2
+//
+// With --cairnd, the same variants go to one real cairnd over DDS instead (through `cairn query
+// --server --lines`, in batches): after every batch cairnd must be alive, its resident memory under
+// --max-rss-mb, and a valid path query must still be answered OK.
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -42,6 +46,93 @@ struct Outcome {
   long max_rss_kib = 0;
 };
 
+long RssKiB(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+// Runs a command line (no shell), stdout into `out_file`; its exit status, or -signal.
+int RunTo(const std::vector<std::string>& args, const std::string& out_file) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int out = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(out, 1), ::dup2(null, 2);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+}
+
+// The service-level run: every variant through one cairnd, batch by batch.
+int RunAgainstCairnd(const std::string& cairn, const std::string& cairnd, std::vector<std::string> variants,
+                     const std::string& work, long max_rss_mb, unsigned seed) {
+  const std::string domain = std::to_string(150 + ::getpid() % 60);
+  const pid_t server = ::fork();
+  if (server == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1), ::dup2(null, 2);
+    ::execl(cairnd.c_str(), cairnd.c_str(), "--domain", domain.c_str(), "--workers", "2", "--log-level", "error",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string probe = work + "/probe.json";
+  std::ofstream(probe) << R"({"type":"path","id":"probe","start":[0,0],"goal":[30.48,30.48],"robot_radius":2.45})";
+  const std::vector<std::string> probe_cmd = {cairn, "query", "--server", "--domain", domain, "--timeout-ms", "30000", probe};
+  bool ready = false;
+  for (int i = 0; i < 60 && !ready; ++i) ready = RunTo(probe_cmd, work + "/probe.out") == 0;
+  int batches = 0, replies = 0, expected = 0, probes_ok = 0, failures = 0;
+  long peak = 0;
+  constexpr size_t kBatch = 100;
+  const auto t0 = Clock::now();
+  for (size_t start = 0; ready && start < variants.size(); start += kBatch) {
+    const std::string batch = work + "/batch.jsonl";
+    {
+      std::ofstream out(batch, std::ios::binary);
+      for (size_t i = start; i < std::min(variants.size(), start + kBatch); ++i) {
+        std::string line = variants[i];
+        std::replace(line.begin(), line.end(), '\n', ' ');  // one request per line
+        if (line.find_first_not_of(" \t\r") != std::string::npos) ++expected;  // blank lines are skipped
+        out << line << "\n";
+      }
+    }
+    const int rc = RunTo({cairn, "query", "--server", "--lines", batch, "--domain", domain, "--timeout-ms", "30000"},
+                         work + "/batch.out");
+    std::ifstream got(work + "/batch.out");
+    std::string line;
+    while (std::getline(got, line)) ++replies;
+    ++batches;
+    if (rc < 0 || ::kill(server, 0) != 0) {
+      ++failures;
+      std::fprintf(stderr, "batch %d: cairn rc %d, cairnd %s\n", batches, rc, ::kill(server, 0) == 0 ? "alive" : "DEAD");
+      break;
+    }
+    peak = std::max(peak, RssKiB(server));
+    if (RunTo(probe_cmd, work + "/probe.out") == 0) ++probes_ok; else ++failures;
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const bool alive = ::kill(server, 0) == 0;
+  ::kill(server, SIGTERM);
+  int status = 0;
+  ::waitpid(server, &status, 0);
+  const bool over = peak > max_rss_mb * 1024;
+  std::printf(
+      "{\"mode\": \"cairnd\", \"variants\": %zu, \"seed\": %u, \"batches\": %d, \"reply_lines\": %d, "
+      "\"expected_replies\": %d, \"probes_ok\": %d, \"failures\": %d, \"cairnd_alive\": %s, \"cairnd_exit\": %d, \"peak_rss_mb\": %.1f, "
+      "\"max_rss_mb\": %ld, \"wall_s\": %.1f}\n",
+      variants.size(), seed, batches, replies, expected, probes_ok, failures, alive ? "true" : "false",
+      WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status), peak / 1024.0, max_rss_mb, wall);
+  return ready && alive && failures == 0 && !over && replies == expected ? 0 : 1;
+}
+
 pid_t Spawn(const std::string& cairn, const std::string& file, long limit_mib) {
   const pid_t pid = ::fork();
   if (pid != 0) return pid;
@@ -58,12 +149,14 @@ pid_t Spawn(const std::string& cairn, const std::string& file, long limit_mib) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Hostile variants of every documented request, each through its own `cairn query`"};
+  std::string cairnd;
   std::string cairn = "build/bin/cairn", examples = "docs/examples", work = "out/hostile", keep = "out/hostile/kept";
   int per_example = 250, jobs = 2;
   unsigned seed = 15;
   double timeout_s = 30;
   long max_rss_mb = 2048, limit_mib = 8192;
   app.add_option("--cairn", cairn, "the cairn binary");
+  app.add_option("--cairnd", cairnd, "send the variants to this cairnd over DDS instead (one server, batches of 100)");
   app.add_option("--examples", examples, "directory of documented requests (*.json; dds_* skipped)");
   app.add_option("--per-example", per_example, "variants per example")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "generator seed (the same seed, the same variants)");
@@ -96,6 +189,16 @@ int main(int argc, char** argv) {
     per_type[stem] = k;
   }
   std::shuffle(files.begin(), files.end(), rng);
+  if (!cairnd.empty()) {
+    std::vector<std::string> texts;
+    for (const auto& f : files) {
+      std::ifstream in(f, std::ios::binary);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      texts.push_back(ss.str());
+    }
+    return RunAgainstCairnd(cairn, cairnd, std::move(texts), work, max_rss_mb, seed);
+  }
 
   std::vector<Outcome> outcomes(files.size());
   std::vector<Child> running;
