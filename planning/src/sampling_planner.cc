@@ -131,16 +131,7 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     r.message = "seed must be positive";
     return r;
   }
-  if (map.Contains(start)) {
-    r.status = PathStatus::kStartInCollision;
-    r.message = "start " + geometry::FullPrecision(start) + " is inside a grown crater";
-    return r;
-  }
-  if (map.Contains(goal)) {
-    r.status = PathStatus::kGoalInCollision;
-    r.message = "goal " + geometry::FullPrecision(goal) + " is inside a grown crater";
-    return r;
-  }
+  if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
   // Bounds: the obstacles, start and goal, with a margin of a tenth of the extent (at least 1 m)
   // so paths can go round the outermost obstacles.
   double x0 = std::min(start.x, goal.x), x1 = std::max(start.x, goal.x);

@@ -100,6 +100,27 @@ std::vector<std::pair<int, int>> VisibilityGraph::Edges() const {
   return edges;
 }
 
+std::optional<PathResult> CheckEndpoints(const ObstacleMap& map, Vec2 start, Vec2 goal) {
+  PathResult result;
+  if (!geometry::IsFinite(start) || !geometry::IsFinite(goal)) {
+    result.status = PathStatus::kInvalidRequest;
+    result.message = "start and goal must be finite: start " + geometry::FullPrecision(start) +
+                     ", goal " + geometry::FullPrecision(goal);
+    return result;
+  }
+  if (map.Contains(start)) {
+    result.status = PathStatus::kStartInCollision;
+    result.message = "start " + geometry::FullPrecision(start) + " lies inside a grown obstacle";
+    return result;
+  }
+  if (map.Contains(goal)) {
+    result.status = PathStatus::kGoalInCollision;
+    result.message = "goal " + geometry::FullPrecision(goal) + " lies inside a grown obstacle";
+    return result;
+  }
+  return std::nullopt;
+}
+
 PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
   PathResult result;
   if (!complete_) {
@@ -113,22 +134,7 @@ PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
     result.message += "; give a larger deadline_ms, or fewer or coarser craters";
     return result;
   }
-  if (!geometry::IsFinite(start) || !geometry::IsFinite(goal)) {
-    result.status = PathStatus::kInvalidRequest;
-    result.message = "start and goal must be finite: start " + geometry::FullPrecision(start) +
-                     ", goal " + geometry::FullPrecision(goal);
-    return result;
-  }
-  if (map_.Contains(start)) {
-    result.status = PathStatus::kStartInCollision;
-    result.message = "start " + geometry::FullPrecision(start) + " lies inside a grown obstacle";
-    return result;
-  }
-  if (map_.Contains(goal)) {
-    result.status = PathStatus::kGoalInCollision;
-    result.message = "goal " + geometry::FullPrecision(goal) + " lies inside a grown obstacle";
-    return result;
-  }
+  if (auto refused = CheckEndpoints(map_, start, goal)) return *refused;
   if (map_.SegmentClear(start, goal)) {
     result.status = PathStatus::kOk;
     result.message = "goal directly visible from start";

@@ -342,19 +342,22 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   // waiting for every acknowledgement before the next sample would play at the disk's sync rate.
   constexpr size_t kWindow = 32;
   std::deque<std::pair<std::string, int>> pending;  // (sample id, index in the round)
+  auto tally = [&](bool answered, bool accepted, const std::string& why) {
+    if (!answered) {
+      ++unanswered;
+    } else if (accepted) {
+      ++acked;
+    } else {
+      ++rejected;
+      if (first_rejection.empty()) first_rejection = why;
+    }
+  };
   auto settle = [&](size_t keep) {
     while (pending.size() > keep) {
       const auto [id, index] = pending.front();
       pending.pop_front();
       const auto ack = client->WaitAck(id, wait);
-      if (!ack) {
-        ++unanswered;
-      } else if (ack->accepted) {
-        ++acked;
-      } else {
-        ++rejected;
-        if (first_rejection.empty()) first_rejection = "sample " + std::to_string(index) + ": " + ack->message;
-      }
+      tally(ack.has_value(), ack && ack->accepted, ack ? "sample " + std::to_string(index) + ": " + ack->message : "");
     }
   };
   do {
@@ -376,14 +379,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
         if (!client->PublishCraters(a.world_id, version, s.craters.craters, &error, wait)) return Fail(error);
         ++crater_sets;
         const auto ack = client->WaitCraterAck(a.world_id, version, wait);
-        if (!ack) {
-          ++unanswered;
-        } else if (ack->accepted) {
-          ++acked;
-        } else {
-          ++rejected;
-          if (first_rejection.empty()) first_rejection = "crater set " + std::to_string(index) + ": " + ack->message;
-        }
+        tally(ack.has_value(), ack && ack->accepted, ack ? "crater set " + std::to_string(index) + ": " + ack->message : "");
         continue;
       }
       const std::string id = prefix + std::to_string(sent);

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ struct PathResult {
   double length = 0.0;
   int expanded_nodes = 0;
 };
+
+/// The statuses every planner gives before planning: INVALID_REQUEST for a non-finite start or
+/// goal, START_IN_COLLISION / GOAL_IN_COLLISION for one strictly inside a grown obstacle; nullopt
+/// when both are free points of `map`.
+std::optional<PathResult> CheckEndpoints(const ObstacleMap& map, Vec2 start, Vec2 goal);
 
 struct VisibilityGraphOptions {
   /// Threads used to build the graph (0 = hardware concurrency).
