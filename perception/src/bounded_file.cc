@@ -205,8 +205,13 @@ std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
   if (!has_res || !std::isfinite(res) || !(res >= 1e-4 && res <= 1e4))
     return "OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + std::to_string(res);
   if (!has_size) return std::string("OctoMap tree header has no size line");
+  // OctoMap skips from "data" to the end of its line and reads the tree after it: with no newline
+  // it reads a failed stream, whose bytes are uninitialised stack, and can recurse until the stack
+  // overflows (a fuzz finding). So the data line must end, and the tree start, inside the file.
+  if (s.eof()) return std::string("OctoMap tree header: the \"data\" line does not end (no newline before the tree)");
   const auto at = s.tellg();
-  if (at < 0 || nodes == 0) return std::nullopt;  // an empty tree carries no data
+  if (at < 0) return std::string("OctoMap tree header: no tree data after the \"data\" line");
+  if (nodes == 0) return std::nullopt;  // an empty tree carries no data
   size_t pos = static_cast<size_t>(at);
   uint64_t walked = binary ? 1 : 0;  // a .bt stream does not encode its root
   const bool whole = binary ? WalkBinaryNode(bytes, &pos, 0, &walked) : WalkFullNode(bytes, &pos, 0, &walked);

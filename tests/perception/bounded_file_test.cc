@@ -98,6 +98,15 @@ TEST(BoundedFileTest, OctreeHeadersAreCheckedBeforeOctoMapReadsThem) {
   std::string error;
   auto map = WorldModel::Read(kData + "geb079.bt", &error);
   ASSERT_TRUE(map) << error;
+  // Fuzz finding (CI, file_reader): a "data" line with no newline. OctoMap skips to the end of the
+  // line, reads the tree from a failed stream (uninitialised bytes) and could recurse until the
+  // stack overflowed; the check used to pass it as an empty tree.
+  const std::string unterminated = std::string("# Octomap OcTree binary file\nid OcTree\nsize 76\nres 0.5\ndata") +
+                                   std::string("\x0c\x00\xc0\x03\x00\x03\x00\x40\xec\x00\x00\x00\x61", 13);
+  const auto why = CheckOctreeHeader(unterminated);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("does not end"), std::string::npos) << *why;
+  EXPECT_FALSE(WorldModel::FromBinaryBytes(unterminated, &error));
 }
 
 }  // namespace
