@@ -149,6 +149,12 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
   EXPECT_GT(a.planning_time, 0.0);
   EXPECT_GE(a.length, exact.length - 1e-9);
   EXPECT_EQ(a.path, b.path) << "seeded";
+  // The request's own craters: OMPL on their grown obstacles (no visibility graph is built).
+  PathRequestMsg own = r;
+  own.craters = std::vector<Ring>{kSquare};
+  const PathReplyMsg c = HandlePath(own, World());
+  ASSERT_EQ(c.status, QueryStatus::kOk) << c.message;
+  EXPECT_GE(c.length, exact.length - 1e-9);
   // Through JSON and IDL unchanged.
   PathRequestMsg parsed;
   std::string error;

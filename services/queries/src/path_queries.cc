@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <optional>
 
 #include "cairn/planning/sampling_planner.h"
 
@@ -78,7 +79,8 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
   try {
     planning::VisibilityGraphOptions graph_options;
     graph_options.deadline = deadline;
-    std::shared_ptr<const planning::PreparedWorld> prepared;
+    // The request's own crater list (its craters and/or footprints), or none: the world's.
+    std::optional<std::vector<geometry::Ring>> local;
     if (!footprints.empty()) {
       std::vector<geometry::Ring> craters = request.craters ? *request.craters : world.craters();
       if (request.craters)
@@ -91,19 +93,33 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
         reply.message = "with the moving obstacles' and the map's footprints: " + *error;
         return reply;
       }
-      prepared = std::make_shared<const planning::PreparedWorld>(std::move(craters), growth, graph_options);
+      local = std::move(craters);
     } else if (request.craters) {
       if (auto error = planning::ValidateCraters(*request.craters, world.limits())) {
         reply.message = *error;
         return reply;
       }
-      prepared = std::make_shared<const planning::PreparedWorld>(*request.craters, growth, graph_options);
-    } else {
-      prepared = world.Prepared(growth, deadline);
+      local = *request.craters;
     }
+    // OMPL needs only the grown obstacles: for a request's own craters no visibility graph is
+    // built (the world's prepared graph is cached, so its map comes for free).
+    std::shared_ptr<const planning::PreparedWorld> prepared;
+    std::optional<planning::ObstacleMap> local_map;
+    if (!local) {
+      prepared = world.Prepared(growth, deadline);
+    } else if (exact) {
+      prepared = std::make_shared<const planning::PreparedWorld>(std::move(*local), growth, graph_options);
+    } else if (auto grown = geometry::GrowObstaclesBefore(*local, growth, deadline, nullptr)) {
+      local_map.emplace(std::move(*grown));
+    } else {  // past the deadline while growing: the empty, unfinished graph answers TIMEOUT
+      graph_options.deadline = std::chrono::steady_clock::time_point::min();
+      prepared = std::make_shared<const planning::PreparedWorld>(std::vector<geometry::Ring>{}, growth, graph_options);
+    }
+    const planning::ObstacleMap* map =
+        local_map ? &*local_map : prepared->graph().complete() ? &prepared->graph().map() : nullptr;
     planning::PathResult result;
     reply.planner = request.planner;
-    if (exact || !prepared->graph().complete()) {
+    if (exact || !map) {
       result = prepared->Query(request.query.start, request.query.goal);  // (an unfinished build: TIMEOUT)
     } else {
       // OMPL on the same grown obstacles, within what is left of the request's deadline.
@@ -111,7 +127,7 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
       const auto now = std::chrono::steady_clock::now();
       if (deadline != std::chrono::steady_clock::time_point::max())
         o.time_limit = std::min(o.time_limit, std::max(1e-3, std::chrono::duration<double>(deadline - now).count()));
-      result = planning::PlanWithOmpl(prepared->graph().map(), request.query.start, request.query.goal, o);
+      result = planning::PlanWithOmpl(*map, request.query.start, request.query.goal, o);
       reply.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
     }
     reply.status = FromPlanner(result.status);
