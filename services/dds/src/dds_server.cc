@@ -346,13 +346,12 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       }
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
                    sample.craters().size());
-      const std::string fused = FuseCratersIntoMap(world.craters());
-      AckCraters(sample, true,
-                 "installed " + std::to_string(sample.craters().size()) + " craters as version " +
-                     std::to_string(sample.version()) + fused);
       {
+        // Fused into the map and acknowledged by the preparer thread: the map's log sync and the
+        // writes must not run on the listener thread, which also serves discovery.
         std::lock_guard<std::mutex> lock(prepare_mutex);
         prepare_wanted = true;
+        fuse_pending.push_back({sample, world.craters()});
       }
       prepare_cv.notify_one();
       PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
@@ -548,17 +547,28 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   std::atomic<bool> cancel_builds{false};
 
   void PrepareLoop() {
+    std::vector<std::pair<proto::CraterSet, std::vector<geometry::Ring>>> fuse;
     for (;;) {
       {
         std::unique_lock<std::mutex> lock(prepare_mutex);
         prepare_cv.wait(lock, [this] { return prepare_wanted || cancel_builds.load(); });
         if (cancel_builds) return;
         prepare_wanted = false;
+        fuse.swap(fuse_pending);
       }
+      for (auto& [set, craters] : fuse) {
+        const std::string fused = FuseCratersIntoMap(craters);
+        AckCraters(set, true,
+                   "installed " + std::to_string(set.craters().size()) + " craters as version " +
+                       std::to_string(set.version()) + fused);
+      }
+      fuse.clear();
       world.PrepareRecent(&cancel_builds);
     }
   }
   std::atomic<uint64_t> served{0};
+  // Installed crater sets waiting for the preparer: fused into the map, then acknowledged.
+  std::vector<std::pair<proto::CraterSet, std::vector<geometry::Ring>>> fuse_pending;
 };
 
 DdsServer::DdsServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
