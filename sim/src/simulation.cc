@@ -22,16 +22,35 @@ struct Echo {
   double time;
 };
 
-// Does the remaining path pass within `clearance` of an echo region?
+// Does the remaining path, up to `horizon` metres along it, pass within `clearance` of an echo
+// region?
 bool PathBlocked(Vec2 from, const std::vector<Vec2>& remaining, const std::vector<Echo>& echoes,
-                 double clearance) {
+                 double clearance, double horizon = std::numeric_limits<double>::infinity()) {
   Vec2 a = from;
-  for (const Vec2& b : remaining) {
+  double along = 0;
+  for (Vec2 b : remaining) {
+    const double length = geometry::Distance(a, b);
+    if (along + length > horizon) b = a + ((horizon - along) / length) * (b - a);
     for (const Echo& e : echoes)
       if (geometry::SegmentDistanceToPolygon(e.region, a, b) < clearance) return true;
+    along += length;
+    if (along >= horizon) break;
     a = b;
   }
   return false;
+}
+
+double TurningRadius(const planning::VehicleParams& v) { return v.wheelbase / std::tan(v.max_steer); }
+
+// A thin wall across the vehicle's track just behind it (clear of it once grown by r), 3 turning
+// radii to each side: a replanned path that would start backwards, which a car-like vehicle can
+// only follow by a loop, must go around it, so a forward path wins whenever there is one.
+Ring RearWall(const planning::VehicleState& state, double r, double turning_radius) {
+  const Vec2 h{std::cos(state.yaw_WV), std::sin(state.yaw_WV)};
+  const Vec2 n{-h.y, h.x};
+  const Vec2 c = state.p_WV - (r + 0.4) * h;
+  const double half = 3 * turning_radius + r, t = 0.1;
+  return {c - half * n - t * h, c + half * n - t * h, c + half * n + t * h, c - half * n + t * h};
 }
 
 }  // namespace
@@ -56,6 +75,7 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
   double next_firing = 0.0;
   double front_range = std::numeric_limits<double>::infinity();  // nearest echo ahead
   bool hold = false;
+  double travelled = 0, travelled_at_replan = -std::numeric_limits<double>::infinity();
   const double period = 1.0 / sc.sonar.rate_hz;
 
   for (double t = 0.0; t <= sc.max_time; t += sc.dt) {
@@ -78,21 +98,31 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
         const double off = std::remainder(reading.bearing_W - state.yaw_WV, 2 * M_PI);
         if (std::abs(off) <= M_PI / 4 + 1e-9) front_range = std::min(front_range, reading.range);
       }
-      const bool blocked =
-          PathBlocked(state.p_WV, follower.RemainingPath(), echoes, plan_radius - 1e-6);
+      bool blocked = PathBlocked(state.p_WV, follower.RemainingPath(), echoes, plan_radius - 1e-6);
+      if (blocked && travelled - travelled_at_replan < sc.commit_distance)
+        blocked = PathBlocked(state.p_WV, follower.RemainingPath(), echoes, plan_radius - 1e-6,
+                              sc.imminent_distance);
       if (blocked || hold) {
         std::vector<Ring> obstacles = sc.craters;
         for (const Echo& e : echoes) obstacles.push_back(e.region);
         planning::PathResult replan;
-        // Try the full clearance first, then only the vehicle radius (tight squeeze), else wait.
-        for (double r : {plan_radius, sc.vehicle.radius + 0.1}) {
-          replan = planning::PlanPath({state.p_WV, sc.goal, r, 0.02}, obstacles);
+        // Forward first: with a wall behind the vehicle, at full clearance, then with only the
+        // vehicle radius (a tight squeeze); only then without the wall (a path that starts
+        // behind the vehicle, which a car-like vehicle follows by looping); else wait.
+        const double squeeze = sc.vehicle.radius + 0.1;
+        const std::pair<double, bool> attempts[] = {
+            {plan_radius, true}, {squeeze, true}, {plan_radius, false}, {squeeze, false}};
+        for (const auto& [r, walled] : attempts) {
+          std::vector<Ring> with_wall = obstacles;
+          if (walled) with_wall.push_back(RearWall(state, r, TurningRadius(sc.vehicle)));
+          replan = planning::PlanPath({state.p_WV, sc.goal, r, 0.02}, walled ? with_wall : obstacles);
           if (replan.status == planning::PathStatus::kOk) break;
         }
         if (replan.status == planning::PathStatus::kOk) {
           follower.SetPath(replan.path);
           result.plans.push_back(replan.path);
           ++result.replans;
+          travelled_at_replan = travelled;
           hold = false;
           event = "replan";
         } else {
@@ -114,7 +144,9 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
     const double free = std::max(0.0, front_range - 1.0);
     target = std::min(target, std::sqrt(2.0 * 0.5 * sc.vehicle.max_brake * free));
     if (hold) target = 0.0;
+    const Vec2 before = state.p_WV;
     state = planning::StepVehicle(state, cmd.steer, target, sc.vehicle, sc.dt);
+    travelled += geometry::Distance(before, state.p_WV);
 
     for (const Ring& crater : sc.craters)
       result.min_crater_clearance =

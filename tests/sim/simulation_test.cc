@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "cairn/sim/runway.h"
 
 namespace cairn::sim {
@@ -10,6 +12,30 @@ using namespace cairn::services;
 namespace {
 
 using geometry::Ring;
+
+// Sum of |heading change| along the trace [rad]: a detour around an obstacle turns by a few tenths
+// of a radian each way; a loop adds 2 pi.
+double TotalTurning(const SimulationResult& r) {
+  double total = 0;
+  for (size_t i = 1; i < r.trace.size(); ++i)
+    total += std::abs(std::remainder(r.trace[i].yaw - r.trace[i - 1].yaw, 2 * M_PI));
+  return total;
+}
+
+// First pair of non-adjacent trace segments (rows about 0.2 m apart) that cross, or -1.
+double FirstSelfCrossingTime(const SimulationResult& r) {
+  std::vector<geometry::Vec2> p;
+  std::vector<double> t;
+  for (const auto& row : r.trace) {
+    if (!p.empty() && geometry::Distance(p.back(), {row.x, row.y}) < 0.2) continue;
+    p.push_back({row.x, row.y});
+    t.push_back(row.t);
+  }
+  for (size_t i = 0; i + 1 < p.size(); ++i)
+    for (size_t j = i + 2; j + 1 < p.size(); ++j)
+      if (geometry::SegmentSegmentDistance(p[i], p[i + 1], p[j], p[j + 1]) < 1e-12) return t[j];
+  return -1;
+}
 
 SimulationScenario TwoCraters() {
   SimulationScenario s;
@@ -89,6 +115,11 @@ TEST(SimulationTest, BundledRunwayDriveWithUnexpectedObstacles) {
   EXPECT_GE(r.min_crater_clearance, 0.0);
   EXPECT_GT(r.min_obstacle_clearance, 0.0);
   EXPECT_GE(r.replans, 1);
+  // Replan hysteresis: the detour is kept, not flipped behind the vehicle into a loop (the drive
+  // used to circle once for about 20 s after its second replan, 1 s after the first).
+  EXPECT_LT(TotalTurning(r), M_PI) << "replans " << r.replans;
+  EXPECT_LT(FirstSelfCrossingTime(r), 0) << "the trace crosses itself";
+  EXPECT_LT(r.time, 100.0);
 }
 
 }  // namespace

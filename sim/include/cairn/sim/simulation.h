@@ -30,6 +30,15 @@ struct SimulationScenario {
   /// Echo regions are forgotten after this long, so moving obstacles do not leave walls behind.
   double echo_memory = 2.0;
   double echo_thickness = 0.4;
+  /// Replan hysteresis. Echo regions grow as the vehicle closes in on an obstacle, so the detour
+  /// just planned soon looks blocked too, and the next shortest path may pass on the obstacle's
+  /// other side, behind the vehicle: following it meant a full loop (the bundled drive circled
+  /// once, about 20 s, after a replan 1 s after the first). So a replan is kept for
+  /// `commit_distance` of travel [m]; within it the vehicle replans only when the block lies
+  /// within `imminent_distance` [m] along its path (the braking limit on the front sonars keeps
+  /// it safe meanwhile). 2A/1 does not say how replans are sequenced; this is our choice.
+  double commit_distance = 6.0;
+  double imminent_distance = 2.5;
   double dt = 0.05;
   double max_time = 600;
 };
