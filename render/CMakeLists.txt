@@ -1,5 +1,6 @@
 # Pictures (cairo PNG/SVG) and image files: the CLI's output, never linked by cairnd.
 add_library(cairn_render
+  src/plot.cc
   src/scene_render.cc
   src/image_io.cc
   src/platform_render.cc

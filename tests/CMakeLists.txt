@@ -66,6 +66,10 @@ cairn_test(dds_config_test services/dds_config_test.cc)
 target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dds/src)
 target_link_libraries(dds_config_test PRIVATE fastrtps)
 
+set(CAIRN_TEST_LIBS cairn::render)
+cairn_test(plot_test render/plot_test.cc)
+target_link_libraries(plot_test PRIVATE PkgConfig::CAIRO)
+
 set(CAIRN_TEST_LIBS cairn::sim)
 cairn_test(simulation_test sim/simulation_test.cc)
 cairn_test(arm_simulation_test sim/arm_simulation_test.cc)

@@ -4,21 +4,16 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+
+#include "cairn/render/plot.h"
 
 namespace cairn::render {
 
-namespace {
-// Dark blue (poor) -> yellow (good) for the normalised "goodness" g in [0, 1].
-void Color(double g, double* r, double* gr, double* b) {
-  g = std::clamp(g, 0.0, 1.0);
-  *r = g;
-  *gr = 0.2 + 0.7 * g;
-  *b = 0.6 * (1 - g) + 0.1;
-}
-}  // namespace
 
-bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem, double clip, std::string* error) {
+bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem, double clip, std::string* error,
+                        const std::string& unit_i, const std::string& unit_j) {
   const int ni = m.spec.cells_i, nj = m.spec.cells_j;
   std::ofstream csv(stem + ".csv");
   if (!csv) {
@@ -35,43 +30,43 @@ bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem
       csv << qi << "," << qj << "," << m.value(b, a) << "," << m.sigma_ratio(b, a) << "\n";
       if (std::isfinite(m.value(b, a))) vmax = std::max(vmax, m.value(b, a));
     }
-  const int px = std::max(2, 600 / ni), W = ni * px + 80, H = nj * px + 60;
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   const bool condition = m.spec.measure == geometry::DexterityMeasure::kConditionNumber;
-  for (int b = 0; b < nj; ++b)
-    for (int a = 0; a < ni; ++a) {
-      const double v = m.value(b, a);
-      const double g = condition ? 1.0 - std::log(std::clamp(std::isfinite(v) ? v : clip, 1.0, clip)) / std::log(clip)
-                                 : (vmax > 0 ? v / vmax : 0);
-      double r, gr, bl;
-      Color(g, &r, &gr, &bl);
-      cairo_set_source_rgb(cr, r, gr, bl);
-      cairo_rectangle(cr, 50 + a * px, 20 + (nj - 1 - b) * px, px, px);
-      cairo_fill(cr);
-    }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  for (auto [a, b] : m.singular_cells) {
-    cairo_rectangle(cr, 50 + a * px, 20 + (nj - 1 - b) * px, px, px);
+  // Condition numbers: log scale from 1 (best) to `clip` (worst, and everything beyond it).
+  auto goodness = [&](double v) {
+    return condition ? 1.0 - std::log(std::clamp(std::isfinite(v) ? v : clip, 1.0, clip)) / std::log(clip)
+                     : (vmax > 0 ? v / vmax : 0);
+  };
+  const PlotFrame f(m.spec.lo_i, m.spec.hi_i, m.spec.lo_j, m.spec.hi_j, 560, 560, false, 210);
+  const double ci = (m.spec.hi_i - m.spec.lo_i) / ni, cj = (m.spec.hi_j - m.spec.lo_j) / nj;
+  char title[200];
+  std::snprintf(title, sizeof title, "%s over joints %d and %d (%d x %d cells)", geometry::ToString(m.spec.measure),
+                m.spec.joint_i + 1, m.spec.joint_j + 1, ni, nj);
+  const std::string xl = "q" + std::to_string(m.spec.joint_i + 1) + " [" + unit_i + "]";
+  const std::string yl = "q" + std::to_string(m.spec.joint_j + 1) + " [" + unit_j + "]";
+  return WritePicture(stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+    BeginPlot(cr, f);
+    auto cell = [&](int a, int b) {
+      cairo_rectangle(cr, f.X(m.spec.lo_i + a * ci), f.Y(m.spec.lo_j + (b + 1) * cj), ci * f.pixels_per_unit_x() + 0.5,
+                      cj * f.pixels_per_unit_y() + 0.5);
+    };
+    for (int b = 0; b < nj; ++b)
+      for (int a = 0; a < ni; ++a) {
+        const Rgba c = BlueYellow(goodness(m.value(b, a)));
+        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+        cell(a, b);
+        cairo_fill(cr);
+      }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    for (auto [a, b] : m.singular_cells) cell(a, b);
     cairo_fill(cr);
-  }
-  cairo_set_font_size(cr, 13);
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "%s over q%d in [%.2f, %.2f] (x), q%d in [%.2f, %.2f] (y); black: singular",
-                geometry::ToString(m.spec.measure), m.spec.joint_i, m.spec.lo_i, m.spec.hi_i, m.spec.joint_j,
-                m.spec.lo_j, m.spec.hi_j);
-  cairo_move_to(cr, 50, H - 20);
-  cairo_show_text(cr, buf);
-  const auto st = cairo_surface_write_to_png(surf, (stem + ".png").c_str());
-  cairo_destroy(cr);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) {
-    *error = "cannot write " + stem + ".png";
-    return false;
-  }
-  return true;
+    EndPlot(cr, f, title, xl, yl);
+    double y = DrawLegend(cr, f, {{LegendMark::kFill, {0, 0, 0, 1}, "singular (curve of 2B/2)"}}, f.top());
+    if (condition)
+      DrawColorBar(cr, f, [](double t) { return BlueYellow(1 - t); }, 1, clip,
+                   "condition number (clipped)", y, true);
+    else
+      DrawColorBar(cr, f, BlueYellow, 0, vmax, geometry::ToString(m.spec.measure), y);
+  }, error);
 }
 
 bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
@@ -111,31 +106,33 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
   }
   std::ofstream grid(path + ".grid.csv");
   grid << "x,y,samples,best\n";
-  const int px = std::max(1, 600 / std::max(nx, ny));
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, nx * px, ny * px);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const size_t k = static_cast<size_t>(j) * nx + i;
-      if (!count[k]) continue;
-      grid << x0 + (i + 0.5) * resolution << "," << y0 + (j + 0.5) * resolution << "," << count[k] << "," << best[k]
-           << "\n";
-      double r, g, b;
-      Color(vmax > 0 ? best[k] / vmax : 0, &r, &g, &b);
-      cairo_set_source_rgb(cr, r, g, b);
-      cairo_rectangle(cr, i * px, (ny - 1 - j) * px, px, px);
-      cairo_fill(cr);
+      if (count[k])
+        grid << x0 + (i + 0.5) * resolution << "," << y0 + (j + 0.5) * resolution << "," << count[k] << "," << best[k]
+             << "\n";
     }
-  const auto st = cairo_surface_write_to_png(surf, (path + ".grid.png").c_str());
-  cairo_destroy(cr);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) {
-    *error = "cannot write " + path + ".grid.png";
-    return false;
-  }
-  return true;
+  const PlotFrame f(x0 - resolution, x0 + (nx + 1) * resolution, y0 - resolution, y0 + (ny + 1) * resolution, 600, 600);
+  char title[160];
+  std::snprintf(title, sizeof title, "reachable set in the base plane z = %.3f m (%zu samples, %.0f mm cells)", z0,
+                samples.size(), resolution * 1000);
+  return WritePicture(path + ".grid", f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+    BeginPlot(cr, f);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const size_t k = static_cast<size_t>(j) * nx + i;
+        if (!count[k]) continue;
+        const Rgba c = BlueYellow(vmax > 0 ? best[k] / vmax : 0);
+        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+        cairo_rectangle(cr, f.X(x0 + i * resolution), f.Y(y0 + (j + 1) * resolution),
+                        resolution * f.pixels_per_unit_x() + 0.5, resolution * f.pixels_per_unit_y() + 0.5);
+        cairo_fill(cr);
+      }
+    EndPlot(cr, f, title, "x [m]", "y [m]");
+    const double y = DrawLegend(cr, f, {{LegendMark::kFill, {1, 1, 1, 1}, "not reached"}}, f.top());
+    DrawColorBar(cr, f, BlueYellow, 0, vmax, "best value in the cell", y);
+  }, error);
 }
 
 }  // namespace cairn::render

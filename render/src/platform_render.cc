@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
+
+#include "cairn/render/plot.h"
 
 namespace cairn::render {
 namespace {
@@ -33,7 +36,7 @@ void Draw(cairo_t* cr, const geometry::StewartPlatform& p, const geometry::Platf
     top[i] = R * p.p_PPi[i] + pose.p_BP;
     extent = std::max({extent, p.p_BBi[i].norm(), top[i].norm()});
   }
-  const Projection proj{0.4 * std::min(w, h) / extent, w / 2, h * 0.85};
+  const Projection proj{0.4 * std::min(w - 200, h) / extent, (w - 200) / 2, h * 0.8};
   std::set<int> bad;
   for (const auto& v : violations) bad.insert(v.legs.begin(), v.legs.end());
   auto polygon = [&](const std::array<Eigen::Vector3d, 6>& pts, double r, double g, double b) {
@@ -75,6 +78,7 @@ void Draw(cairo_t* cr, const geometry::StewartPlatform& p, const geometry::Platf
   const std::string title = p.name + (violations.empty() ? ": feasible" : ": violations");
   cairo_move_to(cr, 10, y);
   cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, 12);
   for (const auto& v : violations) {
     std::string line = v.constraint + " legs";
     for (int leg : v.legs) line += " " + std::to_string(leg);
@@ -83,6 +87,31 @@ void Draw(cairo_t* cr, const geometry::StewartPlatform& p, const geometry::Platf
     cairo_move_to(cr, 10, y);
     cairo_show_text(cr, line.c_str());
   }
+  // Scale bar: true for lengths parallel to the picture plane (the view is oblique, so no axes).
+  const auto ticks = NiceTicks(0, extent, 3);
+  const double bar = ticks.size() > 1 ? ticks[1] : extent / 2;
+  const double bx = 20, by = h - 24, bl = bar * proj.scale;
+  cairo_set_line_width(cr, 2);
+  cairo_move_to(cr, bx, by);
+  cairo_line_to(cr, bx + bl, by);
+  cairo_move_to(cr, bx, by - 5);
+  cairo_line_to(cr, bx, by + 5);
+  cairo_move_to(cr, bx + bl, by - 5);
+  cairo_line_to(cr, bx + bl, by + 5);
+  cairo_stroke(cr);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g m (parallel to the picture)", bar);
+  cairo_move_to(cr, bx + bl + 8, by + 4);
+  cairo_show_text(cr, buf);
+  cairo_move_to(cr, 10, h - 6);
+  cairo_show_text(cr, "oblique view from azimuth -60 deg, elevation 20 deg; z up");
+  const PlotFrame legend_frame(0, 1, 0, 1, w - 290, h - 80, false, 200);  // only for the legend's place
+  DrawLegend(cr, legend_frame,
+             {{LegendMark::kFill, {0.4, 0.4, 0.4, 0.25}, "base (joints B_i)", {0.4, 0.4, 0.4, 1}},
+              {LegendMark::kFill, {0.1, 0.5, 0.2, 0.25}, "platform (joints P_i)", {0.1, 0.5, 0.2, 1}},
+              {LegendMark::kLine, {0.1, 0.3, 0.8, 1}, "leg", {}, 3},
+              {LegendMark::kLine, {0.85, 0.1, 0.1, 1}, "leg in a violated constraint", {}, 4}},
+             40);
 }
 
 }  // namespace
@@ -90,7 +119,7 @@ void Draw(cairo_t* cr, const geometry::StewartPlatform& p, const geometry::Platf
 bool RenderPlatform(const geometry::StewartPlatform& platform, const geometry::PlatformPose& pose,
                     const std::vector<geometry::ConstraintViolation>& violations,
                     const std::string& stem, std::string* error) {
-  const double w = 700, h = 600;
+  const double w = 900, h = 600;
   cairo_surface_t* png = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
   cairo_t* cr = cairo_create(png);
   Draw(cr, platform, pose, violations, w, h);

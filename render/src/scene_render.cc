@@ -5,15 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+
+#include "cairn/render/plot.h"
 
 namespace cairn::render {
 namespace {
 
-struct View {
-  double min_x, min_y, scale, height_px;
-  double X(double x) const { return (x - min_x) * scale + 20; }
-  double Y(double y) const { return height_px - ((y - min_y) * scale + 20); }
-};
+using View = PlotFrame;
 
 void RingPath(cairo_t* cr, const View& v, const geometry::Ring& ring) {
   if (ring.empty()) return;
@@ -28,27 +27,38 @@ void Polyline(cairo_t* cr, const View& v, const std::vector<geometry::Vec2>& pts
   for (size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr, v.X(pts[i].x), v.Y(pts[i].y));
 }
 
-void Draw(cairo_t* cr, const Scene& s, const View& v, double w, double h) {
-  cairo_set_source_rgb(cr, 0.93, 0.93, 0.90);
-  cairo_rectangle(cr, 0, 0, w, h);
-  cairo_fill(cr);
+void Label(cairo_t* cr, double x, double y, const std::string& text) {
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo_set_font_size(cr, 12);
+  cairo_set_source_rgb(cr, 0.05, 0.05, 0.05);
+  cairo_move_to(cr, x + 7, y - 7);
+  cairo_show_text(cr, text.c_str());
+}
+
+constexpr Rgba kGrownFill{1.0, 0.65, 0.2, 0.35}, kGrownLine{0.85, 0.45, 0.0, 1};
+constexpr Rgba kCrater{0.35, 0.22, 0.1, 0.85}, kEdge{0.3, 0.3, 0.3, 0.35};
+constexpr Rgba kObstacle{0.8, 0.1, 0.1, 1}, kTrace{0.0, 0.6, 0.2, 1};
+constexpr Rgba kPlan{0.1, 0.3, 0.9, 1}, kReplan{0.1, 0.3, 0.9, 0.45}, kMark{0.1, 0.1, 0.1, 1};
+
+void Draw(cairo_t* cr, const Scene& s, const View& v) {
+  BeginPlot(cr, v, {0.93, 0.93, 0.90, 1});
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
   cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
   for (const auto& region : s.grown) {  // grown obstacles: light orange with outline
     RingPath(cr, v, region.outer);
     for (const auto& hole : region.holes) RingPath(cr, v, hole);
-    cairo_set_source_rgba(cr, 1.0, 0.65, 0.2, 0.35);
+    cairo_set_source_rgba(cr, kGrownFill.r, kGrownFill.g, kGrownFill.b, kGrownFill.a);
     cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0.85, 0.45, 0.0);
+    cairo_set_source_rgb(cr, kGrownLine.r, kGrownLine.g, kGrownLine.b);
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
   }
   for (const auto& ring : s.craters) {  // craters: dark brown
     RingPath(cr, v, ring);
-    cairo_set_source_rgba(cr, 0.35, 0.22, 0.1, 0.85);
+    cairo_set_source_rgba(cr, kCrater.r, kCrater.g, kCrater.b, kCrater.a);
     cairo_fill(cr);
   }
-  cairo_set_source_rgba(cr, 0.3, 0.3, 0.3, 0.25);
+  cairo_set_source_rgba(cr, kEdge.r, kEdge.g, kEdge.b, kEdge.a);
   cairo_set_line_width(cr, 0.5);
   for (const auto& [a, b] : s.visibility_edges) {
     cairo_move_to(cr, v.X(a.x), v.Y(a.y));
@@ -56,36 +66,60 @@ void Draw(cairo_t* cr, const Scene& s, const View& v, double w, double h) {
   }
   cairo_stroke(cr);
   for (const auto& o : s.obstacles) {
-    cairo_arc(cr, v.X(o.center.x), v.Y(o.center.y), o.radius * v.scale, 0, 2 * M_PI);
-    cairo_set_source_rgb(cr, 0.8, 0.1, 0.1);
+    cairo_arc(cr, v.X(o.center.x), v.Y(o.center.y), std::max(2.0, o.radius * v.pixels_per_unit_x()), 0, 2 * M_PI);
+    cairo_set_source_rgb(cr, kObstacle.r, kObstacle.g, kObstacle.b);
     cairo_fill(cr);
   }
-  for (size_t k = 0; k < s.paths.size(); ++k) {
+  for (size_t k = s.paths.size(); k-- > 0;) {  // the plan last, on top
     Polyline(cr, v, s.paths[k]);
-    cairo_set_source_rgba(cr, 0.1, 0.3, 0.9, k == 0 ? 1.0 : 0.45);
+    const Rgba c = k == 0 ? kPlan : kReplan;
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
     cairo_set_line_width(cr, k == 0 ? 2.5 : 1.2);
     cairo_stroke(cr);
   }
   if (!s.trace.empty()) {
     Polyline(cr, v, s.trace);
-    cairo_set_source_rgb(cr, 0.0, 0.6, 0.2);
+    cairo_set_source_rgb(cr, kTrace.r, kTrace.g, kTrace.b);
     cairo_set_line_width(cr, 1.5);
     cairo_stroke(cr);
   }
-  for (const auto& path : s.paths) {
-    for (const auto& p : {path.front(), path.back()}) {
-      cairo_arc(cr, v.X(p.x), v.Y(p.y), 4, 0, 2 * M_PI);
-      cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-      cairo_fill(cr);
-    }
+  cairo_set_source_rgb(cr, kMark.r, kMark.g, kMark.b);
+  for (size_t k = 1; k < s.paths.size(); ++k) {  // where each replan started
+    if (s.paths[k].empty()) continue;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, v.X(s.paths[k].front().x), v.Y(s.paths[k].front().y), 3.5, 0, 2 * M_PI);
+    cairo_set_line_width(cr, 1.5);
+    cairo_stroke(cr);
   }
-  if (!s.title.empty()) {
-    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, 13);
-    cairo_move_to(cr, 10, 16);
-    cairo_show_text(cr, s.title.c_str());
+  if (!s.paths.empty() && !s.paths[0].empty()) {
+    const auto start = s.paths[0].front(), goal = s.paths[0].back();
+    cairo_arc(cr, v.X(start.x), v.Y(start.y), 5, 0, 2 * M_PI);
+    cairo_fill(cr);
+    cairo_rectangle(cr, v.X(goal.x) - 5, v.Y(goal.y) - 5, 10, 10);
+    cairo_fill(cr);
+    Label(cr, v.X(start.x), v.Y(start.y), "start");
+    Label(cr, v.X(goal.x) - 40, v.Y(goal.y), "goal");
   }
+  EndPlot(cr, v, s.title, "x [m]", "y [m]");
+  std::vector<LegendEntry> legend;
+  if (!s.craters.empty()) legend.push_back({LegendMark::kFill, kCrater, "crater"});
+  if (!s.grown.empty()) {
+    char buf[80];
+    std::snprintf(buf, sizeof buf, "grown by %.2f m", s.grown_by);
+    legend.push_back({LegendMark::kFill, kGrownFill, s.grown_by > 0 ? buf : "grown obstacle", kGrownLine});
+  }
+  if (!s.visibility_edges.empty()) legend.push_back({LegendMark::kLine, kEdge, "visibility graph", {}, 1});
+  if (!s.paths.empty()) legend.push_back({LegendMark::kLine, kPlan, s.trace.empty() ? "shortest path" : "initial plan", {}, 2.5});
+  if (s.paths.size() > 1) legend.push_back({LegendMark::kLine, kReplan, "replans", {}, 1.2});
+  if (s.paths.size() > 1) legend.push_back({LegendMark::kRing, kMark, "replan point"});
+  if (!s.trace.empty()) legend.push_back({LegendMark::kLine, kTrace, "driven trace", {}, 1.5});
+  if (!s.obstacles.empty()) legend.push_back({LegendMark::kDot, kObstacle, "unexpected obstacle"});
+  if (!s.paths.empty()) {
+    legend.push_back({LegendMark::kDot, kMark, "start"});
+    legend.push_back({LegendMark::kSquare, kMark, "goal"});
+  }
+  double y = DrawLegend(cr, v, legend, v.top());
+  for (const auto& note : s.notes) y = DrawNote(cr, v, note, y);
 }
 
 }  // namespace
@@ -109,32 +143,10 @@ bool RenderScene(const Scene& s, const std::string& stem, std::string* error) {
     min_x = min_y = 0;
     max_x = max_y = 1;
   }
-  const double width_px = 1200;
-  const double scale = (width_px - 40) / std::max(max_x - min_x, 1e-6);
-  const double height_px = std::min(4000.0, (max_y - min_y) * scale + 40);
-  const View view{min_x, min_y, std::min(scale, (height_px - 40) / std::max(max_y - min_y, 1e-6)),
-                  height_px};
-
-  cairo_surface_t* svg = cairo_svg_surface_create((stem + ".svg").c_str(), width_px, height_px);
-  cairo_t* cr = cairo_create(svg);
-  Draw(cr, s, view, width_px, height_px);
-  cairo_destroy(cr);
-  cairo_surface_finish(svg);
-  const bool svg_ok = cairo_surface_status(svg) == CAIRO_STATUS_SUCCESS;
-  cairo_surface_destroy(svg);
-
-  cairo_surface_t* png = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(width_px),
-                                                    static_cast<int>(height_px));
-  cr = cairo_create(png);
-  Draw(cr, s, view, width_px, height_px);
-  cairo_destroy(cr);
-  const bool png_ok = cairo_surface_write_to_png(png, (stem + ".png").c_str()) == CAIRO_STATUS_SUCCESS;
-  cairo_surface_destroy(png);
-  if (!svg_ok || !png_ok) {
-    *error = "cannot write " + stem + ".svg/.png";
-    return false;
-  }
-  return true;
+  const double pad = 0.03 * std::max(max_x - min_x, max_y - min_y);
+  const View view(min_x - pad, max_x + pad, min_y - pad, max_y + pad, 1100, 3000);
+  return WritePicture(stem, view.canvas_width(), view.canvas_height(), true,
+                      [&](cairo_t* cr) { Draw(cr, s, view); }, error);
 }
 
 }  // namespace cairn::render

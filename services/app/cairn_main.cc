@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   r->add_option("--map", render_map.map, "instead: draw a 2-D slice of this OctoMap (.bt/.ot)");
   r->add_option("--z", render_map.z, "slice height for --map [m]");
   r->add_flag("--top", render_map.top, "top view of --map (highest occupied voxel per column)");
+  r->add_option("--z-band", render_map.z_band, "top view: only voxels with LO <= z <= HI [m]")->expected(2);
   std::string render_stewart;
   r->add_option("--stewart", render_stewart,
                 "instead: draw the Stewart platform of this stewart_check request (with a pose), "

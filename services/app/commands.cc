@@ -68,6 +68,7 @@ Scene PlanScene(const std::vector<geometry::Ring>& craters, double radius, bool 
   scene.craters = craters;
   planning::PreparedWorld world(craters, {radius, 0.02});
   scene.grown = world.graph().map().regions();
+  scene.grown_by = radius;
   if (edges) {
     for (const auto& [a, b] : world.graph().Edges())
       scene.visibility_edges.emplace_back(world.graph().map().vertex(a),
@@ -232,6 +233,12 @@ std::string FormatMetres(double v) {
   return buf;
 }
 
+std::string FormatSeconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", v);
+  return buf;
+}
+
 // Commands that read one kind of request file refuse another kind by name.
 bool CheckType(const std::string& text, const char* expected, const std::string& command, std::string* error) {
   auto type = RequestType(text, error);
@@ -259,8 +266,9 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
   scene.paths = out->plans;
   for (const auto& row : out->trace) scene.trace.push_back({row.x, row.y});
   for (const auto& o : scenario.obstacles) scene.obstacles.push_back(ObstacleAt(o, out->time));
-  scene.title = "drive " + route.name + ": " + out->message + ", " +
+  scene.title = "drive " + route.name + ": " + out->message + " in " + FormatSeconds(out->time) + ", " +
                 std::to_string(out->replans) + " replans";
+  if (!scenario.obstacles.empty()) scene.notes.push_back("obstacles shown at t = " + FormatSeconds(out->time));
   if (!RenderScene(scene, stem, &error)) return Fail(error);
   std::printf(
       "drive %-10s %s in %.1f s, %d replans, min crater clearance %.3f m, %s -> %s.csv/.svg/.png\n",
@@ -300,7 +308,7 @@ int RunDemo(const DemoArgs& args) {
     if (reply.status != QueryStatus::kOk) code = kExitStatus;
     Scene scene = PlanScene(data->craters, radius, true);
     scene.paths = {reply.path};
-    scene.title = "path " + route.name + ": length " + std::to_string(reply.length) + " m";
+    scene.title = "path " + route.name + ": length " + FormatMetres(reply.length);
     if (!RenderScene(scene, args.out_dir + "/path_" + route.name, &error)) return Fail(error);
   }
   SimulationResult result;
@@ -469,7 +477,21 @@ int RunArmMap(const ArmMapArgs& args) {
   }
   const auto dir = std::filesystem::path(args.out_stem).parent_path();
   if (!dir.empty() && !EnsureDir(dir.string(), &error)) return Fail(error);
-  if (!WriteJointMapFiles(reply.map, args.out_stem, args.clip, &error)) return Fail(error);
+  std::string unit_i = "rad", unit_j = "rad";  // the laser tracker's swept joints are revolute
+  if (request.chain) {
+    ArmChainMsg chain = *request.chain;
+    if (ResolveArmChain(&chain, &error)) {
+      auto unit = [&](int joint) {
+        return joint >= 0 && joint < static_cast<int>(chain.chain.joints.size()) &&
+                       chain.chain.joints[joint].type == geometry::JointType::kPrismatic
+                   ? "m"
+                   : "rad";
+      };
+      unit_i = unit(reply.map.spec.joint_i);
+      unit_j = unit(reply.map.spec.joint_j);
+    }
+  }
+  if (!WriteJointMapFiles(reply.map, args.out_stem, args.clip, &error, unit_i, unit_j)) return Fail(error);
   std::printf("%s\nwrote %s.png and %s.csv\n", reply.message.c_str(), args.out_stem.c_str(), args.out_stem.c_str());
   if (args.reachable > 0) {
     if (!request.chain) return Fail("--reachable needs a chain (not the laser tracker)");

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <csignal>
 #include <deque>
+#include <filesystem>
 #include <optional>
 #include <set>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "cairn/perception/world_model.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/render/image_io.h"
+#include "cairn/render/plot.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::app {
@@ -144,44 +146,69 @@ int RunRenderMap(const RenderMapArgs& a) {
   const auto s = map->Stats();
   if (s.leaves == 0) return Fail("the map is empty");
   const double r = map->resolution();
+  const double z_lo = a.z_band.size() == 2 ? a.z_band[0] : s.min.z();
+  const double z_hi = a.z_band.size() == 2 ? a.z_band[1] : s.max.z();
+  if (a.z_band.size() == 2 && !(z_hi > z_lo)) return Fail("--z-band needs LO < HI");
   perception::OccupancyGrid g;
+  int columns = 0;
   if (a.top) {
-    // Top view: each column coloured by its highest occupied voxel.
+    // Top view: each column coloured by its highest occupied voxel within the z band.
     g = map->Slice(s.max.z() - r / 2, s.min.x(), s.min.y(), s.max.x(), s.max.y());
     std::fill(g.data.begin(), g.data.end(), -1);
     for (const auto& [c, size] : map->OccupiedLeaves()) {
+      if (c.z() < z_lo || c.z() > z_hi) continue;
       const int i0 = static_cast<int>((c.x() - size / 2 - g.x0) / r), j0 = static_cast<int>((c.y() - size / 2 - g.y0) / r);
       const int n = std::max(1, static_cast<int>(size / r + 0.5));
-      const int8_t v = static_cast<int8_t>(std::clamp(100.0 * (c.z() - s.min.z()) / std::max(1e-9, s.max.z() - s.min.z()), 1.0, 100.0));
+      const int8_t v = static_cast<int8_t>(std::clamp(100.0 * (c.z() - z_lo) / std::max(1e-9, z_hi - z_lo), 1.0, 100.0));
       for (int j = j0; j < j0 + n; ++j)
         for (int i = i0; i < i0 + n; ++i)
           if (i >= 0 && j >= 0 && i < g.width && j < g.height) {
             auto& cell = g.data[static_cast<size_t>(j) * g.width + i];
+            if (cell < 0) ++columns;
             cell = std::max(cell, v);
           }
     }
   } else {
     g = map->Slice(a.z, s.min.x(), s.min.y(), s.max.x(), s.max.y());
   }
-  const int px = std::max(1, 800 / std::max(g.width, g.height));
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_RGB24, g.width * px, g.height * px);
-  cairo_t* cr = cairo_create(surf);
-  for (int j = 0; j < g.height; ++j)
-    for (int i = 0; i < g.width; ++i) {
-      const int v = g.data[static_cast<size_t>(j) * g.width + i];
-      double shade = v < 0 ? 0.75 : 1.0 - v / 100.0;  // unknown grey, free white, occupied black
-      if (a.top && v > 0) shade = 0.1 + 0.6 * (1.0 - v / 100.0);
-      cairo_set_source_rgb(cr, shade, shade, v < 0 ? 0.78 : shade);
-      cairo_rectangle(cr, i * px, (g.height - 1 - j) * px, px, px);
-      cairo_fill(cr);
-    }
+  const render::PlotFrame f(g.x0, g.x0 + g.width * r, g.y0, g.y0 + g.height * r, 900, 900);
+  char title[200];
+  if (a.top)
+    std::snprintf(title, sizeof title, "%s: top view, highest occupied voxel in z [%.2f, %.2f] m (%.2f m voxels)",
+                  std::filesystem::path(a.map).filename().c_str(), z_lo, z_hi, r);
+  else
+    std::snprintf(title, sizeof title, "%s: slice at z = %.3f m (%.2f m voxels)", std::filesystem::path(a.map).filename().c_str(),
+                  a.z, r);
+  // Top view: dark (low) to light (high) brown; slices: free white, occupied black, unknown grey.
+  auto height_colour = [](double t) { return render::Rgba{0.15 + 0.75 * t, 0.1 + 0.65 * t, 0.05 + 0.45 * t, 1}; };
+  const render::Rgba unknown{0.75, 0.75, 0.78, 1};
+  if (!render::WritePicture(a.out_stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+        render::BeginPlot(cr, f, unknown);
+        for (int j = 0; j < g.height; ++j)
+          for (int i = 0; i < g.width; ++i) {
+            const int v = g.data[static_cast<size_t>(j) * g.width + i];
+            if (v < 0) continue;
+            const render::Rgba c = a.top ? height_colour(v / 100.0) : render::Rgba{1 - v / 100.0, 1 - v / 100.0, 1 - v / 100.0, 1};
+            cairo_set_source_rgb(cr, c.r, c.g, c.b);
+            cairo_rectangle(cr, f.X(g.x0 + i * r), f.Y(g.y0 + (j + 1) * r), r * f.pixels_per_unit_x() + 0.5,
+                            r * f.pixels_per_unit_y() + 0.5);
+            cairo_fill(cr);
+          }
+        render::EndPlot(cr, f, title, "x [m]", "y [m]");
+        if (a.top) {
+          const double y = render::DrawLegend(cr, f, {{render::LegendMark::kFill, unknown, "empty column"}}, f.top());
+          render::DrawColorBar(cr, f, height_colour, z_lo, z_hi, "top voxel z [m]", y);
+        } else {
+          const double y = render::DrawLegend(cr, f, {{render::LegendMark::kFill, unknown, "unknown"}}, f.top());
+          render::DrawColorBar(cr, f, [](double t) { return render::Rgba{1 - t, 1 - t, 1 - t, 1}; }, 0, 1,
+                               "occupancy probability", y);
+        }
+      }, &error))
+    return Fail(error);
   const std::string png = a.out_stem + ".png";
-  const auto st = cairo_surface_write_to_png(surf, png.c_str());
-  cairo_destroy(cr);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) return Fail("cannot write " + png);
   std::cout << "wrote " << png << " (" << g.width << " x " << g.height << " cells of " << r << " m, "
-            << (a.top ? "top view" : "slice at z = " + std::to_string(a.z)) << ")" << std::endl;
+            << (a.top ? "top view, " + std::to_string(columns) + " occupied columns" : "slice at z = " + std::to_string(a.z))
+            << ")" << std::endl;
   return kExitOk;
 }
 

@@ -32,6 +32,7 @@ struct RenderMapArgs {
   double z = 0;
   std::string out_stem = "out/map_slice";
   bool top = false;  // top view: highest occupied voxel per column instead of a slice
+  std::vector<double> z_band;  // top view: only voxels with LO <= z <= HI (empty: the whole map)
 };
 int RunRenderMap(const RenderMapArgs& args);
 

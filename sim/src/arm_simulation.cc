@@ -2,6 +2,8 @@
 
 #include <cairo.h>
 
+#include "cairn/render/plot.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -184,43 +186,45 @@ ArmSimConfig ArmScenario(const std::string& name) {
 
 namespace {
 
-void DrawFrame(cairo_t* cr, const ArmSimConfig& cfg, const ArmSimSample& s, double scale, double ox, double oy,
+// One frame, aspect-true in metres: the plane of a planar arm, or the x-z side view of a spatial one.
+void DrawFrame(cairo_t* cr, const render::PlotFrame& f, const ArmSimConfig& cfg, const ArmSimSample& s,
                bool side_view) {
   auto P = [&](const Eigen::Vector3d& p) {
-    const double u = p.x(), v = side_view ? p.z() : p.y();
-    return std::pair<double, double>(ox + u * scale, oy - v * scale);
+    return std::pair<double, double>(f.X(p.x()), f.Y(side_view ? p.z() : p.y()));
   };
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  render::BeginPlot(cr, f);
   const auto X = geometry::FramePoses(cfg.chain, s.q);
+  const render::Rgba obstacle{0.85, 0.2, 0.2, 0.7}, link{0.2, 0.5, 0.8, 0.8}, target{0.1, 0.6, 0.1, 1};
   for (const auto& o : cfg.obstacles) {
     const auto [x, y] = P(o.At(s.t));
-    cairo_set_source_rgba(cr, 0.85, 0.2, 0.2, 0.7);
-    cairo_arc(cr, x, y, o.radius * scale, 0, 2 * M_PI);
+    cairo_set_source_rgba(cr, obstacle.r, obstacle.g, obstacle.b, obstacle.a);
+    cairo_arc(cr, x, y, o.radius * f.pixels_per_unit_x(), 0, 2 * M_PI);
     cairo_fill(cr);
   }
   for (int i = 1; i <= cfg.chain.dof(); ++i) {
     const auto [x0, y0] = P(X[i - 1].translation());
     const auto [x1, y1] = P(X[i].translation());
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    cairo_set_line_width(cr, 2 * Radius(cfg.chain, i) * scale);
+    cairo_set_line_width(cr, 2 * Radius(cfg.chain, i) * f.pixels_per_unit_x());
     cairo_set_source_rgba(cr, 0.2, 0.35 + 0.08 * i, 0.8, 0.8);
     cairo_move_to(cr, x0, y0);
     cairo_line_to(cr, x1, y1);
     cairo_stroke(cr);
   }
   const auto [tx, ty] = P(s.target);
-  cairo_set_source_rgb(cr, 0.1, 0.6, 0.1);
+  cairo_set_source_rgb(cr, target.r, target.g, target.b);
   cairo_arc(cr, tx, ty, 4, 0, 2 * M_PI);
   cairo_fill(cr);
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 14);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s  t = %.2f s  mode %d  clearance %.3f m%s", cfg.name.c_str(), s.t, s.mode,
-                s.clearance, side_view ? "  (x-z view)" : "");
-  cairo_move_to(cr, 10, 20);
-  cairo_show_text(cr, buf);
+  std::snprintf(buf, sizeof buf, "%s  t = %.2f s  mode %d  clearance %.3f m", cfg.name.c_str(), s.t, s.mode,
+                s.clearance);
+  render::EndPlot(cr, f, buf, "x [m]", side_view ? "z [m]" : "y [m]");
+  const double y = render::DrawLegend(cr, f,
+                                      {{render::LegendMark::kLine, link, "link (capsule width)", {}, 6},
+                                       {render::LegendMark::kDot, obstacle, "obstacle (sphere)"},
+                                       {render::LegendMark::kDot, target, "tool target"}},
+                                      f.top());
+  render::DrawNote(cr, f, side_view ? "side view: x-z plane" : "the arm's plane", y);
 }
 
 }  // namespace
@@ -244,21 +248,16 @@ bool WriteArmSimFiles(const ArmSimConfig& cfg, const ArmSimResult& res, const st
     csv << "," << s.tool.x() << "," << s.tool.y() << "," << s.tool.z() << "," << s.target.x() << ","
         << s.target.y() << "," << s.target.z() << "," << s.mode << "," << s.clearance << "\n";
   }
-  const int W = 640, H = 480;
-  const double scale = 420;
+  // The view the frames always had (420 px/m), now with axes: planar x in [-0.48, 1.05] m,
+  // y in [-0.19, 0.95] m; side view x in [-0.62, 0.9] m, z in [-0.1, 1.05] m.
+  const render::PlotFrame f = cfg.planar ? render::PlotFrame(-0.48, 1.05, -0.19, 0.95, 640, 480)
+                                         : render::PlotFrame(-0.62, 0.90, -0.10, 1.05, 640, 480);
   for (size_t k = 0; k < res.trace.size(); k += std::max(1, frame_every)) {
-    cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-    cairo_t* cr = cairo_create(surf);
-    DrawFrame(cr, cfg, res.trace[k], scale, cfg.planar ? 200 : 260, cfg.planar ? 400 : 440, !cfg.planar);
     char name[64];
-    std::snprintf(name, sizeof name, "_%04zu.png", k / std::max(1, frame_every));
-    const auto st = cairo_surface_write_to_png(surf, (dir + "/" + stem + name).c_str());
-    cairo_destroy(cr);
-    cairo_surface_destroy(surf);
-    if (st != CAIRO_STATUS_SUCCESS) {
-      *error = "cannot write PNG frames into " + dir;
+    std::snprintf(name, sizeof name, "_%04zu", k / std::max(1, frame_every));
+    if (!render::WritePicture(dir + "/" + stem + name, f.canvas_width(), f.canvas_height(), false,
+                              [&](cairo_t* cr) { DrawFrame(cr, f, cfg, res.trace[k], !cfg.planar); }, error))
       return false;
-    }
   }
   return true;
 }

@@ -2,6 +2,8 @@
 
 #include <cairo.h>
 
+#include "cairn/render/plot.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -267,40 +269,46 @@ TrackSimulationResult SimulateTrack(const TrackSimulationOptions& o) {
 }
 
 namespace {
-bool Plot(const std::string& path, const std::vector<std::vector<Eigen::Vector2d>>& series,
-          const std::vector<std::array<double, 3>>& colours, bool points) {
-  const int w = 900, h = 600;
-  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
-  cairo_t* cr = cairo_create(s);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+struct Series {
+  std::vector<Eigen::Vector2d> points;
+  render::Rgba colour;
+  std::string label;
+};
+
+// A line (or point) chart with axes and a legend; aspect-true when both axes are lengths.
+bool Plot(const std::string& stem, const std::vector<Series>& series, bool points, bool aspect_true,
+          const std::string& title, const std::string& x_label, const std::string& y_label, std::string* error) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& ser : series)
-    for (const auto& p : ser) {
+    for (const auto& p : ser.points) {
       x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
       y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
     }
   if (x0 >= x1) x1 = x0 + 1;
   if (y0 >= y1) y1 = y0 + 1;
-  auto X = [&](double x) { return 40 + (x - x0) / (x1 - x0) * (w - 60); };
-  auto Y = [&](double y) { return h - 40 - (y - y0) / (y1 - y0) * (h - 60); };
-  for (size_t k = 0; k < series.size(); ++k) {
-    cairo_set_source_rgb(cr, colours[k][0], colours[k][1], colours[k][2]);
-    if (points) {
-      for (const auto& p : series[k]) cairo_rectangle(cr, X(p.x()) - 1, Y(p.y()) - 1, 2, 2);
-      cairo_fill(cr);
-    } else {
-      for (size_t i = 0; i < series[k].size(); ++i)
-        i == 0 ? cairo_move_to(cr, X(series[k][i].x()), Y(series[k][i].y()))
-               : cairo_line_to(cr, X(series[k][i].x()), Y(series[k][i].y()));
-      cairo_set_line_width(cr, 1.2);
-      cairo_stroke(cr);
+  const double mx = 0.03 * (x1 - x0), my = 0.05 * (y1 - y0);
+  const render::PlotFrame f(x0 - mx, x1 + mx, y0 - my, y1 + my, 760, 520, aspect_true, 230);
+  return render::WritePicture(stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+    render::BeginPlot(cr, f);
+    for (const auto& ser : series) {
+      cairo_set_source_rgba(cr, ser.colour.r, ser.colour.g, ser.colour.b, ser.colour.a);
+      if (points) {
+        for (const auto& p : ser.points) cairo_rectangle(cr, f.X(p.x()) - 1, f.Y(p.y()) - 1, 2, 2);
+        cairo_fill(cr);
+      } else {
+        for (size_t i = 0; i < ser.points.size(); ++i)
+          i == 0 ? cairo_move_to(cr, f.X(ser.points[i].x()), f.Y(ser.points[i].y()))
+                 : cairo_line_to(cr, f.X(ser.points[i].x()), f.Y(ser.points[i].y()));
+        cairo_set_line_width(cr, 1.2);
+        cairo_stroke(cr);
+      }
     }
-  }
-  cairo_destroy(cr);
-  const bool ok = cairo_surface_write_to_png(s, path.c_str()) == CAIRO_STATUS_SUCCESS;
-  cairo_surface_destroy(s);
-  return ok;
+    render::EndPlot(cr, f, title, x_label, y_label);
+    std::vector<render::LegendEntry> legend;
+    for (const auto& ser : series)
+      legend.push_back({points ? render::LegendMark::kSquare : render::LegendMark::kLine, ser.colour, ser.label});
+    render::DrawLegend(cr, f, legend, f.top());
+  }, error);
 }
 }  // namespace
 
@@ -321,10 +329,21 @@ bool WriteTrackOutputs(const TrackSimulationResult& r, const std::string& dir, s
     paper.push_back(row.paper.head<2>());
     truth.push_back(row.truth.head<2>());
   }
-  const bool ok = csv && Plot(dir + "/track_s.png", {s1, s0}, {{{0, 0, 0}}, {{0.6, 0.6, 0.6}}}, false) &&
-                  Plot(dir + "/track_xy.png", {raw, truth, paper},
-                       {{{0, 0, 0}}, {{0.2, 0.7, 0.2}}, {{0.55, 0.55, 0.55}}}, true);
-  if (!ok) *error = "cannot write track outputs into " + dir;
+  if (!csv) {
+    *error = "cannot write " + dir + "/track.csv";
+    return false;
+  }
+  // Built one by one: GCC 12 -O3 warns (falsely) on nested braced lists of Series.
+  std::vector<Series> steps, positions;
+  steps.push_back({s1, {0, 0, 0, 1}, "s1: smoothed raw step"});
+  steps.push_back({s0, {0.6, 0.6, 0.6, 1}, "s0: recovered step"});
+  positions.push_back({raw, {0, 0, 0, 1}, "raw (delayed) measurement"});
+  positions.push_back({truth, {0.2, 0.7, 0.2, 1}, "truth"});
+  positions.push_back({paper, {0.55, 0.55, 0.55, 1}, "paper's estimator"});
+  const bool ok = Plot(dir + "/track_s", steps, false, false, "arc-length steps along the track (Allen et al., Fig. 12)",
+                       "t [s]", "step [m]", error) &&
+                  Plot(dir + "/track_xy", positions, true, true,
+                       "positions in the ground plane (Allen et al., Fig. 13)", "x [m]", "y [m]", error);
   return ok;
 }
 

@@ -9,9 +9,10 @@
 namespace cairn::render {
 
 /// `stem`.png and `stem`.csv. Condition numbers are drawn on a log scale clipped at `clip`
-/// (2B/2 truncates at 100); other measures linearly. Singular cells are black.
+/// (2B/2 truncates at 100); other measures linearly. Singular cells are black. The axes are in
+/// the swept joints' units (`unit_i`, `unit_j`: "rad" for revolute, "m" for prismatic joints).
 bool WriteJointMapFiles(const geometry::JointGridMap& map, const std::string& stem, double clip,
-                        std::string* error);
+                        std::string* error, const std::string& unit_i = "rad", const std::string& unit_j = "rad");
 
 /// `path` (.bt): one occupied voxel per reached cell at `resolution`; also `path`.csv with
 /// x, y, z, value per sample. When every sample lies in one z plane (a planar arm) it also

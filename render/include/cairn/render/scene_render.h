@@ -17,6 +17,8 @@ struct Scene {
   std::vector<geometry::Vec2> trace;
   std::vector<perception::Disc> obstacles;
   std::string title;
+  double grown_by = 0;             // [m] the growth of `grown` (the legend says it)
+  std::vector<std::string> notes;  // extra lines under the legend (e.g. "obstacles at t = 71.5 s")
 };
 
 /// Writes `stem`.svg and `stem`.png; returns false and sets `error` on failure.

@@ -6,7 +6,7 @@
 
 namespace cairn::render {
 
-/// Writes `stem`_xy.png (slice through the fullest z layer), `stem`_xz.png (slice at y = 0) and
+/// Writes `stem`_xy.png (slice through the fullest z layer), `stem`_xz.png (the middle y row) and
 /// `stem`.bt (reachable cells occupied). Returns false and sets `error` on failure.
 bool WriteWorkspaceFiles(const geometry::WorkspaceGrid& grid, const std::string& stem,
                          std::string* error);
