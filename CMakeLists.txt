@@ -72,21 +72,51 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 #   geometry <- perception, planning <- render, services/wire <- services/world
 #   <- services/queries <- services/dds; sim (simulators, Embree) and render (cairo) sit beside
 #   the service: cairnd links neither.
+include(GNUInstallDirs)
+# The libraries below services/dds are also linked into libcairn_client.so (installed): position
+# independent. Executables, tests and benchmarks are not.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory(geometry)
 add_subdirectory(perception)
 add_subdirectory(planning)
 add_subdirectory(render)
 add_subdirectory(proto)
 add_subdirectory(services)
+set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 add_subdirectory(sim)
 add_subdirectory(services/app)
 add_subdirectory(tools)
+
+# `cmake --install build --prefix P`: the binaries, the client library and its headers, the IDL,
+# the bundled data, and P/lib/cmake/Cairn (find_package(Cairn) -> Cairn::client, Cairn::testing).
+install(TARGETS cairn cairnd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cairn_client EXPORT CairnTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+foreach(dir geometry/include perception/include planning/include services/wire/include
+        services/world/include services/queries/include services/dds/include services/testing/include)
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN detail EXCLUDE)
+endforeach()
+install(FILES proto/cairn.idl DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/idl)
+install(DIRECTORY data/runway data/world DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/data)
+install(EXPORT CairnTargets NAMESPACE Cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Cairn)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/CairnConfig.cmake.in ${CMAKE_BINARY_DIR}/CairnConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Cairn PATH_VARS CMAKE_INSTALL_BINDIR CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/CairnConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/CairnConfig.cmake ${CMAKE_BINARY_DIR}/CairnConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Cairn)
 
 if(CAIRN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
   add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
+  # Installs into a temporary prefix and builds examples/consumer against it (not under the
+  # sanitizers: an uninstrumented consumer cannot load an ASan-built libcairn_client.so).
+  if(NOT CAIRN_SANITIZE)
+    add_test(NAME consumer_builds_against_the_installed_cairn
+             COMMAND ${PROJECT_SOURCE_DIR}/scripts/test_consumer ${CMAKE_BINARY_DIR})
+    set_tests_properties(consumer_builds_against_the_installed_cairn PROPERTIES TIMEOUT 600)
+  endif()
 endif()
 if(CAIRN_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -7,7 +7,7 @@ endfunction()
 
 set(CAIRN_BENCH_LIBS cairn::planning)
 cairn_bench(visibility_graph_bench visibility_graph_bench.cc)
-set(CAIRN_BENCH_LIBS cairn::services cairn::sim)
+set(CAIRN_BENCH_LIBS cairn::services cairn::sim cairn::testing)
 cairn_bench(dds_roundtrip_bench dds_roundtrip_bench.cc)
 target_compile_definitions(dds_roundtrip_bench PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>")
 add_dependencies(dds_roundtrip_bench cairnd)

@@ -12,7 +12,7 @@
 #include "cairn/services/json_codec.h"
 #include "cairn/services/path_queries.h"
 #include "cairn/sim/runway.h"
-#include "integration/cairnd_process.h"
+#include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {
 using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot

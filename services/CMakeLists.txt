@@ -72,3 +72,29 @@ target_link_libraries(cairn_dds PUBLIC cairn::queries cairn_wire_idl PRIVATE cai
 add_library(cairn_services INTERFACE)
 add_library(cairn::services ALIAS cairn_services)
 target_link_libraries(cairn_services INTERFACE cairn::dds)
+
+# A test helper (cairn::testing::CairndProcess, cairn::testing::Server), header-only.
+add_library(cairn_testing INTERFACE)
+add_library(cairn::testing ALIAS cairn_testing)
+target_include_directories(cairn_testing INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/testing/include>)
+target_link_libraries(cairn_testing INTERFACE cairn::dds)
+
+# The client library for other people's programs (installed; find_package(Cairn) -> Cairn::client):
+# Cairn's static libraries linked whole into one shared library, so its users need only Eigen
+# and nlohmann_json's headers, not Fast DDS, OctoMap, CGAL, OMPL or FCL.
+add_library(cairn_client SHARED dds/src/client_library.cc)
+set_target_properties(cairn_client PROPERTIES EXPORT_NAME client OUTPUT_NAME cairn_client
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+# Whole archives first (every object, so the client's users can call any public function), then
+# the same libraries again as usual for their own dependencies. (CMake's WHOLE_ARCHIVE feature
+# refuses a library that also appears transitively.)
+set(CAIRN_CLIENT_WHOLE cairn_dds cairn_queries cairn_world cairn_wire cairn_wire_idl cairn_planning cairn_geometry_core)
+set(whole)
+foreach(lib ${CAIRN_CLIENT_WHOLE})
+  list(APPEND whole $<TARGET_FILE:${lib}>)
+endforeach()
+target_link_options(cairn_client PRIVATE "LINKER:--whole-archive" ${whole} "LINKER:--no-whole-archive")
+target_link_libraries(cairn_client PRIVATE ${CAIRN_CLIENT_WHOLE} cairn_warnings)
+target_link_libraries(cairn_client INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(cairn_client INTERFACE
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -27,55 +27,14 @@
 #include <cstdlib>
 #include <new>
 
+#include "cairn/perception/octomap_quiet.h"
+
 namespace cairn::perception {
 namespace {
 
-// Debian's liboctomap is built with its debug messages on: readers print "Reading binary octree
-// type OcTree" and " done." on the standard streams. Cairn's commands print JSON there, so the
-// chatter is swallowed for the length of a read.
-class QuietOctoMap {
- public:
-  QuietOctoMap() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
-  ~QuietOctoMap() {
-    std::cout.rdbuf(out_);
-    std::cerr.rdbuf(err_);
-  }
-  QuietOctoMap(const QuietOctoMap&) = delete;
-  QuietOctoMap& operator=(const QuietOctoMap&) = delete;
+using detail_quiet::QuietOctoMap;
+using detail_quiet::QuietStderrFd;
 
- private:
-  struct NullBuffer : std::streambuf {
-    int overflow(int c) override { return c; }
-  } null_;
-  std::streambuf* out_;
-  std::streambuf* err_;
-};
-
-// OCTOMAP_DEBUG writes with fprintf(stderr) ("reading 1 nodes from binary file...", " done."),
-// past QuietOctoMap's stream buffers. File reads and writes that only the CLI performs silence
-// file descriptor 2 itself for their duration (process-wide, so never on cairnd's paths).
-class QuietStderrFd {
- public:
-  QuietStderrFd() {
-    std::fflush(stderr);
-    saved_ = ::dup(2);
-    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
-    if (null >= 0) ::close(null);
-  }
-  ~QuietStderrFd() {
-    std::fflush(stderr);
-    if (saved_ >= 0) {
-      ::dup2(saved_, 2);
-      ::close(saved_);
-    }
-  }
-  QuietStderrFd(const QuietStderrFd&) = delete;
-  QuietStderrFd& operator=(const QuietStderrFd&) = delete;
-
- private:
-  int saved_ = -1;
-};
 
 octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
 Eigen::Vector3d E(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cairn/perception/octomap_quiet.h"
 #include "cairn/render/plot.h"
 
 namespace cairn::render {
@@ -79,7 +80,13 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
     csv << s.p_0.x() << "," << s.p_0.y() << "," << s.p_0.z() << "," << s.value << "\n";
   }
   tree.updateInnerOccupancy();
-  if (!tree.writeBinary(path)) {
+  bool written;
+  {
+    perception::detail_quiet::QuietOctoMap quiet;  // OctoMap's " done." would follow our output
+    perception::detail_quiet::QuietStderrFd quiet_fd;
+    written = tree.writeBinary(path);
+  }
+  if (!written) {
     *error = "cannot write " + path;
     return false;
   }

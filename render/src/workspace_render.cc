@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cairn/perception/octomap_quiet.h"
 #include "cairn/render/plot.h"
 
 namespace cairn::render {
@@ -84,7 +85,13 @@ bool WriteWorkspaceFiles(const geometry::WorkspaceGrid& g, const std::string& st
   std::ofstream bt(stem + ".bt", std::ios::binary);  // the stream overload prints nothing
   if (!WriteSlice(g, true, best_layer, stem + "_xy", error) || !WriteSlice(g, false, g.ny / 2, stem + "_xz", error))
     return false;
-  if (!bt || !tree.writeBinary(bt)) {
+  bool written = false;
+  if (bt) {
+    perception::detail_quiet::QuietOctoMap quiet;  // OctoMap's " done." would follow our output
+    perception::detail_quiet::QuietStderrFd quiet_fd;
+    written = static_cast<bool>(tree.writeBinary(bt));
+  }
+  if (!written) {
     *error = "cannot write " + stem + ".bt";
     return false;
   }

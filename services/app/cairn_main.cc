@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "map_commands.h"
+#include "report.h"
 #include "dds_flags.h"
 #include "cairn/sim/track_simulation.h"
 
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   using namespace cairn::app;
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // inherited by the subcommands made below
   spdlog::set_level(spdlog::level::warn);
 
   QueryArgs query;
@@ -184,6 +186,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
   publish_dds.Add(wp);
 
+  // Every command: --json, and every option shows its default in --help.
+  for (auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    auto add_json = [](CLI::App* c) {
+      c->add_flag("--json", JsonOutput(), "print one JSON summary on stdout instead of text lines");
+    };
+    add_json(sub);
+    for (auto* nested : sub->get_subcommands([](const CLI::App*) { return true; })) add_json(nested);
+  }
   // An unknown command is named (CLI11 would only say that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;

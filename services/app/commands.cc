@@ -1,4 +1,5 @@
 #include "commands.h"
+#include "report.h"
 
 #include <spdlog/spdlog.h>
 
@@ -49,10 +50,7 @@ constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
 constexpr int kExitStatus = 3;  // a reply was produced but its status is not OK
 
-int Fail(const std::string& message) {
-  std::cerr << "cairn: " << message << "\n";
-  return kExitError;
-}
+int Fail(const std::string& message) { return ReportFailure(message, kExitError); }
 
 std::string DataDir(const std::string& given) { return given.empty() ? DefaultRunwayDir() : given; }
 
@@ -251,7 +249,7 @@ bool CheckType(const std::string& text, const char* expected, const std::string&
 }  // namespace
 
 int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacles,
-                        const std::string& out_dir, SimulationResult* out) {
+                        const std::string& out_dir, SimulationResult* out, Report* report) {
   SimulationScenario scenario;
   scenario.craters = data.craters;
   scenario.start = route.start;
@@ -270,7 +268,17 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
                 std::to_string(out->replans) + " replans";
   if (!scenario.obstacles.empty()) scene.notes.push_back("obstacles shown at t = " + FormatSeconds(out->time));
   if (!RenderScene(scene, stem, &error)) return Fail(error);
-  std::printf(
+  nlohmann::json drive = {{"route", route.name},
+                          {"reached_goal", out->reached_goal},
+                          {"message", out->message},
+                          {"time", out->time},
+                          {"replans", out->replans},
+                          {"min_crater_clearance", out->min_crater_clearance},
+                          {"files", {stem + ".csv", stem + ".svg", stem + ".png"}}};
+  // "no obstacles": there is no clearance to report (null), not a clearance of 0.
+  drive["min_obstacle_clearance"] = scenario.obstacles.empty() ? nlohmann::json() : nlohmann::json(out->min_obstacle_clearance);
+  (*report)["drives"].push_back(drive);
+  report->Say(
       "drive %-10s %s in %.1f s, %d replans, min crater clearance %.3f m, %s -> %s.csv/.svg/.png\n",
       route.name.c_str(), out->reached_goal ? "reached goal" : "FAILED", out->time, out->replans,
       out->min_crater_clearance,
@@ -288,8 +296,13 @@ int RunDemo(const DemoArgs& args) {
   const double radius = data->vehicle.radius + SimulationScenario{}.tracking_margin;
   World world;
   if (auto bad = world.SetCraters(data->craters, 1)) return Fail(*bad);
-  std::printf("runway: %zu craters, vehicle radius %.2f m, planning radius %.2f m\n",
-              data->craters.size(), data->vehicle.radius, radius);
+  Report report;
+  report["craters"] = data->craters.size();
+  report["vehicle_radius"] = data->vehicle.radius;
+  report["planning_radius"] = radius;
+  report["out_dir"] = args.out_dir;
+  report.Say("runway: %zu craters, vehicle radius %.2f m, planning radius %.2f m\n",
+             data->craters.size(), data->vehicle.radius, radius);
   int code = kExitOk;
   for (const Route& route : data->routes) {
     PathRequestMsg request;
@@ -300,11 +313,18 @@ int RunDemo(const DemoArgs& args) {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::ofstream(args.out_dir + "/path_" + route.name + ".json") << PathReplyToJson(reply) << "\n";
-    std::printf("path  %-10s (%.2f, %.2f) -> (%.2f, %.2f): %s, %zu vertices, length %.3f m "
-                "(%.1f ms incl. graph build)\n",
-                route.name.c_str(), route.start.x, route.start.y, route.goal.x, route.goal.y,
-                std::string(ToString(reply.status)).c_str(), reply.path.size(),
-                reply.length, ms);
+    report["paths"].push_back({{"route", route.name},
+                               {"status", std::string(ToString(reply.status))},
+                               {"vertices", reply.path.size()},
+                               {"length", reply.length},
+                               {"ms", ms},
+                               {"files", {args.out_dir + "/path_" + route.name + ".json",
+                                          args.out_dir + "/path_" + route.name + ".svg",
+                                          args.out_dir + "/path_" + route.name + ".png"}}});
+    report.Say("path  %-10s (%.2f, %.2f) -> (%.2f, %.2f): %s, %zu vertices, length %.3f m "
+               "(%.1f ms incl. graph build)\n",
+               route.name.c_str(), route.start.x, route.start.y, route.goal.x, route.goal.y,
+               std::string(ToString(reply.status)).c_str(), reply.path.size(), reply.length, ms);
     if (reply.status != QueryStatus::kOk) code = kExitStatus;
     Scene scene = PlanScene(data->craters, radius, true);
     scene.paths = {reply.path};
@@ -312,12 +332,12 @@ int RunDemo(const DemoArgs& args) {
     if (!RenderScene(scene, args.out_dir + "/path_" + route.name, &error)) return Fail(error);
   }
   SimulationResult result;
-  const int sim = RunSimulateScenario(*data, data->routes[1], true, args.out_dir, &result);
+  const int sim = RunSimulateScenario(*data, data->routes[1], true, args.out_dir, &result, &report);
   if (sim != kExitOk) code = sim;
   SimulationResult paper;
-  const int sim2 = RunSimulateScenario(*data, data->routes[0], false, args.out_dir, &paper);
+  const int sim2 = RunSimulateScenario(*data, data->routes[0], false, args.out_dir, &paper, &report);
   if (sim2 != kExitOk) code = sim2;
-  std::printf("outputs in %s/\n", args.out_dir.c_str());
+  report.Say("outputs in %s/\n", args.out_dir.c_str());
   // The world model: rebuild the bundled simulated drive (tools/make_world_log, Embree) into a map.
   {
     const std::string log = DataDir(args.data_dir) + "/../world/sensors.cairnlog";
@@ -326,12 +346,15 @@ int RunDemo(const DemoArgs& args) {
     if (!built) return Fail(error);
     if (!map.WriteBinary(args.out_dir + "/world.bt", &error)) return Fail(error);
     const auto st = map.Stats();
-    std::printf("world %d sensor samples (sonar ring, Walsh stereo and a PUMA 560 skin, simulated with Embree) -> %s/world.bt: "
-                "%zu occupied / %zu free leaves at %.2f m, %zu craters as columns\n",
-                built->applied, args.out_dir.c_str(), st.occupied_leaves, st.free_leaves, st.resolution,
-                map.craters().size());
+    report["world"] = {{"samples", built->applied},     {"file", args.out_dir + "/world.bt"},
+                       {"occupied_leaves", st.occupied_leaves}, {"free_leaves", st.free_leaves},
+                       {"resolution", st.resolution},     {"craters", map.craters().size()}};
+    report.Say("world %d sensor samples (sonar ring, Walsh stereo and a PUMA 560 skin, simulated with Embree) -> %s/world.bt: "
+               "%zu occupied / %zu free leaves at %.2f m, %zu craters as columns\n",
+               built->applied, args.out_dir.c_str(), st.occupied_leaves, st.free_leaves, st.resolution,
+               map.craters().size());
   }
-  return code;
+  return report.Done(code);
 }
 
 int RunSimulate(const SimulateArgs& args) {
@@ -342,7 +365,8 @@ int RunSimulate(const SimulateArgs& args) {
   for (const Route& route : data->routes) {
     if (route.name != args.route) continue;
     SimulationResult result;
-    return RunSimulateScenario(*data, route, args.obstacles, args.out_dir, &result);
+    Report report;
+    return report.Done(RunSimulateScenario(*data, route, args.obstacles, args.out_dir, &result, &report));
   }
   return Fail("no route named '" + args.route + "' in the scenario");
 }
@@ -377,8 +401,13 @@ int RunRender(const RenderArgs& args) {
   const auto parent = std::filesystem::path(args.out_stem).parent_path();
   if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
   if (!RenderScene(scene, args.out_stem, &error)) return Fail(error);
-  std::printf("wrote %s.svg and %s.png\n", args.out_stem.c_str(), args.out_stem.c_str());
-  return kExitOk;
+  Report report;
+  report["files"] = {args.out_stem + ".svg", args.out_stem + ".png"};
+  report["craters"] = craters.size();
+  report["paths"] = scene.paths.size();
+  report["trace_points"] = scene.trace.size();
+  report.Say("wrote %s.svg and %s.png\n", args.out_stem.c_str(), args.out_stem.c_str());
+  return report.Done(kExitOk);
 }
 
 int RunWorkspace(const WorkspaceArgs& args) {
@@ -417,9 +446,13 @@ int RunRenderPlatform(const RenderPlatformArgs& args) {
   if (!RenderPlatform(request.platform.platform, *request.pose, reply.violations, args.out_stem,
                       &error))
     return Fail(error);
-  std::printf("wrote %s.png and %s.svg (%zu violations)\n", args.out_stem.c_str(),
-              args.out_stem.c_str(), reply.violations.size());
-  return kExitOk;
+  Report report;
+  report["files"] = {args.out_stem + ".png", args.out_stem + ".svg"};
+  report["violations"] = nlohmann::json::array();
+  for (const auto& v : reply.violations) report["violations"].push_back({{"constraint", v.constraint}, {"legs", v.legs}, {"margin", v.margin}});
+  report.Say("wrote %s.png and %s.svg (%zu violations)\n", args.out_stem.c_str(), args.out_stem.c_str(),
+             reply.violations.size());
+  return report.Done(kExitOk);
 }
 
 int RunSimulateTrack(const TrackSimulationOptions& options, const std::string& out_dir) {
@@ -427,14 +460,22 @@ int RunSimulateTrack(const TrackSimulationOptions& options, const std::string& o
   if (!EnsureDir(out_dir, &error)) return Fail(error);
   const TrackSimulationResult r = SimulateTrack(options);
   if (!WriteTrackOutputs(r, out_dir, &error)) return Fail(error);
-  std::printf("%d frames, %d measurements (%d missed), triangulation RMS %.2f mm\n", r.frames,
-              r.measurements, r.missed, 1e3 * r.rms_triangulation);
-  std::printf("position error now (after %.2f s latency), RMS: raw %.2f mm, paper's filter %.2f mm, "
-              "Kalman CV %.2f mm (best q %g), Kalman CA %.2f mm (best q %g)\n",
-              options.delay, 1e3 * r.rms_raw, 1e3 * r.rms_paper, 1e3 * r.rms_cv, r.cv_q,
-              1e3 * r.rms_ca, r.ca_q);
-  std::printf("wrote %s/track.csv, track_s.png, track_xy.png\n", out_dir.c_str());
-  return kExitOk;
+  Report report;
+  report["frames"] = r.frames;
+  report["measurements"] = r.measurements;
+  report["missed"] = r.missed;
+  report["delay"] = options.delay;
+  report["rms"] = {{"triangulation", r.rms_triangulation}, {"raw", r.rms_raw}, {"paper", r.rms_paper},
+                   {"kalman_cv", r.rms_cv}, {"kalman_ca", r.rms_ca}};  // [m]
+  report["kalman_q"] = {{"cv", r.cv_q}, {"ca", r.ca_q}};
+  report["files"] = {out_dir + "/track.csv", out_dir + "/track_s.png", out_dir + "/track_xy.png"};
+  report.Say("%d frames, %d measurements (%d missed), triangulation RMS %.2f mm\n", r.frames, r.measurements,
+             r.missed, 1e3 * r.rms_triangulation);
+  report.Say("position error now (after %.2f s latency), RMS: raw %.2f mm, paper's filter %.2f mm, "
+             "Kalman CV %.2f mm (best q %g), Kalman CA %.2f mm (best q %g)\n",
+             options.delay, 1e3 * r.rms_raw, 1e3 * r.rms_paper, 1e3 * r.rms_cv, r.cv_q, 1e3 * r.rms_ca, r.ca_q);
+  report.Say("wrote %s/track.csv, track_s.png, track_xy.png\n", out_dir.c_str());
+  return report.Done(kExitOk);
 }
 
 int RunSimulateArm(const SimulateArmArgs& args) {
@@ -443,6 +484,7 @@ int RunSimulateArm(const SimulateArmArgs& args) {
   else if (args.arm == "planar3r" || args.arm == "rr1207") arms = {args.arm};
   else return Fail("--arm must be planar3r, rr1207 or all");
   if (!(args.seconds > 0) || args.seconds > 600) return Fail("--seconds must be in (0, 600]");
+  Report report;
   for (const auto& name : arms) {
     ArmSimConfig cfg = ArmScenario(name);
     cfg.skin_enabled = !args.no_skin;
@@ -450,14 +492,26 @@ int RunSimulateArm(const SimulateArmArgs& args) {
     const ArmSimResult r = SimulateArm(cfg);
     std::string error;
     if (!WriteArmSimFiles(cfg, r, args.out_dir, name, args.frame_every, &error)) return Fail(error);
-    std::printf("%s: skin %s (%d elements), %zu steps, min clearance %.4f m, targets reached %d/%zu, "
-                "task error mean %.4f m final %.4f m, steps in mode 1/2/3: %d/%d/%d\n",
-                name.c_str(), cfg.skin_enabled ? "on" : "off", r.skin_elements, r.trace.size(), r.min_clearance,
-                r.targets_reached, cfg.targets.size(), r.mean_task_error, r.final_task_error, r.steps_mode[1],
-                r.steps_mode[2], r.steps_mode[3]);
+    report["arms"].push_back({{"arm", name},
+                              {"skin", cfg.skin_enabled},
+                              {"skin_elements", r.skin_elements},
+                              {"steps", r.trace.size()},
+                              {"min_clearance", r.min_clearance},
+                              {"targets_reached", r.targets_reached},
+                              {"targets", cfg.targets.size()},
+                              {"mean_task_error", r.mean_task_error},
+                              {"final_task_error", r.final_task_error},
+                              {"steps_in_mode", {r.steps_mode[1], r.steps_mode[2], r.steps_mode[3]}},
+                              {"csv", args.out_dir + "/" + name + ".csv"}});
+    report.Say("%s: skin %s (%d elements), %zu steps, min clearance %.4f m, targets reached %d/%zu, "
+               "task error mean %.4f m final %.4f m, steps in mode 1/2/3: %d/%d/%d\n",
+               name.c_str(), cfg.skin_enabled ? "on" : "off", r.skin_elements, r.trace.size(), r.min_clearance,
+               r.targets_reached, cfg.targets.size(), r.mean_task_error, r.final_task_error, r.steps_mode[1],
+               r.steps_mode[2], r.steps_mode[3]);
   }
-  std::printf("wrote %s/<arm>.csv and <arm>_NNNN.png frames\n", args.out_dir.c_str());
-  return kExitOk;
+  report["out_dir"] = args.out_dir;
+  report.Say("wrote %s/<arm>.csv and <arm>_NNNN.png frames\n", args.out_dir.c_str());
+  return report.Done(kExitOk);
 }
 
 int RunArmMap(const ArmMapArgs& args) {
@@ -492,17 +546,23 @@ int RunArmMap(const ArmMapArgs& args) {
     }
   }
   if (!WriteJointMapFiles(reply.map, args.out_stem, args.clip, &error, unit_i, unit_j)) return Fail(error);
-  std::printf("%s\nwrote %s.png and %s.csv\n", reply.message.c_str(), args.out_stem.c_str(), args.out_stem.c_str());
+  Report report;
+  report["message"] = reply.message;
+  report["files"] = {args.out_stem + ".png", args.out_stem + ".csv"};
+  report["singular_cells"] = reply.map.singular_cells.size();
+  report.Say("%s\nwrote %s.png and %s.csv\n", reply.message.c_str(), args.out_stem.c_str(), args.out_stem.c_str());
   if (args.reachable > 0) {
     if (!request.chain) return Fail("--reachable needs a chain (not the laser tracker)");
     ArmChainMsg chain = *request.chain;
     if (!ResolveArmChain(&chain, &error)) return Fail(error);
     const auto samples = geometry::SampleReachableSet(chain.chain, request.rows, request.measure, args.reachable, 1993);
     if (!WriteReachableSet(samples, args.resolution, args.out_stem + ".bt", &error)) return Fail(error);
-    std::printf("wrote %s.bt (%d seeded samples at %.3f m) and %s.bt.csv\n", args.out_stem.c_str(), args.reachable,
-                args.resolution, args.out_stem.c_str());
+    report["reachable"] = {{"samples", args.reachable}, {"resolution", args.resolution},
+                           {"files", {args.out_stem + ".bt", args.out_stem + ".bt.csv"}}};
+    report.Say("wrote %s.bt (%d seeded samples at %.3f m) and %s.bt.csv\n", args.out_stem.c_str(), args.reachable,
+               args.resolution, args.out_stem.c_str());
   }
-  return kExitOk;
+  return report.Done(kExitOk);
 }
 
 int RunPublish(const PublishArgs& args, const DdsConfig& dds) {

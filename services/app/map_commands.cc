@@ -1,4 +1,5 @@
 #include "map_commands.h"
+#include "report.h"
 
 #include <cairo.h>
 
@@ -30,10 +31,7 @@ namespace {
 
 constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
 
-int Fail(const std::string& m) {
-  std::cerr << "cairn: " << m << "\n";
-  return kExitFail;
-}
+int Fail(const std::string& m) { return ReportFailure(m, kExitFail); }
 
 bool EndsWith(const std::string& s, const std::string& x) {
   return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
@@ -135,8 +133,13 @@ int RunMapExport(const MapExportArgs& a) {
   if (a.pcd.empty() && a.ply.empty()) return Fail("give --pcd FILE and/or --ply FILE");
   if (!a.pcd.empty() && !perception::WritePcd(pts, a.pcd, &error)) return Fail(error);
   if (!a.ply.empty() && !perception::WritePly(pts, a.ply, &error)) return Fail(error);
-  std::cout << "exported " << pts.size() << " occupied voxel centres" << std::endl;
-  return kExitOk;
+  Report report;
+  report["points"] = pts.size();
+  report["files"] = nlohmann::json::array();
+  if (!a.pcd.empty()) report["files"].push_back(a.pcd);
+  if (!a.ply.empty()) report["files"].push_back(a.ply);
+  report.Say("exported %zu occupied voxel centres\n", pts.size());
+  return report.Done(kExitOk);
 }
 
 int RunRenderMap(const RenderMapArgs& a) {
@@ -206,10 +209,20 @@ int RunRenderMap(const RenderMapArgs& a) {
       }, &error))
     return Fail(error);
   const std::string png = a.out_stem + ".png";
-  std::cout << "wrote " << png << " (" << g.width << " x " << g.height << " cells of " << r << " m, "
-            << (a.top ? "top view, " + std::to_string(columns) + " occupied columns" : "slice at z = " + std::to_string(a.z))
-            << ")" << std::endl;
-  return kExitOk;
+  Report report;
+  report["file"] = png;
+  report["cells"] = {g.width, g.height};
+  report["resolution"] = r;
+  report["view"] = a.top ? "top" : "slice";
+  if (a.top) {
+    report["z_band"] = {z_lo, z_hi};
+    report["occupied_columns"] = columns;
+  } else {
+    report["z"] = a.z;
+  }
+  report.Say("wrote %s (%d x %d cells of %g m, %s)\n", png.c_str(), g.width, g.height, r,
+             (a.top ? "top view, " + std::to_string(columns) + " occupied columns" : "slice at z = " + std::to_string(a.z)).c_str());
+  return report.Done(kExitOk);
 }
 
 int RunStereo(const StereoArgs& a) {

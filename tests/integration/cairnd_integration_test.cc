@@ -29,7 +29,7 @@
 #include "cairn/services/tracker.h"
 #include "common/random_field.h"
 #include "common/sanitizers.h"
-#include "integration/cairnd_process.h"
+#include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {
 using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
@@ -1478,6 +1478,69 @@ TEST(CairnCliTest, ADriveWithoutObstaclesSaysSo) {
   EXPECT_EQ(code, 0) << out;
   EXPECT_NE(out.find("no obstacles"), std::string::npos) << out;
   EXPECT_EQ(out.find("min obstacle clearance 0.000"), std::string::npos) << out;
+}
+
+// Machine-readable everywhere: every command that prints text takes --json and then prints one
+// JSON object (stdout only, the chatter gone) whose exit_code is the process's, with the facts of
+// its text lines; a failure is {"error", "exit_code"}. And the commands' --help show defaults.
+TEST(CairnCliTest, EveryCommandPrintsOneJsonSummaryWithJson) {
+  const std::string dir = ::testing::TempDir() + "/json_" + std::to_string(getpid());
+  const std::string ex = std::string(CAIRN_SOURCE_DIR) + "/docs/examples/";
+  const std::string map = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/geb079.bt";
+  struct Case {
+    std::string args, key;  // a field the summary must have
+  };
+  const std::vector<Case> cases = {
+      {"demo --out " + dir + "/demo", "drives"},
+      {"simulate --route paper --no-obstacles --out " + dir + "/sim", "drives"},
+      {"render --out " + dir + "/render", "files"},
+      {"render --map " + map + " --top --z-band 0 2 --out " + dir + "/top", "occupied_columns"},
+      {"render-platform " + ex + "stewart_twisted.json --out " + dir + "/platform", "violations"},
+      {"simulate-track --seconds 2 --out " + dir + "/track", "rms"},
+      {"simulate-arm --arm planar3r --seconds 0.2 --frame-every 1000 --out " + dir + "/arm", "arms"},
+      {"arm-map " + ex + "workspace_map_laser_tracker.json --out " + dir + "/lt", "singular_cells"},
+      {"map-export " + map + " --pcd " + dir + "/geb.pcd", "points"},
+  };
+  for (const auto& c : cases) {
+    auto [code, out] = RunCli(c.args + " --json", /*stdout_only=*/true);
+    const auto j = nlohmann::json::parse(out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << c.args << ":\n" << out;
+    ASSERT_TRUE(j.is_object()) << c.args;
+    EXPECT_EQ(j.value("exit_code", -1), code) << c.args;
+    EXPECT_EQ(code, 0) << c.args << ":\n" << out;
+    EXPECT_TRUE(j.contains(c.key)) << c.args << ": no \"" << c.key << "\" in\n" << out;
+  }
+  // The numbers are the ones the text says.
+  auto [c1, text] = RunCli("simulate --route paper --no-obstacles --out " + dir + "/sim2", true);
+  auto [c2, json] = RunCli("simulate --route paper --no-obstacles --out " + dir + "/sim3 --json", true);
+  const auto drive = nlohmann::json::parse(json)["drives"][0];
+  char replans[64];
+  std::snprintf(replans, sizeof replans, "in %.1f s, %d replans", drive["time"].get<double>(), drive["replans"].get<int>());
+  EXPECT_NE(text.find(replans), std::string::npos) << text << "\n" << json;
+  EXPECT_TRUE(drive["min_obstacle_clearance"].is_null()) << "no obstacles: no clearance, not 0";
+  auto [c3, failed] = RunCli("render-platform " + dir + "/missing.json --json", true);
+  const auto f = nlohmann::json::parse(failed, nullptr, false);
+  ASSERT_FALSE(f.is_discarded()) << failed;
+  EXPECT_NE(c3, 0);
+  EXPECT_EQ(f.value("exit_code", 0), c3);
+  EXPECT_NE(f.value("error", std::string()).find("missing.json"), std::string::npos) << failed;
+}
+
+TEST(CairnCliTest, HelpShowsEveryDefault) {
+  for (const std::string sub : {"play", "simulate-track", "arm-map", "build-map", "render"}) {
+    auto [code, help] = RunCli(sub + " --help", true);
+    EXPECT_EQ(code, 0) << help;
+    // Options with a default print it (CLI11 2.3): --ack-timeout FLOAT:FLOAT in [0.001 - 3600]=10
+    std::istringstream lines(help);
+    std::string line;
+    int with_default = 0;
+    while (std::getline(lines, line))
+      if (line.find("  --") != std::string::npos && line.find('=') != std::string::npos) ++with_default;
+    EXPECT_GE(with_default, 2) << sub << ":\n" << help;
+  }
+  auto [code, help] = RunCli("simulate-track --help", true);
+  EXPECT_NE(help.find("--seconds FLOAT:FLOAT in [0.1 - 3600]=20"), std::string::npos) << help;
+  EXPECT_NE(help.find("--out TEXT=out"), std::string::npos) << help;
 }
 
 }  // namespace

@@ -21,7 +21,7 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/services/stewart_queries.h"
 #include "cairn/services/tracking_queries.h"
-#include "integration/cairnd_process.h"
+#include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {
 namespace {

@@ -21,7 +21,7 @@
 #include "cairn/services/tracking_queries.h"
 #include "cairn/sim/runway.h"
 #include "common/sanitizers.h"
-#include "integration/cairnd_process.h"
+#include "cairn/testing/cairnd_process.h"
 #include "tools/hostile_variants.h"
 
 namespace cairn::services {

@@ -1,6 +1,7 @@
 #pragma once
 // Starts and stops a real cairnd for integration tests: fork/exec, stdout+stderr captured
-// through a pipe, readiness taken from its "cairnd ready" line.
+// through a pipe, readiness taken from its "cairnd ready" line. Installed with the client
+// library (cairn::testing::Server builds on it); Cairn's own tests use it too.
 //
 // A reader thread drains the pipe for the whole life of the process. Reading it only while
 // waiting for a line is not enough: a server that logs more than the pipe holds (64 KiB) blocks
@@ -18,13 +19,22 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace cairn::testing {
 
+#if defined(CAIRND_PATH)
+inline constexpr const char* kDefaultCairnd = CAIRND_PATH;  // Cairn's own tests: the built one
+#elif defined(CAIRN_TESTING_CAIRND)
+inline constexpr const char* kDefaultCairnd = CAIRN_TESTING_CAIRND;  // find_package(Cairn): installed
+#else
+inline constexpr const char* kDefaultCairnd = "cairnd";  // found on PATH
+#endif
+
 class CairndProcess {
  public:
-  CairndProcess() = default;
+  explicit CairndProcess(std::string executable = kDefaultCairnd) : executable_(std::move(executable)) {}
   CairndProcess(const CairndProcess&) = delete;
   CairndProcess& operator=(const CairndProcess&) = delete;
   ~CairndProcess() {
@@ -53,10 +63,10 @@ class CairndProcess {
       close(fds[0]);
       close(fds[1]);
       std::vector<char*> argv;
-      argv.push_back(const_cast<char*>(CAIRND_PATH));
+      argv.push_back(const_cast<char*>(executable_.c_str()));
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
-      execv(CAIRND_PATH, argv.data());
+      execvp(executable_.c_str(), argv.data());
       _exit(127);
     }
     close(fds[1]);
@@ -116,6 +126,7 @@ class CairndProcess {
     if (reader_.joinable()) reader_.join();
   }
 
+  std::string executable_;
   pid_t pid_ = -1;
   std::thread reader_;
   mutable std::mutex mutex_;
