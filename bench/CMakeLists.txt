@@ -1,7 +1,7 @@
 function(cairn_bench name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE benchmark::benchmark cairn_warnings ${CAIRN_BENCH_LIBS})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/sim/include)
   target_compile_definitions(${name} PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 

@@ -32,7 +32,11 @@ void SetPercentiles(benchmark::State& state, std::vector<double>& us) {
   if (us.empty()) return;
   std::sort(us.begin(), us.end());
   state.counters["p50_us"] = us[us.size() / 2];
+  state.counters["p90_us"] = us[us.size() * 90 / 100];
+  state.counters["p95_us"] = us[us.size() * 95 / 100];
+  state.counters["p98_us"] = us[us.size() * 98 / 100];
   state.counters["p99_us"] = us[std::min(us.size() - 1, us.size() * 99 / 100)];
+  state.counters["max_us"] = us.back();
 }
 
 void BM_PathQueryEmbedded(benchmark::State& state) {

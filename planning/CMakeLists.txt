@@ -12,6 +12,7 @@ add_library(cairn_planning
   src/moving_obstacles.cc
   src/sampling_planner.cc
   src/ompl_visibility_graph.cc
+  src/ompl_setup.cc
 )
 add_library(cairn::planning ALIAS cairn_planning)
 target_include_directories(cairn_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,5 +1,7 @@
 #include "cairn/planning/ompl_visibility_graph.h"
 
+#include "cairn/planning/ompl_setup.h"
+
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -10,17 +12,9 @@
 #include <thread>
 
 namespace cairn::planning {
-namespace {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
-
-Vec2 At(const ob::State* s) {
-  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-  return {v->values[0], v->values[1]};
-}
-
-}  // namespace
 
 OmplVisibilityGraph::OmplVisibilityGraph(const ob::SpaceInformationPtr& si, ObstacleMap map,
                                          VisibilityGraphOptions options)
@@ -59,7 +53,7 @@ ob::PlannerStatus OmplVisibilityGraph::solve(const ob::PlannerTerminationConditi
     built = true;
     watch.join();
   }
-  last_ = graph_->Query(At(start), At(goal->getState()));
+  last_ = graph_->Query(R2State(start), R2State(goal->getState()));
   switch (last_.status) {
     case PathStatus::kOk: {
       auto path = std::make_shared<og::PathGeometric>(si_);

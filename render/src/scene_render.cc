@@ -40,6 +40,14 @@ constexpr Rgba kCrater{0.35, 0.22, 0.1, 0.85}, kEdge{0.3, 0.3, 0.3, 0.35};
 constexpr Rgba kObstacle{0.8, 0.1, 0.1, 1}, kTrace{0.0, 0.6, 0.2, 1};
 constexpr Rgba kPlan{0.1, 0.3, 0.9, 1}, kReplan{0.1, 0.3, 0.9, 0.45}, kMark{0.1, 0.1, 0.1, 1};
 
+// Distinct colours for labelled paths (Tableau 10, without the crater browns).
+Rgba Palette(size_t k) {
+  static const Rgba colours[] = {{0.12, 0.47, 0.71, 1}, {0.84, 0.15, 0.16, 1}, {0.17, 0.63, 0.17, 1},
+                                 {0.58, 0.40, 0.74, 1}, {1.00, 0.50, 0.05, 1}, {0.89, 0.47, 0.76, 1},
+                                 {0.09, 0.75, 0.81, 1}, {0.74, 0.74, 0.13, 1}, {0.50, 0.50, 0.50, 1}};
+  return colours[k % (sizeof colours / sizeof colours[0])];
+}
+
 void Draw(cairo_t* cr, const Scene& s, const View& v) {
   BeginPlot(cr, v, {0.93, 0.93, 0.90, 1});
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
@@ -77,6 +85,13 @@ void Draw(cairo_t* cr, const Scene& s, const View& v) {
     cairo_set_line_width(cr, k == 0 ? 2.5 : 1.2);
     cairo_stroke(cr);
   }
+  for (size_t k = 0; k < s.labelled_paths.size(); ++k) {
+    Polyline(cr, v, s.labelled_paths[k].second);
+    const Rgba c = Palette(k);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+    cairo_set_line_width(cr, 1.8);
+    cairo_stroke(cr);
+  }
   if (!s.trace.empty()) {
     Polyline(cr, v, s.trace);
     cairo_set_source_rgb(cr, kTrace.r, kTrace.g, kTrace.b);
@@ -91,8 +106,10 @@ void Draw(cairo_t* cr, const Scene& s, const View& v) {
     cairo_set_line_width(cr, 1.5);
     cairo_stroke(cr);
   }
-  if (!s.paths.empty() && !s.paths[0].empty()) {
-    const auto start = s.paths[0].front(), goal = s.paths[0].back();
+  const std::vector<geometry::Vec2>* ends =
+      !s.paths.empty() ? &s.paths[0] : !s.labelled_paths.empty() ? &s.labelled_paths[0].second : nullptr;
+  if (ends && !ends->empty()) {
+    const auto start = ends->front(), goal = ends->back();
     cairo_arc(cr, v.X(start.x), v.Y(start.y), 5, 0, 2 * M_PI);
     cairo_fill(cr);
     cairo_rectangle(cr, v.X(goal.x) - 5, v.Y(goal.y) - 5, 10, 10);
@@ -113,8 +130,10 @@ void Draw(cairo_t* cr, const Scene& s, const View& v) {
   if (s.paths.size() > 1) legend.push_back({LegendMark::kLine, kReplan, "replans", {}, 1.2});
   if (s.paths.size() > 1) legend.push_back({LegendMark::kRing, kMark, "replan point"});
   if (!s.trace.empty()) legend.push_back({LegendMark::kLine, kTrace, "driven trace", {}, 1.5});
+  for (size_t k = 0; k < s.labelled_paths.size(); ++k)
+    legend.push_back({LegendMark::kLine, Palette(k), s.labelled_paths[k].first, {}, 1.8});
   if (!s.obstacles.empty()) legend.push_back({LegendMark::kDot, kObstacle, "unexpected obstacle"});
-  if (!s.paths.empty()) {
+  if (ends && !ends->empty()) {
     legend.push_back({LegendMark::kDot, kMark, "start"});
     legend.push_back({LegendMark::kSquare, kMark, "goal"});
   }
@@ -139,12 +158,15 @@ bool RenderScene(const Scene& s, const std::string& stem, std::string* error) {
   for (const auto& path : s.paths)
     for (const auto& p : path) grow(p);
   for (const auto& p : s.trace) grow(p);
+  for (const auto& [label, path] : s.labelled_paths)
+    for (const auto& p : path) grow(p);
   if (min_x > max_x) {
     min_x = min_y = 0;
     max_x = max_y = 1;
   }
   const double pad = 0.03 * std::max(max_x - min_x, max_y - min_y);
-  const View view(min_x - pad, max_x + pad, min_y - pad, max_y + pad, 1100, 3000);
+  const View view(min_x - pad, max_x + pad, min_y - pad, max_y + pad, 1100, 3000, true,
+                  s.labelled_paths.empty() ? 200 : 250);
   return WritePicture(stem, view.canvas_width(), view.canvas_height(), true,
                       [&](cairo_t* cr) { Draw(cr, s, view); }, error);
 }

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <spdlog/spdlog.h>
 
+#include "bench_planners.h"
 #include "commands.h"
 #include "map_commands.h"
 #include "report.h"
@@ -172,6 +173,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 10000000));
   am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]");
 
+  BenchPlannersArgs bench_planners;
+  auto* bp = app.add_subcommand("bench-planners",
+                                "OMPL's Benchmark over crater worlds: the exact visibility graph beside OMPL's "
+                                "planners, every run against the true optimum -> OMPL logs, summary.csv, pictures");
+  bp->add_option("spec", bench_planners.spec, "benchmark spec JSON (docs/examples/bench_planners.json)")->required();
+  bp->add_option("--out", bench_planners.out_dir, "output directory");
+
   PublishArgs publish;
   DdsFlags publish_dds;
   auto* w = app.add_subcommand("world", "world state over DDS");
@@ -251,6 +259,7 @@ int main(int argc, char** argv) {
     return cairn::app::RunPlay(play, *cfg);
   }
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
+  if (bp->parsed()) return RunBenchPlanners(bench_planners);
   if (st->parsed()) {
     track.shadow = !track_no_shadow;
     return RunSimulateTrack(track, track_out);

@@ -615,6 +615,7 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
 }  // namespace
 }  // namespace cairn::services
 
+#include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -1541,6 +1542,57 @@ TEST(CairnCliTest, HelpShowsEveryDefault) {
   auto [code, help] = RunCli("simulate-track --help", true);
   EXPECT_NE(help.find("--seconds FLOAT:FLOAT in [0.1 - 3600]=20"), std::string::npos) << help;
   EXPECT_NE(help.find("--out TEXT=out"), std::string::npos) << help;
+}
+
+// `cairn bench-planners` (issue "Planner benchmarks", item 5): OMPL's Benchmark over a seeded
+// field with the exact planner among OMPL's; every run is measured against the optimum, no
+// planner beats it, every path is clear of the original craters, and Debian's
+// ompl_benchmark_statistics reads the logs into Planner Arena's database with Cairn's properties.
+TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptimum) {
+  const std::string dir = ::testing::TempDir() + "/bp_" + std::to_string(getpid());
+  const std::string spec = dir + ".json";
+  std::ofstream(spec) << R"({"problems": [{"name": "field", "random": {"seed": 3, "obstacles": 6, "vertices": 6},
+                                            "robot_radius": 0.5}],
+                             "planners": ["visibility_graph", "RRTConnect", "BITstar"], "runs": 2, "time_limit": 0.3})";
+  auto [code, out] = RunCli("bench-planners " + spec + " --out " + dir, /*stdout_only=*/true);
+  ASSERT_EQ(code, 0) << out;
+  const auto j = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  const auto& problem = j["problems"][0];
+  const double optimum = problem["optimal_length"].get<double>();
+  EXPECT_GT(optimum, 0);
+  ASSERT_EQ(problem["planners"].size(), 3u) << out;
+  for (const auto& p : problem["planners"]) {
+    SCOPED_TRACE(p["planner"].get<std::string>());
+    EXPECT_EQ(p["runs"], 2);
+    EXPECT_TRUE(p["all_clear"].get<bool>());
+    if (p["solved"].get<int>() > 0) {
+      EXPECT_GE(p["ratio_p50"].get<double>(), 1.0 - 1e-9) << "shorter than the provably shortest path";
+    }
+  }
+  EXPECT_EQ(problem["planners"][0]["planner"], "VisibilityGraph");
+  EXPECT_EQ(problem["planners"][0]["solved"], 2);
+  EXPECT_NEAR(problem["planners"][0]["ratio_p90"].get<double>(), 1.0, 1e-12);
+  std::ifstream csv(dir + "/summary.csv");
+  std::string line;
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4) << "header + one row per planner";
+  EXPECT_TRUE(std::filesystem::exists(dir + "/field.png"));
+  // Planner Arena's importer (Debian ompl-demos) reads the log; the database holds every planner,
+  // every run and Cairn's extra properties.
+  const std::string db = dir + ".db";
+  const std::string import = "ompl_benchmark_statistics " + dir + "/field.log -d " + db + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(import.c_str()), 0) << import;
+  const std::string query =
+      "python3 -c \"import sqlite3; c = sqlite3.connect('" + db +
+      "'); print(len(c.execute('select * from plannerConfigs').fetchall()), c.execute('select count(*) from runs').fetchone()[0], "
+      "c.execute('select count(*) from runs where optimal_length > 0 and (solved = 0 or optimality_ratio >= 0.999999999)').fetchone()[0])\"";
+  FILE* p = popen(query.c_str(), "r");
+  char buf[256] = {0};
+  ASSERT_NE(fgets(buf, sizeof buf, p), nullptr);
+  pclose(p);
+  EXPECT_EQ(std::string(buf), "3 6 6\n") << "planner configs, runs, runs with the optimum and a ratio >= 1";
 }
 
 }  // namespace

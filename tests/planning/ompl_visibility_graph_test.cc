@@ -3,6 +3,8 @@
 // ompl::tools::Benchmark runs it beside RRTConnect and logs it as geometric_VisibilityGraph.
 #include "cairn/planning/ompl_visibility_graph.h"
 
+#include "cairn/planning/ompl_setup.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -33,18 +35,7 @@ struct Field {
 
 std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, Vec2 goal) {
   ompl::msg::noOutputHandler();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-  space->setBounds(-10, 50);
-  auto ss = std::make_unique<og::SimpleSetup>(space);
-  ss->setStateValidityChecker([&map](const ob::State* s) {
-    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-    return !map.Contains({v->values[0], v->values[1]});
-  });
-  ob::ScopedState<> s(space), g(space);
-  s[0] = start.x, s[1] = start.y, g[0] = goal.x, g[1] = goal.y;
-  ss->setStartAndGoalStates(s, g);
-  ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(ss->getSpaceInformation()));
-  return ss;
+  return MakeR2Setup(map, start, goal);  // Cairn's exact validity, as PlanWithOmpl plans
 }
 
 TEST(OmplVisibilityGraph, ThroughSimpleSetupItReturnsTheExactShortestPath) {

@@ -19,6 +19,9 @@ struct Scene {
   std::string title;
   double grown_by = 0;             // [m] the growth of `grown` (the legend says it)
   std::vector<std::string> notes;  // extra lines under the legend (e.g. "obstacles at t = 71.5 s")
+  /// Paths with their own legend entry and colour (e.g. each planner's best path), drawn over
+  /// `paths`; the first one's ends are the start and goal when `paths` is empty.
+  std::vector<std::pair<std::string, std::vector<geometry::Vec2>>> labelled_paths;
 };
 
 /// Writes `stem`.svg and `stem`.png; returns false and sets `error` on failure.

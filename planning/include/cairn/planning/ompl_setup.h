@@ -1,0 +1,29 @@
+#pragma once
+// OMPL problems on Cairn's worlds, for code that drives OMPL itself (ompl::tools::Benchmark in
+// `cairn bench-planners`, users' own OMPL code). Opt-in like ompl_visibility_graph.h: it includes
+// OMPL. PlanWithOmpl (sampling_planner.h) is built on these.
+#include <memory>
+#include <string>
+
+#include <ompl/base/Planner.h>
+#include <ompl/geometric/SimpleSetup.h>
+
+#include "cairn/planning/obstacle_map.h"
+
+namespace cairn::planning {
+
+/// start -> goal in R² among `map`'s grown obstacles: bounds around the obstacles, start and goal
+/// with a margin of a tenth of the extent (at least 1 m); exact validity (a state is valid when not
+/// strictly inside a grown obstacle, a motion when ObstacleMap::SegmentClear holds for the whole
+/// segment); the path-length objective. `map` must outlive the setup.
+std::unique_ptr<ompl::geometric::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal);
+
+/// A planner by name: "visibility_graph" (OmplVisibilityGraph on `map`) or one of
+/// SamplingPlannerNames(); nullptr for an unknown name.
+ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si,
+                                   const ObstacleMap& map);
+
+/// (x, y) of an R² state of MakeR2Setup's space.
+Vec2 R2State(const ompl::base::State* state);
+
+}  // namespace cairn::planning

@@ -1,0 +1,146 @@
+#include "cairn/planning/ompl_setup.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/ABITstar.h>
+#include <ompl/geometric/planners/informedtrees/AITstar.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+
+#include <algorithm>
+#include <functional>
+#include <map>
+
+#include "cairn/planning/ompl_visibility_graph.h"
+#include "cairn/planning/sampling_planner.h"
+
+namespace cairn::planning {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+
+// OMPL 1.5's tree-based informed planners answer their progress properties (read by
+// ompl::tools::Benchmark from another thread while solve() runs) from a nearest-neighbour
+// structure that is not thread-safe: `cairn bench-planners` died with SIGSEGV inside
+// BITstar::currentVertexProgressProperty in the fourth BIT* run on the runway. Without progress
+// properties Benchmark does not poll them; the run's results are unchanged.
+template <typename P>
+class WithoutProgressPolling : public P {
+ public:
+  explicit WithoutProgressPolling(const ob::SpaceInformationPtr& si) : P(si) { this->plannerProgressProperties_.clear(); }
+};
+
+const std::map<std::string, Factory>& Factories() {
+  static const std::map<std::string, Factory> f = {
+      {"RRTConnect", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTConnect>(si); }},
+      {"RRTstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::RRTstar>(si); }},
+      {"InformedRRTstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::InformedRRTstar>(si); }},
+      {"PRM", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRM>(si); }},
+      {"PRMstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::PRMstar>(si); }},
+      {"LazyPRMstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::LazyPRMstar>(si); }},
+      {"BITstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<WithoutProgressPolling<og::BITstar>>(si); }},
+      {"ABITstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<WithoutProgressPolling<og::ABITstar>>(si); }},
+      {"AITstar", [](const ob::SpaceInformationPtr& si) { return std::make_shared<WithoutProgressPolling<og::AITstar>>(si); }},
+      {"FMT", [](const ob::SpaceInformationPtr& si) { return std::make_shared<og::FMT>(si); }},
+  };
+  return f;
+}
+
+// Exact motion checking: the whole segment against the grown obstacles' edges.
+class SegmentValidator : public ob::MotionValidator {
+ public:
+  SegmentValidator(const ob::SpaceInformationPtr& si, const ObstacleMap& map) : ob::MotionValidator(si), map_(map) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    if (!si_->isValid(b)) {
+      ++invalid_;
+      return false;
+    }
+    const bool clear = map_.SegmentClear(R2State(a), R2State(b));
+    clear ? ++valid_ : ++invalid_;
+    return clear;
+  }
+  // The last valid point, to 1e-6 of the segment by bisection on the exact predicate.
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(a, b)) return true;
+    const Vec2 p = R2State(a), q = R2State(b);
+    double lo = 0, hi = 1;
+    while (hi - lo > 1e-6) {
+      const double mid = (lo + hi) / 2;
+      const Vec2 m{p.x + mid * (q.x - p.x), p.y + mid * (q.y - p.y)};
+      (!map_.Contains(m) && map_.SegmentClear(p, m)) ? lo = mid : hi = mid;
+    }
+    if (last_valid.first) si_->getStateSpace()->interpolate(a, b, lo, last_valid.first);
+    last_valid.second = lo;
+    return false;
+  }
+
+ private:
+  const ObstacleMap& map_;
+};
+
+}  // namespace
+
+Vec2 R2State(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  return {v->values[0], v->values[1]};
+}
+
+const std::vector<std::string>& SamplingPlannerNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [name, f] : Factories()) n.push_back(name);
+    return n;
+  }();
+  return names;
+}
+
+std::string SamplingPlannerList() {
+  std::string out;
+  for (const auto& n : SamplingPlannerNames()) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si, const ObstacleMap& map) {
+  if (name == "visibility_graph") return std::make_shared<OmplVisibilityGraph>(si, map);
+  const auto f = Factories().find(name);
+  return f == Factories().end() ? nullptr : f->second(si);
+}
+
+std::unique_ptr<og::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal) {
+  // Bounds: the obstacles, start and goal, with a margin of a tenth of the extent (at least 1 m)
+  // so paths can go round the outermost obstacles.
+  double x0 = std::min(start.x, goal.x), x1 = std::max(start.x, goal.x);
+  double y0 = std::min(start.y, goal.y), y1 = std::max(start.y, goal.y);
+  for (int i = 0; i < map.num_vertices(); ++i) {
+    const Vec2 v = map.vertex(i);
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  }
+  const double margin = std::max(1.0, 0.1 * std::max(x1 - x0, y1 - y0));
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, x0 - margin), bounds.setHigh(0, x1 + margin);
+  bounds.setLow(1, y0 - margin), bounds.setHigh(1, y1 + margin);
+  space->setBounds(bounds);
+  auto ss = std::make_unique<og::SimpleSetup>(space);
+  const auto si = ss->getSpaceInformation();
+  ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(R2State(s)); });
+  si->setMotionValidator(std::make_shared<SegmentValidator>(si, map));
+  ob::ScopedState<> s(space), g(space);
+  s[0] = start.x, s[1] = start.y, g[0] = goal.x, g[1] = goal.y;
+  ss->setStartAndGoalStates(s, g);
+  ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  return ss;
+}
+
+}  // namespace cairn::planning

@@ -1,0 +1,266 @@
+// `cairn bench-planners`: OMPL's own ompl::tools::Benchmark over Cairn's worlds, with the exact
+// visibility graph (as geometric_VisibilityGraph) among the planners and every run measured
+// against the true optimum. Output: one OMPL benchmark log per problem (the format
+// ompl_benchmark_statistics reads), DIR/summary.csv, a picture per problem of each planner's best
+// path, and a JSON summary on stdout.
+#include "bench_planners.h"
+
+#include <ompl/tools/benchmark/Benchmark.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/planning/ompl_setup.h"
+#include "cairn/planning/path_planner.h"
+#include "cairn/planning/sampling_planner.h"
+#include "cairn/render/scene_render.h"
+#include "cairn/services/data_paths.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/sim/crater_field.h"
+#include "report.h"
+
+namespace cairn::app {
+namespace {
+
+namespace ob = ompl::base;
+namespace ot = ompl::tools;
+using geometry::Ring;
+using geometry::Vec2;
+using nlohmann::json;
+
+constexpr int kExitError = 1;
+
+struct Problem {
+  std::string name;
+  std::vector<Ring> craters;
+  Vec2 start, goal;
+  double robot_radius = 2.45;
+};
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Vec2 Point(const json& j, const std::string& what) {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
+    throw std::runtime_error(what + " must be [x, y]");
+  return {j[0].get<double>(), j[1].get<double>()};
+}
+
+// One problem of the spec: inline craters, a craters file ("runway": FILE relative to the spec,
+// or "bundled"), or a seeded random field at constant density (10 m per sqrt(obstacle)).
+Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
+  Problem p;
+  if (!j.is_object() || !j.contains("name") || !j["name"].is_string()) throw std::runtime_error("a problem needs a \"name\"");
+  p.name = j["name"].get<std::string>();
+  if (p.name.empty() || p.name.find_first_of("/\\ ") != std::string::npos)
+    throw std::runtime_error("problem name \"" + p.name + "\" must be a plain file name");
+  p.robot_radius = j.value("robot_radius", p.robot_radius);
+  if (!(p.robot_radius > 0)) throw std::runtime_error(p.name + ": robot_radius must be > 0");
+  std::string error;
+  if (j.contains("craters")) {
+    if (!services::ParseCraters(json{{"craters", j["craters"]}}.dump(), &p.craters, &error))
+      throw std::runtime_error(p.name + ": " + error);
+  } else if (j.contains("runway")) {
+    const std::string given = j["runway"].get<std::string>();
+    const std::string file = given == "bundled" ? services::DefaultRunwayDir() + "/craters.json"
+                                                : (spec_dir / given).string();
+    const std::string text = ReadText(file);
+    if (text.empty() || !services::ParseCraters(text, &p.craters, &error))
+      throw std::runtime_error(p.name + ": cannot read craters from " + file + (error.empty() ? "" : ": " + error));
+  } else if (j.contains("random")) {
+    const json& r = j["random"];
+    const int count = r.value("obstacles", 20), vertices = r.value("vertices", 8);
+    if (count < 1 || count > 5000 || vertices < 3 || vertices > 200)
+      throw std::runtime_error(p.name + ": random needs 1..5000 obstacles of 3..200 vertices");
+    const double side = 10.0 * std::sqrt(static_cast<double>(count));
+    p.craters = sim::RandomCraterField(r.value("seed", 1u), count, side, 1.5, 4.0, vertices, vertices);
+    p.start = {-p.robot_radius - 1, -p.robot_radius - 1};
+    p.goal = {side + p.robot_radius + 1, side + p.robot_radius + 1};
+  } else {
+    throw std::runtime_error(p.name + ": give \"craters\", \"runway\" or \"random\"");
+  }
+  if (j.contains("start")) p.start = Point(j["start"], p.name + ".start");
+  if (j.contains("goal")) p.goal = Point(j["goal"], p.name + ".goal");
+  if (j.contains("state_space") && j["state_space"] != "R2")
+    throw std::runtime_error(p.name + ": state_space \"" + j["state_space"].dump() +
+                             "\" is not supported yet (R2 only; Dubins and Reeds-Shepp are open)");
+  if (auto bad = planning::ValidateCraters(p.craters, {})) throw std::runtime_error(p.name + ": " + *bad);
+  return p;
+}
+
+struct PlannerTally {
+  int runs = 0, solved = 0;
+  bool all_clear = true;
+  std::vector<double> times, lengths, ratios;
+  std::vector<Vec2> best;
+  double best_length = INFINITY;
+};
+
+}  // namespace
+
+int RunBenchPlanners(const BenchPlannersArgs& args) {
+  const std::string text = ReadText(args.spec);
+  const json spec = json::parse(text, nullptr, false);
+  if (text.empty() || spec.is_discarded() || !spec.is_object())
+    return ReportFailure("cannot read a JSON spec from " + args.spec, kExitError);
+  std::vector<Problem> problems;
+  std::vector<std::string> planners;
+  int runs = 0;
+  double time_limit = 0, memory_mb = 0;
+  try {
+    for (const auto& pj : spec.at("problems")) problems.push_back(ParseProblem(pj, std::filesystem::path(args.spec).parent_path()));
+    for (const auto& n : spec.at("planners")) planners.push_back(n.get<std::string>());
+    runs = spec.value("runs", 10);
+    time_limit = spec.value("time_limit", 1.0);
+    memory_mb = spec.value("memory_limit_mb", 2048.0);
+  } catch (const std::exception& e) {
+    return ReportFailure(args.spec + ": " + e.what(), kExitError);
+  }
+  if (problems.empty() || planners.empty()) return ReportFailure(args.spec + ": needs problems and planners", kExitError);
+  if (runs < 1 || runs > 1000) return ReportFailure("runs must be in 1..1000", kExitError);
+  if (!(time_limit > 0 && time_limit <= 600)) return ReportFailure("time_limit must be in (0, 600] s", kExitError);
+  for (const auto& n : planners) {
+    const auto& known = planning::SamplingPlannerNames();
+    if (n != "visibility_graph" && std::find(known.begin(), known.end(), n) == known.end())
+      return ReportFailure("unknown planner \"" + n + "\"; known: visibility_graph, " + planning::SamplingPlannerList(),
+                           kExitError);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec) return ReportFailure("cannot create " + args.out_dir + ": " + ec.message(), kExitError);
+
+  ompl::msg::noOutputHandler();
+  ompl::RNG::setSeed(spec.value("seed", 1u));
+  JsonOutput() = true;  // the summary is JSON (like build-map's report); progress goes to stderr
+  Report report;
+  report["out_dir"] = args.out_dir;
+  std::ofstream csv(args.out_dir + "/summary.csv");
+  csv << "planner,problem,runs,solved_percent,time_p50,time_p90,length_p50,ratio_p50,ratio_p90,all_clear\n";
+  csv.precision(10);
+  int exit_code = 0;
+  for (const Problem& p : problems) {
+    const planning::PreparedWorld world(p.craters, {p.robot_radius, 0.02});
+    const planning::ObstacleMap& map = world.graph().map();
+    const planning::PathResult exact = world.Query(p.start, p.goal);
+    json pj = {{"name", p.name}, {"craters", p.craters.size()}, {"obstacle_vertices", map.num_vertices()}};
+    if (exact.status != planning::PathStatus::kOk) {
+      pj["error"] = "no exact path: " + exact.message;
+      report["problems"].push_back(pj);
+      exit_code = 3;
+      continue;
+    }
+    pj["optimal_length"] = exact.length;
+    auto setup = planning::MakeR2Setup(map, p.start, p.goal);
+    ot::Benchmark bench(*setup, p.name);
+    // Tallies by planner object (OMPL names some planners differently after setup: kBITstar).
+    std::vector<ob::PlannerPtr> instances;
+    std::map<const ob::Planner*, PlannerTally> tally;
+    for (const auto& n : planners) {
+      instances.push_back(planning::MakePlanner(n, setup->getSpaceInformation(), map));
+      bench.addPlanner(instances.back());
+    }
+    int done = 0;
+    const int total = runs * static_cast<int>(planners.size());
+    // Cairn's run properties: the optimum, the run's exact length and ratio, and an independent
+    // clearance check against the original craters (not the validator's grown polygons).
+    bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
+      PlannerTally& t = tally[planner.get()];
+      ++t.runs;
+      run["optimal length REAL"] = std::to_string(exact.length);
+      std::vector<Vec2> path;
+      const auto pdef = planner->getProblemDefinition();
+      if (pdef->hasExactSolution())
+        for (const auto* s : pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
+          path.push_back(planning::R2State(s));
+      bool clear = !path.empty();
+      double length = 0;
+      for (size_t i = 1; i < path.size(); ++i) {
+        length += geometry::Distance(path[i - 1], path[i]);
+        for (const Ring& c : p.craters)
+          clear = clear && geometry::SegmentDistanceToPolygon(c, path[i - 1], path[i]) >= p.robot_radius - 1e-6;
+      }
+      if (!path.empty()) {
+        ++t.solved;
+        t.all_clear = t.all_clear && clear;
+        t.lengths.push_back(length);
+        t.ratios.push_back(length / exact.length);
+        if (length < t.best_length) t.best_length = length, t.best = path;
+        std::ostringstream l, r;
+        l.precision(17), r.precision(17);
+        l << length;
+        r << length / exact.length;
+        run["exact solution length REAL"] = l.str();
+        run["optimality ratio REAL"] = r.str();
+        run["clear BOOLEAN"] = clear ? "1" : "0";
+      }
+      if (run.count("time REAL")) t.times.push_back(std::stod(run.at("time REAL")));
+      std::fprintf(stderr, "\rbench-planners %s: %d/%d runs", p.name.c_str(), ++done, total);
+    });
+    ot::Benchmark::Request request(time_limit, memory_mb, runs);
+    request.displayProgress = false;
+    request.simplify = false;  // lengths are the planners' own paths
+    bench.benchmark(request);
+    std::fprintf(stderr, "\n");
+    const std::string log = args.out_dir + "/" + p.name + ".log";
+    if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
+    pj["log"] = log;
+    render::Scene scene;
+    scene.craters = p.craters;
+    scene.grown = map.regions();
+    scene.grown_by = p.robot_radius;
+    for (const auto& instance : instances) {
+      const std::string name = instance->getName();
+      PlannerTally& t = tally[instance.get()];
+      json tj = {{"planner", name},
+                 {"runs", t.runs},
+                 {"solved", t.solved},
+                 {"time_p50", Percentile(t.times, 0.5)},
+                 {"time_p90", Percentile(t.times, 0.9)},
+                 {"length_p50", Percentile(t.lengths, 0.5)},
+                 {"ratio_p50", Percentile(t.ratios, 0.5)},
+                 {"ratio_p90", Percentile(t.ratios, 0.9)},
+                 {"all_clear", t.all_clear}};
+      pj["planners"].push_back(tj);
+      csv << name << ',' << p.name << ',' << t.runs << ',' << (t.runs ? 100.0 * t.solved / t.runs : 0) << ','
+          << Percentile(t.times, 0.5) << ',' << Percentile(t.times, 0.9) << ',' << Percentile(t.lengths, 0.5) << ','
+          << Percentile(t.ratios, 0.5) << ',' << Percentile(t.ratios, 0.9) << ',' << (t.all_clear ? 1 : 0) << '\n';
+      if (!t.best.empty()) {
+        char label[120];
+        std::snprintf(label, sizeof label, "%s %.2f m", name.c_str(), t.best_length);
+        scene.labelled_paths.emplace_back(label, t.best);
+      }
+      if (!t.all_clear) exit_code = 3;
+    }
+    char title[160];
+    std::snprintf(title, sizeof title, "bench-planners %s: best path of each planner (optimum %.3f m, %d runs)",
+                  p.name.c_str(), exact.length, runs);
+    scene.title = title;
+    std::string error;
+    if (!render::RenderScene(scene, args.out_dir + "/" + p.name, &error)) return ReportFailure(error, kExitError);
+    report["problems"].push_back(pj);
+    report.Say("%s: optimum %.3f m, %d obstacle vertices -> %s (+ .png/.svg)\n", p.name.c_str(), exact.length,
+               map.num_vertices(), log.c_str());
+  }
+  report.Say("wrote %s/summary.csv\n", args.out_dir.c_str());
+  return report.Done(exit_code);
+}
+
+}  // namespace cairn::app
