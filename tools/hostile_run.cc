@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -171,8 +172,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::map<std::string, int> per_type;
   std::vector<fs::path> sources;
-  for (const auto& e : fs::directory_iterator(examples))
-    if (e.path().extension() == ".json" && e.path().filename().string().rfind("dds_", 0) != 0) sources.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(examples)) {
+    if (e.path().extension() != ".json" || e.path().filename().string().rfind("dds_", 0) == 0) continue;
+    std::ifstream in(e.path());
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_object() && j.contains("type")) sources.push_back(e.path());  // requests, not specs
+  }
   std::sort(sources.begin(), sources.end());  // directory order is not stable; the seed must be
   fs::create_directories(work);
   for (const auto& src : sources) {

@@ -77,6 +77,9 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".json" || name.rfind("dds_", 0) == 0) continue;
     const std::string text = Slurp(e.path().string());
+    // The request examples are the files with a "type" (bench_planners.json is a benchmark spec).
+    const auto j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object() || !j.contains("type")) continue;
     auto type = RequestType(text, &error);
     ASSERT_TRUE(type) << name;
     for (auto& v : tools::HostileVariants(text, rng, cairn::testing::kUnderSanitizers ? 10 : 40)) requests.emplace_back(*type, v);
