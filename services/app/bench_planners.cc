@@ -5,6 +5,9 @@
 // path, and a JSON summary on stdout.
 #include "bench_planners.h"
 
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -23,6 +26,7 @@
 #include "cairn/planning/sampling_planner.h"
 #include "cairn/render/scene_render.h"
 #include "cairn/services/data_paths.h"
+#include "cairn/services/dds_client.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/sim/crater_field.h"
 #include "report.h"
@@ -106,6 +110,58 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
   return p;
 }
 
+// A planner under test that is any DDS participant answering cairn/path/request with
+// cairn/path/reply (another cairnd, or a user's own planner built on proto/cairn.idl): the
+// problem's craters and robot radius go in the request, the reply's path comes back into OMPL and
+// is checked like every other planner's. Its time is the full round trip.
+class DdsPathPlanner : public ob::Planner {
+ public:
+  DdsPathPlanner(const ob::SpaceInformationPtr& si, const std::string& name, services::DdsClient* client,
+                 const Problem* problem)
+      : ob::Planner(si, name), client_(client), problem_(problem) {}
+  ob::PlannerStatus solve(const ob::PlannerTerminationCondition& ptc) override {
+    checkValidity();
+    const ob::State* start = pis_.nextStart();
+    const auto* goal = dynamic_cast<const ob::GoalState*>(pdef_->getGoal().get());
+    if (!start || !goal) return ob::PlannerStatus::INVALID_START;
+    services::PathRequestMsg request;
+    request.query = {planning::R2State(start), planning::R2State(goal->getState()), problem_->robot_radius, 0.02};
+    request.craters = problem_->craters;
+    request.id = "bench-" + std::to_string(++calls_);
+    // The termination condition has no deadline to read; the request's own limit is the spec's.
+    (void)ptc;
+    auto reply = client_->Call<services::PathQuery>(request, std::chrono::milliseconds(time_limit_ms_));
+    if (!reply) return ob::PlannerStatus::TIMEOUT;
+    if (reply->status == services::QueryStatus::kStartInCollision) return ob::PlannerStatus::INVALID_START;
+    if (reply->status == services::QueryStatus::kGoalInCollision) return ob::PlannerStatus::INVALID_GOAL;
+    if (reply->status == services::QueryStatus::kTimeout) return ob::PlannerStatus::TIMEOUT;
+    if (reply->status != services::QueryStatus::kOk || reply->path.size() < 2) return ob::PlannerStatus::ABORT;
+    auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
+    ob::State* s = si_->allocState();
+    for (const Vec2& p : reply->path) {
+      auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+      v->values[0] = p.x;
+      v->values[1] = p.y;
+      path->append(s);
+    }
+    si_->freeState(s);
+    pdef_->addSolutionPath(path, false, 0.0, getName());
+    return ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  void set_time_limit(double seconds) { time_limit_ms_ = static_cast<int>(seconds * 1000); }
+
+ private:
+  services::DdsClient* client_;
+  const Problem* problem_;
+  int calls_ = 0, time_limit_ms_ = 1000;
+};
+
+struct ServicePlanner {
+  std::string name;  // as logged: geometric_<name>
+  int domain = 42;
+  std::unique_ptr<services::DdsClient> client;
+};
+
 struct PlannerTally {
   int runs = 0, solved = 0;
   bool all_clear = true;
@@ -122,12 +178,25 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   if (text.empty() || spec.is_discarded() || !spec.is_object())
     return ReportFailure("cannot read a JSON spec from " + args.spec, kExitError);
   std::vector<Problem> problems;
-  std::vector<std::string> planners;
+  std::vector<std::string> planners;  // names; "service:K" for service_planners[K]
+  std::vector<ServicePlanner> service_planners;
   int runs = 0;
   double time_limit = 0, memory_mb = 0;
   try {
     for (const auto& pj : spec.at("problems")) problems.push_back(ParseProblem(pj, std::filesystem::path(args.spec).parent_path()));
-    for (const auto& n : spec.at("planners")) planners.push_back(n.get<std::string>());
+    for (const auto& n : spec.at("planners")) {
+      if (n.is_object()) {  // {"service": "cairn/path", "domain": 43, "name": "my_planner"}
+        if (n.value("service", std::string()) != "cairn/path")
+          throw std::runtime_error("a service planner needs \"service\": \"cairn/path\"");
+        ServicePlanner sp;
+        sp.name = n.value("name", std::string("service"));
+        sp.domain = n.value("domain", 42);
+        service_planners.push_back(std::move(sp));
+        planners.push_back("service:" + std::to_string(service_planners.size() - 1));
+      } else {
+        planners.push_back(n.get<std::string>());
+      }
+    }
     runs = spec.value("runs", 10);
     time_limit = spec.value("time_limit", 1.0);
     memory_mb = spec.value("memory_limit_mb", 2048.0);
@@ -137,8 +206,20 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   if (problems.empty() || planners.empty()) return ReportFailure(args.spec + ": needs problems and planners", kExitError);
   if (runs < 1 || runs > 1000) return ReportFailure("runs must be in 1..1000", kExitError);
   if (!(time_limit > 0 && time_limit <= 600)) return ReportFailure("time_limit must be in (0, 600] s", kExitError);
+  for (auto& sp : service_planners) {
+    services::DdsConfig config;
+    config.domain_id = sp.domain;
+    config.participant_name = "cairn-bench-planners";
+    std::string error;
+    sp.client = services::DdsClient::Create(config, &error);
+    if (!sp.client || !sp.client->WaitForServer(std::chrono::seconds(15)))
+      return ReportFailure("planner \"" + sp.name + "\": no server answers cairn/path on DDS domain " +
+                               std::to_string(sp.domain) + (error.empty() ? "" : ": " + error),
+                           kExitError);
+  }
   for (const auto& n : planners) {
     const auto& known = planning::SamplingPlannerNames();
+    if (n.rfind("service:", 0) == 0) continue;
     if (n != "visibility_graph" && std::find(known.begin(), known.end(), n) == known.end())
       return ReportFailure("unknown planner \"" + n + "\"; known: visibility_graph, " + planning::SamplingPlannerList(),
                            kExitError);
@@ -174,7 +255,14 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     std::vector<ob::PlannerPtr> instances;
     std::map<const ob::Planner*, PlannerTally> tally;
     for (const auto& n : planners) {
-      instances.push_back(planning::MakePlanner(n, setup->getSpaceInformation(), map));
+      if (n.rfind("service:", 0) == 0) {
+        ServicePlanner& sp = service_planners[std::stoul(n.substr(8))];
+        auto planner = std::make_shared<DdsPathPlanner>(setup->getSpaceInformation(), sp.name, sp.client.get(), &p);
+        planner->set_time_limit(time_limit);
+        instances.push_back(planner);
+      } else {
+        instances.push_back(planning::MakePlanner(n, setup->getSpaceInformation(), map));
+      }
       bench.addPlanner(instances.back());
     }
     int done = 0;

@@ -1551,9 +1551,15 @@ TEST(CairnCliTest, HelpShowsEveryDefault) {
 TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptimum) {
   const std::string dir = ::testing::TempDir() + "/bp_" + std::to_string(getpid());
   const std::string spec = dir + ".json";
+  // A planner under test over DDS: a cairnd answers cairn/path like any user's planner would.
+  const int domain = TestDomain() + 3;
+  testing::CairndProcess server;
+  ASSERT_TRUE(server.Start({"--domain", std::to_string(domain), "--no-map"}, 30s)) << server.output();
   std::ofstream(spec) << R"({"problems": [{"name": "field", "random": {"seed": 3, "obstacles": 6, "vertices": 6},
                                             "robot_radius": 0.5}],
-                             "planners": ["visibility_graph", "RRTConnect", "BITstar"], "runs": 2, "time_limit": 0.3})";
+                             "planners": ["visibility_graph", "RRTConnect", "BITstar",
+                                          {"service": "cairn/path", "domain": )"
+                      << domain << R"(, "name": "cairnd_over_dds"}], "runs": 2, "time_limit": 0.3})";
   auto [code, out] = RunCli("bench-planners " + spec + " --out " + dir, /*stdout_only=*/true);
   ASSERT_EQ(code, 0) << out;
   const auto j = nlohmann::json::parse(out, nullptr, false);
@@ -1561,7 +1567,7 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   const auto& problem = j["problems"][0];
   const double optimum = problem["optimal_length"].get<double>();
   EXPECT_GT(optimum, 0);
-  ASSERT_EQ(problem["planners"].size(), 3u) << out;
+  ASSERT_EQ(problem["planners"].size(), 4u) << out;
   for (const auto& p : problem["planners"]) {
     SCOPED_TRACE(p["planner"].get<std::string>());
     EXPECT_EQ(p["runs"], 2);
@@ -1577,7 +1583,12 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   std::string line;
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 4) << "header + one row per planner";
+  EXPECT_EQ(rows, 5) << "header + one row per planner";
+  // cairnd plans with the visibility graph too: over DDS it reaches the optimum in every run.
+  EXPECT_EQ(problem["planners"][3]["planner"], "cairnd_over_dds");
+  EXPECT_EQ(problem["planners"][3]["solved"], 2);
+  EXPECT_NEAR(problem["planners"][3]["ratio_p90"].get<double>(), 1.0, 1e-9);
+  server.Stop(SIGTERM, 10s);
   EXPECT_TRUE(std::filesystem::exists(dir + "/field.png"));
   // Planner Arena's importer (Debian ompl-demos) reads the log; the database holds every planner,
   // every run and Cairn's extra properties.
@@ -1592,7 +1603,7 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   char buf[256] = {0};
   ASSERT_NE(fgets(buf, sizeof buf, p), nullptr);
   pclose(p);
-  EXPECT_EQ(std::string(buf), "3 6 6\n") << "planner configs, runs, runs with the optimum and a ratio >= 1";
+  EXPECT_EQ(std::string(buf), "4 8 8\n") << "planner configs, runs, runs with the optimum and a ratio >= 1";
 }
 
 }  // namespace
