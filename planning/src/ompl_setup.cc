@@ -3,7 +3,10 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/planners/fmt/FMT.h>
 #include <ompl/geometric/planners/informedtrees/ABITstar.h>
 #include <ompl/geometric/planners/informedtrees/AITstar.h>
@@ -16,6 +19,7 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 
@@ -89,7 +93,107 @@ class SegmentValidator : public ob::MotionValidator {
   const ObstacleMap& map_;
 };
 
+Vec2 Se2Position(const ob::State* s) {
+  const auto* v = s->as<ob::SE2StateSpace::StateType>();
+  return {v->getX(), v->getY()};
+}
+
+// Step along a curve of radius >= R whose chord stays within `chord` of it: sagitta L²/(8R).
+double CurveStep(double turning_radius, double chord) { return std::sqrt(8 * turning_radius * chord); }
+
+// Curved motions (Dubins, Reeds-Shepp): the polyline through points of the curve no farther apart
+// than CurveStep, each segment checked exactly.
+class CurveValidator : public ob::MotionValidator {
+ public:
+  CurveValidator(const ob::SpaceInformationPtr& si, const ObstacleMap& map, double step)
+      : ob::MotionValidator(si), map_(map), step_(step) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    std::pair<ob::State*, double> unused{nullptr, 0};
+    return checkMotion(a, b, unused);
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last_valid) const override {
+    if (!si_->isValid(b)) {
+      ++invalid_;
+      last_valid.second = 0;
+      return false;
+    }
+    const double length = si_->distance(a, b);
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step_)));
+    ob::State* s = si_->allocState();
+    Vec2 previous = Se2Position(a);
+    bool clear = true;
+    int k = 1;
+    for (; k <= n && clear; ++k) {
+      si_->getStateSpace()->interpolate(a, b, static_cast<double>(k) / n, s);
+      const Vec2 p = Se2Position(s);
+      clear = !map_.Contains(p) && map_.SegmentClear(previous, p);
+      previous = p;
+    }
+    if (!clear) {
+      last_valid.second = static_cast<double>(k - 2) / n;
+      if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
+    }
+    si_->freeState(s);
+    clear ? ++valid_ : ++invalid_;
+    return clear;
+  }
+
+ private:
+  const ObstacleMap& map_;
+  double step_;
+};
+
 }  // namespace
+
+std::string CheckStateSpace(const StateSpaceSpec& spec) {
+  if (spec.kind == "R2") return "";
+  if (spec.kind != "dubins" && spec.kind != "reeds_shepp")
+    return "state_space must be \"R2\", \"dubins\" or \"reeds_shepp\", got \"" + spec.kind + "\"";
+  if (!(spec.turning_radius > 0 && spec.turning_radius < 1e6))
+    return "turning_radius must be in (0, 1e6) m for " + spec.kind + ", got " + geometry::FullPrecision(spec.turning_radius);
+  if (!std::isfinite(spec.start_yaw) || !std::isfinite(spec.goal_yaw)) return "start_yaw and goal_yaw must be finite";
+  return "";
+}
+
+Vec2 PlanarPosition(const ob::State* s, const StateSpaceSpec& spec) {
+  return spec.kind == "R2" ? R2State(s) : Se2Position(s);
+}
+
+std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, Vec2 goal, const StateSpaceSpec& spec) {
+  if (spec.kind == "R2") return MakeR2Setup(map, start, goal);
+  // The same bounds as in R² (the R² setup's space gives them).
+  const auto r2 = MakeR2Setup(map, start, goal);
+  const auto& r2_bounds = r2->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  std::shared_ptr<ob::SE2StateSpace> space;
+  if (spec.kind == "dubins") space = std::make_shared<ob::DubinsStateSpace>(spec.turning_radius);
+  else space = std::make_shared<ob::ReedsSheppStateSpace>(spec.turning_radius);
+  space->setBounds(r2_bounds);
+  auto ss = std::make_unique<og::SimpleSetup>(space);
+  const auto si = ss->getSpaceInformation();
+  ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(Se2Position(s)); });
+  si->setMotionValidator(std::make_shared<CurveValidator>(si, map, CurveStep(spec.turning_radius, kCurveChordTolerance)));
+  ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
+  s->setXY(start.x, start.y);
+  s->setYaw(spec.start_yaw);
+  g->setXY(goal.x, goal.y);
+  g->setYaw(spec.goal_yaw);
+  ss->setStartAndGoalStates(s, g);
+  ss->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  return ss;
+}
+
+std::vector<Vec2> DensePath(const og::PathGeometric& path, const StateSpaceSpec& spec, double chord) {
+  std::vector<Vec2> out;
+  if (spec.kind == "R2") {
+    for (size_t i = 0; i < path.getStateCount(); ++i) out.push_back(R2State(path.getState(i)));
+    return out;
+  }
+  og::PathGeometric dense(path);
+  const double step = CurveStep(spec.turning_radius, chord);
+  dense.interpolate(std::max<unsigned>(2, static_cast<unsigned>(std::ceil(path.length() / step)) + 1));
+  for (size_t i = 0; i < dense.getStateCount(); ++i) out.push_back(Se2Position(dense.getState(i)));
+  return out;
+}
 
 Vec2 R2State(const ob::State* s) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();

@@ -52,24 +52,29 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     r.message = "seed must be positive";
     return r;
   }
+  const StateSpaceSpec space{o.state_space, o.turning_radius, o.start_yaw, o.goal_yaw};
+  if (const std::string bad = CheckStateSpace(space); !bad.empty()) {
+    r.message = bad;
+    return r;
+  }
   if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
   std::lock_guard<std::mutex> lock(OmplMutex());
   ompl::msg::noOutputHandler();  // OMPL's console chatter is not Cairn's output
   ompl::RNG::setSeed(o.seed);
-  const auto setup = MakeR2Setup(map, start, goal);
+  const auto setup = MakeSetup(map, start, goal, space);
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
   const ob::PlannerStatus status = ss.solve(o.time_limit);
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {
     if (o.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();
-    for (const auto* st : ss.getSolutionPath().getStates()) path.push_back(R2State(st));
+    path = DensePath(ss.getSolutionPath(), space);
   }
   if (status == ob::PlannerStatus::EXACT_SOLUTION && !path.empty()) {
     path.front() = start, path.back() = goal;  // exact end points (OMPL copies them anyway)
     r.status = PathStatus::kOk;
     r.path = std::move(path);
-    r.length = Length(r.path);
+    r.length = space.kind == "R2" ? Length(r.path) : ss.getSolutionPath().length();  // the curve's own length
     r.message = o.planner + " found a path" + (o.simplify ? " (simplified)" : "");
     return r;
   }

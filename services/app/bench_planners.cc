@@ -47,6 +47,7 @@ struct Problem {
   std::vector<Ring> craters;
   Vec2 start, goal;
   double robot_radius = 2.45;
+  planning::StateSpaceSpec space;  // R2, or a car's dubins / reeds_shepp
 };
 
 double Percentile(std::vector<double> v, double p) {
@@ -103,9 +104,11 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
   }
   if (j.contains("start")) p.start = Point(j["start"], p.name + ".start");
   if (j.contains("goal")) p.goal = Point(j["goal"], p.name + ".goal");
-  if (j.contains("state_space") && j["state_space"] != "R2")
-    throw std::runtime_error(p.name + ": state_space \"" + j["state_space"].dump() +
-                             "\" is not supported yet (R2 only; Dubins and Reeds-Shepp are open)");
+  p.space.kind = j.value("state_space", std::string("R2"));
+  p.space.turning_radius = j.value("turning_radius", 0.0);
+  p.space.start_yaw = j.value("start_yaw", 0.0);
+  p.space.goal_yaw = j.value("goal_yaw", 0.0);
+  if (const std::string bad = planning::CheckStateSpace(p.space); !bad.empty()) throw std::runtime_error(p.name + ": " + bad);
   if (auto bad = planning::ValidateCraters(p.craters, {})) throw std::runtime_error(p.name + ": " + *bad);
   return p;
 }
@@ -124,6 +127,7 @@ class DdsPathPlanner : public ob::Planner {
     const ob::State* start = pis_.nextStart();
     const auto* goal = dynamic_cast<const ob::GoalState*>(pdef_->getGoal().get());
     if (!start || !goal) return ob::PlannerStatus::INVALID_START;
+    if (problem_->space.kind != "R2") return ob::PlannerStatus::ABORT;  // cairn/path plans points in R²
     services::PathRequestMsg request;
     request.query = {planning::R2State(start), planning::R2State(goal->getState()), problem_->robot_radius, 0.02};
     request.craters = problem_->craters;
@@ -238,10 +242,16 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   csv.precision(10);
   int exit_code = 0;
   for (const Problem& p : problems) {
-    const planning::PreparedWorld world(p.craters, {p.robot_radius, 0.02});
+    // Curved motions are checked as polylines within kCurveChordTolerance of the curve: obstacles
+    // grown by 2 tolerances more keep the curve (and the dense polyline checked below) at the full
+    // radius. The R² optimum among the same obstacles is a lower bound for a curved path.
+    const bool curved = p.space.kind != "R2";
+    const planning::PreparedWorld world(
+        p.craters, {p.robot_radius + (curved ? 2 * planning::kCurveChordTolerance : 0.0), 0.02});
     const planning::ObstacleMap& map = world.graph().map();
     const planning::PathResult exact = world.Query(p.start, p.goal);
-    json pj = {{"name", p.name}, {"craters", p.craters.size()}, {"obstacle_vertices", map.num_vertices()}};
+    json pj = {{"name", p.name}, {"craters", p.craters.size()}, {"obstacle_vertices", map.num_vertices()},
+               {"state_space", p.space.kind}};
     if (exact.status != planning::PathStatus::kOk) {
       pj["error"] = "no exact path: " + exact.message;
       report["problems"].push_back(pj);
@@ -249,7 +259,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
       continue;
     }
     pj["optimal_length"] = exact.length;
-    auto setup = planning::MakeR2Setup(map, p.start, p.goal);
+    auto setup = planning::MakeSetup(map, p.start, p.goal, p.space);
     ot::Benchmark bench(*setup, p.name);
     // Tallies by planner object (OMPL names some planners differently after setup: kBITstar).
     std::vector<ob::PlannerPtr> instances;
@@ -275,16 +285,16 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
       run["optimal length REAL"] = std::to_string(exact.length);
       std::vector<Vec2> path;
       const auto pdef = planner->getProblemDefinition();
-      if (pdef->hasExactSolution())
-        for (const auto* s : pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>()->getStates())
-          path.push_back(planning::R2State(s));
-      bool clear = !path.empty();
       double length = 0;
-      for (size_t i = 1; i < path.size(); ++i) {
-        length += geometry::Distance(path[i - 1], path[i]);
+      if (pdef->hasExactSolution()) {
+        const auto* solution = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+        path = planning::DensePath(*solution, p.space);
+        length = solution->length();  // the curve's length in a curved space
+      }
+      bool clear = !path.empty();
+      for (size_t i = 1; i < path.size(); ++i)
         for (const Ring& c : p.craters)
           clear = clear && geometry::SegmentDistanceToPolygon(c, path[i - 1], path[i]) >= p.robot_radius - 1e-6;
-      }
       if (!path.empty()) {
         ++t.solved;
         t.all_clear = t.all_clear && clear;
@@ -304,6 +314,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     });
     ot::Benchmark::Request request(time_limit, memory_mb, runs);
     request.displayProgress = false;
+    request.saveConsoleOutput = false;  // no ompl_<host>_<time>.console in the working directory
     request.simplify = false;  // lengths are the planners' own paths
     bench.benchmark(request);
     std::fprintf(stderr, "\n");

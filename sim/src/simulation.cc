@@ -59,7 +59,13 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
   SimulationResult result;
   const double plan_radius = sc.vehicle.radius + sc.tracking_margin;
   planning::PathQuery query{sc.start, sc.goal, plan_radius, 0.02};
-  planning::PathResult plan = planning::PlanPath(query, sc.craters);
+  planning::PathResult plan;
+  if (sc.initial_plan.size() >= 2) {
+    plan.status = planning::PathStatus::kOk;
+    plan.path = sc.initial_plan;
+  } else {
+    plan = planning::PlanPath(query, sc.craters);
+  }
   if (plan.status != planning::PathStatus::kOk) {
     result.message = "initial plan failed: " + std::string(planning::ToString(plan.status)) +
                      ": " + plan.message;

@@ -1232,6 +1232,18 @@ TEST_F(CairndTest, ASeededOmplPathOverDdsEqualsTheEmbeddedOne) {
   EXPECT_EQ(remote->length, embedded.length);
   const PathReplyMsg exact = HandlePath(Request("exact", {0, 0}, {30.48, 30.48}, 2.45), embedded_world);
   EXPECT_GE(remote->length, exact.length - 1e-9);
+  // A Dubins path too: same fields over DDS, same seeded answer.
+  r.id = "dubins";
+  r.state_space = "dubins";
+  r.turning_radius = 2.78;
+  r.goal_yaw = M_PI / 4;
+  const PathReplyMsg embedded_dubins = HandlePath(r, embedded_world);
+  ASSERT_EQ(embedded_dubins.status, QueryStatus::kOk) << embedded_dubins.message;
+  auto remote_dubins = client->Call<PathQuery>(r, 30s);
+  ASSERT_TRUE(remote_dubins) << remote_dubins.message();
+  EXPECT_EQ(remote_dubins->path, embedded_dubins.path);
+  EXPECT_EQ(remote_dubins->length, embedded_dubins.length);
+  EXPECT_GE(remote_dubins->length, exact.length - 1e-9);
 }
 
 // ---- "First contact": cairn play

@@ -92,6 +92,7 @@ TEST(OmplVisibilityGraph, OmplsBenchmarkRunsItBesideItsOwnPlanners) {
   bench.addPlanner(std::make_shared<og::RRTConnect>(ss->getSpaceInformation()));
   ompl::tools::Benchmark::Request request(2.0, 1024.0, 3);
   request.displayProgress = false;
+  request.saveConsoleOutput = false;  // no ompl_<host>_<time>.console in the working directory
   bench.benchmark(request);
   const std::string log = ::testing::TempDir() + "/ompl_vg_" + std::to_string(getpid()) + ".log";
   ASSERT_TRUE(bench.saveResultsToFile(log.c_str()));

@@ -118,5 +118,59 @@ TEST(SamplingPlanner, BadInputGetsTheExactPlannersStatuses) {
   EXPECT_NE(r.message.find("no exact solution within 0.2 s"), std::string::npos) << r.message;
 }
 
+// Curvature-limited paths (issue "Planner benchmarks", item 3): Dubins and Reeds-Shepp paths come
+// back as dense polylines of the curve whose turning is never tighter than the turning radius,
+// that keep the robot radius from every crater (obstacles grown by radius + 2 chord tolerances),
+// and that are never shorter than the R² optimum among the same obstacles.
+TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
+  const std::vector<geometry::Ring> craters = cairn::testing::RandomCraterField(21, 8, 40.0, 1.5, 4.0);
+  const double radius = 0.6, turning = 3.0;
+  PreparedWorld world{craters, geometry::GrowthOptions{radius + 2 * 0.02, 0.02}};
+  const Vec2 start{-3, -3}, goal{44, 44};
+  const PathResult exact = world.Query(start, goal);
+  ASSERT_EQ(exact.status, PathStatus::kOk) << exact.message;
+  for (const std::string space : {"dubins", "reeds_shepp"}) {
+    SCOPED_TRACE(space);
+    SamplingPlannerOptions o;
+    o.planner = "RRTstar";
+    o.time_limit = cairn::testing::kUnderSanitizers ? 3.0 : 1.0;
+    o.seed = 3;
+    o.state_space = space;
+    o.turning_radius = turning;
+    o.start_yaw = M_PI / 4, o.goal_yaw = M_PI / 4;
+    const PathResult r = PlanWithOmpl(world.graph().map(), start, goal, o);
+    ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+    ASSERT_GE(r.path.size(), 10u) << "a dense polyline of the curve";
+    EXPECT_LT(geometry::Distance(r.path.front(), start), 1e-9);
+    EXPECT_LT(geometry::Distance(r.path.back(), goal), 1e-9);
+    EXPECT_GE(r.length, exact.length - 1e-9) << "shorter than the R2 optimum";
+    double clearance = 1e300, polyline = 0;
+    for (size_t i = 1; i < r.path.size(); ++i) {
+      polyline += geometry::Distance(r.path[i - 1], r.path[i]);
+      for (const auto& c : craters) clearance = std::min(clearance, geometry::SegmentDistanceToPolygon(c, r.path[i - 1], r.path[i]));
+    }
+    EXPECT_GE(clearance, radius - 1e-6);
+    EXPECT_LE(polyline, r.length + 1e-6) << "chords are never longer than the curve";
+    // Curvature of the circle through three consecutive points (Menger): never above 1/turning,
+    // up to the discretisation (points 0.02 m off the curve, about 0.7 m apart).
+    double max_curvature = 0;
+    for (size_t i = 1; i + 1 < r.path.size(); ++i) {
+      const Vec2 a = r.path[i - 1], b = r.path[i], c = r.path[i + 1];
+      const double ab = geometry::Distance(a, b), bc = geometry::Distance(b, c), ca = geometry::Distance(c, a);
+      if (ab < 0.2 || bc < 0.2) continue;  // a cusp of Reeds-Shepp, or points too close to tell
+      max_curvature = std::max(max_curvature, 2 * std::abs(geometry::Orient(a, b, c)) / (ab * bc * ca));
+    }
+    EXPECT_LE(max_curvature, 1.0 / turning * 1.05) << "tighter than the turning radius";
+    EXPECT_GT(max_curvature, 1.0 / turning * 0.5) << "the path does turn somewhere";
+  }
+  SamplingPlannerOptions bad;
+  bad.state_space = "dubins";  // no turning radius
+  EXPECT_EQ(PlanWithOmpl(world.graph().map(), start, goal, bad).status, PathStatus::kInvalidRequest);
+  bad.state_space = "bicycle";
+  bad.turning_radius = 1;
+  const PathResult named = PlanWithOmpl(world.graph().map(), start, goal, bad);
+  EXPECT_NE(named.message.find("reeds_shepp"), std::string::npos) << named.message;
+}
+
 }  // namespace
 }  // namespace cairn::planning

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
+#include "cairn/services/detail/idl_conversions.h"
 #include "cairn/services/json_codec.h"
 
 namespace cairn::services {
@@ -182,6 +184,53 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
     PathRequestMsg m;
     EXPECT_FALSE(ParsePathRequest(text, &m, &error)) << text;
   }
+}
+
+// Planner benchmarks, item 3: "state_space": "dubins" / "reeds_shepp" with a turning radius — a
+// curved path (dense polyline of the curve, its own length) that keeps the robot radius from the
+// crater, never shorter than the R² optimum; the fields survive JSON and IDL; the visibility graph
+// and a missing radius are refused by name.
+TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOmplPlanner) {
+  World world;
+  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  const PathReplyMsg exact = HandlePath(Request("exact"), world);
+  ASSERT_EQ(exact.status, QueryStatus::kOk);
+  PathRequestMsg r = Request("dubins");
+  r.planner = "RRTstar";
+  r.time_limit = 1.0;
+  r.seed = 4;
+  r.state_space = "dubins";
+  r.turning_radius = 2.0;
+  r.start_yaw = M_PI / 4, r.goal_yaw = M_PI / 4;
+  const PathReplyMsg a = HandlePath(r, world);
+  ASSERT_EQ(a.status, QueryStatus::kOk) << a.message;
+  EXPECT_GE(a.length, exact.length - 1e-9);
+  ASSERT_GT(a.path.size(), 10u);
+  double clearance = 1e300;
+  for (size_t i = 1; i < a.path.size(); ++i)
+    clearance = std::min(clearance, geometry::SegmentDistanceToPolygon(kSquare, a.path[i - 1], a.path[i]));
+  EXPECT_GE(clearance, r.query.robot_radius - 1e-6);
+  PathRequestMsg parsed;
+  std::string error;
+  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &parsed, &error)) << error;
+  EXPECT_EQ(parsed.state_space, "dubins");
+  EXPECT_EQ(parsed.turning_radius, 2.0);
+  EXPECT_EQ(parsed.goal_yaw, M_PI / 4);
+  const PathRequestMsg round = detail::FromIdl(detail::ToIdl(r));
+  EXPECT_EQ(round.state_space, "dubins");
+  EXPECT_EQ(round.turning_radius, 2.0);
+  EXPECT_EQ(round.start_yaw, M_PI / 4);
+  PathRequestMsg vg = r;
+  vg.planner = "visibility_graph";
+  const PathReplyMsg refused = HandlePath(vg, world);
+  EXPECT_EQ(refused.status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(refused.message.find("needs an OMPL planner"), std::string::npos) << refused.message;
+  PathRequestMsg no_radius = r;
+  no_radius.turning_radius = 0;
+  EXPECT_NE(HandlePath(no_radius, world).message.find("turning_radius"), std::string::npos);
+  PathRequestMsg unknown = r;
+  unknown.state_space = "hovercraft";
+  EXPECT_NE(HandlePath(unknown, world).message.find("reeds_shepp"), std::string::npos);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "cairn/planning/path_planner.h"
+#include "cairn/planning/sampling_planner.h"
 #include "cairn/sim/runway.h"
 
 namespace cairn::sim {
@@ -120,6 +122,59 @@ TEST(SimulationTest, BundledRunwayDriveWithUnexpectedObstacles) {
   EXPECT_LT(TotalTurning(r), M_PI) << "replans " << r.replans;
   EXPECT_LT(FirstSelfCrossingTime(r), 0) << "the trace crosses itself";
   EXPECT_LT(r.time, 100.0);
+}
+
+// The point of curvature-limited plans (issue "Planner benchmarks", item 3): the carrot follower
+// cuts the visibility path's corners, but a Dubins plan with the vehicle's own turning radius is
+// one it can drive. Both drives of the bundled runway's paper route, no obstacles: the trace
+// keeps closer to the Dubins plan than to the visibility plan (largest distance, measured:
+// 0.148 m against 0.545 m on 2026-12-17).
+double LargestDeviation(const SimulationResult& r, const std::vector<geometry::Vec2>& plan) {
+  double worst = 0;
+  for (const auto& row : r.trace) {
+    double d = 1e300;
+    for (size_t i = 1; i < plan.size(); ++i)
+      d = std::min(d, geometry::SegmentSegmentDistance(plan[i - 1], plan[i], {row.x, row.y}, {row.x, row.y}));
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
+TEST(SimulationTest, ADubinsPlanIsFollowedMoreCloselyThanTheVisibilityPath) {
+  std::string error;
+  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  ASSERT_TRUE(data) << error;
+  SimulationScenario s;
+  s.craters = data->craters;
+  // The paper's route (0,0) -> (100,100) ft turns round crater corners; on the end-to-end route
+  // the visibility path is nearly straight and the follower keeps within 0.06 m of it anyway.
+  s.start = data->routes[0].start;
+  s.goal = data->routes[0].goal;
+  s.vehicle = data->vehicle;
+  const double turning = s.vehicle.wheelbase / std::tan(s.vehicle.max_steer);
+  const double plan_radius = s.vehicle.radius + s.tracking_margin;
+  const SimulationResult visibility = RunSimulation(s);
+  ASSERT_TRUE(visibility.reached_goal) << visibility.message;
+  planning::PreparedWorld world(s.craters, geometry::GrowthOptions{plan_radius + 2 * 0.02, 0.02});
+  planning::SamplingPlannerOptions o;
+  o.planner = "RRTstar";
+  o.time_limit = 2.0;
+  o.seed = 5;
+  o.simplify = true;
+  o.state_space = "dubins";
+  o.turning_radius = 1.5 * turning;  // some slack for the follower's lag
+  o.start_yaw = s.start_yaw;
+  o.goal_yaw = M_PI / 4;  // arriving along the diagonal
+  const planning::PathResult dubins = planning::PlanWithOmpl(world.graph().map(), s.start, s.goal, o);
+  ASSERT_EQ(dubins.status, planning::PathStatus::kOk) << dubins.message;
+  s.initial_plan = dubins.path;
+  const SimulationResult curved = RunSimulation(s);
+  ASSERT_TRUE(curved.reached_goal) << curved.message;
+  EXPECT_GE(curved.min_crater_clearance, 0.0);
+  const double d_visibility = LargestDeviation(visibility, visibility.plans.front());
+  const double d_dubins = LargestDeviation(curved, dubins.path);
+  EXPECT_LT(d_dubins, d_visibility) << "Dubins " << d_dubins << " m vs visibility " << d_visibility << " m";
+  std::printf("largest deviation from the plan: visibility path %.3f m, Dubins plan %.3f m\n", d_visibility, d_dubins);
 }
 
 }  // namespace

@@ -41,7 +41,24 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     reply.message = "time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(request.time_limit);
     return reply;
   }
-  const geometry::GrowthOptions growth{request.query.robot_radius, request.query.chord_tolerance};
+  const bool curved = request.state_space != "R2";
+  if (curved && exact) {
+    reply.message = "state_space \"" + request.state_space +
+                    "\" needs an OMPL planner (the visibility graph plans in R2); known: " + planning::SamplingPlannerList();
+    return reply;
+  }
+  if (curved) {
+    const std::string bad = planning::CheckStateSpace(
+        {request.state_space, request.turning_radius, request.start_yaw, request.goal_yaw});
+    if (!bad.empty()) {
+      reply.message = bad;
+      return reply;
+    }
+  }
+  // Curved motions are checked as polylines within kCurveChordTolerance of the curve: two more
+  // tolerances of growth keep the curve itself at the full robot radius.
+  const geometry::GrowthOptions growth{
+      request.query.robot_radius + (curved ? 2 * planning::kCurveChordTolerance : 0.0), request.query.chord_tolerance};
   // Moving obstacles: their predicted footprints join the craters for this query.
   std::vector<MovingObstacleMsg> moving = request.moving_obstacles;
   for (size_t i = 0; i < moving.size(); ++i)
@@ -124,6 +141,10 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     } else {
       // OMPL on the same grown obstacles, within what is left of the request's deadline.
       planning::SamplingPlannerOptions o{request.planner, request.time_limit, request.seed, request.simplify};
+      o.state_space = request.state_space;
+      o.turning_radius = request.turning_radius;
+      o.start_yaw = request.start_yaw;
+      o.goal_yaw = request.goal_yaw;
       const auto now = std::chrono::steady_clock::now();
       if (deadline != std::chrono::steady_clock::time_point::max())
         o.time_limit = std::min(o.time_limit, std::max(1e-3, std::chrono::duration<double>(deadline - now).count()));

@@ -80,6 +80,10 @@ proto::PathRequest ToIdl(const PathRequestMsg& msg) {
   idl.time_limit(msg.time_limit);
   idl.seed(msg.seed);
   idl.simplify(msg.simplify);
+  idl.state_space(msg.state_space);
+  idl.turning_radius(msg.turning_radius);
+  idl.start_yaw(msg.start_yaw);
+  idl.goal_yaw(msg.goal_yaw);
   return idl;
 }
 
@@ -126,6 +130,10 @@ PathRequestMsg FromIdl(const proto::PathRequest& idl) {
   msg.time_limit = idl.time_limit() <= 0 ? 1.0 : idl.time_limit();
   msg.seed = idl.seed() == 0 ? 1 : idl.seed();
   msg.simplify = idl.simplify();
+  msg.state_space = idl.state_space().empty() ? "R2" : idl.state_space();
+  msg.turning_radius = idl.turning_radius();
+  msg.start_yaw = idl.start_yaw();
+  msg.goal_yaw = idl.goal_yaw();
   return msg;
 }
 

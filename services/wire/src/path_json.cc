@@ -132,7 +132,8 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
   if (!KnownKeys(j,
                  {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
                   "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map",
-                  "deadline_ms", "planner", "time_limit", "seed", "simplify"},
+                  "deadline_ms", "planner", "time_limit", "seed", "simplify", "state_space",
+                  "turning_radius", "start_yaw", "goal_yaw"},
                  "", error))
     return false;
   if (j.contains("type") && j["type"] != "path") {
@@ -236,6 +237,19 @@ bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* e
     }
     out->simplify = j["simplify"].get<bool>();
   }
+  if (j.contains("state_space")) {
+    if (!j["state_space"].is_string()) {
+      *error = "state_space must be \"R2\", \"dubins\" or \"reeds_shepp\"";
+      return false;
+    }
+    out->state_space = j["state_space"].get<std::string>();
+  }
+  for (auto [name, field] : {std::pair<const char*, double*>{"turning_radius", &out->turning_radius},
+                             {"start_yaw", &out->start_yaw}, {"goal_yaw", &out->goal_yaw}})
+    if (j.contains(name) && !ToNumber(j[name], field)) {
+      *error = std::string(name) + " must be a number";
+      return false;
+    }
   return true;
 }
 
@@ -260,6 +274,12 @@ std::string PathRequestToJson(const PathRequestMsg& r) {
     j["time_limit"] = r.time_limit;
     j["seed"] = r.seed;
     j["simplify"] = r.simplify;
+  }
+  if (r.state_space != "R2") {
+    j["state_space"] = r.state_space;
+    j["turning_radius"] = r.turning_radius;
+    j["start_yaw"] = r.start_yaw;
+    j["goal_yaw"] = r.goal_yaw;
   }
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }

@@ -4,11 +4,14 @@
 // OMPL. PlanWithOmpl (sampling_planner.h) is built on these.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "cairn/planning/obstacle_map.h"
+#include "cairn/planning/sampling_planner.h"  // StateSpaceSpec
 
 namespace cairn::planning {
 
@@ -17,6 +20,16 @@ namespace cairn::planning {
 /// strictly inside a grown obstacle, a motion when ObstacleMap::SegmentClear holds for the whole
 /// segment); the path-length objective. `map` must outlive the setup.
 std::unique_ptr<ompl::geometric::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal);
+/// The same in `spec`'s space (R2: MakeR2Setup). Curved motions are valid when the polyline through
+/// points of the curve at most kCurveChordTolerance from it is clear (segment by segment, exactly):
+/// the curve itself then keeps within kCurveChordTolerance of the map's clearance, so callers that
+/// need the full robot radius grow the obstacles by radius + 2 kCurveChordTolerance (the second for
+/// the dense polyline DensePath returns).
+std::unique_ptr<ompl::geometric::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, Vec2 goal,
+                                                        const StateSpaceSpec& spec);
+/// The path's curve as a polyline with points at most `chord` from it (states only, for R²).
+std::vector<Vec2> DensePath(const ompl::geometric::PathGeometric& path, const StateSpaceSpec& spec,
+                            double chord = kCurveChordTolerance);
 
 /// A planner by name: "visibility_graph" (OmplVisibilityGraph on `map`) or one of
 /// SamplingPlannerNames(); nullptr for an unknown name.
@@ -25,5 +38,7 @@ ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::Sp
 
 /// (x, y) of an R² state of MakeR2Setup's space.
 Vec2 R2State(const ompl::base::State* state);
+/// (x, y) of a state of either kind of space.
+Vec2 PlanarPosition(const ompl::base::State* state, const StateSpaceSpec& spec);
 
 }  // namespace cairn::planning

@@ -13,11 +13,34 @@
 
 namespace cairn::planning {
 
+/// The space a problem is planned in: "R2" (points), or "dubins" / "reeds_shepp" (SE(2) poses of a
+/// car with a minimum turning radius, forward only / forward and reverse), with the headings at
+/// start and goal.
+struct StateSpaceSpec {
+  std::string kind = "R2";
+  double turning_radius = 0;  // [m], > 0 for the curved spaces
+  double start_yaw = 0, goal_yaw = 0;  // [rad]
+};
+/// Empty when `spec` is usable; else what is wrong, naming the choices.
+std::string CheckStateSpace(const StateSpaceSpec& spec);
+
+/// The chord tolerance of curved motions [m]: a Dubins or Reeds-Shepp motion is checked as the
+/// polyline through points of it this close to the curve (sagitta), each segment exactly.
+inline constexpr double kCurveChordTolerance = 0.02;
+
 struct SamplingPlannerOptions {
   std::string planner = "RRTConnect";  // one of SamplingPlannerNames()
   double time_limit = 1.0;             // wall time OMPL may spend [s], (0, 3600]
   unsigned seed = 1;                   // OMPL's RNG seed (> 0)
   bool simplify = false;               // OMPL's PathSimplifier (shortcuts + smoothing) on the result
+  /// "R2" (default), "dubins" or "reeds_shepp" with `turning_radius` [m] and the headings at start
+  /// and goal [rad]: curvature-limited paths a car-like vehicle can drive. Curved paths come back
+  /// as polylines through points of the curve at most 0.02 m from it (kCurveChordTolerance), with
+  /// the curve's length; their motions are checked as such polylines, so the obstacles should be
+  /// grown by the robot radius + 2 x 0.02 m for the curve to keep the full radius.
+  std::string state_space = "R2";
+  double turning_radius = 0;
+  double start_yaw = 0, goal_yaw = 0;
 };
 
 /// The OMPL geometric planners a path query may name.

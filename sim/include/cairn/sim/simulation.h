@@ -41,6 +41,9 @@ struct SimulationScenario {
   double imminent_distance = 2.5;
   double dt = 0.05;
   double max_time = 600;
+  /// The plan to follow at first (e.g. a Dubins path from PlanWithOmpl); empty: the visibility
+  /// graph's shortest path among the craters grown by vehicle radius + tracking margin.
+  std::vector<geometry::Vec2> initial_plan;
 };
 
 struct TraceRow {

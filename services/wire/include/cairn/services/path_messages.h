@@ -46,6 +46,12 @@ struct PathRequestMsg {
   double time_limit = 1.0;
   unsigned seed = 1;
   bool simplify = false;
+  /// "R2", or "dubins" / "reeds_shepp" with `turning_radius` [m] and the headings `start_yaw`,
+  /// `goal_yaw` [rad] (OMPL planners only): curvature-limited paths, returned as dense polylines
+  /// of the curve; the obstacles are grown by robot_radius + 0.04 m so the curve keeps the radius.
+  std::string state_space = "R2";
+  double turning_radius = 0;
+  double start_yaw = 0, goal_yaw = 0;
 };
 
 struct PathReplyMsg {
