@@ -182,6 +182,19 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, V
   return ss;
 }
 
+std::shared_ptr<og::PathGeometric> PathThrough(const ob::SpaceInformationPtr& si, const std::vector<Vec2>& points) {
+  auto path = std::make_shared<og::PathGeometric>(si);
+  ob::State* s = si->allocState();
+  for (const Vec2& p : points) {
+    auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    v->values[0] = p.x;
+    v->values[1] = p.y;
+    path->append(s);  // copies the state
+  }
+  si->freeState(s);
+  return path;
+}
+
 std::vector<Vec2> DensePath(const og::PathGeometric& path, const StateSpaceSpec& spec, double chord) {
   std::vector<Vec2> out;
   if (spec.kind == "R2") {

@@ -56,16 +56,7 @@ ob::PlannerStatus OmplVisibilityGraph::solve(const ob::PlannerTerminationConditi
   last_ = graph_->Query(R2State(start), R2State(goal->getState()));
   switch (last_.status) {
     case PathStatus::kOk: {
-      auto path = std::make_shared<og::PathGeometric>(si_);
-      ob::State* s = si_->allocState();
-      for (const Vec2& p : last_.path) {
-        auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-        v->values[0] = p.x;
-        v->values[1] = p.y;
-        path->append(s);
-      }
-      si_->freeState(s);
-      pdef_->addSolutionPath(path, false, 0.0, getName());
+      pdef_->addSolutionPath(PathThrough(si_, last_.path), false, 0.0, getName());
       return ob::PlannerStatus::EXACT_SOLUTION;
     }
     case PathStatus::kStartInCollision: return ob::PlannerStatus::INVALID_START;

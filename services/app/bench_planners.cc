@@ -140,16 +140,7 @@ class DdsPathPlanner : public ob::Planner {
     if (reply->status == services::QueryStatus::kGoalInCollision) return ob::PlannerStatus::INVALID_GOAL;
     if (reply->status == services::QueryStatus::kTimeout) return ob::PlannerStatus::TIMEOUT;
     if (reply->status != services::QueryStatus::kOk || reply->path.size() < 2) return ob::PlannerStatus::ABORT;
-    auto path = std::make_shared<ompl::geometric::PathGeometric>(si_);
-    ob::State* s = si_->allocState();
-    for (const Vec2& p : reply->path) {
-      auto* v = s->as<ob::RealVectorStateSpace::StateType>();
-      v->values[0] = p.x;
-      v->values[1] = p.y;
-      path->append(s);
-    }
-    si_->freeState(s);
-    pdef_->addSolutionPath(path, false, 0.0, getName());
+    pdef_->addSolutionPath(planning::PathThrough(si_, reply->path), false, 0.0, getName());
     return ob::PlannerStatus::EXACT_SOLUTION;
   }
   void set_time_limit(double seconds) { time_limit_ms_ = static_cast<int>(seconds * 1000); }

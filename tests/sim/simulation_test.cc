@@ -102,16 +102,26 @@ TEST(SimulationTest, CrossingScenarioCollidesWhenTheSonarIsBlind) {
   EXPECT_LT(r.min_obstacle_clearance, 0.0);
 }
 
+// The bundled runway's route `route` (0: the paper's, 1: end to end) with its vehicle.
+SimulationScenario BundledRoute(int route) {
+  std::string error;
+  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  EXPECT_TRUE(data) << error;
+  SimulationScenario s;
+  if (!data) return s;
+  s.craters = data->craters;
+  s.start = data->routes[route].start;
+  s.goal = data->routes[route].goal;
+  s.vehicle = data->vehicle;
+  return s;
+}
+
 TEST(SimulationTest, BundledRunwayDriveWithUnexpectedObstacles) {
   std::string error;
   auto data = LoadRunway(DefaultRunwayDir(), &error);
   ASSERT_TRUE(data) << error;
-  SimulationScenario s;
-  s.craters = data->craters;
-  s.start = data->routes[1].start;
-  s.goal = data->routes[1].goal;
+  SimulationScenario s = BundledRoute(1);
   s.obstacles = data->obstacles;
-  s.vehicle = data->vehicle;
   const SimulationResult r = RunSimulation(s);
   EXPECT_TRUE(r.reached_goal) << r.message;
   EXPECT_GE(r.min_crater_clearance, 0.0);
@@ -141,16 +151,10 @@ double LargestDeviation(const SimulationResult& r, const std::vector<geometry::V
 }
 
 TEST(SimulationTest, ADubinsPlanIsFollowedMoreCloselyThanTheVisibilityPath) {
-  std::string error;
-  auto data = LoadRunway(DefaultRunwayDir(), &error);
-  ASSERT_TRUE(data) << error;
-  SimulationScenario s;
-  s.craters = data->craters;
   // The paper's route (0,0) -> (100,100) ft turns round crater corners; on the end-to-end route
   // the visibility path is nearly straight and the follower keeps within 0.06 m of it anyway.
-  s.start = data->routes[0].start;
-  s.goal = data->routes[0].goal;
-  s.vehicle = data->vehicle;
+  SimulationScenario s = BundledRoute(0);
+  ASSERT_FALSE(s.craters.empty());
   const double turning = s.vehicle.wheelbase / std::tan(s.vehicle.max_steer);
   const double plan_radius = s.vehicle.radius + s.tracking_margin;
   const SimulationResult visibility = RunSimulation(s);

@@ -36,6 +36,10 @@ std::vector<Vec2> DensePath(const ompl::geometric::PathGeometric& path, const St
 ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si,
                                    const ObstacleMap& map);
 
+/// An OMPL path of R² states through `points` (for planners that answer with a polyline).
+std::shared_ptr<ompl::geometric::PathGeometric> PathThrough(const ompl::base::SpaceInformationPtr& si,
+                                                            const std::vector<Vec2>& points);
+
 /// (x, y) of an R² state of MakeR2Setup's space.
 Vec2 R2State(const ompl::base::State* state);
 /// (x, y) of a state of either kind of space.
