@@ -1569,7 +1569,12 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   ASSERT_TRUE(server.Start({"--domain", std::to_string(domain), "--no-map"}, 30s)) << server.output();
   std::ofstream(spec) << R"({"problems": [{"name": "field", "random": {"seed": 3, "obstacles": 6, "vertices": 6},
                                             "robot_radius": 0.5}],
-                             "planners": ["visibility_graph", "RRTConnect", "BITstar",
+                             "planners": ["visibility_graph", "RRTConnect", ")"
+                      // Under the sanitizers our Eigen is configured apart from Debian's libompl's
+                      // (EIGEN_MALLOC_ALREADY_ALIGNED, see CMakeLists.txt), and BIT*'s informed
+                      // sampler then runs our Eigen instantiations on its matrices: UBSan reports
+                      // a misaligned read inside libompl. Not a Cairn or OMPL bug; PRM* instead.
+                      << (cairn::testing::kUnderSanitizers ? "PRMstar" : "BITstar") << R"(",
                                           {"service": "cairn/path", "domain": )"
                       << domain << R"(, "name": "cairnd_over_dds"}], "runs": 2, "time_limit": 0.3})";
   auto [code, out] = RunCli("bench-planners " + spec + " --out " + dir, /*stdout_only=*/true);
