@@ -143,6 +143,22 @@ class CurveValidator : public ob::MotionValidator {
   double step_;
 };
 
+// The plane's bounds: the obstacles, start and goal, with a margin of a tenth of the extent (at
+// least 1 m) so paths can go round the outermost obstacles.
+ob::RealVectorBounds PlaneBounds(const ObstacleMap& map, Vec2 start, Vec2 goal) {
+  double x0 = std::min(start.x, goal.x), x1 = std::max(start.x, goal.x);
+  double y0 = std::min(start.y, goal.y), y1 = std::max(start.y, goal.y);
+  for (int i = 0; i < map.num_vertices(); ++i) {
+    const Vec2 v = map.vertex(i);
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  }
+  const double margin = std::max(1.0, 0.1 * std::max(x1 - x0, y1 - y0));
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, x0 - margin), bounds.setHigh(0, x1 + margin);
+  bounds.setLow(1, y0 - margin), bounds.setHigh(1, y1 + margin);
+  return bounds;
+}
+
 }  // namespace
 
 std::string CheckStateSpace(const StateSpaceSpec& spec) {
@@ -161,13 +177,10 @@ Vec2 PlanarPosition(const ob::State* s, const StateSpaceSpec& spec) {
 
 std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, Vec2 goal, const StateSpaceSpec& spec) {
   if (spec.kind == "R2") return MakeR2Setup(map, start, goal);
-  // The same bounds as in R² (the R² setup's space gives them).
-  const auto r2 = MakeR2Setup(map, start, goal);
-  const auto& r2_bounds = r2->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
   std::shared_ptr<ob::SE2StateSpace> space;
   if (spec.kind == "dubins") space = std::make_shared<ob::DubinsStateSpace>(spec.turning_radius);
   else space = std::make_shared<ob::ReedsSheppStateSpace>(spec.turning_radius);
-  space->setBounds(r2_bounds);
+  space->setBounds(PlaneBounds(map, start, goal));
   auto ss = std::make_unique<og::SimpleSetup>(space);
   const auto si = ss->getSpaceInformation();
   ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(Se2Position(s)); });
@@ -235,20 +248,8 @@ ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPt
 }
 
 std::unique_ptr<og::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal) {
-  // Bounds: the obstacles, start and goal, with a margin of a tenth of the extent (at least 1 m)
-  // so paths can go round the outermost obstacles.
-  double x0 = std::min(start.x, goal.x), x1 = std::max(start.x, goal.x);
-  double y0 = std::min(start.y, goal.y), y1 = std::max(start.y, goal.y);
-  for (int i = 0; i < map.num_vertices(); ++i) {
-    const Vec2 v = map.vertex(i);
-    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
-  }
-  const double margin = std::max(1.0, 0.1 * std::max(x1 - x0, y1 - y0));
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
-  ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, x0 - margin), bounds.setHigh(0, x1 + margin);
-  bounds.setLow(1, y0 - margin), bounds.setHigh(1, y1 + margin);
-  space->setBounds(bounds);
+  space->setBounds(PlaneBounds(map, start, goal));
   auto ss = std::make_unique<og::SimpleSetup>(space);
   const auto si = ss->getSpaceInformation();
   ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(R2State(s)); });

@@ -5,7 +5,6 @@
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathGeometric.h>
 
 #include <atomic>
 #include <chrono>
@@ -14,7 +13,6 @@
 namespace cairn::planning {
 
 namespace ob = ompl::base;
-namespace og = ompl::geometric;
 
 OmplVisibilityGraph::OmplVisibilityGraph(const ob::SpaceInformationPtr& si, ObstacleMap map,
                                          VisibilityGraphOptions options)

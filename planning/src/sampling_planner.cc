@@ -2,10 +2,6 @@
 
 #include "cairn/planning/ompl_setup.h"
 
-#include <ompl/base/ScopedState.h>
-#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
