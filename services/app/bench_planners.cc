@@ -56,13 +56,6 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 Vec2 Point(const json& j, const std::string& what) {
   if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
     throw std::runtime_error(what + " must be [x, y]");
@@ -87,9 +80,9 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
     const std::string given = j["runway"].get<std::string>();
     const std::string file = given == "bundled" ? services::DefaultRunwayDir() + "/craters.json"
                                                 : (spec_dir / given).string();
-    const std::string text = ReadText(file);
-    if (text.empty() || !services::ParseCraters(text, &p.craters, &error))
-      throw std::runtime_error(p.name + ": cannot read craters from " + file + (error.empty() ? "" : ": " + error));
+    const auto text = services::ReadFile(file, &error);  // bounded, regular files only
+    if (!text || !services::ParseCraters(*text, &p.craters, &error))
+      throw std::runtime_error(p.name + ": cannot read craters from " + file + ": " + error);
   } else if (j.contains("random")) {
     const json& r = j["random"];
     const int count = r.value("obstacles", 20), vertices = r.value("vertices", 8);
@@ -168,9 +161,11 @@ struct PlannerTally {
 }  // namespace
 
 int RunBenchPlanners(const BenchPlannersArgs& args) {
-  const std::string text = ReadText(args.spec);
-  const json spec = json::parse(text, nullptr, false);
-  if (text.empty() || spec.is_discarded() || !spec.is_object())
+  std::string error;
+  const auto text = services::ReadFile(args.spec, &error);
+  if (!text) return ReportFailure(error, kExitError);
+  const json spec = json::parse(*text, nullptr, false);
+  if (spec.is_discarded() || !spec.is_object())
     return ReportFailure("cannot read a JSON spec from " + args.spec, kExitError);
   std::vector<Problem> problems;
   std::vector<std::string> planners;  // names; "service:K" for service_planners[K]
