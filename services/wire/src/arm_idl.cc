@@ -100,41 +100,6 @@ ArmChainMsg FromIdl(const proto::ArmChain& c) {
 proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m) { return M(m); }
 Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
 
-proto::GinvRequest ToIdl(const GinvRequestMsg& m) {
-  proto::GinvRequest r;
-  r.id(m.id);
-  r.matrix(M(m.matrix));
-  r.metric_domain(M(m.metric_domain));
-  r.metric_range(M(m.metric_range));
-  return r;
-}
-GinvRequestMsg FromIdl(const proto::GinvRequest& r) {
-  GinvRequestMsg m;
-  m.id = r.id();
-  m.matrix = E(r.matrix());
-  m.metric_domain = OptE(r.metric_domain());
-  m.metric_range = OptE(r.metric_range());
-  return m;
-}
-proto::GinvReply ToIdl(const GinvReplyMsg& m) {
-  proto::GinvReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
-  r.inverse(M(m.inverse));
-  r.rank(m.rank);
-  return r;
-}
-GinvReplyMsg FromIdl(const proto::GinvReply& r) {
-  GinvReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
-  m.inverse = E(r.inverse());
-  m.rank = r.rank();
-  return m;
-}
-
 proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& m) {
   proto::StateTransferRequest r;
   r.id(m.id);

@@ -70,8 +70,8 @@ inline size_t EditDistance(std::string_view a, std::string_view b) {
 /// Rejects a key of object `j` that is not in `known` (a misspelled optional field would otherwise
 /// be ignored silently), naming the nearest known key: `"chord_tolerence"` -> "unknown field
 /// chord_tolerence; did you mean chord_tolerance?". `where` prefixes nested objects ("chain").
-inline void CheckKeys(const nlohmann::json& j, std::initializer_list<std::string_view> known,
-                      const std::string& where = "") {
+template <typename Keys>
+void CheckKeys(const nlohmann::json& j, const Keys& known, const std::string& where = "") {
   if (!j.is_object()) return;
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string& key = it.key();
@@ -96,6 +96,11 @@ inline void CheckKeys(const nlohmann::json& j, std::initializer_list<std::string
     }
     throw JsonError{message};
   }
+}
+
+inline void CheckKeys(const nlohmann::json& j, std::initializer_list<std::string_view> known,
+                      const std::string& where = "") {
+  CheckKeys<std::initializer_list<std::string_view>>(j, known, where);
 }
 
 inline const nlohmann::json& RequireField(const nlohmann::json& j, const char* name,

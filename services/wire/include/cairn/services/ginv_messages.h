@@ -5,6 +5,8 @@
 #include <string>
 #include <string_view>
 
+#include "cairn/services/fields.h"
+#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {
@@ -23,7 +25,24 @@ struct GinvReplyMsg {
   int rank = 0;
 };
 
-bool ParseGinvRequest(std::string_view json, GinvRequestMsg* out, std::string* error);
-std::string GinvReplyToJson(const GinvReplyMsg& reply);
+CAIRN_FIELDS(GinvRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(matrix, Required());
+  CAIRN_FIELD(metric_domain);
+  CAIRN_FIELD(metric_range);
+}
+
+CAIRN_FIELDS(GinvReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(inverse);
+  CAIRN_FIELD(rank);
+}
+
+inline bool ParseGinvRequest(std::string_view json, GinvRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline std::string GinvReplyToJson(const GinvReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 
 }  // namespace cairn::services

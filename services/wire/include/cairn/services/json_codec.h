@@ -11,6 +11,15 @@
 
 namespace cairn::services {
 
+/// JSON forms of the query messages whose fields are declared (cairn/services/fields.h): the
+/// request reader (unknown keys are errors; `out->id` is kept for the error reply) and the reply
+/// writer (id, status, message; the other fields only when the status is OK). Instantiated for
+/// every query of CAIRN_QUERIES (fields_json.cc).
+template <typename Msg>
+bool ParseRequestFields(std::string_view json_text, Msg* out, std::string* error);
+template <typename Msg>
+std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
+
 /// The "type" field of a request document ("path", ...), or an error.
 std::optional<std::string> RequestType(std::string_view json_text, std::string* error);
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/fields.h"
 #include "cairn/services/ginv_messages.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/map_messages.h"
@@ -42,10 +43,16 @@ namespace cairn::services {
     static constexpr const char* kName = name;                                                \
     using Request = Stem##RequestMsg;                                                         \
     using Reply = Stem##ReplyMsg;                                                             \
-    static bool ParseJson(std::string_view text, Request* out, std::string* error) {          \
-      return Parse##Stem##Request(text, out, error);                                          \
+    template <typename R = Request>                                                           \
+    static bool ParseJson(std::string_view text, R* out, std::string* error) {                \
+      if constexpr (kHasFields<R>) return ParseRequestFields(text, out, error);               \
+      else return Parse##Stem##Request(text, out, error);                                     \
     }                                                                                         \
-    static std::string ToJson(const Reply& reply) { return Stem##ReplyToJson(reply); }         \
+    template <typename R = Reply>                                                             \
+    static std::string ToJson(const R& reply) {                                               \
+      if constexpr (kHasFields<R>) return ReplyFieldsToJson(reply);                           \
+      else return Stem##ReplyToJson(reply);                                                   \
+    }                                                                                         \
   };
 CAIRN_QUERIES(CAIRN_DECLARE_QUERY_TRAIT)
 #undef CAIRN_DECLARE_QUERY_TRAIT

@@ -1,0 +1,107 @@
+#pragma once
+// A message's fields, declared once (Drake's `Serialize(Archive*)` + `DRAKE_NVP` idea). One
+// declaration beside the struct drives its JSON reader and writer (services/wire/src/detail/
+// fields_json.h) and its IDL conversion in both directions (detail/fields_idl.h):
+//
+//   struct GinvRequestMsg { std::string id; Eigen::MatrixXd matrix; ... };
+//   CAIRN_FIELDS(GinvRequestMsg) {
+//     CAIRN_FIELD(id);
+//     CAIRN_FIELD(matrix, Required());
+//     CAIRN_FIELD(metric_domain);  // std::optional: absent in JSON, empty in IDL
+//   }
+//
+// The JSON key is the field's name; the IDL member has the same name unless CAIRN_FIELD_IDL says
+// otherwise. Rules (Required, Range, Size, ...) say how a field is read and written. A type that
+// needs its own form (a DH table whose entries may be names) keeps a hand-written codec; the
+// archives use it wherever that type appears.
+//
+// This header is light on purpose (no JSON, no Fast DDS): message headers include it.
+#include <limits>
+#include <type_traits>
+
+namespace cairn::services {
+
+/// How one field is read and written. Combine with `|`: `Required() | Range(1, 1000)`.
+struct FieldRule {
+  bool required = false;  // JSON: a missing key is an error ("missing field matrix")
+  double lo = -std::numeric_limits<double>::infinity();  // numbers: the JSON value's range
+  double hi = std::numeric_limits<double>::infinity();
+  int size = 0;           // arrays and vectors: exactly this many entries (0: any)
+  int max_size = 100000;  // arrays and vectors: at most this many
+  bool default_when_zero = false;  // IDL: 0 or "" means "the message's default" (see the IDL comments)
+  bool written = true;    // JSON writer: false leaves the field out of this reply
+  bool omit_empty = false;  // JSON writer: an empty array or string is left out
+  bool json_flat = false;   // JSON: the field's own fields sit in the parent object
+  bool idl_flat = false;    // IDL: the field's own fields sit in the parent IDL struct
+
+  FieldRule operator|(const FieldRule& o) const {
+    const FieldRule d;
+    FieldRule r = *this;
+    if (o.required != d.required) r.required = o.required;
+    if (o.lo != d.lo) r.lo = o.lo;
+    if (o.hi != d.hi) r.hi = o.hi;
+    if (o.size != d.size) r.size = o.size;
+    if (o.max_size != d.max_size) r.max_size = o.max_size;
+    if (o.default_when_zero != d.default_when_zero) r.default_when_zero = o.default_when_zero;
+    if (o.written != d.written) r.written = o.written;
+    if (o.omit_empty != d.omit_empty) r.omit_empty = o.omit_empty;
+    if (o.json_flat != d.json_flat) r.json_flat = o.json_flat;
+    if (o.idl_flat != d.idl_flat) r.idl_flat = o.idl_flat;
+    return r;
+  }
+};
+
+inline FieldRule Required() { FieldRule r; r.required = true; return r; }
+inline FieldRule Range(double lo, double hi) { FieldRule r; r.lo = lo; r.hi = hi; return r; }
+inline FieldRule Size(int n) { FieldRule r; r.size = n; return r; }
+inline FieldRule MaxSize(int n) { FieldRule r; r.max_size = n; return r; }
+inline FieldRule DefaultWhenZero() { FieldRule r; r.default_when_zero = true; return r; }
+/// JSON writer: the field appears only when `condition` holds (evaluated on the message written).
+inline FieldRule WrittenIf(bool condition) { FieldRule r; r.written = condition; return r; }
+inline FieldRule OmitEmpty() { FieldRule r; r.omit_empty = true; return r; }
+inline FieldRule Flat() { FieldRule r; r.json_flat = r.idl_flat = true; return r; }
+inline FieldRule IdlFlat() { FieldRule r; r.idl_flat = true; return r; }
+
+/// Specialised by CAIRN_FIELDS for every declared type.
+template <typename T>
+struct FieldsOf {
+  static constexpr bool kDeclared = false;
+};
+
+template <typename T>
+inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
+
+}  // namespace cairn::services
+
+/// Opens the field list of `Type` (at namespace cairn::services scope); the body lists
+/// CAIRN_FIELD lines. `archive` and `self` are the names the field macros use.
+#define CAIRN_FIELDS(Type)                                          \
+  template <>                                                       \
+  struct FieldsOf<Type> {                                           \
+    static constexpr bool kDeclared = true;                         \
+    template <typename Archive, typename Self>                      \
+    static void Visit(Archive& archive, Self& self);                \
+  };                                                                \
+  template <typename Archive, typename Self>                        \
+  void FieldsOf<Type>::Visit([[maybe_unused]] Archive& archive, [[maybe_unused]] Self& self)
+
+/// JSON key `key`, C++ member `member` (a member path like `query.start` is fine), IDL member
+/// `idl`, and the rules. The IDL accessors are generic lambdas, so they are compiled only by the
+/// IDL archives; `has_<idl>` (a boolean beside an optional field) is used when the IDL has one.
+#define CAIRN_FIELD_IDL(key, member, idl, ...)                                              \
+  archive(#key, self.member, [](auto& m) -> decltype(m.idl()) { return m.idl(); },          \
+          [](auto& m) -> decltype(m.has_##idl()) { return m.has_##idl(); },                 \
+          ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
+/// JSON key and IDL member `key` for C++ member `member`.
+#define CAIRN_FIELD_AT(key, member, ...) CAIRN_FIELD_IDL(key, member, key, __VA_ARGS__)
+/// JSON key, C++ member and IDL member all `name`.
+#define CAIRN_FIELD(name, ...) CAIRN_FIELD_IDL(name, name, name, __VA_ARGS__)
+/// A struct whose own fields sit in the parent (JSON object and IDL struct), e.g. a reply's
+/// `prediction` whose position, velocity, ... are the reply's.
+#define CAIRN_FIELD_FLAT(member, ...)                                                              \
+  archive(#member, self.member, [](auto& m) -> decltype(m) { return m; }, [](auto&) {},            \
+          ::cairn::services::Flat() | ::cairn::services::FieldRule{__VA_ARGS__})
+/// A struct that is an object of its own in JSON but whose fields sit in the parent IDL struct.
+#define CAIRN_FIELD_IDL_FLAT(key, member, ...)                                                     \
+  archive(#key, self.member, [](auto& m) -> decltype(m) { return m; }, [](auto&) {},               \
+          ::cairn::services::IdlFlat() | ::cairn::services::FieldRule{__VA_ARGS__})

@@ -1,0 +1,41 @@
+// The JSON forms of every declared query message, from its field declaration (fields.h).
+#include "detail/fields_json.h"
+
+#include "cairn/services/json_codec.h"
+#include "cairn/services/query_registry.h"
+
+namespace cairn::services {
+
+template <typename Msg>
+bool ParseRequestFields(std::string_view text, Msg* out, std::string* error) {
+  if constexpr (kHasFields<Msg>) {
+    *out = {};
+    return detail::ParseRequestObject(text, &out->id, error, [&](const nlohmann::json& j) {
+      detail::ReadJsonObject(j, *out, "", {"type"});
+    });
+  } else {
+    (void)text, (void)out;
+    *error = "no field declaration";
+    return false;
+  }
+}
+
+template <typename Msg>
+std::string ReplyFieldsToJson(const Msg& reply, int indent) {
+  nlohmann::json j = {{"id", reply.id}, {"status", std::string(ToString(reply.status))}, {"message", reply.message}};
+  if constexpr (kHasFields<Msg>) {
+    if (reply.status == QueryStatus::kOk) {
+      detail::JsonObjectWriter writer{j};
+      FieldsOf<Msg>::Visit(writer, reply);
+    }
+  }
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+#define CAIRN_INSTANTIATE_FIELDS_JSON(Trait, name, Stem)                                                \
+  template bool ParseRequestFields<Stem##RequestMsg>(std::string_view, Stem##RequestMsg*, std::string*); \
+  template std::string ReplyFieldsToJson<Stem##ReplyMsg>(const Stem##ReplyMsg&, int);
+CAIRN_QUERIES(CAIRN_INSTANTIATE_FIELDS_JSON)
+#undef CAIRN_INSTANTIATE_FIELDS_JSON
+
+}  // namespace cairn::services
