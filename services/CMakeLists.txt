@@ -12,7 +12,6 @@ add_library(cairn_wire
   wire/src/stewart_json.cc
   wire/src/tracking_json.cc
   wire/src/arm_json.cc
-  wire/src/map_json.cc
   wire/src/fields_json.cc
 )
 add_library(cairn::wire ALIAS cairn_wire)

@@ -1,5 +1,6 @@
 // The JSON forms of every declared query message, from its field declaration (fields.h).
 #include "detail/fields_json.h"
+#include "detail/json_custom.h"
 
 #include "cairn/services/json_codec.h"
 #include "cairn/services/query_registry.h"

@@ -4,6 +4,7 @@
 
 #include "cairn/services/tracking_messages.h"
 #include "detail/arm_json.h"
+#include "detail/json_custom.h"
 #include "detail/json_request.h"
 
 namespace cairn::services {
@@ -34,34 +35,8 @@ bool Guard(std::string_view text, std::string* id, std::string* error, Fn&& fn) 
   return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
 }
 
-json V3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-json Header(const std::string& id, QueryStatus status, const std::string& message) {
-  return {{"id", id}, {"status", std::string(ToString(status))}, {"message", message}};
-}
-
 }  // namespace
 
-
-bool ParseArcLengthRequest(std::string_view text, ArcLengthRequestMsg* out, std::string* error) {
-  *out = {};
-  return Guard(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "s1", "s2"});
-    out->s1 = Num(Req(j, "s1"), "s1");
-    out->s2 = Num(Req(j, "s2"), "s2");
-  });
-}
-
-bool ParsePredictRequest(std::string_view text, PredictRequestMsg* out, std::string* error) {
-  *out = {};
-  return Guard(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "samples", "horizon", "attenuation", "transition"});
-    out->samples = Samples(Req(j, "samples"));
-    out->horizon = Num(Req(j, "horizon"), "horizon");
-    if (j.contains("attenuation")) out->attenuation = Num(j["attenuation"], "attenuation");
-    if (j.contains("transition")) out->transition = Num(j["transition"], "transition");
-  });
-}
 
 bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std::string* error) {
   *out = {};
@@ -96,43 +71,15 @@ bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std:
   });
 }
 
-std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& r) {
-  json j = Header(r.id, r.status, r.message);
-  if (r.status == QueryStatus::kOk) j["s0"] = r.s0, j["sigma"] = r.sigma;
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+void detail::JsonCustom<perception::TrackSample>::Read(const json& j, perception::TrackSample& v,
+                                                       const std::string& what) {
+  if (!j.is_array() || j.size() != 4) throw Bad{what + " must be [t, x, y, z]"};
+  v = {Num(j[0], what), {Num(j[1], what), Num(j[2], what), Num(j[3], what)}};
 }
 
-std::string PredictReplyToJson(const PredictReplyMsg& r) {
-  json j = Header(r.id, r.status, r.message);
-  if (r.status == QueryStatus::kOk) {
-    const auto& p = r.prediction;
-    j["position"] = V3(p.position);
-    j["velocity"] = V3(p.velocity);
-    j["curvature"] = p.curvature;
-    j["s0"] = p.s0;
-    j["sigma"] = p.sigma;
-    j["phi0"] = p.phi0;
-    j["stride"] = p.stride;
-  }
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-std::string InterceptReplyToJson(const InterceptReplyMsg& r) {
-  json j = Header(r.id, r.status, r.message);
-  if (r.status == QueryStatus::kOk) {
-    j["time"] = r.time;
-    j["point"] = V3(r.point);
-    if (r.arm) {
-      j["joint_solution"] = detail::ToJson(r.joint_solution);
-      j["T6"] = detail::ToJson(Eigen::MatrixXd(r.T6));
-      j["gripper_yaw"] = r.gripper_yaw;
-      j["sigma_min"] = r.sigma_min;
-      j["joint_time"] = r.joint_time;
-    } else {
-      j["robot_speed"] = r.robot_speed;
-    }
-  }
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+json detail::JsonCustom<perception::TrackSample>::Write(const perception::TrackSample& v) {
+  return {detail::NumberToJson(v.t), detail::NumberToJson(v.p_W.x()), detail::NumberToJson(v.p_W.y()),
+          detail::NumberToJson(v.p_W.z())};
 }
 
 }  // namespace cairn::services

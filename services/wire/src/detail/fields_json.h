@@ -35,6 +35,15 @@ inline constexpr bool kIsEigen = std::is_base_of_v<Eigen::EigenBase<T>, T>;
 template <typename E>
 struct JsonEnumNames;
 
+/// A type whose JSON form is not its fields (a track sample as [t, x, y, z], a DH table whose
+/// entries may be names): specialised in detail/json_custom.h with `static void Read(const json&,
+/// T&, const std::string& what)` and `static json Write(const T&)`, defined in the family's
+/// `<family>_json.cc`. Wherever the type appears, the archives use it.
+template <typename T>
+struct JsonCustom {
+  static constexpr bool kCustom = false;
+};
+
 inline std::string FieldPath(const std::string& where, std::string_view key) {
   return where.empty() ? std::string(key) : where + "." + std::string(key);
 }
@@ -118,6 +127,8 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
   if constexpr (IsOptional<T>::value) {
     v.emplace();
     ReadJsonValue(j, *v, what, rule);
+  } else if constexpr (JsonCustom<T>::kCustom) {
+    JsonCustom<T>::Read(j, v, what);
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!j.is_string()) throw JsonError{what + " must be a string, got " + Shown(j)};
     v = j.get<std::string>();
@@ -167,7 +178,7 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
   } else if constexpr (kHasFields<T>) {
     ReadJsonObject(j, v, what);
   } else {
-    ReadJsonCustom(j, v, what);  // a type with a hand-written form (found by overload)
+    static_assert(kHasFields<T>, "a JSON field type needs CAIRN_FIELDS or a JsonCustom specialisation");
   }
 }
 
@@ -201,7 +212,9 @@ struct JsonObjectWriter {
 
 template <typename T>
 nlohmann::json WriteJsonValue(const T& v) {
-  if constexpr (std::is_same_v<T, QueryStatus>) {
+  if constexpr (JsonCustom<T>::kCustom) {
+    return JsonCustom<T>::Write(v);
+  } else if constexpr (std::is_same_v<T, QueryStatus>) {
     return std::string(ToString(v));
   } else if constexpr (std::is_same_v<T, std::string> || std::is_same_v<T, bool>) {
     return v;
@@ -237,7 +250,8 @@ nlohmann::json WriteJsonValue(const T& v) {
     FieldsOf<T>::Visit(writer, v);
     return o;
   } else {
-    return WriteJsonCustom(v);  // a type with a hand-written form (found by overload)
+    static_assert(kHasFields<T>, "a JSON field type needs CAIRN_FIELDS or a JsonCustom specialisation");
+    return nullptr;
   }
 }
 

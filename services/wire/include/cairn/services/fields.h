@@ -96,6 +96,10 @@ inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
 #define CAIRN_FIELD_AT(key, member, ...) CAIRN_FIELD_IDL(key, member, key, __VA_ARGS__)
 /// JSON key, C++ member and IDL member all `name`.
 #define CAIRN_FIELD(name, ...) CAIRN_FIELD_IDL(name, name, name, __VA_ARGS__)
+/// A JSON-only field (the IDL has no such member, e.g. an embedded query's map file name).
+#define CAIRN_FIELD_JSON_ONLY(name, ...)                                            \
+  archive(#name, self.name, [](auto&) {}, [](auto&) {},                              \
+          ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
 /// A struct whose own fields sit in the parent (JSON object and IDL struct), e.g. a reply's
 /// `prediction` whose position, velocity, ... are the reply's.
 #define CAIRN_FIELD_FLAT(member, ...)                                                              \

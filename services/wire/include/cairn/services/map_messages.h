@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "cairn/perception/world_model.h"
+#include "cairn/services/fields.h"
+#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {
@@ -37,7 +39,56 @@ struct MapQueryReplyMsg {
   uint64_t seq = 0;
 };
 
-bool ParseMapQueryRequest(std::string_view json, MapQueryRequestMsg* out, std::string* error);
-std::string MapQueryReplyToJson(const MapQueryReplyMsg& reply);
+CAIRN_FIELDS(MapQueryRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(kind, Required());
+  CAIRN_FIELD_JSON_ONLY(map);
+  CAIRN_FIELD(point);
+  CAIRN_FIELD(direction);
+  CAIRN_FIELD(max_range);
+  CAIRN_FIELD(min);
+  CAIRN_FIELD(max);
+  CAIRN_FIELD(z);
+}
+
+/// JSON: an object `grid`; IDL: grid_x0 ... and the cells as `grid`, in the reply itself.
+CAIRN_FIELDS(perception::OccupancyGrid) {
+  CAIRN_FIELD_IDL(x0, x0, grid_x0);
+  CAIRN_FIELD_IDL(y0, y0, grid_y0);
+  CAIRN_FIELD_IDL(resolution, resolution, grid_resolution);
+  CAIRN_FIELD_IDL(width, width, grid_width);
+  CAIRN_FIELD_IDL(height, height, grid_height);
+  CAIRN_FIELD_IDL(data, data, grid);
+}
+/// JSON: an object `stats`; IDL: its members in the reply itself.
+CAIRN_FIELDS(perception::MapStats) {
+  CAIRN_FIELD(resolution);
+  CAIRN_FIELD(nodes);
+  CAIRN_FIELD(leaves);
+  CAIRN_FIELD(occupied_leaves);
+  CAIRN_FIELD(free_leaves);
+  CAIRN_FIELD(memory_bytes);
+  CAIRN_FIELD(min);
+  CAIRN_FIELD(max);
+  CAIRN_FIELD(craters);
+}
+CAIRN_FIELDS(MapQueryReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(occupancy);
+  CAIRN_FIELD(probability);
+  CAIRN_FIELD(hit);
+  CAIRN_FIELD(hit_point, WrittenIf(self.hit));
+  CAIRN_FIELD(voxels, OmitEmpty());
+  CAIRN_FIELD_IDL_FLAT(grid, grid, WrittenIf(self.grid.width > 0));
+  CAIRN_FIELD_IDL_FLAT(stats, stats);
+  CAIRN_FIELD(seq);
+}
+
+inline bool ParseMapQueryRequest(std::string_view json, MapQueryRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline std::string MapQueryReplyToJson(const MapQueryReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 
 }  // namespace cairn::services

@@ -9,6 +9,8 @@
 
 #include "cairn/perception/arc_length_filter.h"
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/fields.h"
+#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {
@@ -69,11 +71,73 @@ struct InterceptReplyMsg {
 };
 
 
-bool ParseArcLengthRequest(std::string_view json, ArcLengthRequestMsg* out, std::string* error);
-bool ParsePredictRequest(std::string_view json, PredictRequestMsg* out, std::string* error);
+CAIRN_FIELDS(ArcLengthRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(s1, Required());
+  CAIRN_FIELD(s2, Required());
+}
+CAIRN_FIELDS(ArcLengthReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(s0);
+  CAIRN_FIELD(sigma);
+}
+
+/// JSON: `[t, x, y, z]` (detail/json_custom.h); IDL: TrackSample4.
+CAIRN_FIELDS(perception::TrackSample) {
+  CAIRN_FIELD(t);
+  CAIRN_FIELD_AT(position, p_W);
+}
+CAIRN_FIELDS(PredictRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(samples, Required());
+  CAIRN_FIELD(horizon, Required());
+  CAIRN_FIELD(attenuation, DefaultWhenZero());
+  CAIRN_FIELD(transition, DefaultWhenZero());
+}
+CAIRN_FIELDS(perception::Prediction) {
+  CAIRN_FIELD(position);
+  CAIRN_FIELD(velocity);
+  CAIRN_FIELD(curvature);
+  CAIRN_FIELD(s0);
+  CAIRN_FIELD(sigma);
+  CAIRN_FIELD(phi0);
+  CAIRN_FIELD(stride);
+}
+CAIRN_FIELDS(PredictReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD_FLAT(prediction);
+}
+
+CAIRN_FIELDS(InterceptReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(time);
+  CAIRN_FIELD(point);
+  CAIRN_FIELD(robot_speed, WrittenIf(!self.arm));
+  CAIRN_FIELD(arm, WrittenIf(false));  // JSON: the arm fields' presence says it
+  CAIRN_FIELD(joint_solution, WrittenIf(self.arm));
+  CAIRN_FIELD(T6, WrittenIf(self.arm));
+  CAIRN_FIELD(gripper_yaw, WrittenIf(self.arm));
+  CAIRN_FIELD(sigma_min, WrittenIf(self.arm));
+  CAIRN_FIELD(joint_time, WrittenIf(self.arm));
+}
+
+/// The arm form nests poses ({"base": {"position", "rpy"}}); its reader stays hand-written.
 bool ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out, std::string* error);
-std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& reply);
-std::string PredictReplyToJson(const PredictReplyMsg& reply);
-std::string InterceptReplyToJson(const InterceptReplyMsg& reply);
+
+inline bool ParseArcLengthRequest(std::string_view json, ArcLengthRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline bool ParsePredictRequest(std::string_view json, PredictRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+inline std::string PredictReplyToJson(const PredictReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+inline std::string InterceptReplyToJson(const InterceptReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 
 }  // namespace cairn::services

@@ -39,7 +39,9 @@ struct IdlWriter {
   Idl& idl;
   template <typename T, typename Get, typename Has>
   void operator()(const char*, const T& v, Get&& get, Has&& has, const FieldRule&) {
-    if constexpr (IdlIsOptional<T>::value) {
+    if constexpr (std::is_void_v<std::invoke_result_t<Get, Idl&>>) {
+      return;  // a JSON-only field
+    } else if constexpr (IdlIsOptional<T>::value) {
       if constexpr (IdlHasFlag<Has, Idl>::value) has(idl) = v.has_value();
       if (v) PutIdl(*v, get(idl));
     } else {
@@ -67,7 +69,14 @@ struct IdlReader {
   const Idl& idl;
   template <typename T, typename Get, typename Has>
   void operator()(const char*, T& v, Get&& get, Has&& has, const FieldRule& rule) {
-    decltype(auto) in = get(idl);
+    if constexpr (std::is_void_v<std::invoke_result_t<Get, const Idl&>>) {
+      return;  // a JSON-only field
+    } else {
+      Read(v, get(idl), has, rule);
+    }
+  }
+  template <typename T, typename In, typename Has>
+  void Read(T& v, const In& in, Has&& has, const FieldRule& rule) {
     if constexpr (IdlIsOptional<T>::value) {
       bool present;
       if constexpr (IdlHasFlag<Has, const Idl>::value) present = has(idl);
