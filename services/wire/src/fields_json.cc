@@ -25,10 +25,8 @@ template <typename Msg>
 std::string ReplyFieldsToJson(const Msg& reply, int indent) {
   nlohmann::json j = {{"id", reply.id}, {"status", std::string(ToString(reply.status))}, {"message", reply.message}};
   if constexpr (kHasFields<Msg>) {
-    if (reply.status == QueryStatus::kOk) {
-      detail::JsonObjectWriter writer{j};
-      FieldsOf<Msg>::Visit(writer, reply);
-    }
+    detail::JsonObjectWriter writer{j, reply.status != QueryStatus::kOk};
+    FieldsOf<Msg>::Visit(writer, reply);
   }
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/services/stewart_messages.h"
+#include "detail/json_custom.h"
 #include "detail/json_request.h"
 
 namespace cairn::services {
@@ -70,81 +71,12 @@ StewartPlatformMsg Platform(const json& j) {
   return out;
 }
 
-json PoseJson(const geometry::PlatformPose& p) {
-  return {{"position", {p.p_BP.x(), p.p_BP.y(), p.p_BP.z()}}, {"rpy", {p.rpy.x(), p.rpy.y(), p.rpy.z()}}};
-}
-
 template <typename Fn>
 bool Guarded(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
   return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
 }
 
 }  // namespace
-
-bool ParseStewartCheckRequest(std::string_view text, StewartCheckRequestMsg* out, std::string* error) {
-  *out = StewartCheckRequestMsg{};
-  return Guarded(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "platform", "pose", "trajectory"});
-    out->platform = Platform(Field(j, "platform", ""));
-    if (j.contains("pose")) out->pose = Pose(j["pose"], "pose");
-    if (j.contains("trajectory")) {
-      const json& t = j["trajectory"];
-      detail::CheckKeys(t, {"from", "to", "duration", "accel_time", "period", "poses"}, "trajectory");
-      geometry::PlatformTrajectory traj;
-      if (t.contains("period")) traj.period = Number(t["period"], "trajectory.period");
-      if (t.contains("poses")) {
-        if (!t["poses"].is_array()) throw ParseError{"trajectory.poses must be an array of poses"};
-        for (size_t k = 0; k < t["poses"].size(); ++k)
-          traj.poses.push_back(Pose(t["poses"][k], "trajectory.poses[" + std::to_string(k) + "]"));
-        if (traj.poses.empty()) throw ParseError{"trajectory.poses is empty"};
-      } else {
-        traj.from = Pose(Field(t, "from", "trajectory"), "trajectory.from");
-        traj.to = Pose(Field(t, "to", "trajectory"), "trajectory.to");
-        traj.duration = Number(Field(t, "duration", "trajectory"), "trajectory.duration");
-        traj.accel_time = t.contains("accel_time") ? Number(t["accel_time"], "trajectory.accel_time")
-                                                   : 0.25 * traj.duration;
-      }
-      out->trajectory = traj;
-    }
-  });
-}
-
-bool ParseStewartFkRequest(std::string_view text, StewartFkRequestMsg* out, std::string* error) {
-  *out = StewartFkRequestMsg{};
-  return Guarded(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "platform", "leg_lengths", "initial_pose", "all"});
-    out->platform = Platform(Field(j, "platform", ""));
-    const json& legs = Field(j, "leg_lengths", "");
-    if (!legs.is_array()) throw ParseError{"leg_lengths must be an array of 6 numbers"};
-    for (size_t i = 0; i < legs.size(); ++i)
-      out->leg_lengths.push_back(Number(legs[i], "leg_lengths[" + std::to_string(i) + "]"));
-    if (j.contains("initial_pose")) out->initial_pose = Pose(j["initial_pose"], "initial_pose");
-    if (j.contains("all")) out->all = j["all"].get<bool>();
-  });
-}
-
-bool ParseStewartCalibrateRequest(std::string_view text, StewartCalibrateRequestMsg* out,
-                                  std::string* error) {
-  *out = StewartCalibrateRequestMsg{};
-  return Guarded(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "platform", "measurements", "method", "max_iterations"});
-    out->platform = Platform(Field(j, "platform", ""));
-    const json& ms = Field(j, "measurements", "");
-    if (!ms.is_array()) throw ParseError{"measurements must be an array"};
-    for (size_t k = 0; k < ms.size(); ++k) {
-      const std::string where = "measurements[" + std::to_string(k) + "]";
-      detail::CheckKeys(ms[k], {"pose", "leg_lengths"}, where);
-      geometry::PoseMeasurement m;
-      m.pose = Pose(Field(ms[k], "pose", where), where + ".pose");
-      const json& legs = Field(ms[k], "leg_lengths", where);
-      if (!legs.is_array() || legs.size() != 6) throw ParseError{where + ".leg_lengths must have 6 numbers"};
-      for (int i = 0; i < 6; ++i) m.readings[i] = Number(legs[i], where + ".leg_lengths");
-      out->measurements.push_back(m);
-    }
-    if (j.contains("method")) out->method = j["method"].get<std::string>();
-    if (j.contains("max_iterations")) out->max_iterations = detail::RequireInt(j["max_iterations"], "max_iterations", 0, 1000);
-  });
-}
 
 bool ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequestMsg* out,
                                   std::string* error) {
@@ -161,27 +93,6 @@ bool ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequest
     }
     if (j.contains("orientation_at")) out->orientation_at = Vec3(j["orientation_at"], "orientation_at");
   });
-}
-
-std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& r) {
-  json j;
-  j["id"] = r.id;
-  j["status"] = std::string(ToString(r.status));
-  j["message"] = r.message;
-  if (r.status == QueryStatus::kOk) {
-    j["base"] = json::array();
-    j["plate"] = json::array();
-    for (int i = 0; i < 6; ++i) {
-      j["base"].push_back({r.params.b[i].x(), r.params.b[i].y(), r.params.b[i].z()});
-      j["plate"].push_back({r.params.p[i].x(), r.params.p[i].y(), r.params.p[i].z()});
-    }
-    j["offsets"] = std::vector<double>(r.params.offset.begin(), r.params.offset.end());
-  }
-  j["iterations"] = r.iterations;
-  j["converged"] = r.converged;
-  j["rms_history"] = r.rms_history;
-  j["forward_solves"] = r.forward_solves;
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
@@ -207,41 +118,61 @@ std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& r) {
-  json j;
-  j["id"] = r.id;
-  j["status"] = std::string(ToString(r.status));
-  j["message"] = r.message;
-  j["feasible"] = r.feasible;
-  j["leg_lengths"] = r.leg_lengths;
-  j["samples"] = r.samples;
-  j["violations"] = json::array();
-  for (const auto& v : r.violations)
-    j["violations"].push_back({{"constraint", v.constraint}, {"legs", v.legs}, {"margin", v.margin},
-                               {"time", v.time}});
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
-std::string StewartFkReplyToJson(const StewartFkReplyMsg& r) {
-  json j;
-  j["id"] = r.id;
-  j["status"] = std::string(ToString(r.status));
-  j["message"] = r.message;
-  j["poses"] = json::array();
-  for (const auto& s : r.poses) {
-    json p = PoseJson(s.pose);
-    p["residual"] = s.residual;
-    j["poses"].push_back(p);
-  }
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 std::string QueryErrorToJson(const std::string& id, const std::string& message) {
   json j;
   j["id"] = id;
   j["status"] = "INVALID_REQUEST";
   j["message"] = message;
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void detail::JsonCustom<StewartPlatformMsg>::Read(const json& j, StewartPlatformMsg& v, const std::string&) {
+  v = Platform(j);
+}
+
+json detail::JsonCustom<StewartPlatformMsg>::Write(const StewartPlatformMsg& v) {
+  if (!v.preset.empty()) return v.preset;
+  const auto& p = v.platform;
+  json base = json::array(), plate = json::array();
+  for (int i = 0; i < 6; ++i) {
+    base.push_back(detail::WriteJsonValue(p.p_BBi[i]));
+    plate.push_back(detail::WriteJsonValue(p.p_PPi[i]));
+  }
+  return {{"base", base}, {"plate", plate}, {"leg_min", p.leg_min}, {"leg_max", p.leg_max},
+          {"base_joint_max", p.base_joint_max}, {"plate_joint_max", p.plate_joint_max},
+          {"leg_diameter", p.leg_diameter}, {"interference_clearance", p.interference_clearance}};
+}
+
+void detail::JsonCustom<geometry::PlatformTrajectory>::Read(const json& t, geometry::PlatformTrajectory& traj,
+                                                             const std::string& what) {
+  if (!t.is_object()) throw ParseError{what + " must be an object"};
+  detail::CheckKeys(t, {"from", "to", "duration", "accel_time", "period", "poses"}, what);
+  traj = {};
+  if (t.contains("period")) traj.period = Number(t["period"], what + ".period");
+  if (t.contains("poses")) {
+    if (!t["poses"].is_array()) throw ParseError{what + ".poses must be an array of poses"};
+    for (size_t k = 0; k < t["poses"].size(); ++k)
+      traj.poses.push_back(Pose(t["poses"][k], what + ".poses[" + std::to_string(k) + "]"));
+    if (traj.poses.empty()) throw ParseError{what + ".poses is empty"};
+  } else {
+    traj.from = Pose(Field(t, "from", what), what + ".from");
+    traj.to = Pose(Field(t, "to", what), what + ".to");
+    traj.duration = Number(Field(t, "duration", what), what + ".duration");
+    traj.accel_time = t.contains("accel_time") ? Number(t["accel_time"], what + ".accel_time") : 0.25 * traj.duration;
+  }
+}
+
+json detail::JsonCustom<geometry::PlatformTrajectory>::Write(const geometry::PlatformTrajectory& v) {
+  json j = {{"period", v.period}};
+  if (!v.poses.empty()) {
+    j["poses"] = detail::WriteJsonValue(v.poses);
+  } else {
+    j["from"] = detail::WriteJsonValue(v.from);
+    j["to"] = detail::WriteJsonValue(v.to);
+    j["duration"] = v.duration;
+    j["accel_time"] = v.accel_time;
+  }
+  return j;
 }
 
 }  // namespace cairn::services

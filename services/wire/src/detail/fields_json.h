@@ -4,6 +4,7 @@
 // bounded, errors name the field's path (`arm.base.position[2]`), and an unknown key is an error
 // naming the nearest known one.
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,10 @@ template <typename T>
 struct IsStdVector : std::false_type {};
 template <typename T, typename A>
 struct IsStdVector<std::vector<T, A>> : std::true_type {};
+template <typename T>
+struct IsStdArray : std::false_type {};
+template <typename T, size_t N>
+struct IsStdArray<std::array<T, N>> : std::true_type {};
 template <typename T>
 inline constexpr bool kIsEigen = std::is_base_of_v<Eigen::EigenBase<T>, T>;
 
@@ -175,6 +180,10 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
       ReadJsonValue(j[i], e, what + "[" + std::to_string(i) + "]", FieldRule{});
       v.push_back(std::move(e));
     }
+  } else if constexpr (IsStdArray<T>::value) {
+    if (!j.is_array() || j.size() != v.size())
+      throw JsonError{what + " must be an array of " + std::to_string(v.size()) + " entries"};
+    for (size_t i = 0; i < v.size(); ++i) ReadJsonValue(j[i], v[i], what + "[" + std::to_string(i) + "]", FieldRule{});
   } else if constexpr (kHasFields<T>) {
     ReadJsonObject(j, v, what);
   } else {
@@ -189,9 +198,10 @@ nlohmann::json WriteJsonValue(const T& v);
 
 struct JsonObjectWriter {
   nlohmann::json& out;
+  bool failed_reply = false;  // a reply whose status is not OK: only Always() fields
   template <typename T, typename Get, typename Has>
   void operator()(const char* key, const T& v, Get&&, Has&&, const FieldRule& rule) {
-    if (!rule.written) return;
+    if (!rule.written || (failed_reply && !rule.always)) return;
     if constexpr (IsOptional<T>::value) {
       if (!v) return;
       (*this)(key, *v, nullptr, nullptr, rule);
@@ -240,7 +250,7 @@ nlohmann::json WriteJsonValue(const T& v) {
       }
       return rows;
     }
-  } else if constexpr (IsStdVector<T>::value) {
+  } else if constexpr (IsStdVector<T>::value || IsStdArray<T>::value) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& e : v) a.push_back(WriteJsonValue(e));
     return a;

@@ -2,6 +2,7 @@
 // Internal: the types whose JSON form is hand-written (see JsonCustom in fields_json.h). Each is
 // defined in its family's `<family>_json.cc`.
 #include "cairn/perception/arc_length_filter.h"
+#include "cairn/services/stewart_messages.h"
 #include "detail/fields_json.h"
 
 namespace cairn::services::detail {
@@ -12,6 +13,22 @@ struct JsonCustom<perception::TrackSample> {
   static constexpr bool kCustom = true;
   static void Read(const nlohmann::json& j, perception::TrackSample& v, const std::string& what);
   static nlohmann::json Write(const perception::TrackSample& v);
+};
+
+/// A platform preset name ("space_emulator") or a layout {"base", "plate", "leg_min", ...}.
+template <>
+struct JsonCustom<StewartPlatformMsg> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, StewartPlatformMsg& v, const std::string& what);
+  static nlohmann::json Write(const StewartPlatformMsg& v);
+};
+
+/// {"poses": [...]} or {"from", "to", "duration", "accel_time" (default duration / 4)}, "period".
+template <>
+struct JsonCustom<geometry::PlatformTrajectory> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, geometry::PlatformTrajectory& v, const std::string& what);
+  static nlohmann::json Write(const geometry::PlatformTrajectory& v);
 };
 
 }  // namespace cairn::services::detail

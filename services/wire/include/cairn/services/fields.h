@@ -33,6 +33,7 @@ struct FieldRule {
   bool omit_empty = false;  // JSON writer: an empty array or string is left out
   bool json_flat = false;   // JSON: the field's own fields sit in the parent object
   bool idl_flat = false;    // IDL: the field's own fields sit in the parent IDL struct
+  bool always = false;      // JSON reply: written even when the status is not OK
 
   FieldRule operator|(const FieldRule& o) const {
     const FieldRule d;
@@ -47,6 +48,7 @@ struct FieldRule {
     if (o.omit_empty != d.omit_empty) r.omit_empty = o.omit_empty;
     if (o.json_flat != d.json_flat) r.json_flat = o.json_flat;
     if (o.idl_flat != d.idl_flat) r.idl_flat = o.idl_flat;
+    if (o.always != d.always) r.always = o.always;
     return r;
   }
 };
@@ -61,6 +63,10 @@ inline FieldRule WrittenIf(bool condition) { FieldRule r; r.written = condition;
 inline FieldRule OmitEmpty() { FieldRule r; r.omit_empty = true; return r; }
 inline FieldRule Flat() { FieldRule r; r.json_flat = r.idl_flat = true; return r; }
 inline FieldRule IdlFlat() { FieldRule r; r.idl_flat = true; return r; }
+/// JSON: the field's own fields sit in the parent object (the IDL keeps a member of its own).
+inline FieldRule JsonFlat() { FieldRule r; r.json_flat = true; return r; }
+/// A reply field written whatever the status (the ids of the failing constraints, say).
+inline FieldRule Always() { FieldRule r; r.always = true; return r; }
 
 /// Specialised by CAIRN_FIELDS for every declared type.
 template <typename T>
@@ -99,6 +105,12 @@ inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
 /// A JSON-only field (the IDL has no such member, e.g. an embedded query's map file name).
 #define CAIRN_FIELD_JSON_ONLY(name, ...)                                            \
   archive(#name, self.name, [](auto&) {}, [](auto&) {},                              \
+          ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
+/// An optional field whose presence in the IDL is a condition on other members (`m` is the IDL
+/// struct), e.g. a pose given unless `has_trajectory`.
+#define CAIRN_FIELD_IDL_PRESENT_IF(name, condition, ...)                                      \
+  archive(#name, self.name, [](auto& m) -> decltype(m.name()) { return m.name(); },            \
+          [](auto& m) -> bool { return condition; },                                           \
           ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
 /// A struct whose own fields sit in the parent (JSON object and IDL struct), e.g. a reply's
 /// `prediction` whose position, velocity, ... are the reply's.

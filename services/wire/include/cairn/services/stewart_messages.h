@@ -8,6 +8,8 @@
 #include "cairn/geometry/stewart.h"
 #include "cairn/geometry/stewart_calibration.h"
 #include "cairn/geometry/stewart_workspace.h"
+#include "cairn/services/fields.h"
+#include "cairn/services/json_codec.h"
 #include "cairn/services/status.h"
 
 namespace cairn::services {
@@ -85,17 +87,113 @@ struct StewartWorkspaceReplyMsg {
   std::optional<geometry::OrientationRange> orientation_range;
 };
 
-// JSON forms (docs/queries.md). Parse failures set `error` and keep the id when present.
-bool ParseStewartCheckRequest(std::string_view json, StewartCheckRequestMsg* out, std::string* error);
-bool ParseStewartFkRequest(std::string_view json, StewartFkRequestMsg* out, std::string* error);
-bool ParseStewartCalibrateRequest(std::string_view json, StewartCalibrateRequestMsg* out,
-                                  std::string* error);
+// Field declarations (fields.h). StewartPlatformMsg (a preset name or a layout) and the JSON
+// form of a trajectory (poses, or from/to/duration with accel_time defaulting to a quarter of
+// it) are hand-written: detail/json_custom.h, detail/idl_conversions.h.
+
+/// JSON {"position": [...], "rpy": [...]} (rpy defaults to 0); IDL Pose6.
+CAIRN_FIELDS(geometry::PlatformPose) {
+  CAIRN_FIELD_AT(position, p_BP, Required());
+  CAIRN_FIELD(rpy);
+}
+/// IDL StewartTrajectory (its JSON form is hand-written).
+CAIRN_FIELDS(geometry::PlatformTrajectory) {
+  CAIRN_FIELD(from);
+  CAIRN_FIELD(to);
+  CAIRN_FIELD(duration);
+  CAIRN_FIELD(accel_time);
+  CAIRN_FIELD(period);
+  CAIRN_FIELD(poses);
+}
+CAIRN_FIELDS(geometry::ConstraintViolation) {
+  CAIRN_FIELD(constraint);
+  CAIRN_FIELD(legs);
+  CAIRN_FIELD(margin);
+  CAIRN_FIELD(time);
+}
+/// JSON {"position", "rpy", "residual"}; IDL StewartFkSolution {pose, residual}.
+CAIRN_FIELDS(geometry::ForwardSolution) {
+  CAIRN_FIELD(pose, JsonFlat());
+  CAIRN_FIELD(residual);
+}
+/// JSON {"pose", "leg_lengths"}; IDL PoseMeasurement.
+CAIRN_FIELDS(geometry::PoseMeasurement) {
+  CAIRN_FIELD(pose, Required());
+  CAIRN_FIELD_AT(leg_lengths, readings, Required());
+}
+CAIRN_FIELDS(geometry::CalibrationParams) {
+  CAIRN_FIELD_AT(base, b);
+  CAIRN_FIELD_AT(plate, p);
+  CAIRN_FIELD_AT(offsets, offset);
+}
+
+CAIRN_FIELDS(StewartCheckRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(platform, Required());
+  CAIRN_FIELD_IDL_PRESENT_IF(pose, !m.has_trajectory());
+  CAIRN_FIELD(trajectory);
+}
+CAIRN_FIELDS(StewartCheckReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(feasible, Always());
+  CAIRN_FIELD(leg_lengths, Always());
+  CAIRN_FIELD(violations, Always());
+  CAIRN_FIELD(samples, Always());
+}
+CAIRN_FIELDS(StewartFkRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(platform, Required());
+  CAIRN_FIELD(leg_lengths, Required() | MaxSize(6));
+  CAIRN_FIELD(initial_pose);
+  CAIRN_FIELD(all);
+}
+CAIRN_FIELDS(StewartFkReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(poses, Always());
+}
+CAIRN_FIELDS(StewartCalibrateRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(platform, Required());
+  CAIRN_FIELD(measurements, Required());
+  CAIRN_FIELD(method, DefaultWhenZero());
+  CAIRN_FIELD(max_iterations, Range(0, 1000) | DefaultWhenZero());
+}
+CAIRN_FIELDS(StewartCalibrateReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD_FLAT(params);
+  CAIRN_FIELD(iterations, Always());
+  CAIRN_FIELD(converged, Always());
+  CAIRN_FIELD(rms_history, Always());
+  CAIRN_FIELD(forward_solves, Always());
+}
+
+inline bool ParseStewartCheckRequest(std::string_view json, StewartCheckRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline bool ParseStewartFkRequest(std::string_view json, StewartFkRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline bool ParseStewartCalibrateRequest(std::string_view json, StewartCalibrateRequestMsg* out,
+                                         std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
+inline std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+inline std::string StewartFkReplyToJson(const StewartFkReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+inline std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& reply) {
+  return ReplyFieldsToJson(reply);
+}
+
+// The workspace query's JSON nests what its IDL flattens (box, cells, orientation_range): its
+// codecs stay hand-written.
 bool ParseStewartWorkspaceRequest(std::string_view json, StewartWorkspaceRequestMsg* out,
                                   std::string* error);
-std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& reply);
-std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& reply);
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& reply);
-std::string StewartFkReplyToJson(const StewartFkReplyMsg& reply);
 /// Error reply for a document that could not be parsed.
 std::string QueryErrorToJson(const std::string& id, const std::string& message);
 

@@ -4,6 +4,8 @@
 // when it has one, otherwise an empty IDL value (matrix, sequence, string) means "absent".
 // A type with a hand-written conversion (ToIdl/FromIdl overloads in idl_conversions.h) keeps it.
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -22,6 +24,10 @@ template <typename T>
 struct IdlIsVector : std::false_type {};
 template <typename T, typename A>
 struct IdlIsVector<std::vector<T, A>> : std::true_type {};
+template <typename T>
+struct IdlIsArray : std::false_type {};
+template <typename T, size_t N>
+struct IdlIsArray<std::array<T, N>> : std::true_type {};
 
 /// True when `Has` (the `has_<name>` accessor lambda) compiles for IDL type `Idl`.
 template <typename Has, typename Idl, typename = void>
@@ -38,12 +44,21 @@ template <typename Idl>
 struct IdlWriter {
   Idl& idl;
   template <typename T, typename Get, typename Has>
-  void operator()(const char*, const T& v, Get&& get, Has&& has, const FieldRule&) {
+  void operator()(const char*, const T& v, Get&& get, Has&& has, const FieldRule& rule) {
     if constexpr (std::is_void_v<std::invoke_result_t<Get, Idl&>>) {
       return;  // a JSON-only field
     } else if constexpr (IdlIsOptional<T>::value) {
-      if constexpr (IdlHasFlag<Has, Idl>::value) has(idl) = v.has_value();
+      if constexpr (IdlHasFlag<Has, Idl>::value) {
+        using Flag = std::invoke_result_t<Has, Idl&>;
+        if constexpr (std::is_lvalue_reference_v<Flag> && !std::is_const_v<std::remove_reference_t<Flag>>)
+          has(idl) = v.has_value();  // a has_<name> member; a condition on other members is only read
+      }
       if (v) PutIdl(*v, get(idl));
+    } else if constexpr (IdlIsVector<T>::value) {
+      // A bounded IDL sequence (sequence<double, 6>) cannot carry more; the handler sees the rest
+      // as missing, and the JSON reader already refused it with MaxSize.
+      if (static_cast<int>(v.size()) > rule.max_size) PutIdl(T(v.begin(), v.begin() + rule.max_size), get(idl));
+      else PutIdl(v, get(idl));
     } else {
       PutIdl(v, get(idl));
     }
@@ -116,7 +131,7 @@ void PutIdl(const T& v, U& out) {
     out = ToIdl(Eigen::MatrixXd(v));
   } else if constexpr (IdlIsVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
     out.assign(v.data(), v.data() + v.size());
-  } else if constexpr (IdlIsVector<T>::value && IdlIsVector<U>::value) {
+  } else if constexpr ((IdlIsVector<T>::value || IdlIsArray<T>::value) && IdlIsVector<U>::value) {
     out.clear();
     out.reserve(v.size());
     for (const auto& e : v) {
@@ -155,11 +170,16 @@ void TakeIdl(const U& in, T& v) {
     }
   } else if constexpr (IdlIsVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
     if constexpr (T::RowsAtCompileTime > 0) {
-      if (static_cast<long>(in.size()) == T::RowsAtCompileTime)
-        for (int i = 0; i < T::RowsAtCompileTime; ++i) v[i] = in[i];
+      // A sequence of the wrong length cannot be rejected by type here: it becomes NaN, which
+      // the handler refuses with a message.
+      for (int i = 0; i < T::RowsAtCompileTime; ++i)
+        v[i] = static_cast<long>(in.size()) == T::RowsAtCompileTime ? in[i] : std::nan("");
     } else {
       v = in.empty() ? T() : T(Eigen::Map<const Eigen::VectorXd>(in.data(), in.size()));
     }
+  } else if constexpr (IdlIsArray<T>::value && IdlIsVector<U>::value) {
+    if (in.size() == v.size())
+      for (size_t i = 0; i < v.size(); ++i) TakeIdl(in[i], v[i]);
   } else if constexpr (IdlIsVector<T>::value && IdlIsVector<U>::value) {
     v.clear();
     v.reserve(in.size());

@@ -26,18 +26,10 @@ PathReplyMsg FromIdl(const proto::PathReply& idl);
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
 std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
 
-proto::StewartCheckRequest ToIdl(const StewartCheckRequestMsg& msg);
-StewartCheckRequestMsg FromIdl(const proto::StewartCheckRequest& idl);
-proto::StewartCheckReply ToIdl(const StewartCheckReplyMsg& msg);
-StewartCheckReplyMsg FromIdl(const proto::StewartCheckReply& idl);
-proto::StewartFkRequest ToIdl(const StewartFkRequestMsg& msg);
-StewartFkRequestMsg FromIdl(const proto::StewartFkRequest& idl);
-proto::StewartFkReply ToIdl(const StewartFkReplyMsg& msg);
-StewartFkReplyMsg FromIdl(const proto::StewartFkReply& idl);
-proto::StewartCalibrateRequest ToIdl(const StewartCalibrateRequestMsg& msg);
-StewartCalibrateRequestMsg FromIdl(const proto::StewartCalibrateRequest& idl);
-proto::StewartCalibrateReply ToIdl(const StewartCalibrateReplyMsg& msg);
-StewartCalibrateReplyMsg FromIdl(const proto::StewartCalibrateReply& idl);
+/// A preset name or a layout; an unknown preset or a layout without 6 legs comes back as a
+/// platform that fails ValidatePlatform, so the handler answers INVALID_REQUEST with a message.
+proto::StewartPlatformSpec ToIdl(const StewartPlatformMsg& msg);
+StewartPlatformMsg FromIdl(const proto::StewartPlatformSpec& idl);
 proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& msg);
 StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& idl);
 proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& msg);
