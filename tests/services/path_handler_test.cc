@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "cairn/services/detail/idl_conversions.h"
+#include "cairn/services/detail/query_idl.h"
 #include "cairn/services/json_codec.h"
 
 namespace cairn::services {

@@ -22,6 +22,17 @@ bool ParseRequestFields(std::string_view text, Msg* out, std::string* error) {
 }
 
 template <typename Msg>
+std::string RequestFieldsToJson(const Msg& request, std::string_view type, int indent) {
+  nlohmann::json j = nlohmann::json::object();
+  if constexpr (kHasFields<Msg>) {
+    detail::JsonObjectWriter writer{j};
+    FieldsOf<Msg>::Visit(writer, request);
+  }
+  j["type"] = std::string(type);
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+template <typename Msg>
 std::string ReplyFieldsToJson(const Msg& reply, int indent) {
   nlohmann::json j = {{"id", reply.id}, {"status", std::string(ToString(reply.status))}, {"message", reply.message}};
   if constexpr (kHasFields<Msg>) {
@@ -33,6 +44,7 @@ std::string ReplyFieldsToJson(const Msg& reply, int indent) {
 
 #define CAIRN_INSTANTIATE_FIELDS_JSON(Trait, name, Stem)                                                \
   template bool ParseRequestFields<Stem##RequestMsg>(std::string_view, Stem##RequestMsg*, std::string*); \
+  template std::string RequestFieldsToJson<Stem##RequestMsg>(const Stem##RequestMsg&, std::string_view, int); \
   template std::string ReplyFieldsToJson<Stem##ReplyMsg>(const Stem##ReplyMsg&, int);
 CAIRN_QUERIES(CAIRN_INSTANTIATE_FIELDS_JSON)
 #undef CAIRN_INSTANTIATE_FIELDS_JSON

@@ -59,34 +59,6 @@ std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons
   return out;
 }
 
-proto::PathRequest ToIdl(const PathRequestMsg& msg) {
-  proto::PathRequest idl;
-  idl.id(msg.id);
-  idl.start(P(msg.query.start));
-  idl.goal(P(msg.query.goal));
-  idl.robot_radius(msg.query.robot_radius);
-  idl.chord_tolerance(msg.query.chord_tolerance);
-  idl.has_craters(msg.craters.has_value());
-  if (msg.craters) idl.craters(ToIdl(*msg.craters));
-  for (const auto& m : msg.moving_obstacles) idl.moving_obstacles().push_back(ToIdl(m));
-  idl.use_tracks(msg.use_tracks);
-  idl.moving_horizon(msg.moving_horizon);
-  idl.track_radius(msg.track_radius);
-  idl.use_map(msg.use_map);
-  idl.map_z_min(msg.map_z_min);
-  idl.map_z_max(msg.map_z_max);
-  idl.deadline_ms(msg.deadline_ms);
-  idl.planner(msg.planner);
-  idl.time_limit(msg.time_limit);
-  idl.seed(msg.seed);
-  idl.simplify(msg.simplify);
-  idl.state_space(msg.state_space);
-  idl.turning_radius(msg.turning_radius);
-  idl.start_yaw(msg.start_yaw);
-  idl.goal_yaw(msg.goal_yaw);
-  return idl;
-}
-
 proto::MovingObstacle ToIdl(const MovingObstacleMsg& m) {
   proto::MovingObstacle o;
   o.id(m.id);
@@ -107,58 +79,6 @@ MovingObstacleMsg FromIdl(const proto::MovingObstacle& o) {
   m.curvature = o.curvature();
   m.radius = o.radius();
   return m;
-}
-
-PathRequestMsg FromIdl(const proto::PathRequest& idl) {
-  PathRequestMsg msg;
-  msg.id = idl.id();
-  msg.query.start = V(idl.start());
-  msg.query.goal = V(idl.goal());
-  msg.query.robot_radius = idl.robot_radius();
-  // 0 on the wire means "not set" (IDL has no optional); anything else is validated as given.
-  msg.query.chord_tolerance = idl.chord_tolerance() == 0.0 ? 0.02 : idl.chord_tolerance();
-  if (idl.has_craters()) msg.craters = FromIdl(idl.craters());
-  for (const auto& m : idl.moving_obstacles()) msg.moving_obstacles.push_back(FromIdl(m));
-  msg.use_tracks = idl.use_tracks();
-  msg.moving_horizon = idl.moving_horizon() <= 0 ? 5.0 : idl.moving_horizon();
-  msg.track_radius = idl.track_radius() <= 0 ? 0.5 : idl.track_radius();
-  msg.use_map = idl.use_map();
-  // Both 0 on the wire: not set (defaults). Anything else is validated as given.
-  if (idl.map_z_min() != 0.0 || idl.map_z_max() != 0.0) msg.map_z_min = idl.map_z_min(), msg.map_z_max = idl.map_z_max();
-  msg.deadline_ms = idl.deadline_ms() > 0 ? idl.deadline_ms() : 0;
-  if (!idl.planner().empty()) msg.planner = idl.planner();
-  msg.time_limit = idl.time_limit() <= 0 ? 1.0 : idl.time_limit();
-  msg.seed = idl.seed() == 0 ? 1 : idl.seed();
-  msg.simplify = idl.simplify();
-  msg.state_space = idl.state_space().empty() ? "R2" : idl.state_space();
-  msg.turning_radius = idl.turning_radius();
-  msg.start_yaw = idl.start_yaw();
-  msg.goal_yaw = idl.goal_yaw();
-  return msg;
-}
-
-proto::PathReply ToIdl(const PathReplyMsg& msg) {
-  proto::PathReply idl;
-  idl.id(msg.id);
-  idl.status(ToIdl(msg.status));
-  idl.message(msg.message);
-  for (const auto& p : msg.path) idl.path().push_back(P(p));
-  idl.length(msg.length);
-  idl.planner(msg.planner);
-  idl.planning_time(msg.planning_time);
-  return idl;
-}
-
-PathReplyMsg FromIdl(const proto::PathReply& idl) {
-  PathReplyMsg msg;
-  msg.id = idl.id();
-  msg.status = FromIdl(idl.status());
-  msg.message = idl.message();
-  for (const auto& p : idl.path()) msg.path.push_back(V(p));
-  msg.length = idl.length();
-  msg.planner = idl.planner();
-  msg.planning_time = idl.planning_time();
-  return msg;
 }
 
 }  // namespace cairn::services::detail

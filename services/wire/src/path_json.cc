@@ -1,6 +1,7 @@
 #include "cairn/services/json_codec.h"
 
 #include "cairn/perception/bounded_file.h"
+#include "detail/json_custom.h"
 #include "detail/json_request.h"
 
 #include <cmath>
@@ -118,183 +119,36 @@ bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, st
   return true;
 }
 
-bool ParsePathRequest(std::string_view text, PathRequestMsg* out, std::string* error) {
-  json j;
-  if (!Parse(text, &j, error)) return false;
-  *out = PathRequestMsg{};
-  if (j.contains("id")) {
-    if (!j["id"].is_string()) {
-      *error = "id must be a string";
-      return false;
-    }
-    out->id = j["id"].get<std::string>();
-  }
-  if (!KnownKeys(j,
-                 {"type", "id", "start", "goal", "robot_radius", "chord_tolerance", "craters", "moving_obstacles",
-                  "use_tracks", "moving_horizon", "track_radius", "use_map", "map_z_min", "map_z_max", "map",
-                  "deadline_ms", "planner", "time_limit", "seed", "simplify", "state_space",
-                  "turning_radius", "start_yaw", "goal_yaw"},
-                 "", error))
-    return false;
-  if (j.contains("type") && j["type"] != "path") {
-    *error = "not a path request: type " + j["type"].dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    return false;
-  }
-  if (!j.contains("start") || !ToPoint(j["start"], &out->query.start, "start", error)) {
-    if (error->empty()) *error = "missing start";
-    if (!j.contains("start")) *error = "missing field start";
-    return false;
-  }
-  if (!j.contains("goal") || !ToPoint(j["goal"], &out->query.goal, "goal", error)) {
-    if (!j.contains("goal")) *error = "missing field goal";
-    return false;
-  }
-  if (!j.contains("robot_radius") || !ToNumber(j["robot_radius"], &out->query.robot_radius)) {
-    *error = "robot_radius must be a number";
-    return false;
-  }
-  if (j.contains("chord_tolerance") &&
-      !ToNumber(j["chord_tolerance"], &out->query.chord_tolerance)) {
-    *error = "chord_tolerance must be a number";
-    return false;
-  }
-  if (j.contains("craters")) {
-    std::vector<geometry::Ring> craters;
-    if (!ToCraters(j["craters"], &craters, error)) return false;
-    out->craters = std::move(craters);
-  }
-  if (j.contains("moving_obstacles") &&
-      !ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles, error))
-    return false;
-  if (j.contains("use_tracks")) {
-    if (!j["use_tracks"].is_boolean()) {
-      *error = "use_tracks must be true or false";
-      return false;
-    }
-    out->use_tracks = j["use_tracks"].get<bool>();
-  }
-  if (j.contains("moving_horizon") && !ToNumber(j["moving_horizon"], &out->moving_horizon)) {
-    *error = "moving_horizon must be a number";
-    return false;
-  }
-  if (j.contains("track_radius") && !ToNumber(j["track_radius"], &out->track_radius)) {
-    *error = "track_radius must be a number";
-    return false;
-  }
-  if (j.contains("use_map")) {
-    if (!j["use_map"].is_boolean()) {
-      *error = "use_map must be true or false";
-      return false;
-    }
-    out->use_map = j["use_map"].get<bool>();
-  }
-  if (j.contains("map_z_min") && !ToNumber(j["map_z_min"], &out->map_z_min)) {
-    *error = "map_z_min must be a number";
-    return false;
-  }
-  if (j.contains("map_z_max") && !ToNumber(j["map_z_max"], &out->map_z_max)) {
-    *error = "map_z_max must be a number";
-    return false;
-  }
-  if (j.contains("map")) {
-    if (!j["map"].is_string()) {
-      *error = "map must be a file name";
-      return false;
-    }
-    out->map = j["map"].get<std::string>();
-  }
-  if (j.contains("deadline_ms")) {
-    double ms = 0;
-    if (!ToNumber(j["deadline_ms"], &ms) || !(ms >= 1 && ms <= kMaxDeadlineMs) || ms != std::floor(ms)) {
-      *error = "deadline_ms must be a whole number of milliseconds in [1, " + std::to_string(kMaxDeadlineMs) + "]";
-      return false;
-    }
-    out->deadline_ms = static_cast<int>(ms);
-  }
-  if (j.contains("planner")) {
-    if (!j["planner"].is_string()) {
-      *error = "planner must be a planner name";
-      return false;
-    }
-    out->planner = j["planner"].get<std::string>();
-  }
-  if (j.contains("time_limit") && !ToNumber(j["time_limit"], &out->time_limit)) {
-    *error = "time_limit must be a number of seconds";
-    return false;
-  }
-  if (j.contains("seed")) {
-    double seed = 0;
-    if (!ToNumber(j["seed"], &seed) || !(seed >= 1 && seed <= 4294967295.0) || seed != std::floor(seed)) {
-      *error = "seed must be a whole number in [1, 4294967295]";
-      return false;
-    }
-    out->seed = static_cast<unsigned>(seed);
-  }
-  if (j.contains("simplify")) {
-    if (!j["simplify"].is_boolean()) {
-      *error = "simplify must be true or false";
-      return false;
-    }
-    out->simplify = j["simplify"].get<bool>();
-  }
-  if (j.contains("state_space")) {
-    if (!j["state_space"].is_string()) {
-      *error = "state_space must be \"R2\", \"dubins\" or \"reeds_shepp\"";
-      return false;
-    }
-    out->state_space = j["state_space"].get<std::string>();
-  }
-  for (auto [name, field] : {std::pair<const char*, double*>{"turning_radius", &out->turning_radius},
-                             {"start_yaw", &out->start_yaw}, {"goal_yaw", &out->goal_yaw}})
-    if (j.contains(name) && !ToNumber(j[name], field)) {
-      *error = std::string(name) + " must be a number";
-      return false;
-    }
-  return true;
+void detail::JsonCustom<geometry::Vec2>::Read(const json& j, geometry::Vec2& v, const std::string& what) {
+  std::string error;
+  if (!ToPoint(j, &v, what, &error)) throw detail::JsonError{error};
+}
+json detail::JsonCustom<geometry::Vec2>::Write(const geometry::Vec2& v) {
+  return json::array({detail::NumberToJson(v.x), detail::NumberToJson(v.y)});
 }
 
-std::string PathRequestToJson(const PathRequestMsg& r) {
-  json j;
-  j["type"] = "path";
-  j["id"] = r.id;
-  j["start"] = PointJson(r.query.start);
-  j["goal"] = PointJson(r.query.goal);
-  j["robot_radius"] = r.query.robot_radius;
-  j["chord_tolerance"] = r.query.chord_tolerance;
-  if (r.craters) j["craters"] = json::parse(CratersToJson(*r.craters))["craters"];
-  if (r.use_map) {
-    j["use_map"] = true;
-    j["map_z_min"] = r.map_z_min;
-    j["map_z_max"] = r.map_z_max;
-    if (!r.map.empty()) j["map"] = r.map;
-  }
-  if (r.deadline_ms > 0) j["deadline_ms"] = r.deadline_ms;
-  if (r.planner != "visibility_graph") {
-    j["planner"] = r.planner;
-    j["time_limit"] = r.time_limit;
-    j["seed"] = r.seed;
-    j["simplify"] = r.simplify;
-  }
-  if (r.state_space != "R2") {
-    j["state_space"] = r.state_space;
-    j["turning_radius"] = r.turning_radius;
-    j["start_yaw"] = r.start_yaw;
-    j["goal_yaw"] = r.goal_yaw;
-  }
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+void detail::JsonCustom<std::vector<geometry::Ring>>::Read(const json& j, std::vector<geometry::Ring>& v,
+                                                          const std::string&) {
+  std::string error;
+  if (!ToCraters(j, &v, &error)) throw detail::JsonError{error};
+}
+json detail::JsonCustom<std::vector<geometry::Ring>>::Write(const std::vector<geometry::Ring>& v) {
+  return json::parse(CratersToJson(v))["craters"];
 }
 
-std::string PathReplyToJson(const PathReplyMsg& r, int indent) {
-  json j;
-  j["id"] = r.id;
-  j["status"] = std::string(ToString(r.status));
-  j["message"] = r.message;
-  j["path"] = json::array();
-  for (const auto& p : r.path) j["path"].push_back(PointJson(p));
-  j["length"] = r.length;
-  if (!r.planner.empty()) j["planner"] = r.planner;
-  if (r.planning_time > 0) j["planning_time"] = r.planning_time;
-  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+void detail::JsonCustom<std::vector<MovingObstacleMsg>>::Read(const json& j, std::vector<MovingObstacleMsg>& v,
+                                                             const std::string&) {
+  std::string error;
+  v.clear();
+  if (!ParseMovingObstacles(j, &v, &error)) throw detail::JsonError{error};
+}
+json detail::JsonCustom<std::vector<MovingObstacleMsg>>::Write(const std::vector<MovingObstacleMsg>& v) {
+  json a = json::array();
+  for (const auto& m : v)
+    a.push_back({{"id", m.id}, {"position", detail::WriteJsonValue(m.position)},
+                 {"velocity", detail::WriteJsonValue(m.velocity)}, {"curvature", detail::NumberToJson(m.curvature)},
+                 {"radius", detail::NumberToJson(m.radius)}});
+  return a;
 }
 
 bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error) {

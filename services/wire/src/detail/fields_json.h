@@ -121,9 +121,13 @@ template <typename T>
 T ReadInteger(const nlohmann::json& j, const std::string& what, const FieldRule& rule) {
   const double lo = std::max(rule.lo, static_cast<double>(std::numeric_limits<T>::lowest()));
   const double hi = std::min(rule.hi, static_cast<double>(std::numeric_limits<T>::max()));
-  const double v = RequireNumber(j, what);
-  if (!(v == std::floor(v)) || v < lo || v > hi)
+  double v = 0;
+  const bool number = JsonNumber(j, &v);
+  if (!number || !(v == std::floor(v)) || v < lo || v > hi) {
+    if (rule.explain) throw JsonError{what + " must be " + rule.explain + ", got " + Shown(j)};
+    if (!number) throw JsonError{what + " must be a number, got " + Shown(j)};
     throw JsonError{what + " must be an integer in " + RangeText(lo) + ".." + RangeText(hi) + ", got " + Shown(j)};
+  }
   return static_cast<T>(v);
 }
 
@@ -135,7 +139,7 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
   } else if constexpr (JsonCustom<T>::kCustom) {
     JsonCustom<T>::Read(j, v, what);
   } else if constexpr (std::is_same_v<T, std::string>) {
-    if (!j.is_string()) throw JsonError{what + " must be a string, got " + Shown(j)};
+    if (!j.is_string()) throw JsonError{what + " must be " + (rule.explain ? rule.explain : "a string") + ", got " + Shown(j)};
     v = j.get<std::string>();
   } else if constexpr (std::is_same_v<T, bool>) {
     if (!j.is_boolean()) throw JsonError{what + " must be true or false, got " + Shown(j)};
@@ -153,7 +157,9 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
   } else if constexpr (std::is_integral_v<T>) {
     v = ReadInteger<T>(j, what, rule);
   } else if constexpr (std::is_floating_point_v<T>) {
-    v = static_cast<T>(RequireNumber(j, what));
+    double x = 0;
+    if (!JsonNumber(j, &x)) throw JsonError{what + " must be " + (rule.explain ? rule.explain : "a number") + ", got " + Shown(j)};
+    v = static_cast<T>(x);
     if ((std::isfinite(rule.lo) || std::isfinite(rule.hi)) && !(v >= rule.lo && v <= rule.hi))
       throw JsonError{what + " must be in [" + RangeText(rule.lo) + ", " + RangeText(rule.hi) + "], got " + Shown(j)};
   } else if constexpr (kIsEigen<T>) {

@@ -2,6 +2,7 @@
 // Internal: the types whose JSON form is hand-written (see JsonCustom in fields_json.h). Each is
 // defined in its family's `<family>_json.cc`.
 #include "cairn/perception/arc_length_filter.h"
+#include "cairn/services/path_messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "detail/fields_json.h"
 
@@ -13,6 +14,30 @@ struct JsonCustom<perception::TrackSample> {
   static constexpr bool kCustom = true;
   static void Read(const nlohmann::json& j, perception::TrackSample& v, const std::string& what);
   static nlohmann::json Write(const perception::TrackSample& v);
+};
+
+/// A point `[x, y]`.
+template <>
+struct JsonCustom<geometry::Vec2> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, geometry::Vec2& v, const std::string& what);
+  static nlohmann::json Write(const geometry::Vec2& v);
+};
+
+/// Craters: `[[[x, y], ...], ...]`; errors name "crater i vertex k".
+template <>
+struct JsonCustom<std::vector<geometry::Ring>> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, std::vector<geometry::Ring>& v, const std::string& what);
+  static nlohmann::json Write(const std::vector<geometry::Ring>& v);
+};
+
+/// `[{"id", "position": [x, y, z], "velocity", "curvature", "radius"}, ...]` (at most 1000).
+template <>
+struct JsonCustom<std::vector<MovingObstacleMsg>> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, std::vector<MovingObstacleMsg>& v, const std::string& what);
+  static nlohmann::json Write(const std::vector<MovingObstacleMsg>& v);
 };
 
 /// A platform preset name ("space_emulator") or a layout {"base", "plate", "leg_min", ...}.

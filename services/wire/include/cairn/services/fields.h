@@ -17,6 +17,8 @@
 //
 // This header is light on purpose (no JSON, no Fast DDS): message headers include it.
 #include <limits>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace cairn::services {
@@ -29,6 +31,8 @@ struct FieldRule {
   int size = 0;           // arrays and vectors: exactly this many entries (0: any)
   int max_size = 100000;  // arrays and vectors: at most this many
   bool default_when_zero = false;  // IDL: 0 or "" means "the message's default" (see the IDL comments)
+  bool default_when_non_positive = false;  // IDL: <= 0 means "the message's default"
+  const char* explain = nullptr;  // JSON: "<field> must be <explain>, got ..." instead of the generic text
   bool written = true;    // JSON writer: false leaves the field out of this reply
   bool omit_empty = false;  // JSON writer: an empty array or string is left out
   bool json_flat = false;   // JSON: the field's own fields sit in the parent object
@@ -44,6 +48,9 @@ struct FieldRule {
     if (o.size != d.size) r.size = o.size;
     if (o.max_size != d.max_size) r.max_size = o.max_size;
     if (o.default_when_zero != d.default_when_zero) r.default_when_zero = o.default_when_zero;
+    if (o.default_when_non_positive != d.default_when_non_positive)
+      r.default_when_non_positive = o.default_when_non_positive;
+    if (o.explain != d.explain) r.explain = o.explain;
     if (o.written != d.written) r.written = o.written;
     if (o.omit_empty != d.omit_empty) r.omit_empty = o.omit_empty;
     if (o.json_flat != d.json_flat) r.json_flat = o.json_flat;
@@ -58,6 +65,9 @@ inline FieldRule Range(double lo, double hi) { FieldRule r; r.lo = lo; r.hi = hi
 inline FieldRule Size(int n) { FieldRule r; r.size = n; return r; }
 inline FieldRule MaxSize(int n) { FieldRule r; r.max_size = n; return r; }
 inline FieldRule DefaultWhenZero() { FieldRule r; r.default_when_zero = true; return r; }
+inline FieldRule DefaultWhenNonPositive() { FieldRule r; r.default_when_non_positive = true; return r; }
+/// The JSON error's wording: "deadline_ms must be <text>, got 0.5".
+inline FieldRule Explain(const char* text) { FieldRule r; r.explain = text; return r; }
 /// JSON writer: the field appears only when `condition` holds (evaluated on the message written).
 inline FieldRule WrittenIf(bool condition) { FieldRule r; r.written = condition; return r; }
 inline FieldRule OmitEmpty() { FieldRule r; r.omit_empty = true; return r; }
@@ -76,6 +86,18 @@ struct FieldsOf {
 
 template <typename T>
 inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
+
+/// JSON forms of the query messages whose fields are declared: the request reader (unknown keys
+/// are errors naming the nearest known one; `out->id` is kept for the error reply even when the
+/// rest fails), the request writer (with `"type"`), and the reply writer (id, status, message;
+/// the other fields only when the status is OK unless marked Always()). Defined and instantiated
+/// for every query of CAIRN_QUERIES in services/wire/src/fields_json.cc.
+template <typename Msg>
+bool ParseRequestFields(std::string_view json_text, Msg* out, std::string* error);
+template <typename Msg>
+std::string RequestFieldsToJson(const Msg& request, std::string_view type, int indent = -1);
+template <typename Msg>
+std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
 
 }  // namespace cairn::services
 
@@ -106,8 +128,9 @@ inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
 #define CAIRN_FIELD_JSON_ONLY(name, ...)                                            \
   archive(#name, self.name, [](auto&) {}, [](auto&) {},                              \
           ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
-/// An optional field whose presence in the IDL is a condition on other members (`m` is the IDL
-/// struct), e.g. a pose given unless `has_trajectory`.
+/// A field whose presence in the IDL is a condition on other members (`m` is the IDL struct): an
+/// optional pose given unless `has_trajectory`, or a height band that is "not set" when both
+/// ends are 0. When the condition is false the message keeps its default.
 #define CAIRN_FIELD_IDL_PRESENT_IF(name, condition, ...)                                      \
   archive(#name, self.name, [](auto& m) -> decltype(m.name()) { return m.name(); },            \
           [](auto& m) -> bool { return condition; },                                           \

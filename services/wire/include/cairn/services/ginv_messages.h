@@ -6,7 +6,6 @@
 #include <string_view>
 
 #include "cairn/services/fields.h"
-#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {

@@ -10,7 +10,6 @@
 
 #include "cairn/perception/world_model.h"
 #include "cairn/services/fields.h"
-#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {

@@ -2,12 +2,14 @@
 // Plain C++ forms of the wire messages in proto/cairn.idl, shared by the DDS service and the
 // embedded CLI so both answer through the same handler.
 #include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
 #include "cairn/geometry/polygon.h"
 #include "cairn/planning/path_planner.h"
 #include "cairn/planning/moving_obstacles.h"
+#include "cairn/services/fields.h"
 #include "cairn/services/status.h"
 
 namespace cairn::services {
@@ -63,5 +65,61 @@ struct PathReplyMsg {
   std::string planner;         // the planner that answered
   double planning_time = 0.0;  // OMPL planners: seconds spent [s] (0 for the visibility graph)
 };
+
+/// IDL Point2; JSON `[x, y]` (detail/json_custom.h).
+CAIRN_FIELDS(geometry::Vec2) {
+  CAIRN_FIELD(x);
+  CAIRN_FIELD(y);
+}
+
+// Craters (JSON: arrays of [x, y]; errors name "crater i vertex k") and moving obstacles (IDL:
+// flat x, y, z, vx, ...) have hand-written forms: detail/json_custom.h, detail/idl_conversions.h.
+CAIRN_FIELDS(PathRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD_AT(start, query.start, Required());
+  CAIRN_FIELD_AT(goal, query.goal, Required());
+  CAIRN_FIELD_AT(robot_radius, query.robot_radius, Required());
+  CAIRN_FIELD_AT(chord_tolerance, query.chord_tolerance, DefaultWhenZero());
+  CAIRN_FIELD(craters);
+  CAIRN_FIELD(moving_obstacles);
+  CAIRN_FIELD(use_tracks);
+  CAIRN_FIELD(moving_horizon, DefaultWhenNonPositive());
+  CAIRN_FIELD(track_radius, DefaultWhenNonPositive());
+  CAIRN_FIELD(use_map);
+  // Both 0 on the wire: not set. Anything else is validated as given.
+  CAIRN_FIELD_IDL_PRESENT_IF(map_z_min, m.map_z_min() != 0.0 || m.map_z_max() != 0.0);
+  CAIRN_FIELD_IDL_PRESENT_IF(map_z_max, m.map_z_min() != 0.0 || m.map_z_max() != 0.0);
+  CAIRN_FIELD_JSON_ONLY(map, OmitEmpty() | Explain("a file name"));
+  CAIRN_FIELD(deadline_ms, Range(1, kMaxDeadlineMs) | DefaultWhenNonPositive() | WrittenIf(self.deadline_ms > 0) |
+                               Explain("a whole number of milliseconds in [1, 3600000]"));
+  CAIRN_FIELD(planner, DefaultWhenZero() | Explain("a planner name"));
+  CAIRN_FIELD(time_limit, DefaultWhenNonPositive() | Explain("a number of seconds"));
+  CAIRN_FIELD(seed, Range(1, 4294967295.0) | DefaultWhenZero() | Explain("a whole number in [1, 4294967295]"));
+  CAIRN_FIELD(simplify);
+  CAIRN_FIELD(state_space, DefaultWhenZero() | Explain("\"R2\", \"dubins\" or \"reeds_shepp\""));
+  CAIRN_FIELD(turning_radius);
+  CAIRN_FIELD(start_yaw);
+  CAIRN_FIELD(goal_yaw);
+}
+
+CAIRN_FIELDS(PathReplyMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(status);
+  CAIRN_FIELD(message);
+  CAIRN_FIELD(path, Always());
+  CAIRN_FIELD(length, Always());
+  CAIRN_FIELD(planner, Always() | OmitEmpty());
+  CAIRN_FIELD(planning_time, Always() | WrittenIf(self.planning_time > 0));
+}
+
+/// Parses a path request. On failure returns false and sets `error`; `out->id` is filled
+/// whenever the document has a string id, so the error reply can still echo it.
+inline bool ParsePathRequest(std::string_view json_text, PathRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json_text, out, error);
+}
+inline std::string PathRequestToJson(const PathRequestMsg& request) { return RequestFieldsToJson(request, "path"); }
+inline std::string PathReplyToJson(const PathReplyMsg& reply, int indent = 2) {
+  return ReplyFieldsToJson(reply, indent);
+}
 
 }  // namespace cairn::services

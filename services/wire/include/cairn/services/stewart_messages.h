@@ -9,7 +9,6 @@
 #include "cairn/geometry/stewart_calibration.h"
 #include "cairn/geometry/stewart_workspace.h"
 #include "cairn/services/fields.h"
-#include "cairn/services/json_codec.h"
 #include "cairn/services/status.h"
 
 namespace cairn::services {
@@ -160,7 +159,7 @@ CAIRN_FIELDS(StewartCalibrateRequestMsg) {
   CAIRN_FIELD(platform, Required());
   CAIRN_FIELD(measurements, Required());
   CAIRN_FIELD(method, DefaultWhenZero());
-  CAIRN_FIELD(max_iterations, Range(0, 1000) | DefaultWhenZero());
+  CAIRN_FIELD(max_iterations, Range(0, 1000) | DefaultWhenNonPositive());
 }
 CAIRN_FIELDS(StewartCalibrateReplyMsg) {
   CAIRN_FIELD(id);

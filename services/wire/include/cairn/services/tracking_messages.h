@@ -10,7 +10,6 @@
 #include "cairn/perception/arc_length_filter.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/fields.h"
-#include "cairn/services/json_codec.h"
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
 namespace cairn::services {
@@ -93,8 +92,8 @@ CAIRN_FIELDS(PredictRequestMsg) {
   CAIRN_FIELD(id);
   CAIRN_FIELD(samples, Required());
   CAIRN_FIELD(horizon, Required());
-  CAIRN_FIELD(attenuation, DefaultWhenZero());
-  CAIRN_FIELD(transition, DefaultWhenZero());
+  CAIRN_FIELD(attenuation, DefaultWhenNonPositive());
+  CAIRN_FIELD(transition, DefaultWhenNonPositive());
 }
 CAIRN_FIELDS(perception::Prediction) {
   CAIRN_FIELD(position);

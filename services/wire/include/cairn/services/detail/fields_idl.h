@@ -74,9 +74,14 @@ bool IdlEmpty(const U& in) {
 
 template <typename U>
 bool IdlZero(const U& in) {
-  if constexpr (std::is_arithmetic_v<U>) return in <= 0;  // the IDL comments' "<= 0: default"
+  if constexpr (std::is_arithmetic_v<U>) return in == 0;
   else if constexpr (std::is_same_v<U, std::string>) return in.empty();
   else return false;
+}
+template <typename U>
+bool IdlNonPositive(const U& in) {
+  if constexpr (std::is_arithmetic_v<U>) return in <= 0;  // the IDL comments' "<= 0: default"
+  else return IdlZero(in);
 }
 
 template <typename Idl>
@@ -103,15 +108,32 @@ struct IdlReader {
       v.emplace();
       TakeIdl(in, *v);
     } else {
+      if constexpr (IdlHasFlag<Has, const Idl>::value)
+        if (!has(idl)) return;  // "not set" on the wire: keep the default
       if (rule.default_when_zero && IdlZero(in)) return;
+      if (rule.default_when_non_positive && IdlNonPositive(in)) return;
       TakeIdl(in, v);
     }
   }
 };
 
+/// True when a hand-written ToIdl(const T&) yields U (idl_conversions.h); it wins over fields.
+template <typename T, typename U, typename = void>
+struct HandWrittenToIdl : std::false_type {};
+template <typename T, typename U>
+struct HandWrittenToIdl<T, U, std::enable_if_t<std::is_same_v<decltype(ToIdl(std::declval<const T&>())), U>>>
+    : std::true_type {};
+template <typename U, typename T, typename = void>
+struct HandWrittenFromIdl : std::false_type {};
+template <typename U, typename T>
+struct HandWrittenFromIdl<U, T, std::enable_if_t<std::is_same_v<decltype(FromIdl(std::declval<const U&>())), T>>>
+    : std::true_type {};
+
 template <typename T, typename U>
 void PutIdl(const T& v, U& out) {
-  if constexpr (kHasFields<T>) {
+  if constexpr (HandWrittenToIdl<T, U>::value) {
+    out = ToIdl(v);
+  } else if constexpr (kHasFields<T>) {
     IdlWriter<U> writer{out};
     FieldsOf<T>::Visit(writer, v);
   } else if constexpr (std::is_same_v<T, QueryStatus>) {
@@ -146,7 +168,9 @@ void PutIdl(const T& v, U& out) {
 
 template <typename U, typename T>
 void TakeIdl(const U& in, T& v) {
-  if constexpr (kHasFields<T>) {
+  if constexpr (HandWrittenFromIdl<U, T>::value) {
+    v = FromIdl(in);
+  } else if constexpr (kHasFields<T>) {
     IdlReader<U> reader{in};
     FieldsOf<T>::Visit(reader, v);
   } else if constexpr (std::is_same_v<T, QueryStatus>) {

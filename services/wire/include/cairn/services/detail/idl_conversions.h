@@ -19,10 +19,6 @@ QueryStatus FromIdl(proto::QueryStatus status);
 
 proto::MovingObstacle ToIdl(const MovingObstacleMsg& msg);
 MovingObstacleMsg FromIdl(const proto::MovingObstacle& idl);
-proto::PathRequest ToIdl(const PathRequestMsg& msg);
-PathRequestMsg FromIdl(const proto::PathRequest& idl);
-proto::PathReply ToIdl(const PathReplyMsg& msg);
-PathReplyMsg FromIdl(const proto::PathReply& idl);
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
 std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
 
