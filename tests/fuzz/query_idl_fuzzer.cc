@@ -3,13 +3,8 @@
 // the query (registry order); the rest is the serialized payload.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
-#include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/detail/query_idl.h"
-#include "cairn/services/ginv_queries.h"
-#include "cairn/services/map_queries.h"
-#include "cairn/services/path_queries.h"
-#include "cairn/services/stewart_queries.h"
-#include "cairn/services/tracking_queries.h"
 #include "fuzz/fuzz_support.h"
 
 using namespace cairn::services;  // NOLINT

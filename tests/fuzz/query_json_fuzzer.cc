@@ -3,14 +3,9 @@
 // reply that is not valid JSON, or a reply that does not echo the request's id.
 #include <nlohmann/json.hpp>
 
-#include "cairn/services/arm_queries.h"
-#include "cairn/services/ginv_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/map_queries.h"
-#include "cairn/services/path_queries.h"
 #include "cairn/services/query_registry.h"
-#include "cairn/services/stewart_queries.h"
-#include "cairn/services/tracking_queries.h"
 #include "fuzz/fuzz_support.h"
 
 using namespace cairn::services;  // NOLINT

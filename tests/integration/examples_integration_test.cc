@@ -10,17 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/detail/query_idl.h"
-#include "cairn/services/ginv_queries.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/map_queries.h"
 #include "cairn/services/map_service.h"
-#include "cairn/services/path_queries.h"
 #include "cairn/services/query_registry.h"
-#include "cairn/services/stewart_queries.h"
-#include "cairn/services/tracking_queries.h"
 #include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {

@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/arm_messages.h"
 
 namespace cairn::services {
@@ -207,6 +209,72 @@ TEST(ArmQueriesJson, UnknownFieldsAreNamed) {
       << r.dump();
   const json s = Singularity(R"({"type":"singularity","chain":"rr1207","q":[0,0,0,0,0,0,0],"symbolik":true})");
   EXPECT_NE(s["message"].get<std::string>().find("did you mean symbolic?"), std::string::npos) << s.dump();
+}
+
+// arm_fk, the first query added through the recipe of docs/design.md (declared fields only):
+// its pose is the chain's forward kinematics, its Jacobian the numeric one, for seeded random q.
+TEST(ArmFk, PoseAndJacobianAgreeWithTheChainForRandomJointVectors) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (const char* preset : {"rr1207", "stanford", "puma600_planar"}) {
+    ArmFkRequestMsg request;
+    request.chain.preset = preset;
+    ArmChainMsg resolved = request.chain;
+    std::string error;
+    ASSERT_TRUE(ResolveArmChain(&resolved, &error)) << error;
+    const int n = static_cast<int>(resolved.chain.joints.size());
+    for (int trial = 0; trial < 20; ++trial) {
+      request.q = Eigen::VectorXd::NullaryExpr(n, [&] { return 0.5 * angle(rng); });
+      request.all_frames = true;
+      const ArmFkReplyMsg reply = Handle(request, QueryContext{});
+      ASSERT_EQ(reply.status, QueryStatus::kOk) << preset << ": " << reply.message;
+      const Eigen::Matrix4d X_0n = geometry::ForwardKinematics(resolved.chain, request.q).matrix();
+      EXPECT_TRUE(reply.pose.isApprox(X_0n, 1e-12)) << preset;
+      const Eigen::Vector3d p_0n = X_0n.block(0, 3, 3, 1);
+      EXPECT_LT((reply.position - p_0n).norm(), 1e-12) << preset;
+      ASSERT_EQ(static_cast<int>(reply.frames.size()), n);
+      EXPECT_TRUE(reply.frames.back().isApprox(reply.pose, 1e-12));
+      const Eigen::MatrixXd J_numeric = geometry::NumericJacobian(resolved.chain, request.q, n, 0);
+      ASSERT_EQ(reply.jacobian.rows(), 6);
+      ASSERT_EQ(reply.jacobian.cols(), n);
+      EXPECT_LT((reply.jacobian - J_numeric).cwiseAbs().maxCoeff(), 1e-6) << preset << " trial " << trial;
+    }
+  }
+}
+
+TEST(ArmFk, JsonContractAndRejections) {
+  ArmFkRequestMsg r;
+  std::string error;
+  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "a", "chian": "rr1207", "q": [0]})", &r, &error));
+  EXPECT_EQ(r.id, "a");
+  EXPECT_EQ(error, "unknown field chian; did you mean chain?");
+  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "b", "chain": "rr1207"})", &r, &error));
+  EXPECT_EQ(error, "missing field q");
+  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "c", "chain": "rr1207", "q": [0, "x"]})", &r, &error));
+  EXPECT_EQ(error, "q[1] must be a number, got \"x\"");
+  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "d", "chain": "rr1207", "q": [0, 0, "NaN", 0, 0, 0, 0]})", &r, &error))
+      << error;
+  const ArmFkReplyMsg nan = Handle(r, QueryContext{});
+  EXPECT_EQ(nan.status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(nan.message.find("q[2]"), std::string::npos) << nan.message;
+  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "e", "chain": "rr1207", "q": [0, 0]})", &r, &error)) << error;
+  EXPECT_EQ(Handle(r, QueryContext{}).status, QueryStatus::kInvalidRequest);  // 7 joints, 2 values
+  // A failed reply carries only id, status and message.
+  const json failed = json::parse(ArmFkReplyToJson(nan));
+  EXPECT_EQ(failed.size(), 3u) << failed.dump();
+  // The request's own JSON form reads back to the same message.
+  ArmFkRequestMsg table;
+  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "f", "chain": {"dh": [{"joint": "P", "d": 0.5, "alpha": 1.25},
+      {"a": 2}], "limits": [[0, 1], [-3, 3]]}, "q": [0.25, -1], "all_frames": true})", &table, &error)) << error;
+  ArmFkRequestMsg back;
+  ASSERT_TRUE(ParseArmFkRequest(RequestFieldsToJson(table, "arm_fk"), &back, &error)) << error;
+  EXPECT_EQ(back.id, "f");
+  EXPECT_TRUE(back.q.isApprox(table.q));
+  EXPECT_TRUE(back.all_frames);
+  ASSERT_EQ(back.chain.chain.joints.size(), 2u);
+  EXPECT_EQ(back.chain.chain.joints[0].type, geometry::JointType::kPrismatic);
+  EXPECT_EQ(back.chain.chain.joints[0].alpha, 1.25);
+  EXPECT_EQ(back.chain.chain.limits[1].second, 3.0);
 }
 
 }  // namespace

@@ -9,14 +9,9 @@
 #include <regex>
 #include <sstream>
 
-#include "cairn/services/arm_queries.h"
-#include "cairn/services/ginv_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/services/map_queries.h"
-#include "cairn/services/path_queries.h"
 #include "cairn/services/query_registry.h"
-#include "cairn/services/stewart_queries.h"
-#include "cairn/services/tracking_queries.h"
 #include "cairn/services/world.h"
 #include "cairn/sim/runway.h"
 

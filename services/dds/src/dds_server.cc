@@ -26,15 +26,10 @@
 #include <thread>
 #include <type_traits>
 
-#include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/detail/query_idl.h"
-#include "cairn/services/ginv_queries.h"
-#include "cairn/services/map_queries.h"
 #include "cairn/services/map_service.h"
-#include "cairn/services/path_queries.h"
-#include "cairn/services/stewart_queries.h"
 #include "cairn/services/tracker.h"
-#include "cairn/services/tracking_queries.h"
 #include "detail/participant.h"
 
 namespace cairn::services {

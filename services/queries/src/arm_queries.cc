@@ -10,6 +10,7 @@
 #include "cairn/geometry/singularity.h"
 #include "cairn/geometry/state_transfer.h"
 #include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/world.h"
 
 namespace cairn::services {
@@ -322,6 +323,31 @@ WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
                 std::to_string(spec.joint_j) + "; " + std::to_string(out.map.singular_cells.size()) +
                 " cells on singular curves";
   return out;
+}
+
+ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
+  ArmFkReplyMsg reply;
+  reply.id = request.id;
+  ArmChainMsg chain = request.chain;
+  std::string error;
+  if (!ResolveArmChain(&chain, &error)) {
+    reply.message = error;
+    return reply;
+  }
+  if (auto e = geometry::ValidateJointVector(chain.chain, request.q)) {
+    reply.message = *e;
+    return reply;
+  }
+  const auto X_0F = geometry::FramePoses(chain.chain, request.q);
+  reply.pose = X_0F.back().matrix();
+  reply.position = X_0F.back().translation();
+  const int n = static_cast<int>(chain.chain.joints.size());
+  reply.jacobian = geometry::JacobianFromFrames(chain.chain, X_0F, n, 0);
+  if (request.all_frames)
+    for (size_t i = 1; i < X_0F.size(); ++i) reply.frames.push_back(X_0F[i].matrix());
+  reply.status = QueryStatus::kOk;
+  reply.message = "forward kinematics of " + std::to_string(n) + " joints";
+  return reply;
 }
 
 }  // namespace cairn::services

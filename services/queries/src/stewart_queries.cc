@@ -17,16 +17,23 @@ geometry::PlatformPose DefaultGuess(const geometry::StewartPlatform& p) {
   guess.p_BP.z() = 0.5 * (p.leg_min + p.leg_max);
   return guess;
 }
+// Every Stewart query starts alike: echo the id and refuse a platform that fails validation.
+template <typename Request, typename Reply>
+bool StartReply(const Request& request, Reply* reply) {
+  reply->id = request.id;
+  if (auto e = geometry::ValidatePlatform(request.platform.platform)) {
+    reply->message = "platform: " + *e;
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
   StewartCheckReplyMsg reply;
-  reply.id = request.id;
+  if (!StartReply(request, &reply)) return reply;
   const auto& p = request.platform.platform;
-  if (auto e = geometry::ValidatePlatform(p)) {
-    reply.message = "platform: " + *e;
-    return reply;
-  }
   if (request.pose.has_value() == request.trajectory.has_value()) {
     reply.message = "give exactly one of pose and trajectory";
     return reply;
@@ -62,12 +69,8 @@ StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
 
 StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   StewartFkReplyMsg reply;
-  reply.id = request.id;
+  if (!StartReply(request, &reply)) return reply;
   const auto& p = request.platform.platform;
-  if (auto e = geometry::ValidatePlatform(p)) {
-    reply.message = "platform: " + *e;
-    return reply;
-  }
   if (request.leg_lengths.size() != 6) {
     reply.message = "leg_lengths must have 6 entries, got " + std::to_string(request.leg_lengths.size());
     return reply;
@@ -113,12 +116,8 @@ constexpr double kMaxPerturbationWork = 50000;
 
 StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request) {
   StewartCalibrateReplyMsg reply;
-  reply.id = request.id;
+  if (!StartReply(request, &reply)) return reply;
   const auto& p = request.platform.platform;
-  if (auto e = geometry::ValidatePlatform(p)) {
-    reply.message = "platform: " + *e;
-    return reply;
-  }
   if (request.measurements.size() < 7 || request.measurements.size() > 10000) {
     reply.message = "need 7 to 10000 measurements (42 parameters, 6 equations per pose), got " +
                     std::to_string(request.measurements.size());
@@ -176,12 +175,8 @@ StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg
 
 StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg& request) {
   StewartWorkspaceReplyMsg reply;
-  reply.id = request.id;
+  if (!StartReply(request, &reply)) return reply;
   const auto& p = request.platform.platform;
-  if (auto e = geometry::ValidatePlatform(p)) {
-    reply.message = "platform: " + *e;
-    return reply;
-  }
   if (!request.rpy.allFinite()) {
     reply.message = "rpy must be finite";
     return reply;

@@ -1,10 +1,12 @@
 // JSON forms of the arm queries (docs/queries.md).
 #include <nlohmann/json.hpp>
+#include <cstdlib>
 #include <sstream>
 
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/json_codec.h"
 #include "detail/arm_json.h"
+#include "detail/json_custom.h"
 #include "detail/json_request.h"
 #include "cairn/geometry/polygon.h"
 
@@ -113,6 +115,38 @@ json Header(const std::string& id, QueryStatus status, const std::string& messag
 }  // namespace
 
 ArmChainMsg detail::ParseArmChain(const json& j) { return ParseChain(j); }
+
+void detail::JsonCustom<ArmChainMsg>::Read(const json& j, ArmChainMsg& v, const std::string&) { v = ParseChain(j); }
+
+json detail::JsonCustom<ArmChainMsg>::Write(const ArmChainMsg& v) {
+  if (!v.preset.empty()) return v.preset;
+  json dh = json::array();
+  for (size_t i = 0; i < v.chain.joints.size(); ++i) {
+    const auto& joint = v.chain.joints[i];
+    json e = {{"joint", joint.type == geometry::JointType::kPrismatic ? "P" : "R"}, {"d", joint.d},
+              {"theta", joint.theta}, {"a", joint.a}, {"alpha", joint.alpha}};
+    if (i < v.text.size() && v.has_names) {  // keep parameter names (symbolic mode)
+      const auto& t = v.text[i];
+      for (auto [key, text] : {std::pair<const char*, const std::string*>{"d", &t.d}, {"theta", &t.theta},
+                               {"a", &t.a}, {"alpha", &t.alpha}}) {
+        char* end = nullptr;
+        std::strtod(text->c_str(), &end);
+        if (text->empty() || end == nullptr || *end != '\0') e[key] = *text;  // a parameter name
+      }
+    }
+    dh.push_back(e);
+  }
+  json out = {{"dh", dh}};
+  if (!v.chain.limits.empty()) {
+    out["limits"] = json::array();
+    for (const auto& [lo, hi] : v.chain.limits) out["limits"].push_back({detail::NumberToJson(lo), detail::NumberToJson(hi)});
+  }
+  if (!v.chain.capsules.empty()) {
+    out["capsules"] = json::array();
+    for (const auto& c : v.chain.capsules) out["capsules"].push_back(c.radius);
+  }
+  return out;
+}
 
 bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* out, std::string* error) {
   *out = {};

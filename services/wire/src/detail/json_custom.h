@@ -2,6 +2,7 @@
 // Internal: the types whose JSON form is hand-written (see JsonCustom in fields_json.h). Each is
 // defined in its family's `<family>_json.cc`.
 #include "cairn/perception/arc_length_filter.h"
+#include "cairn/services/arm_messages.h"
 #include "cairn/services/path_messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "detail/fields_json.h"
@@ -38,6 +39,14 @@ struct JsonCustom<std::vector<MovingObstacleMsg>> {
   static constexpr bool kCustom = true;
   static void Read(const nlohmann::json& j, std::vector<MovingObstacleMsg>& v, const std::string& what);
   static nlohmann::json Write(const std::vector<MovingObstacleMsg>& v);
+};
+
+/// An arm chain: a preset name or {"dh": [...], "limits", "capsules"} (names allowed in DH entries).
+template <>
+struct JsonCustom<ArmChainMsg> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, ArmChainMsg& v, const std::string& what);
+  static nlohmann::json Write(const ArmChainMsg& v);
 };
 
 /// A platform preset name ("space_emulator") or a layout {"base", "plate", "leg_min", ...}.

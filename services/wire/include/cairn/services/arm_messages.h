@@ -12,6 +12,7 @@
 #include "cairn/geometry/symbolic_singularity.h"
 #include "cairn/planning/arm_world.h"
 #include "cairn/planning/null_space_avoidance.h"
+#include "cairn/services/fields.h"
 #include "cairn/services/path_messages.h"  // MovingObstacleMsg
 #include "cairn/services/stewart_messages.h"  // QueryStatus
 
@@ -135,6 +136,41 @@ struct WorkspaceMapReplyMsg {
   geometry::JointGridMap map;
 };
 
+/// `arm_fk`: the end frame's pose, its position and the base-frame Jacobian at the tool point;
+/// with `all_frames`, the pose of every frame 1..n (MoveIt's GetPositionFK for a DH chain).
+struct ArmFkRequestMsg {
+  std::string id;
+  ArmChainMsg chain;
+  Eigen::VectorXd q;
+  bool all_frames = false;
+};
+
+struct ArmFkReplyMsg {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // X_0n
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // p_0n_0
+  Eigen::MatrixXd jacobian;                            // 6 x n
+  std::vector<Eigen::Matrix4d> frames;                 // X_0i, i = 1..n (all_frames)
+};
+
+// ArmChainMsg's JSON form (a preset name or {"dh", "limits", "capsules"}) is hand-written
+// (detail/json_custom.h), as is its IDL form (detail/idl_conversions.h).
+CAIRN_FIELDS(ArmFkRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(chain, Required());
+  CAIRN_FIELD(q, Required() | MaxSize(64));
+  CAIRN_FIELD(all_frames);
+}
+CAIRN_FIELDS(ArmFkReplyMsg) {
+  CAIRN_REPLY_HEADER_FIELDS();
+  CAIRN_FIELD(pose);
+  CAIRN_FIELD(position);
+  CAIRN_FIELD(jacobian);
+  CAIRN_FIELD(frames, OmitEmpty());
+}
+CAIRN_NAMED_JSON_CODECS(ArmFk)
 
 bool ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out, std::string* error);
 bool ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out, std::string* error);

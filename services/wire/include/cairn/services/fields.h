@@ -124,6 +124,20 @@ std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
 #define CAIRN_FIELD_AT(key, member, ...) CAIRN_FIELD_IDL(key, member, key, __VA_ARGS__)
 /// JSON key, C++ member and IDL member all `name`.
 #define CAIRN_FIELD(name, ...) CAIRN_FIELD_IDL(name, name, name, __VA_ARGS__)
+/// The three fields every reply starts with.
+#define CAIRN_REPLY_HEADER_FIELDS() \
+  CAIRN_FIELD(id);                  \
+  CAIRN_FIELD(status);              \
+  CAIRN_FIELD(message)
+
+/// Named JSON codec functions of a query whose messages are declared, for callers that want a
+/// name rather than the registry: Parse<Stem>Request and <Stem>ReplyToJson.
+#define CAIRN_NAMED_JSON_CODECS(Stem)                                                                \
+  inline bool Parse##Stem##Request(std::string_view json, Stem##RequestMsg* out, std::string* error) { \
+    return ParseRequestFields(json, out, error);                                                     \
+  }                                                                                                  \
+  inline std::string Stem##ReplyToJson(const Stem##ReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+
 /// A JSON-only field (the IDL has no such member, e.g. an embedded query's map file name).
 #define CAIRN_FIELD_JSON_ONLY(name, ...)                                            \
   archive(#name, self.name, [](auto&) {}, [](auto&) {},                              \

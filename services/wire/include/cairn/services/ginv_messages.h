@@ -32,16 +32,11 @@ CAIRN_FIELDS(GinvRequestMsg) {
 }
 
 CAIRN_FIELDS(GinvReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(inverse);
   CAIRN_FIELD(rank);
 }
 
-inline bool ParseGinvRequest(std::string_view json, GinvRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline std::string GinvReplyToJson(const GinvReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+CAIRN_NAMED_JSON_CODECS(Ginv)
 
 }  // namespace cairn::services

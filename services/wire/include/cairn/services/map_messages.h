@@ -72,9 +72,7 @@ CAIRN_FIELDS(perception::MapStats) {
   CAIRN_FIELD(craters);
 }
 CAIRN_FIELDS(MapQueryReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(occupancy);
   CAIRN_FIELD(probability);
   CAIRN_FIELD(hit);
@@ -85,9 +83,6 @@ CAIRN_FIELDS(MapQueryReplyMsg) {
   CAIRN_FIELD(seq);
 }
 
-inline bool ParseMapQueryRequest(std::string_view json, MapQueryRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline std::string MapQueryReplyToJson(const MapQueryReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+CAIRN_NAMED_JSON_CODECS(MapQuery)
 
 }  // namespace cairn::services

@@ -103,9 +103,7 @@ CAIRN_FIELDS(PathRequestMsg) {
 }
 
 CAIRN_FIELDS(PathReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(path, Always());
   CAIRN_FIELD(length, Always());
   CAIRN_FIELD(planner, Always() | OmitEmpty());

@@ -36,7 +36,8 @@ namespace cairn::services {
   X(NullSpaceStepQuery, "null_space_step", NullSpaceStep)      \
   X(SingularityQuery, "singularity", Singularity)              \
   X(WorkspaceMapQuery, "workspace_map", WorkspaceMap)          \
-  X(MapQueryQuery, "map_query", MapQuery)
+  X(MapQueryQuery, "map_query", MapQuery)                      \
+  X(ArmFkQuery, "arm_fk", ArmFk)
 
 #define CAIRN_DECLARE_QUERY_TRAIT(Trait, name, Stem)                                          \
   struct Trait {                                                                              \

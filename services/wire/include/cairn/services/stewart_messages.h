@@ -133,9 +133,7 @@ CAIRN_FIELDS(StewartCheckRequestMsg) {
   CAIRN_FIELD(trajectory);
 }
 CAIRN_FIELDS(StewartCheckReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(feasible, Always());
   CAIRN_FIELD(leg_lengths, Always());
   CAIRN_FIELD(violations, Always());
@@ -149,9 +147,7 @@ CAIRN_FIELDS(StewartFkRequestMsg) {
   CAIRN_FIELD(all);
 }
 CAIRN_FIELDS(StewartFkReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(poses, Always());
 }
 CAIRN_FIELDS(StewartCalibrateRequestMsg) {
@@ -162,9 +158,7 @@ CAIRN_FIELDS(StewartCalibrateRequestMsg) {
   CAIRN_FIELD(max_iterations, Range(0, 1000) | DefaultWhenNonPositive());
 }
 CAIRN_FIELDS(StewartCalibrateReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD_FLAT(params);
   CAIRN_FIELD(iterations, Always());
   CAIRN_FIELD(converged, Always());
@@ -172,21 +166,9 @@ CAIRN_FIELDS(StewartCalibrateReplyMsg) {
   CAIRN_FIELD(forward_solves, Always());
 }
 
-inline bool ParseStewartCheckRequest(std::string_view json, StewartCheckRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline bool ParseStewartFkRequest(std::string_view json, StewartFkRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline bool ParseStewartCalibrateRequest(std::string_view json, StewartCalibrateRequestMsg* out,
-                                         std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline std::string StewartCheckReplyToJson(const StewartCheckReplyMsg& reply) { return ReplyFieldsToJson(reply); }
-inline std::string StewartFkReplyToJson(const StewartFkReplyMsg& reply) { return ReplyFieldsToJson(reply); }
-inline std::string StewartCalibrateReplyToJson(const StewartCalibrateReplyMsg& reply) {
-  return ReplyFieldsToJson(reply);
-}
+CAIRN_NAMED_JSON_CODECS(StewartCheck)
+CAIRN_NAMED_JSON_CODECS(StewartFk)
+CAIRN_NAMED_JSON_CODECS(StewartCalibrate)
 
 // The workspace query's JSON nests what its IDL flattens (box, cells, orientation_range): its
 // codecs stay hand-written.

@@ -76,9 +76,7 @@ CAIRN_FIELDS(ArcLengthRequestMsg) {
   CAIRN_FIELD(s2, Required());
 }
 CAIRN_FIELDS(ArcLengthReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(s0);
   CAIRN_FIELD(sigma);
 }
@@ -105,16 +103,12 @@ CAIRN_FIELDS(perception::Prediction) {
   CAIRN_FIELD(stride);
 }
 CAIRN_FIELDS(PredictReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD_FLAT(prediction);
 }
 
 CAIRN_FIELDS(InterceptReplyMsg) {
-  CAIRN_FIELD(id);
-  CAIRN_FIELD(status);
-  CAIRN_FIELD(message);
+  CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(time);
   CAIRN_FIELD(point);
   CAIRN_FIELD(robot_speed, WrittenIf(!self.arm));
@@ -129,14 +123,8 @@ CAIRN_FIELDS(InterceptReplyMsg) {
 /// The arm form nests poses ({"base": {"position", "rpy"}}); its reader stays hand-written.
 bool ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out, std::string* error);
 
-inline bool ParseArcLengthRequest(std::string_view json, ArcLengthRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline bool ParsePredictRequest(std::string_view json, PredictRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
-}
-inline std::string ArcLengthReplyToJson(const ArcLengthReplyMsg& reply) { return ReplyFieldsToJson(reply); }
-inline std::string PredictReplyToJson(const PredictReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+CAIRN_NAMED_JSON_CODECS(ArcLength)
+CAIRN_NAMED_JSON_CODECS(Predict)
 inline std::string InterceptReplyToJson(const InterceptReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 
 }  // namespace cairn::services
