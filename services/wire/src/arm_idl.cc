@@ -18,7 +18,6 @@ proto::DenseMatrix M(const Eigen::MatrixXd& m) {
   out.data(std::move(data));
   return out;
 }
-proto::DenseMatrix M(const std::optional<Eigen::MatrixXd>& m) { return m ? M(*m) : proto::DenseMatrix(); }
 // A matrix whose data does not match rows x cols comes back empty (the handler rejects it).
 Eigen::MatrixXd E(const proto::DenseMatrix& m) {
   if (m.rows() <= 0 || m.cols() <= 0 || m.data().size() != static_cast<size_t>(m.rows()) * m.cols())
@@ -27,10 +26,6 @@ Eigen::MatrixXd E(const proto::DenseMatrix& m) {
   for (int r = 0; r < m.rows(); ++r)
     for (int c = 0; c < m.cols(); ++c) out(r, c) = m.data()[static_cast<size_t>(r) * m.cols() + c];
   return out;
-}
-std::optional<Eigen::MatrixXd> OptE(const proto::DenseMatrix& m) {
-  if (m.rows() == 0 && m.cols() == 0 && m.data().empty()) return std::nullopt;
-  return E(m);
 }
 std::vector<double> V(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 Eigen::VectorXd V(const std::vector<double>& v) {
@@ -100,38 +95,6 @@ ArmChainMsg FromIdl(const proto::ArmChain& c) {
 proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m) { return M(m); }
 Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
 
-proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& m) {
-  proto::StateTransferRequest r;
-  r.id(m.id);
-  r.A(M(m.A));
-  r.B(M(m.B));
-  r.T(m.T);
-  r.Ad(M(m.Ad));
-  r.Bd(M(m.Bd));
-  r.x0(V(m.x0));
-  r.xf(V(m.xf));
-  r.steps(m.steps);
-  r.metric_state(M(m.metric_state));
-  r.metric_input(M(m.metric_input));
-  r.inverse(m.inverse);
-  return r;
-}
-StateTransferRequestMsg FromIdl(const proto::StateTransferRequest& r) {
-  StateTransferRequestMsg m;
-  m.id = r.id();
-  m.A = OptE(r.A());
-  m.B = OptE(r.B());
-  m.T = r.T();
-  m.Ad = OptE(r.Ad());
-  m.Bd = OptE(r.Bd());
-  m.x0 = V(r.x0());
-  m.xf = V(r.xf());
-  m.steps = r.steps();
-  m.metric_state = OptE(r.metric_state());
-  m.metric_input = OptE(r.metric_input());
-  m.inverse = r.inverse().empty() ? "weighted" : r.inverse();
-  return m;
-}
 proto::StateTransferReply ToIdl(const StateTransferReplyMsg& m) {
   proto::StateTransferReply r;
   r.id(m.id);
@@ -160,133 +123,38 @@ StateTransferReplyMsg FromIdl(const proto::StateTransferReply& r) {
   return m;
 }
 
-proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& m) {
-  proto::NullSpaceStepRequest r;
-  r.id(m.id);
-  r.chain(ToIdl(m.chain));
-  r.q(V(m.q));
-  r.task(m.task == planning::TaskKind::kPose ? "pose" : "position");
-  if (m.velocity) r.velocity(V(*m.velocity));
-  r.has_target(m.target.has_value());
-  if (m.target) r.target(ToIdl(*m.target));
-  r.target_gain(m.target_gain);
-  r.max_speed(m.max_speed);
-  for (const auto& o : m.obstacles) {
-    proto::ObstaclePointIdl p;
-    p.link(o.link);
-    p.point(ToIdl(o.p_0));
-    p.obstacle(ToIdl(o.obstacle_0));
-    r.obstacles().push_back(p);
-  }
-  for (const auto& s : m.skin) {
-    proto::SkinReadingIdl p;
-    p.link(s.link);
-    p.position(ToIdl(s.p_L));
-    p.normal(ToIdl(s.n_L));
-    p.range(s.range);
-    r.skin().push_back(p);
-  }
-  for (const auto& s : m.spheres) {
-    proto::SphereIdl p;
-    p.center(ToIdl(s.center_0));
-    p.radius(s.radius);
-    r.spheres().push_back(p);
-  }
-  for (const auto& b : m.boxes) {
-    proto::BoxIdl p;
-    p.center(ToIdl(Eigen::Vector3d(b.X_0B.translation())));
-    p.size(ToIdl(b.size));
-    r.boxes().push_back(p);
-  }
-  for (const auto& c : m.craters) {
-    proto::CraterColumnIdl x;
-    for (const auto& p : c.polygon) {
-      proto::Point2 q;
-      q.x(p.x());
-      q.y(p.y());
-      x.polygon().vertices().push_back(q);
-    }
-    x.z_lo(c.z_lo);
-    x.z_hi(c.z_hi);
-    r.craters().push_back(x);
-  }
-  r.octree(m.octree);
-  for (const auto& o : m.moving_obstacles) r.moving_obstacles().push_back(ToIdl(o));
-  r.use_tracks(m.use_tracks);
-  r.moving_horizon(m.moving_horizon);
-  r.track_radius(m.track_radius);
-  r.sensing_range(m.gains.sensing_range);
-  r.threshold(m.gains.threshold);
-  r.avoid_speed(m.gains.avoid_speed);
-  r.k_gain(m.gains.k_gain);
-  return r;
+proto::BoxIdl ToIdl(const planning::BoxObstacle& b) {
+  proto::BoxIdl p;
+  p.center(ToIdl(Eigen::Vector3d(b.X_0B.translation())));
+  p.size(ToIdl(b.size));
+  return p;
 }
-NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& r) {
-  NullSpaceStepRequestMsg m;
-  m.id = r.id();
-  m.chain = FromIdl(r.chain());
-  m.q = V(r.q());
-  m.task = r.task() == "pose" ? planning::TaskKind::kPose : planning::TaskKind::kPosition;
-  if (!r.velocity().empty()) m.velocity = V(r.velocity());
-  if (r.has_target()) m.target = FromIdl(r.target());
-  if (r.target_gain() > 0) m.target_gain = r.target_gain();
-  if (r.max_speed() > 0) m.max_speed = r.max_speed();
-  for (const auto& o : r.obstacles()) {
-    planning::ObstaclePoint p;
-    p.link = o.link();
-    p.p_0 = FromIdl(o.point());
-    p.obstacle_0 = FromIdl(o.obstacle());
-    m.obstacles.push_back(p);
-  }
-  for (const auto& s : r.skin()) m.skin.push_back({s.link(), FromIdl(s.position()), FromIdl(s.normal()), s.range()});
-  for (const auto& s : r.spheres()) m.spheres.push_back({FromIdl(s.center()), s.radius()});
-  for (const auto& b : r.boxes()) {
-    planning::BoxObstacle x;
-    x.X_0B.translation() = FromIdl(b.center());
-    x.size = FromIdl(b.size());
-    m.boxes.push_back(x);
-  }
-  for (const auto& c : r.craters()) {
-    NullSpaceStepRequestMsg::CraterColumn x;
-    for (const auto& p : c.polygon().vertices()) x.polygon.emplace_back(p.x(), p.y());
-    x.z_lo = c.z_lo();
-    x.z_hi = c.z_hi();
-    m.craters.push_back(x);
-  }
-  m.octree = r.octree();
-  for (const auto& o : r.moving_obstacles()) m.moving_obstacles.push_back(FromIdl(o));
-  m.use_tracks = r.use_tracks();
-  m.moving_horizon = r.moving_horizon() < 0 ? 0.5 : r.moving_horizon();
-  m.track_radius = r.track_radius() <= 0 ? 0.1 : r.track_radius();
-  if (r.sensing_range() > 0) m.gains.sensing_range = r.sensing_range();
-  if (r.threshold() > 0) m.gains.threshold = r.threshold();
-  if (r.avoid_speed() > 0) m.gains.avoid_speed = r.avoid_speed();
-  if (r.k_gain() > 0) m.gains.k_gain = r.k_gain();
-  return m;
+planning::BoxObstacle FromIdl(const proto::BoxIdl& b) {
+  planning::BoxObstacle x;
+  x.X_0B.translation() = FromIdl(b.center());
+  x.size = FromIdl(b.size());
+  return x;
 }
-proto::NullSpaceStepReply ToIdl(const NullSpaceStepReplyMsg& m) {
-  proto::NullSpaceStepReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
-  r.joint_rates(V(m.joint_rates));
-  r.mode(m.mode);
-  r.task_residual(m.task_residual);
-  r.min_clearance(m.min_clearance);
-  r.obstacles_used(m.obstacles_used);
-  return r;
+
+proto::Polygon2 ToIdl(const std::vector<Eigen::Vector2d>& polygon) {
+  proto::Polygon2 out;
+  for (const auto& p : polygon) {
+    proto::Point2 q;
+    q.x(p.x());
+    q.y(p.y());
+    out.vertices().push_back(q);
+  }
+  return out;
 }
-NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& r) {
-  NullSpaceStepReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
-  m.joint_rates = V(r.joint_rates());
-  m.mode = r.mode();
-  m.task_residual = r.task_residual();
-  m.min_clearance = r.min_clearance();
-  m.obstacles_used = r.obstacles_used();
-  return m;
+std::vector<Eigen::Vector2d> FromIdl(const proto::Polygon2& polygon) {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : polygon.vertices()) out.emplace_back(p.x(), p.y());
+  return out;
+}
+
+std::string ToIdl(planning::TaskKind task) { return task == planning::TaskKind::kPose ? "pose" : "position"; }
+planning::TaskKind FromIdl(const std::string& task) {
+  return task == "pose" ? planning::TaskKind::kPose : planning::TaskKind::kPosition;
 }
 
 proto::SingularityRequest ToIdl(const SingularityRequestMsg& m) {

@@ -338,18 +338,6 @@ std::string StateTransferReplyToJson(const StateTransferReplyMsg& r) {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& r) {
-  json j = Header(r.id, r.status, r.message);
-  if (r.status == QueryStatus::kOk) {
-    j["joint_rates"] = detail::ToJson(r.joint_rates);
-    j["mode"] = r.mode;
-    j["task_residual"] = r.task_residual;
-    j["min_clearance"] = detail::NumberToJson(r.min_clearance);
-    j["obstacles_used"] = r.obstacles_used;
-  }
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 std::string SingularityReplyToJson(const SingularityReplyMsg& r) {
   json j = Header(r.id, r.status, r.message);
   if (r.status != QueryStatus::kOk) return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -9,7 +9,7 @@ namespace cairn::services {
 
 template <typename Msg>
 bool ParseRequestFields(std::string_view text, Msg* out, std::string* error) {
-  if constexpr (kHasFields<Msg>) {
+  if constexpr (kJsonFromFields<Msg>) {
     *out = {};
     return detail::ParseRequestObject(text, &out->id, error, [&](const nlohmann::json& j) {
       detail::ReadJsonObject(j, *out, "", {"type"});
@@ -24,7 +24,7 @@ bool ParseRequestFields(std::string_view text, Msg* out, std::string* error) {
 template <typename Msg>
 std::string RequestFieldsToJson(const Msg& request, std::string_view type, int indent) {
   nlohmann::json j = nlohmann::json::object();
-  if constexpr (kHasFields<Msg>) {
+  if constexpr (kJsonFromFields<Msg>) {
     detail::JsonObjectWriter writer{j};
     FieldsOf<Msg>::Visit(writer, request);
   }
@@ -35,7 +35,7 @@ std::string RequestFieldsToJson(const Msg& request, std::string_view type, int i
 template <typename Msg>
 std::string ReplyFieldsToJson(const Msg& reply, int indent) {
   nlohmann::json j = {{"id", reply.id}, {"status", std::string(ToString(reply.status))}, {"message", reply.message}};
-  if constexpr (kHasFields<Msg>) {
+  if constexpr (kJsonFromFields<Msg>) {
     detail::JsonObjectWriter writer{j, reply.status != QueryStatus::kOk};
     FieldsOf<Msg>::Visit(writer, reply);
   }

@@ -172,13 +172,90 @@ CAIRN_FIELDS(ArmFkReplyMsg) {
 }
 CAIRN_NAMED_JSON_CODECS(ArmFk)
 
+// The IDL forms of state_transfer's request and null_space_step, from their fields. Their JSON
+// forms stay hand-written (arm_json.cc): alternatives (A, B, T or Ad, Bd) and nested obstacle
+// objects whose keys differ from the members.
+CAIRN_FIELDS(StateTransferRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(A);
+  CAIRN_FIELD(B);
+  CAIRN_FIELD(T);
+  CAIRN_FIELD(Ad);
+  CAIRN_FIELD(Bd);
+  CAIRN_FIELD(x0);
+  CAIRN_FIELD(xf);
+  CAIRN_FIELD(steps);
+  CAIRN_FIELD(metric_state);
+  CAIRN_FIELD(metric_input);
+  CAIRN_FIELD(inverse, DefaultWhenZero());
+}
+CAIRN_JSON_HAND_WRITTEN(StateTransferRequestMsg);
+
+CAIRN_FIELDS(planning::ObstaclePoint) {
+  CAIRN_FIELD(link);
+  CAIRN_FIELD_AT(point, p_0);
+  CAIRN_FIELD_AT(obstacle, obstacle_0);
+}
+CAIRN_FIELDS(planning::SkinReading) {
+  CAIRN_FIELD(link);
+  CAIRN_FIELD_AT(position, p_L);
+  CAIRN_FIELD_AT(normal, n_L);
+  CAIRN_FIELD(range);
+}
+CAIRN_FIELDS(planning::SphereObstacle) {
+  CAIRN_FIELD_AT(center, center_0);
+  CAIRN_FIELD(radius);
+}
+CAIRN_FIELDS(NullSpaceStepRequestMsg::CraterColumn) {
+  CAIRN_FIELD(polygon);
+  CAIRN_FIELD(z_lo);
+  CAIRN_FIELD(z_hi);
+}
+/// IDL: in the request itself; each <= 0 keeps the default.
+CAIRN_FIELDS(planning::AvoidanceGains) {
+  CAIRN_FIELD(sensing_range, DefaultWhenNonPositive());
+  CAIRN_FIELD(threshold, DefaultWhenNonPositive());
+  CAIRN_FIELD(avoid_speed, DefaultWhenNonPositive());
+  CAIRN_FIELD(k_gain, DefaultWhenNonPositive());
+}
+CAIRN_FIELDS(NullSpaceStepRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(chain);
+  CAIRN_FIELD(q);
+  CAIRN_FIELD(task);  // IDL: "position" | "pose"
+  CAIRN_FIELD(velocity);
+  CAIRN_FIELD(target);
+  CAIRN_FIELD(target_gain, DefaultWhenNonPositive());
+  CAIRN_FIELD(max_speed, DefaultWhenNonPositive());
+  CAIRN_FIELD(obstacles);
+  CAIRN_FIELD(skin);
+  CAIRN_FIELD(spheres);
+  CAIRN_FIELD(boxes);
+  CAIRN_FIELD(craters);
+  CAIRN_FIELD(octree);
+  CAIRN_FIELD(moving_obstacles);
+  CAIRN_FIELD(use_tracks);
+  CAIRN_FIELD(moving_horizon);
+  CAIRN_FIELD(track_radius, DefaultWhenNonPositive());
+  CAIRN_FIELD_IDL_FLAT(gains, gains);
+}
+CAIRN_JSON_HAND_WRITTEN(NullSpaceStepRequestMsg);
+CAIRN_FIELDS(NullSpaceStepReplyMsg) {
+  CAIRN_REPLY_HEADER_FIELDS();
+  CAIRN_FIELD(joint_rates);
+  CAIRN_FIELD(mode);
+  CAIRN_FIELD(task_residual);
+  CAIRN_FIELD(min_clearance);
+  CAIRN_FIELD(obstacles_used);
+}
+
 bool ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out, std::string* error);
 bool ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out, std::string* error);
 bool ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out, std::string* error);
 bool ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out, std::string* error);
 
 std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply);
-std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& reply);
+inline std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 std::string SingularityReplyToJson(const SingularityReplyMsg& reply);
 std::string WorkspaceMapReplyToJson(const WorkspaceMapReplyMsg& reply);
 

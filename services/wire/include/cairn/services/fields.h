@@ -87,6 +87,13 @@ struct FieldsOf {
 template <typename T>
 inline constexpr bool kHasFields = FieldsOf<std::remove_cv_t<T>>::kDeclared;
 
+/// A declared message whose JSON form is still hand-written (Parse<Stem>Request /
+/// <Stem>ReplyToJson): its fields drive only the IDL conversion. CAIRN_JSON_HAND_WRITTEN(Type).
+template <typename T>
+struct HandWrittenJson : std::false_type {};
+template <typename T>
+inline constexpr bool kJsonFromFields = kHasFields<T> && !HandWrittenJson<std::remove_cv_t<T>>::value;
+
 /// JSON forms of the query messages whose fields are declared: the request reader (unknown keys
 /// are errors naming the nearest known one; `out->id` is kept for the error reply even when the
 /// rest fails), the request writer (with `"type"`), and the reply writer (id, status, message;
@@ -100,6 +107,10 @@ template <typename Msg>
 std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
 
 }  // namespace cairn::services
+
+#define CAIRN_JSON_HAND_WRITTEN(Type) \
+  template <>                         \
+  struct HandWrittenJson<Type> : std::true_type {}
 
 /// Opens the field list of `Type` (at namespace cairn::services scope); the body lists
 /// CAIRN_FIELD lines. `archive` and `self` are the names the field macros use.

@@ -46,12 +46,12 @@ namespace cairn::services {
     using Reply = Stem##ReplyMsg;                                                             \
     template <typename R = Request>                                                           \
     static bool ParseJson(std::string_view text, R* out, std::string* error) {                \
-      if constexpr (kHasFields<R>) return ParseRequestFields(text, out, error);               \
+      if constexpr (kJsonFromFields<R>) return ParseRequestFields(text, out, error);               \
       else return Parse##Stem##Request(text, out, error);                                     \
     }                                                                                         \
     template <typename R = Reply>                                                             \
     static std::string ToJson(const R& reply) {                                               \
-      if constexpr (kHasFields<R>) return ReplyFieldsToJson(reply);                           \
+      if constexpr (kJsonFromFields<R>) return ReplyFieldsToJson(reply);                           \
       else return Stem##ReplyToJson(reply);                                                   \
     }                                                                                         \
   };

@@ -34,6 +34,13 @@ proto::InterceptRequest ToIdl(const InterceptRequestMsg& msg);
 InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
 
 proto::ArmChain ToIdl(const ArmChainMsg& msg);
+proto::BoxIdl ToIdl(const planning::BoxObstacle& box);
+planning::BoxObstacle FromIdl(const proto::BoxIdl& box);
+proto::Polygon2 ToIdl(const std::vector<Eigen::Vector2d>& polygon);
+std::vector<Eigen::Vector2d> FromIdl(const proto::Polygon2& polygon);
+/// The task's IDL name ("position" | "pose"); an unknown name reads as "position".
+std::string ToIdl(planning::TaskKind task);
+planning::TaskKind FromIdl(const std::string& task);  // the only string-valued enum on the wire
 ArmChainMsg FromIdl(const proto::ArmChain& idl);
 proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m);
 Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
@@ -45,14 +52,8 @@ std::optional<SensorSample> FromIdl(const proto::StereoSample& idl, std::string*
 proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
 proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
 proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
-proto::StateTransferRequest ToIdl(const StateTransferRequestMsg& msg);
-StateTransferRequestMsg FromIdl(const proto::StateTransferRequest& idl);
 proto::StateTransferReply ToIdl(const StateTransferReplyMsg& msg);
 StateTransferReplyMsg FromIdl(const proto::StateTransferReply& idl);
-proto::NullSpaceStepRequest ToIdl(const NullSpaceStepRequestMsg& msg);
-NullSpaceStepRequestMsg FromIdl(const proto::NullSpaceStepRequest& idl);
-proto::NullSpaceStepReply ToIdl(const NullSpaceStepReplyMsg& msg);
-NullSpaceStepReplyMsg FromIdl(const proto::NullSpaceStepReply& idl);
 proto::SingularityRequest ToIdl(const SingularityRequestMsg& msg);
 SingularityRequestMsg FromIdl(const proto::SingularityRequest& idl);
 proto::SingularityReply ToIdl(const SingularityReplyMsg& msg);
