@@ -88,6 +88,16 @@ class ExamplesTest : public ::testing::Test {
     // Message -> IDL -> message keeps everything the IDL carries.
     const auto idl = detail::ToIdl(request);
     EXPECT_TRUE(detail::ToIdl(detail::FromIdl(idl)) == idl) << "request IDL round trip";
+    if constexpr (kJsonFromFields<typename Q::Request>) {
+      // JSON -> message -> IDL -> message -> JSON is the identity (declared fields write the
+      // request back; a JSON-only field such as an embedded query's map file is not on the wire).
+      const std::string written = RequestFieldsToJson(request, Q::kName);
+      typename Q::Request reread;
+      ASSERT_TRUE(Q::ParseJson(written, &reread, &error)) << error << "\n" << written;
+      auto through_idl = detail::FromIdl(detail::ToIdl(reread));
+      if constexpr (std::is_same_v<Q, PathQuery> || std::is_same_v<Q, MapQueryQuery>) through_idl.map = reread.map;
+      EXPECT_EQ(RequestFieldsToJson(through_idl, Q::kName), written) << "request JSON round trip";
+    }
     // Embedded: the CLI's context (bundled runway, files allowed), the map examples on our map.
     World world;
     std::vector<geometry::Ring> craters;
