@@ -27,12 +27,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::string error;
   const std::string file = craters_file.empty() ? services::DefaultRunwayDir() + "/craters.json" : craters_file;
-  auto text = services::ReadFile(file, &error);
-  std::vector<geometry::Ring> craters;
-  if (!text || !services::ParseCraters(*text, &craters, &error)) {
-    std::cerr << "make_world_log: " << error << "\n";
+  auto read = services::ReadCraterFile(file);
+  if (!read) {
+    std::cerr << "make_world_log: " << read.message() << "\n";
     return 1;
   }
+  std::vector<geometry::Ring> craters = std::move(*read);
   sim::EmbreeScene scene;
   scene.AddRunway(-2, -2, 33, 33, 0.25, craters, depth, 1);
   scene.AddBox({12, 4, 0.5}, {1.0, 1.0, 1.0}, 2);   // a crate by the route

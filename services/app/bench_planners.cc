@@ -80,9 +80,9 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
     const std::string given = j["runway"].get<std::string>();
     const std::string file = given == "bundled" ? services::DefaultRunwayDir() + "/craters.json"
                                                 : (spec_dir / given).string();
-    const auto text = services::ReadFile(file, &error);  // bounded, regular files only
-    if (!text || !services::ParseCraters(*text, &p.craters, &error))
-      throw std::runtime_error(p.name + ": cannot read craters from " + file + ": " + error);
+    auto craters = services::ReadCraterFile(file);  // bounded, regular files only
+    if (!craters) throw std::runtime_error(p.name + ": cannot read craters: " + craters.message());
+    p.craters = std::move(*craters);
   } else if (j.contains("random")) {
     const json& r = j["random"];
     const int count = r.value("obstacles", 20), vertices = r.value("vertices", 8);
@@ -162,8 +162,8 @@ struct PlannerTally {
 
 int RunBenchPlanners(const BenchPlannersArgs& args) {
   std::string error;
-  const auto text = services::ReadFile(args.spec, &error);
-  if (!text) return ReportFailure(error, kExitError);
+  const auto text = services::ReadFile(args.spec);
+  if (!text) return ReportFailure(text.message(), kExitError);
   const json spec = json::parse(*text, nullptr, false);
   if (spec.is_discarded() || !spec.is_object())
     return ReportFailure("cannot read a JSON spec from " + args.spec, kExitError);

@@ -63,13 +63,12 @@ int main(int argc, char** argv) {
   if (!empty_world) {
     const std::string file =
         craters_file.empty() ? services::DefaultRunwayDir() + "/craters.json" : craters_file;
-    std::vector<geometry::Ring> craters;
-    auto text = services::ReadFile(file, &error);
-    if (!text || !services::ParseCraters(*text, &craters, &error)) {
-      std::cerr << "cairnd: " << error << "\n";
+    auto craters = services::ReadCraterFile(file);
+    if (!craters) {
+      std::cerr << "cairnd: " << craters.message() << "\n";
       return 1;
     }
-    if (auto bad = world.SetCraters(std::move(craters), 1)) {
+    if (auto bad = world.SetCraters(std::move(*craters), 1)) {
       std::cerr << "cairnd: " << file << ": " << *bad << "\n";
       return 1;
     }

@@ -83,12 +83,10 @@ Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, con
   World world;
   if constexpr (std::is_same_v<Q, PathQuery>) {
     if (!request.craters) {
-      std::string error;
       const std::string file = args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
-      std::vector<geometry::Ring> craters;
-      auto crater_text = ReadFile(file, &error);
-      if (!crater_text || !ParseCraters(*crater_text, &craters, &error)) return Error{error};
-      if (auto bad = world.SetCraters(std::move(craters), 1)) return Error{file + ": " + *bad};
+      auto craters = ReadCraterFile(file);
+      if (!craters) return Error{craters.message()};
+      if (auto bad = world.SetCraters(std::move(*craters), 1)) return Error{file + ": " + *bad};
     }
   }
   context.world = &world;
@@ -144,13 +142,13 @@ namespace {
 // One request document: its reply on one line of stdout; the exit code it earns.
 int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
   std::string error;
-  auto type = RequestType(text, &error);
+  auto type = RequestType(text);
   if (!type) {
     // Not even a typed object: answer in the common reply shape, echoing an id if one is readable.
     PathRequestMsg request;
     std::string ignored;
     ParsePathRequest(text, &request, &ignored);
-    std::cout << Print(QueryErrorToJson(request.id, error), args) << std::endl;
+    std::cout << Print(QueryErrorToJson(request.id, type.message()), args) << std::endl;
     return kExitStatus;
   }
   int code = kExitError;
@@ -189,8 +187,8 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
     std::istringstream file;
     if (args.lines != "-") {
       // ReadFile refuses FIFOs and devices like every other reader (no request may wedge the CLI).
-      auto text = ReadFile(args.lines, &error);
-      if (!text) return Fail(error);
+      auto text = ReadFile(args.lines);
+      if (!text) return Fail(text.message());
       file.str(std::move(*text));
     }
     std::istream& in = args.lines == "-" ? std::cin : file;
@@ -207,10 +205,9 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
     return code;
   }
   for (const auto& f : args.files) {
-    auto text = f == "-" ? std::optional<std::string>(std::string(std::istreambuf_iterator<char>(std::cin), {}))
-                         : ReadFile(f, &error);
+    auto text = f == "-" ? Result<std::string>(std::string(std::istreambuf_iterator<char>(std::cin), {})) : ReadFile(f);
     if (!text) {
-      code = Worst(code, Fail(error));
+      code = Worst(code, Fail(text.message()));
       continue;
     }
     code = Worst(code, AnswerDocument(*text, args, dds, client.get()));
@@ -234,8 +231,8 @@ std::string FormatSeconds(double v) {
 
 // Commands that read one kind of request file refuse another kind by name.
 bool CheckType(const std::string& text, const char* expected, const std::string& command, std::string* error) {
-  auto type = RequestType(text, error);
-  if (!type) return false;
+  auto type = RequestType(text);
+  if (!type) return *error = type.message(), false;
   if (*type == expected) return true;
   *error = command + " needs a \"" + expected + "\" request, got \"" + *type + "\"";
   return false;
@@ -370,15 +367,15 @@ int RunRender(const RenderArgs& args) {
   std::string error;
   const std::string file =
       args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
-  auto text = ReadFile(file, &error);
-  std::vector<geometry::Ring> craters;
-  if (!text || !ParseCraters(*text, &craters, &error)) return Fail(error);
-  if (auto bad = planning::ValidateCraters(craters, {})) return Fail(file + ": " + *bad);
-  Scene scene = PlanScene(craters, args.robot_radius, args.edges);
+  auto craters = ReadCraterFile(file);
+  if (!craters) return Fail(craters.message());
+  if (auto bad = planning::ValidateCraters(*craters, {})) return Fail(file + ": " + *bad);
+  Scene scene = PlanScene(*craters, args.robot_radius, args.edges);
   for (const auto& reply_file : args.reply_files) {
-    auto reply_text = ReadFile(reply_file, &error);
+    auto reply_text = ReadFile(reply_file);
+    if (!reply_text) return Fail(reply_text.message());
     PathReplyMsg reply;
-    if (!reply_text || !ParsePathReply(*reply_text, &reply, &error)) return Fail(error);
+    if (!ParsePathReply(*reply_text, &reply, &error)) return Fail(error);
     scene.paths.push_back(reply.path);
   }
   if (!args.trace_file.empty()) {
@@ -398,7 +395,7 @@ int RunRender(const RenderArgs& args) {
   if (!RenderScene(scene, args.out_stem, &error)) return Fail(error);
   Report report;
   report["files"] = {args.out_stem + ".svg", args.out_stem + ".png"};
-  report["craters"] = craters.size();
+  report["craters"] = craters->size();
   report["paths"] = scene.paths.size();
   report["trace_points"] = scene.trace.size();
   report.Say("wrote %s.svg and %s.png\n", args.out_stem.c_str(), args.out_stem.c_str());
@@ -407,8 +404,8 @@ int RunRender(const RenderArgs& args) {
 
 int RunWorkspace(const WorkspaceArgs& args) {
   std::string error;
-  auto text = ReadFile(args.file, &error);
-  if (!text) return Fail(error);
+  auto text = ReadFile(args.file);
+  if (!text) return Fail(text.message());
   if (!CheckType(*text, "stewart_workspace", "cairn workspace", &error)) return Fail(error);
   StewartWorkspaceRequestMsg request;
   if (!ParseStewartWorkspaceRequest(*text, &request, &error)) {
@@ -428,8 +425,8 @@ int RunWorkspace(const WorkspaceArgs& args) {
 
 int RunRenderPlatform(const RenderPlatformArgs& args) {
   std::string error;
-  auto text = ReadFile(args.file, &error);
-  if (!text) return Fail(error);
+  auto text = ReadFile(args.file);
+  if (!text) return Fail(text.message());
   if (!CheckType(*text, "stewart_check", "cairn render --stewart", &error)) return Fail(error);
   StewartCheckRequestMsg request;
   if (!ParseStewartCheckRequest(*text, &request, &error)) return Fail(error);
@@ -511,8 +508,8 @@ int RunSimulateArm(const SimulateArmArgs& args) {
 
 int RunArmMap(const ArmMapArgs& args) {
   std::string error;
-  auto text = ReadFile(args.file, &error);
-  if (!text) return Fail(error);
+  auto text = ReadFile(args.file);
+  if (!text) return Fail(text.message());
   if (!CheckType(*text, "workspace_map", "cairn arm-map", &error)) return Fail(error);
   WorkspaceMapRequestMsg request;
   if (!ParseWorkspaceMapRequest(*text, &request, &error)) {
@@ -564,14 +561,13 @@ int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
   constexpr int kExitNoServer = 4;
   if (!(args.timeout > 0 && args.timeout <= 3600)) return Fail("--timeout must be in (0, 3600] s");
   std::string error;
-  auto text = ReadFile(args.craters_file, &error);
-  std::vector<geometry::Ring> craters;
-  if (!text || !ParseCraters(*text, &craters, &error)) return Fail(error);
+  auto craters = ReadCraterFile(args.craters_file);
+  if (!craters) return Fail(craters.message());
   auto client = DdsClient::Create(dds, &error);
   if (!client) return Fail(error);
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(args.timeout * 1000));
-  if (!client->PublishCraters(args.world_id, args.version, craters, &error, wait)) return Fail(error);
-  nlohmann::json report = {{"world_id", args.world_id}, {"version", args.version}, {"craters", craters.size()}};
+  if (!client->PublishCraters(args.world_id, args.version, *craters, &error, wait)) return Fail(error);
+  nlohmann::json report = {{"world_id", args.world_id}, {"version", args.version}, {"craters", craters->size()}};
   int code = kExitOk;
   if (const auto ack = client->WaitCraterAck(args.world_id, args.version, wait)) {
     report["status"] = ack->accepted ? "accepted" : "rejected";

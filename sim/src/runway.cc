@@ -147,10 +147,11 @@ bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* err
 
 std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error) {
   RunwayData data;
-  auto craters = ReadFile(dir + "/craters.json", error);
-  if (!craters || !ParseCraters(*craters, &data.craters, error)) return std::nullopt;
-  auto scenario = ReadFile(dir + "/scenario.json", error);
-  if (!scenario) return std::nullopt;
+  auto craters = services::ReadCraterFile(dir + "/craters.json");
+  if (!craters) return *error = craters.message(), std::nullopt;
+  data.craters = std::move(*craters);
+  auto scenario = ReadFile(dir + "/scenario.json");
+  if (!scenario) return *error = scenario.message(), std::nullopt;
   try {
     const json s = json::parse(*scenario);
     data.spec.seed = s.at("seed").get<uint32_t>();

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     const std::string text = doc.dump(1);
     Put(out + "/query_json/" + name, text);
     std::string error;
-    auto type = RequestType(text, &error);
+    auto type = RequestType(text);
     if (!type) continue;
     uint8_t index = 0, k = 0;
     ForEachQuery([&](auto q) {

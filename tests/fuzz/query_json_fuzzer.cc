@@ -13,7 +13,7 @@ using namespace cairn::services;  // NOLINT
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   std::string error;
-  const auto type = RequestType(text, &error);
+  const auto type = RequestType(text);
   if (!type) return 0;
   VisitQuery(*type, [&](auto q) {
     using Q = decltype(q);

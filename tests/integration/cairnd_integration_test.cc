@@ -30,6 +30,7 @@
 #include "common/random_field.h"
 #include "common/sanitizers.h"
 #include "cairn/testing/cairnd_process.h"
+#include "cairn/testing/server.h"
 
 namespace cairn::services {
 using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
@@ -40,7 +41,11 @@ namespace {
 using namespace std::chrono_literals;
 using geometry::Ring;
 
-int TestDomain() { return 100 + static_cast<int>(getpid() % 120); }
+// A domain no other test process is using (tests run side by side under ctest -j).
+int TestDomain() {
+  static const int domain = cairn::testing::FreeDomain();
+  return domain;
+}
 
 DdsConfig Config() {
   DdsConfig c;

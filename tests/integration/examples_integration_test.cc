@@ -17,6 +17,7 @@
 #include "cairn/services/map_service.h"
 #include "cairn/services/query_registry.h"
 #include "cairn/testing/cairnd_process.h"
+#include "cairn/testing/server.h"
 
 namespace cairn::services {
 namespace {
@@ -45,7 +46,11 @@ std::vector<std::string> RequestExamples() {
   return names;
 }
 
-int TestDomain() { return 100 + static_cast<int>((getpid() + 60) % 120); }
+// A domain no other test process is using (tests run side by side under ctest -j).
+int TestDomain() {
+  static const int domain = cairn::testing::FreeDomain();
+  return domain;
+}
 
 // One cairnd (and one map) for every example: starting a server per example cost ~3 s each in
 // Release and ~40 s under the sanitizers, most of the test command's time.
@@ -101,8 +106,9 @@ class ExamplesTest : public ::testing::Test {
     // Embedded: the CLI's context (bundled runway, files allowed), the map examples on our map.
     World world;
     std::vector<geometry::Ring> craters;
-    auto crater_text = ReadFile(std::string(CAIRN_SOURCE_DIR) + "/data/runway/craters.json", &error);
-    ASSERT_TRUE(crater_text && ParseCraters(*crater_text, &craters, &error)) << error;
+    auto crater_file = ReadCraterFile(std::string(CAIRN_SOURCE_DIR) + "/data/runway/craters.json");
+    ASSERT_TRUE(crater_file) << crater_file.message();
+    craters = *crater_file;
     ASSERT_EQ(world.SetCraters(craters, 1), std::nullopt);
     QueryContext context;
     context.world = &world;
@@ -138,9 +144,8 @@ TEST_F(ExamplesTest, EachParsesRoundTripsAndCairndAgreesWithEmbedded) {
   for (const auto& name : names) {
     SCOPED_TRACE(name);  // a failure names its example
     const std::string text = Slurp(kExamples + "/" + name);
-    std::string type_error;
-    const auto type = RequestType(text, &type_error);
-    ASSERT_TRUE(type) << type_error;
+    const auto type = RequestType(text);
+    ASSERT_TRUE(type) << type.message();
     const bool known = VisitQuery(*type, [&](auto q) { Check<decltype(q)>(text); });
     EXPECT_TRUE(known) << "unknown type " << *type;
   }
@@ -151,7 +156,7 @@ TEST(Examples, EveryRegisteredQueryHasAnExample) {
   std::set<std::string> covered;
   for (const auto& name : RequestExamples()) {
     std::string error;
-    if (auto type = RequestType(Slurp(kExamples + "/" + name), &error)) covered.insert(*type);
+    if (auto type = RequestType(Slurp(kExamples + "/" + name))) covered.insert(*type);
   }
   for (const auto& q : QueryNames()) EXPECT_TRUE(covered.count(q)) << "no docs/examples request of type " << q;
 }

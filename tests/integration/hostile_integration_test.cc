@@ -22,6 +22,7 @@
 #include "cairn/sim/runway.h"
 #include "common/sanitizers.h"
 #include "cairn/testing/cairnd_process.h"
+#include "cairn/testing/server.h"
 #include "tools/hostile_variants.h"
 
 namespace cairn::services {
@@ -47,7 +48,8 @@ long RssKiB(int pid) {
 }
 
 TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlockCairnd) {
-  const int domain = 100 + static_cast<int>(getpid() % 120);
+  const int domain = cairn::testing::FreeDomain();  // not shared with tests running beside this one
+  ASSERT_GE(domain, 0);
   testing::CairndProcess server;
   ASSERT_TRUE(server.Start({"--domain", std::to_string(domain), "--workers", "2", "--log-level", "error"}, 15s))
       << server.output();
@@ -80,7 +82,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     // The request examples are the files with a "type" (bench_planners.json is a benchmark spec).
     const auto j = nlohmann::json::parse(text, nullptr, false);
     if (!j.is_object() || !j.contains("type")) continue;
-    auto type = RequestType(text, &error);
+    auto type = RequestType(text);
     ASSERT_TRUE(type) << name;
     for (auto& v : tools::HostileVariants(text, rng, cairn::testing::kUnderSanitizers ? 10 : 40)) requests.emplace_back(*type, v);
   }

@@ -13,8 +13,8 @@ std::optional<TransportProfile> ParseProfile(const std::string& name) {
 }
 
 std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error) {
-  auto text = ReadFile(path, error);
-  if (!text) return std::nullopt;
+  auto text = ReadFile(path);
+  if (!text) return *error = text.message(), std::nullopt;
   DdsConfig config;
   try {
     const auto j = nlohmann::json::parse(*text);

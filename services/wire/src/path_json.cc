@@ -76,13 +76,12 @@ bool Parse(std::string_view text, json* j, std::string* error) {
 
 }  // namespace
 
-std::optional<std::string> RequestType(std::string_view text, std::string* error) {
+Result<std::string> RequestType(std::string_view text) {
   json j;
-  if (!Parse(text, &j, error)) return std::nullopt;
-  if (!j.contains("type") || !j["type"].is_string()) {
-    *error = "request needs a string field \"type\" (e.g. \"path\")";
-    return std::nullopt;
-  }
+  std::string error;
+  if (!Parse(text, &j, &error)) return Error{error};
+  if (!j.contains("type") || !j["type"].is_string())
+    return Error{"request needs a string field \"type\" (e.g. \"path\")"};
   return j["type"].get<std::string>();
 }
 
@@ -197,9 +196,21 @@ std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-std::optional<std::string> ReadFile(const std::string& path, std::string* error) {
+Result<std::string> ReadFile(const std::string& path) {
   // Request documents are at most kMaxJsonBytes; a FIFO or device is refused, not read forever.
-  return perception::ReadRegularFile(path, detail::kMaxJsonBytes, error);
+  std::string error;
+  auto text = perception::ReadRegularFile(path, detail::kMaxJsonBytes, &error);
+  if (!text) return Error{error};
+  return std::move(*text);
+}
+
+Result<std::vector<geometry::Ring>> ReadCraterFile(const std::string& path) {
+  auto text = ReadFile(path);
+  if (!text) return Error{text.message()};
+  std::vector<geometry::Ring> craters;
+  std::string error;
+  if (!ParseCraters(*text, &craters, &error)) return Error{path + ": " + error};
+  return craters;
 }
 
 }  // namespace cairn::services

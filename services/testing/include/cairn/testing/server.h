@@ -33,10 +33,32 @@ struct ServerOptions {
   int domain = -1;  // -1: the first free one from a seeded random order
 };
 
+/// A DDS domain no Cairn participant on this machine uses: one whose first participant's
+/// unicast discovery port (7400 + 250 d + 10, RTPS's default port mapping) can be bound on
+/// 127.0.0.1, tried in an order seeded by the process id (so concurrent test processes spread
+/// out). -1 when none of 100..231 is free. Tests running side by side must not share a domain.
+inline int FreeDomain() {
+  std::vector<int> domains;
+  for (int d = 100; d < 232; ++d) domains.push_back(d);
+  std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
+  for (int d : domains) {
+    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd < 0) return -1;
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * d + 10));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    close(fd);
+    if (free) return d;
+  }
+  return -1;
+}
+
 class Server {
  public:
   explicit Server(ServerOptions options = {}) : process_(options.cairnd) {
-    domain_ = options.domain >= 0 ? options.domain : FreeDomain();
+    domain_ = options.domain >= 0 ? options.domain : cairn::testing::FreeDomain();
     if (domain_ < 0) {
       error_ = "no free DDS domain on 127.0.0.1";
       return;
@@ -84,25 +106,6 @@ class Server {
   std::string output() const { return process_.output(); }
 
  private:
-  // A domain is free when its first participant's unicast discovery port (7400 + 250 d + 10,
-  // RTPS's default port mapping) can be bound on 127.0.0.1: no Cairn participant uses it.
-  static int FreeDomain() {
-    std::vector<int> domains;
-    for (int d = 100; d < 232; ++d) domains.push_back(d);
-    std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
-    for (int d : domains) {
-      const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-      if (fd < 0) return -1;
-      sockaddr_in addr{};
-      addr.sin_family = AF_INET;
-      addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * d + 10));
-      addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-      close(fd);
-      if (free) return d;
-    }
-    return -1;
-  }
 
   CairndProcess process_;
   int domain_ = -1;

@@ -12,7 +12,7 @@
 namespace cairn::services {
 
 /// The "type" field of a request document ("path", ...), or an error.
-std::optional<std::string> RequestType(std::string_view json_text, std::string* error);
+Result<std::string> RequestType(std::string_view json_text);
 
 
 /// `[{"id": "...", "position": [x, y, z], "velocity": [...], "curvature": k, "radius": r}, ...]`
@@ -23,6 +23,10 @@ bool ParsePathReply(std::string_view json_text, PathReplyMsg* out, std::string* 
 bool ParseCraters(std::string_view json_text, std::vector<geometry::Ring>* out, std::string* error);
 std::string CratersToJson(const std::vector<geometry::Ring>& craters);
 
-std::optional<std::string> ReadFile(const std::string& path, std::string* error);
+/// A request, crater or spec file: regular files only, at most the request size limit; the
+/// error names the path and the OS's reason.
+Result<std::string> ReadFile(const std::string& path);
+/// ReadFile + ParseCraters; the error names the file.
+Result<std::vector<geometry::Ring>> ReadCraterFile(const std::string& path);
 
 }  // namespace cairn::services
