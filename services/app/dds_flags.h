@@ -30,8 +30,8 @@ struct DdsFlags {
   std::optional<services::DdsConfig> Resolve(std::string* error) const {
     services::DdsConfig config;
     if (!config_file.empty()) {
-      auto loaded = services::LoadDdsConfig(config_file, error);
-      if (!loaded) return std::nullopt;
+      auto loaded = services::LoadDdsConfig(config_file);
+      if (!loaded) return *error = loaded.message(), std::nullopt;
       config = *loaded;
     }
     if (domain) config.domain_id = *domain;

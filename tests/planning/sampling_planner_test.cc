@@ -157,7 +157,10 @@ TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
     for (size_t i = 1; i + 1 < r.path.size(); ++i) {
       const Vec2 a = r.path[i - 1], b = r.path[i], c = r.path[i + 1];
       const double ab = geometry::Distance(a, b), bc = geometry::Distance(b, c), ca = geometry::Distance(c, a);
-      if (ab < 0.2 || bc < 0.2) continue;  // a cusp of Reeds-Shepp, or points too close to tell
+      if (ab < 0.2 || bc < 0.2) continue;  // points too close to tell
+      // A Reeds-Shepp cusp (the vehicle reverses at b): not a turn. Which triples straddle a cusp
+      // depends on the path RRT* found in its time budget, so this is checked, not assumed.
+      if ((b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) <= 0) continue;
       max_curvature = std::max(max_curvature, 2 * std::abs(geometry::Orient(a, b, c)) / (ab * bc * ca));
     }
     EXPECT_LE(max_curvature, 1.0 / turning * 1.05) << "tighter than the turning radius";

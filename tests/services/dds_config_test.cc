@@ -29,8 +29,8 @@ int CountShm(const eprosima::fastdds::dds::DomainParticipantQos& qos) {
 
 TEST(DdsConfig, LoopbackIsUnicastOn127001WithOrWithoutSharedMemory) {
   std::string error;
-  auto config = LoadDdsConfig(WriteConfig("shm_off", R"({"domain_id": 7, "shared_memory": false})"), &error);
-  ASSERT_TRUE(config) << error;
+  auto config = LoadDdsConfig(WriteConfig("shm_off", R"({"domain_id": 7, "shared_memory": false})"));
+  ASSERT_TRUE(config) << config.message();
   EXPECT_EQ(config->domain_id, 7);
   EXPECT_FALSE(config->shared_memory);
   for (const bool shm : {true, false}) {
@@ -55,8 +55,9 @@ TEST(DdsConfig, LoopbackIsUnicastOn127001WithOrWithoutSharedMemory) {
   }
   // A wrong type is a clear error naming the file.
   const std::string bad = WriteConfig("shm_bad", R"({"shared_memory": "no"})");
-  EXPECT_FALSE(LoadDdsConfig(bad, &error));
-  EXPECT_NE(error.find(bad), std::string::npos) << error;
+  const auto refused = LoadDdsConfig(bad);
+  EXPECT_FALSE(refused);
+  EXPECT_NE(refused.message().find(bad), std::string::npos) << refused.message();
 }
 
 }  // namespace

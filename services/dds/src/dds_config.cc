@@ -12,19 +12,16 @@ std::optional<TransportProfile> ParseProfile(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error) {
+Result<DdsConfig> LoadDdsConfig(const std::string& path) {
   auto text = ReadFile(path);
-  if (!text) return *error = text.message(), std::nullopt;
+  if (!text) return Error{text.message()};
   DdsConfig config;
   try {
     const auto j = nlohmann::json::parse(*text);
     if (j.contains("domain_id")) config.domain_id = j["domain_id"].get<int>();
     if (j.contains("profile")) {
       auto profile = ParseProfile(j["profile"].get<std::string>());
-      if (!profile) {
-        *error = path + ": profile must be \"loopback\" or \"deployment\"";
-        return std::nullopt;
-      }
+      if (!profile) return Error{path + ": profile must be \"loopback\" or \"deployment\""};
       config.profile = *profile;
     }
     if (j.contains("initial_peers"))
@@ -33,13 +30,9 @@ std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* err
       config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
   } catch (const nlohmann::json::exception& e) {
-    *error = path + ": " + e.what();
-    return std::nullopt;
+    return Error{path + ": " + e.what()};
   }
-  if (config.domain_id < 0 || config.domain_id > 232) {
-    *error = path + ": domain_id must be in [0, 232]";
-    return std::nullopt;
-  }
+  if (config.domain_id < 0 || config.domain_id > 232) return Error{path + ": domain_id must be in [0, 232]"};
   return config;
 }
 

@@ -213,8 +213,9 @@ NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const Query
       r.moving_obstacles.push_back(o);
     }
   if (!r.octree.empty()) {
-    std::string error;
-    if (!ResolveMapFile(context, request.octree, &r.octree, &error)) return Invalid<NullSpaceStepReplyMsg>(r.id, "octree: " + error);
+    auto path = ResolveMapFile(context, request.octree);
+    if (!path) return Invalid<NullSpaceStepReplyMsg>(r.id, "octree: " + path.message());
+    r.octree = *path;
   }
   return HandleNullSpaceStep(r);
 }

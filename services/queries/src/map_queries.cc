@@ -79,8 +79,9 @@ MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& c
   if (request.map.empty() && !context.open_client_files)
     return Invalid(request.id, "this cairnd keeps no world map (started with --no-map)");
   MapQueryRequestMsg r = request;
-  std::string error;
-  if (!ResolveMapFile(context, request.map, &r.map, &error)) return Invalid(request.id, "map: " + error);
+  auto path = ResolveMapFile(context, request.map);
+  if (!path) return Invalid(request.id, "map: " + path.message());
+  r.map = *path;
   return HandleMapQueryFile(r);
 }
 

@@ -177,14 +177,14 @@ PathReplyMsg Handle(const PathRequestMsg& request, const QueryContext& context) 
       return map->Read([&](const perception::WorldModel& m) { return perception::MapFootprints(m, o, out); });
     };
   } else if (request.use_map && !request.map.empty()) {
-    std::string path, error;
-    if (!ResolveMapFile(context, request.map, &path, &error)) {
+    auto path = ResolveMapFile(context, request.map);
+    if (!path) {
       PathReplyMsg reply;
       reply.id = request.id;
-      reply.message = "use_map: " + error;
+      reply.message = "use_map: " + path.message();
       return reply;
     }
-    source = MapFileFootprints(path);
+    source = MapFileFootprints(*path);
   } else if (context.open_client_files) {
     source = MapFileFootprints(request.map);
   }

@@ -6,39 +6,25 @@
 
 namespace cairn::services {
 
-bool ResolveMapFile(const QueryContext& context, const std::string& name, std::string* path, std::string* error) {
-  if (context.open_client_files) {
-    *path = name;
-    return true;
-  }
-  if (context.maps_dir.empty()) {
-    *error = "cairnd does not open files named by clients; its operator can offer maps by name with --maps-dir";
-    return false;
-  }
+Result<std::string> ResolveMapFile(const QueryContext& context, const std::string& name) {
+  if (context.open_client_files) return name;
+  if (context.maps_dir.empty())
+    return Error{"cairnd does not open files named by clients; its operator can offer maps by name with --maps-dir"};
   if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." ||
-      name.find('\0') != std::string::npos) {
-    *error = "map name \"" + name + "\" must be a plain file name inside cairnd's --maps-dir";
-    return false;
-  }
+      name.find('\0') != std::string::npos)
+    return Error{"map name \"" + name + "\" must be a plain file name inside cairnd's --maps-dir"};
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path dir = fs::canonical(context.maps_dir, ec);
-  if (ec) {
-    *error = "cairnd's --maps-dir is not readable";
-    return false;
-  }
+  if (ec)
+    return Error{"cairnd's --maps-dir is not readable"};
   const fs::path candidate = fs::canonical(dir / name, ec);  // resolves symlinks
-  if (ec || candidate.parent_path() != dir) {
-    *error = "no map named \"" + name + "\" in cairnd's --maps-dir";
-    return false;
-  }
+  if (ec || candidate.parent_path() != dir)
+    return Error{"no map named \"" + name + "\" in cairnd's --maps-dir"};
   struct stat st {};
-  if (::stat(candidate.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
-    *error = "map \"" + name + "\" is not a regular file";
-    return false;
-  }
-  *path = candidate.string();
-  return true;
+  if (::stat(candidate.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    return Error{"map \"" + name + "\" is not a regular file"};
+  return candidate.string();
 }
 
 std::chrono::steady_clock::time_point Deadline(const QueryContext& context, int request_deadline_ms) {

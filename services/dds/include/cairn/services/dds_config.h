@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/services/status.h"
+
 namespace cairn::services {
 
 enum class TransportProfile { kLoopback, kDeployment };
@@ -28,7 +30,7 @@ struct DdsConfig {
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
 /// "max_initial_peers_range": 32, "shared_memory": true}; missing fields keep their defaults.
-std::optional<DdsConfig> LoadDdsConfig(const std::string& path, std::string* error);
+Result<DdsConfig> LoadDdsConfig(const std::string& path);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
 
 /// Topic names (part of the interface contract).

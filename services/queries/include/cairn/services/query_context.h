@@ -4,6 +4,8 @@
 #include <chrono>
 #include <string>
 
+#include "cairn/services/status.h"
+
 namespace cairn::services {
 
 class World;
@@ -34,7 +36,7 @@ std::chrono::steady_clock::time_point Deadline(const QueryContext& context, int 
 
 /// Resolves a map file named by a request under the context's policy: the path itself when
 /// client files may be opened, else `maps_dir/name` for a plain name of a regular file inside it
-/// (no '/', no "..", no symlink out). Returns the path, or an error message in `*error`.
-bool ResolveMapFile(const QueryContext& context, const std::string& name, std::string* path, std::string* error);
+/// (no '/', no "..", no symlink out). Returns the path or why not.
+Result<std::string> ResolveMapFile(const QueryContext& context, const std::string& name);
 
 }  // namespace cairn::services
