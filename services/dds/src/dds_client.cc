@@ -40,15 +40,10 @@ class Endpoint : public dds::DataReaderListener {
             const std::string& query) {
     req_type_.reset(new ReqPubSub());
     rep_type_.reset(new RepPubSub());
-    req_type_.register_type(participant);
-    rep_type_.register_type(participant);
-    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
-                                                req_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
-                                                rep_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (!req_topic || !rep_topic) return false;
-    writer_ = pub->create_datawriter(req_topic, detail::RequestReplyWriterQos());
-    reader_ = sub->create_datareader(rep_topic, detail::RequestReplyReaderQos(), this);
+    const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
+    if (!topics.request || !topics.reply) return false;
+    writer_ = pub->create_datawriter(topics.request, detail::RequestReplyWriterQos());
+    reader_ = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
     return writer_ && reader_;
   }
 

@@ -46,14 +46,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
             typename Handler, typename Reject>
   bool AddEndpoint(const std::string& query, Handler handler, Reject reject) {
     dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
-    req_type.register_type(participant);
-    rep_type.register_type(participant);
-    auto* req_topic = participant->create_topic("cairn/" + query + "/request",
-                                                req_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    auto* rep_topic = participant->create_topic("cairn/" + query + "/reply",
-                                                rep_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (!req_topic || !rep_topic) return false;
-    dds::DataWriter* writer = publisher->create_datawriter(rep_topic, detail::RequestReplyWriterQos());
+    const auto topics = detail::CreateQueryTopics(participant, query, req_type, rep_type);
+    if (!topics.request || !topics.reply) return false;
+    dds::DataWriter* writer = publisher->create_datawriter(topics.reply, detail::RequestReplyWriterQos());
     if (!writer) return false;
     auto drain = [this, writer, handler, reject, query](dds::DataReader* reader) {
       dds::SampleInfo info;
@@ -86,7 +81,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     // The reader is created last, with the drain registered first, so no sample is missed.
     std::lock_guard<std::mutex> lock(drain_mutex);
     dds::DataReader* reader =
-        subscriber->create_datareader(req_topic, detail::RequestReplyReaderQos(), nullptr);
+        subscriber->create_datareader(topics.request, detail::RequestReplyReaderQos(), nullptr);
     if (!reader) return false;
     drains_[reader] = drain;
     readers_.push_back(reader);

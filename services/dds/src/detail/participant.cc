@@ -112,4 +112,12 @@ bool CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, 
   return true;
 }
 
+QueryTopics CreateQueryTopics(dds::DomainParticipant* participant, const std::string& query,
+                              dds::TypeSupport& request_type, dds::TypeSupport& reply_type) {
+  request_type.register_type(participant);
+  reply_type.register_type(participant);
+  return {participant->create_topic("cairn/" + query + "/request", request_type.get_type_name(), dds::TOPIC_QOS_DEFAULT),
+          participant->create_topic("cairn/" + query + "/reply", reply_type.get_type_name(), dds::TOPIC_QOS_DEFAULT)};
+}
+
 }  // namespace cairn::services::detail

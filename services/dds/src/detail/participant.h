@@ -25,6 +25,16 @@ struct ParticipantParts {
 bool CreateParticipant(const DdsConfig& config, eprosima::fastdds::dds::TypeSupport& craters_type,
                        ParticipantParts* out, std::string* error);
 
+/// A query's topic pair cairn/<query>/{request,reply}, both types registered first; nulls when
+/// the participant refuses either.
+struct QueryTopics {
+  eprosima::fastdds::dds::Topic* request = nullptr;
+  eprosima::fastdds::dds::Topic* reply = nullptr;
+};
+QueryTopics CreateQueryTopics(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& query,
+                              eprosima::fastdds::dds::TypeSupport& request_type,
+                              eprosima::fastdds::dds::TypeSupport& reply_type);
+
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();
 eprosima::fastdds::dds::DataReaderQos RequestReplyReaderQos();
