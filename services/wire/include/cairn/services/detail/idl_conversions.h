@@ -17,8 +17,6 @@ Eigen::Vector3d FromIdl(const proto::Vec3& v);
 proto::QueryStatus ToIdl(QueryStatus status);
 QueryStatus FromIdl(proto::QueryStatus status);
 
-proto::MovingObstacle ToIdl(const MovingObstacleMsg& msg);
-MovingObstacleMsg FromIdl(const proto::MovingObstacle& idl);
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
 std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
 
@@ -26,12 +24,6 @@ std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons
 /// platform that fails ValidatePlatform, so the handler answers INVALID_REQUEST with a message.
 proto::StewartPlatformSpec ToIdl(const StewartPlatformMsg& msg);
 StewartPlatformMsg FromIdl(const proto::StewartPlatformSpec& idl);
-proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& msg);
-StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& idl);
-proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& msg);
-StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& idl);
-proto::InterceptRequest ToIdl(const InterceptRequestMsg& msg);
-InterceptRequestMsg FromIdl(const proto::InterceptRequest& idl);
 
 proto::ArmChain ToIdl(const ArmChainMsg& msg);
 proto::BoxIdl ToIdl(const planning::BoxObstacle& box);
@@ -52,15 +44,21 @@ std::optional<SensorSample> FromIdl(const proto::StereoSample& idl, std::string*
 proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
 proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
 proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
-proto::StateTransferReply ToIdl(const StateTransferReplyMsg& msg);
-StateTransferReplyMsg FromIdl(const proto::StateTransferReply& idl);
-proto::SingularityRequest ToIdl(const SingularityRequestMsg& msg);
-SingularityRequestMsg FromIdl(const proto::SingularityRequest& idl);
-proto::SingularityReply ToIdl(const SingularityReplyMsg& msg);
-SingularityReplyMsg FromIdl(const proto::SingularityReply& idl);
-proto::WorkspaceMapRequest ToIdl(const WorkspaceMapRequestMsg& msg);
-WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& idl);
-proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& msg);
-WorkspaceMapReplyMsg FromIdl(const proto::WorkspaceMapReply& idl);
+
+// The query messages whose IDL form is still hand-written (their JSON nests what the IDL
+// flattens, or the reverse); the others come from their declared fields (detail/query_idl.h).
+#define CAIRN_HAND_WRITTEN_IDL(Stem)              \
+  proto::Stem ToIdl(const Stem##Msg& msg);        \
+  Stem##Msg FromIdl(const proto::Stem& idl);
+CAIRN_HAND_WRITTEN_IDL(MovingObstacle)
+CAIRN_HAND_WRITTEN_IDL(StewartWorkspaceRequest)
+CAIRN_HAND_WRITTEN_IDL(StewartWorkspaceReply)
+CAIRN_HAND_WRITTEN_IDL(InterceptRequest)
+CAIRN_HAND_WRITTEN_IDL(StateTransferReply)
+CAIRN_HAND_WRITTEN_IDL(SingularityRequest)
+CAIRN_HAND_WRITTEN_IDL(SingularityReply)
+CAIRN_HAND_WRITTEN_IDL(WorkspaceMapRequest)
+CAIRN_HAND_WRITTEN_IDL(WorkspaceMapReply)
+#undef CAIRN_HAND_WRITTEN_IDL
 
 }  // namespace cairn::services::detail
