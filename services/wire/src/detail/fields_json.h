@@ -22,18 +22,6 @@
 namespace cairn::services::detail {
 
 template <typename T>
-struct IsOptional : std::false_type {};
-template <typename T>
-struct IsOptional<std::optional<T>> : std::true_type {};
-template <typename T>
-struct IsStdVector : std::false_type {};
-template <typename T, typename A>
-struct IsStdVector<std::vector<T, A>> : std::true_type {};
-template <typename T>
-struct IsStdArray : std::false_type {};
-template <typename T, size_t N>
-struct IsStdArray<std::array<T, N>> : std::true_type {};
-template <typename T>
 inline constexpr bool kIsEigen = std::is_base_of_v<Eigen::EigenBase<T>, T>;
 
 /// Names of an enum's values in JSON; specialised beside the enum's field declarations.

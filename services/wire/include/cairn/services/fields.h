@@ -16,10 +16,14 @@
 // archives use it wherever that type appears.
 //
 // This header is light on purpose (no JSON, no Fast DDS): message headers include it.
+#include <array>
+#include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 namespace cairn::services {
 
@@ -77,6 +81,22 @@ inline FieldRule IdlFlat() { FieldRule r; r.idl_flat = true; return r; }
 inline FieldRule JsonFlat() { FieldRule r; r.json_flat = true; return r; }
 /// A reply field written whatever the status (the ids of the failing constraints, say).
 inline FieldRule Always() { FieldRule r; r.always = true; return r; }
+
+namespace detail {
+// Shapes the JSON and IDL archives tell apart.
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
+template <typename T>
+struct IsStdVector : std::false_type {};
+template <typename T, typename A>
+struct IsStdVector<std::vector<T, A>> : std::true_type {};
+template <typename T>
+struct IsStdArray : std::false_type {};
+template <typename T, size_t N>
+struct IsStdArray<std::array<T, N>> : std::true_type {};
+}  // namespace detail
 
 /// Specialised by CAIRN_FIELDS for every declared type.
 template <typename T>

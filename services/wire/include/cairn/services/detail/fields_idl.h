@@ -16,19 +16,6 @@
 
 namespace cairn::services::detail {
 
-template <typename T>
-struct IdlIsOptional : std::false_type {};
-template <typename T>
-struct IdlIsOptional<std::optional<T>> : std::true_type {};
-template <typename T>
-struct IdlIsVector : std::false_type {};
-template <typename T, typename A>
-struct IdlIsVector<std::vector<T, A>> : std::true_type {};
-template <typename T>
-struct IdlIsArray : std::false_type {};
-template <typename T, size_t N>
-struct IdlIsArray<std::array<T, N>> : std::true_type {};
-
 /// True when `Has` (the `has_<name>` accessor lambda) compiles for IDL type `Idl`.
 template <typename Has, typename Idl, typename = void>
 struct IdlHasFlag : std::false_type {};
@@ -47,14 +34,14 @@ struct IdlWriter {
   void operator()(const char*, const T& v, Get&& get, Has&& has, const FieldRule& rule) {
     if constexpr (std::is_void_v<std::invoke_result_t<Get, Idl&>>) {
       return;  // a JSON-only field
-    } else if constexpr (IdlIsOptional<T>::value) {
+    } else if constexpr (IsOptional<T>::value) {
       if constexpr (IdlHasFlag<Has, Idl>::value) {
         using Flag = std::invoke_result_t<Has, Idl&>;
         if constexpr (std::is_lvalue_reference_v<Flag> && !std::is_const_v<std::remove_reference_t<Flag>>)
           has(idl) = v.has_value();  // a has_<name> member; a condition on other members is only read
       }
       if (v) PutIdl(*v, get(idl));
-    } else if constexpr (IdlIsVector<T>::value) {
+    } else if constexpr (IsStdVector<T>::value) {
       // A bounded IDL sequence (sequence<double, 6>) cannot carry more; the handler sees the rest
       // as missing, and the JSON reader already refused it with MaxSize.
       if (static_cast<int>(v.size()) > rule.max_size) PutIdl(T(v.begin(), v.begin() + rule.max_size), get(idl));
@@ -68,7 +55,7 @@ struct IdlWriter {
 template <typename U>
 bool IdlEmpty(const U& in) {
   if constexpr (std::is_same_v<U, proto::DenseMatrix>) return in.rows() == 0 && in.cols() == 0 && in.data().empty();
-  else if constexpr (IdlIsVector<U>::value || std::is_same_v<U, std::string>) return in.empty();
+  else if constexpr (IsStdVector<U>::value || std::is_same_v<U, std::string>) return in.empty();
   else return false;
 }
 
@@ -97,7 +84,7 @@ struct IdlReader {
   }
   template <typename T, typename In, typename Has>
   void Read(T& v, const In& in, Has&& has, const FieldRule& rule) {
-    if constexpr (IdlIsOptional<T>::value) {
+    if constexpr (IsOptional<T>::value) {
       bool present;
       if constexpr (IdlHasFlag<Has, const Idl>::value) present = has(idl);
       else present = !IdlEmpty(in);
@@ -151,9 +138,9 @@ void PutIdl(const T& v, U& out) {
     out.y(v.y());
   } else if constexpr (std::is_same_v<U, proto::DenseMatrix>) {
     out = ToIdl(Eigen::MatrixXd(v));
-  } else if constexpr (IdlIsVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
+  } else if constexpr (IsStdVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
     out.assign(v.data(), v.data() + v.size());
-  } else if constexpr ((IdlIsVector<T>::value || IdlIsArray<T>::value) && IdlIsVector<U>::value) {
+  } else if constexpr ((IsStdVector<T>::value || IsStdArray<T>::value) && IsStdVector<U>::value) {
     out.clear();
     out.reserve(v.size());
     for (const auto& e : v) {
@@ -192,7 +179,7 @@ void TakeIdl(const U& in, T& v) {
     } else {
       v = m;
     }
-  } else if constexpr (IdlIsVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
+  } else if constexpr (IsStdVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
     if constexpr (T::RowsAtCompileTime > 0) {
       // A sequence of the wrong length cannot be rejected by type here: it becomes NaN, which
       // the handler refuses with a message.
@@ -201,10 +188,10 @@ void TakeIdl(const U& in, T& v) {
     } else {
       v = in.empty() ? T() : T(Eigen::Map<const Eigen::VectorXd>(in.data(), in.size()));
     }
-  } else if constexpr (IdlIsArray<T>::value && IdlIsVector<U>::value) {
+  } else if constexpr (IsStdArray<T>::value && IsStdVector<U>::value) {
     if (in.size() == v.size())
       for (size_t i = 0; i < v.size(); ++i) TakeIdl(in[i], v[i]);
-  } else if constexpr (IdlIsVector<T>::value && IdlIsVector<U>::value) {
+  } else if constexpr (IsStdVector<T>::value && IsStdVector<U>::value) {
     v.clear();
     v.reserve(in.size());
     for (const auto& x : in) {
