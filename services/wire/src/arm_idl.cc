@@ -157,26 +157,6 @@ planning::TaskKind FromIdl(const std::string& task) {
   return task == "pose" ? planning::TaskKind::kPose : planning::TaskKind::kPosition;
 }
 
-proto::SingularityRequest ToIdl(const SingularityRequestMsg& m) {
-  proto::SingularityRequest r;
-  r.id(m.id);
-  r.chain(ToIdl(m.chain));
-  if (m.q) r.q(V(*m.q));
-  r.frame(m.frame.value_or(-1));
-  r.symbolic(m.symbolic);
-  if (m.weights) r.weights(V(*m.weights));
-  return r;
-}
-SingularityRequestMsg FromIdl(const proto::SingularityRequest& r) {
-  SingularityRequestMsg m;
-  m.id = r.id();
-  m.chain = FromIdl(r.chain());
-  if (!r.q().empty()) m.q = V(r.q());
-  if (r.frame() >= 0) m.frame = r.frame();
-  m.symbolic = r.symbolic();
-  if (!r.weights().empty()) m.weights = V(r.weights());
-  return m;
-}
 proto::SingularityReply ToIdl(const SingularityReplyMsg& m) {
   proto::SingularityReply r;
   r.id(m.id);

@@ -264,22 +264,6 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
   });
 }
 
-bool ParseSingularityRequest(std::string_view text, SingularityRequestMsg* out, std::string* error) {
-  *out = {};
-  return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "chain", "q", "frame", "symbolic", "weights"});
-    out->chain = ParseChain(RequireField(j, "chain"));
-    if (j.contains("q")) out->q = RequireVector(j["q"], "q", 0, 64);
-    if (j.contains("frame")) {
-      const double f = RequireNumber(j["frame"], "frame");
-      if (f != std::floor(f) || std::abs(f) > 1000) throw JsonError{"frame must be an integer"};
-      out->frame = static_cast<int>(f);
-    }
-    if (j.contains("symbolic")) out->symbolic = j["symbolic"].get<bool>();
-    if (j.contains("weights")) out->weights = RequireVector(j["weights"], "weights", 6);
-  });
-}
-
 bool ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* out, std::string* error) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {

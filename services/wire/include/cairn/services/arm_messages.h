@@ -249,9 +249,20 @@ CAIRN_FIELDS(NullSpaceStepReplyMsg) {
   CAIRN_FIELD(obstacles_used);
 }
 
+CAIRN_FIELDS(SingularityRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(chain, Required());
+  CAIRN_FIELD(q, MaxSize(64));
+  CAIRN_FIELD_IDL_PRESENT_IF(frame, m.frame() >= 0, Range(-1000, 1000) | IdlAbsentAs(-1));  // IDL: < 0 is the end frame
+  CAIRN_FIELD(symbolic);
+  CAIRN_FIELD(weights, Size(6));
+}
+
 bool ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out, std::string* error);
 bool ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out, std::string* error);
-bool ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out, std::string* error);
+inline bool ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out, std::string* error) {
+  return ParseRequestFields(json, out, error);
+}
 bool ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out, std::string* error);
 
 std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply);

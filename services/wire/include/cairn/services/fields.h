@@ -42,6 +42,8 @@ struct FieldRule {
   bool json_flat = false;   // JSON: the field's own fields sit in the parent object
   bool idl_flat = false;    // IDL: the field's own fields sit in the parent IDL struct
   bool always = false;      // JSON reply: written even when the status is not OK
+  bool has_idl_absent = false;  // IDL writer: an absent optional is written as `idl_absent`
+  double idl_absent = 0;
 
   FieldRule operator|(const FieldRule& o) const {
     const FieldRule d;
@@ -60,6 +62,7 @@ struct FieldRule {
     if (o.json_flat != d.json_flat) r.json_flat = o.json_flat;
     if (o.idl_flat != d.idl_flat) r.idl_flat = o.idl_flat;
     if (o.always != d.always) r.always = o.always;
+    if (o.has_idl_absent) r.has_idl_absent = true, r.idl_absent = o.idl_absent;
     return r;
   }
 };
@@ -79,6 +82,9 @@ inline FieldRule Flat() { FieldRule r; r.json_flat = r.idl_flat = true; return r
 inline FieldRule IdlFlat() { FieldRule r; r.idl_flat = true; return r; }
 /// JSON: the field's own fields sit in the parent object (the IDL keeps a member of its own).
 inline FieldRule JsonFlat() { FieldRule r; r.json_flat = true; return r; }
+/// IDL writer: an absent optional number goes on the wire as `value` (the IDL's "< 0: default";
+/// read it back with CAIRN_FIELD_IDL_PRESENT_IF).
+inline FieldRule IdlAbsentAs(double value) { FieldRule r; r.has_idl_absent = true; r.idl_absent = value; return r; }
 /// A reply field written whatever the status (the ids of the failing constraints, say).
 inline FieldRule Always() { FieldRule r; r.always = true; return r; }
 

@@ -40,7 +40,12 @@ struct IdlWriter {
         if constexpr (std::is_lvalue_reference_v<Flag> && !std::is_const_v<std::remove_reference_t<Flag>>)
           has(idl) = v.has_value();  // a has_<name> member; a condition on other members is only read
       }
-      if (v) PutIdl(*v, get(idl));
+      if (v) {
+        PutIdl(*v, get(idl));
+      } else if (rule.has_idl_absent) {
+        if constexpr (std::is_arithmetic_v<typename T::value_type>)
+          PutIdl(static_cast<typename T::value_type>(rule.idl_absent), get(idl));
+      }
     } else if constexpr (IsStdVector<T>::value) {
       // A bounded IDL sequence (sequence<double, 6>) cannot carry more; the handler sees the rest
       // as missing, and the JSON reader already refused it with MaxSize.
