@@ -327,6 +327,21 @@ void BulkUpdate(octomap::OcTree& t, const std::vector<uint64_t>& codes, bool occ
   }
 }
 
+// Every collapsible node below the root pruned, deepest first. OctoMap's prune() stops at the
+// first level where it prunes nothing, so what it leaves depends on the rest of the tree; its
+// updateNode (lazy_eval = false, graph2tree's path) keeps the tree fully pruned. A fully pruned
+// tree is a function of its voxels alone — the same whether built in one piece or as tiles
+// merged later (build-map --mpi).
+void PruneFully(octomap::OcTree& t, octomap::OcTreeNode* node, int depth) {
+  if (!t.nodeHasChildren(node)) return;
+  for (unsigned i = 0; i < 8; ++i)
+    if (t.nodeChildExists(node, i)) PruneFully(t, t.getNodeChild(node, i), depth + 1);
+  if (depth > 0 && t.isNodeCollapsible(node)) t.pruneNode(node);
+}
+void PruneFully(octomap::OcTree& t) {
+  if (t.getRoot()) PruneFully(t, t.getRoot(), 0);
+}
+
 }  // namespace
 
 std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
@@ -409,9 +424,12 @@ WorldModel WorldModel::Clone() const {
 double WorldModel::resolution() const { return impl_->tree->getResolution(); }
 const SensorModel& WorldModel::sensor_model() const { return impl_->model; }
 
-std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
-                                                        const Eigen::Vector3d& origin, double max_range, bool fast,
-                                                        const SensorModel* model) {
+namespace {
+
+// Refuses what OctoMap's ray casting cannot take (its key conversion and KeyRay are undefined or
+// assert past these limits); nullopt when the cloud can be inserted.
+std::optional<std::string> CheckPointCloud(const octomap::OcTree& t, const std::vector<Eigen::Vector3d>& points,
+                                           const Eigen::Vector3d& origin, double max_range, const SensorModel* model) {
   if (!origin.allFinite()) return "sensor origin is not finite";
   if (points.size() > 50000000) return "more than 50 million points in one cloud";
   for (size_t i = 0; i < points.size(); ++i)
@@ -419,7 +437,6 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
   if (std::isnan(max_range)) return "max_range is NaN";
   if (model)
     if (auto e = ValidateSensorModel(*model)) return e;
-  auto& t = *impl_->tree;
   // Every ray end must lie in the addressable cube (InsideTree): OctoMap's key conversion is
   // undefined beyond it. With a max range the rays are cut at origin + max_range.
   const double extent = 32767.0 * t.getResolution();
@@ -452,20 +469,71 @@ std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen:
         return "point " + std::to_string(i) + " is outside the map's extent of +-" + std::to_string(extent) +
                " m (give a max_range to cut such rays)";
   }
-  if (model) Apply(t, *model);
-  if (!fast) {
-    octomap::Pointcloud cloud;
-    cloud.reserve(points.size());
-    for (const auto& p : points) cloud.push_back(P(p));
-    t.insertPointCloud(cloud, P(origin), max_range, false, false);
-  } else {
-    std::vector<uint64_t> free, occupied;
-    ComputeUpdateSorted(t, points, P(origin), max_range, &free, &occupied);
-    BulkUpdate(t, free, false, impl_->track_changes ? &impl_->changes : nullptr);
-    BulkUpdate(t, occupied, true, impl_->track_changes ? &impl_->changes : nullptr);
-    t.updateInnerOccupancy();
-    t.prune();  // OctoMap prunes as it goes; we prune once (same occupancy, same memory)
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> WorldModel::ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points,
+                                                               const Eigen::Vector3d& origin, double max_range,
+                                                               VoxelUpdate* update, const SensorModel* model) const {
+  if (auto e = CheckPointCloud(*impl_->tree, points, origin, max_range, model)) return e;
+  update->model = model ? *model : impl_->model;
+  ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied);
+  return std::nullopt;
+}
+
+std::optional<std::string> WorldModel::ValidatePointCloud(const std::vector<Eigen::Vector3d>& points,
+                                                          const Eigen::Vector3d& origin, double max_range) const {
+  return CheckPointCloud(*impl_->tree, points, origin, max_range, nullptr);
+}
+
+VoxelUpdate WorldModel::ComputeVoxelUpdate(const std::vector<Eigen::Vector3d>& free_W,
+                                           const std::vector<Eigen::Vector3d>& occ_W, const SensorModel& model) const {
+  const auto& t = *impl_->tree;
+  // One update per voxel per reading, occupied winning (as in a point cloud).
+  VoxelUpdate u;
+  u.model = model;
+  std::vector<uint64_t> free;
+  octomap::OcTreeKey k;
+  for (const auto& p : occ_W)
+    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) u.occupied.push_back(Code(k));
+  for (const auto& p : free_W)
+    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) free.push_back(Code(k));
+  std::sort(u.occupied.begin(), u.occupied.end());
+  u.occupied.erase(std::unique(u.occupied.begin(), u.occupied.end()), u.occupied.end());
+  std::sort(free.begin(), free.end());
+  free.erase(std::unique(free.begin(), free.end()), free.end());
+  std::set_difference(free.begin(), free.end(), u.occupied.begin(), u.occupied.end(), std::back_inserter(u.free));
+  return u;
+}
+
+void WorldModel::ApplyUpdate(const VoxelUpdate& u) {
+  auto& t = *impl_->tree;
+  Apply(t, u.model);
+  BulkUpdate(t, u.free, false, impl_->track_changes ? &impl_->changes : nullptr);
+  BulkUpdate(t, u.occupied, true, impl_->track_changes ? &impl_->changes : nullptr);
+  t.updateInnerOccupancy();
+  PruneFully(t);  // OctoMap prunes as it goes; we prune once (same tree, node for node)
+  Apply(t, impl_->model);
+}
+
+std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
+                                                        const Eigen::Vector3d& origin, double max_range, bool fast,
+                                                        const SensorModel* model) {
+  if (fast) {
+    VoxelUpdate u;
+    if (auto e = ComputePointCloudUpdate(points, origin, max_range, &u, model)) return e;
+    ApplyUpdate(u);
+    return std::nullopt;
   }
+  auto& t = *impl_->tree;
+  if (auto e = CheckPointCloud(t, points, origin, max_range, model)) return e;
+  if (model) Apply(t, *model);
+  octomap::Pointcloud cloud;
+  cloud.reserve(points.size());
+  for (const auto& p : points) cloud.push_back(P(p));
+  t.insertPointCloud(cloud, P(origin), max_range, false, false);
   if (model) Apply(t, impl_->model);
   return std::nullopt;
 }
@@ -522,25 +590,7 @@ std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double m
 
 void WorldModel::UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const std::vector<Eigen::Vector3d>& occ_W,
                               const SensorModel& model) {
-  auto& t = *impl_->tree;
-  Apply(t, model);
-  // One update per voxel per reading, occupied winning (as in a point cloud).
-  std::vector<uint64_t> free, occupied;
-  octomap::OcTreeKey k;
-  for (const auto& p : occ_W)
-    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) occupied.push_back(Code(k));
-  for (const auto& p : free_W)
-    if (InsideTree(t, P(p)) && t.coordToKeyChecked(P(p), k)) free.push_back(Code(k));
-  std::sort(occupied.begin(), occupied.end());
-  occupied.erase(std::unique(occupied.begin(), occupied.end()), occupied.end());
-  std::sort(free.begin(), free.end());
-  free.erase(std::unique(free.begin(), free.end()), free.end());
-  std::vector<uint64_t> only_free;
-  std::set_difference(free.begin(), free.end(), occupied.begin(), occupied.end(), std::back_inserter(only_free));
-  for (uint64_t c : only_free) t.updateNode(Key(c), false, true);
-  for (uint64_t c : occupied) t.updateNode(Key(c), true, true);
-  t.updateInnerOccupancy();
-  Apply(t, impl_->model);
+  ApplyUpdate(ComputeVoxelUpdate(free_W, occ_W, model));
 }
 
 std::optional<std::string> WorldModel::SetCraters(const std::vector<geometry::Ring>& craters, double depth) {
@@ -810,6 +860,73 @@ std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, 
   }
   w.impl_->tree->enableChangeDetection(false);
   return w;
+}
+
+namespace {
+
+// OctoMap creates a root only inside updateNode; merging tiles needs an empty root to hang
+// subtrees from. The root pointer and size are protected members of OcTreeBaseImpl, reached
+// through a member pointer formed in a derived class (no object of this type is ever made).
+struct TreeInternals : octomap::OcTree {
+  static octomap::OcTreeNode* EnsureRoot(octomap::OcTree& t, bool* created) {
+    auto root = &TreeInternals::root;
+    auto size = &TreeInternals::tree_size;
+    auto changed = &TreeInternals::size_changed;
+    *created = !(t.*root);
+    if (*created) {
+      t.*root = new octomap::OcTreeNode();
+      ++(t.*size);
+      t.*changed = true;
+    }
+    return t.*root;
+  }
+};
+
+}  // namespace
+
+std::vector<OctreeLeaf> WorldModel::Leaves() const {
+  std::vector<OctreeLeaf> out;
+  const auto& t = *impl_->tree;
+  out.reserve(t.getNumLeafNodes());
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+    out.push_back({Code(it.getKey()), static_cast<int>(it.getDepth()), it->getLogOdds()});
+  return out;
+}
+
+std::optional<std::string> WorldModel::AddLeaves(const std::vector<OctreeLeaf>& leaves) {
+  auto& t = *impl_->tree;
+  const int D = static_cast<int>(t.getTreeDepth());
+  std::optional<std::string> error;
+  for (const auto& leaf : leaves) {
+    if (leaf.depth < 0 || leaf.depth > D || !std::isfinite(leaf.log_odds)) {
+      error = "leaf " + std::to_string(leaf.code) + " has depth " + std::to_string(leaf.depth) + " or a non-finite value";
+      break;
+    }
+    bool fresh = false;
+    octomap::OcTreeNode* node = TreeInternals::EnsureRoot(t, &fresh);
+    bool overlap = leaf.depth == 0 && !fresh;
+    for (int d = 0; d < leaf.depth && !overlap; ++d) {
+      const unsigned idx = static_cast<unsigned>((leaf.code >> (3 * (D - 1 - d))) & 7);
+      const bool exists = t.nodeChildExists(node, idx);
+      if (exists) {
+        if (d + 1 == leaf.depth) overlap = true;  // the leaf itself is already there
+      } else {
+        if (!t.nodeHasChildren(node) && !fresh) overlap = true;  // inside a leaf already there
+        t.createNodeChild(node, idx);
+      }
+      node = t.getNodeChild(node, idx);
+      fresh = !exists;  // made by this descent: childless only until the next step
+    }
+    if (overlap) {
+      error = "leaf " + std::to_string(leaf.code) + " at depth " + std::to_string(leaf.depth) +
+              " overlaps a part of the map already present";
+      break;
+    }
+    node->setLogOdds(leaf.log_odds);
+  }
+  t.updateInnerOccupancy();
+  PruneFully(t);
+  return error;
 }
 
 bool WorldModel::SameOccupancy(const WorldModel& other, double tol, std::string* diff) const {

@@ -87,10 +87,11 @@ int main(int argc, char** argv) {
 
   cairn::app::BuildMapArgs build_map;
   auto* bm = app.add_subcommand("build-map",
-                                "build an OctoMap offline from a Cairn sensor log (.cairnlog), an OctoMap "
-                                "ScanGraph (.graph) or one point cloud (.pcd .ply .xyz .txt .dat, .bz2)");
-  bm->add_option("input", build_map.input, "log or point cloud")->required();
-  bm->add_option("--out", build_map.out, "map file (.bt or .ot)");
+                                "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
+                                "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
+                                "order given; --mpi under mpirun splits the work across ranks");
+  bm->add_option("inputs", build_map.inputs, "logs, graphs or point clouds")->required();
+  auto* bm_out = bm->add_option("--out", build_map.out, "map file (.bt or .ot)");
   bm->add_option("--res", build_map.resolution, "voxel size [m]");
   bm->add_option("--origin", build_map.origin, "sensor origin x,y,z of a single point cloud");
   bm->add_option("--max-range", build_map.max_range, "maximum ray length [m] (< 0: unlimited)");
@@ -99,6 +100,19 @@ int main(int argc, char** argv) {
   bm->add_option("--voxel", build_map.voxel, "point cloud: PCL voxel-grid leaf [m] before insertion (0: off)");
   bm->add_option("--outlier-k", build_map.outlier_k, "point cloud: PCL statistical outlier removal, neighbours (0: off)");
   bm->add_option("--outlier-std", build_map.outlier_std, "... and its stddev multiplier");
+  bm->add_flag("--mpi", build_map.mpi,
+               "run as one rank of an MPI job (mpirun -n N cairn build-map --mpi ...): readings dealt to ranks, "
+               "each tile's updates applied by its owner in reading order; the map equals the one-process build");
+  bm->add_option("--tile-depth", build_map.tile_depth, "--mpi: key depth of a tile (a subtree of 2^(16-depth) voxels a side)")
+      ->check(CLI::Range(1, 15));
+  bm->add_option("--batch", build_map.batch, "--mpi: readings per routing round")->check(CLI::Range(1, 100000));
+  bm->add_option("--tiles", build_map.tiles,
+                 "--mpi: write one .ot per tile and DIR/index.json instead of one gathered map (add --out for both)");
+
+  cairn::app::MapMergeArgs map_merge;
+  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
+  mm->add_option("index", map_merge.index, "DIR/index.json")->required();
+  mm->add_option("--out", map_merge.out, "map file (.bt or .ot)");
 
   cairn::app::StereoArgs stereo;
   auto* so = app.add_subcommand("stereo",
@@ -237,7 +251,11 @@ int main(int argc, char** argv) {
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);
   if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
-  if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
+  if (bm->parsed()) {
+    build_map.out_given = bm_out->count() > 0;
+    return cairn::app::RunBuildMap(build_map);
+  }
+  if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (so->parsed()) return cairn::app::RunStereo(stereo);
   if (rec->parsed()) {

@@ -33,10 +33,6 @@ constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
 
 int Fail(const std::string& m) { return ReportFailure(m, kExitFail); }
 
-bool EndsWith(const std::string& s, const std::string& x) {
-  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
-}
-
 // A one-line progress bar on stderr (only when stderr is a terminal or asked for).
 void Progress(int done, int total, bool quiet) {
   if (quiet || total <= 0) return;
@@ -44,6 +40,12 @@ void Progress(int done, int total, bool quiet) {
   std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
                total);
   if (done == total) std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+bool EndsWith(const std::string& s, const std::string& x) {
+  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
 }
 
 std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text) {
@@ -62,60 +64,96 @@ nlohmann::json StatsJson(const perception::MapStats& s) {
           {"min", {s.min.x(), s.min.y(), s.min.z()}}, {"max", {s.max.x(), s.max.y(), s.max.z()}}};
 }
 
+std::optional<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
+                                                           nlohmann::json* filtered, std::string* error) {
+  auto pts = perception::ReadPointCloud(path, error);
+  if (!pts) return std::nullopt;
+  perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
+  if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
+    std::vector<Eigen::Vector3d> kept;
+    perception::FilterStats fs;
+    if (auto e = perception::FilterPointCloud(*pts, filter, &kept, &fs)) {
+      *error = *e;
+      return std::nullopt;
+    }
+    *filtered = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
+    *pts = std::move(kept);
+  }
+  return pts;
+}
+
+namespace {
+
+// One input into the map; `r` gets what was read. *status becomes kExitPartial for a log with
+// unreadable regions (built from the good records around them).
+std::optional<std::string> BuildFromInput(const BuildMapArgs& a, const std::string& input, perception::WorldModel* map,
+                                          nlohmann::json* r, int* status) {
+  std::string error;
+  auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
+  if (EndsWith(input, ".graph")) {
+    auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress, &error);
+    if (!n) return error;
+    (*r)["kind"] = "scan_graph";
+    (*r)["scans"] = *n;
+  } else if (EndsWith(input, ".cairnlog")) {
+    auto b = services::BuildMapFromLog(input, map, progress, &error);
+    if (!b) return error;
+    (*r)["kind"] = "cairn_log";
+    (*r)["samples"] = b->applied;
+    (*r)["good_bytes"] = b->good_bytes;
+    (*r)["file_bytes"] = b->file_bytes;
+    (*r)["skipped"] = b->skipped;
+    (*r)["unreadable_regions"] = b->unreadable_regions;
+    (*r)["unreadable_bytes"] = b->unreadable_bytes;
+    if (!b->stop_reason.empty()) {
+      (*r)["stopped"] = b->stop_reason;
+      std::cerr << "cairn: " << input << " has " << b->unreadable_regions << " unreadable region(s), "
+                << b->unreadable_bytes << " bytes (first: " << b->stop_reason << "); built from the " << b->applied
+                << " good records behind and around them\n";
+      *status = kExitPartial;
+    }
+    if (b->skipped > 0) std::cerr << "cairn: " << b->skipped << " records skipped (invalid under today's limits)\n";
+  } else {
+    const auto origin = ParseOrigin(a.origin);
+    if (!origin) return std::string("--origin must be x,y,z");
+    nlohmann::json filtered;
+    auto pts = ReadCloudInput(a, input, &filtered, &error);
+    if (!pts) return error;
+    (*r)["kind"] = "point_cloud";
+    (*r)["points"] = pts->size();
+    if (!filtered.is_null()) (*r)["filtered"] = filtered;
+    if (auto e = map->InsertPointCloud(*pts, *origin, a.max_range, !a.plain)) return e;
+    Progress(1, 1, a.quiet);
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 int RunBuildMap(const BuildMapArgs& a) {
   if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
   if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
+  if (a.inputs.empty()) return Fail("give at least one input");
+  if (a.mpi) return RunBuildMapMpi(a);
+  if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
   perception::WorldModel map(a.resolution);
-  nlohmann::json report = {{"input", a.input}};
+  nlohmann::json report;
   const auto t0 = std::chrono::steady_clock::now();
-  std::string error;
   int status = kExitOk;
-  auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
-  if (EndsWith(a.input, ".graph")) {
-    auto n = map.InsertScanGraph(a.input, a.max_range, !a.plain, progress, &error);
-    if (!n) return Fail(error);
-    report["kind"] = "scan_graph";
-    report["scans"] = *n;
-  } else if (EndsWith(a.input, ".cairnlog")) {
-    auto r = services::BuildMapFromLog(a.input, &map, progress, &error);
-    if (!r) return Fail(error);
-    report["kind"] = "cairn_log";
-    report["samples"] = r->applied;
-    report["good_bytes"] = r->good_bytes;
-    report["file_bytes"] = r->file_bytes;
-    report["skipped"] = r->skipped;
-    report["unreadable_regions"] = r->unreadable_regions;
-    report["unreadable_bytes"] = r->unreadable_bytes;
-    if (!r->stop_reason.empty()) {
-      report["stopped"] = r->stop_reason;
-      std::cerr << "cairn: log has " << r->unreadable_regions << " unreadable region(s), " << r->unreadable_bytes
-                << " bytes (first: " << r->stop_reason << "); built from the " << r->applied
-                << " good records behind and around them\n";
-      status = kExitPartial;
-    }
-    if (r->skipped > 0) std::cerr << "cairn: " << r->skipped << " records skipped (invalid under today's limits)\n";
+  if (a.inputs.size() == 1) {
+    report["input"] = a.inputs[0];
+    if (auto e = BuildFromInput(a, a.inputs[0], &map, &report, &status)) return Fail(*e);
   } else {
-    const auto origin = ParseOrigin(a.origin);
-    if (!origin) return Fail("--origin must be x,y,z");
-    auto pts = perception::ReadPointCloud(a.input, &error);
-    if (!pts) return Fail(error);
-    report["kind"] = "point_cloud";
-    report["points"] = pts->size();
-    perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
-    if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
-      std::vector<Eigen::Vector3d> kept;
-      perception::FilterStats fs;
-      if (auto e = perception::FilterPointCloud(*pts, filter, &kept, &fs)) return Fail(*e);
-      report["filtered"] = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
-      *pts = std::move(kept);
+    report["input"] = a.inputs;
+    for (const auto& input : a.inputs) {
+      nlohmann::json part = {{"input", input}};
+      if (auto e = BuildFromInput(a, input, &map, &part, &status)) return Fail(input + ": " + *e);
+      report["parts"].push_back(part);
     }
-    if (auto e = map.InsertPointCloud(*pts, *origin, a.max_range, !a.plain)) return Fail(*e);
-    Progress(1, 1, a.quiet);
   }
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
+  std::string error;
   const bool ok = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out, &error) : map.WriteFull(a.out, &error);
   if (!ok) return Fail(error);
   report["out"] = a.out;

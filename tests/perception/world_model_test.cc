@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -43,6 +45,8 @@ TEST(WorldModel, FastInsertionEqualsOctomapOnScanDat) {
     std::string diff;
     EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << res << ": " << diff;
     EXPECT_EQ(fast.BinaryBytes(), plain.BinaryBytes()) << res;
+    // Log-odds and tree shape too (.ot): both fully pruned.
+    EXPECT_TRUE(fast.FullBytes() == plain.FullBytes()) << res;
     EXPECT_GT(fast.Stats().occupied_leaves, 1000u);
   }
 }
@@ -60,6 +64,7 @@ TEST(WorldModel, RepeatedScansFromMovingOriginsEqualOctomap) {
   EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << diff;
   EXPECT_EQ(fast.BinaryBytes(), plain.BinaryBytes());
   EXPECT_EQ(fast.Stats().nodes, plain.Stats().nodes);
+  EXPECT_TRUE(fast.FullBytes() == plain.FullBytes());
 }
 
 TEST(WorldModel, MaxRangeClipsRaysLikeOctomap) {
@@ -105,6 +110,84 @@ TEST(WorldModel, ScanGraphBuildMatchesGraph2tree) {
   EXPECT_GE(*n, 1);
   EXPECT_EQ(w.BinaryBytes(), Bytes(out));
   EXPECT_FALSE(w.InsertScanGraph("/nonexistent.graph", -1, true, nullptr, &error));
+}
+
+// InsertPointCloud is ComputePointCloudUpdate then ApplyUpdate; the update is sorted, the free
+// and occupied sets disjoint (occupied wins), and computing it leaves the map alone.
+TEST(WorldModel, AnUpdateComputedApartIsTheInsertion) {
+  WorldModel inserted(0.1), applied(0.1);
+  VoxelUpdate u;
+  ASSERT_FALSE(applied.ComputePointCloudUpdate(ScanDat(), Eigen::Vector3d::Zero(), -1, &u));
+  EXPECT_EQ(applied.Stats().nodes, 0u);
+  EXPECT_TRUE(std::is_sorted(u.free.begin(), u.free.end()));
+  EXPECT_TRUE(std::is_sorted(u.occupied.begin(), u.occupied.end()));
+  std::vector<uint64_t> both;
+  std::set_intersection(u.free.begin(), u.free.end(), u.occupied.begin(), u.occupied.end(), std::back_inserter(both));
+  EXPECT_TRUE(both.empty());
+  EXPECT_GT(u.free.size(), 10 * u.occupied.size());
+  applied.ApplyUpdate(u);
+  ASSERT_FALSE(inserted.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(applied.FullBytes() == inserted.FullBytes());
+  // The same refusals as InsertPointCloud, and nothing computed.
+  std::vector<Eigen::Vector3d> bad = {Eigen::Vector3d(1, 2, NAN)};
+  VoxelUpdate none;
+  EXPECT_TRUE(applied.ComputePointCloudUpdate(bad, Eigen::Vector3d::Zero(), -1, &none));
+  EXPECT_TRUE(applied.ValidatePointCloud(bad, Eigen::Vector3d::Zero(), -1));
+  EXPECT_FALSE(applied.ValidatePointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1));
+}
+
+// The property build-map --mpi rests on: updates split by tile (a subtree at a fixed key depth),
+// each tile's share applied to its own map in reading order, the maps' leaves hung in one tree in
+// any order — equal to the map built in one piece, node for node (.ot) and bit for bit (.bt).
+TEST(WorldModel, TilesBuiltApartAndMergedAreTheWholeMap) {
+  std::vector<Eigen::Vector3d> part(ScanDat().begin(), ScanDat().begin() + 20000);
+  const std::vector<Eigen::Vector3d> origins = {{0, 0, 0}, {0.35, -0.2, 0.05}, {0.7, 0.1, 0.1}};
+  for (int tile_depth : {10, 12, 14}) {
+    WorldModel whole(0.1);
+    std::map<uint64_t, WorldModel> tiles;
+    for (const auto& origin : origins) {
+      VoxelUpdate u;
+      ASSERT_FALSE(whole.ComputePointCloudUpdate(part, origin, 6.0, &u));
+      std::map<uint64_t, VoxelUpdate> by_tile;
+      for (uint64_t c : u.free) by_tile[SubtreeOf(c, tile_depth)].free.push_back(c);
+      for (uint64_t c : u.occupied) by_tile[SubtreeOf(c, tile_depth)].occupied.push_back(c);
+      for (auto& [tile, share] : by_tile) {
+        share.model = u.model;
+        tiles.try_emplace(tile, 0.1).first->second.ApplyUpdate(share);
+      }
+      whole.ApplyUpdate(u);
+    }
+    ASSERT_GT(tiles.size(), 4u) << tile_depth;
+    // Merge in a shuffled order.
+    std::vector<const WorldModel*> order;
+    for (const auto& [tile, m] : tiles) order.push_back(&m);
+    std::shuffle(order.begin(), order.end(), std::mt19937(7));
+    WorldModel merged(0.1);
+    for (const auto* m : order) ASSERT_FALSE(merged.AddLeaves(m->Leaves()));
+    EXPECT_TRUE(merged.FullBytes() == whole.FullBytes()) << "tile depth " << tile_depth;
+    EXPECT_TRUE(merged.BinaryBytes() == whole.BinaryBytes()) << "tile depth " << tile_depth;
+    EXPECT_EQ(merged.Stats().nodes, whole.Stats().nodes);
+  }
+}
+
+TEST(WorldModel, OverlappingLeavesAreRefused) {
+  WorldModel a(0.1);
+  ASSERT_FALSE(a.InsertPointCloud({Eigen::Vector3d(1, 1, 1)}, Eigen::Vector3d::Zero()));
+  const auto leaves = a.Leaves();
+  ASSERT_FALSE(leaves.empty());
+  WorldModel b(0.1);
+  ASSERT_FALSE(b.AddLeaves(leaves));
+  EXPECT_TRUE(b.FullBytes() == a.FullBytes());
+  auto again = b.AddLeaves({leaves.front()});
+  ASSERT_TRUE(again);
+  EXPECT_NE(again->find("overlaps"), std::string::npos) << *again;
+  // A voxel inside a bigger leaf is an overlap too.
+  OctreeLeaf big = leaves.front();
+  big.depth = 4;
+  WorldModel c(0.1);
+  ASSERT_FALSE(c.AddLeaves({big}));
+  EXPECT_TRUE(c.AddLeaves({leaves.front()}));
+  EXPECT_TRUE(c.AddLeaves({OctreeLeaf{0, 17, 0.f}}));  // no such depth
 }
 
 TEST(WorldModel, BadInputLeavesTheMapUnchanged) {

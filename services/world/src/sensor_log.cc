@@ -204,32 +204,36 @@ std::string Frame(const std::string& payload) {
 
 }  // namespace
 
-void ApplySample(const SensorSample& s, perception::WorldModel* map) {
+std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const perception::WorldModel& map) {
+  std::vector<Eigen::Vector3d> f, o;
   switch (s.kind) {
     case SampleKind::kCloud: {
       std::vector<Eigen::Vector3d> pts;
       pts.reserve(s.cloud.points.size());
       for (const auto& p : s.cloud.points) pts.push_back(p.cast<double>());
-      map->InsertPointCloud(pts, s.cloud.origin, s.cloud.max_range);
-      break;
+      perception::VoxelUpdate u;
+      if (map.ComputePointCloudUpdate(pts, s.cloud.origin, s.cloud.max_range, &u)) return std::nullopt;
+      return u;
     }
-    case SampleKind::kSonar: {
-      std::vector<Eigen::Vector3d> f, o;
-      perception::ConeUpdate(s.sonar.reading, s.sonar.model, map->resolution(), &f, &o);
+    case SampleKind::kSonar:
+      perception::ConeUpdate(s.sonar.reading, s.sonar.model, map.resolution(), &f, &o);
       // Sonar is a poor sensor: softer hit/miss than the default model (docs/world_model.md).
-      map->UpdateVoxels(f, o, perception::SensorModel{0.65, 0.45, 0.1192, 0.971});
-      break;
-    }
-    case SampleKind::kSkin: {
-      std::vector<Eigen::Vector3d> f, o;
-      perception::SkinUpdate(s.skin.hits, map->resolution(), &f, &o);
-      map->UpdateVoxels(f, o, perception::SensorModel{0.8, 0.35, 0.1192, 0.971});
-      break;
-    }
+      return map.ComputeVoxelUpdate(f, o, perception::SensorModel{0.65, 0.45, 0.1192, 0.971});
+    case SampleKind::kSkin:
+      perception::SkinUpdate(s.skin.hits, map.resolution(), &f, &o);
+      return map.ComputeVoxelUpdate(f, o, perception::SensorModel{0.8, 0.35, 0.1192, 0.971});
     case SampleKind::kCraters:
-      map->SetCraters(s.craters.craters, s.craters.depth);
       break;
   }
+  return std::nullopt;
+}
+
+void ApplySample(const SensorSample& s, perception::WorldModel* map) {
+  if (s.kind == SampleKind::kCraters) {
+    map->SetCraters(s.craters.craters, s.craters.depth);
+    return;
+  }
+  if (auto u = SampleUpdate(s, *map)) map->ApplyUpdate(*u);
 }
 
 bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error) {

@@ -43,6 +43,26 @@ struct VoxelChange {
   float log_odds;
 };
 
+/// One reading's effect on the tree: the key sets of OctoMap's computeUpdate as Morton codes
+/// (the 16-bit key coordinates interleaved, x lowest; sorted, so every subtree of the octree is one
+/// contiguous run), free and occupied disjoint (occupied wins within a reading), and the sensor
+/// model that applies them. Computing it needs only the resolution, so a reading can be turned
+/// into an update anywhere — on another MPI rank (`cairn build-map --mpi`) — and applied later.
+struct VoxelUpdate {
+  std::vector<uint64_t> free, occupied;
+  SensorModel model;
+};
+
+/// One leaf of the octree: its key's Morton code, its depth (16 = a voxel) and its log-odds.
+struct OctreeLeaf {
+  uint64_t code = 0;
+  int depth = 16;
+  float log_odds = 0;
+};
+
+/// The Morton code of the subtree at `depth` (0..16) that holds the voxel with code `code`.
+inline uint64_t SubtreeOf(uint64_t code, int depth) { return code >> (3 * (16 - depth)); }
+
 class WorldModel {
  public:
   explicit WorldModel(double resolution = 0.1, SensorModel model = {});
@@ -63,6 +83,21 @@ class WorldModel {
   std::optional<std::string> InsertPointCloud(const std::vector<Eigen::Vector3d>& points_W,
                                               const Eigen::Vector3d& origin_W, double max_range = -1,
                                               bool fast = true, const SensorModel* model = nullptr);
+
+  /// InsertPointCloud's work in two halves: the update (validated as InsertPointCloud does; the
+  /// map is not touched), then applying it. Insert = Apply(Compute), bit for bit.
+  std::optional<std::string> ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points_W,
+                                                     const Eigen::Vector3d& origin_W, double max_range,
+                                                     VoxelUpdate* update, const SensorModel* model = nullptr) const;
+  /// InsertPointCloud's refusals alone (cheap: no ray is cast).
+  std::optional<std::string> ValidatePointCloud(const std::vector<Eigen::Vector3d>& points_W,
+                                                const Eigen::Vector3d& origin_W, double max_range) const;
+  /// UpdateVoxels' update: voxels outside the map's extent dropped, occupied wins.
+  VoxelUpdate ComputeVoxelUpdate(const std::vector<Eigen::Vector3d>& free_W,
+                                 const std::vector<Eigen::Vector3d>& occupied_W, const SensorModel& model) const;
+  /// Applies an update (codes sorted and disjoint, as the Compute functions make them): OctoMap's
+  /// updateNode on every key, inner nodes updated, the tree pruned.
+  void ApplyUpdate(const VoxelUpdate& update);
 
   /// OctoMap ScanGraph log (.graph), inserted as graph2tree does: each scan transformed by its
   /// pose, sensor origin at the pose, insertPointCloud per scan. `progress(done, total)` is called
@@ -113,6 +148,14 @@ class WorldModel {
   static std::optional<WorldModel> FromFullBytes(const std::string& bytes, std::string* error);
   static std::optional<WorldModel> Read(const std::string& path, std::string* error);  // .bt or .ot
   static std::optional<WorldModel> FromBinaryBytes(const std::string& bytes, std::string* error);
+
+  /// The sensor tree's leaves (no crater columns), in OctoMap's leaf-iterator order.
+  std::vector<OctreeLeaf> Leaves() const;
+  /// Adds leaves of maps that cover disjoint subtrees (tiles of one map built apart), then makes
+  /// inner nodes the maximum of their children and prunes, as OctoMap keeps a tree: leaves of
+  /// all tiles added to an empty map give the map built in one piece, node for node. A leaf that
+  /// overlaps one already present is an error naming it (the map is then partly merged).
+  std::optional<std::string> AddLeaves(const std::vector<OctreeLeaf>& leaves);
 
   /// Compares the occupancy of every voxel (unknown / free / occupied, and the log-odds within
   /// `tolerance`) with another map of the same resolution; `diff` names the first difference.

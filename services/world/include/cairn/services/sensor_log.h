@@ -18,6 +18,10 @@ namespace cairn::services {
 
 /// Applies a (valid) sample to the map with the sensor models of docs/world_model.md.
 void ApplySample(const SensorSample& s, perception::WorldModel* map);
+/// The tree update ApplySample makes of a cloud, sonar or skin sample, computed without touching
+/// the map (so another MPI rank can compute it); nullopt for a crater set (a layer, not an
+/// update) and for a cloud the map refuses.
+std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const perception::WorldModel& map);
 /// ApplySample that reports instead of throwing (allocation failure, a library's exception).
 bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error);
 

@@ -1,0 +1,666 @@
+// cairn build-map --mpi: one OctoMap built by N MPI ranks, equal to the one-process build byte for
+// byte (docs/scale.md).
+//
+// Why it can be identical: a voxel's log-odds depends only on the sequence of updates to that
+// voxel (OctoMap's updateNode with clamping), and pruning only re-encodes equal children. So:
+//  1. every rank parses the inputs and numbers the readings (scans, log samples) the same way; a
+//     reading is computed by rank (index mod N), a lone point cloud by all ranks, a share each;
+//  2. a reading becomes OctoMap's computeUpdate key sets (perception::VoxelUpdate: sorted Morton
+//     codes, so every tile — a subtree at a fixed key depth — is one contiguous run);
+//  3. each tile has one owner (largest measured load first to the least loaded rank);
+//     MPI_Alltoallv routes each update's runs to their owners in rounds of `batch` readings;
+//  4. owners merge the parts of one reading (occupied wins across parts, as inside one cloud)
+//     and apply readings in index order, so clamping and the occupied-wins rule act as in one
+//     process;
+//  5. rank 0 gathers every rank's leaves, hangs them in one tree (WorldModel::AddLeaves: inner
+//     nodes = max of children, pruned) and writes it; or every rank writes its tiles.
+#include <mpi.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <queue>
+#include <unordered_map>
+
+#include <nlohmann/json.hpp>
+
+#include "cairn/perception/point_cloud_io.h"
+#include "cairn/services/map_service.h"
+#include "cairn/services/sensor_log.h"
+#include "map_commands.h"
+#include "report.h"
+
+namespace cairn::app {
+namespace {
+
+constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One reading in the global order. Only the ranks that compute it keep its data.
+struct Reading {
+  enum Kind { kScan, kSample, kCraters } kind = kScan;
+  bool shared = false;  // a lone point cloud: every rank computes a share of its points
+  size_t scan_index = 0;  // kScan of a graph: its index there (for messages)
+  perception::GraphScan scan;
+  double max_range = -1;
+  std::optional<services::SensorSample> sample;  // kSample, kCraters
+};
+
+struct Inputs {
+  std::vector<Reading> readings;
+  nlohmann::json parts = nlohmann::json::array();  // what each input held (as the one-process report)
+  int status = kExitOk;
+};
+
+bool Mine(size_t index, const Reading& r, int rank, int ranks) {
+  return r.shared || static_cast<int>(index % static_cast<size_t>(ranks)) == rank;
+}
+
+// Parses every input as the one-process build does and keeps the data of this rank's readings.
+std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks, Inputs* in) {
+  std::string error;
+  for (const auto& path : a.inputs) {
+    nlohmann::json part = {{"input", path}};
+    if (EndsWith(path, ".graph")) {
+      auto scans = perception::ReadScanGraph(path, &error);
+      if (!scans) return error;
+      part["kind"] = "scan_graph";
+      part["scans"] = scans->size();
+      const size_t first = in->readings.size();
+      for (auto& s : *scans) {
+        Reading r;
+        r.max_range = a.max_range;
+        r.scan_index = in->readings.size() - first;
+        if (Mine(in->readings.size(), r, rank, ranks)) r.scan = std::move(s);
+        std::vector<Eigen::Vector3d>().swap(s.points_W);
+        in->readings.push_back(std::move(r));
+      }
+    } else if (EndsWith(path, ".cairnlog")) {
+      auto log = services::ReadSensorLog(path, &error);
+      if (!log) return error;
+      part["kind"] = "cairn_log";
+      part["good_bytes"] = log->good_bytes;
+      part["file_bytes"] = log->file_bytes;
+      part["unreadable_regions"] = log->bad_ranges.size();
+      size_t bad = 0;
+      for (const auto& [at, n] : log->bad_ranges) bad += n;
+      part["unreadable_bytes"] = bad;
+      part["marked_failed"] = log->marked_failed.size();
+      if (!log->stop_reason.empty()) {
+        part["stopped"] = log->stop_reason;
+        in->status = kExitPartial;
+      }
+      part["records"] = log->samples.size();
+      for (auto& s : log->samples) {
+        Reading r;
+        r.kind = s.kind == services::SampleKind::kCraters ? Reading::kCraters : Reading::kSample;
+        // Crater sets are a layer rank 0 applies at the end (they never touch the tree).
+        if (r.kind == Reading::kCraters ? rank == 0 : Mine(in->readings.size(), r, rank, ranks))
+          r.sample = std::move(s);
+        in->readings.push_back(std::move(r));
+      }
+    } else {
+      const auto origin = ParseOrigin(a.origin);
+      if (!origin) return std::string("--origin must be x,y,z");
+      nlohmann::json filtered;
+      auto pts = ReadCloudInput(a, path, &filtered, &error);
+      if (!pts) return error;
+      part["kind"] = "point_cloud";
+      part["points"] = pts->size();
+      if (!filtered.is_null()) part["filtered"] = filtered;
+      Reading r;
+      r.shared = true;
+      r.max_range = a.max_range;
+      r.scan.origin_W = *origin;
+      // The whole cloud's refusals are the same on every rank; the share is the rank's slice.
+      if (auto e = perception::WorldModel(a.resolution).ValidatePointCloud(*pts, *origin, a.max_range)) return *e;
+      const size_t n = pts->size(), lo = n * rank / ranks, hi = n * (rank + 1) / ranks;
+      r.scan.points_W.assign(pts->begin() + static_cast<std::ptrdiff_t>(lo), pts->begin() + static_cast<std::ptrdiff_t>(hi));
+      in->readings.push_back(std::move(r));
+    }
+    in->parts.push_back(part);
+  }
+  return std::nullopt;
+}
+
+// Every rank's first error, agreed: the one of the lowest reading index wins, so every rank
+// reports the message the one-process build would have reported.
+std::optional<std::string> Agree(int64_t my_index, const std::string& my_error) {
+  int64_t low = 0;
+  MPI_Allreduce(&my_index, &low, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD);
+  if (low == INT64_MAX) return std::nullopt;
+  struct {
+    int64_t index;
+    int rank;
+  } mine{my_index, 0}, first{};
+  MPI_Comm_rank(MPI_COMM_WORLD, &mine.rank);
+  if (my_index != low) mine.rank = INT32_MAX;
+  int root = mine.rank;
+  MPI_Allreduce(&mine.rank, &root, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  (void)first;
+  int length = static_cast<int>(my_error.size());
+  MPI_Bcast(&length, 1, MPI_INT, root, MPI_COMM_WORLD);
+  std::string text = my_error;
+  text.resize(static_cast<size_t>(length));
+  MPI_Bcast(text.data(), length, MPI_CHAR, root, MPI_COMM_WORLD);
+  return text;
+}
+
+struct Computed {
+  size_t index;
+  perception::VoxelUpdate update;
+};
+
+struct RankFigures {
+  double readings = 0, codes = 0, codes_applied = 0, bytes_sent = 0, bytes_to_self = 0, bytes_received = 0;
+  double seconds_read = 0, seconds_compute = 0, seconds_route = 0, seconds_apply = 0, seconds_gather = 0;
+  double leaves = 0, peak_rss_mib = 0, tiles_owned = 0;
+  std::vector<double> Flat() const {
+    return {readings, codes, codes_applied, bytes_sent, bytes_to_self, bytes_received, seconds_read, seconds_compute,
+            seconds_route, seconds_apply, seconds_gather, leaves, peak_rss_mib, tiles_owned};
+  }
+  static nlohmann::json Json(const double* v) {
+    return {{"readings", v[0]},      {"codes_computed", v[1]},  {"codes_applied", v[2]}, {"bytes_sent", v[3]},
+            {"bytes_to_self", v[4]}, {"bytes_received", v[5]},  {"seconds_read", v[6]},  {"seconds_compute", v[7]},
+            {"seconds_route", v[8]}, {"seconds_apply", v[9]},   {"seconds_gather", v[10]}, {"leaves", v[11]},
+            {"peak_rss_mib", v[12]}, {"tiles_owned", v[13]}};
+  }
+};
+
+double PeakRssMib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+// Tile owners: tiles by measured load (codes to apply), largest first, each to the rank with the
+// least load so far (ties: lower tile code, lower rank). Every rank computes the same table.
+std::unordered_map<uint64_t, int> AssignTiles(const std::vector<Computed>& mine, int tile_depth, int ranks, int rank,
+                                              int* owned) {
+  std::unordered_map<uint64_t, uint64_t> load;
+  for (const auto& c : mine)
+    for (const auto* codes : {&c.update.free, &c.update.occupied})
+      for (uint64_t code : *codes) ++load[perception::SubtreeOf(code, tile_depth)];
+  std::vector<uint64_t> flat;
+  for (const auto& [tile, n] : load) flat.insert(flat.end(), {tile, n});
+  int count = static_cast<int>(flat.size());
+  std::vector<int> counts(ranks), offsets(ranks);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) offsets[r] = total, total += counts[r];
+  std::vector<uint64_t> all(static_cast<size_t>(total));
+  MPI_Allgatherv(flat.data(), count, MPI_UINT64_T, all.data(), counts.data(), offsets.data(), MPI_UINT64_T,
+                 MPI_COMM_WORLD);
+  std::map<uint64_t, uint64_t> merged;
+  for (size_t i = 0; i + 1 < all.size(); i += 2) merged[all[i]] += all[i + 1];
+  std::vector<std::pair<uint64_t, uint64_t>> order(merged.begin(), merged.end());
+  std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.second > y.second; });
+  using Slot = std::pair<uint64_t, int>;  // (load so far, rank)
+  std::priority_queue<Slot, std::vector<Slot>, std::greater<Slot>> slots;
+  for (int r = 0; r < ranks; ++r) slots.push({0, r});
+  std::unordered_map<uint64_t, int> owner;
+  *owned = 0;
+  for (const auto& [tile, n] : order) {
+    auto [sum, r] = slots.top();
+    slots.pop();
+    owner[tile] = r;
+    if (r == rank) ++*owned;
+    slots.push({sum + n, r});
+  }
+  return owner;
+}
+
+// Wire form of one update part: index, model (4 doubles), free count, occupied count, codes.
+constexpr size_t kHeaderWords = 7;
+void PutModel(const perception::SensorModel& m, uint64_t* w) {
+  const double v[4] = {m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max};
+  std::memcpy(w, v, sizeof v);
+}
+perception::SensorModel TakeModel(const uint64_t* w) {
+  double v[4];
+  std::memcpy(v, w, sizeof v);
+  return {v[0], v[1], v[2], v[3]};
+}
+
+// Appends the runs of `u` that each rank owns to that rank's send buffer.
+void Split(size_t index, const perception::VoxelUpdate& u, const std::unordered_map<uint64_t, int>& owner,
+           int tile_depth, std::vector<std::vector<uint64_t>>* free_of, std::vector<std::vector<uint64_t>>* occ_of,
+           std::vector<std::vector<uint64_t>>* send) {
+  const int ranks = static_cast<int>(send->size());
+  for (int r = 0; r < ranks; ++r) (*free_of)[r].clear(), (*occ_of)[r].clear();
+  auto deal = [&](const std::vector<uint64_t>& codes, std::vector<std::vector<uint64_t>>* to) {
+    uint64_t tile = ~0ULL;
+    int r = 0;
+    for (uint64_t c : codes) {
+      const uint64_t t = perception::SubtreeOf(c, tile_depth);
+      if (t != tile) tile = t, r = owner.at(t);
+      (*to)[r].push_back(c);
+    }
+  };
+  deal(u.free, free_of);
+  deal(u.occupied, occ_of);
+  for (int r = 0; r < ranks; ++r) {
+    if ((*free_of)[r].empty() && (*occ_of)[r].empty()) continue;
+    auto& out = (*send)[r];
+    const size_t at = out.size();
+    out.resize(at + kHeaderWords);
+    out[at] = index;
+    PutModel(u.model, &out[at + 1]);
+    out[at + 5] = (*free_of)[r].size();
+    out[at + 6] = (*occ_of)[r].size();
+    out.insert(out.end(), (*free_of)[r].begin(), (*free_of)[r].end());
+    out.insert(out.end(), (*occ_of)[r].begin(), (*occ_of)[r].end());
+  }
+}
+
+// The parts of one reading from several ranks as one update: occupied wins across parts.
+perception::VoxelUpdate MergeParts(std::vector<perception::VoxelUpdate>& parts) {
+  if (parts.size() == 1) return std::move(parts[0]);
+  perception::VoxelUpdate u;
+  u.model = parts[0].model;
+  std::vector<uint64_t> free;
+  for (auto& p : parts) {
+    std::vector<uint64_t> f, o;
+    std::set_union(free.begin(), free.end(), p.free.begin(), p.free.end(), std::back_inserter(f));
+    std::set_union(u.occupied.begin(), u.occupied.end(), p.occupied.begin(), p.occupied.end(), std::back_inserter(o));
+    free.swap(f);
+    u.occupied.swap(o);
+  }
+  std::set_difference(free.begin(), free.end(), u.occupied.begin(), u.occupied.end(), std::back_inserter(u.free));
+  return u;
+}
+
+std::vector<uint64_t> Exchange(std::vector<std::vector<uint64_t>>& send, RankFigures* f, int rank) {
+  const int ranks = static_cast<int>(send.size());
+  std::vector<int> scount(ranks), rcount(ranks), soff(ranks), roff(ranks);
+  std::vector<uint64_t> flat;
+  for (int r = 0; r < ranks; ++r) {
+    soff[r] = static_cast<int>(flat.size());
+    scount[r] = static_cast<int>(send[r].size());
+    (r == rank ? f->bytes_to_self : f->bytes_sent) += 8.0 * send[r].size();
+    flat.insert(flat.end(), send[r].begin(), send[r].end());
+    std::vector<uint64_t>().swap(send[r]);
+  }
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) {
+    roff[r] = total;
+    total += rcount[r];
+    if (r != rank) f->bytes_received += 8.0 * rcount[r];
+  }
+  std::vector<uint64_t> got(static_cast<size_t>(total));
+  MPI_Alltoallv(flat.data(), scount.data(), soff.data(), MPI_UINT64_T, got.data(), rcount.data(), roff.data(),
+                MPI_UINT64_T, MPI_COMM_WORLD);
+  return got;
+}
+
+std::vector<uint64_t> PackLeaves(const std::vector<perception::OctreeLeaf>& leaves) {
+  std::vector<uint64_t> out;
+  out.reserve(2 * leaves.size());
+  for (const auto& l : leaves) {
+    uint32_t bits;
+    std::memcpy(&bits, &l.log_odds, 4);
+    out.push_back(l.code);
+    out.push_back(static_cast<uint64_t>(l.depth) << 32 | bits);
+  }
+  return out;
+}
+std::vector<perception::OctreeLeaf> UnpackLeaves(const uint64_t* w, size_t n) {
+  std::vector<perception::OctreeLeaf> out(n / 2);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const uint32_t bits = static_cast<uint32_t>(w[2 * i + 1]);
+    out[i].code = w[2 * i];
+    out[i].depth = static_cast<int>(w[2 * i + 1] >> 32);
+    std::memcpy(&out[i].log_odds, &bits, 4);
+  }
+  return out;
+}
+
+// The metric box of a tile (OctoMap keys are centred at 2^15).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TileBox(uint64_t tile, int tile_depth, double resolution) {
+  const uint64_t code = tile << (3 * (16 - tile_depth));
+  Eigen::Vector3d lo;
+  for (int k = 0; k < 3; ++k) {
+    uint64_t key = 0;
+    for (int b = 0; b < 16; ++b) key |= ((code >> (3 * b + k)) & 1ULL) << b;
+    lo[k] = (static_cast<double>(key) - 32768.0) * resolution;
+  }
+  const double edge = std::ldexp(resolution, 16 - tile_depth);
+  return {lo, lo + Eigen::Vector3d::Constant(edge)};
+}
+
+// Leaves per tile; a leaf bigger than a tile (all its tiles owned here and uniform) is cut into
+// tile-sized leaves so that every tile file holds only its own subtree.
+std::map<uint64_t, std::vector<perception::OctreeLeaf>> LeavesByTile(const std::vector<perception::OctreeLeaf>& leaves,
+                                                                     int tile_depth) {
+  std::map<uint64_t, std::vector<perception::OctreeLeaf>> by;
+  for (const auto& l : leaves) {
+    if (l.depth >= tile_depth) {
+      by[perception::SubtreeOf(l.code, tile_depth)].push_back(l);
+      continue;
+    }
+    const int extra = 3 * (tile_depth - l.depth);
+    const uint64_t first = perception::SubtreeOf(l.code, l.depth) << extra;
+    for (uint64_t t = first; t < first + (1ULL << extra); ++t)
+      by[t].push_back({t << (3 * (16 - tile_depth)), tile_depth, l.log_odds});
+  }
+  return by;
+}
+
+std::string Hex(uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "%012llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+nlohmann::json CraterJson(const perception::WorldModel& m) {
+  nlohmann::json rings = nlohmann::json::array();
+  for (const auto& ring : m.craters()) {
+    nlohmann::json r = nlohmann::json::array();
+    for (const auto& v : ring) r.push_back({v.x, v.y});
+    rings.push_back(r);
+  }
+  return rings;
+}
+
+// Writes this rank's tiles; returns their index entries (rank 0 collects them).
+std::optional<std::string> WriteTiles(const perception::WorldModel& local, const BuildMapArgs& a, int rank,
+                                      nlohmann::json* entries) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(fs::path(a.tiles) / "tiles", ec);
+  if (ec) return "cannot create " + a.tiles + "/tiles: " + ec.message();
+  std::string error;
+  for (auto& [tile, leaves] : LeavesByTile(local.Leaves(), a.tile_depth)) {
+    perception::WorldModel t(a.resolution);
+    if (auto e = t.AddLeaves(leaves)) return *e;
+    const std::string file = "tiles/" + Hex(tile) + ".ot";
+    if (!t.WriteFull((fs::path(a.tiles) / file).string(), &error)) return error;
+    const auto [lo, hi] = TileBox(tile, a.tile_depth, a.resolution);
+    const auto s = t.Stats();
+    entries->push_back({{"tile", Hex(tile)}, {"file", file}, {"owner", rank}, {"min", {lo.x(), lo.y(), lo.z()}},
+                        {"max", {hi.x(), hi.y(), hi.z()}}, {"nodes", s.nodes}, {"leaves", s.leaves},
+                        {"occupied_leaves", s.occupied_leaves}});
+  }
+  return std::nullopt;
+}
+
+std::string GatherText(const std::string& mine, int ranks) {
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(ranks), offsets(ranks);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) offsets[r] = total, total += counts[r];
+  std::string all(static_cast<size_t>(total), '\0');
+  MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return all;
+}
+
+int Build(const BuildMapArgs& a, int rank, int ranks) {
+  auto fail = [&](const std::string& m) { return rank == 0 ? ReportFailure(m, kExitFail) : kExitFail; };
+  RankFigures fig;
+  const auto t_start = Clock::now();
+  auto t = Clock::now();
+  Inputs in;
+  std::string read_error;
+  if (auto e = ReadInputs(a, rank, ranks, &in)) read_error = *e;
+  if (auto e = Agree(read_error.empty() ? INT64_MAX : 0, read_error)) return fail(*e);
+  fig.seconds_read = Since(t);
+
+  // Compute this rank's updates (and the log records the one-process build would skip).
+  t = Clock::now();
+  perception::WorldModel local(a.resolution);
+  std::vector<Computed> mine;
+  int64_t first_error = INT64_MAX;
+  std::string error;
+  int skipped = 0;
+  for (size_t i = 0; i < in.readings.size() && first_error == INT64_MAX; ++i) {
+    Reading& r = in.readings[i];
+    if (r.kind == Reading::kCraters || !Mine(i, r, rank, ranks)) continue;
+    ++fig.readings;
+    if (r.kind == Reading::kScan) {
+      Computed c{i, {}};
+      if (auto e = local.ComputePointCloudUpdate(r.scan.points_W, r.scan.origin_W, r.max_range, &c.update)) {
+        first_error = static_cast<int64_t>(i);
+        error = (r.shared ? "" : "scan " + std::to_string(r.scan_index) + ": ") + *e;
+      }
+      std::vector<Eigen::Vector3d>().swap(r.scan.points_W);
+      if (first_error == INT64_MAX) mine.push_back(std::move(c));
+      continue;
+    }
+    // A log sample: skipped as BuildMapFromLog skips it (invalid today, or failing to apply).
+    if (services::ValidateSample(*r.sample, a.resolution)) {
+      ++skipped;
+    } else {
+      try {
+        if (auto u = services::SampleUpdate(*r.sample, local)) mine.push_back({i, std::move(*u)});
+      } catch (const std::exception&) {
+        ++skipped;
+      }
+    }
+    r.sample.reset();
+  }
+  if (auto e = Agree(first_error, error)) return fail(*e);
+  for (const auto& c : mine) fig.codes += static_cast<double>(c.update.free.size() + c.update.occupied.size());
+  fig.seconds_compute = Since(t);
+
+  // Owners, then rounds of `batch` readings: route, merge the parts of each reading, apply in order.
+  t = Clock::now();
+  int owned = 0;
+  const auto owner = AssignTiles(mine, a.tile_depth, ranks, rank, &owned);
+  fig.tiles_owned = owned;
+  double apply_seconds = 0;
+  std::vector<std::vector<uint64_t>> send(ranks), free_of(ranks), occ_of(ranks);
+  size_t next = 0;
+  const size_t total = in.readings.size();
+  for (size_t lo = 0; lo < total || lo == 0; lo += static_cast<size_t>(a.batch)) {
+    const size_t hi = std::min(total, lo + static_cast<size_t>(a.batch));
+    for (; next < mine.size() && mine[next].index < hi; ++next) {
+      Split(mine[next].index, mine[next].update, owner, a.tile_depth, &free_of, &occ_of, &send);
+      std::vector<uint64_t>().swap(mine[next].update.free);
+      std::vector<uint64_t>().swap(mine[next].update.occupied);
+    }
+    const std::vector<uint64_t> got = Exchange(send, &fig, rank);
+    std::map<uint64_t, std::vector<perception::VoxelUpdate>> parts;  // by reading index
+    for (size_t w = 0; w + kHeaderWords <= got.size();) {
+      perception::VoxelUpdate u;
+      u.model = TakeModel(&got[w + 1]);
+      const size_t nf = got[w + 5], no = got[w + 6], at = w + kHeaderWords;
+      u.free.assign(got.begin() + static_cast<std::ptrdiff_t>(at), got.begin() + static_cast<std::ptrdiff_t>(at + nf));
+      u.occupied.assign(got.begin() + static_cast<std::ptrdiff_t>(at + nf),
+                        got.begin() + static_cast<std::ptrdiff_t>(at + nf + no));
+      parts[got[w]].push_back(std::move(u));
+      w = at + nf + no;
+    }
+    const auto t_apply = Clock::now();
+    for (auto& [index, p] : parts) {
+      const perception::VoxelUpdate u = MergeParts(p);
+      fig.codes_applied += static_cast<double>(u.free.size() + u.occupied.size());
+      local.ApplyUpdate(u);
+    }
+    apply_seconds += Since(t_apply);
+    if (hi >= total) break;
+  }
+  fig.seconds_apply = apply_seconds;
+  fig.seconds_route = Since(t) - apply_seconds;
+
+  // Crater sets (rank 0 kept them): the layer the one-process build ends with.
+  t = Clock::now();
+  const std::vector<perception::OctreeLeaf> leaves = local.Leaves();
+  fig.leaves = static_cast<double>(leaves.size());
+  int status = in.status;
+  perception::WorldModel craters(a.resolution);
+  if (rank == 0)
+    for (const auto& r : in.readings)
+      if (r.kind == Reading::kCraters && r.sample) {
+        if (services::ValidateSample(*r.sample, a.resolution)) ++skipped;
+        else craters.SetCraters(r.sample->craters.craters, r.sample->craters.depth);
+      }
+  int skipped_all = 0;
+  MPI_Reduce(&skipped, &skipped_all, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
+
+  nlohmann::json tile_entries = nlohmann::json::array();
+  std::string tile_error;
+  if (!a.tiles.empty())
+    if (auto e = WriteTiles(local, a, rank, &tile_entries)) tile_error = *e;
+  if (auto e = Agree(tile_error.empty() ? INT64_MAX : rank, tile_error)) return fail(*e);
+
+  std::optional<perception::WorldModel> gathered;
+  std::string merge_error;  // rank 0 only: reported after the last collective call
+  const bool gather = a.tiles.empty() || a.out_given;
+  if (gather) {
+    const std::vector<uint64_t> packed = PackLeaves(leaves);
+    int n = static_cast<int>(packed.size());
+    std::vector<int> counts(ranks), offsets(ranks);
+    MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    int sum = 0;
+    for (int r = 0; r < ranks; ++r) offsets[r] = sum, sum += counts[r];
+    std::vector<uint64_t> all(rank == 0 ? static_cast<size_t>(sum) : 0);
+    MPI_Gatherv(packed.data(), n, MPI_UINT64_T, all.data(), counts.data(), offsets.data(), MPI_UINT64_T, 0,
+                MPI_COMM_WORLD);
+    if (rank == 0) {
+      gathered.emplace(a.resolution);
+      if (auto e = gathered->AddLeaves(UnpackLeaves(all.data(), all.size()))) merge_error = "merging ranks: " + *e;
+      if (!craters.craters().empty()) gathered->SetCraters(craters.craters(), craters.crater_depth());
+    }
+  }
+  fig.seconds_gather = Since(t);
+  fig.peak_rss_mib = PeakRssMib();
+  const std::string entries_text = GatherText(tile_entries.dump(), ranks);
+  const std::vector<double> flat = fig.Flat();
+  std::vector<double> figures(rank == 0 ? flat.size() * ranks : 0);
+  MPI_Gather(flat.data(), static_cast<int>(flat.size()), MPI_DOUBLE, figures.data(), static_cast<int>(flat.size()),
+             MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (rank != 0) return kExitOk;
+  if (!merge_error.empty()) return fail(merge_error);
+
+  nlohmann::json report;
+  if (a.inputs.size() == 1) {
+    report = in.parts[0];
+  } else {
+    report["input"] = a.inputs;
+    report["parts"] = in.parts;
+  }
+  if (in.parts.size() == 1 && report["kind"] == "cairn_log") {
+    report["skipped"] = skipped_all + report["marked_failed"].get<int>();
+    report["samples"] = report["records"].get<int>() - skipped_all;
+  }
+  report["insertion"] = "cairn";
+  nlohmann::json per_rank = nlohmann::json::array();
+  double sent = 0, points = 0;
+  for (int r = 0; r < ranks; ++r) {
+    per_rank.push_back(RankFigures::Json(&figures[flat.size() * r]));
+    sent += figures[flat.size() * r + 3];
+  }
+  for (const auto& p : in.parts) {
+    if (p.contains("points")) points += p["points"].get<double>();
+  }
+  report["mpi"] = {{"ranks", ranks}, {"tile_depth", a.tile_depth},
+                   {"tile_edge_m", std::ldexp(a.resolution, 16 - a.tile_depth)}, {"batch", a.batch},
+                   {"readings", in.readings.size()}, {"bytes_routed", sent}, {"per_rank", per_rank}};
+  if (points > 0) report["mpi"]["bytes_routed_per_point"] = sent / points;
+  std::string error_out;
+  if (!a.tiles.empty()) {
+    nlohmann::json index = {{"format", "cairn-tiles-1"}, {"resolution", a.resolution}, {"tile_depth", a.tile_depth},
+                            {"tile_edge_m", std::ldexp(a.resolution, 16 - a.tile_depth)}, {"ranks", ranks},
+                            {"craters", CraterJson(craters)}, {"crater_depth", craters.crater_depth()},
+                            {"tiles", nlohmann::json::array()}};
+    // Each rank's entries arrive as one JSON array text after another.
+    size_t at = 0;
+    while (at < entries_text.size()) {
+      size_t depth = 0, end = at;
+      for (; end < entries_text.size(); ++end) {
+        if (entries_text[end] == '[') ++depth;
+        if (entries_text[end] == ']' && --depth == 0) break;
+      }
+      for (auto& e : nlohmann::json::parse(entries_text.substr(at, end + 1 - at))) index["tiles"].push_back(e);
+      at = end + 1;
+    }
+    std::sort(index["tiles"].begin(), index["tiles"].end(),
+              [](const nlohmann::json& x, const nlohmann::json& y) { return x["tile"] < y["tile"]; });
+    const std::string path = (std::filesystem::path(a.tiles) / "index.json").string();
+    std::ofstream f(path);
+    f << index.dump(1) << "\n";
+    if (!f) return fail("cannot write " + path);
+    report["tiles"] = {{"dir", a.tiles}, {"index", path}, {"count", index["tiles"].size()}};
+  }
+  if (gathered) {
+    const bool ok = EndsWith(a.out, ".bt") ? gathered->WriteBinary(a.out, &error_out) : gathered->WriteFull(a.out, &error_out);
+    if (!ok) return fail(error_out);
+    report["out"] = a.out;
+    report["stats"] = StatsJson(gathered->Stats());
+  }
+  report["seconds"] = Since(t_start);
+  std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  return status;
+}
+
+}  // namespace
+
+int RunBuildMapMpi(const BuildMapArgs& a) {
+  if (a.plain) return ReportFailure("--mpi uses Cairn's insertion; --plain (OctoMap's insertPointCloud) is one process only", kExitFail);
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!initialised) MPI_Init(nullptr, nullptr);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  int status = kExitFail;
+  try {
+    status = Build(a, rank, ranks);
+  } catch (const std::exception& e) {
+    std::cerr << "cairn: rank " << rank << ": " << e.what() << "\n";
+    MPI_Abort(MPI_COMM_WORLD, kExitFail);
+  }
+  MPI_Finalize();
+  return status;
+}
+
+int RunMapMerge(const MapMergeArgs& a) {
+  if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return ReportFailure("--out must end in .bt or .ot", kExitFail);
+  std::ifstream f(a.index);
+  if (!f) return ReportFailure("cannot read " + a.index, kExitFail);
+  nlohmann::json index;
+  try {
+    index = nlohmann::json::parse(f);
+    if (index.value("format", "") != "cairn-tiles-1") return ReportFailure(a.index + " is not a Cairn tile index", kExitFail);
+    const double res = index.at("resolution").get<double>();
+    perception::WorldModel merged(res);
+    std::string error;
+    const auto dir = std::filesystem::path(a.index).parent_path();
+    for (const auto& e : index.at("tiles")) {
+      const std::string file = (dir / e.at("file").get<std::string>()).string();
+      auto tile = perception::WorldModel::Read(file, &error);
+      if (!tile) return ReportFailure(error, kExitFail);
+      if (tile->resolution() != res) return ReportFailure(file + ": resolution differs from the index", kExitFail);
+      if (auto err = merged.AddLeaves(tile->Leaves())) return ReportFailure(file + ": " + *err, kExitFail);
+    }
+    std::vector<geometry::Ring> rings;
+    for (const auto& r : index.value("craters", nlohmann::json::array())) {
+      geometry::Ring ring;
+      for (const auto& v : r) ring.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
+      rings.push_back(ring);
+    }
+    if (!rings.empty())
+      if (auto e = merged.SetCraters(rings, index.value("crater_depth", 0.5))) return ReportFailure(*e, kExitFail);
+    const bool ok = EndsWith(a.out, ".bt") ? merged.WriteBinary(a.out, &error) : merged.WriteFull(a.out, &error);
+    if (!ok) return ReportFailure(error, kExitFail);
+    Report report;
+    report["tiles"] = index["tiles"].size();
+    report["out"] = a.out;
+    report["stats"] = StatsJson(merged.Stats());
+    report.Say("merged %zu tiles into %s\n", index["tiles"].size(), a.out.c_str());
+    return report.Done(kExitOk);
+  } catch (const nlohmann::json::exception& e) {
+    return ReportFailure(a.index + ": " + e.what(), kExitFail);
+  }
+}
+
+}  // namespace cairn::app

@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# cairn build-map --mpi under mpirun (1-4 ranks, oversubscribed on this 2-core machine) against
+# the one-process build of the same inputs: the maps must be equal byte for byte.
+#   build_map_mpi_test.sh CAIRN SOURCE_DIR CASE
+# Loopback only: shared memory between ranks (btl self,vader), the runtime's TCP on lo.
+set -euo pipefail
+CAIRN=$1
+SRC=$2
+CASE=$3
+DATA=$SRC/data
+GRAPH=$DATA/external/octomap/spherical_scan.graph
+SCAN=$DATA/external/octomap/scan.dat.bz2
+LOG=$DATA/world/sensors.cairnlog
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
+export OMPI_MCA_btl=self,vader OMPI_MCA_oob_tcp_if_include=lo OMPI_MCA_btl_tcp_if_include=lo
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_hwloc_base_binding_policy=none
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+one() { "$CAIRN" build-map "$@" --quiet > "$WORK/one.json" || fail "one-process build-map $*"; }
+ranks() {  # N ARGS...: the MPI build, bounded in time
+  local n=$1; shift
+  timeout 180 mpirun -n "$n" "$CAIRN" build-map --mpi "$@" --quiet > "$WORK/mpi.json" 2> "$WORK/mpi.err" ||
+    { cat "$WORK/mpi.err" >&2; fail "mpirun -n $n build-map --mpi $*"; }
+}
+same() { cmp -s "$1" "$2" || fail "$1 and $2 differ ($(stat -c %s "$1") vs $(stat -c %s "$2") bytes)"; }
+json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
+
+case $CASE in
+  graph)  # a ScanGraph, .bt and .ot; and graph2tree's own .bt
+    graph2tree -i "$GRAPH" -o "$WORK/g2t.bt" > /dev/null || fail "graph2tree (octomap-tools)"
+    for ext in bt ot; do
+      one "$GRAPH" --out "$WORK/one.$ext"
+      for n in 1 2 3 4; do
+        ranks "$n" "$GRAPH" --out "$WORK/mpi$n.$ext"
+        same "$WORK/one.$ext" "$WORK/mpi$n.$ext"
+        [ "$(json "$WORK/mpi.json" "d['mpi']['ranks']")" = "$n" ] || fail "report names the wrong rank count"
+      done
+    done
+    same "$WORK/g2t.bt" "$WORK/mpi4.bt"
+    ;;
+  cloud)  # one point cloud: every rank casts a share of its rays; 10 and 5 cm
+    for res in 0.1 0.05; do
+      one "$SCAN" --res $res --out "$WORK/one.ot"
+      for n in 1 2 3 4; do
+        ranks "$n" "$SCAN" --res $res --out "$WORK/mpi$n.ot"
+        same "$WORK/one.ot" "$WORK/mpi$n.ot"
+      done
+      # Work was shared: with 2 ranks each computed updates and sent some to the other.
+      ranks 2 "$SCAN" --res $res --out "$WORK/two.ot"
+      [ "$(json "$WORK/mpi.json" "min(r['codes_computed'] for r in d['mpi']['per_rank']) > 0")" = True ] || fail "a rank idle"
+      [ "$(json "$WORK/mpi.json" "d['mpi']['bytes_routed'] > 0")" = True ] || fail "nothing routed"
+    done
+    ;;
+  log)  # a Cairn sensor log (clouds, sonar rings, skins, crater sets), .ot with the crater layer
+    one "$LOG" --out "$WORK/one.ot"
+    one_samples=$(json "$WORK/one.json" "d['samples']")
+    for n in 1 2 3 4; do
+      ranks "$n" "$LOG" --out "$WORK/mpi$n.ot"
+      same "$WORK/one.ot" "$WORK/mpi$n.ot"
+      [ "$(json "$WORK/mpi.json" "d['samples']")" = "$one_samples" ] || fail "sample count differs"
+    done
+    ;;
+  several)  # several inputs in one order; a different order is a different map
+    one "$LOG" "$GRAPH" "$SCAN" --max-range 20 --out "$WORK/one.ot"
+    for n in 2 3; do
+      ranks "$n" "$LOG" "$GRAPH" "$SCAN" --max-range 20 --out "$WORK/mpi$n.ot"
+      same "$WORK/one.ot" "$WORK/mpi$n.ot"
+    done
+    ;;
+  tiles)  # one .ot per tile + index.json; merged back, the gathered map
+    one "$LOG" "$GRAPH" --out "$WORK/one.ot"
+    ranks 3 "$LOG" "$GRAPH" --tiles "$WORK/tiles" --tile-depth 11
+    [ ! -e "$WORK/map.bt" ] || fail "--tiles alone wrote a gathered map"
+    count=$(json "$WORK/tiles/index.json" "len(d['tiles'])")
+    [ "$count" -gt 3 ] || fail "only $count tiles"
+    [ "$(ls "$WORK/tiles/tiles" | wc -l)" = "$count" ] || fail "index and tile files disagree"
+    [ "$(json "$WORK/tiles/index.json" "len(set(t['owner'] for t in d['tiles']))")" = 3 ] || fail "a rank owns no tile"
+    "$CAIRN" map-merge "$WORK/tiles/index.json" --out "$WORK/merged.ot" > /dev/null || fail "map-merge"
+    same "$WORK/one.ot" "$WORK/merged.ot"
+    # Tiles and the gathered map in one run.
+    ranks 2 "$LOG" "$GRAPH" --tiles "$WORK/tiles2" --out "$WORK/both.ot"
+    same "$WORK/one.ot" "$WORK/both.ot"
+    ;;
+  errors)  # refusals reach the user from every rank, and no rank hangs
+    if timeout 120 mpirun -n 3 "$CAIRN" build-map --mpi "$WORK/missing.graph" --quiet > "$WORK/out.json" 2> "$WORK/err"; then
+      fail "a missing input was accepted"
+    fi
+    grep -q "missing.graph" "$WORK/err" || { cat "$WORK/err"; fail "the error does not name the file"; }
+    printf '1 2 3\nnan 0 0\n' > "$WORK/nan.xyz"
+    if timeout 120 mpirun -n 2 "$CAIRN" build-map --mpi "$WORK/nan.xyz" --quiet > /dev/null 2> "$WORK/err"; then
+      fail "a NaN point was accepted"
+    fi
+    grep -q "finite" "$WORK/err" || { cat "$WORK/err"; fail "no reason given for the NaN point"; }
+    # A ray the map cannot hold: refused by the ranks' shared check, with the one-process message.
+    printf '1 2 3\n4000 0 0\n' > "$WORK/far.xyz"
+    "$CAIRN" build-map "$WORK/far.xyz" --quiet > /dev/null 2> "$WORK/one.err" && fail "a point beyond the extent was accepted"
+    if timeout 120 mpirun -n 2 "$CAIRN" build-map --mpi "$WORK/far.xyz" --quiet > /dev/null 2> "$WORK/err"; then
+      fail "a point beyond the extent was accepted under MPI"
+    fi
+    grep -qF "$(cat "$WORK/one.err")" "$WORK/err" || { cat "$WORK/one.err" "$WORK/err"; fail "messages differ"; }
+    if "$CAIRN" build-map "$GRAPH" --tiles "$WORK/t" --quiet 2> "$WORK/err"; then fail "--tiles without --mpi"; fi
+    if timeout 60 mpirun -n 1 "$CAIRN" build-map --mpi --plain "$GRAPH" --quiet 2> "$WORK/err"; then fail "--plain --mpi"; fi
+    ;;
+  *) fail "unknown case $CASE" ;;
+esac
+echo "ok: $CASE"
