@@ -342,6 +342,27 @@ void PruneFully(octomap::OcTree& t) {
   if (t.getRoot()) PruneFully(t, t.getRoot(), 0);
 }
 
+// updateInnerOccupancy + PruneFully restricted to the subtrees holding `codes` (sorted Morton
+// codes of the voxels just updated): the rest of the tree did not change, and was left fully
+// pruned with its inner nodes up to date by the update before. Post-order, as OctoMap's
+// updateNodeRecurs on the way back up: a node is pruned when collapsible, else it takes the
+// maximum of its children. Cost: the touched paths, not the whole tree per reading.
+void RefreshTouched(octomap::OcTree& t, octomap::OcTreeNode* node, int depth, const uint64_t* begin,
+                    const uint64_t* end) {
+  constexpr int D = 16;
+  if (depth == D || !t.nodeHasChildren(node)) return;
+  const int shift = 3 * (D - 1 - depth);
+  for (const uint64_t* run = begin; run != end;) {
+    const unsigned idx = static_cast<unsigned>((*run >> shift) & 7);
+    const uint64_t* next = run;
+    while (next != end && ((*next >> shift) & 7) == idx) ++next;
+    if (t.nodeChildExists(node, idx)) RefreshTouched(t, t.getNodeChild(node, idx), depth + 1, run, next);
+    run = next;
+  }
+  if (depth > 0 && t.isNodeCollapsible(node)) t.pruneNode(node);
+  else node->updateOccupancyChildren();
+}
+
 }  // namespace
 
 std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
@@ -513,8 +534,12 @@ void WorldModel::ApplyUpdate(const VoxelUpdate& u) {
   Apply(t, u.model);
   BulkUpdate(t, u.free, false, impl_->track_changes ? &impl_->changes : nullptr);
   BulkUpdate(t, u.occupied, true, impl_->track_changes ? &impl_->changes : nullptr);
-  t.updateInnerOccupancy();
-  PruneFully(t);  // OctoMap prunes as it goes; we prune once (same tree, node for node)
+  // OctoMap prunes and updates inner nodes as it goes; we do both once, on the touched paths only
+  // (same tree, node for node).
+  std::vector<uint64_t> touched;
+  touched.reserve(u.free.size() + u.occupied.size());
+  std::merge(u.free.begin(), u.free.end(), u.occupied.begin(), u.occupied.end(), std::back_inserter(touched));
+  if (t.getRoot()) RefreshTouched(t, t.getRoot(), 0, touched.data(), touched.data() + touched.size());
   Apply(t, impl_->model);
 }
 
