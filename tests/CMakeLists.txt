@@ -98,8 +98,8 @@ add_dependencies(cairnd_integration_test cairnd cairn)
 
 # cairn build-map --mpi under mpirun (1-4 ranks) against the one-process build, byte for byte.
 find_program(MPIRUN mpirun REQUIRED)
-foreach(case graph cloud log several tiles errors)
+foreach(case graph cloud log several tiles errors hosts)
   add_test(NAME BuildMapMpi.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/build_map_mpi_test.sh $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR} ${case})
-  set_tests_properties(BuildMapMpi.${case} PROPERTIES TIMEOUT 600 RESOURCE_LOCK mpi_ranks)
+  set_tests_properties(BuildMapMpi.${case} PROPERTIES TIMEOUT 600 RESOURCE_LOCK mpi_ranks SKIP_RETURN_CODE 77)
 endforeach()

@@ -104,6 +104,32 @@ case $CASE in
     if "$CAIRN" build-map "$GRAPH" --tiles "$WORK/t" --quiet 2> "$WORK/err"; then fail "--tiles without --mpi"; fi
     if timeout 60 mpirun -n 1 "$CAIRN" build-map --mpi --plain "$GRAPH" --quiet 2> "$WORK/err"; then fail "--plain --mpi"; fi
     ;;
+  hosts)  # across test hosts: three network namespaces on a private bridge, MPI over TCP there
+    source "$SRC/tests/hosts/netns_hosts.sh"
+    hosts_available || exit 77  # ctest: skipped, with the reason printed
+    hosts_up h1 h2 h3
+    export HOSTS_NS_OF="$(addr h1)=${HOSTS_PREFIX}-h1 $(addr h2)=${HOSTS_PREFIX}-h2 $(addr h3)=${HOSTS_PREFIX}-h3"
+    export HOSTS_AGENT_LOG=$WORK/launched
+    unset OMPI_MCA_btl OMPI_MCA_oob_tcp_if_include OMPI_MCA_btl_tcp_if_include
+    across() {  # N HOSTLIST ARGS...
+      local n=$1 hosts=$2; shift 2
+      on h1 timeout 180 mpirun -n "$n" --host "$hosts" --mca plm_rsh_agent "$SRC/tests/hosts/netns_rsh" \
+        --mca btl self,tcp --mca btl_tcp_if_include "$HOSTS_NET.0/24" --mca oob_tcp_if_include "$HOSTS_NET.0/24" \
+        "$CAIRN" build-map --mpi "$@" --quiet > "$WORK/mpi.json" 2> "$WORK/mpi.err" ||
+        { cat "$WORK/mpi.err" >&2; fail "mpirun across hosts ($hosts) build-map --mpi $*"; }
+    }
+    one "$LOG" "$GRAPH" "$SCAN" --max-range 20 --out "$WORK/one.ot"
+    across 3 "$(addr h1),$(addr h2),$(addr h3)" "$LOG" "$GRAPH" "$SCAN" --max-range 20 --out "$WORK/h3.ot"
+    same "$WORK/one.ot" "$WORK/h3.ot"
+    across 4 "$(addr h1):2,$(addr h2),$(addr h3)" "$LOG" "$GRAPH" "$SCAN" --max-range 20 --out "$WORK/h4.ot"
+    same "$WORK/one.ot" "$WORK/h4.ot"
+    # The ranks really ran in the other namespaces, and traffic crossed the bridge.
+    grep -q -- "-h2$" "$WORK/launched" && grep -q -- "-h3$" "$WORK/launched" || fail "no rank was launched on h2/h3"
+    [ "$(json "$WORK/mpi.json" "d['mpi']['bytes_routed'] > 0")" = True ] || fail "nothing routed"
+    rx=$(on h2 cat /sys/class/net/eth0/statistics/rx_bytes)
+    [ "$rx" -gt 1000000 ] || fail "h2 received only $rx bytes"
+    ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
+    ;;
   *) fail "unknown case $CASE" ;;
 esac
 echo "ok: $CASE"
