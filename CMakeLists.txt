@@ -62,6 +62,7 @@ find_package(fastrtps REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenSSL REQUIRED)  # DDS Security files: checked before Fast DDS loads them
 find_package(MPI REQUIRED COMPONENTS CXX)  # cairn build-map --mpi (OpenMPI)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

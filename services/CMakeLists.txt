@@ -59,13 +59,14 @@ add_library(cairn_dds
   dds/src/dds_config.cc
   dds/src/dds_server.cc
   dds/src/dds_client.cc
+  dds/src/dds_security.cc
   dds/src/detail/participant.cc
 )
 add_library(cairn::dds ALIAS cairn_dds)
 target_include_directories(cairn_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/src)
 target_link_libraries(cairn_dds PUBLIC cairn::queries cairn_wire_idl PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json
-  spdlog::spdlog cairn_warnings)
+  spdlog::spdlog OpenSSL::Crypto cairn_warnings)
 
 # Everything the service offers, for the CLI, tests and benchmarks.
 add_library(cairn_services INTERFACE)

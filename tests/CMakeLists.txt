@@ -103,3 +103,12 @@ foreach(case graph cloud log several tiles errors hosts)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/build_map_mpi_test.sh $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(BuildMapMpi.${case} PROPERTIES TIMEOUT 600 RESOURCE_LOCK mpi_ranks SKIP_RETURN_CODE 77)
 endforeach()
+
+# DDS Security end to end (cairn security init, --security), real cairnd and clients; `hosts` on
+# network-namespace test hosts with a capture on their bridge.
+foreach(case local refusals hosts)
+  add_test(NAME Security.${case}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/security_test.sh $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd>
+            ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(Security.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,4 +1,4 @@
-add_executable(cairn cairn_main.cc commands.cc map_commands.cc build_map_mpi.cc bench_planners.cc)
+add_executable(cairn cairn_main.cc commands.cc map_commands.cc build_map_mpi.cc security_commands.cc bench_planners.cc)
 target_link_libraries(cairn PRIVATE cairn::services cairn::sim cairn::render CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})

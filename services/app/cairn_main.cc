@@ -6,6 +6,7 @@
 #include "bench_planners.h"
 #include "commands.h"
 #include "map_commands.h"
+#include "security_commands.h"
 #include "report.h"
 #include "dds_flags.h"
 #include "cairn/sim/track_simulation.h"
@@ -108,6 +109,19 @@ int main(int argc, char** argv) {
   bm->add_option("--batch", build_map.batch, "--mpi: readings per routing round")->check(CLI::Range(1, 100000));
   bm->add_option("--tiles", build_map.tiles,
                  "--mpi: write one .ot per tile and DIR/index.json instead of one gathered map (add --out for both)");
+
+  cairn::app::SecurityArgs security;
+  auto* sec = app.add_subcommand("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");
+  sec->require_subcommand(1);
+  auto* sec_init = sec->add_subcommand("init", "identity and permissions CAs, a signed governance, one participant per role "
+                                               "(DIR/server, DIR/operator, DIR/sensor, DIR/viewer)");
+  sec_init->add_option("dir", security.dir, "folder to make (existing CA files in DIR/ca are kept: a site CA)")->required();
+  sec_init->add_option("--days", security.days, "validity of certificates and permissions")->check(CLI::Range(1, 36500));
+  auto* sec_add = sec->add_subcommand("add", "issue one more participant in an initialised folder");
+  sec_add->add_option("name", security.name, "participant name (its folder, its certificate's CN)")->required();
+  sec_add->add_option("--role", security.role, "server | operator | sensor | viewer")->required();
+  sec_add->add_option("--dir", security.dir, "the folder of `cairn security init`");
+  sec_add->add_option("--days", security.days, "validity of certificate and permissions")->check(CLI::Range(1, 36500));
 
   cairn::app::MapMergeArgs map_merge;
   auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
@@ -256,6 +270,8 @@ int main(int argc, char** argv) {
     return cairn::app::RunBuildMap(build_map);
   }
   if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
+  if (sec_init->parsed()) return cairn::app::RunSecurityInit(security);
+  if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (so->parsed()) return cairn::app::RunStereo(stereo);
   if (rec->parsed()) {

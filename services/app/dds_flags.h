@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cairn/services/dds_config.h"
 
@@ -13,6 +14,8 @@ struct DdsFlags {
   std::optional<int> domain;
   std::string profile;
   bool no_shm = false;
+  std::string security;
+  std::vector<std::string> interfaces;
 
   void Add(CLI::App* app) {
     app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
@@ -25,6 +28,11 @@ struct DdsFlags {
     app->add_flag("--no-shm", no_shm,
                   "loopback profile: UDPv4 on 127.0.0.1 only, no shared memory (Fast DDS 2.9's shared "
                   "memory does not survive a peer killed with kill -9)");
+    app->add_option("--interface", interfaces,
+                    "deployment profile: UDPv4 on this interface address only (repeatable; no shared memory)");
+    app->add_option("--security", security,
+                    "DDS Security: this participant's folder from `cairn security init/add` (DIR/NAME): "
+                    "authentication, access control and encryption on");
   }
 
   std::optional<services::DdsConfig> Resolve(std::string* error) const {
@@ -37,6 +45,10 @@ struct DdsFlags {
     if (domain) config.domain_id = *domain;
     if (!profile.empty()) config.profile = *services::ParseProfile(profile);
     if (no_shm) config.shared_memory = false;
+    if (!security.empty()) config.security = security;
+    if (!interfaces.empty()) config.interfaces = interfaces;
+    if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)
+      return *error = "--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only", std::nullopt;
     return config;
   }
 };

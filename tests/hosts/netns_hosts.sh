@@ -4,7 +4,7 @@
 #   hosts_up NAME...      one namespace per name, addresses $HOSTS_NET.1, .2, ... in that order
 #   on NAME CMD...        runs CMD inside host NAME
 #   addr NAME             its address
-#   hosts_down            removes every namespace made (also on EXIT once hosts_up ran)
+#   hosts_down            removes every namespace made: call it from the caller's EXIT trap
 # Needs root (CAP_NET_ADMIN); hosts_available says whether this machine can.
 HOSTS_NET=${HOSTS_NET:-10.254.17}
 HOSTS_PREFIX=${HOSTS_PREFIX:-cairn$$}
@@ -25,7 +25,6 @@ hosts_down() {
 }
 
 hosts_up() {
-  trap hosts_down EXIT
   local br="${HOSTS_PREFIX}-br" i=1 h ns
   ip netns add "$br" && HOSTS_MADE+=("$br")
   ip -n "$br" link add br0 type bridge
@@ -39,6 +38,7 @@ hosts_up() {
     ip -n "$ns" link set lo up
     ip -n "$ns" addr add "$HOSTS_NET.$i/24" dev eth0
     ip -n "$ns" link set eth0 up
+    ip -n "$ns" route add 224.0.0.0/4 dev eth0  # DDS discovery multicast stays on the bridge
     HOSTS_ADDR[$h]="$HOSTS_NET.$i"
     i=$((i + 1))
   done

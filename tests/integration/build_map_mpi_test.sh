@@ -107,6 +107,7 @@ case $CASE in
   hosts)  # across test hosts: three network namespaces on a private bridge, MPI over TCP there
     source "$SRC/tests/hosts/netns_hosts.sh"
     hosts_available || exit 77  # ctest: skipped, with the reason printed
+    trap 'hosts_down; rm -rf "$WORK"' EXIT
     hosts_up h1 h2 h3
     export HOSTS_NS_OF="$(addr h1)=${HOSTS_PREFIX}-h1 $(addr h2)=${HOSTS_PREFIX}-h2 $(addr h3)=${HOSTS_PREFIX}-h3"
     export HOSTS_AGENT_LOG=$WORK/launched

@@ -36,15 +36,20 @@ namespace {
 template <typename ReqIdl, typename RepIdl, typename ReqPubSub, typename RepPubSub>
 class Endpoint : public dds::DataReaderListener {
  public:
+  /// With DDS Security on, access control may refuse this query's endpoints (a sensor may not
+  /// query): the client is still made, and a call of this query says why it cannot be sent.
   bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
-            const std::string& query) {
+            const std::string& query, bool secured) {
     req_type_.reset(new ReqPubSub());
     rep_type_.reset(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
     if (!topics.request || !topics.reply) return false;
     writer_ = pub->create_datawriter(topics.request, detail::RequestReplyWriterQos());
     reader_ = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
-    return writer_ && reader_;
+    if (writer_ && reader_) return true;
+    refused_ = "DDS access control refused this participant cairn/" + query +
+               "/request or /reply (its permissions document does not allow the query)";
+    return secured;
   }
 
   void on_data_available(dds::DataReader* reader) override {
@@ -62,6 +67,7 @@ class Endpoint : public dds::DataReaderListener {
   }
 
   bool WaitMatched(Clock::time_point deadline) {
+    if (!writer_ || !reader_) return false;
     while (Clock::now() < deadline) {
       dds::PublicationMatchedStatus pub;
       dds::SubscriptionMatchedStatus sub;
@@ -76,6 +82,10 @@ class Endpoint : public dds::DataReaderListener {
   std::optional<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout, std::string* error) {
     const auto deadline = Clock::now() + timeout;
     const std::string id = request.id();
+    if (!refused_.empty()) {
+      *error = refused_;
+      return std::nullopt;
+    }
     if (!WaitMatched(deadline)) {
       *error = "no cairnd answered on the request/reply topics within " +
                std::to_string(timeout.count()) + " ms";
@@ -117,6 +127,7 @@ class Endpoint : public dds::DataReaderListener {
   dds::TypeSupport req_type_, rep_type_;
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
+  std::string refused_;  // why this query cannot be sent (access control), or empty
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, int> pending_;
@@ -145,12 +156,13 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     subscriber = parts.subscriber;
     craters_topic = parts.craters_topic;
     if (!created) return false;
+    secured = !config.security.empty();
     bool endpoints = true;
     ForEachQuery([&](auto q) {
       using Q = decltype(q);
-      endpoints = endpoints && Get(q).Init(participant, publisher, subscriber, Q::kName);
+      endpoints = endpoints && Get(q).Init(participant, publisher, subscriber, Q::kName, secured);
     });
-    endpoints = endpoints && map.Init(participant, publisher, subscriber, "map");
+    endpoints = endpoints && map.Init(participant, publisher, subscriber, "map", secured);
     if (!endpoints) {
       *error = "cannot create DDS endpoints";
       return false;
@@ -224,6 +236,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   }
 
   dds::DomainParticipant* participant = nullptr;
+  bool secured = false;  // DDS Security on: access control may refuse endpoints
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
   dds::Topic* craters_topic = nullptr;
   dds::Publisher* publisher = nullptr;
@@ -271,7 +284,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     qos.history().depth = 1000;
     dds::DataWriter* w = topic ? publisher->create_datawriter(topic, qos) : nullptr;
     if (!w) {
-      *error = "cannot create the writer for " + topic_name;
+      *error = "cannot create the writer for " + topic_name +
+               (secured ? " (DDS access control: this participant's permissions do not allow publishing it)" : "");
       return nullptr;
     }
     // Volatile topic: wait until cairnd's reader and our ack reader are matched.
@@ -597,7 +611,9 @@ bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
     impl_->craters_writer =
         impl_->publisher->create_datawriter(impl_->craters_topic, detail::WorldStateWriterQos());
     if (!impl_->craters_writer) {
-      *error = "cannot create crater writer";
+      *error = impl_->secured ? "cannot create the crater writer: DDS access control refused cairn/world/craters "
+                         "(this participant's permissions do not allow publishing crater sets)"
+                       : "cannot create crater writer";
       return false;
     }
   }

@@ -1,5 +1,7 @@
 #include "cairn/services/dds_config.h"
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "cairn/services/json_codec.h"
@@ -28,7 +30,12 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
       config.initial_peers = j["initial_peers"].get<std::vector<std::string>>();
     if (j.contains("max_initial_peers_range"))
       config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
+    if (j.contains("interfaces")) config.interfaces = j["interfaces"].get<std::vector<std::string>>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
+    if (j.contains("security")) {
+      const std::filesystem::path dir = j["security"].get<std::string>();
+      config.security = (dir.is_absolute() ? dir : std::filesystem::path(path).parent_path() / dir).string();
+    }
   } catch (const nlohmann::json::exception& e) {
     return Error{path + ": " + e.what()};
   }

@@ -1,9 +1,17 @@
 #include "detail/participant.h"
 
+#include <filesystem>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+#include "cairn/services/dds_security.h"
+
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -24,13 +32,56 @@ Locator_t Udp4(const std::string& address, uint32_t port = 0) {
 }
 }  // namespace
 
+namespace {
+// Fast DDS's builtin security plugins, configured through participant properties.
+void AddSecurity(const std::string& dir, dds::DomainParticipantQos* qos) {
+  const SecurityFiles f = SecurityFilesIn(std::filesystem::absolute(dir).string());
+  auto& p = qos->properties().properties();
+  const auto file = [](const std::string& path) { return "file://" + path; };  // Fast DDS: "file://" + path
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(f.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(f.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(f.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(f.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(f.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(f.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+// With DDS Security on, every remote participant's authentication is logged: a failed one is the
+// trace an intruder leaves (the builtin plugins log it only below Fast DDS's default verbosity).
+class AuthenticationLog : public dds::DomainParticipantListener {
+ public:
+  void onParticipantAuthentication(dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    std::ostringstream guid;
+    guid << info.guid;
+    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT)
+      spdlog::info("DDS security: participant {} authenticated", guid.str());
+    else
+      spdlog::warn("DDS security: participant {} failed authentication (no valid certificate of this CA)", guid.str());
+  }
+};
+AuthenticationLog authentication_log;
+
+}  // namespace
+
 dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(config.participant_name);
+  if (!config.security.empty()) AddSecurity(config.security, &qos);
   if (config.profile == TransportProfile::kDeployment) {
     for (const auto& peer : config.initial_peers)
       qos.wire_protocol().builtin.initialPeersList.push_back(Udp4(peer));
-    return qos;  // Fast DDS defaults: all interfaces, multicast SPDP.
+    if (!config.interfaces.empty()) {
+      // Only the named interfaces, over UDP (shared memory would join processes of this host
+      // whatever their network, e.g. the test hosts' namespaces).
+      qos.transport().use_builtin_transports = false;
+      auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+      for (const auto& address : config.interfaces) udp->interfaceWhiteList.emplace_back(address);
+      qos.transport().user_transports.push_back(udp);
+    }
+    return qos;  // Fast DDS defaults otherwise: all interfaces, multicast SPDP.
   }
   // Loopback profile: nothing may leave this machine.
   qos.transport().use_builtin_transports = false;
@@ -94,10 +145,17 @@ dds::DataReaderQos WorldStateReaderQos() {
 
 bool CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out,
                        std::string* error) {
-  out->participant =
-      dds::DomainParticipantFactory::get_instance()->create_participant(config.domain_id, MakeParticipantQos(config));
+  if (!config.security.empty())
+    if (auto e = CheckSecurityFiles(SecurityFilesIn(config.security))) {
+      *error = "DDS security (" + config.security + "): " + *e;
+      return false;
+    }
+  out->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
+      config.domain_id, MakeParticipantQos(config), config.security.empty() ? nullptr : &authentication_log,
+      dds::StatusMask::none());
   if (!out->participant) {
-    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id);
+    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id) +
+             (config.security.empty() ? "" : " (DDS security refused " + config.security + ": see the log above)");
     return false;
   }
   out->publisher = out->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);

@@ -18,6 +18,9 @@ struct DdsConfig {
   TransportProfile profile = TransportProfile::kLoopback;
   /// Extra unicast initial peers (IPv4 addresses) for the deployment profile.
   std::vector<std::string> initial_peers;
+  /// Deployment profile: UDPv4 on these interface addresses only (no shared memory, no other
+  /// interface); empty: Fast DDS's defaults (every interface, shared memory).
+  std::vector<std::string> interfaces;
   /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
   int max_initial_peers_range = 32;
   /// Loopback profile: also use Fast DDS's shared-memory transport (same-host peers). Off, every
@@ -26,10 +29,15 @@ struct DdsConfig {
   /// that expects such crashes, and the kill -9 test, turn it off.
   bool shared_memory = true;
   std::string participant_name = "cairn";
+  /// DDS Security: a participant's folder made by `cairn security init/add` (empty: no security).
+  /// Turns on the builtin PKI-DH authentication, Access-Permissions access control and
+  /// AES-GCM-GMAC encryption with its files; a bad file stops the participant with the reason.
+  std::string security;
 };
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
-/// "max_initial_peers_range": 32, "shared_memory": true}; missing fields keep their defaults.
+/// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...]}; missing fields
+/// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
 

@@ -1,0 +1,24 @@
+#pragma once
+// DDS Security (OMG DDS-Security 1.1, built into Debian's Fast DDS 2.9): the files of one
+// participant, as `cairn security init` / `add` lay them out (docs/security.md), and the checks
+// made before Fast DDS sees them — its builtin plugins refuse bad files too, but only with a log
+// line and a participant that fails to be created.
+#include <optional>
+#include <string>
+
+namespace cairn::services {
+
+/// One participant's folder: DIR/NAME/{identity_ca.pem, permissions_ca.pem, governance.p7s,
+/// cert.pem, key.pem, permissions.p7s}.
+struct SecurityFiles {
+  std::string identity_ca, permissions_ca, governance, certificate, private_key, permissions;
+};
+SecurityFiles SecurityFilesIn(const std::string& participant_dir);
+
+/// A missing or unreadable file, a certificate not signed by the identity CA or outside its
+/// validity, a private key that does not belong to the certificate, a governance or permissions
+/// document whose S/MIME signature does not verify against the permissions CA: the reason, naming
+/// the file. nullopt when the set is usable.
+std::optional<std::string> CheckSecurityFiles(const SecurityFiles& files);
+
+}  // namespace cairn::services

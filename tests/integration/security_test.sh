@@ -1,0 +1,168 @@
+#!/usr/bin/env bash
+# DDS Security end to end: `cairn security init`, cairnd and clients with --security, real
+# processes, bounded in time.
+#   security_test.sh CAIRN CAIRND SOURCE_DIR CASE
+# local:     one machine, loopback profile: roles allowed and refused, an intruder without
+#            credentials and one from another CA get nothing
+# refusals:  cairnd refuses to start on a missing file, a certificate of another CA, a tampered
+#            permissions document, and says which
+# hosts:     test hosts (network namespaces, private bridge): operator, viewer and intruder on
+#            other hosts than cairnd; a capture on the bridge holds no crater coordinate in clear
+#            (and, as a control, does hold it when the same run is made without security)
+set -euo pipefail
+CAIRN=$1
+CAIRND=$2
+SRC=$3
+CASE=$4
+CRATERS=$SRC/data/runway/craters.json
+PATH_REQUEST=$SRC/docs/examples/path.json
+WORK=$(mktemp -d)
+PIDS=()
+cleanup() {
+  for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+  [ "$(type -t hosts_down)" = function ] && hosts_down
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; [ -f "$WORK/cairnd.log" ] && tail -20 "$WORK/cairnd.log" >&2; exit 1; }
+DOMAIN=$((150 + $$ % 80))
+
+"$CAIRN" security init "$WORK/sec" > /dev/null || fail "security init"
+for role in server operator sensor viewer; do
+  for f in cert.pem key.pem permissions.p7s identity_ca.pem permissions_ca.pem governance.p7s; do
+    [ -s "$WORK/sec/$role/$f" ] || fail "$role/$f missing"
+  done
+  [ "$(stat -c %a "$WORK/sec/$role/key.pem")" = 600 ] || fail "$role/key.pem is not mode 0600"
+done
+[ "$(stat -c %a "$WORK/sec/ca/identity_ca.key")" = 600 ] || fail "CA key not mode 0600"
+"$CAIRN" security add vehicle7 --role sensor --dir "$WORK/sec" > /dev/null || fail "security add"
+if "$CAIRN" security add x --role admin --dir "$WORK/sec" 2> /dev/null; then fail "unknown role accepted"; fi
+"$CAIRN" security init "$WORK/other" > /dev/null || fail "second CA"
+
+start_cairnd() {  # [ON HOST] ARGS...: cairnd in the background, waits for "ready"
+  local runner=()  # ip netns exec execs: $! is cairnd itself, so kill stops it
+  if [ "$1" = on ]; then runner=(ip netns exec "${HOSTS_PREFIX}-$2"); shift 2; fi
+  "${runner[@]}" "$CAIRND" --domain "$DOMAIN" "$@" > "$WORK/cairnd.log" 2>&1 &
+  PIDS+=($!)
+  for _ in $(seq 100); do grep -q "cairnd ready" "$WORK/cairnd.log" && return 0; sleep 0.1; done
+  fail "cairnd did not start: $*"
+}
+query() {  # [on HOST] CMD...: bounded in time, output in q.json / q.err
+  local runner=()
+  if [ "$1" = on ]; then runner=(ip netns exec "${HOSTS_PREFIX}-$2"); shift 2; fi
+  timeout 30 "${runner[@]}" "$@" > "$WORK/q.json" 2> "$WORK/q.err"
+}
+
+case $CASE in
+  local)
+    start_cairnd --security "$WORK/sec/server"
+    query "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/sec/operator" "$PATH_REQUEST" ||
+      fail "operator query: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "operator query not OK: $(head -c 300 "$WORK/q.json")"
+    query "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
+      fail "operator crater publication: $(cat "$WORK/q.err")"
+    query "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/sec/viewer" "$PATH_REQUEST" ||
+      fail "viewer query: $(cat "$WORK/q.err")"
+    # The viewer may not publish crater sets: refused by access control, the world unchanged
+    # (version 3 is still new to cairnd afterwards, so the viewer's version 9 never arrived).
+    if query "$CAIRN" world publish "$CRATERS" --version 9 --domain "$DOMAIN" --security "$WORK/sec/viewer"; then
+      fail "the viewer published a crater set"
+    fi
+    grep -q "access control" "$WORK/q.err" || fail "no access-control reason: $(cat "$WORK/q.err")"
+    query "$CAIRN" world publish "$CRATERS" --version 3 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
+      fail "version 3 refused after the viewer's attempt: $(cat "$WORK/q.err")"
+    # A sensor may stream samples but not query.
+    # (a ScanGraph: the world log also holds crater sets, which a sensor may not publish)
+    query timeout 60 "$CAIRN" play "$SRC/data/external/octomap/spherical_scan.graph" --rate 0 --domain "$DOMAIN" \
+      --security "$WORK/sec/vehicle7" || fail "sensor play: $(cat "$WORK/q.err")"
+    if query "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/sec/vehicle7" "$PATH_REQUEST"; then
+      fail "a sensor was answered a query"
+    fi
+    grep -q "access control" "$WORK/q.err" || fail "no access-control reason for the sensor: $(cat "$WORK/q.err")"
+    # No credentials, or credentials from another CA: nothing.
+    if query "$CAIRN" query --server --domain "$DOMAIN" --timeout-ms 3000 "$PATH_REQUEST"; then
+      fail "an unauthenticated client was answered"
+    fi
+    if query "$CAIRN" query --server --domain "$DOMAIN" --timeout-ms 3000 --security "$WORK/other/operator" "$PATH_REQUEST"; then
+      fail "a client of another CA was answered"
+    fi
+    if query "$CAIRN" world publish "$CRATERS" --version 8 --timeout 3 --domain "$DOMAIN"; then
+      fail "an unauthenticated crater set was acknowledged"
+    fi
+    query "$CAIRN" world publish "$CRATERS" --version 4 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
+      fail "the intruder's version 8 reached cairnd"
+    grep -qi "authentication\|handshake\|validate_remote" "$WORK/cairnd.log" ||
+      fail "cairnd's log does not show the failed authentication"
+    ;;
+  refusals)
+    refused() {  # DIR WORD: cairnd must refuse, naming WORD
+      if timeout 20 "$CAIRND" --domain "$DOMAIN" --security "$1" > "$WORK/r.log" 2>&1; then fail "cairnd started with $1"; fi
+      grep -q "$2" "$WORK/r.log" || fail "refusal of $1 does not say '$2': $(tail -3 "$WORK/r.log")"
+    }
+    cp -r "$WORK/sec/server" "$WORK/missing" && rm "$WORK/missing/permissions.p7s"
+    refused "$WORK/missing" "permissions.p7s is missing"
+    cp -r "$WORK/sec/server" "$WORK/foreign" && cp "$WORK/other/server/cert.pem" "$WORK/other/server/key.pem" "$WORK/foreign/"
+    refused "$WORK/foreign" "refused by the identity CA"
+    cp -r "$WORK/sec/server" "$WORK/tampered" && sed -i 's|<topic>cairn/\*</topic>|<topic>*</topic>|' "$WORK/tampered/permissions.p7s"
+    refused "$WORK/tampered" "does not verify"
+    cp -r "$WORK/sec/server" "$WORK/wrongkey" && cp "$WORK/sec/viewer/key.pem" "$WORK/wrongkey/key.pem"
+    refused "$WORK/wrongkey" "does not belong"
+    ;;
+  hosts)
+    source "$SRC/tests/hosts/netns_hosts.sh"
+    hosts_available || exit 77
+    hosts_up server operator viewer intruder
+    dep() { echo --profile deployment --interface "$(addr "$1")"; }
+    capture() {  # FILE: raw frames on every port of the bridge until killed (a raw socket, like tcpdump)
+      ip netns exec "${HOSTS_PREFIX}-br" python3 -c "
+import socket, sys
+s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
+with open(sys.argv[1], 'wb') as f:
+    while True: f.write(s.recv(65535)); f.flush()" "$1" &
+      PIDS+=($!)
+      sleep 0.5
+    }
+    # A crater vertex as the IDL puts it on the wire (little-endian double).
+    needle=$(python3 -c "import json,struct; print(struct.pack('<d', json.load(open('$CRATERS'))['craters'][0][0][0]).hex())")
+    holds() { python3 -c "import sys; sys.exit(0 if bytes.fromhex('$needle') in open('$1','rb').read() else 1)"; }
+
+    # Control: without security the coordinate is on the wire in clear.
+    start_cairnd on server $(dep server)
+    capture "$WORK/clear.pcap"
+    query on operator "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" $(dep operator) ||
+      fail "unsecured publication across hosts: $(cat "$WORK/q.err")"
+    sleep 1
+    holds "$WORK/clear.pcap" || fail "control: the coordinate is not found in an unsecured capture (the check is blind)"
+    for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done
+    wait 2> /dev/null || true
+    PIDS=()
+    DOMAIN=$((DOMAIN + 1))
+
+    start_cairnd on server $(dep server) --security "$WORK/sec/server"
+    capture "$WORK/secure.pcap"
+    query on operator "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" $(dep operator) \
+      --security "$WORK/sec/operator" || fail "operator publication across hosts: $(cat "$WORK/q.err")"
+    query on operator "$CAIRN" query --server --domain "$DOMAIN" $(dep operator) --security "$WORK/sec/operator" \
+      "$PATH_REQUEST" || fail "operator query across hosts: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "operator path not OK"
+    query on viewer "$CAIRN" query --server --domain "$DOMAIN" $(dep viewer) --security "$WORK/sec/viewer" \
+      "$PATH_REQUEST" || fail "viewer query across hosts: $(cat "$WORK/q.err")"
+    if query on viewer "$CAIRN" world publish "$CRATERS" --version 9 --domain "$DOMAIN" $(dep viewer) \
+      --security "$WORK/sec/viewer"; then fail "the viewer published craters across hosts"; fi
+    if query on intruder "$CAIRN" query --server --domain "$DOMAIN" --timeout-ms 3000 $(dep intruder) "$PATH_REQUEST"; then
+      fail "the intruder was answered"
+    fi
+    if query on intruder "$CAIRN" world publish "$CRATERS" --version 8 --timeout 3 --domain "$DOMAIN" $(dep intruder); then
+      fail "the intruder's crater set was acknowledged"
+    fi
+    query on operator "$CAIRN" world publish "$CRATERS" --version 3 --domain "$DOMAIN" $(dep operator) \
+      --security "$WORK/sec/operator" || fail "the intruder's or viewer's set reached cairnd"
+    sleep 1
+    [ "$(stat -c %s "$WORK/secure.pcap")" -gt 10000 ] || fail "the capture saw almost nothing"
+    if holds "$WORK/secure.pcap"; then fail "a crater coordinate crossed the bridge in clear"; fi
+    ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
+    ;;
+  *) fail "unknown case $CASE" ;;
+esac
+echo "ok: $CASE"
