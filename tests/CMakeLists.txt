@@ -112,3 +112,7 @@ foreach(case local refusals hosts)
             ${PROJECT_SOURCE_DIR} ${case})
   set_tests_properties(Security.${case} PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback SKIP_RETURN_CODE 77)
 endforeach()
+add_test(NAME Hosts.DiscoveryServer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/discovery_server_test.sh $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(Hosts.DiscoveryServer PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback SKIP_RETURN_CODE 77)

@@ -16,6 +16,7 @@ struct DdsFlags {
   bool no_shm = false;
   std::string security;
   std::vector<std::string> interfaces;
+  std::vector<std::string> discovery_servers;
 
   void Add(CLI::App* app) {
     app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
@@ -30,6 +31,10 @@ struct DdsFlags {
                   "memory does not survive a peer killed with kill -9)");
     app->add_option("--interface", interfaces,
                     "deployment profile: UDPv4 on this interface address only (repeatable; no shared memory)");
+    app->add_option("--discovery-server", discovery_servers,
+                    "deployment profile: discover through Fast DDS discovery servers IP:PORT[,IP:PORT] "
+                    "(the i-th started as `fastdds discovery -i i -l IP -p PORT`) instead of multicast")
+        ->delimiter(',');
     app->add_option("--security", security,
                     "DDS Security: this participant's folder from `cairn security init/add` (DIR/NAME): "
                     "authentication, access control and encryption on");
@@ -47,6 +52,11 @@ struct DdsFlags {
     if (no_shm) config.shared_memory = false;
     if (!security.empty()) config.security = security;
     if (!interfaces.empty()) config.interfaces = interfaces;
+    if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
+    for (const auto& server : config.discovery_servers)
+      if (auto e = services::CheckDiscoveryServer(server)) return *error = *e, std::nullopt;
+    if (!config.discovery_servers.empty() && config.profile != services::TransportProfile::kDeployment)
+      return *error = "--discovery-server needs --profile deployment", std::nullopt;
     if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)
       return *error = "--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only", std::nullopt;
     return config;

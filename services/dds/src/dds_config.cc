@@ -1,5 +1,6 @@
 #include "cairn/services/dds_config.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,17 @@ namespace cairn::services {
 std::optional<TransportProfile> ParseProfile(const std::string& name) {
   if (name == "loopback") return TransportProfile::kLoopback;
   if (name == "deployment") return TransportProfile::kDeployment;
+  return std::nullopt;
+}
+
+std::optional<std::string> CheckDiscoveryServer(const std::string& address) {
+  const auto colon = address.rfind(':');
+  unsigned a, b, c, d, port;
+  char tail;
+  if (colon == std::string::npos ||
+      std::sscanf(address.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 || b > 255 ||
+      c > 255 || d > 255 || port < 1 || port > 65535)
+    return "discovery server \"" + address + "\" is not IPv4:PORT (e.g. 10.0.0.5:11811)";
   return std::nullopt;
 }
 
@@ -30,6 +42,8 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
       config.initial_peers = j["initial_peers"].get<std::vector<std::string>>();
     if (j.contains("max_initial_peers_range"))
       config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
+    if (j.contains("discovery_servers"))
+      config.discovery_servers = j["discovery_servers"].get<std::vector<std::string>>();
     if (j.contains("interfaces")) config.interfaces = j["interfaces"].get<std::vector<std::string>>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
     if (j.contains("security")) {
@@ -40,6 +54,8 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
     return Error{path + ": " + e.what()};
   }
   if (config.domain_id < 0 || config.domain_id > 232) return Error{path + ": domain_id must be in [0, 232]"};
+  for (const auto& server : config.discovery_servers)
+    if (auto e = CheckDiscoveryServer(server)) return Error{path + ": " + *e};
   return config;
 }
 

@@ -7,6 +7,7 @@
 
 #include "cairn/services/dds_security.h"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -80,6 +81,21 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       for (const auto& address : config.interfaces) udp->interfaceWhiteList.emplace_back(address);
       qos.transport().user_transports.push_back(udp);
+    }
+    if (!config.discovery_servers.empty()) {
+      // Client of the discovery servers: no multicast discovery; server i has Fast DDS's default
+      // prefix of id i (what `fastdds discovery -i i` uses).
+      auto& discovery = qos.wire_protocol().builtin.discovery_config;
+      discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+      for (size_t i = 0; i < config.discovery_servers.size(); ++i) {
+        const std::string& address = config.discovery_servers[i];
+        const auto colon = address.rfind(':');
+        eprosima::fastrtps::rtps::RemoteServerAttributes server;
+        eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix);
+        server.metatrafficUnicastLocatorList.push_back(
+            Udp4(address.substr(0, colon), static_cast<uint32_t>(std::stoul(address.substr(colon + 1)))));
+        discovery.m_DiscoveryServers.push_back(server);
+      }
     }
     return qos;  // Fast DDS defaults otherwise: all interfaces, multicast SPDP.
   }

@@ -21,6 +21,10 @@ struct DdsConfig {
   /// Deployment profile: UDPv4 on these interface addresses only (no shared memory, no other
   /// interface); empty: Fast DDS's defaults (every interface, shared memory).
   std::vector<std::string> interfaces;
+  /// Deployment profile: discovery through Fast DDS Discovery Servers ("IP:PORT"; the i-th is
+  /// the server started with `fastdds discovery -i i -l IP -p PORT`) instead of multicast; this
+  /// participant is their client.
+  std::vector<std::string> discovery_servers;
   /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
   int max_initial_peers_range = 32;
   /// Loopback profile: also use Fast DDS's shared-memory transport (same-host peers). Off, every
@@ -36,10 +40,13 @@ struct DdsConfig {
 };
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
-/// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...]}; missing fields
+/// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...], "discovery_servers": ["IP:PORT"]};
+/// missing fields
 /// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
+/// "IP:PORT" of a discovery server, checked (IPv4 dotted quad, port 1-65535); the reason if not.
+std::optional<std::string> CheckDiscoveryServer(const std::string& address);
 
 /// Topic names (part of the interface contract).
 inline constexpr const char* kPathRequestTopic = "cairn/path/request";
