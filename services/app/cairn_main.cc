@@ -167,6 +167,7 @@ int main(int argc, char** argv) {
   pl->add_option("--rate", play.rate, "time scale of the recorded stamps (2: twice as fast; 0: as fast as acknowledged)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   pl->add_flag("--loop", play.loop, "start over at the end, until SIGINT/SIGTERM");
+  pl->add_option("--rounds", play.rounds, "play the input this many times")->check(CLI::Range(1, 1000000));
   pl->add_option("--origin", play.origin, "sensor origin x,y,z of a single point cloud [m]")->capture_default_str();
   pl->add_option("--max-range", play.max_range, "max range of a graph's or cloud's rays [m] (-1: none)")->capture_default_str();
   pl->add_option("--ack-timeout", play.ack_timeout, "seconds to wait for each acknowledgement")

@@ -471,7 +471,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
     }
     settle(0);
     ++rounds;
-  } while (a.loop && !g_stop_play);
+  } while ((a.loop || rounds < a.rounds) && !g_stop_play);
   nlohmann::json report = {{"input", a.input}, {"samples", samples->size()}, {"rounds", rounds},
                            {"sent", sent}, {"acknowledged", acked}, {"rejected", rejected},
                            {"unanswered", unanswered}, {"crater_sets", crater_sets},

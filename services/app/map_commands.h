@@ -91,6 +91,7 @@ struct PlayArgs {
   std::string input;             // .cairnlog | .graph | point cloud
   double rate = 1.0;             // time scale of the recorded stamps (0: as fast as acknowledged)
   bool loop = false;             // start over at the end until SIGINT/SIGTERM
+  int rounds = 1;                // play the input this many times (a bounded --loop)
   std::string origin = "0,0,0";  // sensor origin of a single point cloud
   double max_range = -1;         // of a graph's or cloud's rays (-1: none)
   double ack_timeout = 10;       // seconds to wait for each acknowledgement
