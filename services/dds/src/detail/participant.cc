@@ -128,6 +128,9 @@ dds::DataWriterQos RequestReplyWriterQos() {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 64;
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // lowest latency; 2.x fragments too
+  // A lost sample is repaired after the next heartbeat: Fast DDS's default period (3 s) stalls an
+  // acknowledged stream for seconds per loss on a lossy link; 100 ms costs a few small packets.
+  qos.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};
   return qos;
 }
 
