@@ -464,6 +464,11 @@ std::optional<std::string> CheckPointCloud(const octomap::OcTree& t, const std::
   if (!InsideTree(t, P(origin))) return "sensor origin is outside the map's extent of +-" + std::to_string(extent) + " m";
   if (max_range > 0) {
     if (!(max_range < extent)) return "max_range " + std::to_string(max_range) + " m exceeds the map's extent";
+    // A cut ray a few float ulps long has no direction in OctoMap's float arithmetic (its DDA then
+    // never ends: the KeyRay assertion; found by the sensor-sample fuzzer). No sensor sees less
+    // than a millimetre.
+    if (max_range < 1e-3)
+      return "max_range " + geometry::FullPrecision(max_range) + " m is below 1 mm (0 or negative: unlimited)";
     for (int k = 0; k < 3; ++k)
       if (!(std::abs(origin[k]) + max_range < extent))
         return "rays of max_range " + std::to_string(max_range) + " m from the origin leave the map's extent";
@@ -483,6 +488,13 @@ std::optional<std::string> CheckPointCloud(const octomap::OcTree& t, const std::
     const octomap::point3d df = P(points[i]) - P(origin);
     if (df.norm() < 1e-6f && !(P(points[i]) == P(origin)))
       return "ray " + std::to_string(i) + " is shorter than 1 micrometre but not empty";
+    if (max_range > 0 && !(df.norm() <= float(max_range))) {
+      // The ray as ComputeUpdateSorted cuts it, in the same float arithmetic.
+      const octomap::point3d end = P(origin) + df.normalized() * float(max_range);
+      const octomap::point3d cut = end - P(origin);
+      if (!(cut.norm() >= 1e-6f) && !(end == P(origin)))
+        return "ray " + std::to_string(i) + " cut at max_range is shorter than 1 micrometre but not empty";
+    }
   }
   if (max_range <= 0) {
     for (size_t i = 0; i < points.size(); ++i)

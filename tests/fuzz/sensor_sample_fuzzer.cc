@@ -1,3 +1,5 @@
+#include <cstdio>
+#include <cstdlib>
 // Sensor samples as cairnd receives them on cairn/sensors/* (CDR), validated and accepted by an
 // in-memory MapService exactly as the listener does (Hostile input, items 5 and 6). The first
 // byte picks the topic.
@@ -57,6 +59,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (Decode<cairn::proto::StereoSamplePubSubType>(data + 1, size - 1, &s)) sample = detail::FromIdl(s, &error);
       break;
     }
+  }
+  if (sample && sample->kind == SampleKind::kCloud && std::getenv("CAIRN_FUZZ_PRINT")) {
+    std::fprintf(stderr, "cloud origin %.17g %.17g %.17g max_range %.17g, %zu points\n", sample->cloud.origin.x(),
+                 sample->cloud.origin.y(), sample->cloud.origin.z(), sample->cloud.max_range, sample->cloud.points.size());
+    for (const auto& p : sample->cloud.points) std::fprintf(stderr, "  %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
   }
   if (sample) (void)map->Accept(std::move(*sample), &error);
   return 0;

@@ -190,6 +190,20 @@ TEST(WorldModel, OverlappingLeavesAreRefused) {
   EXPECT_TRUE(c.AddLeaves({OctreeLeaf{0, 17, 0.f}}));  // no such depth
 }
 
+// Found by the sensor-sample fuzzer: a max range of 2.3e-10 m cut the rays to a few float ulps,
+// OctoMap's DDA had no direction and asserted. Refused with a reason now; the map is unchanged.
+TEST(WorldModel, AMaxRangeBelowAMillimetreIsRefused) {
+  WorldModel w(0.1);
+  const std::vector<Eigen::Vector3d> pts = {{3, 0, 0.8}, {3, -107479040, -107607648}, {0.5, 0, -1.88}};
+  auto e = w.InsertPointCloud(pts, Eigen::Vector3d(1.2e-319, 0, 0.5), 2.3283064365386963e-10);
+  ASSERT_TRUE(e);
+  EXPECT_NE(e->find("below 1 mm"), std::string::npos) << *e;
+  EXPECT_NE(e->find("2.3283064365386963e-10"), std::string::npos) << *e;  // full precision (FCL habit)
+  EXPECT_EQ(w.Stats().nodes, 0u);
+  // A millimetre works.
+  EXPECT_FALSE(w.InsertPointCloud(pts, Eigen::Vector3d(0, 0, 0.5), 1e-3));
+}
+
 TEST(WorldModel, BadInputLeavesTheMapUnchanged) {
   WorldModel w(0.1);
   ASSERT_FALSE(w.InsertPointCloud({{1, 0, 0}, {0, 1, 0}}, Eigen::Vector3d::Zero()));

@@ -35,6 +35,8 @@ std::optional<std::string> ValidateSample(const SensorSample& s, double resoluti
         return "cloud origin " + Where(s.cloud.origin) + " is outside the map's extent of +-" +
                geometry::FullPrecision(extent) + " m";
       if (std::isnan(s.cloud.max_range)) return "cloud max_range is NaN";
+      if (s.cloud.max_range > 0 && s.cloud.max_range < 1e-3)
+        return "cloud max_range " + geometry::FullPrecision(s.cloud.max_range) + " m is below 1 mm (0 or negative: unlimited)";
       if (s.cloud.points.size() > 10000000) return "cloud has more than 10 million points";
       // Each ray is walked up to its end point or max_range, one voxel per step (Amanatides-Woo).
       double voxels = 0;
