@@ -136,15 +136,12 @@ std::optional<std::string> Agree(int64_t my_index, const std::string& my_error) 
   int64_t low = 0;
   MPI_Allreduce(&my_index, &low, 1, MPI_INT64_T, MPI_MIN, MPI_COMM_WORLD);
   if (low == INT64_MAX) return std::nullopt;
-  struct {
-    int64_t index;
-    int rank;
-  } mine{my_index, 0}, first{};
-  MPI_Comm_rank(MPI_COMM_WORLD, &mine.rank);
-  if (my_index != low) mine.rank = INT32_MAX;
-  int root = mine.rank;
-  MPI_Allreduce(&mine.rank, &root, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  (void)first;
+  // The lowest rank holding that reading's error broadcasts it.
+  int mine = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &mine);
+  if (my_index != low) mine = INT32_MAX;
+  int root = mine;
+  MPI_Allreduce(&mine, &root, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   int length = static_cast<int>(my_error.size());
   MPI_Bcast(&length, 1, MPI_INT, root, MPI_COMM_WORLD);
   std::string text = my_error;
