@@ -118,8 +118,8 @@ add_test(NAME Hosts.DiscoveryServer
 set_tests_properties(Hosts.DiscoveryServer PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback SKIP_RETURN_CODE 77)
 
 # A sensor stream across test hosts under faults: a 10 s link cut. (The 5 % loss case,
-# faults_test.sh ... loss, passed 7 of 9 runs here; two ended with a sample unanswered after
-# 60 s. It stays out of the suite until that is explained: docs/security.md.)
+# faults_test.sh ... loss, passed 11 of 14 runs here; three ended with one sample of 10,164
+# unanswered after 60 s. It stays out of the suite until that is explained: docs/security.md.)
 foreach(case cut)
   add_test(NAME Faults.${case}
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/faults_test.sh $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd>

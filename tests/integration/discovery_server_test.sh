@@ -8,23 +8,13 @@ CAIRN=$1
 CAIRND=$2
 SRC=$3
 REQUEST=$SRC/docs/examples/path.json
-WORK=$(mktemp -d)
-PIDS=()
+source "$SRC/tests/hosts/scaffold.sh"
 source "$SRC/tests/hosts/netns_hosts.sh"
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done
-  wait 2> /dev/null || true
-  hosts_down
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; for f in "$WORK"/*.log; do tail -n 5 "$f" >&2; done; exit 1; }
 # `fastdds discovery` is a Python wrapper that spawns this binary: run it directly, so that
 # kill -9 stops the server itself.
 command -v fast-discovery-server > /dev/null || { echo "SKIP: fast-discovery-server (Debian fastdds-tools) missing"; exit 77; }
 hosts_available || exit 77
 hosts_up ds server operator
-DOMAIN=$((150 + $$ % 80))
 DS="$(addr ds):11811"
 dep() { echo --profile deployment --interface "$(addr "$1")" --discovery-server "$DS"; }
 

@@ -14,22 +14,11 @@ CAIRND=$2
 SRC=$3
 CASE=$4
 LOG=$SRC/data/world/sensors.cairnlog
-WORK=$(mktemp -d)
-PIDS=()
+source "$SRC/tests/hosts/scaffold.sh"
 source "$SRC/tests/hosts/netns_hosts.sh"
-cleanup() {
-  for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done
-  wait 2> /dev/null || true
-  hosts_down
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; for f in "$WORK"/*.log; do [ -f "$f" ] && tail -n 5 "$f" >&2; done; exit 1; }
-json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
 hosts_available || exit 77
 command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }
 hosts_up server vehicle
-DOMAIN=$((150 + $$ % 80))
 dep() { echo --profile deployment --interface "$(addr "$1")"; }
 
 ip netns exec "${HOSTS_PREFIX}-server" "$CAIRND" --domain "$DOMAIN" $(dep server) --empty --data-dir "$WORK/data" \

@@ -16,17 +16,7 @@ SRC=$3
 CASE=$4
 CRATERS=$SRC/data/runway/craters.json
 PATH_REQUEST=$SRC/docs/examples/path.json
-WORK=$(mktemp -d)
-PIDS=()
-cleanup() {
-  for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done
-  wait 2> /dev/null || true
-  [ "$(type -t hosts_down)" = function ] && hosts_down
-  rm -rf "$WORK"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; [ -f "$WORK/cairnd.log" ] && tail -20 "$WORK/cairnd.log" >&2; exit 1; }
-DOMAIN=$((150 + $$ % 80))
+source "$SRC/tests/hosts/scaffold.sh"
 
 "$CAIRN" security init "$WORK/sec" > /dev/null || fail "security init"
 for role in server operator sensor viewer; do

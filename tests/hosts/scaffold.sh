@@ -1,0 +1,25 @@
+# What every script test of real processes shares. Source after setting SRC:
+#   WORK      a temporary directory, removed on exit
+#   PIDS      background processes to kill -9 on exit (append with PIDS+=($!))
+#   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1
+#   json FILE EXPR   evaluates a Python expression over the JSON in FILE (as d)
+#   DOMAIN    a DDS domain for this run (tests on the namespace hosts cannot collide anyway)
+# On exit the namespace hosts are removed too, if netns_hosts.sh was sourced and hosts_up ran.
+WORK=$(mktemp -d)
+PIDS=()
+DOMAIN=$((150 + $$ % 80))
+scaffold_cleanup() {
+  local p
+  for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done
+  wait 2> /dev/null || true
+  if [ "$(type -t hosts_down)" = function ]; then hosts_down; fi
+  rm -rf "$WORK"
+}
+trap scaffold_cleanup EXIT
+fail() {
+  local f
+  echo "FAIL: $*" >&2
+  for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "--- $f" >&2; tail -n 8 "$f" >&2; }; done
+  exit 1
+}
+json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
