@@ -36,10 +36,11 @@ struct ServerOptions {
 /// A DDS domain no Cairn participant on this machine uses: one whose first participant's
 /// unicast discovery port (7400 + 250 d + 10, RTPS's default port mapping) can be bound on
 /// 127.0.0.1, tried in an order seeded by the process id (so concurrent test processes spread
-/// out). -1 when none of 100..231 is free. Tests running side by side must not share a domain.
+/// out). -1 when none of 100..228 is free. Tests running side by side must not share a domain.
+/// A test may also use the next three domains (d + 1 .. d + 3 stay within DDS's 232).
 inline int FreeDomain() {
   std::vector<int> domains;
-  for (int d = 100; d < 232; ++d) domains.push_back(d);
+  for (int d = 100; d <= 228; ++d) domains.push_back(d);
   std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
   for (int d : domains) {
     const int fd = socket(AF_INET, SOCK_DGRAM, 0);
