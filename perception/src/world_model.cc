@@ -924,7 +924,6 @@ struct TreeInternals : octomap::OcTree {
 std::vector<OctreeLeaf> WorldModel::Leaves() const {
   std::vector<OctreeLeaf> out;
   const auto& t = *impl_->tree;
-  out.reserve(t.getNumLeafNodes());
   for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
     out.push_back({Code(it.getKey()), static_cast<int>(it.getDepth()), it->getLogOdds()});
   return out;
