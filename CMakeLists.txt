@@ -78,6 +78,7 @@ include(GNUInstallDirs)
 # The libraries below services/dds are also linked into libcairn_client.so (installed): position
 # independent. Executables, tests and benchmarks are not.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(perception)
 add_subdirectory(planning)
@@ -93,7 +94,7 @@ add_subdirectory(tools)
 # the bundled data, and P/lib/cmake/Cairn (find_package(Cairn) -> Cairn::client, Cairn::testing).
 install(TARGETS cairn cairnd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS cairn_client EXPORT CairnTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(dir geometry/include perception/include planning/include services/wire/include
+foreach(dir common/include geometry/include perception/include planning/include services/wire/include
         services/world/include services/queries/include services/dds/include services/testing/include)
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN detail EXCLUDE)
 endforeach()

@@ -40,10 +40,9 @@ void SetPercentiles(benchmark::State& state, std::vector<double>& us) {
 }
 
 void BM_PathQueryEmbedded(benchmark::State& state) {
-  std::string error;
-  auto data = LoadRunway(DefaultRunwayDir(), &error);
+  auto data = LoadRunway(DefaultRunwayDir());
   World world;
-  world.SetCraters(data->craters, 1);
+  static_cast<void>(world.SetCraters(data->craters, 1));
   PathRequestMsg r = PaperQuery();
   HandlePath(r, world);  // build the graph once, as cairnd does on first use
   std::vector<double> us;
@@ -67,14 +66,14 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   DdsConfig config;
   config.domain_id = kDomain;
   std::string error;
-  auto client = DdsClient::Create(config, &error);
+  auto client = DdsClient::Create(config);
   if (!client || !client->WaitForServer(15s)) {
     state.SkipWithError("no DDS match with cairnd");
     return;
   }
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
-  client->Call<PathQuery>(r, 10s);  // graph build + discovery settle
+  static_cast<void>(client->Call<PathQuery>(r, 10s));  // graph build + discovery settle
   std::vector<double> us;
   int i = 0;
   for (auto _ : state) {
@@ -103,19 +102,18 @@ void BM_PathQueryDdsUnderFlood(benchmark::State& state) {
   }
   DdsConfig config;
   config.domain_id = kDomain + 1;
-  std::string error;
-  auto client = DdsClient::Create(config, &error);
-  auto flooder = DdsClient::Create(config, &error);
+  auto client = DdsClient::Create(config);
+  auto flooder = DdsClient::Create(config);
   if (!client || !flooder || !client->WaitForServer(15s) || !flooder->WaitForServer(15s)) {
     state.SkipWithError("no DDS match with cairnd");
     return;
   }
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
-  client->Call<PathQuery>(r, 10s);
+  static_cast<void>(client->Call<PathQuery>(r, 10s));
   WorkspaceMapRequestMsg heavy;
-  ParseWorkspaceMapRequest(
-      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &heavy, &error);
+  static_cast<void>(ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &heavy));
   std::atomic<bool> stop{false};
   std::atomic<int> flood_replies{0};
   std::vector<std::thread> flood;

@@ -23,10 +23,10 @@ const Cones& Data() {
   static const Cones c = [] {
     Cones c;
     std::string e, d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
-    c.L = *render::LoadGrayPng(d + "cones_left.png", &e);
-    c.R = *render::LoadGrayPng(d + "cones_right.png", &e);
-    c.G = *render::LoadGrayPng(d + "cones_gt.png", &e);
-    c.M = *render::LoadGrayPng(d + "cones_mask.png", &e);
+    c.L = *render::LoadGrayPng(d + "cones_left.png");
+    c.R = *render::LoadGrayPng(d + "cones_right.png");
+    c.G = *render::LoadGrayPng(d + "cones_gt.png");
+    c.M = *render::LoadGrayPng(d + "cones_mask.png");
     auto to8 = [](const perception::GrayImage& g) {
       cv::Mat m(g.height, g.width, CV_8U);
       for (int y = 0; y < g.height; ++y)

@@ -26,10 +26,9 @@ void BM_FilterChainPerSample(benchmark::State& state) {
   }
   const auto kaiser = perception::DesignKaiser(30, 0.05);
   size_t k = 90;
-  std::string error;
   for (auto _ : state) {
     std::vector<perception::TrackSample> window(track.begin() + (k - 90), track.begin() + k);
-    auto p = perception::PredictTrack(window, 0.25, kaiser, &error);
+    auto p = perception::PredictTrack(window, 0.25, kaiser);
     benchmark::DoNotOptimize(p);
     if (++k >= track.size()) k = 90;
   }
@@ -45,16 +44,15 @@ void BM_StreamingFilterPerSample(benchmark::State& state) {
     track.push_back({t, {0.5 * std::cos(a) + n(rng), 0.5 * std::sin(a) + n(rng), 0.05}});
   }
   perception::StreamingTrackFilter filter(perception::DesignKaiser(30, 0.05), 90, 30);
-  std::string error;
-  for (size_t k = 0; k < 90; ++k) filter.Add(track[k], 0.25, &error);
+  for (size_t k = 0; k < 90; ++k) static_cast<void>(filter.Add(track[k], 0.25));
   size_t k = 90;
   for (auto _ : state) {
-    auto p = filter.Add(track[k], 0.25, &error);
+    auto p = filter.Add(track[k], 0.25);
     benchmark::DoNotOptimize(p);
     if (++k >= track.size()) {
       state.PauseTiming();
       filter = perception::StreamingTrackFilter(perception::DesignKaiser(30, 0.05), 90, 30);
-      for (k = 0; k < 90; ++k) filter.Add({track[k].t, track[k].p_W}, 0.25, &error);
+      for (k = 0; k < 90; ++k) static_cast<void>(filter.Add({track[k].t, track[k].p_W}, 0.25));
       state.ResumeTiming();
     }
   }

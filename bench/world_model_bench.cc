@@ -15,10 +15,9 @@ using namespace cairn::perception;
 
 const std::vector<Eigen::Vector3d>& Scan() {
   static const std::vector<Eigen::Vector3d> pts = [] {
-    std::string error;
-    auto p = ReadPointCloud(std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2", &error);
-    if (!p) std::fprintf(stderr, "%s\n", error.c_str());
-    return p.value_or(std::vector<Eigen::Vector3d>{});
+    auto p = ReadPointCloud(std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2");
+    if (!p) std::fprintf(stderr, "%s\n", p.message().c_str());
+    return p ? std::move(*p) : std::vector<Eigen::Vector3d>{};
   }();
   return pts;
 }
@@ -31,7 +30,7 @@ void Insert(benchmark::State& state, bool fast) {
     state.PauseTiming();
     auto w = std::make_unique<WorldModel>(res);
     state.ResumeTiming();
-    w->InsertPointCloud(Scan(), Eigen::Vector3d::Zero(), -1, fast);
+    static_cast<void>(w->InsertPointCloud(Scan(), Eigen::Vector3d::Zero(), -1, fast));
     state.PauseTiming();
     stats = w->Stats();
     w.reset();

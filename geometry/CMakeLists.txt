@@ -10,7 +10,7 @@ add_library(cairn_geometry_core
   src/detail/cgal_ops.cc
 )
 target_include_directories(cairn_geometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cairn_geometry_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL cairn_warnings)
+target_link_libraries(cairn_geometry_core PUBLIC Eigen3::Eigen cairn_common PRIVATE CGAL::CGAL cairn_warnings)
 
 add_library(cairn_geometry_stewart
   src/stewart.cc

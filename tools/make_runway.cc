@@ -15,9 +15,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::filesystem::create_directories(out_dir);
   const auto data = cairn::sim::GenerateRunway(spec);
-  std::string error;
-  if (!cairn::sim::SaveRunway(data, out_dir, &error)) {
-    std::fprintf(stderr, "make_runway: %s\n", error.c_str());
+  if (auto st = cairn::sim::SaveRunway(data, out_dir); !st.ok()) {
+    std::fprintf(stderr, "make_runway: %s\n", st.message().c_str());
     return 1;
   }
   std::printf("wrote %zu craters and %zu obstacles to %s\n", data.craters.size(),

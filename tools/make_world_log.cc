@@ -41,9 +41,9 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   const std::string path = out + "/sensors.cairnlog";
   std::filesystem::remove(path);
-  auto log = services::SensorLogWriter::Open(path, &error);
+  auto log = services::SensorLogWriter::Open(path);
   if (!log) {
-    std::cerr << "make_world_log: " << error << "\n";
+    std::cerr << "make_world_log: " << log.message() << "\n";
     return 1;
   }
   uint64_t seq = 0;
@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   craters_sample.kind = services::SampleKind::kCraters;
   craters_sample.seq = ++seq;
   craters_sample.craters = {craters, depth};
-  log->Append(craters_sample, false, &error);
+  if (auto st = log->Append(craters_sample, false); !st.ok()) error = st.message();
   for (int step = 0; step <= 28; ++step) {
     const Eigen::Vector3d base(1.0 + step, 1.5, 0.0);
     const double t = step * 1.0;
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
       s.sonar.reading.axis_W = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
       s.sonar.reading.range = scene.SonarRange(s.sonar.reading.origin_W, s.sonar.reading.axis_W,
                                                s.sonar.model.half_angle, s.sonar.model.max_range);
-      log->Append(s, false, &error);
+      if (auto st = log->Append(s, false); !st.ok()) error = st.message();
       ++sonar;
     }
     if (step % 5 == 0) {  // forward stereo pair, 1.2 m up, pitched 20 degrees down
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
       for (const auto& q : perception::DisparityToPoints(d.disparity, cam))
         s.cloud.points.push_back((p + R_WC * Eigen::Vector3d(q[0], q[1], q[2])).cast<float>());
       points += s.cloud.points.size();
-      log->Append(s, false, &error);
+      if (auto st = log->Append(s, false); !st.ok()) error = st.message();
       ++stereo;
     }
   }
@@ -103,10 +103,10 @@ int main(int argc, char** argv) {
   for (int k = 0; k <= 12; ++k) {
     Eigen::VectorXd q(6);
     q << M_PI / 2 - M_PI / 6 + k * M_PI / 36, -0.3, 0.2, 0.0, 0.6, 0.0;
-    auto readings = scene.ReadSkin(skin, arm, q, X_WB, &error);
-    auto hits = readings ? skin.Evaluate(arm, q, X_WB, *readings, &error) : std::nullopt;
+    auto readings = scene.ReadSkin(skin, arm, q, X_WB);
+    auto hits = readings ? skin.Evaluate(arm, q, X_WB, *readings) : readings.error();
     if (!hits) {
-      std::cerr << "make_world_log: " << error << "\n";
+      std::cerr << "make_world_log: " << hits.message() << "\n";
       return 1;
     }
     services::SensorSample s;
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
         return 1;
       }
     }
-    log->Append(s, false, &error);
+    if (auto st = log->Append(s, false); !st.ok()) error = st.message();
     ++skin_samples;
   }
   std::cout << "wrote " << path << ": 1 crater set, " << sonar << " sonar readings, " << stereo

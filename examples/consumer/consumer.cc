@@ -30,20 +30,19 @@ int main() {
     return 2;
   }
   std::printf("cairnd on domain %d, data dir %s\n", server.domain(), server.data_dir().c_str());
-  std::string error;
-  auto client = DdsClient::Create(server.dds_config(), &error);
+  auto client = DdsClient::Create(server.dds_config());
   if (!client || !client->WaitForServer(20s)) {
-    std::fprintf(stderr, "consumer: no DDS match with cairnd: %s\n", error.c_str());
+    std::fprintf(stderr, "consumer: no DDS match with cairnd: %s\n", client.message().c_str());
     return 2;
   }
 
   // A path around a square crater of the request's own (the documented JSON form).
   cairn::services::PathRequestMsg path_request;
-  const bool parsed = cairn::services::ParsePathRequest(
+  const cairn::Status parsed = cairn::services::ParsePathRequest(
       R"({"type": "path", "id": "consumer-path", "start": [0, 0], "goal": [30, 0], "robot_radius": 1.0,
           "craters": [[[10, -5], [20, -5], [20, 5], [10, 5]]]})",
-      &path_request, &error);
-  Check(parsed, "path request parses: " + error);
+      &path_request);
+  Check(parsed.ok(), "path request parses: " + parsed.message());
   auto path = client->Call<cairn::services::PathQuery>(path_request, 20s);
   Check(path.ok(), "path reply arrives: " + path.message());
   if (path.ok()) {
@@ -69,13 +68,14 @@ int main() {
   for (int i = 0; i < 50; ++i) cloud.points.push_back(Eigen::Vector3f(5.0f, -1.0f + 0.04f * i, 0.5f));
   const bool readers = client->WaitForSensorReaders("pointcloud", 1, 20s);
   Check(readers, "cairnd subscribes to cairn/sensors/pointcloud");
-  Check(client->PublishCloud("consumer-cloud", 1.0, cloud, &error), "point cloud published: " + error);
+  const cairn::Status published = client->PublishCloud("consumer-cloud", 1.0, cloud);
+  Check(published.ok(), "point cloud published: " + published.message());
   const auto ack = client->WaitAck("consumer-cloud", 20s);
   Check(ack && ack->accepted, "point cloud acknowledged" + (ack ? ": " + ack->message : std::string()));
   cairn::services::MapQueryRequestMsg stats_request;
-  Check(cairn::services::ParseMapQueryRequest(R"({"type": "map_query", "id": "consumer-map", "kind": "stats"})",
-                                              &stats_request, &error),
-        "map_query request parses: " + error);
+  const cairn::Status stats_parsed = cairn::services::ParseMapQueryRequest(
+      R"({"type": "map_query", "id": "consumer-map", "kind": "stats"})", &stats_request);
+  Check(stats_parsed.ok(), "map_query request parses: " + stats_parsed.message());
   auto stats = client->Call<cairn::services::MapQueryQuery>(stats_request, 20s);
   Check(stats.ok(), "map_query reply arrives: " + stats.message());
   if (stats.ok()) {

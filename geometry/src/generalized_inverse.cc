@@ -20,16 +20,16 @@ int FullRankFactorization(const Eigen::MatrixXd& J, double tol, Eigen::MatrixXd*
 
 }  // namespace
 
-std::optional<std::string> ValidateMetric(const Eigen::MatrixXd& M, int size, const std::string& name) {
+Status ValidateMetric(const Eigen::MatrixXd& M, int size, const std::string& name) {
   if (M.rows() != size || M.cols() != size)
-    return name + " must be " + std::to_string(size) + "x" + std::to_string(size) + ", got " +
-           std::to_string(M.rows()) + "x" + std::to_string(M.cols());
-  if (!M.allFinite()) return name + " is not finite";
+    return Error{name + " must be " + std::to_string(size) + "x" + std::to_string(size) + ", got " +
+           std::to_string(M.rows()) + "x" + std::to_string(M.cols())};
+  if (!M.allFinite()) return Error{name + " is not finite"};
   const double scale = std::max(1.0, M.cwiseAbs().maxCoeff());
-  if ((M - M.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return name + " is not symmetric";
+  if ((M - M.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return Error{name + " is not symmetric"};
   Eigen::LLT<Eigen::MatrixXd> llt(M);
-  if (llt.info() != Eigen::Success) return name + " is not positive definite";
-  return std::nullopt;
+  if (llt.info() != Eigen::Success) return Error{name + " is not positive definite"};
+  return Status();
 }
 
 GeneralizedInverseResult PseudoInverse(const Eigen::MatrixXd& J, double tol) {

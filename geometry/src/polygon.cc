@@ -154,32 +154,32 @@ Ring CounterClockwise(Ring ring) {
   return ring;
 }
 
-std::optional<std::string> ValidatePolygon(const Ring& ring, int index) {
+Status ValidatePolygon(const Ring& ring, int index) {
   const std::string name = "crater " + std::to_string(index);
   if (ring.size() < 3) {
-    return name + " has " + std::to_string(ring.size()) + " vertices; at least 3 are required";
+    return Error{name + " has " + std::to_string(ring.size()) + " vertices; at least 3 are required"};
   }
   for (size_t i = 0; i < ring.size(); ++i) {
     if (!IsFinite(ring[i])) {
-      return name + " vertex " + std::to_string(i) + " is not finite: " + FullPrecision(ring[i]);
+      return Error{name + " vertex " + std::to_string(i) + " is not finite: " + FullPrecision(ring[i])};
     }
   }
   for (size_t i = 0; i < ring.size(); ++i) {
     const size_t j = (i + 1) % ring.size();
     if (ring[i] == ring[j]) {
-      return name + " has a zero-length edge: vertices " + std::to_string(i) + " and " +
-             std::to_string(j) + " are both " + FullPrecision(ring[i]);
+      return Error{name + " has a zero-length edge: vertices " + std::to_string(i) + " and " +
+             std::to_string(j) + " are both " + FullPrecision(ring[i])};
     }
   }
   if (auto hit = FindSelfIntersection(ring)) {
-    return name + " is self-intersecting: " + EdgeText(ring, hit->first) + " meets " +
-           EdgeText(ring, hit->second);
+    return Error{name + " is self-intersecting: " + EdgeText(ring, hit->first) + " meets " +
+           EdgeText(ring, hit->second)};
   }
   const double area = SignedArea(ring);
   if (!(std::abs(area) > 0.0) || !std::isfinite(area)) {
-    return name + " is degenerate: signed area " + FullPrecision(area);
+    return Error{name + " is degenerate: signed area " + FullPrecision(area)};
   }
-  return std::nullopt;
+  return Status();
 }
 
 std::vector<std::array<int, 3>> TriangulateSimplePolygon(const Ring& ring_in) {

@@ -6,43 +6,43 @@
 
 namespace cairn::geometry {
 
-std::optional<std::string> ValidateChain(const SerialChain& c) {
-  if (c.joints.empty()) return "chain has no joints";
-  if (c.joints.size() > 64) return "chain has " + std::to_string(c.joints.size()) + " joints (at most 64)";
+Status ValidateChain(const SerialChain& c) {
+  if (c.joints.empty()) return Error{"chain has no joints"};
+  if (c.joints.size() > 64) return Error{"chain has " + std::to_string(c.joints.size()) + " joints (at most 64)"};
   for (size_t i = 0; i < c.joints.size(); ++i) {
     const auto& j = c.joints[i];
     if (!std::isfinite(j.d) || !std::isfinite(j.theta) || !std::isfinite(j.a) || !std::isfinite(j.alpha))
-      return "joint " + std::to_string(i) + " has a non-finite DH parameter (d=" + FullPrecision(j.d) +
-             ", theta=" + FullPrecision(j.theta) + ", a=" + FullPrecision(j.a) + ", alpha=" + FullPrecision(j.alpha) + ")";
+      return Error{"joint " + std::to_string(i) + " has a non-finite DH parameter (d=" + FullPrecision(j.d) +
+             ", theta=" + FullPrecision(j.theta) + ", a=" + FullPrecision(j.a) + ", alpha=" + FullPrecision(j.alpha) + ")"};
   }
   if (!c.limits.empty()) {
     if (c.limits.size() != c.joints.size())
-      return "limits has " + std::to_string(c.limits.size()) + " entries for " +
-             std::to_string(c.joints.size()) + " joints";
+      return Error{"limits has " + std::to_string(c.limits.size()) + " entries for " +
+             std::to_string(c.joints.size()) + " joints"};
     for (size_t i = 0; i < c.limits.size(); ++i) {
       const auto [lo, hi] = c.limits[i];
       if (std::isnan(lo) || std::isnan(hi) || lo > hi)
-        return "limits[" + std::to_string(i) + "] = [" + FullPrecision(lo) + ", " + FullPrecision(hi) + "] is not an interval";
+        return Error{"limits[" + std::to_string(i) + "] = [" + FullPrecision(lo) + ", " + FullPrecision(hi) + "] is not an interval"};
     }
   }
   if (!c.capsules.empty()) {
     if (c.capsules.size() != c.joints.size())
-      return "capsules has " + std::to_string(c.capsules.size()) + " entries for " +
-             std::to_string(c.joints.size()) + " links";
+      return Error{"capsules has " + std::to_string(c.capsules.size()) + " entries for " +
+             std::to_string(c.joints.size()) + " links"};
     for (size_t i = 0; i < c.capsules.size(); ++i)
       if (!std::isfinite(c.capsules[i].radius) || c.capsules[i].radius < 0)
-        return "capsules[" + std::to_string(i) + "].radius = " + FullPrecision(c.capsules[i].radius) + " must be >= 0";
+        return Error{"capsules[" + std::to_string(i) + "].radius = " + FullPrecision(c.capsules[i].radius) + " must be >= 0"};
   }
-  return std::nullopt;
+  return Status();
 }
 
-std::optional<std::string> ValidateJointVector(const SerialChain& c, const Eigen::VectorXd& q,
-                                               const std::string& name) {
+Status ValidateJointVector(const SerialChain& c, const Eigen::VectorXd& q,
+                           const std::string& name) {
   if (q.size() != c.dof())
-    return name + " has " + std::to_string(q.size()) + " entries for " + std::to_string(c.dof()) + " joints";
+    return Error{name + " has " + std::to_string(q.size()) + " entries for " + std::to_string(c.dof()) + " joints"};
   for (int i = 0; i < q.size(); ++i)
-    if (!std::isfinite(q[i])) return name + "[" + std::to_string(i) + "] = " + FullPrecision(q[i]) + " is not finite";
-  return std::nullopt;
+    if (!std::isfinite(q[i])) return Error{name + "[" + std::to_string(i) + "] = " + FullPrecision(q[i]) + " is not finite"};
+  return Status();
 }
 
 Eigen::Isometry3d DhTransform(const DhJoint& j, double q) {

@@ -16,28 +16,28 @@ DiscreteSystem ZeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   return {E.topLeftCorner(n, n), E.topRightCorner(n, p)};
 }
 
-std::optional<std::string> ValidateStateTransfer(const StateTransferProblem& pr) {
+Status ValidateStateTransfer(const StateTransferProblem& pr) {
   const auto& Ad = pr.system.Ad;
   const auto& Bd = pr.system.Bd;
   const int n = static_cast<int>(Ad.rows());
-  if (n == 0 || Ad.cols() != n) return "Ad must be a non-empty square matrix";
+  if (n == 0 || Ad.cols() != n) return Error{"Ad must be a non-empty square matrix"};
   if (Bd.rows() != n || Bd.cols() == 0)
-    return "Bd must have " + std::to_string(n) + " rows and at least one column";
-  if (!Ad.allFinite() || !Bd.allFinite()) return "Ad and Bd must be finite";
+    return Error{"Bd must have " + std::to_string(n) + " rows and at least one column"};
+  if (!Ad.allFinite() || !Bd.allFinite()) return Error{"Ad and Bd must be finite"};
   if (pr.x0.size() != n || pr.xf.size() != n)
-    return "x0 and xf must have " + std::to_string(n) + " entries (the state size)";
-  if (!pr.x0.allFinite() || !pr.xf.allFinite()) return "x0 and xf must be finite";
-  if (pr.steps < 1 || pr.steps > 1000) return "steps must be in 1..1000, got " + std::to_string(pr.steps);
+    return Error{"x0 and xf must have " + std::to_string(n) + " entries (the state size)"};
+  if (!pr.x0.allFinite() || !pr.xf.allFinite()) return Error{"x0 and xf must be finite"};
+  if (pr.steps < 1 || pr.steps > 1000) return Error{"steps must be in 1..1000, got " + std::to_string(pr.steps)};
   // Building P takes steps products of n x n by n x (n + p); its inverse is of the same order.
   const double work = double(pr.steps) * n * n * (n + double(Bd.cols()));
   if (work > kMaxStateTransferWork)
-    return "state transfer work, steps x n^2 x (n + inputs) = " + FullPrecision(work) + ", exceeds " +
-           FullPrecision(kMaxStateTransferWork) + "; use fewer states, inputs or steps";
+    return Error{"state transfer work, steps x n^2 x (n + inputs) = " + FullPrecision(work) + ", exceeds " +
+           FullPrecision(kMaxStateTransferWork) + "; use fewer states, inputs or steps"};
   if (pr.metric_state)
-    if (auto e = ValidateMetric(*pr.metric_state, n, "metric_state")) return e;
+    CAIRN_RETURN_IF_ERROR(ValidateMetric(*pr.metric_state, n, "metric_state"));
   if (pr.metric_input)
-    if (auto e = ValidateMetric(*pr.metric_input, static_cast<int>(Bd.cols()), "metric_input")) return e;
-  return std::nullopt;
+    CAIRN_RETURN_IF_ERROR(ValidateMetric(*pr.metric_input, static_cast<int>(Bd.cols()), "metric_input"));
+  return Status();
 }
 
 StateTransferResult SolveStateTransfer(const StateTransferProblem& pr) {

@@ -95,30 +95,30 @@ Eigen::Matrix3d RpyRateMatrix(const Eigen::Vector3d& rpy) {
   return E;
 }
 
-std::optional<std::string> ValidatePose(const PlatformPose& pose) {
+Status ValidatePose(const PlatformPose& pose) {
   if (!pose.p_BP.allFinite() || !pose.rpy.allFinite())
-    return "pose is not finite: position " + Vec3Text(pose.p_BP) + ", rpy " + Vec3Text(pose.rpy);
-  return std::nullopt;
+    return Error{"pose is not finite: position " + Vec3Text(pose.p_BP) + ", rpy " + Vec3Text(pose.rpy)};
+  return Status();
 }
 
-std::optional<std::string> ValidatePlatform(const StewartPlatform& p) {
+Status ValidatePlatform(const StewartPlatform& p) {
   for (int i = 0; i < 6; ++i) {
     if (!p.p_BBi[i].allFinite() || !p.p_PPi[i].allFinite())
-      return "joint centre of leg " + std::to_string(i) + " is not finite";
+      return Error{"joint centre of leg " + std::to_string(i) + " is not finite"};
     if (!p.base_axis_B[i].allFinite() || !p.plate_axis_P[i].allFinite() ||
         p.base_axis_B[i].norm() < 1e-9 || p.plate_axis_P[i].norm() < 1e-9)
-      return "joint axis of leg " + std::to_string(i) + " is not a finite non-zero vector";
+      return Error{"joint axis of leg " + std::to_string(i) + " is not a finite non-zero vector"};
   }
   if (!(std::isfinite(p.leg_min) && std::isfinite(p.leg_max) && p.leg_min > 0 &&
         p.leg_max > p.leg_min))
-    return "leg range must satisfy 0 < leg_min < leg_max, got [" + FullPrecision(p.leg_min) +
-           ", " + FullPrecision(p.leg_max) + "]";
+    return Error{"leg range must satisfy 0 < leg_min < leg_max, got [" + FullPrecision(p.leg_min) +
+           ", " + FullPrecision(p.leg_max) + "]"};
   if (!(p.base_joint_max > 0 && p.base_joint_max <= M_PI && p.plate_joint_max > 0 &&
         p.plate_joint_max <= M_PI))
-    return "joint angle limits must be in (0, pi]";
+    return Error{"joint angle limits must be in (0, pi]"};
   if (!(std::isfinite(p.leg_diameter) && p.leg_diameter >= 0 &&
         std::isfinite(p.interference_clearance) && p.interference_clearance >= 0))
-    return "leg_diameter and interference_clearance must be finite and >= 0";
+    return Error{"leg_diameter and interference_clearance must be finite and >= 0"};
   // Degenerate layouts: the base (and plate) joint centres must span a plane, else the platform
   // is singular everywhere (e.g. all joints collinear).
   auto spans_plane = [](const std::array<Eigen::Vector3d, 6>& pts) {
@@ -128,9 +128,9 @@ std::optional<std::string> ValidatePlatform(const StewartPlatform& p) {
           if ((pts[b] - pts[a]).cross(pts[c] - pts[a]).norm() > 1e-9) return true;
     return false;
   };
-  if (!spans_plane(p.p_BBi)) return "degenerate layout: the base joint centres are collinear";
-  if (!spans_plane(p.p_PPi)) return "degenerate layout: the plate joint centres are collinear";
-  return std::nullopt;
+  if (!spans_plane(p.p_BBi)) return Error{"degenerate layout: the base joint centres are collinear"};
+  if (!spans_plane(p.p_PPi)) return Error{"degenerate layout: the plate joint centres are collinear"};
+  return Status();
 }
 
 LegVector LegLengths(const StewartPlatform& p, const PlatformPose& pose) {

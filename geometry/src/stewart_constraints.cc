@@ -83,22 +83,22 @@ std::vector<ConstraintViolation> CheckPose(const StewartPlatform& p, const Platf
   return out;
 }
 
-std::optional<std::string> ValidateTrajectory(const PlatformTrajectory& t) {
-  if (!(std::isfinite(t.period) && t.period > 0)) return "trajectory period must be > 0";
+Status ValidateTrajectory(const PlatformTrajectory& t) {
+  if (!(std::isfinite(t.period) && t.period > 0)) return Error{"trajectory period must be > 0"};
   if (!t.poses.empty()) {
-    if (t.poses.size() > 1000000) return "trajectory has more than 10^6 poses";
+    if (t.poses.size() > 1000000) return Error{"trajectory has more than 10^6 poses"};
     for (size_t k = 0; k < t.poses.size(); ++k)
-      if (auto e = ValidatePose(t.poses[k])) return "trajectory pose " + std::to_string(k) + ": " + *e;
-    return std::nullopt;
+      if (Status e = ValidatePose(t.poses[k]); !e.ok()) return Error{"trajectory pose " + std::to_string(k) + ": " + e.message()};
+    return Status();
   }
-  if (auto e = ValidatePose(t.from)) return "trajectory from: " + *e;
-  if (auto e = ValidatePose(t.to)) return "trajectory to: " + *e;
+  if (Status e = ValidatePose(t.from); !e.ok()) return Error{"trajectory from: " + e.message()};
+  if (Status e = ValidatePose(t.to); !e.ok()) return Error{"trajectory to: " + e.message()};
   if (!(std::isfinite(t.duration) && t.duration > 0 && t.duration <= 1e5))
-    return "trajectory duration must be in (0, 1e5] s, got " + FullPrecision(t.duration);
+    return Error{"trajectory duration must be in (0, 1e5] s, got " + FullPrecision(t.duration)};
   if (!(std::isfinite(t.accel_time) && t.accel_time > 0 && 2 * t.accel_time <= t.duration))
-    return "trajectory accel_time must be in (0, duration/2], got " + FullPrecision(t.accel_time);
-  if (t.duration / t.period > 1e6) return "trajectory has more than 10^6 control periods";
-  return std::nullopt;
+    return Error{"trajectory accel_time must be in (0, duration/2], got " + FullPrecision(t.accel_time)};
+  if (t.duration / t.period > 1e6) return Error{"trajectory has more than 10^6 control periods"};
+  return Status();
 }
 
 double TrajectoryDuration(const PlatformTrajectory& t) {

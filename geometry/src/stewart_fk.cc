@@ -40,7 +40,7 @@ PlatformPose Canonical(const PlatformPose& p) {
 
 std::optional<ForwardSolution> ForwardNewton(const StewartPlatform& platform, const LegVector& legs,
                                              const PlatformPose& initial, int max_iterations) {
-  if (!legs.allFinite() || ValidatePose(initial)) return std::nullopt;
+  if (!legs.allFinite() || !ValidatePose(initial).ok()) return std::nullopt;
   Vec6 x = ToVector(initial);
   LegVector f = LegLengths(platform, FromVector(x)) - legs;
   double lambda = 1e-6;

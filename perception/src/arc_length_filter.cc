@@ -156,9 +156,8 @@ void BuildChords(const TrackSample* samples, size_t n, size_t stride, ChordSigna
   for (size_t k = stride; k < n; ++k) AppendChord(samples, k, stride, c);
 }
 
-std::optional<Prediction> PredictFromChords(const TrackSample* samples, size_t n, size_t stride,
-                                            const ChordSignals& c, double horizon, const KaiserWindow& window,
-                                            std::string* error) {
+Result<Prediction> PredictFromChords(const TrackSample* samples, size_t n, size_t stride,
+                                            const ChordSignals& c, double horizon, const KaiserWindow& window) {
   const double T_sample = (samples[n - 1].t - samples[0].t) / (n - 1);
   const double T = stride * T_sample;
   const std::vector<double>& wts = window.weights;
@@ -177,8 +176,7 @@ std::optional<Prediction> PredictFromChords(const TrackSample* samples, size_t n
   Prediction out;
   const auto est = EstimateArcLength(s1, s2);
   if (!est) {
-    *error = "the track does not move (zero arc length)";
-    return std::nullopt;
+    return Error{"the track does not move (zero arc length)"};
   }
   out.s0 = est->s0;
   out.sigma = est->sigma;
@@ -238,31 +236,27 @@ std::optional<Prediction> PredictFromChords(const TrackSample* samples, size_t n
 
 }  // namespace detail
 
-std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, double horizon,
-                                       const KaiserWindow& window, std::string* error) {
+Result<Prediction> PredictTrack(const std::vector<TrackSample>& samples, double horizon,
+                                       const KaiserWindow& window) {
   const size_t n = samples.size();
   if (n < 3) {
-    *error = "need at least 3 samples, got " + std::to_string(n);
-    return std::nullopt;
+    return Error{"need at least 3 samples, got " + std::to_string(n)};
   }
   for (size_t k = 0; k < n; ++k) {
     if (!std::isfinite(samples[k].t) || !samples[k].p_W.allFinite()) {
-      *error = "sample " + std::to_string(k) + " is not finite";
-      return std::nullopt;
+      return Error{"sample " + std::to_string(k) + " is not finite"};
     }
     if (k > 0 && !(samples[k].t > samples[k - 1].t)) {
-      *error = "sample times must increase strictly (sample " + std::to_string(k) + ")";
-      return std::nullopt;
+      return Error{"sample times must increase strictly (sample " + std::to_string(k) + ")"};
     }
   }
   if (!std::isfinite(horizon) || horizon < 0) {
-    *error = "horizon must be finite and >= 0";
-    return std::nullopt;
+    return Error{"horizon must be finite and >= 0"};
   }
   const size_t stride = detail::ChooseStride(samples.data(), n);
   detail::ChordSignals chords;
   detail::BuildChords(samples.data(), n, stride, &chords);
-  return detail::PredictFromChords(samples.data(), n, stride, chords, horizon, window, error);
+  return detail::PredictFromChords(samples.data(), n, stride, chords, horizon, window);
 }
 
 Eigen::Vector3d Extrapolate(const Prediction& p, double tau) {

@@ -23,16 +23,16 @@ struct Fd {
 };
 
 // O_NONBLOCK: opening a FIFO with no writer must not block. Regular files ignore the flag.
-std::optional<std::string> OpenRegular(const std::string& path, size_t max_bytes, Fd* fd, size_t* size) {
+Status OpenRegular(const std::string& path, size_t max_bytes, Fd* fd, size_t* size) {
   fd->fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd->fd < 0) return "cannot open " + path + ": " + std::strerror(errno);
+  if (fd->fd < 0) return Error{"cannot open " + path + ": " + std::strerror(errno)};
   struct stat st {};
-  if (::fstat(fd->fd, &st) != 0) return "cannot stat " + path + ": " + std::strerror(errno);
-  if (!S_ISREG(st.st_mode)) return path + " is not a regular file (a FIFO, device or directory is never read)";
+  if (::fstat(fd->fd, &st) != 0) return Error{"cannot stat " + path + ": " + std::strerror(errno)};
+  if (!S_ISREG(st.st_mode)) return Error{path + " is not a regular file (a FIFO, device or directory is never read)"};
   if (static_cast<uint64_t>(st.st_size) > max_bytes)
-    return path + " is " + std::to_string(st.st_size) + " bytes; the limit is " + std::to_string(max_bytes);
+    return Error{path + " is " + std::to_string(st.st_size) + " bytes; the limit is " + std::to_string(max_bytes)};
   *size = static_cast<size_t>(st.st_size);
-  return std::nullopt;
+  return Status();
 }
 
 // A cursor over a stream that refuses to read past what the file holds.
@@ -110,70 +110,66 @@ bool WalkFullNode(const std::string& b, size_t* pos, int depth, uint64_t* nodes)
 
 }  // namespace
 
-std::optional<std::string> CheckRegularFile(const std::string& path, size_t max_bytes) {
+Status CheckRegularFile(const std::string& path, size_t max_bytes) {
   Fd fd;
   size_t size = 0;
   return OpenRegular(path, max_bytes, &fd, &size);
 }
 
-std::optional<std::string> ReadRegularFile(const std::string& path, size_t max_bytes, std::string* error) {
+Result<std::string> ReadRegularFile(const std::string& path, size_t max_bytes) {
   Fd fd;
   size_t size = 0;
-  if (auto e = OpenRegular(path, max_bytes, &fd, &size)) {
-    *error = *e;
-    return std::nullopt;
-  }
+  CAIRN_RETURN_IF_ERROR(OpenRegular(path, max_bytes, &fd, &size));
   std::string out(size, '\0');
   size_t got = 0;
   while (got < size) {
     const ssize_t n = ::read(fd.fd, out.data() + got, size - got);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      *error = "cannot read " + path + " (" + std::to_string(got) + " of " + std::to_string(size) + " bytes)";
-      return std::nullopt;
+      return Error{"cannot read " + path + " (" + std::to_string(got) + " of " + std::to_string(size) + " bytes)"};
     }
     got += static_cast<size_t>(n);
   }
   return out;
 }
 
-std::optional<std::string> CheckScanGraphFile(const std::string& path) {
+Status CheckScanGraphFile(const std::string& path) {
   Fd fd;
   size_t size = 0;
-  if (auto e = OpenRegular(path, kMaxInputFileBytes, &fd, &size)) return e;
+  CAIRN_RETURN_IF_ERROR(OpenRegular(path, kMaxInputFileBytes, &fd, &size));
   std::unique_ptr<FILE, int (*)(FILE*)> f(::fdopen(fd.fd, "rb"), std::fclose);
-  if (!f) return "cannot read " + path;
+  if (!f) return Error{"cannot read " + path};
   fd.fd = -1;  // owned by the FILE now
   static char buffer[1 << 16];
   std::setvbuf(f.get(), buffer, _IOFBF, sizeof buffer);
   Walker w(f.get(), size);
   const std::string what = path + " is not a complete OctoMap ScanGraph: ";
   uint32_t nodes = 0;
-  if (!w.Read(&nodes, 4)) return what + "no node count";
+  if (!w.Read(&nodes, 4)) return Error{what + "no node count"};
   for (uint32_t i = 0; i < nodes; ++i) {
     uint32_t points = 0;
-    if (!w.Read(&points, 4)) return what + "scan " + std::to_string(i) + " has no point count";
+    if (!w.Read(&points, 4)) return Error{what + "scan " + std::to_string(i) + " has no point count"};
     // Each point is a Vector3 record of 28 bytes; the count must fit before any is read.
     if (uint64_t{points} * 28 > w.left())
-      return what + "scan " + std::to_string(i) + " claims " + std::to_string(points) + " points but " +
-             std::to_string(w.left()) + " bytes remain";
+      return Error{what + "scan " + std::to_string(i) + " claims " + std::to_string(points) + " points but " +
+             std::to_string(w.left()) + " bytes remain"};
     for (uint32_t k = 0; k < points; ++k)
-      if (!VectorField(w, 3)) return what + "scan " + std::to_string(i) + " point " + std::to_string(k) + " is malformed";
-    if (!Pose(w) || !w.Skip(4)) return what + "scan " + std::to_string(i) + " has no complete pose and id";
+      if (!VectorField(w, 3)) return Error{what + "scan " + std::to_string(i) + " point " + std::to_string(k) + " is malformed"};
+    if (!Pose(w) || !w.Skip(4)) return Error{what + "scan " + std::to_string(i) + " has no complete pose and id"};
   }
   uint32_t edges = 0;
-  if (!w.Read(&edges, 4)) return what + "truncated after " + std::to_string(nodes) + " scans (no edge count)";
+  if (!w.Read(&edges, 4)) return Error{what + "truncated after " + std::to_string(nodes) + " scans (no edge count)"};
   for (uint32_t e = 0; e < edges; ++e)
-    if (!w.Skip(8) || !Pose(w) || !w.Skip(8)) return what + "edge " + std::to_string(e) + " is truncated";
-  if (w.left() != 0) return what + std::to_string(w.left()) + " unexpected bytes after the last edge";
-  return std::nullopt;
+    if (!w.Skip(8) || !Pose(w) || !w.Skip(8)) return Error{what + "edge " + std::to_string(e) + " is truncated"};
+  if (w.left() != 0) return Error{what + std::to_string(w.left()) + " unexpected bytes after the last edge"};
+  return Status();
 }
 
-std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
+Status CheckOctreeHeader(const std::string& bytes) {
   std::istringstream s(bytes);
   std::string line;
   if (!std::getline(s, line) || line.rfind("# Octomap OcTree", 0) != 0)
-    return std::string("not an OctoMap tree: the first line is not \"# Octomap OcTree ...\"");
+    return Error{std::string("not an OctoMap tree: the first line is not \"# Octomap OcTree ...\"")};
   const bool binary = line.rfind("# Octomap OcTree binary file", 0) == 0;
   bool has_res = false, has_size = false, data = false;
   double res = 0;
@@ -197,30 +193,30 @@ std::optional<std::string> CheckOctreeHeader(const std::string& bytes) {
       has_size = static_cast<bool>(ls >> n) && n >= 0;
       nodes = has_size ? static_cast<uint64_t>(n) : 0;
     } else {
-      return "OctoMap tree header: unknown line \"" + line.substr(0, 60) + "\"";
+      return Error{"OctoMap tree header: unknown line \"" + line.substr(0, 60) + "\""};
     }
   }
-  if (!data) return std::string("OctoMap tree header has no \"data\" line within 64 lines");
-  if (!binary && id != "OcTree") return "only OcTree maps are read, not \"" + id.substr(0, 40) + "\"";
+  if (!data) return Error{std::string("OctoMap tree header has no \"data\" line within 64 lines")};
+  if (!binary && id != "OcTree") return Error{"only OcTree maps are read, not \"" + id.substr(0, 40) + "\""};
   if (!has_res || !std::isfinite(res) || !(res >= 1e-4 && res <= 1e4))
-    return "OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + std::to_string(res);
-  if (!has_size) return std::string("OctoMap tree header has no size line");
+    return Error{"OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + std::to_string(res)};
+  if (!has_size) return Error{"OctoMap tree header has no size line"};
   // OctoMap skips from "data" to the end of its line and reads the tree after it: with no newline
   // it reads a failed stream, whose bytes are uninitialised stack, and can recurse until the stack
   // overflows (a fuzz finding). So the data line must end, and the tree start, inside the file.
-  if (s.eof()) return std::string("OctoMap tree header: the \"data\" line does not end (no newline before the tree)");
+  if (s.eof()) return Error{std::string("OctoMap tree header: the \"data\" line does not end (no newline before the tree)")};
   const auto at = s.tellg();
-  if (at < 0) return std::string("OctoMap tree header: no tree data after the \"data\" line");
-  if (nodes == 0) return std::nullopt;  // an empty tree carries no data
+  if (at < 0) return Error{std::string("OctoMap tree header: no tree data after the \"data\" line")};
+  if (nodes == 0) return Status();  // an empty tree carries no data
   size_t pos = static_cast<size_t>(at);
   uint64_t walked = binary ? 1 : 0;  // a .bt stream does not encode its root
   const bool whole = binary ? WalkBinaryNode(bytes, &pos, 0, &walked) : WalkFullNode(bytes, &pos, 0, &walked);
   if (!whole)
-    return std::string("OctoMap tree data is truncated or malformed (a node past the end of the file, deeper than ") +
-           std::to_string(kTreeDepth) + " levels, or a non-finite value)";
+    return Error{std::string("OctoMap tree data is truncated or malformed (a node past the end of the file, deeper than ") +
+           std::to_string(kTreeDepth) + " levels, or a non-finite value)"};
   if (walked != nodes)
-    return "OctoMap tree header says " + std::to_string(nodes) + " nodes but the data holds " + std::to_string(walked);
-  return std::nullopt;
+    return Error{"OctoMap tree header says " + std::to_string(nodes) + " nodes but the data holds " + std::to_string(walked)};
+  return Status();
 }
 
 }  // namespace cairn::perception

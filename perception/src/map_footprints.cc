@@ -18,18 +18,18 @@ struct CellHash {
 
 }  // namespace
 
-std::optional<std::string> ValidateFootprintOptions(const FootprintOptions& o) {
+Status ValidateFootprintOptions(const FootprintOptions& o) {
   if (!std::isfinite(o.z_min) || !std::isfinite(o.z_max) || !(o.z_min < o.z_max))
-    return "map_z_min must be below map_z_max, both finite (got " + geometry::FullPrecision(o.z_min) + ", " +
-           geometry::FullPrecision(o.z_max) + ")";
-  if (o.max_footprints < 1) return "max_footprints must be positive";
-  if (!(std::isfinite(o.tile) && o.tile > 0)) return "tile must be positive, got " + geometry::FullPrecision(o.tile);
-  return std::nullopt;
+    return Error{"map_z_min must be below map_z_max, both finite (got " + geometry::FullPrecision(o.z_min) + ", " +
+           geometry::FullPrecision(o.z_max) + ")"};
+  if (o.max_footprints < 1) return Error{"max_footprints must be positive"};
+  if (!(std::isfinite(o.tile) && o.tile > 0)) return Error{"tile must be positive, got " + geometry::FullPrecision(o.tile)};
+  return Status();
 }
 
-std::optional<std::string> MapFootprints(const WorldModel& map, const FootprintOptions& o,
-                                         std::vector<geometry::Ring>* footprints) {
-  if (auto e = ValidateFootprintOptions(o)) return e;
+Status MapFootprints(const WorldModel& map, const FootprintOptions& o,
+                     std::vector<geometry::Ring>* footprints) {
+  CAIRN_RETURN_IF_ERROR(ValidateFootprintOptions(o));
   footprints->clear();
   const double r = map.resolution();
   const auto leaves = map.SensorOccupiedLeaves(Eigen::Vector3d(-INFINITY, -INFINITY, o.z_min),
@@ -54,8 +54,8 @@ std::optional<std::string> MapFootprints(const WorldModel& map, const FootprintO
   for (const Cell& start : cells) {
     if (seen.count(start)) continue;
     if (static_cast<int>(footprints->size()) == o.max_footprints)
-      return "the map has more than " + std::to_string(o.max_footprints) + " obstacle footprints between z = " +
-             geometry::FullPrecision(o.z_min) + " and " + geometry::FullPrecision(o.z_max) + " m";
+      return Error{"the map has more than " + std::to_string(o.max_footprints) + " obstacle footprints between z = " +
+             geometry::FullPrecision(o.z_min) + " and " + geometry::FullPrecision(o.z_max) + " m"};
     std::vector<geometry::Vec2> corners;
     stack.assign(1, start);
     seen.insert(start);
@@ -72,7 +72,7 @@ std::optional<std::string> MapFootprints(const WorldModel& map, const FootprintO
     }
     footprints->push_back(geometry::ConvexHull(corners));
   }
-  return std::nullopt;
+  return Status();
 }
 
 }  // namespace cairn::perception

@@ -12,23 +12,23 @@
 
 namespace cairn::perception {
 
-std::optional<std::string> ValidateFilterOptions(const PointCloudFilterOptions& o) {
+Status ValidateFilterOptions(const PointCloudFilterOptions& o) {
   if (!(std::isfinite(o.voxel_leaf) && o.voxel_leaf >= 0))
-    return "voxel_leaf must be finite and >= 0, got " + geometry::FullPrecision(o.voxel_leaf);
+    return Error{"voxel_leaf must be finite and >= 0, got " + geometry::FullPrecision(o.voxel_leaf)};
   if (o.outlier_k < 0 || o.outlier_k > 1000)
-    return "outlier_k must lie in [0, 1000], got " + std::to_string(o.outlier_k);
+    return Error{"outlier_k must lie in [0, 1000], got " + std::to_string(o.outlier_k)};
   if (!(std::isfinite(o.outlier_stddev) && o.outlier_stddev >= 0))
-    return "outlier_stddev must be finite and >= 0, got " + geometry::FullPrecision(o.outlier_stddev);
-  return std::nullopt;
+    return Error{"outlier_stddev must be finite and >= 0, got " + geometry::FullPrecision(o.outlier_stddev)};
+  return Status();
 }
 
-std::optional<std::string> FilterPointCloud(const std::vector<Eigen::Vector3d>& points,
-                                            const PointCloudFilterOptions& options,
-                                            std::vector<Eigen::Vector3d>* out, FilterStats* stats) {
-  if (auto e = ValidateFilterOptions(options)) return e;
+Status FilterPointCloud(const std::vector<Eigen::Vector3d>& points,
+                        const PointCloudFilterOptions& options,
+                        std::vector<Eigen::Vector3d>* out, FilterStats* stats) {
+  CAIRN_RETURN_IF_ERROR(ValidateFilterOptions(options));
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
   for (size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) return "point " + std::to_string(i) + " is not finite";
+    if (!points[i].allFinite()) return Error{"point " + std::to_string(i) + " is not finite"};
     lo = lo.cwiseMin(points[i]);
     hi = hi.cwiseMax(points[i]);
   }
@@ -36,8 +36,8 @@ std::optional<std::string> FilterPointCloud(const std::vector<Eigen::Vector3d>& 
     // pcl::VoxelGrid indexes voxels with one 32-bit integer.
     const Eigen::Vector3d cells = ((hi - lo) / options.voxel_leaf).array().floor() + 1.0;
     if (cells.prod() > 2147483647.0)
-      return "voxel_leaf " + geometry::FullPrecision(options.voxel_leaf) + " is too small for a cloud spanning " +
-             geometry::FullPrecision((hi - lo).maxCoeff()) + " m (more than 2^31 voxels)";
+      return Error{"voxel_leaf " + geometry::FullPrecision(options.voxel_leaf) + " is too small for a cloud spanning " +
+             geometry::FullPrecision((hi - lo).maxCoeff()) + " m (more than 2^31 voxels)"};
   }
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->reserve(points.size());
@@ -69,7 +69,7 @@ std::optional<std::string> FilterPointCloud(const std::vector<Eigen::Vector3d>& 
   out->reserve(cloud->size());
   for (const auto& p : *cloud) out->emplace_back(p.x, p.y, p.z);
   if (stats) *stats = s;
-  return std::nullopt;
+  return Status();
 }
 
 }  // namespace cairn::perception

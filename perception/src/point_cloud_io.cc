@@ -16,21 +16,18 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::optional<std::string> Slurp(const std::string& path, std::string* error) {
+Result<std::string> Slurp(const std::string& path) {
   if (EndsWith(path, ".bz2")) {
     // Quote for the shell; paths with single quotes are refused.
-    if (auto e = CheckRegularFile(path, kMaxInputFileBytes)) {
-      *error = *e;
-      return std::nullopt;
+    if (Status e = CheckRegularFile(path, kMaxInputFileBytes); !e.ok()) {
+      return Error{e.message()};
     }
     if (path.find('\'') != std::string::npos) {
-      *error = "path contains a quote: " + path;
-      return std::nullopt;
+      return Error{"path contains a quote: " + path};
     }
     std::unique_ptr<FILE, int (*)(FILE*)> p(popen(("bzcat -- '" + path + "' 2>/dev/null").c_str(), "r"), pclose);
     if (!p) {
-      *error = "cannot run bzcat on " + path;
-      return std::nullopt;
+      return Error{"cannot run bzcat on " + path};
     }
     std::string out;
     char buf[1 << 16];
@@ -38,17 +35,15 @@ std::optional<std::string> Slurp(const std::string& path, std::string* error) {
     while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) {
       out.append(buf, n);
       if (out.size() > kMaxInputFileBytes) {
-        *error = path + " decompresses to more than " + std::to_string(kMaxInputFileBytes) + " bytes";
-        return std::nullopt;
+        return Error{path + " decompresses to more than " + std::to_string(kMaxInputFileBytes) + " bytes"};
       }
     }
     if (out.empty()) {
-      *error = "cannot decompress " + path;
-      return std::nullopt;
+      return Error{"cannot decompress " + path};
     }
     return out;
   }
-  return ReadRegularFile(path, kMaxInputFileBytes, error);
+  return ReadRegularFile(path, kMaxInputFileBytes);
 }
 
 // Whether `count` records of `stride` bytes fit in data after `offset`, without the overflow of
@@ -58,7 +53,7 @@ bool RecordsFit(const std::string& data, size_t offset, size_t count, size_t str
   return count <= (data.size() - offset) / stride;
 }
 
-std::optional<std::vector<Eigen::Vector3d>> ParseText(const std::string& text, std::string* error) {
+Result<std::vector<Eigen::Vector3d>> ParseText(const std::string& text) {
   std::vector<Eigen::Vector3d> out;
   std::istringstream in(text);
   std::string line;
@@ -69,15 +64,14 @@ std::optional<std::vector<Eigen::Vector3d>> ParseText(const std::string& text, s
     std::istringstream ls(line);
     double x, y, z;
     if (!(ls >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
-      *error = "line " + std::to_string(n) + " is not three finite numbers: '" + line.substr(0, 80) + "'";
-      return std::nullopt;
+      return Error{"line " + std::to_string(n) + " is not three finite numbers: '" + line.substr(0, 80) + "'"};
     }
     out.emplace_back(x, y, z);
   }
   return out;
 }
 
-std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, std::string* error) {
+Result<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data) {
   std::istringstream in(data);
   std::string line, format;
   size_t points = 0;
@@ -99,8 +93,7 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, st
     }
   }
   if (fields.size() < 3 || fields[0] != "x" || fields[1] != "y" || fields[2] != "z" || sizes.size() != fields.size()) {
-    *error = "PCD needs FIELDS x y z ... with matching SIZE";
-    return std::nullopt;
+    return Error{"PCD needs FIELDS x y z ... with matching SIZE"};
   }
   std::vector<Eigen::Vector3d> out;
   if (format == "ascii") {
@@ -108,8 +101,7 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, st
       std::istringstream ls(line);
       double x, y, z;
       if (!(ls >> x >> y >> z)) {
-        *error = "PCD point " + std::to_string(i) + " is malformed";
-        return std::nullopt;
+        return Error{"PCD point " + std::to_string(i) + " is malformed"};
       }
       out.emplace_back(x, y, z);
     }
@@ -117,14 +109,12 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, st
     size_t stride = 0;
     for (size_t k = 0; k < sizes.size(); ++k) {
       if (sizes[k] < 1 || sizes[k] > 8 || (k < 3 && sizes[k] != 4 && sizes[k] != 8)) {
-        *error = "PCD SIZE of field " + fields[k] + " must be 1..8 bytes (x, y, z: 4 or 8), got " + std::to_string(sizes[k]);
-        return std::nullopt;
+        return Error{"PCD SIZE of field " + fields[k] + " must be 1..8 bytes (x, y, z: 4 or 8), got " + std::to_string(sizes[k])};
       }
       stride += static_cast<size_t>(sizes[k]);
     }
     if (!RecordsFit(data, header_end, points, stride)) {
-      *error = "PCD is truncated: " + std::to_string(points) + " points announced";
-      return std::nullopt;
+      return Error{"PCD is truncated: " + std::to_string(points) + " points announced"};
     }
     const char* p = data.data() + header_end;
     for (size_t i = 0; i < points; ++i, p += stride) {
@@ -143,17 +133,15 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data, st
       out.emplace_back(v[0], v[1], v[2]);
     }
   } else {
-    *error = "PCD DATA " + format + " is not supported (ascii, binary)";
-    return std::nullopt;
+    return Error{"PCD DATA " + format + " is not supported (ascii, binary)"};
   }
   if (out.size() != points) {
-    *error = "PCD has " + std::to_string(out.size()) + " of " + std::to_string(points) + " points";
-    return std::nullopt;
+    return Error{"PCD has " + std::to_string(out.size()) + " of " + std::to_string(points) + " points"};
   }
   return out;
 }
 
-std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, std::string* error) {
+Result<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data) {
   std::istringstream in(data);
   std::string line, format;
   size_t vertices = 0;
@@ -178,8 +166,7 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, st
     } else if (key == "end_header") break;
   }
   if (props.size() < 3 || props[0].second != "x" || props[1].second != "y" || props[2].second != "z") {
-    *error = "PLY vertices need properties x y z first";
-    return std::nullopt;
+    return Error{"PLY vertices need properties x y z first"};
   }
   auto size_of = [](const std::string& t) {
     if (t == "double" || t == "float64") return 8;
@@ -193,8 +180,7 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, st
       std::istringstream ls(line);
       double x, y, z;
       if (!(ls >> x >> y >> z)) {
-        *error = "PLY vertex " + std::to_string(i) + " is malformed";
-        return std::nullopt;
+        return Error{"PLY vertex " + std::to_string(i) + " is malformed"};
       }
       out.emplace_back(x, y, z);
     }
@@ -203,12 +189,10 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, st
     for (const auto& p : props) stride += size_of(p.first);
     for (int k = 0; k < 3; ++k)
       if (size_of(props[k].first) != 4 && size_of(props[k].first) != 8) {
-        *error = "PLY x, y, z must be float or double";
-        return std::nullopt;
+        return Error{"PLY x, y, z must be float or double"};
       }
     if (!RecordsFit(data, header_end, vertices, stride)) {
-      *error = "PLY is truncated";
-      return std::nullopt;
+      return Error{"PLY is truncated"};
     }
     const char* p = data.data() + header_end;
     for (size_t i = 0; i < vertices; ++i, p += stride) {
@@ -227,28 +211,26 @@ std::optional<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data, st
       out.emplace_back(v[0], v[1], v[2]);
     }
   } else {
-    *error = "PLY format " + format + " is not supported";
-    return std::nullopt;
+    return Error{"PLY format " + format + " is not supported"};
   }
   return out;
 }
 
 }  // namespace
 
-std::optional<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path, std::string* error) {
-  auto data = Slurp(path, error);
-  if (!data) return std::nullopt;
+Result<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path) {
+  auto data = Slurp(path);
+  if (!data) return data.error();
   const std::string base = EndsWith(path, ".bz2") ? path.substr(0, path.size() - 4) : path;
-  if (EndsWith(base, ".pcd")) return ParsePcd(*data, error);
-  if (EndsWith(base, ".ply")) return ParsePly(*data, error);
-  return ParseText(*data, error);
+  if (EndsWith(base, ".pcd")) return ParsePcd(*data);
+  if (EndsWith(base, ".ply")) return ParsePly(*data);
+  return ParseText(*data);
 }
 
-bool WritePcd(const std::vector<Eigen::Vector3d>& pts, const std::string& path, std::string* error) {
+Status WritePcd(const std::vector<Eigen::Vector3d>& pts, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
   out << "# .PCD v0.7 - Point Cloud Data file format (written by Cairn)\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
       << "TYPE F F F\nCOUNT 1 1 1\nWIDTH " << pts.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
@@ -257,14 +239,14 @@ bool WritePcd(const std::vector<Eigen::Vector3d>& pts, const std::string& path, 
     const float v[3] = {float(p.x()), float(p.y()), float(p.z())};
     out.write(reinterpret_cast<const char*>(v), sizeof v);
   }
-  return static_cast<bool>(out);
+  if (!out) return Error{"cannot write " + path};
+  return Status();
 }
 
-bool WritePly(const std::vector<Eigen::Vector3d>& pts, const std::string& path, std::string* error) {
+Status WritePly(const std::vector<Eigen::Vector3d>& pts, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
   out << "ply\nformat binary_little_endian 1.0\ncomment written by Cairn\nelement vertex " << pts.size()
       << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
@@ -272,7 +254,8 @@ bool WritePly(const std::vector<Eigen::Vector3d>& pts, const std::string& path, 
     const float v[3] = {float(p.x()), float(p.y()), float(p.z())};
     out.write(reinterpret_cast<const char*>(v), sizeof v);
   }
-  return static_cast<bool>(out);
+  if (!out) return Error{"cannot write " + path};
+  return Status();
 }
 
 }  // namespace cairn::perception

@@ -4,13 +4,13 @@
 
 namespace cairn::perception {
 
-std::optional<std::string> ValidateCone(const ConeReading& r, const UltrasonicModel& m) {
+Status ValidateCone(const ConeReading& r, const UltrasonicModel& m) {
   if (!r.origin_W.allFinite() || !r.axis_W.allFinite() || !(r.axis_W.norm() > 1e-9))
-    return "sonar origin and axis must be finite, axis non-zero";
-  if (!std::isfinite(r.range) || r.range < 0) return "sonar range must be finite and >= 0";
+    return Error{"sonar origin and axis must be finite, axis non-zero"};
+  if (!std::isfinite(r.range) || r.range < 0) return Error{"sonar range must be finite and >= 0"};
   if (!(m.max_range > 0) || !(m.half_angle > 0 && m.half_angle < M_PI / 2) || !(m.range_resolution > 0))
-    return "sonar model needs max_range > 0, half_angle in (0, pi/2), range_resolution > 0";
-  return std::nullopt;
+    return Error{"sonar model needs max_range > 0, half_angle in (0, pi/2), range_resolution > 0"};
+  return Status();
 }
 
 void ConeUpdate(const ConeReading& r, const UltrasonicModel& m, double voxel, std::vector<Eigen::Vector3d>* free_W,
@@ -39,40 +39,33 @@ void ConeUpdate(const ConeReading& r, const UltrasonicModel& m, double voxel, st
       }
 }
 
-std::optional<SensorSkin> SensorSkin::Create(std::vector<SkinCellSpec> cells, SkinCalibration cal, std::string* error) {
+Result<SensorSkin> SensorSkin::Create(std::vector<SkinCellSpec> cells, SkinCalibration cal) {
   SensorSkin s;
   if (cells.size() > 1023) {
-    *error = "a skin has at most 1023 sensorCells, got " + std::to_string(cells.size());
-    return std::nullopt;
+    return Error{"a skin has at most 1023 sensorCells, got " + std::to_string(cells.size())};
   }
   if (cal.table.size() < 2) {
-    *error = "the calibration needs at least two (amplitude, range) pairs";
-    return std::nullopt;
+    return Error{"the calibration needs at least two (amplitude, range) pairs"};
   }
   for (size_t i = 1; i < cal.table.size(); ++i)
     if (!(cal.table[i].first < cal.table[i - 1].first) || !(cal.table[i].second > cal.table[i - 1].second)) {
-      *error = "calibration amplitudes must fall and ranges rise (pair " + std::to_string(i) + ")";
-      return std::nullopt;
+      return Error{"calibration amplitudes must fall and ranges rise (pair " + std::to_string(i) + ")"};
     }
   for (size_t i = 0; i < cells.size(); ++i) {
     const auto& c = cells[i];
     if (c.address < 0 || c.address > 1022 || s.index_[c.address] >= 0) {
-      *error = "sensorCell address " + std::to_string(c.address) + " is out of 0..1022 or repeated";
-      return std::nullopt;
+      return Error{"sensorCell address " + std::to_string(c.address) + " is out of 0..1022 or repeated"};
     }
     if (c.set < 0 || c.set > 255) {
-      *error = "sensorCell " + std::to_string(c.address) + ": set must be in 0..255";
-      return std::nullopt;
+      return Error{"sensorCell " + std::to_string(c.address) + ": set must be in 0..255"};
     }
     if (c.elements.empty() || c.elements.size() > 16) {
-      *error = "sensorCell " + std::to_string(c.address) + " has " + std::to_string(c.elements.size()) +
-               " elements (1..16)";
-      return std::nullopt;
+      return Error{"sensorCell " + std::to_string(c.address) + " has " + std::to_string(c.elements.size()) +
+               " elements (1..16)"};
     }
     for (const auto& e : c.elements)
       if (!e.p_L.allFinite() || !e.n_L.allFinite() || !(e.n_L.norm() > 0) || e.link < 1) {
-        *error = "sensorCell " + std::to_string(c.address) + " has an element with a bad pose";
-        return std::nullopt;
+        return Error{"sensorCell " + std::to_string(c.address) + " has an element with a bad pose"};
       }
     s.index_[c.address] = static_cast<int>(i);
   }
@@ -115,69 +108,60 @@ double SensorSkin::Amplitude(double range) const {
   return 0.0;
 }
 
-std::optional<SensorSkin::ElementRay> SensorSkin::PlaceElement(const SkinCellSpec& cell, int k, int dof,
+Result<SensorSkin::ElementRay> SensorSkin::PlaceElement(const SkinCellSpec& cell, int k, int dof,
                                                                const Eigen::Isometry3d& X_WB,
-                                                               const std::vector<Eigen::Isometry3d>& X_BF,
-                                                               std::string* error) const {
+                                                               const std::vector<Eigen::Isometry3d>& X_BF) const {
   const auto& e = cell.elements[static_cast<size_t>(k)];
   if (e.link > dof) {
-    *error = "sensorCell " + std::to_string(cell.address) + " is mounted on link " + std::to_string(e.link) +
-             " of a " + std::to_string(dof) + "-link arm";
-    return std::nullopt;
+    return Error{"sensorCell " + std::to_string(cell.address) + " is mounted on link " + std::to_string(e.link) +
+             " of a " + std::to_string(dof) + "-link arm"};
   }
   const Eigen::Isometry3d X_WL = X_WB * X_BF[e.link];
   return ElementRay{cell.address, k, e.link, X_WL * e.p_L, X_WL.linear() * e.n_L.normalized()};
 }
 
-std::optional<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geometry::SerialChain& chain,
+Result<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geometry::SerialChain& chain,
                                                                            const Eigen::VectorXd& q,
-                                                                           const Eigen::Isometry3d& X_WB,
-                                                                           std::string* error) const {
-  if (auto e = geometry::ValidateJointVector(chain, q)) {
-    *error = *e;
-    return std::nullopt;
+                                                                           const Eigen::Isometry3d& X_WB) const {
+  if (Status e = geometry::ValidateJointVector(chain, q); !e.ok()) {
+    return Error{e.message()};
   }
   const auto X_BF = geometry::FramePoses(chain, q);
   std::vector<ElementRay> rays;
   for (const auto& cell : cells_) {
     if (!set_enabled_[cell.set]) continue;
     for (size_t k = 0; k < cell.elements.size(); ++k) {
-      auto ray = PlaceElement(cell, static_cast<int>(k), chain.dof(), X_WB, X_BF, error);
-      if (!ray) return std::nullopt;
+      auto ray = PlaceElement(cell, static_cast<int>(k), chain.dof(), X_WB, X_BF);
+      if (!ray) return ray.error();
       rays.push_back(*ray);
     }
   }
   return rays;
 }
 
-std::optional<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry::SerialChain& chain,
+Result<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry::SerialChain& chain,
                                                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WB,
-                                                                 const std::vector<SkinReadingSample>& readings,
-                                                                 std::string* error) const {
-  if (auto e = geometry::ValidateJointVector(chain, q)) {
-    *error = *e;
-    return std::nullopt;
+                                                                 const std::vector<SkinReadingSample>& readings) const {
+  if (Status e = geometry::ValidateJointVector(chain, q); !e.ok()) {
+    return Error{e.message()};
   }
   const auto X_BF = geometry::FramePoses(chain, q);
   std::vector<Hit> hits;
   for (const auto& r : readings) {
     if (r.address < 0 || r.address > 1022 || index_[r.address] < 0) {
-      *error = "unknown sensorCell address " + std::to_string(r.address);
-      return std::nullopt;
+      return Error{"unknown sensorCell address " + std::to_string(r.address)};
     }
     const auto& cell = cells_[index_[r.address]];
     if (r.element < 0 || r.element >= static_cast<int>(cell.elements.size())) {
-      *error = "sensorCell " + std::to_string(r.address) + " has no element " + std::to_string(r.element);
-      return std::nullopt;
+      return Error{"sensorCell " + std::to_string(r.address) + " has no element " + std::to_string(r.element)};
     }
     if (!std::isfinite(r.amplitude)) {
-      *error = "sensorCell " + std::to_string(r.address) + " element " + std::to_string(r.element) +
-               ": amplitude is not finite";
-      return std::nullopt;
+      return Error{"sensorCell " + std::to_string(r.address) + " element " + std::to_string(r.element) +
+               ": amplitude is not finite"};
     }
     if (!set_enabled_[cell.set]) continue;
-    const auto ray = PlaceElement(cell, r.element, chain.dof(), X_WB, X_BF, error);
-    if (!ray) return std::nullopt;
+    const auto ray = PlaceElement(cell, r.element, chain.dof(), X_WB, X_BF);
+    if (!ray) return ray.error();
     const auto range = Range(r.amplitude);
     hits.push_back({r.address, r.element, ray->link, ray->p_W, ray->n_W, range.value_or(calibration_.max_range),
                     range.has_value()});

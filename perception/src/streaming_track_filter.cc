@@ -39,26 +39,22 @@ StreamingTrackFilter& StreamingTrackFilter::operator=(StreamingTrackFilter&&) no
 int StreamingTrackFilter::size() const { return static_cast<int>(impl_->samples.size()); }
 int StreamingTrackFilter::stride() const { return static_cast<int>(impl_->stride); }
 
-std::optional<Prediction> StreamingTrackFilter::Add(const TrackSample& sample, double horizon, std::string* error) {
+Result<Prediction> StreamingTrackFilter::Add(const TrackSample& sample, double horizon) {
   Impl& m = *impl_;
   if (!std::isfinite(sample.t) || !sample.p_W.allFinite()) {
-    *error = "sample is not finite";
-    return std::nullopt;
+    return Error{"sample is not finite"};
   }
   if (!m.samples.empty() && !(sample.t > m.samples.back().t)) {
-    *error = "sample times must increase strictly";
-    return std::nullopt;
+    return Error{"sample times must increase strictly"};
   }
   if (!std::isfinite(horizon) || horizon < 0) {
-    *error = "horizon must be finite and >= 0";
-    return std::nullopt;
+    return Error{"horizon must be finite and >= 0"};
   }
   m.samples.push_back(sample);
   if (m.samples.size() > m.history) m.DropOldest();
   const size_t n = m.samples.size();
   if (n < 3) {
-    *error = "need at least 3 samples, got " + std::to_string(n);
-    return std::nullopt;
+    return Error{"need at least 3 samples, got " + std::to_string(n)};
   }
   // Re-choose the stride while the window fills and then every restride_every samples; a new
   // stride rebuilds the chords, otherwise one chord is appended.
@@ -73,7 +69,7 @@ std::optional<Prediction> StreamingTrackFilter::Add(const TrackSample& sample, d
   }
   // Invariant: one chord per sample after the first `stride` ones.
   if (m.chords.s.size() + m.stride < n) detail::AppendChord(m.samples.data(), n - 1, m.stride, &m.chords);
-  return detail::PredictFromChords(m.samples.data(), n, m.stride, m.chords, horizon, m.window, error);
+  return detail::PredictFromChords(m.samples.data(), n, m.stride, m.chords, horizon, m.window);
 }
 
 }  // namespace cairn::perception

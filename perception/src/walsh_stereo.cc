@@ -184,22 +184,22 @@ std::vector<double> SequencyWalsh(const std::vector<double>& x) {
   return out;
 }
 
-std::optional<std::string> ValidateStereo(const GrayImage& l, const GrayImage& r, const WalshStereoOptions& o) {
+Status ValidateStereo(const GrayImage& l, const GrayImage& r, const WalshStereoOptions& o) {
   if (l.width <= 0 || l.height <= 0 || l.data.size() != static_cast<size_t>(l.width) * l.height)
-    return "left image is empty or malformed";
+    return Error{"left image is empty or malformed"};
   if (l.width != r.width || l.height != r.height || r.data.size() != l.data.size())
-    return "left and right images differ in size (" + std::to_string(l.width) + "x" + std::to_string(l.height) +
-           " vs " + std::to_string(r.width) + "x" + std::to_string(r.height) + ")";
-  if (o.window != 4 && o.window != 8 && o.window != 16) return "window must be 4, 8 or 16";
-  if (l.width < 2 * o.window) return "images are narrower than two windows";
-  if (!(o.sigma >= 0 && o.sigma <= 20)) return "sigma must be in [0, 20]";
-  if (o.max_disparity < 1 || o.max_disparity >= l.width) return "max_disparity must be in 1..width-1";
-  if (!(o.epsilon >= 0) || !(o.feature_threshold >= 0)) return "epsilon and feature_threshold must be >= 0";
+    return Error{"left and right images differ in size (" + std::to_string(l.width) + "x" + std::to_string(l.height) +
+           " vs " + std::to_string(r.width) + "x" + std::to_string(r.height) + ")"};
+  if (o.window != 4 && o.window != 8 && o.window != 16) return Error{"window must be 4, 8 or 16"};
+  if (l.width < 2 * o.window) return Error{"images are narrower than two windows"};
+  if (!(o.sigma >= 0 && o.sigma <= 20)) return Error{"sigma must be in [0, 20]"};
+  if (o.max_disparity < 1 || o.max_disparity >= l.width) return Error{"max_disparity must be in 1..width-1"};
+  if (!(o.epsilon >= 0) || !(o.feature_threshold >= 0)) return Error{"epsilon and feature_threshold must be >= 0"};
   for (float v : l.data)
-    if (!std::isfinite(v)) return "left image has non-finite pixels";
+    if (!std::isfinite(v)) return Error{"left image has non-finite pixels"};
   for (float v : r.data)
-    if (!std::isfinite(v)) return "right image has non-finite pixels";
-  return std::nullopt;
+    if (!std::isfinite(v)) return Error{"right image has non-finite pixels"};
+  return Status();
 }
 
 namespace {

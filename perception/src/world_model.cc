@@ -365,13 +365,13 @@ void RefreshTouched(octomap::OcTree& t, octomap::OcTreeNode* node, int depth, co
 
 }  // namespace
 
-std::optional<std::string> ValidateSensorModel(const SensorModel& m) {
+Status ValidateSensorModel(const SensorModel& m) {
   for (double v : {m.prob_hit, m.prob_miss, m.clamp_min, m.clamp_max})
-    if (!(v > 0 && v < 1)) return "sensor model probabilities must lie in (0, 1), got " + geometry::FullPrecision(v);
+    if (!(v > 0 && v < 1)) return Error{"sensor model probabilities must lie in (0, 1), got " + geometry::FullPrecision(v)};
   if (!(m.prob_miss < 0.5 && m.prob_hit > 0.5))
-    return "sensor model needs prob_miss < 0.5 < prob_hit (got " + geometry::FullPrecision(m.prob_miss) + ", " + geometry::FullPrecision(m.prob_hit) + ")";
-  if (!(m.clamp_min < m.clamp_max)) return "clamp_min must be below clamp_max";
-  return std::nullopt;
+    return Error{"sensor model needs prob_miss < 0.5 < prob_hit (got " + geometry::FullPrecision(m.prob_miss) + ", " + geometry::FullPrecision(m.prob_hit) + ")"};
+  if (!(m.clamp_min < m.clamp_max)) return Error{"clamp_min must be below clamp_max"};
+  return Status();
 }
 
 struct WorldModel::Impl {
@@ -449,29 +449,29 @@ namespace {
 
 // Refuses what OctoMap's ray casting cannot take (its key conversion and KeyRay are undefined or
 // assert past these limits); nullopt when the cloud can be inserted.
-std::optional<std::string> CheckPointCloud(const octomap::OcTree& t, const std::vector<Eigen::Vector3d>& points,
-                                           const Eigen::Vector3d& origin, double max_range, const SensorModel* model) {
-  if (!origin.allFinite()) return "sensor origin is not finite";
-  if (points.size() > 50000000) return "more than 50 million points in one cloud";
+Status CheckPointCloud(const octomap::OcTree& t, const std::vector<Eigen::Vector3d>& points,
+                       const Eigen::Vector3d& origin, double max_range, const SensorModel* model) {
+  if (!origin.allFinite()) return Error{"sensor origin is not finite"};
+  if (points.size() > 50000000) return Error{"more than 50 million points in one cloud"};
   for (size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite()) return "point " + std::to_string(i) + " is not finite";
-  if (std::isnan(max_range)) return "max_range is NaN";
+    if (!points[i].allFinite()) return Error{"point " + std::to_string(i) + " is not finite"};
+  if (std::isnan(max_range)) return Error{"max_range is NaN"};
   if (model)
-    if (auto e = ValidateSensorModel(*model)) return e;
+    CAIRN_RETURN_IF_ERROR(ValidateSensorModel(*model));
   // Every ray end must lie in the addressable cube (InsideTree): OctoMap's key conversion is
   // undefined beyond it. With a max range the rays are cut at origin + max_range.
   const double extent = 32767.0 * t.getResolution();
-  if (!InsideTree(t, P(origin))) return "sensor origin is outside the map's extent of +-" + std::to_string(extent) + " m";
+  if (!InsideTree(t, P(origin))) return Error{"sensor origin is outside the map's extent of +-" + std::to_string(extent) + " m"};
   if (max_range > 0) {
-    if (!(max_range < extent)) return "max_range " + std::to_string(max_range) + " m exceeds the map's extent";
+    if (!(max_range < extent)) return Error{"max_range " + std::to_string(max_range) + " m exceeds the map's extent"};
     // A cut ray a few float ulps long has no direction in OctoMap's float arithmetic (its DDA then
     // never ends: the KeyRay assertion; found by the sensor-sample fuzzer). No sensor sees less
     // than a millimetre.
     if (max_range < 1e-3)
-      return "max_range " + geometry::FullPrecision(max_range) + " m is below 1 mm (0 or negative: unlimited)";
+      return Error{"max_range " + geometry::FullPrecision(max_range) + " m is below 1 mm (0 or negative: unlimited)"};
     for (int k = 0; k < 3; ++k)
       if (!(std::abs(origin[k]) + max_range < extent))
-        return "rays of max_range " + std::to_string(max_range) + " m from the origin leave the map's extent";
+        return Error{"rays of max_range " + std::to_string(max_range) + " m from the origin leave the map's extent"};
   }
   // OctoMap's KeyRay holds at most 100,000 keys and asserts past that (computeRayKeys). Its 3-D
   // DDA visits up to |dx| + |dy| + |dz| voxels, and a diagonal across the addressable cube is
@@ -482,42 +482,42 @@ std::optional<std::string> CheckPointCloud(const octomap::OcTree& t, const std::
     const double scale = (max_range > 0 && length > max_range) ? max_range / length : 1.0;
     const double steps = scale * d.lpNorm<1>() / t.getResolution();
     if (!(steps < 90000))
-      return "ray " + std::to_string(i) + " crosses " + std::to_string(steps) + " voxels; at most 90000 (OctoMap's KeyRay)";
+      return Error{"ray " + std::to_string(i) + " crosses " + std::to_string(steps) + " voxels; at most 90000 (OctoMap's KeyRay)"};
     // OctoMap normalises the ray in float: a ray of a few float ulps (near 0) has norm 0 there, its
     // direction becomes NaN and the DDA never ends (the KeyRay assertion). Such rays are refused.
     const octomap::point3d df = P(points[i]) - P(origin);
     if (df.norm() < 1e-6f && !(P(points[i]) == P(origin)))
-      return "ray " + std::to_string(i) + " is shorter than 1 micrometre but not empty";
+      return Error{"ray " + std::to_string(i) + " is shorter than 1 micrometre but not empty"};
     if (max_range > 0 && !(df.norm() <= float(max_range))) {
       // The ray as ComputeUpdateSorted cuts it, in the same float arithmetic.
       const octomap::point3d end = P(origin) + df.normalized() * float(max_range);
       const octomap::point3d cut = end - P(origin);
       if (!(cut.norm() >= 1e-6f) && !(end == P(origin)))
-        return "ray " + std::to_string(i) + " cut at max_range is shorter than 1 micrometre but not empty";
+        return Error{"ray " + std::to_string(i) + " cut at max_range is shorter than 1 micrometre but not empty"};
     }
   }
   if (max_range <= 0) {
     for (size_t i = 0; i < points.size(); ++i)
       if (!InsideTree(t, P(points[i])))
-        return "point " + std::to_string(i) + " is outside the map's extent of +-" + std::to_string(extent) +
-               " m (give a max_range to cut such rays)";
+        return Error{"point " + std::to_string(i) + " is outside the map's extent of +-" + std::to_string(extent) +
+               " m (give a max_range to cut such rays)"};
   }
-  return std::nullopt;
+  return Status();
 }
 
 }  // namespace
 
-std::optional<std::string> WorldModel::ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points,
-                                                               const Eigen::Vector3d& origin, double max_range,
-                                                               VoxelUpdate* update, const SensorModel* model) const {
-  if (auto e = CheckPointCloud(*impl_->tree, points, origin, max_range, model)) return e;
+Status WorldModel::ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points,
+                                           const Eigen::Vector3d& origin, double max_range,
+                                           VoxelUpdate* update, const SensorModel* model) const {
+  CAIRN_RETURN_IF_ERROR(CheckPointCloud(*impl_->tree, points, origin, max_range, model));
   update->model = model ? *model : impl_->model;
   ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied);
-  return std::nullopt;
+  return Status();
 }
 
-std::optional<std::string> WorldModel::ValidatePointCloud(const std::vector<Eigen::Vector3d>& points,
-                                                          const Eigen::Vector3d& origin, double max_range) const {
+Status WorldModel::ValidatePointCloud(const std::vector<Eigen::Vector3d>& points,
+                                      const Eigen::Vector3d& origin, double max_range) const {
   return CheckPointCloud(*impl_->tree, points, origin, max_range, nullptr);
 }
 
@@ -555,32 +555,31 @@ void WorldModel::ApplyUpdate(const VoxelUpdate& u) {
   Apply(t, impl_->model);
 }
 
-std::optional<std::string> WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
-                                                        const Eigen::Vector3d& origin, double max_range, bool fast,
-                                                        const SensorModel* model) {
+Status WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
+                                    const Eigen::Vector3d& origin, double max_range, bool fast,
+                                    const SensorModel* model) {
   if (fast) {
     VoxelUpdate u;
-    if (auto e = ComputePointCloudUpdate(points, origin, max_range, &u, model)) return e;
+    CAIRN_RETURN_IF_ERROR(ComputePointCloudUpdate(points, origin, max_range, &u, model));
     ApplyUpdate(u);
-    return std::nullopt;
+    return Status();
   }
   auto& t = *impl_->tree;
-  if (auto e = CheckPointCloud(t, points, origin, max_range, model)) return e;
+  CAIRN_RETURN_IF_ERROR(CheckPointCloud(t, points, origin, max_range, model));
   if (model) Apply(t, *model);
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
   for (const auto& p : points) cloud.push_back(P(p));
   t.insertPointCloud(cloud, P(origin), max_range, false, false);
   if (model) Apply(t, impl_->model);
-  return std::nullopt;
+  return Status();
 }
 
-std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std::string* error) {
+Result<std::vector<GraphScan>> ReadScanGraph(const std::string& path) {
   octomap::ScanGraph graph;
   // OctoMap's reader asserts on a truncated graph and reserves whatever a count says.
-  if (auto e = CheckScanGraphFile(path)) {
-    *error = *e;
-    return std::nullopt;
+  if (Status e = CheckScanGraphFile(path); !e.ok()) {
+    return Error{e.message()};
   }
   bool read = false;
   {
@@ -589,8 +588,7 @@ std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std
     read = graph.readBinary(path);
   }
   if (!read) {
-    *error = "cannot read OctoMap ScanGraph " + path;
-    return std::nullopt;
+    return Error{"cannot read OctoMap ScanGraph " + path};
   }
   std::vector<GraphScan> scans;
   scans.reserve(graph.size());
@@ -607,16 +605,15 @@ std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std
   return scans;
 }
 
-std::optional<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
-                                               const std::function<void(int, int)>& progress, std::string* error) {
-  auto scans = ReadScanGraph(path, error);
-  if (!scans) return std::nullopt;
+Result<int> WorldModel::InsertScanGraph(const std::string& path, double max_range, bool fast,
+                                               const std::function<void(int, int)>& progress) {
+  auto scans = ReadScanGraph(path);
+  if (!scans) return scans.error();
   const int total = static_cast<int>(scans->size());
   int done = 0;
   for (auto& scan : *scans) {
-    if (auto e = InsertPointCloud(scan.points_W, scan.origin_W, max_range, fast)) {
-      *error = "scan " + std::to_string(done) + ": " + *e;
-      return std::nullopt;
+    if (Status e = InsertPointCloud(scan.points_W, scan.origin_W, max_range, fast); !e.ok()) {
+      return Error{"scan " + std::to_string(done) + ": " + e.message()};
     }
     std::vector<Eigen::Vector3d>().swap(scan.points_W);  // release as we go: the tree grows, the scans shrink
     ++done;
@@ -630,17 +627,17 @@ void WorldModel::UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const 
   ApplyUpdate(ComputeVoxelUpdate(free_W, occ_W, model));
 }
 
-std::optional<std::string> WorldModel::SetCraters(const std::vector<geometry::Ring>& craters, double depth) {
-  if (!(depth > 0) || !std::isfinite(depth)) return "crater depth must be positive, got " + geometry::FullPrecision(depth);
+Status WorldModel::SetCraters(const std::vector<geometry::Ring>& craters, double depth) {
+  if (!(depth > 0) || !std::isfinite(depth)) return Error{"crater depth must be positive, got " + geometry::FullPrecision(depth)};
   for (size_t i = 0; i < craters.size(); ++i)
-    if (auto e = geometry::ValidatePolygon(craters[i], static_cast<int>(i))) return e;
+    CAIRN_RETURN_IF_ERROR(geometry::ValidatePolygon(craters[i], static_cast<int>(i)));
   // Columns are a layer over the sensor tree, composed on export and consulted by every query,
   // so replacing craters never has to delete tree nodes (OctoMap's deleteNode asserts on
   // emptied inner nodes).
   impl_->crater_keys = impl_->ColumnKeys(craters, depth);
   impl_->craters = craters;
   impl_->crater_depth = depth;
-  return std::nullopt;
+  return Status();
 }
 
 void WorldModel::RestoreCraterLayer(const std::vector<geometry::Ring>& craters, double depth) {
@@ -794,23 +791,21 @@ std::vector<VoxelChange> WorldModel::TakeChanges() {
   return out;
 }
 
-bool WorldModel::WriteBinary(const std::string& path, std::string* error) const {
+Status WorldModel::WriteBinary(const std::string& path) const {
   auto copy = impl_->Composed();  // writeBinary converts to maximum likelihood in place
   QuietStderrFd quiet_fd;
   if (!copy->writeBinary(path)) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
-  return true;
+  return Status();
 }
 
-bool WorldModel::WriteFull(const std::string& path, std::string* error) const {
+Status WorldModel::WriteFull(const std::string& path) const {
   QuietStderrFd quiet_fd;
   if (!impl_->Composed()->write(path)) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
-  return true;
+  return Status();
 }
 
 std::string WorldModel::BinaryBytes() const {
@@ -826,18 +821,16 @@ std::string WorldModel::FullBytes() const {
   return s.str();
 }
 
-std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, std::string* error) {
-  if (auto e = CheckOctreeHeader(bytes)) {
-    *error = *e;
-    return std::nullopt;
+Result<WorldModel> WorldModel::FromFullBytes(const std::string& bytes) {
+  if (Status e = CheckOctreeHeader(bytes); !e.ok()) {
+    return Error{e.message()};
   }
   std::istringstream s(bytes);
   QuietOctoMap quiet;
   std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
   auto* t = dynamic_cast<octomap::OcTree*>(a.get());
   if (!t) {
-    *error = "not an OctoMap OcTree stream";
-    return std::nullopt;
+    return Error{"not an OctoMap OcTree stream"};
   }
   a.release();
   WorldModel w(t->getResolution());
@@ -847,15 +840,14 @@ std::optional<WorldModel> WorldModel::FromFullBytes(const std::string& bytes, st
   return w;
 }
 
-std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string* error) {
+Result<WorldModel> WorldModel::Read(const std::string& path) {
   const bool binary = path.size() > 3 && path.substr(path.size() - 3) == ".bt";
   // Read through the bounded reader (no FIFO, no device, capped size) and check the header
   // before OctoMap allocates from it; OctoMap then parses from memory.
-  auto bytes = ReadRegularFile(path, kMaxInputFileBytes, error);
-  if (!bytes) return std::nullopt;
-  if (auto e = CheckOctreeHeader(*bytes)) {
-    *error = path + ": " + *e;
-    return std::nullopt;
+  auto bytes = ReadRegularFile(path, kMaxInputFileBytes);
+  if (!bytes) return bytes.error();
+  if (Status e = CheckOctreeHeader(*bytes); !e.ok()) {
+    return Error{path + ": " + e.message()};
   }
   WorldModel w(0.1);
   std::istringstream s(*bytes);
@@ -863,8 +855,7 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     QuietOctoMap quiet;
     if (!tree->readBinary(s)) {
-      *error = "cannot read OctoMap binary tree " + path;
-      return std::nullopt;
+      return Error{"cannot read OctoMap binary tree " + path};
     }
     w.impl_->tree = std::move(tree);
   } else {
@@ -872,8 +863,7 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
     std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
     auto* t = dynamic_cast<octomap::OcTree*>(a.get());
     if (!t) {
-      *error = "cannot read " + path + " as an OcTree (.ot)";
-      return std::nullopt;
+      return Error{"cannot read " + path + " as an OcTree (.ot)"};
     }
     a.release();
     w.impl_->tree.reset(t);
@@ -883,17 +873,15 @@ std::optional<WorldModel> WorldModel::Read(const std::string& path, std::string*
   return w;
 }
 
-std::optional<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes, std::string* error) {
-  if (auto e = CheckOctreeHeader(bytes)) {
-    *error = *e;
-    return std::nullopt;
+Result<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes) {
+  if (Status e = CheckOctreeHeader(bytes); !e.ok()) {
+    return Error{e.message()};
   }
   WorldModel w(0.1);
   std::istringstream s(bytes);
   QuietOctoMap quiet;
   if (!w.impl_->tree->readBinary(s)) {
-    *error = "not an OctoMap binary stream";
-    return std::nullopt;
+    return Error{"not an OctoMap binary stream"};
   }
   w.impl_->tree->enableChangeDetection(false);
   return w;
@@ -929,13 +917,13 @@ std::vector<OctreeLeaf> WorldModel::Leaves() const {
   return out;
 }
 
-std::optional<std::string> WorldModel::AddLeaves(const std::vector<OctreeLeaf>& leaves) {
+Status WorldModel::AddLeaves(const std::vector<OctreeLeaf>& leaves) {
   auto& t = *impl_->tree;
   const int D = static_cast<int>(t.getTreeDepth());
-  std::optional<std::string> error;
+  Status error;
   for (const auto& leaf : leaves) {
     if (leaf.depth < 0 || leaf.depth > D || !std::isfinite(leaf.log_odds)) {
-      error = "leaf " + std::to_string(leaf.code) + " has depth " + std::to_string(leaf.depth) + " or a non-finite value";
+      error = Error{"leaf " + std::to_string(leaf.code) + " has depth " + std::to_string(leaf.depth) + " or a non-finite value"};
       break;
     }
     bool fresh = false;
@@ -954,8 +942,8 @@ std::optional<std::string> WorldModel::AddLeaves(const std::vector<OctreeLeaf>& 
       fresh = !exists;  // made by this descent: childless only until the next step
     }
     if (overlap) {
-      error = "leaf " + std::to_string(leaf.code) + " at depth " + std::to_string(leaf.depth) +
-              " overlaps a part of the map already present";
+      error = Error{"leaf " + std::to_string(leaf.code) + " at depth " + std::to_string(leaf.depth) +
+                    " overlaps a part of the map already present"};
       break;
     }
     node->setLogOdds(leaf.log_odds);

@@ -57,12 +57,12 @@ void ArmWorld::AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo
   impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(mesh, fcl::Transform3d::Identity()));
 }
 
-std::optional<std::string> ArmWorld::LoadOctree(const std::string& path) {
+Status ArmWorld::LoadOctree(const std::string& path) {
   auto tree = std::make_shared<octomap::OcTree>(0.1);
-  if (!tree->readBinary(path)) return "cannot read OctoMap binary tree '" + path + "'";
+  if (!tree->readBinary(path)) return Error{"cannot read OctoMap binary tree '" + path + "'"};
   auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d::Identity()));
-  return std::nullopt;
+  return Status();
 }
 
 int ArmWorld::size() const { return static_cast<int>(impl_->objects.size() + impl_->spheres.size()); }

@@ -5,15 +5,15 @@
 
 namespace cairn::planning {
 
-std::optional<std::string> ValidateMovingObstacle(const MovingObstacle& m, int i) {
+Status ValidateMovingObstacle(const MovingObstacle& m, int i) {
   const std::string name = "moving_obstacles[" + std::to_string(i) + "]";
   if (!std::isfinite(m.t) || !m.position.allFinite() || !m.velocity.allFinite() || !std::isfinite(m.curvature))
-    return name + " has non-finite values";
+    return Error{name + " has non-finite values"};
   if (!(m.radius > 0) || !(m.radius <= 1000))
-    return name + ".radius must be in (0, 1000] m, got " + geometry::FullPrecision(m.radius);
-  if (m.position.cwiseAbs().maxCoeff() > 1e7) return name + ".position lies beyond 1e7 m";
-  if (m.velocity.norm() > 1000) return name + " moves faster than 1000 m/s";
-  return std::nullopt;
+    return Error{name + ".radius must be in (0, 1000] m, got " + geometry::FullPrecision(m.radius)};
+  if (m.position.cwiseAbs().maxCoeff() > 1e7) return Error{name + ".position lies beyond 1e7 m"};
+  if (m.velocity.norm() > 1000) return Error{name + " moves faster than 1000 m/s"};
+  return Status();
 }
 
 Eigen::Vector3d PredictMovingObstacle(const MovingObstacle& m, double tau) {

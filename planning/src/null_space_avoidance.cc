@@ -82,32 +82,32 @@ std::vector<ObstaclePoint> ObstaclePointsFromSkin(const geometry::SerialChain&,
   return out;
 }
 
-std::optional<std::string> ValidateAvoidance(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
-                                             const Eigen::VectorXd& xe, TaskKind task,
-                                             const std::vector<ObstaclePoint>& obstacles,
-                                             const AvoidanceGains& g) {
-  if (auto e = geometry::ValidateChain(chain)) return e;
-  if (auto e = geometry::ValidateJointVector(chain, q)) return e;
+Status ValidateAvoidance(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& xe, TaskKind task,
+                         const std::vector<ObstaclePoint>& obstacles,
+                         const AvoidanceGains& g) {
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateChain(chain));
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(chain, q));
   const int m = task == TaskKind::kPosition ? 3 : 6;
   if (xe.size() != m)
-    return "desired end-effector velocity has " + std::to_string(xe.size()) + " entries, the task needs " +
-           std::to_string(m);
-  if (!xe.allFinite()) return "desired end-effector velocity is not finite";
+    return Error{"desired end-effector velocity has " + std::to_string(xe.size()) + " entries, the task needs " +
+           std::to_string(m)};
+  if (!xe.allFinite()) return Error{"desired end-effector velocity is not finite"};
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const auto& o = obstacles[i];
     if (o.link < 1 || o.link > chain.dof())
-      return "obstacle " + std::to_string(i) + ": link " + std::to_string(o.link) + " is not in 1.." +
-             std::to_string(chain.dof());
+      return Error{"obstacle " + std::to_string(i) + ": link " + std::to_string(o.link) + " is not in 1.." +
+             std::to_string(chain.dof())};
     if (!o.p_0.allFinite() || !o.obstacle_0.allFinite() || !std::isfinite(o.distance))
-      return "obstacle " + std::to_string(i) + " has non-finite coordinates or distance";
+      return Error{"obstacle " + std::to_string(i) + " has non-finite coordinates or distance"};
   }
   for (auto [name, v] : {std::pair<const char*, double>{"sensing_range", g.sensing_range},
                          {"threshold", g.threshold}, {"avoid_speed", g.avoid_speed}, {"k_gain", g.k_gain},
                          {"damping_sigma", g.damping_sigma}, {"damping_max", g.damping_max}})
-    if (!std::isfinite(v) || v < 0) return std::string(name) + " = " + geometry::FullPrecision(v) + " must be finite and >= 0";
+    if (!std::isfinite(v) || v < 0) return Error{std::string(name) + " = " + geometry::FullPrecision(v) + " must be finite and >= 0"};
   if (!(g.threshold < g.sensing_range))
-    return "threshold " + geometry::FullPrecision(g.threshold) + " must be below sensing_range " + geometry::FullPrecision(g.sensing_range);
-  return std::nullopt;
+    return Error{"threshold " + geometry::FullPrecision(g.threshold) + " must be below sensing_range " + geometry::FullPrecision(g.sensing_range)};
+  return Status();
 }
 
 NullSpaceStep ComputeNullSpaceStep(const geometry::SerialChain& chain, const Eigen::VectorXd& q,

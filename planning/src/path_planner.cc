@@ -6,48 +6,48 @@ namespace cairn::planning {
 
 using geometry::FullPrecision;
 
-std::optional<std::string> ValidateCraters(const std::vector<geometry::Ring>& craters,
-                                           const PlanningLimits& limits) {
+Status ValidateCraters(const std::vector<geometry::Ring>& craters,
+                       const PlanningLimits& limits) {
   if (static_cast<long long>(craters.size()) > limits.max_craters) {
-    return "too many craters: " + std::to_string(craters.size()) + " > limit " +
-           std::to_string(limits.max_craters);
+    return Error{"too many craters: " + std::to_string(craters.size()) + " > limit " +
+           std::to_string(limits.max_craters)};
   }
   long long total = 0;
   for (const auto& ring : craters) total += static_cast<long long>(ring.size());
   if (total > limits.max_total_vertices) {
-    return "too many crater vertices: " + std::to_string(total) + " > limit " +
-           std::to_string(limits.max_total_vertices);
+    return Error{"too many crater vertices: " + std::to_string(total) + " > limit " +
+           std::to_string(limits.max_total_vertices)};
   }
   for (size_t i = 0; i < craters.size(); ++i) {
-    if (auto error = geometry::ValidatePolygon(craters[i], static_cast<int>(i))) return error;
+    CAIRN_RETURN_IF_ERROR(geometry::ValidatePolygon(craters[i], static_cast<int>(i)));
     for (size_t k = 0; k < craters[i].size(); ++k) {
       const auto p = craters[i][k];
       if (std::abs(p.x) > limits.max_abs_coordinate || std::abs(p.y) > limits.max_abs_coordinate)
-        return "crater " + std::to_string(i) + " vertex " + std::to_string(k) + " " +
+        return Error{"crater " + std::to_string(i) + " vertex " + std::to_string(k) + " " +
                FullPrecision(p) + " is outside |coordinate| <= " +
-               FullPrecision(limits.max_abs_coordinate);
+               FullPrecision(limits.max_abs_coordinate)};
     }
   }
-  return std::nullopt;
+  return Status();
 }
 
-std::optional<std::string> ValidateQuery(const PathQuery& q, const PlanningLimits& limits) {
-  if (!geometry::IsFinite(q.start)) return "start is not finite: " + FullPrecision(q.start);
-  if (!geometry::IsFinite(q.goal)) return "goal is not finite: " + FullPrecision(q.goal);
+Status ValidateQuery(const PathQuery& q, const PlanningLimits& limits) {
+  if (!geometry::IsFinite(q.start)) return Error{"start is not finite: " + FullPrecision(q.start)};
+  if (!geometry::IsFinite(q.goal)) return Error{"goal is not finite: " + FullPrecision(q.goal)};
   for (const auto& [name, p] : {std::pair{"start", q.start}, std::pair{"goal", q.goal}}) {
     if (std::abs(p.x) > limits.max_abs_coordinate || std::abs(p.y) > limits.max_abs_coordinate)
-      return std::string(name) + " " + FullPrecision(p) + " is outside |coordinate| <= " +
-             FullPrecision(limits.max_abs_coordinate);
+      return Error{std::string(name) + " " + FullPrecision(p) + " is outside |coordinate| <= " +
+             FullPrecision(limits.max_abs_coordinate)};
   }
   if (!std::isfinite(q.robot_radius) || q.robot_radius < 0.0 ||
       q.robot_radius > limits.max_robot_radius) {
-    return "robot_radius must be finite and in [0, " + FullPrecision(limits.max_robot_radius) +
-           "], got " + FullPrecision(q.robot_radius);
+    return Error{"robot_radius must be finite and in [0, " + FullPrecision(limits.max_robot_radius) +
+           "], got " + FullPrecision(q.robot_radius)};
   }
   if (!std::isfinite(q.chord_tolerance) || q.chord_tolerance <= 0.0) {
-    return "chord_tolerance must be finite and > 0, got " + FullPrecision(q.chord_tolerance);
+    return Error{"chord_tolerance must be finite and > 0, got " + FullPrecision(q.chord_tolerance)};
   }
-  return std::nullopt;
+  return Status();
 }
 
 PreparedWorld::PreparedWorld(std::vector<geometry::Ring> craters, geometry::GrowthOptions growth,
@@ -64,12 +64,12 @@ PathResult PlanPath(const PathQuery& query, const std::vector<geometry::Ring>& c
                     const PlanningLimits& limits) {
   PathResult result;
   result.status = PathStatus::kInvalidRequest;
-  if (auto error = ValidateQuery(query, limits)) {
-    result.message = *error;
+  if (Status error = ValidateQuery(query, limits); !error.ok()) {
+    result.message = error.message();
     return result;
   }
-  if (auto error = ValidateCraters(craters, limits)) {
-    result.message = *error;
+  if (Status error = ValidateCraters(craters, limits); !error.ok()) {
+    result.message = error.message();
     return result;
   }
   PreparedWorld world(craters, {query.robot_radius, query.chord_tolerance});

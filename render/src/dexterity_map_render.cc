@@ -13,13 +13,12 @@
 namespace cairn::render {
 
 
-bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem, double clip, std::string* error,
+Status WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem, double clip,
                         const std::string& unit_i, const std::string& unit_j) {
   const int ni = m.spec.cells_i, nj = m.spec.cells_j;
   std::ofstream csv(stem + ".csv");
   if (!csv) {
-    *error = "cannot write " + stem + ".csv";
-    return false;
+    return Error{"cannot write " + stem + ".csv"};
   }
   csv << "q_i,q_j," << geometry::ToString(m.spec.measure) << ",sigma_ratio\n";
   csv.precision(10);
@@ -67,11 +66,11 @@ bool WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& stem
                    "condition number (clipped)", y, true);
     else
       DrawColorBar(cr, f, BlueYellow, 0, vmax, geometry::ToString(m.spec.measure), y);
-  }, error);
+  });
 }
 
-bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
-                       const std::string& path, std::string* error) {
+Status WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
+                       const std::string& path) {
   octomap::OcTree tree(resolution);
   std::ofstream csv(path + ".csv");
   csv << "x,y,z,value\n";
@@ -87,13 +86,12 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
     written = tree.writeBinary(path);
   }
   if (!written) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
-  if (samples.empty()) return true;
+  if (samples.empty()) return Status();
   const double z0 = samples[0].p_0.z();
   for (const auto& s : samples)
-    if (std::abs(s.p_0.z() - z0) > 1e-9) return true;  // spatial arm: the tree is the answer
+    if (std::abs(s.p_0.z() - z0) > 1e-9) return Status();  // spatial arm: the tree is the answer
   // Planar arm: a 2-D grid of the reachable cells with the best measure in each.
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, vmax = 0;
   for (const auto& s : samples) {
@@ -102,7 +100,7 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
     if (std::isfinite(s.value)) vmax = std::max(vmax, s.value);
   }
   const int nx = static_cast<int>((x1 - x0) / resolution) + 1, ny = static_cast<int>((y1 - y0) / resolution) + 1;
-  if (nx > 4000 || ny > 4000) return true;
+  if (nx > 4000 || ny > 4000) return Status();
   std::vector<double> best(static_cast<size_t>(nx) * ny, -1);
   std::vector<int> count(best.size(), 0);
   for (const auto& s : samples) {
@@ -139,7 +137,7 @@ bool WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, do
     EndPlot(cr, f, title, "x [m]", "y [m]");
     const double y = DrawLegend(cr, f, {{LegendMark::kFill, {1, 1, 1, 1}, "not reached"}}, f.top());
     DrawColorBar(cr, f, BlueYellow, 0, vmax, "best value in the cell", y);
-  }, error);
+  });
 }
 
 }  // namespace cairn::render

@@ -8,12 +8,11 @@
 
 namespace cairn::render {
 
-std::optional<perception::GrayImage> LoadGrayPng(const std::string& path, std::string* error) {
+Result<perception::GrayImage> LoadGrayPng(const std::string& path) {
   cairo_surface_t* s = cairo_image_surface_create_from_png(path.c_str());
   if (cairo_surface_status(s) != CAIRO_STATUS_SUCCESS) {
     cairo_surface_destroy(s);
-    *error = "cannot read PNG " + path;
-    return std::nullopt;
+    return Error{"cannot read PNG " + path};
   }
   cairo_surface_flush(s);
   perception::GrayImage img;
@@ -42,28 +41,27 @@ std::optional<perception::GrayImage> LoadGrayPng(const std::string& path, std::s
   return img;
 }
 
-bool WritePfm(const perception::GrayImage& img, const std::string& path, std::string* error) {
+Status WritePfm(const perception::GrayImage& img, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
   out << "Pf\n" << img.width << " " << img.height << "\n-1.0\n";
   for (int y = img.height - 1; y >= 0; --y)
     out.write(reinterpret_cast<const char*>(img.data.data() + static_cast<size_t>(y) * img.width),
               static_cast<std::streamsize>(sizeof(float) * img.width));
-  return static_cast<bool>(out);
+  if (!out) return Error{"cannot write " + path};
+  return Status();
 }
 
-std::optional<perception::GrayImage> ReadPfm(const std::string& path, std::string* error) {
+Result<perception::GrayImage> ReadPfm(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string magic;
   perception::GrayImage img;
   double scale;
   if (!(in >> magic >> img.width >> img.height >> scale) || magic != "Pf" || scale >= 0 || img.width <= 0 ||
       img.height <= 0) {
-    *error = path + " is not a little-endian gray PFM";
-    return std::nullopt;
+    return Error{path + " is not a little-endian gray PFM"};
   }
   in.get();
   img.data.resize(static_cast<size_t>(img.width) * img.height);
@@ -71,8 +69,7 @@ std::optional<perception::GrayImage> ReadPfm(const std::string& path, std::strin
     in.read(reinterpret_cast<char*>(img.data.data() + static_cast<size_t>(y) * img.width),
             static_cast<std::streamsize>(sizeof(float) * img.width));
   if (!in) {
-    *error = path + " is truncated";
-    return std::nullopt;
+    return Error{path + " is truncated"};
   }
   return img;
 }

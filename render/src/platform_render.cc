@@ -116,9 +116,9 @@ void Draw(cairo_t* cr, const geometry::StewartPlatform& p, const geometry::Platf
 
 }  // namespace
 
-bool RenderPlatform(const geometry::StewartPlatform& platform, const geometry::PlatformPose& pose,
+Status RenderPlatform(const geometry::StewartPlatform& platform, const geometry::PlatformPose& pose,
                     const std::vector<geometry::ConstraintViolation>& violations,
-                    const std::string& stem, std::string* error) {
+                    const std::string& stem) {
   const double w = 900, h = 600;
   cairo_surface_t* png = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
   cairo_t* cr = cairo_create(png);
@@ -133,8 +133,8 @@ bool RenderPlatform(const geometry::StewartPlatform& platform, const geometry::P
   cairo_surface_finish(svg);
   ok = ok && cairo_surface_status(svg) == CAIRO_STATUS_SUCCESS;
   cairo_surface_destroy(svg);
-  if (!ok) *error = "cannot write " + stem + ".png/.svg";
-  return ok;
+  if (!ok) return Error{"cannot write " + stem + ".png/.svg"};
+  return Status();
 }
 
 }  // namespace cairn::render

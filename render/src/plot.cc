@@ -222,8 +222,8 @@ double DrawNote(cairo_t* cr, const PlotFrame& f, const std::string& text, double
   return top + 16;
 }
 
-bool WritePicture(const std::string& stem, double width_px, double height_px, bool svg,
-                  const std::function<void(cairo_t*)>& draw, std::string* error) {
+Status WritePicture(const std::string& stem, double width_px, double height_px, bool svg,
+                  const std::function<void(cairo_t*)>& draw) {
   cairo_surface_t* png = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(width_px)),
                                                     static_cast<int>(std::ceil(height_px)));
   cairo_t* cr = cairo_create(png);
@@ -240,8 +240,8 @@ bool WritePicture(const std::string& stem, double width_px, double height_px, bo
     ok = ok && cairo_surface_status(s) == CAIRO_STATUS_SUCCESS;
     cairo_surface_destroy(s);
   }
-  if (!ok) *error = "cannot write " + stem + (svg ? ".png/.svg" : ".png");
-  return ok;
+  if (!ok) return Error{"cannot write " + stem + (svg ? ".png/.svg" : ".png")};
+  return Status();
 }
 
 Rgba BlueYellow(double t) {

@@ -143,7 +143,7 @@ void Draw(cairo_t* cr, const Scene& s, const View& v) {
 
 }  // namespace
 
-bool RenderScene(const Scene& s, const std::string& stem, std::string* error) {
+Status RenderScene(const Scene& s, const std::string& stem) {
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
   auto grow = [&](geometry::Vec2 p) {
     min_x = std::min(min_x, p.x);
@@ -168,7 +168,7 @@ bool RenderScene(const Scene& s, const std::string& stem, std::string* error) {
   const View view(min_x - pad, max_x + pad, min_y - pad, max_y + pad, 1100, 3000, true,
                   s.labelled_paths.empty() ? 200 : 250);
   return WritePicture(stem, view.canvas_width(), view.canvas_height(), true,
-                      [&](cairo_t* cr) { Draw(cr, s, view); }, error);
+                      [&](cairo_t* cr) { Draw(cr, s, view); });
 }
 
 }  // namespace cairn::render

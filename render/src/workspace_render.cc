@@ -17,8 +17,7 @@ constexpr Rgba kReachable{0.1, 0.25, 0.7, 1}, kUnreachable{1, 1, 1, 1};
 
 // One slice, aspect-true in metres: reachable cells dark blue on white. xy: the z layer `layer`;
 // else the xz plane through the y row `layer`.
-bool WriteSlice(const geometry::WorkspaceGrid& g, bool xy, int layer, const std::string& stem,
-                std::string* error) {
+Status WriteSlice(const geometry::WorkspaceGrid& g, bool xy, int layer, const std::string& stem) {
   const int w = g.nx, h = xy ? g.ny : g.nz;
   const Eigen::Vector3d lo = g.min_corner, hi = g.min_corner + g.resolution * Eigen::Vector3d(g.nx, g.ny, g.nz);
   const double v0 = xy ? lo.y() : lo.z();
@@ -55,16 +54,14 @@ bool WriteSlice(const geometry::WorkspaceGrid& g, bool xy, int layer, const std:
                                         {LegendMark::kFill, kUnreachable, "not reachable"}},
                                 f.top());
     DrawNote(cr, f, std::to_string(n) + " cells reachable", y);
-  }, error);
+  });
 }
 
 }  // namespace
 
-bool WriteWorkspaceFiles(const geometry::WorkspaceGrid& g, const std::string& stem,
-                         std::string* error) {
+Status WriteWorkspaceFiles(const geometry::WorkspaceGrid& g, const std::string& stem) {
   if (g.nx == 0) {
-    *error = "empty workspace grid";
-    return false;
+    return Error{"empty workspace grid"};
   }
   int best_layer = 0, best = -1;
   for (int k = 0; k < g.nz; ++k) {
@@ -83,8 +80,8 @@ bool WriteWorkspaceFiles(const geometry::WorkspaceGrid& g, const std::string& st
         }
   tree.updateInnerOccupancy();
   std::ofstream bt(stem + ".bt", std::ios::binary);  // the stream overload prints nothing
-  if (!WriteSlice(g, true, best_layer, stem + "_xy", error) || !WriteSlice(g, false, g.ny / 2, stem + "_xz", error))
-    return false;
+  CAIRN_RETURN_IF_ERROR(WriteSlice(g, true, best_layer, stem + "_xy"));
+  CAIRN_RETURN_IF_ERROR(WriteSlice(g, false, g.ny / 2, stem + "_xz"));
   bool written = false;
   if (bt) {
     perception::detail_quiet::QuietOctoMap quiet;  // OctoMap's " done." would follow our output
@@ -92,10 +89,9 @@ bool WriteWorkspaceFiles(const geometry::WorkspaceGrid& g, const std::string& st
     written = static_cast<bool>(tree.writeBinary(bt));
   }
   if (!written) {
-    *error = "cannot write " + stem + ".bt";
-    return false;
+    return Error{"cannot write " + stem + ".bt"};
   }
-  return true;
+  return Status();
 }
 
 }  // namespace cairn::render

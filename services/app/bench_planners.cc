@@ -72,10 +72,9 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
     throw std::runtime_error("problem name \"" + p.name + "\" must be a plain file name");
   p.robot_radius = j.value("robot_radius", p.robot_radius);
   if (!(p.robot_radius > 0)) throw std::runtime_error(p.name + ": robot_radius must be > 0");
-  std::string error;
   if (j.contains("craters")) {
-    if (!services::ParseCraters(json{{"craters", j["craters"]}}.dump(), &p.craters, &error))
-      throw std::runtime_error(p.name + ": " + error);
+    if (auto st = services::ParseCraters(json{{"craters", j["craters"]}}.dump(), &p.craters); !st.ok())
+      throw std::runtime_error(p.name + ": " + st.message());
   } else if (j.contains("runway")) {
     const std::string given = j["runway"].get<std::string>();
     const std::string file = given == "bundled" ? services::DefaultRunwayDir() + "/craters.json"
@@ -102,7 +101,7 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
   p.space.start_yaw = j.value("start_yaw", 0.0);
   p.space.goal_yaw = j.value("goal_yaw", 0.0);
   if (const std::string bad = planning::CheckStateSpace(p.space); !bad.empty()) throw std::runtime_error(p.name + ": " + bad);
-  if (auto bad = planning::ValidateCraters(p.craters, {})) throw std::runtime_error(p.name + ": " + *bad);
+  if (Status bad = planning::ValidateCraters(p.craters, {}); !bad.ok()) throw std::runtime_error(p.name + ": " + bad.message());
   return p;
 }
 
@@ -200,8 +199,9 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     services::DdsConfig config;
     config.domain_id = sp.domain;
     config.participant_name = "cairn-bench-planners";
-    std::string error;
-    sp.client = services::DdsClient::Create(config, &error);
+    auto created = services::DdsClient::Create(config);
+    const std::string error = created ? "" : created.message();
+    if (created) sp.client = std::move(*created);
     if (!sp.client || !sp.client->WaitForServer(std::chrono::seconds(15)))
       return ReportFailure("planner \"" + sp.name + "\": no server answers cairn/path on DDS domain " +
                                std::to_string(sp.domain) + (error.empty() ? "" : ": " + error),
@@ -338,8 +338,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     std::snprintf(title, sizeof title, "bench-planners %s: best path of each planner (optimum %.3f m, %d runs)",
                   p.name.c_str(), exact.length, runs);
     scene.title = title;
-    std::string error;
-    if (!render::RenderScene(scene, args.out_dir + "/" + p.name, &error)) return ReportFailure(error, kExitError);
+    if (auto st = render::RenderScene(scene, args.out_dir + "/" + p.name); !st.ok()) return ReportFailure(st.message(), kExitError);
     report["problems"].push_back(pj);
     report.Say("%s: optimum %.3f m, %d obstacle vertices -> %s (+ .png/.svg)\n", p.name.c_str(), exact.length,
                map.num_vertices(), log.c_str());

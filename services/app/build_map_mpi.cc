@@ -65,12 +65,11 @@ bool Mine(size_t index, const Reading& r, int rank, int ranks) {
 
 // Parses every input as the one-process build does and keeps the data of this rank's readings.
 std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks, Inputs* in) {
-  std::string error;
   for (const auto& path : a.inputs) {
     nlohmann::json part = {{"input", path}};
     if (EndsWith(path, ".graph")) {
-      auto scans = perception::ReadScanGraph(path, &error);
-      if (!scans) return error;
+      auto scans = perception::ReadScanGraph(path);
+      if (!scans) return scans.message();
       part["kind"] = "scan_graph";
       part["scans"] = scans->size();
       const size_t first = in->readings.size();
@@ -83,8 +82,8 @@ std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks
         in->readings.push_back(std::move(r));
       }
     } else if (EndsWith(path, ".cairnlog")) {
-      auto log = services::ReadSensorLog(path, &error);
-      if (!log) return error;
+      auto log = services::ReadSensorLog(path);
+      if (!log) return log.message();
       part["kind"] = "cairn_log";
       part["good_bytes"] = log->good_bytes;
       part["file_bytes"] = log->file_bytes;
@@ -110,8 +109,8 @@ std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks
       const auto origin = ParseOrigin(a.origin);
       if (!origin) return std::string("--origin must be x,y,z");
       nlohmann::json filtered;
-      auto pts = ReadCloudInput(a, path, &filtered, &error);
-      if (!pts) return error;
+      auto pts = ReadCloudInput(a, path, &filtered);
+      if (!pts) return pts.message();
       part["kind"] = "point_cloud";
       part["points"] = pts->size();
       if (!filtered.is_null()) part["filtered"] = filtered;
@@ -120,7 +119,8 @@ std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks
       r.max_range = a.max_range;
       r.scan.origin_W = *origin;
       // The whole cloud's refusals are the same on every rank; the share is the rank's slice.
-      if (auto e = perception::WorldModel(a.resolution).ValidatePointCloud(*pts, *origin, a.max_range)) return *e;
+      if (Status e = perception::WorldModel(a.resolution).ValidatePointCloud(*pts, *origin, a.max_range); !e.ok())
+        return e.message();
       const size_t n = pts->size(), lo = n * rank / ranks, hi = n * (rank + 1) / ranks;
       r.scan.points_W.assign(pts->begin() + static_cast<std::ptrdiff_t>(lo), pts->begin() + static_cast<std::ptrdiff_t>(hi));
       in->readings.push_back(std::move(r));
@@ -374,12 +374,11 @@ std::optional<std::string> WriteTiles(const perception::WorldModel& local, const
   std::error_code ec;
   fs::create_directories(fs::path(a.tiles) / "tiles", ec);
   if (ec) return "cannot create " + a.tiles + "/tiles: " + ec.message();
-  std::string error;
   for (auto& [tile, leaves] : LeavesByTile(local.Leaves(), a.tile_depth)) {
     perception::WorldModel t(a.resolution);
-    if (auto e = t.AddLeaves(leaves)) return *e;
+    if (Status e = t.AddLeaves(leaves); !e.ok()) return e.message();
     const std::string file = "tiles/" + Hex(tile) + ".ot";
-    if (!t.WriteFull((fs::path(a.tiles) / file).string(), &error)) return error;
+    if (auto st = t.WriteFull((fs::path(a.tiles) / file).string()); !st.ok()) return st.message();
     const auto [lo, hi] = TileBox(tile, a.tile_depth, a.resolution);
     const auto s = t.Stats();
     entries->push_back({{"tile", Hex(tile)}, {"file", file}, {"owner", rank}, {"min", {lo.x(), lo.y(), lo.z()}},
@@ -424,16 +423,16 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
     ++fig.readings;
     if (r.kind == Reading::kScan) {
       Computed c{i, {}};
-      if (auto e = local.ComputePointCloudUpdate(r.scan.points_W, r.scan.origin_W, r.max_range, &c.update)) {
+      if (Status e = local.ComputePointCloudUpdate(r.scan.points_W, r.scan.origin_W, r.max_range, &c.update); !e.ok()) {
         first_error = static_cast<int64_t>(i);
-        error = (r.shared ? "" : "scan " + std::to_string(r.scan_index) + ": ") + *e;
+        error = (r.shared ? "" : "scan " + std::to_string(r.scan_index) + ": ") + e.message();
       }
       std::vector<Eigen::Vector3d>().swap(r.scan.points_W);
       if (first_error == INT64_MAX) mine.push_back(std::move(c));
       continue;
     }
     // A log sample: skipped as BuildMapFromLog skips it (invalid today, or failing to apply).
-    if (services::ValidateSample(*r.sample, a.resolution)) {
+    if (!services::ValidateSample(*r.sample, a.resolution).ok()) {
       ++skipped;
     } else {
       try {
@@ -497,8 +496,8 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
   if (rank == 0)
     for (const auto& r : in.readings)
       if (r.kind == Reading::kCraters && r.sample) {
-        if (services::ValidateSample(*r.sample, a.resolution)) ++skipped;
-        else craters.SetCraters(r.sample->craters.craters, r.sample->craters.depth);
+        if (!services::ValidateSample(*r.sample, a.resolution).ok()) ++skipped;
+        else static_cast<void>(craters.SetCraters(r.sample->craters.craters, r.sample->craters.depth));  // validated
       }
   int skipped_all = 0;
   MPI_Reduce(&skipped, &skipped_all, 1, MPI_INT, MPI_SUM, 0, MPI_COMM_WORLD);
@@ -524,8 +523,9 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
                 MPI_COMM_WORLD);
     if (rank == 0) {
       gathered.emplace(a.resolution);
-      if (auto e = gathered->AddLeaves(UnpackLeaves(all.data(), all.size()))) merge_error = "merging ranks: " + *e;
-      if (!craters.craters().empty()) gathered->SetCraters(craters.craters(), craters.crater_depth());
+      if (Status e = gathered->AddLeaves(UnpackLeaves(all.data(), all.size())); !e.ok()) merge_error = "merging ranks: " + e.message();
+      if (!craters.craters().empty())  // craters.craters() were accepted by SetCraters before
+        static_cast<void>(gathered->SetCraters(craters.craters(), craters.crater_depth()));
     }
   }
   fig.seconds_gather = Since(t);
@@ -563,7 +563,6 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
                    {"tile_edge_m", std::ldexp(a.resolution, 16 - a.tile_depth)}, {"batch", a.batch},
                    {"readings", in.readings.size()}, {"bytes_routed", sent}, {"per_rank", per_rank}};
   if (points > 0) report["mpi"]["bytes_routed_per_point"] = sent / points;
-  std::string error_out;
   if (!a.tiles.empty()) {
     nlohmann::json index = {{"format", "cairn-tiles-1"}, {"resolution", a.resolution}, {"tile_depth", a.tile_depth},
                             {"tile_edge_m", std::ldexp(a.resolution, 16 - a.tile_depth)}, {"ranks", ranks},
@@ -589,8 +588,8 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
     report["tiles"] = {{"dir", a.tiles}, {"index", path}, {"count", index["tiles"].size()}};
   }
   if (gathered) {
-    const bool ok = EndsWith(a.out, ".bt") ? gathered->WriteBinary(a.out, &error_out) : gathered->WriteFull(a.out, &error_out);
-    if (!ok) return fail(error_out);
+    const Status written = EndsWith(a.out, ".bt") ? gathered->WriteBinary(a.out) : gathered->WriteFull(a.out);
+    if (!written.ok()) return fail(written.message());
     report["out"] = a.out;
     report["stats"] = StatsJson(gathered->Stats());
   }
@@ -630,14 +629,13 @@ int RunMapMerge(const MapMergeArgs& a) {
     if (index.value("format", "") != "cairn-tiles-1") return ReportFailure(a.index + " is not a Cairn tile index", kExitFail);
     const double res = index.at("resolution").get<double>();
     perception::WorldModel merged(res);
-    std::string error;
     const auto dir = std::filesystem::path(a.index).parent_path();
     for (const auto& e : index.at("tiles")) {
       const std::string file = (dir / e.at("file").get<std::string>()).string();
-      auto tile = perception::WorldModel::Read(file, &error);
-      if (!tile) return ReportFailure(error, kExitFail);
+      auto tile = perception::WorldModel::Read(file);
+      if (!tile) return ReportFailure(tile.message(), kExitFail);
       if (tile->resolution() != res) return ReportFailure(file + ": resolution differs from the index", kExitFail);
-      if (auto err = merged.AddLeaves(tile->Leaves())) return ReportFailure(file + ": " + *err, kExitFail);
+      if (Status err = merged.AddLeaves(tile->Leaves()); !err.ok()) return ReportFailure(file + ": " + err.message(), kExitFail);
     }
     std::vector<geometry::Ring> rings;
     for (const auto& r : index.value("craters", nlohmann::json::array())) {
@@ -646,9 +644,9 @@ int RunMapMerge(const MapMergeArgs& a) {
       rings.push_back(ring);
     }
     if (!rings.empty())
-      if (auto e = merged.SetCraters(rings, index.value("crater_depth", 0.5))) return ReportFailure(*e, kExitFail);
-    const bool ok = EndsWith(a.out, ".bt") ? merged.WriteBinary(a.out, &error) : merged.WriteFull(a.out, &error);
-    if (!ok) return ReportFailure(error, kExitFail);
+      if (Status e = merged.SetCraters(rings, index.value("crater_depth", 0.5)); !e.ok()) return ReportFailure(e.message(), kExitFail);
+    const Status written = EndsWith(a.out, ".bt") ? merged.WriteBinary(a.out) : merged.WriteFull(a.out);
+    if (!written.ok()) return ReportFailure(written.message(), kExitFail);
     Report report;
     report["tiles"] = index["tiles"].size();
     report["out"] = a.out;

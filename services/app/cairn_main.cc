@@ -245,10 +245,9 @@ int main(int argc, char** argv) {
     }
   }
   CLI11_PARSE(app, argc, argv);
-  std::string error;
   if (q->parsed()) {
-    auto config = query_dds.Resolve(&error);
-    if (!config) return std::cerr << "cairn: " << error << "\n", 1;
+    auto config = query_dds.Resolve();
+    if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
     return RunQuery(query, *config);
   }
   if (d->parsed()) return RunDemo(demo);
@@ -276,19 +275,17 @@ int main(int argc, char** argv) {
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (so->parsed()) return cairn::app::RunStereo(stereo);
   if (rec->parsed()) {
-    std::string error;
-    auto cfg = record_dds.Resolve(&error);
+    auto cfg = record_dds.Resolve();
     if (!cfg) {
-      std::cerr << "cairn: " << error << "\n";
+      std::cerr << "cairn: " << cfg.message() << "\n";
       return 1;
     }
     return cairn::app::RunRecord(record, *cfg);
   }
   if (pl->parsed()) {
-    std::string error;
-    auto cfg = play_dds.Resolve(&error);
+    auto cfg = play_dds.Resolve();
     if (!cfg) {
-      std::cerr << "cairn: " << error << "\n";
+      std::cerr << "cairn: " << cfg.message() << "\n";
       return 1;
     }
     return cairn::app::RunPlay(play, *cfg);
@@ -300,8 +297,8 @@ int main(int argc, char** argv) {
     return RunSimulateTrack(track, track_out);
   }
   if (wp->parsed()) {
-    auto config = publish_dds.Resolve(&error);
-    if (!config) return std::cerr << "cairn: " << error << "\n", 1;
+    auto config = publish_dds.Resolve();
+    if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
     return RunPublish(publish, *config);
   }
   return 1;

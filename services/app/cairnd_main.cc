@@ -51,10 +51,9 @@ int main(int argc, char** argv) {
   options.fault_queries.insert(faults.begin(), faults.end());
   spdlog::set_level(spdlog::level::from_str(log_level));
 
-  std::string error;
-  auto config = dds_flags.Resolve(&error);
+  auto config = dds_flags.Resolve();
   if (!config) {
-    std::cerr << "cairnd: " << error << "\n";
+    std::cerr << "cairnd: " << config.message() << "\n";
     return 1;
   }
   options.dds = *config;
@@ -68,8 +67,8 @@ int main(int argc, char** argv) {
       std::cerr << "cairnd: " << craters.message() << "\n";
       return 1;
     }
-    if (auto bad = world.SetCraters(std::move(*craters), 1)) {
-      std::cerr << "cairnd: " << file << ": " << *bad << "\n";
+    if (Status bad = world.SetCraters(std::move(*craters), 1); !bad.ok()) {
+      std::cerr << "cairnd: " << file << ": " << bad.message() << "\n";
       return 1;
     }
   }
@@ -84,19 +83,20 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<services::MapService> map;
   if (!no_map) {
-    map = services::MapService::Open(map_options, &error);
-    if (!map) {
-      std::cerr << "cairnd: " << error << "\n";
+    auto opened = services::MapService::Open(map_options);
+    if (!opened) {
+      std::cerr << "cairnd: " << opened.message() << "\n";
       return 1;
     }
+    map = std::move(*opened);
     options.map = map.get();
     if (!map_options.data_dir.empty())
       spdlog::info("world map: {} (resolution {} m), {} samples recovered, last seq {}", map_options.data_dir,
                    map_options.resolution, map->recovered_samples(), map->last_seq());
   }
-  auto server = services::DdsServer::Start(options, world, &error);
+  auto server = services::DdsServer::Start(options, world);
   if (!server) {
-    std::cerr << "cairnd: " << error << "\n";
+    std::cerr << "cairnd: " << server.message() << "\n";
     return 1;
   }
   server->PublishWorldCraters();

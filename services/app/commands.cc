@@ -49,11 +49,17 @@ int Fail(const std::string& message) { return ReportFailure(message, kExitError)
 
 std::string DataDir(const std::string& given) { return given.empty() ? DefaultRunwayDir() : given; }
 
-bool EnsureDir(const std::string& dir, std::string* error) {
+Status EnsureDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) *error = "cannot create " + dir + ": " + ec.message();
-  return !ec;
+  if (ec) return Error{"cannot create " + dir + ": " + ec.message()};
+  return Status();
+}
+
+// Creates the folder an output stem or file lives in (nothing to do for a bare name).
+Status EnsureParentDir(const std::string& path) {
+  const auto dir = std::filesystem::path(path).parent_path();
+  return dir.empty() ? Status() : EnsureDir(dir.string());
 }
 
 Scene PlanScene(const std::vector<geometry::Ring>& craters, double radius, bool edges) {
@@ -86,7 +92,7 @@ Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, con
       const std::string file = args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
       auto craters = ReadCraterFile(file);
       if (!craters) return Error{craters.message()};
-      if (auto bad = world.SetCraters(std::move(*craters), 1)) return Error{file + ": " + *bad};
+      if (Status bad = world.SetCraters(std::move(*craters), 1); !bad.ok()) return Error{file + ": " + bad.message()};
     }
   }
   context.world = &world;
@@ -105,15 +111,15 @@ std::string Print(const std::string& json, const QueryArgs& args) {
 template <typename Q>
 int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
   typename Q::Request request;
-  std::string error;
-  if (!Q::ParseJson(text, &request, &error)) {
-    std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error)), args) << std::endl;
+  if (auto st = Q::ParseJson(text, &request); !st.ok()) {
+    std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, st.message())), args) << std::endl;
     return kExitStatus;
   }
   std::unique_ptr<DdsClient> own;
   if (args.server && !client) {
-    own = DdsClient::Create(dds, &error);
-    if (!own) return Fail(error);
+    auto created = DdsClient::Create(dds);
+    if (!created) return Fail(created.message());
+    own = std::move(*created);
     client = own.get();
   }
   auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
@@ -141,13 +147,11 @@ namespace {
 
 // One request document: its reply on one line of stdout; the exit code it earns.
 int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
-  std::string error;
   auto type = RequestType(text);
   if (!type) {
     // Not even a typed object: answer in the common reply shape, echoing an id if one is readable.
     PathRequestMsg request;
-    std::string ignored;
-    ParsePathRequest(text, &request, &ignored);
+    static_cast<void>(ParsePathRequest(text, &request));  // only to recover the id
     std::cout << Print(QueryErrorToJson(request.id, type.message()), args) << std::endl;
     return kExitStatus;
   }
@@ -155,7 +159,7 @@ int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConf
   const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(text, args, dds, client); });
   if (!known) {
     PathRequestMsg request;
-    ParsePathRequest(text, &request, &error);  // recover the id
+    static_cast<void>(ParsePathRequest(text, &request));  // only to recover the id
     std::cout << Print(QueryErrorToJson(request.id, "unknown query type \"" + *type + "\"; known: " + KnownQueryList()),
                        args)
               << std::endl;
@@ -173,14 +177,14 @@ int Worst(int a, int b) {
 }  // namespace
 
 int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
-  std::string error;
   if (args.files.empty() && args.lines.empty()) return Fail("give request files, or --lines FILE|-");
   if (!args.lines.empty() && !args.files.empty()) return Fail("give request files or --lines, not both");
   // One DDS participant for every request: discovery is paid once, not per request.
   std::unique_ptr<DdsClient> client;
   if (args.server) {
-    client = DdsClient::Create(dds, &error);
-    if (!client) return Fail(error);
+    auto created = DdsClient::Create(dds);
+    if (!created) return Fail(created.message());
+    client = std::move(*created);
   }
   int code = kExitOk;
   if (!args.lines.empty()) {
@@ -230,12 +234,11 @@ std::string FormatSeconds(double v) {
 }
 
 // Commands that read one kind of request file refuse another kind by name.
-bool CheckType(const std::string& text, const char* expected, const std::string& command, std::string* error) {
+Status CheckType(const std::string& text, const char* expected, const std::string& command) {
   auto type = RequestType(text);
-  if (!type) return *error = type.message(), false;
-  if (*type == expected) return true;
-  *error = command + " needs a \"" + expected + "\" request, got \"" + *type + "\"";
-  return false;
+  if (!type) return type.error();
+  if (*type == expected) return Status();
+  return Error{command + " needs a \"" + expected + "\" request, got \"" + *type + "\""};
 }
 
 }  // namespace
@@ -249,9 +252,8 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
   scenario.vehicle = data.vehicle;
   if (obstacles) scenario.obstacles = data.obstacles;
   *out = RunSimulation(scenario);
-  std::string error;
   const std::string stem = out_dir + "/drive_" + route.name;
-  if (!WriteTraceCsv(*out, stem + ".csv", &error)) return Fail(error);
+  if (auto st = WriteTraceCsv(*out, stem + ".csv"); !st.ok()) return Fail(st.message());
   Scene scene = PlanScene(data.craters, data.vehicle.radius + scenario.tracking_margin, false);
   scene.paths = out->plans;
   for (const auto& row : out->trace) scene.trace.push_back({row.x, row.y});
@@ -259,7 +261,7 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
   scene.title = "drive " + route.name + ": " + out->message + " in " + FormatSeconds(out->time) + ", " +
                 std::to_string(out->replans) + " replans";
   if (!scenario.obstacles.empty()) scene.notes.push_back("obstacles shown at t = " + FormatSeconds(out->time));
-  if (!RenderScene(scene, stem, &error)) return Fail(error);
+  if (auto st = RenderScene(scene, stem); !st.ok()) return Fail(st.message());
   nlohmann::json drive = {{"route", route.name},
                           {"reached_goal", out->reached_goal},
                           {"message", out->message},
@@ -281,13 +283,12 @@ int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacl
 }
 
 int RunDemo(const DemoArgs& args) {
-  std::string error;
-  auto data = LoadRunway(DataDir(args.data_dir), &error);
-  if (!data) return Fail(error);
-  if (!EnsureDir(args.out_dir, &error)) return Fail(error);
+  auto data = LoadRunway(DataDir(args.data_dir));
+  if (!data) return Fail(data.message());
+  if (auto st = EnsureDir(args.out_dir); !st.ok()) return Fail(st.message());
   const double radius = data->vehicle.radius + SimulationScenario{}.tracking_margin;
   World world;
-  if (auto bad = world.SetCraters(data->craters, 1)) return Fail(*bad);
+  if (Status bad = world.SetCraters(data->craters, 1); !bad.ok()) return Fail(bad.message());
   Report report;
   report["craters"] = data->craters.size();
   report["vehicle_radius"] = data->vehicle.radius;
@@ -321,7 +322,7 @@ int RunDemo(const DemoArgs& args) {
     Scene scene = PlanScene(data->craters, radius, true);
     scene.paths = {reply.path};
     scene.title = "path " + route.name + ": length " + FormatMetres(reply.length);
-    if (!RenderScene(scene, args.out_dir + "/path_" + route.name, &error)) return Fail(error);
+    if (auto st = RenderScene(scene, args.out_dir + "/path_" + route.name); !st.ok()) return Fail(st.message());
   }
   SimulationResult result;
   const int sim = RunSimulateScenario(*data, data->routes[1], true, args.out_dir, &result, &report);
@@ -334,9 +335,9 @@ int RunDemo(const DemoArgs& args) {
   {
     const std::string log = DataDir(args.data_dir) + "/../world/sensors.cairnlog";
     perception::WorldModel map(0.1);
-    auto built = BuildMapFromLog(log, &map, nullptr, &error);
-    if (!built) return Fail(error);
-    if (!map.WriteBinary(args.out_dir + "/world.bt", &error)) return Fail(error);
+    auto built = BuildMapFromLog(log, &map, nullptr);
+    if (!built) return Fail(built.message());
+    if (auto st = map.WriteBinary(args.out_dir + "/world.bt"); !st.ok()) return Fail(st.message());
     const auto st = map.Stats();
     report["world"] = {{"samples", built->applied},     {"file", args.out_dir + "/world.bt"},
                        {"occupied_leaves", st.occupied_leaves}, {"free_leaves", st.free_leaves},
@@ -350,10 +351,9 @@ int RunDemo(const DemoArgs& args) {
 }
 
 int RunSimulate(const SimulateArgs& args) {
-  std::string error;
-  auto data = LoadRunway(DataDir(args.data_dir), &error);
-  if (!data) return Fail(error);
-  if (!EnsureDir(args.out_dir, &error)) return Fail(error);
+  auto data = LoadRunway(DataDir(args.data_dir));
+  if (!data) return Fail(data.message());
+  if (auto st = EnsureDir(args.out_dir); !st.ok()) return Fail(st.message());
   for (const Route& route : data->routes) {
     if (route.name != args.route) continue;
     SimulationResult result;
@@ -364,18 +364,17 @@ int RunSimulate(const SimulateArgs& args) {
 }
 
 int RunRender(const RenderArgs& args) {
-  std::string error;
   const std::string file =
       args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
   auto craters = ReadCraterFile(file);
   if (!craters) return Fail(craters.message());
-  if (auto bad = planning::ValidateCraters(*craters, {})) return Fail(file + ": " + *bad);
+  if (Status bad = planning::ValidateCraters(*craters, {}); !bad.ok()) return Fail(file + ": " + bad.message());
   Scene scene = PlanScene(*craters, args.robot_radius, args.edges);
   for (const auto& reply_file : args.reply_files) {
     auto reply_text = ReadFile(reply_file);
     if (!reply_text) return Fail(reply_text.message());
     PathReplyMsg reply;
-    if (!ParsePathReply(*reply_text, &reply, &error)) return Fail(error);
+    if (auto st = ParsePathReply(*reply_text, &reply); !st.ok()) return Fail(st.message());
     scene.paths.push_back(reply.path);
   }
   if (!args.trace_file.empty()) {
@@ -390,9 +389,8 @@ int RunRender(const RenderArgs& args) {
         scene.trace.push_back({std::stod(x), std::stod(y)});
     }
   }
-  const auto parent = std::filesystem::path(args.out_stem).parent_path();
-  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
-  if (!RenderScene(scene, args.out_stem, &error)) return Fail(error);
+  if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
+  if (auto st = RenderScene(scene, args.out_stem); !st.ok()) return Fail(st.message());
   Report report;
   report["files"] = {args.out_stem + ".svg", args.out_stem + ".png"};
   report["craters"] = craters->size();
@@ -403,41 +401,36 @@ int RunRender(const RenderArgs& args) {
 }
 
 int RunWorkspace(const WorkspaceArgs& args) {
-  std::string error;
   auto text = ReadFile(args.file);
   if (!text) return Fail(text.message());
-  if (!CheckType(*text, "stewart_workspace", "cairn workspace", &error)) return Fail(error);
+  if (auto st = CheckType(*text, "stewart_workspace", "cairn workspace"); !st.ok()) return Fail(st.message());
   StewartWorkspaceRequestMsg request;
-  if (!ParseStewartWorkspaceRequest(*text, &request, &error)) {
-    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+  if (auto st = ParseStewartWorkspaceRequest(*text, &request); !st.ok()) {
+    std::cout << QueryErrorToJson(request.id, st.message()) << std::endl;
     return kExitStatus;
   }
   const StewartWorkspaceReplyMsg reply = HandleStewartWorkspace(request);
   std::cout << StewartWorkspaceReplyToJson(reply) << std::endl;
   if (reply.status != QueryStatus::kOk) return kExitStatus;
-  const auto parent = std::filesystem::path(args.out_stem).parent_path();
-  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
-  if (!WriteWorkspaceFiles(reply.grid, args.out_stem, &error)) return Fail(error);
+  if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
+  if (auto st = WriteWorkspaceFiles(reply.grid, args.out_stem); !st.ok()) return Fail(st.message());
   std::fprintf(stderr, "wrote %s_xy.png, %s_xz.png, %s.bt\n", args.out_stem.c_str(),
                args.out_stem.c_str(), args.out_stem.c_str());
   return kExitOk;
 }
 
 int RunRenderPlatform(const RenderPlatformArgs& args) {
-  std::string error;
   auto text = ReadFile(args.file);
   if (!text) return Fail(text.message());
-  if (!CheckType(*text, "stewart_check", "cairn render --stewart", &error)) return Fail(error);
+  if (auto st = CheckType(*text, "stewart_check", "cairn render --stewart"); !st.ok()) return Fail(st.message());
   StewartCheckRequestMsg request;
-  if (!ParseStewartCheckRequest(*text, &request, &error)) return Fail(error);
+  if (auto st = ParseStewartCheckRequest(*text, &request); !st.ok()) return Fail(st.message());
   if (!request.pose) return Fail("render-platform needs a stewart_check request with a pose");
   const StewartCheckReplyMsg reply = HandleStewartCheck(request);
   if (reply.status != QueryStatus::kOk) return Fail(reply.message);
-  const auto parent = std::filesystem::path(args.out_stem).parent_path();
-  if (!parent.empty() && !EnsureDir(parent.string(), &error)) return Fail(error);
-  if (!RenderPlatform(request.platform.platform, *request.pose, reply.violations, args.out_stem,
-                      &error))
-    return Fail(error);
+  if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
+  if (auto st = RenderPlatform(request.platform.platform, *request.pose, reply.violations, args.out_stem); !st.ok())
+    return Fail(st.message());
   Report report;
   report["files"] = {args.out_stem + ".png", args.out_stem + ".svg"};
   report["violations"] = nlohmann::json::array();
@@ -449,9 +442,9 @@ int RunRenderPlatform(const RenderPlatformArgs& args) {
 
 int RunSimulateTrack(const TrackSimulationOptions& options, const std::string& out_dir) {
   std::string error;
-  if (!EnsureDir(out_dir, &error)) return Fail(error);
+  if (auto st = EnsureDir(out_dir); !st.ok()) return Fail(st.message());
   const TrackSimulationResult r = SimulateTrack(options);
-  if (!WriteTrackOutputs(r, out_dir, &error)) return Fail(error);
+  if (auto st = WriteTrackOutputs(r, out_dir); !st.ok()) return Fail(st.message());
   Report report;
   report["frames"] = r.frames;
   report["measurements"] = r.measurements;
@@ -483,7 +476,7 @@ int RunSimulateArm(const SimulateArmArgs& args) {
     cfg.duration = args.seconds;
     const ArmSimResult r = SimulateArm(cfg);
     std::string error;
-    if (!WriteArmSimFiles(cfg, r, args.out_dir, name, args.frame_every, &error)) return Fail(error);
+    if (auto st = WriteArmSimFiles(cfg, r, args.out_dir, name, args.frame_every); !st.ok()) return Fail(st.message());
     report["arms"].push_back({{"arm", name},
                               {"skin", cfg.skin_enabled},
                               {"skin_elements", r.skin_elements},
@@ -507,13 +500,12 @@ int RunSimulateArm(const SimulateArmArgs& args) {
 }
 
 int RunArmMap(const ArmMapArgs& args) {
-  std::string error;
   auto text = ReadFile(args.file);
   if (!text) return Fail(text.message());
-  if (!CheckType(*text, "workspace_map", "cairn arm-map", &error)) return Fail(error);
+  if (auto st = CheckType(*text, "workspace_map", "cairn arm-map"); !st.ok()) return Fail(st.message());
   WorkspaceMapRequestMsg request;
-  if (!ParseWorkspaceMapRequest(*text, &request, &error)) {
-    std::cout << QueryErrorToJson(request.id, error) << std::endl;
+  if (auto st = ParseWorkspaceMapRequest(*text, &request); !st.ok()) {
+    std::cout << QueryErrorToJson(request.id, st.message()) << std::endl;
     return kExitStatus;
   }
   const auto reply = HandleWorkspaceMap(request);
@@ -521,12 +513,11 @@ int RunArmMap(const ArmMapArgs& args) {
     std::cout << WorkspaceMapReplyToJson(reply) << std::endl;
     return kExitStatus;
   }
-  const auto dir = std::filesystem::path(args.out_stem).parent_path();
-  if (!dir.empty() && !EnsureDir(dir.string(), &error)) return Fail(error);
+  if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
   std::string unit_i = "rad", unit_j = "rad";  // the laser tracker's swept joints are revolute
   if (request.chain) {
     ArmChainMsg chain = *request.chain;
-    if (ResolveArmChain(&chain, &error)) {
+    if (ResolveArmChain(&chain).ok()) {
       auto unit = [&](int joint) {
         return joint >= 0 && joint < static_cast<int>(chain.chain.joints.size()) &&
                        chain.chain.joints[joint].type == geometry::JointType::kPrismatic
@@ -537,7 +528,8 @@ int RunArmMap(const ArmMapArgs& args) {
       unit_j = unit(reply.map.spec.joint_j);
     }
   }
-  if (!WriteJointMapFiles(reply.map, args.out_stem, args.clip, &error, unit_i, unit_j)) return Fail(error);
+  if (auto st = WriteJointMapFiles(reply.map, args.out_stem, args.clip, unit_i, unit_j); !st.ok())
+    return Fail(st.message());
   Report report;
   report["message"] = reply.message;
   report["files"] = {args.out_stem + ".png", args.out_stem + ".csv"};
@@ -546,9 +538,9 @@ int RunArmMap(const ArmMapArgs& args) {
   if (args.reachable > 0) {
     if (!request.chain) return Fail("--reachable needs a chain (not the laser tracker)");
     ArmChainMsg chain = *request.chain;
-    if (!ResolveArmChain(&chain, &error)) return Fail(error);
+    if (auto st = ResolveArmChain(&chain); !st.ok()) return Fail(st.message());
     const auto samples = geometry::SampleReachableSet(chain.chain, request.rows, request.measure, args.reachable, 1993);
-    if (!WriteReachableSet(samples, args.resolution, args.out_stem + ".bt", &error)) return Fail(error);
+    if (auto st = WriteReachableSet(samples, args.resolution, args.out_stem + ".bt"); !st.ok()) return Fail(st.message());
     report["reachable"] = {{"samples", args.reachable}, {"resolution", args.resolution},
                            {"files", {args.out_stem + ".bt", args.out_stem + ".bt.csv"}}};
     report.Say("wrote %s.bt (%d seeded samples at %.3f m) and %s.bt.csv\n", args.out_stem.c_str(), args.reachable,
@@ -560,13 +552,13 @@ int RunArmMap(const ArmMapArgs& args) {
 int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
   constexpr int kExitNoServer = 4;
   if (!(args.timeout > 0 && args.timeout <= 3600)) return Fail("--timeout must be in (0, 3600] s");
-  std::string error;
   auto craters = ReadCraterFile(args.craters_file);
   if (!craters) return Fail(craters.message());
-  auto client = DdsClient::Create(dds, &error);
-  if (!client) return Fail(error);
+  auto client = DdsClient::Create(dds);
+  if (!client) return Fail(client.message());
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(args.timeout * 1000));
-  if (!client->PublishCraters(args.world_id, args.version, *craters, &error, wait)) return Fail(error);
+  if (auto st = client->PublishCraters(args.world_id, args.version, *craters, wait); !st.ok())
+    return Fail(st.message());
   nlohmann::json report = {{"world_id", args.world_id}, {"version", args.version}, {"craters", craters->size()}};
   int code = kExitOk;
   if (const auto ack = client->WaitCraterAck(args.world_id, args.version, wait)) {

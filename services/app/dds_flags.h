@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/services/dds_config.h"
 
 namespace cairn::app {
@@ -40,11 +41,11 @@ struct DdsFlags {
                     "authentication, access control and encryption on");
   }
 
-  std::optional<services::DdsConfig> Resolve(std::string* error) const {
+  Result<services::DdsConfig> Resolve() const {
     services::DdsConfig config;
     if (!config_file.empty()) {
       auto loaded = services::LoadDdsConfig(config_file);
-      if (!loaded) return *error = loaded.message(), std::nullopt;
+      if (!loaded) return loaded.error();
       config = *loaded;
     }
     if (domain) config.domain_id = *domain;
@@ -54,11 +55,11 @@ struct DdsFlags {
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
     for (const auto& server : config.discovery_servers)
-      if (auto e = services::CheckDiscoveryServer(server)) return *error = *e, std::nullopt;
+      if (Status e = services::CheckDiscoveryServer(server); !e.ok()) return Error{e.message()};
     if (!config.discovery_servers.empty() && config.profile != services::TransportProfile::kDeployment)
-      return *error = "--discovery-server needs --profile deployment", std::nullopt;
+      return Error{"--discovery-server needs --profile deployment"};
     if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)
-      return *error = "--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only", std::nullopt;
+      return Error{"--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only"};
     return config;
   }
 };

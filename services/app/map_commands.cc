@@ -64,17 +64,16 @@ nlohmann::json StatsJson(const perception::MapStats& s) {
           {"min", {s.min.x(), s.min.y(), s.min.z()}}, {"max", {s.max.x(), s.max.y(), s.max.z()}}};
 }
 
-std::optional<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
-                                                           nlohmann::json* filtered, std::string* error) {
-  auto pts = perception::ReadPointCloud(path, error);
-  if (!pts) return std::nullopt;
+Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
+                                                           nlohmann::json* filtered) {
+  auto pts = perception::ReadPointCloud(path);
+  if (!pts) return pts.error();
   perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
   if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
     std::vector<Eigen::Vector3d> kept;
     perception::FilterStats fs;
-    if (auto e = perception::FilterPointCloud(*pts, filter, &kept, &fs)) {
-      *error = *e;
-      return std::nullopt;
+    if (Status e = perception::FilterPointCloud(*pts, filter, &kept, &fs); !e.ok()) {
+      return Error{e.message()};
     }
     *filtered = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
     *pts = std::move(kept);
@@ -86,18 +85,17 @@ namespace {
 
 // One input into the map; `r` gets what was read. *status becomes kExitPartial for a log with
 // unreadable regions (built from the good records around them).
-std::optional<std::string> BuildFromInput(const BuildMapArgs& a, const std::string& input, perception::WorldModel* map,
-                                          nlohmann::json* r, int* status) {
-  std::string error;
+Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perception::WorldModel* map,
+                      nlohmann::json* r, int* status) {
   auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
   if (EndsWith(input, ".graph")) {
-    auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress, &error);
-    if (!n) return error;
+    auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress);
+    if (!n) return Error{n.message()};
     (*r)["kind"] = "scan_graph";
     (*r)["scans"] = *n;
   } else if (EndsWith(input, ".cairnlog")) {
-    auto b = services::BuildMapFromLog(input, map, progress, &error);
-    if (!b) return error;
+    auto b = services::BuildMapFromLog(input, map, progress);
+    if (!b) return Error{b.message()};
     (*r)["kind"] = "cairn_log";
     (*r)["samples"] = b->applied;
     (*r)["good_bytes"] = b->good_bytes;
@@ -115,17 +113,17 @@ std::optional<std::string> BuildFromInput(const BuildMapArgs& a, const std::stri
     if (b->skipped > 0) std::cerr << "cairn: " << b->skipped << " records skipped (invalid under today's limits)\n";
   } else {
     const auto origin = ParseOrigin(a.origin);
-    if (!origin) return std::string("--origin must be x,y,z");
+    if (!origin) return Error{"--origin must be x,y,z"};
     nlohmann::json filtered;
-    auto pts = ReadCloudInput(a, input, &filtered, &error);
-    if (!pts) return error;
+    auto pts = ReadCloudInput(a, input, &filtered);
+    if (!pts) return Error{pts.message()};
     (*r)["kind"] = "point_cloud";
     (*r)["points"] = pts->size();
     if (!filtered.is_null()) (*r)["filtered"] = filtered;
-    if (auto e = map->InsertPointCloud(*pts, *origin, a.max_range, !a.plain)) return e;
+    CAIRN_RETURN_IF_ERROR(map->InsertPointCloud(*pts, *origin, a.max_range, !a.plain));
     Progress(1, 1, a.quiet);
   }
-  return std::nullopt;
+  return Status();
 }
 
 }  // namespace
@@ -142,20 +140,19 @@ int RunBuildMap(const BuildMapArgs& a) {
   int status = kExitOk;
   if (a.inputs.size() == 1) {
     report["input"] = a.inputs[0];
-    if (auto e = BuildFromInput(a, a.inputs[0], &map, &report, &status)) return Fail(*e);
+    if (Status e = BuildFromInput(a, a.inputs[0], &map, &report, &status); !e.ok()) return Fail(e.message());
   } else {
     report["input"] = a.inputs;
     for (const auto& input : a.inputs) {
       nlohmann::json part = {{"input", input}};
-      if (auto e = BuildFromInput(a, input, &map, &part, &status)) return Fail(input + ": " + *e);
+      if (Status e = BuildFromInput(a, input, &map, &part, &status); !e.ok()) return Fail(input + ": " + e.message());
       report["parts"].push_back(part);
     }
   }
   report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
-  std::string error;
-  const bool ok = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out, &error) : map.WriteFull(a.out, &error);
-  if (!ok) return Fail(error);
+  const Status written = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out) : map.WriteFull(a.out);
+  if (!written.ok()) return Fail(written.message());
   report["out"] = a.out;
   report["stats"] = StatsJson(map.Stats());
   std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
@@ -163,14 +160,15 @@ int RunBuildMap(const BuildMapArgs& a) {
 }
 
 int RunMapExport(const MapExportArgs& a) {
-  std::string error;
-  auto map = perception::WorldModel::Read(a.map, &error);
-  if (!map) return Fail(error);
+  auto map = perception::WorldModel::Read(a.map);
+  if (!map) return Fail(map.message());
   std::vector<Eigen::Vector3d> pts;
   for (const auto& [c, size] : map->OccupiedLeaves()) pts.push_back(c);
   if (a.pcd.empty() && a.ply.empty()) return Fail("give --pcd FILE and/or --ply FILE");
-  if (!a.pcd.empty() && !perception::WritePcd(pts, a.pcd, &error)) return Fail(error);
-  if (!a.ply.empty() && !perception::WritePly(pts, a.ply, &error)) return Fail(error);
+  if (!a.pcd.empty())
+    if (auto st = perception::WritePcd(pts, a.pcd); !st.ok()) return Fail(st.message());
+  if (!a.ply.empty())
+    if (auto st = perception::WritePly(pts, a.ply); !st.ok()) return Fail(st.message());
   Report report;
   report["points"] = pts.size();
   report["files"] = nlohmann::json::array();
@@ -181,9 +179,8 @@ int RunMapExport(const MapExportArgs& a) {
 }
 
 int RunRenderMap(const RenderMapArgs& a) {
-  std::string error;
-  auto map = perception::WorldModel::Read(a.map, &error);
-  if (!map) return Fail(error);
+  auto map = perception::WorldModel::Read(a.map);
+  if (!map) return Fail(map.message());
   const auto s = map->Stats();
   if (s.leaves == 0) return Fail("the map is empty");
   const double r = map->resolution();
@@ -223,7 +220,7 @@ int RunRenderMap(const RenderMapArgs& a) {
   // Top view: dark (low) to light (high) brown; slices: free white, occupied black, unknown grey.
   auto height_colour = [](double t) { return render::Rgba{0.15 + 0.75 * t, 0.1 + 0.65 * t, 0.05 + 0.45 * t, 1}; };
   const render::Rgba unknown{0.75, 0.75, 0.78, 1};
-  if (!render::WritePicture(a.out_stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+  if (Status st = render::WritePicture(a.out_stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
         render::BeginPlot(cr, f, unknown);
         for (int j = 0; j < g.height; ++j)
           for (int i = 0; i < g.width; ++i) {
@@ -244,8 +241,9 @@ int RunRenderMap(const RenderMapArgs& a) {
           render::DrawColorBar(cr, f, [](double t) { return render::Rgba{1 - t, 1 - t, 1 - t, 1}; }, 0, 1,
                                "occupancy probability", y);
         }
-      }, &error))
-    return Fail(error);
+      });
+      !st.ok())
+    return Fail(st.message());
   const std::string png = a.out_stem + ".png";
   Report report;
   report["file"] = png;
@@ -264,27 +262,26 @@ int RunRenderMap(const RenderMapArgs& a) {
 }
 
 int RunStereo(const StereoArgs& a) {
-  std::string error;
-  auto L = render::LoadGrayPng(a.left, &error);
-  if (!L) return Fail(error);
-  auto R = render::LoadGrayPng(a.right, &error);
-  if (!R) return Fail(error);
+  auto L = render::LoadGrayPng(a.left);
+  if (!L) return Fail(L.message());
+  auto R = render::LoadGrayPng(a.right);
+  if (!R) return Fail(R.message());
   perception::WalshStereoOptions o;
   o.window = a.window;
   o.sigma = a.sigma;
   o.max_disparity = a.max_disparity;
   o.epsilon = a.epsilon;
   o.feature_threshold = a.threshold;
-  if (auto e = perception::ValidateStereo(*L, *R, o)) return Fail(*e);
+  if (Status e = perception::ValidateStereo(*L, *R, o); !e.ok()) return Fail(e.message());
   const perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
   if (!a.cloud.empty()) {
     if (!(std::isfinite(a.focal) && a.focal > 0 && std::isfinite(a.baseline) && a.baseline > 0))
       return Fail("--cloud needs --focal (pixels) and --baseline (m), both > 0");
     if (!EndsWith(a.cloud, ".pcd") && !EndsWith(a.cloud, ".ply")) return Fail("--cloud must end in .pcd or .ply");
-    if (auto e = perception::ValidateFilterOptions(filter)) return Fail(*e);
+    if (Status e = perception::ValidateFilterOptions(filter); !e.ok()) return Fail(e.message());
   }
   const auto r = perception::MatchWalshStereo(*L, *R, o);
-  if (!render::WritePfm(r.disparity, a.out, &error)) return Fail(error);
+  if (auto st = render::WritePfm(r.disparity, a.out); !st.ok()) return Fail(st.message());
   nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.out},
                       {"features_left", r.stats.features_left}, {"features_right", r.stats.features_right},
                       {"matches", r.stats.matches},
@@ -299,18 +296,21 @@ int RunStereo(const StereoArgs& a) {
     for (const auto& p : perception::DisparityToPoints(r.disparity, cam)) pts.emplace_back(p[0], p[1], p[2]);
     std::vector<Eigen::Vector3d> kept;
     perception::FilterStats fs;
-    if (auto e = perception::FilterPointCloud(pts, filter, &kept, &fs)) return Fail(*e);
-    const bool ok = EndsWith(a.cloud, ".pcd") ? perception::WritePcd(kept, a.cloud, &error)
-                                              : perception::WritePly(kept, a.cloud, &error);
-    if (!ok) return Fail(error);
+    if (Status e = perception::FilterPointCloud(pts, filter, &kept, &fs); !e.ok()) return Fail(e.message());
+    const Status written = EndsWith(a.cloud, ".pcd") ? perception::WritePcd(kept, a.cloud)
+                                                     : perception::WritePly(kept, a.cloud);
+    if (!written.ok()) return Fail(written.message());
     j["cloud"] = {{"file", a.cloud}, {"points", fs.input}, {"after_voxel", fs.after_voxel},
                   {"after_outliers", fs.after_outliers}};
   }
   if (!a.ground_truth.empty()) {
-    auto G = render::LoadGrayPng(a.ground_truth, &error);
-    if (!G || G->width != r.disparity.width || G->height != r.disparity.height) return Fail("bad ground truth: " + error);
+    auto G = render::LoadGrayPng(a.ground_truth);
+    if (!G || G->width != r.disparity.width || G->height != r.disparity.height) return Fail("bad ground truth: " + (G ? std::string("size differs from the disparity") : G.message()));
     std::optional<perception::GrayImage> M;
-    if (!a.mask.empty()) M = render::LoadGrayPng(a.mask, &error);
+    if (!a.mask.empty()) {
+      auto mask = render::LoadGrayPng(a.mask);
+      if (mask) M = std::move(*mask);
+    }
     int evaluated = 0, w1 = 0, w2 = 0;
     for (size_t i = 0; i < r.disparity.data.size(); ++i) {
       const float d = r.disparity.data[i];
@@ -330,13 +330,11 @@ int RunStereo(const StereoArgs& a) {
 
 int RunRecord(const RecordArgs& a, const services::DdsConfig& dds) {
   if (!(a.seconds > 0 && a.seconds <= 86400)) return Fail("--seconds must be in (0, 86400]");
-  std::string error;
-  auto client = services::DdsClient::Create(dds, &error);
-  if (!client) return Fail(error);
+  auto client = services::DdsClient::Create(dds);
+  if (!client) return Fail(client.message());
   std::cerr << "recording cairn/sensors/* into " << a.out << " for " << a.seconds << " s" << std::endl;
-  auto n = client->Record(a.out, std::chrono::milliseconds(static_cast<int64_t>(a.seconds * 1000)), a.max_samples,
-                          &error);
-  if (!n) return Fail(error);
+  auto n = client->Record(a.out, std::chrono::milliseconds(static_cast<int64_t>(a.seconds * 1000)), a.max_samples);
+  if (!n) return Fail(n.message());
   std::cout << "{\"out\": \"" << a.out << "\", \"samples\": " << *n << "}" << std::endl;
   return kExitOk;
 }
@@ -348,11 +346,11 @@ extern "C" void StopPlay(int) { g_stop_play = 1; }
 
 // What `cairn play` sends, in order: log records as they are, a graph's scans and a single cloud
 // as point-cloud samples stamped one second apart.
-std::optional<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a, std::string* error) {
+Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
   std::vector<services::SensorSample> out;
   if (EndsWith(a.input, ".cairnlog")) {
-    auto r = services::ReadSensorLog(a.input, error);
-    if (!r) return std::nullopt;
+    auto r = services::ReadSensorLog(a.input);
+    if (!r) return r.error();
     if (!r->stop_reason.empty())
       std::cerr << "cairn: " << a.input << ": " << r->bad_ranges.size() << " unreadable region(s) (first: "
                 << r->stop_reason << "); playing the good records\n";
@@ -369,18 +367,17 @@ std::optional<std::vector<services::SensorSample>> PlayableSamples(const PlayArg
     out.push_back(std::move(s));
   };
   if (EndsWith(a.input, ".graph")) {
-    auto scans = perception::ReadScanGraph(a.input, error);
-    if (!scans) return std::nullopt;
+    auto scans = perception::ReadScanGraph(a.input);
+    if (!scans) return scans.error();
     for (size_t k = 0; k < scans->size(); ++k) cloud(std::move((*scans)[k].points_W), (*scans)[k].origin_W, double(k));
     return out;
   }
   const auto origin = ParseOrigin(a.origin);
   if (!origin) {
-    *error = "--origin must be x,y,z";
-    return std::nullopt;
+    return Error{"--origin must be x,y,z"};
   }
-  auto pts = perception::ReadPointCloud(a.input, error);
-  if (!pts) return std::nullopt;
+  auto pts = perception::ReadPointCloud(a.input);
+  if (!pts) return pts.error();
   cloud(std::move(*pts), *origin, 0.0);
   return out;
 }
@@ -390,12 +387,11 @@ std::optional<std::vector<services::SensorSample>> PlayableSamples(const PlayArg
 int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   if (!(a.rate >= 0 && a.rate <= 1e6)) return Fail("--rate must be in [0, 1e6] (0: as fast as acknowledged)");
   if (!(a.ack_timeout > 0 && a.ack_timeout <= 3600)) return Fail("--ack-timeout must be in (0, 3600] s");
-  std::string error;
-  auto samples = PlayableSamples(a, &error);
-  if (!samples) return Fail(error);
+  auto samples = PlayableSamples(a);
+  if (!samples) return Fail(samples.message());
   if (samples->empty()) return Fail(a.input + " holds no samples to play");
-  auto client = services::DdsClient::Create(dds, &error);
-  if (!client) return Fail(error);
+  auto client = services::DdsClient::Create(dds);
+  if (!client) return Fail(client.message());
   // Volatile topics: cairnd's readers must be there before the first sample goes out.
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(a.ack_timeout * 1000));
   std::set<std::string> kinds;
@@ -454,18 +450,19 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
         // Crater sets are answered on cairn/world/craters_ack (installed, or refused and why).
         settle(0);  // in order with the samples before it
         const uint64_t version = ++crater_version;
-        if (!client->PublishCraters(a.world_id, version, s.craters.craters, &error, wait)) return Fail(error);
+        if (auto st = client->PublishCraters(a.world_id, version, s.craters.craters, wait); !st.ok())
+          return Fail(st.message());
         ++crater_sets;
         const auto ack = client->WaitCraterAck(a.world_id, version, wait);
         tally(ack.has_value(), ack && ack->accepted, ack ? "crater set " + std::to_string(index) + ": " + ack->message : "");
         continue;
       }
       const std::string id = prefix + std::to_string(sent);
-      bool written = false;
-      if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud, &error);
-      if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar, &error);
-      if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin, &error);
-      if (!written) return Fail(error);
+      Status written = Error{"unknown sample kind"};
+      if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud);
+      if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar);
+      if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin);
+      if (!written.ok()) return Fail(written.message());
       pending.emplace_back(id, index);
       settle(kWindow - 1);
     }

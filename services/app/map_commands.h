@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/dds_config.h"
 
@@ -36,8 +37,8 @@ int RunBuildMap(const BuildMapArgs& args);
 int RunBuildMapMpi(const BuildMapArgs& args);
 /// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
 /// gets the filter's counts.
-std::optional<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
-                                                           nlohmann::json* filtered, std::string* error);
+Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
+                                                           nlohmann::json* filtered);
 bool EndsWith(const std::string& s, const std::string& suffix);
 std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text);
 nlohmann::json StatsJson(const perception::MapStats& s);

@@ -205,7 +205,7 @@ std::optional<std::string> AddParticipant(const std::string& dir, const std::str
   for (const char* f : {"identity_ca.pem", "permissions_ca.pem", "governance.p7s"})
     fs::copy_file(ca / f, out / f, fs::copy_options::overwrite_existing, ec);
   if (ec) return "cannot copy the CA files into " + out.string() + ": " + ec.message();
-  if (auto e = services::CheckSecurityFiles(services::SecurityFilesIn(out.string()))) return "made, but refused: " + *e;
+  if (Status e = services::CheckSecurityFiles(services::SecurityFilesIn(out.string())); !e.ok()) return "made, but refused: " + e.message();
   return std::nullopt;
 }
 

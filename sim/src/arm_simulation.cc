@@ -85,9 +85,8 @@ perception::SensorSkin MakeSensorSkin(const geometry::SerialChain& chain, int pe
     }
     cells.back().elements.push_back({e.link, e.p_L, e.n_L});
   }
-  std::string error;
-  auto skin = perception::SensorSkin::Create(std::move(cells), {}, &error);
-  if (!skin) throw std::logic_error("MakeSensorSkin: " + error);  // a bug here, not bad input
+  auto skin = perception::SensorSkin::Create(std::move(cells), {});
+  if (!skin) throw std::logic_error("MakeSensorSkin: " + skin.message());  // a bug here, not bad input
   return std::move(*skin);
 }
 
@@ -229,14 +228,13 @@ void DrawFrame(cairo_t* cr, const render::PlotFrame& f, const ArmSimConfig& cfg,
 
 }  // namespace
 
-bool WriteArmSimFiles(const ArmSimConfig& cfg, const ArmSimResult& res, const std::string& dir,
-                      const std::string& stem, int frame_every, std::string* error) {
+Status WriteArmSimFiles(const ArmSimConfig& cfg, const ArmSimResult& res, const std::string& dir,
+                      const std::string& stem, int frame_every) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   std::ofstream csv(dir + "/" + stem + ".csv");
   if (!csv) {
-    *error = "cannot write " + dir + "/" + stem + ".csv";
-    return false;
+    return Error{"cannot write " + dir + "/" + stem + ".csv"};
   }
   csv << "t";
   for (int i = 0; i < cfg.chain.dof(); ++i) csv << ",q" << i + 1;
@@ -255,11 +253,10 @@ bool WriteArmSimFiles(const ArmSimConfig& cfg, const ArmSimResult& res, const st
   for (size_t k = 0; k < res.trace.size(); k += std::max(1, frame_every)) {
     char name[64];
     std::snprintf(name, sizeof name, "_%04zu", k / std::max(1, frame_every));
-    if (!render::WritePicture(dir + "/" + stem + name, f.canvas_width(), f.canvas_height(), false,
-                              [&](cairo_t* cr) { DrawFrame(cr, f, cfg, res.trace[k], !cfg.planar); }, error))
-      return false;
+    CAIRN_RETURN_IF_ERROR(render::WritePicture(dir + "/" + stem + name, f.canvas_width(), f.canvas_height(), false,
+                                               [&](cairo_t* cr) { DrawFrame(cr, f, cfg, res.trace[k], !cfg.planar); }));
   }
-  return true;
+  return Status();
 }
 
 }  // namespace cairn::sim

@@ -165,11 +165,11 @@ double EmbreeScene::SonarRange(const Eigen::Vector3d& o, const Eigen::Vector3d& 
   return best;
 }
 
-std::optional<std::vector<perception::SkinReadingSample>> EmbreeScene::ReadSkin(
+Result<std::vector<perception::SkinReadingSample>> EmbreeScene::ReadSkin(
     const perception::SensorSkin& skin, const geometry::SerialChain& chain, const Eigen::VectorXd& q,
-    const Eigen::Isometry3d& X_WB, std::string* error) const {
-  auto rays = skin.ElementRays(chain, q, X_WB, error);
-  if (!rays) return std::nullopt;
+    const Eigen::Isometry3d& X_WB) const {
+  auto rays = skin.ElementRays(chain, q, X_WB);
+  if (!rays) return rays.error();
   std::vector<perception::SkinReadingSample> out;
   out.reserve(rays->size());
   for (const auto& r : *rays) {

@@ -110,7 +110,7 @@ RunwayData GenerateRunway(const RunwaySpec& spec) {
   return data;
 }
 
-bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* error) {
+Status SaveRunway(const RunwayData& data, const std::string& dir) {
   {
     std::ofstream out(dir + "/craters.json");
     json j = json::parse(CratersToJson(data.craters));
@@ -118,8 +118,7 @@ bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* err
     j["generator"] = "tools/make_runway --seed " + std::to_string(data.spec.seed);
     out << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     if (!out) {
-      *error = "cannot write " + dir + "/craters.json";
-      return false;
+      return Error{"cannot write " + dir + "/craters.json"};
     }
   }
   json s;
@@ -139,19 +138,18 @@ bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* err
   std::ofstream out(dir + "/scenario.json");
   out << s.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!out) {
-    *error = "cannot write " + dir + "/scenario.json";
-    return false;
+    return Error{"cannot write " + dir + "/scenario.json"};
   }
-  return true;
+  return Status();
 }
 
-std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error) {
+Result<RunwayData> LoadRunway(const std::string& dir) {
   RunwayData data;
   auto craters = services::ReadCraterFile(dir + "/craters.json");
-  if (!craters) return *error = craters.message(), std::nullopt;
+  if (!craters) return craters.error();
   data.craters = std::move(*craters);
   auto scenario = ReadFile(dir + "/scenario.json");
-  if (!scenario) return *error = scenario.message(), std::nullopt;
+  if (!scenario) return scenario.error();
   try {
     const json s = json::parse(*scenario);
     data.spec.seed = s.at("seed").get<uint32_t>();
@@ -167,12 +165,10 @@ std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error)
     data.vehicle.wheelbase = s.at("vehicle").at("wheelbase").get<double>();
     data.vehicle.max_speed = s.at("vehicle").at("max_speed").get<double>();
   } catch (const json::exception& e) {
-    *error = dir + "/scenario.json: " + e.what();
-    return std::nullopt;
+    return Error{dir + "/scenario.json: " + e.what()};
   }
   if (data.routes.size() < 2) {
-    *error = dir + "/scenario.json: needs two routes";
-    return std::nullopt;
+    return Error{dir + "/scenario.json: needs two routes"};
   }
   return data;
 }

@@ -174,11 +174,10 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
   return result;
 }
 
-bool WriteTraceCsv(const SimulationResult& result, const std::string& path, std::string* error) {
+Status WriteTraceCsv(const SimulationResult& result, const std::string& path) {
   std::ofstream out(path);
   if (!out) {
-    *error = "cannot write " + path;
-    return false;
+    return Error{"cannot write " + path};
   }
   out << "t,x,y,yaw,speed,steer,carrot_x,carrot_y";
   const size_t n = result.trace.empty() ? 0 : result.trace.front().ranges.size();
@@ -190,7 +189,8 @@ bool WriteTraceCsv(const SimulationResult& result, const std::string& path, std:
     for (double v : r.ranges) out << ',' << v;
     out << ',' << r.event << '\n';
   }
-  return static_cast<bool>(out);
+  if (!out) return Error{"cannot write " + path};
+  return Status();
 }
 
 }  // namespace cairn::sim

@@ -212,8 +212,7 @@ TrackSimulationResult SimulateTrack(const TrackSimulationOptions& o) {
     // Each estimator reports where the train is *now* (predicting across the latency).
     const size_t use = std::min<size_t>(samples.size(), 90);
     std::vector<perception::TrackSample> recent(samples.end() - use, samples.end());
-    std::string error;
-    auto pred = perception::PredictTrack(recent, t - recent.back().t, kaiser, &error);
+    auto pred = perception::PredictTrack(recent, t - recent.back().t, kaiser);
     if (!pred) continue;
     TrackSimulationRow row;
     row.t = t;
@@ -276,8 +275,8 @@ struct Series {
 };
 
 // A line (or point) chart with axes and a legend; aspect-true when both axes are lengths.
-bool Plot(const std::string& stem, const std::vector<Series>& series, bool points, bool aspect_true,
-          const std::string& title, const std::string& x_label, const std::string& y_label, std::string* error) {
+Status Plot(const std::string& stem, const std::vector<Series>& series, bool points, bool aspect_true,
+          const std::string& title, const std::string& x_label, const std::string& y_label) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const auto& ser : series)
     for (const auto& p : ser.points) {
@@ -308,11 +307,11 @@ bool Plot(const std::string& stem, const std::vector<Series>& series, bool point
     for (const auto& ser : series)
       legend.push_back({points ? render::LegendMark::kSquare : render::LegendMark::kLine, ser.colour, ser.label});
     render::DrawLegend(cr, f, legend, f.top());
-  }, error);
+  });
 }
 }  // namespace
 
-bool WriteTrackOutputs(const TrackSimulationResult& r, const std::string& dir, std::string* error) {
+Status WriteTrackOutputs(const TrackSimulationResult& r, const std::string& dir) {
   std::ofstream csv(dir + "/track.csv");
   csv << "t,truth_x,truth_y,truth_z,raw_x,raw_y,raw_z,paper_x,paper_y,paper_z,cv_x,cv_y,cv_z,"
          "ca_x,ca_y,ca_z,s1,s0\n";
@@ -330,8 +329,7 @@ bool WriteTrackOutputs(const TrackSimulationResult& r, const std::string& dir, s
     truth.push_back(row.truth.head<2>());
   }
   if (!csv) {
-    *error = "cannot write " + dir + "/track.csv";
-    return false;
+    return Error{"cannot write " + dir + "/track.csv"};
   }
   // Built one by one: GCC 12 -O3 warns (falsely) on nested braced lists of Series.
   std::vector<Series> steps, positions;
@@ -340,11 +338,10 @@ bool WriteTrackOutputs(const TrackSimulationResult& r, const std::string& dir, s
   positions.push_back({raw, {0, 0, 0, 1}, "raw (delayed) measurement"});
   positions.push_back({truth, {0.2, 0.7, 0.2, 1}, "truth"});
   positions.push_back({paper, {0.55, 0.55, 0.55, 1}, "paper's estimator"});
-  const bool ok = Plot(dir + "/track_s", steps, false, false, "arc-length steps along the track (Allen et al., Fig. 12)",
-                       "t [s]", "step [m]", error) &&
-                  Plot(dir + "/track_xy", positions, true, true,
-                       "positions in the ground plane (Allen et al., Fig. 13)", "x [m]", "y [m]", error);
-  return ok;
+  CAIRN_RETURN_IF_ERROR(Plot(dir + "/track_s", steps, false, false,
+                             "arc-length steps along the track (Allen et al., Fig. 12)", "t [s]", "step [m]"));
+  return Plot(dir + "/track_xy", positions, true, true, "positions in the ground plane (Allen et al., Fig. 13)",
+              "x [m]", "y [m]");
 }
 
 }  // namespace cairn::sim

@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     case 4:
     case 5:
-      if (auto map = cairn::perception::WorldModel::Read(path, &error)) (void)map->Stats();
+      if (auto map = cairn::perception::WorldModel::Read(path)) (void)map->Stats();
       break;
     default: {
       cairn::perception::WorldModel model(0.5);

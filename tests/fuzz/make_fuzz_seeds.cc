@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
   std::string error;
   {
     ::unlink((tmp + ".cairnlog").c_str());
-    auto log = SensorLogWriter::Open(tmp + ".cairnlog", &error);
+    auto log = SensorLogWriter::Open(tmp + ".cairnlog");
     SensorSample a;
     a.seq = 1;
     a.cloud = cloud;

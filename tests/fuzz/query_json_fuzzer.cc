@@ -12,15 +12,14 @@ using namespace cairn::services;  // NOLINT
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  std::string error;
   const auto type = RequestType(text);
   if (!type) return 0;
   VisitQuery(*type, [&](auto q) {
     using Q = decltype(q);
     typename Q::Request request;
     std::string out;
-    if (!Q::ParseJson(text, &request, &error)) {
-      out = Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, error));
+    if (auto st = Q::ParseJson(text, &request); !st.ok()) {
+      out = Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, st.message()));
     } else {
       if (cairn::fuzz::TooSlowUnderSanitizers(request)) return;
       const auto reply = Handle(request, cairn::fuzz::ServedContext());

@@ -76,19 +76,19 @@ TEST(GeneralizedInverseTest, WeightedInverseIsInvariantUnderUnitScalingPseudoInv
 }
 
 TEST(GeneralizedInverseTest, MetricValidation) {
-  EXPECT_EQ(ValidateMetric(Eigen::MatrixXd::Identity(3, 3), 3, "metric_domain"), std::nullopt);
-  EXPECT_TRUE(ValidateMetric(Eigen::MatrixXd::Identity(2, 3), 3, "metric_domain"));
+  EXPECT_TRUE(ValidateMetric(Eigen::MatrixXd::Identity(3, 3), 3, "metric_domain").ok());
+  EXPECT_FALSE(ValidateMetric(Eigen::MatrixXd::Identity(2, 3), 3, "metric_domain").ok());
   Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(2, 2);
   indefinite(1, 1) = -1;
   auto e = ValidateMetric(indefinite, 2, "metric_range");
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("positive definite"), std::string::npos);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("positive definite"), std::string::npos);
   Eigen::MatrixXd asym = Eigen::MatrixXd::Identity(2, 2);
   asym(0, 1) = 0.5;
-  EXPECT_TRUE(ValidateMetric(asym, 2, "m"));
+  EXPECT_FALSE(ValidateMetric(asym, 2, "m").ok());
   Eigen::MatrixXd nan = Eigen::MatrixXd::Identity(2, 2);
   nan(0, 0) = std::nan("");
-  EXPECT_TRUE(ValidateMetric(nan, 2, "m"));
+  EXPECT_FALSE(ValidateMetric(nan, 2, "m").ok());
 }
 
 }  // namespace

@@ -115,18 +115,18 @@ TEST(SerialChain, Doty2B1Examples2And3Jacobians) {
 
 TEST(SerialChain, ValidationNamesTheProblem) {
   SerialChain c;
-  EXPECT_TRUE(ValidateChain(c).has_value());
+  EXPECT_FALSE(ValidateChain(c).ok());
   c.joints = {{JointType::kRevolute, 0, NAN, 0, 0}};
-  ASSERT_TRUE(ValidateChain(c).has_value());
-  EXPECT_NE(ValidateChain(c)->find("non-finite"), std::string::npos);
+  ASSERT_FALSE(ValidateChain(c).ok());
+  EXPECT_NE(ValidateChain(c).message().find("non-finite"), std::string::npos);
   c.joints[0].theta = 0;
-  EXPECT_FALSE(ValidateChain(c).has_value());
+  EXPECT_TRUE(ValidateChain(c).ok());
   c.limits = {{1, 0}};
-  EXPECT_TRUE(ValidateChain(c).has_value());
+  EXPECT_FALSE(ValidateChain(c).ok());
   c.limits.clear();
-  EXPECT_TRUE(ValidateJointVector(c, Eigen::VectorXd::Zero(2)).has_value());
-  EXPECT_TRUE(ValidateJointVector(c, Eigen::VectorXd::Constant(1, INFINITY)).has_value());
-  EXPECT_FALSE(ValidateJointVector(c, Eigen::VectorXd::Zero(1)).has_value());
+  EXPECT_FALSE(ValidateJointVector(c, Eigen::VectorXd::Zero(2)).ok());
+  EXPECT_FALSE(ValidateJointVector(c, Eigen::VectorXd::Constant(1, INFINITY)).ok());
+  EXPECT_TRUE(ValidateJointVector(c, Eigen::VectorXd::Zero(1)).ok());
 }
 
 }  // namespace

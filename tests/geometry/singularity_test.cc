@@ -82,11 +82,10 @@ TEST(Singularity, Example1NumericMinorsMatchEq2_6) {
 }
 
 TEST(SymbolicSingularity, Example1NoSurfaceWhenTheSlideCannotReachZero) {
-  std::string error;
   // The paper assumes d2 != 0; say so with the joint's limits.
   const std::vector<std::pair<double, double>> limits = {{-3, 3}, {0.2, 1.0}, {-3, 3}, {-3, 3}};
-  const auto s = AnalyzeSingularitySymbolic(Example1(), limits, 2, 2, &error);
-  ASSERT_TRUE(s) << error;
+  const auto s = AnalyzeSingularitySymbolic(Example1(), limits, 2, 2);
+  ASSERT_TRUE(s) << s.message();
   EXPECT_EQ(s->jacobian[2][0], "d2");
   EXPECT_EQ(s->jacobian[3][3], "s3");
   EXPECT_EQ(s->jacobian[4][3], "-c3");
@@ -95,16 +94,15 @@ TEST(SymbolicSingularity, Example1NoSurfaceWhenTheSlideCannotReachZero) {
   for (const auto& m : s->minors) nonzero += !m.identically_zero;
   EXPECT_EQ(nonzero, 3);
   // Without limits the slide can sit at d2 = 0, and then c3 = 0 is singular.
-  const auto free = AnalyzeSingularitySymbolic(Example1(), {}, 2, 2, &error);
-  ASSERT_TRUE(free) << error;
+  const auto free = AnalyzeSingularitySymbolic(Example1(), {}, 2, 2);
+  ASSERT_TRUE(free) << free.message();
   EXPECT_EQ(free->surface_sets.size(), 1u);
   EXPECT_EQ(free->surface_sets[0], (std::vector<std::string>{"c3", "d2"}));
 }
 
 TEST(SymbolicSingularity, Example2SurfaceIsS2SquaredPlusS3Squared) {
-  std::string error;
-  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 2, 2, &error);
-  ASSERT_TRUE(s) << error;
+  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 2, 2);
+  ASSERT_TRUE(s) << s.message();
   ASSERT_EQ(s->surface_sets.size(), 1u) << s->surface;
   EXPECT_EQ(s->surface_sets[0], (std::vector<std::string>{"s2", "s3"})) << s->surface;
   EXPECT_EQ(s->surface, "s2^2+s3^2 = 0");
@@ -114,26 +112,23 @@ TEST(SymbolicSingularity, Example2SurfaceIsS2SquaredPlusS3Squared) {
   for (const auto& m : s->minors)
     if (Rows(m.rows) == std::vector<std::string>{"vx", "vy", "vz", "wz"}) {
       // eq. 2-8 first term: a2^4 c2^2 s3^2 -> the task space of the linear velocity, S_r1 = c2 s3 (eq. 2-10).
-      std::string err;
       const auto v = EvaluateSymbolic(m.expr, {{"a2", 0.7}, {"c2", std::cos(0.4)}, {"s2", std::sin(0.4)},
-                                               {"c3", std::cos(1.1)}, {"s3", std::sin(1.1)}, {"a3", 0.2}, {"d4", 0.3}}, &err);
-      ASSERT_TRUE(v) << err;
+                                               {"c3", std::cos(1.1)}, {"s3", std::sin(1.1)}, {"a3", 0.2}, {"d4", 0.3}});
+      ASSERT_TRUE(v) << v.message();
       EXPECT_NEAR(*v * *v, std::pow(0.7, 4) * std::pow(std::cos(0.4) * std::sin(1.1), 2), 1e-12) << m.expr;
     }
 }
 
 TEST(SymbolicSingularity, Example3SameSurfaceAtFrameThree) {
-  std::string error;
-  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 3, 3, &error);
-  ASSERT_TRUE(s) << error;
+  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 3, 3);
+  ASSERT_TRUE(s) << s.message();
   EXPECT_EQ(s->surface, "s2^2+s3^2 = 0");
 }
 
 // Symbolic minors agree with the numeric ones at random configurations.
 TEST(SymbolicSingularity, MinorsEvaluateToTheNumericDeterminants) {
-  std::string error;
-  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 3, 3, &error);
-  ASSERT_TRUE(s) << error;
+  const auto s = AnalyzeSingularitySymbolic(Example2(), {}, 3, 3);
+  ASSERT_TRUE(s) << s.message();
   SerialChain c;
   c.joints = {{R::kRevolute, 0, 0, 0, k90}, {R::kRevolute, 0, 0, 0.7, k90}, {R::kRevolute, 0, 0, 0.2, k90},
               {R::kPrismatic, 0, 0, 0, 0}};
@@ -149,8 +144,8 @@ TEST(SymbolicSingularity, MinorsEvaluateToTheNumericDeterminants) {
       vals["s" + std::to_string(i + 1)] = std::sin(q[i]);
     }
     for (size_t k = 0; k < num.minors.size(); ++k) {
-      const auto v = EvaluateSymbolic(s->minors[k].expr, vals, &error);
-      ASSERT_TRUE(v) << error;
+      const auto v = EvaluateSymbolic(s->minors[k].expr, vals);
+      ASSERT_TRUE(v) << v.message();
       EXPECT_NEAR(*v, num.minors[k].det, 1e-10) << s->minors[k].expr;
     }
   }
@@ -162,15 +157,14 @@ TEST(SymbolicSingularity, StanfordArmDeterminant) {
   std::vector<SymbolicDhJoint> j = {{R::kRevolute, "d1", "0", "0", m90}, {R::kRevolute, "d2", "0", "0", p90},
                                     {R::kPrismatic, "0", m90, "0", "0"},  {R::kRevolute, "0", "0", "0", m90},
                                     {R::kRevolute, "0", "0", "0", p90},   {R::kRevolute, "d6", "0", "0", "0"}};
-  std::string error;
-  const auto s = AnalyzeSingularitySymbolic(j, {}, 3, 3, &error);
-  ASSERT_TRUE(s) << error;
+  const auto s = AnalyzeSingularitySymbolic(j, {}, 3, 3);
+  ASSERT_TRUE(s) << s.message();
   ASSERT_EQ(s->minors.size(), 1u);
   std::map<std::string, double> v = {{"d3", 0.7}, {"s2", 0.3}, {"s5", -0.6}, {"c2", 0.95}, {"c5", 0.8},
                                      {"d1", 0.2}, {"d2", 0.4}, {"d6", 0.1}, {"c4", 0.6}, {"s4", 0.8},
                                      {"c1", 1}, {"s1", 0}, {"c6", 1}, {"s6", 0}};
-  const auto det = EvaluateSymbolic(s->minors[0].expr, v, &error);
-  ASSERT_TRUE(det) << error;
+  const auto det = EvaluateSymbolic(s->minors[0].expr, v);
+  ASSERT_TRUE(det) << det.message();
   EXPECT_NEAR(std::abs(*det), 0.7 * 0.7 * 0.3 * 0.6, 1e-12) << s->minors[0].expr;
   EXPECT_NE(s->surface.find("s2 = 0"), std::string::npos) << s->surface;
   EXPECT_NE(s->surface.find("s5 = 0"), std::string::npos) << s->surface;
@@ -179,12 +173,13 @@ TEST(SymbolicSingularity, StanfordArmDeterminant) {
 
 TEST(SymbolicSingularity, RejectsBadInput) {
   std::string error;
-  EXPECT_FALSE(AnalyzeSingularitySymbolic({}, {}, 0, 0, &error));
+  EXPECT_FALSE(AnalyzeSingularitySymbolic({}, {}, 0, 0).ok());
   auto j = Example1();
   j[0].a = "2*x";  // not a number or a name
-  EXPECT_FALSE(AnalyzeSingularitySymbolic(j, {}, 2, 2, &error));
+  error = AnalyzeSingularitySymbolic(j, {}, 2, 2).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("2*x"), std::string::npos);
-  EXPECT_FALSE(AnalyzeSingularitySymbolic(Example1(), {}, 9, 2, &error));
+  EXPECT_FALSE(AnalyzeSingularitySymbolic(Example1(), {}, 9, 2).ok());
 }
 
 }  // namespace

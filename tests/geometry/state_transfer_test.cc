@@ -150,22 +150,22 @@ TEST(StateTransfer, SingleInputThreeStepWithEnergyMetricEq38To40) {
 
 TEST(StateTransfer, ValidationRejectsBadShapesAndMetrics) {
   auto p = Problem(B(), 2, InverseKind::kWeighted);
-  EXPECT_FALSE(ValidateStateTransfer(p).has_value());
+  EXPECT_TRUE(ValidateStateTransfer(p).ok());
   auto bad = p;
   bad.x0 = Eigen::Vector3d::Zero();
-  EXPECT_TRUE(ValidateStateTransfer(bad).has_value());
+  EXPECT_FALSE(ValidateStateTransfer(bad).ok());
   bad = p;
   bad.steps = 0;
-  EXPECT_TRUE(ValidateStateTransfer(bad).has_value());
+  EXPECT_FALSE(ValidateStateTransfer(bad).ok());
   bad = p;
   bad.metric_input = -Eigen::MatrixXd::Identity(2, 2);
-  EXPECT_TRUE(ValidateStateTransfer(bad).has_value());
+  EXPECT_FALSE(ValidateStateTransfer(bad).ok());
   bad = p;
   bad.metric_state = Eigen::MatrixXd::Identity(3, 3);
-  EXPECT_TRUE(ValidateStateTransfer(bad).has_value());
+  EXPECT_FALSE(ValidateStateTransfer(bad).ok());
   bad = p;
   bad.system.Ad(0, 0) = NAN;
-  EXPECT_TRUE(ValidateStateTransfer(bad).has_value());
+  EXPECT_FALSE(ValidateStateTransfer(bad).ok());
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ PlatformPose RandomPoseNear(std::mt19937& rng, const PlatformPose& home, double 
 
 TEST(StewartPresetTest, SpaceEmulatorHomeIsMidStroke) {
   const StewartPlatform p = SpaceEmulatorPlatform();
-  EXPECT_EQ(ValidatePlatform(p), std::nullopt);
+  EXPECT_TRUE(ValidatePlatform(p).ok());
   EXPECT_NEAR(p.home.p_BP.z(), 5.85 * 0.3048, 1e-12);
   const LegVector L = LegLengths(p, p.home);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(L[i], 69 * kIn, 1e-12) << "leg " << i;
@@ -251,7 +251,7 @@ StewartPlatform SpecialSixSix() {
 
 TEST(StewartForwardTest, SpecialSixSixReducesToTheOctahedron) {
   const StewartPlatform p = SpecialSixSix();
-  ASSERT_EQ(ValidatePlatform(p), std::nullopt);
+  ASSERT_TRUE(ValidatePlatform(p).ok());
   EXPECT_TRUE(IsSpecialSixSix(p));
   EXPECT_FALSE(IsOctahedral(p));
   EXPECT_FALSE(IsSpecialSixSix(SpaceEmulatorPlatform()));
@@ -289,11 +289,11 @@ TEST(StewartValidationTest, BadInputsAreReported) {
   StewartPlatform p = SpaceEmulatorPlatform();
   for (int i = 0; i < 6; ++i) p.p_BBi[i] = Eigen::Vector3d(i, 0, 0);  // collinear
   auto e = ValidatePlatform(p);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("collinear"), std::string::npos);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("collinear"), std::string::npos);
   PlatformPose nan_pose;
   nan_pose.p_BP.x() = std::nan("");
-  EXPECT_TRUE(ValidatePose(nan_pose));
+  EXPECT_FALSE(ValidatePose(nan_pose).ok());
   const StewartPlatform good = SpaceEmulatorPlatform();
   LegVector tiny = LegVector::Constant(1e-3);  // no assembly can have these legs
   EXPECT_FALSE(ForwardNewton(good, tiny, good.home));

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/status_testing.h"
 #include "cairn/render/image_io.h"
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/ginv_queries.h"
@@ -61,10 +62,10 @@ class CairndTest : public ::testing::Test {
     ASSERT_TRUE(server_.Start(args, 15s)) << server_.output();
   }
   std::unique_ptr<DdsClient> Client() {
-    std::string error;
-    auto client = DdsClient::Create(Config(), &error);
-    EXPECT_TRUE(client) << error;
-    return client;
+    auto client = DdsClient::Create(Config());
+    EXPECT_TRUE(client) << client.message();
+    if (!client) return nullptr;
+    return std::move(*client);
   }
   void TearDown() override {
     if (server_.pid() > 0) {
@@ -94,12 +95,14 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
   StartServer({"--empty"});
   const auto craters = cairn::testing::RandomCraterField(21, 15, 60.0, 1.5, 6.0);
   auto publisher = Client();
-  std::string error;
-  ASSERT_TRUE(publisher->PublishCraters("runway", 5, craters, &error)) << error;
+  {
+    const auto st = publisher->PublishCraters("runway", 5, craters);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   ASSERT_TRUE(server_.WaitForOutput("crater set version 5 installed", 15s)) << server_.output();
 
   World embedded;
-  ASSERT_EQ(embedded.SetCraters(craters, 5), std::nullopt);
+  ASSERT_TRUE(embedded.SetCraters(craters, 5).ok());
   std::vector<PathRequestMsg> requests;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-5, 65);
@@ -112,7 +115,7 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
     for (size_t i = offset; i < requests.size(); i += 2) {
       std::string e;
       auto reply = client->Call<PathQuery>(requests[i], 15s);
-      ASSERT_TRUE(reply) << e;
+      ASSERT_TRUE(reply) << reply.message();
       out->push_back(*reply);
     }
   };
@@ -163,7 +166,7 @@ TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) 
   for (const PathRequestMsg& r : hostile) {
     std::string error;
     auto reply = client->Call<PathQuery>(r, 60s);
-    ASSERT_TRUE(reply) << r.id << ": " << error;
+    ASSERT_TRUE(reply) << r.id << ": " << reply.message();
     EXPECT_EQ(reply->id, r.id);
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty()) << r.id;
@@ -172,7 +175,7 @@ TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) 
   // Still serving, and still with the bundled crater set.
   std::string error;
   auto ok = client->Call<PathQuery>(Request("after", {0, 0}, {30.48, 30.48}, 2.45), 15s);
-  ASSERT_TRUE(ok) << error;
+  ASSERT_TRUE(ok) << ok.message();
   EXPECT_EQ(ok->status, QueryStatus::kOk) << ok->message;
 }
 
@@ -181,12 +184,12 @@ TEST_F(CairndTest, InvalidCraterSetIsRejectedAndTheMapIsUnchanged) {
   auto client = Client();
   std::string error;
   auto before = client->Call<PathQuery>(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s);
-  ASSERT_TRUE(before) << error;
-  ASSERT_TRUE(client->PublishCraters("runway", 7, {{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}, &error));
+  ASSERT_TRUE(before) << before.message();
+  ASSERT_TRUE(client->PublishCraters("runway", 7, {{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}).ok());
   ASSERT_TRUE(server_.WaitForOutput("rejected crater set version 7", 15s)) << server_.output();
   EXPECT_NE(server_.output().find("self-intersecting"), std::string::npos);
   auto after = client->Call<PathQuery>(Request("before", {0, 0}, {30.48, 30.48}, 2.45), 15s);
-  ASSERT_TRUE(after) << error;
+  ASSERT_TRUE(after) << after.message();
   ExpectSameReply(*before, *after);
 }
 
@@ -196,9 +199,8 @@ TEST_F(CairndTest, LateJoinerReceivesTheCraterSet) {
   auto client = Client();  // joins after the server published
   auto craters = client->WaitCraters(1, 15s);
   ASSERT_TRUE(craters);
-  std::string error;
-  auto data = LoadRunway(DefaultRunwayDir(), &error);
-  ASSERT_TRUE(data) << error;
+  auto data = LoadRunway(DefaultRunwayDir());
+  ASSERT_TRUE(data) << data.message();
   ASSERT_EQ(craters->size(), data->craters.size());
   for (size_t i = 0; i < craters->size(); ++i) EXPECT_EQ((*craters)[i].size(), data->craters[i].size());
 }
@@ -258,8 +260,10 @@ TEST(CairnCliTest, QueryServerMatchesEmbedded) {
   const std::string remote = run("--server --domain " + std::to_string(TestDomain()));
   EXPECT_EQ(embedded, remote);
   PathReplyMsg reply;
-  std::string error;
-  ASSERT_TRUE(ParsePathReply(embedded, &reply, &error)) << error;
+  {
+    const auto st = ParsePathReply(embedded, &reply);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(reply.id, "cli-1");
   EXPECT_EQ(reply.status, QueryStatus::kOk);
   std::remove(request.c_str());
@@ -289,7 +293,7 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   t.accel_time = 0.5;
   check.trajectory = t;
   auto remote = client->Call<StewartCheckQuery>(check, 15s);
-  ASSERT_TRUE(remote) << error;
+  ASSERT_TRUE(remote) << remote.message();
   const auto local = HandleStewartCheck(check);
   EXPECT_EQ(remote->id, "check-1");
   EXPECT_EQ(remote->status, QueryStatus::kOk);
@@ -307,7 +311,7 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   const auto legs = geometry::LegLengths(platform, pose);
   fk.leg_lengths.assign(legs.data(), legs.data() + 6);
   auto fk_reply = client->Call<StewartFkQuery>(fk, 15s);
-  ASSERT_TRUE(fk_reply) << error;
+  ASSERT_TRUE(fk_reply) << fk_reply.message();
   ASSERT_EQ(fk_reply->status, QueryStatus::kOk) << fk_reply->message;
   EXPECT_LT((fk_reply->poses[0].pose.p_BP - pose.p_BP).norm(), 1e-9);
 
@@ -330,14 +334,14 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   for (int i = 0; i < 6; ++i) collinear.platform.platform.p_BBi[i] = Eigen::Vector3d(0.1 * i, 0, 0);
   for (const auto& r : {five, unknown}) {
     auto reply = client->Call<StewartFkQuery>(r, 15s);
-    ASSERT_TRUE(reply) << error;
+    ASSERT_TRUE(reply) << reply.message();
     EXPECT_EQ(reply->id, r.id);
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty());
   }
   for (const auto& r : {nan_pose, collinear}) {
     auto reply = client->Call<StewartCheckQuery>(r, 15s);
-    ASSERT_TRUE(reply) << error;
+    ASSERT_TRUE(reply) << reply.message();
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << r.id;
     EXPECT_FALSE(reply->message.empty());
   }
@@ -345,7 +349,7 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   unreachable.id = "unreachable";
   unreachable.leg_lengths.assign(6, 0.01);
   auto none = client->Call<StewartFkQuery>(unreachable, 15s);
-  ASSERT_TRUE(none) << error;
+  ASSERT_TRUE(none) << none.message();
   EXPECT_EQ(none->status, QueryStatus::kNoSolution);
   auto again = client->Call<StewartFkQuery>(fk, 15s);
   ASSERT_TRUE(again);
@@ -371,7 +375,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   cal.platform = {"calibration_study", nominal};
   cal.measurements = campaign.measurements;
   auto remote = client->Call<StewartCalibrateQuery>(cal, 30s);
-  ASSERT_TRUE(remote) << error;
+  ASSERT_TRUE(remote) << remote.message();
   ASSERT_EQ(remote->status, QueryStatus::kOk) << remote->message;
   const auto local = HandleStewartCalibrate(cal);
   EXPECT_EQ(remote->params.ToVector(), local.params.ToVector());
@@ -381,7 +385,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   too_few.id = "cal-few";
   too_few.measurements.resize(3);
   auto rejected = client->Call<StewartCalibrateQuery>(too_few, 30s);
-  ASSERT_TRUE(rejected) << error;
+  ASSERT_TRUE(rejected) << rejected.message();
   EXPECT_EQ(rejected->status, QueryStatus::kInvalidRequest);
 
   StewartWorkspaceRequestMsg ws;
@@ -390,7 +394,7 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   ws.resolution = 0.1;
   ws.orientation_at = ws.platform.platform.home.p_BP;
   auto remote_ws = client->Call<StewartWorkspaceQuery>(ws, 30s);
-  ASSERT_TRUE(remote_ws) << error;
+  ASSERT_TRUE(remote_ws) << remote_ws.message();
   const auto local_ws = HandleStewartWorkspace(ws);
   ASSERT_EQ(remote_ws->status, QueryStatus::kOk);
   EXPECT_EQ(remote_ws->grid.count, local_ws.grid.count);
@@ -410,7 +414,7 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   auto client = Client();
   std::string error;
   auto a = client->Call<ArcLengthQuery>({"arc", 0.4 * perception::RiceMeanFactor(2.5), std::sqrt(1.32)}, 15s);
-  ASSERT_TRUE(a) << error;
+  ASSERT_TRUE(a) << a.message();
   EXPECT_EQ(a->status, QueryStatus::kOk);
   EXPECT_NEAR(a->s0, 1.0, 1e-9);
   PredictRequestMsg p;
@@ -421,7 +425,7 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   }
   p.horizon = 0.5;
   auto remote = client->Call<PredictQuery>(p, 15s);
-  ASSERT_TRUE(remote) << error;
+  ASSERT_TRUE(remote) << remote.message();
   const auto local = HandlePredict(p);
   EXPECT_EQ(remote->prediction.position, local.prediction.position);
   EXPECT_EQ(remote->prediction.curvature, local.prediction.curvature);
@@ -439,18 +443,20 @@ namespace {
 TEST_F(CairndTest, TrackPointsBecomeTracksOnCairnTracks) {
   StartServer();
   auto client = Client();
-  std::string error;
   const double R = 0.5, v = 0.15;
   Tracker local;
   std::optional<TrackMsg> expected;
   for (int k = 0; k < 60; ++k) {
     const double t = k / 60.0, a = v * t / R;
     const Eigen::Vector3d p(R * std::cos(a), R * std::sin(a), 0.05);
-    ASSERT_TRUE(client->PublishTrackPoint("train", t, p, &error)) << error;
-    if (auto m = local.Add("train", t, p, &error)) expected = m;
+    {
+    const auto st = client->PublishTrackPoint("train", t, p);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+    if (auto m = local.Add("train", t, p); m && m->has_value()) expected = **m;
   }
   // A point out of time order is rejected by cairnd (logged) and does not disturb the track.
-  ASSERT_TRUE(client->PublishTrackPoint("train", 0.5, Eigen::Vector3d(9, 9, 9), &error));
+  ASSERT_TRUE(client->PublishTrackPoint("train", 0.5, Eigen::Vector3d(9, 9, 9)).ok());
   auto track = client->WaitTrack("train", 60, 15s);
   ASSERT_TRUE(track);
   ASSERT_TRUE(expected);
@@ -472,19 +478,22 @@ TEST_F(CairndTest, PathQueriesAvoidTrackedMovingObstacles) {
   for (int k = 0; k < 60; ++k) {
     const double t = k / 60.0;
     const Eigen::Vector3d p(10 + noise(rng), -4 + 1.2 * t + noise(rng), 0.9);
-    ASSERT_TRUE(client->PublishTrackPoint("walker", t, p, &error)) << error;
+    {
+    const auto st = client->PublishTrackPoint("walker", t, p);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   }
   auto track = client->WaitTrack("walker", 60, 15s);
   ASSERT_TRUE(track);
   PathRequestMsg r = Request("cross", {0, 0}, {20, 0}, 0.5);
   r.moving_horizon = 8;
   auto straight = client->Call<PathQuery>(r, 15s);
-  ASSERT_TRUE(straight) << error;
+  ASSERT_TRUE(straight) << straight.message();
   EXPECT_NEAR(straight->length, 20.0, 1e-9);
   r.use_tracks = true;
   r.track_radius = 0.6;
   auto around = client->Call<PathQuery>(r, 15s);
-  ASSERT_TRUE(around) << error;
+  ASSERT_TRUE(around) << around.message();
   ASSERT_EQ(around->status, QueryStatus::kOk) << around->message;
   EXPECT_GT(around->length, 20.0 + 1e-3);
   MovingObstacleMsg m;
@@ -521,48 +530,63 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   const auto t = 20s;
   {
     GinvRequestMsg r;
-    ASSERT_TRUE(ParseGinvRequest(Example("ginv.json"), &r, &error)) << error;
+    ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(Example("ginv.json"), &r)));
     auto remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(GinvReplyToJson(*remote), GinvReplyToJson(HandleGinv(r)));
   }
   {
     StateTransferRequestMsg r;
-    ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
+    {
+    const auto st = ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto remote = client->Call<StateTransferQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(StateTransferReplyToJson(*remote), StateTransferReplyToJson(HandleStateTransfer(r)));
   }
   {
     NullSpaceStepRequestMsg r;
-    ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
+    {
+    const auto st = ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto remote = client->Call<NullSpaceStepQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(NullSpaceStepReplyToJson(*remote), NullSpaceStepReplyToJson(HandleNullSpaceStep(r)));
   }
   for (const char* name : {"singularity_rrrp.json", "singularity_stanford.json"}) {
     SingularityRequestMsg r;
-    ASSERT_TRUE(ParseSingularityRequest(Example(name), &r, &error)) << error;
+    {
+    const auto st = ParseSingularityRequest(Example(name), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto remote = client->Call<SingularityQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(SingularityReplyToJson(*remote), SingularityReplyToJson(HandleSingularity(r))) << name;
   }
   {
     WorkspaceMapRequestMsg r;
-    ASSERT_TRUE(ParseWorkspaceMapRequest(Example("workspace_map_laser_tracker.json"), &r, &error)) << error;
+    {
+    const auto st = ParseWorkspaceMapRequest(Example("workspace_map_laser_tracker.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto remote = client->Call<WorkspaceMapQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(WorkspaceMapReplyToJson(*remote), WorkspaceMapReplyToJson(HandleWorkspaceMap(r)));
   }
   {
     InterceptRequestMsg r;
-    ASSERT_TRUE(ParseInterceptRequest(Example("predict_intercept_arm.json"), &r, &error)) << error;
+    {
+    const auto st = ParseInterceptRequest(Example("predict_intercept_arm.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto remote = client->Call<InterceptQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
     EXPECT_EQ(InterceptReplyToJson(*remote), InterceptReplyToJson(HandleIntercept(r)));
   }
@@ -573,12 +597,12 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     r.matrix = Eigen::MatrixXd::Identity(2, 3);
     r.metric_domain = -Eigen::MatrixXd::Identity(3, 3);
     auto remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->id, "indefinite");
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
     r.metric_domain = Eigen::MatrixXd::Identity(2, 2);  // wrong size
     remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
   }
   {
@@ -586,34 +610,43 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
     r.id = "no-joints";
     r.q = Eigen::VectorXd();
     auto remote = client->Call<SingularityQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
     EXPECT_NE(remote->message.find("no joints"), std::string::npos) << remote->message;
   }
   {
     NullSpaceStepRequestMsg r;
-    ASSERT_TRUE(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r, &error)) << error;
+    {
+    const auto st = ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     r.id = "nan-q";
     r.q[2] = std::numeric_limits<double>::quiet_NaN();
     auto remote = client->Call<NullSpaceStepQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->id, "nan-q");
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
     EXPECT_NE(remote->message.find("q[2]"), std::string::npos) << remote->message;
   }
   {
     StateTransferRequestMsg r;
-    ASSERT_TRUE(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r, &error)) << error;
+    {
+    const auto st = ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     r.id = "non-square-metric";
     r.metric_state = Eigen::MatrixXd::Identity(4, 3);
     auto remote = client->Call<StateTransferQuery>(r, t);
-    ASSERT_TRUE(remote) << error;
+    ASSERT_TRUE(remote) << remote.message();
     EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
   }
   SingularityRequestMsg ok;
-  ASSERT_TRUE(ParseSingularityRequest(Example("singularity_stanford.json"), &ok, &error)) << error;
+  {
+    const auto st = ParseSingularityRequest(Example("singularity_stanford.json"), &ok);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto after = client->Call<SingularityQuery>(ok, t);
-  ASSERT_TRUE(after) << error;
+  ASSERT_TRUE(after) << after.message();
   EXPECT_EQ(after->status, QueryStatus::kOk);
 }
 
@@ -689,9 +722,8 @@ TEST(CairnCliTest, StereoWritesAFilteredPointCloud) {
   auto [code4, out4] = RunCli(base + " --focal 935 --baseline 0.16 --voxel 0.01");
   EXPECT_NE(code4, 0);
   EXPECT_NE(out4.find("2^31"), std::string::npos) << out4;
-  std::string error;
-  auto pts = perception::ReadPointCloud(pcd, &error);
-  ASSERT_TRUE(pts) << error;
+  auto pts = perception::ReadPointCloud(pcd);
+  ASSERT_TRUE(pts) << pts.message();
   EXPECT_EQ(static_cast<int>(pts->size()), c["after_outliers"].get<int>());
   const double z_min = 935 * 0.16 / 64, z_max = 935 * 0.16 / 1;  // disparities 1..64 px
   for (const auto& p : *pts) {
@@ -707,12 +739,12 @@ TEST(CairnCliTest, StereoWritesAFilteredPointCloud) {
   std::remove(pcd.c_str());
 }
 
-bool Publish(DdsClient& c, const std::string& id, const SensorSample& s, std::string* error) {
+Status Publish(DdsClient& c, const std::string& id, const SensorSample& s) {
   switch (s.kind) {
-    case SampleKind::kCloud: return c.PublishCloud(id, s.t, s.cloud, error);
-    case SampleKind::kSonar: return c.PublishSonar(id, s.t, s.sonar, error);
-    case SampleKind::kSkin: return c.PublishSkin(id, s.t, s.skin, error);
-    default: return false;
+    case SampleKind::kCloud: return c.PublishCloud(id, s.t, s.cloud);
+    case SampleKind::kSonar: return c.PublishSonar(id, s.t, s.sonar);
+    case SampleKind::kSkin: return c.PublishSkin(id, s.t, s.skin);
+    default: return Error{"not a sensor sample"};
   }
 }
 
@@ -732,7 +764,10 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   std::string error;
   const auto stream = MapStream(40);
   for (const auto& [id, s] : stream) {
-    ASSERT_TRUE(Publish(*sensors, id, s, &error)) << error;
+    {
+    const auto st = Publish(*sensors, id, s);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto ack = sensors->WaitAck(id, 15s);
     ASSERT_TRUE(ack) << id;
     EXPECT_TRUE(ack->accepted) << ack->message;
@@ -740,21 +775,21 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   SensorSample bad;
   bad.kind = SampleKind::kCloud;
   bad.cloud.points = {{1, std::numeric_limits<float>::quiet_NaN(), 0}};
-  ASSERT_TRUE(sensors->PublishCloud("bad-cloud", 9, bad.cloud, &error));
+  ASSERT_TRUE(sensors->PublishCloud("bad-cloud", 9, bad.cloud).ok());
   auto nack = sensors->WaitAck("bad-cloud", 15s);
   ASSERT_TRUE(nack);
   EXPECT_FALSE(nack->accepted);
   EXPECT_NE(nack->message.find("not finite"), std::string::npos) << nack->message;
   SonarSample bad_sonar;
   bad_sonar.reading.range = std::numeric_limits<double>::quiet_NaN();
-  ASSERT_TRUE(sensors->PublishSonar("bad-sonar", 9, bad_sonar, &error));
+  ASSERT_TRUE(sensors->PublishSonar("bad-sonar", 9, bad_sonar).ok());
   auto nack2 = sensors->WaitAck("bad-sonar", 15s);
   ASSERT_TRUE(nack2);
   EXPECT_FALSE(nack2->accepted);
 
   auto reader = Client();
-  auto map = reader->Map(20s, &error);
-  ASSERT_TRUE(map) << error;
+  auto map = reader->Map(20s);
+  ASSERT_TRUE(map) << map.message();
   EXPECT_EQ(map->seq, 40u);
   EXPECT_EQ(map->resolution, 0.1);
   const std::string out = dir + "/offline.bt";
@@ -773,7 +808,7 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   q.max_range = 10;
   q.map = out;
   auto remote = reader->Call<MapQueryQuery>(q, 15s);
-  ASSERT_TRUE(remote) << error;
+  ASSERT_TRUE(remote) << remote.message();
   const auto local = HandleMapQueryFile(q);
   EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
   EXPECT_TRUE(remote->hit);
@@ -781,7 +816,7 @@ TEST_F(CairndTest, StreamedSensorsGiveTheMapOfAnOfflineBuildOfTheLog) {
   EXPECT_LT((remote->hit_point - local.hit_point).norm(), 1e-9);
   q.kind = "bogus";
   remote = reader->Call<MapQueryQuery>(q, 15s);
-  ASSERT_TRUE(remote) << error;
+  ASSERT_TRUE(remote) << remote.message();
   EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
 }
 
@@ -798,12 +833,14 @@ TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
   FILE* recorder = popen(cmd.c_str(), "r");
   ASSERT_TRUE(recorder);
   auto sensors = Client();
-  std::string error;
   // cairnd and the recorder must both be subscribed before anything is sent (volatile topics).
   for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
     ASSERT_TRUE(sensors->WaitForSensorReaders(kind, 2, 60s)) << kind;
   for (const auto& [id, s] : stream) {
-    ASSERT_TRUE(Publish(*sensors, id, s, &error)) << error;
+    {
+    const auto st = Publish(*sensors, id, s);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto ack = sensors->WaitAck(id, 15s);
     ASSERT_TRUE(ack && ack->accepted) << id;
   }
@@ -813,11 +850,11 @@ TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
   EXPECT_EQ(pclose(recorder), 0);
   EXPECT_NE(out.find("\"samples\": 12"), std::string::npos) << out;
   auto reader = Client();
-  auto map = reader->Map(20s, &error);
-  ASSERT_TRUE(map) << error;
+  auto map = reader->Map(20s);
+  ASSERT_TRUE(map) << map.message();
   perception::WorldModel offline(0.1);
-  auto built = BuildMapFromLog(log, &offline, nullptr, &error);
-  ASSERT_TRUE(built) << error;
+  auto built = BuildMapFromLog(log, &offline, nullptr);
+  ASSERT_TRUE(built) << built.message();
   EXPECT_EQ(built->applied, 12);
   EXPECT_EQ(map->bytes, offline.BinaryBytes());
 }
@@ -830,26 +867,29 @@ TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
   std::string error;
   const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   DdsClient::StereoPairMsg pair;
-  auto L = LoadGrayPng(d + "cones_left.png", &error);
-  auto R = LoadGrayPng(d + "cones_right.png", &error);
+  auto L = LoadGrayPng(d + "cones_left.png");
+  auto R = LoadGrayPng(d + "cones_right.png");
   ASSERT_TRUE(L && R) << error;
   pair.left = *L;
   pair.right = *R;
   pair.camera = {400, 0.16, 225, 187};
   pair.position = Eigen::Vector3d(0, 0, 1);
-  ASSERT_TRUE(client->PublishStereo("cones", 1.0, pair, &error)) << error;
+  {
+    const auto st = client->PublishStereo("cones", 1.0, pair);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto ack = client->WaitAck("cones", 20s);
   ASSERT_TRUE(ack);
   EXPECT_TRUE(ack->accepted) << ack->message;
   MapQueryRequestMsg q;
   q.kind = "stats";
   auto stats = client->Call<MapQueryQuery>(q, 15s);
-  ASSERT_TRUE(stats) << error;
+  ASSERT_TRUE(stats) << stats.message();
   EXPECT_GT(stats->stats.occupied_leaves, 1000u);
   EXPECT_EQ(stats->seq, 1u);
   pair.right.width = 10;  // malformed
   pair.right.data.resize(10 * pair.right.height);
-  ASSERT_TRUE(client->PublishStereo("bad", 2.0, pair, &error));
+  ASSERT_TRUE(client->PublishStereo("bad", 2.0, pair).ok());
   auto nack = client->WaitAck("bad", 20s);
   ASSERT_TRUE(nack);
   EXPECT_FALSE(nack->accepted);
@@ -868,29 +908,32 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   wall.origin = Eigen::Vector3d(0, 0, 0.5);
   for (double y = -1.5; y <= 1.5; y += 0.05)
     for (double z = 0.3; z <= 1.2; z += 0.05) wall.points.emplace_back(5.02f, float(y), float(z));
-  ASSERT_TRUE(client->PublishCloud("wall", 1.0, wall, &error)) << error;
+  {
+    const auto st = client->PublishCloud("wall", 1.0, wall);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto ack = client->WaitAck("wall", 15s);
   ASSERT_TRUE(ack && ack->accepted);
   PathRequestMsg r = Request("straight", {0, 0}, {10, 0}, 0.3);
   auto straight = client->Call<PathQuery>(r, 20s);
-  ASSERT_TRUE(straight) << error;
+  ASSERT_TRUE(straight) << straight.message();
   ASSERT_EQ(straight->status, QueryStatus::kOk) << straight->message;
   EXPECT_NEAR(straight->length, 10.0, 1e-9);  // the craters alone: nothing in the way
   r.id = "around";
   r.use_map = true;
   auto around = client->Call<PathQuery>(r, 20s);
-  ASSERT_TRUE(around) << error;
+  ASSERT_TRUE(around) << around.message();
   ASSERT_EQ(around->status, QueryStatus::kOk) << around->message;
   EXPECT_EQ(around->id, "around");
   EXPECT_NE(around->message.find("4 obstacles from the map"), std::string::npos) << around->message;  // 3 m of wall in 1 m tiles (y = -1.5 .. 1.5)
   EXPECT_GT(around->length, 10.2);
   // Clear of every occupied wall voxel: the hull covers each voxel's cell, grown by the radius.
-  auto map = client->Map(20s, &error);
-  ASSERT_TRUE(map) << error;
+  auto map = client->Map(20s);
+  ASSERT_TRUE(map) << map.message();
   const std::string bt = dir + "/served.bt";
   std::ofstream(bt, std::ios::binary) << map->bytes;
-  auto served = perception::WorldModel::Read(bt, &error);
-  ASSERT_TRUE(served) << error;
+  auto served = perception::WorldModel::Read(bt);
+  ASSERT_TRUE(served) << served.message();
   int checked = 0;
   for (const auto& [c, size] : served->OccupiedLeaves()) {
     if (c.z() < 0.15 || c.z() > 2.0) continue;
@@ -909,14 +952,14 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   auto [code, out] = RunCli("query " + request);
   EXPECT_EQ(code, 0) << out;
   PathReplyMsg embedded;
-  ASSERT_TRUE(ParsePathReply(out.substr(out.find('{')), &embedded, &error)) << error << out;  // after OctoMap's stderr line
+  ASSERT_TRUE(cairn::testing::IsOk(ParsePathReply(out.substr(out.find('{')), &embedded))) << out;  // after OctoMap's stderr line
   ExpectSameReply(embedded, *around);
   // A bad band is refused with the values.
   r.id = "bad-band";
   r.map_z_min = 1.0;
   r.map_z_max = 0.5;
   auto bad = client->Call<PathQuery>(r, 20s);
-  ASSERT_TRUE(bad) << error;
+  ASSERT_TRUE(bad) << bad.message();
   EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
   EXPECT_EQ(bad->id, "bad-band");
   EXPECT_NE(bad->message.find("map_z_min must be below map_z_max"), std::string::npos) << bad->message;
@@ -931,19 +974,22 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   const std::string dir = FreshDataDir("crash");
   DdsConfig udp = Config();
   udp.shared_memory = false;
-  std::string error;
   StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5", "--no-shm"});
-  auto sensors = DdsClient::Create(udp, &error);
-  ASSERT_TRUE(sensors) << error;
+  auto created = DdsClient::Create(udp);
+  ASSERT_TRUE(created) << created.message();
+  std::unique_ptr<DdsClient> sensors = std::move(*created);
   const auto stream = MapStream(40);
   size_t acked = 0;
   for (size_t k = 0; k < 15; ++k) {
-    ASSERT_TRUE(Publish(*sensors, stream[k].first, stream[k].second, &error)) << error;
+    {
+    const auto st = Publish(*sensors, stream[k].first, stream[k].second);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     auto ack = sensors->WaitAck(stream[k].first, 15s);
     ASSERT_TRUE(ack && ack->accepted);
     acked = k + 1;
   }
-  for (size_t k = 15; k < 40; ++k) ASSERT_TRUE(Publish(*sensors, stream[k].first, stream[k].second, &error));
+  for (size_t k = 15; k < 40; ++k) ASSERT_TRUE(Publish(*sensors, stream[k].first, stream[k].second).ok());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   server_.Stop(SIGKILL, 10s);  // mid-stream: the last samples are still on their way
   for (size_t k = 15; k < 40; ++k) {  // acknowledgements that arrived before the kill
@@ -953,10 +999,10 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   }
   sensors.reset();
   StartServer({"--empty", "--data-dir", dir, "--snapshot-every", "5", "--no-shm"});
-  auto reader = DdsClient::Create(udp, &error);
-  ASSERT_TRUE(reader) << error;
-  auto map = reader->Map(20s, &error);
-  ASSERT_TRUE(map) << error;
+  auto reader = DdsClient::Create(udp);
+  ASSERT_TRUE(reader) << reader.message();
+  auto map = reader->Map(20s);
+  ASSERT_TRUE(map) << map.message();
   EXPECT_GE(map->seq, acked);
   EXPECT_LE(map->seq, 40u);
   std::printf("killed with %zu acknowledged; %llu samples recovered from snapshot + log\n", acked,
@@ -1024,9 +1070,9 @@ TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
   ASSERT_TRUE(client->WaitForServer(15s));
   NullSpaceStepRequestMsg n;
   std::string error;
-  ASSERT_TRUE(ParseNullSpaceStepRequest(
+  ASSERT_TRUE(cairn::testing::IsOk(ParseNullSpaceStepRequest(
       R"({"type":"null_space_step","id":"huge","chain":"rr1207","q":[0.3,0.7,-0.2,1.1,0.4,-0.6,0.2],"velocity":[0.05,0,0],"spheres":[{"center":[0.5,0,0.5],"radius":1e300}]})",
-      &n, &error))
+      &n)))
       << error;
   auto huge = client->Call<NullSpaceStepQuery>(n, 15s);
   ASSERT_TRUE(huge) << huge.message();
@@ -1043,8 +1089,8 @@ TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
   for (int i = 1; i <= 6; ++i)
     dh += std::string(i > 1 ? "," : "") + R"({"joint":"R","d":"d)" + std::to_string(i) + R"(","a":"a)" + std::to_string(i) +
           R"(","alpha":"al)" + std::to_string(i) + R"("})";
-  ASSERT_TRUE(ParseSingularityRequest(R"({"type":"singularity","id":"swell","chain":{"dh":[)" + dh + R"(]},"symbolic":true})",
-                                      &s, &error))
+  ASSERT_TRUE(cairn::testing::IsOk(ParseSingularityRequest(R"({"type":"singularity","id":"swell","chain":{"dh":[)" + dh + R"(]},"symbolic":true})",
+                                      &s)))
       << error;
   auto swell = client->Call<SingularityQuery>(s, 15s);
   ASSERT_TRUE(swell) << swell.message();
@@ -1061,30 +1107,35 @@ TEST_F(CairndTest, PoisonPillCloudIsRefusedAndARestartServesEveryEarlierSample) 
   const std::string dir = FreshDataDir("poison");
   StartServer({"--empty", "--data-dir", dir});
   auto client = Client();
-  std::string error;
   CloudSample wall;
   wall.origin = Eigen::Vector3d(0, 0, 0.5);
   for (double y = -1.5; y <= 1.5; y += 0.1) wall.points.emplace_back(5.02f, float(y), 0.8f);
-  ASSERT_TRUE(client->PublishCloud("good", 1.0, wall, &error)) << error;
+  {
+    const auto st = client->PublishCloud("good", 1.0, wall);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto ack = client->WaitAck("good", 15s);
   ASSERT_TRUE(ack && ack->accepted);
   CloudSample pill;
   std::mt19937 rng(15);
   std::uniform_real_distribution<float> u(-100, 100);
   for (int i = 0; i < 100000; ++i) pill.points.emplace_back(3000.f, u(rng), u(rng));
-  ASSERT_TRUE(client->PublishCloud("pill", 2.0, pill, &error)) << error;
+  {
+    const auto st = client->PublishCloud("pill", 2.0, pill);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto nack = client->WaitAck("pill", 30s);
   ASSERT_TRUE(nack);
   EXPECT_FALSE(nack->accepted);
   EXPECT_NE(nack->message.find("voxels"), std::string::npos) << nack->message;
-  auto before = client->Map(20s, &error);
-  ASSERT_TRUE(before) << error;
+  auto before = client->Map(20s);
+  ASSERT_TRUE(before) << before.message();
   client.reset();
   ASSERT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
   StartServer({"--empty", "--data-dir", dir});
   auto again = Client();
-  auto after = again->Map(20s, &error);
-  ASSERT_TRUE(after) << error;
+  auto after = again->Map(20s);
+  ASSERT_TRUE(after) << after.message();
   EXPECT_EQ(after->seq, before->seq);
   EXPECT_EQ(after->bytes, before->bytes);
 }
@@ -1099,10 +1150,10 @@ struct FloodTimes {
 FloodTimes FloodThenProbe(DdsClient* flood, DdsClient* other, int count, int cells) {
   WorkspaceMapRequestMsg slow;
   std::string error;
-  EXPECT_TRUE(ParseWorkspaceMapRequest(R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[)" +
+  EXPECT_TRUE(cairn::testing::IsOk(ParseWorkspaceMapRequest(R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[)" +
                                            std::to_string(cells) + "," + std::to_string(cells) +
                                            R"(],"measure":"condition"})",
-                                       &slow, &error))
+                                       &slow)))
       << error;
   FloodTimes times;
   times.flood_done.resize(count);
@@ -1189,11 +1240,13 @@ TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
   auto first = client->Call<PathQuery>(probe, 60s);  // the empty world: records radius 0.7 as used
   ASSERT_TRUE(first && first->status == QueryStatus::kOk) << first.message();
   const auto craters = cairn::testing::RandomCraterField(17, 1200, 500.0, 1.0, 5.0);
-  std::string error;
-  ASSERT_TRUE(client->PublishCraters("runway", 2, craters, &error)) << error;
+  {
+    const auto st = client->PublishCraters("runway", 2, craters);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   ASSERT_TRUE(server_.WaitForOutput("crater set version 2 installed", 30s)) << server_.output();
   World embedded;
-  ASSERT_EQ(embedded.SetCraters(craters, 2), std::nullopt);
+  ASSERT_TRUE(embedded.SetCraters(craters, 2).ok());
   const auto t0 = std::chrono::steady_clock::now();
   const PathReplyMsg expected = HandlePath(probe, embedded);
   const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1221,11 +1274,10 @@ TEST_F(CairndTest, ASeededOmplPathOverDdsEqualsTheEmbeddedOne) {
   r.planner = "RRTConnect";
   r.time_limit = 5;
   r.seed = 42;
-  std::string error;
-  auto runway = LoadRunway(DefaultRunwayDir(), &error);
-  ASSERT_TRUE(runway) << error;
+  auto runway = LoadRunway(DefaultRunwayDir());
+  ASSERT_TRUE(runway) << runway.message();
   World embedded_world;
-  ASSERT_EQ(embedded_world.SetCraters(runway->craters, 1), std::nullopt);
+  ASSERT_TRUE(embedded_world.SetCraters(runway->craters, 1).ok());
   const PathReplyMsg embedded = HandlePath(r, embedded_world);
   ASSERT_EQ(embedded.status, QueryStatus::kOk) << embedded.message;
   auto remote = client->Call<PathQuery>(r, 30s);
@@ -1266,8 +1318,8 @@ TEST_F(CairndTest, PlayingTheDemoLogGivesTheOfflineMap) {
   const auto report = nlohmann::json::parse(out);
   perception::WorldModel offline(0.1);
   std::string error;
-  const auto built = BuildMapFromLog(log, &offline, nullptr, &error);
-  ASSERT_TRUE(built) << error;
+  const auto built = BuildMapFromLog(log, &offline, nullptr);
+  ASSERT_TRUE(built) << built.message();
   EXPECT_EQ(report["samples"], built->applied);
   EXPECT_EQ(report["acknowledged"], built->applied);
   EXPECT_EQ(report["rejected"], 0);
@@ -1286,16 +1338,16 @@ TEST_F(CairndTest, PlayingTheDemoLogGivesTheOfflineMap) {
   EXPECT_EQ(served->stats.occupied_leaves, expected.occupied_leaves);
   EXPECT_EQ(served->stats.free_leaves, expected.free_leaves);
   EXPECT_EQ(served->seq, static_cast<uint64_t>(built->applied));
-  auto map = client->Map(20s, &error);
-  ASSERT_TRUE(map) << error;
+  auto map = client->Map(20s);
+  ASSERT_TRUE(map) << map.message();
   EXPECT_EQ(map->bytes, offline.BinaryBytes());
 
   // A log with a sample cairnd refuses (a NaN sonar range, written past validation).
   const std::string bad = dir + "_bad.cairnlog";
   std::filesystem::remove(bad);
   {
-    auto w = SensorLogWriter::Open(bad, &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(bad);
+    ASSERT_TRUE(w) << w.message();
     auto stream = MapStream(5);
     uint64_t seq = 0;
     for (auto& [id, s] : stream) {
@@ -1304,7 +1356,10 @@ TEST_F(CairndTest, PlayingTheDemoLogGivesTheOfflineMap) {
         s.kind = SampleKind::kSonar;
         s.sonar.reading.range = std::numeric_limits<double>::quiet_NaN();
       }
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     }
   }
   auto [code2, out2] = RunCli("play " + bad + " --rate 0 --domain " + std::to_string(TestDomain()), true);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/status_testing.h"
 #include "cairn/services/handlers.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/detail/query_idl.h"
@@ -63,18 +64,21 @@ class ExamplesTest : public ::testing::Test {
     // One map for both sides: the bundled drive log.
     const std::string log = std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog";
     fs::copy_file(log, dir_ + "/data/sensors.cairnlog");
-    std::string error;
-    const auto built = BuildMapFromLog(log, &map_, nullptr, &error);
-    ASSERT_TRUE(built) << error;
+    const auto built = BuildMapFromLog(log, &map_, nullptr);
+    ASSERT_TRUE(built) << built.message();
     log_seq_ = static_cast<uint64_t>(built->applied);
     map_file_ = dir_ + "/world.bt";
-    ASSERT_TRUE(map_.WriteBinary(map_file_, &error)) << error;
+    {
+    const auto st = map_.WriteBinary(map_file_);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     ASSERT_TRUE(server_.Start({"--domain", std::to_string(TestDomain()), "--data-dir", dir_ + "/data"}, 20s))
         << server_.output();
     DdsConfig config;
     config.domain_id = TestDomain();
-    client_ = DdsClient::Create(config, &error);
-    ASSERT_TRUE(client_) << error;
+    auto created = DdsClient::Create(config);
+    ASSERT_TRUE(created) << created.message();
+    client_ = std::move(*created);
     ASSERT_TRUE(client_->WaitForServer(15s));
   }
   void TearDown() override {
@@ -88,8 +92,10 @@ class ExamplesTest : public ::testing::Test {
   template <typename Q>
   void Check(const std::string& text) {
     typename Q::Request request;
-    std::string error;
-    ASSERT_TRUE(Q::ParseJson(text, &request, &error)) << error;
+    {
+    const auto st = Q::ParseJson(text, &request);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     // Message -> IDL -> message keeps everything the IDL carries.
     const auto idl = detail::ToIdl(request);
     EXPECT_TRUE(detail::ToIdl(detail::FromIdl(idl)) == idl) << "request IDL round trip";
@@ -98,7 +104,7 @@ class ExamplesTest : public ::testing::Test {
       // request back; a JSON-only field such as an embedded query's map file is not on the wire).
       const std::string written = RequestFieldsToJson(request, Q::kName);
       typename Q::Request reread;
-      ASSERT_TRUE(Q::ParseJson(written, &reread, &error)) << error << "\n" << written;
+      ASSERT_TRUE(cairn::testing::IsOk(Q::ParseJson(written, &reread))) << "\n" << written;
       auto through_idl = detail::FromIdl(detail::ToIdl(reread));
       if constexpr (std::is_same_v<Q, PathQuery> || std::is_same_v<Q, MapQueryQuery>) through_idl.map = reread.map;
       EXPECT_EQ(RequestFieldsToJson(through_idl, Q::kName), written) << "request JSON round trip";
@@ -109,7 +115,7 @@ class ExamplesTest : public ::testing::Test {
     auto crater_file = ReadCraterFile(std::string(CAIRN_SOURCE_DIR) + "/data/runway/craters.json");
     ASSERT_TRUE(crater_file) << crater_file.message();
     craters = *crater_file;
-    ASSERT_EQ(world.SetCraters(craters, 1), std::nullopt);
+    ASSERT_TRUE(world.SetCraters(craters, 1).ok());
     QueryContext context;
     context.world = &world;
     auto embedded_request = request;
@@ -155,7 +161,6 @@ TEST_F(ExamplesTest, EachParsesRoundTripsAndCairndAgreesWithEmbedded) {
 TEST(Examples, EveryRegisteredQueryHasAnExample) {
   std::set<std::string> covered;
   for (const auto& name : RequestExamples()) {
-    std::string error;
     if (auto type = RequestType(Slurp(kExamples + "/" + name))) covered.insert(*type);
   }
   for (const auto& q : QueryNames()) EXPECT_TRUE(covered.count(q)) << "no docs/examples request of type " << q;

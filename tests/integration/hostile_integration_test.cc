@@ -56,16 +56,16 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
   DdsConfig config;
   config.domain_id = domain;
   std::string error;
-  auto hostile = DdsClient::Create(config, &error);
-  auto probe = DdsClient::Create(config, &error);
-  ASSERT_TRUE(hostile && probe) << error;
+  auto hostile = DdsClient::Create(config);
+  auto probe = DdsClient::Create(config);
+  ASSERT_TRUE(hostile && probe) << hostile.message() << probe.message();
   ASSERT_TRUE(hostile->WaitForServer(15s) && probe->WaitForServer(15s));
 
   // The probe: the paper's path on the bundled runway, whose embedded answer is known.
-  auto runway = sim::LoadRunway(sim::DefaultRunwayDir(), &error);
-  ASSERT_TRUE(runway) << error;
+  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  ASSERT_TRUE(runway) << runway.message();
   World world;
-  ASSERT_EQ(world.SetCraters(runway->craters, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters(runway->craters, 1).ok());
   PathRequestMsg path;
   path.query = {{0, 0}, {100 * sim::kFoot, 100 * sim::kFoot}, 2.45, 0.02};
   const PathReplyMsg expected = HandlePath(path, world);
@@ -99,8 +99,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
       VisitQuery(type, [&](auto q) {
         using Q = decltype(q);
         typename Q::Request request;
-        std::string why;
-        if (!Q::ParseJson(text, &request, &why)) {
+        if (auto st = Q::ParseJson(text, &request); !st.ok()) {
           ++refused_locally;  // never leaves the client: the JSON boundary refused it
           return;
         }

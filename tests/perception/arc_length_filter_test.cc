@@ -90,9 +90,8 @@ TEST(PredictTrackTest, ConstantCurvaturePredictionErrorIsBoundedByTheNoise) {
     double worst = 0;
     for (uint32_t seed = 1; seed <= 5; ++seed) {
       const auto samples = Circle(R, v, 60, 2.0, noise, seed);
-      std::string error;
-      const auto p = PredictTrack(samples, tau, w, &error);
-      ASSERT_TRUE(p) << error;
+      const auto p = PredictTrack(samples, tau, w);
+      ASSERT_TRUE(p) << p.message();
       const double t = samples.back().t + tau, a = v * t / R;
       const Eigen::Vector3d truth(R * std::cos(a), R * std::sin(a), 0.1);
       worst = std::max(worst, (p->position - truth).norm());
@@ -105,7 +104,8 @@ TEST(PredictTrackTest, ConstantCurvaturePredictionErrorIsBoundedByTheNoise) {
     EXPECT_LT(worst, noise == 0 ? 1e-3 : 4 * noise) << "noise " << noise;
   }
   std::string error;
-  EXPECT_FALSE(PredictTrack({{0, {0, 0, 0}}, {1, {1, 0, 0}}}, 0.1, w, &error));
+  error = PredictTrack({{0, {0, 0, 0}}, {1, {1, 0, 0}}}, 0.1, w).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("at least 3"), std::string::npos);
 }
 
@@ -149,15 +149,13 @@ TEST(StreamingTrackFilter, EqualsTheBatchChainOnTheSameWindow) {
   const auto track = NoisyCircle(400, 3);
   const auto w = DesignKaiser(30, 0.05);
   StreamingTrackFilter f(w, 90, 1);
-  std::string error;
   int compared = 0;
   for (size_t k = 0; k < track.size(); ++k) {
-    const auto s = f.Add(track[k], 0.25, &error);
+    const auto s = f.Add(track[k], 0.25);
     const size_t lo = k + 1 > 90 ? k + 1 - 90 : 0;
     const std::vector<TrackSample> window(track.begin() + lo, track.begin() + k + 1);
-    std::string e2;
-    const auto b = PredictTrack(window, 0.25, w, &e2);
-    ASSERT_EQ(s.has_value(), b.has_value()) << k;
+    const auto b = PredictTrack(window, 0.25, w);
+    ASSERT_EQ(s.ok(), b.ok()) << k;
     if (!s) continue;
     EXPECT_EQ(s->stride, b->stride) << k;
     EXPECT_LT((s->position - b->position).norm(), 1e-12) << k;
@@ -173,23 +171,22 @@ TEST(StreamingTrackFilter, AmortisedRestrideStaysAccurate) {
   const auto track = NoisyCircle(600, 4);
   const auto w = DesignKaiser(30, 0.05);
   StreamingTrackFilter f(w, 90, 30);
-  std::string error;
   double worst = 0, worst_batch = 0;
   for (size_t k = 0; k < track.size(); ++k) {
-    const auto p = f.Add(track[k], 0.25, &error);
+    const auto p = f.Add(track[k], 0.25);
     if (!p || k < 120) continue;
     const double t = track[k].t + 0.25, a = 0.3 * t;
     const Eigen::Vector3d truth(0.5 * std::cos(a), 0.5 * std::sin(a), 0.05 + 0.01 * t);
     worst = std::max(worst, (p->position - truth).norm());
     const std::vector<TrackSample> window(track.begin() + (k + 1 - 90), track.begin() + k + 1);
-    const auto b = PredictTrack(window, 0.25, w, &error);
+    const auto b = PredictTrack(window, 0.25, w);
     worst_batch = std::max(worst_batch, (b->position - truth).norm());
   }
   // 2 mm noise, 0.25 s ahead: within a few noise sigmas, and no worse than the batch chain.
   EXPECT_LT(worst, 0.015);
   EXPECT_LE(worst, 1.05 * worst_batch) << worst << " vs batch " << worst_batch;
-  EXPECT_FALSE(f.Add({track.back().t, {0, 0, 0}}, 0.25, &error));  // time must increase
-  EXPECT_FALSE(f.Add({track.back().t + 1, {NAN, 0, 0}}, 0.25, &error));
+  EXPECT_FALSE(f.Add({track.back().t, {0, 0, 0}}, 0.25).ok());  // time must increase
+  EXPECT_FALSE(f.Add({track.back().t + 1, {NAN, 0, 0}}, 0.25).ok());
   EXPECT_EQ(f.size(), 90);
 }
 

@@ -32,20 +32,24 @@ TEST(BoundedFileTest, RefusesFifosDevicesDirectoriesAndOversizedFiles) {
   ::unlink(fifo.c_str());
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   std::string error;
-  EXPECT_FALSE(ReadRegularFile(fifo, 1 << 20, &error));  // returns at once: no writer is awaited
+  error = ReadRegularFile(fifo, 1 << 20).message();  // returns at once: no writer is awaited
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
-  EXPECT_FALSE(ReadRegularFile("/dev/zero", 1 << 20, &error));
+  error = ReadRegularFile("/dev/zero", 1 << 20).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("not a regular file"), std::string::npos) << error;
-  EXPECT_FALSE(ReadRegularFile(::testing::TempDir(), 1 << 20, &error));
+  EXPECT_FALSE(ReadRegularFile(::testing::TempDir(), 1 << 20).ok());
   const std::string small = Temp("small");
   Write(small, "0123456789");
-  EXPECT_FALSE(ReadRegularFile(small, 9, &error));
+  error = ReadRegularFile(small, 9).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("the limit is 9"), std::string::npos) << error;
-  auto ok = ReadRegularFile(small, 10, &error);
-  ASSERT_TRUE(ok) << error;
+  auto ok = ReadRegularFile(small, 10);
+  ASSERT_TRUE(ok) << ok.message();
   EXPECT_EQ(*ok, "0123456789");
   std::string map_error;
-  EXPECT_FALSE(WorldModel::Read(fifo, &map_error));
+  map_error = WorldModel::Read(fifo).message();
+  EXPECT_FALSE(map_error.empty());
   EXPECT_NE(map_error.find("not a regular file"), std::string::npos) << map_error;
   ::unlink(fifo.c_str());
 }
@@ -55,13 +59,13 @@ TEST(BoundedFileTest, RefusesFifosDevicesDirectoriesAndOversizedFiles) {
 TEST(BoundedFileTest, ScanGraphWalkAcceptsTheBundledGraphAndRefusesEveryTruncation) {
   const std::string whole = Slurp(kData + "spherical_scan.graph");
   ASSERT_GT(whole.size(), 1000u);
-  EXPECT_EQ(CheckScanGraphFile(kData + "spherical_scan.graph"), std::nullopt);
+  EXPECT_TRUE(CheckScanGraphFile(kData + "spherical_scan.graph").ok());
   const std::string cut = Temp("cut.graph");
   for (size_t n : {size_t{0}, size_t{3}, size_t{8}, size_t{100}, whole.size() / 2, whole.size() - 70, whole.size() - 1}) {
     Write(cut, whole.substr(0, n));
     const auto e = CheckScanGraphFile(cut);
-    ASSERT_TRUE(e) << "prefix of " << n << " bytes accepted";
-    EXPECT_NE(e->find("not a complete OctoMap ScanGraph"), std::string::npos) << *e;
+    ASSERT_FALSE(e.ok()) << "prefix of " << n << " bytes accepted";
+    EXPECT_NE(e.message().find("not a complete OctoMap ScanGraph"), std::string::npos) << e.message();
   }
   // A point count far larger than the file: refused before anything is reserved.
   std::string huge = whole;
@@ -69,18 +73,19 @@ TEST(BoundedFileTest, ScanGraphWalkAcceptsTheBundledGraphAndRefusesEveryTruncati
   std::memcpy(&huge[4], &claim, 4);
   Write(cut, huge);
   const auto e = CheckScanGraphFile(cut);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("claims 2147483647 points"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("claims 2147483647 points"), std::string::npos) << e.message();
   WorldModel model(0.1);
   std::string error;
   Write(cut, whole.substr(0, whole.size() / 2));
-  EXPECT_FALSE(model.InsertScanGraph(cut, -1, false, nullptr, &error));
+  error = model.InsertScanGraph(cut, -1, false, nullptr).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("not a complete OctoMap ScanGraph"), std::string::npos) << error;
 }
 
 TEST(BoundedFileTest, OctreeHeadersAreCheckedBeforeOctoMapReadsThem) {
   const std::string bt = Slurp(kData + "geb079.bt");
-  EXPECT_EQ(CheckOctreeHeader(bt), std::nullopt);
+  EXPECT_TRUE(CheckOctreeHeader(bt).ok());
   auto replace = [&](const std::string& from, const std::string& to) {
     std::string s = bt;
     const auto at = s.find(from);
@@ -91,22 +96,20 @@ TEST(BoundedFileTest, OctreeHeadersAreCheckedBeforeOctoMapReadsThem) {
   for (const std::string& bad : {replace(res, "res 0"), replace(res, "res nan"), replace(res, "res -1"),
                                  replace("data\n", "dat\n"), std::string("not a map"),
                                  bt.substr(0, bt.find("data\n") + 5) + "xy"}) {
-    EXPECT_TRUE(CheckOctreeHeader(bad)) << bad.substr(0, 120);
-    std::string error;
-    EXPECT_FALSE(WorldModel::FromBinaryBytes(bad, &error));
+    EXPECT_FALSE(CheckOctreeHeader(bad).ok()) << bad.substr(0, 120);
+    EXPECT_FALSE(WorldModel::FromBinaryBytes(bad).ok());
   }
-  std::string error;
-  auto map = WorldModel::Read(kData + "geb079.bt", &error);
-  ASSERT_TRUE(map) << error;
+  auto map = WorldModel::Read(kData + "geb079.bt");
+  ASSERT_TRUE(map) << map.message();
   // Fuzz finding (CI, file_reader): a "data" line with no newline. OctoMap skips to the end of the
   // line, reads the tree from a failed stream (uninitialised bytes) and could recurse until the
   // stack overflowed; the check used to pass it as an empty tree.
   const std::string unterminated = std::string("# Octomap OcTree binary file\nid OcTree\nsize 76\nres 0.5\ndata") +
                                    std::string("\x0c\x00\xc0\x03\x00\x03\x00\x40\xec\x00\x00\x00\x61", 13);
   const auto why = CheckOctreeHeader(unterminated);
-  ASSERT_TRUE(why);
-  EXPECT_NE(why->find("does not end"), std::string::npos) << *why;
-  EXPECT_FALSE(WorldModel::FromBinaryBytes(unterminated, &error));
+  ASSERT_FALSE(why.ok());
+  EXPECT_NE(why.message().find("does not end"), std::string::npos) << why.message();
+  EXPECT_FALSE(WorldModel::FromBinaryBytes(unterminated).ok());
 }
 
 }  // namespace

@@ -20,11 +20,11 @@ TEST(MapFootprintsTest, OccupiedVoxelsInTheBandBecomeCoveringHulls) {
   a.insert(a.end(), b.begin(), b.end());
   a.emplace_back(3.05, 3.05, 0.05);  // a ground echo
   a.emplace_back(6.55, -4.05, 2.55);  // something overhead
-  ASSERT_FALSE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1));
+  ASSERT_TRUE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1).ok());
   std::vector<geometry::Ring> fp;
   FootprintOptions whole;
   whole.tile = 100;  // one tile ([0, 100 m)^2): one hull per wall
-  ASSERT_EQ(MapFootprints(map, whole, &fp), std::nullopt);
+  ASSERT_TRUE(MapFootprints(map, whole, &fp).ok());
   ASSERT_EQ(fp.size(), 2u);
   for (const auto& ring : fp) EXPECT_GT(geometry::SignedArea(ring), 0);  // counter-clockwise
   int in_band = 0;
@@ -45,7 +45,7 @@ TEST(MapFootprintsTest, OccupiedVoxelsInTheBandBecomeCoveringHulls) {
     EXPECT_NEAR(x1 - x0, 0.1, 1e-9);
   }
   // A lower band takes the ground echo in as a third footprint.
-  ASSERT_EQ(MapFootprints(map, {-0.5, 2.0, 100, 100}, &fp), std::nullopt);
+  ASSERT_TRUE(MapFootprints(map, {-0.5, 2.0, 100, 100}, &fp).ok());
   EXPECT_EQ(fp.size(), 3u);
 }
 
@@ -56,10 +56,10 @@ TEST(MapFootprintsTest, TilesKeepTheInsideOfConcaveObstaclesFree) {
   auto a = Wall(5.02, 1.0, 5.0, 0.3, 1.0);  // the L's long side along y at x = 5
   for (double x = 2.0; x <= 5.0; x += 0.05)  // and its foot along x at y = 1
     for (double z = 0.3; z <= 1.0; z += 0.05) a.emplace_back(x, 1.02, z);
-  ASSERT_FALSE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1));
+  ASSERT_TRUE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1).ok());
   std::vector<geometry::Ring> tiled, whole;
-  ASSERT_EQ(MapFootprints(map, {}, &tiled), std::nullopt);
-  ASSERT_EQ(MapFootprints(map, {0.15, 2.0, 100, 10000}, &whole), std::nullopt);
+  ASSERT_TRUE(MapFootprints(map, {}, &tiled).ok());
+  ASSERT_TRUE(MapFootprints(map, {0.15, 2.0, 100, 10000}, &whole).ok());
   ASSERT_EQ(whole.size(), 1u);
   EXPECT_GT(tiled.size(), 5u);
   const geometry::Vec2 corner{4.0, 2.0};  // inside the L's bend
@@ -77,18 +77,18 @@ TEST(MapFootprintsTest, BadOptionsAndTooManyComponentsAreErrors) {
   WorldModel map(0.1);
   auto a = Wall(5.02, 1.0, 3.0, 0.3, 1.2), b = Wall(8.02, 5.0, 6.0, 0.3, 1.0);
   a.insert(a.end(), b.begin(), b.end());
-  ASSERT_FALSE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1));
+  ASSERT_TRUE(map.InsertPointCloud(a, Eigen::Vector3d(0, 0, 0.5), -1).ok());
   std::vector<geometry::Ring> fp;
   auto e = MapFootprints(map, {1.0, 0.5, 1.0, 10}, &fp);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("map_z_min"), std::string::npos) << *e;
-  EXPECT_TRUE(MapFootprints(map, {NAN, 1.0, 1.0, 10}, &fp));
-  EXPECT_TRUE(MapFootprints(map, {0.15, 2.0, 0.0, 10}, &fp));
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("map_z_min"), std::string::npos) << e.message();
+  EXPECT_FALSE(MapFootprints(map, {NAN, 1.0, 1.0, 10}, &fp).ok());
+  EXPECT_FALSE(MapFootprints(map, {0.15, 2.0, 0.0, 10}, &fp).ok());
   e = MapFootprints(map, {0.15, 2.0, 100, 1}, &fp);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("more than 1 obstacle"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("more than 1 obstacle"), std::string::npos) << e.message();
   WorldModel empty(0.1);
-  ASSERT_EQ(MapFootprints(empty, {}, &fp), std::nullopt);
+  ASSERT_TRUE(MapFootprints(empty, {}, &fp).ok());
   EXPECT_TRUE(fp.empty());
 }
 

@@ -30,7 +30,7 @@ TEST(PointCloudFiltersTest, VoxelFilterKeepsOneCentroidPerOccupiedVoxel) {
   options.voxel_leaf = leaf;
   std::vector<Eigen::Vector3d> out;
   FilterStats stats;
-  ASSERT_EQ(FilterPointCloud(points, options, &out, &stats), std::nullopt);
+  ASSERT_TRUE(FilterPointCloud(points, options, &out, &stats).ok());
   ASSERT_EQ(out.size(), expected.size());
   EXPECT_EQ(stats.input, points.size());
   EXPECT_EQ(stats.after_voxel, expected.size());
@@ -74,7 +74,7 @@ TEST(PointCloudFiltersTest, OutlierRemovalDropsExactlyThePointsBeyondTheThreshol
   options.outlier_k = k;
   options.outlier_stddev = stddev_mul;
   std::vector<Eigen::Vector3d> out;
-  ASSERT_EQ(FilterPointCloud(points, options, &out), std::nullopt);
+  ASSERT_TRUE(FilterPointCloud(points, options, &out).ok());
   size_t expected_kept = 0, margin = 0;
   for (size_t i = 0; i < points.size(); ++i) {
     if (std::abs(mean_d[i] - threshold) < 1e-5 * threshold) ++margin;  // float ties: undecidable
@@ -100,19 +100,19 @@ TEST(PointCloudFiltersTest, BadInputIsRejectedAndLeavesTheOutputAlone) {
   options.voxel_leaf = 0.1;
   std::vector<Eigen::Vector3d> points = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(NAN, 0, 0)};
   auto e = FilterPointCloud(points, options, &out);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("point 1 is not finite"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("point 1 is not finite"), std::string::npos) << e.message();
   options.voxel_leaf = -0.5;
   e = FilterPointCloud({Eigen::Vector3d::Zero()}, options, &out);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("-0.5"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("-0.5"), std::string::npos) << e.message();
   options.voxel_leaf = 1e-6;  // 1 km cloud: 10^27 voxels, beyond PCL's 32-bit index
   e = FilterPointCloud({Eigen::Vector3d::Zero(), Eigen::Vector3d(1000, 1000, 1000)}, options, &out);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("too small"), std::string::npos) << *e;
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("too small"), std::string::npos) << e.message();
   options.voxel_leaf = 0;
   options.outlier_k = -3;
-  EXPECT_TRUE(FilterPointCloud({Eigen::Vector3d::Zero()}, options, &out));
+  EXPECT_FALSE(FilterPointCloud({Eigen::Vector3d::Zero()}, options, &out).ok());
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0], Eigen::Vector3d(1, 2, 3));
 }

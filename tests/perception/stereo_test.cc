@@ -77,7 +77,7 @@ TEST(WalshStereo, RenderedPairGivesDepthWithinQuantisationAtTheEdges) {
   WalshStereoOptions o;
   o.max_disparity = 32;
   o.sigma = 0.5;
-  ASSERT_FALSE(ValidateStereo(L, R, o));
+  ASSERT_TRUE(ValidateStereo(L, R, o).ok());
   const auto r = MatchWalshStereo(L, R, o);
   ASSERT_GT(r.stats.matches, 20 * H);
   int checked = 0, within = 0, at_edges = 0;
@@ -109,11 +109,11 @@ TEST(WalshStereo, RenderedPairGivesDepthWithinQuantisationAtTheEdges) {
 TEST(WalshStereo, MiddleburyConesAgainstGroundTruth) {
   const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   std::string error;
-  auto L = render::LoadGrayPng(d + "cones_left.png", &error);
-  auto R = render::LoadGrayPng(d + "cones_right.png", &error);
-  auto G = render::LoadGrayPng(d + "cones_gt.png", &error);
-  auto M = render::LoadGrayPng(d + "cones_mask.png", &error);
-  ASSERT_TRUE(L && R && G && M) << error;
+  auto L = render::LoadGrayPng(d + "cones_left.png");
+  auto R = render::LoadGrayPng(d + "cones_right.png");
+  auto G = render::LoadGrayPng(d + "cones_gt.png");
+  auto M = render::LoadGrayPng(d + "cones_mask.png");
+  ASSERT_TRUE(L && R && G && M) << L.message() << R.message() << G.message() << M.message();
   WalshStereoOptions o;
   o.max_disparity = 64;
   const auto r = MatchWalshStereo(*L, *R, o);
@@ -138,23 +138,25 @@ TEST(WalshStereo, BadInputIsRejectedAndPfmRoundTrips) {
   GrayImage a{64, 8, std::vector<float>(64 * 8, 1.0f)}, b{63, 8, std::vector<float>(63 * 8, 1.0f)};
   WalshStereoOptions o;
   o.max_disparity = 16;
-  EXPECT_TRUE(ValidateStereo(a, b, o));
+  EXPECT_FALSE(ValidateStereo(a, b, o).ok());
   o.window = 5;
-  EXPECT_TRUE(ValidateStereo(a, a, o));
+  EXPECT_FALSE(ValidateStereo(a, a, o).ok());
   o.window = 8;
   GrayImage nan = a;
   nan.data[7] = NAN;
-  EXPECT_TRUE(ValidateStereo(a, nan, o));
+  EXPECT_FALSE(ValidateStereo(a, nan, o).ok());
   o.max_disparity = 100;
-  EXPECT_TRUE(ValidateStereo(a, a, o));
-  std::string error;
+  EXPECT_FALSE(ValidateStereo(a, a, o).ok());
   for (size_t i = 0; i < a.data.size(); ++i) a.data[i] = float(i % 97);
   const std::string path = ::testing::TempDir() + "/d.pfm";
-  ASSERT_TRUE(render::WritePfm(a, path, &error)) << error;
-  auto back = render::ReadPfm(path, &error);
-  ASSERT_TRUE(back) << error;
+  {
+    const auto st = render::WritePfm(a, path);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  auto back = render::ReadPfm(path);
+  ASSERT_TRUE(back) << back.message();
   EXPECT_EQ(back->data, a.data);
-  EXPECT_FALSE(render::LoadGrayPng("/nonexistent.png", &error));
+  EXPECT_FALSE(render::LoadGrayPng("/nonexistent.png").ok());
 }
 
 }  // namespace

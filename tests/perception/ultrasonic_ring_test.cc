@@ -29,7 +29,7 @@ TEST(UltrasonicRingTest, EchoRegionContainsTheEchoPoint) {
   const auto region = EchoRegion(reading, params, 0.4);
   const Vec2 axis_point = reading.p_WS + (reading.range + 0.2) * Vec2{1.0, 0.0};
   EXPECT_TRUE(geometry::RingContains(region, axis_point));
-  EXPECT_EQ(geometry::ValidatePolygon(region, 0), std::nullopt);
+  EXPECT_TRUE(geometry::ValidatePolygon(region, 0).ok());
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include "common/status_testing.h"
 #include "cairn/perception/world_model.h"
 
 #include <gtest/gtest.h>
@@ -27,10 +28,9 @@ std::string Bytes(const std::string& path) {
 
 const std::vector<Eigen::Vector3d>& ScanDat() {
   static const std::vector<Eigen::Vector3d> pts = [] {
-    std::string error;
-    auto p = ReadPointCloud(kData + "scan.dat.bz2", &error);
-    EXPECT_TRUE(p) << error;
-    return p.value_or(std::vector<Eigen::Vector3d>{});
+    auto p = ReadPointCloud(kData + "scan.dat.bz2");
+    EXPECT_TRUE(p) << p.message();
+    return p ? std::move(*p) : std::vector<Eigen::Vector3d>{};
   }();
   return pts;
 }
@@ -40,8 +40,8 @@ TEST(WorldModel, FastInsertionEqualsOctomapOnScanDat) {
   ASSERT_GT(ScanDat().size(), 80000u);
   for (double res : {0.1, 0.05}) {
     WorldModel fast(res), plain(res);
-    ASSERT_FALSE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, true));
-    ASSERT_FALSE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, false));
+    ASSERT_TRUE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, true).ok());
+    ASSERT_TRUE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, false).ok());
     std::string diff;
     EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << res << ": " << diff;
     EXPECT_EQ(fast.BinaryBytes(), plain.BinaryBytes()) << res;
@@ -57,8 +57,8 @@ TEST(WorldModel, RepeatedScansFromMovingOriginsEqualOctomap) {
   std::vector<Eigen::Vector3d> part(ScanDat().begin(), ScanDat().begin() + 30000);
   for (int k = 0; k < 6; ++k) {
     const Eigen::Vector3d origin(0.3 * k, -0.2 * k, 0.05 * k);
-    ASSERT_FALSE(fast.InsertPointCloud(part, origin, 8.0, true));
-    ASSERT_FALSE(plain.InsertPointCloud(part, origin, 8.0, false));
+    ASSERT_TRUE(fast.InsertPointCloud(part, origin, 8.0, true).ok());
+    ASSERT_TRUE(plain.InsertPointCloud(part, origin, 8.0, false).ok());
   }
   std::string diff;
   EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << diff;
@@ -69,29 +69,34 @@ TEST(WorldModel, RepeatedScansFromMovingOriginsEqualOctomap) {
 
 TEST(WorldModel, MaxRangeClipsRaysLikeOctomap) {
   WorldModel fast(0.1), plain(0.1);
-  ASSERT_FALSE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, true));
-  ASSERT_FALSE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, false));
+  ASSERT_TRUE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, true).ok());
+  ASSERT_TRUE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), 3.0, false).ok());
   std::string diff;
   EXPECT_TRUE(fast.SameOccupancy(plain, 1e-6, &diff)) << diff;
 }
 
 TEST(WorldModel, BinaryRoundTripIsBitIdentical) {
   WorldModel w(0.1);
-  ASSERT_FALSE(w.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()));
-  std::string error;
+  ASSERT_TRUE(w.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()).ok());
   const std::string path = ::testing::TempDir() + "/round.bt";
-  ASSERT_TRUE(w.WriteBinary(path, &error)) << error;
-  auto back = WorldModel::Read(path, &error);
-  ASSERT_TRUE(back) << error;
+  {
+    const auto st = w.WriteBinary(path);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  auto back = WorldModel::Read(path);
+  ASSERT_TRUE(back) << back.message();
   EXPECT_EQ(back->BinaryBytes(), Bytes(path));
   const std::string again = ::testing::TempDir() + "/round2.bt";
-  ASSERT_TRUE(back->WriteBinary(again, &error));
+  ASSERT_TRUE(back->WriteBinary(again).ok());
   EXPECT_EQ(Bytes(again), Bytes(path));
   // .ot keeps the log-odds.
   const std::string ot = ::testing::TempDir() + "/round.ot";
-  ASSERT_TRUE(w.WriteFull(ot, &error)) << error;
-  auto full = WorldModel::Read(ot, &error);
-  ASSERT_TRUE(full) << error;
+  {
+    const auto st = w.WriteFull(ot);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+  auto full = WorldModel::Read(ot);
+  ASSERT_TRUE(full) << full.message();
   std::string diff;
   EXPECT_TRUE(full->SameOccupancy(w, 1e-6, &diff)) << diff;
 }
@@ -102,14 +107,13 @@ TEST(WorldModel, ScanGraphBuildMatchesGraph2tree) {
   const std::string cmd = "graph2tree -i " + kData + "spherical_scan.graph -o " + out + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << "graph2tree (Debian octomap-tools) must be installed";
   WorldModel w(0.1);
-  std::string error;
   int calls = 0;
-  auto n = w.InsertScanGraph(kData + "spherical_scan.graph", -1, true, [&](int, int) { ++calls; }, &error);
-  ASSERT_TRUE(n) << error;
+  auto n = w.InsertScanGraph(kData + "spherical_scan.graph", -1, true, [&](int, int) { ++calls; });
+  ASSERT_TRUE(n) << n.message();
   EXPECT_EQ(calls, *n);
   EXPECT_GE(*n, 1);
   EXPECT_EQ(w.BinaryBytes(), Bytes(out));
-  EXPECT_FALSE(w.InsertScanGraph("/nonexistent.graph", -1, true, nullptr, &error));
+  EXPECT_FALSE(w.InsertScanGraph("/nonexistent.graph", -1, true, nullptr).ok());
 }
 
 // InsertPointCloud is ComputePointCloudUpdate then ApplyUpdate; the update is sorted, the free
@@ -117,7 +121,7 @@ TEST(WorldModel, ScanGraphBuildMatchesGraph2tree) {
 TEST(WorldModel, AnUpdateComputedApartIsTheInsertion) {
   WorldModel inserted(0.1), applied(0.1);
   VoxelUpdate u;
-  ASSERT_FALSE(applied.ComputePointCloudUpdate(ScanDat(), Eigen::Vector3d::Zero(), -1, &u));
+  ASSERT_TRUE(applied.ComputePointCloudUpdate(ScanDat(), Eigen::Vector3d::Zero(), -1, &u).ok());
   EXPECT_EQ(applied.Stats().nodes, 0u);
   EXPECT_TRUE(std::is_sorted(u.free.begin(), u.free.end()));
   EXPECT_TRUE(std::is_sorted(u.occupied.begin(), u.occupied.end()));
@@ -126,14 +130,14 @@ TEST(WorldModel, AnUpdateComputedApartIsTheInsertion) {
   EXPECT_TRUE(both.empty());
   EXPECT_GT(u.free.size(), 10 * u.occupied.size());
   applied.ApplyUpdate(u);
-  ASSERT_FALSE(inserted.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()));
+  ASSERT_TRUE(inserted.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero()).ok());
   EXPECT_TRUE(applied.FullBytes() == inserted.FullBytes());
   // The same refusals as InsertPointCloud, and nothing computed.
   std::vector<Eigen::Vector3d> bad = {Eigen::Vector3d(1, 2, NAN)};
   VoxelUpdate none;
-  EXPECT_TRUE(applied.ComputePointCloudUpdate(bad, Eigen::Vector3d::Zero(), -1, &none));
-  EXPECT_TRUE(applied.ValidatePointCloud(bad, Eigen::Vector3d::Zero(), -1));
-  EXPECT_FALSE(applied.ValidatePointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1));
+  EXPECT_FALSE(applied.ComputePointCloudUpdate(bad, Eigen::Vector3d::Zero(), -1, &none).ok());
+  EXPECT_FALSE(applied.ValidatePointCloud(bad, Eigen::Vector3d::Zero(), -1).ok());
+  EXPECT_TRUE(applied.ValidatePointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1).ok());
 }
 
 // The property build-map --mpi rests on: updates split by tile (a subtree at a fixed key depth),
@@ -147,7 +151,7 @@ TEST(WorldModel, TilesBuiltApartAndMergedAreTheWholeMap) {
     std::map<uint64_t, WorldModel> tiles;
     for (const auto& origin : origins) {
       VoxelUpdate u;
-      ASSERT_FALSE(whole.ComputePointCloudUpdate(part, origin, 6.0, &u));
+      ASSERT_TRUE(whole.ComputePointCloudUpdate(part, origin, 6.0, &u).ok());
       std::map<uint64_t, VoxelUpdate> by_tile;
       for (uint64_t c : u.free) by_tile[SubtreeOf(c, tile_depth)].free.push_back(c);
       for (uint64_t c : u.occupied) by_tile[SubtreeOf(c, tile_depth)].occupied.push_back(c);
@@ -163,7 +167,7 @@ TEST(WorldModel, TilesBuiltApartAndMergedAreTheWholeMap) {
     for (const auto& [tile, m] : tiles) order.push_back(&m);
     std::shuffle(order.begin(), order.end(), std::mt19937(7));
     WorldModel merged(0.1);
-    for (const auto* m : order) ASSERT_FALSE(merged.AddLeaves(m->Leaves()));
+    for (const auto* m : order) ASSERT_TRUE(merged.AddLeaves(m->Leaves()).ok());
     EXPECT_TRUE(merged.FullBytes() == whole.FullBytes()) << "tile depth " << tile_depth;
     EXPECT_TRUE(merged.BinaryBytes() == whole.BinaryBytes()) << "tile depth " << tile_depth;
     EXPECT_EQ(merged.Stats().nodes, whole.Stats().nodes);
@@ -172,22 +176,22 @@ TEST(WorldModel, TilesBuiltApartAndMergedAreTheWholeMap) {
 
 TEST(WorldModel, OverlappingLeavesAreRefused) {
   WorldModel a(0.1);
-  ASSERT_FALSE(a.InsertPointCloud({Eigen::Vector3d(1, 1, 1)}, Eigen::Vector3d::Zero()));
+  ASSERT_TRUE(a.InsertPointCloud({Eigen::Vector3d(1, 1, 1)}, Eigen::Vector3d::Zero()).ok());
   const auto leaves = a.Leaves();
   ASSERT_FALSE(leaves.empty());
   WorldModel b(0.1);
-  ASSERT_FALSE(b.AddLeaves(leaves));
+  ASSERT_TRUE(b.AddLeaves(leaves).ok());
   EXPECT_TRUE(b.FullBytes() == a.FullBytes());
   auto again = b.AddLeaves({leaves.front()});
-  ASSERT_TRUE(again);
-  EXPECT_NE(again->find("overlaps"), std::string::npos) << *again;
+  ASSERT_FALSE(again.ok());
+  EXPECT_NE(again.message().find("overlaps"), std::string::npos) << again.message();
   // A voxel inside a bigger leaf is an overlap too.
   OctreeLeaf big = leaves.front();
   big.depth = 4;
   WorldModel c(0.1);
-  ASSERT_FALSE(c.AddLeaves({big}));
-  EXPECT_TRUE(c.AddLeaves({leaves.front()}));
-  EXPECT_TRUE(c.AddLeaves({OctreeLeaf{0, 17, 0.f}}));  // no such depth
+  ASSERT_TRUE(c.AddLeaves({big}).ok());
+  EXPECT_FALSE(c.AddLeaves({leaves.front()}).ok());
+  EXPECT_FALSE(c.AddLeaves({OctreeLeaf{0, 17, 0.f}}).ok());  // no such depth
 }
 
 // Found by the sensor-sample fuzzer: a max range of 2.3e-10 m cut the rays to a few float ulps,
@@ -196,38 +200,38 @@ TEST(WorldModel, AMaxRangeBelowAMillimetreIsRefused) {
   WorldModel w(0.1);
   const std::vector<Eigen::Vector3d> pts = {{3, 0, 0.8}, {3, -107479040, -107607648}, {0.5, 0, -1.88}};
   auto e = w.InsertPointCloud(pts, Eigen::Vector3d(1.2e-319, 0, 0.5), 2.3283064365386963e-10);
-  ASSERT_TRUE(e);
-  EXPECT_NE(e->find("below 1 mm"), std::string::npos) << *e;
-  EXPECT_NE(e->find("2.3283064365386963e-10"), std::string::npos) << *e;  // full precision (FCL habit)
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.message().find("below 1 mm"), std::string::npos) << e.message();
+  EXPECT_NE(e.message().find("2.3283064365386963e-10"), std::string::npos) << e.message();  // full precision (FCL habit)
   EXPECT_EQ(w.Stats().nodes, 0u);
   // A millimetre works.
-  EXPECT_FALSE(w.InsertPointCloud(pts, Eigen::Vector3d(0, 0, 0.5), 1e-3));
+  EXPECT_TRUE(w.InsertPointCloud(pts, Eigen::Vector3d(0, 0, 0.5), 1e-3).ok());
 }
 
 TEST(WorldModel, BadInputLeavesTheMapUnchanged) {
   WorldModel w(0.1);
-  ASSERT_FALSE(w.InsertPointCloud({{1, 0, 0}, {0, 1, 0}}, Eigen::Vector3d::Zero()));
+  ASSERT_TRUE(w.InsertPointCloud({{1, 0, 0}, {0, 1, 0}}, Eigen::Vector3d::Zero()).ok());
   const std::string before = w.BinaryBytes();
-  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}, {NAN, 1, 0}}, Eigen::Vector3d::Zero()));
-  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d(INFINITY, 0, 0)));
+  EXPECT_FALSE(w.InsertPointCloud({{1, 0, 0}, {NAN, 1, 0}}, Eigen::Vector3d::Zero()).ok());
+  EXPECT_FALSE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d(INFINITY, 0, 0)).ok());
   SensorModel bad;
   bad.prob_hit = 0.3;
-  EXPECT_TRUE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d::Zero(), -1, true, &bad));
-  EXPECT_TRUE(w.SetCraters({{{0, 0}, {1, 1}, {1, 0}, {0, 1}}}));  // self-intersecting
+  EXPECT_FALSE(w.InsertPointCloud({{1, 0, 0}}, Eigen::Vector3d::Zero(), -1, true, &bad).ok());
+  EXPECT_FALSE(w.SetCraters({{{0, 0}, {1, 1}, {1, 0}, {0, 1}}}).ok());  // self-intersecting
   EXPECT_EQ(w.BinaryBytes(), before);
 }
 
 TEST(WorldModel, CratersAreColumnsAndALayer) {
   WorldModel w(0.1);
   const geometry::Ring l_shape = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
-  ASSERT_FALSE(w.SetCraters({l_shape}, 0.5));
+  ASSERT_TRUE(w.SetCraters({l_shape}, 0.5).ok());
   EXPECT_TRUE(w.InCrater({0.5, 1.5}));
   EXPECT_FALSE(w.InCrater({1.5, 1.5}));  // the notch
   EXPECT_EQ(w.At({0.55, 1.55, -0.25}), Occupancy::kOccupied);
   EXPECT_EQ(w.At({1.55, 1.55, -0.25}), Occupancy::kUnknown);
   EXPECT_EQ(w.At({0.55, 1.55, 0.25}), Occupancy::kUnknown);
   // Replacing the craters removes the old columns.
-  ASSERT_FALSE(w.SetCraters({{{5, 5}, {6, 5}, {6, 6}}}, 0.5));
+  ASSERT_TRUE(w.SetCraters({{{5, 5}, {6, 5}, {6, 6}}}, 0.5).ok());
   EXPECT_EQ(w.At({0.55, 1.55, -0.25}), Occupancy::kUnknown);
   EXPECT_EQ(w.Stats().craters, 1);
 }
@@ -238,7 +242,7 @@ TEST(WorldModel, QueriesSliceRayBoxStats) {
   std::vector<Eigen::Vector3d> wall;
   for (double y = -1; y <= 1; y += 0.05)
     for (double z = 0; z <= 1; z += 0.05) wall.emplace_back(3.0, y, z);
-  ASSERT_FALSE(w.InsertPointCloud(wall, Eigen::Vector3d(0, 0, 0.5)));
+  ASSERT_TRUE(w.InsertPointCloud(wall, Eigen::Vector3d(0, 0, 0.5)).ok());
   EXPECT_EQ(w.At({3.0, 0, 0.5}), Occupancy::kOccupied);
   EXPECT_EQ(w.At({1.5, 0, 0.5}), Occupancy::kFree);
   EXPECT_EQ(w.At({4.5, 0, 0.5}), Occupancy::kUnknown);
@@ -285,20 +289,19 @@ TEST(Ultrasonic, ConeClearsMarksAndStopsAtTheEcho) {
   }
   EXPECT_LE(scans, 9);
   EXPECT_GE(scans, 2);
-  EXPECT_TRUE(ValidateCone({{0, 0, 0}, {0, 0, 0}, 1}, m));
-  EXPECT_TRUE(ValidateCone({{0, 0, 0}, {1, 0, 0}, NAN}, m));
+  EXPECT_FALSE(ValidateCone({{0, 0, 0}, {0, 0, 0}, 1}, m).ok());
+  EXPECT_FALSE(ValidateCone({{0, 0, 0}, {1, 0, 0}, NAN}, m).ok());
 }
 
-std::optional<SensorSkin> TwoCellSkin(std::string* error) {
+Result<SensorSkin> TwoCellSkin() {
   SkinCellSpec a{5, 1, {{2, {-0.2, 0.05, 0}, {0, 1, 0}}, {2, {-0.1, 0.05, 0}, {0, 1, 0}}}};
   SkinCellSpec b{37, 2, {{3, {-0.05, 0.03, 0}, {0, 1, 0}}}};
-  return SensorSkin::Create({a, b}, SkinCalibration{}, error);
+  return SensorSkin::Create({a, b}, SkinCalibration{});
 }
 
 TEST(SensorSkin, ReadingsBecomeWorldPointsThroughTheArm) {
-  std::string error;
-  auto skin = TwoCellSkin(&error);
-  ASSERT_TRUE(skin) << error;
+  auto skin = TwoCellSkin();
+  ASSERT_TRUE(skin) << skin.message();
   EXPECT_EQ(skin->elements(), 3);
   ASSERT_TRUE(skin->Range(0.2));
   EXPECT_NEAR(*skin->Range(0.2), 0.12, 1e-12);
@@ -308,8 +311,8 @@ TEST(SensorSkin, ReadingsBecomeWorldPointsThroughTheArm) {
   const Eigen::Vector3d q(0.3, 0.5, -0.4);
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(1, 2, 0.8);
-  auto hits = skin->Evaluate(arm, q, X_WB, {{5, 0, 0.2}, {5, 1, 0.01}, {37, 0, 0.5}}, &error);
-  ASSERT_TRUE(hits) << error;
+  auto hits = skin->Evaluate(arm, q, X_WB, {{5, 0, 0.2}, {5, 1, 0.01}, {37, 0, 0.5}});
+  ASSERT_TRUE(hits) << hits.message();
   ASSERT_EQ(hits->size(), 3u);
   const Eigen::Isometry3d X_WL = X_WB * geometry::FramePoses(arm, q)[2];
   EXPECT_LT(((*hits)[0].p_W - X_WL * Eigen::Vector3d(-0.2, 0.05, 0)).norm(), 1e-12);
@@ -324,22 +327,21 @@ TEST(SensorSkin, ReadingsBecomeWorldPointsThroughTheArm) {
   EXPECT_EQ(w.At((*hits)[0].p_W + 0.06 * (*hits)[0].n_W), Occupancy::kFree);
   // A disabled set is skipped; bad readings are errors.
   skin->EnableSet(2, false);
-  EXPECT_EQ(skin->Evaluate(arm, q, X_WB, {{37, 0, 0.5}}, &error)->size(), 0u);
-  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{99, 0, 0.5}}, &error));
-  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 7, 0.5}}, &error));
-  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 0, NAN}}, &error));
+  EXPECT_EQ(skin->Evaluate(arm, q, X_WB, {{37, 0, 0.5}})->size(), 0u);
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{99, 0, 0.5}}).ok());
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 7, 0.5}}).ok());
+  EXPECT_FALSE(skin->Evaluate(arm, q, X_WB, {{5, 0, NAN}}).ok());
 }
 
 TEST(SensorSkin, CreationValidatesAddressesSetsAndElements) {
-  std::string error;
-  EXPECT_FALSE(SensorSkin::Create({{1023, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
-  EXPECT_FALSE(SensorSkin::Create({{3, 256, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
-  EXPECT_FALSE(SensorSkin::Create({{3, 0, std::vector<SkinElementSpec>(17)}}, {}, &error));
-  EXPECT_FALSE(SensorSkin::Create({{3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}, {3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}, &error));
+  EXPECT_FALSE(SensorSkin::Create({{1023, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}).ok());
+  EXPECT_FALSE(SensorSkin::Create({{3, 256, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}).ok());
+  EXPECT_FALSE(SensorSkin::Create({{3, 0, std::vector<SkinElementSpec>(17)}}, {}).ok());
+  EXPECT_FALSE(SensorSkin::Create({{3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}, {3, 0, {{1, {0, 0, 0}, {0, 0, 1}}}}}, {}).ok());
   std::vector<SkinCellSpec> full;
   for (int a = 0; a < 1023; ++a) full.push_back({a, a % 256, std::vector<SkinElementSpec>(16, {1, {0, 0, 0}, {0, 0, 1}})});
-  auto skin = SensorSkin::Create(full, {}, &error);
-  ASSERT_TRUE(skin) << error;
+  auto skin = SensorSkin::Create(full, {});
+  ASSERT_TRUE(skin) << skin.message();
   EXPECT_EQ(skin->elements(), 1023 * 16);
 }
 
@@ -351,17 +353,18 @@ TEST(PointCloudIo, PcdAndPlyRoundTripAndErrors) {
   std::string error;
   for (const char* ext : {".pcd", ".ply"}) {
     const std::string path = ::testing::TempDir() + "/cloud" + ext;
-    ASSERT_TRUE(std::string(ext) == ".pcd" ? WritePcd(pts, path, &error) : WritePly(pts, path, &error)) << error;
-    auto back = ReadPointCloud(path, &error);
-    ASSERT_TRUE(back) << error;
+    ASSERT_TRUE(cairn::testing::IsOk(std::string(ext) == ".pcd" ? WritePcd(pts, path) : WritePly(pts, path)));
+    auto back = ReadPointCloud(path);
+    ASSERT_TRUE(back) << back.message();
     ASSERT_EQ(back->size(), pts.size());
     for (size_t i = 0; i < pts.size(); ++i) EXPECT_LT(((*back)[i] - pts[i]).norm(), 1e-5);
   }
   const std::string bad = ::testing::TempDir() + "/bad.xyz";
   std::ofstream(bad) << "1 2 3\n4 five 6\n";
-  EXPECT_FALSE(ReadPointCloud(bad, &error));
+  error = ReadPointCloud(bad).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("line 2"), std::string::npos) << error;
-  EXPECT_FALSE(ReadPointCloud("/nonexistent.pcd", &error));
+  EXPECT_FALSE(ReadPointCloud("/nonexistent.pcd").ok());
 }
 
 }  // namespace

@@ -154,20 +154,20 @@ TEST(NullSpace, SkinReadingsBecomeObstaclePoints) {
 TEST(NullSpace, ValidationRejectsBadInput) {
   const auto c = geometry::Puma600Planar();
   const Eigen::Vector3d q(0.1, 0.2, 0.3), xe(0, 0, 0);
-  EXPECT_FALSE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {}, {}));
-  EXPECT_TRUE(ValidateAvoidance(c, q, Eigen::VectorXd::Zero(6), TaskKind::kPosition, {}, {}));
-  EXPECT_TRUE(ValidateAvoidance(c, Eigen::Vector2d(0, 0), xe, TaskKind::kPosition, {}, {}));
+  EXPECT_TRUE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {}, {}).ok());
+  EXPECT_FALSE(ValidateAvoidance(c, q, Eigen::VectorXd::Zero(6), TaskKind::kPosition, {}, {}).ok());
+  EXPECT_FALSE(ValidateAvoidance(c, Eigen::Vector2d(0, 0), xe, TaskKind::kPosition, {}, {}).ok());
   ObstaclePoint bad;
   bad.link = 4;
-  EXPECT_TRUE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {bad}, {}));
+  EXPECT_FALSE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {bad}, {}).ok());
   bad.link = 1;
   bad.distance = NAN;
-  EXPECT_TRUE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {bad}, {}));
+  EXPECT_FALSE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {bad}, {}).ok());
   AvoidanceGains g;
   g.threshold = 0.5;
-  EXPECT_TRUE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {}, g));
+  EXPECT_FALSE(ValidateAvoidance(c, q, xe, TaskKind::kPosition, {}, g).ok());
   SerialChain empty;
-  EXPECT_TRUE(ValidateAvoidance(empty, Eigen::VectorXd(), Eigen::VectorXd(3), TaskKind::kPosition, {}, {}));
+  EXPECT_FALSE(ValidateAvoidance(empty, Eigen::VectorXd(), Eigen::VectorXd(3), TaskKind::kPosition, {}, {}).ok());
 }
 
 // FCL's capsule-sphere nearest points agree with the analytic segment distance.
@@ -190,7 +190,7 @@ TEST(ArmWorld, CapsuleSphereDistancesMatchGeometry) {
     EXPECT_NEAR((o.obstacle_0 - center).norm(), 0.05, 1e-6);
   }
   EXPECT_NEAR(world.MinClearance(c, X), std::min({pts[0].distance, pts[1].distance, pts[2].distance}), 1e-12);
-  EXPECT_TRUE(world.LoadOctree("/nonexistent.bt").has_value());
+  EXPECT_FALSE(world.LoadOctree("/nonexistent.bt").ok());
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include "common/status_testing.h"
 #include "cairn/render/plot.h"
 
 #include <cairo.h>
@@ -56,12 +57,11 @@ TEST(PlotFrameTest, AspectTrueFramesScaleBothAxesAlikeAndMapTheCorners) {
 TEST(PlotTest, APictureHasTheCanvasSizeItsTicksAndItsBackground) {
   const PlotFrame f(0, 10, 0, 5, 400, 400);
   const std::string stem = ::testing::TempDir() + "/plot_test_" + std::to_string(getpid());
-  std::string error;
-  ASSERT_TRUE(WritePicture(stem, f.canvas_width(), f.canvas_height(), true, [&](cairo_t* cr) {
+  ASSERT_TRUE(cairn::testing::IsOk(WritePicture(stem, f.canvas_width(), f.canvas_height(), true, [&](cairo_t* cr) {
     BeginPlot(cr, f, {0.2, 0.4, 0.6, 1});
     EndPlot(cr, f, "title", "x [m]", "y [m]");
     DrawLegend(cr, f, {{LegendMark::kFill, {1, 0, 0, 1}, "red"}}, f.top());
-  }, &error)) << error;
+  })));
   cairo_surface_t* png = cairo_image_surface_create_from_png((stem + ".png").c_str());
   ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
   EXPECT_EQ(cairo_image_surface_get_width(png), static_cast<int>(std::ceil(f.canvas_width())));

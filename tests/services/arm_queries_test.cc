@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "common/status_testing.h"
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/handlers.h"
 #include "cairn/services/arm_messages.h"
@@ -16,8 +17,7 @@ using nlohmann::json;
 template <typename Req, typename Parse, typename Handle, typename ToJson>
 json Run(const std::string& text, Parse parse, Handle handle, ToJson to_json) {
   Req r;
-  std::string error;
-  if (!parse(text, &r, &error)) return json{{"status", "PARSE_ERROR"}, {"message", error}};
+  if (Status parsed = parse(text, &r); !parsed.ok()) return json{{"status", "PARSE_ERROR"}, {"message", parsed.message()}};
   return json::parse(to_json(handle(r)));
 }
 json Singularity(const std::string& t) {
@@ -220,8 +220,10 @@ TEST(ArmFk, PoseAndJacobianAgreeWithTheChainForRandomJointVectors) {
     ArmFkRequestMsg request;
     request.chain.preset = preset;
     ArmChainMsg resolved = request.chain;
-    std::string error;
-    ASSERT_TRUE(ResolveArmChain(&resolved, &error)) << error;
+    {
+    const auto st = ResolveArmChain(&resolved);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     const int n = static_cast<int>(resolved.chain.joints.size());
     for (int trial = 0; trial < 20; ++trial) {
       request.q = Eigen::VectorXd::NullaryExpr(n, [&] { return 0.5 * angle(rng); });
@@ -245,29 +247,32 @@ TEST(ArmFk, PoseAndJacobianAgreeWithTheChainForRandomJointVectors) {
 TEST(ArmFk, JsonContractAndRejections) {
   ArmFkRequestMsg r;
   std::string error;
-  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "a", "chian": "rr1207", "q": [0]})", &r, &error));
+  error = ParseArmFkRequest(R"({"id": "a", "chian": "rr1207", "q": [0]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(r.id, "a");
   EXPECT_EQ(error, "unknown field chian; did you mean chain?");
-  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "b", "chain": "rr1207"})", &r, &error));
+  error = ParseArmFkRequest(R"({"id": "b", "chain": "rr1207"})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(error, "missing field q");
-  EXPECT_FALSE(ParseArmFkRequest(R"({"id": "c", "chain": "rr1207", "q": [0, "x"]})", &r, &error));
+  error = ParseArmFkRequest(R"({"id": "c", "chain": "rr1207", "q": [0, "x"]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(error, "q[1] must be a number, got \"x\"");
-  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "d", "chain": "rr1207", "q": [0, 0, "NaN", 0, 0, 0, 0]})", &r, &error))
+  ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(R"({"id": "d", "chain": "rr1207", "q": [0, 0, "NaN", 0, 0, 0, 0]})", &r)))
       << error;
   const ArmFkReplyMsg nan = Handle(r, QueryContext{});
   EXPECT_EQ(nan.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(nan.message.find("q[2]"), std::string::npos) << nan.message;
-  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "e", "chain": "rr1207", "q": [0, 0]})", &r, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(R"({"id": "e", "chain": "rr1207", "q": [0, 0]})", &r)));
   EXPECT_EQ(Handle(r, QueryContext{}).status, QueryStatus::kInvalidRequest);  // 7 joints, 2 values
   // A failed reply carries only id, status and message.
   const json failed = json::parse(ArmFkReplyToJson(nan));
   EXPECT_EQ(failed.size(), 3u) << failed.dump();
   // The request's own JSON form reads back to the same message.
   ArmFkRequestMsg table;
-  ASSERT_TRUE(ParseArmFkRequest(R"({"id": "f", "chain": {"dh": [{"joint": "P", "d": 0.5, "alpha": 1.25},
-      {"a": 2}], "limits": [[0, 1], [-3, 3]]}, "q": [0.25, -1], "all_frames": true})", &table, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(R"({"id": "f", "chain": {"dh": [{"joint": "P", "d": 0.5, "alpha": 1.25},
+      {"a": 2}], "limits": [[0, 1], [-3, 3]]}, "q": [0.25, -1], "all_frames": true})", &table)));
   ArmFkRequestMsg back;
-  ASSERT_TRUE(ParseArmFkRequest(RequestFieldsToJson(table, "arm_fk"), &back, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(RequestFieldsToJson(table, "arm_fk"), &back)));
   EXPECT_EQ(back.id, "f");
   EXPECT_TRUE(back.q.isApprox(table.q));
   EXPECT_TRUE(back.all_frames);

@@ -78,11 +78,10 @@ void ExpectShown(const json& doc, const json& actual, const std::string& at, int
 TEST(DocsQueries, EveryRequestRunsAndEveryDocumentedReplyIsTheProgramsAnswer) {
   const std::string path = std::string(CAIRN_SOURCE_DIR) + "/docs/queries.md";
   const auto blocks = FencedBlocks(path);
-  std::string error;
-  auto runway = sim::LoadRunway(sim::DefaultRunwayDir(), &error);
-  ASSERT_TRUE(runway) << error;
+  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  ASSERT_TRUE(runway) << runway.message();
   World world;  // the CLI's world: the bundled runway
-  ASSERT_EQ(world.SetCraters(runway->craters, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters(runway->craters, 1).ok());
   QueryContext context;
   context.world = &world;
   int requests = 0, replies = 0, leaves = 0;
@@ -105,8 +104,10 @@ TEST(DocsQueries, EveryRequestRunsAndEveryDocumentedReplyIsTheProgramsAnswer) {
     const bool known = VisitQuery(type, [&](auto q) {
       using Q = decltype(q);
       typename Q::Request request;
-      std::string why;
-      ASSERT_TRUE(Q::ParseJson(block.text, &request, &why)) << why;
+      {
+    const auto st = Q::ParseJson(block.text, &request);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
       reply = json::parse(Q::ToJson(Handle(request, context)));
     });
     ASSERT_TRUE(known) << "unknown type " << type;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/status_testing.h"
 #include "cairn/services/ginv_queries.h"
 #include "cairn/services/ginv_messages.h"
 
@@ -10,9 +11,8 @@ TEST(GinvQueryTest, WeightedRankOneExampleByHand) {
   // J = f c with f = [1; 2], c = [1 2 3], Mq = diag(2, 1, 1), Mv = I:
   // J# = Mq^-1 c^T (c Mq^-1 c^T)^-1 (f^T f)^-1 f^T = [0.5 2 3]^T [1 2] / (13.5 * 5).
   GinvRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseGinvRequest(R"({"type":"ginv","id":"g","matrix":[[1,2,3],[2,4,6]],
-      "metric_domain":[[2,0,0],[0,1,0],[0,0,1]]})", &r, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"type":"ginv","id":"g","matrix":[[1,2,3],[2,4,6]],
+      "metric_domain":[[2,0,0],[0,1,0],[0,0,1]]})", &r)));
   const GinvReplyMsg reply = HandleGinv(r);
   ASSERT_EQ(reply.status, QueryStatus::kOk) << reply.message;
   EXPECT_EQ(reply.rank, 1);
@@ -25,19 +25,20 @@ TEST(GinvQueryTest, WeightedRankOneExampleByHand) {
 TEST(GinvQueryTest, BadInputIsInvalidRequest) {
   GinvRequestMsg r;
   std::string error;
-  ASSERT_TRUE(ParseGinvRequest(R"({"id":"a","matrix":[[1,0],[0,1]],"metric_range":[[1,0,0],[0,1,0],[0,0,1]]})",
-                               &r, &error));
+  ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"a","matrix":[[1,0],[0,1]],"metric_range":[[1,0,0],[0,1,0],[0,0,1]]})",
+                               &r)));
   GinvReplyMsg reply = HandleGinv(r);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("metric_range must be 2x2"), std::string::npos) << reply.message;
-  ASSERT_TRUE(ParseGinvRequest(R"({"id":"b","matrix":[[1,0],[0,1]],"metric_domain":[[1,0],[0,-1]]})",
-                               &r, &error));
+  ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"b","matrix":[[1,0],[0,1]],"metric_domain":[[1,0],[0,-1]]})",
+                               &r)));
   EXPECT_EQ(HandleGinv(r).status, QueryStatus::kInvalidRequest);
-  ASSERT_TRUE(ParseGinvRequest(R"({"id":"c","matrix":[["NaN",0]]})", &r, &error));
+  ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"c","matrix":[["NaN",0]]})", &r)));
   EXPECT_EQ(HandleGinv(r).status, QueryStatus::kInvalidRequest);
-  EXPECT_FALSE(ParseGinvRequest(R"({"id":"d","matrix":[[1,2],[3]]})", &r, &error));
+  error = ParseGinvRequest(R"({"id":"d","matrix":[[1,2],[3]]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("row 1"), std::string::npos);
-  EXPECT_FALSE(ParseGinvRequest(R"({"id":"e","matrix":[]})", &r, &error));
+  EXPECT_FALSE(ParseGinvRequest(R"({"id":"e","matrix":[]})", &r).ok());
 }
 
 }  // namespace

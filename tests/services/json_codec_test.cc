@@ -1,3 +1,4 @@
+#include "common/status_testing.h"
 #include "cairn/services/json_codec.h"
 
 #include <gtest/gtest.h>
@@ -13,10 +14,10 @@ namespace {
 TEST(JsonCodecTest, ParsesTheContractFields) {
   PathRequestMsg r;
   std::string error;
-  ASSERT_TRUE(ParsePathRequest(
+  ASSERT_TRUE(cairn::testing::IsOk(ParsePathRequest(
       R"({"type":"path","id":"a1","start":[0,0],"goal":[30.48,30.48],"robot_radius":2.5,
           "craters":[[[1,1],[2,1],[2,2]]]})",
-      &r, &error))
+      &r)))
       << error;
   EXPECT_EQ(r.id, "a1");
   EXPECT_DOUBLE_EQ(r.query.goal.y, 30.48);
@@ -28,17 +29,15 @@ TEST(JsonCodecTest, ParsesTheContractFields) {
 
 TEST(JsonCodecTest, OmittedCratersMeanTheWorldSet) {
   PathRequestMsg r;
-  std::string error;
   ASSERT_TRUE(ParsePathRequest(R"({"type":"path","id":"x","start":[0,0],"goal":[1,1],
-                                   "robot_radius":1})", &r, &error));
+                                   "robot_radius":1})", &r).ok());
   EXPECT_FALSE(r.craters.has_value());
 }
 
 TEST(JsonCodecTest, NonFiniteStringsAreNumbers) {
   PathRequestMsg r;
-  std::string error;
   ASSERT_TRUE(ParsePathRequest(R"({"id":"n","start":["NaN",0],"goal":[1,"-Infinity"],
-                                   "robot_radius":1})", &r, &error));
+                                   "robot_radius":1})", &r).ok());
   EXPECT_TRUE(std::isnan(r.query.start.x));
   EXPECT_TRUE(std::isinf(r.query.goal.y));
 }
@@ -46,16 +45,19 @@ TEST(JsonCodecTest, NonFiniteStringsAreNumbers) {
 TEST(JsonCodecTest, MalformedInputGivesMessagesAndKeepsTheId) {
   PathRequestMsg r;
   std::string error;
-  EXPECT_FALSE(ParsePathRequest("{not json", &r, &error));
+  error = ParsePathRequest("{not json", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("malformed JSON"), std::string::npos);
-  EXPECT_FALSE(ParsePathRequest(R"({"id":"k","start":[0],"goal":[1,1],"robot_radius":1})", &r,
-                                &error));
+  error = ParsePathRequest(R"({"id":"k","start":[0],"goal":[1,1],"robot_radius":1})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(r.id, "k");
   EXPECT_NE(error.find("start"), std::string::npos);
-  EXPECT_FALSE(ParsePathRequest(R"({"id":"k","start":[0,0],"goal":[1,1]})", &r, &error));
+  error = ParsePathRequest(R"({"id":"k","start":[0,0],"goal":[1,1]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("robot_radius"), std::string::npos);
-  EXPECT_FALSE(ParsePathRequest(R"({"id":"k","start":[0,0],"goal":[1,1],"robot_radius":1,
-                                    "craters":[[[0,0],[1,"x"]]]})", &r, &error));
+  error = ParsePathRequest(R"({"id":"k","start":[0,0],"goal":[1,1],"robot_radius":1,
+                                    "craters":[[[0,0],[1,"x"]]]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("crater 0 vertex 1"), std::string::npos) << error;
 }
 
@@ -67,8 +69,10 @@ TEST(JsonCodecTest, ReplyRoundTrips) {
   reply.path = {{0.1, 0.2}, {1.0 / 3.0, 2}};
   reply.length = 1.0 / 7.0;
   PathReplyMsg back;
-  std::string error;
-  ASSERT_TRUE(ParsePathReply(PathReplyToJson(reply), &back, &error)) << error;
+  {
+    const auto st = ParsePathReply(PathReplyToJson(reply), &back);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(back.id, "r");
   EXPECT_EQ(back.status, QueryStatus::kNoPath);
   EXPECT_EQ(back.path[1].x, 1.0 / 3.0);  // full precision survives
@@ -91,7 +95,8 @@ TEST(JsonCodecTest, HostileDocumentsGetCleanErrors) {
   for (const auto& text : hostile) {
     PathRequestMsg r;
     std::string error;
-    EXPECT_FALSE(ParsePathRequest(text, &r, &error));
+    error = ParsePathRequest(text, &r).message();
+    EXPECT_FALSE(error.empty());
     EXPECT_FALSE(error.empty());
     PathReplyMsg reply;
     reply.id = r.id;
@@ -102,7 +107,8 @@ TEST(JsonCodecTest, HostileDocumentsGetCleanErrors) {
   }
   std::string error;
   PathRequestMsg r;
-  EXPECT_FALSE(ParsePathRequest(R"({"type":"path","id":"big","start":[1e999,0]})", &r, &error));
+  error = ParsePathRequest(R"({"type":"path","id":"big","start":[1e999,0]})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("out of range"), std::string::npos) << error;
   EXPECT_EQ(r.id, "");  // the document never parsed, so no id could be recovered
 }
@@ -110,13 +116,15 @@ TEST(JsonCodecTest, HostileDocumentsGetCleanErrors) {
 TEST(JsonCodecTest, MisspelledFieldsAreErrorsNamingTheNearestField) {
   PathRequestMsg r;
   std::string error;
-  EXPECT_FALSE(ParsePathRequest(
-      R"({"type":"path","id":"typo","start":[0,0],"goal":[1,1],"robot_radius":1,"chord_tolerence":0.1})", &r, &error));
+  error = ParsePathRequest(
+      R"({"type":"path","id":"typo","start":[0,0],"goal":[1,1],"robot_radius":1,"chord_tolerence":0.1})", &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_EQ(error, "unknown field chord_tolerence; did you mean chord_tolerance?");
   EXPECT_EQ(r.id, "typo");
-  EXPECT_FALSE(ParsePathRequest(
+  error = ParsePathRequest(
       R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"moving_obstacles":[{"position":[0,0,0],"radius":1,"velocty":[1,0,0]}]})",
-      &r, &error));
+      &r).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("moving_obstacles[0].velocty; did you mean velocity?"), std::string::npos) << error;
 }
 
@@ -124,13 +132,20 @@ TEST(JsonCodecTest, DeadlineIsWholeMillisecondsWithinAnHour) {
   PathRequestMsg r;
   std::string error;
   const std::string head = R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"deadline_ms":)";
-  ASSERT_TRUE(ParsePathRequest(head + "250}", &r, &error)) << error;
+  {
+    const auto st = ParsePathRequest(head + "250}", &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(r.deadline_ms, 250);
   PathRequestMsg back;
-  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &back, &error)) << error;
+  {
+    const auto st = ParsePathRequest(PathRequestToJson(r), &back);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(back.deadline_ms, 250);
   for (const char* bad : {"0", "-5", "1.5", "3600001", "\"10\"", "1e300"}) {
-    EXPECT_FALSE(ParsePathRequest(head + bad + "}", &r, &error)) << bad;
+    error = ParsePathRequest(head + bad + "}", &r).message();
+  EXPECT_FALSE(error.empty()) << bad;
     EXPECT_NE(error.find("deadline_ms must be a whole number"), std::string::npos) << bad << ": " << error;
   }
 }

@@ -50,21 +50,23 @@ std::vector<SensorSample> Stream(int n, unsigned seed) {
 TEST(SensorLog, RoundTripAndTornTail) {
   const std::string dir = FreshDir("log");
   const std::string path = dir + "/s.cairnlog";
-  std::string error;
   {
-    auto w = SensorLogWriter::Open(path, &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(path);
+    ASSERT_TRUE(w) << w.message();
     uint64_t seq = 0;
     for (auto s : Stream(20, 1)) {
       s.seq = ++seq;
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     }
     SensorSample old;
     old.seq = 3;  // not increasing
-    EXPECT_FALSE(w->Append(old, false, &error));
+    EXPECT_FALSE(w->Append(old, false).ok());
   }
-  auto r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->samples.size(), 20u);
   EXPECT_TRUE(r->stop_reason.empty());
   EXPECT_EQ(r->samples[10].kind, SampleKind::kCraters);
@@ -72,13 +74,13 @@ TEST(SensorLog, RoundTripAndTornTail) {
   // Tear the last record in half: the reader stops at it and says where; the writer cuts it.
   const auto size = fs::file_size(path);
   fs::resize_file(path, size - 10);
-  r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+  r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->samples.size(), 19u);
   EXPECT_NE(r->stop_reason.find("torn record"), std::string::npos) << r->stop_reason;
   {
-    auto w = SensorLogWriter::Open(path, &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(path);
+    ASSERT_TRUE(w) << w.message();
     EXPECT_EQ(w->last_seq(), 19u);
   }
   EXPECT_EQ(fs::file_size(path), r->good_bytes);
@@ -88,11 +90,11 @@ TEST(SensorLog, RoundTripAndTornTail) {
     f.seekp(static_cast<std::streamoff>(r->good_bytes / 2));
     f.put('\x5a');
   }
-  r = ReadSensorLog(path, &error);
+  r = ReadSensorLog(path);
   ASSERT_TRUE(r);
   EXPECT_LT(r->samples.size(), 19u);
   EXPECT_FALSE(r->stop_reason.empty());
-  EXPECT_FALSE(ReadSensorLog(dir + "/missing.cairnlog", &error));
+  EXPECT_FALSE(ReadSensorLog(dir + "/missing.cairnlog").ok());
 }
 
 // Snapshot + log replay = the live map = an offline build of the log, byte for byte.
@@ -104,38 +106,41 @@ TEST(MapService, RecoveryEqualsTheLiveMapAndTheOfflineBuild) {
   o.sync = false;
   std::string error, live;
   {
-    auto m = MapService::Open(o, &error);
-    ASSERT_TRUE(m) << error;
-    for (const auto& s : Stream(30, 2)) ASSERT_TRUE(m->Accept(s, &error)) << error;
+    auto m = MapService::Open(o);
+    ASSERT_TRUE(m) << m.message();
+    for (const auto& s : Stream(30, 2)) {
+    const auto st = m->Accept(s);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     // Bad samples are refused and change nothing.
     const std::string before = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
     SensorSample bad;
     bad.kind = SampleKind::kCloud;
     bad.cloud.points = {{1, 2, NAN}};
-    EXPECT_FALSE(m->Accept(bad, &error));
+    EXPECT_FALSE(m->Accept(bad).ok());
     bad.kind = SampleKind::kSonar;
     bad.sonar.reading.range = -1;
-    EXPECT_FALSE(m->Accept(bad, &error));
+    EXPECT_FALSE(m->Accept(bad).ok());
     bad.kind = SampleKind::kCraters;
     bad.craters.craters = {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}};
-    EXPECT_FALSE(m->Accept(bad, &error));
+    EXPECT_FALSE(m->Accept(bad).ok());
     EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), before);
     EXPECT_EQ(m->last_seq(), 30u);
     live = before;
   }
   ASSERT_TRUE(fs::exists(dir + "/snapshot.bin"));
-  auto again = MapService::Open(o, &error);
-  ASSERT_TRUE(again) << error;
+  auto again = MapService::Open(o);
+  ASSERT_TRUE(again) << again.message();
   EXPECT_EQ(again->last_seq(), 30u);
   EXPECT_EQ(again->recovered_samples(), 30 - 28);  // snapshot at 28, two replayed
   EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
   perception::WorldModel offline(0.1);
-  auto r = BuildMapFromLog(again->log_path(), &offline, nullptr, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = BuildMapFromLog(again->log_path(), &offline, nullptr);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->applied, 30);
   EXPECT_EQ(offline.BinaryBytes(), live);
   // New samples continue the numbering.
-  EXPECT_EQ(*again->Accept(Stream(1, 3)[0], &error), 31u);
+  EXPECT_EQ(*again->Accept(Stream(1, 3)[0]), 31u);
 }
 
 
@@ -150,32 +155,37 @@ TEST(MapService, PoisonPillCloudIsRefusedBeforeTheLogAndARestartServesEverything
   o.sync = false;
   std::string error, live;
   {
-    auto m = MapService::Open(o, &error);
-    ASSERT_TRUE(m) << error;
-    for (const auto& s : Stream(12, 4)) ASSERT_TRUE(m->Accept(s, &error)) << error;
+    auto m = MapService::Open(o);
+    ASSERT_TRUE(m) << m.message();
+    for (const auto& s : Stream(12, 4)) {
+    const auto st = m->Accept(s);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
     SensorSample pill;
     pill.kind = SampleKind::kCloud;
     std::mt19937 rng(15);
     std::uniform_real_distribution<float> u(-1, 1);
     for (int i = 0; i < 100000; ++i) pill.cloud.points.emplace_back(3000.f, 100 * u(rng), 100 * u(rng));
-    EXPECT_FALSE(m->Accept(pill, &error));
+    error = m->Accept(pill).message();
+    EXPECT_FALSE(error.empty());
     EXPECT_NE(error.find("voxels"), std::string::npos) << error;
     SensorSample far_sonar;  // the origin (1e17, 0, 0.5) once stalled the whole server
     far_sonar.kind = SampleKind::kSonar;
     far_sonar.sonar.reading = {{1e17, 0, 0.5}, {1, 0, 0}, 2.0};
-    EXPECT_FALSE(m->Accept(far_sonar, &error));
+    error = m->Accept(far_sonar).message();
+    EXPECT_FALSE(error.empty());
     EXPECT_NE(error.find("extent"), std::string::npos) << error;
     SensorSample huge_cone;  // a range of 1e300 with max_range 1e300 once hung start-up
     huge_cone.kind = SampleKind::kSonar;
     huge_cone.sonar.reading = {{0, 0, 0.5}, {1, 0, 0}, 1e300};
     huge_cone.sonar.model.max_range = 1e300;
-    EXPECT_FALSE(m->Accept(huge_cone, &error));
+    EXPECT_FALSE(m->Accept(huge_cone).ok());
     EXPECT_EQ(m->last_seq(), 12u);
     EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
   }
-  auto again = MapService::Open(o, &error);
-  ASSERT_TRUE(again) << error;
+  auto again = MapService::Open(o);
+  ASSERT_TRUE(again) << again.message();
   EXPECT_EQ(again->last_seq(), 12u);
   EXPECT_EQ(again->recovered_samples(), 12);
   EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
@@ -186,33 +196,41 @@ TEST(MapService, PoisonPillCloudIsRefusedBeforeTheLogAndARestartServesEverything
 TEST(MapService, ReplaySkipsInvalidRecordsAndComesUp) {
   const std::string dir = FreshDir("replay_invalid");
   const auto stream = Stream(8, 5);
-  std::string error;
   {
-    auto w = SensorLogWriter::Open(dir + "/sensors.cairnlog", &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(dir + "/sensors.cairnlog");
+    ASSERT_TRUE(w) << w.message();
     uint64_t seq = 0;
     for (size_t k = 0; k < stream.size(); ++k) {
       SensorSample s = stream[k];
       s.seq = ++seq;
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
       if (k == 3) {
         SensorSample bad;
         bad.kind = SampleKind::kSonar;
         bad.seq = ++seq;
         bad.sonar.reading = {{NAN, 0, 0.5}, {1, 0, 0}, 2.0};
-        ASSERT_TRUE(w->Append(bad, false, &error)) << error;
+        {
+    const auto st = w->Append(bad, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
         SensorSample far = bad;
         far.seq = ++seq;
         far.sonar.reading.origin_W = {1e17, 0, 0.5};
-        ASSERT_TRUE(w->Append(far, false, &error)) << error;
+        {
+    const auto st = w->Append(far, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
       }
     }
   }
   MapService::Options o;
   o.data_dir = dir;
   o.sync = false;
-  auto m = MapService::Open(o, &error);
-  ASSERT_TRUE(m) << error;
+  auto m = MapService::Open(o);
+  ASSERT_TRUE(m) << m.message();
   EXPECT_EQ(m->recovered_samples(), 8);
   EXPECT_EQ(m->skipped_samples(), 2);
   EXPECT_EQ(m->last_seq(), 10u);
@@ -220,8 +238,8 @@ TEST(MapService, ReplaySkipsInvalidRecordsAndComesUp) {
   for (const auto& s : stream) ApplySample(s, &expected);
   EXPECT_EQ(m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), expected.BinaryBytes());
   perception::WorldModel offline(0.1);
-  auto r = BuildMapFromLog(m->log_path(), &offline, nullptr, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = BuildMapFromLog(m->log_path(), &offline, nullptr);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->applied, 8);
   EXPECT_EQ(r->skipped, 2);
   EXPECT_EQ(offline.BinaryBytes(), expected.BinaryBytes());
@@ -235,14 +253,16 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
   const std::string dir = FreshDir("corrupt_first");
   const std::string path = dir + "/sensors.cairnlog";
   const auto stream = Stream(20, 6);
-  std::string error;
   {
-    auto w = SensorLogWriter::Open(path, &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(path);
+    ASSERT_TRUE(w) << w.message();
     uint64_t seq = 0;
     for (auto s : stream) {
       s.seq = ++seq;
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     }
   }
   {
@@ -255,8 +275,8 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
   o.sync = false;
   std::string live;
   {
-    auto m = MapService::Open(o, &error);
-    ASSERT_TRUE(m) << error;
+    auto m = MapService::Open(o);
+    ASSERT_TRUE(m) << m.message();
     EXPECT_EQ(m->recovered_samples(), 19);
     EXPECT_GT(m->quarantined_bytes(), 0u);
     EXPECT_EQ(m->last_seq(), 20u);
@@ -264,12 +284,12 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
     for (size_t k = 1; k < stream.size(); ++k) ApplySample(stream[k], &expected);
     live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
     EXPECT_EQ(live, expected.BinaryBytes());
-    EXPECT_EQ(*m->Accept(Stream(1, 7)[0], &error), 21u);
+    EXPECT_EQ(*m->Accept(Stream(1, 7)[0]), 21u);
   }
   EXPECT_TRUE(fs::exists(path + ".quarantine"));
   // The log was rewritten from its good records: it now reads clean, 19 + 1 records.
-  auto r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_TRUE(r->bad_ranges.empty()) << r->stop_reason;
   EXPECT_EQ(r->samples.size(), 20u);
   EXPECT_EQ(r->samples.front().seq, 2u);
@@ -280,18 +300,20 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
 TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
   const std::string dir = FreshDir("resync");
   const std::string path = dir + "/s.cairnlog";
-  std::string error;
   {
-    auto w = SensorLogWriter::Open(path, &error);
-    ASSERT_TRUE(w) << error;
+    auto w = SensorLogWriter::Open(path);
+    ASSERT_TRUE(w) << w.message();
     uint64_t seq = 0;
     for (auto s : Stream(30, 8)) {
       s.seq = ++seq;
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
     }
   }
-  auto clean = ReadSensorLog(path, &error);
-  ASSERT_TRUE(clean) << error;
+  auto clean = ReadSensorLog(path);
+  ASSERT_TRUE(clean) << clean.message();
   ASSERT_EQ(clean->record_ranges.size(), 30u);
   const auto [at, n] = clean->record_ranges[12];
   {
@@ -300,8 +322,8 @@ TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
     f.put('\x00');
     f.put('\x7f');
   }
-  auto r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+  auto r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->samples.size(), 29u);
   ASSERT_EQ(r->bad_ranges.size(), 1u);
   EXPECT_EQ(r->bad_ranges[0].first, at);
@@ -327,22 +349,22 @@ TEST(MapService, ASampleThatFailedToApplyLiveIsMarkedAndSkippedAtReplay) {
     faulty.inject_apply_fault = [&](const SensorSample& s) {
       if (s.seq == 5 || s.seq == 9) throw std::bad_alloc();
     };
-    auto m = MapService::Open(faulty, &error);
-    ASSERT_TRUE(m) << error;
+    auto m = MapService::Open(faulty);
+    ASSERT_TRUE(m) << m.message();
     for (size_t k = 0; k < stream.size(); ++k) {
-      const auto seq = m->Accept(stream[k], &error);
+      const auto seq = m->Accept(stream[k]);
       if (k == 4 || k == 8) {
         EXPECT_FALSE(seq) << k;
-        EXPECT_NE(error.find("could not be applied"), std::string::npos) << error;
+        EXPECT_NE(seq.message().find("could not be applied"), std::string::npos) << seq.message();
       } else {
-        ASSERT_TRUE(seq) << error;
+        ASSERT_TRUE(seq) << seq.message();
       }
     }
     EXPECT_EQ(m->last_seq(), 12u);
     live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
   }
-  auto r = ReadSensorLog(dir + "/sensors.cairnlog", &error);
-  ASSERT_TRUE(r) << error;
+  auto r = ReadSensorLog(dir + "/sensors.cairnlog");
+  ASSERT_TRUE(r) << r.message();
   EXPECT_TRUE(r->bad_ranges.empty()) << r->stop_reason;
   ASSERT_EQ(r->marked_failed.size(), 2u);
   EXPECT_EQ(r->marked_failed[0].first, 5u);
@@ -351,18 +373,18 @@ TEST(MapService, ASampleThatFailedToApplyLiveIsMarkedAndSkippedAtReplay) {
   EXPECT_EQ(r->samples.size(), 10u);
   EXPECT_EQ(r->last_seq, 12u);
   // No fault now: without the marks, replay would apply samples 5 and 9.
-  auto again = MapService::Open(o, &error);
-  ASSERT_TRUE(again) << error;
+  auto again = MapService::Open(o);
+  ASSERT_TRUE(again) << again.message();
   EXPECT_EQ(again->recovered_samples(), 10);
   EXPECT_EQ(again->skipped_samples(), 2);
   EXPECT_EQ(again->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); }), live);
   perception::WorldModel offline(0.1);
-  auto built = BuildMapFromLog(again->log_path(), &offline, nullptr, &error);
-  ASSERT_TRUE(built) << error;
+  auto built = BuildMapFromLog(again->log_path(), &offline, nullptr);
+  ASSERT_TRUE(built) << built.message();
   EXPECT_EQ(built->applied, 10);
   EXPECT_EQ(built->skipped, 2);
   EXPECT_EQ(offline.BinaryBytes(), live);
-  EXPECT_EQ(*again->Accept(stream[0], &error), 13u);
+  EXPECT_EQ(*again->Accept(stream[0]), 13u);
 }
 
 TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
@@ -370,21 +392,28 @@ TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
   const std::string path = dir + "/s.cairnlog";
   std::string error;
   {
-    auto w = SensorLogWriter::Open(path, &error);
-    ASSERT_TRUE(w) << error;
-    EXPECT_FALSE(w->MarkFailed(1, "nothing appended yet", false, &error));
+    auto w = SensorLogWriter::Open(path);
+    ASSERT_TRUE(w) << w.message();
+    EXPECT_FALSE(w->MarkFailed(1, "nothing appended yet", false).ok());
     uint64_t seq = 0;
     for (auto s : Stream(4, 10)) {
       s.seq = ++seq;
-      ASSERT_TRUE(w->Append(s, false, &error)) << error;
-    }
-    EXPECT_FALSE(w->MarkFailed(3, "not the last", false, &error));
-    EXPECT_NE(error.find("seq 3, last 4"), std::string::npos) << error;
-    ASSERT_TRUE(w->MarkFailed(4, "injected", false, &error)) << error;
-    EXPECT_FALSE(w->MarkFailed(4, "twice", false, &error));
+      {
+    const auto st = w->Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
   }
-  auto r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+    }
+    error = w->MarkFailed(3, "not the last", false).message();
+    EXPECT_FALSE(error.empty());
+    EXPECT_NE(error.find("seq 3, last 4"), std::string::npos) << error;
+    {
+    const auto st = w->MarkFailed(4, "injected", false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+    EXPECT_FALSE(w->MarkFailed(4, "twice", false).ok());
+  }
+  auto r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->samples.size(), 3u);
   ASSERT_EQ(r->marked_failed.size(), 1u);
   EXPECT_EQ(r->marked_failed[0].second, "injected");
@@ -402,8 +431,8 @@ TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out << bytes;
   }
-  r = ReadSensorLog(path, &error);
-  ASSERT_TRUE(r) << error;
+  r = ReadSensorLog(path);
+  ASSERT_TRUE(r) << r.message();
   EXPECT_EQ(r->samples.size(), 3u);
   EXPECT_EQ(r->marked_failed.size(), 1u);
   ASSERT_EQ(r->bad_ranges.size(), 1u);

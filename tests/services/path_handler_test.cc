@@ -24,7 +24,7 @@ PathRequestMsg Request(std::string id) {
 
 TEST(PathHandlerTest, EchoesIdAndUsesWorldCraters) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   const PathReplyMsg reply = HandlePath(Request("q1"), world);
   EXPECT_EQ(reply.id, "q1");
   EXPECT_EQ(reply.status, QueryStatus::kOk);
@@ -33,7 +33,7 @@ TEST(PathHandlerTest, EchoesIdAndUsesWorldCraters) {
 
 TEST(PathHandlerTest, RequestCratersOverrideTheWorld) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   PathRequestMsg r = Request("q2");
   r.craters = std::vector<Ring>{};
   EXPECT_DOUBLE_EQ(HandlePath(r, world).length, 20.0);
@@ -43,30 +43,30 @@ TEST(PathHandlerTest, RequestCratersOverrideTheWorld) {
 // a deadline already past is still answered from it; without it that query says TIMEOUT.
 TEST(PathHandlerTest, PrepareRecentBuildsTheNewSetForRadiiUsedBefore) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   ASSERT_EQ(HandlePath(Request("used"), world).status, QueryStatus::kOk);  // radius 1.0 now "recent"
   const Ring moved = {{2, 2}, {12, 2}, {12, 12}, {2, 12}};
-  ASSERT_EQ(world.SetCraters({moved}, 2), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({moved}, 2).ok());
   const auto past = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   EXPECT_EQ(HandlePath(Request("late"), world, nullptr, past).status, QueryStatus::kTimeout);
   world.PrepareRecent(nullptr);
   const PathReplyMsg prepared = HandlePath(Request("prepared"), world, nullptr, past);
   ASSERT_EQ(prepared.status, QueryStatus::kOk) << prepared.message;
   World fresh;
-  ASSERT_EQ(fresh.SetCraters({moved}, 2), std::nullopt);
+  ASSERT_TRUE(fresh.SetCraters({moved}, 2).ok());
   EXPECT_EQ(prepared.length, HandlePath(Request("fresh"), fresh).length);
   std::atomic<bool> cancel{true};
-  ASSERT_EQ(world.SetCraters({kSquare}, 3), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 3).ok());
   world.PrepareRecent(&cancel);  // cancelled: nothing built, nothing cached
   EXPECT_EQ(HandlePath(Request("still-late"), world, nullptr, past).status, QueryStatus::kTimeout);
 }
 
 TEST(PathHandlerTest, RejectedCraterSetLeavesTheWorldUnchanged) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   const double before = HandlePath(Request("a"), world).length;
   auto error = world.SetCraters({kSquare, Ring{{0, 0}, {2, 2}, {2, 0}, {0, 2}}}, 2);
-  ASSERT_TRUE(error);
+  ASSERT_FALSE(error.ok());
   EXPECT_EQ(world.version(), 1u);
   EXPECT_EQ(HandlePath(Request("b"), world).length, before);
 }
@@ -119,12 +119,12 @@ TEST(PathHandlerTest, UseMapPlansAroundMapFootprintsOrRefuses) {
   // A source with the square as the map's one obstacle: the same answer as the square as a crater.
   const MapFootprintSource square = [](const perception::FootprintOptions&, std::vector<Ring>* out) {
     *out = {kSquare};
-    return std::optional<std::string>();
+    return Status();
   };
   reply = HandlePath(r, world, square);
   ASSERT_EQ(reply.status, QueryStatus::kOk) << reply.message;
   World with_crater;
-  ASSERT_EQ(with_crater.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(with_crater.SetCraters({kSquare}, 1).ok());
   const PathReplyMsg expected = HandlePath(Request("m1"), with_crater);
   EXPECT_DOUBLE_EQ(reply.length, expected.length);
   EXPECT_EQ(reply.path, expected.path);
@@ -135,7 +135,7 @@ TEST(PathHandlerTest, UseMapPlansAroundMapFootprintsOrRefuses) {
 // INVALID_REQUEST naming the choices.
 TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   const PathReplyMsg exact = HandlePath(Request("exact"), world);
   ASSERT_EQ(exact.status, QueryStatus::kOk);
   EXPECT_EQ(exact.planner, "visibility_graph");
@@ -159,14 +159,19 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
   EXPECT_GE(c.length, exact.length - 1e-9);
   // Through JSON and IDL unchanged.
   PathRequestMsg parsed;
-  std::string error;
-  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &parsed, &error)) << error;
+  {
+    const auto st = ParsePathRequest(PathRequestToJson(r), &parsed);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(parsed.planner, "RRTConnect");
   EXPECT_EQ(parsed.time_limit, 2.0);
   EXPECT_EQ(parsed.seed, 9u);
   EXPECT_TRUE(parsed.simplify);
   PathReplyMsg back;
-  ASSERT_TRUE(ParsePathReply(PathReplyToJson(a), &back, &error)) << error;
+  {
+    const auto st = ParsePathReply(PathReplyToJson(a), &back);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(back.planner, "RRTConnect");
   EXPECT_EQ(back.planning_time, a.planning_time);
   // Refusals.
@@ -182,7 +187,7 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
                            R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"planner":7})",
                            R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"simplify":"yes"})"}) {
     PathRequestMsg m;
-    EXPECT_FALSE(ParsePathRequest(text, &m, &error)) << text;
+    EXPECT_FALSE(ParsePathRequest(text, &m).ok()) << text;
   }
 }
 
@@ -192,7 +197,7 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
 // and a missing radius are refused by name.
 TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOmplPlanner) {
   World world;
-  ASSERT_EQ(world.SetCraters({kSquare}, 1), std::nullopt);
+  ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
   const PathReplyMsg exact = HandlePath(Request("exact"), world);
   ASSERT_EQ(exact.status, QueryStatus::kOk);
   PathRequestMsg r = Request("dubins");
@@ -211,8 +216,10 @@ TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOm
     clearance = std::min(clearance, geometry::SegmentDistanceToPolygon(kSquare, a.path[i - 1], a.path[i]));
   EXPECT_GE(clearance, r.query.robot_radius - 1e-6);
   PathRequestMsg parsed;
-  std::string error;
-  ASSERT_TRUE(ParsePathRequest(PathRequestToJson(r), &parsed, &error)) << error;
+  {
+    const auto st = ParsePathRequest(PathRequestToJson(r), &parsed);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   EXPECT_EQ(parsed.state_space, "dubins");
   EXPECT_EQ(parsed.turning_radius, 2.0);
   EXPECT_EQ(parsed.goal_yaw, M_PI / 4);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/status_testing.h"
 #include "cairn/services/tracking_queries.h"
 #include "cairn/services/tracking_messages.h"
 
@@ -10,9 +11,8 @@ namespace {
 
 TEST(TrackingQueriesTest, ArcLengthEstimateContract) {
   ArcLengthRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseArcLengthRequest(R"({"type":"arc_length_estimate","id":"a","s1":1.0844806,
-                                       "s2":1.1489125})", &r, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseArcLengthRequest(R"({"type":"arc_length_estimate","id":"a","s1":1.0844806,
+                                       "s2":1.1489125})", &r)));
   const ArcLengthReplyMsg reply = HandleArcLength(r);
   ASSERT_EQ(reply.status, QueryStatus::kOk);
   EXPECT_NEAR(reply.s0, 1.0, 1e-5);
@@ -27,16 +27,16 @@ TEST(TrackingQueriesTest, ArcLengthEstimateContract) {
 TEST(TrackingQueriesTest, PredictAndInterceptContracts) {
   PredictRequestMsg p;
   std::string error;
-  ASSERT_TRUE(ParsePredictRequest(
+  ASSERT_TRUE(cairn::testing::IsOk(ParsePredictRequest(
       R"({"id":"p","samples":[[0,0,0,0],[0.1,0.01,0,0],[0.2,0.02,0,0],[0.3,0.03,0,0]],
-          "horizon":1.0})", &p, &error)) << error;
+          "horizon":1.0})", &p)));
   const PredictReplyMsg pr = HandlePredict(p);
   ASSERT_EQ(pr.status, QueryStatus::kOk) << pr.message;
   EXPECT_NEAR(pr.prediction.position.x(), 0.13, 1e-9);  // straight line at 0.1 m/s
   EXPECT_NEAR(pr.prediction.curvature, 0.0, 1e-9);
   PredictRequestMsg malformed;
-  EXPECT_FALSE(ParsePredictRequest(R"({"id":"q","samples":[[0,0,0]],"horizon":1})", &malformed,
-                                   &error));
+  error = ParsePredictRequest(R"({"id":"q","samples":[[0,0,0]],"horizon":1})", &malformed).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("[t, x, y, z]"), std::string::npos);
   PredictRequestMsg backwards = p;
   std::swap(backwards.samples[0].t, backwards.samples[1].t);
@@ -88,8 +88,10 @@ Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
 // the reported point, jaws along the tangent (Allen et al. Figure 11 and section 6).
 TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
   InterceptRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r, &error)) << error;
+  {
+    const auto st = ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   ASSERT_TRUE(r.arm.has_value());
   const auto reply = HandleIntercept(r);
   ASSERT_EQ(reply.status, QueryStatus::kOk) << reply.message;
@@ -119,8 +121,10 @@ TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
 
 TEST(TrackingQueriesTest, ArmInterceptionRejectsBadArms) {
   InterceptRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r, &error)) << error;
+  {
+    const auto st = ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto bad = r;
   bad.arm->q = Eigen::VectorXd::Zero(5);
   EXPECT_EQ(HandleIntercept(bad).status, QueryStatus::kInvalidRequest);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/status_testing.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/json_codec.h"
@@ -18,9 +19,8 @@ namespace {
 TEST(WorkBudgetTest, WorkspaceMapCellsTimesDofTimesRows) {
   WorkspaceMapRequestMsg r;
   std::string error;
-  ASSERT_TRUE(ParseWorkspaceMapRequest(
-      R"({"type":"workspace_map","id":"big","chain":"rr1207","joints":[1,2],"cells":[2000,2000],"measure":"condition"})", &r,
-      &error))
+  ASSERT_TRUE(cairn::testing::IsOk(ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","id":"big","chain":"rr1207","joints":[1,2],"cells":[2000,2000],"measure":"condition"})", &r)))
       << error;
   auto reply = HandleWorkspaceMap(r);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
@@ -51,13 +51,18 @@ std::string StateTransferJson(int n, int steps) {
 
 TEST(WorkBudgetTest, StateTransferStepsTimesStatesCubed) {
   StateTransferRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseStateTransferRequest(StateTransferJson(200, 1000), &r, &error)) << error;
+  {
+    const auto st = ParseStateTransferRequest(StateTransferJson(200, 1000), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   auto reply = HandleStateTransfer(r);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("exceeds 2000000000"), std::string::npos) << reply.message;
   // A chain of integrators is controllable in n steps: inside the budget, solved exactly.
-  ASSERT_TRUE(ParseStateTransferRequest(StateTransferJson(8, 8), &r, &error)) << error;
+  {
+    const auto st = ParseStateTransferRequest(StateTransferJson(8, 8), &r);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
   reply = HandleStateTransfer(r);
   EXPECT_EQ(reply.status, QueryStatus::kOk) << reply.message;
 }
@@ -67,8 +72,7 @@ TEST(WorkBudgetTest, PerturbationCalibrationMeasurementsTimesIterations) {
   std::stringstream text;
   text << in.rdbuf();
   StewartCalibrateRequestMsg r;
-  std::string error;
-  ASSERT_TRUE(ParseStewartCalibrateRequest(text.str(), &r, &error)) << error;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseStewartCalibrateRequest(text.str(), &r)));
   const auto base = r.measurements;
   while (r.measurements.size() < 5000) r.measurements.insert(r.measurements.end(), base.begin(), base.end());
   r.method = "perturbation";
@@ -85,8 +89,8 @@ TEST(WorkBudgetTest, MapSliceCells) {
   perception::WorldModel map(0.1);
   MapQueryRequestMsg r;
   std::string error;
-  ASSERT_TRUE(ParseMapQueryRequest(R"({"type":"map_query","id":"s","kind":"slice","z":0.5,"min":[0,0,0],"max":[300,300,1]})",
-                                   &r, &error))
+  ASSERT_TRUE(cairn::testing::IsOk(ParseMapQueryRequest(R"({"type":"map_query","id":"s","kind":"slice","z":0.5,"min":[0,0,0],"max":[300,300,1]})",
+                                   &r)))
       << error;
   auto reply = HandleMapQuery(r, map);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);

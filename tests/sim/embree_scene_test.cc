@@ -116,19 +116,19 @@ TEST(EmbreeScene, SkinReadingsGiveTheBoxDistanceThroughTheArmsKinematics) {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(12, 2.5, 0.4);
   std::string error;
-  auto rays = skin.ElementRays(chain, q, X_WB, &error);
-  ASSERT_TRUE(rays) << error;
+  auto rays = skin.ElementRays(chain, q, X_WB);
+  ASSERT_TRUE(rays) << rays.message();
   ASSERT_GT(rays->size(), 40u);
   const auto& r0 = (*rays)[rays->size() / 3];
   const Eigen::Vector3d center = r0.p_W + 0.45 * r0.n_W, half(0.25, 0.25, 0.25);
   EmbreeScene scene;
   scene.AddBox(center, 2 * half, 1);
   scene.Commit();
-  auto readings = scene.ReadSkin(skin, chain, q, X_WB, &error);
-  ASSERT_TRUE(readings) << error;
+  auto readings = scene.ReadSkin(skin, chain, q, X_WB);
+  ASSERT_TRUE(readings) << readings.message();
   ASSERT_EQ(readings->size(), rays->size());
-  auto hits = skin.Evaluate(chain, q, X_WB, *readings, &error);
-  ASSERT_TRUE(hits) << error;
+  auto hits = skin.Evaluate(chain, q, X_WB, *readings);
+  ASSERT_TRUE(hits) << hits.message();
   ASSERT_EQ(hits->size(), rays->size());
   int seen = 0, blind = 0;
   for (size_t i = 0; i < hits->size(); ++i) {
@@ -149,14 +149,14 @@ TEST(EmbreeScene, SkinReadingsGiveTheBoxDistanceThroughTheArmsKinematics) {
   // A disabled set drops out of the readings.
   auto quiet = skin;
   quiet.EnableSet((*rays)[0].link, false);
-  auto fewer = scene.ReadSkin(quiet, chain, q, X_WB, &error);
+  auto fewer = scene.ReadSkin(quiet, chain, q, X_WB);
   ASSERT_TRUE(fewer);
   EXPECT_LT(fewer->size(), readings->size());
   // Into the map: the box face is occupied where a ray met it, the ray before it free.
   SensorSample s;
   s.kind = SampleKind::kSkin;
   s.skin.hits = *hits;
-  ASSERT_EQ(ValidateSample(s), std::nullopt);
+  ASSERT_TRUE(ValidateSample(s).ok());
   perception::WorldModel map(0.02);
   ApplySample(s, &map);
   for (const auto& h : *hits) {
@@ -169,7 +169,8 @@ TEST(EmbreeScene, SkinReadingsGiveTheBoxDistanceThroughTheArmsKinematics) {
   }
   Eigen::VectorXd bad = q;
   bad[2] = NAN;
-  EXPECT_FALSE(scene.ReadSkin(skin, chain, bad, X_WB, &error));
+  error = scene.ReadSkin(skin, chain, bad, X_WB).message();
+  EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("not finite"), std::string::npos) << error;
 }
 

@@ -104,9 +104,8 @@ TEST(SimulationTest, CrossingScenarioCollidesWhenTheSonarIsBlind) {
 
 // The bundled runway's route `route` (0: the paper's, 1: end to end) with its vehicle.
 SimulationScenario BundledRoute(int route) {
-  std::string error;
-  auto data = LoadRunway(DefaultRunwayDir(), &error);
-  EXPECT_TRUE(data) << error;
+  auto data = LoadRunway(DefaultRunwayDir());
+  EXPECT_TRUE(data) << data.message();
   SimulationScenario s;
   if (!data) return s;
   s.craters = data->craters;
@@ -117,9 +116,8 @@ SimulationScenario BundledRoute(int route) {
 }
 
 TEST(SimulationTest, BundledRunwayDriveWithUnexpectedObstacles) {
-  std::string error;
-  auto data = LoadRunway(DefaultRunwayDir(), &error);
-  ASSERT_TRUE(data) << error;
+  auto data = LoadRunway(DefaultRunwayDir());
+  ASSERT_TRUE(data) << data.message();
   SimulationScenario s = BundledRoute(1);
   s.obstacles = data->obstacles;
   const SimulationResult r = RunSimulation(s);

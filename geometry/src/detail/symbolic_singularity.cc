@@ -192,17 +192,15 @@ std::vector<ex> Factors(const ex& factored) {
 
 }  // namespace
 
-std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
+Result<SymbolicSingularity> AnalyzeSingularitySymbolic(
     const std::vector<SymbolicDhJoint>& joints, const std::vector<std::pair<double, double>>& limits,
-    int point_frame, int expressed_frame, std::string* error) {
+    int point_frame, int expressed_frame) {
   const int n = static_cast<int>(joints.size());
   if (n < 1 || n > 6) {
-    *error = "symbolic singularity analysis needs 1..6 joints, got " + std::to_string(n);
-    return std::nullopt;
+    return Error{"symbolic singularity analysis needs 1..6 joints, got " + std::to_string(n)};
   }
   if (point_frame < 0 || point_frame > n || expressed_frame < 0 || expressed_frame > n) {
-    *error = "frame must be in 0.." + std::to_string(n);
-    return std::nullopt;
+    return Error{"frame must be in 0.." + std::to_string(n)};
   }
   // Work budget: expressions swell with every named constant (a 6-joint chain with all a, d named
   // ran GiNaC out of stack). Joints plus named constants stay within kMaxSymbolicUnknowns, which
@@ -214,10 +212,9 @@ std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
       if (IsName(*t)) names.insert(*t);
   }
   if (n + static_cast<int>(names.size()) > kMaxSymbolicUnknowns) {
-    *error = "symbolic analysis of " + std::to_string(n) + " joints with " + std::to_string(names.size()) +
+    return Error{"symbolic analysis of " + std::to_string(n) + " joints with " + std::to_string(names.size()) +
              " named constants exceeds the work limit (joints + named constants <= " +
-             std::to_string(kMaxSymbolicUnknowns) + "); give some constants as numbers";
-    return std::nullopt;
+             std::to_string(kMaxSymbolicUnknowns) + "); give some constants as numbers"};
   }
   Context ctx;
   ctx.d_var.resize(n);
@@ -233,8 +230,7 @@ std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
         char* end = nullptr;
         std::strtod(t->c_str(), &end);
         if (!(end && *end == '\0' && !t->empty()) && !IsName(*t)) {
-          *error = "joint " + std::to_string(i) + ": '" + *t + "' is neither a number nor a name";
-          return std::nullopt;
+          return Error{"joint " + std::to_string(i) + ": '" + *t + "' is neither a number nor a name"};
         }
       }
       ex ct, st, d;
@@ -392,13 +388,11 @@ std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
     }
     return out;
   } catch (const std::exception& e) {
-    *error = std::string("symbolic computation failed: ") + e.what();
-    return std::nullopt;
+    return Error{std::string("symbolic computation failed: ") + e.what()};
   }
 }
 
-std::optional<double> EvaluateSymbolic(const std::string& expr, const std::map<std::string, double>& values,
-                                       std::string* error) {
+Result<double> EvaluateSymbolic(const std::string& expr, const std::map<std::string, double>& values) {
   try {
     GiNaC::symtab table;
     GiNaC::lst subs;
@@ -410,13 +404,11 @@ std::optional<double> EvaluateSymbolic(const std::string& expr, const std::map<s
     GiNaC::parser reader(table, true);
     const ex e = GiNaC::evalf(reader(expr).subs(subs));
     if (!GiNaC::is_a<GiNaC::numeric>(e)) {
-      *error = "expression has free symbols after substitution: " + Str(e);
-      return std::nullopt;
+      return Error{"expression has free symbols after substitution: " + Str(e)};
     }
     return GiNaC::ex_to<GiNaC::numeric>(e).to_double();
   } catch (const std::exception& e) {
-    *error = e.what();
-    return std::nullopt;
+    return Error{e.what()};
   }
 }
 

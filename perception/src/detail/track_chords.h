@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/arc_length_filter.h"
 
 namespace cairn::perception::detail {
@@ -17,8 +18,8 @@ struct ChordSignals {
 size_t ChooseStride(const TrackSample* samples, size_t n);
 void AppendChord(const TrackSample* samples, size_t k, size_t stride, ChordSignals* chords);
 void BuildChords(const TrackSample* samples, size_t n, size_t stride, ChordSignals* chords);
-std::optional<Prediction> PredictFromChords(const TrackSample* samples, size_t n, size_t stride,
+Result<Prediction> PredictFromChords(const TrackSample* samples, size_t n, size_t stride,
                                             const ChordSignals& chords, double horizon,
-                                            const KaiserWindow& window, std::string* error);
+                                            const KaiserWindow& window);
 
 }  // namespace cairn::perception::detail

@@ -79,28 +79,27 @@ class Endpoint : public dds::DataReaderListener {
     return false;
   }
 
-  std::optional<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout, std::string* error) {
+  Result<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
     const std::string id = request.id();
     if (!refused_.empty()) {
-      *error = refused_;
-      return std::nullopt;
+      return Error{refused_};
     }
     if (!WaitMatched(deadline)) {
-      *error = "no cairnd answered on the request/reply topics within " +
-               std::to_string(timeout.count()) + " ms";
-      return std::nullopt;
+      return Error{"no cairnd answered on the request/reply topics within " +
+               std::to_string(timeout.count()) + " ms"};
     }
     std::unique_lock<std::mutex> lock(mutex_);
     ++pending_[id];
     auto resend = std::chrono::milliseconds(1000);
     std::optional<RepIdl> result;
+    std::string error;
     while (!result) {
       lock.unlock();
       const bool written = writer_->write(&request);
       lock.lock();
       if (!written) {
-        *error = "DDS write of the request failed";
+        error = "DDS write of the request failed";
         break;
       }
       // The first write can race the server's discovery of our reply reader; resend (same id)
@@ -110,7 +109,7 @@ class Endpoint : public dds::DataReaderListener {
       if (auto it = replies_.find(id); it != replies_.end()) {
         result = it->second;
       } else if (Clock::now() >= deadline) {
-        *error = "no reply for request id '" + id + "' within " + std::to_string(timeout.count()) +
+        error = "no reply for request id '" + id + "' within " + std::to_string(timeout.count()) +
                  " ms";
         break;
       }
@@ -120,7 +119,8 @@ class Endpoint : public dds::DataReaderListener {
       pending_.erase(id);
       replies_.erase(id);
     }
-    return result;
+    if (!result) return Error{error};
+    return *std::move(result);
   }
 
  private:
@@ -148,14 +148,14 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     }
   }
 
-  bool Init(const DdsConfig& config, std::string* error) {
+  Status Init(const DdsConfig& config) {
     detail::ParticipantParts parts;
-    const bool created = detail::CreateParticipant(config, craters_type, &parts, error);
+    const Status created = detail::CreateParticipant(config, craters_type, &parts);
     participant = parts.participant;
     publisher = parts.publisher;
     subscriber = parts.subscriber;
     craters_topic = parts.craters_topic;
-    if (!created) return false;
+    if (!created.ok()) return created;
     secured = !config.security.empty();
     bool endpoints = true;
     ForEachQuery([&](auto q) {
@@ -164,12 +164,11 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     });
     endpoints = endpoints && map.Init(participant, publisher, subscriber, "map", secured);
     if (!endpoints) {
-      *error = "cannot create DDS endpoints";
-      return false;
+      return Error{"cannot create DDS endpoints"};
     }
     std::random_device rd;
     id_prefix = "c" + std::to_string(getpid()) + "-" + std::to_string(rd() % 1000000) + "-";
-    return true;
+    return Status();
   }
 
   std::string NextId() { return id_prefix + std::to_string(counter++); }
@@ -263,8 +262,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   dds::DataReader* ack_reader = nullptr;
   std::map<std::string, DdsClient::Ack> acks;
 
-  dds::DataWriter* SensorWriter(const std::string& topic_name, dds::TypeSupport& type, std::string* error,
-                                std::chrono::milliseconds match_wait = std::chrono::seconds(10)) {
+  Result<dds::DataWriter*> SensorWriter(const std::string& topic_name, dds::TypeSupport& type,
+                                        std::chrono::milliseconds match_wait = std::chrono::seconds(10)) {
     auto it = sensor_writers.find(topic_name);
     if (it != sensor_writers.end()) return it->second;
     if (!ack_reader) {
@@ -274,8 +273,7 @@ struct DdsClient::Impl : public dds::DataReaderListener {
       q.history().depth = 1000;
       ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
       if (!ack_reader) {
-        *error = "cannot create the acknowledgement reader";
-        return nullptr;
+        return Error{"cannot create the acknowledgement reader"};
       }
     }
     type.register_type(participant);
@@ -284,9 +282,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     qos.history().depth = 1000;
     dds::DataWriter* w = topic ? publisher->create_datawriter(topic, qos) : nullptr;
     if (!w) {
-      *error = "cannot create the writer for " + topic_name +
-               (secured ? " (DDS access control: this participant's permissions do not allow publishing it)" : "");
-      return nullptr;
+      return Error{"cannot create the writer for " + topic_name +
+                   (secured ? " (DDS access control: this participant's permissions do not allow publishing it)" : "")};
     }
     // Volatile topic: wait until cairnd's reader and our ack reader are matched.
     const auto deadline = std::chrono::steady_clock::now() + match_wait;
@@ -318,9 +315,9 @@ struct DdsClient::Impl : public dds::DataReaderListener {
 DdsClient::DdsClient(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsClient::~DdsClient() = default;
 
-std::unique_ptr<DdsClient> DdsClient::Create(const DdsConfig& config, std::string* error) {
+Result<std::unique_ptr<DdsClient>> DdsClient::Create(const DdsConfig& config) {
   auto impl = std::make_unique<Impl>();
-  if (!impl->Init(config, error)) return nullptr;
+  CAIRN_RETURN_IF_ERROR(impl->Init(config));
   return std::unique_ptr<DdsClient>(new DdsClient(std::move(impl)));
 }
 
@@ -331,9 +328,8 @@ bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) {
 template <typename Q>
 Result<typename Q::Reply> DdsClient::Call(typename Q::Request request, std::chrono::milliseconds timeout) {
   if (request.id.empty()) request.id = impl_->NextId();
-  std::string error;
-  auto reply = impl_->Get(Q{}).Call(detail::ToIdl(request), timeout, &error);
-  if (!reply) return Error{error};
+  auto reply = impl_->Get(Q{}).Call(detail::ToIdl(request), timeout);
+  if (!reply) return reply.error();
   return detail::FromIdl(*reply);
 }
 
@@ -345,29 +341,33 @@ CAIRN_QUERIES(CAIRN_INSTANTIATE_CALL)
 namespace {
 // Writes one sensor sample on its topic (writer created on first use).
 template <typename Idl>
-bool WriteSensor(dds::DataWriter* w, Idl sample, const char* what, std::string* error) {
-  if (!w) return false;
+Status WriteSensor(dds::DataWriter* w, Idl sample, const char* what) {
   if (!w->write(&sample)) {
-    *error = std::string("DDS write of the ") + what + " failed";
-    return false;
+    return Error{std::string("DDS write of the ") + what + " failed"};
   }
-  return true;
+  return Status();
 }
 }  // namespace
 
-bool DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud, std::string* error) {
-  return WriteSensor(impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type, error),
-                     detail::ToIdl(cloud, id, stamp), "point cloud", error);
+Status DdsClient::PublishCloud(const std::string& id, double stamp, const CloudSample& cloud) {
+  auto w = impl_->SensorWriter("cairn/sensors/pointcloud", impl_->cloud_type);
+  if (!w) return w.error();
+  return WriteSensor(*w,
+                     detail::ToIdl(cloud, id, stamp), "point cloud");
 }
 
-bool DdsClient::PublishSonar(const std::string& id, double stamp, const SonarSample& sonar, std::string* error) {
-  return WriteSensor(impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type, error),
-                     detail::ToIdl(sonar, id, stamp), "range sample", error);
+Status DdsClient::PublishSonar(const std::string& id, double stamp, const SonarSample& sonar) {
+  auto w = impl_->SensorWriter("cairn/sensors/ultrasonic", impl_->range_type);
+  if (!w) return w.error();
+  return WriteSensor(*w,
+                     detail::ToIdl(sonar, id, stamp), "range sample");
 }
 
-bool DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySample& skin, std::string* error) {
-  return WriteSensor(impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type, error),
-                     detail::ToIdl(skin, id, stamp), "skin sample", error);
+Status DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRaySample& skin) {
+  auto w = impl_->SensorWriter("cairn/sensors/skin", impl_->skin_type);
+  if (!w) return w.error();
+  return WriteSensor(*w,
+                     detail::ToIdl(skin, id, stamp), "skin sample");
 }
 
 namespace {
@@ -382,13 +382,12 @@ struct RecorderListener : public dds::DataReaderListener {
 
   void Append(std::optional<SensorSample> s) {
     std::lock_guard<std::mutex> lock(mutex);
-    std::string error;
-    if (!s || ValidateSample(*s)) {
+    if (!s || !ValidateSample(*s).ok()) {
       ++rejected;
       return;
     }
     s->seq = ++seq;
-    if (log->Append(*s, true, &error)) ++written;
+    if (log->Append(*s, true).ok()) ++written;
   }
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
@@ -413,9 +412,11 @@ struct RecorderListener : public dds::DataReaderListener {
       }
       default: {
         proto::StereoSample m;
-        std::string error;
         while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) Append(detail::FromIdl(m, &error));
+          if (info.valid_data) {
+            auto sample = detail::FromIdl(m);
+            Append(sample ? std::optional<SensorSample>(std::move(*sample)) : std::nullopt);
+          }
         break;
       }
     }
@@ -424,12 +425,11 @@ struct RecorderListener : public dds::DataReaderListener {
 
 }  // namespace
 
-std::optional<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
-                                     std::string* error) {
-  auto log = SensorLogWriter::Open(path, error);
-  if (!log) return std::nullopt;
+Result<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration, int max_samples) {
+  auto log = SensorLogWriter::Open(path);
+  if (!log) return log.error();
   RecorderListener listener;
-  listener.log = log.get();
+  listener.log = &**log;
   listener.seq = log->last_seq();
   std::vector<dds::DataReader*> readers;
   const std::pair<const char*, dds::TypeSupport*> topics[] = {{"cairn/sensors/pointcloud", &impl_->cloud_type},
@@ -445,8 +445,7 @@ std::optional<int> DdsClient::Record(const std::string& path, std::chrono::milli
     q.history().depth = 1000;
     auto* r = topic ? impl_->subscriber->create_datareader(topic, q, nullptr) : nullptr;
     if (!r) {
-      *error = std::string("cannot subscribe to ") + name;
-      return std::nullopt;
+      return Error{std::string("cannot subscribe to ") + name};
     }
     listener.kind[r] = k++;
     readers.push_back(r);
@@ -468,9 +467,9 @@ std::optional<int> DdsClient::Record(const std::string& path, std::chrono::milli
   return listener.written;
 }
 
-bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p, std::string* error) {
-  auto* w = impl_->SensorWriter("cairn/sensors/stereo", impl_->stereo_type, error);
-  if (!w) return false;
+Status DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p) {
+  auto w = impl_->SensorWriter("cairn/sensors/stereo", impl_->stereo_type);
+  if (!w) return w.error();
   proto::StereoSample m;
   m.sample_id(id);
   m.stamp(stamp);
@@ -493,19 +492,19 @@ bool DdsClient::PublishStereo(const std::string& id, double stamp, const StereoP
   m.window(p.window);
   m.sigma(p.sigma);
   m.max_range(p.max_range);
-  return WriteSensor(w, std::move(m), "stereo pair", error);
+  return WriteSensor(*w, std::move(m), "stereo pair");
 }
 
 bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {
-  std::string error;
   dds::TypeSupport* type = kind == "pointcloud"   ? &impl_->cloud_type
                            : kind == "ultrasonic" ? &impl_->range_type
                            : kind == "skin"       ? &impl_->skin_type
                            : kind == "stereo"     ? &impl_->stereo_type
                                                   : nullptr;
   if (!type) return false;
-  auto* w = impl_->SensorWriter("cairn/sensors/" + kind, *type, &error, timeout);
-  if (!w) return false;
+  auto writer = impl_->SensorWriter("cairn/sensors/" + kind, *type, timeout);
+  if (!writer) return false;
+  dds::DataWriter* w = *writer;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   dds::PublicationMatchedStatus st;
   do {
@@ -522,11 +521,11 @@ std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chr
   return impl_->acks[id];
 }
 
-std::optional<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout, std::string* error) {
+Result<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout) {
   proto::MapRequest r;
   r.id(impl_->NextId());
-  auto reply = impl_->map.Call(r, timeout, error);
-  if (!reply) return std::nullopt;
+  auto reply = impl_->map.Call(r, timeout);
+  if (!reply) return reply.error();
   MapSnapshotMsg m;
   m.bytes.assign(reply->data().begin(), reply->data().end());
   m.resolution = reply->resolution();
@@ -534,8 +533,7 @@ std::optional<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::millisecond
   return m;
 }
 
-bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
-                                  std::string* error) {
+Status DdsClient::PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p) {
   if (!impl_->points_writer) {
     impl_->points_type.register_type(impl_->participant);
     auto* topic = impl_->participant->create_topic(
@@ -546,8 +544,7 @@ bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const 
       impl_->points_writer = impl_->publisher->create_datawriter(topic, qos);
     }
     if (!impl_->points_writer) {
-      *error = "cannot create the track point writer";
-      return false;
+      return Error{"cannot create the track point writer"};
     }
     // Give discovery a moment so the first points reach cairnd (volatile topic).
     const auto deadline = Clock::now() + std::chrono::seconds(10);
@@ -564,10 +561,9 @@ bool DdsClient::PublishTrackPoint(const std::string& object_id, double t, const 
   point.t(t);
   point.position(detail::ToIdl(p));
   if (!impl_->points_writer->write(&point)) {
-    *error = "DDS write of the track point failed";
-    return false;
+    return Error{"DDS write of the track point failed"};
   }
-  return true;
+  return Status();
 }
 
 std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int min_samples,
@@ -590,8 +586,8 @@ std::optional<TrackMsg> DdsClient::WaitTrack(const std::string& object_id, int m
   return impl_->tracks[object_id];
 }
 
-bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
-                               const std::vector<geometry::Ring>& craters, std::string* error,
+Status DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
+                               const std::vector<geometry::Ring>& craters,
                                std::chrono::milliseconds match_wait) {
   if (!impl_->craters_ack_reader) {
     impl_->craters_ack_type.register_type(impl_->participant);
@@ -600,8 +596,7 @@ bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
     impl_->craters_ack_reader =
         t ? impl_->subscriber->create_datareader(t, detail::RequestReplyReaderQos(), impl_.get()) : nullptr;
     if (!impl_->craters_ack_reader) {
-      *error = "cannot create the crater acknowledgement reader";
-      return false;
+      return Error{"cannot create the crater acknowledgement reader"};
     }
     // Volatile answers: be matched before the (transient-local) set can reach cairnd.
     const auto deadline = Clock::now() + match_wait;
@@ -611,10 +606,9 @@ bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
     impl_->craters_writer =
         impl_->publisher->create_datawriter(impl_->craters_topic, detail::WorldStateWriterQos());
     if (!impl_->craters_writer) {
-      *error = impl_->secured ? "cannot create the crater writer: DDS access control refused cairn/world/craters "
+      return Error{impl_->secured ? "cannot create the crater writer: DDS access control refused cairn/world/craters "
                          "(this participant's permissions do not allow publishing crater sets)"
-                       : "cannot create crater writer";
-      return false;
+                       : "cannot create crater writer"};
     }
   }
   proto::CraterSet set;
@@ -622,10 +616,9 @@ bool DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
   set.version(version);
   set.craters(detail::ToIdl(craters));
   if (!impl_->craters_writer.load()->write(&set)) {
-    *error = "DDS write of the crater set failed";
-    return false;
+    return Error{"DDS write of the crater set failed"};
   }
-  return true;
+  return Status();
 }
 
 bool DdsClient::CraterServerPresent() {

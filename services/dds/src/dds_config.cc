@@ -15,15 +15,15 @@ std::optional<TransportProfile> ParseProfile(const std::string& name) {
   return std::nullopt;
 }
 
-std::optional<std::string> CheckDiscoveryServer(const std::string& address) {
+Status CheckDiscoveryServer(const std::string& address) {
   const auto colon = address.rfind(':');
   unsigned a, b, c, d, port;
   char tail;
   if (colon == std::string::npos ||
       std::sscanf(address.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 || b > 255 ||
       c > 255 || d > 255 || port < 1 || port > 65535)
-    return "discovery server \"" + address + "\" is not IPv4:PORT (e.g. 10.0.0.5:11811)";
-  return std::nullopt;
+    return Error{"discovery server \"" + address + "\" is not IPv4:PORT (e.g. 10.0.0.5:11811)"};
+  return Status();
 }
 
 Result<DdsConfig> LoadDdsConfig(const std::string& path) {
@@ -55,7 +55,7 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
   }
   if (config.domain_id < 0 || config.domain_id > 232) return Error{path + ": domain_id must be in [0, 232]"};
   for (const auto& server : config.discovery_servers)
-    if (auto e = CheckDiscoveryServer(server)) return Error{path + ": " + *e};
+    if (Status e = CheckDiscoveryServer(server); !e.ok()) return Error{path + ": " + e.message()};
   return config;
 }
 

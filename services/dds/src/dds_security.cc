@@ -46,19 +46,19 @@ Store StoreOf(X509* ca) {
 }
 
 // S/MIME-signed document (openssl smime -sign -text): signature checked against the CA.
-std::optional<std::string> CheckSigned(const std::string& path, X509* ca, const std::string& ca_path) {
+Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path) {
   Bio in(BIO_new_file(path.c_str(), "r"));
-  if (!in) return "cannot read " + path;
+  if (!in) return Error{"cannot read " + path};
   BIO* content = nullptr;
   Pkcs7 p7(SMIME_read_PKCS7(in.get(), &content));
   Bio content_owner(content);
-  if (!p7) return path + " is not an S/MIME signed document (" + OpenSslError() + ")";
+  if (!p7) return Error{path + " is not an S/MIME signed document (" + OpenSslError() + ")"};
   Store store = StoreOf(ca);
   Bio out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
-    return "the signature of " + path + " does not verify against the permissions CA " + ca_path + " (" +
-           OpenSslError() + ")";
-  return std::nullopt;
+    return Error{"the signature of " + path + " does not verify against the permissions CA " + ca_path + " (" +
+           OpenSslError() + ")"};
+  return Status();
 }
 
 }  // namespace
@@ -69,34 +69,34 @@ SecurityFiles SecurityFilesIn(const std::string& dir) {
           p("cert.pem"),        p("key.pem"),            p("permissions.p7s")};
 }
 
-std::optional<std::string> CheckSecurityFiles(const SecurityFiles& f) {
+Status CheckSecurityFiles(const SecurityFiles& f) {
   for (const std::string* path : {&f.identity_ca, &f.permissions_ca, &f.governance, &f.certificate, &f.private_key,
                                   &f.permissions}) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(*path, ec)) return "security file " + *path + " is missing";
+    if (!std::filesystem::is_regular_file(*path, ec)) return Error{"security file " + *path + " is missing"};
   }
   std::string why;
   Cert identity_ca = ReadCert(f.identity_ca, &why);
-  if (!identity_ca) return why;
+  if (!identity_ca) return Error{why};
   Cert permissions_ca = ReadCert(f.permissions_ca, &why);
-  if (!permissions_ca) return why;
+  if (!permissions_ca) return Error{why};
   Cert cert = ReadCert(f.certificate, &why);
-  if (!cert) return why;
+  if (!cert) return Error{why};
   // The chain and the validity period, as PKI-DH will check them.
   Store store = StoreOf(identity_ca.get());
   StoreCtx ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
   if (X509_verify_cert(ctx.get()) != 1)
-    return "certificate " + f.certificate + " is refused by the identity CA " + f.identity_ca + ": " +
-           X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get()));
+    return Error{"certificate " + f.certificate + " is refused by the identity CA " + f.identity_ca + ": " +
+           X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get()))};
   Bio key_in(BIO_new_file(f.private_key.c_str(), "r"));
   Key key(key_in ? PEM_read_bio_PrivateKey(key_in.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!key) return f.private_key + " is not a PEM private key (" + OpenSslError() + ")";
+  if (!key) return Error{f.private_key + " is not a PEM private key (" + OpenSslError() + ")"};
   if (X509_check_private_key(cert.get(), key.get()) != 1)
-    return "private key " + f.private_key + " does not belong to " + f.certificate;
-  if (auto e = CheckSigned(f.governance, permissions_ca.get(), f.permissions_ca)) return e;
-  if (auto e = CheckSigned(f.permissions, permissions_ca.get(), f.permissions_ca)) return e;
-  return std::nullopt;
+    return Error{"private key " + f.private_key + " does not belong to " + f.certificate};
+  CAIRN_RETURN_IF_ERROR(CheckSigned(f.governance, permissions_ca.get(), f.permissions_ca));
+  CAIRN_RETURN_IF_ERROR(CheckSigned(f.permissions, permissions_ca.get(), f.permissions_ca));
+  return Status();
 }
 
 }  // namespace cairn::services

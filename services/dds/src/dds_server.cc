@@ -130,19 +130,19 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       Idl sample;
       while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        std::string error;
-        std::optional<uint64_t> seq;
+        Result<uint64_t> seq = Error{};
         if constexpr (std::is_same_v<Idl, proto::StereoSample>) {
-          if (auto s = detail::FromIdl(sample, &error)) seq = options.map->Accept(std::move(*s), &error);
+          auto s = detail::FromIdl(sample);
+          seq = s ? options.map->Accept(std::move(*s)) : Result<uint64_t>(s.error());
         } else {
-          seq = options.map->Accept(detail::FromIdl(sample), &error);
+          seq = options.map->Accept(detail::FromIdl(sample));
         }
         proto::SensorAck ack;
         ack.sample_id(sample.sample_id());
-        ack.accepted(seq.has_value());
-        ack.seq(seq.value_or(0));
-        ack.message(seq ? "accepted" : error);
-        if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), error);
+        ack.accepted(seq.ok());
+        ack.seq(seq ? *seq : 0);
+        ack.message(seq ? "accepted" : seq.message());
+        if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), seq.message());
         ack_writer->write(&ack);
         if (seq) PublishMapUpdate(*seq);
       }
@@ -219,16 +219,16 @@ struct DdsServer::Impl : public dds::DataReaderListener {
            AddSensorTopic<proto::StereoSample, proto::StereoSamplePubSubType>("cairn/sensors/stereo");
   }
 
-  bool Init(std::string* error) {
+  Status Init() {
     DdsConfig config = options.dds;
     config.participant_name = "cairnd";
     detail::ParticipantParts parts;
-    const bool created = detail::CreateParticipant(config, craters_type, &parts, error);
+    const Status created = detail::CreateParticipant(config, craters_type, &parts);
     participant = parts.participant;
     publisher = parts.publisher;
     subscriber = parts.subscriber;
     craters_topic = parts.craters_topic;
-    if (!created) return false;
+    if (!created.ok()) return created;
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
     for (int i = 0; i < std::max(1, options.worker_threads); ++i)
       workers.emplace_back([this] { WorkLoop(); });
@@ -259,14 +259,12 @@ struct DdsServer::Impl : public dds::DataReaderListener {
       points_reader = subscriber->create_datareader(points_topic, points_qos, this);
     }
     if (!ok || !craters_writer || !craters_ack_writer || !craters_reader || !tracks_writer || !points_reader) {
-      *error = "cannot create DDS readers/writers";
-      return false;
+      return Error{"cannot create DDS readers/writers"};
     }
     if (!InitMap()) {
-      *error = "cannot create the world-map DDS topics";
-      return false;
+      return Error{"cannot create the world-map DDS topics"};
     }
-    return true;
+    return Status();
   }
 
   // Work is queued per client (the requesting participant) and taken round-robin, so one client
@@ -327,11 +325,11 @@ struct DdsServer::Impl : public dds::DataReaderListener {
         AckCraters(sample, false, why);
         continue;
       }
-      auto error = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
-      if (error) {
+      const Status installed = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
+      if (!installed.ok()) {
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
-                      sample.world_id(), *error);
-        AckCraters(sample, false, *error);
+                      sample.world_id(), installed.message());
+        AckCraters(sample, false, installed.message());
         continue;
       }
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
@@ -370,13 +368,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     s.t = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     s.craters.craters = craters;
     s.craters.depth = options.map->Read([](const perception::WorldModel& m) { return m.crater_depth(); });
-    std::string error;
-    if (auto seq = options.map->Accept(std::move(s), &error)) {
+    auto seq = options.map->Accept(std::move(s));
+    if (seq) {
       PublishMapUpdate(*seq);
       return "";
     }
-    spdlog::warn("crater set installed for planning but not in the world map: {}", error);
-    return "; not in the world map: " + error;
+    spdlog::warn("crater set installed for planning but not in the world map: {}", seq.message());
+    return "; not in the world map: " + seq.message();
   }
 
   // Taken on the listener thread so that each object's points stay in time order.
@@ -385,12 +383,13 @@ struct DdsServer::Impl : public dds::DataReaderListener {
     proto::TrackPoint sample;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      std::string error;
-      auto track = tracker.Add(sample.object_id(), sample.t(), detail::FromIdl(sample.position()), &error);
-      if (!track) {
-        if (!error.empty()) spdlog::warn("track point rejected: {}", error);
+      auto added = tracker.Add(sample.object_id(), sample.t(), detail::FromIdl(sample.position()));
+      if (!added) {
+        spdlog::warn("track point rejected: {}", added.message());
         continue;
       }
+      if (!added->has_value()) continue;  // not enough points for a track yet
+      const TrackMsg* track = &**added;
       proto::Track out;
       out.object_id(track->object_id);
       out.t(track->t);
@@ -564,10 +563,9 @@ struct DdsServer::Impl : public dds::DataReaderListener {
 DdsServer::DdsServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsServer::~DdsServer() { Stop(); }
 
-std::unique_ptr<DdsServer> DdsServer::Start(const ServerOptions& options, World& world,
-                                            std::string* error) {
+Result<std::unique_ptr<DdsServer>> DdsServer::Start(const ServerOptions& options, World& world) {
   auto impl = std::make_unique<Impl>(options, world);
-  if (!impl->Init(error)) return nullptr;
+  CAIRN_RETURN_IF_ERROR(impl->Init());
   return std::unique_ptr<DdsServer>(new DdsServer(std::move(impl)));
 }
 

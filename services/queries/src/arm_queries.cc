@@ -33,23 +33,21 @@ std::vector<geometry::SymbolicDhJoint> TextOf(const geometry::SerialChain& c) {
 
 }  // namespace
 
-bool ResolveArmChain(ArmChainMsg* m, std::string* error) {
+Status ResolveArmChain(ArmChainMsg* m) {
   if (!m->preset.empty()) {
     auto preset = geometry::ArmPreset(m->preset);
     if (!preset) {
-      *error = "unknown arm preset \"" + m->preset + "\" (known: puma600_planar, rr1207, stanford, puma560)";
-      return false;
+      return Error{"unknown arm preset \"" + m->preset + "\" (known: puma600_planar, rr1207, stanford, puma560)"};
     }
     m->chain = *preset;
     m->text = TextOf(m->chain);
     m->has_names = false;
   }
   if (m->text.size() != m->chain.joints.size()) m->text = TextOf(m->chain);
-  if (auto e = geometry::ValidateChain(m->chain)) {
-    *error = "chain: " + *e;
-    return false;
+  if (Status e = geometry::ValidateChain(m->chain); !e.ok()) {
+    return Error{"chain: " + e.message()};
   }
-  return true;
+  return Status();
 }
 
 StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
@@ -74,7 +72,7 @@ StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
   if (r.inverse == "weighted") p.inverse = geometry::InverseKind::kWeighted;
   else if (r.inverse == "pseudo") p.inverse = geometry::InverseKind::kPseudo;
   else return Invalid<Reply>(r.id, "inverse must be \"weighted\" or \"pseudo\", got \"" + r.inverse + "\"");
-  if (auto e = geometry::ValidateStateTransfer(p)) return Invalid<Reply>(r.id, *e);
+  if (Status e = geometry::ValidateStateTransfer(p); !e.ok()) return Invalid<Reply>(r.id, e.message());
   const auto s = geometry::SolveStateTransfer(p);
   Reply out;
   out.id = r.id;
@@ -101,10 +99,9 @@ StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
 NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
   using Reply = NullSpaceStepReplyMsg;
   NullSpaceStepRequestMsg r = req;
-  std::string error;
-  if (!ResolveArmChain(&r.chain, &error)) return Invalid<Reply>(r.id, error);
+  if (auto st = ResolveArmChain(&r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
   const auto& c = r.chain.chain;
-  if (auto e = geometry::ValidateJointVector(c, r.q)) return Invalid<Reply>(r.id, *e);
+  if (Status e = geometry::ValidateJointVector(c, r.q); !e.ok()) return Invalid<Reply>(r.id, e.message());
   const auto X_0F = geometry::FramePoses(c, r.q);
   Eigen::VectorXd xe;
   const int m = r.task == planning::TaskKind::kPosition ? 3 : 6;
@@ -160,7 +157,7 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
     const auto& c = r.craters[i];
     geometry::Ring ring;
     for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
-    if (auto e = geometry::ValidatePolygon(ring, static_cast<int>(i))) return Invalid<Reply>(r.id, "craters: " + *e);
+    if (Status e = geometry::ValidatePolygon(ring, static_cast<int>(i)); !e.ok()) return Invalid<Reply>(r.id, "craters: " + e.message());
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
     for (const auto& p : c.polygon) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
     if (!((hi - lo).maxCoeff() <= kMaxShapeSize) || !(lo.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) ||
@@ -173,11 +170,11 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
     world.AddPrism(c.polygon, c.z_lo, c.z_hi);
   }
   if (!r.octree.empty())
-    if (auto e = world.LoadOctree(r.octree)) return Invalid<Reply>(r.id, *e);
+    if (Status e = world.LoadOctree(r.octree); !e.ok()) return Invalid<Reply>(r.id, e.message());
   if (!(r.moving_horizon >= 0 && r.moving_horizon <= 60))
     return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + geometry::FullPrecision(r.moving_horizon));
   for (size_t i = 0; i < r.moving_obstacles.size(); ++i) {
-    if (auto e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i))) return Invalid<Reply>(r.id, *e);
+    if (Status e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i)); !e.ok()) return Invalid<Reply>(r.id, e.message());
     for (double tau = 0; tau <= r.moving_horizon + 1e-9; tau += 0.1)
       world.AddSphere({PredictMovingObstacle(r.moving_obstacles[i], tau), r.moving_obstacles[i].radius});
   }
@@ -188,7 +185,7 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
   points.insert(points.end(), skin.begin(), skin.end());
   const auto shapes = world.ObstaclePoints(c, X_0F, r.gains.sensing_range);
   points.insert(points.end(), shapes.begin(), shapes.end());
-  if (auto e = planning::ValidateAvoidance(c, r.q, xe, r.task, points, r.gains)) return Invalid<Reply>(r.id, *e);
+  if (Status e = planning::ValidateAvoidance(c, r.q, xe, r.task, points, r.gains); !e.ok()) return Invalid<Reply>(r.id, e.message());
   const auto step = planning::ComputeNullSpaceStep(c, r.q, xe, r.task, points, r.gains);
   Reply out;
   out.id = r.id;
@@ -223,8 +220,7 @@ NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const Query
 SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
   using Reply = SingularityReplyMsg;
   SingularityRequestMsg r = req;
-  std::string error;
-  if (!ResolveArmChain(&r.chain, &error)) return Invalid<Reply>(r.id, error);
+  if (auto st = ResolveArmChain(&r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
   const auto& c = r.chain.chain;
   const int n = c.dof();
   const int frame = r.frame.value_or(n);
@@ -238,7 +234,7 @@ SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
   Reply out;
   out.id = r.id;
   if (r.q && !r.chain.has_names) {
-    if (auto e = geometry::ValidateJointVector(c, *r.q)) return Invalid<Reply>(r.id, *e);
+    if (Status e = geometry::ValidateJointVector(c, *r.q); !e.ok()) return Invalid<Reply>(r.id, e.message());
     out.jacobian = geometry::Jacobian(c, *r.q, frame, frame);
     const auto a = geometry::AnalyzeSingularity(out.jacobian, r.weights.value_or(Eigen::VectorXd()));
     out.numeric = true;
@@ -248,8 +244,8 @@ SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
     for (const auto& m : a.minors) out.minors.push_back({m.rows, m.det, m.singular, ""});
   }
   if (r.symbolic) {
-    const auto s = geometry::AnalyzeSingularitySymbolic(r.chain.text, c.limits, frame, frame, &error);
-    if (!s) return Invalid<Reply>(r.id, error);
+    const auto s = geometry::AnalyzeSingularitySymbolic(r.chain.text, c.limits, frame, frame);
+    if (!s) return Invalid<Reply>(r.id, s.message());
     out.jacobian_expr = s->jacobian;
     out.det_weighted_expr = s->det_weighted;
     out.surface = s->surface;
@@ -272,7 +268,6 @@ constexpr double kMaxWorkspaceMapWork = 2.5e7;
 WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
   using Reply = WorkspaceMapReplyMsg;
   WorkspaceMapRequestMsg r = req;
-  std::string error;
   geometry::TaskJacobianFn J;
   int dof = 0;
   if (r.laser_tracker_bi) {
@@ -284,7 +279,7 @@ WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
     dof = 3;
     if (!r.q) r.q = Eigen::Vector3d(r.laser_length, 0, 0);
   } else if (r.chain) {
-    if (!ResolveArmChain(&*r.chain, &error)) return Invalid<Reply>(r.id, error);
+    if (auto st = ResolveArmChain(&*r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
     for (int row : r.rows)
       if (row < 0 || row > 5) return Invalid<Reply>(r.id, "rows must name twist rows 0..5 (vx vy vz wx wy wz)");
     if (r.rows.empty()) return Invalid<Reply>(r.id, "rows must not be empty");
@@ -330,13 +325,12 @@ ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
   ArmFkReplyMsg reply;
   reply.id = request.id;
   ArmChainMsg chain = request.chain;
-  std::string error;
-  if (!ResolveArmChain(&chain, &error)) {
-    reply.message = error;
+  if (auto st = ResolveArmChain(&chain); !st.ok()) {
+    reply.message = st.message();
     return reply;
   }
-  if (auto e = geometry::ValidateJointVector(chain.chain, request.q)) {
-    reply.message = *e;
+  if (Status e = geometry::ValidateJointVector(chain.chain, request.q); !e.ok()) {
+    reply.message = e.message();
     return reply;
   }
   const auto X_0F = geometry::FramePoses(chain.chain, request.q);

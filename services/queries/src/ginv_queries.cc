@@ -20,12 +20,12 @@ GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
   }
   const Eigen::MatrixXd Mq = r.metric_domain.value_or(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd Mv = r.metric_range.value_or(Eigen::MatrixXd::Identity(m, m));
-  if (auto e = geometry::ValidateMetric(Mq, n, "metric_domain")) {
-    out.message = *e;
+  if (Status e = geometry::ValidateMetric(Mq, n, "metric_domain"); !e.ok()) {
+    out.message = e.message();
     return out;
   }
-  if (auto e = geometry::ValidateMetric(Mv, m, "metric_range")) {
-    out.message = *e;
+  if (Status e = geometry::ValidateMetric(Mv, m, "metric_range"); !e.ok()) {
+    out.message = e.message();
     return out;
   }
   const bool weighted = r.metric_domain || r.metric_range;

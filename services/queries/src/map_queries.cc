@@ -63,9 +63,8 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
 
 MapQueryReplyMsg HandleMapQueryFile(const MapQueryRequestMsg& r) {
   if (r.map.empty()) return Invalid(r.id, "embedded map_query needs \"map\": a .bt or .ot file (or use --server)");
-  std::string error;
-  auto map = perception::WorldModel::Read(r.map, &error);
-  if (!map) return Invalid(r.id, error);
+  auto map = perception::WorldModel::Read(r.map);
+  if (!map) return Invalid(r.id, map.message());
   return HandleMapQuery(r, *map);
 }
 

@@ -12,11 +12,10 @@
 namespace cairn::services {
 
 MapFootprintSource MapFileFootprints(const std::string& path) {
-  return [path](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) -> std::optional<std::string> {
-    if (path.empty()) return "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)";
-    std::string error;
-    auto map = perception::WorldModel::Read(path, &error);
-    if (!map) return error;
+  return [path](const perception::FootprintOptions& o, std::vector<geometry::Ring>* out) -> Status {
+    if (path.empty()) return Error{"use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"};
+    auto map = perception::WorldModel::Read(path);
+    if (!map) return map.error();
     return perception::MapFootprints(*map, o, out);
   };
 }
@@ -26,8 +25,8 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
   PathReplyMsg reply;
   reply.id = request.id;
   reply.status = QueryStatus::kInvalidRequest;
-  if (auto error = planning::ValidateQuery(request.query, world.limits())) {
-    reply.message = *error;
+  if (Status error = planning::ValidateQuery(request.query, world.limits()); !error.ok()) {
+    reply.message = error.message();
     return reply;
   }
   const bool exact = request.planner == "visibility_graph";
@@ -62,8 +61,8 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
   // Moving obstacles: their predicted footprints join the craters for this query.
   std::vector<MovingObstacleMsg> moving = request.moving_obstacles;
   for (size_t i = 0; i < moving.size(); ++i)
-    if (auto error = ValidateMovingObstacle(moving[i], static_cast<int>(i))) {
-      reply.message = *error;
+    if (Status error = ValidateMovingObstacle(moving[i], static_cast<int>(i)); !error.ok()) {
+      reply.message = error.message();
       return reply;
     }
   if (!(request.moving_horizon >= 0 && request.moving_horizon <= 600) ||
@@ -86,8 +85,8 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
       return reply;
     }
     std::vector<geometry::Ring> from_map;
-    if (auto error = map_source({request.map_z_min, request.map_z_max, 1.0, 10000}, &from_map)) {
-      reply.message = "use_map: " + *error;
+    if (Status st = map_source({request.map_z_min, request.map_z_max, 1.0, 10000}, &from_map); !st.ok()) {
+      reply.message = "use_map: " + st.message();
       return reply;
     }
     map_obstacles = from_map.size();
@@ -101,19 +100,19 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     if (!footprints.empty()) {
       std::vector<geometry::Ring> craters = request.craters ? *request.craters : world.craters();
       if (request.craters)
-        if (auto error = planning::ValidateCraters(craters, world.limits())) {
-          reply.message = *error;
+        if (Status error = planning::ValidateCraters(craters, world.limits()); !error.ok()) {
+          reply.message = error.message();
           return reply;
         }
       craters.insert(craters.end(), footprints.begin(), footprints.end());
-      if (auto error = planning::ValidateCraters(craters, world.limits())) {
-        reply.message = "with the moving obstacles' and the map's footprints: " + *error;
+      if (Status error = planning::ValidateCraters(craters, world.limits()); !error.ok()) {
+        reply.message = "with the moving obstacles' and the map's footprints: " + error.message();
         return reply;
       }
       local = std::move(craters);
     } else if (request.craters) {
-      if (auto error = planning::ValidateCraters(*request.craters, world.limits())) {
-        reply.message = *error;
+      if (Status error = planning::ValidateCraters(*request.craters, world.limits()); !error.ok()) {
+        reply.message = error.message();
         return reply;
       }
       local = *request.craters;

@@ -21,8 +21,8 @@ geometry::PlatformPose DefaultGuess(const geometry::StewartPlatform& p) {
 template <typename Request, typename Reply>
 bool StartReply(const Request& request, Reply* reply) {
   reply->id = request.id;
-  if (auto e = geometry::ValidatePlatform(request.platform.platform)) {
-    reply->message = "platform: " + *e;
+  if (Status e = geometry::ValidatePlatform(request.platform.platform); !e.ok()) {
+    reply->message = "platform: " + e.message();
     return false;
   }
   return true;
@@ -39,8 +39,8 @@ StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
     return reply;
   }
   if (request.pose) {
-    if (auto e = geometry::ValidatePose(*request.pose)) {
-      reply.message = *e;
+    if (Status e = geometry::ValidatePose(*request.pose); !e.ok()) {
+      reply.message = e.message();
       return reply;
     }
     const auto L = geometry::LegLengths(p, *request.pose);
@@ -48,8 +48,8 @@ StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
     reply.violations = geometry::CheckPose(p, *request.pose);
     reply.samples = 1;
   } else {
-    if (auto e = geometry::ValidateTrajectory(*request.trajectory)) {
-      reply.message = *e;
+    if (Status e = geometry::ValidateTrajectory(*request.trajectory); !e.ok()) {
+      reply.message = e.message();
       return reply;
     }
     const auto check = geometry::CheckTrajectory(p, *request.trajectory);
@@ -86,8 +86,8 @@ StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   }
   geometry::PlatformPose guess = DefaultGuess(p);
   if (request.initial_pose) {
-    if (auto e = geometry::ValidatePose(*request.initial_pose)) {
-      reply.message = "initial_pose: " + *e;
+    if (Status e = geometry::ValidatePose(*request.initial_pose); !e.ok()) {
+      reply.message = "initial_pose: " + e.message();
       return reply;
     }
     guess = *request.initial_pose;
@@ -125,8 +125,8 @@ StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg
   }
   for (size_t k = 0; k < request.measurements.size(); ++k) {
     const auto& m = request.measurements[k];
-    if (auto e = geometry::ValidatePose(m.pose)) {
-      reply.message = "measurement " + std::to_string(k) + ": " + *e;
+    if (Status e = geometry::ValidatePose(m.pose); !e.ok()) {
+      reply.message = "measurement " + std::to_string(k) + ": " + e.message();
       return reply;
     }
     if (!m.readings.allFinite() || (m.readings.array() <= 0).any()) {

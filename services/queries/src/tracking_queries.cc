@@ -40,11 +40,10 @@ PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
     out.message = "attenuation must be in (0, 200) dB and transition in (0.001, 1)";
     return out;
   }
-  std::string error;
   auto p = perception::PredictTrack(r.samples, r.horizon,
-                                    perception::DesignKaiser(r.attenuation, r.transition), &error);
+                                    perception::DesignKaiser(r.attenuation, r.transition));
   if (!p) {
-    out.message = error;
+    out.message = p.message();
     return out;
   }
   out.prediction = *p;
@@ -67,13 +66,12 @@ InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perceptio
   InterceptReplyMsg out;
   out.id = r.id;
   InterceptArmMsg arm = *r.arm;
-  std::string error;
-  if (!ResolveArmChain(&arm.chain, &error)) {
-    out.message = "arm." + error;
+  if (auto st = ResolveArmChain(&arm.chain); !st.ok()) {
+    out.message = "arm." + st.message();
     return out;
   }
-  if (auto e = geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q")) {
-    out.message = *e;
+  if (Status e = geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q"); !e.ok()) {
+    out.message = e.message();
     return out;
   }
   for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
@@ -133,10 +131,9 @@ InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
     out.message = "robot must be finite, max_speed > 0 and horizon in (0, 3600] s";
     return out;
   }
-  std::string error;
-  auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05), &error);
+  auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05));
   if (!p) {
-    out.message = error;
+    out.message = p.message();
     return out;
   }
   if (r.arm) return InterceptWithArm(r, *p);

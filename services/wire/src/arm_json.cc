@@ -148,9 +148,9 @@ json detail::JsonCustom<ArmChainMsg>::Write(const ArmChainMsg& v) {
   return out;
 }
 
-bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* out, std::string* error) {
+Status ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* out) {
   *out = {};
-  return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "A", "B", "T", "Ad", "Bd", "x0", "xf", "steps", "metric_state", "metric_input",
                           "inverse"});
     if (j.contains("Ad") || j.contains("Bd")) {
@@ -172,9 +172,9 @@ bool ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg* o
   });
 }
 
-bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* out, std::string* error) {
+Status ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* out) {
   *out = {};
-  return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "chain", "q", "task", "velocity", "target", "target_gain", "max_speed", "obstacles",
                           "skin", "spheres", "boxes", "craters", "octree", "moving_obstacles", "use_tracks",
                           "moving_horizon", "track_radius", "gains"});
@@ -247,8 +247,7 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
       }
     if (j.contains("octree")) out->octree = j["octree"].get<std::string>();
     if (j.contains("moving_obstacles")) {
-      std::string e;
-      if (!ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles, &e)) throw JsonError{e};
+      if (auto st = ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles); !st.ok()) throw JsonError{st.message()};
     }
     if (j.contains("use_tracks")) out->use_tracks = j["use_tracks"].get<bool>();
     if (j.contains("moving_horizon")) out->moving_horizon = RequireNumber(j["moving_horizon"], "moving_horizon");
@@ -264,9 +263,9 @@ bool ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* o
   });
 }
 
-bool ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* out, std::string* error) {
+Status ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* out) {
   *out = {};
-  return detail::ParseRequestObject(text, &out->id, error, [&](const json& j) {
+  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "laser_tracker", "chain", "joints", "ranges", "cells", "q", "measure", "task",
                           "rows"});
     if (j.contains("laser_tracker")) {

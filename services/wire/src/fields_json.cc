@@ -8,16 +8,15 @@
 namespace cairn::services {
 
 template <typename Msg>
-bool ParseRequestFields(std::string_view text, Msg* out, std::string* error) {
+Status ParseRequestFields(std::string_view text, Msg* out) {
   if constexpr (kJsonFromFields<Msg>) {
     *out = {};
-    return detail::ParseRequestObject(text, &out->id, error, [&](const nlohmann::json& j) {
+    return detail::ParseRequestObject(text, &out->id, [&](const nlohmann::json& j) {
       detail::ReadJsonObject(j, *out, "", {"type"});
     });
   } else {
     (void)text, (void)out;
-    *error = "no field declaration";
-    return false;
+    return Error{"no field declaration"};
   }
 }
 
@@ -43,7 +42,7 @@ std::string ReplyFieldsToJson(const Msg& reply, int indent) {
 }
 
 #define CAIRN_INSTANTIATE_FIELDS_JSON(Trait, name, Stem)                                                \
-  template bool ParseRequestFields<Stem##RequestMsg>(std::string_view, Stem##RequestMsg*, std::string*); \
+  template Status ParseRequestFields<Stem##RequestMsg>(std::string_view, Stem##RequestMsg*);       \
   template std::string RequestFieldsToJson<Stem##RequestMsg>(const Stem##RequestMsg&, std::string_view, int); \
   template std::string ReplyFieldsToJson<Stem##ReplyMsg>(const Stem##ReplyMsg&, int);
 CAIRN_QUERIES(CAIRN_INSTANTIATE_FIELDS_JSON)

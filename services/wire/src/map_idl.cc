@@ -21,19 +21,17 @@ SensorSample FromIdl(const proto::PointCloudSample& m) {
   return s;
 }
 
-std::optional<SensorSample> FromIdl(const proto::StereoSample& m, std::string* error) {
+Result<SensorSample> FromIdl(const proto::StereoSample& m) {
   const size_t n = static_cast<size_t>(m.width()) * m.height();
   if (m.width() == 0 || m.height() == 0 || m.width() > 8192 || m.height() > 8192 || m.left().size() != n ||
       m.right().size() != n) {
-    *error = "stereo images must be width x height mono8 (" + std::to_string(m.width()) + " x " +
+    return Error{"stereo images must be width x height mono8 (" + std::to_string(m.width()) + " x " +
              std::to_string(m.height()) + ", got " + std::to_string(m.left().size()) + " and " +
-             std::to_string(m.right().size()) + " bytes)";
-    return std::nullopt;
+             std::to_string(m.right().size()) + " bytes)"};
   }
   if (!(m.focal_px() > 0) || !(m.baseline() > 0) || !std::isfinite(m.cx()) || !std::isfinite(m.cy()) ||
       !FromIdl(m.camera_position()).allFinite() || !FromIdl(m.camera_rpy()).allFinite()) {
-    *error = "stereo camera needs focal_px > 0, baseline > 0 and a finite pose";
-    return std::nullopt;
+    return Error{"stereo camera needs focal_px > 0, baseline > 0 and a finite pose"};
   }
   perception::GrayImage L{int(m.width()), int(m.height()), std::vector<float>(m.left().begin(), m.left().end())};
   perception::GrayImage R{int(m.width()), int(m.height()), std::vector<float>(m.right().begin(), m.right().end())};
@@ -41,9 +39,8 @@ std::optional<SensorSample> FromIdl(const proto::StereoSample& m, std::string* e
   o.max_disparity = m.max_disparity();
   if (m.window() > 0) o.window = m.window();
   if (m.sigma() >= 0) o.sigma = m.sigma();
-  if (auto e = perception::ValidateStereo(L, R, o)) {
-    *error = *e;
-    return std::nullopt;
+  if (Status e = perception::ValidateStereo(L, R, o); !e.ok()) {
+    return Error{e.message()};
   }
   const auto d = perception::MatchWalshStereo(L, R, o);
   const auto pts = perception::DisparityToPoints(d.disparity, {m.focal_px(), m.baseline(), m.cx(), m.cy()});

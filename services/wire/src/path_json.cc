@@ -17,83 +17,75 @@ using nlohmann::json;
 
 bool ToNumber(const json& j, double* out) { return detail::JsonNumber(j, out); }
 
-bool ToPoint(const json& j, geometry::Vec2* p, const std::string& what, std::string* error) {
+Status ToPoint(const json& j, geometry::Vec2* p, const std::string& what) {
   if (!j.is_array() || j.size() != 2 || !ToNumber(j[0], &p->x) || !ToNumber(j[1], &p->y)) {
-    *error = what + " must be an array [x, y] of two numbers, got " + j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    if (error->size() > 300) error->resize(300);
-    return false;
+    std::string message = what + " must be an array [x, y] of two numbers, got " +
+                          j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    if (message.size() > 300) message.resize(300);
+    return Error{message};
   }
-  return true;
+  return Status();
 }
 
-bool ToCraters(const json& j, std::vector<geometry::Ring>* out, std::string* error) {
+Status ToCraters(const json& j, std::vector<geometry::Ring>* out) {
   if (!j.is_array()) {
-    *error = "craters must be an array of polygons";
-    return false;
+    return Error{"craters must be an array of polygons"};
   }
   out->clear();
   out->reserve(j.size());
   for (size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_array()) {
-      *error = "crater " + std::to_string(i) + " must be an array of [x, y] vertices";
-      return false;
+      return Error{"crater " + std::to_string(i) + " must be an array of [x, y] vertices"};
     }
     geometry::Ring ring;
     ring.reserve(j[i].size());
     for (size_t k = 0; k < j[i].size(); ++k) {
       geometry::Vec2 p;
-      if (!ToPoint(j[i][k], &p, "crater " + std::to_string(i) + " vertex " + std::to_string(k),
-                   error))
-        return false;
+      CAIRN_RETURN_IF_ERROR(ToPoint(j[i][k], &p, "crater " + std::to_string(i) + " vertex " + std::to_string(k)));
       ring.push_back(p);
     }
     out->push_back(std::move(ring));
   }
-  return true;
+  return Status();
 }
 
-bool KnownKeys(const json& j, std::initializer_list<std::string_view> known, const std::string& where,
-               std::string* error) {
+Status KnownKeys(const json& j, std::initializer_list<std::string_view> known, const std::string& where) {
   try {
     detail::CheckKeys(j, known, where);
-    return true;
+    return Status();
   } catch (const detail::JsonError& e) {
-    *error = e.message;
-    return false;
+    return Error{e.message};
   }
 }
 
 json PointJson(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
-bool Parse(std::string_view text, json* j, std::string* error) {
-  if (!detail::ParseJsonDocument(text, j, error)) return false;
+Status Parse(std::string_view text, json* j) {
+  CAIRN_RETURN_IF_ERROR(detail::ParseJsonDocument(text, j));
   if (!j->is_object()) {
-    *error = "request must be a JSON object";
-    return false;
+    return Error{"request must be a JSON object"};
   }
-  return true;
+  return Status();
 }
 
 }  // namespace
 
 Result<std::string> RequestType(std::string_view text) {
   json j;
-  std::string error;
-  if (!Parse(text, &j, &error)) return Error{error};
+  CAIRN_RETURN_IF_ERROR(Parse(text, &j));
   if (!j.contains("type") || !j["type"].is_string())
     return Error{"request needs a string field \"type\" (e.g. \"path\")"};
   return j["type"].get<std::string>();
 }
 
-bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, std::string* error) {
+Status ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out) {
   if (!j.is_array() || j.size() > 1000) {
-    *error = "moving_obstacles must be an array of at most 1000 objects";
-    return false;
+    return Error{"moving_obstacles must be an array of at most 1000 objects"};
   }
   for (size_t i = 0; i < j.size(); ++i) {
     const json& o = j[i];
     const std::string w = "moving_obstacles[" + std::to_string(i) + "]";
-    if (!KnownKeys(o, {"id", "position", "velocity", "curvature", "radius"}, w, error)) return false;
+    CAIRN_RETURN_IF_ERROR(KnownKeys(o, {"id", "position", "velocity", "curvature", "radius"}, w));
     MovingObstacleMsg m;
     auto vec3 = [&](const char* name, Eigen::Vector3d* v, bool required) {
       if (!o.contains(name)) return !required;
@@ -104,23 +96,20 @@ bool ParseMovingObstacles(const json& j, std::vector<MovingObstacleMsg>* out, st
       return true;
     };
     if (!o.is_object() || !vec3("position", &m.position, true) || !vec3("velocity", &m.velocity, false)) {
-      *error = w + " needs \"position\": [x, y, z] and optionally \"velocity\": [vx, vy, vz]";
-      return false;
+      return Error{w + " needs \"position\": [x, y, z] and optionally \"velocity\": [vx, vy, vz]"};
     }
     if (o.contains("id") && o["id"].is_string()) m.id = o["id"].get<std::string>();
     if ((o.contains("curvature") && !ToNumber(o["curvature"], &m.curvature)) ||
         (o.contains("radius") && !ToNumber(o["radius"], &m.radius))) {
-      *error = w + ": curvature and radius must be numbers";
-      return false;
+      return Error{w + ": curvature and radius must be numbers"};
     }
     out->push_back(m);
   }
-  return true;
+  return Status();
 }
 
 void detail::JsonCustom<geometry::Vec2>::Read(const json& j, geometry::Vec2& v, const std::string& what) {
-  std::string error;
-  if (!ToPoint(j, &v, what, &error)) throw detail::JsonError{error};
+  if (auto st = ToPoint(j, &v, what); !st.ok()) throw detail::JsonError{st.message()};
 }
 json detail::JsonCustom<geometry::Vec2>::Write(const geometry::Vec2& v) {
   return json::array({detail::NumberToJson(v.x), detail::NumberToJson(v.y)});
@@ -128,8 +117,7 @@ json detail::JsonCustom<geometry::Vec2>::Write(const geometry::Vec2& v) {
 
 void detail::JsonCustom<std::vector<geometry::Ring>>::Read(const json& j, std::vector<geometry::Ring>& v,
                                                           const std::string&) {
-  std::string error;
-  if (!ToCraters(j, &v, &error)) throw detail::JsonError{error};
+  if (auto st = ToCraters(j, &v); !st.ok()) throw detail::JsonError{st.message()};
 }
 json detail::JsonCustom<std::vector<geometry::Ring>>::Write(const std::vector<geometry::Ring>& v) {
   return json::parse(CratersToJson(v))["craters"];
@@ -137,9 +125,8 @@ json detail::JsonCustom<std::vector<geometry::Ring>>::Write(const std::vector<ge
 
 void detail::JsonCustom<std::vector<MovingObstacleMsg>>::Read(const json& j, std::vector<MovingObstacleMsg>& v,
                                                              const std::string&) {
-  std::string error;
   v.clear();
-  if (!ParseMovingObstacles(j, &v, &error)) throw detail::JsonError{error};
+  if (auto st = ParseMovingObstacles(j, &v); !st.ok()) throw detail::JsonError{st.message()};
 }
 json detail::JsonCustom<std::vector<MovingObstacleMsg>>::Write(const std::vector<MovingObstacleMsg>& v) {
   json a = json::array();
@@ -150,15 +137,14 @@ json detail::JsonCustom<std::vector<MovingObstacleMsg>>::Write(const std::vector
   return a;
 }
 
-bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error) {
+Status ParsePathReply(std::string_view text, PathReplyMsg* out) {
   json j;
-  if (!Parse(text, &j, error)) return false;
+  CAIRN_RETURN_IF_ERROR(Parse(text, &j));
   try {
     out->id = j.at("id").get<std::string>();
     auto status = QueryStatusFromString(j.at("status").get<std::string>());
     if (!status) {
-      *error = "unknown status " + j.at("status").dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-      return false;
+      return Error{"unknown status " + j.at("status").dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)};
     }
     out->status = *status;
     out->message = j.at("message").get<std::string>();
@@ -168,20 +154,18 @@ bool ParsePathReply(std::string_view text, PathReplyMsg* out, std::string* error
     out->planner = j.value("planner", std::string());
     out->planning_time = j.value("planning_time", 0.0);
   } catch (const json::exception& e) {
-    *error = std::string("bad path reply: ") + e.what();
-    return false;
+    return Error{std::string("bad path reply: ") + e.what()};
   }
-  return true;
+  return Status();
 }
 
-bool ParseCraters(std::string_view text, std::vector<geometry::Ring>* out, std::string* error) {
+Status ParseCraters(std::string_view text, std::vector<geometry::Ring>* out) {
   json j;
-  if (!Parse(text, &j, error)) return false;
+  CAIRN_RETURN_IF_ERROR(Parse(text, &j));
   if (!j.contains("craters")) {
-    *error = "crater file needs a field \"craters\"";
-    return false;
+    return Error{"crater file needs a field \"craters\""};
   }
-  return ToCraters(j["craters"], out, error);
+  return ToCraters(j["craters"], out);
 }
 
 std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
@@ -198,9 +182,8 @@ std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
 
 Result<std::string> ReadFile(const std::string& path) {
   // Request documents are at most kMaxJsonBytes; a FIFO or device is refused, not read forever.
-  std::string error;
-  auto text = perception::ReadRegularFile(path, detail::kMaxJsonBytes, &error);
-  if (!text) return Error{error};
+  auto text = perception::ReadRegularFile(path, detail::kMaxJsonBytes);
+  if (!text) return Error{text.message()};
   return std::move(*text);
 }
 
@@ -208,8 +191,7 @@ Result<std::vector<geometry::Ring>> ReadCraterFile(const std::string& path) {
   auto text = ReadFile(path);
   if (!text) return Error{text.message()};
   std::vector<geometry::Ring> craters;
-  std::string error;
-  if (!ParseCraters(*text, &craters, &error)) return Error{path + ": " + error};
+  if (auto st = ParseCraters(*text, &craters); !st.ok()) return Error{path + ": " + st.message()};
   return craters;
 }
 

@@ -24,88 +24,88 @@ std::string OverBudget(double voxels, double resolution) {
 
 }  // namespace
 
-std::optional<std::string> ValidateSample(const SensorSample& s, double resolution) {
-  if (!std::isfinite(s.t)) return "time stamp is not finite";
-  if (!(resolution > 0) || !std::isfinite(resolution)) return "map resolution must be positive";
+Status ValidateSample(const SensorSample& s, double resolution) {
+  if (!std::isfinite(s.t)) return Error{"time stamp is not finite"};
+  if (!(resolution > 0) || !std::isfinite(resolution)) return Error{"map resolution must be positive"};
   const double extent = 32767.0 * resolution;
   switch (s.kind) {
     case SampleKind::kCloud: {
-      if (!s.cloud.origin.allFinite()) return "cloud origin is not finite";
+      if (!s.cloud.origin.allFinite()) return Error{"cloud origin is not finite"};
       if (!InsideOctree(s.cloud.origin, resolution))
-        return "cloud origin " + Where(s.cloud.origin) + " is outside the map's extent of +-" +
-               geometry::FullPrecision(extent) + " m";
-      if (std::isnan(s.cloud.max_range)) return "cloud max_range is NaN";
+        return Error{"cloud origin " + Where(s.cloud.origin) + " is outside the map's extent of +-" +
+               geometry::FullPrecision(extent) + " m"};
+      if (std::isnan(s.cloud.max_range)) return Error{"cloud max_range is NaN"};
       if (s.cloud.max_range > 0 && s.cloud.max_range < 1e-3)
-        return "cloud max_range " + geometry::FullPrecision(s.cloud.max_range) + " m is below 1 mm (0 or negative: unlimited)";
-      if (s.cloud.points.size() > 10000000) return "cloud has more than 10 million points";
+        return Error{"cloud max_range " + geometry::FullPrecision(s.cloud.max_range) + " m is below 1 mm (0 or negative: unlimited)"};
+      if (s.cloud.points.size() > 10000000) return Error{"cloud has more than 10 million points"};
       // Each ray is walked up to its end point or max_range, one voxel per step (Amanatides-Woo).
       double voxels = 0;
       for (size_t i = 0; i < s.cloud.points.size(); ++i) {
         const Eigen::Vector3d p = s.cloud.points[i].cast<double>();
-        if (!p.allFinite()) return "cloud point " + std::to_string(i) + " is not finite";
+        if (!p.allFinite()) return Error{"cloud point " + std::to_string(i) + " is not finite"};
         double length = (p - s.cloud.origin).norm();
         if (s.cloud.max_range > 0) length = std::min(length, s.cloud.max_range);
         else if (!InsideOctree(p, resolution))
-          return "cloud point " + std::to_string(i) + " " + Where(p) +
-                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m";
+          return Error{"cloud point " + std::to_string(i) + " " + Where(p) +
+                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m"};
         voxels += 1.0 + 1.8 * length / resolution;  // at most |dx|+|dy|+|dz| <= sqrt(3) L steps
       }
-      if (voxels > kMaxSampleVoxels) return OverBudget(voxels, resolution);
-      return std::nullopt;
+      if (voxels > kMaxSampleVoxels) return Error{OverBudget(voxels, resolution)};
+      return Status();
     }
     case SampleKind::kSonar: {
-      if (auto e = perception::ValidateCone(s.sonar.reading, s.sonar.model)) return e;
+      CAIRN_RETURN_IF_ERROR(perception::ValidateCone(s.sonar.reading, s.sonar.model));
       const auto& m = s.sonar.model;
       const double reach = std::min(s.sonar.reading.range, m.max_range) + std::max(m.range_resolution, resolution);
       const Eigen::Vector3d a = s.sonar.reading.axis_W.normalized();
       if (!std::isfinite(reach) || !InsideOctree(s.sonar.reading.origin_W, resolution) ||
           !InsideOctree(s.sonar.reading.origin_W + reach * a, resolution))
-        return "sonar cone from " + Where(s.sonar.reading.origin_W) + " reaching " +
+        return Error{"sonar cone from " + Where(s.sonar.reading.origin_W) + " reaching " +
                geometry::FullPrecision(reach) + " m leaves the map's extent of +-" +
-               geometry::FullPrecision(extent) + " m";
+               geometry::FullPrecision(extent) + " m"};
       // The cone is scanned over its bounding box (perception::ConeUpdate).
       const double side = 2 * reach * std::sin(m.half_angle) + 2 * resolution;
       const double voxels = std::pow(side / resolution, 2) * (reach / resolution + 2);
-      if (!(voxels <= kMaxSampleVoxels)) return OverBudget(voxels, resolution);
-      return std::nullopt;
+      if (!(voxels <= kMaxSampleVoxels)) return Error{OverBudget(voxels, resolution)};
+      return Status();
     }
     case SampleKind::kSkin:
-      if (s.skin.hits.size() > 1023 * 16) return "more skin rays than 1023 cells x 16 elements";
+      if (s.skin.hits.size() > 1023 * 16) return Error{"more skin rays than 1023 cells x 16 elements"};
       for (const auto& h : s.skin.hits) {
         // A direction: its norm must be well inside double's range, so normalising it is exact.
         if (!h.p_W.allFinite() || !h.n_W.allFinite() || !(h.n_W.norm() > 1e-9) || !(h.n_W.norm() < 1e9) ||
             !std::isfinite(h.range) || h.range < 0 ||
             h.range > 10)
-          return "skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + geometry::FullPrecision(h.range) + ")";
+          return Error{"skin ray of cell " + std::to_string(h.address) + " is not finite or out of range (" + geometry::FullPrecision(h.range) + ")"};
         if (!InsideOctree(h.p_W, resolution) || !InsideOctree(h.p_W + h.range * h.n_W.normalized(), resolution))
-          return "skin ray of cell " + std::to_string(h.address) + " at " + Where(h.p_W) +
-                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m";
+          return Error{"skin ray of cell " + std::to_string(h.address) + " at " + Where(h.p_W) +
+                 " is outside the map's extent of +-" + geometry::FullPrecision(extent) + " m"};
       }
-      return std::nullopt;
+      return Status();
     case SampleKind::kCraters: {
-      if (!(s.craters.depth > 0) || !std::isfinite(s.craters.depth)) return "crater depth must be positive";
+      if (!(s.craters.depth > 0) || !std::isfinite(s.craters.depth)) return Error{"crater depth must be positive"};
       // The crater layer rasterises each crater's bounding box at the map resolution, testing every
       // cell against the ring and filling a column `depth` deep: bound that work like a cloud's.
       double voxels = 0;
       const double depth_cells = std::ceil(s.craters.depth / resolution);
       for (size_t i = 0; i < s.craters.craters.size(); ++i) {
-        if (auto e = geometry::ValidatePolygon(s.craters.craters[i], static_cast<int>(i))) return e;
+        CAIRN_RETURN_IF_ERROR(geometry::ValidatePolygon(s.craters.craters[i], static_cast<int>(i)));
         Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
         for (const auto& v : s.craters.craters[i]) {
           if (!InsideOctree({v.x, v.y, 0}, resolution))
-            return "crater " + std::to_string(i) + " vertex (" + geometry::FullPrecision(v.x) + ", " +
-                   geometry::FullPrecision(v.y) + ") is outside the map's extent";
+            return Error{"crater " + std::to_string(i) + " vertex (" + geometry::FullPrecision(v.x) + ", " +
+                   geometry::FullPrecision(v.y) + ") is outside the map's extent"};
           lo = lo.cwiseMin(Eigen::Vector2d(v.x, v.y));
           hi = hi.cwiseMax(Eigen::Vector2d(v.x, v.y));
         }
         const Eigen::Vector2d cells = ((hi - lo) / resolution).array().ceil() + 1;
         voxels += cells.prod() * (depth_cells + static_cast<double>(s.craters.craters[i].size()));
-        if (voxels > kMaxSampleVoxels) return "crater layer: " + OverBudget(voxels, resolution);
+        if (voxels > kMaxSampleVoxels) return Error{"crater layer: " + OverBudget(voxels, resolution)};
       }
-      return std::nullopt;
+      return Status();
     }
   }
-  return "unknown sample kind";
+  return Error{"unknown sample kind"};
 }
 
 }  // namespace cairn::services

@@ -71,17 +71,11 @@ StewartPlatformMsg Platform(const json& j) {
   return out;
 }
 
-template <typename Fn>
-bool Guarded(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
-  return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
-}
-
 }  // namespace
 
-bool ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequestMsg* out,
-                                  std::string* error) {
+Status ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequestMsg* out) {
   *out = StewartWorkspaceRequestMsg{};
-  return Guarded(text, &out->id, error, [&](const json& j) {
+  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "platform", "rpy", "resolution", "box", "orientation_at"});
     out->platform = Platform(Field(j, "platform", ""));
     if (j.contains("rpy")) out->rpy = Vec3(j["rpy"], "rpy");

@@ -30,17 +30,12 @@ std::vector<perception::TrackSample> Samples(const json& j) {
   return out;
 }
 
-template <typename Fn>
-bool Guard(std::string_view text, std::string* id, std::string* error, Fn&& fn) {
-  return detail::ParseRequestObject(text, id, error, std::forward<Fn>(fn));
-}
-
 }  // namespace
 
 
-bool ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out, std::string* error) {
+Status ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out) {
   *out = {};
-  return Guard(text, &out->id, error, [&](const json& j) {
+  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "samples", "arm", "robot", "max_speed", "horizon"});
     out->samples = Samples(Req(j, "samples"));
     if (j.contains("arm")) {

@@ -16,37 +16,33 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool WriteFileAtomically(const std::string& path, const std::string& bytes, std::string* error) {
+Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
-    *error = "cannot create " + tmp;
-    return false;
+    return Error{"cannot create " + tmp};
   }
   size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n <= 0) {
       ::close(fd);
-      *error = "cannot write " + tmp;
-      return false;
+      return Error{"cannot write " + tmp};
     }
     done += static_cast<size_t>(n);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    *error = "cannot sync " + tmp;
-    return false;
+    return Error{"cannot sync " + tmp};
   }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    *error = "cannot rename " + tmp + " to " + path;
-    return false;
+    return Error{"cannot rename " + tmp + " to " + path};
   }
   const int dir = ::open(fs::path(path).parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);
   }
-  return true;
+  return Status();
 }
 
 // Snapshot file: "CAIRNSNAP1\n", u64 seq, u32 .ot length, .ot bytes, then the crater layer as a
@@ -72,10 +68,9 @@ std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq) {
 
 std::string MapService::log_path() const { return options_.data_dir + "/sensors.cairnlog"; }
 
-std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* error) {
+Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
   if (!(o.resolution > 0.001 && o.resolution < 100)) {
-    *error = "map resolution must be in (0.001, 100) m";
-    return nullptr;
+    return Error{"map resolution must be in (0.001, 100) m"};
   }
   auto m = std::unique_ptr<MapService>(new MapService(o));
   if (o.data_dir.empty()) {
@@ -93,20 +88,17 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
     uint64_t seq = 0;
     uint32_t n = 0;
     if (b.size() < 23 || b.compare(0, 11, kSnapHeader) != 0) {
-      *error = snap + " is not a Cairn snapshot";
-      return nullptr;
+      return Error{snap + " is not a Cairn snapshot"};
     }
     std::memcpy(&seq, b.data() + 11, 8);
     std::memcpy(&n, b.data() + 19, 4);
     if (b.size() < 23 + static_cast<size_t>(n)) {
-      *error = snap + " is truncated";
-      return nullptr;
+      return Error{snap + " is truncated"};
     }
-    auto map = perception::WorldModel::FromFullBytes(b.substr(23, n), error);
-    if (!map) return nullptr;
+    auto map = perception::WorldModel::FromFullBytes(b.substr(23, n));
+    if (!map) return map.error();
     if (map->resolution() != o.resolution) {
-      *error = "snapshot resolution " + std::to_string(map->resolution()) + " differs from --resolution";
-      return nullptr;
+      return Error{"snapshot resolution " + std::to_string(map->resolution()) + " differs from --resolution"};
     }
     m->map_ = std::move(*map);
     // The crater layer follows the tree as one log record.
@@ -115,22 +107,22 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
     m->seq_ = seq;
   }
   if (fs::exists(m->log_path())) {
-    auto r = ReadSensorLog(m->log_path(), error);
-    if (!r) return nullptr;
+    auto r = ReadSensorLog(m->log_path());
+    if (!r) return r.error();
     const uint64_t snapshot_seq = m->seq_;
     for (const auto& s : r->samples) {
       if (s.seq <= snapshot_seq) continue;
       m->seq_ = s.seq;
       // Replay re-validates: a record that is invalid or fails to apply is skipped, never a
       // reason for the restart to fail.
-      std::string why;
-      const auto invalid = ValidateSample(s, o.resolution);
-      if (!invalid && TryApplySample(s, &m->map_, &why)) {
+      Status applied = ValidateSample(s, o.resolution);
+      if (applied.ok()) applied = TryApplySample(s, &m->map_);
+      if (applied.ok()) {
         ++m->recovered_;
         continue;
       }
       ++m->skipped_;
-      spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, invalid ? *invalid : why);
+      spdlog::warn("{}: record seq {} skipped at replay: {}", m->log_path(), s.seq, applied.message());
     }
     for (const auto& [seq, why] : r->marked_failed) {
       if (seq <= snapshot_seq) continue;
@@ -144,46 +136,43 @@ std::unique_ptr<MapService> MapService::Open(const Options& o, std::string* erro
                    m->log_path(), r->bad_ranges.size(), m->quarantined_bytes_, m->log_path(), r->stop_reason,
                    r->samples.size());
   }
-  m->log_ = SensorLogWriter::Open(m->log_path(), error);
-  if (!m->log_) return nullptr;
+  auto log = SensorLogWriter::Open(m->log_path());
+  if (!log) return log.error();
+  m->log_ = std::move(*log);
   m->seq_ = std::max(m->seq_, m->log_->last_seq());
   m->map_.EnableChangeTracking(true);  // cairn/world/map_updates
   return m;
 }
 
-std::optional<uint64_t> MapService::Accept(SensorSample s, std::string* error) {
-  if (auto e = ValidateSample(s, options_.resolution)) {
-    *error = *e;
-    return std::nullopt;
-  }
+Result<uint64_t> MapService::Accept(SensorSample s) {
+  CAIRN_RETURN_IF_ERROR(ValidateSample(s, options_.resolution));
   std::unique_lock<std::shared_mutex> lock(mutex_);
   s.seq = seq_ + 1;
-  if (log_ && !log_->Append(s, options_.sync, error)) return std::nullopt;
+  if (log_) CAIRN_RETURN_IF_ERROR(log_->Append(s, options_.sync));
   seq_ = s.seq;  // logged: the sequence number is used even if applying fails
-  if (!Apply(s, error)) {
+  if (Status applied = Apply(s); !applied.ok()) {
     // Marked in the log, so a restart skips it instead of meeting the same failure at replay.
-    std::string e;
-    if (log_ && !log_->MarkFailed(s.seq, *error, options_.sync, &e)) *error += "; " + e;
-    return std::nullopt;
+    if (!log_) return applied.error();
+    Status marked = log_->MarkFailed(s.seq, applied.message(), options_.sync);
+    return marked.ok() ? applied.error() : Error{applied.message() + "; " + marked.message()};
   }
   if (options_.snapshot_every > 0 && log_ && ++since_snapshot_ >= options_.snapshot_every) {
     since_snapshot_ = 0;
-    std::string e;
-    WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_), &e);
+    // Best effort: the log alone can rebuild the map; a failed snapshot only costs replay time.
+    static_cast<void>(WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_)));
   }
   return seq_;
 }
 
-bool MapService::Apply(const SensorSample& s, std::string* error) {
+Status MapService::Apply(const SensorSample& s) {
   if (options_.inject_apply_fault) {
     try {
       options_.inject_apply_fault(s);
     } catch (const std::exception& e) {
-      *error = std::string("sample could not be applied: ") + e.what();
-      return false;
+      return Error{std::string("sample could not be applied: ") + e.what()};
     }
   }
-  return TryApplySample(s, &map_, error);
+  return TryApplySample(s, &map_);
 }
 
 std::vector<perception::VoxelChange> MapService::TakeChanges() {
@@ -196,24 +185,22 @@ uint64_t MapService::last_seq() const {
   return seq_;
 }
 
-bool MapService::Snapshot(std::string* error) {
+Status MapService::Snapshot() {
   if (options_.data_dir.empty()) {
-    *error = "no data directory";
-    return false;
+    return Error{"no data directory"};
   }
   std::shared_lock<std::shared_mutex> lock(mutex_);
-  return WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_), error);
+  return WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_));
 }
 
-std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
-                                              const std::function<void(int, int)>& progress, std::string* error) {
-  auto r = ReadSensorLog(path, error);
-  if (!r) return std::nullopt;
+Result<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
+                                              const std::function<void(int, int)>& progress) {
+  auto r = ReadSensorLog(path);
+  if (!r) return r.error();
   LogBuildResult out;
   const int total = static_cast<int>(r->samples.size());
   for (const auto& s : r->samples) {
-    std::string why;
-    if (ValidateSample(s, map->resolution()) || !TryApplySample(s, map, &why)) {
+    if (!ValidateSample(s, map->resolution()).ok() || !TryApplySample(s, map).ok()) {
       ++out.skipped;  // the same records cairnd skips at replay
       continue;
     }

@@ -212,7 +212,7 @@ std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const
       pts.reserve(s.cloud.points.size());
       for (const auto& p : s.cloud.points) pts.push_back(p.cast<double>());
       perception::VoxelUpdate u;
-      if (map.ComputePointCloudUpdate(pts, s.cloud.origin, s.cloud.max_range, &u)) return std::nullopt;
+      if (!map.ComputePointCloudUpdate(pts, s.cloud.origin, s.cloud.max_range, &u).ok()) return std::nullopt;
       return u;
     }
     case SampleKind::kSonar:
@@ -230,22 +230,22 @@ std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const
 
 void ApplySample(const SensorSample& s, perception::WorldModel* map) {
   if (s.kind == SampleKind::kCraters) {
-    map->SetCraters(s.craters.craters, s.craters.depth);
+    // Validated before (ValidateSample checks every polygon), so SetCraters cannot refuse it.
+    static_cast<void>(map->SetCraters(s.craters.craters, s.craters.depth));
     return;
   }
   if (auto u = SampleUpdate(s, *map)) map->ApplyUpdate(*u);
 }
 
-bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error) {
+Status TryApplySample(const SensorSample& s, perception::WorldModel* map) {
   try {
     ApplySample(s, map);
-    return true;
+    return Status();
   } catch (const std::exception& e) {
-    *error = std::string("sample could not be applied: ") + e.what();
+    return Error{std::string("sample could not be applied: ") + e.what()};
   } catch (...) {
-    *error = "sample could not be applied: unknown exception";
+    return Error{"sample could not be applied: unknown exception"};
   }
-  return false;
 }
 
 std::string EncodeRecord(const SensorSample& s) { return Frame(Payload(s)); }
@@ -314,11 +314,10 @@ bool WriteAll(int fd, const char* p, size_t n) {
 
 }  // namespace
 
-std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error) {
+Result<LogReadResult> ReadSensorLog(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
-    *error = "cannot open log " + path;
-    return std::nullopt;
+    return Error{"cannot open log " + path};
   }
   std::stringstream ss;
   ss << f.rdbuf();
@@ -326,8 +325,7 @@ std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string*
   LogReadResult r;
   r.file_bytes = data.size();
   if (data.size() < kHeaderSize || data.compare(0, kHeaderSize, kHeader) != 0) {
-    *error = path + " is not a Cairn sensor log (header CAIRNLOG1 missing)";
-    return std::nullopt;
+    return Error{path + " is not a Cairn sensor log (header CAIRNLOG1 missing)"};
   }
   size_t off = kHeaderSize;
   r.good_bytes = off;
@@ -377,13 +375,13 @@ std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string*
   return r;
 }
 
-std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, std::string* error) {
+Result<std::unique_ptr<SensorLogWriter>> SensorLogWriter::Open(const std::string& path) {
   auto w = std::unique_ptr<SensorLogWriter>(new SensorLogWriter());
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0 && st.st_size > 0;
   if (exists) {
-    auto r = ReadSensorLog(path, error);
-    if (!r) return nullptr;
+    auto r = ReadSensorLog(path);
+    if (!r) return r.error();
     if (!r->bad_ranges.empty()) {
       // Unreadable bytes move to <log>.quarantine (each region after a line "offset N length M"),
       // where they can be inspected; the log keeps exactly its good records.
@@ -393,15 +391,13 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
       const std::string data = ss.str();
       const int q = ::open((path + ".quarantine").c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
       if (q < 0) {
-        *error = "cannot open " + path + ".quarantine";
-        return nullptr;
+        return Error{"cannot open " + path + ".quarantine"};
       }
       for (const auto& [at, n] : r->bad_ranges) {
         const std::string head = "offset " + std::to_string(at) + " length " + std::to_string(n) + "\n";
         if (!WriteAll(q, head.data(), head.size()) || !WriteAll(q, data.data() + at, n)) {
           ::close(q);
-          *error = "cannot write " + path + ".quarantine";
-          return nullptr;
+          return Error{"cannot write " + path + ".quarantine"};
         }
       }
       ::fsync(q);
@@ -409,8 +405,7 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
       const bool only_tail = r->bad_ranges.size() == 1 && r->bad_ranges[0].first == r->good_bytes;
       if (only_tail) {
         if (::truncate(path.c_str(), static_cast<off_t>(r->good_bytes)) != 0) {
-          *error = "cannot cut the torn tail of " + path;
-          return nullptr;
+          return Error{"cannot cut the torn tail of " + path};
         }
       } else {
         // Corruption inside the log: rewrite it from its good records, atomically.
@@ -421,8 +416,7 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
         ok = ok && ::fsync(fd) == 0;
         if (fd >= 0) ::close(fd);
         if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
-          *error = "cannot rewrite " + path + " without its corrupt records";
-          return nullptr;
+          return Error{"cannot rewrite " + path + " without its corrupt records"};
         }
       }
     }
@@ -430,12 +424,10 @@ std::unique_ptr<SensorLogWriter> SensorLogWriter::Open(const std::string& path, 
   }
   w->fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (w->fd_ < 0) {
-    *error = "cannot open " + path + " for appending";
-    return nullptr;
+    return Error{"cannot open " + path + " for appending"};
   }
   if (!exists && ::write(w->fd_, kHeader, kHeaderSize) != static_cast<ssize_t>(kHeaderSize)) {
-    *error = "cannot write the log header of " + path;
-    return nullptr;
+    return Error{"cannot write the log header of " + path};
   }
   return w;
 }
@@ -444,38 +436,34 @@ SensorLogWriter::~SensorLogWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool SensorLogWriter::Write(const std::string& rec, bool sync, std::string* error) {
+Status SensorLogWriter::Write(const std::string& rec, bool sync) {
   if (!WriteAll(fd_, rec.data(), rec.size())) {
-    *error = "cannot append to the sensor log";
-    return false;
+    return Error{"cannot append to the sensor log"};
   }
   if (sync && ::fdatasync(fd_) != 0) {
-    *error = "cannot sync the sensor log";
-    return false;
+    return Error{"cannot sync the sensor log"};
   }
-  return true;
+  return Status();
 }
 
-bool SensorLogWriter::Append(const SensorSample& s, bool sync, std::string* error) {
+Status SensorLogWriter::Append(const SensorSample& s, bool sync) {
   if (s.seq <= last_seq_) {
-    *error = "sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")";
-    return false;
+    return Error{"sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")"};
   }
-  if (!Write(EncodeRecord(s), sync, error)) return false;
+  CAIRN_RETURN_IF_ERROR(Write(EncodeRecord(s), sync));
   last_seq_ = s.seq;
   can_mark_ = true;
-  return true;
+  return Status();
 }
 
-bool SensorLogWriter::MarkFailed(uint64_t seq, const std::string& reason, bool sync, std::string* error) {
+Status SensorLogWriter::MarkFailed(uint64_t seq, const std::string& reason, bool sync) {
   if (!can_mark_ || seq != last_seq_) {
-    *error = "only the sample appended last can be marked failed (seq " + std::to_string(seq) + ", last " +
-             std::to_string(last_seq_) + ")";
-    return false;
+    return Error{"only the sample appended last can be marked failed (seq " + std::to_string(seq) + ", last " +
+             std::to_string(last_seq_) + ")"};
   }
-  if (!Write(Frame(MarkerPayload(seq, reason)), sync, error)) return false;
+  CAIRN_RETURN_IF_ERROR(Write(Frame(MarkerPayload(seq, reason)), sync));
   can_mark_ = false;
-  return true;
+  return Status();
 }
 
 }  // namespace cairn::services

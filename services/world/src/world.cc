@@ -4,14 +4,14 @@
 
 namespace cairn::services {
 
-std::optional<std::string> World::SetCraters(std::vector<geometry::Ring> craters, uint64_t version) {
-  if (auto error = planning::ValidateCraters(craters, limits_)) return error;
+Status World::SetCraters(std::vector<geometry::Ring> craters, uint64_t version) {
+  CAIRN_RETURN_IF_ERROR(planning::ValidateCraters(craters, limits_));
   auto fresh = std::make_shared<const std::vector<geometry::Ring>>(std::move(craters));
   std::lock_guard<std::mutex> lock(mutex_);
   craters_ = std::move(fresh);
   version_ = version;
   cache_.clear();
-  return std::nullopt;
+  return Status();
 }
 
 uint64_t World::version() const {

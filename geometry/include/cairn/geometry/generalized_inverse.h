@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "cairn/common/result.h"
+
 namespace cairn::geometry {
 
 struct GeneralizedInverseResult {
@@ -21,7 +23,7 @@ inline constexpr double kDefaultRankTolerance = 1e-10;
 
 /// Checks that M is a finite, symmetric (to 1e-9 relative), positive-definite `size` x `size`
 /// matrix; returns a message naming it otherwise.
-std::optional<std::string> ValidateMetric(const Eigen::MatrixXd& M, int size, const std::string& name);
+Status ValidateMetric(const Eigen::MatrixXd& M, int size, const std::string& name);
 
 GeneralizedInverseResult PseudoInverse(const Eigen::MatrixXd& J,
                                        double tolerance = kDefaultRankTolerance);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/vec2.h"
 
 namespace cairn::geometry {
@@ -39,8 +40,8 @@ double SegmentSegmentDistance(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 
 /// Validates a crater polygon given by a user: at least 3 vertices, finite coordinates, no
 /// zero-length edge, non-zero area, no self-intersection. Returns an error message naming the
-/// polygon (`index`) and, for crossings, both edges with full-precision coordinates; or nullopt.
-std::optional<std::string> ValidatePolygon(const Ring& ring, int index);
+/// polygon (`index`) and, for crossings, both edges with full-precision coordinates; ok otherwise.
+Status ValidatePolygon(const Ring& ring, int index);
 
 /// Returns a copy of `ring` oriented counter-clockwise.
 Ring CounterClockwise(Ring ring);

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::geometry {
 
 enum class JointType { kRevolute, kPrismatic };
@@ -36,11 +38,11 @@ struct SerialChain {
   int dof() const { return static_cast<int>(joints.size()); }
 };
 
-/// nullopt if the chain is usable: 1..64 joints, finite parameters, limits lo <= hi, radii >= 0.
-std::optional<std::string> ValidateChain(const SerialChain& chain);
-/// nullopt if q has one finite entry per joint.
-std::optional<std::string> ValidateJointVector(const SerialChain& chain, const Eigen::VectorXd& q,
-                                               const std::string& name = "q");
+/// Ok if the chain is usable: 1..64 joints, finite parameters, limits lo <= hi, radii >= 0.
+Status ValidateChain(const SerialChain& chain);
+/// Ok if q has one finite entry per joint.
+Status ValidateJointVector(const SerialChain& chain, const Eigen::VectorXd& q,
+                           const std::string& name = "q");
 
 /// X_{i-1,i}(q_i) for joint i (1-based in the papers; 0-based here).
 Eigen::Isometry3d DhTransform(const DhJoint& joint, double q);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::geometry {
 
 struct DiscreteSystem {
@@ -39,8 +41,8 @@ struct StateTransferResult {
 /// Bound on steps x n^2 x (n + inputs), the order of the work of one solve (about 2 s here).
 inline constexpr double kMaxStateTransferWork = 2e9;
 
-/// nullopt if sizes, finiteness, step count (1..1000), the work bound and metrics are valid.
-std::optional<std::string> ValidateStateTransfer(const StateTransferProblem& problem);
+/// Ok if sizes, finiteness, step count (1..1000), the work bound and metrics are valid.
+Status ValidateStateTransfer(const StateTransferProblem& problem);
 
 /// Requires a valid problem (see ValidateStateTransfer).
 StateTransferResult SolveStateTransfer(const StateTransferProblem& problem);

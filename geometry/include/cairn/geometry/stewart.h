@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::geometry {
 
 /// Pose of the plate frame P in the base frame B: position p_BP and roll-pitch-yaw with
@@ -47,8 +49,8 @@ Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 Eigen::Matrix3d RpyRateMatrix(const Eigen::Vector3d& rpy);
 
 /// Returns an error message if the layout is unusable (non-finite, degenerate, bad limits).
-std::optional<std::string> ValidatePlatform(const StewartPlatform& platform);
-std::optional<std::string> ValidatePose(const PlatformPose& pose);
+Status ValidatePlatform(const StewartPlatform& platform);
+Status ValidatePose(const PlatformPose& pose);
 
 using LegVector = Eigen::Matrix<double, 6, 1>;
 
@@ -89,7 +91,7 @@ struct PlatformTrajectory {
   std::vector<PlatformPose> poses;  // if non-empty, used instead of from/to
   double period = 0.05;             // control period (1A/3: 50 ms)
 };
-std::optional<std::string> ValidateTrajectory(const PlatformTrajectory& trajectory);
+Status ValidateTrajectory(const PlatformTrajectory& trajectory);
 PlatformPose TrajectoryPose(const PlatformTrajectory& trajectory, double t);
 double TrajectoryDuration(const PlatformTrajectory& trajectory);
 

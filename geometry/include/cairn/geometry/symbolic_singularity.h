@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/serial_chain.h"
 
 namespace cairn::geometry {
@@ -45,13 +46,12 @@ inline constexpr int kMaxSymbolicUnknowns = 10;
 
 /// `limits` (optional, per joint, on q) exclude factors that cannot vanish (e.g. d2 = 0 when
 /// joint 2 is prismatic with q in [0.2, 1]). `point_frame`/`expressed_frame` as in Jacobian().
-/// Returns nullopt and sets *error for chains it cannot handle (n > 6, bad expressions).
-std::optional<SymbolicSingularity> AnalyzeSingularitySymbolic(
+/// An error for chains it cannot handle (n > 6, bad expressions).
+Result<SymbolicSingularity> AnalyzeSingularitySymbolic(
     const std::vector<SymbolicDhJoint>& joints, const std::vector<std::pair<double, double>>& limits,
-    int point_frame, int expressed_frame, std::string* error);
+    int point_frame, int expressed_frame);
 
 /// Numeric value of an expression produced above, given values for its symbols.
-std::optional<double> EvaluateSymbolic(const std::string& expr, const std::map<std::string, double>& values,
-                                       std::string* error);
+Result<double> EvaluateSymbolic(const std::string& expr, const std::map<std::string, double>& values);
 
 }  // namespace cairn::geometry

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::perception {
 
 /// u(x) of eq. 13: E[s] = sigma * u(s0 / sigma).
@@ -61,8 +63,8 @@ Eigen::Vector3d Extrapolate(const Prediction& prediction, double tau);
 /// Kaiser-smoothed, moments inverted to s0, then the local frame transform of eq. 6 propagated
 /// from the smoothed position to the last sample and `horizon` seconds beyond it.
 /// Needs at least 3 samples; returns an error message otherwise.
-std::optional<Prediction> PredictTrack(const std::vector<TrackSample>& samples, double horizon,
-                                       const KaiserWindow& window, std::string* error);
+Result<Prediction> PredictTrack(const std::vector<TrackSample>& samples, double horizon,
+                                       const KaiserWindow& window);
 
 /// Fixed-gain alpha-beta-gamma tracker (position, velocity, acceleration per axis).
 class AlphaBetaGamma {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/world_model.h"
 
@@ -25,11 +26,11 @@ struct FootprintOptions {
   int max_footprints = 10000;
 };
 
-std::optional<std::string> ValidateFootprintOptions(const FootprintOptions& options);
+Status ValidateFootprintOptions(const FootprintOptions& options);
 
 /// Footprint polygons (counter-clockwise) of the map's obstacles in the band; an error when the
 /// options are bad or there are more than `max_footprints` components.
-std::optional<std::string> MapFootprints(const WorldModel& map, const FootprintOptions& options,
-                                         std::vector<geometry::Ring>* footprints);
+Status MapFootprints(const WorldModel& map, const FootprintOptions& options,
+                     std::vector<geometry::Ring>* footprints);
 
 }  // namespace cairn::perception

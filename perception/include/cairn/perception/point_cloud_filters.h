@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::perception {
 
 struct PointCloudFilterOptions {
@@ -20,8 +22,8 @@ struct PointCloudFilterOptions {
   double outlier_stddev = 1.0;
 };
 
-/// nullopt if the options are usable, otherwise why not (full-precision values).
-std::optional<std::string> ValidateFilterOptions(const PointCloudFilterOptions& options);
+/// Ok if the options are usable, otherwise why not (full-precision values).
+Status ValidateFilterOptions(const PointCloudFilterOptions& options);
 
 struct FilterStats {
   size_t input = 0, after_voxel = 0, after_outliers = 0;
@@ -29,8 +31,8 @@ struct FilterStats {
 
 /// Applies the voxel filter, then outlier removal. Rejects non-finite points and a leaf so small
 /// that PCL's voxel indices would overflow (PCL would warn and silently skip the filter).
-std::optional<std::string> FilterPointCloud(const std::vector<Eigen::Vector3d>& points,
-                                            const PointCloudFilterOptions& options,
-                                            std::vector<Eigen::Vector3d>* out, FilterStats* stats = nullptr);
+Status FilterPointCloud(const std::vector<Eigen::Vector3d>& points,
+                        const PointCloudFilterOptions& options,
+                        std::vector<Eigen::Vector3d>* out, FilterStats* stats = nullptr);
 
 }  // namespace cairn::perception

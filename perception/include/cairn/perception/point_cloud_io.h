@@ -7,11 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::perception {
 
-std::optional<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path, std::string* error);
-bool WritePcd(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
-bool WritePly(const std::vector<Eigen::Vector3d>& points, const std::string& path, std::string* error);
+Result<std::vector<Eigen::Vector3d>> ReadPointCloud(const std::string& path);
+Status WritePcd(const std::vector<Eigen::Vector3d>& points, const std::string& path);
+Status WritePly(const std::vector<Eigen::Vector3d>& points, const std::string& path);
 
 /// One scan of an OctoMap ScanGraph in the world frame, as graph2tree inserts it: the node's scan
 /// transformed by its pose, the sensor at the pose.
@@ -21,6 +23,6 @@ struct GraphScan {
 };
 /// Every scan of an OctoMap binary ScanGraph (.graph); a truncated or inflated file is an error
 /// naming it (checked before OctoMap's reader, which asserts). Implemented with the tree code.
-std::optional<std::vector<GraphScan>> ReadScanGraph(const std::string& path, std::string* error);
+Result<std::vector<GraphScan>> ReadScanGraph(const std::string& path);
 
 }  // namespace cairn::perception

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/serial_chain.h"
 
 namespace cairn::perception {
@@ -29,7 +30,7 @@ struct UltrasonicModel {
 /// beyond max_range only clears up to max_range.
 void ConeUpdate(const ConeReading& r, const UltrasonicModel& m, double voxel, std::vector<Eigen::Vector3d>* free_W,
                 std::vector<Eigen::Vector3d>* occupied_W);
-std::optional<std::string> ValidateCone(const ConeReading& r, const UltrasonicModel& m);
+Status ValidateCone(const ConeReading& r, const UltrasonicModel& m);
 
 /// A sensor skin (1D/1): sensorCells addressed on a 32 x 32 grid (address = row * 32 + column,
 /// 0..1022), each with up to 16 elements, each cell in one of 256 sets that can be disabled.
@@ -56,8 +57,7 @@ struct SkinReadingSample {
 class SensorSkin {
  public:
   /// Validates addresses (0..1022, unique), element counts (<= 16), sets (0..255).
-  static std::optional<SensorSkin> Create(std::vector<SkinCellSpec> cells, SkinCalibration calibration,
-                                          std::string* error);
+  static Result<SensorSkin> Create(std::vector<SkinCellSpec> cells, SkinCalibration calibration);
   void EnableSet(int set, bool enabled);
   bool SetEnabled(int set) const;
   int cells() const { return static_cast<int>(cells_.size()); }
@@ -81,21 +81,21 @@ class SensorSkin {
     Eigen::Vector3d p_W, n_W;
   };
   /// Every element of an enabled set, placed in the world through the arm's FK (X_WB: arm base).
-  std::optional<std::vector<ElementRay>> ElementRays(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
-                                                     const Eigen::Isometry3d& X_WB, std::string* error) const;
+  Result<std::vector<ElementRay>> ElementRays(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                                                     const Eigen::Isometry3d& X_WB) const;
 
   /// Readings + joint angles -> element rays in the world frame (through the arm's FK from the
   /// arm base pose X_WB). Readings of disabled sets are skipped; unknown addresses/elements and
   /// NaN amplitudes give an error and no hits.
-  std::optional<std::vector<Hit>> Evaluate(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+  Result<std::vector<Hit>> Evaluate(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
                                            const Eigen::Isometry3d& X_WB,
-                                           const std::vector<SkinReadingSample>& readings, std::string* error) const;
+                                           const std::vector<SkinReadingSample>& readings) const;
 
  private:
-  /// Element `k` of `cell` in the world frame (X_BF: the arm's frame poses), or nullopt with
-  /// `error` when it is mounted on a link the arm does not have.
-  std::optional<ElementRay> PlaceElement(const SkinCellSpec& cell, int k, int dof, const Eigen::Isometry3d& X_WB,
-                                         const std::vector<Eigen::Isometry3d>& X_BF, std::string* error) const;
+  /// Element `k` of `cell` in the world frame (X_BF: the arm's frame poses), or an error
+  /// when it is mounted on a link the arm does not have.
+  Result<ElementRay> PlaceElement(const SkinCellSpec& cell, int k, int dof, const Eigen::Isometry3d& X_WB,
+                                         const std::vector<Eigen::Isometry3d>& X_BF) const;
 
   std::vector<SkinCellSpec> cells_;
   SkinCalibration calibration_;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/arc_length_filter.h"
 
 namespace cairn::perception {
@@ -22,7 +23,7 @@ class StreamingTrackFilter {
 
   /// Adds a sample; a non-finite sample or one not later than the previous is rejected (error
   /// set, state unchanged). Returns the prediction `horizon` s after it once 3 samples are in.
-  std::optional<Prediction> Add(const TrackSample& sample, double horizon, std::string* error);
+  Result<Prediction> Add(const TrackSample& sample, double horizon);
 
   int size() const;
   int stride() const;

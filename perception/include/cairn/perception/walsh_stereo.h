@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::perception {
 
 struct GrayImage {
@@ -26,8 +28,8 @@ struct WalshStereoOptions {
   double feature_threshold = 1.0;  // |a_1| >= threshold * n (gray levels x pixels) to be a feature
 };
 
-std::optional<std::string> ValidateStereo(const GrayImage& left, const GrayImage& right,
-                                          const WalshStereoOptions& options);
+Status ValidateStereo(const GrayImage& left, const GrayImage& right,
+                      const WalshStereoOptions& options);
 
 struct StereoStats {
   int features_left = 0, features_right = 0, matches = 0;

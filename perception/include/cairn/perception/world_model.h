@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 
 namespace cairn::perception {
@@ -18,7 +19,7 @@ struct SensorModel {
   double prob_hit = 0.7, prob_miss = 0.4;
   double clamp_min = 0.1192, clamp_max = 0.971;
 };
-std::optional<std::string> ValidateSensorModel(const SensorModel& m);
+Status ValidateSensorModel(const SensorModel& m);
 
 enum class Occupancy { kUnknown = -1, kFree = 0, kOccupied = 1 };
 
@@ -80,18 +81,18 @@ class WorldModel {
   /// resulting occupancy; false calls OctoMap's own insertPointCloud.
   /// Invalid input (non-finite origin or points, > 50 million points) is refused with a message
   /// and the map stays as it was.
-  std::optional<std::string> InsertPointCloud(const std::vector<Eigen::Vector3d>& points_W,
-                                              const Eigen::Vector3d& origin_W, double max_range = -1,
-                                              bool fast = true, const SensorModel* model = nullptr);
+  Status InsertPointCloud(const std::vector<Eigen::Vector3d>& points_W,
+                          const Eigen::Vector3d& origin_W, double max_range = -1,
+                          bool fast = true, const SensorModel* model = nullptr);
 
   /// InsertPointCloud's work in two halves: the update (validated as InsertPointCloud does; the
   /// map is not touched), then applying it. Insert = Apply(Compute), bit for bit.
-  std::optional<std::string> ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points_W,
-                                                     const Eigen::Vector3d& origin_W, double max_range,
-                                                     VoxelUpdate* update, const SensorModel* model = nullptr) const;
+  Status ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points_W,
+                                 const Eigen::Vector3d& origin_W, double max_range,
+                                 VoxelUpdate* update, const SensorModel* model = nullptr) const;
   /// InsertPointCloud's refusals alone (cheap: no ray is cast).
-  std::optional<std::string> ValidatePointCloud(const std::vector<Eigen::Vector3d>& points_W,
-                                                const Eigen::Vector3d& origin_W, double max_range) const;
+  Status ValidatePointCloud(const std::vector<Eigen::Vector3d>& points_W,
+                            const Eigen::Vector3d& origin_W, double max_range) const;
   /// UpdateVoxels' update: voxels outside the map's extent dropped, occupied wins.
   VoxelUpdate ComputeVoxelUpdate(const std::vector<Eigen::Vector3d>& free_W,
                                  const std::vector<Eigen::Vector3d>& occupied_W, const SensorModel& model) const;
@@ -103,8 +104,8 @@ class WorldModel {
   /// pose, sensor origin at the pose, insertPointCloud per scan. `progress(done, total)` is called
   /// after every scan. Returns the number of scans inserted, or an error (the map then holds the
   /// scans inserted before the failure).
-  std::optional<int> InsertScanGraph(const std::string& path, double max_range, bool fast,
-                                     const std::function<void(int, int)>& progress, std::string* error);
+  Result<int> InsertScanGraph(const std::string& path, double max_range, bool fast,
+                                     const std::function<void(int, int)>& progress);
 
   /// Explicit per-voxel updates (sensor models that are not point clouds: sonar cones, skins).
   void UpdateVoxels(const std::vector<Eigen::Vector3d>& free_W, const std::vector<Eigen::Vector3d>& occupied_W,
@@ -112,7 +113,7 @@ class WorldModel {
 
   /// Crater polygons (validated): kept as a 2-D layer and written into the map as occupied
   /// columns from z = -depth to 0.
-  std::optional<std::string> SetCraters(const std::vector<geometry::Ring>& craters, double depth = 0.5);
+  Status SetCraters(const std::vector<geometry::Ring>& craters, double depth = 0.5);
   bool InCrater(geometry::Vec2 p) const;
   /// The crater layer after loading a snapshot: polygons and column bookkeeping, the tree as is.
   void RestoreCraterLayer(const std::vector<geometry::Ring>& craters, double depth);
@@ -141,13 +142,13 @@ class WorldModel {
   std::vector<VoxelChange> TakeChanges();
 
   /// Files and streams hold the sensor tree with the crater columns written in.
-  bool WriteBinary(const std::string& path, std::string* error) const;  // .bt
-  bool WriteFull(const std::string& path, std::string* error) const;    // .ot
+  Status WriteBinary(const std::string& path) const;  // .bt
+  Status WriteFull(const std::string& path) const;    // .ot
   std::string BinaryBytes() const;                                      // .bt stream
   std::string FullBytes() const;  // .ot stream of the sensor tree only (snapshots; craters apart)
-  static std::optional<WorldModel> FromFullBytes(const std::string& bytes, std::string* error);
-  static std::optional<WorldModel> Read(const std::string& path, std::string* error);  // .bt or .ot
-  static std::optional<WorldModel> FromBinaryBytes(const std::string& bytes, std::string* error);
+  static Result<WorldModel> FromFullBytes(const std::string& bytes);
+  static Result<WorldModel> Read(const std::string& path);  // .bt or .ot
+  static Result<WorldModel> FromBinaryBytes(const std::string& bytes);
 
   /// The sensor tree's leaves (no crater columns), in OctoMap's leaf-iterator order.
   std::vector<OctreeLeaf> Leaves() const;
@@ -155,7 +156,7 @@ class WorldModel {
   /// inner nodes the maximum of their children and prunes, as OctoMap keeps a tree: leaves of
   /// all tiles added to an empty map give the map built in one piece, node for node. A leaf that
   /// overlaps one already present is an error naming it (the map is then partly merged).
-  std::optional<std::string> AddLeaves(const std::vector<OctreeLeaf>& leaves);
+  Status AddLeaves(const std::vector<OctreeLeaf>& leaves);
 
   /// Compares the occupancy of every voxel (unknown / free / occupied, and the log-odds within
   /// `tolerance`) with another map of the same resolution; `diff` names the first difference.

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/serial_chain.h"
 #include "cairn/planning/null_space_avoidance.h"
 
@@ -37,7 +38,7 @@ class ArmWorld {
   /// extruded from z_lo to z_hi, as an FCL triangle mesh.
   void AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo, double z_hi);
   /// Loads an OctoMap binary tree; occupied leaves become obstacles. Returns an error message.
-  std::optional<std::string> LoadOctree(const std::string& path);
+  Status LoadOctree(const std::string& path);
   int size() const;
 
   /// Nearest point pairs between every link capsule (radius from the chain, default

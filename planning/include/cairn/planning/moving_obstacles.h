@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 
 namespace cairn::planning {
@@ -20,8 +21,8 @@ struct MovingObstacle {
   double radius = 0.5;   // m: the object's footprint radius
 };
 
-/// nullopt when usable: finite numbers, radius in (0, 1000] m, within 1e7 m, slower than 1000 m/s.
-std::optional<std::string> ValidateMovingObstacle(const MovingObstacle& m, int index);
+/// Ok when usable: finite numbers, radius in (0, 1000] m, within 1e7 m, slower than 1000 m/s.
+Status ValidateMovingObstacle(const MovingObstacle& m, int index);
 
 /// Predicted centre `tau` seconds after the estimate.
 Eigen::Vector3d PredictMovingObstacle(const MovingObstacle& m, double tau);

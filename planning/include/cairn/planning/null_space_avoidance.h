@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/serial_chain.h"
 
 namespace cairn::planning {
@@ -67,11 +68,11 @@ std::vector<ObstaclePoint> ObstaclePointsFromSkin(const geometry::SerialChain& c
                                                   const std::vector<SkinReading>& readings,
                                                   double max_range);
 
-/// nullopt when inputs are usable (sizes, finiteness, link indices, gains > 0, threshold < range).
-std::optional<std::string> ValidateAvoidance(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
-                                             const Eigen::VectorXd& xe, TaskKind task,
-                                             const std::vector<ObstaclePoint>& obstacles,
-                                             const AvoidanceGains& gains);
+/// Ok when inputs are usable (sizes, finiteness, link indices, gains > 0, threshold < range).
+Status ValidateAvoidance(const geometry::SerialChain& chain, const Eigen::VectorXd& q,
+                         const Eigen::VectorXd& xe, TaskKind task,
+                         const std::vector<ObstaclePoint>& obstacles,
+                         const AvoidanceGains& gains);
 
 /// One control step (eqs. 8-10). `xe` has 3 (position) or 6 (pose, [v; w]) entries, base frame.
 NullSpaceStep ComputeNullSpaceStep(const geometry::SerialChain& chain, const Eigen::VectorXd& q,

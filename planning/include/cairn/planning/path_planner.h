@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/obstacle_growth.h"
 #include "cairn/planning/visibility_graph.h"
 
@@ -27,9 +28,9 @@ struct PathQuery {
 };
 
 /// Checks sizes, finiteness and polygon validity; returns a message naming the first problem.
-std::optional<std::string> ValidateCraters(const std::vector<geometry::Ring>& craters,
-                                           const PlanningLimits& limits);
-std::optional<std::string> ValidateQuery(const PathQuery& query, const PlanningLimits& limits);
+Status ValidateCraters(const std::vector<geometry::Ring>& craters,
+                       const PlanningLimits& limits);
+Status ValidateQuery(const PathQuery& query, const PlanningLimits& limits);
 
 /// Grown obstacles and their visibility graph for one crater set and one robot radius.
 /// Immutable after construction, so any number of threads may query it.

@@ -4,12 +4,13 @@
 #include <optional>
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/walsh_stereo.h"
 
 namespace cairn::render {
 
-std::optional<perception::GrayImage> LoadGrayPng(const std::string& path, std::string* error);
-bool WritePfm(const perception::GrayImage& image, const std::string& path, std::string* error);
-std::optional<perception::GrayImage> ReadPfm(const std::string& path, std::string* error);
+Result<perception::GrayImage> LoadGrayPng(const std::string& path);
+Status WritePfm(const perception::GrayImage& image, const std::string& path);
+Result<perception::GrayImage> ReadPfm(const std::string& path);
 
 }  // namespace cairn::render

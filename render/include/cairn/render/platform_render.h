@@ -3,12 +3,13 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/stewart.h"
 
 namespace cairn::render {
 
-bool RenderPlatform(const geometry::StewartPlatform& platform, const geometry::PlatformPose& pose,
+Status RenderPlatform(const geometry::StewartPlatform& platform, const geometry::PlatformPose& pose,
                     const std::vector<geometry::ConstraintViolation>& violations,
-                    const std::string& stem, std::string* error);
+                    const std::string& stem);
 
 }  // namespace cairn::render

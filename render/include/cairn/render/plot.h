@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 typedef struct _cairo cairo_t;  // NOLINT: cairo's own spelling
 
 namespace cairn::render {
@@ -76,8 +78,8 @@ std::vector<double> NiceTicks(double lo, double hi, int target = 7);
 
 /// Calls draw(cr) on a PNG surface and, if `svg`, on an SVG surface of the same size; writes
 /// `stem`.png (and `stem`.svg). False and `error` if a file cannot be written.
-bool WritePicture(const std::string& stem, double width_px, double height_px, bool svg,
-                  const std::function<void(cairo_t*)>& draw, std::string* error);
+Status WritePicture(const std::string& stem, double width_px, double height_px, bool svg,
+                  const std::function<void(cairo_t*)>& draw);
 
 /// Dark blue (poor, 0) -> yellow (good, 1): the dexterity and workspace heat maps.
 Rgba BlueYellow(double t);

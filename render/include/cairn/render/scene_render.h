@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/ultrasonic_ring.h"
 
@@ -25,6 +26,6 @@ struct Scene {
 };
 
 /// Writes `stem`.svg and `stem`.png; returns false and sets `error` on failure.
-bool RenderScene(const Scene& scene, const std::string& stem, std::string* error);
+Status RenderScene(const Scene& scene, const std::string& stem);
 
 }  // namespace cairn::render

@@ -162,20 +162,17 @@ dds::DataReaderQos WorldStateReaderQos() {
   return qos;
 }
 
-bool CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out,
-                       std::string* error) {
+Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out) {
   if (!config.security.empty())
-    if (auto e = CheckSecurityFiles(SecurityFilesIn(config.security))) {
-      *error = "DDS security (" + config.security + "): " + *e;
-      return false;
+    if (Status e = CheckSecurityFiles(SecurityFilesIn(config.security)); !e.ok()) {
+      return Error{"DDS security (" + config.security + "): " + e.message()};
     }
   out->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
       config.domain_id, MakeParticipantQos(config), config.security.empty() ? nullptr : &authentication_log,
       dds::StatusMask::none());
   if (!out->participant) {
-    *error = "cannot create DDS participant on domain " + std::to_string(config.domain_id) +
-             (config.security.empty() ? "" : " (DDS security refused " + config.security + ": see the log above)");
-    return false;
+    return Error{"cannot create DDS participant on domain " + std::to_string(config.domain_id) +
+             (config.security.empty() ? "" : " (DDS security refused " + config.security + ": see the log above)")};
   }
   out->publisher = out->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   out->subscriber = out->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -183,10 +180,9 @@ bool CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, 
   out->craters_topic =
       out->participant->create_topic(kCratersTopic, craters_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (!out->publisher || !out->subscriber || !out->craters_topic) {
-    *error = "cannot create DDS publisher/subscriber/topics";
-    return false;
+    return Error{"cannot create DDS publisher/subscriber/topics"};
   }
-  return true;
+  return Status();
 }
 
 QueryTopics CreateQueryTopics(dds::DomainParticipant* participant, const std::string& query,

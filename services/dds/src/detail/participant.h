@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/services/dds_config.h"
 
 namespace cairn::services::detail {
@@ -22,8 +23,8 @@ struct ParticipantParts {
   eprosima::fastdds::dds::Subscriber* subscriber = nullptr;
   eprosima::fastdds::dds::Topic* craters_topic = nullptr;
 };
-bool CreateParticipant(const DdsConfig& config, eprosima::fastdds::dds::TypeSupport& craters_type,
-                       ParticipantParts* out, std::string* error);
+Status CreateParticipant(const DdsConfig& config, eprosima::fastdds::dds::TypeSupport& craters_type,
+                       ParticipantParts* out);
 
 /// A query's topic pair cairn/<query>/{request,reply}, both types registered first; nulls when
 /// the participant refuses either.

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::services::detail {
 
 /// A request field that cannot be used; its message becomes the INVALID_REQUEST message.
@@ -170,11 +172,10 @@ inline constexpr int kMaxJsonDepth = 64;
 /// Parses a whole JSON document within the limits above. Every failure — malformed text, invalid
 /// UTF-8, a number outside double's range (1e999), nesting deeper than kMaxJsonDepth — becomes
 /// `*error`; nothing is thrown.
-inline bool ParseJsonDocument(std::string_view text, nlohmann::json* out, std::string* error) {
+inline Status ParseJsonDocument(std::string_view text, nlohmann::json* out) {
   if (text.size() > kMaxJsonBytes) {
-    *error = "request document has " + std::to_string(text.size()) + " bytes, more than the limit of " +
-             std::to_string(kMaxJsonBytes);
-    return false;
+    return Error{"request document has " + std::to_string(text.size()) + " bytes, more than the limit of " +
+             std::to_string(kMaxJsonBytes)};
   }
   int depth = 0;
   bool in_string = false, escaped = false;
@@ -188,9 +189,8 @@ inline bool ParseJsonDocument(std::string_view text, nlohmann::json* out, std::s
       in_string = true;
     } else if (c == '[' || c == '{') {
       if (++depth > kMaxJsonDepth) {
-        *error = "request document nests deeper than " + std::to_string(kMaxJsonDepth) + " levels (byte " +
-                 std::to_string(i) + ")";
-        return false;
+        return Error{"request document nests deeper than " + std::to_string(kMaxJsonDepth) + " levels (byte " +
+                 std::to_string(i) + ")"};
       }
     } else if (c == ']' || c == '}') {
       --depth;
@@ -199,39 +199,33 @@ inline bool ParseJsonDocument(std::string_view text, nlohmann::json* out, std::s
   try {
     *out = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::out_of_range& e) {
-    *error = std::string("number out of range: ") + e.what();
-    return false;
+    return Error{std::string("number out of range: ") + e.what()};
   } catch (const nlohmann::json::exception& e) {
-    *error = std::string("malformed JSON: ") + e.what();
-    return false;
+    return Error{std::string("malformed JSON: ") + e.what()};
   }
-  return true;
+  return Status();
 }
 
 /// Parses `text` as a JSON object, copies a string "id" into `*id` (so an error reply can echo
 /// it), and runs `fill(json)`; a JsonError or json exception becomes `*error`.
 template <typename Fill>
-bool ParseRequestObject(std::string_view text, std::string* id, std::string* error, Fill&& fill) {
+Status ParseRequestObject(std::string_view text, std::string* id, Fill&& fill) {
   nlohmann::json j;
-  if (!ParseJsonDocument(text, &j, error)) return false;
+  CAIRN_RETURN_IF_ERROR(ParseJsonDocument(text, &j));
   if (!j.is_object()) {
-    *error = "request must be a JSON object";
-    return false;
+    return Error{"request must be a JSON object"};
   }
   if (j.contains("id") && j["id"].is_string()) *id = j["id"].get<std::string>();
   try {
     fill(j);
   } catch (const JsonError& e) {
-    *error = e.message;
-    return false;
+    return Error{e.message};
   } catch (const nlohmann::json::exception& e) {
-    *error = e.what();
-    return false;
+    return Error{e.what()};
   } catch (const std::exception& e) {
-    *error = std::string("request could not be read: ") + e.what();
-    return false;
+    return Error{std::string("request could not be read: ") + e.what()};
   }
-  return true;
+  return Status();
 }
 
 }  // namespace cairn::services::detail

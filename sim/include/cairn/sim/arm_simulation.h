@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/serial_chain.h"
 #include "cairn/perception/range_sensor_models.h"
 #include "cairn/planning/null_space_avoidance.h"
@@ -79,7 +80,7 @@ ArmSimResult SimulateArm(const ArmSimConfig& config);
 ArmSimConfig ArmScenario(const std::string& name);
 
 /// CSV trace and PNG frames (every `frame_every` steps) into `dir` with prefix `stem`.
-bool WriteArmSimFiles(const ArmSimConfig& config, const ArmSimResult& result, const std::string& dir,
-                      const std::string& stem, int frame_every, std::string* error);
+Status WriteArmSimFiles(const ArmSimConfig& config, const ArmSimResult& result, const std::string& dir,
+                      const std::string& stem, int frame_every);
 
 }  // namespace cairn::sim

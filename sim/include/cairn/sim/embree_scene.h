@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/geometry/serial_chain.h"
 #include "cairn/perception/range_sensor_models.h"
@@ -58,12 +59,11 @@ class EmbreeScene {
   /// A sensor-skin sample (1D/1) of the arm at joint angles q with base pose X_WB: one ray along
   /// each enabled element's normal, its hit distance turned into a reflected amplitude through
   /// the skin's calibration (amplitude 0 when nothing lies within range). The arm itself is not
-  /// part of the scene. nullopt (with `error`) for a bad joint vector.
-  std::optional<std::vector<perception::SkinReadingSample>> ReadSkin(const perception::SensorSkin& skin,
+  /// part of the scene. An error for a bad joint vector.
+  Result<std::vector<perception::SkinReadingSample>> ReadSkin(const perception::SensorSkin& skin,
                                                                       const geometry::SerialChain& chain,
                                                                       const Eigen::VectorXd& q,
-                                                                      const Eigen::Isometry3d& X_WB,
-                                                                      std::string* error) const;
+                                                                      const Eigen::Isometry3d& X_WB) const;
 
  private:
   struct Impl;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/services/data_paths.h"
 #include "cairn/sim/simulation.h"
 
@@ -38,8 +39,8 @@ struct RunwayData {
 /// Deterministic for a given spec; every route is plannable among the craters.
 RunwayData GenerateRunway(const RunwaySpec& spec);
 
-bool SaveRunway(const RunwayData& data, const std::string& dir, std::string* error);
-std::optional<RunwayData> LoadRunway(const std::string& dir, std::string* error);
+Status SaveRunway(const RunwayData& data, const std::string& dir);
+Result<RunwayData> LoadRunway(const std::string& dir);
 
 using services::DefaultDataDir;
 using services::DefaultRunwayDir;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/ultrasonic_ring.h"
 #include "cairn/planning/path_follower.h"
 #include "cairn/planning/path_planner.h"
@@ -68,6 +69,6 @@ SimulationResult RunSimulation(const SimulationScenario& scenario);
 /// Obstacle disc at time t.
 perception::Disc ObstacleAt(const MovingObstacle& obstacle, double t);
 
-bool WriteTraceCsv(const SimulationResult& result, const std::string& path, std::string* error);
+Status WriteTraceCsv(const SimulationResult& result, const std::string& path);
 
 }  // namespace cairn::sim

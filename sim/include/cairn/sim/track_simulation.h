@@ -10,6 +10,8 @@
 
 #include <Eigen/Core>
 
+#include "cairn/common/result.h"
+
 namespace cairn::sim {
 
 struct TrackSimulationOptions {
@@ -42,7 +44,6 @@ TrackSimulationResult SimulateTrack(const TrackSimulationOptions& options);
 
 /// Writes `dir`/track.csv, `dir`/track_s.png (raw s1 vs recovered s0, Fig. 12) and
 /// `dir`/track_xy.png (raw vs filtered positions, Fig. 13).
-bool WriteTrackOutputs(const TrackSimulationResult& result, const std::string& dir,
-                       std::string* error);
+Status WriteTrackOutputs(const TrackSimulationResult& result, const std::string& dir);
 
 }  // namespace cairn::sim

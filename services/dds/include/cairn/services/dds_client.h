@@ -17,7 +17,7 @@ namespace cairn::services {
 
 class DdsClient {
  public:
-  static std::unique_ptr<DdsClient> Create(const DdsConfig& config, std::string* error);
+  static Result<std::unique_ptr<DdsClient>> Create(const DdsConfig& config);
   ~DdsClient();
 
   /// Waits until a server's request reader and reply writer have matched ours.
@@ -34,14 +34,13 @@ class DdsClient {
   // ---- World map (docs/world_model.md)
   /// Publishes a sensor sample on cairn/sensors/{pointcloud,ultrasonic,skin}; `sample_id` comes
   /// back in its acknowledgement.
-  bool PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud, std::string* error);
-  bool PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar, std::string* error);
-  bool PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin, std::string* error);
+  Status PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud);
+  Status PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar);
+  Status PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin);
   /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and appends every valid
   /// sample to a Cairn sensor log at `path` (numbered in arrival order; stereo pairs matched and
   /// logged as their clouds) for `duration` or until `max_samples`. Returns the samples written.
-  std::optional<int> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples,
-                            std::string* error);
+  Result<int> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples);
   struct StereoPairMsg {
     perception::GrayImage left, right;  // gray levels 0..255 (sent as mono8)
     perception::StereoCamera camera;
@@ -49,7 +48,7 @@ class DdsClient {
     int max_disparity = 64, window = 8;
     double sigma = 1.0, max_range = -1;
   };
-  bool PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair, std::string* error);
+  Status PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair);
   /// Creates the writer of cairn/sensors/<kind> ("pointcloud", "ultrasonic", "skin", "stereo") and
   /// waits until `readers` subscribers (cairnd, recorders) are matched. False on timeout.
   bool WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout);
@@ -65,11 +64,10 @@ class DdsClient {
     double resolution = 0;
     uint64_t seq = 0;
   };
-  std::optional<MapSnapshotMsg> Map(std::chrono::milliseconds timeout, std::string* error);
+  Result<MapSnapshotMsg> Map(std::chrono::milliseconds timeout);
 
   /// Publishes one triangulated point of a moving object on cairn/sensors/track_points.
-  bool PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p,
-                         std::string* error);
+  Status PublishTrackPoint(const std::string& object_id, double t, const Eigen::Vector3d& p);
   /// Waits for a track of `object_id` on cairn/tracks built from at least `min_samples` points.
   std::optional<TrackMsg> WaitTrack(const std::string& object_id, int min_samples,
                                     std::chrono::milliseconds timeout);
@@ -77,8 +75,8 @@ class DdsClient {
   /// Publishes a crater set on cairn/world/craters. The acknowledgement reader is created (and
   /// matched, if a cairnd answers within `match_wait`) before the set goes out, so WaitCraterAck
   /// cannot miss cairnd's answer.
-  bool PublishCraters(const std::string& world_id, uint64_t version,
-                      const std::vector<geometry::Ring>& craters, std::string* error,
+  Status PublishCraters(const std::string& world_id, uint64_t version,
+                      const std::vector<geometry::Ring>& craters,
                       std::chrono::milliseconds match_wait = std::chrono::seconds(2));
   /// cairnd's answer to a crater set (cairn/world/craters_ack): installed, or refused and why.
   struct CraterAck {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/services/status.h"
 
 namespace cairn::services {
@@ -46,7 +47,7 @@ struct DdsConfig {
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
 /// "IP:PORT" of a discovery server, checked (IPv4 dotted quad, port 1-65535); the reason if not.
-std::optional<std::string> CheckDiscoveryServer(const std::string& address);
+Status CheckDiscoveryServer(const std::string& address);
 
 /// Topic names (part of the interface contract).
 inline constexpr const char* kPathRequestTopic = "cairn/path/request";

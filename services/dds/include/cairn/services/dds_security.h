@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "cairn/common/result.h"
+
 namespace cairn::services {
 
 /// One participant's folder: DIR/NAME/{identity_ca.pem, permissions_ca.pem, governance.p7s,
@@ -18,7 +20,7 @@ SecurityFiles SecurityFilesIn(const std::string& participant_dir);
 /// A missing or unreadable file, a certificate not signed by the identity CA or outside its
 /// validity, a private key that does not belong to the certificate, a governance or permissions
 /// document whose S/MIME signature does not verify against the permissions CA: the reason, naming
-/// the file. nullopt when the set is usable.
-std::optional<std::string> CheckSecurityFiles(const SecurityFiles& files);
+/// the file. Ok when the set is usable.
+Status CheckSecurityFiles(const SecurityFiles& files);
 
 }  // namespace cairn::services

@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/services/dds_config.h"
 #include "cairn/services/world.h"
 
@@ -32,8 +33,7 @@ struct ServerOptions {
 class DdsServer {
  public:
   /// Starts serving; returns nullptr and sets `error` if DDS entities cannot be created.
-  static std::unique_ptr<DdsServer> Start(const ServerOptions& options, World& world,
-                                          std::string* error);
+  static Result<std::unique_ptr<DdsServer>> Start(const ServerOptions& options, World& world);
   ~DdsServer();
   /// Publishes the world's current crater set on cairn/world/craters (transient local).
   bool PublishWorldCraters();

@@ -1,5 +1,6 @@
 #pragma once
 // Arm query handlers: Doty 1B/1 and 2B/1, Wegerif et al. 1D/1, Zhuang et al. 2B/2.
+#include "cairn/common/result.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/query_context.h"
 
@@ -7,7 +8,7 @@ namespace cairn::services {
 
 /// "R"/"P" DH table, limits, capsules -> chain (validated) or an error: the arm family's one
 /// place for presets and defaults.
-bool ResolveArmChain(ArmChainMsg* chain, std::string* error);
+Status ResolveArmChain(ArmChainMsg* chain);
 
 StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& request);
 /// Obstacles exactly as the request gives them (an `octree` path is opened as is).

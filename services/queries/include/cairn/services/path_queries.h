@@ -13,7 +13,7 @@ namespace cairn::services {
 /// Where `use_map` requests get their map obstacles: fills the footprints or says why not. cairnd
 /// computes them under the map's shared lock, so planning itself never holds it.
 using MapFootprintSource =
-    std::function<std::optional<std::string>(const perception::FootprintOptions&, std::vector<geometry::Ring>*)>;
+    std::function<Status(const perception::FootprintOptions&, std::vector<geometry::Ring>*)>;
 
 /// Never throws for bad input: every outcome is a status in the reply, which echoes request.id.
 /// Without a `map_source`, a `use_map` request is answered INVALID_REQUEST.

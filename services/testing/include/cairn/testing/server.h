@@ -5,7 +5,7 @@
 //
 //   cairn::testing::Server server;                 // find_package(Cairn) + Cairn::testing
 //   ASSERT_TRUE(server.ok()) << server.error();
-//   auto client = cairn::services::DdsClient::Create(server.dds_config(), &error);
+//   auto client = cairn::services::DdsClient::Create(server.dds_config());
 //
 // The same as a shell recipe is in docs/testing.md.
 #include <netinet/in.h>

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/manipulability_map.h"
 #include "cairn/geometry/serial_chain.h"
 #include "cairn/geometry/symbolic_singularity.h"
@@ -258,12 +259,12 @@ CAIRN_FIELDS(SingularityRequestMsg) {
   CAIRN_FIELD(weights, Size(6));
 }
 
-bool ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out, std::string* error);
-bool ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out, std::string* error);
-inline bool ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json, out, error);
+Status ParseStateTransferRequest(std::string_view json, StateTransferRequestMsg* out);
+Status ParseNullSpaceStepRequest(std::string_view json, NullSpaceStepRequestMsg* out);
+inline Status ParseSingularityRequest(std::string_view json, SingularityRequestMsg* out) {
+  return ParseRequestFields(json, out);
 }
-bool ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out, std::string* error);
+Status ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out);
 
 std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply);
 inline std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& reply) { return ReplyFieldsToJson(reply); }

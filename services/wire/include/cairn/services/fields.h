@@ -25,6 +25,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "cairn/common/result.h"
+
 namespace cairn::services {
 
 /// How one field is read and written. Combine with `|`: `Required() | Range(1, 1000)`.
@@ -126,7 +128,7 @@ inline constexpr bool kJsonFromFields = kHasFields<T> && !HandWrittenJson<std::r
 /// the other fields only when the status is OK unless marked Always()). Defined and instantiated
 /// for every query of CAIRN_QUERIES in services/wire/src/fields_json.cc.
 template <typename Msg>
-bool ParseRequestFields(std::string_view json_text, Msg* out, std::string* error);
+Status ParseRequestFields(std::string_view json_text, Msg* out);
 template <typename Msg>
 std::string RequestFieldsToJson(const Msg& request, std::string_view type, int indent = -1);
 template <typename Msg>
@@ -170,8 +172,8 @@ std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
 /// Named JSON codec functions of a query whose messages are declared, for callers that want a
 /// name rather than the registry: Parse<Stem>Request and <Stem>ReplyToJson.
 #define CAIRN_NAMED_JSON_CODECS(Stem)                                                                \
-  inline bool Parse##Stem##Request(std::string_view json, Stem##RequestMsg* out, std::string* error) { \
-    return ParseRequestFields(json, out, error);                                                     \
+  inline Status Parse##Stem##Request(std::string_view json, Stem##RequestMsg* out) {                 \
+    return ParseRequestFields(json, out);                                                            \
   }                                                                                                  \
   inline std::string Stem##ReplyToJson(const Stem##ReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 

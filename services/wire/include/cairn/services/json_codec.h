@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/services/path_messages.h"
 
 namespace cairn::services {
@@ -16,11 +17,11 @@ Result<std::string> RequestType(std::string_view json_text);
 
 
 /// `[{"id": "...", "position": [x, y, z], "velocity": [...], "curvature": k, "radius": r}, ...]`
-bool ParseMovingObstacles(const nlohmann::json& j, std::vector<MovingObstacleMsg>* out, std::string* error);
-bool ParsePathReply(std::string_view json_text, PathReplyMsg* out, std::string* error);
+Status ParseMovingObstacles(const nlohmann::json& j, std::vector<MovingObstacleMsg>* out);
+Status ParsePathReply(std::string_view json_text, PathReplyMsg* out);
 
 /// Crater files: {"craters": [[[x,y],...],...]} (extra fields ignored).
-bool ParseCraters(std::string_view json_text, std::vector<geometry::Ring>* out, std::string* error);
+Status ParseCraters(std::string_view json_text, std::vector<geometry::Ring>* out);
 std::string CratersToJson(const std::vector<geometry::Ring>& craters);
 
 /// A request, crater or spec file: regular files only, at most the request size limit; the

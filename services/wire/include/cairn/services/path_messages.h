@@ -112,8 +112,8 @@ CAIRN_FIELDS(PathReplyMsg) {
 
 /// Parses a path request. On failure returns false and sets `error`; `out->id` is filled
 /// whenever the document has a string id, so the error reply can still echo it.
-inline bool ParsePathRequest(std::string_view json_text, PathRequestMsg* out, std::string* error) {
-  return ParseRequestFields(json_text, out, error);
+inline Status ParsePathRequest(std::string_view json_text, PathRequestMsg* out) {
+  return ParseRequestFields(json_text, out);
 }
 inline std::string PathRequestToJson(const PathRequestMsg& request) { return RequestFieldsToJson(request, "path"); }
 inline std::string PathReplyToJson(const PathReplyMsg& reply, int indent = 2) {

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/fields.h"
 #include "cairn/services/ginv_messages.h"
@@ -45,9 +46,9 @@ namespace cairn::services {
     using Request = Stem##RequestMsg;                                                         \
     using Reply = Stem##ReplyMsg;                                                             \
     template <typename R = Request>                                                           \
-    static bool ParseJson(std::string_view text, R* out, std::string* error) {                \
-      if constexpr (kJsonFromFields<R>) return ParseRequestFields(text, out, error);               \
-      else return Parse##Stem##Request(text, out, error);                                     \
+    static Status ParseJson(std::string_view text, R* out) {                                  \
+      if constexpr (kJsonFromFields<R>) return ParseRequestFields(text, out);                 \
+      else return Parse##Stem##Request(text, out);                                            \
     }                                                                                         \
     template <typename R = Reply>                                                             \
     static std::string ToJson(const R& reply) {                                               \

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/range_sensor_models.h"
 
@@ -51,6 +52,6 @@ inline constexpr double kMaxSampleVoxels = 4e7;
 
 /// Validates a sample (sizes, finiteness, models, extent and work at map `resolution` [m]); the
 /// message names the problem. Runs before a sample is logged and again at replay.
-std::optional<std::string> ValidateSample(const SensorSample& s, double resolution = 0.1);
+Status ValidateSample(const SensorSample& s, double resolution = 0.1);
 
 }  // namespace cairn::services

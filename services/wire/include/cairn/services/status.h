@@ -10,6 +10,7 @@
 #include <utility>
 #include <variant>
 
+#include "cairn/common/result.h"
 #include "cairn/planning/path_status.h"
 
 namespace cairn::services {
@@ -35,35 +36,9 @@ inline constexpr int kMaxDeadlineMs = 3600 * 1000;
 /// The planner's outcome under its wire name.
 QueryStatus FromPlanner(planning::PathStatus status);
 
-/// Why something could not be done; the message names the input at full precision.
-struct Error {
-  std::string message;
-};
-
-/// A value or an Error (what `std::optional<T>` + `std::string* error` used to say in two places).
-template <typename T>
-class Result {
- public:
-  Result(T value) : v_(std::move(value)) {}  // NOLINT: implicit, like std::optional
-  Result(Error error) : v_(std::move(error)) {}  // NOLINT
-  explicit operator bool() const { return v_.index() == 0; }
-  bool ok() const { return v_.index() == 0; }
-  const T& value() const& { return std::get<0>(v_); }
-  T& value() & { return std::get<0>(v_); }
-  T&& value() && { return std::get<0>(std::move(v_)); }
-  const T& operator*() const& { return value(); }
-  T& operator*() & { return value(); }
-  const T* operator->() const { return &value(); }
-  T* operator->() { return &value(); }
-  /// The error's message; empty when the result holds a value.
-  const std::string& message() const {
-    static const std::string kNone;
-    return v_.index() == 1 ? std::get<1>(v_).message : kNone;
-  }
-
- private:
-  std::variant<T, Error> v_;
-};
+using ::cairn::Error;
+using ::cairn::Result;
+using ::cairn::Status;
 
 }  // namespace cairn::services
 

@@ -172,8 +172,7 @@ CAIRN_NAMED_JSON_CODECS(StewartCalibrate)
 
 // The workspace query's JSON nests what its IDL flattens (box, cells, orientation_range): its
 // codecs stay hand-written.
-bool ParseStewartWorkspaceRequest(std::string_view json, StewartWorkspaceRequestMsg* out,
-                                  std::string* error);
+Status ParseStewartWorkspaceRequest(std::string_view json, StewartWorkspaceRequestMsg* out);
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& reply);
 /// Error reply for a document that could not be parsed.
 std::string QueryErrorToJson(const std::string& id, const std::string& message);

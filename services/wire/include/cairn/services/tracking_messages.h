@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/arc_length_filter.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/fields.h"
@@ -121,7 +122,7 @@ CAIRN_FIELDS(InterceptReplyMsg) {
 }
 
 /// The arm form nests poses ({"base": {"position", "rpy"}}); its reader stays hand-written.
-bool ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out, std::string* error);
+Status ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out);
 
 CAIRN_NAMED_JSON_CODECS(ArcLength)
 CAIRN_NAMED_JSON_CODECS(Predict)

@@ -10,6 +10,7 @@
 #include <shared_mutex>
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/sensor_log.h"
 
@@ -29,10 +30,10 @@ class MapService {
   };
 
   /// Creates the directory if needed and recovers its snapshot + log.
-  static std::unique_ptr<MapService> Open(const Options& options, std::string* error);
+  static Result<std::unique_ptr<MapService>> Open(const Options& options);
 
   /// Validates, logs, applies. Returns the sample's sequence number, or an error (map unchanged).
-  std::optional<uint64_t> Accept(SensorSample sample, std::string* error);
+  Result<uint64_t> Accept(SensorSample sample);
 
   /// Runs f(const WorldModel&) under the shared lock.
   template <typename F>
@@ -50,11 +51,11 @@ class MapService {
   int skipped_samples() const { return skipped_; }
   /// Bytes of the log found unreadable at start-up and moved to <log>.quarantine.
   size_t quarantined_bytes() const { return quarantined_bytes_; }
-  bool Snapshot(std::string* error);
+  Status Snapshot();
   std::string log_path() const;
 
  private:
-  bool Apply(const SensorSample& s, std::string* error);
+  Status Apply(const SensorSample& s);
   MapService(const Options& o) : options_(o), map_(o.resolution) {}
   Options options_;
   mutable std::shared_mutex mutex_;
@@ -76,7 +77,7 @@ struct LogBuildResult {
   size_t unreadable_bytes = 0;
   size_t good_bytes = 0, file_bytes = 0;
 };
-std::optional<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
-                                              const std::function<void(int, int)>& progress, std::string* error);
+Result<LogBuildResult> BuildMapFromLog(const std::string& path, perception::WorldModel* map,
+                                              const std::function<void(int, int)>& progress);
 
 }  // namespace cairn::services

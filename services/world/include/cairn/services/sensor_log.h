@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/sensor_samples.h"
 
@@ -23,7 +24,7 @@ void ApplySample(const SensorSample& s, perception::WorldModel* map);
 /// update) and for a cloud the map refuses.
 std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const perception::WorldModel& map);
 /// ApplySample that reports instead of throwing (allocation failure, a library's exception).
-bool TryApplySample(const SensorSample& s, perception::WorldModel* map, std::string* error);
+Status TryApplySample(const SensorSample& s, perception::WorldModel* map);
 
 std::string EncodeRecord(const SensorSample& s);
 /// Inverse of EncodeRecord (checks marker, length and CRC).
@@ -34,17 +35,17 @@ class SensorLogWriter {
   /// Opens for appending (creating the file with its header). Unreadable regions are moved to
   /// `<path>.quarantine` first: a torn tail is cut; corruption inside the log makes it rewritten
   /// (atomically) from its good records.
-  static std::unique_ptr<SensorLogWriter> Open(const std::string& path, std::string* error);
+  static Result<std::unique_ptr<SensorLogWriter>> Open(const std::string& path);
   ~SensorLogWriter();
   /// Appends and, with `sync`, fdatasyncs before returning (the acknowledgement point).
-  bool Append(const SensorSample& s, bool sync, std::string* error);
+  Status Append(const SensorSample& s, bool sync);
   /// Appends a failure marker for the sample appended last (`seq`): it was logged but could not
   /// be applied, so replay skips it rather than trying it again.
-  bool MarkFailed(uint64_t seq, const std::string& reason, bool sync, std::string* error);
+  Status MarkFailed(uint64_t seq, const std::string& reason, bool sync);
   uint64_t last_seq() const { return last_seq_; }
 
  private:
-  bool Write(const std::string& record, bool sync, std::string* error);
+  Status Write(const std::string& record, bool sync);
   int fd_ = -1;
   uint64_t last_seq_ = 0;
   bool can_mark_ = false;
@@ -66,6 +67,6 @@ struct LogReadResult {
 };
 
 /// Reads every good record (reported, not an exception), past corrupt ones.
-std::optional<LogReadResult> ReadSensorLog(const std::string& path, std::string* error);
+Result<LogReadResult> ReadSensorLog(const std::string& path);
 
 }  // namespace cairn::services

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "cairn/common/result.h"
 #include "cairn/perception/arc_length_filter.h"
 
 namespace cairn::services {
@@ -21,10 +22,9 @@ struct TrackMsg {
 
 class Tracker {
  public:
-  /// Adds a point; returns the updated track once the object has `min_samples` points, or an
-  /// error (non-finite point, time not after the object's last one). Thread-safe.
-  std::optional<TrackMsg> Add(const std::string& object_id, double t, const Eigen::Vector3d& p,
-                              std::string* error);
+  /// Adds a point; returns the updated track once the object has `min_samples` points (nullopt
+  /// before), or an error (non-finite point, time not after the object's last one). Thread-safe.
+  Result<std::optional<TrackMsg>> Add(const std::string& object_id, double t, const Eigen::Vector3d& p);
 
   static constexpr size_t kWindow = 120;  // 2 s at 60 Hz
   static constexpr size_t kMinSamples = 10;

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/planning/path_planner.h"
 #include "cairn/services/path_messages.h"
 
@@ -23,7 +24,7 @@ class World {
   explicit World(planning::PlanningLimits limits = {}) : limits_(limits) {}
 
   /// Validates and installs a new crater set. On error the previous set stays in place.
-  std::optional<std::string> SetCraters(std::vector<geometry::Ring> craters, uint64_t version);
+  Status SetCraters(std::vector<geometry::Ring> craters, uint64_t version);
 
   uint64_t version() const;
   std::vector<geometry::Ring> craters() const;

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to services/: IDL <-> message conversions (the wire forms of proto/cairn.idl), used by
 // the DDS server and client. Not part of the client library's API.
+#include "cairn/common/result.h"
 #include "cairn/proto/cairnPubSubTypes.h"
 #include "cairn/services/path_messages.h"
 #include "cairn/services/stewart_messages.h"
@@ -39,8 +40,8 @@ Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m);
 SensorSample FromIdl(const proto::PointCloudSample& idl);
 SensorSample FromIdl(const proto::RangeSample& idl);
 SensorSample FromIdl(const proto::SkinSample& idl);
-/// Runs the Walsh matcher: nullopt (with the reason) for malformed images or cameras.
-std::optional<SensorSample> FromIdl(const proto::StereoSample& idl, std::string* error);
+/// Runs the Walsh matcher: an error for malformed images or cameras.
+Result<SensorSample> FromIdl(const proto::StereoSample& idl);
 proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
 proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
 proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
