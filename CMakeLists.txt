@@ -78,6 +78,7 @@ include(GNUInstallDirs)
 # The libraries below services/dds are also linked into libcairn_client.so (installed): position
 # independent. Executables, tests and benchmarks are not.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(cmake/CairnModule.cmake)
 add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(perception)

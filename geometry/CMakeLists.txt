@@ -5,33 +5,20 @@
 #   arms     serial chains, presets, IK, generalized inverses, state transfer, singularities
 #            (GiNaC TU), dexterity maps (1B/1, 2B/1, 2B/2, 2B/3)
 # cairn::geometry is all three.
-add_library(cairn_geometry_core
-  src/polygon.cc
-  src/detail/cgal_ops.cc
-)
-target_include_directories(cairn_geometry_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(cairn_geometry_core PUBLIC Eigen3::Eigen cairn_common PRIVATE CGAL::CGAL cairn_warnings)
-
-add_library(cairn_geometry_stewart
-  src/stewart.cc
-  src/stewart_constraints.cc
-  src/stewart_fk.cc
-  src/stewart_calibration.cc
-  src/stewart_workspace.cc
-)
-target_link_libraries(cairn_geometry_stewart PUBLIC cairn_geometry_core PRIVATE fcl cairn_warnings)
-
-add_library(cairn_geometry_arms
-  src/serial_chain.cc
-  src/arm_presets.cc
-  src/inverse_kinematics.cc
-  src/generalized_inverse.cc
-  src/state_transfer.cc
-  src/singularity.cc
-  src/detail/symbolic_singularity.cc
-  src/manipulability_map.cc
-)
-target_link_libraries(cairn_geometry_arms PUBLIC cairn_geometry_core PRIVATE PkgConfig::GINAC cairn_warnings)
+cairn_module(cairn_geometry_core
+  SOURCES src/polygon.cc src/detail/cgal_ops.cc
+  PUBLIC Eigen3::Eigen cairn_common
+  PRIVATE CGAL::CGAL)
+cairn_module(cairn_geometry_stewart
+  SOURCES src/stewart.cc src/stewart_constraints.cc src/stewart_fk.cc src/stewart_calibration.cc
+          src/stewart_workspace.cc
+  PUBLIC cairn_geometry_core
+  PRIVATE fcl)
+cairn_module(cairn_geometry_arms
+  SOURCES src/serial_chain.cc src/arm_presets.cc src/inverse_kinematics.cc src/generalized_inverse.cc
+          src/state_transfer.cc src/singularity.cc src/detail/symbolic_singularity.cc src/manipulability_map.cc
+  PUBLIC cairn_geometry_core
+  PRIVATE PkgConfig::GINAC)
 
 add_library(cairn_geometry INTERFACE)
 add_library(cairn::geometry ALIAS cairn_geometry)

@@ -4,31 +4,16 @@
 #   tracking  moving objects (Allen et al. 1991): arc-length/bending filter, streaming chain,
 #             motion energy; the ultrasonic ring (2A/1)
 # cairn::perception is both.
-add_library(cairn_perception_map
-  src/world_model.cc
-  src/bounded_file.cc
-  src/point_cloud_io.cc
-  src/point_cloud_filters.cc
-  src/map_footprints.cc
-  src/range_sensor_models.cc
-  src/walsh_stereo.cc
-)
-target_include_directories(cairn_perception_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# Only the components used: io and visualization would drag in VTK (and MPI).
-target_include_directories(cairn_perception_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
-target_link_libraries(cairn_perception_map PUBLIC cairn::geometry
-  PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} Threads::Threads cairn_warnings)
-
-add_library(cairn_perception_tracking
-  src/ultrasonic_ring.cc
-  src/arc_length_filter.cc
-  src/streaming_track_filter.cc
-  src/motion_energy.cc
-)
-target_include_directories(cairn_perception_tracking PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cairn_perception_tracking PUBLIC cairn::geometry PRIVATE cairn_warnings)
+# Only the PCL components used: io and visualization would drag in VTK (and MPI).
+cairn_module(cairn_perception_map SRC_INCLUDE src
+  SOURCES src/world_model.cc src/bounded_file.cc src/point_cloud_io.cc src/point_cloud_filters.cc
+          src/map_footprints.cc src/range_sensor_models.cc src/walsh_stereo.cc
+  PUBLIC cairn::geometry
+  PRIVATE ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES} Threads::Threads
+  SYSTEM_INCLUDES ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+cairn_module(cairn_perception_tracking SRC_INCLUDE src
+  SOURCES src/ultrasonic_ring.cc src/arc_length_filter.cc src/streaming_track_filter.cc src/motion_energy.cc
+  PUBLIC cairn::geometry)
 
 add_library(cairn_perception INTERFACE)
 add_library(cairn::perception ALIAS cairn_perception)

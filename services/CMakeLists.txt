@@ -5,20 +5,11 @@
 #   dds      Fast DDS server, client and configuration
 # cairn and cairnd (app/) are added from the top level, after sim/.
 
-add_library(cairn_wire
-  wire/src/status.cc
-  wire/src/sensor_samples.cc
-  wire/src/path_json.cc
-  wire/src/stewart_json.cc
-  wire/src/tracking_json.cc
-  wire/src/arm_json.cc
-  wire/src/fields_json.cc
-)
-add_library(cairn::wire ALIAS cairn_wire)
-target_include_directories(cairn_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/wire/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/wire/src)
-target_link_libraries(cairn_wire PUBLIC cairn::planning cairn::perception
-  PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+cairn_module(cairn_wire ALIAS wire INCLUDE wire/include SRC_INCLUDE wire/src
+  SOURCES wire/src/status.cc wire/src/sensor_samples.cc wire/src/path_json.cc wire/src/stewart_json.cc
+          wire/src/tracking_json.cc wire/src/arm_json.cc wire/src/fields_json.cc
+  PUBLIC cairn::planning cairn::perception
+  PRIVATE nlohmann_json::nlohmann_json)
 
 # The IDL forms (fastddsgen types <-> messages), a room of wire with its own target: only the DDS
 # side and tests link it.
@@ -31,42 +22,23 @@ add_library(cairn_wire_idl
 )
 target_link_libraries(cairn_wire_idl PUBLIC cairn_wire cairn_proto PRIVATE cairn_warnings)
 
-add_library(cairn_world
-  world/src/world.cc
-  world/src/map_service.cc
-  world/src/sensor_log.cc
-  world/src/tracker.cc
-  world/src/data_paths.cc
-)
-add_library(cairn::world ALIAS cairn_world)
-target_include_directories(cairn_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/world/include)
-target_link_libraries(cairn_world PUBLIC cairn::wire PRIVATE spdlog::spdlog cairn_warnings)
+cairn_module(cairn_world ALIAS world INCLUDE world/include
+  SOURCES world/src/world.cc world/src/map_service.cc world/src/sensor_log.cc world/src/tracker.cc
+          world/src/data_paths.cc
+  PUBLIC cairn::wire
+  PRIVATE spdlog::spdlog)
 
-add_library(cairn_queries
-  queries/src/query_context.cc
-  queries/src/path_queries.cc
-  queries/src/stewart_queries.cc
-  queries/src/tracking_queries.cc
-  queries/src/arm_queries.cc
-  queries/src/ginv_queries.cc
-  queries/src/map_queries.cc
-)
-add_library(cairn::queries ALIAS cairn_queries)
-target_include_directories(cairn_queries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/queries/include)
-target_link_libraries(cairn_queries PUBLIC cairn::world PRIVATE cairn_warnings)
+cairn_module(cairn_queries ALIAS queries INCLUDE queries/include
+  SOURCES queries/src/query_context.cc queries/src/path_queries.cc queries/src/stewart_queries.cc
+          queries/src/tracking_queries.cc queries/src/arm_queries.cc queries/src/ginv_queries.cc
+          queries/src/map_queries.cc
+  PUBLIC cairn::world)
 
-add_library(cairn_dds
-  dds/src/dds_config.cc
-  dds/src/dds_server.cc
-  dds/src/dds_client.cc
-  dds/src/dds_security.cc
-  dds/src/detail/participant.cc
-)
-add_library(cairn::dds ALIAS cairn_dds)
-target_include_directories(cairn_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/dds/include
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dds/src)
-target_link_libraries(cairn_dds PUBLIC cairn::queries cairn_wire_idl PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json
-  spdlog::spdlog OpenSSL::Crypto cairn_warnings)
+cairn_module(cairn_dds ALIAS dds INCLUDE dds/include SRC_INCLUDE dds/src
+  SOURCES dds/src/dds_config.cc dds/src/dds_server.cc dds/src/dds_client.cc dds/src/dds_security.cc
+          dds/src/detail/participant.cc
+  PUBLIC cairn::queries cairn_wire_idl
+  PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json spdlog::spdlog OpenSSL::Crypto)
 
 # Everything the service offers, for the CLI, tests and benchmarks.
 add_library(cairn_services INTERFACE)

@@ -71,6 +71,18 @@ Result<std::vector<Eigen::Vector3d>> ParseText(const std::string& text) {
   return out;
 }
 
+// The first three numbers of each of up to `count` lines (PCD and PLY ascii bodies).
+Status ReadAsciiPoints(std::istream& in, size_t count, const char* what, std::vector<Eigen::Vector3d>* out) {
+  std::string line;
+  for (size_t i = 0; i < count && std::getline(in, line); ++i) {
+    std::istringstream ls(line);
+    double x, y, z;
+    if (!(ls >> x >> y >> z)) return Error{std::string(what) + " " + std::to_string(i) + " is malformed"};
+    out->emplace_back(x, y, z);
+  }
+  return Status();
+}
+
 Result<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data) {
   std::istringstream in(data);
   std::string line, format;
@@ -97,14 +109,7 @@ Result<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data) {
   }
   std::vector<Eigen::Vector3d> out;
   if (format == "ascii") {
-    for (size_t i = 0; i < points && std::getline(in, line); ++i) {
-      std::istringstream ls(line);
-      double x, y, z;
-      if (!(ls >> x >> y >> z)) {
-        return Error{"PCD point " + std::to_string(i) + " is malformed"};
-      }
-      out.emplace_back(x, y, z);
-    }
+    CAIRN_RETURN_IF_ERROR(ReadAsciiPoints(in, points, "PCD point", &out));
   } else if (format == "binary") {
     size_t stride = 0;
     for (size_t k = 0; k < sizes.size(); ++k) {
@@ -176,14 +181,7 @@ Result<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data) {
   };
   std::vector<Eigen::Vector3d> out;
   if (format == "ascii") {
-    for (size_t i = 0; i < vertices && std::getline(in, line); ++i) {
-      std::istringstream ls(line);
-      double x, y, z;
-      if (!(ls >> x >> y >> z)) {
-        return Error{"PLY vertex " + std::to_string(i) + " is malformed"};
-      }
-      out.emplace_back(x, y, z);
-    }
+    CAIRN_RETURN_IF_ERROR(ReadAsciiPoints(in, vertices, "PLY vertex", &out));
   } else if (format == "binary_little_endian") {
     size_t stride = 0;
     for (const auto& p : props) stride += size_of(p.first);

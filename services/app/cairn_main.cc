@@ -11,6 +11,20 @@
 #include "dds_flags.h"
 #include "cairn/sim/track_simulation.h"
 
+namespace {
+// A subcommand that answers one request file (a positional `file`, or `positional`) and writes
+// its outputs under --out.
+CLI::App* FileCommand(CLI::App& app, const char* name, const std::string& help, std::string* file,
+                      const std::string& file_help, std::string* out,
+                      const std::string& out_help = "output path without extension",
+                      const char* positional = "file") {
+  auto* command = app.add_subcommand(name, help);
+  command->add_option(positional, *file, file_help)->required();
+  command->add_option("--out", *out, out_help);
+  return command;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace cairn::app;
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
@@ -61,18 +75,15 @@ int main(int argc, char** argv) {
                 "violated legs in red");
 
   WorkspaceArgs workspace;
-  auto* ws = app.add_subcommand("workspace",
-                                "Stewart workspace: answer a stewart_workspace request and write "
-                                "PNG slices and an OctoMap .bt");
-  ws->add_option("file", workspace.file, "stewart_workspace request JSON")->required();
-  ws->add_option("--out", workspace.out_stem, "output path without extension");
+  auto* ws = FileCommand(app, "workspace",
+                         "Stewart workspace: answer a stewart_workspace request and write PNG slices and an "
+                         "OctoMap .bt",
+                         &workspace.file, "stewart_workspace request JSON", &workspace.out_stem);
 
   RenderPlatformArgs render_platform;
-  auto* rp = app.add_subcommand("render-platform",
-                                "draw a Stewart platform in a pose (stewart_check request), "
-                                "violated legs in red");
-  rp->add_option("file", render_platform.file, "stewart_check request JSON with a pose")->required();
-  rp->add_option("--out", render_platform.out_stem, "output path without extension");
+  auto* rp = FileCommand(app, "render-platform",
+                         "draw a Stewart platform in a pose (stewart_check request), violated legs in red",
+                         &render_platform.file, "stewart_check request JSON with a pose", &render_platform.out_stem);
 
   cairn::sim::TrackSimulationOptions track;
   std::string track_out = "out";
@@ -192,22 +203,21 @@ int main(int argc, char** argv) {
   sa->add_option("--out", arm_sim.out_dir, "output directory");
 
   cairn::app::ArmMapArgs arm_map;
-  auto* am = app.add_subcommand("arm-map",
-                                "dexterity map over two joints with singular curves (workspace_map request) "
-                                "-> PNG + CSV, optionally the reachable set as .bt");
-  am->add_option("file", arm_map.file, "workspace_map request JSON")->required();
-  am->add_option("--out", arm_map.out_stem, "output path without extension");
+  auto* am = FileCommand(app, "arm-map",
+                         "dexterity map over two joints with singular curves (workspace_map request) -> PNG + "
+                         "CSV, optionally the reachable set as .bt",
+                         &arm_map.file, "workspace_map request JSON", &arm_map.out_stem);
   am->add_option("--clip", arm_map.clip, "condition numbers above are drawn as this (2B/2 uses 100)");
   am->add_option("--reachable", arm_map.reachable, "also sample N configurations into STEM.bt")
       ->check(CLI::Range(0, 10000000));
   am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]");
 
   BenchPlannersArgs bench_planners;
-  auto* bp = app.add_subcommand("bench-planners",
-                                "OMPL's Benchmark over crater worlds: the exact visibility graph beside OMPL's "
-                                "planners, every run against the true optimum -> OMPL logs, summary.csv, pictures");
-  bp->add_option("spec", bench_planners.spec, "benchmark spec JSON (docs/examples/bench_planners.json)")->required();
-  bp->add_option("--out", bench_planners.out_dir, "output directory");
+  auto* bp = FileCommand(app, "bench-planners",
+                         "OMPL's Benchmark over crater worlds: the exact visibility graph beside OMPL's planners, "
+                         "every run against the true optimum -> OMPL logs, summary.csv, pictures",
+                         &bench_planners.spec, "benchmark spec JSON (docs/examples/bench_planners.json)",
+                         &bench_planners.out_dir, "output directory", "spec");
 
   PublishArgs publish;
   DdsFlags publish_dds;

@@ -241,6 +241,21 @@ Status CheckType(const std::string& text, const char* expected, const std::strin
   return Error{command + " needs a \"" + expected + "\" request, got \"" + *type + "\""};
 }
 
+// Reads `file` as a request of query Q for `command`. False with *exit_code set (and the error
+// reported: a refused request as a reply on stdout, like `cairn query`) when it cannot be used.
+template <typename Q>
+bool ReadRequestFile(const std::string& file, const std::string& command, typename Q::Request* request,
+                     int* exit_code) {
+  auto text = ReadFile(file);
+  if (!text) return *exit_code = Fail(text.message()), false;
+  if (auto st = CheckType(*text, Q::kName, command); !st.ok()) return *exit_code = Fail(st.message()), false;
+  if (auto st = Q::ParseJson(*text, request); !st.ok()) {
+    std::cout << QueryErrorToJson(request->id, st.message()) << std::endl;
+    return *exit_code = kExitStatus, false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int RunSimulateScenario(const RunwayData& data, const Route& route, bool obstacles,
@@ -401,14 +416,8 @@ int RunRender(const RenderArgs& args) {
 }
 
 int RunWorkspace(const WorkspaceArgs& args) {
-  auto text = ReadFile(args.file);
-  if (!text) return Fail(text.message());
-  if (auto st = CheckType(*text, "stewart_workspace", "cairn workspace"); !st.ok()) return Fail(st.message());
   StewartWorkspaceRequestMsg request;
-  if (auto st = ParseStewartWorkspaceRequest(*text, &request); !st.ok()) {
-    std::cout << QueryErrorToJson(request.id, st.message()) << std::endl;
-    return kExitStatus;
-  }
+  if (int code; !ReadRequestFile<StewartWorkspaceQuery>(args.file, "cairn workspace", &request, &code)) return code;
   const StewartWorkspaceReplyMsg reply = HandleStewartWorkspace(request);
   std::cout << StewartWorkspaceReplyToJson(reply) << std::endl;
   if (reply.status != QueryStatus::kOk) return kExitStatus;
@@ -500,14 +509,8 @@ int RunSimulateArm(const SimulateArmArgs& args) {
 }
 
 int RunArmMap(const ArmMapArgs& args) {
-  auto text = ReadFile(args.file);
-  if (!text) return Fail(text.message());
-  if (auto st = CheckType(*text, "workspace_map", "cairn arm-map"); !st.ok()) return Fail(st.message());
   WorkspaceMapRequestMsg request;
-  if (auto st = ParseWorkspaceMapRequest(*text, &request); !st.ok()) {
-    std::cout << QueryErrorToJson(request.id, st.message()) << std::endl;
-    return kExitStatus;
-  }
+  if (int code; !ReadRequestFile<WorkspaceMapQuery>(args.file, "cairn arm-map", &request, &code)) return code;
   const auto reply = HandleWorkspaceMap(request);
   if (reply.status != QueryStatus::kOk) {
     std::cout << WorkspaceMapReplyToJson(reply) << std::endl;

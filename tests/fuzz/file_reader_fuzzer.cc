@@ -12,15 +12,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const char* kSuffix[] = {".cairnlog", ".pcd", ".ply", ".xyz", ".bt", ".ot", ".graph"};
   const int kind = data[0] % 7;
   const std::string path = cairn::fuzz::ScratchFile(data + 1, size - 1, kSuffix[kind]);
-  std::string error;
   switch (kind) {
     case 0:
-      (void)cairn::services::ReadSensorLog(path, &error);
+      (void)cairn::services::ReadSensorLog(path);
       break;
     case 1:
     case 2:
     case 3:
-      (void)cairn::perception::ReadPointCloud(path, &error);
+      (void)cairn::perception::ReadPointCloud(path);
       break;
     case 4:
     case 5:
@@ -28,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       break;
     default: {
       cairn::perception::WorldModel model(0.5);
-      (void)model.InsertScanGraph(path, 20.0, false, nullptr, &error);
+      (void)model.InsertScanGraph(path, 20.0, false, nullptr);
       break;
     }
   }

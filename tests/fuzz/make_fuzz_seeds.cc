@@ -66,7 +66,6 @@ int main(int argc, char** argv) {
     if (doc["type"] == "workspace_map") doc["cells"] = {20, 20};
     const std::string text = doc.dump(1);
     Put(out + "/query_json/" + name, text);
-    std::string error;
     auto type = RequestType(text);
     if (!type) continue;
     uint8_t index = 0, k = 0;
@@ -75,7 +74,7 @@ int main(int argc, char** argv) {
       if (*type == Q::kName) {
         index = k;
         typename Q::Request request;
-        if (Q::ParseJson(text, &request, &error)) {
+        if (Q::ParseJson(text, &request).ok()) {
           auto idl = detail::ToIdl(request);
           const std::string cdr = Cdr<typename detail::QueryIdl<Q>::RequestPubSub>(idl);
           Put(out + "/query_idl/" + name.substr(0, name.size() - 5) + ".cdr", std::string(1, char(index)) + cdr);
@@ -104,7 +103,6 @@ int main(int argc, char** argv) {
   Put(out + "/sensor_sample/skin.cdr", std::string(1, '\2') + Cdr<cairn::proto::SkinSamplePubSubType>(s));
   // Files (format byte + bytes): a log of those samples, clouds, trees and a ScanGraph.
   const std::string tmp = out + "/.seed_tmp";
-  std::string error;
   {
     ::unlink((tmp + ".cairnlog").c_str());
     auto log = SensorLogWriter::Open(tmp + ".cairnlog");
@@ -115,20 +113,20 @@ int main(int argc, char** argv) {
     b.seq = 2;
     b.kind = SampleKind::kSonar;
     b.sonar = sonar;
-    if (log) log->Append(a, false, &error), log->Append(b, false, &error), log->MarkFailed(2, "seed", false, &error);
+    if (log) (void)log->Append(a, false), (void)log->Append(b, false), (void)log->MarkFailed(2, "seed", false);
   }
   Put(out + "/file_reader/log.seed", std::string(1, '\0') + Slurp(tmp + ".cairnlog"));
   std::vector<Eigen::Vector3d> pts = {{1, 2, 3}, {4, 5, 6}, {0.5, 0.25, -1}};
-  cairn::perception::WritePcd(pts, tmp + ".pcd", &error);
-  cairn::perception::WritePly(pts, tmp + ".ply", &error);
+  (void)cairn::perception::WritePcd(pts, tmp + ".pcd");
+  (void)cairn::perception::WritePly(pts, tmp + ".ply");
   Put(out + "/file_reader/cloud.pcd.seed", std::string(1, '\1') + Slurp(tmp + ".pcd"));
   Put(out + "/file_reader/cloud.ply.seed", std::string(1, '\2') + Slurp(tmp + ".ply"));
   Put(out + "/file_reader/cloud.xyz.seed", std::string(1, '\3') + "1 2 3\n4 5 6\n# comment\n0.5 0.25 -1\n");
   cairn::perception::WorldModel map(0.5);
   std::vector<Eigen::Vector3d> hits = {{2, 0, 0}, {2, 0.5, 0.5}, {0, 2, 1}};
-  map.InsertPointCloud(hits, Eigen::Vector3d::Zero(), -1, false);
-  map.WriteBinary(tmp + ".bt", &error);
-  map.WriteFull(tmp + ".ot", &error);
+  (void)map.InsertPointCloud(hits, Eigen::Vector3d::Zero(), -1, false);
+  (void)map.WriteBinary(tmp + ".bt");
+  (void)map.WriteFull(tmp + ".ot");
   Put(out + "/file_reader/tree.bt.seed", std::string(1, '\4') + Slurp(tmp + ".bt"));
   Put(out + "/file_reader/tree.ot.seed", std::string(1, '\5') + Slurp(tmp + ".ot"));
   octomap::ScanGraph graph;

@@ -32,12 +32,11 @@ bool Decode(const uint8_t* data, size_t size, Idl* out) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
   static std::unique_ptr<MapService> map = [] {
-    std::string error;
     MapService::Options options;  // in memory: no log
-    return MapService::Open(options, &error);
+    auto opened = MapService::Open(options);
+    return opened ? std::move(*opened) : nullptr;
   }();
   std::optional<SensorSample> sample;
-  std::string error;
   switch (data[0] % 4) {
     case 0: {
       cairn::proto::PointCloudSample s;
@@ -56,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     default: {
       cairn::proto::StereoSample s;
-      if (Decode<cairn::proto::StereoSamplePubSubType>(data + 1, size - 1, &s)) sample = detail::FromIdl(s, &error);
+      if (Decode<cairn::proto::StereoSamplePubSubType>(data + 1, size - 1, &s)) if (auto stereo = detail::FromIdl(s)) sample = std::move(*stereo);
       break;
     }
   }
@@ -65,6 +64,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                  sample->cloud.origin.y(), sample->cloud.origin.z(), sample->cloud.max_range, sample->cloud.points.size());
     for (const auto& p : sample->cloud.points) std::fprintf(stderr, "  %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
   }
-  if (sample) (void)map->Accept(std::move(*sample), &error);
+  if (sample) (void)map->Accept(std::move(*sample));
   return 0;
 }

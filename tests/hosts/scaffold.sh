@@ -1,10 +1,19 @@
-# What every script test of real processes shares. Source after setting SRC:
+# What every script test of real processes on the namespace hosts shares. Source it with the
+# test's own arguments, CAIRN CAIRND SOURCE_DIR [CASE]:
+#   source "$(dirname "$0")/../hosts/scaffold.sh"
+#   CAIRN, CAIRND, SRC, CASE   those arguments
+#   netns_hosts.sh's functions (hosts_available, hosts_up, on, addr, hosts_down)
 #   WORK      a temporary directory, removed on exit
 #   PIDS      background processes to kill -9 on exit (append with PIDS+=($!))
 #   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1
 #   json FILE EXPR   evaluates a Python expression over the JSON in FILE (as d)
 #   DOMAIN    a DDS domain for this run (tests on the namespace hosts cannot collide anyway)
 # On exit the namespace hosts are removed too, if netns_hosts.sh was sourced and hosts_up ran.
+CAIRN=${1:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
+CAIRND=${2:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
+SRC=${3:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
+CASE=${4:-}
+source "$SRC/tests/hosts/netns_hosts.sh"
 WORK=$(mktemp -d)
 PIDS=()
 DOMAIN=$((150 + $$ % 80))

@@ -4,12 +4,8 @@
 # they find cairnd only through the server; the server's and cairnd's restarts are survived.
 #   discovery_server_test.sh CAIRN CAIRND SOURCE_DIR
 set -euo pipefail
-CAIRN=$1
-CAIRND=$2
-SRC=$3
+source "$(dirname "$0")/../hosts/scaffold.sh"
 REQUEST=$SRC/docs/examples/path.json
-source "$SRC/tests/hosts/scaffold.sh"
-source "$SRC/tests/hosts/netns_hosts.sh"
 # `fastdds discovery` is a Python wrapper that spawns this binary: run it directly, so that
 # kill -9 stops the server itself.
 command -v fast-discovery-server > /dev/null || { echo "SKIP: fast-discovery-server (Debian fastdds-tools) missing"; exit 77; }

@@ -9,13 +9,8 @@
 # cut:   the vehicle's link down for 10 s in mid-stream, then up: the stream resumes by itself,
 #        nothing acknowledged is lost
 set -euo pipefail
-CAIRN=$1
-CAIRND=$2
-SRC=$3
-CASE=$4
+source "$(dirname "$0")/../hosts/scaffold.sh"
 LOG=$SRC/data/world/sensors.cairnlog
-source "$SRC/tests/hosts/scaffold.sh"
-source "$SRC/tests/hosts/netns_hosts.sh"
 hosts_available || exit 77
 command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }
 hosts_up server vehicle

@@ -10,13 +10,9 @@
 #            other hosts than cairnd; a capture on the bridge holds no crater coordinate in clear
 #            (and, as a control, does hold it when the same run is made without security)
 set -euo pipefail
-CAIRN=$1
-CAIRND=$2
-SRC=$3
-CASE=$4
+source "$(dirname "$0")/../hosts/scaffold.sh"
 CRATERS=$SRC/data/runway/craters.json
 PATH_REQUEST=$SRC/docs/examples/path.json
-source "$SRC/tests/hosts/scaffold.sh"
 
 "$CAIRN" security init "$WORK/sec" > /dev/null || fail "security init"
 for role in server operator sensor viewer; do
@@ -100,8 +96,7 @@ case $CASE in
     refused "$WORK/wrongkey" "does not belong"
     ;;
   hosts)
-    source "$SRC/tests/hosts/netns_hosts.sh"
-    hosts_available || exit 77
+        hosts_available || exit 77
     hosts_up server operator viewer intruder
     dep() { echo --profile deployment --interface "$(addr "$1")"; }
     capture() {  # FILE: raw frames on every port of the bridge until killed (a raw socket, like tcpdump)

@@ -140,7 +140,7 @@ using QueryEndpoint = Endpoint<typename detail::QueryIdl<Q>::Request, typename d
 
 }  // namespace
 
-struct DdsClient::Impl : public dds::DataReaderListener {
+struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   ~Impl() override {
     if (participant) {
       participant->delete_contained_entities();
@@ -149,13 +149,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   }
 
   Status Init(const DdsConfig& config) {
-    detail::ParticipantParts parts;
-    const Status created = detail::CreateParticipant(config, craters_type, &parts);
-    participant = parts.participant;
-    publisher = parts.publisher;
-    subscriber = parts.subscriber;
-    craters_topic = parts.craters_topic;
-    if (!created.ok()) return created;
+    // Filled even on failure, so that the destructor deletes what was made.
+    CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     secured = !config.security.empty();
     bool endpoints = true;
     ForEachQuery([&](auto q) {
@@ -179,30 +174,25 @@ struct DdsClient::Impl : public dds::DataReaderListener {
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
     const std::string topic = reader->get_topicdescription()->get_name();
+    auto keep = [&](auto&& store) {
+      std::lock_guard<std::mutex> lock(mutex);
+      store();
+      cv.notify_all();
+    };
     if (topic == kSensorAckTopic) {
-      proto::SensorAck a;
-      while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()};
-        cv.notify_all();
-      }
+      detail::TakeEach<proto::SensorAck>(reader, [&](const proto::SensorAck& a) {
+        keep([&] { acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()}; });
+      });
       return;
     }
     if (topic == kCratersAckTopic) {
-      proto::CraterSetAck a;
-      while (reader->take_next_sample(&a, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        crater_acks[{a.world_id(), a.version()}] = {a.accepted(), a.message()};
-        cv.notify_all();
-      }
+      detail::TakeEach<proto::CraterSetAck>(reader, [&](const proto::CraterSetAck& a) {
+        keep([&] { crater_acks[{a.world_id(), a.version()}] = {a.accepted(), a.message()}; });
+      });
       return;
     }
     if (topic == kTracksTopic) {
-      proto::Track t;
-      while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
+      detail::TakeEach<proto::Track>(reader, [&](const proto::Track& t) {
         TrackMsg m;
         m.object_id = t.object_id();
         m.t = t.t();
@@ -212,10 +202,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
         m.s0 = t.s0();
         m.sigma = t.sigma();
         m.samples = t.samples();
-        std::lock_guard<std::mutex> lock(mutex);
-        tracks[m.object_id] = m;
-        cv.notify_all();
-      }
+        keep([&] { tracks[m.object_id] = m; });
+      });
       return;
     }
     if (topic != kCratersTopic) return;
@@ -234,12 +222,8 @@ struct DdsClient::Impl : public dds::DataReaderListener {
     }
   }
 
-  dds::DomainParticipant* participant = nullptr;
   bool secured = false;  // DDS Security on: access control may refuse endpoints
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
-  dds::Topic* craters_topic = nullptr;
-  dds::Publisher* publisher = nullptr;
-  dds::Subscriber* subscriber = nullptr;
   std::atomic<dds::DataWriter*> craters_writer{nullptr};  // read by the listener thread
   dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};
   dds::DataReader* craters_ack_reader = nullptr;
@@ -390,35 +374,16 @@ struct RecorderListener : public dds::DataReaderListener {
     if (log->Append(*s, true).ok()) ++written;
   }
   void on_data_available(dds::DataReader* reader) override {
-    dds::SampleInfo info;
+    auto append = [this](const auto& m) { Append(detail::FromIdl(m)); };
     switch (kind[reader]) {
-      case 0: {
-        proto::PointCloudSample m;
-        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) Append(detail::FromIdl(m));
-        break;
-      }
-      case 1: {
-        proto::RangeSample m;
-        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) Append(detail::FromIdl(m));
-        break;
-      }
-      case 2: {
-        proto::SkinSample m;
-        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) Append(detail::FromIdl(m));
-        break;
-      }
-      default: {
-        proto::StereoSample m;
-        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-          if (info.valid_data) {
-            auto sample = detail::FromIdl(m);
-            Append(sample ? std::optional<SensorSample>(std::move(*sample)) : std::nullopt);
-          }
-        break;
-      }
+      case 0: detail::TakeEach<proto::PointCloudSample>(reader, append); break;
+      case 1: detail::TakeEach<proto::RangeSample>(reader, append); break;
+      case 2: detail::TakeEach<proto::SkinSample>(reader, append); break;
+      default:
+        detail::TakeEach<proto::StereoSample>(reader, [this](const proto::StereoSample& m) {
+          auto sample = detail::FromIdl(m);
+          Append(sample ? std::optional<SensorSample>(std::move(*sample)) : std::nullopt);
+        });
     }
   }
 };

@@ -36,7 +36,7 @@ namespace cairn::services {
 
 namespace dds = eprosima::fastdds::dds;
 
-struct DdsServer::Impl : public dds::DataReaderListener {
+struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
   ~Impl() override { Shutdown(); }
 
@@ -222,13 +222,8 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   Status Init() {
     DdsConfig config = options.dds;
     config.participant_name = "cairnd";
-    detail::ParticipantParts parts;
-    const Status created = detail::CreateParticipant(config, craters_type, &parts);
-    participant = parts.participant;
-    publisher = parts.publisher;
-    subscriber = parts.subscriber;
-    craters_topic = parts.craters_topic;
-    if (!created.ok()) return created;
+    // Filled even on failure, so that the destructor deletes what was made.
+    CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
     for (int i = 0; i < std::max(1, options.worker_threads); ++i)
       workers.emplace_back([this] { WorkLoop(); });
@@ -494,11 +489,7 @@ struct DdsServer::Impl : public dds::DataReaderListener {
   ServerOptions options;
   World& world;
   QueryContext context;
-  dds::DomainParticipant* participant = nullptr;
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
-  dds::Topic* craters_topic = nullptr;
-  dds::Publisher* publisher = nullptr;
-  dds::Subscriber* subscriber = nullptr;
   dds::DataWriter* craters_writer = nullptr;
   dds::DataReader* craters_reader = nullptr;
   dds::TypeSupport points_type{new proto::TrackPointPubSubType()};

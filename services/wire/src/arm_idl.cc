@@ -97,9 +97,7 @@ Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
 
 proto::StateTransferReply ToIdl(const StateTransferReplyMsg& m) {
   proto::StateTransferReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
+  ReplyHeaderToIdl(m, &r);
   Eigen::MatrixXd U(m.inputs.size(), m.inputs.empty() ? 0 : m.inputs[0].size());
   for (size_t i = 0; i < m.inputs.size(); ++i) U.row(i) = m.inputs[i].transpose();
   r.inputs(M(U));
@@ -111,9 +109,7 @@ proto::StateTransferReply ToIdl(const StateTransferReplyMsg& m) {
 }
 StateTransferReplyMsg FromIdl(const proto::StateTransferReply& r) {
   StateTransferReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
+  ReplyHeaderFromIdl(r, &m);
   const Eigen::MatrixXd U = E(r.inputs());
   for (int i = 0; i < U.rows(); ++i) m.inputs.push_back(U.row(i).transpose());
   m.Ad = E(r.Ad());
@@ -159,9 +155,7 @@ planning::TaskKind FromIdl(const std::string& task) {
 
 proto::SingularityReply ToIdl(const SingularityReplyMsg& m) {
   proto::SingularityReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
+  ReplyHeaderToIdl(m, &r);
   r.numeric(m.numeric);
   r.rank(m.rank);
   r.singular(m.singular);
@@ -183,9 +177,7 @@ proto::SingularityReply ToIdl(const SingularityReplyMsg& m) {
 }
 SingularityReplyMsg FromIdl(const proto::SingularityReply& r) {
   SingularityReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
+  ReplyHeaderFromIdl(r, &m);
   m.numeric = r.numeric();
   m.rank = r.rank();
   m.singular = r.singular();
@@ -247,9 +239,7 @@ WorkspaceMapRequestMsg FromIdl(const proto::WorkspaceMapRequest& r) {
 }
 proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& m) {
   proto::WorkspaceMapReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
+  ReplyHeaderToIdl(m, &r);
   const auto& s = m.map.spec;
   r.measure(geometry::ToString(s.measure));
   r.joint_i(s.joint_i);
@@ -264,9 +254,7 @@ proto::WorkspaceMapReply ToIdl(const WorkspaceMapReplyMsg& m) {
 }
 WorkspaceMapReplyMsg FromIdl(const proto::WorkspaceMapReply& r) {
   WorkspaceMapReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
+  ReplyHeaderFromIdl(r, &m);
   auto& s = m.map.spec;
   s.measure = geometry::ParseDexterityMeasure(r.measure()).value_or(geometry::DexterityMeasure::kConditionNumber);
   s.joint_i = r.joint_i();

@@ -4,20 +4,14 @@
 #include "cairn/services/detail/idl_conversions.h"
 
 namespace cairn::services::detail {
-namespace {
-
-proto::Vec3 V3(const Eigen::Vector3d& v) { return ToIdl(v); }
-Eigen::Vector3d E3(const proto::Vec3& v) { return FromIdl(v); }
-
-}  // namespace
 
 proto::StewartPlatformSpec ToIdl(const StewartPlatformMsg& m) {
   proto::StewartPlatformSpec s;
   s.preset(m.preset);
   if (!m.preset.empty()) return s;
   for (int i = 0; i < 6; ++i) {
-    s.base().push_back(V3(m.platform.p_BBi[i]));
-    s.plate().push_back(V3(m.platform.p_PPi[i]));
+    s.base().push_back(ToIdl(m.platform.p_BBi[i]));
+    s.plate().push_back(ToIdl(m.platform.p_PPi[i]));
   }
   s.leg_min(m.platform.leg_min);
   s.leg_max(m.platform.leg_max);
@@ -45,8 +39,8 @@ StewartPlatformMsg FromIdl(const proto::StewartPlatformSpec& s) {
     return m;
   }
   for (int i = 0; i < 6; ++i) {
-    p.p_BBi[i] = E3(s.base()[i]);
-    p.p_PPi[i] = E3(s.plate()[i]);
+    p.p_BBi[i] = FromIdl(s.base()[i]);
+    p.p_PPi[i] = FromIdl(s.plate()[i]);
     p.base_axis_B[i] = Eigen::Vector3d::UnitZ();
     p.plate_axis_P[i] = -Eigen::Vector3d::UnitZ();
   }
@@ -64,15 +58,15 @@ proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& m) {
   proto::StewartWorkspaceRequest r;
   r.id(m.id);
   r.platform(ToIdl(m.platform));
-  r.rpy(V3(m.rpy));
+  r.rpy(ToIdl(m.rpy));
   r.resolution(m.resolution);
   r.has_box(m.box.has_value());
   if (m.box) {
-    r.box_min(V3(m.box->first));
-    r.box_max(V3(m.box->second));
+    r.box_min(ToIdl(m.box->first));
+    r.box_max(ToIdl(m.box->second));
   }
   r.has_orientation_at(m.orientation_at.has_value());
-  if (m.orientation_at) r.orientation_at(V3(*m.orientation_at));
+  if (m.orientation_at) r.orientation_at(ToIdl(*m.orientation_at));
   return r;
 }
 
@@ -80,38 +74,34 @@ StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& r) {
   StewartWorkspaceRequestMsg m;
   m.id = r.id();
   m.platform = FromIdl(r.platform());
-  m.rpy = E3(r.rpy());
+  m.rpy = FromIdl(r.rpy());
   m.resolution = r.resolution();
-  if (r.has_box()) m.box = std::make_pair(E3(r.box_min()), E3(r.box_max()));
-  if (r.has_orientation_at()) m.orientation_at = E3(r.orientation_at());
+  if (r.has_box()) m.box = std::make_pair(FromIdl(r.box_min()), FromIdl(r.box_max()));
+  if (r.has_orientation_at()) m.orientation_at = FromIdl(r.orientation_at());
   return m;
 }
 
 proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& m) {
   proto::StewartWorkspaceReply r;
-  r.id(m.id);
-  r.status(ToIdl(m.status));
-  r.message(m.message);
+  ReplyHeaderToIdl(m, &r);
   r.volume(m.grid.volume);
   r.reachable_cells(m.grid.count);
   r.cells({m.grid.nx, m.grid.ny, m.grid.nz});
   r.resolution(m.grid.resolution);
-  r.box_min(V3(m.grid.min_corner));
-  r.box_max(V3(m.grid.max_corner));
+  r.box_min(ToIdl(m.grid.min_corner));
+  r.box_max(ToIdl(m.grid.max_corner));
   r.has_orientation_range(m.orientation_range.has_value());
   if (m.orientation_range) {
     r.feasible_at_zero(m.orientation_range->feasible_at_zero);
-    r.orientation_min(V3(m.orientation_range->min_angle));
-    r.orientation_max(V3(m.orientation_range->max_angle));
+    r.orientation_min(ToIdl(m.orientation_range->min_angle));
+    r.orientation_max(ToIdl(m.orientation_range->max_angle));
   }
   return r;
 }
 
 StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& r) {
   StewartWorkspaceReplyMsg m;
-  m.id = r.id();
-  m.status = FromIdl(r.status());
-  m.message = r.message();
+  ReplyHeaderFromIdl(r, &m);
   m.grid.volume = r.volume();
   m.grid.count = r.reachable_cells();
   if (r.cells().size() == 3) {
@@ -120,13 +110,13 @@ StewartWorkspaceReplyMsg FromIdl(const proto::StewartWorkspaceReply& r) {
     m.grid.nz = r.cells()[2];
   }
   m.grid.resolution = r.resolution();
-  m.grid.min_corner = E3(r.box_min());
-  m.grid.max_corner = E3(r.box_max());
+  m.grid.min_corner = FromIdl(r.box_min());
+  m.grid.max_corner = FromIdl(r.box_max());
   if (r.has_orientation_range()) {
     geometry::OrientationRange o;
     o.feasible_at_zero = r.feasible_at_zero();
-    o.min_angle = E3(r.orientation_min());
-    o.max_angle = E3(r.orientation_max());
+    o.min_angle = FromIdl(r.orientation_min());
+    o.max_angle = FromIdl(r.orientation_max());
     m.orientation_range = o;
   }
   return m;

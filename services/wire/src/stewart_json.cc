@@ -12,24 +12,19 @@ namespace {
 using nlohmann::json;
 
 using detail::JsonError;
-using ParseError = detail::JsonError;
-
-double Number(const json& j, const std::string& what) { return detail::RequireNumber(j, what); }
+using detail::RequireField;
+using detail::RequireNumber;
 
 Eigen::Vector3d Vec3(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 3) throw ParseError{what + " must be [x, y, z]"};
-  return {Number(j[0], what), Number(j[1], what), Number(j[2], what)};
-}
-
-const json& Field(const json& j, const char* name, const std::string& where) {
-  return detail::RequireField(j, name, where);
+  if (!j.is_array() || j.size() != 3) throw JsonError{what + " must be [x, y, z]"};
+  return {RequireNumber(j[0], what), RequireNumber(j[1], what), RequireNumber(j[2], what)};
 }
 
 geometry::PlatformPose Pose(const json& j, const std::string& what) {
-  if (!j.is_object()) throw ParseError{what + " must be {\"position\": [...], \"rpy\": [...]}"};
+  if (!j.is_object()) throw JsonError{what + " must be {\"position\": [...], \"rpy\": [...]}"};
   detail::CheckKeys(j, {"position", "rpy"}, what);
   geometry::PlatformPose pose;
-  pose.p_BP = Vec3(Field(j, "position", what), what + ".position");
+  pose.p_BP = Vec3(RequireField(j, "position", what), what + ".position");
   pose.rpy = j.contains("rpy") ? Vec3(j["rpy"], what + ".rpy") : Eigen::Vector3d::Zero();
   return pose;
 }
@@ -39,35 +34,35 @@ StewartPlatformMsg Platform(const json& j) {
   if (j.is_string()) {
     out.preset = j.get<std::string>();
     auto p = geometry::PlatformPreset(out.preset);
-    if (!p) throw ParseError{"unknown platform preset \"" + out.preset +
+    if (!p) throw JsonError{"unknown platform preset \"" + out.preset +
                              "\"; known: space_emulator, calibration_study"};
     out.platform = *p;
     return out;
   }
-  if (!j.is_object()) throw ParseError{"platform must be a preset name or an object"};
+  if (!j.is_object()) throw JsonError{"platform must be a preset name or an object"};
   detail::CheckKeys(j, {"base", "plate", "leg_min", "leg_max", "base_joint_max", "plate_joint_max", "leg_diameter",
                         "interference_clearance"},
                     "platform");
   auto& p = out.platform;
   p.name = "custom";
-  const json& base = Field(j, "base", "platform");
-  const json& plate = Field(j, "plate", "platform");
+  const json& base = RequireField(j, "base", "platform");
+  const json& plate = RequireField(j, "plate", "platform");
   if (!base.is_array() || base.size() != 6 || !plate.is_array() || plate.size() != 6)
-    throw ParseError{"platform.base and platform.plate must each list 6 points [x, y, z]"};
+    throw JsonError{"platform.base and platform.plate must each list 6 points [x, y, z]"};
   for (int i = 0; i < 6; ++i) {
     p.p_BBi[i] = Vec3(base[i], "platform.base[" + std::to_string(i) + "]");
     p.p_PPi[i] = Vec3(plate[i], "platform.plate[" + std::to_string(i) + "]");
     p.base_axis_B[i] = Eigen::Vector3d::UnitZ();
     p.plate_axis_P[i] = -Eigen::Vector3d::UnitZ();
   }
-  p.leg_min = Number(Field(j, "leg_min", "platform"), "platform.leg_min");
-  p.leg_max = Number(Field(j, "leg_max", "platform"), "platform.leg_max");
-  p.base_joint_max = j.contains("base_joint_max") ? Number(j["base_joint_max"], "base_joint_max") : M_PI;
+  p.leg_min = RequireNumber(RequireField(j, "leg_min", "platform"), "platform.leg_min");
+  p.leg_max = RequireNumber(RequireField(j, "leg_max", "platform"), "platform.leg_max");
+  p.base_joint_max = j.contains("base_joint_max") ? RequireNumber(j["base_joint_max"], "base_joint_max") : M_PI;
   p.plate_joint_max =
-      j.contains("plate_joint_max") ? Number(j["plate_joint_max"], "plate_joint_max") : M_PI;
-  p.leg_diameter = j.contains("leg_diameter") ? Number(j["leg_diameter"], "leg_diameter") : 0.0;
+      j.contains("plate_joint_max") ? RequireNumber(j["plate_joint_max"], "plate_joint_max") : M_PI;
+  p.leg_diameter = j.contains("leg_diameter") ? RequireNumber(j["leg_diameter"], "leg_diameter") : 0.0;
   p.interference_clearance =
-      j.contains("interference_clearance") ? Number(j["interference_clearance"], "interference_clearance") : 0.0;
+      j.contains("interference_clearance") ? RequireNumber(j["interference_clearance"], "interference_clearance") : 0.0;
   return out;
 }
 
@@ -77,13 +72,13 @@ Status ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceReque
   *out = StewartWorkspaceRequestMsg{};
   return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "platform", "rpy", "resolution", "box", "orientation_at"});
-    out->platform = Platform(Field(j, "platform", ""));
+    out->platform = Platform(RequireField(j, "platform", ""));
     if (j.contains("rpy")) out->rpy = Vec3(j["rpy"], "rpy");
-    if (j.contains("resolution")) out->resolution = Number(j["resolution"], "resolution");
+    if (j.contains("resolution")) out->resolution = RequireNumber(j["resolution"], "resolution");
     if (j.contains("box")) {
       detail::CheckKeys(j["box"], {"min", "max"}, "box");
-      out->box = std::make_pair(Vec3(Field(j["box"], "min", "box"), "box.min"),
-                                Vec3(Field(j["box"], "max", "box"), "box.max"));
+      out->box = std::make_pair(Vec3(RequireField(j["box"], "min", "box"), "box.min"),
+                                Vec3(RequireField(j["box"], "max", "box"), "box.max"));
     }
     if (j.contains("orientation_at")) out->orientation_at = Vec3(j["orientation_at"], "orientation_at");
   });
@@ -139,20 +134,20 @@ json detail::JsonCustom<StewartPlatformMsg>::Write(const StewartPlatformMsg& v) 
 
 void detail::JsonCustom<geometry::PlatformTrajectory>::Read(const json& t, geometry::PlatformTrajectory& traj,
                                                              const std::string& what) {
-  if (!t.is_object()) throw ParseError{what + " must be an object"};
+  if (!t.is_object()) throw JsonError{what + " must be an object"};
   detail::CheckKeys(t, {"from", "to", "duration", "accel_time", "period", "poses"}, what);
   traj = {};
-  if (t.contains("period")) traj.period = Number(t["period"], what + ".period");
+  if (t.contains("period")) traj.period = RequireNumber(t["period"], what + ".period");
   if (t.contains("poses")) {
-    if (!t["poses"].is_array()) throw ParseError{what + ".poses must be an array of poses"};
+    if (!t["poses"].is_array()) throw JsonError{what + ".poses must be an array of poses"};
     for (size_t k = 0; k < t["poses"].size(); ++k)
       traj.poses.push_back(Pose(t["poses"][k], what + ".poses[" + std::to_string(k) + "]"));
-    if (traj.poses.empty()) throw ParseError{what + ".poses is empty"};
+    if (traj.poses.empty()) throw JsonError{what + ".poses is empty"};
   } else {
-    traj.from = Pose(Field(t, "from", what), what + ".from");
-    traj.to = Pose(Field(t, "to", what), what + ".to");
-    traj.duration = Number(Field(t, "duration", what), what + ".duration");
-    traj.accel_time = t.contains("accel_time") ? Number(t["accel_time"], what + ".accel_time") : 0.25 * traj.duration;
+    traj.from = Pose(RequireField(t, "from", what), what + ".from");
+    traj.to = Pose(RequireField(t, "to", what), what + ".to");
+    traj.duration = RequireNumber(RequireField(t, "duration", what), what + ".duration");
+    traj.accel_time = t.contains("accel_time") ? RequireNumber(t["accel_time"], what + ".accel_time") : 0.25 * traj.duration;
   }
 }
 

@@ -13,19 +13,18 @@ namespace {
 using nlohmann::json;
 using geometry::FullPrecision;
 
-using Bad = detail::JsonError;
-
-double Num(const json& j, const std::string& what) { return detail::RequireNumber(j, what); }
-const json& Req(const json& j, const char* name) { return detail::RequireField(j, name); }
+using detail::JsonError;
+using detail::RequireField;
+using detail::RequireNumber;
 
 std::vector<perception::TrackSample> Samples(const json& j) {
-  if (!j.is_array()) throw Bad{"samples must be an array of [t, x, y, z]"};
-  if (j.size() > 100000) throw Bad{"more than 100000 samples"};
+  if (!j.is_array()) throw JsonError{"samples must be an array of [t, x, y, z]"};
+  if (j.size() > 100000) throw JsonError{"more than 100000 samples"};
   std::vector<perception::TrackSample> out;
   for (size_t k = 0; k < j.size(); ++k) {
     const std::string what = "samples[" + std::to_string(k) + "]";
-    if (!j[k].is_array() || j[k].size() != 4) throw Bad{what + " must be [t, x, y, z]"};
-    out.push_back({Num(j[k][0], what), {Num(j[k][1], what), Num(j[k][2], what), Num(j[k][3], what)}});
+    if (!j[k].is_array() || j[k].size() != 4) throw JsonError{what + " must be [t, x, y, z]"};
+    out.push_back({RequireNumber(j[k][0], what), {RequireNumber(j[k][1], what), RequireNumber(j[k][2], what), RequireNumber(j[k][3], what)}});
   }
   return out;
 }
@@ -37,13 +36,13 @@ Status ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
     detail::CheckKeys(j, {"type", "id", "samples", "arm", "robot", "max_speed", "horizon"});
-    out->samples = Samples(Req(j, "samples"));
+    out->samples = Samples(RequireField(j, "samples"));
     if (j.contains("arm")) {
       const json& a = j["arm"];
       detail::CheckKeys(a, {"chain", "q", "base", "tool", "grasp", "max_joint_speed"}, "arm");
       InterceptArmMsg arm;
-      arm.chain = detail::ParseArmChain(Req(a, "chain"));
-      arm.q = detail::RequireVector(Req(a, "q"), "arm.q", 0, 64);
+      arm.chain = detail::ParseArmChain(RequireField(a, "chain"));
+      arm.q = detail::RequireVector(RequireField(a, "q"), "arm.q", 0, 64);
       auto pose = [&](const char* name, Eigen::Vector3d* p, Eigen::Vector3d* rpy) {
         if (!a.contains(name)) return;
         const json& x = a[name];
@@ -54,22 +53,22 @@ Status ParseInterceptRequest(std::string_view text, InterceptRequestMsg* out) {
       pose("base", &arm.base_position, &arm.base_rpy);
       pose("tool", &arm.tool_position, &arm.tool_rpy);
       pose("grasp", &arm.grasp_position, &arm.grasp_rpy);
-      if (a.contains("max_joint_speed")) arm.max_joint_speed = Num(a["max_joint_speed"], "arm.max_joint_speed");
+      if (a.contains("max_joint_speed")) arm.max_joint_speed = RequireNumber(a["max_joint_speed"], "arm.max_joint_speed");
       out->arm = arm;
     } else {
-      const json& r = Req(j, "robot");
-      if (!r.is_array() || r.size() != 3) throw Bad{"robot must be [x, y, z]"};
-      out->robot = {Num(r[0], "robot"), Num(r[1], "robot"), Num(r[2], "robot")};
-      out->max_speed = Num(Req(j, "max_speed"), "max_speed");
+      const json& r = RequireField(j, "robot");
+      if (!r.is_array() || r.size() != 3) throw JsonError{"robot must be [x, y, z]"};
+      out->robot = {RequireNumber(r[0], "robot"), RequireNumber(r[1], "robot"), RequireNumber(r[2], "robot")};
+      out->max_speed = RequireNumber(RequireField(j, "max_speed"), "max_speed");
     }
-    if (j.contains("horizon")) out->horizon = Num(j["horizon"], "horizon");
+    if (j.contains("horizon")) out->horizon = RequireNumber(j["horizon"], "horizon");
   });
 }
 
 void detail::JsonCustom<perception::TrackSample>::Read(const json& j, perception::TrackSample& v,
                                                        const std::string& what) {
-  if (!j.is_array() || j.size() != 4) throw Bad{what + " must be [t, x, y, z]"};
-  v = {Num(j[0], what), {Num(j[1], what), Num(j[2], what), Num(j[3], what)}};
+  if (!j.is_array() || j.size() != 4) throw JsonError{what + " must be [t, x, y, z]"};
+  v = {RequireNumber(j[0], what), {RequireNumber(j[1], what), RequireNumber(j[2], what), RequireNumber(j[3], what)}};
 }
 
 json detail::JsonCustom<perception::TrackSample>::Write(const perception::TrackSample& v) {

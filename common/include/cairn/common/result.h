@@ -41,14 +41,14 @@ class [[nodiscard]] Status {
 /// A value or an Error (what `std::optional<T>` + `std::string* error` used to say in two places).
 namespace detail {
 template <typename U>
-struct IsUniquePtr : std::false_type {};
+inline constexpr bool kIsUniquePtr = false;
 template <typename U, typename D>
-struct IsUniquePtr<std::unique_ptr<U, D>> : std::true_type {};
+inline constexpr bool kIsUniquePtr<std::unique_ptr<U, D>> = true;
 }  // namespace detail
 
 template <typename T>
 class [[nodiscard]] Result {
-  static constexpr bool kOwnsPointer = detail::IsUniquePtr<T>::value;
+  static constexpr bool kOwnsPointer = detail::kIsUniquePtr<T>;
 
  public:
   Result(T value) : v_(std::move(value)) {}      // NOLINT: implicit, like std::optional

@@ -121,12 +121,20 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   return qos;
 }
 
-dds::DataWriterQos RequestReplyWriterQos() {
-  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+namespace {
+// Reliable, keep-last `depth`, with the given durability: what every Cairn endpoint shares.
+template <typename Qos>
+Qos Reliable(Qos qos, dds::DurabilityQosPolicyKind durability, int32_t depth) {
   qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  qos.durability().kind = durability;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 64;
+  qos.history().depth = depth;
+  return qos;
+}
+}  // namespace
+
+dds::DataWriterQos RequestReplyWriterQos() {
+  dds::DataWriterQos qos = Reliable(dds::DATAWRITER_QOS_DEFAULT, dds::VOLATILE_DURABILITY_QOS, 64);
   qos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;  // lowest latency; 2.x fragments too
   // A lost sample is repaired after the next heartbeat: Fast DDS's default period (3 s) stalls an
   // acknowledged stream for seconds per loss on a lossy link; 100 ms costs a few small packets.
@@ -135,31 +143,17 @@ dds::DataWriterQos RequestReplyWriterQos() {
 }
 
 dds::DataReaderQos RequestReplyReaderQos() {
-  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 256;
-  return qos;
+  return Reliable(dds::DATAREADER_QOS_DEFAULT, dds::VOLATILE_DURABILITY_QOS, 256);
 }
 
 dds::DataWriterQos WorldStateWriterQos() {
-  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
+  dds::DataWriterQos qos = Reliable(dds::DATAWRITER_QOS_DEFAULT, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
   qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
   return qos;
 }
 
 dds::DataReaderQos WorldStateReaderQos() {
-  dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
+  return Reliable(dds::DATAREADER_QOS_DEFAULT, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
 }
 
 Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out) {

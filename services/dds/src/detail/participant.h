@@ -3,6 +3,8 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -17,6 +19,16 @@ eprosima::fastdds::dds::DomainParticipantQos MakeParticipantQos(const DdsConfig&
 
 /// What the server and every client start with: a participant under `config`'s profile, one
 /// publisher, one subscriber and the crater-set topic. False (with the reason) if any is missing.
+/// Takes every sample waiting on `reader`, in order, calling f(sample) for each valid one.
+template <typename Idl, typename F>
+void TakeEach(eprosima::fastdds::dds::DataReader* reader, F&& f) {
+  Idl sample;
+  eprosima::fastdds::dds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
+    if (info.valid_data) f(sample);
+}
+
+// What every Cairn participant has (cairnd's and the client's Impl derive from it).
 struct ParticipantParts {
   eprosima::fastdds::dds::DomainParticipant* participant = nullptr;
   eprosima::fastdds::dds::Publisher* publisher = nullptr;

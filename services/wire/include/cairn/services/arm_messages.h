@@ -39,10 +39,7 @@ struct StateTransferRequestMsg {
   std::string inverse = "weighted";  // "weighted" | "pseudo"
 };
 
-struct StateTransferReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct StateTransferReplyMsg : ReplyHeader {
   std::vector<Eigen::VectorXd> inputs;  // time order u(k0) .. u(k1-1)
   Eigen::MatrixXd Ad, Bd;
   int rank = 0;
@@ -76,10 +73,7 @@ struct NullSpaceStepRequestMsg {
   planning::AvoidanceGains gains;
 };
 
-struct NullSpaceStepReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct NullSpaceStepReplyMsg : ReplyHeader {
   Eigen::VectorXd joint_rates;
   int mode = 0;  // 1, 2, 3 as in 1D/1
   double task_residual = 0;
@@ -103,10 +97,7 @@ struct SingularityMinorMsg {
   std::string expr;  // symbolic mode
 };
 
-struct SingularityReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct SingularityReplyMsg : ReplyHeader {
   bool numeric = false;  // rank/singular/det fields valid
   int rank = 0;
   bool singular = false;
@@ -130,10 +121,7 @@ struct WorkspaceMapRequestMsg {
   std::vector<int> rows = {0, 1, 2};  // task rows for chains
 };
 
-struct WorkspaceMapReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct WorkspaceMapReplyMsg : ReplyHeader {
   geometry::JointGridMap map;
 };
 
@@ -146,10 +134,7 @@ struct ArmFkRequestMsg {
   bool all_frames = false;
 };
 
-struct ArmFkReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct ArmFkReplyMsg : ReplyHeader {
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // X_0n
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // p_0n_0
   Eigen::MatrixXd jacobian;                            // 6 x n

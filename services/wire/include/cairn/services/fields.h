@@ -50,20 +50,14 @@ struct FieldRule {
   FieldRule operator|(const FieldRule& o) const {
     const FieldRule d;
     FieldRule r = *this;
-    if (o.required != d.required) r.required = o.required;
-    if (o.lo != d.lo) r.lo = o.lo;
-    if (o.hi != d.hi) r.hi = o.hi;
-    if (o.size != d.size) r.size = o.size;
-    if (o.max_size != d.max_size) r.max_size = o.max_size;
-    if (o.default_when_zero != d.default_when_zero) r.default_when_zero = o.default_when_zero;
-    if (o.default_when_non_positive != d.default_when_non_positive)
-      r.default_when_non_positive = o.default_when_non_positive;
-    if (o.explain != d.explain) r.explain = o.explain;
-    if (o.written != d.written) r.written = o.written;
-    if (o.omit_empty != d.omit_empty) r.omit_empty = o.omit_empty;
-    if (o.json_flat != d.json_flat) r.json_flat = o.json_flat;
-    if (o.idl_flat != d.idl_flat) r.idl_flat = o.idl_flat;
-    if (o.always != d.always) r.always = o.always;
+    // Each member `o` sets (differs from the default) wins.
+    auto take = [&](auto FieldRule::*m) {
+      if (o.*m != d.*m) r.*m = o.*m;
+    };
+    take(&FieldRule::required), take(&FieldRule::lo), take(&FieldRule::hi), take(&FieldRule::size);
+    take(&FieldRule::max_size), take(&FieldRule::default_when_zero), take(&FieldRule::default_when_non_positive);
+    take(&FieldRule::explain), take(&FieldRule::written), take(&FieldRule::omit_empty);
+    take(&FieldRule::json_flat), take(&FieldRule::idl_flat), take(&FieldRule::always);
     if (o.has_idl_absent) r.has_idl_absent = true, r.idl_absent = o.idl_absent;
     return r;
   }

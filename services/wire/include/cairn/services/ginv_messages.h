@@ -16,10 +16,7 @@ struct GinvRequestMsg {
   std::optional<Eigen::MatrixXd> metric_domain, metric_range;  // identity when absent
 };
 
-struct GinvReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct GinvReplyMsg : ReplyHeader {
   Eigen::MatrixXd inverse;
   int rank = 0;
 };

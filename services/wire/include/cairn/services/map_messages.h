@@ -24,10 +24,7 @@ struct MapQueryRequestMsg {
   double z = 0;
 };
 
-struct MapQueryReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct MapQueryReplyMsg : ReplyHeader {
   int occupancy = -1;
   double probability = 0.5;
   bool hit = false;

@@ -56,10 +56,7 @@ struct PathRequestMsg {
   double start_yaw = 0, goal_yaw = 0;
 };
 
-struct PathReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct PathReplyMsg : ReplyHeader {
   std::vector<geometry::Vec2> path;
   double length = 0.0;
   std::string planner;         // the planner that answered

@@ -36,6 +36,14 @@ inline constexpr int kMaxDeadlineMs = 3600 * 1000;
 /// The planner's outcome under its wire name.
 QueryStatus FromPlanner(planning::PathStatus status);
 
+/// The three members every reply starts with, in this order (CAIRN_REPLY_HEADER_FIELDS declares
+/// them; the IDL replies start with the same three).
+struct ReplyHeader {
+  std::string id;
+  QueryStatus status = QueryStatus::kInvalidRequest;
+  std::string message;
+};
+
 using ::cairn::Error;
 using ::cairn::Result;
 using ::cairn::Status;

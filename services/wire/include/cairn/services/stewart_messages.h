@@ -25,10 +25,7 @@ struct StewartCheckRequestMsg {
   std::optional<geometry::PlatformTrajectory> trajectory;
 };
 
-struct StewartCheckReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct StewartCheckReplyMsg : ReplyHeader {
   bool feasible = false;
   std::vector<double> leg_lengths;
   std::vector<geometry::ConstraintViolation> violations;
@@ -43,10 +40,7 @@ struct StewartFkRequestMsg {
   bool all = false;
 };
 
-struct StewartFkReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct StewartFkReplyMsg : ReplyHeader {
   std::vector<geometry::ForwardSolution> poses;
 };
 
@@ -58,10 +52,7 @@ struct StewartCalibrateRequestMsg {
   int max_iterations = 20;
 };
 
-struct StewartCalibrateReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct StewartCalibrateReplyMsg : ReplyHeader {
   geometry::CalibrationParams params;
   int iterations = 0;
   bool converged = false;
@@ -78,10 +69,7 @@ struct StewartWorkspaceRequestMsg {
   std::optional<Eigen::Vector3d> orientation_at;  // also report the orientation range here
 };
 
-struct StewartWorkspaceReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct StewartWorkspaceReplyMsg : ReplyHeader {
   geometry::WorkspaceGrid grid;
   std::optional<geometry::OrientationRange> orientation_range;
 };

@@ -19,10 +19,7 @@ struct ArcLengthRequestMsg {
   std::string id;
   double s1 = 0, s2 = 0;  // E[s] and sqrt(E[s^2])
 };
-struct ArcLengthReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct ArcLengthReplyMsg : ReplyHeader {
   double s0 = 0, sigma = 0;
 };
 
@@ -32,10 +29,7 @@ struct PredictRequestMsg {
   double horizon = 0;
   double attenuation = 30, transition = 0.05;  // Kaiser design (the paper's A, dw)
 };
-struct PredictReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct PredictReplyMsg : ReplyHeader {
   perception::Prediction prediction;
 };
 
@@ -57,10 +51,7 @@ struct InterceptRequestMsg {
   double max_speed = 0, horizon = 10;
   std::optional<InterceptArmMsg> arm;  // set: intercept with this arm instead of a point robot
 };
-struct InterceptReplyMsg {
-  std::string id;
-  QueryStatus status = QueryStatus::kInvalidRequest;
-  std::string message;
+struct InterceptReplyMsg : ReplyHeader {
   double time = 0, robot_speed = 0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   // Arm interception only:

@@ -17,6 +17,19 @@ proto::Vec3 ToIdl(const Eigen::Vector3d& v);
 Eigen::Vector3d FromIdl(const proto::Vec3& v);
 proto::QueryStatus ToIdl(QueryStatus status);
 QueryStatus FromIdl(proto::QueryStatus status);
+/// A reply's id, status and message, both ways (every IDL reply starts with them).
+template <typename IdlReply>
+void ReplyHeaderToIdl(const ReplyHeader& m, IdlReply* r) {
+  r->id(m.id);
+  r->status(ToIdl(m.status));
+  r->message(m.message);
+}
+template <typename IdlReply>
+void ReplyHeaderFromIdl(const IdlReply& r, ReplyHeader* m) {
+  m->id = r.id();
+  m->status = FromIdl(r.status());
+  m->message = r.message();
+}
 
 std::vector<proto::Polygon2> ToIdl(const std::vector<geometry::Ring>& craters);
 std::vector<geometry::Ring> FromIdl(const std::vector<proto::Polygon2>& polygons);
