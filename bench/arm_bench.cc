@@ -61,9 +61,9 @@ void BM_Cairn_Pinv_7dof(benchmark::State& state) {
   }
 }
 
-void BM_Kdl_Pinv_7dof(benchmark::State& state) {
-  const auto kc = testing::ToKdl(geometry::RoboticsResearch1207());
-  KDL::ChainIkSolverVel_pinv solver(kc, 1e-9, 150);
+// KDL's velocity IK for the task rate the Cairn benchmarks use, at Q7().
+template <typename Solver>
+void TimeKdlVelocityIk(benchmark::State& state, Solver& solver) {
   const KDL::JntArray q = testing::ToKdl(Q7());
   KDL::JntArray qd(7);
   const KDL::Twist v(KDL::Vector(0.1, -0.05, 0.02), KDL::Vector(0.2, 0.1, -0.3));
@@ -71,6 +71,11 @@ void BM_Kdl_Pinv_7dof(benchmark::State& state) {
     solver.CartToJnt(q, v, qd);
     benchmark::DoNotOptimize(qd.data.data());
   }
+}
+
+void BM_Kdl_Pinv_7dof(benchmark::State& state) {
+  KDL::ChainIkSolverVel_pinv solver(testing::ToKdl(geometry::RoboticsResearch1207()), 1e-9, 150);
+  TimeKdlVelocityIk(state, solver);
 }
 
 // Eq. 3 with KDL's joint-centring gradient as z: the same joint rates as ChainIkSolverVel_pinv_nso.
@@ -90,13 +95,7 @@ void BM_Kdl_PinvNso_7dof(benchmark::State& state) {
   const auto kc = testing::ToKdl(geometry::RoboticsResearch1207());
   KDL::ChainIkSolverVel_pinv_nso solver(kc, testing::ToKdl(Eigen::VectorXd::Zero(7)),
                                         testing::ToKdl(Eigen::VectorXd::Ones(7)), 1e-9, 150, 0.5);
-  const KDL::JntArray q = testing::ToKdl(Q7());
-  KDL::JntArray qd(7);
-  const KDL::Twist v(KDL::Vector(0.1, -0.05, 0.02), KDL::Vector(0.2, 0.1, -0.3));
-  for (auto _ : state) {
-    solver.CartToJnt(q, v, qd);
-    benchmark::DoNotOptimize(qd.data.data());
-  }
+  TimeKdlVelocityIk(state, solver);
 }
 
 void BM_SingularityMap_200x200_RR1207_joints2_4(benchmark::State& state) {

@@ -39,6 +39,26 @@ void SetPercentiles(benchmark::State& state, std::vector<double>& us) {
   state.counters["max_us"] = us.back();
 }
 
+// Round trips [us] of path query `r` over DDS, one per benchmark iteration (ids PREFIX0, PREFIX1,
+// ...), `pause` between calls; a failed or non-OK reply ends the benchmark with its message.
+std::vector<double> TimePathCalls(benchmark::State& state, DdsClient& client, PathRequestMsg r,
+                                  const std::string& prefix, std::chrono::milliseconds pause) {
+  std::vector<double> us;
+  int i = 0;
+  for (auto _ : state) {
+    r.id = prefix + std::to_string(i++);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = client.Call<PathQuery>(r, 10s);
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    if (!reply || reply->status != QueryStatus::kOk) {
+      state.SkipWithError((reply ? reply->message : reply.message()).c_str());
+      break;
+    }
+    if (pause.count() > 0) std::this_thread::sleep_for(pause);
+  }
+  return us;
+}
+
 void BM_PathQueryEmbedded(benchmark::State& state) {
   auto data = LoadRunway(DefaultRunwayDir());
   World world;
@@ -65,7 +85,6 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   }
   DdsConfig config;
   config.domain_id = kDomain;
-  std::string error;
   auto client = DdsClient::Create(config);
   if (!client || !client->WaitForServer(15s)) {
     state.SkipWithError("no DDS match with cairnd");
@@ -74,18 +93,7 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
   static_cast<void>(client->Call<PathQuery>(r, 10s));  // graph build + discovery settle
-  std::vector<double> us;
-  int i = 0;
-  for (auto _ : state) {
-    r.id = "b" + std::to_string(i++);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto reply = client->Call<PathQuery>(r, 10s);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    if (!reply) {
-      state.SkipWithError(error.c_str());
-      break;
-    }
-  }
+  std::vector<double> us = TimePathCalls(state, **client, r, "b", std::chrono::milliseconds(0));
   SetPercentiles(state, us);
   server.Stop(SIGTERM, 10s);
 }
@@ -126,19 +134,8 @@ void BM_PathQueryDdsUnderFlood(benchmark::State& state) {
       }
     });
   std::this_thread::sleep_for(500ms);  // the flood is running
-  std::vector<double> us;
-  int i = 0;
-  for (auto _ : state) {
-    r.id = "f" + std::to_string(i++);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto reply = client->Call<PathQuery>(r, 10s);
-    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    if (!reply || reply->status != QueryStatus::kOk) {
-      state.SkipWithError("path query failed under flood");
-      break;
-    }
-    std::this_thread::sleep_for(5ms);  // spread the samples over several flood requests
-  }
+  // 5 ms between calls spreads the samples over several flood requests.
+  std::vector<double> us = TimePathCalls(state, **client, r, "f", 5ms);
   stop = true;
   for (auto& t : flood) t.join();
   SetPercentiles(state, us);

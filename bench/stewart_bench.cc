@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "common/octahedral_platform.h"
 #include "cairn/geometry/stewart.h"
 #include "cairn/geometry/stewart_calibration.h"
 
@@ -47,22 +48,7 @@ void BM_NewtonForward(benchmark::State& state) {
   }
 }
 
-StewartPlatform Octahedral() {
-  StewartPlatform p;
-  for (int k = 0; k < 3; ++k) {
-    const double a = 2 * M_PI * k / 3, b = a + M_PI / 3;
-    p.p_PPi[2 * k] = p.p_PPi[2 * k + 1] = Eigen::Vector3d(0.5 * std::cos(b), 0.5 * std::sin(b), 0);
-    p.p_BBi[2 * k] = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    p.p_BBi[2 * k + 1] = Eigen::Vector3d(std::cos(a + 2 * M_PI / 3), std::sin(a + 2 * M_PI / 3), 0);
-    p.base_axis_B[2 * k] = p.base_axis_B[2 * k + 1] = Eigen::Vector3d::UnitZ();
-    p.plate_axis_P[2 * k] = p.plate_axis_P[2 * k + 1] = -Eigen::Vector3d::UnitZ();
-  }
-  p.leg_min = 0.5;
-  p.leg_max = 2.0;
-  p.base_joint_max = p.plate_joint_max = M_PI;
-  p.home.p_BP = {0, 0, 1.0};
-  return p;
-}
+StewartPlatform Octahedral() { return cairn::testing::OctahedralPlatform(); }
 
 void BM_AllAssemblies33(benchmark::State& state) {
   const StewartPlatform p = Octahedral();

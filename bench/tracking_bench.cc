@@ -15,15 +15,21 @@ namespace {
 
 using namespace cairn;
 
-void BM_FilterChainPerSample(benchmark::State& state) {
-  // A 90-sample window (1.5 s at 60 Hz) of a noisy circle; each new sample re-runs the chain.
+// `count` samples at 60 Hz of a 0.5 m circle at 0.3 rad/s with 2 mm noise (seeded).
+std::vector<perception::TrackSample> NoisyCircle(int count) {
   std::mt19937 rng(1);
   std::normal_distribution<double> n(0.0, 0.002);
   std::vector<perception::TrackSample> track;
-  for (int k = 0; k < 2000; ++k) {
+  for (int k = 0; k < count; ++k) {
     const double t = k / 60.0, a = 0.3 * t;
     track.push_back({t, {0.5 * std::cos(a) + n(rng), 0.5 * std::sin(a) + n(rng), 0.05}});
   }
+  return track;
+}
+
+void BM_FilterChainPerSample(benchmark::State& state) {
+  // A 90-sample window (1.5 s at 60 Hz) of a noisy circle; each new sample re-runs the chain.
+  const auto track = NoisyCircle(2000);
   const auto kaiser = perception::DesignKaiser(30, 0.05);
   size_t k = 90;
   for (auto _ : state) {
@@ -36,13 +42,7 @@ void BM_FilterChainPerSample(benchmark::State& state) {
 
 // The same chain streaming: one new chord per sample, the stride re-chosen every 30 samples.
 void BM_StreamingFilterPerSample(benchmark::State& state) {
-  std::mt19937 rng(1);
-  std::normal_distribution<double> n(0.0, 0.002);
-  std::vector<perception::TrackSample> track;
-  for (int k = 0; k < 200000; ++k) {
-    const double t = k / 60.0, a = 0.3 * t;
-    track.push_back({t, {0.5 * std::cos(a) + n(rng), 0.5 * std::sin(a) + n(rng), 0.05}});
-  }
+  const auto track = NoisyCircle(200000);
   perception::StreamingTrackFilter filter(perception::DesignKaiser(30, 0.05), 90, 30);
   for (size_t k = 0; k < 90; ++k) static_cast<void>(filter.Add(track[k], 0.25));
   size_t k = 90;

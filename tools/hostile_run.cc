@@ -47,13 +47,6 @@ struct Outcome {
   long max_rss_kib = 0;
 };
 
-long RssKiB(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
 
 // Runs a command line (no shell), stdout into `out_file`; its exit status, or -signal.
 int RunTo(const std::vector<std::string>& args, const std::string& out_file) {
@@ -116,7 +109,7 @@ int RunAgainstCairnd(const std::string& cairn, const std::string& cairnd, std::v
       std::fprintf(stderr, "batch %d: cairn rc %d, cairnd %s\n", batches, rc, ::kill(server, 0) == 0 ? "alive" : "DEAD");
       break;
     }
-    peak = std::max(peak, RssKiB(server));
+    peak = std::max(peak, cairn::tools::RssKiB(server));
     if (RunTo(probe_cmd, work + "/probe.out") == 0) ++probes_ok; else ++failures;
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -2,6 +2,7 @@
 // Seeded hostile variants of a documented JSON request (issue "Hostile input"): the kinds of input
 // that used to crash, wedge or exhaust Cairn. Shared by tools/hostile_run (the embedded run over
 // `cairn query`, thousands of processes) and the service-level hostile integration test.
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
@@ -139,6 +140,16 @@ inline std::vector<std::string> HostileVariants(const std::string& text, std::mt
     out.push_back(t);
   }
   return out;
+}
+
+/// Resident memory of process `pid` [KiB] (VmRSS in /proc/PID/status), or -1 when it is gone:
+/// what the hostile runs watch for bloat.
+inline long RssKiB(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
 }
 
 }  // namespace cairn::tools

@@ -23,6 +23,14 @@ CLI::App* FileCommand(CLI::App& app, const char* name, const std::string& help, 
   command->add_option("--out", *out, out_help);
   return command;
 }
+
+// Runs `run` with the DDS configuration of `flags`, or says why there is none (exit 1).
+template <typename Run>
+int WithDds(const cairn::app::DdsFlags& flags, Run run) {
+  auto config = flags.Resolve();
+  if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
+  return run(*config);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -256,9 +264,7 @@ int main(int argc, char** argv) {
   }
   CLI11_PARSE(app, argc, argv);
   if (q->parsed()) {
-    auto config = query_dds.Resolve();
-    if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
-    return RunQuery(query, *config);
+    return WithDds(query_dds, [&](const auto& dds) { return RunQuery(query, dds); });
   }
   if (d->parsed()) return RunDemo(demo);
   if (s->parsed()) {
@@ -284,22 +290,8 @@ int main(int argc, char** argv) {
   if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
   if (so->parsed()) return cairn::app::RunStereo(stereo);
-  if (rec->parsed()) {
-    auto cfg = record_dds.Resolve();
-    if (!cfg) {
-      std::cerr << "cairn: " << cfg.message() << "\n";
-      return 1;
-    }
-    return cairn::app::RunRecord(record, *cfg);
-  }
-  if (pl->parsed()) {
-    auto cfg = play_dds.Resolve();
-    if (!cfg) {
-      std::cerr << "cairn: " << cfg.message() << "\n";
-      return 1;
-    }
-    return cairn::app::RunPlay(play, *cfg);
-  }
+  if (rec->parsed()) return WithDds(record_dds, [&](const auto& dds) { return RunRecord(record, dds); });
+  if (pl->parsed()) return WithDds(play_dds, [&](const auto& dds) { return RunPlay(play, dds); });
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);
   if (bp->parsed()) return RunBenchPlanners(bench_planners);
   if (st->parsed()) {
@@ -307,9 +299,7 @@ int main(int argc, char** argv) {
     return RunSimulateTrack(track, track_out);
   }
   if (wp->parsed()) {
-    auto config = publish_dds.Resolve();
-    if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
-    return RunPublish(publish, *config);
+    return WithDds(publish_dds, [&](const auto& dds) { return RunPublish(publish, dds); });
   }
   return 1;
 }

@@ -45,8 +45,7 @@ nlohmann::json StatsJson(const perception::MapStats& s);
 
 // `cairn map-merge INDEX.json --out FILE`: the tiles of build-map --tiles as one map.
 struct MapMergeArgs {
-  std::string index;
-  std::string out = "map.bt";
+  std::string index, out = "map.bt";
 };
 int RunMapMerge(const MapMergeArgs& args);
 

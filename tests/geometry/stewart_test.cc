@@ -1,3 +1,4 @@
+#include "common/octahedral_platform.h"
 #include "cairn/geometry/stewart.h"
 
 #include <gtest/gtest.h>
@@ -177,25 +178,16 @@ TEST(StewartTrajectoryTest, FeasibleMotionAndFirstViolationTime) {
   EXPECT_FALSE(CheckPose(p, TrajectoryPose(t, when)).empty());
 }
 
-StewartPlatform Octahedral() {
-  StewartPlatform p;
-  for (int k = 0; k < 3; ++k) {
-    const double a = 2 * M_PI * k / 3, b = a + M_PI / 3;
-    const Eigen::Vector3d base(std::cos(a), std::sin(a), 0);
-    const Eigen::Vector3d top(0.5 * std::cos(b), 0.5 * std::sin(b), 0);
-    // Top vertex k joins base vertices k and k+1.
-    p.p_PPi[2 * k] = top;
-    p.p_PPi[2 * k + 1] = top;
-    p.p_BBi[2 * k] = base;
-    p.p_BBi[(2 * k + 1)] = Eigen::Vector3d(std::cos(a + 2 * M_PI / 3), std::sin(a + 2 * M_PI / 3), 0);
-    p.base_axis_B[2 * k] = p.base_axis_B[2 * k + 1] = Eigen::Vector3d::UnitZ();
-    p.plate_axis_P[2 * k] = p.plate_axis_P[2 * k + 1] = -Eigen::Vector3d::UnitZ();
-  }
-  p.leg_min = 0.5;
-  p.leg_max = 2.0;
-  p.base_joint_max = p.plate_joint_max = M_PI;
-  p.home.p_BP = {0, 0, 1.0};
-  return p;
+StewartPlatform Octahedral() { return cairn::testing::OctahedralPlatform(); }
+
+// ForwardAll's assemblies for legs L of `pose`: at least two, the nearest is `pose`, each has
+// legs L, and (planar base) they come in mirror pairs through the base plane.
+void ExpectAssembliesOf(const StewartPlatform& p, const PlatformPose& pose, const LegVector& L,
+                        const std::vector<ForwardSolution>& all, int trial) {
+  ASSERT_GE(all.size(), 2u) << "trial " << trial;
+  EXPECT_LT((all[0].pose.p_BP - pose.p_BP).norm(), 1e-8) << "trial " << trial;
+  for (const auto& s : all) EXPECT_LT((LegLengths(p, s.pose) - L).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(all.size() % 2, 0u) << "trial " << trial;
 }
 
 TEST(StewartForwardTest, OctahedralClosedFormFindsEveryAssembly) {
@@ -207,12 +199,7 @@ TEST(StewartForwardTest, OctahedralClosedFormFindsEveryAssembly) {
     const PlatformPose pose = RandomPoseNear(rng, p.home, 0.2, 0.3);
     const LegVector L = LegLengths(p, pose);
     const auto all = ForwardAll(p, L, pose);
-    ASSERT_GE(all.size(), 2u);
-    // The true pose is the nearest assembly.
-    EXPECT_LT((all[0].pose.p_BP - pose.p_BP).norm(), 1e-8);
-    for (const auto& s : all) EXPECT_LT((LegLengths(p, s.pose) - L).cwiseAbs().maxCoeff(), 1e-9);
-    // Planar base: assemblies come in mirror pairs through the base plane.
-    EXPECT_EQ(all.size() % 2, 0u);
+    ASSERT_NO_FATAL_FAILURE(ExpectAssembliesOf(p, pose, L, all, trial));
     int above = 0;
     for (const auto& s : all) above += s.pose.p_BP.z() > 0;
     EXPECT_EQ(2 * above, static_cast<int>(all.size()));
@@ -260,10 +247,7 @@ TEST(StewartForwardTest, SpecialSixSixReducesToTheOctahedron) {
     const PlatformPose pose = RandomPoseNear(rng, p.home, 0.15, 0.25);
     const LegVector L = LegLengths(p, pose);
     const auto all = ForwardAll(p, L, pose);
-    ASSERT_GE(all.size(), 2u) << "trial " << trial;
-    EXPECT_LT((all[0].pose.p_BP - pose.p_BP).norm(), 1e-8);
-    for (const auto& s : all) EXPECT_LT((LegLengths(p, s.pose) - L).cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_EQ(all.size() % 2, 0u);
+    ASSERT_NO_FATAL_FAILURE(ExpectAssembliesOf(p, pose, L, all, trial));
     for (const auto& ms : ForwardMultiStart(p, L, pose, 300)) {
       double best = 1e9;
       for (const auto& s : all)

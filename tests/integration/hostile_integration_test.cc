@@ -39,13 +39,6 @@ std::string Slurp(const std::string& path) {
   return ss.str();
 }
 
-long RssKiB(int pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
 
 TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlockCairnd) {
   const int domain = cairn::testing::FreeDomain();  // not shared with tests running beside this one
@@ -115,7 +108,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
     // After every batch: alive, memory bounded, and the probe answered as embedded, promptly.
     ASSERT_GT(server.pid(), 0);
     ASSERT_EQ(kill(server.pid(), 0), 0) << "cairnd died after batch " << start / kBatch << "\n" << server.output();
-    const long rss = RssKiB(server.pid());
+    const long rss = tools::RssKiB(server.pid());
     peak_kib = std::max(peak_kib, rss);
     EXPECT_LT(rss, 1536 * 1024) << "cairnd RSS " << rss << " KiB after batch " << start / kBatch;
     path.id = "probe-" + std::to_string(start);

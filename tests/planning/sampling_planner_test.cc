@@ -13,6 +13,15 @@
 namespace cairn::planning {
 namespace {
 
+// RRTConnect for 2 s with `seed`: solves every Field.
+SamplingPlannerOptions RrtConnect(unsigned seed) {
+  SamplingPlannerOptions o;
+  o.planner = "RRTConnect";
+  o.time_limit = 2.0;
+  o.seed = seed;
+  return o;
+}
+
 struct Field {
   std::vector<geometry::Ring> craters = cairn::testing::RandomCraterField(12, 14, 40.0, 1.5, 4.0);
   PreparedWorld world{craters, geometry::GrowthOptions{0.6, 0.02}};
@@ -55,10 +64,7 @@ TEST(SamplingPlanner, EveryPlannerGivesAClearPathNoShorterThanTheOptimum) {
 
 TEST(SamplingPlanner, SimplifiedPathsStayClearAndGetShorter) {
   Field f;
-  SamplingPlannerOptions o;
-  o.planner = "RRTConnect";
-  o.time_limit = 2.0;
-  o.seed = 3;
+  SamplingPlannerOptions o = RrtConnect(3);
   const PathResult raw = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
   o.simplify = true;
   const PathResult simple = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
@@ -71,10 +77,7 @@ TEST(SamplingPlanner, SimplifiedPathsStayClearAndGetShorter) {
 
 TEST(SamplingPlanner, TheSameSeedGivesTheSamePath) {
   Field f;
-  SamplingPlannerOptions o;
-  o.planner = "RRTConnect";
-  o.time_limit = 2.0;
-  o.seed = 11;
+  SamplingPlannerOptions o = RrtConnect(11);
   const PathResult a = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
   const PathResult b = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
   ASSERT_EQ(a.status, PathStatus::kOk) << a.message;

@@ -172,6 +172,19 @@ Status ParseStateTransferRequest(std::string_view text, StateTransferRequestMsg*
   });
 }
 
+// Calls f(object, "key[i]") for each object of the array j[key] (if present), after checking
+// that the object has only `known` keys.
+template <typename F>
+void ForEachObject(const json& j, const char* key, std::initializer_list<std::string_view> known, F&& f) {
+  if (!j.contains(key)) return;
+  for (size_t i = 0; i < j[key].size(); ++i) {
+    const json& o = j[key][i];
+    const std::string w = std::string(key) + "[" + std::to_string(i) + "]";
+    detail::CheckKeys(o, known, w);
+    f(o, w);
+  }
+}
+
 Status ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg* out) {
   *out = {};
   return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
@@ -188,63 +201,43 @@ Status ParseNullSpaceStepRequest(std::string_view text, NullSpaceStepRequestMsg*
     if (j.contains("target")) out->target = Vec3(j["target"], "target");
     if (j.contains("target_gain")) out->target_gain = RequireNumber(j["target_gain"], "target_gain");
     if (j.contains("max_speed")) out->max_speed = RequireNumber(j["max_speed"], "max_speed");
-    if (j.contains("obstacles"))
-      for (size_t i = 0; i < j["obstacles"].size(); ++i) {
-        const json& o = j["obstacles"][i];
-        const std::string w = "obstacles[" + std::to_string(i) + "]";
-        detail::CheckKeys(o, {"link", "point", "obstacle"}, w);
-        planning::ObstaclePoint p;
-        p.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
-        p.p_0 = Vec3(RequireField(o, "point", w), w + ".point");
-        p.obstacle_0 = Vec3(RequireField(o, "obstacle", w), w + ".obstacle");
-        out->obstacles.push_back(p);
+    ForEachObject(j, "obstacles", {"link", "point", "obstacle"}, [&](const json& o, const std::string& w) {
+      planning::ObstaclePoint p;
+      p.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
+      p.p_0 = Vec3(RequireField(o, "point", w), w + ".point");
+      p.obstacle_0 = Vec3(RequireField(o, "obstacle", w), w + ".obstacle");
+      out->obstacles.push_back(p);
+    });
+    ForEachObject(j, "skin", {"link", "position", "normal", "range"}, [&](const json& o, const std::string& w) {
+      planning::SkinReading s;
+      s.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
+      s.p_L = Vec3(RequireField(o, "position", w), w + ".position");
+      s.n_L = Vec3(RequireField(o, "normal", w), w + ".normal");
+      s.range = RequireNumber(RequireField(o, "range", w), w + ".range");
+      out->skin.push_back(s);
+    });
+    ForEachObject(j, "spheres", {"center", "radius"}, [&](const json& o, const std::string& w) {
+      out->spheres.push_back({Vec3(RequireField(o, "center", w), w + ".center"),
+                              RequireNumber(RequireField(o, "radius", w), w + ".radius")});
+    });
+    ForEachObject(j, "boxes", {"center", "size"}, [&](const json& o, const std::string& w) {
+      planning::BoxObstacle b;
+      b.X_0B.translation() = Vec3(RequireField(o, "center", w), w + ".center");
+      b.size = Vec3(RequireField(o, "size", w), w + ".size");
+      out->boxes.push_back(b);
+    });
+    ForEachObject(j, "craters", {"polygon", "z_lo", "z_hi"}, [&](const json& o, const std::string& w) {
+      NullSpaceStepRequestMsg::CraterColumn c;
+      const json& poly = RequireField(o, "polygon", w);
+      if (!poly.is_array() || poly.size() > 10000) throw JsonError{w + ".polygon must be an array of [x, y]"};
+      for (size_t k = 0; k < poly.size(); ++k) {
+        const Eigen::VectorXd v = RequireVector(poly[k], w + ".polygon[" + std::to_string(k) + "]", 2);
+        c.polygon.emplace_back(v[0], v[1]);
       }
-    if (j.contains("skin"))
-      for (size_t i = 0; i < j["skin"].size(); ++i) {
-        const json& o = j["skin"][i];
-        const std::string w = "skin[" + std::to_string(i) + "]";
-        detail::CheckKeys(o, {"link", "position", "normal", "range"}, w);
-        planning::SkinReading s;
-        s.link = detail::RequireInt(RequireField(o, "link", w), w + ".link", -1000, 1000);
-        s.p_L = Vec3(RequireField(o, "position", w), w + ".position");
-        s.n_L = Vec3(RequireField(o, "normal", w), w + ".normal");
-        s.range = RequireNumber(RequireField(o, "range", w), w + ".range");
-        out->skin.push_back(s);
-      }
-    if (j.contains("spheres"))
-      for (size_t i = 0; i < j["spheres"].size(); ++i) {
-        const json& o = j["spheres"][i];
-        const std::string w = "spheres[" + std::to_string(i) + "]";
-        detail::CheckKeys(o, {"center", "radius"}, w);
-        out->spheres.push_back({Vec3(RequireField(o, "center", w), w + ".center"),
-                                RequireNumber(RequireField(o, "radius", w), w + ".radius")});
-      }
-    if (j.contains("boxes"))
-      for (size_t i = 0; i < j["boxes"].size(); ++i) {
-        const json& o = j["boxes"][i];
-        const std::string w = "boxes[" + std::to_string(i) + "]";
-        detail::CheckKeys(o, {"center", "size"}, w);
-        planning::BoxObstacle b;
-        b.X_0B.translation() = Vec3(RequireField(o, "center", w), w + ".center");
-        b.size = Vec3(RequireField(o, "size", w), w + ".size");
-        out->boxes.push_back(b);
-      }
-    if (j.contains("craters"))
-      for (size_t i = 0; i < j["craters"].size(); ++i) {
-        const json& o = j["craters"][i];
-        const std::string w = "craters[" + std::to_string(i) + "]";
-        detail::CheckKeys(o, {"polygon", "z_lo", "z_hi"}, w);
-        NullSpaceStepRequestMsg::CraterColumn c;
-        const json& poly = RequireField(o, "polygon", w);
-        if (!poly.is_array() || poly.size() > 10000) throw JsonError{w + ".polygon must be an array of [x, y]"};
-        for (size_t k = 0; k < poly.size(); ++k) {
-          const Eigen::VectorXd v = RequireVector(poly[k], w + ".polygon[" + std::to_string(k) + "]", 2);
-          c.polygon.emplace_back(v[0], v[1]);
-        }
-        if (o.contains("z_lo")) c.z_lo = RequireNumber(o["z_lo"], w + ".z_lo");
-        if (o.contains("z_hi")) c.z_hi = RequireNumber(o["z_hi"], w + ".z_hi");
-        out->craters.push_back(c);
-      }
+      if (o.contains("z_lo")) c.z_lo = RequireNumber(o["z_lo"], w + ".z_lo");
+      if (o.contains("z_hi")) c.z_hi = RequireNumber(o["z_hi"], w + ".z_hi");
+      out->craters.push_back(c);
+    });
     if (j.contains("octree")) out->octree = j["octree"].get<std::string>();
     if (j.contains("moving_obstacles")) {
       if (auto st = ParseMovingObstacles(j["moving_obstacles"], &out->moving_obstacles); !st.ok()) throw JsonError{st.message()};

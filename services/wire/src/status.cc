@@ -1,24 +1,25 @@
 #include "cairn/services/status.h"
 
+#include <iterator>
+
 namespace cairn::services {
 
+namespace {
+// The wire names in enum order (proto::QueryStatus has the same order).
+constexpr std::string_view kStatusNames[] = {"OK",      "INVALID_REQUEST", "START_IN_COLLISION", "GOAL_IN_COLLISION",
+                                             "NO_PATH", "NO_SOLUTION",     "INTERNAL_ERROR",     "TIMEOUT"};
+constexpr int kStatusCount = static_cast<int>(std::size(kStatusNames));
+static_assert(kStatusCount == static_cast<int>(QueryStatus::kTimeout) + 1, "a QueryStatus without a name");
+}  // namespace
+
 std::string_view ToString(QueryStatus status) {
-  switch (status) {
-    case QueryStatus::kOk: return "OK";
-    case QueryStatus::kInvalidRequest: return "INVALID_REQUEST";
-    case QueryStatus::kStartInCollision: return "START_IN_COLLISION";
-    case QueryStatus::kGoalInCollision: return "GOAL_IN_COLLISION";
-    case QueryStatus::kNoPath: return "NO_PATH";
-    case QueryStatus::kNoSolution: return "NO_SOLUTION";
-    case QueryStatus::kInternalError: return "INTERNAL_ERROR";
-    case QueryStatus::kTimeout: return "TIMEOUT";
-  }
-  return "INTERNAL_ERROR";
+  const int k = static_cast<int>(status);
+  return k >= 0 && k < kStatusCount ? kStatusNames[k] : "INTERNAL_ERROR";
 }
 
 std::optional<QueryStatus> QueryStatusFromString(std::string_view name) {
-  for (int k = 0; k <= static_cast<int>(QueryStatus::kTimeout); ++k)
-    if (ToString(static_cast<QueryStatus>(k)) == name) return static_cast<QueryStatus>(k);
+  for (int k = 0; k < kStatusCount; ++k)
+    if (kStatusNames[k] == name) return static_cast<QueryStatus>(k);
   return std::nullopt;
 }
 

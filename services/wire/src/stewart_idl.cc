@@ -5,6 +5,10 @@
 
 namespace cairn::services::detail {
 
+// The platform's scalar limits, named alike in StewartPlatform and proto::StewartPlatformSpec.
+#define CAIRN_PLATFORM_LIMITS(X) \
+  X(leg_min) X(leg_max) X(base_joint_max) X(plate_joint_max) X(leg_diameter) X(interference_clearance)
+
 proto::StewartPlatformSpec ToIdl(const StewartPlatformMsg& m) {
   proto::StewartPlatformSpec s;
   s.preset(m.preset);
@@ -13,12 +17,9 @@ proto::StewartPlatformSpec ToIdl(const StewartPlatformMsg& m) {
     s.base().push_back(ToIdl(m.platform.p_BBi[i]));
     s.plate().push_back(ToIdl(m.platform.p_PPi[i]));
   }
-  s.leg_min(m.platform.leg_min);
-  s.leg_max(m.platform.leg_max);
-  s.base_joint_max(m.platform.base_joint_max);
-  s.plate_joint_max(m.platform.plate_joint_max);
-  s.leg_diameter(m.platform.leg_diameter);
-  s.interference_clearance(m.platform.interference_clearance);
+#define CAIRN_PUT_LIMIT(name) s.name(m.platform.name);
+  CAIRN_PLATFORM_LIMITS(CAIRN_PUT_LIMIT)
+#undef CAIRN_PUT_LIMIT
   return s;
 }
 
@@ -44,12 +45,9 @@ StewartPlatformMsg FromIdl(const proto::StewartPlatformSpec& s) {
     p.base_axis_B[i] = Eigen::Vector3d::UnitZ();
     p.plate_axis_P[i] = -Eigen::Vector3d::UnitZ();
   }
-  p.leg_min = s.leg_min();
-  p.leg_max = s.leg_max();
-  p.base_joint_max = s.base_joint_max();
-  p.plate_joint_max = s.plate_joint_max();
-  p.leg_diameter = s.leg_diameter();
-  p.interference_clearance = s.interference_clearance();
+#define CAIRN_GET_LIMIT(name) p.name = s.name();
+  CAIRN_PLATFORM_LIMITS(CAIRN_GET_LIMIT)
+#undef CAIRN_GET_LIMIT
   return m;
 }
 

@@ -128,8 +128,6 @@ void PutIdl(const T& v, U& out) {
   } else if constexpr (kHasFields<T>) {
     IdlWriter<U> writer{out};
     FieldsOf<T>::Visit(writer, v);
-  } else if constexpr (std::is_same_v<T, QueryStatus>) {
-    out = ToIdl(v);
   } else if constexpr (std::is_enum_v<T> && std::is_enum_v<U>) {
     out = static_cast<U>(static_cast<int>(v));
   } else if constexpr (std::is_arithmetic_v<T> && std::is_arithmetic_v<U>) {
@@ -165,8 +163,6 @@ void TakeIdl(const U& in, T& v) {
   } else if constexpr (kHasFields<T>) {
     IdlReader<U> reader{in};
     FieldsOf<T>::Visit(reader, v);
-  } else if constexpr (std::is_same_v<T, QueryStatus>) {
-    v = FromIdl(in);
   } else if constexpr (std::is_enum_v<T> && std::is_enum_v<U>) {
     v = static_cast<T>(static_cast<int>(in));
   } else if constexpr (std::is_arithmetic_v<T> && std::is_arithmetic_v<U>) {
