@@ -19,9 +19,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 Result<std::string> Slurp(const std::string& path) {
   if (EndsWith(path, ".bz2")) {
     // Quote for the shell; paths with single quotes are refused.
-    if (Status e = CheckRegularFile(path, kMaxInputFileBytes); !e.ok()) {
-      return Error{e.message()};
-    }
+    CAIRN_RETURN_IF_ERROR(CheckRegularFile(path, kMaxInputFileBytes));
     if (path.find('\'') != std::string::npos) {
       return Error{"path contains a quote: " + path};
     }

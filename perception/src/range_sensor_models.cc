@@ -123,9 +123,7 @@ Result<SensorSkin::ElementRay> SensorSkin::PlaceElement(const SkinCellSpec& cell
 Result<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geometry::SerialChain& chain,
                                                                            const Eigen::VectorXd& q,
                                                                            const Eigen::Isometry3d& X_WB) const {
-  if (Status e = geometry::ValidateJointVector(chain, q); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(chain, q));
   const auto X_BF = geometry::FramePoses(chain, q);
   std::vector<ElementRay> rays;
   for (const auto& cell : cells_) {
@@ -142,9 +140,7 @@ Result<std::vector<SensorSkin::ElementRay>> SensorSkin::ElementRays(const geomet
 Result<std::vector<SensorSkin::Hit>> SensorSkin::Evaluate(const geometry::SerialChain& chain,
                                                                  const Eigen::VectorXd& q, const Eigen::Isometry3d& X_WB,
                                                                  const std::vector<SkinReadingSample>& readings) const {
-  if (Status e = geometry::ValidateJointVector(chain, q); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(chain, q));
   const auto X_BF = geometry::FramePoses(chain, q);
   std::vector<Hit> hits;
   for (const auto& r : readings) {

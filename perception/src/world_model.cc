@@ -578,9 +578,7 @@ Status WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
 Result<std::vector<GraphScan>> ReadScanGraph(const std::string& path) {
   octomap::ScanGraph graph;
   // OctoMap's reader asserts on a truncated graph and reserves whatever a count says.
-  if (Status e = CheckScanGraphFile(path); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(CheckScanGraphFile(path));
   bool read = false;
   {
     QuietOctoMap quiet;
@@ -822,9 +820,7 @@ std::string WorldModel::FullBytes() const {
 }
 
 Result<WorldModel> WorldModel::FromFullBytes(const std::string& bytes) {
-  if (Status e = CheckOctreeHeader(bytes); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(CheckOctreeHeader(bytes));
   std::istringstream s(bytes);
   QuietOctoMap quiet;
   std::unique_ptr<octomap::AbstractOcTree> a(octomap::AbstractOcTree::read(s));
@@ -874,9 +870,7 @@ Result<WorldModel> WorldModel::Read(const std::string& path) {
 }
 
 Result<WorldModel> WorldModel::FromBinaryBytes(const std::string& bytes) {
-  if (Status e = CheckOctreeHeader(bytes); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(CheckOctreeHeader(bytes));
   WorldModel w(0.1);
   std::istringstream s(bytes);
   QuietOctoMap quiet;

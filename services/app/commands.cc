@@ -91,7 +91,7 @@ Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, con
     if (!request.craters) {
       const std::string file = args.craters_file.empty() ? DefaultRunwayDir() + "/craters.json" : args.craters_file;
       auto craters = ReadCraterFile(file);
-      if (!craters) return Error{craters.message()};
+      if (!craters) return craters.error();
       if (Status bad = world.SetCraters(std::move(*craters), 1); !bad.ok()) return Error{file + ": " + bad.message()};
     }
   }

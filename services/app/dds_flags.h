@@ -55,7 +55,7 @@ struct DdsFlags {
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
     for (const auto& server : config.discovery_servers)
-      if (Status e = services::CheckDiscoveryServer(server); !e.ok()) return Error{e.message()};
+      CAIRN_RETURN_IF_ERROR(services::CheckDiscoveryServer(server));
     if (!config.discovery_servers.empty() && config.profile != services::TransportProfile::kDeployment)
       return Error{"--discovery-server needs --profile deployment"};
     if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)

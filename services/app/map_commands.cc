@@ -72,9 +72,7 @@ Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const
   if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
     std::vector<Eigen::Vector3d> kept;
     perception::FilterStats fs;
-    if (Status e = perception::FilterPointCloud(*pts, filter, &kept, &fs); !e.ok()) {
-      return Error{e.message()};
-    }
+    CAIRN_RETURN_IF_ERROR(perception::FilterPointCloud(*pts, filter, &kept, &fs));
     *filtered = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
     *pts = std::move(kept);
   }
@@ -90,12 +88,12 @@ Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perceptio
   auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
   if (EndsWith(input, ".graph")) {
     auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress);
-    if (!n) return Error{n.message()};
+    if (!n) return n.error();
     (*r)["kind"] = "scan_graph";
     (*r)["scans"] = *n;
   } else if (EndsWith(input, ".cairnlog")) {
     auto b = services::BuildMapFromLog(input, map, progress);
-    if (!b) return Error{b.message()};
+    if (!b) return b.error();
     (*r)["kind"] = "cairn_log";
     (*r)["samples"] = b->applied;
     (*r)["good_bytes"] = b->good_bytes;
@@ -116,7 +114,7 @@ Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perceptio
     if (!origin) return Error{"--origin must be x,y,z"};
     nlohmann::json filtered;
     auto pts = ReadCloudInput(a, input, &filtered);
-    if (!pts) return Error{pts.message()};
+    if (!pts) return pts.error();
     (*r)["kind"] = "point_cloud";
     (*r)["points"] = pts->size();
     if (!filtered.is_null()) (*r)["filtered"] = filtered;

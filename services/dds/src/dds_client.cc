@@ -53,17 +53,14 @@ class Endpoint : public dds::DataReaderListener {
   }
 
   void on_data_available(dds::DataReader* reader) override {
-    dds::SampleInfo info;
-    RepIdl sample;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    detail::TakeEach<RepIdl>(reader, [&](const RepIdl& sample, const dds::SampleInfo& info) {
       // Replies are correlated by the request's sample identity, which cairnd echoes as the
       // reply's related sample identity: another client's reply with the same id is not ours.
-      if (info.related_sample_identity.writer_guid() != writer_->guid()) continue;
+      if (info.related_sample_identity.writer_guid() != writer_->guid()) return;
       std::lock_guard<std::mutex> lock(mutex_);
       if (pending_.count(sample.id())) replies_[sample.id()] = sample;
       cv_.notify_all();
-    }
+    });
   }
 
   bool WaitMatched(Clock::time_point deadline) {
@@ -172,7 +169,6 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   // topic (tracks, craters) can fire before create_datareader has returned its pointer, and taking
   // a Track sample into a CraterSet would corrupt memory.
   void on_data_available(dds::DataReader* reader) override {
-    dds::SampleInfo info;
     const std::string topic = reader->get_topicdescription()->get_name();
     auto keep = [&](auto&& store) {
       std::lock_guard<std::mutex> lock(mutex);
@@ -207,19 +203,17 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
       return;
     }
     if (topic != kCratersTopic) return;
-    proto::CraterSet sample;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    detail::TakeEach<proto::CraterSet>(reader, [&](const proto::CraterSet& sample, const dds::SampleInfo& info) {
       // Our own set echoed back is not cairnd's state (WaitCraters is how a publisher learns that
       // cairnd installed its set).
-      if (auto* w = craters_writer.load(); w && info.publication_handle == w->get_instance_handle()) continue;
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!latest_craters || sample.version() >= latest_version) {
-        latest_version = sample.version();
-        latest_craters = detail::FromIdl(sample.craters());
-      }
-      cv.notify_all();
-    }
+      if (auto* w = craters_writer.load(); w && info.publication_handle == w->get_instance_handle()) return;
+      keep([&] {
+        if (!latest_craters || sample.version() >= latest_version) {
+          latest_version = sample.version();
+          latest_craters = detail::FromIdl(sample.craters());
+        }
+      });
+    });
   }
 
   bool secured = false;  // DDS Security on: access control may refuse endpoints

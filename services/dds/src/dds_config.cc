@@ -28,7 +28,7 @@ Status CheckDiscoveryServer(const std::string& address) {
 
 Result<DdsConfig> LoadDdsConfig(const std::string& path) {
   auto text = ReadFile(path);
-  if (!text) return Error{text.message()};
+  if (!text) return text.error();
   DdsConfig config;
   try {
     const auto j = nlohmann::json::parse(*text);

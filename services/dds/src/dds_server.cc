@@ -51,10 +51,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     dds::DataWriter* writer = publisher->create_datawriter(topics.reply, detail::RequestReplyWriterQos());
     if (!writer) return false;
     auto drain = [this, writer, handler, reject, query](dds::DataReader* reader) {
-      dds::SampleInfo info;
-      ReqIdl sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
+      detail::TakeEach<ReqIdl>(reader, [&](const ReqIdl& sample, const dds::SampleInfo& info) {
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
         // The client matches its replies by this identity, not by the id alone.
         auto send = [this, writer, query, request_identity](RepIdl& reply) {
@@ -76,7 +73,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
                                             " requests of this client are waiting; retry when some are answered");
           send(reply);
         }
-      }
+      });
     };
     // The reader is created last, with the drain registered first, so no sample is missed.
     std::lock_guard<std::mutex> lock(drain_mutex);
@@ -126,10 +123,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     auto* topic = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!topic) return false;
     auto drain = [this, name](dds::DataReader* reader) {
-      dds::SampleInfo info;
-      Idl sample;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
+      detail::TakeEach<Idl>(reader, [&](const Idl& sample) {
         Result<uint64_t> seq = Error{};
         if constexpr (std::is_same_v<Idl, proto::StereoSample>) {
           auto s = detail::FromIdl(sample);
@@ -145,7 +139,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), seq.message());
         ack_writer->write(&ack);
         if (seq) PublishMapUpdate(*seq);
-      }
+      });
     };
     dds::DataReaderQos qos = detail::RequestReplyReaderQos();
     qos.history().depth = 1000;
@@ -304,28 +298,25 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   }
 
   void OnCraters(dds::DataReader* reader) {
-    dds::SampleInfo info;
-    proto::CraterSet sample;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    detail::TakeEach<proto::CraterSet>(reader, [&](const proto::CraterSet& sample, const dds::SampleInfo& info) {
       const bool own = info.publication_handle == craters_writer->get_instance_handle();
-      if (own || sample.world_id() != options.world_id) continue;
+      if (own || sample.world_id() != options.world_id) return;
       if (sample.version() == world.version()) {  // a set we installed, served again
         AckCraters(sample, true, "version " + std::to_string(sample.version()) + " is installed");
-        continue;
+        return;
       }
       if (sample.version() < world.version()) {
         const std::string why = "versions must increase (current " + std::to_string(world.version()) + ")";
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(), sample.world_id(), why);
         AckCraters(sample, false, why);
-        continue;
+        return;
       }
       const Status installed = world.SetCraters(detail::FromIdl(sample.craters()), sample.version());
       if (!installed.ok()) {
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(),
                       sample.world_id(), installed.message());
         AckCraters(sample, false, installed.message());
-        continue;
+        return;
       }
       spdlog::info("crater set version {} installed ({} craters)", sample.version(),
                    sample.craters().size());
@@ -338,7 +329,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       }
       prepare_cv.notify_one();
       PublishWorldCraters();  // keep the state alive for late joiners after the sender leaves
-    }
+    });
   }
 
   void AckCraters(const proto::CraterSet& set, bool accepted, const std::string& message) {
@@ -374,16 +365,13 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
 
   // Taken on the listener thread so that each object's points stay in time order.
   void OnTrackPoints(dds::DataReader* reader) {
-    dds::SampleInfo info;
-    proto::TrackPoint sample;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+    detail::TakeEach<proto::TrackPoint>(reader, [&](const proto::TrackPoint& sample) {
       auto added = tracker.Add(sample.object_id(), sample.t(), detail::FromIdl(sample.position()));
       if (!added) {
         spdlog::warn("track point rejected: {}", added.message());
-        continue;
+        return;
       }
-      if (!added->has_value()) continue;  // not enough points for a track yet
+      if (!added->has_value()) return;  // not enough points for a track yet
       const TrackMsg* track = &**added;
       proto::Track out;
       out.object_id(track->object_id);
@@ -403,7 +391,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       moving.velocity = track->velocity;
       moving.curvature = track->curvature;
       world.UpdateMovingObstacle(moving);
-    }
+    });
   }
 
   // A worker takes the next client in round-robin order that is below its share of the workers

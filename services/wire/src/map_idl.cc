@@ -39,9 +39,7 @@ Result<SensorSample> FromIdl(const proto::StereoSample& m) {
   o.max_disparity = m.max_disparity();
   if (m.window() > 0) o.window = m.window();
   if (m.sigma() >= 0) o.sigma = m.sigma();
-  if (Status e = perception::ValidateStereo(L, R, o); !e.ok()) {
-    return Error{e.message()};
-  }
+  CAIRN_RETURN_IF_ERROR(perception::ValidateStereo(L, R, o));
   const auto d = perception::MatchWalshStereo(L, R, o);
   const auto pts = perception::DisparityToPoints(d.disparity, {m.focal_px(), m.baseline(), m.cx(), m.cy()});
   const Eigen::Vector3d rpy = FromIdl(m.camera_rpy());

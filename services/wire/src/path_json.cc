@@ -183,13 +183,13 @@ std::string CratersToJson(const std::vector<geometry::Ring>& craters) {
 Result<std::string> ReadFile(const std::string& path) {
   // Request documents are at most kMaxJsonBytes; a FIFO or device is refused, not read forever.
   auto text = perception::ReadRegularFile(path, detail::kMaxJsonBytes);
-  if (!text) return Error{text.message()};
+  if (!text) return text.error();
   return std::move(*text);
 }
 
 Result<std::vector<geometry::Ring>> ReadCraterFile(const std::string& path) {
   auto text = ReadFile(path);
-  if (!text) return Error{text.message()};
+  if (!text) return text.error();
   std::vector<geometry::Ring> craters;
   if (auto st = ParseCraters(*text, &craters); !st.ok()) return Error{path + ": " + st.message()};
   return craters;

@@ -24,7 +24,6 @@ class [[nodiscard]] Status {
  public:
   Status() = default;                                          // ok
   Status(Error error) : error_(std::move(error.message)) {}    // NOLINT: implicit, `return Error{...}`
-  static Status Ok() { return Status(); }
   bool ok() const { return !error_.has_value(); }
   /// The error's message; empty when ok.
   const std::string& message() const {
@@ -78,8 +77,6 @@ class [[nodiscard]] Result {
   }
   /// The error (precondition: !ok()); for passing a failure up unchanged.
   Error error() const { return Error{message()}; }
-  /// Ok, or this result's error.
-  Status status() const { return ok() ? Status() : Status(error()); }
 
  private:
   std::variant<T, Error> v_;

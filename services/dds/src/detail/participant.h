@@ -9,6 +9,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <string>
+#include <type_traits>
 
 #include "cairn/common/result.h"
 #include "cairn/services/dds_config.h"
@@ -19,13 +20,17 @@ eprosima::fastdds::dds::DomainParticipantQos MakeParticipantQos(const DdsConfig&
 
 /// What the server and every client start with: a participant under `config`'s profile, one
 /// publisher, one subscriber and the crater-set topic. False (with the reason) if any is missing.
-/// Takes every sample waiting on `reader`, in order, calling f(sample) for each valid one.
+/// Takes every sample waiting on `reader`, in order, calling f(sample) — or f(sample, info) when
+/// f wants the sample's identity or publisher — for each valid one.
 template <typename Idl, typename F>
 void TakeEach(eprosima::fastdds::dds::DataReader* reader, F&& f) {
   Idl sample;
   eprosima::fastdds::dds::SampleInfo info;
-  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK)
-    if (info.valid_data) f(sample);
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    if constexpr (std::is_invocable_v<F&, const Idl&, const eprosima::fastdds::dds::SampleInfo&>) f(sample, info);
+    else f(sample);
+  }
 }
 
 // What every Cairn participant has (cairnd's and the client's Impl derive from it).
