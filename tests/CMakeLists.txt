@@ -36,7 +36,9 @@ cairn_tests(geometry polygon obstacle_growth stewart stewart_calibration stewart
 
 set(CAIRN_TEST_LIBS cairn::planning)
 cairn_tests(planning obstacle_map visibility_graph sampling_planner ompl_visibility_graph path_follower interception
-            null_space_avoidance arm_world arm_interception kdl_agreement)
+            null_space_avoidance arm_world arm_interception kdl_agreement arm_motion_planner)
+target_link_libraries(arm_motion_planner_test PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(arm_motion_planner_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_include_directories(ompl_visibility_graph_test SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(ompl_visibility_graph_test PRIVATE ${OMPL_LIBRARIES})
 target_link_libraries(arm_world_test PRIVATE fcl)
@@ -54,7 +56,7 @@ target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/service
 target_link_libraries(dds_config_test PRIVATE fastrtps)
 
 set(CAIRN_TEST_LIBS cairn::render)
-cairn_tests(render plot)
+cairn_tests(render plot box_plot)
 target_link_libraries(plot_test PRIVATE PkgConfig::CAIRO)
 
 set(CAIRN_TEST_LIBS cairn::sim)

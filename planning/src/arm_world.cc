@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <sstream>
 
 #include "cairn/geometry/polygon.h"
 
@@ -60,6 +61,15 @@ void ArmWorld::AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo
 Status ArmWorld::LoadOctree(const std::string& path) {
   auto tree = std::make_shared<octomap::OcTree>(0.1);
   if (!tree->readBinary(path)) return Error{"cannot read OctoMap binary tree '" + path + "'"};
+  auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d::Identity()));
+  return Status();
+}
+
+Status ArmWorld::AddOctreeBinary(const std::string& bt_bytes) {
+  auto tree = std::make_shared<octomap::OcTree>(0.1);
+  std::istringstream in(bt_bytes);
+  if (!tree->readBinary(in)) return Error{"cannot read an OctoMap binary stream of " + std::to_string(bt_bytes.size()) + " bytes"};
   auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
   impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(geom, fcl::Transform3d::Identity()));
   return Status();

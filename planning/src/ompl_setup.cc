@@ -241,10 +241,19 @@ std::string SamplingPlannerList() {
   return out;
 }
 
-ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si, const ObstacleMap& map) {
-  if (name == "visibility_graph") return std::make_shared<OmplVisibilityGraph>(si, map);
+ob::PlannerPtr MakeSamplingPlanner(const std::string& name, const ob::SpaceInformationPtr& si) {
   const auto f = Factories().find(name);
   return f == Factories().end() ? nullptr : f->second(si);
+}
+
+ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si, const ObstacleMap& map) {
+  if (name == "visibility_graph") return std::make_shared<OmplVisibilityGraph>(si, map);
+  return MakeSamplingPlanner(name, si);
+}
+
+std::mutex& OmplMutex() {
+  static std::mutex m;
+  return m;
 }
 
 std::unique_ptr<og::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal) {

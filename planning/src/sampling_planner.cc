@@ -26,11 +26,6 @@ double Length(const std::vector<Vec2>& path) {
   return l;
 }
 
-std::mutex& OmplMutex() {
-  static std::mutex m;
-  return m;
-}
-
 }  // namespace
 
 PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const SamplingPlannerOptions& o) {

@@ -84,7 +84,7 @@ void BeginPlot(cairo_t* cr, const PlotFrame& f, Rgba background) {
 }
 
 void EndPlot(cairo_t* cr, const PlotFrame& f, const std::string& title, const std::string& x_label,
-             const std::string& y_label) {
+             const std::string& y_label, const std::vector<std::string>& x_categories) {
   cairo_restore(cr);
   cairo_set_source_rgb(cr, 0.15, 0.15, 0.15);
   cairo_set_line_width(cr, 1);
@@ -94,7 +94,15 @@ void EndPlot(cairo_t* cr, const PlotFrame& f, const std::string& title, const st
   const auto xt = NiceTicks(f.x0(), f.x1(), std::max(3, static_cast<int>(f.width() / 90)));
   const auto yt = NiceTicks(f.y0(), f.y1(), std::max(3, static_cast<int>(f.height() / 60)));
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1;
-  for (double v : xt) {
+  for (size_t k = 0; k < x_categories.size(); ++k) {
+    const double x = std::round(f.X(k + 0.5)) + 0.5, y = f.top() + f.height();
+    cairo_move_to(cr, x, y);
+    cairo_line_to(cr, x, y + 5);
+    cairo_stroke(cr);
+    cairo_move_to(cr, x - TextWidth(cr, x_categories[k]) / 2, y + 18);
+    cairo_show_text(cr, x_categories[k].c_str());
+  }
+  for (double v : x_categories.empty() ? xt : std::vector<double>{}) {
     const double x = std::round(f.X(v)) + 0.5, y = f.top() + f.height();
     cairo_move_to(cr, x, y);
     cairo_line_to(cr, x, y + 5);

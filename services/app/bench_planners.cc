@@ -21,10 +21,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/planning/arm_motion_planner.h"
 #include "cairn/planning/ompl_setup.h"
 #include "cairn/planning/path_planner.h"
 #include "cairn/planning/sampling_planner.h"
+#include "cairn/render/box_plot.h"
 #include "cairn/render/scene_render.h"
+#include "cairn/services/arm_queries.h"
 #include "cairn/services/data_paths.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/json_codec.h"
@@ -48,6 +51,10 @@ struct Problem {
   Vec2 start, goal;
   double robot_radius = 2.45;
   planning::StateSpaceSpec space;  // R2, or a car's dubins / reeds_shepp
+  /// "kind": "arm": a joint-space problem, its fields read as an arm_plan request (chain, q_start,
+  /// q_goal, clearance, spheres, craters, map relative to the spec).
+  bool arm = false;
+  services::ArmPlanRequestMsg arm_request;
 };
 
 double Percentile(std::vector<double> v, double p) {
@@ -70,6 +77,19 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
   p.name = j["name"].get<std::string>();
   if (p.name.empty() || p.name.find_first_of("/\\ ") != std::string::npos)
     throw std::runtime_error("problem name \"" + p.name + "\" must be a plain file name");
+  if (j.value("kind", std::string()) == "arm") {
+    json request = j;
+    request.erase("name");
+    request.erase("kind");
+    request["type"] = "arm_plan";
+    request["id"] = p.name;
+    if (request.contains("map") && request["map"].is_string())
+      request["map"] = (spec_dir / request["map"].get<std::string>()).string();
+    if (auto st = services::ParseArmPlanRequest(request.dump(), &p.arm_request); !st.ok())
+      throw std::runtime_error(p.name + ": " + st.message());
+    p.arm = true;
+    return p;
+  }
   p.robot_radius = j.value("robot_radius", p.robot_radius);
   if (!(p.robot_radius > 0)) throw std::runtime_error(p.name + ": robot_radius must be > 0");
   if (j.contains("craters")) {
@@ -157,6 +177,125 @@ struct PlannerTally {
   double best_length = INFINITY;
 };
 
+// Box plots of one problem's runs, one box per planner: time always, optimality ratio when the
+// problem has an optimum (R²).
+Status WriteBoxes(const std::string& out_dir, const std::string& problem, const std::vector<ob::PlannerPtr>& instances,
+                  std::map<const ob::Planner*, PlannerTally>& tally, bool ratios) {
+  std::vector<render::BoxSeries> time, ratio;
+  for (const auto& instance : instances) {
+    const PlannerTally& t = tally[instance.get()];
+    std::vector<double> positive;
+    for (double x : t.times) positive.push_back(std::max(x, 1e-7));  // log axis; OMPL rounds to 0 for the fastest
+    time.push_back({instance->getName(), positive});
+    ratio.push_back({instance->getName(), t.ratios});
+  }
+  CAIRN_RETURN_IF_ERROR(render::WriteBoxPlot(out_dir + "/" + problem + "_time", "bench-planners " + problem + ": time per run",
+                                             "time [s]", time, true));
+  if (!ratios) return Status();
+  return render::WriteBoxPlot(out_dir + "/" + problem + "_ratio",
+                              "bench-planners " + problem + ": length / optimal length", "optimality ratio", ratio, false);
+}
+
+// An arm problem: OMPL's Benchmark in the chain's joint space, validity and motions as arm_plan's
+// (planning/arm_motion_planner.h). No exact optimum is known here, so runs carry their length and
+// an independent dense re-check of the path's clearance (states 5 mm of arm motion apart, the
+// world's distances) instead of a ratio. Planners that only plan points in the plane (the
+// visibility graph, DDS path services) are skipped and listed as such.
+int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, int runs, double time_limit, double memory_mb,
+                    const std::string& out_dir, std::ofstream& csv, Report& report) {
+  services::ArmPlanRequestMsg request = p.arm_request;
+  auto world = services::ArmPlanWorld(&request, services::QueryContext{});
+  json pj = {{"name", p.name}, {"kind", "arm"}};
+  if (!world) {
+    pj["error"] = world.message();
+    report["problems"].push_back(pj);
+    return 3;
+  }
+  const geometry::SerialChain& chain = request.chain.chain;
+  // The problem's own checks (chain, sizes, limits, both ends clear) as arm_plan makes them: a
+  // 1 ms planning call whose outcome beyond those checks is not used.
+  const planning::ArmPlanResult ends = planning::PlanArmMotion(chain, *world, request.q_start, request.q_goal,
+                                                               {"RRTConnect", 1e-3, 1, false, request.clearance});
+  if (ends.status == planning::PathStatus::kInvalidRequest || ends.status == planning::PathStatus::kStartInCollision ||
+      ends.status == planning::PathStatus::kGoalInCollision) {
+    pj["error"] = ends.message;
+    report["problems"].push_back(pj);
+    return 3;
+  }
+  auto setup = planning::MakeArmSetup(chain, *world, request.q_start, request.q_goal, request.clearance);
+  ot::Benchmark bench(*setup, p.name);
+  std::vector<ob::PlannerPtr> instances;
+  std::map<const ob::Planner*, PlannerTally> tally;
+  for (const auto& n : planners) {
+    auto planner = planning::MakeSamplingPlanner(n, setup->getSpaceInformation());
+    if (!planner) {
+      pj["skipped"].push_back(n.rfind("service:", 0) == 0 ? "a cairn/path service" : n);
+      continue;
+    }
+    instances.push_back(planner);
+    bench.addPlanner(planner);
+  }
+  int done = 0;
+  const int total = runs * static_cast<int>(instances.size());
+  const int dof = chain.dof();
+  bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
+    PlannerTally& t = tally[planner.get()];
+    ++t.runs;
+    const auto pdef = planner->getProblemDefinition();
+    if (pdef->hasExactSolution()) {
+      const auto* solution = pdef->getSolutionPath()->as<ompl::geometric::PathGeometric>();
+      double clearance = INFINITY;
+      for (size_t i = 1; i < solution->getStateCount(); ++i) {
+        const Eigen::VectorXd a = planning::JointState(solution->getState(i - 1), dof);
+        const Eigen::VectorXd b = planning::JointState(solution->getState(i), dof);
+        const int k = std::max(1, static_cast<int>(std::ceil(planning::SweepBound(chain, a, b) / 0.005)));
+        for (int s = 0; s <= k; ++s)
+          clearance = std::min(clearance, world->MinClearance(chain, geometry::FramePoses(chain, a + (b - a) * (double(s) / k))));
+      }
+      const bool clear = clearance >= request.clearance - 1e-9;
+      ++t.solved;
+      t.all_clear = t.all_clear && clear;
+      t.lengths.push_back(solution->length());
+      std::ostringstream c;
+      c.precision(17);
+      c << clearance;
+      run["min clearance REAL"] = c.str();
+      run["clear BOOLEAN"] = clear ? "1" : "0";
+    }
+    if (run.count("time REAL")) t.times.push_back(std::stod(run.at("time REAL")));
+    std::fprintf(stderr, "\rbench-planners %s: %d/%d runs", p.name.c_str(), ++done, total);
+  });
+  ot::Benchmark::Request r(time_limit, memory_mb, runs);
+  r.displayProgress = false;
+  r.saveConsoleOutput = false;
+  r.simplify = false;
+  bench.benchmark(r);
+  std::fprintf(stderr, "\n");
+  const std::string log = out_dir + "/" + p.name + ".log";
+  if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
+  pj["log"] = log;
+  pj["joints"] = dof;
+  int exit_code = 0;
+  for (const auto& instance : instances) {
+    const PlannerTally& t = tally[instance.get()];
+    pj["planners"].push_back({{"planner", instance->getName()},
+                              {"runs", t.runs},
+                              {"solved", t.solved},
+                              {"time_p50", Percentile(t.times, 0.5)},
+                              {"time_p90", Percentile(t.times, 0.9)},
+                              {"length_p50", Percentile(t.lengths, 0.5)},
+                              {"all_clear", t.all_clear}});
+    csv << instance->getName() << ',' << p.name << ',' << t.runs << ',' << (t.runs ? 100.0 * t.solved / t.runs : 0) << ','
+        << Percentile(t.times, 0.5) << ',' << Percentile(t.times, 0.9) << ',' << Percentile(t.lengths, 0.5) << ",,,"
+        << (t.all_clear ? 1 : 0) << '\n';
+    if (!t.all_clear) exit_code = 3;
+  }
+  if (auto st = WriteBoxes(out_dir, p.name, instances, tally, false); !st.ok()) return ReportFailure(st.message(), kExitError);
+  report["problems"].push_back(pj);
+  report.Say("%s: arm of %d joints -> %s (+ _time.png)\n", p.name.c_str(), dof, log.c_str());
+  return exit_code;
+}
+
 }  // namespace
 
 int RunBenchPlanners(const BenchPlannersArgs& args) {
@@ -228,6 +367,12 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   csv.precision(10);
   int exit_code = 0;
   for (const Problem& p : problems) {
+    if (p.arm) {
+      const int code = BenchArmProblem(p, planners, runs, time_limit, memory_mb, args.out_dir, csv, report);
+      if (code == kExitError) return code;
+      exit_code = std::max(exit_code, code);
+      continue;
+    }
     // Curved motions are checked as polylines within kCurveChordTolerance of the curve: obstacles
     // grown by 2 tolerances more keep the curve (and the dense polyline checked below) at the full
     // radius. The R² optimum among the same obstacles is a lower bound for a curved path.
@@ -339,8 +484,9 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
                   p.name.c_str(), exact.length, runs);
     scene.title = title;
     if (auto st = render::RenderScene(scene, args.out_dir + "/" + p.name); !st.ok()) return ReportFailure(st.message(), kExitError);
+    if (auto st = WriteBoxes(args.out_dir, p.name, instances, tally, true); !st.ok()) return ReportFailure(st.message(), kExitError);
     report["problems"].push_back(pj);
-    report.Say("%s: optimum %.3f m, %d obstacle vertices -> %s (+ .png/.svg)\n", p.name.c_str(), exact.length,
+    report.Say("%s: optimum %.3f m, %d obstacle vertices -> %s (+ .png/.svg, _time.png, _ratio.png)\n", p.name.c_str(), exact.length,
                map.num_vertices(), log.c_str());
   }
   report.Say("wrote %s/summary.csv\n", args.out_dir.c_str());

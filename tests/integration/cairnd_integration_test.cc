@@ -14,6 +14,7 @@
 #include "common/status_testing.h"
 #include "cairn/render/image_io.h"
 #include "cairn/services/arm_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/ginv_queries.h"
 #include "cairn/services/map_queries.h"
 #include "cairn/services/stewart_queries.h"
@@ -1303,6 +1304,110 @@ TEST_F(CairndTest, ASeededOmplPathOverDdsEqualsTheEmbeddedOne) {
   EXPECT_GE(remote_dubins->length, exact.length - 1e-9);
 }
 
+// ---- "Planner benchmarks": arm_plan
+
+// A planar 3R arm (0.5, 0.4, 0.3 m, capsules 5 cm) in the x-y plane.
+constexpr const char* kPlanarArm = R"("chain": {"dh": [{"joint": "R", "a": 0.5}, {"joint": "R", "a": 0.4},
+    {"joint": "R", "a": 0.3}], "capsules": [0.05, 0.05, 0.05]})";
+
+ArmPlanRequestMsg ArmPlan(const std::string& json_fields) {
+  ArmPlanRequestMsg r;
+  const std::string text = std::string(R"({"type": "arm_plan", )") + kPlanarArm + ", " + json_fields + "}";
+  EXPECT_TRUE(cairn::testing::IsOk(ParseArmPlanRequest(text, &r))) << text;
+  return r;
+}
+
+// The replies as JSON without planning_time (the one field that is a measurement).
+std::string WithoutTime(const ArmPlanReplyMsg& reply) {
+  ArmPlanReplyMsg r = reply;
+  r.planning_time = 0;
+  return ArmPlanReplyToJson(r);
+}
+
+// arm_plan over DDS: around spheres and around a wall of the live map's voxels (published as a
+// point cloud), each reply equal to the embedded one for the same seed (the live map's embedded
+// twin is the served map's .bt), every re-checked state clear of the voxels by the test's own
+// point-box distance, and a goal inside the wall refused as GOAL_IN_COLLISION.
+TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) {
+  const std::string dir = FreshDataDir("armplan");
+  StartServer({"--empty", "--data-dir", dir});
+  auto client = Client();
+  ArmPlanRequestMsg spheres = ArmPlan(R"("id": "spheres", "q_start": [0, 0, 0], "q_goal": [1.5707963267948966, 0, 0],
+      "spheres": [{"center": [0.75, 0.75, 0], "radius": 0.15}], "clearance": 0.02, "seed": 7, "time_limit": 5)");
+  const ArmPlanReplyMsg embedded = Handle(spheres, QueryContext{});
+  ASSERT_EQ(embedded.status, QueryStatus::kOk) << embedded.message;
+  auto remote = client->Call<ArmPlanQuery>(spheres, 30s);
+  ASSERT_TRUE(remote) << remote.message();
+  EXPECT_EQ(remote->id, "spheres");
+  EXPECT_EQ(remote->planner, "RRTConnect");
+  EXPECT_GT(remote->planning_time, 0.0);
+  EXPECT_EQ(WithoutTime(*remote), WithoutTime(embedded));
+
+  // A wall on the 45-degree line from r = 0.75 m to 1.45 m, 20 cm high around the arm's plane.
+  CloudSample wall;
+  wall.origin = Eigen::Vector3d(0, 0, 1.0);
+  for (double r = 0.75; r <= 1.45; r += 0.02)
+    for (double z = -0.1; z <= 0.1; z += 0.02) wall.points.emplace_back(float(r * M_SQRT1_2), float(r * M_SQRT1_2), float(z));
+  ASSERT_TRUE(client->PublishCloud("wall", 1.0, wall).ok());
+  auto ack = client->WaitAck("wall", 15s);
+  ASSERT_TRUE(ack && ack->accepted);
+  ArmPlanRequestMsg around = ArmPlan(R"("id": "around", "q_start": [0.2, 0, 0], "q_goal": [1.3, 0, 0],
+      "use_map": true, "clearance": 0.01, "seed": 3, "time_limit": 10)");
+  auto live = client->Call<ArmPlanQuery>(around, 60s);
+  ASSERT_TRUE(live) << live.message();
+  ASSERT_EQ(live->status, QueryStatus::kOk) << live->message;
+  // Every arm point crosses the wall's line inside r ~ 0.65 m, so joint 2 folds by more than about
+  // 80 degrees and back: well over 2.5 rad of joint-space length, where the free sweep needs 1.1.
+  EXPECT_GT(live->length, 2.5);
+  auto map = client->Map(20s);
+  ASSERT_TRUE(map) << map.message();
+  const std::string bt = dir + "/served.bt";
+  std::ofstream(bt, std::ios::binary) << map->bytes;
+  auto served = perception::WorldModel::Read(bt);
+  ASSERT_TRUE(served) << served.message();
+  std::vector<std::pair<Eigen::Vector3d, double>> voxels;
+  for (const auto& leaf : served->OccupiedLeaves())
+    if (std::abs(leaf.first.z()) < 0.5) voxels.push_back(leaf);
+  ASSERT_GT(voxels.size(), 10u);
+  geometry::SerialChain arm;
+  for (double a : {0.5, 0.4, 0.3}) arm.joints.push_back({geometry::JointType::kRevolute, 0, 0, a, 0});
+  double worst = INFINITY;
+  for (int i = 1; i < live->waypoints.rows(); ++i) {
+    const Eigen::VectorXd a = live->waypoints.row(i - 1).transpose(), b = live->waypoints.row(i).transpose();
+    const int steps = std::max(2, static_cast<int>(std::ceil((b - a).lpNorm<Eigen::Infinity>() * 2.2 / 0.005)));
+    for (int s = 0; s <= steps; ++s) {
+      const auto X = geometry::FramePoses(arm, a + (b - a) * (double(s) / steps));
+      for (int link = 1; link <= 3; ++link)
+        for (int k = 0; k <= 100; ++k) {
+          const Eigen::Vector3d p = X[link - 1].translation() + (X[link].translation() - X[link - 1].translation()) * (k / 100.0);
+          for (const auto& [c, size] : voxels)
+            worst = std::min(worst, ((p - c).cwiseAbs() - Eigen::Vector3d::Constant(size / 2)).cwiseMax(0.0).norm() - 0.05);
+        }
+    }
+  }
+  EXPECT_GE(worst, 0.01 - 0.005) << "5 mm of slack for the test's 1/100-link sampling";
+  // Embedded on the served map file: the same plan.
+  ArmPlanRequestMsg from_file = around;
+  from_file.use_map = false;
+  from_file.map = bt;
+  EXPECT_EQ(WithoutTime(Handle(from_file, QueryContext{})), WithoutTime(*live));
+  // cairnd never opens a client's path.
+  from_file.id = "path";
+  auto refused = client->Call<ArmPlanQuery>(from_file, 20s);
+  ASSERT_TRUE(refused) << refused.message();
+  EXPECT_EQ(refused->status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(refused->message.find("map:"), std::string::npos) << refused->message;
+  // A goal with the tool inside the wall.
+  ArmPlanRequestMsg blocked = around;
+  blocked.id = "blocked";
+  blocked.q_goal = Eigen::Vector3d(M_PI / 4, 0, 0);
+  auto goal = client->Call<ArmPlanQuery>(blocked, 20s);
+  ASSERT_TRUE(goal) << goal.message();
+  EXPECT_EQ(goal->id, "blocked");
+  EXPECT_EQ(goal->status, QueryStatus::kGoalInCollision) << goal->message;
+  EXPECT_EQ(goal->waypoints.size(), 0);
+}
+
 // ---- "First contact": cairn play
 
 // The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same
@@ -1628,7 +1733,10 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   testing::CairndProcess server;
   ASSERT_TRUE(server.Start({"--domain", std::to_string(domain), "--no-map"}, 30s)) << server.output();
   std::ofstream(spec) << R"({"problems": [{"name": "field", "random": {"seed": 3, "obstacles": 6, "vertices": 6},
-                                            "robot_radius": 0.5}],
+                                            "robot_radius": 0.5},
+                                           {"name": "arm", "kind": "arm", )" << kPlanarArm << R"(,
+                                            "q_start": [0, 0, 0], "q_goal": [1.5707963267948966, 0, 0], "clearance": 0.02,
+                                            "spheres": [{"center": [0.75, 0.75, 0], "radius": 0.15}]}],
                              "planners": ["visibility_graph", "RRTConnect", ")"
                       // Under the sanitizers our Eigen is configured apart from Debian's libompl's
                       // (EIGEN_MALLOC_ALREADY_ALIGNED, see CMakeLists.txt), and BIT*'s informed
@@ -1660,13 +1768,29 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   std::string line;
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 5) << "header + one row per planner";
+  EXPECT_EQ(rows, 7) << "header + one row per planner and problem (the arm problem: two OMPL planners)";
   // cairnd plans with the visibility graph too: over DDS it reaches the optimum in every run.
   EXPECT_EQ(problem["planners"][3]["planner"], "cairnd_over_dds");
   EXPECT_EQ(problem["planners"][3]["solved"], 2);
   EXPECT_NEAR(problem["planners"][3]["ratio_p90"].get<double>(), 1.0, 1e-9);
   server.Stop(SIGTERM, 10s);
   EXPECT_TRUE(std::filesystem::exists(dir + "/field.png"));
+  for (const char* box : {"/field_time.png", "/field_ratio.png", "/arm_time.png"})
+    EXPECT_GT(std::filesystem::file_size(dir + box), 1000u) << box;
+  // The arm problem: OMPL's planners in joint space (the plane-only planners skipped, and said so),
+  // every solved run's path re-checked clear.
+  const auto& arm = j["problems"][1];
+  EXPECT_EQ(arm["kind"], "arm");
+  EXPECT_EQ(arm["skipped"].size(), 2u) << arm.dump();
+  ASSERT_EQ(arm["planners"].size(), 2u) << arm.dump();
+  for (const auto& p : arm["planners"]) {
+    EXPECT_EQ(p["runs"], 2);
+    EXPECT_TRUE(p["all_clear"].get<bool>()) << p.dump();
+  }
+  EXPECT_EQ(arm["planners"][0]["solved"], 2) << "RRTConnect solves the planar arm problem in 0.3 s";
+  EXPECT_GT(arm["planners"][0]["length_p50"].get<double>(), M_PI / 2);
+  const std::string arm_import = "ompl_benchmark_statistics " + dir + "/arm.log -d " + dir + "_arm.db > /dev/null 2>&1";
+  EXPECT_EQ(std::system(arm_import.c_str()), 0) << arm_import;
   // Planner Arena's importer (Debian ompl-demos) reads the log; the database holds every planner,
   // every run and Cairn's extra properties.
   const std::string db = dir + ".db";

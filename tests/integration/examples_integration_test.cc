@@ -134,6 +134,10 @@ class ExamplesTest : public ::testing::Test {
     // cairnd over DDS: the same reply.
     auto remote = client_->template Call<Q>(request, 60s);
     ASSERT_TRUE(remote) << remote.message();
+    if constexpr (std::is_same_v<Q, ArmPlanQuery>) {
+      EXPECT_GT(remote->planning_time, 0.0);
+      remote->planning_time = embedded.planning_time;  // a measurement, the one field that differs
+    }
     EXPECT_EQ(Q::ToJson(*remote), expected);
   }
 

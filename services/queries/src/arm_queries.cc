@@ -9,8 +9,11 @@
 #include "cairn/geometry/polygon.h"
 #include "cairn/geometry/singularity.h"
 #include "cairn/geometry/state_transfer.h"
+#include "cairn/perception/world_model.h"
+#include "cairn/planning/arm_motion_planner.h"
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/handlers.h"
+#include "cairn/services/map_service.h"
 #include "cairn/services/world.h"
 
 namespace cairn::services {
@@ -29,6 +32,76 @@ std::vector<geometry::SymbolicDhJoint> TextOf(const geometry::SerialChain& c) {
   std::vector<geometry::SymbolicDhJoint> out;
   for (const auto& j : c.joints) out.push_back({j.type, geometry::FullPrecision(j.d), geometry::FullPrecision(j.theta), geometry::FullPrecision(j.a), geometry::FullPrecision(j.alpha)});
   return out;
+}
+
+// The obstacles of an arm request (null_space_step, arm_plan) as an ArmWorld, under the work and
+// range limits of docs/queries.md: FCL's GJK/EPA asserts on shapes many orders of magnitude apart
+// (a sphere of radius 1e300 next to a 5 cm capsule), so sizes and positions are bounded here,
+// before any shape reaches FCL; counts bound the work of one evaluation.
+struct ArmObstacleSet {
+  const std::vector<planning::SphereObstacle>& spheres;
+  const std::vector<planning::BoxObstacle>& boxes;
+  const std::vector<NullSpaceStepRequestMsg::CraterColumn>& craters;
+  const std::vector<MovingObstacleMsg>& moving;
+  double horizon;  // moving obstacles as spheres at their predicted positions every 0.1 s up to here
+};
+
+Status AddArmObstacles(const ArmObstacleSet& set, planning::ArmWorld* world) {
+  constexpr double kMaxShapeSize = 1000, kMaxShapeCoordinate = 1e5;
+  constexpr size_t kMaxShapes = 10000;
+  if (!(set.horizon >= 0 && set.horizon <= 60))
+    return Error{"moving_horizon must be in [0, 60] s, got " + geometry::FullPrecision(set.horizon)};
+  const size_t predicted = set.moving.size() * static_cast<size_t>(set.horizon / 0.1 + 1);
+  const size_t shapes = set.spheres.size() + set.boxes.size() + set.craters.size() + predicted;
+  if (shapes > kMaxShapes)
+    return Error{"more than " + std::to_string(kMaxShapes) + " obstacle shapes (spheres + boxes + craters + " +
+                 "moving obstacles x horizon / 0.1 s), got " + std::to_string(shapes)};
+  for (size_t i = 0; i < set.spheres.size(); ++i) {
+    const auto& sphere = set.spheres[i];
+    if (!sphere.center_0.allFinite() || !(sphere.radius >= 0) || !(sphere.radius <= kMaxShapeSize) ||
+        !(sphere.center_0.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Error{"spheres[" + std::to_string(i) + "] needs a finite centre within 1e5 m and radius in [0, 1000] m, got radius " +
+                   geometry::FullPrecision(sphere.radius)};
+    world->AddSphere(sphere);
+  }
+  for (size_t i = 0; i < set.boxes.size(); ++i) {
+    const auto& box = set.boxes[i];
+    if (!box.X_0B.matrix().allFinite() || !(box.size.minCoeff() > 0) || !(box.size.maxCoeff() <= kMaxShapeSize) ||
+        !(box.X_0B.translation().cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
+      return Error{"boxes[" + std::to_string(i) + "] needs a finite centre within 1e5 m and sizes in (0, 1000] m"};
+    world->AddBox(box);
+  }
+  for (size_t i = 0; i < set.craters.size(); ++i) {
+    const auto& c = set.craters[i];
+    geometry::Ring ring;
+    for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
+    if (Status e = geometry::ValidatePolygon(ring, static_cast<int>(i)); !e.ok()) return Error{"craters: " + e.message()};
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+    for (const auto& p : c.polygon) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
+    if (!((hi - lo).maxCoeff() <= kMaxShapeSize) || !(lo.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) ||
+        !(hi.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) || !(c.z_hi - c.z_lo <= kMaxShapeSize) ||
+        !(std::abs(c.z_lo) <= kMaxShapeCoordinate) || !(std::abs(c.z_hi) <= kMaxShapeCoordinate))
+      return Error{"craters[" + std::to_string(i) + "]: extent must stay within 1000 m and coordinates within 1e5 m"};
+    if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
+      return Error{"craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) + ", " +
+                   geometry::FullPrecision(c.z_hi)};
+    world->AddPrism(c.polygon, c.z_lo, c.z_hi);
+  }
+  for (size_t i = 0; i < set.moving.size(); ++i) {
+    if (Status e = ValidateMovingObstacle(set.moving[i], static_cast<int>(i)); !e.ok()) return e;
+    for (double tau = 0; tau <= set.horizon + 1e-9; tau += 0.1)
+      world->AddSphere({PredictMovingObstacle(set.moving[i], tau), set.moving[i].radius});
+  }
+  return Status();
+}
+
+// cairnd's tracks as moving obstacles of radius `radius`, for requests with use_tracks.
+void AddTracks(const QueryContext& context, double radius, std::vector<MovingObstacleMsg>* moving) {
+  if (!context.world) return;
+  for (auto o : context.world->moving_obstacles()) {
+    o.radius = radius;
+    moving->push_back(o);
+  }
 }
 
 }  // namespace
@@ -126,58 +199,11 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
                                       ", finite position, non-zero normal and range >= 0 (got range " +
                                       geometry::FullPrecision(s.range) + ")");
   }
-  // Work and range limits (docs/queries.md): FCL's GJK/EPA asserts on shapes many orders of
-  // magnitude apart (a sphere of radius 1e300 next to a 5 cm capsule), so sizes and positions are
-  // bounded here, before any shape reaches FCL; counts bound the work of one step.
-  constexpr double kMaxShapeSize = 1000, kMaxShapeCoordinate = 1e5;
-  constexpr size_t kMaxShapes = 10000;
-  const size_t predicted = r.moving_obstacles.size() * static_cast<size_t>(std::max(0.0, std::min(r.moving_horizon, 60.0)) / 0.1 + 1);
-  if (r.spheres.size() + r.boxes.size() + r.craters.size() + predicted > kMaxShapes)
-    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle shapes (spheres + boxes + craters + " +
-                                    "moving obstacles x horizon / 0.1 s), got " +
-                                    std::to_string(r.spheres.size() + r.boxes.size() + r.craters.size() + predicted));
-  if (r.obstacles.size() > kMaxShapes)
-    return Invalid<Reply>(r.id, "more than " + std::to_string(kMaxShapes) + " obstacle points");
   planning::ArmWorld world;
-  for (size_t i = 0; i < r.spheres.size(); ++i) {
-    const auto& sphere = r.spheres[i];
-    if (!sphere.center_0.allFinite() || !(sphere.radius >= 0) || !(sphere.radius <= kMaxShapeSize) ||
-        !(sphere.center_0.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
-      return Invalid<Reply>(r.id, "spheres[" + std::to_string(i) + "] needs a finite centre within 1e5 m and radius in [0, 1000] m, got radius " +
-                                      geometry::FullPrecision(sphere.radius));
-    world.AddSphere(sphere);
-  }
-  for (size_t i = 0; i < r.boxes.size(); ++i) {
-    if (!r.boxes[i].X_0B.matrix().allFinite() || !(r.boxes[i].size.minCoeff() > 0) || !(r.boxes[i].size.maxCoeff() <= kMaxShapeSize) ||
-        !(r.boxes[i].X_0B.translation().cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
-      return Invalid<Reply>(r.id, "boxes[" + std::to_string(i) + "] needs a finite centre within 1e5 m and sizes in (0, 1000] m");
-    world.AddBox(r.boxes[i]);
-  }
-  for (size_t i = 0; i < r.craters.size(); ++i) {
-    const auto& c = r.craters[i];
-    geometry::Ring ring;
-    for (const auto& p : c.polygon) ring.push_back({p.x(), p.y()});
-    if (Status e = geometry::ValidatePolygon(ring, static_cast<int>(i)); !e.ok()) return Invalid<Reply>(r.id, "craters: " + e.message());
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
-    for (const auto& p : c.polygon) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
-    if (!((hi - lo).maxCoeff() <= kMaxShapeSize) || !(lo.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) ||
-        !(hi.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate) || !(c.z_hi - c.z_lo <= kMaxShapeSize) ||
-        !(std::abs(c.z_lo) <= kMaxShapeCoordinate) || !(std::abs(c.z_hi) <= kMaxShapeCoordinate))
-      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: extent must stay within 1000 m and coordinates within 1e5 m");
-    if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
-      return Invalid<Reply>(r.id, "craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) +
-                                      ", " + geometry::FullPrecision(c.z_hi));
-    world.AddPrism(c.polygon, c.z_lo, c.z_hi);
-  }
+  if (Status e = AddArmObstacles({r.spheres, r.boxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world); !e.ok())
+    return Invalid<Reply>(r.id, e.message());
   if (!r.octree.empty())
     if (Status e = world.LoadOctree(r.octree); !e.ok()) return Invalid<Reply>(r.id, e.message());
-  if (!(r.moving_horizon >= 0 && r.moving_horizon <= 60))
-    return Invalid<Reply>(r.id, "moving_horizon must be in [0, 60] s, got " + geometry::FullPrecision(r.moving_horizon));
-  for (size_t i = 0; i < r.moving_obstacles.size(); ++i) {
-    if (Status e = ValidateMovingObstacle(r.moving_obstacles[i], static_cast<int>(i)); !e.ok()) return Invalid<Reply>(r.id, e.message());
-    for (double tau = 0; tau <= r.moving_horizon + 1e-9; tau += 0.1)
-      world.AddSphere({PredictMovingObstacle(r.moving_obstacles[i], tau), r.moving_obstacles[i].radius});
-  }
   std::vector<planning::ObstaclePoint> points = r.obstacles;
   for (auto& o : points)
     if (o.distance == 0 && o.p_0.allFinite() && o.obstacle_0.allFinite()) o.distance = (o.p_0 - o.obstacle_0).norm();
@@ -204,11 +230,7 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
 
 NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const QueryContext& context) {
   NullSpaceStepRequestMsg r = request;
-  if (r.use_tracks && context.world)
-    for (auto o : context.world->moving_obstacles()) {
-      o.radius = r.track_radius;
-      r.moving_obstacles.push_back(o);
-    }
+  if (r.use_tracks) AddTracks(context, r.track_radius, &r.moving_obstacles);
   if (!r.octree.empty()) {
     auto path = ResolveMapFile(context, request.octree);
     if (!path) return Invalid<NullSpaceStepReplyMsg>(r.id, "octree: " + path.message());
@@ -343,6 +365,72 @@ ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
   reply.status = QueryStatus::kOk;
   reply.message = "forward kinematics of " + std::to_string(n) + " joints";
   return reply;
+}
+
+Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context) {
+  ArmPlanRequestMsg& r = *request;
+  CAIRN_RETURN_IF_ERROR(ResolveArmChain(&r.chain));
+  if (r.use_tracks) AddTracks(context, r.track_radius, &r.moving_obstacles);
+  planning::ArmWorld world;
+  static const std::vector<planning::BoxObstacle> kNoBoxes;
+  CAIRN_RETURN_IF_ERROR(AddArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world));
+  // The map: cairnd's live one (a copy of its .bt stream, taken under the shared lock), or a file
+  // under the context's file policy.
+  if (r.use_map && context.map) {
+    const std::string bytes = context.map->Read([](const perception::WorldModel& m) { return m.BinaryBytes(); });
+    if (Status e = world.AddOctreeBinary(bytes); !e.ok()) return Error{"use_map: " + e.message()};
+  } else if (!r.map.empty()) {
+    auto path = ResolveMapFile(context, r.map);
+    if (!path) return Error{"map: " + path.message()};
+    auto map = perception::WorldModel::Read(*path);
+    if (!map) return Error{"map: " + map.message()};
+    if (Status e = world.AddOctreeBinary(map->BinaryBytes()); !e.ok()) return Error{"map: " + e.message()};
+  } else if (r.use_map) {
+    return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
+                                           : "use_map: this cairnd keeps no world map (started with --no-map)"};
+  }
+  return world;
+}
+
+ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& request, const QueryContext& context) {
+  using Reply = ArmPlanReplyMsg;
+  ArmPlanRequestMsg r = request;
+  auto world = ArmPlanWorld(&r, context);
+  if (!world) return Invalid<Reply>(r.id, world.message());
+  planning::ArmPlanOptions o;
+  o.planner = r.planner;
+  o.seed = r.seed;
+  o.simplify = r.simplify;
+  o.clearance = r.clearance;
+  o.time_limit = r.time_limit;
+  // The deadline bounds OMPL's time too (time spent queued in cairnd counts).
+  const auto deadline = Deadline(context, r.deadline_ms);
+  if (deadline != std::chrono::steady_clock::time_point::max()) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (!(left > 0)) {
+      Reply out;
+      out.id = r.id;
+      out.status = QueryStatus::kTimeout;
+      out.message = "the deadline passed before planning started";
+      return out;
+    }
+    o.time_limit = std::min(o.time_limit, left);
+  }
+  const planning::ArmPlanResult result = planning::PlanArmMotion(r.chain.chain, *world, r.q_start, r.q_goal, o);
+  Reply out;
+  out.id = r.id;
+  out.status = FromPlanner(result.status);
+  out.message = result.message;
+  out.planner = r.planner;
+  out.planning_time = result.planning_time;
+  out.length = result.length;
+  out.min_clearance = result.min_clearance;
+  out.checked_states = result.checked_states;
+  if (!result.waypoints.empty()) {
+    out.waypoints.resize(static_cast<Eigen::Index>(result.waypoints.size()), r.chain.chain.dof());
+    for (size_t i = 0; i < result.waypoints.size(); ++i) out.waypoints.row(static_cast<Eigen::Index>(i)) = result.waypoints[i].transpose();
+  }
+  return out;
 }
 
 }  // namespace cairn::services

@@ -39,6 +39,8 @@ class ArmWorld {
   void AddPrism(const std::vector<Eigen::Vector2d>& polygon, double z_lo, double z_hi);
   /// Loads an OctoMap binary tree; occupied leaves become obstacles. Returns an error message.
   Status LoadOctree(const std::string& path);
+  /// The same from an OctoMap binary stream (`.bt` bytes, e.g. a copy of cairnd's live map).
+  Status AddOctreeBinary(const std::string& bt_bytes);
   int size() const;
 
   /// Nearest point pairs between every link capsule (radius from the chain, default

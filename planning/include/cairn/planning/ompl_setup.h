@@ -2,7 +2,9 @@
 // OMPL problems on Cairn's worlds, for code that drives OMPL itself (ompl::tools::Benchmark in
 // `cairn bench-planners`, users' own OMPL code). Opt-in like ompl_visibility_graph.h: it includes
 // OMPL. PlanWithOmpl (sampling_planner.h) is built on these.
+#include <Eigen/Core>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,8 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include "cairn/geometry/serial_chain.h"
+#include "cairn/planning/arm_world.h"
 #include "cairn/planning/obstacle_map.h"
 #include "cairn/planning/sampling_planner.h"  // StateSpaceSpec
 
@@ -35,6 +39,23 @@ std::vector<Vec2> DensePath(const ompl::geometric::PathGeometric& path, const St
 /// SamplingPlannerNames(); nullptr for an unknown name.
 ompl::base::PlannerPtr MakePlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si,
                                    const ObstacleMap& map);
+
+/// One of SamplingPlannerNames() on any space; nullptr for an unknown name.
+ompl::base::PlannerPtr MakeSamplingPlanner(const std::string& name, const ompl::base::SpaceInformationPtr& si);
+
+/// q_start -> q_goal in the joint space of `chain` (JointBounds' box) among `world`'s obstacles:
+/// a state is valid when every capsule keeps `clearance`, a motion when the conservative
+/// advancement of arm_motion_planner.h certifies it; the joint-space path-length objective.
+/// `chain` and `world` must outlive the setup.
+std::unique_ptr<ompl::geometric::SimpleSetup> MakeArmSetup(const geometry::SerialChain& chain, const ArmWorld& world,
+                                                           const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                                           double clearance, double default_radius = 0.04);
+/// The joint vector of a MakeArmSetup state.
+Eigen::VectorXd JointState(const ompl::base::State* state, int dof);
+
+/// OMPL's RNG seeding and its planners' global state are process-wide: every Cairn call into
+/// OMPL's planners holds this.
+std::mutex& OmplMutex();
 
 /// An OMPL path of R² states through `points` (for planners that answer with a polyline).
 std::shared_ptr<ompl::geometric::PathGeometric> PathThrough(const ompl::base::SpaceInformationPtr& si,

@@ -52,8 +52,9 @@ class PlotFrame {
 void BeginPlot(cairo_t* cr, const PlotFrame& frame, Rgba background = {1, 1, 1, 1});
 /// Ends the clip; draws the plot area's border, ticks with labels ("nice" 1-2-5 steps), the axis
 /// labels (with units, e.g. "x [m]") and the title above the plot.
+/// With `x_categories`, the x axis is a category axis instead: label k under x = k + 0.5.
 void EndPlot(cairo_t* cr, const PlotFrame& frame, const std::string& title, const std::string& x_label,
-             const std::string& y_label);
+             const std::string& y_label, const std::vector<std::string>& x_categories = {});
 
 enum class LegendMark { kLine, kFill, kDot, kSquare, kRing };
 struct LegendEntry {

@@ -10,6 +10,11 @@ namespace cairn::services {
 /// place for presets and defaults.
 Status ResolveArmChain(ArmChainMsg* chain);
 
+/// The obstacles of an arm_plan request as an ArmWorld, validated: spheres, crater columns,
+/// moving obstacles (and the context's tracks for use_tracks), and the map — cairnd's live map for
+/// use_map, else the `map` file under the context's file policy. Also resolves the chain in place.
+Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context);
+
 StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& request);
 /// Obstacles exactly as the request gives them (an `octree` path is opened as is).
 NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& request);

@@ -141,6 +141,39 @@ struct ArmFkReplyMsg : ReplyHeader {
   std::vector<Eigen::Matrix4d> frames;                 // X_0i, i = 1..n (all_frames)
 };
 
+/// `arm_plan`: a collision-free joint-space motion of a DH chain (issue "Planner benchmarks",
+/// item 4; planning/arm_motion_planner.h): OMPL's planners, validity from the capsules against
+/// spheres, crater columns, moving obstacles (swept over `moving_horizon`) and an OctoMap.
+struct ArmPlanRequestMsg {
+  std::string id;
+  ArmChainMsg chain;
+  Eigen::VectorXd q_start, q_goal;
+  std::string planner = "RRTConnect";
+  double time_limit = 1.0;  // [s]
+  unsigned seed = 1;
+  bool simplify = false;
+  double clearance = 0;  // required capsule-to-obstacle clearance [m]
+  std::vector<planning::SphereObstacle> spheres;
+  std::vector<NullSpaceStepRequestMsg::CraterColumn> craters;
+  std::vector<MovingObstacleMsg> moving_obstacles;
+  bool use_tracks = false;
+  double moving_horizon = 0.5, track_radius = 0.1;
+  /// cairnd's live world map (sensor voxels and crater columns); embedded it needs `map`.
+  bool use_map = false;
+  /// A .bt / .ot map file: any path embedded, a plain name in the operator's --maps-dir in cairnd.
+  std::string map;
+  int deadline_ms = 0;
+};
+
+struct ArmPlanReplyMsg : ReplyHeader {
+  Eigen::MatrixXd waypoints;  // one row per waypoint, q_start first, q_goal last
+  double length = 0;          // joint-space length
+  double min_clearance = 0;   // over the densely re-checked path [m] (Infinity: no obstacles)
+  std::string planner;
+  double planning_time = 0;   // [s]
+  int checked_states = 0;
+};
+
 // ArmChainMsg's JSON form (a preset name or {"dh", "limits", "capsules"}) is hand-written
 // (detail/json_custom.h), as is its IDL form (detail/idl_conversions.h).
 CAIRN_FIELDS(ArmFkRequestMsg) {
@@ -234,6 +267,38 @@ CAIRN_FIELDS(NullSpaceStepReplyMsg) {
   CAIRN_FIELD(min_clearance);
   CAIRN_FIELD(obstacles_used);
 }
+
+CAIRN_FIELDS(ArmPlanRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(chain, Required());
+  CAIRN_FIELD(q_start, Required() | MaxSize(64));
+  CAIRN_FIELD(q_goal, Required() | MaxSize(64));
+  CAIRN_FIELD(planner, DefaultWhenZero() | Explain("a planner name"));
+  CAIRN_FIELD(time_limit, DefaultWhenNonPositive() | Explain("a number of seconds"));
+  CAIRN_FIELD(seed, Range(1, 4294967295.0) | DefaultWhenZero() | Explain("a whole number in [1, 4294967295]"));
+  CAIRN_FIELD(simplify);
+  CAIRN_FIELD(clearance);
+  CAIRN_FIELD(spheres, MaxSize(10000));
+  CAIRN_FIELD(craters, MaxSize(10000));
+  CAIRN_FIELD(moving_obstacles, MaxSize(10000));
+  CAIRN_FIELD(use_tracks);
+  CAIRN_FIELD(moving_horizon);
+  CAIRN_FIELD(track_radius, DefaultWhenNonPositive());
+  CAIRN_FIELD(use_map);
+  CAIRN_FIELD_IDL(map, map, map_name, OmitEmpty() | Explain("a file name"));  // `map` is an IDL keyword
+  CAIRN_FIELD(deadline_ms, Range(1, kMaxDeadlineMs) | DefaultWhenNonPositive() | WrittenIf(self.deadline_ms > 0) |
+                               Explain("a whole number of milliseconds in [1, 3600000]"));
+}
+CAIRN_FIELDS(ArmPlanReplyMsg) {
+  CAIRN_REPLY_HEADER_FIELDS();
+  CAIRN_FIELD(waypoints, Always());
+  CAIRN_FIELD(length, Always());
+  CAIRN_FIELD(min_clearance);
+  CAIRN_FIELD(planner, Always() | OmitEmpty());
+  CAIRN_FIELD(planning_time, Always() | WrittenIf(self.planning_time > 0));
+  CAIRN_FIELD(checked_states);
+}
+CAIRN_NAMED_JSON_CODECS(ArmPlan)
 
 CAIRN_FIELDS(SingularityRequestMsg) {
   CAIRN_FIELD(id);

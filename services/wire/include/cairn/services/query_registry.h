@@ -38,7 +38,8 @@ namespace cairn::services {
   X(SingularityQuery, "singularity", Singularity)              \
   X(WorkspaceMapQuery, "workspace_map", WorkspaceMap)          \
   X(MapQueryQuery, "map_query", MapQuery)                      \
-  X(ArmFkQuery, "arm_fk", ArmFk)
+  X(ArmFkQuery, "arm_fk", ArmFk)                              \
+  X(ArmPlanQuery, "arm_plan", ArmPlan)
 
 #define CAIRN_DECLARE_QUERY_TRAIT(Trait, name, Stem)                                          \
   struct Trait {                                                                              \
