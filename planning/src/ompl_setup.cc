@@ -3,7 +3,6 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
@@ -23,6 +22,7 @@
 #include <functional>
 #include <map>
 
+#include "cairn/planning/detail/dubins_state_space.h"
 #include "cairn/planning/ompl_visibility_graph.h"
 #include "cairn/planning/sampling_planner.h"
 
@@ -178,7 +178,7 @@ Vec2 PlanarPosition(const ob::State* s, const StateSpaceSpec& spec) {
 std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, Vec2 goal, const StateSpaceSpec& spec) {
   if (spec.kind == "R2") return MakeR2Setup(map, start, goal);
   std::shared_ptr<ob::SE2StateSpace> space;
-  if (spec.kind == "dubins") space = std::make_shared<ob::DubinsStateSpace>(spec.turning_radius);
+  if (spec.kind == "dubins") space = std::make_shared<detail::DubinsStateSpace>(spec.turning_radius);  // OMPL 1.5.2 asserts
   else space = std::make_shared<ob::ReedsSheppStateSpace>(spec.turning_radius);
   space->setBounds(PlaneBounds(map, start, goal));
   auto ss = std::make_unique<og::SimpleSetup>(space);
