@@ -102,7 +102,11 @@ Vec2 Se2Position(const ob::State* s) {
 double CurveStep(double turning_radius, double chord) { return std::sqrt(8 * turning_radius * chord); }
 
 // Curved motions (Dubins, Reeds-Shepp): the polyline through points of the curve no farther apart
-// than CurveStep, each segment checked exactly.
+// than CurveStep, each segment checked exactly. In a space whose motions are not reversible
+// (Dubins: the curve from b to a is not the one from a to b reversed) a motion is valid only when
+// both curves are clear: OMPL's roadmap planners (PRM, PRM*, LazyPRM*) keep undirected edges and
+// walk an edge checked as a -> b from b to a; without this, bench-planners' independent check
+// found PRM* paths on the runway's Dubins problem that cut a crater.
 class CurveValidator : public ob::MotionValidator {
  public:
   CurveValidator(const ob::SpaceInformationPtr& si, const ObstacleMap& map, double step)
@@ -117,6 +121,24 @@ class CurveValidator : public ob::MotionValidator {
       last_valid.second = 0;
       return false;
     }
+    double reached = 1;
+    bool clear = CurveClear(a, b, &reached);
+    if (clear && !si_->getStateSpace()->hasSymmetricInterpolate()) {
+      double unused = 1;
+      clear = CurveClear(b, a, &unused);
+      if (!clear) reached = 0;  // the way back is blocked: no part of this edge is usable both ways
+    }
+    if (!clear) {
+      last_valid.second = reached;
+      if (last_valid.first) si_->getStateSpace()->interpolate(a, b, reached, last_valid.first);
+    }
+    clear ? ++valid_ : ++invalid_;
+    return clear;
+  }
+
+ private:
+  // The curve a -> b, point by point; on a block, *reached is the fraction clear before it.
+  bool CurveClear(const ob::State* a, const ob::State* b, double* reached) const {
     const double length = si_->distance(a, b);
     const int n = std::max(1, static_cast<int>(std::ceil(length / step_)));
     ob::State* s = si_->allocState();
@@ -129,12 +151,8 @@ class CurveValidator : public ob::MotionValidator {
       clear = !map_.Contains(p) && map_.SegmentClear(previous, p);
       previous = p;
     }
-    if (!clear) {
-      last_valid.second = static_cast<double>(k - 2) / n;
-      if (last_valid.first) si_->getStateSpace()->interpolate(a, b, last_valid.second, last_valid.first);
-    }
+    if (!clear) *reached = static_cast<double>(k - 2) / n;
     si_->freeState(s);
-    clear ? ++valid_ : ++invalid_;
     return clear;
   }
 

@@ -13,6 +13,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -377,10 +378,19 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     // grown by 2 tolerances more keep the curve (and the dense polyline checked below) at the full
     // radius. The R² optimum among the same obstacles is a lower bound for a curved path.
     const bool curved = p.space.kind != "R2";
+    const auto t0 = std::chrono::steady_clock::now();
     const planning::PreparedWorld world(
         p.craters, {p.robot_radius + (curved ? 2 * planning::kCurveChordTolerance : 0.0), 0.02});
+    const double prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const planning::ObstacleMap& map = world.graph().map();
     const planning::PathResult exact = world.Query(p.start, p.goal);
+    // cairnd's case: the graph prepared once per crater set (off the query path), then queries.
+    std::vector<double> query_s;
+    for (int k = 0; k < 21; ++k) {
+      const auto q0 = std::chrono::steady_clock::now();
+      static_cast<void>(world.Query(p.start, p.goal));
+      query_s.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count());
+    }
     json pj = {{"name", p.name}, {"craters", p.craters.size()}, {"obstacle_vertices", map.num_vertices()},
                {"state_space", p.space.kind}};
     if (exact.status != planning::PathStatus::kOk) {
@@ -390,6 +400,8 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
       continue;
     }
     pj["optimal_length"] = exact.length;
+    pj["prepare_s"] = prepare_s;  // growth + visibility graph
+    pj["prepared_query_s"] = Percentile(query_s, 0.5);
     auto setup = planning::MakeSetup(map, p.start, p.goal, p.space);
     ot::Benchmark bench(*setup, p.name);
     // Tallies by planner object (OMPL names some planners differently after setup: kBITstar).

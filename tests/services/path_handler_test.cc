@@ -242,3 +242,41 @@ TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOm
 
 }  // namespace
 }  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+// Roadmap planners keep undirected edges, but a Dubins motion from b to a is not the one from a
+// to b reversed: every edge must be clear both ways. On the runway's end-to-end Dubins problem
+// (where bench-planners' independent check caught PRM* cutting a crater) every PRM* and
+// LazyPRM* path keeps the robot radius from every crater, checked against the craters themselves.
+TEST(PathHandlerTest, RoadmapPlannersGiveClearDubinsPaths) {
+  auto craters = ReadCraterFile(std::string(CAIRN_SOURCE_DIR) + "/data/runway/craters.json");
+  ASSERT_TRUE(craters) << craters.message();
+  World world;
+  ASSERT_TRUE(world.SetCraters(*craters, 1).ok());
+  int solved = 0;
+  for (const std::string planner : {"PRMstar", "LazyPRMstar"})
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      PathRequestMsg r;
+      r.id = planner + std::to_string(seed);
+      r.query = {{-5, 18}, {145, 18}, 2.45, 0.02};
+      r.planner = planner;
+      r.seed = seed;
+      r.time_limit = 0.5;
+      r.state_space = "dubins";
+      r.turning_radius = 2.78;
+      const PathReplyMsg reply = HandlePath(r, world);
+      if (reply.status != QueryStatus::kOk) continue;
+      ++solved;
+      double clearance = INFINITY;
+      for (size_t i = 1; i < reply.path.size(); ++i)
+        for (const auto& c : *craters)
+          clearance = std::min(clearance, geometry::SegmentDistanceToPolygon(c, reply.path[i - 1], reply.path[i]));
+      EXPECT_GE(clearance, 2.45 - 1e-6) << r.id;
+    }
+  EXPECT_GE(solved, 4);
+}
+
+}  // namespace
+}  // namespace cairn::services

@@ -58,7 +58,11 @@ class Endpoint : public dds::DataReaderListener {
       // reply's related sample identity: another client's reply with the same id is not ours.
       if (info.related_sample_identity.writer_guid() != writer_->guid()) return;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_.count(sample.id())) replies_[sample.id()] = sample;
+      if (pending_.count(sample.id()) && !replies_.count(sample.id())) {
+        replies_[sample.id()] = sample;
+      } else {
+        ++unexpected_;  // a second reply to one request, or one that came after its call gave up
+      }
       cv_.notify_all();
     });
   }
@@ -129,6 +133,15 @@ class Endpoint : public dds::DataReaderListener {
   std::condition_variable cv_;
   std::map<std::string, int> pending_;
   std::map<std::string, RepIdl> replies_;
+
+ public:
+  uint64_t unexpected() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return unexpected_;
+  }
+
+ private:
+  uint64_t unexpected_ = 0;
 };
 
 template <typename Q>
@@ -301,6 +314,12 @@ Result<std::unique_ptr<DdsClient>> DdsClient::Create(const DdsConfig& config) {
 
 bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) {
   return impl_->Get(PathQuery{}).WaitMatched(Clock::now() + timeout);
+}
+
+uint64_t DdsClient::UnexpectedReplies() {
+  uint64_t n = 0;
+  ForEachQuery([&](auto q) { n += impl_->Get(q).unexpected(); });
+  return n;
 }
 
 template <typename Q>

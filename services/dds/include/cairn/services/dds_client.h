@@ -30,6 +30,9 @@ class DdsClient {
   /// An Error when no reply came in time.
   template <typename Q>
   Result<typename Q::Reply> Call(typename Q::Request request, std::chrono::milliseconds timeout);
+  /// Replies this client received that no call was waiting for: a second reply to one request,
+  /// or a reply that came after its call had given up (load tests count them as duplicates).
+  uint64_t UnexpectedReplies();
 
   // ---- World map (docs/world_model.md)
   /// Publishes a sensor sample on cairn/sensors/{pointcloud,ultrasonic,skin}; `sample_id` comes

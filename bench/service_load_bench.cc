@@ -1,0 +1,161 @@
+// The service under load (issue "Performance as users see it", item 3): one real cairnd on
+// loopback (2 workers, the default), N concurrent clients — each its own DDS participant and
+// thread, as N robots would be — sending requests back to back for CAIRN_LOAD_SECONDS (default
+// 20) each. Per run: queries/s, round trip p50 / p99 / p99.9, lost replies (calls that timed out)
+// and unexpected ones (a second reply to one request, counted by the client), and, in the same
+// run, the embedded handler's own time for the same request. Path queries on the bundled runway
+// use cairnd's prepared graph; stewart_check is the bundled example. The UDP-only runs (cairnd
+// --no-shm, clients without shared memory) split the transport's share.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "cairn/services/dds_client.h"
+#include "cairn/services/handlers.h"
+#include "cairn/services/json_codec.h"
+#include "cairn/services/world.h"
+#include "cairn/sim/runway.h"
+#include "cairn/testing/cairnd_process.h"
+
+namespace cairn::services {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+constexpr int kDomain = 229;
+
+double Seconds() {
+  const char* s = std::getenv("CAIRN_LOAD_SECONDS");
+  return s ? std::max(0.5, std::atof(s)) : 20.0;
+}
+
+double Percentile(std::vector<double>& v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
+}
+
+PathRequestMsg PathRequest() {
+  PathRequestMsg r;
+  r.query = {{0, 0}, {100 * sim::kFoot, 100 * sim::kFoot}, 2.45, 0.02};  // the paper's route (2A/1)
+  return r;
+}
+
+StewartCheckRequestMsg StewartRequest() {
+  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/stewart_check.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  StewartCheckRequestMsg r;
+  static_cast<void>(StewartCheckQuery::ParseJson(text.str(), &r));
+  return r;
+}
+
+// The embedded handler's time [us] for the same request (p50 of 2000), in this process.
+template <typename Q>
+double EmbeddedMicros(const typename Q::Request& request) {
+  World world;
+  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  static_cast<void>(world.SetCraters(runway->craters, 1));
+  QueryContext context;
+  context.world = &world;
+  static_cast<void>(Handle(request, context));  // the graph, prepared once as cairnd does
+  std::vector<double> us;
+  for (int i = 0; i < 2000; ++i) {
+    const auto t0 = Clock::now();
+    auto reply = Handle(request, context);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    benchmark::DoNotOptimize(reply.status);
+  }
+  return Percentile(us, 0.5);
+}
+
+template <typename Q>
+void RunLoad(benchmark::State& state, const typename Q::Request& request, bool udp_only) {
+  const int clients = static_cast<int>(state.range(0));
+  const int domain = kDomain - (udp_only ? 1 : 0);
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--log-level", "warn"};
+  if (udp_only) args.push_back("--no-shm");
+  testing::CairndProcess server;
+  if (!server.Start(args, 15s)) {
+    state.SkipWithError("cairnd did not start");
+    return;
+  }
+  DdsConfig config;
+  config.domain_id = domain;
+  config.shared_memory = !udp_only;
+  std::vector<std::unique_ptr<DdsClient>> pool;
+  for (int c = 0; c < clients; ++c) {
+    auto client = DdsClient::Create(config);
+    if (!client || !(*client)->WaitForServer(20s)) {
+      state.SkipWithError("a client found no cairnd");
+      return;
+    }
+    auto warm = request;
+    warm.id = "warm-" + std::to_string(c);
+    static_cast<void>((*client)->template Call<Q>(warm, 10s));  // discovery settled, graph prepared
+    pool.push_back(std::move(*client));
+  }
+  const double seconds = Seconds();
+  std::vector<std::vector<double>> us(clients);
+  std::vector<int> lost(clients, 0), failed(clients, 0);
+  for (auto _ : state) {
+    std::atomic<bool> go{false};
+    std::vector<std::thread> threads;
+    for (int c = 0; c < clients; ++c)
+      threads.emplace_back([&, c] {
+        while (!go) std::this_thread::yield();
+        const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+        auto r = request;
+        for (int n = 0; Clock::now() < end; ++n) {
+          r.id = std::to_string(c) + "-" + std::to_string(n);
+          const auto t0 = Clock::now();
+          auto reply = pool[c]->template Call<Q>(r, 5s);
+          const double t = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+          if (!reply) ++lost[c];
+          else if (reply->status != QueryStatus::kOk || reply->id != r.id) ++failed[c];
+          else us[c].push_back(t);
+        }
+      });
+    go = true;
+    for (auto& t : threads) t.join();
+  }
+  std::vector<double> all;
+  int lost_total = 0, failed_total = 0;
+  uint64_t unexpected = 0;
+  for (int c = 0; c < clients; ++c) {
+    all.insert(all.end(), us[c].begin(), us[c].end());
+    lost_total += lost[c];
+    failed_total += failed[c];
+    unexpected += pool[c]->UnexpectedReplies();
+  }
+  state.counters["qps"] = all.size() / seconds;
+  state.counters["p50_us"] = Percentile(all, 0.5);
+  state.counters["p99_us"] = Percentile(all, 0.99);
+  state.counters["p999_us"] = Percentile(all, 0.999);
+  state.counters["replies"] = static_cast<double>(all.size());
+  state.counters["lost"] = lost_total;
+  state.counters["not_ok"] = failed_total;
+  state.counters["unexpected"] = static_cast<double>(unexpected);
+  state.counters["embedded_us"] = EmbeddedMicros<Q>(request);
+  pool.clear();
+  server.Stop(SIGTERM, 10s);
+}
+
+void BM_PathUnderLoad(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), false); }
+void BM_StewartCheckUnderLoad(benchmark::State& state) { RunLoad<StewartCheckQuery>(state, StewartRequest(), false); }
+void BM_PathUnderLoadUdpOnly(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), true); }
+
+BENCHMARK(BM_PathUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_StewartCheckUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PathUnderLoadUdpOnly)->Arg(1)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace cairn::services
+
+BENCHMARK_MAIN();
