@@ -49,6 +49,10 @@ int main(int argc, char** argv) {
   q->add_option("--craters", query.craters_file,
                 "world crater set for embedded queries (default: bundled runway)");
   q->add_option("--timeout-ms", query.timeout_ms, "DDS reply timeout");
+  q->add_option("--repeat", query.repeat,
+                "send each request N times (ids ID-0 .. ID-N-1) and print one JSON line of round-trip statistics "
+                "(p50/p90/p99/max in us, replies OK, not OK, lost) instead of the replies")
+      ->check(CLI::Range(0, 10000000));
   query_dds.Add(q);
 
   DemoArgs demo;

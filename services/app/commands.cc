@@ -3,6 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -108,6 +109,45 @@ std::string Print(const std::string& json, const QueryArgs& args) {
 
 // One request document, answered embedded or by cairnd; prints the reply (JSON) and returns the
 // exit code.
+// `--repeat N`: the request N times (ids ID-k), one JSON line of round-trip statistics [us] — a
+// latency probe across hosts, with and without security (scripts/bench-hosts). Exit 0 when
+// every reply was OK.
+template <typename Q>
+int RepeatQuery(typename Q::Request request, const QueryArgs& args, DdsClient* client) {
+  const std::string id = request.id.empty() ? std::string(Q::kName) : request.id;
+  std::vector<double> us;
+  int not_ok = 0, lost = 0;
+  std::string last_message;
+  if (args.server) {  // discovery and the first write's race with it are not the round trip
+    request.id = id + "-warmup";
+    static_cast<void>(client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms)));
+  }
+  for (int k = 0; k < args.repeat; ++k) {
+    request.id = id + "-" + std::to_string(k);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
+                             : AnswerEmbedded<Q>(request, args);
+    const double t = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (!reply) {
+      ++lost;
+      last_message = reply.message();
+    } else if (reply->status != QueryStatus::kOk) {
+      ++not_ok;
+      last_message = reply->message;
+    } else {
+      us.push_back(t);
+    }
+  }
+  std::sort(us.begin(), us.end());
+  const auto at = [&](double p) { return us.empty() ? 0.0 : us[std::min(us.size() - 1, static_cast<size_t>(p * us.size()))]; };
+  nlohmann::json j = {{"type", Q::kName}, {"id", id},         {"repeat", args.repeat}, {"ok", us.size()},
+                      {"not_ok", not_ok}, {"lost", lost},     {"p50_us", at(0.5)},     {"p90_us", at(0.9)},
+                      {"p99_us", at(0.99)}, {"max_us", us.empty() ? 0.0 : us.back()}, {"server", args.server}};
+  if (!last_message.empty()) j["last_failure"] = last_message;
+  std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  return lost ? kExitError : not_ok ? kExitStatus : kExitOk;
+}
+
 template <typename Q>
 int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
   typename Q::Request request;
@@ -122,6 +162,7 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
     own = std::move(*created);
     client = own.get();
   }
+  if (args.repeat > 0) return RepeatQuery<Q>(request, args, client);
   auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
                            : AnswerEmbedded<Q>(request, args);
   if (!reply) {

@@ -15,6 +15,7 @@ struct QueryArgs {
   std::string craters_file;  // world crater set for embedded queries (default: bundled runway)
   int timeout_ms = 10000;
   bool compact = false;  // each reply on one line (set for --lines)
+  int repeat = 0;        // > 0: send each request this many times, print round-trip statistics only
 };
 int RunQuery(const QueryArgs& args, const services::DdsConfig& dds);
 
