@@ -1704,6 +1704,32 @@ TEST(CairnCliTest, EveryCommandPrintsOneJsonSummaryWithJson) {
   EXPECT_NE(f.value("error", std::string()).find("missing.json"), std::string::npos) << failed;
 }
 
+// `cairn query --repeat N`: one line of round-trip statistics instead of N replies, the counts
+// adding up, and a request that fails every time counted as not OK with exit 3.
+TEST(CairnCliTest, QueryRepeatPrintsRoundTripStatistics) {
+  const std::string ex = std::string(CAIRN_SOURCE_DIR) + "/docs/examples/";
+  auto [code, out] = RunCli("query --repeat 7 " + ex + "stewart_check.json", /*stdout_only=*/true);
+  EXPECT_EQ(code, 0) << out;
+  const auto j = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  EXPECT_EQ(j["repeat"], 7);
+  EXPECT_EQ(j["ok"], 7);
+  EXPECT_EQ(j["lost"], 0);
+  EXPECT_EQ(j["type"], "stewart_check");
+  EXPECT_GT(j["p50_us"].get<double>(), 0);
+  EXPECT_LE(j["p50_us"].get<double>(), j["p99_us"].get<double>());
+  EXPECT_LE(j["p99_us"].get<double>(), j["max_us"].get<double>());
+  const std::string bad = ::testing::TempDir() + "/repeat_" + std::to_string(getpid()) + ".json";
+  std::ofstream(bad) << R"({"type": "arm_fk", "id": "short", "chain": "rr1207", "q": [0, 0]})";
+  auto [bad_code, bad_out] = RunCli("query --repeat 3 " + bad, true);
+  EXPECT_EQ(bad_code, 3) << bad_out;
+  const auto b = nlohmann::json::parse(bad_out, nullptr, false);
+  ASSERT_FALSE(b.is_discarded()) << bad_out;
+  EXPECT_EQ(b["not_ok"], 3);
+  EXPECT_EQ(b["ok"], 0);
+  EXPECT_NE(b.value("last_failure", std::string()).find("q"), std::string::npos) << bad_out;
+}
+
 TEST(CairnCliTest, HelpShowsEveryDefault) {
   for (const std::string sub : {"play", "simulate-track", "arm-map", "build-map", "render"}) {
     auto [code, help] = RunCli(sub + " --help", true);
