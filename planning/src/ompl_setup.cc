@@ -102,15 +102,18 @@ Vec2 Se2Position(const ob::State* s) {
 double CurveStep(double turning_radius, double chord) { return std::sqrt(8 * turning_radius * chord); }
 
 // Curved motions (Dubins, Reeds-Shepp): the polyline through points of the curve no farther apart
-// than CurveStep, each segment checked exactly. In a space whose motions are not reversible
-// (Dubins: the curve from b to a is not the one from a to b reversed) a motion is valid only when
-// both curves are clear: OMPL's roadmap planners (PRM, PRM*, LazyPRM*) keep undirected edges and
-// walk an edge checked as a -> b from b to a; without this, bench-planners' independent check
-// found PRM* paths on the runway's Dubins problem that cut a crater.
+// than CurveStep, each segment checked exactly. With `both_ways` (set for the roadmap planners,
+// WalksEdgesBothWays) in a space whose motions are not reversible (Dubins: the curve from b to a
+// is not the one from a to b reversed) a motion is valid only when both curves are clear: PRM,
+// PRM* and LazyPRM* keep undirected edges and walk an edge checked as a -> b from b to a; without
+// this, bench-planners' independent check found PRM* paths on the runway's Dubins problem that cut
+// a crater. Tree planners grow directed edges and keep the one-way check (both ways would refuse
+// most motions into a goal with a fixed heading).
 class CurveValidator : public ob::MotionValidator {
  public:
   CurveValidator(const ob::SpaceInformationPtr& si, const ObstacleMap& map, double step)
       : ob::MotionValidator(si), map_(map), step_(step) {}
+  void set_both_ways(bool both) { both_ways_ = both; }
   bool checkMotion(const ob::State* a, const ob::State* b) const override {
     std::pair<ob::State*, double> unused{nullptr, 0};
     return checkMotion(a, b, unused);
@@ -123,7 +126,7 @@ class CurveValidator : public ob::MotionValidator {
     }
     double reached = 1;
     bool clear = CurveClear(a, b, &reached);
-    if (clear && !si_->getStateSpace()->hasSymmetricInterpolate()) {
+    if (clear && both_ways_ && !si_->getStateSpace()->hasSymmetricInterpolate()) {
       double unused = 1;
       clear = CurveClear(b, a, &unused);
       if (!clear) reached = 0;  // the way back is blocked: no part of this edge is usable both ways
@@ -137,6 +140,7 @@ class CurveValidator : public ob::MotionValidator {
   }
 
  private:
+  bool both_ways_ = false;
   // The curve a -> b, point by point; on a block, *reached is the fraction clear before it.
   bool CurveClear(const ob::State* a, const ob::State* b, double* reached) const {
     const double length = si_->distance(a, b);
@@ -267,6 +271,14 @@ ob::PlannerPtr MakeSamplingPlanner(const std::string& name, const ob::SpaceInfor
 ob::PlannerPtr MakePlanner(const std::string& name, const ob::SpaceInformationPtr& si, const ObstacleMap& map) {
   if (name == "visibility_graph") return std::make_shared<OmplVisibilityGraph>(si, map);
   return MakeSamplingPlanner(name, si);
+}
+
+bool WalksEdgesBothWays(const std::string& planner) {
+  return planner == "PRM" || planner == "PRMstar" || planner == "LazyPRMstar";
+}
+
+void CheckMotionsBothWays(const ob::SpaceInformationPtr& si, bool both) {
+  if (auto curve = std::dynamic_pointer_cast<CurveValidator>(si->getMotionValidator())) curve->set_both_ways(both);
 }
 
 std::mutex& OmplMutex() {

@@ -55,6 +55,7 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
   const auto setup = MakeSetup(map, start, goal, space);
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
+  CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
   const ob::PlannerStatus status = ss.solve(o.time_limit);
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {

@@ -178,6 +178,14 @@ struct PlannerTally {
   double best_length = INFINITY;
 };
 
+// The spec's name of a planner instance (OMPL renames some after setup: kBITstar).
+std::string PlannerNameOf(const ob::Planner* planner, const std::vector<ob::PlannerPtr>& instances,
+                          const std::vector<std::string>& names) {
+  for (size_t k = 0; k < instances.size() && k < names.size(); ++k)
+    if (instances[k].get() == planner) return names[k];
+  return "";
+}
+
 // Box plots of one problem's runs, one box per planner: time always, optimality ratio when the
 // problem has an optimum (R²).
 Status WriteBoxes(const std::string& out_dir, const std::string& problem, const std::vector<ob::PlannerPtr>& instances,
@@ -422,6 +430,11 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     const int total = runs * static_cast<int>(planners.size());
     // Cairn's run properties: the optimum, the run's exact length and ratio, and an independent
     // clearance check against the original craters (not the validator's grown polygons).
+    // Roadmap planners walk edges both ways: their Dubins motions must be clear both ways.
+    bench.setPreRunEvent([&](const ob::PlannerPtr& planner) {
+      planning::CheckMotionsBothWays(setup->getSpaceInformation(),
+                                     planning::WalksEdgesBothWays(PlannerNameOf(planner.get(), instances, planners)));
+    });
     bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ot::Benchmark::RunProperties& run) {
       PlannerTally& t = tally[planner.get()];
       ++t.runs;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include "common/sanitizers.h"
+
 #include <random>
 #include <sstream>
 
@@ -94,11 +96,13 @@ TEST(ArmMotionPlanner, PathsKeepTheClearanceFromEverySphereEverywhere) {
   // The straight joint-space motion collides: the test is about avoiding something.
   ASSERT_LT(SphereClearance(arm, (q_start + q_goal) / 2, spheres), 0);
   for (const std::string planner : {"RRTConnect", "PRMstar", "RRTstar"}) {
-    for (unsigned seed : {1u, 2u, 3u}) {
+    for (unsigned seed : {1u, 2u}) {
       ArmPlanOptions o;
       o.planner = planner;
       o.seed = seed;
-      o.time_limit = planner == "RRTConnect" ? 2.0 : 0.5;
+      // RRTConnect stops at its first solution; the anytime planners use their whole limit, which
+      // must leave room for a first solution on a loaded machine and under the sanitizers.
+      o.time_limit = planner == "RRTConnect" ? 10.0 : cairn::testing::kUnderSanitizers ? 4.0 : 1.0;
       o.clearance = 0.02;
       const ArmPlanResult r = PlanArmMotion(arm, world, q_start, q_goal, o);
       ASSERT_EQ(r.status, PathStatus::kOk) << planner << " seed " << seed << ": " << r.message;

@@ -53,6 +53,13 @@ std::unique_ptr<ompl::geometric::SimpleSetup> MakeArmSetup(const geometry::Seria
 /// The joint vector of a MakeArmSetup state.
 Eigen::VectorXd JointState(const ompl::base::State* state, int dof);
 
+/// Whether `planner` keeps undirected edges (PRM, PRM*, LazyPRM*) and so may walk a motion checked
+/// a -> b from b to a.
+bool WalksEdgesBothWays(const std::string& planner);
+/// For MakeSetup's curved spaces whose motions are not reversible (Dubins): whether a motion must
+/// be clear both ways. Set it for the planners that WalksEdgesBothWays before they plan.
+void CheckMotionsBothWays(const ompl::base::SpaceInformationPtr& si, bool both);
+
 /// OMPL's RNG seeding and its planners' global state are process-wide: every Cairn call into
 /// OMPL's planners holds this.
 std::mutex& OmplMutex();
