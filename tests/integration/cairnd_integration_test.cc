@@ -1015,6 +1015,39 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
 }
 
 
+// A long-lived client keeps working across a cairnd crash and restart without being restarted
+// itself (issue "Beyond one machine"): while cairnd is down its calls fail within their timeout
+// (an error, not a hang), and after the restart the same DdsClient is answered again — by the new
+// process, found by Fast DDS's unicast discovery on the loopback profile. UDP only, as above.
+TEST_F(CairndTest, ALongLivedClientIsAnsweredByARestartedCairnd) {
+  DdsConfig udp = Config();
+  udp.shared_memory = false;
+  StartServer({"--no-shm"});
+  auto created = DdsClient::Create(udp);
+  ASSERT_TRUE(created) << created.message();
+  std::unique_ptr<DdsClient> client = std::move(*created);
+  PathRequestMsg r = Request("before", {0, 0}, {30.48, 30.48}, 2.45);
+  auto before = client->Call<PathQuery>(r, 20s);
+  ASSERT_TRUE(before) << before.message();
+  ASSERT_EQ(before->status, QueryStatus::kOk) << before->message;
+  server_.Stop(SIGKILL, 10s);
+  r.id = "down";
+  const auto t_down = std::chrono::steady_clock::now();
+  auto down = client->Call<PathQuery>(r, 2s);
+  EXPECT_FALSE(down) << "answered with no cairnd running";
+  EXPECT_LT(std::chrono::steady_clock::now() - t_down, 5s) << "a call without a server must end at its timeout";
+  StartServer({"--no-shm"});
+  const auto t_up = std::chrono::steady_clock::now();
+  r.id = "after";
+  auto after = client->Call<PathQuery>(r, 30s);
+  const double recovered = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_up).count();
+  ASSERT_TRUE(after) << after.message();
+  EXPECT_EQ(after->id, "after");
+  EXPECT_EQ(after->status, QueryStatus::kOk) << after->message;
+  EXPECT_EQ(after->length, before->length);
+  std::printf("the same client was answered %.2f s after cairnd was ready again\n", recovered);
+}
+
 // ---- "One query, declared once" and "Hostile input" over DDS
 
 // A handler that throws answers INTERNAL_ERROR at once (it used to log and send nothing, so the
