@@ -8,11 +8,14 @@
 #        cairnd's map equals an offline build of its log
 # cut:   the vehicle's link down for 10 s in mid-stream, then up: the stream resumes by itself,
 #        nothing acknowledged is lost
+# tbf:   the vehicle's link limited to 2 Mbit/s each way (tc tbf, 400 ms of queue): the log played
+#        3 times, every sample acknowledged, nothing lost, the map = the offline build
 set -euo pipefail
 source "$(dirname "$0")/../hosts/scaffold.sh"
 LOG=$SRC/data/world/sensors.cairnlog
 hosts_available || exit 77
-command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }
+if [ "$CASE" = loss ]; then command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }; fi
+command -v tc > /dev/null || { echo "SKIP: tc (Debian iproute2) missing"; exit 77; }
 hosts_up server vehicle
 dep() { echo --profile deployment --interface "$(addr "$1")"; }
 
@@ -68,6 +71,19 @@ EOF
     echo "stream resumed $(echo "$(date +%s.%N) - $up" | bc) s after the link came back"
     wait "$PLAY" || fail "play did not survive the 10 s cut: $(tail -3 "$WORK/play.log")"
     seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+    ;;
+  tbf)
+    # Both directions of the vehicle's link: its own eth0 (egress) and the bridge port facing it.
+    on vehicle tc qdisc add dev eth0 root tbf rate 2mbit burst 16kb latency 400ms
+    ip -n "${HOSTS_PREFIX}-br" link show p2 > /dev/null 2>&1 || fail "no bridge port p2 for the vehicle"
+    ip -n "${HOSTS_PREFIX}-br" link set p2 up
+    ip netns exec "${HOSTS_PREFIX}-br" tc qdisc add dev p2 root tbf rate 2mbit burst 16kb latency 400ms
+    t0=$(date +%s.%N)
+    play 3
+    seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+    on vehicle tc qdisc show dev eth0 | grep -q tbf || fail "the rate limit is not in place"
+    rate=$(echo "3 * $(stat -c %s "$LOG") * 8 / $seconds / 1000000" | bc -l)
+    printf 'limited to 2 Mbit/s: %.2f Mbit/s of log payload acknowledged\n' "$rate"
     ;;
   *) fail "unknown case $CASE" ;;
 esac
