@@ -18,6 +18,7 @@ struct DdsFlags {
   std::string security;
   std::vector<std::string> interfaces;
   std::vector<std::string> discovery_servers;
+  int udp_max_message = 0;
 
   void Add(CLI::App* app) {
     app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
@@ -36,6 +37,10 @@ struct DdsFlags {
                     "deployment profile: discover through Fast DDS discovery servers IP:PORT[,IP:PORT] "
                     "(the i-th started as `fastdds discovery -i i -l IP -p PORT`) instead of multicast")
         ->delimiter(',');
+    app->add_option("--udp-max-message", udp_max_message,
+                    "largest UDP datagram to send [bytes] (0: Fast DDS's 65500); below a slow link's queue, "
+                    "RTPS fragments samples itself")
+        ->check(CLI::Range(0, 65500));
     app->add_option("--security", security,
                     "DDS Security: this participant's folder from `cairn security init/add` (DIR/NAME): "
                     "authentication, access control and encryption on");
@@ -54,6 +59,9 @@ struct DdsFlags {
     if (!security.empty()) config.security = security;
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
+    if (udp_max_message > 0) config.udp_max_message_size = udp_max_message;
+    if (config.udp_max_message_size != 0 && !(config.udp_max_message_size >= 1024 && config.udp_max_message_size <= 65500))
+      return Error{"udp_max_message_size must be 0 or in [1024, 65500] bytes, got " + std::to_string(config.udp_max_message_size)};
     for (const auto& server : config.discovery_servers)
       CAIRN_RETURN_IF_ERROR(services::CheckDiscoveryServer(server));
     if (!config.discovery_servers.empty() && config.profile != services::TransportProfile::kDeployment)

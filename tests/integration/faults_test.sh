@@ -10,6 +10,7 @@
 #        nothing acknowledged is lost
 # tbf:   the vehicle's link limited to 2 Mbit/s each way (tc tbf, 400 ms of queue): the log played
 #        3 times, every sample acknowledged, nothing lost, the map = the offline build
+# tbf_short: the same with 50 ms of queue and datagrams of at most 8 KB on both sides
 set -euo pipefail
 source "$(dirname "$0")/../hosts/scaffold.sh"
 LOG=$SRC/data/world/sensors.cairnlog
@@ -17,7 +18,9 @@ hosts_available || exit 77
 if [ "$CASE" = loss ]; then command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }; fi
 command -v tc > /dev/null || { echo "SKIP: tc (Debian iproute2) missing"; exit 77; }
 hosts_up server vehicle
-dep() { echo --profile deployment --interface "$(addr "$1")"; }
+UDP_MAX=""
+[ "$CASE" = tbf_short ] && UDP_MAX=8192
+dep() { echo --profile deployment --interface "$(addr "$1")" ${UDP_MAX:+--udp-max-message $UDP_MAX}; }
 
 ip netns exec "${HOSTS_PREFIX}-server" "$CAIRND" --domain "$DOMAIN" $(dep server) --empty --data-dir "$WORK/data" \
   > "$WORK/cairnd.log" 2>&1 &
@@ -84,6 +87,17 @@ EOF
     on vehicle tc qdisc show dev eth0 | grep -q tbf || fail "the rate limit is not in place"
     rate=$(echo "3 * $(stat -c %s "$LOG") * 8 / $seconds / 1000000" | bc -l)
     printf 'limited to 2 Mbit/s: %.2f Mbit/s of log payload acknowledged\n' "$rate"
+    ;;
+  tbf_short)
+    # 50 ms of queue (12.5 KB): a 64 KB datagram never passes whole, so both sides send datagrams
+    # of at most 8 KB (--udp-max-message) and RTPS fragments the samples itself.
+    on vehicle tc qdisc add dev eth0 root tbf rate 2mbit burst 16kb latency 50ms
+    ip netns exec "${HOSTS_PREFIX}-br" tc qdisc add dev p2 root tbf rate 2mbit burst 16kb latency 50ms
+    t0=$(date +%s.%N)
+    play 3
+    seconds=$(echo "$(date +%s.%N) - $t0" | bc)
+    rate=$(echo "3 * $(stat -c %s "$LOG") * 8 / $seconds / 1000000" | bc -l)
+    printf 'limited to 2 Mbit/s with 50 ms of queue: %.2f Mbit/s of log payload acknowledged\n' "$rate"
     ;;
   *) fail "unknown case $CASE" ;;
 esac

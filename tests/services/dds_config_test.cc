@@ -60,5 +60,30 @@ TEST(DdsConfig, LoopbackIsUnicastOn127001WithOrWithoutSharedMemory) {
   EXPECT_NE(refused.message().find(bad), std::string::npos) << refused.message();
 }
 
+// udp_max_message_size (slow links with short queues, Faults.tbf_short) reaches the UDP transport
+// in both profiles; 0 keeps Fast DDS's default and, on the deployment profile without interfaces,
+// its builtin transports.
+TEST(DdsConfig, UdpMaxMessageSizeReachesTheTransport) {
+  auto config = LoadDdsConfig(WriteConfig("udp_max", R"({"udp_max_message_size": 8192})"));
+  ASSERT_TRUE(config) << config.message();
+  EXPECT_EQ(config->udp_max_message_size, 8192);
+  for (const auto profile : {TransportProfile::kLoopback, TransportProfile::kDeployment}) {
+    DdsConfig c = *config;
+    c.profile = profile;
+    const auto qos = detail::MakeParticipantQos(c);
+    EXPECT_FALSE(qos.transport().use_builtin_transports);
+    int udp = 0;
+    for (const auto& t : qos.transport().user_transports)
+      if (auto u = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(t)) {
+        ++udp;
+        EXPECT_EQ(u->maxMessageSize, 8192u);
+      }
+    EXPECT_EQ(udp, 1);
+  }
+  DdsConfig deployment;
+  deployment.profile = TransportProfile::kDeployment;
+  EXPECT_TRUE(detail::MakeParticipantQos(deployment).transport().use_builtin_transports);
+}
+
 }  // namespace
 }  // namespace cairn::services

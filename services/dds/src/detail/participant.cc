@@ -74,12 +74,13 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   if (config.profile == TransportProfile::kDeployment) {
     for (const auto& peer : config.initial_peers)
       qos.wire_protocol().builtin.initialPeersList.push_back(Udp4(peer));
-    if (!config.interfaces.empty()) {
-      // Only the named interfaces, over UDP (shared memory would join processes of this host
-      // whatever their network, e.g. the test hosts' namespaces).
+    if (!config.interfaces.empty() || config.udp_max_message_size > 0) {
+      // Only the named interfaces (or all), over UDP (shared memory would join processes of this
+      // host whatever their network, e.g. the test hosts' namespaces).
       qos.transport().use_builtin_transports = false;
       auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
       for (const auto& address : config.interfaces) udp->interfaceWhiteList.emplace_back(address);
+      if (config.udp_max_message_size > 0) udp->maxMessageSize = static_cast<uint32_t>(config.udp_max_message_size);
       qos.transport().user_transports.push_back(udp);
     }
     if (!config.discovery_servers.empty()) {
@@ -104,6 +105,7 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
   udp->maxInitialPeersRange = static_cast<uint32_t>(config.max_initial_peers_range);
+  if (config.udp_max_message_size > 0) udp->maxMessageSize = static_cast<uint32_t>(config.udp_max_message_size);
   qos.transport().user_transports.push_back(udp);
   if (config.shared_memory)
     qos.transport().user_transports.push_back(

@@ -33,6 +33,10 @@ struct DdsConfig {
   /// dies without cleaning up (kill -9; fixed upstream in 2.10+, eProsima/Fast-DDS#3759): a site
   /// that expects such crashes, and the kill -9 test, turn it off.
   bool shared_memory = true;
+  /// Largest UDP datagram this participant sends [bytes] (0: Fast DDS's 65,500). Samples larger
+  /// than it are fragmented by RTPS itself. Set it below the queue of a slow link (a `tc tbf`
+  /// queue of 12.5 KB never passes a 64 KB datagram whole: docs/security.md, Faults.tbf).
+  int udp_max_message_size = 0;
   std::string participant_name = "cairn";
   /// DDS Security: a participant's folder made by `cairn security init/add` (empty: no security).
   /// Turns on the builtin PKI-DH authentication, Access-Permissions access control and
@@ -41,7 +45,8 @@ struct DdsConfig {
 };
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
-/// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...], "discovery_servers": ["IP:PORT"]};
+/// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...], "discovery_servers": ["IP:PORT"],
+/// "udp_max_message_size": 8192};
 /// missing fields
 /// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
