@@ -226,3 +226,24 @@ TEST(Singularity, Puma560KnownSingularConfigurations) {
 
 }  // namespace
 }  // namespace cairn::geometry
+
+namespace cairn::geometry {
+namespace {
+
+// A fixed DH angle far outside any turn (1e300 rad, or 1e20 quarter turns): cos/sin are taken
+// numerically instead of through a quarter-turn count that does not fit a long (undefined
+// behaviour the query_idl fuzzer found; UBSan halts this test if it comes back).
+TEST(SymbolicSingularity, HugeFixedAnglesAreNumbersNotUndefinedBehaviour) {
+  for (const char* angle : {"1e300", "-1e300", "1.5707963267948966e20"}) {
+    std::vector<SymbolicDhJoint> joints(2);
+    joints[0].a = "a1";
+    joints[1].a = "a2";
+    joints[1].alpha = angle;
+    const auto s = AnalyzeSingularitySymbolic(joints, {}, 2, 2);
+    ASSERT_TRUE(s) << angle << ": " << s.message();
+    EXPECT_FALSE(s->det_weighted.empty()) << angle;
+  }
+}
+
+}  // namespace
+}  // namespace cairn::geometry

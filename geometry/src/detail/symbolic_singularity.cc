@@ -45,7 +45,9 @@ std::pair<ex, ex> CosSin(const std::string& text, Context& ctx) {
   const double v = std::strtod(text.c_str(), &end);
   if (end && *end == '\0' && !text.empty()) {
     const double k = v / (M_PI / 2);
-    if (std::abs(k - std::round(k)) < 1e-9) {
+    // |k| bounded before the cast: an angle such as 1e300 is a double, not a long (UB; found by
+    // the query_idl fuzzer).
+    if (std::abs(k) < 1e15 && std::abs(k - std::round(k)) < 1e-9) {
       static const int kCos[4] = {1, 0, -1, 0}, kSin[4] = {0, 1, 0, -1};
       const int i = ((static_cast<long>(std::round(k)) % 4) + 4) % 4;
       return {kCos[i], kSin[i]};
