@@ -173,17 +173,8 @@ std::unique_ptr<og::SimpleSetup> MakeArmSetup(const SerialChain& chain, const Ar
 ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
                             const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
   ArmPlanResult r;
-  const auto& names = SamplingPlannerNames();
-  if (std::find(names.begin(), names.end(), o.planner) == names.end()) {
-    r.message = "unknown planner \"" + o.planner + "\"; known: " + SamplingPlannerList();
-    return r;
-  }
-  if (!(o.time_limit > 0 && o.time_limit <= 3600)) {
-    r.message = "time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(o.time_limit);
-    return r;
-  }
-  if (o.seed == 0) {
-    r.message = "seed must be positive";
+  if (Status bad = CheckSamplingRequest(o.planner, o.time_limit, o.seed); !bad.ok()) {
+    r.message = bad.message();
     return r;
   }
   if (!(o.clearance >= 0 && o.clearance <= 100)) {

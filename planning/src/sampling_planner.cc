@@ -28,19 +28,20 @@ double Length(const std::vector<Vec2>& path) {
 
 }  // namespace
 
+Status CheckSamplingRequest(const std::string& planner, double time_limit, unsigned seed, const std::string& also_known) {
+  const auto& names = SamplingPlannerNames();
+  if (std::find(names.begin(), names.end(), planner) == names.end())
+    return Error{"unknown planner \"" + planner + "\"; known: " + also_known + SamplingPlannerList()};
+  if (!(time_limit > 0 && time_limit <= 3600))
+    return Error{"time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(time_limit)};
+  if (seed == 0) return Error{"seed must be positive"};
+  return Status();
+}
+
 PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const SamplingPlannerOptions& o) {
   PathResult r;
-  const auto& names = SamplingPlannerNames();
-  if (std::find(names.begin(), names.end(), o.planner) == names.end()) {
-    r.message = "unknown planner \"" + o.planner + "\"; known: visibility_graph, " + SamplingPlannerList();
-    return r;
-  }
-  if (!(o.time_limit > 0 && o.time_limit <= 3600)) {
-    r.message = "time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(o.time_limit);
-    return r;
-  }
-  if (o.seed == 0) {
-    r.message = "seed must be positive";
+  if (Status bad = CheckSamplingRequest(o.planner, o.time_limit, o.seed, "visibility_graph, "); !bad.ok()) {
+    r.message = bad.message();
     return r;
   }
   const StateSpaceSpec space{o.state_space, o.turning_radius, o.start_yaw, o.goal_yaw};

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/result.h"
 #include "cairn/planning/obstacle_map.h"
 #include "cairn/planning/visibility_graph.h"
 
@@ -47,6 +48,11 @@ struct SamplingPlannerOptions {
 const std::vector<std::string>& SamplingPlannerNames();
 /// "RRTConnect, RRTstar, ..." for error messages.
 std::string SamplingPlannerList();
+
+/// Ok when `planner` is one of SamplingPlannerNames(), time_limit in (0, 3600] s and seed > 0; else
+/// what is wrong, the known planners listed after `also_known` (e.g. "visibility_graph, ").
+Status CheckSamplingRequest(const std::string& planner, double time_limit, unsigned seed,
+                            const std::string& also_known = "");
 
 /// Plans start -> goal among `map`'s obstacles in R² (bounds: the obstacles, start and goal, with a
 /// margin). OK with an exact solution; TIMEOUT (best length found in the message) when OMPL found
