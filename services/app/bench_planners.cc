@@ -178,6 +178,25 @@ struct PlannerTally {
   double best_length = INFINITY;
 };
 
+// A REAL run property as OMPL's log keeps it: full precision.
+std::string Real(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+// OMPL's Benchmark with the spec's limits: no progress display, no console file in the working
+// directory, lengths of the planners' own (unsimplified) paths.
+void RunBenchmark(ot::Benchmark& bench, double time_limit, double memory_mb, int runs) {
+  ot::Benchmark::Request request(time_limit, memory_mb, runs);
+  request.displayProgress = false;
+  request.saveConsoleOutput = false;
+  request.simplify = false;
+  bench.benchmark(request);
+  std::fprintf(stderr, "\n");
+}
+
 // The spec's name of a planner instance (OMPL renames some after setup: kBITstar).
 std::string PlannerNameOf(const ob::Planner* planner, const std::vector<ob::PlannerPtr>& instances,
                           const std::vector<std::string>& names) {
@@ -265,21 +284,13 @@ int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, 
       ++t.solved;
       t.all_clear = t.all_clear && clear;
       t.lengths.push_back(solution->length());
-      std::ostringstream c;
-      c.precision(17);
-      c << clearance;
-      run["min clearance REAL"] = c.str();
+      run["min clearance REAL"] = Real(clearance);
       run["clear BOOLEAN"] = clear ? "1" : "0";
     }
     if (run.count("time REAL")) t.times.push_back(std::stod(run.at("time REAL")));
     std::fprintf(stderr, "\rbench-planners %s: %d/%d runs", p.name.c_str(), ++done, total);
   });
-  ot::Benchmark::Request r(time_limit, memory_mb, runs);
-  r.displayProgress = false;
-  r.saveConsoleOutput = false;
-  r.simplify = false;
-  bench.benchmark(r);
-  std::fprintf(stderr, "\n");
+  RunBenchmark(bench, time_limit, memory_mb, runs);
   const std::string log = out_dir + "/" + p.name + ".log";
   if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
   pj["log"] = log;
@@ -457,23 +468,14 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
         t.lengths.push_back(length);
         t.ratios.push_back(length / exact.length);
         if (length < t.best_length) t.best_length = length, t.best = path;
-        std::ostringstream l, r;
-        l.precision(17), r.precision(17);
-        l << length;
-        r << length / exact.length;
-        run["exact solution length REAL"] = l.str();
-        run["optimality ratio REAL"] = r.str();
+        run["exact solution length REAL"] = Real(length);
+        run["optimality ratio REAL"] = Real(length / exact.length);
         run["clear BOOLEAN"] = clear ? "1" : "0";
       }
       if (run.count("time REAL")) t.times.push_back(std::stod(run.at("time REAL")));
       std::fprintf(stderr, "\rbench-planners %s: %d/%d runs", p.name.c_str(), ++done, total);
     });
-    ot::Benchmark::Request request(time_limit, memory_mb, runs);
-    request.displayProgress = false;
-    request.saveConsoleOutput = false;  // no ompl_<host>_<time>.console in the working directory
-    request.simplify = false;  // lengths are the planners' own paths
-    bench.benchmark(request);
-    std::fprintf(stderr, "\n");
+    RunBenchmark(bench, time_limit, memory_mb, runs);
     const std::string log = args.out_dir + "/" + p.name + ".log";
     if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
     pj["log"] = log;

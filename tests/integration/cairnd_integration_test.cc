@@ -900,6 +900,14 @@ TEST_F(CairndTest, StereoPairsBecomeMapPoints) {
 // Path queries over the live map: a wall streamed into cairnd blocks the straight line; with
 // use_map the path goes around it, clear of every wall voxel by the robot radius, and the
 // embedded query on the map cairnd serves gives the same path.
+// cairnd's served map, written to `bt` (for the embedded twin of a use_map query) and read back.
+Result<perception::WorldModel> ServedMap(DdsClient& client, const std::string& bt) {
+  auto map = client.Map(20s);
+  if (!map) return map.error();
+  std::ofstream(bt, std::ios::binary) << map->bytes;
+  return perception::WorldModel::Read(bt);
+}
+
 TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   const std::string dir = FreshDataDir("mappath");
   StartServer({"--empty", "--data-dir", dir});
@@ -929,11 +937,8 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
   EXPECT_NE(around->message.find("4 obstacles from the map"), std::string::npos) << around->message;  // 3 m of wall in 1 m tiles (y = -1.5 .. 1.5)
   EXPECT_GT(around->length, 10.2);
   // Clear of every occupied wall voxel: the hull covers each voxel's cell, grown by the radius.
-  auto map = client->Map(20s);
-  ASSERT_TRUE(map) << map.message();
   const std::string bt = dir + "/served.bt";
-  std::ofstream(bt, std::ios::binary) << map->bytes;
-  auto served = perception::WorldModel::Read(bt);
+  auto served = ServedMap(*client, bt);
   ASSERT_TRUE(served) << served.message();
   int checked = 0;
   for (const auto& [c, size] : served->OccupiedLeaves()) {
@@ -1392,11 +1397,8 @@ TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) 
   // Every arm point crosses the wall's line inside r ~ 0.65 m, so joint 2 folds by more than about
   // 80 degrees and back: well over 2.5 rad of joint-space length, where the free sweep needs 1.1.
   EXPECT_GT(live->length, 2.5);
-  auto map = client->Map(20s);
-  ASSERT_TRUE(map) << map.message();
   const std::string bt = dir + "/served.bt";
-  std::ofstream(bt, std::ios::binary) << map->bytes;
-  auto served = perception::WorldModel::Read(bt);
+  auto served = ServedMap(*client, bt);
   ASSERT_TRUE(served) << served.message();
   std::vector<std::pair<Eigen::Vector3d, double>> voxels;
   for (const auto& leaf : served->OccupiedLeaves())

@@ -45,12 +45,13 @@ double SphereClearance(const SerialChain& c, const Eigen::VectorXd& q, const std
 
 // The smallest clearance along the path, states at most 0.5 mm of arm motion apart (ten times
 // denser than the planner's own re-check), by the independent formula.
-double DenseClearance(const SerialChain& c, const std::vector<Eigen::VectorXd>& path,
+double DenseClearance(const std::vector<Eigen::VectorXd>& path,
                       const std::function<double(const Eigen::VectorXd&)>& clearance) {
   double best = INFINITY;
   for (size_t i = 1; i < path.size(); ++i) {
-    // Joint-space steps of at most 0.5 mm / 2.2 m (the arm's summed reach over its joints).
-    const double reach = 2.2 / c.dof() * c.dof();
+    // Joint-space steps of at most 0.5 mm / 2.2 m: 2.2 m = 1.2 + 0.7 + 0.3, the reach beyond each
+    // joint of the planar arm summed over its joints.
+    const double reach = 2.2;
     const int k = std::max(2, static_cast<int>(std::ceil((path[i] - path[i - 1]).lpNorm<Eigen::Infinity>() * reach / 0.0005)));
     for (int s = 0; s <= k; ++s) best = std::min(best, clearance(path[i - 1] + (path[i] - path[i - 1]) * (double(s) / k)));
   }
@@ -113,7 +114,7 @@ TEST(ArmMotionPlanner, PathsKeepTheClearanceFromEverySphereEverywhere) {
       ASSERT_GE(r.waypoints.size(), 2u);
       EXPECT_EQ(r.waypoints.front(), q_start);
       EXPECT_EQ(r.waypoints.back(), q_goal);
-      const double dense = DenseClearance(arm, r.waypoints, [&](const Eigen::VectorXd& q) { return SphereClearance(arm, q, spheres); });
+      const double dense = DenseClearance(r.waypoints, [&](const Eigen::VectorXd& q) { return SphereClearance(arm, q, spheres); });
       EXPECT_GE(dense, o.clearance - 1e-9) << planner << " seed " << seed;
       EXPECT_GE(r.min_clearance, o.clearance - 1e-9);
       EXPECT_NEAR(r.min_clearance, dense, 0.01) << "the reply's re-check and the test's disagree";
