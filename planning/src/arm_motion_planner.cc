@@ -170,7 +170,7 @@ std::unique_ptr<og::SimpleSetup> MakeArmSetup(const SerialChain& chain, const Ar
   return ss;
 }
 
-ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+std::optional<ArmPlanResult> CheckArmPlan(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
                             const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
   ArmPlanResult r;
   if (Status bad = CheckSamplingRequest(o.planner, o.time_limit, o.seed); !bad.ok()) {
@@ -212,7 +212,14 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
                 " m, below the required " + geometry::FullPrecision(o.clearance) + " m";
     return r;
   }
+  return std::nullopt;
+}
 
+ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+                            const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
+  if (auto refused = CheckArmPlan(chain, world, q_start, q_goal, o)) return *refused;
+  ArmPlanResult r;
+  const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
   std::lock_guard<std::mutex> lock(OmplMutex());
   ompl::msg::noOutputHandler();
   ompl::RNG::setSeed(o.seed);

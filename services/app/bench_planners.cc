@@ -240,13 +240,11 @@ int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, 
     return 3;
   }
   const geometry::SerialChain& chain = request.chain.chain;
-  // The problem's own checks (chain, sizes, limits, both ends clear) as arm_plan makes them: a
-  // 1 ms planning call whose outcome beyond those checks is not used.
-  const planning::ArmPlanResult ends = planning::PlanArmMotion(chain, *world, request.q_start, request.q_goal,
-                                                               {"RRTConnect", 1e-3, 1, false, request.clearance});
-  if (ends.status == planning::PathStatus::kInvalidRequest || ends.status == planning::PathStatus::kStartInCollision ||
-      ends.status == planning::PathStatus::kGoalInCollision) {
-    pj["error"] = ends.message;
+  // The problem's own checks (chain, sizes, limits, both ends clear) as arm_plan makes them.
+  planning::ArmPlanOptions checks;
+  checks.clearance = request.clearance;
+  if (const auto refused = planning::CheckArmPlan(chain, *world, request.q_start, request.q_goal, checks)) {
+    pj["error"] = refused->message;
     report["problems"].push_back(pj);
     return 3;
   }

@@ -8,6 +8,7 @@
 // cover the bound is clear everywhere; others are bisected. Every accepted motion is therefore
 // collision-free, not just its samples. OMPL stays behind this header.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ double SweepBound(const geometry::SerialChain& chain, const Eigen::VectorXd& qa,
 /// [-1, 1] m for prismatic joints, widened to hold q_start and q_goal.
 std::pair<Eigen::VectorXd, Eigen::VectorXd> JointBounds(const geometry::SerialChain& chain,
                                                         const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal);
+
+/// The refusals PlanArmMotion gives before planning (INVALID_REQUEST, START_IN_COLLISION,
+/// GOAL_IN_COLLISION, as below); nullopt when the problem can be planned.
+std::optional<ArmPlanResult> CheckArmPlan(const geometry::SerialChain& chain, const ArmWorld& world,
+                                          const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                                          const ArmPlanOptions& options);
 
 /// Plans q_start -> q_goal. OK with an exact solution (waypoints, length, the re-checked minimum
 /// clearance); START_IN_COLLISION / GOAL_IN_COLLISION when an end is closer than `clearance`
