@@ -24,18 +24,19 @@ target_link_libraries(cairn_wire_idl PUBLIC cairn_wire cairn_proto PRIVATE cairn
 
 cairn_module(cairn_world ALIAS world INCLUDE world/include
   SOURCES world/src/world.cc world/src/map_service.cc world/src/sensor_log.cc world/src/tracker.cc
-          world/src/data_paths.cc
+          world/src/data_paths.cc world/src/regions.cc
   PUBLIC cairn::wire
-  PRIVATE spdlog::spdlog)
+  PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 
 cairn_module(cairn_queries ALIAS queries INCLUDE queries/include
   SOURCES queries/src/query_context.cc queries/src/path_queries.cc queries/src/stewart_queries.cc
           queries/src/tracking_queries.cc queries/src/arm_queries.cc queries/src/ginv_queries.cc
-          queries/src/map_queries.cc
+          queries/src/map_queries.cc queries/src/sharded_map_query.cc
   PUBLIC cairn::world)
 
 cairn_module(cairn_dds ALIAS dds INCLUDE dds/include SRC_INCLUDE dds/src
   SOURCES dds/src/dds_config.cc dds/src/dds_server.cc dds/src/dds_client.cc dds/src/dds_security.cc
+          dds/src/sharded_client.cc
           dds/src/detail/participant.cc
   PUBLIC cairn::queries cairn_wire_idl
   PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json spdlog::spdlog OpenSSL::Crypto)

@@ -53,7 +53,7 @@ target_link_libraries(stereo_test PRIVATE cairn::render)
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_tests(services json_codec path_handler stewart_json tracking_queries ginv_query arm_queries moving_obstacles
-            work_budget map_service dds_config)
+            work_budget map_service dds_config sharded_world)
 target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dds/src)
 target_link_libraries(dds_config_test PRIVATE fastrtps)
 
@@ -93,6 +93,7 @@ foreach(case local refusals hosts)
   cairn_script_test(Security.${case} security_test.sh 300 dds_loopback ${CAIRN_BINARIES} ${case})
 endforeach()
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 dds_loopback ${CAIRN_BINARIES})
+cairn_script_test(Hosts.TwoShards shards_test.sh 300 dds_loopback ${CAIRN_BINARIES})
 foreach(case cut tbf tbf_short)
   cairn_script_test(Faults.${case} faults_test.sh 600 dds_loopback ${CAIRN_BINARIES} ${case})
 endforeach()

@@ -419,6 +419,9 @@ struct WorldModel::Impl {
           }
         }
     }
+    // Overlapping craters share cells: each voxel once (a box query lists it once).
+    std::sort(keys.begin(), keys.end(), [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) { return Code(a) < Code(b); });
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     return keys;
   }
 };
@@ -972,6 +975,23 @@ bool WorldModel::SameOccupancy(const WorldModel& other, double tol, std::string*
     return true;
   };
   return check(a, b, "first") && check(b, a, "second");
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TileBox(uint64_t tile, int depth, double resolution) {
+  const octomap::OcTreeKey k = Key(tile << (3 * (16 - depth)));
+  const Eigen::Vector3d lo((k[0] - 32768.0) * resolution, (k[1] - 32768.0) * resolution, (k[2] - 32768.0) * resolution);
+  return {lo, lo + Eigen::Vector3d::Constant(std::ldexp(resolution, 16 - depth))};
+}
+
+std::optional<uint64_t> VoxelCodeOf(const Eigen::Vector3d& p_W, double resolution) {
+  // As OctoMap's coordToKeyChecked on the float point the tree is given.
+  uint64_t key[3];
+  for (int i = 0; i < 3; ++i) {
+    const double scaled = std::floor((1.0 / resolution) * static_cast<double>(static_cast<float>(p_W[i])));
+    if (!(scaled >= -32768.0 && scaled < 32768.0)) return std::nullopt;
+    key[i] = static_cast<uint64_t>(static_cast<int64_t>(scaled) + 32768);
+  }
+  return Spread(key[0]) | (Spread(key[1]) << 1) | (Spread(key[2]) << 2);
 }
 
 }  // namespace cairn::perception

@@ -320,19 +320,6 @@ std::vector<perception::OctreeLeaf> UnpackLeaves(const uint64_t* w, size_t n) {
   return out;
 }
 
-// The metric box of a tile (OctoMap keys are centred at 2^15).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> TileBox(uint64_t tile, int tile_depth, double resolution) {
-  const uint64_t code = tile << (3 * (16 - tile_depth));
-  Eigen::Vector3d lo;
-  for (int k = 0; k < 3; ++k) {
-    uint64_t key = 0;
-    for (int b = 0; b < 16; ++b) key |= ((code >> (3 * b + k)) & 1ULL) << b;
-    lo[k] = (static_cast<double>(key) - 32768.0) * resolution;
-  }
-  const double edge = std::ldexp(resolution, 16 - tile_depth);
-  return {lo, lo + Eigen::Vector3d::Constant(edge)};
-}
-
 // Leaves per tile; a leaf bigger than a tile (all its tiles owned here and uniform) is cut into
 // tile-sized leaves so that every tile file holds only its own subtree.
 std::map<uint64_t, std::vector<perception::OctreeLeaf>> LeavesByTile(const std::vector<perception::OctreeLeaf>& leaves,
@@ -379,7 +366,7 @@ std::optional<std::string> WriteTiles(const perception::WorldModel& local, const
     if (Status e = t.AddLeaves(leaves); !e.ok()) return e.message();
     const std::string file = "tiles/" + Hex(tile) + ".ot";
     if (auto st = t.WriteFull((fs::path(a.tiles) / file).string()); !st.ok()) return st.message();
-    const auto [lo, hi] = TileBox(tile, a.tile_depth, a.resolution);
+    const auto [lo, hi] = perception::TileBox(tile, a.tile_depth, a.resolution);
     const auto s = t.Stats();
     entries->push_back({{"tile", Hex(tile)}, {"file", file}, {"owner", rank}, {"min", {lo.x(), lo.y(), lo.z()}},
                         {"max", {hi.x(), hi.y(), hi.z()}}, {"nodes", s.nodes}, {"leaves", s.leaves},

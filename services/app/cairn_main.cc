@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
                 "send each request N times (ids ID-0 .. ID-N-1) and print one JSON line of round-trip statistics "
                 "(p50/p90/p99/max in us, replies OK, not OK, lost) instead of the replies")
       ->check(CLI::Range(0, 10000000));
+  q->add_option("--regions", query.regions,
+                "with --server: a sharded world's region table (docs/scale.md); map_query is fanned out to the "
+                "shards it touches and merged, other queries go to the first shard");
   query_dds.Add(q);
 
   DemoArgs demo;
@@ -196,6 +199,9 @@ int main(int argc, char** argv) {
   pl->add_option("--ack-timeout", play.ack_timeout, "seconds to wait for each acknowledgement")
       ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
   pl->add_option("--world-id", play.world_id, "world key of the crater sets in a log")->capture_default_str();
+  pl->add_option("--regions", play.regions,
+                 "region table of a sharded world (docs/scale.md): each sample goes to the shards whose tiles it "
+                 "touches, and counts as acknowledged when all of them acknowledged it");
   play_dds.Add(pl);
 
   cairn::app::MapExportArgs map_export;

@@ -10,6 +10,7 @@
 #include "cairn/services/map_service.h"
 #include "cairn/services/data_paths.h"
 #include "cairn/services/query_registry.h"
+#include "cairn/services/regions.h"
 #include "dds_flags.h"
 
 int main(int argc, char** argv) {
@@ -43,6 +44,11 @@ int main(int argc, char** argv) {
                  "time a query may take when its request gives no deadline_ms, queueing included [ms]; "
                  "past it the reply is TIMEOUT (0: none)")
       ->check(CLI::Range(0, services::kMaxDeadlineMs));
+  std::string regions_file, shard;
+  app.add_option("--regions", regions_file,
+                 "region table of a sharded world (docs/scale.md); with --shard, this cairnd keeps only its "
+                 "region's tiles and serves DDS partition region/NAME");
+  app.add_option("--shard", shard, "the region of --regions this cairnd owns");
   std::vector<std::string> faults;
   app.add_option("--inject-fault", faults,
                  "testing: make this query's handler throw, to exercise INTERNAL_ERROR replies (repeatable)")
@@ -57,6 +63,25 @@ int main(int argc, char** argv) {
     return 1;
   }
   options.dds = *config;
+  if (regions_file.empty() != shard.empty()) {
+    std::cerr << "cairnd: --regions and --shard go together\n";
+    return 1;
+  }
+  if (!regions_file.empty()) {
+    auto table = services::RegionTable::Load(regions_file);
+    if (!table) {
+      std::cerr << "cairnd: " << table.message() << "\n";
+      return 1;
+    }
+    map_options.shard = table->IndexOf(shard);
+    if (map_options.shard < 0) {
+      std::cerr << "cairnd: --shard " << shard << " is not a region of " << regions_file << "\n";
+      return 1;
+    }
+    if (!app.get_option("--map-resolution")->count()) map_options.resolution = table->resolution();
+    map_options.regions = std::move(*table);
+    options.dds.partitions.push_back(services::RegionTable::Partition(shard));
+  }
 
   services::World world;
   if (!empty_world) {
@@ -104,7 +129,8 @@ int main(int argc, char** argv) {
             << (options.dds.profile == services::TransportProfile::kLoopback ? "loopback"
                                                                              : "deployment")
             << ", " << world.craters().size() << " craters"
-            << (map ? ", world map seq " + std::to_string(map->last_seq()) : std::string()) << std::endl;
+            << (map ? ", world map seq " + std::to_string(map->last_seq()) : std::string())
+            << (shard.empty() ? std::string() : ", shard " + shard) << std::endl;
   int signal_number = 0;
   sigwait(&signals, &signal_number);
   spdlog::info("signal {} received, shutting down", signal_number);

@@ -17,6 +17,7 @@
 
 #include "cairn/services/handlers.h"
 #include "cairn/services/dds_client.h"
+#include "cairn/services/sharded_client.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/query_registry.h"
 #include "cairn/render/scene_render.h"
@@ -149,7 +150,8 @@ int RepeatQuery(typename Q::Request request, const QueryArgs& args, DdsClient* c
 }
 
 template <typename Q>
-int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
+int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client,
+                ShardedClient* sharded) {
   typename Q::Request request;
   if (auto st = Q::ParseJson(text, &request); !st.ok()) {
     std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, st.message())), args) << std::endl;
@@ -163,8 +165,13 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
     client = own.get();
   }
   if (args.repeat > 0) return RepeatQuery<Q>(request, args, client);
-  auto reply = args.server ? client->Call<Q>(request, std::chrono::milliseconds(args.timeout_ms))
-                           : AnswerEmbedded<Q>(request, args);
+  const auto timeout = std::chrono::milliseconds(args.timeout_ms);
+  Result<typename Q::Reply> reply = Error{"not asked"};
+  if constexpr (std::is_same_v<Q, MapQueryQuery>) {
+    if (sharded) reply = sharded->MapQuery(request, timeout);  // fanned out to the shards, merged
+  }
+  if (!sharded || !std::is_same_v<Q, MapQueryQuery>)
+    reply = args.server ? client->Call<Q>(request, timeout) : AnswerEmbedded<Q>(request, args);
   if (!reply) {
     if (!args.compact) return Fail(reply.message());
     // A JSON-lines caller reads one reply per request, so a transport failure is a reply too.
@@ -187,7 +194,8 @@ std::string KnownQueryList() {
 namespace {
 
 // One request document: its reply on one line of stdout; the exit code it earns.
-int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client) {
+int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConfig& dds, DdsClient* client,
+                   ShardedClient* sharded) {
   auto type = RequestType(text);
   if (!type) {
     // Not even a typed object: answer in the common reply shape, echoing an id if one is readable.
@@ -197,7 +205,7 @@ int AnswerDocument(const std::string& text, const QueryArgs& args, const DdsConf
     return kExitStatus;
   }
   int code = kExitError;
-  const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(text, args, dds, client); });
+  const bool known = VisitQuery(*type, [&](auto q) { code = RunOneQuery<decltype(q)>(text, args, dds, client, sharded); });
   if (!known) {
     PathRequestMsg request;
     static_cast<void>(ParsePathRequest(text, &request));  // only to recover the id
@@ -222,11 +230,22 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
   if (!args.lines.empty() && !args.files.empty()) return Fail("give request files or --lines, not both");
   // One DDS participant for every request: discovery is paid once, not per request.
   std::unique_ptr<DdsClient> client;
-  if (args.server) {
+  std::unique_ptr<ShardedClient> sharded;
+  if (!args.regions.empty()) {
+    // A sharded world: one participant per shard; queries other than map_query go to the first.
+    if (!args.server) return Fail("--regions needs --server (embedded queries answer from one map)");
+    if (args.repeat > 0) return Fail("--repeat measures one cairnd; it does not take --regions");
+    auto table = RegionTable::Load(args.regions);
+    if (!table) return Fail(table.message());
+    auto created = ShardedClient::Create(std::move(*table), dds);
+    if (!created) return Fail(created.message());
+    sharded = std::move(*created);
+  } else if (args.server) {
     auto created = DdsClient::Create(dds);
     if (!created) return Fail(created.message());
     client = std::move(*created);
   }
+  DdsClient* first = sharded ? &sharded->shard(0) : client.get();
   int code = kExitOk;
   if (!args.lines.empty()) {
     std::istringstream file;
@@ -244,7 +263,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
       if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank lines are not requests
       QueryArgs one_line = args;
       one_line.compact = true;
-      code = Worst(code, AnswerDocument(line, one_line, dds, client.get()));
+      code = Worst(code, AnswerDocument(line, one_line, dds, first, sharded.get()));
     }
     if (n == 0) return Fail(args.lines + " holds no requests");
     return code;
@@ -255,7 +274,7 @@ int RunQuery(const QueryArgs& args, const DdsConfig& dds) {
       code = Worst(code, Fail(text.message()));
       continue;
     }
-    code = Worst(code, AnswerDocument(*text, args, dds, client.get()));
+    code = Worst(code, AnswerDocument(*text, args, dds, first, sharded.get()));
   }
   return code;
 }

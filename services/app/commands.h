@@ -16,6 +16,7 @@ struct QueryArgs {
   int timeout_ms = 10000;
   bool compact = false;  // each reply on one line (set for --lines)
   int repeat = 0;        // > 0: send each request this many times, print round-trip statistics only
+  std::string regions;   // with server: a sharded world's region table (map_query fanned out)
 };
 int RunQuery(const QueryArgs& args, const services::DdsConfig& dds);
 

@@ -19,6 +19,7 @@ struct DdsFlags {
   std::vector<std::string> interfaces;
   std::vector<std::string> discovery_servers;
   int udp_max_message = 0;
+  std::vector<std::string> partitions;
 
   void Add(CLI::App* app) {
     app->add_option("--config", config_file, "DDS config JSON (domain_id, profile, initial_peers)");
@@ -41,6 +42,10 @@ struct DdsFlags {
                     "largest UDP datagram to send [bytes] (0: Fast DDS's 65500); below a slow link's queue, "
                     "RTPS fragments samples itself")
         ->check(CLI::Range(0, 65500));
+    app->add_option("--partition", partitions,
+                    "DDS partition of every reader and writer (repeatable; a shard of a sharded world is "
+                    "region/NAME, docs/scale.md)")
+        ->allow_extra_args(false);  // one name per flag: never swallows the files after it
     app->add_option("--security", security,
                     "DDS Security: this participant's folder from `cairn security init/add` (DIR/NAME): "
                     "authentication, access control and encryption on");
@@ -60,6 +65,10 @@ struct DdsFlags {
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
     if (udp_max_message > 0) config.udp_max_message_size = udp_max_message;
+    if (!partitions.empty()) config.partitions = partitions;
+    for (const auto& p : config.partitions)
+      if (p.empty() || p.size() > 200 || p.find_first_of("*?[]\\") != std::string::npos)
+        return Error{"a DDS partition must be 1-200 characters without wildcards (* ? [ ] \\), got \"" + p + "\""};
     if (config.udp_max_message_size != 0 && !(config.udp_max_message_size >= 1024 && config.udp_max_message_size <= 65500))
       return Error{"udp_max_message_size must be 0 or in [1024, 65500] bytes, got " + std::to_string(config.udp_max_message_size)};
     for (const auto& server : config.discovery_servers)

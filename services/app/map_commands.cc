@@ -22,6 +22,7 @@
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/services/dds_client.h"
+#include "cairn/services/sharded_client.h"
 #include "cairn/render/image_io.h"
 #include "cairn/render/plot.h"
 #include "cairn/services/map_service.h"
@@ -388,8 +389,26 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   auto samples = PlayableSamples(a);
   if (!samples) return Fail(samples.message());
   if (samples->empty()) return Fail(a.input + " holds no samples to play");
-  auto client = services::DdsClient::Create(dds);
-  if (!client) return Fail(client.message());
+  // One client, or one per shard of a sharded world (each sample to the shards its rays touch).
+  std::unique_ptr<services::DdsClient> single;
+  std::unique_ptr<services::ShardedClient> sharded;
+  std::vector<services::DdsClient*> clients;
+  if (a.regions.empty()) {
+    auto created = services::DdsClient::Create(dds);
+    if (!created) return Fail(created.message());
+    single = std::move(*created);
+    clients = {single.get()};
+  } else {
+    auto table = services::RegionTable::Load(a.regions);
+    if (!table) return Fail(table.message());
+    auto created = services::ShardedClient::Create(std::move(*table), dds);
+    if (!created) return Fail(created.message());
+    sharded = std::move(*created);
+    for (int i = 0; i < sharded->shards(); ++i) clients.push_back(&sharded->shard(i));
+  }
+  const auto shard_name = [&](size_t i) {
+    return sharded ? " (shard " + sharded->table().regions()[i].name + ")" : std::string();
+  };
   // Volatile topics: cairnd's readers must be there before the first sample goes out.
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(a.ack_timeout * 1000));
   std::set<std::string> kinds;
@@ -398,14 +417,17 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
     if (s.kind == services::SampleKind::kSonar) kinds.insert("ultrasonic");
     if (s.kind == services::SampleKind::kSkin) kinds.insert("skin");
   }
-  for (const auto& kind : kinds)
-    if (!client->WaitForSensorReaders(kind, 1, wait))
-      return Fail("no cairnd is reading cairn/sensors/" + kind + " (waited " + std::to_string(a.ack_timeout) + " s)");
+  for (size_t i = 0; i < clients.size(); ++i)
+    for (const auto& kind : kinds)
+      if (!clients[i]->WaitForSensorReaders(kind, 1, wait))
+        return Fail("no cairnd is reading cairn/sensors/" + kind + shard_name(i) + " (waited " +
+                    std::to_string(a.ack_timeout) + " s)");
   std::signal(SIGINT, StopPlay);
   std::signal(SIGTERM, StopPlay);
 
   const std::string prefix = "play-" + std::to_string(::getpid()) + "-";
   int sent = 0, acked = 0, rejected = 0, unanswered = 0, crater_sets = 0, rounds = 0;
+  std::vector<int> sent_to(clients.size(), 0);
   std::string first_rejection;
   const auto t0 = std::chrono::steady_clock::now();
   uint64_t crater_version = static_cast<uint64_t>(
@@ -413,7 +435,13 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   // Up to kWindow samples in flight: cairnd fdatasyncs each record before acknowledging it, so
   // waiting for every acknowledgement before the next sample would play at the disk's sync rate.
   constexpr size_t kWindow = 32;
-  std::deque<std::pair<std::string, int>> pending;  // (sample id, index in the round)
+  struct Pending {
+    std::string id;
+    int index;
+    std::vector<int> shards;
+  };
+  std::deque<Pending> pending;
+  // A sample counts as acknowledged when every shard it went to acknowledged it.
   auto tally = [&](bool answered, bool accepted, const std::string& why) {
     if (!answered) {
       ++unanswered;
@@ -426,10 +454,19 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   };
   auto settle = [&](size_t keep) {
     while (pending.size() > keep) {
-      const auto [id, index] = pending.front();
+      const Pending p = pending.front();
       pending.pop_front();
-      const auto ack = client->WaitAck(id, wait);
-      tally(ack.has_value(), ack && ack->accepted, ack ? "sample " + std::to_string(index) + ": " + ack->message : "");
+      bool answered = true, accepted = true;
+      std::string why;
+      for (int shard : p.shards) {
+        const auto ack = clients[static_cast<size_t>(shard)]->WaitAck(p.id, wait);
+        answered = answered && ack.has_value();
+        if (ack && !ack->accepted && accepted) {
+          accepted = false;
+          why = "sample " + std::to_string(p.index) + shard_name(static_cast<size_t>(shard)) + ": " + ack->message;
+        }
+      }
+      tally(answered, accepted, why);
     }
   };
   do {
@@ -445,23 +482,37 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
       }
       ++sent;
       if (s.kind == services::SampleKind::kCraters) {
-        // Crater sets are answered on cairn/world/craters_ack (installed, or refused and why).
+        // Crater sets are answered on cairn/world/craters_ack (installed, or refused and why);
+        // every shard keeps the crater layer.
         settle(0);  // in order with the samples before it
         const uint64_t version = ++crater_version;
-        if (auto st = client->PublishCraters(a.world_id, version, s.craters.craters, wait); !st.ok())
-          return Fail(st.message());
         ++crater_sets;
-        const auto ack = client->WaitCraterAck(a.world_id, version, wait);
-        tally(ack.has_value(), ack && ack->accepted, ack ? "crater set " + std::to_string(index) + ": " + ack->message : "");
+        bool answered = true, accepted = true;
+        std::string why;
+        for (size_t i = 0; i < clients.size(); ++i) {
+          if (auto st = clients[i]->PublishCraters(a.world_id, version, s.craters.craters, wait); !st.ok())
+            return Fail(st.message() + shard_name(i));
+          ++sent_to[i];
+          const auto ack = clients[i]->WaitCraterAck(a.world_id, version, wait);
+          answered = answered && ack.has_value();
+          if (ack && !ack->accepted && accepted)
+            accepted = false, why = "crater set " + std::to_string(index) + shard_name(i) + ": " + ack->message;
+        }
+        tally(answered, accepted, why);
         continue;
       }
       const std::string id = prefix + std::to_string(sent);
-      Status written = Error{"unknown sample kind"};
-      if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud);
-      if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar);
-      if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin);
-      if (!written.ok()) return Fail(written.message());
-      pending.emplace_back(id, index);
+      const std::vector<int> shards = sharded ? sharded->Route(s) : std::vector<int>{0};
+      for (int shard : shards) {
+        auto* client = clients[static_cast<size_t>(shard)];
+        Status written = Error{"unknown sample kind"};
+        if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud);
+        if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar);
+        if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin);
+        if (!written.ok()) return Fail(written.message() + shard_name(static_cast<size_t>(shard)));
+        ++sent_to[static_cast<size_t>(shard)];
+      }
+      pending.push_back({id, index, shards});
       settle(kWindow - 1);
     }
     settle(0);
@@ -472,6 +523,8 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
                            {"unanswered", unanswered}, {"crater_sets", crater_sets},
                            {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
   if (!first_rejection.empty()) report["first_rejection"] = first_rejection;
+  if (sharded)
+    for (size_t i = 0; i < clients.size(); ++i) report["sent_to"][sharded->table().regions()[i].name] = sent_to[i];
   std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   return rejected + unanswered == 0 ? kExitOk : kExitPartial;
 }

@@ -96,6 +96,7 @@ struct PlayArgs {
   double max_range = -1;         // of a graph's or cloud's rays (-1: none)
   double ack_timeout = 10;       // seconds to wait for each acknowledgement
   std::string world_id = "runway";  // key of crater sets (log records of craters)
+  std::string regions;           // region table of a sharded world: each sample to the shards it touches
 };
 int RunPlay(const PlayArgs& args, const services::DdsConfig& dds);
 

@@ -47,6 +47,7 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
     if (j.contains("interfaces")) config.interfaces = j["interfaces"].get<std::vector<std::string>>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
     if (j.contains("udp_max_message_size")) config.udp_max_message_size = j["udp_max_message_size"].get<int>();
+    if (j.contains("partitions")) config.partitions = j["partitions"].get<std::vector<std::string>>();
     if (j.contains("security")) {
       const std::filesystem::path dir = j["security"].get<std::string>();
       config.security = (dir.is_absolute() ? dir : std::filesystem::path(path).parent_path() / dir).string();

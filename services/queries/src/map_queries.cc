@@ -1,7 +1,9 @@
 // The map_query handler: occupancy, ray casts, boxes, slices and statistics of an OctoMap.
+#include "cairn/services/map_queries.h"
+
+#include <algorithm>
 #include <cmath>
 
-#include "cairn/services/map_queries.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::services {
@@ -40,8 +42,12 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
   } else if (r.kind == "box") {
     if (!(r.min.array() <= r.max.array()).all()) return Invalid(r.id, "box needs min <= max");
     if (((r.max - r.min) / map.resolution()).prod() > 1e9) return Invalid(r.id, "box is larger than 1e9 voxels");
-    out.voxels = map.OccupiedInBox(r.min, r.max, 1000000);
-    out.message = std::to_string(out.voxels.size()) + " occupied voxels";
+    out.voxels = map.OccupiedInBox(r.min, r.max, kMaxBoxVoxels + 1);
+    out.message = std::to_string(std::min(out.voxels.size(), kMaxBoxVoxels)) + " occupied voxels";
+    if (out.voxels.size() > kMaxBoxVoxels) {
+      out.voxels.resize(kMaxBoxVoxels);
+      out.message += " (truncated: the box holds more than " + std::to_string(kMaxBoxVoxels) + "; shrink it)";
+    }
   } else if (r.kind == "slice") {
     if (!(r.min.head<2>().array() < r.max.head<2>().array()).all()) return Invalid(r.id, "slice needs min.xy < max.xy");
     // One byte per cell on the wire and about three in JSON: 4e6 cells is a 2000 x 2000 picture.
@@ -53,10 +59,13 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
     out.message = std::to_string(out.grid.width) + " x " + std::to_string(out.grid.height) + " occupancy grid";
   } else if (r.kind == "stats") {
     out.message = "map statistics";
+    // Only here: counting the tree (with the crater columns composed in) walks every node, which
+    // would make each occupancy probe cost as much as the whole map.
+    out.stats = map.Stats();
   } else {
     return Invalid(r.id, "kind must be occupancy, raycast, box, slice or stats, got \"" + r.kind + "\"");
   }
-  out.stats = map.Stats();
+  out.stats.resolution = map.resolution();
   out.status = QueryStatus::kOk;
   return out;
 }
@@ -73,6 +82,18 @@ MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& c
     MapQueryReplyMsg reply =
         context.map->Read([&](const perception::WorldModel& m) { return HandleMapQuery(request, m); });
     reply.seq = context.map->last_seq();
+    if (context.map->sharded()) {
+      // A shard answers for its own tiles only (docs/scale.md): the client merges the shards'
+      // answers, and the crater columns every shard keeps must not come back twice.
+      auto& v = reply.voxels;
+      v.erase(std::remove_if(v.begin(), v.end(), [&](const Eigen::Vector3d& p) { return !context.map->Owns(p); }),
+              v.end());
+      auto& g = reply.grid;
+      for (int j = 0; j < g.height; ++j)
+        for (int i = 0; i < g.width; ++i)
+          if (!context.map->Owns({g.x0 + (i + 0.5) * g.resolution, g.y0 + (j + 0.5) * g.resolution, request.z}))
+            g.data[static_cast<size_t>(j) * g.width + i] = -1;
+    }
     return reply;
   }
   if (request.map.empty() && !context.open_client_files)

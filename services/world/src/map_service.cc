@@ -72,6 +72,13 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
   if (!(o.resolution > 0.001 && o.resolution < 100)) {
     return Error{"map resolution must be in (0.001, 100) m"};
   }
+  if (o.regions) {
+    if (o.shard < 0 || o.shard >= static_cast<int>(o.regions->regions().size()))
+      return Error{"shard index " + std::to_string(o.shard) + " is not a region of the table"};
+    if (o.regions->resolution() != o.resolution)
+      return Error{"the region table's resolution " + std::to_string(o.regions->resolution()) +
+                   " m differs from the map's " + std::to_string(o.resolution) + " m"};
+  }
   auto m = std::unique_ptr<MapService>(new MapService(o));
   if (o.data_dir.empty()) {
     m->map_.EnableChangeTracking(true);
@@ -116,7 +123,7 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
       // Replay re-validates: a record that is invalid or fails to apply is skipped, never a
       // reason for the restart to fail.
       Status applied = ValidateSample(s, o.resolution);
-      if (applied.ok()) applied = TryApplySample(s, &m->map_);
+      if (applied.ok()) applied = TryApplySample(s, &m->map_, m->Regions(), o.shard);
       if (applied.ok()) {
         ++m->recovered_;
         continue;
@@ -172,7 +179,11 @@ Status MapService::Apply(const SensorSample& s) {
       return Error{std::string("sample could not be applied: ") + e.what()};
     }
   }
-  return TryApplySample(s, &map_);
+  return TryApplySample(s, &map_, Regions(), options_.shard);
+}
+
+bool MapService::Owns(const Eigen::Vector3d& p_W) const {
+  return !options_.regions || options_.regions->OwnerOfPoint(p_W) == options_.shard;
 }
 
 std::vector<perception::VoxelChange> MapService::TakeChanges() {

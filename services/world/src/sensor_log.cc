@@ -228,18 +228,21 @@ std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const
   return std::nullopt;
 }
 
-void ApplySample(const SensorSample& s, perception::WorldModel* map) {
+void ApplySample(const SensorSample& s, perception::WorldModel* map, const RegionTable* regions, int shard) {
   if (s.kind == SampleKind::kCraters) {
     // Validated before (ValidateSample checks every polygon), so SetCraters cannot refuse it.
     static_cast<void>(map->SetCraters(s.craters.craters, s.craters.depth));
     return;
   }
-  if (auto u = SampleUpdate(s, *map)) map->ApplyUpdate(*u);
+  auto u = SampleUpdate(s, *map);
+  if (!u) return;
+  if (regions) regions->KeepOwned(shard, &*u);
+  map->ApplyUpdate(*u);
 }
 
-Status TryApplySample(const SensorSample& s, perception::WorldModel* map) {
+Status TryApplySample(const SensorSample& s, perception::WorldModel* map, const RegionTable* regions, int shard) {
   try {
-    ApplySample(s, map);
+    ApplySample(s, map, regions, shard);
     return Status();
   } catch (const std::exception& e) {
     return Error{std::string("sample could not be applied: ") + e.what()};

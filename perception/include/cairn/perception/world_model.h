@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cairn/common/result.h"
@@ -63,6 +64,13 @@ struct OctreeLeaf {
 
 /// The Morton code of the subtree at `depth` (0..16) that holds the voxel with code `code`.
 inline uint64_t SubtreeOf(uint64_t code, int depth) { return code >> (3 * (16 - depth)); }
+
+/// Tiles (subtrees at a fixed key depth, `cairn build-map --mpi`, sharded cairnd): the metric box
+/// [lo, hi) of tile `tile` at `depth` in a map of `resolution` (OctoMap keys are centred at 2^15).
+std::pair<Eigen::Vector3d, Eigen::Vector3d> TileBox(uint64_t tile, int depth, double resolution);
+/// The Morton code of the voxel holding `p_W` (OctoMap's coordToKey), or nothing outside the
+/// tree's addressable cube or for a non-finite point.
+std::optional<uint64_t> VoxelCodeOf(const Eigen::Vector3d& p_W, double resolution);
 
 class WorldModel {
  public:

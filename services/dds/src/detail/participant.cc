@@ -12,6 +12,8 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -170,8 +172,16 @@ Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type
     return Error{"cannot create DDS participant on domain " + std::to_string(config.domain_id) +
              (config.security.empty() ? "" : " (DDS security refused " + config.security + ": see the log above)")};
   }
-  out->publisher = out->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  out->subscriber = out->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  // Partitions (a shard of a sharded world, docs/scale.md): every endpoint of this participant
+  // matches only endpoints that share one of them, so one client can address one shard.
+  dds::PublisherQos publisher_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos subscriber_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& partition : config.partitions) {
+    publisher_qos.partition().push_back(partition.c_str());
+    subscriber_qos.partition().push_back(partition.c_str());
+  }
+  out->publisher = out->participant->create_publisher(publisher_qos);
+  out->subscriber = out->participant->create_subscriber(subscriber_qos);
   craters_type.register_type(out->participant);
   out->craters_topic =
       out->participant->create_topic(kCratersTopic, craters_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);

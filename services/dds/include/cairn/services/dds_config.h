@@ -38,6 +38,10 @@ struct DdsConfig {
   /// queue of 12.5 KB never passes a 64 KB datagram whole: docs/security.md, Faults.tbf).
   int udp_max_message_size = 0;
   std::string participant_name = "cairn";
+  /// DDS partitions of every reader and writer (empty: the default partition). A shard of a
+  /// sharded world is on "region/<name>" (docs/scale.md); endpoints match only within a shared
+  /// partition.
+  std::vector<std::string> partitions;
   /// DDS Security: a participant's folder made by `cairn security init/add` (empty: no security).
   /// Turns on the builtin PKI-DH authentication, Access-Permissions access control and
   /// AES-GCM-GMAC encryption with its files; a bad file stops the participant with the reason.
@@ -46,7 +50,7 @@ struct DdsConfig {
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
 /// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...], "discovery_servers": ["IP:PORT"],
-/// "udp_max_message_size": 8192};
+/// "udp_max_message_size": 8192, "partitions": ["region/west"]};
 /// missing fields
 /// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);

@@ -14,6 +14,10 @@
 
 namespace cairn::services {
 
+/// A `box` answer lists at most this many voxels (one reply; the wire's bound on the sequence);
+/// a box that holds more says so in the message.
+inline constexpr size_t kMaxBoxVoxels = 100000;
+
 struct MapQueryRequestMsg {
   std::string id;
   std::string kind;  // occupancy | raycast | box | slice | stats
@@ -74,7 +78,7 @@ CAIRN_FIELDS(MapQueryReplyMsg) {
   CAIRN_FIELD(probability);
   CAIRN_FIELD(hit);
   CAIRN_FIELD(hit_point, WrittenIf(self.hit));
-  CAIRN_FIELD(voxels, OmitEmpty());
+  CAIRN_FIELD(voxels, OmitEmpty() | MaxSize(static_cast<int>(kMaxBoxVoxels)));
   CAIRN_FIELD_IDL_FLAT(grid, grid, WrittenIf(self.grid.width > 0));
   CAIRN_FIELD_IDL_FLAT(stats, stats);
   CAIRN_FIELD(seq);

@@ -12,6 +12,7 @@
 
 #include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
+#include "cairn/services/regions.h"
 #include "cairn/services/sensor_log.h"
 
 namespace cairn::services {
@@ -27,6 +28,11 @@ class MapService {
     /// failure (the sample stays logged, marked failed). Faults that real input cannot be made to
     /// cause on demand (allocation failure inside OctoMap).
     std::function<void(const SensorSample&)> inject_apply_fault;
+    /// A shard of a sharded world (docs/scale.md): the map keeps only the tiles of region
+    /// `shard` of `regions` (its resolution must be the map's). Samples are logged whole, so a
+    /// log can be replayed under another table.
+    std::optional<RegionTable> regions;
+    int shard = -1;
   };
 
   /// Creates the directory if needed and recovers its snapshot + log.
@@ -52,10 +58,14 @@ class MapService {
   /// Bytes of the log found unreadable at start-up and moved to <log>.quarantine.
   size_t quarantined_bytes() const { return quarantined_bytes_; }
   Status Snapshot();
+  /// Whether this map owns the voxel holding p_W (always, unless it is a shard).
+  bool Owns(const Eigen::Vector3d& p_W) const;
+  bool sharded() const { return options_.regions.has_value(); }
   std::string log_path() const;
 
  private:
   Status Apply(const SensorSample& s);
+  const RegionTable* Regions() const { return options_.regions ? &*options_.regions : nullptr; }
   MapService(const Options& o) : options_(o), map_(o.resolution) {}
   Options options_;
   mutable std::shared_mutex mutex_;

@@ -13,18 +13,23 @@
 
 #include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
+#include "cairn/services/regions.h"
 #include "cairn/services/sensor_samples.h"
 
 namespace cairn::services {
 
-/// Applies a (valid) sample to the map with the sensor models of docs/world_model.md.
-void ApplySample(const SensorSample& s, perception::WorldModel* map);
+/// Applies a (valid) sample to the map with the sensor models of docs/world_model.md. With a
+/// region table, only the codes of region `shard`'s tiles (a sharded cairnd, docs/scale.md);
+/// crater sets are applied whole (every shard keeps the crater layer).
+void ApplySample(const SensorSample& s, perception::WorldModel* map, const RegionTable* regions = nullptr,
+                 int shard = -1);
 /// The tree update ApplySample makes of a cloud, sonar or skin sample, computed without touching
 /// the map (so another MPI rank can compute it); nullopt for a crater set (a layer, not an
 /// update) and for a cloud the map refuses.
 std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const perception::WorldModel& map);
 /// ApplySample that reports instead of throwing (allocation failure, a library's exception).
-Status TryApplySample(const SensorSample& s, perception::WorldModel* map);
+Status TryApplySample(const SensorSample& s, perception::WorldModel* map, const RegionTable* regions = nullptr,
+                      int shard = -1);
 
 std::string EncodeRecord(const SensorSample& s);
 /// Inverse of EncodeRecord (checks marker, length and CRC).
