@@ -13,12 +13,9 @@ source "$(dirname "$0")/../hosts/scaffold.sh"
 hosts_available || exit 77
 hosts_up west east whole operator
 LOG=$SRC/data/world/sensors.cairnlog
-REGIONS=$WORK/regions.json
-# The split runs through the bundled log's scene (x = 15 m: tiles west of 12.8 m); east is the catch-all.
-cat > "$REGIONS" <<JSON
-{"resolution": 0.1, "tile_depth": 10,
- "regions": [{"name": "west", "max": [15, 1e9, 1e9]}, {"name": "east"}]}
-JSON
+# The documented table: west owns the tiles west of x = 15 m (tile edges at 12.8 m), east the
+# rest; the split runs through the bundled log's scene.
+REGIONS=$SRC/docs/examples/regions.json
 dep() { echo --profile deployment --interface "$(addr "$1")" --domain "$DOMAIN"; }
 
 start() {  # HOST [cairnd flags...]

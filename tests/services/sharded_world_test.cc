@@ -35,6 +35,8 @@ TEST(RegionTable, RefusesBadTablesWithTheReason) {
       {R"({"tile_depth": 17, "regions": [{"name": "a"}]})", "tile_depth"},
       {R"({"resolution": 0, "regions": [{"name": "a"}]})", "resolution"},
       {R"({"resolution": "x", "regions": [{"name": "a"}]})", "resolution"},
+      {std::string(200000, '['), "nests deeper"},  // parsed within the request limits, no recursion
+      {R"({"regions": [{"name": "a", "max": [1e999, 0, 0]}]})", "a region table"},
   };
   for (const auto& [json, why] : bad) {
     auto t = RegionTable::FromJson(json);

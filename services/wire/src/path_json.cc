@@ -60,6 +60,12 @@ Status KnownKeys(const json& j, std::initializer_list<std::string_view> known, c
 
 json PointJson(geometry::Vec2 p) { return json::array({p.x, p.y}); }
 
+}  // namespace
+
+Status ParseJsonDocument(std::string_view text, json* out) { return detail::ParseJsonDocument(text, out); }
+
+namespace {
+
 Status Parse(std::string_view text, json* j) {
   CAIRN_RETURN_IF_ERROR(detail::ParseJsonDocument(text, j));
   if (!j->is_object()) {

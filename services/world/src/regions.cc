@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cairn/perception/bounded_file.h"
+#include "cairn/services/json_codec.h"
 
 namespace cairn::services {
 namespace {
@@ -47,8 +48,9 @@ int OwnerOfCentre(const std::vector<Region>& regions, const Eigen::Vector3d& c) 
 }  // namespace
 
 Result<RegionTable> RegionTable::FromJson(const std::string& text) {
-  const auto j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return Error{"a region table must be a JSON object"};
+  nlohmann::json j;
+  if (Status parsed = ParseJsonDocument(text, &j); !parsed.ok()) return Error{"a region table: " + parsed.message()};
+  if (!j.is_object()) return Error{"a region table must be a JSON object"};
   RegionTable t;
   try {
     if (j.contains("resolution")) t.resolution_ = j.at("resolution").get<double>();

@@ -12,6 +12,10 @@
 
 namespace cairn::services {
 
+/// Any JSON document a user or a client hands Cairn (requests, spec and table files), parsed
+/// within the request limits (size, nesting depth, UTF-8, number range); nothing is thrown.
+Status ParseJsonDocument(std::string_view text, nlohmann::json* out);
+
 /// The "type" field of a request document ("path", ...), or an error.
 Result<std::string> RequestType(std::string_view json_text);
 
