@@ -3,8 +3,10 @@
 //
 // Why it can be identical: a voxel's log-odds depends only on the sequence of updates to that
 // voxel (OctoMap's updateNode with clamping), and pruning only re-encodes equal children. So:
-//  1. every rank parses the inputs and numbers the readings (scans, log samples) the same way; a
-//     reading is computed by rank (index mod N), a lone point cloud by all ranks, a share each;
+//  1. a Cairn log is read in disjoint byte ranges, one per rank, each rank computing what it read
+//     (a damaged log is read whole by every rank); ScanGraphs are parsed by every rank and scan i
+//     is computed by rank i mod N; a lone point cloud by all ranks, a share of its rays each; the
+//     readings are numbered in input order on every rank;
 //  2. a reading becomes OctoMap's computeUpdate key sets (perception::VoxelUpdate: sorted Morton
 //     codes, so every tile — a subtree at a fixed key depth — is one contiguous run);
 //  3. each tile has one owner (largest measured load first to the least loaded rank);
@@ -47,6 +49,7 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 struct Reading {
   enum Kind { kScan, kSample, kCraters } kind = kScan;
   bool shared = false;  // a lone point cloud: every rank computes a share of its points
+  int reader = -1;      // a log record read by one rank only (split reading): that rank computes it
   size_t scan_index = 0;  // kScan of a graph: its index there (for messages)
   perception::GraphScan scan;
   double max_range = -1;
@@ -59,12 +62,96 @@ struct Inputs {
   int status = kExitOk;
 };
 
+// Rank 0 receives every rank's bytes, in rank order (others get nothing).
+std::string GatherText(const std::string& mine, int ranks) {
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(ranks), offsets(ranks);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < ranks; ++r) offsets[r] = total, total += counts[r];
+  std::string all(static_cast<size_t>(total), '\0');
+  MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return all;
+}
+
 bool Mine(size_t index, const Reading& r, int rank, int ranks) {
+  if (r.reader >= 0) return r.reader == rank;
   return r.shared || static_cast<int>(index % static_cast<size_t>(ranks)) == rank;
 }
 
+// A Cairn log split across the ranks: each reads one byte range (ReadSensorLogPart) and computes
+// the records it read; the readings are numbered in log order from the ranks' counts. Only when
+// the parts chain exactly as the whole log reads (every part clean, each starting where the one
+// before ended, sequence numbers rising): a damaged log is read whole by every rank, as before.
+// Crater sets go to rank 0, which applies the layer at the end. False: read it whole.
+bool ReadLogSplit(const std::string& path, int rank, int ranks, Inputs* in, nlohmann::json* part, double* bytes_read) {
+  auto piece = services::ReadSensorLogPart(path, rank, ranks);
+  // found, first, end, first_seq, last_seq, clean, samples, marked, file_bytes, ok
+  constexpr int kWords = 10;
+  uint64_t mine[kWords] = {0};
+  if (piece) {
+    mine[0] = piece->found, mine[1] = piece->first, mine[2] = piece->end, mine[3] = piece->first_seq;
+    mine[4] = piece->records.last_seq, mine[5] = piece->clean, mine[6] = piece->records.samples.size();
+    mine[7] = piece->records.marked_failed.size(), mine[8] = piece->file_bytes, mine[9] = 1;
+  }
+  std::vector<uint64_t> all(static_cast<size_t>(kWords * ranks));
+  MPI_Allgather(mine, kWords, MPI_UINT64_T, all.data(), kWords, MPI_UINT64_T, MPI_COMM_WORLD);
+  uint64_t expected = 10, last_seq = 0, total = 0, before = 0, marked = 0;  // 10: the header
+  bool chain = true;
+  for (int r = 0; r < ranks && chain; ++r) {
+    const uint64_t* v = &all[static_cast<size_t>(kWords * r)];
+    chain = v[9] == 1 && v[5] == 1 && v[8] == all[8];
+    if (!chain || !v[0]) continue;
+    chain = v[1] == expected && v[3] > last_seq;
+    expected = v[2], last_seq = v[4];
+    if (r < rank) before += v[6];
+    total += v[6], marked += v[7];
+  }
+  chain = chain && expected == all[8];
+  if (!chain) return false;
+  *bytes_read += static_cast<double>(piece->bytes_read);
+  const size_t first = in->readings.size();
+  Reading elsewhere;  // a record another rank read and computes
+  elsewhere.reader = ranks;
+  in->readings.resize(first + total, elsewhere);
+  // This rank's records; its crater sets also to rank 0 (index, record) after the loop.
+  std::string craters;
+  for (size_t k = 0; k < piece->records.samples.size(); ++k) {
+    auto& s = piece->records.samples[k];
+    const uint64_t index = first + before + k;
+    Reading& r = in->readings[index];
+    r.reader = rank;
+    r.kind = s.kind == services::SampleKind::kCraters ? Reading::kCraters : Reading::kSample;
+    if (r.kind == Reading::kCraters) {
+      const std::string rec = services::EncodeRecord(s);
+      const uint64_t n = rec.size();
+      craters.append(reinterpret_cast<const char*>(&index), 8).append(reinterpret_cast<const char*>(&n), 8) += rec;
+    }
+    r.sample = std::move(s);
+  }
+  const std::string gathered = GatherText(craters, ranks);
+  for (size_t at = 0; rank == 0 && at + 16 <= gathered.size();) {
+    uint64_t index = 0, n = 0;
+    std::memcpy(&index, gathered.data() + at, 8);
+    std::memcpy(&n, gathered.data() + at + 8, 8);
+    Reading& r = in->readings[index];
+    r.kind = Reading::kCraters;
+    r.sample = services::DecodeRecord(gathered.substr(at + 16, n));
+    at += 16 + n;
+  }
+  (*part)["kind"] = "cairn_log";
+  (*part)["good_bytes"] = all[8];
+  (*part)["file_bytes"] = all[8];
+  (*part)["unreadable_regions"] = 0;
+  (*part)["unreadable_bytes"] = 0;
+  (*part)["marked_failed"] = marked;
+  (*part)["records"] = total;
+  (*part)["read"] = "split";
+  return true;
+}
+
 // Parses every input as the one-process build does and keeps the data of this rank's readings.
-std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks, Inputs* in) {
+std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks, Inputs* in, double* bytes_read) {
   for (const auto& path : a.inputs) {
     nlohmann::json part = {{"input", path}};
     if (EndsWith(path, ".graph")) {
@@ -81,10 +168,14 @@ std::optional<std::string> ReadInputs(const BuildMapArgs& a, int rank, int ranks
         std::vector<Eigen::Vector3d>().swap(s.points_W);
         in->readings.push_back(std::move(r));
       }
+    } else if (EndsWith(path, ".cairnlog") && ranks > 1 && ReadLogSplit(path, rank, ranks, in, &part, bytes_read)) {
+      // read in parts: every rank its own byte range
     } else if (EndsWith(path, ".cairnlog")) {
       auto log = services::ReadSensorLog(path);
+      if (log) *bytes_read += static_cast<double>(log->file_bytes);
       if (!log) return log.message();
       part["kind"] = "cairn_log";
+      part["read"] = "whole";
       part["good_bytes"] = log->good_bytes;
       part["file_bytes"] = log->file_bytes;
       part["unreadable_regions"] = log->bad_ranges.size();
@@ -158,16 +249,16 @@ struct Computed {
 struct RankFigures {
   double readings = 0, codes = 0, codes_applied = 0, bytes_sent = 0, bytes_to_self = 0, bytes_received = 0;
   double seconds_read = 0, seconds_compute = 0, seconds_route = 0, seconds_apply = 0, seconds_gather = 0;
-  double leaves = 0, peak_rss_mib = 0, tiles_owned = 0;
+  double leaves = 0, peak_rss_mib = 0, tiles_owned = 0, bytes_read = 0;
   std::vector<double> Flat() const {
     return {readings, codes, codes_applied, bytes_sent, bytes_to_self, bytes_received, seconds_read, seconds_compute,
-            seconds_route, seconds_apply, seconds_gather, leaves, peak_rss_mib, tiles_owned};
+            seconds_route, seconds_apply, seconds_gather, leaves, peak_rss_mib, tiles_owned, bytes_read};
   }
   static nlohmann::json Json(const double* v) {
     return {{"readings", v[0]},      {"codes_computed", v[1]},  {"codes_applied", v[2]}, {"bytes_sent", v[3]},
             {"bytes_to_self", v[4]}, {"bytes_received", v[5]},  {"seconds_read", v[6]},  {"seconds_compute", v[7]},
             {"seconds_route", v[8]}, {"seconds_apply", v[9]},   {"seconds_gather", v[10]}, {"leaves", v[11]},
-            {"peak_rss_mib", v[12]}, {"tiles_owned", v[13]}};
+            {"peak_rss_mib", v[12]}, {"tiles_owned", v[13]}, {"log_bytes_read", v[14]}};
   }
 };
 
@@ -375,16 +466,6 @@ std::optional<std::string> WriteTiles(const perception::WorldModel& local, const
   return std::nullopt;
 }
 
-std::string GatherText(const std::string& mine, int ranks) {
-  int n = static_cast<int>(mine.size());
-  std::vector<int> counts(ranks), offsets(ranks);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-  int total = 0;
-  for (int r = 0; r < ranks; ++r) offsets[r] = total, total += counts[r];
-  std::string all(static_cast<size_t>(total), '\0');
-  MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), counts.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
-  return all;
-}
 
 int Build(const BuildMapArgs& a, int rank, int ranks) {
   auto fail = [&](const std::string& m) { return rank == 0 ? ReportFailure(m, kExitFail) : kExitFail; };
@@ -393,7 +474,7 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
   auto t = Clock::now();
   Inputs in;
   std::string read_error;
-  if (auto e = ReadInputs(a, rank, ranks, &in)) read_error = *e;
+  if (auto e = ReadInputs(a, rank, ranks, &in, &fig.bytes_read)) read_error = *e;
   if (auto e = Agree(read_error.empty() ? INT64_MAX : 0, read_error)) return fail(*e);
   fig.seconds_read = Since(t);
 

@@ -61,6 +61,24 @@ case $CASE in
       ranks "$n" "$LOG" --out "$WORK/mpi$n.ot"
       same "$WORK/one.ot" "$WORK/mpi$n.ot"
       [ "$(json "$WORK/mpi.json" "d['samples']")" = "$one_samples" ] || fail "sample count differs"
+      # Read in disjoint parts: every rank read about its share of the file, not all of it.
+      if [ "$n" -gt 1 ]; then
+        [ "$(json "$WORK/mpi.json" "d['read']")" = split ] || fail "$n ranks did not split the log"
+        size=$(stat -c %s "$LOG")
+        [ "$(json "$WORK/mpi.json" "sum(r['log_bytes_read'] for r in d['mpi']['per_rank']) < 1.1 * $size + 1000 * $n")" = True ] ||
+          fail "the ranks read more than the log once: $(json "$WORK/mpi.json" "[r['log_bytes_read'] for r in d['mpi']['per_rank']]")"
+      fi
+    done
+    # A damaged log (one record's bytes flipped in the middle) does not split: every rank reads it
+    # whole, past the corrupt record, and the map is still the one-process map.
+    cp "$LOG" "$WORK/damaged.cairnlog"
+    printf '\xff\xff\xff\xff' | dd of="$WORK/damaged.cairnlog" bs=1 seek=$(( $(stat -c %s "$LOG") / 2 )) conv=notrunc status=none
+    "$CAIRN" build-map "$WORK/damaged.cairnlog" --out "$WORK/one_damaged.ot" --quiet > /dev/null 2>&1 || true  # 3: partial
+    for n in 2 3; do
+      timeout 180 mpirun -n "$n" "$CAIRN" build-map --mpi "$WORK/damaged.cairnlog" --out "$WORK/mpi_damaged.ot" --quiet \
+        > "$WORK/mpi.json" 2> "$WORK/mpi.err" || true
+      same "$WORK/one_damaged.ot" "$WORK/mpi_damaged.ot"
+      [ "$(json "$WORK/mpi.json" "d['read']")" = whole ] || fail "a damaged log was split"
     done
     ;;
   several)  # several inputs in one order; a different order is a different map

@@ -442,3 +442,51 @@ TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
 
 }  // namespace
 }  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+// Split reading (`cairn build-map --mpi`): the parts of a good log chain and hold exactly the
+// whole log's records; a corrupt record breaks the chain.
+TEST(SensorLog, PartsOfAGoodLogChainIntoTheWholeLog) {
+  const std::string path = CAIRN_SOURCE_DIR "/data/world/sensors.cairnlog";
+  auto whole = ReadSensorLog(path);
+  ASSERT_TRUE(whole) << whole.message();
+  for (int parts = 1; parts <= 7; ++parts) {
+    size_t expected = 10, read = 0;
+    std::vector<uint64_t> seqs;
+    for (int k = 0; k < parts; ++k) {
+      auto part = ReadSensorLogPart(path, k, parts);
+      ASSERT_TRUE(part) << part.message();
+      ASSERT_TRUE(part->clean) << part->records.stop_reason;
+      read += part->bytes_read;
+      if (!part->found) continue;
+      EXPECT_EQ(part->first, expected) << "part " << k << " of " << parts;
+      expected = part->end;
+      for (const auto& s : part->records.samples) seqs.push_back(s.seq);
+    }
+    EXPECT_EQ(expected, whole->file_bytes);
+    ASSERT_EQ(seqs.size(), whole->samples.size());
+    for (size_t i = 0; i < seqs.size(); ++i) ASSERT_EQ(seqs[i], whole->samples[i].seq);
+    // Each part reads its range, the header and at most the rest of its last record.
+    size_t largest = 0;
+    for (const auto& [at, n] : whole->record_ranges) largest = std::max(largest, n);
+    EXPECT_LE(read, whole->file_bytes + parts * (10 + largest)) << parts << " parts";
+  }
+  // One flipped word in the middle: the part holding it is not clean.
+  const std::string damaged = FreshDir("split") + "/d.cairnlog";
+  fs::copy_file(path, damaged);
+  {
+    std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(whole->file_bytes / 2));
+    f.write("\xff\xff\xff\xff", 4);
+  }
+  bool all_clean = true;
+  for (int k = 0; k < 3; ++k) all_clean = all_clean && ReadSensorLogPart(damaged, k, 3)->clean;
+  EXPECT_FALSE(all_clean);
+  EXPECT_FALSE(ReadSensorLogPart(damaged, 3, 3));  // no such part
+  EXPECT_FALSE(ReadSensorLogPart(CAIRN_SOURCE_DIR "/data/runway/craters.json", 0, 2));  // not a log
+}
+
+}  // namespace
+}  // namespace cairn::services

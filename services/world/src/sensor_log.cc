@@ -1,10 +1,12 @@
 #include "cairn/services/sensor_log.h"
 #include "cairn/geometry/polygon.h"
+#include "cairn/perception/bounded_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -376,6 +378,111 @@ Result<LogReadResult> ReadSensorLog(const std::string& path) {
   }
   r.last_seq = last_seq;
   return r;
+}
+
+namespace {
+
+// Bytes [base, base + buf.size()) of a file, grown on demand with pread.
+struct FileWindow {
+  int fd = -1;
+  size_t size = 0, base = 0, read = 0;
+  std::string buf;
+  bool Ensure(size_t upto) {
+    upto = std::min(upto, size);
+    while (base + buf.size() < upto) {
+      const size_t have = buf.size();
+      buf.resize(upto - base);
+      const ssize_t n = ::pread(fd, buf.data() + have, buf.size() - have, static_cast<off_t>(base + have));
+      if (n <= 0) {
+        buf.resize(have);
+        return false;
+      }
+      buf.resize(have + static_cast<size_t>(n));
+      read += static_cast<size_t>(n);
+    }
+    return true;
+  }
+  // Makes the whole record announced at `off` (within kMaxRecord) available.
+  void EnsureRecord(size_t off) {
+    Ensure(off + 12);
+    if (base + buf.size() < off + 12) return;
+    uint32_t len = 0;
+    std::memcpy(&len, buf.data() + (off - base) + 4, 4);
+    Ensure(off + 12 + std::min(len, kMaxRecord));
+  }
+};
+
+}  // namespace
+
+Result<LogPart> ReadSensorLogPart(const std::string& path, int part, int parts) {
+  if (parts < 1 || part < 0 || part >= parts) return Error{"log part " + std::to_string(part) + " of " + std::to_string(parts)};
+  CAIRN_RETURN_IF_ERROR(perception::CheckRegularFile(path, perception::kMaxInputFileBytes));
+  FileWindow w;
+  w.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (w.fd < 0) return Error{"cannot open log " + path};
+  struct stat st {};
+  ::fstat(w.fd, &st);
+  w.size = static_cast<size_t>(st.st_size);
+  LogPart out;
+  out.file_bytes = w.size;
+  std::string header(kHeaderSize, '\0');
+  if (w.size < kHeaderSize || ::pread(w.fd, header.data(), kHeaderSize, 0) != static_cast<ssize_t>(kHeaderSize) ||
+      header != std::string(kHeader, kHeaderSize)) {
+    ::close(w.fd);
+    return Error{path + " is not a Cairn sensor log (header CAIRNLOG1 missing)"};
+  }
+  const size_t body = w.size - kHeaderSize;
+  const size_t lo = kHeaderSize + body * static_cast<size_t>(part) / static_cast<size_t>(parts);
+  const size_t hi = kHeaderSize + body * static_cast<size_t>(part + 1) / static_cast<size_t>(parts);
+  w.base = lo;
+  w.Ensure(hi);
+  // Where this part's first record starts.
+  size_t off = lo;
+  Record rec;
+  uint32_t len = 0;
+  if (part > 0) {
+    const std::string marker(reinterpret_cast<const char*>(&kMagic), 4);
+    bool found = false;
+    for (size_t at = 0; (at = w.buf.find(marker, at)) != std::string::npos && lo + at < hi; ++at) {
+      w.EnsureRecord(lo + at);
+      if (CheckRecordAt(w.buf, at, 0, false, &rec, &len).empty()) {
+        off = lo + at;
+        found = true;
+        break;
+      }
+    }
+    if (!found) off = hi;
+  }
+  uint64_t last_seq = 0;
+  bool can_mark = false;
+  while (off < hi) {
+    w.EnsureRecord(off);
+    const std::string why = CheckRecordAt(w.buf, off - w.base, last_seq, can_mark, &rec, &len);
+    if (!why.empty()) {
+      out.clean = false;
+      out.records.stop_reason = why;
+      break;
+    }
+    if (!out.found) out.found = true, out.first = off, out.first_seq = rec.sample.seq;
+    if (rec.is_marker) {
+      out.records.marked_failed.emplace_back(rec.sample.seq, std::move(rec.reason));
+      out.records.samples.pop_back();
+      can_mark = false;
+    } else {
+      last_seq = rec.sample.seq;
+      out.records.samples.push_back(std::move(rec.sample));
+      can_mark = true;
+    }
+    out.records.record_ranges.emplace_back(off, 12 + len);
+    off += 12 + len;
+    out.end = off;
+  }
+  out.records.last_seq = last_seq;
+  out.records.file_bytes = w.size;
+  out.records.good_bytes = out.end;
+  out.bytes_read = w.read + kHeaderSize;
+  ::close(w.fd);
+  return out;
 }
 
 Result<std::unique_ptr<SensorLogWriter>> SensorLogWriter::Open(const std::string& path) {

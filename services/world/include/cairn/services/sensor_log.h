@@ -74,4 +74,22 @@ struct LogReadResult {
 /// Reads every good record (reported, not an exception), past corrupt ones.
 Result<LogReadResult> ReadSensorLog(const std::string& path);
 
+/// One of `parts` equal byte ranges of a log, for readers that split it (`cairn build-map
+/// --mpi`): the records whose first byte lies in the range (the first part starts after the
+/// header; another starts at the first whole, CRC-clean sample record in its range), read
+/// without touching the rest of the file except the tail of its last record. Parts that chain —
+/// the first starts at the header's end, each next one where the one before ended, the last ends
+/// at the file's end, sequence numbers rise across them and every part is clean — hold exactly
+/// ReadSensorLog's records, in order. A damaged log does not chain (a corrupt record makes its
+/// part unclean; a part cannot start on a failure marker): read it whole then.
+struct LogPart {
+  LogReadResult records;      // samples and marked_failed of this part only; offsets absolute
+  bool found = false;         // a record starts in this part
+  size_t first = 0, end = 0;  // offset of its first record, offset after its last
+  uint64_t first_seq = 0;
+  bool clean = true;          // every record from `first` to the range's end was good
+  size_t file_bytes = 0, bytes_read = 0;
+};
+Result<LogPart> ReadSensorLogPart(const std::string& path, int part, int parts);
+
 }  // namespace cairn::services
