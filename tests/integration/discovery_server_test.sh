@@ -32,12 +32,33 @@ ask() {  # TIMEOUT_MS: one path query from the operator host
     --timeout-ms "$1" "$REQUEST" > "$WORK/q.json" 2> "$WORK/q.err" && grep -q '"status": "OK"' "$WORK/q.json"
 }
 
+# A long-lived client: one `cairn query --lines -` process (one participant) for the whole test,
+# one request line in, one reply line out.
+LINE=$(python3 -c "import json; print(json.dumps(json.load(open('$REQUEST'))))")
+start_client() {
+  coproc CLIENT { exec ip netns exec "${HOSTS_PREFIX}-operator" "$CAIRN" query --server --domain "$DOMAIN" \
+    $(dep operator) --timeout-ms 30000 --lines - 2> "$WORK/client.log"; }
+  PIDS+=($CLIENT_PID)
+}
+long_lived() {  # ID: a path query from the long-lived client, answered OK with its id
+  local reply
+  echo "${LINE/\"id\": \"*([^\"])\"/\"id\": \"$1\"}" >&"${CLIENT[1]}"
+  IFS= read -r -t 40 reply <&"${CLIENT[0]}" || fail "the long-lived client got no reply to $1"
+  echo "$reply" | python3 -c "import json,sys; d=json.load(sys.stdin); assert d['status'] == 'OK' and d['id'] == '$1', d" ||
+    fail "long-lived client, $1: $reply"
+}
+shopt -s extglob
+
 start_ds
 start_cairnd
 ask 10000 || fail "query through the discovery server: $(cat "$WORK/q.err")"
-# Without the discovery server a new client finds nobody: discovery really goes through it.
+start_client
+long_lived first
+# Without the discovery server a new client finds nobody: discovery really goes through it...
 kill -9 "$DS_PID"
 if ask 3000; then fail "a client found cairnd with the discovery server down (multicast?)"; fi
+# ...while endpoints matched before it went down keep working.
+long_lived ds-down
 # The discovery server back: cairnd re-registers by itself, new clients match again.
 t0=$(date +%s.%N)
 start_ds
@@ -45,9 +66,13 @@ until ask 3000; do
   [ "$(echo "$(date +%s.%N) - $t0 > 30" | bc)" = 1 ] && fail "no match 30 s after the discovery server came back"
 done
 echo "matched again $(echo "$(date +%s.%N) - $t0" | bc) s after the discovery server restarted"
-# cairnd killed -9 and restarted on its host: found again through the discovery server.
+# cairnd killed -9 and restarted on its host: found again through the discovery server, by new
+# clients and by the long-lived one, which was not restarted.
 kill -9 "$CAIRND_PID"
 start_cairnd
+t0=$(date +%s.%N)
+long_lived after-restart
+echo "the long-lived client was answered $(echo "$(date +%s.%N) - $t0" | bc) s after cairnd restarted"
 ask 10000 || fail "query after cairnd's restart: $(cat "$WORK/q.err")"
 ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
 echo "ok: discovery server"
