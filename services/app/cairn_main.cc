@@ -198,6 +198,10 @@ int main(int argc, char** argv) {
   pl->add_option("--max-range", play.max_range, "max range of a graph's or cloud's rays [m] (-1: none)")->capture_default_str();
   pl->add_option("--ack-timeout", play.ack_timeout, "seconds to wait for each acknowledgement")
       ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
+  pl->add_option("--resend-after", play.resend_after,
+                 "seconds before a sample still unacknowledged is published again with the same id (cairnd "
+                 "acknowledges a repeat without applying it twice), until --ack-timeout")
+      ->check(CLI::Range(0.01, 3600.0))->capture_default_str();
   pl->add_option("--world-id", play.world_id, "world key of the crater sets in a log")->capture_default_str();
   pl->add_option("--regions", play.regions,
                  "region table of a sharded world (docs/scale.md): each sample goes to the shards whose tiles it "

@@ -452,6 +452,26 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
       if (first_rejection.empty()) first_rejection = why;
     }
   };
+  auto publish = [&](services::DdsClient* client, const std::string& id, const services::SensorSample& s) {
+    if (s.kind == services::SampleKind::kCloud) return client->PublishCloud(id, s.t, s.cloud);
+    if (s.kind == services::SampleKind::kSonar) return client->PublishSonar(id, s.t, s.sonar);
+    if (s.kind == services::SampleKind::kSkin) return client->PublishSkin(id, s.t, s.skin);
+    return Status(Error{"unknown sample kind"});
+  };
+  // A sample unacknowledged after --resend-after is published again with the same id (cairnd
+  // acknowledges a repeat without applying it twice), until --ack-timeout: a lossy link can lose
+  // what DDS's own repair does not bring back in time.
+  const auto resend_after = std::chrono::milliseconds(static_cast<int64_t>(std::min(a.resend_after, a.ack_timeout) * 1000));
+  int resent = 0;
+  auto wait_ack = [&](services::DdsClient* client, const Pending& p) {
+    const auto deadline = std::chrono::steady_clock::now() + wait;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      auto ack = client->WaitAck(p.id, std::max(std::chrono::milliseconds(0), std::min(left, resend_after)));
+      if (ack || std::chrono::steady_clock::now() >= deadline) return ack;
+      if (publish(client, p.id, (*samples)[static_cast<size_t>(p.index - 1)]).ok()) ++resent;
+    }
+  };
   auto settle = [&](size_t keep) {
     while (pending.size() > keep) {
       const Pending p = pending.front();
@@ -459,7 +479,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
       bool answered = true, accepted = true;
       std::string why;
       for (int shard : p.shards) {
-        const auto ack = clients[static_cast<size_t>(shard)]->WaitAck(p.id, wait);
+        const auto ack = wait_ack(clients[static_cast<size_t>(shard)], p);
         answered = answered && ack.has_value();
         if (ack && !ack->accepted && accepted) {
           accepted = false;
@@ -504,11 +524,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
       const std::string id = prefix + std::to_string(sent);
       const std::vector<int> shards = sharded ? sharded->Route(s) : std::vector<int>{0};
       for (int shard : shards) {
-        auto* client = clients[static_cast<size_t>(shard)];
-        Status written = Error{"unknown sample kind"};
-        if (s.kind == services::SampleKind::kCloud) written = client->PublishCloud(id, s.t, s.cloud);
-        if (s.kind == services::SampleKind::kSonar) written = client->PublishSonar(id, s.t, s.sonar);
-        if (s.kind == services::SampleKind::kSkin) written = client->PublishSkin(id, s.t, s.skin);
+        const Status written = publish(clients[static_cast<size_t>(shard)], id, s);
         if (!written.ok()) return Fail(written.message() + shard_name(static_cast<size_t>(shard)));
         ++sent_to[static_cast<size_t>(shard)];
       }
@@ -520,7 +536,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   } while ((a.loop || rounds < a.rounds) && !g_stop_play);
   nlohmann::json report = {{"input", a.input}, {"samples", samples->size()}, {"rounds", rounds},
                            {"sent", sent}, {"acknowledged", acked}, {"rejected", rejected},
-                           {"unanswered", unanswered}, {"crater_sets", crater_sets},
+                           {"unanswered", unanswered}, {"resent", resent}, {"crater_sets", crater_sets},
                            {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
   if (!first_rejection.empty()) report["first_rejection"] = first_rejection;
   if (sharded)

@@ -95,6 +95,7 @@ struct PlayArgs {
   std::string origin = "0,0,0";  // sensor origin of a single point cloud
   double max_range = -1;         // of a graph's or cloud's rays (-1: none)
   double ack_timeout = 10;       // seconds to wait for each acknowledgement
+  double resend_after = 5;       // seconds before an unacknowledged sample is published again (same id)
   std::string world_id = "runway";  // key of crater sets (log records of craters)
   std::string regions;           // region table of a sharded world: each sample to the shards it touches
 };

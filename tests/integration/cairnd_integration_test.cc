@@ -973,6 +973,38 @@ TEST_F(CairndTest, PathQueriesAvoidTheLiveMapsObstacles) {
 
 // kill -9 in the middle of a stream: after a restart the map equals an offline build of every
 // sample that reached the log, which includes every acknowledged one.
+// A sensor that did not see an acknowledgement publishes the sample again with the same id
+// (`cairn play --resend-after`): cairnd acknowledges the repeat with the first sequence number and
+// logs and applies it once. The same id from another writer is another sample.
+TEST_F(CairndTest, AResentSampleIsAcknowledgedAgainButLoggedOnce) {
+  const std::string dir = FreshDataDir("resend");
+  StartServer({"--empty", "--data-dir", dir});
+  auto a = DdsClient::Create(Config());
+  auto b = DdsClient::Create(Config());
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE((*a)->WaitForSensorReaders("pointcloud", 1, 10s));
+  ASSERT_TRUE((*b)->WaitForSensorReaders("pointcloud", 1, 10s));
+  const auto stream = MapStream(3);
+  const SensorSample& s = stream[0].second;
+  ASSERT_EQ(s.kind, SampleKind::kCloud);
+  ASSERT_TRUE((*a)->PublishCloud("dup", s.t, s.cloud).ok());
+  auto first = (*a)->WaitAck("dup", 15s);
+  ASSERT_TRUE(first && first->accepted);
+  for (int k = 0; k < 3; ++k) ASSERT_TRUE((*a)->PublishCloud("dup", s.t, s.cloud).ok());  // repeats
+  ASSERT_TRUE((*a)->PublishCloud("next", s.t, s.cloud).ok());
+  auto next = (*a)->WaitAck("next", 15s);
+  ASSERT_TRUE(next && next->accepted);
+  EXPECT_EQ(next->seq, first->seq + 1) << "a repeat of \"dup\" was logged";
+  ASSERT_TRUE((*b)->PublishCloud("dup", s.t, s.cloud).ok());  // another writer's "dup"
+  auto other = (*b)->WaitAck("dup", 15s);
+  ASSERT_TRUE(other && other->accepted);
+  EXPECT_EQ(other->seq, next->seq + 1);
+  server_.Stop(SIGTERM, 10s);
+  auto log = ReadSensorLog(dir + "/sensors.cairnlog");
+  ASSERT_TRUE(log) << log.message();
+  EXPECT_EQ(log->samples.size(), 3u);
+}
+
 // UDP only (--no-shm, shared_memory = false): Fast DDS 2.9's shared-memory transport can crash a
 // surviving peer when the other side dies by kill -9 (eProsima/Fast-DDS#3759, fixed in 2.10);
 // this test is about cairnd's log, not about that transport (CI saw one SIGSEGV here).

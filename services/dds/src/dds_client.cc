@@ -15,6 +15,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <map>
+#include <sstream>
+#include <set>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -190,7 +192,11 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     };
     if (topic == kSensorAckTopic) {
       detail::TakeEach<proto::SensorAck>(reader, [&](const proto::SensorAck& a) {
-        keep([&] { acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()}; });
+        keep([&] {
+          // Another client's answer (the same sample id from another writer) is not ours.
+          if (!a.writer_guid().empty() && !own_sensor_writers.count(a.writer_guid())) return;
+          acks[a.sample_id()] = {a.accepted(), a.seq(), a.message()};
+        });
       });
       return;
     }
@@ -252,6 +258,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   std::map<std::string, dds::DataWriter*> sensor_writers;
   dds::DataReader* ack_reader = nullptr;
   std::map<std::string, DdsClient::Ack> acks;
+  std::set<std::string> own_sensor_writers;  // GUIDs (guarded by mutex)
 
   Result<dds::DataWriter*> SensorWriter(const std::string& topic_name, dds::TypeSupport& type,
                                         std::chrono::milliseconds match_wait = std::chrono::seconds(10)) {
@@ -288,6 +295,12 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     } while (std::chrono::steady_clock::now() < deadline);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     sensor_writers[topic_name] = w;
+    {
+      std::ostringstream guid;
+      guid << w->guid();
+      std::lock_guard<std::mutex> lock(mutex);
+      own_sensor_writers.insert(guid.str());
+    }
     return w;
   }
   std::string id_prefix;

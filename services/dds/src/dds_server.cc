@@ -18,6 +18,8 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
+#include <unordered_map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -123,7 +125,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     auto* topic = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!topic) return false;
     auto drain = [this, name](dds::DataReader* reader) {
-      detail::TakeEach<Idl>(reader, [&](const Idl& sample) {
+      detail::TakeEach<Idl>(reader, [&](const Idl& sample, const dds::SampleInfo& info) {
+        // A resend of a sample already answered (its writer did not see the acknowledgement on a
+        // lossy link) gets the same acknowledgement again; it is not logged or applied twice.
+        const std::string key = sample.sample_id().empty() ? std::string() : AckKey(info, sample.sample_id());
+        if (auto cached = RecentAck(key)) {
+          ack_writer->write(&*cached);
+          return;
+        }
         Result<uint64_t> seq = Error{};
         if constexpr (std::is_same_v<Idl, proto::StereoSample>) {
           auto s = detail::FromIdl(sample);
@@ -133,10 +142,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         }
         proto::SensorAck ack;
         ack.sample_id(sample.sample_id());
+        std::ostringstream writer;
+        writer << info.sample_identity.writer_guid();
+        ack.writer_guid(writer.str());
         ack.accepted(seq.ok());
         ack.seq(seq ? *seq : 0);
         ack.message(seq ? "accepted" : seq.message());
         if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), seq.message());
+        RememberAck(key, ack);
         ack_writer->write(&ack);
         if (seq) PublishMapUpdate(*seq);
       });
@@ -150,6 +163,35 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     readers_.push_back(reader);
     reader->set_listener(this);
     return true;
+  }
+
+  // Acknowledgements of the last kRecentAcks samples, by writer GUID and sample id.
+  static constexpr size_t kRecentAcks = 4096;
+  std::mutex recent_mutex;
+  std::unordered_map<std::string, proto::SensorAck> recent_acks;
+  std::deque<std::string> recent_order;
+
+  static std::string AckKey(const dds::SampleInfo& info, const std::string& sample_id) {
+    std::string key(16, '\0');
+    for (size_t i = 0; i < 16; ++i) key[i] = static_cast<char>(info.publication_handle.value[i]);
+    return key + sample_id;
+  }
+  std::optional<proto::SensorAck> RecentAck(const std::string& key) {
+    if (key.empty()) return std::nullopt;
+    std::lock_guard<std::mutex> lock(recent_mutex);
+    auto it = recent_acks.find(key);
+    if (it == recent_acks.end()) return std::nullopt;
+    return it->second;
+  }
+  void RememberAck(const std::string& key, const proto::SensorAck& ack) {
+    if (key.empty()) return;
+    std::lock_guard<std::mutex> lock(recent_mutex);
+    if (!recent_acks.emplace(key, ack).second) return;
+    recent_order.push_back(key);
+    if (recent_order.size() > kRecentAcks) {
+      recent_acks.erase(recent_order.front());
+      recent_order.pop_front();
+    }
   }
 
   void PublishMapUpdate(uint64_t seq) {
