@@ -85,9 +85,9 @@ endforeach()
 
 # DDS Security end to end (cairn security init, --security), real cairnd and clients; `hosts` on
 # network-namespace test hosts with a capture on their bridge. Then the discovery server across
-# test hosts, and a sensor stream across test hosts under faults: a 10 s link cut. (The 5 % loss
-# case, faults_test.sh ... loss, passed 11 of 14 runs here; three ended with one sample of 10,164
-# unanswered after 60 s. It stays out of the suite until that is explained: docs/security.md.)
+# test hosts, and a sensor stream across test hosts under faults: 5 % loss each way, a 10 s link
+# cut, slow links. (The loss case once failed 3 runs in 14 — a crater set left unanswered, cairnd's
+# own republication replacing it in a one-sample reader history: docs/security.md.)
 set(CAIRN_BINARIES $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd> ${PROJECT_SOURCE_DIR})
 foreach(case local refusals hosts)
   cairn_script_test(Security.${case} security_test.sh 300 dds_loopback ${CAIRN_BINARIES} ${case})
@@ -97,3 +97,9 @@ cairn_script_test(Hosts.TwoShards shards_test.sh 300 dds_loopback ${CAIRN_BINARI
 foreach(case cut tbf tbf_short)
   cairn_script_test(Faults.${case} faults_test.sh 600 dds_loopback ${CAIRN_BINARIES} ${case})
 endforeach()
+if(CAIRN_SANITIZE)
+  set(CAIRN_LOSS_ROUNDS 5)  # 2,420 samples: the sanitizers make cairnd several times slower
+else()
+  set(CAIRN_LOSS_ROUNDS 21)  # 10,164 samples, as the issue asks
+endif()
+cairn_script_test(Faults.loss faults_test.sh 600 dds_loopback ${CAIRN_BINARIES} loss ${CAIRN_LOSS_ROUNDS})

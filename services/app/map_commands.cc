@@ -513,7 +513,14 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
           if (auto st = clients[i]->PublishCraters(a.world_id, version, s.craters.craters, wait); !st.ok())
             return Fail(st.message() + shard_name(i));
           ++sent_to[i];
-          const auto ack = clients[i]->WaitCraterAck(a.world_id, version, wait);
+          // Resent (the same version: cairnd answers "installed" to a repeat) as samples are.
+          std::optional<services::DdsClient::CraterAck> ack;
+          for (const auto deadline = std::chrono::steady_clock::now() + wait;;) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+            ack = clients[i]->WaitCraterAck(a.world_id, version, std::max(std::chrono::milliseconds(0), std::min(left, resend_after)));
+            if (ack || std::chrono::steady_clock::now() >= deadline) break;
+            if (clients[i]->PublishCraters(a.world_id, version, s.craters.craters, wait).ok()) ++resent;
+          }
           answered = answered && ack.has_value();
           if (ack && !ack->accepted && accepted)
             accepted = false, why = "crater set " + std::to_string(index) + shard_name(i) + ": " + ack->message;

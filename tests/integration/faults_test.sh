@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A sensor stream across test hosts (network namespaces, private bridge) under faults, real
 # processes, bounded in count and time:
-#   faults_test.sh CAIRN CAIRND SOURCE_DIR CASE
-# loss:  the bundled world log played 21 times (10,164 samples) from `vehicle` with 5 % of the
+#   faults_test.sh CAIRN CAIRND SOURCE_DIR CASE [ROUNDS]
+# loss:  the bundled world log played ROUNDS times (default 21: 10,164 samples; the sanitizer
+#        build plays 5) from `vehicle` with 5 % of the
 #        packets dropped each way (nftables: numgen random mod 100 < 5) — every acknowledged
 #        sample is in cairnd's log, the vehicle's count of acks equals the log's count, and
 #        cairnd's map equals an offline build of its log
@@ -13,6 +14,7 @@
 # tbf_short: the same with 50 ms of queue and datagrams of at most 8 KB on both sides
 set -euo pipefail
 source "$(dirname "$0")/../hosts/scaffold.sh"
+ROUNDS=${5:-21}
 LOG=$SRC/data/world/sensors.cairnlog
 hosts_available || exit 77
 if [ "$CASE" = loss ]; then command -v nft > /dev/null || { echo "SKIP: nft (Debian nftables) missing"; exit 77; }; fi
@@ -43,7 +45,7 @@ table inet cairn_loss {
 }
 EOF
     t0=$(date +%s.%N)
-    play 21
+    play "$ROUNDS"
     seconds=$(echo "$(date +%s.%N) - $t0" | bc)
     dropped=$(ip netns exec "${HOSTS_PREFIX}-vehicle" nft list ruleset | grep -c drop)
     [ "$dropped" = 2 ] || fail "the loss rules are not in place"
@@ -119,4 +121,4 @@ for k in occupied_leaves free_leaves nodes; do
   [ "$a" = "$b" ] || fail "served $k $a, offline build of the log $b"
 done
 [ "$(json "$WORK/served.json" "d['seq']")" = "$logged" ] || fail "served seq differs from the log's count"
-echo "ok: $CASE: $acked samples acknowledged = logged, map = offline build, $seconds s"
+echo "ok: $CASE: $acked samples acknowledged = logged, map = offline build, $seconds s, $(json "$WORK/play.json" "d.get('resent', 0)") resent"

@@ -274,8 +274,12 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     craters_ack_type.register_type(participant);
     if (auto* t = participant->create_topic(kCratersAckTopic, craters_ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT))
       craters_ack_writer = publisher->create_datawriter(t, detail::RequestReplyWriterQos());
-    craters_reader =
-        subscriber->create_datareader(craters_topic, detail::WorldStateReaderQos(), this);
+    // Crater sets of one world are one instance written by two writers (the client's and
+    // cairnd's own republication): with one sample per instance, cairnd's own could replace a
+    // client's set in the reader before the listener takes it, and that set would go unanswered.
+    dds::DataReaderQos craters_qos = detail::WorldStateReaderQos();
+    craters_qos.history().depth = 16;
+    craters_reader = subscriber->create_datareader(craters_topic, craters_qos, this);
     // Moving objects: raw points in, filtered tracks out.
     points_type.register_type(participant);
     tracks_type.register_type(participant);

@@ -153,6 +153,7 @@ dds::DataReaderQos RequestReplyReaderQos() {
 dds::DataWriterQos WorldStateWriterQos() {
   dds::DataWriterQos qos = Reliable(dds::DATAWRITER_QOS_DEFAULT, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
   qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
+  qos.reliable_writer_qos().times.heartbeatPeriod = {0, 100000000};  // as RequestReplyWriterQos: lossy links
   return qos;
 }
 
