@@ -148,11 +148,7 @@ TEST(ShardedWorld, MergedAnswersOfTheShardsEqualOneMapBuiltFromTheWholeLog) {
   const ShardedWorld w = Build(table);
   const auto stats = w.whole->Read([](const perception::WorldModel& m) { return m.Stats(); });
   ASSERT_GT(stats.occupied_leaves, 100u);
-  int routed = 0;
-  for (int n : w.samples_of) {
-    EXPECT_GT(n, 0);  // the split cuts through the data: every shard holds some of it
-    routed += n;
-  }
+  for (int n : w.samples_of) EXPECT_GT(n, 0);  // the split cuts through the data: every shard holds some
   const Eigen::Vector3d lo = stats.min - Eigen::Vector3d::Constant(0.5), hi = stats.max + Eigen::Vector3d::Constant(0.5);
 
   // The whole scene holds more voxels than one reply lists (the crater columns): both say so.
