@@ -463,14 +463,19 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   // what DDS's own repair does not bring back in time.
   const auto resend_after = std::chrono::milliseconds(static_cast<int64_t>(std::min(a.resend_after, a.ack_timeout) * 1000));
   int resent = 0;
-  auto wait_ack = [&](services::DdsClient* client, const Pending& p) {
+  // wait_for(slice) -> optional answer; resend() -> Status. Samples and crater sets alike.
+  auto wait_resending = [&](const auto& wait_for, const auto& resend) {
     const auto deadline = std::chrono::steady_clock::now() + wait;
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      auto ack = client->WaitAck(p.id, std::max(std::chrono::milliseconds(0), std::min(left, resend_after)));
-      if (ack || std::chrono::steady_clock::now() >= deadline) return ack;
-      if (publish(client, p.id, (*samples)[static_cast<size_t>(p.index - 1)]).ok()) ++resent;
+      auto answer = wait_for(std::max(std::chrono::milliseconds(0), std::min(left, resend_after)));
+      if (answer || std::chrono::steady_clock::now() >= deadline) return answer;
+      if (resend().ok()) ++resent;
     }
+  };
+  auto wait_ack = [&](services::DdsClient* client, const Pending& p) {
+    return wait_resending([&](std::chrono::milliseconds slice) { return client->WaitAck(p.id, slice); },
+                          [&] { return publish(client, p.id, (*samples)[static_cast<size_t>(p.index - 1)]); });
   };
   auto settle = [&](size_t keep) {
     while (pending.size() > keep) {
@@ -514,13 +519,9 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
             return Fail(st.message() + shard_name(i));
           ++sent_to[i];
           // Resent (the same version: cairnd answers "installed" to a repeat) as samples are.
-          std::optional<services::DdsClient::CraterAck> ack;
-          for (const auto deadline = std::chrono::steady_clock::now() + wait;;) {
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-            ack = clients[i]->WaitCraterAck(a.world_id, version, std::max(std::chrono::milliseconds(0), std::min(left, resend_after)));
-            if (ack || std::chrono::steady_clock::now() >= deadline) break;
-            if (clients[i]->PublishCraters(a.world_id, version, s.craters.craters, wait).ok()) ++resent;
-          }
+          const auto ack = wait_resending(
+              [&](std::chrono::milliseconds slice) { return clients[i]->WaitCraterAck(a.world_id, version, slice); },
+              [&] { return clients[i]->PublishCraters(a.world_id, version, s.craters.craters, wait); });
           answered = answered && ack.has_value();
           if (ack && !ack->accepted && accepted)
             accepted = false, why = "crater set " + std::to_string(index) + shard_name(i) + ": " + ack->message;
