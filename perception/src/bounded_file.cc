@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -45,9 +46,16 @@ class Walker {
     left_ -= n;
     return true;
   }
+  // Read and dropped, not fseek'd: glibc's fseek drops the stdio buffer and makes a system call,
+  // and the walk skips every 24-byte point (an lseek per point took 0.1 s on scan.dat's 88 k).
   bool Skip(size_t n) {
     if (n > left_) return false;
-    if (std::fseek(f_, static_cast<long>(n), SEEK_CUR) != 0) return false;
+    char scratch[256];
+    for (size_t left = n; left > 0;) {
+      const size_t chunk = std::min(left, sizeof scratch);
+      if (std::fread(scratch, 1, chunk, f_) != chunk) return false;
+      left -= chunk;
+    }
     left_ -= n;
     return true;
   }

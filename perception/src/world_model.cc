@@ -22,18 +22,22 @@
 #include <sstream>
 #include <thread>
 
-#include <sys/mman.h>
 
 #include <cstdlib>
 #include <new>
 
 #include "cairn/perception/octomap_quiet.h"
+#include "detail/bt_writer.h"
+#include "detail/ray_keys.h"
 
 namespace cairn::perception {
 namespace {
 
 using detail_quiet::QuietOctoMap;
 using detail_quiet::QuietStderrFd;
+using detail::Code;
+using detail::Key;
+using detail::Spread;
 
 
 octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
@@ -54,313 +58,6 @@ void Apply(octomap::OcTree& t, const SensorModel& m) {
   t.setProbMiss(m.prob_miss);
   t.setClampingThresMin(m.clamp_min);
   t.setClampingThresMax(m.clamp_max);
-}
-
-// Morton code of a key (3 x 16 bits): sorting by it makes consecutive updates share tree paths.
-uint64_t Spread(uint64_t x) {
-  x &= 0xffff;
-  x = (x | (x << 16)) & 0x0000ff0000ffULL;
-  x = (x | (x << 8)) & 0x00f00f00f00fULL;
-  x = (x | (x << 4)) & 0x0c30c30c30c3ULL;
-  x = (x | (x << 2)) & 0x249249249249ULL;
-  return x;
-}
-uint64_t Compact(uint64_t x) {
-  x &= 0x249249249249ULL;
-  x = (x | (x >> 2)) & 0x0c30c30c30c3ULL;
-  x = (x | (x >> 4)) & 0x00f00f00f00fULL;
-  x = (x | (x >> 8)) & 0x0000ff0000ffULL;
-  x = (x | (x >> 16)) & 0xffff;
-  return x;
-}
-uint64_t Code(const octomap::OcTreeKey& k) { return Spread(k[0]) | (Spread(k[1]) << 1) | (Spread(k[2]) << 2); }
-octomap::OcTreeKey Key(uint64_t c) {
-  return octomap::OcTreeKey(static_cast<octomap::key_type>(Compact(c)), static_cast<octomap::key_type>(Compact(c >> 1)),
-                            static_cast<octomap::key_type>(Compact(c >> 2)));
-}
-
-// LSD radix sort of 48-bit codes in passes of 12 bits, skipping a pass whose digit is the same for
-// every code (the high digits of a local scan's Morton codes usually are).
-void RadixSort48(std::vector<uint64_t>* v) {
-  constexpr int kBits = 12;
-  constexpr size_t kBuckets = size_t(1) << kBits;
-  std::vector<uint64_t> tmp(v->size());
-  std::vector<size_t> count(kBuckets);
-  for (int shift = 0; shift < 48; shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (uint64_t x : *v) ++count[(x >> shift) & (kBuckets - 1)];
-    if (!v->empty() && count[((*v)[0] >> shift) & (kBuckets - 1)] == v->size()) continue;
-    size_t sum = 0;
-    for (auto& c : count) {
-      const size_t n = c;
-      c = sum;
-      sum += n;
-    }
-    for (uint64_t x : *v) tmp[count[(x >> shift) & (kBuckets - 1)]++] = x;
-    v->swap(tmp);
-  }
-}
-
-// Zero-filled memory for the hash table below, from mmap with transparent huge pages requested
-// (Debian's default THP mode is "madvise"): the table is probed at random, and with 4 KiB pages
-// nearly every probe of a 64 MiB table also misses the TLB.
-class ZeroedTable {
- public:
-  ZeroedTable() = default;
-  explicit ZeroedTable(size_t n) : size_(n) {
-    const size_t bytes = n * sizeof(uint64_t);
-    if (bytes < kHugeFrom) {  // small clouds: a 2 MiB mapping per scan would cost more than it saves
-      data_ = static_cast<uint64_t*>(std::calloc(n, sizeof(uint64_t)));
-      if (!data_) throw std::bad_alloc();
-      return;
-    }
-    bytes_ = RoundUp(bytes);
-    void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) throw std::bad_alloc();
-    madvise(p, bytes_, MADV_HUGEPAGE);  // advisory: without THP it is a plain mapping
-    data_ = static_cast<uint64_t*>(p);
-  }
-  ~ZeroedTable() {
-    if (!data_) return;
-    if (bytes_) munmap(data_, bytes_);
-    else std::free(data_);
-  }
-  ZeroedTable(ZeroedTable&& o) noexcept { *this = std::move(o); }
-  ZeroedTable& operator=(ZeroedTable&& o) noexcept {
-    std::swap(data_, o.data_);
-    std::swap(size_, o.size_);
-    std::swap(bytes_, o.bytes_);
-    return *this;
-  }
-  uint64_t& operator[](size_t i) { return data_[i]; }
-  uint64_t operator[](size_t i) const { return data_[i]; }
-  size_t size() const { return size_; }
-  const uint64_t* begin() const { return data_; }
-  const uint64_t* end() const { return data_ + size_; }
-
- private:
-  static constexpr size_t kHugeFrom = size_t(4) << 20;
-  static size_t RoundUp(size_t b) {
-    constexpr size_t kHuge = size_t(2) << 20;
-    return (b + kHuge - 1) / kHuge * kHuge;
-  }
-  uint64_t* data_ = nullptr;
-  size_t size_ = 0, bytes_ = 0;
-};
-
-// Open-addressing set of Morton codes (code + 1 stored, 0 = empty): ray casting visits the
-// same voxels near the sensor many times, so duplicates are dropped before any sorting.
-class CodeSet {
- public:
-  explicit CodeSet(size_t expected) {
-    size_t cap = 1024;
-    while (cap < 2 * expected) cap <<= 1;
-    slots_ = ZeroedTable(cap);
-    mask_ = cap - 1;
-  }
-  void Insert(uint64_t code) {
-    const uint64_t v = code + 1;
-    size_t i = static_cast<size_t>((v * 0x9E3779B97F4A7C15ULL) >> 24) & mask_;
-    while (slots_[i] != 0) {
-      if (slots_[i] == v) return;
-      i = (i + 1) & mask_;
-    }
-    slots_[i] = v;
-    if (++size_ * 2 > slots_.size()) Grow();
-  }
-  /// The members converted by `f` (packed key -> Morton code), sorted.
-  template <typename F>
-  std::vector<uint64_t> Sorted(F f) const {
-    std::vector<uint64_t> out;
-    out.reserve(size_);
-    for (uint64_t v : slots_)
-      if (v) out.push_back(f(v - 1));
-    RadixSort48(&out);
-    return out;
-  }
-
- private:
-  void Grow() {
-    ZeroedTable old(slots_.size() * 2);
-    std::swap(old, slots_);
-    mask_ = slots_.size() - 1;
-    size_ = 0;
-    for (uint64_t v : old)
-      if (v) Insert(v - 1);
-  }
-  ZeroedTable slots_;
-  size_t mask_ = 0, size_ = 0;
-};
-
-// The key sets of OctoMap's computeUpdate (non-discretised), computed on two threads into sorted
-// vectors: rays to every endpoint are free, endpoints occupied, occupied wins.
-void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
-                         const octomap::point3d& origin, double maxrange, std::vector<uint64_t>* free_out,
-                         std::vector<uint64_t>* occupied_out) {
-  const unsigned threads = points.size() > 2000 ? 2 : 1;
-  std::vector<std::vector<uint64_t>> free(threads), occupied(threads);
-  auto work = [&](unsigned t) {
-    octomap::KeyRay ray;
-    // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
-    // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
-    constexpr size_t kBlock = 256;
-    // Deduplicate on the plainly packed key (cheap), convert the survivors to Morton codes.
-    auto pack = [](const octomap::OcTreeKey& k) {
-      return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32);
-    };
-    auto morton = [](uint64_t p) {
-      return Spread(p & 0xffff) | (Spread((p >> 16) & 0xffff) << 1) | (Spread((p >> 32) & 0xffff) << 2);
-    };
-    // Size the free set once: half the voxels this thread's rays cross (scan.dat: 2.7 ray voxels
-    // per distinct one) instead of growing it, which re-inserts everything at each doubling.
-    double crossed = 0;
-    for (size_t b = t * kBlock; b < points.size(); b += threads * kBlock)
-      for (size_t i = b; i < std::min(points.size(), b + kBlock); ++i) {
-        const double len = (P(points[i]) - origin).norm();
-        crossed += (maxrange < 0.0 ? len : std::min(len, maxrange)) / tree.getResolution() + 1;
-      }
-    const size_t share = points.size() / threads + kBlock;
-    CodeSet free_set(std::max(share, static_cast<size_t>(crossed / 2))), occupied_set(share);
-    for (size_t i = t * kBlock; i < points.size(); ++i) {
-      if (i % kBlock == 0 && (i / kBlock) % threads != t) {
-        i += kBlock - 1;  // another thread's block
-        continue;
-      }
-      const octomap::point3d p = P(points[i]);
-      if (maxrange < 0.0 || (p - origin).norm() <= maxrange) {
-        if (tree.computeRayKeys(origin, p, ray))
-          for (const auto& k : ray) free_set.Insert(pack(k));
-        octomap::OcTreeKey key;
-        if (tree.coordToKeyChecked(p, key)) occupied_set.Insert(pack(key));
-      } else {
-        const octomap::point3d dir = (p - origin).normalized();
-        const octomap::point3d end = origin + dir * float(maxrange);
-        if (tree.computeRayKeys(origin, end, ray))
-          for (const auto& k : ray) free_set.Insert(pack(k));
-      }
-    }
-    free[t] = free_set.Sorted(morton);
-    occupied[t] = occupied_set.Sorted(morton);
-  };
-  if (threads == 2) {
-    std::thread second(work, 1u);
-    work(0);
-    second.join();
-  } else {
-    work(0);
-  }
-  auto merge = [&](std::vector<std::vector<uint64_t>>& parts, std::vector<uint64_t>* out) {
-    if (parts.size() == 1) {
-      *out = std::move(parts[0]);
-      return;
-    }
-    out->clear();
-    out->reserve(parts[0].size() + parts[1].size());
-    std::set_union(parts[0].begin(), parts[0].end(), parts[1].begin(), parts[1].end(), std::back_inserter(*out));
-  };
-  std::vector<uint64_t> all_free;
-  merge(occupied, occupied_out);
-  merge(free, &all_free);
-  free_out->clear();
-  free_out->reserve(all_free.size());
-  std::set_difference(all_free.begin(), all_free.end(), occupied_out->begin(), occupied_out->end(),
-                      std::back_inserter(*free_out));
-}
-
-// OctoMap's updateNode(key, occupied, lazy_eval = true) for a sorted run of keys: consecutive
-// Morton codes share the top of their root-to-leaf path, so the descent restarts only where they
-// differ. Same node creation, expansion of pruned leaves and log-odds update (with clamping) as
-// OccupancyOcTreeBase::updateNodeRecurs; changed keys are reported as OctoMap's change detection
-// would (created: true; occupancy flipped: toggled).
-void BulkUpdate(octomap::OcTree& t, const std::vector<uint64_t>& codes, bool occupied,
-                std::unordered_map<uint64_t, bool>* changes) {
-  if (codes.empty()) return;
-  size_t start = 0;
-  if (!t.getRoot()) {  // only updateNode can create the root
-    t.updateNode(Key(codes[0]), occupied, true);
-    if (changes) (*changes)[codes[0]] = true;
-    start = 1;
-  }
-  const float update = occupied ? t.getProbHitLog() : t.getProbMissLog();
-  constexpr int D = 16;
-  std::array<octomap::OcTreeNode*, D + 1> path{};
-  std::array<bool, D + 1> fresh{};  // node created during the current descent
-  path[0] = t.getRoot();
-  uint64_t prev = 0;
-  bool have_prev = false;
-  for (size_t i = start; i < codes.size(); ++i) {
-    const uint64_t c = codes[i];
-    int d0 = 0;
-    if (have_prev) {
-      const uint64_t diff = c ^ prev;
-      if (diff == 0) continue;
-      const int h = 63 - __builtin_clzll(diff);
-      d0 = D - 1 - h / 3;  // levels 0..d0 of the path are shared
-    }
-    std::fill(fresh.begin() + d0 + 1, fresh.end(), false);
-    for (int d = d0; d < D; ++d) {
-      octomap::OcTreeNode* node = path[d];
-      const unsigned idx = static_cast<unsigned>((c >> (3 * (D - 1 - d))) & 7);
-      if (!t.nodeChildExists(node, idx)) {
-        if (!t.nodeHasChildren(node) && !fresh[d] && node != t.getRoot()) {
-          t.expandNode(node);  // a pruned leaf: its children take its value
-        } else {
-          t.createNodeChild(node, idx);
-          fresh[d + 1] = true;
-        }
-      }
-      path[d + 1] = t.getNodeChild(node, idx);
-    }
-    octomap::OcTreeNode* leaf = path[D];
-    const bool before = t.isNodeOccupied(leaf);
-    t.updateNodeLogOdds(leaf, update);
-    if (!changes) {
-    } else if (fresh[D]) {
-      (*changes)[c] = true;
-    } else if (before != t.isNodeOccupied(leaf)) {
-      auto it = changes->find(c);
-      if (it == changes->end()) (*changes)[c] = false;
-      else if (!it->second) changes->erase(it);
-    }
-    prev = c;
-    have_prev = true;
-  }
-}
-
-// Every collapsible node below the root pruned, deepest first. OctoMap's prune() stops at the
-// first level where it prunes nothing, so what it leaves depends on the rest of the tree; its
-// updateNode (lazy_eval = false, graph2tree's path) keeps the tree fully pruned. A fully pruned
-// tree is a function of its voxels alone — the same whether built in one piece or as tiles
-// merged later (build-map --mpi).
-void PruneFully(octomap::OcTree& t, octomap::OcTreeNode* node, int depth) {
-  if (!t.nodeHasChildren(node)) return;
-  for (unsigned i = 0; i < 8; ++i)
-    if (t.nodeChildExists(node, i)) PruneFully(t, t.getNodeChild(node, i), depth + 1);
-  if (depth > 0 && t.isNodeCollapsible(node)) t.pruneNode(node);
-}
-void PruneFully(octomap::OcTree& t) {
-  if (t.getRoot()) PruneFully(t, t.getRoot(), 0);
-}
-
-// updateInnerOccupancy + PruneFully restricted to the subtrees holding `codes` (sorted Morton
-// codes of the voxels just updated): the rest of the tree did not change, and was left fully
-// pruned with its inner nodes up to date by the update before. Post-order, as OctoMap's
-// updateNodeRecurs on the way back up: a node is pruned when collapsible, else it takes the
-// maximum of its children. Cost: the touched paths, not the whole tree per reading.
-void RefreshTouched(octomap::OcTree& t, octomap::OcTreeNode* node, int depth, const uint64_t* begin,
-                    const uint64_t* end) {
-  constexpr int D = 16;
-  if (depth == D || !t.nodeHasChildren(node)) return;
-  const int shift = 3 * (D - 1 - depth);
-  for (const uint64_t* run = begin; run != end;) {
-    const unsigned idx = static_cast<unsigned>((*run >> shift) & 7);
-    const uint64_t* next = run;
-    while (next != end && ((*next >> shift) & 7) == idx) ++next;
-    if (t.nodeChildExists(node, idx)) RefreshTouched(t, t.getNodeChild(node, idx), depth + 1, run, next);
-    run = next;
-  }
-  if (depth > 0 && t.isNodeCollapsible(node)) t.pruneNode(node);
-  else node->updateOccupancyChildren();
 }
 
 }  // namespace
@@ -515,7 +212,7 @@ Status WorldModel::ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& p
                                            VoxelUpdate* update, const SensorModel* model) const {
   CAIRN_RETURN_IF_ERROR(CheckPointCloud(*impl_->tree, points, origin, max_range, model));
   update->model = model ? *model : impl_->model;
-  ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied);
+  detail::ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied);
   return Status();
 }
 
@@ -547,14 +244,7 @@ VoxelUpdate WorldModel::ComputeVoxelUpdate(const std::vector<Eigen::Vector3d>& f
 void WorldModel::ApplyUpdate(const VoxelUpdate& u) {
   auto& t = *impl_->tree;
   Apply(t, u.model);
-  BulkUpdate(t, u.free, false, impl_->track_changes ? &impl_->changes : nullptr);
-  BulkUpdate(t, u.occupied, true, impl_->track_changes ? &impl_->changes : nullptr);
-  // OctoMap prunes and updates inner nodes as it goes; we do both once, on the touched paths only
-  // (same tree, node for node).
-  std::vector<uint64_t> touched;
-  touched.reserve(u.free.size() + u.occupied.size());
-  std::merge(u.free.begin(), u.free.end(), u.occupied.begin(), u.occupied.end(), std::back_inserter(touched));
-  if (t.getRoot()) RefreshTouched(t, t.getRoot(), 0, touched.data(), touched.data() + touched.size());
+  detail::ApplySorted(t, u.free, u.occupied, impl_->track_changes ? &impl_->changes : nullptr);
   Apply(t, impl_->model);
 }
 
@@ -793,11 +483,10 @@ std::vector<VoxelChange> WorldModel::TakeChanges() {
 }
 
 Status WorldModel::WriteBinary(const std::string& path) const {
-  auto copy = impl_->Composed();  // writeBinary converts to maximum likelihood in place
-  QuietStderrFd quiet_fd;
-  if (!copy->writeBinary(path)) {
+  const std::string bytes = BinaryBytes();
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f || !f.write(bytes.data(), static_cast<std::streamsize>(bytes.size())) || !f.flush())
     return Error{"cannot write " + path};
-  }
   return Status();
 }
 
@@ -810,10 +499,9 @@ Status WorldModel::WriteFull(const std::string& path) const {
 }
 
 std::string WorldModel::BinaryBytes() const {
-  auto copy = impl_->Composed();
-  std::ostringstream s;
-  copy->writeBinary(s);
-  return s.str();
+  // OctoMap's writeBinary converts the tree in place: a const map would need a copy of its tree.
+  if (impl_->crater_keys.empty()) return detail::MaxLikelihoodBinary(*impl_->tree);
+  return detail::MaxLikelihoodBinary(*impl_->Composed());
 }
 
 std::string WorldModel::FullBytes() const {
@@ -946,7 +634,7 @@ Status WorldModel::AddLeaves(const std::vector<OctreeLeaf>& leaves) {
     node->setLogOdds(leaf.log_odds);
   }
   t.updateInnerOccupancy();
-  PruneFully(t);
+  detail::PruneFully(t);
   return error;
 }
 

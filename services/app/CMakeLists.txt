@@ -1,15 +1,31 @@
-# The map commands (build-map, MPI build, map-merge, export, render-map, stereo, record/play) are a
-# library of their own so that no target passes 2,500 lines; only the cairn executable links it.
-add_library(cairn_app_maps STATIC map_commands.cc build_map_mpi.cc)
-target_link_libraries(cairn_app_maps PRIVATE cairn::services cairn::sim cairn::render nlohmann_json::nlohmann_json
-  PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} MPI::MPI_CXX spdlog::spdlog cairn_warnings)
+# Offline map building (build-map, its MPI form, map-merge): OctoMap, MPI and the sensor log, no
+# DDS, PCL, OMPL or CGAL, so that the `cairn` front that runs it loads in milliseconds.
+add_library(cairn_app_build_map STATIC build_map.cc build_map_mpi.cc)
+target_link_libraries(cairn_app_build_map PRIVATE cairn::world CLI11::CLI11 nlohmann_json::nlohmann_json
+  ${OCTOMAP_LIBRARIES} MPI::MPI_CXX cairn_warnings)
+target_include_directories(cairn_app_build_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+
+# `cairn`: the front users type (cairn_front_main.cc). --as-needed: the static libraries it links
+# name every shared library of their dependencies, but only those its objects call are loaded.
+add_executable(cairn cairn_front_main.cc)
+target_link_libraries(cairn PRIVATE cairn_app_build_map cairn::world CLI11::CLI11 cairn_warnings)
+target_link_options(cairn PRIVATE "LINKER:--as-needed")
+
+# The other map commands (map-export, render --map, stereo, record/play) are a library of their
+# own so that no target passes 2,500 lines; only cairn-tools links it.
+add_library(cairn_app_maps STATIC map_commands.cc)
+target_link_libraries(cairn_app_maps PRIVATE cairn_app_build_map cairn::services cairn::sim cairn::render
+  nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} spdlog::spdlog cairn_warnings)
 target_include_directories(cairn_app_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
-add_executable(cairn cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
-target_link_libraries(cairn PRIVATE cairn_app_maps cairn::services cairn::sim cairn::render CLI11::CLI11
-  spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
-target_include_directories(cairn SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
-target_link_libraries(cairn PRIVATE ${OMPL_LIBRARIES})
+# `cairn-tools`: every command; `cairn` hands it all but the map builds.
+add_executable(cairn-tools cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
+target_link_libraries(cairn-tools PRIVATE cairn_app_maps cairn_app_build_map cairn::services cairn::sim cairn::render
+  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
+target_include_directories(cairn-tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
+target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})
+# Whoever runs `cairn` needs both.
+add_dependencies(cairn cairn-tools)
 # cairnd serves queries: neither the simulators (Embree) nor the pictures (cairo) are linked.
 add_executable(cairnd cairnd_main.cc)
 target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)

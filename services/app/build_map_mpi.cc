@@ -35,7 +35,7 @@
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/services/map_service.h"
 #include "cairn/services/sensor_log.h"
-#include "map_commands.h"
+#include "build_map.h"
 #include "report.h"
 
 namespace cairn::app {

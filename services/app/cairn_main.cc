@@ -1,4 +1,6 @@
-// `cairn`: embedded queries, demo, simulation, rendering, and a DDS client for cairnd.
+// `cairn-tools`: every `cairn` command — embedded queries, demo, simulation, rendering, a DDS
+// client for cairnd, map building. The `cairn` front (cairn_front_main.cc) runs build-map itself
+// and hands everything else to this program.
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <spdlog/spdlog.h>
@@ -113,28 +115,8 @@ int main(int argc, char** argv) {
   st->add_option("--out", track_out, "output directory");
 
   cairn::app::BuildMapArgs build_map;
-  auto* bm = app.add_subcommand("build-map",
-                                "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
-                                "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
-                                "order given; --mpi under mpirun splits the work across ranks");
-  bm->add_option("inputs", build_map.inputs, "logs, graphs or point clouds")->required();
-  auto* bm_out = bm->add_option("--out", build_map.out, "map file (.bt or .ot)");
-  bm->add_option("--res", build_map.resolution, "voxel size [m]");
-  bm->add_option("--origin", build_map.origin, "sensor origin x,y,z of a single point cloud");
-  bm->add_option("--max-range", build_map.max_range, "maximum ray length [m] (< 0: unlimited)");
-  bm->add_flag("--plain", build_map.plain, "use OctoMap's insertPointCloud instead of Cairn's insertion");
-  bm->add_flag("--quiet", build_map.quiet, "no progress bar");
-  bm->add_option("--voxel", build_map.voxel, "point cloud: PCL voxel-grid leaf [m] before insertion (0: off)");
-  bm->add_option("--outlier-k", build_map.outlier_k, "point cloud: PCL statistical outlier removal, neighbours (0: off)");
-  bm->add_option("--outlier-std", build_map.outlier_std, "... and its stddev multiplier");
-  bm->add_flag("--mpi", build_map.mpi,
-               "run as one rank of an MPI job (mpirun -n N cairn build-map --mpi ...): readings dealt to ranks, "
-               "each tile's updates applied by its owner in reading order; the map equals the one-process build");
-  bm->add_option("--tile-depth", build_map.tile_depth, "--mpi: key depth of a tile (a subtree of 2^(16-depth) voxels a side)")
-      ->check(CLI::Range(1, 15));
-  bm->add_option("--batch", build_map.batch, "--mpi: readings per routing round")->check(CLI::Range(1, 100000));
-  bm->add_option("--tiles", build_map.tiles,
-                 "--mpi: write one .ot per tile and DIR/index.json instead of one gathered map (add --out for both)");
+  auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
+  cairn::app::SetCloudFilter(cairn::app::PclCloudFilter);
 
   cairn::app::SecurityArgs security;
   auto* sec = app.add_subcommand("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");
@@ -150,9 +132,7 @@ int main(int argc, char** argv) {
   sec_add->add_option("--days", security.days, "validity of certificate and permissions")->check(CLI::Range(1, 36500));
 
   cairn::app::MapMergeArgs map_merge;
-  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
-  mm->add_option("index", map_merge.index, "DIR/index.json")->required();
-  mm->add_option("--out", map_merge.out, "map file (.bt or .ot)");
+  auto* mm = cairn::app::AddMapMergeCommand(app, &map_merge);
 
   cairn::app::StereoArgs stereo;
   auto* so = app.add_subcommand("stereo",
@@ -295,10 +275,7 @@ int main(int argc, char** argv) {
   if (ws->parsed()) return RunWorkspace(workspace);
   if (rp->parsed()) return RunRenderPlatform(render_platform);
   if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
-  if (bm->parsed()) {
-    build_map.out_given = bm_out->count() > 0;
-    return cairn::app::RunBuildMap(build_map);
-  }
+  if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
   if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
   if (sec_init->parsed()) return cairn::app::RunSecurityInit(security);
   if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);

@@ -34,128 +34,16 @@ constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
 
 int Fail(const std::string& m) { return ReportFailure(m, kExitFail); }
 
-// A one-line progress bar on stderr (only when stderr is a terminal or asked for).
-void Progress(int done, int total, bool quiet) {
-  if (quiet || total <= 0) return;
-  const int width = 40, filled = static_cast<int>(width * static_cast<double>(done) / total);
-  std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
-               total);
-  if (done == total) std::fprintf(stderr, "\n");
-}
-
 }  // namespace
 
-bool EndsWith(const std::string& s, const std::string& x) {
-  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
-}
-
-std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text) {
-  Eigen::Vector3d origin;
-  char c1, c2;
-  std::istringstream os(text);
-  if (!(os >> origin.x() >> c1 >> origin.y() >> c2 >> origin.z()) || c1 != ',' || c2 != ',' || !origin.allFinite())
-    return std::nullopt;
-  return origin;
-}
-
-nlohmann::json StatsJson(const perception::MapStats& s) {
-  return {{"resolution", s.resolution}, {"nodes", s.nodes}, {"leaves", s.leaves},
-          {"occupied_leaves", s.occupied_leaves}, {"free_leaves", s.free_leaves},
-          {"memory_bytes", s.memory_bytes}, {"bytes_per_node", s.nodes ? double(s.memory_bytes) / s.nodes : 0.0},
-          {"min", {s.min.x(), s.min.y(), s.min.z()}}, {"max", {s.max.x(), s.max.y(), s.max.z()}}};
-}
-
-Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
-                                                           nlohmann::json* filtered) {
-  auto pts = perception::ReadPointCloud(path);
-  if (!pts) return pts.error();
+Status PclCloudFilter(const BuildMapArgs& a, std::vector<Eigen::Vector3d>* points, nlohmann::json* counts) {
   perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
-  if (filter.voxel_leaf > 0 || filter.outlier_k > 0) {
-    std::vector<Eigen::Vector3d> kept;
-    perception::FilterStats fs;
-    CAIRN_RETURN_IF_ERROR(perception::FilterPointCloud(*pts, filter, &kept, &fs));
-    *filtered = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
-    *pts = std::move(kept);
-  }
-  return pts;
-}
-
-namespace {
-
-// One input into the map; `r` gets what was read. *status becomes kExitPartial for a log with
-// unreadable regions (built from the good records around them).
-Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perception::WorldModel* map,
-                      nlohmann::json* r, int* status) {
-  auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
-  if (EndsWith(input, ".graph")) {
-    auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress);
-    if (!n) return n.error();
-    (*r)["kind"] = "scan_graph";
-    (*r)["scans"] = *n;
-  } else if (EndsWith(input, ".cairnlog")) {
-    auto b = services::BuildMapFromLog(input, map, progress);
-    if (!b) return b.error();
-    (*r)["kind"] = "cairn_log";
-    (*r)["samples"] = b->applied;
-    (*r)["good_bytes"] = b->good_bytes;
-    (*r)["file_bytes"] = b->file_bytes;
-    (*r)["skipped"] = b->skipped;
-    (*r)["unreadable_regions"] = b->unreadable_regions;
-    (*r)["unreadable_bytes"] = b->unreadable_bytes;
-    if (!b->stop_reason.empty()) {
-      (*r)["stopped"] = b->stop_reason;
-      std::cerr << "cairn: " << input << " has " << b->unreadable_regions << " unreadable region(s), "
-                << b->unreadable_bytes << " bytes (first: " << b->stop_reason << "); built from the " << b->applied
-                << " good records behind and around them\n";
-      *status = kExitPartial;
-    }
-    if (b->skipped > 0) std::cerr << "cairn: " << b->skipped << " records skipped (invalid under today's limits)\n";
-  } else {
-    const auto origin = ParseOrigin(a.origin);
-    if (!origin) return Error{"--origin must be x,y,z"};
-    nlohmann::json filtered;
-    auto pts = ReadCloudInput(a, input, &filtered);
-    if (!pts) return pts.error();
-    (*r)["kind"] = "point_cloud";
-    (*r)["points"] = pts->size();
-    if (!filtered.is_null()) (*r)["filtered"] = filtered;
-    CAIRN_RETURN_IF_ERROR(map->InsertPointCloud(*pts, *origin, a.max_range, !a.plain));
-    Progress(1, 1, a.quiet);
-  }
+  std::vector<Eigen::Vector3d> kept;
+  perception::FilterStats fs;
+  CAIRN_RETURN_IF_ERROR(perception::FilterPointCloud(*points, filter, &kept, &fs));
+  *counts = {{"after_voxel", fs.after_voxel}, {"after_outliers", fs.after_outliers}};
+  *points = std::move(kept);
   return Status();
-}
-
-}  // namespace
-
-int RunBuildMap(const BuildMapArgs& a) {
-  if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
-  if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
-  if (a.inputs.empty()) return Fail("give at least one input");
-  if (a.mpi) return RunBuildMapMpi(a);
-  if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
-  perception::WorldModel map(a.resolution);
-  nlohmann::json report;
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = kExitOk;
-  if (a.inputs.size() == 1) {
-    report["input"] = a.inputs[0];
-    if (Status e = BuildFromInput(a, a.inputs[0], &map, &report, &status); !e.ok()) return Fail(e.message());
-  } else {
-    report["input"] = a.inputs;
-    for (const auto& input : a.inputs) {
-      nlohmann::json part = {{"input", input}};
-      if (Status e = BuildFromInput(a, input, &map, &part, &status); !e.ok()) return Fail(input + ": " + e.message());
-      report["parts"].push_back(part);
-    }
-  }
-  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
-  const Status written = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out) : map.WriteFull(a.out);
-  if (!written.ok()) return Fail(written.message());
-  report["out"] = a.out;
-  report["stats"] = StatsJson(map.Stats());
-  std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
-  return status;
 }
 
 int RunMapExport(const MapExportArgs& a) {

@@ -1,0 +1,182 @@
+// `cairn build-map` and `cairn map-merge` (the MPI build is build_map_mpi.cc).
+#include "build_map.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/perception/point_cloud_io.h"
+#include "cairn/services/map_service.h"
+#include "cairn/services/sensor_log.h"
+#include "report.h"
+
+namespace cairn::app {
+namespace {
+
+constexpr int kExitOk = 0, kExitFail = 1, kExitPartial = 3;
+
+int Fail(const std::string& m) { return ReportFailure(m, kExitFail); }
+
+// A one-line progress bar on stderr (only when stderr is a terminal or asked for).
+void Progress(int done, int total, bool quiet) {
+  if (quiet || total <= 0) return;
+  const int width = 40, filled = static_cast<int>(width * static_cast<double>(done) / total);
+  std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(filled, '#').c_str(), std::string(width - filled, ' ').c_str(), done,
+               total);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+CloudFilter g_cloud_filter = nullptr;
+
+}  // namespace
+
+void SetCloudFilter(CloudFilter filter) { g_cloud_filter = filter; }
+bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k > 0; }
+
+CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
+  auto* bm = app.add_subcommand("build-map",
+                                "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
+                                "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
+                                "order given; --mpi under mpirun splits the work across ranks");
+  bm->add_option("inputs", a->inputs, "logs, graphs or point clouds")->required();
+  bm->add_option("--out", a->out, "map file (.bt or .ot)")->each([a](const std::string&) { a->out_given = true; });
+  bm->add_option("--res", a->resolution, "voxel size [m]");
+  bm->add_option("--origin", a->origin, "sensor origin x,y,z of a single point cloud");
+  bm->add_option("--max-range", a->max_range, "maximum ray length [m] (< 0: unlimited)");
+  bm->add_flag("--plain", a->plain, "use OctoMap's insertPointCloud instead of Cairn's insertion");
+  bm->add_flag("--quiet", a->quiet, "no progress bar");
+  bm->add_option("--voxel", a->voxel, "point cloud: PCL voxel-grid leaf [m] before insertion (0: off)");
+  bm->add_option("--outlier-k", a->outlier_k, "point cloud: PCL statistical outlier removal, neighbours (0: off)");
+  bm->add_option("--outlier-std", a->outlier_std, "... and its stddev multiplier");
+  bm->add_flag("--mpi", a->mpi,
+               "run as one rank of an MPI job (mpirun -n N cairn build-map --mpi ...): readings dealt to ranks, "
+               "each tile's updates applied by its owner in reading order; the map equals the one-process build");
+  bm->add_option("--tile-depth", a->tile_depth, "--mpi: key depth of a tile (a subtree of 2^(16-depth) voxels a side)")
+      ->check(CLI::Range(1, 15));
+  bm->add_option("--batch", a->batch, "--mpi: readings per routing round")->check(CLI::Range(1, 100000));
+  bm->add_option("--tiles", a->tiles,
+                 "--mpi: write one .ot per tile and DIR/index.json instead of one gathered map (add --out for both)");
+  return bm;
+}
+
+CLI::App* AddMapMergeCommand(CLI::App& app, MapMergeArgs* a) {
+  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
+  mm->add_option("index", a->index, "DIR/index.json")->required();
+  mm->add_option("--out", a->out, "map file (.bt or .ot)");
+  return mm;
+}
+
+bool EndsWith(const std::string& s, const std::string& x) {
+  return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+}
+
+std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text) {
+  Eigen::Vector3d origin;
+  char c1, c2;
+  std::istringstream os(text);
+  if (!(os >> origin.x() >> c1 >> origin.y() >> c2 >> origin.z()) || c1 != ',' || c2 != ',' || !origin.allFinite())
+    return std::nullopt;
+  return origin;
+}
+
+nlohmann::json StatsJson(const perception::MapStats& s) {
+  return {{"resolution", s.resolution}, {"nodes", s.nodes}, {"leaves", s.leaves},
+          {"occupied_leaves", s.occupied_leaves}, {"free_leaves", s.free_leaves},
+          {"memory_bytes", s.memory_bytes}, {"bytes_per_node", s.nodes ? double(s.memory_bytes) / s.nodes : 0.0},
+          {"min", {s.min.x(), s.min.y(), s.min.z()}}, {"max", {s.max.x(), s.max.y(), s.max.z()}}};
+}
+
+Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
+                                                           nlohmann::json* filtered) {
+  auto pts = perception::ReadPointCloud(path);
+  if (!pts) return pts.error();
+  if (NeedsCloudFilter(a)) {
+    if (!g_cloud_filter) return Error{"--voxel and --outlier-k need PCL: run cairn-tools build-map"};
+    CAIRN_RETURN_IF_ERROR(g_cloud_filter(a, &*pts, filtered));
+  }
+  return pts;
+}
+
+namespace {
+
+// One input into the map; `r` gets what was read. *status becomes kExitPartial for a log with
+// unreadable regions (built from the good records around them).
+Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perception::WorldModel* map,
+                      nlohmann::json* r, int* status) {
+  auto progress = [&](int done, int total) { Progress(done, total, a.quiet); };
+  if (EndsWith(input, ".graph")) {
+    auto n = map->InsertScanGraph(input, a.max_range, !a.plain, progress);
+    if (!n) return n.error();
+    (*r)["kind"] = "scan_graph";
+    (*r)["scans"] = *n;
+  } else if (EndsWith(input, ".cairnlog")) {
+    auto b = services::BuildMapFromLog(input, map, progress);
+    if (!b) return b.error();
+    (*r)["kind"] = "cairn_log";
+    (*r)["samples"] = b->applied;
+    (*r)["good_bytes"] = b->good_bytes;
+    (*r)["file_bytes"] = b->file_bytes;
+    (*r)["skipped"] = b->skipped;
+    (*r)["unreadable_regions"] = b->unreadable_regions;
+    (*r)["unreadable_bytes"] = b->unreadable_bytes;
+    if (!b->stop_reason.empty()) {
+      (*r)["stopped"] = b->stop_reason;
+      std::cerr << "cairn: " << input << " has " << b->unreadable_regions << " unreadable region(s), "
+                << b->unreadable_bytes << " bytes (first: " << b->stop_reason << "); built from the " << b->applied
+                << " good records behind and around them\n";
+      *status = kExitPartial;
+    }
+    if (b->skipped > 0) std::cerr << "cairn: " << b->skipped << " records skipped (invalid under today's limits)\n";
+  } else {
+    const auto origin = ParseOrigin(a.origin);
+    if (!origin) return Error{"--origin must be x,y,z"};
+    nlohmann::json filtered;
+    auto pts = ReadCloudInput(a, input, &filtered);
+    if (!pts) return pts.error();
+    (*r)["kind"] = "point_cloud";
+    (*r)["points"] = pts->size();
+    if (!filtered.is_null()) (*r)["filtered"] = filtered;
+    CAIRN_RETURN_IF_ERROR(map->InsertPointCloud(*pts, *origin, a.max_range, !a.plain));
+    Progress(1, 1, a.quiet);
+  }
+  return Status();
+}
+
+}  // namespace
+
+int RunBuildMap(const BuildMapArgs& a) {
+  if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
+  if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
+  if (a.inputs.empty()) return Fail("give at least one input");
+  if (a.mpi) return RunBuildMapMpi(a);
+  if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
+  perception::WorldModel map(a.resolution);
+  nlohmann::json report;
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = kExitOk;
+  if (a.inputs.size() == 1) {
+    report["input"] = a.inputs[0];
+    if (Status e = BuildFromInput(a, a.inputs[0], &map, &report, &status); !e.ok()) return Fail(e.message());
+  } else {
+    report["input"] = a.inputs;
+    for (const auto& input : a.inputs) {
+      nlohmann::json part = {{"input", input}};
+      if (Status e = BuildFromInput(a, input, &map, &part, &status); !e.ok()) return Fail(input + ": " + e.message());
+      report["parts"].push_back(part);
+    }
+  }
+  report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report["insertion"] = a.plain ? "octomap insertPointCloud" : "cairn";
+  const Status written = EndsWith(a.out, ".bt") ? map.WriteBinary(a.out) : map.WriteFull(a.out);
+  if (!written.ok()) return Fail(written.message());
+  report["out"] = a.out;
+  report["stats"] = StatsJson(map.Stats());
+  std::cout << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
+  return status;
+}
+
+}  // namespace cairn::app

@@ -1,0 +1,66 @@
+#pragma once
+// `cairn build-map` and `cairn map-merge`: offline map building. Linked by the lean `cairn`
+// front (OctoMap, MPI and the sensor log only: no DDS, PCL, OMPL or CGAL) and by cairn-tools.
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cairn/common/result.h"
+#include "cairn/perception/world_model.h"
+
+namespace CLI {
+class App;
+}
+
+namespace cairn::app {
+
+struct BuildMapArgs {
+  // .graph | .cairnlog | point cloud (.pcd .ply .xyz .txt .dat, .bz2), inserted in this order
+  std::vector<std::string> inputs;
+  std::string out = "map.bt";  // .bt or .ot
+  bool out_given = false;      // --out on the command line (with --tiles: also write the gathered map)
+  double resolution = 0.1;
+  std::string origin = "0,0,0";  // sensor origin for a single point cloud
+  double max_range = -1;
+  bool plain = false;         // OctoMap's insertPointCloud instead of Cairn's insertion
+  bool quiet = false;         // no progress bar
+  // PCL clean-up of a single point cloud before insertion (0: off).
+  double voxel = 0;
+  int outlier_k = 0;
+  double outlier_std = 1.0;
+  // --mpi (under mpirun): readings dealt out to ranks, updates routed to the owners of tiles.
+  bool mpi = false;
+  int tile_depth = 10;   // key depth of a tile: a tile is a whole subtree of 2^(16 - depth) voxels a side
+  int batch = 8;         // readings per routing round (MPI_Alltoallv)
+  std::string tiles;     // directory: one .ot per tile + index.json instead of one gathered map
+};
+int RunBuildMap(const BuildMapArgs& args);
+/// build-map --mpi (build_map_mpi.cc).
+int RunBuildMapMpi(const BuildMapArgs& args);
+/// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
+/// gets the filter's counts.
+Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
+                                                           nlohmann::json* filtered);
+
+/// PCL's clean-up of a point cloud (cairn-tools sets it; the lean `cairn` front has no PCL and
+/// hands a build that asks for it to cairn-tools, see NeedsCloudFilter).
+using CloudFilter = Status (*)(const BuildMapArgs& a, std::vector<Eigen::Vector3d>* points, nlohmann::json* counts);
+void SetCloudFilter(CloudFilter filter);
+bool NeedsCloudFilter(const BuildMapArgs& a);
+
+/// The build-map subcommand with every option (both executables parse it the same way).
+CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* args);
+bool EndsWith(const std::string& s, const std::string& suffix);
+std::optional<Eigen::Vector3d> ParseOrigin(const std::string& text);
+nlohmann::json StatsJson(const perception::MapStats& s);
+
+// `cairn map-merge INDEX.json --out FILE`: the tiles of build-map --tiles as one map.
+struct MapMergeArgs {
+  std::string index, out = "map.bt";
+};
+int RunMapMerge(const MapMergeArgs& args);
+CLI::App* AddMapMergeCommand(CLI::App& app, MapMergeArgs* args);
+
+}  // namespace cairn::app

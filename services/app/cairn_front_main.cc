@@ -1,0 +1,59 @@
+// `cairn`: the command users type. It builds maps itself (`cairn build-map`, `cairn map-merge`)
+// and hands every other command to cairn-tools beside it, as git hands `git foo` to git-foo.
+//
+// Why two programs: cairn-tools links Fast DDS, PCL, OMPL, FCL, GiNaC and cairo, whose loading
+// alone costs 0.1 s and 44 MB of resident pages (Debian builds them with BIND_NOW, so every
+// relocation is resolved at start). An offline map build is a batch job measured as a whole
+// process against OctoMap's graph2tree; it needs OctoMap, MPI and the sensor log only.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "build_map.h"
+#include "report.h"
+
+namespace {
+
+// The directory of this executable (cairn-tools is installed beside it).
+std::string OwnDirectory() {
+  char buffer[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buffer, sizeof buffer - 1);
+  if (n <= 0) return ".";
+  std::string path(buffer, static_cast<size_t>(n));
+  const size_t slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+int RunTools(char** argv) {
+  const std::string tools = OwnDirectory() + "/cairn-tools";
+  ::execv(tools.c_str(), argv);  // argv[0] stays: usage lines still say `cairn`
+  std::cerr << "cairn: cannot run " << tools << ": " << std::strerror(errno) << "\n";
+  return 127;
+}
+
+bool IsMapCommand(const char* name) {
+  const std::string n = name;
+  return n == "build-map" || n == "map-merge";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !IsMapCommand(argv[1])) return RunTools(argv);
+  CLI::App app{"cairn: world-model and geometry queries for field robots"};
+  app.option_defaults()->always_capture_default();
+  cairn::app::BuildMapArgs build_map;
+  auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
+  cairn::app::MapMergeArgs map_merge;
+  auto* mm = cairn::app::AddMapMergeCommand(app, &map_merge);
+  for (auto* sub : {bm, mm})
+    sub->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
+  CLI11_PARSE(app, argc, argv);
+  if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
+  if (cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // PCL lives in cairn-tools
+  return cairn::app::RunBuildMap(build_map);
+}
