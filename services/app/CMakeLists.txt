@@ -1,9 +1,14 @@
-# Offline map building (build-map, its MPI form, map-merge): OctoMap, MPI and the sensor log, no
-# DDS, PCL, OMPL or CGAL, so that the `cairn` front that runs it loads in milliseconds.
-add_library(cairn_app_build_map STATIC build_map.cc build_map_mpi.cc)
+# Offline map building in one process: OctoMap and the sensor log, no DDS, PCL, MPI, OMPL or CGAL,
+# so that the `cairn` front that runs it loads in milliseconds.
+add_library(cairn_app_build_map STATIC build_map.cc)
 target_link_libraries(cairn_app_build_map PRIVATE cairn::world CLI11::CLI11 nlohmann_json::nlohmann_json
-  ${OCTOMAP_LIBRARIES} MPI::MPI_CXX cairn_warnings)
+  ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn_app_build_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# build-map --mpi and map-merge (cairn-tools only).
+add_library(cairn_app_build_map_mpi STATIC build_map_mpi.cc)
+target_link_libraries(cairn_app_build_map_mpi PRIVATE cairn_app_build_map cairn::world nlohmann_json::nlohmann_json
+  ${OCTOMAP_LIBRARIES} MPI::MPI_CXX cairn_warnings)
+target_include_directories(cairn_app_build_map_mpi SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 # `cairn`: the front users type (cairn_front_main.cc). --as-needed: the static libraries it links
 # name every shared library of their dependencies, but only those its objects call are loaded.
@@ -20,7 +25,7 @@ target_include_directories(cairn_app_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS}
 
 # `cairn-tools`: every command; `cairn` hands it all but the map builds.
 add_executable(cairn-tools cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
-target_link_libraries(cairn-tools PRIVATE cairn_app_maps cairn_app_build_map cairn::services cairn::sim cairn::render
+target_link_libraries(cairn-tools PRIVATE cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn-tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})

@@ -1,4 +1,4 @@
-// `cairn build-map` and `cairn map-merge` (the MPI build is build_map_mpi.cc).
+// `cairn build-map` in one process (the MPI build and map-merge are build_map_mpi.cc).
 #include "build_map.h"
 
 #include <CLI/CLI.hpp>
@@ -31,11 +31,13 @@ void Progress(int done, int total, bool quiet) {
 }
 
 CloudFilter g_cloud_filter = nullptr;
+MpiBuild g_mpi_build = nullptr;
 
 }  // namespace
 
 void SetCloudFilter(CloudFilter filter) { g_cloud_filter = filter; }
 bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k > 0; }
+void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
 
 CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   auto* bm = app.add_subcommand("build-map",
@@ -63,12 +65,6 @@ CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   return bm;
 }
 
-CLI::App* AddMapMergeCommand(CLI::App& app, MapMergeArgs* a) {
-  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
-  mm->add_option("index", a->index, "DIR/index.json")->required();
-  mm->add_option("--out", a->out, "map file (.bt or .ot)");
-  return mm;
-}
 
 bool EndsWith(const std::string& s, const std::string& x) {
   return s.size() >= x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
@@ -152,7 +148,7 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
   if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
   if (a.inputs.empty()) return Fail("give at least one input");
-  if (a.mpi) return RunBuildMapMpi(a);
+  if (a.mpi) return g_mpi_build ? g_mpi_build(a) : Fail("--mpi needs MPI: run cairn-tools build-map --mpi");
   if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
   perception::WorldModel map(a.resolution);
   nlohmann::json report;

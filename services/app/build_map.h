@@ -1,6 +1,7 @@
 #pragma once
-// `cairn build-map` and `cairn map-merge`: offline map building. Linked by the lean `cairn`
-// front (OctoMap, MPI and the sensor log only: no DDS, PCL, OMPL or CGAL) and by cairn-tools.
+// `cairn build-map` and `cairn map-merge`: offline map building. build_map.cc is linked by the
+// lean `cairn` front (OctoMap and the sensor log only: no DDS, PCL, MPI, OMPL or CGAL) and by
+// cairn-tools, which adds the MPI build and map-merge (build_map_mpi.cc) and PCL's filters.
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -37,8 +38,12 @@ struct BuildMapArgs {
   std::string tiles;     // directory: one .ot per tile + index.json instead of one gathered map
 };
 int RunBuildMap(const BuildMapArgs& args);
-/// build-map --mpi (build_map_mpi.cc).
+/// build-map --mpi (build_map_mpi.cc, the cairn_app_build_map_mpi library).
 int RunBuildMapMpi(const BuildMapArgs& args);
+/// RunBuildMap hands --mpi to the function set here (cairn-tools sets RunBuildMapMpi; the lean
+/// `cairn` front links no MPI and hands such builds to cairn-tools).
+using MpiBuild = int (*)(const BuildMapArgs& args);
+void SetMpiBuild(MpiBuild build);
 /// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
 /// gets the filter's counts.
 Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,
@@ -61,6 +66,5 @@ struct MapMergeArgs {
   std::string index, out = "map.bt";
 };
 int RunMapMerge(const MapMergeArgs& args);
-CLI::App* AddMapMergeCommand(CLI::App& app, MapMergeArgs* args);
 
 }  // namespace cairn::app

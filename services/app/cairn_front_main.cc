@@ -1,10 +1,11 @@
-// `cairn`: the command users type. It builds maps itself (`cairn build-map`, `cairn map-merge`)
-// and hands every other command to cairn-tools beside it, as git hands `git foo` to git-foo.
+// `cairn`: the command users type. It builds maps in one process itself (`cairn build-map`) and
+// hands every other command to cairn-tools beside it, as git hands `git foo` to git-foo (also a
+// build that needs PCL's filters or MPI).
 //
 // Why two programs: cairn-tools links Fast DDS, PCL, OMPL, FCL, GiNaC and cairo, whose loading
 // alone costs 0.1 s and 44 MB of resident pages (Debian builds them with BIND_NOW, so every
 // relocation is resolved at start). An offline map build is a batch job measured as a whole
-// process against OctoMap's graph2tree; it needs OctoMap, MPI and the sensor log only.
+// process against OctoMap's graph2tree; it needs OctoMap and the sensor log only.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -35,25 +36,16 @@ int RunTools(char** argv) {
   return 127;
 }
 
-bool IsMapCommand(const char* name) {
-  const std::string n = name;
-  return n == "build-map" || n == "map-merge";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || !IsMapCommand(argv[1])) return RunTools(argv);
+  if (argc < 2 || std::string(argv[1]) != "build-map") return RunTools(argv);
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.option_defaults()->always_capture_default();
   cairn::app::BuildMapArgs build_map;
   auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
-  cairn::app::MapMergeArgs map_merge;
-  auto* mm = cairn::app::AddMapMergeCommand(app, &map_merge);
-  for (auto* sub : {bm, mm})
-    sub->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
+  bm->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
   CLI11_PARSE(app, argc, argv);
-  if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
-  if (cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // PCL lives in cairn-tools
+  if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
   return cairn::app::RunBuildMap(build_map);
 }

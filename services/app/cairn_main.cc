@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
   cairn::app::BuildMapArgs build_map;
   auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
   cairn::app::SetCloudFilter(cairn::app::PclCloudFilter);
+  cairn::app::SetMpiBuild(cairn::app::RunBuildMapMpi);
 
   cairn::app::SecurityArgs security;
   auto* sec = app.add_subcommand("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");
@@ -132,7 +133,9 @@ int main(int argc, char** argv) {
   sec_add->add_option("--days", security.days, "validity of certificate and permissions")->check(CLI::Range(1, 36500));
 
   cairn::app::MapMergeArgs map_merge;
-  auto* mm = cairn::app::AddMapMergeCommand(app, &map_merge);
+  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
+  mm->add_option("index", map_merge.index, "DIR/index.json")->required();
+  mm->add_option("--out", map_merge.out, "map file (.bt or .ot)");
 
   cairn::app::StereoArgs stereo;
   auto* so = app.add_subcommand("stereo",

@@ -1717,6 +1717,32 @@ TEST(CairnCliTest, QuietBuildMapPrintsOnlyItsReport) {
   EXPECT_NE(text.find("spherical_scan.graph"), std::string::npos);
 }
 
+// The command users run gives graph2tree's map byte for byte (the insertion, the .bt writer and the
+// lean front together): OctoMap's scan.dat made into a ScanGraph by log2graph at 10 cm, and
+// spherical_scan.graph at 5 cm (octomap-tools).
+TEST(CairnCliTest, BuildMapWritesGraph2treesBytes) {
+  const std::string dir = ::testing::TempDir() + "/g2t_" + std::to_string(getpid());
+  const std::string data = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/";
+  ASSERT_EQ(std::system(("mkdir -p " + dir + " && (echo 'NODE 0 0 0 0 0 0'; bzcat " + data + "scan.dat.bz2) > " + dir +
+                         "/scan.log && log2graph " + dir + "/scan.log " + dir + "/scan.graph > /dev/null")
+                            .c_str()),
+            0);
+  auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const auto& [graph, res] : {std::pair<std::string, std::string>{dir + "/scan.graph", "0.1"},
+                                   {data + "spherical_scan.graph", "0.05"}}) {
+    const std::string ref = dir + "/ref.bt", out = dir + "/cairn.bt";
+    ASSERT_EQ(std::system(("graph2tree -i " + graph + " -o " + ref + " -res " + res + " > /dev/null 2>&1").c_str()), 0);
+    auto [code, text] = RunCli("build-map " + graph + " --res " + res + " --out " + out + " --quiet", true);
+    ASSERT_EQ(code, 0) << text;
+    const std::string expected = bytes(ref);
+    EXPECT_GT(expected.size(), 1000u);
+    EXPECT_TRUE(bytes(out) == expected) << graph << " at " << res << " m: the .bt differs from graph2tree's";
+  }
+}
+
 TEST(CairnCliTest, ADriveWithoutObstaclesSaysSo) {
   const std::string dir = ::testing::TempDir() + "/drive_" + std::to_string(getpid());
   auto [code, out] = RunCli("simulate --route paper --no-obstacles --out " + dir, /*stdout_only=*/true);
