@@ -8,6 +8,7 @@
 #include <array>
 #include <atomic>
 #include <cstdlib>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -133,15 +134,37 @@ class SharedKeySet {
       if (v) Insert(v - 1);
   }
   /// The members converted by `f` (packed key -> Morton code), sorted; the set is emptied and
-  /// its memory returned first, so that the table and the sort's buffer never coexist.
+  /// its memory returned before the sort. With `threads` = 2 each thread takes half the table and
+  /// sorts it, and the halves are merged (the extraction and the sort cost as much as the apply
+  /// on one thread: 48 ms for scan.dat's 808 k voxels at 10 cm).
   template <typename F>
-  std::vector<uint64_t> TakeSorted(size_t count, F f) {
-    std::vector<uint64_t> out;
-    out.reserve(count);
-    for (uint64_t v : slots_)
-      if (v) out.push_back(f(v - 1));
+  std::vector<uint64_t> TakeSorted(size_t count, F f, unsigned threads) {
+    const size_t cap = slots_.size();
+    std::vector<uint64_t> part[2];
+    auto extract = [&](unsigned t) {
+      const size_t lo = cap * t / threads, hi = cap * (t + 1) / threads;
+      part[t].reserve(count / threads + count / 16 + 16);
+      for (size_t i = lo; i < hi; ++i)
+        if (const uint64_t v = slots_.begin()[i]) part[t].push_back(f(v - 1));
+    };
+    if (threads == 2) {
+      std::thread second(extract, 1u);
+      extract(0);
+      second.join();
+    } else {
+      extract(0);
+    }
     slots_.Release();
-    RadixSort48(&out);
+    if (threads == 1) {
+      RadixSort48(&part[0]);
+      return std::move(part[0]);
+    }
+    std::thread second([&] { RadixSort48(&part[1]); });
+    RadixSort48(&part[0]);
+    second.join();
+    std::vector<uint64_t> out;
+    out.reserve(part[0].size() + part[1].size());
+    std::merge(part[0].begin(), part[0].end(), part[1].begin(), part[1].end(), std::back_inserter(out));
     return out;
   }
 
@@ -243,9 +266,10 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
       }
     }
   };
+  const unsigned threads = n > 2000 ? 2 : 1;
   for (;;) {
     full = false;
-    if (n > 2000) {
+    if (threads == 2) {
       std::thread second(work);
       work();
       second.join();
@@ -255,8 +279,8 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     if (!full) break;
     free_set.Grow(1.5);
   }
-  *occupied_out = occupied_set.TakeSorted(occupied_count, MortonOfPacked);
-  *free_out = free_set.TakeSorted(free_count, MortonOfPacked);
+  *occupied_out = occupied_set.TakeSorted(occupied_count, MortonOfPacked, 1);
+  *free_out = free_set.TakeSorted(free_count, MortonOfPacked, threads);
   SubtractSorted(free_out, *occupied_out);  // occupied wins
 }
 
@@ -269,8 +293,9 @@ void ApplySorted(octomap::OcTree& t, const std::vector<uint64_t>& free, const st
   // Leaving the subtrees of path[from..D-1]: OctoMap's updateNodeRecurs on its way back up prunes
   // a collapsible node and otherwise sets it to the maximum of its children. The root is never
   // pruned (its eight children would be 3 km cubes).
+  int open = D - 1;  // the deepest inner node of the current path
   auto close = [&](int from) {
-    for (int d = D - 1; d >= from; --d) {
+    for (int d = open; d >= from; --d) {
       if (d > 0 && t.isNodeCollapsible(path[d])) t.pruneNode(path[d]);
       else path[d]->updateOccupancyChildren();
     }
@@ -300,6 +325,7 @@ void ApplySorted(octomap::OcTree& t, const std::vector<uint64_t>& free, const st
       path[0] = t.getRoot();
     }
     std::fill(fresh.begin() + d0 + 1, fresh.end(), false);
+    int depth = D;  // of the leaf this code updates
     for (int d = d0; d < D; ++d) {
       octomap::OcTreeNode* node = path[d];
       const unsigned idx = static_cast<unsigned>((c >> (3 * (D - 1 - d))) & 7);
@@ -312,8 +338,24 @@ void ApplySorted(octomap::OcTree& t, const std::vector<uint64_t>& free, const st
         }
       }
       path[d + 1] = t.getNodeChild(node, idx);
+      // A whole block: when the update holds every voxel of the child's subtree (this code starts
+      // it and the list holds the block's last code: the lists are sorted, unique and disjoint)
+      // and the child is a leaf, OctoMap would expand it, give every voxel the same update and
+      // prune the block back into one leaf of the updated value. Done directly: no node is made
+      // and freed for it. (Not with change detection, which reports voxels one by one.)
+      if (!changes && d + 1 < D && !t.nodeHasChildren(path[d + 1])) {
+        const uint64_t span = uint64_t{1} << (3 * (D - 1 - d));
+        const std::vector<uint64_t>& list = occ ? occupied : free;
+        size_t& next = occ ? j : i;  // one past c
+        if ((c & (span - 1)) == 0 && next - 1 + span - 1 < list.size() && list[next - 1 + span - 1] == c + span - 1) {
+          next += span - 1;
+          depth = d + 1;
+          break;
+        }
+      }
     }
-    octomap::OcTreeNode* leaf = path[D];
+    open = depth - 1;
+    octomap::OcTreeNode* leaf = path[depth];
     const bool before = t.isNodeOccupied(leaf);
     t.updateNodeLogOdds(leaf, occ ? hit : miss);
     if (!changes) {
@@ -324,7 +366,7 @@ void ApplySorted(octomap::OcTree& t, const std::vector<uint64_t>& free, const st
       if (it == changes->end()) (*changes)[c] = false;
       else if (!it->second) changes->erase(it);
     }
-    prev = c;
+    prev = c | ((uint64_t{1} << (3 * (D - depth))) - 1);  // the block's last code
     have_prev = true;
   }
   if (have_prev) close(0);

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -36,10 +37,25 @@ int RunTools(char** argv) {
   return 127;
 }
 
+// A map build allocates and frees millions of OctoMap nodes (16 and 64 bytes, one new each), and
+// glibc's malloc grows its heap in 4 KiB pages: a fault per page, a TLB entry per page. glibc's
+// tunable glibc.malloc.hugetlb=1 (glibc 2.35+) has malloc ask for transparent huge pages instead
+// (Debian's THP mode is "madvise"): scan.dat at 5 cm in 1.10 s instead of 1.58 s, the same
+// memory. Tunables are read once at start, so the front sets it and runs itself again; if that
+// fails it carries on without.
+void UseHugePagesInMalloc(char** argv) {
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
+  const std::string value = (tunables && *tunables ? std::string(tunables) + ":" : "") + "glibc.malloc.hugetlb=1";
+  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  ::execv("/proc/self/exe", argv);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) != "build-map") return RunTools(argv);
+  UseHugePagesInMalloc(argv);
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.option_defaults()->always_capture_default();
   cairn::app::BuildMapArgs build_map;
