@@ -1,19 +1,16 @@
 // Cairn's point-cloud insertion: OctoMap's computeUpdate + updateNode with the same resulting
-// tree, computed on two threads into one shared hash set and applied in one sorted pass.
+// tree, computed on two threads and applied in one sorted pass.
 #include "detail/ray_keys.h"
 
 #include <sys/mman.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cstdlib>
 #include <iterator>
 #include <memory>
-#include <mutex>
 #include <new>
 #include <thread>
-#include <tuple>
 #include <utility>
 
 namespace cairn::perception::detail {
@@ -96,85 +93,59 @@ class ZeroedTable {
   size_t size_ = 0, bytes_ = 0;
 };
 
-// Open-addressing set of packed keys (key + 1 stored, 0 = empty) that two threads insert into at
-// once: a slot is claimed with one compare-and-swap, and a probe that finds its key only reads.
-// Ray casting visits the voxels near the sensor again with every ray, so most inserts are such
-// reads. One set for both threads holds every voxel once (two private sets held 1.6 times as
-// many on scan.dat at 10 cm). Any capacity (not a power of two), so that growing by half keeps
-// the table near its load limit; growing happens between phases, with no thread inserting.
-class SharedKeySet {
+// Open-addressing set of packed keys (key + 1 stored, 0 = empty), one per thread: ray casting
+// visits the voxels near the sensor again with every ray, so duplicates are dropped before any
+// sorting. Any capacity (not a power of two), so that the table can be sized near its load limit;
+// it doubles when over kMaxLoad. (A set shared by both threads, compare-and-swap on new slots,
+// held each voxel once but cast the rays 1.5 times slower: every probe of a half-full shared
+// table is a cache miss, and the private tables are smaller each.)
+class KeySet {
  public:
   static constexpr double kMaxLoad = 0.6;
 
-  explicit SharedKeySet(size_t capacity) : slots_(std::max<size_t>(capacity, 1024)) {}
-
-  /// True when `key` was not in the set.
-  bool Insert(uint64_t key) {
-    const uint64_t v = key + 1;
-    uint64_t* s = slots_.data();
-    const size_t cap = slots_.size();
-    size_t i = Slot(v, cap);
-    for (;;) {
-      uint64_t cur = __atomic_load_n(&s[i], __ATOMIC_RELAXED);
-      if (cur == v) return false;
-      if (cur == 0) {
-        if (__atomic_compare_exchange_n(&s[i], &cur, v, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) return true;
-        if (cur == v) return false;  // the other thread stored the same key first
-      }
-      if (++i == cap) i = 0;
-    }
+  explicit KeySet(size_t expected)
+      : slots_(std::max<size_t>(static_cast<size_t>(static_cast<double>(expected) / kMaxLoad), 1024)) {
+    limit_ = static_cast<size_t>(kMaxLoad * static_cast<double>(slots_.size()));
   }
-  size_t capacity() const { return slots_.size(); }
-
-  /// Single-threaded: moves every key into a table `factor` times the size.
-  void Grow(double factor) {
-    ZeroedTable old(static_cast<size_t>(static_cast<double>(slots_.size()) * factor));
-    std::swap(old, slots_);
-    for (uint64_t v : old)
-      if (v) Insert(v - 1);
+  void Insert(uint64_t key) {
+    if (InsertInto(slots_.data(), slots_.size(), key + 1) && ++size_ > limit_) Grow();
   }
-  /// The members converted by `f` (packed key -> Morton code), sorted; the set is emptied and
-  /// its memory returned before the sort. With `threads` = 2 each thread takes half the table and
-  /// sorts it, and the halves are merged (the extraction and the sort cost as much as the apply
-  /// on one thread: 48 ms for scan.dat's 808 k voxels at 10 cm).
+  size_t size() const { return size_; }
+
+  /// The members converted by `f` (packed key -> Morton code), sorted; the table is returned
+  /// before the sort, so that it and the sort's buffer never coexist.
   template <typename F>
-  std::vector<uint64_t> TakeSorted(size_t count, F f, unsigned threads) {
-    const size_t cap = slots_.size();
-    std::vector<uint64_t> part[2];
-    auto extract = [&](unsigned t) {
-      const size_t lo = cap * t / threads, hi = cap * (t + 1) / threads;
-      part[t].reserve(count / threads + count / 16 + 16);
-      for (size_t i = lo; i < hi; ++i)
-        if (const uint64_t v = slots_.begin()[i]) part[t].push_back(f(v - 1));
-    };
-    if (threads == 2) {
-      std::thread second(extract, 1u);
-      extract(0);
-      second.join();
-    } else {
-      extract(0);
-    }
-    slots_.Release();
-    if (threads == 1) {
-      RadixSort48(&part[0]);
-      return std::move(part[0]);
-    }
-    std::thread second([&] { RadixSort48(&part[1]); });
-    RadixSort48(&part[0]);
-    second.join();
+  std::vector<uint64_t> TakeSorted(F f) {
     std::vector<uint64_t> out;
-    out.reserve(part[0].size() + part[1].size());
-    std::merge(part[0].begin(), part[0].end(), part[1].begin(), part[1].end(), std::back_inserter(out));
+    out.reserve(size_);
+    for (uint64_t v : slots_)
+      if (v) out.push_back(f(v - 1));
+    slots_.Release();
+    RadixSort48(&out);
     return out;
   }
 
  private:
-  // Fibonacci hashing, then the 64-bit product's high word scaled onto [0, cap) (Lemire).
-  static size_t Slot(uint64_t v, size_t cap) {
+  static bool InsertInto(uint64_t* s, size_t cap, uint64_t v) {
+    // Fibonacci hashing, then the 64-bit product's high word scaled onto [0, cap) (Lemire).
     const uint64_t h = v * 0x9E3779B97F4A7C15ULL;
-    return static_cast<size_t>((static_cast<unsigned __int128>(h) * cap) >> 64);
+    size_t i = static_cast<size_t>((static_cast<unsigned __int128>(h) * cap) >> 64);
+    while (s[i] != 0) {
+      if (s[i] == v) return false;
+      if (++i == cap) i = 0;
+    }
+    s[i] = v;
+    return true;
+  }
+  void Grow() {
+    ZeroedTable old(slots_.size() * 2);
+    std::swap(old, slots_);
+    limit_ = static_cast<size_t>(kMaxLoad * static_cast<double>(slots_.size()));
+    for (uint64_t v : old)
+      if (v) InsertInto(slots_.data(), slots_.size(), v);
   }
   ZeroedTable slots_;
+  size_t size_ = 0, limit_ = 0;
 };
 
 uint64_t Pack(const octomap::OcTreeKey& k) { return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32); }
@@ -200,87 +171,56 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
                          const octomap::point3d& origin, double maxrange, std::vector<uint64_t>* free_out,
                          std::vector<uint64_t>* occupied_out) {
   const size_t n = points.size();
+  const unsigned threads = n > 2000 ? 2 : 1;
   auto P = [](const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); };
-  // The voxels the rays cross, counted with repeats, bound the set; the distinct ones are fewer
-  // (scan.dat: 6.3 crossings per voxel at 10 cm, 2.6 at 5 cm). The table starts at a sixth of the
-  // crossings and grows by half while over kMaxLoad. Each thread checks the load after every ray,
-  // so the table must also take two longest rays beyond the limit.
-  double crossed = 0, longest = 0;
-  for (const auto& p_W : points) {
-    const octomap::point3d d = P(p_W) - origin;
-    const double len = d.norm(), scale = (maxrange < 0.0 || len <= maxrange) ? 1.0 : maxrange / len;
-    crossed += scale * len / tree.getResolution() + 1;
-    longest = std::max(longest, scale * (std::abs(d.x()) + std::abs(d.y()) + std::abs(d.z())) / tree.getResolution() + 3);
-  }
-  const double bound = (crossed + 2 * longest) / SharedKeySet::kMaxLoad;  // never needs to grow
-  SharedKeySet free_set(static_cast<size_t>(std::min(bound, std::max(crossed / 6, 8 * longest) / SharedKeySet::kMaxLoad)));
-  SharedKeySet occupied_set(static_cast<size_t>(n / SharedKeySet::kMaxLoad) + 1024);
-  const size_t limit_margin = static_cast<size_t>(2 * longest);
-
-  // Work is handed out in blocks of rays (clouds are often ordered by angle or range, so halves
-  // would be unequal); a phase stops when the free set passes its load limit, it is grown, and the
-  // rays not yet cast are handed out again.
+  // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
+  // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
   constexpr size_t kBlock = 256;
-  std::mutex mu;
-  std::vector<std::pair<size_t, size_t>> pending;
-  size_t next_block = 0;
-  auto take = [&](size_t* a, size_t* b) {
-    std::lock_guard<std::mutex> lock(mu);
-    if (!pending.empty()) {
-      std::tie(*a, *b) = pending.back();
-      pending.pop_back();
-      return true;
-    }
-    if (next_block * kBlock >= n) return false;
-    *a = next_block * kBlock;
-    *b = std::min(n, *a + kBlock);
-    ++next_block;
-    return true;
-  };
-  std::atomic<size_t> free_count{0}, occupied_count{0};
-  std::atomic<bool> full{false};
-  auto work = [&]() {
+  std::vector<uint64_t> free[2], occupied[2];
+  auto work = [&](unsigned t) {
+    // Each set starts at the voxels this thread's rays cross over 2.5: scan.dat crosses each
+    // distinct voxel 3.9 times per thread at 10 cm (no growth) and 1.9 times at 5 cm (one).
+    double crossed = 0;
+    for (size_t b = t * kBlock; b < n; b += threads * kBlock)
+      for (size_t i = b; i < std::min(n, b + kBlock); ++i) {
+        const double len = (P(points[i]) - origin).norm();
+        crossed += (maxrange < 0.0 ? len : std::min(len, maxrange)) / tree.getResolution() + 1;
+      }
+    KeySet free_set(static_cast<size_t>(crossed / 2.5)), occupied_set(n / threads + kBlock);
     octomap::KeyRay ray;
-    const size_t limit = static_cast<size_t>(SharedKeySet::kMaxLoad * double(free_set.capacity()));
-    size_t a = 0, b = 0;
-    while (!full.load(std::memory_order_relaxed) && take(&a, &b)) {
-      for (size_t i = a; i < b; ++i) {
-        size_t added = 0;
+    for (size_t b = t * kBlock; b < n; b += threads * kBlock)
+      for (size_t i = b; i < std::min(n, b + kBlock); ++i) {
         const octomap::point3d p = P(points[i]);
         const bool within = maxrange < 0.0 || (p - origin).norm() <= maxrange;
         const octomap::point3d end = within ? p : origin + (p - origin).normalized() * float(maxrange);
         if (tree.computeRayKeys(origin, end, ray))
-          for (const auto& k : ray) added += free_set.Insert(Pack(k));
+          for (const auto& k : ray) free_set.Insert(Pack(k));
         octomap::OcTreeKey key;
-        if (within && tree.coordToKeyChecked(p, key) && occupied_set.Insert(Pack(key)))
-          occupied_count.fetch_add(1, std::memory_order_relaxed);
-        const size_t total = free_count.fetch_add(added, std::memory_order_relaxed) + added;
-        if (total + limit_margin > limit || full.load(std::memory_order_relaxed)) {
-          full.store(true, std::memory_order_relaxed);
-          if (i + 1 < b) {
-            std::lock_guard<std::mutex> lock(mu);
-            pending.emplace_back(i + 1, b);
-          }
-          return;
-        }
+        if (within && tree.coordToKeyChecked(p, key)) occupied_set.Insert(Pack(key));
       }
-    }
+    free[t] = free_set.TakeSorted(MortonOfPacked);
+    occupied[t] = occupied_set.TakeSorted(MortonOfPacked);
   };
-  const unsigned threads = n > 2000 ? 2 : 1;
-  for (;;) {
-    full = false;
-    if (threads == 2) {
-      std::thread second(work);
-      work();
-      second.join();
-    } else {
-      work();
-    }
-    if (!full) break;
-    free_set.Grow(1.5);
+  if (threads == 2) {
+    std::thread second(work, 1u);
+    work(0);
+    second.join();
+  } else {
+    work(0);
   }
-  *occupied_out = occupied_set.TakeSorted(occupied_count, MortonOfPacked, 1);
-  *free_out = free_set.TakeSorted(free_count, MortonOfPacked, threads);
+  auto merge = [threads](std::vector<uint64_t>* parts, std::vector<uint64_t>* out) {
+    if (threads == 1) {
+      *out = std::move(parts[0]);
+      return;
+    }
+    out->clear();
+    out->reserve(parts[0].size() + parts[1].size());
+    std::set_union(parts[0].begin(), parts[0].end(), parts[1].begin(), parts[1].end(), std::back_inserter(*out));
+    std::vector<uint64_t>().swap(parts[0]);
+    std::vector<uint64_t>().swap(parts[1]);
+  };
+  merge(occupied, occupied_out);
+  merge(free, free_out);
   SubtractSorted(free_out, *occupied_out);  // occupied wins
 }
 

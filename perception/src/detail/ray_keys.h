@@ -38,8 +38,8 @@ inline octomap::OcTreeKey Key(uint64_t c) {
 }
 
 /// The key sets of OctoMap's computeUpdate (non-discretised) as sorted Morton codes: rays to every
-/// endpoint are free, endpoints occupied, occupied wins (the two are disjoint). Two threads share
-/// one hash set, sized from the rays' length and grown when needed.
+/// endpoint are free, endpoints occupied, occupied wins (the two are disjoint). Two threads, a
+/// hash set each, sized from the rays' length and grown when needed.
 void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points_W,
                          const octomap::point3d& origin_W, double max_range,
                          std::vector<uint64_t>* free_out, std::vector<uint64_t>* occupied_out);
