@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 
 namespace cairn::perception {
 namespace {
@@ -98,7 +99,21 @@ __attribute__((target_clones("avx2", "default"))) void FirstCoefficients(const d
 // sums in O(1) per position; the full coefficient vector only at features (fast transform).
 struct RowScratch {
   std::vector<double> prefix, a1, a2;
+  std::vector<uint8_t> is_feature;
 };
+
+// 2D/2 §6.1 at every interior position: |a1| at least the threshold, a peak (>= the left
+// neighbour, > the right one) and a zero crossing of a2 between the neighbours.
+__attribute__((target_clones("avx2", "default"))) void FeatureMask(const double* a1, const double* a2, int m,
+                                                                    double threshold, uint8_t* out) {
+  out[0] = 0;
+  if (m > 1) out[m - 1] = 0;
+  for (int xi = 1; xi + 1 < m; ++xi) {
+    const double v = std::abs(a1[xi]);
+    const bool peak = (v >= threshold) & (v >= std::abs(a1[xi - 1])) & (v > std::abs(a1[xi + 1]));
+    out[xi] = static_cast<uint8_t>(peak & !(a2[xi - 1] * a2[xi + 1] > 0));
+  }
+}
 
 template <int N>
 void RowFeatures(const float* row, int W, const WalshStereoOptions& o, RowScratch* scratch, std::vector<Feature>* features) {
@@ -126,10 +141,13 @@ void RowFeatures(const float* row, int W, const WalshStereoOptions& o, RowScratc
       if (g & (1 << b)) r |= 1 << (bits - 1 - b);
     sequency_to_natural[i] = r;
   }
+  // The feature test of every position first, branch-free so that it vectorises (most positions
+  // fail it, and as branches they were mispredicted); then the transform at the survivors.
+  auto& is_feature = scratch->is_feature;
+  is_feature.resize(m);
+  FeatureMask(a1.data(), a2.data(), m, threshold, is_feature.data());
   for (int xi = 1; xi + 1 < m; ++xi) {
-    const double v = std::abs(a1[xi]);
-    if (v < threshold || v < std::abs(a1[xi - 1]) || v <= std::abs(a1[xi + 1])) continue;
-    if (a2[xi - 1] * a2[xi + 1] > 0) continue;  // no zero crossing of the second derivative
+    if (!is_feature[xi]) continue;
     // Fast Walsh-Hadamard transform of the window, read out in sequency order (= SequencyWalsh).
     std::array<float, 16> h{};
     for (int j = 0; j < n; ++j) h[j] = row[xi + j];
@@ -212,6 +230,9 @@ StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const Wa
   thread_local std::vector<float> mid, smooth_left, smooth_right;
   thread_local RowScratch row_scratch;
   thread_local std::vector<Feature> fl, fr;
+  thread_local std::vector<std::pair<float, int>> strength;
+  thread_local std::vector<int> order, cache;
+  thread_local std::vector<std::pair<int, int>> accepted, by_xi;
   const float* left = left_in.data.data();
   const float* right = right_in.data.data();
   if (o.sigma > 0) {
@@ -235,9 +256,15 @@ StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const Wa
     const bool left_ref = fl.size() <= fr.size();
     auto& ref = left_ref ? fl : fr;
     auto& other = left_ref ? fr : fl;
-    std::vector<int> order(ref.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return std::abs(ref[a].a1) > std::abs(ref[b].a1); });
+    // Strongest first. The keys are sorted beside their indices (contiguous, not looked up in the
+    // 76-byte features); std::sort makes the same moves for the same comparisons, so the order,
+    // ties included, is the one sorting the indices by |a1| gave.
+    strength.resize(ref.size());
+    for (size_t i = 0; i < ref.size(); ++i) strength[i] = {std::abs(ref[i].a1), static_cast<int>(i)};
+    std::sort(strength.begin(), strength.end(),
+              [](const std::pair<float, int>& a, const std::pair<float, int>& b) { return a.first > b.first; });
+    order.resize(ref.size());
+    for (size_t i = 0; i < ref.size(); ++i) order[i] = strength[i].second;
     // Best unused partner in the other row within the disparity range (step 3, eqs. 13-15).
     // `other` is in increasing xi: only the disparity window is scanned.
     auto best = [&](const Feature& f) {
@@ -258,14 +285,14 @@ StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const Wa
     };
     // The candidate set only shrinks (matched features are removed), so a cached best partner
     // stays the best until it is itself taken.
-    std::vector<int> cache(ref.size(), -2);
+    cache.assign(ref.size(), -2);
     auto best_of = [&](int i) {
       if (cache[i] == -2 || (cache[i] >= 0 && other[cache[i]].used)) cache[i] = best(ref[i]);
       return cache[i];
     };
     // Step 2: the two strongest remaining features; step 4: consistency of their spacing.
     int last_ref = -1, last_other = -1;  // the previous accepted pair stands in for max2 at the end
-    std::vector<std::pair<int, int>> accepted;  // (ref index, other index)
+    accepted.clear();  // (ref index, other index)
     for (size_t k = 0; k < order.size(); ++k) {
       Feature& m1 = ref[order[k]];
       const int p1 = best_of(order[k]);
@@ -293,7 +320,7 @@ StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const Wa
     }
     // Second pass (where 2D/2 is silent about a failed consistency check): an unmatched feature
     // gets a second chance against the nearest accepted pair of the row, strongest first.
-    std::vector<std::pair<int, int>> by_xi;
+    by_xi.clear();
     for (size_t i = 0; i < accepted.size(); ++i) by_xi.push_back({ref[accepted[i].first].xi, static_cast<int>(i)});
     std::sort(by_xi.begin(), by_xi.end());
     for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {

@@ -2,6 +2,7 @@
 // Middlebury Cones against its ground truth.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "cairn/perception/walsh_stereo.h"
@@ -132,6 +133,39 @@ TEST(WalshStereo, MiddleburyConesAgainstGroundTruth) {
   EXPECT_GT(double(r.stats.matches) / std::min(r.stats.features_left, r.stats.features_right), 0.60);
   EXPECT_GT(double(w1) / evaluated, 0.91);
   EXPECT_GT(double(w2) / evaluated, 0.93);
+}
+
+// Speed-ups keep the matcher's output bit for bit (issue "Performance as users see it"): FNV-1a
+// digests of the disparity maps on Cones, windows 4, 8 and 16, with and without the Gaussian,
+// as the straightforward matcher of commit 942ce21 computed them.
+TEST(WalshStereo, DisparityBitsAreThoseOfTheReferenceMatcher) {
+  const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
+  auto L = render::LoadGrayPng(d + "cones_left.png");
+  auto R = render::LoadGrayPng(d + "cones_right.png");
+  ASSERT_TRUE(L && R);
+  auto digest = [](const GrayImage& g) {
+    uint64_t h = 1469598103934665603ULL;
+    for (float v : g.data) {
+      uint32_t bits;
+      std::memcpy(&bits, &v, 4);
+      for (int k = 0; k < 4; ++k) h = (h ^ ((bits >> (8 * k)) & 0xff)) * 1099511628211ULL;
+    }
+    return h;
+  };
+  struct Case {
+    int window;
+    double sigma;
+    uint64_t expected;
+  };
+  for (const Case& c : {Case{8, 1.0, 0xbbbd9d7e403b2ea4ULL}, Case{4, 1.0, 0xb06a31ac0382193bULL},
+                      Case{16, 1.0, 0x90cc741ac4994034ULL}, Case{8, 0.0, 0x13f65bdcb10e40d7ULL}}) {
+    WalshStereoOptions o;
+    o.max_disparity = 64;
+    o.window = c.window;
+    o.sigma = c.sigma;
+    const uint64_t got = digest(MatchWalshStereo(*L, *R, o).disparity);
+    EXPECT_EQ(got, c.expected) << "window " << c.window << ", sigma " << c.sigma;
+  }
 }
 
 TEST(WalshStereo, BadInputIsRejectedAndPfmRoundTrips) {
