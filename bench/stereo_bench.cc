@@ -64,16 +64,20 @@ void BM_CairnWalsh(benchmark::State& state) {
   const auto& c = Data();
   perception::WalshStereoOptions o;
   o.max_disparity = 64;
+  o.threads = static_cast<int>(state.range(0));
   perception::StereoResult r;
   for (auto _ : state) r = perception::MatchWalshStereo(c.L, c.R, o);
   Accuracy(state, [&](int x, int y) { return r.disparity.at(x, y); });
   state.counters["matches"] = r.stats.matches;
 }
 
+// OpenCV's matchers with state.range(0) threads (its parallel_for_ over row stripes).
 void OpenCv(benchmark::State& state, cv::Ptr<cv::StereoMatcher> m) {
   const auto& c = Data();
   cv::Mat disp;
+  cv::setNumThreads(static_cast<int>(state.range(0)));
   for (auto _ : state) m->compute(c.l8, c.r8, disp);
+  cv::setNumThreads(1);
   Accuracy(state, [&](int x, int y) { return disp.at<int16_t>(y, x) / 16.0f; });
 }
 void BM_OpenCvStereoBM(benchmark::State& s) { OpenCv(s, cv::StereoBM::create(64, 9)); }
@@ -81,9 +85,11 @@ void BM_OpenCvStereoSGBM(benchmark::State& s) {
   OpenCv(s, cv::StereoSGBM::create(0, 64, 5, 8 * 25, 32 * 25, 1, 0, 10, 100, 2, cv::StereoSGBM::MODE_SGBM));
 }
 
-BENCHMARK(BM_CairnWalsh)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OpenCvStereoBM)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OpenCvStereoSGBM)->Unit(benchmark::kMillisecond);
+// Argument: threads (1, then 2). scripts/bench runs these with repetitions in random interleaving,
+// so that the two sides see the same machine (this VM's speed drifts by a third between minutes).
+BENCHMARK(BM_CairnWalsh)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvStereoBM)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvStereoSGBM)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <thread>
 
 namespace cairn::perception {
 namespace {
@@ -212,6 +213,7 @@ Status ValidateStereo(const GrayImage& l, const GrayImage& r, const WalshStereoO
   if (l.width < 2 * o.window) return Error{"images are narrower than two windows"};
   if (!(o.sigma >= 0 && o.sigma <= 20)) return Error{"sigma must be in [0, 20]"};
   if (o.max_disparity < 1 || o.max_disparity >= l.width) return Error{"max_disparity must be in 1..width-1"};
+  if (o.threads != 1 && o.threads != 2) return Error{"threads must be 1 or 2"};
   if (!(o.epsilon >= 0) || !(o.feature_threshold >= 0)) return Error{"epsilon and feature_threshold must be >= 0"};
   for (float v : l.data)
     if (!std::isfinite(v)) return Error{"left image has non-finite pixels"};
@@ -247,116 +249,132 @@ StereoResult Match(const GrayImage& left_in, const GrayImage& right_in, const Wa
   res.disparity.height = left_in.height;
   res.disparity.data.assign(left_in.data.size(), 0.0f);
   const int half = N / 2;
-  for (int y = 0; y < left_in.height; ++y) {
-    RowFeatures<N>(left + static_cast<size_t>(y) * W, W, o, &row_scratch, &fl);
-    RowFeatures<N>(right + static_cast<size_t>(y) * W, W, o, &row_scratch, &fr);
-    res.stats.features_left += static_cast<int>(fl.size());
-    res.stats.features_right += static_cast<int>(fr.size());
-    // Step 1: the reference row has fewer features.
-    const bool left_ref = fl.size() <= fr.size();
-    auto& ref = left_ref ? fl : fr;
-    auto& other = left_ref ? fr : fl;
-    // Strongest first. The keys are sorted beside their indices (contiguous, not looked up in the
-    // 76-byte features); std::sort makes the same moves for the same comparisons, so the order,
-    // ties included, is the one sorting the indices by |a1| gave.
-    strength.resize(ref.size());
-    for (size_t i = 0; i < ref.size(); ++i) strength[i] = {std::abs(ref[i].a1), static_cast<int>(i)};
-    std::sort(strength.begin(), strength.end(),
-              [](const std::pair<float, int>& a, const std::pair<float, int>& b) { return a.first > b.first; });
-    order.resize(ref.size());
-    for (size_t i = 0; i < ref.size(); ++i) order[i] = strength[i].second;
-    // Best unused partner in the other row within the disparity range (step 3, eqs. 13-15).
-    // `other` is in increasing xi: only the disparity window is scanned.
-    auto best = [&](const Feature& f) {
-      int arg = -1;
-      float min_psi = INFINITY;
-      const int lo_xi = left_ref ? f.xi - o.max_disparity : f.xi;
-      const int hi_xi = left_ref ? f.xi : f.xi + o.max_disparity;
-      auto first = std::lower_bound(other.begin(), other.end(), lo_xi,
-                                    [](const Feature& a, int v) { return a.xi < v; });
-      for (size_t j = static_cast<size_t>(first - other.begin()); j < other.size() && other[j].xi <= hi_xi; ++j) {
-        if (other[j].used) continue;
-        const int d = left_ref ? f.xi - other[j].xi : other[j].xi - f.xi;  // x_left - x_right
-        if (d < 0 || d > o.max_disparity) continue;
-        const float p = Psi<N>(f, other[j]);
-        if (p < min_psi) min_psi = p, arg = static_cast<int>(j);
-      }
-      return arg;
-    };
-    // The candidate set only shrinks (matched features are removed), so a cached best partner
-    // stays the best until it is itself taken.
-    cache.assign(ref.size(), -2);
-    auto best_of = [&](int i) {
-      if (cache[i] == -2 || (cache[i] >= 0 && other[cache[i]].used)) cache[i] = best(ref[i]);
-      return cache[i];
-    };
-    // Step 2: the two strongest remaining features; step 4: consistency of their spacing.
-    int last_ref = -1, last_other = -1;  // the previous accepted pair stands in for max2 at the end
-    accepted.clear();  // (ref index, other index)
-    for (size_t k = 0; k < order.size(); ++k) {
-      Feature& m1 = ref[order[k]];
-      const int p1 = best_of(order[k]);
-      if (p1 < 0) continue;
-      int q_ref = -1, q_other = -1;
-      for (size_t k2 = k + 1; k2 < order.size() && q_ref < 0; ++k2) {
-        const int cand = best_of(order[k2]);
-        if (cand >= 0 && cand != p1) q_ref = order[k2], q_other = cand;
-      }
-      if (q_ref < 0) q_ref = last_ref, q_other = last_other;
-      if (q_ref < 0) continue;  // nothing to check consistency against
-      const int d_ref = std::abs(m1.xi - ref[q_ref].xi);
-      const int d_other = std::abs(other[p1].xi - other[q_other].xi);
-      if (std::abs(d_ref - d_other) > o.epsilon) continue;  // inconsistent: max1 stays unmatched
-      // Step 5: the disparity of the matched pair; matched features are removed (uniqueness).
-      m1.used = true;
-      other[p1].used = true;
-      last_ref = order[k];
-      last_other = p1;
-      const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
-      res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(std::max(xl - xr, 0));
-      if (xl - xr == 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = 0;  // d = 0: at infinity
-      ++res.stats.matches;
-      accepted.push_back({order[k], p1});
-    }
-    // Second pass (where 2D/2 is silent about a failed consistency check): an unmatched feature
-    // gets a second chance against the nearest accepted pair of the row, strongest first.
-    by_xi.clear();
-    for (size_t i = 0; i < accepted.size(); ++i) by_xi.push_back({ref[accepted[i].first].xi, static_cast<int>(i)});
-    std::sort(by_xi.begin(), by_xi.end());
-    for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {
-      Feature& m1 = ref[order[k]];
-      if (m1.used) continue;
-      const int p1 = best_of(order[k]);
-      if (p1 < 0) continue;
-      // The nearest accepted pair by reference position; of equally near ones the earliest
-      // accepted (binary search in `by_xi`, which holds (xi, accepted index) sorted).
-      const auto it = std::lower_bound(by_xi.begin(), by_xi.end(), std::make_pair(m1.xi, -1));
-      const std::pair<int, int>* anchor = nullptr;
-      int nearest = 1 << 30, anchor_index = 1 << 30;
-      auto consider = [&](std::vector<std::pair<int, int>>::const_iterator c) {
-        const int dist = std::abs(c->first - m1.xi);
-        if (dist < nearest || (dist == nearest && c->second < anchor_index))
-          nearest = dist, anchor_index = c->second, anchor = &accepted[static_cast<size_t>(c->second)];
+  // Rows are matched independently (2D/2 works on row pairs): with two threads each takes half of
+  // them, with its own scratch (thread_local) and counts; the disparity rows do not overlap.
+  auto rows = [&](int y_begin, int y_end, StereoStats* stats) {
+    for (int y = y_begin; y < y_end; ++y) {
+      RowFeatures<N>(left + static_cast<size_t>(y) * W, W, o, &row_scratch, &fl);
+      RowFeatures<N>(right + static_cast<size_t>(y) * W, W, o, &row_scratch, &fr);
+      stats->features_left += static_cast<int>(fl.size());
+      stats->features_right += static_cast<int>(fr.size());
+      // Step 1: the reference row has fewer features.
+      const bool left_ref = fl.size() <= fr.size();
+      auto& ref = left_ref ? fl : fr;
+      auto& other = left_ref ? fr : fl;
+      // Strongest first. The keys are sorted beside their indices (contiguous, not looked up in the
+      // 76-byte features); std::sort makes the same moves for the same comparisons, so the order,
+      // ties included, is the one sorting the indices by |a1| gave.
+      strength.resize(ref.size());
+      for (size_t i = 0; i < ref.size(); ++i) strength[i] = {std::abs(ref[i].a1), static_cast<int>(i)};
+      std::sort(strength.begin(), strength.end(),
+                [](const std::pair<float, int>& a, const std::pair<float, int>& b) { return a.first > b.first; });
+      order.resize(ref.size());
+      for (size_t i = 0; i < ref.size(); ++i) order[i] = strength[i].second;
+      // Best unused partner in the other row within the disparity range (step 3, eqs. 13-15).
+      // `other` is in increasing xi: only the disparity window is scanned.
+      auto best = [&](const Feature& f) {
+        int arg = -1;
+        float min_psi = INFINITY;
+        const int lo_xi = left_ref ? f.xi - o.max_disparity : f.xi;
+        const int hi_xi = left_ref ? f.xi : f.xi + o.max_disparity;
+        auto first = std::lower_bound(other.begin(), other.end(), lo_xi,
+                                      [](const Feature& a, int v) { return a.xi < v; });
+        for (size_t j = static_cast<size_t>(first - other.begin()); j < other.size() && other[j].xi <= hi_xi; ++j) {
+          if (other[j].used) continue;
+          const int d = left_ref ? f.xi - other[j].xi : other[j].xi - f.xi;  // x_left - x_right
+          if (d < 0 || d > o.max_disparity) continue;
+          const float p = Psi<N>(f, other[j]);
+          if (p < min_psi) min_psi = p, arg = static_cast<int>(j);
+        }
+        return arg;
       };
-      // Every entry at the nearest distance on either side (equal xi can repeat).
-      for (auto c = it; c != by_xi.end() && c->first - m1.xi <= nearest; ++c) consider(c);
-      for (auto c = it; c != by_xi.begin();) {
-        --c;
-        if (m1.xi - c->first > nearest) break;
-        consider(c);
+      // The candidate set only shrinks (matched features are removed), so a cached best partner
+      // stays the best until it is itself taken.
+      cache.assign(ref.size(), -2);
+      auto best_of = [&](int i) {
+        if (cache[i] == -2 || (cache[i] >= 0 && other[cache[i]].used)) cache[i] = best(ref[i]);
+        return cache[i];
+      };
+      // Step 2: the two strongest remaining features; step 4: consistency of their spacing.
+      int last_ref = -1, last_other = -1;  // the previous accepted pair stands in for max2 at the end
+      accepted.clear();  // (ref index, other index)
+      for (size_t k = 0; k < order.size(); ++k) {
+        Feature& m1 = ref[order[k]];
+        const int p1 = best_of(order[k]);
+        if (p1 < 0) continue;
+        int q_ref = -1, q_other = -1;
+        for (size_t k2 = k + 1; k2 < order.size() && q_ref < 0; ++k2) {
+          const int cand = best_of(order[k2]);
+          if (cand >= 0 && cand != p1) q_ref = order[k2], q_other = cand;
+        }
+        if (q_ref < 0) q_ref = last_ref, q_other = last_other;
+        if (q_ref < 0) continue;  // nothing to check consistency against
+        const int d_ref = std::abs(m1.xi - ref[q_ref].xi);
+        const int d_other = std::abs(other[p1].xi - other[q_other].xi);
+        if (std::abs(d_ref - d_other) > o.epsilon) continue;  // inconsistent: max1 stays unmatched
+        // Step 5: the disparity of the matched pair; matched features are removed (uniqueness).
+        m1.used = true;
+        other[p1].used = true;
+        last_ref = order[k];
+        last_other = p1;
+        const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
+        res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(std::max(xl - xr, 0));
+        if (xl - xr == 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = 0;  // d = 0: at infinity
+        ++stats->matches;
+        accepted.push_back({order[k], p1});
       }
-      const int d_ref = std::abs(m1.xi - ref[anchor->first].xi);
-      const int d_other = std::abs(other[p1].xi - other[anchor->second].xi);
-      if (std::abs(d_ref - d_other) > o.epsilon) continue;
-      m1.used = true;
-      other[p1].used = true;
-      const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
-      if (xl - xr > 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(xl - xr);
-      ++res.stats.matches;
-      const std::pair<int, int> entry{m1.xi, static_cast<int>(accepted.size())};
-      by_xi.insert(std::upper_bound(by_xi.begin(), by_xi.end(), entry), entry);
-      accepted.push_back({order[k], p1});
+      // Second pass (where 2D/2 is silent about a failed consistency check): an unmatched feature
+      // gets a second chance against the nearest accepted pair of the row, strongest first.
+      by_xi.clear();
+      for (size_t i = 0; i < accepted.size(); ++i) by_xi.push_back({ref[accepted[i].first].xi, static_cast<int>(i)});
+      std::sort(by_xi.begin(), by_xi.end());
+      for (size_t k = 0; k < order.size() && !accepted.empty(); ++k) {
+        Feature& m1 = ref[order[k]];
+        if (m1.used) continue;
+        const int p1 = best_of(order[k]);
+        if (p1 < 0) continue;
+        // The nearest accepted pair by reference position; of equally near ones the earliest
+        // accepted (binary search in `by_xi`, which holds (xi, accepted index) sorted).
+        const auto it = std::lower_bound(by_xi.begin(), by_xi.end(), std::make_pair(m1.xi, -1));
+        const std::pair<int, int>* anchor = nullptr;
+        int nearest = 1 << 30, anchor_index = 1 << 30;
+        auto consider = [&](std::vector<std::pair<int, int>>::const_iterator c) {
+          const int dist = std::abs(c->first - m1.xi);
+          if (dist < nearest || (dist == nearest && c->second < anchor_index))
+            nearest = dist, anchor_index = c->second, anchor = &accepted[static_cast<size_t>(c->second)];
+        };
+        // Every entry at the nearest distance on either side (equal xi can repeat).
+        for (auto c = it; c != by_xi.end() && c->first - m1.xi <= nearest; ++c) consider(c);
+        for (auto c = it; c != by_xi.begin();) {
+          --c;
+          if (m1.xi - c->first > nearest) break;
+          consider(c);
+        }
+        const int d_ref = std::abs(m1.xi - ref[anchor->first].xi);
+        const int d_other = std::abs(other[p1].xi - other[anchor->second].xi);
+        if (std::abs(d_ref - d_other) > o.epsilon) continue;
+        m1.used = true;
+        other[p1].used = true;
+        const int xl = (left_ref ? m1.xi : other[p1].xi) + half, xr = (left_ref ? other[p1].xi : m1.xi) + half;
+        if (xl - xr > 0) res.disparity.data[static_cast<size_t>(y) * W + xl] = static_cast<float>(xl - xr);
+        ++stats->matches;
+        const std::pair<int, int> entry{m1.xi, static_cast<int>(accepted.size())};
+        by_xi.insert(std::upper_bound(by_xi.begin(), by_xi.end(), entry), entry);
+        accepted.push_back({order[k], p1});
+      }
     }
+  };
+  const int H = left_in.height;
+  if (o.threads >= 2 && H >= 2) {
+    StereoStats second_half;
+    std::thread second(rows, H / 2, H, &second_half);
+    rows(0, H / 2, &res.stats);
+    second.join();
+    res.stats.features_left += second_half.features_left;
+    res.stats.features_right += second_half.features_right;
+    res.stats.matches += second_half.matches;
+  } else {
+    rows(0, H, &res.stats);
   }
   res.stats.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
   so->add_option("--window", stereo.window, "Walsh window n (4, 8, 16)");
   so->add_option("--epsilon", stereo.epsilon, "consistency tolerance [px]");
   so->add_option("--threshold", stereo.threshold, "feature threshold: |a1| >= threshold * n");
+  so->add_option("--threads", stereo.threads, "1 or 2: rows matched on two threads (the same disparities)");
   so->add_option("--out", stereo.out, "disparity image (.pfm)")
       ->check([](const std::string& v) { return v.size() > 4 && v.substr(v.size() - 4) == ".pfm" ? "" : "must end in .pfm (the disparity is written as a PFM)"; });
   so->add_option("--ground-truth", stereo.ground_truth, "disparity PNG to evaluate against (0 = unknown)");

@@ -159,6 +159,7 @@ int RunStereo(const StereoArgs& a) {
   o.max_disparity = a.max_disparity;
   o.epsilon = a.epsilon;
   o.feature_threshold = a.threshold;
+  o.threads = a.threads;
   if (Status e = perception::ValidateStereo(*L, *R, o); !e.ok()) return Fail(e.message());
   const perception::PointCloudFilterOptions filter{a.voxel, a.outlier_k, a.outlier_std};
   if (!a.cloud.empty()) {

@@ -34,6 +34,7 @@ int RunRenderMap(const RenderMapArgs& args);
 struct StereoArgs {
   std::string left, right, out = "out/disparity.pfm";
   int max_disparity = 64, window = 8;
+  int threads = 1;  // 1 or 2: rows split between two threads (same disparities)
   double sigma = 1.0, epsilon = 1.0, threshold = 1.0;
   std::string ground_truth, mask;  // optional: Middlebury-style evaluation
   // Optional point cloud of the matches (left-camera frame: x right, y down, z forward).

@@ -136,8 +136,8 @@ TEST(WalshStereo, MiddleburyConesAgainstGroundTruth) {
 }
 
 // Speed-ups keep the matcher's output bit for bit (issue "Performance as users see it"): FNV-1a
-// digests of the disparity maps on Cones, windows 4, 8 and 16, with and without the Gaussian,
-// as the straightforward matcher of commit 942ce21 computed them.
+// digests of the disparity maps on Cones, windows 4, 8 and 16, with and without the Gaussian, on
+// one thread and two, as the straightforward one-thread matcher of commit 942ce21 computed them.
 TEST(WalshStereo, DisparityBitsAreThoseOfTheReferenceMatcher) {
   const std::string d = std::string(CAIRN_SOURCE_DIR) + "/data/external/middlebury/cones/";
   auto L = render::LoadGrayPng(d + "cones_left.png");
@@ -163,8 +163,11 @@ TEST(WalshStereo, DisparityBitsAreThoseOfTheReferenceMatcher) {
     o.max_disparity = 64;
     o.window = c.window;
     o.sigma = c.sigma;
-    const uint64_t got = digest(MatchWalshStereo(*L, *R, o).disparity);
-    EXPECT_EQ(got, c.expected) << "window " << c.window << ", sigma " << c.sigma;
+    for (int threads : {1, 2}) {
+      o.threads = threads;
+      const uint64_t got = digest(MatchWalshStereo(*L, *R, o).disparity);
+      EXPECT_EQ(got, c.expected) << "window " << c.window << ", sigma " << c.sigma << ", threads " << threads;
+    }
   }
 }
 

@@ -26,6 +26,7 @@ struct WalshStereoOptions {
   int max_disparity = 64;    // pixels; matches must have 0 <= x_left - x_right <= this
   double epsilon = 1.0;      // consistency tolerance |d_ref - d_nref| [pixels] (step 4)
   double feature_threshold = 1.0;  // |a_1| >= threshold * n (gray levels x pixels) to be a feature
+  int threads = 1;           // 2: rows split between two threads (same disparities, bit for bit)
 };
 
 Status ValidateStereo(const GrayImage& left, const GrayImage& right,
