@@ -111,8 +111,9 @@ __attribute__((target_clones("avx2", "default"))) void FeatureMask(const double*
   if (m > 1) out[m - 1] = 0;
   for (int xi = 1; xi + 1 < m; ++xi) {
     const double v = std::abs(a1[xi]);
-    const bool peak = (v >= threshold) & (v >= std::abs(a1[xi - 1])) & (v > std::abs(a1[xi + 1]));
-    out[xi] = static_cast<uint8_t>(peak & !(a2[xi - 1] * a2[xi + 1] > 0));
+    // int, not bool, operands: `&` keeps the test free of branches (&& would short-circuit).
+    const int peak = int(v >= threshold) & int(v >= std::abs(a1[xi - 1])) & int(v > std::abs(a1[xi + 1]));
+    out[xi] = static_cast<uint8_t>(peak & int(!(a2[xi - 1] * a2[xi + 1] > 0)));
   }
 }
 

@@ -88,6 +88,9 @@ void ObstacleMap::BuildGrid() {
       cell_edges_.assign(counts.back(), -1);
     }
   }
+  cell_ends_.resize(cell_edges_.size());
+  for (size_t k = 0; k < cell_edges_.size(); ++k)
+    cell_ends_[k] = {points_[cell_edges_[k]], points_[next_[cell_edges_[k]]]};
 }
 
 bool ObstacleMap::IsConvex(int i) const {
@@ -199,6 +202,9 @@ bool ObstacleMap::SegmentClear(Vec2 p, Vec2 q, int pv, int qv) const {
   for (int guard = nx_ + ny_ + 4; guard > 0; --guard) {
     const size_t c = static_cast<size_t>(iy) * nx_ + ix;
     for (int k = cell_start_[c], k_end = cell_start_[c + 1]; k < k_end; ++k) {
+      // EdgeBlocks' first test, on the copied endpoints (the same arithmetic, so the same answer).
+      const double o1 = Orient(p, q, cell_ends_[k].a), o2 = Orient(p, q, cell_ends_[k].b);
+      if ((o1 > 0.0 && o2 > 0.0) || (o1 < 0.0 && o2 < 0.0)) continue;
       if (EdgeBlocks(cell_edges_[k], p, q, pv, qv)) return false;
     }
     if (ix == end_x && iy == end_y) break;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <limits>
 #include <queue>
 #include <thread>
@@ -40,8 +41,23 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
   };
   std::atomic<bool> late{has_deadline && past()};
   std::atomic<int> rows{0};
+  // Every node's point and its two neighbours' points, in node order: the pair loop below streams
+  // through them instead of looking up vertex, prev and next for every candidate.
+  std::vector<Vec2> at(n), before(n), after(n);
+  for (int i = 0; i < n; ++i) {
+    at[i] = map_.vertex(nodes_[i]);
+    before[i] = map_.vertex(map_.prev(nodes_[i]));
+    after[i] = map_.vertex(map_.next(nodes_[i]));
+  }
+  // ObstacleMap::IsTangent(v, x) on those copies, the same arithmetic: the line through the
+  // corner c and x leaves both neighbours on one side.
+  auto tangent = [](Vec2 c, Vec2 prev, Vec2 next, Vec2 x) {
+    const double s1 = geometry::Orient(x, c, prev), s2 = geometry::Orient(x, c, next);
+    return !((int(s1 > 0.0) & int(s2 < 0.0)) | (int(s1 < 0.0) & int(s2 > 0.0)));
+  };
   auto work = [&](int w) {
     auto& out = found[w];
+    std::vector<uint8_t> candidate;
     for (int i = w; i < n; i += threads) {
       if (has_deadline && (late.load(std::memory_order_relaxed) || past())) {
         late = true;
@@ -49,14 +65,15 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
       }
       rows.fetch_add(1, std::memory_order_relaxed);
       const int vi = nodes_[i];
-      const Vec2 pi = map_.vertex(vi);
-      for (int j = i + 1; j < n; ++j) {
-        const int vj = nodes_[j];
-        const Vec2 pj = map_.vertex(vj);
-        if (pi == pj) continue;
-        if (!map_.IsTangent(vi, pj) || !map_.IsTangent(vj, pi)) continue;
-        if (map_.SegmentClear(pi, pj, vi, vj)) out.emplace_back(i, j);
-      }
+      const Vec2 pi = at[i], ai = before[i], bi = after[i];
+      // The tangency of every candidate first, as a branch-free pass the compiler vectorises
+      // (about one pair in 25 passes both tests), then the segment test at the survivors.
+      candidate.resize(n);
+      for (int j = i + 1; j < n; ++j)
+        candidate[j] = static_cast<uint8_t>(int(!(pi == at[j])) & int(tangent(pi, ai, bi, at[j])) &
+                                            int(tangent(at[j], before[j], after[j], pi)));
+      for (int j = i + 1; j < n; ++j)
+        if (candidate[j] && map_.SegmentClear(pi, at[j], vi, nodes_[j])) out.emplace_back(i, j);
     }
   };
   std::vector<std::thread> pool;
