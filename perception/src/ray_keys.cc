@@ -110,7 +110,6 @@ class KeySet {
   void Insert(uint64_t key) {
     if (InsertInto(slots_.data(), slots_.size(), key + 1) && ++size_ > limit_) Grow();
   }
-  size_t size() const { return size_; }
 
   /// The members converted by `f` (packed key -> Morton code), sorted; the table is returned
   /// before the sort, so that it and the sort's buffer never coexist.
@@ -172,7 +171,6 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
                          std::vector<uint64_t>* occupied_out) {
   const size_t n = points.size();
   const unsigned threads = n > 2000 ? 2 : 1;
-  auto P = [](const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); };
   // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
   // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
   constexpr size_t kBlock = 256;

@@ -1,4 +1,5 @@
-// The only translation unit of the world model that includes OctoMap.
+// The world model over OctoMap. OctoMap is included here and by the insertion (ray_keys.cc) and
+// the .bt writer (bt_writer.cc) behind their detail/ headers; no public header includes it.
 #include "cairn/perception/world_model.h"
 #include "cairn/perception/point_cloud_io.h"
 
@@ -14,17 +15,11 @@
 #include <octomap/ScanGraph.h>
 
 #include <algorithm>
-#include <array>
-#include <unordered_map>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <sstream>
-#include <thread>
-
-
-#include <cstdlib>
-#include <new>
+#include <unordered_map>
 
 #include "cairn/perception/octomap_quiet.h"
 #include "detail/bt_writer.h"
@@ -36,11 +31,11 @@ namespace {
 using detail_quiet::QuietOctoMap;
 using detail_quiet::QuietStderrFd;
 using detail::Code;
+using detail::P;
 using detail::Key;
 using detail::Spread;
 
 
-octomap::point3d P(const Eigen::Vector3d& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); }
 Eigen::Vector3d E(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
 // OctoMap's coordToKeyChecked converts resolution_factor * coordinate to int before its range

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the world model (includes OctoMap): Morton codes of OcTree keys, the key sets of a
 // point-cloud insertion (OctoMap's computeUpdate) and their application to a tree in one sorted
-// pass. world_model.cc and ray_keys.cc are the only translation units that include it.
+// pass. Included by world_model.cc and ray_keys.cc only.
 #include <octomap/OcTree.h>
 
 #include <Eigen/Core>
@@ -10,6 +10,11 @@
 #include <vector>
 
 namespace cairn::perception::detail {
+
+// A point as OctoMap takes it (float): every coordinate reaches the tree through this cast.
+inline octomap::point3d P(const Eigen::Vector3d& v) {
+  return octomap::point3d(float(v.x()), float(v.y()), float(v.z()));
+}
 
 // Morton code of a key (3 x 16 bits, x lowest): sorting by it makes every subtree one run.
 inline uint64_t Spread(uint64_t x) {
