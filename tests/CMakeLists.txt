@@ -92,7 +92,7 @@ endforeach()
 # cut, slow links. (The loss case once failed 3 runs in 14 — a crater set left unanswered, cairnd's
 # own republication replacing it in a one-sample reader history: docs/security.md.)
 set(CAIRN_BINARIES $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd> ${PROJECT_SOURCE_DIR})
-foreach(case local refusals hosts)
+foreach(case local refusals hosts peers)
   cairn_script_test(Security.${case} security_test.sh 300 dds_loopback ${CAIRN_BINARIES} ${case})
 endforeach()
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 dds_loopback ${CAIRN_BINARIES})

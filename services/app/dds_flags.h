@@ -18,6 +18,7 @@ struct DdsFlags {
   std::string security;
   std::vector<std::string> interfaces;
   std::vector<std::string> discovery_servers;
+  std::vector<std::string> peers;
   int udp_max_message = 0;
   std::vector<std::string> partitions;
 
@@ -38,6 +39,10 @@ struct DdsFlags {
                     "deployment profile: discover through Fast DDS discovery servers IP:PORT[,IP:PORT] "
                     "(the i-th started as `fastdds discovery -i i -l IP -p PORT`) instead of multicast")
         ->delimiter(',');
+    app->add_option("--peer", peers,
+                    "deployment profile: discover by unicast to this host's address only (repeatable; "
+                    "\"initial_peers\" in the config): no multicast, no discovery server; works with --security")
+        ->allow_extra_args(false);
     app->add_option("--udp-max-message", udp_max_message,
                     "largest UDP datagram to send [bytes] (0: Fast DDS's 65500); below a slow link's queue, "
                     "RTPS fragments samples itself")
@@ -64,6 +69,7 @@ struct DdsFlags {
     if (!security.empty()) config.security = security;
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;
+    if (!peers.empty()) config.initial_peers = peers;
     if (udp_max_message > 0) config.udp_max_message_size = udp_max_message;
     if (!partitions.empty()) config.partitions = partitions;
     for (const auto& p : config.partitions)
@@ -75,6 +81,12 @@ struct DdsFlags {
       CAIRN_RETURN_IF_ERROR(services::CheckDiscoveryServer(server));
     if (!config.discovery_servers.empty() && config.profile != services::TransportProfile::kDeployment)
       return Error{"--discovery-server needs --profile deployment"};
+    for (const auto& peer : config.initial_peers)
+      CAIRN_RETURN_IF_ERROR(services::CheckIpv4(peer, "peer"));
+    if (!config.initial_peers.empty() && config.profile != services::TransportProfile::kDeployment)
+      return Error{"--peer (\"initial_peers\") needs --profile deployment; loopback finds its peers on 127.0.0.1"};
+    if (!config.initial_peers.empty() && !config.discovery_servers.empty())
+      return Error{"--peer and --discovery-server are two ways to discover without multicast: give one"};
     if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)
       return Error{"--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only"};
     return config;

@@ -9,6 +9,9 @@
 # hosts:     test hosts (network namespaces, private bridge): operator, viewer and intruder on
 #            other hosts than cairnd; a capture on the bridge holds no crater coordinate in clear
 #            (and, as a control, does hold it when the same run is made without security)
+# peers:     the same hosts, discovery by unicast only (--peer): the secured operator is
+#            answered, the intruder is not, and no UDP datagram to a multicast address crosses the
+#            bridge (Fast DDS 2.9's Discovery Server cannot carry secured discovery: docs/security.md)
 set -euo pipefail
 source "$(dirname "$0")/../hosts/scaffold.sh"
 CRATERS=$SRC/data/runway/craters.json
@@ -146,6 +149,45 @@ with open(sys.argv[1], 'wb') as f:
     sleep 1
     [ "$(stat -c %s "$WORK/secure.pcap")" -gt 10000 ] || fail "the capture saw almost nothing"
     if holds "$WORK/secure.pcap"; then fail "a crater coordinate crossed the bridge in clear"; fi
+    ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
+    ;;
+  peers)
+    hosts_available || exit 77
+    hosts_up server operator intruder
+    # The hosts keep their multicast route: a participant announcing by multicast shows on the bridge.
+    ip netns exec "${HOSTS_PREFIX}-br" python3 -c "
+import socket, sys
+s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
+with open(sys.argv[1], 'wb') as f:
+    while True:
+        frame = s.recv(65535)
+        f.write(len(frame).to_bytes(4, 'little') + frame); f.flush()" "$WORK/peers.cap" &
+    PIDS+=($!)
+    sleep 0.5
+    uni() { echo --profile deployment --interface "$(addr "$1")" --peer "$2"; }
+    start_cairnd on server $(uni server "$(addr operator)") --security "$WORK/sec/server"
+    query on operator "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" $(uni operator "$(addr server)") \
+      --security "$WORK/sec/operator" || fail "operator publication by unicast discovery: $(cat "$WORK/q.err")"
+    query on operator "$CAIRN" query --server --domain "$DOMAIN" $(uni operator "$(addr server)") \
+      --security "$WORK/sec/operator" "$PATH_REQUEST" || fail "operator query by unicast discovery: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "operator path not OK"
+    if query on intruder "$CAIRN" query --server --domain "$DOMAIN" --timeout-ms 3000 $(uni intruder "$(addr server)") \
+      "$PATH_REQUEST"; then fail "the intruder was answered"; fi
+    grep -q "failed authentication" "$WORK/cairnd.log" || fail "cairnd did not log the intruder's failed authentication"
+    sleep 0.5
+    python3 - "$WORK/peers.cap" <<'PY' || fail "multicast on the bridge, or the capture saw nothing"
+import sys
+data = open(sys.argv[1], 'rb').read()
+frames, multicast, i = 0, 0, 0
+while i + 4 <= len(data):
+    n = int.from_bytes(data[i:i + 4], 'little'); frame = data[i + 4:i + 4 + n]; i += 4 + n
+    if len(frame) < 34 or frame[12:14] != b'\x08\x00': continue  # IPv4 only
+    frames += 1
+    # UDP to a multicast address (the kernel's own IGMP reports at link-up are not DDS's)
+    if frame[14 + 9] == 17 and 224 <= frame[14 + 16] <= 239: multicast += 1
+print(f"{frames} IPv4 frames on the bridge, {multicast} UDP datagrams to multicast addresses")
+sys.exit(0 if frames > 20 and multicast == 0 else 1)
+PY
     ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
     ;;
   *) fail "unknown case $CASE" ;;

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fstream>
 #include <unistd.h>
@@ -83,6 +85,52 @@ TEST(DdsConfig, UdpMaxMessageSizeReachesTheTransport) {
   DdsConfig deployment;
   deployment.profile = TransportProfile::kDeployment;
   EXPECT_TRUE(detail::MakeParticipantQos(deployment).transport().use_builtin_transports);
+}
+
+// Unicast-only discovery (initial_peers, `--peer`): the multicast-free way that works with DDS
+// Security on Fast DDS 2.9 (Security.peers checks the wire); no multicast locator survives.
+TEST(DdsConfig, InitialPeersMeanUnicastDiscoveryOnly) {
+  auto config = LoadDdsConfig(WriteConfig(
+      "peers", R"({"profile": "deployment", "initial_peers": ["10.0.0.5"], "interfaces": ["10.0.0.7"]})"));
+  ASSERT_TRUE(config) << config.message();
+  const auto qos = detail::MakeParticipantQos(*config);
+  const auto& builtin = qos.wire_protocol().builtin;
+  ASSERT_EQ(builtin.initialPeersList.size(), 1u);
+  EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::ip_to_string(*builtin.initialPeersList.begin()), "10.0.0.5");
+  EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
+  ASSERT_EQ(builtin.metatrafficUnicastLocatorList.size(), 1u);
+  EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::ip_to_string(*builtin.metatrafficUnicastLocatorList.begin()),
+            "10.0.0.7");
+  EXPECT_TRUE(qos.wire_protocol().default_multicast_locator_list.empty());
+  const auto bad = LoadDdsConfig(WriteConfig("peers_bad", R"({"profile": "deployment", "initial_peers": ["10.0.5"]})"));
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.message().find("\"10.0.5\" is not an IPv4 address"), std::string::npos) << bad.message();
+}
+
+// A discovery server named with its GUID prefix ("PREFIX@IP:PORT") is reached under that prefix;
+// without one, server i has Fast DDS's default prefix of id i.
+TEST(DdsConfig, DiscoveryServersTakeAnOptionalGuidPrefix) {
+  EXPECT_TRUE(CheckDiscoveryServer("10.0.0.5:11811").ok());
+  EXPECT_TRUE(CheckDiscoveryServer("b7.fe.e3.11.b1.4b.25.ff.38.7f.fc.76@10.0.0.5:11811").ok());
+  for (const char* bad : {"10.0.0.5", "10.0.0.5:0", "b7.fe@10.0.0.5:11811", "b7.fe.e3.11.b1.4b.25.ff.38.7f.fc.7g@1.2.3.4:5",
+                          "b7.fe.e3.11.b1.4b.25.ff.38.7f.fc.76.00@1.2.3.4:5", "@1.2.3.4:5"})
+    EXPECT_FALSE(CheckDiscoveryServer(bad).ok()) << bad;
+  const auto prefix = ParseGuidPrefix("b7.fe.e3.11.b1.4b.25.ff.38.7f.fc.76");
+  ASSERT_TRUE(prefix);
+  EXPECT_EQ((*prefix)[0], 0xb7);
+  EXPECT_EQ((*prefix)[11], 0x76);
+  DdsConfig c;
+  c.profile = TransportProfile::kDeployment;
+  c.discovery_servers = {"10.0.0.5:11811", "b7.fe.e3.11.b1.4b.25.ff.38.7f.fc.76@10.0.0.6:11812"};
+  const auto qos = detail::MakeParticipantQos(c);
+  const auto& servers = qos.wire_protocol().builtin.discovery_config.m_DiscoveryServers;
+  ASSERT_EQ(servers.size(), 2u);
+  eprosima::fastrtps::rtps::GuidPrefix_t default0;
+  eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(0, default0);
+  EXPECT_EQ(servers.front().guidPrefix, default0);
+  EXPECT_EQ(servers.back().guidPrefix.value[0], 0xb7);
+  EXPECT_EQ(servers.back().guidPrefix.value[11], 0x76);
+  EXPECT_EQ(servers.back().metatrafficUnicastLocatorList.begin()->port, 11812u);
 }
 
 }  // namespace

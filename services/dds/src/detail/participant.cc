@@ -1,5 +1,6 @@
 #include "detail/participant.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -74,8 +75,17 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
   qos.name(config.participant_name);
   if (!config.security.empty()) AddSecurity(config.security, &qos);
   if (config.profile == TransportProfile::kDeployment) {
-    for (const auto& peer : config.initial_peers)
-      qos.wire_protocol().builtin.initialPeersList.push_back(Udp4(peer));
+    if (!config.initial_peers.empty()) {
+      // Unicast discovery only: announcements go to the peers' well-known ports, this
+      // participant listens on its interfaces' unicast ports, no multicast locator at all.
+      auto& builtin = qos.wire_protocol().builtin;
+      for (const auto& peer : config.initial_peers) builtin.initialPeersList.push_back(Udp4(peer));
+      builtin.metatrafficMulticastLocatorList.clear();
+      builtin.metatrafficUnicastLocatorList.clear();
+      if (config.interfaces.empty()) builtin.metatrafficUnicastLocatorList.push_back(Udp4("0.0.0.0"));
+      for (const auto& address : config.interfaces) builtin.metatrafficUnicastLocatorList.push_back(Udp4(address));
+      qos.wire_protocol().default_multicast_locator_list.clear();
+    }
     if (!config.interfaces.empty() || config.udp_max_message_size > 0) {
       // Only the named interfaces (or all), over UDP (shared memory would join processes of this
       // host whatever their network, e.g. the test hosts' namespaces).
@@ -91,10 +101,16 @@ dds::DomainParticipantQos MakeParticipantQos(const DdsConfig& config) {
       auto& discovery = qos.wire_protocol().builtin.discovery_config;
       discovery.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
       for (size_t i = 0; i < config.discovery_servers.size(); ++i) {
-        const std::string& address = config.discovery_servers[i];
+        const std::string& entry = config.discovery_servers[i];
+        const auto at = entry.find('@');
+        const std::string address = at == std::string::npos ? entry : entry.substr(at + 1);
         const auto colon = address.rfind(':');
         eprosima::fastrtps::rtps::RemoteServerAttributes server;
-        eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix);
+        if (at == std::string::npos) {
+          eprosima::fastrtps::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix);
+        } else if (const auto prefix = ParseGuidPrefix(entry.substr(0, at))) {  // checked by CheckDiscoveryServer
+          std::copy(prefix->begin(), prefix->end(), server.guidPrefix.value);
+        }
         server.metatrafficUnicastLocatorList.push_back(
             Udp4(address.substr(0, colon), static_cast<uint32_t>(std::stoul(address.substr(colon + 1)))));
         discovery.m_DiscoveryServers.push_back(server);

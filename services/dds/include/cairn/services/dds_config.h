@@ -3,6 +3,8 @@
 // built-in transports off; UDPv4 bound to 127.0.0.1 only, unicast metatraffic and initial peers on
 // 127.0.0.1 (no multicast anywhere); plus shared memory. The "deployment" profile uses Fast DDS's
 // defaults (every interface, multicast discovery) and must be chosen explicitly.
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,14 +19,17 @@ enum class TransportProfile { kLoopback, kDeployment };
 struct DdsConfig {
   int domain_id = 42;
   TransportProfile profile = TransportProfile::kLoopback;
-  /// Extra unicast initial peers (IPv4 addresses) for the deployment profile.
+  /// Deployment profile: discovery by unicast to these hosts (IPv4 addresses) instead of
+  /// multicast — the multicast-free discovery that works with DDS Security on Fast DDS 2.9
+  /// (its Discovery Server does not: docs/security.md).
   std::vector<std::string> initial_peers;
   /// Deployment profile: UDPv4 on these interface addresses only (no shared memory, no other
   /// interface); empty: Fast DDS's defaults (every interface, shared memory).
   std::vector<std::string> interfaces;
   /// Deployment profile: discovery through Fast DDS Discovery Servers ("IP:PORT"; the i-th is
   /// the server started with `fastdds discovery -i i -l IP -p PORT`) instead of multicast; this
-  /// participant is their client.
+  /// participant is their client. "GUIDPREFIX@IP:PORT" names the server's GUID prefix, for a
+  /// server started with its own (a Fast DDS XML profile's <prefix>).
   std::vector<std::string> discovery_servers;
   /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
   int max_initial_peers_range = 32;
@@ -55,8 +60,13 @@ struct DdsConfig {
 /// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
 std::optional<TransportProfile> ParseProfile(const std::string& name);
-/// "IP:PORT" of a discovery server, checked (IPv4 dotted quad, port 1-65535); the reason if not.
+/// "[GUIDPREFIX@]IP:PORT" of a discovery server, checked (IPv4 dotted quad, port 1-65535, the
+/// prefix as 12 dot-separated hex bytes); the reason if not.
 Status CheckDiscoveryServer(const std::string& address);
+/// An IPv4 dotted quad; "WHAT \"ADDRESS\" is not ..." if not.
+Status CheckIpv4(const std::string& address, const std::string& what);
+/// "44.53.00.5f.45.50.52.4f.53.49.4d.41" (Fast DDS's spelling of a GUID prefix) as bytes.
+std::optional<std::array<uint8_t, 12>> ParseGuidPrefix(const std::string& text);
 
 /// Topic names (part of the interface contract).
 inline constexpr const char* kPathRequestTopic = "cairn/path/request";
