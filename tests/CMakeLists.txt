@@ -1,7 +1,14 @@
 include(GoogleTest)
 
 # One executable per test file; every TEST becomes its own ctest entry (own process).
-# Integration tests share the DDS loopback and run one at a time (RESOURCE_LOCK).
+# Integration tests run side by side: each takes a DDS domain of its own (testing/server.h's
+# FreeDomain, scaffold.sh's free_domain) and the namespace-host tests have networks of their own.
+# Only the CPU-heavy ones (many processes, load or timing bounds) hold the `heavy` lock, so two of
+# them never share this 2-core machine; COST starts the long ones first.
+# ::testing::TempDir() is this build's test-tmp/ (TEST_TMPDIR), not /tmp: what a test leaves
+# behind stays with the build, and scripts/test empties it before each run.
+set(CAIRN_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${CAIRN_TEST_TMPDIR})
 function(cairn_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cairn_warnings ${CAIRN_TEST_LIBS})
@@ -9,10 +16,21 @@ function(cairn_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/include)
   # Tests read bundled data (data/, docs/examples/) from the source tree they were built from.
   target_compile_definitions(${name} PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(name MATCHES "integration")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK dds_loopback)
+  if(name STREQUAL "cairnd_integration_test")
+    # Its load tests (a flooding client, worker shares, deadlines) hold the heavy lock.
+    set(load "CairndTest.AFloodingClientDoesNotStarveAnother:CairndTest.OneClientNeverHoldsEveryWorker:CairndTest.APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${load} PROPERTIES TIMEOUT 300 RESOURCE_LOCK heavy
+                         COST 50 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -${load} PROPERTIES TIMEOUT 300 COST 20
+                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+  elseif(name MATCHES "hostile_integration")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK heavy COST 100
+                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+  elseif(name MATCHES "integration")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 20
+                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
   endif()
 endfunction()
 
@@ -24,10 +42,16 @@ function(cairn_tests dir)
 endfunction()
 
 # cairn_script_test(<name> <script> <timeout> <lock> <args>...): a bash test of tests/integration/
-# (77: skipped, e.g. no network namespaces here).
+# (77: skipped, e.g. no network namespaces here); <lock> `heavy` or `none`.
 function(cairn_script_test name script timeout lock)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script} ${ARGN})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} RESOURCE_LOCK ${lock} SKIP_RETURN_CODE 77)
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} SKIP_RETURN_CODE 77 COST 50)
+  if(CAIRN_SANITIZE)  # scripts that scale their work down under the sanitizers read it
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT CAIRN_UNDER_SANITIZERS=1)
+  endif()
+  if(NOT lock STREQUAL "none")
+    set_tests_properties(${name} PROPERTIES RESOURCE_LOCK ${lock})
+  endif()
 endfunction()
 
 set(CAIRN_TEST_LIBS cairn::geometry)
@@ -82,7 +106,7 @@ target_include_directories(hostile_integration_test PRIVATE ${PROJECT_SOURCE_DIR
 # cairn build-map --mpi under mpirun (1-4 ranks) against the one-process build, byte for byte.
 find_program(MPIRUN mpirun REQUIRED)
 foreach(case graph cloud log several tiles errors hosts)
-  cairn_script_test(BuildMapMpi.${case} build_map_mpi_test.sh 600 mpi_ranks $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR}
+  cairn_script_test(BuildMapMpi.${case} build_map_mpi_test.sh 600 heavy $<TARGET_FILE:cairn> ${PROJECT_SOURCE_DIR}
                     ${case})
 endforeach()
 
@@ -93,16 +117,16 @@ endforeach()
 # own republication replacing it in a one-sample reader history: docs/security.md.)
 set(CAIRN_BINARIES $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd> ${PROJECT_SOURCE_DIR})
 foreach(case local refusals hosts peers)
-  cairn_script_test(Security.${case} security_test.sh 300 dds_loopback ${CAIRN_BINARIES} ${case})
+  cairn_script_test(Security.${case} security_test.sh 300 none ${CAIRN_BINARIES} ${case})
 endforeach()
-cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 dds_loopback ${CAIRN_BINARIES})
-cairn_script_test(Hosts.TwoShards shards_test.sh 300 dds_loopback ${CAIRN_BINARIES})
+cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 none ${CAIRN_BINARIES})
+cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
 foreach(case cut tbf tbf_short)
-  cairn_script_test(Faults.${case} faults_test.sh 600 dds_loopback ${CAIRN_BINARIES} ${case})
+  cairn_script_test(Faults.${case} faults_test.sh 600 heavy ${CAIRN_BINARIES} ${case})
 endforeach()
 if(CAIRN_SANITIZE)
   set(CAIRN_LOSS_ROUNDS 5)  # 2,420 samples: the sanitizers make cairnd several times slower
 else()
   set(CAIRN_LOSS_ROUNDS 21)  # 10,164 samples, as the issue asks
 endif()
-cairn_script_test(Faults.loss faults_test.sh 600 dds_loopback ${CAIRN_BINARIES} loss ${CAIRN_LOSS_ROUNDS})
+cairn_script_test(Faults.loss faults_test.sh 600 heavy ${CAIRN_BINARIES} loss ${CAIRN_LOSS_ROUNDS})

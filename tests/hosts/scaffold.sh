@@ -7,7 +7,7 @@
 #   PIDS      background processes to kill -9 on exit (append with PIDS+=($!))
 #   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1
 #   json FILE EXPR   evaluates a Python expression over the JSON in FILE (as d)
-#   DOMAIN    a DDS domain for this run (tests on the namespace hosts cannot collide anyway)
+#   DOMAIN    a free DDS domain for this run, and DOMAIN + 1 (namespace hosts cannot collide anyway)
 # On exit the namespace hosts are removed too, if netns_hosts.sh was sourced and hosts_up ran.
 CAIRN=${1:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
 CAIRND=${2:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
@@ -16,7 +16,17 @@ CASE=${4:-}
 source "$SRC/tests/hosts/netns_hosts.sh"
 WORK=$(mktemp -d)
 PIDS=()
-DOMAIN=$((150 + $$ % 80))
+# A DDS domain (and the next one) whose first participant port on 127.0.0.1 is free, as
+# testing/server.h's FreeDomain picks: tests run side by side.
+DOMAIN=$(python3 -c "
+import random, socket, sys
+ds = list(range(100, 228)); random.Random(int(sys.argv[1])).shuffle(ds)
+def free(d):
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try: s.bind(('127.0.0.1', 7400 + 250 * d + 10)); return True
+    except OSError: return False
+    finally: s.close()
+print(next((d for d in ds if free(d) and free(d + 1)), 150))" $$)
 scaffold_cleanup() {
   local p
   for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done

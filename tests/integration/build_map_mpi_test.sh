@@ -41,17 +41,20 @@ case $CASE in
     done
     same "$WORK/g2t.bt" "$WORK/mpi4.bt"
     ;;
-  cloud)  # one point cloud: every rank casts a share of its rays; 10 and 5 cm
-    for res in 0.1 0.05; do
+  cloud)  # one point cloud: every rank casts a share of its rays; 10 and 5 cm (10 cm only under
+          # the sanitizers, where each build is about ten times slower: the same code runs)
+    resolutions="0.1 0.05"
+    [ -n "${CAIRN_UNDER_SANITIZERS:-}" ] && resolutions=0.1
+    for res in $resolutions; do
       one "$SCAN" --res $res --out "$WORK/one.ot"
       for n in 1 2 3 4; do
         ranks "$n" "$SCAN" --res $res --out "$WORK/mpi$n.ot"
         same "$WORK/one.ot" "$WORK/mpi$n.ot"
+        [ "$n" = 2 ] || continue
+        # Work was shared: with 2 ranks each computed updates and sent some to the other.
+        [ "$(json "$WORK/mpi.json" "min(r['codes_computed'] for r in d['mpi']['per_rank']) > 0")" = True ] || fail "a rank idle"
+        [ "$(json "$WORK/mpi.json" "d['mpi']['bytes_routed'] > 0")" = True ] || fail "nothing routed"
       done
-      # Work was shared: with 2 ranks each computed updates and sent some to the other.
-      ranks 2 "$SCAN" --res $res --out "$WORK/two.ot"
-      [ "$(json "$WORK/mpi.json" "min(r['codes_computed'] for r in d['mpi']['per_rank']) > 0")" = True ] || fail "a rank idle"
-      [ "$(json "$WORK/mpi.json" "d['mpi']['bytes_routed'] > 0")" = True ] || fail "nothing routed"
     done
     ;;
   log)  # a Cairn sensor log (clouds, sonar rings, skins, crater sets), .ot with the crater layer

@@ -1,4 +1,5 @@
 #include "common/status_testing.h"
+#include "common/sanitizers.h"
 #include "cairn/perception/world_model.h"
 
 #include <gtest/gtest.h>
@@ -38,7 +39,11 @@ const std::vector<Eigen::Vector3d>& ScanDat() {
 // Cairn's insertion gives OctoMap's insertPointCloud occupancy, voxel for voxel, at 10 and 5 cm.
 TEST(WorldModel, FastInsertionEqualsOctomapOnScanDat) {
   ASSERT_GT(ScanDat().size(), 80000u);
-  for (double res : {0.1, 0.05}) {
+  // 10 cm only under the sanitizers (OctoMap's own insertion of 5 cm takes most of a minute there);
+  // the Release pass checks both.
+  const std::vector<double> resolutions =
+      cairn::testing::kUnderSanitizers ? std::vector<double>{0.1} : std::vector<double>{0.1, 0.05};
+  for (double res : resolutions) {
     WorldModel fast(res), plain(res);
     ASSERT_TRUE(fast.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, true).ok());
     ASSERT_TRUE(plain.InsertPointCloud(ScanDat(), Eigen::Vector3d::Zero(), -1, false).ok());
