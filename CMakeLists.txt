@@ -17,7 +17,16 @@ option(CAIRN_BUILD_BENCH "Build benchmarks" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # The tests' precompiled header (tests/CMakeLists.txt) is cacheable only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
+      ${CCACHE_PROGRAM})
+endif()
+
+# LLVM's linker links a test executable against the static modules three times faster than
+# GNU ld (0.55 vs 1.84 s for cairnd_integration_test); about a hundred links per build tree.
+find_program(CAIRN_LLD ld.lld)
+if(CAIRN_LLD)
+  add_link_options(-fuse-ld=lld)
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -9,8 +9,21 @@ include(GoogleTest)
 # behind stays with the build, and scripts/test empties it before each run.
 set(CAIRN_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
 file(MAKE_DIRECTORY ${CAIRN_TEST_TMPDIR})
+# One precompiled header for every test: gtest, Eigen, nlohmann::json and the standard headers
+# they share cost each test file 5-7 s of parsing otherwise (cold CI builds them twice). Same
+# flags and definitions as the tests (REUSE_FROM needs that).
+add_library(cairn_test_pch OBJECT common/pch.cc)
+target_link_libraries(cairn_test_pch PRIVATE GTest::gtest cairn_warnings Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(cairn_test_pch PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_precompile_headers(cairn_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry>
+  <nlohmann/json.hpp> <algorithm> <chrono> <cmath> <filesystem> <fstream> <functional> <map> <memory> <random>
+  <set> <sstream> <string> <thread> <vector>)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_options(cairn_test_pch PRIVATE -Xclang -fno-pch-timestamp)  # so ccache can cache its users
+endif()
 function(cairn_test name)
   add_executable(${name} ${ARGN})
+  target_precompile_headers(${name} REUSE_FROM cairn_test_pch)
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cairn_warnings ${CAIRN_TEST_LIBS})
   # tests/ (common/) and sim's header-only crater fields (common/random_field.h).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/include)
@@ -28,6 +41,10 @@ function(cairn_test name)
                          ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
   elseif(name MATCHES "integration")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 20
+                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+  elseif(name MATCHES "^(track_simulation|world_model|arm_motion_planner|sharded_world|stewart_workspace)_test$")
+    # The long unit tests (10-90 s under the sanitizers) start early, not last.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 30
                          ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
@@ -121,8 +138,8 @@ foreach(case local refusals hosts peers)
 endforeach()
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 none ${CAIRN_BINARIES})
 cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
-foreach(case cut tbf tbf_short)
-  cairn_script_test(Faults.${case} faults_test.sh 600 heavy ${CAIRN_BINARIES} ${case})
+foreach(case cut tbf tbf_short)  # mostly waiting (a 10 s cut, a 2 Mbit/s link): no lock
+  cairn_script_test(Faults.${case} faults_test.sh 600 none ${CAIRN_BINARIES} ${case})
 endforeach()
 if(CAIRN_SANITIZE)
   set(CAIRN_LOSS_ROUNDS 5)  # 2,420 samples: the sanitizers make cairnd several times slower
