@@ -5,7 +5,8 @@
 # local:     one machine, loopback profile: roles allowed and refused, an intruder without
 #            credentials and one from another CA get nothing
 # refusals:  cairnd refuses to start on a missing file, a certificate of another CA, a tampered
-#            permissions document, and says which
+#            permissions document, a key of another participant, an expired or not yet valid
+#            certificate, permissions past their validity, and says which
 # hosts:     test hosts (network namespaces, private bridge): operator, viewer and intruder on
 #            other hosts than cairnd; a capture on the bridge holds no crater coordinate in clear
 #            (and, as a control, does hold it when the same run is made without security)
@@ -97,6 +98,34 @@ case $CASE in
     refused "$WORK/tampered" "does not verify"
     cp -r "$WORK/sec/server" "$WORK/wrongkey" && cp "$WORK/sec/viewer/key.pem" "$WORK/wrongkey/key.pem"
     refused "$WORK/wrongkey" "does not belong"
+    # Certificates of the right CA outside their validity (issued with `openssl ca`, which takes
+    # explicit dates; its policy keeps the subject O=Cairn, CN=server in the permissions' order),
+    # and a permissions document signed by the right CA whose validity is over.
+    mkdir -p "$WORK/ca-db" && touch "$WORK/ca-db/index.txt" && echo 01 > "$WORK/ca-db/serial"
+    printf '[ca]\ndefault_ca = c\n[c]\ndatabase = %s/index.txt\nserial = %s/serial\nnew_certs_dir = %s\ndefault_md = sha256\npolicy = p\nunique_subject = no\n[p]\norganizationName = supplied\ncommonName = supplied\n' \
+      "$WORK/ca-db" "$WORK/ca-db" "$WORK/ca-db" > "$WORK/ca-db/ca.cnf"
+    dated() {  # NAME START END: the server folder with a certificate valid from START to END
+      cp -r "$WORK/sec/server" "$WORK/$1"
+      openssl req -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -keyout "$WORK/$1/key.pem" \
+        -subj "/O=Cairn/CN=server" -out "$WORK/$1.csr" 2> /dev/null
+      openssl ca -batch -config "$WORK/ca-db/ca.cnf" -cert "$WORK/sec/ca/identity_ca.pem" -keyfile "$WORK/sec/ca/identity_ca.key" \
+        -in "$WORK/$1.csr" -out "$WORK/$1/cert.pem" -startdate "$2" -enddate "$3" -notext 2> /dev/null || fail "openssl ca"
+    }
+    dated expired 20200101000000Z 20200201000000Z
+    refused "$WORK/expired" "certificate has expired (valid from Jan  1 00:00:00 2020 GMT"
+    dated early 20900101000000Z 20910101000000Z
+    refused "$WORK/early" "certificate is not yet valid"
+    dated current 20200101000000Z 20900101000000Z  # control: the same making, valid now, is accepted
+    start_cairnd --security "$WORK/current"
+    for p in "${PIDS[@]}"; do kill "$p" 2> /dev/null || true; done
+    wait 2> /dev/null || true
+    PIDS=()
+    cp -r "$WORK/sec/server" "$WORK/stale"
+    sed -i 's|<not_before>[^<]*</not_before><not_after>[^<]*</not_after>|<not_before>2020-01-01T00:00:00</not_before><not_after>2021-01-01T00:00:00</not_after>|' \
+      "$WORK/stale/permissions.xml"
+    openssl smime -sign -text -in "$WORK/stale/permissions.xml" -out "$WORK/stale/permissions.p7s" \
+      -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
+    refused "$WORK/stale" "is not valid now: valid from 2020-01-01T00:00:00 to 2021-01-01T00:00:00"
     ;;
   hosts)
         hosts_available || exit 77

@@ -6,8 +6,11 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace cairn::services {
 namespace {
@@ -45,8 +48,9 @@ Store StoreOf(X509* ca) {
   return s;
 }
 
-// S/MIME-signed document (openssl smime -sign -text): signature checked against the CA.
-Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path) {
+// S/MIME-signed document (openssl smime -sign -text): signature checked against the CA; the
+// signed text in *signed_text.
+Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path, std::string* signed_text = nullptr) {
   Bio in(BIO_new_file(path.c_str(), "r"));
   if (!in) return Error{"cannot read " + path};
   BIO* content = nullptr;
@@ -58,6 +62,53 @@ Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
     return Error{"the signature of " + path + " does not verify against the permissions CA " + ca_path + " (" +
            OpenSslError() + ")"};
+  if (signed_text) {
+    char* data = nullptr;
+    const long n = BIO_get_mem_data(out.get(), &data);
+    signed_text->assign(data ? data : "", n > 0 ? static_cast<size_t>(n) : 0);
+  }
+  return Status();
+}
+
+std::string TimeText(const ASN1_TIME* t) {
+  Bio out(BIO_new(BIO_s_mem()));
+  ASN1_TIME_print(out.get(), t);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out.get(), &data);
+  return std::string(data ? data : "", n > 0 ? static_cast<size_t>(n) : 0);
+}
+
+// The text between <tag> and </tag>, or "".
+std::string Element(const std::string& xml, const std::string& tag) {
+  const auto a = xml.find("<" + tag + ">");
+  if (a == std::string::npos) return "";
+  const auto from = a + tag.size() + 2;
+  const auto b = xml.find("</" + tag + ">", from);
+  return b == std::string::npos ? "" : xml.substr(from, b - from);
+}
+
+// "2026-12-20T00:33:47" (the OMG permissions schema's dateTime, UTC) as seconds since the epoch.
+std::optional<std::time_t> PermissionsTime(const std::string& text) {
+  std::tm tm{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2dT%2d:%2d:%2d%c", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour,
+                  &tm.tm_min, &tm.tm_sec, &tail) != 6)
+    return std::nullopt;
+  tm.tm_year -= 1900;
+  tm.tm_mon -= 1;
+  return timegm(&tm);
+}
+
+// A permissions document outside its <validity> is refused here, before Fast DDS's own check, so
+// that the refusal names the document and its dates.
+Status CheckPermissionsValidity(const std::string& path, const std::string& xml) {
+  const std::string from = Element(xml, "not_before"), to = Element(xml, "not_after");
+  const auto t_from = PermissionsTime(from), t_to = PermissionsTime(to);
+  if (!t_from || !t_to) return Error{"permissions document " + path + " has no readable <validity> (not_before \"" + from +
+                                     "\", not_after \"" + to + "\")"};
+  const std::time_t now = std::time(nullptr);
+  if (now < *t_from || now > *t_to)
+    return Error{"permissions document " + path + " is not valid now: valid from " + from + " to " + to + " (UTC)"};
   return Status();
 }
 
@@ -86,17 +137,23 @@ Status CheckSecurityFiles(const SecurityFiles& f) {
   Store store = StoreOf(identity_ca.get());
   StoreCtx ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
-  if (X509_verify_cert(ctx.get()) != 1)
-    return Error{"certificate " + f.certificate + " is refused by the identity CA " + f.identity_ca + ": " +
-           X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get()))};
+  if (X509_verify_cert(ctx.get()) != 1) {
+    const int e = X509_STORE_CTX_get_error(ctx.get());
+    std::string reason = X509_verify_cert_error_string(e);
+    if (e == X509_V_ERR_CERT_HAS_EXPIRED || e == X509_V_ERR_CERT_NOT_YET_VALID)
+      reason += " (valid from " + TimeText(X509_get0_notBefore(cert.get())) + " to " +
+                TimeText(X509_get0_notAfter(cert.get())) + ")";
+    return Error{"certificate " + f.certificate + " is refused by the identity CA " + f.identity_ca + ": " + reason};
+  }
   Bio key_in(BIO_new_file(f.private_key.c_str(), "r"));
   Key key(key_in ? PEM_read_bio_PrivateKey(key_in.get(), nullptr, nullptr, nullptr) : nullptr);
   if (!key) return Error{f.private_key + " is not a PEM private key (" + OpenSslError() + ")"};
   if (X509_check_private_key(cert.get(), key.get()) != 1)
     return Error{"private key " + f.private_key + " does not belong to " + f.certificate};
   CAIRN_RETURN_IF_ERROR(CheckSigned(f.governance, permissions_ca.get(), f.permissions_ca));
-  CAIRN_RETURN_IF_ERROR(CheckSigned(f.permissions, permissions_ca.get(), f.permissions_ca));
-  return Status();
+  std::string permissions;
+  CAIRN_RETURN_IF_ERROR(CheckSigned(f.permissions, permissions_ca.get(), f.permissions_ca, &permissions));
+  return CheckPermissionsValidity(f.permissions, permissions);
 }
 
 }  // namespace cairn::services
