@@ -109,7 +109,13 @@ TEST(ArmMotionPlanner, PathsKeepTheClearanceFromEverySphereEverywhere) {
       // must leave room for a first solution on a loaded machine and under the sanitizers.
       o.time_limit = planner == "RRTConnect" ? 10.0 : cairn::testing::kUnderSanitizers ? 4.0 : 1.0;
       o.clearance = 0.02;
-      const ArmPlanResult r = PlanArmMotion(arm, world, q_start, q_goal, o);
+      ArmPlanResult r = PlanArmMotion(arm, world, q_start, q_goal, o);
+      if (r.status != PathStatus::kOk && planner != "RRTConnect") {
+        // What is tested is clearance, not speed: with other tests beside it (ctest -j3) an anytime
+        // planner may have only an approximate solution when its limit is up. One longer try.
+        o.time_limit *= 10;
+        r = PlanArmMotion(arm, world, q_start, q_goal, o);
+      }
       ASSERT_EQ(r.status, PathStatus::kOk) << planner << " seed " << seed << ": " << r.message;
       ASSERT_GE(r.waypoints.size(), 2u);
       EXPECT_EQ(r.waypoints.front(), q_start);

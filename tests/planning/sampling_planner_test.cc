@@ -141,7 +141,13 @@ TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
     o.state_space = space;
     o.turning_radius = turning;
     o.start_yaw = M_PI / 4, o.goal_yaw = M_PI / 4;
-    const PathResult r = PlanWithOmpl(world.graph().map(), start, goal, o);
+    PathResult r = PlanWithOmpl(world.graph().map(), start, goal, o);
+    if (r.status != PathStatus::kOk) {
+      // The curve's properties are tested, not the planner's speed: on a loaded machine (ctest -j3)
+      // RRT* may have no exact solution within its limit yet. One longer try.
+      o.time_limit *= 10;
+      r = PlanWithOmpl(world.graph().map(), start, goal, o);
+    }
     ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
     ASSERT_GE(r.path.size(), 10u) << "a dense polyline of the curve";
     EXPECT_LT(geometry::Distance(r.path.front(), start), 1e-9);
