@@ -136,7 +136,9 @@ set(CAIRN_BINARIES $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd> ${PROJECT_SOURCE_D
 foreach(case local refusals hosts peers)
   cairn_script_test(Security.${case} security_test.sh 300 none ${CAIRN_BINARIES} ${case})
 endforeach()
-cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 none ${CAIRN_BINARIES})
+# kill -9 and restarts timed by discovery announcements and leases: under the sanitizers, beside
+# other tests, the long-lived client once waited past 30 s for the restarted cairnd.
+cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 heavy ${CAIRN_BINARIES})
 cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
 foreach(case cut tbf tbf_short)  # mostly waiting (a 10 s cut, a 2 Mbit/s link): no lock
   cairn_script_test(Faults.${case} faults_test.sh 600 none ${CAIRN_BINARIES} ${case})
