@@ -21,7 +21,9 @@ dep() { echo --profile deployment --interface "$(addr "$1")" --domain "$DOMAIN";
 start() {  # HOST [cairnd flags...]
   local h=$1
   shift
-  on "$h" "$CAIRND" $(dep "$h") --empty --data-dir "$WORK/$h.data" "$@" >> "$WORK/$h.log" 2>&1 &
+  # ip netns exec execs cairnd: $! is cairnd itself, so kill -9 stops it (through the `on`
+  # function, $! was a subshell and kill -9 left cairnd running, with the old east shard alive).
+  ip netns exec "${HOSTS_PREFIX}-$h" "$CAIRND" $(dep "$h") --empty --data-dir "$WORK/$h.data" "$@" >> "$WORK/$h.log" 2>&1 &
   PIDS+=($!)
   eval "PID_$h=$!"
   for _ in $(seq 150); do grep -q "cairnd ready" "$WORK/$h.log" && return 0; sleep 0.1; done
