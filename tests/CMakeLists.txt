@@ -21,6 +21,8 @@ target_precompile_headers(cairn_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_compile_options(cairn_test_pch PRIVATE -Xclang -fno-pch-timestamp)  # so ccache can cache its users
 endif()
+# Every gtest case: a 300 s limit and TempDir() in test-tmp/.
+set(CAIRN_TEST_PROPERTIES TIMEOUT 300 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
 function(cairn_test name)
   add_executable(${name} ${ARGN})
   target_precompile_headers(${name} REUSE_FROM cairn_test_pch)
@@ -32,22 +34,18 @@ function(cairn_test name)
   if(name STREQUAL "cairnd_integration_test")
     # Its load tests (a flooding client, worker shares, deadlines) hold the heavy lock.
     set(load "CairndTest.AFloodingClientDoesNotStarveAnother:CairndTest.OneClientNeverHoldsEveryWorker:CairndTest.APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${load} PROPERTIES TIMEOUT 300 RESOURCE_LOCK heavy
-                         COST 50 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -${load} PROPERTIES TIMEOUT 300 COST 20
-                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${load} PROPERTIES ${CAIRN_TEST_PROPERTIES}
+                         RESOURCE_LOCK heavy COST 50)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -${load} PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 20)
   elseif(name MATCHES "hostile_integration")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 RESOURCE_LOCK heavy COST 100
-                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES} RESOURCE_LOCK heavy COST 100)
   elseif(name MATCHES "integration")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 20
-                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 20)
   elseif(name MATCHES "^(track_simulation|world_model|arm_motion_planner|sharded_world|stewart_workspace)_test$")
     # The long unit tests (10-90 s under the sanitizers) start early, not last.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 30
-                         ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 30)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES})
   endif()
 endfunction()
 

@@ -22,11 +22,11 @@ Status CheckDiscoveryServer(const std::string& address) {
     return Error{"discovery server \"" + address +
                  "\": the part before @ is not a GUID prefix of 12 hex bytes (e.g. 44.53.00.5f.45.50.52.4f.53.49.4d.41)"};
   const std::string endpoint = at == std::string::npos ? address : address.substr(at + 1);
-  unsigned a, b, c, d, port;
+  const auto colon = endpoint.find(':');
+  unsigned port = 0;
   char tail;
-  if (endpoint.find(':') == std::string::npos ||
-      std::sscanf(endpoint.c_str(), "%u.%u.%u.%u:%u%c", &a, &b, &c, &d, &port, &tail) != 5 || a > 255 || b > 255 ||
-      c > 255 || d > 255 || port < 1 || port > 65535)
+  if (colon == std::string::npos || !CheckIpv4(endpoint.substr(0, colon), "").ok() ||
+      std::sscanf(endpoint.c_str() + colon, ":%u%c", &port, &tail) != 1 || port < 1 || port > 65535)
     return Error{"discovery server \"" + address + "\" is not [GUIDPREFIX@]IPv4:PORT (e.g. 10.0.0.5:11811)"};
   return Status();
 }

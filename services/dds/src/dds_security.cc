@@ -48,6 +48,13 @@ Store StoreOf(X509* ca) {
   return s;
 }
 
+// What a memory BIO holds.
+std::string MemText(BIO* bio) {
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(bio, &data);
+  return std::string(data ? data : "", n > 0 ? static_cast<size_t>(n) : 0);
+}
+
 // S/MIME-signed document (openssl smime -sign -text): signature checked against the CA; the
 // signed text in *signed_text.
 Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path, std::string* signed_text = nullptr) {
@@ -62,20 +69,14 @@ Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
     return Error{"the signature of " + path + " does not verify against the permissions CA " + ca_path + " (" +
            OpenSslError() + ")"};
-  if (signed_text) {
-    char* data = nullptr;
-    const long n = BIO_get_mem_data(out.get(), &data);
-    signed_text->assign(data ? data : "", n > 0 ? static_cast<size_t>(n) : 0);
-  }
+  if (signed_text) *signed_text = MemText(out.get());
   return Status();
 }
 
 std::string TimeText(const ASN1_TIME* t) {
   Bio out(BIO_new(BIO_s_mem()));
   ASN1_TIME_print(out.get(), t);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  return std::string(data ? data : "", n > 0 ? static_cast<size_t>(n) : 0);
+  return MemText(out.get());
 }
 
 // The text between <tag> and </tag>, or "".
