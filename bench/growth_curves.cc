@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -81,6 +82,9 @@ std::vector<geometry::PolygonWithHoles> TenGonField(int vertices) {
 void VisibilityGraphSeries(std::vector<Series>* out, int max_vertices) {
   Series build{"visibility graph build", "s", "obstacle vertices"};
   Series query{"visibility graph query", "s", "obstacle vertices", false, 1e-6};
+  // The same build without occlusion culling, the state before it, as the same-run peer; its
+  // edges must be the same.
+  Series plain_build{"visibility graph build, no occlusion culling", "s", "obstacle vertices"};
   static_cast<void>(planning::VisibilityGraph{planning::ObstacleMap(TenGonField(100))});  // threads, allocator warm
   for (int v : {100, 300, 1000, 3000, 10000, 30000, 100000}) {
     if (v > max_vertices) break;
@@ -90,6 +94,16 @@ void VisibilityGraphSeries(std::vector<Series>* out, int max_vertices) {
     const double t_build = SecondsSince(t0);
     const int n = graph.map().num_vertices();
     build.points.emplace_back(n, t_build);
+    planning::VisibilityGraphOptions plain;
+    plain.occlusion_culling = false;
+    const auto t1 = Clock::now();
+    const planning::VisibilityGraph plain_graph(planning::ObstacleMap(field), plain);
+    const double t_plain = SecondsSince(t1);
+    plain_build.points.emplace_back(n, t_plain);
+    if (plain_graph.Edges() != graph.Edges()) {
+      std::fprintf(stderr, "visibility graph: %d vertices: occlusion culling changed the edges\n", n);
+      std::exit(1);
+    }
     const double size = 12.0 * std::sqrt(std::max(1.0, v / 10.0));
     std::mt19937 rng(v);
     std::uniform_real_distribution<double> u(0, size);
@@ -102,9 +116,11 @@ void VisibilityGraphSeries(std::vector<Series>* out, int max_vertices) {
       times.push_back(SecondsSince(q0));
     }
     query.points.emplace_back(n, Median(times));
-    std::fprintf(stderr, "visibility graph: %d vertices, build %.3f s, query %.6f s\n", n, t_build, Median(times));
+    std::fprintf(stderr, "visibility graph: %d vertices, %d edges, build %.3f s (no culling %.3f s, %.2fx), query %.6f s\n",
+                 n, graph.num_edges(), t_build, t_plain, t_plain / t_build, Median(times));
   }
   out->push_back(build);
+  out->push_back(plain_build);
   out->push_back(query);
 }
 
@@ -243,8 +259,10 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--out" && i + 1 < argc) out = argv[++i];
     else if (a == "--quick") max_vertices = 3000, max_points = 1e6;  // a minute instead of several
+    else if (a == "--max-vertices" && i + 1 < argc) max_vertices = std::atoi(argv[++i]);
+    else if (a == "--max-points" && i + 1 < argc) max_points = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: growth_curves [--out DIR] [--quick]\n");
+      std::fprintf(stderr, "usage: growth_curves [--out DIR] [--quick] [--max-vertices N] [--max-points N]\n");
       return 2;
     }
   }

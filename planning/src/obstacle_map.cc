@@ -163,8 +163,8 @@ bool ObstacleMap::SegmentClearBruteForce(Vec2 p, Vec2 q, int pv, int qv) const {
   return true;
 }
 
-bool ObstacleMap::SegmentClear(Vec2 p, Vec2 q, int pv, int qv) const {
-  if (nx_ == 0) return true;
+int ObstacleMap::FirstBlockingEdge(Vec2 p, Vec2 q, int pv, int qv) const {
+  if (nx_ == 0) return -1;
   // Clip pq to the grid box (Liang-Barsky); outside it there are no edges.
   const Vec2 d = q - p;
   double t0 = 0.0, t1 = 1.0;
@@ -173,14 +173,14 @@ bool ObstacleMap::SegmentClear(Vec2 p, Vec2 q, int pv, int qv) const {
   const double start[2] = {p.x, p.y}, delta[2] = {d.x, d.y};
   for (int k = 0; k < 2; ++k) {
     if (delta[k] == 0.0) {
-      if (start[k] < box_min[k] || start[k] > box_max[k]) return true;
+      if (start[k] < box_min[k] || start[k] > box_max[k]) return -1;
       continue;
     }
     double ta = (box_min[k] - start[k]) / delta[k], tb = (box_max[k] - start[k]) / delta[k];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
-    if (t0 > t1) return true;
+    if (t0 > t1) return -1;
   }
   // Amanatides-Woo traversal of the cells the clipped segment passes through.
   const double gx = (p.x + t0 * d.x - origin_x_) * inv_cell_;
@@ -205,7 +205,7 @@ bool ObstacleMap::SegmentClear(Vec2 p, Vec2 q, int pv, int qv) const {
       // EdgeBlocks' first test, on the copied endpoints (the same arithmetic, so the same answer).
       const double o1 = Orient(p, q, cell_ends_[k].a), o2 = Orient(p, q, cell_ends_[k].b);
       if ((o1 > 0.0 && o2 > 0.0) || (o1 < 0.0 && o2 < 0.0)) continue;
-      if (EdgeBlocks(cell_edges_[k], p, q, pv, qv)) return false;
+      if (EdgeBlocks(cell_edges_[k], p, q, pv, qv)) return cell_edges_[k];
     }
     if (ix == end_x && iy == end_y) break;
     if (t_max_x < t_max_y) {
@@ -217,7 +217,7 @@ bool ObstacleMap::SegmentClear(Vec2 p, Vec2 q, int pv, int qv) const {
     }
     if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) break;
   }
-  return true;
+  return -1;
 }
 
 bool ObstacleMap::IsTangent(int v, Vec2 x) const {

@@ -8,6 +8,7 @@
 
 #include "cairn/planning/brute_force_planner.h"
 #include "cairn/planning/path_planner.h"
+#include "cairn/geometry/obstacle_growth.h"
 #include "common/random_field.h"
 
 namespace cairn::planning {
@@ -168,6 +169,26 @@ TEST(VisibilityGraphTest, ThreadCountDoesNotChangeTheGraph) {
   std::sort(b.begin(), b.end());
   EXPECT_EQ(a, b);
   EXPECT_GT(one.num_edges(), 50);
+}
+
+// Occlusion culling only skips walks whose answer one known edge already settles: the graph must
+// be the same edge for edge, on fields of merged concave craters (holes included) and on the
+// growth curves' 10-gon fields.
+TEST(VisibilityGraphTest, OcclusionCullingKeepsEveryEdge) {
+  std::vector<std::vector<geometry::PolygonWithHoles>> fields;
+  for (uint32_t seed = 1; seed <= 6; ++seed)
+    fields.push_back(geometry::GrowObstacles(
+        testing::RandomCraterField(seed, 20 + 15 * seed, 12.0 * std::sqrt(20.0 + 15 * seed), 1.0, 6.0),
+        {0.3 + 0.1 * seed, 0.02}));
+  fields.push_back(geometry::UnionPolygons(testing::RandomCraterField(77, 300, 12.0 * std::sqrt(300.0), 1.0, 3.0, 10, 10)));
+  for (size_t k = 0; k < fields.size(); ++k) {
+    VisibilityGraphOptions plain;
+    plain.occlusion_culling = false;
+    const VisibilityGraph culled{ObstacleMap(fields[k])};
+    const VisibilityGraph reference(ObstacleMap(fields[k]), plain);
+    EXPECT_GT(reference.num_edges(), 100) << "field " << k;
+    EXPECT_EQ(culled.Edges(), reference.Edges()) << "field " << k;
+  }
 }
 
 // A build that passes its deadline keeps no partial graph (it could call a longer path the

@@ -31,7 +31,12 @@ class ObstacleMap {
   /// True if the closed segment pq does not enter any obstacle's interior. Touching a vertex or
   /// running along an edge is allowed. `p_vertex`/`q_vertex` name the obstacle vertex that p/q
   /// is, or -1. Uses the grid; SegmentClearBruteForce tests every edge (the O(n) reference).
-  bool SegmentClear(Vec2 p, Vec2 q, int p_vertex = -1, int q_vertex = -1) const;
+  bool SegmentClear(Vec2 p, Vec2 q, int p_vertex = -1, int q_vertex = -1) const {
+    return FirstBlockingEdge(p, q, p_vertex, q_vertex) < 0;
+  }
+  /// SegmentClear's walk, naming the edge it stopped at (edge e runs from vertex e to next(e)),
+  /// or -1 when the segment is clear.
+  int FirstBlockingEdge(Vec2 p, Vec2 q, int p_vertex = -1, int q_vertex = -1) const;
   bool SegmentClearBruteForce(Vec2 p, Vec2 q, int p_vertex = -1, int q_vertex = -1) const;
 
   /// True if the line through vertex v and x keeps both neighbours of v on one side, i.e. a

@@ -34,12 +34,16 @@ struct VisibilityGraphOptions {
   /// Threads used to build the graph (0 = hardware concurrency).
   int threads = 0;
   /// The build stops at this time (checked once per graph row) and the graph answers every query
-  /// with TIMEOUT: the pair loop is quadratic in convex vertices (about 20 s for 16,000 on one
-  /// core), so a served request bounds it by time rather than by a vertex count that would
+  /// with TIMEOUT: the pair loop is quadratic in convex vertices (about 12 s for 97,000 on two
+  /// cores), so a served request bounds it by time rather than by a vertex count that would
   /// forbid large offline benchmarks.
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// Set by another thread to stop the build the same way (cairnd's shutdown).
   const std::atomic<bool>* cancel = nullptr;
+  /// Skip the grid walk for candidate pairs an already-met obstacle edge is known to block (each
+  /// skip confirmed by the exact edge predicate): the same graph, fewer walks. Off only to
+  /// compare against.
+  bool occlusion_culling = true;
 };
 
 class VisibilityGraph {
