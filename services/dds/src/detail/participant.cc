@@ -12,6 +12,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
@@ -182,6 +183,17 @@ Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type
     if (Status e = CheckSecurityFiles(SecurityFilesIn(config.security)); !e.ok()) {
       return Error{"DDS security (" + config.security + "): " + e.message()};
     }
+  // Endpoints of two participants in one process talk through SHM and UDP like any others, not
+  // Fast DDS's intra-process shortcut: in 2.9 a participant deleting a reader can call into a
+  // reader another participant of the process has just deleted (StatefulWriter::intraprocess_gap
+  // through a null pointer, seen as a SIGSEGV in a test process that runs two clients; fixed
+  // upstream in eProsima/Fast-DDS#5034, backported to 2.10 and later only). cairnd has one
+  // participant, so this changes nothing for it.
+  {
+    eprosima::fastrtps::LibrarySettingsAttributes library;
+    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  }
   out->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
       config.domain_id, MakeParticipantQos(config), config.security.empty() ? nullptr : &authentication_log,
       dds::StatusMask::none());
