@@ -21,11 +21,20 @@ target_precompile_headers(cairn_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   target_compile_options(cairn_test_pch PRIVATE -Xclang -fno-pch-timestamp)  # so ccache can cache its users
 endif()
+# No fuzzer links a test file: under CAIRN_FUZZ they build without libFuzzer's coverage
+# instrumentation (5-10 % of their compile time), which stays on in the libraries. (-O0 for test
+# files was tried: half the compile time, but tests whose own code does heavy checking got up to
+# 5x slower — ArmMotionPlanner.PathsKeepClearOfOctoMapVoxels past its 300 s limit.)
+if(CAIRN_FUZZ)
+  set(CAIRN_TEST_COMPILE_OPTIONS -fno-sanitize=fuzzer-no-link)
+  target_compile_options(cairn_test_pch PRIVATE ${CAIRN_TEST_COMPILE_OPTIONS})  # REUSE_FROM: same flags
+endif()
 # Every gtest case: a 300 s limit and TempDir() in test-tmp/.
 set(CAIRN_TEST_PROPERTIES TIMEOUT 300 ENVIRONMENT TEST_TMPDIR=${CAIRN_TEST_TMPDIR})
 function(cairn_test name)
   add_executable(${name} ${ARGN})
   target_precompile_headers(${name} REUSE_FROM cairn_test_pch)
+  target_compile_options(${name} PRIVATE ${CAIRN_TEST_COMPILE_OPTIONS})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main cairn_warnings ${CAIRN_TEST_LIBS})
   # tests/ (common/) and sim's header-only crater fields (common/random_field.h).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/sim/include)

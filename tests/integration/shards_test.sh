@@ -18,15 +18,27 @@ LOG=$SRC/data/world/sensors.cairnlog
 REGIONS=$SRC/docs/examples/regions.json
 dep() { echo --profile deployment --interface "$(addr "$1")" --domain "$DOMAIN"; }
 
+ready_count() {  # HOST: how many times its cairnd said it was ready (0 before its log exists)
+  local n
+  n=$(grep -c "cairnd ready" "$WORK/$1.log" 2> /dev/null) || true
+  echo "${n:-0}"
+}
 start() {  # HOST [cairnd flags...]
   local h=$1
   shift
+  # The log is appended to across a restart: wait for one more "cairnd ready" than it has now
+  # (grepping for the first one let a restarted shard be asked while it was still replaying).
+  local before
+  before=$(ready_count "$h")
   # ip netns exec execs cairnd: $! is cairnd itself, so kill -9 stops it (through the `on`
   # function, $! was a subshell and kill -9 left cairnd running, with the old east shard alive).
   ip netns exec "${HOSTS_PREFIX}-$h" "$CAIRND" $(dep "$h") --empty --data-dir "$WORK/$h.data" "$@" >> "$WORK/$h.log" 2>&1 &
   PIDS+=($!)
   eval "PID_$h=$!"
-  for _ in $(seq 150); do grep -q "cairnd ready" "$WORK/$h.log" && return 0; sleep 0.1; done
+  for _ in $(seq 600); do
+    (( $(ready_count "$h") > before )) && return 0
+    sleep 0.1
+  done
   fail "cairnd on $h did not start"
 }
 start west --regions "$REGIONS" --shard west
