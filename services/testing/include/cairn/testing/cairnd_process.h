@@ -10,6 +10,9 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#if defined(__linux__)
+#include <sys/prctl.h>
+#endif
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,8 +59,18 @@ class CairndProcess {
     }
     int fds[2];
     if (pipe(fds) != 0) return false;
+    const pid_t parent = getpid();
     pid_ = fork();
     if (pid_ == 0) {
+#if defined(__linux__)
+      // A test process that crashes must not leave its cairnd running (seen: one orphan per
+      // SIGSEGV of a test process, each holding its DDS domain). SIGTERM, cairnd's clean stop,
+      // when the thread that started it ends — start servers from the test's own thread.
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+#else
+      (void)parent;
+#endif
       dup2(fds[1], 1);
       dup2(fds[1], 2);
       close(fds[0]);
