@@ -128,7 +128,7 @@ class OcclusionBuffer {
     const Vec2 a = edge_[bin].a, b = edge_[bin].b;
     const double o1 = geometry::Orient(p_, q, a), o2 = geometry::Orient(p_, q, b);
     const double o3 = geometry::Orient(a, b, p_), o4 = geometry::Orient(a, b, q);
-    return ((o1 > 0.0 && o2 < 0.0) || (o1 < 0.0 && o2 > 0.0)) && ((o3 > 0.0 && o4 < 0.0) || (o3 < 0.0 && o4 > 0.0));
+    return Opposite(o1, o2) && Opposite(o3, o4);
   }
 
   // Adds edge e (a to b) and the edges of its ring on either side that face p as well: an
@@ -229,21 +229,15 @@ VisibilityGraph::VisibilityGraph(ObstacleMap map, VisibilityGraphOptions options
       int count = 0;
       TangentCandidates(i + 1, n, px, py, ax, ay, bx, by, x.data(), y.data(), before_x.data(), before_y.data(),
                         after_x.data(), after_y.data(), candidates.data(), &count);
-      if (!occlusion) {
-        for (int k = 0; k < count; ++k) {
-          const int j = candidates[k];
-          if (map_.SegmentClear(pi, Vec2{x[j], y[j]}, vi, nodes_[j])) out.emplace_back(i, j);
-        }
-        continue;
-      }
-      occlusion->Reset(pi);
+      if (occlusion) occlusion->Reset(pi);
       for (int k = 0; k < count; ++k) {
         const int j = candidates[k];
-        if (occlusion->Blocked(Vec2{x[j], y[j]})) continue;
-        const int blocker = map_.FirstBlockingEdge(pi, Vec2{x[j], y[j]}, vi, nodes_[j]);
+        const Vec2 q{x[j], y[j]};
+        if (occlusion && occlusion->Blocked(q)) continue;
+        const int blocker = map_.FirstBlockingEdge(pi, q, vi, nodes_[j]);
         if (blocker < 0) {
           out.emplace_back(i, j);
-        } else {
+        } else if (occlusion) {
           occlusion->AddObstacleAround(map_, blocker);
         }
       }
