@@ -82,6 +82,15 @@ class Endpoint : public dds::DataReaderListener {
     return false;
   }
 
+  /// Grows whenever a cairnd request reader or reply writer is matched (total counts never fall).
+  long MatchedSoFar() {
+    dds::PublicationMatchedStatus pub;
+    dds::SubscriptionMatchedStatus sub;
+    writer_->get_publication_matched_status(pub);
+    reader_->get_subscription_matched_status(sub);
+    return static_cast<long>(pub.total_count) + sub.total_count;
+  }
+
   Result<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout) {
     const auto deadline = Clock::now() + timeout;
     const std::string id = request.id();
@@ -94,21 +103,34 @@ class Endpoint : public dds::DataReaderListener {
     }
     std::unique_lock<std::mutex> lock(mutex_);
     ++pending_[id];
+    // Queries are idempotent, so an unanswered request is written again (same id). The first
+    // write can race the server's discovery of our reply reader, and after cairnd restarts the
+    // volatile request may have gone only to the dead server's reader, still matched until its
+    // lease runs out. So: resend at once when a new cairnd endpoint is matched, and otherwise
+    // on a backoff capped at kMaxResend, so a server found late in a long timeout still hears.
+    constexpr auto kMaxResend = std::chrono::milliseconds(4000);
+    constexpr auto kMatchPoll = std::chrono::milliseconds(100);
     auto resend = std::chrono::milliseconds(1000);
     std::optional<RepIdl> result;
     std::string error;
     while (!result) {
       lock.unlock();
       const bool written = writer_->write(&request);
+      const long matches_at_write = MatchedSoFar();
       lock.lock();
       if (!written) {
         error = "DDS write of the request failed";
         break;
       }
-      // The first write can race the server's discovery of our reply reader; resend (same id)
-      // if nothing came back after a while. Queries are idempotent.
-      const auto wake = std::min(deadline, Clock::now() + resend);
-      cv_.wait_until(lock, wake, [&] { return replies_.count(id) > 0; });
+      const auto next_write = std::min(deadline, Clock::now() + resend);
+      bool rematched = false;
+      while (!replies_.count(id) && !rematched && Clock::now() < next_write) {
+        cv_.wait_until(lock, std::min(next_write, Clock::now() + kMatchPoll),
+                       [&] { return replies_.count(id) > 0; });
+        lock.unlock();
+        rematched = MatchedSoFar() != matches_at_write;
+        lock.lock();
+      }
       if (auto it = replies_.find(id); it != replies_.end()) {
         result = it->second;
       } else if (Clock::now() >= deadline) {
@@ -116,7 +138,7 @@ class Endpoint : public dds::DataReaderListener {
                  " ms";
         break;
       }
-      resend *= 2;
+      if (!rematched) resend = std::min(resend * 2, kMaxResend);
     }
     if (--pending_[id] == 0) {
       pending_.erase(id);
