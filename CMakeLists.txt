@@ -63,6 +63,24 @@ find_package(CGAL REQUIRED)
 find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)  # omplConfig.cmake: OMPL_INCLUDE_DIRS, OMPL_LIBRARIES
 find_package(octomap REQUIRED)
+# OctoMap for every target through one interface target: shared, except for an executable that
+# sets CAIRN_STATIC_OCTOMAP (the map-building `cairn` front, which also links libstdc++
+# statically: a map build is timed as a whole process, and loading and relocating shared
+# libraries is a good part of a small one). $<TARGET_PROPERTY:...> in a usage requirement is
+# read off the target being linked.
+add_library(cairn_octomap INTERFACE)
+target_include_directories(cairn_octomap SYSTEM INTERFACE ${OCTOMAP_INCLUDE_DIRS})
+set(cairn_static_octomap "$<BOOL:$<TARGET_PROPERTY:CAIRN_STATIC_OCTOMAP>>")
+foreach(lib octomap octomath)
+  target_link_libraries(cairn_octomap INTERFACE
+    "$<IF:${cairn_static_octomap},${OCTOMAP_LIBRARY_DIRS}/lib${lib}.a,${OCTOMAP_LIBRARY_DIRS}/lib${lib}.so>")
+endforeach()
+set(OCTOMAP_LIBRARIES cairn_octomap)
+# FCL's target links OctoMap's imported (shared) target itself: through ours instead, so that the
+# front's static OctoMap is the only one on its link line.
+get_target_property(cairn_fcl_links fcl INTERFACE_LINK_LIBRARIES)
+list(TRANSFORM cairn_fcl_links REPLACE "^octomap$" cairn_octomap)
+set_target_properties(fcl PROPERTIES INTERFACE_LINK_LIBRARIES "${cairn_fcl_links}")
 find_package(embree 3 REQUIRED)
 # Only the components used: io and visualization would drag in VTK (and MPI).
 find_package(PCL 1.13 REQUIRED COMPONENTS common filters)

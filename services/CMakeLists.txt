@@ -24,7 +24,7 @@ target_link_libraries(cairn_wire_idl PUBLIC cairn_wire cairn_proto PRIVATE cairn
 
 cairn_module(cairn_world ALIAS world INCLUDE world/include
   SOURCES world/src/world.cc world/src/map_service.cc world/src/sensor_log.cc world/src/tracker.cc
-          world/src/data_paths.cc world/src/regions.cc
+          world/src/data_paths.cc world/src/regions.cc world/src/log_build.cc
   PUBLIC cairn::wire
   PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 

@@ -96,11 +96,16 @@ target_link_libraries(kdl_agreement_test PRIVATE PkgConfig::KDL)
 
 set(CAIRN_TEST_LIBS cairn::perception)
 cairn_tests(perception ultrasonic_ring arc_length_filter motion_energy world_model point_cloud_filters map_footprints
-            bounded_file stereo bt_writer)
+            bounded_file stereo bt_writer ray_keys)
 target_link_libraries(stereo_test PRIVATE cairn::render)
 # The .bt stream is checked against OctoMap's own writer.
 target_link_libraries(bt_writer_test PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(bt_writer_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+# The ray caster and insertion key sets are internal (perception/src/detail) and checked against
+# OctoMap's computeRayKeys and computeUpdate.
+target_link_libraries(ray_keys_test PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(ray_keys_test PRIVATE ${PROJECT_SOURCE_DIR}/perception/src)
+target_include_directories(ray_keys_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_tests(services json_codec path_handler stewart_json tracking_queries ginv_query arm_queries moving_obstacles

@@ -147,11 +147,6 @@ class KeySet {
   size_t size_ = 0, limit_ = 0;
 };
 
-uint64_t Pack(const octomap::OcTreeKey& k) { return uint64_t(k[0]) | (uint64_t(k[1]) << 16) | (uint64_t(k[2]) << 32); }
-uint64_t MortonOfPacked(uint64_t p) {
-  return Spread(p & 0xffff) | (Spread((p >> 16) & 0xffff) << 1) | (Spread((p >> 32) & 0xffff) << 2);
-}
-
 // Removes from the sorted `a` every member of the sorted `b`, in place.
 void SubtractSorted(std::vector<uint64_t>* a, const std::vector<uint64_t>& b) {
   auto out = a->begin();
@@ -164,58 +159,184 @@ void SubtractSorted(std::vector<uint64_t>* a, const std::vector<uint64_t>& b) {
   a->erase(out, a->end());
 }
 
+// The free voxels of one insertion as bits of a box of keys, x fastest, rows padded to whole
+// words: a ray near the sensor crosses the voxels every other ray crosses, and a bit test is
+// cheaper than a hash probe. One box for both threads: a bit already set (most, near the origin)
+// is only read, so cache lines stay shared; a new bit is set with an atomic OR. A key outside the
+// box (a DDA that rounds one voxel past its end) is refused and kept apart by the caller.
+class DenseKeySet {
+ public:
+  DenseKeySet(const octomap::OcTreeKey& lo, const std::array<size_t, 3>& extent)
+      : lo_(lo), nx_(extent[0]), ny_(extent[1]), nz_(extent[2]), stride_((nx_ + 63) / 64),
+        words_(stride_ * ny_ * nz_) {}
+  static size_t Bytes(const std::array<size_t, 3>& extent) {
+    return (extent[0] + 63) / 64 * extent[1] * extent[2] * sizeof(uint64_t);
+  }
+  /// Sets keys' bits; a value, so that a ray-casting loop keeps the box in registers.
+  struct Inserter {
+    uint64_t* words;
+    size_t lx, ly, lz, nx, ny, nz, stride;
+    /// `packed`: PackKey. False for a key outside the box.
+    bool Insert(uint64_t packed) const {
+      // Unsigned differences: a key below the box wraps to a large number and fails the test too.
+      const size_t x = (packed & 0xffff) - lx, y = ((packed >> 21) & 0xffff) - ly, z = ((packed >> 42) & 0xffff) - lz;
+      if (x >= nx || y >= ny || z >= nz) return false;
+      uint64_t* word = words + (z * ny + y) * stride + (x >> 6);
+      const uint64_t bit = uint64_t{1} << (x & 63);
+      if (!(__atomic_load_n(word, __ATOMIC_RELAXED) & bit)) __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
+      return true;
+    }
+  };
+  Inserter MakeInserter() { return {words_.data(), lo_[0], lo_[1], lo_[2], nx_, ny_, nz_, stride_}; }
+  /// Morton codes of the set bits in rows part, part + parts, ... (sorted).
+  std::vector<uint64_t> SortedCodes(size_t part, size_t parts) const {
+    size_t count = 0;
+    for (size_t row = part; row < ny_ * nz_; row += parts)
+      for (size_t w = 0; w < stride_; ++w) count += static_cast<size_t>(__builtin_popcountll(words_.begin()[row * stride_ + w]));
+    std::vector<uint64_t> out;
+    out.reserve(count);
+    for (size_t row = part; row < ny_ * nz_; row += parts) {
+      const uint64_t yz = (Spread(lo_[1] + row % ny_) << 1) | (Spread(lo_[2] + row / ny_) << 2);
+      const uint64_t* words = words_.begin() + row * stride_;
+      for (size_t w = 0; w < stride_; ++w)
+        for (uint64_t bits = words[w]; bits; bits &= bits - 1)
+          out.push_back(yz | Spread(lo_[0] + w * 64 + static_cast<size_t>(__builtin_ctzll(bits))));
+    }
+    RadixSort48(&out);
+    return out;
+  }
+
+ private:
+  octomap::OcTreeKey lo_;
+  size_t nx_, ny_, nz_, stride_;
+  ZeroedTable words_;
+};
+
+// One point's ray as computeUpdate casts it: cut at max_range (< 0: unlimited), in float.
+struct Ray {
+  octomap::point3d end;
+  bool within;  // the point itself is within range: its voxel is occupied
+};
+Ray RayOf(const Eigen::Vector3d& point, const octomap::point3d& origin, double maxrange) {
+  const octomap::point3d p = P(point);
+  const bool within = maxrange < 0.0 || (p - origin).norm() <= maxrange;
+  return {within ? p : origin + (p - origin).normalized() * float(maxrange), within};
+}
+
+// Two sorted sets united (a code in both is kept once), releasing both.
+std::vector<uint64_t> Unite(std::vector<uint64_t>* a, std::vector<uint64_t>* b) {
+  if (b->empty()) return std::move(*a);
+  if (a->empty()) return std::move(*b);
+  std::vector<uint64_t> out;
+  out.reserve(a->size() + b->size());
+  std::set_union(a->begin(), a->end(), b->begin(), b->end(), std::back_inserter(out));
+  std::vector<uint64_t>().swap(*a);
+  std::vector<uint64_t>().swap(*b);
+  return out;
+}
+
 }  // namespace
 
 void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
                          const octomap::point3d& origin, double maxrange, std::vector<uint64_t>* free_out,
-                         std::vector<uint64_t>* occupied_out) {
+                         std::vector<uint64_t>* occupied_out, FreeKeySet free_kind) {
   const size_t n = points.size();
   const unsigned threads = n > 2000 ? 2 : 1;
   // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
   // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
   constexpr size_t kBlock = 256;
-  std::vector<uint64_t> free[2], occupied[2];
-  auto work = [&](unsigned t) {
-    // Each set starts at the voxels this thread's rays cross over 2.5: scan.dat crosses each
-    // distinct voxel 3.9 times per thread at 10 cm (no growth) and 1.9 times at 5 cm (one).
-    double crossed = 0;
+  auto for_each_point = [&](unsigned t, auto&& f) {
     for (size_t b = t * kBlock; b < n; b += threads * kBlock)
-      for (size_t i = b; i < std::min(n, b + kBlock); ++i) {
-        const double len = (P(points[i]) - origin).norm();
-        crossed += (maxrange < 0.0 ? len : std::min(len, maxrange)) / tree.getResolution() + 1;
-      }
-    KeySet free_set(static_cast<size_t>(crossed / 2.5)), occupied_set(n / threads + kBlock);
-    octomap::KeyRay ray;
-    for (size_t b = t * kBlock; b < n; b += threads * kBlock)
-      for (size_t i = b; i < std::min(n, b + kBlock); ++i) {
-        const octomap::point3d p = P(points[i]);
-        const bool within = maxrange < 0.0 || (p - origin).norm() <= maxrange;
-        const octomap::point3d end = within ? p : origin + (p - origin).normalized() * float(maxrange);
-        if (tree.computeRayKeys(origin, end, ray))
-          for (const auto& k : ray) free_set.Insert(Pack(k));
-        octomap::OcTreeKey key;
-        if (within && tree.coordToKeyChecked(p, key)) occupied_set.Insert(Pack(key));
-      }
-    free[t] = free_set.TakeSorted(MortonOfPacked);
-    occupied[t] = occupied_set.TakeSorted(MortonOfPacked);
+      for (size_t i = b; i < std::min(n, b + kBlock); ++i) f(i);
   };
-  if (threads == 2) {
-    std::thread second(work, 1u);
-    work(0);
-    second.join();
-  } else {
-    work(0);
+  octomap::OcTreeKey key_origin;
+  const bool origin_inside = tree.coordToKeyChecked(origin, key_origin);  // else no ray is cast
+  // The voxels crossed (for the hash sets' size) and the box of every ray's end and the origin.
+  double crossed[2] = {0, 0};
+  octomap::OcTreeKey lo = key_origin, hi = key_origin;
+  for (unsigned t = 0; t < threads; ++t)
+    for_each_point(t, [&](size_t i) {
+      const Ray ray = RayOf(points[i], origin, maxrange);
+      crossed[t] += (ray.end - origin).norm() / tree.getResolution() + 1;
+      octomap::OcTreeKey k;
+      if (!tree.coordToKeyChecked(ray.end, k)) return;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], k[a]);
+        hi[a] = std::max(hi[a], k[a]);
+      }
+    });
+  // One voxel of margin each side for the DDA's rounding (keys past it are kept apart anyway).
+  std::array<size_t, 3> extent{};
+  // (kDenseClipped, for tests: a box one voxel short of the far ends, so that keys do fall out.)
+  const bool clipped = free_kind == FreeKeySet::kDenseClipped;
+  for (int a = 0; a < 3; ++a) {
+    if (lo[a] > 0 && !clipped) --lo[a];
+    extent[a] = size_t(hi[a]) - lo[a] + (clipped ? 0 : 2);
+  }
+  // Dense when its bitmap is no bigger than a few bytes per voxel crossing (the hash sets take
+  // about 5) and small enough to scan: a room, a crater, a short-range scan. A long-range outdoor
+  // scan has a box mostly of voxels no ray crosses; it takes the hash sets.
+  const size_t dense_bytes = DenseKeySet::Bytes(extent);
+  const bool dense = origin_inside && (free_kind == FreeKeySet::kDense || clipped ||
+                                       (free_kind == FreeKeySet::kAuto && dense_bytes <= (size_t(256) << 20) &&
+                                        double(dense_bytes) <= std::max(4.0 * (crossed[0] + crossed[1]), 1048576.0)));
+  std::unique_ptr<DenseKeySet> box;
+  if (dense) box = std::make_unique<DenseKeySet>(lo, extent);
+
+  std::vector<uint64_t> free[2], occupied[2];
+  auto cast = [&](unsigned t) {
+    // Hash sets start at the voxels this thread's rays cross over 2.5: scan.dat crosses each
+    // distinct voxel 3.9 times per thread at 10 cm (no growth) and 1.9 times at 5 cm (one).
+    KeySet occupied_set(n / threads + kBlock);
+    std::unique_ptr<KeySet> free_set;
+    if (!dense) free_set = std::make_unique<KeySet>(static_cast<size_t>(crossed[t] / 2.5));
+    std::vector<uint64_t> stray;  // dense: keys outside the box, packed
+    const DenseKeySet::Inserter ins = dense ? box->MakeInserter() : DenseKeySet::Inserter{};
+    for_each_point(t, [&](size_t i) {
+      const Ray ray = RayOf(points[i], origin, maxrange);
+      if (origin_inside) {
+        if (dense) {
+          CastRayKeys(tree, key_origin, origin, ray.end, [&stray, ins](uint64_t k) {
+            if (!ins.Insert(k)) stray.push_back(k);
+          });
+        } else {
+          CastRayKeys(tree, key_origin, origin, ray.end, [&](uint64_t k) { free_set->Insert(k); });
+        }
+      }
+      octomap::OcTreeKey key;
+      if (ray.within && tree.coordToKeyChecked(P(points[i]), key)) occupied_set.Insert(PackKey(key));
+    });
+    if (free_set) {
+      free[t] = free_set->TakeSorted(MortonOfPackedKey);
+    } else {
+      for (uint64_t& s : stray) s = MortonOfPackedKey(s);
+      RadixSort48(&stray);
+      stray.erase(std::unique(stray.begin(), stray.end()), stray.end());
+      free[t] = std::move(stray);
+    }
+    occupied[t] = occupied_set.TakeSorted(MortonOfPackedKey);
+  };
+  auto run = [threads](auto&& f) {
+    if (threads == 2) {
+      std::thread second(f, 1u);
+      f(0u);
+      second.join();
+    } else {
+      f(0u);
+    }
+  };
+  run(cast);
+  if (dense) {
+    // Each thread's strays (outside the box, so disjoint from it) joined with its half of the box.
+    run([&](unsigned t) {
+      std::vector<uint64_t> part = box->SortedCodes(t, threads);
+      free[t] = Unite(&part, &free[t]);
+    });
+    box.reset();
   }
   auto merge = [threads](std::vector<uint64_t>* parts, std::vector<uint64_t>* out) {
-    if (threads == 1) {
-      *out = std::move(parts[0]);
-      return;
-    }
-    out->clear();
-    out->reserve(parts[0].size() + parts[1].size());
-    std::set_union(parts[0].begin(), parts[0].end(), parts[1].begin(), parts[1].end(), std::back_inserter(*out));
-    std::vector<uint64_t>().swap(parts[0]);
-    std::vector<uint64_t>().swap(parts[1]);
+    if (threads == 1) *out = std::move(parts[0]);
+    else *out = Unite(&parts[0], &parts[1]);
   };
   merge(occupied, occupied_out);
   merge(free, free_out);

@@ -15,6 +15,10 @@ target_include_directories(cairn_app_build_map_mpi SYSTEM PRIVATE ${OCTOMAP_INCL
 add_executable(cairn cairn_front_main.cc)
 target_link_libraries(cairn PRIVATE cairn_app_build_map cairn::world CLI11::CLI11 cairn_warnings)
 target_link_options(cairn PRIVATE "LINKER:--as-needed")
+if(NOT CAIRN_SANITIZE)  # the sanitizers' runtimes want the shared libstdc++
+  set_target_properties(cairn PROPERTIES CAIRN_STATIC_OCTOMAP ON)
+  target_link_options(cairn PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 # The other map commands (map-export, render --map, stereo, record/play) are a library of their
 # own so that no target passes 2,500 lines; only cairn-tools links it.

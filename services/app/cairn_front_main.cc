@@ -6,6 +6,7 @@
 // alone costs 0.1 s and 44 MB of resident pages (Debian builds them with BIND_NOW, so every
 // relocation is resolved at start). An offline map build is a batch job measured as a whole
 // process against OctoMap's graph2tree; it needs OctoMap and the sensor log only.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,9 @@
 #include "report.h"
 
 namespace {
+
+// See BigEnoughForHugePages.
+constexpr double kHugePagesFromBytesPerCm2 = 2e4;
 
 // The directory of this executable (cairn-tools is installed beside it).
 std::string OwnDirectory() {
@@ -51,11 +55,26 @@ void UseHugePagesInMalloc(char** argv) {
   ::execv("/proc/self/exe", argv);
 }
 
+// Running itself again costs a second program start (loading and relocating its libraries, a
+// few milliseconds), which is most of a small build: huge pages are worth it only when the tree
+// will have millions of nodes. The inputs' bytes over the voxel's face in cm² stand in for that
+// (a scan's voxels grow with its area): spherical_scan.graph (0.29 MB, 10,201 points) gives 2,900
+// at 10 cm and 11,400 at 5 cm, where huge pages gained nothing measurable; scan.dat's ScanGraph
+// (2.5 MB, 88,206 points) 24,700 at 10 cm, where they took a quarter off the CPU time.
+bool BigEnoughForHugePages(const cairn::app::BuildMapArgs& a) {
+  double bytes = 0;
+  for (const auto& input : a.inputs) {
+    struct stat st {};
+    if (::stat(input.c_str(), &st) == 0 && S_ISREG(st.st_mode)) bytes += static_cast<double>(st.st_size);
+  }
+  const double per_cm2 = bytes / (a.resolution * a.resolution * 1e4);
+  return per_cm2 > kHugePagesFromBytesPerCm2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) != "build-map") return RunTools(argv);
-  UseHugePagesInMalloc(argv);
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.option_defaults()->always_capture_default();
   cairn::app::BuildMapArgs build_map;
@@ -63,5 +82,6 @@ int main(int argc, char** argv) {
   bm->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
   CLI11_PARSE(app, argc, argv);
   if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
+  if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc(argv);
   return cairn::app::RunBuildMap(build_map);
 }
