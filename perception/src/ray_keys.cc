@@ -159,57 +159,97 @@ void SubtractSorted(std::vector<uint64_t>* a, const std::vector<uint64_t>& b) {
   a->erase(out, a->end());
 }
 
-// The free voxels of one insertion as bits of a box of keys, x fastest, rows padded to whole
-// words: a ray near the sensor crosses the voxels every other ray crosses, and a bit test is
-// cheaper than a hash probe. One box for both threads: a bit already set (most, near the origin)
-// is only read, so cache lines stay shared; a new bit is set with an atomic OR. A key outside the
-// box (a DDA that rounds one voxel past its end) is refused and kept apart by the caller.
+// The free voxels of one insertion as bits of a box of keys: a ray near the sensor crosses the
+// voxels every other ray crosses, and setting a bit is cheaper than probing a hash set. The box
+// is stored in bricks of 4 x 4 x 4 voxels, one 64-bit word each, its bits in Morton order, so
+// that the set comes out already sorted: walking the bricks in Morton order (a descent through
+// the aligned cubes that meet the box) and each word's bits upwards gives the codes in order —
+// no sort, no sort buffer, no merging of parts; the codes' vector is the only memory it writes
+// (in a fresh process every page written is a page fault, which in this VM costs more than
+// sorting did). One bitmap per thread, united when read: with one shared bitmap every bit one
+// thread set cost the other a cache miss on its next read of that line, and two threads took as
+// long as one. A key outside the box (a DDA that rounds one voxel past its end) is refused and
+// kept apart by the caller.
 class DenseKeySet {
  public:
-  DenseKeySet(const octomap::OcTreeKey& lo, const std::array<size_t, 3>& extent)
-      : lo_(lo), nx_(extent[0]), ny_(extent[1]), nz_(extent[2]), stride_((nx_ + 63) / 64),
-        words_(stride_ * ny_ * nz_) {}
-  static size_t Bytes(const std::array<size_t, 3>& extent) {
-    return (extent[0] + 63) / 64 * extent[1] * extent[2] * sizeof(uint64_t);
+  /// Keys lo .. lo + extent - 1 per axis.
+  DenseKeySet(const octomap::OcTreeKey& lo, const std::array<size_t, 3>& extent, unsigned parts) {
+    for (int a = 0; a < 3; ++a) {
+      lo_[a] = lo[a];
+      n_[a] = extent[a];
+      brick0_[a] = lo[a] >> 2;
+      bricks_[a] = ((size_t{lo[a]} + extent[a] + 3) >> 2) - brick0_[a];
+    }
+    for (unsigned p = 0; p < parts; ++p) parts_.emplace_back(bricks_[0] * bricks_[1] * bricks_[2]);
   }
-  /// Sets keys' bits; a value, so that a ray-casting loop keeps the box in registers.
+  static size_t Bytes(const octomap::OcTreeKey& lo, const std::array<size_t, 3>& extent) {
+    size_t words = 1;
+    for (int a = 0; a < 3; ++a) words *= ((size_t{lo[a]} + extent[a] + 3) >> 2) - (lo[a] >> 2);
+    return words * sizeof(uint64_t);
+  }
+  /// Sets keys' bits in one part; a value, so that a ray-casting loop keeps the box in registers.
   struct Inserter {
     uint64_t* words;
-    size_t lx, ly, lz, nx, ny, nz, stride;
+    size_t lx, ly, lz, nx, ny, nz;  // the box
+    size_t ox, oy, oz;              // its low corner within its first brick (lo % 4)
+    size_t bx, by;                  // bricks along x, y
     /// `packed`: PackKey. False for a key outside the box.
     bool Insert(uint64_t packed) const {
       // Unsigned differences: a key below the box wraps to a large number and fails the test too.
       const size_t x = (packed & 0xffff) - lx, y = ((packed >> 21) & 0xffff) - ly, z = ((packed >> 42) & 0xffff) - lz;
       if (x >= nx || y >= ny || z >= nz) return false;
-      uint64_t* word = words + (z * ny + y) * stride + (x >> 6);
-      const uint64_t bit = uint64_t{1} << (x & 63);
-      if (!(__atomic_load_n(word, __ATOMIC_RELAXED) & bit)) __atomic_fetch_or(word, bit, __ATOMIC_RELAXED);
+      const size_t rx = x + ox, ry = y + oy, rz = z + oz;
+      words[((rz >> 2) * by + (ry >> 2)) * bx + (rx >> 2)] |= uint64_t{1} << kBrickBit[(rx & 3) | (ry & 3) << 2 | (rz & 3) << 4];
       return true;
     }
   };
-  Inserter MakeInserter() { return {words_.data(), lo_[0], lo_[1], lo_[2], nx_, ny_, nz_, stride_}; }
-  /// Morton codes of the set bits in rows part, part + parts, ... (sorted).
-  std::vector<uint64_t> SortedCodes(size_t part, size_t parts) const {
+  Inserter MakeInserter(unsigned part) {
+    return {parts_[part].data(), lo_[0],        lo_[1],        lo_[2],     n_[0],     n_[1], n_[2],
+            lo_[0] & 3,          lo_[1] & 3,    lo_[2] & 3,    bricks_[0], bricks_[1]};
+  }
+  /// Morton codes of the bits set in any part, sorted.
+  std::vector<uint64_t> SortedCodes() const {
     size_t count = 0;
-    for (size_t row = part; row < ny_ * nz_; row += parts)
-      for (size_t w = 0; w < stride_; ++w) count += static_cast<size_t>(__builtin_popcountll(words_.begin()[row * stride_ + w]));
+    for (size_t i = 0; i < parts_[0].size(); ++i) count += static_cast<size_t>(__builtin_popcountll(Word(i)));
     std::vector<uint64_t> out;
     out.reserve(count);
-    for (size_t row = part; row < ny_ * nz_; row += parts) {
-      const uint64_t yz = (Spread(lo_[1] + row % ny_) << 1) | (Spread(lo_[2] + row / ny_) << 2);
-      const uint64_t* words = words_.begin() + row * stride_;
-      for (size_t w = 0; w < stride_; ++w)
-        for (uint64_t bits = words[w]; bits; bits &= bits - 1)
-          out.push_back(yz | Spread(lo_[0] + w * 64 + static_cast<size_t>(__builtin_ctzll(bits))));
-    }
-    RadixSort48(&out);
+    Emit(14, 0, 0, 0, &out);  // keys are 16 bits: bricks 14
     return out;
   }
 
  private:
-  octomap::OcTreeKey lo_;
-  size_t nx_, ny_, nz_, stride_;
-  ZeroedTable words_;
+  // Bit of a voxel within its brick: its offsets (x, y, z in 0..3) Morton-interleaved.
+  static constexpr std::array<uint8_t, 64> kBrickBit = [] {
+    std::array<uint8_t, 64> t{};
+    for (unsigned i = 0; i < 64; ++i) {
+      const unsigned x = i & 3, y = (i >> 2) & 3, z = (i >> 4) & 3;
+      t[i] = static_cast<uint8_t>((x & 1) | (y & 1) << 1 | (z & 1) << 2 | (x >> 1) << 3 | (y >> 1) << 4 | (z >> 1) << 5);
+    }
+    return t;
+  }();
+  uint64_t Word(size_t i) const {
+    uint64_t w = 0;
+    for (const auto& part : parts_) w |= part.begin()[i];
+    return w;
+  }
+  // The aligned cube of 2^level bricks a side at brick (x, y, z), children in Morton order.
+  void Emit(int level, size_t x, size_t y, size_t z, std::vector<uint64_t>* out) const {
+    const size_t side = size_t{1} << level;
+    if (x + side <= brick0_[0] || y + side <= brick0_[1] || z + side <= brick0_[2] || x >= brick0_[0] + bricks_[0] ||
+        y >= brick0_[1] + bricks_[1] || z >= brick0_[2] + bricks_[2])
+      return;
+    if (level > 0) {
+      const size_t h = side / 2;
+      for (size_t c = 0; c < 8; ++c) Emit(level - 1, x + (c & 1) * h, y + ((c >> 1) & 1) * h, z + (c >> 2) * h, out);
+      return;
+    }
+    uint64_t bits = Word(((z - brick0_[2]) * bricks_[1] + (y - brick0_[1])) * bricks_[0] + (x - brick0_[0]));
+    if (!bits) return;
+    const uint64_t base = Spread(x << 2) | (Spread(y << 2) << 1) | (Spread(z << 2) << 2);
+    for (; bits; bits &= bits - 1) out->push_back(base | static_cast<uint64_t>(__builtin_ctzll(bits)));
+  }
+  size_t lo_[3], n_[3], brick0_[3], bricks_[3];
+  std::vector<ZeroedTable> parts_;
 };
 
 // One point's ray as computeUpdate casts it: cut at max_range (< 0: unlimited), in float.
@@ -273,15 +313,15 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     if (lo[a] > 0 && !clipped) --lo[a];
     extent[a] = size_t(hi[a]) - lo[a] + (clipped ? 0 : 2);
   }
-  // Dense when its bitmap is no bigger than a few bytes per voxel crossing (the hash sets take
-  // about 5) and small enough to scan: a room, a crater, a short-range scan. A long-range outdoor
-  // scan has a box mostly of voxels no ray crosses; it takes the hash sets.
-  const size_t dense_bytes = DenseKeySet::Bytes(extent);
+  // Dense when its bitmaps (one per thread) are no bigger than a few bytes per voxel crossing (the
+  // hash sets take about 5) and small enough to scan: a room, a crater, a short-range scan. A
+  // long-range outdoor scan has a box mostly of voxels no ray crosses; it takes the hash sets.
+  const size_t dense_bytes = DenseKeySet::Bytes(lo, extent) * threads;
   const bool dense = origin_inside && (free_kind == FreeKeySet::kDense || clipped ||
                                        (free_kind == FreeKeySet::kAuto && dense_bytes <= (size_t(256) << 20) &&
                                         double(dense_bytes) <= std::max(4.0 * (crossed[0] + crossed[1]), 1048576.0)));
   std::unique_ptr<DenseKeySet> box;
-  if (dense) box = std::make_unique<DenseKeySet>(lo, extent);
+  if (dense) box = std::make_unique<DenseKeySet>(lo, extent, threads);
 
   std::vector<uint64_t> free[2], occupied[2];
   auto cast = [&](unsigned t) {
@@ -291,7 +331,7 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     std::unique_ptr<KeySet> free_set;
     if (!dense) free_set = std::make_unique<KeySet>(static_cast<size_t>(crossed[t] / 2.5));
     std::vector<uint64_t> stray;  // dense: keys outside the box, packed
-    const DenseKeySet::Inserter ins = dense ? box->MakeInserter() : DenseKeySet::Inserter{};
+    const DenseKeySet::Inserter ins = dense ? box->MakeInserter(t) : DenseKeySet::Inserter{};
     for_each_point(t, [&](size_t i) {
       const Ray ray = RayOf(points[i], origin, maxrange);
       if (origin_inside) {
@@ -327,12 +367,10 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
   };
   run(cast);
   if (dense) {
-    // Each thread's strays (outside the box, so disjoint from it) joined with its half of the box.
-    run([&](unsigned t) {
-      std::vector<uint64_t> part = box->SortedCodes(t, threads);
-      free[t] = Unite(&part, &free[t]);
-    });
+    // The strays (outside the box, so disjoint from it; none, as a rule) joined with the box.
+    std::vector<uint64_t> codes = box->SortedCodes();
     box.reset();
+    free[0] = Unite(&codes, &free[0]);
   }
   auto merge = [threads](std::vector<uint64_t>* parts, std::vector<uint64_t>* out) {
     if (threads == 1) *out = std::move(parts[0]);

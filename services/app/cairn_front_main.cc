@@ -6,11 +6,15 @@
 // alone costs 0.1 s and 44 MB of resident pages (Debian builds them with BIND_NOW, so every
 // relocation is resolved at start). An offline map build is a batch job measured as a whole
 // process against OctoMap's graph2tree; it needs OctoMap and the sensor log only.
+#include <malloc.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -22,7 +26,7 @@
 namespace {
 
 // See BigEnoughForHugePages.
-constexpr double kHugePagesFromBytesPerCm2 = 2e4;
+constexpr double kHugePagesFromBytesPerCm2 = 5e3;
 
 // The directory of this executable (cairn-tools is installed beside it).
 std::string OwnDirectory() {
@@ -42,25 +46,37 @@ int RunTools(char** argv) {
 }
 
 // A map build allocates and frees millions of OctoMap nodes (16 and 64 bytes, one new each), and
-// glibc's malloc grows its heap in 4 KiB pages: a fault per page, a TLB entry per page. glibc's
-// tunable glibc.malloc.hugetlb=1 (glibc 2.35+) has malloc ask for transparent huge pages instead
-// (Debian's THP mode is "madvise"): scan.dat at 5 cm in 1.10 s instead of 1.58 s, the same
-// memory. Tunables are read once at start, so the front sets it and runs itself again; if that
-// fails it carries on without.
-void UseHugePagesInMalloc(char** argv) {
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (tunables && std::strstr(tunables, "glibc.malloc.hugetlb")) return;
-  const std::string value = (tunables && *tunables ? std::string(tunables) + ":" : "") + "glibc.malloc.hugetlb=1";
-  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
-  ::execv("/proc/self/exe", argv);
+// every page it touches first is a page fault: 10 us apiece in this VM (a 2 MiB transparent huge
+// page costs about as much as two 4 KiB ones). glibc's malloc grows its heap in 4 KiB pages; its
+// tunable glibc.malloc.hugetlb=1 asks for huge pages but is read only at start (the front used to
+// set it and run itself again: a second program start). Done here instead: one arena, no mmap'd
+// chunks, no trimming, the heap extended once by a reservation (virtual; pages are made only when
+// touched) and that range advised MADV_HUGEPAGE. scan.dat at 5 cm: 350 page faults instead of
+// 2,700 (with the tunable) or 33,000 (without), the same peak memory. Not for the smallest builds,
+// whose whole heap is a few MiB: rounded up to huge pages it would outgrow graph2tree's.
+void UseHugePagesInMalloc() {
+  mallopt(M_ARENA_MAX, 1);  // the casting threads allocate little; their arenas would not be advised
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, INT32_MAX);
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  // A quarter of memory, at most 1 GiB (asked for more, brk was refused here and malloc fell back
+  // to mmap): a build that outgrows it goes on in 4 KiB pages.
+  const size_t reserve = std::min<size_t>(size_t{1} << 30, pages > 0 && page > 0 ? size_t(pages) * size_t(page) / 4 : 0);
+  if (reserve == 0) return;
+  char* const start = static_cast<char*>(sbrk(0));
+  void* block = malloc(reserve);
+  if (!block) return;
+  free(block);  // back to the heap's top, kept (no trimming)
+  char* const end = static_cast<char*>(sbrk(0));
+  const uintptr_t huge = uintptr_t{2} << 20;
+  char* const first = reinterpret_cast<char*>((reinterpret_cast<uintptr_t>(start) + huge - 1) & ~(huge - 1));
+  if (end > first) madvise(first, static_cast<size_t>(end - first), MADV_HUGEPAGE);  // advisory
 }
 
-// Running itself again costs a second program start (loading and relocating its libraries, a
-// few milliseconds), which is most of a small build: huge pages are worth it only when the tree
-// will have millions of nodes. The inputs' bytes over the voxel's face in cm² stand in for that
-// (a scan's voxels grow with its area): spherical_scan.graph (0.29 MB, 10,201 points) gives 2,900
-// at 10 cm and 11,400 at 5 cm, where huge pages gained nothing measurable; scan.dat's ScanGraph
-// (2.5 MB, 88,206 points) 24,700 at 10 cm, where they took a quarter off the CPU time.
+// The inputs' bytes over the voxel's face in cm² stand in for the heap a build will touch (a scan's
+// voxels grow with its area): spherical_scan.graph (0.29 MB, 10,201 points) gives 2,900 at 10 cm
+// (plain pages: its heap is ~2 MiB) and 11,400 at 5 cm (huge pages: 15 -> 9 ms of building);
+// scan.dat's ScanGraph (2.5 MB, 88,206 points) 24,700 at 10 cm.
 bool BigEnoughForHugePages(const cairn::app::BuildMapArgs& a) {
   double bytes = 0;
   for (const auto& input : a.inputs) {
@@ -82,6 +98,6 @@ int main(int argc, char** argv) {
   bm->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
   CLI11_PARSE(app, argc, argv);
   if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
-  if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc(argv);
+  if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc();
   return cairn::app::RunBuildMap(build_map);
 }
