@@ -1,7 +1,7 @@
 // The service under load (issue "Performance as users see it", item 3): one real cairnd on
 // loopback (2 workers, the default), N concurrent clients — each its own DDS participant and
 // thread, as N robots would be — sending requests back to back for CAIRN_LOAD_SECONDS (default
-// 20) each. Per run: queries/s, round trip p50 / p99 / p99.9, lost replies (calls that timed out)
+// 20) each, and 16 clients paced at 25, 100 and 200 requests/s each (BM_PathPaced). Per run: queries/s, round trip p50 / p99 / p99.9, lost replies (calls that timed out)
 // and unexpected ones (a second reply to one request, counted by the client), and, in the same
 // run, the embedded handler's own time for the same request. Path queries on the bundled runway
 // use cairnd's prepared graph; stewart_check is the bundled example. The UDP-only runs (cairnd
@@ -75,8 +75,11 @@ double EmbeddedMicros(const typename Q::Request& request) {
   return Percentile(us, 0.5);
 }
 
+// rate: each client's requests per second (0: back to back). Paced, a client sends at fixed times
+// (phases spread over the period) and each round trip is timed from the time its request was
+// due, so a late reply also charges the requests it delayed (no coordinated omission).
 template <typename Q>
-void RunLoad(benchmark::State& state, const typename Q::Request& request, bool udp_only) {
+void RunLoad(benchmark::State& state, const typename Q::Request& request, bool udp_only, double rate = 0) {
   const int clients = static_cast<int>(state.range(0));
   const int domain = kDomain - (udp_only ? 1 : 0);
   std::vector<std::string> args = {"--domain", std::to_string(domain), "--log-level", "warn"};
@@ -110,11 +113,17 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, bool u
     for (int c = 0; c < clients; ++c)
       threads.emplace_back([&, c] {
         while (!go) std::this_thread::yield();
-        const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+        const auto start = Clock::now();
+        const auto end = start + std::chrono::duration<double>(seconds);
+        const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rate > 0 ? 1.0 / rate : 0.0));
         auto r = request;
         for (int n = 0; Clock::now() < end; ++n) {
           r.id = std::to_string(c) + "-" + std::to_string(n);
-          const auto t0 = Clock::now();
+          auto t0 = Clock::now();
+          if (rate > 0) {
+            t0 = start + period * c / clients + period * n;  // when this request is due
+            std::this_thread::sleep_until(t0);
+          }
           auto reply = pool[c]->template Call<Q>(r, 5s);
           const double t = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
           if (!reply) ++lost[c];
@@ -150,10 +159,17 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, bool u
 void BM_PathUnderLoad(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), false); }
 void BM_StewartCheckUnderLoad(benchmark::State& state) { RunLoad<StewartCheckQuery>(state, StewartRequest(), false); }
 void BM_PathUnderLoadUdpOnly(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), true); }
+// Clients that each ask at a fixed rate (range(1) per second), as robots replanning do: the round
+// trip at a given load rather than at saturation, where N clients back to back can only see
+// N / throughput on average (Little's law).
+void BM_PathPaced(benchmark::State& state) {
+  RunLoad<PathQuery>(state, PathRequest(), false, static_cast<double>(state.range(1)));
+}
 
 BENCHMARK(BM_PathUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_StewartCheckUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_PathUnderLoadUdpOnly)->Arg(1)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PathPaced)->Args({1, 100})->Args({16, 25})->Args({16, 100})->Args({16, 200})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cairn::services

@@ -1127,7 +1127,8 @@ TEST_F(CairndTest, TwoClientsWithTheSameIdGetTheirOwnAnswers) {
     std::thread tb([&] { yb = b->Call<PathQuery>(rb, 15s); });
     ta.join();
     tb.join();
-    ASSERT_TRUE(*ya && *yb);
+    ASSERT_TRUE(*ya) << ya->message();
+    ASSERT_TRUE(*yb) << yb->message();
     EXPECT_EQ((**ya).length, solo->length) << "round " << round;
     EXPECT_NEAR((**yb).length, 10.0, 1e-9) << "round " << round;
   }
