@@ -16,18 +16,17 @@ CASE=${4:-}
 source "$SRC/tests/hosts/netns_hosts.sh"
 WORK=$(mktemp -d)
 PIDS=()
-# A block of four DDS domains (d .. d + 3, d a multiple of 4 from 100) whose first participant
-# ports on 127.0.0.1 are free, as testing/server.h's FreeDomain picks: tests run side by side and
-# their blocks never overlap.
+# A DDS domain (and the next one) whose first participant port on 127.0.0.1 is free, as
+# testing/server.h's FreeDomain picks: tests run side by side.
 DOMAIN=$(python3 -c "
 import random, socket, sys
-ds = list(range(100, 229, 4)); random.Random(int(sys.argv[1])).shuffle(ds)
+ds = list(range(100, 228)); random.Random(int(sys.argv[1])).shuffle(ds)
 def free(d):
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     try: s.bind(('127.0.0.1', 7400 + 250 * d + 10)); return True
     except OSError: return False
     finally: s.close()
-print(next((d for d in ds if all(free(d + k) for k in range(4))), 152))" $$)
+print(next((d for d in ds if free(d) and free(d + 1)), 150))" $$)
 scaffold_cleanup() {
   local p
   for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done

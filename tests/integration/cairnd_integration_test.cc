@@ -1585,9 +1585,11 @@ TEST_F(CairndTest, WorldPublishReportsAcceptedRejectedAndNoServer) {
   ASSERT_TRUE(kept) << kept.message();
   EXPECT_EQ(kept->stats.craters, 2);
   EXPECT_EQ(kept->seq, s->seq);
-  // Nobody on the domain: exit 4, said so.
-  auto [c4, o4] = RunCli("world publish " + good + " --version 7 --timeout 1 --domain " + std::to_string(TestDomain() + 1),
-                         true);
+  // Nobody on the domain: exit 4, said so. A domain free now (not TestDomain() + 1: a test running
+  // beside this one may have picked that as its own, and its cairnd answered).
+  const int nobody = cairn::testing::FreeDomain();
+  ASSERT_GE(nobody, 0);
+  auto [c4, o4] = RunCli("world publish " + good + " --version 7 --timeout 1 --domain " + std::to_string(nobody), true);
   EXPECT_EQ(c4, 4) << o4;
   EXPECT_NE(o4.find("no_server"), std::string::npos) << o4;
 }

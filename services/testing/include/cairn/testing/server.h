@@ -33,31 +33,26 @@ struct ServerOptions {
   int domain = -1;  // -1: the first free one from a seeded random order
 };
 
-/// A DDS domain no Cairn participant on this machine uses, with the next three: a test owns the
-/// block d .. d + 3 (a second cairnd, a domain where nobody answers). Blocks start at multiples
-/// of 4 from 100 (100 .. 231, within DDS's 232), so two test processes' blocks never overlap;
-/// before, a test's "nobody on d + 1" found the cairnd of a test that had picked d + 1 as its own.
-/// A domain is free when its first participant's unicast discovery port (7400 + 250 d + 10, RTPS's
-/// default port mapping) can be bound on 127.0.0.1; blocks are tried in an order seeded by the
-/// process id (so concurrent test processes spread out). -1 when no block is free. The scripts'
-/// scaffold (tests/hosts/scaffold.sh) picks the same way.
+/// A DDS domain no Cairn participant on this machine uses: one whose first participant's
+/// unicast discovery port (7400 + 250 d + 10, RTPS's default port mapping) can be bound on
+/// 127.0.0.1, tried in an order seeded by the process id (so concurrent test processes spread
+/// out). -1 when none of 100..228 is free. Tests running side by side must not share a domain.
+/// A test may also use the next three domains (d + 1 .. d + 3 stay within DDS's 232).
 inline int FreeDomain() {
-  auto free = [](int d) {
+  std::vector<int> domains;
+  for (int d = 100; d <= 228; ++d) domains.push_back(d);
+  std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
+  for (int d : domains) {
     const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd < 0) return false;
+    if (fd < 0) return -1;
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * d + 10));
     addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool ok = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
     close(fd);
-    return ok;
-  };
-  std::vector<int> blocks;
-  for (int d = 100; d + 3 <= 231; d += 4) blocks.push_back(d);
-  std::shuffle(blocks.begin(), blocks.end(), std::mt19937(static_cast<unsigned>(getpid())));
-  for (int d : blocks)
-    if (free(d) && free(d + 1) && free(d + 2) && free(d + 3)) return d;
+    if (free) return d;
+  }
   return -1;
 }
 
