@@ -138,7 +138,10 @@ s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
 with open(sys.argv[1], 'wb') as f:
     while True: f.write(s.recv(65535)); f.flush()" "$1" &
       PIDS+=($!)
-      sleep 0.5
+      # Capturing once the file exists (the socket is made first): a fixed 0.5 s was too short
+      # for Python to start under load, and the control capture then missed the publication.
+      for _ in $(seq 100); do [ -e "$1" ] && return 0; sleep 0.1; done
+      fail "the capture on the bridge did not start"
     }
     # A crater vertex as the IDL puts it on the wire (little-endian double).
     needle=$(python3 -c "import json,struct; print(struct.pack('<d', json.load(open('$CRATERS'))['craters'][0][0][0]).hex())")
