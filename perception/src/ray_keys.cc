@@ -178,14 +178,13 @@ class DenseKeySet {
       lo_[a] = lo[a];
       n_[a] = extent[a];
       brick0_[a] = lo[a] >> 2;
-      bricks_[a] = ((size_t{lo[a]} + extent[a] + 3) >> 2) - brick0_[a];
+      bricks_[a] = Bricks(lo[a], extent[a]);
     }
     for (unsigned p = 0; p < parts; ++p) parts_.emplace_back(bricks_[0] * bricks_[1] * bricks_[2]);
   }
+  /// One part's size.
   static size_t Bytes(const octomap::OcTreeKey& lo, const std::array<size_t, 3>& extent) {
-    size_t words = 1;
-    for (int a = 0; a < 3; ++a) words *= ((size_t{lo[a]} + extent[a] + 3) >> 2) - (lo[a] >> 2);
-    return words * sizeof(uint64_t);
+    return Bricks(lo[0], extent[0]) * Bricks(lo[1], extent[1]) * Bricks(lo[2], extent[2]) * sizeof(uint64_t);
   }
   /// Sets keys' bits in one part; a value, so that a ray-casting loop keeps the box in registers.
   struct Inserter {
@@ -227,6 +226,8 @@ class DenseKeySet {
     }
     return t;
   }();
+  // Bricks along one axis that hold keys lo .. lo + n - 1.
+  static size_t Bricks(size_t lo, size_t n) { return ((lo + n + 3) >> 2) - (lo >> 2); }
   uint64_t Word(size_t i) const {
     uint64_t w = 0;
     for (const auto& part : parts_) w |= part.begin()[i];
@@ -356,16 +357,13 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     }
     occupied[t] = occupied_set.TakeSorted(MortonOfPackedKey);
   };
-  auto run = [threads](auto&& f) {
-    if (threads == 2) {
-      std::thread second(f, 1u);
-      f(0u);
-      second.join();
-    } else {
-      f(0u);
-    }
-  };
-  run(cast);
+  if (threads == 2) {
+    std::thread second(cast, 1u);
+    cast(0u);
+    second.join();
+  } else {
+    cast(0u);
+  }
   if (dense) {
     // The strays (outside the box, so disjoint from it; none, as a rule) joined with the box.
     std::vector<uint64_t> codes = box->SortedCodes();
