@@ -39,7 +39,15 @@ if(CAIRN_WERROR)
   target_compile_options(cairn_warnings INTERFACE -Werror)
 endif()
 if(CAIRN_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Three UBSan checks are off: object-size (ASan's redzones catch the same out-of-bounds
+  # accesses), null (a null dereference faults, and ASan reports it with its stack) and alignment.
+  # What that gives up: a reference bound to null or a member call through null that never
+  # touches the object, and misaligned scalar loads (x86-64 does not fault on them; Eigen's
+  # aligned vector loads still fault). They are the costly checks in Eigen-heavy code:
+  # stewart_fk.cc compiles in 24 s instead of 43 s (clang 14, with libFuzzer's coverage; README,
+  # "The test command's own cost"). Everything else in -fsanitize=undefined stays on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=object-size,alignment,null
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   # Eigen switches to its own over-allocating aligned malloc when it sees __SANITIZE_ADDRESS__,
   # but Debian's libpcl was built without ASan (plain glibc malloc): PCL clouds allocated on one
