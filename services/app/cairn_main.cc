@@ -2,7 +2,9 @@
 // client for cairnd, map building. The `cairn` front (cairn_front_main.cc) runs build-map itself
 // and hands everything else to this program.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "bench_planners.h"
@@ -40,7 +42,11 @@ int main(int argc, char** argv) {
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.require_subcommand(1);
   app.option_defaults()->always_capture_default();  // inherited by the subcommands made below
-  spdlog::set_level(spdlog::level::warn);
+  // CAIRN_LOG_LEVEL=debug shows, e.g., which DDS participants a `cairn query --server` finds.
+  // Logs go to stderr: stdout carries the replies (one JSON line each with --lines).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("cairn"));
+  const char* log_level = std::getenv("CAIRN_LOG_LEVEL");
+  spdlog::set_level(log_level ? spdlog::level::from_str(log_level) : spdlog::level::warn);
 
   QueryArgs query;
   DdsFlags query_dds;

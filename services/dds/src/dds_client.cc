@@ -19,6 +19,7 @@
 #include <set>
 #include <mutex>
 #include <random>
+#include <spdlog/spdlog.h>
 #include <thread>
 #include <unistd.h>
 
@@ -117,6 +118,14 @@ class Endpoint : public dds::DataReaderListener {
       lock.unlock();
       const bool written = writer_->write(&request);
       const long matches_at_write = MatchedSoFar();
+      if (spdlog::should_log(spdlog::level::debug)) {
+        dds::PublicationMatchedStatus pub;
+        dds::SubscriptionMatchedStatus sub;
+        writer_->get_publication_matched_status(pub);
+        reader_->get_subscription_matched_status(sub);
+        spdlog::debug("request '{}' written to {} cairnd readers ({} ever); replies from {} writers ({} ever)", id,
+                      pub.current_count, pub.total_count, sub.current_count, sub.total_count);
+      }
       lock.lock();
       if (!written) {
         error = "DDS write of the request failed";

@@ -59,7 +59,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         auto send = [this, writer, query, request_identity](RepIdl& reply) {
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
-          if (!writer->write(&reply, params)) spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
+          if (!writer->write(&reply, params)) {
+            spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
+          } else if (spdlog::should_log(spdlog::level::debug)) {
+            dds::PublicationMatchedStatus matched;
+            writer->get_publication_matched_status(matched);
+            spdlog::debug("{}: reply '{}' written ({} readers matched)", query, reply.id(),
+                          matched.current_count);
+          }
           served.fetch_add(1);
         };
         std::ostringstream client, key;
@@ -70,6 +77,10 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           RepIdl reply = handler(sample, received);
           send(reply);
         });
+        spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client.str(),
+                      admitted == Admission::kQueued      ? "queued"
+                      : admitted == Admission::kDuplicate ? "a resend of one in flight"
+                                                          : "refused, the client is busy");
         if (admitted == Admission::kClientBusy) {
           RepIdl reply = reject(sample, "more than " + std::to_string(kMaxQueuedPerClient) +
                                             " requests of this client are waiting; retry when some are answered");
