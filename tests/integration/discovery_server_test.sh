@@ -54,18 +54,6 @@ start_cairnd
 ask 10000 || fail "query through the discovery server: $(cat "$WORK/q.err")"
 start_client
 long_lived first
-# Without the discovery server a new client finds nobody: discovery really goes through it...
-kill -9 "$DS_PID"
-if ask 3000; then fail "a client found cairnd with the discovery server down (multicast?)"; fi
-# ...while endpoints matched before it went down keep working.
-long_lived ds-down
-# The discovery server back: cairnd re-registers by itself, new clients match again.
-t0=$(date +%s.%N)
-start_ds
-until ask 3000; do
-  [ "$(echo "$(date +%s.%N) - $t0 > 30" | bc)" = 1 ] && fail "no match 30 s after the discovery server came back"
-done
-echo "matched again $(echo "$(date +%s.%N) - $t0" | bc) s after the discovery server restarted"
 # cairnd killed -9 and restarted on its host: found again through the discovery server, by new
 # clients and by the long-lived one, which was not restarted.
 kill -9 "$CAIRND_PID"
@@ -74,5 +62,21 @@ t0=$(date +%s.%N)
 long_lived after-restart
 echo "the long-lived client was answered $(echo "$(date +%s.%N) - $t0" | bc) s after cairnd restarted"
 ask 10000 || fail "query after cairnd's restart: $(cat "$WORK/q.err")"
+# Without the discovery server a new client finds nobody: discovery really goes through it...
+kill -9 "$DS_PID"
+if ask 3000; then fail "a client found cairnd with the discovery server down (multicast?)"; fi
+# ...while endpoints matched before it went down keep working.
+long_lived ds-down
+# The discovery server back: cairnd re-registers by itself, new clients match again, and the
+# long-lived client is still answered. (Not tested, because Fast DDS 2.9 does not do it: a cairnd
+# restart *after* a discovery-server restart. The restarted server has lost the endpoints of the
+# participants that outlived it, and they do not send them again; docs/security.md.)
+t0=$(date +%s.%N)
+start_ds
+until ask 3000; do
+  [ "$(echo "$(date +%s.%N) - $t0 > 30" | bc)" = 1 ] && fail "no match 30 s after the discovery server came back"
+done
+echo "matched again $(echo "$(date +%s.%N) - $t0" | bc) s after the discovery server restarted"
+long_lived after-ds-restart
 ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
 echo "ok: discovery server"
