@@ -1640,6 +1640,16 @@ TEST_F(CairndTest, QueryLinesAnswersOneReplyPerRequestInOrder) {
   EXPECT_EQ(got1[3], "nope");
   EXPECT_EQ(s1, (std::vector<std::string>{"OK", "OK", "INVALID_REQUEST", "INVALID_REQUEST", "OK"})) << embedded;
   EXPECT_EQ(embedded, remote);
+  // Debug logs (CAIRN_LOG_LEVEL) go to stderr: stdout still carries only the replies, and the
+  // client's log names each request it wrote and the cairnd readers it went to.
+  const std::string remote_args = "query --server --lines " + lines + " --domain " + std::to_string(TestDomain());
+  setenv("CAIRN_LOG_LEVEL", "debug", 1);
+  auto [c4, debug_stdout] = RunCli(remote_args, /*stdout_only=*/true);
+  auto [c5, debug_all] = RunCli(remote_args);
+  unsetenv("CAIRN_LOG_LEVEL");
+  EXPECT_EQ(c4, 3);
+  EXPECT_EQ(debug_stdout, remote);
+  EXPECT_NE(debug_all.find("request '" + got1[0] + "' written to 1 cairnd readers"), std::string::npos) << debug_all;
   // Several files: answered in order, exit 0 when every reply is OK.
   auto [c3, two] = RunCli("query " + ex + "ginv.json " + ex + "stewart_fk.json", true);
   EXPECT_EQ(c3, 0) << two;
