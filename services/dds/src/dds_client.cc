@@ -70,26 +70,28 @@ class Endpoint : public dds::DataReaderListener {
     });
   }
 
+  /// cairnd's request readers our writer reaches, and its reply writers our reader hears.
+  struct Matches {
+    dds::PublicationMatchedStatus requests;
+    dds::SubscriptionMatchedStatus replies;
+    /// Grows whenever a cairnd request reader or reply writer is matched (total counts never fall).
+    long so_far() const { return static_cast<long>(requests.total_count) + replies.total_count; }
+  };
+  Matches CurrentMatches() {
+    Matches m;
+    writer_->get_publication_matched_status(m.requests);
+    reader_->get_subscription_matched_status(m.replies);
+    return m;
+  }
+
   bool WaitMatched(Clock::time_point deadline) {
     if (!writer_ || !reader_) return false;
     while (Clock::now() < deadline) {
-      dds::PublicationMatchedStatus pub;
-      dds::SubscriptionMatchedStatus sub;
-      writer_->get_publication_matched_status(pub);
-      reader_->get_subscription_matched_status(sub);
-      if (pub.current_count > 0 && sub.current_count > 0) return true;
+      const Matches m = CurrentMatches();
+      if (m.requests.current_count > 0 && m.replies.current_count > 0) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return false;
-  }
-
-  /// Grows whenever a cairnd request reader or reply writer is matched (total counts never fall).
-  long MatchedSoFar() {
-    dds::PublicationMatchedStatus pub;
-    dds::SubscriptionMatchedStatus sub;
-    writer_->get_publication_matched_status(pub);
-    reader_->get_subscription_matched_status(sub);
-    return static_cast<long>(pub.total_count) + sub.total_count;
   }
 
   Result<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout) {
@@ -117,15 +119,11 @@ class Endpoint : public dds::DataReaderListener {
     while (!result) {
       lock.unlock();
       const bool written = writer_->write(&request);
-      const long matches_at_write = MatchedSoFar();
-      if (spdlog::should_log(spdlog::level::debug)) {
-        dds::PublicationMatchedStatus pub;
-        dds::SubscriptionMatchedStatus sub;
-        writer_->get_publication_matched_status(pub);
-        reader_->get_subscription_matched_status(sub);
-        spdlog::debug("request '{}' written to {} cairnd readers ({} ever); replies from {} writers ({} ever)", id,
-                      pub.current_count, pub.total_count, sub.current_count, sub.total_count);
-      }
+      const Matches at_write = CurrentMatches();
+      const long matches_at_write = at_write.so_far();
+      spdlog::debug("request '{}' written to {} cairnd readers ({} ever); replies from {} writers ({} ever)", id,
+                    at_write.requests.current_count, at_write.requests.total_count,
+                    at_write.replies.current_count, at_write.replies.total_count);
       lock.lock();
       if (!written) {
         error = "DDS write of the request failed";
@@ -137,7 +135,7 @@ class Endpoint : public dds::DataReaderListener {
         cv_.wait_until(lock, std::min(next_write, Clock::now() + kMatchPoll),
                        [&] { return replies_.count(id) > 0; });
         lock.unlock();
-        rematched = MatchedSoFar() != matches_at_write;
+        rematched = CurrentMatches().so_far() != matches_at_write;
         lock.lock();
       }
       if (auto it = replies_.find(id); it != replies_.end()) {

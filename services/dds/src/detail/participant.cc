@@ -55,7 +55,8 @@ void AddSecurity(const std::string& dir, dds::DomainParticipantQos* qos) {
 }
 // With DDS Security on, every remote participant's authentication is logged: a failed one is the
 // trace an intruder leaves (the builtin plugins log it only below Fast DDS's default verbosity).
-class AuthenticationLog : public dds::DomainParticipantListener {
+// At debug level, also which participants come and go.
+class ParticipantLog : public dds::DomainParticipantListener {
  public:
   void onParticipantAuthentication(dds::DomainParticipant*,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
@@ -66,24 +67,22 @@ class AuthenticationLog : public dds::DomainParticipantListener {
     else
       spdlog::warn("DDS security: participant {} failed authentication (no valid certificate of this CA)", guid.str());
   }
-  // At debug level (cairnd --log-level debug): which participants come and go, the first thing
-  // to know when a client and cairnd do not find each other.
+  // cairnd --log-level debug, CAIRN_LOG_LEVEL=debug: the first thing to know when a client and
+  // cairnd do not find each other.
   void on_participant_discovery(dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
-    if (!spdlog::should_log(spdlog::level::debug)) return;
+    if (!spdlog::should_log(spdlog::level::debug) || info.status == Status::CHANGED_QOS_PARTICIPANT) return;
     const char* what = info.status == Status::DISCOVERED_PARTICIPANT ? "discovered"
-                       : info.status == Status::CHANGED_QOS_PARTICIPANT ? "changed"
                        : info.status == Status::REMOVED_PARTICIPANT ? "removed"
                        : info.status == Status::DROPPED_PARTICIPANT ? "dropped (lease expired)"
                                                                     : "ignored";
-    if (info.status == Status::CHANGED_QOS_PARTICIPANT) return;
     std::ostringstream guid;
     guid << info.info.m_guid.guidPrefix;
     spdlog::debug("DDS participant {} {}", guid.str(), what);
   }
 };
-AuthenticationLog authentication_log;
+ParticipantLog participant_log;
 
 }  // namespace
 
@@ -211,7 +210,7 @@ Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   }
   out->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-      config.domain_id, MakeParticipantQos(config), &authentication_log,
+      config.domain_id, MakeParticipantQos(config), &participant_log,
       dds::StatusMask::none());
   if (!out->participant) {
     return Error{"cannot create DDS participant on domain " + std::to_string(config.domain_id) +
