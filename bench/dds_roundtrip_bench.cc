@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <chrono>
 #include <thread>
 
@@ -77,7 +81,10 @@ void BM_PathQueryEmbedded(benchmark::State& state) {
   SetPercentiles(state, us);
 }
 
-void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
+// `pause` between calls: 0 = back to back; the flood comparison below uses 5 ms, and its idle
+// value must be taken with the same pause, since a paced client pays thread wake-ups that a
+// back-to-back one does not (see the paced rows of service_load_bench).
+void PathQueryDdsRoundTrip(benchmark::State& state, std::chrono::milliseconds pause) {
   testing::CairndProcess server;
   if (!server.Start({"--domain", std::to_string(kDomain), "--log-level", "warn"}, 15s)) {
     state.SkipWithError("cairnd did not start");
@@ -93,61 +100,127 @@ void BM_PathQueryDdsRoundTrip(benchmark::State& state) {
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
   static_cast<void>(client->Call<PathQuery>(r, 10s));  // graph build + discovery settle
-  std::vector<double> us = TimePathCalls(state, **client, r, "b", std::chrono::milliseconds(0));
+  std::vector<double> us = TimePathCalls(state, **client, r, "b", pause);
   SetPercentiles(state, us);
   server.Stop(SIGTERM, 10s);
 }
 
-// The same round trip while a second client floods cairnd (2 workers) with maximal requests:
-// 1000 x 1000 workspace maps (near the work budget, about 2 s each), four in flight at all
-// times. The flooding client holds at most one worker, so the path queries keep the other.
-// Hostile input, acceptance: p99 under flood <= 3x the idle p99 above (same run).
-void BM_PathQueryDdsUnderFlood(benchmark::State& state) {
-  testing::CairndProcess server;
-  if (!server.Start({"--domain", std::to_string(kDomain + 1), "--log-level", "warn", "--workers", "2"}, 15s)) {
-    state.SkipWithError("cairnd did not start");
-    return;
-  }
-  DdsConfig config;
-  config.domain_id = kDomain + 1;
-  auto client = DdsClient::Create(config);
-  auto flooder = DdsClient::Create(config);
-  if (!client || !flooder || !client->WaitForServer(15s) || !flooder->WaitForServer(15s)) {
-    state.SkipWithError("no DDS match with cairnd");
-    return;
-  }
-  PathRequestMsg r = PaperQuery();
-  r.id = "warm";
-  static_cast<void>(client->Call<PathQuery>(r, 10s));
+void BM_PathQueryDdsRoundTrip(benchmark::State& state) { PathQueryDdsRoundTrip(state, 0ms); }
+// Idle reference of BM_PathQueryDdsUnderFlood: the same client, the same 5 ms pause, no flood.
+void BM_PathQueryDdsPacedIdle(benchmark::State& state) { PathQueryDdsRoundTrip(state, 5ms); }
+
+// The flood: 1000 x 1000 workspace maps (near the work budget, about 2 s each, 8 MB replies),
+// four in flight at all times, from `flooder` until `stop`; returns the replies received.
+int Flood(DdsClient& flooder, const std::atomic<bool>& stop) {
   WorkspaceMapRequestMsg heavy;
   static_cast<void>(ParseWorkspaceMapRequest(
       R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[1000,1000],"measure":"condition"})", &heavy));
-  std::atomic<bool> stop{false};
-  std::atomic<int> flood_replies{0};
+  std::atomic<int> replies{0};
   std::vector<std::thread> flood;
   for (int k = 0; k < 4; ++k)
     flood.emplace_back([&, k] {
       for (int n = 0; !stop; ++n) {
         WorkspaceMapRequestMsg m = heavy;
         m.id = "flood-" + std::to_string(k) + "-" + std::to_string(n);
-        if (flooder->Call<WorkspaceMapQuery>(m, 120s)) ++flood_replies;
+        if (flooder.Call<WorkspaceMapQuery>(m, 120s)) ++replies;
       }
     });
+  for (auto& t : flood) t.join();
+  return replies.load();
+}
+
+std::atomic<bool> flood_child_stop{false};
+
+// `dds_roundtrip_bench --flood-child DOMAIN`: the flooding client as a process of its own, as a
+// second client would be; floods until SIGTERM, then prints how many replies it received.
+int FloodChild(int domain) {
+  DdsConfig config;
+  config.domain_id = domain;
+  auto flooder = DdsClient::Create(config);
+  if (!flooder || !flooder->WaitForServer(15s)) return 2;
+  std::signal(SIGTERM, [](int) { flood_child_stop = true; });
+  std::printf("flooding\n");
+  std::fflush(stdout);
+  const int replies = Flood(**flooder, flood_child_stop);
+  std::printf("flood_replies %d\n", replies);
+  return 0;
+}
+
+// The same round trip while a second client floods cairnd (2 workers) with maximal requests.
+// The flooding client holds at most one worker, so the path queries keep the other.
+// Hostile input, acceptance: p99 under flood <= 3x the idle p99 of the same paced client
+// (BM_PathQueryDdsPacedIdle, same run). `separate_process`: the flooding client runs in a
+// process of its own (as another client would); otherwise it is a second participant of this
+// process, sharing its address space and allocator with the measured client.
+void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
+  const int domain = kDomain + 1;
+  testing::CairndProcess server;
+  if (!server.Start({"--domain", std::to_string(domain), "--log-level", "warn", "--workers", "2"}, 15s)) {
+    state.SkipWithError("cairnd did not start");
+    return;
+  }
+  DdsConfig config;
+  config.domain_id = domain;
+  auto client = DdsClient::Create(config);
+  if (!client || !client->WaitForServer(15s)) {
+    state.SkipWithError("no DDS match with cairnd");
+    return;
+  }
+  PathRequestMsg r = PaperQuery();
+  r.id = "warm";
+  static_cast<void>(client->Call<PathQuery>(r, 10s));
+  std::atomic<bool> stop{false};
+  int flood_replies = 0;
+  std::thread in_process;
+  testing::CairndProcess child("/proc/self/exe");
+  std::unique_ptr<DdsClient> flooder;
+  if (separate_process) {
+    if (!child.Start({"--flood-child", std::to_string(domain)}, 20s, "flooding")) {
+      state.SkipWithError("the flooding process did not start");
+      return;
+    }
+  } else {
+    auto f = DdsClient::Create(config);
+    if (!f || !f->WaitForServer(15s)) {
+      state.SkipWithError("no DDS match with cairnd");
+      return;
+    }
+    flooder = std::move(*f);
+    in_process = std::thread([&] { flood_replies = Flood(*flooder, stop); });
+  }
   std::this_thread::sleep_for(500ms);  // the flood is running
   // 5 ms between calls spreads the samples over several flood requests.
   std::vector<double> us = TimePathCalls(state, **client, r, "f", 5ms);
   stop = true;
-  for (auto& t : flood) t.join();
+  if (in_process.joinable()) in_process.join();
+  if (separate_process) {
+    child.Stop(SIGTERM, 150s);
+    const std::string out = child.output();
+    const auto at = out.find("flood_replies ");
+    if (at != std::string::npos) flood_replies = std::atoi(out.c_str() + at + 14);
+  }
   SetPercentiles(state, us);
-  state.counters["flood_replies"] = flood_replies.load();
+  state.counters["flood_replies"] = flood_replies;
   server.Stop(SIGTERM, 10s);
 }
 
+void BM_PathQueryDdsUnderFlood(benchmark::State& state) { PathQueryDdsUnderFlood(state, true); }
+void BM_PathQueryDdsUnderFloodSameProcess(benchmark::State& state) { PathQueryDdsUnderFlood(state, false); }
+
 BENCHMARK(BM_PathQueryEmbedded)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 BENCHMARK(BM_PathQueryDdsRoundTrip)->Unit(benchmark::kMicrosecond)->Iterations(2000);
-BENCHMARK(BM_PathQueryDdsUnderFlood)->Unit(benchmark::kMicrosecond)->Iterations(1000);
+BENCHMARK(BM_PathQueryDdsPacedIdle)->Unit(benchmark::kMicrosecond)->Iterations(3000);
+BENCHMARK(BM_PathQueryDdsUnderFlood)->Unit(benchmark::kMicrosecond)->Iterations(3000);
+BENCHMARK(BM_PathQueryDdsUnderFloodSameProcess)->Unit(benchmark::kMicrosecond)->Iterations(3000);
 
 }  // namespace
 }  // namespace cairn::services
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--flood-child") return cairn::services::FloodChild(std::atoi(argv[2]));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -49,7 +49,10 @@ class CairndProcess {
     JoinReader();
   }
 
-  bool Start(const std::vector<std::string>& args, std::chrono::milliseconds timeout) {
+  /// Starts the executable with `args` and waits until it prints `ready_line` (cairnd's own by
+  /// default; a helper process of a test or benchmark may print its own).
+  bool Start(const std::vector<std::string>& args, std::chrono::milliseconds timeout,
+             const std::string& ready_line = "cairnd ready") {
     if (pid_ > 0) return false;  // one process at a time
     JoinReader();
     {
@@ -100,7 +103,7 @@ class CairndProcess {
       }
       close(fd);
     });
-    return WaitForOutput("cairnd ready", timeout);
+    return WaitForOutput(ready_line, timeout);
   }
 
   /// Waits until `needle` appears in this run's output (false on timeout or process exit).
