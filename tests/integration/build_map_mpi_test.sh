@@ -17,6 +17,11 @@ trap 'rm -rf "$WORK"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_btl=self,vader OMPI_MCA_oob_tcp_if_include=lo OMPI_MCA_btl_tcp_if_include=lo
 export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_hwloc_base_binding_policy=none
+# No topology shared-memory segment: Open MPI 4.1's daemon maps it at a "hole" it finds in its
+# address space and hwloc writes it there; once in a cold CI run the write hit unmapped memory
+# and orted died with SIGSEGV in hwloc_shmem_topology_write. Without it each rank reads the
+# topology itself (a few ms).
+export OMPI_MCA_rtc_hwloc_vmhole=none
 
 fail() { echo "FAIL: $*" >&2; exit 1; }
 one() { "$CAIRN" build-map "$@" --quiet > "$WORK/one.json" || fail "one-process build-map $*"; }
@@ -136,6 +141,7 @@ case $CASE in
     across() {  # N HOSTLIST ARGS...
       local n=$1 hosts=$2; shift 2
       on h1 timeout 180 mpirun -n "$n" --host "$hosts" --mca plm_rsh_agent "$SRC/tests/hosts/netns_rsh" \
+        --mca rtc_hwloc_vmhole none \
         --mca btl self,tcp --mca btl_tcp_if_include "$HOSTS_NET.0/24" --mca oob_tcp_if_include "$HOSTS_NET.0/24" \
         "$CAIRN" build-map --mpi "$@" --quiet > "$WORK/mpi.json" 2> "$WORK/mpi.err" ||
         { cat "$WORK/mpi.err" >&2; fail "mpirun across hosts ($hosts) build-map --mpi $*"; }
