@@ -137,7 +137,7 @@ int FloodChild(int domain) {
   DdsConfig config;
   config.domain_id = domain;
   auto flooder = DdsClient::Create(config);
-  if (!flooder || !flooder->WaitForServer(15s)) return 2;
+  if (!flooder || !flooder->WaitForQuery<WorkspaceMapQuery>(15s)) return 2;
   std::signal(SIGTERM, [](int) { flood_child_stop = true; });
   std::printf("flooding\n");
   std::fflush(stdout);
@@ -181,7 +181,7 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
     }
   } else {
     auto f = DdsClient::Create(config);
-    if (!f || !f->WaitForServer(15s)) {
+    if (!f || !f->WaitForQuery<WorkspaceMapQuery>(15s)) {
       state.SkipWithError("no DDS match with cairnd");
       return;
     }

@@ -43,6 +43,16 @@ class Endpoint : public dds::DataReaderListener {
   /// query): the client is still made, and a call of this query says why it cannot be sent.
   bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
             const std::string& query, bool secured) {
+    std::lock_guard<std::mutex> lock(init_mutex_);
+    if (initialized_) return ok_;
+    initialized_ = true;
+    ok_ = Create(participant, pub, sub, query, secured);
+    return ok_;
+  }
+
+ private:
+  bool Create(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
+              const std::string& query, bool secured) {
     req_type_.reset(new ReqPubSub());
     rep_type_.reset(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
@@ -55,6 +65,7 @@ class Endpoint : public dds::DataReaderListener {
     return secured;
   }
 
+ public:
   void on_data_available(dds::DataReader* reader) override {
     detail::TakeEach<RepIdl>(reader, [&](const RepIdl& sample, const dds::SampleInfo& info) {
       // Replies are correlated by the request's sample identity, which cairnd echoes as the
@@ -160,6 +171,8 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
+  std::mutex init_mutex_;
+  bool initialized_ = false, ok_ = false;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, int> pending_;
@@ -193,21 +206,27 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     // Filled even on failure, so that the destructor deletes what was made.
     CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     secured = !config.security.empty();
-    bool endpoints = true;
-    ForEachQuery([&](auto q) {
-      using Q = decltype(q);
-      endpoints = endpoints && Get(q).Init(participant, publisher, subscriber, Q::kName, secured);
-    });
-    endpoints = endpoints && map.Init(participant, publisher, subscriber, "map", secured);
-    if (!endpoints) {
-      return Error{"cannot create DDS endpoints"};
-    }
+    // A query's request writer and reply reader are made on its first use (Endpoint<Q>()), as a
+    // ROS 2 node creates only the clients it uses: a reply reader receives every reply cairnd
+    // writes on its topic, so one for every query would make each client receive (and drop)
+    // every other client's replies of every kind — 8 MB workspace maps included.
     std::random_device rd;
     id_prefix = "c" + std::to_string(getpid()) + "-" + std::to_string(rd() % 1000000) + "-";
     return Status();
   }
 
   std::string NextId() { return id_prefix + std::to_string(counter++); }
+
+  /// Query Q's endpoint, created on first use; null when DDS cannot create it.
+  template <typename Q>
+  QueryEndpoint<Q>* EndpointOf() {
+    auto& e = Get(Q{});
+    return e.Init(participant, publisher, subscriber, Q::kName, secured) ? &e : nullptr;
+  }
+  decltype(auto) MapEndpoint() {
+    using E = decltype(map);
+    return map.Init(participant, publisher, subscriber, "map", secured) ? &map : static_cast<E*>(nullptr);
+  }
 
   // Dispatch by topic, not by comparing with the reader pointers: a reader of a transient-local
   // topic (tracks, craters) can fire before create_datareader has returned its pointer, and taking
@@ -354,8 +373,12 @@ Result<std::unique_ptr<DdsClient>> DdsClient::Create(const DdsConfig& config) {
   return std::unique_ptr<DdsClient>(new DdsClient(std::move(impl)));
 }
 
-bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) {
-  return impl_->Get(PathQuery{}).WaitMatched(Clock::now() + timeout);
+bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) { return WaitForQuery<PathQuery>(timeout); }
+
+template <typename Q>
+bool DdsClient::WaitForQuery(std::chrono::milliseconds timeout) {
+  auto* e = impl_->EndpointOf<Q>();
+  return e && e->WaitMatched(Clock::now() + timeout);
 }
 
 uint64_t DdsClient::UnexpectedReplies() {
@@ -367,13 +390,16 @@ uint64_t DdsClient::UnexpectedReplies() {
 template <typename Q>
 Result<typename Q::Reply> DdsClient::Call(typename Q::Request request, std::chrono::milliseconds timeout) {
   if (request.id.empty()) request.id = impl_->NextId();
-  auto reply = impl_->Get(Q{}).Call(detail::ToIdl(request), timeout);
+  auto* endpoint = impl_->EndpointOf<Q>();
+  if (!endpoint) return Error{std::string("cannot create the DDS endpoints of cairn/") + Q::kName};
+  auto reply = endpoint->Call(detail::ToIdl(request), timeout);
   if (!reply) return reply.error();
   return detail::FromIdl(*reply);
 }
 
 #define CAIRN_INSTANTIATE_CALL(Trait, name, Stem) \
-  template Result<Trait::Reply> DdsClient::Call<Trait>(Trait::Request, std::chrono::milliseconds);
+  template Result<Trait::Reply> DdsClient::Call<Trait>(Trait::Request, std::chrono::milliseconds); \
+  template bool DdsClient::WaitForQuery<Trait>(std::chrono::milliseconds);
 CAIRN_QUERIES(CAIRN_INSTANTIATE_CALL)
 #undef CAIRN_INSTANTIATE_CALL
 
@@ -544,7 +570,9 @@ std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chr
 Result<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout) {
   proto::MapRequest r;
   r.id(impl_->NextId());
-  auto reply = impl_->map.Call(r, timeout);
+  auto* endpoint = impl_->MapEndpoint();
+  if (!endpoint) return Error{"cannot create the DDS endpoints of cairn/map"};
+  auto reply = endpoint->Call(r, timeout);
   if (!reply) return reply.error();
   MapSnapshotMsg m;
   m.bytes.assign(reply->data().begin(), reply->data().end());

@@ -20,8 +20,14 @@ class DdsClient {
   static Result<std::unique_ptr<DdsClient>> Create(const DdsConfig& config);
   ~DdsClient();
 
-  /// Waits until a server's request reader and reply writer have matched ours.
+  /// Waits until a server's request reader and reply writer have matched ours (the path
+  /// query's). A query's endpoints are created on its first call or wait, and a call waits for
+  /// their match itself, so this is only needed to know that cairnd is there.
   bool WaitForServer(std::chrono::milliseconds timeout);
+  /// The same for query Q's endpoints (creating them): a client that never asks for paths
+  /// need not receive cairnd's path replies.
+  template <typename Q>
+  bool WaitForQuery(std::chrono::milliseconds timeout);
 
   /// Sends query Q's request (one of CAIRN_QUERIES, cairn/services/query_registry.h) and waits
   /// for its reply: `client.Call<PathQuery>(request, 5s)`. An empty id gets a fresh unique one.
