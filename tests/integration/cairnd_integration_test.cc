@@ -1134,6 +1134,31 @@ TEST_F(CairndTest, TwoClientsWithTheSameIdGetTheirOwnAnswers) {
   }
 }
 
+// A client holds reply readers only for the queries it asks: cairnd's reply writer of a query
+// reaches the clients that asked it, so one client's large replies (8 MB workspace maps) never
+// pass through another that only asks for paths (README, the flood benchmark). cairnd's debug
+// log names how many readers each reply went to.
+TEST_F(CairndTest, AReplyGoesOnlyToClientsThatAskThatQuery) {
+  StartServer({"--log-level", "debug"});
+  auto paths_only = Client(), mapper = Client();
+  ASSERT_TRUE(paths_only->WaitForServer(15s));
+  auto path = paths_only->Call<PathQuery>(Request("p1", {0, 0}, {10, 0}, 0.5), 15s);
+  ASSERT_TRUE(path && path->status == QueryStatus::kOk);
+  WorkspaceMapRequestMsg m;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseWorkspaceMapRequest(
+      R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[20,20],"measure":"condition"})", &m)));
+  m.id = "from-mapper";
+  auto map = mapper->Call<WorkspaceMapQuery>(m, 15s);
+  ASSERT_TRUE(map && map->status == QueryStatus::kOk) << (map ? map->message : map.message());
+  EXPECT_TRUE(server_.WaitForOutput("reply 'from-mapper' written (1 readers matched)", 5s)) << server_.output();
+  // The path client's first workspace map gets it a reader of its own: now both are reached.
+  m.id = "from-paths-client";
+  map = paths_only->Call<WorkspaceMapQuery>(m, 15s);
+  ASSERT_TRUE(map && map->status == QueryStatus::kOk) << (map ? map->message : map.message());
+  EXPECT_TRUE(server_.WaitForOutput("reply 'from-paths-client' written (2 readers matched)", 5s))
+      << server_.output();
+}
+
 // The requests that killed cairnd (an FCL assertion, GiNaC's expression swell) get
 // INVALID_REQUEST, and cairnd never opens a file a client names.
 TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
