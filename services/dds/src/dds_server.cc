@@ -3,6 +3,7 @@
 #include <chrono>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -12,12 +13,14 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/WriteParams.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <unordered_map>
 #include <set>
@@ -38,6 +41,49 @@ namespace cairn::services {
 
 namespace dds = eprosima::fastdds::dds;
 
+namespace {
+
+// Which client participants one reply writer reaches (Fast DDS 2.9's get_matched_subscriptions
+// is unsupported): kept from the writer's matched events. A client creates a query's endpoints on
+// its first call, and cairnd can see its request writer before its reply reader; a reply written
+// in between would reach nobody and the client would wait for its resend (1 s). So the reply
+// waits, briefly, until the requesting participant's reader is matched.
+class ReplyReach : public dds::DataWriterListener {
+ public:
+  using Prefix = std::array<eprosima::fastrtps::rtps::octet, 12>;
+  static Prefix Of(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+    Prefix out;
+    std::copy(std::begin(p.value), std::end(p.value), out.begin());
+    return out;
+  }
+
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+    Prefix prefix;  // an instance handle of a matched reader is its GUID: prefix, then entity id
+    const eprosima::fastrtps::rtps::octet* handle = status.last_subscription_handle.value;
+    std::copy_n(handle, prefix.size(), prefix.begin());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status.current_count_change > 0) {
+      matched_.insert(prefix);
+    } else if (status.current_count_change < 0) {
+      if (auto it = matched_.find(prefix); it != matched_.end()) matched_.erase(it);
+    }
+    changed_.notify_all();
+  }
+
+  /// True once a reader of participant `prefix` is matched; false if none is within `timeout`.
+  bool WaitFor(const Prefix& prefix, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return matched_.count(prefix) > 0; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::multiset<Prefix> matched_;
+};
+
+}  // namespace
+
 struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
   ~Impl() override { Shutdown(); }
@@ -50,13 +96,22 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type, rep_type);
     if (!topics.request || !topics.reply) return false;
-    dds::DataWriter* writer = publisher->create_datawriter(topics.reply, detail::RequestReplyWriterQos());
+    reply_reach.push_back(std::make_unique<ReplyReach>());
+    ReplyReach* reach = reply_reach.back().get();
+    dds::DataWriter* writer = publisher->create_datawriter(topics.reply, detail::RequestReplyWriterQos(), reach,
+                                                           dds::StatusMask::publication_matched());
     if (!writer) return false;
-    auto drain = [this, writer, handler, reject, query](dds::DataReader* reader) {
+    auto drain = [this, writer, reach, handler, reject, query](dds::DataReader* reader) {
       detail::TakeEach<ReqIdl>(reader, [&](const ReqIdl& sample, const dds::SampleInfo& info) {
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
         // The client matches its replies by this identity, not by the id alone.
-        auto send = [this, writer, query, request_identity](RepIdl& reply) {
+        auto send = [this, writer, reach, query, request_identity](RepIdl& reply) {
+          if (!reach->WaitFor(ReplyReach::Of(request_identity.writer_guid().guidPrefix), kReplyMatchWait)) {
+            std::ostringstream who;
+            who << request_identity.writer_guid().guidPrefix;
+            spdlog::debug("{}: no reply reader of {} matched after {} ms; reply '{}' written anyway", query,
+                          who.str(), kReplyMatchWait.count(), reply.id());
+          }
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
           if (!writer->write(&reply, params)) {
@@ -549,6 +604,8 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::DataWriter* ack_writer = nullptr;
   dds::DataWriter* map_updates_writer = nullptr;
   std::vector<dds::DataReader*> readers_;
+  std::vector<std::unique_ptr<ReplyReach>> reply_reach;  // listeners of the reply writers
+  static constexpr std::chrono::milliseconds kReplyMatchWait{500};
   std::mutex drain_mutex;
   std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;
 
