@@ -61,7 +61,7 @@ case $CASE in
     fi
     grep -q "access control" "$WORK/q.err" || fail "no access-control reason: $(cat "$WORK/q.err")"
     query "$CAIRN" world publish "$CRATERS" --version 3 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
-      fail "version 3 refused after the viewer's attempt: $(cat "$WORK/q.err")"
+      fail "version 3 refused after the viewer's attempt: $(cat "$WORK/q.err") $(head -c 300 "$WORK/q.json")"
     # A sensor may stream samples but not query.
     # (a ScanGraph: the world log also holds crater sets, which a sensor may not publish)
     query timeout 60 "$CAIRN" play "$SRC/data/external/octomap/spherical_scan.graph" --rate 0 --domain "$DOMAIN" \
