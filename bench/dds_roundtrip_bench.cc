@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <string_view>
 #include <chrono>
 #include <thread>
 
@@ -130,6 +131,7 @@ int Flood(DdsClient& flooder, const std::atomic<bool>& stop) {
 }
 
 std::atomic<bool> flood_child_stop{false};
+constexpr std::string_view kFloodReport = "flood_replies ";  // the child's last line: this, then the count
 
 // `dds_roundtrip_bench --flood-child DOMAIN`: the flooding client as a process of its own, as a
 // second client would be; floods until SIGTERM, then prints how many replies it received.
@@ -142,7 +144,7 @@ int FloodChild(int domain) {
   std::printf("flooding\n");
   std::fflush(stdout);
   const int replies = Flood(**flooder, flood_child_stop);
-  std::printf("flood_replies %d\n", replies);
+  std::printf("%s%d\n", std::string(kFloodReport).c_str(), replies);
   return 0;
 }
 
@@ -196,8 +198,8 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
   if (separate_process) {
     child.Stop(SIGTERM, 150s);
     const std::string out = child.output();
-    const auto at = out.find("flood_replies ");
-    if (at != std::string::npos) flood_replies = std::atoi(out.c_str() + at + 14);
+    const auto at = out.find(kFloodReport);
+    if (at != std::string::npos) flood_replies = std::atoi(out.c_str() + at + kFloodReport.size());
   }
   SetPercentiles(state, us);
   state.counters["flood_replies"] = flood_replies;

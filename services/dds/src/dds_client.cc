@@ -43,10 +43,7 @@ class Endpoint : public dds::DataReaderListener {
   /// query): the client is still made, and a call of this query says why it cannot be sent.
   bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
             const std::string& query, bool secured) {
-    std::lock_guard<std::mutex> lock(init_mutex_);
-    if (initialized_) return ok_;
-    initialized_ = true;
-    ok_ = Create(participant, pub, sub, query, secured);
+    std::call_once(init_once_, [&] { ok_ = Create(participant, pub, sub, query, secured); });
     return ok_;
   }
 
@@ -171,8 +168,8 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
-  std::mutex init_mutex_;
-  bool initialized_ = false, ok_ = false;
+  std::once_flag init_once_;
+  bool ok_ = false;  // set once, under init_once_
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, int> pending_;
@@ -217,15 +214,14 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
 
   std::string NextId() { return id_prefix + std::to_string(counter++); }
 
-  /// Query Q's endpoint, created on first use; null when DDS cannot create it.
+  /// Endpoint `e` of topic pair cairn/`name`, created on first use; null when DDS cannot create it.
+  template <typename E>
+  E* Ready(E& e, const std::string& name) {
+    return e.Init(participant, publisher, subscriber, name, secured) ? &e : nullptr;
+  }
   template <typename Q>
   QueryEndpoint<Q>* EndpointOf() {
-    auto& e = Get(Q{});
-    return e.Init(participant, publisher, subscriber, Q::kName, secured) ? &e : nullptr;
-  }
-  decltype(auto) MapEndpoint() {
-    using E = decltype(map);
-    return map.Init(participant, publisher, subscriber, "map", secured) ? &map : static_cast<E*>(nullptr);
+    return Ready(Get(Q{}), Q::kName);
   }
 
   // Dispatch by topic, not by comparing with the reader pointers: a reader of a transient-local
@@ -570,7 +566,7 @@ std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chr
 Result<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout) {
   proto::MapRequest r;
   r.id(impl_->NextId());
-  auto* endpoint = impl_->MapEndpoint();
+  auto* endpoint = impl_->Ready(impl_->map, "map");
   if (!endpoint) return Error{"cannot create the DDS endpoints of cairn/map"};
   auto reply = endpoint->Call(r, timeout);
   if (!reply) return reply.error();

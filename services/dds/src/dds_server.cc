@@ -13,7 +13,6 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/WriteParams.h>
 
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -50,36 +49,35 @@ namespace {
 // waits, briefly, until the requesting participant's reader is matched.
 class ReplyReach : public dds::DataWriterListener {
  public:
-  using Prefix = std::array<eprosima::fastrtps::rtps::octet, 12>;
-  static Prefix Of(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
-    Prefix out;
-    std::copy(std::begin(p.value), std::end(p.value), out.begin());
-    return out;
+  /// A participant as cairnd names its clients: its GUID prefix as Fast DDS prints it.
+  static std::string ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+    std::ostringstream out;
+    out << prefix;
+    return out.str();
   }
 
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
-    Prefix prefix;  // an instance handle of a matched reader is its GUID: prefix, then entity id
-    const eprosima::fastrtps::rtps::octet* handle = status.last_subscription_handle.value;
-    std::copy_n(handle, prefix.size(), prefix.begin());
+    // The instance handle of a matched reader is its GUID.
+    const std::string client = ClientOf(eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle).guidPrefix);
     std::lock_guard<std::mutex> lock(mutex_);
     if (status.current_count_change > 0) {
-      matched_.insert(prefix);
+      matched_.insert(client);
     } else if (status.current_count_change < 0) {
-      if (auto it = matched_.find(prefix); it != matched_.end()) matched_.erase(it);
+      if (auto it = matched_.find(client); it != matched_.end()) matched_.erase(it);
     }
     changed_.notify_all();
   }
 
-  /// True once a reader of participant `prefix` is matched; false if none is within `timeout`.
-  bool WaitFor(const Prefix& prefix, std::chrono::milliseconds timeout) {
+  /// True once a reader of participant `client` is matched; false if none is within `timeout`.
+  bool WaitFor(const std::string& client, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return matched_.count(prefix) > 0; });
+    return changed_.wait_for(lock, timeout, [&] { return matched_.count(client) > 0; });
   }
 
  private:
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::multiset<Prefix> matched_;
+  std::multiset<std::string> matched_;
 };
 
 }  // namespace
@@ -104,13 +102,12 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     auto drain = [this, writer, reach, handler, reject, query](dds::DataReader* reader) {
       detail::TakeEach<ReqIdl>(reader, [&](const ReqIdl& sample, const dds::SampleInfo& info) {
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
+        const std::string client = ReplyReach::ClientOf(request_identity.writer_guid().guidPrefix);
         // The client matches its replies by this identity, not by the id alone.
-        auto send = [this, writer, reach, query, request_identity](RepIdl& reply) {
-          if (!reach->WaitFor(ReplyReach::Of(request_identity.writer_guid().guidPrefix), kReplyMatchWait)) {
-            std::ostringstream who;
-            who << request_identity.writer_guid().guidPrefix;
+        auto send = [this, writer, reach, query, request_identity, client](RepIdl& reply) {
+          if (!reach->WaitFor(client, kReplyMatchWait)) {
             spdlog::debug("{}: no reply reader of {} matched after {} ms; reply '{}' written anyway", query,
-                          who.str(), kReplyMatchWait.count(), reply.id());
+                          client, kReplyMatchWait.count(), reply.id());
           }
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
@@ -124,15 +121,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           }
           served.fetch_add(1);
         };
-        std::ostringstream client, key;
-        client << request_identity.writer_guid().guidPrefix;
+        std::ostringstream key;
         key << request_identity.writer_guid() << '/' << query << '/' << sample.id();
         const auto received = std::chrono::steady_clock::now();  // deadlines count queueing too
-        const auto admitted = Enqueue(client.str(), key.str(), [handler, send, sample, received]() mutable {
+        const auto admitted = Enqueue(client, key.str(), [handler, send, sample, received]() mutable {
           RepIdl reply = handler(sample, received);
           send(reply);
         });
-        spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client.str(),
+        spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client,
                       admitted == Admission::kQueued      ? "queued"
                       : admitted == Admission::kDuplicate ? "a resend of one in flight"
                                                           : "refused, the client is busy");
