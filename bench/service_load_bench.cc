@@ -78,8 +78,16 @@ double EmbeddedMicros(const typename Q::Request& request) {
 // rate: each client's requests per second (0: back to back). Paced, a client sends at fixed times
 // (phases spread over the period) and each round trip is timed from the time its request was
 // due, so a late reply also charges the requests it delayed (no coordinated omission).
+struct Load {
+  bool udp_only = false;
+  double rate = 0;               // requests/s per client; 0: back to back
+  bool private_replies = true;   // DdsConfig::private_reply_topics (false: the shared reply topic)
+};
+
 template <typename Q>
-void RunLoad(benchmark::State& state, const typename Q::Request& request, bool udp_only, double rate = 0) {
+void RunLoad(benchmark::State& state, const typename Q::Request& request, Load load = {}) {
+  const bool udp_only = load.udp_only;
+  const double rate = load.rate;
   const int clients = static_cast<int>(state.range(0));
   const int domain = kDomain - (udp_only ? 1 : 0);
   std::vector<std::string> args = {"--domain", std::to_string(domain), "--log-level", "warn"};
@@ -92,6 +100,7 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, bool u
   DdsConfig config;
   config.domain_id = domain;
   config.shared_memory = !udp_only;
+  config.private_reply_topics = load.private_replies;
   std::vector<std::unique_ptr<DdsClient>> pool;
   for (int c = 0; c < clients; ++c) {
     auto client = DdsClient::Create(config);
@@ -156,20 +165,30 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, bool u
   server.Stop(SIGTERM, 10s);
 }
 
-void BM_PathUnderLoad(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), false); }
-void BM_StewartCheckUnderLoad(benchmark::State& state) { RunLoad<StewartCheckQuery>(state, StewartRequest(), false); }
-void BM_PathUnderLoadUdpOnly(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), true); }
+void BM_PathUnderLoad(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest()); }
+void BM_StewartCheckUnderLoad(benchmark::State& state) { RunLoad<StewartCheckQuery>(state, StewartRequest()); }
+void BM_PathUnderLoadUdpOnly(benchmark::State& state) { RunLoad<PathQuery>(state, PathRequest(), {true}); }
+// The clients read the shared reply topic, as before 2026-12-22: every reply reaches every
+// client's reader (the peer of BM_PathUnderLoad in the same run).
+void BM_PathUnderLoadSharedReplyTopic(benchmark::State& state) {
+  RunLoad<PathQuery>(state, PathRequest(), {false, 0, false});
+}
 // Clients that each ask at a fixed rate (range(1) per second), as robots replanning do: the round
 // trip at a given load rather than at saturation, where N clients back to back can only see
 // N / throughput on average (Little's law).
 void BM_PathPaced(benchmark::State& state) {
-  RunLoad<PathQuery>(state, PathRequest(), false, static_cast<double>(state.range(1)));
+  RunLoad<PathQuery>(state, PathRequest(), {false, static_cast<double>(state.range(1))});
+}
+void BM_PathPacedSharedReplyTopic(benchmark::State& state) {
+  RunLoad<PathQuery>(state, PathRequest(), {false, static_cast<double>(state.range(1)), false});
 }
 
 BENCHMARK(BM_PathUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_StewartCheckUnderLoad)->Arg(1)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_PathUnderLoadUdpOnly)->Arg(1)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_PathPaced)->Args({1, 100})->Args({16, 25})->Args({16, 100})->Args({16, 200})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PathUnderLoadSharedReplyTopic)->Arg(4)->Arg(16)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PathPacedSharedReplyTopic)->Args({16, 25})->Args({16, 200})->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 }  // namespace cairn::services

@@ -37,7 +37,7 @@ cairn_module(cairn_queries ALIAS queries INCLUDE queries/include
 cairn_module(cairn_dds ALIAS dds INCLUDE dds/include SRC_INCLUDE dds/src
   SOURCES dds/src/dds_config.cc dds/src/dds_server.cc dds/src/dds_client.cc dds/src/dds_security.cc
           dds/src/sharded_client.cc
-          dds/src/detail/participant.cc
+          dds/src/detail/participant.cc dds/src/detail/reply_routes.cc
   PUBLIC cairn::queries cairn_wire_idl
   PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json spdlog::spdlog OpenSSL::Crypto)
 

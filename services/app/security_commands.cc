@@ -40,14 +40,14 @@ const std::vector<Role>& Roles() {
       {"server", {"cairn/*"}, {"cairn/*"}},
       {"operator",
        {"cairn/world/craters", "cairn/*/request"},
-       {"cairn/*/reply", "cairn/world/*", "cairn/tracks"}},
+       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/*", "cairn/tracks"}},
       {"sensor",
        {"cairn/sensors/pointcloud", "cairn/sensors/stereo", "cairn/sensors/ultrasonic", "cairn/sensors/skin",
         "cairn/sensors/track_points"},
        {"cairn/sensors/ack"}},
       {"viewer",
        {"cairn/*/request"},
-       {"cairn/*/reply", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack", "cairn/tracks"}},
+       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack", "cairn/tracks"}},
   };
   return roles;
 }

@@ -1134,29 +1134,98 @@ TEST_F(CairndTest, TwoClientsWithTheSameIdGetTheirOwnAnswers) {
   }
 }
 
-// A client holds reply readers only for the queries it asks: cairnd's reply writer of a query
-// reaches the clients that asked it, so one client's large replies (8 MB workspace maps) never
-// pass through another that only asks for paths (README, the flood benchmark). cairnd's debug
-// log names how many readers each reply went to.
-TEST_F(CairndTest, AReplyGoesOnlyToClientsThatAskThatQuery) {
+// The line of cairnd's debug log that says where reply `id` went: "... reply 'ID' written on
+// TOPIC (N readers matched)"; empty if there is none yet.
+std::string ReplyLine(const std::string& log, const std::string& id) {
+  const size_t at = log.find("reply '" + id + "' written on ");
+  if (at == std::string::npos) return "";
+  return log.substr(at, log.find('\n', at) - at);
+}
+
+// Each client reads a query's replies on a topic of its own (cairn/<query>/reply/<its GUID
+// prefix>), so a reply reaches the client that asked and nobody else — not other path clients,
+// and not a client of another query (one client's 8 MB workspace maps never pass through another
+// that asks for paths: README, the flood benchmark). A client configured for the shared topic
+// (as clients were before) is answered there, beside them, after its first reply has waited for
+// a reader on its own topic that never comes (500 ms). cairnd's debug log names the topic
+// and how many readers each reply reached.
+TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
   StartServer({"--log-level", "debug"});
-  auto paths_only = Client(), mapper = Client();
-  ASSERT_TRUE(paths_only->WaitForServer(15s));
-  auto path = paths_only->Call<PathQuery>(Request("p1", {0, 0}, {10, 0}, 0.5), 15s);
-  ASSERT_TRUE(path && path->status == QueryStatus::kOk);
+  auto a = Client(), b = Client(), mapper = Client();
+  DdsConfig shared_config = Config();
+  shared_config.private_reply_topics = false;
+  auto shared1 = DdsClient::Create(shared_config), shared2 = DdsClient::Create(shared_config);
+  ASSERT_TRUE(shared1 && shared2);
+  ASSERT_TRUE(a->WaitForServer(15s));
+  struct Asker {
+    DdsClient* client;
+    std::string id;
+    const char* topic;  // where its reply must go
+    int readers;        // and how many readers that topic has then
+  };
+  // Every client also reads the shared topic (where cairnd answers it if its own topic never
+  // matches), so a reply written there reaches all who asked a path query so far: three, then
+  // four. What this test shows is that nothing else is written there.
+  const Asker askers[] = {{a.get(), "from-a", "cairn/path/reply/", 1},
+                          {b.get(), "from-b", "cairn/path/reply/", 1},
+                          {(*shared1).get(), "from-shared1", "cairn/path/reply (", 3},
+                          {(*shared2).get(), "from-shared2", "cairn/path/reply (", 4},
+                          {a.get(), "from-a-again", "cairn/path/reply/", 1}};
+  for (const auto& asker : askers) {
+    ASSERT_TRUE(asker.client->WaitForServer(15s)) << asker.id;
+    auto path = asker.client->Call<PathQuery>(Request(asker.id, {0, 0}, {10, 0}, 0.5), 15s);
+    ASSERT_TRUE(path) << asker.id << ": " << path.message();
+    EXPECT_EQ(path->status, QueryStatus::kOk) << asker.id;
+    EXPECT_EQ(path->id, asker.id);
+    ASSERT_TRUE(server_.WaitForOutput("reply '" + asker.id + "' written on ", 5s)) << server_.output();
+    const std::string line = ReplyLine(server_.output(), asker.id);
+    EXPECT_NE(line.find(asker.topic), std::string::npos) << line;
+    EXPECT_NE(line.find("(" + std::to_string(asker.readers) + " readers matched)"), std::string::npos) << line;
+  }
+  const std::string topic_a = ReplyLine(server_.output(), "from-a");
+  const std::string topic_b = ReplyLine(server_.output(), "from-b");
+  EXPECT_NE(topic_a.substr(topic_a.find("cairn/")), topic_b.substr(topic_b.find("cairn/"))) << "a and b share a topic";
   WorkspaceMapRequestMsg m;
   ASSERT_TRUE(cairn::testing::IsOk(ParseWorkspaceMapRequest(
       R"({"type":"workspace_map","chain":"rr1207","joints":[1,2],"cells":[20,20],"measure":"condition"})", &m)));
   m.id = "from-mapper";
   auto map = mapper->Call<WorkspaceMapQuery>(m, 15s);
   ASSERT_TRUE(map && map->status == QueryStatus::kOk) << (map ? map->message : map.message());
-  EXPECT_TRUE(server_.WaitForOutput("reply 'from-mapper' written (1 readers matched)", 5s)) << server_.output();
-  // The path client's first workspace map gets it a reader of its own: now both are reached.
-  m.id = "from-paths-client";
-  map = paths_only->Call<WorkspaceMapQuery>(m, 15s);
-  ASSERT_TRUE(map && map->status == QueryStatus::kOk) << (map ? map->message : map.message());
-  EXPECT_TRUE(server_.WaitForOutput("reply 'from-paths-client' written (2 readers matched)", 5s))
-      << server_.output();
+  ASSERT_TRUE(server_.WaitForOutput("reply 'from-mapper' written on ", 5s)) << server_.output();
+  EXPECT_NE(ReplyLine(server_.output(), "from-mapper").find("cairn/workspace_map/reply/"), std::string::npos);
+  EXPECT_NE(ReplyLine(server_.output(), "from-mapper").find("(1 readers matched)"), std::string::npos);
+  EXPECT_EQ(a->UnexpectedReplies() + b->UnexpectedReplies() + mapper->UnexpectedReplies(), 0u);
+}
+
+// cairnd makes a client's reply topic at its first request and retires it once the client has
+// gone, so clients that come and go leave no writers behind.
+TEST_F(CairndTest, AClientsReplyTopicIsRetiredWhenItLeaves) {
+  StartServer({"--log-level", "debug"});
+  auto leaving = Client(), staying = Client();
+  ASSERT_TRUE(leaving->WaitForServer(15s) && staying->WaitForServer(15s));
+  auto path = leaving->Call<PathQuery>(Request("before-leaving", {0, 0}, {10, 0}, 0.5), 15s);
+  ASSERT_TRUE(path && path->status == QueryStatus::kOk);
+  ASSERT_TRUE(server_.WaitForOutput("reply 'before-leaving' written on ", 5s));
+  // "path: reply topic cairn/path/reply/HEX made for CLIENT": the leaving client's name.
+  const std::string log = server_.output();
+  const size_t made = log.find(" made for ");
+  ASSERT_NE(made, std::string::npos) << log;
+  const std::string name = log.substr(made + 10, log.find('\n', made) - made - 10);
+  leaving.reset();
+  bool retired = false;
+  for (int i = 0; i < 20 && !retired; ++i) {  // the next request after the client's reader is gone sweeps
+    auto other = staying->Call<PathQuery>(Request("staying-" + std::to_string(i), {0, 0}, {10, 0}, 0.5), 15s);
+    ASSERT_TRUE(other && other->status == QueryStatus::kOk);
+    retired = server_.WaitForOutput("reply topic of " + name + " retired", 500ms);
+  }
+  EXPECT_TRUE(retired) << server_.output();
+  // The staying client keeps its topic.
+  auto after = staying->Call<PathQuery>(Request("after-retiring", {0, 0}, {10, 0}, 0.5), 15s);
+  ASSERT_TRUE(after && after->status == QueryStatus::kOk);
+  ASSERT_TRUE(server_.WaitForOutput("reply 'after-retiring' written on ", 5s));
+  const std::string line = ReplyLine(server_.output(), "after-retiring");
+  EXPECT_NE(line.find("cairn/path/reply/"), std::string::npos) << line;
+  EXPECT_NE(line.find("(1 readers matched)"), std::string::npos) << line;
 }
 
 // The requests that killed cairnd (an FCL assertion, GiNaC's expression swell) get

@@ -42,20 +42,35 @@ class Endpoint : public dds::DataReaderListener {
   /// With DDS Security on, access control may refuse this query's endpoints (a sensor may not
   /// query): the client is still made, and a call of this query says why it cannot be sent.
   bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
-            const std::string& query, bool secured) {
-    std::call_once(init_once_, [&] { ok_ = Create(participant, pub, sub, query, secured); });
+            const std::string& query, bool secured, bool private_replies) {
+    std::call_once(init_once_, [&] { ok_ = Create(participant, pub, sub, query, secured, private_replies); });
     return ok_;
   }
 
  private:
   bool Create(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
-              const std::string& query, bool secured) {
+              const std::string& query, bool secured, bool private_replies) {
     req_type_.reset(new ReqPubSub());
     rep_type_.reset(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
     if (!topics.request || !topics.reply) return false;
     writer_ = pub->create_datawriter(topics.request, detail::RequestReplyWriterQos());
-    reader_ = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
+    // Our own reply topic (docs/design.md, "Reply topics"), where cairnd answers once it has
+    // matched our reader there, and the shared one, where it answers until then, or for good if
+    // that never happens (seen after a Fast DDS 2.9 Discovery Server restart: endpoints cairnd
+    // made after it were never matched, Hosts.DiscoveryServer) — or a DDS permissions document
+    // grants only the shared one. Nothing else is written on the shared topic, so reading it
+    // costs nothing while the own topic works.
+    if (private_replies) {
+      const std::string name = detail::PrivateReplyTopic(query, participant->guid().guidPrefix);
+      if (auto* own = participant->create_topic(name, rep_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT)) {
+        reader_ = sub->create_datareader(own, detail::RequestReplyReaderQos(), this);
+        if (!reader_) participant->delete_topic(own);
+      }
+      if (!reader_) spdlog::debug("cannot read {}; replies of {} on the shared topic only", name, query);
+    }
+    shared_reader_ = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
+    if (!reader_) reader_ = shared_reader_;
     if (writer_ && reader_) return true;
     refused_ = "DDS access control refused this participant cairn/" + query +
                "/request or /reply (its permissions document does not allow the query)";
@@ -82,21 +97,30 @@ class Endpoint : public dds::DataReaderListener {
   struct Matches {
     dds::PublicationMatchedStatus requests;
     dds::SubscriptionMatchedStatus replies;
-    /// Grows whenever a cairnd request reader or reply writer is matched (total counts never fall).
-    long so_far() const { return static_cast<long>(requests.total_count) + replies.total_count; }
+    dds::SubscriptionMatchedStatus shared_replies;  // of the shared topic (= replies without our own)
+    /// Grows whenever a cairnd request reader or shared reply writer is matched: total counts
+    /// never fall. The writer of our own reply topic is made by cairnd when our first request
+    /// arrives, so its match is no news of a new cairnd and no reason to resend.
+    long so_far() const { return static_cast<long>(requests.total_count) + shared_replies.total_count; }
+    /// A cairnd hears our requests, and we hear its replies (on the shared topic until our first
+    /// request has made cairnd a writer of our own).
+    bool ready() const {
+      return requests.current_count > 0 && (shared_replies.current_count > 0 || replies.current_count > 0);
+    }
   };
   Matches CurrentMatches() {
     Matches m;
     writer_->get_publication_matched_status(m.requests);
     reader_->get_subscription_matched_status(m.replies);
+    if (shared_reader_) shared_reader_->get_subscription_matched_status(m.shared_replies);
     return m;
   }
+
 
   bool WaitMatched(Clock::time_point deadline) {
     if (!writer_ || !reader_) return false;
     while (Clock::now() < deadline) {
-      const Matches m = CurrentMatches();
-      if (m.requests.current_count > 0 && m.replies.current_count > 0) return true;
+      if (CurrentMatches().ready()) return true;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return false;
@@ -168,6 +192,7 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
+  dds::DataReader* shared_reader_ = nullptr;  // beside reader_ when that is our own topic's
   std::once_flag init_once_;
   bool ok_ = false;  // set once, under init_once_
   std::mutex mutex_;
@@ -203,6 +228,10 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     // Filled even on failure, so that the destructor deletes what was made.
     CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     secured = !config.security.empty();
+    // Not through a Discovery Server: Fast DDS 2.9's, restarted while cairnd runs, no longer
+    // matched the endpoints made for reply topics of their own (Hosts.DiscoveryServer failed three
+    // runs of three; with the shared topics, it passes), cf. eProsima/Fast-DDS#5872.
+    private_replies = config.private_reply_topics && config.discovery_servers.empty();
     // A query's request writer and reply reader are made on its first use (Endpoint<Q>()), as a
     // ROS 2 node creates only the clients it uses: a reply reader receives every reply cairnd
     // writes on its topic, so one for every query would make each client receive (and drop)
@@ -217,7 +246,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   /// Endpoint `e` of topic pair cairn/`name`, created on first use; null when DDS cannot create it.
   template <typename E>
   E* Ready(E& e, const std::string& name) {
-    return e.Init(participant, publisher, subscriber, name, secured) ? &e : nullptr;
+    return e.Init(participant, publisher, subscriber, name, secured, private_replies) ? &e : nullptr;
   }
   template <typename Q>
   QueryEndpoint<Q>* EndpointOf() {
@@ -280,6 +309,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   }
 
   bool secured = false;  // DDS Security on: access control may refuse endpoints
+  bool private_replies = true;  // DdsConfig::private_reply_topics
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
   std::atomic<dds::DataWriter*> craters_writer{nullptr};  // read by the listener thread
   dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};

@@ -79,6 +79,7 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
       config.discovery_servers = j["discovery_servers"].get<std::vector<std::string>>();
     if (j.contains("interfaces")) config.interfaces = j["interfaces"].get<std::vector<std::string>>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
+    if (j.contains("private_reply_topics")) config.private_reply_topics = j["private_reply_topics"].get<bool>();
     if (j.contains("udp_max_message_size")) config.udp_max_message_size = j["udp_max_message_size"].get<int>();
     if (j.contains("partitions")) config.partitions = j["partitions"].get<std::vector<std::string>>();
     if (j.contains("security")) {

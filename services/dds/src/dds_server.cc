@@ -35,52 +35,11 @@
 #include "cairn/services/map_service.h"
 #include "cairn/services/tracker.h"
 #include "detail/participant.h"
+#include "detail/reply_routes.h"
 
 namespace cairn::services {
 
 namespace dds = eprosima::fastdds::dds;
-
-namespace {
-
-// Which client participants one reply writer reaches (Fast DDS 2.9's get_matched_subscriptions
-// is unsupported): kept from the writer's matched events. A client creates a query's endpoints on
-// its first call, and cairnd can see its request writer before its reply reader; a reply written
-// in between would reach nobody and the client would wait for its resend (1 s). So the reply
-// waits, briefly, until the requesting participant's reader is matched.
-class ReplyReach : public dds::DataWriterListener {
- public:
-  /// A participant as cairnd names its clients: its GUID prefix as Fast DDS prints it.
-  static std::string ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
-    std::ostringstream out;
-    out << prefix;
-    return out.str();
-  }
-
-  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
-    // The instance handle of a matched reader is its GUID.
-    const std::string client = ClientOf(eprosima::fastrtps::rtps::iHandle2GUID(status.last_subscription_handle).guidPrefix);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (status.current_count_change > 0) {
-      matched_.insert(client);
-    } else if (status.current_count_change < 0) {
-      if (auto it = matched_.find(client); it != matched_.end()) matched_.erase(it);
-    }
-    changed_.notify_all();
-  }
-
-  /// True once a reader of participant `client` is matched; false if none is within `timeout`.
-  bool WaitFor(const std::string& client, std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] { return matched_.count(client) > 0; });
-  }
-
- private:
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  std::multiset<std::string> matched_;
-};
-
-}  // namespace
 
 struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
@@ -94,29 +53,30 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type, rep_type);
     if (!topics.request || !topics.reply) return false;
-    reply_reach.push_back(std::make_unique<ReplyReach>());
-    ReplyReach* reach = reply_reach.back().get();
-    dds::DataWriter* writer = publisher->create_datawriter(topics.reply, detail::RequestReplyWriterQos(), reach,
-                                                           dds::StatusMask::publication_matched());
-    if (!writer) return false;
-    auto drain = [this, writer, reach, handler, reject, query](dds::DataReader* reader) {
+    reply_routes.push_back(std::make_unique<detail::ReplyRoutes>(participant, publisher, query,
+                                                                 rep_type.get_type_name(),
+                                                                 options.dds.discovery_servers.empty()));
+    detail::ReplyRoutes* routes = reply_routes.back().get();
+    if (!routes->Init(topics.reply)) return false;
+    auto drain = [this, routes, handler, reject, query](dds::DataReader* reader) {
       detail::TakeEach<ReqIdl>(reader, [&](const ReqIdl& sample, const dds::SampleInfo& info) {
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
-        const std::string client = ReplyReach::ClientOf(request_identity.writer_guid().guidPrefix);
+        const std::string client = detail::ReplyRoutes::ClientOf(request_identity.writer_guid().guidPrefix);
         // The client matches its replies by this identity, not by the id alone.
-        auto send = [this, writer, reach, query, request_identity, client](RepIdl& reply) {
-          if (!reach->WaitFor(client, kReplyMatchWait)) {
+        auto send = [this, routes, query, request_identity, client](RepIdl& reply) {
+          const auto route = routes->For(request_identity.writer_guid().guidPrefix, kReplyMatchWait);
+          if (!route.matched()) {
             spdlog::debug("{}: no reply reader of {} matched after {} ms; reply '{}' written anyway", query,
                           client, kReplyMatchWait.count(), reply.id());
           }
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
-          if (!writer->write(&reply, params)) {
-            spdlog::warn("{}: failed to write reply '{}'", query, reply.id());
+          if (!route.writer()->write(&reply, params)) {
+            spdlog::warn("{}: failed to write reply '{}' on {}", query, reply.id(), route.topic());
           } else if (spdlog::should_log(spdlog::level::debug)) {
             dds::PublicationMatchedStatus matched;
-            writer->get_publication_matched_status(matched);
-            spdlog::debug("{}: reply '{}' written ({} readers matched)", query, reply.id(),
+            route.writer()->get_publication_matched_status(matched);
+            spdlog::debug("{}: reply '{}' written on {} ({} readers matched)", query, reply.id(), route.topic(),
                           matched.current_count);
           }
           served.fetch_add(1);
@@ -600,7 +560,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::DataWriter* ack_writer = nullptr;
   dds::DataWriter* map_updates_writer = nullptr;
   std::vector<dds::DataReader*> readers_;
-  std::vector<std::unique_ptr<ReplyReach>> reply_reach;  // listeners of the reply writers
+  std::vector<std::unique_ptr<detail::ReplyRoutes>> reply_routes;  // one per query; outlive the participant
   static constexpr std::chrono::milliseconds kReplyMatchWait{500};
   std::mutex drain_mutex;
   std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 
 #include <string>
 #include <type_traits>
@@ -52,6 +53,11 @@ struct QueryTopics {
 QueryTopics CreateQueryTopics(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& query,
                               eprosima::fastdds::dds::TypeSupport& request_type,
                               eprosima::fastdds::dds::TypeSupport& reply_type);
+
+/// A client's own reply topic of `query`: cairn/<query>/reply/<the client participant's GUID prefix
+/// as 24 hex digits>. cairnd writes a client's replies there, so each reply reaches only the
+/// client that asked (docs/design.md, "Reply topics").
+std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
 
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();

@@ -51,11 +51,17 @@ struct DdsConfig {
   /// Turns on the builtin PKI-DH authentication, Access-Permissions access control and
   /// AES-GCM-GMAC encryption with its files; a bad file stops the participant with the reason.
   std::string security;
+  /// A client reads a query's replies on a topic of its own, cairn/<query>/reply/<its GUID
+  /// prefix>, so that it never receives other clients' replies (docs/design.md, "Reply topics").
+  /// Off, it reads the shared cairn/<query>/reply only, as clients before 2026-12-22 did; cairnd
+  /// answers either kind. Ignored with discovery_servers (shared topics only there). No effect on
+  /// cairnd.
+  bool private_reply_topics = true;
 };
 
 /// Reads {"domain_id": 42, "profile": "loopback" | "deployment", "initial_peers": [...],
 /// "max_initial_peers_range": 32, "shared_memory": true, "security": "DIR/NAME", "interfaces": [...], "discovery_servers": ["IP:PORT"],
-/// "udp_max_message_size": 8192, "partitions": ["region/west"]};
+/// "udp_max_message_size": 8192, "partitions": ["region/west"], "private_reply_topics": true};
 /// missing fields
 /// keep their defaults; a relative security folder is relative to the config file.
 Result<DdsConfig> LoadDdsConfig(const std::string& path);
