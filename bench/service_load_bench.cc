@@ -3,7 +3,7 @@
 // thread, as N robots would be — sending requests back to back for CAIRN_LOAD_SECONDS (default
 // 20) each, and 16 clients paced at 25, 100 and 200 requests/s each (BM_PathPaced). Per run: queries/s, round trip p50 / p99 / p99.9, lost replies (calls that timed out)
 // and unexpected ones (a second reply to one request, counted by the client), and, in the same
-// run, the embedded handler's own time for the same request. Path queries on the bundled runway
+// run, the embedded handler's own time for the same request and cairnd's CPU time per query. Path queries on the bundled runway
 // use cairnd's prepared graph; stewart_check is the bundled example. The UDP-only runs (cairnd
 // --no-shm, clients without shared memory) split the transport's share.
 #include <benchmark/benchmark.h>
@@ -13,8 +13,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 #include "cairn/services/dds_client.h"
 #include "cairn/services/handlers.h"
@@ -33,6 +35,22 @@ constexpr int kDomain = 229;
 double Seconds() {
   const char* s = std::getenv("CAIRN_LOAD_SECONDS");
   return s ? std::max(0.5, std::atof(s)) : 20.0;
+}
+
+// CPU time [s] process `pid` has used so far (user + system, from /proc/PID/stat).
+double CpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t after_name = text.rfind(')');
+  if (after_name == std::string::npos) return 0;
+  std::istringstream fields(text.substr(after_name + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {  // fields 14 and 15: utime, stime in ticks
+    if (i == 14) utime = std::atof(field.c_str());
+    if (i == 15) stime = std::atof(field.c_str());
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 double Percentile(std::vector<double>& v, double p) {
@@ -116,7 +134,9 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, Load l
   const double seconds = Seconds();
   std::vector<std::vector<double>> us(clients);
   std::vector<int> lost(clients, 0), failed(clients, 0);
+  double server_cpu = 0;
   for (auto _ : state) {
+    const double cpu_before = CpuSeconds(server.pid());
     std::atomic<bool> go{false};
     std::vector<std::thread> threads;
     for (int c = 0; c < clients; ++c)
@@ -142,6 +162,7 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, Load l
       });
     go = true;
     for (auto& t : threads) t.join();
+    server_cpu = CpuSeconds(server.pid()) - cpu_before;
   }
   std::vector<double> all;
   int lost_total = 0, failed_total = 0;
@@ -161,6 +182,8 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, Load l
   state.counters["not_ok"] = failed_total;
   state.counters["unexpected"] = static_cast<double>(unexpected);
   state.counters["embedded_us"] = EmbeddedMicros<Q>(request);
+  // cairnd's own CPU per answered query (both its cores' time; the clients' is not in it).
+  state.counters["cairnd_cpu_us"] = all.empty() ? 0 : server_cpu * 1e6 / static_cast<double>(all.size());
   pool.clear();
   server.Stop(SIGTERM, 10s);
 }
