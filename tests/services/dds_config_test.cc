@@ -9,9 +9,12 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fstream>
+#include <random>
+#include <sstream>
 #include <unistd.h>
 
 #include "detail/participant.h"
+#include "detail/reply_routes.h"
 
 namespace cairn::services {
 namespace {
@@ -131,6 +134,27 @@ TEST(DdsConfig, DiscoveryServersTakeAnOptionalGuidPrefix) {
   EXPECT_EQ(servers.back().guidPrefix.value[0], 0xb7);
   EXPECT_EQ(servers.back().guidPrefix.value[11], 0x76);
   EXPECT_EQ(servers.back().metatrafficUnicastLocatorList.begin()->port, 11812u);
+}
+
+// cairnd names clients (queues, logs) and their reply topics from the GUID prefix of the request:
+// the name is Fast DDS's own spelling, written without a stream, and the topic the client reads is
+// the one cairnd writes (both sides derive it from the same prefix).
+TEST(ReplyTopics, ClientNamesAreFastDdsSpellingAndTopicsTheSameDigits) {
+  std::mt19937 random(7);
+  for (int n = 0; n < 200; ++n) {
+    eprosima::fastrtps::rtps::GuidPrefix_t prefix;
+    for (auto& byte : prefix.value) byte = static_cast<eprosima::fastrtps::rtps::octet>(random() % 256);
+    std::ostringstream fast_dds;
+    fast_dds << prefix;
+    const std::string name = detail::ReplyRoutes::ClientOf(prefix);
+    ASSERT_EQ(name, fast_dds.str());
+    std::string digits;
+    for (char c : name)
+      if (c != '.') digits += c;
+    EXPECT_EQ(detail::PrivateReplyTopic("path", prefix), "cairn/path/reply/" + digits);
+  }
+  EXPECT_EQ(detail::PrivateReplyTopic("stewart_check", eprosima::fastrtps::rtps::GuidPrefix_t()),
+            "cairn/stewart_check/reply/000000000000000000000000");
 }
 
 }  // namespace

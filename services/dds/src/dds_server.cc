@@ -81,10 +81,12 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           }
           served.fetch_add(1);
         };
-        std::ostringstream key;
-        key << request_identity.writer_guid() << '/' << query << '/' << sample.id();
+        // A resend is the same request writer (participant and entity) with the same id.
+        std::string key = client + '/';
+        for (const auto byte : request_identity.writer_guid().entityId.value) key += std::to_string(byte) + '.';
+        key += query + '/' + sample.id();
         const auto received = std::chrono::steady_clock::now();  // deadlines count queueing too
-        const auto admitted = Enqueue(client, key.str(), [handler, send, sample, received]() mutable {
+        const auto admitted = Enqueue(client, key, [handler, send, sample, received]() mutable {
           RepIdl reply = handler(sample, received);
           send(reply);
         });

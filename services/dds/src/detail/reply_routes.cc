@@ -59,15 +59,24 @@ ReplyRoutes::ReplyRoutes(dds::DomainParticipant* participant, dds::Publisher* pu
       publisher_(publisher),
       query_(std::move(query)),
       type_name_(std::move(type_name)),
+      shared_name_("cairn/" + query_ + "/reply"),
       client_topics_(client_topics) {}
 
 // The writers go with the participant (delete_contained_entities); only listeners are ours.
 ReplyRoutes::~ReplyRoutes() = default;
 
+// Spelled as Fast DDS's operator<< spells it ("01.0f.a5.96.…"), without a stream: this runs twice
+// per request.
 std::string ReplyRoutes::ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
-  std::ostringstream out;
-  out << prefix;
-  return out.str();
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(3 * eprosima::fastrtps::rtps::GuidPrefix_t::size);
+  for (size_t i = 0; i < eprosima::fastrtps::rtps::GuidPrefix_t::size; ++i) {
+    if (i > 0) out += '.';
+    out += kHex[prefix.value[i] >> 4];
+    out += kHex[prefix.value[i] & 15];
+  }
+  return out;
 }
 
 bool ReplyRoutes::Init(dds::Topic* shared_topic) {
@@ -178,11 +187,10 @@ void ReplyRoutes::Sweep() {
 ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix,
                                     std::chrono::milliseconds match_wait) {
   const std::string client = ClientOf(prefix);
-  const std::string shared_name = "cairn/" + query_ + "/reply";
   std::unique_lock<std::mutex> lock(mutex_);
   if (!client_topics_) {  // the shared topic only; the client may not have matched it yet either
     changed_.wait_for(lock, match_wait, [&] { return shared_readers_.count(client) > 0; });
-    return Route(nullptr, "", shared_, shared_name, shared_readers_.count(client) > 0);
+    return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
   }
   // Looked up again after every unlock: a sweep may have retired the topic meanwhile.
   auto own_matched = [&] {
@@ -192,10 +200,10 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
   auto own = [&] {
     auto& t = clients_.at(client);
     ++t.in_use;
-    return Route(this, client, t.writer, t.topic->get_name(), own_matched());
+    return Route(this, client, t.writer, &t.topic->get_name(), own_matched());
   };
   auto shared = [&] {
-    return Route(nullptr, "", shared_, shared_name, shared_readers_.count(client) > 0);
+    return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
   };
   if (own_matched()) return own();
   if (shared_only_.count(client) && shared_readers_.count(client)) return shared();
@@ -211,7 +219,7 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
       shared_only_.insert(client);
       spdlog::debug(
           "{}: {}'s reader of its own reply topic not matched after {} ms; answering it on {}",
-          query_, client, match_wait.count(), shared_name);
+          query_, client, match_wait.count(), shared_name_);
     }
     return shared();
   }

@@ -35,23 +35,23 @@ class ReplyRoutes {
     Route& operator=(Route&&) = delete;
     ~Route();
     eprosima::fastdds::dds::DataWriter* writer() const { return writer_; }
-    const std::string& topic() const { return topic_; }
+    const std::string& topic() const { return *topic_; }
     /// False if no reader of the requesting client was matched within the wait.
     bool matched() const { return matched_; }
 
    private:
     friend class ReplyRoutes;
     Route(ReplyRoutes* owner, std::string client, eprosima::fastdds::dds::DataWriter* writer,
-          std::string topic, bool matched)
+          const std::string* topic, bool matched)
         : owner_(owner),
           client_(std::move(client)),
           writer_(writer),
-          topic_(std::move(topic)),
+          topic_(topic),
           matched_(matched) {}
     ReplyRoutes* owner_;  // null for the shared writer, which is never retired
     std::string client_;
     eprosima::fastdds::dds::DataWriter* writer_;
-    std::string topic_;
+    const std::string* topic_;  // the topic's own name: lives while the Route holds the writer
     bool matched_;
   };
 
@@ -104,7 +104,7 @@ class ReplyRoutes {
 
   eprosima::fastdds::dds::DomainParticipant* participant_;
   eprosima::fastdds::dds::Publisher* publisher_;
-  const std::string query_, type_name_;
+  const std::string query_, type_name_, shared_name_;
   const bool client_topics_;
   eprosima::fastdds::dds::DataWriter* shared_ = nullptr;
   std::unique_ptr<Watch> shared_watch_;
