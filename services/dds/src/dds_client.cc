@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -54,7 +55,9 @@ class Endpoint : public dds::DataReaderListener {
     rep_type_.reset(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
     if (!topics.request || !topics.reply) return false;
-    writer_ = pub->create_datawriter(topics.request, detail::RequestReplyWriterQos());
+    shared_topic_ = topics.reply->get_name();  // before the readers: their matched events read it
+    writer_ = pub->create_datawriter(topics.request, detail::RequestReplyWriterQos(), &request_watch_,
+                                     dds::StatusMask::publication_matched());
     // Our own reply topic (docs/design.md, "Reply topics"), where cairnd answers once it has
     // matched our reader there, and the shared one, where it answers until then, or for good if
     // that never happens (seen after a Fast DDS 2.9 Discovery Server restart: endpoints cairnd
@@ -93,37 +96,37 @@ class Endpoint : public dds::DataReaderListener {
     });
   }
 
-  /// cairnd's request readers our writer reaches, and its reply writers our reader hears.
-  struct Matches {
-    dds::PublicationMatchedStatus requests;
-    dds::SubscriptionMatchedStatus replies;
-    dds::SubscriptionMatchedStatus shared_replies;  // of the shared topic (= replies without our own)
-    /// Grows whenever a cairnd request reader or shared reply writer is matched: total counts
-    /// never fall. The writer of our own reply topic is made by cairnd when our first request
-    /// arrives, so its match is no news of a new cairnd and no reason to resend.
-    long so_far() const { return static_cast<long>(requests.total_count) + shared_replies.total_count; }
-    /// A cairnd hears our requests, and we hear its replies (on the shared topic until our first
-    /// request has made cairnd a writer of our own).
-    bool ready() const {
-      return requests.current_count > 0 && (shared_replies.current_count > 0 || replies.current_count > 0);
+  // How many cairnd request readers our writer reaches and reply writers our readers hear, kept
+  // from the endpoints' matched events, so that a call reads no DDS status and a waiting call
+  // learns of a new match at once.
+  void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& status) override {
+    const bool shared = reader->get_topicdescription()->get_name() == shared_topic_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      (shared ? shared_writers_ : own_writers_) = status.current_count;
+      // Our own topic's writer is made by cairnd when our first request arrives: its match is no
+      // news of a new cairnd, and no reason to resend.
+      if (shared && status.current_count_change > 0) ++news_;
     }
-  };
-  Matches CurrentMatches() {
-    Matches m;
-    writer_->get_publication_matched_status(m.requests);
-    reader_->get_subscription_matched_status(m.replies);
-    if (shared_reader_) shared_reader_->get_subscription_matched_status(m.shared_replies);
-    return m;
+    cv_.notify_all();
+  }
+  void RequestReadersMatched(const dds::PublicationMatchedStatus& status) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      request_readers_ = status.current_count;
+      if (status.current_count_change > 0) ++news_;
+    }
+    cv_.notify_all();
   }
 
+  /// A cairnd hears our requests, and we hear its replies (on the shared topic until our first
+  /// request has made cairnd a writer of our own). Under mutex_.
+  bool Ready() const { return request_readers_ > 0 && (shared_writers_ > 0 || own_writers_ > 0); }
 
   bool WaitMatched(Clock::time_point deadline) {
     if (!writer_ || !reader_) return false;
-    while (Clock::now() < deadline) {
-      if (CurrentMatches().ready()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return false;
+    std::unique_lock<std::mutex> lock(mutex_);
+    return cv_.wait_until(lock, deadline, [&] { return Ready(); });
   }
 
   Result<RepIdl> Call(ReqIdl request, std::chrono::milliseconds timeout) {
@@ -144,32 +147,23 @@ class Endpoint : public dds::DataReaderListener {
     // lease runs out. So: resend at once when a new cairnd endpoint is matched, and otherwise
     // on a backoff capped at kMaxResend, so a server found late in a long timeout still hears.
     constexpr auto kMaxResend = std::chrono::milliseconds(4000);
-    constexpr auto kMatchPoll = std::chrono::milliseconds(100);
     auto resend = std::chrono::milliseconds(1000);
     std::optional<RepIdl> result;
     std::string error;
     while (!result) {
       lock.unlock();
       const bool written = writer_->write(&request);
-      const Matches at_write = CurrentMatches();
-      const long matches_at_write = at_write.so_far();
-      spdlog::debug("request '{}' written to {} cairnd readers ({} ever); replies from {} writers ({} ever)", id,
-                    at_write.requests.current_count, at_write.requests.total_count,
-                    at_write.replies.current_count, at_write.replies.total_count);
       lock.lock();
+      const long news_at_write = news_;
+      spdlog::debug("request '{}' written to {} cairnd readers; replies from {} shared and {} own writers", id,
+                    request_readers_, shared_writers_, own_writers_);
       if (!written) {
         error = "DDS write of the request failed";
         break;
       }
       const auto next_write = std::min(deadline, Clock::now() + resend);
-      bool rematched = false;
-      while (!replies_.count(id) && !rematched && Clock::now() < next_write) {
-        cv_.wait_until(lock, std::min(next_write, Clock::now() + kMatchPoll),
-                       [&] { return replies_.count(id) > 0; });
-        lock.unlock();
-        rematched = CurrentMatches().so_far() != matches_at_write;
-        lock.lock();
-      }
+      cv_.wait_until(lock, next_write, [&] { return replies_.count(id) > 0 || news_ != news_at_write; });
+      const bool rematched = news_ != news_at_write;
       if (auto it = replies_.find(id); it != replies_.end()) {
         result = it->second;
       } else if (Clock::now() >= deadline) {
@@ -193,6 +187,17 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
   dds::DataReader* shared_reader_ = nullptr;  // beside reader_ when that is our own topic's
+  std::string shared_topic_;                   // its name
+  struct RequestWatch : public dds::DataWriterListener {
+    explicit RequestWatch(Endpoint* e) : endpoint(e) {}
+    void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
+      endpoint->RequestReadersMatched(status);
+    }
+    Endpoint* endpoint;
+  } request_watch_{this};
+  // Under mutex_: current matched counts, and how often a cairnd endpoint has been matched.
+  int request_readers_ = 0, shared_writers_ = 0, own_writers_ = 0;
+  long news_ = 0;
   std::once_flag init_once_;
   bool ok_ = false;  // set once, under init_once_
   std::mutex mutex_;
