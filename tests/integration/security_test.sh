@@ -2,7 +2,8 @@
 # DDS Security end to end: `cairn security init`, cairnd and clients with --security, real
 # processes, bounded in time.
 #   security_test.sh CAIRN CAIRND SOURCE_DIR CASE
-# local:     one machine, loopback profile: roles allowed and refused, an intruder without
+# local:     one machine, loopback profile: roles allowed and refused (and an operator whose
+#            permissions predate reply topics per client, answered on the shared one), an intruder without
 #            credentials and one from another CA get nothing
 # refusals:  cairnd refuses to start on a missing file, a certificate of another CA, a tampered
 #            permissions document, a key of another participant, an expired or not yet valid
@@ -50,6 +51,18 @@ case $CASE in
     query "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/sec/operator" "$PATH_REQUEST" ||
       fail "operator query: $(cat "$WORK/q.err")"
     grep -q '"status": "OK"' "$WORK/q.json" || fail "operator query not OK: $(head -c 300 "$WORK/q.json")"
+    # An operator whose permissions were issued before reply topics per client (cairn/*/reply but
+    # not cairn/*/reply/*) is refused its own reply topic and answered on the shared one.
+    cp -r "$WORK/sec/operator" "$WORK/old-operator"
+    grep -q '<topic>cairn/\*/reply/\*</topic>' "$WORK/old-operator/permissions.xml" || fail "no per-client reply topics granted"
+    sed -i '\|<topic>cairn/\*/reply/\*</topic>|d' "$WORK/old-operator/permissions.xml"
+    openssl smime -sign -text -in "$WORK/old-operator/permissions.xml" -out "$WORK/old-operator/permissions.p7s" \
+      -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
+    query env CAIRN_LOG_LEVEL=debug "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/old-operator" \
+      "$PATH_REQUEST" || fail "operator with older permissions: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "older-permissions query not OK: $(head -c 300 "$WORK/q.json")"
+    grep -q "replies of path on the shared topic only" "$WORK/q.err" ||
+      fail "the older permissions granted a reply topic of its own: $(grep -i reply "$WORK/q.err" | head -5)"
     query "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
       fail "operator crater publication: $(cat "$WORK/q.err")"
     query "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/sec/viewer" "$PATH_REQUEST" ||
