@@ -1201,24 +1201,37 @@ TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
 // gone, so clients that come and go leave no writers behind.
 TEST_F(CairndTest, AClientsReplyTopicIsRetiredWhenItLeaves) {
   StartServer({"--log-level", "debug"});
-  auto leaving = Client(), staying = Client();
-  ASSERT_TRUE(leaving->WaitForServer(15s) && staying->WaitForServer(15s));
-  auto path = leaving->Call<PathQuery>(Request("before-leaving", {0, 0}, {10, 0}, 0.5), 15s);
-  ASSERT_TRUE(path && path->status == QueryStatus::kOk);
-  ASSERT_TRUE(server_.WaitForOutput("reply 'before-leaving' written on ", 5s));
-  // "path: reply topic cairn/path/reply/HEX made for CLIENT": the leaving client's name.
-  const std::string log = server_.output();
-  const size_t made = log.find(" made for ");
-  ASSERT_NE(made, std::string::npos) << log;
-  const std::string name = log.substr(made + 10, log.find('\n', made) - made - 10);
-  leaving.reset();
-  bool retired = false;
-  for (int i = 0; i < 20 && !retired; ++i) {  // the next request after the client's reader is gone sweeps
+  auto staying = Client();
+  ASSERT_TRUE(staying->WaitForServer(15s));
+  // Clients that come, ask once and go, one after another: cairnd's log names each one's topic as
+  // it makes it ("path: reply topic cairn/path/reply/HEX made for CLIENT").
+  constexpr int kLeaving = 8;
+  std::vector<std::string> names;
+  for (int c = 0; c < kLeaving; ++c) {
+    auto leaving = Client();
+    ASSERT_TRUE(leaving->WaitForServer(15s));
+    const std::string id = "before-leaving-" + std::to_string(c);
+    auto path = leaving->Call<PathQuery>(Request(id, {0, 0}, {10, 0}, 0.5), 15s);
+    ASSERT_TRUE(path && path->status == QueryStatus::kOk) << id;
+    ASSERT_TRUE(server_.WaitForOutput("reply '" + id + "' written on ", 5s));
+    const std::string log = server_.output();
+    size_t made = 0;
+    for (int k = 0; k <= c; ++k) made = log.find(" made for ", made + 1);
+    ASSERT_NE(made, std::string::npos) << log;
+    names.push_back(log.substr(made + 10, log.find('\n', made) - made - 10));
+  }
+  auto all_retired = [&] {
+    const std::string log = server_.output();
+    return std::all_of(names.begin(), names.end(),
+                       [&](const std::string& n) { return log.find("reply topic of " + n + " retired") != std::string::npos; });
+  };
+  // The next request after a client's reader is gone sweeps.
+  for (int i = 0; i < 20 && !all_retired(); ++i) {
     auto other = staying->Call<PathQuery>(Request("staying-" + std::to_string(i), {0, 0}, {10, 0}, 0.5), 15s);
     ASSERT_TRUE(other && other->status == QueryStatus::kOk);
-    retired = server_.WaitForOutput("reply topic of " + name + " retired", 500ms);
+    std::this_thread::sleep_for(200ms);
   }
-  EXPECT_TRUE(retired) << server_.output();
+  EXPECT_TRUE(all_retired()) << server_.output();
   // The staying client keeps its topic.
   auto after = staying->Call<PathQuery>(Request("after-retiring", {0, 0}, {10, 0}, 0.5), 15s);
   ASSERT_TRUE(after && after->status == QueryStatus::kOk);
