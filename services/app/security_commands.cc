@@ -44,7 +44,7 @@ const std::vector<Role>& Roles() {
       {"sensor",
        {"cairn/sensors/pointcloud", "cairn/sensors/stereo", "cairn/sensors/ultrasonic", "cairn/sensors/skin",
         "cairn/sensors/track_points"},
-       {"cairn/sensors/ack"}},
+       {"cairn/sensors/ack", "cairn/sensors/ack/*"}},
       {"viewer",
        {"cairn/*/request"},
        {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack", "cairn/tracks"}},

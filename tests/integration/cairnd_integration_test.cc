@@ -1005,6 +1005,51 @@ TEST_F(CairndTest, AResentSampleIsAcknowledgedAgainButLoggedOnce) {
   EXPECT_EQ(log->samples.size(), 3u);
 }
 
+// Sensor acknowledgements go on the sending client's own topic (cairn/sensors/ack/<its GUID
+// prefix>) once cairnd has made it off its listener thread and matched it — on the shared topic
+// until then — so one sensor client does not receive every other one's acknowledgements.
+TEST_F(CairndTest, SensorAcknowledgementsGoToTheSendersOwnTopic) {
+  StartServer({"--empty", "--log-level", "debug"});
+  auto a = Client(), b = Client();
+  ASSERT_TRUE(a->WaitForSensorReaders("pointcloud", 1, 10s));
+  ASSERT_TRUE(b->WaitForSensorReaders("pointcloud", 1, 10s));
+  const auto stream = MapStream(3);
+  const SensorSample& s = stream[0].second;
+  ASSERT_EQ(s.kind, SampleKind::kCloud);
+  auto topic_of = [&](const std::string& id) {
+    const std::string log = server_.output();
+    const size_t at = log.find("ack of '" + id + "' written on ");
+    if (at == std::string::npos) return std::string();
+    const size_t from = at + id.size() + 21;  // past "ack of 'ID' written on "
+    return log.substr(from, log.find('\n', from) - from);
+  };
+  for (DdsClient* client : {a.get(), b.get()}) {
+    const std::string who = client == a.get() ? "a" : "b";
+    std::string last;
+    for (int k = 0; k < 20; ++k) {
+      const std::string id = who + std::to_string(k);
+      ASSERT_TRUE(client->PublishCloud(id, s.t, s.cloud).ok());
+      auto ack = client->WaitAck(id, 15s);
+      ASSERT_TRUE(ack && ack->accepted) << id;
+      ASSERT_TRUE(server_.WaitForOutput("ack of '" + id + "' written on ", 5s));
+      last = topic_of(id);
+      if (last.rfind("cairn/sensors/ack/", 0) == 0) break;
+      std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_EQ(last.rfind("cairn/sensors/ack/", 0), 0u) << who << "'s acknowledgements stayed on " << last;
+  }
+  // A client's first acknowledgement is always on the shared topic: its own is made after it.
+  EXPECT_EQ(topic_of("a0"), kSensorAckTopic);
+  EXPECT_EQ(topic_of("b0"), kSensorAckTopic);
+  // Each client's own topic is its own.
+  const std::string log = server_.output();
+  std::set<std::string> own_topics;
+  for (size_t at = log.find("written on cairn/sensors/ack/"); at != std::string::npos;
+       at = log.find("written on cairn/sensors/ack/", at + 1))
+    own_topics.insert(log.substr(at + 11, 42));
+  EXPECT_EQ(own_topics.size(), 2u);
+}
+
 // UDP only (--no-shm, shared_memory = false): Fast DDS 2.9's shared-memory transport can crash a
 // surviving peer when the other side dies by kill -9 (eProsima/Fast-DDS#3759, fixed in 2.10);
 // this test is about cairnd's log, not about that transport (CI saw one SIGSEGV here).

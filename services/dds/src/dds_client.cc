@@ -237,6 +237,8 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     // matched the endpoints made for reply topics of their own (Hosts.DiscoveryServer failed three
     // runs of three; with the shared topics, it passes), cf. eProsima/Fast-DDS#5872.
     private_replies = config.private_reply_topics && config.discovery_servers.empty();
+    // Set before any reader exists: the listener threads read it.
+    if (private_replies) own_ack_topic = detail::ClientTopicName(kSensorAckTopic, participant->guid().guidPrefix);
     // A query's request writer and reply reader are made on its first use (Endpoint<Q>()), as a
     // ROS 2 node creates only the clients it uses: a reply reader receives every reply cairnd
     // writes on its topic, so one for every query would make each client receive (and drop)
@@ -268,7 +270,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
       store();
       cv.notify_all();
     };
-    if (topic == kSensorAckTopic) {
+    if (topic == kSensorAckTopic || (!own_ack_topic.empty() && topic == own_ack_topic)) {
       detail::TakeEach<proto::SensorAck>(reader, [&](const proto::SensorAck& a) {
         keep([&] {
           // Another client's answer (the same sample id from another writer) is not ours.
@@ -335,7 +337,8 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::TypeSupport ack_type{new proto::SensorAckPubSubType()};
   dds::TypeSupport stereo_type{new proto::StereoSamplePubSubType()};
   std::map<std::string, dds::DataWriter*> sensor_writers;
-  dds::DataReader* ack_reader = nullptr;
+  dds::DataReader* ack_reader = nullptr;  // of the shared topic
+  std::string own_ack_topic;              // cairn/sensors/ack/<our GUID prefix>; fixed at Init
   std::map<std::string, DdsClient::Ack> acks;
   std::set<std::string> own_sensor_writers;  // GUIDs (guarded by mutex)
 
@@ -351,6 +354,13 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
       ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
       if (!ack_reader) {
         return Error{"cannot create the acknowledgement reader"};
+      }
+      // cairnd acknowledges on our own topic once it has made and matched it, and on the shared
+      // one until then (docs/design.md, "Reply topics").
+      if (private_replies) {
+        if (auto* own = participant->create_topic(own_ack_topic, ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT)) {
+          if (!subscriber->create_datareader(own, q, this)) participant->delete_topic(own);
+        }
       }
     }
     type.register_type(participant);

@@ -13,6 +13,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/common/WriteParams.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -53,9 +54,9 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     dds::TypeSupport req_type(new ReqPubSub()), rep_type(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type, rep_type);
     if (!topics.request || !topics.reply) return false;
-    reply_routes.push_back(std::make_unique<detail::ReplyRoutes>(participant, publisher, query,
-                                                                 rep_type.get_type_name(),
-                                                                 options.dds.discovery_servers.empty()));
+    reply_routes.push_back(std::make_unique<detail::ReplyRoutes>(
+        participant, publisher, topics.reply->get_name(), rep_type.get_type_name(),
+        options.dds.discovery_servers.empty(), detail::RequestReplyWriterQos()));
     detail::ReplyRoutes* routes = reply_routes.back().get();
     if (!routes->Init(topics.reply)) return false;
     auto drain = [this, routes, handler, reject, query](dds::DataReader* reader) {
@@ -154,7 +155,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         // lossy link) gets the same acknowledgement again; it is not logged or applied twice.
         const std::string key = sample.sample_id().empty() ? std::string() : AckKey(info, sample.sample_id());
         if (auto cached = RecentAck(key)) {
-          ack_writer->write(&*cached);
+          WriteAck(info, *cached);
           return;
         }
         Result<uint64_t> seq = Error{};
@@ -174,7 +175,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         ack.message(seq ? "accepted" : seq.message());
         if (!seq) spdlog::warn("{}: sample '{}' rejected: {}", name, sample.sample_id(), seq.message());
         RememberAck(key, ack);
-        ack_writer->write(&ack);
+        WriteAck(info, ack);
         if (seq) PublishMapUpdate(*seq);
       });
     };
@@ -245,9 +246,16 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     if (!ack_topic || !upd_topic) return false;
     dds::DataWriterQos ack_qos = detail::RequestReplyWriterQos();
     ack_qos.history().depth = 1000;
-    ack_writer = publisher->create_datawriter(ack_topic, ack_qos);
+    // Acknowledgements go on the sensor client's own topic, as replies do (docs/design.md,
+    // "Reply topics"), but they are written on the listener thread, which must not wait for
+    // discovery: an ack goes on the shared topic until the client's own is made (by the
+    // ack-topic thread) and matched.
+    ack_routes = std::make_unique<detail::ReplyRoutes>(participant, publisher, kSensorAckTopic,
+                                                       ack_type.get_type_name(),
+                                                       options.dds.discovery_servers.empty(), ack_qos);
     map_updates_writer = publisher->create_datawriter(upd_topic, ack_qos);
-    if (!ack_writer || !map_updates_writer) return false;
+    if (!ack_routes->Init(ack_topic) || !map_updates_writer) return false;
+    ack_topic_maker = std::thread([this] { MakeAckTopics(); });
     return AddEndpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType>(
                "map",
                [this](const proto::MapRequest& r, std::chrono::steady_clock::time_point) {
@@ -527,6 +535,11 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     cancel_builds = true;  // a background graph build stops at its next check
     prepare_cv.notify_all();
     if (preparer.joinable()) preparer.join();
+    {
+      std::lock_guard<std::mutex> lock(ack_topic_mutex);  // no lost wake-up of the maker
+    }
+    ack_topic_cv.notify_all();
+    if (ack_topic_maker.joinable()) ack_topic_maker.join();
     if (participant) {
       // Readers first, so no listener callback runs while the rest goes away.
       for (auto* r : readers_) subscriber->delete_datareader(r);
@@ -559,7 +572,42 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};
   dds::DataWriter* craters_ack_writer = nullptr;
   dds::TypeSupport updates_type{new proto::MapUpdatePubSubType()};
-  dds::DataWriter* ack_writer = nullptr;
+  std::unique_ptr<detail::ReplyRoutes> ack_routes;  // outlives the participant
+  // Makes sensor clients' own acknowledgement topics off the listener thread.
+  std::thread ack_topic_maker;
+  std::mutex ack_topic_mutex;
+  std::condition_variable ack_topic_cv;
+  std::deque<eprosima::fastrtps::rtps::GuidPrefix_t> ack_topics_wanted;
+
+  void WriteAck(const dds::SampleInfo& info, proto::SensorAck& ack) {
+    const auto& client = info.sample_identity.writer_guid().guidPrefix;
+    bool made = true;
+    const auto route = ack_routes->Now(client, &made);
+    route.writer()->write(&ack);
+    spdlog::debug("ack of '{}' written on {}", ack.sample_id(), route.topic());
+    if (!made) {
+      {
+        std::lock_guard<std::mutex> lock(ack_topic_mutex);
+        if (std::find(ack_topics_wanted.begin(), ack_topics_wanted.end(), client) == ack_topics_wanted.end())
+          ack_topics_wanted.push_back(client);
+      }
+      ack_topic_cv.notify_one();
+    }
+  }
+
+  void MakeAckTopics() {
+    for (;;) {
+      eprosima::fastrtps::rtps::GuidPrefix_t client;
+      {
+        std::unique_lock<std::mutex> lock(ack_topic_mutex);
+        ack_topic_cv.wait(lock, [this] { return cancel_builds.load() || !ack_topics_wanted.empty(); });
+        if (cancel_builds) return;
+        client = ack_topics_wanted.front();
+        ack_topics_wanted.pop_front();
+      }
+      ack_routes->Make(client);
+    }
+  }
   dds::DataWriter* map_updates_writer = nullptr;
   std::vector<dds::DataReader*> readers_;
   std::vector<std::unique_ptr<detail::ReplyRoutes>> reply_routes;  // one per query; outlive the participant

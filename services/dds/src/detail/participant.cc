@@ -243,14 +243,18 @@ QueryTopics CreateQueryTopics(dds::DomainParticipant* participant, const std::st
           participant->create_topic("cairn/" + query + "/reply", reply_type.get_type_name(), dds::TOPIC_QOS_DEFAULT)};
 }
 
-std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
+std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
   static constexpr char kHex[] = "0123456789abcdef";
-  std::string topic = "cairn/" + query + "/reply/";
+  std::string topic = shared_topic + "/";
   for (const auto byte : client.value) {
     topic += kHex[byte >> 4];
     topic += kHex[byte & 15];
   }
   return topic;
+}
+
+std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
+  return ClientTopicName("cairn/" + query + "/reply", client);
 }
 
 }  // namespace cairn::services::detail

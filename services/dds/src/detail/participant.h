@@ -58,6 +58,9 @@ QueryTopics CreateQueryTopics(eprosima::fastdds::dds::DomainParticipant* partici
 /// as 24 hex digits>. cairnd writes a client's replies there, so each reply reaches only the
 /// client that asked (docs/design.md, "Reply topics").
 std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
+/// `shared_topic`/<the client's GUID prefix as 24 hex digits>: a client's own topic beside a shared
+/// one (replies: PrivateReplyTopic; sensor acknowledgements: cairn/sensors/ack/<prefix>).
+std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
 
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();

@@ -54,12 +54,13 @@ ReplyRoutes::Route::~Route() {
 }
 
 ReplyRoutes::ReplyRoutes(dds::DomainParticipant* participant, dds::Publisher* publisher,
-                         std::string query, std::string type_name, bool client_topics)
+                         std::string shared_topic, std::string type_name, bool client_topics,
+                         const dds::DataWriterQos& qos)
     : participant_(participant),
       publisher_(publisher),
-      query_(std::move(query)),
+      shared_name_(std::move(shared_topic)),
       type_name_(std::move(type_name)),
-      shared_name_("cairn/" + query_ + "/reply"),
+      qos_(qos),
       client_topics_(client_topics) {}
 
 // The writers go with the participant (delete_contained_entities); only listeners are ours.
@@ -81,9 +82,8 @@ std::string ReplyRoutes::ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& 
 
 bool ReplyRoutes::Init(dds::Topic* shared_topic) {
   shared_watch_ = std::make_unique<Watch>(this, "");
-  shared_ =
-      publisher_->create_datawriter(shared_topic, RequestReplyWriterQos(), shared_watch_.get(),
-                                    dds::StatusMask::publication_matched());
+  shared_ = publisher_->create_datawriter(shared_topic, qos_, shared_watch_.get(),
+                                          dds::StatusMask::publication_matched());
   return shared_ != nullptr;
 }
 
@@ -130,10 +130,9 @@ ReplyRoutes::ClientTopic* ReplyRoutes::ClientTopicOf(
   ClientTopic made;
   made.made = Clock::now();
   made.watch = std::make_unique<Watch>(this, client);
-  const std::string name = PrivateReplyTopic(query_, prefix);
+  const std::string name = ClientTopicName(shared_name_, prefix);
   made.topic = participant_->create_topic(name, type_name_, dds::TOPIC_QOS_DEFAULT);
-  made.writer = made.topic ? publisher_->create_datawriter(made.topic, RequestReplyWriterQos(),
-                                                           made.watch.get(),
+  made.writer = made.topic ? publisher_->create_datawriter(made.topic, qos_, made.watch.get(),
                                                            dds::StatusMask::publication_matched())
                            : nullptr;
   if (!made.writer) {
@@ -226,6 +225,30 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
   return clients_.count(client)
              ? own()
              : shared();  // nobody matched: written anyway, repaired if a reader comes
+}
+
+ReplyRoutes::Route ReplyRoutes::Now(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix,
+                                    bool* own_made) {
+  const std::string client = ClientOf(prefix);
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto own = clients_.find(client);
+  *own_made = !client_topics_ || own != clients_.end() || clients_.size() >= kMaxClientTopics;
+  auto r = readers_.find(client);
+  if (own != clients_.end() && r != readers_.end() && r->second.now > 0) {
+    ++own->second.in_use;
+    return Route(this, client, own->second.writer, &own->second.topic->get_name(), true);
+  }
+  return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
+}
+
+void ReplyRoutes::Make(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  bool sweep = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sweep = gone_ || Clock::now() - last_sweep_ > kSweepEvery;
+  }
+  if (sweep) Sweep();
+  ClientTopicOf(ClientOf(prefix), prefix);
 }
 
 }  // namespace cairn::services::detail

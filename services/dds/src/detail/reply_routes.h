@@ -58,12 +58,15 @@ class ReplyRoutes {
   /// Most client topics one query keeps at once; past it, replies go to the shared topic.
   static constexpr size_t kMaxClientTopics = 4096;
 
-  /// With `client_topics` false, every reply goes to the shared topic (discovery through a Fast DDS
+  /// Routes on shared topic `shared_topic` (cairn/<query>/reply, cairn/sensors/ack) and the
+  /// clients' own topics beside it (ClientTopicName), all written with `qos`. With
+  /// `client_topics` false, everything goes to the shared topic (discovery through a Fast DDS
   /// 2.9 Discovery Server, which once restarted no longer matches endpoints made for clients'
   /// own topics).
   ReplyRoutes(eprosima::fastdds::dds::DomainParticipant* participant,
-              eprosima::fastdds::dds::Publisher* publisher, std::string query,
-              std::string type_name, bool client_topics);
+              eprosima::fastdds::dds::Publisher* publisher, std::string shared_topic,
+              std::string type_name, bool client_topics,
+              const eprosima::fastdds::dds::DataWriterQos& qos);
   ~ReplyRoutes();
   ReplyRoutes(const ReplyRoutes&) = delete;
   ReplyRoutes& operator=(const ReplyRoutes&) = delete;
@@ -76,6 +79,13 @@ class ReplyRoutes {
   /// they discover each other only now — else the shared topic's if the client reads that.
   Route For(const eprosima::fastrtps::rtps::GuidPrefix_t& client,
             std::chrono::milliseconds match_wait);
+
+  /// Without waiting or making anything (for the listener thread): the client's own topic if its
+  /// reader there is matched, else the shared one. `*own_made` says whether the own topic exists;
+  /// if not, call Make(client) off that thread.
+  Route Now(const eprosima::fastrtps::rtps::GuidPrefix_t& client, bool* own_made);
+  /// Makes the client's own topic and its writer, if missing.
+  void Make(const eprosima::fastrtps::rtps::GuidPrefix_t& client);
 
   /// A participant as cairnd names its clients: its GUID prefix as Fast DDS prints it.
   static std::string ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
@@ -104,7 +114,9 @@ class ReplyRoutes {
 
   eprosima::fastdds::dds::DomainParticipant* participant_;
   eprosima::fastdds::dds::Publisher* publisher_;
-  const std::string query_, type_name_, shared_name_;
+  const std::string shared_name_, type_name_;
+  const std::string& query_ = shared_name_;  // what log lines start with
+  const eprosima::fastdds::dds::DataWriterQos qos_;
   const bool client_topics_;
   eprosima::fastdds::dds::DataWriter* shared_ = nullptr;
   std::unique_ptr<Watch> shared_watch_;
