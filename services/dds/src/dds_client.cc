@@ -66,14 +66,12 @@ class Endpoint : public dds::DataReaderListener {
     // costs nothing while the own topic works.
     if (private_replies) {
       const std::string name = detail::PrivateReplyTopic(query, participant->guid().guidPrefix);
-      if (auto* own = participant->create_topic(name, rep_type_.get_type_name(), dds::TOPIC_QOS_DEFAULT)) {
-        reader_ = sub->create_datareader(own, detail::RequestReplyReaderQos(), this);
-        if (!reader_) participant->delete_topic(own);
-      }
+      reader_ = detail::CreateReaderOfNewTopic(participant, sub, name, rep_type_.get_type_name(),
+                                               detail::RequestReplyReaderQos(), this);
       if (!reader_) spdlog::debug("cannot read {}; replies of {} on the shared topic only", name, query);
     }
-    shared_reader_ = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
-    if (!reader_) reader_ = shared_reader_;
+    auto* shared_reader = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
+    if (!reader_) reader_ = shared_reader;
     if (writer_ && reader_) return true;
     refused_ = "DDS access control refused this participant cairn/" + query +
                "/request or /reply (its permissions document does not allow the query)";
@@ -186,8 +184,7 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
-  dds::DataReader* shared_reader_ = nullptr;  // beside reader_ when that is our own topic's
-  std::string shared_topic_;                   // its name
+  std::string shared_topic_;  // the shared reply topic's name (we read it beside our own)
   struct RequestWatch : public dds::DataWriterListener {
     explicit RequestWatch(Endpoint* e) : endpoint(e) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
@@ -358,9 +355,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
       // cairnd acknowledges on our own topic once it has made and matched it, and on the shared
       // one until then (docs/design.md, "Reply topics").
       if (private_replies) {
-        if (auto* own = participant->create_topic(own_ack_topic, ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT)) {
-          if (!subscriber->create_datareader(own, q, this)) participant->delete_topic(own);
-        }
+        detail::CreateReaderOfNewTopic(participant, subscriber, own_ack_topic, ack_type.get_type_name(), q, this);
       }
     }
     type.register_type(participant);

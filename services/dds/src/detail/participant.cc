@@ -243,14 +243,30 @@ QueryTopics CreateQueryTopics(dds::DomainParticipant* participant, const std::st
           participant->create_topic("cairn/" + query + "/reply", reply_type.get_type_name(), dds::TOPIC_QOS_DEFAULT)};
 }
 
-std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
+dds::DataReader* CreateReaderOfNewTopic(dds::DomainParticipant* participant, dds::Subscriber* subscriber,
+                                        const std::string& name, const std::string& type_name,
+                                        const dds::DataReaderQos& qos, dds::DataReaderListener* listener) {
+  auto* topic = participant->create_topic(name, type_name, dds::TOPIC_QOS_DEFAULT);
+  if (!topic) return nullptr;
+  auto* reader = subscriber->create_datareader(topic, qos, listener);
+  if (!reader) participant->delete_topic(topic);
+  return reader;
+}
+
+std::string PrefixDigits(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, char separator) {
   static constexpr char kHex[] = "0123456789abcdef";
-  std::string topic = shared_topic + "/";
-  for (const auto byte : client.value) {
-    topic += kHex[byte >> 4];
-    topic += kHex[byte & 15];
+  std::string out;
+  out.reserve(3 * eprosima::fastrtps::rtps::GuidPrefix_t::size);
+  for (size_t i = 0; i < eprosima::fastrtps::rtps::GuidPrefix_t::size; ++i) {
+    if (i > 0 && separator) out += separator;
+    out += kHex[prefix.value[i] >> 4];
+    out += kHex[prefix.value[i] & 15];
   }
-  return topic;
+  return out;
+}
+
+std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
+  return shared_topic + "/" + PrefixDigits(client, 0);
 }
 
 std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {

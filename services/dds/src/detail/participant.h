@@ -4,6 +4,8 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -58,9 +60,20 @@ QueryTopics CreateQueryTopics(eprosima::fastdds::dds::DomainParticipant* partici
 /// as 24 hex digits>. cairnd writes a client's replies there, so each reply reaches only the
 /// client that asked (docs/design.md, "Reply topics").
 std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
+/// A GUID prefix as hex digit pairs, `separator` between them (Fast DDS prints them with '.';
+/// 0: none).
+std::string PrefixDigits(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, char separator);
 /// `shared_topic`/<the client's GUID prefix as 24 hex digits>: a client's own topic beside a shared
 /// one (replies: PrivateReplyTopic; sensor acknowledgements: cairn/sensors/ack/<prefix>).
 std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
+
+/// A reader of topic `name` (type `type_name`, registered), made with the topic; null, and no
+/// topic left behind, when the participant refuses either (DDS access control).
+eprosima::fastdds::dds::DataReader* CreateReaderOfNewTopic(eprosima::fastdds::dds::DomainParticipant* participant,
+                                                           eprosima::fastdds::dds::Subscriber* subscriber,
+                                                           const std::string& name, const std::string& type_name,
+                                                           const eprosima::fastdds::dds::DataReaderQos& qos,
+                                                           eprosima::fastdds::dds::DataReaderListener* listener);
 
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();

@@ -66,18 +66,9 @@ ReplyRoutes::ReplyRoutes(dds::DomainParticipant* participant, dds::Publisher* pu
 // The writers go with the participant (delete_contained_entities); only listeners are ours.
 ReplyRoutes::~ReplyRoutes() = default;
 
-// Spelled as Fast DDS's operator<< spells it ("01.0f.a5.96.…"), without a stream: this runs twice
-// per request.
+// Fast DDS's spelling ("01.0f.a5.96.…"), without a stream: this runs twice per request.
 std::string ReplyRoutes::ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  std::string out;
-  out.reserve(3 * eprosima::fastrtps::rtps::GuidPrefix_t::size);
-  for (size_t i = 0; i < eprosima::fastrtps::rtps::GuidPrefix_t::size; ++i) {
-    if (i > 0) out += '.';
-    out += kHex[prefix.value[i] >> 4];
-    out += kHex[prefix.value[i] & 15];
-  }
-  return out;
+  return PrefixDigits(prefix, '.');
 }
 
 bool ReplyRoutes::Init(dds::Topic* shared_topic) {
@@ -121,7 +112,7 @@ ReplyRoutes::ClientTopic* ReplyRoutes::ClientTopicOf(
     if (clients_.size() >= kMaxClientTopics) {
       spdlog::warn(
           "{}: {} clients have reply topics of their own; replies to {} go to the shared topic",
-          query_, clients_.size(), client);
+          shared_name_, clients_.size(), client);
       return nullptr;
     }
   }
@@ -136,12 +127,12 @@ ReplyRoutes::ClientTopic* ReplyRoutes::ClientTopicOf(
                                                            dds::StatusMask::publication_matched())
                            : nullptr;
   if (!made.writer) {
-    spdlog::warn("{}: cannot create the writer of {}; replies to {} go to the shared topic", query_,
-                 name, client);
+    spdlog::warn("{}: cannot create the writer of {}; replies to {} go to the shared topic",
+                 shared_name_, name, client);
     if (made.topic) participant_->delete_topic(made.topic);
     return nullptr;
   }
-  spdlog::debug("{}: reply topic {} made for {}", query_, name, client);
+  spdlog::debug("{}: reply topic {} made for {}", shared_name_, name, client);
   std::lock_guard<std::mutex> lock(mutex_);
   return &(clients_[client] = std::move(made));
 }
@@ -175,7 +166,7 @@ void ReplyRoutes::Sweep() {
     publisher_->delete_datawriter(t.writer);
     participant_->delete_topic(t.topic);
     retired_.push_back(std::move(t.watch));
-    spdlog::debug("{}: reply topic of {} retired (its reader has gone)", query_, client);
+    spdlog::debug("{}: reply topic of {} retired (its reader has gone)", shared_name_, client);
   }
 }
 
@@ -189,27 +180,19 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
   std::unique_lock<std::mutex> lock(mutex_);
   if (!client_topics_) {  // the shared topic only; the client may not have matched it yet either
     changed_.wait_for(lock, match_wait, [&] { return shared_readers_.count(client) > 0; });
-    return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
+    return SharedRoute(client);
   }
   // Looked up again after every unlock: a sweep may have retired the topic meanwhile.
   auto own_matched = [&] {
     auto it = readers_.find(client);
     return it != readers_.end() && it->second.now > 0 && clients_.count(client) > 0;
   };
-  auto own = [&] {
-    auto& t = clients_.at(client);
-    ++t.in_use;
-    return Route(this, client, t.writer, &t.topic->get_name(), own_matched());
-  };
-  auto shared = [&] {
-    return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
-  };
+  auto own = [&] { return OwnRoute(client, own_matched()); };
+  auto shared = [&] { return SharedRoute(client); };
   if (own_matched()) return own();
   if (shared_only_.count(client) && shared_readers_.count(client)) return shared();
-  const bool sweep = gone_ || Clock::now() - last_sweep_ > kSweepEvery;
   lock.unlock();
-  if (sweep) Sweep();
-  const bool made = ClientTopicOf(client, prefix) != nullptr;
+  const bool made = Make(client, prefix);
   lock.lock();
   if (made) changed_.wait_for(lock, match_wait, own_matched);
   if (own_matched()) return own();
@@ -218,7 +201,7 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
       shared_only_.insert(client);
       spdlog::debug(
           "{}: {}'s reader of its own reply topic not matched after {} ms; answering it on {}",
-          query_, client, match_wait.count(), shared_name_);
+          shared_name_, client, match_wait.count(), shared_name_);
     }
     return shared();
   }
@@ -231,24 +214,36 @@ ReplyRoutes::Route ReplyRoutes::Now(const eprosima::fastrtps::rtps::GuidPrefix_t
                                     bool* own_made) {
   const std::string client = ClientOf(prefix);
   std::lock_guard<std::mutex> lock(mutex_);
-  auto own = clients_.find(client);
-  *own_made = !client_topics_ || own != clients_.end() || clients_.size() >= kMaxClientTopics;
+  const bool own = clients_.count(client) > 0;
+  *own_made = !client_topics_ || own || clients_.size() >= kMaxClientTopics;
   auto r = readers_.find(client);
-  if (own != clients_.end() && r != readers_.end() && r->second.now > 0) {
-    ++own->second.in_use;
-    return Route(this, client, own->second.writer, &own->second.topic->get_name(), true);
-  }
-  return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
+  if (own && r != readers_.end() && r->second.now > 0) return OwnRoute(client, true);
+  return SharedRoute(client);
 }
 
 void ReplyRoutes::Make(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  Make(ClientOf(prefix), prefix);
+}
+
+bool ReplyRoutes::Make(const std::string& client,
+                       const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
   bool sweep = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     sweep = gone_ || Clock::now() - last_sweep_ > kSweepEvery;
   }
   if (sweep) Sweep();
-  ClientTopicOf(ClientOf(prefix), prefix);
+  return ClientTopicOf(client, prefix) != nullptr;
+}
+
+ReplyRoutes::Route ReplyRoutes::OwnRoute(const std::string& client, bool matched) {
+  auto& t = clients_.at(client);
+  ++t.in_use;
+  return Route(this, client, t.writer, &t.topic->get_name(), matched);
+}
+
+ReplyRoutes::Route ReplyRoutes::SharedRoute(const std::string& client) {
+  return Route(nullptr, "", shared_, &shared_name_, shared_readers_.count(client) > 0);
 }
 
 }  // namespace cairn::services::detail

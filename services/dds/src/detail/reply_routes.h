@@ -104,6 +104,11 @@ class ReplyRoutes {
     bool ever = false;
   };
 
+  /// Make(prefix) for a client already named; false if its topic cannot be made.
+  bool Make(const std::string& client, const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
+  /// Under mutex_: the client's own writer (held by the Route), or the shared one.
+  Route OwnRoute(const std::string& client, bool matched);
+  Route SharedRoute(const std::string& client);
   void Matched(const std::string& owner, const std::string& reader_client, int change);
   void Release(const std::string& client);
   /// The client's topic, made if missing; null past kMaxClientTopics or if DDS refuses it.
@@ -115,7 +120,6 @@ class ReplyRoutes {
   eprosima::fastdds::dds::DomainParticipant* participant_;
   eprosima::fastdds::dds::Publisher* publisher_;
   const std::string shared_name_, type_name_;
-  const std::string& query_ = shared_name_;  // what log lines start with
   const eprosima::fastdds::dds::DataWriterQos qos_;
   const bool client_topics_;
   eprosima::fastdds::dds::DataWriter* shared_ = nullptr;
