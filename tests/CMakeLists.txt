@@ -42,7 +42,7 @@ function(cairn_test name)
   target_compile_definitions(${name} PRIVATE CAIRN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(name STREQUAL "cairnd_integration_test")
     # Its load tests (a flooding client, worker shares, deadlines) hold the heavy lock.
-    set(load "CairndTest.AFloodingClientDoesNotStarveAnother:CairndTest.OneClientNeverHoldsEveryWorker:CairndTest.APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker")
+    set(load "CairndTest.AFloodingClientDoesNotStarveAnother:CairndTest.OneClientNeverHoldsEveryWorker:CairndTest.APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker:CairndTest.TwoHeavyClientsLeaveAWorkerForLightQueries")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER ${load} PROPERTIES ${CAIRN_TEST_PROPERTIES}
                          RESOURCE_LOCK heavy COST 50)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -${load} PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 20)
@@ -78,6 +78,9 @@ function(cairn_script_test name script timeout lock)
   endif()
 endfunction()
 
+set(CAIRN_TEST_LIBS cairn::common)
+cairn_tests(common quantile)
+
 set(CAIRN_TEST_LIBS cairn::geometry)
 cairn_tests(geometry polygon obstacle_growth stewart stewart_calibration stewart_workspace generalized_inverse
             serial_chain state_transfer singularity manipulability_map)
@@ -109,7 +112,8 @@ target_include_directories(ray_keys_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_tests(services json_codec path_handler stewart_json tracking_queries ginv_query arm_queries moving_obstacles
-            work_budget map_service dds_config sharded_world)
+            work_budget map_service dds_config sharded_world message_limits)
+target_link_libraries(message_limits_test PRIVATE fastrtps fastcdr)
 target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dds/src)
 target_link_libraries(dds_config_test PRIVATE fastrtps)
 

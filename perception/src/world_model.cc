@@ -72,6 +72,7 @@ struct WorldModel::Impl {
   std::vector<geometry::Ring> craters;
   std::vector<octomap::OcTreeKey> crater_keys;
   double crater_depth = 0.5;
+  std::function<bool(const Eigen::Vector3d&)> owned;  // SetCraterColumnOwner; empty: every voxel
   std::unordered_map<uint64_t, bool> changes;  // change detection of the bulk insertion path
   bool track_changes = false;
 
@@ -81,6 +82,7 @@ struct WorldModel::Impl {
     if (!tree->coordToKeyChecked(p, k)) return false;
     const octomap::point3d c = tree->keyToCoord(k);
     if (!(c.z() > -crater_depth && c.z() < 0)) return false;
+    if (owned && !owned(E(c))) return false;
     for (const auto& ring : craters)
       if (geometry::RingContains(ring, {c.x(), c.y()})) return true;
     return false;
@@ -114,6 +116,9 @@ struct WorldModel::Impl {
     // Overlapping craters share cells: each voxel once (a box query lists it once).
     std::sort(keys.begin(), keys.end(), [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) { return Code(a) < Code(b); });
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    if (owned)
+      keys.erase(std::remove_if(keys.begin(), keys.end(), [&](const octomap::OcTreeKey& k) { return !owned(E(tree->keyToCoord(k))); }),
+                 keys.end());
     return keys;
   }
 };
@@ -331,6 +336,11 @@ void WorldModel::RestoreCraterLayer(const std::vector<geometry::Ring>& craters, 
   impl_->crater_depth = depth;
   impl_->crater_keys = impl_->ColumnKeys(craters, depth);
 }
+void WorldModel::SetCraterColumnOwner(std::function<bool(const Eigen::Vector3d&)> owned) {
+  impl_->owned = std::move(owned);
+  impl_->crater_keys = impl_->ColumnKeys(impl_->craters, impl_->crater_depth);
+}
+
 const std::vector<geometry::Ring>& WorldModel::craters() const { return impl_->craters; }
 double WorldModel::crater_depth() const { return impl_->crater_depth; }
 

@@ -1,5 +1,6 @@
 #include "cairn/planning/arm_motion_planner.h"
 
+#include <chrono>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
@@ -220,13 +221,21 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
   if (auto refused = CheckArmPlan(chain, world, q_start, q_goal, o)) return *refused;
   ArmPlanResult r;
   const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
-  std::lock_guard<std::mutex> lock(OmplMutex());
+  const auto asked = std::chrono::steady_clock::now();
+  std::unique_lock<std::timed_mutex> lock(OmplMutex(), std::defer_lock);
+  if (!lock.try_lock_for(std::chrono::duration<double>(o.time_limit))) {
+    r.status = PathStatus::kTimeout;
+    r.message = o.planner + " did not start within its time_limit: another plan held OMPL (one plan at a time)";
+    return r;
+  }
   ompl::msg::noOutputHandler();
   ompl::RNG::setSeed(o.seed);
   const auto setup = MakeArmSetup(chain, world, q_start, q_goal, o.clearance, o.default_radius);
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakeSamplingPlanner(o.planner, ss.getSpaceInformation()));
-  const ob::PlannerStatus status = ss.solve(o.time_limit);
+  // The time waited for OMPL counts against the limit: the answer comes within time_limit.
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  const ob::PlannerStatus status = ss.solve(std::max(1e-3, o.time_limit - waited));
   r.planning_time = ss.getLastPlanComputationTime();
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveSolutionPath()) {
     r.status = PathStatus::kTimeout;

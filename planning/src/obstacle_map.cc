@@ -117,6 +117,17 @@ bool ObstacleMap::Contains(Vec2 p) const {
   return inside && boundary_distance > 1e-9 * scale;
 }
 
+double ObstacleMap::Clearance(Vec2 p) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < num_vertices(); ++i) {
+    const Vec2 a = points_[i], b = points_[next_[i]];
+    const Vec2 ab = b - a;
+    const double t = std::clamp(Dot(p - a, ab) / std::max(Dot(ab, ab), 1e-300), 0.0, 1.0);
+    nearest = std::min(nearest, geometry::Distance(p, a + t * ab));
+  }
+  return Contains(p) ? -nearest : nearest;
+}
+
 bool ObstacleMap::EntersInterior(int v, Vec2 d) const {
   const Vec2 c = points_[v];
   const Vec2 e1 = points_[next_[v]] - c;  // along the outgoing edge

@@ -1,6 +1,7 @@
 #include "cairn/planning/ompl_setup.h"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/StateValidityChecker.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -98,6 +99,24 @@ Vec2 Se2Position(const ob::State* s) {
   return {v->getX(), v->getY()};
 }
 
+// A state is valid outside every grown obstacle; its clearance is the distance to the nearest
+// one, so OMPL's Benchmark logs real "solution clearance" values (a bare validity function
+// reports 0 for every state).
+class ObstacleValidityChecker : public ob::StateValidityChecker {
+ public:
+  ObstacleValidityChecker(const ob::SpaceInformationPtr& si, const ObstacleMap& map, bool se2)
+      : ob::StateValidityChecker(si), map_(map), se2_(se2) {
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+  }
+  bool isValid(const ob::State* s) const override { return !map_.Contains(Position(s)); }
+  double clearance(const ob::State* s) const override { return map_.Clearance(Position(s)); }
+
+ private:
+  Vec2 Position(const ob::State* s) const { return se2_ ? Se2Position(s) : R2State(s); }
+  const ObstacleMap& map_;
+  bool se2_;
+};
+
 // Step along a curve of radius >= R whose chord stays within `chord` of it: sagitta L²/(8R).
 double CurveStep(double turning_radius, double chord) { return std::sqrt(8 * turning_radius * chord); }
 
@@ -193,6 +212,18 @@ std::string CheckStateSpace(const StateSpaceSpec& spec) {
   return "";
 }
 
+std::string CheckTurningRadiusForExtent(const StateSpaceSpec& spec, const ObstacleMap& map, Vec2 start, Vec2 goal) {
+  if (spec.kind == "R2") return "";
+  const ob::RealVectorBounds bounds = PlaneBounds(map, start, goal);
+  const double extent = std::hypot(bounds.high[0] - bounds.low[0], bounds.high[1] - bounds.low[1]);
+  const double least = kMinTurningRadiusOfExtent * extent;
+  if (spec.turning_radius >= least) return "";
+  return "turning_radius " + geometry::FullPrecision(spec.turning_radius) + " m is below " +
+         geometry::FullPrecision(kMinTurningRadiusOfExtent) + " of the problem's extent (" +
+         geometry::FullPrecision(extent) + " m), the least the curve checks can follow: at least " +
+         geometry::FullPrecision(least) + " m";
+}
+
 Vec2 PlanarPosition(const ob::State* s, const StateSpaceSpec& spec) {
   return spec.kind == "R2" ? R2State(s) : Se2Position(s);
 }
@@ -205,7 +236,7 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const ObstacleMap& map, Vec2 start, V
   space->setBounds(PlaneBounds(map, start, goal));
   auto ss = std::make_unique<og::SimpleSetup>(space);
   const auto si = ss->getSpaceInformation();
-  ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(Se2Position(s)); });
+  ss->setStateValidityChecker(std::make_shared<ObstacleValidityChecker>(si, map, true));
   si->setMotionValidator(std::make_shared<CurveValidator>(si, map, CurveStep(spec.turning_radius, kCurveChordTolerance)));
   ob::ScopedState<ob::SE2StateSpace> s(space), g(space);
   s->setXY(start.x, start.y);
@@ -281,8 +312,8 @@ void CheckMotionsBothWays(const ob::SpaceInformationPtr& si, bool both) {
   if (auto curve = std::dynamic_pointer_cast<CurveValidator>(si->getMotionValidator())) curve->set_both_ways(both);
 }
 
-std::mutex& OmplMutex() {
-  static std::mutex m;
+std::timed_mutex& OmplMutex() {
+  static std::timed_mutex m;
   return m;
 }
 
@@ -291,7 +322,7 @@ std::unique_ptr<og::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start,
   space->setBounds(PlaneBounds(map, start, goal));
   auto ss = std::make_unique<og::SimpleSetup>(space);
   const auto si = ss->getSpaceInformation();
-  ss->setStateValidityChecker([&map](const ob::State* s) { return !map.Contains(R2State(s)); });
+  ss->setStateValidityChecker(std::make_shared<ObstacleValidityChecker>(si, map, false));
   si->setMotionValidator(std::make_shared<SegmentValidator>(si, map));
   ob::ScopedState<> s(space), g(space);
   s[0] = start.x, s[1] = start.y, g[0] = goal.x, g[1] = goal.y;

@@ -8,6 +8,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -49,15 +50,27 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     r.message = bad;
     return r;
   }
+  if (const std::string bad = CheckTurningRadiusForExtent(space, map, start, goal); !bad.empty()) {
+    r.message = bad;
+    return r;
+  }
   if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
-  std::lock_guard<std::mutex> lock(OmplMutex());
+  const auto asked = std::chrono::steady_clock::now();
+  std::unique_lock<std::timed_mutex> lock(OmplMutex(), std::defer_lock);
+  if (!lock.try_lock_for(std::chrono::duration<double>(o.time_limit))) {
+    r.status = PathStatus::kTimeout;
+    r.message = o.planner + " did not start within its time_limit: another plan held OMPL (one plan at a time)";
+    return r;
+  }
   ompl::msg::noOutputHandler();  // OMPL's console chatter is not Cairn's output
   ompl::RNG::setSeed(o.seed);
   const auto setup = MakeSetup(map, start, goal, space);
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
   CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
-  const ob::PlannerStatus status = ss.solve(o.time_limit);
+  // The time waited for OMPL counts against the limit: the answer comes within time_limit.
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
+  const ob::PlannerStatus status = ss.solve(std::max(1e-3, o.time_limit - waited));
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {
     if (o.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();

@@ -6,6 +6,7 @@
 #include "bench_planners.h"
 
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/config.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -22,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/common/quantile.h"
 #include "cairn/planning/arm_motion_planner.h"
 #include "cairn/planning/ompl_setup.h"
 #include "cairn/planning/path_planner.h"
@@ -58,10 +60,25 @@ struct Problem {
   services::ArmPlanRequestMsg arm_request;
 };
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+// Type-7 quantiles (cairn/common/quantile.h), stated in docs/queries.md's bench section.
+double Percentile(std::vector<double> v, double p) { return Quantile(std::move(v), p); }
+
+// Debian's OMPL 1.5.2 is built with an empty OMPL_VERSION, so Benchmark's log starts
+// "OMPL version " and ompl_benchmark_statistics stores that text as experiments.version. The
+// line is rewritten with the version the headers do carry (OMPL_{MAJOR,MINOR,PATCH}_VERSION).
+Status FixOmplVersionLine(const std::string& log) {
+  std::ifstream in(log, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string bare = "OMPL version \n";
+  if (text.compare(0, bare.size(), bare) != 0) return Status();
+  text.replace(0, bare.size(), "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." +
+                                   std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION) + "\n");
+  std::ofstream out(log, std::ios::binary | std::ios::trunc);
+  out << text;
+  if (!out) return Error{"cannot rewrite " + log};
+  return Status();
 }
 
 Vec2 Point(const json& j, const std::string& what) {
@@ -92,7 +109,9 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
     return p;
   }
   p.robot_radius = j.value("robot_radius", p.robot_radius);
-  if (!(p.robot_radius > 0)) throw std::runtime_error(p.name + ": robot_radius must be > 0");
+  // The path query's own range (path_messages.h): a radius of 1e200 crashed CGAL's Minkowski sum.
+  if (!(p.robot_radius > 0 && p.robot_radius <= 1e4))
+    throw std::runtime_error(p.name + ": robot_radius must be in (0, 1e4] m, got " + geometry::FullPrecision(p.robot_radius));
   if (j.contains("craters")) {
     if (auto st = services::ParseCraters(json{{"craters", j["craters"]}}.dump(), &p.craters); !st.ok())
       throw std::runtime_error(p.name + ": " + st.message());
@@ -291,6 +310,7 @@ int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, 
   RunBenchmark(bench, time_limit, memory_mb, runs);
   const std::string log = out_dir + "/" + p.name + ".log";
   if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
+  if (Status fixed = FixOmplVersionLine(log); !fixed.ok()) return ReportFailure(fixed.message(), kExitError);
   pj["log"] = log;
   pj["joints"] = dof;
   int exit_code = 0;
@@ -316,6 +336,8 @@ int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, 
 
 }  // namespace
 
+constexpr size_t kMaxBenchPlanners = 64, kMaxBenchProblems = 256;
+
 int RunBenchPlanners(const BenchPlannersArgs& args) {
   std::string error;
   const auto text = services::ReadFile(args.spec);
@@ -328,6 +350,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   std::vector<ServicePlanner> service_planners;
   int runs = 0;
   double time_limit = 0, memory_mb = 0;
+  unsigned seed = 1;
   try {
     for (const auto& pj : spec.at("problems")) problems.push_back(ParseProblem(pj, std::filesystem::path(args.spec).parent_path()));
     for (const auto& n : spec.at("planners")) {
@@ -346,11 +369,19 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     runs = spec.value("runs", 10);
     time_limit = spec.value("time_limit", 1.0);
     memory_mb = spec.value("memory_limit_mb", 2048.0);
+    seed = spec.value("seed", 1u);  // a string here used to end in an uncaught type_error (SIGABRT)
   } catch (const std::exception& e) {
     return ReportFailure(args.spec + ": " + e.what(), kExitError);
   }
   if (problems.empty() || planners.empty()) return ReportFailure(args.spec + ": needs problems and planners", kExitError);
   if (runs < 1 || runs > 1000) return ReportFailure("runs must be in 1..1000", kExitError);
+  // Runs are capped, and so are planners and problems: 10^6 planner names took 3.7 GB.
+  if (planners.size() > kMaxBenchPlanners)
+    return ReportFailure("at most " + std::to_string(kMaxBenchPlanners) + " planners, got " + std::to_string(planners.size()),
+                         kExitError);
+  if (problems.size() > kMaxBenchProblems)
+    return ReportFailure("at most " + std::to_string(kMaxBenchProblems) + " problems, got " + std::to_string(problems.size()),
+                         kExitError);
   if (!(time_limit > 0 && time_limit <= 600)) return ReportFailure("time_limit must be in (0, 600] s", kExitError);
   for (auto& sp : service_planners) {
     services::DdsConfig config;
@@ -376,7 +407,8 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
   if (ec) return ReportFailure("cannot create " + args.out_dir + ": " + ec.message(), kExitError);
 
   ompl::msg::noOutputHandler();
-  ompl::RNG::setSeed(spec.value("seed", 1u));
+  if (seed == 0) return ReportFailure("seed must be positive", kExitError);
+  ompl::RNG::setSeed(seed);
   JsonOutput() = true;  // the summary is JSON (like build-map's report); progress goes to stderr
   Report report;
   report["out_dir"] = args.out_dir;
@@ -416,6 +448,8 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
       exit_code = 3;
       continue;
     }
+    if (const std::string bad = planning::CheckTurningRadiusForExtent(p.space, map, p.start, p.goal); !bad.empty())
+      return ReportFailure(p.name + ": " + bad, kExitError);
     pj["optimal_length"] = exact.length;
     pj["prepare_s"] = prepare_s;  // growth + visibility graph
     pj["prepared_query_s"] = Percentile(query_s, 0.5);
@@ -476,6 +510,8 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     RunBenchmark(bench, time_limit, memory_mb, runs);
     const std::string log = args.out_dir + "/" + p.name + ".log";
     if (!bench.saveResultsToFile(log.c_str())) return ReportFailure("cannot write " + log, kExitError);
+    if (Status fixed = FixOmplVersionLine(log); !fixed.ok()) return ReportFailure(fixed.message(), kExitError);
+  if (Status fixed = FixOmplVersionLine(log); !fixed.ok()) return ReportFailure(fixed.message(), kExitError);
     pj["log"] = log;
     render::Scene scene;
     scene.craters = p.craters;

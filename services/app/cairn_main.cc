@@ -2,7 +2,9 @@
 // client for cairnd, map building. The `cairn` front (cairn_front_main.cc) runs build-map itself
 // and hands everything else to this program.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdlib>
+#include <string>
 #include <iostream>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -28,6 +30,26 @@ CLI::App* FileCommand(CLI::App& app, const char* name, const std::string& help, 
   return command;
 }
 
+// A number option in [lo, hi]; NaN and the infinities are refused too (CLI::Range lets NaN pass,
+// and `render --radius nan` then ended in an uncaught exception).
+CLI::Validator FiniteRange(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "must be a number, got " + text;
+        }
+        if (used != text.size() || !std::isfinite(v) || v < lo || v > hi)
+          return "must be a finite number in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) +
+                 "], got " + text;
+        return "";
+      },
+      "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]");
+}
+
 // Runs `run` with the DDS configuration of `flags`, or says why there is none (exit 1).
 template <typename Run>
 int WithDds(const cairn::app::DdsFlags& flags, Run run) {
@@ -37,7 +59,22 @@ int WithDds(const cairn::app::DdsFlags& flags, Run run) {
 }
 }  // namespace
 
+int Main(int argc, char** argv);
+
+// Every failure a command foresees is a message and an exit code; one it does not (an exception
+// from a library) is still a message, never SIGABRT.
 int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "cairn: internal error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "cairn: internal error (unknown exception)\n";
+  }
+  return 70;  // EX_SOFTWARE
+}
+
+int Main(int argc, char** argv) {
   using namespace cairn::app;
   CLI::App app{"cairn: world-model and geometry queries for field robots"};
   app.require_subcommand(1);
@@ -84,7 +121,8 @@ int main(int argc, char** argv) {
   r->add_option("--craters", render.craters_file, "crater JSON (default: bundled runway)");
   r->add_option("--reply", render.reply_files, "path reply JSON files to draw");
   r->add_option("--trace", render.trace_file, "trace CSV from simulate");
-  r->add_option("--radius", render.robot_radius, "grow obstacles by this radius [m]");
+  // The path query's range: a radius of 1e200 crashed CGAL's Minkowski sum.
+  r->add_option("--radius", render.robot_radius, "grow obstacles by this radius [m]")->check(FiniteRange(0, 1e4));
   r->add_flag("--edges", render.edges, "draw the visibility graph");
   r->add_option("--out", render.out_stem, "output path without extension");
   cairn::app::RenderMapArgs render_map;

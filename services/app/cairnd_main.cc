@@ -1,6 +1,10 @@
 // `cairnd`: the long-running Cairn service on Fast DDS.
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
+#include <thread>
 #include <iostream>
 #include <pthread.h>
 #include <spdlog/spdlog.h>
@@ -12,6 +16,11 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/services/regions.h"
 #include "dds_flags.h"
+
+namespace {
+/// SIGINT/SIGTERM stop cairnd within this, whatever its workers are doing.
+constexpr std::chrono::milliseconds kStopBound{2000};
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cairn;
@@ -53,8 +62,14 @@ int main(int argc, char** argv) {
   app.add_option("--inject-fault", faults,
                  "testing: make this query's handler throw, to exercise INTERNAL_ERROR replies (repeatable)")
       ->check(CLI::IsMember(services::QueryNames()));
+  std::vector<std::string> stalls;
+  app.add_option("--inject-stall", stalls,
+                 "testing: make this query's handler run 60 s ignoring its deadline, to exercise the bounded "
+                 "stop (repeatable)")
+      ->check(CLI::IsMember(services::QueryNames()));
   CLI11_PARSE(app, argc, argv);
   options.fault_queries.insert(faults.begin(), faults.end());
+  options.stall_queries.insert(stalls.begin(), stalls.end());
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   auto config = dds_flags.Resolve();
@@ -115,6 +130,18 @@ int main(int argc, char** argv) {
     }
     map = std::move(*opened);
     options.map = map.get();
+    // The crater set the map last fused, with its version, outranks --craters and the bundled
+    // set: after a restart the planner plans around the same craters the map holds, and older
+    // versions stay refused.
+    if (auto logged = map->crater_set(); logged.version > 0) {
+      if (Status bad = world.SetCraters(logged.craters, logged.version); !bad.ok()) {
+        std::cerr << "cairnd: the crater set version " << logged.version << " in " << map_options.data_dir
+                  << " cannot be installed for planning: " << bad.message() << "\n";
+        return 1;
+      }
+      spdlog::info("crater set version {} ({} craters) restored from {}", logged.version, logged.craters.size(),
+                   map_options.data_dir);
+    }
     if (!map_options.data_dir.empty())
       spdlog::info("world map: {} (resolution {} m), {} samples recovered, last seq {}", map_options.data_dir,
                    map_options.resolution, map->recovered_samples(), map->last_seq());
@@ -134,7 +161,20 @@ int main(int argc, char** argv) {
   int signal_number = 0;
   sigwait(&signals, &signal_number);
   spdlog::info("signal {} received, shutting down", signal_number);
+  // Stop waits for the workers' current queries. One that does not end (a library loop that
+  // checks no deadline) must not keep cairnd alive: after kStopBound it exits anyway. Every
+  // acknowledged sample is already in the log (fdatasync before the acknowledgement).
+  static std::atomic<bool> stopped{false};
+  std::thread watchdog([] {
+    std::this_thread::sleep_for(kStopBound);
+    if (stopped) return;
+    std::cout << "cairnd stopped: a worker was still busy " << kStopBound.count()
+              << " ms after the signal; exiting without waiting for it" << std::endl;
+    std::_Exit(0);
+  });
+  watchdog.detach();
   server->Stop();
+  stopped = true;
   std::cout << "cairnd stopped after " << server->requests_served() << " requests" << std::endl;
   return 0;
 }

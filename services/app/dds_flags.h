@@ -89,6 +89,8 @@ struct DdsFlags {
       return Error{"--peer and --discovery-server are two ways to discover without multicast: give one"};
     if (!config.interfaces.empty() && config.profile != services::TransportProfile::kDeployment)
       return Error{"--interface (\"interfaces\") needs --profile deployment; loopback is 127.0.0.1 only"};
+    for (const auto& address : config.interfaces) CAIRN_RETURN_IF_ERROR(services::CheckLocalInterface(address));
+    CAIRN_RETURN_IF_ERROR(services::CheckDdsPorts(config));
     return config;
   }
 };

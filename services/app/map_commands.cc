@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_filters.h"
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/perception/world_model.h"
@@ -383,16 +384,37 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
       tally(answered, accepted, why);
     }
   };
+  // Pacing follows the sensor samples' own clock. Crater records carry cairnd's wall-clock
+  // stamps (about 1.8e9 s) beside sensor times of 0-35 s: they are sent in order, never waited
+  // for (at --rate 1 the first one after a sample at 35 s would have waited 57 years).
+  const auto sensor_stamp = [](const services::SensorSample& s) {
+    return s.kind == services::SampleKind::kCraters ? std::nullopt : std::optional<double>(s.t);
+  };
+  std::optional<double> stamp0;
+  for (const auto& s : *samples)
+    if ((stamp0 = sensor_stamp(s))) break;
+  // Sleeps until `until` in slices, so SIGINT/SIGTERM stop a wait at once; a wait longer than
+  // kLongWait is announced on stderr (with what to do about it).
+  constexpr double kLongWait = 10;
+  const auto wait_until = [&](std::chrono::steady_clock::time_point until, int index) {
+    const double seconds = std::chrono::duration<double>(until - std::chrono::steady_clock::now()).count();
+    if (seconds > kLongWait)
+      std::cerr << "cairn: waiting " << geometry::FullPrecision(seconds) << " s for sample " << index
+                << "'s stamp at --rate " << a.rate << " (--rate 0 sends without waiting; Ctrl-C stops)" << std::endl;
+    while (!g_stop_play && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_until(std::min(until, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
+  };
   do {
     const auto round_start = std::chrono::steady_clock::now();
-    const double stamp0 = samples->front().t;
     int index = 0;
     for (const auto& s : *samples) {
       if (g_stop_play) break;
       ++index;
-      if (a.rate > 0 && std::isfinite(s.t - stamp0)) {
-        const double at = std::max(0.0, (s.t - stamp0) / a.rate);
-        std::this_thread::sleep_until(round_start + std::chrono::microseconds(static_cast<int64_t>(std::min(at, 1e9) * 1e6)));
+      const auto stamp = sensor_stamp(s);
+      if (a.rate > 0 && stamp && stamp0 && std::isfinite(*stamp - *stamp0)) {
+        const double at = std::max(0.0, (*stamp - *stamp0) / a.rate);
+        wait_until(round_start + std::chrono::microseconds(static_cast<int64_t>(std::min(at, 1e9) * 1e6)), index);
+        if (g_stop_play) break;
       }
       ++sent;
       if (s.kind == services::SampleKind::kCraters) {
@@ -434,6 +456,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   nlohmann::json report = {{"input", a.input}, {"samples", samples->size()}, {"rounds", rounds},
                            {"sent", sent}, {"acknowledged", acked}, {"rejected", rejected},
                            {"unanswered", unanswered}, {"resent", resent}, {"crater_sets", crater_sets},
+                           {"stopped_by_signal", g_stop_play != 0},
                            {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
   if (!first_rejection.empty()) report["first_rejection"] = first_rejection;
   if (sharded)

@@ -236,6 +236,16 @@ TEST_F(CairndTest, EveryUdpSocketIsBoundToLoopback) {
   EXPECT_GE(found, 2);  // metatraffic and user traffic
 }
 
+// cairnd used to log Fast DDS's "All whitelist interfaces were filtered out" and then "cairnd
+// ready" with no usable transport; it now refuses to start, naming the address.
+TEST(CairndCliTest, AnInterfaceTheHostLacksStopsCairndBeforeReady) {
+  testing::CairndProcess p;
+  EXPECT_FALSE(p.Start({"--domain", std::to_string(TestDomain()), "--profile", "deployment", "--interface", "192.0.2.1"},
+                       15s));
+  EXPECT_NE(p.output().find("interface 192.0.2.1 is not an address of this host"), std::string::npos) << p.output();
+  EXPECT_EQ(p.output().find("cairnd ready"), std::string::npos) << p.output();
+}
+
 TEST_F(CairndTest, SigintStopsCleanly) {
   StartServer();
   EXPECT_EQ(server_.Stop(SIGINT, 10s), 0) << server_.output();
@@ -1097,6 +1107,136 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
 }
 
 
+// Every answer a client can get, for comparing a cairnd before and after a restart.
+struct WorldAnswers {
+  PathReplyMsg path;
+  MapQueryReplyMsg stats, slice, occupancy;
+};
+
+WorldAnswers AskEverything(DdsClient& c) {
+  WorldAnswers a;
+  auto path = c.Call<PathQuery>(Request("p", {0, 0}, {30.48, 30.48}, 2.45), 20s);
+  EXPECT_TRUE(path) << path.message();
+  if (path) a.path = *path;
+  MapQueryRequestMsg q;
+  q.id = "m";
+  q.kind = "stats";
+  if (auto r = c.Call<MapQueryQuery>(q, 20s)) a.stats = *r;
+  q.kind = "slice";
+  q.min = {-1, -3, 0};
+  q.max = {6, 3, 0};
+  q.z = 0.5;
+  if (auto r = c.Call<MapQueryQuery>(q, 20s)) a.slice = *r;
+  q.kind = "occupancy";
+  q.point = {3.1, 0, 0.5};
+  if (auto r = c.Call<MapQueryQuery>(q, 20s)) a.occupancy = *r;
+  return a;
+}
+
+void ExpectSameAnswers(const WorldAnswers& before, const WorldAnswers& after, const std::string& update) {
+  SCOPED_TRACE("after kill -9 following " + update);
+  EXPECT_EQ(before.path.status, QueryStatus::kOk) << before.path.message;
+  EXPECT_EQ(after.path.length, before.path.length) << after.path.message;
+  EXPECT_EQ(after.path.path, before.path.path);
+  EXPECT_EQ(after.stats.stats.craters, before.stats.stats.craters);
+  EXPECT_EQ(after.stats.stats.occupied_leaves, before.stats.stats.occupied_leaves);
+  EXPECT_EQ(after.stats.stats.leaves, before.stats.stats.leaves);
+  EXPECT_EQ(after.slice.grid.data, before.slice.grid.data);
+  EXPECT_EQ(after.occupancy.occupancy, before.occupancy.occupancy);
+  EXPECT_EQ(after.occupancy.probability, before.occupancy.probability);
+}
+
+// What a restart keeps (docs/world_model.md): after each kind of update — a sensor sample, a new
+// crater set — cairnd is killed with SIGKILL and restarted on the same data directory, and every
+// query answers as before. The crater set used to come back as the bundled 16 for planning (and
+// version 1, so an older version was accepted again) while the map kept the published one.
+TEST_F(CairndTest, KillNineAfterEachKindOfUpdateChangesNoAnswer) {
+  const std::string dir = FreshDataDir("restart_each");
+  DdsConfig udp = Config();
+  udp.shared_memory = false;
+  const std::vector<std::string> args = {"--data-dir", dir, "--no-shm"};
+  auto restart = [&](WorldAnswers before, const std::string& update) {
+    server_.Stop(SIGKILL, 10s);
+    StartServer(args);
+    auto client = DdsClient::Create(udp);
+    ASSERT_TRUE(client) << client.message();
+    ExpectSameAnswers(before, AskEverything(**client), update);
+  };
+  StartServer(args);
+  {
+    auto sensors = DdsClient::Create(udp);
+    ASSERT_TRUE(sensors) << sensors.message();
+    const auto stream = MapStream(4);
+    for (const auto& [id, sample] : stream) {
+      ASSERT_TRUE(Publish(**sensors, id, sample).ok());
+      auto ack = (*sensors)->WaitAck(id, 15s);
+      ASSERT_TRUE(ack && ack->accepted) << id;
+    }
+    restart(AskEverything(**sensors), "sensor samples");
+  }
+  {
+    auto publisher = DdsClient::Create(udp);
+    ASSERT_TRUE(publisher) << publisher.message();
+    const std::vector<Ring> one = {{{10, 10}, {20, 10}, {20, 20}, {10, 20}}};
+    ASSERT_TRUE((*publisher)->PublishCraters("runway", 3, one).ok());
+    auto ack = (*publisher)->WaitCraterAck("runway", 3, 20s);
+    ASSERT_TRUE(ack && ack->accepted) << (ack ? ack->message : "no acknowledgement");
+    const WorldAnswers before = AskEverything(**publisher);
+    EXPECT_EQ(before.stats.stats.craters, 1);
+    restart(before, "a crater set");
+  }
+  EXPECT_NE(server_.output().find("crater set version 3 (1 craters) restored"), std::string::npos) << server_.output();
+  EXPECT_NE(server_.output().find(", 1 craters"), std::string::npos) << "the ready line names the restored set";
+  auto late = DdsClient::Create(udp);
+  ASSERT_TRUE(late) << late.message();
+  ASSERT_TRUE((*late)->PublishCraters("runway", 2, {}).ok());
+  auto refused = (*late)->WaitCraterAck("runway", 2, 20s);
+  ASSERT_TRUE(refused);
+  EXPECT_FALSE(refused->accepted) << "version 2 after version 3 survived the restart";
+  EXPECT_NE(refused->message.find("current 3"), std::string::npos) << refused->message;
+}
+
+// A crater set numbered near 2^64 would refuse every later set until a restart: versions may
+// step at most kMaxCraterVersionStep past the installed one.
+TEST_F(CairndTest, ACraterVersionFarAheadIsRefused) {
+  StartServer();
+  auto client = Client();
+  ASSERT_TRUE(client->PublishCraters("runway", 18446744073709551615ull, {}).ok());
+  auto ack = client->WaitCraterAck("runway", 18446744073709551615ull, 20s);
+  ASSERT_TRUE(ack);
+  EXPECT_FALSE(ack->accepted);
+  EXPECT_NE(ack->message.find("jumps more than 1000000"), std::string::npos) << ack->message;
+  ASSERT_TRUE(client->PublishCraters("runway", 2, {}).ok());
+  auto next = client->WaitCraterAck("runway", 2, 20s);
+  ASSERT_TRUE(next);
+  EXPECT_TRUE(next->accepted) << next->message;
+}
+
+// A slice larger than the wire's old default sequence bound (100,000) arrives whole over DDS,
+// equal to the embedded answer on the same map; one past the documented 4e6 cells is refused.
+TEST_F(CairndTest, ALargeSliceArrivesWholeOverDds) {
+  StartServer({"--empty"});
+  auto client = Client();
+  MapQueryRequestMsg q;
+  q.id = "big";
+  q.kind = "slice";
+  q.min = {-2, -13, 0};
+  q.max = {130, 38, 0};
+  q.z = 1;
+  auto reply = client->Call<MapQueryQuery>(q, 30s);
+  ASSERT_TRUE(reply) << reply.message();
+  ASSERT_EQ(reply->status, QueryStatus::kOk) << reply->message;
+  EXPECT_EQ(reply->grid.width, 1320);
+  EXPECT_EQ(reply->grid.height, 510);
+  EXPECT_EQ(reply->grid.data.size(), 673200u);
+  q.max = {199, 199, 0};  // 2010 x 2010 at 0.1 m
+  q.min = {-2, -2, 0};
+  auto refused = client->Call<MapQueryQuery>(q, 30s);
+  ASSERT_TRUE(refused) << refused.message();
+  EXPECT_EQ(refused->status, QueryStatus::kInvalidRequest);
+  EXPECT_NE(refused->message.find("larger than 4000000 cells"), std::string::npos) << refused->message;
+}
+
 // A long-lived client keeps working across a cairnd crash and restart without being restarted
 // itself (issue "Beyond one machine"): while cairnd is down its calls fail within their timeout
 // (an error, not a hang), and after the restart the same DdsClient is answered again — by the new
@@ -1424,6 +1564,96 @@ TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
       << "the path query waited for a slow request to finish";
 }
 
+
+template <typename Q>
+typename Q::Request FromJson(const std::string& text) {
+  typename Q::Request r;
+  const Status parsed = Q::ParseJson(text, &r);
+  EXPECT_TRUE(parsed.ok()) << parsed.message();
+  return r;
+}
+
+std::string ReadExample(const std::string& name) {
+  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Heavy work from several clients leaves a worker for light queries: two clients' RRT* arm plans
+// (which run to their time limit) and, once they are queued, a path on the prepared graph from a
+// third. The path is answered while both plans are still running; with per-client shares alone
+// the two plans took both workers and the path waited for one of them (issue "Hostile input,
+// second round", item 3: 5 of 11 light requests unanswered within 8 s). An order property.
+TEST_F(CairndTest, TwoHeavyClientsLeaveAWorkerForLightQueries) {
+  StartServer({"--workers", "2"});
+  auto a = Client(), b = Client(), light = Client();
+  ASSERT_TRUE(a->WaitForServer(15s) && b->WaitForServer(15s) && light->WaitForServer(15s));
+  auto warm = light->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
+  ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
+  auto plan = FromJson<ArmPlanQuery>(ReadExample("arm_plan.json"));
+  plan.planner = "RRTstar";
+  plan.time_limit = 3;
+  std::vector<std::chrono::steady_clock::time_point> heavy_done(2);
+  std::vector<std::thread> heavy;
+  DdsClient* clients[] = {a.get(), b.get()};
+  for (int k = 0; k < 2; ++k)
+    heavy.emplace_back([&, k] {
+      auto r = plan;
+      r.id = "heavy-" + std::to_string(k);
+      auto reply = clients[k]->Call<ArmPlanQuery>(r, 60s);
+      EXPECT_TRUE(reply) << reply.message();
+      heavy_done[k] = std::chrono::steady_clock::now();
+    });
+  std::this_thread::sleep_for(500ms);  // both plans are queued; one runs
+  auto path = light->Call<PathQuery>(Request("light", {0, 0}, {30.48, 30.48}, 2.45), 60s);
+  const auto path_done = std::chrono::steady_clock::now();
+  for (auto& t : heavy) t.join();
+  ASSERT_TRUE(path && path->status == QueryStatus::kOk) << path.message();
+  EXPECT_LT(path_done, *std::min_element(heavy_done.begin(), heavy_done.end()))
+      << "the light path waited for a heavy plan to finish";
+}
+
+// The Dubins request of the hostile-input issue (item 1): a turning radius of 1e-300 m, inside
+// the documented (0, 1e6), made each curve check take forever while holding OMPL; every later
+// planning request waited on it and SIGTERM could not stop cairnd. It is refused at once, naming
+// the least radius for the problem's extent, and the next client's arm plan is answered.
+TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
+  StartServer();
+  auto client = Client(), other = Client();
+  ASSERT_TRUE(client->WaitForServer(15s) && other->WaitForServer(15s));
+  for (const char* radius : {"1e-300", "1e-9"}) {
+    auto r = FromJson<PathQuery>(std::string(R"({"type":"path","start":[0,0],"goal":[30,0],"robot_radius":1,)") +
+                                 R"("craters":[[[10,-5],[20,-5],[20,5],[10,5]]],"planner":"RRTConnect",)" +
+                                 R"("time_limit":0.1,"seed":7,"state_space":"dubins","turning_radius":)" + radius +
+                                 R"(,"deadline_ms":2000})");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto reply = client->Call<PathQuery>(r, 30s);
+    ASSERT_TRUE(reply) << reply.message();
+    EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << reply->message;
+    EXPECT_NE(reply->message.find("turning_radius " + std::string(radius) + " m is below"), std::string::npos)
+        << reply->message;
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
+  }
+  auto plan = other->Call<ArmPlanQuery>(FromJson<ArmPlanQuery>(ReadExample("arm_plan.json")), 30s);
+  ASSERT_TRUE(plan) << plan.message();
+  EXPECT_EQ(plan->status, QueryStatus::kOk) << plan->message;
+}
+
+// SIGTERM stops cairnd within 2 s whatever its workers are doing: a handler stalled for 60 s
+// (--inject-stall, a stand-in for a library loop that checks no deadline) used to keep it alive.
+TEST_F(CairndTest, SigtermStopsCairndWithinTwoSecondsWhileAWorkerIsStuck) {
+  StartServer({"--inject-stall", "ginv"});
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 1s);
+  EXPECT_FALSE(stuck) << "a stalled handler answered";
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 3.0) << server_.output();
+  EXPECT_NE(server_.output().find("a worker was still busy"), std::string::npos) << server_.output();
+}
 
 // A path whose graph would take far longer than the server's --deadline-ms answers TIMEOUT soon
 // after the deadline (the first CGAL union of a large input is not interruptible: about 1 s here),

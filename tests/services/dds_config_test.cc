@@ -139,6 +139,44 @@ TEST(DdsConfig, DiscoveryServersTakeAnOptionalGuidPrefix) {
 // cairnd names clients (queues, logs) and their reply topics from the GUID prefix of the request:
 // the name is Fast DDS's own spelling, written without a stream, and the topic the client reads is
 // the one cairnd writes (both sides derive it from the same prefix).
+// Strict configs: a misspelt key used to be ignored ({"domain": 201} ran on the default domain
+// and ended in "no cairnd answered").
+TEST(DdsConfig, UnknownKeysAreErrorsNamingTheNearestKnownOne) {
+  auto config = LoadDdsConfig(WriteConfig("misspelt", R"({"domain": 201})"));
+  ASSERT_FALSE(config);
+  EXPECT_NE(config.message().find("unknown field domain; did you mean domain_id?"), std::string::npos) << config.message();
+  auto array = LoadDdsConfig(WriteConfig("array", R"([1, 2])"));
+  ASSERT_FALSE(array);
+  EXPECT_NE(array.message().find("a DDS config is a JSON object"), std::string::npos) << array.message();
+}
+
+TEST(DdsConfig, PortsPast65535AreRefusedBeforeFastDdsSeesThem) {
+  DdsConfig c;
+  c.domain_id = 232;
+  c.max_initial_peers_range = 32;
+  EXPECT_TRUE(CheckDdsPorts(c).ok()) << CheckDdsPorts(c).message();
+  c.max_initial_peers_range = 120;  // 7400 + 250 * 232 + 11 + 2 * 119 = 65649
+  const Status s = CheckDdsPorts(c);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("65649"), std::string::npos) << s.message();
+  auto file = LoadDdsConfig(WriteConfig("ports", R"({"domain_id": 232, "max_initial_peers_range": 120})"));
+  EXPECT_FALSE(file);
+}
+
+// An interface address the host lacks: Fast DDS only warns ("All whitelist interfaces were
+// filtered out") and runs with no transport; Cairn refuses it, listing the host's addresses.
+TEST(DdsConfig, AnInterfaceTheHostLacksIsRefusedByName) {
+  EXPECT_TRUE(CheckLocalInterface("127.0.0.1").ok()) << CheckLocalInterface("127.0.0.1").message();
+  const Status missing = CheckLocalInterface("192.0.2.1");  // RFC 5737 documentation address
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.message().find("interface 192.0.2.1 is not an address of this host"), std::string::npos)
+      << missing.message();
+  EXPECT_NE(missing.message().find("127.0.0.1 (lo)"), std::string::npos) << missing.message();
+  const Status not_ip = CheckLocalInterface("not-an-ip");
+  ASSERT_FALSE(not_ip.ok());
+  EXPECT_NE(not_ip.message().find("not-an-ip"), std::string::npos) << not_ip.message();
+}
+
 TEST(ReplyTopics, ClientNamesAreFastDdsSpellingAndTopicsTheSameDigits) {
   std::mt19937 random(7);
   for (int n = 0; n < 200; ++n) {

@@ -168,8 +168,8 @@ TEST(ShardedWorld, MergedAnswersOfTheShardsEqualOneMapBuiltFromTheWholeLog) {
   EXPECT_LT(whole_box.voxels.size(), kMaxBoxVoxels);
   EXPECT_EQ(merged_box.voxels.size(), whole_box.voxels.size());  // no voxel twice
   EXPECT_EQ(AsSet(merged_box.voxels), AsSet(whole_box.voxels));
-  // Each shard keeps only its own tiles, and answers for them only (the crater columns, which
-  // every shard keeps whole, included).
+  // Each shard keeps only its own tiles, and answers for them only (its part of the crater
+  // columns included).
   MapQueryRequestMsg craters = box;
   craters.min.z() = -0.2, craters.max.z() = 0;
   for (size_t i = 0; i < w.shards.size(); ++i) {
@@ -182,6 +182,20 @@ TEST(ShardedWorld, MergedAnswersOfTheShardsEqualOneMapBuiltFromTheWholeLog) {
     const auto answer = Handle(craters, context);
     EXPECT_GT(answer.voxels.size(), 0u) << "shard " << i;
     for (const auto& p : answer.voxels) ASSERT_EQ(table.OwnerOfPoint(p), static_cast<int>(i)) << p.transpose();
+  }
+
+  // Statistics add up to the whole map's: each crater column voxel is counted by its owner only
+  // (every shard used to keep every column: 808,802 occupied leaves merged against 425,372).
+  MapQueryRequestMsg stats_query;
+  stats_query.kind = "stats";
+  const auto whole_stats = Whole(w, stats_query).stats, merged_stats = Sharded(w, table, stats_query).stats;
+  ASSERT_GT(whole_stats.occupied_leaves, 0u);
+  EXPECT_NEAR(static_cast<double>(merged_stats.occupied_leaves), static_cast<double>(whole_stats.occupied_leaves),
+              0.01 * static_cast<double>(whole_stats.occupied_leaves));
+  EXPECT_EQ(merged_stats.craters, whole_stats.craters);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(merged_stats.min[k], whole_stats.min[k], 1e-6) << k;
+    EXPECT_NEAR(merged_stats.max[k], whole_stats.max[k], 1e-6) << k;
   }
 
   for (double z : {-0.25, 0.05, 0.25, 0.55, 1.05}) {  // -0.25: through the crater columns

@@ -428,9 +428,14 @@ Result<typename Q::Reply> DdsClient::Call(typename Q::Request request, std::chro
   if (request.id.empty()) request.id = impl_->NextId();
   auto* endpoint = impl_->EndpointOf<Q>();
   if (!endpoint) return Error{std::string("cannot create the DDS endpoints of cairn/") + Q::kName};
+  if (Status sized = detail::CheckSequenceSizes(request); !sized.ok())
+    return Error{std::string(Q::kName) + " request not sent: " + sized.message()};
   auto reply = endpoint->Call(detail::ToIdl(request), timeout);
   if (!reply) return reply.error();
-  return detail::FromIdl(*reply);
+  typename Q::Reply out = detail::FromIdl(*reply);
+  if (Status sized = detail::CheckSequenceSizes(out); !sized.ok())
+    return Error{std::string(Q::kName) + " reply '" + out.id + "' refused: " + sized.message()};
+  return out;
 }
 
 #define CAIRN_INSTANTIATE_CALL(Trait, name, Stem) \

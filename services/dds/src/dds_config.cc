@@ -1,14 +1,54 @@
 #include "cairn/services/dds_config.h"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "cairn/services/json_codec.h"
+#include "cairn/services/json_keys.h"
 
 namespace cairn::services {
+
+Status CheckDdsPorts(const DdsConfig& c) {
+  if (c.domain_id < 0 || c.domain_id > 232)
+    return Error{"domain_id must be in [0, 232], got " + std::to_string(c.domain_id)};
+  if (c.max_initial_peers_range < 1 || c.max_initial_peers_range > 120)
+    return Error{"max_initial_peers_range must be in [1, 120], got " + std::to_string(c.max_initial_peers_range)};
+  // RTPS's well-known ports (PB 7400, DG 250, PG 2, d3 11): the highest user unicast port probed.
+  const long highest = 7400L + 250L * c.domain_id + 11 + 2L * (c.max_initial_peers_range - 1);
+  if (highest > 65535)
+    return Error{"domain_id " + std::to_string(c.domain_id) + " with max_initial_peers_range " +
+                 std::to_string(c.max_initial_peers_range) + " needs UDP port " + std::to_string(highest) +
+                 ", past 65535; lower either"};
+  return Status();
+}
+
+Status CheckLocalInterface(const std::string& address) {
+  CAIRN_RETURN_IF_ERROR(CheckIpv4(address, "interface"));
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return Error{std::string("cannot list this host's interfaces: ") + std::strerror(errno)};
+  std::string present;
+  bool found = false;
+  for (const ifaddrs* i = list; i; i = i->ifa_next) {
+    if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr, text, sizeof text);
+    found = found || address == text;
+    present += (present.empty() ? "" : ", ") + std::string(text) + " (" + i->ifa_name + ")";
+  }
+  freeifaddrs(list);
+  if (found) return Status();
+  return Error{"interface " + address + " is not an address of this host (it has " +
+               (present.empty() ? std::string("no IPv4 address") : present) + ")"};
+}
 
 std::optional<TransportProfile> ParseProfile(const std::string& name) {
   if (name == "loopback") return TransportProfile::kLoopback;
@@ -65,6 +105,13 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
   DdsConfig config;
   try {
     const auto j = nlohmann::json::parse(*text);
+    if (!j.is_object()) return Error{path + ": a DDS config is a JSON object"};
+    // Strict: `{"domain": 201}` used to run on the default domain and end in "no cairnd answered".
+    if (Status keys = CheckJsonKeys(j, {"domain_id", "profile", "initial_peers", "max_initial_peers_range",
+                                        "discovery_servers", "interfaces", "shared_memory", "private_reply_topics",
+                                        "udp_max_message_size", "partitions", "security"});
+        !keys.ok())
+      return Error{path + ": " + keys.message()};
     if (j.contains("domain_id")) config.domain_id = j["domain_id"].get<int>();
     if (j.contains("profile")) {
       auto profile = ParseProfile(j["profile"].get<std::string>());
@@ -89,7 +136,7 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     return Error{path + ": " + e.what()};
   }
-  if (config.domain_id < 0 || config.domain_id > 232) return Error{path + ": domain_id must be in [0, 232]"};
+  if (Status ports = CheckDdsPorts(config); !ports.ok()) return Error{path + ": " + ports.message()};
   for (const auto& server : config.discovery_servers)
     if (Status e = CheckDiscoveryServer(server); !e.ok()) return Error{path + ": " + e.message()};
   for (const auto& peer : config.initial_peers)

@@ -41,6 +41,17 @@ namespace cairn::services {
 
 namespace dds = eprosima::fastdds::dds;
 
+// Requests whose work is set by the client in seconds or grid cells rather than by the map:
+// sampling planners (their time_limit), arm plans, workspace sweeps. See Impl::HeavyBudget.
+template <typename ReqIdl>
+bool HeavyRequest(const ReqIdl&) {
+  return false;
+}
+bool HeavyRequest(const proto::PathRequest& r) { return !r.planner().empty() && r.planner() != "visibility_graph"; }
+bool HeavyRequest(const proto::ArmPlanRequest&) { return true; }
+bool HeavyRequest(const proto::WorkspaceMapRequest&) { return true; }
+bool HeavyRequest(const proto::StewartWorkspaceRequest&) { return true; }
+
 struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
   ~Impl() override { Shutdown(); }
@@ -89,7 +100,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         const auto admitted = Enqueue(client, key, [handler, send, sample, received]() mutable {
           RepIdl reply = handler(sample, received);
           send(reply);
-        });
+        }, HeavyRequest(sample));
         spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client,
                       admitted == Admission::kQueued      ? "queued"
                       : admitted == Admission::kDuplicate ? "a resend of one in flight"
@@ -122,9 +133,21 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
                                                                    std::chrono::steady_clock::time_point received) {
       try {
         if (options.fault_queries.count(Q::kName)) throw std::runtime_error("fault injected by --inject-fault");
+        if (options.stall_queries.count(Q::kName)) std::this_thread::sleep_for(std::chrono::seconds(60));
         QueryContext request_context = context;
         request_context.received = received;
-        return detail::ToIdl(Handle(detail::FromIdl(r), request_context));
+        const typename Q::Request request = detail::FromIdl(r);
+        if (Status sized = detail::CheckSequenceSizes(request); !sized.ok())
+          return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInvalidRequest, "request " + sized.message()));
+        typename Q::Reply reply = Handle(request, request_context);
+        if (Status sized = detail::CheckSequenceSizes(reply); !sized.ok()) {
+          // Never a cut-down reply with status OK: the client learns the answer did not fit.
+          spdlog::warn("{} '{}': reply not sent: {}", Q::kName, r.id(), sized.message());
+          return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInvalidRequest,
+                                              "the answer does not fit one reply: " + sized.message() +
+                                                  "; ask for less (a smaller box or slice)"));
+        }
+        return detail::ToIdl(reply);
       } catch (const std::exception& e) {
         spdlog::error("{} '{}': internal error: {}", Q::kName, r.id(), e.what());
         return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, std::string("internal error: ") + e.what()));
@@ -340,14 +363,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   enum class Admission { kQueued, kDuplicate, kClientBusy };
   static constexpr size_t kMaxQueuedPerClient = 64;
 
-  Admission Enqueue(const std::string& client, const std::string& key, std::function<void()> job) {
+  Admission Enqueue(const std::string& client, const std::string& key, std::function<void()> job, bool heavy) {
     std::lock_guard<std::mutex> lock(mutex);
     if (in_flight.count(key)) return Admission::kDuplicate;
     auto& q = queues[client];
     if (q.size() >= kMaxQueuedPerClient) return Admission::kClientBusy;
     if (q.empty()) order.push_back(client);
     in_flight.insert(key);
-    q.push_back({key, std::move(job)});
+    q.push_back({key, std::move(job), heavy});
     cv.notify_all();  // a woken worker may be held back by a client's share; wake them all
     return Admission::kQueued;
   }
@@ -382,8 +405,13 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         AckCraters(sample, true, "version " + std::to_string(sample.version()) + " is installed");
         return;
       }
-      if (sample.version() < world.version()) {
-        const std::string why = "versions must increase (current " + std::to_string(world.version()) + ")";
+      if (sample.version() < world.version() || sample.version() - world.version() > kMaxCraterVersionStep) {
+        const std::string why =
+            sample.version() < world.version()
+                ? "versions must increase (current " + std::to_string(world.version()) + ")"
+                : "version " + std::to_string(sample.version()) + " jumps more than " +
+                      std::to_string(kMaxCraterVersionStep) + " past the current " + std::to_string(world.version()) +
+                      " (a version near the top would lock out every later set)";
         spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(), sample.world_id(), why);
         AckCraters(sample, false, why);
         return;
@@ -424,12 +452,13 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   // it survives a restart and `cairn build-map` of the log sees it too. The layer keeps the map's
   // crater depth (CraterSet carries none).
   // Returns what to add to the acknowledgement ("" when fused or there is no map).
-  std::string FuseCratersIntoMap(const std::vector<geometry::Ring>& craters) {
+  std::string FuseCratersIntoMap(const std::vector<geometry::Ring>& craters, uint64_t version) {
     if (!options.map) return "";
     SensorSample s;
     s.kind = SampleKind::kCraters;
     s.t = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     s.craters.craters = craters;
+    s.craters.version = version;
     s.craters.depth = options.map->Read([](const perception::WorldModel& m) { return m.crater_depth(); });
     auto seq = options.map->Accept(std::move(s));
     if (seq) {
@@ -471,9 +500,15 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     });
   }
 
+  // Heavy work (sampling planners, arm plans, workspace sweeps: seconds each, by the client's own
+  // time_limit or grid) may hold all workers but one, across all clients: the last worker stays
+  // for light queries, so a path on the prepared graph is answered while two clients plan for 9 s.
+  int HeavyBudget() const { return std::max(1, std::max(1, options.worker_threads) - 1); }
+
   // A worker takes the next client in round-robin order that is below its share of the workers
-  // (all but one of them, at least one): one client's slow requests can never occupy every worker,
-  // so another client's query starts at once instead of waiting for them.
+  // (all but one of them, at least one) and whose next job fits the heavy-work budget: one
+  // client's slow requests can never occupy every worker, and neither can several clients' heavy
+  // ones, so another client's light query starts at once instead of waiting for them.
   void WorkLoop() {
     const int share = std::max(1, std::max(1, options.worker_threads) - 1);
     for (;;) {
@@ -486,7 +521,8 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           if (stopping) return true;
           pick = std::find_if(order.begin(), order.end(), [&](const std::string& c) {
             auto r = running.find(c);
-            return r == running.end() || r->second < share;
+            if (r != running.end() && r->second >= share) return false;
+            return !queues[c].front().heavy || heavy_running < HeavyBudget();
           });
           return pick != order.end();
         });
@@ -499,6 +535,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         if (q.empty()) queues.erase(client);
         else order.push_back(client);  // its next job waits for every other client's turn
         ++running[client];
+        if (job.heavy) ++heavy_running;
       }
       try {
         job.run();
@@ -509,6 +546,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         std::lock_guard<std::mutex> lock(mutex);
         in_flight.erase(job.key);
         if (--running[client] <= 0) running.erase(client);
+        if (job.heavy) --heavy_running;
       }
       cv.notify_all();  // a worker held back by this client's share may take its next job now
     }
@@ -619,7 +657,9 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   struct Job {
     std::string key;
     std::function<void()> run;
+    bool heavy = false;  // HeavyRequest: counted against the heavy-work budget
   };
+  int heavy_running = 0;  // heavy jobs running now (at most HeavyBudget())
   std::map<std::string, std::deque<Job>> queues;  // per client
   std::deque<std::string> order;                   // clients with queued work, round-robin
   std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
@@ -644,7 +684,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         fuse.swap(fuse_pending);
       }
       for (auto& [set, craters] : fuse) {
-        const std::string fused = FuseCratersIntoMap(craters);
+        const std::string fused = FuseCratersIntoMap(craters, set.version());
         AckCraters(set, true,
                    "installed " + std::to_string(set.craters().size()) + " craters as version " +
                        std::to_string(set.version()) + fused);

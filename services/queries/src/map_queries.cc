@@ -52,10 +52,15 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
     if (!(r.min.head<2>().array() < r.max.head<2>().array()).all()) return Invalid(r.id, "slice needs min.xy < max.xy");
     // One byte per cell on the wire and about three in JSON: 4e6 cells is a 2000 x 2000 picture.
     const double cells = ((r.max - r.min).head<2>() / map.resolution()).prod();
-    if (!(cells <= 4e6))
-      return Invalid(r.id, "slice of " + geometry::FullPrecision(cells) + " cells is larger than 4e6 cells (2000 x 2000 at " +
+    auto too_large = [&](double n) {
+      return Invalid(r.id, "slice of " + geometry::FullPrecision(n) + " cells is larger than " +
+                               std::to_string(kMaxSliceCells) + " cells (2000 x 2000 at " +
                                geometry::FullPrecision(map.resolution()) + " m); shrink min/max");
+    };
+    if (!(cells <= static_cast<double>(kMaxSliceCells))) return too_large(cells);
     out.grid = map.Slice(r.z, r.min.x(), r.min.y(), r.max.x(), r.max.y());
+    // The grid's cells are whole voxels, so the edges may round outwards past the estimate.
+    if (out.grid.data.size() > kMaxSliceCells) return too_large(static_cast<double>(out.grid.data.size()));
     out.message = std::to_string(out.grid.width) + " x " + std::to_string(out.grid.height) + " occupancy grid";
   } else if (r.kind == "stats") {
     out.message = "map statistics";

@@ -40,6 +40,20 @@ MapQueryReplyMsg MergeShardReplies(const RegionTable& table, const MapQueryReque
       out.message = "shard " + table.regions()[static_cast<size_t>(region)].name + ": " + reply.message;
       return out;
     }
+  // A shard's reply is checked against its own dimensions before any of it is used: a grid
+  // whose cells do not match width x height (a truncated or hostile reply) is an error, never
+  // an index past the end.
+  for (const auto& [region, reply] : replies) {
+    const auto& g = reply.grid;
+    const bool sized = g.width >= 0 && g.height >= 0 &&
+                       g.data.size() == static_cast<size_t>(g.width) * static_cast<size_t>(g.height);
+    if (request.kind == "slice" && !sized) {
+      out.status = QueryStatus::kInternalError;
+      out.message = "shard " + table.regions()[static_cast<size_t>(region)].name + " sent a " + std::to_string(g.width) +
+                    " x " + std::to_string(g.height) + " grid with " + std::to_string(g.data.size()) + " cells";
+      return out;
+    }
+  }
   out = replies.front().second;
   out.id = request.id;
   for (const auto& [region, reply] : replies) out.seq = std::max(out.seq, reply.seq);
@@ -58,7 +72,15 @@ MapQueryReplyMsg MergeShardReplies(const RegionTable& table, const MapQueryReque
     auto& g = out.grid;
     for (const auto& [region, reply] : replies) {
       const auto& h = reply.grid;
-      if (h.width != g.width || h.height != g.height || h.data.size() != g.data.size()) continue;
+      if (h.width != g.width || h.height != g.height || h.x0 != g.x0 || h.y0 != g.y0 || h.resolution != g.resolution) {
+        MapQueryReplyMsg bad;
+        bad.id = request.id;
+        bad.status = QueryStatus::kInternalError;
+        bad.message = "shard " + table.regions()[static_cast<size_t>(region)].name + "'s " + std::to_string(h.width) +
+                      " x " + std::to_string(h.height) + " grid does not line up with the first shard's " +
+                      std::to_string(g.width) + " x " + std::to_string(g.height) + " (different resolutions?)";
+        return bad;
+      }
       for (int j = 0; j < g.height; ++j)
         for (int i = 0; i < g.width; ++i) {
           const Eigen::Vector3d c(g.x0 + (i + 0.5) * g.resolution, g.y0 + (j + 0.5) * g.resolution, request.z);

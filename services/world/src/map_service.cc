@@ -49,7 +49,7 @@ Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
 // log record (or nothing).
 constexpr char kSnapHeader[] = "CAIRNSNAP1\n";
 
-std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq) {
+std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq, uint64_t crater_version) {
   std::string out(kSnapHeader, 11);
   out.append(reinterpret_cast<const char*>(&seq), 8);
   const std::string ot = map.FullBytes();
@@ -59,7 +59,7 @@ std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq) {
   SensorSample craters;
   craters.kind = SampleKind::kCraters;
   craters.seq = seq == 0 ? 1 : seq;
-  craters.craters = {map.craters(), map.crater_depth()};
+  craters.craters = {map.craters(), map.crater_depth(), crater_version};
   out += EncodeRecord(craters);
   return out;
 }
@@ -80,6 +80,14 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
                    " m differs from the map's " + std::to_string(o.resolution) + " m"};
   }
   auto m = std::unique_ptr<MapService>(new MapService(o));
+  // A shard keeps the crater columns of its own region only, as it keeps its own tiles.
+  const auto own_columns = [&o](perception::WorldModel& map) {
+    if (o.regions)
+      map.SetCraterColumnOwner([table = *o.regions, shard = o.shard](const Eigen::Vector3d& p) {
+        return table.OwnerOfPoint(p) == shard;
+      });
+  };
+  own_columns(m->map_);
   if (o.data_dir.empty()) {
     m->map_.EnableChangeTracking(true);
     return m;
@@ -108,9 +116,12 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
       return Error{"snapshot resolution " + std::to_string(map->resolution()) + " differs from --resolution"};
     }
     m->map_ = std::move(*map);
+    own_columns(m->map_);
     // The crater layer follows the tree as one log record.
-    if (auto craters = DecodeRecord(b.substr(23 + n)))
+    if (auto craters = DecodeRecord(b.substr(23 + n))) {
       m->map_.RestoreCraterLayer(craters->craters.craters, craters->craters.depth);
+      m->crater_version_ = craters->craters.version;
+    }
     m->seq_ = seq;
   }
   if (fs::exists(m->log_path())) {
@@ -126,6 +137,7 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
       if (applied.ok()) applied = TryApplySample(s, &m->map_, m->Regions(), o.shard);
       if (applied.ok()) {
         ++m->recovered_;
+        if (s.kind == SampleKind::kCraters) m->crater_version_ = s.craters.version;
         continue;
       }
       ++m->skipped_;
@@ -163,10 +175,11 @@ Result<uint64_t> MapService::Accept(SensorSample s) {
     Status marked = log_->MarkFailed(s.seq, applied.message(), options_.sync);
     return marked.ok() ? applied.error() : Error{applied.message() + "; " + marked.message()};
   }
+  if (s.kind == SampleKind::kCraters) crater_version_ = s.craters.version;
   if (options_.snapshot_every > 0 && log_ && ++since_snapshot_ >= options_.snapshot_every) {
     since_snapshot_ = 0;
     // Best effort: the log alone can rebuild the map; a failed snapshot only costs replay time.
-    static_cast<void>(WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_)));
+    static_cast<void>(WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_, crater_version_)));
   }
   return seq_;
 }
@@ -191,6 +204,11 @@ std::vector<perception::VoxelChange> MapService::TakeChanges() {
   return map_.TakeChanges();
 }
 
+MapService::CraterSet MapService::crater_set() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return {map_.craters(), crater_version_};
+}
+
 uint64_t MapService::last_seq() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return seq_;
@@ -201,7 +219,7 @@ Status MapService::Snapshot() {
     return Error{"no data directory"};
   }
   std::shared_lock<std::shared_mutex> lock(mutex_);
-  return WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_));
+  return WriteFileAtomically(options_.data_dir + "/snapshot.bin", SnapshotBytes(map_, seq_, crater_version_));
 }
 
 }  // namespace cairn::services

@@ -103,6 +103,7 @@ std::string Payload(const SensorSample& s) {
         o.Put(static_cast<uint32_t>(ring.size()));
         for (const auto& v : ring) o.Put(v.x), o.Put(v.y);
       }
+      o.Put(s.craters.version);
       break;
   }
   return o.b;
@@ -163,6 +164,8 @@ std::optional<SensorSample> Decode(const char* p, size_t n) {
         }
         s.craters.craters.push_back(ring);
       }
+      // The version trailer; records written before it existed end with the rings.
+      if (in.ok && in.end - in.p == static_cast<std::ptrdiff_t>(sizeof(uint64_t))) s.craters.version = in.Get<uint64_t>();
       break;
     }
     default:

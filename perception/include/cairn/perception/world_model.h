@@ -125,6 +125,10 @@ class WorldModel {
   bool InCrater(geometry::Vec2 p) const;
   /// The crater layer after loading a snapshot: polygons and column bookkeeping, the tree as is.
   void RestoreCraterLayer(const std::vector<geometry::Ring>& craters, double depth);
+  /// A shard of a sharded world keeps only the crater-column voxels it owns (`owned` of a voxel
+  /// centre; docs/scale.md), like its sensor voxels: every shard kept every column, so merged
+  /// `stats` counted each column once per shard. Unset: all of them. Set before the craters.
+  void SetCraterColumnOwner(std::function<bool(const Eigen::Vector3d&)> owned);
   const std::vector<geometry::Ring>& craters() const;
   double crater_depth() const;
 

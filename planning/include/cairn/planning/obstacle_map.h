@@ -27,6 +27,10 @@ class ObstacleMap {
 
   /// True if p lies strictly inside an obstacle; points on a boundary are free.
   bool Contains(Vec2 p) const;
+  /// Signed distance from p to the nearest obstacle boundary: positive outside every obstacle,
+  /// negative inside (OMPL's StateValidityChecker::clearance, which Planner Arena plots as
+  /// "solution clearance"). Every edge, O(n).
+  double Clearance(Vec2 p) const;
 
   /// True if the closed segment pq does not enter any obstacle's interior. Touching a vertex or
   /// running along an edge is allowed. `p_vertex`/`q_vertex` name the obstacle vertex that p/q

@@ -61,8 +61,17 @@ bool WalksEdgesBothWays(const std::string& planner);
 void CheckMotionsBothWays(const ompl::base::SpaceInformationPtr& si, bool both);
 
 /// OMPL's RNG seeding and its planners' global state are process-wide: every Cairn call into
-/// OMPL's planners holds this.
-std::mutex& OmplMutex();
+/// OMPL's planners holds this. Callers wait for it no longer than their own time limit
+/// (try_lock_for) and answer TIMEOUT when another plan still holds it.
+std::timed_mutex& OmplMutex();
+
+/// The least turning radius of a curved space, as a fraction of the problem's extent (the
+/// diagonal of MakeSetup's plane bounds). Curve checks step sqrt(8 R chord): a radius of 1e-300 m
+/// made one motion check take forever and held OMPL (and cairnd's planners) with it.
+inline constexpr double kMinTurningRadiusOfExtent = 1e-4;
+/// "" when `spec`'s turning radius is at least kMinTurningRadiusOfExtent of the extent of the
+/// problem start -> goal among `map`; else why not.
+std::string CheckTurningRadiusForExtent(const StateSpaceSpec& spec, const ObstacleMap& map, Vec2 start, Vec2 goal);
 
 /// An OMPL path of R² states through `points` (for planners that answer with a polyline).
 std::shared_ptr<ompl::geometric::PathGeometric> PathThrough(const ompl::base::SpaceInformationPtr& si,

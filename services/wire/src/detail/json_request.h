@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cairn/common/result.h"
+#include "cairn/services/json_keys.h"
 
 namespace cairn::services::detail {
 
@@ -53,51 +54,13 @@ inline int RequireInt(const nlohmann::json& j, const std::string& what, int lo, 
   return static_cast<int>(v);
 }
 
-/// Edit distance between two field names (for "did you mean").
-inline size_t EditDistance(std::string_view a, std::string_view b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t k = 0; k <= b.size(); ++k) row[k] = k;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t k = 1; k <= b.size(); ++k) {
-      const size_t above = row[k];
-      row[k] = std::min({row[k] + 1, row[k - 1] + 1, diagonal + (a[i - 1] == b[k - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 /// Rejects a key of object `j` that is not in `known` (a misspelled optional field would otherwise
 /// be ignored silently), naming the nearest known key: `"chord_tolerence"` -> "unknown field
 /// chord_tolerence; did you mean chord_tolerance?". `where` prefixes nested objects ("chain").
 template <typename Keys>
 void CheckKeys(const nlohmann::json& j, const Keys& known, const std::string& where = "") {
-  if (!j.is_object()) return;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const std::string& key = it.key();
-    bool found = false;
-    std::string_view nearest;
-    size_t best = std::string::npos;
-    for (std::string_view k : known) {
-      if (k == key) {
-        found = true;
-        break;
-      }
-      const size_t d = EditDistance(key, k);
-      if (d < best) best = d, nearest = k;
-    }
-    if (found) continue;
-    std::string message = "unknown field " + (where.empty() ? "" : where + ".") + key;
-    if (!nearest.empty() && best <= std::max<size_t>(2, key.size() / 3))
-      message += "; did you mean " + std::string(nearest) + "?";
-    else {
-      message += "; known fields:";
-      for (std::string_view k : known) message += " " + std::string(k);
-    }
-    throw JsonError{message};
-  }
+  std::string message = UnknownKeyMessage(j, known, where);
+  if (!message.empty()) throw JsonError{std::move(message)};
 }
 
 inline void CheckKeys(const nlohmann::json& j, std::initializer_list<std::string_view> known,

@@ -69,6 +69,12 @@ std::optional<TransportProfile> ParseProfile(const std::string& name);
 /// "[GUIDPREFIX@]IP:PORT" of a discovery server, checked (IPv4 dotted quad, port 1-65535, the
 /// prefix as 12 dot-separated hex bytes); the reason if not.
 Status CheckDiscoveryServer(const std::string& address);
+/// The domain id and the participant slots probed fit RTPS's UDP ports (<= 65535).
+Status CheckDdsPorts(const DdsConfig& config);
+/// An IPv4 address one of this host's interfaces has (getifaddrs); else why not, listing the
+/// host's addresses. cairnd refuses to start on an interface it cannot use (Fast DDS filters it
+/// out with a warning and runs with no transport).
+Status CheckLocalInterface(const std::string& address);
 /// An IPv4 dotted quad; "WHAT \"ADDRESS\" is not ..." if not.
 Status CheckIpv4(const std::string& address, const std::string& what);
 /// "44.53.00.5f.45.50.52.4f.53.49.4d.41" (Fast DDS's spelling of a GUID prefix) as bytes.
@@ -79,6 +85,9 @@ inline constexpr const char* kPathRequestTopic = "cairn/path/request";
 inline constexpr const char* kPathReplyTopic = "cairn/path/reply";
 inline constexpr const char* kCratersTopic = "cairn/world/craters";
 inline constexpr const char* kCratersAckTopic = "cairn/world/craters_ack";
+/// A crater set's version may exceed the installed one by at most this much: one set numbered
+/// near 2^64 would otherwise refuse every later set ("versions must increase") until a restart.
+inline constexpr uint64_t kMaxCraterVersionStep = 1000000;
 inline constexpr const char* kSensorAckTopic = "cairn/sensors/ack";
 inline constexpr const char* kTrackPointsTopic = "cairn/sensors/track_points";
 inline constexpr const char* kTracksTopic = "cairn/tracks";

@@ -28,6 +28,9 @@ struct ServerOptions {
   int default_deadline_ms = 10000;
   /// Queries whose handler throws on purpose (testing the INTERNAL_ERROR path: `--inject-fault`).
   std::set<std::string> fault_queries;
+  /// Queries whose handler runs 60 s and checks no deadline, like a library loop that never
+  /// returns (testing the bounded stop: `--inject-stall`).
+  std::set<std::string> stall_queries;
 };
 
 class DdsServer {

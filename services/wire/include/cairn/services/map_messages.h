@@ -18,6 +18,9 @@ namespace cairn::services {
 /// a box that holds more says so in the message.
 inline constexpr size_t kMaxBoxVoxels = 100000;
 
+/// A `slice` answer has at most this many cells (2000 x 2000; one byte each on the wire).
+inline constexpr size_t kMaxSliceCells = 4000000;
+
 struct MapQueryRequestMsg {
   std::string id;
   std::string kind;  // occupancy | raycast | box | slice | stats
@@ -58,7 +61,7 @@ CAIRN_FIELDS(perception::OccupancyGrid) {
   CAIRN_FIELD_IDL(resolution, resolution, grid_resolution);
   CAIRN_FIELD_IDL(width, width, grid_width);
   CAIRN_FIELD_IDL(height, height, grid_height);
-  CAIRN_FIELD_IDL(data, data, grid);
+  CAIRN_FIELD_IDL(data, data, grid, MaxSize(static_cast<int>(kMaxSliceCells)));
 }
 /// JSON: an object `stats`; IDL: its members in the reply itself.
 CAIRN_FIELDS(perception::MapStats) {

@@ -31,6 +31,9 @@ struct SkinRaySample {
 struct CraterSample {
   std::vector<geometry::Ring> craters;
   double depth = 0.5;
+  /// The set's version on cairn/world/craters, so a restart installs the same set for planning
+  /// with the same version (0: not known; records written before versions were logged).
+  uint64_t version = 0;
 };
 
 enum class SampleKind : uint8_t { kCloud = 1, kSonar = 2, kSkin = 3, kCraters = 4 };

@@ -58,6 +58,14 @@ class MapService {
   /// Bytes of the log found unreadable at start-up and moved to <log>.quarantine.
   size_t quarantined_bytes() const { return quarantined_bytes_; }
   Status Snapshot();
+  /// The crater set last fused into the map (cairn/world/craters, through the log) and its
+  /// version; version 0 when no set with a version was logged. cairnd installs it for planning
+  /// at start-up, so the planner, the map and the version agree after a restart.
+  struct CraterSet {
+    std::vector<geometry::Ring> craters;
+    uint64_t version = 0;
+  };
+  CraterSet crater_set() const;
   /// Whether this map owns the voxel holding p_W (always, unless it is a shard).
   bool Owns(const Eigen::Vector3d& p_W) const;
   bool sharded() const { return options_.regions.has_value(); }
@@ -72,6 +80,7 @@ class MapService {
   perception::WorldModel map_;
   std::unique_ptr<SensorLogWriter> log_;
   uint64_t seq_ = 0;
+  uint64_t crater_version_ = 0;
   int since_snapshot_ = 0;
   int recovered_ = 0;
   int skipped_ = 0;

@@ -46,12 +46,9 @@ struct IdlWriter {
         if constexpr (std::is_arithmetic_v<typename T::value_type>)
           PutIdl(static_cast<typename T::value_type>(rule.idl_absent), get(idl));
       }
-    } else if constexpr (IsStdVector<T>::value) {
-      // A bounded IDL sequence (sequence<double, 6>) cannot carry more; the handler sees the rest
-      // as missing, and the JSON reader already refused it with MaxSize.
-      if (static_cast<int>(v.size()) > rule.max_size) PutIdl(T(v.begin(), v.begin() + rule.max_size), get(idl));
-      else PutIdl(v, get(idl));
     } else {
+      // Sequences go out whole: a writer never truncates. Senders check them against their
+      // declared maxima first (CheckSequenceSizes), so an oversized reply is an error reply.
       PutIdl(v, get(idl));
     }
   }
@@ -203,6 +200,54 @@ void TakeIdl(const U& in, T& v) {
   } else {
     v = FromIdl(in);  // a hand-written conversion
   }
+}
+
+/// Every sequence of a declared message (nested declared structs and their sequences
+/// included) against its declared maximum (FieldRule::max_size). Both sides of the wire run it:
+/// the sender before writing (cairnd turns a reply that fails into an error reply, the client
+/// refuses to send such a request) and the receiver after reading (a length is never trusted).
+struct SequenceSizeCheck {
+  std::string error;  // the first violation, empty when none
+  std::string prefix;
+  template <typename T, typename Get, typename Has>
+  void operator()(const char* key, const T& v, Get&&, Has&&, const FieldRule& rule) {
+    if (error.empty()) Check(prefix + key, v, rule);
+  }
+  template <typename T>
+  void Check(const std::string& name, const T& v, const FieldRule& rule) {
+    if constexpr (IsOptional<T>::value) {
+      if (v) Check(name, *v, rule);
+    } else if constexpr (IsStdVector<T>::value) {
+      if (!Fits(name, v.size(), rule)) return;
+      using E = typename T::value_type;
+      if constexpr (kHasFields<E> || IsStdVector<E>::value)
+        for (size_t i = 0; i < v.size() && error.empty(); ++i) Check(name + "[" + std::to_string(i) + "]", v[i], FieldRule{});
+    } else if constexpr (std::is_base_of_v<Eigen::EigenBase<T>, T>) {
+      if constexpr (T::SizeAtCompileTime == Eigen::Dynamic) Fits(name, static_cast<size_t>(v.size()), rule);
+    } else if constexpr (kHasFields<T>) {
+      SequenceSizeCheck inner{"", name + "."};
+      FieldsOf<T>::Visit(inner, v);
+      error = inner.error;
+    }
+  }
+  bool Fits(const std::string& name, size_t n, const FieldRule& rule) {
+    if (n <= static_cast<size_t>(rule.max_size)) return true;
+    error = name + " has " + std::to_string(n) + " entries, more than its maximum of " + std::to_string(rule.max_size);
+    return false;
+  }
+};
+
+/// OK, or the first sequence of `m` longer than its declared maximum ("grid.data has 4000001
+/// entries, more than its maximum of 4000000"). Types without declared fields have no sequences
+/// to check here (their hand-written conversions check their own).
+template <typename Msg>
+Status CheckSequenceSizes(const Msg& m) {
+  if constexpr (kHasFields<Msg>) {
+    SequenceSizeCheck check;
+    FieldsOf<Msg>::Visit(check, m);
+    if (!check.error.empty()) return Error{check.error};
+  }
+  return Status();
 }
 
 /// Message -> IDL and back for a declared message.
