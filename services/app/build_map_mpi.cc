@@ -32,7 +32,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cairn/geometry/polygon.h"
+#include "cairn/perception/bounded_file.h"
 #include "cairn/perception/point_cloud_io.h"
+#include "cairn/services/json_keys.h"
+#include "cairn/services/sensor_samples.h"
 #include "cairn/services/map_service.h"
 #include "cairn/services/sensor_log.h"
 #include "build_map.h"
@@ -687,18 +691,35 @@ int RunBuildMapMpi(const BuildMapArgs& a) {
   return status;
 }
 
+constexpr size_t kMaxTileIndexBytes = 64u << 20;
+
 int RunMapMerge(const MapMergeArgs& a) {
   if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return ReportFailure("--out must end in .bt or .ot", kExitFail);
-  std::ifstream f(a.index);
-  if (!f) return ReportFailure("cannot read " + a.index, kExitFail);
+  // The bounded reader: a FIFO, a device or a directory in place of the index is refused (a
+  // plain ifstream blocked for ever on a FIFO).
+  auto text = perception::ReadRegularFile(a.index, kMaxTileIndexBytes);
+  if (!text) return ReportFailure(a.index + ": " + text.message(), kExitFail);
   nlohmann::json index;
   try {
-    index = nlohmann::json::parse(f);
-    if (index.value("format", "") != "cairn-tiles-1") return ReportFailure(a.index + " is not a Cairn tile index", kExitFail);
+    index = nlohmann::json::parse(*text);
+    if (!index.is_object() || index.value("format", "") != "cairn-tiles-1")
+      return ReportFailure(a.index + " is not a Cairn tile index", kExitFail);
+    if (Status keys = services::CheckJsonKeys(index, {"format", "resolution", "tile_depth", "tile_edge_m", "ranks",
+                                                      "craters", "crater_depth", "tiles"});
+        !keys.ok())
+      return ReportFailure(a.index + ": " + keys.message(), kExitFail);
     const double res = index.at("resolution").get<double>();
+    // The map's own range (MapService): 0 or -1 used to exit 0 with a .bt Cairn's readers refuse.
+    if (!(res > 0.001 && res < 100))
+      return ReportFailure(a.index + ": resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(res),
+                           kExitFail);
     perception::WorldModel merged(res);
     const auto dir = std::filesystem::path(a.index).parent_path();
     for (const auto& e : index.at("tiles")) {
+      if (Status keys = services::CheckJsonKeys(e, {"tile", "file", "owner", "min", "max", "nodes", "leaves",
+                                                    "occupied_leaves"}, "tiles[]");
+          !keys.ok())
+        return ReportFailure(a.index + ": " + keys.message(), kExitFail);
       const std::string file = (dir / e.at("file").get<std::string>()).string();
       auto tile = perception::WorldModel::Read(file);
       if (!tile) return ReportFailure(tile.message(), kExitFail);
@@ -711,8 +732,16 @@ int RunMapMerge(const MapMergeArgs& a) {
       for (const auto& v : r) ring.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
       rings.push_back(ring);
     }
-    if (!rings.empty())
-      if (Status e = merged.SetCraters(rings, index.value("crater_depth", 0.5)); !e.ok()) return ReportFailure(e.message(), kExitFail);
+    if (!rings.empty()) {
+      // The same budget as cairnd's crater samples (4e7 voxels of rasterising): one +-3000 m
+      // crater used to take 5 GB here.
+      services::SensorSample layer;
+      layer.kind = services::SampleKind::kCraters;
+      layer.craters.craters = rings;
+      layer.craters.depth = index.value("crater_depth", 0.5);
+      if (Status e = services::ValidateSample(layer, res); !e.ok()) return ReportFailure(a.index + ": " + e.message(), kExitFail);
+      if (Status e = merged.SetCraters(rings, layer.craters.depth); !e.ok()) return ReportFailure(e.message(), kExitFail);
+    }
     const Status written = EndsWith(a.out, ".bt") ? merged.WriteBinary(a.out) : merged.WriteFull(a.out);
     if (!written.ok()) return ReportFailure(written.message(), kExitFail);
     Report report;

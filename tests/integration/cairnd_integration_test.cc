@@ -1631,8 +1631,7 @@ TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
     auto reply = client->Call<PathQuery>(r, 30s);
     ASSERT_TRUE(reply) << reply.message();
     EXPECT_EQ(reply->status, QueryStatus::kInvalidRequest) << reply->message;
-    EXPECT_NE(reply->message.find("turning_radius " + std::string(radius) + " m is below"), std::string::npos)
-        << reply->message;
+    EXPECT_NE(reply->message.find(" m is below 0.0001 of the problem's extent"), std::string::npos) << reply->message;
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
   }
   auto plan = other->Call<ArmPlanQuery>(FromJson<ArmPlanQuery>(ReadExample("arm_plan.json")), 30s);

@@ -28,6 +28,8 @@ TEST(RegionTable, RefusesBadTablesWithTheReason) {
       {R"({"regions": []})", "non-empty"},
       {R"({"regions": [{"name": "a"}, {"name": "a"}]})", "named twice"},
       {R"({"regions": [{"max": [0, 0, 0]}]})", "needs a \"name\""},
+      {R"({"regions": [{"name": "a", "maxx": [0, 0, 0]}]})", "unknown field regions[0].maxx; did you mean max?"},
+      {R"({"resolution": 0.1, "region": []})", "unknown field region; did you mean regions?"},
       {R"({"regions": [{"name": "a/b"}]})", "letters, digits"},
       {R"({"regions": [{"name": "a", "min": [1, 0, 0], "max": [0, 5, 5]}]})", "min must be below max"},
       {R"({"regions": [{"name": "a", "max": [0, 0]}]})", "[x, y, z]"},
@@ -246,6 +248,40 @@ TEST(ShardedWorld, AShardThatFailsNamesItselfInTheMergedAnswer) {
   EXPECT_EQ(merged.status, QueryStatus::kTimeout);
   EXPECT_EQ(merged.id, "q");
   EXPECT_EQ(merged.message, "shard north: deadline passed");
+}
+
+// A shard's slice is checked against its own dimensions before a cell of it is used: one whose
+// cells do not fill width x height (a cut-down reply, as the wire's old 100,000 bound made) is an
+// error naming the shard; it used to be written past the end of the vector (SIGSEGV, or glibc's
+// "malloc(): invalid next size").
+TEST(ShardedWorld, ASliceThatDoesNotFillItsGridIsAnErrorNotACrash) {
+  const RegionTable table = Table(kThree);
+  MapQueryRequestMsg r;
+  r.id = "s";
+  r.kind = "slice";
+  r.max = {30, 38, 0};
+  MapQueryReplyMsg full, cut;
+  full.status = cut.status = QueryStatus::kOk;
+  full.grid.resolution = cut.grid.resolution = 0.1;
+  full.grid.width = cut.grid.width = 300;
+  full.grid.height = cut.grid.height = 380;
+  full.grid.data.assign(300 * 380, 0);
+  cut.grid.data.assign(100000, 0);
+  for (const auto& replies : {std::vector<std::pair<int, MapQueryReplyMsg>>{{0, cut}, {1, full}},
+                              std::vector<std::pair<int, MapQueryReplyMsg>>{{0, full}, {1, cut}}}) {
+    const auto merged = MergeShardReplies(table, r, replies);
+    EXPECT_EQ(merged.status, QueryStatus::kInternalError);
+    EXPECT_EQ(merged.id, "s");
+    EXPECT_NE(merged.message.find("sent a 300 x 380 grid with 100000 cells"), std::string::npos) << merged.message;
+  }
+  MapQueryReplyMsg shifted = full;
+  shifted.grid.x0 = 5;
+  const auto misaligned = MergeShardReplies(table, r, {{0, full}, {1, shifted}});
+  EXPECT_EQ(misaligned.status, QueryStatus::kInternalError);
+  EXPECT_NE(misaligned.message.find("does not line up"), std::string::npos) << misaligned.message;
+  const auto fine = MergeShardReplies(table, r, {{0, full}, {1, full}});
+  EXPECT_EQ(fine.status, QueryStatus::kOk) << fine.message;
+  EXPECT_EQ(fine.grid.data.size(), 300u * 380u);
 }
 
 TEST(ShardedWorld, AShardNeedsATableOfItsOwnResolution) {

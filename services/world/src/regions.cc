@@ -1,5 +1,7 @@
 #include "cairn/services/regions.h"
 
+#include "cairn/services/json_keys.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -51,6 +53,9 @@ Result<RegionTable> RegionTable::FromJson(const std::string& text) {
   nlohmann::json j;
   if (Status parsed = ParseJsonDocument(text, &j); !parsed.ok()) return Error{"a region table: " + parsed.message()};
   if (!j.is_object()) return Error{"a region table must be a JSON object"};
+  // Strict, like queries: a box corner spelt "maxx" used to be ignored, making that region the
+  // whole map.
+  CAIRN_RETURN_IF_ERROR(CheckJsonKeys(j, {"resolution", "tile_depth", "regions"}));
   RegionTable t;
   try {
     if (j.contains("resolution")) t.resolution_ = j.at("resolution").get<double>();
@@ -69,6 +74,9 @@ Result<RegionTable> RegionTable::FromJson(const std::string& text) {
       return Error{"every region needs a \"name\""};
     Region region;
     region.name = r.at("name").get<std::string>();
+    if (Status keys = CheckJsonKeys(r, {"name", "min", "max"}, "regions[" + std::to_string(t.regions_.size()) + "]");
+        !keys.ok())
+      return Error{"region \"" + region.name + "\": " + keys.message()};
     if (!PlainName(region.name))
       return Error{"region name \"" + region.name + "\" must be 1-64 letters, digits, '_' or '-'"};
     if (!names.insert(region.name).second) return Error{"region \"" + region.name + "\" is named twice"};
