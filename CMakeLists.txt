@@ -135,7 +135,10 @@ foreach(dir common/include geometry/include perception/include planning/include 
   install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN detail EXCLUDE)
 endforeach()
 install(FILES proto/cairn.idl DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/idl)
-install(DIRECTORY data/runway data/world DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/data)
+# The bundled data and the documented example requests, so that the README's commands work
+# from an install too (data/external keeps its sources and licences beside the files).
+install(DIRECTORY data/runway data/world data/stewart data/external DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn/data)
+install(DIRECTORY docs/examples DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)
 install(EXPORT CairnTargets NAMESPACE Cairn:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Cairn)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/CairnConfig.cmake.in ${CMAKE_BINARY_DIR}/CairnConfig.cmake

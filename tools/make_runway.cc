@@ -7,6 +7,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"make_runway: generate a seeded bomb-damaged runway for the Cairn demo"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   cairn::sim::RunwaySpec spec;
   std::string out_dir = cairn::sim::DefaultRunwayDir();
   app.add_option("--seed", spec.seed, "random seed");

@@ -11,6 +11,7 @@
 int main(int argc, char** argv) {
   using namespace cairn::geometry;
   CLI::App app{"make_stewart_campaign: simulated calibration measurements (2C/2)"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   CampaignOptions o;
   std::string out = "campaign.json", method = "leg_residual";
   app.add_option("--poses", o.poses, "number of measured poses");

@@ -19,6 +19,7 @@
 int main(int argc, char** argv) {
   using namespace cairn;
   CLI::App app{"make_world_log: simulated sensor log of the bundled runway (Embree)"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   std::string out = "data/world", craters_file;
   double depth = 0.5;
   app.add_option("--out", out, "output directory");

@@ -1,5 +1,7 @@
 #include "cairn/perception/bounded_file.h"
 
+#include "cairn/geometry/polygon.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -207,7 +209,7 @@ Status CheckOctreeHeader(const std::string& bytes) {
   if (!data) return Error{std::string("OctoMap tree header has no \"data\" line within 64 lines")};
   if (!binary && id != "OcTree") return Error{"only OcTree maps are read, not \"" + id.substr(0, 40) + "\""};
   if (!has_res || !std::isfinite(res) || !(res >= 1e-4 && res <= 1e4))
-    return Error{"OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + std::to_string(res)};
+    return Error{"OctoMap tree header: resolution must be in [1e-4, 1e4] m, got " + geometry::FullPrecision(res)};
   if (!has_size) return Error{"OctoMap tree header has no size line"};
   // OctoMap skips from "data" to the end of its line and reads the tree after it: with no newline
   // it reads a failed stream, whose bytes are uninitialised stack, and can recurse until the stack

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <filesystem>
 #include <sstream>
 
 namespace cairn::perception {
@@ -15,6 +16,8 @@ namespace {
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
+
+constexpr size_t kMaxExpansion = 100, kMinDecompressBudget = size_t{64} << 20;
 
 Result<std::string> Slurp(const std::string& path) {
   if (EndsWith(path, ".bz2")) {
@@ -27,13 +30,20 @@ Result<std::string> Slurp(const std::string& path) {
     if (!p) {
       return Error{"cannot run bzcat on " + path};
     }
+    // A budget on the expansion as well as the size: text clouds compress 3-10x (scan.dat 2.9x),
+    // while a 332 KB bomb expanding to 1 GiB took 2.1 GB and 40 s before any parsing error.
+    std::error_code ec;
+    const size_t compressed = static_cast<size_t>(std::filesystem::file_size(path, ec));
+    const size_t limit = std::min(kMaxInputFileBytes, std::max(kMinDecompressBudget, kMaxExpansion * compressed));
     std::string out;
     char buf[1 << 16];
     size_t n;
     while ((n = fread(buf, 1, sizeof buf, p.get())) > 0) {
       out.append(buf, n);
-      if (out.size() > kMaxInputFileBytes) {
-        return Error{path + " decompresses to more than " + std::to_string(kMaxInputFileBytes) + " bytes"};
+      if (out.size() > limit) {
+        return Error{path + " (" + std::to_string(compressed) + " bytes) decompresses to more than " +
+                     std::to_string(limit) + " bytes: at most " + std::to_string(kMaxExpansion) +
+                     " times its size (or 64 MiB) is read"};
       }
     }
     if (out.empty()) {
@@ -70,14 +80,20 @@ Result<std::vector<Eigen::Vector3d>> ParseText(const std::string& text) {
 }
 
 // The first three numbers of each of up to `count` lines (PCD and PLY ascii bodies).
+// A body with fewer lines than its header declares is truncated, an error (a PLY declaring 1000
+// vertices with 3 used to build 3 points and exit 0).
 Status ReadAsciiPoints(std::istream& in, size_t count, const char* what, std::vector<Eigen::Vector3d>* out) {
   std::string line;
-  for (size_t i = 0; i < count && std::getline(in, line); ++i) {
+  size_t i = 0;
+  for (; i < count && std::getline(in, line); ++i) {
     std::istringstream ls(line);
     double x, y, z;
     if (!(ls >> x >> y >> z)) return Error{std::string(what) + " " + std::to_string(i) + " is malformed"};
     out->emplace_back(x, y, z);
   }
+  if (i < count)
+    return Error{std::string(what) + "s: the header declares " + std::to_string(count) + ", the file holds " +
+                 std::to_string(i) + " (truncated)"};
   return Status();
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "cairn/geometry/polygon.h"
 #include "cairn/perception/octomap_quiet.h"
 #include "cairn/render/plot.h"
 
@@ -71,6 +72,17 @@ Status WriteJointMapFiles(const geometry::JointGridMap& m, const std::string& st
 
 Status WriteReachableSet(const std::vector<geometry::ReachableSample>& samples, double resolution,
                        const std::string& path) {
+  // The world map's range: at 1e-9 m every sample fell outside the octree's addressable cube and
+  // the tree was written empty (and unreadable) beside a report of 10^7 samples.
+  if (!(resolution > 0.001 && resolution < 100))
+    return Error{"the reachable-set resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(resolution)};
+  const double reach = 32767 * resolution;  // OctoMap's 16-bit keys either side of the origin
+  for (const auto& s : samples)
+    if (!(s.p_0.cwiseAbs().array() < reach).all())
+      return Error{"a reachable point (" + geometry::FullPrecision(s.p_0.x()) + ", " + geometry::FullPrecision(s.p_0.y()) +
+                   ", " + geometry::FullPrecision(s.p_0.z()) + ") lies outside the octree's cube of +-" +
+                   geometry::FullPrecision(reach) + " m at " + geometry::FullPrecision(resolution) +
+                   " m; use a coarser --resolution"};
   octomap::OcTree tree(resolution);
   std::ofstream csv(path + ".csv");
   csv << "x,y,z,value\n";

@@ -138,6 +138,9 @@ double DrawLegend(cairo_t* cr, const PlotFrame& f, const std::vector<LegendEntry
   double y = top;
   for (const auto& e : entries) {
     const double cy = y + 7;
+    // show_text leaves a current point at the end of the previous label: without a new path an
+    // arc (kDot, kRing) starts with a line from there, the stray diagonal through "replan point".
+    cairo_new_path(cr);
     switch (e.mark) {
       case LegendMark::kLine:
         SetColor(cr, e.color);

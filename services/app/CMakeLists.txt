@@ -37,4 +37,7 @@ target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})
 add_dependencies(cairn cairn-tools)
 # cairnd serves queries: neither the simulators (Embree) nor the pictures (cairo) are linked.
 add_executable(cairnd cairnd_main.cc)
+# `--version` of both programs.
+target_compile_definitions(cairn-tools PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(cairnd PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)

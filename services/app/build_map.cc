@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/services/map_service.h"
 #include "cairn/services/sensor_log.h"
@@ -126,7 +127,20 @@ Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perceptio
                 << " good records behind and around them\n";
       *status = kExitPartial;
     }
-    if (b->skipped > 0) std::cerr << "cairn: " << b->skipped << " records skipped (invalid under today's limits)\n";
+    if (b->skipped > 0) {
+      std::cerr << "cairn: " << input << ": " << b->skipped << " record(s) skipped:\n";
+      nlohmann::json named = nlohmann::json::array();
+      for (const auto& [seq, why] : b->skipped_records) {
+        std::cerr << "  record seq " << seq << ": " << why << "\n";
+        named.push_back({{"seq", seq}, {"reason", why}});
+      }
+      if (b->skipped > static_cast<int>(b->skipped_records.size()))
+        std::cerr << "  (and " << b->skipped - static_cast<int>(b->skipped_records.size()) << " more)\n";
+      (*r)["skipped_records"] = named;
+    }
+    if (b->applied == 0 && b->skipped > 0)
+      return Error{input + ": no record could be applied (" + std::to_string(b->skipped) + " skipped; first: record seq " +
+                   std::to_string(b->skipped_records.front().first) + ": " + b->skipped_records.front().second + ")"};
   } else {
     const auto origin = ParseOrigin(a.origin);
     if (!origin) return Error{"--origin must be x,y,z"};
@@ -145,7 +159,7 @@ Status BuildFromInput(const BuildMapArgs& a, const std::string& input, perceptio
 }  // namespace
 
 int RunBuildMap(const BuildMapArgs& a) {
-  if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m");
+  if (!(a.resolution > 0.001 && a.resolution < 100)) return Fail("--res must be in (0.001, 100) m, got " + geometry::FullPrecision(a.resolution));
   if (!EndsWith(a.out, ".bt") && !EndsWith(a.out, ".ot")) return Fail("--out must end in .bt or .ot");
   if (a.inputs.empty()) return Fail("give at least one input");
   if (a.mpi) return g_mpi_build ? g_mpi_build(a) : Fail("--mpi needs MPI: run cairn-tools build-map --mpi");

@@ -96,7 +96,13 @@ int main(int argc, char** argv) {
   cairn::app::BuildMapArgs build_map;
   auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
   bm->add_flag("--json", cairn::app::JsonOutput(), "print one JSON summary on stdout instead of text lines");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    for (int i = 1; i < argc; ++i) cairn::app::JsonOutput() = cairn::app::JsonOutput() || std::string(argv[i]) == "--json";
+    return cairn::app::ReportFailure(std::string(e.what()) + " (--help lists the options)", 1);  // as cairn-tools
+  }
   if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
   if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc();
   return cairn::app::RunBuildMap(build_map);

@@ -61,6 +61,20 @@ int WithDds(const cairn::app::DdsFlags& flags, Run run) {
 
 int Main(int argc, char** argv);
 
+// CLI11's parse: --help and --version print and exit 0; a bad flag or value is a usage error,
+// exit 1 as for every other failure (CLI11 would exit 105-109), and under --json also the
+// {"error", "exit_code"} object. -1: parsed, go on.
+int ParseOrExplain(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    for (int i = 1; i < argc; ++i) cairn::app::JsonOutput() = cairn::app::JsonOutput() || std::string(argv[i]) == "--json";
+    return cairn::app::ReportFailure(std::string(e.what()) + " (--help lists the options)", 1);
+  }
+  return -1;
+}
+
 // Every failure a command foresees is a message and an exit code; one it does not (an exception
 // from a library) is still a message, never SIGABRT.
 int main(int argc, char** argv) {
@@ -88,7 +102,9 @@ int Main(int argc, char** argv) {
   QueryArgs query;
   DdsFlags query_dds;
   auto* q = app.add_subcommand("query", "answer a JSON request (see docs/queries.md)");
-  q->add_option("files", query.files, "request JSON files (answered in order, one reply line each), or - for stdin");
+  q->add_option("files", query.files,
+                 "request JSON files (answered in order, one pretty-printed reply each; --lines prints one JSON line "
+                 "per reply), or - for stdin");
   q->add_option("--lines", query.lines, "JSON lines: one request per line, one reply per line, in order (- for stdin)");
   q->add_flag("--server", query.server, "send the request to a running cairnd over DDS");
   q->add_option("--craters", query.craters_file,
@@ -175,6 +191,8 @@ int Main(int argc, char** argv) {
   sec_add->add_option("--role", security.role, "server | operator | sensor | viewer")->required();
   sec_add->add_option("--dir", security.dir, "the folder of `cairn security init`");
   sec_add->add_option("--days", security.days, "validity of certificate and permissions")->check(CLI::Range(1, 36500));
+  sec_add->add_flag("--replace", security.replace,
+                    "issue anew over a participant that exists (new key, certificate and permissions)");
 
   cairn::app::MapMergeArgs map_merge;
   auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
@@ -260,7 +278,8 @@ int Main(int argc, char** argv) {
   am->add_option("--clip", arm_map.clip, "condition numbers above are drawn as this (2B/2 uses 100)");
   am->add_option("--reachable", arm_map.reachable, "also sample N configurations into STEM.bt")
       ->check(CLI::Range(0, 10000000));
-  am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]");
+  am->add_option("--resolution", arm_map.resolution, "voxel size of the reachable-set tree [m]")
+      ->check(FiniteRange(0.001, 100));
 
   BenchPlannersArgs bench_planners;
   auto* bp = FileCommand(app, "bench-planners",
@@ -300,11 +319,12 @@ int Main(int argc, char** argv) {
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
     if (!known) {
-      std::cerr << "cairn: unknown command '" << argv[1] << "'; commands: " << names << "\n";
-      return 109;  // CLI11's ExtrasError code
+      for (int i = 1; i < argc; ++i) JsonOutput() = JsonOutput() || std::string(argv[i]) == "--json";
+      return ReportFailure("unknown command '" + std::string(argv[1]) + "'; commands: " + names, 1);
     }
   }
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", std::string("cairn ") + CAIRN_VERSION);
+  if (const int code = ParseOrExplain(app, argc, argv); code >= 0) return code;
   if (q->parsed()) {
     return WithDds(query_dds, [&](const auto& dds) { return RunQuery(query, dds); });
   }
@@ -328,7 +348,11 @@ int Main(int argc, char** argv) {
   if (sec_init->parsed()) return cairn::app::RunSecurityInit(security);
   if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
-  if (so->parsed()) return cairn::app::RunStereo(stereo);
+  if (so->parsed()) {
+    // `--cloud` alone writes the cloud only (it used to write out/disparity.pfm unasked too).
+    stereo.write_disparity = so->get_option("--out")->count() > 0 || stereo.cloud.empty();
+    return cairn::app::RunStereo(stereo);
+  }
   if (rec->parsed()) return WithDds(record_dds, [&](const auto& dds) { return RunRecord(record, dds); });
   if (pl->parsed()) return WithDds(play_dds, [&](const auto& dds) { return RunPlay(play, dds); });
   if (am->parsed()) return cairn::app::RunArmMap(arm_map);

@@ -25,6 +25,7 @@ constexpr std::chrono::milliseconds kStopBound{2000};
 int main(int argc, char** argv) {
   using namespace cairn;
   CLI::App app{"cairnd: Cairn world-model and geometry service (Fast DDS)"};
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app::DdsFlags dds_flags;
   dds_flags.Add(&app);
   std::string craters_file;
@@ -67,7 +68,14 @@ int main(int argc, char** argv) {
                  "testing: make this query's handler run 60 s ignoring its deadline, to exercise the bounded "
                  "stop (repeatable)")
       ->check(CLI::IsMember(services::QueryNames()));
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", std::string("cairnd ") + CAIRN_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "cairnd: " << e.what() << " (--help lists the options)\n";
+    return 1;  // a usage error, like every other refusal to start
+  }
   options.fault_queries.insert(faults.begin(), faults.end());
   options.stall_queries.insert(stalls.begin(), stalls.end());
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -143,8 +151,11 @@ int main(int argc, char** argv) {
                    map_options.data_dir);
     }
     if (!map_options.data_dir.empty())
-      spdlog::info("world map: {} (resolution {} m), {} samples recovered, last seq {}", map_options.data_dir,
-                   map_options.resolution, map->recovered_samples(), map->last_seq());
+      spdlog::info("world map: {} (resolution {} m), restored to seq {}: {} from the snapshot, {} replayed from "
+                   "the log{}",
+                   map_options.data_dir, map_options.resolution, map->last_seq(), map->snapshot_seq(),
+                   map->recovered_samples(),
+                   map->skipped_samples() ? ", " + std::to_string(map->skipped_samples()) + " skipped" : std::string());
   }
   auto server = services::DdsServer::Start(options, world);
   if (!server) {

@@ -108,6 +108,16 @@ std::string Print(const std::string& json, const QueryArgs& args) {
   return j.is_discarded() ? json : j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+// The exit code of one reply (0 OK, 3 another status), added to the reply object under --json,
+// as every other command's JSON summary carries it.
+std::string PrintReply(const std::string& json, const QueryArgs& args, int exit_code) {
+  if (!JsonOutput()) return Print(json, args);
+  auto j = nlohmann::json::parse(json, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return Print(json, args);
+  j["exit_code"] = exit_code;
+  return j.dump(args.compact ? -1 : 2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // One request document, answered embedded or by cairnd; prints the reply (JSON) and returns the
 // exit code.
 // `--repeat N`: the request N times (ids ID-k), one JSON line of round-trip statistics [us] — a
@@ -157,6 +167,17 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
     std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, st.message())), args) << std::endl;
     return kExitStatus;
   }
+  if (args.server) {
+    if (const auto local = JsonOnlyFieldsSet(request); !local.empty()) {
+      std::cout << Print(Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest,
+                                                  "\"" + local.front() + "\" is read by an embedded query only: cairnd "
+                                                  "never opens a file a client names (it answers from its live map; a "
+                                                  "path uses it with \"use_map\": true); drop it with --server")),
+                         args)
+                << std::endl;
+      return kExitStatus;
+    }
+  }
   std::unique_ptr<DdsClient> own;
   if (args.server && !client) {
     auto created = DdsClient::Create(dds);
@@ -179,8 +200,9 @@ int RunOneQuery(const std::string& text, const QueryArgs& args, const DdsConfig&
               << std::endl;
     return kExitError;
   }
-  std::cout << Print(Q::ToJson(*reply), args) << std::endl;
-  return reply->status == QueryStatus::kOk ? kExitOk : kExitStatus;
+  const int code = reply->status == QueryStatus::kOk ? kExitOk : kExitStatus;
+  std::cout << PrintReply(Q::ToJson(*reply), args, code) << std::endl;
+  return code;
 }
 
 std::string KnownQueryList() {
@@ -372,6 +394,7 @@ int RunDemo(const DemoArgs& args) {
   report.Say("runway: %zu craters, vehicle radius %.2f m, planning radius %.2f m\n",
              data->craters.size(), data->vehicle.radius, radius);
   int code = kExitOk;
+  bool graph_built = false;  // the first route builds the visibility graph; the others reuse it
   for (const Route& route : data->routes) {
     PathRequestMsg request;
     request.id = "demo-" + route.name;
@@ -386,13 +409,16 @@ int RunDemo(const DemoArgs& args) {
                                {"vertices", reply.path.size()},
                                {"length", reply.length},
                                {"ms", ms},
+                               {"graph", graph_built ? "reused" : "built"},
                                {"files", {args.out_dir + "/path_" + route.name + ".json",
                                           args.out_dir + "/path_" + route.name + ".svg",
                                           args.out_dir + "/path_" + route.name + ".png"}}});
     report.Say("path  %-10s (%.2f, %.2f) -> (%.2f, %.2f): %s, %zu vertices, length %.3f m "
-               "(%.1f ms incl. graph build)\n",
+               "(%.1f ms, %s)\n",
                route.name.c_str(), route.start.x, route.start.y, route.goal.x, route.goal.y,
-               std::string(ToString(reply.status)).c_str(), reply.path.size(), reply.length, ms);
+               std::string(ToString(reply.status)).c_str(), reply.path.size(), reply.length, ms,
+               graph_built ? "on the graph built for the first route" : "graph build included");
+    graph_built = true;
     if (reply.status != QueryStatus::kOk) code = kExitStatus;
     Scene scene = PlanScene(data->craters, radius, true);
     scene.paths = {reply.path};
@@ -636,6 +662,7 @@ int RunPublish(const PublishArgs& args, const DdsConfig& dds) {
                                   geometry::FullPrecision(args.timeout) + " s)";
     code = kExitNoServer;
   }
+  report["exit_code"] = code;
   std::cout << report.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << std::endl;
   // Transient-local: the set is served to late joiners while we are alive; cairnd republishes an
   // installed set itself, so lingering is only for sets nobody has installed yet.

@@ -1,6 +1,7 @@
 #pragma once
 // DDS flags shared by `cairn` and `cairnd`: --config FILE, --domain N, --profile NAME.
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,15 @@ struct DdsFlags {
       auto loaded = services::LoadDdsConfig(config_file);
       if (!loaded) return loaded.error();
       config = *loaded;
+    }
+    // CAIRN_DOMAIN_ID, as ROS 2's ROS_DOMAIN_ID: every command of a shell on one domain without
+    // a flag each (the README's test runs its commands so). --domain still wins.
+    if (const char* env = std::getenv("CAIRN_DOMAIN_ID"); env && *env) {
+      char* end = nullptr;
+      const long v = std::strtol(env, &end, 10);
+      if (*end != '\0' || v < 0 || v > 232)
+        return Error{"CAIRN_DOMAIN_ID must be a domain id in [0, 232], got \"" + std::string(env) + "\""};
+      config.domain_id = static_cast<int>(v);
     }
     if (domain) config.domain_id = *domain;
     if (!profile.empty()) config.profile = *services::ParseProfile(profile);

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -18,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/common/quantile.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_filters.h"
 #include "cairn/perception/point_cloud_io.h"
@@ -26,6 +28,7 @@
 #include "cairn/services/sharded_client.h"
 #include "cairn/render/image_io.h"
 #include "cairn/render/plot.h"
+#include "cairn/services/map_messages.h"
 #include "cairn/services/map_service.h"
 
 namespace cairn::app {
@@ -72,17 +75,38 @@ int RunRenderMap(const RenderMapArgs& a) {
   const auto s = map->Stats();
   if (s.leaves == 0) return Fail("the map is empty");
   const double r = map->resolution();
-  const double z_lo = a.z_band.size() == 2 ? a.z_band[0] : s.min.z();
-  const double z_hi = a.z_band.size() == 2 ? a.z_band[1] : s.max.z();
-  if (a.z_band.size() == 2 && !(z_hi > z_lo)) return Fail("--z-band needs LO < HI");
+  // One picture draws at most as many cells as a slice query answers: a 524 KB map of 4 points
+  // far apart spans billions of cells and used to take 4.3 GB and minutes before any pixel.
+  const double cells = std::ceil((s.max.x() - s.min.x()) / r + 1) * std::ceil((s.max.y() - s.min.y()) / r + 1);
+  if (!(cells <= static_cast<double>(services::kMaxSliceCells)))
+    return Fail(a.map + " spans " + geometry::FullPrecision(s.max.x() - s.min.x()) + " x " +
+                geometry::FullPrecision(s.max.y() - s.min.y()) + " m, " + geometry::FullPrecision(cells) +
+                " cells at " + geometry::FullPrecision(r) + " m; a picture draws at most " +
+                std::to_string(services::kMaxSliceCells) + " (cairn query's map_query slice answers any part of it)");
+  const bool explicit_band = a.z_band.size() == 2;
+  if (explicit_band && !(a.z_band[1] > a.z_band[0])) return Fail("--z-band needs LO < HI");
+  // The top view's colours span the 1st to 99th percentile of the occupied voxels' heights
+  // (type-7 quantiles), not their extremes: a few stray voxels at -5.9 m made every real structure
+  // one colour. Voxels outside take the end colours; --z-band sets the band and drops the rest.
+  double z_lo = s.min.z(), z_hi = s.max.z();
+  const auto occupied = a.top ? map->OccupiedLeaves() : std::vector<std::pair<Eigen::Vector3d, double>>{};
+  if (explicit_band) {
+    z_lo = a.z_band[0], z_hi = a.z_band[1];
+  } else if (!occupied.empty()) {
+    std::vector<double> heights;
+    heights.reserve(occupied.size());
+    for (const auto& [c, size] : occupied) heights.push_back(c.z());
+    z_lo = Quantile(heights, 0.01), z_hi = Quantile(heights, 0.99);
+    if (!(z_hi > z_lo)) z_hi = z_lo + r;
+  }
   perception::OccupancyGrid g;
   int columns = 0;
   if (a.top) {
     // Top view: each column coloured by its highest occupied voxel within the z band.
     g = map->Slice(s.max.z() - r / 2, s.min.x(), s.min.y(), s.max.x(), s.max.y());
     std::fill(g.data.begin(), g.data.end(), -1);
-    for (const auto& [c, size] : map->OccupiedLeaves()) {
-      if (c.z() < z_lo || c.z() > z_hi) continue;
+    for (const auto& [c, size] : occupied) {
+      if (explicit_band && (c.z() < z_lo || c.z() > z_hi)) continue;
       const int i0 = static_cast<int>((c.x() - size / 2 - g.x0) / r), j0 = static_cast<int>((c.y() - size / 2 - g.y0) / r);
       const int n = std::max(1, static_cast<int>(size / r + 0.5));
       const int8_t v = static_cast<int8_t>(std::clamp(100.0 * (c.z() - z_lo) / std::max(1e-9, z_hi - z_lo), 1.0, 100.0));
@@ -98,10 +122,11 @@ int RunRenderMap(const RenderMapArgs& a) {
     g = map->Slice(a.z, s.min.x(), s.min.y(), s.max.x(), s.max.y());
   }
   const render::PlotFrame f(g.x0, g.x0 + g.width * r, g.y0, g.y0 + g.height * r, 900, 900);
-  char title[200];
+  char title[320];
   if (a.top)
-    std::snprintf(title, sizeof title, "%s: top view, highest occupied voxel in z [%.2f, %.2f] m (%.2f m voxels)",
-                  std::filesystem::path(a.map).filename().c_str(), z_lo, z_hi, r);
+    std::snprintf(title, sizeof title, "%s: top view, highest occupied voxel, colours z [%.2f, %.2f] m%s (%.2f m voxels)",
+                  std::filesystem::path(a.map).filename().c_str(), z_lo, z_hi,
+                  explicit_band ? "" : " (1st-99th percentile)", r);
   else
     std::snprintf(title, sizeof title, "%s: slice at z = %.3f m (%.2f m voxels)", std::filesystem::path(a.map).filename().c_str(),
                   a.z, r);
@@ -140,6 +165,7 @@ int RunRenderMap(const RenderMapArgs& a) {
   report["view"] = a.top ? "top" : "slice";
   if (a.top) {
     report["z_band"] = {z_lo, z_hi};
+    report["z_band_from"] = explicit_band ? "--z-band" : "1st-99th percentile of occupied voxel heights";
     report["occupied_columns"] = columns;
   } else {
     report["z"] = a.z;
@@ -170,8 +196,9 @@ int RunStereo(const StereoArgs& a) {
     if (Status e = perception::ValidateFilterOptions(filter); !e.ok()) return Fail(e.message());
   }
   const auto r = perception::MatchWalshStereo(*L, *R, o);
-  if (auto st = render::WritePfm(r.disparity, a.out); !st.ok()) return Fail(st.message());
-  nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.out},
+  if (a.write_disparity)
+    if (auto st = render::WritePfm(r.disparity, a.out); !st.ok()) return Fail(st.message());
+  nlohmann::json j = {{"left", a.left}, {"right", a.right}, {"out", a.write_disparity ? nlohmann::json(a.out) : nlohmann::json()},
                       {"features_left", r.stats.features_left}, {"features_right", r.stats.features_right},
                       {"matches", r.stats.matches},
                       {"matched_share", double(r.stats.matches) / std::max(1, std::min(r.stats.features_left, r.stats.features_right))},
@@ -314,14 +341,26 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
                     std::to_string(a.ack_timeout) + " s)");
   std::signal(SIGINT, StopPlay);
   std::signal(SIGTERM, StopPlay);
+  const bool kinds_with_craters = std::any_of(samples->begin(), samples->end(), [](const services::SensorSample& s) {
+    return s.kind == services::SampleKind::kCraters;
+  });
 
   const std::string prefix = "play-" + std::to_string(::getpid()) + "-";
   int sent = 0, acked = 0, rejected = 0, unanswered = 0, crater_sets = 0, rounds = 0;
   std::vector<int> sent_to(clients.size(), 0);
   std::string first_rejection;
   const auto t0 = std::chrono::steady_clock::now();
-  uint64_t crater_version = static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  // Crater sets of the input go out as the versions after the one each cairnd serves (a version
+  // may step at most kMaxCraterVersionStep; wall-clock milliseconds, used before, jumped 1.8e12).
+  uint64_t crater_version = 0;
+  if (kinds_with_craters) {
+    for (size_t i = 0; i < clients.size(); ++i) {
+      const auto served = clients[i]->ServedCraterVersion(wait);
+      if (!served) return Fail("no cairnd serves cairn/world/craters" + shard_name(i) + " (waited " +
+                               std::to_string(a.ack_timeout) + " s), and the input holds crater sets");
+      crater_version = std::max(crater_version, *served);
+    }
+  }
   // Up to kWindow samples in flight: cairnd fdatasyncs each record before acknowledging it, so
   // waiting for every acknowledgement before the next sample would play at the disk's sync rate.
   constexpr size_t kWindow = 32;

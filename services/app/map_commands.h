@@ -33,6 +33,7 @@ int RunRenderMap(const RenderMapArgs& args);
 
 struct StereoArgs {
   std::string left, right, out = "out/disparity.pfm";
+  bool write_disparity = true;  // false with --cloud and no --out: only what was asked is written
   int max_disparity = 64, window = 8;
   int threads = 1;  // 1 or 2: rows split between two threads (same disparities)
   double sigma = 1.0, epsilon = 1.0, threshold = 1.0;

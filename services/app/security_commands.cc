@@ -231,6 +231,15 @@ int RunSecurityInit(const SecurityArgs& a) {
 }
 
 int RunSecurityAdd(const SecurityArgs& a) {
+  // Issuing over an existing participant replaces its key and permissions (even its role): not
+  // without being asked. `security add server --role operator` used to do it silently.
+  const fs::path existing = fs::path(a.dir) / a.name;
+  std::error_code ec;
+  if (!a.replace && (fs::exists(existing / "key.pem", ec) || fs::exists(existing / "permissions.p7s", ec)))
+    return ReportFailure(existing.string() + " already holds participant \"" + a.name +
+                             "\"; give --replace to issue it anew (a new key, certificate and permissions as " +
+                             a.role + ")",
+                         kExitFail);
   if (auto e = AddParticipant(a.dir, a.name, a.role, a.days)) return ReportFailure(*e, kExitFail);
   Report report;
   report["name"] = a.name;

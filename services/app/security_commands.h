@@ -10,6 +10,7 @@ struct SecurityArgs {
   std::string name;              // add: the new participant
   std::string role;              // add: server | operator | sensor | viewer
   int days = 3650;               // certificate and permission validity
+  bool replace = false;          // add: issue anew over an existing participant's folder
 };
 int RunSecurityInit(const SecurityArgs& args);
 int RunSecurityAdd(const SecurityArgs& args);

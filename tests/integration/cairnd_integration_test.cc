@@ -155,14 +155,25 @@ TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) 
   PathRequestMsg nan_vertex = Request("nan-vertex", {0, 0}, {30, 30}, 1);
   nan_vertex.craters = std::vector<Ring>{{{10, 10}, {nan, 20}, {20, 10}}};
   hostile.push_back(nan_vertex);
-  PathRequestMsg huge = Request("million-vertices", {0, 0}, {30, 30}, 1);
-  Ring ring;
-  for (int i = 0; i < 1000000; ++i) {
-    const double a = 2 * M_PI * i / 1000000;
-    ring.push_back({15 + 5 * std::cos(a), 15 + 5 * std::sin(a)});
-  }
-  huge.craters = std::vector<Ring>{std::move(ring)};
+  // Past the work limit of 200,000 vertices in all, though each ring fits the wire's bound:
+  // cairnd refuses it (a ring of a million is refused before it is sent: see below).
+  PathRequestMsg huge = Request("too-many-vertices", {0, 0}, {30, 30}, 1);
+  auto circle = [](double cx, int n) {
+    Ring ring;
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n;
+      ring.push_back({cx + 5 * std::cos(a), 15 + 5 * std::sin(a)});
+    }
+    return ring;
+  };
+  huge.craters = std::vector<Ring>{circle(10, 100001), circle(25, 100001)};
   hostile.push_back(std::move(huge));
+  PathRequestMsg million = Request("million-vertices", {0, 0}, {30, 30}, 1);
+  million.craters = std::vector<Ring>{circle(15, 1000000)};
+  auto unsent = client->Call<PathQuery>(million, 60s);
+  ASSERT_FALSE(unsent) << "a request past the wire's bound was sent";
+  EXPECT_NE(unsent.message().find("craters[0] has 1000000 entries, more than its maximum of 200000"), std::string::npos)
+      << unsent.message();
 
   for (const PathRequestMsg& r : hostile) {
     std::string error;
@@ -741,6 +752,14 @@ TEST(CairnCliTest, StereoWritesAFilteredPointCloud) {
     EXPECT_GE(p.z(), z_min - 0.01);
     EXPECT_LE(p.z(), z_max + 0.01);
   }
+  // --cloud without --out writes the cloud only, nothing into ./out/ (it wrote disparity.pfm).
+  const std::string cwd = ::testing::TempDir() + "/stereo_cwd_" + std::to_string(getpid());
+  std::filesystem::create_directories(cwd);
+  const std::string only_cloud = "cd " + cwd + " && " + CAIRN_PATH + " stereo " + d + "cones_left.png " + d +
+                                 "cones_right.png --max-disparity 64 --cloud c.pcd --focal 935 --baseline 0.16 > /dev/null";
+  EXPECT_EQ(std::system(only_cloud.c_str()), 0) << only_cloud;
+  EXPECT_TRUE(std::filesystem::exists(cwd + "/c.pcd"));
+  EXPECT_FALSE(std::filesystem::exists(cwd + "/out")) << "a disparity image was written unasked";
   auto [code2, out2] = RunCli(base + " --baseline 0.16");
   EXPECT_NE(code2, 0);
   EXPECT_NE(out2.find("--focal"), std::string::npos) << out2;
@@ -1098,6 +1117,10 @@ TEST_F(CairndTest, KillNineMidStreamLosesNoAcknowledgedSample) {
   ASSERT_TRUE(map) << map.message();
   EXPECT_GE(map->seq, acked);
   EXPECT_LE(map->seq, 40u);
+  // What the start-up line says is what was restored: snapshot and replay together (it used to
+  // name the replayed records alone as "samples recovered").
+  EXPECT_NE(server_.output().find("restored to seq " + std::to_string(map->seq) + ": "), std::string::npos)
+      << server_.output();
   std::printf("killed with %zu acknowledged; %llu samples recovered from snapshot + log\n", acked,
               static_cast<unsigned long long>(map->seq));
   // Offline build of exactly the first `seq` samples of the stream (one publisher: seq = order).
@@ -1922,6 +1945,28 @@ TEST_F(CairndTest, PlayingTheDemoLogGivesTheOfflineMap) {
   EXPECT_EQ(report2["acknowledged"], 4);
   EXPECT_EQ(report2["rejected"], 1);
   EXPECT_NE(report2["first_rejection"].get<std::string>().find("sample 3"), std::string::npos) << out2;
+  // Offline, the skipped record is named with its reason (it used to say "1 records skipped
+  // (invalid under today's limits)"), and a log none of whose records apply is an error.
+  auto [code_b, out_b] = RunCli("build-map " + bad + " --out " + dir + "_bad.bt", true);
+  EXPECT_EQ(code_b, 0) << out_b;
+  const auto built_bad = nlohmann::json::parse(out_b);
+  ASSERT_EQ(built_bad["skipped_records"].size(), 1u) << out_b;
+  EXPECT_EQ(built_bad["skipped_records"][0]["seq"], 3);
+  EXPECT_FALSE(built_bad["skipped_records"][0]["reason"].get<std::string>().empty()) << out_b;
+  const std::string all_bad = dir + "_all_bad.cairnlog";
+  std::filesystem::remove(all_bad);
+  {
+    auto w = SensorLogWriter::Open(all_bad);
+    ASSERT_TRUE(w) << w.message();
+    SensorSample nan_sonar;
+    nan_sonar.kind = SampleKind::kSonar;
+    nan_sonar.seq = 1;
+    nan_sonar.sonar.reading.range = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_TRUE(w->Append(nan_sonar, false).ok());
+  }
+  auto [code_a, out_a] = RunCli("build-map " + all_bad + " --out " + dir + "_all_bad.bt");
+  EXPECT_EQ(code_a, 1) << out_a;
+  EXPECT_NE(out_a.find("no record could be applied (1 skipped; first: record seq 1: "), std::string::npos) << out_a;
   // No cairnd on the domain: a clear error, not a hang.
   auto [code3, out3] = RunCli("play " + bad + " --ack-timeout 1 --domain " + std::to_string(TestDomain() + 1));
   EXPECT_EQ(code3, 1) << out3;
@@ -1942,6 +1987,7 @@ TEST_F(CairndTest, WorldPublishReportsAcceptedRejectedAndNoServer) {
   EXPECT_EQ(c1, 0) << o1;
   auto r1 = nlohmann::json::parse(o1);
   EXPECT_EQ(r1["status"], "accepted") << o1;
+  EXPECT_EQ(r1["exit_code"], 0) << o1;
   EXPECT_NE(r1["message"].get<std::string>().find("installed 2 craters as version 5"), std::string::npos) << o1;
   // The installed set is what cairnd now serves, and it is in the world map's crater layer.
   auto client = Client();
@@ -2047,8 +2093,21 @@ TEST(CairnCliTest, UnknownCommandsAndOutOfRangeFlagsAreNamed) {
   EXPECT_NE(out.find("query"), std::string::npos) << out;  // the known commands are listed
   const std::string ex = std::string(CAIRN_SOURCE_DIR) + "/docs/examples/";
   auto [c1, o1] = RunCli("simulate-track --seconds -1");
-  EXPECT_NE(c1, 0);
+  EXPECT_EQ(c1, 1) << "a usage error exits 1, as documented (CLI11's own codes were 105-109)";
   EXPECT_NE(o1.find("--seconds"), std::string::npos) << o1;
+  EXPECT_EQ(code, 1);
+  // Under --json a usage error is the same {"error", "exit_code"} object as any failure.
+  auto [c1j, o1j] = RunCli("simulate-track --seconds -1 --json", true);
+  EXPECT_EQ(c1j, 1);
+  const auto usage = nlohmann::json::parse(o1j, nullptr, false);
+  ASSERT_FALSE(usage.is_discarded()) << o1j;
+  EXPECT_EQ(usage["exit_code"], 1);
+  EXPECT_NE(usage["error"].get<std::string>().find("--seconds"), std::string::npos) << o1j;
+  auto [cv, ov] = RunCli("--version", true);
+  EXPECT_EQ(cv, 0);
+  EXPECT_EQ(ov.rfind("cairn 0.", 0), 0u) << ov;
+  auto [cb, ob] = RunCli("build-map --res", true);  // the map-building front parses its own flags
+  EXPECT_EQ(cb, 1) << ob;
   auto [c2, o2] = RunCli("arm-map " + ex + "workspace_map_rr1207.json --reachable -5");
   EXPECT_NE(c2, 0);
   EXPECT_NE(o2.find("--reachable"), std::string::npos) << o2;
@@ -2087,6 +2146,56 @@ TEST(CairnCliTest, TruncatedGraphsAndFifosAreCleanErrors) {
 }
 
 // OctoMap's own chatter ("Reading binary octree type OcTree") no longer lands in the JSON.
+// Hostile CLI inputs of the second round (issue "Hostile input, second round", items 4, 6, 9):
+// each is a clear refusal with an exit code, never SIGABRT/SIGSEGV, never gigabytes.
+TEST(CairnCliTest, HostileCommandInputsAreRefusedNotCrashes) {
+  const std::string dir = ::testing::TempDir() + "/hostile_cli_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  auto expect_refused = [](const std::string& args, const std::string& says) {
+    auto [code, out] = RunCli(args);
+    EXPECT_TRUE(code == 1 || code == 105) << args << " -> " << code << ": " << out;  // 105: CLI11's validation
+    EXPECT_NE(out.find(says), std::string::npos) << args << ": " << out;
+  };
+  for (const char* radius : {"nan", "inf", "-5", "1e200"})
+    expect_refused(std::string("render --radius ") + radius + " --out " + dir + "/r", "must be a finite number in [0");
+  // Bench specs: a seed of the wrong type (an uncaught type_error), a radius CGAL cannot grow by,
+  // a million planner names.
+  const std::string field = R"({"name": "f", "random": {"seed": 3, "obstacles": 4, "vertices": 5})";
+  std::ofstream(dir + "/seed.json") << R"({"problems": [)" << field << R"(}], "planners": ["RRTConnect"], "seed": "abc"})";
+  expect_refused("bench-planners " + dir + "/seed.json --out " + dir + "/b1", "type must be number");
+  std::ofstream(dir + "/radius.json") << R"({"problems": [)" << field
+                                      << R"(, "robot_radius": 1e200}], "planners": ["RRTConnect"]})";
+  expect_refused("bench-planners " + dir + "/radius.json --out " + dir + "/b2", "robot_radius must be in (0, 1e4] m");
+  {
+    std::ofstream many(dir + "/many.json");
+    many << R"({"problems": [)" << field << R"(}], "planners": [)";
+    for (int i = 0; i < 1000000; ++i) many << (i ? "," : "") << "\"RRTConnect\"";
+    many << "]}";
+  }
+  expect_refused("bench-planners " + dir + "/many.json --out " + dir + "/b3", "at most 64 planners, got 1000000");
+  // A map of four points 3 km apart: billions of cells for a picture.
+  std::ofstream(dir + "/far.xyz") << "0 0 0.5\n3000 0 0.5\n0 3000 0.5\n3000 3000 0.5\n";
+  auto [built, built_out] = RunCli("build-map " + dir + "/far.xyz --out " + dir + "/far.bt --max-range -1");
+  ASSERT_EQ(built, 0) << built_out;
+  expect_refused("render --map " + dir + "/far.bt --top --out " + dir + "/far", "a picture draws at most 4000000");
+  expect_refused("render --map " + dir + "/far.bt --z 0.5 --out " + dir + "/far", "a picture draws at most 4000000");
+  // A tiles index: a FIFO (it blocked for ever), a resolution of 0, a crater 6 km wide.
+  const std::string fifo = dir + "/index_fifo.json";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expect_refused("map-merge " + fifo + " --out " + dir + "/m.bt", "is not a regular file");
+  std::ofstream(dir + "/zero.json") << R"({"format": "cairn-tiles-1", "resolution": 0, "tiles": []})";
+  expect_refused("map-merge " + dir + "/zero.json --out " + dir + "/m.bt", "resolution must be in (0.001, 100) m, got 0");
+  std::ofstream(dir + "/crater.json") << R"({"format": "cairn-tiles-1", "resolution": 0.1, "tiles": [],
+      "craters": [[[-3000, -3000], [3000, -3000], [3000, 3000], [-3000, 3000]]]})";
+  expect_refused("map-merge " + dir + "/crater.json --out " + dir + "/m.bt", "voxels");
+  std::ofstream(dir + "/typo.json") << R"({"format": "cairn-tiles-1", "resolution": 0.1, "tile": []})";
+  expect_refused("map-merge " + dir + "/typo.json --out " + dir + "/m.bt", "unknown field tile; did you mean tiles?");
+  // The reachable set at a resolution its samples cannot be addressed at.
+  expect_refused("arm-map " + std::string(CAIRN_SOURCE_DIR) + "/docs/examples/workspace_map_rr1207.json --out " + dir +
+                     "/rr --reachable 1000 --resolution 1e-9",
+                 "must be a finite number in [0.001");
+}
+
 TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
   const std::string request = ::testing::TempDir() + "/mq_" + std::to_string(getpid()) + ".json";
   std::ofstream(request) << R"({"type":"map_query","id":"geb","kind":"stats","map":")" << CAIRN_SOURCE_DIR
@@ -2165,6 +2274,7 @@ TEST(CairnCliTest, EveryCommandPrintsOneJsonSummaryWithJson) {
       {"simulate-arm --arm planar3r --seconds 0.2 --frame-every 1000 --out " + dir + "/arm", "arms"},
       {"arm-map " + ex + "workspace_map_laser_tracker.json --out " + dir + "/lt", "singular_cells"},
       {"map-export " + map + " --pcd " + dir + "/geb.pcd", "points"},
+      {"query " + ex + "ginv.json", "inverse"},  // the reply itself, with exit_code
   };
   for (const auto& c : cases) {
     auto [code, out] = RunCli(c.args + " --json", /*stdout_only=*/true);
@@ -2232,6 +2342,20 @@ TEST(CairnCliTest, HelpShowsEveryDefault) {
   auto [code, help] = RunCli("simulate-track --help", true);
   EXPECT_NE(help.find("--seconds FLOAT:FLOAT in [0.1 - 3600]=20"), std::string::npos) << help;
   EXPECT_NE(help.find("--out TEXT=out"), std::string::npos) << help;
+  // cairnd and the tools too (their --help showed no defaults).
+  auto run = [](const std::string& command) {
+    FILE* p = popen((command + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    pclose(p);
+    return out;
+  };
+  const std::string cairnd_help = run(std::string(CAIRND_PATH) + " --help");
+  EXPECT_NE(cairnd_help.find("in [1 - 64]=2"), std::string::npos) << cairnd_help;  // --workers
+  const std::string runway_help =
+      run((std::filesystem::path(CAIRND_PATH).parent_path() / "make_runway").string() + " --help");
+  EXPECT_NE(runway_help.find("=1993"), std::string::npos) << runway_help;
 }
 
 // `cairn bench-planners` (issue "Planner benchmarks", item 5): OMPL's Benchmark over a seeded
@@ -2318,6 +2442,31 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   ASSERT_NE(fgets(buf, sizeof buf, p), nullptr);
   pclose(p);
   EXPECT_EQ(std::string(buf), "4 8 8\n") << "planner configs, runs, runs with the optimum and a ratio >= 1";
+  // Planner Arena's data is real: the OMPL version (Debian's build leaves OMPL_VERSION empty, so
+  // the log said "OMPL version " and the database stored the text "OMPL version"), clearances
+  // from the obstacle distances (0 in every run before), and p50 of two runs is their mean
+  // (type-7 quantiles; it was the larger one).
+  const std::string facts =
+      "python3 -c \"import sqlite3; c = sqlite3.connect('" + db +
+      "'); print(c.execute('select version from experiments').fetchone()[0]); "
+      "print(c.execute('select count(*) from runs where solved = 1 and solution_clearance > 0').fetchone()[0], "
+      "c.execute('select count(*) from runs where solved = 1').fetchone()[0]); "
+      "print(repr(c.execute('select avg(time) from runs join plannerConfigs on runs.plannerid = plannerConfigs.id "
+      "where plannerConfigs.name = \\\"geometric_VisibilityGraph\\\"').fetchone()[0]))\"";
+  FILE* f = popen(facts.c_str(), "r");
+  std::string text;
+  while (fgets(buf, sizeof buf, f)) text += buf;
+  pclose(f);
+  std::istringstream lines(text);
+  std::string version;
+  std::getline(lines, version);
+  int clear = -1, solved = -2;
+  double mean_time = -1;
+  lines >> clear >> solved >> mean_time;
+  EXPECT_EQ(version, "OMPL 1.5.2") << text;  // the importer's "<library> <version>"
+  EXPECT_EQ(clear, solved) << "solved runs with a positive clearance, of all solved runs: " << text;
+  EXPECT_GT(solved, 0) << text;
+  EXPECT_NEAR(problem["planners"][0]["time_p50"].get<double>(), mean_time, 1e-9 + 1e-6 * mean_time) << text;
 }
 
 }  // namespace

@@ -29,6 +29,12 @@ done
 [ "$(stat -c %a "$WORK/sec/ca/identity_ca.key")" = 600 ] || fail "CA key not mode 0600"
 "$CAIRN" security add vehicle7 --role sensor --dir "$WORK/sec" > /dev/null || fail "security add"
 if "$CAIRN" security add x --role admin --dir "$WORK/sec" 2> /dev/null; then fail "unknown role accepted"; fi
+# An existing participant is not re-issued (its key and role replaced) unless asked to.
+key_before=$(sha256sum < "$WORK/sec/server/key.pem")
+if out=$("$CAIRN" security add server --role operator --dir "$WORK/sec" 2>&1); then fail "server silently re-issued as operator"; fi
+grep -q -- "--replace" <<< "$out" || fail "no --replace hint: $out"
+[ "$(sha256sum < "$WORK/sec/server/key.pem")" = "$key_before" ] || fail "the refused add changed server/key.pem"
+"$CAIRN" security add vehicle7 --role sensor --dir "$WORK/sec" --replace > /dev/null || fail "security add --replace"
 "$CAIRN" security init "$WORK/other" > /dev/null || fail "second CA"
 
 start_cairnd() {  # [ON HOST] ARGS...: cairnd in the background, waits for "ready"
@@ -105,6 +111,20 @@ case $CASE in
     }
     cp -r "$WORK/sec/server" "$WORK/missing" && rm "$WORK/missing/permissions.p7s"
     refused "$WORK/missing" "permissions.p7s is missing"
+    # Not-a-file in place of a security file is named as what it is, never "missing"; an
+    # encrypted key is refused without prompting (stdin closed); an oversized document is refused
+    # before it is parsed.
+    cp -r "$WORK/sec/server" "$WORK/fifo" && rm "$WORK/fifo/key.pem" && mkfifo "$WORK/fifo/key.pem"
+    refused "$WORK/fifo" "key.pem is not a regular file"
+    cp -r "$WORK/sec/server" "$WORK/loop" && rm "$WORK/loop/key.pem" && ln -s key.pem "$WORK/loop/key.pem"
+    refused "$WORK/loop" "Too many levels of symbolic links"
+    cp -r "$WORK/sec/server" "$WORK/dirkey" && rm "$WORK/dirkey/key.pem" && mkdir "$WORK/dirkey/key.pem"
+    refused "$WORK/dirkey" "key.pem is not a regular file"
+    cp -r "$WORK/sec/server" "$WORK/encrypted"
+    openssl pkey -in "$WORK/sec/server/key.pem" -aes256 -passout pass:secret -out "$WORK/encrypted/key.pem" || fail "openssl pkey"
+    refused "$WORK/encrypted" "is encrypted" < /dev/null
+    cp -r "$WORK/sec/server" "$WORK/huge" && head -c 3000000 /dev/zero >> "$WORK/huge/permissions.p7s"
+    refused "$WORK/huge" "the limit is 1048576"
     cp -r "$WORK/sec/server" "$WORK/foreign" && cp "$WORK/other/server/cert.pem" "$WORK/other/server/key.pem" "$WORK/foreign/"
     refused "$WORK/foreign" "refused by the identity CA"
     cp -r "$WORK/sec/server" "$WORK/tampered" && sed -i 's|<topic>cairn/\*</topic>|<topic>*</topic>|' "$WORK/tampered/permissions.p7s"

@@ -370,6 +370,23 @@ TEST(PointCloudIo, PcdAndPlyRoundTripAndErrors) {
   EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("line 2"), std::string::npos) << error;
   EXPECT_FALSE(ReadPointCloud("/nonexistent.pcd").ok());
+  // ASCII bodies shorter than their headers declare are truncated files, for PLY as for PCD
+  // (PLY's 1000 declared vertices with 3 present used to give 3 points and exit 0).
+  const std::string ply = ::testing::TempDir() + "/short.ply";
+  std::ofstream(ply) << "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
+                        "property float z\nend_header\n1 2 3\n4 5 6\n7 8 9\n";
+  error = ReadPointCloud(ply).message();
+  EXPECT_NE(error.find("the header declares 1000, the file holds 3"), std::string::npos) << error;
+  const std::string pcd = ::testing::TempDir() + "/short.pcd";
+  std::ofstream(pcd) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 5\nHEIGHT 1\n"
+                        "POINTS 5\nDATA ascii\n1 2 3\n";
+  error = ReadPointCloud(pcd).message();
+  EXPECT_NE(error.find("the header declares 5, the file holds 1"), std::string::npos) << error;
+  // A bzip2 bomb (100 MB of zeros in a few hundred bytes) stops at its expansion budget.
+  const std::string bomb = ::testing::TempDir() + "/bomb.xyz.bz2";
+  ASSERT_EQ(std::system(("head -c 100000000 /dev/zero | bzip2 -1 > " + bomb).c_str()), 0);
+  error = ReadPointCloud(bomb).message();
+  EXPECT_NE(error.find("decompresses to more than 67108864 bytes"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -54,6 +54,38 @@ TEST(PlotFrameTest, AspectTrueFramesScaleBothAxesAlikeAndMapTheCorners) {
   EXPECT_NEAR(stretched.height(), 300, 1e-9);
 }
 
+// A ring or dot entry after a labelled one: the arc used to begin with a line from where the
+// previous label's text ended (drive_end_to_end.png's stray diagonal through "replan point").
+// Every pixel between the end of the first label and the ring stays the background.
+TEST(PlotTest, LegendMarksDrawNoLineFromThePreviousLabel) {
+  const PlotFrame f(0, 10, 0, 5, 400, 400);
+  const std::string stem = ::testing::TempDir() + "/legend_test_" + std::to_string(getpid());
+  ASSERT_TRUE(cairn::testing::IsOk(WritePicture(stem, f.canvas_width(), f.canvas_height(), false, [&](cairo_t* cr) {
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    DrawLegend(cr, f, {{LegendMark::kLine, {0, 0, 1, 1}, "a long first label here"}, {LegendMark::kRing, {0, 0, 0, 1}, "ring"},
+                       {LegendMark::kDot, {0, 0, 0, 1}, "dot"}},
+               f.top());
+  })));
+  cairo_surface_t* png = cairo_image_surface_create_from_png((stem + ".png").c_str());
+  ASSERT_EQ(cairo_surface_status(png), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(png);
+  const unsigned char* data = cairo_image_surface_get_data(png);
+  const int stride = cairo_image_surface_get_stride(png);
+  auto dark = [&](double x, double y) {
+    const unsigned char* p = data + static_cast<int>(y) * stride + 4 * static_cast<int>(x);
+    return p[0] + p[1] + p[2] < 600;
+  };
+  // Between the rows of the first two entries (y + 7 + 4 and y + 19 + 7), right of the ring's
+  // box (x + 16 .. x + 30) and left of where the first label ends: only a stray line is there.
+  int stray = 0;
+  const double x = f.side_x(), top = f.top();
+  for (double px = x + 40; px < x + 120; px += 1)
+    for (double py = top + 15; py < top + 21; py += 1) stray += dark(px, py);
+  EXPECT_EQ(stray, 0) << "pixels of a line from the first label to the ring";
+  cairo_surface_destroy(png);
+}
+
 TEST(PlotTest, APictureHasTheCanvasSizeItsTicksAndItsBackground) {
   const PlotFrame f(0, 10, 0, 5, 400, 400);
   const std::string stem = ::testing::TempDir() + "/plot_test_" + std::to_string(getpid());

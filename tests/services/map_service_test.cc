@@ -1,6 +1,7 @@
 #include "cairn/services/map_service.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -45,6 +46,36 @@ std::vector<SensorSample> Stream(int n, unsigned seed) {
     out.push_back(s);
   }
   return out;
+}
+
+// Crater records carry the set's version (so a restart plans around the map's craters with the
+// same version); a record written before the version existed ends with the rings and still reads,
+// as version 0 ("not known").
+TEST(SensorLog, CraterRecordsKeepTheirVersionAndOldRecordsStillRead) {
+  SensorSample s;
+  s.kind = SampleKind::kCraters;
+  s.seq = 9;
+  s.craters.craters = {{{0, 0}, {1, 0}, {1, 1}}};
+  s.craters.depth = 0.7;
+  s.craters.version = 12345;
+  const std::string record = EncodeRecord(s);
+  auto back = DecodeRecord(record);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->craters.version, 12345u);
+  EXPECT_EQ(back->craters.depth, 0.7);
+  // The same record as the format before: the payload without its last 8 bytes, framed again
+  // (marker, length, CRC-32 of the payload).
+  const std::string payload = record.substr(12, record.size() - 12 - 8);
+  std::string old = record.substr(0, 4);
+  const uint32_t len = static_cast<uint32_t>(payload.size());
+  const uint32_t crc = static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(payload.data()), len));
+  old.append(reinterpret_cast<const char*>(&len), 4);
+  old.append(reinterpret_cast<const char*>(&crc), 4);
+  old += payload;
+  auto legacy = DecodeRecord(old);
+  ASSERT_TRUE(legacy) << "a crater record without the version trailer";
+  EXPECT_EQ(legacy->craters.version, 0u);
+  EXPECT_EQ(legacy->craters.craters, s.craters.craters);
 }
 
 TEST(SensorLog, RoundTripAndTornTail) {

@@ -196,10 +196,12 @@ TEST(MessageLimits, NestedSequencesAreCheckedToo) {
   PathRequestMsg request;
   request.craters.emplace();
   request.craters->resize(2);
-  (*request.craters)[1].assign(100001, geometry::Vec2{0, 0});
+  (*request.craters)[1].assign(200001, geometry::Vec2{0, 0});
   const Status s = detail::CheckSequenceSizes(request);
   ASSERT_FALSE(s.ok());
-  EXPECT_EQ(s.message(), "craters[1] has 100001 entries, more than its maximum of 100000");
+  EXPECT_EQ(s.message(), "craters[1] has 200001 entries, more than its maximum of 200000");
+  (*request.craters)[1].resize(200000);
+  EXPECT_TRUE(detail::CheckSequenceSizes(request).ok());
 }
 
 }  // namespace

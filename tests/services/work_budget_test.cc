@@ -94,7 +94,7 @@ TEST(WorkBudgetTest, MapSliceCells) {
       << error;
   auto reply = HandleMapQuery(r, map);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
-  EXPECT_NE(reply.message.find("larger than 4e6 cells"), std::string::npos) << reply.message;
+  EXPECT_NE(reply.message.find("larger than 4000000 cells"), std::string::npos) << reply.message;
   r.max = Eigen::Vector3d(100, 100, 1);
   reply = HandleMapQuery(r, map);
   EXPECT_EQ(reply.status, QueryStatus::kOk) << reply.message;

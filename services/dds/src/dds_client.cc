@@ -725,6 +725,12 @@ std::optional<DdsClient::CraterAck> DdsClient::WaitCraterAck(const std::string& 
   return impl_->crater_acks[key];
 }
 
+std::optional<uint64_t> DdsClient::ServedCraterVersion(std::chrono::milliseconds timeout) {
+  if (!WaitCraters(0, timeout)) return std::nullopt;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->latest_version;
+}
+
 std::optional<std::vector<geometry::Ring>> DdsClient::WaitCraters(uint64_t min_version,
                                                                   std::chrono::milliseconds timeout) {
   if (!impl_->craters_reader) {

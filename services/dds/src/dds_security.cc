@@ -1,5 +1,7 @@
 #include "cairn/services/dds_security.h"
 
+#include "cairn/perception/bounded_file.h"
+
 #include <openssl/err.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
@@ -7,6 +9,7 @@
 #include <openssl/x509_vfy.h>
 
 #include <cstdio>
+#include <map>
 #include <ctime>
 #include <filesystem>
 #include <memory>
@@ -35,8 +38,25 @@ std::string OpenSslError() {
   return buf;
 }
 
+// The security files are a few kilobytes; each is read once, through the bounded reader (a FIFO,
+// a device, a directory or a symlink loop is named as such, never "missing"; a 300 MB
+// permissions file is refused before OpenSSL parses it), and parsed from memory.
+constexpr size_t kMaxSecurityFileBytes = 1u << 20;
+std::map<std::string, std::string>& FileCache() {
+  thread_local std::map<std::string, std::string> files;
+  return files;
+}
+BIO* OpenText(const std::string& path) {
+  const auto it = FileCache().find(path);
+  if (it == FileCache().end()) return nullptr;
+  return BIO_new_mem_buf(it->second.data(), static_cast<int>(it->second.size()));
+}
+
+// Never prompts: an encrypted key would make OpenSSL ask for a pass phrase on the terminal.
+int NoPassphrase(char*, int, int, void*) { return -1; }
+
 Cert ReadCert(const std::string& path, std::string* why) {
-  Bio in(BIO_new_file(path.c_str(), "r"));
+  Bio in(OpenText(path));
   Cert c(in ? PEM_read_bio_X509(in.get(), nullptr, nullptr, nullptr) : nullptr);
   if (!c) *why = path + " is not a PEM certificate (" + OpenSslError() + ")";
   return c;
@@ -58,7 +78,7 @@ std::string MemText(BIO* bio) {
 // S/MIME-signed document (openssl smime -sign -text): signature checked against the CA; the
 // signed text in *signed_text.
 Status CheckSigned(const std::string& path, X509* ca, const std::string& ca_path, std::string* signed_text = nullptr) {
-  Bio in(BIO_new_file(path.c_str(), "r"));
+  Bio in(OpenText(path));
   if (!in) return Error{"cannot read " + path};
   BIO* content = nullptr;
   Pkcs7 p7(SMIME_read_PKCS7(in.get(), &content));
@@ -122,10 +142,18 @@ SecurityFiles SecurityFilesIn(const std::string& dir) {
 }
 
 Status CheckSecurityFiles(const SecurityFiles& f) {
+  FileCache().clear();
+  struct Clear {
+    ~Clear() { FileCache().clear(); }
+  } clear_after;
   for (const std::string* path : {&f.identity_ca, &f.permissions_ca, &f.governance, &f.certificate, &f.private_key,
                                   &f.permissions}) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(*path, ec)) return Error{"security file " + *path + " is missing"};
+    if (!std::filesystem::exists(std::filesystem::symlink_status(*path, ec)))
+      return Error{"security file " + *path + " is missing"};
+    auto text = perception::ReadRegularFile(*path, kMaxSecurityFileBytes);
+    if (!text) return Error{"security file " + text.message()};
+    FileCache()[*path] = std::move(*text);
   }
   std::string why;
   Cert identity_ca = ReadCert(f.identity_ca, &why);
@@ -146,8 +174,12 @@ Status CheckSecurityFiles(const SecurityFiles& f) {
                 TimeText(X509_get0_notAfter(cert.get())) + ")";
     return Error{"certificate " + f.certificate + " is refused by the identity CA " + f.identity_ca + ": " + reason};
   }
-  Bio key_in(BIO_new_file(f.private_key.c_str(), "r"));
-  Key key(key_in ? PEM_read_bio_PrivateKey(key_in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (FileCache()[f.private_key].find("ENCRYPTED") != std::string::npos)
+    return Error{"private key " + f.private_key +
+                 " is encrypted: a participant's key must be readable without a pass phrase (Fast DDS asks for "
+                 "none); decrypt it (openssl pkey -in KEY -out KEY) or issue a new one (cairn security add --replace)"};
+  Bio key_in(OpenText(f.private_key));
+  Key key(key_in ? PEM_read_bio_PrivateKey(key_in.get(), nullptr, NoPassphrase, nullptr) : nullptr);
   if (!key) return Error{f.private_key + " is not a PEM private key (" + OpenSslError() + ")"};
   if (X509_check_private_key(cert.get(), key.get()) != 1)
     return Error{"private key " + f.private_key + " does not belong to " + f.certificate};

@@ -21,6 +21,7 @@ MapQueryReplyMsg Invalid(const std::string& id, const std::string& m) {
 MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::WorldModel& map) {
   MapQueryReplyMsg out;
   out.id = r.id;
+  out.kind = r.kind;
   for (const Eigen::Vector3d* v : {&r.point, &r.direction, &r.min, &r.max})
     if (!v->allFinite()) return Invalid(r.id, "query coordinates must be finite");
   if (!std::isfinite(r.z) || !std::isfinite(r.max_range)) return Invalid(r.id, "z and max_range must be finite");

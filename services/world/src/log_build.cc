@@ -12,15 +12,21 @@ Result<LogBuildResult> BuildMapFromLog(const std::string& path, perception::Worl
   if (!r) return r.error();
   LogBuildResult out;
   const int total = static_cast<int>(r->samples.size());
+  auto skip = [&](uint64_t seq, const std::string& why) {
+    ++out.skipped;  // the same records cairnd skips at replay
+    if (out.skipped_records.size() < LogBuildResult::kMaxNamedSkips) out.skipped_records.emplace_back(seq, why);
+  };
   for (const auto& s : r->samples) {
-    if (!ValidateSample(s, map->resolution()).ok() || !TryApplySample(s, map).ok()) {
-      ++out.skipped;  // the same records cairnd skips at replay
+    Status usable = ValidateSample(s, map->resolution());
+    if (usable.ok()) usable = TryApplySample(s, map);
+    if (!usable.ok()) {
+      skip(s.seq, usable.message());
       continue;
     }
     ++out.applied;
     if (progress) progress(out.applied, total);
   }
-  out.skipped += static_cast<int>(r->marked_failed.size());  // marked as failed when live
+  for (const auto& [seq, why] : r->marked_failed) skip(seq, "it failed to apply when live (" + why + ")");
   out.stop_reason = r->stop_reason;
   out.unreadable_regions = static_cast<int>(r->bad_ranges.size());
   for (const auto& [at, n] : r->bad_ranges) out.unreadable_bytes += n;

@@ -1,5 +1,7 @@
 #include "cairn/services/map_service.h"
 
+#include "cairn/geometry/polygon.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -70,14 +72,14 @@ std::string MapService::log_path() const { return options_.data_dir + "/sensors.
 
 Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
   if (!(o.resolution > 0.001 && o.resolution < 100)) {
-    return Error{"map resolution must be in (0.001, 100) m"};
+    return Error{"map resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(o.resolution)};
   }
   if (o.regions) {
     if (o.shard < 0 || o.shard >= static_cast<int>(o.regions->regions().size()))
       return Error{"shard index " + std::to_string(o.shard) + " is not a region of the table"};
     if (o.regions->resolution() != o.resolution)
-      return Error{"the region table's resolution " + std::to_string(o.regions->resolution()) +
-                   " m differs from the map's " + std::to_string(o.resolution) + " m"};
+      return Error{"the region table's resolution " + geometry::FullPrecision(o.regions->resolution()) +
+                   " m differs from the map's " + geometry::FullPrecision(o.resolution) + " m"};
   }
   auto m = std::unique_ptr<MapService>(new MapService(o));
   // A shard keeps the crater columns of its own region only, as it keeps its own tiles.
@@ -113,7 +115,7 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
     auto map = perception::WorldModel::FromFullBytes(b.substr(23, n));
     if (!map) return map.error();
     if (map->resolution() != o.resolution) {
-      return Error{"snapshot resolution " + std::to_string(map->resolution()) + " differs from --resolution"};
+      return Error{"snapshot resolution " + geometry::FullPrecision(map->resolution()) + " differs from --resolution"};
     }
     m->map_ = std::move(*map);
     own_columns(m->map_);
@@ -123,6 +125,7 @@ Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
       m->crater_version_ = craters->craters.version;
     }
     m->seq_ = seq;
+    m->snapshot_seq_ = seq;
   }
   if (fs::exists(m->log_path())) {
     auto r = ReadSensorLog(m->log_path());

@@ -1,5 +1,6 @@
 #include "cairn/services/regions.h"
 
+#include "cairn/geometry/polygon.h"
 #include "cairn/services/json_keys.h"
 
 #include <algorithm>
@@ -63,7 +64,7 @@ Result<RegionTable> RegionTable::FromJson(const std::string& text) {
   } catch (const nlohmann::json::exception&) {
     return Error{"resolution must be a number and tile_depth an integer"};
   }
-  if (!(t.resolution_ > 0.001 && t.resolution_ < 100)) return Error{"resolution must be in (0.001, 100) m"};
+  if (!(t.resolution_ > 0.001 && t.resolution_ < 100)) return Error{"resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(t.resolution_)};
   if (t.tile_depth_ < 1 || t.tile_depth_ > 16) return Error{"tile_depth must be in 1..16"};
   if (!j.contains("regions") || !j.at("regions").is_array() || j.at("regions").empty())
     return Error{"regions must be a non-empty array"};

@@ -169,9 +169,11 @@ void ReadJsonValue(const nlohmann::json& j, T& v, const std::string& what, const
       throw JsonError{what + " has more than " + std::to_string(rule.max_size) + " entries"};
     v.clear();
     v.reserve(j.size());
+    FieldRule inner;  // a vector of vectors: each inner one within its own declared bound
+    inner.max_size = rule.element_max_size;
     for (size_t i = 0; i < j.size(); ++i) {
       typename T::value_type e{};
-      ReadJsonValue(j[i], e, what + "[" + std::to_string(i) + "]", FieldRule{});
+      ReadJsonValue(j[i], e, what + "[" + std::to_string(i) + "]", inner);
       v.push_back(std::move(e));
     }
   } else if constexpr (IsStdArray<T>::value) {

@@ -101,6 +101,9 @@ class DdsClient {
   /// receive the last one thanks to transient-local durability).
   std::optional<std::vector<geometry::Ring>> WaitCraters(uint64_t min_version,
                                                          std::chrono::milliseconds timeout);
+  /// The version of the crater set cairnd serves on cairn/world/craters (the next set must be
+  /// newer, by at most kMaxCraterVersionStep); nullopt when none arrives within `timeout`.
+  std::optional<uint64_t> ServedCraterVersion(std::chrono::milliseconds timeout);
 
  private:
   struct Impl;

@@ -36,6 +36,7 @@ struct FieldRule {
   double hi = std::numeric_limits<double>::infinity();
   int size = 0;           // arrays and vectors: exactly this many entries (0: any)
   int max_size = 100000;  // arrays and vectors: at most this many
+  int element_max_size = 100000;  // a vector of vectors: each inner one at most this many
   bool default_when_zero = false;  // IDL: 0 or "" means "the message's default" (see the IDL comments)
   bool default_when_non_positive = false;  // IDL: <= 0 means "the message's default"
   const char* explain = nullptr;  // JSON: "<field> must be <explain>, got ..." instead of the generic text
@@ -56,6 +57,7 @@ struct FieldRule {
     };
     take(&FieldRule::required), take(&FieldRule::lo), take(&FieldRule::hi), take(&FieldRule::size);
     take(&FieldRule::max_size), take(&FieldRule::default_when_zero), take(&FieldRule::default_when_non_positive);
+    take(&FieldRule::element_max_size);
     take(&FieldRule::explain), take(&FieldRule::written), take(&FieldRule::omit_empty);
     take(&FieldRule::json_flat), take(&FieldRule::idl_flat), take(&FieldRule::always);
     if (o.has_idl_absent) r.has_idl_absent = true, r.idl_absent = o.idl_absent;
@@ -67,6 +69,8 @@ inline FieldRule Required() { FieldRule r; r.required = true; return r; }
 inline FieldRule Range(double lo, double hi) { FieldRule r; r.lo = lo; r.hi = hi; return r; }
 inline FieldRule Size(int n) { FieldRule r; r.size = n; return r; }
 inline FieldRule MaxSize(int n) { FieldRule r; r.max_size = n; return r; }
+/// A vector of vectors (craters of vertices): each inner vector at most `n` entries.
+inline FieldRule ElementMaxSize(int n) { FieldRule r; r.element_max_size = n; return r; }
 inline FieldRule DefaultWhenZero() { FieldRule r; r.default_when_zero = true; return r; }
 inline FieldRule DefaultWhenNonPositive() { FieldRule r; r.default_when_non_positive = true; return r; }
 /// The JSON error's wording: "deadline_ms must be <text>, got 0.5".
@@ -100,6 +104,17 @@ template <typename T, size_t N>
 struct IsStdArray<std::array<T, N>> : std::true_type {};
 }  // namespace detail
 
+namespace detail {
+struct NotAnIdlType {};
+// A CAIRN_FIELD_JSON_ONLY accessor takes anything and returns nothing; the others need an IDL
+// struct (their return types name its members).
+template <typename Get, typename = void>
+struct IsJsonOnlyAccessor : std::false_type {};
+template <typename Get>
+struct IsJsonOnlyAccessor<Get, std::enable_if_t<std::is_invocable_v<Get, NotAnIdlType&>>>
+    : std::is_void<std::invoke_result_t<Get, NotAnIdlType&>> {};
+}  // namespace detail
+
 /// Specialised by CAIRN_FIELDS for every declared type.
 template <typename T>
 struct FieldsOf {
@@ -128,6 +143,34 @@ std::string RequestFieldsToJson(const Msg& request, std::string_view type, int i
 template <typename Msg>
 std::string ReplyFieldsToJson(const Msg& reply, int indent = 2);
 
+}  // namespace cairn::services
+
+namespace cairn::services {
+/// The JSON-only fields of a declared message that a request sets (a non-empty string or array):
+/// they never reach cairnd (no IDL member), so a `--server` client refuses them instead of
+/// dropping them (a path's `"map": "out/world.bt"` used to be ignored without a word).
+namespace detail {
+struct JsonOnlyFinder {
+  std::vector<std::string>* names;
+  template <typename T, typename Get, typename Has>
+  void operator()(const char* key, const T& v, Get&&, Has&&, const FieldRule&) {
+    if constexpr (IsJsonOnlyAccessor<std::decay_t<Get>>::value) {
+      if constexpr (IsStdVector<T>::value || std::is_same_v<T, std::string>)
+        if (!v.empty()) names->push_back(key);
+    }
+  }
+};
+}  // namespace detail
+
+template <typename Msg>
+std::vector<std::string> JsonOnlyFieldsSet(const Msg& m) {
+  std::vector<std::string> names;
+  if constexpr (kHasFields<Msg>) {
+    detail::JsonOnlyFinder finder{&names};
+    FieldsOf<Msg>::Visit(finder, m);
+  }
+  return names;
+}
 }  // namespace cairn::services
 
 #define CAIRN_JSON_HAND_WRITTEN(Type) \

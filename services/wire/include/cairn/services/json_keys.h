@@ -39,20 +39,22 @@ std::string UnknownKeyMessage(const nlohmann::json& j, const Keys& known, const 
     const std::string& key = it.key();
     bool found = false;
     std::string_view nearest;
-    size_t best = std::string::npos;
+    double best = 1e300;
     for (std::string_view k : known) {
       if (k == key) {
         found = true;
         break;
       }
-      // A key that is the start of a known one ("domain" for "domain_id") is as near as a typo.
+      // A key that is the start of a known one ("domain" for "domain_id") is nearly as near as
+      // a one-letter typo ("tile" is nearer "tiles" than "tile_depth").
       const bool prefix = !key.empty() && (k.rfind(key, 0) == 0 || std::string_view(key).rfind(k, 0) == 0);
-      const size_t d = prefix ? 1 : EditDistance(key, k);
+      const double edits = static_cast<double>(EditDistance(key, k));
+      const double d = prefix ? std::min(edits, 1.5) : edits;
       if (d < best) best = d, nearest = k;
     }
     if (found) continue;
     std::string message = "unknown field " + (where.empty() ? "" : where + ".") + key;
-    if (!nearest.empty() && best <= std::max<size_t>(2, key.size() / 3)) {
+    if (!nearest.empty() && best <= static_cast<double>(std::max<size_t>(2, key.size() / 3))) {
       message += "; did you mean " + std::string(nearest) + "?";
     } else {
       message += "; known fields:";

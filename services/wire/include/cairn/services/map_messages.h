@@ -32,6 +32,7 @@ struct MapQueryRequestMsg {
 };
 
 struct MapQueryReplyMsg : ReplyHeader {
+  std::string kind;  // the request's: the JSON reply holds only the fields of that kind
   int occupancy = -1;
   double probability = 0.5;
   bool hit = false;
@@ -77,13 +78,16 @@ CAIRN_FIELDS(perception::MapStats) {
 }
 CAIRN_FIELDS(MapQueryReplyMsg) {
   CAIRN_REPLY_HEADER_FIELDS();
-  CAIRN_FIELD(occupancy);
-  CAIRN_FIELD(probability);
-  CAIRN_FIELD(hit);
+  CAIRN_FIELD(kind, OmitEmpty());
+  // Each kind's own fields only: a raycast reply used to carry "occupancy": -1, "probability":
+  // 0.5 and an all-zero stats block beside "hit an occupied voxel".
+  CAIRN_FIELD(occupancy, WrittenIf(self.kind == "occupancy"));
+  CAIRN_FIELD(probability, WrittenIf(self.kind == "occupancy"));
+  CAIRN_FIELD(hit, WrittenIf(self.kind == "raycast"));
   CAIRN_FIELD(hit_point, WrittenIf(self.hit));
-  CAIRN_FIELD(voxels, OmitEmpty() | MaxSize(static_cast<int>(kMaxBoxVoxels)));
+  CAIRN_FIELD(voxels, WrittenIf(self.kind == "box") | MaxSize(static_cast<int>(kMaxBoxVoxels)));
   CAIRN_FIELD_IDL_FLAT(grid, grid, WrittenIf(self.grid.width > 0));
-  CAIRN_FIELD_IDL_FLAT(stats, stats);
+  CAIRN_FIELD_IDL_FLAT(stats, stats, WrittenIf(self.kind == "stats"));
   CAIRN_FIELD(seq);
 }
 

@@ -77,8 +77,9 @@ CAIRN_FIELDS(PathRequestMsg) {
   CAIRN_FIELD_AT(goal, query.goal, Required());
   CAIRN_FIELD_AT(robot_radius, query.robot_radius, Required());
   CAIRN_FIELD_AT(chord_tolerance, query.chord_tolerance, DefaultWhenZero());
-  CAIRN_FIELD(craters);
-  CAIRN_FIELD(moving_obstacles);
+  // docs/queries.md's work limits: 10,000 craters, 200,000 vertices (in all: ValidateCraters).
+  CAIRN_FIELD(craters, MaxSize(10000) | ElementMaxSize(200000));
+  CAIRN_FIELD(moving_obstacles, MaxSize(10000));
   CAIRN_FIELD(use_tracks);
   CAIRN_FIELD(moving_horizon, DefaultWhenNonPositive());
   CAIRN_FIELD(track_radius, DefaultWhenNonPositive());

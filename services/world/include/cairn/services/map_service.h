@@ -9,6 +9,8 @@
 #include <optional>
 #include <shared_mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
@@ -51,7 +53,10 @@ class MapService {
   /// Voxels changed since the last call (exclusive lock).
   std::vector<perception::VoxelChange> TakeChanges();
   uint64_t last_seq() const;
+  /// Records replayed from the log after the snapshot at start-up (not those in the snapshot).
   int recovered_samples() const { return recovered_; }
+  /// The last sequence number the start-up snapshot holds (0: none).
+  uint64_t snapshot_seq() const { return snapshot_seq_; }
   /// Log records skipped at start-up: invalid under today's limits, failed to apply, or marked
   /// in the log as having failed to apply when live.
   int skipped_samples() const { return skipped_; }
@@ -81,6 +86,7 @@ class MapService {
   std::unique_ptr<SensorLogWriter> log_;
   uint64_t seq_ = 0;
   uint64_t crater_version_ = 0;
+  uint64_t snapshot_seq_ = 0;
   int since_snapshot_ = 0;
   int recovered_ = 0;
   int skipped_ = 0;
@@ -91,6 +97,9 @@ class MapService {
 struct LogBuildResult {
   int applied = 0;
   int skipped = 0;          // records invalid under today's limits, failed to apply, or marked failed
+  /// The first kMaxNamedSkips skipped records: sequence number and why.
+  static constexpr size_t kMaxNamedSkips = 20;
+  std::vector<std::pair<uint64_t, std::string>> skipped_records;
   std::string stop_reason;  // the first torn/corrupt record met (the build read on past it)
   int unreadable_regions = 0;
   size_t unreadable_bytes = 0;

@@ -220,8 +220,10 @@ struct SequenceSizeCheck {
     } else if constexpr (IsStdVector<T>::value) {
       if (!Fits(name, v.size(), rule)) return;
       using E = typename T::value_type;
+      FieldRule inner;
+      inner.max_size = rule.element_max_size;
       if constexpr (kHasFields<E> || IsStdVector<E>::value)
-        for (size_t i = 0; i < v.size() && error.empty(); ++i) Check(name + "[" + std::to_string(i) + "]", v[i], FieldRule{});
+        for (size_t i = 0; i < v.size() && error.empty(); ++i) Check(name + "[" + std::to_string(i) + "]", v[i], inner);
     } else if constexpr (std::is_base_of_v<Eigen::EigenBase<T>, T>) {
       if constexpr (T::SizeAtCompileTime == Eigen::Dynamic) Fits(name, static_cast<size_t>(v.size()), rule);
     } else if constexpr (kHasFields<T>) {
