@@ -251,8 +251,19 @@ int RunRecord(const RecordArgs& a, const services::DdsConfig& dds) {
   std::cerr << "recording cairn/sensors/* into " << a.out << " for " << a.seconds << " s" << std::endl;
   auto n = client->Record(a.out, std::chrono::milliseconds(static_cast<int64_t>(a.seconds * 1000)), a.max_samples);
   if (!n) return Fail(n.message());
-  std::cout << "{\"out\": \"" << a.out << "\", \"samples\": " << *n << "}" << std::endl;
-  return kExitOk;
+  // Every sample that did not make it into the log is counted and said (issue "Second contact",
+  // item 4: 99 of 484 recorded, no word).
+  const int missed = n->lost + n->rejected;
+  if (missed > 0)
+    std::cerr << "cairn: " << missed << " sample(s) did not reach the recorder (" << n->lost << " lost, " << n->rejected
+              << " refused by its queue of " << 100000 << ")\n";
+  if (n->invalid > 0) std::cerr << "cairn: " << n->invalid << " sample(s) received but invalid, not logged\n";
+  const int code = missed + n->invalid > 0 ? kExitPartial : kExitOk;
+  nlohmann::json report = {{"out", a.out},    {"samples", n->written},   {"crater_sets", n->crater_sets},
+                           {"invalid", n->invalid}, {"lost", n->lost}, {"rejected", n->rejected},
+                           {"exit_code", code}};
+  std::cout << report.dump(2) << std::endl;
+  return code;
 }
 
 namespace {

@@ -878,14 +878,62 @@ TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
   std::string out;
   while (fgets(buf, sizeof buf, recorder)) out += buf;
   EXPECT_EQ(pclose(recorder), 0);
-  EXPECT_NE(out.find("\"samples\": 12"), std::string::npos) << out;
+  const auto recorded = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(recorded.is_discarded()) << out;
+  EXPECT_EQ(recorded["samples"], 12) << out;
+  EXPECT_EQ(recorded["crater_sets"], 1) << "the (empty) crater set cairnd served: " << out;
+  EXPECT_EQ(recorded["lost"], 0) << out;
+  EXPECT_EQ(recorded["rejected"], 0) << out;
   auto reader = Client();
   auto map = reader->Map(20s);
   ASSERT_TRUE(map) << map.message();
   perception::WorldModel offline(0.1);
   auto built = BuildMapFromLog(log, &offline, nullptr);
   ASSERT_TRUE(built) << built.message();
-  EXPECT_EQ(built->applied, 12);
+  EXPECT_EQ(built->applied, 13);  // 12 samples and the crater set
+  EXPECT_EQ(map->bytes, offline.BinaryBytes());
+}
+
+// `cairn record` beside `cairn play` of the bundled log at full rate (issue "Second contact",
+// item 4: 99 of 484 recorded, no warning): every sample and the log's crater set are recorded,
+// nothing is lost, and the recording rebuilds the map cairnd serves.
+TEST_F(CairndTest, RecordingBesideAFullRatePlayKeepsEverySample) {
+  const std::string dir = FreshDataDir("record_full_rate");
+  std::filesystem::create_directories(dir);
+  StartServer({"--empty", "--data-dir", dir + "/cairnd"});
+  const std::string log = dir + "/rec.cairnlog";
+  auto bundled = ReadSensorLog(std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog");
+  ASSERT_TRUE(bundled) << bundled.message();
+  const auto sensor_samples = std::count_if(bundled->samples.begin(), bundled->samples.end(),
+                                            [](const SensorSample& s) { return s.kind != SampleKind::kCraters; });
+  const std::string domain = " --domain " + std::to_string(TestDomain());
+  const std::string cmd = std::string(CAIRN_PATH) + " record" + domain + " --out " + log +
+                          " --seconds 120 --max-samples " + std::to_string(sensor_samples) + " 2>/dev/null";
+  FILE* recorder = popen(cmd.c_str(), "r");
+  ASSERT_TRUE(recorder);
+  auto probe = Client();
+  for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
+    ASSERT_TRUE(probe->WaitForSensorReaders(kind, 2, 60s)) << kind;
+  auto [code, played] = RunCli("play " + std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog --rate 0" + domain,
+                               true);
+  ASSERT_EQ(code, 0) << played;
+  std::string out;
+  char buf[256];
+  while (fgets(buf, sizeof buf, recorder)) out += buf;
+  EXPECT_EQ(pclose(recorder), 0) << out;
+  const auto recorded = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(recorded.is_discarded()) << out;
+  EXPECT_EQ(recorded["samples"], sensor_samples) << out;
+  EXPECT_GE(recorded["crater_sets"].get<int>(), 1) << out;
+  EXPECT_EQ(recorded["lost"], 0) << out;
+  EXPECT_EQ(recorded["rejected"], 0) << out;
+  auto map = probe->Map(20s);
+  ASSERT_TRUE(map) << map.message();
+  perception::WorldModel offline(0.1);
+  auto built = BuildMapFromLog(log, &offline, nullptr);
+  ASSERT_TRUE(built) << built.message();
+  EXPECT_EQ(built->skipped, 0);
+  EXPECT_EQ(offline.Stats().craters, 16) << "the log's crater set was recorded";
   EXPECT_EQ(map->bytes, offline.BinaryBytes());
 }
 

@@ -479,21 +479,38 @@ Status DdsClient::PublishSkin(const std::string& id, double stamp, const SkinRay
 namespace {
 
 // Listener of the recorder's readers: converts, validates and appends under one lock.
+// Samples a recorder's reader holds before they are logged (each is taken and logged on arrival).
+constexpr int32_t kRecorderQueue = 100000;
+
 struct RecorderListener : public dds::DataReaderListener {
   std::mutex mutex;
   SensorLogWriter* log = nullptr;
   uint64_t seq = 0;
-  int written = 0, rejected = 0;
+  DdsClient::RecordStats stats;
+  int crater_sets = 0;
+  uint64_t last_crater_version = 0;
+  std::string write_error;
   std::map<dds::DataReader*, int> kind;  // 0 cloud, 1 sonar, 2 skin, 3 stereo
 
   void Append(std::optional<SensorSample> s) {
     std::lock_guard<std::mutex> lock(mutex);
     if (!s || !ValidateSample(*s).ok()) {
-      ++rejected;
+      ++stats.invalid;
       return;
     }
     s->seq = ++seq;
-    if (log->Append(*s, true).ok()) ++written;
+    // Not synced per record (Record syncs at the end): an fdatasync per sample made the recorder
+    // the slowest reader, and a player sending at full rate then outran it.
+    if (Status appended = log->Append(*s, false); appended.ok()) ++stats.written;
+    else if (write_error.empty()) write_error = appended.message();
+  }
+  void on_sample_lost(dds::DataReader*, const dds::SampleLostStatus& status) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    stats.lost += status.total_count_change;
+  }
+  void on_sample_rejected(dds::DataReader*, const dds::SampleRejectedStatus& status) override {
+    std::lock_guard<std::mutex> lock(mutex);
+    stats.rejected += status.total_count_change;
   }
   void on_data_available(dds::DataReader* reader) override {
     auto append = [this](const auto& m) { Append(detail::FromIdl(m)); };
@@ -501,6 +518,25 @@ struct RecorderListener : public dds::DataReaderListener {
       case 0: detail::TakeEach<proto::PointCloudSample>(reader, append); break;
       case 1: detail::TakeEach<proto::RangeSample>(reader, append); break;
       case 2: detail::TakeEach<proto::SkinSample>(reader, append); break;
+      case 4:  // cairn/world/craters: each set cairnd serves, as a crater record with its version
+        detail::TakeEach<proto::CraterSet>(reader, [this](const proto::CraterSet& m) {
+          SensorSample s;
+          s.kind = SampleKind::kCraters;
+          s.t = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+          s.craters.craters = detail::FromIdl(m.craters());
+          s.craters.version = m.version();
+          std::lock_guard<std::mutex> lock(mutex);
+          if (m.version() <= last_crater_version && crater_sets > 0) return;  // the same set again
+          if (!ValidateSample(s).ok()) {
+            ++stats.invalid;
+            return;
+          }
+          s.seq = ++seq;
+          last_crater_version = m.version();
+          if (Status appended = log->Append(s, false); appended.ok()) ++crater_sets;
+          else if (write_error.empty()) write_error = appended.message();
+        });
+        break;
       default:
         detail::TakeEach<proto::StereoSample>(reader, [this](const proto::StereoSample& m) {
           auto sample = detail::FromIdl(m);
@@ -512,7 +548,8 @@ struct RecorderListener : public dds::DataReaderListener {
 
 }  // namespace
 
-Result<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration, int max_samples) {
+Result<DdsClient::RecordStats> DdsClient::Record(const std::string& path, std::chrono::milliseconds duration,
+                                                 int max_samples) {
   auto log = SensorLogWriter::Open(path);
   if (!log) return log.error();
   RecorderListener listener;
@@ -529,7 +566,10 @@ Result<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds
     dds::Topic* topic = dynamic_cast<dds::Topic*>(impl_->participant->lookup_topicdescription(name));
     if (!topic) topic = impl_->participant->create_topic(name, type->get_type_name(), dds::TOPIC_QOS_DEFAULT);
     dds::DataReaderQos q = detail::RequestReplyReaderQos();
-    q.history().depth = 1000;
+    q.history().kind = dds::KEEP_ALL_HISTORY_QOS;  // never overwrite a sample not yet logged
+    q.resource_limits().max_samples = q.resource_limits().max_samples_per_instance = kRecorderQueue;
+    q.resource_limits().allocated_samples = 256;
+    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
     auto* r = topic ? impl_->subscriber->create_datareader(topic, q, nullptr) : nullptr;
     if (!r) {
       return Error{std::string("cannot subscribe to ") + name};
@@ -537,12 +577,22 @@ Result<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds
     listener.kind[r] = k++;
     readers.push_back(r);
   }
+  // The world's crater sets too (transient local: the one served when recording starts comes
+  // first), so that the recording rebuilds the map the sensors and the craters made together.
+  {
+    dds::DataReaderQos q = detail::WorldStateReaderQos();
+    q.history().depth = 16;
+    auto* r = impl_->subscriber->create_datareader(impl_->craters_topic, q, nullptr);
+    if (!r) return Error{std::string("cannot subscribe to ") + kCratersTopic};
+    listener.kind[r] = 4;
+    readers.push_back(r);
+  }
   for (auto* r : readers) r->set_listener(&listener);
   const auto deadline = std::chrono::steady_clock::now() + duration;
   while (std::chrono::steady_clock::now() < deadline) {
     {
       std::lock_guard<std::mutex> lock(listener.mutex);
-      if (max_samples > 0 && listener.written >= max_samples) break;
+      if (max_samples > 0 && listener.stats.written >= max_samples) break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -551,7 +601,10 @@ Result<int> DdsClient::Record(const std::string& path, std::chrono::milliseconds
     impl_->subscriber->delete_datareader(r);
   }
   std::lock_guard<std::mutex> lock(listener.mutex);
-  return listener.written;
+  if (!listener.write_error.empty()) return Error{path + ": " + listener.write_error};
+  CAIRN_RETURN_IF_ERROR(log->Sync());
+  listener.stats.crater_sets = listener.crater_sets;
+  return listener.stats;
 }
 
 Status DdsClient::PublishStereo(const std::string& id, double stamp, const StereoPairMsg& p) {

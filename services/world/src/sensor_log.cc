@@ -559,6 +559,11 @@ Status SensorLogWriter::Write(const std::string& rec, bool sync) {
   return Status();
 }
 
+Status SensorLogWriter::Sync() {
+  if (::fdatasync(fd_) != 0) return Error{"cannot sync the sensor log"};
+  return Status();
+}
+
 Status SensorLogWriter::Append(const SensorSample& s, bool sync) {
   if (s.seq <= last_seq_) {
     return Error{"sequence numbers must increase (" + std::to_string(s.seq) + " after " + std::to_string(last_seq_) + ")"};

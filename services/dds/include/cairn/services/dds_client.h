@@ -46,10 +46,20 @@ class DdsClient {
   Status PublishCloud(const std::string& sample_id, double stamp, const CloudSample& cloud);
   Status PublishSonar(const std::string& sample_id, double stamp, const SonarSample& sonar);
   Status PublishSkin(const std::string& sample_id, double stamp, const SkinRaySample& skin);
-  /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and appends every valid
-  /// sample to a Cairn sensor log at `path` (numbered in arrival order; stereo pairs matched and
-  /// logged as their clouds) for `duration` or until `max_samples`. Returns the samples written.
-  Result<int> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples);
+  /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and cairn/world/craters and
+  /// appends every valid sample and crater set to a Cairn sensor log at `path` (numbered in
+  /// arrival order; stereo pairs matched and logged as their clouds) for `duration` or until
+  /// `max_samples` sensor samples. Its readers keep every sample
+  /// (reliable, keep-all) and the log is synced once at the end, so a fast player is not outrun;
+  /// whatever DDS still could not deliver is counted, never dropped silently.
+  struct RecordStats {
+    int written = 0;   // samples appended to the log
+    int invalid = 0;   // received but refused by ValidateSample (or a stereo pair that would not match)
+    int lost = 0;      // DDS SampleLostStatus: samples a writer sent that never reached us
+    int rejected = 0;  // DDS SampleRejectedStatus: refused by our readers' resource limits
+    int crater_sets = 0;  // cairn/world/craters sets logged as crater records (with their versions)
+  };
+  Result<RecordStats> Record(const std::string& path, std::chrono::milliseconds duration, int max_samples);
   struct StereoPairMsg {
     perception::GrayImage left, right;  // gray levels 0..255 (sent as mono8)
     perception::StereoCamera camera;

@@ -47,6 +47,8 @@ class SensorLogWriter {
   /// Appends a failure marker for the sample appended last (`seq`): it was logged but could not
   /// be applied, so replay skips it rather than trying it again.
   Status MarkFailed(uint64_t seq, const std::string& reason, bool sync);
+  /// fdatasync of what was appended without `sync`.
+  Status Sync();
   uint64_t last_seq() const { return last_seq_; }
 
  private:
