@@ -15,7 +15,7 @@ struct DdsFlags {
   std::string config_file;
   std::optional<int> domain;
   std::string profile;
-  bool no_shm = false;
+  bool no_shm = false, shm = false;
   std::string security;
   std::vector<std::string> interfaces;
   std::vector<std::string> discovery_servers;
@@ -31,9 +31,11 @@ struct DdsFlags {
                     "transport profile: loopback (default, nothing leaves this host) or "
                     "deployment (Fast DDS defaults, real interfaces)")
         ->check(CLI::IsMember({"loopback", "deployment"}));
-    app->add_flag("--no-shm", no_shm,
-                  "loopback profile: UDPv4 on 127.0.0.1 only, no shared memory (Fast DDS 2.9's shared "
-                  "memory does not survive a peer killed with kill -9)");
+    app->add_flag("--no-shm", no_shm, "loopback profile: UDPv4 on 127.0.0.1 only, no shared memory (the default)");
+    app->add_flag("--shm", shm,
+                  "loopback profile: also Fast DDS's shared-memory transport (faster for large replies, but Fast "
+                  "DDS 2.9's shared memory does not survive peers killed with kill -9)")
+        ->excludes("--no-shm");
     app->add_option("--interface", interfaces,
                     "deployment profile: UDPv4 on this interface address only (repeatable; no shared memory)");
     app->add_option("--discovery-server", discovery_servers,
@@ -76,6 +78,7 @@ struct DdsFlags {
     if (domain) config.domain_id = *domain;
     if (!profile.empty()) config.profile = *services::ParseProfile(profile);
     if (no_shm) config.shared_memory = false;
+    if (shm) config.shared_memory = true;
     if (!security.empty()) config.security = security;
     if (!interfaces.empty()) config.interfaces = interfaces;
     if (!discovery_servers.empty()) config.discovery_servers = discovery_servers;

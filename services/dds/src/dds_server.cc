@@ -74,15 +74,15 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
         const std::string client = detail::ReplyRoutes::ClientOf(request_identity.writer_guid().guidPrefix);
         // The client matches its replies by this identity, not by the id alone.
-        auto send = [this, routes, query, request_identity, client](RepIdl& reply) {
-          const auto route = routes->For(request_identity.writer_guid().guidPrefix, kReplyMatchWait);
+        auto write = [this, query, request_identity, client](const detail::ReplyRoutes::Route& route,
+                                                              const RepIdl& reply) {
           if (!route.matched()) {
             spdlog::debug("{}: no reply reader of {} matched after {} ms; reply '{}' written anyway", query,
                           client, kReplyMatchWait.count(), reply.id());
           }
           eprosima::fastrtps::rtps::WriteParams params;
           params.related_sample_identity(request_identity);
-          if (!route.writer()->write(&reply, params)) {
+          if (!route.writer()->write(const_cast<RepIdl*>(&reply), params)) {
             spdlog::warn("{}: failed to write reply '{}' on {}", query, reply.id(), route.topic());
           } else if (spdlog::should_log(spdlog::level::debug)) {
             dds::PublicationMatchedStatus matched;
@@ -91,6 +91,25 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
                           matched.current_count);
           }
           served.fetch_add(1);
+        };
+        // A client whose reader is matched is answered at once; one whose reader is not yet (its
+        // first reply of this query) or never will be (it died) is left to the courier, which
+        // waits for the match, or kReplyMatchWait, without holding this worker.
+        auto send = [this, routes, request_identity, write](RepIdl& reply) {
+          const auto& prefix = request_identity.writer_guid().guidPrefix;
+          bool ready = false;
+          {
+            const auto route = routes->TryFor(prefix, &ready);
+            if (ready) return write(route, reply);
+          }
+          routes->Make(prefix);  // the client's own topic and writer (tens of ms), once
+          {
+            const auto route = routes->TryFor(prefix, &ready);
+            if (ready) return write(route, reply);
+          }
+          courier.Add(routes, prefix, std::chrono::steady_clock::now() + kReplyMatchWait,
+                      [write, owned = std::make_shared<RepIdl>(std::move(reply))](
+                          const detail::ReplyRoutes::Route& route) { write(route, *owned); });
         };
         // A resend is the same request writer (participant and entity) with the same id.
         std::string key = client + '/';
@@ -569,6 +588,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       stopped = true;
     }
     cv.notify_all();
+    courier.Stop();  // before the routes' writers go
     cancel_builds = true;  // a background graph build stops at its next check
     prepare_cv.notify_all();
     if (preparer.joinable()) preparer.join();
@@ -648,6 +668,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::DataWriter* map_updates_writer = nullptr;
   std::vector<dds::DataReader*> readers_;
   std::vector<std::unique_ptr<detail::ReplyRoutes>> reply_routes;  // one per query; outlive the participant
+  detail::ReplyCourier courier;  // replies whose client's reader is not matched yet
   static constexpr std::chrono::milliseconds kReplyMatchWait{500};
   std::mutex drain_mutex;
   std::map<dds::DataReader*, std::function<void(dds::DataReader*)>> drains_;

@@ -210,6 +210,22 @@ ReplyRoutes::Route ReplyRoutes::For(const eprosima::fastrtps::rtps::GuidPrefix_t
              : shared();  // nobody matched: written anyway, repaired if a reader comes
 }
 
+ReplyRoutes::Route ReplyRoutes::TryFor(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, bool* ready) {
+  const std::string client = ClientOf(prefix);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!client_topics_) {
+    *ready = shared_readers_.count(client) > 0;
+    return SharedRoute(client);
+  }
+  auto r = readers_.find(client);
+  if (clients_.count(client) && r != readers_.end() && r->second.now > 0) {
+    *ready = true;
+    return OwnRoute(client, true);
+  }
+  *ready = shared_only_.count(client) > 0 && shared_readers_.count(client) > 0;
+  return SharedRoute(client);
+}
+
 ReplyRoutes::Route ReplyRoutes::Now(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix,
                                     bool* own_made) {
   const std::string client = ClientOf(prefix);

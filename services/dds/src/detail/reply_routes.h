@@ -3,6 +3,7 @@
 // "Reply topics").
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace cairn::services::detail {
@@ -80,6 +82,12 @@ class ReplyRoutes {
   Route For(const eprosima::fastrtps::rtps::GuidPrefix_t& client,
             std::chrono::milliseconds match_wait);
 
+  /// Without waiting or making anything: the route For would return at once — the client's own
+  /// topic once its reader there is matched, the shared one for a client answered there (or with
+  /// client topics off, once its shared reader is matched) — with *ready true; else *ready false
+  /// (the shared route, not to be written yet).
+  Route TryFor(const eprosima::fastrtps::rtps::GuidPrefix_t& client, bool* ready);
+
   /// Without waiting or making anything (for the listener thread): the client's own topic if its
   /// reader there is matched, else the shared one. `*own_made` says whether the own topic exists;
   /// if not, call Make(client) off that thread.
@@ -138,6 +146,89 @@ class ReplyRoutes {
   std::set<std::string>
       shared_only_;    // clients answered on the shared topic: their own was not matched
   bool gone_ = false;  // a client's reader has gone since the last sweep
+};
+
+/// Replies whose client's reader is not matched yet: a client's first reply of a query (its
+/// reader is discovering cairnd's new writer), or the reply to a client that died before it was
+/// answered. The courier writes each as soon as its route is ready, or after its deadline on
+/// For's fallback (the shared topic), on a thread of its own: a worker used to wait up to 500 ms
+/// per such reply, and 150 clients killed before their first reply held both workers for 37 s, so
+/// a new client went unanswered (issue "Hostile input, second round", item 2).
+class ReplyCourier {
+ public:
+  using Write = std::function<void(const ReplyRoutes::Route&)>;
+  ReplyCourier() : thread_([this] { Loop(); }) {}
+  ~ReplyCourier() { Stop(); }
+  ReplyCourier(const ReplyCourier&) = delete;
+  ReplyCourier& operator=(const ReplyCourier&) = delete;
+
+  void Add(ReplyRoutes* routes, const eprosima::fastrtps::rtps::GuidPrefix_t& client,
+           std::chrono::steady_clock::time_point deadline, Write write) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_) return;
+    pending_.push_back({routes, client, deadline, std::move(write)});
+    wake_.notify_one();
+  }
+  /// Ends the thread; replies still pending are dropped (cairnd is stopping).
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  size_t pending() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return pending_.size();
+  }
+
+ private:
+  struct Pending {
+    ReplyRoutes* routes;
+    eprosima::fastrtps::rtps::GuidPrefix_t client;
+    std::chrono::steady_clock::time_point deadline;
+    Write write;
+  };
+  // A match is seen within kPoll of its event (the routes' own condition variable is theirs).
+  static constexpr std::chrono::milliseconds kPoll{2};
+  void Loop() {
+    std::vector<Pending> work;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (pending_.empty()) wake_.wait(lock, [&] { return stop_ || !pending_.empty(); });
+        else wake_.wait_for(lock, kPoll, [&] { return stop_; });
+        if (stop_) return;
+        work.swap(pending_);
+      }
+      std::vector<Pending> later;
+      const auto now = std::chrono::steady_clock::now();
+      for (auto& p : work) {
+        bool ready = false;
+        {
+          auto route = p.routes->TryFor(p.client, &ready);
+          if (ready) {
+            p.write(route);
+            continue;
+          }
+        }
+        if (now >= p.deadline) {
+          p.write(p.routes->For(p.client, std::chrono::milliseconds(0)));
+          continue;
+        }
+        later.push_back(std::move(p));
+      }
+      work.clear();
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_.insert(pending_.end(), std::make_move_iterator(later.begin()), std::make_move_iterator(later.end()));
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<Pending> pending_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts after the members it uses
 };
 
 }  // namespace cairn::services::detail

@@ -33,11 +33,13 @@ struct DdsConfig {
   std::vector<std::string> discovery_servers;
   /// Participant slots probed on each initial peer (Fast DDS maxInitialPeersRange).
   int max_initial_peers_range = 32;
-  /// Loopback profile: also use Fast DDS's shared-memory transport (same-host peers). Off, every
-  /// packet goes over UDPv4 on 127.0.0.1. Fast DDS 2.9's shared memory is not robust to a peer that
-  /// dies without cleaning up (kill -9; fixed upstream in 2.10+, eProsima/Fast-DDS#3759): a site
-  /// that expects such crashes, and the kill -9 test, turn it off.
-  bool shared_memory = true;
+  /// Loopback profile: also use Fast DDS's shared-memory transport (same-host peers). Off (the
+  /// default since 2026-12-24), every packet goes over UDPv4 on 127.0.0.1. Fast DDS 2.9's shared
+  /// memory is not robust to peers that die without cleaning up: after 150 clients were killed
+  /// with SIGKILL mid-query, a new shared-memory client got no reply in 10 s while a UDP client was
+  /// answered at once (docs/design.md, "Transports"; fixed upstream in 2.10+,
+  /// eProsima/Fast-DDS#3759, which Debian 12 does not ship). `--shm` turns it on.
+  bool shared_memory = false;
   /// Largest UDP datagram this participant sends [bytes] (0: Fast DDS's 65,500). Samples larger
   /// than it are fragmented by RTPS itself. Set it below the queue of a slow link (a `tc tbf`
   /// queue of 12.5 KB never passes a 64 KB datagram whole: docs/security.md, Faults.tbf).
