@@ -1,6 +1,6 @@
 # Offline map building in one process: OctoMap and the sensor log, no DDS, PCL, MPI, OMPL or CGAL,
 # so that the `cairn` front that runs it loads in milliseconds.
-add_library(cairn_app_build_map STATIC build_map.cc)
+add_library(cairn_app_build_map STATIC build_map.cc tile_index.cc)
 target_link_libraries(cairn_app_build_map PRIVATE cairn::world CLI11::CLI11 nlohmann_json::nlohmann_json
   ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn_app_build_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
@@ -27,9 +27,14 @@ target_link_libraries(cairn_app_maps PRIVATE cairn_app_build_map cairn::services
   nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} spdlog::spdlog cairn_warnings)
 target_include_directories(cairn_app_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
+# The bench-planners spec reader, apart from the benchmark (OMPL, DDS) for its fuzz harness.
+add_library(cairn_app_bench_spec STATIC bench_spec.cc)
+target_link_libraries(cairn_app_bench_spec PUBLIC cairn::services cairn::sim PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+target_include_directories(cairn_app_bench_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # `cairn-tools`: every command; `cairn` hands it all but the map builds.
 add_executable(cairn-tools cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
-target_link_libraries(cairn-tools PRIVATE cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
+target_link_libraries(cairn-tools PRIVATE cairn_app_bench_spec cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn-tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})

@@ -4,6 +4,7 @@
 // ompl_benchmark_statistics reads), DIR/summary.csv, a picture per problem of each planner's best
 // path, and a JSON summary on stdout.
 #include "bench_planners.h"
+#include "bench_spec.h"
 
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/config.h>
@@ -48,17 +49,6 @@ using nlohmann::json;
 
 constexpr int kExitError = 1;
 
-struct Problem {
-  std::string name;
-  std::vector<Ring> craters;
-  Vec2 start, goal;
-  double robot_radius = 2.45;
-  planning::StateSpaceSpec space;  // R2, or a car's dubins / reeds_shepp
-  /// "kind": "arm": a joint-space problem, its fields read as an arm_plan request (chain, q_start,
-  /// q_goal, clearance, spheres, craters, map relative to the spec).
-  bool arm = false;
-  services::ArmPlanRequestMsg arm_request;
-};
 
 // Type-7 quantiles (cairn/common/quantile.h), stated in docs/queries.md's bench section.
 double Percentile(std::vector<double> v, double p) { return Quantile(std::move(v), p); }
@@ -79,70 +69,6 @@ Status FixOmplVersionLine(const std::string& log) {
   out << text;
   if (!out) return Error{"cannot rewrite " + log};
   return Status();
-}
-
-Vec2 Point(const json& j, const std::string& what) {
-  if (!j.is_array() || j.size() != 2 || !j[0].is_number() || !j[1].is_number())
-    throw std::runtime_error(what + " must be [x, y]");
-  return {j[0].get<double>(), j[1].get<double>()};
-}
-
-// One problem of the spec: inline craters, a craters file ("runway": FILE relative to the spec,
-// or "bundled"), or a seeded random field at constant density (10 m per sqrt(obstacle)).
-Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
-  Problem p;
-  if (!j.is_object() || !j.contains("name") || !j["name"].is_string()) throw std::runtime_error("a problem needs a \"name\"");
-  p.name = j["name"].get<std::string>();
-  if (p.name.empty() || p.name.find_first_of("/\\ ") != std::string::npos)
-    throw std::runtime_error("problem name \"" + p.name + "\" must be a plain file name");
-  if (j.value("kind", std::string()) == "arm") {
-    json request = j;
-    request.erase("name");
-    request.erase("kind");
-    request["type"] = "arm_plan";
-    request["id"] = p.name;
-    if (request.contains("map") && request["map"].is_string())
-      request["map"] = (spec_dir / request["map"].get<std::string>()).string();
-    if (auto st = services::ParseArmPlanRequest(request.dump(), &p.arm_request); !st.ok())
-      throw std::runtime_error(p.name + ": " + st.message());
-    p.arm = true;
-    return p;
-  }
-  p.robot_radius = j.value("robot_radius", p.robot_radius);
-  // The path query's own range (path_messages.h): a radius of 1e200 crashed CGAL's Minkowski sum.
-  if (!(p.robot_radius > 0 && p.robot_radius <= 1e4))
-    throw std::runtime_error(p.name + ": robot_radius must be in (0, 1e4] m, got " + geometry::FullPrecision(p.robot_radius));
-  if (j.contains("craters")) {
-    if (auto st = services::ParseCraters(json{{"craters", j["craters"]}}.dump(), &p.craters); !st.ok())
-      throw std::runtime_error(p.name + ": " + st.message());
-  } else if (j.contains("runway")) {
-    const std::string given = j["runway"].get<std::string>();
-    const std::string file = given == "bundled" ? services::DefaultRunwayDir() + "/craters.json"
-                                                : (spec_dir / given).string();
-    auto craters = services::ReadCraterFile(file);  // bounded, regular files only
-    if (!craters) throw std::runtime_error(p.name + ": cannot read craters: " + craters.message());
-    p.craters = std::move(*craters);
-  } else if (j.contains("random")) {
-    const json& r = j["random"];
-    const int count = r.value("obstacles", 20), vertices = r.value("vertices", 8);
-    if (count < 1 || count > 5000 || vertices < 3 || vertices > 200)
-      throw std::runtime_error(p.name + ": random needs 1..5000 obstacles of 3..200 vertices");
-    const double side = 10.0 * std::sqrt(static_cast<double>(count));
-    p.craters = sim::RandomCraterField(r.value("seed", 1u), count, side, 1.5, 4.0, vertices, vertices);
-    p.start = {-p.robot_radius - 1, -p.robot_radius - 1};
-    p.goal = {side + p.robot_radius + 1, side + p.robot_radius + 1};
-  } else {
-    throw std::runtime_error(p.name + ": give \"craters\", \"runway\" or \"random\"");
-  }
-  if (j.contains("start")) p.start = Point(j["start"], p.name + ".start");
-  if (j.contains("goal")) p.goal = Point(j["goal"], p.name + ".goal");
-  p.space.kind = j.value("state_space", std::string("R2"));
-  p.space.turning_radius = j.value("turning_radius", 0.0);
-  p.space.start_yaw = j.value("start_yaw", 0.0);
-  p.space.goal_yaw = j.value("goal_yaw", 0.0);
-  if (const std::string bad = planning::CheckStateSpace(p.space); !bad.empty()) throw std::runtime_error(p.name + ": " + bad);
-  if (Status bad = planning::ValidateCraters(p.craters, {}); !bad.ok()) throw std::runtime_error(p.name + ": " + bad.message());
-  return p;
 }
 
 // A planner under test that is any DDS participant answering cairn/path/request with
@@ -336,53 +262,20 @@ int BenchArmProblem(const Problem& p, const std::vector<std::string>& planners, 
 
 }  // namespace
 
-constexpr size_t kMaxBenchPlanners = 64, kMaxBenchProblems = 256;
-
 int RunBenchPlanners(const BenchPlannersArgs& args) {
   std::string error;
   const auto text = services::ReadFile(args.spec);
   if (!text) return ReportFailure(text.message(), kExitError);
-  const json spec = json::parse(*text, nullptr, false);
-  if (spec.is_discarded() || !spec.is_object())
-    return ReportFailure("cannot read a JSON spec from " + args.spec, kExitError);
-  std::vector<Problem> problems;
-  std::vector<std::string> planners;  // names; "service:K" for service_planners[K]
+  auto parsed = ParseBenchSpec(*text, std::filesystem::path(args.spec).parent_path());
+  if (!parsed) return ReportFailure(args.spec + ": " + parsed.message(), kExitError);
+  BenchSpec& spec = *parsed;
+  std::vector<Problem>& problems = spec.problems;
+  std::vector<std::string>& planners = spec.planners;  // names; "service:K" for service_planners[K]
   std::vector<ServicePlanner> service_planners;
-  int runs = 0;
-  double time_limit = 0, memory_mb = 0;
-  unsigned seed = 1;
-  try {
-    for (const auto& pj : spec.at("problems")) problems.push_back(ParseProblem(pj, std::filesystem::path(args.spec).parent_path()));
-    for (const auto& n : spec.at("planners")) {
-      if (n.is_object()) {  // {"service": "cairn/path", "domain": 43, "name": "my_planner"}
-        if (n.value("service", std::string()) != "cairn/path")
-          throw std::runtime_error("a service planner needs \"service\": \"cairn/path\"");
-        ServicePlanner sp;
-        sp.name = n.value("name", std::string("service"));
-        sp.domain = n.value("domain", 42);
-        service_planners.push_back(std::move(sp));
-        planners.push_back("service:" + std::to_string(service_planners.size() - 1));
-      } else {
-        planners.push_back(n.get<std::string>());
-      }
-    }
-    runs = spec.value("runs", 10);
-    time_limit = spec.value("time_limit", 1.0);
-    memory_mb = spec.value("memory_limit_mb", 2048.0);
-    seed = spec.value("seed", 1u);  // a string here used to end in an uncaught type_error (SIGABRT)
-  } catch (const std::exception& e) {
-    return ReportFailure(args.spec + ": " + e.what(), kExitError);
-  }
-  if (problems.empty() || planners.empty()) return ReportFailure(args.spec + ": needs problems and planners", kExitError);
-  if (runs < 1 || runs > 1000) return ReportFailure("runs must be in 1..1000", kExitError);
-  // Runs are capped, and so are planners and problems: 10^6 planner names took 3.7 GB.
-  if (planners.size() > kMaxBenchPlanners)
-    return ReportFailure("at most " + std::to_string(kMaxBenchPlanners) + " planners, got " + std::to_string(planners.size()),
-                         kExitError);
-  if (problems.size() > kMaxBenchProblems)
-    return ReportFailure("at most " + std::to_string(kMaxBenchProblems) + " problems, got " + std::to_string(problems.size()),
-                         kExitError);
-  if (!(time_limit > 0 && time_limit <= 600)) return ReportFailure("time_limit must be in (0, 600] s", kExitError);
+  for (const auto& sp : spec.service_planners) service_planners.push_back({sp.name, sp.domain, nullptr});
+  const int runs = spec.runs;
+  const double time_limit = spec.time_limit, memory_mb = spec.memory_mb;
+  const unsigned seed = spec.seed;
   for (auto& sp : service_planners) {
     services::DdsConfig config;
     config.domain_id = sp.domain;
@@ -395,19 +288,11 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
                                std::to_string(sp.domain) + (error.empty() ? "" : ": " + error),
                            kExitError);
   }
-  for (const auto& n : planners) {
-    const auto& known = planning::SamplingPlannerNames();
-    if (n.rfind("service:", 0) == 0) continue;
-    if (n != "visibility_graph" && std::find(known.begin(), known.end(), n) == known.end())
-      return ReportFailure("unknown planner \"" + n + "\"; known: visibility_graph, " + planning::SamplingPlannerList(),
-                           kExitError);
-  }
   std::error_code ec;
   std::filesystem::create_directories(args.out_dir, ec);
   if (ec) return ReportFailure("cannot create " + args.out_dir + ": " + ec.message(), kExitError);
 
   ompl::msg::noOutputHandler();
-  if (seed == 0) return ReportFailure("seed must be positive", kExitError);
   ompl::RNG::setSeed(seed);
   JsonOutput() = true;  // the summary is JSON (like build-map's report); progress goes to stderr
   Report report;

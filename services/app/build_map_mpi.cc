@@ -40,6 +40,7 @@
 #include "cairn/services/map_service.h"
 #include "cairn/services/sensor_log.h"
 #include "build_map.h"
+#include "tile_index.h"
 #include "report.h"
 
 namespace cairn::app {
@@ -699,59 +700,29 @@ int RunMapMerge(const MapMergeArgs& a) {
   // plain ifstream blocked for ever on a FIFO).
   auto text = perception::ReadRegularFile(a.index, kMaxTileIndexBytes);
   if (!text) return ReportFailure(a.index + ": " + text.message(), kExitFail);
-  nlohmann::json index;
-  try {
-    index = nlohmann::json::parse(*text);
-    if (!index.is_object() || index.value("format", "") != "cairn-tiles-1")
-      return ReportFailure(a.index + " is not a Cairn tile index", kExitFail);
-    if (Status keys = services::CheckJsonKeys(index, {"format", "resolution", "tile_depth", "tile_edge_m", "ranks",
-                                                      "craters", "crater_depth", "tiles"});
-        !keys.ok())
-      return ReportFailure(a.index + ": " + keys.message(), kExitFail);
-    const double res = index.at("resolution").get<double>();
-    // The map's own range (MapService): 0 or -1 used to exit 0 with a .bt Cairn's readers refuse.
-    if (!(res > 0.001 && res < 100))
-      return ReportFailure(a.index + ": resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(res),
-                           kExitFail);
+  auto index = ParseTileIndex(*text);
+  if (!index) return ReportFailure(a.index + ": " + index.message(), kExitFail);
+  {
+    const double res = index->resolution;
     perception::WorldModel merged(res);
     const auto dir = std::filesystem::path(a.index).parent_path();
-    for (const auto& e : index.at("tiles")) {
-      if (Status keys = services::CheckJsonKeys(e, {"tile", "file", "owner", "min", "max", "nodes", "leaves",
-                                                    "occupied_leaves"}, "tiles[]");
-          !keys.ok())
-        return ReportFailure(a.index + ": " + keys.message(), kExitFail);
-      const std::string file = (dir / e.at("file").get<std::string>()).string();
+    for (const auto& name : index->files) {
+      const std::string file = (dir / name).string();
       auto tile = perception::WorldModel::Read(file);
       if (!tile) return ReportFailure(tile.message(), kExitFail);
       if (tile->resolution() != res) return ReportFailure(file + ": resolution differs from the index", kExitFail);
       if (Status err = merged.AddLeaves(tile->Leaves()); !err.ok()) return ReportFailure(file + ": " + err.message(), kExitFail);
     }
-    std::vector<geometry::Ring> rings;
-    for (const auto& r : index.value("craters", nlohmann::json::array())) {
-      geometry::Ring ring;
-      for (const auto& v : r) ring.push_back({v.at(0).get<double>(), v.at(1).get<double>()});
-      rings.push_back(ring);
-    }
-    if (!rings.empty()) {
-      // The same budget as cairnd's crater samples (4e7 voxels of rasterising): one +-3000 m
-      // crater used to take 5 GB here.
-      services::SensorSample layer;
-      layer.kind = services::SampleKind::kCraters;
-      layer.craters.craters = rings;
-      layer.craters.depth = index.value("crater_depth", 0.5);
-      if (Status e = services::ValidateSample(layer, res); !e.ok()) return ReportFailure(a.index + ": " + e.message(), kExitFail);
-      if (Status e = merged.SetCraters(rings, layer.craters.depth); !e.ok()) return ReportFailure(e.message(), kExitFail);
-    }
+    if (!index->craters.empty())
+      if (Status e = merged.SetCraters(index->craters, index->crater_depth); !e.ok()) return ReportFailure(e.message(), kExitFail);
     const Status written = EndsWith(a.out, ".bt") ? merged.WriteBinary(a.out) : merged.WriteFull(a.out);
     if (!written.ok()) return ReportFailure(written.message(), kExitFail);
     Report report;
-    report["tiles"] = index["tiles"].size();
+    report["tiles"] = index->files.size();
     report["out"] = a.out;
     report["stats"] = StatsJson(merged.Stats());
-    report.Say("merged %zu tiles into %s\n", index["tiles"].size(), a.out.c_str());
+    report.Say("merged %zu tiles into %s\n", index->files.size(), a.out.c_str());
     return report.Done(kExitOk);
-  } catch (const nlohmann::json::exception& e) {
-    return ReportFailure(a.index + ": " + e.what(), kExitFail);
   }
 }
 

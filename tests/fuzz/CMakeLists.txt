@@ -12,6 +12,9 @@ cairn_fuzzer(query_json_fuzzer cairn::services nlohmann_json::nlohmann_json)
 cairn_fuzzer(query_idl_fuzzer cairn::services cairn_wire_idl)
 cairn_fuzzer(sensor_sample_fuzzer cairn::services cairn_wire_idl)
 cairn_fuzzer(file_reader_fuzzer cairn::services)
+# Region tables, DDS configs, tiles indexes, bench specs, security folders (the programs' readers).
+cairn_fuzzer(documents_fuzzer cairn::services cairn_app_bench_spec cairn_app_build_map)
+target_include_directories(documents_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/services/app)
 
 # Not a fuzzer: writes the seed corpora (scripts/fuzz --seeds).
 add_executable(make_fuzz_seeds make_fuzz_seeds.cc)
@@ -21,7 +24,7 @@ target_link_libraries(make_fuzz_seeds PRIVATE cairn::services cairn_wire_idl nlo
 
 # Replaying the committed corpus (seeds + every input that once found a bug) is a test: ctest in
 # build-san fails if any regression input crashes again.
-foreach(h query_json query_idl sensor_sample file_reader)
+foreach(h query_json query_idl sensor_sample file_reader documents)
   add_test(NAME fuzz_corpus_${h}
     COMMAND ${h}_fuzzer -runs=0 -timeout=60 -rss_limit_mb=2048 ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${h})
 endforeach()

@@ -41,6 +41,11 @@ inline bool TooSlowUnderSanitizers(const services::StewartCalibrateRequestMsg& r
   return double(r.measurements.size()) * r.max_iterations > 2000;
 }
 
+/// Writes `text` to `path` (replacing it).
+inline void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+
 /// Writes `size` bytes to this process's scratch file with the given suffix and returns its path.
 inline std::string ScratchFile(const uint8_t* data, size_t size, const std::string& suffix) {
   const char* dir = std::getenv("TMPDIR");
