@@ -156,6 +156,8 @@ endforeach()
 # kill -9 and restarts timed by discovery announcements and leases: under the sanitizers, beside
 # other tests, the long-lived client once waited past 30 s for the restarted cairnd.
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 heavy ${CAIRN_BINARIES})
+# Every command of the README's tour, in order, as a user runs them.
+cairn_script_test(Docs.ReadmeCommands readme_test.sh 600 heavy ${CAIRN_BINARIES})
 cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
 foreach(case cut tbf tbf_short)  # mostly waiting (a 10 s cut, a 2 Mbit/s link): no lock
   cairn_script_test(Faults.${case} faults_test.sh 600 none ${CAIRN_BINARIES} ${case})

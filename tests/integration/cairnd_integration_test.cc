@@ -2048,6 +2048,15 @@ TEST_F(CairndTest, WorldPublishReportsAcceptedRejectedAndNoServer) {
   auto s = client->Call<MapQueryQuery>(stats, 15s);
   ASSERT_TRUE(s) << s.message();
   EXPECT_EQ(s->stats.craters, 2);
+  // The installed version again: the same set is acknowledged, another set under it is refused.
+  auto [c5, o5] = RunCli("world publish " + good + " --version 5" + domain, true);
+  EXPECT_EQ(c5, 0) << o5;
+  EXPECT_NE(o5.find("version 5 is installed"), std::string::npos) << o5;
+  const std::string other = dir + "/other.json";
+  std::ofstream(other) << R"({"craters": [[[30, 30], [33, 30], [33, 33], [30, 33]]]})";
+  auto [c6, o6] = RunCli("world publish " + other + " --version 5" + domain, true);
+  EXPECT_EQ(c6, 3) << o6;
+  EXPECT_NE(o6.find("is installed with another crater set"), std::string::npos) << o6;
   // Not newer; not simple: refused with cairnd's reason, exit 3, the old set kept.
   auto [c2, o2] = RunCli("world publish " + good + " --version 4" + domain, true);
   EXPECT_EQ(c2, 3) << o2;

@@ -420,7 +420,18 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     detail::TakeEach<proto::CraterSet>(reader, [&](const proto::CraterSet& sample, const dds::SampleInfo& info) {
       const bool own = info.publication_handle == craters_writer->get_instance_handle();
       if (own || sample.world_id() != options.world_id) return;
-      if (sample.version() == world.version()) {  // a set we installed, served again
+      if (sample.version() == world.version()) {
+        // A set we installed, sent again (a resend, a late joiner's copy): acknowledged. Another
+        // set under the installed version is refused: it used to be acknowledged as "installed"
+        // while the old set stayed.
+        const bool same = detail::FromIdl(sample.craters()) == world.craters();
+        if (!same) {
+          const std::string why = "version " + std::to_string(sample.version()) +
+                                  " is installed with another crater set; send this one as a newer version";
+          spdlog::error("rejected crater set version {} for world '{}': {}", sample.version(), sample.world_id(), why);
+          AckCraters(sample, false, why);
+          return;
+        }
         AckCraters(sample, true, "version " + std::to_string(sample.version()) + " is installed");
         return;
       }
