@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <exception>
 #include <array>
 #include <cstdlib>
 #include <iterator>
@@ -358,9 +359,24 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
     occupied[t] = occupied_set.TakeSorted(MortonOfPackedKey);
   };
   if (threads == 2) {
-    std::thread second(cast, 1u);
-    cast(0u);
+    // An exception on the second thread (std::bad_alloc under a memory ceiling) is rethrown here,
+    // on the caller's: escaping a thread's function it would end the process.
+    std::exception_ptr failed;
+    std::thread second([&] {
+      try {
+        cast(1u);
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    });
+    try {
+      cast(0u);
+    } catch (...) {
+      second.join();
+      throw;
+    }
     second.join();
+    if (failed) std::rethrow_exception(failed);
   } else {
     cast(0u);
   }

@@ -105,5 +105,10 @@ int main(int argc, char** argv) {
   }
   if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
   if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc();
-  return cairn::app::RunBuildMap(build_map);
+  cairn::app::ApplyMemoryCeiling();
+  try {
+    return cairn::app::RunBuildMap(build_map);
+  } catch (const std::bad_alloc&) {
+    return cairn::app::ReportFailure(cairn::app::OutOfMemoryMessage(), 1);
+  }
 }

@@ -54,7 +54,7 @@ CLI::Validator FiniteRange(double lo, double hi) {
 template <typename Run>
 int WithDds(const cairn::app::DdsFlags& flags, Run run) {
   auto config = flags.Resolve();
-  if (!config) return std::cerr << "cairn: " << config.message() << "\n", 1;
+  if (!config) return cairn::app::ReportFailure(config.message(), 1);  // JSON too under --json
   return run(*config);
 }
 }  // namespace
@@ -78,8 +78,11 @@ int ParseOrExplain(CLI::App& app, int argc, char** argv) {
 // Every failure a command foresees is a message and an exit code; one it does not (an exception
 // from a library) is still a message, never SIGABRT.
 int main(int argc, char** argv) {
+  cairn::app::ApplyMemoryCeiling();
   try {
     return Main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    return cairn::app::ReportFailure(cairn::app::OutOfMemoryMessage(), 1);
   } catch (const std::exception& e) {
     std::cerr << "cairn: internal error: " << e.what() << "\n";
   } catch (...) {

@@ -8,6 +8,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <cstdlib>
+#include <new>
 
 namespace cairn::app {
 
@@ -51,6 +55,43 @@ inline int ReportFailure(const std::string& message, int exit_code) {
                      2, ' ', false, nlohmann::json::error_handler_t::replace)
               << std::endl;
   return exit_code;
+}
+
+/// A command's memory ceiling (issue "Hostile input, second round": small files that asked for
+/// gigabytes): the address space is limited to CAIRN_MEMORY_LIMIT_MB, by default three quarters of
+/// the machine's memory, so an over-budget job ends in std::bad_alloc — reported by
+/// OutOfMemoryMessage — instead of the kernel's OOM killer or swapping. Not under the sanitizers,
+/// which reserve terabytes of address space for their shadow memory.
+inline size_t& MemoryCeilingMb() {
+  static size_t mb = 0;
+  return mb;
+}
+inline void ApplyMemoryCeiling() {
+#if defined(__SANITIZE_ADDRESS__)
+  return;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  return;
+#endif
+#endif
+  size_t mb = static_cast<size_t>(sysconf(_SC_PHYS_PAGES)) / 1024 * static_cast<size_t>(sysconf(_SC_PAGESIZE)) / 1024 * 3 / 4;
+  if (const char* env = std::getenv("CAIRN_MEMORY_LIMIT_MB"); env && *env) {
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(env, &end, 10);
+    if (*end == '\0' && v >= 64) mb = static_cast<size_t>(v);
+  }
+  // Shared libraries, thread stacks and DDS's pools take address space the job does not use:
+  // 1 GiB of it is not counted against the ceiling.
+  rlimit limit{};
+  limit.rlim_cur = limit.rlim_max = static_cast<rlim_t>(mb + 1024) << 20;
+  rlimit now{};
+  if (getrlimit(RLIMIT_AS, &now) == 0 && now.rlim_cur != RLIM_INFINITY && now.rlim_cur < limit.rlim_cur) return;
+  if (setrlimit(RLIMIT_AS, &limit) == 0) MemoryCeilingMb() = mb;
+}
+inline std::string OutOfMemoryMessage() {
+  return "out of memory: the job needs more than its ceiling of " + std::to_string(MemoryCeilingMb()) +
+         " MiB (CAIRN_MEMORY_LIMIT_MB; default three quarters of this machine's memory); give it smaller inputs, a "
+         "coarser resolution, or a higher ceiling";
 }
 
 }  // namespace cairn::app

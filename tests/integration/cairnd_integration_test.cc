@@ -2247,6 +2247,13 @@ TEST(CairnCliTest, HostileCommandInputsAreRefusedNotCrashes) {
   expect_refused("map-merge " + dir + "/crater.json --out " + dir + "/m.bt", "voxels");
   std::ofstream(dir + "/typo.json") << R"({"format": "cairn-tiles-1", "resolution": 0.1, "tile": []})";
   expect_refused("map-merge " + dir + "/typo.json --out " + dir + "/m.bt", "unknown field tile; did you mean tiles?");
+  // A job past its memory ceiling ends in a clear error, not the OOM killer (here a 1 cm map of
+  // scan.dat under a 100 MiB ceiling; the map-building front and cairn-tools alike).
+  setenv("CAIRN_MEMORY_LIMIT_MB", "100", 1);
+  expect_refused("build-map " + std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2 --res 0.01 --out " +
+                     dir + "/fine.bt --quiet",
+                 "out of memory: the job needs more than its ceiling of 100 MiB");
+  unsetenv("CAIRN_MEMORY_LIMIT_MB");
   // The reachable set at a resolution its samples cannot be addressed at.
   expect_refused("arm-map " + std::string(CAIRN_SOURCE_DIR) + "/docs/examples/workspace_map_rr1207.json --out " + dir +
                      "/rr --reachable 1000 --resolution 1e-9",
