@@ -123,7 +123,7 @@ add_subdirectory(proto)
 add_subdirectory(services)
 set(CMAKE_POSITION_INDEPENDENT_CODE OFF)
 add_subdirectory(sim)
-add_subdirectory(services/app)
+add_subdirectory(app)
 add_subdirectory(tools)
 
 # `cmake --install build --prefix P`: the binaries, the client library and its headers, the IDL,

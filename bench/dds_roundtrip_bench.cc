@@ -17,10 +17,13 @@
 #include "cairn/services/json_codec.h"
 #include "cairn/services/path_queries.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 #include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {
-using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
+using namespace cairn::sim;  // NOLINT: kFoot
+using cairn::app::DefaultRunwayDir;
+using cairn::app::LoadRunway;
 
 namespace {
 

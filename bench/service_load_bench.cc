@@ -23,6 +23,7 @@
 #include "cairn/services/json_codec.h"
 #include "cairn/services/world.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 #include "cairn/testing/cairnd_process.h"
 
 namespace cairn::services {
@@ -78,7 +79,7 @@ StewartCheckRequestMsg StewartRequest() {
 template <typename Q>
 double EmbeddedMicros(const typename Q::Request& request) {
   World world;
-  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  auto runway = app::LoadRunway(app::DefaultRunwayDir());
   static_cast<void>(world.SetCraters(runway->craters, 1));
   QueryContext context;
   context.world = &world;

@@ -122,7 +122,7 @@ set(CAIRN_TEST_LIBS cairn::render)
 cairn_tests(render plot box_plot)
 target_link_libraries(plot_test PRIVATE PkgConfig::CAIRO)
 
-set(CAIRN_TEST_LIBS cairn::sim)
+set(CAIRN_TEST_LIBS cairn::sim cairn::services)  # the sim tests read and write sensor logs
 cairn_tests(sim simulation arm_simulation embree_scene track_simulation)
 target_compile_definitions(embree_scene_test PRIVATE MAKE_WORLD_LOG_PATH="$<TARGET_FILE:make_world_log>")
 add_dependencies(embree_scene_test make_world_log)
@@ -168,3 +168,8 @@ else()
   set(CAIRN_LOSS_ROUNDS 21)  # 10,164 samples, as the issue asks
 endif()
 cairn_script_test(Faults.loss faults_test.sh 600 heavy ${CAIRN_BINARIES} loss ${CAIRN_LOSS_ROUNDS})
+
+# The tests that read the bundled runway's files (app/runway_files.h).
+foreach(t docs_queries_test cairnd_integration_test hostile_integration_test simulation_test)
+  target_link_libraries(${t} PRIVATE cairn_app_runway)
+endforeach()

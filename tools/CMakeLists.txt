@@ -1,5 +1,5 @@
 add_executable(make_runway make_runway.cc)
-target_link_libraries(make_runway PRIVATE cairn::sim CLI11::CLI11 cairn_warnings)
+target_link_libraries(make_runway PRIVATE cairn::sim cairn_app_runway CLI11::CLI11 cairn_warnings)
 add_executable(make_stewart_campaign make_stewart_campaign.cc)
 target_link_libraries(make_stewart_campaign PRIVATE cairn::geometry CLI11::CLI11
   nlohmann_json::nlohmann_json cairn_warnings)

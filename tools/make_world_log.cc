@@ -12,6 +12,7 @@
 #include "cairn/perception/walsh_stereo.h"
 #include "cairn/sim/arm_simulation.h"
 #include "cairn/sim/embree_scene.h"
+#include "cairn/services/data_paths.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/sim/runway.h"
 #include "cairn/services/sensor_log.h"

@@ -14,7 +14,7 @@ cairn_fuzzer(sensor_sample_fuzzer cairn::services cairn_wire_idl)
 cairn_fuzzer(file_reader_fuzzer cairn::services)
 # Region tables, DDS configs, tiles indexes, bench specs, security folders (the programs' readers).
 cairn_fuzzer(documents_fuzzer cairn::services cairn_app_bench_spec cairn_app_build_map)
-target_include_directories(documents_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/services/app)
+target_include_directories(documents_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/app)
 
 # Not a fuzzer: writes the seed corpora (scripts/fuzz --seeds).
 add_executable(make_fuzz_seeds make_fuzz_seeds.cc)

@@ -26,6 +26,7 @@
 #include "cairn/planning/moving_obstacles.h"
 #include "cairn/services/path_queries.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
 #include "cairn/services/tracker.h"
@@ -35,7 +36,8 @@
 #include "cairn/testing/server.h"
 
 namespace cairn::services {
-using namespace cairn::sim;  // NOLINT: LoadRunway, kFoot
+using namespace cairn::sim;  // NOLINT: kFoot
+using cairn::app::LoadRunway;
 using namespace cairn::render;  // NOLINT: LoadGrayPng
 
 namespace {

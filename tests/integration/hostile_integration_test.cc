@@ -20,6 +20,7 @@
 #include "cairn/services/stewart_queries.h"
 #include "cairn/services/tracking_queries.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 #include "common/sanitizers.h"
 #include "cairn/testing/cairnd_process.h"
 #include "cairn/testing/server.h"
@@ -55,7 +56,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
   ASSERT_TRUE(hostile->WaitForServer(15s) && probe->WaitForServer(15s));
 
   // The probe: the paper's path on the bundled runway, whose embedded answer is known.
-  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  auto runway = app::LoadRunway(app::DefaultRunwayDir());
   ASSERT_TRUE(runway) << runway.message();
   World world;
   ASSERT_TRUE(world.SetCraters(runway->craters, 1).ok());

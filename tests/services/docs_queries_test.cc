@@ -14,6 +14,7 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/services/world.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 
 namespace cairn::services {
 namespace {
@@ -78,7 +79,7 @@ void ExpectShown(const json& doc, const json& actual, const std::string& at, int
 TEST(DocsQueries, EveryRequestRunsAndEveryDocumentedReplyIsTheProgramsAnswer) {
   const std::string path = std::string(CAIRN_SOURCE_DIR) + "/docs/queries.md";
   const auto blocks = FencedBlocks(path);
-  auto runway = sim::LoadRunway(sim::DefaultRunwayDir());
+  auto runway = app::LoadRunway(app::DefaultRunwayDir());
   ASSERT_TRUE(runway) << runway.message();
   World world;  // the CLI's world: the bundled runway
   ASSERT_TRUE(world.SetCraters(runway->craters, 1).ok());

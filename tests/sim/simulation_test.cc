@@ -7,10 +7,12 @@
 #include "cairn/planning/path_planner.h"
 #include "cairn/planning/sampling_planner.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 
 namespace cairn::sim {
 
 using namespace cairn::services;
+using app::LoadRunway;
 namespace {
 
 using geometry::Ring;

@@ -27,6 +27,11 @@ target_link_libraries(cairn_app_maps PRIVATE cairn_app_build_map cairn::services
   nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} spdlog::spdlog cairn_warnings)
 target_include_directories(cairn_app_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
+# The bundled runway's files (used by the demo, the tools, tests and benchmarks).
+add_library(cairn_app_runway STATIC runway_files.cc)
+target_link_libraries(cairn_app_runway PUBLIC cairn::services cairn::sim PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
+target_include_directories(cairn_app_runway PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The bench-planners spec reader, apart from the benchmark (OMPL, DDS) for its fuzz harness.
 add_library(cairn_app_bench_spec STATIC bench_spec.cc)
 target_link_libraries(cairn_app_bench_spec PUBLIC cairn::services cairn::sim PRIVATE nlohmann_json::nlohmann_json cairn_warnings)
@@ -34,7 +39,7 @@ target_include_directories(cairn_app_bench_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 
 # `cairn-tools`: every command; `cairn` hands it all but the map builds.
 add_executable(cairn-tools cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
-target_link_libraries(cairn-tools PRIVATE cairn_app_bench_spec cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
+target_link_libraries(cairn-tools PRIVATE cairn_app_runway cairn_app_bench_spec cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn-tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})

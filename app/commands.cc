@@ -22,6 +22,7 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/render/scene_render.h"
 #include "cairn/sim/runway.h"
+#include "runway_files.h"
 #include "cairn/sim/simulation.h"
 #include "cairn/services/stewart_messages.h"
 #include "cairn/services/tracking_messages.h"
