@@ -221,11 +221,10 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
   if (auto refused = CheckArmPlan(chain, world, q_start, q_goal, o)) return *refused;
   ArmPlanResult r;
   const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
-  const auto asked = std::chrono::steady_clock::now();
-  std::unique_lock<std::timed_mutex> lock(OmplMutex(), std::defer_lock);
-  if (!lock.try_lock_for(std::chrono::duration<double>(o.time_limit))) {
+  OmplTurn turn = TakeOmplTurn(o.planner, o.time_limit);
+  if (!turn.lock.owns_lock()) {
     r.status = PathStatus::kTimeout;
-    r.message = o.planner + " did not start within its time_limit: another plan held OMPL (one plan at a time)";
+    r.message = turn.why;
     return r;
   }
   ompl::msg::noOutputHandler();
@@ -233,9 +232,7 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
   const auto setup = MakeArmSetup(chain, world, q_start, q_goal, o.clearance, o.default_radius);
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakeSamplingPlanner(o.planner, ss.getSpaceInformation()));
-  // The time waited for OMPL counts against the limit: the answer comes within time_limit.
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
-  const ob::PlannerStatus status = ss.solve(std::max(1e-3, o.time_limit - waited));
+  const ob::PlannerStatus status = ss.solve(turn.left);  // the wait for OMPL counted against the limit
   r.planning_time = ss.getLastPlanComputationTime();
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveSolutionPath()) {
     r.status = PathStatus::kTimeout;

@@ -55,11 +55,10 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     return r;
   }
   if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
-  const auto asked = std::chrono::steady_clock::now();
-  std::unique_lock<std::timed_mutex> lock(OmplMutex(), std::defer_lock);
-  if (!lock.try_lock_for(std::chrono::duration<double>(o.time_limit))) {
+  OmplTurn turn = TakeOmplTurn(o.planner, o.time_limit);
+  if (!turn.lock.owns_lock()) {
     r.status = PathStatus::kTimeout;
-    r.message = o.planner + " did not start within its time_limit: another plan held OMPL (one plan at a time)";
+    r.message = turn.why;
     return r;
   }
   ompl::msg::noOutputHandler();  // OMPL's console chatter is not Cairn's output
@@ -68,9 +67,7 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
   og::SimpleSetup& ss = *setup;
   ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
   CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
-  // The time waited for OMPL counts against the limit: the answer comes within time_limit.
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
-  const ob::PlannerStatus status = ss.solve(std::max(1e-3, o.time_limit - waited));
+  const ob::PlannerStatus status = ss.solve(turn.left);  // the wait for OMPL counted against the limit
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {
     if (o.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();

@@ -65,6 +65,16 @@ void CheckMotionsBothWays(const ompl::base::SpaceInformationPtr& si, bool both);
 /// (try_lock_for) and answer TIMEOUT when another plan still holds it.
 std::timed_mutex& OmplMutex();
 
+/// OmplMutex held for one plan of `planner`, waited for at most `time_limit` [s]: owns_lock()
+/// false after that wait (the caller answers TIMEOUT with `why`); else `left` is what remains of
+/// the time limit for OMPL's solve (the wait counts against it; at least 1 ms).
+struct OmplTurn {
+  std::unique_lock<std::timed_mutex> lock;
+  double left = 0;
+  std::string why;
+};
+OmplTurn TakeOmplTurn(const std::string& planner, double time_limit);
+
 /// The least turning radius of a curved space, as a fraction of the problem's extent (the
 /// diagonal of MakeSetup's plane bounds). Curve checks step sqrt(8 R chord): a radius of 1e-300 m
 /// made one motion check take forever and held OMPL (and cairnd's planners) with it.
