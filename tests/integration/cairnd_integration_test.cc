@@ -2272,6 +2272,32 @@ TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
   ASSERT_FALSE(j.is_discarded()) << out;
   EXPECT_EQ(j["status"], "OK");
   EXPECT_GT(j["stats"]["occupied_leaves"].get<int>(), 1000);
+  // A reply holds its kind's fields only: a ray cast says nothing of occupancy or statistics
+  // (it carried "occupancy": -1, "probability": 0.5 and an all-zero stats block).
+  std::ofstream(request) << R"({"type":"map_query","id":"ray","kind":"raycast","point":[0,0,1],"direction":[1,0,0],)"
+                         << R"("max_range":30,"map":")" << CAIRN_SOURCE_DIR << R"(/data/external/octomap/geb079.bt"})";
+  auto [code2, out2] = RunCli("query " + request);
+  const auto ray = nlohmann::json::parse(out2, nullptr, false);
+  ASSERT_FALSE(ray.is_discarded()) << out2;
+  EXPECT_EQ(ray["kind"], "raycast") << out2;
+  EXPECT_TRUE(ray.contains("hit")) << out2;
+  for (const char* absent : {"occupancy", "probability", "stats", "voxels", "grid"})
+    EXPECT_FALSE(ray.contains(absent)) << absent << " in " << out2;
+}
+
+// A field only an embedded query reads (a path's or map_query's "map" file) is refused with
+// --server instead of being dropped on the way to cairnd without a word.
+TEST_F(CairndTest, ServerQueriesRefuseFieldsOnlyAnEmbeddedQueryReads) {
+  StartServer();
+  auto [code, out] = RunCli("query --server --domain " + std::to_string(TestDomain()) + " " +
+                                std::string(CAIRN_SOURCE_DIR) + "/docs/examples/path_map.json",
+                            true);
+  EXPECT_EQ(code, 3) << out;
+  const auto j = nlohmann::json::parse(out, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << out;
+  EXPECT_EQ(j["status"], "INVALID_REQUEST");
+  EXPECT_EQ(j["id"], "past-the-post");
+  EXPECT_NE(j["message"].get<std::string>().find("\"map\" is read by an embedded query only"), std::string::npos) << out;
 }
 
 // `--quiet` means quiet: OctoMap's fprintf chatter while reading a ScanGraph and writing the map
@@ -2342,6 +2368,16 @@ TEST(CairnCliTest, EveryCommandPrintsOneJsonSummaryWithJson) {
       {"map-export " + map + " --pcd " + dir + "/geb.pcd", "points"},
       {"query " + ex + "ginv.json", "inverse"},  // the reply itself, with exit_code
   };
+  {
+    // The demo says which route built the visibility graph and which reused it (it printed
+    // "incl. graph build" for a reused graph).
+    auto [code, out] = RunCli("demo --out " + dir + "/demo_graph --json", true);
+    const auto demo = nlohmann::json::parse(out, nullptr, false);
+    ASSERT_FALSE(demo.is_discarded()) << out;
+    ASSERT_GE(demo["paths"].size(), 2u) << out;
+    EXPECT_EQ(demo["paths"][0]["graph"], "built");
+    EXPECT_EQ(demo["paths"][1]["graph"], "reused");
+  }
   for (const auto& c : cases) {
     auto [code, out] = RunCli(c.args + " --json", /*stdout_only=*/true);
     const auto j = nlohmann::json::parse(out, nullptr, false);
