@@ -1712,6 +1712,29 @@ TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
   EXPECT_EQ(plan->status, QueryStatus::kOk) << plan->message;
 }
 
+// A computation that ignores its deadline (--inject-stall: 60 s, a stand-in for a library loop
+// a request's parameters make endless) no longer costs the pool a worker for good: once it is
+// past its deadline by the margin, its request is answered TIMEOUT and a fresh worker takes its
+// place, so the next request — on a one-worker cairnd — is answered.
+TEST_F(CairndTest, AJobPastItsDeadlineIsAbandonedAndItsWorkerReplaced) {
+  StartServer({"--workers", "1", "--deadline-ms", "500", "--inject-stall", "ginv"});
+  auto client = Client();
+  ASSERT_TRUE(client->WaitForServer(15s));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 20s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(stuck) << stuck.message();
+  EXPECT_EQ(stuck->status, QueryStatus::kTimeout) << stuck->message;
+  EXPECT_NE(stuck->message.find("its worker was replaced"), std::string::npos) << stuck->message;
+  EXPECT_LT(seconds, cairn::testing::kUnderSanitizers ? 10.0 : 4.0);  // 0.5 s deadline + 1.25 s margin
+  PathRequestMsg next = Request("after", {0, 0}, {30.48, 30.48}, 2.45);
+  next.deadline_ms = 60000;
+  auto answered = client->Call<PathQuery>(next, 60s);
+  ASSERT_TRUE(answered) << answered.message();
+  EXPECT_EQ(answered->status, QueryStatus::kOk) << answered->message;
+  EXPECT_NE(server_.output().find("its worker replaced (1 abandoned so far)"), std::string::npos) << server_.output();
+}
+
 // SIGTERM stops cairnd within 2 s whatever its workers are doing: a handler stalled for 60 s
 // (--inject-stall, a stand-in for a library loop that checks no deadline) used to keep it alive.
 TEST_F(CairndTest, SigtermStopsCairndWithinTwoSecondsWhileAWorkerIsStuck) {

@@ -48,6 +48,20 @@ bool HeavyRequest(const ReqIdl&) {
   return false;
 }
 bool HeavyRequest(const proto::PathRequest& r) { return !r.planner().empty() && r.planner() != "visibility_graph"; }
+
+// The deadline a request runs under [ms]: its own deadline_ms where its IDL has one and sets it,
+// else cairnd's --deadline-ms (0: none).
+template <typename ReqIdl, typename = void>
+struct HasDeadlineMs : std::false_type {};
+template <typename ReqIdl>
+struct HasDeadlineMs<ReqIdl, std::void_t<decltype(std::declval<const ReqIdl&>().deadline_ms())>> : std::true_type {};
+template <typename ReqIdl>
+int RequestDeadlineMs(const ReqIdl& r, int server_default) {
+  if constexpr (HasDeadlineMs<ReqIdl>::value) {
+    if (r.deadline_ms() > 0) return static_cast<int>(std::min<int64_t>(r.deadline_ms(), kMaxDeadlineMs));
+  }
+  return server_default;
+}
 bool HeavyRequest(const proto::ArmPlanRequest&) { return true; }
 bool HeavyRequest(const proto::WorkspaceMapRequest&) { return true; }
 bool HeavyRequest(const proto::StewartWorkspaceRequest&) { return true; }
@@ -55,6 +69,28 @@ bool HeavyRequest(const proto::StewartWorkspaceRequest&) { return true; }
 struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantParts {
   Impl(const ServerOptions& o, World& w) : options(o), world(w) {}
   ~Impl() override { Shutdown(); }
+
+  struct Job {
+    std::string key;
+    std::function<void()> run;
+    bool heavy = false;  // HeavyRequest: counted against the heavy-work budget
+    // Past this while running, the job is abandoned: `abandon` answers TIMEOUT and a fresh
+    // worker takes the stuck one's place (max(): never).
+    std::chrono::steady_clock::time_point give_up_at = std::chrono::steady_clock::time_point::max();
+    std::function<void()> abandon;
+  };
+  // What each worker runs now, for the supervisor (under `mutex`).
+  struct Slot {
+    bool busy = false;
+    bool abandoned = false;  // its job was answered TIMEOUT and the slot replaced; the thread ends
+    std::string key, client;
+    bool heavy = false;
+    std::chrono::steady_clock::time_point give_up_at;
+    std::function<void()> abandon;
+  };
+  std::vector<std::shared_ptr<Slot>> slots;
+  std::thread supervisor;
+  int abandoned_jobs = 0;
 
   // One request/reply topic pair: samples taken on the listener thread become jobs for the
   // workers, which run the shared handler and write the reply.
@@ -116,17 +152,34 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         for (const auto byte : request_identity.writer_guid().entityId.value) key += std::to_string(byte) + '.';
         key += query + '/' + sample.id();
         const auto received = std::chrono::steady_clock::now();  // deadlines count queueing too
-        const auto admitted = Enqueue(client, key, [handler, send, sample, received]() mutable {
+        // One answer per request: the handler's, or TIMEOUT from the supervisor if the handler
+        // overran its deadline by kAbandonMargin (then the worker is replaced; AbandonOverdue).
+        auto answered = std::make_shared<std::atomic<bool>>(false);
+        const int deadline_ms = RequestDeadlineMs(sample, options.default_deadline_ms);
+        Job job;
+        job.run = [handler, send, sample, received, answered]() mutable {
           RepIdl reply = handler(sample, received);
+          if (!answered->exchange(true)) send(reply);
+        };
+        job.heavy = HeavyRequest(sample);
+        if (deadline_ms > 0)
+          job.give_up_at = received + std::chrono::milliseconds(deadline_ms) + AbandonMargin(deadline_ms);
+        job.abandon = [reject, send, sample, answered, deadline_ms]() mutable {
+          if (answered->exchange(true)) return;
+          RepIdl reply = reject(sample, QueryStatus::kTimeout,
+                                "the request overran its deadline of " + std::to_string(deadline_ms) +
+                                    " ms inside a computation that does not check it; its worker was replaced");
           send(reply);
-        }, HeavyRequest(sample));
+        };
+        const auto admitted = Enqueue(client, key, std::move(job));
         spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client,
                       admitted == Admission::kQueued      ? "queued"
                       : admitted == Admission::kDuplicate ? "a resend of one in flight"
                                                           : "refused, the client is busy");
         if (admitted == Admission::kClientBusy) {
-          RepIdl reply = reject(sample, "more than " + std::to_string(kMaxQueuedPerClient) +
-                                            " requests of this client are waiting; retry when some are answered");
+          RepIdl reply = reject(sample, QueryStatus::kInvalidRequest,
+                                "more than " + std::to_string(kMaxQueuedPerClient) +
+                                    " requests of this client are waiting; retry when some are answered");
           send(reply);
         }
       });
@@ -175,8 +228,8 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInternalError, "internal error: unknown exception"));
       }
     },
-    [](const typename Idl::Request& r, const std::string& why) {
-      return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInvalidRequest, why));
+    [](const typename Idl::Request& r, QueryStatus status, const std::string& why) {
+      return detail::ToIdl(StatusReply<Q>(r.id(), status, why));
     });
   }
 
@@ -315,10 +368,10 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
                  out.message("binary OctoMap stream (maximum likelihood)");
                  return out;
                },
-               [](const proto::MapRequest& r, const std::string& why) {
+               [](const proto::MapRequest& r, QueryStatus status, const std::string& why) {
                  proto::MapReply out;
                  out.id(r.id());
-                 out.status(proto::INVALID_REQUEST);
+                 out.status(detail::ToIdl(status));
                  out.message(why);
                  return out;
                }) &&
@@ -334,8 +387,11 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     // Filled even on failure, so that the destructor deletes what was made.
     CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     craters_writer = publisher->create_datawriter(craters_topic, detail::WorldStateWriterQos());
-    for (int i = 0; i < std::max(1, options.worker_threads); ++i)
-      workers.emplace_back([this] { WorkLoop(); });
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (int i = 0; i < std::max(1, options.worker_threads); ++i) StartWorker();
+    }
+    supervisor = std::thread([this] { SuperviseLoop(); });
     preparer = std::thread([this] { PrepareLoop(); });
     context.world = &world;
     context.map = options.map;
@@ -382,14 +438,15 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   enum class Admission { kQueued, kDuplicate, kClientBusy };
   static constexpr size_t kMaxQueuedPerClient = 64;
 
-  Admission Enqueue(const std::string& client, const std::string& key, std::function<void()> job, bool heavy) {
+  Admission Enqueue(const std::string& client, const std::string& key, Job job) {
     std::lock_guard<std::mutex> lock(mutex);
     if (in_flight.count(key)) return Admission::kDuplicate;
     auto& q = queues[client];
     if (q.size() >= kMaxQueuedPerClient) return Admission::kClientBusy;
     if (q.empty()) order.push_back(client);
     in_flight.insert(key);
-    q.push_back({key, std::move(job), heavy});
+    job.key = key;
+    q.push_back(std::move(job));
     cv.notify_all();  // a woken worker may be held back by a client's share; wake them all
     return Admission::kQueued;
   }
@@ -539,7 +596,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   // (all but one of them, at least one) and whose next job fits the heavy-work budget: one
   // client's slow requests can never occupy every worker, and neither can several clients' heavy
   // ones, so another client's light query starts at once instead of waiting for them.
-  void WorkLoop() {
+  void WorkLoop(std::shared_ptr<Slot> slot) {
     const int share = std::max(1, std::max(1, options.worker_threads) - 1);
     for (;;) {
       Job job;
@@ -566,6 +623,10 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         else order.push_back(client);  // its next job waits for every other client's turn
         ++running[client];
         if (job.heavy) ++heavy_running;
+        slot->busy = true;
+        slot->key = job.key, slot->client = client, slot->heavy = job.heavy;
+        slot->give_up_at = job.give_up_at;
+        slot->abandon = job.abandon;
       }
       try {
         job.run();
@@ -574,11 +635,64 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       }
       {
         std::lock_guard<std::mutex> lock(mutex);
-        in_flight.erase(job.key);
-        if (--running[client] <= 0) running.erase(client);
-        if (job.heavy) --heavy_running;
+        slot->busy = false;
+        slot->abandon = nullptr;
+        if (slot->abandoned) return;  // the supervisor settled its accounts and replaced it
+        Settle(job.key, client, job.heavy);
       }
       cv.notify_all();  // a worker held back by this client's share may take its next job now
+    }
+  }
+
+  // Under `mutex`: a job no longer runs (done, or abandoned).
+  void Settle(const std::string& key, const std::string& client, bool heavy) {
+    in_flight.erase(key);
+    if (--running[client] <= 0) running.erase(client);
+    if (heavy) --heavy_running;
+  }
+
+  // Under `mutex`: one more worker, with its own slot.
+  void StartWorker() {
+    auto slot = std::make_shared<Slot>();
+    slots.push_back(slot);
+    workers.emplace_back([this, slot] { WorkLoop(slot); });
+  }
+
+  // Handlers check their deadlines (OMPL's termination condition, the graph builder, CGAL's
+  // growth); one that does not — a library loop a request's parameters make endless — would hold
+  // its worker for ever and the pool would shrink by one per such request. The supervisor answers
+  // such a job TIMEOUT once it is AbandonMargin past its deadline, and starts a fresh worker in
+  // its place; the stuck thread ends when (if) its computation does, its answer dropped.
+  static std::chrono::milliseconds AbandonMargin(int deadline_ms) {
+    return std::chrono::milliseconds(1000 + deadline_ms / 2);
+  }
+  void SuperviseLoop() {
+    for (;;) {
+      std::vector<std::function<void()>> answer;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        cv.wait_for(lock, std::chrono::milliseconds(100), [this] { return stopping; });
+        if (stopping) return;
+        const auto now = std::chrono::steady_clock::now();
+        const size_t n = slots.size();
+        for (size_t i = 0; i < n; ++i) {
+          auto slot = slots[i];
+          if (!slot->busy || slot->abandoned || now < slot->give_up_at) continue;
+          slot->abandoned = true;
+          ++abandoned_jobs;
+          spdlog::error("request {} overran its deadline by {} ms in a computation that does not check it; answered "
+                        "TIMEOUT, its worker replaced ({} abandoned so far)",
+                        slot->key,
+                        std::chrono::duration_cast<std::chrono::milliseconds>(now - slot->give_up_at).count(),
+                        abandoned_jobs);
+          answer.push_back(slot->abandon);
+          Settle(slot->key, slot->client, slot->heavy);
+          StartWorker();
+        }
+      }
+      for (auto& a : answer)
+        if (a) a();
+      if (!answer.empty()) cv.notify_all();
     }
   }
 
@@ -616,8 +730,21 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       if (points_reader) subscriber->delete_datareader(points_reader);
       craters_reader = points_reader = nullptr;
     }
-    for (auto& t : workers) t.join();
-    workers.clear();
+    if (supervisor.joinable()) supervisor.join();
+    // workers[i] runs slots[i]. An abandoned worker still inside its computation is detached:
+    // it ends with the process (cairnd's stop has its own 2 s bound); the others are joined.
+    std::vector<std::thread> all;
+    std::vector<bool> stuck;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      all.swap(workers);
+      for (const auto& s : slots) stuck.push_back(s->abandoned && s->busy);
+    }
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (!all[i].joinable()) continue;
+      if (i < stuck.size() && stuck[i]) all[i].detach();
+      else all[i].join();
+    }
     if (participant) {
       participant->delete_contained_entities();
       dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
@@ -686,11 +813,6 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
 
   std::mutex mutex, publish_mutex;
   std::condition_variable cv;
-  struct Job {
-    std::string key;
-    std::function<void()> run;
-    bool heavy = false;  // HeavyRequest: counted against the heavy-work budget
-  };
   int heavy_running = 0;  // heavy jobs running now (at most HeavyBudget())
   std::map<std::string, std::deque<Job>> queues;  // per client
   std::deque<std::string> order;                   // clients with queued work, round-robin
