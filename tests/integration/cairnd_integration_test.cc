@@ -2308,6 +2308,24 @@ TEST(CairnCliTest, MapQueriesPrintOnlyJson) {
     EXPECT_FALSE(ray.contains(absent)) << absent << " in " << out2;
 }
 
+// The top view's colours span the 1st-99th percentile of the occupied voxels' heights: the
+// bundled drive's map has stray voxels down to -5.9 m, which made the colour bar span -5.9..1.4 m
+// and every real structure one colour.
+TEST(CairnCliTest, TopViewColoursIgnoreOutliers) {
+  const std::string dir = ::testing::TempDir() + "/top_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  auto [built, out] = RunCli("build-map " + std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog --out " + dir +
+                             "/world.bt --quiet", true);
+  ASSERT_EQ(built, 0) << out;
+  EXPECT_LT(nlohmann::json::parse(out)["stats"]["min"][2].get<double>(), -5) << "the outliers this test is about";
+  auto [code, top] = RunCli("render --map " + dir + "/world.bt --top --json --out " + dir + "/top", true);
+  ASSERT_EQ(code, 0) << top;
+  const auto j = nlohmann::json::parse(top, nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << top;
+  EXPECT_GT(j["z_band"][0].get<double>(), -1.0) << top;  // the crater columns reach -0.5 m
+  EXPECT_NE(j["z_band_from"].get<std::string>().find("percentile"), std::string::npos) << top;
+}
+
 // A field only an embedded query reads (a path's or map_query's "map" file) is refused with
 // --server instead of being dropped on the way to cairnd without a word.
 TEST_F(CairndTest, ServerQueriesRefuseFieldsOnlyAnEmbeddedQueryReads) {
