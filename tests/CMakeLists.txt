@@ -47,7 +47,13 @@ function(cairn_test name)
                          RESOURCE_LOCK heavy COST 50)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -${load} PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 20)
   elseif(name MATCHES "hostile_integration")
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES} RESOURCE_LOCK heavy COST 100)
+    # HostileService compares a light client's p99 under load with its idle value: alone on the
+    # machine (RUN_SERIAL), or the ratio measures whatever other tests run beside it (in one run
+    # beside two other tests and a compile it read 9.6x; alone 0.9-1.6x).
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER -HostileService.* PROPERTIES ${CAIRN_TEST_PROPERTIES}
+                         RESOURCE_LOCK heavy COST 100)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER HostileService.* PROPERTIES ${CAIRN_TEST_PROPERTIES}
+                         RUN_SERIAL TRUE COST 100)
   elseif(name MATCHES "integration")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${CAIRN_TEST_PROPERTIES} COST 20)
   elseif(name MATCHES "^(track_simulation|world_model|arm_motion_planner|sharded_world|stewart_workspace)_test$")
