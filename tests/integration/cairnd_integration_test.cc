@@ -1618,7 +1618,10 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
   StartServer({"--workers", "1"});
   auto flood = Client(), other = Client();
   ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
-  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 6, cairn::testing::kUnderSanitizers ? 60 : 300);
+  // The flood must outlast the probe's 300 ms start: since first replies no longer hold a worker
+  // for their client's match (the reply courier), six 60 x 60 maps under the sanitizers were all
+  // done before the probe was sent, and the order said nothing.
+  const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 6, cairn::testing::kUnderSanitizers ? 150 : 300);
   EXPECT_LT(t.path_done, *std::max_element(t.flood_done.begin(), t.flood_done.end()))
       << "the path query waited for the whole flood";
 }
@@ -2274,11 +2277,14 @@ TEST(CairnCliTest, HostileCommandInputsAreRefusedNotCrashes) {
   expect_refused("map-merge " + dir + "/typo.json --out " + dir + "/m.bt", "unknown field tile; did you mean tiles?");
   // A job past its memory ceiling ends in a clear error, not the OOM killer (here a 1 cm map of
   // scan.dat under a 100 MiB ceiling; the map-building front and cairn-tools alike).
-  setenv("CAIRN_MEMORY_LIMIT_MB", "100", 1);
-  expect_refused("build-map " + std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2 --res 0.01 --out " +
-                     dir + "/fine.bt --quiet",
-                 "out of memory: the job needs more than its ceiling of 100 MiB");
-  unsetenv("CAIRN_MEMORY_LIMIT_MB");
+  // (Not under the sanitizers, which reserve terabytes of address space: no ceiling there.)
+  if (!cairn::testing::kUnderSanitizers) {
+    setenv("CAIRN_MEMORY_LIMIT_MB", "100", 1);
+    expect_refused("build-map " + std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/scan.dat.bz2 --res 0.01 --out " +
+                       dir + "/fine.bt --quiet",
+                   "out of memory: the job needs more than its ceiling of 100 MiB");
+    unsetenv("CAIRN_MEMORY_LIMIT_MB");
+  }
   // The reachable set at a resolution its samples cannot be addressed at.
   expect_refused("arm-map " + std::string(CAIRN_SOURCE_DIR) + "/docs/examples/workspace_map_rr1207.json --out " + dir +
                      "/rr --reachable 1000 --resolution 1e-9",
