@@ -68,11 +68,18 @@ Problem ParseProblem(const json& j, const std::filesystem::path& spec_dir) {
     const json& r = j["random"];
     if (Status keys = services::CheckJsonKeys(r, {"obstacles", "vertices", "seed"}, p.name + ".random"); !keys.ok())
       throw std::runtime_error(keys.message());
-    const int count = r.value("obstacles", 20), vertices = r.value("vertices", 8);
+    auto integer = [&](const char* key, long long fallback, long long lo, long long hi) {
+      auto v = services::JsonInteger(r, key, fallback, lo, hi);
+      if (!v) throw std::runtime_error(p.name + ".random: " + v.message());
+      return *v;
+    };
+    const int count = static_cast<int>(integer("obstacles", 20, 1, 5000));
+    const int vertices = static_cast<int>(integer("vertices", 8, 3, 200));
+    const auto field_seed = static_cast<uint32_t>(integer("seed", 1, 0, 4294967295LL));
     if (count < 1 || count > 5000 || vertices < 3 || vertices > 200)
       throw std::runtime_error(p.name + ": random needs 1..5000 obstacles of 3..200 vertices");
     const double side = 10.0 * std::sqrt(static_cast<double>(count));
-    p.craters = sim::RandomCraterField(r.value("seed", 1u), count, side, 1.5, 4.0, vertices, vertices);
+    p.craters = sim::RandomCraterField(field_seed, count, side, 1.5, 4.0, vertices, vertices);
     p.start = {-p.robot_radius - 1, -p.robot_radius - 1};
     p.goal = {side + p.robot_radius + 1, side + p.robot_radius + 1};
   } else {
@@ -116,7 +123,9 @@ Result<BenchSpec> ParseBenchSpec(const std::string& text, const std::filesystem:
           return Error{"a service planner needs \"service\": \"cairn/path\""};
         ServicePlannerSpec sp;
         sp.name = n.value("name", sp.name);
-        sp.domain = n.value("domain", sp.domain);
+        auto domain = services::JsonInteger(n, "domain", sp.domain, 0, 232);
+        if (!domain) return Error{"planner \"" + sp.name + "\": " + domain.message()};
+        sp.domain = static_cast<int>(*domain);
         if (sp.domain < 0 || sp.domain > 232) return Error{"planner \"" + sp.name + "\": domain must be in [0, 232]"};
         spec.service_planners.push_back(sp);
         spec.planners.push_back("service:" + std::to_string(spec.service_planners.size() - 1));
@@ -128,10 +137,15 @@ Result<BenchSpec> ParseBenchSpec(const std::string& text, const std::filesystem:
         return Error{"unknown planner \"" + name + "\"; known: visibility_graph, " + planning::SamplingPlannerList()};
       spec.planners.push_back(name);
     }
-    spec.runs = j.value("runs", spec.runs);
+    auto runs = services::JsonInteger(j, "runs", spec.runs, 1, 1000);
+    if (!runs) return runs.error();
+    spec.runs = static_cast<int>(*runs);
     spec.time_limit = j.value("time_limit", spec.time_limit);
     spec.memory_mb = j.value("memory_limit_mb", spec.memory_mb);
-    spec.seed = j.value("seed", spec.seed);  // a string here used to end in an uncaught type_error (SIGABRT)
+    // A string here used to end in an uncaught type_error (SIGABRT).
+    auto seed = services::JsonInteger(j, "seed", spec.seed, 1, 4294967295LL);
+    if (!seed) return seed.error();
+    spec.seed = static_cast<unsigned>(*seed);
   } catch (const std::exception& e) {
     return Error{e.what()};
   }

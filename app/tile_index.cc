@@ -10,7 +10,11 @@ namespace cairn::app {
 
 Result<TileIndex> ParseTileIndex(const std::string& text) {
   const nlohmann::json index = nlohmann::json::parse(text, nullptr, false);
-  if (index.is_discarded() || !index.is_object() || index.value("format", "") != "cairn-tiles-1")
+  // Each type checked before a value is taken: `"format": 5` made json::value throw (the fuzzer's
+  // regression-tile-index-format-number).
+  const auto format = index.is_object() ? index.find("format") : index.end();
+  if (index.is_discarded() || !index.is_object() || format == index.end() || !format->is_string() ||
+      *format != "cairn-tiles-1")
     return Error{"not a Cairn tile index (a JSON object with \"format\": \"cairn-tiles-1\")"};
   CAIRN_RETURN_IF_ERROR(services::CheckJsonKeys(
       index, {"format", "resolution", "tile_depth", "tile_edge_m", "ranks", "craters", "crater_depth", "tiles"}));

@@ -2247,7 +2247,7 @@ TEST(CairnCliTest, HostileCommandInputsAreRefusedNotCrashes) {
   // a million planner names.
   const std::string field = R"({"name": "f", "random": {"seed": 3, "obstacles": 4, "vertices": 5})";
   std::ofstream(dir + "/seed.json") << R"({"problems": [)" << field << R"(}], "planners": ["RRTConnect"], "seed": "abc"})";
-  expect_refused("bench-planners " + dir + "/seed.json --out " + dir + "/b1", "type must be number");
+  expect_refused("bench-planners " + dir + "/seed.json --out " + dir + "/b1", "seed must be an integer in [1, 4294967295]");
   std::ofstream(dir + "/radius.json") << R"({"problems": [)" << field
                                       << R"(, "robot_radius": 1e200}], "planners": ["RRTConnect"]})";
   expect_refused("bench-planners " + dir + "/radius.json --out " + dir + "/b2", "robot_radius must be in (0, 1e4] m");

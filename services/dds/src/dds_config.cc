@@ -112,7 +112,14 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
                                         "udp_max_message_size", "partitions", "security"});
         !keys.ok())
       return Error{path + ": " + keys.message()};
-    if (j.contains("domain_id")) config.domain_id = j["domain_id"].get<int>();
+    auto integer = [&](const char* key, int fallback, long long lo, long long hi) -> Result<int> {
+      auto v = JsonInteger(j, key, fallback, lo, hi);
+      if (!v) return Error{path + ": " + v.message()};
+      return static_cast<int>(*v);
+    };
+    auto domain = integer("domain_id", config.domain_id, 0, 232);
+    if (!domain) return domain.error();
+    config.domain_id = *domain;
     if (j.contains("profile")) {
       auto profile = ParseProfile(j["profile"].get<std::string>());
       if (!profile) return Error{path + ": profile must be \"loopback\" or \"deployment\""};
@@ -120,14 +127,17 @@ Result<DdsConfig> LoadDdsConfig(const std::string& path) {
     }
     if (j.contains("initial_peers"))
       config.initial_peers = j["initial_peers"].get<std::vector<std::string>>();
-    if (j.contains("max_initial_peers_range"))
-      config.max_initial_peers_range = j["max_initial_peers_range"].get<int>();
+    auto range = integer("max_initial_peers_range", config.max_initial_peers_range, 1, 120);
+    if (!range) return range.error();
+    config.max_initial_peers_range = *range;
     if (j.contains("discovery_servers"))
       config.discovery_servers = j["discovery_servers"].get<std::vector<std::string>>();
     if (j.contains("interfaces")) config.interfaces = j["interfaces"].get<std::vector<std::string>>();
     if (j.contains("shared_memory")) config.shared_memory = j["shared_memory"].get<bool>();
     if (j.contains("private_reply_topics")) config.private_reply_topics = j["private_reply_topics"].get<bool>();
-    if (j.contains("udp_max_message_size")) config.udp_max_message_size = j["udp_max_message_size"].get<int>();
+    auto size = integer("udp_max_message_size", config.udp_max_message_size, 0, 65500);
+    if (!size) return size.error();
+    config.udp_max_message_size = *size;
     if (j.contains("partitions")) config.partitions = j["partitions"].get<std::vector<std::string>>();
     if (j.contains("security")) {
       const std::filesystem::path dir = j["security"].get<std::string>();

@@ -60,7 +60,9 @@ Result<RegionTable> RegionTable::FromJson(const std::string& text) {
   RegionTable t;
   try {
     if (j.contains("resolution")) t.resolution_ = j.at("resolution").get<double>();
-    if (j.contains("tile_depth")) t.tile_depth_ = j.at("tile_depth").get<int>();
+    auto depth = JsonInteger(j, "tile_depth", t.tile_depth_, 1, 16);
+    if (!depth) return depth.error();
+    t.tile_depth_ = static_cast<int>(*depth);
   } catch (const nlohmann::json::exception&) {
     return Error{"resolution must be a number and tile_depth an integer"};
   }

@@ -65,6 +65,30 @@ std::string UnknownKeyMessage(const nlohmann::json& j, const Keys& known, const 
   return "";
 }
 
+/// The integer at `j[key]` (absent: `fallback`) within [lo, hi]; a float, a string, or a number
+/// out of range is an error naming `key`. nlohmann's get<int> casts a float such as 5.5e106
+/// to int (undefined behaviour: the documents fuzzer's regression-dds-config-huge-domain).
+inline Result<long long> JsonInteger(const nlohmann::json& j, const char* key, long long fallback, long long lo,
+                                     long long hi) {
+  if (!j.is_object() || !j.contains(key)) return fallback;
+  const auto& v = j.at(key);
+  long long out = 0;
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<unsigned long long>();
+    if (u > static_cast<unsigned long long>(hi)) return Error{std::string(key) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+    out = static_cast<long long>(u);
+  } else if (v.is_number_integer()) {
+    out = v.get<long long>();
+  } else {
+    return Error{std::string(key) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                 v.dump().substr(0, 40)};
+  }
+  if (out < lo || out > hi)
+    return Error{std::string(key) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                 std::to_string(out)};
+  return out;
+}
+
 /// UnknownKeyMessage as a Status.
 inline Status CheckJsonKeys(const nlohmann::json& j, std::initializer_list<std::string_view> known,
                             const std::string& where = "") {
