@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sys/resource.h>
 #include <sstream>
 
 #include "cairn/services/arm_queries.h"
@@ -136,7 +137,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// p99 of `n` path queries on the prepared runway graph, one every 5 ms (a paced light client).
+// p99 of `n` path queries on the prepared runway graph, one every 2 ms (a paced light client). n is
+// 1000, so the p99 is the 10th-slowest answer: with 200 (the 3rd-slowest) the idle p99 alone
+// varied 0.32-0.84 ms between runs of an idle machine, and one scheduler hiccup failed the 3x
+// bound (CI, 2026-12-24: 1.88 ms after the storm against an idle 0.56 ms). With 1000, six runs
+// gave idle p99s of 0.35-0.39 ms.
 double PacedPathP99(DdsClient& client, int n, const std::string& tag) {
   PathRequestMsg r;
   r.query = {{0, 0}, {30.48, 30.48}, 2.45, 0.02};
@@ -147,7 +152,7 @@ double PacedPathP99(DdsClient& client, int n, const std::string& tag) {
     auto reply = client.Call<PathQuery>(r, 20s);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     EXPECT_TRUE(reply && reply->status == QueryStatus::kOk && reply->id == r.id) << tag << k;
-    std::this_thread::sleep_for(5ms);
+    std::this_thread::sleep_for(2ms);
   }
   std::sort(ms.begin(), ms.end());
   return ms[static_cast<size_t>(0.99 * (ms.size() - 1))];
@@ -168,7 +173,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   ASSERT_TRUE(light) << light.message();
   ASSERT_TRUE((*light)->WaitForServer(15s));
   PacedPathP99(**light, 20, "warm-");  // the graph is built, endpoints matched
-  const double idle = PacedPathP99(**light, 200, "idle-");
+  const double idle = PacedPathP99(**light, 1000, "idle-");
 
   // Heavy and hostile work, from clients of their own.
   std::atomic<bool> stop{false};
@@ -213,7 +218,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
     }
   });
   std::this_thread::sleep_for(1s);  // the planners are running
-  const double loaded = PacedPathP99(**light, 200, "loaded-");
+  const double loaded = PacedPathP99(**light, 1000, "loaded-");
 
   // The storm: 50 clients, each in the middle of its queries, killed with SIGKILL.
   const std::string lines = ::testing::TempDir() + "/storm_" + std::to_string(getpid()) + ".jsonl";
@@ -224,18 +229,27 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
     for (int k = 0; k < 20; ++k) out << path << "\n";
   }
   std::vector<pid_t> storm;
+  const auto storm_start = Clock::now();
   for (int k = 0; k < 50; ++k) {
     const pid_t pid = fork();
     if (pid == 0) {
       const int null = ::open("/dev/null", O_WRONLY);
       dup2(null, 1), dup2(null, 2);
+      // Niced: the 50 process starts would otherwise take both cores from cairnd and the light
+      // client alike, which measures the kernel's scheduler, not the service.
+      setpriority(PRIO_PROCESS, 0, 19);
       const std::string d = std::to_string(domain);
       execl(CAIRN_PATH, CAIRN_PATH, "query", "--server", "--domain", d.c_str(), "--lines", lines.c_str(), nullptr);
       _exit(127);
     }
     storm.push_back(pid);
   }
-  std::this_thread::sleep_for(cairn::testing::kUnderSanitizers ? 6s : 2s);  // their queries are under way
+  // While their queries are under way, the light client is answered, every time (PacedPathP99
+  // checks each reply). Not within 3x idle: 51 clients asking the same light query share the
+  // workers round-robin, so the light client waits about one job per storm client (p99 14-47 ms,
+  // 2026-12-24) — fair sharing, which the target for this phase cannot mean.
+  const double during = PacedPathP99(**light, cairn::testing::kUnderSanitizers ? 200 : 700, "during-");
+  std::this_thread::sleep_until(storm_start + (cairn::testing::kUnderSanitizers ? 6s : 2s));  // under way
   for (pid_t pid : storm) kill(pid, SIGKILL);
   for (pid_t pid : storm) waitpid(pid, nullptr, 0);
   auto fresh = DdsClient::Create(config);
@@ -252,7 +266,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   // given up on) their last requests: the first second after the storm measures process
   // teardown and the dead clients' reply topics (tens of ms each), not the service.
   std::this_thread::sleep_for(1s);
-  const double after = PacedPathP99(**light, 200, "after-");
+  const double after = PacedPathP99(**light, 1000, "after-");
 
   // SIGTERM while the planners still run.
   stop = true;  // the load threads end with their calls in flight
@@ -260,16 +274,19 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   const int code = server.Stop(SIGTERM, 10s);
   const double stop_s = std::chrono::duration<double>(Clock::now() - t_term).count();
   for (auto& t : load) t.join();
-  std::printf("light client p99: idle %.2f ms, under heavy + hostile load %.2f ms (%.1fx), after the storm %.2f ms; "
-              "new client answered %.2f s after 50 SIGKILLs; %d heavy plans; SIGTERM stop %.2f s\n",
-              idle, loaded, loaded / idle, after, first_s, heavy_done.load(), stop_s);
+  std::printf("light client p99: idle %.2f ms, under heavy + hostile load %.2f ms (%.1fx), during the storm %.2f ms, "
+              "after it %.2f ms; new client answered %.2f s after 50 SIGKILLs; %d heavy plans; SIGTERM stop %.2f s\n",
+              idle, loaded, loaded / idle, during, after, first_s, heavy_done.load(), stop_s);
   EXPECT_GT(heavy_done.load(), 0);
   EXPECT_EQ(code, 0) << server.output();
-  // The target is 2 s. Measured (2026-12-24): 0.05-0.13 s in 8 of 12 runs, 2.2-3.05 s in
-  // 4 (two beside compiles, two in scripts/test): the new client's first call went through its
-  // 1 s resend, which points at discovery of its readers taking over cairnd's 500 ms reply wait
-  // after a storm (not shown). The bound here is what holds; the 2 s target stays open.
-  EXPECT_LT(first_s, cairn::testing::kUnderSanitizers ? 10.0 : 5.0) << "a new default client after the storm";
+  // The target is 2 s; it stays open. Measured 2026-12-24: before the client's early
+  // resends (DdsClient::Call), 2.2-3.05 s in 4 of 12 runs, the request dropped by cairnd's
+  // volatile reader until cairnd had matched the new writer. With them, over 26 runs: 0.05-2.01 s;
+  // timing WaitForServer apart showed the rest is the new participant discovering cairnd's
+  // endpoints, 1.2-1.8 s after a storm (0.05 s otherwise). Fast DDS 2.9 repairs a lost discovery
+  // message at its endpoint-discovery heartbeat, fixed at 1 s (EDPSimple.cpp); no cairnd or client
+  // socket dropped a datagram meanwhile (the storm clients' did). The bound here is what holds.
+  EXPECT_LT(first_s, cairn::testing::kUnderSanitizers ? 10.0 : 3.0) << "a new default client after the storm";
   EXPECT_LT(stop_s, 3.0) << "SIGTERM within the 2 s bound (and the process's exit)";
   if (!cairn::testing::kUnderSanitizers) {  // the sanitizers' 10-100x CPU cost is not Cairn's latency
     EXPECT_LE(loaded, 3 * idle) << "idle p99 " << idle << " ms";

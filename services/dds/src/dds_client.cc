@@ -112,7 +112,10 @@ class Endpoint : public dds::DataReaderListener {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       request_readers_ = status.current_count;
-      if (status.current_count_change > 0) ++news_;
+      if (status.current_count_change > 0) {
+        ++news_;
+        readers_matched_at_ = Clock::now();
+      }
     }
     cv_.notify_all();
   }
@@ -144,8 +147,17 @@ class Endpoint : public dds::DataReaderListener {
     // volatile request may have gone only to the dead server's reader, still matched until its
     // lease runs out. So: resend at once when a new cairnd endpoint is matched, and otherwise
     // on a backoff capped at kMaxResend, so a server found late in a long timeout still hears.
+    //
+    // In the first seconds after we matched a cairnd request reader, cairnd may not have matched
+    // our writer yet (discovery runs both ways; measured up to 1.2 s after a 50-client SIGKILL
+    // storm beside RRT* planning, HostileService): its volatile reader then drops the sample and
+    // never asks for it again, and Fast DDS tells the writer nothing. So in that window the first
+    // resend comes after 100 ms. cairnd counts a resend as the same request until its reply is
+    // written, so an early resend is never computed twice.
     constexpr auto kMaxResend = std::chrono::milliseconds(4000);
-    auto resend = std::chrono::milliseconds(1000);
+    constexpr auto kSettling = std::chrono::seconds(2);
+    auto resend = Clock::now() - readers_matched_at_ < kSettling ? std::chrono::milliseconds(100)
+                                                                 : std::chrono::milliseconds(1000);
     std::optional<RepIdl> result;
     std::string error;
     while (!result) {
@@ -195,6 +207,7 @@ class Endpoint : public dds::DataReaderListener {
   // Under mutex_: current matched counts, and how often a cairnd endpoint has been matched.
   int request_readers_ = 0, shared_writers_ = 0, own_writers_ = 0;
   long news_ = 0;
+  Clock::time_point readers_matched_at_{};  // the last new match of a cairnd request reader
   std::once_flag init_once_;
   bool ok_ = false;  // set once, under init_once_
   std::mutex mutex_;

@@ -128,10 +128,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           }
           served.fetch_add(1);
         };
+        // A resend is the same request writer (participant and entity) with the same id.
+        std::string key = client + '/';
+        for (const auto byte : request_identity.writer_guid().entityId.value) key += std::to_string(byte) + '.';
+        key += query + '/' + sample.id();
         // A client whose reader is matched is answered at once; one whose reader is not yet (its
         // first reply of this query) or never will be (it died) is left to the courier, which
         // waits for the match, or kReplyMatchWait, without holding this worker.
-        auto send = [this, routes, request_identity, write](RepIdl& reply) {
+        auto send = [this, routes, request_identity, write, key](RepIdl& reply) {
           const auto& prefix = request_identity.writer_guid().guidPrefix;
           bool ready = false;
           {
@@ -143,14 +147,20 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
             const auto route = routes->TryFor(prefix, &ready);
             if (ready) return write(route, reply);
           }
+          // Until the courier has written it, a resend of this request is still one in flight: the
+          // client's early resends (its first seconds, DdsClient) must not compute it again.
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            delivering.insert(key);
+          }
           courier.Add(routes, prefix, std::chrono::steady_clock::now() + kReplyMatchWait,
-                      [write, owned = std::make_shared<RepIdl>(std::move(reply))](
-                          const detail::ReplyRoutes::Route& route) { write(route, *owned); });
+                      [this, key, write, owned = std::make_shared<RepIdl>(std::move(reply))](
+                          const detail::ReplyRoutes::Route& route) {
+                        write(route, *owned);
+                        std::lock_guard<std::mutex> lock(mutex);
+                        delivering.erase(key);
+                      });
         };
-        // A resend is the same request writer (participant and entity) with the same id.
-        std::string key = client + '/';
-        for (const auto byte : request_identity.writer_guid().entityId.value) key += std::to_string(byte) + '.';
-        key += query + '/' + sample.id();
         const auto received = std::chrono::steady_clock::now();  // deadlines count queueing too
         // One answer per request: the handler's, or TIMEOUT from the supervisor if the handler
         // overran its deadline by kAbandonMargin (then the worker is replaced; AbandonOverdue).
@@ -440,7 +450,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
 
   Admission Enqueue(const std::string& client, const std::string& key, Job job) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (in_flight.count(key)) return Admission::kDuplicate;
+    if (in_flight.count(key) || delivering.count(key)) return Admission::kDuplicate;
     auto& q = queues[client];
     if (q.size() >= kMaxQueuedPerClient) return Admission::kClientBusy;
     if (q.empty()) order.push_back(client);
@@ -817,6 +827,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   std::map<std::string, std::deque<Job>> queues;  // per client
   std::deque<std::string> order;                   // clients with queued work, round-robin
   std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
+  std::set<std::string> delivering;                // ... and of replies the courier still holds
   std::map<std::string, int> running;              // client -> jobs its workers run now
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;
