@@ -5,6 +5,9 @@ target_link_libraries(cairn_app_build_map PRIVATE cairn::world CLI11::CLI11 nloh
   ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn_app_build_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # build-map --mpi and map-merge (cairn-tools only).
+add_library(cairn_app_build_map_bags STATIC build_map_bags.cc)
+target_link_libraries(cairn_app_build_map_bags PRIVATE cairn_app_build_map cairn::bags cairn::perception nlohmann_json::nlohmann_json cairn_warnings)
+
 add_library(cairn_app_build_map_mpi STATIC build_map_mpi.cc)
 target_link_libraries(cairn_app_build_map_mpi PRIVATE cairn_app_build_map cairn::world nlohmann_json::nlohmann_json
   ${OCTOMAP_LIBRARIES} MPI::MPI_CXX cairn_warnings)
@@ -39,7 +42,7 @@ target_include_directories(cairn_app_bench_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 
 # `cairn-tools`: every command; `cairn` hands it all but the map builds.
 add_executable(cairn-tools cairn_main.cc commands.cc security_commands.cc bench_planners.cc)
-target_link_libraries(cairn-tools PRIVATE cairn_app_runway cairn_app_bench_spec cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map cairn::services cairn::sim cairn::render
+target_link_libraries(cairn-tools PRIVATE cairn_app_runway cairn_app_bench_spec cairn_app_maps cairn_app_build_map_mpi cairn_app_build_map_bags cairn_app_build_map cairn::services cairn::sim cairn::render
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn-tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(cairn-tools PRIVATE ${OMPL_LIBRARIES})

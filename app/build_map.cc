@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -33,19 +34,31 @@ void Progress(int done, int total, bool quiet) {
 
 CloudFilter g_cloud_filter = nullptr;
 MpiBuild g_mpi_build = nullptr;
+BagBuild g_bag_build = nullptr;
 
 }  // namespace
 
 void SetCloudFilter(CloudFilter filter) { g_cloud_filter = filter; }
 bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k > 0; }
 void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
+void SetBagBuild(BagBuild build) { g_bag_build = build; }
+bool IsBagPath(const std::string& path) { return EndsWith(path, ".bag"); }
+bool HasBagInputs(const BuildMapArgs& a) { return std::any_of(a.inputs.begin(), a.inputs.end(), IsBagPath); }
 
 CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   auto* bm = app.add_subcommand("build-map",
                                 "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
                                 "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
-                                "order given; --mpi under mpirun splits the work across ranks");
-  bm->add_option("inputs", a->inputs, "logs, graphs or point clouds")->required();
+                                "order given, or from ROS 1 bags (.bag: PointCloud2 and LaserScan placed by /tf "
+                                "and /tf_static, docs/ros.md); --mpi under mpirun splits the work across ranks");
+  bm->add_option("inputs", a->inputs, "logs, graphs, point clouds or bags")->required();
+  bm->add_option("--topics", a->topics, "bags: the topics to read (default: every PointCloud2 and LaserScan topic)")
+      ->delimiter(',');
+  bm->add_option("--fixed-frame", a->fixed_frame, "bags: the map's frame (default: map if the TF tree has it, else odom)");
+  bm->add_option("--tf-tolerance", a->tf_tolerance,
+                 "bags: a sample up to this many seconds after its frame's newest transform uses it; beyond, it is "
+                 "skipped and counted (never extrapolated)")
+      ->check(CLI::Range(0.0, 3600.0));
   bm->add_option("--out", a->out, "map file (.bt or .ot)")->each([a](const std::string&) { a->out_given = true; });
   bm->add_option("--res", a->resolution, "voxel size [m]");
   bm->add_option("--origin", a->origin, "sensor origin x,y,z of a single point cloud");
@@ -164,11 +177,21 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (a.inputs.empty()) return Fail("give at least one input");
   if (a.mpi) return g_mpi_build ? g_mpi_build(a) : Fail("--mpi needs MPI: run cairn-tools build-map --mpi");
   if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
+  const auto bag_count = std::count_if(a.inputs.begin(), a.inputs.end(), IsBagPath);
+  if (bag_count > 0 && bag_count < static_cast<long>(a.inputs.size()))
+    return Fail("bags are read together, in record-time order: give only bags, or no bag");
+  if (bag_count == 0 && (!a.topics.empty() || !a.fixed_frame.empty() || a.tf_tolerance > 0))
+    return Fail("--topics, --fixed-frame and --tf-tolerance apply to bags (.bag) only");
   perception::WorldModel map(a.resolution);
   nlohmann::json report;
   const auto t0 = std::chrono::steady_clock::now();
   int status = kExitOk;
-  if (a.inputs.size() == 1) {
+  if (bag_count > 0) {
+    report["input"] = a.inputs;
+    if (!g_bag_build) return Fail("bags need ROS's libraries: run cairn-tools build-map");
+    if (Status e = g_bag_build(a, &map, &report, &status); !e.ok())
+      return ReportFailure(e.message(), status == kExitOk ? kExitFail : status);
+  } else if (a.inputs.size() == 1) {
     report["input"] = a.inputs[0];
     if (Status e = BuildFromInput(a, a.inputs[0], &map, &report, &status); !e.ok()) return Fail(e.message());
   } else {

@@ -18,7 +18,8 @@ class App;
 namespace cairn::app {
 
 struct BuildMapArgs {
-  // .graph | .cairnlog | point cloud (.pcd .ply .xyz .txt .dat, .bz2), inserted in this order
+  // .graph | .cairnlog | point cloud (.pcd .ply .xyz .txt .dat, .bz2), inserted in this order;
+  // or ROS 1 bags (.bag), read together in record-time order
   std::vector<std::string> inputs;
   std::string out = "map.bt";  // .bt or .ot
   bool out_given = false;      // --out on the command line (with --tiles: also write the gathered map)
@@ -36,6 +37,11 @@ struct BuildMapArgs {
   int tile_depth = 10;   // key depth of a tile: a tile is a whole subtree of 2^(16 - depth) voxels a side
   int batch = 8;         // readings per routing round (MPI_Alltoallv)
   std::string tiles;     // directory: one .ot per tile + index.json instead of one gathered map
+  // ROS bags (docs/ros.md): the topics to read (empty: every PointCloud2 / LaserScan topic), the
+  // fixed frame (empty: map, else odom) and how far past its newest transform a sample may lie.
+  std::vector<std::string> topics;
+  std::string fixed_frame;
+  double tf_tolerance = 0;
 };
 int RunBuildMap(const BuildMapArgs& args);
 /// build-map --mpi (build_map_mpi.cc, the cairn_app_build_map_mpi library).
@@ -44,6 +50,15 @@ int RunBuildMapMpi(const BuildMapArgs& args);
 /// `cairn` front links no MPI and hands such builds to cairn-tools).
 using MpiBuild = int (*)(const BuildMapArgs& args);
 void SetMpiBuild(MpiBuild build);
+/// build-map of ROS bags (build_map_bags.cc, the cairn_app_build_map_bags library): the bags'
+/// samples into `map`, what was read into `report`; *status 2 when the bags hold nothing to read.
+Status BuildFromBags(const BuildMapArgs& args, perception::WorldModel* map, nlohmann::json* report, int* status);
+/// RunBuildMap hands bags to the function set here (cairn-tools sets BuildFromBags; the lean front
+/// hands a build with bags to cairn-tools, see HasBagInputs).
+using BagBuild = Status (*)(const BuildMapArgs& args, perception::WorldModel* map, nlohmann::json* report, int* status);
+void SetBagBuild(BagBuild build);
+bool IsBagPath(const std::string& path);
+bool HasBagInputs(const BuildMapArgs& args);
 /// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
 /// gets the filter's counts.
 Result<std::vector<Eigen::Vector3d>> ReadCloudInput(const BuildMapArgs& a, const std::string& path,

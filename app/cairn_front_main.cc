@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) cairn::app::JsonOutput() = cairn::app::JsonOutput() || std::string(argv[i]) == "--json";
     return cairn::app::ReportFailure(std::string(e.what()) + " (--help lists the options)", 1);  // as cairn-tools
   }
-  if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
+  // MPI, PCL, ROS bags (ROS's libraries want the shared libstdc++; this front links it statically)
+  if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map) || cairn::app::HasBagInputs(build_map)) return RunTools(argv);
   if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc();
   cairn::app::ApplyMemoryCeiling();
   try {

@@ -181,6 +181,7 @@ int Main(int argc, char** argv) {
   auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
   cairn::app::SetCloudFilter(cairn::app::PclCloudFilter);
   cairn::app::SetMpiBuild(cairn::app::RunBuildMapMpi);
+  cairn::app::SetBagBuild(cairn::app::BuildFromBags);
 
   cairn::app::SecurityArgs security;
   auto* sec = app.add_subcommand("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");

@@ -1,0 +1,20 @@
+# Robot logs as they are: ROS bags (issue "The logs robots already have"). The message decoding
+# (point_cloud2, laser_scan) knows no ROS library; the ROS 1 reader uses Debian's rosbag_storage
+# and tf2, whose headers sit in per-package folders (pluginlib, class_loader, rcpputils, ...).
+cairn_module(cairn_bags_messages
+  SOURCES src/point_cloud2.cc src/laser_scan.cc
+  PUBLIC cairn::geometry)
+set(CAIRN_ROS1_INCLUDES /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
+    /usr/include/rcutils /usr/include/ament_index_cpp /usr/include/tinyxml2)
+find_library(ROSBAG_STORAGE rosbag_storage REQUIRED)
+find_library(ROSCPP_SERIALIZATION roscpp_serialization REQUIRED)
+find_library(ROSTIME rostime REQUIRED)
+find_library(ROS_CPP_COMMON cpp_common REQUIRED)
+find_library(CONSOLE_BRIDGE console_bridge REQUIRED)
+find_library(TF2 tf2 REQUIRED)
+cairn_module(cairn_bags
+  ALIAS bags
+  SOURCES src/ros1_bag.cc
+  PUBLIC cairn_bags_messages
+  PRIVATE ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2}
+  SYSTEM_INCLUDES ${CAIRN_ROS1_INCLUDES})

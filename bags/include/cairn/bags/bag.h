@@ -1,0 +1,54 @@
+#pragma once
+// Robot logs as they are: samples of sensor_msgs/PointCloud2 and LaserScan topics, placed in a
+// fixed frame by the bag's own /tf and /tf_static (docs/ros.md). The reader of each bag format
+// (ros1_bag.h today) hands every placed sample to a sink, one at a time, in stamp order.
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cairn/common/result.h"
+
+namespace cairn::bags {
+
+struct BagOptions {
+  /// Topics to read; empty: every PointCloud2 and LaserScan topic of the bag.
+  std::vector<std::string> topics;
+  /// The frame W the map is built in; empty: "map" if the bag's TF tree has it, else "odom".
+  std::string fixed_frame;
+  /// [s] A sample stamped at most this much after the newest transform of its frame uses that
+  /// transform; beyond it (or before the first transform) the sample is skipped and counted.
+  double tf_tolerance = 0;
+};
+
+/// One sample in the fixed frame W.
+struct PlacedScan {
+  std::string topic;
+  double stamp = 0;                   // header.stamp [s]
+  Eigen::Vector3d p_WS_W = Eigen::Vector3d::Zero();  // the sensor frame's origin: where rays start
+  std::vector<Eigen::Vector3d> p_W;   // the sample's points
+  double max_range = -1;              // a LaserScan's range_max (no-return beams reach it, free)
+};
+
+/// What became of one topic's messages.
+struct TopicReport {
+  std::string type;
+  int64_t messages = 0, used = 0, points = 0;
+  int64_t nonfinite_points = 0, no_return_beams = 0, invalid_beams = 0;
+  std::map<std::string, int64_t> skipped;  // reason -> messages
+  double first_stamp = 0, last_stamp = 0;  // of the used messages
+};
+
+struct BagReport {
+  std::string fixed_frame, fixed_frame_reason;
+  std::map<std::string, TopicReport> topics;       // the topics read
+  std::map<std::string, std::string> other_topics;  // topic -> type, not read
+  int64_t tf_transforms = 0, tf_static_transforms = 0;
+  int64_t messages = 0;  // every message of the bags
+};
+
+/// Receives each placed sample; an error stops the read.
+using ScanSink = std::function<Status(const PlacedScan&)>;
+
+}  // namespace cairn::bags

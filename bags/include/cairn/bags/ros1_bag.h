@@ -1,0 +1,22 @@
+#pragma once
+// ROS 1 bags (format 2.0; chunks uncompressed, bz2 or lz4) through Debian's rosbag_storage, with
+// transforms from tf2::BufferCore: linear + slerp interpolation between /tf samples, chained
+// through /tf_static.
+#include <string>
+#include <vector>
+
+#include "cairn/bags/bag.h"
+
+namespace cairn::bags {
+
+/// True for a path naming a ROS 1 bag (.bag).
+bool IsRos1BagPath(const std::string& path);
+
+/// Reads the bags `paths` together, in stamp order: first their transforms, then every sample of
+/// the chosen topics, placed and handed to `sink`. A report with no topics read means the bags
+/// hold no PointCloud2 or LaserScan topic (other_topics says what they hold); `sink` is not
+/// called then. An unreadable bag is an error naming it.
+Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagOptions& options,
+                               const ScanSink& sink);
+
+}  // namespace cairn::bags

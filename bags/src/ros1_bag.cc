@@ -1,0 +1,245 @@
+#include "cairn/bags/ros1_bag.h"
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <memory>
+#include <set>
+
+#include "cairn/bags/laser_scan.h"
+#include "cairn/bags/point_cloud2.h"
+#include "cairn/geometry/polygon.h"  // FullPrecision
+
+namespace cairn::bags {
+namespace {
+
+constexpr const char* kPointCloud2 = "sensor_msgs/PointCloud2";
+constexpr const char* kLaserScan = "sensor_msgs/LaserScan";
+constexpr const char* kTfMessage = "tf2_msgs/TFMessage";
+
+bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
+
+// The bags open at once (a View reads them merged, in record-time order).
+struct OpenBags {
+  std::vector<std::unique_ptr<rosbag::Bag>> bags;
+};
+
+Result<OpenBags> Open(const std::vector<std::string>& paths) {
+  OpenBags open;
+  for (const auto& path : paths) {
+    auto bag = std::make_unique<rosbag::Bag>();
+    try {
+      bag->open(path, rosbag::bagmode::Read);
+    } catch (const std::exception& e) {
+      return Error{path + ": not a readable ROS 1 bag: " + e.what()};
+    }
+    open.bags.push_back(std::move(bag));
+  }
+  return open;
+}
+
+template <typename Query>
+std::unique_ptr<rosbag::View> ViewOf(const OpenBags& open, const Query& query) {
+  auto view = std::make_unique<rosbag::View>();
+  for (const auto& bag : open.bags) view->addQuery(*bag, query);
+  return view;
+}
+
+Eigen::Isometry3d ToEigen(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  X.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+  return X;
+}
+
+// Pass 1: every transform of the bags, so that each sample can be placed by the transforms on
+// both sides of its stamp (a /tf sample recorded after the cloud it places is still used).
+Status LoadTransforms(const OpenBags& open, tf2::BufferCore* tf, BagReport* report) {
+  auto view = ViewOf(open, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+  for (const rosbag::MessageInstance& m : *view) {
+    const bool is_static = m.getTopic() == "/tf_static";
+    auto msg = m.instantiate<tf2_msgs::TFMessage>();
+    if (!msg) continue;  // another type on /tf: reported with the topics
+    for (const auto& t : msg->transforms) {
+      // tf2 refuses (and logs) a non-finite or non-unit-norm transform; counted as not loaded.
+      if (!tf->setTransform(t, "bag", is_static)) continue;
+      ++(is_static ? report->tf_static_transforms : report->tf_transforms);
+    }
+  }
+  return Status();
+}
+
+std::string ChooseFixedFrame(const BagOptions& options, const tf2::BufferCore& tf, std::string* reason) {
+  if (!options.fixed_frame.empty()) {
+    *reason = "--fixed-frame";
+    return options.fixed_frame;
+  }
+  if (tf._frameExists("map")) {
+    *reason = "the TF tree has 'map'";
+    return "map";
+  }
+  *reason = "the TF tree has no 'map'";
+  return "odom";
+}
+
+// X_WS at `stamp`, or why not.
+Result<Eigen::Isometry3d> Lookup(const tf2::BufferCore& tf, const std::string& W, const std::string& S,
+                                 const ros::Time& stamp, double tolerance) {
+  try {
+    return ToEigen(tf.lookupTransform(W, S, stamp).transform);
+  } catch (const tf2::ExtrapolationException&) {
+    // Past the newest transform by at most the tolerance: that transform (never extrapolated).
+    if (tolerance > 0) {
+      try {
+        const auto newest = tf.lookupTransform(W, S, ros::Time(0));
+        const double ahead = (stamp - newest.header.stamp).toSec();
+        if (ahead > 0 && ahead <= tolerance) return ToEigen(newest.transform);
+      } catch (const tf2::TransformException&) {
+      }
+    }
+    return Error{"stamp outside the transforms " + W + " <- " + S};
+  } catch (const tf2::LookupException&) {
+    return Error{"no transform " + W + " <- " + S + " (frame unknown)"};
+  } catch (const tf2::ConnectivityException&) {
+    return Error{"no transform " + W + " <- " + S + " (frames not connected)"};
+  } catch (const tf2::TransformException&) {
+    return Error{"no transform " + W + " <- " + S};
+  }
+}
+
+// One sample's points in its frame, from either message type.
+struct SensorSample {
+  std::string frame;
+  ros::Time stamp;
+  std::vector<Eigen::Vector3d> p_S;
+  double max_range = -1;
+};
+
+Result<SensorSample> Decode(const rosbag::MessageInstance& m, TopicReport* r) {
+  SensorSample s;
+  if (m.getDataType() == kPointCloud2) {
+    auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    if (!msg) return Error{"not a " + std::string(kPointCloud2) + " (its definition differs)"};
+    PointCloud2View v;
+    v.height = msg->height, v.width = msg->width, v.is_bigendian = msg->is_bigendian;
+    v.point_step = msg->point_step, v.row_step = msg->row_step;
+    for (const auto& f : msg->fields) v.fields.push_back({f.name, f.offset, f.datatype, f.count});
+    v.data = msg->data.data(), v.size = msg->data.size();
+    auto cloud = DecodePointCloud2(v);
+    if (!cloud) return cloud.error();
+    r->nonfinite_points += cloud->nonfinite;
+    s.p_S = std::move(cloud->p_S);
+    s.frame = msg->header.frame_id, s.stamp = msg->header.stamp;
+  } else {
+    auto msg = m.instantiate<sensor_msgs::LaserScan>();
+    if (!msg) return Error{"not a " + std::string(kLaserScan) + " (its definition differs)"};
+    LaserScanView v;
+    v.angle_min = msg->angle_min, v.angle_increment = msg->angle_increment;
+    v.range_min = msg->range_min, v.range_max = msg->range_max;
+    v.ranges = msg->ranges.data(), v.count = msg->ranges.size();
+    auto scan = DecodeLaserScan(v);
+    if (!scan) return scan.error();
+    r->no_return_beams += scan->no_return;
+    r->invalid_beams += scan->invalid;
+    s.p_S = std::move(scan->p_S);
+    s.max_range = scan->max_range;
+    s.frame = msg->header.frame_id, s.stamp = msg->header.stamp;
+  }
+  // tf2 reads stamp 0 as "the newest transform": a sample without a stamp cannot be placed.
+  if (s.stamp.isZero()) return Error{"header.stamp is 0"};
+  if (s.frame.empty()) return Error{"header.frame_id is empty"};
+  if (!s.frame.empty() && s.frame[0] == '/') s.frame.erase(0, 1);  // ROS 1's leading slash
+  return s;
+}
+
+// The topics to read: the asked ones (each must be a PointCloud2 or LaserScan topic of the
+// bags), else every such topic.
+Result<std::set<std::string>> ChooseTopics(rosbag::View& all, const BagOptions& options, BagReport* report) {
+  std::map<std::string, std::string> types;
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) types[c->topic] = c->datatype;
+  std::set<std::string> chosen;
+  for (const auto& topic : options.topics) {
+    auto it = types.find(topic);
+    if (it == types.end()) return Error{"--topics: the bags have no topic " + topic};
+    if (!Readable(it->second))
+      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + " and " + kLaserScan +
+                   " topics are read"};
+    chosen.insert(topic);
+  }
+  for (const auto& [topic, type] : types) {
+    if (options.topics.empty() && Readable(type)) chosen.insert(topic);
+    if (chosen.count(topic))
+      report->topics[topic].type = type;
+    else if (topic != "/tf" && topic != "/tf_static")
+      report->other_topics[topic] = type;
+  }
+  return chosen;
+}
+
+}  // namespace
+
+bool IsRos1BagPath(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".bag") == 0;
+}
+
+Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
+  if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
+    return Error{"--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(options.tf_tolerance)};
+  auto open = Open(paths);
+  if (!open) return open.error();
+  BagReport report;
+  try {
+    auto all = ViewOf(*open, [](const rosbag::ConnectionInfo*) { return true; });
+    report.messages = static_cast<int64_t>(all->size());
+    auto topics = ChooseTopics(*all, options, &report);
+    if (!topics) return topics.error();
+    if (topics->empty()) return report;
+    // The buffer keeps every transform of the bags: its cache spans their whole time range.
+    const double span = std::min((all->getEndTime() - all->getBeginTime()).toSec() + 60.0, 2.0e9);
+    tf2::BufferCore tf{ros::Duration(span)};
+    CAIRN_RETURN_IF_ERROR(LoadTransforms(*open, &tf, &report));
+    const std::string W = ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
+    report.fixed_frame = W;
+    auto samples = ViewOf(*open, rosbag::TopicQuery(std::vector<std::string>(topics->begin(), topics->end())));
+    for (const rosbag::MessageInstance& m : *samples) {
+      TopicReport& r = report.topics[m.getTopic()];
+      ++r.messages;
+      auto sample = Decode(m, &r);
+      if (!sample) {
+        ++r.skipped[sample.message()];
+        continue;
+      }
+      auto X_WS = Lookup(tf, W, sample->frame, sample->stamp, options.tf_tolerance);
+      if (!X_WS) {
+        ++r.skipped[X_WS.message()];
+        continue;
+      }
+      PlacedScan placed;
+      placed.topic = m.getTopic();
+      placed.stamp = sample->stamp.toSec();
+      placed.p_WS_W = X_WS->translation();
+      placed.max_range = sample->max_range;
+      placed.p_W.reserve(sample->p_S.size());
+      for (const auto& p_S : sample->p_S) placed.p_W.push_back(*X_WS * p_S);
+      CAIRN_RETURN_IF_ERROR(sink(placed));
+      if (r.used == 0) r.first_stamp = placed.stamp;
+      r.last_stamp = placed.stamp;
+      ++r.used;
+      r.points += static_cast<int64_t>(placed.p_W.size());
+    }
+  } catch (const std::exception& e) {
+    std::string names;
+    for (const auto& p : paths) names += (names.empty() ? "" : ", ") + p;
+    return Error{names + ": the bag could not be read: " + e.what()};
+  }
+  return report;
+}
+
+}  // namespace cairn::bags

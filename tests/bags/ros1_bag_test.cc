@@ -1,0 +1,243 @@
+// ROS 1 bags written by ROS's own writer (Debian's python3-rosbag, write_ros1_bags.py), read by
+// Cairn: the map equals OctoMap's graph2tree of the same scans; every PointCloud2 layout decodes
+// to the same points; samples are placed by interpolated /tf chained through /tf_static; LaserScan
+// beams follow OctoMap's max-range semantics; bags with nothing to read, and damaged bags, are
+// refused clearly.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+#include <octomap/ScanGraph.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/bags/ros1_bag.h"
+
+namespace cairn::bags {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Ros1Bag : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(::testing::TempDir() + "/ros1_bags_" + std::to_string(getpid()));
+    fs::create_directories(*dir_);
+    const std::string cmd = "/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
+                            *dir_ + " > " + *dir_ + "/writer.log 2>&1";
+    written_ = std::system(cmd.c_str()) == 0;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  void SetUp() override { ASSERT_TRUE(written_) << "python3-rosbag could not write the test bags: " << Slurp(Path("writer.log")); }
+
+  static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
+  static std::string Slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  struct Run {
+    int code;
+    std::string out, err;
+  };
+  // `cairn ARGS` (the front hands bag builds to cairn-tools beside it).
+  static Run Cairn(const std::string& args) {
+    const std::string out = Path("cli.out"), err = Path("cli.err");
+    const int status = std::system((std::string(CAIRN_PATH) + " " + args + " > " + out + " 2> " + err).c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), Slurp(out), Slurp(err)};
+  }
+  // Every placed sample of `bag`, by topic.
+  static Result<BagReport> Read(const std::string& bag, std::map<std::string, std::vector<PlacedScan>>* placed,
+                                BagOptions options = {}) {
+    return ReadRos1Bags({Path(bag)}, options, [&](const PlacedScan& s) {
+      (*placed)[s.topic].push_back(s);
+      return Status();
+    });
+  }
+
+  static std::string* dir_;
+  static bool written_;
+};
+std::string* Ros1Bag::dir_ = nullptr;
+bool Ros1Bag::written_ = false;
+
+// The scans of scans.txt as OctoMap's own ScanGraph (sensor-frame points, the lidar's pose).
+void WriteScanGraph(const std::string& txt, const std::string& graph_path) {
+  std::ifstream in(txt);
+  octomap::ScanGraph graph;
+  std::string word;
+  while (in >> word) {
+    ASSERT_EQ(word, "scan");
+    double x, y, z, qx, qy, qz, qw;
+    size_t n;
+    in >> x >> y >> z >> qx >> qy >> qz >> qw >> n;
+    auto* cloud = new octomap::Pointcloud();
+    for (size_t i = 0; i < n; ++i) {
+      float px, py, pz;
+      in >> px >> py >> pz;
+      cloud->push_back(px, py, pz);
+    }
+    graph.addNode(cloud, octomap::pose6d(octomath::Vector3(x, y, z), octomath::Quaternion(qw, qx, qy, qz)));
+  }
+  ASSERT_GT(graph.size(), 0u);
+  ASSERT_TRUE(graph.writeBinary(graph_path));
+}
+
+// Voxel -> occupied, at full depth.
+std::map<octomap::OcTreeKey, bool, bool (*)(const octomap::OcTreeKey&, const octomap::OcTreeKey&)> Classes(
+    const std::string& bt) {
+  octomap::OcTree tree(0.1);
+  EXPECT_TRUE(tree.readBinary(bt)) << bt;
+  tree.expand();
+  std::map<octomap::OcTreeKey, bool, bool (*)(const octomap::OcTreeKey&, const octomap::OcTreeKey&)> out(
+      [](const octomap::OcTreeKey& a, const octomap::OcTreeKey& b) {
+        return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]);
+      });
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) out[it.getKey()] = tree.isNodeOccupied(*it);
+  return out;
+}
+
+TEST_F(Ros1Bag, AMapFromTheBagMatchesGraph2treeOfTheSameScans) {
+  WriteScanGraph(Path("scans.txt"), Path("scans.graph"));
+  ASSERT_EQ(std::system(("graph2tree -i " + Path("scans.graph") + " -o " + Path("ref.bt") + " -res 0.1 > /dev/null 2>&1").c_str()), 0)
+      << "graph2tree (Debian octomap-tools)";
+  const Run run = Cairn("build-map " + Path("scans.bag") + " --out " + Path("bag.bt") + " --res 0.1 --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto report = nlohmann::json::parse(run.out);
+  EXPECT_EQ(report["fixed_frame"], "map");
+  EXPECT_EQ(report["topics"]["/points"]["used"], 21);
+  EXPECT_EQ(report["topics"]["/points"]["points"], 21 * 1500);
+  const auto ref = Classes(Path("ref.bt")), ours = Classes(Path("bag.bt"));
+  ASSERT_GT(ref.size(), 10000u);
+  size_t same = 0, total = ref.size();
+  for (const auto& [key, occupied] : ours) {
+    auto it = ref.find(key);
+    if (it == ref.end()) ++total;
+    else if (it->second == occupied) ++same;
+  }
+  // graph2tree transforms each scan with OctoMap's float pose; Cairn places it with tf2's double
+  // transform, so a ray passing within float rounding of a voxel corner may step the other way.
+  // The bound: 99.8 % (measured 2026-12-24: 436,724 of 436,726). With the walls on voxel faces,
+  // rounding alone picked the side: 98.1 %.
+  const double agreement = static_cast<double>(same) / static_cast<double>(total);
+  std::printf("bag map vs graph2tree: %zu of %zu voxels in the same class (%.4f %%)\n", same, total, 100 * agreement);
+  EXPECT_GE(agreement, 0.998);
+}
+
+TEST_F(Ros1Bag, EveryPointCloud2LayoutDecodesToTheSamePoints) {
+  std::map<std::string, std::vector<PlacedScan>> placed;
+  auto report = Read("layouts.bag", &placed);
+  ASSERT_TRUE(report) << report.message();
+  const auto expected = nlohmann::json::parse(Slurp(Path("layouts.json")));
+  ASSERT_EQ(report->topics.size(), expected.size());
+  for (const auto& [topic, want] : expected.items()) {
+    ASSERT_EQ(placed[topic].size(), 1u) << topic;
+    const auto& got = placed[topic][0].p_W;
+    ASSERT_EQ(got.size(), want["points"].size()) << topic;
+    for (size_t i = 0; i < got.size(); ++i)
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(got[i][c], want["points"][i][c].get<double>()) << topic << " point " << i;
+    EXPECT_EQ(report->topics.at(topic).nonfinite_points, want["nonfinite"].get<int64_t>()) << topic;
+  }
+}
+
+TEST_F(Ros1Bag, SamplesArePlacedByInterpolatedTfChainedThroughTfStatic) {
+  std::map<std::string, std::vector<PlacedScan>> placed;
+  auto report = Read("interp.bag", &placed);
+  ASSERT_TRUE(report) << report.message();
+  ASSERT_EQ(placed["/points"].size(), 1u);
+  const PlacedScan& s = placed["/points"][0];
+  // Halfway between x = 0, yaw 0 (t = 1) and x = 1, yaw 90 deg (t = 2): x = 0.5, yaw 45 deg; the
+  // lidar 1 m up (/tf_static). The nearest sample would give x = 0 or 1; without the static
+  // transform the lidar frame is unknown.
+  EXPECT_NEAR(s.p_WS_W.x(), 0.5, 1e-9);
+  EXPECT_NEAR(s.p_WS_W.y(), 0.0, 1e-9);
+  EXPECT_NEAR(s.p_WS_W.z(), 1.0, 1e-9);
+  ASSERT_EQ(s.p_W.size(), 1u);
+  EXPECT_NEAR(s.p_W[0].x(), 0.5 + std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(s.p_W[0].y(), std::sqrt(0.5), 1e-6);
+  // The sample at t = 2.5 lies past the newest transform: skipped and counted, not extrapolated.
+  const auto& r = report->topics.at("/points");
+  EXPECT_EQ(r.used, 1);
+  ASSERT_EQ(r.skipped.size(), 1u);
+  EXPECT_NE(r.skipped.begin()->first.find("stamp outside the transforms map <- lidar"), std::string::npos);
+  // Within --tf-tolerance it takes the newest transform (x = 1), never an extrapolated one.
+  placed.clear();
+  BagOptions tolerant;
+  tolerant.tf_tolerance = 0.6;
+  report = Read("interp.bag", &placed, tolerant);
+  ASSERT_TRUE(report) << report.message();
+  ASSERT_EQ(placed["/points"].size(), 2u);
+  EXPECT_NEAR(placed["/points"][1].p_WS_W.x(), 1.0, 1e-9);
+}
+
+TEST_F(Ros1Bag, LaserScanBeamsFollowOctoMapMaxRangeSemantics) {
+  std::map<std::string, std::vector<PlacedScan>> placed;
+  auto report = Read("scan.bag", &placed);
+  ASSERT_TRUE(report) << report.message();
+  ASSERT_EQ(placed["/scan"].size(), 1u);
+  const PlacedScan& s = placed["/scan"][0];
+  EXPECT_EQ(s.max_range, 4.0);
+  // ranges [1, inf, nan, 0.01, 5] over 0.05..4 m: one endpoint, two no-return beams (inf, 5),
+  // two that tell nothing (nan, below range_min).
+  ASSERT_EQ(s.p_W.size(), 3u);
+  EXPECT_NEAR((s.p_W[0] - Eigen::Vector3d(1, 0, 0.2)).norm(), 0, 1e-6);
+  EXPECT_NEAR((s.p_W[1] - s.p_WS_W).norm(), 8.0, 1e-6);
+  EXPECT_EQ(report->topics.at("/scan").no_return_beams, 2);
+  EXPECT_EQ(report->topics.at("/scan").invalid_beams, 2);
+  // In the map: the endpoint occupied; the no-return beam free up to range_max, unknown past it.
+  const Run run = Cairn("build-map " + Path("scan.bag") + " --out " + Path("scan.bt") + " --res 0.05 --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  octomap::OcTree tree(0.05);
+  ASSERT_TRUE(tree.readBinary(Path("scan.bt")));
+  const auto at = [&](double range, double angle) {
+    return tree.search(range * std::cos(angle), range * std::sin(angle), 0.2);
+  };
+  ASSERT_NE(at(1.0, 0), nullptr);
+  EXPECT_TRUE(tree.isNodeOccupied(at(1.0, 0)));
+  const double beam = M_PI / 8;  // the inf reading
+  ASSERT_NE(at(3.0, beam), nullptr);
+  EXPECT_FALSE(tree.isNodeOccupied(at(3.0, beam)));
+  EXPECT_EQ(at(4.5, beam), nullptr);
+}
+
+TEST_F(Ros1Bag, ABagWithoutSensorTopicsExitsTwoNamingWhatItHolds) {
+  fs::remove(Path("chatter.bt"));
+  const Run run = Cairn("build-map " + Path("chatter.bag") + " --out " + Path("chatter.bt"));
+  EXPECT_EQ(run.code, 2) << run.err;
+  EXPECT_NE(run.err.find("/chatter (std_msgs/String)"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(Path("chatter.bt"))) << "nothing is written";
+  // A topic asked for by name that the bag lacks, or of another type: refused by name.
+  const Run missing = Cairn("build-map " + Path("scans.bag") + " --topics /nope --out " + Path("x.bt"));
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("no topic /nope"), std::string::npos) << missing.err;
+  const Run wrong = Cairn("build-map " + Path("scans.bag") + " --topics /tf --out " + Path("x.bt"));
+  EXPECT_EQ(wrong.code, 1);
+  EXPECT_NE(wrong.err.find("/tf is a tf2_msgs/TFMessage"), std::string::npos) << wrong.err;
+}
+
+TEST_F(Ros1Bag, ATruncatedOrGarbageBagIsAClearErrorNotACrash) {
+  const std::string whole = Slurp(Path("scans.bag"));
+  for (const size_t keep : {size_t{0}, size_t{12}, size_t{100}, size_t{5000}, whole.size() / 2, whole.size() - 10}) {
+    const std::string cut = Path("cut_" + std::to_string(keep) + ".bag");
+    std::ofstream(cut, std::ios::binary) << whole.substr(0, keep);
+    const Run run = Cairn("build-map " + cut + " --out " + Path("cut.bt") + " --quiet");
+    EXPECT_EQ(run.code, 1) << keep << " bytes: " << run.err;
+    EXPECT_NE(run.err.find(cut), std::string::npos) << keep << " bytes: the error names the file: " << run.err;
+  }
+  std::string flipped = whole;
+  for (size_t i = 4096; i < flipped.size(); i += 997) flipped[i] = static_cast<char>(flipped[i] ^ 0x5a);
+  std::ofstream(Path("flipped.bag"), std::ios::binary) << flipped;
+  const Run run = Cairn("build-map " + Path("flipped.bag") + " --out " + Path("flipped.bt") + " --quiet");
+  EXPECT_TRUE(run.code == 0 || run.code == 1) << "exit " << run.code << ": " << run.err;
+}
+
+}  // namespace
+}  // namespace cairn::bags

@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""Test bags written by ROS's own writer (Debian's python3-rosbag), never by Cairn.
+
+write_ros1_bags.py OUT_DIR writes, with a fixed seed:
+  scans.bag + scans.txt  a robot driving through a box room (about 20 x 10 x 3 m): /tf (map -> base_link, 20 Hz),
+                         /tf_static (base_link -> lidar), /points PointCloud2 at 5 Hz stamped at
+                         /tf samples. scans.txt holds the same scans for an OctoMap ScanGraph:
+                         per scan "scan x y z qx qy qz qw n" (lidar in map), then n lines "x y z"
+                         (lidar frame, the float32 values the bag holds).
+  layouts.bag + layouts.json   one topic per PointCloud2 layout variant; the json lists each
+                         topic's expected finite points and NaN count.
+  interp.bag             /tf map->base_link at t=1 (x=0, yaw 0) and t=2 (x=1, yaw 90 deg),
+                         /tf_static base_link->lidar (z=1); /points at t=1.5 (one point (1,0,0))
+                         and at t=2.5 (past the newest transform).
+  scan.bag               /scan LaserScan, ranges [1, inf, nan, 0.01, 5], range 0.05..4 m.
+  chatter.bag            only /chatter (std_msgs/String).
+"""
+import json
+import math
+import os
+import random
+import struct
+import sys
+
+import rosbag
+import rospy
+from geometry_msgs.msg import TransformStamped
+from sensor_msgs.msg import LaserScan, PointCloud2, PointField
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+
+out = sys.argv[1]
+rng = random.Random(35)
+
+
+def T(t):
+    return rospy.Time.from_sec(t)
+
+
+def tf(t, parent, child, xyz, yaw):
+    m = TransformStamped()
+    m.header.stamp = T(t)
+    m.header.frame_id = parent
+    m.child_frame_id = child
+    m.transform.translation.x, m.transform.translation.y, m.transform.translation.z = xyz
+    m.transform.rotation.z = math.sin(yaw / 2)
+    m.transform.rotation.w = math.cos(yaw / 2)
+    return m
+
+
+def f32(v):
+    return struct.unpack('<f', struct.pack('<f', v))[0]
+
+
+def cloud(t, frame, points, fmt='<fff', fields=None, point_step=12, offsets=(0, 4, 8), row_pad=0,
+          height=1, bigendian=False, extra=b''):
+    """A PointCloud2 of `points`; x, y, z packed with struct format `fmt` at `offsets`."""
+    pc = PointCloud2()
+    pc.header.stamp = T(t)
+    pc.header.frame_id = frame
+    pc.height = height
+    pc.width = len(points) // height
+    dtype = 8 if 'd' in fmt else 7
+    pc.fields = fields or [PointField(n, o, dtype, 1) for n, o in zip('xyz', offsets)]
+    pc.is_bigendian = bigendian
+    pc.point_step = point_step
+    pc.row_step = pc.width * point_step + row_pad
+    rows = []
+    for r in range(height):
+        row = bytearray()
+        for p in points[r * pc.width:(r + 1) * pc.width]:
+            b = bytearray(point_step)
+            size = 8 if dtype == 8 else 4
+            for v, o in zip(p, offsets):
+                b[o:o + size] = struct.pack(fmt[0] + fmt[1], v)
+            row += b
+        rows.append(bytes(row) + b'\x7f' * row_pad)
+    pc.data = b''.join(rows) + extra
+    pc.is_dense = False
+    return pc
+
+
+def room_hits(origin, n):
+    """n points where random rays from `origin` meet the walls of a box room. The walls lie inside
+    voxels of 0.1 m, not on their faces, where float rounding alone would pick the voxel."""
+    lo, hi = (-5.03, -4.97, -0.04), (15.04, 5.03, 3.03)
+    hits = []
+    while len(hits) < n:
+        d = [rng.gauss(0, 1) for _ in range(3)]
+        norm = math.sqrt(sum(c * c for c in d))
+        d = [c / norm for c in d]
+        s = min(((hi[i] if d[i] > 0 else lo[i]) - origin[i]) / d[i] for i in range(3) if abs(d[i]) > 1e-9)
+        if s < 30:
+            hits.append([origin[i] + s * d[i] for i in range(3)])
+    return hits
+
+
+def rotz(yaw, v):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+
+
+# scans.bag: lidar 0.5 m above base_link, turned 0.3 rad; base_link drives and turns.
+lidar_z, lidar_yaw = 0.5, 0.3
+with rosbag.Bag(os.path.join(out, 'scans.bag'), 'w') as bag, open(os.path.join(out, 'scans.txt'), 'w') as txt:
+    bag.write('/tf_static', TFMessage([tf(0.0, 'base_link', 'lidar', (0, 0, lidar_z), lidar_yaw)]), T(0.001))
+    for k in range(81):  # 4 s at 20 Hz
+        t = 1.0 + k * 0.05
+        x, yaw = 2.0 * (t - 1.0), 0.25 * (t - 1.0)
+        bag.write('/tf', TFMessage([tf(t, 'map', 'base_link', (x, 0.3 * math.sin(t), 0), yaw)]), T(t + 0.002))
+        if k % 4 == 0:
+            yaw_l = yaw + lidar_yaw
+            o = [x, 0.3 * math.sin(t), lidar_z]
+            world = room_hits(o, 1500)
+            local = [[f32(c) for c in rotz(-yaw_l, [p[0] - o[0], p[1] - o[1], p[2] - o[2]])] for p in world]
+            bag.write('/points', cloud(t, 'lidar', local), T(t + 0.004))
+            txt.write('scan %r %r %r 0 0 %r %r %d\n' % (o[0], o[1], o[2], math.sin(yaw_l / 2), math.cos(yaw_l / 2),
+                                                        len(local)))
+            for p in local:
+                txt.write('%r %r %r\n' % tuple(p))
+
+# layouts.bag: every layout carries the same points in frame 'sensor' (= map).
+pts = [[1.5, -2.25, 0.75], [3.125, 0.5, -1.0], [-0.5, 4.0, 2.5], [0.25, 0.125, 8.0], [7.0, -3.0, 0.0], [2.0, 2.0, 2.0]]
+nan = float('nan')
+expected = {}
+with rosbag.Bag(os.path.join(out, 'layouts.bag'), 'w') as bag:
+    bag.write('/tf_static', TFMessage([tf(0.0, 'map', 'sensor', (0, 0, 0), 0)]), T(0.001))
+    t = 1.0
+    variants = {
+        '/float32': cloud(t, 'sensor', pts),
+        '/float64': cloud(t, 'sensor', pts, fmt='<ddd', point_step=24, offsets=(0, 8, 16)),
+        # x after an intensity field, y and z out of order, 32-byte points
+        '/padded': cloud(t, 'sensor', pts, point_step=32, offsets=(4, 20, 12),
+                         fields=[PointField('intensity', 0, 7, 1), PointField('x', 4, 7, 1),
+                                 PointField('z', 12, 7, 1), PointField('y', 20, 7, 1)]),
+        '/organized': cloud(t, 'sensor', pts, height=3, row_pad=5),
+        '/bigendian': cloud(t, 'sensor', pts, fmt='>fff', bigendian=True),
+        '/nan': cloud(t, 'sensor', pts[:3] + [[nan, 1, 1], [1, float('inf'), 1]] + pts[3:]),
+    }
+    for topic, msg in variants.items():
+        bag.write(topic, msg, T(t + 0.01))
+        exact = topic == '/float64'
+        expected[topic] = {'points': [[c if exact else f32(c) for c in p] for p in pts],
+                           'nonfinite': 2 if topic == '/nan' else 0}
+with open(os.path.join(out, 'layouts.json'), 'w') as f:
+    json.dump(expected, f)
+
+with rosbag.Bag(os.path.join(out, 'interp.bag'), 'w') as bag:
+    bag.write('/tf_static', TFMessage([tf(0.0, 'base_link', 'lidar', (0, 0, 1.0), 0)]), T(0.001))
+    bag.write('/tf', TFMessage([tf(1.0, 'map', 'base_link', (0, 0, 0), 0)]), T(1.0))
+    bag.write('/points', cloud(1.5, 'lidar', [[1, 0, 0]]), T(1.5))
+    bag.write('/tf', TFMessage([tf(2.0, 'map', 'base_link', (1, 0, 0), math.pi / 2)]), T(2.0))
+    bag.write('/points', cloud(2.5, 'lidar', [[1, 0, 0]]), T(2.5))
+
+with rosbag.Bag(os.path.join(out, 'scan.bag'), 'w') as bag:
+    bag.write('/tf_static', TFMessage([tf(0.0, 'map', 'laser', (0, 0, 0.2), 0)]), T(0.001))
+    s = LaserScan()
+    s.header.stamp = T(1.0)
+    s.header.frame_id = 'laser'
+    s.angle_min, s.angle_increment = 0.0, math.pi / 8
+    s.range_min, s.range_max = 0.05, 4.0
+    s.ranges = [1.0, float('inf'), nan, 0.01, 5.0]
+    bag.write('/scan', s, T(1.0))
+
+with rosbag.Bag(os.path.join(out, 'chatter.bag'), 'w') as bag:
+    bag.write('/chatter', String('hello'), T(1.0))
