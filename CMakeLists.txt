@@ -129,7 +129,7 @@ add_subdirectory(tools)
 
 # `cmake --install build --prefix P`: the binaries, the client library and its headers, the IDL,
 # the bundled data, and P/lib/cmake/Cairn (find_package(Cairn) -> Cairn::client, Cairn::testing).
-install(TARGETS cairn cairn-tools cairnd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS cairn cairn-bags cairn-tools cairnd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS cairn_client EXPORT CairnTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(dir common/include geometry/include perception/include planning/include services/wire/include
         services/world/include services/queries/include services/dds/include services/testing/include)

@@ -23,10 +23,17 @@ if(NOT CAIRN_SANITIZE)  # the sanitizers' runtimes want the shared libstdc++
   target_link_options(cairn PRIVATE -static-libstdc++ -static-libgcc)
 endif()
 
+# `cairn-bags`: the same front with the ROS bag readers (the front hands bag builds to it).
+add_executable(cairn-bags cairn_front_main.cc)
+target_compile_definitions(cairn-bags PRIVATE CAIRN_FRONT_READS_BAGS)
+target_link_libraries(cairn-bags PRIVATE cairn_app_build_map_bags cairn_app_build_map cairn::world CLI11::CLI11 cairn_warnings)
+target_link_options(cairn-bags PRIVATE "LINKER:--as-needed")
+add_dependencies(cairn cairn-bags)  # a build or test of `cairn` has the program it hands bags to
+
 # The other map commands (map-export, render --map, stereo, record/play) are a library of their
 # own so that no target passes 2,500 lines; only cairn-tools links it.
 add_library(cairn_app_maps STATIC map_commands.cc)
-target_link_libraries(cairn_app_maps PRIVATE cairn_app_build_map cairn::services cairn::sim cairn::render
+target_link_libraries(cairn_app_maps PRIVATE cairn_app_build_map cairn::bags cairn::services cairn::sim cairn::render
   nlohmann_json::nlohmann_json PkgConfig::CAIRO ${OCTOMAP_LIBRARIES} spdlog::spdlog cairn_warnings)
 target_include_directories(cairn_app_maps SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 

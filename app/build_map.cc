@@ -43,6 +43,10 @@ bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k
 void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
 void SetBagBuild(BagBuild build) { g_bag_build = build; }
 bool IsBagPath(const std::string& path) { return EndsWith(path, ".bag"); }
+double CombinedMaxRange(double sample, double option) {
+  if (option <= 0) return sample;
+  return sample > 0 ? std::min(sample, option) : option;
+}
 bool HasBagInputs(const BuildMapArgs& a) { return std::any_of(a.inputs.begin(), a.inputs.end(), IsBagPath); }
 
 CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {

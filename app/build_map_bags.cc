@@ -35,8 +35,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   options.tf_tolerance = a.tf_tolerance;
   int64_t samples = 0;
   auto sink = [&](const bags::PlacedScan& s) {
-    double max_range = s.max_range;  // a LaserScan's range_max, within --max-range
-    if (a.max_range > 0) max_range = max_range > 0 ? std::min(max_range, a.max_range) : a.max_range;
+    const double max_range = CombinedMaxRange(s.max_range, a.max_range);
     if (!a.quiet && ++samples % 100 == 0) std::fprintf(stderr, "\r%lld samples", static_cast<long long>(samples));
     return map->InsertPointCloud(s.p_W, s.p_WS_W, max_range, !a.plain);
   };

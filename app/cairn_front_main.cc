@@ -1,6 +1,7 @@
 // `cairn`: the command users type. It builds maps in one process itself (`cairn build-map`) and
 // hands every other command to cairn-tools beside it, as git hands `git foo` to git-foo (also a
-// build that needs PCL's filters or MPI).
+// build that needs PCL's filters or MPI). A build from ROS bags goes to cairn-bags, this file
+// built with ROS's libraries (CAIRN_FRONT_READS_BAGS).
 //
 // Why two programs: cairn-tools links Fast DDS, PCL, OMPL, FCL, GiNaC and cairo, whose loading
 // alone costs 0.1 s and 44 MB of resident pages (Debian builds them with BIND_NOW, so every
@@ -38,8 +39,8 @@ std::string OwnDirectory() {
   return slash == std::string::npos ? "." : path.substr(0, slash);
 }
 
-int RunTools(char** argv) {
-  const std::string tools = OwnDirectory() + "/cairn-tools";
+int RunTools(char** argv, const char* program = "cairn-tools") {
+  const std::string tools = OwnDirectory() + "/" + program;
   ::execv(tools.c_str(), argv);  // argv[0] stays: usage lines still say `cairn`
   std::cerr << "cairn: cannot run " << tools << ": " << std::strerror(errno) << "\n";
   return 127;
@@ -103,8 +104,14 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) cairn::app::JsonOutput() = cairn::app::JsonOutput() || std::string(argv[i]) == "--json";
     return cairn::app::ReportFailure(std::string(e.what()) + " (--help lists the options)", 1);  // as cairn-tools
   }
-  // MPI, PCL, ROS bags (ROS's libraries want the shared libstdc++; this front links it statically)
-  if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map) || cairn::app::HasBagInputs(build_map)) return RunTools(argv);
+  if (build_map.mpi || cairn::app::NeedsCloudFilter(build_map)) return RunTools(argv);  // MPI, PCL
+#ifdef CAIRN_FRONT_READS_BAGS
+  cairn::app::SetBagBuild(cairn::app::BuildFromBags);
+#else
+  // ROS bags: cairn-bags is this front built with ROS's libraries, which want the shared
+  // libstdc++ (this one links it statically); cairn-tools would cost 44 MB more of peak memory.
+  if (cairn::app::HasBagInputs(build_map)) return RunTools(argv, "cairn-bags");
+#endif
   if (BigEnoughForHugePages(build_map)) UseHugePagesInMalloc();
   cairn::app::ApplyMemoryCeiling();
   try {

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/bags/ros1_bag.h"
 #include "cairn/common/quantile.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_filters.h"
@@ -283,7 +284,7 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
                 << r->stop_reason << "); playing the good records\n";
     return std::move(r->samples);
   }
-  auto cloud = [&](std::vector<Eigen::Vector3d> pts, const Eigen::Vector3d& origin, double t) {
+  auto cloud = [&](const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& origin, double t) {
     services::SensorSample s;
     s.kind = services::SampleKind::kCloud;
     s.t = t;
@@ -293,10 +294,22 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
     for (const auto& p : pts) s.cloud.points.push_back(p.cast<float>());
     out.push_back(std::move(s));
   };
+  if (IsBagPath(a.input)) {  // every sample placed by the bag's TF, stamped as recorded
+    auto read = bags::ReadRos1Bags({a.input}, bags::BagOptions{}, [&](const bags::PlacedScan& p) {
+      cloud(p.p_W, p.p_WS_W, p.stamp);
+      out.back().cloud.max_range = CombinedMaxRange(p.max_range, a.max_range);
+      return Status();
+    });
+    if (!read) return read.error();
+    if (read->topics.empty()) return Error{a.input + " holds no sensor_msgs/PointCloud2 or LaserScan topic"};
+    for (const auto& [topic, t] : read->topics)
+      for (const auto& [why, n] : t.skipped) std::cerr << "cairn: " << topic << ": " << n << " message(s) skipped: " << why << "\n";
+    return out;
+  }
   if (EndsWith(a.input, ".graph")) {
     auto scans = perception::ReadScanGraph(a.input);
     if (!scans) return scans.error();
-    for (size_t k = 0; k < scans->size(); ++k) cloud(std::move((*scans)[k].points_W), (*scans)[k].origin_W, double(k));
+    for (size_t k = 0; k < scans->size(); ++k) cloud((*scans)[k].points_W, (*scans)[k].origin_W, double(k));
     return out;
   }
   const auto origin = ParseOrigin(a.origin);
@@ -305,7 +318,7 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
   }
   auto pts = perception::ReadPointCloud(a.input);
   if (!pts) return pts.error();
-  cloud(std::move(*pts), *origin, 0.0);
+  cloud(*pts, *origin, 0.0);
   return out;
 }
 

@@ -1956,6 +1956,35 @@ TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) 
   EXPECT_EQ(goal->waypoints.size(), 0);
 }
 
+// ---- "The logs robots already have": cairn play RUN.bag
+
+// A ROS 1 bag written by ROS's own writer (python3-rosbag), played into a fresh cairnd, gives the
+// map `cairn build-map` makes of the same bag, byte for byte.
+TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
+  const std::string dir = FreshDataDir("play_bag");
+  const std::string bags = dir + "_bags";
+  std::filesystem::create_directories(bags);
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
+                         bags + " > /dev/null 2>&1").c_str()),
+            0)
+      << "python3-rosbag";
+  StartServer({"--empty", "--data-dir", dir});
+  auto [code, out] = RunCli("play " + bags + "/scans.bag --rate 0 --domain " + std::to_string(TestDomain()), true);
+  ASSERT_EQ(code, 0) << out;
+  const auto report = nlohmann::json::parse(out);
+  EXPECT_EQ(report["samples"], 21);
+  EXPECT_EQ(report["acknowledged"], 21);
+  auto [built_code, built] = RunCli("build-map " + bags + "/scans.bag --out " + bags + "/offline.bt --quiet", true);
+  ASSERT_EQ(built_code, 0) << built;
+  std::ifstream in(bags + "/offline.bt", std::ios::binary);
+  const std::string offline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto map = Client()->Map(20s);
+  ASSERT_TRUE(map) << map.message();
+  EXPECT_EQ(map->bytes.size(), offline.size());
+  EXPECT_TRUE(map->bytes == offline) << "the served map differs from build-map's";
+  std::filesystem::remove_all(bags);
+}
+
 // ---- "First contact": cairn play
 
 // The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same
