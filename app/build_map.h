@@ -58,6 +58,8 @@ Status BuildFromBags(const BuildMapArgs& args, perception::WorldModel* map, nloh
 using BagBuild = Status (*)(const BuildMapArgs& args, perception::WorldModel* map, nlohmann::json* report, int* status);
 void SetBagBuild(BagBuild build);
 bool IsBagPath(const std::string& path);
+/// `cairn bag-info BAG`: topics, types, counts, time range and TF tree, as `rosbag info` shows.
+int RunBagInfo(const std::string& path);
 /// The ray length limit of a bag's sample: its own (a LaserScan's range_max; < 0: none) within
 /// --max-range (< 0: none).
 double CombinedMaxRange(double sample, double option);

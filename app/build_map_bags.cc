@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "build_map.h"
+#include "report.h"
 #include "cairn/bags/ros1_bag.h"
 
 namespace cairn::app {
@@ -69,5 +70,39 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   return Status();
 }
 
+
+int RunBagInfo(const std::string& path) {
+  auto info = bags::Ros1BagInfo(path);
+  if (!info) return ReportFailure(info.message(), 1);
+  if (JsonOutput()) {
+    nlohmann::json j = {{"path", info->path}, {"bytes", info->bytes}, {"messages", info->messages},
+                        {"start", info->start}, {"end", info->end}, {"duration", info->end - info->start}};
+    j["topics"] = nlohmann::json::object();
+    for (const auto& [topic, t] : info->topics) j["topics"][topic] = {{"type", t.type}, {"messages", t.messages}};
+    j["tf_tree"] = nlohmann::json::array();
+    for (const auto& e : info->tf_tree)
+      j["tf_tree"].push_back({{"parent", e.parent}, {"child", e.child}, {"static", e.is_static}, {"samples", e.samples}});
+    std::cout << j.dump(2) << std::endl;
+    return 0;
+  }
+  size_t width = 0;
+  for (const auto& [topic, t] : info->topics) width = std::max(width, topic.size());
+  std::printf("path:      %s\nsize:      %lld bytes\nduration:  %.3f s\nstart:     %.6f\nend:       %.6f\nmessages:  %lld\n",
+              info->path.c_str(), static_cast<long long>(info->bytes), info->end - info->start, info->start, info->end,
+              static_cast<long long>(info->messages));
+  const char* label = "topics:   ";
+  for (const auto& [topic, t] : info->topics) {
+    std::printf("%s %-*s %8lld msgs : %s\n", label, static_cast<int>(width), topic.c_str(),
+                static_cast<long long>(t.messages), t.type.c_str());
+    label = "          ";
+  }
+  label = "tf tree:  ";
+  for (const auto& e : info->tf_tree) {
+    std::printf("%s %s -> %s (%s, %lld)\n", label, e.parent.c_str(), e.child.c_str(), e.is_static ? "/tf_static" : "/tf",
+                static_cast<long long>(e.samples));
+    label = "          ";
+  }
+  return 0;
+}
 
 }  // namespace cairn::app

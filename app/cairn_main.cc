@@ -258,6 +258,11 @@ int Main(int argc, char** argv) {
                  "touches, and counts as acknowledged when all of them acknowledged it");
   play_dds.Add(pl);
 
+  std::string bag_info;
+  auto* bi = app.add_subcommand("bag-info", "a ROS 1 bag's topics, types, message counts, time range and TF tree "
+                                            "(as rosbag info); --json for one JSON document");
+  bi->add_option("bag", bag_info, "ROS 1 bag (.bag)")->required();
+
   cairn::app::MapExportArgs map_export;
   auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
   me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
@@ -352,6 +357,7 @@ int Main(int argc, char** argv) {
   if (sec_init->parsed()) return cairn::app::RunSecurityInit(security);
   if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);
   if (me->parsed()) return cairn::app::RunMapExport(map_export);
+  if (bi->parsed()) return cairn::app::RunBagInfo(bag_info);
   if (so->parsed()) {
     // `--cloud` alone writes the cloud only (it used to write out/disparity.pfm unasked too).
     stereo.write_disparity = so->get_option("--out")->count() > 0 || stereo.cloud.empty();

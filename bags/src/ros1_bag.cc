@@ -242,4 +242,35 @@ Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagO
   return report;
 }
 
+Result<BagInfo> Ros1BagInfo(const std::string& path) {
+  auto open = Open({path});
+  if (!open) return open.error();
+  BagInfo info;
+  info.path = path;
+  try {
+    info.bytes = static_cast<int64_t>(open->bags[0]->getSize());
+    auto all = ViewOf(*open, [](const rosbag::ConnectionInfo*) { return true; });
+    info.messages = static_cast<int64_t>(all->size());
+    if (info.messages > 0) info.start = all->getBeginTime().toSec(), info.end = all->getEndTime().toSec();
+    for (const rosbag::ConnectionInfo* c : all->getConnections()) {
+      auto one = ViewOf(*open, rosbag::TopicQuery(c->topic));
+      info.topics[c->topic] = {c->datatype, static_cast<int64_t>(one->size())};
+    }
+    std::map<std::pair<std::string, std::string>, size_t> edges;
+    auto tf = ViewOf(*open, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+    for (const rosbag::MessageInstance& m : *tf) {
+      auto msg = m.instantiate<tf2_msgs::TFMessage>();
+      if (!msg) continue;
+      for (const auto& t : msg->transforms) {
+        auto [it, added] = edges.emplace(std::make_pair(t.header.frame_id, t.child_frame_id), info.tf_tree.size());
+        if (added) info.tf_tree.push_back({t.header.frame_id, t.child_frame_id, m.getTopic() == "/tf_static", 0});
+        ++info.tf_tree[it->second].samples;
+      }
+    }
+  } catch (const std::exception& e) {
+    return Error{path + ": the bag could not be read: " + e.what()};
+  }
+  return info;
+}
+
 }  // namespace cairn::bags

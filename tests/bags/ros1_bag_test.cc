@@ -223,6 +223,37 @@ TEST_F(Ros1Bag, ABagWithoutSensorTopicsExitsTwoNamingWhatItHolds) {
   EXPECT_NE(wrong.err.find("/tf is a tf2_msgs/TFMessage"), std::string::npos) << wrong.err;
 }
 
+// bag-info shows what the writer wrote: topics, types, counts, the record-time range, the TF tree.
+TEST_F(Ros1Bag, BagInfoListsTopicsCountsTimesAndTheTfTree) {
+  auto info = Ros1BagInfo(Path("scans.bag"));
+  ASSERT_TRUE(info) << info.message();
+  EXPECT_EQ(info->messages, 21 + 81 + 1);
+  ASSERT_EQ(info->topics.size(), 3u);
+  EXPECT_EQ(info->topics.at("/points").type, "sensor_msgs/PointCloud2");
+  EXPECT_EQ(info->topics.at("/points").messages, 21);
+  EXPECT_EQ(info->topics.at("/tf").messages, 81);
+  EXPECT_EQ(info->topics.at("/tf_static").messages, 1);
+  EXPECT_NEAR(info->start, 0.001, 1e-9);  // the /tf_static record
+  EXPECT_NEAR(info->end, 5.004, 1e-9);    // the last cloud's
+  ASSERT_EQ(info->tf_tree.size(), 2u);
+  for (const auto& e : info->tf_tree) {
+    if (e.child == "lidar") {
+      EXPECT_EQ(e.parent, "base_link");
+      EXPECT_TRUE(e.is_static);
+    } else {
+      EXPECT_EQ(e.parent, "map");
+      EXPECT_EQ(e.child, "base_link");
+      EXPECT_EQ(e.samples, 81);
+    }
+  }
+  const Run run = Cairn("bag-info " + Path("scans.bag") + " --json");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["topics"]["/points"]["messages"], 21);
+  const Run missing = Cairn("bag-info " + Path("missing.bag"));
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("missing.bag"), std::string::npos) << missing.err;
+}
+
 TEST_F(Ros1Bag, ATruncatedOrGarbageBagIsAClearErrorNotACrash) {
   const std::string whole = Slurp(Path("scans.bag"));
   for (const size_t keep : {size_t{0}, size_t{12}, size_t{100}, size_t{5000}, whole.size() / 2, whole.size() - 10}) {

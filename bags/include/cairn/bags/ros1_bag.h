@@ -19,4 +19,25 @@ bool IsRos1BagPath(const std::string& path);
 Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagOptions& options,
                                const ScanSink& sink);
 
+/// What `cairn bag-info` shows of a bag, as `rosbag info` / `ros2 bag info` do.
+struct BagInfo {
+  struct Topic {
+    std::string type;
+    int64_t messages = 0;
+  };
+  struct Edge {  // one parent -> child transform of the TF tree
+    std::string parent, child;
+    bool is_static = false;
+    int64_t samples = 0;
+  };
+  std::string path;
+  int64_t bytes = 0, messages = 0;
+  double start = 0, end = 0;  // record times [s]
+  std::map<std::string, Topic> topics;
+  std::vector<Edge> tf_tree;
+};
+
+/// Reads the bag's index and its /tf and /tf_static samples (not the other messages).
+Result<BagInfo> Ros1BagInfo(const std::string& path);
+
 }  // namespace cairn::bags
