@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """Test bags written by ROS's own writer (Debian's python3-rosbag), never by Cairn.
 
-write_ros1_bags.py OUT_DIR writes, with a fixed seed:
+write_ros1_bags.py OUT_DIR [--repeat R] [--points N] writes, with a fixed seed:
   scans.bag + scans.txt  a robot driving through a box room (about 20 x 10 x 3 m): /tf (map -> base_link, 20 Hz),
                          /tf_static (base_link -> lidar), /points PointCloud2 at 5 Hz stamped at
                          /tf samples. scans.txt holds the same scans for an OctoMap ScanGraph:
                          per scan "scan x y z qx qy qz qw n" (lidar in map), then n lines "x y z"
-                         (lidar frame, the float32 values the bag holds).
+                         (lidar frame, the float32 values the bag holds); scans.log the same as
+                         octomap-tools' log2graph reads it (NODE x y z roll pitch yaw, points).
+                         --repeat R drives the same 8 m R times, back and forth (R x the scans
+                         over the same place: scripts/bench-bags' streaming check); --points N
+                         points per scan (1500).
   layouts.bag + layouts.json   one topic per PointCloud2 layout variant; the json lists each
                          topic's expected finite points and NaN count.
   interp.bag             /tf map->base_link at t=1 (x=0, yaw 0) and t=2 (x=1, yaw 90 deg),
@@ -30,6 +34,8 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
 out = sys.argv[1]
+repeat = int(sys.argv[sys.argv.index('--repeat') + 1]) if '--repeat' in sys.argv else 1
+points_per_scan = int(sys.argv[sys.argv.index('--points') + 1]) if '--points' in sys.argv else 1500
 rng = random.Random(35)
 
 
@@ -102,22 +108,29 @@ def rotz(yaw, v):
 
 # scans.bag: lidar 0.5 m above base_link, turned 0.3 rad; base_link drives and turns.
 lidar_z, lidar_yaw = 0.5, 0.3
-with rosbag.Bag(os.path.join(out, 'scans.bag'), 'w') as bag, open(os.path.join(out, 'scans.txt'), 'w') as txt:
+with rosbag.Bag(os.path.join(out, 'scans.bag'), 'w') as bag, open(os.path.join(out, 'scans.txt'), 'w') as txt, \
+        open(os.path.join(out, 'scans.log'), 'w') as log:
     bag.write('/tf_static', TFMessage([tf(0.0, 'base_link', 'lidar', (0, 0, lidar_z), lidar_yaw)]), T(0.001))
-    for k in range(81):  # 4 s at 20 Hz
+    for k in range(80 * repeat + 1):  # 4 s at 20 Hz per pass
         t = 1.0 + k * 0.05
-        x, yaw = 2.0 * (t - 1.0), 0.25 * (t - 1.0)
-        bag.write('/tf', TFMessage([tf(t, 'map', 'base_link', (x, 0.3 * math.sin(t), 0), yaw)]), T(t + 0.002))
+        leg, u = divmod(k, 80)
+        if leg == repeat:
+            leg, u = repeat - 1, 80
+        s_along = u * 0.05 if leg % 2 == 0 else (80 - u) * 0.05  # back and forth over the same 8 m
+        x, yaw = 2.0 * s_along, 0.25 * s_along
+        bag.write('/tf', TFMessage([tf(t, 'map', 'base_link', (x, 0.3 * math.sin(s_along), 0), yaw)]), T(t + 0.002))
         if k % 4 == 0:
             yaw_l = yaw + lidar_yaw
-            o = [x, 0.3 * math.sin(t), lidar_z]
-            world = room_hits(o, 1500)
+            o = [x, 0.3 * math.sin(s_along), lidar_z]
+            world = room_hits(o, points_per_scan)
             local = [[f32(c) for c in rotz(-yaw_l, [p[0] - o[0], p[1] - o[1], p[2] - o[2]])] for p in world]
             bag.write('/points', cloud(t, 'lidar', local), T(t + 0.004))
             txt.write('scan %r %r %r 0 0 %r %r %d\n' % (o[0], o[1], o[2], math.sin(yaw_l / 2), math.cos(yaw_l / 2),
                                                         len(local)))
+            log.write('NODE %r %r %r 0 0 %r\n' % (o[0], o[1], o[2], yaw_l))
             for p in local:
                 txt.write('%r %r %r\n' % tuple(p))
+                log.write('%r %r %r\n' % tuple(p))
 
 # layouts.bag: every layout carries the same points in frame 'sensor' (= map).
 pts = [[1.5, -2.25, 0.75], [3.125, 0.5, -1.0], [-0.5, 4.0, 2.5], [0.25, 0.125, 8.0], [7.0, -3.0, 0.0], [2.0, 2.0, 2.0]]

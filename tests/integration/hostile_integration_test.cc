@@ -281,7 +281,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   EXPECT_EQ(code, 0) << server.output();
   // The target is 2 s; it stays open. Measured 2026-12-24: before the client's early
   // resends (DdsClient::Call), 2.2-3.05 s in 4 of 12 runs, the request dropped by cairnd's
-  // volatile reader until cairnd had matched the new writer. With them, over 26 runs: 0.05-2.01 s;
+  // volatile reader until cairnd had matched the new writer. With them, over about 30 runs: 0.05-2.01 s;
   // timing WaitForServer apart showed the rest is the new participant discovering cairnd's
   // endpoints, 1.2-1.8 s after a storm (0.05 s otherwise). Fast DDS 2.9 repairs a lost discovery
   // message at its endpoint-discovery heartbeat, fixed at 1 s (EDPSimple.cpp); no cairnd or client
