@@ -14,7 +14,7 @@ find_library(CONSOLE_BRIDGE console_bridge REQUIRED)
 find_library(TF2 tf2 REQUIRED)
 cairn_module(cairn_bags
   ALIAS bags
-  SOURCES src/ros1_bag.cc
+  SOURCES src/ros1_bag.cc src/isolated_reader.cc
   PUBLIC cairn_bags_messages
   PRIVATE ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2}
   SYSTEM_INCLUDES ${CAIRN_ROS1_INCLUDES})

@@ -185,11 +185,8 @@ Result<std::set<std::string>> ChooseTopics(rosbag::View& all, const BagOptions& 
 
 }  // namespace
 
-bool IsRos1BagPath(const std::string& path) {
-  return path.size() > 4 && path.compare(path.size() - 4, 4, ".bag") == 0;
-}
-
-Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
+Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, const BagOptions& options,
+                                        const ScanSink& sink) {
   if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
     return Error{"--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(options.tf_tolerance)};
   auto open = Open(paths);
@@ -242,7 +239,7 @@ Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagO
   return report;
 }
 
-Result<BagInfo> Ros1BagInfo(const std::string& path) {
+Result<BagInfo> Ros1BagInfoInProcess(const std::string& path) {
   auto open = Open({path});
   if (!open) return open.error();
   BagInfo info;

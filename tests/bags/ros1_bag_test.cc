@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "cairn/bags/ros1_bag.h"
@@ -268,6 +269,44 @@ TEST_F(Ros1Bag, ATruncatedOrGarbageBagIsAClearErrorNotACrash) {
   std::ofstream(Path("flipped.bag"), std::ios::binary) << flipped;
   const Run run = Cairn("build-map " + Path("flipped.bag") + " --out " + Path("flipped.bt") + " --quiet");
   EXPECT_TRUE(run.code == 0 || run.code == 1) << "exit " << run.code << ": " << run.err;
+}
+
+// rosbag_storage reads index offsets unchecked: this one byte of room.bag's index (found by
+// random damage, 2026-12-24) makes it read past its buffer and die of SIGSEGV. Read in a child
+// process, it is an error naming the bag; this process goes on.
+TEST_F(Ros1Bag, ABagThatCrashesRosbagStorageIsAnErrorHereNotACrash) {
+  std::string bytes = Slurp(std::string(CAIRN_SOURCE_DIR) + "/data/bags/room.bag");
+  constexpr size_t kByte = 404248;
+  ASSERT_GT(bytes.size(), kByte);
+  ASSERT_EQ(bytes[kByte], 5) << "data/bags/room.bag changed: find a byte that crashes rosbag_storage again";
+  bytes[kByte] = 8;
+  std::ofstream(Path("crashes_rosbag.bag"), std::ios::binary) << bytes;
+  int samples = 0;
+  auto read = ReadRos1Bags({Path("crashes_rosbag.bag")}, {}, [&](const PlacedScan&) {
+    ++samples;
+    return Status();
+  });
+  ASSERT_FALSE(read);
+  EXPECT_NE(read.message().find("crashes_rosbag.bag: the bag reader (rosbag_storage) died of signal 11"),
+            std::string::npos)
+      << read.message();
+  const Run run = Cairn("build-map " + Path("crashes_rosbag.bag") + " --out " + Path("c.bt") + " --quiet");
+  EXPECT_EQ(run.code, 1) << run.err;
+  auto info = Ros1BagInfo(Path("crashes_rosbag.bag"));
+  EXPECT_TRUE(info || info.message().find("died of signal") != std::string::npos) << info.message();
+  // Randomly damaged copies (seeded): each read ends in a report or an error, never in this
+  // process's death.
+  std::mt19937 rng(79);
+  const std::string whole = Slurp(std::string(CAIRN_SOURCE_DIR) + "/data/bags/room.bag");
+  int errors = 0;
+  for (int k = 0; k < 60; ++k) {
+    std::string damaged = whole;
+    for (int i = 0; i < 16; ++i) damaged[rng() % damaged.size()] = static_cast<char>(rng() % 256);
+    std::ofstream(Path("damaged.bag"), std::ios::binary) << damaged;
+    auto r = ReadRos1Bags({Path("damaged.bag")}, {}, [](const PlacedScan&) { return Status(); });
+    errors += r ? 0 : 1;
+  }
+  std::printf("60 damaged copies of room.bag: %d errors, %d read\n", errors, 60 - errors);
 }
 
 }  // namespace

@@ -16,6 +16,11 @@ bool IsRos1BagPath(const std::string& path);
 /// the chosen topics, placed and handed to `sink`. A report with no topics read means the bags
 /// hold no PointCloud2 or LaserScan topic (other_topics says what they hold); `sink` is not
 /// called then. An unreadable bag is an error naming it.
+///
+/// rosbag_storage trusts a bag's index: a damaged offset makes it read past its buffers (1 crash
+/// in 200 randomly damaged bags, 2026-12-24). So the bags are read in a child process that
+/// streams the placed samples back; if it dies, the answer is an error naming the bags and the
+/// signal, and this process goes on.
 Result<BagReport> ReadRos1Bags(const std::vector<std::string>& paths, const BagOptions& options,
                                const ScanSink& sink);
 
@@ -37,7 +42,13 @@ struct BagInfo {
   std::vector<Edge> tf_tree;
 };
 
-/// Reads the bag's index and its /tf and /tf_static samples (not the other messages).
+/// Reads the bag's index and its /tf and /tf_static samples (not the other messages), in a child
+/// process as ReadRos1Bags.
 Result<BagInfo> Ros1BagInfo(const std::string& path);
+
+/// The same, in this process (the child's work; a damaged bag can crash it).
+Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, const BagOptions& options,
+                                        const ScanSink& sink);
+Result<BagInfo> Ros1BagInfoInProcess(const std::string& path);
 
 }  // namespace cairn::bags
