@@ -42,7 +42,7 @@ void SetCloudFilter(CloudFilter filter) { g_cloud_filter = filter; }
 bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k > 0; }
 void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
 void SetBagBuild(BagBuild build) { g_bag_build = build; }
-bool IsBagPath(const std::string& path) { return EndsWith(path, ".bag"); }
+bool IsBagPath(const std::string& path) { return EndsWith(path, ".bag") || EndsWith(path, ".mcap"); }
 double CombinedMaxRange(double sample, double option) {
   if (option <= 0) return sample;
   return sample > 0 ? std::min(sample, option) : option;
@@ -53,8 +53,8 @@ CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   auto* bm = app.add_subcommand("build-map",
                                 "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
                                 "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
-                                "order given, or from ROS 1 bags (.bag: PointCloud2 and LaserScan placed by /tf "
-                                "and /tf_static, docs/ros.md); --mpi under mpirun splits the work across ranks");
+                                "order given, or from ROS bags (ROS 1 .bag, ROS 2 .mcap: PointCloud2 and LaserScan "
+                                "placed by /tf and /tf_static, docs/ros.md); --mpi under mpirun splits the work across ranks");
   bm->add_option("inputs", a->inputs, "logs, graphs, point clouds or bags")->required();
   bm->add_option("--topics", a->topics, "bags: the topics to read (default: every PointCloud2 and LaserScan topic)")
       ->delimiter(',');
@@ -183,9 +183,9 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (!a.tiles.empty()) return Fail("--tiles needs --mpi (run under mpirun; -n 1 is one process)");
   const auto bag_count = std::count_if(a.inputs.begin(), a.inputs.end(), IsBagPath);
   if (bag_count > 0 && bag_count < static_cast<long>(a.inputs.size()))
-    return Fail("bags are read together, in record-time order: give only bags, or no bag");
+    return Fail("bags (.bag, .mcap) are read together: give only bags, or no bag");
   if (bag_count == 0 && (!a.topics.empty() || !a.fixed_frame.empty() || a.tf_tolerance > 0))
-    return Fail("--topics, --fixed-frame and --tf-tolerance apply to bags (.bag) only");
+    return Fail("--topics, --fixed-frame and --tf-tolerance apply to bags (.bag, .mcap) only");
   perception::WorldModel map(a.resolution);
   nlohmann::json report;
   const auto t0 = std::chrono::steady_clock::now();

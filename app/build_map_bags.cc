@@ -8,6 +8,7 @@
 
 #include "build_map.h"
 #include "report.h"
+#include "cairn/bags/mcap_bag.h"
 #include "cairn/bags/ros1_bag.h"
 
 namespace cairn::app {
@@ -40,10 +41,10 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
     if (!a.quiet && ++samples % 100 == 0) std::fprintf(stderr, "\r%lld samples", static_cast<long long>(samples));
     return map->InsertPointCloud(s.p_W, s.p_WS_W, max_range, !a.plain);
   };
-  auto report = bags::ReadRos1Bags(a.inputs, options, sink);
+  auto report = bags::ReadBags(a.inputs, options, sink);
   if (!a.quiet && samples >= 100) std::fprintf(stderr, "\n");
   if (!report) return report.error();
-  (*r)["kind"] = "ros1_bag";
+  (*r)["kind"] = bags::IsMcapPath(a.inputs.front()) ? "ros2_mcap" : "ros1_bag";
   (*r)["messages"] = report->messages;
   nlohmann::json others = nlohmann::json::object();
   for (const auto& [topic, type] : report->other_topics) others[topic] = type;
@@ -72,6 +73,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
 
 
 int RunBagInfo(const std::string& path) {
+  if (!bags::IsRos1BagPath(path)) return ReportFailure("bag-info reads ROS 1 bags (.bag) so far; got " + path, 1);
   auto info = bags::Ros1BagInfo(path);
   if (!info) return ReportFailure(info.message(), 1);
   if (JsonOutput()) {

@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cairn/bags/ros1_bag.h"
+#include "cairn/bags/mcap_bag.h"
 #include "cairn/common/quantile.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_filters.h"
@@ -295,7 +295,7 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
     out.push_back(std::move(s));
   };
   if (IsBagPath(a.input)) {  // every sample placed by the bag's TF, stamped as recorded
-    auto read = bags::ReadRos1Bags({a.input}, bags::BagOptions{}, [&](const bags::PlacedScan& p) {
+    auto read = bags::ReadBags({a.input}, bags::BagOptions{}, [&](const bags::PlacedScan& p) {
       cloud(p.p_W, p.p_WS_W, p.stamp);
       out.back().cloud.max_range = CombinedMaxRange(p.max_range, a.max_range);
       return Status();

@@ -5,16 +5,19 @@ cairn_module(cairn_bags_messages
   SOURCES src/point_cloud2.cc src/laser_scan.cc
   PUBLIC cairn::geometry)
 set(CAIRN_ROS1_INCLUDES /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
-    /usr/include/rcutils /usr/include/ament_index_cpp /usr/include/tinyxml2)
+    /usr/include/rcutils /usr/include/ament_index_cpp /usr/include/tinyxml2 CACHE INTERNAL "ROS 1 header folders")
 find_library(ROSBAG_STORAGE rosbag_storage REQUIRED)
 find_library(ROSCPP_SERIALIZATION roscpp_serialization REQUIRED)
 find_library(ROSTIME rostime REQUIRED)
 find_library(ROS_CPP_COMMON cpp_common REQUIRED)
 find_library(CONSOLE_BRIDGE console_bridge REQUIRED)
 find_library(TF2 tf2 REQUIRED)
+find_library(LZ4 lz4 REQUIRED)
+find_library(ZSTD zstd REQUIRED)
 cairn_module(cairn_bags
   ALIAS bags
-  SOURCES src/ros1_bag.cc src/isolated_reader.cc
+  SOURCES src/ros1_bag.cc src/isolated_reader.cc src/placement.cc src/mcap_reader.cc src/mcap_bag.cc src/ros2_messages.cc
+  SRC_INCLUDE src
   PUBLIC cairn_bags_messages
-  PRIVATE ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2}
+  PRIVATE ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2} ${LZ4} ${ZSTD} z fastcdr
   SYSTEM_INCLUDES ${CAIRN_ROS1_INCLUDES})

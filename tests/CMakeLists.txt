@@ -119,11 +119,17 @@ target_include_directories(ray_keys_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # ROS 1 bags written by ROS's own writer (python3-rosbag) in the test; maps checked against
 # OctoMap's graph2tree.
 set(CAIRN_TEST_LIBS cairn::bags)
-cairn_tests(bags ros1_bag)
+cairn_tests(bags ros1_bag mcap_bag)
 target_link_libraries(ros1_bag_test PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(ros1_bag_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(ros1_bag_test PRIVATE CAIRN_PATH="$<TARGET_FILE:cairn>")
-add_dependencies(ros1_bag_test cairn cairn-tools)
+# ROS 2 MCAP files written by Foxglove's npm writer (installed by the test); the MCAP and CDR
+# readers are internal (bags/src).
+target_include_directories(mcap_bag_test PRIVATE ${PROJECT_SOURCE_DIR}/bags/src)
+target_include_directories(mcap_bag_test SYSTEM PRIVATE ${CAIRN_ROS1_INCLUDES})
+foreach(t ros1_bag_test mcap_bag_test)
+  target_compile_definitions(${t} PRIVATE CAIRN_PATH="$<TARGET_FILE:cairn>")
+  add_dependencies(${t} cairn cairn-bags cairn-tools)
+endforeach()
 
 set(CAIRN_TEST_LIBS cairn::services)
 cairn_tests(services json_codec path_handler stewart_json tracking_queries ginv_query arm_queries moving_obstacles

@@ -16,13 +16,13 @@
 #include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
 #include "cairn/geometry/polygon.h"  // FullPrecision
+#include "placement.h"
 
 namespace cairn::bags {
 namespace {
 
 constexpr const char* kPointCloud2 = "sensor_msgs/PointCloud2";
 constexpr const char* kLaserScan = "sensor_msgs/LaserScan";
-constexpr const char* kTfMessage = "tf2_msgs/TFMessage";
 
 bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
 
@@ -52,13 +52,6 @@ std::unique_ptr<rosbag::View> ViewOf(const OpenBags& open, const Query& query) {
   return view;
 }
 
-Eigen::Isometry3d ToEigen(const geometry_msgs::Transform& t) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
-  X.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-  return X;
-}
-
 // Pass 1: every transform of the bags, so that each sample can be placed by the transforms on
 // both sides of its stamp (a /tf sample recorded after the cloud it places is still used).
 Status LoadTransforms(const OpenBags& open, tf2::BufferCore* tf, BagReport* report) {
@@ -74,44 +67,6 @@ Status LoadTransforms(const OpenBags& open, tf2::BufferCore* tf, BagReport* repo
     }
   }
   return Status();
-}
-
-std::string ChooseFixedFrame(const BagOptions& options, const tf2::BufferCore& tf, std::string* reason) {
-  if (!options.fixed_frame.empty()) {
-    *reason = "--fixed-frame";
-    return options.fixed_frame;
-  }
-  if (tf._frameExists("map")) {
-    *reason = "the TF tree has 'map'";
-    return "map";
-  }
-  *reason = "the TF tree has no 'map'";
-  return "odom";
-}
-
-// X_WS at `stamp`, or why not.
-Result<Eigen::Isometry3d> Lookup(const tf2::BufferCore& tf, const std::string& W, const std::string& S,
-                                 const ros::Time& stamp, double tolerance) {
-  try {
-    return ToEigen(tf.lookupTransform(W, S, stamp).transform);
-  } catch (const tf2::ExtrapolationException&) {
-    // Past the newest transform by at most the tolerance: that transform (never extrapolated).
-    if (tolerance > 0) {
-      try {
-        const auto newest = tf.lookupTransform(W, S, ros::Time(0));
-        const double ahead = (stamp - newest.header.stamp).toSec();
-        if (ahead > 0 && ahead <= tolerance) return ToEigen(newest.transform);
-      } catch (const tf2::TransformException&) {
-      }
-    }
-    return Error{"stamp outside the transforms " + W + " <- " + S};
-  } catch (const tf2::LookupException&) {
-    return Error{"no transform " + W + " <- " + S + " (frame unknown)"};
-  } catch (const tf2::ConnectivityException&) {
-    return Error{"no transform " + W + " <- " + S + " (frames not connected)"};
-  } catch (const tf2::TransformException&) {
-    return Error{"no transform " + W + " <- " + S};
-  }
 }
 
 // One sample's points in its frame, from either message type.
@@ -152,10 +107,7 @@ Result<SensorSample> Decode(const rosbag::MessageInstance& m, TopicReport* r) {
     s.max_range = scan->max_range;
     s.frame = msg->header.frame_id, s.stamp = msg->header.stamp;
   }
-  // tf2 reads stamp 0 as "the newest transform": a sample without a stamp cannot be placed.
-  if (s.stamp.isZero()) return Error{"header.stamp is 0"};
-  if (s.frame.empty()) return Error{"header.frame_id is empty"};
-  if (!s.frame.empty() && s.frame[0] == '/') s.frame.erase(0, 1);  // ROS 1's leading slash
+  CAIRN_RETURN_IF_ERROR(detail::CheckHeader(s.stamp, &s.frame));
   return s;
 }
 
@@ -199,10 +151,9 @@ Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, c
     if (!topics) return topics.error();
     if (topics->empty()) return report;
     // The buffer keeps every transform of the bags: its cache spans their whole time range.
-    const double span = std::min((all->getEndTime() - all->getBeginTime()).toSec() + 60.0, 2.0e9);
-    tf2::BufferCore tf{ros::Duration(span)};
+    tf2::BufferCore tf{detail::CacheFor((all->getEndTime() - all->getBeginTime()).toSec())};
     CAIRN_RETURN_IF_ERROR(LoadTransforms(*open, &tf, &report));
-    const std::string W = ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
+    const std::string W = detail::ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
     report.fixed_frame = W;
     auto samples = ViewOf(*open, rosbag::TopicQuery(std::vector<std::string>(topics->begin(), topics->end())));
     for (const rosbag::MessageInstance& m : *samples) {
@@ -213,23 +164,8 @@ Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, c
         ++r.skipped[sample.message()];
         continue;
       }
-      auto X_WS = Lookup(tf, W, sample->frame, sample->stamp, options.tf_tolerance);
-      if (!X_WS) {
-        ++r.skipped[X_WS.message()];
-        continue;
-      }
-      PlacedScan placed;
-      placed.topic = m.getTopic();
-      placed.stamp = sample->stamp.toSec();
-      placed.p_WS_W = X_WS->translation();
-      placed.max_range = sample->max_range;
-      placed.p_W.reserve(sample->p_S.size());
-      for (const auto& p_S : sample->p_S) placed.p_W.push_back(*X_WS * p_S);
-      CAIRN_RETURN_IF_ERROR(sink(placed));
-      if (r.used == 0) r.first_stamp = placed.stamp;
-      r.last_stamp = placed.stamp;
-      ++r.used;
-      r.points += static_cast<int64_t>(placed.p_W.size());
+      CAIRN_RETURN_IF_ERROR(detail::Place(tf, W, options.tf_tolerance, m.getTopic(), sample->frame, sample->stamp,
+                                          sample->p_S, sample->max_range, &r, sink));
     }
   } catch (const std::exception& e) {
     std::string names;

@@ -2,7 +2,7 @@
 """Test bags written by ROS's own writer (Debian's python3-rosbag), never by Cairn.
 
 write_ros1_bags.py OUT_DIR [--repeat R] [--points N] writes, with a fixed seed:
-  scans.bag + scans.txt  a robot driving through a box room (about 20 x 10 x 3 m): /tf (map -> base_link, 20 Hz),
+  scans.bag + scans.txt + scans.json  a robot driving through a box room (about 20 x 10 x 3 m): /tf (map -> base_link, 20 Hz),
                          /tf_static (base_link -> lidar), /points PointCloud2 at 5 Hz stamped at
                          /tf samples. scans.txt holds the same scans for an OctoMap ScanGraph:
                          per scan "scan x y z qx qy qz qw n" (lidar in map), then n lines "x y z"
@@ -10,7 +10,9 @@ write_ros1_bags.py OUT_DIR [--repeat R] [--points N] writes, with a fixed seed:
                          octomap-tools' log2graph reads it (NODE x y z roll pitch yaw, points).
                          --repeat R drives the same 8 m R times, back and forth (R x the scans
                          over the same place: scripts/bench-bags' streaming check); --points N
-                         points per scan (1500).
+                         points per scan (1500). scans.json holds every message of scans.bag as
+                         values (stamps as sec/nsec, points as the float32 values), from which
+                         write_ros2_mcap.mjs writes the same bag with Foxglove's MCAP writer.
   layouts.bag + layouts.json   one topic per PointCloud2 layout variant; the json lists each
                          topic's expected finite points and NaN count.
   interp.bag             /tf map->base_link at t=1 (x=0, yaw 0) and t=2 (x=1, yaw 90 deg),
@@ -108,9 +110,39 @@ def rotz(yaw, v):
 
 # scans.bag: lidar 0.5 m above base_link, turned 0.3 rad; base_link drives and turns.
 lidar_z, lidar_yaw = 0.5, 0.3
+scenario = []  # every message of scans.bag, in order: (topic, record time, message as values)
+
+
+def stamp(t):
+    return {'sec': t.secs, 'nanosec': t.nsecs}
+
+
+def tf_values(msg):
+    return {'transforms': [{'header': {'stamp': stamp(x.header.stamp), 'frame_id': x.header.frame_id},
+                            'child_frame_id': x.child_frame_id,
+                            'translation': [x.transform.translation.x, x.transform.translation.y,
+                                            x.transform.translation.z],
+                            'rotation': [x.transform.rotation.x, x.transform.rotation.y, x.transform.rotation.z,
+                                         x.transform.rotation.w]} for x in msg.transforms]}
+
+
+def record(bag, topic, msg, t):
+    bag.write(topic, msg, t)
+    if isinstance(msg, TFMessage):
+        values = tf_values(msg)
+    else:
+        values = {'header': {'stamp': stamp(msg.header.stamp), 'frame_id': msg.header.frame_id},
+                  'height': msg.height, 'width': msg.width, 'point_step': msg.point_step, 'row_step': msg.row_step,
+                  'is_bigendian': msg.is_bigendian, 'is_dense': msg.is_dense,
+                  'fields': [{'name': f.name, 'offset': f.offset, 'datatype': f.datatype, 'count': f.count}
+                             for f in msg.fields],
+                  'data': list(msg.data)}
+    scenario.append({'topic': topic, 'time': stamp(t), 'message': values})
+
+
 with rosbag.Bag(os.path.join(out, 'scans.bag'), 'w') as bag, open(os.path.join(out, 'scans.txt'), 'w') as txt, \
         open(os.path.join(out, 'scans.log'), 'w') as log:
-    bag.write('/tf_static', TFMessage([tf(0.0, 'base_link', 'lidar', (0, 0, lidar_z), lidar_yaw)]), T(0.001))
+    record(bag, '/tf_static', TFMessage([tf(0.0, 'base_link', 'lidar', (0, 0, lidar_z), lidar_yaw)]), T(0.001))
     for k in range(80 * repeat + 1):  # 4 s at 20 Hz per pass
         t = 1.0 + k * 0.05
         leg, u = divmod(k, 80)
@@ -118,19 +150,22 @@ with rosbag.Bag(os.path.join(out, 'scans.bag'), 'w') as bag, open(os.path.join(o
             leg, u = repeat - 1, 80
         s_along = u * 0.05 if leg % 2 == 0 else (80 - u) * 0.05  # back and forth over the same 8 m
         x, yaw = 2.0 * s_along, 0.25 * s_along
-        bag.write('/tf', TFMessage([tf(t, 'map', 'base_link', (x, 0.3 * math.sin(s_along), 0), yaw)]), T(t + 0.002))
+        record(bag, '/tf', TFMessage([tf(t, 'map', 'base_link', (x, 0.3 * math.sin(s_along), 0), yaw)]), T(t + 0.002))
         if k % 4 == 0:
             yaw_l = yaw + lidar_yaw
             o = [x, 0.3 * math.sin(s_along), lidar_z]
             world = room_hits(o, points_per_scan)
             local = [[f32(c) for c in rotz(-yaw_l, [p[0] - o[0], p[1] - o[1], p[2] - o[2]])] for p in world]
-            bag.write('/points', cloud(t, 'lidar', local), T(t + 0.004))
+            record(bag, '/points', cloud(t, 'lidar', local), T(t + 0.004))
             txt.write('scan %r %r %r 0 0 %r %r %d\n' % (o[0], o[1], o[2], math.sin(yaw_l / 2), math.cos(yaw_l / 2),
                                                         len(local)))
             log.write('NODE %r %r %r 0 0 %r\n' % (o[0], o[1], o[2], yaw_l))
             for p in local:
                 txt.write('%r %r %r\n' % tuple(p))
                 log.write('%r %r %r\n' % tuple(p))
+
+with open(os.path.join(out, 'scans.json'), 'w') as f:
+    json.dump(scenario, f)
 
 # layouts.bag: every layout carries the same points in frame 'sensor' (= map).
 pts = [[1.5, -2.25, 0.75], [3.125, 0.5, -1.0], [-0.5, 4.0, 2.5], [0.25, 0.125, 8.0], [7.0, -3.0, 0.0], [2.0, 2.0, 2.0]]

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <set>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <spdlog/spdlog.h>
 #include <thread>
@@ -332,6 +333,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   dds::TypeSupport craters_ack_type{new proto::CraterSetAckPubSubType()};
   dds::DataReader* craters_ack_reader = nullptr;
   std::map<std::pair<std::string, uint64_t>, DdsClient::CraterAck> crater_acks;
+  std::optional<proto::CraterSet> last_crater_set;  // the last set published, for WaitCraterAck's resends
   dds::DataReader* craters_reader = nullptr;
   // One endpoint per registered query (CAIRN_QUERIES), reached through Get(Trait{}).
 #define CAIRN_CLIENT_ENDPOINT(Trait, name, Stem)                                      \
@@ -773,6 +775,8 @@ Status DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
   if (!impl_->craters_writer.load()->write(&set)) {
     return Error{"DDS write of the crater set failed"};
   }
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->last_crater_set = std::move(set);
   return Status();
 }
 
@@ -787,7 +791,24 @@ std::optional<DdsClient::CraterAck> DdsClient::WaitCraterAck(const std::string& 
                                                              std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   const auto key = std::make_pair(world_id, version);
-  if (!impl_->cv.wait_for(lock, timeout, [&] { return impl_->crater_acks.count(key) > 0; })) return std::nullopt;
+  const auto deadline = Clock::now() + timeout;
+  // The acknowledgement is volatile: written before cairnd has matched our reader (discovery runs
+  // both ways; seen under load, CairndTest.ACraterVersionFarAheadIsRefused), it reaches no one.
+  // So the set is published again, same version, on a backoff: cairnd acknowledges a repeat of an
+  // installed set again, and refuses a refused one again, without installing anything twice.
+  auto resend = std::chrono::milliseconds(500);
+  while (!impl_->cv.wait_until(lock, std::min(deadline, Clock::now() + resend),
+                               [&] { return impl_->crater_acks.count(key) > 0; })) {
+    if (Clock::now() >= deadline) return std::nullopt;
+    const auto& last = impl_->last_crater_set;
+    if (last && last->world_id() == world_id && last->version() == version && impl_->craters_writer) {
+      proto::CraterSet again = *last;
+      lock.unlock();
+      impl_->craters_writer.load()->write(&again);
+      lock.lock();
+    }
+    resend = std::min(resend * 2, std::chrono::milliseconds(4000));
+  }
   return impl_->crater_acks[key];
 }
 

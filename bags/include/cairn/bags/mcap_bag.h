@@ -1,0 +1,21 @@
+#pragma once
+// ROS 2 bags in MCAP (the default storage since ROS 2 Iron): a `.mcap` file read to the published
+// specification, its `cdr` messages decoded with Fast CDR, transforms through tf2::BufferCore as
+// for ROS 1 bags (ros1_bag.h).
+#include <string>
+#include <vector>
+
+#include "cairn/bags/bag.h"
+
+namespace cairn::bags {
+
+bool IsMcapPath(const std::string& path);
+
+/// As ReadRos1Bags, for ROS 2 MCAP files; several files are read one after another, in the order
+/// given (a split bag's files are in stamp order).
+Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
+
+/// ROS 1 bags (.bag) or ROS 2 MCAP files (.mcap), by their names; one kind at a time.
+Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
+
+}  // namespace cairn::bags

@@ -1,0 +1,144 @@
+#include "cairn/bags/mcap_bag.h"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+
+#include "cairn/bags/ros1_bag.h"
+#include "cairn/geometry/polygon.h"  // FullPrecision
+#include "mcap_reader.h"
+#include "placement.h"
+#include "ros2_messages.h"
+
+namespace cairn::bags {
+namespace {
+
+constexpr const char* kPointCloud2 = "sensor_msgs/msg/PointCloud2";
+constexpr const char* kLaserScan = "sensor_msgs/msg/LaserScan";
+constexpr const char* kTfMessage = "tf2_msgs/msg/TFMessage";
+
+bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
+std::string TypeOf(const detail::McapSchema* schema) { return schema ? schema->name : std::string("(no schema)"); }
+
+// Pass 1: the topics, their types and counts, and every transform.
+struct Survey {
+  std::map<std::string, std::string> types;
+  std::map<std::string, int64_t> counts;
+  std::vector<std::pair<geometry_msgs::TransformStamped, bool>> transforms;  // (transform, static)
+  int64_t messages = 0;
+  uint64_t first = std::numeric_limits<uint64_t>::max(), last = 0;
+  std::map<std::string, int64_t> tf_refused;  // reason -> messages
+};
+
+Status SurveyFile(const std::string& path, Survey* s) {
+  return detail::ScanMcap(path, [&](const detail::McapChannel& c, const detail::McapSchema* schema,
+                                    const detail::McapMessage& m) -> Status {
+    ++s->messages;
+    s->first = std::min(s->first, m.log_time), s->last = std::max(s->last, m.log_time);
+    s->types[c.topic] = TypeOf(schema);
+    ++s->counts[c.topic];
+    const bool is_static = c.topic == "/tf_static";
+    if ((c.topic == "/tf" || is_static) && schema && schema->name == kTfMessage && c.message_encoding == "cdr") {
+      auto tf = detail::DecodeRos2TfMessage(m.data, m.size);
+      if (!tf) {
+        ++s->tf_refused[tf.message()];
+        return Status();
+      }
+      for (auto& t : *tf) s->transforms.emplace_back(std::move(t), is_static);
+    }
+    return Status();
+  });
+}
+
+// One sensor message into the map, or the reason it was skipped.
+Status Sample(const detail::McapChannel& c, const detail::McapMessage& m, const tf2::BufferCore& tf,
+              const std::string& W, const BagOptions& options, TopicReport* r, const ScanSink& sink) {
+  ++r->messages;
+  if (c.message_encoding != "cdr") {
+    ++r->skipped["message encoding '" + c.message_encoding + "' (only cdr is read)"];
+    return Status();
+  }
+  std::string frame;
+  ros::Time stamp;
+  std::vector<Eigen::Vector3d> p_S;
+  double max_range = -1;
+  if (r->type == kPointCloud2) {
+    auto msg = detail::DecodeRos2PointCloud2(m.data, m.size);
+    if (!msg) return ++r->skipped[msg.message()], Status();
+    auto cloud = DecodePointCloud2(msg->view);
+    if (!cloud) return ++r->skipped[cloud.message()], Status();
+    r->nonfinite_points += cloud->nonfinite;
+    p_S = std::move(cloud->p_S);
+    frame = msg->header.frame_id;
+    stamp = ros::Time(static_cast<uint32_t>(msg->header.sec), msg->header.nanosec);
+  } else {
+    auto msg = detail::DecodeRos2LaserScan(m.data, m.size);
+    if (!msg) return ++r->skipped[msg.message()], Status();
+    auto scan = DecodeLaserScan(msg->view);
+    if (!scan) return ++r->skipped[scan.message()], Status();
+    r->no_return_beams += scan->no_return;
+    r->invalid_beams += scan->invalid;
+    p_S = std::move(scan->p_S);
+    max_range = scan->max_range;
+    frame = msg->header.frame_id;
+    stamp = ros::Time(static_cast<uint32_t>(msg->header.sec), msg->header.nanosec);
+  }
+  if (Status h = detail::CheckHeader(stamp, &frame); !h.ok()) return ++r->skipped[h.message()], Status();
+  return detail::Place(tf, W, options.tf_tolerance, c.topic, frame, stamp, p_S, max_range, r, sink);
+}
+
+}  // namespace
+
+bool IsMcapPath(const std::string& path) {
+  return path.size() > 5 && path.compare(path.size() - 5, 5, ".mcap") == 0;
+}
+
+Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
+  if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
+    return Error{"--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(options.tf_tolerance)};
+  Survey survey;
+  for (const auto& path : paths) CAIRN_RETURN_IF_ERROR(SurveyFile(path, &survey));
+  BagReport report;
+  report.messages = survey.messages;
+  std::set<std::string> chosen;
+  for (const auto& topic : options.topics) {
+    auto it = survey.types.find(topic);
+    if (it == survey.types.end()) return Error{"--topics: the bags have no topic " + topic};
+    if (!Readable(it->second))
+      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + " and " + kLaserScan +
+                   " topics are read"};
+    chosen.insert(topic);
+  }
+  for (const auto& [topic, type] : survey.types) {
+    if (options.topics.empty() && Readable(type)) chosen.insert(topic);
+    if (chosen.count(topic))
+      report.topics[topic].type = type;
+    else if (topic != "/tf" && topic != "/tf_static")
+      report.other_topics[topic] = type;
+  }
+  if (chosen.empty()) return report;
+  const double span = survey.last >= survey.first ? double(survey.last - survey.first) * 1e-9 : 0.0;
+  tf2::BufferCore tf{detail::CacheFor(span)};
+  for (const auto& [t, is_static] : survey.transforms)
+    if (tf.setTransform(t, "bag", is_static)) ++(is_static ? report.tf_static_transforms : report.tf_transforms);
+  const std::string W = detail::ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
+  report.fixed_frame = W;
+  for (const auto& path : paths)
+    CAIRN_RETURN_IF_ERROR(detail::ScanMcap(
+        path, [&](const detail::McapChannel& c, const detail::McapSchema*, const detail::McapMessage& m) -> Status {
+          if (!chosen.count(c.topic)) return Status();
+          return Sample(c, m, tf, W, options, &report.topics[c.topic], sink);
+        }));
+  return report;
+}
+
+Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
+  const auto ros1 = std::count_if(paths.begin(), paths.end(), IsRos1BagPath);
+  const auto mcap = std::count_if(paths.begin(), paths.end(), IsMcapPath);
+  const auto n = static_cast<long>(paths.size());
+  if (ros1 == n) return ReadRos1Bags(paths, options, sink);
+  if (mcap == n) return ReadMcapBags(paths, options, sink);
+  return Error{"give ROS 1 bags (.bag) or ROS 2 MCAP files (.mcap), one kind at a time"};
+}
+
+}  // namespace cairn::bags

@@ -1,0 +1,86 @@
+#include "placement.h"
+
+#include <tf2/exceptions.h>
+
+#include <algorithm>
+
+namespace cairn::bags::detail {
+
+Eigen::Isometry3d ToEigen(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  X.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+  return X;
+}
+
+ros::Duration CacheFor(double seconds) { return ros::Duration(std::min(std::max(seconds, 0.0) + 60.0, 2.0e9)); }
+
+std::string ChooseFixedFrame(const BagOptions& options, const tf2::BufferCore& tf, std::string* reason) {
+  if (!options.fixed_frame.empty()) {
+    *reason = "--fixed-frame";
+    return options.fixed_frame;
+  }
+  if (tf._frameExists("map")) {
+    *reason = "the TF tree has 'map'";
+    return "map";
+  }
+  *reason = "the TF tree has no 'map'";
+  return "odom";
+}
+
+// X_WS at `stamp`, or why not.
+Result<Eigen::Isometry3d> Lookup(const tf2::BufferCore& tf, const std::string& W, const std::string& S,
+                                 const ros::Time& stamp, double tolerance) {
+  try {
+    return ToEigen(tf.lookupTransform(W, S, stamp).transform);
+  } catch (const tf2::ExtrapolationException&) {
+    // Past the newest transform by at most the tolerance: that transform (never extrapolated).
+    if (tolerance > 0) {
+      try {
+        const auto newest = tf.lookupTransform(W, S, ros::Time(0));
+        const double ahead = (stamp - newest.header.stamp).toSec();
+        if (ahead > 0 && ahead <= tolerance) return ToEigen(newest.transform);
+      } catch (const tf2::TransformException&) {
+      }
+    }
+    return Error{"stamp outside the transforms " + W + " <- " + S};
+  } catch (const tf2::LookupException&) {
+    return Error{"no transform " + W + " <- " + S + " (frame unknown)"};
+  } catch (const tf2::ConnectivityException&) {
+    return Error{"no transform " + W + " <- " + S + " (frames not connected)"};
+  } catch (const tf2::TransformException&) {
+    return Error{"no transform " + W + " <- " + S};
+  }
+}
+
+Status CheckHeader(const ros::Time& stamp, std::string* frame) {
+  if (stamp.isZero()) return Error{"header.stamp is 0"};
+  if (frame->empty()) return Error{"header.frame_id is empty"};
+  if ((*frame)[0] == '/') frame->erase(0, 1);
+  return Status();
+}
+
+Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, const std::string& topic,
+             const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
+             double max_range, TopicReport* r, const ScanSink& sink) {
+  auto X_WS = Lookup(tf, W, S, stamp, tolerance);
+  if (!X_WS) {
+    ++r->skipped[X_WS.message()];
+    return Status();
+  }
+  PlacedScan placed;
+  placed.topic = topic;
+  placed.stamp = stamp.toSec();
+  placed.p_WS_W = X_WS->translation();
+  placed.max_range = max_range;
+  placed.p_W.reserve(p_S.size());
+  for (const auto& p : p_S) placed.p_W.push_back(*X_WS * p);
+  CAIRN_RETURN_IF_ERROR(sink(placed));
+  if (r->used == 0) r->first_stamp = placed.stamp;
+  r->last_stamp = placed.stamp;
+  ++r->used;
+  r->points += static_cast<int64_t>(placed.p_W.size());
+  return Status();
+}
+
+}  // namespace cairn::bags::detail

@@ -1,0 +1,39 @@
+#pragma once
+// Internal to bags/: ROS 2 messages from their CDR bytes (Fast CDR; either endianness, as the
+// encapsulation header says). Sequence lengths are checked against the bytes left before anything
+// is allocated.
+#include <geometry_msgs/TransformStamped.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cairn/bags/laser_scan.h"
+#include "cairn/bags/point_cloud2.h"
+#include "cairn/common/result.h"
+
+namespace cairn::bags::detail {
+
+struct Ros2Header {
+  int32_t sec = 0;
+  uint32_t nanosec = 0;
+  std::string frame_id;
+};
+
+struct Ros2Cloud {
+  Ros2Header header;
+  PointCloud2View view;      // view.data points into `bytes`
+  std::vector<uint8_t> bytes;
+};
+struct Ros2Scan {
+  Ros2Header header;
+  LaserScanView view;        // view.ranges points into `ranges`
+  std::vector<float> ranges;
+};
+
+Result<Ros2Cloud> DecodeRos2PointCloud2(const uint8_t* data, size_t size);
+Result<Ros2Scan> DecodeRos2LaserScan(const uint8_t* data, size_t size);
+/// tf2_msgs/msg/TFMessage as ROS 1 TransformStamped values, for tf2::BufferCore.
+Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const uint8_t* data, size_t size);
+
+}  // namespace cairn::bags::detail

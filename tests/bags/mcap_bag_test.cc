@@ -1,0 +1,157 @@
+// ROS 2 bags in MCAP written by Foxglove's own writer (@mcap/core, @foxglove/rosmsg2-serialization,
+// installed by this test into its own folder at pinned versions; write_ros2_mcap.mjs) from the
+// same messages as ROS's writer put in scans.bag: every variant (chunked with no compression, zstd
+// or lz4, and unchunked) gives the ROS 1 bag's map byte for byte. Damaged files are clear errors.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/bags/mcap_bag.h"
+#include "mcap_reader.h"
+#include "ros2_messages.h"
+
+namespace cairn::bags {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The npm packages, pinned (the writer's versions are part of the test).
+constexpr const char* kPackages =
+    "@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 "
+    "lz4js@0.2.0";
+const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap"};
+
+class McapBag : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(::testing::TempDir() + "/mcap_bags_" + std::to_string(getpid()));
+    const std::string npm = *dir_ + "/npm", src = std::string(CAIRN_SOURCE_DIR) + "/tests/bags/";
+    fs::create_directories(npm);
+    std::ofstream(npm + "/package.json") << R"({"private": true, "type": "module"})";
+    fs::copy_file(src + "write_ros2_mcap.mjs", npm + "/write_ros2_mcap.mjs");
+    const std::string log = " >> " + *dir_ + "/writers.log 2>&1";
+    std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + *dir_ + log + " && cd " + npm +
+                      " && npm install --no-audit --no-fund --no-save " + kPackages + log;
+    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no"})
+      cmd += " && node write_ros2_mcap.mjs " + *dir_ + " " + c + log;
+    written_ = std::system(cmd.c_str()) == 0;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+  void SetUp() override { ASSERT_TRUE(written_) << "the test bags could not be written:\n" << Slurp(Path("writers.log")); }
+
+  static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
+  static std::string Slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  struct Run {
+    int code;
+    std::string out, err;
+  };
+  static Run Cairn(const std::string& args) {
+    const std::string out = Path("cli.out"), err = Path("cli.err");
+    const int status = std::system((std::string(CAIRN_PATH) + " " + args + " > " + out + " 2> " + err).c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), Slurp(out), Slurp(err)};
+  }
+
+  static std::string* dir_;
+  static bool written_;
+};
+std::string* McapBag::dir_ = nullptr;
+bool McapBag::written_ = false;
+
+TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
+  const Run ros1 = Cairn("build-map " + Path("scans.bag") + " --out " + Path("ros1.bt") + " --quiet");
+  ASSERT_EQ(ros1.code, 0) << ros1.err;
+  const std::string expected = Slurp(Path("ros1.bt"));
+  ASSERT_GT(expected.size(), 1000u);
+  for (const char* variant : kVariants) {
+    const Run run = Cairn("build-map " + Path(variant) + " --out " + Path("mcap.bt") + " --quiet");
+    ASSERT_EQ(run.code, 0) << variant << ": " << run.err;
+    const auto report = nlohmann::json::parse(run.out);
+    EXPECT_EQ(report["kind"], "ros2_mcap");
+    EXPECT_EQ(report["topics"]["/points"]["type"], "sensor_msgs/msg/PointCloud2");
+    EXPECT_EQ(report["topics"]["/points"]["used"], 21) << variant;
+    EXPECT_EQ(report["tf_transforms"], 81);
+    EXPECT_EQ(report["tf_static_transforms"], 1);
+    EXPECT_TRUE(Slurp(Path("mcap.bt")) == expected) << variant << ": the map differs from the ROS 1 bag's";
+  }
+}
+
+TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {
+  const std::string whole = Slurp(Path("scans_zstd.mcap"));
+  // Cut inside the data section: an error naming the file (a sequential read never reaches the
+  // DataEnd record).
+  for (const size_t keep : {size_t{0}, size_t{5}, size_t{8}, size_t{30}, whole.size() / 2}) {
+    std::ofstream(Path("cut.mcap"), std::ios::binary) << whole.substr(0, keep);
+    const Run run = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
+    EXPECT_EQ(run.code, 1) << keep << " bytes: " << run.err;
+    EXPECT_NE(run.err.find("cut.mcap"), std::string::npos) << keep << " bytes: " << run.err;
+  }
+  // Cut inside the summary section or footer: the data section is whole, and so is the map.
+  {
+    std::ofstream(Path("cut.mcap"), std::ios::binary) << whole.substr(0, whole.size() - 30);
+    const Run cut = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
+    const Run full = Cairn("build-map " + Path("scans_zstd.mcap") + " --out " + Path("full.bt") + " --quiet");
+    ASSERT_EQ(cut.code, 0) << cut.err;
+    ASSERT_EQ(full.code, 0) << full.err;
+    EXPECT_TRUE(Slurp(Path("cut.bt")) == Slurp(Path("full.bt")));
+  }
+  // A flipped byte inside an uncompressed chunk: its CRC says so.
+  std::string flipped = Slurp(Path("scans_none.mcap"));
+  flipped[flipped.size() / 3] = static_cast<char>(flipped[flipped.size() / 3] ^ 0x20);
+  std::ofstream(Path("flipped.mcap"), std::ios::binary) << flipped;
+  Run run = Cairn("build-map " + Path("flipped.mcap") + " --out " + Path("f.bt") + " --quiet");
+  EXPECT_EQ(run.code, 1) << run.err;
+  EXPECT_NE(run.err.find("CRC does not match"), std::string::npos) << run.err;
+  // A compression nobody knows: the chunk's compression string, same length.
+  std::string unknown = whole;
+  const size_t at = unknown.find("zstd");
+  ASSERT_NE(at, std::string::npos);
+  unknown.replace(at, 4, "zstx");
+  std::ofstream(Path("unknown.mcap"), std::ios::binary) << unknown;
+  run = Cairn("build-map " + Path("unknown.mcap") + " --out " + Path("u.bt") + " --quiet");
+  EXPECT_EQ(run.code, 1) << run.err;
+  EXPECT_NE(run.err.find("chunk compression 'zstx' is not supported"), std::string::npos) << run.err;
+}
+
+// The CDR decoder checks a sequence's length against the bytes left before allocating it.
+TEST_F(McapBag, AnAbsurdCdrLengthIsRefusedNotAllocated) {
+  std::string cloud;
+  ASSERT_TRUE(detail::ScanMcap(Path("scans_none_flat.mcap"), [&](const detail::McapChannel& c, const detail::McapSchema*,
+                                                                  const detail::McapMessage& m) {
+                if (c.topic == "/points" && cloud.empty()) cloud.assign(reinterpret_cast<const char*>(m.data), m.size);
+                return Status();
+              }).ok());
+  ASSERT_FALSE(cloud.empty());
+  auto good = detail::DecodeRos2PointCloud2(reinterpret_cast<const uint8_t*>(cloud.data()), cloud.size());
+  ASSERT_TRUE(good) << good.message();
+  ASSERT_EQ(good->bytes.size(), 1500u * 12);
+  // row_step (18000, little-endian), then the data's length (18000 too), then the data: the
+  // length made 0xfffffff0.
+  const uint32_t n = 18000;
+  const std::string twice = std::string(reinterpret_cast<const char*>(&n), 4) + std::string(reinterpret_cast<const char*>(&n), 4);
+  const size_t at = cloud.find(twice);
+  ASSERT_NE(at, std::string::npos);
+  std::string absurd = cloud;
+  const uint32_t huge = 0xfffffff0u;
+  std::memcpy(&absurd[at + 4], &huge, 4);
+  auto bad = detail::DecodeRos2PointCloud2(reinterpret_cast<const uint8_t*>(absurd.data()), absurd.size());
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.message().find("data declares 4294967280 elements"), std::string::npos) << bad.message();
+  auto cut = detail::DecodeRos2PointCloud2(reinterpret_cast<const uint8_t*>(cloud.data()), cloud.size() / 2);
+  EXPECT_FALSE(cut);
+}
+
+}  // namespace
+}  // namespace cairn::bags
