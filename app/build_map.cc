@@ -42,7 +42,9 @@ void SetCloudFilter(CloudFilter filter) { g_cloud_filter = filter; }
 bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k > 0; }
 void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
 void SetBagBuild(BagBuild build) { g_bag_build = build; }
-bool IsBagPath(const std::string& path) { return EndsWith(path, ".bag") || EndsWith(path, ".mcap"); }
+bool IsBagPath(const std::string& path) {
+  return EndsWith(path, ".bag") || EndsWith(path, ".mcap") || EndsWith(path, ".db3");
+}
 double CombinedMaxRange(double sample, double option) {
   if (option <= 0) return sample;
   return sample > 0 ? std::min(sample, option) : option;

@@ -44,7 +44,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   auto report = bags::ReadBags(a.inputs, options, sink);
   if (!a.quiet && samples >= 100) std::fprintf(stderr, "\n");
   if (!report) return report.error();
-  (*r)["kind"] = bags::IsMcapPath(a.inputs.front()) ? "ros2_mcap" : "ros1_bag";
+  (*r)["kind"] = bags::IsMcapPath(a.inputs.front()) ? "ros2_mcap" : bags::IsDb3Path(a.inputs.front()) ? "ros2_sqlite" : "ros1_bag";
   (*r)["messages"] = report->messages;
   nlohmann::json others = nlohmann::json::object();
   for (const auto& [topic, type] : report->other_topics) others[topic] = type;

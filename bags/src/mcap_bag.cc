@@ -6,11 +6,15 @@
 
 #include "cairn/bags/ros1_bag.h"
 #include "cairn/geometry/polygon.h"  // FullPrecision
+#include "db3_reader.h"
 #include "mcap_reader.h"
 #include "placement.h"
 #include "ros2_messages.h"
 
 namespace cairn::bags {
+
+bool IsDb3Path(const std::string& path);
+
 namespace {
 
 constexpr const char* kPointCloud2 = "sensor_msgs/msg/PointCloud2";
@@ -18,7 +22,32 @@ constexpr const char* kLaserScan = "sensor_msgs/msg/LaserScan";
 constexpr const char* kTfMessage = "tf2_msgs/msg/TFMessage";
 
 bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
-std::string TypeOf(const detail::McapSchema* schema) { return schema ? schema->name : std::string("(no schema)"); }
+
+// One message of a ROS 2 bag, whatever its storage (MCAP, SQLite).
+struct Ros2Message {
+  const std::string& topic;
+  const std::string& type;      // e.g. sensor_msgs/msg/PointCloud2
+  const std::string& encoding;  // cdr
+  const uint8_t* data;
+  size_t size;
+  uint64_t log_time;  // [ns]
+};
+using Ros2Visitor = std::function<Status(const Ros2Message&)>;
+
+Status ForEachMcapMessage(const std::string& path, const Ros2Visitor& visit) {
+  static const std::string kNoSchema = "(no schema)";
+  return detail::ScanMcap(path, [&](const detail::McapChannel& c, const detail::McapSchema* schema,
+                                    const detail::McapMessage& m) {
+    return visit({c.topic, schema ? schema->name : kNoSchema, c.message_encoding, m.data, m.size, m.log_time});
+  });
+}
+
+Status ForEachMessage(const std::string& path, const Ros2Visitor& visit) {
+  if (IsDb3Path(path)) return detail::ForEachDb3Message(path, [&](const detail::Db3Message& m) {
+      return visit({m.topic, m.type, m.encoding, m.data, m.size, m.log_time});
+    });
+  return ForEachMcapMessage(path, visit);
+}
 
 // Pass 1: the topics, their types and counts, and every transform.
 struct Survey {
@@ -31,14 +60,13 @@ struct Survey {
 };
 
 Status SurveyFile(const std::string& path, Survey* s) {
-  return detail::ScanMcap(path, [&](const detail::McapChannel& c, const detail::McapSchema* schema,
-                                    const detail::McapMessage& m) -> Status {
+  return ForEachMessage(path, [&](const Ros2Message& m) -> Status {
     ++s->messages;
     s->first = std::min(s->first, m.log_time), s->last = std::max(s->last, m.log_time);
-    s->types[c.topic] = TypeOf(schema);
-    ++s->counts[c.topic];
-    const bool is_static = c.topic == "/tf_static";
-    if ((c.topic == "/tf" || is_static) && schema && schema->name == kTfMessage && c.message_encoding == "cdr") {
+    s->types[m.topic] = m.type;
+    ++s->counts[m.topic];
+    const bool is_static = m.topic == "/tf_static";
+    if ((m.topic == "/tf" || is_static) && m.type == kTfMessage && m.encoding == "cdr") {
       auto tf = detail::DecodeRos2TfMessage(m.data, m.size);
       if (!tf) {
         ++s->tf_refused[tf.message()];
@@ -51,11 +79,11 @@ Status SurveyFile(const std::string& path, Survey* s) {
 }
 
 // One sensor message into the map, or the reason it was skipped.
-Status Sample(const detail::McapChannel& c, const detail::McapMessage& m, const tf2::BufferCore& tf,
-              const std::string& W, const BagOptions& options, TopicReport* r, const ScanSink& sink) {
+Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string& W, const BagOptions& options,
+              TopicReport* r, const ScanSink& sink) {
   ++r->messages;
-  if (c.message_encoding != "cdr") {
-    ++r->skipped["message encoding '" + c.message_encoding + "' (only cdr is read)"];
+  if (m.encoding != "cdr") {
+    ++r->skipped["message encoding '" + m.encoding + "' (only cdr is read)"];
     return Status();
   }
   std::string frame;
@@ -84,13 +112,16 @@ Status Sample(const detail::McapChannel& c, const detail::McapMessage& m, const 
     stamp = ros::Time(static_cast<uint32_t>(msg->header.sec), msg->header.nanosec);
   }
   if (Status h = detail::CheckHeader(stamp, &frame); !h.ok()) return ++r->skipped[h.message()], Status();
-  return detail::Place(tf, W, options.tf_tolerance, c.topic, frame, stamp, p_S, max_range, r, sink);
+  return detail::Place(tf, W, options.tf_tolerance, m.topic, frame, stamp, p_S, max_range, r, sink);
 }
 
 }  // namespace
 
 bool IsMcapPath(const std::string& path) {
   return path.size() > 5 && path.compare(path.size() - 5, 5, ".mcap") == 0;
+}
+bool IsDb3Path(const std::string& path) {
+  return path.size() > 4 && path.compare(path.size() - 4, 4, ".db3") == 0;
 }
 
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
@@ -124,21 +155,21 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
   const std::string W = detail::ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
   report.fixed_frame = W;
   for (const auto& path : paths)
-    CAIRN_RETURN_IF_ERROR(detail::ScanMcap(
-        path, [&](const detail::McapChannel& c, const detail::McapSchema*, const detail::McapMessage& m) -> Status {
-          if (!chosen.count(c.topic)) return Status();
-          return Sample(c, m, tf, W, options, &report.topics[c.topic], sink);
-        }));
+    CAIRN_RETURN_IF_ERROR(ForEachMessage(path, [&](const Ros2Message& m) -> Status {
+      if (!chosen.count(m.topic)) return Status();
+      return Sample(m, tf, W, options, &report.topics[m.topic], sink);
+    }));
   return report;
 }
 
 Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
   const auto ros1 = std::count_if(paths.begin(), paths.end(), IsRos1BagPath);
-  const auto mcap = std::count_if(paths.begin(), paths.end(), IsMcapPath);
+  const auto mcap = std::count_if(paths.begin(), paths.end(),
+                                  [](const std::string& p) { return IsMcapPath(p) || IsDb3Path(p); });
   const auto n = static_cast<long>(paths.size());
   if (ros1 == n) return ReadRos1Bags(paths, options, sink);
   if (mcap == n) return ReadMcapBags(paths, options, sink);
-  return Error{"give ROS 1 bags (.bag) or ROS 2 MCAP files (.mcap), one kind at a time"};
+  return Error{"give ROS 1 bags (.bag) or ROS 2 bag files (.mcap, .db3), one kind at a time"};
 }
 
 }  // namespace cairn::bags

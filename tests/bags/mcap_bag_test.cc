@@ -1,7 +1,9 @@
-// ROS 2 bags in MCAP written by Foxglove's own writer (@mcap/core, @foxglove/rosmsg2-serialization,
-// installed by this test into its own folder at pinned versions; write_ros2_mcap.mjs) from the
-// same messages as ROS's writer put in scans.bag: every variant (chunked with no compression, zstd
-// or lz4, and unchunked) gives the ROS 1 bag's map byte for byte. Damaged files are clear errors.
+// ROS 2 bags written by other people's writers from the same messages as ROS's writer put in
+// scans.bag: MCAP by Foxglove's @mcap/core with @foxglove/rosmsg2-serialization (installed by this
+// test into its own folder at pinned versions; write_ros2_mcap.mjs), chunked with no compression,
+// zstd or lz4, and unchunked; SQLite (.db3, rosbag2's schema) by Python's sqlite3 with the same
+// CDR bytes (write_ros2_db3.py). Every one gives the ROS 1 bag's map byte for byte. Damaged files
+// are clear errors.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -24,7 +26,7 @@ namespace fs = std::filesystem;
 constexpr const char* kPackages =
     "@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 "
     "lz4js@0.2.0";
-const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap"};
+const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap", "scans.db3"};
 
 class McapBag : public ::testing::Test {
  protected:
@@ -37,8 +39,9 @@ class McapBag : public ::testing::Test {
     const std::string log = " >> " + *dir_ + "/writers.log 2>&1";
     std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + *dir_ + log + " && cd " + npm +
                       " && npm install --no-audit --no-fund --no-save " + kPackages + log;
-    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no"})
+    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr"})
       cmd += " && node write_ros2_mcap.mjs " + *dir_ + " " + c + log;
+    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + log;
     written_ = std::system(cmd.c_str()) == 0;
   }
   static void TearDownTestSuite() {
@@ -79,7 +82,7 @@ TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
     const Run run = Cairn("build-map " + Path(variant) + " --out " + Path("mcap.bt") + " --quiet");
     ASSERT_EQ(run.code, 0) << variant << ": " << run.err;
     const auto report = nlohmann::json::parse(run.out);
-    EXPECT_EQ(report["kind"], "ros2_mcap");
+    EXPECT_EQ(report["kind"], std::string(variant).find(".db3") != std::string::npos ? "ros2_sqlite" : "ros2_mcap");
     EXPECT_EQ(report["topics"]["/points"]["type"], "sensor_msgs/msg/PointCloud2");
     EXPECT_EQ(report["topics"]["/points"]["used"], 21) << variant;
     EXPECT_EQ(report["tf_transforms"], 81);
@@ -123,6 +126,19 @@ TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {
   run = Cairn("build-map " + Path("unknown.mcap") + " --out " + Path("u.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
   EXPECT_NE(run.err.find("chunk compression 'zstx' is not supported"), std::string::npos) << run.err;
+}
+
+TEST_F(McapBag, ASqliteFileThatIsNoBagIsAClearError) {
+  std::ofstream(Path("garbage.db3"), std::ios::binary) << "not a database at all";
+  Run run = Cairn("build-map " + Path("garbage.db3") + " --out " + Path("g.bt") + " --quiet");
+  EXPECT_EQ(run.code, 1) << run.err;
+  EXPECT_NE(run.err.find("garbage.db3"), std::string::npos) << run.err;
+  ASSERT_EQ(std::system(("/usr/bin/python3 -c \"import sqlite3; sqlite3.connect('" + Path("other.db3") +
+                         "').execute('CREATE TABLE t(x)')\"").c_str()),
+            0);
+  run = Cairn("build-map " + Path("other.db3") + " --out " + Path("g.bt") + " --quiet");
+  EXPECT_EQ(run.code, 1) << run.err;
+  EXPECT_NE(run.err.find("not a rosbag2 SQLite bag"), std::string::npos) << run.err;
 }
 
 // The CDR decoder checks a sequence's length against the bytes left before allocating it.

@@ -2,6 +2,8 @@
 // (@foxglove/rosmsg2-serialization), never Cairn's: the messages of scans.bag, as
 // write_ros1_bags.py dumped them in scans.json, in the ROS 2 types rosbag2 records.
 //   node write_ros2_mcap.mjs DIR COMPRESSION CHUNKED   (none|zstd|lz4, yes|no) -> DIR/scans_COMPRESSION[_flat].mcap
+//   node write_ros2_mcap.mjs DIR cdr   -> DIR/scans_cdr.json: the same messages' CDR bytes (base64),
+//                                        for write_ros2_db3.py's SQLite bag
 import fs from "node:fs";
 import path from "node:path";
 import { McapWriter } from "@mcap/core";
@@ -55,6 +57,16 @@ class FileWritable {
   close() { fs.closeSync(this.fd); }
 }
 
+if (compression === "cdr") {
+  const scenario = JSON.parse(fs.readFileSync(path.join(dir, "scans.json"), "utf8"));
+  const out = scenario.map(({ topic, time, message }) => ({
+    topic, type: TYPES[topic], time_ns: (BigInt(time.sec) * 1000000000n + BigInt(time.nanosec)).toString(),
+    data: Buffer.from(new MessageWriter(parse(DEFINITIONS[TYPES[topic]], { ros2: true })).writeMessage(ros2(topic, message))).toString("base64"),
+  }));
+  fs.writeFileSync(path.join(dir, "scans_cdr.json"), JSON.stringify(out));
+  console.log(`scans_cdr.json: ${out.length} messages`);
+  process.exit(0);
+}
 await zstd.isLoaded;
 const compressChunk =
   compression === "zstd" ? (data) => ({ compression: "zstd", compressedData: zstd.compress(data, 3) })

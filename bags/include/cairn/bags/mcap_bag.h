@@ -1,6 +1,6 @@
 #pragma once
-// ROS 2 bags in MCAP (the default storage since ROS 2 Iron): a `.mcap` file read to the published
-// specification, its `cdr` messages decoded with Fast CDR, transforms through tf2::BufferCore as
+// ROS 2 bags in MCAP (the default storage since ROS 2 Iron; a `.mcap` file read to the published
+// specification) or SQLite (`.db3`), their `cdr` messages decoded with Fast CDR, transforms through tf2::BufferCore as
 // for ROS 1 bags (ros1_bag.h).
 #include <string>
 #include <vector>
@@ -10,12 +10,15 @@
 namespace cairn::bags {
 
 bool IsMcapPath(const std::string& path);
+/// True for a ROS 2 SQLite bag file (.db3: rosbag2's storage before Iron).
+bool IsDb3Path(const std::string& path);
 
-/// As ReadRos1Bags, for ROS 2 MCAP files; several files are read one after another, in the order
-/// given (a split bag's files are in stamp order).
+/// As ReadRos1Bags, for ROS 2 bag files, MCAP (.mcap) or SQLite (.db3: its topics and messages
+/// tables, in timestamp order); several files are read one after another, in the order given (a
+/// split bag's files are in stamp order).
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
 
-/// ROS 1 bags (.bag) or ROS 2 MCAP files (.mcap), by their names; one kind at a time.
+/// ROS 1 bags (.bag) or ROS 2 bag files (.mcap, .db3), by their names; one kind at a time.
 Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
 
 }  // namespace cairn::bags
