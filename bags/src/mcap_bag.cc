@@ -98,7 +98,7 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
     r->nonfinite_points += cloud->nonfinite;
     p_S = std::move(cloud->p_S);
     frame = msg->header.frame_id;
-    stamp = ros::Time(static_cast<uint32_t>(msg->header.sec), msg->header.nanosec);
+    if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
   } else {
     auto msg = detail::DecodeRos2LaserScan(m.data, m.size);
     if (!msg) return ++r->skipped[msg.message()], Status();
@@ -109,7 +109,7 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
     p_S = std::move(scan->p_S);
     max_range = scan->max_range;
     frame = msg->header.frame_id;
-    stamp = ros::Time(static_cast<uint32_t>(msg->header.sec), msg->header.nanosec);
+    if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
   }
   if (Status h = detail::CheckHeader(stamp, &frame); !h.ok()) return ++r->skipped[h.message()], Status();
   return detail::Place(tf, W, options.tf_tolerance, m.topic, frame, stamp, p_S, max_range, r, sink);
@@ -151,7 +151,7 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
   const double span = survey.last >= survey.first ? double(survey.last - survey.first) * 1e-9 : 0.0;
   tf2::BufferCore tf{detail::CacheFor(span)};
   for (const auto& [t, is_static] : survey.transforms)
-    if (tf.setTransform(t, "bag", is_static)) ++(is_static ? report.tf_static_transforms : report.tf_transforms);
+    if (detail::SetTransform(&tf, t, is_static)) ++(is_static ? report.tf_static_transforms : report.tf_transforms);
   const std::string W = detail::ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
   report.fixed_frame = W;
   for (const auto& path : paths)

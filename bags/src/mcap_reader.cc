@@ -64,7 +64,7 @@ Status Decompress(const State& s, uint64_t offset, const std::string& compressio
   if (compression.empty()) {
     if (n != size) return Bad(s, offset, "an uncompressed chunk of " + std::to_string(n) + " bytes declares " +
                                              std::to_string(size));
-    std::memcpy(out->data(), in, n);
+    if (n > 0) std::memcpy(out->data(), in, n);  // an empty chunk: no pointer to copy from
     return Status();
   }
   if (compression == "zstd") {

@@ -50,7 +50,26 @@ Result<Eigen::Isometry3d> Lookup(const tf2::BufferCore& tf, const std::string& W
     return Error{"no transform " + W + " <- " + S + " (frames not connected)"};
   } catch (const tf2::TransformException&) {
     return Error{"no transform " + W + " <- " + S};
+  } catch (const std::exception& e) {  // ros::Time's range (a hostile stamp)
+    return Error{std::string("no transform at this stamp: ") + e.what()};
   }
+}
+
+bool SetTransform(tf2::BufferCore* tf, const geometry_msgs::TransformStamped& t, bool is_static) {
+  // Not 0 unless static (tf2 would read it as "the newest"). tf2 adds its cache span to stamps:
+  // near the end of ROS time's range ros::Time throws (found by fuzzing), refused here.
+  if (!is_static && t.header.stamp.isZero()) return false;
+  try {
+    return tf->setTransform(t, "bag", is_static);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+bool StampOf(int32_t sec, uint32_t nanosec, ros::Time* stamp) {
+  if (sec < 0 || nanosec >= 1000000000u) return false;
+  *stamp = ros::Time(static_cast<uint32_t>(sec), nanosec);
+  return true;
 }
 
 Status CheckHeader(const ros::Time& stamp, std::string* frame) {

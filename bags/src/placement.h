@@ -25,6 +25,13 @@ std::string ChooseFixedFrame(const BagOptions& options, const tf2::BufferCore& t
 Result<Eigen::Isometry3d> Lookup(const tf2::BufferCore& tf, const std::string& W, const std::string& S,
                                  const ros::Time& stamp, double tolerance);
 
+/// tf2's setTransform, refusing what it would throw on (a stamp whose cache window leaves ROS
+/// time's range: found by fuzzing) as well as what it refuses itself; true if loaded.
+bool SetTransform(tf2::BufferCore* tf, const geometry_msgs::TransformStamped& t, bool is_static);
+
+/// A ROS 2 stamp as ROS 1 time, if it is one (0 <= sec, nanosec < 1e9).
+bool StampOf(int32_t sec, uint32_t nanosec, ros::Time* stamp);
+
 /// A sample's header as placement needs it: a stamp (tf2 reads 0 as "the newest transform") and a
 /// frame (a leading '/', ROS 1's, is dropped).
 Status CheckHeader(const ros::Time& stamp, std::string* frame);

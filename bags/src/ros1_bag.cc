@@ -62,7 +62,7 @@ Status LoadTransforms(const OpenBags& open, tf2::BufferCore* tf, BagReport* repo
     if (!msg) continue;  // another type on /tf: reported with the topics
     for (const auto& t : msg->transforms) {
       // tf2 refuses (and logs) a non-finite or non-unit-norm transform; counted as not loaded.
-      if (!tf->setTransform(t, "bag", is_static)) continue;
+      if (!detail::SetTransform(tf, t, is_static)) continue;
       ++(is_static ? report->tf_static_transforms : report->tf_transforms);
     }
   }

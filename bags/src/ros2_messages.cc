@@ -109,8 +109,10 @@ Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const u
     std::vector<geometry_msgs::TransformStamped> out(n);
     for (auto& t : out) {
       const Ros2Header h = s.Header();
-      t.header.stamp.sec = static_cast<uint32_t>(h.sec);
-      t.header.stamp.nsec = h.nanosec;
+      // Out of ROS 1 time's range: stamp 0, which SetTransform refuses.
+      const bool in_range = h.sec >= 0 && h.nanosec < 1000000000u;
+      t.header.stamp.sec = in_range ? static_cast<uint32_t>(h.sec) : 0;
+      t.header.stamp.nsec = in_range ? h.nanosec : 0;
       t.header.frame_id = h.frame_id;
       s.in.deserialize(t.child_frame_id);
       s.in.deserialize(t.transform.translation.x);

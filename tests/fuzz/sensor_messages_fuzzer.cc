@@ -60,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     s.range_min = in.Get<float>();
     s.range_max = in.Get<float>();
     std::vector<float> ranges(in.n / sizeof(float));
-    std::memcpy(ranges.data(), in.p, ranges.size() * sizeof(float));
+    if (!ranges.empty()) std::memcpy(ranges.data(), in.p, ranges.size() * sizeof(float));
     s.ranges = ranges.data(), s.count = ranges.size();
     auto scan = cairn::bags::DecodeLaserScan(s);
     if (scan) {
