@@ -86,7 +86,12 @@ class Endpoint : public dds::DataReaderListener {
       // reply's related sample identity: another client's reply with the same id is not ours.
       if (info.related_sample_identity.writer_guid() != writer_->guid()) return;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (pending_.count(sample.id()) && !replies_.count(sample.id())) {
+      // ... and by the write it answers: a late second reply to an earlier call that used the
+      // same id (a resend answered twice) is not this call's answer.
+      auto sent = written_.find(sample.id());
+      const bool ours = sent != written_.end() &&
+                        sent->second.count(info.related_sample_identity.sequence_number().to64long()) > 0;
+      if (ours && pending_.count(sample.id()) && !replies_.count(sample.id())) {
         replies_[sample.id()] = sample;
       } else {
         ++unexpected_;  // a second reply to one request, or one that came after its call gave up
@@ -163,8 +168,10 @@ class Endpoint : public dds::DataReaderListener {
     std::string error;
     while (!result) {
       lock.unlock();
-      const bool written = writer_->write(&request);
+      eprosima::fastrtps::rtps::WriteParams params;  // Fast DDS fills in the written sample's identity
+      const bool written = writer_->write(&request, params);
       lock.lock();
+      if (written) written_[id].insert(params.sample_identity().sequence_number().to64long());
       const long news_at_write = news_;
       spdlog::debug("request '{}' written to {} cairnd readers; replies from {} shared and {} own writers", id,
                     request_readers_, shared_writers_, own_writers_);
@@ -187,6 +194,7 @@ class Endpoint : public dds::DataReaderListener {
     if (--pending_[id] == 0) {
       pending_.erase(id);
       replies_.erase(id);
+      written_.erase(id);
     }
     if (!result) return Error{error};
     return *std::move(result);
@@ -215,6 +223,7 @@ class Endpoint : public dds::DataReaderListener {
   std::condition_variable cv_;
   std::map<std::string, int> pending_;
   std::map<std::string, RepIdl> replies_;
+  std::map<std::string, std::set<int64_t>> written_;  // id -> sequence numbers of its calls' writes
 
  public:
   uint64_t unexpected() {
