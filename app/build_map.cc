@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -43,7 +44,9 @@ bool NeedsCloudFilter(const BuildMapArgs& a) { return a.voxel > 0 || a.outlier_k
 void SetMpiBuild(MpiBuild build) { g_mpi_build = build; }
 void SetBagBuild(BagBuild build) { g_bag_build = build; }
 bool IsBagPath(const std::string& path) {
-  return EndsWith(path, ".bag") || EndsWith(path, ".mcap") || EndsWith(path, ".db3");
+  std::error_code ec;  // a rosbag2 bag directory: metadata.yaml and its files
+  return EndsWith(path, ".bag") || EndsWith(path, ".mcap") || EndsWith(path, ".db3") ||
+         std::filesystem::is_regular_file(std::filesystem::path(path) / "metadata.yaml", ec);
 }
 double CombinedMaxRange(double sample, double option) {
   if (option <= 0) return sample;

@@ -44,7 +44,11 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   auto report = bags::ReadBags(a.inputs, options, sink);
   if (!a.quiet && samples >= 100) std::fprintf(stderr, "\n");
   if (!report) return report.error();
-  (*r)["kind"] = bags::IsMcapPath(a.inputs.front()) ? "ros2_mcap" : bags::IsDb3Path(a.inputs.front()) ? "ros2_sqlite" : "ros1_bag";
+  const std::string& first = a.inputs.front();
+  (*r)["kind"] = bags::IsBagDirectoryPath(first) ? "ros2_bag_directory"
+                 : bags::IsMcapPath(first)        ? "ros2_mcap"
+                 : bags::IsDb3Path(first)         ? "ros2_sqlite"
+                                                  : "ros1_bag";
   (*r)["messages"] = report->messages;
   nlohmann::json others = nlohmann::json::object();
   for (const auto& [topic, type] : report->other_topics) others[topic] = type;

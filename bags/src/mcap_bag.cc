@@ -6,6 +6,7 @@
 
 #include "cairn/bags/ros1_bag.h"
 #include "cairn/geometry/polygon.h"  // FullPrecision
+#include "bag_directory.h"
 #include "db3_reader.h"
 #include "mcap_reader.h"
 #include "placement.h"
@@ -123,6 +124,7 @@ bool IsMcapPath(const std::string& path) {
 bool IsDb3Path(const std::string& path) {
   return path.size() > 4 && path.compare(path.size() - 4, 4, ".db3") == 0;
 }
+bool IsBagDirectoryPath(const std::string& path) { return detail::IsBagDirectory(path); }
 
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
   if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
@@ -162,7 +164,18 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
   return report;
 }
 
-Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
+Result<BagReport> ReadBags(const std::vector<std::string>& given, const BagOptions& options, const ScanSink& sink) {
+  // A bag directory stands for its files, in metadata.yaml's order.
+  std::vector<std::string> paths;
+  for (const auto& p : given) {
+    if (!detail::IsBagDirectory(p)) {
+      paths.push_back(p);
+      continue;
+    }
+    auto files = detail::BagDirectoryFiles(p);
+    if (!files) return files.error();
+    paths.insert(paths.end(), files->begin(), files->end());
+  }
   const auto ros1 = std::count_if(paths.begin(), paths.end(), IsRos1BagPath);
   const auto mcap = std::count_if(paths.begin(), paths.end(),
                                   [](const std::string& p) { return IsMcapPath(p) || IsDb3Path(p); });

@@ -2,7 +2,7 @@
 // scans.bag: MCAP by Foxglove's @mcap/core with @foxglove/rosmsg2-serialization (installed by this
 // test into its own folder at pinned versions; write_ros2_mcap.mjs), chunked with no compression,
 // zstd or lz4, and unchunked; SQLite (.db3, rosbag2's schema) by Python's sqlite3 with the same
-// CDR bytes (write_ros2_db3.py). Every one gives the ROS 1 bag's map byte for byte. Damaged files
+// CDR bytes (write_ros2_db3.py), whole and as a split bag directory (metadata.yaml). Every one gives the ROS 1 bag's map byte for byte. Damaged files
 // are clear errors.
 #include <gtest/gtest.h>
 
@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 constexpr const char* kPackages =
     "@mcap/core@2.2.2 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0 @foxglove/wasm-zstd@1.0.1 "
     "lz4js@0.2.0";
-const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap", "scans.db3"};
+const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap", "scans.db3",
+                           "split"};  // a bag directory: metadata.yaml naming two .db3 files
 
 class McapBag : public ::testing::Test {
  protected:
@@ -82,7 +83,8 @@ TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
     const Run run = Cairn("build-map " + Path(variant) + " --out " + Path("mcap.bt") + " --quiet");
     ASSERT_EQ(run.code, 0) << variant << ": " << run.err;
     const auto report = nlohmann::json::parse(run.out);
-    EXPECT_EQ(report["kind"], std::string(variant).find(".db3") != std::string::npos ? "ros2_sqlite" : "ros2_mcap");
+    const std::string v = variant;
+    EXPECT_EQ(report["kind"], v == "split" ? "ros2_bag_directory" : v.find(".db3") != std::string::npos ? "ros2_sqlite" : "ros2_mcap");
     EXPECT_EQ(report["topics"]["/points"]["type"], "sensor_msgs/msg/PointCloud2");
     EXPECT_EQ(report["topics"]["/points"]["used"], 21) << variant;
     EXPECT_EQ(report["tf_transforms"], 81);
@@ -139,6 +141,31 @@ TEST_F(McapBag, ASqliteFileThatIsNoBagIsAClearError) {
   run = Cairn("build-map " + Path("other.db3") + " --out " + Path("g.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
   EXPECT_NE(run.err.find("not a rosbag2 SQLite bag"), std::string::npos) << run.err;
+}
+
+// A bag directory's metadata.yaml naming a file that is missing, a file outside the directory, or
+// files compressed whole: clear errors naming the problem.
+TEST_F(McapBag, ABagDirectoryWithAMissingOrCompressedFileIsAClearError) {
+  const std::string metadata = Slurp(Path("split/metadata.yaml"));
+  const auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    fs::create_directories(Path(name));
+    for (const char* f : {"split_0.db3", "split_1.db3"}) fs::copy_file(Path(std::string("split/") + f), Path(name + "/" + f));
+    std::string text = metadata;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    std::ofstream(Path(name + "/metadata.yaml")) << text;
+    return Cairn("build-map " + Path(name) + " --out " + Path(name + ".bt") + " --quiet");
+  };
+  Run run = variant("missing", "- split_1.db3", "- split_2.db3");
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.err.find("names split_2.db3, which is missing"), std::string::npos) << run.err;
+  run = variant("outside", "- split_1.db3", "- ../scans.db3");
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.err.find("lies outside the bag directory"), std::string::npos) << run.err;
+  run = variant("compressed", "compression_format: \"\"", "compression_format: zstd");
+  EXPECT_EQ(run.code, 1);
+  EXPECT_NE(run.err.find("ros2 bag decompress"), std::string::npos) << run.err;
 }
 
 // The CDR decoder checks a sequence's length against the bytes left before allocating it.

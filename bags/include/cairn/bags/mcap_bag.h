@@ -12,13 +12,16 @@ namespace cairn::bags {
 bool IsMcapPath(const std::string& path);
 /// True for a ROS 2 SQLite bag file (.db3: rosbag2's storage before Iron).
 bool IsDb3Path(const std::string& path);
+/// True for a rosbag2 bag directory (one holding a metadata.yaml).
+bool IsBagDirectoryPath(const std::string& path);
 
 /// As ReadRos1Bags, for ROS 2 bag files, MCAP (.mcap) or SQLite (.db3: its topics and messages
 /// tables, in timestamp order); several files are read one after another, in the order given (a
 /// split bag's files are in stamp order).
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
 
-/// ROS 1 bags (.bag) or ROS 2 bag files (.mcap, .db3), by their names; one kind at a time.
+/// ROS 1 bags (.bag) or ROS 2 bags (.mcap, .db3 files, or a bag directory: metadata.yaml and the
+/// files it names, in its order), by their names; one kind at a time.
 Result<BagReport> ReadBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
 
 }  // namespace cairn::bags
