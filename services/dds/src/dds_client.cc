@@ -88,11 +88,16 @@ class Endpoint : public dds::DataReaderListener {
       std::lock_guard<std::mutex> lock(mutex_);
       // ... and by the write it answers: a late second reply to an earlier call that used the
       // same id (a resend answered twice) is not this call's answer.
+      const int64_t seq = info.related_sample_identity.sequence_number().to64long();
       auto sent = written_.find(sample.id());
-      const bool ours = sent != written_.end() &&
-                        sent->second.count(info.related_sample_identity.sequence_number().to64long()) > 0;
-      if (ours && pending_.count(sample.id()) && !replies_.count(sample.id())) {
-        replies_[sample.id()] = sample;
+      const bool ours = sent != written_.end() && sent->second.count(seq) > 0;
+      if (pending_.count(sample.id()) && !replies_.count(sample.id())) {
+        // A reply can arrive before its Call has recorded the write's number (a fast cairnd on
+        // loopback): kept aside until it has, then taken or dropped.
+        if (ours)
+          replies_[sample.id()] = sample;
+        else
+          early_[sample.id()][seq] = sample;
       } else {
         ++unexpected_;  // a second reply to one request, or one that came after its call gave up
       }
@@ -171,7 +176,16 @@ class Endpoint : public dds::DataReaderListener {
       eprosima::fastrtps::rtps::WriteParams params;  // Fast DDS fills in the written sample's identity
       const bool written = writer_->write(&request, params);
       lock.lock();
-      if (written) written_[id].insert(params.sample_identity().sequence_number().to64long());
+      if (written) {
+        const int64_t seq = params.sample_identity().sequence_number().to64long();
+        written_[id].insert(seq);
+        if (auto e = early_.find(id); e != early_.end()) {
+          if (auto r = e->second.find(seq); r != e->second.end()) {
+            if (!replies_.count(id)) replies_[id] = std::move(r->second);
+            e->second.erase(r);
+          }
+        }
+      }
       const long news_at_write = news_;
       spdlog::debug("request '{}' written to {} cairnd readers; replies from {} shared and {} own writers", id,
                     request_readers_, shared_writers_, own_writers_);
@@ -195,6 +209,10 @@ class Endpoint : public dds::DataReaderListener {
       pending_.erase(id);
       replies_.erase(id);
       written_.erase(id);
+      if (auto e = early_.find(id); e != early_.end()) {
+        unexpected_ += e->second.size();  // answers to no write of this call
+        early_.erase(e);
+      }
     }
     if (!result) return Error{error};
     return *std::move(result);
@@ -224,6 +242,7 @@ class Endpoint : public dds::DataReaderListener {
   std::map<std::string, int> pending_;
   std::map<std::string, RepIdl> replies_;
   std::map<std::string, std::set<int64_t>> written_;  // id -> sequence numbers of its calls' writes
+  std::map<std::string, std::map<int64_t, RepIdl>> early_;  // replies not (yet) matched to a write
 
  public:
   uint64_t unexpected() {

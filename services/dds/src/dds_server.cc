@@ -167,8 +167,9 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         auto answered = std::make_shared<std::atomic<bool>>(false);
         const int deadline_ms = RequestDeadlineMs(sample, options.default_deadline_ms);
         Job job;
-        job.run = [handler, send, sample, received, answered]() mutable {
+        job.run = [handler, send, sample, received, answered, routes]() mutable {
           RepIdl reply = handler(sample, received);
+          routes->SweepIfGone();  // on a worker: a listener thread must not delete writers
           if (!answered->exchange(true)) send(reply);
         };
         job.heavy = HeavyRequest(sample);

@@ -137,6 +137,15 @@ ReplyRoutes::ClientTopic* ReplyRoutes::ClientTopicOf(
   return &(clients_[client] = std::move(made));
 }
 
+void ReplyRoutes::SweepIfGone() {
+  bool sweep;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sweep = gone_;
+  }
+  if (sweep) Sweep();
+}
+
 void ReplyRoutes::Sweep() {
   std::lock_guard<std::mutex> make(make_mutex_);
   retired_

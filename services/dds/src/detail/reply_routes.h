@@ -95,6 +95,10 @@ class ReplyRoutes {
   /// Makes the client's own topic and its writer, if missing.
   void Make(const eprosima::fastrtps::rtps::GuidPrefix_t& client);
 
+  /// Retires the topics of clients whose readers have gone, if any has gone since the last sweep
+  /// (cheap otherwise). Not on a listener thread: it deletes writers.
+  void SweepIfGone();
+
   /// A participant as cairnd names its clients: its GUID prefix as Fast DDS prints it.
   static std::string ClientOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
 
