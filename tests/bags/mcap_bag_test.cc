@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bags/bag_test_support.h"
 #include "cairn/bags/mcap_bag.h"
 #include "mcap_reader.h"
 #include "ros2_messages.h"
@@ -21,6 +22,8 @@ namespace cairn::bags {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::CliRun;
+using testing::Slurp;
 
 // The npm packages, pinned (the writer's versions are part of the test).
 constexpr const char* kPackages =
@@ -52,21 +55,7 @@ class McapBag : public ::testing::Test {
   void SetUp() override { ASSERT_TRUE(written_) << "the test bags could not be written:\n" << Slurp(Path("writers.log")); }
 
   static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  struct Run {
-    int code;
-    std::string out, err;
-  };
-  static Run Cairn(const std::string& args) {
-    const std::string out = Path("cli.out"), err = Path("cli.err");
-    const int status = std::system((std::string(CAIRN_PATH) + " " + args + " > " + out + " 2> " + err).c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), Slurp(out), Slurp(err)};
-  }
+  static CliRun Cairn(const std::string& args) { return testing::Cairn(*dir_, args); }
 
   static std::string* dir_;
   static bool written_;
@@ -75,12 +64,12 @@ std::string* McapBag::dir_ = nullptr;
 bool McapBag::written_ = false;
 
 TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
-  const Run ros1 = Cairn("build-map " + Path("scans.bag") + " --out " + Path("ros1.bt") + " --quiet");
+  const CliRun ros1 = Cairn("build-map " + Path("scans.bag") + " --out " + Path("ros1.bt") + " --quiet");
   ASSERT_EQ(ros1.code, 0) << ros1.err;
   const std::string expected = Slurp(Path("ros1.bt"));
   ASSERT_GT(expected.size(), 1000u);
   for (const char* variant : kVariants) {
-    const Run run = Cairn("build-map " + Path(variant) + " --out " + Path("mcap.bt") + " --quiet");
+    const CliRun run = Cairn("build-map " + Path(variant) + " --out " + Path("mcap.bt") + " --quiet");
     ASSERT_EQ(run.code, 0) << variant << ": " << run.err;
     const auto report = nlohmann::json::parse(run.out);
     const std::string v = variant;
@@ -99,15 +88,15 @@ TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {
   // DataEnd record).
   for (const size_t keep : {size_t{0}, size_t{5}, size_t{8}, size_t{30}, whole.size() / 2}) {
     std::ofstream(Path("cut.mcap"), std::ios::binary) << whole.substr(0, keep);
-    const Run run = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
+    const CliRun run = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
     EXPECT_EQ(run.code, 1) << keep << " bytes: " << run.err;
     EXPECT_NE(run.err.find("cut.mcap"), std::string::npos) << keep << " bytes: " << run.err;
   }
   // Cut inside the summary section or footer: the data section is whole, and so is the map.
   {
     std::ofstream(Path("cut.mcap"), std::ios::binary) << whole.substr(0, whole.size() - 30);
-    const Run cut = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
-    const Run full = Cairn("build-map " + Path("scans_zstd.mcap") + " --out " + Path("full.bt") + " --quiet");
+    const CliRun cut = Cairn("build-map " + Path("cut.mcap") + " --out " + Path("cut.bt") + " --quiet");
+    const CliRun full = Cairn("build-map " + Path("scans_zstd.mcap") + " --out " + Path("full.bt") + " --quiet");
     ASSERT_EQ(cut.code, 0) << cut.err;
     ASSERT_EQ(full.code, 0) << full.err;
     EXPECT_TRUE(Slurp(Path("cut.bt")) == Slurp(Path("full.bt")));
@@ -116,7 +105,7 @@ TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {
   std::string flipped = Slurp(Path("scans_none.mcap"));
   flipped[flipped.size() / 3] = static_cast<char>(flipped[flipped.size() / 3] ^ 0x20);
   std::ofstream(Path("flipped.mcap"), std::ios::binary) << flipped;
-  Run run = Cairn("build-map " + Path("flipped.mcap") + " --out " + Path("f.bt") + " --quiet");
+  CliRun run = Cairn("build-map " + Path("flipped.mcap") + " --out " + Path("f.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
   EXPECT_NE(run.err.find("CRC does not match"), std::string::npos) << run.err;
   // A compression nobody knows: the chunk's compression string, same length.
@@ -132,7 +121,7 @@ TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {
 
 TEST_F(McapBag, ASqliteFileThatIsNoBagIsAClearError) {
   std::ofstream(Path("garbage.db3"), std::ios::binary) << "not a database at all";
-  Run run = Cairn("build-map " + Path("garbage.db3") + " --out " + Path("g.bt") + " --quiet");
+  CliRun run = Cairn("build-map " + Path("garbage.db3") + " --out " + Path("g.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
   EXPECT_NE(run.err.find("garbage.db3"), std::string::npos) << run.err;
   ASSERT_EQ(std::system(("/usr/bin/python3 -c \"import sqlite3; sqlite3.connect('" + Path("other.db3") +
@@ -157,7 +146,7 @@ TEST_F(McapBag, ABagDirectoryWithAMissingOrCompressedFileIsAClearError) {
     std::ofstream(Path(name + "/metadata.yaml")) << text;
     return Cairn("build-map " + Path(name) + " --out " + Path(name + ".bt") + " --quiet");
   };
-  Run run = variant("missing", "- split_1.db3", "- split_2.db3");
+  CliRun run = variant("missing", "- split_1.db3", "- split_2.db3");
   EXPECT_EQ(run.code, 1);
   EXPECT_NE(run.err.find("names split_2.db3, which is missing"), std::string::npos) << run.err;
   run = variant("outside", "- split_1.db3", "- ../scans.db3");

@@ -16,6 +16,7 @@
 #include <random>
 #include <sstream>
 
+#include "bags/bag_test_support.h"
 #include "cairn/bags/ros1_bag.h"
 #include "common/sanitizers.h"
 
@@ -23,6 +24,8 @@ namespace cairn::bags {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::CliRun;
+using testing::Slurp;
 
 class Ros1Bag : public ::testing::Test {
  protected:
@@ -40,22 +43,7 @@ class Ros1Bag : public ::testing::Test {
   void SetUp() override { ASSERT_TRUE(written_) << "python3-rosbag could not write the test bags: " << Slurp(Path("writer.log")); }
 
   static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
-  static std::string Slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-  struct Run {
-    int code;
-    std::string out, err;
-  };
-  // `cairn ARGS` (the front hands bag builds to cairn-tools beside it).
-  static Run Cairn(const std::string& args) {
-    const std::string out = Path("cli.out"), err = Path("cli.err");
-    const int status = std::system((std::string(CAIRN_PATH) + " " + args + " > " + out + " 2> " + err).c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), Slurp(out), Slurp(err)};
-  }
+  static CliRun Cairn(const std::string& args) { return testing::Cairn(*dir_, args); }
   // Every placed sample of `bag`, by topic.
   static Result<BagReport> Read(const std::string& bag, std::map<std::string, std::vector<PlacedScan>>* placed,
                                 BagOptions options = {}) {
@@ -111,7 +99,7 @@ TEST_F(Ros1Bag, AMapFromTheBagMatchesGraph2treeOfTheSameScans) {
   WriteScanGraph(Path("scans.txt"), Path("scans.graph"));
   ASSERT_EQ(std::system(("graph2tree -i " + Path("scans.graph") + " -o " + Path("ref.bt") + " -res 0.1 > /dev/null 2>&1").c_str()), 0)
       << "graph2tree (Debian octomap-tools)";
-  const Run run = Cairn("build-map " + Path("scans.bag") + " --out " + Path("bag.bt") + " --res 0.1 --quiet");
+  const CliRun run = Cairn("build-map " + Path("scans.bag") + " --out " + Path("bag.bt") + " --res 0.1 --quiet");
   ASSERT_EQ(run.code, 0) << run.err;
   const auto report = nlohmann::json::parse(run.out);
   EXPECT_EQ(report["fixed_frame"], "map");
@@ -195,7 +183,7 @@ TEST_F(Ros1Bag, LaserScanBeamsFollowOctoMapMaxRangeSemantics) {
   EXPECT_EQ(report->topics.at("/scan").no_return_beams, 2);
   EXPECT_EQ(report->topics.at("/scan").invalid_beams, 2);
   // In the map: the endpoint occupied; the no-return beam free up to range_max, unknown past it.
-  const Run run = Cairn("build-map " + Path("scan.bag") + " --out " + Path("scan.bt") + " --res 0.05 --quiet");
+  const CliRun run = Cairn("build-map " + Path("scan.bag") + " --out " + Path("scan.bt") + " --res 0.05 --quiet");
   ASSERT_EQ(run.code, 0) << run.err;
   octomap::OcTree tree(0.05);
   ASSERT_TRUE(tree.readBinary(Path("scan.bt")));
@@ -212,15 +200,15 @@ TEST_F(Ros1Bag, LaserScanBeamsFollowOctoMapMaxRangeSemantics) {
 
 TEST_F(Ros1Bag, ABagWithoutSensorTopicsExitsTwoNamingWhatItHolds) {
   fs::remove(Path("chatter.bt"));
-  const Run run = Cairn("build-map " + Path("chatter.bag") + " --out " + Path("chatter.bt"));
+  const CliRun run = Cairn("build-map " + Path("chatter.bag") + " --out " + Path("chatter.bt"));
   EXPECT_EQ(run.code, 2) << run.err;
   EXPECT_NE(run.err.find("/chatter (std_msgs/String)"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(Path("chatter.bt"))) << "nothing is written";
   // A topic asked for by name that the bag lacks, or of another type: refused by name.
-  const Run missing = Cairn("build-map " + Path("scans.bag") + " --topics /nope --out " + Path("x.bt"));
+  const CliRun missing = Cairn("build-map " + Path("scans.bag") + " --topics /nope --out " + Path("x.bt"));
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("no topic /nope"), std::string::npos) << missing.err;
-  const Run wrong = Cairn("build-map " + Path("scans.bag") + " --topics /tf --out " + Path("x.bt"));
+  const CliRun wrong = Cairn("build-map " + Path("scans.bag") + " --topics /tf --out " + Path("x.bt"));
   EXPECT_EQ(wrong.code, 1);
   EXPECT_NE(wrong.err.find("/tf is a tf2_msgs/TFMessage"), std::string::npos) << wrong.err;
 }
@@ -248,10 +236,10 @@ TEST_F(Ros1Bag, BagInfoListsTopicsCountsTimesAndTheTfTree) {
       EXPECT_EQ(e.samples, 81);
     }
   }
-  const Run run = Cairn("bag-info " + Path("scans.bag") + " --json");
+  const CliRun run = Cairn("bag-info " + Path("scans.bag") + " --json");
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_EQ(nlohmann::json::parse(run.out)["topics"]["/points"]["messages"], 21);
-  const Run missing = Cairn("bag-info " + Path("missing.bag"));
+  const CliRun missing = Cairn("bag-info " + Path("missing.bag"));
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.err.find("missing.bag"), std::string::npos) << missing.err;
 }
@@ -261,14 +249,14 @@ TEST_F(Ros1Bag, ATruncatedOrGarbageBagIsAClearErrorNotACrash) {
   for (const size_t keep : {size_t{0}, size_t{12}, size_t{100}, size_t{5000}, whole.size() / 2, whole.size() - 10}) {
     const std::string cut = Path("cut_" + std::to_string(keep) + ".bag");
     std::ofstream(cut, std::ios::binary) << whole.substr(0, keep);
-    const Run run = Cairn("build-map " + cut + " --out " + Path("cut.bt") + " --quiet");
+    const CliRun run = Cairn("build-map " + cut + " --out " + Path("cut.bt") + " --quiet");
     EXPECT_EQ(run.code, 1) << keep << " bytes: " << run.err;
     EXPECT_NE(run.err.find(cut), std::string::npos) << keep << " bytes: the error names the file: " << run.err;
   }
   std::string flipped = whole;
   for (size_t i = 4096; i < flipped.size(); i += 997) flipped[i] = static_cast<char>(flipped[i] ^ 0x5a);
   std::ofstream(Path("flipped.bag"), std::ios::binary) << flipped;
-  const Run run = Cairn("build-map " + Path("flipped.bag") + " --out " + Path("flipped.bt") + " --quiet");
+  const CliRun run = Cairn("build-map " + Path("flipped.bag") + " --out " + Path("flipped.bt") + " --quiet");
   EXPECT_TRUE(run.code == 0 || run.code == 1) << "exit " << run.code << ": " << run.err;
 }
 
@@ -296,7 +284,7 @@ TEST_F(Ros1Bag, ABagThatCrashesRosbagStorageIsAnErrorHereNotACrash) {
         << read.message();
   }
   EXPECT_NE(read.message().find("crashes_rosbag.bag"), std::string::npos) << read.message();
-  const Run run = Cairn("build-map " + Path("crashes_rosbag.bag") + " --out " + Path("c.bt") + " --quiet");
+  const CliRun run = Cairn("build-map " + Path("crashes_rosbag.bag") + " --out " + Path("c.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
   auto info = Ros1BagInfo(Path("crashes_rosbag.bag"));  // reads the index and /tf only
   EXPECT_TRUE(info || info.message().find("crashes_rosbag.bag") != std::string::npos) << info.message();
