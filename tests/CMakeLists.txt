@@ -93,10 +93,11 @@ cairn_tests(geometry polygon obstacle_growth stewart stewart_calibration stewart
 
 set(CAIRN_TEST_LIBS cairn::planning)
 cairn_tests(planning obstacle_map visibility_graph sampling_planner ompl_visibility_graph path_follower interception
-            null_space_avoidance arm_world arm_interception kdl_agreement arm_motion_planner dubins_state_space)
+            null_space_avoidance arm_world arm_interception kdl_agreement arm_motion_planner dubins_state_space
+            ompl_seeding)
 target_link_libraries(arm_motion_planner_test PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(arm_motion_planner_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-foreach(t ompl_visibility_graph_test dubins_state_space_test)
+foreach(t ompl_visibility_graph_test dubins_state_space_test ompl_seeding_test)
   target_include_directories(${t} SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(${t} PRIVATE ${OMPL_LIBRARIES})
 endforeach()

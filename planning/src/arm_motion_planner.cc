@@ -14,6 +14,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cairn/planning/ompl_seeding.h"
 #include "cairn/planning/ompl_setup.h"
 #include "cairn/planning/sampling_planner.h"
 
@@ -221,18 +222,16 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
   if (auto refused = CheckArmPlan(chain, world, q_start, q_goal, o)) return *refused;
   ArmPlanResult r;
   const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
-  OmplTurn turn = TakeOmplTurn(o.planner, o.time_limit);
-  if (!turn.lock.owns_lock()) {
-    r.status = PathStatus::kTimeout;
-    r.message = turn.why;
-    return r;
-  }
-  ompl::msg::noOutputHandler();
-  ompl::RNG::setSeed(o.seed);
-  const auto setup = MakeArmSetup(chain, world, q_start, q_goal, o.clearance, o.default_radius);
+  const auto seeding = OmplSeeding::Make(o.seed);
+  const auto setup = seeding->Construct(
+      [&] { return MakeArmSetup(chain, world, q_start, q_goal, o.clearance, o.default_radius); });
   og::SimpleSetup& ss = *setup;
-  ss.setPlanner(MakeSamplingPlanner(o.planner, ss.getSpaceInformation()));
-  const ob::PlannerStatus status = ss.solve(turn.left);  // the wait for OMPL counted against the limit
+  seeding->Install(ss);
+  seeding->Construct([&] {
+    ss.setPlanner(MakeSamplingPlanner(o.planner, ss.getSpaceInformation()));
+    ss.setup();  // the planner's and simplifier's RNGs, nearest-neighbour structures
+  });
+  const ob::PlannerStatus status = ss.solve(o.time_limit);
   r.planning_time = ss.getLastPlanComputationTime();
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveSolutionPath()) {
     r.status = PathStatus::kTimeout;

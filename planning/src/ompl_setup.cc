@@ -312,24 +312,6 @@ void CheckMotionsBothWays(const ob::SpaceInformationPtr& si, bool both) {
   if (auto curve = std::dynamic_pointer_cast<CurveValidator>(si->getMotionValidator())) curve->set_both_ways(both);
 }
 
-std::timed_mutex& OmplMutex() {
-  static std::timed_mutex m;
-  return m;
-}
-
-OmplTurn TakeOmplTurn(const std::string& planner, double time_limit) {
-  OmplTurn turn;
-  const auto asked = std::chrono::steady_clock::now();
-  turn.lock = std::unique_lock<std::timed_mutex>(OmplMutex(), std::defer_lock);
-  if (!turn.lock.try_lock_for(std::chrono::duration<double>(time_limit))) {
-    turn.why = planner + " did not start within its time_limit: another plan held OMPL (one plan at a time)";
-    return turn;
-  }
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - asked).count();
-  turn.left = std::max(1e-3, time_limit - waited);
-  return turn;
-}
-
 std::unique_ptr<og::SimpleSetup> MakeR2Setup(const ObstacleMap& map, Vec2 start, Vec2 goal) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(2);
   space->setBounds(PlaneBounds(map, start, goal));

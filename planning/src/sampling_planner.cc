@@ -1,5 +1,6 @@
 #include "cairn/planning/sampling_planner.h"
 
+#include "cairn/planning/ompl_seeding.h"
 #include "cairn/planning/ompl_setup.h"
 
 #include <ompl/geometric/PathSimplifier.h>
@@ -12,7 +13,6 @@
 #include <cmath>
 #include <functional>
 #include <map>
-#include <mutex>
 #include <sstream>
 
 namespace cairn::planning {
@@ -55,19 +55,16 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     return r;
   }
   if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
-  OmplTurn turn = TakeOmplTurn(o.planner, o.time_limit);
-  if (!turn.lock.owns_lock()) {
-    r.status = PathStatus::kTimeout;
-    r.message = turn.why;
-    return r;
-  }
-  ompl::msg::noOutputHandler();  // OMPL's console chatter is not Cairn's output
-  ompl::RNG::setSeed(o.seed);
-  const auto setup = MakeSetup(map, start, goal, space);
+  const auto seeding = OmplSeeding::Make(o.seed);
+  const auto setup = seeding->Construct([&] { return MakeSetup(map, start, goal, space); });
   og::SimpleSetup& ss = *setup;
-  ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
-  CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
-  const ob::PlannerStatus status = ss.solve(turn.left);  // the wait for OMPL counted against the limit
+  seeding->Install(ss);
+  seeding->Construct([&] {
+    ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
+    CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
+    ss.setup();  // the planner's and simplifier's RNGs, nearest-neighbour structures
+  });
+  const ob::PlannerStatus status = ss.solve(o.time_limit);
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {
     if (o.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();

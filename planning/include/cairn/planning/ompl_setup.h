@@ -4,7 +4,6 @@
 // OMPL. PlanWithOmpl (sampling_planner.h) is built on these.
 #include <Eigen/Core>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -59,21 +58,6 @@ bool WalksEdgesBothWays(const std::string& planner);
 /// For MakeSetup's curved spaces whose motions are not reversible (Dubins): whether a motion must
 /// be clear both ways. Set it for the planners that WalksEdgesBothWays before they plan.
 void CheckMotionsBothWays(const ompl::base::SpaceInformationPtr& si, bool both);
-
-/// OMPL's RNG seeding and its planners' global state are process-wide: every Cairn call into
-/// OMPL's planners holds this. Callers wait for it no longer than their own time limit
-/// (try_lock_for) and answer TIMEOUT when another plan still holds it.
-std::timed_mutex& OmplMutex();
-
-/// OmplMutex held for one plan of `planner`, waited for at most `time_limit` [s]: owns_lock()
-/// false after that wait (the caller answers TIMEOUT with `why`); else `left` is what remains of
-/// the time limit for OMPL's solve (the wait counts against it; at least 1 ms).
-struct OmplTurn {
-  std::unique_lock<std::timed_mutex> lock;
-  double left = 0;
-  std::string why;
-};
-OmplTurn TakeOmplTurn(const std::string& planner, double time_limit);
 
 /// The least turning radius of a curved space, as a fraction of the problem's extent (the
 /// diagonal of MakeSetup's plane bounds). Curve checks step sqrt(8 R chord): a radius of 1e-300 m
