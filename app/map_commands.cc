@@ -322,6 +322,46 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
   return out;
 }
 
+// The sensor samples' topic names, for messages.
+const char* SampleTopic(services::SampleKind k) {
+  switch (k) {
+    case services::SampleKind::kCloud: return "pointcloud";
+    case services::SampleKind::kSonar: return "ultrasonic";
+    case services::SampleKind::kSkin: return "skin";
+    case services::SampleKind::kCraters: return "craters";
+  }
+  return "?";
+}
+
+// The longest wall-clock wait between two consecutive sensor samples that `cairn play` accepts
+// at a --rate > 0 [s]: a longer step means the input mixes clocks (a sender's clock from 0 beside
+// a wall clock at 1.8e9 s), not a pause in one recording.
+constexpr double kMaxPlayStep = 3600;
+
+// "" when the sensor samples (clouds, sonar, skin: the sender's one clock) step by at most
+// kMaxPlayStep of wall time at `rate` between neighbours, either way; else which two samples do
+// not, and what to do. Crater sets carry cairnd's wall clock and are never waited for.
+std::string CheckPlayStamps(const std::vector<services::SensorSample>& samples, double rate) {
+  if (rate == 0) return "";  // nothing is waited for
+  const services::SensorSample* last = nullptr;
+  int last_index = 0, index = 0;
+  for (const auto& s : samples) {
+    ++index;
+    if (s.kind == services::SampleKind::kCraters) continue;
+    if (last && !(std::abs(s.t - last->t) / rate <= kMaxPlayStep)) {
+      std::ostringstream why;
+      why << "sample " << index << " (" << SampleTopic(s.kind) << ", t = " << geometry::FullPrecision(s.t)
+          << " s) is " << geometry::FullPrecision(s.t - last->t) << " s from sample " << last_index << " ("
+          << SampleTopic(last->kind) << ", t = " << geometry::FullPrecision(last->t)
+          << " s): the sensor stamps are not one clock, or the gap is more than " << kMaxPlayStep
+          << " s of waiting at --rate " << rate << "; --rate 0 plays without waiting";
+      return why.str();
+    }
+    last = &s, last_index = index;
+  }
+  return "";
+}
+
 }  // namespace
 
 int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
@@ -330,6 +370,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   auto samples = PlayableSamples(a);
   if (!samples) return Fail(samples.message());
   if (samples->empty()) return Fail(a.input + " holds no samples to play");
+  if (const std::string why = CheckPlayStamps(*samples, a.rate); !why.empty()) return Fail(why);
   // One client, or one per shard of a sharded world (each sample to the shards its rays touch).
   std::unique_ptr<services::DdsClient> single;
   std::unique_ptr<services::ShardedClient> sharded;

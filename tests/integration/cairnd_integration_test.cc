@@ -1985,6 +1985,55 @@ TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
   std::filesystem::remove_all(bags);
 }
 
+// ---- "Hostile input, second round", item 5: a log whose sensor stamps mix clocks
+
+// Written to a .cairnlog with `t` replacing each sample's stamp (a crater set where `t` is NaN).
+std::string WriteStampedLog(const std::string& path, const std::vector<double>& stamps) {
+  std::filesystem::remove(path);
+  auto w = SensorLogWriter::Open(path);
+  if (!w) return w.message();
+  auto stream = MapStream(static_cast<int>(stamps.size()));
+  for (size_t i = 0; i < stamps.size(); ++i) {
+    SensorSample s = stream[i].second;
+    s.seq = i + 1;
+    s.t = stamps[i];
+    if (std::isnan(stamps[i])) {
+      s = SensorSample{};
+      s.seq = i + 1;
+      s.t = 1.8e9;  // cairnd's wall clock, as its data-dir log writes crater sets
+      s.kind = SampleKind::kCraters;
+      s.craters.craters = {{{10, 10}, {11, 10}, {11, 11}, {10, 11}}};
+      s.craters.version = 1;
+    }
+    if (auto st = w->Append(s, false); !st.ok()) return st.message();
+  }
+  return "";
+}
+
+// At --rate 1, a sensor sample at a wall-clock stamp after others at 0-1 s would be waited for
+// 57 years: it is refused before anything is sent, naming both samples (no cairnd runs here; a
+// log that passed would fail later with "no cairnd is reading"). A crater set's wall-clock stamp
+// is not paced, and --rate 0 waits for nothing: both get past the check.
+TEST_F(CairndTest, PlayRefusesSensorStampsOfTwoClocks) {
+  const std::string dir = FreshDataDir("play_clocks");
+  std::filesystem::create_directories(dir);
+  const std::string mixed = dir + "/mixed.cairnlog", craters = dir + "/craters.cairnlog";
+  ASSERT_EQ(WriteStampedLog(mixed, {0, 0.5, 1.8e9, 1.5}), "");
+  ASSERT_EQ(WriteStampedLog(craters, {0, std::nan(""), 0.5, 1}), "");
+  const std::string args = " --ack-timeout 0.5 --domain " + std::to_string(TestDomain());
+  auto [code, out] = RunCli("play " + mixed + args);
+  EXPECT_EQ(code, 1) << out;
+  EXPECT_NE(out.find("sample 3 (pointcloud, t = 1800000000 s)"), std::string::npos) << out;
+  EXPECT_NE(out.find("from sample 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("not one clock"), std::string::npos) << out;
+  for (const std::string& passes : {"play " + mixed + " --rate 0", "play " + craters}) {
+    auto [c, o] = RunCli(passes + args);
+    EXPECT_EQ(c, 1) << passes << ": " << o;
+    EXPECT_NE(o.find("no cairnd is reading"), std::string::npos) << passes << ": " << o;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // ---- "First contact": cairn play
 
 // The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same
