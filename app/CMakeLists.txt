@@ -1,12 +1,12 @@
 # Offline map building in one process: OctoMap and the sensor log, no DDS, PCL, MPI, OMPL or CGAL,
 # so that the `cairn` front that runs it loads in milliseconds.
 add_library(cairn_app_build_map STATIC build_map.cc tile_index.cc)
-target_link_libraries(cairn_app_build_map PRIVATE cairn::world CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(cairn_app_build_map PRIVATE cairn::world cairn_bags_messages CLI11::CLI11 nlohmann_json::nlohmann_json
   ${OCTOMAP_LIBRARIES} cairn_warnings)
 target_include_directories(cairn_app_build_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # build-map --mpi and map-merge (cairn-tools only).
 add_library(cairn_app_build_map_bags STATIC build_map_bags.cc)
-target_link_libraries(cairn_app_build_map_bags PRIVATE cairn_app_build_map cairn::bags cairn::perception nlohmann_json::nlohmann_json cairn_warnings)
+target_link_libraries(cairn_app_build_map_bags PRIVATE cairn_app_build_map cairn::world cairn::bags cairn::perception nlohmann_json::nlohmann_json cairn_warnings)
 
 add_library(cairn_app_build_map_mpi STATIC build_map_mpi.cc)
 target_link_libraries(cairn_app_build_map_mpi PRIVATE cairn_app_build_map cairn::world nlohmann_json::nlohmann_json

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cairn/bags/bag.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/services/map_service.h"
@@ -52,16 +53,34 @@ double CombinedMaxRange(double sample, double option) {
   if (option <= 0) return sample;
   return sample > 0 ? std::min(sample, option) : option;
 }
+services::SensorSample BagSample(const bags::PlacedScan& p, double max_range_option) {
+  services::SensorSample s;
+  s.t = p.stamp;
+  const double max_range = CombinedMaxRange(p.max_range, max_range_option);
+  if (p.cone) {
+    s.kind = services::SampleKind::kSonar;
+    s.sonar.reading = {p.p_WS_W, p.cone->axis_W, std::min(p.cone->range, max_range)};
+    s.sonar.model.max_range = max_range;
+    s.sonar.model.half_angle = p.cone->half_angle;
+    return s;
+  }
+  s.kind = services::SampleKind::kCloud;
+  s.cloud.origin = p.p_WS_W;
+  s.cloud.max_range = max_range;
+  s.cloud.points.reserve(p.p_W.size());
+  for (const auto& q : p.p_W) s.cloud.points.push_back(q.cast<float>());
+  return s;
+}
 bool HasBagInputs(const BuildMapArgs& a) { return std::any_of(a.inputs.begin(), a.inputs.end(), IsBagPath); }
 
 CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   auto* bm = app.add_subcommand("build-map",
                                 "build an OctoMap offline from Cairn sensor logs (.cairnlog), OctoMap "
                                 "ScanGraphs (.graph) or point clouds (.pcd .ply .xyz .txt .dat, .bz2), in the "
-                                "order given, or from ROS bags (ROS 1 .bag, ROS 2 .mcap: PointCloud2 and LaserScan "
-                                "placed by /tf and /tf_static, docs/ros.md); --mpi under mpirun splits the work across ranks");
+                                "order given, or from ROS bags (ROS 1 .bag, ROS 2 .mcap, .db3 or bag directory: "
+                                "PointCloud2, LaserScan and Range placed by /tf and /tf_static, docs/ros.md); --mpi under mpirun splits the work across ranks");
   bm->add_option("inputs", a->inputs, "logs, graphs, point clouds or bags")->required();
-  bm->add_option("--topics", a->topics, "bags: the topics to read (default: every PointCloud2 and LaserScan topic)")
+  bm->add_option("--topics", a->topics, "bags: the topics to read (default: every PointCloud2, LaserScan and Range topic)")
       ->delimiter(',');
   bm->add_option("--fixed-frame", a->fixed_frame, "bags: the map's frame (default: map if the TF tree has it, else odom)");
   bm->add_option("--tf-tolerance", a->tf_tolerance,

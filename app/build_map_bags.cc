@@ -10,6 +10,7 @@
 #include "report.h"
 #include "cairn/bags/mcap_bag.h"
 #include "cairn/bags/ros1_bag.h"
+#include "cairn/services/sensor_log.h"
 
 namespace cairn::app {
 namespace {
@@ -29,16 +30,21 @@ nlohmann::json TopicJson(const bags::TopicReport& t) {
 }  // namespace
 
 // The bags' samples into the map, one at a time; *status becomes kExitNothingToRead when they
-// hold no PointCloud2 or LaserScan topic (nothing is written then).
+// hold no PointCloud2, LaserScan or Range topic (nothing is written then).
 Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohmann::json* r, int* status) {
   bags::BagOptions options;
   options.topics = a.topics;
   options.fixed_frame = a.fixed_frame;
   options.tf_tolerance = a.tf_tolerance;
   int64_t samples = 0;
-  auto sink = [&](const bags::PlacedScan& s) {
+  auto sink = [&](const bags::PlacedScan& s) -> Status {
     const double max_range = CombinedMaxRange(s.max_range, a.max_range);
     if (!a.quiet && ++samples % 100 == 0) std::fprintf(stderr, "\r%lld samples", static_cast<long long>(samples));
+    if (s.cone) {  // a Range reading: the ultrasonic cone, as cairnd applies a sonar sample
+      const services::SensorSample sonar = BagSample(s, a.max_range);
+      CAIRN_RETURN_IF_ERROR(services::ValidateSample(sonar, map->resolution()));
+      return services::TryApplySample(sonar, map);
+    }
     return map->InsertPointCloud(s.p_W, s.p_WS_W, max_range, !a.plain);
   };
   auto report = bags::ReadBags(a.inputs, options, sink);
@@ -57,7 +63,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
     std::string held;
     for (const auto& [topic, type] : report->other_topics) held += (held.empty() ? "" : ", ") + topic + " (" + type + ")";
     *status = kExitNothingToRead;
-    return Error{"the bags hold no sensor_msgs/PointCloud2 or LaserScan topic; they hold: " +
+    return Error{"the bags hold no sensor_msgs/PointCloud2, LaserScan or Range topic; they hold: " +
                  (held.empty() ? std::string("no other topic") : held)};
   }
   (*r)["fixed_frame"] = report->fixed_frame;

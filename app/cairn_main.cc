@@ -239,7 +239,7 @@ int Main(int argc, char** argv) {
   cairn::app::PlayArgs play;
   cairn::app::DdsFlags play_dds;
   auto* pl = app.add_subcommand("play", "publish a sensor log, ScanGraph or point cloud onto cairn/sensors/* and count the acknowledgements");
-  pl->add_option("input", play.input, "sensor log (.cairnlog), OctoMap ScanGraph (.graph), point cloud (.pcd .ply .xyz .txt .dat, .bz2) or ROS 1 bag (.bag: PointCloud2 and LaserScan placed by /tf, stamped as recorded)")->required();
+  pl->add_option("input", play.input, "sensor log (.cairnlog), OctoMap ScanGraph (.graph), point cloud (.pcd .ply .xyz .txt .dat, .bz2) or ROS bag (.bag, .mcap, .db3, bag directory: PointCloud2, LaserScan and Range placed by /tf, stamped as recorded)")->required();
   pl->add_option("--rate", play.rate, "time scale of the recorded stamps (2: twice as fast; 0: as fast as acknowledged)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
   pl->add_flag("--loop", play.loop, "start over at the end, until SIGINT/SIGTERM");

@@ -296,12 +296,11 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
   };
   if (IsBagPath(a.input)) {  // every sample placed by the bag's TF, stamped as recorded
     auto read = bags::ReadBags({a.input}, bags::BagOptions{}, [&](const bags::PlacedScan& p) {
-      cloud(p.p_W, p.p_WS_W, p.stamp);
-      out.back().cloud.max_range = CombinedMaxRange(p.max_range, a.max_range);
+      out.push_back(BagSample(p, a.max_range));
       return Status();
     });
     if (!read) return read.error();
-    if (read->topics.empty()) return Error{a.input + " holds no sensor_msgs/PointCloud2 or LaserScan topic"};
+    if (read->topics.empty()) return Error{a.input + " holds no sensor_msgs/PointCloud2, LaserScan or Range topic"};
     for (const auto& [topic, t] : read->topics)
       for (const auto& [why, n] : t.skipped) std::cerr << "cairn: " << topic << ": " << n << " message(s) skipped: " << why << "\n";
     return out;

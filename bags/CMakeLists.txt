@@ -2,7 +2,7 @@
 # (point_cloud2, laser_scan) knows no ROS library; the ROS 1 reader uses Debian's rosbag_storage
 # and tf2, whose headers sit in per-package folders (pluginlib, class_loader, rcpputils, ...).
 cairn_module(cairn_bags_messages
-  SOURCES src/point_cloud2.cc src/laser_scan.cc
+  SOURCES src/point_cloud2.cc src/laser_scan.cc src/range.cc
   PUBLIC cairn::geometry)
 set(CAIRN_ROS1_INCLUDES /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils
     /usr/include/rcutils /usr/include/ament_index_cpp /usr/include/tinyxml2 CACHE INTERNAL "ROS 1 header folders")

@@ -122,6 +122,11 @@ void WriteScan(Writer& w, const PlacedScan& s) {
   w.F64(s.max_range);
   w.U64(s.p_W.size());
   w.Raw(s.p_W.data(), s.p_W.size() * sizeof(Eigen::Vector3d));
+  w.U64(s.cone ? 1 : 0);
+  if (s.cone) {
+    for (int i = 0; i < 3; ++i) w.F64(s.cone->axis_W[i]);
+    w.F64(s.cone->range), w.F64(s.cone->half_angle), w.U64(s.cone->no_detection ? 1 : 0);
+  }
 }
 
 bool ReadScan(Reader& r, PlacedScan* s) {
@@ -131,7 +136,18 @@ bool ReadScan(Reader& r, PlacedScan* s) {
     if (!r.F64(&s->p_WS_W[i])) return false;
   if (!r.F64(&s->max_range) || !r.Count(&n)) return false;
   s->p_W.resize(n);
-  return r.Raw(s->p_W.data(), n * sizeof(Eigen::Vector3d));
+  if (!r.Raw(s->p_W.data(), n * sizeof(Eigen::Vector3d))) return false;
+  uint64_t has_cone, no_detection;
+  if (!r.U64(&has_cone) || has_cone > 1) return false;
+  s->cone.reset();
+  if (has_cone == 0) return true;
+  PlacedCone c;
+  for (int i = 0; i < 3; ++i)
+    if (!r.F64(&c.axis_W[i])) return false;
+  if (!r.F64(&c.range) || !r.F64(&c.half_angle) || !r.U64(&no_detection) || no_detection > 1) return false;
+  c.no_detection = no_detection == 1;
+  s->cone = c;
+  return true;
 }
 
 void WriteInfo(Writer& w, const BagInfo& info) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "cairn/bags/ros1_bag.h"
@@ -20,9 +21,10 @@ namespace {
 
 constexpr const char* kPointCloud2 = "sensor_msgs/msg/PointCloud2";
 constexpr const char* kLaserScan = "sensor_msgs/msg/LaserScan";
+constexpr const char* kRange = "sensor_msgs/msg/Range";
 constexpr const char* kTfMessage = "tf2_msgs/msg/TFMessage";
 
-bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
+bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan || type == kRange; }
 
 // One message of a ROS 2 bag, whatever its storage (MCAP, SQLite).
 struct Ros2Message {
@@ -91,6 +93,7 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
   ros::Time stamp;
   std::vector<Eigen::Vector3d> p_S;
   double max_range = -1;
+  std::optional<DecodedRange> cone;
   if (r->type == kPointCloud2) {
     auto msg = detail::DecodeRos2PointCloud2(m.data, m.size);
     if (!msg) return ++r->skipped[msg.message()], Status();
@@ -98,6 +101,14 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
     if (!cloud) return ++r->skipped[cloud.message()], Status();
     r->nonfinite_points += cloud->nonfinite;
     p_S = std::move(cloud->p_S);
+    frame = msg->header.frame_id;
+    if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
+  } else if (r->type == kRange) {
+    auto msg = detail::DecodeRos2Range(m.data, m.size);
+    if (!msg) return ++r->skipped[msg.message()], Status();
+    auto decoded = DecodeRange(msg->view);
+    if (!decoded) return ++r->skipped[decoded.message()], Status();
+    cone = *decoded;
     frame = msg->header.frame_id;
     if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
   } else {
@@ -113,7 +124,8 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
     if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
   }
   if (Status h = detail::CheckHeader(stamp, &frame); !h.ok()) return ++r->skipped[h.message()], Status();
-  return detail::Place(tf, W, options.tf_tolerance, m.topic, frame, stamp, p_S, max_range, r, sink);
+  return detail::Place(tf, W, options.tf_tolerance, m.topic, frame, stamp, p_S, max_range, r, sink,
+                       cone ? &*cone : nullptr);
 }
 
 }  // namespace
@@ -138,8 +150,8 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
     auto it = survey.types.find(topic);
     if (it == survey.types.end()) return Error{"--topics: the bags have no topic " + topic};
     if (!Readable(it->second))
-      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + " and " + kLaserScan +
-                   " topics are read"};
+      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + ", " + kLaserScan +
+                   " and " + kRange + " topics are read"};
     chosen.insert(topic);
   }
   for (const auto& [topic, type] : survey.types) {

@@ -81,7 +81,7 @@ Status CheckHeader(const ros::Time& stamp, std::string* frame) {
 
 Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, const std::string& topic,
              const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
-             double max_range, TopicReport* r, const ScanSink& sink) {
+             double max_range, TopicReport* r, const ScanSink& sink, const DecodedRange* cone) {
   auto X_WS = Lookup(tf, W, S, stamp, tolerance);
   if (!X_WS) {
     ++r->skipped[X_WS.message()];
@@ -94,6 +94,11 @@ Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, 
   placed.max_range = max_range;
   placed.p_W.reserve(p_S.size());
   for (const auto& p : p_S) placed.p_W.push_back(*X_WS * p);
+  if (cone) {
+    placed.max_range = cone->max_range;
+    placed.cone = PlacedCone{X_WS->linear() * Eigen::Vector3d::UnitX(), cone->range, cone->half_angle, cone->no_detection};
+    r->no_return_beams += cone->no_detection ? 1 : 0;
+  }
   CAIRN_RETURN_IF_ERROR(sink(placed));
   if (r->used == 0) r->first_stamp = placed.stamp;
   r->last_stamp = placed.stamp;

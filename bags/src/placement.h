@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cairn/bags/bag.h"
+#include "cairn/bags/range.h"
 
 namespace cairn::bags::detail {
 
@@ -36,10 +37,10 @@ bool StampOf(int32_t sec, uint32_t nanosec, ros::Time* stamp);
 /// frame (a leading '/', ROS 1's, is dropped).
 Status CheckHeader(const ros::Time& stamp, std::string* frame);
 
-/// Places one sample (points in its frame S) in W and hands it to `sink`; a sample that cannot be
-/// placed is counted in r->skipped with its reason.
+/// Places one sample (points in its frame S, or a Range cone along S's +x axis) in W and hands it
+/// to `sink`; a sample that cannot be placed is counted in r->skipped with its reason.
 Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, const std::string& topic,
              const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
-             double max_range, TopicReport* r, const ScanSink& sink);
+             double max_range, TopicReport* r, const ScanSink& sink, const DecodedRange* cone = nullptr);
 
 }  // namespace cairn::bags::detail

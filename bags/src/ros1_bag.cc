@@ -4,6 +4,7 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/Range.h>
 #include <tf2/buffer_core.h>
 #include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
@@ -11,10 +12,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
+#include "cairn/bags/range.h"
 #include "cairn/geometry/polygon.h"  // FullPrecision
 #include "placement.h"
 
@@ -23,8 +26,9 @@ namespace {
 
 constexpr const char* kPointCloud2 = "sensor_msgs/PointCloud2";
 constexpr const char* kLaserScan = "sensor_msgs/LaserScan";
+constexpr const char* kRange = "sensor_msgs/Range";
 
-bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan; }
+bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan || type == kRange; }
 
 // The bags open at once (a View reads them merged, in record-time order).
 struct OpenBags {
@@ -75,6 +79,7 @@ struct SensorSample {
   ros::Time stamp;
   std::vector<Eigen::Vector3d> p_S;
   double max_range = -1;
+  std::optional<DecodedRange> cone;  // a Range reading
 };
 
 Result<SensorSample> Decode(const rosbag::MessageInstance& m, TopicReport* r) {
@@ -91,6 +96,13 @@ Result<SensorSample> Decode(const rosbag::MessageInstance& m, TopicReport* r) {
     if (!cloud) return cloud.error();
     r->nonfinite_points += cloud->nonfinite;
     s.p_S = std::move(cloud->p_S);
+    s.frame = msg->header.frame_id, s.stamp = msg->header.stamp;
+  } else if (m.getDataType() == kRange) {
+    auto msg = m.instantiate<sensor_msgs::Range>();
+    if (!msg) return Error{"not a " + std::string(kRange) + " (its definition differs)"};
+    auto cone = DecodeRange({msg->field_of_view, msg->min_range, msg->max_range, msg->range});
+    if (!cone) return cone.error();
+    s.cone = *cone;
     s.frame = msg->header.frame_id, s.stamp = msg->header.stamp;
   } else {
     auto msg = m.instantiate<sensor_msgs::LaserScan>();
@@ -121,8 +133,8 @@ Result<std::set<std::string>> ChooseTopics(rosbag::View& all, const BagOptions& 
     auto it = types.find(topic);
     if (it == types.end()) return Error{"--topics: the bags have no topic " + topic};
     if (!Readable(it->second))
-      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + " and " + kLaserScan +
-                   " topics are read"};
+      return Error{"--topics: " + topic + " is a " + it->second + "; only " + kPointCloud2 + ", " + kLaserScan +
+                   " and " + kRange + " topics are read"};
     chosen.insert(topic);
   }
   for (const auto& [topic, type] : types) {
@@ -165,7 +177,8 @@ Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, c
         continue;
       }
       CAIRN_RETURN_IF_ERROR(detail::Place(tf, W, options.tf_tolerance, m.getTopic(), sample->frame, sample->stamp,
-                                          sample->p_S, sample->max_range, &r, sink));
+                                          sample->p_S, sample->max_range, &r, sink,
+                                          sample->cone ? &*sample->cone : nullptr));
     }
   } catch (const std::exception& e) {
     std::string names;

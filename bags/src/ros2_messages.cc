@@ -102,6 +102,21 @@ Result<Ros2Scan> DecodeRos2LaserScan(const uint8_t* data, size_t size) {
   });
 }
 
+Result<Ros2Range> DecodeRos2Range(const uint8_t* data, size_t size) {
+  return Guarded("sensor_msgs/msg/Range", [&]() -> Result<Ros2Range> {
+    Stream s(data, size);
+    Ros2Range r;
+    r.header = s.Header();
+    uint8_t radiation_type;  // ULTRASOUND or INFRARED: one cone model for both
+    s.in.deserialize(radiation_type);
+    s.in.deserialize(r.view.field_of_view);
+    s.in.deserialize(r.view.min_range);
+    s.in.deserialize(r.view.max_range);
+    s.in.deserialize(r.view.range);
+    return r;  // a later distro's trailing `variance` is not read
+  });
+}
+
 Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const uint8_t* data, size_t size) {
   return Guarded("tf2_msgs/msg/TFMessage", [&]() -> Result<std::vector<geometry_msgs::TransformStamped>> {
     Stream s(data, size);

@@ -10,6 +10,7 @@
 
 #include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
+#include "cairn/bags/range.h"
 #include "cairn/common/result.h"
 
 namespace cairn::bags::detail {
@@ -31,8 +32,14 @@ struct Ros2Scan {
   std::vector<float> ranges;
 };
 
+struct Ros2Range {
+  Ros2Header header;
+  RangeView view;
+};
+
 Result<Ros2Cloud> DecodeRos2PointCloud2(const uint8_t* data, size_t size);
 Result<Ros2Scan> DecodeRos2LaserScan(const uint8_t* data, size_t size);
+Result<Ros2Range> DecodeRos2Range(const uint8_t* data, size_t size);
 /// tf2_msgs/msg/TFMessage as ROS 1 TransformStamped values, for tf2::BufferCore.
 Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const uint8_t* data, size_t size);
 

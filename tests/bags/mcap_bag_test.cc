@@ -43,9 +43,10 @@ class McapBag : public ::testing::Test {
     const std::string log = " >> " + *dir_ + "/writers.log 2>&1";
     std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + *dir_ + log + " && cd " + npm +
                       " && npm install --no-audit --no-fund --no-save " + kPackages + log;
-    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr"})
+    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr", "zstd yes ranges", "cdr ranges"})
       cmd += " && node write_ros2_mcap.mjs " + *dir_ + " " + c + log;
     cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + log;
+    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + " ranges" + log;
     written_ = std::system(cmd.c_str()) == 0;
   }
   static void TearDownTestSuite() {
@@ -79,6 +80,24 @@ TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
     EXPECT_EQ(report["tf_transforms"], 81);
     EXPECT_EQ(report["tf_static_transforms"], 1);
     EXPECT_TRUE(Slurp(Path("mcap.bt")) == expected) << variant << ": the map differs from the ROS 1 bag's";
+  }
+}
+
+// sensor_msgs/msg/Range in MCAP and SQLite (ranges.bag's messages, Foxglove's CDR serializer):
+// the ROS 1 bag's map byte for byte, with the same readings used and skipped.
+TEST_F(McapBag, RangeReadingsGiveTheRos1BagsMap) {
+  const CliRun ros1 = Cairn("build-map " + Path("ranges.bag") + " --out " + Path("ranges1.bt") + " --quiet");
+  ASSERT_EQ(ros1.code, 0) << ros1.err;
+  const std::string expected = Slurp(Path("ranges1.bt"));
+  for (const char* variant : {"ranges_zstd.mcap", "ranges.db3"}) {
+    const CliRun run = Cairn("build-map " + Path(variant) + " --out " + Path("ranges2.bt") + " --quiet");
+    ASSERT_EQ(run.code, 0) << variant << ": " << run.err;
+    const auto sonar = nlohmann::json::parse(run.out)["topics"]["/sonar"];
+    EXPECT_EQ(sonar["type"], "sensor_msgs/msg/Range") << variant;
+    EXPECT_EQ(sonar["used"], 2) << variant;
+    EXPECT_EQ(sonar["no_return_beams"], 1) << variant;
+    EXPECT_EQ(sonar["skipped"].size(), 4u) << variant << ": " << run.out;
+    EXPECT_TRUE(Slurp(Path("ranges2.bt")) == expected) << variant << ": the map differs from the ROS 1 bag's";
   }
 }
 

@@ -1,8 +1,8 @@
 // ROS 1 bags written by ROS's own writer (Debian's python3-rosbag, write_ros1_bags.py), read by
 // Cairn: the map equals OctoMap's graph2tree of the same scans; every PointCloud2 layout decodes
 // to the same points; samples are placed by interpolated /tf chained through /tf_static; LaserScan
-// beams follow OctoMap's max-range semantics; bags with nothing to read, and damaged bags, are
-// refused clearly.
+// beams follow OctoMap's max-range semantics; Range readings are the ultrasonic model's cones;
+// bags with nothing to read, and damaged bags, are refused clearly.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 #include <octomap/ScanGraph.h>
@@ -18,6 +18,7 @@
 
 #include "bags/bag_test_support.h"
 #include "cairn/bags/ros1_bag.h"
+#include "cairn/services/sensor_log.h"
 #include "common/sanitizers.h"
 
 namespace cairn::bags {
@@ -196,6 +197,80 @@ TEST_F(Ros1Bag, LaserScanBeamsFollowOctoMapMaxRangeSemantics) {
   ASSERT_NE(at(3.0, beam), nullptr);
   EXPECT_FALSE(tree.isNodeOccupied(at(3.0, beam)));
   EXPECT_EQ(at(4.5, beam), nullptr);
+}
+
+// sensor_msgs/Range: each reading is a cone of the ultrasonic model (2A/1) along the +x axis of
+// its frame, placed by interpolated /tf through /tf_static; +inf clears the cone up to max_range;
+// -inf, NaN and readings past max_range are skipped with their reasons. The map equals the two
+// cones applied by hand at the poses worked out here.
+TEST_F(Ros1Bag, RangeReadingsAreUltrasonicConesAtTheirInterpolatedPoses) {
+  std::map<std::string, std::vector<PlacedScan>> placed;
+  auto report = Read("ranges.bag", &placed);
+  ASSERT_TRUE(report) << report.message();
+  const TopicReport& r = report->topics.at("/sonar");
+  EXPECT_EQ(r.type, "sensor_msgs/Range");
+  EXPECT_EQ(r.messages, 6);
+  EXPECT_EQ(r.used, 2);
+  EXPECT_EQ(r.no_return_beams, 1);
+  EXPECT_EQ(r.skipped.size(), 4u);
+  for (const char* why : {"Range reading -inf", "Range reading NaN", "Range reading outside [min_range, max_range]",
+                          "stamp outside the transforms map <- sonar"}) {
+    const bool found = std::any_of(r.skipped.begin(), r.skipped.end(),
+                                   [&](const auto& kv) { return kv.first.find(why) != std::string::npos && kv.second == 1; });
+    EXPECT_TRUE(found) << why;
+  }
+  // Between the two /tf samples base_link is at x = 2 (t - 1), yaw 90 deg x (t - 1) (linear and
+  // slerp about one axis); the sonar 0.2 m ahead of base_link and 0.3 m up.
+  const auto pose = [](double t) {
+    const double x = 2 * (t - 1), yaw = M_PI / 2 * (t - 1);
+    return std::make_pair(Eigen::Vector3d(x + 0.2 * std::cos(yaw), 0.2 * std::sin(yaw), 0.3),
+                          Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0));
+  };
+  ASSERT_EQ(placed["/sonar"].size(), 2u);
+  const double fov = static_cast<float>(0.4);
+  for (size_t i = 0; i < 2; ++i) {
+    const PlacedScan& s = placed["/sonar"][i];
+    ASSERT_TRUE(s.cone.has_value());
+    const auto [origin, axis] = pose(s.stamp);
+    EXPECT_NEAR((s.p_WS_W - origin).norm(), 0, 1e-9) << s.stamp;
+    EXPECT_NEAR((s.cone->axis_W - axis).norm(), 0, 1e-9) << s.stamp;
+    EXPECT_EQ(s.cone->half_angle, fov / 2);
+    EXPECT_EQ(s.max_range, 4.0);
+    EXPECT_TRUE(s.p_W.empty());
+  }
+  EXPECT_EQ(placed["/sonar"][0].stamp, 1.25);
+  EXPECT_TRUE(placed["/sonar"][0].cone->no_detection);
+  EXPECT_EQ(placed["/sonar"][0].cone->range, 4.0);
+  EXPECT_EQ(placed["/sonar"][1].cone->range, 2.0);
+
+  // The map: the same two cones, applied as cairnd applies a sonar sample.
+  perception::WorldModel expected(0.1);
+  for (const double t : {1.25, 1.5}) {
+    services::SensorSample sonar;
+    sonar.kind = services::SampleKind::kSonar;
+    sonar.t = t;
+    const auto [origin, axis] = pose(t);
+    sonar.sonar.reading = {origin, axis, t == 1.25 ? 4.0 : 2.0};
+    sonar.sonar.model.max_range = 4.0;
+    sonar.sonar.model.half_angle = fov / 2;
+    ASSERT_TRUE(services::ValidateSample(sonar).ok());
+    services::ApplySample(sonar, &expected);
+  }
+  const CliRun run = Cairn("build-map " + Path("ranges.bag") + " --out " + Path("ranges.bt") + " --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["topics"]["/sonar"]["used"], 2);
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(Path("ranges.bt")));
+  const auto classes = Classes(Path("ranges.bt"));
+  EXPECT_GT(std::count_if(classes.begin(), classes.end(), [](const auto& kv) { return kv.second; }), 10);
+  EXPECT_TRUE(Slurp(Path("ranges.bt")) == expected.BinaryBytes()) << "the map differs from the cones applied by hand";
+  // The echo at 2 m is occupied; the no-detection cone is free out to 4 m.
+  const auto [o2, a2] = pose(1.5);
+  const Eigen::Vector3d echo = o2 + 2.0 * a2, far = pose(1.25).first + 3.5 * pose(1.25).second;
+  ASSERT_NE(tree.search(echo.x(), echo.y(), echo.z()), nullptr);
+  EXPECT_TRUE(tree.isNodeOccupied(tree.search(echo.x(), echo.y(), echo.z())));
+  ASSERT_NE(tree.search(far.x(), far.y(), far.z()), nullptr);
+  EXPECT_FALSE(tree.isNodeOccupied(tree.search(far.x(), far.y(), far.z())));
 }
 
 TEST_F(Ros1Bag, ABagWithoutSensorTopicsExitsTwoNamingWhatItHolds) {

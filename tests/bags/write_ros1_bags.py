@@ -19,6 +19,12 @@ write_ros1_bags.py OUT_DIR [--repeat R] [--points N] writes, with a fixed seed:
                          /tf_static base_link->lidar (z=1); /points at t=1.5 (one point (1,0,0))
                          and at t=2.5 (past the newest transform).
   scan.bag               /scan LaserScan, ranges [1, inf, nan, 0.01, 5], range 0.05..4 m.
+  ranges.bag + ranges.json  /sonar sensor_msgs/Range (field_of_view 0.4, 0.05..4 m) in frame sonar
+                         (/tf_static base_link->sonar: (0.2, 0, 0.3)); /tf map->base_link at t=1
+                         (x=0, yaw 0) and t=2 (x=2, yaw 90 deg). Readings: t=1.25 +inf, t=1.5 2.0,
+                         t=1.75 -inf, t=1.8 NaN, t=1.9 5.0 (past max_range), t=2.5 1.0 (past
+                         the newest transform). ranges.json: the same messages as values (inf
+                         and NaN as strings), for write_ros2_mcap.mjs.
   chatter.bag            only /chatter (std_msgs/String).
 """
 import json
@@ -31,7 +37,7 @@ import sys
 import rosbag
 import rospy
 from geometry_msgs.msg import TransformStamped
-from sensor_msgs.msg import LaserScan, PointCloud2, PointField
+from sensor_msgs.msg import LaserScan, PointCloud2, PointField, Range
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
@@ -209,6 +215,38 @@ with rosbag.Bag(os.path.join(out, 'scan.bag'), 'w') as bag:
     s.range_min, s.range_max = 0.05, 4.0
     s.ranges = [1.0, float('inf'), nan, 0.01, 5.0]
     bag.write('/scan', s, T(1.0))
+
+def special(v):
+    return 'nan' if math.isnan(v) else ('inf' if v > 0 else '-inf') if math.isinf(v) else v
+
+
+ranges = []  # every message of ranges.bag as values
+with rosbag.Bag(os.path.join(out, 'ranges.bag'), 'w') as bag:
+    def put(topic, msg, t):
+        bag.write(topic, msg, T(t))
+        if isinstance(msg, TFMessage):
+            values = tf_values(msg)
+        else:
+            values = {'header': {'stamp': stamp(msg.header.stamp), 'frame_id': msg.header.frame_id},
+                      'radiation_type': msg.radiation_type, 'field_of_view': msg.field_of_view,
+                      'min_range': msg.min_range, 'max_range': msg.max_range, 'range': special(msg.range)}
+        ranges.append({'topic': topic, 'time': stamp(T(t)), 'message': values})
+
+    put('/tf_static', TFMessage([tf(0.0, 'base_link', 'sonar', (0.2, 0, 0.3), 0)]), 0.001)
+    put('/tf', TFMessage([tf(1.0, 'map', 'base_link', (0, 0, 0), 0)]), 1.0)
+    for t, reading in [(1.25, float('inf')), (1.5, 2.0), (1.75, float('-inf')), (1.8, nan), (1.9, 5.0)]:
+        r = Range()
+        r.header.stamp = T(t)
+        r.header.frame_id = 'sonar'
+        r.radiation_type = Range.ULTRASOUND
+        r.field_of_view, r.min_range, r.max_range, r.range = 0.4, 0.05, 4.0, reading
+        put('/sonar', r, t)
+    put('/tf', TFMessage([tf(2.0, 'map', 'base_link', (2, 0, 0), math.pi / 2)]), 2.0)
+    r.header.stamp = T(2.5)
+    r.range = 1.0
+    put('/sonar', r, 2.5)
+with open(os.path.join(out, 'ranges.json'), 'w') as f:
+    json.dump(ranges, f)
 
 with rosbag.Bag(os.path.join(out, 'chatter.bag'), 'w') as bag:
     bag.write('/chatter', String('hello'), T(1.0))

@@ -2,7 +2,8 @@
 """A ROS 2 SQLite bag (rosbag2's .db3 storage, its Humble schema) written with Python's sqlite3
 from the CDR bytes Foxglove's serializer made (write_ros2_mcap.mjs DIR cdr -> scans_cdr.json):
 write_ros2_db3.py DIR -> DIR/scans.db3, and DIR/split/ the same messages as a rosbag2 bag directory:
-split_0.db3 and split_1.db3 (the first and second half) named by its metadata.yaml."""
+split_0.db3 and split_1.db3 (the first and second half) named by its metadata.yaml;
+write_ros2_db3.py DIR ranges -> DIR/ranges.db3 from ranges_cdr.json."""
 import base64
 import json
 import os
@@ -10,7 +11,8 @@ import sqlite3
 import sys
 
 out = sys.argv[1]
-messages = json.load(open(os.path.join(out, 'scans_cdr.json')))
+bag = sys.argv[2] if len(sys.argv) > 2 else 'scans'
+messages = json.load(open(os.path.join(out, bag + '_cdr.json')))
 
 
 def write(path, messages):
@@ -38,7 +40,10 @@ INSERT INTO schema VALUES (3, 'humble');
     db.close()
 
 
-write(os.path.join(out, 'scans.db3'), messages)
+write(os.path.join(out, bag + '.db3'), messages)
+if bag != 'scans':
+    print('%s.db3: %d messages' % (bag, len(messages)))
+    sys.exit(0)
 split = os.path.join(out, 'split')
 os.makedirs(split, exist_ok=True)
 half = len(messages) // 2

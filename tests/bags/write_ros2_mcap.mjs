@@ -1,9 +1,10 @@
 // Writes a ROS 2 bag in MCAP with Foxglove's own writer (@mcap/core) and ROS 2 CDR serializer
 // (@foxglove/rosmsg2-serialization), never Cairn's: the messages of scans.bag, as
 // write_ros1_bags.py dumped them in scans.json, in the ROS 2 types rosbag2 records.
-//   node write_ros2_mcap.mjs DIR COMPRESSION CHUNKED   (none|zstd|lz4, yes|no) -> DIR/scans_COMPRESSION[_flat].mcap
-//   node write_ros2_mcap.mjs DIR cdr   -> DIR/scans_cdr.json: the same messages' CDR bytes (base64),
-//                                        for write_ros2_db3.py's SQLite bag
+//   node write_ros2_mcap.mjs DIR COMPRESSION CHUNKED [BAG]  (none|zstd|lz4, yes|no) -> DIR/BAG_COMPRESSION[_flat].mcap
+//   node write_ros2_mcap.mjs DIR cdr [BAG]   -> DIR/BAG_cdr.json: the same messages' CDR bytes (base64),
+//                                              for write_ros2_db3.py's SQLite bag
+// BAG: scans (default; scans.json) or ranges (ranges.json: sensor_msgs/Range).
 import fs from "node:fs";
 import path from "node:path";
 import { McapWriter } from "@mcap/core";
@@ -12,7 +13,9 @@ import { MessageWriter } from "@foxglove/rosmsg2-serialization";
 import * as zstd from "@foxglove/wasm-zstd";
 import lz4 from "lz4js";
 
-const [dir, compression, chunked] = process.argv.slice(2);
+const [dir, compression] = process.argv.slice(2);
+const chunked = compression === "cdr" ? "yes" : process.argv[4];
+const bag = (compression === "cdr" ? process.argv[4] : process.argv[5]) || "scans";
 const SEP = "\n================================================================================\n";
 const TIME = "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec";
 const HEADER = "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id";
@@ -24,6 +27,11 @@ const DEFINITIONS = {
     "MSG: sensor_msgs/PointField\nuint8 INT8=1\nuint8 UINT8=2\nuint8 INT16=3\nuint8 UINT16=4\nuint8 INT32=5\n" +
       "uint8 UINT32=6\nuint8 FLOAT32=7\nuint8 FLOAT64=8\nstring name\nuint32 offset\nuint8 datatype\nuint32 count",
   ].join(SEP),
+  "sensor_msgs/msg/Range": [
+    "uint8 ULTRASOUND=0\nuint8 INFRARED=1\nstd_msgs/Header header\nuint8 radiation_type\nfloat32 field_of_view\n" +
+      "float32 min_range\nfloat32 max_range\nfloat32 range",
+    HEADER, TIME,
+  ].join(SEP),
   "tf2_msgs/msg/TFMessage": [
     "geometry_msgs/TransformStamped[] transforms",
     "MSG: geometry_msgs/TransformStamped\nstd_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform",
@@ -33,7 +41,12 @@ const DEFINITIONS = {
     "MSG: geometry_msgs/Quaternion\nfloat64 x\nfloat64 y\nfloat64 z\nfloat64 w",
   ].join(SEP),
 };
-const TYPES = { "/points": "sensor_msgs/msg/PointCloud2", "/tf": "tf2_msgs/msg/TFMessage", "/tf_static": "tf2_msgs/msg/TFMessage" };
+const TF = "tf2_msgs/msg/TFMessage";
+const TYPES = bag === "ranges"
+  ? { "/sonar": "sensor_msgs/msg/Range", "/tf": TF, "/tf_static": TF }
+  : { "/points": "sensor_msgs/msg/PointCloud2", "/tf": TF, "/tf_static": TF };
+// JSON has no inf or NaN: write_ros1_bags.py writes them as strings.
+const number = (v) => (v === "inf" ? Infinity : v === "-inf" ? -Infinity : v === "nan" ? NaN : v);
 
 function ros2(topic, m) {
   if (TYPES[topic] === "tf2_msgs/msg/TFMessage")
@@ -47,6 +60,7 @@ function ros2(topic, m) {
         },
       })),
     };
+  if (TYPES[topic] === "sensor_msgs/msg/Range") return { ...m, range: number(m.range) };
   return { ...m, data: Uint8Array.from(m.data) };
 }
 
@@ -58,13 +72,13 @@ class FileWritable {
 }
 
 if (compression === "cdr") {
-  const scenario = JSON.parse(fs.readFileSync(path.join(dir, "scans.json"), "utf8"));
+  const scenario = JSON.parse(fs.readFileSync(path.join(dir, `${bag}.json`), "utf8"));
   const out = scenario.map(({ topic, time, message }) => ({
     topic, type: TYPES[topic], time_ns: (BigInt(time.sec) * 1000000000n + BigInt(time.nanosec)).toString(),
     data: Buffer.from(new MessageWriter(parse(DEFINITIONS[TYPES[topic]], { ros2: true })).writeMessage(ros2(topic, message))).toString("base64"),
   }));
-  fs.writeFileSync(path.join(dir, "scans_cdr.json"), JSON.stringify(out));
-  console.log(`scans_cdr.json: ${out.length} messages`);
+  fs.writeFileSync(path.join(dir, `${bag}_cdr.json`), JSON.stringify(out));
+  console.log(`${bag}_cdr.json: ${out.length} messages`);
   process.exit(0);
 }
 await zstd.isLoaded;
@@ -72,7 +86,7 @@ const compressChunk =
   compression === "zstd" ? (data) => ({ compression: "zstd", compressedData: zstd.compress(data, 3) })
   : compression === "lz4" ? (data) => ({ compression: "lz4", compressedData: Uint8Array.from(lz4.compress(data)) })
   : undefined;
-const name = `scans_${compression}${chunked === "no" ? "_flat" : ""}.mcap`;
+const name = `${bag}_${compression}${chunked === "no" ? "_flat" : ""}.mcap`;
 const file = new FileWritable(path.join(dir, name));
 const writer = new McapWriter({ writable: file, useChunks: chunked !== "no", chunkSize: 256 * 1024, compressChunk });
 await writer.start({ profile: "ros2", library: "cairn-test (@mcap/core 2.2.2)" });
@@ -82,7 +96,7 @@ for (const [topic, type] of Object.entries(TYPES)) {
   channels[topic] = await writer.registerChannel({ topic, schemaId, messageEncoding: "cdr", metadata: new Map() });
   serializers[topic] = new MessageWriter(parse(DEFINITIONS[type], { ros2: true }));
 }
-const scenario = JSON.parse(fs.readFileSync(path.join(dir, "scans.json"), "utf8"));
+const scenario = JSON.parse(fs.readFileSync(path.join(dir, `${bag}.json`), "utf8"));
 let sequence = 0;
 for (const { topic, time, message } of scenario) {
   const t = BigInt(time.sec) * 1000000000n + BigInt(time.nanosec);

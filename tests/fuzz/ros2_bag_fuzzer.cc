@@ -1,7 +1,7 @@
 // The ROS 2 bag readers that are Cairn's own code (bags/): MCAP files (records, chunks and their
 // compression, CRCs) and the CDR messages inside them, through the whole read: transforms into
 // tf2, samples decoded and placed. The first byte picks MCAP (the rest is the file) or a bare CDR
-// message of one of the three types read. (The ROS 1 reader, Debian's rosbag_storage, runs in a
+// message of one of the types read (Range shares TFMessage's kind). (The ROS 1 reader, Debian's rosbag_storage, runs in a
 // child process: its crashes are contained, not fuzzed here.)
 #include <unistd.h>
 
@@ -43,6 +43,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (kind == 1) (void)cairn::bags::detail::DecodeRos2PointCloud2(data + 1, size - 1);
   if (kind == 2) (void)cairn::bags::detail::DecodeRos2LaserScan(data + 1, size - 1);
-  if (kind == 3) (void)cairn::bags::detail::DecodeRos2TfMessage(data + 1, size - 1);
+  if (kind == 3) {  // both on the same bytes: the corpus's kinds keep their meaning
+    (void)cairn::bags::detail::DecodeRos2TfMessage(data + 1, size - 1);
+    (void)cairn::bags::detail::DecodeRos2Range(data + 1, size - 1);
+  }
   return 0;
 }

@@ -1,6 +1,7 @@
 // The ROS sensor-message decoders (bags/): arbitrary PointCloud2 layouts over arbitrary bytes, and
-// LaserScans of arbitrary numbers. Each must decode or refuse; a decoded cloud never holds more
-// points than it declares, nor a non-finite one.
+// LaserScans and Ranges of arbitrary numbers. Each must decode or refuse; a decoded cloud never
+// holds more points than it declares, nor a non-finite one; a decoded Range is a cone the
+// ultrasonic model takes.
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -8,6 +9,9 @@
 
 #include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
+#include "cairn/bags/range.h"
+
+#include <cmath>
 
 namespace {
 
@@ -30,7 +34,17 @@ struct Take {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Take in{data, size};
   const uint8_t which = in.Get<uint8_t>();
-  if (which % 2 == 0) {
+  if (which % 3 == 2) {
+    cairn::bags::RangeView v;
+    v.field_of_view = in.Get<float>();
+    v.min_range = in.Get<float>();
+    v.max_range = in.Get<float>();
+    v.range = in.Get<float>();
+    auto cone = cairn::bags::DecodeRange(v);
+    if (cone && !(std::isfinite(cone->range) && cone->range >= 0 && cone->range <= cone->max_range &&
+                  std::isfinite(cone->max_range) && cone->half_angle > 0 && cone->half_angle < M_PI / 2))
+      __builtin_trap();
+  } else if (which % 3 == 0) {
     cairn::bags::PointCloud2View c;
     c.height = in.Get<uint16_t>();  // 16 bits: a declared size is checked against the data anyway
     c.width = in.Get<uint16_t>();

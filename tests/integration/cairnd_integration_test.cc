@@ -2034,6 +2034,29 @@ TEST_F(CairndTest, PlayRefusesSensorStampsOfTwoClocks) {
   std::filesystem::remove_all(dir);
 }
 
+// sensor_msgs/Range readings played as ultrasonic samples: the served map is build-map's.
+TEST_F(CairndTest, PlayingRangeReadingsGivesTheMapOfBuildMap) {
+  const std::string dir = FreshDataDir("play_ranges");
+  const std::string bags = dir + "_bags";
+  std::filesystem::create_directories(bags);
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
+                         bags + " > /dev/null 2>&1").c_str()),
+            0)
+      << "python3-rosbag";
+  StartServer({"--empty", "--data-dir", dir});
+  auto [code, out] = RunCli("play " + bags + "/ranges.bag --rate 0 --domain " + std::to_string(TestDomain()), true);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_EQ(nlohmann::json::parse(out)["acknowledged"], 2) << out;
+  auto [built_code, built] = RunCli("build-map " + bags + "/ranges.bag --out " + bags + "/offline.bt --quiet", true);
+  ASSERT_EQ(built_code, 0) << built;
+  std::ifstream in(bags + "/offline.bt", std::ios::binary);
+  const std::string offline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto map = Client()->Map(20s);
+  ASSERT_TRUE(map) << map.message();
+  EXPECT_TRUE(map->bytes == offline) << "the served map differs from build-map's";
+  std::filesystem::remove_all(bags);
+}
+
 // ---- "First contact": cairn play
 
 // The demo's sensor log played into a fresh cairnd gives the map of an offline build of the same

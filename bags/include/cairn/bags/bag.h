@@ -1,10 +1,11 @@
 #pragma once
-// Robot logs as they are: samples of sensor_msgs/PointCloud2 and LaserScan topics, placed in a
-// fixed frame by the bag's own /tf and /tf_static (docs/ros.md). The reader of each bag format
-// (ros1_bag.h today) hands every placed sample to a sink, one at a time, in stamp order.
+// Robot logs as they are: samples of sensor_msgs/PointCloud2, LaserScan and Range topics, placed
+// in a fixed frame by the bag's own /tf and /tf_static (docs/ros.md). The reader of each bag
+// format (ros1_bag.h, mcap_bag.h) hands every placed sample to a sink, one at a time.
 #include <Eigen/Core>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,7 @@
 namespace cairn::bags {
 
 struct BagOptions {
-  /// Topics to read; empty: every PointCloud2 and LaserScan topic of the bag.
+  /// Topics to read; empty: every PointCloud2, LaserScan and Range topic of the bag.
   std::vector<std::string> topics;
   /// The frame W the map is built in; empty: "map" if the bag's TF tree has it, else "odom".
   std::string fixed_frame;
@@ -22,20 +23,30 @@ struct BagOptions {
   double tf_tolerance = 0;
 };
 
+/// A sensor_msgs/Range reading in W (range.h): the cone of the ultrasonic model along its
+/// frame's +x axis.
+struct PlacedCone {
+  Eigen::Vector3d axis_W = Eigen::Vector3d::UnitX();  // unit
+  double range = 0;                                    // [m]; max_range for no detection
+  double half_angle = 0;                               // [rad]
+  bool no_detection = false;
+};
+
 /// One sample in the fixed frame W.
 struct PlacedScan {
   std::string topic;
   double stamp = 0;                   // header.stamp [s]
   Eigen::Vector3d p_WS_W = Eigen::Vector3d::Zero();  // the sensor frame's origin: where rays start
   std::vector<Eigen::Vector3d> p_W;   // the sample's points
-  double max_range = -1;              // a LaserScan's range_max (no-return beams reach it, free)
+  double max_range = -1;              // a LaserScan's range_max (no-return beams reach it, free); a Range's max_range
+  std::optional<PlacedCone> cone;     // a Range reading (then p_W is empty)
 };
 
 /// What became of one topic's messages.
 struct TopicReport {
   std::string type;
   int64_t messages = 0, used = 0, points = 0;
-  int64_t nonfinite_points = 0, no_return_beams = 0, invalid_beams = 0;
+  int64_t nonfinite_points = 0, no_return_beams = 0, invalid_beams = 0;  // Range: no-detection readings are no_return_beams
   std::map<std::string, int64_t> skipped;  // reason -> messages
   double first_stamp = 0, last_stamp = 0;  // of the used messages
 };
