@@ -350,17 +350,20 @@ TEST_F(Ros1Bag, ABagThatCrashesRosbagStorageIsAnErrorHereNotACrash) {
     ++samples;
     return Status();
   });
+  // Where the read past rosbag_storage's buffer lands depends on the heap the child inherits
+  // from this process (fork): after the other tests here it may be mapped memory, and
+  // rosbag_storage throws instead of faulting. An error naming the bag either way.
   ASSERT_FALSE(read);
-  // Under AddressSanitizer the read past the buffer lands elsewhere (rosbag_storage then throws,
-  // or the sanitizer aborts the child): an error naming the bag either way.
-  if (!cairn::testing::kUnderSanitizers) {
-    EXPECT_NE(read.message().find("crashes_rosbag.bag: the bag reader (rosbag_storage) died of signal 11"),
-              std::string::npos)
-        << read.message();
-  }
   EXPECT_NE(read.message().find("crashes_rosbag.bag"), std::string::npos) << read.message();
+  // A fresh `cairn build-map` process has the same heap every run: there the reader faults
+  // (SIGSEGV), and the CLI reports the death. Under AddressSanitizer the read lands elsewhere
+  // (rosbag_storage throws, or the sanitizer aborts the child).
   const CliRun run = Cairn("build-map " + Path("crashes_rosbag.bag") + " --out " + Path("c.bt") + " --quiet");
   EXPECT_EQ(run.code, 1) << run.err;
+  if (!cairn::testing::kUnderSanitizers) {
+    EXPECT_NE(run.err.find("crashes_rosbag.bag: the bag reader (rosbag_storage) died of signal 11"), std::string::npos)
+        << run.err;
+  }
   auto info = Ros1BagInfo(Path("crashes_rosbag.bag"));  // reads the index and /tf only
   EXPECT_TRUE(info || info.message().find("crashes_rosbag.bag") != std::string::npos) << info.message();
   // Randomly damaged copies (seeded): each read ends in a report or an error, never in this
