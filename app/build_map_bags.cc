@@ -82,38 +82,75 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
 }
 
 
+namespace {
+
+void PrintTfTree(const bags::BagInfo& info, const char* label, const char* indent) {
+  for (const auto& e : info.tf_tree) {
+    std::printf("%s%s -> %s (%s, %lld)\n", label, e.parent.c_str(), e.child.c_str(), e.is_static ? "/tf_static" : "/tf",
+                static_cast<long long>(e.samples));
+    label = indent;
+  }
+}
+
+// As `rosbag info` prints a ROS 1 bag.
+void PrintRos1Info(const bags::BagInfo& info) {
+  size_t width = 0;
+  for (const auto& [topic, t] : info.topics) width = std::max(width, topic.size());
+  std::printf("path:      %s\nsize:      %lld bytes\nduration:  %.3f s\nstart:     %.6f\nend:       %.6f\nmessages:  %lld\n",
+              info.path.c_str(), static_cast<long long>(info.bytes), info.end - info.start, info.start, info.end,
+              static_cast<long long>(info.messages));
+  const char* label = "topics:   ";
+  for (const auto& [topic, t] : info.topics) {
+    std::printf("%s %-*s %8lld msgs : %s\n", label, static_cast<int>(width), topic.c_str(),
+                static_cast<long long>(t.messages), t.type.c_str());
+    label = "          ";
+  }
+  PrintTfTree(info, "tf tree:   ", "           ");
+}
+
+// As `ros2 bag info` prints a ROS 2 bag.
+void PrintRos2Info(const bags::BagInfo& info) {
+  std::string files;
+  for (const auto& f : info.files.empty() ? std::vector<std::string>{info.path} : info.files)
+    files += (files.empty() ? "" : "\n                   ") + f;
+  std::printf("Files:             %s\nBag size:          %lld bytes\nStorage id:        %s\nDuration:          %.9fs\n"
+              "Start:             %.9f\nEnd:               %.9f\nMessages:          %lld\n",
+              files.c_str(), static_cast<long long>(info.bytes), info.storage.c_str(), info.end - info.start, info.start,
+              info.end, static_cast<long long>(info.messages));
+  const char* label = "Topic information: ";
+  for (const auto& [topic, t] : info.topics) {
+    std::printf("%sTopic: %s | Type: %s | Count: %lld | Serialization Format: %s\n", label, topic.c_str(), t.type.c_str(),
+                static_cast<long long>(t.messages), t.serialization.c_str());
+    label = "                   ";
+  }
+  PrintTfTree(info, "TF tree:           ", "                   ");
+}
+
+}  // namespace
+
 int RunBagInfo(const std::string& path) {
-  if (!bags::IsRos1BagPath(path)) return ReportFailure("bag-info reads ROS 1 bags (.bag) so far; got " + path, 1);
-  auto info = bags::Ros1BagInfo(path);
+  auto info = bags::ReadBagInfo(path);
   if (!info) return ReportFailure(info.message(), 1);
   if (JsonOutput()) {
-    nlohmann::json j = {{"path", info->path}, {"bytes", info->bytes}, {"messages", info->messages},
-                        {"start", info->start}, {"end", info->end}, {"duration", info->end - info->start}};
+    nlohmann::json j = {{"path", info->path},       {"storage", info->storage}, {"bytes", info->bytes},
+                        {"messages", info->messages}, {"start", info->start},   {"end", info->end},
+                        {"duration", info->end - info->start}};
+    if (!info->files.empty()) j["files"] = info->files;
     j["topics"] = nlohmann::json::object();
-    for (const auto& [topic, t] : info->topics) j["topics"][topic] = {{"type", t.type}, {"messages", t.messages}};
+    for (const auto& [topic, t] : info->topics) {
+      j["topics"][topic] = {{"type", t.type}, {"messages", t.messages}};
+      if (!t.serialization.empty()) j["topics"][topic]["serialization"] = t.serialization;
+    }
     j["tf_tree"] = nlohmann::json::array();
     for (const auto& e : info->tf_tree)
       j["tf_tree"].push_back({{"parent", e.parent}, {"child", e.child}, {"static", e.is_static}, {"samples", e.samples}});
     std::cout << j.dump(2) << std::endl;
     return 0;
   }
-  size_t width = 0;
-  for (const auto& [topic, t] : info->topics) width = std::max(width, topic.size());
-  std::printf("path:      %s\nsize:      %lld bytes\nduration:  %.3f s\nstart:     %.6f\nend:       %.6f\nmessages:  %lld\n",
-              info->path.c_str(), static_cast<long long>(info->bytes), info->end - info->start, info->start, info->end,
-              static_cast<long long>(info->messages));
-  const char* label = "topics:   ";
-  for (const auto& [topic, t] : info->topics) {
-    std::printf("%s %-*s %8lld msgs : %s\n", label, static_cast<int>(width), topic.c_str(),
-                static_cast<long long>(t.messages), t.type.c_str());
-    label = "          ";
-  }
-  label = "tf tree:  ";
-  for (const auto& e : info->tf_tree) {
-    std::printf("%s %s -> %s (%s, %lld)\n", label, e.parent.c_str(), e.child.c_str(), e.is_static ? "/tf_static" : "/tf",
-                static_cast<long long>(e.samples));
-    label = "          ";
-  }
+  if (info->storage == "rosbag")
+    PrintRos1Info(*info);
+  else
+    PrintRos2Info(*info);
   return 0;
 }
 

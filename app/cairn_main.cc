@@ -259,9 +259,9 @@ int Main(int argc, char** argv) {
   play_dds.Add(pl);
 
   std::string bag_info;
-  auto* bi = app.add_subcommand("bag-info", "a ROS 1 bag's topics, types, message counts, time range and TF tree "
-                                            "(as rosbag info); --json for one JSON document");
-  bi->add_option("bag", bag_info, "ROS 1 bag (.bag)")->required();
+  auto* bi = app.add_subcommand("bag-info", "a ROS bag's topics, types, message counts, time range and TF tree "
+                                            "(as rosbag info / ros2 bag info); --json for one JSON document");
+  bi->add_option("bag", bag_info, "ROS 1 bag (.bag) or ROS 2 bag (.mcap, .db3, bag directory)")->required();
 
   cairn::app::MapExportArgs map_export;
   auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");

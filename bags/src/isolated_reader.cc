@@ -161,6 +161,7 @@ void WriteInfo(Writer& w, const BagInfo& info) {
 
 bool ReadInfo(Reader& r, BagInfo* info) {
   uint64_t n;
+  info->storage = "rosbag";  // the child reads ROS 1 bags only
   if (!r.Str(&info->path) || !r.I64(&info->bytes) || !r.I64(&info->messages) || !r.F64(&info->start) ||
       !r.F64(&info->end) || !r.Count(&n))
     return false;

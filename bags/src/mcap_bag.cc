@@ -1,6 +1,7 @@
 #include "cairn/bags/mcap_bag.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <set>
@@ -11,6 +12,7 @@
 #include "db3_reader.h"
 #include "mcap_reader.h"
 #include "placement.h"
+#include "ros2_files.h"
 #include "ros2_messages.h"
 
 namespace cairn::bags {
@@ -26,31 +28,8 @@ constexpr const char* kTfMessage = "tf2_msgs/msg/TFMessage";
 
 bool Readable(const std::string& type) { return type == kPointCloud2 || type == kLaserScan || type == kRange; }
 
-// One message of a ROS 2 bag, whatever its storage (MCAP, SQLite).
-struct Ros2Message {
-  const std::string& topic;
-  const std::string& type;      // e.g. sensor_msgs/msg/PointCloud2
-  const std::string& encoding;  // cdr
-  const uint8_t* data;
-  size_t size;
-  uint64_t log_time;  // [ns]
-};
-using Ros2Visitor = std::function<Status(const Ros2Message&)>;
-
-Status ForEachMcapMessage(const std::string& path, const Ros2Visitor& visit) {
-  static const std::string kNoSchema = "(no schema)";
-  return detail::ScanMcap(path, [&](const detail::McapChannel& c, const detail::McapSchema* schema,
-                                    const detail::McapMessage& m) {
-    return visit({c.topic, schema ? schema->name : kNoSchema, c.message_encoding, m.data, m.size, m.log_time});
-  });
-}
-
-Status ForEachMessage(const std::string& path, const Ros2Visitor& visit) {
-  if (IsDb3Path(path)) return detail::ForEachDb3Message(path, [&](const detail::Db3Message& m) {
-      return visit({m.topic, m.type, m.encoding, m.data, m.size, m.log_time});
-    });
-  return ForEachMcapMessage(path, visit);
-}
+using detail::ForEachMessage;
+using detail::Ros2Message;
 
 // Pass 1: the topics, their types and counts, and every transform.
 struct Survey {
@@ -168,12 +147,55 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
     if (detail::SetTransform(&tf, t, is_static)) ++(is_static ? report.tf_static_transforms : report.tf_transforms);
   const std::string W = detail::ChooseFixedFrame(options, tf, &report.fixed_frame_reason);
   report.fixed_frame = W;
-  for (const auto& path : paths)
-    CAIRN_RETURN_IF_ERROR(ForEachMessage(path, [&](const Ros2Message& m) -> Status {
-      if (!chosen.count(m.topic)) return Status();
-      return Sample(m, tf, W, options, &report.topics[m.topic], sink);
-    }));
+  CAIRN_RETURN_IF_ERROR(detail::ForEachMessageInLogTimeOrder(paths, [&](const Ros2Message& m) -> Status {
+    if (!chosen.count(m.topic)) return Status();
+    return Sample(m, tf, W, options, &report.topics[m.topic], sink);
+  }));
   return report;
+}
+
+Result<BagInfo> Ros2BagInfo(const std::string& path) {
+  BagInfo info;
+  info.path = path;
+  std::vector<std::string> files = {path};
+  if (detail::IsBagDirectory(path)) {
+    auto named = detail::BagDirectoryFiles(path);
+    if (!named) return named.error();
+    files = *named;
+    info.files = files;
+  }
+  info.storage = IsDb3Path(files.empty() ? path : files.front()) ? "sqlite3" : "mcap";
+  uint64_t first = std::numeric_limits<uint64_t>::max(), last = 0;
+  std::map<std::pair<std::string, std::string>, size_t> edges;
+  for (const auto& file : files) {
+    std::error_code ec;
+    info.bytes += static_cast<int64_t>(std::filesystem::file_size(file, ec));
+    CAIRN_RETURN_IF_ERROR(ForEachMessage(file, [&](const Ros2Message& m) -> Status {
+      ++info.messages;
+      first = std::min(first, m.log_time), last = std::max(last, m.log_time);
+      auto& topic = info.topics[m.topic];
+      topic.type = m.type, topic.serialization = m.encoding;
+      ++topic.messages;
+      const bool is_static = m.topic == "/tf_static";
+      if (!(m.topic == "/tf" || is_static) || m.type != kTfMessage || m.encoding != "cdr") return Status();
+      auto tf = detail::DecodeRos2TfMessage(m.data, m.size);
+      if (!tf) return Status();  // counted with the topic; its transforms are not in the tree
+      for (const auto& t : *tf) {
+        auto [it, added] = edges.emplace(std::make_pair(t.header.frame_id, t.child_frame_id), info.tf_tree.size());
+        if (added) info.tf_tree.push_back({t.header.frame_id, t.child_frame_id, is_static, 0});
+        ++info.tf_tree[it->second].samples;
+      }
+      return Status();
+    }));
+  }
+  if (info.messages > 0) info.start = double(first) * 1e-9, info.end = double(last) * 1e-9;
+  return info;
+}
+
+Result<BagInfo> ReadBagInfo(const std::string& path) {
+  if (IsRos1BagPath(path)) return Ros1BagInfo(path);
+  if (IsMcapPath(path) || IsDb3Path(path) || detail::IsBagDirectory(path)) return Ros2BagInfo(path);
+  return Error{"bag-info reads ROS 1 bags (.bag) and ROS 2 bags (.mcap, .db3, a bag directory); got " + path};
 }
 
 Result<BagReport> ReadBags(const std::vector<std::string>& given, const BagOptions& options, const ScanSink& sink) {

@@ -193,6 +193,7 @@ Result<BagInfo> Ros1BagInfoInProcess(const std::string& path) {
   if (!open) return open.error();
   BagInfo info;
   info.path = path;
+  info.storage = "rosbag";
   try {
     info.bytes = static_cast<int64_t>(open->bags[0]->getSize());
     auto all = ViewOf(*open, [](const rosbag::ConnectionInfo*) { return true; });
@@ -200,7 +201,7 @@ Result<BagInfo> Ros1BagInfoInProcess(const std::string& path) {
     if (info.messages > 0) info.start = all->getBeginTime().toSec(), info.end = all->getEndTime().toSec();
     for (const rosbag::ConnectionInfo* c : all->getConnections()) {
       auto one = ViewOf(*open, rosbag::TopicQuery(c->topic));
-      info.topics[c->topic] = {c->datatype, static_cast<int64_t>(one->size())};
+      info.topics[c->topic] = {c->datatype, static_cast<int64_t>(one->size()), ""};
     }
     std::map<std::pair<std::string, std::string>, size_t> edges;
     auto tf = ViewOf(*open, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));

@@ -6,6 +6,7 @@
 // are clear errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -43,7 +44,8 @@ class McapBag : public ::testing::Test {
     const std::string log = " >> " + *dir_ + "/writers.log 2>&1";
     std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + *dir_ + log + " && cd " + npm +
                       " && npm install --no-audit --no-fund --no-save " + kPackages + log;
-    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr", "zstd yes ranges", "cdr ranges"})
+    for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr", "zstd yes ranges", "cdr ranges",
+                          "zstd yes scans even", "zstd yes scans odd"})
       cmd += " && node write_ros2_mcap.mjs " + *dir_ + " " + c + log;
     cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + log;
     cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + " ranges" + log;
@@ -99,6 +101,66 @@ TEST_F(McapBag, RangeReadingsGiveTheRos1BagsMap) {
     EXPECT_EQ(sonar["skipped"].size(), 4u) << variant << ": " << run.out;
     EXPECT_TRUE(Slurp(Path("ranges2.bt")) == expected) << variant << ": the map differs from the ROS 1 bag's";
   }
+}
+
+// Two recordings whose messages interleave in time (the odd-numbered clouds in one file; the
+// even-numbered ones and every transform in the other), given in either order: merged by log
+// time, as ROS 1 bags are, the clouds arrive in stamp order and the map is the ROS 1 bag's.
+TEST_F(McapBag, SeveralFilesAreMergedByLogTime) {
+  const CliRun ros1 = Cairn("build-map " + Path("scans.bag") + " --out " + Path("merged1.bt") + " --quiet");
+  ASSERT_EQ(ros1.code, 0) << ros1.err;
+  const std::vector<std::string> odd_even = {Path("scans_zstd_odd.mcap"), Path("scans_zstd_even.mcap")};
+  for (const auto& files : {odd_even, std::vector<std::string>(odd_even.rbegin(), odd_even.rend())}) {
+    std::vector<double> stamps;
+    auto read = ReadMcapBags(files, {}, [&](const PlacedScan& s) {
+      stamps.push_back(s.stamp);
+      return Status();
+    });
+    ASSERT_TRUE(read) << read.message();
+    EXPECT_EQ(stamps.size(), 21u);
+    EXPECT_TRUE(std::is_sorted(stamps.begin(), stamps.end())) << "the files were read one after another";
+    const CliRun run = Cairn("build-map " + files[0] + " " + files[1] + " --out " + Path("merged2.bt") + " --quiet");
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_TRUE(Slurp(Path("merged2.bt")) == Slurp(Path("merged1.bt"))) << "the map differs from the ROS 1 bag's";
+  }
+  // A damaged file among them is an error naming it, whichever file it is.
+  std::string cut = Slurp(Path("scans_zstd_even.mcap"));
+  std::ofstream(Path("cut_even.mcap"), std::ios::binary) << cut.substr(0, cut.size() / 2);
+  const CliRun damaged = Cairn("build-map " + Path("scans_zstd_odd.mcap") + " " + Path("cut_even.mcap") + " --out " +
+                               Path("merged3.bt") + " --quiet");
+  EXPECT_EQ(damaged.code, 1) << damaged.err;
+  EXPECT_NE(damaged.err.find("cut_even.mcap"), std::string::npos) << damaged.err;
+}
+
+// `cairn bag-info` of ROS 2 bags, as `ros2 bag info` shows them: the same topics, counts and TF
+// tree as rosbag's index of the ROS 1 bag holding the same messages.
+TEST_F(McapBag, BagInfoOfRos2BagsMatchesTheRos1Bag) {
+  const CliRun ros1 = Cairn("bag-info " + Path("scans.bag") + " --json");
+  ASSERT_EQ(ros1.code, 0) << ros1.err;
+  const auto expected = nlohmann::json::parse(ros1.out);
+  for (const char* bag : {"scans_zstd.mcap", "scans.db3", "split"}) {
+    const CliRun run = Cairn(std::string("bag-info ") + Path(bag) + " --json");
+    ASSERT_EQ(run.code, 0) << bag << ": " << run.err;
+    const auto info = nlohmann::json::parse(run.out);
+    EXPECT_EQ(info["storage"], std::string(bag).find(".mcap") != std::string::npos ? "mcap" : "sqlite3") << bag;
+    EXPECT_EQ(info["messages"], expected["messages"]) << bag;
+    EXPECT_NEAR(info["start"].get<double>(), expected["start"].get<double>(), 1e-9) << bag;
+    EXPECT_NEAR(info["end"].get<double>(), expected["end"].get<double>(), 1e-9) << bag;
+    ASSERT_EQ(info["topics"].size(), expected["topics"].size()) << bag;
+    for (const auto& [topic, t] : expected["topics"].items()) {
+      EXPECT_EQ(info["topics"][topic]["messages"], t["messages"]) << bag << " " << topic;
+      EXPECT_EQ(info["topics"][topic]["serialization"], "cdr") << bag << " " << topic;
+    }
+    EXPECT_EQ(info["topics"]["/points"]["type"], "sensor_msgs/msg/PointCloud2");
+    EXPECT_EQ(info["tf_tree"], expected["tf_tree"]) << bag;
+    EXPECT_EQ(info.contains("files"), std::string(bag) == "split") << bag;
+  }
+  const CliRun text = Cairn("bag-info " + Path("scans_zstd.mcap"));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("Storage id:        mcap"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("Topic: /points | Type: sensor_msgs/msg/PointCloud2 | Count: 21 | Serialization Format: cdr"),
+            std::string::npos)
+      << text.out;
 }
 
 TEST_F(McapBag, ATruncatedDamagedOrUnknownlyCompressedFileIsAClearError) {

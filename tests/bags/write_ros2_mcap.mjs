@@ -5,6 +5,9 @@
 //   node write_ros2_mcap.mjs DIR cdr [BAG]   -> DIR/BAG_cdr.json: the same messages' CDR bytes (base64),
 //                                              for write_ros2_db3.py's SQLite bag
 // BAG: scans (default; scans.json) or ranges (ranges.json: sensor_msgs/Range).
+//   node write_ros2_mcap.mjs DIR COMPRESSION CHUNKED scans even|odd -> DIR/scans_COMPRESSION_even.mcap:
+//        the even-numbered /points messages and every transform, or only the odd-numbered /points
+//        (two recordings whose messages interleave in time).
 import fs from "node:fs";
 import path from "node:path";
 import { McapWriter } from "@mcap/core";
@@ -16,6 +19,7 @@ import lz4 from "lz4js";
 const [dir, compression] = process.argv.slice(2);
 const chunked = compression === "cdr" ? "yes" : process.argv[4];
 const bag = (compression === "cdr" ? process.argv[4] : process.argv[5]) || "scans";
+const part = compression === "cdr" ? undefined : process.argv[6];
 const SEP = "\n================================================================================\n";
 const TIME = "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec";
 const HEADER = "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id";
@@ -86,7 +90,7 @@ const compressChunk =
   compression === "zstd" ? (data) => ({ compression: "zstd", compressedData: zstd.compress(data, 3) })
   : compression === "lz4" ? (data) => ({ compression: "lz4", compressedData: Uint8Array.from(lz4.compress(data)) })
   : undefined;
-const name = `${bag}_${compression}${chunked === "no" ? "_flat" : ""}.mcap`;
+const name = `${bag}_${compression}${chunked === "no" ? "_flat" : ""}${part ? "_" + part : ""}.mcap`;
 const file = new FileWritable(path.join(dir, name));
 const writer = new McapWriter({ writable: file, useChunks: chunked !== "no", chunkSize: 256 * 1024, compressChunk });
 await writer.start({ profile: "ros2", library: "cairn-test (@mcap/core 2.2.2)" });
@@ -96,7 +100,12 @@ for (const [topic, type] of Object.entries(TYPES)) {
   channels[topic] = await writer.registerChannel({ topic, schemaId, messageEncoding: "cdr", metadata: new Map() });
   serializers[topic] = new MessageWriter(parse(DEFINITIONS[type], { ros2: true }));
 }
-const scenario = JSON.parse(fs.readFileSync(path.join(dir, `${bag}.json`), "utf8"));
+let points = 0;
+const scenario = JSON.parse(fs.readFileSync(path.join(dir, `${bag}.json`), "utf8")).filter(({ topic }) => {
+  if (!part) return true;
+  if (topic !== "/points") return part === "even";
+  return (points++ % 2 === 0) === (part === "even");
+});
 let sequence = 0;
 for (const { topic, time, message } of scenario) {
   const t = BigInt(time.sec) * 1000000000n + BigInt(time.nanosec);

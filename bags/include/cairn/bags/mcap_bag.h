@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cairn/bags/bag.h"
+#include "cairn/bags/ros1_bag.h"  // BagInfo
 
 namespace cairn::bags {
 
@@ -16,9 +17,16 @@ bool IsDb3Path(const std::string& path);
 bool IsBagDirectoryPath(const std::string& path);
 
 /// As ReadRos1Bags, for ROS 2 bag files, MCAP (.mcap) or SQLite (.db3: its topics and messages
-/// tables, in timestamp order); several files are read one after another, in the order given (a
-/// split bag's files are in stamp order).
+/// tables, in timestamp order); several files are merged by log time, as ROS 1 bags are (each
+/// file streamed by its own thread: memory does not grow with their length).
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
+
+/// `ros2 bag info` of a .mcap or .db3 file or a bag directory (all its files): every message is
+/// read once (no index is trusted), /tf and /tf_static decoded for the TF tree.
+Result<BagInfo> Ros2BagInfo(const std::string& path);
+
+/// Ros1BagInfo or Ros2BagInfo, by the path's name.
+Result<BagInfo> ReadBagInfo(const std::string& path);
 
 /// ROS 1 bags (.bag) or ROS 2 bags (.mcap, .db3 files, or a bag directory: metadata.yaml and the
 /// files it names, in its order), by their names; one kind at a time.

@@ -29,6 +29,7 @@ struct BagInfo {
   struct Topic {
     std::string type;
     int64_t messages = 0;
+    std::string serialization;  // ROS 2: the messages' encoding (cdr); ROS 1: empty
   };
   struct Edge {  // one parent -> child transform of the TF tree
     std::string parent, child;
@@ -36,6 +37,8 @@ struct BagInfo {
     int64_t samples = 0;
   };
   std::string path;
+  std::string storage;  // rosbag (ROS 1 bag 2.0), mcap or sqlite3
+  std::vector<std::string> files;  // a ROS 2 bag directory's storage files
   int64_t bytes = 0, messages = 0;
   double start = 0, end = 0;  // record times [s]
   std::map<std::string, Topic> topics;
