@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 #include <cstdio>
@@ -87,6 +88,12 @@ CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
                  "bags: a sample up to this many seconds after its frame's newest transform uses it; beyond, it is "
                  "skipped and counted (never extrapolated)")
       ->check(CLI::Range(0.0, 3600.0));
+  bm->add_option("--pointcloud-min-z", a->min_z,
+                 "bags: drop PointCloud2 and LaserScan points below this z in the fixed frame [m] (octomap_server's "
+                 "pointcloud_min_z)");
+  bm->add_option("--pointcloud-max-z", a->max_z,
+                 "bags: drop PointCloud2 and LaserScan points above this z in the fixed frame [m] (octomap_server's "
+                 "pointcloud_max_z)");
   bm->add_option("--out", a->out, "map file (.bt or .ot)")->each([a](const std::string&) { a->out_given = true; });
   bm->add_option("--res", a->resolution, "voxel size [m]");
   bm->add_option("--origin", a->origin, "sensor origin x,y,z of a single point cloud");
@@ -208,8 +215,9 @@ int RunBuildMap(const BuildMapArgs& a) {
   const auto bag_count = std::count_if(a.inputs.begin(), a.inputs.end(), IsBagPath);
   if (bag_count > 0 && bag_count < static_cast<long>(a.inputs.size()))
     return Fail("bags (.bag, .mcap) are read together: give only bags, or no bag");
-  if (bag_count == 0 && (!a.topics.empty() || !a.fixed_frame.empty() || a.tf_tolerance > 0))
-    return Fail("--topics, --fixed-frame and --tf-tolerance apply to bags (.bag, .mcap) only");
+  if (bag_count == 0 && (!a.topics.empty() || !a.fixed_frame.empty() || a.tf_tolerance > 0 || !std::isinf(a.min_z) ||
+                         !std::isinf(a.max_z)))
+    return Fail("--topics, --fixed-frame, --tf-tolerance and --pointcloud-min/max-z apply to bags (.bag, .mcap, .db3) only");
   perception::WorldModel map(a.resolution);
   nlohmann::json report;
   const auto t0 = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 // lean `cairn` front (OctoMap and the sensor log only: no DDS, PCL, MPI, OMPL or CGAL) and by
 // cairn-tools, which adds the MPI build and map-merge (build_map_mpi.cc) and PCL's filters.
 #include <Eigen/Core>
+#include <limits>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
@@ -47,6 +48,9 @@ struct BuildMapArgs {
   std::vector<std::string> topics;
   std::string fixed_frame;
   double tf_tolerance = 0;
+  // octomap_server's pointcloud_min_z / pointcloud_max_z [m], in the fixed frame (bags only).
+  double min_z = -std::numeric_limits<double>::infinity();
+  double max_z = std::numeric_limits<double>::infinity();
 };
 int RunBuildMap(const BuildMapArgs& args);
 /// build-map --mpi (build_map_mpi.cc, the cairn_app_build_map_mpi library).

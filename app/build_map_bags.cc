@@ -23,7 +23,8 @@ nlohmann::json TopicJson(const bags::TopicReport& t) {
   return {{"type", t.type},           {"messages", t.messages},
           {"used", t.used},           {"points", t.points},
           {"nonfinite_points", t.nonfinite_points}, {"no_return_beams", t.no_return_beams},
-          {"invalid_beams", t.invalid_beams},       {"skipped", skipped},
+          {"invalid_beams", t.invalid_beams},       {"z_filtered_points", t.z_filtered_points},
+          {"skipped", skipped},
           {"first_stamp", t.first_stamp},           {"last_stamp", t.last_stamp}};
 }
 
@@ -36,6 +37,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   options.topics = a.topics;
   options.fixed_frame = a.fixed_frame;
   options.tf_tolerance = a.tf_tolerance;
+  options.min_z = a.min_z, options.max_z = a.max_z;
   int64_t samples = 0;
   auto sink = [&](const bags::PlacedScan& s) -> Status {
     const double max_range = CombinedMaxRange(s.max_range, a.max_range);

@@ -64,7 +64,9 @@ class Reader {
 
 void WriteTopic(Writer& w, const std::string& name, const TopicReport& t) {
   w.Str(name), w.Str(t.type);
-  for (int64_t v : {t.messages, t.used, t.points, t.nonfinite_points, t.no_return_beams, t.invalid_beams}) w.I64(v);
+  for (int64_t v : {t.messages, t.used, t.points, t.nonfinite_points, t.no_return_beams, t.invalid_beams,
+                    t.z_filtered_points})
+    w.I64(v);
   w.U64(t.skipped.size());
   for (const auto& [why, n] : t.skipped) w.Str(why), w.I64(n);
   w.F64(t.first_stamp), w.F64(t.last_stamp);
@@ -75,7 +77,8 @@ bool ReadTopic(Reader& r, BagReport* report) {
   TopicReport t;
   uint64_t skipped;
   if (!r.Str(&name) || !r.Str(&t.type)) return false;
-  for (int64_t* v : {&t.messages, &t.used, &t.points, &t.nonfinite_points, &t.no_return_beams, &t.invalid_beams})
+  for (int64_t* v : {&t.messages, &t.used, &t.points, &t.nonfinite_points, &t.no_return_beams, &t.invalid_beams,
+                     &t.z_filtered_points})
     if (!r.I64(v)) return false;
   if (!r.Count(&skipped)) return false;
   for (uint64_t i = 0; i < skipped; ++i) {

@@ -103,7 +103,7 @@ Status Sample(const Ros2Message& m, const tf2::BufferCore& tf, const std::string
     if (!detail::StampOf(msg->header.sec, msg->header.nanosec, &stamp)) return ++r->skipped["header.stamp out of range"], Status();
   }
   if (Status h = detail::CheckHeader(stamp, &frame); !h.ok()) return ++r->skipped[h.message()], Status();
-  return detail::Place(tf, W, options.tf_tolerance, m.topic, frame, stamp, p_S, max_range, r, sink,
+  return detail::Place(tf, W, options, m.topic, frame, stamp, p_S, max_range, r, sink,
                        cone ? &*cone : nullptr);
 }
 
@@ -118,8 +118,7 @@ bool IsDb3Path(const std::string& path) {
 bool IsBagDirectoryPath(const std::string& path) { return detail::IsBagDirectory(path); }
 
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink) {
-  if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
-    return Error{"--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(options.tf_tolerance)};
+  if (const std::string bad = detail::CheckOptions(options); !bad.empty()) return Error{bad};
   Survey survey;
   for (const auto& path : paths) CAIRN_RETURN_IF_ERROR(SurveyFile(path, &survey));
   BagReport report;

@@ -3,6 +3,9 @@
 #include <tf2/exceptions.h>
 
 #include <algorithm>
+#include <cmath>
+
+#include "cairn/geometry/polygon.h"  // FullPrecision
 
 namespace cairn::bags::detail {
 
@@ -79,10 +82,19 @@ Status CheckHeader(const ros::Time& stamp, std::string* frame) {
   return Status();
 }
 
-Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, const std::string& topic,
+std::string CheckOptions(const BagOptions& o) {
+  if (!(o.tf_tolerance >= 0 && o.tf_tolerance <= 3600))
+    return "--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(o.tf_tolerance);
+  if (std::isnan(o.min_z) || std::isnan(o.max_z) || !(o.min_z < o.max_z))
+    return "--pointcloud-min-z must be below --pointcloud-max-z, got " + geometry::FullPrecision(o.min_z) + " and " +
+           geometry::FullPrecision(o.max_z);
+  return "";
+}
+
+Status Place(const tf2::BufferCore& tf, const std::string& W, const BagOptions& options, const std::string& topic,
              const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
              double max_range, TopicReport* r, const ScanSink& sink, const DecodedRange* cone) {
-  auto X_WS = Lookup(tf, W, S, stamp, tolerance);
+  auto X_WS = Lookup(tf, W, S, stamp, options.tf_tolerance);
   if (!X_WS) {
     ++r->skipped[X_WS.message()];
     return Status();
@@ -93,7 +105,13 @@ Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, 
   placed.p_WS_W = X_WS->translation();
   placed.max_range = max_range;
   placed.p_W.reserve(p_S.size());
-  for (const auto& p : p_S) placed.p_W.push_back(*X_WS * p);
+  for (const auto& p : p_S) {
+    const Eigen::Vector3d p_W = *X_WS * p;
+    if (p_W.z() >= options.min_z && p_W.z() <= options.max_z)
+      placed.p_W.push_back(p_W);
+    else
+      ++r->z_filtered_points;
+  }
   if (cone) {
     placed.max_range = cone->max_range;
     placed.cone = PlacedCone{X_WS->linear() * Eigen::Vector3d::UnitX(), cone->range, cone->half_angle, cone->no_detection};

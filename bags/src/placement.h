@@ -39,8 +39,11 @@ Status CheckHeader(const ros::Time& stamp, std::string* frame);
 
 /// Places one sample (points in its frame S, or a Range cone along S's +x axis) in W and hands it
 /// to `sink`; a sample that cannot be placed is counted in r->skipped with its reason.
-Status Place(const tf2::BufferCore& tf, const std::string& W, double tolerance, const std::string& topic,
+/// Points whose z in W lies outside [options.min_z, options.max_z] are dropped and counted.
+Status Place(const tf2::BufferCore& tf, const std::string& W, const BagOptions& options, const std::string& topic,
              const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
              double max_range, TopicReport* r, const ScanSink& sink, const DecodedRange* cone = nullptr);
+/// The options' own checks (tf_tolerance, the z band): "" or why not.
+std::string CheckOptions(const BagOptions& options);
 
 }  // namespace cairn::bags::detail

@@ -151,8 +151,7 @@ Result<std::set<std::string>> ChooseTopics(rosbag::View& all, const BagOptions& 
 
 Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, const BagOptions& options,
                                         const ScanSink& sink) {
-  if (!(options.tf_tolerance >= 0 && options.tf_tolerance <= 3600))
-    return Error{"--tf-tolerance must be in [0, 3600] s, got " + geometry::FullPrecision(options.tf_tolerance)};
+  if (const std::string bad = detail::CheckOptions(options); !bad.empty()) return Error{bad};
   auto open = Open(paths);
   if (!open) return open.error();
   BagReport report;
@@ -176,7 +175,7 @@ Result<BagReport> ReadRos1BagsInProcess(const std::vector<std::string>& paths, c
         ++r.skipped[sample.message()];
         continue;
       }
-      CAIRN_RETURN_IF_ERROR(detail::Place(tf, W, options.tf_tolerance, m.getTopic(), sample->frame, sample->stamp,
+      CAIRN_RETURN_IF_ERROR(detail::Place(tf, W, options, m.getTopic(), sample->frame, sample->stamp,
                                           sample->p_S, sample->max_range, &r, sink,
                                           sample->cone ? &*sample->cone : nullptr));
     }

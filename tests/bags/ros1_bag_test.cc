@@ -273,6 +273,44 @@ TEST_F(Ros1Bag, RangeReadingsAreUltrasonicConesAtTheirInterpolatedPoses) {
   EXPECT_FALSE(tree.isNodeOccupied(tree.search(far.x(), far.y(), far.z())));
 }
 
+// octomap_server's pointcloud_min_z / pointcloud_max_z: points outside the band, in the fixed
+// frame, are dropped before insertion and counted; the map holds nothing outside the band (every
+// ray runs from the lidar at z = 0.5 to a point inside it).
+TEST_F(Ros1Bag, PointsOutsideTheZBandAreDroppedAndCounted) {
+  std::map<std::string, std::vector<PlacedScan>> all, band;
+  ASSERT_TRUE(Read("scans.bag", &all));
+  BagOptions z;
+  z.min_z = 0.2, z.max_z = 1.0;
+  auto report = Read("scans.bag", &band, z);
+  ASSERT_TRUE(report) << report.message();
+  ASSERT_EQ(all["/points"].size(), band["/points"].size());
+  int64_t dropped = 0;
+  for (size_t i = 0; i < all["/points"].size(); ++i) {
+    std::vector<Eigen::Vector3d> kept;
+    for (const auto& p : all["/points"][i].p_W) (p.z() >= 0.2 && p.z() <= 1.0 ? kept.push_back(p) : void(++dropped));
+    EXPECT_EQ(band["/points"][i].p_W, kept) << "sample " << i;
+  }
+  EXPECT_GT(dropped, 1000);
+  EXPECT_EQ(report->topics.at("/points").z_filtered_points, dropped);
+  const CliRun run = Cairn("build-map " + Path("scans.bag") + " --pointcloud-min-z 0.2 --pointcloud-max-z 1.0 --out " +
+                           Path("band.bt") + " --quiet");
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["topics"]["/points"]["z_filtered_points"], dropped);
+  octomap::OcTree tree(0.1);
+  ASSERT_TRUE(tree.readBinary(Path("band.bt")));
+  ASSERT_GT(tree.getNumLeafNodes(), 100u);
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    const double half = it.getSize() / 2;
+    ASSERT_GE(it.getZ() + half, 0.2 - 0.1 - 1e-9) << "a voxel below the band";
+    ASSERT_LE(it.getZ() - half, 1.0 + 0.1 + 1e-9) << "a voxel above the band";
+  }
+  // An empty band, or the band asked of something that is no bag: refused.
+  EXPECT_EQ(Cairn("build-map " + Path("scans.bag") + " --pointcloud-min-z 2 --pointcloud-max-z 1 --out " + Path("x.bt")).code, 1);
+  const CliRun not_bag = Cairn("build-map " + Path("scans.txt") + " --pointcloud-max-z 1 --out " + Path("x.bt"));
+  EXPECT_EQ(not_bag.code, 1);
+  EXPECT_NE(not_bag.err.find("apply to bags"), std::string::npos) << not_bag.err;
+}
+
 TEST_F(Ros1Bag, ABagWithoutSensorTopicsExitsTwoNamingWhatItHolds) {
   fs::remove(Path("chatter.bt"));
   const CliRun run = Cairn("build-map " + Path("chatter.bag") + " --out " + Path("chatter.bt"));

@@ -4,6 +4,7 @@
 // format (ros1_bag.h, mcap_bag.h) hands every placed sample to a sink, one at a time.
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,6 +22,11 @@ struct BagOptions {
   /// [s] A sample stamped at most this much after the newest transform of its frame uses that
   /// transform; beyond it (or before the first transform) the sample is skipped and counted.
   double tf_tolerance = 0;
+  /// [m] octomap_server's pointcloud_min_z / pointcloud_max_z: PointCloud2 and LaserScan points
+  /// whose z in W lies outside [min_z, max_z] are dropped before insertion (no ray is cast to
+  /// them) and counted. A Range cone is not filtered.
+  double min_z = -std::numeric_limits<double>::infinity();
+  double max_z = std::numeric_limits<double>::infinity();
 };
 
 /// A sensor_msgs/Range reading in W (range.h): the cone of the ultrasonic model along its
@@ -47,6 +53,7 @@ struct TopicReport {
   std::string type;
   int64_t messages = 0, used = 0, points = 0;
   int64_t nonfinite_points = 0, no_return_beams = 0, invalid_beams = 0;  // Range: no-detection readings are no_return_beams
+  int64_t z_filtered_points = 0;  // dropped by BagOptions::min_z / max_z
   std::map<std::string, int64_t> skipped;  // reason -> messages
   double first_stamp = 0, last_stamp = 0;  // of the used messages
 };
