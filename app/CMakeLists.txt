@@ -60,4 +60,4 @@ add_executable(cairnd cairnd_main.cc)
 # `--version` of both programs.
 target_compile_definitions(cairn-tools PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(cairnd PRIVATE CAIRN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cairnd PRIVATE cairn::services CLI11::CLI11 spdlog::spdlog cairn_warnings)
+target_link_libraries(cairnd PRIVATE cairn::services cairn::ros2 CLI11::CLI11 spdlog::spdlog cairn_warnings)

@@ -12,7 +12,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cairn/bags/bag.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/point_cloud_io.h"
 #include "cairn/services/map_service.h"
@@ -53,24 +52,6 @@ bool IsBagPath(const std::string& path) {
 double CombinedMaxRange(double sample, double option) {
   if (option <= 0) return sample;
   return sample > 0 ? std::min(sample, option) : option;
-}
-services::SensorSample BagSample(const bags::PlacedScan& p, double max_range_option) {
-  services::SensorSample s;
-  s.t = p.stamp;
-  const double max_range = CombinedMaxRange(p.max_range, max_range_option);
-  if (p.cone) {
-    s.kind = services::SampleKind::kSonar;
-    s.sonar.reading = {p.p_WS_W, p.cone->axis_W, std::min(p.cone->range, max_range)};
-    s.sonar.model.max_range = max_range;
-    s.sonar.model.half_angle = p.cone->half_angle;
-    return s;
-  }
-  s.kind = services::SampleKind::kCloud;
-  s.cloud.origin = p.p_WS_W;
-  s.cloud.max_range = max_range;
-  s.cloud.points.reserve(p.p_W.size());
-  for (const auto& q : p.p_W) s.cloud.points.push_back(q.cast<float>());
-  return s;
 }
 bool HasBagInputs(const BuildMapArgs& a) { return std::any_of(a.inputs.begin(), a.inputs.end(), IsBagPath); }
 

@@ -11,11 +11,6 @@
 
 #include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
-#include "cairn/services/sensor_samples.h"
-
-namespace cairn::bags {
-struct PlacedScan;
-}
 
 namespace CLI {
 class App;
@@ -72,10 +67,6 @@ int RunBagInfo(const std::string& path);
 /// The ray length limit of a bag's sample: its own (a LaserScan's range_max; < 0: none) within
 /// --max-range (< 0: none).
 double CombinedMaxRange(double sample, double option);
-/// A bag's placed sample as the sensor sample cairnd takes: a point cloud, or a Range reading as
-/// an ultrasonic cone (its field of view, its max_range within --max-range, the ultrasonic model's
-/// 0.1 m range resolution). build-map and play both use it, so a played bag's map is build-map's.
-services::SensorSample BagSample(const bags::PlacedScan& placed, double max_range_option);
 bool HasBagInputs(const BuildMapArgs& args);
 /// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
 /// gets the filter's counts.

@@ -43,7 +43,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
     const double max_range = CombinedMaxRange(s.max_range, a.max_range);
     if (!a.quiet && ++samples % 100 == 0) std::fprintf(stderr, "\r%lld samples", static_cast<long long>(samples));
     if (s.cone) {  // a Range reading: the ultrasonic cone, as cairnd applies a sonar sample
-      const services::SensorSample sonar = BagSample(s, a.max_range);
+      const services::SensorSample sonar = services::SampleFromPlaced(s, a.max_range);
       CAIRN_RETURN_IF_ERROR(services::ValidateSample(sonar, map->resolution()));
       return services::TryApplySample(sonar, map);
     }

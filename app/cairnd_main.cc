@@ -15,6 +15,7 @@
 #include "cairn/services/data_paths.h"
 #include "cairn/services/query_registry.h"
 #include "cairn/services/regions.h"
+#include "cairn/services/ros2_bridge.h"
 #include "dds_flags.h"
 
 namespace {
@@ -68,6 +69,21 @@ int main(int argc, char** argv) {
                  "testing: make this query's handler run 60 s ignoring its deadline, to exercise the bounded "
                  "stop (repeatable)")
       ->check(CLI::IsMember(services::QueryNames()));
+  bool ros2 = false;
+  services::Ros2BridgeOptions ros2_options;
+  if (const char* domain = std::getenv("ROS_DOMAIN_ID"); domain && *domain) ros2_options.domain_id = std::atoi(domain);
+  app.add_flag("--ros2", ros2,
+               "also be a ROS 2 node without ROS: read PointCloud2 + /tf, /tf_static and publish /octomap_binary "
+               "on ROS_DOMAIN_ID (docs/ros.md)");
+  app.add_option("--ros2-domain", ros2_options.domain_id, "ROS 2 domain (default: $ROS_DOMAIN_ID, else 0)");
+  app.add_option("--ros2-clouds", ros2_options.clouds, "PointCloud2 topics (octomap_server's cloud_in)")
+      ->delimiter(',');
+  app.add_option("--ros2-frame-id", ros2_options.frame_id, "the map's frame (octomap_server's frame_id)");
+  app.add_option("--ros2-map-period", ros2_options.map_period, "least time between two published maps [s]");
+  app.add_option("--ros2-tf-wait", ros2_options.tf_wait, "how long a cloud waits for its transform [s]");
+  app.add_option("--ros2-max-range", ros2_options.max_range, "octomap_server's sensor_model/max_range [m] (< 0: none)");
+  app.add_option("--ros2-min-z", ros2_options.min_z, "octomap_server's pointcloud_min_z [m]");
+  app.add_option("--ros2-max-z", ros2_options.max_z, "octomap_server's pointcloud_max_z [m]");
   app.set_version_flag("--version", std::string("cairnd ") + CAIRN_VERSION);
   try {
     app.parse(argc, argv);
@@ -163,6 +179,21 @@ int main(int argc, char** argv) {
     return 1;
   }
   server->PublishWorldCraters();
+  std::unique_ptr<services::Ros2Bridge> bridge;
+  if (ros2) {
+    if (!map) {
+      std::cerr << "cairnd: --ros2 needs the world map (drop --no-map)\n";
+      return 1;
+    }
+    auto started = services::Ros2Bridge::Start(ros2_options, options.dds, map.get());
+    if (!started) {
+      std::cerr << "cairnd: " << started.message() << "\n";
+      return 1;
+    }
+    bridge = std::move(*started);
+    spdlog::info("ROS 2: domain {}, clouds on {}, map on rt/octomap_binary in frame {}", ros2_options.domain_id,
+                 services::Ros2TopicName(ros2_options.clouds.front()), ros2_options.frame_id);
+  }
   std::cout << "cairnd ready: domain " << options.dds.domain_id << ", profile "
             << (options.dds.profile == services::TransportProfile::kLoopback ? "loopback"
                                                                              : "deployment")
@@ -184,6 +215,7 @@ int main(int argc, char** argv) {
     std::_Exit(0);
   });
   watchdog.detach();
+  bridge.reset();  // its listeners feed the map: gone before the server and the map
   server->Stop();
   stopped = true;
   std::cout << "cairnd stopped after " << server->requests_served() << " requests" << std::endl;

@@ -296,7 +296,7 @@ Result<std::vector<services::SensorSample>> PlayableSamples(const PlayArgs& a) {
   };
   if (IsBagPath(a.input)) {  // every sample placed by the bag's TF, stamped as recorded
     auto read = bags::ReadBags({a.input}, bags::BagOptions{}, [&](const bags::PlacedScan& p) {
-      out.push_back(BagSample(p, a.max_range));
+      out.push_back(services::SampleFromPlaced(p, a.max_range));
       return Status();
     });
     if (!read) return read.error();

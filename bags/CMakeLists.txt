@@ -16,7 +16,7 @@ find_library(LZ4 lz4 REQUIRED)
 find_library(ZSTD zstd REQUIRED)
 cairn_module(cairn_bags
   ALIAS bags
-  SOURCES src/ros1_bag.cc src/isolated_reader.cc src/placement.cc src/mcap_reader.cc src/mcap_bag.cc src/ros2_messages.cc src/ros2_files.cc src/db3_reader.cc src/bag_directory.cc
+  SOURCES src/ros1_bag.cc src/isolated_reader.cc src/placement.cc src/mcap_reader.cc src/mcap_bag.cc src/ros2_messages.cc src/ros2_files.cc src/db3_reader.cc src/bag_directory.cc src/tf_buffer.cc
   SRC_INCLUDE src
   PUBLIC cairn_bags_messages
   PRIVATE Threads::Threads ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2} ${LZ4} ${ZSTD} z fastcdr sqlite3 yaml-cpp

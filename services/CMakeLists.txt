@@ -8,7 +8,7 @@
 cairn_module(cairn_wire ALIAS wire INCLUDE wire/include SRC_INCLUDE wire/src
   SOURCES wire/src/status.cc wire/src/sensor_samples.cc wire/src/path_json.cc wire/src/stewart_json.cc
           wire/src/tracking_json.cc wire/src/arm_json.cc wire/src/fields_json.cc
-  PUBLIC cairn::planning cairn::perception
+  PUBLIC cairn::planning cairn::perception cairn_bags_messages
   PRIVATE nlohmann_json::nlohmann_json)
 
 # The IDL forms (fastddsgen types <-> messages), a room of wire with its own target: only the DDS
@@ -71,3 +71,10 @@ target_link_libraries(cairn_client PRIVATE ${CAIRN_CLIENT_WHOLE} cairn_warnings)
 target_link_libraries(cairn_client INTERFACE Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_include_directories(cairn_client INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+
+# cairnd on ROS 2's topics (ros2_bridge.h): ROS 2's types (proto/ros2.idl) on Fast DDS, clouds
+# placed by the bags' TF buffer.
+cairn_module(cairn_ros2 ALIAS ros2 INCLUDE ros2/include SRC_INCLUDE dds/src
+  SOURCES ros2/src/ros2_bridge.cc
+  PUBLIC cairn::dds
+  PRIVATE cairn::bags cairn_proto_ros2 fastrtps spdlog::spdlog)

@@ -1,5 +1,6 @@
 #include "cairn/services/sensor_samples.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cairn::services {
@@ -106,6 +107,28 @@ Status ValidateSample(const SensorSample& s, double resolution) {
     }
   }
   return Error{"unknown sample kind"};
+}
+
+SensorSample SampleFromPlaced(const bags::PlacedScan& p, double max_range_option) {
+  SensorSample s;
+  s.t = p.stamp;
+  // The sample's own limit (a LaserScan's range_max, a Range's max_range) within the option's.
+  const double max_range = max_range_option <= 0 ? p.max_range
+                           : p.max_range > 0     ? std::min(p.max_range, max_range_option)
+                                                 : max_range_option;
+  if (p.cone) {
+    s.kind = SampleKind::kSonar;
+    s.sonar.reading = {p.p_WS_W, p.cone->axis_W, std::min(p.cone->range, max_range)};
+    s.sonar.model.max_range = max_range;
+    s.sonar.model.half_angle = p.cone->half_angle;
+    return s;
+  }
+  s.kind = SampleKind::kCloud;
+  s.cloud.origin = p.p_WS_W;
+  s.cloud.max_range = max_range;
+  s.cloud.points.reserve(p.p_W.size());
+  for (const auto& q : p.p_W) s.cloud.points.push_back(q.cast<float>());
+  return s;
 }
 
 }  // namespace cairn::services

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/bags/bag.h"
 #include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/range_sensor_models.h"
@@ -56,5 +57,11 @@ inline constexpr double kMaxSampleVoxels = 4e7;
 /// Validates a sample (sizes, finiteness, models, extent and work at map `resolution` [m]); the
 /// message names the problem. Runs before a sample is logged and again at replay.
 Status ValidateSample(const SensorSample& s, double resolution = 0.1);
+
+/// A sample placed from a ROS bag or ROS 2 topic as the sensor sample cairnd takes: a point cloud
+/// (max_range: its own within `max_range_option`, < 0 none), or a Range reading as an ultrasonic
+/// cone (its field of view and max_range, the model's 0.1 m range resolution). build-map, play and
+/// cairnd's ROS 2 bridge all use it, so their maps agree byte for byte.
+SensorSample SampleFromPlaced(const bags::PlacedScan& placed, double max_range_option);
 
 }  // namespace cairn::services
