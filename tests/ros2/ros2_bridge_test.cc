@@ -4,11 +4,8 @@
 // and reads /octomap_binary. The map it receives is `cairn build-map` of a ROS 1 bag (written by
 // ROS's own python3-rosbag) holding the same messages, byte for byte, and OctoMap decodes it.
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <octomap/OcTree.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -47,20 +44,15 @@ ShellRun Shell(const std::string& cmd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
 }
 
-// A ROS 2 domain (0-232) whose participant port 0 is free on loopback; above the range Cairn's
-// own tests draw from (100-228).
+// A ROS 2 domain (0-232) above the range Cairn's own tests draw from (100-228), reserved for this
+// process as FreeDomain reserves its domains.
 int FreeRosDomain() {
-  for (int d = 229; d <= 232; ++d) {
-    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * d + 10));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-    close(fd);
-    if (free) return d;
-  }
-  return -1;
+  static const int domain = [] {
+    for (int d = 229; d <= 232; ++d)
+      if (cairn::testing::ReserveDomain(d)) return d;
+    return -1;
+  }();
+  return domain;
 }
 
 // Cyclone on loopback only, discovering by unicast to 127.0.0.1 (cairnd's loopback profile
@@ -132,7 +124,8 @@ class Ros2Bridge : public ::testing::Test {
     ASSERT_GE(ros_domain_, 0) << "no free ROS 2 domain in 229-232";
   }
   void StartCairnd(std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"--domain", std::to_string(cairn::testing::FreeDomain()), "--empty", "--ros2",
+    static const int cairn_domain = cairn::testing::FreeDomain();
+    std::vector<std::string> args = {"--domain", std::to_string(cairn_domain), "--empty", "--ros2",
                                      "--ros2-domain", std::to_string(ros_domain_), "--ros2-map-period", "0.2"};
     args.insert(args.end(), extra.begin(), extra.end());
     ASSERT_TRUE(cairnd_.Start(args, 15s)) << cairnd_.output();

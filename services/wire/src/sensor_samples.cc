@@ -1,5 +1,7 @@
 #include "cairn/services/sensor_samples.h"
 
+#include "cairn/bags/bag.h"
+
 #include <algorithm>
 #include <cmath>
 

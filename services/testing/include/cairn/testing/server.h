@@ -11,9 +11,11 @@
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
 #include <algorithm>
@@ -33,25 +35,73 @@ struct ServerOptions {
   int domain = -1;  // -1: the first free one from a seeded random order
 };
 
-/// A DDS domain no Cairn participant on this machine uses: one whose first participant's
-/// unicast discovery port (7400 + 250 d + 10, RTPS's default port mapping) can be bound on
-/// 127.0.0.1, tried in an order seeded by the process id (so concurrent test processes spread
-/// out). -1 when none of 100..228 is free. Tests running side by side must not share a domain.
-/// A test may also use the next three domains (d + 1 .. d + 3 stay within DDS's 232).
+namespace detail {
+
+// An abstract-namespace Unix socket named after `domain`, bound: while this process lives, no
+// other process can bind the same name. Nothing on disk; it goes when the process does.
+// Returns the socket (kept open), or -1 when another process holds the name.
+inline int BindDomainName(int domain) {
+  const int fd = socket(AF_UNIX, SOCK_DGRAM, 0);
+  if (fd < 0) return -1;
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  const std::string name = "cairn-test-dds-domain-" + std::to_string(domain);
+  std::copy(name.begin(), name.end(), addr.sun_path + 1);  // sun_path[0] == 0: abstract
+  const auto size = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size());
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), size) != 0) {
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+inline bool PortFree(int domain) {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * domain + 10));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+  close(fd);
+  return free;
+}
+
+}  // namespace detail
+
+/// Reserves DDS domain `domain` for this process, for its whole life, against every other
+/// process that reserves domains so (FreeDomain, other Cairn test processes): false when another
+/// holds it or a Cairn participant's discovery port of it is bound. A domain's port alone was not
+/// enough: a test that stops its cairnd frees the port for a moment, and another test process
+/// took the domain then (its cairnd answered the first test's client).
+inline bool ReserveDomain(int domain) {
+  const int fd = detail::BindDomainName(domain);
+  if (fd < 0) return false;
+  if (!detail::PortFree(domain)) {
+    close(fd);
+    return false;
+  }
+  return true;  // fd stays open: the reservation lasts as long as the process
+}
+
+/// A DDS domain no Cairn participant on this machine uses, reserved for this process
+/// (ReserveDomain), tried in an order seeded by the process id (so concurrent test processes
+/// spread out). -1 when none of 100..228 is free. Tests running side by side must not share a
+/// domain. A test may also use the next three domains (d + 1 .. d + 3 stay within DDS's 232):
+/// no domain within three of another process's reservation is given.
 inline int FreeDomain() {
   std::vector<int> domains;
   for (int d = 100; d <= 228; ++d) domains.push_back(d);
   std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
   for (int d : domains) {
-    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-    if (fd < 0) return -1;
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_port = htons(static_cast<uint16_t>(7400 + 250 * d + 10));
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const bool free = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-    close(fd);
-    if (free) return d;
+    bool near_another = false;
+    for (int n = d - 3; n <= d + 3 && !near_another; ++n) {
+      if (n == d || n < 100 || n > 228) continue;
+      const int probe = detail::BindDomainName(n);
+      near_another = probe < 0;  // held: by another process, or by this one
+      if (probe >= 0) close(probe);
+    }
+    if (!near_another && ReserveDomain(d)) return d;
   }
   return -1;
 }

@@ -7,10 +7,13 @@
 #include <string>
 #include <vector>
 
-#include "cairn/bags/bag.h"
 #include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/range_sensor_models.h"
+
+namespace cairn::bags {
+struct PlacedScan;  // bags/bag.h
+}  // namespace cairn::bags
 
 namespace cairn::services {
 
