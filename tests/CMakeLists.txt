@@ -120,7 +120,7 @@ target_include_directories(ray_keys_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # ROS 1 bags written by ROS's own writer (python3-rosbag) in the test; maps checked against
 # OctoMap's graph2tree.
 set(CAIRN_TEST_LIBS cairn::bags)
-cairn_tests(bags ros1_bag mcap_bag)
+cairn_tests(bags ros1_bag mcap_bag tf_buffer)
 target_link_libraries(ros1_bag_test PRIVATE cairn::world ${OCTOMAP_LIBRARIES})
 target_include_directories(ros1_bag_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 # ROS 2 MCAP files written by Foxglove's npm writer (installed by the test); the MCAP and CDR
