@@ -138,6 +138,7 @@ int RunBagInfo(const std::string& path) {
                         {"messages", info->messages}, {"start", info->start},   {"end", info->end},
                         {"duration", info->end - info->start}};
     if (!info->files.empty()) j["files"] = info->files;
+    if (info->storage != "rosbag") j["summary_used"] = info->summary_used;
     j["topics"] = nlohmann::json::object();
     for (const auto& [topic, t] : info->topics) {
       j["topics"][topic] = {{"type", t.type}, {"messages", t.messages}};

@@ -153,6 +153,93 @@ Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagO
   return report;
 }
 
+namespace {
+
+// What bag-info gathers, file after file.
+struct InfoBuilder {
+  BagInfo* info;
+  uint64_t first = std::numeric_limits<uint64_t>::max(), last = 0;
+  std::map<std::pair<std::string, std::string>, size_t> edges;
+
+  void Transforms(const std::string& topic, const std::string& type, const std::string& encoding, const uint8_t* data,
+                  size_t size) {
+    const bool is_static = topic == "/tf_static";
+    if (!(topic == "/tf" || is_static) || type != kTfMessage || encoding != "cdr") return;
+    auto tf = detail::DecodeRos2TfMessage(data, size);
+    if (!tf) return;  // counted with the topic; its transforms are not in the tree
+    for (const auto& t : *tf) {
+      auto [it, added] = edges.emplace(std::make_pair(t.header.frame_id, t.child_frame_id), info->tf_tree.size());
+      if (added) info->tf_tree.push_back({t.header.frame_id, t.child_frame_id, is_static, 0});
+      ++info->tf_tree[it->second].samples;
+    }
+  }
+
+  // Every message of the file.
+  Status Scan(const std::string& file) {
+    return ForEachMessage(file, [&](const Ros2Message& m) -> Status {
+      ++info->messages;
+      first = std::min(first, m.log_time), last = std::max(last, m.log_time);
+      auto& topic = info->topics[m.topic];
+      topic.type = m.type, topic.serialization = m.encoding;
+      ++topic.messages;
+      Transforms(m.topic, m.type, m.encoding, m.data, m.size);
+      return Status();
+    });
+  }
+
+  // An MCAP file by its summary: counts and times from its Statistics record, the TF tree from
+  // the chunks that hold /tf or /tf_static messages only (their ChunkIndex records say which).
+  // False, with nothing gathered, when the summary cannot answer: none, damaged, no statistics,
+  // or transforms outside any indexed chunk.
+  bool FromSummary(const std::string& file) {
+    const auto summary = detail::ReadMcapSummary(file);
+    if (!summary || !summary->has_statistics) return false;
+    std::set<uint16_t> tf_channels;
+    uint64_t counted = 0;
+    for (const auto& [id, n] : summary->channel_message_counts) {
+      if (!summary->channels.count(id)) return false;
+      counted += n;
+      const std::string& topic = summary->channels.at(id).topic;
+      if (n > 0 && (topic == "/tf" || topic == "/tf_static")) tf_channels.insert(id);
+    }
+    if (counted != summary->message_count) return false;
+    std::vector<const detail::McapSummary::Chunk*> tf_chunks;
+    for (const auto& c : summary->chunks)
+      if (std::any_of(c.channels.begin(), c.channels.end(), [&](uint16_t id) { return tf_channels.count(id) > 0; }))
+        tf_chunks.push_back(&c);
+    if (!tf_channels.empty() && summary->chunks.empty()) return false;  // unchunked: only a scan finds them
+    BagInfo scratch = *info;
+    InfoBuilder part{&scratch, first, last, edges};
+    for (const auto* c : tf_chunks) {
+      const Status read = detail::ReadMcapChunk(
+          file, *summary, c->start_offset, c->length,
+          [&](const detail::McapChannel& ch, const detail::McapSchema* schema, const detail::McapMessage& m) {
+            part.Transforms(ch.topic, schema ? schema->name : std::string(), ch.message_encoding, m.data, m.size);
+            return Status();
+          });
+      if (!read.ok()) return false;
+    }
+    for (const auto& [id, n] : summary->channel_message_counts) {
+      const auto& ch = summary->channels.at(id);
+      auto& topic = scratch.topics[ch.topic];
+      const auto schema = summary->schemas.find(ch.schema_id);
+      topic.type = schema == summary->schemas.end() ? "(no schema)" : schema->second.name;
+      topic.serialization = ch.message_encoding;
+      topic.messages += static_cast<int64_t>(n);
+    }
+    scratch.messages += static_cast<int64_t>(summary->message_count);
+    if (summary->message_count > 0) {
+      part.first = std::min(part.first, summary->message_start_time);
+      part.last = std::max(part.last, summary->message_end_time);
+    }
+    *info = std::move(scratch);
+    first = part.first, last = part.last, edges = std::move(part.edges);
+    return true;
+  }
+};
+
+}  // namespace
+
 Result<BagInfo> Ros2BagInfo(const std::string& path) {
   BagInfo info;
   info.path = path;
@@ -164,30 +251,16 @@ Result<BagInfo> Ros2BagInfo(const std::string& path) {
     info.files = files;
   }
   info.storage = IsDb3Path(files.empty() ? path : files.front()) ? "sqlite3" : "mcap";
-  uint64_t first = std::numeric_limits<uint64_t>::max(), last = 0;
-  std::map<std::pair<std::string, std::string>, size_t> edges;
+  InfoBuilder b{&info, std::numeric_limits<uint64_t>::max(), 0, {}};
+  info.summary_used = !files.empty();
   for (const auto& file : files) {
     std::error_code ec;
     info.bytes += static_cast<int64_t>(std::filesystem::file_size(file, ec));
-    CAIRN_RETURN_IF_ERROR(ForEachMessage(file, [&](const Ros2Message& m) -> Status {
-      ++info.messages;
-      first = std::min(first, m.log_time), last = std::max(last, m.log_time);
-      auto& topic = info.topics[m.topic];
-      topic.type = m.type, topic.serialization = m.encoding;
-      ++topic.messages;
-      const bool is_static = m.topic == "/tf_static";
-      if (!(m.topic == "/tf" || is_static) || m.type != kTfMessage || m.encoding != "cdr") return Status();
-      auto tf = detail::DecodeRos2TfMessage(m.data, m.size);
-      if (!tf) return Status();  // counted with the topic; its transforms are not in the tree
-      for (const auto& t : *tf) {
-        auto [it, added] = edges.emplace(std::make_pair(t.header.frame_id, t.child_frame_id), info.tf_tree.size());
-        if (added) info.tf_tree.push_back({t.header.frame_id, t.child_frame_id, is_static, 0});
-        ++info.tf_tree[it->second].samples;
-      }
-      return Status();
-    }));
+    if (IsMcapPath(file) && b.FromSummary(file)) continue;
+    info.summary_used = false;
+    CAIRN_RETURN_IF_ERROR(b.Scan(file));
   }
-  if (info.messages > 0) info.start = double(first) * 1e-9, info.end = double(last) * 1e-9;
+  if (info.messages > 0) info.start = double(b.first) * 1e-9, info.end = double(b.last) * 1e-9;
   return info;
 }
 

@@ -12,7 +12,8 @@ namespace {
 
 constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06, kDataEnd = 0x0F
+  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
+  kChunkIndex = 0x08, kStatistics = 0x0B, kDataEnd = 0x0F
 };
 
 // Little-endian fields off a byte range; every read checked against the range's end.
@@ -172,7 +173,124 @@ Status Record(State& s, uint64_t offset, uint8_t op, const uint8_t* body, size_t
   }
 }
 
+// A map<uint16, uint64> of the summary records: a byte length, then (key, value) pairs.
+bool ReadU16U64Map(Fields& f, std::map<uint16_t, uint64_t>* out) {
+  uint32_t bytes;
+  const uint8_t* p;
+  if (!f.Get(&bytes) || !f.Bytes(bytes, &p) || bytes % 10 != 0) return false;
+  Fields m(p, bytes);
+  while (m.left() > 0) {
+    uint16_t k;
+    uint64_t v;
+    if (!m.Get(&k) || !m.Get(&v)) return false;
+    (*out)[k] = v;
+  }
+  return true;
+}
+
+// The summary section's records into `out`; false on anything malformed.
+bool SummaryRecords(const std::string& path, const uint8_t* p, size_t n, McapSummary* out) {
+  McapVisitor none = [](const McapChannel&, const McapSchema*, const McapMessage&) { return Status(); };
+  State s{path, {}, {}, &none};
+  Fields f(p, n);
+  while (f.left() > 0) {
+    uint8_t op;
+    uint64_t len;
+    const uint8_t* body;
+    if (!f.Get(&op) || !f.Get(&len) || len > f.left() || !f.Bytes(static_cast<size_t>(len), &body)) return false;
+    Fields r(body, static_cast<size_t>(len));
+    if (op == kSchema || op == kChannel) {
+      if (!Record(s, 0, op, body, static_cast<size_t>(len)).ok()) return false;
+    } else if (op == kStatistics) {
+      uint16_t schemas;
+      uint32_t channels, attachments, metadata, chunks;
+      if (!r.Get(&out->message_count) || !r.Get(&schemas) || !r.Get(&channels) || !r.Get(&attachments) ||
+          !r.Get(&metadata) || !r.Get(&chunks) || !r.Get(&out->message_start_time) || !r.Get(&out->message_end_time) ||
+          !ReadU16U64Map(r, &out->channel_message_counts))
+        return false;
+      out->has_statistics = true;
+    } else if (op == kChunkIndex) {
+      McapSummary::Chunk c;
+      uint64_t start_time, end_time;
+      std::map<uint16_t, uint64_t> index_offsets;
+      if (!r.Get(&start_time) || !r.Get(&end_time) || !r.Get(&c.start_offset) || !r.Get(&c.length) ||
+          !ReadU16U64Map(r, &index_offsets))
+        return false;
+      for (const auto& [channel, offset] : index_offsets) c.channels.push_back(channel);
+      out->chunks.push_back(std::move(c));
+    }
+  }
+  out->schemas = std::move(s.schemas);
+  out->channels = std::move(s.channels);
+  return true;
+}
+
 }  // namespace
+
+std::optional<McapSummary> ReadMcapSummary(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  in.seekg(0, std::ios::end);
+  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
+  // The footer record (opcode, length 20, summary_start, summary_offset_start, summary_crc) and
+  // the closing magic: the file's last 37 bytes.
+  constexpr uint64_t kFooterBytes = 1 + 8 + 20, kTail = kFooterBytes + 8;
+  if (file_size < 8 + kTail) return std::nullopt;
+  std::vector<uint8_t> tail(kTail);
+  in.seekg(static_cast<std::streamoff>(file_size - kTail));
+  if (!in.read(reinterpret_cast<char*>(tail.data()), kTail) || std::memcmp(tail.data() + kFooterBytes, kMagic, 8) != 0)
+    return std::nullopt;
+  Fields f(tail.data(), kFooterBytes);
+  uint8_t op;
+  uint64_t len, summary_start, summary_offset_start;
+  uint32_t crc;
+  if (!f.Get(&op) || !f.Get(&len) || op != kFooter || len != 20 || !f.Get(&summary_start) ||
+      !f.Get(&summary_offset_start) || !f.Get(&crc))
+    return std::nullopt;
+  const uint64_t footer_at = file_size - kTail;
+  if (summary_start == 0 || summary_start < 8 || summary_start >= footer_at || footer_at - summary_start > kMaxChunkBytes)
+    return std::nullopt;
+  const uint64_t summary_end = summary_offset_start != 0 && summary_offset_start > summary_start &&
+                                       summary_offset_start <= footer_at
+                                   ? summary_offset_start
+                                   : footer_at;
+  std::vector<uint8_t> section(static_cast<size_t>(footer_at - summary_start));
+  in.seekg(static_cast<std::streamoff>(summary_start));
+  if (!in.read(reinterpret_cast<char*>(section.data()), static_cast<std::streamsize>(section.size())))
+    return std::nullopt;
+  if (crc != 0) {  // CRC of the summary section and the footer up to summary_offset_start
+    uLong c = crc32(0, section.data(), static_cast<uInt>(section.size()));
+    c = crc32(c, tail.data(), static_cast<uInt>(1 + 8 + 8 + 8));
+    if (c != crc) return std::nullopt;
+  }
+  McapSummary summary;
+  if (!SummaryRecords(path, section.data(), static_cast<size_t>(summary_end - summary_start), &summary))
+    return std::nullopt;
+  return summary;
+}
+
+Status ReadMcapChunk(const std::string& path, const McapSummary& summary, uint64_t offset, uint64_t length,
+                     const McapVisitor& visit) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot open"};
+  State s{path, summary.schemas, summary.channels, &visit};
+  in.seekg(0, std::ios::end);
+  const uint64_t file_size = static_cast<uint64_t>(in.tellg());
+  if (length < 9 || length > kMaxChunkBytes + 4096 || offset > file_size || length > file_size - offset)
+    return Bad(s, offset, "a chunk index names " + std::to_string(length) + " bytes, not a chunk inside the " +
+                              std::to_string(file_size) + "-byte file");
+  std::vector<uint8_t> record(static_cast<size_t>(length));
+  in.seekg(static_cast<std::streamoff>(offset));
+  if (!in.read(reinterpret_cast<char*>(record.data()), static_cast<std::streamsize>(length)))
+    return Bad(s, offset, "a chunk index names bytes past the file's end");
+  Fields f(record.data(), record.size());
+  uint8_t op;
+  uint64_t len;
+  const uint8_t* body;
+  if (!f.Get(&op) || !f.Get(&len) || op != kChunk || len != length - 9 || !f.Bytes(static_cast<size_t>(len), &body))
+    return Bad(s, offset, "a chunk index points at no Chunk record");
+  return Record(s, offset, op, body, static_cast<size_t>(len));
+}
 
 bool LooksLikeMcap(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

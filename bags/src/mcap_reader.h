@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,29 @@ Status ScanMcap(const std::string& path, const McapVisitor& visit);
 
 /// True if `path` starts with MCAP's magic.
 bool LooksLikeMcap(const std::string& path);
+
+/// What an MCAP file's summary section says (mcap.dev/spec: Schema, Channel, Statistics and
+/// ChunkIndex records), when the footer points at one and its CRC matches.
+struct McapSummary {
+  std::map<uint16_t, McapSchema> schemas;
+  std::map<uint16_t, McapChannel> channels;
+  bool has_statistics = false;
+  uint64_t message_count = 0, message_start_time = 0, message_end_time = 0;
+  std::map<uint16_t, uint64_t> channel_message_counts;
+  struct Chunk {
+    uint64_t start_offset = 0, length = 0;
+    std::vector<uint16_t> channels;  // the channels the chunk holds messages of
+  };
+  std::vector<Chunk> chunks;
+};
+
+/// The summary of `path`; nullopt when it has none, or it is damaged (a CRC or a length that does
+/// not match, a record cut short): the caller then scans the data section.
+std::optional<McapSummary> ReadMcapSummary(const std::string& path);
+
+/// The messages of the chunk at `offset` (a ChunkIndex's chunk_start_offset), with the summary's
+/// schemas and channels; an error if no Chunk record whole lies there.
+Status ReadMcapChunk(const std::string& path, const McapSummary& summary, uint64_t offset, uint64_t length,
+                     const McapVisitor& visit);
 
 }  // namespace cairn::bags::detail

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -133,16 +134,28 @@ TEST_F(McapBag, SeveralFilesAreMergedByLogTime) {
 }
 
 // `cairn bag-info` of ROS 2 bags, as `ros2 bag info` shows them: the same topics, counts and TF
-// tree as rosbag's index of the ROS 1 bag holding the same messages.
+// tree as rosbag's index of the ROS 1 bag holding the same messages, whether an MCAP file's
+// summary section answered or the file was scanned.
 TEST_F(McapBag, BagInfoOfRos2BagsMatchesTheRos1Bag) {
   const CliRun ros1 = Cairn("bag-info " + Path("scans.bag") + " --json");
   ASSERT_EQ(ros1.code, 0) << ros1.err;
   const auto expected = nlohmann::json::parse(ros1.out);
-  for (const char* bag : {"scans_zstd.mcap", "scans.db3", "split"}) {
+  // A byte of scans_zstd.mcap's summary section flipped (its CRC then fails): read by a scan.
+  std::string damaged = Slurp(Path("scans_zstd.mcap"));
+  const size_t in_summary = damaged.size() - 37 - 20;  // footer + magic: the last 37 bytes
+  damaged[in_summary] = static_cast<char>(damaged[in_summary] ^ 0x01);
+  std::ofstream(Path("summary_damaged.mcap"), std::ios::binary) << damaged;
+  // The summary answers for a chunked MCAP file; a file without chunk indexes (its transforms
+  // can only be found by a scan), a damaged summary and SQLite are scanned. The same answer.
+  const std::map<std::string, bool> summary_used = {{"scans_zstd.mcap", true},       {"scans_none_flat.mcap", false},
+                                                    {"summary_damaged.mcap", false}, {"scans.db3", false},
+                                                    {"split", false}};
+  for (const auto& [bag, used] : summary_used) {
     const CliRun run = Cairn(std::string("bag-info ") + Path(bag) + " --json");
     ASSERT_EQ(run.code, 0) << bag << ": " << run.err;
     const auto info = nlohmann::json::parse(run.out);
-    EXPECT_EQ(info["storage"], std::string(bag).find(".mcap") != std::string::npos ? "mcap" : "sqlite3") << bag;
+    EXPECT_EQ(info["summary_used"], used) << bag;
+    EXPECT_EQ(info["storage"], bag.find(".mcap") != std::string::npos ? "mcap" : "sqlite3") << bag;
     EXPECT_EQ(info["messages"], expected["messages"]) << bag;
     EXPECT_NEAR(info["start"].get<double>(), expected["start"].get<double>(), 1e-9) << bag;
     EXPECT_NEAR(info["end"].get<double>(), expected["end"].get<double>(), 1e-9) << bag;
@@ -153,7 +166,7 @@ TEST_F(McapBag, BagInfoOfRos2BagsMatchesTheRos1Bag) {
     }
     EXPECT_EQ(info["topics"]["/points"]["type"], "sensor_msgs/msg/PointCloud2");
     EXPECT_EQ(info["tf_tree"], expected["tf_tree"]) << bag;
-    EXPECT_EQ(info.contains("files"), std::string(bag) == "split") << bag;
+    EXPECT_EQ(info.contains("files"), bag == "split") << bag;
   }
   const CliRun text = Cairn("bag-info " + Path("scans_zstd.mcap"));
   ASSERT_EQ(text.code, 0) << text.err;

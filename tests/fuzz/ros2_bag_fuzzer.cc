@@ -1,8 +1,9 @@
 // The ROS 2 bag readers that are Cairn's own code (bags/): MCAP files (records, chunks and their
 // compression, CRCs) and the CDR messages inside them, through the whole read: transforms into
-// tf2, samples decoded and placed. The first byte picks MCAP (the rest is the file) or a bare CDR
-// message of one of the types read (Range shares TFMessage's kind). (The ROS 1 reader, Debian's rosbag_storage, runs in a
-// child process: its crashes are contained, not fuzzed here.)
+// tf2, samples decoded and placed; bag-info with the summary section. The first byte picks MCAP
+// (the rest is the file) or a bare CDR message of one of the types read (Range shares
+// TFMessage's kind). (The ROS 1 reader, Debian's rosbag_storage, runs in a child process: its
+// crashes are contained, not fuzzed here.)
 #include <unistd.h>
 
 #include <cstdlib>
@@ -38,6 +39,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (const auto& [topic, t] : read->topics) counted += t.points;
       if (counted != static_cast<int64_t>(points)) __builtin_trap();
     }
+    // The summary section's reader and the chunks it indexes (bag-info's fast path): an answer or
+    // an error, never a crash, a hang or an unbounded allocation.
+    (void)cairn::bags::Ros2BagInfo(path);
     ::unlink(path.c_str());
     return 0;
   }

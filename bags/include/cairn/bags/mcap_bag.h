@@ -21,8 +21,10 @@ bool IsBagDirectoryPath(const std::string& path);
 /// file streamed by its own thread: memory does not grow with their length).
 Result<BagReport> ReadMcapBags(const std::vector<std::string>& paths, const BagOptions& options, const ScanSink& sink);
 
-/// `ros2 bag info` of a .mcap or .db3 file or a bag directory (all its files): every message is
-/// read once (no index is trusted), /tf and /tf_static decoded for the TF tree.
+/// `ros2 bag info` of a .mcap or .db3 file or a bag directory (all its files). An MCAP file's
+/// summary section answers when it is there and whole (its CRC checked; counts and times from its
+/// Statistics, the TF tree from only the chunks that hold /tf or /tf_static); otherwise, and for
+/// SQLite, every message is read once. /tf and /tf_static are decoded for the TF tree.
 Result<BagInfo> Ros2BagInfo(const std::string& path);
 
 /// Ros1BagInfo or Ros2BagInfo, by the path's name.

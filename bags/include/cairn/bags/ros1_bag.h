@@ -39,6 +39,7 @@ struct BagInfo {
   std::string path;
   std::string storage;  // rosbag (ROS 1 bag 2.0), mcap or sqlite3
   std::vector<std::string> files;  // a ROS 2 bag directory's storage files
+  bool summary_used = false;       // every file an MCAP whose summary answered (else scanned)
   int64_t bytes = 0, messages = 0;
   double start = 0, end = 0;  // record times [s]
   std::map<std::string, Topic> topics;
