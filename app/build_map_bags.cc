@@ -76,6 +76,18 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   for (const auto& [topic, t] : report->topics) {
     (*r)["topics"][topic] = TopicJson(t);
     used += t.used;
+    // The report in text on stderr (the JSON document goes to stdout): a line per topic, then why
+    // messages were skipped.
+    if (!a.quiet) {
+      std::fprintf(stderr, "cairn: %s (%s): %lld of %lld messages used, %lld points", topic.c_str(), t.type.c_str(),
+                   static_cast<long long>(t.used), static_cast<long long>(t.messages), static_cast<long long>(t.points));
+      if (t.used > 0) std::fprintf(stderr, ", stamps %.3f-%.3f s", t.first_stamp, t.last_stamp);
+      if (t.nonfinite_points + t.no_return_beams + t.invalid_beams + t.z_filtered_points > 0)
+        std::fprintf(stderr, "; %lld non-finite points, %lld no-return and %lld invalid beams, %lld outside the z band",
+                     static_cast<long long>(t.nonfinite_points), static_cast<long long>(t.no_return_beams),
+                     static_cast<long long>(t.invalid_beams), static_cast<long long>(t.z_filtered_points));
+      std::fprintf(stderr, "\n");
+    }
     for (const auto& [why, n] : t.skipped) std::cerr << "cairn: " << topic << ": " << n << " message(s) skipped: " << why << "\n";
   }
   if (used == 0) return Error{"no message of the bags could be placed in frame " + report->fixed_frame +

@@ -264,6 +264,14 @@ TEST_F(Ros1Bag, RangeReadingsAreUltrasonicConesAtTheirInterpolatedPoses) {
   const auto classes = Classes(Path("ranges.bt"));
   EXPECT_GT(std::count_if(classes.begin(), classes.end(), [](const auto& kv) { return kv.second; }), 10);
   EXPECT_TRUE(Slurp(Path("ranges.bt")) == expected.BinaryBytes()) << "the map differs from the cones applied by hand";
+  // The report in text too (stderr; stdout keeps the JSON document).
+  const CliRun text = Cairn("build-map " + Path("ranges.bag") + " --out " + Path("ranges_text.bt"));
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.err.find("cairn: /sonar (sensor_msgs/Range): 2 of 6 messages used, 0 points, stamps 1.250-1.500 s; "
+                          "0 non-finite points, 1 no-return"),
+            std::string::npos)
+      << text.err;
+  EXPECT_NE(text.err.find("cairn: /sonar: 1 message(s) skipped: Range reading NaN"), std::string::npos) << text.err;
   // The echo at 2 m is occupied; the no-detection cone is free out to 4 m.
   const auto [o2, a2] = pose(1.5);
   const Eigen::Vector3d echo = o2 + 2.0 * a2, far = pose(1.25).first + 3.5 * pose(1.25).second;
