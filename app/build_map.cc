@@ -49,10 +49,6 @@ bool IsBagPath(const std::string& path) {
   return EndsWith(path, ".bag") || EndsWith(path, ".mcap") || EndsWith(path, ".db3") ||
          std::filesystem::is_regular_file(std::filesystem::path(path) / "metadata.yaml", ec);
 }
-double CombinedMaxRange(double sample, double option) {
-  if (option <= 0) return sample;
-  return sample > 0 ? std::min(sample, option) : option;
-}
 bool HasBagInputs(const BuildMapArgs& a) { return std::any_of(a.inputs.begin(), a.inputs.end(), IsBagPath); }
 
 CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {

@@ -64,9 +64,6 @@ void SetBagBuild(BagBuild build);
 bool IsBagPath(const std::string& path);
 /// `cairn bag-info BAG`: topics, types, counts, time range and TF tree, as `rosbag info` shows.
 int RunBagInfo(const std::string& path);
-/// The ray length limit of a bag's sample: its own (a LaserScan's range_max; < 0: none) within
-/// --max-range (< 0: none).
-double CombinedMaxRange(double sample, double option);
 bool HasBagInputs(const BuildMapArgs& args);
 /// The point cloud input as build-map inserts it (read, then PCL clean-up when asked); `filtered`
 /// gets the filter's counts.

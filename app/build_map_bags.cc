@@ -40,7 +40,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   options.min_z = a.min_z, options.max_z = a.max_z;
   int64_t samples = 0;
   auto sink = [&](const bags::PlacedScan& s) -> Status {
-    const double max_range = CombinedMaxRange(s.max_range, a.max_range);
+    const double max_range = services::CombinedMaxRange(s.max_range, a.max_range);
     if (!a.quiet && ++samples % 100 == 0) std::fprintf(stderr, "\r%lld samples", static_cast<long long>(samples));
     if (s.cone) {  // a Range reading: the ultrasonic cone, as cairnd applies a sonar sample
       const services::SensorSample sonar = services::SampleFromPlaced(s, a.max_range);

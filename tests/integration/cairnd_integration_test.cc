@@ -70,6 +70,10 @@ class CairndTest : public ::testing::Test {
     if (!client) return nullptr;
     return std::move(*client);
   }
+  // Writes the test bags (write_ros1_bags.py) beside a fresh data directory `name`, plays `bag`
+  // into a fresh cairnd on it and expects the served map to be `cairn build-map`'s of the same
+  // bag, byte for byte; *report gets play's report.
+  void ExpectPlayedBagGivesBuildMapsMap(const std::string& name, const std::string& bag, nlohmann::json* report);
   void TearDown() override {
     if (server_.pid() > 0) {
       EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();
@@ -1958,10 +1962,9 @@ TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) 
 
 // ---- "The logs robots already have": cairn play RUN.bag
 
-// A ROS 1 bag written by ROS's own writer (python3-rosbag), played into a fresh cairnd, gives the
-// map `cairn build-map` makes of the same bag, byte for byte.
-TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
-  const std::string dir = FreshDataDir("play_bag");
+void CairndTest::ExpectPlayedBagGivesBuildMapsMap(const std::string& name, const std::string& bag,
+                                                  nlohmann::json* report) {
+  const std::string dir = FreshDataDir(name);
   const std::string bags = dir + "_bags";
   std::filesystem::create_directories(bags);
   ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
@@ -1969,12 +1972,10 @@ TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
             0)
       << "python3-rosbag";
   StartServer({"--empty", "--data-dir", dir});
-  auto [code, out] = RunCli("play " + bags + "/scans.bag --rate 0 --domain " + std::to_string(TestDomain()), true);
+  auto [code, out] = RunCli("play " + bags + "/" + bag + " --rate 0 --domain " + std::to_string(TestDomain()), true);
   ASSERT_EQ(code, 0) << out;
-  const auto report = nlohmann::json::parse(out);
-  EXPECT_EQ(report["samples"], 21);
-  EXPECT_EQ(report["acknowledged"], 21);
-  auto [built_code, built] = RunCli("build-map " + bags + "/scans.bag --out " + bags + "/offline.bt --quiet", true);
+  *report = nlohmann::json::parse(out);
+  auto [built_code, built] = RunCli("build-map " + bags + "/" + bag + " --out " + bags + "/offline.bt --quiet", true);
   ASSERT_EQ(built_code, 0) << built;
   std::ifstream in(bags + "/offline.bt", std::ios::binary);
   const std::string offline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -1983,6 +1984,22 @@ TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
   EXPECT_EQ(map->bytes.size(), offline.size());
   EXPECT_TRUE(map->bytes == offline) << "the served map differs from build-map's";
   std::filesystem::remove_all(bags);
+}
+
+// A ROS 1 bag written by ROS's own writer (python3-rosbag), played into a fresh cairnd, gives the
+// map `cairn build-map` makes of the same bag, byte for byte.
+TEST_F(CairndTest, PlayingARos1BagGivesTheMapOfBuildMap) {
+  nlohmann::json report;
+  ExpectPlayedBagGivesBuildMapsMap("play_bag", "scans.bag", &report);
+  EXPECT_EQ(report["samples"], 21);
+  EXPECT_EQ(report["acknowledged"], 21);
+}
+
+// sensor_msgs/Range readings played as ultrasonic samples: the served map is build-map's.
+TEST_F(CairndTest, PlayingRangeReadingsGivesTheMapOfBuildMap) {
+  nlohmann::json report;
+  ExpectPlayedBagGivesBuildMapsMap("play_ranges", "ranges.bag", &report);
+  EXPECT_EQ(report["acknowledged"], 2) << report;
 }
 
 // ---- "Hostile input, second round", item 5: a log whose sensor stamps mix clocks
@@ -2032,29 +2049,6 @@ TEST_F(CairndTest, PlayRefusesSensorStampsOfTwoClocks) {
     EXPECT_NE(o.find("no cairnd is reading"), std::string::npos) << passes << ": " << o;
   }
   std::filesystem::remove_all(dir);
-}
-
-// sensor_msgs/Range readings played as ultrasonic samples: the served map is build-map's.
-TEST_F(CairndTest, PlayingRangeReadingsGivesTheMapOfBuildMap) {
-  const std::string dir = FreshDataDir("play_ranges");
-  const std::string bags = dir + "_bags";
-  std::filesystem::create_directories(bags);
-  ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
-                         bags + " > /dev/null 2>&1").c_str()),
-            0)
-      << "python3-rosbag";
-  StartServer({"--empty", "--data-dir", dir});
-  auto [code, out] = RunCli("play " + bags + "/ranges.bag --rate 0 --domain " + std::to_string(TestDomain()), true);
-  ASSERT_EQ(code, 0) << out;
-  EXPECT_EQ(nlohmann::json::parse(out)["acknowledged"], 2) << out;
-  auto [built_code, built] = RunCli("build-map " + bags + "/ranges.bag --out " + bags + "/offline.bt --quiet", true);
-  ASSERT_EQ(built_code, 0) << built;
-  std::ifstream in(bags + "/offline.bt", std::ios::binary);
-  const std::string offline((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto map = Client()->Map(20s);
-  ASSERT_TRUE(map) << map.message();
-  EXPECT_TRUE(map->bytes == offline) << "the served map differs from build-map's";
-  std::filesystem::remove_all(bags);
 }
 
 // ---- "First contact": cairn play

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bags/bag_test_support.h"
 #include "cairn/testing/cairnd_process.h"
 #include "cairn/testing/server.h"
 
@@ -23,12 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cairn::bags::testing::Slurp;
 
 struct ShellRun {
   int code;

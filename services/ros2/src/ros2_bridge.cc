@@ -57,33 +57,20 @@ struct PendingCloud {
 // lands; a best-effort reader would never have it repaired), /tf_static reliable transient local
 // (its history is what a late listener needs). Clouds: best effort, so that both sensor-data
 // (best-effort) and reliable publishers match.
-dds::DataReaderQos TfReader() {
+dds::DataReaderQos ReaderQos(dds::ReliabilityQosPolicyKind reliability, dds::DurabilityQosPolicyKind durability,
+                             int32_t depth) {
   dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 100;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-  return q;
-}
-dds::DataReaderQos BestEffortReader(int32_t depth) {
-  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  q.reliability().kind = reliability;
+  q.durability().kind = durability;
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = depth;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   return q;
 }
-dds::DataReaderQos StaticTfReader() {
-  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  q.history().depth = 100;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-  return q;
-}
+const dds::DataReaderQos kTfReader = ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 100);
+const dds::DataReaderQos kStaticTfReader =
+    ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 100);
+const dds::DataReaderQos kCloudReader = ReaderQos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5);
 
 // The .bt stream's data part: what octomap_msgs' binaryMapToMsg puts in Octomap.data
 // (OcTree::writeBinaryData, after the file header's "data" line).
@@ -151,11 +138,11 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
       return detail::CreateReaderOfNewTopic(participant, subscriber, Ros2TopicName(ros_name), type.get_type_name(), qos,
                                             this);
     };
-    tf_reader = reader("/tf", tf_type, TfReader());
-    tf_static_reader = reader("/tf_static", tf_type, StaticTfReader());
+    tf_reader = reader("/tf", tf_type, kTfReader);
+    tf_static_reader = reader("/tf_static", tf_type, kStaticTfReader);
     if (!tf_reader || !tf_static_reader) return Error{"the ROS 2 participant refused rt/tf or rt/tf_static"};
     for (const auto& c : o.clouds) {
-      cloud_readers.push_back(reader(c, cloud_type, BestEffortReader(5)));
+      cloud_readers.push_back(reader(c, cloud_type, kCloudReader));
       if (!cloud_readers.back()) return Error{"the ROS 2 participant refused " + Ros2TopicName(c)};
     }
     auto* topic = participant->create_topic(Ros2TopicName("/octomap_binary"), octomap_type.get_type_name(),

@@ -111,13 +111,15 @@ Status ValidateSample(const SensorSample& s, double resolution) {
   return Error{"unknown sample kind"};
 }
 
+double CombinedMaxRange(double sample, double option) {
+  if (option <= 0) return sample;
+  return sample > 0 ? std::min(sample, option) : option;
+}
+
 SensorSample SampleFromPlaced(const bags::PlacedScan& p, double max_range_option) {
   SensorSample s;
   s.t = p.stamp;
-  // The sample's own limit (a LaserScan's range_max, a Range's max_range) within the option's.
-  const double max_range = max_range_option <= 0 ? p.max_range
-                           : p.max_range > 0     ? std::min(p.max_range, max_range_option)
-                                                 : max_range_option;
+  const double max_range = CombinedMaxRange(p.max_range, max_range_option);
   if (p.cone) {
     s.kind = SampleKind::kSonar;
     s.sonar.reading = {p.p_WS_W, p.cone->axis_W, std::min(p.cone->range, max_range)};

@@ -66,5 +66,8 @@ Status ValidateSample(const SensorSample& s, double resolution = 0.1);
 /// cone (its field of view and max_range, the model's 0.1 m range resolution). build-map, play and
 /// cairnd's ROS 2 bridge all use it, so their maps agree byte for byte.
 SensorSample SampleFromPlaced(const bags::PlacedScan& placed, double max_range_option);
+/// The ray length limit of a placed sample: its own (`sample`: a LaserScan's range_max, a Range's
+/// max_range; <= 0: none) within `option` (--max-range; <= 0: none).
+double CombinedMaxRange(double sample, double option);
 
 }  // namespace cairn::services
