@@ -16,39 +16,19 @@ CASE=${4:-}
 source "$SRC/tests/hosts/netns_hosts.sh"
 WORK=$(mktemp -d)
 PIDS=()
-# A DDS domain (and the next one) reserved for this run as testing/server.h's FreeDomain reserves
-# its: a holder process keeps an abstract Unix socket per domain bound ("cairn-test-dds-domain-D")
-# until the run ends, and a domain is taken only if its first participant port on 127.0.0.1 is
-# free and no other process holds a domain within three of it. (A port check alone let a script
-# take the domain of a C++ test whose cairnd was stopped for a moment.)
-exec {DOMAIN_FD}< <(exec python3 -c "
-import os, random, socket, sys, time
+# A DDS domain (and the next one) whose first participant port on 127.0.0.1 is free, as
+# testing/server.h's FreeDomain picks: tests run side by side.
+DOMAIN=$(python3 -c "
+import random, socket, sys
 ds = list(range(100, 228)); random.Random(int(sys.argv[1])).shuffle(ds)
-def port_free(d):
+def free(d):
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     try: s.bind(('127.0.0.1', 7400 + 250 * d + 10)); return True
     except OSError: return False
     finally: s.close()
-def bind(d):
-    s = socket.socket(socket.AF_UNIX, socket.SOCK_DGRAM)
-    try: s.bind('\\0cairn-test-dds-domain-%d' % d); return s
-    except OSError: s.close(); return None
-held = []
-for d in ds:
-    probes = [bind(n) for n in range(d - 3, d + 5) if 100 <= n <= 228]
-    if any(p is None for p in probes): [p.close() for p in probes if p]; continue
-    [p.close() for p in probes]
-    mine = [bind(d), bind(d + 1)]
-    if all(mine) and port_free(d) and port_free(d + 1): held = mine; break
-    [p.close() for p in mine if p]
-print(ds[0] if not held else d, flush=True)
-parent = os.getppid()
-while os.getppid() == parent: time.sleep(1)  # until the script is gone, however it ends" $$)
-DOMAIN_HOLDER=$!
-read -r DOMAIN <&"$DOMAIN_FD"
+print(next((d for d in ds if free(d) and free(d + 1)), 150))" $$)
 scaffold_cleanup() {
   local p
-  kill "$DOMAIN_HOLDER" 2> /dev/null || true
   for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done
   wait 2> /dev/null || true
   if [ "$(type -t hosts_down)" = function ]; then hosts_down; fi
