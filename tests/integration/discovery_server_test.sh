@@ -71,16 +71,13 @@ long_lived ds-down
 # long-lived client is still answered. (Not tested, because Fast DDS 2.9 does not do it: a cairnd
 # restart *after* a discovery-server restart. The restarted server has lost the endpoints of the
 # participants that outlived it, and they do not send them again; docs/security.md.)
-# How long that takes grows with what the old server had sent: the surviving participants ignore
-# the new server's discovery data until its sequence numbers pass the old server's
-# (eProsima/Fast-DDS#2534). Alone: 6-21 s (6.9-11.9 s in 3 runs on 2026-12-24). In the whole
-# suite on 2026-12-24 it passed 30 s in 2 of 4 runs and 60 s in 1 of 2 more, on a machine about 3x
-# slower than the day before. Bounded at 150 s (ctest allows the test 300 s): a defect of Fast
-# DDS 2.9 that this test measures and reports, issue "No unexplained failure".
+# Open defect (issue "No unexplained failure"): on 2026-12-24 new clients sometimes never matched
+# again after this restart: no match within 30 s in 3 of 6 whole-suite runs, and within 150 s in
+# one run with a longer bound (so a longer bound is no fix). Alone it matched in 6.9-11.9 s.
 t0=$(date +%s.%N)
 start_ds
 until ask 3000; do
-  [ "$(echo "$(date +%s.%N) - $t0 > 150" | bc)" = 1 ] && fail "no match 150 s after the discovery server came back"
+  [ "$(echo "$(date +%s.%N) - $t0 > 30" | bc)" = 1 ] && fail "no match 30 s after the discovery server came back"
 done
 echo "matched again $(echo "$(date +%s.%N) - $t0" | bc) s after the discovery server restarted"
 long_lived after-ds-restart
