@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(services::QueryNames()));
   bool ros2 = false;
   services::Ros2BridgeOptions ros2_options;
-  if (const char* domain = std::getenv("ROS_DOMAIN_ID"); domain && *domain) ros2_options.domain_id = std::atoi(domain);
+  std::string ros_domain_env;  // ROS_DOMAIN_ID, checked when --ros2 is on and --ros2-domain is not given
+  if (const char* domain = std::getenv("ROS_DOMAIN_ID")) ros_domain_env = domain;
   app.add_flag("--ros2", ros2,
                "also be a ROS 2 node without ROS: read PointCloud2 + /tf, /tf_static and publish /octomap_binary "
                "on ROS_DOMAIN_ID (docs/ros.md)");
@@ -84,6 +85,13 @@ int main(int argc, char** argv) {
   app.add_option("--ros2-max-range", ros2_options.max_range, "octomap_server's sensor_model/max_range [m] (< 0: none)");
   app.add_option("--ros2-min-z", ros2_options.min_z, "octomap_server's pointcloud_min_z [m]");
   app.add_option("--ros2-max-z", ros2_options.max_z, "octomap_server's pointcloud_max_z [m]");
+  app.add_option("--ros2-scans", ros2_options.scans, "sensor_msgs/LaserScan topics")->delimiter(',');
+  app.add_option("--ros2-ranges", ros2_options.ranges, "sensor_msgs/Range topics (ultrasonic cones)")->delimiter(',');
+  app.add_option("--ros2-occupancy-min-z", ros2_options.occupancy_min_z,
+                 "octomap_server's occupancy_min_z: lowest leaves of /projected_map and the markers [m]");
+  app.add_option("--ros2-occupancy-max-z", ros2_options.occupancy_max_z, "octomap_server's occupancy_max_z [m]");
+  app.add_option("--ros2-latch", ros2_options.latch,
+                 "octomap_server's latch: map topics transient local (true) or volatile (false)");
   app.set_version_flag("--version", std::string("cairnd ") + CAIRN_VERSION);
   try {
     app.parse(argc, argv);
@@ -91,6 +99,31 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::cerr << "cairnd: " << e.what() << " (--help lists the options)\n";
     return 1;  // a usage error, like every other refusal to start
+  }
+  if (ros2 && !ros_domain_env.empty() && !app.get_option("--ros2-domain")->count()) {
+    size_t used = 0;
+    try {
+      ros2_options.domain_id = std::stoi(ros_domain_env, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != ros_domain_env.size()) {
+      std::cerr << "cairnd: ROS_DOMAIN_ID must be a whole number in [0, 232], got '" << ros_domain_env << "'\n";
+      return 1;
+    }
+  }
+  if (ros2) {
+    auto localhost = services::Ros2LocalhostOnly(std::getenv("ROS_LOCALHOST_ONLY"),
+                                                 std::getenv("ROS_AUTOMATIC_DISCOVERY_RANGE"));
+    if (!localhost) {
+      std::cerr << "cairnd: " << localhost.message() << "\n";
+      return 1;
+    }
+    ros2_options.localhost_only = *localhost;
+    if (const std::string bad = services::CheckRos2BridgeOptions(ros2_options); !bad.empty()) {
+      std::cerr << "cairnd: " << bad << "\n";
+      return 1;
+    }
   }
   options.fault_queries.insert(faults.begin(), faults.end());
   options.stall_queries.insert(stalls.begin(), stalls.end());
@@ -191,8 +224,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     bridge = std::move(*started);
-    spdlog::info("ROS 2: domain {}, clouds on {}, map on rt/octomap_binary in frame {}", ros2_options.domain_id,
-                 services::Ros2TopicName(ros2_options.clouds.front()), ros2_options.frame_id);
+    spdlog::info("ROS 2: domain {}{}, {} cloud, {} scan, {} range topics; the map on rt/octomap_binary, "
+                 "rt/octomap_full, rt/projected_map, rt/occupied_cells_vis_array in frame {}",
+                 ros2_options.domain_id, ros2_options.localhost_only ? " (localhost only)" : "",
+                 ros2_options.clouds.size(), ros2_options.scans.size(), ros2_options.ranges.size(),
+                 ros2_options.frame_id);
   }
   std::cout << "cairnd ready: domain " << options.dds.domain_id << ", profile "
             << (options.dds.profile == services::TransportProfile::kLoopback ? "loopback"

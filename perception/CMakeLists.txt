@@ -6,7 +6,7 @@
 #             motion energy; the ultrasonic ring (2A/1)
 # cairn::perception is all three.
 cairn_module(cairn_perception_map SRC_INCLUDE src
-  SOURCES src/world_model.cc src/ray_keys.cc src/bt_writer.cc src/bounded_file.cc src/point_cloud_io.cc src/map_footprints.cc
+  SOURCES src/world_model.cc src/ray_keys.cc src/bt_writer.cc src/bounded_file.cc src/point_cloud_io.cc src/map_footprints.cc src/map_display.cc
   PUBLIC cairn::geometry
   PRIVATE ${OCTOMAP_LIBRARIES} Threads::Threads
   SYSTEM_INCLUDES ${OCTOMAP_INCLUDE_DIRS})

@@ -106,7 +106,7 @@ target_link_libraries(kdl_agreement_test PRIVATE PkgConfig::KDL)
 
 set(CAIRN_TEST_LIBS cairn::perception)
 cairn_tests(perception ultrasonic_ring arc_length_filter motion_energy world_model point_cloud_filters map_footprints
-            bounded_file stereo bt_writer ray_keys)
+            bounded_file stereo bt_writer ray_keys map_display)
 target_link_libraries(stereo_test PRIVATE cairn::render)
 # The .bt stream is checked against OctoMap's own writer.
 target_link_libraries(bt_writer_test PRIVATE ${OCTOMAP_LIBRARIES})
@@ -166,12 +166,17 @@ find_package(CycloneDDS CONFIG REQUIRED)
 idlc_generate(TARGET cairn_ros2_cyclone_types FILES ${PROJECT_SOURCE_DIR}/proto/ros2.idl)
 add_executable(cyclone_ros2_client ros2/cyclone_ros2_client.c)
 target_link_libraries(cyclone_ros2_client PRIVATE cairn_ros2_cyclone_types CycloneDDS::ddsc)
-cairn_tests(ros2 ros2_bridge)
-target_link_libraries(ros2_bridge_test PRIVATE ${OCTOMAP_LIBRARIES})
-target_include_directories(ros2_bridge_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_compile_definitions(ros2_bridge_test PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>" CAIRN_PATH="$<TARGET_FILE:cairn>"
-                           CYCLONE_CLIENT="$<TARGET_FILE:cyclone_ros2_client>")
-add_dependencies(ros2_bridge_test cairnd cairn cairn-bags cyclone_ros2_client)
+# ... and against one written directly on Fast DDS (ros2_fastdds: every map topic, LaserScan and
+# Range, two cairnds on one domain), its types by fastddsgen from the same IDL.
+cairn_tests(ros2 ros2_bridge ros2_fastdds)
+foreach(t ros2_bridge_test ros2_fastdds_test)
+  target_link_libraries(${t} PRIVATE ${OCTOMAP_LIBRARIES})
+  target_include_directories(${t} SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_compile_definitions(${t} PRIVATE CAIRND_PATH="$<TARGET_FILE:cairnd>" CAIRN_PATH="$<TARGET_FILE:cairn>"
+                             CYCLONE_CLIENT="$<TARGET_FILE:cyclone_ros2_client>")
+  add_dependencies(${t} cairnd cairn cairn-bags cyclone_ros2_client)
+endforeach()
+target_link_libraries(ros2_fastdds_test PRIVATE cairn_proto_ros2 cairn::dds cairn::ros2 fastrtps)
 
 # cairn build-map --mpi under mpirun (1-4 ranks) against the one-process build, byte for byte.
 find_program(MPIRUN mpirun REQUIRED)

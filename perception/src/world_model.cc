@@ -442,6 +442,13 @@ MapStats WorldModel::Stats() const {
   return s;
 }
 
+void WorldModel::ForEachLeaf(const std::function<void(const LeafView&)>& f) const {
+  const auto composed = impl_->crater_keys.empty() ? nullptr : impl_->Composed();
+  const auto& t = composed ? *composed : *impl_->tree;
+  for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
+    f({E(it.getCoordinate()), it.getSize(), static_cast<int>(it.getDepth()), t.isNodeOccupied(*it)});
+}
+
 std::vector<std::pair<Eigen::Vector3d, double>> WorldModel::OccupiedLeaves() const {
   std::vector<std::pair<Eigen::Vector3d, double>> out;
   const auto composed = impl_->Composed();
@@ -512,6 +519,13 @@ std::string WorldModel::BinaryBytes() const {
 std::string WorldModel::FullBytes() const {
   std::ostringstream s;
   impl_->tree->write(s);  // the sensor tree; the crater layer travels separately (snapshots)
+  return s.str();
+}
+
+std::string WorldModel::FullData() const {
+  std::ostringstream s;
+  const auto composed = impl_->crater_keys.empty() ? nullptr : impl_->Composed();
+  (composed ? *composed : *impl_->tree).writeData(s);
   return s.str();
 }
 

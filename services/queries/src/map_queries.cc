@@ -88,6 +88,7 @@ MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& c
     MapQueryReplyMsg reply =
         context.map->Read([&](const perception::WorldModel& m) { return HandleMapQuery(request, m); });
     reply.seq = context.map->last_seq();
+    if (reply.kind == "stats" && reply.status == QueryStatus::kOk) reply.ingest = context.map->ingest_counts();
     if (context.map->sharded()) {
       // A shard answers for its own tiles only (docs/scale.md): the client merges the shards'
       // answers, and the crater columns every shard keeps must not come back twice.

@@ -6,19 +6,24 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
+#include "cairn/bags/range.h"
 #include "cairn/bags/tf_buffer.h"
 #include "cairn/geometry/polygon.h"  // FullPrecision
 #include "cairn/proto/ros2PubSubTypes.h"
 #include "detail/participant.h"
+#include "ros2_map_messages.h"
 
 namespace cairn::services {
 namespace dds = eprosima::fastdds::dds;
@@ -29,27 +34,49 @@ std::string Ros2TopicName(const std::string& name) { return "rt/" + (name.rfind(
 
 std::string CheckRos2BridgeOptions(const Ros2BridgeOptions& o) {
   if (!(o.domain_id >= 0 && o.domain_id <= 232)) return "ROS_DOMAIN_ID must be in [0, 232], got " + std::to_string(o.domain_id);
-  if (o.clouds.empty()) return "--ros2-clouds names no topic";
-  for (const auto& c : o.clouds)
-    if (c.empty() || c == "/" || c.find_first_of(" \t\n") != std::string::npos)
-      return "--ros2-clouds: '" + c + "' is not a ROS 2 topic name";
+  if (o.clouds.empty() && o.scans.empty() && o.ranges.empty()) return "--ros2-clouds names no topic";
+  for (const auto* topics : {&o.clouds, &o.scans, &o.ranges})
+    for (const auto& c : *topics)
+      if (c.empty() || c == "/" || c.find_first_of(" \t\n") != std::string::npos)
+        return "--ros2-clouds / --ros2-scans / --ros2-ranges: '" + c + "' is not a ROS 2 topic name";
   if (o.frame_id.empty()) return "--ros2-frame-id is empty";
   if (!(o.tf_wait >= 0 && o.tf_wait <= 60)) return "--ros2-tf-wait must be in [0, 60] s";
   if (!(o.map_period >= 0.01 && o.map_period <= 3600)) return "--ros2-map-period must be in [0.01, 3600] s";
   if (std::isnan(o.min_z) || std::isnan(o.max_z) || !(o.min_z < o.max_z))
     return "pointcloud_min_z must be below pointcloud_max_z, got " + geometry::FullPrecision(o.min_z) + " and " +
            geometry::FullPrecision(o.max_z);
+  if (std::isnan(o.occupancy_min_z) || std::isnan(o.occupancy_max_z) || !(o.occupancy_min_z < o.occupancy_max_z))
+    return "occupancy_min_z must be below occupancy_max_z, got " + geometry::FullPrecision(o.occupancy_min_z) +
+           " and " + geometry::FullPrecision(o.occupancy_max_z);
   return "";
+}
+
+Result<bool> Ros2LocalhostOnly(const char* localhost_only, const char* discovery_range) {
+  const std::string range = discovery_range ? discovery_range : "";
+  if (!range.empty()) {
+    if (range == "LOCALHOST") return true;
+    if (range == "SUBNET" || range == "SYSTEM_DEFAULT") return false;
+    if (range == "OFF")
+      return Error{"ROS_AUTOMATIC_DISCOVERY_RANGE=OFF (static peers only) is not supported by cairnd --ros2; use "
+                   "LOCALHOST or SUBNET"};
+    return Error{"ROS_AUTOMATIC_DISCOVERY_RANGE must be SYSTEM_DEFAULT, LOCALHOST, SUBNET or OFF, got '" + range + "'"};
+  }
+  const std::string only = localhost_only ? localhost_only : "";
+  if (only.empty() || only == "0") return false;
+  if (only == "1") return true;
+  return Error{"ROS_LOCALHOST_ONLY must be 0 or 1, got '" + only + "'"};
 }
 
 namespace {
 
-// A cloud decoded in its own frame, waiting for (or given) its transform.
-struct PendingCloud {
+// A cloud, scan or range reading decoded in its own frame, waiting for (or given) its transform.
+struct PendingSample {
   std::string topic, frame;
   int32_t sec = 0;
   uint32_t nanosec = 0;
   std::vector<Eigen::Vector3d> p_S;
+  double max_range = -1;                 // a LaserScan's range_max (bags::DecodeLaserScan)
+  std::optional<bags::DecodedRange> cone;  // a Range reading
   Clock::time_point arrived;
 };
 
@@ -70,14 +97,14 @@ dds::DataReaderQos ReaderQos(dds::ReliabilityQosPolicyKind reliability, dds::Dur
 const dds::DataReaderQos kTfReader = ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 100);
 const dds::DataReaderQos kStaticTfReader =
     ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 100);
-const dds::DataReaderQos kCloudReader = ReaderQos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5);
+const dds::DataReaderQos kSensorReader = ReaderQos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5);
 
-// The .bt stream's data part: what octomap_msgs' binaryMapToMsg puts in Octomap.data
-// (OcTree::writeBinaryData, after the file header's "data" line).
-std::vector<char> BinaryData(const std::string& bt) {
-  const size_t at = bt.find("\ndata\n");
-  if (at == std::string::npos) return {};
-  return std::vector<char>(bt.begin() + static_cast<std::ptrdiff_t>(at + 6), bt.end());
+// The map topics: reliable, keep last 1, transient local when latched (octomap_server's latch).
+dds::DataWriterQos MapWriterQos(bool latch) {
+  dds::DataWriterQos q = detail::WorldStateWriterQos();  // reliable, transient local, keep last 1
+  if (!latch) q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  return q;
 }
 
 }  // namespace
@@ -92,17 +119,24 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
   dds::Subscriber* subscriber = nullptr;
   dds::DataReader* tf_reader = nullptr;
   dds::DataReader* tf_static_reader = nullptr;
-  std::vector<dds::DataReader*> cloud_readers;
+  std::vector<dds::DataReader*> cloud_readers, scan_readers, range_readers;
   dds::DataWriter* binary_writer = nullptr;
+  dds::DataWriter* full_writer = nullptr;
+  dds::DataWriter* projected_writer = nullptr;
+  dds::DataWriter* markers_writer = nullptr;
   dds::TypeSupport tf_type{new ::tf2_msgs::msg::dds_::TFMessage_PubSubType()};
   dds::TypeSupport cloud_type{new msg::PointCloud2_PubSubType()};
+  dds::TypeSupport scan_type{new msg::LaserScan_PubSubType()};
+  dds::TypeSupport range_type{new msg::Range_PubSubType()};
   dds::TypeSupport octomap_type{new ::octomap_msgs::msg::dds_::Octomap_PubSubType()};
+  dds::TypeSupport grid_type{new ::nav_msgs::msg::dds_::OccupancyGrid_PubSubType()};
+  dds::TypeSupport markers_type{new ::visualization_msgs::msg::dds_::MarkerArray_PubSubType()};
 
-  static constexpr size_t kMaxPending = 256;  // clouds queued for the worker
+  static constexpr size_t kMaxPending = 256;  // samples queued for the worker
   mutable std::mutex m;  // guards everything below
-  std::deque<PendingCloud> pending;
-  Counts counts;
-  int32_t last_sec = 0;  // stamp of the newest cloud applied: the published map's header.stamp
+  std::deque<PendingSample> pending;
+  IngestCountsMsg counts;
+  int32_t last_sec = 0;  // stamp of the newest sample applied: the published map's header.stamp
   uint32_t last_nanosec = 0;
   std::condition_variable wake;
   bool stop = false;
@@ -121,18 +155,25 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     }
   }
 
+  // Called holding `m`: the counts as the `stats` map query shows them.
+  void Report() { map->ReportIngest(counts); }
+
   Status Create(const DdsConfig& base) {
     DdsConfig config = base;
     config.domain_id = o.domain_id;
     config.partitions.clear();  // ROS 2 topics live in the default partition
     config.participant_name = "cairnd_ros2";
+    if (o.localhost_only) {
+      config.profile = TransportProfile::kLoopback;
+      config.initial_peers.clear(), config.interfaces.clear(), config.discovery_servers.clear();
+    }
     participant = dds::DomainParticipantFactory::get_instance()->create_participant(
         config.domain_id, detail::MakeParticipantQos(config), nullptr, dds::StatusMask::none());
     if (!participant) return Error{"the ROS 2 participant (domain " + std::to_string(o.domain_id) + ") was refused"};
     publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher || !subscriber) return Error{"the ROS 2 participant refused a publisher or subscriber"};
-    for (auto* type : {&tf_type, &cloud_type, &octomap_type})
+    for (auto* type : {&tf_type, &cloud_type, &scan_type, &range_type, &octomap_type, &grid_type, &markers_type})
       if (type->register_type(participant) != ReturnCode_t::RETCODE_OK) return Error{"a ROS 2 type was refused"};
     const auto reader = [&](const std::string& ros_name, dds::TypeSupport& type, const dds::DataReaderQos& qos) {
       return detail::CreateReaderOfNewTopic(participant, subscriber, Ros2TopicName(ros_name), type.get_type_name(), qos,
@@ -141,78 +182,140 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     tf_reader = reader("/tf", tf_type, kTfReader);
     tf_static_reader = reader("/tf_static", tf_type, kStaticTfReader);
     if (!tf_reader || !tf_static_reader) return Error{"the ROS 2 participant refused rt/tf or rt/tf_static"};
-    for (const auto& c : o.clouds) {
-      cloud_readers.push_back(reader(c, cloud_type, kCloudReader));
-      if (!cloud_readers.back()) return Error{"the ROS 2 participant refused " + Ros2TopicName(c)};
+    const std::pair<const std::vector<std::string>*, std::pair<std::vector<dds::DataReader*>*, dds::TypeSupport*>>
+        sensors[] = {{&o.clouds, {&cloud_readers, &cloud_type}},
+                     {&o.scans, {&scan_readers, &scan_type}},
+                     {&o.ranges, {&range_readers, &range_type}}};
+    for (const auto& [topics, into] : sensors)
+      for (const auto& t : *topics) {
+        into.first->push_back(reader(t, *into.second, kSensorReader));
+        if (!into.first->back()) return Error{"the ROS 2 participant refused " + Ros2TopicName(t)};
+      }
+    const auto writer = [&](const std::string& ros_name, dds::TypeSupport& type) -> dds::DataWriter* {
+      auto* topic = participant->create_topic(Ros2TopicName(ros_name), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+      return topic ? publisher->create_datawriter(topic, MapWriterQos(o.latch)) : nullptr;
+    };
+    binary_writer = writer("/octomap_binary", octomap_type);
+    full_writer = writer("/octomap_full", octomap_type);
+    projected_writer = writer("/projected_map", grid_type);
+    markers_writer = writer("/occupied_cells_vis_array", markers_type);
+    if (!binary_writer || !full_writer || !projected_writer || !markers_writer)
+      return Error{"the ROS 2 participant refused a map topic (rt/octomap_binary, rt/octomap_full, rt/projected_map, "
+                   "rt/occupied_cells_vis_array)"};
+    {
+      std::lock_guard<std::mutex> hold(m);
+      counts.source = "ros2";
+      Report();
     }
-    auto* topic = participant->create_topic(Ros2TopicName("/octomap_binary"), octomap_type.get_type_name(),
-                                            dds::TOPIC_QOS_DEFAULT);
-    dds::DataWriterQos wq = detail::WorldStateWriterQos();  // reliable, transient local, keep last 1
-    wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-    binary_writer = topic ? publisher->create_datawriter(topic, wq) : nullptr;
-    if (!binary_writer) return Error{"the ROS 2 participant refused rt/octomap_binary"};
     publishing = std::thread([this] { Work(); });
     return Status();
   }
 
-  void on_data_available(dds::DataReader* reader) override {
-    if (reader == tf_reader || reader == tf_static_reader) {
-      const bool is_static = reader == tf_static_reader;
-      detail::TakeEach<::tf2_msgs::msg::dds_::TFMessage_>(reader, [&](const ::tf2_msgs::msg::dds_::TFMessage_& msg) {
-        std::lock_guard<std::mutex> hold(m);
-        for (const auto& t : msg.transforms()) {
-          bags::StampedTransform s;
-          s.parent = t.header().frame_id(), s.child = t.child_frame_id();
-          s.sec = t.header().stamp().sec(), s.nanosec = t.header().stamp().nanosec();
-          const auto& tr = t.transform().translation();
-          const auto& q = t.transform().rotation();
-          s.translation = {tr.x(), tr.y(), tr.z()};
-          s.rotation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
-          if (tf.Add(s, is_static)) ++counts.transforms;
-        }
-      });
-      wake.notify_all();
-      return;
-    }
-    std::string topic = reader->get_topicdescription()->get_name();
-    detail::TakeEach<msg::PointCloud2_>(reader, [&](const msg::PointCloud2_& cloud) { Receive(topic, cloud); });
+  static bool Contains(const std::vector<dds::DataReader*>& readers, dds::DataReader* r) {
+    return std::find(readers.begin(), readers.end(), r) != readers.end();
   }
 
-  void Receive(const std::string& topic, const msg::PointCloud2_& c) {
+  void on_data_available(dds::DataReader* reader) override {
+    if (reader == tf_reader || reader == tf_static_reader) return ReceiveTransforms(reader, reader == tf_static_reader);
+    std::string topic = reader->get_topicdescription()->get_name();
+    if (Contains(cloud_readers, reader)) {
+      detail::TakeEach<msg::PointCloud2_>(reader, [&](const msg::PointCloud2_& c) { Receive(topic, c); });
+    } else if (Contains(scan_readers, reader)) {
+      detail::TakeEach<msg::LaserScan_>(reader, [&](const msg::LaserScan_& c) { Receive(topic, c); });
+    } else if (Contains(range_readers, reader)) {
+      detail::TakeEach<msg::Range_>(reader, [&](const msg::Range_& c) { Receive(topic, c); });
+    }
+  }
+
+  void ReceiveTransforms(dds::DataReader* reader, bool is_static) {
+    detail::TakeEach<::tf2_msgs::msg::dds_::TFMessage_>(reader, [&](const ::tf2_msgs::msg::dds_::TFMessage_& msg) {
+      std::lock_guard<std::mutex> hold(m);
+      for (const auto& t : msg.transforms()) {
+        bags::StampedTransform s;
+        s.parent = t.header().frame_id(), s.child = t.child_frame_id();
+        s.sec = t.header().stamp().sec(), s.nanosec = t.header().stamp().nanosec();
+        const auto& tr = t.transform().translation();
+        const auto& q = t.transform().rotation();
+        s.translation = {tr.x(), tr.y(), tr.z()};
+        s.rotation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+        if (tf.Add(s, is_static)) ++counts.transforms;
+      }
+      Report();
+    });
+    wake.notify_all();
+  }
+
+  // Decoding, as the bag readers decode the same messages (bags/point_cloud2.h, laser_scan.h,
+  // range.h): a refusal is counted and logged with the reason.
+  static Result<PendingSample> Decode(const msg::PointCloud2_& c) {
     bags::PointCloud2View v;
     v.height = c.height(), v.width = c.width(), v.is_bigendian = c.is_bigendian();
     v.point_step = c.point_step(), v.row_step = c.row_step();
     for (const auto& f : c.fields()) v.fields.push_back({f.name(), f.offset(), f.datatype(), f.count()});
     v.data = c.data().data(), v.size = c.data().size();
     auto decoded = bags::DecodePointCloud2(v);
+    if (!decoded) return Error{decoded.message()};
+    PendingSample p;
+    p.p_S = std::move(decoded->p_S);
+    return p;
+  }
+  static Result<PendingSample> Decode(const msg::LaserScan_& s) {
+    bags::LaserScanView v;
+    v.angle_min = s.angle_min(), v.angle_increment = s.angle_increment();
+    v.range_min = s.range_min(), v.range_max = s.range_max();
+    v.ranges = s.ranges().data(), v.count = s.ranges().size();
+    auto decoded = bags::DecodeLaserScan(v);
+    if (!decoded) return Error{decoded.message()};
+    PendingSample p;
+    p.p_S = std::move(decoded->p_S);
+    p.max_range = decoded->max_range;
+    return p;
+  }
+  static Result<PendingSample> Decode(const msg::Range_& r) {
+    auto decoded = bags::DecodeRange({r.field_of_view(), r.min_range(), r.max_range(), r.range()});
+    if (!decoded) return Error{decoded.message()};
+    PendingSample p;
+    p.cone = *decoded;
+    return p;
+  }
+
+  template <typename Msg>
+  void Receive(const std::string& topic, const Msg& message) {
+    auto decoded = Decode(message);
     std::lock_guard<std::mutex> hold(m);
-    ++counts.clouds;
+    ++counts.received;
     if (!decoded) {
       ++counts.rejected;
-      spdlog::warn("{}: a PointCloud2 refused: {}", topic, decoded.message());
+      Report();
+      spdlog::warn("{}: a message refused: {}", topic, decoded.message());
       return;
     }
     if (pending.size() >= kMaxPending) {  // the worker is far behind: the oldest goes, counted
       pending.pop_front();
       ++counts.overflow;
     }
-    pending.push_back({topic, c.header().frame_id(), c.header().stamp().sec(), c.header().stamp().nanosec(),
-                       std::move(decoded->p_S), Clock::now()});
+    PendingSample& p = *decoded;
+    p.topic = topic, p.frame = message.header().frame_id();
+    p.sec = message.header().stamp().sec(), p.nanosec = message.header().stamp().nanosec();
+    p.arrived = Clock::now();
+    pending.push_back(std::move(p));
+    Report();
     wake.notify_all();
   }
 
-  // Places and applies the waiting clouds in arrival order; one whose transform has not come
-  // waits (and the clouds behind it), until tf_wait has passed: then it is dropped and counted.
+  // Places and applies the waiting samples in arrival order; one whose transform has not come
+  // waits (and the samples behind it), until tf_wait has passed: then it is dropped and counted.
   // Runs on the worker thread, called holding `m` and letting it go while it places and applies:
   // the listeners only decode and queue, so DDS's receive thread is never held up by the map
   // (when it was, a burst overflowed loopback's socket buffers and clouds were lost).
   void Drain(std::unique_lock<std::mutex>& hold) {
     while (!pending.empty() && !stop) {
-      PendingCloud c = std::move(pending.front());
+      PendingSample c = std::move(pending.front());
       pending.pop_front();
       hold.unlock();  // placing and applying take time: the listeners go on queueing meanwhile
       bags::TopicReport scratch;
-      auto placed = tf.Place(c.topic, o.frame_id, c.frame, c.sec, c.nanosec, c.p_S, -1, placement, &scratch);
+      auto placed = tf.Place(c.topic, o.frame_id, c.frame, c.sec, c.nanosec, c.p_S, c.max_range, placement, &scratch,
+                             c.cone ? &*c.cone : nullptr);
       if (!placed) {
         const bool waited_enough = Clock::now() - c.arrived >= std::chrono::duration<double>(o.tf_wait);
         const bool hopeless = c.sec < 0 || (c.sec == 0 && c.nanosec == 0) || c.frame.empty();
@@ -221,14 +324,15 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
           pending.push_front(std::move(c));
           return;
         }
-        spdlog::warn("{}: a cloud in frame {} at {}.{:09d} dropped: {}", c.topic, c.frame, c.sec, c.nanosec,
+        spdlog::warn("{}: a sample in frame {} at {}.{:09d} dropped: {}", c.topic, c.frame, c.sec, c.nanosec,
                      scratch.skipped.empty() ? std::string("?") : scratch.skipped.begin()->first);
         hold.lock();
         ++counts.no_transform;
+        Report();
         continue;
       }
       auto accepted = map->Accept(SampleFromPlaced(*placed, o.max_range));
-      if (!accepted) spdlog::warn("{}: a cloud refused: {}", c.topic, accepted.message());
+      if (!accepted) spdlog::warn("{}: a sample refused: {}", c.topic, accepted.message());
       hold.lock();
       if (accepted) {
         ++counts.applied;
@@ -236,10 +340,30 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
       } else {
         ++counts.rejected;
       }
+      Report();
     }
   }
 
-  // The worker: applies queued clouds as their transforms allow, and publishes the map when it
+  // The four map topics from one reading of the map; written after the map's lock is let go (a
+  // large map takes a while on the wire, and the map's writer must not wait for it).
+  bool Publish(const ros2::MapHeader& h) {
+    struct Messages {
+      ::octomap_msgs::msg::dds_::Octomap_ binary, full;
+      ros2::DisplayMessages display;
+    };
+    Messages out = map->Read([&](const perception::WorldModel& w) {
+      return Messages{ros2::BinaryMapMessage(w, h), ros2::FullMapMessage(w, h),
+                      ros2::DisplayMessagesOf(w, h, o.occupancy_min_z, o.occupancy_max_z)};
+    });
+    // Every writer gets its message even when one fails: a failure is reported, not hidden.
+    bool ok = binary_writer->write(&out.binary);
+    ok &= full_writer->write(&out.full);
+    ok &= projected_writer->write(&out.display.projected);
+    ok &= markers_writer->write(&out.display.occupied);
+    return ok;
+  }
+
+  // The worker: applies queued samples as their transforms allow, and publishes the map when it
   // changed and map_period has passed.
   void Work() {
     uint64_t published = std::numeric_limits<uint64_t>::max();  // the first map goes out, empty or not
@@ -252,26 +376,18 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
       if (Clock::now() - last < std::chrono::duration<double>(o.map_period)) continue;
       const uint64_t seq = map->last_seq();
       if (seq == published) continue;
-      const int32_t sec = last_sec;
-      const uint32_t nanosec = last_nanosec;
-      hold.unlock();  // serialising a large map must not hold the clouds back
-      ::octomap_msgs::msg::dds_::Octomap_ out;
-      out.header().stamp().sec(sec);
-      out.header().stamp().nanosec(nanosec);
-      out.header().frame_id(o.frame_id);
-      out.binary(true);
-      out.id("OcTree");
-      map->Read([&](const perception::WorldModel& w) {
-        out.resolution(w.resolution());
-        out.data(BinaryData(w.BinaryBytes()));
-        return 0;
-      });
-      const bool written = binary_writer->write(&out);
+      const ros2::MapHeader header{last_sec, last_nanosec, o.frame_id};
+      hold.unlock();  // serialising a large map must not hold the samples back
+      const bool written = Publish(header);
       hold.lock();
-      if (!written) continue;
+      if (!written) {
+        spdlog::warn("ROS 2: a map topic refused the map at seq {}", seq);
+        continue;
+      }
       published = seq;
       last = Clock::now();
       ++counts.maps_published;
+      Report();
     }
   }
 };
@@ -290,7 +406,7 @@ Result<std::unique_ptr<Ros2Bridge>> Ros2Bridge::Start(const Ros2BridgeOptions& o
   return std::unique_ptr<Ros2Bridge>(new Ros2Bridge(std::move(impl)));
 }
 
-Ros2Bridge::Counts Ros2Bridge::counts() const {
+IngestCountsMsg Ros2Bridge::counts() const {
   std::lock_guard<std::mutex> hold(impl_->m);
   return impl_->counts;
 }

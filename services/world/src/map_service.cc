@@ -70,6 +70,21 @@ std::string SnapshotBytes(const perception::WorldModel& map, uint64_t seq, uint6
 
 std::string MapService::log_path() const { return options_.data_dir + "/sensors.cairnlog"; }
 
+void MapService::ReportIngest(const IngestCountsMsg& counts) {
+  std::lock_guard<std::mutex> hold(ingest_mutex_);
+  for (auto& c : ingest_)
+    if (c.source == counts.source) {
+      c = counts;
+      return;
+    }
+  ingest_.push_back(counts);
+}
+
+std::vector<IngestCountsMsg> MapService::ingest_counts() const {
+  std::lock_guard<std::mutex> hold(ingest_mutex_);
+  return ingest_;
+}
+
 Result<std::unique_ptr<MapService>> MapService::Open(const Options& o) {
   if (!(o.resolution > 0.001 && o.resolution < 100)) {
     return Error{"map resolution must be in (0.001, 100) m, got " + geometry::FullPrecision(o.resolution)};

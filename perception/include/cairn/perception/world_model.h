@@ -39,6 +39,14 @@ struct OccupancyGrid {
   std::vector<int8_t> data;
 };
 
+/// One leaf of the map as OctoMap's leaf iterator gives it (crater columns composed in).
+struct LeafView {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double size = 0;  // [m] edge length: resolution * 2^(16 - depth)
+  int depth = 16;
+  bool occupied = false;
+};
+
 /// A changed voxel (incremental map updates, like octomap_msgs updates).
 struct VoxelChange {
   Eigen::Vector3d center;
@@ -142,6 +150,8 @@ class WorldModel {
   OccupancyGrid Slice(double z, double x0, double y0, double x1, double y1) const;
   MapStats Stats() const;
 
+  /// Every leaf of the tree with the crater columns composed in, in OctoMap's leaf order.
+  void ForEachLeaf(const std::function<void(const LeafView&)>& f) const;
   /// Every occupied leaf centre (for export) with its size.
   std::vector<std::pair<Eigen::Vector3d, double>> OccupiedLeaves() const;
   /// Occupied leaves (centre, edge length) of the sensor layer only — no crater columns — that
@@ -158,6 +168,9 @@ class WorldModel {
   Status WriteFull(const std::string& path) const;    // .ot
   std::string BinaryBytes() const;                                      // .bt stream
   std::string FullBytes() const;  // .ot stream of the sensor tree only (snapshots; craters apart)
+  /// OcTree::writeData of the tree with the crater columns composed in: the .ot stream's data
+  /// part, what octomap_msgs' fullMapToMsg puts in Octomap.data.
+  std::string FullData() const;
   static Result<WorldModel> FromFullBytes(const std::string& bytes);
   static Result<WorldModel> Read(const std::string& path);  // .bt or .ot
   static Result<WorldModel> FromBinaryBytes(const std::string& bytes);

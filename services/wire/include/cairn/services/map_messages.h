@@ -31,6 +31,19 @@ struct MapQueryRequestMsg {
   double z = 0;
 };
 
+/// A map source without acknowledgements (cairnd --ros2's topics): what it received and what
+/// became of it (the `stats` reply's `ingest`).
+struct IngestCountsMsg {
+  std::string source;    // "ros2"
+  int64_t received = 0;  // messages (clouds, scans, ranges)
+  int64_t applied = 0;   // accepted into the map
+  int64_t rejected = 0;  // undecodable, or refused by the map (reason logged)
+  int64_t no_transform = 0;  // waited for a transform that never came, then dropped
+  int64_t overflow = 0;      // dropped unapplied: too many waiting
+  int64_t transforms = 0;    // loaded from /tf and /tf_static
+  int64_t maps_published = 0;
+};
+
 struct MapQueryReplyMsg : ReplyHeader {
   std::string kind;  // the request's: the JSON reply holds only the fields of that kind
   int occupancy = -1;
@@ -40,6 +53,7 @@ struct MapQueryReplyMsg : ReplyHeader {
   std::vector<Eigen::Vector3d> voxels;
   perception::OccupancyGrid grid;
   perception::MapStats stats;
+  std::vector<IngestCountsMsg> ingest;  // stats: cairnd's unacknowledged sources
   uint64_t seq = 0;
 };
 
@@ -76,6 +90,16 @@ CAIRN_FIELDS(perception::MapStats) {
   CAIRN_FIELD(max);
   CAIRN_FIELD(craters);
 }
+CAIRN_FIELDS(IngestCountsMsg) {
+  CAIRN_FIELD(source);
+  CAIRN_FIELD(received);
+  CAIRN_FIELD(applied);
+  CAIRN_FIELD(rejected);
+  CAIRN_FIELD(no_transform);
+  CAIRN_FIELD(overflow);
+  CAIRN_FIELD(transforms);
+  CAIRN_FIELD(maps_published);
+}
 CAIRN_FIELDS(MapQueryReplyMsg) {
   CAIRN_REPLY_HEADER_FIELDS();
   CAIRN_FIELD(kind, OmitEmpty());
@@ -88,6 +112,7 @@ CAIRN_FIELDS(MapQueryReplyMsg) {
   CAIRN_FIELD(voxels, WrittenIf(self.kind == "box") | MaxSize(static_cast<int>(kMaxBoxVoxels)));
   CAIRN_FIELD_IDL_FLAT(grid, grid, WrittenIf(self.grid.width > 0));
   CAIRN_FIELD_IDL_FLAT(stats, stats, WrittenIf(self.kind == "stats"));
+  CAIRN_FIELD(ingest, WrittenIf(!self.ingest.empty()) | MaxSize(16));
   CAIRN_FIELD(seq);
 }
 

@@ -6,6 +6,7 @@
 // survives kill -9. Readers hold a shared lock: they never see a half-applied sample.
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <shared_mutex>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "cairn/common/result.h"
 #include "cairn/perception/world_model.h"
+#include "cairn/services/map_messages.h"  // IngestCountsMsg
 #include "cairn/services/regions.h"
 #include "cairn/services/sensor_log.h"
 
@@ -75,6 +77,10 @@ class MapService {
   bool Owns(const Eigen::Vector3d& p_W) const;
   bool sharded() const { return options_.regions.has_value(); }
   std::string log_path() const;
+  /// What a source that feeds the map without acknowledgements (the ROS 2 topics) received and
+  /// what became of it: the `stats` map query lists it. Replaces the entry of counts.source.
+  void ReportIngest(const IngestCountsMsg& counts);
+  std::vector<IngestCountsMsg> ingest_counts() const;
 
  private:
   Status Apply(const SensorSample& s);
@@ -91,6 +97,8 @@ class MapService {
   int recovered_ = 0;
   int skipped_ = 0;
   size_t quarantined_bytes_ = 0;
+  mutable std::mutex ingest_mutex_;  // guards ingest_ alone: reports never wait for the map
+  std::vector<IngestCountsMsg> ingest_;
 };
 
 /// Offline: applies every good record of a log to a fresh map (`cairn build-map`).

@@ -1,0 +1,454 @@
+// cairnd --ros2 against a ROS 2 node written directly on Fast DDS (tests/ros2/fastdds_ros2_node.h):
+// best-effort clouds, a cloud published before its transform, one whose transform never comes,
+// LaserScan and Range topics, and every map topic octomap_server publishes read as a late joiner.
+// Each output is checked against something independent of the bridge: /octomap_binary against
+// `cairn build-map` of the same messages in a ROS 1 bag (written by python3-rosbag),
+// /octomap_full against OctoMap's decoding of the binary map, /projected_map cell by cell against
+// the `slice` map queries of the same cairnd, the markers against the full map's leaves, and the
+// `stats` query's counts against what was sent.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cairn/services/dds_client.h"
+#include "cairn/services/query_registry.h"
+#include "cairn/services/ros2_bridge.h"
+#include "ros2/fastdds_ros2_node.h"
+#include "ros2/ros2_test_support.h"
+
+namespace {
+
+using namespace cairn::ros2_testing;
+using namespace cairn::services;
+using nlohmann::json;
+namespace geo = ::geometry_msgs::msg::dds_;
+namespace sm = ::sensor_msgs::msg::dds_;
+using Tf = ::tf2_msgs::msg::dds_::TFMessage_;
+using Octomap = ::octomap_msgs::msg::dds_::Octomap_;
+using Grid = ::nav_msgs::msg::dds_::OccupancyGrid_;
+using Markers = ::visualization_msgs::msg::dds_::MarkerArray_;
+
+template <typename Header>
+void StampFrom(const json& h, Header* out) {
+  out->stamp().sec(h["stamp"]["sec"].get<int32_t>());
+  out->stamp().nanosec(h["stamp"]["nanosec"].get<uint32_t>());
+  out->frame_id(h["frame_id"].get<std::string>());
+}
+
+Tf TfFrom(const json& m) {
+  Tf out;
+  for (const auto& t : m["transforms"]) {
+    geo::TransformStamped_ s;
+    StampFrom(t["header"], &s.header());
+    s.child_frame_id(t["child_frame_id"].get<std::string>());
+    const auto v = t["translation"].get<std::vector<double>>(), q = t["rotation"].get<std::vector<double>>();
+    s.transform().translation().x(v[0]), s.transform().translation().y(v[1]), s.transform().translation().z(v[2]);
+    s.transform().rotation().x(q[0]), s.transform().rotation().y(q[1]), s.transform().rotation().z(q[2]);
+    s.transform().rotation().w(q[3]);
+    out.transforms().push_back(s);
+  }
+  return out;
+}
+
+sm::PointCloud2_ CloudFrom(const json& c) {
+  sm::PointCloud2_ out;
+  StampFrom(c["header"], &out.header());
+  out.height(c["height"]), out.width(c["width"]), out.point_step(c["point_step"]), out.row_step(c["row_step"]);
+  out.is_bigendian(c["is_bigendian"]), out.is_dense(c["is_dense"]);
+  for (const auto& f : c["fields"]) {
+    sm::PointField_ p;
+    p.name(f["name"].get<std::string>()), p.offset(f["offset"]), p.datatype(f["datatype"]), p.count(f["count"]);
+    out.fields().push_back(p);
+  }
+  out.data(c["data"].get<std::vector<uint8_t>>());
+  return out;
+}
+
+float Special(const json& v) {
+  if (v.is_number()) return v.get<float>();
+  const std::string s = v;
+  return s == "nan" ? std::numeric_limits<float>::quiet_NaN()
+                    : (s == "inf" ? 1.f : -1.f) * std::numeric_limits<float>::infinity();
+}
+
+sm::Range_ RangeFrom(const json& r) {
+  sm::Range_ out;
+  StampFrom(r["header"], &out.header());
+  out.radiation_type(r["radiation_type"]), out.field_of_view(r["field_of_view"]);
+  out.min_range(r["min_range"]), out.max_range(r["max_range"]), out.range(Special(r["range"]));
+  return out;
+}
+
+sm::LaserScan_ ScanFrom(const json& l) {
+  sm::LaserScan_ out;
+  StampFrom(l["header"], &out.header());
+  out.angle_min(l["angle_min"]), out.angle_max(l["angle_max"]), out.angle_increment(l["angle_increment"]);
+  out.range_min(l["range_min"]), out.range_max(l["range_max"]);
+  for (const auto& r : l["ranges"]) out.ranges().push_back(Special(r));
+  return out;
+}
+
+// The late joiner's view of the four map topics, all stamped `sec.nanosec` (the last sample applied).
+struct MapTopics {
+  Octomap binary, full;
+  Grid projected;
+  Markers markers;
+};
+
+class Ros2FastDds : public cairn::ros2_testing::Ros2Bridge {
+ protected:
+  // Publishes `scenario` (write_ros1_bags.py's json: every message of a bag, in its order) as a
+  // ROS 2 robot does: /tf_static reliable + transient local, /tf reliable, sensors best effort
+  // (ROS 2's sensor-data QoS) or reliable; sensor topic names as in the bag, or `rename`.
+  void Publish(const json& scenario, bool best_effort, const std::map<std::string, std::string>& rename = {}) {
+    Node node(ros_domain_);
+    ASSERT_TRUE(node.ok());
+    auto* statics = node.Writer<::tf2_msgs::msg::dds_::TFMessage_PubSubType>("rt/tf_static", WriterQos(true, true, 1));
+    auto* tf = node.Writer<::tf2_msgs::msg::dds_::TFMessage_PubSubType>("rt/tf", WriterQos(true, false, 100));
+    ASSERT_TRUE(statics && tf);
+    ASSERT_TRUE(AwaitReader(statics, 20s) && AwaitReader(tf, 20s)) << cairnd_.output();
+    // Every sensor writer first, each probed until cairnd has received from it: a best-effort
+    // writer matched from its own side may still be unknown to the reader for a moment, and what
+    // it sends then is lost (DDS matches each side on its own). A probe is a message cairnd
+    // refuses (counted as rejected, never applied): a cloud with no fields, a NaN range.
+    std::map<std::string, eprosima::fastdds::dds::DataWriter*> sensors;
+    auto client = CairnClient();
+    ASSERT_TRUE(client);
+    for (const auto& m : scenario) {
+      const std::string topic = m["topic"];
+      if (topic == "/tf_static" || topic == "/tf") continue;
+      const std::string name = rename.count(topic) ? rename.at(topic) : topic;
+      if (sensors.count(name)) continue;
+      const bool cloud = m["message"].contains("fields"), scan = m["message"].contains("angle_increment");
+      const auto qos = WriterQos(!best_effort, false, 5);
+      auto* w = cloud  ? node.Writer<sm::PointCloud2_PubSubType>("rt/" + name.substr(1), qos)
+                : scan ? node.Writer<sm::LaserScan_PubSubType>("rt/" + name.substr(1), qos)
+                       : node.Writer<sm::Range_PubSubType>("rt/" + name.substr(1), qos);
+      ASSERT_TRUE(w && AwaitReader(w, 20s)) << name << "\n" << cairnd_.output();
+      sensors[name] = w;
+      const int64_t before = Counts(*client).received;
+      bool through = false;
+      for (int i = 0; i < 100 && !through; ++i) {
+        sm::PointCloud2_ bad_cloud;
+        sm::LaserScan_ bad_scan;  // range_max 0
+        sm::Range_ bad_range;
+        bad_range.range(std::numeric_limits<float>::quiet_NaN());
+        ASSERT_TRUE(cloud ? w->write(&bad_cloud) : scan ? w->write(&bad_scan) : w->write(&bad_range));
+        std::this_thread::sleep_for(100ms);
+        through = Counts(*client).received > before;
+      }
+      ASSERT_TRUE(through) << "cairnd never received from " << name;
+    }
+    probes_ = Counts(*client);
+    const auto sensor = [&](const std::string& topic) {
+      return sensors.at(rename.count(topic) ? rename.at(topic) : topic);
+    };
+    for (const auto& m : scenario) {
+      const std::string topic = m["topic"];
+      if (topic == "/tf_static" || topic == "/tf") {
+        Tf t = TfFrom(m["message"]);
+        ASSERT_TRUE((topic == "/tf" ? tf : statics)->write(&t));
+      } else if (m["message"].contains("fields")) {
+        auto c = CloudFrom(m["message"]);
+        std::this_thread::sleep_for(20ms);  // best effort has no repair: never fill loopback's buffers
+        ASSERT_TRUE(sensor(topic)->write(&c));
+      } else if (m["message"].contains("angle_increment")) {
+        auto l = ScanFrom(m["message"]);
+        ASSERT_TRUE(sensor(topic)->write(&l));
+      } else {
+        auto r = RangeFrom(m["message"]);
+        std::this_thread::sleep_for(20ms);
+        ASSERT_TRUE(sensor(topic)->write(&r));
+      }
+    }
+    for (auto* w : {statics, tf}) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+    if (!best_effort)
+      for (auto& [name, w] : sensors) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+    std::this_thread::sleep_for(200ms);
+  }
+
+  // Joins late (a node of its own) and reads each map topic until its message is stamped `stamp`.
+  MapTopics Receive(std::pair<int32_t, uint32_t> stamp) {
+    MapTopics out;
+    Node node(ros_domain_);
+    EXPECT_TRUE(node.ok());
+    const auto stamped = [&](const auto& m) {
+      return m.header().stamp().sec() == stamp.first && m.header().stamp().nanosec() == stamp.second;
+    };
+    auto* binary = node.Reader<::octomap_msgs::msg::dds_::Octomap_PubSubType>("rt/octomap_binary", true, true, 1);
+    auto* full = node.Reader<::octomap_msgs::msg::dds_::Octomap_PubSubType>("rt/octomap_full", true, true, 1);
+    auto* projected = node.Reader<::nav_msgs::msg::dds_::OccupancyGrid_PubSubType>("rt/projected_map", true, true, 1);
+    auto* markers =
+        node.Reader<::visualization_msgs::msg::dds_::MarkerArray_PubSubType>("rt/occupied_cells_vis_array", true, true, 1);
+    EXPECT_TRUE(TakeUntil<Octomap>(binary, 20s, stamped, &out.binary)) << "rt/octomap_binary\n" << cairnd_.output();
+    EXPECT_TRUE(TakeUntil<Octomap>(full, 5s, stamped, &out.full)) << "rt/octomap_full";
+    EXPECT_TRUE(TakeUntil<Grid>(projected, 5s, stamped, &out.projected)) << "rt/projected_map";
+    EXPECT_TRUE(TakeUntil<Markers>(markers, 5s, [&](const Markers& m) { return !m.markers().empty() && stamped(m.markers()[0]); },
+                                   &out.markers))
+        << "rt/occupied_cells_vis_array";
+    return out;
+  }
+
+  std::unique_ptr<DdsClient> CairnClient() {
+    DdsConfig config;
+    config.domain_id = CairnDomain();
+    auto client = DdsClient::Create(config);
+    EXPECT_TRUE(client) << client.message();
+    return client ? std::move(*client) : nullptr;
+  }
+
+  IngestCountsMsg Counts(DdsClient& client) {
+    MapQueryRequestMsg q;
+    q.kind = "stats";
+    auto reply = client.Call<MapQueryQuery>(q, 15s);
+    EXPECT_TRUE(reply && reply->status == QueryStatus::kOk) << (reply ? reply->message : reply.message());
+    if (!reply || reply->ingest.size() != 1) {
+      ADD_FAILURE() << "the stats reply lists no ros2 source";
+      return {};
+    }
+    EXPECT_EQ(reply->ingest[0].source, "ros2");
+    return reply->ingest[0];
+  }
+  // The counts after the probes of Publish; CountsSincePublished subtracts them.
+  IngestCountsMsg CountsSincePublished(DdsClient& client) {
+    IngestCountsMsg c = Counts(client);
+    c.received -= probes_.received, c.rejected -= probes_.rejected;
+    return c;
+  }
+  IngestCountsMsg probes_;
+};
+
+std::string Bytes(const std::vector<char>& v) { return std::string(v.begin(), v.end()); }
+
+// scans.bag's messages over ROS 2 with best-effort clouds on /cloud_in; the first cloud is
+// published before the transform it needs, and one more cloud, stamped a second past the last
+// transform, is dropped after --ros2-tf-wait. Every map topic describes the map of build-map.
+TEST_F(Ros2FastDds, EveryMapTopicDescribesTheMapOfBuildMap) {
+  json scenario = json::parse(Slurp(Path("scans.json")));
+  ASSERT_EQ(scenario[1]["topic"], "/tf");
+  ASSERT_EQ(scenario[2]["topic"], "/points");
+  std::swap(scenario[1], scenario[2]);  // the first cloud before its transform
+  std::pair<int32_t, uint32_t> last{0, 0};
+  int clouds = 0;
+  for (const auto& m : scenario)
+    if (m["topic"] == "/points") last = {m["message"]["header"]["stamp"]["sec"], m["message"]["header"]["stamp"]["nanosec"]}, ++clouds;
+  json late = scenario[1];  // a cloud whose transform never comes
+  ASSERT_EQ(late["topic"], "/points");
+  late["message"]["header"]["stamp"]["sec"] = last.first + 60;
+  scenario.push_back(late);
+
+  const double min_z = 0.45, max_z = 1.55;
+  StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-occupancy-min-z", "0.45", "--ros2-occupancy-max-z", "1.55"});
+  Publish(scenario, /*best_effort=*/true, {{"/points", "/cloud_in"}});
+  const MapTopics got = Receive(last);
+  const std::string expected = BtData(BuildMap("scans.bag"));
+  ASSERT_GT(expected.size(), 1000u);
+  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the map over ROS 2 differs from build-map of the bag";
+  EXPECT_EQ(got.binary.header().frame_id(), "map");
+
+  // /octomap_full: octomap_msgs' fullMsgToMap reads it (createTree(id, resolution), readData),
+  // and each of its leaves has the occupancy the binary map gives its centre.
+  ASSERT_EQ(got.full.id(), "OcTree");
+  ASSERT_FALSE(got.full.binary());
+  octomap::OcTree full(got.full.resolution()), binary(got.binary.resolution());
+  std::istringstream full_data(Bytes(got.full.data())), binary_data(Bytes(got.binary.data()));
+  ASSERT_TRUE(full.readData(full_data));
+  ASSERT_TRUE(binary.readBinaryData(binary_data));
+  size_t full_leaves = 0, occupied_in_band = 0;
+  for (auto it = full.begin_leafs(); it != full.end_leafs(); ++it, ++full_leaves) {
+    const auto* b = binary.search(it.getCoordinate());
+    ASSERT_TRUE(b) << it.getCoordinate();
+    ASSERT_EQ(full.isNodeOccupied(*it), binary.isNodeOccupied(b)) << it.getCoordinate();
+    const double half = it.getSize() / 2;
+    if (full.isNodeOccupied(*it) && it.getZ() + half > min_z && it.getZ() - half < max_z) ++occupied_in_band;
+  }
+  EXPECT_GT(full_leaves, 1000u);
+
+  // /occupied_cells_vis_array: one CUBE_LIST per depth holding the full map's occupied leaves in
+  // the band, each once, cube edge = its depth's node size, one colour per cube.
+  ASSERT_EQ(got.markers.markers().size(), 17u);
+  size_t cubes = 0;
+  for (int depth = 0; depth <= 16; ++depth) {
+    const auto& m = got.markers.markers()[depth];
+    EXPECT_EQ(m.ns(), "map");
+    EXPECT_EQ(m.id(), depth);
+    EXPECT_EQ(m.type(), 6);
+    EXPECT_EQ(m.action(), m.points().empty() ? 2 : 0);
+    EXPECT_DOUBLE_EQ(m.scale().x(), full.getNodeSize(depth));
+    ASSERT_EQ(m.colors().size(), m.points().size());
+    for (const auto& p : m.points()) {
+      const auto* n = full.search(p.x(), p.y(), p.z());
+      ASSERT_TRUE(n && full.isNodeOccupied(n)) << p.x() << " " << p.y() << " " << p.z();
+      EXPECT_GT(p.z() + m.scale().z() / 2, min_z);
+      EXPECT_LT(p.z() - m.scale().z() / 2, max_z);
+    }
+    cubes += m.points().size();
+  }
+  EXPECT_EQ(cubes, occupied_in_band);
+  EXPECT_GT(cubes, 100u);
+
+  // /projected_map, cell by cell, against `slice` queries of the same cairnd at every voxel layer
+  // that meets the band: occupied where a layer is (> 50), free where none is and one is known.
+  auto client = CairnClient();
+  ASSERT_TRUE(client);
+  const auto& info = got.projected.info();
+  const double r = info.resolution();
+  ASSERT_NEAR(r, 0.1, 1e-6);
+  ASSERT_EQ(got.projected.data().size(), size_t(info.width()) * info.height());
+  const double x0 = info.origin().position().x(), y0 = info.origin().position().y();
+  std::vector<MapQueryReplyMsg> layers;
+  for (double z = std::floor(min_z / r) * r + r / 2; z - r / 2 < max_z; z += r) {
+    if (!(z + r / 2 > min_z)) continue;
+    MapQueryRequestMsg q;
+    q.kind = "slice", q.z = z;
+    q.min = {x0, y0, 0}, q.max = {x0 + info.width() * r, y0 + info.height() * r, 0};
+    auto reply = client->Call<MapQueryQuery>(q, 15s);
+    ASSERT_TRUE(reply && reply->status == QueryStatus::kOk) << (reply ? reply->message : reply.message());
+    layers.push_back(*reply);
+  }
+  ASSERT_EQ(layers.size(), 12u);  // voxels [0.4, 0.5] .. [1.5, 1.6]
+  int cells[3] = {0, 0, 0}, undecided = 0;
+  for (uint32_t j = 0; j < info.height(); ++j)
+    for (uint32_t i = 0; i < info.width(); ++i) {
+      const double x = x0 + (i + 0.5) * r, y = y0 + (j + 0.5) * r;
+      bool occupied = false, known = false, borderline = false;
+      for (const auto& layer : layers) {
+        const auto& g = layer.grid;
+        const int gi = static_cast<int>(std::floor((x - g.x0) / g.resolution)), gj = static_cast<int>(std::floor((y - g.y0) / g.resolution));
+        ASSERT_TRUE(gi >= 0 && gj >= 0 && gi < g.width && gj < g.height);
+        const int v = g.data[static_cast<size_t>(gj) * g.width + gi];
+        occupied |= v > 50, known |= v >= 0, borderline |= v == 50;  // 50: p within 0.005 of 0.5
+      }
+      const int got_cell = got.projected.data()[size_t(j) * info.width() + i];
+      if (borderline && !occupied) {
+        ++undecided;
+        continue;
+      }
+      ASSERT_EQ(got_cell, occupied ? 100 : known ? 0 : -1) << "cell " << i << ", " << j;
+      ++cells[occupied ? 2 : known ? 1 : 0];
+    }
+  EXPECT_GT(cells[2], 100);
+  EXPECT_GT(cells[1], 1000);
+  EXPECT_LT(undecided, 10);
+
+  // The stats query's counts: every cloud received; all but the late one applied.
+  const IngestCountsMsg counts = CountsSincePublished(*client);
+  EXPECT_EQ(counts.received, clouds + 1);
+  EXPECT_EQ(counts.applied, clouds);
+  EXPECT_EQ(counts.no_transform, 1);
+  EXPECT_EQ(counts.rejected, 0);
+  EXPECT_GE(counts.maps_published, 1);
+}
+
+// ranges.bag's sonar readings on a Range topic (reliable writers): +inf clears the cone, 2.0 m is
+// an echo, -inf, NaN and 5.0 m (past max_range) are refused and counted, the last one (past the
+// newest transform) is dropped. The map equals build-map of the bag.
+TEST_F(Ros2FastDds, RangeReadingsGiveTheMapOfBuildMap) {
+  const json scenario = json::parse(Slurp(Path("ranges.json")));
+  StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-ranges", "/sonar"});
+  Publish(scenario, /*best_effort=*/false);
+  const MapTopics got = Receive({1, 500000000});  // the 2.0 m echo is the last reading applied
+  const std::string expected = BtData(BuildMap("ranges.bag"));
+  ASSERT_GT(expected.size(), 10u);
+  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the sonar map over ROS 2 differs from build-map of the bag";
+  auto client = CairnClient();
+  ASSERT_TRUE(client);
+  const IngestCountsMsg counts = CountsSincePublished(*client);
+  EXPECT_EQ(counts.received, 6);
+  EXPECT_EQ(counts.applied, 2);
+  EXPECT_EQ(counts.rejected, 3);
+  EXPECT_EQ(counts.no_transform, 1);
+}
+
+// scan.bag's LaserScan (write_ros1_bags.py: ranges [1, inf, nan, 0.01, 5], range 0.05..4 m, laser
+// 0.2 m above map) on a LaserScan topic: the beam past range_max clears without an endpoint, NaN
+// and 0.01 m tell nothing, as the bag reader has it. The map equals build-map of the bag.
+TEST_F(Ros2FastDds, ALaserScanGivesTheMapOfBuildMap) {
+  const json scenario = json::parse(R"([
+    {"topic": "/tf_static", "message": {"transforms": [{"header": {"stamp": {"sec": 0, "nanosec": 0},
+      "frame_id": "map"}, "child_frame_id": "laser", "translation": [0, 0, 0.2], "rotation": [0, 0, 0, 1]}]}},
+    {"topic": "/scan", "message": {"header": {"stamp": {"sec": 1, "nanosec": 0}, "frame_id": "laser"},
+      "angle_min": 0.0, "angle_max": 0.0, "angle_increment": 0.39269908169872414, "range_min": 0.05,
+      "range_max": 4.0, "ranges": [1.0, "inf", "nan", 0.01, 5.0]}}])");
+  StartCairnd({"--ros2-scans", "/scan"});
+  Publish(scenario, /*best_effort=*/true);
+  const MapTopics got = Receive({1, 0});
+  const std::string expected = BtData(BuildMap("scan.bag"));
+  ASSERT_GT(expected.size(), 10u);
+  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the scan map over ROS 2 differs from build-map of the bag";
+  auto client = CairnClient();
+  ASSERT_TRUE(client);
+  const IngestCountsMsg counts = CountsSincePublished(*client);
+  EXPECT_EQ(counts.received, 1);
+  EXPECT_EQ(counts.applied, 1);
+}
+
+// Two cairnds on one DDS domain, --ros2 on one only: every rt/ writer on the domain is the ROS 2
+// participant's, and the other cairnd (whose own topics are on that domain) writes none.
+TEST_F(Ros2FastDds, OnlyTheRos2CairndWritesRosTopics) {
+  StartCairnd();
+  cairn::testing::CairndProcess plain{CAIRND_PATH};
+  ASSERT_TRUE(plain.Start({"--domain", std::to_string(ros_domain_), "--empty"}, 15s)) << plain.output();
+  Node node(ros_domain_, "observer");
+  ASSERT_TRUE(node.ok());
+  std::set<std::pair<std::string, std::string>> writers;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  const auto has = [&](const std::string& participant, const std::string& topic) {
+    return writers.count({participant, topic}) > 0;
+  };
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(has("cairnd_ros2", "rt/occupied_cells_vis_array") && has("cairnd", "cairn/world/craters"))) {
+    std::this_thread::sleep_for(100ms);
+    writers = node.discovery().Writers();
+  }
+  ASSERT_TRUE(has("cairnd_ros2", "rt/octomap_binary") && has("cairnd_ros2", "rt/octomap_full") &&
+              has("cairnd_ros2", "rt/projected_map") && has("cairnd_ros2", "rt/occupied_cells_vis_array"))
+      << "the ROS 2 participant's map writers were not discovered";
+  ASSERT_TRUE(has("cairnd", "cairn/world/craters")) << "the plain cairnd's writers were not discovered";
+  for (const auto& [participant, topic] : writers) {
+    if (topic.rfind("rt/", 0) == 0) {
+      EXPECT_EQ(participant, "cairnd_ros2") << topic;
+    }
+    if (participant == "cairnd_ros2") {
+      EXPECT_EQ(topic.rfind("rt/", 0), 0u) << topic;
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// ROS 2's discovery environment, as rmw reads it: ROS_AUTOMATIC_DISCOVERY_RANGE (Iron and later)
+// wins over ROS_LOCALHOST_ONLY (Humble); a value ROS would not take is refused, never guessed.
+TEST(Ros2Environment, DiscoveryRangeAndLocalhostOnly) {
+  using cairn::services::Ros2LocalhostOnly;
+  EXPECT_FALSE(*Ros2LocalhostOnly(nullptr, nullptr));
+  EXPECT_FALSE(*Ros2LocalhostOnly("0", nullptr));
+  EXPECT_TRUE(*Ros2LocalhostOnly("1", nullptr));
+  EXPECT_TRUE(*Ros2LocalhostOnly(nullptr, "LOCALHOST"));
+  EXPECT_FALSE(*Ros2LocalhostOnly("1", "SUBNET"));
+  EXPECT_FALSE(*Ros2LocalhostOnly(nullptr, "SYSTEM_DEFAULT"));
+  EXPECT_FALSE(Ros2LocalhostOnly("yes", nullptr));
+  EXPECT_FALSE(Ros2LocalhostOnly(nullptr, "localhost"));
+  const auto off = Ros2LocalhostOnly(nullptr, "OFF");
+  ASSERT_FALSE(off);
+  EXPECT_NE(off.message().find("not supported"), std::string::npos) << off.message();
+}
+
+// cairnd refuses to start on a ROS environment it cannot honour, saying which variable is wrong.
+TEST(Ros2Environment, CairndRefusesABadRosEnvironment) {
+  for (const std::string env : {"ROS_DOMAIN_ID=zero", "ROS_DOMAIN_ID=300", "ROS_LOCALHOST_ONLY=2",
+                                "ROS_AUTOMATIC_DISCOVERY_RANGE=OFF"}) {
+    const ShellRun run = Shell("env " + env + " " + std::string(CAIRND_PATH) + " --ros2 --empty --domain " +
+                               std::to_string(cairn::ros2_testing::Ros2Bridge::CairnDomainForTests()));
+    EXPECT_EQ(run.code, 1) << env << ": " << run.out;
+    EXPECT_NE(run.out.find(env.substr(0, env.find('='))), std::string::npos) << env << ": " << run.out;
+  }
+}
+
+}  // namespace
