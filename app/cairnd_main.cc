@@ -16,6 +16,7 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/services/regions.h"
 #include "cairn/services/ros2_bridge.h"
+#include "cairn/services/ros2_params.h"
 #include "dds_flags.h"
 
 namespace {
@@ -92,6 +93,12 @@ int main(int argc, char** argv) {
   app.add_option("--ros2-occupancy-max-z", ros2_options.occupancy_max_z, "octomap_server's occupancy_max_z [m]");
   app.add_option("--ros2-latch", ros2_options.latch,
                  "octomap_server's latch: map topics transient local (true) or volatile (false)");
+  std::string ros2_params, ros2_node;
+  app.add_option("--ros2-params", ros2_params,
+                 "octomap_server's ROS 2 parameter file (YAML): its parameters over the defaults, the --ros2-* "
+                 "flags given over it (docs/ros.md)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--ros2-node", ros2_node, "the node of --ros2-params to read (default: its only node, or octomap_server)");
   app.set_version_flag("--version", std::string("cairnd ") + CAIRN_VERSION);
   try {
     app.parse(argc, argv);
@@ -111,6 +118,35 @@ int main(int argc, char** argv) {
       std::cerr << "cairnd: ROS_DOMAIN_ID must be a whole number in [0, 232], got '" << ros_domain_env << "'\n";
       return 1;
     }
+  }
+  if (!ros2)
+    for (const CLI::Option* option : app.get_options())
+      if (option->count() && option->get_name().rfind("--ros2-", 0) == 0) {
+        std::cerr << "cairnd: " << option->get_name() << " needs --ros2\n";
+        return 1;
+      }
+  if (ros2 && !ros2_params.empty()) {
+    const services::Ros2BridgeOptions flags = ros2_options;
+    auto file = services::ReadOctomapServerParams(ros2_params, flags, ros2_node);
+    if (!file) {
+      std::cerr << "cairnd: " << file.message() << "\n";
+      return 1;
+    }
+    ros2_options = file->bridge;
+    // A flag given on the command line wins over the file, as a ROS 2 command-line parameter does.
+    const auto keep = [&](const char* flag, auto member) {
+      if (app.get_option(flag)->count()) ros2_options.*member = flags.*member;
+    };
+    using O = services::Ros2BridgeOptions;
+    keep("--ros2-frame-id", &O::frame_id);
+    keep("--ros2-max-range", &O::max_range);
+    keep("--ros2-min-z", &O::min_z);
+    keep("--ros2-max-z", &O::max_z);
+    keep("--ros2-occupancy-min-z", &O::occupancy_min_z);
+    keep("--ros2-occupancy-max-z", &O::occupancy_max_z);
+    keep("--ros2-latch", &O::latch);
+    if (file->resolution && !app.get_option("--map-resolution")->count()) map_options.resolution = *file->resolution;
+    for (const auto& note : file->notes) spdlog::info("{}: {}", ros2_params, note);
   }
   if (ros2) {
     auto localhost = services::Ros2LocalhostOnly(std::getenv("ROS_LOCALHOST_ONLY"),

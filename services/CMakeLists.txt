@@ -75,6 +75,6 @@ target_include_directories(cairn_client INTERFACE
 # cairnd on ROS 2's topics (ros2_bridge.h): ROS 2's types (proto/ros2.idl) on Fast DDS, clouds
 # placed by the bags' TF buffer.
 cairn_module(cairn_ros2 ALIAS ros2 INCLUDE ros2/include SRC_INCLUDE dds/src
-  SOURCES ros2/src/ros2_bridge.cc ros2/src/ros2_map_messages.cc
+  SOURCES ros2/src/ros2_bridge.cc ros2/src/ros2_map_messages.cc ros2/src/ros2_params.cc
   PUBLIC cairn::dds
-  PRIVATE cairn::bags cairn_proto_ros2 fastrtps spdlog::spdlog)
+  PRIVATE cairn::bags cairn_proto_ros2 fastrtps spdlog::spdlog yaml-cpp)

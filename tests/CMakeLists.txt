@@ -177,6 +177,8 @@ foreach(t ros2_bridge_test ros2_fastdds_test)
   add_dependencies(${t} cairnd cairn cairn-bags cyclone_ros2_client)
 endforeach()
 target_link_libraries(ros2_fastdds_test PRIVATE cairn_proto_ros2 cairn::dds cairn::ros2 fastrtps)
+set(CAIRN_TEST_LIBS cairn::ros2)
+cairn_tests(ros2 ros2_params)
 
 # cairn build-map --mpi under mpirun (1-4 ranks) against the one-process build, byte for byte.
 find_program(MPIRUN mpirun REQUIRED)

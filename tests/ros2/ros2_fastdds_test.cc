@@ -10,6 +10,7 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -241,8 +242,13 @@ TEST_F(Ros2FastDds, EveryMapTopicDescribesTheMapOfBuildMap) {
   late["message"]["header"]["stamp"]["sec"] = last.first + 60;
   scenario.push_back(late);
 
+  // The band through octomap_server's own parameter file (cairnd --ros2-params).
   const double min_z = 0.45, max_z = 1.55;
-  StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-occupancy-min-z", "0.45", "--ros2-occupancy-max-z", "1.55"});
+  std::ofstream(Path("octomap_server.yaml")) << "octomap_server:\n  ros__parameters:\n    resolution: 0.1\n"
+                                                "    frame_id: map\n    sensor_model:\n      min: 0.12\n      max: 0.97\n"
+                                                "    occupancy_min_z: 0.45\n    occupancy_max_z: 1.55\n"
+                                                "    filter_ground_plane: false\n    latch: true\n";
+  StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-params", Path("octomap_server.yaml")});
   Publish(scenario, /*best_effort=*/true, {{"/points", "/cloud_in"}});
   const MapTopics got = Receive(last);
   const std::string expected = BtData(BuildMap("scans.bag"));
