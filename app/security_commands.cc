@@ -31,23 +31,29 @@ namespace fs = std::filesystem;
 constexpr int kExitOk = 0, kExitFail = 1;
 
 // Topics each role may publish and subscribe (fnmatch patterns, as the OMG permissions schema).
+// ROS 2 topics are granted by their DDS names, as SROS2 writes them (rt/<topic>): cairnd --ros2
+// reads any (its --ros2-clouds are the operator's choice) and writes the map topics; a sensor
+// writes /cloud_in and /tf, /tf_static; a viewer reads the map topics.
 struct Role {
   const char* name;
   std::vector<const char*> publish, subscribe;
 };
 const std::vector<Role>& Roles() {
   static const std::vector<Role> roles = {
-      {"server", {"cairn/*"}, {"cairn/*"}},
+      {"server",
+       {"cairn/*", "rt/octomap_binary", "rt/octomap_full", "rt/projected_map", "rt/occupied_cells_vis_array"},
+       {"cairn/*", "rt/*"}},
       {"operator",
        {"cairn/world/craters", "cairn/*/request"},
        {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/*", "cairn/tracks"}},
       {"sensor",
        {"cairn/sensors/pointcloud", "cairn/sensors/stereo", "cairn/sensors/ultrasonic", "cairn/sensors/skin",
-        "cairn/sensors/track_points"},
+        "cairn/sensors/track_points", "rt/cloud_in", "rt/tf", "rt/tf_static"},
        {"cairn/sensors/ack", "cairn/sensors/ack/*"}},
       {"viewer",
        {"cairn/*/request"},
-       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack", "cairn/tracks"}},
+       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack",
+        "cairn/tracks", "rt/octomap_binary", "rt/octomap_full", "rt/projected_map", "rt/occupied_cells_vis_array"}},
   };
   return roles;
 }

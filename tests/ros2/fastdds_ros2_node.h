@@ -15,6 +15,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -73,9 +74,24 @@ inline dds::DataWriterQos WriterQos(bool reliable, bool transient_local, int dep
 
 class Node {
  public:
-  explicit Node(int domain, const std::string& name = "fastdds_ros2_test_node") {
+  /// `security`: a participant's folder of `cairn security init/add` (DIR/NAME), whose files the
+  /// participant uses with Fast DDS's builtin plugins, as any secured DDS node would; "": none.
+  explicit Node(int domain, const std::string& name = "fastdds_ros2_test_node", const std::string& security = "") {
     dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
     qos.name(name);
+    if (!security.empty()) {
+      const std::string d = "file://" + std::filesystem::absolute(security).string() + "/";
+      auto& p = qos.properties().properties();
+      p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", d + "identity_ca.pem");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", d + "cert.pem");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", d + "key.pem");
+      p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", d + "permissions_ca.pem");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", d + "governance.p7s");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", d + "permissions.p7s");
+      p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    }
     qos.transport().use_builtin_transports = false;
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
     udp->interfaceWhiteList.emplace_back("127.0.0.1");

@@ -393,6 +393,46 @@ TEST_F(Ros2FastDds, ALaserScanGivesTheMapOfBuildMap) {
   EXPECT_EQ(counts.applied, 1);
 }
 
+// DDS Security on the ROS 2 topics (the permissions `cairn security init` writes, rt/ names as
+// SROS2 writes them): a sensor may write rt/cloud_in and rt/tf* and not the map; a viewer reads
+// the map and may not write clouds; the refusals are Fast DDS's access control (no writer is
+// created), and a participant without credentials gets no map.
+TEST_F(Ros2FastDds, SecuredTopicsFollowTheRolesPermissions) {
+  const std::string dir = Path("security");
+  const ShellRun init = Shell(std::string(CAIRN_PATH) + " security init " + dir);
+  ASSERT_EQ(init.code, 0) << init.out;
+  StartCairnd({"--security", dir + "/server"});
+  Node sensor(ros_domain_, "sensor", dir + "/sensor"), viewer(ros_domain_, "viewer", dir + "/viewer");
+  ASSERT_TRUE(sensor.ok() && viewer.ok());
+  EXPECT_FALSE(sensor.Writer<::octomap_msgs::msg::dds_::Octomap_PubSubType>("rt/octomap_binary", WriterQos(true, true, 1)))
+      << "a sensor may not write the map";
+  EXPECT_FALSE(viewer.Writer<sm::PointCloud2_PubSubType>("rt/cloud_in", WriterQos(true, false, 5)))
+      << "a viewer may not write clouds";
+  auto* statics = sensor.Writer<::tf2_msgs::msg::dds_::TFMessage_PubSubType>("rt/tf_static", WriterQos(true, true, 1));
+  auto* clouds = sensor.Writer<sm::PointCloud2_PubSubType>("rt/cloud_in", WriterQos(true, false, 5));
+  ASSERT_TRUE(statics && clouds) << "a sensor may write rt/tf_static and rt/cloud_in";
+  ASSERT_TRUE(AwaitReader(statics, 30s) && AwaitReader(clouds, 30s)) << cairnd_.output();
+  Tf t = TfFrom(json::parse(R"({"transforms": [{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "map"},
+      "child_frame_id": "lidar", "translation": [0, 0, 1], "rotation": [0, 0, 0, 1]}]})"));
+  ASSERT_TRUE(statics->write(&t));
+  json cloud = json::parse(Slurp(Path("scans.json")))[2]["message"];
+  cloud["header"]["stamp"] = {{"sec", 5}, {"nanosec", 0}};
+  auto c = CloudFrom(cloud);
+  ASSERT_TRUE(clouds->write(&c));
+  auto* map = viewer.Reader<::octomap_msgs::msg::dds_::Octomap_PubSubType>("rt/octomap_binary", true, true, 1);
+  ASSERT_TRUE(map) << "a viewer may read the map";
+  Octomap got;
+  EXPECT_TRUE(TakeUntil<Octomap>(map, 30s, [](const Octomap& m) { return m.header().stamp().sec() == 5; }, &got))
+      << cairnd_.output();
+  EXPECT_GT(got.data().size(), 100u);
+  Node stranger(ros_domain_, "stranger");
+  auto* peek = stranger.Reader<::octomap_msgs::msg::dds_::Octomap_PubSubType>("rt/octomap_binary", true, true, 1);
+  ASSERT_TRUE(peek);
+  Octomap none;
+  EXPECT_FALSE(TakeUntil<Octomap>(peek, 3s, [](const Octomap&) { return true; }, &none))
+      << "a participant without credentials read the map";
+}
+
 // Two cairnds on one DDS domain, --ros2 on one only: every rt/ writer on the domain is the ROS 2
 // participant's, and the other cairnd (whose own topics are on that domain) writes none.
 TEST_F(Ros2FastDds, OnlyTheRos2CairndWritesRosTopics) {
