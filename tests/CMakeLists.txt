@@ -176,7 +176,7 @@ foreach(t ros2_bridge_test ros2_fastdds_test)
                              CYCLONE_CLIENT="$<TARGET_FILE:cyclone_ros2_client>")
   add_dependencies(${t} cairnd cairn cairn-bags cyclone_ros2_client)
 endforeach()
-target_link_libraries(ros2_fastdds_test PRIVATE cairn_proto_ros2 cairn::dds cairn::ros2 fastrtps)
+target_link_libraries(ros2_fastdds_test PRIVATE cairn_proto_ros2 cairn::dds cairn::ros2 fastrtps yaml-cpp)
 set(CAIRN_TEST_LIBS cairn::ros2)
 cairn_tests(ros2 ros2_params)
 
@@ -201,6 +201,8 @@ endforeach()
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 heavy ${CAIRN_BINARIES})
 # Every command of the README's tour, in order, as a user runs them.
 cairn_script_test(Docs.ReadmeCommands readme_test.sh 600 heavy ${CAIRN_BINARIES})
+# The same for docs/ros.md's bags and cairnd --ros2 recipes.
+cairn_script_test(Docs.RosRecipes readme_test.sh 300 none ${CAIRN_BINARIES} docs/ros.md)
 cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
 foreach(case cut tbf tbf_short)  # mostly waiting (a 10 s cut, a 2 Mbit/s link): no lock
   cairn_script_test(Faults.${case} faults_test.sh 600 none ${CAIRN_BINARIES} ${case})

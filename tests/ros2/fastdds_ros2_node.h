@@ -44,6 +44,15 @@ class DiscoveryLog : public dds::DomainParticipantListener {
     std::ostringstream prefix;
     prefix << info.info.guid().guidPrefix;
     writers_.insert({prefix.str(), info.info.topicName().to_string()});
+    const auto& q = info.info.m_qos;
+    qos_[info.info.topicName().to_string()] = {q.m_reliability.kind == eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS,
+                                               q.m_durability.kind == eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS};
+  }
+  // (reliable, transient local) of the last writer discovered on `topic`.
+  std::pair<bool, bool> WriterQosOf(const std::string& topic) const {
+    std::lock_guard<std::mutex> hold(m_);
+    const auto found = qos_.find(topic);
+    return found == qos_.end() ? std::pair<bool, bool>{false, false} : found->second;
   }
   // (participant name, topic) of every writer discovered so far.
   std::set<std::pair<std::string, std::string>> Writers() const {
@@ -60,6 +69,7 @@ class DiscoveryLog : public dds::DomainParticipantListener {
   mutable std::mutex m_;
   std::map<std::string, std::string> names_;
   std::set<std::pair<std::string, std::string>> writers_;
+  std::map<std::string, std::pair<bool, bool>> qos_;
 };
 
 inline dds::DataWriterQos WriterQos(bool reliable, bool transient_local, int depth) {

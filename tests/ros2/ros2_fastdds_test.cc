@@ -8,6 +8,7 @@
 // `stats` query's counts against what was sent.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
@@ -431,6 +432,36 @@ TEST_F(Ros2FastDds, SecuredTopicsFollowTheRolesPermissions) {
   Octomap none;
   EXPECT_FALSE(TakeUntil<Octomap>(peek, 3s, [](const Octomap&) { return true; }, &none))
       << "a participant without credentials read the map";
+}
+
+// docs/examples/cairn.rviz, the rviz2 recipe of docs/ros.md: each display's topic is one cairnd
+// --ros2 writes, with the durability and reliability the display asks for, and its fixed frame is
+// the frame the maps carry. (rviz2 is not in Debian 12: this is as far as the suite can go.)
+TEST_F(Ros2FastDds, TheRvizConfigMatchesTheMapTopics) {
+  const YAML::Node rviz = YAML::LoadFile(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/cairn.rviz");
+  const auto manager = rviz["Visualization Manager"];
+  ASSERT_TRUE(manager && manager["Displays"].IsSequence());
+  StartCairnd();
+  Node node(ros_domain_, "rviz_stand_in");
+  ASSERT_TRUE(node.ok());
+  int topics = 0;
+  for (const auto& display : manager["Displays"]) {
+    if (!display["Topic"]) continue;
+    const std::string topic = "rt" + display["Topic"]["Value"].as<std::string>();
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (std::chrono::steady_clock::now() < deadline && !node.discovery().Writers().count({"cairnd_ros2", topic}))
+      std::this_thread::sleep_for(100ms);
+    ASSERT_TRUE(node.discovery().Writers().count({"cairnd_ros2", topic})) << topic << " has no cairnd writer";
+    const auto [reliable, transient_local] = node.discovery().WriterQosOf(topic);
+    EXPECT_EQ(reliable, display["Topic"]["Reliability Policy"].as<std::string>() == "Reliable") << topic;
+    EXPECT_EQ(transient_local, display["Topic"]["Durability Policy"].as<std::string>() == "Transient Local") << topic;
+    ++topics;
+  }
+  EXPECT_EQ(topics, 2);
+  auto* grid = node.Reader<::nav_msgs::msg::dds_::OccupancyGrid_PubSubType>("rt/projected_map", true, true, 1);
+  Grid first;
+  ASSERT_TRUE(TakeUntil<Grid>(grid, 20s, [](const Grid&) { return true; }, &first));
+  EXPECT_EQ(first.header().frame_id(), manager["Global Options"]["Fixed Frame"].as<std::string>());
 }
 
 // Two cairnds on one DDS domain, --ros2 on one only: every rt/ writer on the domain is the ROS 2

@@ -132,8 +132,9 @@ Status Apply(const Reader& r, const std::string& name) {
     if (!v) return Error{v.message()};
     if (std::abs(*v - octomap) < 1e-9) return Status();
     if (std::abs(*v - rounded) < 1e-9) {
-      r.out->notes.push_back(name + " " + geometry::FullPrecision(rounded) + " (octomap_server's default) is taken as " +
-                             geometry::FullPrecision(octomap) + ", OctoMap's");
+      r.out->notes.push_back(name + " " + (name == "sensor_model.min" ? "0.12" : "0.97") +
+                             " (octomap_server's default) is taken as OctoMap's " +
+                             (name == "sensor_model.min" ? "0.1192" : "0.971"));
       return Status();
     }
     return r.OnlyNumber(name, octomap, 0, kSensorModelWhy);
