@@ -12,7 +12,9 @@
 
 #include <cmath>
 #include <fstream>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -432,6 +434,58 @@ TEST_F(Ros2FastDds, SecuredTopicsFollowTheRolesPermissions) {
   Octomap none;
   EXPECT_FALSE(TakeUntil<Octomap>(peek, 3s, [](const Octomap&) { return true; }, &none))
       << "a participant without credentials read the map";
+}
+
+// A reliable publisher faster than the map: 300 clouds of 5,000 points as fast as DDS takes them,
+// more than cairnd's queue holds (256). DDS's flow control holds the publisher back (cairnd takes
+// from its reliable reader only while its queue has room), so every cloud is applied: none lost,
+// none dropped as overflow. (With one best-effort reader, as before, 31 of 201 such clouds came.)
+TEST_F(Ros2FastDds, AReliablePublisherFasterThanTheMapLosesNothing) {
+  StartCairnd();
+  Node node(ros_domain_);
+  ASSERT_TRUE(node.ok());
+  auto* statics = node.Writer<::tf2_msgs::msg::dds_::TFMessage_PubSubType>("rt/tf_static", WriterQos(true, true, 1));
+  auto qos = WriterQos(true, false, 1);
+  qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples = 32;
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(60, 0);
+  auto* clouds = node.Writer<sm::PointCloud2_PubSubType>("rt/cloud_in", qos);
+  ASSERT_TRUE(statics && clouds && AwaitReader(statics, 20s) && AwaitReader(clouds, 20s)) << cairnd_.output();
+  std::this_thread::sleep_for(500ms);  // a reliable writer repairs what a reader not yet matched missed
+  Tf t = TfFrom(json::parse(R"({"transforms": [{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "map"},
+      "child_frame_id": "lidar", "translation": [0, 0, 1], "rotation": [0, 0, 0, 1]}]})"));
+  ASSERT_TRUE(statics->write(&t));
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> u(-8, 8);
+  constexpr int kClouds = 300, kPointsPerCloud = 5000;
+  for (int i = 0; i < kClouds; ++i) {
+    sm::PointCloud2_ c;
+    c.header().stamp().sec(1 + i), c.header().frame_id("lidar");
+    c.height(1), c.width(kPointsPerCloud), c.point_step(12), c.row_step(12 * kPointsPerCloud), c.is_dense(true);
+    for (const char* axis : {"x", "y", "z"}) {
+      sm::PointField_ f;
+      f.name(axis), f.offset(static_cast<uint32_t>(4 * c.fields().size())), f.datatype(7), f.count(1);
+      c.fields().push_back(f);
+    }
+    c.data().resize(12 * kPointsPerCloud);
+    for (int p = 0; p < kPointsPerCloud; ++p) {
+      const float xyz[3] = {u(random), u(random), u(random) / 4};
+      std::memcpy(c.data().data() + 12 * p, xyz, 12);
+    }
+    ASSERT_TRUE(clouds->write(&c)) << "cloud " << i;
+  }
+  auto client = CairnClient();
+  ASSERT_TRUE(client);
+  IngestCountsMsg counts;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  do {
+    std::this_thread::sleep_for(500ms);
+    counts = Counts(*client);
+  } while (counts.applied < kClouds && std::chrono::steady_clock::now() < deadline);
+  EXPECT_EQ(counts.applied, kClouds);
+  EXPECT_EQ(counts.received, kClouds);
+  EXPECT_EQ(counts.overflow, 0);
+  EXPECT_EQ(counts.lost, 0);
 }
 
 // docs/examples/cairn.rviz, the rviz2 recipe of docs/ros.md: each display's topic is one cairnd

@@ -14,6 +14,7 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "cairn/bags/laser_scan.h"
@@ -82,8 +83,7 @@ struct PendingSample {
 
 // ROS 2's tf2_ros listener QoS: /tf reliable volatile (a lost transform would change where a cloud
 // lands; a best-effort reader would never have it repaired), /tf_static reliable transient local
-// (its history is what a late listener needs). Clouds: best effort, so that both sensor-data
-// (best-effort) and reliable publishers match.
+// (its history is what a late listener needs).
 dds::DataReaderQos ReaderQos(dds::ReliabilityQosPolicyKind reliability, dds::DurabilityQosPolicyKind durability,
                              int32_t depth) {
   dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
@@ -97,7 +97,35 @@ dds::DataReaderQos ReaderQos(dds::ReliabilityQosPolicyKind reliability, dds::Dur
 const dds::DataReaderQos kTfReader = ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 100);
 const dds::DataReaderQos kStaticTfReader =
     ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 100);
-const dds::DataReaderQos kSensorReader = ReaderQos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5);
+
+// Sensor topics get two readers. A reliable one, keep all of at most kReliableSamples: it matches
+// reliable publishers only, and since samples are taken from it only while the worker's queue has
+// room, a publisher faster than the map is held back by DDS's own flow control instead of losing
+// clouds. A best-effort one matches every publisher (ROS 2's sensor-data QoS is best effort) and
+// skips the samples of publishers the reliable reader has: one reader alone could not have both.
+constexpr int32_t kReliableSamples = 16;
+dds::DataReaderQos ReliableSensorReader() {
+  dds::DataReaderQos q = ReaderQos(dds::RELIABLE_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 1);
+  q.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  q.resource_limits().max_samples = kReliableSamples;
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples_per_instance = kReliableSamples;
+  q.resource_limits().allocated_samples = 1;
+  return q;
+}
+const dds::DataReaderQos kBestEffortSensorReader =
+    ReaderQos(dds::BEST_EFFORT_RELIABILITY_QOS, dds::VOLATILE_DURABILITY_QOS, 5);
+
+enum class SensorKind { kCloud, kScan, kRange };
+
+// One sensor topic's readers, and the reliable publishers its reliable reader has matched.
+struct SensorTopic {
+  SensorKind kind;
+  std::string name;  // the DDS topic, rt/...
+  dds::DataReader* reliable = nullptr;
+  dds::DataReader* best_effort = nullptr;
+  std::set<dds::InstanceHandle_t> reliable_writers;  // guarded by the bridge's mutex
+};
 
 // The map topics: reliable, keep last 1, transient local when latched (octomap_server's latch).
 dds::DataWriterQos MapWriterQos(bool latch) {
@@ -119,7 +147,7 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
   dds::Subscriber* subscriber = nullptr;
   dds::DataReader* tf_reader = nullptr;
   dds::DataReader* tf_static_reader = nullptr;
-  std::vector<dds::DataReader*> cloud_readers, scan_readers, range_readers;
+  std::vector<std::unique_ptr<SensorTopic>> sensors;
   dds::DataWriter* binary_writer = nullptr;
   dds::DataWriter* full_writer = nullptr;
   dds::DataWriter* projected_writer = nullptr;
@@ -182,14 +210,22 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     tf_reader = reader("/tf", tf_type, kTfReader);
     tf_static_reader = reader("/tf_static", tf_type, kStaticTfReader);
     if (!tf_reader || !tf_static_reader) return Error{"the ROS 2 participant refused rt/tf or rt/tf_static"};
-    const std::pair<const std::vector<std::string>*, std::pair<std::vector<dds::DataReader*>*, dds::TypeSupport*>>
-        sensors[] = {{&o.clouds, {&cloud_readers, &cloud_type}},
-                     {&o.scans, {&scan_readers, &scan_type}},
-                     {&o.ranges, {&range_readers, &range_type}}};
-    for (const auto& [topics, into] : sensors)
+    const std::pair<const std::vector<std::string>*, std::pair<SensorKind, dds::TypeSupport*>> kinds[] = {
+        {&o.clouds, {SensorKind::kCloud, &cloud_type}},
+        {&o.scans, {SensorKind::kScan, &scan_type}},
+        {&o.ranges, {SensorKind::kRange, &range_type}}};
+    for (const auto& [topics, kind] : kinds)
       for (const auto& t : *topics) {
-        into.first->push_back(reader(t, *into.second, kSensorReader));
-        if (!into.first->back()) return Error{"the ROS 2 participant refused " + Ros2TopicName(t)};
+        auto sensor = std::make_unique<SensorTopic>();
+        sensor->kind = kind.first;
+        sensor->name = Ros2TopicName(t);
+        sensor->reliable = reader(t, *kind.second, ReliableSensorReader());
+        auto* description = participant->lookup_topicdescription(sensor->name);
+        sensor->best_effort =
+            description ? subscriber->create_datareader(description, kBestEffortSensorReader, this) : nullptr;
+        if (!sensor->reliable || !sensor->best_effort)
+          return Error{"the ROS 2 participant refused " + sensor->name};
+        sensors.push_back(std::move(sensor));
       }
     const auto writer = [&](const std::string& ros_name, dds::TypeSupport& type) -> dds::DataWriter* {
       auto* topic = participant->create_topic(Ros2TopicName(ros_name), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
@@ -211,20 +247,70 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     return Status();
   }
 
-  static bool Contains(const std::vector<dds::DataReader*>& readers, dds::DataReader* r) {
-    return std::find(readers.begin(), readers.end(), r) != readers.end();
+  SensorTopic* SensorOf(dds::DataReader* r) const {
+    for (const auto& s : sensors)
+      if (s->reliable == r || s->best_effort == r) return s.get();
+    return nullptr;
   }
 
   void on_data_available(dds::DataReader* reader) override {
     if (reader == tf_reader || reader == tf_static_reader) return ReceiveTransforms(reader, reader == tf_static_reader);
-    std::string topic = reader->get_topicdescription()->get_name();
-    if (Contains(cloud_readers, reader)) {
-      detail::TakeEach<msg::PointCloud2_>(reader, [&](const msg::PointCloud2_& c) { Receive(topic, c); });
-    } else if (Contains(scan_readers, reader)) {
-      detail::TakeEach<msg::LaserScan_>(reader, [&](const msg::LaserScan_& c) { Receive(topic, c); });
-    } else if (Contains(range_readers, reader)) {
-      detail::TakeEach<msg::Range_>(reader, [&](const msg::Range_& c) { Receive(topic, c); });
+    if (SensorTopic* s = SensorOf(reader)) Take(*s, reader);
+  }
+
+  void on_subscription_matched(dds::DataReader* reader, const dds::SubscriptionMatchedStatus& info) override {
+    SensorTopic* s = SensorOf(reader);
+    if (!s || reader != s->reliable) return;
+    std::lock_guard<std::mutex> hold(m);
+    if (info.current_count_change > 0) s->reliable_writers.insert(info.last_publication_handle);
+    if (info.current_count_change < 0) s->reliable_writers.erase(info.last_publication_handle);
+  }
+
+  // Samples DDS knows were lost: a reliable publisher's history overwrote them before they were
+  // delivered (keep last), or a best-effort one's never came whole. The best-effort reader's are
+  // counted only while no reliable publisher is matched (it also sees their samples, and its
+  // losses cannot be told apart by publisher).
+  void on_sample_lost(dds::DataReader* reader, const dds::SampleLostStatus& status) override {
+    SensorTopic* s = SensorOf(reader);
+    if (!s) return;
+    std::lock_guard<std::mutex> hold(m);
+    if (reader == s->reliable || s->reliable_writers.empty()) {
+      counts.lost += status.total_count_change;
+      Report();
     }
+  }
+
+  // Takes what `reader` holds: from the reliable reader only while the queue has room (the rest
+  // waits in DDS, holding the publisher back), from the best-effort one everything (what does not
+  // fit is dropped and counted as overflow), skipping reliable publishers' samples there.
+  void Take(SensorTopic& s, dds::DataReader* reader) {
+    const bool reliable = reader == s.reliable;
+    const auto room = [&] {
+      std::lock_guard<std::mutex> hold(m);
+      return pending.size() < kMaxPending;
+    };
+    const auto take = [&](auto sample) {
+      dds::SampleInfo info;
+      while ((!reliable || room()) && reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        if (!reliable) {
+          std::lock_guard<std::mutex> hold(m);
+          if (s.reliable_writers.count(info.publication_handle)) continue;
+        }
+        Receive(s.name, sample, reliable);
+      }
+    };
+    switch (s.kind) {
+      case SensorKind::kCloud: return take(msg::PointCloud2_());
+      case SensorKind::kScan: return take(msg::LaserScan_());
+      case SensorKind::kRange: return take(msg::Range_());
+    }
+  }
+
+  // The worker's refill: reliable readers' samples left in DDS while the queue was full.
+  void TakeWaiting() {
+    for (const auto& s : sensors)
+      if (s->reliable->get_unread_count() > 0) Take(*s, s->reliable);
   }
 
   void ReceiveTransforms(dds::DataReader* reader, bool is_static) {
@@ -279,8 +365,10 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     return p;
   }
 
+  // `held`: from a reliable reader, which is taken only while there is room, so it is never the
+  // one to overflow the queue (two listeners may pass the room check together).
   template <typename Msg>
-  void Receive(const std::string& topic, const Msg& message) {
+  void Receive(const std::string& topic, const Msg& message, bool held) {
     auto decoded = Decode(message);
     std::lock_guard<std::mutex> hold(m);
     ++counts.received;
@@ -290,7 +378,7 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
       spdlog::warn("{}: a message refused: {}", topic, decoded.message());
       return;
     }
-    if (pending.size() >= kMaxPending) {  // the worker is far behind: the oldest goes, counted
+    if (!held && pending.size() >= kMaxPending) {  // the worker is far behind: the oldest goes, counted
       pending.pop_front();
       ++counts.overflow;
     }
@@ -309,7 +397,13 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
   // the listeners only decode and queue, so DDS's receive thread is never held up by the map
   // (when it was, a burst overflowed loopback's socket buffers and clouds were lost).
   void Drain(std::unique_lock<std::mutex>& hold) {
-    while (!pending.empty() && !stop) {
+    for (;;) {
+      if (pending.size() < kMaxPending / 2) {  // room again: what waits in the reliable readers
+        hold.unlock();
+        TakeWaiting();
+        hold.lock();
+      }
+      if (pending.empty() || stop) return;
       PendingSample c = std::move(pending.front());
       pending.pop_front();
       hold.unlock();  // placing and applying take time: the listeners go on queueing meanwhile

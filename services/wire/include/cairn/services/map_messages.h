@@ -39,7 +39,8 @@ struct IngestCountsMsg {
   int64_t applied = 0;   // accepted into the map
   int64_t rejected = 0;  // undecodable, or refused by the map (reason logged)
   int64_t no_transform = 0;  // waited for a transform that never came, then dropped
-  int64_t overflow = 0;      // dropped unapplied: too many waiting
+  int64_t overflow = 0;      // dropped unapplied: too many waiting (best-effort publishers)
+  int64_t lost = 0;          // lost in DDS before cairnd had them (SampleLostStatus)
   int64_t transforms = 0;    // loaded from /tf and /tf_static
   int64_t maps_published = 0;
 };
@@ -97,6 +98,7 @@ CAIRN_FIELDS(IngestCountsMsg) {
   CAIRN_FIELD(rejected);
   CAIRN_FIELD(no_transform);
   CAIRN_FIELD(overflow);
+  CAIRN_FIELD(lost);
   CAIRN_FIELD(transforms);
   CAIRN_FIELD(maps_published);
 }
