@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
   app.add_option("--ros2-occupancy-max-z", ros2_options.occupancy_max_z, "octomap_server's occupancy_max_z [m]");
   app.add_option("--ros2-latch", ros2_options.latch,
                  "octomap_server's latch: map topics transient local (true) or volatile (false)");
+  app.add_option("--ros2-filter-speckles", ros2_options.filter_speckles,
+                 "octomap_server's filter_speckles: lone occupied voxels left out of /projected_map and the markers");
   std::string ros2_params, ros2_node;
   app.add_option("--ros2-params", ros2_params,
                  "octomap_server's ROS 2 parameter file (YAML): its parameters over the defaults, the --ros2-* "
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
     keep("--ros2-occupancy-min-z", &O::occupancy_min_z);
     keep("--ros2-occupancy-max-z", &O::occupancy_max_z);
     keep("--ros2-latch", &O::latch);
+    keep("--ros2-filter-speckles", &O::filter_speckles);
     if (file->resolution && !app.get_option("--map-resolution")->count()) map_options.resolution = *file->resolution;
     for (const auto& note : file->notes) spdlog::info("{}: {}", ros2_params, note);
   }

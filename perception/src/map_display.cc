@@ -6,7 +6,21 @@
 
 namespace cairn::perception {
 
-MapDisplay DisplayOf(const WorldModel& map, double min_z, double max_z) {
+namespace {
+
+// No occupied voxel among the 26 around `c` (a leaf of voxel size): octomap_server's isSpeckleNode.
+bool IsSpeckle(const WorldModel& map, const Eigen::Vector3d& c) {
+  const double r = map.resolution();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if ((dx || dy || dz) && map.At(c + r * Eigen::Vector3d(dx, dy, dz)) == Occupancy::kOccupied) return false;
+  return true;
+}
+
+}  // namespace
+
+MapDisplay DisplayOf(const WorldModel& map, double min_z, double max_z, bool filter_speckles) {
   std::vector<LeafView> leaves;
   map.ForEachLeaf([&](const LeafView& l) { leaves.push_back(l); });
   MapDisplay d;
@@ -29,6 +43,7 @@ MapDisplay DisplayOf(const WorldModel& map, double min_z, double max_z) {
   g.data.assign(static_cast<size_t>(g.width) * g.height, -1);
   for (const auto& l : leaves) {
     if (!(l.center.z() + l.size / 2 > min_z && l.center.z() - l.size / 2 < max_z)) continue;
+    if (filter_speckles && l.occupied && l.depth == 16 && IsSpeckle(map, l.center)) continue;
     if (l.occupied) d.occupied_by_depth[static_cast<size_t>(std::clamp(l.depth, 0, 16))].push_back(l.center);
     const long i0 = cell(l.center.x() - l.size / 2, g.x0), j0 = cell(l.center.y() - l.size / 2, g.y0);
     const long n = std::max(1L, std::lround(l.size / r));

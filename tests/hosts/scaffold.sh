@@ -16,17 +16,10 @@ CASE=${4:-}
 source "$SRC/tests/hosts/netns_hosts.sh"
 WORK=$(mktemp -d)
 PIDS=()
-# A DDS domain (and the next one) whose first participant port on 127.0.0.1 is free, as
-# testing/server.h's FreeDomain picks: tests run side by side.
-DOMAIN=$(python3 -c "
-import random, socket, sys
-ds = list(range(100, 228)); random.Random(int(sys.argv[1])).shuffle(ds)
-def free(d):
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    try: s.bind(('127.0.0.1', 7400 + 250 * d + 10)); return True
-    except OSError: return False
-    finally: s.close()
-print(next((d for d in ds if free(d) and free(d + 1)), 150))" $$)
+# A DDS domain and the next one, reserved for this script as the C++ tests reserve theirs
+# (testing/server.h's ReserveDomain; reserve_domain.py holds them until this shell exits): a free
+# port alone was not enough, since a test that stops its cairnd for a moment frees its port.
+DOMAIN=$(python3 "$SRC/tests/hosts/reserve_domain.py" $$)
 scaffold_cleanup() {
   local p
   for p in "${PIDS[@]}"; do kill -9 "$p" 2> /dev/null || true; done

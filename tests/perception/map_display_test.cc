@@ -94,5 +94,25 @@ TEST(MapDisplayTest, CubeListsHoldTheOccupiedLeavesByDepth) {
   EXPECT_GT(all.max_z, 1.95);
 }
 
+// filter_speckles: a lone occupied voxel (no occupied one among its 26 neighbours) is left out of
+// the projection and the cube lists; a voxel beside another stays; the tree keeps both.
+TEST(MapDisplayTest, SpecklesAreLeftOutOfTheDisplayOnly) {
+  WorldModel map(0.1);
+  const Eigen::Vector3d lone(5.05, 5.05, 1.05), pair_a(-5.05, 5.05, 1.05), pair_b(-5.15, 5.05, 1.05);
+  ASSERT_TRUE(map.InsertPointCloud({lone, pair_a, pair_b}, Eigen::Vector3d(0.05, 0.05, 1.05), -1).ok());
+  const auto cell = [](const OccupancyGrid& g, const Eigen::Vector3d& p) {
+    return g.data[static_cast<size_t>(std::floor((p.y() - g.y0) / g.resolution)) * g.width +
+                  static_cast<size_t>(std::floor((p.x() - g.x0) / g.resolution))];
+  };
+  const MapDisplay kept = DisplayOf(map, -INFINITY, INFINITY, false), filtered = DisplayOf(map, -INFINITY, INFINITY, true);
+  EXPECT_EQ(kept.occupied_by_depth[16].size(), 3u);
+  EXPECT_EQ(filtered.occupied_by_depth[16].size(), 2u);
+  for (const auto& c : filtered.occupied_by_depth[16]) EXPECT_GT((c - lone).norm(), 1.0);
+  EXPECT_EQ(cell(kept.projected, lone), 100);
+  EXPECT_EQ(cell(filtered.projected, lone), -1);  // the voxel is the column's only known one
+  EXPECT_EQ(cell(filtered.projected, pair_a), 100);
+  EXPECT_EQ(map.At(lone), Occupancy::kOccupied);
+}
+
 }  // namespace
 }  // namespace cairn::perception

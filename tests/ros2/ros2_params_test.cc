@@ -29,6 +29,7 @@ octomap_server:
     occupancy_min_z: 0.1
     occupancy_max_z: 1.8
     latch: false
+    filter_speckles: true
     filter_ground_plane: false
     ground_filter.distance: 0.04
     base_frame_id: base_footprint
@@ -42,6 +43,7 @@ octomap_server:
   EXPECT_DOUBLE_EQ(p->bridge.occupancy_min_z, 0.1);
   EXPECT_DOUBLE_EQ(p->bridge.occupancy_max_z, 1.8);
   EXPECT_FALSE(p->bridge.latch);
+  EXPECT_TRUE(p->bridge.filter_speckles);
   // octomap_server's rounded clamping defaults are said to be taken as OctoMap's.
   int said = 0;
   for (const auto& n : p->notes) said += n.find("taken as") != std::string::npos;
@@ -52,7 +54,6 @@ octomap_server:
 TEST(OctomapServerParams, WhatCairndDoesNotDoIsRefusedWithTheReason) {
   const std::pair<const char*, const char*> refused[] = {
       {"filter_ground_plane: true", "ground plane"},
-      {"filter_speckles: true", "speckle"},
       {"sensor_model:\n      hit: 0.65", "sensor model"},
       {"publish_free_space: true", "free_cells"},
       {"max_depth: 14", "full depth"},

@@ -447,7 +447,7 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
     };
     Messages out = map->Read([&](const perception::WorldModel& w) {
       return Messages{ros2::BinaryMapMessage(w, h), ros2::FullMapMessage(w, h),
-                      ros2::DisplayMessagesOf(w, h, o.occupancy_min_z, o.occupancy_max_z)};
+                      ros2::DisplayMessagesOf(w, h, o.occupancy_min_z, o.occupancy_max_z, o.filter_speckles)};
     });
     // Every writer gets its message even when one fails: a failure is reported, not hidden.
     bool ok = binary_writer->write(&out.binary);

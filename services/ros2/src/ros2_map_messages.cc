@@ -75,8 +75,9 @@ om::Octomap_ FullMapMessage(const perception::WorldModel& map, const MapHeader& 
   return c;
 }
 
-DisplayMessages DisplayMessagesOf(const perception::WorldModel& map, const MapHeader& h, double min_z, double max_z) {
-  const perception::MapDisplay d = perception::DisplayOf(map, min_z, max_z);
+DisplayMessages DisplayMessagesOf(const perception::WorldModel& map, const MapHeader& h, double min_z, double max_z,
+                                  bool filter_speckles) {
+  const perception::MapDisplay d = perception::DisplayOf(map, min_z, max_z, filter_speckles);
   DisplayMessages out;
   auto& grid = out.projected;
   Fill(grid.header(), h);

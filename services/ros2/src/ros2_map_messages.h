@@ -27,7 +27,8 @@ struct DisplayMessages {
 /// CUBE_LIST per depth 0..16 (namespace "map", id = depth, cube edge = that depth's node size;
 /// DELETE when the depth has no cube), each cube coloured by its height over the map's z extent
 /// as octomap_server's height map does.
-DisplayMessages DisplayMessagesOf(const perception::WorldModel& map, const MapHeader& h, double min_z, double max_z);
+DisplayMessages DisplayMessagesOf(const perception::WorldModel& map, const MapHeader& h, double min_z, double max_z,
+                                  bool filter_speckles);
 
 /// octomap_server's heightMapColor: hue h (0..1, wrapping) at full saturation and value.
 ::std_msgs::msg::dds_::ColorRGBA_ HeightColor(double h);

@@ -141,7 +141,12 @@ Status Apply(const Reader& r, const std::string& name) {
   }
   if (name == "filter_ground_plane")
     return r.Only(name, false, "cairnd does not segment the ground plane out of clouds (use pointcloud_min_z)");
-  if (name == "filter_speckles") return r.Only(name, false, "cairnd does not remove speckle voxels");
+  if (name == "filter_speckles") {
+    auto v = r.Bool(name);
+    if (!v) return Error{v.message()};
+    b.filter_speckles = *v;
+    return Status();
+  }
   if (name == "publish_free_space") return r.Only(name, false, "cairnd publishes no free_cells_vis_array");
   if (name == "incremental_2D_projection")
     return r.Only(name, false, "/projected_map is projected whole at every publication");

@@ -23,6 +23,10 @@ struct MapDisplay {
 };
 
 /// One pass over the leaves; a leaf overlaps the band when its extent meets [min_z, max_z].
-MapDisplay DisplayOf(const WorldModel& map, double min_z, double max_z);
+/// `filter_speckles` (octomap_server's filter_speckles): a voxel-size occupied leaf none of whose
+/// 26 neighbours is occupied is left out of both (the tree itself keeps it). octomap_server's own
+/// check compares the leaf's depth with the tree depth + 1, which no leaf has, so there the
+/// parameter filters nothing; this is what it describes.
+MapDisplay DisplayOf(const WorldModel& map, double min_z, double max_z, bool filter_speckles = false);
 
 }  // namespace cairn::perception

@@ -47,6 +47,9 @@ struct Ros2BridgeOptions {
   /// /occupied_cells_vis_array show.
   double occupancy_min_z = -std::numeric_limits<double>::infinity();
   double occupancy_max_z = std::numeric_limits<double>::infinity();
+  /// octomap_server's filter_speckles: lone occupied voxels left out of /projected_map and the
+  /// markers (perception/map_display.h).
+  bool filter_speckles = false;
   /// octomap_server's latch: the map topics keep their last message for late joiners (transient
   /// local); false: volatile.
   bool latch = true;

@@ -3,7 +3,7 @@
 // the migration table): the YAML a launch file passes to octomap_server_node, nested or dotted
 // keys, under `<node>: ros__parameters:`. Every parameter octomap_server knows is either honoured
 // with its meaning (resolution, frame_id, sensor_model.max_range, pointcloud_{min,max}_z,
-// occupancy_{min,max}_z, latch) or, where Cairn does something else, accepted only at the value
+// occupancy_{min,max}_z, latch, filter_speckles) or, where Cairn does something else, accepted only at the value
 // that means what Cairn does and otherwise refused with the reason: nothing is ignored silently.
 #include <optional>
 #include <string>
