@@ -21,6 +21,7 @@
 #include "cairn/services/query_registry.h"
 #include "cairn/testing/cairnd_process.h"
 #include "ros2/fastdds_ros2_node.h"
+#include "ros2/ros2_json_messages.h"
 
 namespace {
 
@@ -75,41 +76,8 @@ void BM_CairnSensorTopic(benchmark::State& state) {
   }
 }
 
-template <typename Header>
-void StampFrom(const json& h, Header* out) {
-  out->stamp().sec(h["stamp"]["sec"].get<int32_t>());
-  out->stamp().nanosec(h["stamp"]["nanosec"].get<uint32_t>());
-  out->frame_id(h["frame_id"].get<std::string>());
-}
-
-::tf2_msgs::msg::dds_::TFMessage_ TfFrom(const json& m) {
-  ::tf2_msgs::msg::dds_::TFMessage_ out;
-  for (const auto& t : m["transforms"]) {
-    ::geometry_msgs::msg::dds_::TransformStamped_ s;
-    StampFrom(t["header"], &s.header());
-    s.child_frame_id(t["child_frame_id"].get<std::string>());
-    const auto v = t["translation"].get<std::vector<double>>(), q = t["rotation"].get<std::vector<double>>();
-    s.transform().translation().x(v[0]), s.transform().translation().y(v[1]), s.transform().translation().z(v[2]);
-    s.transform().rotation().x(q[0]), s.transform().rotation().y(q[1]), s.transform().rotation().z(q[2]);
-    s.transform().rotation().w(q[3]);
-    out.transforms().push_back(s);
-  }
-  return out;
-}
-
-sm::PointCloud2_ CloudFrom(const json& c) {
-  sm::PointCloud2_ out;
-  StampFrom(c["header"], &out.header());
-  out.height(c["height"]), out.width(c["width"]), out.point_step(c["point_step"]), out.row_step(c["row_step"]);
-  out.is_bigendian(c["is_bigendian"]), out.is_dense(c["is_dense"]);
-  for (const auto& f : c["fields"]) {
-    sm::PointField_ p;
-    p.name(f["name"].get<std::string>()), p.offset(f["offset"]), p.datatype(f["datatype"]), p.count(f["count"]);
-    out.fields().push_back(p);
-  }
-  out.data(c["data"].get<std::vector<uint8_t>>());
-  return out;
-}
+using cairn::ros2_testing::CloudFrom;
+using cairn::ros2_testing::TfFrom;
 
 IngestCountsMsg Counts(DdsClient& client) {
   MapQueryRequestMsg q;

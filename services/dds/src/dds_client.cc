@@ -632,12 +632,31 @@ Result<DdsClient::RecordStats> DdsClient::Record(const std::string& path, std::c
   }
   for (auto* r : readers) r->set_listener(&listener);
   const auto deadline = std::chrono::steady_clock::now() + duration;
+  const auto crater_set_recorded = [&] {
+    std::lock_guard<std::mutex> lock(listener.mutex);
+    return listener.crater_sets > 0;
+  };
+  bool enough = false;
   while (std::chrono::steady_clock::now() < deadline) {
     {
       std::lock_guard<std::mutex> lock(listener.mutex);
-      if (max_samples > 0 && listener.stats.written >= max_samples) break;
+      enough = max_samples > 0 && listener.stats.written >= max_samples;
     }
+    if (enough) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // A transient-local crater set comes from its writer's history some time after the match; under
+  // load that was later than a short recording's last sensor sample, and `--max-samples` stopped
+  // the recording without the set cairnd served (test RecordedLogRebuildsTheServedMap, 2026-12-24).
+  // Every cairnd serves a set, so a recording with a crater writer matched and no set yet waits for
+  // it, at most kCraterSetWait.
+  if (enough) {
+    constexpr auto kCraterSetWait = std::chrono::seconds(5);
+    dds::SubscriptionMatchedStatus matched;
+    readers.back()->get_subscription_matched_status(matched);
+    const auto until = std::chrono::steady_clock::now() + kCraterSetWait;
+    while (matched.current_count > 0 && !crater_set_recorded() && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (auto* r : readers) {
     r->set_listener(nullptr);
