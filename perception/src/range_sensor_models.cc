@@ -77,7 +77,6 @@ Result<SensorSkin> SensorSkin::Create(std::vector<SkinCellSpec> cells, SkinCalib
 void SensorSkin::EnableSet(int set, bool enabled) {
   if (set >= 0 && set < 256) set_enabled_[set] = enabled;
 }
-bool SensorSkin::SetEnabled(int set) const { return set >= 0 && set < 256 && set_enabled_[set]; }
 int SensorSkin::elements() const {
   int n = 0;
   for (const auto& c : cells_) n += static_cast<int>(c.elements.size());

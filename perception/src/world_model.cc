@@ -133,15 +133,6 @@ WorldModel::~WorldModel() = default;
 WorldModel::WorldModel(WorldModel&&) noexcept = default;
 WorldModel& WorldModel::operator=(WorldModel&&) noexcept = default;
 
-WorldModel WorldModel::Clone() const {
-  WorldModel w(resolution(), impl_->model);
-  w.impl_->tree = std::make_unique<octomap::OcTree>(*impl_->tree);
-  w.EnableChangeTracking(impl_->track_changes);
-  w.impl_->craters = impl_->craters;
-  w.impl_->crater_keys = impl_->crater_keys;
-  return w;
-}
-
 double WorldModel::resolution() const { return impl_->tree->getResolution(); }
 const SensorModel& WorldModel::sensor_model() const { return impl_->model; }
 

@@ -140,8 +140,11 @@ case $CASE in
     unset OMPI_MCA_btl OMPI_MCA_oob_tcp_if_include OMPI_MCA_btl_tcp_if_include
     across() {  # N HOSTLIST ARGS...
       local n=$1 hosts=$2; shift 2
+      # Every daemon launched by mpirun itself and reached directly: with OpenMPI's default tree
+      # (h2's daemon launching h3's, messages routed through it) a sanitizer run failed once with
+      # "ORTE does not know how to route a message to the specified daemon" for h3 (2026-12-24).
       on h1 timeout 180 mpirun -n "$n" --host "$hosts" --mca plm_rsh_agent "$SRC/tests/hosts/netns_rsh" \
-        --mca rtc_hwloc_vmhole none \
+        --mca plm_rsh_no_tree_spawn 1 --mca routed direct --mca rtc_hwloc_vmhole none \
         --mca btl self,tcp --mca btl_tcp_if_include "$HOSTS_NET.0/24" --mca oob_tcp_if_include "$HOSTS_NET.0/24" \
         "$CAIRN" build-map --mpi "$@" --quiet > "$WORK/mpi.json" 2> "$WORK/mpi.err" ||
         { cat "$WORK/mpi.err" >&2; fail "mpirun across hosts ($hosts) build-map --mpi $*"; }

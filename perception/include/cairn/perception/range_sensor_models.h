@@ -59,7 +59,6 @@ class SensorSkin {
   /// Validates addresses (0..1022, unique), element counts (<= 16), sets (0..255).
   static Result<SensorSkin> Create(std::vector<SkinCellSpec> cells, SkinCalibration calibration);
   void EnableSet(int set, bool enabled);
-  bool SetEnabled(int set) const;
   int cells() const { return static_cast<int>(cells_.size()); }
   int elements() const;
 

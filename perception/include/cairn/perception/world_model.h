@@ -86,7 +86,6 @@ class WorldModel {
   ~WorldModel();
   WorldModel(WorldModel&&) noexcept;
   WorldModel& operator=(WorldModel&&) noexcept;
-  WorldModel Clone() const;
 
   double resolution() const;
   const SensorModel& sensor_model() const;

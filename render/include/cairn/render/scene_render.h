@@ -25,7 +25,7 @@ struct Scene {
   std::vector<std::pair<std::string, std::vector<geometry::Vec2>>> labelled_paths;
 };
 
-/// Writes `stem`.svg and `stem`.png; returns false and sets `error` on failure.
+/// Writes `stem`.svg and `stem`.png; an Error names what could not be written.
 Status RenderScene(const Scene& scene, const std::string& stem);
 
 }  // namespace cairn::render

@@ -8,7 +8,7 @@
 namespace cairn::render {
 
 /// Writes `stem`_xy.png (slice through the fullest z layer), `stem`_xz.png (the middle y row) and
-/// `stem`.bt (reachable cells occupied). Returns false and sets `error` on failure.
+/// `stem`.bt (reachable cells occupied); an Error names what could not be written.
 Status WriteWorkspaceFiles(const geometry::WorkspaceGrid& grid, const std::string& stem);
 
 }  // namespace cairn::render

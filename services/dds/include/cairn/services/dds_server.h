@@ -35,7 +35,7 @@ struct ServerOptions {
 
 class DdsServer {
  public:
-  /// Starts serving; returns nullptr and sets `error` if DDS entities cannot be created.
+  /// Starts serving; an Error names the DDS entity that could not be created.
   static Result<std::unique_ptr<DdsServer>> Start(const ServerOptions& options, World& world);
   ~DdsServer();
   /// Publishes the world's current crater set on cairn/world/craters (transient local).

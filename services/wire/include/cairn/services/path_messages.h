@@ -108,7 +108,7 @@ CAIRN_FIELDS(PathReplyMsg) {
   CAIRN_FIELD(planning_time, Always() | WrittenIf(self.planning_time > 0));
 }
 
-/// Parses a path request. On failure returns false and sets `error`; `out->id` is filled
+/// Parses a path request; an Error says what is wrong. `out->id` is filled
 /// whenever the document has a string id, so the error reply can still echo it.
 inline Status ParsePathRequest(std::string_view json_text, PathRequestMsg* out) {
   return ParseRequestFields(json_text, out);

@@ -50,15 +50,3 @@ using ::cairn::Status;
 
 }  // namespace cairn::services
 
-/// A caller's precondition (a frame index, a size): checked, never indexed blindly. Throws
-/// std::invalid_argument with the condition and location; a query's handler turns that into an
-/// INTERNAL_ERROR reply.
-#define CAIRN_THROW_UNLESS(condition)                                                              \
-  do {                                                                                             \
-    if (!(condition)) {                                                                            \
-      std::ostringstream cairn_throw_unless_message;                                              \
-      cairn_throw_unless_message << "precondition failed: " #condition " at " << __FILE__ << ":" \
-                                 << __LINE__;                                                      \
-      throw std::invalid_argument(cairn_throw_unless_message.str());                               \
-    }                                                                                              \
-  } while (false)
