@@ -233,7 +233,9 @@ int Main(int argc, char** argv) {
   auto* rec = app.add_subcommand("record", "write the live sensor topics (cairn/sensors/*) into a Cairn sensor log");
   rec->add_option("--out", record.out, "log file (.cairnlog; appended to if it exists)");
   rec->add_option("--seconds", record.seconds, "how long to record")->check(CLI::Range(0.001, 86400.0));
-  rec->add_option("--max-samples", record.max_samples, "stop after this many samples (0: no limit)");
+  rec->add_option("--max-samples", record.max_samples,
+                  "stop after this many sensor samples and the crater set being served (waited for at most 5 s; 0: "
+                  "no limit)");
   record_dds.Add(rec);
 
   cairn::app::PlayArgs play;

@@ -645,17 +645,16 @@ Result<DdsClient::RecordStats> DdsClient::Record(const std::string& path, std::c
     if (enough) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  // A transient-local crater set comes from its writer's history some time after the match; under
-  // load that was later than a short recording's last sensor sample, and `--max-samples` stopped
-  // the recording without the set cairnd served (test RecordedLogRebuildsTheServedMap, 2026-12-24).
-  // Every cairnd serves a set, so a recording with a crater writer matched and no set yet waits for
-  // it, at most kCraterSetWait.
+  // A transient-local crater set comes from its writer's history some time after the match, and
+  // under load both came later than a short recording's last sensor sample: `--max-samples` stopped
+  // the recording without the set cairnd served (test RecordedLogRebuildsTheServedMap failed twice
+  // on 2026-12-24, once with the crater reader not even matched yet). Every cairnd serves a set, so
+  // a recording stopped by max_samples with no set yet waits for one, at most kCraterSetWait (the
+  // whole wait when no cairnd is there).
   if (enough) {
     constexpr auto kCraterSetWait = std::chrono::seconds(5);
-    dds::SubscriptionMatchedStatus matched;
-    readers.back()->get_subscription_matched_status(matched);
     const auto until = std::chrono::steady_clock::now() + kCraterSetWait;
-    while (matched.current_count > 0 && !crater_set_recorded() && std::chrono::steady_clock::now() < until)
+    while (!crater_set_recorded() && std::chrono::steady_clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (auto* r : readers) {

@@ -49,7 +49,8 @@ class DdsClient {
   /// Subscribes to cairn/sensors/{pointcloud,ultrasonic,skin,stereo} and cairn/world/craters and
   /// appends every valid sample and crater set to a Cairn sensor log at `path` (numbered in
   /// arrival order; stereo pairs matched and logged as their clouds) for `duration` or until
-  /// `max_samples` sensor samples. Its readers keep every sample
+  /// `max_samples` sensor samples (then also until a crater set is logged, at most 5 s more: the
+  /// served set arrives after the match, sometimes after the last sample). Its readers keep every sample
   /// (reliable, keep-all) and the log is synced once at the end, so a fast player is not outrun;
   /// whatever DDS still could not deliver is counted, never dropped silently.
   struct RecordStats {
