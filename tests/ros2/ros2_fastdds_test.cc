@@ -130,14 +130,13 @@ class Ros2FastDds : public cairn::ros2_testing::Ros2Bridge {
         ASSERT_TRUE(sensor(topic)->write(&l));
       } else {
         auto r = RangeFrom(m["message"]);
-        std::this_thread::sleep_for(20ms);
+        std::this_thread::sleep_for(20ms);  // the same pacing as clouds
         ASSERT_TRUE(sensor(topic)->write(&r));
       }
     }
     for (auto* w : {statics, tf}) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
     if (!best_effort)
       for (auto& [name, w] : sensors) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
-    std::this_thread::sleep_for(200ms);
   }
 
   // Joins late (a node of its own) and reads each map topic until its message is stamped `stamp`.
@@ -415,8 +414,9 @@ TEST_F(Ros2FastDds, AReliablePublisherFasterThanTheMapLosesNothing) {
   qos.resource_limits().max_samples = 32;
   qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(60, 0);
   auto* clouds = node.Writer<sm::PointCloud2_PubSubType>("rt/cloud_in", qos);
+  // No wait past the writer's match: a reliable keep-all writer repairs what cairnd's reader
+  // dropped before it had matched the writer from its own side.
   ASSERT_TRUE(statics && clouds && AwaitReader(statics, 20s) && AwaitReader(clouds, 20s)) << cairnd_.output();
-  std::this_thread::sleep_for(500ms);  // a reliable writer repairs what a reader not yet matched missed
   Tf t = TfFrom(json::parse(R"({"transforms": [{"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": "map"},
       "child_frame_id": "lidar", "translation": [0, 0, 1], "rotation": [0, 0, 0, 1]}]})"));
   ASSERT_TRUE(statics->write(&t));

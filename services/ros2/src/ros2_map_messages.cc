@@ -31,25 +31,27 @@ constexpr double kColorFactor = 0.8;
 
 }  // namespace
 
-om::Octomap_ BinaryMapMessage(const perception::WorldModel& map, const MapHeader& h) {
+namespace {
+// octomap_msgs' binaryMapToMsg / fullMapToMsg: what differs between them is `binary` and the data.
+om::Octomap_ OctomapMessage(const perception::WorldModel& map, const MapHeader& h, bool binary,
+                            std::vector<char> data) {
   om::Octomap_ out;
   Fill(out.header(), h);
-  out.binary(true);
+  out.binary(binary);
   out.id("OcTree");
   out.resolution(map.resolution());
-  out.data(DataPart(map.BinaryBytes()));
+  out.data(std::move(data));
   return out;
+}
+}  // namespace
+
+om::Octomap_ BinaryMapMessage(const perception::WorldModel& map, const MapHeader& h) {
+  return OctomapMessage(map, h, true, DataPart(map.BinaryBytes()));
 }
 
 om::Octomap_ FullMapMessage(const perception::WorldModel& map, const MapHeader& h) {
-  om::Octomap_ out;
-  Fill(out.header(), h);
-  out.binary(false);
-  out.id("OcTree");
-  out.resolution(map.resolution());
   const std::string data = map.FullData();
-  out.data(std::vector<char>(data.begin(), data.end()));
-  return out;
+  return OctomapMessage(map, h, false, std::vector<char>(data.begin(), data.end()));
 }
 
 ::std_msgs::msg::dds_::ColorRGBA_ HeightColor(double h) {
