@@ -1456,7 +1456,7 @@ TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
   ASSERT_TRUE(server_.WaitForOutput("reply 'from-mapper' written on ", 5s)) << server_.output();
   EXPECT_NE(ReplyLine(server_.output(), "from-mapper").find("cairn/workspace_map/reply/"), std::string::npos);
   EXPECT_NE(ReplyLine(server_.output(), "from-mapper").find("(1 readers matched)"), std::string::npos);
-  EXPECT_EQ(a->UnexpectedReplies() + b->UnexpectedReplies() + mapper->UnexpectedReplies(), 0u);
+  EXPECT_EQ(a->UnexpectedReplies() + b->UnexpectedReplies() + mapper->UnexpectedReplies(), 0u) << server_.output();
 }
 
 // cairnd makes a client's reply topic at its first request and retires it once the client has

@@ -171,12 +171,17 @@ class Endpoint : public dds::DataReaderListener {
                                                                  : std::chrono::milliseconds(1000);
     std::optional<RepIdl> result;
     std::string error;
+    // A resend names the call's first write as its related sample identity, so that cairnd, which
+    // remembers the calls it has answered, does not answer a resend that crossed the reply.
+    eprosima::fastrtps::rtps::SampleIdentity first_write = eprosima::fastrtps::rtps::SampleIdentity::unknown();
     while (!result) {
       lock.unlock();
       eprosima::fastrtps::rtps::WriteParams params;  // Fast DDS fills in the written sample's identity
+      if (first_write != eprosima::fastrtps::rtps::SampleIdentity::unknown()) params.related_sample_identity(first_write);
       const bool written = writer_->write(&request, params);
       lock.lock();
       if (written) {
+        if (first_write == eprosima::fastrtps::rtps::SampleIdentity::unknown()) first_write = params.sample_identity();
         const int64_t seq = params.sample_identity().sequence_number().to64long();
         written_[id].insert(seq);
         if (auto e = early_.find(id); e != early_.end()) {

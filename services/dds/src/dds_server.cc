@@ -109,9 +109,15 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       detail::TakeEach<ReqIdl>(reader, [&](const ReqIdl& sample, const dds::SampleInfo& info) {
         const eprosima::fastrtps::rtps::SampleIdentity request_identity = info.sample_identity;
         const std::string client = detail::ReplyRoutes::ClientOf(request_identity.writer_guid().guidPrefix);
+        // The call this request belongs to: a DdsClient resend names its call's first write as
+        // its related sample identity (other clients' writes name nothing, or something else).
+        const auto& related = info.related_sample_identity;
+        const bool marked_resend = related != eprosima::fastrtps::rtps::SampleIdentity::unknown() &&
+                                   related.writer_guid() == request_identity.writer_guid();
+        const std::string call = CallKey(marked_resend ? related : request_identity);
         // The client matches its replies by this identity, not by the id alone.
-        auto write = [this, query, request_identity, client](const detail::ReplyRoutes::Route& route,
-                                                              const RepIdl& reply) {
+        auto write = [this, query, request_identity, client, call](const detail::ReplyRoutes::Route& route,
+                                                                    const RepIdl& reply) {
           if (!route.matched()) {
             spdlog::debug("{}: no reply reader of {} matched after {} ms; reply '{}' written anyway", query,
                           client, kReplyMatchWait.count(), reply.id());
@@ -120,7 +126,13 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
           params.related_sample_identity(request_identity);
           if (!route.writer()->write(const_cast<RepIdl*>(&reply), params)) {
             spdlog::warn("{}: failed to write reply '{}' on {}", query, reply.id(), route.topic());
-          } else if (spdlog::should_log(spdlog::level::debug)) {
+            return;
+          }
+          if (route.matched()) {
+            std::lock_guard<std::mutex> lock(mutex);
+            answered.Remember(call, std::chrono::steady_clock::now());
+          }
+          if (spdlog::should_log(spdlog::level::debug)) {
             dds::PublicationMatchedStatus matched;
             route.writer()->get_publication_matched_status(matched);
             spdlog::debug("{}: reply '{}' written on {} ({} readers matched)", query, reply.id(), route.topic(),
@@ -182,10 +194,11 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
                                     " ms inside a computation that does not check it; its worker was replaced");
           send(reply);
         };
-        const auto admitted = Enqueue(client, key, std::move(job));
+        const auto admitted = Enqueue(client, key, marked_resend ? call : std::string(), std::move(job));
         spdlog::debug("{}: request '{}' from {}: {}", query, sample.id(), client,
                       admitted == Admission::kQueued      ? "queued"
                       : admitted == Admission::kDuplicate ? "a resend of one in flight"
+                      : admitted == Admission::kAnswered  ? "a resend of one answered"
                                                           : "refused, the client is busy");
         if (admitted == Admission::kClientBusy) {
           RepIdl reply = reject(sample, QueryStatus::kInvalidRequest,
@@ -301,6 +314,14 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   std::unordered_map<std::string, proto::SensorAck> recent_acks;
   std::deque<std::string> recent_order;
 
+  // A call's name: the writer (16 bytes of GUID) and sequence number of its first request write.
+  static std::string CallKey(const eprosima::fastrtps::rtps::SampleIdentity& first_write) {
+    std::string key(16, '\0');
+    const auto& guid = first_write.writer_guid();
+    std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, key.begin());
+    std::copy(guid.entityId.value, guid.entityId.value + 4, key.begin() + 12);
+    return key + std::to_string(first_write.sequence_number().to64long());
+  }
   static std::string AckKey(const dds::SampleInfo& info, const std::string& sample_id) {
     std::string key(16, '\0');
     for (size_t i = 0; i < 16; ++i) key[i] = static_cast<char>(info.publication_handle.value[i]);
@@ -445,13 +466,16 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   // Work is queued per client (the requesting participant) and taken round-robin, so one client
   // flooding cairnd with slow requests delays only itself: every other client's next request is
   // at most one job per busy client behind. A resend of a request still in flight (same writer,
-  // same id) is not computed twice; the one reply answers both.
-  enum class Admission { kQueued, kDuplicate, kClientBusy };
+  // same id) is not computed twice; the one reply answers both. Nor is a resend of a call already
+  // answered (`resent_call`, the call it names; empty for a request that is no marked resend).
+  enum class Admission { kQueued, kDuplicate, kAnswered, kClientBusy };
   static constexpr size_t kMaxQueuedPerClient = 64;
 
-  Admission Enqueue(const std::string& client, const std::string& key, Job job) {
+  Admission Enqueue(const std::string& client, const std::string& key, const std::string& resent_call, Job job) {
     std::lock_guard<std::mutex> lock(mutex);
     if (in_flight.count(key) || delivering.count(key)) return Admission::kDuplicate;
+    if (!resent_call.empty() && answered.Contains(resent_call, std::chrono::steady_clock::now()))
+      return Admission::kAnswered;
     auto& q = queues[client];
     if (q.size() >= kMaxQueuedPerClient) return Admission::kClientBusy;
     if (q.empty()) order.push_back(client);
@@ -829,6 +853,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
   std::deque<std::string> order;                   // clients with queued work, round-robin
   std::set<std::string> in_flight;                 // writer/query/id of queued or running jobs
   std::set<std::string> delivering;                // ... and of replies the courier still holds
+  detail::AnsweredCalls answered;                  // calls whose reply reached a matched reader
   std::map<std::string, int> running;              // client -> jobs its workers run now
   bool stopping = false, stopped = false;
   std::vector<std::thread> workers;

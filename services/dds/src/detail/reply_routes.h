@@ -3,6 +3,7 @@
 // "Reply topics").
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <functional>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -150,6 +151,40 @@ class ReplyRoutes {
   std::set<std::string>
       shared_only_;    // clients answered on the shared topic: their own was not matched
   bool gone_ = false;  // a client's reader has gone since the last sweep
+};
+
+/// The calls cairnd has answered lately, each named by the identity of the call's first request
+/// write (a DdsClient resend carries it as its related sample identity). A resend written just
+/// before its call's reply arrived reaches cairnd after the reply was written: without this it
+/// was computed again, and the client got a second reply it had stopped waiting for (seen in CI
+/// under load, CairndTest.AReplyGoesOnlyToTheClientThatAsked). Only a reply written to a matched
+/// reader is remembered: reliable delivery brings it, so the resend needs no answer. Remembered
+/// for kMemory, at most kMaxCalls calls (the oldest forgotten first). Not thread-safe.
+class AnsweredCalls {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::seconds kMemory{30};
+  static constexpr size_t kMaxCalls = 1 << 16;
+
+  void Remember(const std::string& call, Clock::time_point now) {
+    if (at_.emplace(call, now).second) order_.push_back({now, call});
+    Forget(now);
+  }
+  bool Contains(const std::string& call, Clock::time_point now) {
+    Forget(now);
+    return at_.count(call) > 0;
+  }
+  size_t size() const { return at_.size(); }
+
+ private:
+  void Forget(Clock::time_point now) {
+    while (!order_.empty() && (now - order_.front().first >= kMemory || order_.size() > kMaxCalls)) {
+      at_.erase(order_.front().second);
+      order_.pop_front();
+    }
+  }
+  std::map<std::string, Clock::time_point> at_;
+  std::deque<std::pair<Clock::time_point, std::string>> order_;
 };
 
 /// Replies whose client's reader is not matched yet: a client's first reply of a query (its
