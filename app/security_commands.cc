@@ -118,12 +118,14 @@ std::string Head(const char* schema) {
   return b;
 }
 
-// Every domain Cairn can use; unauthenticated participants refused; discovery and liveliness
+// Domains 0-230: every domain Cairn can use but 231 and 232, which Cyclone DDS 0.10's access-control
+// parser refuses ("Can not parse governance file"); a document every vendor reads is worth more
+// than two domains. Unauthenticated participants refused; discovery and liveliness
 // protected; every topic's data encrypted and access-controlled.
 std::string Governance() {
   return Head("governance") + R"(  <domain_access_rules>
     <domain_rule>
-      <domains><id_range><min>0</min><max>232</max></id_range></domains>
+      <domains><id_range><min>0</min><max>230</max></id_range></domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -155,7 +157,7 @@ std::string Permissions(const std::string& name, const Role& role, int days) {
          "      <subject_name>" + SubjectOf(name) + "</subject_name>\n" +
          "      <validity><not_before>" + UtcStamp(now - std::chrono::hours(1)) + "</not_before><not_after>" +
          UtcStamp(now + std::chrono::hours(24) * days) + "</not_after></validity>\n" +
-         "      <allow_rule>\n        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n" +
+         "      <allow_rule>\n        <domains><id_range><min>0</min><max>230</max></id_range></domains>\n" +
          "        <publish><topics>\n" + topics_pub + "        </topics></publish>\n" +
          "        <subscribe><topics>\n" + topics_sub + "        </topics></subscribe>\n" +
          "      </allow_rule>\n      <default>DENY</default>\n    </grant>\n  </permissions>\n</dds>\n";

@@ -196,6 +196,22 @@ set(CAIRN_BINARIES $<TARGET_FILE:cairn> $<TARGET_FILE:cairnd> ${PROJECT_SOURCE_D
 foreach(case local refusals hosts peers)
   cairn_script_test(Security.${case} security_test.sh 300 none ${CAIRN_BINARIES} ${case})
 endforeach()
+# ... and a path client written with Cyclone DDS, its types by idlc from proto/cairn.idl, secured
+# by Cyclone's own DDS Security plugins (Debian ships them beside libddsc) with the credentials
+# `cairn security add` issues.
+idlc_generate(TARGET cairn_proto_cyclone_types FILES ${PROJECT_SOURCE_DIR}/proto/cairn.idl)
+add_executable(cyclone_path_client integration/cyclone_path_client.c)
+target_link_libraries(cyclone_path_client PRIVATE cairn_proto_cyclone_types CycloneDDS::ddsc)
+get_target_property(CAIRN_DDSC_LIBRARY CycloneDDS::ddsc IMPORTED_LOCATION_NONE)
+if(NOT CAIRN_DDSC_LIBRARY)
+  get_target_property(CAIRN_DDSC_LIBRARY CycloneDDS::ddsc LOCATION)
+endif()
+get_filename_component(CAIRN_DDSC_DIR ${CAIRN_DDSC_LIBRARY} DIRECTORY)
+find_file(CYCLONE_SECURITY_AUTH libdds_security_auth.so PATHS ${CAIRN_DDSC_DIR} PATH_SUFFIXES libddsc0debian
+          NO_DEFAULT_PATH REQUIRED)
+get_filename_component(CYCLONE_SECURITY_DIR ${CYCLONE_SECURITY_AUTH} DIRECTORY)
+cairn_script_test(Security.cyclone security_test.sh 300 none ${CAIRN_BINARIES} cyclone
+                  $<TARGET_FILE:cyclone_path_client> ${CYCLONE_SECURITY_DIR})
 # kill -9 and restarts timed by discovery announcements and leases: under the sanitizers, beside
 # other tests, the long-lived client once waited past 30 s for the restarted cairnd.
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 heavy ${CAIRN_BINARIES})

@@ -38,11 +38,11 @@ def port_free(d):
 
 
 def reserve(seed):
-    domains = list(range(100, 228))
+    domains = list(range(100, 225))
     random.Random(seed).shuffle(domains)
     for d in domains:
         # No other reservation within reach: a C++ test may use its domain + 3, a script its + 1.
-        probes = [bind(n) for n in range(max(100, d - 3), min(228, d + 4) + 1) if n not in (d, d + 1)]
+        probes = [bind(n) for n in range(max(100, d - 3), min(225, d + 4) + 1) if n not in (d, d + 1)]
         near = any(p is None for p in probes)
         for p in probes:
             if p:

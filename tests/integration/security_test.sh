@@ -14,6 +14,10 @@
 # peers:     the same hosts, discovery by unicast only (--peer): the secured operator is
 #            answered, the intruder is not, and no UDP datagram to a multicast address crosses the
 #            bridge (Fast DDS 2.9's Discovery Server cannot carry secured discovery: docs/security.md)
+# cyclone:   the same hosts, a path client written with Cyclone DDS (another vendor, its own DDS
+#            Security plugins) and the credentials `cairn security add` issues: authenticated and
+#            answered what cairn's own client is answered; without credentials it matches nothing.
+#            Extra arguments: CYCLONE_PATH_CLIENT CYCLONE_SECURITY_PLUGIN_DIR
 set -euo pipefail
 source "$(dirname "$0")/../hosts/scaffold.sh"
 CRATERS=$SRC/data/runway/craters.json
@@ -159,6 +163,11 @@ case $CASE in
     openssl smime -sign -text -in "$WORK/stale/permissions.xml" -out "$WORK/stale/permissions.p7s" \
       -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
     refused "$WORK/stale" "is not valid now: valid from 2020-01-01T00:00:00 to 2021-01-01T00:00:00"
+    # A domain the documents do not name (they stop at 230, the most Cyclone DDS 0.10 parses):
+    # refused before Fast DDS fails to make the endpoints.
+    if timeout 20 "$CAIRND" --domain 231 --security "$WORK/sec/server" > "$WORK/r.log" 2>&1; then fail "cairnd started on domain 231"; fi
+    grep -q "DDS domain 231 is not among the domains .*governance.p7s names (0-230" "$WORK/r.log" ||
+      fail "domain 231: $(tail -3 "$WORK/r.log")"
     ;;
   hosts)
         hosts_available || exit 77
@@ -253,6 +262,59 @@ while i + 4 <= len(data):
 print(f"{frames} IPv4 frames on the bridge, {multicast} UDP datagrams to multicast addresses")
 sys.exit(0 if frames > 20 and multicast == 0 else 1)
 PY
+    ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
+    ;;
+  cyclone)
+    CYCLONE_CLIENT=${5:?the Cyclone path client}
+    CYCLONE_SECURITY=${6:?the folder of the Cyclone DDS Security plugins}
+    hosts_available || exit 77
+    hosts_up server operator intruder
+    # docs/security.md's recipe: Cyclone's own plugins, the participant's folder as it is issued.
+    cyclone_config() {  # ADDR PEER [CREDENTIALS_DIR]
+      local sec="" L=$CYCLONE_SECURITY
+      if [ -n "${3:-}" ]; then
+        sec="<Security><Authentication>
+  <Library path=\"$L/libdds_security_auth.so\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/>
+  <IdentityCertificate>file:$3/cert.pem</IdentityCertificate><IdentityCA>file:$3/identity_ca.pem</IdentityCA>
+  <PrivateKey>file:$3/key.pem</PrivateKey></Authentication>
+<AccessControl>
+  <Library path=\"$L/libdds_security_ac.so\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/>
+  <PermissionsCA>file:$3/permissions_ca.pem</PermissionsCA><Governance>file:$3/governance.p7s</Governance>
+  <Permissions>file:$3/permissions.p7s</Permissions></AccessControl>
+<Cryptographic>
+  <Library path=\"$L/libdds_security_crypto.so\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/>
+</Cryptographic></Security>"
+      fi
+      echo "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"$1\"/></Interfaces>
+<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>
+<Peers><Peer address=\"$2\"/></Peers></Discovery>$sec</Domain></CycloneDDS>"
+    }
+    start_cairnd on server --profile deployment --interface "$(addr server)" --security "$WORK/sec/server"
+    # The paper's example (docs/examples/path.json), asked by cairn's own client for comparison.
+    query on operator "$CAIRN" query --server --domain "$DOMAIN" --profile deployment --interface "$(addr operator)" \
+      --peer "$(addr server)" --security "$WORK/sec/operator" "$PATH_REQUEST" || fail "cairn operator: $(cat "$WORK/q.err")"
+    expected=$(json "$WORK/q.json" "repr(d['length'])")
+    read -r sx sy gx gy radius < <(json "$PATH_REQUEST" "' '.join(map(repr, d['start'] + d['goal'] + [d['robot_radius']]))")
+    CYCLONEDDS_URI=$(cyclone_config "$(addr operator)" "$(addr server)" "$WORK/sec/operator") \
+      query on operator "$CYCLONE_CLIENT" "$DOMAIN" cyclone-1 "$sx" "$sy" "$gx" "$gy" "$radius" 20 ||
+      fail "the secured Cyclone operator was not answered OK: $(cat "$WORK/q.err" "$WORK/q.json")"
+    read -r id status length points message < "$WORK/q.json"
+    [ "$id" = cyclone-1 ] && [ "$status" = 0 ] || fail "Cyclone reply: $(cat "$WORK/q.json")"
+    python3 -c "import sys; sys.exit(0 if float('$length') == float('$expected') and $points >= 2 else 1)" ||
+      fail "Cyclone's path length $length ($points points) is not cairn's $expected"
+    grep -q "authenticated" "$WORK/cairnd.log" || fail "cairnd's log shows no authentication"
+    # The same client without credentials, from another host: no cairnd endpoint matches it.
+    if CYCLONEDDS_URI=$(cyclone_config "$(addr intruder)" "$(addr server)") \
+      query on intruder "$CYCLONE_CLIENT" "$DOMAIN" cyclone-2 "$sx" "$sy" "$gx" "$gy" "$radius" 5; then
+      fail "an unauthenticated Cyclone client was answered: $(cat "$WORK/q.json")"
+    fi
+    grep -q "no cairnd matched" "$WORK/q.err" || fail "the unauthenticated Cyclone client: $(cat "$WORK/q.err")"
+    # ... and with a viewer's credentials from another CA: refused at authentication.
+    if CYCLONEDDS_URI=$(cyclone_config "$(addr intruder)" "$(addr server)" "$WORK/other/viewer") \
+      query on intruder "$CYCLONE_CLIENT" "$DOMAIN" cyclone-3 "$sx" "$sy" "$gx" "$gy" "$radius" 5; then
+      fail "a Cyclone client of another CA was answered: $(cat "$WORK/q.json")"
+    fi
+    grep -q "failed authentication" "$WORK/cairnd.log" || fail "cairnd did not log the failed authentication"
     ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
     ;;
   *) fail "unknown case $CASE" ;;

@@ -40,11 +40,12 @@ inline ShellRun Shell(const std::string& cmd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, out};
 }
 
-// A ROS 2 domain (0-232) above the range Cairn's own tests draw from (100-228), reserved for this
+// A ROS 2 domain (0-232) above the range Cairn's own tests draw from (100-225) and within the
+// domains Cairn's DDS Security grants (0-230), reserved for this
 // process as FreeDomain reserves its domains.
 inline int FreeRosDomain() {
   static const int domain = [] {
-    for (int d = 229; d <= 232; ++d)
+    for (int d = 226; d <= 229; ++d)
       if (cairn::testing::ReserveDomain(d)) return d;
     return -1;
   }();
@@ -117,7 +118,7 @@ class Ros2Bridge : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(written_) << "python3-rosbag could not write the test bags";
     ros_domain_ = FreeRosDomain();
-    ASSERT_GE(ros_domain_, 0) << "no free ROS 2 domain in 229-232";
+    ASSERT_GE(ros_domain_, 0) << "no free ROS 2 domain in 226-229";
   }
   // The Cairn domain of this process's cairnds (their own topics), reserved once.
   static int CairnDomain() {

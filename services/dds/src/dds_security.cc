@@ -2,6 +2,7 @@
 
 #include "cairn/perception/bounded_file.h"
 
+#include <cstdlib>
 #include <openssl/err.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
@@ -133,6 +134,38 @@ Status CheckPermissionsValidity(const std::string& path, const std::string& xml)
   return Status();
 }
 
+// The domains a governance or permissions document names (<domains> of each rule: <id>N</id>
+// and <id_range><min>A</min><max>B</max></id_range>, an open range without <max>), as text
+// ("0-230") and whether `domain` is among them. A DDS participant on a domain its documents do not
+// name is refused by Fast DDS only as "cannot create DDS readers/writers".
+Status CheckDomainNamed(const std::string& path, const std::string& xml, int domain) {
+  std::string named;
+  for (size_t at = xml.find("<domains>"); at != std::string::npos; at = xml.find("<domains>", at + 1)) {
+    const size_t end = xml.find("</domains>", at);
+    if (end == std::string::npos) break;
+    const std::string block = xml.substr(at, end - at);
+    for (size_t i = block.find("<id>"); i != std::string::npos; i = block.find("<id>", i + 1)) {
+      const std::string id = Element(block.substr(i), "id");
+      named += (named.empty() ? "" : ", ") + id;
+      if (id == std::to_string(domain)) return Status();
+    }
+    for (size_t r = block.find("<id_range>"); r != std::string::npos; r = block.find("<id_range>", r + 1)) {
+      const std::string range = Element(block.substr(r), "id_range");
+      const std::string lo = Element(range, "min"), hi = Element(range, "max");
+      named += (named.empty() ? "" : ", ") + lo + "-" + (hi.empty() ? "" : hi);
+      char* lo_end = nullptr;
+      char* hi_end = nullptr;
+      const long a = std::strtol(lo.c_str(), &lo_end, 10);
+      const long b = hi.empty() ? 232 : std::strtol(hi.c_str(), &hi_end, 10);
+      if (!lo.empty() && *lo_end == 0 && (hi.empty() || *hi_end == 0) && a <= domain && domain <= b) return Status();
+    }
+  }
+  return Error{"DDS domain " + std::to_string(domain) + " is not among the domains " + path + " names (" +
+               (named.empty() ? "none" : named) +
+               "; `cairn security init` writes 0-230, the most every DDS vendor's parser accepts): choose a "
+               "domain it names, or issue documents for this one"};
+}
+
 }  // namespace
 
 SecurityFiles SecurityFilesIn(const std::string& dir) {
@@ -141,7 +174,7 @@ SecurityFiles SecurityFilesIn(const std::string& dir) {
           p("cert.pem"),        p("key.pem"),            p("permissions.p7s")};
 }
 
-Status CheckSecurityFiles(const SecurityFiles& f) {
+Status CheckSecurityFiles(const SecurityFiles& f, std::optional<int> domain) {
   FileCache().clear();
   struct Clear {
     ~Clear() { FileCache().clear(); }
@@ -183,10 +216,15 @@ Status CheckSecurityFiles(const SecurityFiles& f) {
   if (!key) return Error{f.private_key + " is not a PEM private key (" + OpenSslError() + ")"};
   if (X509_check_private_key(cert.get(), key.get()) != 1)
     return Error{"private key " + f.private_key + " does not belong to " + f.certificate};
-  CAIRN_RETURN_IF_ERROR(CheckSigned(f.governance, permissions_ca.get(), f.permissions_ca));
-  std::string permissions;
+  std::string governance, permissions;
+  CAIRN_RETURN_IF_ERROR(CheckSigned(f.governance, permissions_ca.get(), f.permissions_ca, &governance));
   CAIRN_RETURN_IF_ERROR(CheckSigned(f.permissions, permissions_ca.get(), f.permissions_ca, &permissions));
-  return CheckPermissionsValidity(f.permissions, permissions);
+  CAIRN_RETURN_IF_ERROR(CheckPermissionsValidity(f.permissions, permissions));
+  if (domain) {
+    CAIRN_RETURN_IF_ERROR(CheckDomainNamed(f.governance, governance, *domain));
+    CAIRN_RETURN_IF_ERROR(CheckDomainNamed(f.permissions, permissions, *domain));
+  }
+  return Status();
 }
 
 }  // namespace cairn::services

@@ -195,7 +195,7 @@ dds::DataReaderQos WorldStateReaderQos() {
 
 Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out) {
   if (!config.security.empty())
-    if (Status e = CheckSecurityFiles(SecurityFilesIn(config.security)); !e.ok()) {
+    if (Status e = CheckSecurityFiles(SecurityFilesIn(config.security), config.domain_id); !e.ok()) {
       return Error{"DDS security (" + config.security + "): " + e.message()};
     }
   // Endpoints of two participants in one process talk through SHM and UDP like any others, not

@@ -19,8 +19,9 @@ SecurityFiles SecurityFilesIn(const std::string& participant_dir);
 
 /// A missing or unreadable file, a certificate not signed by the identity CA or outside its
 /// validity, a private key that does not belong to the certificate, a governance or permissions
-/// document whose S/MIME signature does not verify against the permissions CA: the reason, naming
-/// the file. Ok when the set is usable.
-Status CheckSecurityFiles(const SecurityFiles& files);
+/// document whose S/MIME signature does not verify against the permissions CA, and, given a
+/// `domain`, governance or permissions that name no range holding it: the reason, naming the file.
+/// Ok when the set is usable.
+Status CheckSecurityFiles(const SecurityFiles& files, std::optional<int> domain = std::nullopt);
 
 }  // namespace cairn::services

@@ -86,17 +86,17 @@ inline bool ReserveDomain(int domain) {
 
 /// A DDS domain no Cairn participant on this machine uses, reserved for this process
 /// (ReserveDomain), tried in an order seeded by the process id (so concurrent test processes
-/// spread out). -1 when none of 100..225 is free. Tests running side by side must not share a
-/// domain. A test may also use the next three domains (d + 1 .. d + 3 stay within 228; 229..232
-/// are the ROS 2 tests' own): no domain within three of another process's reservation is given.
+/// spread out). -1 when none of 100..222 is free. Tests running side by side must not share a
+/// domain. A test may also use the next three domains (d + 1 .. d + 3 stay within 225; 226..229
+/// are the ROS 2 tests' own; every one is within 0..230, the domains Cairn's DDS Security grants): no domain within three of another process's reservation is given.
 inline int FreeDomain() {
   std::vector<int> domains;
-  for (int d = 100; d <= 225; ++d) domains.push_back(d);
+  for (int d = 100; d <= 222; ++d) domains.push_back(d);
   std::shuffle(domains.begin(), domains.end(), std::mt19937(static_cast<unsigned>(getpid())));
   for (int d : domains) {
     bool near_another = false;
     for (int n = d - 3; n <= d + 3 && !near_another; ++n) {
-      if (n == d || n < 100 || n > 225) continue;
+      if (n == d || n < 100 || n > 222) continue;
       const int probe = detail::BindDomainName(n);
       near_another = probe < 0;  // held: by another process, or by this one
       if (probe >= 0) close(probe);
