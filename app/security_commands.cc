@@ -33,7 +33,11 @@ constexpr int kExitOk = 0, kExitFail = 1;
 // Topics each role may publish and subscribe (fnmatch patterns, as the OMG permissions schema).
 // ROS 2 topics are granted by their DDS names, as SROS2 writes them (rt/<topic>): cairnd --ros2
 // reads any (its --ros2-clouds are the operator's choice) and writes the map topics; a sensor
-// writes /cloud_in and /tf, /tf_static; a viewer reads the map topics.
+// writes /cloud_in and /tf, /tf_static; a viewer reads the map topics. "{name}" is the participant's
+// own name: an operator or viewer reads only its own reply topics (cairn/<query>/reply/<name>/<its
+// GUID prefix>), never another's nor the shared one, so operators are kept apart by access control
+// (docs/security.md, "Operators kept apart"); a sensor its own acknowledgement topics, and the shared
+// one, where cairnd answers until it has made its own.
 struct Role {
   const char* name;
   std::vector<const char*> publish, subscribe;
@@ -45,14 +49,14 @@ const std::vector<Role>& Roles() {
        {"cairn/*", "rt/*"}},
       {"operator",
        {"cairn/world/craters", "cairn/*/request"},
-       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/*", "cairn/tracks"}},
+       {"cairn/*/reply/{name}/*", "cairn/world/*", "cairn/tracks"}},
       {"sensor",
        {"cairn/sensors/pointcloud", "cairn/sensors/stereo", "cairn/sensors/ultrasonic", "cairn/sensors/skin",
         "cairn/sensors/track_points", "rt/cloud_in", "rt/tf", "rt/tf_static"},
-       {"cairn/sensors/ack", "cairn/sensors/ack/*"}},
+       {"cairn/sensors/ack", "cairn/sensors/ack/{name}/*"}},
       {"viewer",
        {"cairn/*/request"},
-       {"cairn/*/reply", "cairn/*/reply/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack",
+       {"cairn/*/reply/{name}/*", "cairn/world/map_updates", "cairn/world/craters", "cairn/world/craters_ack",
         "cairn/tracks", "rt/octomap_binary", "rt/octomap_full", "rt/projected_map", "rt/occupied_cells_vis_array"}},
   };
   return roles;
@@ -151,8 +155,12 @@ std::string Governance() {
 std::string Permissions(const std::string& name, const Role& role, int days) {
   const auto now = std::chrono::system_clock::now();
   std::string topics_pub, topics_sub;
-  for (const char* t : role.publish) topics_pub += std::string("          <topic>") + t + "</topic>\n";
-  for (const char* t : role.subscribe) topics_sub += std::string("          <topic>") + t + "</topic>\n";
+  const auto named = [&](std::string t) {
+    if (const auto at = t.find("{name}"); at != std::string::npos) t.replace(at, 6, name);
+    return "          <topic>" + t + "</topic>\n";
+  };
+  for (const char* t : role.publish) topics_pub += named(t);
+  for (const char* t : role.subscribe) topics_sub += named(t);
   return Head("permissions") + "  <permissions>\n    <grant name=\"" + name + "\">\n" +
          "      <subject_name>" + SubjectOf(name) + "</subject_name>\n" +
          "      <validity><not_before>" + UtcStamp(now - std::chrono::hours(1)) + "</not_before><not_after>" +

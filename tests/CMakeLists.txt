@@ -212,6 +212,11 @@ find_file(CYCLONE_SECURITY_AUTH libdds_security_auth.so PATHS ${CAIRN_DDSC_DIR} 
 get_filename_component(CYCLONE_SECURITY_DIR ${CYCLONE_SECURITY_AUTH} DIRECTORY)
 cairn_script_test(Security.cyclone security_test.sh 300 none ${CAIRN_BINARIES} cyclone
                   $<TARGET_FILE:cyclone_path_client> ${CYCLONE_SECURITY_DIR})
+# Operators kept apart: one operator's reader of another's reply topic, made with Fast DDS directly.
+add_executable(fastdds_reader_probe integration/fastdds_reader_probe.cc)
+target_link_libraries(fastdds_reader_probe PRIVATE cairn_proto)
+cairn_script_test(Security.apart security_test.sh 300 none ${CAIRN_BINARIES} apart
+                  $<TARGET_FILE:fastdds_reader_probe>)
 # kill -9 and restarts timed by discovery announcements and leases: under the sanitizers, beside
 # other tests, the long-lived client once waited past 30 s for the restarted cairnd.
 cairn_script_test(Hosts.DiscoveryServer discovery_server_test.sh 300 heavy ${CAIRN_BINARIES})

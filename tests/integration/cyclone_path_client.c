@@ -3,10 +3,13 @@
  * never Cairn's code. DDS Security, when wanted, comes from the Cyclone configuration in
  * CYCLONEDDS_URI (docs/security.md, "Another vendor's client").
  *
- *   cyclone_path_client DOMAIN ID SX SY GX GY RADIUS TIMEOUT_S
- *     writes a PathRequest on cairn/path/request and reads cairn/path/reply (the shared reply
- *     topic: cairnd answers there a client that never reads a topic of its own) until the reply
- *     of ID arrives, resending the request every second (queries are idempotent). Prints one line:
+ *   cyclone_path_client DOMAIN ID SX SY GX GY RADIUS TIMEOUT_S [NAME]
+ *     writes a PathRequest on cairn/path/request and reads its reply until the reply of ID
+ *     arrives, resending the request every second (queries are idempotent). The reply is read on
+ *     the client's own topic, cairn/path/reply/NAME/<its GUID prefix in hex> (docs/design.md,
+ *     "Reply topics"; NAME: the common name of its certificate under DDS Security, whose
+ *     permissions grant it only that), or without NAME on the shared cairn/path/reply, where
+ *     cairnd answers a client that reads no topic of its own. Prints one line:
  *       ID STATUS LENGTH POINTS MESSAGE
  *     Exit 0 on an OK reply, 3 on another status, 2 if no cairnd matched or no reply came within
  *     TIMEOUT_S, 4 if the participant could not be made (e.g. its credentials were refused).
@@ -27,8 +30,8 @@ static dds_qos_t* reliable(int depth) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 9) {
-    fprintf(stderr, "usage: cyclone_path_client DOMAIN ID SX SY GX GY RADIUS TIMEOUT_S\n");
+  if (argc != 9 && argc != 10) {
+    fprintf(stderr, "usage: cyclone_path_client DOMAIN ID SX SY GX GY RADIUS TIMEOUT_S [NAME]\n");
     return 1;
   }
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
@@ -40,7 +43,19 @@ int main(int argc, char** argv) {
     return 4;
   }
   const dds_entity_t req_topic = dds_create_topic(pp, &cairn_proto_PathRequest_desc, "cairn/path/request", NULL, NULL);
-  const dds_entity_t rep_topic = dds_create_topic(pp, &cairn_proto_PathReply_desc, "cairn/path/reply", NULL, NULL);
+  char reply_topic[256] = "cairn/path/reply";
+  const int own_topic = argc == 10;
+  if (own_topic) {
+    dds_guid_t guid;
+    if (dds_get_guid(pp, &guid) != DDS_RETCODE_OK) {
+      fprintf(stderr, "cyclone_path_client: cannot read the participant's GUID\n");
+      return 4;
+    }
+    int n = snprintf(reply_topic, sizeof reply_topic, "cairn/path/reply/%s/", argv[9]);
+    for (int i = 0; i < 12 && n > 0 && n < (int)sizeof reply_topic - 2; ++i, n += 2)
+      snprintf(reply_topic + n, sizeof reply_topic - (size_t)n, "%02x", guid.v[i]);
+  }
+  const dds_entity_t rep_topic = dds_create_topic(pp, &cairn_proto_PathReply_desc, reply_topic, NULL, NULL);
   dds_qos_t* wq = reliable(64);
   dds_qos_t* rq = reliable(256);
   const dds_entity_t writer = req_topic < 0 ? req_topic : dds_create_writer(pp, req_topic, wq, NULL);
@@ -68,12 +83,16 @@ int main(int argc, char** argv) {
   while (!matched && dds_time() < deadline) {
     dds_publication_matched_status_t pub;
     dds_subscription_matched_status_t sub;
+    /* cairnd makes the writer of a client's own reply topic at its first request: only the shared
+     * topic's is there before. */
     matched = dds_get_publication_matched_status(writer, &pub) == DDS_RETCODE_OK && pub.current_count > 0 &&
-              dds_get_subscription_matched_status(reader, &sub) == DDS_RETCODE_OK && sub.current_count > 0;
+              (own_topic ||
+               (dds_get_subscription_matched_status(reader, &sub) == DDS_RETCODE_OK && sub.current_count > 0));
     if (!matched) dds_sleepfor(DDS_MSECS(50));
   }
   if (!matched) {
-    fprintf(stderr, "cyclone_path_client: no cairnd matched cairn/path/request and /reply within %d s\n", timeout_s);
+    fprintf(stderr, "cyclone_path_client: no cairnd matched cairn/path/request%s within %d s\n",
+            own_topic ? "" : " and /reply", timeout_s);
     dds_delete(pp);
     return 2;
   }

@@ -64,8 +64,8 @@ case $CASE in
     # An operator whose permissions were issued before reply topics per client (cairn/*/reply but
     # not cairn/*/reply/*) is refused its own reply topic and answered on the shared one.
     cp -r "$WORK/sec/operator" "$WORK/old-operator"
-    grep -q '<topic>cairn/\*/reply/\*</topic>' "$WORK/old-operator/permissions.xml" || fail "no per-client reply topics granted"
-    sed -i '\|<topic>cairn/\*/reply/\*</topic>|d' "$WORK/old-operator/permissions.xml"
+    grep -q '<topic>cairn/\*/reply/operator/\*</topic>' "$WORK/old-operator/permissions.xml" || fail "no per-client reply topics granted"
+    sed -i 's|<topic>cairn/\*/reply/operator/\*</topic>|<topic>cairn/*/reply</topic>|' "$WORK/old-operator/permissions.xml"
     openssl smime -sign -text -in "$WORK/old-operator/permissions.xml" -out "$WORK/old-operator/permissions.p7s" \
       -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
     query env CAIRN_LOG_LEVEL=debug "$CAIRN" query --server --domain "$DOMAIN" --security "$WORK/old-operator" \
@@ -289,20 +289,23 @@ PY
 <AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>
 <Peers><Peer address=\"$2\"/></Peers></Discovery>$sec</Domain></CycloneDDS>"
     }
-    start_cairnd on server --profile deployment --interface "$(addr server)" --security "$WORK/sec/server"
+    start_cairnd on server --profile deployment --interface "$(addr server)" --security "$WORK/sec/server" --log-level debug
     # The paper's example (docs/examples/path.json), asked by cairn's own client for comparison.
     query on operator "$CAIRN" query --server --domain "$DOMAIN" --profile deployment --interface "$(addr operator)" \
       --peer "$(addr server)" --security "$WORK/sec/operator" "$PATH_REQUEST" || fail "cairn operator: $(cat "$WORK/q.err")"
     expected=$(json "$WORK/q.json" "repr(d['length'])")
     read -r sx sy gx gy radius < <(json "$PATH_REQUEST" "' '.join(map(repr, d['start'] + d['goal'] + [d['robot_radius']]))")
     CYCLONEDDS_URI=$(cyclone_config "$(addr operator)" "$(addr server)" "$WORK/sec/operator") \
-      query on operator "$CYCLONE_CLIENT" "$DOMAIN" cyclone-1 "$sx" "$sy" "$gx" "$gy" "$radius" 20 ||
+      query on operator "$CYCLONE_CLIENT" "$DOMAIN" cyclone-1 "$sx" "$sy" "$gx" "$gy" "$radius" 20 operator ||
       fail "the secured Cyclone operator was not answered OK: $(cat "$WORK/q.err" "$WORK/q.json")"
     read -r id status length points message < "$WORK/q.json"
     [ "$id" = cyclone-1 ] && [ "$status" = 0 ] || fail "Cyclone reply: $(cat "$WORK/q.json")"
     python3 -c "import sys; sys.exit(0 if float('$length') == float('$expected') and $points >= 2 else 1)" ||
       fail "Cyclone's path length $length ($points points) is not cairn's $expected"
     grep -q "authenticated" "$WORK/cairnd.log" || fail "cairnd's log shows no authentication"
+    # ... on its own topic, named by its certificate as Cyclone announced it (cairnd's debug log)
+    grep -qE "reply 'cyclone-1' written on cairn/path/reply/operator/[0-9a-f]{24} \(1 readers matched\)" \
+      "$WORK/cairnd.log" || fail "the Cyclone client's reply was not written on its own topic: $(grep cyclone-1 "$WORK/cairnd.log")"
     # The same client without credentials, from another host: no cairnd endpoint matches it.
     if CYCLONEDDS_URI=$(cyclone_config "$(addr intruder)" "$(addr server)") \
       query on intruder "$CYCLONE_CLIENT" "$DOMAIN" cyclone-2 "$sx" "$sy" "$gx" "$gy" "$radius" 5; then
@@ -315,6 +318,62 @@ PY
       fail "a Cyclone client of another CA was answered: $(cat "$WORK/q.json")"
     fi
     grep -q "failed authentication" "$WORK/cairnd.log" || fail "cairnd did not log the failed authentication"
+    ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
+    ;;
+  apart)
+    # Operators kept apart: each operator's replies go to topics named by its certificate's common
+    # name (cairn/<query>/reply/<name>/<GUID prefix>), and its permissions grant it only its own.
+    PROBE=${5:?the Fast DDS reader probe}
+    hosts_available || exit 77
+    hosts_up server alice bob
+    for who in alice bob; do "$CAIRN" security add "$who" --role operator --dir "$WORK/sec" > /dev/null || fail "add $who"; done
+    # bob as `cairn security add` issued operators before: every reply topic, and the shared one.
+    cp -r "$WORK/sec/bob" "$WORK/bob-before"
+    sed -i 's|<topic>cairn/\*/reply/bob/\*</topic>|<topic>cairn/*/reply</topic><topic>cairn/*/reply/*</topic>|' \
+      "$WORK/bob-before/permissions.xml"
+    grep -q '<topic>cairn/\*/reply/\*</topic>' "$WORK/bob-before/permissions.xml" || fail "bob's grant not found"
+    openssl smime -sign -text -in "$WORK/bob-before/permissions.xml" -out "$WORK/bob-before/permissions.p7s" \
+      -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
+    dep() { echo --profile deployment --interface "$(addr "$1")"; }
+    start_cairnd on server $(dep server) --security "$WORK/sec/server" --log-level debug
+    # alice asks the paper's example 20,000 times from one process (about 10 s): its reply topic
+    # lives that long, and cairnd's debug log names it.
+    on alice timeout 120 "$CAIRN" query --server --domain "$DOMAIN" $(dep alice) --security "$WORK/sec/alice" \
+      --repeat 20000 "$PATH_REQUEST" > "$WORK/alice.json" 2> "$WORK/alice.err" &
+    alice=$!
+    PIDS+=($alice)
+    topic=""
+    for _ in $(seq 150); do
+      topic=$(grep -oE "cairn/path/reply/alice/[0-9a-f]{24}" "$WORK/cairnd.log" | head -1) && [ -n "$topic" ] && break
+      sleep 0.1
+    done
+    [ -n "$topic" ] || fail "cairnd made no reply topic named for alice"
+    # bob may read neither alice's topic nor the shared one: Fast DDS's access control refuses
+    # the reader (bob's permissions, signed by the permissions CA, do not name them).
+    if on bob "$PROBE" "$DOMAIN" "$WORK/sec/bob" "$topic" 2 > "$WORK/probe.out" 2> "$WORK/probe.err"; then
+      fail "bob read alice's reply topic: $(cat "$WORK/probe.out")"
+    fi
+    # (Fast DDS logs its refusal on standard output)
+    grep -q "^refused: no reader of $topic" "$WORK/probe.out" && grep -q "$topic topic not found in allow rule" "$WORK/probe.out" ||
+      fail "bob's reader of $topic: $(cat "$WORK/probe.out" "$WORK/probe.err")"
+    if on bob "$PROBE" "$DOMAIN" "$WORK/sec/bob" cairn/path/reply 1 > "$WORK/probe.out" 2> /dev/null; then
+      fail "bob read the shared reply topic: $(cat "$WORK/probe.out")"
+    fi
+    # Control: with the grants operators had before, the same reader is made and reads alice's
+    # replies (what keeping them apart prevents; the probe is not blind).
+    on bob "$PROBE" "$DOMAIN" "$WORK/bob-before" "$topic" 4 > "$WORK/probe.out" 2> /dev/null ||
+      fail "bob's reader with the former grants: $(cat "$WORK/probe.out")"
+    read -r _ _ _ _ leaked _ < <(grep "^reader of $topic made" "$WORK/probe.out")
+    [ "${leaked:-0}" -gt 0 ] || fail "control: the former grants read none of alice's replies ($(cat "$WORK/probe.out"))"
+    wait "$alice" || fail "alice's queries: $(cat "$WORK/alice.err")"
+    [ "$(json "$WORK/alice.json" "d['ok']")" = 20000 ] || fail "alice: $(cat "$WORK/alice.json")"
+    # bob is answered, on its own topic.
+    query on bob "$CAIRN" query --server --domain "$DOMAIN" $(dep bob) --security "$WORK/sec/bob" "$PATH_REQUEST" ||
+      fail "bob's own query: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "bob's path not OK"
+    grep -qE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" ||
+      fail "bob's reply was not written on its own topic"
+    echo "alice's topic $topic: bob refused; with the former grants bob read $leaked of alice's replies"
     ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
     ;;
   *) fail "unknown case $CASE" ;;

@@ -189,10 +189,26 @@ TEST(ReplyTopics, ClientNamesAreFastDdsSpellingAndTopicsTheSameDigits) {
     std::string digits;
     for (char c : name)
       if (c != '.') digits += c;
-    EXPECT_EQ(detail::PrivateReplyTopic("path", prefix), "cairn/path/reply/" + digits);
+    EXPECT_EQ(detail::PrivateReplyTopic("path", prefix, ""), "cairn/path/reply/" + digits);
+    EXPECT_EQ(detail::PrivateReplyTopic("path", prefix, "alice"), "cairn/path/reply/alice/" + digits);
   }
-  EXPECT_EQ(detail::PrivateReplyTopic("stewart_check", eprosima::fastrtps::rtps::GuidPrefix_t()),
+  EXPECT_EQ(detail::PrivateReplyTopic("stewart_check", eprosima::fastrtps::rtps::GuidPrefix_t(), ""),
             "cairn/stewart_check/reply/000000000000000000000000");
+}
+
+// Under DDS Security a client's topics carry its certificate's common name, read from the subject
+// as Fast DDS's identity token spells it ("/O=Cairn/CN=alice"), as RFC 2253 does
+// ("CN=alice,O=Cairn") and as Cyclone DDS may; anything but a plain name gives none.
+TEST(ReplyTopics, TheCommonNameOfACertificateSubject) {
+  EXPECT_EQ(detail::CommonNameIn("/O=Cairn/CN=alice"), "alice");
+  EXPECT_EQ(detail::CommonNameIn("CN=alice,O=Cairn"), "alice");
+  EXPECT_EQ(detail::CommonNameIn("O=Cairn, CN=vehicle-7"), "vehicle-7");
+  EXPECT_EQ(detail::CommonNameIn("/O=Cairn/CN=a_b+SN=x"), "a_b");
+  EXPECT_EQ(detail::CommonNameIn("/O=Cairn"), "");
+  EXPECT_EQ(detail::CommonNameIn("/O=XCN=alice"), "");  // not an attribute of its own
+  EXPECT_EQ(detail::CommonNameIn("/CN=\\/m2_peer"), "");  // a ROS 2 enclave name: not plain
+  EXPECT_EQ(detail::CommonNameIn("/CN=a*b"), "");           // would be a pattern in a grant
+  EXPECT_EQ(detail::CommonNameIn("/CN=" + std::string(65, 'a')), "");
 }
 
 }  // namespace

@@ -44,14 +44,15 @@ class Endpoint : public dds::DataReaderListener {
   /// With DDS Security on, access control may refuse this query's endpoints (a sensor may not
   /// query): the client is still made, and a call of this query says why it cannot be sent.
   bool Init(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
-            const std::string& query, bool secured, bool private_replies) {
-    std::call_once(init_once_, [&] { ok_ = Create(participant, pub, sub, query, secured, private_replies); });
+            const std::string& query, bool secured, bool private_replies, const std::string& identity) {
+    std::call_once(init_once_,
+                   [&] { ok_ = Create(participant, pub, sub, query, secured, private_replies, identity); });
     return ok_;
   }
 
  private:
   bool Create(dds::DomainParticipant* participant, dds::Publisher* pub, dds::Subscriber* sub,
-              const std::string& query, bool secured, bool private_replies) {
+              const std::string& query, bool secured, bool private_replies, const std::string& identity) {
     req_type_.reset(new ReqPubSub());
     rep_type_.reset(new RepPubSub());
     const auto topics = detail::CreateQueryTopics(participant, query, req_type_, rep_type_);
@@ -66,12 +67,17 @@ class Endpoint : public dds::DataReaderListener {
     // grants only the shared one. Nothing else is written on the shared topic, so reading it
     // costs nothing while the own topic works.
     if (private_replies) {
-      const std::string name = detail::PrivateReplyTopic(query, participant->guid().guidPrefix);
+      const std::string name = detail::PrivateReplyTopic(query, participant->guid().guidPrefix, identity);
       reader_ = detail::CreateReaderOfNewTopic(participant, sub, name, rep_type_.get_type_name(),
                                                detail::RequestReplyReaderQos(), this);
       if (!reader_) spdlog::debug("cannot read {}; replies of {} on the shared topic only", name, query);
     }
-    auto* shared_reader = sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this);
+    // Under DDS Security a client that reads a topic of its own reads nothing else: the shared
+    // topic is where other participants' replies may go, and its permissions do not grant it
+    // (docs/security.md, "Operators kept apart"). cairnd then answers it on its own topic only.
+    reads_shared_ = !(secured && reader_);
+    auto* shared_reader =
+        reads_shared_ ? sub->create_datareader(topics.reply, detail::RequestReplyReaderQos(), this) : nullptr;
     if (!reader_) reader_ = shared_reader;
     if (writer_ && reader_) return true;
     refused_ = "DDS access control refused this participant cairn/" + query +
@@ -133,7 +139,9 @@ class Endpoint : public dds::DataReaderListener {
 
   /// A cairnd hears our requests, and we hear its replies (on the shared topic until our first
   /// request has made cairnd a writer of our own). Under mutex_.
-  bool Ready() const { return request_readers_ > 0 && (shared_writers_ > 0 || own_writers_ > 0); }
+  bool Ready() const {
+    return request_readers_ > 0 && (!reads_shared_ || shared_writers_ > 0 || own_writers_ > 0);
+  }
 
   bool WaitMatched(Clock::time_point deadline) {
     if (!writer_ || !reader_) return false;
@@ -229,6 +237,7 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
   std::string shared_topic_;  // the shared reply topic's name (we read it beside our own)
+  bool reads_shared_ = true;  // false: our own reply topic only (DDS Security)
   struct RequestWatch : public dds::DataWriterListener {
     explicit RequestWatch(Endpoint* e) : endpoint(e) {}
     void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& status) override {
@@ -277,12 +286,14 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     // Filled even on failure, so that the destructor deletes what was made.
     CAIRN_RETURN_IF_ERROR(detail::CreateParticipant(config, craters_type, this));
     secured = !config.security.empty();
+    identity = detail::OwnIdentity(config);
     // Not through a Discovery Server: Fast DDS 2.9's, restarted while cairnd runs, no longer
     // matched the endpoints made for reply topics of their own (Hosts.DiscoveryServer failed three
     // runs of three; with the shared topics, it passes), cf. eProsima/Fast-DDS#5872.
     private_replies = config.private_reply_topics && config.discovery_servers.empty();
     // Set before any reader exists: the listener threads read it.
-    if (private_replies) own_ack_topic = detail::ClientTopicName(kSensorAckTopic, participant->guid().guidPrefix);
+    if (private_replies)
+      own_ack_topic = detail::ClientTopicName(kSensorAckTopic, participant->guid().guidPrefix, identity);
     // A query's request writer and reply reader are made on its first use (Endpoint<Q>()), as a
     // ROS 2 node creates only the clients it uses: a reply reader receives every reply cairnd
     // writes on its topic, so one for every query would make each client receive (and drop)
@@ -297,7 +308,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   /// Endpoint `e` of topic pair cairn/`name`, created on first use; null when DDS cannot create it.
   template <typename E>
   E* Ready(E& e, const std::string& name) {
-    return e.Init(participant, publisher, subscriber, name, secured, private_replies) ? &e : nullptr;
+    return e.Init(participant, publisher, subscriber, name, secured, private_replies, identity) ? &e : nullptr;
   }
   template <typename Q>
   QueryEndpoint<Q>* EndpointOf() {
@@ -360,6 +371,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   }
 
   bool secured = false;  // DDS Security on: access control may refuse endpoints
+  std::string identity;   // our certificate's common name under DDS Security (names our own topics), or ""
   bool private_replies = true;  // DdsConfig::private_reply_topics
   dds::TypeSupport craters_type{new proto::CraterSetPubSubType()};
   std::atomic<dds::DataWriter*> craters_writer{nullptr};  // read by the listener thread

@@ -168,6 +168,19 @@ Status CheckDomainNamed(const std::string& path, const std::string& xml, int dom
 
 }  // namespace
 
+Result<std::string> CertificateSubject(const std::string& path) {
+  auto text = perception::ReadRegularFile(path, kMaxSecurityFileBytes);
+  if (!text) return Error{"security file " + text.message()};
+  FileCache()[path] = std::move(*text);
+  std::string why;
+  Cert cert = ReadCert(path, &why);
+  FileCache().erase(path);
+  if (!cert) return Error{why};
+  Bio out(BIO_new(BIO_s_mem()));
+  X509_NAME_print_ex(out.get(), X509_get_subject_name(cert.get()), 0, XN_FLAG_RFC2253);
+  return MemText(out.get());
+}
+
 SecurityFiles SecurityFilesIn(const std::string& dir) {
   const auto p = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
   return {p("identity_ca.pem"), p("permissions_ca.pem"), p("governance.p7s"),

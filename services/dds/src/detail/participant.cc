@@ -1,6 +1,9 @@
 #include "detail/participant.h"
 
 #include <algorithm>
+#include <cctype>
+#include <map>
+#include <mutex>
 #include <filesystem>
 #include <sstream>
 
@@ -9,6 +12,7 @@
 #include "cairn/services/dds_security.h"
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/Token.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -53,6 +57,49 @@ void AddSecurity(const std::string& dir, dds::DomainParticipantQos* qos) {
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(f.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
+// The common names remote participants' certificates carry (DDS Security), by GUID prefix: the
+// identity token PKI-DH announces (property dds.cert.sn, the certificate's subject), kept while the
+// participant is known. The token itself is not proof; the handshake that follows proves the
+// certificate. A participant that announced another's name gains nothing: replies named for it go
+// to topics only that name's readers may read (docs/security.md, "Operators kept apart").
+std::mutex identities_mutex;
+std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> identities;
+
+void RecordIdentity(const eprosima::fastrtps::rtps::ParticipantDiscoveryInfo& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  const auto& prefix = info.info.m_guid.guidPrefix;
+  std::lock_guard<std::mutex> lock(identities_mutex);
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    identities.erase(prefix);
+    return;
+  }
+  const std::string* subject =
+      eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(info.info.identity_token_, "dds.cert.sn");
+  const std::string name = subject ? CommonNameIn(*subject) : std::string();
+  if (!name.empty()) identities[prefix] = name;
+}
+
+// A client's reader of its own topic names it too: cairn/.../<name>/<its GUID prefix in hex>.
+// That is how a participant whose identity token carries no subject is named (Cyclone DDS 0.10's
+// carries none). It can be believed: the client's own access control let it make that reader, and
+// cairnd's matches it only if the client's permissions, which the handshake proved, grant it.
+void RecordIdentity(const eprosima::fastrtps::rtps::ReaderDiscoveryInfo& info) {
+  if (info.status != eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER) return;
+  const std::string topic = info.info.topicName().to_string();
+  const auto& prefix = info.info.guid().guidPrefix;
+  const std::string own = "/" + PrefixDigits(prefix, 0);
+  if (topic.rfind("cairn/", 0) != 0 || topic.size() <= own.size() ||
+      topic.compare(topic.size() - own.size(), own.size(), own) != 0)
+    return;
+  const std::string rest = topic.substr(0, topic.size() - own.size());  // cairn/path/reply/NAME
+  const size_t slash = rest.rfind('/');
+  const std::string name = CommonNameIn("CN=" + rest.substr(slash + 1)), kind = rest.substr(0, slash);
+  const bool reply = kind.size() > 6 && kind.compare(kind.size() - 6, 6, "/reply") == 0;
+  if (name.empty() || (!reply && kind != "cairn/sensors/ack")) return;
+  std::lock_guard<std::mutex> lock(identities_mutex);
+  identities.emplace(prefix, name);
+}
+
 // With DDS Security on, every remote participant's authentication is logged: a failed one is the
 // trace an intruder leaves (the builtin plugins log it only below Fast DDS's default verbosity).
 // At debug level, also which participants come and go.
@@ -69,9 +116,13 @@ class ParticipantLog : public dds::DomainParticipantListener {
   }
   // cairnd --log-level debug, CAIRN_LOG_LEVEL=debug: the first thing to know when a client and
   // cairnd do not find each other.
+  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    RecordIdentity(info);
+  }
   void on_participant_discovery(dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    RecordIdentity(info);
     if (!spdlog::should_log(spdlog::level::debug) || info.status == Status::CHANGED_QOS_PARTICIPANT) return;
     const char* what = info.status == Status::DISCOVERED_PARTICIPANT ? "discovered"
                        : info.status == Status::REMOVED_PARTICIPANT ? "removed"
@@ -265,12 +316,40 @@ std::string PrefixDigits(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, c
   return out;
 }
 
-std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
-  return shared_topic + "/" + PrefixDigits(client, 0);
+std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client,
+                            const std::string& identity) {
+  return shared_topic + "/" + (identity.empty() ? "" : identity + "/") + PrefixDigits(client, 0);
 }
 
-std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client) {
-  return ClientTopicName("cairn/" + query + "/reply", client);
+std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client,
+                              const std::string& identity) {
+  return ClientTopicName("cairn/" + query + "/reply", client, identity);
+}
+
+std::string CommonNameIn(const std::string& subject) {
+  // "/O=Cairn/CN=operator" (OpenSSL's one-line form, Fast DDS), "CN=operator,O=Cairn" (RFC 2253).
+  for (size_t at = subject.find("CN="); at != std::string::npos; at = subject.find("CN=", at + 1)) {
+    if (at > 0 && subject[at - 1] != '/' && subject[at - 1] != ',' && subject[at - 1] != ' ') continue;
+    const size_t from = at + 3, end = subject.find_first_of("/,+", from);
+    const std::string cn = subject.substr(from, end == std::string::npos ? std::string::npos : end - from);
+    const bool plain = !cn.empty() && cn.size() <= 64 && std::all_of(cn.begin(), cn.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    return plain ? cn : std::string();
+  }
+  return "";
+}
+
+std::string IdentityOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::lock_guard<std::mutex> lock(identities_mutex);
+  auto it = identities.find(prefix);
+  return it == identities.end() ? std::string() : it->second;
+}
+
+std::string OwnIdentity(const DdsConfig& config) {
+  if (config.security.empty()) return "";
+  auto subject = CertificateSubject(SecurityFilesIn(config.security).certificate);
+  return subject ? CommonNameIn(*subject) : std::string();
 }
 
 }  // namespace cairn::services::detail

@@ -56,16 +56,29 @@ QueryTopics CreateQueryTopics(eprosima::fastdds::dds::DomainParticipant* partici
                               eprosima::fastdds::dds::TypeSupport& request_type,
                               eprosima::fastdds::dds::TypeSupport& reply_type);
 
-/// A client's own reply topic of `query`: cairn/<query>/reply/<the client participant's GUID prefix
-/// as 24 hex digits>. cairnd writes a client's replies there, so each reply reaches only the
-/// client that asked (docs/design.md, "Reply topics").
-std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
+/// A client's own reply topic of `query`: cairn/<query>/reply/[<identity>/]<the client
+/// participant's GUID prefix as 24 hex digits>. cairnd writes a client's replies there, so each
+/// reply reaches only the client that asked (docs/design.md, "Reply topics"). Under DDS Security
+/// `identity` is the common name of the client's certificate, and each participant's permissions
+/// grant it only cairn/*/reply/<its name>/* (docs/security.md, "Operators kept apart").
+std::string PrivateReplyTopic(const std::string& query, const eprosima::fastrtps::rtps::GuidPrefix_t& client,
+                              const std::string& identity);
 /// A GUID prefix as hex digit pairs, `separator` between them (Fast DDS prints them with '.';
 /// 0: none).
 std::string PrefixDigits(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, char separator);
-/// `shared_topic`/<the client's GUID prefix as 24 hex digits>: a client's own topic beside a shared
-/// one (replies: PrivateReplyTopic; sensor acknowledgements: cairn/sensors/ack/<prefix>).
-std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client);
+/// `shared_topic`/[<identity>/]<the client's GUID prefix as 24 hex digits>: a client's own topic
+/// beside a shared one (replies: PrivateReplyTopic; sensor acknowledgements:
+/// cairn/sensors/ack/[<identity>/]<prefix>).
+std::string ClientTopicName(const std::string& shared_topic, const eprosima::fastrtps::rtps::GuidPrefix_t& client,
+                            const std::string& identity);
+/// The common name (CN) in a certificate subject ("/O=Cairn/CN=operator" or "CN=operator,O=Cairn"),
+/// if it is 1-64 of [A-Za-z0-9_-] (the names `cairn security add` issues); else "".
+std::string CommonNameIn(const std::string& subject);
+/// The common name of the certificate a remote participant announced (DDS Security's identity
+/// token), or "" (no security, another kind of name, a participant not discovered).
+std::string IdentityOf(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
+/// This participant's own: the common name of config.security's cert.pem, or "".
+std::string OwnIdentity(const DdsConfig& config);
 
 /// A reader of topic `name` (type `type_name`, registered), made with the topic; null, and no
 /// topic left behind, when the participant refuses either (DDS access control).

@@ -121,7 +121,7 @@ ReplyRoutes::ClientTopic* ReplyRoutes::ClientTopicOf(
   ClientTopic made;
   made.made = Clock::now();
   made.watch = std::make_unique<Watch>(this, client);
-  const std::string name = ClientTopicName(shared_name_, prefix);
+  const std::string name = ClientTopicName(shared_name_, prefix, IdentityOf(prefix));
   made.topic = participant_->create_topic(name, type_name_, dds::TOPIC_QOS_DEFAULT);
   made.writer = made.topic ? publisher_->create_datawriter(made.topic, qos_, made.watch.get(),
                                                            dds::StatusMask::publication_matched())

@@ -24,4 +24,7 @@ SecurityFiles SecurityFilesIn(const std::string& participant_dir);
 /// Ok when the set is usable.
 Status CheckSecurityFiles(const SecurityFiles& files, std::optional<int> domain = std::nullopt);
 
+/// The subject of the PEM certificate at `path`, in RFC 2253 form ("CN=operator,O=Cairn").
+Result<std::string> CertificateSubject(const std::string& path);
+
 }  // namespace cairn::services
