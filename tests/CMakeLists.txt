@@ -234,6 +234,13 @@ else()
   set(CAIRN_LOSS_ROUNDS 21)  # 10,164 samples, as the issue asks
 endif()
 cairn_script_test(Faults.loss faults_test.sh 600 heavy ${CAIRN_BINARIES} loss ${CAIRN_LOSS_ROUNDS})
+# cairnd under mixed load for 2 minutes (scripts/soak-service; an hour is its default, not in the
+# suite): 8 query clients, a sensor stream, map queries, a client that comes and goes every second.
+add_test(NAME Soak.service COMMAND ${PROJECT_SOURCE_DIR}/scripts/soak-service --minutes 2 --build ${CMAKE_BINARY_DIR})
+set_tests_properties(Soak.service PROPERTIES TIMEOUT 300 RESOURCE_LOCK heavy COST 60)
+if(CAIRN_SANITIZE)
+  set_tests_properties(Soak.service PROPERTIES ENVIRONMENT CAIRN_UNDER_SANITIZERS=1)
+endif()
 
 # The tests that read the bundled runway's files (app/runway_files.h).
 foreach(t docs_queries_test cairnd_integration_test hostile_integration_test simulation_test)
