@@ -3,10 +3,12 @@
 // this participant make a reader of the topic, and if it does, how many samples it reads.
 //
 //   fastdds_reader_probe DOMAIN PARTICIPANT_DIR TOPIC SECONDS
-//     PARTICIPANT_DIR: a folder `cairn security add` made (DIR/NAME). Prints one line, exit 0:
-//       reader of TOPIC made; N samples in SECONDS s
+//     PARTICIPANT_DIR: a folder `cairn security add` made (DIR/NAME). Reads until the first
+//     samples have come (and half a second more) or SECONDS have passed; prints one line, exit 0:
+//       reader of TOPIC made; N samples in S s
 //     or exit 3: "refused: ..." when the participant's permissions do not allow the reader (Fast DDS's
 //     access control: create_topic or create_datareader returns null).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -65,15 +67,19 @@ int main(int argc, char** argv) {
     code = 3;
   } else {
     int samples = 0;
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    const auto start = std::chrono::steady_clock::now();
+    auto end = start + std::chrono::seconds(seconds);
     while (std::chrono::steady_clock::now() < end) {
       cairn::proto::PathReply reply;
       fdds::SampleInfo info;
+      const int before = samples;
       while (reader->take_next_sample(&reply, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
         samples += info.valid_data ? 1 : 0;
+      if (before == 0 && samples > 0) end = std::min(end, std::chrono::steady_clock::now() + std::chrono::milliseconds(500));
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    std::printf("reader of %s made; %d samples in %d s\n", topic_name.c_str(), samples, seconds);
+    std::printf("reader of %s made; %d samples in %.1f s\n", topic_name.c_str(), samples,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   participant->delete_contained_entities();
   factory->delete_participant(participant);

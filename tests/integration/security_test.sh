@@ -336,10 +336,11 @@ PY
       -signer "$WORK/sec/ca/permissions_ca.pem" -inkey "$WORK/sec/ca/permissions_ca.key" || fail "openssl smime"
     dep() { echo --profile deployment --interface "$(addr "$1")"; }
     start_cairnd on server $(dep server) --security "$WORK/sec/server" --log-level debug
-    # alice asks the paper's example 20,000 times from one process (about 10 s): its reply topic
-    # lives that long, and cairnd's debug log names it.
-    on alice timeout 120 "$CAIRN" query --server --domain "$DOMAIN" $(dep alice) --security "$WORK/sec/alice" \
-      --repeat 20000 "$PATH_REQUEST" > "$WORK/alice.json" 2> "$WORK/alice.err" &
+    # alice asks the paper's example again and again from one process, until the probes are done:
+    # its reply topic lives that long, and cairnd's debug log names it.
+    # (ip netns exec execs timeout, which passes a SIGTERM on: $! is what to stop)
+    ip netns exec "${HOSTS_PREFIX}-alice" timeout 120 "$CAIRN" query --server --domain "$DOMAIN" $(dep alice) \
+      --security "$WORK/sec/alice" --repeat 10000000 "$PATH_REQUEST" > "$WORK/alice.json" 2> "$WORK/alice.err" &
     alice=$!
     PIDS+=($alice)
     topic=""
@@ -361,19 +362,28 @@ PY
     fi
     # Control: with the grants operators had before, the same reader is made and reads alice's
     # replies (what keeping them apart prevents; the probe is not blind).
-    on bob "$PROBE" "$DOMAIN" "$WORK/bob-before" "$topic" 4 > "$WORK/probe.out" 2> /dev/null ||
+    # (within 60 s: discovery and the handshakes take seconds on a loaded machine; 4 s was short once)
+    on bob "$PROBE" "$DOMAIN" "$WORK/bob-before" "$topic" 60 > "$WORK/probe.out" 2> /dev/null ||
       fail "bob's reader with the former grants: $(cat "$WORK/probe.out")"
     read -r _ _ _ _ leaked _ < <(grep "^reader of $topic made" "$WORK/probe.out")
     [ "${leaked:-0}" -gt 0 ] || fail "control: the former grants read none of alice's replies ($(cat "$WORK/probe.out"))"
-    wait "$alice" || fail "alice's queries: $(cat "$WORK/alice.err")"
-    [ "$(json "$WORK/alice.json" "d['ok']")" = 20000 ] || fail "alice: $(cat "$WORK/alice.json")"
+    kill "$alice" 2> /dev/null || fail "alice's queries stopped before the probes were done: $(cat "$WORK/alice.err")"
+    wait "$alice" 2> /dev/null || true
+    # alice is answered (its own client sees nothing amiss).
+    query on alice "$CAIRN" query --server --domain "$DOMAIN" $(dep alice) --security "$WORK/sec/alice" "$PATH_REQUEST" ||
+      fail "alice's query: $(cat "$WORK/q.err")"
+    grep -q '"status": "OK"' "$WORK/q.json" || fail "alice's path not OK"
     # bob is answered, on its own topic.
     query on bob "$CAIRN" query --server --domain "$DOMAIN" $(dep bob) --security "$WORK/sec/bob" "$PATH_REQUEST" ||
       fail "bob's own query: $(cat "$WORK/q.err")"
     grep -q '"status": "OK"' "$WORK/q.json" || fail "bob's path not OK"
-    grep -qE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" ||
-      fail "bob's reply was not written on its own topic"
-    echo "alice's topic $topic: bob refused; with the former grants bob read $leaked of alice's replies"
+    for _ in $(seq 50); do
+      grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" && break
+      sleep 0.1
+    done
+    grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" ||
+      fail "bob's reply was not written on its own topic: $(grep -a "cairn/path/reply/bob" "$WORK/cairnd.log" | tail -3)"
+    echo "alice's topic $topic: bob refused; with the former grants bob read $(grep "^reader of" "$WORK/probe.out")"
     ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
     ;;
   *) fail "unknown case $CASE" ;;
