@@ -304,7 +304,7 @@ PY
       fail "Cyclone's path length $length ($points points) is not cairn's $expected"
     grep -q "authenticated" "$WORK/cairnd.log" || fail "cairnd's log shows no authentication"
     # ... on its own topic, named by its certificate as Cyclone announced it (cairnd's debug log)
-    grep -qE "reply 'cyclone-1' written on cairn/path/reply/operator/[0-9a-f]{24} \(1 readers matched\)" \
+    grep -qE "reply 'cyclone-1' written on cairn/path/reply/operator/[0-9a-f]{24} " \
       "$WORK/cairnd.log" || fail "the Cyclone client's reply was not written on its own topic: $(grep cyclone-1 "$WORK/cairnd.log")"
     # The same client without credentials, from another host: no cairnd endpoint matches it.
     if CYCLONEDDS_URI=$(cyclone_config "$(addr intruder)" "$(addr server)") \
@@ -373,15 +373,17 @@ PY
     query on alice "$CAIRN" query --server --domain "$DOMAIN" $(dep alice) --security "$WORK/sec/alice" "$PATH_REQUEST" ||
       fail "alice's query: $(cat "$WORK/q.err")"
     grep -q '"status": "OK"' "$WORK/q.json" || fail "alice's path not OK"
-    # bob is answered, on its own topic.
+    # bob is answered, on its own topic. (Not "(1 readers matched)": that count is the writer's
+    # matched status read after the write, and under DDS Security it read 0 once for a reader the
+    # routes had seen matched and that did receive the reply.)
     query on bob "$CAIRN" query --server --domain "$DOMAIN" $(dep bob) --security "$WORK/sec/bob" "$PATH_REQUEST" ||
       fail "bob's own query: $(cat "$WORK/q.err")"
     grep -q '"status": "OK"' "$WORK/q.json" || fail "bob's path not OK"
     for _ in $(seq 50); do
-      grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" && break
+      grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} " "$WORK/cairnd.log" && break
       sleep 0.1
     done
-    grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} \(1 readers matched\)" "$WORK/cairnd.log" ||
+    grep -aqE "reply 'paper-test-case' written on cairn/path/reply/bob/[0-9a-f]{24} " "$WORK/cairnd.log" ||
       fail "bob's reply was not written on its own topic: $(grep -a "cairn/path/reply/bob" "$WORK/cairnd.log" | tail -3)"
     echo "alice's topic $topic: bob refused; with the former grants bob read $(grep "^reader of" "$WORK/probe.out")"
     ! ip -o addr | grep -q "$HOSTS_NET\." || fail "the test subnet leaked into the root namespace"
