@@ -159,11 +159,14 @@ class ReplyRoutes {
 /// was computed again, and the client got a second reply it had stopped waiting for (seen in CI
 /// under load, CairndTest.AReplyGoesOnlyToTheClientThatAsked). Only a reply written to a matched
 /// reader is remembered: reliable delivery brings it, so the resend needs no answer. Remembered
-/// for kMemory, at most kMaxCalls calls (the oldest forgotten first). Not thread-safe.
+/// for kMemory, at most kMaxCalls calls (the oldest forgotten first): long enough for a resend
+/// that crossed its reply to arrive, short enough that if a reply was lost after all (its reader
+/// unmatched and matched again), the client's next resend is computed and answered. Not
+/// thread-safe.
 class AnsweredCalls {
  public:
   using Clock = std::chrono::steady_clock;
-  static constexpr std::chrono::seconds kMemory{30};
+  static constexpr std::chrono::seconds kMemory{5};
   static constexpr size_t kMaxCalls = 1 << 16;
 
   void Remember(const std::string& call, Clock::time_point now) {
