@@ -407,7 +407,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
       ack_type.register_type(participant);
       auto* t = participant->create_topic(kSensorAckTopic, ack_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
       dds::DataReaderQos q = detail::RequestReplyReaderQos();
-      q.history().depth = 1000;
+      q.history().depth = detail::kSensorStreamDepth;
       ack_reader = t ? subscriber->create_datareader(t, q, this) : nullptr;
       if (!ack_reader) {
         return Error{"cannot create the acknowledgement reader"};
@@ -421,7 +421,7 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
     type.register_type(participant);
     auto* topic = participant->create_topic(topic_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     dds::DataWriterQos qos = detail::RequestReplyWriterQos();
-    qos.history().depth = 1000;
+    qos.history().depth = detail::kSensorStreamDepth;
     dds::DataWriter* w = topic ? publisher->create_datawriter(topic, qos) : nullptr;
     if (!w) {
       return Error{"cannot create the writer for " + topic_name +
@@ -760,7 +760,7 @@ Status DdsClient::PublishTrackPoint(const std::string& object_id, double t, cons
         kTrackPointsTopic, impl_->points_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (topic) {
       dds::DataWriterQos qos = detail::RequestReplyWriterQos();
-      qos.history().depth = 1000;  // a burst of points must not overwrite unsent ones
+      qos.history().depth = detail::kSensorStreamDepth;  // a burst of points must not overwrite unsent ones
       impl_->points_writer = impl_->publisher->create_datawriter(topic, qos);
     }
     if (!impl_->points_writer) {

@@ -298,7 +298,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
       });
     };
     dds::DataReaderQos qos = detail::RequestReplyReaderQos();
-    qos.history().depth = 1000;
+    qos.history().depth = detail::kSensorStreamDepth;
     std::lock_guard<std::mutex> lock(drain_mutex);
     dds::DataReader* reader = subscriber->create_datareader(topic, qos, nullptr);
     if (!reader) return false;
@@ -371,7 +371,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         participant->create_topic("cairn/world/map_updates", updates_type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!ack_topic || !upd_topic) return false;
     dds::DataWriterQos ack_qos = detail::RequestReplyWriterQos();
-    ack_qos.history().depth = 1000;
+    ack_qos.history().depth = detail::kSensorStreamDepth;
     // Acknowledgements go on the sensor client's own topic, as replies do (docs/design.md,
     // "Reply topics"), but they are written on the listener thread, which must not wait for
     // discovery: an ack goes on the shared topic until the client's own is made (by the

@@ -88,6 +88,10 @@ eprosima::fastdds::dds::DataReader* CreateReaderOfNewTopic(eprosima::fastdds::dd
                                                            const eprosima::fastdds::dds::DataReaderQos& qos,
                                                            eprosima::fastdds::dds::DataReaderListener* listener);
 
+/// How many samples a sensor stream's endpoints keep (sensor samples, their acknowledgements,
+/// track points): a writer may run this far ahead of cairnd before it overwrites an unsent one.
+constexpr int32_t kSensorStreamDepth = 1000;
+
 /// Reliable, volatile request/reply endpoints.
 eprosima::fastdds::dds::DataWriterQos RequestReplyWriterQos();
 eprosima::fastdds::dds::DataReaderQos RequestReplyReaderQos();
