@@ -83,6 +83,13 @@ case $CASE in
       fail "the viewer published a crater set"
     fi
     grep -q "access control" "$WORK/q.err" || fail "no access-control reason: $(cat "$WORK/q.err")"
+    # ... and with --json, standard output holds only the JSON: Fast DDS's own refusal is on
+    # standard error (it used to print errors into standard output).
+    if query "$CAIRN" world publish "$CRATERS" --version 9 --domain "$DOMAIN" --security "$WORK/sec/viewer" --json; then
+      fail "the viewer published a crater set"
+    fi
+    python3 -c "import json,sys; json.load(open(sys.argv[1]))" "$WORK/q.json" || fail "stdout is not one JSON object: $(head -c 400 "$WORK/q.json")"
+    grep -aq "topic not found in allow rule" "$WORK/q.err" || fail "Fast DDS's refusal is not on stderr: $(head -c 400 "$WORK/q.err")"
     query "$CAIRN" world publish "$CRATERS" --version 3 --domain "$DOMAIN" --security "$WORK/sec/operator" ||
       fail "version 3 refused after the viewer's attempt: $(cat "$WORK/q.err") $(head -c 300 "$WORK/q.json")"
     # A sensor may stream samples but not query.

@@ -13,6 +13,8 @@
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Token.h>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -244,7 +246,21 @@ dds::DataReaderQos WorldStateReaderQos() {
   return Reliable(dds::DATAREADER_QOS_DEFAULT, dds::TRANSIENT_LOCAL_DURABILITY_QOS, 1);
 }
 
+// Fast DDS's own log (access-control refusals, handshake errors, ...) goes to standard error, all of
+// it: its default consumer printed errors on standard output, into the JSON that every `cairn
+// --json` command prints there (seen as a JSONDecodeError in Security.cyclone under load).
+void SendFastDdsLogToStderr() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    auto to_stderr = std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>();
+    to_stderr->stderr_threshold(eprosima::fastdds::dds::Log::Kind::Info);
+    eprosima::fastdds::dds::Log::ClearConsumers();
+    eprosima::fastdds::dds::Log::RegisterConsumer(std::move(to_stderr));
+  });
+}
+
 Status CreateParticipant(const DdsConfig& config, dds::TypeSupport& craters_type, ParticipantParts* out) {
+  SendFastDdsLogToStderr();
   if (!config.security.empty())
     if (Status e = CheckSecurityFiles(SecurityFilesIn(config.security), config.domain_id); !e.ok()) {
       return Error{"DDS security (" + config.security + "): " + e.message()};
