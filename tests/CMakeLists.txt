@@ -215,6 +215,7 @@ cairn_script_test(Security.cyclone security_test.sh 300 none ${CAIRN_BINARIES} c
 # Operators kept apart: one operator's reader of another's reply topic, made with Fast DDS directly.
 add_executable(fastdds_reader_probe integration/fastdds_reader_probe.cc)
 target_link_libraries(fastdds_reader_probe PRIVATE cairn_proto)
+target_include_directories(fastdds_reader_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 cairn_script_test(Security.apart security_test.sh 300 none ${CAIRN_BINARIES} apart
                   $<TARGET_FILE:fastdds_reader_probe>)
 # kill -9 and restarts timed by discovery announcements and leases: under the sanitizers, beside

@@ -25,6 +25,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include "cairn/proto/cairnPubSubTypes.h"
+#include "integration/fastdds_security.h"
 
 namespace fdds = eprosima::fastdds::dds;
 
@@ -34,19 +35,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const int domain = std::atoi(argv[1]);
-  const std::string dir = "file://" + std::filesystem::absolute(argv[2]).string() + "/", topic_name = argv[3];
+  const std::string topic_name = argv[3];
   const int seconds = std::atoi(argv[4]);
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
-  auto& p = qos.properties().properties();
-  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
-  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", dir + "identity_ca.pem");
-  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", dir + "cert.pem");
-  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", dir + "key.pem");
-  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
-  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", dir + "permissions_ca.pem");
-  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", dir + "governance.p7s");
-  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", dir + "permissions.p7s");
-  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  cairn::testing::UseBuiltinSecurity(argv[2], &qos);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipant* participant = factory->create_participant(domain, qos);
   if (!participant) {
