@@ -283,7 +283,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     auto created = services::DdsClient::Create(config);
     const std::string error = created ? "" : created.message();
     if (created) sp.client = std::move(*created);
-    if (!sp.client || !sp.client->WaitForServer(std::chrono::seconds(15)))
+    if (!sp.client || !sp.client->WaitForServer(std::chrono::seconds(15)).ok())
       return ReportFailure("planner \"" + sp.name + "\": no server answers cairn/path on DDS domain " +
                                std::to_string(sp.domain) + (error.empty() ? "" : ": " + error),
                            kExitError);

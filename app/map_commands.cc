@@ -400,7 +400,7 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   }
   for (size_t i = 0; i < clients.size(); ++i)
     for (const auto& kind : kinds)
-      if (!clients[i]->WaitForSensorReaders(kind, 1, wait))
+      if (!clients[i]->WaitForSensorReaders(kind, 1, wait).ok())
         return Fail("no cairnd is reading cairn/sensors/" + kind + shard_name(i) + " (waited " +
                     std::to_string(a.ack_timeout) + " s)");
   std::signal(SIGINT, StopPlay);

@@ -97,7 +97,7 @@ void PathQueryDdsRoundTrip(benchmark::State& state, std::chrono::milliseconds pa
   DdsConfig config;
   config.domain_id = kDomain;
   auto client = DdsClient::Create(config);
-  if (!client || !client->WaitForServer(15s)) {
+  if (!client || !client->WaitForServer(15s).ok()) {
     state.SkipWithError("no DDS match with cairnd");
     return;
   }
@@ -142,7 +142,7 @@ int FloodChild(int domain) {
   DdsConfig config;
   config.domain_id = domain;
   auto flooder = DdsClient::Create(config);
-  if (!flooder || !flooder->WaitForQuery<WorkspaceMapQuery>(15s)) return 2;
+  if (!flooder || !flooder->WaitForQuery<WorkspaceMapQuery>(15s).ok()) return 2;
   std::signal(SIGTERM, [](int) { flood_child_stop = true; });
   std::printf("flooding\n");
   std::fflush(stdout);
@@ -167,7 +167,7 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
   DdsConfig config;
   config.domain_id = domain;
   auto client = DdsClient::Create(config);
-  if (!client || !client->WaitForServer(15s)) {
+  if (!client || !client->WaitForServer(15s).ok()) {
     state.SkipWithError("no DDS match with cairnd");
     return;
   }
@@ -186,7 +186,7 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
     }
   } else {
     auto f = DdsClient::Create(config);
-    if (!f || !f->WaitForQuery<WorkspaceMapQuery>(15s)) {
+    if (!f || !f->WaitForQuery<WorkspaceMapQuery>(15s).ok()) {
       state.SkipWithError("no DDS match with cairnd");
       return;
     }

@@ -123,7 +123,7 @@ void RunLoad(benchmark::State& state, const typename Q::Request& request, Load l
   std::vector<std::unique_ptr<DdsClient>> pool;
   for (int c = 0; c < clients; ++c) {
     auto client = DdsClient::Create(config);
-    if (!client || !(*client)->WaitForServer(20s)) {
+    if (!client || !(*client)->WaitForServer(20s).ok()) {
       state.SkipWithError("a client found no cairnd");
       return;
     }

@@ -31,7 +31,7 @@ int main() {
   }
   std::printf("cairnd on domain %d, data dir %s\n", server.domain(), server.data_dir().c_str());
   auto client = DdsClient::Create(server.dds_config());
-  if (!client || !client->WaitForServer(20s)) {
+  if (!client || !client->WaitForServer(20s).ok()) {
     std::fprintf(stderr, "consumer: no DDS match with cairnd: %s\n", client.message().c_str());
     return 2;
   }
@@ -66,7 +66,7 @@ int main() {
   // The live world map: one point cloud in, acknowledged, then the map's statistics.
   cairn::services::CloudSample cloud;
   for (int i = 0; i < 50; ++i) cloud.points.push_back(Eigen::Vector3f(5.0f, -1.0f + 0.04f * i, 0.5f));
-  const bool readers = client->WaitForSensorReaders("pointcloud", 1, 20s);
+  const bool readers = client->WaitForSensorReaders("pointcloud", 1, 20s).ok();
   Check(readers, "cairnd subscribes to cairn/sensors/pointcloud");
   const cairn::Status published = client->PublishCloud("consumer-cloud", 1.0, cloud);
   Check(published.ok(), "point cloud published: " + published.message());

@@ -118,7 +118,7 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
 
   auto run = [&](int offset, std::vector<PathReplyMsg>* out) {
     auto client = Client();
-    ASSERT_TRUE(client->WaitForServer(15s));
+    ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
     for (size_t i = offset; i < requests.size(); i += 2) {
       std::string e;
       auto reply = client->Call<PathQuery>(requests[i], 15s);
@@ -146,7 +146,7 @@ TEST_F(CairndTest, TwoClientsGetTheEmbeddedAnswerForPublishedCraters) {
 TEST_F(CairndTest, HostileRequestsGetInvalidRequestAndTheServiceKeepsAnswering) {
   StartServer();
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<PathRequestMsg> hostile;
   hostile.push_back(Request("nan-start", {nan, 0}, {30, 30}, 2.45));
@@ -871,7 +871,7 @@ TEST_F(CairndTest, RecordedLogRebuildsTheServedMap) {
   auto sensors = Client();
   // cairnd and the recorder must both be subscribed before anything is sent (volatile topics).
   for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
-    ASSERT_TRUE(sensors->WaitForSensorReaders(kind, 2, 60s)) << kind;
+    ASSERT_TRUE(cairn::testing::IsOk(sensors->WaitForSensorReaders(kind, 2, 60s))) << kind;
   for (const auto& [id, s] : stream) {
     {
     const auto st = Publish(*sensors, id, s);
@@ -919,7 +919,7 @@ TEST_F(CairndTest, RecordingBesideAFullRatePlayKeepsEverySample) {
   ASSERT_TRUE(recorder);
   auto probe = Client();
   for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
-    ASSERT_TRUE(probe->WaitForSensorReaders(kind, 2, 60s)) << kind;
+    ASSERT_TRUE(cairn::testing::IsOk(probe->WaitForSensorReaders(kind, 2, 60s))) << kind;
   auto [code, played] = RunCli("play " + std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog --rate 0" + domain,
                                true);
   ASSERT_EQ(code, 0) << played;
@@ -1065,8 +1065,8 @@ TEST_F(CairndTest, AResentSampleIsAcknowledgedAgainButLoggedOnce) {
   auto a = DdsClient::Create(Config());
   auto b = DdsClient::Create(Config());
   ASSERT_TRUE(a && b);
-  ASSERT_TRUE((*a)->WaitForSensorReaders("pointcloud", 1, 10s));
-  ASSERT_TRUE((*b)->WaitForSensorReaders("pointcloud", 1, 10s));
+  ASSERT_TRUE(cairn::testing::IsOk((*a)->WaitForSensorReaders("pointcloud", 1, 10s)));
+  ASSERT_TRUE(cairn::testing::IsOk((*b)->WaitForSensorReaders("pointcloud", 1, 10s)));
   const auto stream = MapStream(3);
   const SensorSample& s = stream[0].second;
   ASSERT_EQ(s.kind, SampleKind::kCloud);
@@ -1094,8 +1094,8 @@ TEST_F(CairndTest, AResentSampleIsAcknowledgedAgainButLoggedOnce) {
 TEST_F(CairndTest, SensorAcknowledgementsGoToTheSendersOwnTopic) {
   StartServer({"--empty", "--log-level", "debug"});
   auto a = Client(), b = Client();
-  ASSERT_TRUE(a->WaitForSensorReaders("pointcloud", 1, 10s));
-  ASSERT_TRUE(b->WaitForSensorReaders("pointcloud", 1, 10s));
+  ASSERT_TRUE(cairn::testing::IsOk(a->WaitForSensorReaders("pointcloud", 1, 10s)));
+  ASSERT_TRUE(cairn::testing::IsOk(b->WaitForSensorReaders("pointcloud", 1, 10s)));
   const auto stream = MapStream(3);
   const SensorSample& s = stream[0].second;
   ASSERT_EQ(s.kind, SampleKind::kCloud);
@@ -1354,7 +1354,7 @@ TEST_F(CairndTest, ALongLivedClientIsAnsweredByARestartedCairnd) {
 TEST_F(CairndTest, AThrowingHandlerAnswersInternalErrorAtOnce) {
   StartServer({"--inject-fault", "ginv"});
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   GinvRequestMsg g;
   g.id = "boom";
   g.matrix = Eigen::MatrixXd::Identity(2, 2);
@@ -1376,7 +1376,8 @@ TEST_F(CairndTest, AThrowingHandlerAnswersInternalErrorAtOnce) {
 TEST_F(CairndTest, TwoClientsWithTheSameIdGetTheirOwnAnswers) {
   StartServer();
   auto a = Client(), b = Client();
-  ASSERT_TRUE(a->WaitForServer(15s) && b->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(a->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(b->WaitForServer(15s)));
   PathRequestMsg ra = Request("x", {0, 0}, {30.48, 30.48}, 2.45);
   PathRequestMsg rb = Request("x", {0, 0}, {10, 0}, 0.5);
   rb.craters = std::vector<Ring>{};  // an empty field: the straight line
@@ -1418,7 +1419,7 @@ TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
   shared_config.private_reply_topics = false;
   auto shared1 = DdsClient::Create(shared_config), shared2 = DdsClient::Create(shared_config);
   ASSERT_TRUE(shared1 && shared2);
-  ASSERT_TRUE(a->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(a->WaitForServer(15s)));
   struct Asker {
     DdsClient* client;
     std::string id;
@@ -1434,7 +1435,7 @@ TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
                           {(*shared2).get(), "from-shared2", "cairn/path/reply (", 4},
                           {a.get(), "from-a-again", "cairn/path/reply/", 1}};
   for (const auto& asker : askers) {
-    ASSERT_TRUE(asker.client->WaitForServer(15s)) << asker.id;
+    ASSERT_TRUE(cairn::testing::IsOk(asker.client->WaitForServer(15s))) << asker.id;
     auto path = asker.client->Call<PathQuery>(Request(asker.id, {0, 0}, {10, 0}, 0.5), 15s);
     ASSERT_TRUE(path) << asker.id << ": " << path.message();
     EXPECT_EQ(path->status, QueryStatus::kOk) << asker.id;
@@ -1464,14 +1465,14 @@ TEST_F(CairndTest, AReplyGoesOnlyToTheClientThatAsked) {
 TEST_F(CairndTest, AClientsReplyTopicIsRetiredWhenItLeaves) {
   StartServer({"--log-level", "debug"});
   auto staying = Client();
-  ASSERT_TRUE(staying->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(staying->WaitForServer(15s)));
   // Clients that come, ask once and go, one after another: cairnd's log names each one's topic as
   // it makes it ("path: reply topic cairn/path/reply/HEX made for CLIENT").
   constexpr int kLeaving = 8;
   std::vector<std::string> names;
   for (int c = 0; c < kLeaving; ++c) {
     auto leaving = Client();
-    ASSERT_TRUE(leaving->WaitForServer(15s));
+    ASSERT_TRUE(cairn::testing::IsOk(leaving->WaitForServer(15s)));
     const std::string id = "before-leaving-" + std::to_string(c);
     auto path = leaving->Call<PathQuery>(Request(id, {0, 0}, {10, 0}, 0.5), 15s);
     ASSERT_TRUE(path && path->status == QueryStatus::kOk) << id;
@@ -1508,7 +1509,7 @@ TEST_F(CairndTest, AClientsReplyTopicIsRetiredWhenItLeaves) {
 TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
   StartServer();
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   NullSpaceStepRequestMsg n;
   std::string error;
   ASSERT_TRUE(cairn::testing::IsOk(ParseNullSpaceStepRequest(
@@ -1621,7 +1622,8 @@ FloodTimes FloodThenProbe(DdsClient* flood, DdsClient* other, int count, int cel
 TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
   StartServer({"--workers", "1"});
   auto flood = Client(), other = Client();
-  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(flood->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(other->WaitForServer(15s)));
   // The flood must outlast the probe's 300 ms start: since first replies no longer hold a worker
   // for their client's match (the reply courier), six 60 x 60 maps under the sanitizers were all
   // done before the probe was sent, and the order said nothing.
@@ -1636,7 +1638,8 @@ TEST_F(CairndTest, AFloodingClientDoesNotStarveAnother) {
 TEST_F(CairndTest, OneClientNeverHoldsEveryWorker) {
   StartServer({"--workers", "2"});
   auto flood = Client(), other = Client();
-  ASSERT_TRUE(flood->WaitForServer(15s) && other->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(flood->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(other->WaitForServer(15s)));
   auto warm = other->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
   ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
   const FloodTimes t = FloodThenProbe(flood.get(), other.get(), 3, cairn::testing::kUnderSanitizers ? 150 : 1000);
@@ -1668,7 +1671,9 @@ std::string ReadExample(const std::string& name) {
 TEST_F(CairndTest, TwoHeavyClientsLeaveAWorkerForLightQueries) {
   StartServer({"--workers", "2"});
   auto a = Client(), b = Client(), light = Client();
-  ASSERT_TRUE(a->WaitForServer(15s) && b->WaitForServer(15s) && light->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(a->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(b->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(light->WaitForServer(15s)));
   auto warm = light->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
   ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
   auto plan = FromJson<ArmPlanQuery>(ReadExample("arm_plan.json"));
@@ -1701,7 +1706,8 @@ TEST_F(CairndTest, TwoHeavyClientsLeaveAWorkerForLightQueries) {
 TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
   StartServer();
   auto client = Client(), other = Client();
-  ASSERT_TRUE(client->WaitForServer(15s) && other->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(other->WaitForServer(15s)));
   for (const char* radius : {"1e-300", "1e-9"}) {
     auto r = FromJson<PathQuery>(std::string(R"({"type":"path","start":[0,0],"goal":[30,0],"robot_radius":1,)") +
                                  R"("craters":[[[10,-5],[20,-5],[20,5],[10,5]]],"planner":"RRTConnect",)" +
@@ -1726,7 +1732,7 @@ TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
 TEST_F(CairndTest, AJobPastItsDeadlineIsAbandonedAndItsWorkerReplaced) {
   StartServer({"--workers", "1", "--deadline-ms", "500", "--inject-stall", "ginv"});
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   const auto t0 = std::chrono::steady_clock::now();
   auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 20s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1747,7 +1753,7 @@ TEST_F(CairndTest, AJobPastItsDeadlineIsAbandonedAndItsWorkerReplaced) {
 TEST_F(CairndTest, SigtermStopsCairndWithinTwoSecondsWhileAWorkerIsStuck) {
   StartServer({"--inject-stall", "ginv"});
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 1s);
   EXPECT_FALSE(stuck) << "a stalled handler answered";
   const auto t0 = std::chrono::steady_clock::now();
@@ -1763,7 +1769,7 @@ TEST_F(CairndTest, SigtermStopsCairndWithinTwoSecondsWhileAWorkerIsStuck) {
 TEST_F(CairndTest, APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker) {
   StartServer({"--workers", "1", "--deadline-ms", "300"});
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   PathRequestMsg heavy = Request("heavy", {-5, -5}, {1005, 1005}, 0.3);
   heavy.craters = cairn::testing::RandomCraterField(16, 3000, 1000.0, 1.0, 4.0);
   using Clock = std::chrono::steady_clock;
@@ -1790,7 +1796,7 @@ TEST_F(CairndTest, APathPastItsDeadlineAnswersTimeoutAndFreesTheWorker) {
 TEST_F(CairndTest, ANewCraterSetIsPreparedOffTheQueryPath) {
   StartServer({"--empty", "--deadline-ms", "60000"});
   auto client = Client();
-  ASSERT_TRUE(client->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   PathRequestMsg probe = Request("probe", {-5, -5}, {505, 505}, 0.7);
   probe.deadline_ms = 60000;
   auto first = client->Call<PathQuery>(probe, 60s);  // the empty world: records radius 0.7 as used

@@ -79,7 +79,7 @@ class ExamplesTest : public ::testing::Test {
     auto created = DdsClient::Create(config);
     ASSERT_TRUE(created) << created.message();
     client_ = std::move(*created);
-    ASSERT_TRUE(client_->WaitForServer(15s));
+    ASSERT_TRUE(cairn::testing::IsOk(client_->WaitForServer(15s)));
   }
   void TearDown() override {
     client_.reset();

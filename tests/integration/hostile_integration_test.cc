@@ -23,6 +23,7 @@
 #include "cairn/sim/runway.h"
 #include "runway_files.h"
 #include "common/sanitizers.h"
+#include "common/status_testing.h"
 #include "cairn/testing/cairnd_process.h"
 #include "cairn/testing/server.h"
 #include "tools/hostile_variants.h"
@@ -54,7 +55,8 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
   auto hostile = DdsClient::Create(config);
   auto probe = DdsClient::Create(config);
   ASSERT_TRUE(hostile && probe) << hostile.message() << probe.message();
-  ASSERT_TRUE(hostile->WaitForServer(15s) && probe->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk(hostile->WaitForServer(15s)));
+  ASSERT_TRUE(cairn::testing::IsOk(probe->WaitForServer(15s)));
 
   // The probe: the paper's path on the bundled runway, whose embedded answer is known.
   auto runway = app::LoadRunway(app::DefaultRunwayDir());
@@ -171,7 +173,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   config.domain_id = domain;
   auto light = DdsClient::Create(config);
   ASSERT_TRUE(light) << light.message();
-  ASSERT_TRUE((*light)->WaitForServer(15s));
+  ASSERT_TRUE(cairn::testing::IsOk((*light)->WaitForServer(15s)));
   PacedPathP99(**light, 20, "warm-");  // the graph is built, endpoints matched
   const double idle = PacedPathP99(**light, 1000, "idle-");
 

@@ -236,6 +236,11 @@ class Endpoint : public dds::DataReaderListener {
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::string refused_;  // why this query cannot be sent (access control), or empty
+
+ public:
+  const std::string& refusal() const { return refused_; }
+
+ private:
   std::string shared_topic_;  // the shared reply topic's name (we read it beside our own)
   bool reads_shared_ = true;  // false: our own reply topic only (DDS Security)
   struct RequestWatch : public dds::DataWriterListener {
@@ -469,12 +474,17 @@ Result<std::unique_ptr<DdsClient>> DdsClient::Create(const DdsConfig& config) {
   return std::unique_ptr<DdsClient>(new DdsClient(std::move(impl)));
 }
 
-bool DdsClient::WaitForServer(std::chrono::milliseconds timeout) { return WaitForQuery<PathQuery>(timeout); }
+Status DdsClient::WaitForServer(std::chrono::milliseconds timeout) { return WaitForQuery<PathQuery>(timeout); }
 
 template <typename Q>
-bool DdsClient::WaitForQuery(std::chrono::milliseconds timeout) {
+Status DdsClient::WaitForQuery(std::chrono::milliseconds timeout) {
   auto* e = impl_->EndpointOf<Q>();
-  return e && e->WaitMatched(Clock::now() + timeout);
+  if (!e) return Error{std::string("cannot create the DDS endpoints of cairn/") + Q::kName};
+  if (!e->refusal().empty()) return Error{e->refusal()};
+  if (!e->WaitMatched(Clock::now() + timeout))
+    return Error{std::string("no cairnd matched cairn/") + Q::kName + "/request and its reply topic within " +
+                 std::to_string(timeout.count()) + " ms (timed out)"};
+  return Status();
 }
 
 uint64_t DdsClient::UnexpectedReplies() {
@@ -500,7 +510,7 @@ Result<typename Q::Reply> DdsClient::Call(typename Q::Request request, std::chro
 
 #define CAIRN_INSTANTIATE_CALL(Trait, name, Stem) \
   template Result<Trait::Reply> DdsClient::Call<Trait>(Trait::Request, std::chrono::milliseconds); \
-  template bool DdsClient::WaitForQuery<Trait>(std::chrono::milliseconds);
+  template Status DdsClient::WaitForQuery<Trait>(std::chrono::milliseconds);
 CAIRN_QUERIES(CAIRN_INSTANTIATE_CALL)
 #undef CAIRN_INSTANTIATE_CALL
 
@@ -713,24 +723,25 @@ Status DdsClient::PublishStereo(const std::string& id, double stamp, const Stere
   return WriteSensor(*w, std::move(m), "stereo pair");
 }
 
-bool DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {
+Status DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout) {
   dds::TypeSupport* type = kind == "pointcloud"   ? &impl_->cloud_type
                            : kind == "ultrasonic" ? &impl_->range_type
                            : kind == "skin"       ? &impl_->skin_type
                            : kind == "stereo"     ? &impl_->stereo_type
                                                   : nullptr;
-  if (!type) return false;
+  if (!type) return Error{"unknown sensor kind \"" + kind + "\" (pointcloud, ultrasonic, skin, stereo)"};
   auto writer = impl_->SensorWriter("cairn/sensors/" + kind, *type, timeout);
-  if (!writer) return false;
+  if (!writer) return writer.error();
   dds::DataWriter* w = *writer;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   dds::PublicationMatchedStatus st;
   do {
     w->get_publication_matched_status(st);
-    if (st.current_count >= readers) return true;
+    if (st.current_count >= readers) return Status();
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   } while (std::chrono::steady_clock::now() < deadline);
-  return false;
+  return Error{std::to_string(st.current_count) + " of " + std::to_string(readers) + " readers of cairn/sensors/" +
+               kind + " matched within " + std::to_string(timeout.count()) + " ms (timed out)"};
 }
 
 std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chrono::milliseconds timeout) {

@@ -22,12 +22,14 @@ class DdsClient {
 
   /// Waits until a server's request reader and reply writer have matched ours (the path
   /// query's). A query's endpoints are created on its first call or wait, and a call waits for
-  /// their match itself, so this is only needed to know that cairnd is there.
-  bool WaitForServer(std::chrono::milliseconds timeout);
+  /// their match itself, so this is only needed to know that cairnd is there. The error says
+  /// which happened: the endpoints could not be made (access control names the topic), or no
+  /// cairnd matched them in time ("... timed out").
+  Status WaitForServer(std::chrono::milliseconds timeout);
   /// The same for query Q's endpoints (creating them): a client that never asks for paths
   /// need not receive cairnd's path replies.
   template <typename Q>
-  bool WaitForQuery(std::chrono::milliseconds timeout);
+  Status WaitForQuery(std::chrono::milliseconds timeout);
 
   /// Sends query Q's request (one of CAIRN_QUERIES, cairn/services/query_registry.h) and waits
   /// for its reply: `client.Call<PathQuery>(request, 5s)`. An empty id gets a fresh unique one.
@@ -70,8 +72,9 @@ class DdsClient {
   };
   Status PublishStereo(const std::string& sample_id, double stamp, const StereoPairMsg& pair);
   /// Creates the writer of cairn/sensors/<kind> ("pointcloud", "ultrasonic", "skin", "stereo") and
-  /// waits until `readers` subscribers (cairnd, recorders) are matched. False on timeout.
-  bool WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout);
+  /// waits until `readers` subscribers (cairnd, recorders) are matched. The error says which
+  /// happened: an unknown kind, a writer DDS would not make, or too few readers in time.
+  Status WaitForSensorReaders(const std::string& kind, int readers, std::chrono::milliseconds timeout);
   struct Ack {
     bool accepted = false;
     uint64_t seq = 0;
