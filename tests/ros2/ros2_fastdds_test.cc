@@ -21,6 +21,7 @@
 #include "cairn/services/dds_client.h"
 #include "cairn/services/query_registry.h"
 #include "cairn/services/ros2_bridge.h"
+#include "common/sanitizers.h"
 #include "ros2/fastdds_ros2_node.h"
 #include "ros2/ros2_json_messages.h"
 #include "ros2/ros2_test_support.h"
@@ -400,7 +401,7 @@ TEST_F(Ros2FastDds, SecuredTopicsFollowTheRolesPermissions) {
       << "a participant without credentials read the map";
 }
 
-// A reliable publisher faster than the map: 300 clouds of 5,000 points as fast as DDS takes them,
+// A reliable publisher faster than the map: 300 clouds of 5,000 points (1,000 under the sanitizers) as fast as DDS takes them,
 // more than cairnd's queue holds (256). DDS's flow control holds the publisher back (cairnd takes
 // from its reliable reader only while its queue has room), so every cloud is applied: none lost,
 // none dropped as overflow. (With one best-effort reader, as before, 31 of 201 such clouds came.)
@@ -422,7 +423,10 @@ TEST_F(Ros2FastDds, AReliablePublisherFasterThanTheMapLosesNothing) {
   ASSERT_TRUE(statics->write(&t));
   std::mt19937 random(7);
   std::uniform_real_distribution<float> u(-8, 8);
-  constexpr int kClouds = 300, kPointsPerCloud = 5000;
+  // Under the sanitizers, smaller clouds: inserting 300 of 5,000 points took over 120 s there
+  // beside Soak.service (282 applied at the deadline, all 300 received, none lost). The property
+  // needs more clouds than cairnd's queue, not big ones.
+  constexpr int kClouds = 300, kPointsPerCloud = cairn::testing::kUnderSanitizers ? 1000 : 5000;
   for (int i = 0; i < kClouds; ++i) {
     sm::PointCloud2_ c;
     c.header().stamp().sec(1 + i), c.header().frame_id("lidar");
@@ -442,7 +446,7 @@ TEST_F(Ros2FastDds, AReliablePublisherFasterThanTheMapLosesNothing) {
   auto client = CairnClient();
   ASSERT_TRUE(client);
   IngestCountsMsg counts;
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  const auto deadline = std::chrono::steady_clock::now() + 240s;
   do {
     std::this_thread::sleep_for(500ms);
     counts = Counts(*client);
