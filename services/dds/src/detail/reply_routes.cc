@@ -166,6 +166,10 @@ void ReplyRoutes::Sweep() {
         readers_.erase(it->first);
         it = clients_.erase(it);
       } else {
+        // Its reader has gone, but a reply to it is being written right now (the client left as
+        // its answer went out): the next sweep retires it. Without this the topic stayed until a
+        // new client's topic was made (CairndTest.AClientsReplyTopicIsRetiredWhenItLeaves, once).
+        if (it->second.in_use > 0 && r.ever && r.now <= 0) gone_ = true;
         ++it;
       }
     }
