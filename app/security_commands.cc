@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <regex>
 #include <sstream>
 
 #include "cairn/services/dds_security.h"
@@ -192,7 +191,7 @@ std::string SubjectOf(const std::string& name) { return "CN=" + name + ",O=Cairn
 
 std::optional<std::string> AddParticipant(const std::string& dir, const std::string& name, const std::string& role_name,
                                           int days) {
-  if (!std::regex_match(name, std::regex("[A-Za-z0-9_-]{1,64}")) || name == "ca")
+  if (!services::IsParticipantName(name) || name == "ca")
     return "participant name must be 1-64 of [A-Za-z0-9_-] and not \"ca\", got \"" + name + "\"";
   const Role* role = nullptr;
   for (const auto& r : Roles())

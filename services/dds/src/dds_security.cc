@@ -2,6 +2,8 @@
 
 #include "cairn/perception/bounded_file.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -167,6 +169,12 @@ Status CheckDomainNamed(const std::string& path, const std::string& xml, int dom
 }
 
 }  // namespace
+
+bool IsParticipantName(const std::string& name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
 
 Result<std::string> CertificateSubject(const std::string& path) {
   auto text = perception::ReadRegularFile(path, kMaxSecurityFileBytes);

@@ -1,7 +1,6 @@
 #include "detail/participant.h"
 
 #include <algorithm>
-#include <cctype>
 #include <map>
 #include <mutex>
 #include <filesystem>
@@ -95,9 +94,9 @@ void RecordIdentity(const eprosima::fastrtps::rtps::ReaderDiscoveryInfo& info) {
     return;
   const std::string rest = topic.substr(0, topic.size() - own.size());  // cairn/path/reply/NAME
   const size_t slash = rest.rfind('/');
-  const std::string name = CommonNameIn("CN=" + rest.substr(slash + 1)), kind = rest.substr(0, slash);
+  const std::string name = rest.substr(slash + 1), kind = rest.substr(0, slash);
   const bool reply = kind.size() > 6 && kind.compare(kind.size() - 6, 6, "/reply") == 0;
-  if (name.empty() || (!reply && kind != "cairn/sensors/ack")) return;
+  if (!IsParticipantName(name) || (!reply && kind != "cairn/sensors/ack")) return;
   std::lock_guard<std::mutex> lock(identities_mutex);
   identities.emplace(prefix, name);
 }
@@ -348,10 +347,7 @@ std::string CommonNameIn(const std::string& subject) {
     if (at > 0 && subject[at - 1] != '/' && subject[at - 1] != ',' && subject[at - 1] != ' ') continue;
     const size_t from = at + 3, end = subject.find_first_of("/,+", from);
     const std::string cn = subject.substr(from, end == std::string::npos ? std::string::npos : end - from);
-    const bool plain = !cn.empty() && cn.size() <= 64 && std::all_of(cn.begin(), cn.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-    });
-    return plain ? cn : std::string();
+    return IsParticipantName(cn) ? cn : std::string();
   }
   return "";
 }

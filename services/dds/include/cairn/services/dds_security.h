@@ -24,6 +24,10 @@ SecurityFiles SecurityFilesIn(const std::string& participant_dir);
 /// Ok when the set is usable.
 Status CheckSecurityFiles(const SecurityFiles& files, std::optional<int> domain = std::nullopt);
 
+/// A participant name `cairn security add` issues, and so a certificate's common name: 1-64 of
+/// [A-Za-z0-9_-]. Such a name can stand in a topic name and in a permissions grant's pattern.
+bool IsParticipantName(const std::string& name);
+
 /// The subject of the PEM certificate at `path`, in RFC 2253 form ("CN=operator,O=Cairn").
 Result<std::string> CertificateSubject(const std::string& path);
 
