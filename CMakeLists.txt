@@ -91,7 +91,10 @@ list(TRANSFORM cairn_fcl_links REPLACE "^octomap$" cairn_octomap)
 set_target_properties(fcl PROPERTIES INTERFACE_LINK_LIBRARIES "${cairn_fcl_links}")
 find_package(embree 3 REQUIRED)
 # Only the components used: io and visualization would drag in VTK (and MPI).
-find_package(PCL 1.13 REQUIRED COMPONENTS common filters)
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters sample_consensus)
+# PCL's segmentation component drags in features -> 2d -> VTK (the trap above): its library is
+# linked by name instead (at run time it needs no VTK: ldd shows none).
+find_library(PCL_SEGMENTATION_LIBRARY pcl_segmentation REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -71,6 +71,18 @@ CLI::App* AddBuildMapCommand(CLI::App& app, BuildMapArgs* a) {
   bm->add_option("--pointcloud-max-z", a->max_z,
                  "bags: drop PointCloud2 and LaserScan points above this z in the fixed frame [m] (octomap_server's "
                  "pointcloud_max_z)");
+  bm->add_option("--prob-hit", a->sensor_model.prob_hit, "hit probability of the sensor model (octomap_server's sensor_model.hit)");
+  bm->add_option("--prob-miss", a->sensor_model.prob_miss, "miss probability (sensor_model.miss)");
+  bm->add_option("--clamp-min", a->sensor_model.clamp_min, "lower clamping probability (sensor_model.min)");
+  bm->add_option("--clamp-max", a->sensor_model.clamp_max, "upper clamping probability (sensor_model.max)");
+  bm->add_flag("--filter-ground", a->filter_ground,
+               "bags: PCL's plane segmentation finds each PointCloud2's ground in --base-frame; ground points only "
+               "clear the rays to them, and the z band applies in that frame (octomap_server's filter_ground_plane)");
+  bm->add_option("--base-frame", a->base_frame, "bags, --filter-ground: the robot's base frame (base_frame_id)");
+  bm->add_option("--ground-distance", a->ground.distance, "--filter-ground: inlier distance to the plane [m] (ground_filter.distance)");
+  bm->add_option("--ground-angle", a->ground.angle, "--filter-ground: the plane's tilt from level at most [rad] (ground_filter.angle)");
+  bm->add_option("--ground-plane-distance", a->ground.plane_distance,
+                 "--filter-ground: a plane this near the base frame's origin is the ground [m] (ground_filter.plane_distance)");
   bm->add_option("--out", a->out, "map file (.bt or .ot)")->each([a](const std::string&) { a->out_given = true; });
   bm->add_option("--res", a->resolution, "voxel size [m]");
   bm->add_option("--origin", a->origin, "sensor origin x,y,z of a single point cloud");
@@ -195,7 +207,12 @@ int RunBuildMap(const BuildMapArgs& a) {
   if (bag_count == 0 && (!a.topics.empty() || !a.fixed_frame.empty() || a.tf_tolerance > 0 || !std::isinf(a.min_z) ||
                          !std::isinf(a.max_z)))
     return Fail("--topics, --fixed-frame, --tf-tolerance and --pointcloud-min/max-z apply to bags (.bag, .mcap, .db3) only");
-  perception::WorldModel map(a.resolution);
+  if (bag_count == 0 && a.filter_ground) return Fail("--filter-ground applies to bags (.bag, .mcap, .db3) only");
+  if (a.filter_ground && a.plain) return Fail("--filter-ground needs Cairn's insertion: OctoMap's insertPointCloud (--plain) has no ground points");
+  if (Status m = perception::ValidateSensorModel(a.sensor_model); !m.ok()) return Fail(m.message());
+  if (a.sensor_model != perception::SensorModel{} && std::any_of(a.inputs.begin(), a.inputs.end(), [](const std::string& i) { return EndsWith(i, ".cairnlog"); }))
+    return Fail("--prob-hit, --prob-miss, --clamp-min and --clamp-max do not apply to a Cairn log: its clouds carry the model they were applied with");
+  perception::WorldModel map(a.resolution, a.sensor_model);
   nlohmann::json report;
   const auto t0 = std::chrono::steady_clock::now();
   int status = kExitOk;

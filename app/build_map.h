@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cairn/common/result.h"
+#include "cairn/perception/ground_filter.h"
 #include "cairn/perception/world_model.h"
 
 namespace CLI {
@@ -46,6 +47,14 @@ struct BuildMapArgs {
   // octomap_server's pointcloud_min_z / pointcloud_max_z [m], in the fixed frame (bags only).
   double min_z = -std::numeric_limits<double>::infinity();
   double max_z = std::numeric_limits<double>::infinity();
+  // octomap_server's sensor_model.{hit,miss,min,max}: the inverse sensor model of the point clouds,
+  // graphs and bag samples read (OctoMap's by default). A Cairn log's clouds carry their own.
+  perception::SensorModel sensor_model;
+  // octomap_server's filter_ground_plane, base_frame_id and ground_filter.* (bags only; the z band
+  // then applies in the base frame).
+  bool filter_ground = false;
+  std::string base_frame = "base_footprint";
+  perception::GroundFilterOptions ground;
 };
 int RunBuildMap(const BuildMapArgs& args);
 /// build-map --mpi (build_map_mpi.cc, the cairn_app_build_map_mpi library).

@@ -24,6 +24,7 @@ nlohmann::json TopicJson(const bags::TopicReport& t) {
           {"used", t.used},           {"points", t.points},
           {"nonfinite_points", t.nonfinite_points}, {"no_return_beams", t.no_return_beams},
           {"invalid_beams", t.invalid_beams},       {"z_filtered_points", t.z_filtered_points},
+          {"ground_points", t.ground_points},
           {"skipped", skipped},
           {"first_stamp", t.first_stamp},           {"last_stamp", t.last_stamp}};
 }
@@ -38,6 +39,9 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
   options.fixed_frame = a.fixed_frame;
   options.tf_tolerance = a.tf_tolerance;
   options.min_z = a.min_z, options.max_z = a.max_z;
+  options.filter_ground = a.filter_ground;
+  options.base_frame = a.base_frame;
+  options.ground = a.ground;
   int64_t samples = 0;
   auto sink = [&](const bags::PlacedScan& s) -> Status {
     const double max_range = services::CombinedMaxRange(s.max_range, a.max_range);
@@ -47,7 +51,7 @@ Status BuildFromBags(const BuildMapArgs& a, perception::WorldModel* map, nlohman
       CAIRN_RETURN_IF_ERROR(services::ValidateSample(sonar, map->resolution()));
       return services::TryApplySample(sonar, map);
     }
-    return map->InsertPointCloud(s.p_W, s.p_WS_W, max_range, !a.plain);
+    return map->InsertPointCloud(s.p_W, s.p_WS_W, max_range, !a.plain, nullptr, s.ground);  // the map's model
   };
   auto report = bags::ReadBags(a.inputs, options, sink);
   if (!a.quiet && samples >= 100) std::fprintf(stderr, "\n");

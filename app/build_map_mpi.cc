@@ -485,7 +485,7 @@ int Build(const BuildMapArgs& a, int rank, int ranks) {
 
   // Compute this rank's updates (and the log records the one-process build would skip).
   t = Clock::now();
-  perception::WorldModel local(a.resolution);
+  perception::WorldModel local(a.resolution, a.sensor_model);
   std::vector<Computed> mine;
   int64_t first_error = INT64_MAX;
   std::string error;

@@ -95,6 +95,18 @@ int main(int argc, char** argv) {
                  "octomap_server's latch: map topics transient local (true) or volatile (false)");
   app.add_option("--ros2-filter-speckles", ros2_options.filter_speckles,
                  "octomap_server's filter_speckles: lone occupied voxels left out of /projected_map and the markers");
+  app.add_option("--ros2-prob-hit", ros2_options.sensor_model.prob_hit, "octomap_server's sensor_model/hit");
+  app.add_option("--ros2-prob-miss", ros2_options.sensor_model.prob_miss, "octomap_server's sensor_model/miss");
+  app.add_option("--ros2-clamp-min", ros2_options.sensor_model.clamp_min, "octomap_server's sensor_model/min");
+  app.add_option("--ros2-clamp-max", ros2_options.sensor_model.clamp_max, "octomap_server's sensor_model/max");
+  app.add_option("--ros2-filter-ground", ros2_options.filter_ground,
+                 "octomap_server's filter_ground_plane: PCL's plane segmentation finds each cloud's ground in the base "
+                 "frame; ground points only clear the rays to them");
+  app.add_option("--ros2-base-frame", ros2_options.base_frame, "octomap_server's base_frame_id");
+  app.add_option("--ros2-ground-distance", ros2_options.ground.distance, "octomap_server's ground_filter/distance [m]");
+  app.add_option("--ros2-ground-angle", ros2_options.ground.angle, "octomap_server's ground_filter/angle [rad]");
+  app.add_option("--ros2-ground-plane-distance", ros2_options.ground.plane_distance,
+                 "octomap_server's ground_filter/plane_distance [m]");
   std::string ros2_params, ros2_node;
   app.add_option("--ros2-params", ros2_params,
                  "octomap_server's ROS 2 parameter file (YAML): its parameters over the defaults, the --ros2-* "
@@ -148,6 +160,17 @@ int main(int argc, char** argv) {
     keep("--ros2-occupancy-max-z", &O::occupancy_max_z);
     keep("--ros2-latch", &O::latch);
     keep("--ros2-filter-speckles", &O::filter_speckles);
+    keep("--ros2-filter-ground", &O::filter_ground);
+    keep("--ros2-base-frame", &O::base_frame);
+    // Members of members, one by one (a flag names one field of the model or of the filter).
+    if (app.get_option("--ros2-prob-hit")->count()) ros2_options.sensor_model.prob_hit = flags.sensor_model.prob_hit;
+    if (app.get_option("--ros2-prob-miss")->count()) ros2_options.sensor_model.prob_miss = flags.sensor_model.prob_miss;
+    if (app.get_option("--ros2-clamp-min")->count()) ros2_options.sensor_model.clamp_min = flags.sensor_model.clamp_min;
+    if (app.get_option("--ros2-clamp-max")->count()) ros2_options.sensor_model.clamp_max = flags.sensor_model.clamp_max;
+    if (app.get_option("--ros2-ground-distance")->count()) ros2_options.ground.distance = flags.ground.distance;
+    if (app.get_option("--ros2-ground-angle")->count()) ros2_options.ground.angle = flags.ground.angle;
+    if (app.get_option("--ros2-ground-plane-distance")->count())
+      ros2_options.ground.plane_distance = flags.ground.plane_distance;
     if (file->resolution && !app.get_option("--map-resolution")->count()) map_options.resolution = *file->resolution;
     for (const auto& note : file->notes) spdlog::info("{}: {}", ros2_params, note);
   }

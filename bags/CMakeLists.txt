@@ -18,6 +18,6 @@ cairn_module(cairn_bags
   ALIAS bags
   SOURCES src/ros1_bag.cc src/isolated_reader.cc src/placement.cc src/mcap_reader.cc src/mcap_bag.cc src/ros2_messages.cc src/ros2_files.cc src/db3_reader.cc src/bag_directory.cc src/tf_buffer.cc
   SRC_INCLUDE src
-  PUBLIC cairn_bags_messages
+  PUBLIC cairn_bags_messages cairn_perception_sensors
   PRIVATE Threads::Threads ${ROSBAG_STORAGE} ${ROSCPP_SERIALIZATION} ${ROSTIME} ${ROS_CPP_COMMON} ${CONSOLE_BRIDGE} ${TF2} ${LZ4} ${ZSTD} z fastcdr sqlite3 yaml-cpp
   SYSTEM_INCLUDES ${CAIRN_ROS1_INCLUDES})

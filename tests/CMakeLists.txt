@@ -105,7 +105,7 @@ target_link_libraries(arm_world_test PRIVATE fcl)
 target_link_libraries(kdl_agreement_test PRIVATE PkgConfig::KDL)
 
 set(CAIRN_TEST_LIBS cairn::perception)
-cairn_tests(perception ultrasonic_ring arc_length_filter motion_energy world_model point_cloud_filters map_footprints
+cairn_tests(perception ultrasonic_ring arc_length_filter motion_energy world_model point_cloud_filters ground_filter map_footprints
             bounded_file stereo bt_writer ray_keys map_display)
 target_link_libraries(stereo_test PRIVATE cairn::render)
 # The .bt stream is checked against OctoMap's own writer.

@@ -65,7 +65,7 @@ class Reader {
 void WriteTopic(Writer& w, const std::string& name, const TopicReport& t) {
   w.Str(name), w.Str(t.type);
   for (int64_t v : {t.messages, t.used, t.points, t.nonfinite_points, t.no_return_beams, t.invalid_beams,
-                    t.z_filtered_points})
+                    t.z_filtered_points, t.ground_points})
     w.I64(v);
   w.U64(t.skipped.size());
   for (const auto& [why, n] : t.skipped) w.Str(why), w.I64(n);
@@ -78,7 +78,7 @@ bool ReadTopic(Reader& r, BagReport* report) {
   uint64_t skipped;
   if (!r.Str(&name) || !r.Str(&t.type)) return false;
   for (int64_t* v : {&t.messages, &t.used, &t.points, &t.nonfinite_points, &t.no_return_beams, &t.invalid_beams,
-                     &t.z_filtered_points})
+                     &t.z_filtered_points, &t.ground_points})
     if (!r.I64(v)) return false;
   if (!r.Count(&skipped)) return false;
   for (uint64_t i = 0; i < skipped; ++i) {
@@ -125,6 +125,7 @@ void WriteScan(Writer& w, const PlacedScan& s) {
   w.F64(s.max_range);
   w.U64(s.p_W.size());
   w.Raw(s.p_W.data(), s.p_W.size() * sizeof(Eigen::Vector3d));
+  w.U64(s.ground);
   w.U64(s.cone ? 1 : 0);
   if (s.cone) {
     for (int i = 0; i < 3; ++i) w.F64(s.cone->axis_W[i]);
@@ -140,7 +141,9 @@ bool ReadScan(Reader& r, PlacedScan* s) {
   if (!r.F64(&s->max_range) || !r.Count(&n)) return false;
   s->p_W.resize(n);
   if (!r.Raw(s->p_W.data(), n * sizeof(Eigen::Vector3d))) return false;
-  uint64_t has_cone, no_detection;
+  uint64_t ground, has_cone, no_detection;
+  if (!r.U64(&ground) || ground > n) return false;
+  s->ground = static_cast<size_t>(ground);
   if (!r.U64(&has_cone) || has_cone > 1) return false;
   s->cone.reset();
   if (has_cone == 0) return true;

@@ -88,8 +88,46 @@ std::string CheckOptions(const BagOptions& o) {
   if (std::isnan(o.min_z) || std::isnan(o.max_z) || !(o.min_z < o.max_z))
     return "--pointcloud-min-z must be below --pointcloud-max-z, got " + geometry::FullPrecision(o.min_z) + " and " +
            geometry::FullPrecision(o.max_z);
+  if (o.filter_ground) {
+    if (o.base_frame.empty()) return "filter_ground_plane needs a base frame (base_frame_id), got an empty one";
+    if (Status g = perception::ValidateGroundFilter(o.ground); !g.ok()) return g.message();
+  }
   return "";
 }
+
+namespace {
+
+// octomap_server's filter_ground_plane path (OctomapServer::insertCloudCallback): the cloud in the
+// base frame B, the z band there, then ground and obstacles apart; obstacles first in p_W, the
+// ground after them. Returns why the cloud is skipped ("": placed).
+std::string SplitGround(const tf2::BufferCore& tf, const std::string& W, const BagOptions& options,
+                        const ros::Time& stamp, const Eigen::Isometry3d& X_WS, const std::vector<Eigen::Vector3d>& p_S,
+                   TopicReport* r, PlacedScan* placed) {
+  auto X_WB = Lookup(tf, W, options.base_frame, stamp, options.tf_tolerance);
+  if (!X_WB) return "ground filter: " + X_WB.message();
+  const Eigen::Isometry3d X_BS = X_WB->inverse() * X_WS;
+  std::vector<Eigen::Vector3d> p_B, p_W;
+  p_B.reserve(p_S.size()), p_W.reserve(p_S.size());
+  for (const auto& p : p_S) {
+    const Eigen::Vector3d q = X_BS * p;
+    if (q.z() >= options.min_z && q.z() <= options.max_z) {
+      p_B.push_back(q);
+      p_W.push_back(X_WS * p);
+    } else {
+      ++r->z_filtered_points;
+    }
+  }
+  auto ground = perception::GroundPoints(p_B, options.ground);
+  if (!ground) return "ground filter: " + ground.message();
+  for (int pass = 0; pass < 2; ++pass)  // obstacles, then the ground
+    for (size_t i = 0; i < p_W.size(); ++i)
+      if ((*ground)[i] == (pass == 1)) placed->p_W.push_back(p_W[i]);
+  placed->ground = static_cast<size_t>(std::count(ground->begin(), ground->end(), true));
+  r->ground_points += static_cast<int64_t>(placed->ground);
+  return "";
+}
+
+}  // namespace
 
 Status Place(const tf2::BufferCore& tf, const std::string& W, const BagOptions& options, const std::string& topic,
              const std::string& S, const ros::Time& stamp, const std::vector<Eigen::Vector3d>& p_S,
@@ -105,12 +143,20 @@ Status Place(const tf2::BufferCore& tf, const std::string& W, const BagOptions& 
   placed.p_WS_W = X_WS->translation();
   placed.max_range = max_range;
   placed.p_W.reserve(p_S.size());
-  for (const auto& p : p_S) {
-    const Eigen::Vector3d p_W = *X_WS * p;
-    if (p_W.z() >= options.min_z && p_W.z() <= options.max_z)
-      placed.p_W.push_back(p_W);
-    else
-      ++r->z_filtered_points;
+  // Only a PointCloud2 has no range of its own (a LaserScan's range_max > 0; a Range is a cone).
+  if (options.filter_ground && !cone && max_range <= 0) {
+    if (std::string why = SplitGround(tf, W, options, stamp, *X_WS, p_S, r, &placed); !why.empty()) {
+      ++r->skipped[why];
+      return Status();
+    }
+  } else {
+    for (const auto& p : p_S) {
+      const Eigen::Vector3d p_W = *X_WS * p;
+      if (p_W.z() >= options.min_z && p_W.z() <= options.max_z)
+        placed.p_W.push_back(p_W);
+      else
+        ++r->z_filtered_points;
+    }
   }
   if (cone) {
     placed.max_range = cone->max_range;

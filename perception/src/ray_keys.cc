@@ -281,8 +281,9 @@ std::vector<uint64_t> Unite(std::vector<uint64_t>* a, std::vector<uint64_t>* b) 
 
 void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
                          const octomap::point3d& origin, double maxrange, std::vector<uint64_t>* free_out,
-                         std::vector<uint64_t>* occupied_out, FreeKeySet free_kind) {
+                         std::vector<uint64_t>* occupied_out, FreeKeySet free_kind, size_t ground) {
   const size_t n = points.size();
+  const size_t ends = n - std::min(ground, n);  // points [ends, n) are ground: no endpoint
   const unsigned threads = n > 2000 ? 2 : 1;
   // Blocks of points dealt alternately to the threads: clouds are often ordered by angle or
   // range, so a contiguous half can hold most of the ray length (scan.dat's first half does).
@@ -346,7 +347,7 @@ void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::V
         }
       }
       octomap::OcTreeKey key;
-      if (ray.within && tree.coordToKeyChecked(P(points[i]), key)) occupied_set.Insert(PackKey(key));
+      if (ray.within && i < ends && tree.coordToKeyChecked(P(points[i]), key)) occupied_set.Insert(PackKey(key));
     });
     if (free_set) {
       free[t] = free_set->TakeSorted(MortonOfPackedKey);

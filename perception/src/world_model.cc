@@ -200,10 +200,13 @@ Status CheckPointCloud(const octomap::OcTree& t, const std::vector<Eigen::Vector
 
 Status WorldModel::ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points,
                                            const Eigen::Vector3d& origin, double max_range,
-                                           VoxelUpdate* update, const SensorModel* model) const {
+                                           VoxelUpdate* update, const SensorModel* model, size_t ground) const {
   CAIRN_RETURN_IF_ERROR(CheckPointCloud(*impl_->tree, points, origin, max_range, model));
+  if (ground > points.size())
+    return Error{std::to_string(ground) + " ground points in a cloud of " + std::to_string(points.size())};
   update->model = model ? *model : impl_->model;
-  detail::ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied);
+  detail::ComputeUpdateSorted(*impl_->tree, points, P(origin), max_range, &update->free, &update->occupied,
+                              detail::FreeKeySet::kAuto, ground);
   return Status();
 }
 
@@ -241,13 +244,14 @@ void WorldModel::ApplyUpdate(const VoxelUpdate& u) {
 
 Status WorldModel::InsertPointCloud(const std::vector<Eigen::Vector3d>& points,
                                     const Eigen::Vector3d& origin, double max_range, bool fast,
-                                    const SensorModel* model) {
+                                    const SensorModel* model, size_t ground) {
   if (fast) {
     VoxelUpdate u;
-    CAIRN_RETURN_IF_ERROR(ComputePointCloudUpdate(points, origin, max_range, &u, model));
+    CAIRN_RETURN_IF_ERROR(ComputePointCloudUpdate(points, origin, max_range, &u, model, ground));
     ApplyUpdate(u);
     return Status();
   }
+  if (ground > 0) return Error{"OctoMap's insertPointCloud (--plain) has no ground points; Cairn's insertion has"};
   auto& t = *impl_->tree;
   CAIRN_RETURN_IF_ERROR(CheckPointCloud(t, points, origin, max_range, model));
   if (model) Apply(t, *model);

@@ -115,5 +115,37 @@ TEST(ComputeUpdateSorted, BitmapAndHashSetsGiveOctomapsKeySets) {
   }
 }
 
+// octomap_server's insertScan with filter_ground_plane, written with OctoMap's computeRayKeys:
+// every ray (cut at max_range) is free, only the obstacles' endpoints within range are occupied,
+// occupied wins. The ground points are the cloud's last third.
+TEST(ComputeUpdateSorted, GroundPointsClearTheirRaysAndAreNotOccupied) {
+  std::vector<Eigen::Vector3d> cloud;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 3.0);
+  for (int i = 0; i < 3000; ++i) cloud.push_back({n(rng), n(rng), 0.3 * n(rng)});
+  const size_t ground = 1000, ends = cloud.size() - ground;
+  for (double max_range : {-1.0, 4.0}) {
+    octomap::OcTree tree(0.1);
+    const octomap::point3d origin(0.02f, -0.03f, 0.4f);
+    octomap::KeySet free_cells, occupied_cells;
+    octomap::KeyRay ray;
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      const octomap::point3d p = P(cloud[i]);
+      const bool within = max_range < 0 || (p - origin).norm() <= max_range;
+      const octomap::point3d end = within ? p : origin + (p - origin).normalized() * float(max_range);
+      if (tree.computeRayKeys(origin, end, ray)) free_cells.insert(ray.begin(), ray.end());
+      octomap::OcTreeKey k;
+      if (i < ends && within && tree.coordToKeyChecked(p, k)) occupied_cells.insert(k);
+    }
+    for (const auto& k : occupied_cells) free_cells.erase(k);
+    for (FreeKeySet kind : {FreeKeySet::kDense, FreeKeySet::kHashed}) {
+      std::vector<uint64_t> got_free, got_occupied;
+      ComputeUpdateSorted(tree, cloud, origin, max_range, &got_free, &got_occupied, kind, ground);
+      EXPECT_EQ(got_free, SortedCodes(free_cells)) << "max_range " << max_range << " kind " << int(kind);
+      EXPECT_EQ(got_occupied, SortedCodes(occupied_cells)) << "max_range " << max_range << " kind " << int(kind);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cairn::perception::detail

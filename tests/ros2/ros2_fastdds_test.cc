@@ -219,7 +219,8 @@ TEST_F(Ros2FastDds, EveryMapTopicDescribesTheMapOfBuildMap) {
   StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-params", Path("octomap_server.yaml")});
   Publish(scenario, /*best_effort=*/true, {{"/points", "/cloud_in"}});
   const MapTopics got = Receive(last);
-  const std::string expected = BtData(BuildMap("scans.bag"));
+  // The file's clamping, octomap_server's defaults, as given (not OctoMap's 0.1192 / 0.971).
+  const std::string expected = BtData(BuildMap("scans.bag", "--clamp-min 0.12 --clamp-max 0.97"));
   ASSERT_GT(expected.size(), 1000u);
   EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the map over ROS 2 differs from build-map of the bag";
   EXPECT_EQ(got.binary.header().frame_id(), "map");
@@ -316,6 +317,59 @@ TEST_F(Ros2FastDds, EveryMapTopicDescribesTheMapOfBuildMap) {
   EXPECT_EQ(counts.no_transform, 1);
   EXPECT_EQ(counts.rejected, 0);
   EXPECT_GE(counts.maps_published, 1);
+}
+
+// octomap_server's ground filter and another sensor model through its parameter file: the robot's
+// floor is found in base_link by PCL's plane segmentation and only cleared. The map equals
+// `cairn build-map --filter-ground` of the bag with the same model, and so does the rebuild of
+// cairnd's own log (each cloud's ground and model are logged with it); without the filter the
+// floor is occupied.
+TEST_F(Ros2FastDds, TheGroundFilterAndSensorModelGiveTheMapOfBuildMap) {
+  const json scenario = json::parse(Slurp(Path("scans.json")));
+  std::pair<int32_t, uint32_t> last{0, 0};
+  for (const auto& m : scenario)
+    if (m["topic"] == "/points") last = {m["message"]["header"]["stamp"]["sec"], m["message"]["header"]["stamp"]["nanosec"]};
+  std::ofstream(Path("ground.yaml")) << "octomap_server:\n  ros__parameters:\n    resolution: 0.1\n"
+                                        "    base_frame_id: base_link\n    filter_ground_plane: true\n"
+                                        "    ground_filter:\n      distance: 0.04\n      angle: 0.15\n"
+                                        "      plane_distance: 0.07\n"
+                                        "    sensor_model: {hit: 0.8, miss: 0.35, min: 0.15, max: 0.95}\n";
+  const std::string data = Path("ground_data");
+  fs::remove_all(data);
+  StartCairnd({"--ros2-params", Path("ground.yaml"), "--data-dir", data});
+  Publish(scenario, /*best_effort=*/false, {{"/points", "/cloud_in"}});
+  const MapTopics got = Receive(last);
+  const std::string flags = "--filter-ground --base-frame base_link --prob-hit 0.8 --prob-miss 0.35 --clamp-min 0.15 --clamp-max 0.95";
+  const std::string expected = BtData(BuildMap("scans.bag", flags));
+  ASSERT_GT(expected.size(), 1000u);
+  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the ground-filtered map over ROS 2 differs from build-map of the bag";
+
+  // The build's report counts the ground; the floor (z = -0.04 in map, the room's lowest voxel
+  // layer) is occupied without the filter and not with it.
+  const ShellRun report = Shell(std::string(CAIRN_PATH) + " build-map " + Path("scans.bag") + " --out " +
+                                Path("ground.bt") + " --quiet " + flags);
+  ASSERT_EQ(report.code, 0) << report.out;
+  const json r = json::parse(report.out.substr(report.out.find('{')));
+  const int64_t ground = r["topics"]["/points"]["ground_points"];
+  EXPECT_GT(ground, 10000) << "of " << r["topics"]["/points"]["points"];
+  auto floor_occupied = [](const std::string& bt_data) {
+    octomap::OcTree tree(0.1);
+    std::istringstream in(bt_data);
+    EXPECT_TRUE(tree.readBinaryData(in));
+    int n = 0;
+    for (auto it = tree.begin_leafs(); it != tree.end_leafs(); ++it)
+      if (tree.isNodeOccupied(*it) && it.getZ() < 0.0) ++n;
+    return n;
+  };
+  EXPECT_GT(floor_occupied(BtData(BuildMap("scans.bag"))), 1000);
+  EXPECT_LT(floor_occupied(expected), 50);
+
+  // cairnd's log rebuilt offline: the same map (no flag: the records carry ground and model).
+  ASSERT_EQ(cairnd_.Stop(SIGTERM, 20s), 0) << cairnd_.output();
+  const ShellRun rebuild = Shell(std::string(CAIRN_PATH) + " build-map " + data + "/sensors.cairnlog --out " +
+                                 Path("ground_log.bt") + " --quiet");
+  ASSERT_EQ(rebuild.code, 0) << rebuild.out;
+  EXPECT_TRUE(BtData(Slurp(Path("ground_log.bt"))) == expected) << "the log's rebuild differs";
 }
 
 // ranges.bag's sonar readings on a Range topic (reliable writers): +inf clears the cone, 2.0 m is

@@ -20,8 +20,8 @@ octomap_server:
     frame_id: odom
     sensor_model:
       max_range: 5.0
-      hit: 0.7
-      miss: 0.4
+      hit: 0.8
+      miss: 0.35
       min: 0.12
       max: 0.97
     pointcloud_min_z: -0.5
@@ -30,9 +30,11 @@ octomap_server:
     occupancy_max_z: 1.8
     latch: false
     filter_speckles: true
-    filter_ground_plane: false
-    ground_filter.distance: 0.04
-    base_frame_id: base_footprint
+    filter_ground_plane: true
+    ground_filter.distance: 0.03
+    ground_filter.angle: 0.2
+    ground_filter.plane_distance: 0.1
+    base_frame_id: base_link
 )");
   ASSERT_TRUE(p) << p.message();
   EXPECT_DOUBLE_EQ(*p->resolution, 0.05);
@@ -44,17 +46,24 @@ octomap_server:
   EXPECT_DOUBLE_EQ(p->bridge.occupancy_max_z, 1.8);
   EXPECT_FALSE(p->bridge.latch);
   EXPECT_TRUE(p->bridge.filter_speckles);
-  // octomap_server's rounded clamping defaults are said to be taken as OctoMap's.
-  int said = 0;
-  for (const auto& n : p->notes) said += n.find("taken as") != std::string::npos;
-  EXPECT_EQ(said, 2);
+  // The sensor model as given (octomap_server's 0.12 is 0.12, not OctoMap's 0.1192).
+  EXPECT_EQ(p->bridge.sensor_model, (perception::SensorModel{0.8, 0.35, 0.12, 0.97}));
+  EXPECT_TRUE(p->bridge.filter_ground);
+  EXPECT_EQ(p->bridge.base_frame, "base_link");
+  EXPECT_DOUBLE_EQ(p->bridge.ground.distance, 0.03);
+  EXPECT_DOUBLE_EQ(p->bridge.ground.angle, 0.2);
+  EXPECT_DOUBLE_EQ(p->bridge.ground.plane_distance, 0.1);
+  EXPECT_TRUE(p->notes.empty()) << p->notes.front();
   EXPECT_EQ(p->bridge.clouds, std::vector<std::string>{"/cloud_in"});  // not a parameter: kept
 }
 
 TEST(OctomapServerParams, WhatCairndDoesNotDoIsRefusedWithTheReason) {
   const std::pair<const char*, const char*> refused[] = {
-      {"filter_ground_plane: true", "ground plane"},
-      {"sensor_model:\n      hit: 0.65", "sensor model"},
+      {"sensor_model:\n      hit: 0.45", "prob_miss < 0.5 < prob_hit"},
+      {"sensor_model:\n      min: 0.9\n      max: 0.8", "clamp_min must be below clamp_max"},
+      {"filter_ground_plane: yes please", "true or false"},
+      {"filter_ground_plane: true\n    ground_filter.angle: 2", "ground_filter.angle"},
+      {"filter_ground_plane: true\n    base_frame_id: ''", "base_frame_id"},
       {"publish_free_space: true", "free_cells"},
       {"max_depth: 14", "full depth"},
       {"resolution: -1", "> 0"},

@@ -137,9 +137,10 @@ class Ros2Bridge : public ::testing::Test {
     ASSERT_TRUE(cairnd_.Start(args, 15s)) << cairnd_.output();
   }
   ShellRun Client(const std::string& args) { return Shell(std::string(CYCLONE_CLIENT) + " " + args); }
-  // `cairn build-map BAG`'s .bt.
-  static std::string BuildMap(const std::string& bag) {
-    const ShellRun run = Shell(std::string(CAIRN_PATH) + " build-map " + Path(bag) + " --out " + Path(bag + ".bt") + " --quiet");
+  // `cairn build-map BAG [ARGS]`'s .bt.
+  static std::string BuildMap(const std::string& bag, const std::string& args = "") {
+    const ShellRun run =
+        Shell(std::string(CAIRN_PATH) + " build-map " + Path(bag) + " --out " + Path(bag + ".bt") + " --quiet " + args);
     EXPECT_EQ(run.code, 0) << run.out;
     return Slurp(Path(bag + ".bt"));
   }

@@ -78,6 +78,44 @@ TEST(SensorLog, CraterRecordsKeepTheirVersionAndOldRecordsStillRead) {
   EXPECT_EQ(legacy->craters.craters, s.craters.craters);
 }
 
+// A cloud's ground points and sensor model (octomap_server's filter_ground_plane and
+// sensor_model.*) go into its record and come back; a plain cloud's record carries neither and is
+// as long as before they existed. Replaying the record gives the map the live cloud gave.
+TEST(SensorLog, ACloudsGroundAndSensorModelAreLoggedWithIt) {
+  SensorSample plain = Stream(1, 3)[0];
+  ASSERT_EQ(plain.kind, SampleKind::kCloud);
+  const size_t plain_bytes = EncodeRecord(plain).size();
+  EXPECT_EQ(plain_bytes, 12 + 1 + 8 + 8 + 24 + 8 + 4 + 12 * plain.cloud.points.size());
+  SensorSample s = plain;
+  s.cloud.ground = 60;
+  s.cloud.model = perception::SensorModel{0.8, 0.35, 0.15, 0.95};
+  const std::string record = EncodeRecord(s);
+  EXPECT_EQ(record.size(), plain_bytes + 4 + 32);
+  auto back = DecodeRecord(record);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->cloud.ground, 60u);
+  ASSERT_TRUE(back->cloud.model);
+  EXPECT_EQ(*back->cloud.model, *s.cloud.model);
+  EXPECT_FALSE(DecodeRecord(EncodeRecord(plain))->cloud.model);
+  // The record's update is the cloud's: the last 60 points only cleared, with its model.
+  perception::WorldModel live(0.1), replayed(0.1);
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto& p : s.cloud.points) pts.push_back(p.cast<double>());
+  ASSERT_TRUE(live.InsertPointCloud(pts, s.cloud.origin, -1, true, &*s.cloud.model, 60).ok());
+  ApplySample(*back, &replayed);
+  EXPECT_EQ(replayed.Stats().occupied_leaves, live.Stats().occupied_leaves);
+  EXPECT_EQ(replayed.Stats().nodes, live.Stats().nodes);
+  perception::WorldModel unfiltered(0.1);
+  ApplySample(plain, &unfiltered);
+  EXPECT_LT(replayed.Stats().occupied_leaves, unfiltered.Stats().occupied_leaves);
+  // More ground points than points, or an unusable model, is refused before the log.
+  s.cloud.ground = static_cast<uint32_t>(s.cloud.points.size() + 1);
+  EXPECT_NE(ValidateSample(s).message().find("ground points"), std::string::npos);
+  s.cloud.ground = 0;
+  s.cloud.model->prob_hit = 0.4;
+  EXPECT_NE(ValidateSample(s).message().find("prob_hit"), std::string::npos);
+}
+
 TEST(SensorLog, RoundTripAndTornTail) {
   const std::string dir = FreshDir("log");
   const std::string path = dir + "/s.cairnlog";

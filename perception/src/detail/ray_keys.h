@@ -119,10 +119,11 @@ enum class FreeKeySet { kAuto, kDense, kHashed, kDenseClipped };
 
 /// The key sets of OctoMap's computeUpdate (non-discretised) as sorted Morton codes: rays to every
 /// endpoint are free, endpoints occupied, occupied wins (the two are disjoint). Two threads.
+/// The last `ground` points only clear their rays (octomap_server's ground points: no endpoint).
 void ComputeUpdateSorted(const octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points_W,
                          const octomap::point3d& origin_W, double max_range,
                          std::vector<uint64_t>* free_out, std::vector<uint64_t>* occupied_out,
-                         FreeKeySet free_set = FreeKeySet::kAuto);
+                         FreeKeySet free_set = FreeKeySet::kAuto, size_t ground = 0);
 
 /// OctoMap's updateNode(key, hit, lazy_eval = false) for every code of two sorted, disjoint
 /// sets, in one pass in Morton order: a subtree is pruned (or its inner values refreshed) as soon

@@ -49,6 +49,11 @@ std::string CheckRos2BridgeOptions(const Ros2BridgeOptions& o) {
   if (std::isnan(o.occupancy_min_z) || std::isnan(o.occupancy_max_z) || !(o.occupancy_min_z < o.occupancy_max_z))
     return "occupancy_min_z must be below occupancy_max_z, got " + geometry::FullPrecision(o.occupancy_min_z) +
            " and " + geometry::FullPrecision(o.occupancy_max_z);
+  if (Status m = perception::ValidateSensorModel(o.sensor_model); !m.ok()) return "sensor_model: " + m.message();
+  if (o.filter_ground) {
+    if (o.base_frame.empty()) return "filter_ground_plane needs base_frame_id, got an empty one";
+    if (Status g = perception::ValidateGroundFilter(o.ground); !g.ok()) return g.message();
+  }
   return "";
 }
 
@@ -139,6 +144,7 @@ dds::DataWriterQos MapWriterQos(bool latch) {
 
 struct Ros2Bridge::Impl : dds::DataReaderListener {
   Ros2BridgeOptions o;
+  std::optional<perception::SensorModel> model;  // the clouds' model when it is not OctoMap's
   MapService* map = nullptr;
   bags::TfBuffer tf{120};
   bags::BagOptions placement;
@@ -425,7 +431,7 @@ struct Ros2Bridge::Impl : dds::DataReaderListener {
         Report();
         continue;
       }
-      auto accepted = map->Accept(SampleFromPlaced(*placed, o.max_range));
+      auto accepted = map->Accept(SampleFromPlaced(*placed, o.max_range, this->model));
       if (!accepted) spdlog::warn("{}: a sample refused: {}", c.topic, accepted.message());
       hold.lock();
       if (accepted) {
@@ -496,6 +502,10 @@ Result<std::unique_ptr<Ros2Bridge>> Ros2Bridge::Start(const Ros2BridgeOptions& o
   impl->o = options;
   impl->map = map;
   impl->placement.min_z = options.min_z, impl->placement.max_z = options.max_z;
+  if (options.sensor_model != perception::SensorModel{}) impl->model = options.sensor_model;
+  impl->placement.filter_ground = options.filter_ground;
+  impl->placement.base_frame = options.base_frame;
+  impl->placement.ground = options.ground;
   CAIRN_RETURN_IF_ERROR(impl->Create(dds));
   return std::unique_ptr<Ros2Bridge>(new Ros2Bridge(std::move(impl)));
 }

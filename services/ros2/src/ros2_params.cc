@@ -85,10 +85,6 @@ struct Reader {
   }
 };
 
-constexpr const char* kSensorModelWhy =
-    "cairnd's map, its log and its offline rebuilds use OctoMap's sensor model (hit 0.7, miss 0.4, clamping "
-    "0.1192 / 0.971)";
-
 Status Apply(const Reader& r, const std::string& name) {
   auto& b = r.out->bridge;
   const auto number = [&](double* into) -> Status {
@@ -121,26 +117,25 @@ Status Apply(const Reader& r, const std::string& name) {
     b.latch = *v;
     return Status();
   }
-  // OctoMap's sensor model; octomap_server's own defaults (min 0.12, max 0.97) are OctoMap's
-  // clamping rounded, and are taken as OctoMap's (said at start).
-  if (name == "sensor_model.hit") return r.OnlyNumber(name, 0.7, 1e-9, kSensorModelWhy);
-  if (name == "sensor_model.miss") return r.OnlyNumber(name, 0.4, 1e-9, kSensorModelWhy);
-  if (name == "sensor_model.min" || name == "sensor_model.max") {
-    const double octomap = name == "sensor_model.min" ? 0.1192 : 0.971;
-    const double rounded = name == "sensor_model.min" ? 0.12 : 0.97;
-    auto v = r.Number(name);
+  if (name == "sensor_model.hit") return number(&b.sensor_model.prob_hit);
+  if (name == "sensor_model.miss") return number(&b.sensor_model.prob_miss);
+  if (name == "sensor_model.min") return number(&b.sensor_model.clamp_min);
+  if (name == "sensor_model.max") return number(&b.sensor_model.clamp_max);
+  if (name == "filter_ground_plane") {
+    auto v = r.Bool(name);
     if (!v) return Error{v.message()};
-    if (std::abs(*v - octomap) < 1e-9) return Status();
-    if (std::abs(*v - rounded) < 1e-9) {
-      r.out->notes.push_back(name + " " + (name == "sensor_model.min" ? "0.12" : "0.97") +
-                             " (octomap_server's default) is taken as OctoMap's " +
-                             (name == "sensor_model.min" ? "0.1192" : "0.971"));
-      return Status();
-    }
-    return r.OnlyNumber(name, octomap, 0, kSensorModelWhy);
+    b.filter_ground = *v;
+    return Status();
   }
-  if (name == "filter_ground_plane")
-    return r.Only(name, false, "cairnd does not segment the ground plane out of clouds (use pointcloud_min_z)");
+  if (name == "base_frame_id") {
+    auto v = r.Text(name);
+    if (!v) return Error{v.message()};
+    b.base_frame = *v;
+    return Status();
+  }
+  if (name == "ground_filter.distance") return number(&b.ground.distance);
+  if (name == "ground_filter.angle") return number(&b.ground.angle);
+  if (name == "ground_filter.plane_distance") return number(&b.ground.plane_distance);
   if (name == "filter_speckles") {
     auto v = r.Bool(name);
     if (!v) return Error{v.message()};
@@ -155,15 +150,14 @@ Status Apply(const Reader& r, const std::string& name) {
   if (name == "colored_map") return r.Only(name, false, "cairnd's maps carry no colour");
   if (name == "max_depth") return r.OnlyNumber(name, 16, 0, "cairnd publishes the tree at full depth (16)");
   if (name == "color_factor") return r.OnlyNumber(name, 0.8, 1e-9, "the height colours use octomap_server's 0.8");
-  // Only with filter_ground_plane (refused above unless false) or colours cairnd does not use.
-  static const char* const kInert[] = {"base_frame_id",     "ground_filter.distance", "ground_filter.angle",
-                                       "ground_filter.plane_distance", "color.r", "color.g", "color.b", "color.a",
+  // Colours cairnd does not use, and ROS 2's clock.
+  static const char* const kInert[] = {"color.r", "color.g", "color.b", "color.a",
                                        "color_free.r", "color_free.g", "color_free.b", "color_free.a",
                                        "use_sim_time"};
   for (const char* inert : kInert)
     if (name == inert) {
-      r.out->notes.push_back(name + " has no effect in cairnd (as in octomap_server without ground filtering and "
-                             "coloured maps; cairnd stamps maps with their data's time)");
+      r.out->notes.push_back(name + " has no effect in cairnd (as in octomap_server without coloured maps; cairnd "
+                             "stamps maps with their data's time)");
       return Status();
     }
   return Error{r.origin + ": unknown octomap_server parameter '" + name + "'"};

@@ -41,6 +41,10 @@ Status ValidateSample(const SensorSample& s, double resolution) {
       if (s.cloud.max_range > 0 && s.cloud.max_range < 1e-3)
         return Error{"cloud max_range " + geometry::FullPrecision(s.cloud.max_range) + " m is below 1 mm (0 or negative: unlimited)"};
       if (s.cloud.points.size() > 10000000) return Error{"cloud has more than 10 million points"};
+      if (s.cloud.ground > s.cloud.points.size())
+        return Error{"cloud has " + std::to_string(s.cloud.ground) + " ground points but " +
+                     std::to_string(s.cloud.points.size()) + " points"};
+      if (s.cloud.model) CAIRN_RETURN_IF_ERROR(perception::ValidateSensorModel(*s.cloud.model));
       // Each ray is walked up to its end point or max_range, one voxel per step (Amanatides-Woo).
       double voxels = 0;
       for (size_t i = 0; i < s.cloud.points.size(); ++i) {
@@ -116,7 +120,8 @@ double CombinedMaxRange(double sample, double option) {
   return sample > 0 ? std::min(sample, option) : option;
 }
 
-SensorSample SampleFromPlaced(const bags::PlacedScan& p, double max_range_option) {
+SensorSample SampleFromPlaced(const bags::PlacedScan& p, double max_range_option,
+                              const std::optional<perception::SensorModel>& model) {
   SensorSample s;
   s.t = p.stamp;
   const double max_range = CombinedMaxRange(p.max_range, max_range_option);
@@ -132,6 +137,8 @@ SensorSample SampleFromPlaced(const bags::PlacedScan& p, double max_range_option
   s.cloud.max_range = max_range;
   s.cloud.points.reserve(p.p_W.size());
   for (const auto& q : p.p_W) s.cloud.points.push_back(q.cast<float>());
+  s.cloud.ground = static_cast<uint32_t>(p.ground);
+  s.cloud.model = model;
   return s;
 }
 

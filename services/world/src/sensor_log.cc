@@ -66,6 +66,9 @@ struct In {
   }
 };
 
+// A cloud record's optional trailer: its ground count and sensor model (hit, miss, min, max).
+constexpr size_t kCloudTrailer = sizeof(uint32_t) + 4 * sizeof(double);
+
 std::string Payload(const SensorSample& s) {
   Out o;
   o.Put(static_cast<uint8_t>(s.kind));
@@ -77,6 +80,13 @@ std::string Payload(const SensorSample& s) {
       o.Put(s.cloud.max_range);
       o.Put(static_cast<uint32_t>(s.cloud.points.size()));
       for (const auto& p : s.cloud.points) o.Put(p.x()), o.Put(p.y()), o.Put(p.z());
+      // The ground and model trailer, only when either is set: a plain cloud's record is as it
+      // was before they existed, so older logs and newer ones read alike.
+      if (s.cloud.ground > 0 || s.cloud.model) {
+        const perception::SensorModel m = s.cloud.model.value_or(perception::SensorModel{});
+        o.Put(s.cloud.ground);
+        o.Put(m.prob_hit), o.Put(m.prob_miss), o.Put(m.clamp_min), o.Put(m.clamp_max);
+      }
       break;
     case SampleKind::kSonar:
       o.Vec(s.sonar.reading.origin_W);
@@ -125,6 +135,13 @@ std::optional<SensorSample> Decode(const char* p, size_t n) {
       for (auto& q : s.cloud.points) {
         const float x = in.Get<float>(), y = in.Get<float>(), z = in.Get<float>();
         q = Eigen::Vector3f(x, y, z);
+      }
+      if (in.ok && in.end - in.p == static_cast<std::ptrdiff_t>(kCloudTrailer)) {
+        s.cloud.ground = in.Get<uint32_t>();
+        perception::SensorModel m;
+        m.prob_hit = in.Get<double>(), m.prob_miss = in.Get<double>();
+        m.clamp_min = in.Get<double>(), m.clamp_max = in.Get<double>();
+        s.cloud.model = m;
       }
       break;
     }
@@ -217,7 +234,10 @@ std::optional<perception::VoxelUpdate> SampleUpdate(const SensorSample& s, const
       pts.reserve(s.cloud.points.size());
       for (const auto& p : s.cloud.points) pts.push_back(p.cast<double>());
       perception::VoxelUpdate u;
-      if (!map.ComputePointCloudUpdate(pts, s.cloud.origin, s.cloud.max_range, &u).ok()) return std::nullopt;
+      // A cloud without a model of its own was applied with OctoMap's, whatever the map's.
+      const perception::SensorModel model = s.cloud.model.value_or(perception::SensorModel{});
+      if (!map.ComputePointCloudUpdate(pts, s.cloud.origin, s.cloud.max_range, &u, &model, s.cloud.ground).ok())
+        return std::nullopt;
       return u;
     }
     case SampleKind::kSonar:

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cairn/common/result.h"
+#include "cairn/perception/ground_filter.h"
 
 namespace cairn::bags {
 
@@ -27,6 +28,14 @@ struct BagOptions {
   /// them) and counted. A Range cone is not filtered.
   double min_z = -std::numeric_limits<double>::infinity();
   double max_z = std::numeric_limits<double>::infinity();
+  /// octomap_server's filter_ground_plane: each PointCloud2 is taken into `base_frame` (its
+  /// base_frame_id) at its stamp, the z band above applies there instead of in W, and PCL's plane
+  /// segmentation (perception/ground_filter.h, `ground`) splits it into ground and obstacles.
+  /// Ground points only clear the rays to them. A cloud whose base frame cannot be looked up is
+  /// skipped with the reason (octomap_server drops it too). LaserScan and Range are not filtered.
+  bool filter_ground = false;
+  std::string base_frame = "base_footprint";
+  perception::GroundFilterOptions ground;
 };
 
 /// A sensor_msgs/Range reading in W (range.h): the cone of the ultrasonic model along its
@@ -44,6 +53,9 @@ struct PlacedScan {
   double stamp = 0;                   // header.stamp [s]
   Eigen::Vector3d p_WS_W = Eigen::Vector3d::Zero();  // the sensor frame's origin: where rays start
   std::vector<Eigen::Vector3d> p_W;   // the sample's points
+  /// The last `ground` points of p_W are ground (BagOptions::filter_ground): the rays to them are
+  /// free, they are not occupied.
+  size_t ground = 0;
   double max_range = -1;              // a LaserScan's range_max (no-return beams reach it, free); a Range's max_range
   std::optional<PlacedCone> cone;     // a Range reading (then p_W is empty)
 };
@@ -54,6 +66,7 @@ struct TopicReport {
   int64_t messages = 0, used = 0, points = 0;
   int64_t nonfinite_points = 0, no_return_beams = 0, invalid_beams = 0;  // Range: no-detection readings are no_return_beams
   int64_t z_filtered_points = 0;  // dropped by BagOptions::min_z / max_z
+  int64_t ground_points = 0;      // found ground by BagOptions::filter_ground (only cleared)
   std::map<std::string, int64_t> skipped;  // reason -> messages
   double first_stamp = 0, last_stamp = 0;  // of the used messages
 };

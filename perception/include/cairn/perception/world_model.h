@@ -19,6 +19,10 @@ namespace cairn::perception {
 struct SensorModel {
   double prob_hit = 0.7, prob_miss = 0.4;
   double clamp_min = 0.1192, clamp_max = 0.971;
+  bool operator==(const SensorModel& o) const {
+    return prob_hit == o.prob_hit && prob_miss == o.prob_miss && clamp_min == o.clamp_min && clamp_max == o.clamp_max;
+  }
+  bool operator!=(const SensorModel& o) const { return !(*this == o); }
 };
 Status ValidateSensorModel(const SensorModel& m);
 
@@ -95,16 +99,18 @@ class WorldModel {
   /// uses Cairn's insertion (two threads, sorted keys, lazy inner updates) with the same
   /// resulting occupancy; false calls OctoMap's own insertPointCloud.
   /// Invalid input (non-finite origin or points, > 50 million points) is refused with a message
-  /// and the map stays as it was.
+  /// and the map stays as it was. The last `ground` points are ground (octomap_server's
+  /// filter_ground_plane): the rays to them clear, they are not occupied (Cairn's insertion only;
+  /// OctoMap's insertPointCloud has no such points).
   Status InsertPointCloud(const std::vector<Eigen::Vector3d>& points_W,
                           const Eigen::Vector3d& origin_W, double max_range = -1,
-                          bool fast = true, const SensorModel* model = nullptr);
+                          bool fast = true, const SensorModel* model = nullptr, size_t ground = 0);
 
   /// InsertPointCloud's work in two halves: the update (validated as InsertPointCloud does; the
   /// map is not touched), then applying it. Insert = Apply(Compute), bit for bit.
   Status ComputePointCloudUpdate(const std::vector<Eigen::Vector3d>& points_W,
                                  const Eigen::Vector3d& origin_W, double max_range,
-                                 VoxelUpdate* update, const SensorModel* model = nullptr) const;
+                                 VoxelUpdate* update, const SensorModel* model = nullptr, size_t ground = 0) const;
   /// InsertPointCloud's refusals alone (cheap: no ray is cast).
   Status ValidatePointCloud(const std::vector<Eigen::Vector3d>& points_W,
                             const Eigen::Vector3d& origin_W, double max_range) const;

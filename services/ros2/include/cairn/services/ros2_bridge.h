@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "cairn/common/result.h"
+#include "cairn/perception/ground_filter.h"
+#include "cairn/perception/world_model.h"
 #include "cairn/services/dds_config.h"
 #include "cairn/services/map_service.h"
 
@@ -50,6 +52,16 @@ struct Ros2BridgeOptions {
   /// octomap_server's filter_speckles: lone occupied voxels left out of /projected_map and the
   /// markers (perception/map_display.h).
   bool filter_speckles = false;
+  /// octomap_server's sensor_model.{hit,miss,min,max}: the inverse sensor model of the clouds and
+  /// scans; OctoMap's by default (0.7, 0.4, 0.1192, 0.971; octomap_server's own defaults for min
+  /// and max are 0.12 and 0.97). Another model is written to the log with each sample.
+  perception::SensorModel sensor_model;
+  /// octomap_server's filter_ground_plane, base_frame_id and ground_filter.*: each PointCloud2 is
+  /// split into ground (only cleared) and obstacles in the base frame, where the z band then
+  /// applies (bags/bag.h, BagOptions::filter_ground: the same code as `cairn build-map`).
+  bool filter_ground = false;
+  std::string base_frame = "base_footprint";
+  perception::GroundFilterOptions ground;
   /// octomap_server's latch: the map topics keep their last message for late joiners (transient
   /// local); false: volatile.
   bool latch = true;

@@ -2,8 +2,9 @@
 // octomap_server's ROS 2 parameter file, read by `cairnd --ros2 --ros2-params FILE` (docs/ros.md,
 // the migration table): the YAML a launch file passes to octomap_server_node, nested or dotted
 // keys, under `<node>: ros__parameters:`. Every parameter octomap_server knows is either honoured
-// with its meaning (resolution, frame_id, sensor_model.max_range, pointcloud_{min,max}_z,
-// occupancy_{min,max}_z, latch, filter_speckles) or, where Cairn does something else, accepted only at the value
+// with its meaning (resolution, frame_id, sensor_model.*, pointcloud_{min,max}_z,
+// occupancy_{min,max}_z, latch, filter_speckles, filter_ground_plane, base_frame_id,
+// ground_filter.*) or, where Cairn does something else, accepted only at the value
 // that means what Cairn does and otherwise refused with the reason: nothing is ignored silently.
 #include <optional>
 #include <string>

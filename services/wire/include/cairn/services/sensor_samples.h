@@ -10,6 +10,7 @@
 #include "cairn/common/result.h"
 #include "cairn/geometry/polygon.h"
 #include "cairn/perception/range_sensor_models.h"
+#include "cairn/perception/world_model.h"
 
 namespace cairn::bags {
 struct PlacedScan;  // bags/bag.h
@@ -21,6 +22,12 @@ struct CloudSample {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   double max_range = -1;
   std::vector<Eigen::Vector3f> points;  // world frame (OctoMap keeps float precision)
+  /// The last `ground` points are ground (octomap_server's filter_ground_plane): the rays to them
+  /// clear, they are not occupied.
+  uint32_t ground = 0;
+  /// This cloud's inverse sensor model (octomap_server's sensor_model.{hit,miss,min,max}); none:
+  /// OctoMap's (0.7, 0.4, 0.1192, 0.971). Logged with the cloud, so a replay applies the same.
+  std::optional<perception::SensorModel> model;
 };
 
 struct SonarSample {
@@ -65,7 +72,9 @@ Status ValidateSample(const SensorSample& s, double resolution = 0.1);
 /// (max_range: its own within `max_range_option`, < 0 none), or a Range reading as an ultrasonic
 /// cone (its field of view and max_range, the model's 0.1 m range resolution). build-map, play and
 /// cairnd's ROS 2 bridge all use it, so their maps agree byte for byte.
-SensorSample SampleFromPlaced(const bags::PlacedScan& placed, double max_range_option);
+/// A cloud takes `model` (none: OctoMap's) and the placed sample's ground points.
+SensorSample SampleFromPlaced(const bags::PlacedScan& placed, double max_range_option,
+                              const std::optional<perception::SensorModel>& model = std::nullopt);
 /// The ray length limit of a placed sample: its own (`sample`: a LaserScan's range_max, a Range's
 /// max_range; <= 0: none) within `option` (--max-range; <= 0: none).
 double CombinedMaxRange(double sample, double option);
