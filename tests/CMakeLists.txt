@@ -226,6 +226,10 @@ cairn_script_test(Docs.ReadmeCommands readme_test.sh 600 heavy ${CAIRN_BINARIES}
 # The same for docs/ros.md's bags and cairnd --ros2 recipes.
 cairn_script_test(Docs.RosRecipes readme_test.sh 300 none ${CAIRN_BINARIES} docs/ros.md)
 cairn_script_test(Hosts.TwoShards shards_test.sh 300 none ${CAIRN_BINARIES})
+# ROS_LOCALHOST_ONLY / ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST on two test hosts: cairnd --ros2's
+# map reaches a ROS 2 node (Cyclone DDS) on its own host and not one on the other.
+cairn_script_test(Hosts.Ros2LocalhostOnly ros2_localhost_test.sh 300 none ${CAIRN_BINARIES}
+                  $<TARGET_FILE:cyclone_ros2_client>)
 foreach(case cut tbf tbf_short)  # mostly waiting (a 10 s cut, a 2 Mbit/s link): no lock
   cairn_script_test(Faults.${case} faults_test.sh 600 none ${CAIRN_BINARIES} ${case})
 endforeach()
