@@ -85,63 +85,44 @@ struct Reader {
   }
 };
 
+// Reads parameter `name` into `into` with `read` (Reader::Number, Text or Bool).
+template <typename T, typename Read>
+Status Into(const Reader& r, const std::string& name, Read read, T* into) {
+  auto v = (r.*read)(name);
+  if (!v) return Error{v.message()};
+  *into = *v;
+  return Status();
+}
+
 Status Apply(const Reader& r, const std::string& name) {
   auto& b = r.out->bridge;
-  const auto number = [&](double* into) -> Status {
-    auto v = r.Number(name);
-    if (!v) return Error{v.message()};
-    *into = *v;
-    return Status();
-  };
+  const auto number = [&](double* into) { return Into(r, name, &Reader::Number, into); };
+  const auto text = [&](std::string* into) { return Into(r, name, &Reader::Text, into); };
+  const auto boolean = [&](bool* into) { return Into(r, name, &Reader::Bool, into); };
   if (name == "resolution") {
-    auto v = r.Number(name);
-    if (!v) return Error{v.message()};
-    if (!(*v > 0)) return Error{r.origin + ": resolution must be > 0 m"};
-    r.out->resolution = *v;
+    double v = 0;
+    CAIRN_RETURN_IF_ERROR(number(&v));
+    if (!(v > 0)) return Error{r.origin + ": resolution must be > 0 m"};
+    r.out->resolution = v;
     return Status();
   }
-  if (name == "frame_id") {
-    auto v = r.Text(name);
-    if (!v) return Error{v.message()};
-    b.frame_id = *v;
-    return Status();
-  }
+  if (name == "frame_id") return text(&b.frame_id);
   if (name == "sensor_model.max_range") return number(&b.max_range);
   if (name == "pointcloud_min_z") return number(&b.min_z);
   if (name == "pointcloud_max_z") return number(&b.max_z);
   if (name == "occupancy_min_z") return number(&b.occupancy_min_z);
   if (name == "occupancy_max_z") return number(&b.occupancy_max_z);
-  if (name == "latch") {
-    auto v = r.Bool(name);
-    if (!v) return Error{v.message()};
-    b.latch = *v;
-    return Status();
-  }
+  if (name == "latch") return boolean(&b.latch);
   if (name == "sensor_model.hit") return number(&b.sensor_model.prob_hit);
   if (name == "sensor_model.miss") return number(&b.sensor_model.prob_miss);
   if (name == "sensor_model.min") return number(&b.sensor_model.clamp_min);
   if (name == "sensor_model.max") return number(&b.sensor_model.clamp_max);
-  if (name == "filter_ground_plane") {
-    auto v = r.Bool(name);
-    if (!v) return Error{v.message()};
-    b.filter_ground = *v;
-    return Status();
-  }
-  if (name == "base_frame_id") {
-    auto v = r.Text(name);
-    if (!v) return Error{v.message()};
-    b.base_frame = *v;
-    return Status();
-  }
+  if (name == "filter_ground_plane") return boolean(&b.filter_ground);
+  if (name == "base_frame_id") return text(&b.base_frame);
   if (name == "ground_filter.distance") return number(&b.ground.distance);
   if (name == "ground_filter.angle") return number(&b.ground.angle);
   if (name == "ground_filter.plane_distance") return number(&b.ground.plane_distance);
-  if (name == "filter_speckles") {
-    auto v = r.Bool(name);
-    if (!v) return Error{v.message()};
-    b.filter_speckles = *v;
-    return Status();
-  }
+  if (name == "filter_speckles") return boolean(&b.filter_speckles);
   if (name == "publish_free_space") return r.Only(name, false, "cairnd publishes no free_cells_vis_array");
   if (name == "incremental_2D_projection")
     return r.Only(name, false, "/projected_map is projected whole at every publication");
