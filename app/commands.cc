@@ -99,7 +99,7 @@ Result<typename Q::Reply> AnswerEmbedded(const typename Q::Request& request, con
     }
   }
   context.world = &world;
-  return Handle(request, context);
+  return Answer<Q>(request, context);
 }
 
 // Replies as the handlers format them, or on one line (--lines: one reply per line).

@@ -1543,6 +1543,33 @@ TEST_F(CairndTest, HostileRequestsAreRefusedAndTheServiceKeepsAnswering) {
   EXPECT_GT(server_.pid(), 0);
 }
 
+// A request over DDS meets the rules its fields declare, as one read from JSON does (the JSON
+// reader checks them as it reads; cairnd checks the message it took off the wire): a path's
+// deadline past an hour, an arm plan's frame past 1000.
+TEST_F(CairndTest, ARequestOverDdsMeetsItsFieldsDeclaredRules) {
+  StartServer();
+  auto client = Client();
+  ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
+  PathRequestMsg long_wait = Request("long-wait", {0, 0}, {30.48, 30.48}, 2.45);
+  long_wait.deadline_ms = 4000000;
+  PathRequestMsg parsed;
+  EXPECT_FALSE(ParsePathRequest(R"({"type":"path","id":"j","start":[0,0],"goal":[1,1],"robot_radius":1,"deadline_ms":4000000})",
+                                &parsed)
+                   .ok());
+  auto refused = client->Call<PathQuery>(long_wait, 15s);
+  ASSERT_TRUE(refused) << refused.message();
+  EXPECT_EQ(refused->status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(refused->id, "long-wait");
+  EXPECT_NE(refused->message.find("deadline_ms must be a whole number of milliseconds in [1, 3600000], got 4000000"),
+            std::string::npos)
+      << refused->message;
+  long_wait.deadline_ms = 3600000;  // the bound itself is allowed
+  long_wait.id = "hour";
+  auto hour = client->Call<PathQuery>(long_wait, 15s);
+  ASSERT_TRUE(hour) << hour.message();
+  EXPECT_EQ(hour->status, QueryStatus::kOk) << hour->message;
+}
+
 // The poison pill: 100,000 points 3 km away once killed cairnd after being logged, so every
 // restart died too. It is refused before the log; a restart serves every earlier sample.
 TEST_F(CairndTest, PoisonPillCloudIsRefusedAndARestartServesEveryEarlierSample) {

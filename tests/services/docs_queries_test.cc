@@ -109,7 +109,10 @@ TEST(DocsQueries, EveryRequestRunsAndEveryDocumentedReplyIsTheProgramsAnswer) {
     const auto st = Q::ParseJson(block.text, &request);
     ASSERT_TRUE(st.ok()) << st.message();
   }
-      reply = json::parse(Q::ToJson(Handle(request, context)));
+      // Through the registry as cairnd and `cairn query` answer: validated exactly once.
+      const uint64_t before = detail::request_validations.load();
+      reply = json::parse(Q::ToJson(Answer<Q>(request, context)));
+      EXPECT_EQ(detail::request_validations.load(), before + 1) << type << ": validated more or less than once";
     });
     ASSERT_TRUE(known) << "unknown type " << type;
     ASSERT_TRUE(reply);

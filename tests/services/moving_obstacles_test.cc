@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cairn/services/path_queries.h"
+#include "cairn/services/handlers.h"
 
 namespace cairn::services {
 namespace {
@@ -84,19 +84,21 @@ TEST(MovingObstacles, PathAvoidsThePredictedFootprint) {
 
 TEST(MovingObstacles, BadMovingObstaclesAreRejected) {
   World world;
+  QueryContext context;
+  context.world = &world;
   PathRequestMsg r;
   r.query = {{0, 0}, {20, 0}, 0.5, 0.02};
   auto m = Walker();
   m.radius = 0;
   r.moving_obstacles = {m};
-  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<PathQuery>(r, context).status, QueryStatus::kInvalidRequest);
   m = Walker();
   m.velocity.x() = NAN;
   r.moving_obstacles = {m};
-  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<PathQuery>(r, context).status, QueryStatus::kInvalidRequest);
   r.moving_obstacles = {Walker()};
   r.moving_horizon = -1;
-  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<PathQuery>(r, context).status, QueryStatus::kInvalidRequest);
 }
 
 }  // namespace

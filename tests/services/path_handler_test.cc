@@ -1,5 +1,7 @@
 #include "cairn/services/path_queries.h"
 
+#include "cairn/services/handlers.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +22,13 @@ PathRequestMsg Request(std::string id) {
   r.id = std::move(id);
   r.query = {{-5, 5}, {15, 5}, 1.0, 0.02};
   return r;
+}
+
+// A request answered as cairnd and `cairn query` answer it: validated once, then handled.
+PathReplyMsg Answered(const PathRequestMsg& r, const World& world) {
+  QueryContext context;
+  context.world = &world;
+  return Answer<PathQuery>(r, context);
 }
 
 TEST(PathHandlerTest, EchoesIdAndUsesWorldCraters) {
@@ -75,7 +84,7 @@ TEST(PathHandlerTest, HostileInputsAreInvalidRequests) {
   World world;
   PathRequestMsg r = Request("h");
   r.query.goal.x = std::numeric_limits<double>::quiet_NaN();
-  PathReplyMsg reply = HandlePath(r, world);
+  PathReplyMsg reply = Answered(r, world);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_EQ(reply.id, "h");
   EXPECT_NE(reply.message.find("goal is not finite"), std::string::npos) << reply.message;
@@ -87,19 +96,21 @@ TEST(PathHandlerTest, HostileInputsAreInvalidRequests) {
     huge.push_back({100 + 5 * std::cos(a), 5 * std::sin(a)});
   }
   r.craters = std::vector<Ring>{huge};
-  reply = HandlePath(r, world);
+  reply = Answered(r, world);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
-  EXPECT_NE(reply.message.find("too many crater vertices: 1000000"), std::string::npos);
+  // Refused by the field's declared maximum (ElementMaxSize), as over DDS and in JSON.
+  EXPECT_NE(reply.message.find("craters[0] has 1000000 entries, more than its maximum of 200000"), std::string::npos)
+      << reply.message;
 
   r = Request("empty");
   r.craters = std::vector<Ring>{Ring{}};
-  reply = HandlePath(r, world);
+  reply = Answered(r, world);
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("crater 0 has 0 vertices"), std::string::npos) << reply.message;
 
   r = Request("inf-radius");
   r.query.robot_radius = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answered(r, world).status, QueryStatus::kInvalidRequest);
 }
 
 // Map footprints join the craters; without a map the request is refused, not planned blind.
@@ -198,7 +209,7 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
 TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOmplPlanner) {
   World world;
   ASSERT_TRUE(world.SetCraters({kSquare}, 1).ok());
-  const PathReplyMsg exact = HandlePath(Request("exact"), world);
+  const PathReplyMsg exact = Answered(Request("exact"), world);
   ASSERT_EQ(exact.status, QueryStatus::kOk);
   PathRequestMsg r = Request("dubins");
   r.planner = "RRTstar";
@@ -207,7 +218,7 @@ TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOm
   r.state_space = "dubins";
   r.turning_radius = 2.0;
   r.start_yaw = M_PI / 4, r.goal_yaw = M_PI / 4;
-  const PathReplyMsg a = HandlePath(r, world);
+  const PathReplyMsg a = Answered(r, world);
   ASSERT_EQ(a.status, QueryStatus::kOk) << a.message;
   EXPECT_GE(a.length, exact.length - 1e-9);
   ASSERT_GT(a.path.size(), 10u);
@@ -229,15 +240,15 @@ TEST(PathHandlerTest, CurvedStateSpacesGiveDrivablePathsAndAreRefusedWithoutAnOm
   EXPECT_EQ(round.start_yaw, M_PI / 4);
   PathRequestMsg vg = r;
   vg.planner = "visibility_graph";
-  const PathReplyMsg refused = HandlePath(vg, world);
+  const PathReplyMsg refused = Answered(vg, world);
   EXPECT_EQ(refused.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(refused.message.find("needs an OMPL planner"), std::string::npos) << refused.message;
   PathRequestMsg no_radius = r;
   no_radius.turning_radius = 0;
-  EXPECT_NE(HandlePath(no_radius, world).message.find("turning_radius"), std::string::npos);
+  EXPECT_NE(Answered(no_radius, world).message.find("turning_radius"), std::string::npos);
   PathRequestMsg unknown = r;
   unknown.state_space = "hovercraft";
-  EXPECT_NE(HandlePath(unknown, world).message.find("reeds_shepp"), std::string::npos);
+  EXPECT_NE(Answered(unknown, world).message.find("reeds_shepp"), std::string::npos);
 }
 
 }  // namespace

@@ -233,9 +233,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
         QueryContext request_context = context;
         request_context.received = received;
         const typename Q::Request request = detail::FromIdl(r);
-        if (Status sized = detail::CheckSequenceSizes(request); !sized.ok())
-          return detail::ToIdl(StatusReply<Q>(r.id(), QueryStatus::kInvalidRequest, "request " + sized.message()));
-        typename Q::Reply reply = Handle(request, request_context);
+        typename Q::Reply reply = Answer<Q>(request, request_context);
         if (Status sized = detail::CheckSequenceSizes(reply); !sized.ok()) {
           // Never a cut-down reply with status OK: the client learns the answer did not fit.
           spdlog::warn("{} '{}': reply not sent: {}", Q::kName, r.id(), sized.message());

@@ -20,56 +20,48 @@ MapFootprintSource MapFileFootprints(const std::string& path) {
   };
 }
 
+Status Validate(const PathRequestMsg& request, const QueryContext& context) {
+  static const World kNoWorld;
+  const World& world = context.world ? *context.world : kNoWorld;
+  CAIRN_RETURN_IF_ERROR(planning::ValidateQuery(request.query, world.limits()));
+  const bool exact = request.planner == "visibility_graph";
+  const auto& names = planning::SamplingPlannerNames();
+  if (!exact && std::find(names.begin(), names.end(), request.planner) == names.end())
+    return Error{"unknown planner \"" + request.planner + "\"; known: visibility_graph, " +
+                 planning::SamplingPlannerList()};
+  if (!exact && !(request.time_limit > 0 && request.time_limit <= 3600))
+    return Error{"time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(request.time_limit)};
+  if (request.state_space != "R2") {
+    if (exact)
+      return Error{"state_space \"" + request.state_space +
+                   "\" needs an OMPL planner (the visibility graph plans in R2); known: " +
+                   planning::SamplingPlannerList()};
+    const std::string bad = planning::CheckStateSpace(
+        {request.state_space, request.turning_radius, request.start_yaw, request.goal_yaw});
+    if (!bad.empty()) return Error{bad};
+  }
+  for (size_t i = 0; i < request.moving_obstacles.size(); ++i)
+    CAIRN_RETURN_IF_ERROR(ValidateMovingObstacle(request.moving_obstacles[i], static_cast<int>(i)));
+  if (!(request.moving_horizon >= 0 && request.moving_horizon <= 600) ||
+      !(request.track_radius > 0 && std::isfinite(request.track_radius)))
+    return Error{"moving_horizon must be in [0, 600] s and track_radius positive"};
+  if (request.craters) CAIRN_RETURN_IF_ERROR(planning::ValidateCraters(*request.craters, world.limits()));
+  return Status();
+}
+
 PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const MapFootprintSource& map_source,
                         std::chrono::steady_clock::time_point deadline) {
   PathReplyMsg reply;
   reply.id = request.id;
   reply.status = QueryStatus::kInvalidRequest;
-  if (Status error = planning::ValidateQuery(request.query, world.limits()); !error.ok()) {
-    reply.message = error.message();
-    return reply;
-  }
   const bool exact = request.planner == "visibility_graph";
-  const auto& names = planning::SamplingPlannerNames();
-  if (!exact && std::find(names.begin(), names.end(), request.planner) == names.end()) {
-    reply.message = "unknown planner \"" + request.planner + "\"; known: visibility_graph, " +
-                    planning::SamplingPlannerList();
-    return reply;
-  }
-  if (!exact && !(request.time_limit > 0 && request.time_limit <= 3600)) {
-    reply.message = "time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(request.time_limit);
-    return reply;
-  }
   const bool curved = request.state_space != "R2";
-  if (curved && exact) {
-    reply.message = "state_space \"" + request.state_space +
-                    "\" needs an OMPL planner (the visibility graph plans in R2); known: " + planning::SamplingPlannerList();
-    return reply;
-  }
-  if (curved) {
-    const std::string bad = planning::CheckStateSpace(
-        {request.state_space, request.turning_radius, request.start_yaw, request.goal_yaw});
-    if (!bad.empty()) {
-      reply.message = bad;
-      return reply;
-    }
-  }
   // Curved motions are checked as polylines within kCurveChordTolerance of the curve: two more
   // tolerances of growth keep the curve itself at the full robot radius.
   const geometry::GrowthOptions growth{
       request.query.robot_radius + (curved ? 2 * planning::kCurveChordTolerance : 0.0), request.query.chord_tolerance};
   // Moving obstacles: their predicted footprints join the craters for this query.
   std::vector<MovingObstacleMsg> moving = request.moving_obstacles;
-  for (size_t i = 0; i < moving.size(); ++i)
-    if (Status error = ValidateMovingObstacle(moving[i], static_cast<int>(i)); !error.ok()) {
-      reply.message = error.message();
-      return reply;
-    }
-  if (!(request.moving_horizon >= 0 && request.moving_horizon <= 600) ||
-      !(request.track_radius > 0 && std::isfinite(request.track_radius))) {
-    reply.message = "moving_horizon must be in [0, 600] s and track_radius positive";
-    return reply;
-  }
   if (request.use_tracks)
     for (auto m : world.moving_obstacles()) {
       m.radius = request.track_radius;
@@ -99,11 +91,6 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     std::optional<std::vector<geometry::Ring>> local;
     if (!footprints.empty()) {
       std::vector<geometry::Ring> craters = request.craters ? *request.craters : world.craters();
-      if (request.craters)
-        if (Status error = planning::ValidateCraters(craters, world.limits()); !error.ok()) {
-          reply.message = error.message();
-          return reply;
-        }
       craters.insert(craters.end(), footprints.begin(), footprints.end());
       if (Status error = planning::ValidateCraters(craters, world.limits()); !error.ok()) {
         reply.message = "with the moving obstacles' and the map's footprints: " + error.message();
@@ -111,10 +98,6 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
       }
       local = std::move(craters);
     } else if (request.craters) {
-      if (Status error = planning::ValidateCraters(*request.craters, world.limits()); !error.ok()) {
-        reply.message = error.message();
-        return reply;
-      }
       local = *request.craters;
     }
     // OMPL needs only the grown obstacles: for a request's own craters no visibility graph is

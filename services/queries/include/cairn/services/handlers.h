@@ -3,7 +3,11 @@
 //   Stem##ReplyMsg Handle(const Stem##RequestMsg& request, const QueryContext& context);
 // A new query defines its Handle in its family's `<family>_queries.cc` and needs no declaration
 // of its own. cairnd, `cairn query` and the tests call handlers through this header.
+#include <atomic>
+#include <cstdint>
+
 #include "cairn/services/arm_queries.h"
+#include "cairn/services/field_checks.h"
 #include "cairn/services/ginv_queries.h"
 #include "cairn/services/map_queries.h"
 #include "cairn/services/path_queries.h"
@@ -18,5 +22,39 @@ namespace cairn::services {
   Stem##ReplyMsg Handle(const Stem##RequestMsg& request, const QueryContext& context);
 CAIRN_QUERIES(CAIRN_DECLARE_HANDLER)
 #undef CAIRN_DECLARE_HANDLER
+
+/// A request's rules across fields, beyond the declared rules of each field. A message with such
+/// rules has its own overload beside its handler (Validate(const PathRequestMsg&, ...),
+/// path_queries.h); the others have none.
+template <typename Request>
+Status Validate(const Request&, const QueryContext&) {
+  return Status();
+}
+
+namespace detail {
+/// How many requests ValidateRequest has checked in this process (the test that every request is
+/// validated exactly once on its way to its handler reads it).
+inline std::atomic<uint64_t> request_validations{0};
+}  // namespace detail
+
+/// The one validation of a request on its way to its handler: the declared rules of its fields
+/// (sequence sizes, number ranges: what the JSON reader checks as it reads, applied to the
+/// message, so a request that came over DDS meets them too), then its cross-field rules
+/// (Validate). Answer runs it; handlers trust what passed.
+template <typename Q>
+Status ValidateRequest(const typename Q::Request& request, const QueryContext& context) {
+  detail::request_validations.fetch_add(1, std::memory_order_relaxed);
+  CAIRN_RETURN_IF_ERROR(detail::CheckRequestRules(request));
+  return Validate(request, context);
+}
+
+/// A request answered as cairnd and `cairn query` answer it: validated once, then handled; an
+/// invalid request is answered INVALID_REQUEST with the reason, echoing its id.
+template <typename Q>
+typename Q::Reply Answer(const typename Q::Request& request, const QueryContext& context) {
+  if (Status invalid = ValidateRequest<Q>(request, context); !invalid.ok())
+    return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
+  return Handle(request, context);
+}
 
 }  // namespace cairn::services

@@ -47,6 +47,7 @@ struct FieldRule {
   bool always = false;      // JSON reply: written even when the status is not OK
   bool has_idl_absent = false;  // IDL writer: an absent optional is written as `idl_absent`
   double idl_absent = 0;
+  const char* idl = nullptr;  // the IDL member's name (set by the field macros; none: JSON only or flat)
 
   FieldRule operator|(const FieldRule& o) const {
     const FieldRule d;
@@ -59,7 +60,7 @@ struct FieldRule {
     take(&FieldRule::max_size), take(&FieldRule::default_when_zero), take(&FieldRule::default_when_non_positive);
     take(&FieldRule::element_max_size);
     take(&FieldRule::explain), take(&FieldRule::written), take(&FieldRule::omit_empty);
-    take(&FieldRule::json_flat), take(&FieldRule::idl_flat), take(&FieldRule::always);
+    take(&FieldRule::json_flat), take(&FieldRule::idl_flat), take(&FieldRule::always), take(&FieldRule::idl);
     if (o.has_idl_absent) r.has_idl_absent = true, r.idl_absent = o.idl_absent;
     return r;
   }
@@ -85,6 +86,8 @@ inline FieldRule JsonFlat() { FieldRule r; r.json_flat = true; return r; }
 /// IDL writer: an absent optional number goes on the wire as `value` (the IDL's "< 0: default";
 /// read it back with CAIRN_FIELD_IDL_PRESENT_IF).
 inline FieldRule IdlAbsentAs(double value) { FieldRule r; r.has_idl_absent = true; r.idl_absent = value; return r; }
+/// The IDL member a field maps to (the field macros set it; a test reads proto/cairn.idl against it).
+inline FieldRule IdlMember(const char* name) { FieldRule r; r.idl = name; return r; }
 /// A reply field written whatever the status (the ids of the failing constraints, say).
 inline FieldRule Always() { FieldRule r; r.always = true; return r; }
 
@@ -195,7 +198,7 @@ std::vector<std::string> JsonOnlyFieldsSet(const Msg& m) {
 #define CAIRN_FIELD_IDL(key, member, idl, ...)                                              \
   archive(#key, self.member, [](auto& m) -> decltype(m.idl()) { return m.idl(); },          \
           [](auto& m) -> decltype(m.has_##idl()) { return m.has_##idl(); },                 \
-          ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
+          ::cairn::services::IdlMember(#idl) | ::cairn::services::FieldRule{__VA_ARGS__})
 /// JSON key and IDL member `key` for C++ member `member`.
 #define CAIRN_FIELD_AT(key, member, ...) CAIRN_FIELD_IDL(key, member, key, __VA_ARGS__)
 /// JSON key, C++ member and IDL member all `name`.
@@ -224,7 +227,7 @@ std::vector<std::string> JsonOnlyFieldsSet(const Msg& m) {
 #define CAIRN_FIELD_IDL_PRESENT_IF(name, condition, ...)                                      \
   archive(#name, self.name, [](auto& m) -> decltype(m.name()) { return m.name(); },            \
           [](auto& m) -> bool { return condition; },                                           \
-          ::cairn::services::FieldRule{} | ::cairn::services::FieldRule{__VA_ARGS__})
+          ::cairn::services::IdlMember(#name) | ::cairn::services::FieldRule{__VA_ARGS__})
 /// A struct whose own fields sit in the parent (JSON object and IDL struct), e.g. a reply's
 /// `prediction` whose position, velocity, ... are the reply's.
 #define CAIRN_FIELD_FLAT(member, ...)                                                              \

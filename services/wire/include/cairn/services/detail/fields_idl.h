@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "cairn/services/detail/idl_conversions.h"
+#include "cairn/services/field_checks.h"
 #include "cairn/services/fields.h"
 
 namespace cairn::services::detail {
@@ -200,56 +201,6 @@ void TakeIdl(const U& in, T& v) {
   } else {
     v = FromIdl(in);  // a hand-written conversion
   }
-}
-
-/// Every sequence of a declared message (nested declared structs and their sequences
-/// included) against its declared maximum (FieldRule::max_size). Both sides of the wire run it:
-/// the sender before writing (cairnd turns a reply that fails into an error reply, the client
-/// refuses to send such a request) and the receiver after reading (a length is never trusted).
-struct SequenceSizeCheck {
-  std::string error;  // the first violation, empty when none
-  std::string prefix;
-  template <typename T, typename Get, typename Has>
-  void operator()(const char* key, const T& v, Get&&, Has&&, const FieldRule& rule) {
-    if (error.empty()) Check(prefix + key, v, rule);
-  }
-  template <typename T>
-  void Check(const std::string& name, const T& v, const FieldRule& rule) {
-    if constexpr (IsOptional<T>::value) {
-      if (v) Check(name, *v, rule);
-    } else if constexpr (IsStdVector<T>::value) {
-      if (!Fits(name, v.size(), rule)) return;
-      using E = typename T::value_type;
-      FieldRule inner;
-      inner.max_size = rule.element_max_size;
-      if constexpr (kHasFields<E> || IsStdVector<E>::value)
-        for (size_t i = 0; i < v.size() && error.empty(); ++i) Check(name + "[" + std::to_string(i) + "]", v[i], inner);
-    } else if constexpr (std::is_base_of_v<Eigen::EigenBase<T>, T>) {
-      if constexpr (T::SizeAtCompileTime == Eigen::Dynamic) Fits(name, static_cast<size_t>(v.size()), rule);
-    } else if constexpr (kHasFields<T>) {
-      SequenceSizeCheck inner{"", name + "."};
-      FieldsOf<T>::Visit(inner, v);
-      error = inner.error;
-    }
-  }
-  bool Fits(const std::string& name, size_t n, const FieldRule& rule) {
-    if (n <= static_cast<size_t>(rule.max_size)) return true;
-    error = name + " has " + std::to_string(n) + " entries, more than its maximum of " + std::to_string(rule.max_size);
-    return false;
-  }
-};
-
-/// OK, or the first sequence of `m` longer than its declared maximum ("grid.data has 4000001
-/// entries, more than its maximum of 4000000"). Types without declared fields have no sequences
-/// to check here (their hand-written conversions check their own).
-template <typename Msg>
-Status CheckSequenceSizes(const Msg& m) {
-  if constexpr (kHasFields<Msg>) {
-    SequenceSizeCheck check;
-    FieldsOf<Msg>::Visit(check, m);
-    if (!check.error.empty()) return Error{check.error};
-  }
-  return Status();
 }
 
 /// Message -> IDL and back for a declared message.
