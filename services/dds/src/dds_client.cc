@@ -1,5 +1,9 @@
 #include "cairn/services/dds_client.h"
 
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -35,6 +39,44 @@ namespace dds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// Waits until `done()` holds, woken by the match status of `entities` (a DDS WaitSet on their
+// status conditions, enabled for publication / subscription matched only: nothing else can keep
+// it triggered), and at most until `deadline`. `done` reads the statuses, which resets them.
+bool AwaitMatch(std::initializer_list<dds::Entity*> entities, const std::function<bool()>& done,
+                Clock::time_point deadline) {
+  dds::WaitSet waitset;
+  for (dds::Entity* e : entities) {
+    dds::StatusCondition& condition = e->get_statuscondition();
+    condition.set_enabled_statuses(dds::StatusMask::publication_matched() << dds::StatusMask::subscription_matched());
+    waitset.attach_condition(condition);
+  }
+  dds::ConditionSeq active;
+  while (!done()) {
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now()).count();
+    if (left <= 0) return false;
+    waitset.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(left / 1000000000),
+                                                         static_cast<uint32_t>(left % 1000000000)));
+  }
+  return true;
+}
+
+// The writer has matched at least `readers` readers; the reader at least one writer.
+bool Matched(dds::DataWriter* w, int readers = 1) {
+  dds::PublicationMatchedStatus st;
+  w->get_publication_matched_status(st);
+  return st.current_count >= readers;
+}
+bool Matched(dds::DataReader* r) {
+  dds::SubscriptionMatchedStatus st;
+  r->get_subscription_matched_status(st);
+  return st.current_count > 0;
+}
+
+// After our side matched, the other side may not have matched us yet (DDS matches each side on
+// its own, and no status tells us when it has): a volatile reader ignores what a writer sent
+// before it matched it. The first samples of a new writer wait this long after the match.
+constexpr auto kPeerMatchGrace = std::chrono::milliseconds(100);
 
 // Client side of one request/reply topic pair: replies are kept by id until their caller takes
 // them; replies nobody waits for are dropped (they belong to other clients).
@@ -433,16 +475,8 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
                    (secured ? " (DDS access control: this participant's permissions do not allow publishing it)" : "")};
     }
     // Volatile topic: wait until cairnd's reader and our ack reader are matched.
-    const auto deadline = std::chrono::steady_clock::now() + match_wait;
-    dds::PublicationMatchedStatus pub;
-    dds::SubscriptionMatchedStatus sub;
-    do {
-      w->get_publication_matched_status(pub);
-      ack_reader->get_subscription_matched_status(sub);
-      if (pub.current_count > 0 && sub.current_count > 0) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (std::chrono::steady_clock::now() < deadline);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (AwaitMatch({w, ack_reader}, [&] { return Matched(w) && Matched(ack_reader); }, Clock::now() + match_wait))
+      std::this_thread::sleep_for(kPeerMatchGrace);
     sensor_writers[topic_name] = w;
     {
       std::ostringstream guid;
@@ -554,6 +588,7 @@ constexpr int32_t kRecorderQueue = 100000;
 
 struct RecorderListener : public dds::DataReaderListener {
   std::mutex mutex;
+  std::condition_variable recorded;  // a sample or a crater set was written
   SensorLogWriter* log = nullptr;
   uint64_t seq = 0;
   DdsClient::RecordStats stats;
@@ -571,7 +606,7 @@ struct RecorderListener : public dds::DataReaderListener {
     s->seq = ++seq;
     // Not synced per record (Record syncs at the end): an fdatasync per sample made the recorder
     // the slowest reader, and a player sending at full rate then outran it.
-    if (Status appended = log->Append(*s, false); appended.ok()) ++stats.written;
+    if (Status appended = log->Append(*s, false); appended.ok()) ++stats.written, recorded.notify_all();
     else if (write_error.empty()) write_error = appended.message();
   }
   void on_sample_lost(dds::DataReader*, const dds::SampleLostStatus& status) override {
@@ -603,7 +638,7 @@ struct RecorderListener : public dds::DataReaderListener {
           }
           s.seq = ++seq;
           last_crater_version = m.version();
-          if (Status appended = log->Append(s, false); appended.ok()) ++crater_sets;
+          if (Status appended = log->Append(s, false); appended.ok()) ++crater_sets, recorded.notify_all();
           else if (write_error.empty()) write_error = appended.message();
         });
         break;
@@ -658,20 +693,10 @@ Result<DdsClient::RecordStats> DdsClient::Record(const std::string& path, std::c
     readers.push_back(r);
   }
   for (auto* r : readers) r->set_listener(&listener);
-  const auto deadline = std::chrono::steady_clock::now() + duration;
-  const auto crater_set_recorded = [&] {
-    std::lock_guard<std::mutex> lock(listener.mutex);
-    return listener.crater_sets > 0;
-  };
-  bool enough = false;
-  while (std::chrono::steady_clock::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> lock(listener.mutex);
-      enough = max_samples > 0 && listener.stats.written >= max_samples;
-    }
-    if (enough) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  std::unique_lock<std::mutex> waiting(listener.mutex);
+  const bool enough = listener.recorded.wait_until(waiting, Clock::now() + duration, [&] {
+    return max_samples > 0 && listener.stats.written >= max_samples;
+  });
   // A transient-local crater set comes from its writer's history some time after the match, and
   // under load both came later than a short recording's last sensor sample: `--max-samples` stopped
   // the recording without the set cairnd served (test RecordedLogRebuildsTheServedMap failed twice
@@ -680,10 +705,9 @@ Result<DdsClient::RecordStats> DdsClient::Record(const std::string& path, std::c
   // whole wait when no cairnd is there).
   if (enough) {
     constexpr auto kCraterSetWait = std::chrono::seconds(5);
-    const auto until = std::chrono::steady_clock::now() + kCraterSetWait;
-    while (!crater_set_recorded() && std::chrono::steady_clock::now() < until)
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    listener.recorded.wait_until(waiting, Clock::now() + kCraterSetWait, [&] { return listener.crater_sets > 0; });
   }
+  waiting.unlock();
   for (auto* r : readers) {
     r->set_listener(nullptr);
     impl_->subscriber->delete_datareader(r);
@@ -733,13 +757,9 @@ Status DdsClient::WaitForSensorReaders(const std::string& kind, int readers, std
   auto writer = impl_->SensorWriter("cairn/sensors/" + kind, *type, timeout);
   if (!writer) return writer.error();
   dds::DataWriter* w = *writer;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (AwaitMatch({w}, [&] { return Matched(w, readers); }, Clock::now() + timeout)) return Status();
   dds::PublicationMatchedStatus st;
-  do {
-    w->get_publication_matched_status(st);
-    if (st.current_count >= readers) return Status();
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  } while (std::chrono::steady_clock::now() < deadline);
+  w->get_publication_matched_status(st);
   return Error{std::to_string(st.current_count) + " of " + std::to_string(readers) + " readers of cairn/sensors/" +
                kind + " matched within " + std::to_string(timeout.count()) + " ms (timed out)"};
 }
@@ -777,15 +797,10 @@ Status DdsClient::PublishTrackPoint(const std::string& object_id, double t, cons
     if (!impl_->points_writer) {
       return Error{"cannot create the track point writer"};
     }
-    // Give discovery a moment so the first points reach cairnd (volatile topic).
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    dds::PublicationMatchedStatus status;
-    do {
-      impl_->points_writer->get_publication_matched_status(status);
-      if (status.current_count > 0) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    } while (Clock::now() < deadline);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    // Matched before the first point, so it reaches cairnd (volatile topic).
+    dds::DataWriter* w = impl_->points_writer;
+    if (AwaitMatch({w}, [&] { return Matched(w); }, Clock::now() + std::chrono::seconds(10)))
+      std::this_thread::sleep_for(kPeerMatchGrace);
   }
   proto::TrackPoint point;
   point.object_id(object_id);
@@ -830,8 +845,7 @@ Status DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
       return Error{"cannot create the crater acknowledgement reader"};
     }
     // Volatile answers: be matched before the (transient-local) set can reach cairnd.
-    const auto deadline = Clock::now() + match_wait;
-    while (!CraterServerPresent() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    AwaitMatch({impl_->craters_ack_reader}, [&] { return CraterServerPresent(); }, Clock::now() + match_wait);
   }
   if (!impl_->craters_writer) {
     impl_->craters_writer =
