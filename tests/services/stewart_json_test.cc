@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/status_testing.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/stewart_queries.h"
 #include "cairn/services/stewart_messages.h"
 
@@ -49,13 +50,13 @@ TEST(StewartJsonTest, HandlerStatuses) {
   StewartFkRequestMsg r;
   ASSERT_TRUE(cairn::testing::IsOk(ParseStewartFkRequest(
       R"({"id":"n","platform":"space_emulator","leg_lengths":[1,1,1,1,1,"NaN"]})", &r)));
-  StewartFkReplyMsg reply = HandleStewartFk(r);
+  StewartFkReplyMsg reply = Answer<StewartFkQuery>(r, QueryContext{});
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("leg_lengths[5]"), std::string::npos) << reply.message;
   EXPECT_NE(StewartFkReplyToJson(reply).find("\"INVALID_REQUEST\""), std::string::npos);
   StewartCheckRequestMsg both;
   both.platform = {"space_emulator", geometry::SpaceEmulatorPlatform()};
-  EXPECT_EQ(HandleStewartCheck(both).status, QueryStatus::kInvalidRequest);  // neither given
+  EXPECT_EQ(Answer<StewartCheckQuery>(both, QueryContext{}).status, QueryStatus::kInvalidRequest);  // neither given
 }
 
 }  // namespace

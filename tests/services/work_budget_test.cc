@@ -11,6 +11,7 @@
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/json_codec.h"
 #include "cairn/services/map_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/stewart_queries.h"
 
 namespace cairn::services {
@@ -77,11 +78,11 @@ TEST(WorkBudgetTest, PerturbationCalibrationMeasurementsTimesIterations) {
   while (r.measurements.size() < 5000) r.measurements.insert(r.measurements.end(), base.begin(), base.end());
   r.method = "perturbation";
   r.max_iterations = 100;
-  auto reply = HandleStewartCalibrate(r);
+  auto reply = Answer<StewartCalibrateQuery>(r, QueryContext{});
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("exceeds 50000"), std::string::npos) << reply.message;
   r.method = "leg_residual";  // Ceres on the leg residuals: no forward solves, no such bound
-  reply = HandleStewartCalibrate(r);
+  reply = Answer<StewartCalibrateQuery>(r, QueryContext{});
   EXPECT_EQ(reply.status, QueryStatus::kOk) << reply.message;
 }
 

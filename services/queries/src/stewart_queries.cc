@@ -17,41 +17,85 @@ geometry::PlatformPose DefaultGuess(const geometry::StewartPlatform& p) {
   guess.p_BP.z() = 0.5 * (p.leg_min + p.leg_max);
   return guess;
 }
-// Every Stewart query starts alike: echo the id and refuse a platform that fails validation.
-template <typename Request, typename Reply>
-bool StartReply(const Request& request, Reply* reply) {
-  reply->id = request.id;
-  if (Status e = geometry::ValidatePlatform(request.platform.platform); !e.ok()) {
-    reply->message = "platform: " + e.message();
-    return false;
-  }
-  return true;
+Status ValidPlatform(const geometry::StewartPlatform& p) {
+  if (Status e = geometry::ValidatePlatform(p); !e.ok()) return Error{"platform: " + e.message()};
+  return Status();
 }
+
+// A work bound of the paper's perturbation scheme: it solves the forward kinematics of every pose
+// in every iteration, about 0.1 ms per pose-iteration here (10,000 poses x 100 iterations took
+// 103 s).
+constexpr double kMaxPerturbationWork = 50000;
 
 }  // namespace
 
+Status Validate(const StewartCheckRequestMsg& request, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidPlatform(request.platform.platform));
+  if (request.pose.has_value() == request.trajectory.has_value()) return Error{"give exactly one of pose and trajectory"};
+  if (request.pose) return geometry::ValidatePose(*request.pose);
+  return geometry::ValidateTrajectory(*request.trajectory);
+}
+
+Status Validate(const StewartFkRequestMsg& request, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidPlatform(request.platform.platform));
+  if (request.leg_lengths.size() != 6)
+    return Error{"leg_lengths must have 6 entries, got " + std::to_string(request.leg_lengths.size())};
+  for (size_t i = 0; i < 6; ++i)
+    if (!std::isfinite(request.leg_lengths[i]) || request.leg_lengths[i] <= 0)
+      return Error{"leg_lengths[" + std::to_string(i) + "] must be finite and > 0, got " +
+                   FullPrecision(request.leg_lengths[i])};
+  if (request.initial_pose)
+    if (Status e = geometry::ValidatePose(*request.initial_pose); !e.ok()) return Error{"initial_pose: " + e.message()};
+  return Status();
+}
+
+Status Validate(const StewartCalibrateRequestMsg& request, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidPlatform(request.platform.platform));
+  if (request.measurements.size() < 7 || request.measurements.size() > 10000)
+    return Error{"need 7 to 10000 measurements (42 parameters, 6 equations per pose), got " +
+                 std::to_string(request.measurements.size())};
+  for (size_t k = 0; k < request.measurements.size(); ++k) {
+    const auto& m = request.measurements[k];
+    if (Status e = geometry::ValidatePose(m.pose); !e.ok())
+      return Error{"measurement " + std::to_string(k) + ": " + e.message()};
+    if (!m.readings.allFinite() || (m.readings.array() <= 0).any())
+      return Error{"measurement " + std::to_string(k) + ": leg_lengths must be finite and > 0"};
+  }
+  if (request.max_iterations < 1 || request.max_iterations > 100) return Error{"max_iterations must be in [1, 100]"};
+  if (request.method != "leg_residual" && request.method != "perturbation")
+    return Error{"method must be \"leg_residual\" or \"perturbation\", got \"" + request.method + "\""};
+  const double work = static_cast<double>(request.measurements.size()) * request.max_iterations;
+  if (request.method == "perturbation" && work > kMaxPerturbationWork)
+    return Error{"perturbation calibration work, measurements x max_iterations = " + geometry::FullPrecision(work) +
+                 ", exceeds " + geometry::FullPrecision(kMaxPerturbationWork) +
+                 " (about 5 s); give fewer measurements or iterations, or method \"leg_residual\""};
+  return Status();
+}
+
+Status Validate(const StewartWorkspaceRequestMsg& request, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidPlatform(request.platform.platform));
+  if (!request.rpy.allFinite()) return Error{"rpy must be finite"};
+  if (!(std::isfinite(request.resolution) && request.resolution > 0))
+    return Error{"resolution must be finite and > 0, got " + FullPrecision(request.resolution)};
+  if (request.box) {
+    const auto& [lo, hi] = *request.box;
+    if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() <= 0)
+      return Error{"box must be finite with min < max on every axis"};
+  }
+  if (request.orientation_at && !request.orientation_at->allFinite()) return Error{"orientation_at must be finite"};
+  return Status();
+}
+
 StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
   StewartCheckReplyMsg reply;
-  if (!StartReply(request, &reply)) return reply;
+  reply.id = request.id;
   const auto& p = request.platform.platform;
-  if (request.pose.has_value() == request.trajectory.has_value()) {
-    reply.message = "give exactly one of pose and trajectory";
-    return reply;
-  }
   if (request.pose) {
-    if (Status e = geometry::ValidatePose(*request.pose); !e.ok()) {
-      reply.message = e.message();
-      return reply;
-    }
     const auto L = geometry::LegLengths(p, *request.pose);
     reply.leg_lengths.assign(L.data(), L.data() + 6);
     reply.violations = geometry::CheckPose(p, *request.pose);
     reply.samples = 1;
   } else {
-    if (Status e = geometry::ValidateTrajectory(*request.trajectory); !e.ok()) {
-      reply.message = e.message();
-      return reply;
-    }
     const auto check = geometry::CheckTrajectory(p, *request.trajectory);
     reply.violations = check.violations;
     reply.samples = check.samples;
@@ -69,29 +113,11 @@ StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
 
 StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   StewartFkReplyMsg reply;
-  if (!StartReply(request, &reply)) return reply;
+  reply.id = request.id;
   const auto& p = request.platform.platform;
-  if (request.leg_lengths.size() != 6) {
-    reply.message = "leg_lengths must have 6 entries, got " + std::to_string(request.leg_lengths.size());
-    return reply;
-  }
   geometry::LegVector legs;
-  for (int i = 0; i < 6; ++i) {
-    legs[i] = request.leg_lengths[i];
-    if (!std::isfinite(legs[i]) || legs[i] <= 0) {
-      reply.message = "leg_lengths[" + std::to_string(i) + "] must be finite and > 0, got " +
-                      FullPrecision(legs[i]);
-      return reply;
-    }
-  }
-  geometry::PlatformPose guess = DefaultGuess(p);
-  if (request.initial_pose) {
-    if (Status e = geometry::ValidatePose(*request.initial_pose); !e.ok()) {
-      reply.message = "initial_pose: " + e.message();
-      return reply;
-    }
-    guess = *request.initial_pose;
-  }
+  for (int i = 0; i < 6; ++i) legs[i] = request.leg_lengths[i];
+  const geometry::PlatformPose guess = request.initial_pose ? *request.initial_pose : DefaultGuess(p);
   if (request.all) {
     reply.poses = geometry::ForwardAll(p, legs, guess);
   } else if (auto s = geometry::ForwardNewton(p, legs, guess)) {
@@ -110,52 +136,13 @@ StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   return reply;
 }
 
-namespace {
-constexpr double kMaxPerturbationWork = 50000;
-}  // namespace
-
 StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request) {
   StewartCalibrateReplyMsg reply;
-  if (!StartReply(request, &reply)) return reply;
+  reply.id = request.id;
   const auto& p = request.platform.platform;
-  if (request.measurements.size() < 7 || request.measurements.size() > 10000) {
-    reply.message = "need 7 to 10000 measurements (42 parameters, 6 equations per pose), got " +
-                    std::to_string(request.measurements.size());
-    return reply;
-  }
-  for (size_t k = 0; k < request.measurements.size(); ++k) {
-    const auto& m = request.measurements[k];
-    if (Status e = geometry::ValidatePose(m.pose); !e.ok()) {
-      reply.message = "measurement " + std::to_string(k) + ": " + e.message();
-      return reply;
-    }
-    if (!m.readings.allFinite() || (m.readings.array() <= 0).any()) {
-      reply.message = "measurement " + std::to_string(k) + ": leg_lengths must be finite and > 0";
-      return reply;
-    }
-  }
-  if (request.max_iterations < 1 || request.max_iterations > 100) {
-    reply.message = "max_iterations must be in [1, 100]";
-    return reply;
-  }
-  geometry::CalibrationResult r;
-  if (request.method == "leg_residual") {
-    r = geometry::CalibrateLegResiduals(p, request.measurements, request.max_iterations);
-  } else if (request.method == "perturbation") {
-    // The paper's scheme solves the forward kinematics of every pose in every iteration: about
-    // 0.1 ms per pose-iteration here, so 10,000 poses x 100 iterations took 103 s.
-    const double work = static_cast<double>(request.measurements.size()) * request.max_iterations;
-    if (work > kMaxPerturbationWork) {
-      reply.message = "perturbation calibration work, measurements x max_iterations = " +
-                      geometry::FullPrecision(work) + ", exceeds " + geometry::FullPrecision(kMaxPerturbationWork) +
-                      " (about 5 s); give fewer measurements or iterations, or method \"leg_residual\"";
-      return reply;
-    }
-    r = geometry::CalibratePerturbation(p, request.measurements, request.max_iterations);
-  } else {
-    reply.message = "method must be \"leg_residual\" or \"perturbation\", got \"" + request.method + "\"";
-    return reply;
-  }
+  const geometry::CalibrationResult r =
+      request.method == "perturbation" ? geometry::CalibratePerturbation(p, request.measurements, request.max_iterations)
+                                       : geometry::CalibrateLegResiduals(p, request.measurements, request.max_iterations);
   reply.params = r.params;
   reply.iterations = r.iterations;
   reply.converged = r.converged;
@@ -175,16 +162,8 @@ StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg
 
 StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg& request) {
   StewartWorkspaceReplyMsg reply;
-  if (!StartReply(request, &reply)) return reply;
+  reply.id = request.id;
   const auto& p = request.platform.platform;
-  if (!request.rpy.allFinite()) {
-    reply.message = "rpy must be finite";
-    return reply;
-  }
-  if (!(std::isfinite(request.resolution) && request.resolution > 0)) {
-    reply.message = "resolution must be finite and > 0, got " + FullPrecision(request.resolution);
-    return reply;
-  }
   Eigen::Vector3d lo, hi;
   geometry::DefaultWorkspaceBox(p, &lo, &hi);
   if (request.box) std::tie(lo, hi) = *request.box;
@@ -198,10 +177,6 @@ StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg
     return reply;
   }
   if (request.orientation_at) {
-    if (!request.orientation_at->allFinite()) {
-      reply.message = "orientation_at must be finite";
-      return reply;
-    }
     reply.orientation_range = geometry::OrientationRangeAt(p, *request.orientation_at);
   }
   reply.status = QueryStatus::kOk;
