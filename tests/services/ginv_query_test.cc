@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "common/status_testing.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/ginv_queries.h"
 #include "cairn/services/ginv_messages.h"
 
@@ -27,14 +28,14 @@ TEST(GinvQueryTest, BadInputIsInvalidRequest) {
   std::string error;
   ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"a","matrix":[[1,0],[0,1]],"metric_range":[[1,0,0],[0,1,0],[0,0,1]]})",
                                &r)));
-  GinvReplyMsg reply = HandleGinv(r);
+  GinvReplyMsg reply = Answer<GinvQuery>(r, QueryContext{});
   EXPECT_EQ(reply.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(reply.message.find("metric_range must be 2x2"), std::string::npos) << reply.message;
   ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"b","matrix":[[1,0],[0,1]],"metric_domain":[[1,0],[0,-1]]})",
                                &r)));
-  EXPECT_EQ(HandleGinv(r).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<GinvQuery>(r, QueryContext{}).status, QueryStatus::kInvalidRequest);
   ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(R"({"id":"c","matrix":[["NaN",0]]})", &r)));
-  EXPECT_EQ(HandleGinv(r).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<GinvQuery>(r, QueryContext{}).status, QueryStatus::kInvalidRequest);
   error = ParseGinvRequest(R"({"id":"d","matrix":[[1,2],[3]]})", &r).message();
   EXPECT_FALSE(error.empty());
   EXPECT_NE(error.find("row 1"), std::string::npos);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/status_testing.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/tracking_queries.h"
 #include "cairn/services/tracking_messages.h"
 
@@ -19,9 +20,9 @@ TEST(TrackingQueriesTest, ArcLengthEstimateContract) {
   EXPECT_NEAR(reply.sigma, 0.4, 1e-5);
   EXPECT_NE(ArcLengthReplyToJson(reply).find("\"s0\""), std::string::npos);
   r.s2 = 0.5;  // below s1: impossible moments
-  EXPECT_EQ(HandleArcLength(r).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<ArcLengthQuery>(r, QueryContext{}).status, QueryStatus::kInvalidRequest);
   r.s1 = std::nan("");
-  EXPECT_EQ(HandleArcLength(r).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<ArcLengthQuery>(r, QueryContext{}).status, QueryStatus::kInvalidRequest);
 }
 
 TEST(TrackingQueriesTest, PredictAndInterceptContracts) {
@@ -55,7 +56,7 @@ TEST(TrackingQueriesTest, PredictAndInterceptContracts) {
   i.robot = {-1, 0, 0};  // behind a faster object
   EXPECT_EQ(HandleIntercept(i).status, QueryStatus::kNoSolution);
   i.max_speed = -1;
-  EXPECT_EQ(HandleIntercept(i).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answer<InterceptQuery>(i, QueryContext{}).status, QueryStatus::kInvalidRequest);
 }
 
 }  // namespace

@@ -6,28 +6,21 @@
 
 namespace cairn::services {
 
+Status Validate(const GinvRequestMsg& r, const QueryContext&) {
+  const int m = static_cast<int>(r.matrix.rows()), n = static_cast<int>(r.matrix.cols());
+  if (m == 0 || n == 0) return Error{"matrix is empty"};
+  if (!r.matrix.allFinite()) return Error{"matrix is not finite"};
+  if (r.metric_domain) CAIRN_RETURN_IF_ERROR(geometry::ValidateMetric(*r.metric_domain, n, "metric_domain"));
+  if (r.metric_range) CAIRN_RETURN_IF_ERROR(geometry::ValidateMetric(*r.metric_range, m, "metric_range"));
+  return Status();
+}
+
 GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
   GinvReplyMsg out;
   out.id = r.id;
   const int m = static_cast<int>(r.matrix.rows()), n = static_cast<int>(r.matrix.cols());
-  if (m == 0 || n == 0) {
-    out.message = "matrix is empty";
-    return out;
-  }
-  if (!r.matrix.allFinite()) {
-    out.message = "matrix is not finite";
-    return out;
-  }
   const Eigen::MatrixXd Mq = r.metric_domain.value_or(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd Mv = r.metric_range.value_or(Eigen::MatrixXd::Identity(m, m));
-  if (Status e = geometry::ValidateMetric(Mq, n, "metric_domain"); !e.ok()) {
-    out.message = e.message();
-    return out;
-  }
-  if (Status e = geometry::ValidateMetric(Mv, m, "metric_range"); !e.ok()) {
-    out.message = e.message();
-    return out;
-  }
   const bool weighted = r.metric_domain || r.metric_range;
   const auto g = weighted ? geometry::WeightedInverse(r.matrix, Mq, Mv) : geometry::PseudoInverse(r.matrix);
   out.inverse = g.inverse;

@@ -11,19 +11,31 @@ namespace cairn::services {
 
 using geometry::FullPrecision;
 
+Status Validate(const ArcLengthRequestMsg& r, const QueryContext&) {
+  if (!(std::isfinite(r.s1) && std::isfinite(r.s2) && r.s1 > 0 && r.s2 > 0))
+    return Error{"s1 and s2 must be finite and > 0, got " + FullPrecision(r.s1) + ", " + FullPrecision(r.s2)};
+  if (r.s2 < r.s1)
+    return Error{"s2 = sqrt(E[s^2]) cannot be below s1 = E[s]: got s1 " + FullPrecision(r.s1) + ", s2 " +
+                 FullPrecision(r.s2)};
+  return Status();
+}
+
+Status Validate(const PredictRequestMsg& r, const QueryContext&) {
+  if (!(r.attenuation > 0 && r.attenuation < 200 && r.transition > 0.001 && r.transition < 1))
+    return Error{"attenuation must be in (0, 200) dB and transition in (0.001, 1)"};
+  return Status();
+}
+
+Status Validate(const InterceptRequestMsg& r, const QueryContext&) {
+  if (!(r.horizon > 0 && r.horizon <= 3600)) return Error{"horizon must be in (0, 3600] s"};
+  if (!r.arm && (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed)))
+    return Error{"robot must be finite, max_speed > 0 and horizon in (0, 3600] s"};
+  return Status();
+}
+
 ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& r) {
   ArcLengthReplyMsg out;
   out.id = r.id;
-  if (!(std::isfinite(r.s1) && std::isfinite(r.s2) && r.s1 > 0 && r.s2 > 0)) {
-    out.message = "s1 and s2 must be finite and > 0, got " + FullPrecision(r.s1) + ", " +
-                  FullPrecision(r.s2);
-    return out;
-  }
-  if (r.s2 < r.s1) {
-    out.message = "s2 = sqrt(E[s^2]) cannot be below s1 = E[s]: got s1 " + FullPrecision(r.s1) +
-                  ", s2 " + FullPrecision(r.s2);
-    return out;
-  }
   const auto e = perception::EstimateArcLength(r.s1, r.s2);
   out.s0 = e->s0;
   out.sigma = e->sigma;
@@ -36,10 +48,6 @@ ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& r) {
 PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
   PredictReplyMsg out;
   out.id = r.id;
-  if (!(r.attenuation > 0 && r.attenuation < 200 && r.transition > 0.001 && r.transition < 1)) {
-    out.message = "attenuation must be in (0, 200) dB and transition in (0.001, 1)";
-    return out;
-  }
   auto p = perception::PredictTrack(r.samples, r.horizon,
                                     perception::DesignKaiser(r.attenuation, r.transition));
   if (!p) {
@@ -123,14 +131,6 @@ InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perceptio
 InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
   InterceptReplyMsg out;
   out.id = r.id;
-  if (!(r.horizon > 0 && r.horizon <= 3600)) {
-    out.message = "horizon must be in (0, 3600] s";
-    return out;
-  }
-  if (!r.arm && (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed))) {
-    out.message = "robot must be finite, max_speed > 0 and horizon in (0, 3600] s";
-    return out;
-  }
   auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05));
   if (!p) {
     out.message = p.message();
