@@ -39,15 +39,20 @@ int Count(const std::vector<bool>& v, size_t from, size_t to) {
   return n;
 }
 
+// Splits `a` then `b` (one cloud) and expects `ground_a` of a's and `ground_b` of b's points ground.
+void ExpectGround(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b, int ground_a,
+                  int ground_b) {
+  const auto ground = GroundPoints(Join(a, b), {});
+  ASSERT_TRUE(ground.ok()) << ground.message();
+  EXPECT_EQ(Count(*ground, 0, a.size()), ground_a);
+  EXPECT_EQ(Count(*ground, a.size(), a.size() + b.size()), ground_b);
+}
+
 // The floor is the ground; a wall standing on it is not, though its lowest points touch it.
 TEST(GroundFilterTest, TheFloorIsGroundAndAWallOnItIsNot) {
   std::mt19937 rng(3);
   const auto floor = Patch(0.5, -1, 2, 0.0, 600, &rng);
-  const auto wall = Wall(2.0, 0.2, 1.5, 300, &rng);
-  const auto ground = GroundPoints(Join(floor, wall), {});
-  ASSERT_TRUE(ground.ok()) << ground.message();
-  EXPECT_EQ(Count(*ground, 0, floor.size()), 600);
-  EXPECT_EQ(Count(*ground, floor.size(), floor.size() + wall.size()), 0);
+  ExpectGround(floor, Wall(2.0, 0.2, 1.5, 300, &rng), 600, 0);
 }
 
 // A table top is a horizontal plane too, and may hold more points than the floor; it lies
@@ -56,11 +61,7 @@ TEST(GroundFilterTest, TheFloorIsGroundAndAWallOnItIsNot) {
 TEST(GroundFilterTest, AHorizontalPlaneAboveTheGroundIsAnObstacle) {
   std::mt19937 rng(4);
   const auto table = Patch(1, -0.5, 1, 0.7, 900, &rng, 0.005);
-  const auto floor = Patch(0, -2, 4, 0.02, 400, &rng);
-  const auto ground = GroundPoints(Join(table, floor), {});
-  ASSERT_TRUE(ground.ok()) << ground.message();
-  EXPECT_EQ(Count(*ground, 0, table.size()), 0);
-  EXPECT_EQ(Count(*ground, table.size(), table.size() + floor.size()), 400);
+  ExpectGround(table, Patch(0, -2, 4, 0.02, 400, &rng), 0, 400);
 }
 
 // A floor tilted past ground_filter.angle is not a plane perpendicular to z: no plane is found, and
