@@ -33,6 +33,10 @@ namespace {
 // none of a remainder of 10 or fewer, 200 RANSAC iterations.
 constexpr size_t kMinCloud = 50, kMinRemainder = 10;
 constexpr int kIterations = 200;
+// Each iteration tests every point: a bound on one cloud's work (a hostile cloud of 10 million
+// points, the sample limit, would hold the map's writer for seconds). A real lidar's cloud is
+// under 300,000 points.
+constexpr size_t kMaxCloud = 2000000;
 
 // The ground when no plane is: points within plane_distance of B's xy plane (octomap_server's
 // "rough filtering on height").
@@ -46,6 +50,8 @@ std::vector<bool> ByHeight(const std::vector<Eigen::Vector3d>& p_B, double plane
 
 Result<std::vector<bool>> GroundPoints(const std::vector<Eigen::Vector3d>& p_B, const GroundFilterOptions& o) {
   CAIRN_RETURN_IF_ERROR(ValidateGroundFilter(o));
+  if (p_B.size() > kMaxCloud)
+    return Error{"more than " + std::to_string(kMaxCloud) + " points in one cloud (" + std::to_string(p_B.size()) + ")"};
   for (size_t i = 0; i < p_B.size(); ++i)
     if (!p_B[i].allFinite()) return Error{"point " + std::to_string(i) + " is not finite"};
   std::vector<bool> ground(p_B.size(), false);

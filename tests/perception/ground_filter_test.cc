@@ -111,6 +111,9 @@ TEST(GroundFilterTest, BadOptionsAndPointsAreRefusedByName) {
   std::vector<Eigen::Vector3d> p(60, Eigen::Vector3d::Zero());
   p[17].z() = INFINITY;
   EXPECT_NE(GroundPoints(p, {}).message().find("point 17"), std::string::npos);
+  EXPECT_NE(GroundPoints(std::vector<Eigen::Vector3d>(2000001, Eigen::Vector3d::Zero()), {}).message().find(
+                "more than 2000000 points"),
+            std::string::npos);
 }
 
 }  // namespace

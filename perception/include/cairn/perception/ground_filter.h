@@ -28,7 +28,8 @@ Status ValidateGroundFilter(const GroundFilterOptions& options);
 /// optimised) while more than 10 points remain; the first plane whose distance from B's origin is
 /// below plane_distance is the ground, and planes before it are obstacles. When none is, the points
 /// with |z| <= plane_distance are the ground. PCL's RANSAC is seeded (12345): the same cloud
-/// always splits the same way, so a live map and a rebuild of its log agree.
+/// always splits the same way, so a live map and a rebuild of its log agree. A cloud of more than
+/// 2,000,000 points is refused (the work is 200 passes over it).
 Result<std::vector<bool>> GroundPoints(const std::vector<Eigen::Vector3d>& p_B, const GroundFilterOptions& options);
 
 }  // namespace cairn::perception
