@@ -2192,7 +2192,11 @@ TEST_F(CairndTest, WorldPublishReportsAcceptedRejectedAndNoServer) {
   auto r1 = nlohmann::json::parse(o1);
   EXPECT_EQ(r1["status"], "accepted") << o1;
   EXPECT_EQ(r1["exit_code"], 0) << o1;
-  EXPECT_NE(r1["message"].get<std::string>().find("installed 2 craters as version 5"), std::string::npos) << o1;
+  // The first acknowledgement, or (when cairnd's acknowledgement writer had not matched this
+  // client's reader yet, and the answer to the resend is the one read) that of the repeat.
+  const std::string said = r1["message"];
+  EXPECT_TRUE(said.find("installed 2 craters as version 5") != std::string::npos || said == "version 5 is installed")
+      << o1;
   // The installed set is what cairnd now serves, and it is in the world map's crater layer.
   auto client = Client();
   auto served = client->WaitCraters(5, 15s);

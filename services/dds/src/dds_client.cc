@@ -844,8 +844,11 @@ Status DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
     if (!impl_->craters_ack_reader) {
       return Error{"cannot create the crater acknowledgement reader"};
     }
-    // Volatile answers: be matched before the (transient-local) set can reach cairnd.
-    AwaitMatch({impl_->craters_ack_reader}, [&] { return CraterServerPresent(); }, Clock::now() + match_wait);
+    // Volatile answers: be matched before the (transient-local) set can reach cairnd, and give
+    // cairnd's acknowledgement writer its grace to match us too (else the first answer is lost and
+    // the resend's, "version N is installed", is the one read: WaitCraterAck).
+    if (AwaitMatch({impl_->craters_ack_reader}, [&] { return CraterServerPresent(); }, Clock::now() + match_wait))
+      std::this_thread::sleep_for(kPeerMatchGrace);
   }
   if (!impl_->craters_writer) {
     impl_->craters_writer =
