@@ -505,7 +505,7 @@ int RunRender(const RenderArgs& args) {
 int RunWorkspace(const WorkspaceArgs& args) {
   StewartWorkspaceRequestMsg request;
   if (int code; !ReadRequestFile<StewartWorkspaceQuery>(args.file, "cairn workspace", &request, &code)) return code;
-  const StewartWorkspaceReplyMsg reply = HandleStewartWorkspace(request);
+  const StewartWorkspaceReplyMsg reply = Answer<StewartWorkspaceQuery>(request, QueryContext{});
   std::cout << StewartWorkspaceReplyToJson(reply) << std::endl;
   if (reply.status != QueryStatus::kOk) return kExitStatus;
   if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
@@ -522,7 +522,7 @@ int RunRenderPlatform(const RenderPlatformArgs& args) {
   StewartCheckRequestMsg request;
   if (auto st = ParseStewartCheckRequest(*text, &request); !st.ok()) return Fail(st.message());
   if (!request.pose) return Fail("render-platform needs a stewart_check request with a pose");
-  const StewartCheckReplyMsg reply = HandleStewartCheck(request);
+  const StewartCheckReplyMsg reply = Answer<StewartCheckQuery>(request, QueryContext{});
   if (reply.status != QueryStatus::kOk) return Fail(reply.message);
   if (auto st = EnsureParentDir(args.out_stem); !st.ok()) return Fail(st.message());
   if (auto st = RenderPlatform(request.platform.platform, *request.pose, reply.violations, args.out_stem); !st.ok())

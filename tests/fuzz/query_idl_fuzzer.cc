@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!decoded) return;
     const auto request = detail::FromIdl(idl);
     if (cairn::fuzz::TooSlowUnderSanitizers(request)) return;
-    const auto reply = Handle(request, cairn::fuzz::ServedContext());
+    // As cairnd answers: validated once, then handled.
+    const auto reply = Answer<Q>(request, cairn::fuzz::ServedContext());
     if (reply.id != request.id) cairn::fuzz::Fail();
     (void)detail::ToIdl(reply);
   });

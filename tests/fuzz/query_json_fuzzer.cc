@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       out = Q::ToJson(StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, st.message()));
     } else {
       if (cairn::fuzz::TooSlowUnderSanitizers(request)) return;
-      const auto reply = Handle(request, cairn::fuzz::ServedContext());
+      // As cairnd answers: validated once, then handled.
+    const auto reply = Answer<Q>(request, cairn::fuzz::ServedContext());
       if (reply.id != request.id) cairn::fuzz::Fail();
       out = Q::ToJson(reply);
     }
