@@ -1,4 +1,5 @@
 // The ginv handler: Moore-Penrose or weighted generalized inverse (Doty 1B/1, 2B/1).
+#include <cassert>
 #include <cmath>
 
 #include "cairn/geometry/generalized_inverse.h"
@@ -19,6 +20,7 @@ GinvReplyMsg HandleGinv(const GinvRequestMsg& r) {
   GinvReplyMsg out;
   out.id = r.id;
   const int m = static_cast<int>(r.matrix.rows()), n = static_cast<int>(r.matrix.cols());
+  assert(m > 0 && n > 0 && "Validate(GinvRequestMsg) runs first (Answer<Q>)");
   const Eigen::MatrixXd Mq = r.metric_domain.value_or(Eigen::MatrixXd::Identity(n, n));
   const Eigen::MatrixXd Mv = r.metric_range.value_or(Eigen::MatrixXd::Identity(m, m));
   const bool weighted = r.metric_domain || r.metric_range;

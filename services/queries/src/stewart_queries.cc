@@ -1,3 +1,4 @@
+#include <cassert>
 #include <cmath>
 #include <tuple>
 
@@ -89,6 +90,7 @@ Status Validate(const StewartWorkspaceRequestMsg& request, const QueryContext&) 
 StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
   StewartCheckReplyMsg reply;
   reply.id = request.id;
+  assert(request.pose.has_value() != request.trajectory.has_value() && "Validate runs first (Answer<Q>)");
   const auto& p = request.platform.platform;
   if (request.pose) {
     const auto L = geometry::LegLengths(p, *request.pose);
@@ -114,6 +116,7 @@ StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request) {
 StewartFkReplyMsg HandleStewartFk(const StewartFkRequestMsg& request) {
   StewartFkReplyMsg reply;
   reply.id = request.id;
+  assert(request.leg_lengths.size() == 6 && "Validate(StewartFkRequestMsg) runs first (Answer<Q>)");
   const auto& p = request.platform.platform;
   geometry::LegVector legs;
   for (int i = 0; i < 6; ++i) legs[i] = request.leg_lengths[i];
