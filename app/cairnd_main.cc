@@ -4,6 +4,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <functional>
 #include <thread>
 #include <iostream>
 #include <pthread.h>
@@ -148,8 +149,9 @@ int main(int argc, char** argv) {
     }
     ros2_options = file->bridge;
     // A flag given on the command line wins over the file, as a ROS 2 command-line parameter does.
-    const auto keep = [&](const char* flag, auto member) {
-      if (app.get_option(flag)->count()) ros2_options.*member = flags.*member;
+    // `field` is a member pointer, or a lambda reaching a member of a member.
+    const auto keep = [&](const char* flag, auto field) {
+      if (app.get_option(flag)->count()) std::invoke(field, ros2_options) = std::invoke(field, flags);
     };
     using O = services::Ros2BridgeOptions;
     keep("--ros2-frame-id", &O::frame_id);
@@ -162,15 +164,13 @@ int main(int argc, char** argv) {
     keep("--ros2-filter-speckles", &O::filter_speckles);
     keep("--ros2-filter-ground", &O::filter_ground);
     keep("--ros2-base-frame", &O::base_frame);
-    // Members of members, one by one (a flag names one field of the model or of the filter).
-    if (app.get_option("--ros2-prob-hit")->count()) ros2_options.sensor_model.prob_hit = flags.sensor_model.prob_hit;
-    if (app.get_option("--ros2-prob-miss")->count()) ros2_options.sensor_model.prob_miss = flags.sensor_model.prob_miss;
-    if (app.get_option("--ros2-clamp-min")->count()) ros2_options.sensor_model.clamp_min = flags.sensor_model.clamp_min;
-    if (app.get_option("--ros2-clamp-max")->count()) ros2_options.sensor_model.clamp_max = flags.sensor_model.clamp_max;
-    if (app.get_option("--ros2-ground-distance")->count()) ros2_options.ground.distance = flags.ground.distance;
-    if (app.get_option("--ros2-ground-angle")->count()) ros2_options.ground.angle = flags.ground.angle;
-    if (app.get_option("--ros2-ground-plane-distance")->count())
-      ros2_options.ground.plane_distance = flags.ground.plane_distance;
+    keep("--ros2-prob-hit", [](auto& o) -> auto& { return o.sensor_model.prob_hit; });
+    keep("--ros2-prob-miss", [](auto& o) -> auto& { return o.sensor_model.prob_miss; });
+    keep("--ros2-clamp-min", [](auto& o) -> auto& { return o.sensor_model.clamp_min; });
+    keep("--ros2-clamp-max", [](auto& o) -> auto& { return o.sensor_model.clamp_max; });
+    keep("--ros2-ground-distance", [](auto& o) -> auto& { return o.ground.distance; });
+    keep("--ros2-ground-angle", [](auto& o) -> auto& { return o.ground.angle; });
+    keep("--ros2-ground-plane-distance", [](auto& o) -> auto& { return o.ground.plane_distance; });
     if (file->resolution && !app.get_option("--map-resolution")->count()) map_options.resolution = *file->resolution;
     for (const auto& note : file->notes) spdlog::info("{}: {}", ros2_params, note);
   }

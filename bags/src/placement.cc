@@ -88,12 +88,24 @@ std::string CheckOptions(const BagOptions& o) {
   if (std::isnan(o.min_z) || std::isnan(o.max_z) || !(o.min_z < o.max_z))
     return "--pointcloud-min-z must be below --pointcloud-max-z, got " + geometry::FullPrecision(o.min_z) + " and " +
            geometry::FullPrecision(o.max_z);
-  if (o.filter_ground) {
-    if (o.base_frame.empty()) return "filter_ground_plane needs a base frame (base_frame_id), got an empty one";
-    if (Status g = perception::ValidateGroundFilter(o.ground); !g.ok()) return g.message();
-  }
+  return CheckGroundFilter(o.filter_ground, o.base_frame, o.ground);
+}
+
+}  // namespace cairn::bags::detail
+
+namespace cairn::bags {
+
+std::string CheckGroundFilter(bool filter_ground, const std::string& base_frame,
+                              const perception::GroundFilterOptions& ground) {
+  if (!filter_ground) return "";
+  if (base_frame.empty()) return "filter_ground_plane needs a base frame (base_frame_id), got an empty one";
+  if (Status g = perception::ValidateGroundFilter(ground); !g.ok()) return g.message();
   return "";
 }
+
+}  // namespace cairn::bags
+
+namespace cairn::bags::detail {
 
 namespace {
 

@@ -871,12 +871,7 @@ Status DdsClient::PublishCraters(const std::string& world_id, uint64_t version,
   return Status();
 }
 
-bool DdsClient::CraterServerPresent() {
-  if (!impl_->craters_ack_reader) return false;
-  dds::SubscriptionMatchedStatus st;
-  impl_->craters_ack_reader->get_subscription_matched_status(st);
-  return st.current_count > 0;
-}
+bool DdsClient::CraterServerPresent() { return impl_->craters_ack_reader && Matched(impl_->craters_ack_reader); }
 
 std::optional<DdsClient::CraterAck> DdsClient::WaitCraterAck(const std::string& world_id, uint64_t version,
                                                              std::chrono::milliseconds timeout) {

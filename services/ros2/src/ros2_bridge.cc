@@ -50,11 +50,7 @@ std::string CheckRos2BridgeOptions(const Ros2BridgeOptions& o) {
     return "occupancy_min_z must be below occupancy_max_z, got " + geometry::FullPrecision(o.occupancy_min_z) +
            " and " + geometry::FullPrecision(o.occupancy_max_z);
   if (Status m = perception::ValidateSensorModel(o.sensor_model); !m.ok()) return "sensor_model: " + m.message();
-  if (o.filter_ground) {
-    if (o.base_frame.empty()) return "filter_ground_plane needs base_frame_id, got an empty one";
-    if (Status g = perception::ValidateGroundFilter(o.ground); !g.ok()) return g.message();
-  }
-  return "";
+  return bags::CheckGroundFilter(o.filter_ground, o.base_frame, o.ground);
 }
 
 Result<bool> Ros2LocalhostOnly(const char* localhost_only, const char* discovery_range) {

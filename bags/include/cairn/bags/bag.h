@@ -38,6 +38,11 @@ struct BagOptions {
   perception::GroundFilterOptions ground;
 };
 
+/// "" or why a ground filter with these settings cannot run (an empty base frame, options out of
+/// range); nothing to check when it is off. build-map's and cairnd --ros2's settings alike.
+std::string CheckGroundFilter(bool filter_ground, const std::string& base_frame,
+                              const perception::GroundFilterOptions& ground);
+
 /// A sensor_msgs/Range reading in W (range.h): the cone of the ultrasonic model along its
 /// frame's +x axis.
 struct PlacedCone {

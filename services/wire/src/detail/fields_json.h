@@ -15,6 +15,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "cairn/services/field_checks.h"  // RangeText
 #include "cairn/services/fields.h"
 #include "cairn/services/status.h"
 #include "detail/json_request.h"
@@ -43,14 +44,6 @@ inline std::string FieldPath(const std::string& where, std::string_view key) {
 
 inline std::string Shown(const nlohmann::json& j) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).substr(0, 80);
-}
-
-inline std::string RangeText(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
 }
 
 // ---- reading

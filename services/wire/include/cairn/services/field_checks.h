@@ -5,8 +5,7 @@
 // sequences before they are written. Light (no JSON, no IDL): handlers include it.
 #include <Eigen/Core>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -16,20 +15,14 @@
 
 namespace cairn::services::detail {
 
-/// A rule's bound or a value in an error message: shortest round-trip digits, "inf" spelt out.
-inline std::string FieldNumberText(double v) {
+/// A rule's bound or a value in an error message, in full precision, "inf" spelt out (the JSON
+/// reader's messages use it too).
+inline std::string RangeText(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  if (v == std::floor(v) && std::abs(v) < 1e15) {  // a whole number in full: 4000000, not 4e+06
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-    return buf;
-  }
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  for (int precision = 1; precision <= 17; ++precision) {  // the shortest that reads back the same
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
 }
 
 /// Every sequence of a declared message (nested declared structs and their sequences
@@ -73,8 +66,8 @@ struct SequenceSizeCheck {
     if (v >= rule.lo && v <= rule.hi) return;
     error = name + " must be " +
             (rule.explain ? std::string(rule.explain)
-                          : "in [" + FieldNumberText(rule.lo) + ", " + FieldNumberText(rule.hi) + "]") +
-            ", got " + FieldNumberText(v);
+                          : "in [" + RangeText(rule.lo) + ", " + RangeText(rule.hi) + "]") +
+            ", got " + RangeText(v);
   }
   bool Fits(const std::string& name, size_t n, const FieldRule& rule) {
     if (n <= static_cast<size_t>(rule.max_size)) return true;
