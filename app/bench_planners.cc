@@ -327,7 +327,7 @@ int RunBenchPlanners(const BenchPlannersArgs& args) {
     }
     json pj = {{"name", p.name}, {"craters", p.craters.size()}, {"obstacle_vertices", map.num_vertices()},
                {"state_space", p.space.kind}};
-    if (exact.status != planning::PathStatus::kOk) {
+    if (exact.status != QueryStatus::kOk) {
       pj["error"] = "no exact path: " + exact.message;
       report["problems"].push_back(pj);
       exit_code = 3;

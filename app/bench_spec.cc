@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cairn/planning/path_planner.h"
+#include "cairn/planning/path_planners.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/data_paths.h"
 #include "cairn/services/json_codec.h"
@@ -132,9 +133,7 @@ Result<BenchSpec> ParseBenchSpec(const std::string& text, const std::filesystem:
         continue;
       }
       const std::string name = n.get<std::string>();
-      const auto& known = planning::SamplingPlannerNames();
-      if (name != "visibility_graph" && std::find(known.begin(), known.end(), name) == known.end())
-        return Error{"unknown planner \"" + name + "\"; known: visibility_graph, " + planning::SamplingPlannerList()};
+      if (auto known = planning::PathPlanners().Get(name); !known) return known.error();
       spec.planners.push_back(name);
     }
     auto runs = services::JsonInteger(j, "runs", spec.runs, 1, 1000);

@@ -187,7 +187,7 @@ void PlannerSeries(std::vector<Series>* out, int max_vertices) {
     const planning::PreparedWorld world(craters, {0.6, 0.02});
     const planning::PathResult path = world.Query(start, goal);
     const double t_exact = SecondsSince(t0);
-    if (path.status != planning::PathStatus::kOk) continue;
+    if (path.status != QueryStatus::kOk) continue;
     exact.points.emplace_back(v, t_exact);
     planning::SamplingPlannerOptions o;
     o.time_limit = 30;
@@ -196,7 +196,7 @@ void PlannerSeries(std::vector<Series>* out, int max_vertices) {
       o.seed = seed;
       const auto r0 = Clock::now();
       const auto r = planning::PlanWithOmpl(world.graph().map(), start, goal, o);
-      if (r.status == planning::PathStatus::kOk) times.push_back(SecondsSince(r0));
+      if (r.status == QueryStatus::kOk) times.push_back(SecondsSince(r0));
     }
     if (!times.empty()) rrt.points.emplace_back(v, Median(times));
     std::fprintf(stderr, "planners: %d vertices, exact %.4f s, RRTConnect %.4f s\n", v, t_exact, Median(times));

@@ -84,7 +84,7 @@ void BM_GraphQuery(benchmark::State& state) {
     const auto t0 = std::chrono::steady_clock::now();
     const PathResult r = graph->Query(a, b);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
-    ok += r.status == PathStatus::kOk;
+    ok += r.status == QueryStatus::kOk;
     benchmark::DoNotOptimize(r.length);
   }
   std::sort(us.begin(), us.end());

@@ -6,7 +6,7 @@
 # cairn and cairnd (app/) are added from the top level, after sim/.
 
 cairn_module(cairn_wire ALIAS wire INCLUDE wire/include SRC_INCLUDE wire/src
-  SOURCES wire/src/status.cc wire/src/sensor_samples.cc wire/src/path_json.cc wire/src/stewart_json.cc
+  SOURCES wire/src/sensor_samples.cc wire/src/path_json.cc wire/src/stewart_json.cc
           wire/src/tracking_json.cc wire/src/arm_json.cc wire/src/fields_json.cc
   PUBLIC cairn::planning cairn::perception
   PRIVATE cairn_bags_messages nlohmann_json::nlohmann_json)

@@ -172,86 +172,92 @@ std::unique_ptr<og::SimpleSetup> MakeArmSetup(const SerialChain& chain, const Ar
   return ss;
 }
 
-std::optional<ArmPlanResult> CheckArmPlan(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
-                            const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
-  ArmPlanResult r;
-  if (Status bad = CheckSamplingRequest(o.planner, o.time_limit, o.seed); !bad.ok()) {
-    r.message = bad.message();
-    return r;
-  }
-  if (!(o.clearance >= 0 && o.clearance <= 100)) {
-    r.message = "clearance must be in [0, 100] m, got " + geometry::FullPrecision(o.clearance);
-    return r;
-  }
-  if (!(o.check_step > 0 && o.check_step <= 1) || !(o.default_radius >= 0 && o.default_radius <= 100)) {
-    r.message = "check_step must be in (0, 1] m and default_radius in [0, 100] m";
-    return r;
-  }
-  if (Status e = geometry::ValidateChain(chain); !e.ok()) {
-    r.message = e.message();
-    return r;
-  }
+Status CheckArmProblem(const SerialChain& chain, const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                       const ArmPlanOptions& o) {
+  CAIRN_RETURN_IF_ERROR(CheckSamplingRequest(o.planner, o.time_limit, o.seed));
+  if (!(o.clearance >= 0 && o.clearance <= 100))
+    return Error{"clearance must be in [0, 100] m, got " + geometry::FullPrecision(o.clearance)};
+  if (!(o.check_step > 0 && o.check_step <= 1) || !(o.default_radius >= 0 && o.default_radius <= 100))
+    return Error{"check_step must be in (0, 1] m and default_radius in [0, 100] m"};
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateChain(chain));
   for (const auto* q : {&q_start, &q_goal}) {
     const std::string name = q == &q_start ? "q_start" : "q_goal";
-    if (Status e = geometry::ValidateJointVector(chain, *q, name); !e.ok()) {
-      r.message = e.message();
-      return r;
-    }
+    CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(chain, *q, name));
     for (int i = 0; i < chain.dof() && !chain.limits.empty(); ++i)
-      if (!((*q)[i] >= chain.limits[i].first && (*q)[i] <= chain.limits[i].second)) {
-        r.message = name + "[" + std::to_string(i) + "] = " + geometry::FullPrecision((*q)[i]) + " is outside the joint limits [" +
-                    geometry::FullPrecision(chain.limits[i].first) + ", " + geometry::FullPrecision(chain.limits[i].second) + "]";
-        return r;
-      }
+      if (!((*q)[i] >= chain.limits[i].first && (*q)[i] <= chain.limits[i].second))
+        return Error{name + "[" + std::to_string(i) + "] = " + geometry::FullPrecision((*q)[i]) +
+                     " is outside the joint limits [" + geometry::FullPrecision(chain.limits[i].first) + ", " +
+                     geometry::FullPrecision(chain.limits[i].second) + "]"};
   }
-  const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
+  return Status();
+}
+
+namespace {
+
+// START_IN_COLLISION / GOAL_IN_COLLISION for an end whose capsules come closer than the clearance.
+std::optional<ArmPlanResult> CheckEndClearances(const ClearanceMargin& margin, const Eigen::VectorXd& q_start,
+                                                const Eigen::VectorXd& q_goal, double clearance) {
   for (const auto* q : {&q_start, &q_goal}) {
     const double c = margin.Clearance(*q);
-    if (c >= o.clearance) continue;
+    if (c >= clearance) continue;
     const bool start = q == &q_start;
-    r.status = start ? PathStatus::kStartInCollision : PathStatus::kGoalInCollision;
+    ArmPlanResult r;
+    r.status = start ? QueryStatus::kStartInCollision : QueryStatus::kGoalInCollision;
     r.message = std::string(start ? "q_start " : "q_goal ") + Joints(*q) + " has clearance " + geometry::FullPrecision(c) +
-                " m, below the required " + geometry::FullPrecision(o.clearance) + " m";
+                " m, below the required " + geometry::FullPrecision(clearance) + " m";
     return r;
   }
   return std::nullopt;
 }
 
-ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
-                            const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
-  if (auto refused = CheckArmPlan(chain, world, q_start, q_goal, o)) return *refused;
+// One of OMPL's planners in joint space (MakeArmSetup), its path re-checked densely.
+class OmplArmPlanner final : public ArmPlanner {
+ public:
+  explicit OmplArmPlanner(std::string name) : name_(std::move(name)) {}
+  const std::string& name() const override { return name_; }
+  bool spends_budget() const override { return true; }
+  ArmPlanResult Solve(const ArmMotionProblem& problem, const PlanBudget& budget) const override;
+
+ private:
+  std::string name_;
+};
+
+ArmPlanResult OmplArmPlanner::Solve(const ArmMotionProblem& p, const PlanBudget& budget) const {
+  const SerialChain& chain = *p.chain;
+  const ClearanceMargin margin(chain, *p.world, p.clearance, p.default_radius);
+  if (auto refused = CheckEndClearances(margin, p.q_start, p.q_goal, p.clearance)) return *refused;
   ArmPlanResult r;
-  const ClearanceMargin margin(chain, world, o.clearance, o.default_radius);
-  const auto seeding = OmplSeeding::Make(o.seed);
+  const double time_limit = budget.Seconds();
+  const auto seeding = OmplSeeding::Make(p.seed);
   const auto setup = seeding->Construct(
-      [&] { return MakeArmSetup(chain, world, q_start, q_goal, o.clearance, o.default_radius); });
+      [&] { return MakeArmSetup(chain, *p.world, p.q_start, p.q_goal, p.clearance, p.default_radius); });
   og::SimpleSetup& ss = *setup;
   seeding->Install(ss);
   seeding->Construct([&] {
-    ss.setPlanner(MakeSamplingPlanner(o.planner, ss.getSpaceInformation()));
+    ss.setPlanner(MakeSamplingPlanner(name_, ss.getSpaceInformation()));
     ss.setup();  // the planner's and simplifier's RNGs, nearest-neighbour structures
   });
-  const ob::PlannerStatus status = ss.solve(o.time_limit);
+  const ob::PlannerStatus status = ss.solve(time_limit);
   r.planning_time = ss.getLastPlanComputationTime();
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveSolutionPath()) {
-    r.status = PathStatus::kTimeout;
+    r.status = QueryStatus::kTimeout;
     std::ostringstream limit;
-    limit << o.time_limit;
-    r.message = o.planner + " found no exact solution within " + limit.str() + " s (" + status.asString() + ")";
+    limit << time_limit;
+    r.message = name_ + " found no exact solution within " + limit.str() + " s (" + status.asString() + ")";
     return r;
   }
-  if (o.simplify) ss.simplifySolution();
+  if (p.simplify) ss.simplifySolution();
   const og::PathGeometric& path = ss.getSolutionPath();
   const int n = chain.dof();
   for (size_t i = 0; i < path.getStateCount(); ++i) r.waypoints.push_back(JointState(path.getState(i), n));
-  r.waypoints.front() = q_start, r.waypoints.back() = q_goal;
+  r.waypoints.front() = p.q_start, r.waypoints.back() = p.q_goal;
   for (size_t i = 1; i < r.waypoints.size(); ++i) r.length += (r.waypoints[i] - r.waypoints[i - 1]).norm();
 
   // The reply's own re-check, independent of what OMPL sampled: states along every segment no
   // more than check_step of arm motion apart (at most 100,000 states in all).
   double total_bound = 0;
   for (size_t i = 1; i < r.waypoints.size(); ++i) total_bound += SweepBound(chain, r.waypoints[i - 1], r.waypoints[i]);
-  const double step = std::max(o.check_step, total_bound / 100000);
+  const double step = std::max(p.check_step, total_bound / 100000);
   r.min_clearance = std::numeric_limits<double>::infinity();
   for (size_t i = 1; i < r.waypoints.size(); ++i) {
     const Eigen::VectorXd& a = r.waypoints[i - 1];
@@ -262,11 +268,52 @@ ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, con
       ++r.checked_states;
     }
   }
-  if (r.waypoints.size() == 1) r.min_clearance = margin.Clearance(q_start), r.checked_states = 1;
-  r.status = PathStatus::kOk;
-  r.message = o.planner + " found a path of " + std::to_string(r.waypoints.size()) + " waypoints" +
-              (o.simplify ? " (simplified)" : "") + "; re-checked at " + std::to_string(r.checked_states) + " states";
+  if (r.waypoints.size() == 1) r.min_clearance = margin.Clearance(p.q_start), r.checked_states = 1;
+  r.status = QueryStatus::kOk;
+  r.message = name_ + " found a path of " + std::to_string(r.waypoints.size()) + " waypoints" +
+              (p.simplify ? " (simplified)" : "") + "; re-checked at " + std::to_string(r.checked_states) + " states";
   return r;
+}
+
+}  // namespace
+
+const PlannerRegistry<ArmPlanner>& ArmPlanners() {
+  static const PlannerRegistry<ArmPlanner> registry = [] {
+    PlannerRegistry<ArmPlanner> r;
+    for (const auto& name : SamplingPlannerNames()) r.Add(std::make_unique<OmplArmPlanner>(name));
+    return r;
+  }();
+  return registry;
+}
+
+std::optional<ArmPlanResult> CheckArmPlan(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+                                          const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
+  if (Status bad = CheckArmProblem(chain, q_start, q_goal, o); !bad.ok()) {
+    ArmPlanResult r;
+    r.message = bad.message();
+    return r;
+  }
+  return CheckEndClearances(ClearanceMargin(chain, world, o.clearance, o.default_radius), q_start, q_goal, o.clearance);
+}
+
+ArmMotionProblem MakeArmProblem(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+                                const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
+  ArmMotionProblem p;
+  p.chain = &chain, p.world = &world;
+  p.q_start = q_start, p.q_goal = q_goal;
+  p.seed = o.seed, p.simplify = o.simplify;
+  p.clearance = o.clearance, p.default_radius = o.default_radius, p.check_step = o.check_step;
+  return p;
+}
+
+ArmPlanResult PlanArmMotion(const SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+                            const Eigen::VectorXd& q_goal, const ArmPlanOptions& o) {
+  if (Status bad = CheckArmProblem(chain, q_start, q_goal, o); !bad.ok()) {
+    ArmPlanResult r;
+    r.message = bad.message();
+    return r;
+  }
+  return ArmPlanners().Find(o.planner)->Solve(MakeArmProblem(chain, world, q_start, q_goal, o), PlanBudget{o.time_limit});
 }
 
 }  // namespace cairn::planning

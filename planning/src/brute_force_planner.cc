@@ -23,11 +23,11 @@ BruteForcePlanner::BruteForcePlanner(const ObstacleMap& map) : map_(map) {
 PathResult BruteForcePlanner::Query(Vec2 start, Vec2 goal) const {
   PathResult result;
   if (map_.Contains(start)) {
-    result.status = PathStatus::kStartInCollision;
+    result.status = QueryStatus::kStartInCollision;
     return result;
   }
   if (map_.Contains(goal)) {
-    result.status = PathStatus::kGoalInCollision;
+    result.status = QueryStatus::kGoalInCollision;
     return result;
   }
   // Nodes: obstacle vertices 0..n-1, start n, goal n+1; Dijkstra.
@@ -69,7 +69,7 @@ PathResult BruteForcePlanner::Query(Vec2 start, Vec2 goal) const {
     });
   }
   if (!(dist[t] < std::numeric_limits<double>::infinity())) {
-    result.status = PathStatus::kNoPath;
+    result.status = QueryStatus::kNoPath;
     return result;
   }
   std::vector<Vec2> reversed;
@@ -77,7 +77,7 @@ PathResult BruteForcePlanner::Query(Vec2 start, Vec2 goal) const {
     reversed.push_back(u == s ? start : (u == t ? goal : map_.vertex(u)));
   result.path.assign(reversed.rbegin(), reversed.rend());
   result.length = dist[t];
-  result.status = PathStatus::kOk;
+  result.status = QueryStatus::kOk;
   return result;
 }
 

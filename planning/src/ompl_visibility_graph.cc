@@ -53,13 +53,13 @@ ob::PlannerStatus OmplVisibilityGraph::solve(const ob::PlannerTerminationConditi
   }
   last_ = graph_->Query(R2State(start), R2State(goal->getState()));
   switch (last_.status) {
-    case PathStatus::kOk: {
+    case QueryStatus::kOk: {
       pdef_->addSolutionPath(PathThrough(si_, last_.path), false, 0.0, getName());
       return ob::PlannerStatus::EXACT_SOLUTION;
     }
-    case PathStatus::kStartInCollision: return ob::PlannerStatus::INVALID_START;
-    case PathStatus::kGoalInCollision: return ob::PlannerStatus::INVALID_GOAL;
-    case PathStatus::kTimeout: return ob::PlannerStatus::TIMEOUT;
+    case QueryStatus::kStartInCollision: return ob::PlannerStatus::INVALID_START;
+    case QueryStatus::kGoalInCollision: return ob::PlannerStatus::INVALID_GOAL;
+    case QueryStatus::kTimeout: return ob::PlannerStatus::TIMEOUT;
     default: return ob::PlannerStatus::ABORT;  // no path (proved), or a refused query
   }
 }

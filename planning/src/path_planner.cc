@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "cairn/planning/path_planners.h"
+
 namespace cairn::planning {
 
 using geometry::FullPrecision;
@@ -63,7 +65,7 @@ PreparedWorld::PreparedWorld(std::vector<geometry::Ring> craters, geometry::Grow
 PathResult PlanPath(const PathQuery& query, const std::vector<geometry::Ring>& craters,
                     const PlanningLimits& limits) {
   PathResult result;
-  result.status = PathStatus::kInvalidRequest;
+  result.status = QueryStatus::kInvalidRequest;
   if (Status error = ValidateQuery(query, limits); !error.ok()) {
     result.message = error.message();
     return result;
@@ -74,6 +76,40 @@ PathResult PlanPath(const PathQuery& query, const std::vector<geometry::Ring>& c
   }
   PreparedWorld world(craters, {query.robot_radius, query.chord_tolerance});
   return world.Query(query.start, query.goal);
+}
+
+namespace detail {
+namespace {
+
+// A* on the reduced visibility graph (2A/1); the graph is the caller's, built once per crater set.
+class VisibilityGraphPlanner final : public PathPlanner {
+ public:
+  const std::string& name() const override {
+    static const std::string kName = "visibility_graph";
+    return kName;
+  }
+  bool spends_budget() const override { return false; }
+  bool needs_graph() const override { return true; }
+  bool plans_in(std::string_view state_space) const override { return state_space == "R2"; }
+  PathResult Solve(const PathProblem& problem, const PlanBudget&) const override {
+    return problem.graph->Query(problem.start, problem.goal);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<PathPlanner> MakeVisibilityGraphPlanner() { return std::make_unique<VisibilityGraphPlanner>(); }
+
+}  // namespace detail
+
+const PlannerRegistry<PathPlanner>& PathPlanners() {
+  static const PlannerRegistry<PathPlanner> registry = [] {
+    PlannerRegistry<PathPlanner> r;
+    r.Add(detail::MakeVisibilityGraphPlanner());
+    for (const auto& name : SamplingPlannerNames()) r.Add(detail::MakeOmplPathPlanner(name));
+    return r;
+  }();
+  return registry;
 }
 
 }  // namespace cairn::planning

@@ -2,6 +2,7 @@
 
 #include "cairn/planning/ompl_seeding.h"
 #include "cairn/planning/ompl_setup.h"
+#include "cairn/planning/path_planners.h"
 
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -50,41 +51,82 @@ PathResult PlanWithOmpl(const ObstacleMap& map, Vec2 start, Vec2 goal, const Sam
     r.message = bad;
     return r;
   }
+  PathProblem problem;
+  problem.obstacles = &map;
+  problem.start = start, problem.goal = goal;
+  problem.space = space;
+  problem.seed = o.seed;
+  problem.simplify = o.simplify;
+  return PathPlanners().Find(o.planner)->Solve(problem, PlanBudget{o.time_limit});
+}
+
+namespace detail {
+namespace {
+
+// One of OMPL's geometric planners on the grown obstacles (MakeSetup's space, exact validity).
+class OmplPathPlanner final : public PathPlanner {
+ public:
+  explicit OmplPathPlanner(std::string name) : name_(std::move(name)) {}
+  const std::string& name() const override { return name_; }
+  bool spends_budget() const override { return true; }
+  bool needs_graph() const override { return false; }
+  bool plans_in(std::string_view) const override { return true; }  // every space MakeSetup makes
+  PathResult Solve(const PathProblem& problem, const PlanBudget& budget) const override;
+
+ private:
+  std::string name_;
+};
+
+PathResult OmplPathPlanner::Solve(const PathProblem& problem, const PlanBudget& budget) const {
+  const ObstacleMap& map = *problem.obstacles;
+  const Vec2 start = problem.start, goal = problem.goal;
+  const StateSpaceSpec& space = problem.space;
+  PathResult r;
+  // What only this problem's extent can tell (validation knew no map): a curve check steps
+  // sqrt(8 R chord), so a tiny turning radius would hold OMPL for ever.
   if (const std::string bad = CheckTurningRadiusForExtent(space, map, start, goal); !bad.empty()) {
     r.message = bad;
     return r;
   }
   if (auto refused = CheckEndpoints(map, start, goal)) return *refused;
-  const auto seeding = OmplSeeding::Make(o.seed);
+  const double time_limit = budget.Seconds();
+  const auto clock_start = std::chrono::steady_clock::now();
+  const auto seeding = OmplSeeding::Make(problem.seed);
   const auto setup = seeding->Construct([&] { return MakeSetup(map, start, goal, space); });
   og::SimpleSetup& ss = *setup;
   seeding->Install(ss);
   seeding->Construct([&] {
-    ss.setPlanner(MakePlanner(o.planner, ss.getSpaceInformation(), map));
-    CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(o.planner));
+    ss.setPlanner(MakePlanner(name_, ss.getSpaceInformation(), map));
+    CheckMotionsBothWays(ss.getSpaceInformation(), WalksEdgesBothWays(name_));
     ss.setup();  // the planner's and simplifier's RNGs, nearest-neighbour structures
   });
-  const ob::PlannerStatus status = ss.solve(o.time_limit);
+  const ob::PlannerStatus status = ss.solve(time_limit);
   std::vector<Vec2> path;
   if (ss.haveSolutionPath()) {
-    if (o.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();
+    if (problem.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) ss.simplifySolution();
     path = DensePath(ss.getSolutionPath(), space);
   }
+  r.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   if (status == ob::PlannerStatus::EXACT_SOLUTION && !path.empty()) {
     path.front() = start, path.back() = goal;  // exact end points (OMPL copies them anyway)
-    r.status = PathStatus::kOk;
+    r.status = QueryStatus::kOk;
     r.path = std::move(path);
     r.length = space.kind == "R2" ? Length(r.path) : ss.getSolutionPath().length();  // the curve's own length
-    r.message = o.planner + " found a path" + (o.simplify ? " (simplified)" : "");
+    r.message = name_ + " found a path" + (problem.simplify ? " (simplified)" : "");
     return r;
   }
-  r.status = PathStatus::kTimeout;
+  r.status = QueryStatus::kTimeout;
   std::ostringstream limit;
-  limit << o.time_limit;  // as the user wrote it, not to 17 digits
-  r.message = o.planner + " found no exact solution within " + limit.str() + " s (" +
-              status.asString() + ")" +
+  limit << time_limit;  // as the user wrote it, not to 17 digits
+  r.message = name_ + " found no exact solution within " + limit.str() + " s (" + status.asString() + ")" +
               (path.empty() ? "" : "; best approximate path " + geometry::FullPrecision(Length(path)) + " m");
   return r;
 }
+
+}  // namespace
+
+std::unique_ptr<PathPlanner> MakeOmplPathPlanner(const std::string& name) { return std::make_unique<OmplPathPlanner>(name); }
+
+}  // namespace detail
 
 }  // namespace cairn::planning

@@ -287,18 +287,18 @@ std::vector<std::pair<int, int>> VisibilityGraph::Edges() const {
 std::optional<PathResult> CheckEndpoints(const ObstacleMap& map, Vec2 start, Vec2 goal) {
   PathResult result;
   if (!geometry::IsFinite(start) || !geometry::IsFinite(goal)) {
-    result.status = PathStatus::kInvalidRequest;
+    result.status = QueryStatus::kInvalidRequest;
     result.message = "start and goal must be finite: start " + geometry::FullPrecision(start) +
                      ", goal " + geometry::FullPrecision(goal);
     return result;
   }
   if (map.Contains(start)) {
-    result.status = PathStatus::kStartInCollision;
+    result.status = QueryStatus::kStartInCollision;
     result.message = "start " + geometry::FullPrecision(start) + " lies inside a grown obstacle";
     return result;
   }
   if (map.Contains(goal)) {
-    result.status = PathStatus::kGoalInCollision;
+    result.status = QueryStatus::kGoalInCollision;
     result.message = "goal " + geometry::FullPrecision(goal) + " lies inside a grown obstacle";
     return result;
   }
@@ -308,7 +308,7 @@ std::optional<PathResult> CheckEndpoints(const ObstacleMap& map, Vec2 start, Vec
 PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
   PathResult result;
   if (!complete_) {
-    result.status = PathStatus::kTimeout;
+    result.status = QueryStatus::kTimeout;
     result.message =
         num_nodes() == 0 && rows_done_ == 0
             ? std::string("the craters were not grown (CGAL Minkowski sums) before the deadline")
@@ -320,7 +320,7 @@ PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
   }
   if (auto refused = CheckEndpoints(map_, start, goal)) return *refused;
   if (map_.SegmentClear(start, goal)) {
-    result.status = PathStatus::kOk;
+    result.status = QueryStatus::kOk;
     result.message = "goal directly visible from start";
     result.path = {start, goal};
     result.length = Distance(start, goal);
@@ -365,7 +365,7 @@ PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
       reversed.push_back(start);
       result.path.assign(reversed.rbegin(), reversed.rend());
       result.length = g[k] + Distance(pk, goal);
-      result.status = PathStatus::kOk;
+      result.status = QueryStatus::kOk;
       result.message = "shortest path found";
       return result;
     }
@@ -381,7 +381,7 @@ PathResult VisibilityGraph::Query(Vec2 start, Vec2 goal) const {
       }
     }
   }
-  result.status = PathStatus::kNoPath;
+  result.status = QueryStatus::kNoPath;
   result.message = "goal " + geometry::FullPrecision(goal) + " is not reachable from start " +
                    geometry::FullPrecision(start) + ": they are separated by grown obstacles";
   return result;

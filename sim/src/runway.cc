@@ -65,7 +65,7 @@ RunwayData GenerateRunway(const RunwaySpec& spec) {
     bool plannable = true;
     for (const Route& route : data.routes) {
       const auto result = planning::PlanPath({route.start, route.goal, plan_radius, 0.02}, candidate);
-      plannable = plannable && result.status == planning::PathStatus::kOk;
+      plannable = plannable && result.status == QueryStatus::kOk;
     }
     if (plannable) data.craters = std::move(candidate);
   }
@@ -73,7 +73,7 @@ RunwayData GenerateRunway(const RunwaySpec& spec) {
   const Route& drive = data.routes[1];
   const auto plan =
       planning::PlanPath({drive.start, drive.goal, plan_radius, 0.02}, data.craters);
-  if (plan.status == planning::PathStatus::kOk && plan.path.size() >= 2) {
+  if (plan.status == QueryStatus::kOk && plan.path.size() >= 2) {
     auto point_at = [&](double fraction, Vec2* tangent) {
       double target = fraction * plan.length, run = 0.0;
       for (size_t i = 1; i < plan.path.size(); ++i) {

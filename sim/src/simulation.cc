@@ -61,13 +61,13 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
   planning::PathQuery query{sc.start, sc.goal, plan_radius, 0.02};
   planning::PathResult plan;
   if (sc.initial_plan.size() >= 2) {
-    plan.status = planning::PathStatus::kOk;
+    plan.status = QueryStatus::kOk;
     plan.path = sc.initial_plan;
   } else {
     plan = planning::PlanPath(query, sc.craters);
   }
-  if (plan.status != planning::PathStatus::kOk) {
-    result.message = "initial plan failed: " + std::string(planning::ToString(plan.status)) +
+  if (plan.status != QueryStatus::kOk) {
+    result.message = "initial plan failed: " + std::string(ToString(plan.status)) +
                      ": " + plan.message;
     return result;
   }
@@ -122,9 +122,9 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
           std::vector<Ring> with_wall = obstacles;
           if (walled) with_wall.push_back(RearWall(state, r, TurningRadius(sc.vehicle)));
           replan = planning::PlanPath({state.p_WV, sc.goal, r, 0.02}, walled ? with_wall : obstacles);
-          if (replan.status == planning::PathStatus::kOk) break;
+          if (replan.status == QueryStatus::kOk) break;
         }
-        if (replan.status == planning::PathStatus::kOk) {
+        if (replan.status == QueryStatus::kOk) {
           follower.SetPath(replan.path);
           result.plans.push_back(replan.path);
           ++result.replans;
@@ -133,7 +133,7 @@ SimulationResult RunSimulation(const SimulationScenario& sc) {
           event = "replan";
         } else {
           hold = true;
-          event = std::string("hold:") + std::string(planning::ToString(replan.status));
+          event = std::string("hold:") + std::string(ToString(replan.status));
         }
       }
     }

@@ -110,13 +110,13 @@ TEST(ArmMotionPlanner, PathsKeepTheClearanceFromEverySphereEverywhere) {
       o.time_limit = planner == "RRTConnect" ? 10.0 : cairn::testing::kUnderSanitizers ? 4.0 : 1.0;
       o.clearance = 0.02;
       ArmPlanResult r = PlanArmMotion(arm, world, q_start, q_goal, o);
-      if (r.status != PathStatus::kOk && planner != "RRTConnect") {
+      if (r.status != QueryStatus::kOk && planner != "RRTConnect") {
         // What is tested is clearance, not speed: with other tests beside it (ctest -j3) an anytime
         // planner may have only an approximate solution when its limit is up. One longer try.
         o.time_limit *= 10;
         r = PlanArmMotion(arm, world, q_start, q_goal, o);
       }
-      ASSERT_EQ(r.status, PathStatus::kOk) << planner << " seed " << seed << ": " << r.message;
+      ASSERT_EQ(r.status, QueryStatus::kOk) << planner << " seed " << seed << ": " << r.message;
       ASSERT_GE(r.waypoints.size(), 2u);
       EXPECT_EQ(r.waypoints.front(), q_start);
       EXPECT_EQ(r.waypoints.back(), q_goal);
@@ -140,7 +140,7 @@ TEST(ArmMotionPlanner, SameSeedSamePath) {
   o.seed = 42;
   const auto a = PlanArmMotion(PlanarArm(), world, Q({0, 0, 0}), Q({M_PI / 2, 0, 0}), o);
   const auto b = PlanArmMotion(PlanarArm(), world, Q({0, 0, 0}), Q({M_PI / 2, 0, 0}), o);
-  ASSERT_EQ(a.status, PathStatus::kOk) << a.message;
+  ASSERT_EQ(a.status, QueryStatus::kOk) << a.message;
   ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
   for (size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i], b.waypoints[i]);
 }
@@ -183,7 +183,7 @@ TEST(ArmMotionPlanner, PathsKeepClearOfOctoMapVoxels) {
   o.clearance = 0.01;
   o.check_step = 0.01;
   const ArmPlanResult r = PlanArmMotion(arm, world, q_start, q_goal, o);
-  ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+  ASSERT_EQ(r.status, QueryStatus::kOk) << r.message;
   // The waypoints densely, by the test's own voxel distance (2 mm axis sampling: 1e-3 slack).
   double worst = INFINITY;
   for (size_t i = 1; i < r.waypoints.size(); ++i) {
@@ -204,10 +204,10 @@ TEST(ArmMotionPlanner, BlockedEndsAndEnclosedGoalsGiveTheirStatuses) {
   ArmPlanOptions o;
   o.time_limit = 0.3;
   auto r = PlanArmMotion(arm, world, Q({0, 0, 0}), Q({M_PI / 2, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kGoalInCollision) << r.message;
+  EXPECT_EQ(r.status, QueryStatus::kGoalInCollision) << r.message;
   EXPECT_NE(r.message.find("q_goal"), std::string::npos) << r.message;
   r = PlanArmMotion(arm, world, Q({-M_PI / 2, 0, 0}), Q({0, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kStartInCollision) << r.message;
+  EXPECT_EQ(r.status, QueryStatus::kStartInCollision) << r.message;
   // A one-link arm between two posts: from +x to -x it would have to pass through one of them.
   SerialChain one;
   one.joints.push_back({JointType::kRevolute, 0, 0, 1.0, 0});
@@ -216,7 +216,7 @@ TEST(ArmMotionPlanner, BlockedEndsAndEnclosedGoalsGiveTheirStatuses) {
   posts.AddSphere({{0, 0.6, 0}, 0.1});
   posts.AddSphere({{0, -0.6, 0}, 0.1});
   r = PlanArmMotion(one, posts, Q({0}), Q({3.0}), o);
-  EXPECT_EQ(r.status, PathStatus::kTimeout) << r.message;
+  EXPECT_EQ(r.status, QueryStatus::kTimeout) << r.message;
   EXPECT_TRUE(r.waypoints.empty());
 }
 
@@ -226,26 +226,26 @@ TEST(ArmMotionPlanner, RefusesBadRequestsNamingTheProblem) {
   ArmPlanOptions o;
   o.planner = "RRTsharp";
   auto r = PlanArmMotion(arm, world, Q({0, 0, 0}), Q({1, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(r.message.find("RRTConnect"), std::string::npos) << r.message;
   o = {};
   r = PlanArmMotion(arm, world, Q({0, 0}), Q({1, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(r.message.find("q_start"), std::string::npos) << r.message;
   r = PlanArmMotion(arm, world, Q({0, 0, 0}), Q({1, NAN, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   SerialChain limited = arm;
   limited.limits.assign(3, {-1, 1});
   r = PlanArmMotion(limited, world, Q({0, 0, 0}), Q({1.5, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(r.message.find("q_goal[0] = 1.5"), std::string::npos) << r.message;
   o.clearance = -1;
   r = PlanArmMotion(arm, world, Q({0, 0, 0}), Q({1, 0, 0}), o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   // No obstacles at all: the straight motion, clearance infinite.
   o = {};
   r = PlanArmMotion(arm, world, Q({0, 0, 0}), Q({1, 0, 0}), o);
-  ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+  ASSERT_EQ(r.status, QueryStatus::kOk) << r.message;
   EXPECT_TRUE(std::isinf(r.min_clearance));
 }
 

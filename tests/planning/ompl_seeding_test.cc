@@ -89,13 +89,13 @@ TEST(OmplSeeding, ASeedGivesThePathItGivesAlone) {
     o.time_limit = 20;
     o.seed = 31;
     const PathResult alone = f.Plan(o);
-    ASSERT_EQ(alone.status, PathStatus::kOk) << alone.message;
+    ASSERT_EQ(alone.status, QueryStatus::kOk) << alone.message;
     SamplingPlannerOptions other = o;
     other.seed = 32;
     other.planner = "RRTConnect";
     for (int round = 0; round < 20; ++round) {
       const PathResult beside = WithOthersBeside([&] { f.Plan(other); }, [&] { return f.Plan(o); });
-      ASSERT_EQ(beside.status, PathStatus::kOk) << beside.message;
+      ASSERT_EQ(beside.status, QueryStatus::kOk) << beside.message;
       ASSERT_EQ(alone.path, beside.path) << "round " << round;
     }
   }
@@ -113,7 +113,7 @@ TEST(OmplSeeding, ASeedGivesTheArmPlanItGivesAlone) {
   o.seed = 42;
   o.time_limit = 20;
   const ArmPlanResult alone = PlanArmMotion(arm, world, q_start, q_goal, o);
-  ASSERT_EQ(alone.status, PathStatus::kOk) << alone.message;
+  ASSERT_EQ(alone.status, QueryStatus::kOk) << alone.message;
   const Field f;
   SamplingPlannerOptions other;
   other.planner = "RRTConnect";
@@ -121,7 +121,7 @@ TEST(OmplSeeding, ASeedGivesTheArmPlanItGivesAlone) {
   for (int round = 0; round < 20; ++round) {
     const ArmPlanResult beside = WithOthersBeside(
         [&] { f.Plan(other); }, [&] { return PlanArmMotion(arm, world, q_start, q_goal, o); });
-    ASSERT_EQ(beside.status, PathStatus::kOk) << beside.message;
+    ASSERT_EQ(beside.status, QueryStatus::kOk) << beside.message;
     ASSERT_EQ(alone.waypoints, beside.waypoints) << "round " << round;
   }
 }
@@ -140,8 +140,8 @@ TEST(OmplSeeding, PlansDoNotWaitForEachOther) {
   p.seed = 5;
   const PathResult second = f.Plan(p);
   t.join();
-  EXPECT_EQ(first.status, PathStatus::kOk) << first.message;
-  EXPECT_EQ(second.status, PathStatus::kOk) << second.message;
+  EXPECT_EQ(first.status, QueryStatus::kOk) << first.message;
+  EXPECT_EQ(second.status, QueryStatus::kOk) << second.message;
 }
 
 }  // namespace

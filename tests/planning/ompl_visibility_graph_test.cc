@@ -42,7 +42,7 @@ TEST(OmplVisibilityGraph, ThroughSimpleSetupItReturnsTheExactShortestPath) {
   Field f;
   const ObstacleMap& map = f.world.graph().map();
   const PathResult exact = f.world.Query(f.start, f.goal);
-  ASSERT_EQ(exact.status, PathStatus::kOk) << exact.message;
+  ASSERT_EQ(exact.status, QueryStatus::kOk) << exact.message;
   auto ss = MakeSetup(map, f.start, f.goal);
   ss->setPlanner(std::make_shared<OmplVisibilityGraph>(ss->getSpaceInformation(), map));
   ASSERT_EQ(ss->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
@@ -80,7 +80,7 @@ TEST(OmplVisibilityGraph, StatusesAreOmplsOwn) {
   ss2->setPlanner(planner2);
   ss2->setup();
   EXPECT_EQ(planner2->solve(never), ob::PlannerStatus::INVALID_GOAL);
-  EXPECT_EQ(planner2->last_result().status, PathStatus::kGoalInCollision);
+  EXPECT_EQ(planner2->last_result().status, QueryStatus::kGoalInCollision);
 }
 
 TEST(OmplVisibilityGraph, OmplsBenchmarkRunsItBesideItsOwnPlanners) {

@@ -39,7 +39,7 @@ void ExpectClear(const ObstacleMap& map, const std::vector<Vec2>& path) {
 TEST(SamplingPlanner, EveryPlannerGivesAClearPathNoShorterThanTheOptimum) {
   Field f;
   const PathResult exact = f.world.Query(f.start, f.goal);
-  ASSERT_EQ(exact.status, PathStatus::kOk) << exact.message;
+  ASSERT_EQ(exact.status, QueryStatus::kOk) << exact.message;
   const double time_limit = cairn::testing::kUnderSanitizers ? 1.0 : 0.25;
   int solved = 0;
   for (const auto& name : SamplingPlannerNames()) {
@@ -49,8 +49,8 @@ TEST(SamplingPlanner, EveryPlannerGivesAClearPathNoShorterThanTheOptimum) {
     o.time_limit = time_limit;
     o.seed = 7;
     const PathResult r = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
-    ASSERT_TRUE(r.status == PathStatus::kOk || r.status == PathStatus::kTimeout) << r.message;
-    if (r.status != PathStatus::kOk) continue;
+    ASSERT_TRUE(r.status == QueryStatus::kOk || r.status == QueryStatus::kTimeout) << r.message;
+    if (r.status != QueryStatus::kOk) continue;
     ++solved;
     ASSERT_GE(r.path.size(), 2u);
     EXPECT_EQ(r.path.front(), f.start);
@@ -68,8 +68,8 @@ TEST(SamplingPlanner, SimplifiedPathsStayClearAndGetShorter) {
   const PathResult raw = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
   o.simplify = true;
   const PathResult simple = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
-  ASSERT_EQ(raw.status, PathStatus::kOk) << raw.message;
-  ASSERT_EQ(simple.status, PathStatus::kOk) << simple.message;
+  ASSERT_EQ(raw.status, QueryStatus::kOk) << raw.message;
+  ASSERT_EQ(simple.status, QueryStatus::kOk) << simple.message;
   ExpectClear(f.world.graph().map(), simple.path);
   EXPECT_LE(simple.length, raw.length + 1e-9);
   EXPECT_GE(simple.length, f.world.Query(f.start, f.goal).length - 1e-9);
@@ -80,12 +80,12 @@ TEST(SamplingPlanner, TheSameSeedGivesTheSamePath) {
   SamplingPlannerOptions o = RrtConnect(11);
   const PathResult a = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
   const PathResult b = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
-  ASSERT_EQ(a.status, PathStatus::kOk) << a.message;
-  ASSERT_EQ(b.status, PathStatus::kOk) << b.message;
+  ASSERT_EQ(a.status, QueryStatus::kOk) << a.message;
+  ASSERT_EQ(b.status, QueryStatus::kOk) << b.message;
   EXPECT_EQ(a.path, b.path);
   o.seed = 12;
   const PathResult c = PlanWithOmpl(f.world.graph().map(), f.start, f.goal, o);
-  ASSERT_EQ(c.status, PathStatus::kOk) << c.message;
+  ASSERT_EQ(c.status, QueryStatus::kOk) << c.message;
   EXPECT_NE(a.path, c.path) << "another seed, another tree";
 }
 
@@ -95,12 +95,12 @@ TEST(SamplingPlanner, BadInputGetsTheExactPlannersStatuses) {
   SamplingPlannerOptions o;
   o.planner = "RRTsharp";
   PathResult r = PlanWithOmpl(map, f.start, f.goal, o);
-  EXPECT_EQ(r.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(r.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(r.message.find("unknown planner \"RRTsharp\"; known: visibility_graph, "), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("BITstar"), std::string::npos) << r.message;
   o.planner = "RRTConnect";
   o.time_limit = 0;
-  EXPECT_EQ(PlanWithOmpl(map, f.start, f.goal, o).status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(PlanWithOmpl(map, f.start, f.goal, o).status, QueryStatus::kInvalidRequest);
   o.time_limit = 0.5;
   // A goal ringed by a crater (a thick annulus): sampling cannot prove NO_PATH, so TIMEOUT.
   std::vector<geometry::Ring> ring_craters;
@@ -110,14 +110,14 @@ TEST(SamplingPlanner, BadInputGetsTheExactPlannersStatuses) {
                             {20 + 6 * std::cos(a1), 20 + 6 * std::sin(a1)}, {20 + 3 * std::cos(a1), 20 + 3 * std::sin(a1)}});
   }
   PreparedWorld ringed(ring_craters, {0.5, 0.02});
-  ASSERT_EQ(ringed.Query({0, 0}, {20, 20}).status, PathStatus::kNoPath);
+  ASSERT_EQ(ringed.Query({0, 0}, {20, 20}).status, QueryStatus::kNoPath);
   const Vec2 inside{24.5, 20};  // in the annulus
   ASSERT_TRUE(ringed.graph().map().Contains(inside));
-  EXPECT_EQ(PlanWithOmpl(ringed.graph().map(), inside, {0, 0}, o).status, PathStatus::kStartInCollision);
-  EXPECT_EQ(PlanWithOmpl(ringed.graph().map(), {0, 0}, inside, o).status, PathStatus::kGoalInCollision);
+  EXPECT_EQ(PlanWithOmpl(ringed.graph().map(), inside, {0, 0}, o).status, QueryStatus::kStartInCollision);
+  EXPECT_EQ(PlanWithOmpl(ringed.graph().map(), {0, 0}, inside, o).status, QueryStatus::kGoalInCollision);
   o.time_limit = 0.2;
   r = PlanWithOmpl(ringed.graph().map(), {0, 0}, {20, 20}, o);
-  EXPECT_EQ(r.status, PathStatus::kTimeout) << r.message;
+  EXPECT_EQ(r.status, QueryStatus::kTimeout) << r.message;
   EXPECT_NE(r.message.find("no exact solution within 0.2 s"), std::string::npos) << r.message;
 }
 
@@ -131,7 +131,7 @@ TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
   PreparedWorld world{craters, geometry::GrowthOptions{radius + 2 * 0.02, 0.02}};
   const Vec2 start{-3, -3}, goal{44, 44};
   const PathResult exact = world.Query(start, goal);
-  ASSERT_EQ(exact.status, PathStatus::kOk) << exact.message;
+  ASSERT_EQ(exact.status, QueryStatus::kOk) << exact.message;
   for (const std::string space : {"dubins", "reeds_shepp"}) {
     SCOPED_TRACE(space);
     SamplingPlannerOptions o;
@@ -142,13 +142,13 @@ TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
     o.turning_radius = turning;
     o.start_yaw = M_PI / 4, o.goal_yaw = M_PI / 4;
     PathResult r = PlanWithOmpl(world.graph().map(), start, goal, o);
-    if (r.status != PathStatus::kOk) {
+    if (r.status != QueryStatus::kOk) {
       // The curve's properties are tested, not the planner's speed: on a loaded machine (ctest -j3)
       // RRT* may have no exact solution within its limit yet. One longer try.
       o.time_limit *= 10;
       r = PlanWithOmpl(world.graph().map(), start, goal, o);
     }
-    ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+    ASSERT_EQ(r.status, QueryStatus::kOk) << r.message;
     ASSERT_GE(r.path.size(), 10u) << "a dense polyline of the curve";
     EXPECT_LT(geometry::Distance(r.path.front(), start), 1e-9);
     EXPECT_LT(geometry::Distance(r.path.back(), goal), 1e-9);
@@ -177,7 +177,7 @@ TEST(SamplingPlanner, CurvedPathsRespectTheTurningRadiusAndTheClearance) {
   }
   SamplingPlannerOptions bad;
   bad.state_space = "dubins";  // no turning radius
-  EXPECT_EQ(PlanWithOmpl(world.graph().map(), start, goal, bad).status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(PlanWithOmpl(world.graph().map(), start, goal, bad).status, QueryStatus::kInvalidRequest);
   bad.state_space = "bicycle";
   bad.turning_radius = 1;
   const PathResult named = PlanWithOmpl(world.graph().map(), start, goal, bad);

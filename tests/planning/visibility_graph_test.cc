@@ -121,7 +121,7 @@ TEST(VisibilityGraphTest, MatchesBruteForceAndBeatsFineGridOnRandomFields) {
       const PathResult fast = f.world->Query(start, goal);
       const PathResult reference = brute.Query(start, goal);
       ASSERT_EQ(fast.status, reference.status) << "seed " << seed << " query " << q;
-      if (fast.status != PathStatus::kOk) {
+      if (fast.status != QueryStatus::kOk) {
         ++no_path;
         continue;
       }
@@ -152,7 +152,7 @@ TEST(VisibilityGraphTest, LargerFieldsStayClearAndOptimal) {
     const PathResult fast = f.world->Query(start, goal);
     const PathResult reference = brute.Query(start, goal);
     ASSERT_EQ(fast.status, reference.status);
-    if (fast.status != PathStatus::kOk) continue;
+    if (fast.status != QueryStatus::kOk) continue;
     EXPECT_NEAR(fast.length, reference.length, 1e-9 * reference.length);
     ExpectPathClear(fast, map, f.craters, f.radius, start, goal);
   }
@@ -201,7 +201,7 @@ TEST(VisibilityGraphTest, ADeadlineInThePastGivesTimeoutAndAFarOneChangesNothing
   VisibilityGraph timed_out(ObstacleMap(grown), late);
   EXPECT_FALSE(timed_out.complete());
   const PathResult r = timed_out.Query({-5, -5}, {65, 65});
-  EXPECT_EQ(r.status, PathStatus::kTimeout);
+  EXPECT_EQ(r.status, QueryStatus::kTimeout);
   EXPECT_NE(r.message.find("deadline"), std::string::npos) << r.message;
   EXPECT_TRUE(r.path.empty());
 
@@ -220,10 +220,10 @@ TEST(PlanPathTest, GrowthPastTheDeadlineGivesTimeout) {
   late.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   PreparedWorld world(craters, {0.5, 0.02}, late);
   const PathResult r = world.Query({-5, -5}, {305, 305});
-  EXPECT_EQ(r.status, PathStatus::kTimeout);
+  EXPECT_EQ(r.status, QueryStatus::kTimeout);
   EXPECT_NE(r.message.find("not grown"), std::string::npos) << r.message;
-  EXPECT_EQ(ToString(PathStatus::kTimeout), "TIMEOUT");
-  EXPECT_EQ(PathStatusFromString("TIMEOUT"), PathStatus::kTimeout);
+  EXPECT_EQ(ToString(QueryStatus::kTimeout), "TIMEOUT");
+  EXPECT_EQ(QueryStatusFromString("TIMEOUT"), QueryStatus::kTimeout);
 }
 
 // Length of the shortest path from p to g wrapping around a disc (c, r) on the side away from
@@ -242,7 +242,7 @@ TEST(PlanPathTest, DetoursAroundACraterOnTheDiagonal) {
   const Ring crater = {{10, 10}, {20, 10}, {20, 20}, {10, 20}};
   const Vec2 goal{30.48, 30.48};
   const PathResult r = PlanPath({{0, 0}, goal, 1.0, 0.02}, {crater});
-  ASSERT_EQ(r.status, PathStatus::kOk) << r.message;
+  ASSERT_EQ(r.status, QueryStatus::kOk) << r.message;
   EXPECT_GE(r.path.size(), 3u);
   const double exact = AroundDisc({0, 0}, goal, {20, 10}, 1.0);
   EXPECT_GE(r.length, exact - 1e-9);
@@ -251,39 +251,39 @@ TEST(PlanPathTest, DetoursAroundACraterOnTheDiagonal) {
 
 TEST(PlanPathTest, EveryStatusIsReachable) {
   const Ring square = {{0, 0}, {10, 0}, {10, 10}, {0, 10}};
-  EXPECT_EQ(PlanPath({{-5, 5}, {15, 5}, 1.0}, {square}).status, PathStatus::kOk);
-  EXPECT_EQ(PlanPath({{5, 5}, {15, 5}, 1.0}, {square}).status, PathStatus::kStartInCollision);
-  EXPECT_EQ(PlanPath({{10.5, 5}, {15, 5}, 1.0}, {square}).status, PathStatus::kStartInCollision);
-  EXPECT_EQ(PlanPath({{-5, 5}, {5, 5}, 1.0}, {square}).status, PathStatus::kGoalInCollision);
+  EXPECT_EQ(PlanPath({{-5, 5}, {15, 5}, 1.0}, {square}).status, QueryStatus::kOk);
+  EXPECT_EQ(PlanPath({{5, 5}, {15, 5}, 1.0}, {square}).status, QueryStatus::kStartInCollision);
+  EXPECT_EQ(PlanPath({{10.5, 5}, {15, 5}, 1.0}, {square}).status, QueryStatus::kStartInCollision);
+  EXPECT_EQ(PlanPath({{-5, 5}, {5, 5}, 1.0}, {square}).status, QueryStatus::kGoalInCollision);
   // A ring of four craters around the goal: unreachable.
   const std::vector<Ring> ring = {{{0, 0}, {10, 0}, {10, 1}, {0, 1}},
                                   {{9, 0}, {10, 0}, {10, 10}, {9, 10}},
                                   {{0, 9}, {10, 9}, {10, 10}, {0, 10}},
                                   {{0, 0}, {1, 0}, {1, 10}, {0, 10}}};
   const PathResult enclosed = PlanPath({{-5, 5}, {5, 5}, 0.5}, ring);
-  EXPECT_EQ(enclosed.status, PathStatus::kNoPath);
+  EXPECT_EQ(enclosed.status, QueryStatus::kNoPath);
   EXPECT_FALSE(enclosed.message.empty());
   // Inside the ring to inside the ring is fine.
-  EXPECT_EQ(PlanPath({{4, 4}, {6, 6}, 0.5}, ring).status, PathStatus::kOk);
+  EXPECT_EQ(PlanPath({{4, 4}, {6, 6}, 0.5}, ring).status, QueryStatus::kOk);
   // A gap narrower than the grown robot closes the ring.
   const std::vector<Ring> gap = {{{0, 0}, {4.8, 0}, {4.8, 10}, {0, 10}},
                                  {{5.2, 0}, {10, 0}, {10, 10}, {5.2, 10}}};
-  EXPECT_EQ(PlanPath({{5, -5}, {5, 15}, 0.0}, gap).status, PathStatus::kOk);
+  EXPECT_EQ(PlanPath({{5, -5}, {5, 15}, 0.0}, gap).status, QueryStatus::kOk);
   const PathResult wide = PlanPath({{5, -5}, {5, 15}, 0.5}, gap);
-  EXPECT_EQ(wide.status, PathStatus::kOk);
+  EXPECT_EQ(wide.status, QueryStatus::kOk);
   EXPECT_GT(wide.length, 20.0 + 1.0);  // must go around
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(PlanPath({{nan, 0}, {1, 1}, 1.0}, {square}).status, PathStatus::kInvalidRequest);
-  EXPECT_EQ(PlanPath({{0, 0}, {1, 1}, -1.0}, {square}).status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(PlanPath({{nan, 0}, {1, 1}, 1.0}, {square}).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(PlanPath({{0, 0}, {1, 1}, -1.0}, {square}).status, QueryStatus::kInvalidRequest);
   const Ring bowtie = {{0, 0}, {2, 2}, {2, 0}, {0, 2}};
   const PathResult bad = PlanPath({{-5, 5}, {15, 5}, 1.0}, {square, bowtie});
-  EXPECT_EQ(bad.status, PathStatus::kInvalidRequest);
+  EXPECT_EQ(bad.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(bad.message.find("crater 1 is self-intersecting"), std::string::npos) << bad.message;
 }
 
 TEST(PlanPathTest, EmptyWorldIsAStraightLine) {
   const PathResult r = PlanPath({{0, 0}, {3, 4}, 1.0}, {});
-  ASSERT_EQ(r.status, PathStatus::kOk);
+  ASSERT_EQ(r.status, QueryStatus::kOk);
   EXPECT_DOUBLE_EQ(r.length, 5.0);
 }
 

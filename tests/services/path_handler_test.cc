@@ -187,12 +187,12 @@ TEST(PathHandlerTest, AnOmplPlannerAnswersOnTheSameObstacles) {
   EXPECT_EQ(back.planning_time, a.planning_time);
   // Refusals.
   r.planner = "Dijkstra";
-  PathReplyMsg bad = HandlePath(r, world);
+  PathReplyMsg bad = Answered(r, world);  // refusals are the validation's, before the handler
   EXPECT_EQ(bad.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(bad.message.find("known: visibility_graph, ABITstar"), std::string::npos) << bad.message;
   r.planner = "PRMstar";
   r.time_limit = -1;
-  EXPECT_EQ(HandlePath(r, world).status, QueryStatus::kInvalidRequest);
+  EXPECT_EQ(Answered(r, world).status, QueryStatus::kInvalidRequest);
   for (const char* text : {R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"seed":0})",
                            R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"seed":1.5})",
                            R"({"type":"path","start":[0,0],"goal":[1,1],"robot_radius":1,"planner":7})",

@@ -170,7 +170,7 @@ TEST(SimulationTest, ADubinsPlanIsFollowedMoreCloselyThanTheVisibilityPath) {
   o.start_yaw = s.start_yaw;
   o.goal_yaw = M_PI / 4;  // arriving along the diagonal
   const planning::PathResult dubins = planning::PlanWithOmpl(world.graph().map(), s.start, s.goal, o);
-  ASSERT_EQ(dubins.status, planning::PathStatus::kOk) << dubins.message;
+  ASSERT_EQ(dubins.status, QueryStatus::kOk) << dubins.message;
   s.initial_plan = dubins.path;
   const SimulationResult curved = RunSimulation(s);
   ASSERT_TRUE(curved.reached_goal) << curved.message;

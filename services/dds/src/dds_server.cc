@@ -30,6 +30,7 @@
 #include <thread>
 #include <type_traits>
 
+#include "cairn/planning/path_planners.h"
 #include "cairn/services/handlers.h"
 #include "cairn/services/detail/query_idl.h"
 #include "cairn/services/map_service.h"
@@ -47,7 +48,10 @@ template <typename ReqIdl>
 bool HeavyRequest(const ReqIdl&) {
   return false;
 }
-bool HeavyRequest(const proto::PathRequest& r) { return !r.planner().empty() && r.planner() != "visibility_graph"; }
+bool HeavyRequest(const proto::PathRequest& r) {  // an empty name is the default, the visibility graph
+  const planning::PathPlanner* planner = planning::PathPlanners().Find(r.planner());
+  return planner && planner->spends_budget();
+}
 
 // The deadline a request runs under [ms]: its own deadline_ms where its IDL has one and sets it,
 // else cairnd's --deadline-ms (0: none).

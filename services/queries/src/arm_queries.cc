@@ -419,7 +419,7 @@ ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& request, const QueryContext& con
   const planning::ArmPlanResult result = planning::PlanArmMotion(r.chain.chain, *world, r.q_start, r.q_goal, o);
   Reply out;
   out.id = r.id;
-  out.status = FromPlanner(result.status);
+  out.status = result.status;
   out.message = result.message;
   out.planner = r.planner;
   out.planning_time = result.planning_time;

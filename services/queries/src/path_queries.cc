@@ -3,11 +3,12 @@
 #include "cairn/services/map_service.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <exception>
 #include <optional>
 
-#include "cairn/planning/sampling_planner.h"
+#include "cairn/planning/path_planners.h"
 
 namespace cairn::services {
 
@@ -24,18 +25,15 @@ Status Validate(const PathRequestMsg& request, const QueryContext& context) {
   static const World kNoWorld;
   const World& world = context.world ? *context.world : kNoWorld;
   CAIRN_RETURN_IF_ERROR(planning::ValidateQuery(request.query, world.limits()));
-  const bool exact = request.planner == "visibility_graph";
-  const auto& names = planning::SamplingPlannerNames();
-  if (!exact && std::find(names.begin(), names.end(), request.planner) == names.end())
-    return Error{"unknown planner \"" + request.planner + "\"; known: visibility_graph, " +
-                 planning::SamplingPlannerList()};
-  if (!exact && !(request.time_limit > 0 && request.time_limit <= 3600))
+  auto planner = planning::PathPlanners().Get(request.planner);
+  if (!planner) return planner.error();
+  if ((*planner)->spends_budget() && !(request.time_limit > 0 && request.time_limit <= 3600))
     return Error{"time_limit must be in (0, 3600] s, got " + geometry::FullPrecision(request.time_limit)};
+  if ((*planner)->spends_budget() && request.seed == 0) return Error{"seed must be positive"};
   if (request.state_space != "R2") {
-    if (exact)
-      return Error{"state_space \"" + request.state_space +
-                   "\" needs an OMPL planner (the visibility graph plans in R2); known: " +
-                   planning::SamplingPlannerList()};
+    if (!(*planner)->plans_in(request.state_space))
+      return Error{"state_space \"" + request.state_space + "\" needs an OMPL planner (" + request.planner +
+                   " plans in R2); known: " + planning::SamplingPlannerList()};
     const std::string bad = planning::CheckStateSpace(
         {request.state_space, request.turning_radius, request.start_yaw, request.goal_yaw});
     if (!bad.empty()) return Error{bad};
@@ -54,7 +52,9 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
   PathReplyMsg reply;
   reply.id = request.id;
   reply.status = QueryStatus::kInvalidRequest;
-  const bool exact = request.planner == "visibility_graph";
+  const planning::PathPlanner* found = planning::PathPlanners().Find(request.planner);
+  assert(found && "HandlePath takes a validated request (Answer<Q>)");
+  const planning::PathPlanner& planner = *found;
   const bool curved = request.state_space != "R2";
   // Curved motions are checked as polylines within kCurveChordTolerance of the curve: two more
   // tolerances of growth keep the curve itself at the full robot radius.
@@ -106,7 +106,7 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     std::optional<planning::ObstacleMap> local_map;
     if (!local) {
       prepared = world.Prepared(growth, deadline);
-    } else if (exact) {
+    } else if (planner.needs_graph()) {
       prepared = std::make_shared<const planning::PreparedWorld>(std::move(*local), growth, graph_options);
     } else if (auto grown = geometry::GrowObstaclesBefore(*local, growth, deadline, nullptr)) {
       local_map.emplace(std::move(*grown));
@@ -116,24 +116,22 @@ PathReplyMsg HandlePath(const PathRequestMsg& request, const World& world, const
     }
     const planning::ObstacleMap* map =
         local_map ? &*local_map : prepared->graph().complete() ? &prepared->graph().map() : nullptr;
-    planning::PathResult result;
     reply.planner = request.planner;
-    if (exact || !map) {
-      result = prepared->Query(request.query.start, request.query.goal);  // (an unfinished build: TIMEOUT)
+    planning::PathResult result;
+    if (!map) {
+      result = prepared->Query(request.query.start, request.query.goal);  // an unfinished build: TIMEOUT
     } else {
-      // OMPL on the same grown obstacles, within what is left of the request's deadline.
-      planning::SamplingPlannerOptions o{request.planner, request.time_limit, request.seed, request.simplify};
-      o.state_space = request.state_space;
-      o.turning_radius = request.turning_radius;
-      o.start_yaw = request.start_yaw;
-      o.goal_yaw = request.goal_yaw;
-      const auto now = std::chrono::steady_clock::now();
-      if (deadline != std::chrono::steady_clock::time_point::max())
-        o.time_limit = std::min(o.time_limit, std::max(1e-3, std::chrono::duration<double>(deadline - now).count()));
-      result = planning::PlanWithOmpl(*map, request.query.start, request.query.goal, o);
-      reply.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - now).count();
+      planning::PathProblem problem;
+      problem.obstacles = map;
+      problem.graph = prepared ? &prepared->graph() : nullptr;
+      problem.start = request.query.start, problem.goal = request.query.goal;
+      problem.space = {request.state_space, request.turning_radius, request.start_yaw, request.goal_yaw};
+      problem.seed = request.seed;
+      problem.simplify = request.simplify;
+      result = planner.Solve(problem, {request.time_limit, deadline});
     }
-    reply.status = FromPlanner(result.status);
+    reply.planning_time = result.planning_time;
+    reply.status = result.status;
     reply.message = result.message;
     reply.path = result.path;
     reply.length = result.length;

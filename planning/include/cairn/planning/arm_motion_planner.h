@@ -14,7 +14,8 @@
 
 #include "cairn/geometry/serial_chain.h"
 #include "cairn/planning/arm_world.h"
-#include "cairn/planning/path_status.h"
+#include "cairn/planning/planner.h"
+#include "cairn/common/query_status.h"
 
 namespace cairn::planning {
 
@@ -31,7 +32,7 @@ struct ArmPlanOptions {
 };
 
 struct ArmPlanResult {
-  PathStatus status = PathStatus::kInvalidRequest;
+  QueryStatus status = QueryStatus::kInvalidRequest;
   std::string message;
   std::vector<Eigen::VectorXd> waypoints;  // q_start ... q_goal when status is kOk
   double length = 0;                       // joint-space length, sum of |q_{i+1} - q_i| [rad, m]
@@ -50,6 +51,33 @@ double SweepBound(const geometry::SerialChain& chain, const Eigen::VectorXd& qa,
 /// [-1, 1] m for prismatic joints, widened to hold q_start and q_goal.
 std::pair<Eigen::VectorXd, Eigen::VectorXd> JointBounds(const geometry::SerialChain& chain,
                                                         const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal);
+
+/// q_start -> q_goal in the joint space of `chain` among `world`'s obstacles (both outlive the
+/// problem), planned by one of ArmPlanners() under planner.h's interface.
+struct ArmMotionProblem {
+  using Solution = ArmPlanResult;
+  const geometry::SerialChain* chain = nullptr;
+  const ArmWorld* world = nullptr;
+  Eigen::VectorXd q_start, q_goal;
+  unsigned seed = 1;  // OMPL's RNG seed (> 0)
+  bool simplify = false;
+  double clearance = 0, default_radius = 0.04, check_step = 0.005;  // as ArmPlanOptions
+};
+using ArmPlanner = Planner<ArmMotionProblem>;
+/// The problem of planning `options`' request (the planner's name and time limit excepted).
+ArmMotionProblem MakeArmProblem(const geometry::SerialChain& chain, const ArmWorld& world, const Eigen::VectorXd& q_start,
+                                const Eigen::VectorXd& q_goal, const ArmPlanOptions& options);
+
+/// OMPL's geometric planners (SamplingPlannerNames()) in joint space. Solve answers
+/// START_IN_COLLISION / GOAL_IN_COLLISION for an end closer than the clearance, TIMEOUT without an
+/// exact solution in the budget, else OK with the re-checked path.
+const PlannerRegistry<ArmPlanner>& ArmPlanners();
+
+/// Ok when the problem can be handed to a planner: a known planner, options in range, a valid
+/// chain, joint vectors of its size, finite and within its limits; else the reason
+/// (INVALID_REQUEST). Ends in collision are the planner's answer, not this check's.
+Status CheckArmProblem(const geometry::SerialChain& chain, const Eigen::VectorXd& q_start, const Eigen::VectorXd& q_goal,
+                       const ArmPlanOptions& options);
 
 /// The refusals PlanArmMotion gives before planning (INVALID_REQUEST, START_IN_COLLISION,
 /// GOAL_IN_COLLISION, as below); nullopt when the problem can be planned.

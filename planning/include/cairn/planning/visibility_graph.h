@@ -13,16 +13,17 @@
 #include <vector>
 
 #include "cairn/planning/obstacle_map.h"
-#include "cairn/planning/path_status.h"
+#include "cairn/common/query_status.h"
 
 namespace cairn::planning {
 
 struct PathResult {
-  PathStatus status = PathStatus::kInvalidRequest;
+  QueryStatus status = QueryStatus::kInvalidRequest;
   std::string message;
   std::vector<Vec2> path;  // start ... goal when status is kOk
   double length = 0.0;
   int expanded_nodes = 0;
+  double planning_time = 0.0;  // a sampling planner's wall time [s]; 0 for the visibility graph
 };
 
 /// The statuses every planner gives before planning: INVALID_REQUEST for a non-finite start or
