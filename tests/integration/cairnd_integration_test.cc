@@ -1922,7 +1922,7 @@ TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) 
   auto client = Client();
   ArmPlanRequestMsg spheres = ArmPlan(R"("id": "spheres", "q_start": [0, 0, 0], "q_goal": [1.5707963267948966, 0, 0],
       "spheres": [{"center": [0.75, 0.75, 0], "radius": 0.15}], "clearance": 0.02, "seed": 7, "time_limit": 5)");
-  const ArmPlanReplyMsg embedded = Handle(spheres, QueryContext{});
+  const ArmPlanReplyMsg embedded = Answer<ArmPlanQuery>(spheres, QueryContext{});
   ASSERT_EQ(embedded.status, QueryStatus::kOk) << embedded.message;
   auto remote = client->Call<ArmPlanQuery>(spheres, 30s);
   ASSERT_TRUE(remote) << remote.message();
@@ -1975,7 +1975,7 @@ TEST_F(CairndTest, ArmPlansOverDdsEqualTheEmbeddedOnesAndKeepClearOfTheLiveMap) 
   ArmPlanRequestMsg from_file = around;
   from_file.use_map = false;
   from_file.map = bt;
-  EXPECT_EQ(WithoutTime(Handle(from_file, QueryContext{})), WithoutTime(*live));
+  EXPECT_EQ(WithoutTime(Answer<ArmPlanQuery>(from_file, QueryContext{})), WithoutTime(*live));
   // cairnd never opens a client's path.
   from_file.id = "path";
   auto refused = client->Call<ArmPlanQuery>(from_file, 20s);

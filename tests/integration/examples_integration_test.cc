@@ -122,7 +122,7 @@ class ExamplesTest : public ::testing::Test {
     if constexpr (std::is_same_v<Q, PathQuery>) {
       if (!embedded_request.map.empty()) embedded_request.map = map_file_;
     }
-    auto embedded = Handle(embedded_request, context);
+    auto embedded = Answer<Q>(embedded_request, context);
     if constexpr (std::is_same_v<Q, MapQueryQuery>) {
       // The map as built in memory (a .bt file does not carry the crater layer), at the
       // sequence number cairnd reports after replaying the same log.

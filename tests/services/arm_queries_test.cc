@@ -228,7 +228,7 @@ TEST(ArmFk, PoseAndJacobianAgreeWithTheChainForRandomJointVectors) {
     for (int trial = 0; trial < 20; ++trial) {
       request.q = Eigen::VectorXd::NullaryExpr(n, [&] { return 0.5 * angle(rng); });
       request.all_frames = true;
-      const ArmFkReplyMsg reply = Handle(request, QueryContext{});
+      const ArmFkReplyMsg reply = Answer<ArmFkQuery>(request, QueryContext{});
       ASSERT_EQ(reply.status, QueryStatus::kOk) << preset << ": " << reply.message;
       const Eigen::Matrix4d X_0n = geometry::ForwardKinematics(resolved.chain, request.q).matrix();
       EXPECT_TRUE(reply.pose.isApprox(X_0n, 1e-12)) << preset;
@@ -259,11 +259,11 @@ TEST(ArmFk, JsonContractAndRejections) {
   EXPECT_EQ(error, "q[1] must be a number, got \"x\"");
   ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(R"({"id": "d", "chain": "rr1207", "q": [0, 0, "NaN", 0, 0, 0, 0]})", &r)))
       << error;
-  const ArmFkReplyMsg nan = Handle(r, QueryContext{});
+  const ArmFkReplyMsg nan = Answer<ArmFkQuery>(r, QueryContext{});
   EXPECT_EQ(nan.status, QueryStatus::kInvalidRequest);
   EXPECT_NE(nan.message.find("q[2]"), std::string::npos) << nan.message;
   ASSERT_TRUE(cairn::testing::IsOk(ParseArmFkRequest(R"({"id": "e", "chain": "rr1207", "q": [0, 0]})", &r)));
-  EXPECT_EQ(Handle(r, QueryContext{}).status, QueryStatus::kInvalidRequest);  // 7 joints, 2 values
+  EXPECT_EQ(Answer<ArmFkQuery>(r, QueryContext{}).status, QueryStatus::kInvalidRequest);  // 7 joints, 2 values
   // A failed reply carries only id, status and message.
   const json failed = json::parse(ArmFkReplyToJson(nan));
   EXPECT_EQ(failed.size(), 3u) << failed.dump();

@@ -1,5 +1,5 @@
-// Handlers of the arm queries: validation first (INVALID_REQUEST with the reason), then the
-// geometry/planning call.
+// Handlers of the arm queries, each with its normalisation and its one validation (arm_queries.h).
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -46,7 +46,8 @@ struct ArmObstacleSet {
   double horizon;  // moving obstacles as spheres at their predicted positions every 0.1 s up to here
 };
 
-Status AddArmObstacles(const ArmObstacleSet& set, planning::ArmWorld* world) {
+// The limits above, and each shape's own validity.
+Status CheckArmObstacles(const ArmObstacleSet& set) {
   constexpr double kMaxShapeSize = 1000, kMaxShapeCoordinate = 1e5;
   constexpr size_t kMaxShapes = 10000;
   if (!(set.horizon >= 0 && set.horizon <= 60))
@@ -62,14 +63,12 @@ Status AddArmObstacles(const ArmObstacleSet& set, planning::ArmWorld* world) {
         !(sphere.center_0.cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
       return Error{"spheres[" + std::to_string(i) + "] needs a finite centre within 1e5 m and radius in [0, 1000] m, got radius " +
                    geometry::FullPrecision(sphere.radius)};
-    world->AddSphere(sphere);
   }
   for (size_t i = 0; i < set.boxes.size(); ++i) {
     const auto& box = set.boxes[i];
     if (!box.X_0B.matrix().allFinite() || !(box.size.minCoeff() > 0) || !(box.size.maxCoeff() <= kMaxShapeSize) ||
         !(box.X_0B.translation().cwiseAbs().maxCoeff() <= kMaxShapeCoordinate))
       return Error{"boxes[" + std::to_string(i) + "] needs a finite centre within 1e5 m and sizes in (0, 1000] m"};
-    world->AddBox(box);
   }
   for (size_t i = 0; i < set.craters.size(); ++i) {
     const auto& c = set.craters[i];
@@ -85,14 +84,19 @@ Status AddArmObstacles(const ArmObstacleSet& set, planning::ArmWorld* world) {
     if (!std::isfinite(c.z_lo) || !std::isfinite(c.z_hi) || !(c.z_lo < c.z_hi))
       return Error{"craters[" + std::to_string(i) + "]: need finite z_lo < z_hi, got " + geometry::FullPrecision(c.z_lo) + ", " +
                    geometry::FullPrecision(c.z_hi)};
-    world->AddPrism(c.polygon, c.z_lo, c.z_hi);
   }
-  for (size_t i = 0; i < set.moving.size(); ++i) {
-    if (Status e = ValidateMovingObstacle(set.moving[i], static_cast<int>(i)); !e.ok()) return e;
-    for (double tau = 0; tau <= set.horizon + 1e-9; tau += 0.1)
-      world->AddSphere({PredictMovingObstacle(set.moving[i], tau), set.moving[i].radius});
-  }
+  for (size_t i = 0; i < set.moving.size(); ++i)
+    CAIRN_RETURN_IF_ERROR(ValidateMovingObstacle(set.moving[i], static_cast<int>(i)));
   return Status();
+}
+
+// The shapes of a set that passed CheckArmObstacles.
+void AddArmObstacles(const ArmObstacleSet& set, planning::ArmWorld* world) {
+  for (const auto& sphere : set.spheres) world->AddSphere(sphere);
+  for (const auto& box : set.boxes) world->AddBox(box);
+  for (const auto& c : set.craters) world->AddPrism(c.polygon, c.z_lo, c.z_hi);
+  for (const auto& m : set.moving)
+    for (double tau = 0; tau <= set.horizon + 1e-9; tau += 0.1) world->AddSphere({PredictMovingObstacle(m, tau), m.radius});
 }
 
 // cairnd's tracks as moving obstacles of radius `radius`, for requests with use_tracks.
@@ -106,7 +110,7 @@ void AddTracks(const QueryContext& context, double radius, std::vector<MovingObs
 
 }  // namespace
 
-Status ResolveArmChain(ArmChainMsg* m) {
+Status ResolveArmPreset(ArmChainMsg* m) {
   if (!m->preset.empty()) {
     auto preset = geometry::ArmPreset(m->preset);
     if (!preset) {
@@ -115,37 +119,60 @@ Status ResolveArmChain(ArmChainMsg* m) {
     m->chain = *preset;
     m->text = TextOf(m->chain);
     m->has_names = false;
+    m->preset.clear();  // resolved: the table is the chain now
   }
   if (m->text.size() != m->chain.joints.size()) m->text = TextOf(m->chain);
-  if (Status e = geometry::ValidateChain(m->chain); !e.ok()) {
-    return Error{"chain: " + e.message()};
-  }
   return Status();
 }
 
-StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
-  using Reply = StateTransferReplyMsg;
+namespace {
+Status ValidateArmChain(const ArmChainMsg& m) {
+  if (Status e = geometry::ValidateChain(m.chain); !e.ok()) return Error{"chain: " + e.message()};
+  return Status();
+}
+}  // namespace
+
+Status ResolveArmChain(ArmChainMsg* m) {
+  CAIRN_RETURN_IF_ERROR(ResolveArmPreset(m));
+  return ValidateArmChain(*m);
+}
+
+// ---- state_transfer (Wegerif et al. 1D/1) ----
+
+namespace {
+// The discrete problem of a request that passed the shape checks of Validate: a continuous
+// system sampled with a zero-order hold over T, or the discrete one as given.
+geometry::StateTransferProblem StateTransferProblemOf(const StateTransferRequestMsg& r) {
   geometry::StateTransferProblem p;
-  if (r.Ad && r.Bd) {
-    p.system = {*r.Ad, *r.Bd};
-  } else if (r.A && r.B) {
-    if (!(r.T > 0) || !std::isfinite(r.T)) return Invalid<Reply>(r.id, "T must be a positive sampling time, got " + geometry::FullPrecision(r.T));
-    if (r.A->rows() != r.A->cols() || r.B->rows() != r.A->rows() || r.A->rows() == 0 || r.B->cols() == 0)
-      return Invalid<Reply>(r.id, "A must be square and B must have as many rows as A");
-    if (!r.A->allFinite() || !r.B->allFinite()) return Invalid<Reply>(r.id, "A and B must be finite");
-    p.system = geometry::ZeroOrderHold(*r.A, *r.B, r.T);
-  } else {
-    return Invalid<Reply>(r.id, "give A, B and T (continuous) or Ad and Bd (discrete)");
-  }
+  p.system = r.Ad && r.Bd ? geometry::DiscreteSystem{*r.Ad, *r.Bd} : geometry::ZeroOrderHold(*r.A, *r.B, r.T);
   p.x0 = r.x0;
   p.xf = r.xf;
   p.steps = r.steps;
   p.metric_state = r.metric_state;
   p.metric_input = r.metric_input;
-  if (r.inverse == "weighted") p.inverse = geometry::InverseKind::kWeighted;
-  else if (r.inverse == "pseudo") p.inverse = geometry::InverseKind::kPseudo;
-  else return Invalid<Reply>(r.id, "inverse must be \"weighted\" or \"pseudo\", got \"" + r.inverse + "\"");
-  if (Status e = geometry::ValidateStateTransfer(p); !e.ok()) return Invalid<Reply>(r.id, e.message());
+  p.inverse = r.inverse == "pseudo" ? geometry::InverseKind::kPseudo : geometry::InverseKind::kWeighted;
+  return p;
+}
+}  // namespace
+
+Status Validate(const StateTransferRequestMsg& r, const QueryContext&) {
+  if (r.Ad && r.Bd) {
+  } else if (r.A && r.B) {
+    if (!(r.T > 0) || !std::isfinite(r.T)) return Error{"T must be a positive sampling time, got " + geometry::FullPrecision(r.T)};
+    if (r.A->rows() != r.A->cols() || r.B->rows() != r.A->rows() || r.A->rows() == 0 || r.B->cols() == 0)
+      return Error{"A must be square and B must have as many rows as A"};
+    if (!r.A->allFinite() || !r.B->allFinite()) return Error{"A and B must be finite"};
+  } else {
+    return Error{"give A, B and T (continuous) or Ad and Bd (discrete)"};
+  }
+  if (r.inverse != "weighted" && r.inverse != "pseudo")
+    return Error{"inverse must be \"weighted\" or \"pseudo\", got \"" + r.inverse + "\""};
+  return geometry::ValidateStateTransfer(StateTransferProblemOf(r));
+}
+
+StateTransferReplyMsg Handle(const StateTransferRequestMsg& r, const QueryContext&) {
+  using Reply = StateTransferReplyMsg;
+  const geometry::StateTransferProblem p = StateTransferProblemOf(r);
   const auto s = geometry::SolveStateTransfer(p);
   Reply out;
   out.id = r.id;
@@ -169,49 +196,77 @@ StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) {
   return out;
 }
 
-NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
-  using Reply = NullSpaceStepReplyMsg;
-  NullSpaceStepRequestMsg r = req;
-  if (auto st = ResolveArmChain(&r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
+// ---- null_space_step (Doty 1B/1) ----
+
+namespace {
+// The desired tool velocity: as given, or toward the target at target_gain, capped at max_speed.
+Eigen::VectorXd DesiredVelocity(const NullSpaceStepRequestMsg& r, const Eigen::Isometry3d& X_0E) {
+  if (r.velocity) return *r.velocity;
+  Eigen::Vector3d v = r.target_gain * (*r.target - X_0E.translation());
+  if (v.norm() > r.max_speed) v *= r.max_speed / v.norm();
+  Eigen::VectorXd xe = Eigen::VectorXd::Zero(r.task == planning::TaskKind::kPosition ? 3 : 6);
+  xe.head<3>() = v;
+  return xe;
+}
+
+// The request's own obstacle points, their distances filled in where left 0.
+std::vector<planning::ObstaclePoint> GivenObstaclePoints(const NullSpaceStepRequestMsg& r) {
+  std::vector<planning::ObstaclePoint> points = r.obstacles;
+  for (auto& o : points)
+    if (o.distance == 0 && o.p_0.allFinite() && o.obstacle_0.allFinite()) o.distance = (o.p_0 - o.obstacle_0).norm();
+  return points;
+}
+}  // namespace
+
+Status Normalize(NullSpaceStepRequestMsg* r, const QueryContext& context) {
+  CAIRN_RETURN_IF_ERROR(ResolveArmPreset(&r->chain));
+  if (r->use_tracks) AddTracks(context, r->track_radius, &r->moving_obstacles), r->use_tracks = false;
+  if (!r->octree.empty()) {
+    auto path = ResolveMapFile(context, r->octree);
+    if (!path) return Error{"octree: " + path.message()};
+    r->octree = *path;
+  }
+  return Status();
+}
+
+Status Validate(const NullSpaceStepRequestMsg& r, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidateArmChain(r.chain));
   const auto& c = r.chain.chain;
-  if (Status e = geometry::ValidateJointVector(c, r.q); !e.ok()) return Invalid<Reply>(r.id, e.message());
-  const auto X_0F = geometry::FramePoses(c, r.q);
-  Eigen::VectorXd xe;
-  const int m = r.task == planning::TaskKind::kPosition ? 3 : 6;
-  if (r.velocity) {
-    xe = *r.velocity;
-  } else if (r.target) {
-    if (!r.target->allFinite()) return Invalid<Reply>(r.id, "target is not finite");
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(c, r.q));
+  if (!r.velocity) {
+    if (!r.target) return Error{"give the desired tool \"velocity\" or a \"target\" position"};
+    if (!r.target->allFinite()) return Error{"target is not finite"};
     if (!(r.target_gain > 0) || !(r.max_speed > 0) || !std::isfinite(r.target_gain) || !std::isfinite(r.max_speed))
-      return Invalid<Reply>(r.id, "target_gain and max_speed must be positive");
-    Eigen::Vector3d v = r.target_gain * (*r.target - X_0F.back().translation());
-    if (v.norm() > r.max_speed) v *= r.max_speed / v.norm();
-    xe = Eigen::VectorXd::Zero(m);
-    xe.head<3>() = v;
-  } else {
-    return Invalid<Reply>(r.id, "give the desired tool \"velocity\" or a \"target\" position");
+      return Error{"target_gain and max_speed must be positive"};
   }
   for (size_t i = 0; i < r.skin.size(); ++i) {
     const auto& s = r.skin[i];
     if (s.link < 1 || s.link > c.dof() || !s.p_L.allFinite() || !s.n_L.allFinite() || !(s.n_L.norm() > 0) ||
         !std::isfinite(s.range) || s.range < 0)
-      return Invalid<Reply>(r.id, "skin[" + std::to_string(i) + "]: needs link in 1.." + std::to_string(c.dof()) +
-                                      ", finite position, non-zero normal and range >= 0 (got range " +
-                                      geometry::FullPrecision(s.range) + ")");
+      return Error{"skin[" + std::to_string(i) + "]: needs link in 1.." + std::to_string(c.dof()) +
+                   ", finite position, non-zero normal and range >= 0 (got range " + geometry::FullPrecision(s.range) + ")"};
   }
+  CAIRN_RETURN_IF_ERROR(CheckArmObstacles({r.spheres, r.boxes, r.craters, r.moving_obstacles, r.moving_horizon}));
+  // The velocity, the given points and the gains (the points derived from the skin and the
+  // shapes are made valid).
+  return planning::ValidateAvoidance(c, r.q, DesiredVelocity(r, geometry::FramePoses(c, r.q).back()), r.task,
+                                     GivenObstaclePoints(r), r.gains);
+}
+
+NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& r, const QueryContext&) {
+  using Reply = NullSpaceStepReplyMsg;
+  const auto& c = r.chain.chain;
+  const auto X_0F = geometry::FramePoses(c, r.q);
+  const Eigen::VectorXd xe = DesiredVelocity(r, X_0F.back());
   planning::ArmWorld world;
-  if (Status e = AddArmObstacles({r.spheres, r.boxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world); !e.ok())
-    return Invalid<Reply>(r.id, e.message());
+  AddArmObstacles({r.spheres, r.boxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world);
   if (!r.octree.empty())
     if (Status e = world.LoadOctree(r.octree); !e.ok()) return Invalid<Reply>(r.id, e.message());
-  std::vector<planning::ObstaclePoint> points = r.obstacles;
-  for (auto& o : points)
-    if (o.distance == 0 && o.p_0.allFinite() && o.obstacle_0.allFinite()) o.distance = (o.p_0 - o.obstacle_0).norm();
+  std::vector<planning::ObstaclePoint> points = GivenObstaclePoints(r);
   const auto skin = planning::ObstaclePointsFromSkin(c, X_0F, r.skin, r.gains.sensing_range);
   points.insert(points.end(), skin.begin(), skin.end());
   const auto shapes = world.ObstaclePoints(c, X_0F, r.gains.sensing_range);
   points.insert(points.end(), shapes.begin(), shapes.end());
-  if (Status e = planning::ValidateAvoidance(c, r.q, xe, r.task, points, r.gains); !e.ok()) return Invalid<Reply>(r.id, e.message());
   const auto step = planning::ComputeNullSpaceStep(c, r.q, xe, r.task, points, r.gains);
   Reply out;
   out.id = r.id;
@@ -228,35 +283,32 @@ NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& req) {
   return out;
 }
 
-NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const QueryContext& context) {
-  NullSpaceStepRequestMsg r = request;
-  if (r.use_tracks) AddTracks(context, r.track_radius, &r.moving_obstacles);
-  if (!r.octree.empty()) {
-    auto path = ResolveMapFile(context, request.octree);
-    if (!path) return Invalid<NullSpaceStepReplyMsg>(r.id, "octree: " + path.message());
-    r.octree = *path;
-  }
-  return HandleNullSpaceStep(r);
-}
+// ---- singularity (Doty 2B/1) ----
 
-SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
-  using Reply = SingularityReplyMsg;
-  SingularityRequestMsg r = req;
-  if (auto st = ResolveArmChain(&r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
+Status Normalize(SingularityRequestMsg* r, const QueryContext&) { return ResolveArmPreset(&r->chain); }
+
+Status Validate(const SingularityRequestMsg& r, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidateArmChain(r.chain));
   const auto& c = r.chain.chain;
   const int n = c.dof();
   const int frame = r.frame.value_or(n);
-  if (frame < 0 || frame > n) return Invalid<Reply>(r.id, "frame must be in 0.." + std::to_string(n) + ", got " + std::to_string(frame));
+  if (frame < 0 || frame > n) return Error{"frame must be in 0.." + std::to_string(n) + ", got " + std::to_string(frame)};
   if (r.weights && (r.weights->size() != 6 || !r.weights->allFinite() || !(r.weights->minCoeff() > 0)))
-    return Invalid<Reply>(r.id, "weights must be six positive numbers (the diagonal of S)");
-  if (!r.symbolic && !r.q) return Invalid<Reply>(r.id, "q is required (or set \"symbolic\": true)");
-  if (r.chain.has_names && !r.symbolic)
-    return Invalid<Reply>(r.id, "the chain names symbolic parameters; set \"symbolic\": true");
-  if (r.symbolic && n > 6) return Invalid<Reply>(r.id, "symbolic analysis is for non-redundant chains (n <= 6), got " + std::to_string(n));
+    return Error{"weights must be six positive numbers (the diagonal of S)"};
+  if (!r.symbolic && !r.q) return Error{"q is required (or set \"symbolic\": true)"};
+  if (r.chain.has_names && !r.symbolic) return Error{"the chain names symbolic parameters; set \"symbolic\": true"};
+  if (r.symbolic && n > 6) return Error{"symbolic analysis is for non-redundant chains (n <= 6), got " + std::to_string(n)};
+  if (r.q && !r.chain.has_names) CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(c, *r.q));
+  return Status();
+}
+
+SingularityReplyMsg Handle(const SingularityRequestMsg& r, const QueryContext&) {
+  using Reply = SingularityReplyMsg;
+  const auto& c = r.chain.chain;
+  const int frame = r.frame.value_or(c.dof());
   Reply out;
   out.id = r.id;
   if (r.q && !r.chain.has_names) {
-    if (Status e = geometry::ValidateJointVector(c, *r.q); !e.ok()) return Invalid<Reply>(r.id, e.message());
     out.jacobian = geometry::Jacobian(c, *r.q, frame, frame);
     const auto a = geometry::AnalyzeSingularity(out.jacobian, r.weights.value_or(Eigen::VectorXd()));
     out.numeric = true;
@@ -283,56 +335,68 @@ SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& req) {
   return out;
 }
 
+// ---- workspace_map (Doty 2B/1, Zhuang et al. 2B/2) ----
+
 namespace {
 constexpr double kMaxWorkspaceMapWork = 2.5e7;
+int WorkspaceDof(const WorkspaceMapRequestMsg& r) { return r.laser_tracker_bi ? 3 : r.chain->chain.dof(); }
 }  // namespace
 
-WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
-  using Reply = WorkspaceMapReplyMsg;
-  WorkspaceMapRequestMsg r = req;
-  geometry::TaskJacobianFn J;
-  int dof = 0;
+Status Normalize(WorkspaceMapRequestMsg* r, const QueryContext&) {
+  if (r->laser_tracker_bi) {
+    if (!r->q) r->q = Eigen::Vector3d(r->laser_length, 0, 0);
+  } else if (r->chain) {
+    CAIRN_RETURN_IF_ERROR(ResolveArmPreset(&*r->chain));
+    if (!r->q) r->q = Eigen::VectorXd::Zero(r->chain->chain.dof());
+  }
+  return Status();
+}
+
+Status Validate(const WorkspaceMapRequestMsg& r, const QueryContext&) {
   if (r.laser_tracker_bi) {
     const Eigen::Vector3d bi = *r.laser_tracker_bi;
-    if (!bi.allFinite() || !(bi.norm() > 0)) return Invalid<Reply>(r.id, "laser_tracker.b_i must be a finite non-zero vector");
-    if (!(r.laser_length > 0) || !std::isfinite(r.laser_length)) return Invalid<Reply>(r.id, "laser_tracker.l must be positive");
-    const Eigen::Vector3d b = bi.normalized();
-    J = [b](const Eigen::VectorXd& q) { return Eigen::MatrixXd(geometry::LaserTrackerJacobian(q, b)); };
-    dof = 3;
-    if (!r.q) r.q = Eigen::Vector3d(r.laser_length, 0, 0);
+    if (!bi.allFinite() || !(bi.norm() > 0)) return Error{"laser_tracker.b_i must be a finite non-zero vector"};
+    if (!(r.laser_length > 0) || !std::isfinite(r.laser_length)) return Error{"laser_tracker.l must be positive"};
   } else if (r.chain) {
-    if (auto st = ResolveArmChain(&*r.chain); !st.ok()) return Invalid<Reply>(r.id, st.message());
+    CAIRN_RETURN_IF_ERROR(ValidateArmChain(*r.chain));
     for (int row : r.rows)
-      if (row < 0 || row > 5) return Invalid<Reply>(r.id, "rows must name twist rows 0..5 (vx vy vz wx wy wz)");
-    if (r.rows.empty()) return Invalid<Reply>(r.id, "rows must not be empty");
-    J = geometry::ChainTaskJacobian(r.chain->chain, r.rows);
-    dof = r.chain->chain.dof();
-    if (!r.q) r.q = Eigen::VectorXd::Zero(dof);
+      if (row < 0 || row > 5) return Error{"rows must name twist rows 0..5 (vx vy vz wx wy wz)"};
+    if (r.rows.empty()) return Error{"rows must not be empty"};
   } else {
-    return Invalid<Reply>(r.id, "give a \"chain\" or a \"laser_tracker\" model");
+    return Error{"give a \"chain\" or a \"laser_tracker\" model"};
   }
-  if (r.q->size() != dof || !r.q->allFinite())
-    return Invalid<Reply>(r.id, "q must have " + std::to_string(dof) + " finite entries");
+  const int dof = WorkspaceDof(r);
+  if (r.q->size() != dof || !r.q->allFinite()) return Error{"q must have " + std::to_string(dof) + " finite entries"};
   if (r.joint_i < 0 || r.joint_i >= dof || r.joint_j < 0 || r.joint_j >= dof || r.joint_i == r.joint_j)
-    return Invalid<Reply>(r.id, "joints must be two different indices in 0.." + std::to_string(dof - 1));
-  if (r.cells_i < 2 || r.cells_j < 2 || r.cells_i > 2000 || r.cells_j > 2000)
-    return Invalid<Reply>(r.id, "cells must be 2..2000 per axis");
+    return Error{"joints must be two different indices in 0.." + std::to_string(dof - 1)};
+  if (r.cells_i < 2 || r.cells_j < 2 || r.cells_i > 2000 || r.cells_j > 2000) return Error{"cells must be 2..2000 per axis"};
   for (double v : {r.lo_i, r.hi_i, r.lo_j, r.hi_j})
-    if (!std::isfinite(v)) return Invalid<Reply>(r.id, "ranges must be finite");
-  if (!(r.lo_i < r.hi_i) || !(r.lo_j < r.hi_j)) return Invalid<Reply>(r.id, "ranges must be [lo, hi] with lo < hi");
+    if (!std::isfinite(v)) return Error{"ranges must be finite"};
+  if (!(r.lo_i < r.hi_i) || !(r.lo_j < r.hi_j)) return Error{"ranges must be [lo, hi] with lo < hi"};
   // Each cell evaluates a Jacobian of `rows` x dof and its SVD: 2000 x 2000 cells of rr1207 (7 dof,
   // 3 rows) took 9 s, so the bound below is about 3 s.
   const double work = double(r.cells_i) * r.cells_j * dof * (r.chain ? std::max<size_t>(r.rows.size(), 1) : 3);
   if (work > kMaxWorkspaceMapWork)
-    return Invalid<Reply>(r.id, "workspace_map work, cells x dof x rows = " + geometry::FullPrecision(work) + ", exceeds " +
-                                    geometry::FullPrecision(kMaxWorkspaceMapWork) + " (about 3 s); use fewer cells");
+    return Error{"workspace_map work, cells x dof x rows = " + geometry::FullPrecision(work) + ", exceeds " +
+                 geometry::FullPrecision(kMaxWorkspaceMapWork) + " (about 3 s); use fewer cells"};
+  return Status();
+}
+
+WorkspaceMapReplyMsg Handle(const WorkspaceMapRequestMsg& r, const QueryContext&) {
+  geometry::TaskJacobianFn J;
+  if (r.laser_tracker_bi) {
+    const Eigen::Vector3d b = r.laser_tracker_bi->normalized();
+    J = [b](const Eigen::VectorXd& q) { return Eigen::MatrixXd(geometry::LaserTrackerJacobian(q, b)); };
+  } else {
+    J = geometry::ChainTaskJacobian(r.chain->chain, r.rows);
+  }
   geometry::JointGridSpec spec;
   spec.joint_i = r.joint_i;
   spec.joint_j = r.joint_j;
   spec.lo_i = r.lo_i, spec.hi_i = r.hi_i, spec.lo_j = r.lo_j, spec.hi_j = r.hi_j;
   spec.cells_i = r.cells_i, spec.cells_j = r.cells_j;
   spec.measure = r.measure;
-  Reply out;
+  WorkspaceMapReplyMsg out;
   out.id = r.id;
   out.map = geometry::ComputeJointGridMap(J, *r.q, spec);
   out.status = QueryStatus::kOk;
@@ -343,23 +407,24 @@ WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& req) {
   return out;
 }
 
+// ---- arm_fk ----
+
+Status Normalize(ArmFkRequestMsg* r, const QueryContext&) { return ResolveArmPreset(&r->chain); }
+
+Status Validate(const ArmFkRequestMsg& r, const QueryContext&) {
+  CAIRN_RETURN_IF_ERROR(ValidateArmChain(r.chain));
+  return geometry::ValidateJointVector(r.chain.chain, r.q);
+}
+
 ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
   ArmFkReplyMsg reply;
   reply.id = request.id;
-  ArmChainMsg chain = request.chain;
-  if (auto st = ResolveArmChain(&chain); !st.ok()) {
-    reply.message = st.message();
-    return reply;
-  }
-  if (Status e = geometry::ValidateJointVector(chain.chain, request.q); !e.ok()) {
-    reply.message = e.message();
-    return reply;
-  }
-  const auto X_0F = geometry::FramePoses(chain.chain, request.q);
+  const geometry::SerialChain& chain = request.chain.chain;
+  const auto X_0F = geometry::FramePoses(chain, request.q);
   reply.pose = X_0F.back().matrix();
   reply.position = X_0F.back().translation();
-  const int n = static_cast<int>(chain.chain.joints.size());
-  reply.jacobian = geometry::JacobianFromFrames(chain.chain, X_0F, n, 0);
+  const int n = static_cast<int>(chain.joints.size());
+  reply.jacobian = geometry::JacobianFromFrames(chain, X_0F, n, 0);
   if (request.all_frames)
     for (size_t i = 1; i < X_0F.size(); ++i) reply.frames.push_back(X_0F[i].matrix());
   reply.status = QueryStatus::kOk;
@@ -367,15 +432,26 @@ ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
   return reply;
 }
 
-Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context) {
-  ArmPlanRequestMsg& r = *request;
-  CAIRN_RETURN_IF_ERROR(ResolveArmChain(&r.chain));
-  if (r.use_tracks) AddTracks(context, r.track_radius, &r.moving_obstacles);
+// ---- arm_plan ----
+
+namespace {
+planning::ArmPlanOptions ArmPlanOptionsOf(const ArmPlanRequestMsg& r) {
+  planning::ArmPlanOptions o;
+  o.planner = r.planner;
+  o.seed = r.seed;
+  o.simplify = r.simplify;
+  o.clearance = r.clearance;
+  o.time_limit = r.time_limit;
+  return o;
+}
+
+const std::vector<planning::BoxObstacle> kNoBoxes;
+
+// The world of a validated request: its shapes, then the map (cairnd's live one, a copy of its
+// .bt stream taken under the shared lock, or a file under the context's file policy).
+Result<planning::ArmWorld> BuildArmPlanWorld(const ArmPlanRequestMsg& r, const QueryContext& context) {
   planning::ArmWorld world;
-  static const std::vector<planning::BoxObstacle> kNoBoxes;
-  CAIRN_RETURN_IF_ERROR(AddArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world));
-  // The map: cairnd's live one (a copy of its .bt stream, taken under the shared lock), or a file
-  // under the context's file policy.
+  AddArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}, &world);
   if (r.use_map && context.map) {
     const std::string bytes = context.map->Read([](const perception::WorldModel& m) { return m.BinaryBytes(); });
     if (Status e = world.AddOctreeBinary(bytes); !e.ok()) return Error{"use_map: " + e.message()};
@@ -385,38 +461,54 @@ Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryC
     auto map = perception::WorldModel::Read(*path);
     if (!map) return Error{"map: " + map.message()};
     if (Status e = world.AddOctreeBinary(map->BinaryBytes()); !e.ok()) return Error{"map: " + e.message()};
-  } else if (r.use_map) {
-    return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
-                                           : "use_map: this cairnd keeps no world map (started with --no-map)"};
   }
   return world;
 }
+}  // namespace
 
-ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& request, const QueryContext& context) {
+Status Normalize(ArmPlanRequestMsg* r, const QueryContext& context) {
+  CAIRN_RETURN_IF_ERROR(ResolveArmPreset(&r->chain));
+  if (r->use_tracks) AddTracks(context, r->track_radius, &r->moving_obstacles), r->use_tracks = false;
+  return Status();
+}
+
+Status Validate(const ArmPlanRequestMsg& r, const QueryContext& context) {
+  CAIRN_RETURN_IF_ERROR(ValidateArmChain(r.chain));
+  CAIRN_RETURN_IF_ERROR(CheckArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}));
+  if (r.use_map && !context.map && r.map.empty())
+    return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
+                                           : "use_map: this cairnd keeps no world map (started with --no-map)"};
+  return planning::CheckArmProblem(r.chain.chain, r.q_start, r.q_goal, ArmPlanOptionsOf(r));
+}
+
+Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context) {
+  CAIRN_RETURN_IF_ERROR(Normalize(request, context));
+  CAIRN_RETURN_IF_ERROR(ValidateArmChain(request->chain));
+  const ArmPlanRequestMsg& r = *request;
+  CAIRN_RETURN_IF_ERROR(CheckArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}));
+  if (r.use_map && !context.map && r.map.empty())
+    return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
+                                           : "use_map: this cairnd keeps no world map (started with --no-map)"};
+  return BuildArmPlanWorld(r, context);
+}
+
+ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& r, const QueryContext& context) {
   using Reply = ArmPlanReplyMsg;
-  ArmPlanRequestMsg r = request;
-  auto world = ArmPlanWorld(&r, context);
+  auto world = BuildArmPlanWorld(r, context);
   if (!world) return Invalid<Reply>(r.id, world.message());
-  planning::ArmPlanOptions o;
-  o.planner = r.planner;
-  o.seed = r.seed;
-  o.simplify = r.simplify;
-  o.clearance = r.clearance;
-  o.time_limit = r.time_limit;
   // The deadline bounds OMPL's time too (time spent queued in cairnd counts).
   const auto deadline = Deadline(context, r.deadline_ms);
-  if (deadline != std::chrono::steady_clock::time_point::max()) {
-    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    if (!(left > 0)) {
-      Reply out;
-      out.id = r.id;
-      out.status = QueryStatus::kTimeout;
-      out.message = "the deadline passed before planning started";
-      return out;
-    }
-    o.time_limit = std::min(o.time_limit, left);
+  if (deadline != std::chrono::steady_clock::time_point::max() && !(deadline > std::chrono::steady_clock::now())) {
+    Reply out;
+    out.id = r.id;
+    out.status = QueryStatus::kTimeout;
+    out.message = "the deadline passed before planning started";
+    return out;
   }
-  const planning::ArmPlanResult result = planning::PlanArmMotion(r.chain.chain, *world, r.q_start, r.q_goal, o);
+  const planning::ArmPlanner* planner = planning::ArmPlanners().Find(r.planner);
+  assert(planner && "the arm_plan handler takes a validated request (Answer<Q>)");
+  const planning::ArmPlanResult result = planner->Solve(
+      planning::MakeArmProblem(r.chain.chain, *world, r.q_start, r.q_goal, ArmPlanOptionsOf(r)), {r.time_limit, deadline});
   Reply out;
   out.id = r.id;
   out.status = result.status;
@@ -432,5 +524,12 @@ ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& request, const QueryContext& con
   }
   return out;
 }
+
+// ---- one-shot answers ----
+
+StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& r) { return Answer<StateTransferQuery>(r, QueryContext{}); }
+NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& r) { return Answer<NullSpaceStepQuery>(r, QueryContext{}); }
+SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& r) { return Answer<SingularityQuery>(r, QueryContext{}); }
+WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& r) { return Answer<WorkspaceMapQuery>(r, QueryContext{}); }
 
 }  // namespace cairn::services

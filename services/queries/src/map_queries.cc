@@ -2,6 +2,7 @@
 #include "cairn/services/map_queries.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include "cairn/services/map_service.h"
@@ -16,23 +17,49 @@ MapQueryReplyMsg Invalid(const std::string& id, const std::string& m) {
   return r;
 }
 
+bool KnownKind(const std::string& kind) {
+  return kind == "occupancy" || kind == "raycast" || kind == "box" || kind == "slice" || kind == "stats";
+}
+
 }  // namespace
+
+Status Normalize(MapQueryRequestMsg* r, const QueryContext& context) {
+  if (context.map || r->map.empty()) return Status();  // the live map, or none (Validate says so)
+  auto path = ResolveMapFile(context, r->map);
+  if (!path) return Error{"map: " + path.message()};
+  r->map = *path;
+  return Status();
+}
+
+Status Validate(const MapQueryRequestMsg& r, const QueryContext& context) {
+  for (const Eigen::Vector3d* v : {&r.point, &r.direction, &r.min, &r.max})
+    if (!v->allFinite()) return Error{"query coordinates must be finite"};
+  if (!std::isfinite(r.z) || !std::isfinite(r.max_range)) return Error{"z and max_range must be finite"};
+  if (!KnownKind(r.kind)) return Error{"kind must be occupancy, raycast, box, slice or stats, got \"" + r.kind + "\""};
+  if (r.kind == "raycast") {
+    if (!(r.direction.norm() > 0)) return Error{"raycast direction must be non-zero"};
+    if (!(r.max_range > 0) || r.max_range > 1e4) return Error{"raycast max_range must be in (0, 1e4] m"};
+  }
+  if (r.kind == "box" && !(r.min.array() <= r.max.array()).all()) return Error{"box needs min <= max"};
+  if (r.kind == "slice" && !(r.min.head<2>().array() < r.max.head<2>().array()).all())
+    return Error{"slice needs min.xy < max.xy"};
+  if (!context.map && r.map.empty())
+    return Error{context.open_client_files ? "embedded map_query needs \"map\": a .bt or .ot file (or use --server)"
+                                           : "this cairnd keeps no world map (started with --no-map)"};
+  return Status();
+}
 
 MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::WorldModel& map) {
   MapQueryReplyMsg out;
   out.id = r.id;
   out.kind = r.kind;
-  for (const Eigen::Vector3d* v : {&r.point, &r.direction, &r.min, &r.max})
-    if (!v->allFinite()) return Invalid(r.id, "query coordinates must be finite");
-  if (!std::isfinite(r.z) || !std::isfinite(r.max_range)) return Invalid(r.id, "z and max_range must be finite");
+  assert(KnownKind(r.kind) && "HandleMapQuery takes a validated request (Answer<Q>)");
   if (r.kind == "occupancy") {
     double p = 0.5;
     out.occupancy = static_cast<int>(map.At(r.point, &p));
     out.probability = p;
     out.message = out.occupancy < 0 ? "unknown" : out.occupancy ? "occupied" : "free";
   } else if (r.kind == "raycast") {
-    if (!(r.direction.norm() > 0)) return Invalid(r.id, "raycast direction must be non-zero");
-    if (!(r.max_range > 0) || r.max_range > 1e4) return Invalid(r.id, "raycast max_range must be in (0, 1e4] m");
     if (auto hit = map.CastRay(r.point, r.direction.normalized(), r.max_range)) {
       out.hit = true;
       out.hit_point = *hit;
@@ -41,7 +68,6 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
       out.message = "no occupied voxel within max_range";
     }
   } else if (r.kind == "box") {
-    if (!(r.min.array() <= r.max.array()).all()) return Invalid(r.id, "box needs min <= max");
     if (((r.max - r.min) / map.resolution()).prod() > 1e9) return Invalid(r.id, "box is larger than 1e9 voxels");
     out.voxels = map.OccupiedInBox(r.min, r.max, kMaxBoxVoxels + 1);
     out.message = std::to_string(std::min(out.voxels.size(), kMaxBoxVoxels)) + " occupied voxels";
@@ -50,7 +76,6 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
       out.message += " (truncated: the box holds more than " + std::to_string(kMaxBoxVoxels) + "; shrink it)";
     }
   } else if (r.kind == "slice") {
-    if (!(r.min.head<2>().array() < r.max.head<2>().array()).all()) return Invalid(r.id, "slice needs min.xy < max.xy");
     // One byte per cell on the wire and about three in JSON: 4e6 cells is a 2000 x 2000 picture.
     const double cells = ((r.max - r.min).head<2>() / map.resolution()).prod();
     auto too_large = [&](double n) {
@@ -63,13 +88,11 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
     // The grid's cells are whole voxels, so the edges may round outwards past the estimate.
     if (out.grid.data.size() > kMaxSliceCells) return too_large(static_cast<double>(out.grid.data.size()));
     out.message = std::to_string(out.grid.width) + " x " + std::to_string(out.grid.height) + " occupancy grid";
-  } else if (r.kind == "stats") {
+  } else {  // stats
     out.message = "map statistics";
     // Only here: counting the tree (with the crater columns composed in) walks every node, which
     // would make each occupancy probe cost as much as the whole map.
     out.stats = map.Stats();
-  } else {
-    return Invalid(r.id, "kind must be occupancy, raycast, box, slice or stats, got \"" + r.kind + "\"");
   }
   out.stats.resolution = map.resolution();
   out.status = QueryStatus::kOk;
@@ -77,7 +100,6 @@ MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::W
 }
 
 MapQueryReplyMsg HandleMapQueryFile(const MapQueryRequestMsg& r) {
-  if (r.map.empty()) return Invalid(r.id, "embedded map_query needs \"map\": a .bt or .ot file (or use --server)");
   auto map = perception::WorldModel::Read(r.map);
   if (!map) return Invalid(r.id, map.message());
   return HandleMapQuery(r, *map);
@@ -103,13 +125,7 @@ MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& c
     }
     return reply;
   }
-  if (request.map.empty() && !context.open_client_files)
-    return Invalid(request.id, "this cairnd keeps no world map (started with --no-map)");
-  MapQueryRequestMsg r = request;
-  auto path = ResolveMapFile(context, request.map);
-  if (!path) return Invalid(request.id, "map: " + path.message());
-  r.map = *path;
-  return HandleMapQueryFile(r);
+  return HandleMapQueryFile(request);  // Normalize resolved request.map under the file policy
 }
 
 }  // namespace cairn::services

@@ -1,30 +1,44 @@
 #pragma once
-// Arm query handlers: Doty 1B/1 and 2B/1, Wegerif et al. 1D/1, Zhuang et al. 2B/2.
+// Arm query handlers: Doty 1B/1 and 2B/1, Wegerif et al. 1D/1, Zhuang et al. 2B/2. Each request
+// is normalised (Normalize: a chain preset resolved into its DH table, the context's tracks and
+// map file taken in), validated once (the fields' declared rules, then Validate), then handled;
+// Answer<Q> (handlers.h) runs the three, and the handlers trust what passed.
 #include "cairn/common/result.h"
 #include "cairn/services/arm_messages.h"
 #include "cairn/services/query_context.h"
 
 namespace cairn::services {
 
-/// "R"/"P" DH table, limits, capsules -> chain (validated) or an error: the arm family's one
-/// place for presets and defaults.
+/// A named preset into its DH table (and the table as text): the arm family's one place for
+/// presets. An unknown preset is an error naming the known ones.
+Status ResolveArmPreset(ArmChainMsg* chain);
+/// ResolveArmPreset, then the chain's validation ("chain: ..." on an error).
 Status ResolveArmChain(ArmChainMsg* chain);
 
 /// The obstacles of an arm_plan request as an ArmWorld, validated: spheres, crater columns,
 /// moving obstacles (and the context's tracks for use_tracks), and the map — cairnd's live map for
 /// use_map, else the `map` file under the context's file policy. Also resolves the chain in place.
+/// For callers outside Answer (bench-planners); the handler builds its world from a validated request.
 Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context);
 
+Status Normalize(NullSpaceStepRequestMsg* request, const QueryContext& context);
+Status Normalize(SingularityRequestMsg* request, const QueryContext& context);
+Status Normalize(WorkspaceMapRequestMsg* request, const QueryContext& context);
+Status Normalize(ArmFkRequestMsg* request, const QueryContext& context);
+Status Normalize(ArmPlanRequestMsg* request, const QueryContext& context);
+
+Status Validate(const StateTransferRequestMsg& request, const QueryContext&);
+Status Validate(const NullSpaceStepRequestMsg& request, const QueryContext&);
+Status Validate(const SingularityRequestMsg& request, const QueryContext&);
+Status Validate(const WorkspaceMapRequestMsg& request, const QueryContext&);
+Status Validate(const ArmFkRequestMsg& request, const QueryContext&);
+Status Validate(const ArmPlanRequestMsg& request, const QueryContext&);
+
+/// One-shot answers without a server's context (Answer<Q> with an embedded QueryContext: files
+/// named by the request are opened as given).
 StateTransferReplyMsg HandleStateTransfer(const StateTransferRequestMsg& request);
-/// Obstacles exactly as the request gives them (an `octree` path is opened as is).
 NullSpaceStepReplyMsg HandleNullSpaceStep(const NullSpaceStepRequestMsg& request);
 SingularityReplyMsg HandleSingularity(const SingularityRequestMsg& request);
 WorkspaceMapReplyMsg HandleWorkspaceMap(const WorkspaceMapRequestMsg& request);
-
-inline StateTransferReplyMsg Handle(const StateTransferRequestMsg& r, const QueryContext&) { return HandleStateTransfer(r); }
-/// Adds the context's tracks for `use_tracks` and opens `octree` only under the context's file policy.
-NullSpaceStepReplyMsg Handle(const NullSpaceStepRequestMsg& request, const QueryContext& context);
-inline SingularityReplyMsg Handle(const SingularityRequestMsg& r, const QueryContext&) { return HandleSingularity(r); }
-inline WorkspaceMapReplyMsg Handle(const WorkspaceMapRequestMsg& r, const QueryContext&) { return HandleWorkspaceMap(r); }
 
 }  // namespace cairn::services

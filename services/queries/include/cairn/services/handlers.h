@@ -5,6 +5,8 @@
 // of its own. cairnd, `cairn query` and the tests call handlers through this header.
 #include <atomic>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/field_checks.h"
@@ -31,13 +33,28 @@ Status Validate(const Request&, const QueryContext&) {
   return Status();
 }
 
+/// What a request without a normalisation gets (the default below): nothing to resolve.
+struct NoNormalization {};
+/// A request's normalisation, before its validation: names resolved into what they name (an arm
+/// preset into its DH table, `use_tracks` into the context's tracks, a map name into the file the
+/// context's policy allows). A message with one has its own overload, returning Status, beside
+/// its handler (arm_queries.h); Answer then validates and handles the normalised copy.
+template <typename Request>
+NoNormalization Normalize(Request*, const QueryContext&) {
+  return {};
+}
+
 namespace detail {
+template <typename Request>
+inline constexpr bool kNormalizes =
+    !std::is_same_v<decltype(Normalize(std::declval<Request*>(), std::declval<const QueryContext&>())), NoNormalization>;
+
 /// How many requests ValidateRequest has checked in this process (the test that every request is
 /// validated exactly once on its way to its handler reads it).
 inline std::atomic<uint64_t> request_validations{0};
 }  // namespace detail
 
-/// The one validation of a request on its way to its handler: the declared rules of its fields
+/// The one validation of a (normalised) request on its way to its handler: the declared rules of its fields
 /// (sequence sizes, number ranges: what the JSON reader checks as it reads, applied to the
 /// message, so a request that came over DDS meets them too), then its cross-field rules
 /// (Validate). Answer runs it; handlers trust what passed.
@@ -52,9 +69,19 @@ Status ValidateRequest(const typename Q::Request& request, const QueryContext& c
 /// invalid request is answered INVALID_REQUEST with the reason, echoing its id.
 template <typename Q>
 typename Q::Reply Answer(const typename Q::Request& request, const QueryContext& context) {
-  if (Status invalid = ValidateRequest<Q>(request, context); !invalid.ok())
-    return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
-  return Handle(request, context);
+  using Request = typename Q::Request;
+  if constexpr (detail::kNormalizes<Request>) {
+    Request normalized = request;
+    if (Status unresolved = Normalize(&normalized, context); !unresolved.ok())
+      return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, unresolved.message());
+    if (Status invalid = ValidateRequest<Q>(normalized, context); !invalid.ok())
+      return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
+    return Handle(normalized, context);
+  } else {
+    if (Status invalid = ValidateRequest<Q>(request, context); !invalid.ok())
+      return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
+    return Handle(request, context);
+  }
 }
 
 }  // namespace cairn::services

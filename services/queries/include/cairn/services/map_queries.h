@@ -6,11 +6,19 @@
 
 namespace cairn::services {
 
+/// `request.map` resolved under the context's file policy (when the context has no live map).
+Status Normalize(MapQueryRequestMsg* request, const QueryContext& context);
+/// The request's own rules (finite coordinates, a known kind, its ray or box or slice well formed)
+/// and a map to ask: the context's, or a named file. Rules that need the map's resolution (a box
+/// or slice too large for it) are the handler's answer.
+Status Validate(const MapQueryRequestMsg& request, const QueryContext& context);
+
+/// A validated request on `map`.
 MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& request, const perception::WorldModel& map);
-/// Embedded form: loads request.map first.
+/// A validated request on the map file it names (loaded first).
 MapQueryReplyMsg HandleMapQueryFile(const MapQueryRequestMsg& request);
-/// cairnd's live map (with its sequence number) when the context has one, else request.map under
-/// the context's file policy.
+/// Declared by handlers.h: cairnd's live map (with its sequence number) when the context has one,
+/// else request.map (resolved by Normalize).
 MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& context);
 
 }  // namespace cairn::services
