@@ -5,6 +5,7 @@
 #include "cairn/geometry/stewart.h"
 #include "cairn/planning/arm_interception.h"
 #include "cairn/planning/interception.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/tracking_queries.h"
 
 namespace cairn::services {
@@ -26,10 +27,25 @@ Status Validate(const PredictRequestMsg& r, const QueryContext&) {
   return Status();
 }
 
+Status Normalize(InterceptRequestMsg* r, const QueryContext&) {
+  if (!r->arm) return Status();
+  if (Status st = ResolveArmPreset(&r->arm->chain); !st.ok()) return Error{"arm." + st.message()};
+  return Status();
+}
+
 Status Validate(const InterceptRequestMsg& r, const QueryContext&) {
   if (!(r.horizon > 0 && r.horizon <= 3600)) return Error{"horizon must be in (0, 3600] s"};
   if (!r.arm && (!r.robot.allFinite() || !(r.max_speed > 0) || !std::isfinite(r.max_speed)))
     return Error{"robot must be finite, max_speed > 0 and horizon in (0, 3600] s"};
+  if (!r.arm) return Status();
+  const InterceptArmMsg& arm = *r.arm;
+  if (Status e = geometry::ValidateChain(arm.chain.chain); !e.ok()) return Error{"arm.chain: " + e.message()};
+  CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q"));
+  for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
+                                   &arm.grasp_position, &arm.grasp_rpy})
+    if (!v->allFinite()) return Error{"arm base, tool and grasp poses must be finite"};
+  if (!(arm.max_joint_speed > 0) || !std::isfinite(arm.max_joint_speed))
+    return Error{"arm.max_joint_speed must be positive, got " + FullPrecision(arm.max_joint_speed)};
   return Status();
 }
 
@@ -73,25 +89,7 @@ Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
 InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perception::Prediction& pred) {
   InterceptReplyMsg out;
   out.id = r.id;
-  InterceptArmMsg arm = *r.arm;
-  if (auto st = ResolveArmChain(&arm.chain); !st.ok()) {
-    out.message = "arm." + st.message();
-    return out;
-  }
-  if (Status e = geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q"); !e.ok()) {
-    out.message = e.message();
-    return out;
-  }
-  for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
-                                   &arm.grasp_position, &arm.grasp_rpy})
-    if (!v->allFinite()) {
-      out.message = "arm base, tool and grasp poses must be finite";
-      return out;
-    }
-  if (!(arm.max_joint_speed > 0) || !std::isfinite(arm.max_joint_speed)) {
-    out.message = "arm.max_joint_speed must be positive, got " + FullPrecision(arm.max_joint_speed);
-    return out;
-  }
+  const InterceptArmMsg& arm = *r.arm;
   planning::ArmInterceptProblem p;
   p.chain = arm.chain.chain;
   p.q_now = arm.q;
@@ -128,7 +126,7 @@ InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perceptio
 
 }  // namespace
 
-InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
+InterceptReplyMsg Handle(const InterceptRequestMsg& r, const QueryContext&) {
   InterceptReplyMsg out;
   out.id = r.id;
   auto p = perception::PredictTrack(r.samples, 0.0, perception::DesignKaiser(30, 0.05));
@@ -151,5 +149,7 @@ InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) {
   out.message = "earliest interception";
   return out;
 }
+
+InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& r) { return Answer<InterceptQuery>(r, QueryContext{}); }
 
 }  // namespace cairn::services

@@ -12,14 +12,16 @@ namespace cairn::services {
 /// are checked with its chain, which the handler resolves first).
 Status Validate(const ArcLengthRequestMsg& request, const QueryContext&);
 Status Validate(const PredictRequestMsg& request, const QueryContext&);
+/// An arm's chain preset resolved into its DH table.
+Status Normalize(InterceptRequestMsg* request, const QueryContext& context);
 Status Validate(const InterceptRequestMsg& request, const QueryContext&);
 
 ArcLengthReplyMsg HandleArcLength(const ArcLengthRequestMsg& request);
 PredictReplyMsg HandlePredict(const PredictRequestMsg& request);
+/// A one-shot answer without a server's context: Answer<InterceptQuery> (normalised, validated, handled).
 InterceptReplyMsg HandleIntercept(const InterceptRequestMsg& request);
 
 inline ArcLengthReplyMsg Handle(const ArcLengthRequestMsg& r, const QueryContext&) { return HandleArcLength(r); }
 inline PredictReplyMsg Handle(const PredictRequestMsg& r, const QueryContext&) { return HandlePredict(r); }
-inline InterceptReplyMsg Handle(const InterceptRequestMsg& r, const QueryContext&) { return HandleIntercept(r); }
 
 }  // namespace cairn::services
