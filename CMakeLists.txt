@@ -156,6 +156,7 @@ if(CAIRN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
   add_test(NAME layering COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
+  add_test(NAME target_sizes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_target_sizes)
   # Installs into a temporary prefix and builds examples/consumer against it (not under the
   # sanitizers: an uninstrumented consumer cannot load an ASan-built libcairn_client.so).
   if(NOT CAIRN_SANITIZE)

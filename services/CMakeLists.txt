@@ -34,12 +34,22 @@ cairn_module(cairn_queries ALIAS queries INCLUDE queries/include
           queries/src/map_queries.cc queries/src/sharded_map_query.cc
   PUBLIC cairn::world)
 
-cairn_module(cairn_dds ALIAS dds INCLUDE dds/include SRC_INCLUDE dds/src
-  SOURCES dds/src/dds_config.cc dds/src/dds_server.cc dds/src/dds_client.cc dds/src/dds_security.cc
-          dds/src/sharded_client.cc
-          dds/src/detail/participant.cc dds/src/detail/reply_routes.cc
+# DDS in three parts (each under scripts/check_target_sizes' limit): the transport both ends
+# share (configuration, security, participants, reply routes), cairnd's server, and the client.
+# cairn::dds is the client and links the other two, so a program that links it has all of DDS.
+set(CAIRN_DDS_PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json spdlog::spdlog OpenSSL::Crypto)
+cairn_module(cairn_dds_transport ALIAS dds_transport INCLUDE dds/include SRC_INCLUDE dds/src
+  SOURCES dds/src/dds_config.cc dds/src/dds_security.cc dds/src/detail/participant.cc dds/src/detail/reply_routes.cc
   PUBLIC cairn::queries cairn_wire_idl
-  PRIVATE cairn_proto fastrtps nlohmann_json::nlohmann_json spdlog::spdlog OpenSSL::Crypto)
+  PRIVATE ${CAIRN_DDS_PRIVATE})
+cairn_module(cairn_dds_server ALIAS dds_server INCLUDE dds/include SRC_INCLUDE dds/src
+  SOURCES dds/src/dds_server.cc
+  PUBLIC cairn::dds_transport
+  PRIVATE ${CAIRN_DDS_PRIVATE})
+cairn_module(cairn_dds ALIAS dds INCLUDE dds/include SRC_INCLUDE dds/src
+  SOURCES dds/src/dds_client.cc dds/src/sharded_client.cc
+  PUBLIC cairn::dds_server cairn::dds_transport
+  PRIVATE ${CAIRN_DDS_PRIVATE})
 
 # Everything the service offers, for the CLI, tests and benchmarks.
 add_library(cairn_services INTERFACE)
@@ -61,7 +71,7 @@ set_target_properties(cairn_client PROPERTIES EXPORT_NAME client OUTPUT_NAME cai
 # Whole archives first (every object, so the client's users can call any public function), then
 # the same libraries again as usual for their own dependencies. (CMake's WHOLE_ARCHIVE feature
 # refuses a library that also appears transitively.)
-set(CAIRN_CLIENT_WHOLE cairn_dds cairn_queries cairn_world cairn_wire cairn_wire_idl cairn_planning cairn_geometry_core)
+set(CAIRN_CLIENT_WHOLE cairn_dds cairn_dds_server cairn_dds_transport cairn_queries cairn_world cairn_wire cairn_wire_idl cairn_planning cairn_geometry_core)
 set(whole)
 foreach(lib ${CAIRN_CLIENT_WHOLE})
   list(APPEND whole $<TARGET_FILE:${lib}>)
