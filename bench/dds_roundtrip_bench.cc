@@ -88,23 +88,35 @@ void BM_PathQueryEmbedded(benchmark::State& state) {
 // `pause` between calls: 0 = back to back; the flood comparison below uses 5 ms, and its idle
 // value must be taken with the same pause, since a paced client pays thread wake-ups that a
 // back-to-back one does not (see the paced rows of service_load_bench).
-void PathQueryDdsRoundTrip(benchmark::State& state, std::chrono::milliseconds pause) {
-  testing::CairndProcess server;
-  if (!server.Start({"--domain", std::to_string(kDomain), "--log-level", "warn"}, 15s)) {
+// cairnd on `domain` (with `extra` flags) and a client matched with it, warmed by one path call
+// (graph build, discovery settled); nullptr after SkipWithError when either fails.
+std::unique_ptr<DdsClient> StartWarmServer(benchmark::State& state, testing::CairndProcess* server, int domain,
+                                           std::vector<std::string> extra = {}) {
+  std::vector<std::string> args = {"--domain", std::to_string(domain), "--log-level", "warn"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  if (!server->Start(args, 15s)) {
     state.SkipWithError("cairnd did not start");
-    return;
+    return nullptr;
   }
   DdsConfig config;
-  config.domain_id = kDomain;
+  config.domain_id = domain;
   auto client = DdsClient::Create(config);
   if (!client || !client->WaitForServer(15s).ok()) {
     state.SkipWithError("no DDS match with cairnd");
-    return;
+    return nullptr;
   }
   PathRequestMsg r = PaperQuery();
   r.id = "warm";
-  static_cast<void>(client->Call<PathQuery>(r, 10s));  // graph build + discovery settle
-  std::vector<double> us = TimePathCalls(state, **client, r, "b", pause);
+  static_cast<void>((*client)->Call<PathQuery>(r, 10s));
+  return std::move(*client);
+}
+
+void PathQueryDdsRoundTrip(benchmark::State& state, std::chrono::milliseconds pause) {
+  testing::CairndProcess server;
+  auto client = StartWarmServer(state, &server, kDomain);
+  if (!client) return;
+  PathRequestMsg r = PaperQuery();
+  std::vector<double> us = TimePathCalls(state, *client, r, "b", pause);
   SetPercentiles(state, us);
   server.Stop(SIGTERM, 10s);
 }
@@ -160,20 +172,9 @@ int FloodChild(int domain) {
 void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
   const int domain = kDomain + 1;
   testing::CairndProcess server;
-  if (!server.Start({"--domain", std::to_string(domain), "--log-level", "warn", "--workers", "2"}, 15s)) {
-    state.SkipWithError("cairnd did not start");
-    return;
-  }
-  DdsConfig config;
-  config.domain_id = domain;
-  auto client = DdsClient::Create(config);
-  if (!client || !client->WaitForServer(15s).ok()) {
-    state.SkipWithError("no DDS match with cairnd");
-    return;
-  }
+  auto client = StartWarmServer(state, &server, domain, {"--workers", "2"});
+  if (!client) return;
   PathRequestMsg r = PaperQuery();
-  r.id = "warm";
-  static_cast<void>(client->Call<PathQuery>(r, 10s));
   std::atomic<bool> stop{false};
   int flood_replies = 0;
   std::thread in_process;
@@ -185,6 +186,8 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
       return;
     }
   } else {
+    DdsConfig config;
+    config.domain_id = domain;
     auto f = DdsClient::Create(config);
     if (!f || !f->WaitForQuery<WorkspaceMapQuery>(15s).ok()) {
       state.SkipWithError("no DDS match with cairnd");
@@ -195,7 +198,7 @@ void PathQueryDdsUnderFlood(benchmark::State& state, bool separate_process) {
   }
   std::this_thread::sleep_for(500ms);  // the flood is running
   // 5 ms between calls spreads the samples over several flood requests.
-  std::vector<double> us = TimePathCalls(state, **client, r, "f", 5ms);
+  std::vector<double> us = TimePathCalls(state, *client, r, "f", 5ms);
   stop = true;
   if (in_process.joinable()) in_process.join();
   if (separate_process) {

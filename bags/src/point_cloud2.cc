@@ -27,22 +27,24 @@ Result<Coordinate> FindCoordinate(const PointCloud2View& c, const std::string& n
   return Error{"PointCloud2 has no field '" + name + "'"};
 }
 
+// A `Value` stored at `p` as the bits of `Bits`, byte-swapped first when the cloud's order is not ours.
+template <typename Value, typename Bits>
+Value Load(const uint8_t* p, bool swap) {
+  static_assert(sizeof(Value) == sizeof(Bits));
+  Bits bits;
+  std::memcpy(&bits, p, sizeof bits);
+  if (swap) {
+    if constexpr (sizeof(Bits) == 8) bits = __builtin_bswap64(bits);
+    else bits = __builtin_bswap32(bits);
+  }
+  Value v;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
 // One coordinate of the point at `p`, in the cloud's byte order.
 double Read(const uint8_t* p, const Coordinate& c, bool swap) {
-  if (c.is_double) {
-    uint64_t bits;
-    std::memcpy(&bits, p + c.offset, 8);
-    if (swap) bits = __builtin_bswap64(bits);
-    double v;
-    std::memcpy(&v, &bits, 8);
-    return v;
-  }
-  uint32_t bits;
-  std::memcpy(&bits, p + c.offset, 4);
-  if (swap) bits = __builtin_bswap32(bits);
-  float v;
-  std::memcpy(&v, &bits, 4);
-  return v;
+  return c.is_double ? Load<double, uint64_t>(p + c.offset, swap) : Load<float, uint32_t>(p + c.offset, swap);
 }
 
 }  // namespace

@@ -29,11 +29,20 @@ struct Stream {
                                std::to_string(Left()) + " bytes are left");
     return n;
   }
+  // Members in the order the message declares them.
+  template <typename... T>
+  void Read(T&... members) {
+    (in.deserialize(members), ...);
+  }
+  // A sequence of `element`-byte values into `out`, its length checked against the bytes left.
+  template <typename T>
+  void ReadSequence(std::vector<T>* out, const char* what) {
+    out->resize(Length(sizeof(T), what));
+    if (!out->empty()) in.deserializeArray(out->data(), out->size());
+  }
   Ros2Header Header() {
     Ros2Header h;
-    in.deserialize(h.sec);
-    in.deserialize(h.nanosec);
-    in.deserialize(h.frame_id);
+    Read(h.sec, h.nanosec, h.frame_id);
     return h;
   }
   cdr::FastBuffer buffer;
@@ -59,23 +68,15 @@ Result<Ros2Cloud> DecodeRos2PointCloud2(const uint8_t* data, size_t size) {
     Stream s(data, size);
     Ros2Cloud c;
     c.header = s.Header();
-    s.in.deserialize(c.view.height);
-    s.in.deserialize(c.view.width);
+    s.Read(c.view.height, c.view.width);
     const uint32_t fields = s.Length(9, "fields");  // a field: name (4+), offset 4, datatype 1
     for (uint32_t i = 0; i < fields; ++i) {
       PointField f;
-      s.in.deserialize(f.name);
-      s.in.deserialize(f.offset);
-      s.in.deserialize(f.datatype);
-      s.in.deserialize(f.count);
+      s.Read(f.name, f.offset, f.datatype, f.count);
       c.view.fields.push_back(std::move(f));
     }
-    s.in.deserialize(c.view.is_bigendian);
-    s.in.deserialize(c.view.point_step);
-    s.in.deserialize(c.view.row_step);
-    const uint32_t n = s.Length(1, "data");
-    c.bytes.resize(n);
-    if (n > 0) s.in.deserializeArray(c.bytes.data(), n);
+    s.Read(c.view.is_bigendian, c.view.point_step, c.view.row_step);
+    s.ReadSequence(&c.bytes, "data");
     c.view.data = c.bytes.data(), c.view.size = c.bytes.size();
     return c;
   });
@@ -87,16 +88,9 @@ Result<Ros2Scan> DecodeRos2LaserScan(const uint8_t* data, size_t size) {
     Ros2Scan scan;
     scan.header = s.Header();
     float angle_max, time_increment, scan_time;
-    s.in.deserialize(scan.view.angle_min);
-    s.in.deserialize(angle_max);
-    s.in.deserialize(scan.view.angle_increment);
-    s.in.deserialize(time_increment);
-    s.in.deserialize(scan_time);
-    s.in.deserialize(scan.view.range_min);
-    s.in.deserialize(scan.view.range_max);
-    const uint32_t n = s.Length(4, "ranges");
-    scan.ranges.resize(n);
-    if (n > 0) s.in.deserializeArray(scan.ranges.data(), n);
+    s.Read(scan.view.angle_min, angle_max, scan.view.angle_increment, time_increment, scan_time, scan.view.range_min,
+           scan.view.range_max);
+    s.ReadSequence(&scan.ranges, "ranges");
     scan.view.ranges = scan.ranges.data(), scan.view.count = scan.ranges.size();
     return scan;
   });
@@ -108,11 +102,7 @@ Result<Ros2Range> DecodeRos2Range(const uint8_t* data, size_t size) {
     Ros2Range r;
     r.header = s.Header();
     uint8_t radiation_type;  // ULTRASOUND or INFRARED: one cone model for both
-    s.in.deserialize(radiation_type);
-    s.in.deserialize(r.view.field_of_view);
-    s.in.deserialize(r.view.min_range);
-    s.in.deserialize(r.view.max_range);
-    s.in.deserialize(r.view.range);
+    s.Read(radiation_type, r.view.field_of_view, r.view.min_range, r.view.max_range, r.view.range);
     return r;  // a later distro's trailing `variance` is not read
   });
 }
@@ -129,14 +119,9 @@ Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const u
       t.header.stamp.sec = in_range ? static_cast<uint32_t>(h.sec) : 0;
       t.header.stamp.nsec = in_range ? h.nanosec : 0;
       t.header.frame_id = h.frame_id;
-      s.in.deserialize(t.child_frame_id);
-      s.in.deserialize(t.transform.translation.x);
-      s.in.deserialize(t.transform.translation.y);
-      s.in.deserialize(t.transform.translation.z);
-      s.in.deserialize(t.transform.rotation.x);
-      s.in.deserialize(t.transform.rotation.y);
-      s.in.deserialize(t.transform.rotation.z);
-      s.in.deserialize(t.transform.rotation.w);
+      auto& p = t.transform.translation;
+      auto& q = t.transform.rotation;
+      s.Read(t.child_frame_id, p.x, p.y, p.z, q.x, q.y, q.z, q.w);
     }
     return out;
   });

@@ -97,27 +97,35 @@ Status ReadAsciiPoints(std::istream& in, size_t count, const char* what, std::ve
   return Status();
 }
 
+// Reads a text header line by line, each split into its first word and the rest, until
+// `line(key, rest)` returns false (the header's last line); returns the offset just past it.
+template <typename F>
+size_t ReadHeader(std::istream& in, F line) {
+  size_t end = 0;
+  for (std::string text; std::getline(in, text);) {
+    end = static_cast<size_t>(in.tellg());
+    std::istringstream rest(text);
+    std::string key;
+    rest >> key;
+    if (!line(key, rest)) break;
+  }
+  return end;
+}
+
 Result<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data) {
   std::istringstream in(data);
-  std::string line, format;
+  std::string format;
   size_t points = 0;
   std::vector<std::string> fields, types;
   std::vector<int> sizes;
-  size_t header_end = 0;
-  while (std::getline(in, line)) {
-    header_end = static_cast<size_t>(in.tellg());
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
+  const size_t header_end = ReadHeader(in, [&](const std::string& key, std::istringstream& ls) {
     if (key == "FIELDS") for (std::string f; ls >> f;) fields.push_back(f);
     else if (key == "SIZE") for (int s; ls >> s;) sizes.push_back(s);
     else if (key == "TYPE") for (std::string t; ls >> t;) types.push_back(t);
     else if (key == "POINTS") ls >> points;
-    else if (key == "DATA") {
-      ls >> format;
-      break;
-    }
-  }
+    else if (key == "DATA") ls >> format;
+    return key != "DATA";
+  });
   if (fields.size() < 3 || fields[0] != "x" || fields[1] != "y" || fields[2] != "z" || sizes.size() != fields.size()) {
     return Error{"PCD needs FIELDS x y z ... with matching SIZE"};
   }
@@ -162,18 +170,14 @@ Result<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& data) {
 
 Result<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data) {
   std::istringstream in(data);
-  std::string line, format;
+  std::string format;
   size_t vertices = 0;
   std::vector<std::pair<std::string, std::string>> props;  // type, name of vertex properties
   bool in_vertex = false;
-  size_t header_end = 0;
-  while (std::getline(in, line)) {
-    header_end = static_cast<size_t>(in.tellg());
-    std::istringstream ls(line);
-    std::string key;
-    ls >> key;
-    if (key == "format") ls >> format;
-    else if (key == "element") {
+  const size_t header_end = ReadHeader(in, [&](const std::string& key, std::istringstream& ls) {
+    if (key == "format") {
+      ls >> format;
+    } else if (key == "element") {
       std::string name;
       ls >> name;
       in_vertex = name == "vertex";
@@ -182,8 +186,9 @@ Result<std::vector<Eigen::Vector3d>> ParsePly(const std::string& data) {
       std::string type, name;
       ls >> type >> name;
       props.push_back({type, name});
-    } else if (key == "end_header") break;
-  }
+    }
+    return key != "end_header";
+  });
   if (props.size() < 3 || props[0].second != "x" || props[1].second != "y" || props[2].second != "z") {
     return Error{"PLY vertices need properties x y z first"};
   }

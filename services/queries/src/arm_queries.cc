@@ -436,13 +436,7 @@ ArmFkReplyMsg Handle(const ArmFkRequestMsg& request, const QueryContext&) {
 
 namespace {
 planning::ArmPlanOptions ArmPlanOptionsOf(const ArmPlanRequestMsg& r) {
-  planning::ArmPlanOptions o;
-  o.planner = r.planner;
-  o.seed = r.seed;
-  o.simplify = r.simplify;
-  o.clearance = r.clearance;
-  o.time_limit = r.time_limit;
-  return o;
+  return {r.planner, r.time_limit, r.seed, r.simplify, r.clearance};  // ArmPlanOptions' member order
 }
 
 const std::vector<planning::BoxObstacle> kNoBoxes;

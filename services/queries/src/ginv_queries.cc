@@ -7,6 +7,7 @@
 
 namespace cairn::services {
 
+// A non-empty finite matrix and metrics that fit it (symmetric positive definite).
 Status Validate(const GinvRequestMsg& r, const QueryContext&) {
   const int m = static_cast<int>(r.matrix.rows()), n = static_cast<int>(r.matrix.cols());
   if (m == 0 || n == 0) return Error{"matrix is empty"};

@@ -31,6 +31,9 @@ Status Normalize(MapQueryRequestMsg* r, const QueryContext& context) {
   return Status();
 }
 
+// The request's own rules (finite coordinates, a known kind, its ray or box or slice well formed)
+// and a map to ask: the context's, or a named file. Rules that need the map's resolution (a box
+// or slice too large for it) are the handler's answer.
 Status Validate(const MapQueryRequestMsg& r, const QueryContext& context) {
   for (const Eigen::Vector3d* v : {&r.point, &r.direction, &r.min, &r.max})
     if (!v->allFinite()) return Error{"query coordinates must be finite"};

@@ -21,6 +21,10 @@ MapFootprintSource MapFileFootprints(const std::string& path) {
   };
 }
 
+// The query within the world's limits, a known planner and its time limit, the state space and
+// its parameters, the moving obstacles, the horizon and track radius, and the request's own
+// craters. What depends on the world as it is when the request is planned (the craters with the
+// moving obstacles' and the map's footprints) stays in the handler.
 Status Validate(const PathRequestMsg& request, const QueryContext& context) {
   static const World kNoWorld;
   const World& world = context.world ? *context.world : kNoWorld;

@@ -30,6 +30,9 @@ constexpr double kMaxPerturbationWork = 50000;
 
 }  // namespace
 
+// The Stewart requests' rules: a valid platform, then each query's own (exactly one of pose and
+// trajectory; six positive leg lengths; 7-10000 measurements, a known method within its work
+// budget; a finite orientation, resolution and box).
 Status Validate(const StewartCheckRequestMsg& request, const QueryContext&) {
   CAIRN_RETURN_IF_ERROR(ValidPlatform(request.platform.platform));
   if (request.pose.has_value() == request.trajectory.has_value()) return Error{"give exactly one of pose and trajectory"};

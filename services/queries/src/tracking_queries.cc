@@ -12,6 +12,9 @@ namespace cairn::services {
 
 using geometry::FullPrecision;
 
+// Positive moments with s2 >= s1; the filter's attenuation and transition; the interception
+// horizon and, without an arm, the robot's position and speed, with an arm its chain, joints,
+// poses and joint speed.
 Status Validate(const ArcLengthRequestMsg& r, const QueryContext&) {
   if (!(std::isfinite(r.s1) && std::isfinite(r.s2) && r.s1 > 0 && r.s2 > 0))
     return Error{"s1 and s2 must be finite and > 0, got " + FullPrecision(r.s1) + ", " + FullPrecision(r.s2)};

@@ -27,12 +27,6 @@ Status Normalize(WorkspaceMapRequestMsg* request, const QueryContext& context);
 Status Normalize(ArmFkRequestMsg* request, const QueryContext& context);
 Status Normalize(ArmPlanRequestMsg* request, const QueryContext& context);
 
-Status Validate(const StateTransferRequestMsg& request, const QueryContext&);
-Status Validate(const NullSpaceStepRequestMsg& request, const QueryContext&);
-Status Validate(const SingularityRequestMsg& request, const QueryContext&);
-Status Validate(const WorkspaceMapRequestMsg& request, const QueryContext&);
-Status Validate(const ArmFkRequestMsg& request, const QueryContext&);
-Status Validate(const ArmPlanRequestMsg& request, const QueryContext&);
 
 /// One-shot answers without a server's context (Answer<Q> with an embedded QueryContext: files
 /// named by the request are opened as given).

@@ -5,9 +5,6 @@
 
 namespace cairn::services {
 
-/// A non-empty finite matrix and metrics that fit it (symmetric positive definite), checked once
-/// before the handler (ValidateRequest, handlers.h).
-Status Validate(const GinvRequestMsg& request, const QueryContext&);
 GinvReplyMsg HandleGinv(const GinvRequestMsg& request);
 inline GinvReplyMsg Handle(const GinvRequestMsg& r, const QueryContext&) { return HandleGinv(r); }
 

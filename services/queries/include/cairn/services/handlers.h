@@ -1,8 +1,9 @@
 #pragma once
-// Every query's handler, declared from its CAIRN_QUERIES line:
+// Every query's Validate and Handle, declared from its CAIRN_QUERIES line:
+//   Status Validate(const Stem##RequestMsg& request, const QueryContext& context);
 //   Stem##ReplyMsg Handle(const Stem##RequestMsg& request, const QueryContext& context);
-// A new query defines its Handle in its family's `<family>_queries.cc` and needs no declaration
-// of its own. cairnd, `cairn query` and the tests call handlers through this header.
+// A new query defines both in its family's `<family>_queries.cc` and needs no declaration of its
+// own. cairnd, `cairn query` and the tests call handlers through this header.
 #include <atomic>
 #include <cstdint>
 #include <type_traits>
@@ -20,18 +21,14 @@
 
 namespace cairn::services {
 
-#define CAIRN_DECLARE_HANDLER(Trait, name, Stem) \
+// Every query's cross-field rules and handler, declared from its CAIRN_QUERIES line; each family
+// defines both in its `<family>_queries.cc` (a Validate with no rules beyond the fields' own
+// returns Status()).
+#define CAIRN_DECLARE_HANDLER(Trait, name, Stem)                                      \
+  Status Validate(const Stem##RequestMsg& request, const QueryContext& context);      \
   Stem##ReplyMsg Handle(const Stem##RequestMsg& request, const QueryContext& context);
 CAIRN_QUERIES(CAIRN_DECLARE_HANDLER)
 #undef CAIRN_DECLARE_HANDLER
-
-/// A request's rules across fields, beyond the declared rules of each field. A message with such
-/// rules has its own overload beside its handler (Validate(const PathRequestMsg&, ...),
-/// path_queries.h); the others have none.
-template <typename Request>
-Status Validate(const Request&, const QueryContext&) {
-  return Status();
-}
 
 /// What a request without a normalisation gets (the default below): nothing to resolve.
 struct NoNormalization {};

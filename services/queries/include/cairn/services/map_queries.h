@@ -8,10 +8,6 @@ namespace cairn::services {
 
 /// `request.map` resolved under the context's file policy (when the context has no live map).
 Status Normalize(MapQueryRequestMsg* request, const QueryContext& context);
-/// The request's own rules (finite coordinates, a known kind, its ray or box or slice well formed)
-/// and a map to ask: the context's, or a named file. Rules that need the map's resolution (a box
-/// or slice too large for it) are the handler's answer.
-Status Validate(const MapQueryRequestMsg& request, const QueryContext& context);
 
 /// A validated request on `map`.
 MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& request, const perception::WorldModel& map);

@@ -15,12 +15,6 @@ namespace cairn::services {
 using MapFootprintSource =
     std::function<Status(const perception::FootprintOptions&, std::vector<geometry::Ring>*)>;
 
-/// A path request's rules across its fields, checked once before its handler (ValidateRequest,
-/// handlers.h): the query within the world's limits, a known planner and its time limit, the
-/// state space and its parameters, the moving obstacles, the horizon and track radius, and the
-/// request's own craters. What depends on the world as it is when the request is planned (the
-/// craters with the moving obstacles' and the map's footprints) stays in the handler.
-Status Validate(const PathRequestMsg& request, const QueryContext& context);
 
 /// Plans a validated request (Validate): every outcome is a status in the reply, which echoes
 /// request.id. Without a `map_source`, a `use_map` request is answered INVALID_REQUEST.

@@ -6,14 +6,6 @@
 
 namespace cairn::services {
 
-/// The requests' rules across fields, checked once before the handlers (ValidateRequest,
-/// handlers.h): a valid platform, then each query's own (exactly one of pose and trajectory; six
-/// positive leg lengths; 7-10000 measurements, a known method within its work budget; a finite
-/// orientation, resolution and box). The handlers below plan what passed.
-Status Validate(const StewartCheckRequestMsg& request, const QueryContext&);
-Status Validate(const StewartFkRequestMsg& request, const QueryContext&);
-Status Validate(const StewartCalibrateRequestMsg& request, const QueryContext&);
-Status Validate(const StewartWorkspaceRequestMsg& request, const QueryContext&);
 
 StewartCheckReplyMsg HandleStewartCheck(const StewartCheckRequestMsg& request);
 StewartCalibrateReplyMsg HandleStewartCalibrate(const StewartCalibrateRequestMsg& request);
