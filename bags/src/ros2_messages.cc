@@ -61,13 +61,22 @@ auto Guarded(const char* type, F f) -> decltype(f()) {
   }
 }
 
+// A message that starts with a std_msgs/Header: `body(stream, message)` reads the rest.
+template <typename T, typename F>
+Result<T> DecodeStamped(const char* type, const uint8_t* data, size_t size, F body) {
+  return Guarded(type, [&]() -> Result<T> {
+    Stream s(data, size);
+    T message;
+    message.header = s.Header();
+    body(s, message);
+    return message;
+  });
+}
+
 }  // namespace
 
 Result<Ros2Cloud> DecodeRos2PointCloud2(const uint8_t* data, size_t size) {
-  return Guarded("sensor_msgs/msg/PointCloud2", [&]() -> Result<Ros2Cloud> {
-    Stream s(data, size);
-    Ros2Cloud c;
-    c.header = s.Header();
+  return DecodeStamped<Ros2Cloud>("sensor_msgs/msg/PointCloud2", data, size, [](Stream& s, Ros2Cloud& c) {
     s.Read(c.view.height, c.view.width);
     const uint32_t fields = s.Length(9, "fields");  // a field: name (4+), offset 4, datatype 1
     for (uint32_t i = 0; i < fields; ++i) {
@@ -78,33 +87,24 @@ Result<Ros2Cloud> DecodeRos2PointCloud2(const uint8_t* data, size_t size) {
     s.Read(c.view.is_bigendian, c.view.point_step, c.view.row_step);
     s.ReadSequence(&c.bytes, "data");
     c.view.data = c.bytes.data(), c.view.size = c.bytes.size();
-    return c;
   });
 }
 
 Result<Ros2Scan> DecodeRos2LaserScan(const uint8_t* data, size_t size) {
-  return Guarded("sensor_msgs/msg/LaserScan", [&]() -> Result<Ros2Scan> {
-    Stream s(data, size);
-    Ros2Scan scan;
-    scan.header = s.Header();
+  return DecodeStamped<Ros2Scan>("sensor_msgs/msg/LaserScan", data, size, [](Stream& s, Ros2Scan& scan) {
     float angle_max, time_increment, scan_time;
     s.Read(scan.view.angle_min, angle_max, scan.view.angle_increment, time_increment, scan_time, scan.view.range_min,
            scan.view.range_max);
     s.ReadSequence(&scan.ranges, "ranges");
     scan.view.ranges = scan.ranges.data(), scan.view.count = scan.ranges.size();
-    return scan;
   });
 }
 
 Result<Ros2Range> DecodeRos2Range(const uint8_t* data, size_t size) {
-  return Guarded("sensor_msgs/msg/Range", [&]() -> Result<Ros2Range> {
-    Stream s(data, size);
-    Ros2Range r;
-    r.header = s.Header();
+  return DecodeStamped<Ros2Range>("sensor_msgs/msg/Range", data, size, [](Stream& s, Ros2Range& r) {
     uint8_t radiation_type;  // ULTRASOUND or INFRARED: one cone model for both
     s.Read(radiation_type, r.view.field_of_view, r.view.min_range, r.view.max_range, r.view.range);
-    return r;  // a later distro's trailing `variance` is not read
-  });
+  });  // a later distro's trailing `variance` is not read
 }
 
 Result<std::vector<geometry_msgs::TransformStamped>> DecodeRos2TfMessage(const uint8_t* data, size_t size) {

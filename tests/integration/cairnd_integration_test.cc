@@ -550,132 +550,62 @@ std::string Example(const std::string& name) {
   return ss.str();
 }
 
+// cairnd's answer to docs example `name` is OK and equals the embedded answer (Answer<Q>), field
+// for field in the JSON form.
+template <typename Q>
+void ExpectServedEqualsEmbedded(DdsClient& client, const std::string& name) {
+  typename Q::Request r;
+  ASSERT_TRUE(cairn::testing::IsOk(Q::ParseJson(Example(name), &r))) << name;
+  auto remote = client.Call<Q>(r, 20s);
+  ASSERT_TRUE(remote) << name << ": " << remote.message();
+  EXPECT_EQ(remote->status, QueryStatus::kOk) << name << ": " << remote->message;
+  EXPECT_EQ(Q::ToJson(*remote), Q::ToJson(Answer<Q>(r, QueryContext{}))) << name;
+}
+
+// cairnd refuses `r` as INVALID_REQUEST, echoing its id, with `needle` in its message.
+template <typename Q>
+void ExpectServedRefusal(DdsClient& client, const typename Q::Request& r, const std::string& needle = "") {
+  auto remote = client.Call<Q>(r, 20s);
+  ASSERT_TRUE(remote) << r.id << ": " << remote.message();
+  EXPECT_EQ(remote->id, r.id);
+  EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest) << r.id << ": " << remote->message;
+  EXPECT_NE(remote->message.find(needle), std::string::npos) << remote->message;
+}
+
 // Every arm query answered by cairnd equals the embedded answer, field for field in the JSON form.
 TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   StartServer({"--empty"});
   auto client = Client();
-  std::string error;
-  const auto t = 20s;
-  {
-    GinvRequestMsg r;
-    ASSERT_TRUE(cairn::testing::IsOk(ParseGinvRequest(Example("ginv.json"), &r)));
-    auto remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(GinvReplyToJson(*remote), GinvReplyToJson(HandleGinv(r)));
-  }
-  {
-    StateTransferRequestMsg r;
-    {
-    const auto st = ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    auto remote = client->Call<StateTransferQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
-    EXPECT_EQ(StateTransferReplyToJson(*remote), StateTransferReplyToJson(HandleStateTransfer(r)));
-  }
-  {
-    NullSpaceStepRequestMsg r;
-    {
-    const auto st = ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    auto remote = client->Call<NullSpaceStepQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
-    EXPECT_EQ(NullSpaceStepReplyToJson(*remote), NullSpaceStepReplyToJson(HandleNullSpaceStep(r)));
-  }
-  for (const char* name : {"singularity_rrrp.json", "singularity_stanford.json"}) {
-    SingularityRequestMsg r;
-    {
-    const auto st = ParseSingularityRequest(Example(name), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    auto remote = client->Call<SingularityQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
-    EXPECT_EQ(SingularityReplyToJson(*remote), SingularityReplyToJson(HandleSingularity(r))) << name;
-  }
-  {
-    WorkspaceMapRequestMsg r;
-    {
-    const auto st = ParseWorkspaceMapRequest(Example("workspace_map_laser_tracker.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    auto remote = client->Call<WorkspaceMapQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
-    EXPECT_EQ(WorkspaceMapReplyToJson(*remote), WorkspaceMapReplyToJson(HandleWorkspaceMap(r)));
-  }
-  {
-    InterceptRequestMsg r;
-    {
-    const auto st = ParseInterceptRequest(Example("predict_intercept_arm.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    auto remote = client->Call<InterceptQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kOk) << remote->message;
-    EXPECT_EQ(InterceptReplyToJson(*remote), InterceptReplyToJson(HandleIntercept(r)));
-  }
+  ExpectServedEqualsEmbedded<GinvQuery>(*client, "ginv.json");
+  ExpectServedEqualsEmbedded<StateTransferQuery>(*client, "state_transfer_1b1.json");
+  ExpectServedEqualsEmbedded<NullSpaceStepQuery>(*client, "null_space_step_rr1207.json");
+  for (const char* name : {"singularity_rrrp.json", "singularity_stanford.json"})
+    ExpectServedEqualsEmbedded<SingularityQuery>(*client, name);
+  ExpectServedEqualsEmbedded<WorkspaceMapQuery>(*client, "workspace_map_laser_tracker.json");
+  ExpectServedEqualsEmbedded<InterceptQuery>(*client, "predict_intercept_arm.json");
   // Bad input: clear INVALID_REQUEST, id echoed, and the service keeps answering.
-  {
-    GinvRequestMsg r;
-    r.id = "indefinite";
-    r.matrix = Eigen::MatrixXd::Identity(2, 3);
-    r.metric_domain = -Eigen::MatrixXd::Identity(3, 3);
-    auto remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->id, "indefinite");
-    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
-    r.metric_domain = Eigen::MatrixXd::Identity(2, 2);  // wrong size
-    remote = client->Call<GinvQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
-  }
-  {
-    SingularityRequestMsg r;
-    r.id = "no-joints";
-    r.q = Eigen::VectorXd();
-    auto remote = client->Call<SingularityQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
-    EXPECT_NE(remote->message.find("no joints"), std::string::npos) << remote->message;
-  }
-  {
-    NullSpaceStepRequestMsg r;
-    {
-    const auto st = ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    r.id = "nan-q";
-    r.q[2] = std::numeric_limits<double>::quiet_NaN();
-    auto remote = client->Call<NullSpaceStepQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->id, "nan-q");
-    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
-    EXPECT_NE(remote->message.find("q[2]"), std::string::npos) << remote->message;
-  }
-  {
-    StateTransferRequestMsg r;
-    {
-    const auto st = ParseStateTransferRequest(Example("state_transfer_1b1.json"), &r);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    r.id = "non-square-metric";
-    r.metric_state = Eigen::MatrixXd::Identity(4, 3);
-    auto remote = client->Call<StateTransferQuery>(r, t);
-    ASSERT_TRUE(remote) << remote.message();
-    EXPECT_EQ(remote->status, QueryStatus::kInvalidRequest);
-  }
-  SingularityRequestMsg ok;
-  {
-    const auto st = ParseSingularityRequest(Example("singularity_stanford.json"), &ok);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-  auto after = client->Call<SingularityQuery>(ok, t);
-  ASSERT_TRUE(after) << after.message();
-  EXPECT_EQ(after->status, QueryStatus::kOk);
+  GinvRequestMsg ginv;
+  ginv.id = "indefinite";
+  ginv.matrix = Eigen::MatrixXd::Identity(2, 3);
+  ginv.metric_domain = -Eigen::MatrixXd::Identity(3, 3);
+  ExpectServedRefusal<GinvQuery>(*client, ginv);
+  ginv.metric_domain = Eigen::MatrixXd::Identity(2, 2);  // wrong size
+  ExpectServedRefusal<GinvQuery>(*client, ginv);
+  SingularityRequestMsg no_joints;
+  no_joints.id = "no-joints";
+  no_joints.q = Eigen::VectorXd();
+  ExpectServedRefusal<SingularityQuery>(*client, no_joints, "no joints");
+  NullSpaceStepRequestMsg nan_q;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &nan_q)));
+  nan_q.id = "nan-q";
+  nan_q.q[2] = std::numeric_limits<double>::quiet_NaN();
+  ExpectServedRefusal<NullSpaceStepQuery>(*client, nan_q, "q[2]");
+  StateTransferRequestMsg metric;
+  ASSERT_TRUE(cairn::testing::IsOk(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &metric)));
+  metric.id = "non-square-metric";
+  metric.metric_state = Eigen::MatrixXd::Identity(4, 3);
+  ExpectServedRefusal<StateTransferQuery>(*client, metric);
+  ExpectServedEqualsEmbedded<SingularityQuery>(*client, "singularity_stanford.json");  // still answering
 }
 
 }  // namespace
