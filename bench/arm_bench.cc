@@ -49,12 +49,18 @@ void BM_Cairn_NullSpaceStep_7dof_10points(benchmark::State& state) {
   }
 }
 
+// The 6-D tool twist every velocity-IK benchmark asks for (KDL's: TimeKdlVelocityIk's v).
+Eigen::VectorXd TaskRate() {
+  Eigen::VectorXd xe(6);
+  xe << 0.1, -0.05, 0.02, 0.2, 0.1, -0.3;
+  return xe;
+}
+
 // Mode 1 with a 6-D task: the same joint rates as KDL's ChainIkSolverVel_pinv (tests check it).
 void BM_Cairn_Pinv_7dof(benchmark::State& state) {
   const auto c = geometry::RoboticsResearch1207();
   const auto q = Q7();
-  Eigen::VectorXd xe(6);
-  xe << 0.1, -0.05, 0.02, 0.2, 0.1, -0.3;
+  const Eigen::VectorXd xe = TaskRate();
   for (auto _ : state) {
     auto s = planning::ComputeNullSpaceStep(c, q, xe, planning::TaskKind::kPose, {}, {});
     benchmark::DoNotOptimize(s.qdot.data());
@@ -82,8 +88,7 @@ void BM_Kdl_Pinv_7dof(benchmark::State& state) {
 void BM_Cairn_PinvNso_7dof(benchmark::State& state) {
   const auto c = geometry::RoboticsResearch1207();
   const auto q = Q7();
-  Eigen::VectorXd xe(6);
-  xe << 0.1, -0.05, 0.02, 0.2, 0.1, -0.3;
+  const Eigen::VectorXd xe = TaskRate();
   for (auto _ : state) {
     const Eigen::VectorXd z = -0.5 * 0.5 * q.squaredNorm() * q / q.squaredNorm();
     Eigen::VectorXd qd = planning::RedundancyResolution(geometry::Jacobian(c, q, 7, 0), xe, z);

@@ -77,6 +77,13 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
+Eigen::Isometry3d PoseFromRpy(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  X.linear() = RotationFromRpy(rpy);
+  return X;
+}
+
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R) {
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
   const double roll = std::atan2(R(2, 1), R(2, 2));

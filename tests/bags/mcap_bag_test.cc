@@ -34,38 +34,26 @@ constexpr const char* kPackages =
 const char* kVariants[] = {"scans_none.mcap", "scans_zstd.mcap", "scans_lz4.mcap", "scans_none_flat.mcap", "scans.db3",
                            "split"};  // a bag directory: metadata.yaml naming two .db3 files
 
-class McapBag : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(::testing::TempDir() + "/mcap_bags_" + std::to_string(getpid()));
-    const std::string npm = *dir_ + "/npm", src = std::string(CAIRN_SOURCE_DIR) + "/tests/bags/";
+class McapBag : public testing::WrittenBags<McapBag> {
+ public:
+  static constexpr const char* kFolder = "mcap_bags";
+  // python3-rosbag's ROS 1 bags, then Foxglove's MCAP writer (npm, pinned) and rosbag2's SQLite
+  // layout for the same scenarios.
+  static std::string WriteCommand(const std::string& dir) {
+    const std::string npm = dir + "/npm", src = std::string(CAIRN_SOURCE_DIR) + "/tests/bags/";
     fs::create_directories(npm);
     std::ofstream(npm + "/package.json") << R"({"private": true, "type": "module"})";
     fs::copy_file(src + "write_ros2_mcap.mjs", npm + "/write_ros2_mcap.mjs");
-    const std::string log = " >> " + *dir_ + "/writers.log 2>&1";
-    std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + *dir_ + log + " && cd " + npm +
-                      " && npm install --no-audit --no-fund --no-save " + kPackages + log;
+    std::string cmd = "/usr/bin/python3 " + src + "write_ros1_bags.py " + dir + " && cd " + npm +
+                      " && npm install --no-audit --no-fund --no-save " + kPackages;
     for (const char* c : {"none yes", "zstd yes", "lz4 yes", "none no", "cdr", "zstd yes ranges", "cdr ranges",
                           "zstd yes scans even", "zstd yes scans odd"})
-      cmd += " && node write_ros2_mcap.mjs " + *dir_ + " " + c + log;
-    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + log;
-    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + *dir_ + " ranges" + log;
-    written_ = std::system(cmd.c_str()) == 0;
+      cmd += " && node write_ros2_mcap.mjs " + dir + " " + c;
+    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + dir;
+    cmd += " && /usr/bin/python3 " + src + "write_ros2_db3.py " + dir + " ranges";
+    return cmd;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-  }
-  void SetUp() override { ASSERT_TRUE(written_) << "the test bags could not be written:\n" << Slurp(Path("writers.log")); }
-
-  static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
-  static CliRun Cairn(const std::string& args) { return testing::Cairn(*dir_, args); }
-
-  static std::string* dir_;
-  static bool written_;
 };
-std::string* McapBag::dir_ = nullptr;
-bool McapBag::written_ = false;
 
 TEST_F(McapBag, EveryVariantGivesTheRos1BagsMapByteForByte) {
   const CliRun ros1 = Cairn("build-map " + Path("scans.bag") + " --out " + Path("ros1.bt") + " --quiet");

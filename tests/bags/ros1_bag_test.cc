@@ -28,23 +28,15 @@ namespace fs = std::filesystem;
 using testing::CliRun;
 using testing::Slurp;
 
-class Ros1Bag : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new std::string(::testing::TempDir() + "/ros1_bags_" + std::to_string(getpid()));
-    fs::create_directories(*dir_);
-    const std::string cmd = "/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " +
-                            *dir_ + " > " + *dir_ + "/writer.log 2>&1";
-    written_ = std::system(cmd.c_str()) == 0;
+class Ros1Bag : public testing::WrittenBags<Ros1Bag> {
+ public:
+  static constexpr const char* kFolder = "ros1_bags";
+  // python3-rosbag, ROS's own writer.
+  static std::string WriteCommand(const std::string& dir) {
+    return "/usr/bin/python3 " + std::string(CAIRN_SOURCE_DIR) + "/tests/bags/write_ros1_bags.py " + dir;
   }
-  static void TearDownTestSuite() {
-    fs::remove_all(*dir_);
-    delete dir_;
-  }
-  void SetUp() override { ASSERT_TRUE(written_) << "python3-rosbag could not write the test bags: " << Slurp(Path("writer.log")); }
 
-  static std::string Path(const std::string& name) { return *dir_ + "/" + name; }
-  static CliRun Cairn(const std::string& args) { return testing::Cairn(*dir_, args); }
+ protected:
   // Every placed sample of `bag`, by topic.
   static Result<BagReport> Read(const std::string& bag, std::map<std::string, std::vector<PlacedScan>>* placed,
                                 BagOptions options = {}) {
@@ -57,8 +49,6 @@ class Ros1Bag : public ::testing::Test {
   static std::string* dir_;
   static bool written_;
 };
-std::string* Ros1Bag::dir_ = nullptr;
-bool Ros1Bag::written_ = false;
 
 // The scans of scans.txt as OctoMap's own ScanGraph (sensor-frame points, the lidar's pose).
 void WriteScanGraph(const std::string& txt, const std::string& graph_path) {

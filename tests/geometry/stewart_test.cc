@@ -190,6 +190,18 @@ void ExpectAssembliesOf(const StewartPlatform& p, const PlatformPose& pose, cons
   EXPECT_EQ(all.size() % 2, 0u) << "trial " << trial;
 }
 
+// Seeded multi-start (300 starts) never finds an assembly the closed form's `all` missed.
+void ExpectMultiStartFindsNoOtherAssembly(const StewartPlatform& p, const PlatformPose& pose, const LegVector& L,
+                                          const std::vector<ForwardSolution>& all, int trial) {
+  for (const auto& m : ForwardMultiStart(p, L, pose, 300)) {
+    double best = 1e9;
+    for (const auto& s : all)
+      best = std::min(best, (s.pose.p_BP - m.pose.p_BP).norm() +
+                                (RotationFromRpy(s.pose.rpy) - RotationFromRpy(m.pose.rpy)).norm());
+    EXPECT_LT(best, 1e-6) << "trial " << trial << ": multi-start found an assembly the closed form missed";
+  }
+}
+
 TEST(StewartForwardTest, OctahedralClosedFormFindsEveryAssembly) {
   const StewartPlatform p = Octahedral();
   ASSERT_TRUE(IsOctahedral(p));
@@ -204,14 +216,7 @@ TEST(StewartForwardTest, OctahedralClosedFormFindsEveryAssembly) {
     for (const auto& s : all) above += s.pose.p_BP.z() > 0;
     EXPECT_EQ(2 * above, static_cast<int>(all.size()));
     EXPECT_LE(all.size(), 16u);
-    // Seeded multi-start never finds an assembly the closed form missed.
-    for (const auto& m : ForwardMultiStart(p, L, pose, 300)) {
-      double best = 1e9;
-      for (const auto& s : all)
-        best = std::min(best, (s.pose.p_BP - m.pose.p_BP).norm() +
-                                  (RotationFromRpy(s.pose.rpy) - RotationFromRpy(m.pose.rpy)).norm());
-      EXPECT_LT(best, 1e-6) << "trial " << trial << ": multi-start found an extra assembly";
-    }
+    ExpectMultiStartFindsNoOtherAssembly(p, pose, L, all, trial);
   }
 }
 
@@ -248,13 +253,7 @@ TEST(StewartForwardTest, SpecialSixSixReducesToTheOctahedron) {
     const LegVector L = LegLengths(p, pose);
     const auto all = ForwardAll(p, L, pose);
     ASSERT_NO_FATAL_FAILURE(ExpectAssembliesOf(p, pose, L, all, trial));
-    for (const auto& ms : ForwardMultiStart(p, L, pose, 300)) {
-      double best = 1e9;
-      for (const auto& s : all)
-        best = std::min(best, (s.pose.p_BP - ms.pose.p_BP).norm() +
-                                  (RotationFromRpy(s.pose.rpy) - RotationFromRpy(ms.pose.rpy)).norm());
-      EXPECT_LT(best, 1e-6) << "multi-start found an assembly the closed form missed";
-    }
+    ExpectMultiStartFindsNoOtherAssembly(p, pose, L, all, trial);
   }
 }
 

@@ -5,35 +5,42 @@
 #include <dirent.h>
 #include <sys/stat.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include "common/status_testing.h"
+#include <nlohmann/json.hpp>
+
+#include "common/files.h"
+#include "cairn/perception/point_cloud_io.h"
+#include "cairn/planning/moving_obstacles.h"
 #include "cairn/render/image_io.h"
-#include "cairn/services/arm_queries.h"
-#include "cairn/services/handlers.h"
-#include "cairn/services/ginv_queries.h"
-#include "cairn/services/map_queries.h"
-#include "cairn/services/stewart_queries.h"
-#include "cairn/services/tracking_queries.h"
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/arm_queries.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/ginv_messages.h"
+#include "cairn/services/ginv_queries.h"
+#include "cairn/services/handlers.h"
 #include "cairn/services/json_codec.h"
-#include "cairn/planning/moving_obstacles.h"
+#include "cairn/services/map_queries.h"
+#include "cairn/services/map_service.h"
 #include "cairn/services/path_queries.h"
-#include "cairn/sim/runway.h"
-#include "runway_files.h"
 #include "cairn/services/stewart_messages.h"
-#include "cairn/services/tracking_messages.h"
+#include "cairn/services/stewart_queries.h"
 #include "cairn/services/tracker.h"
-#include "common/random_field.h"
-#include "common/sanitizers.h"
+#include "cairn/services/tracking_messages.h"
+#include "cairn/services/tracking_queries.h"
+#include "cairn/sim/runway.h"
 #include "cairn/testing/cairnd_process.h"
 #include "cairn/testing/server.h"
+#include "common/random_field.h"
+#include "common/sanitizers.h"
+#include "common/status_testing.h"
+#include "runway_files.h"
 
 namespace cairn::services {
 using namespace cairn::sim;  // NOLINT: kFoot
@@ -298,11 +305,6 @@ TEST(CairnCliTest, QueryServerMatchesEmbedded) {
   EXPECT_EQ(server.Stop(SIGTERM, 10s), 0);
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-namespace cairn::services {
-namespace {
 
 TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   StartServer();
@@ -384,11 +386,6 @@ TEST_F(CairndTest, StewartQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   EXPECT_EQ(again->status, QueryStatus::kOk);
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-namespace cairn::services {
-namespace {
 
 TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   StartServer();
@@ -431,11 +428,6 @@ TEST_F(CairndTest, StewartCalibrateAndWorkspaceOverDdsMatchEmbedded) {
   EXPECT_EQ(remote_ws->orientation_range->max_angle, local_ws.orientation_range->max_angle);
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-namespace cairn::services {
-namespace {
 
 TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   StartServer();
@@ -462,11 +454,6 @@ TEST_F(CairndTest, TrackingQueriesOverDdsMatchEmbedded) {
   EXPECT_EQ(bad->status, QueryStatus::kInvalidRequest);
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-namespace cairn::services {
-namespace {
 
 TEST_F(CairndTest, TrackPointsBecomeTracksOnCairnTracks) {
   StartServer();
@@ -537,25 +524,13 @@ TEST_F(CairndTest, PathQueriesAvoidTrackedMovingObstacles) {
   }
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-namespace cairn::services {
-namespace {
-
-std::string Example(const std::string& name) {
-  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // cairnd's answer to docs example `name` is OK and equals the embedded answer (Answer<Q>), field
 // for field in the JSON form.
 template <typename Q>
 void ExpectServedEqualsEmbedded(DdsClient& client, const std::string& name) {
   typename Q::Request r;
-  ASSERT_TRUE(cairn::testing::IsOk(Q::ParseJson(Example(name), &r))) << name;
+  ASSERT_TRUE(cairn::testing::IsOk(Q::ParseJson(cairn::testing::DocsExample(name), &r))) << name;
   auto remote = client.Call<Q>(r, 20s);
   ASSERT_TRUE(remote) << name << ": " << remote.message();
   EXPECT_EQ(remote->status, QueryStatus::kOk) << name << ": " << remote->message;
@@ -596,32 +571,18 @@ TEST_F(CairndTest, ArmQueriesOverDdsMatchEmbeddedAndRejectBadInput) {
   no_joints.q = Eigen::VectorXd();
   ExpectServedRefusal<SingularityQuery>(*client, no_joints, "no joints");
   NullSpaceStepRequestMsg nan_q;
-  ASSERT_TRUE(cairn::testing::IsOk(ParseNullSpaceStepRequest(Example("null_space_step_rr1207.json"), &nan_q)));
+  ASSERT_TRUE(cairn::testing::IsOk(ParseNullSpaceStepRequest(cairn::testing::DocsExample("null_space_step_rr1207.json"), &nan_q)));
   nan_q.id = "nan-q";
   nan_q.q[2] = std::numeric_limits<double>::quiet_NaN();
   ExpectServedRefusal<NullSpaceStepQuery>(*client, nan_q, "q[2]");
   StateTransferRequestMsg metric;
-  ASSERT_TRUE(cairn::testing::IsOk(ParseStateTransferRequest(Example("state_transfer_1b1.json"), &metric)));
+  ASSERT_TRUE(cairn::testing::IsOk(ParseStateTransferRequest(cairn::testing::DocsExample("state_transfer_1b1.json"), &metric)));
   metric.id = "non-square-metric";
   metric.metric_state = Eigen::MatrixXd::Identity(4, 3);
   ExpectServedRefusal<StateTransferQuery>(*client, metric);
   ExpectServedEqualsEmbedded<SingularityQuery>(*client, "singularity_stanford.json");  // still answering
 }
 
-}  // namespace
-}  // namespace cairn::services
-
-#include <cstdlib>
-#include <filesystem>
-
-#include <nlohmann/json.hpp>
-
-#include "cairn/perception/point_cloud_io.h"
-#include "cairn/render/image_io.h"
-#include "cairn/services/map_service.h"
-
-namespace cairn::services {
-namespace {
 
 std::vector<std::pair<std::string, SensorSample>> MapStream(int n) {
   std::mt19937 rng(77);
@@ -1613,13 +1574,6 @@ typename Q::Request FromJson(const std::string& text) {
   return r;
 }
 
-std::string ReadExample(const std::string& name) {
-  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Heavy work from several clients leaves a worker for light queries: two clients' RRT* arm plans
 // (which run to their time limit) and, once they are queued, a path on the prepared graph from a
 // third. The path is answered while both plans are still running; with per-client shares alone
@@ -1633,7 +1587,7 @@ TEST_F(CairndTest, TwoHeavyClientsLeaveAWorkerForLightQueries) {
   ASSERT_TRUE(cairn::testing::IsOk(light->WaitForServer(15s)));
   auto warm = light->Call<PathQuery>(Request("warm", {0, 0}, {30.48, 30.48}, 2.45), 60s);  // graph cached
   ASSERT_TRUE(warm && warm->status == QueryStatus::kOk);
-  auto plan = FromJson<ArmPlanQuery>(ReadExample("arm_plan.json"));
+  auto plan = FromJson<ArmPlanQuery>(cairn::testing::DocsExample("arm_plan.json"));
   plan.planner = "RRTstar";
   plan.time_limit = 3;
   std::vector<std::chrono::steady_clock::time_point> heavy_done(2);
@@ -1677,7 +1631,7 @@ TEST_F(CairndTest, ATinyTurningRadiusIsRefusedAtOnceAndPlanningGoesOn) {
     EXPECT_NE(reply->message.find(" m is below 0.0001 of the problem's extent"), std::string::npos) << reply->message;
     EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
   }
-  auto plan = other->Call<ArmPlanQuery>(FromJson<ArmPlanQuery>(ReadExample("arm_plan.json")), 30s);
+  auto plan = other->Call<ArmPlanQuery>(FromJson<ArmPlanQuery>(cairn::testing::DocsExample("arm_plan.json")), 30s);
   ASSERT_TRUE(plan) << plan.message();
   EXPECT_EQ(plan->status, QueryStatus::kOk) << plan->message;
 }
@@ -1691,7 +1645,7 @@ TEST_F(CairndTest, AJobPastItsDeadlineIsAbandonedAndItsWorkerReplaced) {
   auto client = Client();
   ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
   const auto t0 = std::chrono::steady_clock::now();
-  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 20s);
+  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(cairn::testing::DocsExample("ginv.json")), 20s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(stuck) << stuck.message();
   EXPECT_EQ(stuck->status, QueryStatus::kTimeout) << stuck->message;
@@ -1711,7 +1665,7 @@ TEST_F(CairndTest, SigtermStopsCairndWithinTwoSecondsWhileAWorkerIsStuck) {
   StartServer({"--inject-stall", "ginv"});
   auto client = Client();
   ASSERT_TRUE(cairn::testing::IsOk(client->WaitForServer(15s)));
-  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(ReadExample("ginv.json")), 1s);
+  auto stuck = client->Call<GinvQuery>(FromJson<GinvQuery>(cairn::testing::DocsExample("ginv.json")), 1s);
   EXPECT_FALSE(stuck) << "a stalled handler answered";
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(server_.Stop(SIGTERM, 10s), 0) << server_.output();

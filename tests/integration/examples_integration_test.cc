@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/files.h"
 #include "common/status_testing.h"
 #include "cairn/services/handlers.h"
 #include "cairn/services/dds_client.h"
@@ -28,19 +29,12 @@ using namespace std::chrono_literals;
 
 const std::string kExamples = std::string(CAIRN_SOURCE_DIR) + "/docs/examples";
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // The request examples: every JSON file with a string "type" (the DDS profile files have none).
 std::vector<std::string> RequestExamples() {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(kExamples)) {
     if (e.path().extension() != ".json") continue;  // NOLINT
-    const auto j = nlohmann::json::parse(Slurp(e.path().string()), nullptr, false);
+    const auto j = nlohmann::json::parse(cairn::testing::ReadFileBytes(e.path().string()), nullptr, false);
     if (j.is_object() && j.contains("type") && j["type"].is_string()) names.push_back(e.path().filename().string());
   }
   std::sort(names.begin(), names.end());
@@ -153,7 +147,7 @@ TEST_F(ExamplesTest, EachParsesRoundTripsAndCairndAgreesWithEmbedded) {
   ASSERT_GE(names.size(), QueryNames().size());
   for (const auto& name : names) {
     SCOPED_TRACE(name);  // a failure names its example
-    const std::string text = Slurp(kExamples + "/" + name);
+    const std::string text = cairn::testing::ReadFileBytes(kExamples + "/" + name);
     const auto type = RequestType(text);
     ASSERT_TRUE(type) << type.message();
     const bool known = VisitQuery(*type, [&](auto q) { Check<decltype(q)>(text); });
@@ -165,7 +159,7 @@ TEST_F(ExamplesTest, EachParsesRoundTripsAndCairndAgreesWithEmbedded) {
 TEST(Examples, EveryRegisteredQueryHasAnExample) {
   std::set<std::string> covered;
   for (const auto& name : RequestExamples()) {
-    if (auto type = RequestType(Slurp(kExamples + "/" + name))) covered.insert(*type);
+    if (auto type = RequestType(cairn::testing::ReadFileBytes(kExamples + "/" + name))) covered.insert(*type);
   }
   for (const auto& q : QueryNames()) EXPECT_TRUE(covered.count(q)) << "no docs/examples request of type " << q;
 }

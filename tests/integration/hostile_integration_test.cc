@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 #include <sstream>
 
+#include "common/files.h"
 #include "cairn/services/arm_queries.h"
 #include "cairn/services/dds_client.h"
 #include "cairn/services/ginv_queries.h"
@@ -34,13 +35,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
-
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 
 TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlockCairnd) {
@@ -75,7 +69,7 @@ TEST(HostileIntegrationTest, GeneratedHostileRequestsNeitherKillNorBloatNorBlock
   for (const auto& e : fs::directory_iterator(std::string(CAIRN_SOURCE_DIR) + "/docs/examples")) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".json" || name.rfind("dds_", 0) == 0) continue;
-    const std::string text = Slurp(e.path().string());
+    const std::string text = cairn::testing::ReadFileBytes(e.path().string());
     // The request examples are the files with a "type" (bench_planners.json is a benchmark spec).
     const auto j = nlohmann::json::parse(text, nullptr, false);
     if (!j.is_object() || !j.contains("type")) continue;
@@ -186,7 +180,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
       auto client = DdsClient::Create(config);
       ASSERT_TRUE(client) << client.message();
       ArmPlanRequestMsg plan;
-      ASSERT_TRUE(ArmPlanQuery::ParseJson(Slurp(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/arm_plan.json"), &plan).ok());
+      ASSERT_TRUE(ArmPlanQuery::ParseJson(cairn::testing::ReadFileBytes(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/arm_plan.json"), &plan).ok());
       plan.planner = "RRTstar";
       plan.time_limit = 1.5;
       for (int k = 0; !stop; ++k) {
@@ -226,7 +220,7 @@ TEST(HostileService, FloodStormAndTheDubinsRequestLeaveLightClientsAnsweredAndSi
   const std::string lines = ::testing::TempDir() + "/storm_" + std::to_string(getpid()) + ".jsonl";
   {
     std::ofstream out(lines);
-    std::string path = Slurp(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/path.json");
+    std::string path = cairn::testing::ReadFileBytes(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/path.json");
     path.erase(std::remove(path.begin(), path.end(), '\n'), path.end());
     for (int k = 0; k < 20; ++k) out << path << "\n";
   }

@@ -1,3 +1,4 @@
+#include "common/files.h"
 #include "common/status_testing.h"
 #include "common/sanitizers.h"
 #include "cairn/perception/world_model.h"
@@ -19,13 +20,6 @@ namespace cairn::perception {
 namespace {
 
 const std::string kData = std::string(CAIRN_SOURCE_DIR) + "/data/external/octomap/";
-
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const std::vector<Eigen::Vector3d>& ScanDat() {
   static const std::vector<Eigen::Vector3d> pts = [] {
@@ -90,10 +84,10 @@ TEST(WorldModel, BinaryRoundTripIsBitIdentical) {
   }
   auto back = WorldModel::Read(path);
   ASSERT_TRUE(back) << back.message();
-  EXPECT_EQ(back->BinaryBytes(), Bytes(path));
+  EXPECT_EQ(back->BinaryBytes(), cairn::testing::ReadFileBytes(path));
   const std::string again = ::testing::TempDir() + "/round2.bt";
   ASSERT_TRUE(back->WriteBinary(again).ok());
-  EXPECT_EQ(Bytes(again), Bytes(path));
+  EXPECT_EQ(cairn::testing::ReadFileBytes(again), cairn::testing::ReadFileBytes(path));
   // .ot keeps the log-odds.
   const std::string ot = ::testing::TempDir() + "/round.ot";
   {
@@ -117,7 +111,7 @@ TEST(WorldModel, ScanGraphBuildMatchesGraph2tree) {
   ASSERT_TRUE(n) << n.message();
   EXPECT_EQ(calls, *n);
   EXPECT_GE(*n, 1);
-  EXPECT_EQ(w.BinaryBytes(), Bytes(out));
+  EXPECT_EQ(w.BinaryBytes(), cairn::testing::ReadFileBytes(out));
   EXPECT_FALSE(w.InsertScanGraph("/nonexistent.graph", -1, true, nullptr).ok());
 }
 

@@ -73,14 +73,20 @@ class DiscoveryLog : public dds::DomainParticipantListener {
   std::map<std::string, std::pair<bool, bool>> qos_;
 };
 
-inline dds::DataWriterQos WriterQos(bool reliable, bool transient_local, int depth) {
-  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+// A writer's or reader's QoS as rclcpp sets it for a ROS 2 profile: keep-last `depth`, the given
+// reliability and durability, and the history memory rmw_fastrtps uses.
+template <typename Qos>
+Qos Ros2EndpointQos(Qos q, bool reliable, bool transient_local, int depth) {
   q.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   q.durability().kind = transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = depth;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   return q;
+}
+
+inline dds::DataWriterQos WriterQos(bool reliable, bool transient_local, int depth) {
+  return Ros2EndpointQos(dds::DATAWRITER_QOS_DEFAULT, reliable, transient_local, depth);
 }
 
 class Node {
@@ -127,13 +133,7 @@ class Node {
   dds::DataReader* Reader(const std::string& topic, bool reliable, bool transient_local, int depth) {
     dds::Topic* t = Topic<PubSubType>(topic);
     if (!t) return nullptr;
-    dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
-    q.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-    q.durability().kind = transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = depth;
-    q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-    return subscriber_->create_datareader(t, q);
+    return subscriber_->create_datareader(t, Ros2EndpointQos(dds::DATAREADER_QOS_DEFAULT, reliable, transient_local, depth));
   }
 
  private:

@@ -188,10 +188,21 @@ class Ros2FastDds : public cairn::ros2_testing::Ros2Bridge {
     c.received -= probes_.received, c.rejected -= probes_.rejected;
     return c;
   }
+  // What a fresh client's stats query counts since Publish.
+  IngestCountsMsg ServedCountsSincePublished() {
+    auto client = CairnClient();
+    return client ? CountsSincePublished(*client) : IngestCountsMsg{};
+  }
   IngestCountsMsg probes_;
 };
 
 std::string Bytes(const std::vector<char>& v) { return std::string(v.begin(), v.end()); }
+
+// The binary map topic equals `expected` (build-map's tree of the same bag), more than `min_bytes`.
+void ExpectTheMapOfBuildMap(const MapTopics& got, const std::string& expected, size_t min_bytes, const std::string& what) {
+  ASSERT_GT(expected.size(), min_bytes);
+  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the " << what << " over ROS 2 differs from build-map of the bag";
+}
 
 // scans.bag's messages over ROS 2 with best-effort clouds on /cloud_in; the first cloud is
 // published before the transform it needs, and one more cloud, stamped a second past the last
@@ -220,9 +231,7 @@ TEST_F(Ros2FastDds, EveryMapTopicDescribesTheMapOfBuildMap) {
   Publish(scenario, /*best_effort=*/true, {{"/points", "/cloud_in"}});
   const MapTopics got = Receive(last);
   // The file's clamping, octomap_server's defaults, as given (not OctoMap's 0.1192 / 0.971).
-  const std::string expected = BtData(BuildMap("scans.bag", "--clamp-min 0.12 --clamp-max 0.97"));
-  ASSERT_GT(expected.size(), 1000u);
-  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the map over ROS 2 differs from build-map of the bag";
+  ExpectTheMapOfBuildMap(got, BtData(BuildMap("scans.bag", "--clamp-min 0.12 --clamp-max 0.97")), 1000, "map");
   EXPECT_EQ(got.binary.header().frame_id(), "map");
 
   // /octomap_full: octomap_msgs' fullMsgToMap reads it (createTree(id, resolution), readData),
@@ -341,8 +350,7 @@ TEST_F(Ros2FastDds, TheGroundFilterAndSensorModelGiveTheMapOfBuildMap) {
   const MapTopics got = Receive(last);
   const std::string flags = "--filter-ground --base-frame base_link --prob-hit 0.8 --prob-miss 0.35 --clamp-min 0.15 --clamp-max 0.95";
   const std::string expected = BtData(BuildMap("scans.bag", flags));
-  ASSERT_GT(expected.size(), 1000u);
-  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the ground-filtered map over ROS 2 differs from build-map of the bag";
+  ExpectTheMapOfBuildMap(got, expected, 1000, "ground-filtered map");
 
   // The build's report counts the ground; the floor (z = -0.04 in map, the room's lowest voxel
   // layer) is occupied without the filter and not with it.
@@ -380,12 +388,8 @@ TEST_F(Ros2FastDds, RangeReadingsGiveTheMapOfBuildMap) {
   StartCairnd({"--ros2-tf-wait", "0.5", "--ros2-ranges", "/sonar"});
   Publish(scenario, /*best_effort=*/false);
   const MapTopics got = Receive({1, 500000000});  // the 2.0 m echo is the last reading applied
-  const std::string expected = BtData(BuildMap("ranges.bag"));
-  ASSERT_GT(expected.size(), 10u);
-  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the sonar map over ROS 2 differs from build-map of the bag";
-  auto client = CairnClient();
-  ASSERT_TRUE(client);
-  const IngestCountsMsg counts = CountsSincePublished(*client);
+  ExpectTheMapOfBuildMap(got, BtData(BuildMap("ranges.bag")), 10, "sonar map");
+  const IngestCountsMsg counts = ServedCountsSincePublished();
   EXPECT_EQ(counts.received, 6);
   EXPECT_EQ(counts.applied, 2);
   EXPECT_EQ(counts.rejected, 3);
@@ -405,12 +409,8 @@ TEST_F(Ros2FastDds, ALaserScanGivesTheMapOfBuildMap) {
   StartCairnd({"--ros2-scans", "/scan"});
   Publish(scenario, /*best_effort=*/true);
   const MapTopics got = Receive({1, 0});
-  const std::string expected = BtData(BuildMap("scan.bag"));
-  ASSERT_GT(expected.size(), 10u);
-  EXPECT_TRUE(Bytes(got.binary.data()) == expected) << "the scan map over ROS 2 differs from build-map of the bag";
-  auto client = CairnClient();
-  ASSERT_TRUE(client);
-  const IngestCountsMsg counts = CountsSincePublished(*client);
+  ExpectTheMapOfBuildMap(got, BtData(BuildMap("scan.bag")), 10, "scan map");
+  const IngestCountsMsg counts = ServedCountsSincePublished();
   EXPECT_EQ(counts.received, 1);
   EXPECT_EQ(counts.applied, 1);
 }

@@ -166,21 +166,33 @@ TEST(SensorLog, RoundTripAndTornTail) {
   EXPECT_FALSE(ReadSensorLog(dir + "/missing.cairnlog").ok());
 }
 
+// A map service's options for a test: its data dir, unsynced writes (the tests never crash the
+// machine), a snapshot every `snapshot_every` samples (0: none, every sample replays).
+MapService::Options TestOptions(const std::string& dir, int snapshot_every) {
+  MapService::Options o;
+  o.data_dir = dir;
+  o.snapshot_every = snapshot_every;
+  o.sync = false;
+  return o;
+}
+
+// Every sample accepted, in order.
+void AcceptAll(MapService& m, const std::vector<SensorSample>& samples) {
+  for (const auto& s : samples) {
+    const auto st = m.Accept(s);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+}
+
 // Snapshot + log replay = the live map = an offline build of the log, byte for byte.
 TEST(MapService, RecoveryEqualsTheLiveMapAndTheOfflineBuild) {
   const std::string dir = FreshDir("map");
-  MapService::Options o;
-  o.data_dir = dir;
-  o.snapshot_every = 7;
-  o.sync = false;
+  const MapService::Options o = TestOptions(dir, 7);
   std::string error, live;
   {
     auto m = MapService::Open(o);
     ASSERT_TRUE(m) << m.message();
-    for (const auto& s : Stream(30, 2)) {
-    const auto st = m->Accept(s);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
+    ASSERT_NO_FATAL_FAILURE(AcceptAll(**m, Stream(30, 2)));
     // Bad samples are refused and change nothing.
     const std::string before = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
     SensorSample bad;
@@ -218,18 +230,12 @@ TEST(MapService, RecoveryEqualsTheLiveMapAndTheOfflineBuild) {
 // the log, and the data dir keeps serving every earlier sample.
 TEST(MapService, PoisonPillCloudIsRefusedBeforeTheLogAndARestartServesEverything) {
   const std::string dir = FreshDir("poison");
-  MapService::Options o;
-  o.data_dir = dir;
-  o.snapshot_every = 0;
-  o.sync = false;
+  const MapService::Options o = TestOptions(dir, 0);
   std::string error, live;
   {
     auto m = MapService::Open(o);
     ASSERT_TRUE(m) << m.message();
-    for (const auto& s : Stream(12, 4)) {
-    const auto st = m->Accept(s);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
+    ASSERT_NO_FATAL_FAILURE(AcceptAll(**m, Stream(12, 4)));
     live = m->Read([](const perception::WorldModel& w) { return w.BinaryBytes(); });
     SensorSample pill;
     pill.kind = SampleKind::kCloud;
@@ -295,9 +301,7 @@ TEST(MapService, ReplaySkipsInvalidRecordsAndComesUp) {
       }
     }
   }
-  MapService::Options o;
-  o.data_dir = dir;
-  o.sync = false;
+  const MapService::Options o = TestOptions(dir, MapService::Options{}.snapshot_every);
   auto m = MapService::Open(o);
   ASSERT_TRUE(m) << m.message();
   EXPECT_EQ(m->recovered_samples(), 8);
@@ -339,9 +343,7 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
     f.seekp(10 + 12 + 5);  // inside the first record's payload
     f.put('\x5a');
   }
-  MapService::Options o;
-  o.data_dir = dir;
-  o.sync = false;
+  const MapService::Options o = TestOptions(dir, MapService::Options{}.snapshot_every);
   std::string live;
   {
     auto m = MapService::Open(o);
@@ -408,10 +410,7 @@ TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
 TEST(MapService, ASampleThatFailedToApplyLiveIsMarkedAndSkippedAtReplay) {
   const std::string dir = FreshDir("marked");
   const auto stream = Stream(12, 9);
-  MapService::Options o;
-  o.data_dir = dir;
-  o.snapshot_every = 0;  // every sample comes back through replay
-  o.sync = false;
+  const MapService::Options o = TestOptions(dir, 0);  // every sample comes back through replay
   std::string error, live;
   {
     MapService::Options faulty = o;

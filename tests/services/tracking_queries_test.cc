@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "common/files.h"
 #include "common/status_testing.h"
 #include "cairn/services/handlers.h"
 #include "cairn/services/tracking_queries.h"
@@ -71,26 +72,12 @@ TEST(TrackingQueriesTest, PredictAndInterceptContracts) {
 namespace cairn::services {
 namespace {
 
-std::string ReadExample(const std::string& name) {
-  std::ifstream in(std::string(CAIRN_SOURCE_DIR) + "/docs/examples/" + name);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = p;
-  X.linear() = geometry::RotationFromRpy(rpy);
-  return X;
-}
-
 // The PUMA 560 meets the predicted train: Base * T6 * Tool puts the grasp frame on the object at
 // the reported point, jaws along the tangent (Allen et al. Figure 11 and section 6).
 TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
   InterceptRequestMsg r;
   {
-    const auto st = ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r);
+    const auto st = ParseInterceptRequest(cairn::testing::DocsExample("predict_intercept_arm.json"), &r);
     ASSERT_TRUE(st.ok()) << st.message();
   }
   ASSERT_TRUE(r.arm.has_value());
@@ -99,13 +86,13 @@ TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
   EXPECT_TRUE(reply.arm);
   const auto& a = *r.arm;
   const auto chain = geometry::Puma560();
-  const Eigen::Isometry3d X_WT = PoseOf(a.base_position, a.base_rpy) *
+  const Eigen::Isometry3d X_WT = geometry::PoseFromRpy(a.base_position, a.base_rpy) *
                                  geometry::ForwardKinematics(chain, reply.joint_solution) *
-                                 PoseOf(a.tool_position, a.tool_rpy);
+                                 geometry::PoseFromRpy(a.tool_position, a.tool_rpy);
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = reply.point;
   X_WO.linear() = Eigen::AngleAxisd(reply.gripper_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Isometry3d X_WG = X_WO * PoseOf(a.grasp_position, a.grasp_rpy);
+  const Eigen::Isometry3d X_WG = X_WO * geometry::PoseFromRpy(a.grasp_position, a.grasp_rpy);
   EXPECT_LT((X_WT.translation() - X_WG.translation()).norm(), 1e-5);
   EXPECT_LT((X_WT.linear() - X_WG.linear()).norm(), 1e-4);
   EXPECT_LE(reply.joint_time, reply.time);
@@ -123,7 +110,7 @@ TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
 TEST(TrackingQueriesTest, ArmInterceptionRejectsBadArms) {
   InterceptRequestMsg r;
   {
-    const auto st = ParseInterceptRequest(ReadExample("predict_intercept_arm.json"), &r);
+    const auto st = ParseInterceptRequest(cairn::testing::DocsExample("predict_intercept_arm.json"), &r);
     ASSERT_TRUE(st.ok()) << st.message();
   }
   auto bad = r;

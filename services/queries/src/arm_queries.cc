@@ -503,15 +503,8 @@ ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& r, const QueryContext& context) 
   assert(planner && "the arm_plan handler takes a validated request (Answer<Q>)");
   const planning::ArmPlanResult result = planner->Solve(
       planning::MakeArmProblem(r.chain.chain, *world, r.q_start, r.q_goal, ArmPlanOptionsOf(r)), {r.time_limit, deadline});
-  Reply out;
-  out.id = r.id;
-  out.status = result.status;
-  out.message = result.message;
-  out.planner = r.planner;
-  out.planning_time = result.planning_time;
-  out.length = result.length;
-  out.min_clearance = result.min_clearance;
-  out.checked_states = result.checked_states;
+  Reply out{{r.id, result.status, result.message}, Eigen::MatrixXd(), result.length, result.min_clearance,
+            r.planner, result.planning_time, result.checked_states};  // ArmPlanReplyMsg's member order
   if (!result.waypoints.empty()) {
     out.waypoints.resize(static_cast<Eigen::Index>(result.waypoints.size()), r.chain.chain.dof());
     for (size_t i = 0; i < result.waypoints.size(); ++i) out.waypoints.row(static_cast<Eigen::Index>(i)) = result.waypoints[i].transpose();

@@ -81,13 +81,6 @@ PredictReplyMsg HandlePredict(const PredictRequestMsg& r) {
 
 namespace {
 
-Eigen::Isometry3d PoseOf(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = p;
-  X.linear() = geometry::RotationFromRpy(rpy);
-  return X;
-}
-
 // Figure 11 interception with an arm: Obj(t) from the predicted arc, x along its tangent.
 InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perception::Prediction& pred) {
   InterceptReplyMsg out;
@@ -96,9 +89,9 @@ InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perceptio
   planning::ArmInterceptProblem p;
   p.chain = arm.chain.chain;
   p.q_now = arm.q;
-  p.X_WS = PoseOf(arm.base_position, arm.base_rpy);
-  p.X_MT = PoseOf(arm.tool_position, arm.tool_rpy);
-  p.X_OG = PoseOf(arm.grasp_position, arm.grasp_rpy);
+  p.X_WS = geometry::PoseFromRpy(arm.base_position, arm.base_rpy);
+  p.X_MT = geometry::PoseFromRpy(arm.tool_position, arm.tool_rpy);
+  p.X_OG = geometry::PoseFromRpy(arm.grasp_position, arm.grasp_rpy);
   p.max_joint_speed = arm.max_joint_speed;
   p.horizon = r.horizon;
   auto object_at = [&](double t) {

@@ -5,6 +5,7 @@
 // degree-16 resultant in one half-angle (8 in x^2 for planar layouts; Griffis & Duffy 1A/2), and
 // a documented multi-start for general 6-6 layouts.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <optional>
 #include <string>
@@ -44,6 +45,8 @@ StewartPlatform CalibrationStudyPlatform();
 std::optional<StewartPlatform> PlatformPreset(const std::string& name);
 
 Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
+/// The pose with position `p` and roll-pitch-yaw `rpy` (RotationFromRpy).
+Eigen::Isometry3d PoseFromRpy(const Eigen::Vector3d& p, const Eigen::Vector3d& rpy);
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& R);
 /// omega_B = RpyRateMatrix(rpy) * d(rpy)/dt.
 Eigen::Matrix3d RpyRateMatrix(const Eigen::Vector3d& rpy);
