@@ -97,12 +97,6 @@ std::optional<std::pair<size_t, size_t>> FindSelfIntersection(const Ring& r) {
 
 }  // namespace
 
-std::string FullPrecision(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string FullPrecision(Vec2 p) { return "(" + FullPrecision(p.x) + ", " + FullPrecision(p.y) + ")"; }
 
 double SignedArea(const Ring& ring) {

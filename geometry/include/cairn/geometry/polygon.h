@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cairn/common/full_precision.h"
 #include "cairn/common/result.h"
 #include "cairn/geometry/vec2.h"
 
@@ -46,12 +47,12 @@ Status ValidatePolygon(const Ring& ring, int index);
 /// Returns a copy of `ring` oriented counter-clockwise.
 Ring CounterClockwise(Ring ring);
 
-/// Formats a double with round-trip precision (17 significant digits), for error messages.
 /// Ear-clipping triangulation of a simple polygon (any orientation): n - 2 triangles as index
 /// triples into `ring`, counter-clockwise. Requires a polygon that passed ValidatePolygon.
 std::vector<std::array<int, 3>> TriangulateSimplePolygon(const Ring& ring);
 
-std::string FullPrecision(double v);
+using ::cairn::FullPrecision;  // common/full_precision.h
+/// A point as "(x, y)" at FullPrecision.
 std::string FullPrecision(Vec2 p);
 
 }  // namespace cairn::geometry
