@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "map_commands.h"
 #include "security_commands.h"
+#include "command_registry.h"
 #include "report.h"
 #include "dds_flags.h"
 #include "cairn/sim/track_simulation.h"
@@ -20,11 +21,11 @@
 namespace {
 // A subcommand that answers one request file (a positional `file`, or `positional`) and writes
 // its outputs under --out.
-CLI::App* FileCommand(CLI::App& app, const char* name, const std::string& help, std::string* file,
+CLI::App* FileCommand(cairn::app::CommandRegistry& commands, const char* name, const std::string& help, std::string* file,
                       const std::string& file_help, std::string* out,
                       const std::string& out_help = "output path without extension",
                       const char* positional = "file") {
-  auto* command = app.add_subcommand(name, help);
+  auto* command = commands.Add(name, help);
   command->add_option(positional, *file, file_help)->required();
   command->add_option("--out", *out, out_help);
   return command;
@@ -61,20 +62,6 @@ int WithDds(const cairn::app::DdsFlags& flags, Run run) {
 
 int Main(int argc, char** argv);
 
-// CLI11's parse: --help and --version print and exit 0; a bad flag or value is a usage error,
-// exit 1 as for every other failure (CLI11 would exit 105-109), and under --json also the
-// {"error", "exit_code"} object. -1: parsed, go on.
-int ParseOrExplain(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    for (int i = 1; i < argc; ++i) cairn::app::JsonOutput() = cairn::app::JsonOutput() || std::string(argv[i]) == "--json";
-    return cairn::app::ReportFailure(std::string(e.what()) + " (--help lists the options)", 1);
-  }
-  return -1;
-}
-
 // Every failure a command foresees is a message and an exit code; one it does not (an exception
 // from a library) is still a message, never SIGABRT.
 int main(int argc, char** argv) {
@@ -101,10 +88,11 @@ int Main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("cairn"));
   const char* log_level = std::getenv("CAIRN_LOG_LEVEL");
   spdlog::set_level(log_level ? spdlog::level::from_str(log_level) : spdlog::level::warn);
+  CommandRegistry commands(app);
 
   QueryArgs query;
   DdsFlags query_dds;
-  auto* q = app.add_subcommand("query", "answer a JSON request (see docs/queries.md)");
+  auto* q = commands.Add("query", "answer a JSON request (see docs/queries.md)");
   q->add_option("files", query.files,
                  "request JSON files (answered in order, one pretty-printed reply each; --lines prints one JSON line "
                  "per reply), or - for stdin");
@@ -123,12 +111,12 @@ int Main(int argc, char** argv) {
   query_dds.Add(q);
 
   DemoArgs demo;
-  auto* d = app.add_subcommand("demo", "plan and drive the bundled runway, write out/");
+  auto* d = commands.Add("demo", "plan and drive the bundled runway, write out/");
   d->add_option("--data", demo.data_dir, "runway data directory (default: data/runway)");
   d->add_option("--out", demo.out_dir, "output directory");
 
   SimulateArgs sim;
-  auto* s = app.add_subcommand("simulate", "drive a route by carrot navigation with sonar");
+  auto* s = commands.Add("simulate", "drive a route by carrot navigation with sonar");
   s->add_option("--data", sim.data_dir, "runway data directory (default: data/runway)");
   s->add_option("--route", sim.route, "route name in scenario.json (paper, end_to_end)");
   bool no_obstacles = false;
@@ -136,7 +124,7 @@ int Main(int argc, char** argv) {
   s->add_option("--out", sim.out_dir, "output directory for trace CSV and pictures");
 
   RenderArgs render;
-  auto* r = app.add_subcommand("render", "draw craters, grown obstacles, paths to SVG+PNG");
+  auto* r = commands.Add("render", "draw craters, grown obstacles, paths to SVG+PNG");
   r->add_option("--craters", render.craters_file, "crater JSON (default: bundled runway)");
   r->add_option("--reply", render.reply_files, "path reply JSON files to draw");
   r->add_option("--trace", render.trace_file, "trace CSV from simulate");
@@ -155,20 +143,20 @@ int Main(int argc, char** argv) {
                 "violated legs in red");
 
   WorkspaceArgs workspace;
-  auto* ws = FileCommand(app, "workspace",
+  auto* ws = FileCommand(commands, "workspace",
                          "Stewart workspace: answer a stewart_workspace request and write PNG slices and an "
                          "OctoMap .bt",
                          &workspace.file, "stewart_workspace request JSON", &workspace.out_stem);
 
   RenderPlatformArgs render_platform;
-  auto* rp = FileCommand(app, "render-platform",
+  auto* rp = FileCommand(commands, "render-platform",
                          "draw a Stewart platform in a pose (stewart_check request), violated legs in red",
                          &render_platform.file, "stewart_check request JSON with a pose", &render_platform.out_stem);
 
   cairn::sim::TrackSimulationOptions track;
   std::string track_out = "out";
   bool track_no_shadow = false;
-  auto* st = app.add_subcommand("simulate-track",
+  auto* st = commands.Add("simulate-track",
                                 "model train on an oval seen by two cameras (Allen et al. 1991): "
                                 "motion energy, triangulation, the paper's filter vs Kalman");
   st->add_option("--seconds", track.seconds, "simulated time")->check(CLI::Range(0.1, 3600.0));
@@ -178,19 +166,19 @@ int Main(int argc, char** argv) {
   st->add_option("--out", track_out, "output directory");
 
   cairn::app::BuildMapArgs build_map;
-  auto* bm = cairn::app::AddBuildMapCommand(app, &build_map);
+  auto* bm = commands.Adopt(cairn::app::AddBuildMapCommand(app, &build_map));
   cairn::app::SetCloudFilter(cairn::app::PclCloudFilter);
   cairn::app::SetMpiBuild(cairn::app::RunBuildMapMpi);
   cairn::app::SetBagBuild(cairn::app::BuildFromBags);
 
   cairn::app::SecurityArgs security;
-  auto* sec = app.add_subcommand("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");
+  auto* sec = commands.Add("security", "DDS Security setup (PKI-DH, Access-Permissions, AES-GCM-GMAC) with openssl");
   sec->require_subcommand(1);
-  auto* sec_init = sec->add_subcommand("init", "identity and permissions CAs, a signed governance, one participant per role "
-                                               "(DIR/server, DIR/operator, DIR/sensor, DIR/viewer)");
+  auto* sec_init = commands.Add("init", "identity and permissions CAs, a signed governance, one participant per role "
+                                               "(DIR/server, DIR/operator, DIR/sensor, DIR/viewer)", sec);
   sec_init->add_option("dir", security.dir, "folder to make (existing CA files in DIR/ca are kept: a site CA)")->required();
   sec_init->add_option("--days", security.days, "validity of certificates and permissions")->check(CLI::Range(1, 36500));
-  auto* sec_add = sec->add_subcommand("add", "issue one more participant in an initialised folder");
+  auto* sec_add = commands.Add("add", "issue one more participant in an initialised folder", sec);
   sec_add->add_option("name", security.name, "participant name (its folder, its certificate's CN)")->required();
   sec_add->add_option("--role", security.role, "server | operator | sensor | viewer")->required();
   sec_add->add_option("--dir", security.dir, "the folder of `cairn security init`");
@@ -199,12 +187,12 @@ int Main(int argc, char** argv) {
                     "issue anew over a participant that exists (new key, certificate and permissions)");
 
   cairn::app::MapMergeArgs map_merge;
-  auto* mm = app.add_subcommand("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
+  auto* mm = commands.Add("map-merge", "the tiles of build-map --mpi --tiles DIR as one map");
   mm->add_option("index", map_merge.index, "DIR/index.json")->required();
   mm->add_option("--out", map_merge.out, "map file (.bt or .ot)");
 
   cairn::app::StereoArgs stereo;
-  auto* so = app.add_subcommand("stereo",
+  auto* so = commands.Add("stereo",
                                 "Walsh-coefficient stereo matching (Adjouadi et al. 2D/2) of a rectified pair "
                                 "-> float disparity PFM (0 = no match) and JSON statistics");
   so->add_option("left", stereo.left, "left PNG")->required();
@@ -230,7 +218,7 @@ int Main(int argc, char** argv) {
 
   cairn::app::RecordArgs record;
   cairn::app::DdsFlags record_dds;
-  auto* rec = app.add_subcommand("record", "write the live sensor topics (cairn/sensors/*) into a Cairn sensor log");
+  auto* rec = commands.Add("record", "write the live sensor topics (cairn/sensors/*) into a Cairn sensor log");
   rec->add_option("--out", record.out, "log file (.cairnlog; appended to if it exists)");
   rec->add_option("--seconds", record.seconds, "how long to record")->check(CLI::Range(0.001, 86400.0));
   rec->add_option("--max-samples", record.max_samples,
@@ -240,7 +228,7 @@ int Main(int argc, char** argv) {
 
   cairn::app::PlayArgs play;
   cairn::app::DdsFlags play_dds;
-  auto* pl = app.add_subcommand("play", "publish a sensor log, ScanGraph or point cloud onto cairn/sensors/* and count the acknowledgements");
+  auto* pl = commands.Add("play", "publish a sensor log, ScanGraph or point cloud onto cairn/sensors/* and count the acknowledgements");
   pl->add_option("input", play.input, "sensor log (.cairnlog), OctoMap ScanGraph (.graph), point cloud (.pcd .ply .xyz .txt .dat, .bz2) or ROS bag (.bag, .mcap, .db3, bag directory: PointCloud2, LaserScan and Range placed by /tf, stamped as recorded)")->required();
   pl->add_option("--rate", play.rate, "time scale of the recorded stamps (2: twice as fast; 0: as fast as acknowledged)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
@@ -261,18 +249,18 @@ int Main(int argc, char** argv) {
   play_dds.Add(pl);
 
   std::string bag_info;
-  auto* bi = app.add_subcommand("bag-info", "a ROS bag's topics, types, message counts, time range and TF tree "
+  auto* bi = commands.Add("bag-info", "a ROS bag's topics, types, message counts, time range and TF tree "
                                             "(as rosbag info / ros2 bag info); --json for one JSON document");
   bi->add_option("bag", bag_info, "ROS 1 bag (.bag) or ROS 2 bag (.mcap, .db3, bag directory)")->required();
 
   cairn::app::MapExportArgs map_export;
-  auto* me = app.add_subcommand("map-export", "occupied voxel centres of a map as PCD and/or PLY");
+  auto* me = commands.Add("map-export", "occupied voxel centres of a map as PCD and/or PLY");
   me->add_option("map", map_export.map, "map file (.bt or .ot)")->required();
   me->add_option("--pcd", map_export.pcd, "PCD output");
   me->add_option("--ply", map_export.ply, "PLY output");
 
   cairn::app::SimulateArmArgs arm_sim;
-  auto* sa = app.add_subcommand("simulate-arm",
+  auto* sa = commands.Add("simulate-arm",
                                 "redundant arms (planar PUMA 600, RR-1207 class) reaching targets among "
                                 "moving spheres with a simulated sensor skin (Wegerif et al. 1D/1)");
   sa->add_option("--arm", arm_sim.arm, "planar3r, rr1207 or all");
@@ -282,7 +270,7 @@ int Main(int argc, char** argv) {
   sa->add_option("--out", arm_sim.out_dir, "output directory");
 
   cairn::app::ArmMapArgs arm_map;
-  auto* am = FileCommand(app, "arm-map",
+  auto* am = FileCommand(commands, "arm-map",
                          "dexterity map over two joints with singular curves (workspace_map request) -> PNG + "
                          "CSV, optionally the reachable set as .bt",
                          &arm_map.file, "workspace_map request JSON", &arm_map.out_stem);
@@ -293,7 +281,7 @@ int Main(int argc, char** argv) {
       ->check(FiniteRange(0.001, 100));
 
   BenchPlannersArgs bench_planners;
-  auto* bp = FileCommand(app, "bench-planners",
+  auto* bp = FileCommand(commands, "bench-planners",
                          "OMPL's Benchmark over crater worlds: the exact visibility graph beside OMPL's planners, "
                          "every run against the true optimum -> OMPL logs, summary.csv, pictures",
                          &bench_planners.spec, "benchmark spec JSON (docs/examples/bench_planners.json)",
@@ -301,9 +289,9 @@ int Main(int argc, char** argv) {
 
   PublishArgs publish;
   DdsFlags publish_dds;
-  auto* w = app.add_subcommand("world", "world state over DDS");
+  auto* w = commands.Add("world", "world state over DDS");
   w->require_subcommand(1);
-  auto* wp = w->add_subcommand("publish", "publish a crater set on cairn/world/craters");
+  auto* wp = commands.Add("publish", "publish a crater set on cairn/world/craters", w);
   wp->add_option("file", publish.craters_file, "crater JSON")->required();
   wp->add_option("--world-id", publish.world_id, "world key");
   wp->add_option("--version", publish.version, "crater set version (> current)")->capture_default_str();
@@ -313,68 +301,44 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 3600.0))->capture_default_str();
   publish_dds.Add(wp);
 
-  // Every command: --json, and every option shows its default in --help.
-  for (auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    auto add_json = [](CLI::App* c) {
-      c->add_flag("--json", JsonOutput(), "print one JSON summary on stdout instead of text lines");
-    };
-    add_json(sub);
-    for (auto* nested : sub->get_subcommands([](const CLI::App*) { return true; })) add_json(nested);
-  }
-  // An unknown command is named (CLI11 would only say that a subcommand is required).
-  if (argc > 1 && argv[1][0] != '-') {
-    bool known = false;
-    std::string names;
-    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-      known = known || sub->check_name(argv[1]);
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
-    if (!known) {
-      for (int i = 1; i < argc; ++i) JsonOutput() = JsonOutput() || std::string(argv[i]) == "--json";
-      return ReportFailure("unknown command '" + std::string(argv[1]) + "'; commands: " + names, 1);
-    }
-  }
-  app.set_version_flag("--version", std::string("cairn ") + CAIRN_VERSION);
-  if (const int code = ParseOrExplain(app, argc, argv); code >= 0) return code;
-  if (q->parsed()) {
-    return WithDds(query_dds, [&](const auto& dds) { return RunQuery(query, dds); });
-  }
-  if (d->parsed()) return RunDemo(demo);
-  if (s->parsed()) {
+  // What each command runs (its exit code).
+  commands.Runs(q, [&] { return WithDds(query_dds, [&](const auto& dds) { return RunQuery(query, dds); }); });
+  commands.Runs(d, [&] { return RunDemo(demo); });
+  commands.Runs(s, [&] {
     sim.obstacles = !no_obstacles;
     return RunSimulate(sim);
-  }
-  if (r->parsed() && !render_map.map.empty()) {
-    if (render.out_stem != RenderArgs{}.out_stem) render_map.out_stem = render.out_stem;
-    return cairn::app::RunRenderMap(render_map);
-  }
-  if (r->parsed() && !render_stewart.empty())
-    return RunRenderPlatform({render_stewart, render.out_stem});
-  if (r->parsed()) return RunRender(render);
-  if (ws->parsed()) return RunWorkspace(workspace);
-  if (rp->parsed()) return RunRenderPlatform(render_platform);
-  if (sa->parsed()) return cairn::app::RunSimulateArm(arm_sim);
-  if (bm->parsed()) return cairn::app::RunBuildMap(build_map);
-  if (mm->parsed()) return cairn::app::RunMapMerge(map_merge);
-  if (sec_init->parsed()) return cairn::app::RunSecurityInit(security);
-  if (sec_add->parsed()) return cairn::app::RunSecurityAdd(security);
-  if (me->parsed()) return cairn::app::RunMapExport(map_export);
-  if (bi->parsed()) return cairn::app::RunBagInfo(bag_info);
-  if (so->parsed()) {
+  });
+  commands.Runs(r, [&] {
+    if (!render_map.map.empty()) {
+      if (render.out_stem != RenderArgs{}.out_stem) render_map.out_stem = render.out_stem;
+      return cairn::app::RunRenderMap(render_map);
+    }
+    if (!render_stewart.empty()) return RunRenderPlatform({render_stewart, render.out_stem});
+    return RunRender(render);
+  });
+  commands.Runs(ws, [&] { return RunWorkspace(workspace); });
+  commands.Runs(rp, [&] { return RunRenderPlatform(render_platform); });
+  commands.Runs(sa, [&] { return cairn::app::RunSimulateArm(arm_sim); });
+  commands.Runs(bm, [&] { return cairn::app::RunBuildMap(build_map); });
+  commands.Runs(mm, [&] { return cairn::app::RunMapMerge(map_merge); });
+  commands.Runs(sec_init, [&] { return cairn::app::RunSecurityInit(security); });
+  commands.Runs(sec_add, [&] { return cairn::app::RunSecurityAdd(security); });
+  commands.Runs(me, [&] { return cairn::app::RunMapExport(map_export); });
+  commands.Runs(bi, [&] { return cairn::app::RunBagInfo(bag_info); });
+  commands.Runs(so, [&] {
     // `--cloud` alone writes the cloud only (it used to write out/disparity.pfm unasked too).
     stereo.write_disparity = so->get_option("--out")->count() > 0 || stereo.cloud.empty();
     return cairn::app::RunStereo(stereo);
-  }
-  if (rec->parsed()) return WithDds(record_dds, [&](const auto& dds) { return RunRecord(record, dds); });
-  if (pl->parsed()) return WithDds(play_dds, [&](const auto& dds) { return RunPlay(play, dds); });
-  if (am->parsed()) return cairn::app::RunArmMap(arm_map);
-  if (bp->parsed()) return RunBenchPlanners(bench_planners);
-  if (st->parsed()) {
+  });
+  commands.Runs(rec, [&] { return WithDds(record_dds, [&](const auto& dds) { return RunRecord(record, dds); }); });
+  commands.Runs(pl, [&] { return WithDds(play_dds, [&](const auto& dds) { return RunPlay(play, dds); }); });
+  commands.Runs(am, [&] { return cairn::app::RunArmMap(arm_map); });
+  commands.Runs(bp, [&] { return RunBenchPlanners(bench_planners); });
+  commands.Runs(st, [&] {
     track.shadow = !track_no_shadow;
     return RunSimulateTrack(track, track_out);
-  }
-  if (wp->parsed()) {
-    return WithDds(publish_dds, [&](const auto& dds) { return RunPublish(publish, dds); });
-  }
-  return 1;
+  });
+  commands.Runs(wp, [&] { return WithDds(publish_dds, [&](const auto& dds) { return RunPublish(publish, dds); }); });
+  app.set_version_flag("--version", std::string("cairn ") + CAIRN_VERSION);
+  return commands.Run(argc, argv);
 }
