@@ -45,9 +45,6 @@ class Ros1Bag : public testing::WrittenBags<Ros1Bag> {
       return Status();
     });
   }
-
-  static std::string* dir_;
-  static bool written_;
 };
 
 // The scans of scans.txt as OctoMap's own ScanGraph (sensor-frame points, the lidar's pose).
