@@ -466,24 +466,28 @@ Status Normalize(ArmPlanRequestMsg* r, const QueryContext& context) {
   return Status();
 }
 
-Status Validate(const ArmPlanRequestMsg& r, const QueryContext& context) {
+namespace {
+// What the request's world needs: a valid chain, obstacles within the limits, and a map to read
+// when it asks for one.
+Status ValidateArmPlanWorld(const ArmPlanRequestMsg& r, const QueryContext& context) {
   CAIRN_RETURN_IF_ERROR(ValidateArmChain(r.chain));
   CAIRN_RETURN_IF_ERROR(CheckArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}));
   if (r.use_map && !context.map && r.map.empty())
     return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
                                            : "use_map: this cairnd keeps no world map (started with --no-map)"};
+  return Status();
+}
+}  // namespace
+
+Status Validate(const ArmPlanRequestMsg& r, const QueryContext& context) {
+  CAIRN_RETURN_IF_ERROR(ValidateArmPlanWorld(r, context));
   return planning::CheckArmProblem(r.chain.chain, r.q_start, r.q_goal, ArmPlanOptionsOf(r));
 }
 
 Result<planning::ArmWorld> ArmPlanWorld(ArmPlanRequestMsg* request, const QueryContext& context) {
   CAIRN_RETURN_IF_ERROR(Normalize(request, context));
-  CAIRN_RETURN_IF_ERROR(ValidateArmChain(request->chain));
-  const ArmPlanRequestMsg& r = *request;
-  CAIRN_RETURN_IF_ERROR(CheckArmObstacles({r.spheres, kNoBoxes, r.craters, r.moving_obstacles, r.moving_horizon}));
-  if (r.use_map && !context.map && r.map.empty())
-    return Error{context.open_client_files ? "use_map without a live map needs \"map\": a .bt or .ot file (or use --server)"
-                                           : "use_map: this cairnd keeps no world map (started with --no-map)"};
-  return BuildArmPlanWorld(r, context);
+  CAIRN_RETURN_IF_ERROR(ValidateArmPlanWorld(*request, context));
+  return BuildArmPlanWorld(*request, context);
 }
 
 ArmPlanReplyMsg Handle(const ArmPlanRequestMsg& r, const QueryContext& context) {

@@ -67,17 +67,18 @@ Status ValidateRequest(const typename Q::Request& request, const QueryContext& c
 template <typename Q>
 typename Q::Reply Answer(const typename Q::Request& request, const QueryContext& context) {
   using Request = typename Q::Request;
+  const auto validated_answer = [&](const Request& r) {
+    if (Status invalid = ValidateRequest<Q>(r, context); !invalid.ok())
+      return StatusReply<Q>(r.id, QueryStatus::kInvalidRequest, invalid.message());
+    return Handle(r, context);
+  };
   if constexpr (detail::kNormalizes<Request>) {
     Request normalized = request;
     if (Status unresolved = Normalize(&normalized, context); !unresolved.ok())
       return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, unresolved.message());
-    if (Status invalid = ValidateRequest<Q>(normalized, context); !invalid.ok())
-      return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
-    return Handle(normalized, context);
+    return validated_answer(normalized);
   } else {
-    if (Status invalid = ValidateRequest<Q>(request, context); !invalid.ok())
-      return StatusReply<Q>(request.id, QueryStatus::kInvalidRequest, invalid.message());
-    return Handle(request, context);
+    return validated_answer(request);
   }
 }
 
