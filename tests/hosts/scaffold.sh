@@ -5,7 +5,8 @@
 #   netns_hosts.sh's functions (hosts_available, hosts_up, on, addr, hosts_down)
 #   WORK      a temporary directory, removed on exit
 #   PIDS      background processes to kill -9 on exit (append with PIDS+=($!))
-#   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1
+#   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1; with CAIRN_KEEP_FAILED set
+#             (scripts/soak sets it), the whole of $WORK is copied there first, traces and all
 #   json FILE EXPR   evaluates a Python expression over the JSON in FILE (as d)
 #   DOMAIN    a free DDS domain for this run, and DOMAIN + 1 (namespace hosts cannot collide anyway)
 # On exit the namespace hosts are removed too, if netns_hosts.sh was sourced and hosts_up ran.
@@ -32,6 +33,12 @@ fail() {
   local f
   echo "FAIL: $*" >&2
   for f in "$WORK"/*.log; do [ -f "$f" ] && { echo "--- $f" >&2; tail -n 8 "$f" >&2; }; done
+  if [ -n "${CAIRN_KEEP_FAILED:-}" ]; then
+    local kept
+    kept="$CAIRN_KEEP_FAILED/$(basename "$0" .sh)${CASE:+-$CASE}-$(date +%H%M%S)-$$"
+    mkdir -p "$kept" && cp -r "$WORK/." "$kept/" 2> /dev/null
+    echo "kept: $kept" >&2
+  fi
   exit 1
 }
 json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }

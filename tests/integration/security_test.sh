@@ -292,9 +292,12 @@ PY
   <Library path=\"$L/libdds_security_crypto.so\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/>
 </Cryptographic></Security>"
       fi
+      # Cyclone's whole trace (discovery, the handshake's state machine) beside the test's logs, so
+      # that a failing run can be read afterwards (CAIRN_KEEP_FAILED keeps it).
+      local trace="<Tracing><Verbosity>finest</Verbosity><OutputFile>$WORK/cyclone-$(date +%s.%N).trace</OutputFile></Tracing>"
       echo "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"$1\"/></Interfaces>
 <AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>
-<Peers><Peer address=\"$2\"/></Peers></Discovery>$sec</Domain></CycloneDDS>"
+<Peers><Peer address=\"$2\"/></Peers></Discovery>$sec$trace</Domain></CycloneDDS>"
     }
     start_cairnd on server --profile deployment --interface "$(addr server)" --security "$WORK/sec/server" --log-level debug
     # The paper's example (docs/examples/path.json), asked by cairn's own client for comparison.
