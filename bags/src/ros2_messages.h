@@ -11,15 +11,12 @@
 #include "cairn/bags/laser_scan.h"
 #include "cairn/bags/point_cloud2.h"
 #include "cairn/bags/range.h"
+#include "cairn/bags/ros2_header.h"
 #include "cairn/common/result.h"
 
 namespace cairn::bags::detail {
 
-struct Ros2Header {
-  int32_t sec = 0;
-  uint32_t nanosec = 0;
-  std::string frame_id;
-};
+using bags::Ros2Header;
 
 struct Ros2Cloud {
   Ros2Header header;

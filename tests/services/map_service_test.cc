@@ -48,6 +48,16 @@ std::vector<SensorSample> Stream(int n, unsigned seed) {
   return out;
 }
 
+// Appends `samples` to a log, numbered 1, 2, ... in order (as cairnd numbers what it applies).
+void AppendNumbered(SensorLogWriter& w, std::vector<SensorSample> samples) {
+  uint64_t seq = 0;
+  for (auto& s : samples) {
+    s.seq = ++seq;
+    const auto st = w.Append(s, false);
+    ASSERT_TRUE(st.ok()) << st.message();
+  }
+}
+
 // Crater records carry the set's version (so a restart plans around the map's craters with the
 // same version); a record written before the version existed ends with the rings and still reads,
 // as version 0 ("not known").
@@ -122,14 +132,7 @@ TEST(SensorLog, RoundTripAndTornTail) {
   {
     auto w = SensorLogWriter::Open(path);
     ASSERT_TRUE(w) << w.message();
-    uint64_t seq = 0;
-    for (auto s : Stream(20, 1)) {
-      s.seq = ++seq;
-      {
-    const auto st = w->Append(s, false);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    }
+    ASSERT_NO_FATAL_FAILURE(AppendNumbered(**w, Stream(20, 1)));
     SensorSample old;
     old.seq = 3;  // not increasing
     EXPECT_FALSE(w->Append(old, false).ok());
@@ -329,14 +332,7 @@ TEST(MapService, ACorruptFirstRecordLosesNoneOfTheGoodOnesBehindIt) {
   {
     auto w = SensorLogWriter::Open(path);
     ASSERT_TRUE(w) << w.message();
-    uint64_t seq = 0;
-    for (auto s : stream) {
-      s.seq = ++seq;
-      {
-    const auto st = w->Append(s, false);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    }
+    ASSERT_NO_FATAL_FAILURE(AppendNumbered(**w, stream));
   }
   {
     std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
@@ -374,14 +370,7 @@ TEST(SensorLog, ReaderResynchronisesAfterACorruptRecord) {
   {
     auto w = SensorLogWriter::Open(path);
     ASSERT_TRUE(w) << w.message();
-    uint64_t seq = 0;
-    for (auto s : Stream(30, 8)) {
-      s.seq = ++seq;
-      {
-    const auto st = w->Append(s, false);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    }
+    ASSERT_NO_FATAL_FAILURE(AppendNumbered(**w, Stream(30, 8)));
   }
   auto clean = ReadSensorLog(path);
   ASSERT_TRUE(clean) << clean.message();
@@ -463,14 +452,7 @@ TEST(SensorLog, OnlyTheLastSampleCanBeMarkedAndAStrayMarkerIsUnreadable) {
     auto w = SensorLogWriter::Open(path);
     ASSERT_TRUE(w) << w.message();
     EXPECT_FALSE(w->MarkFailed(1, "nothing appended yet", false).ok());
-    uint64_t seq = 0;
-    for (auto s : Stream(4, 10)) {
-      s.seq = ++seq;
-      {
-    const auto st = w->Append(s, false);
-    ASSERT_TRUE(st.ok()) << st.message();
-  }
-    }
+    ASSERT_NO_FATAL_FAILURE(AppendNumbered(**w, Stream(4, 10)));
     error = w->MarkFailed(3, "not the last", false).message();
     EXPECT_FALSE(error.empty());
     EXPECT_NE(error.find("seq 3, last 4"), std::string::npos) << error;

@@ -3,16 +3,13 @@
 // docs/ros.md, "cairnd on ROS 2"), from one reading of the world map.
 #include <string>
 
+#include "cairn/bags/ros2_header.h"
 #include "cairn/perception/world_model.h"
 #include "cairn/proto/ros2.h"
 
 namespace cairn::services::ros2 {
 
-struct MapHeader {
-  int32_t sec = 0;
-  uint32_t nanosec = 0;
-  std::string frame_id;
-};
+using MapHeader = bags::Ros2Header;  // the header of every map message it writes
 
 /// octomap_msgs' binaryMapToMsg: id "OcTree", binary, the .bt stream's data part.
 ::octomap_msgs::msg::dds_::Octomap_ BinaryMapMessage(const perception::WorldModel& map, const MapHeader& h);
