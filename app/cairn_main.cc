@@ -226,6 +226,13 @@ int Main(int argc, char** argv) {
                   "no limit)");
   record_dds.Add(rec);
 
+  cairn::app::MapSaveArgs map_save;
+  cairn::app::DdsFlags map_save_dds;
+  auto* ms = commands.Add("map-save", "cairnd's live map into a .bt file (the `map` query; octomap_server's octomap_saver)");
+  ms->add_option("out", map_save.out, "map file to write (.bt)")->required();
+  ms->add_option("--timeout", map_save.timeout, "seconds for cairnd to be found and answer")->capture_default_str();
+  map_save_dds.Add(ms);
+
   cairn::app::PlayArgs play;
   cairn::app::DdsFlags play_dds;
   auto* pl = commands.Add("play", "publish a sensor log, ScanGraph or point cloud onto cairn/sensors/* and count the acknowledgements");
@@ -331,6 +338,7 @@ int Main(int argc, char** argv) {
     return cairn::app::RunStereo(stereo);
   });
   commands.Runs(rec, [&] { return WithDds(record_dds, [&](const auto& dds) { return RunRecord(record, dds); }); });
+  commands.Runs(ms, [&] { return WithDds(map_save_dds, [&](const auto& dds) { return RunMapSave(map_save, dds); }); });
   commands.Runs(pl, [&] { return WithDds(play_dds, [&](const auto& dds) { return RunPlay(play, dds); }); });
   commands.Runs(am, [&] { return cairn::app::RunArmMap(arm_map); });
   commands.Runs(bp, [&] { return RunBenchPlanners(bench_planners); });

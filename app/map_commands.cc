@@ -11,10 +11,13 @@
 #include <csignal>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <set>
 #include <thread>
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -265,6 +268,26 @@ int RunRecord(const RecordArgs& a, const services::DdsConfig& dds) {
                            {"exit_code", code}};
   std::cout << report.dump(2) << std::endl;
   return code;
+}
+
+int RunMapSave(const MapSaveArgs& a, const services::DdsConfig& dds) {
+  if (!EndsWith(a.out, ".bt"))
+    return Fail("map-save writes the binary stream cairnd serves, a .bt file; got \"" + a.out + "\"");
+  if (!(a.timeout > 0 && a.timeout <= 3600)) return Fail("--timeout must be in (0, 3600] s");
+  auto client = services::DdsClient::Create(dds);
+  if (!client) return Fail(client.message());
+  auto map = client->Map(std::chrono::milliseconds(static_cast<int64_t>(a.timeout * 1000)));
+  if (!map) return Fail(map.message());
+  {
+    std::ofstream out(a.out, std::ios::binary | std::ios::trunc);
+    out.write(map->bytes.data(), static_cast<std::streamsize>(map->bytes.size()));
+    out.close();
+    if (!out) return Fail("cannot write " + a.out + ": " + std::strerror(errno));
+  }
+  nlohmann::json report = {{"out", a.out}, {"bytes", map->bytes.size()}, {"resolution", map->resolution},
+                           {"seq", map->seq}};
+  std::cout << report.dump(2) << std::endl;
+  return kExitOk;
 }
 
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// CLI commands of the world model: build-map, map-export, render --map.
+// CLI commands of the world model: build-map, map-export, map-save, render --map, record, play.
 #include <Eigen/Core>
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
@@ -54,6 +54,13 @@ struct RecordArgs {
   int max_samples = 0;
 };
 int RunRecord(const RecordArgs& args, const services::DdsConfig& dds);
+
+// `cairn map-save`: cairnd's live map into a .bt file (octomap_server's octomap_saver).
+struct MapSaveArgs {
+  std::string out;
+  double timeout = 20;  // seconds for cairnd to be found and answer
+};
+int RunMapSave(const MapSaveArgs& args, const services::DdsConfig& dds);
 
 // `cairn play`: a sensor log, ScanGraph or point cloud onto cairn/sensors/* (like a bag player).
 struct PlayArgs {

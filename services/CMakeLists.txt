@@ -7,16 +7,15 @@
 
 cairn_module(cairn_wire ALIAS wire INCLUDE wire/include SRC_INCLUDE wire/src
   SOURCES wire/src/sensor_samples.cc wire/src/path_json.cc wire/src/stewart_json.cc
-          wire/src/tracking_json.cc wire/src/arm_json.cc wire/src/fields_json.cc
+          wire/src/tracking_json.cc wire/src/arm_json.cc wire/src/map_json.cc wire/src/fields_json.cc
   PUBLIC cairn::planning cairn::perception
-  PRIVATE cairn_bags_messages nlohmann_json::nlohmann_json)
+  PRIVATE cairn_bags_messages nlohmann_json::nlohmann_json OpenSSL::Crypto)
 
 # The IDL forms (fastddsgen types <-> messages), a room of wire with its own target: only the DDS
 # side and tests link it.
 add_library(cairn_wire_idl
   wire/src/path_idl.cc
   wire/src/stewart_idl.cc
-  wire/src/tracking_idl.cc
   wire/src/arm_idl.cc
   wire/src/map_idl.cc
 )

@@ -136,6 +136,7 @@ set(CAIRN_TEST_LIBS cairn::services)
 cairn_tests(services json_codec path_handler stewart_json tracking_queries ginv_query arm_queries moving_obstacles
             work_budget map_service dds_config sharded_world message_limits idl_fields)
 target_link_libraries(message_limits_test PRIVATE fastrtps fastcdr)
+target_include_directories(json_codec_test PRIVATE ${PROJECT_SOURCE_DIR}/services/wire/src)  # the base64 codec
 target_link_libraries(map_service_test PRIVATE z)  # zlib's crc32: an old-format log record, framed by hand
 target_include_directories(dds_config_test PRIVATE ${PROJECT_SOURCE_DIR}/services/dds/src)
 target_link_libraries(dds_config_test PRIVATE fastrtps)

@@ -1900,6 +1900,11 @@ void CairndTest::ExpectPlayedBagGivesBuildMapsMap(const std::string& name, const
   ASSERT_TRUE(map) << map.message();
   EXPECT_EQ(map->bytes.size(), offline.size());
   EXPECT_TRUE(map->bytes == offline) << "the served map differs from build-map's";
+  // ... and `cairn map-save` (octomap_saver's job) writes that map as a .bt file.
+  auto [save_code, saved] = RunCli("map-save " + bags + "/saved.bt --domain " + std::to_string(TestDomain()), true);
+  ASSERT_EQ(save_code, 0) << saved;
+  EXPECT_EQ(nlohmann::json::parse(saved)["bytes"], offline.size()) << saved;
+  EXPECT_TRUE(cairn::testing::ReadFileBytes(bags + "/saved.bt") == offline) << "map-save's file differs from build-map's";
   std::filesystem::remove_all(bags);
 }
 
@@ -2573,6 +2578,12 @@ TEST(CairnCliTest, BenchPlannersWritesLogsThatOmplReadsAndNoPlannerBeatsTheOptim
   EXPECT_EQ(rows, 7) << "header + one row per planner and problem (the arm problem: two OMPL planners)";
   // cairnd plans with the visibility graph too: over DDS it reaches the optimum in every run.
   EXPECT_EQ(problem["planners"][3]["planner"], "cairnd_over_dds");
+  // A cairnd without a map answers `map` INVALID_REQUEST, saying why (before, it had no cairn/map
+  // topic at all, and a client waited out its timeout).
+  auto [save_code, save_out] = RunCli("map-save " + dir + "/none.bt --timeout 10 --domain " + std::to_string(domain));
+  EXPECT_EQ(save_code, 1) << save_out;
+  EXPECT_NE(save_out.find("keeps no world map"), std::string::npos) << save_out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/none.bt"));
   EXPECT_EQ(problem["planners"][3]["solved"], 2);
   EXPECT_NEAR(problem["planners"][3]["ratio_p90"].get<double>(), 1.0, 1e-9);
   server.Stop(SIGTERM, 10s);

@@ -100,7 +100,9 @@ class ExamplesTest : public ::testing::Test {
       typename Q::Request reread;
       ASSERT_TRUE(cairn::testing::IsOk(Q::ParseJson(written, &reread))) << "\n" << written;
       auto through_idl = detail::FromIdl(detail::ToIdl(reread));
-      if constexpr (std::is_same_v<Q, PathQuery> || std::is_same_v<Q, MapQueryQuery>) through_idl.map = reread.map;
+      if constexpr (std::is_same_v<Q, PathQuery> || std::is_same_v<Q, MapQueryQuery> ||
+                    std::is_same_v<Q, MapSnapshotQuery>)
+        through_idl.map = reread.map;
       EXPECT_EQ(RequestFieldsToJson(through_idl, Q::kName), written) << "request JSON round trip";
     }
     // Embedded: the CLI's context (bundled runway, files allowed), the map examples on our map.
@@ -117,10 +119,14 @@ class ExamplesTest : public ::testing::Test {
       if (!embedded_request.map.empty()) embedded_request.map = map_file_;
     }
     auto embedded = Answer<Q>(embedded_request, context);
+    // The map examples: on the map as built in memory (a .bt file does not carry the crater
+    // layer), at the sequence number cairnd reports after replaying the same log.
     if constexpr (std::is_same_v<Q, MapQueryQuery>) {
-      // The map as built in memory (a .bt file does not carry the crater layer), at the
-      // sequence number cairnd reports after replaying the same log.
       embedded = HandleMapQuery(request, map_);
+      embedded.seq = log_seq_;
+    }
+    if constexpr (std::is_same_v<Q, MapSnapshotQuery>) {
+      embedded = HandleMap(request, map_);
       embedded.seq = log_seq_;
     }
     const std::string expected = Q::ToJson(embedded);

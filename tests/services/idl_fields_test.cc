@@ -87,7 +87,8 @@ struct MemberCollector {
       return;  // no IDL member
     } else {
       using E = typename ElementOf<T>::type;
-      if (rule.idl_flat) {  // its fields are the parent's members
+      if (rule.idl_flat) {  // its fields are the parent's members (and its presence flag, if any)
+        if (detail::IsOptional<T>::value && rule.idl) out->push_back(Member{rule.idl, false, nullptr});
         if constexpr (kHasFields<E>) {
           E e{};
           FieldsOf<E>::Visit(*this, e);

@@ -1,9 +1,12 @@
 #include "common/status_testing.h"
 #include "cairn/services/json_codec.h"
+#include "cairn/services/map_messages.h"
+#include "detail/json_custom.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -148,6 +151,43 @@ TEST(JsonCodecTest, DeadlineIsWholeMillisecondsWithinAnHour) {
   EXPECT_FALSE(error.empty()) << bad;
     EXPECT_NE(error.find("deadline_ms must be a whole number"), std::string::npos) << bad << ": " << error;
   }
+}
+
+}  // namespace
+}  // namespace cairn::services
+
+namespace cairn::services {
+namespace {
+
+// The `map` reply's stream is base64 in JSON: RFC 4648's own test vectors (section 10), both ways,
+// then every length 0..300 of seeded bytes back to themselves, and the malformed refused.
+TEST(JsonCodec, MapBytesAreBase64AsRfc4648Writes) {
+  const std::vector<std::pair<std::string, std::string>> vectors = {
+      {"", ""}, {"f", "Zg=="}, {"fo", "Zm8="}, {"foo", "Zm9v"}, {"foob", "Zm9vYg=="}, {"fooba", "Zm9vYmE="},
+      {"foobar", "Zm9vYmFy"}};
+  for (const auto& [plain, coded] : vectors) {
+    MapReplyMsg reply;
+    reply.status = QueryStatus::kOk;
+    reply.data.bytes = plain;
+    EXPECT_EQ(nlohmann::json::parse(MapReplyToJson(reply))["data"], coded) << plain;
+    ByteString back;
+    detail::JsonCustom<ByteString>::Read(coded, back, "data");
+    EXPECT_EQ(back.bytes, plain) << coded;
+  }
+  std::mt19937 rng(7);
+  for (size_t n = 0; n <= 300; ++n) {
+    ByteString b;
+    for (size_t i = 0; i < n; ++i) b.bytes.push_back(static_cast<char>(rng() & 0xff));
+    ByteString back;
+    detail::JsonCustom<ByteString>::Read(detail::JsonCustom<ByteString>::Write(b), back, "data");
+    EXPECT_EQ(back.bytes, b.bytes) << n << " bytes";
+  }
+  for (const char* bad : {"Zg=", "Zm9", "Zg=a", "Z===", "Zm9v!A==", "Zm 9", "=Zm9"}) {
+    ByteString back;
+    EXPECT_THROW(detail::JsonCustom<ByteString>::Read(bad, back, "data"), detail::JsonError) << bad;
+  }
+  ByteString back;
+  EXPECT_THROW(detail::JsonCustom<ByteString>::Read(42, back, "data"), detail::JsonError);
 }
 
 }  // namespace

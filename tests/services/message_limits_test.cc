@@ -52,8 +52,15 @@ struct ResizeNth {
   // A default entry (Eigen's fixed-size types are left uninitialised by {}).
   template <typename E>
   static E Blank() {
-    if constexpr (std::is_base_of_v<Eigen::EigenBase<E>, E>) return E::Zero();
-    else return E{};
+    if constexpr (std::is_base_of_v<Eigen::EigenBase<E>, E>) {
+      // A dynamic one holds one entry: state_transfer's inputs are the rows of one matrix, and a
+      // matrix of zero-length rows is empty on the wire.
+      if constexpr (E::SizeAtCompileTime != Eigen::Dynamic) return E::Zero();
+      else if constexpr (E::ColsAtCompileTime == 1) return E::Zero(1);
+      else return E::Zero(1, 1);
+    } else {
+      return E{};
+    }
   }
   void Take(const char* key, const FieldRule& rule) {
     name = key;
@@ -170,8 +177,7 @@ TEST(MessageLimits, EverySequenceOfEveryQueryHoldsItsMaximumAndRefusesOneMore) {
     ++queries;
   });
   EXPECT_EQ(queries, static_cast<int>(QueryNames().size()));
-  EXPECT_EQ(Undeclared(), (std::vector<std::string>{"stewart_workspace request", "stewart_workspace reply",
-                                                    "predict_intercept request", "state_transfer reply",
+  EXPECT_EQ(Undeclared(), (std::vector<std::string>{"stewart_workspace reply",
                                                     "singularity reply", "workspace_map request",
                                                     "workspace_map reply"}));
 }

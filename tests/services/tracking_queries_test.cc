@@ -86,13 +86,13 @@ TEST(TrackingQueriesTest, ArmInterceptionSolvesTheFigure11TransformEquation) {
   EXPECT_TRUE(reply.arm);
   const auto& a = *r.arm;
   const auto chain = geometry::Puma560();
-  const Eigen::Isometry3d X_WT = geometry::PoseFromRpy(a.base_position, a.base_rpy) *
+  const Eigen::Isometry3d X_WT = geometry::PoseFromRpy(a.base.position, a.base.rpy) *
                                  geometry::ForwardKinematics(chain, reply.joint_solution) *
-                                 geometry::PoseFromRpy(a.tool_position, a.tool_rpy);
+                                 geometry::PoseFromRpy(a.tool.position, a.tool.rpy);
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   X_WO.translation() = reply.point;
   X_WO.linear() = Eigen::AngleAxisd(reply.gripper_yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Isometry3d X_WG = X_WO * geometry::PoseFromRpy(a.grasp_position, a.grasp_rpy);
+  const Eigen::Isometry3d X_WG = X_WO * geometry::PoseFromRpy(a.grasp.position, a.grasp.rpy);
   EXPECT_LT((X_WT.translation() - X_WG.translation()).norm(), 1e-5);
   EXPECT_LT((X_WT.linear() - X_WG.linear()).norm(), 1e-4);
   EXPECT_LE(reply.joint_time, reply.time);
@@ -123,7 +123,7 @@ TEST(TrackingQueriesTest, ArmInterceptionRejectsBadArms) {
   bad.arm->max_joint_speed = 0;
   EXPECT_EQ(HandleIntercept(bad).status, QueryStatus::kInvalidRequest);
   bad = r;
-  bad.arm->base_position = Eigen::Vector3d(10, 0, 0);  // far from the train
+  bad.arm->base.position = Eigen::Vector3d(10, 0, 0);  // far from the train
   const auto far = HandleIntercept(bad);
   EXPECT_EQ(far.status, QueryStatus::kNoSolution);
   EXPECT_NE(far.message.find("out of reach"), std::string::npos) << far.message;

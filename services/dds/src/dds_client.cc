@@ -433,7 +433,6 @@ struct DdsClient::Impl : public dds::DataReaderListener, detail::ParticipantPart
   QueryEndpoint<Trait>& Get(Trait) { return Stem##_endpoint; }
   CAIRN_QUERIES(CAIRN_CLIENT_ENDPOINT)
 #undef CAIRN_CLIENT_ENDPOINT
-  Endpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType> map;
   // Sensor writers and the acknowledgement reader, created on first use.
   dds::TypeSupport cloud_type{new proto::PointCloudSamplePubSubType()};
   dds::TypeSupport range_type{new proto::RangeSamplePubSubType()};
@@ -771,16 +770,13 @@ std::optional<DdsClient::Ack> DdsClient::WaitAck(const std::string& id, std::chr
 }
 
 Result<DdsClient::MapSnapshotMsg> DdsClient::Map(std::chrono::milliseconds timeout) {
-  proto::MapRequest r;
-  r.id(impl_->NextId());
-  auto* endpoint = impl_->Ready(impl_->map, "map");
-  if (!endpoint) return Error{"cannot create the DDS endpoints of cairn/map"};
-  auto reply = endpoint->Call(r, timeout);
+  auto reply = Call<MapSnapshotQuery>(MapRequestMsg{}, timeout);
   if (!reply) return reply.error();
+  if (reply->status != QueryStatus::kOk) return Error{"map: " + reply->message};
   MapSnapshotMsg m;
-  m.bytes.assign(reply->data().begin(), reply->data().end());
-  m.resolution = reply->resolution();
-  m.seq = reply->seq();
+  m.bytes = std::move(reply->data.bytes);
+  m.resolution = reply->resolution;
+  m.seq = reply->seq;
   return m;
 }
 

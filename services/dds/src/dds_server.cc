@@ -384,32 +384,7 @@ struct DdsServer::Impl : public dds::DataReaderListener, detail::ParticipantPart
     map_updates_writer = publisher->create_datawriter(upd_topic, ack_qos);
     if (!ack_routes->Init(ack_topic) || !map_updates_writer) return false;
     ack_topic_maker = std::thread([this] { MakeAckTopics(); });
-    return AddEndpoint<proto::MapRequest, proto::MapReply, proto::MapRequestPubSubType, proto::MapReplyPubSubType>(
-               "map",
-               [this](const proto::MapRequest& r, std::chrono::steady_clock::time_point) {
-                 proto::MapReply out;
-                 out.id(r.id());
-                 options.map->Read([&](const perception::WorldModel& m) {
-                   const std::string bytes = m.BinaryBytes();
-                   out.data(std::vector<uint8_t>(bytes.begin(), bytes.end()));
-                   out.resolution(m.resolution());
-                   return 0;
-                 });
-                 out.seq(options.map->last_seq());
-                 out.tree_id("OcTree");
-                 out.binary(true);
-                 out.status(proto::OK);
-                 out.message("binary OctoMap stream (maximum likelihood)");
-                 return out;
-               },
-               [](const proto::MapRequest& r, QueryStatus status, const std::string& why) {
-                 proto::MapReply out;
-                 out.id(r.id());
-                 out.status(detail::ToIdl(status));
-                 out.message(why);
-                 return out;
-               }) &&
-           AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
+    return AddSensorTopic<proto::PointCloudSample, proto::PointCloudSamplePubSubType>("cairn/sensors/pointcloud") &&
            AddSensorTopic<proto::RangeSample, proto::RangeSamplePubSubType>("cairn/sensors/ultrasonic") &&
            AddSensorTopic<proto::SkinSample, proto::SkinSamplePubSubType>("cairn/sensors/skin") &&
            AddSensorTopic<proto::StereoSample, proto::StereoSamplePubSubType>("cairn/sensors/stereo");

@@ -1,4 +1,5 @@
-// The map_query handler: occupancy, ray casts, boxes, slices and statistics of an OctoMap.
+// The map_query handler (occupancy, ray casts, boxes, slices and statistics of an OctoMap) and
+// the map handler (the whole map as one binary stream).
 #include "cairn/services/map_queries.h"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <cmath>
 
 #include "cairn/services/map_service.h"
+#include "cairn/services/query_registry.h"
 
 namespace cairn::services {
 namespace {
@@ -21,15 +23,25 @@ bool KnownKind(const std::string& kind) {
   return kind == "occupancy" || kind == "raycast" || kind == "box" || kind == "slice" || kind == "stats";
 }
 
-}  // namespace
-
-Status Normalize(MapQueryRequestMsg* r, const QueryContext& context) {
-  if (context.map || r->map.empty()) return Status();  // the live map, or none (Validate says so)
-  auto path = ResolveMapFile(context, r->map);
+// A request's map file resolved under the context's file policy, unless the live map answers or
+// no file is named (Validate says so).
+Status NormalizeMapFile(std::string* map, const QueryContext& context) {
+  if (context.map || map->empty()) return Status();
+  auto path = ResolveMapFile(context, *map);
   if (!path) return Error{"map: " + path.message()};
-  r->map = *path;
+  *map = *path;
   return Status();
 }
+
+Status NeedsAMap(const std::string& query, const std::string& map, const QueryContext& context) {
+  if (context.map || !map.empty()) return Status();
+  return Error{context.open_client_files ? "embedded " + query + " needs \"map\": a .bt or .ot file (or use --server)"
+                                         : "this cairnd keeps no world map (started with --no-map)"};
+}
+
+}  // namespace
+
+Status Normalize(MapQueryRequestMsg* r, const QueryContext& context) { return NormalizeMapFile(&r->map, context); }
 
 // The request's own rules (finite coordinates, a known kind, its ray or box or slice well formed)
 // and a map to ask: the context's, or a named file. Rules that need the map's resolution (a box
@@ -46,10 +58,7 @@ Status Validate(const MapQueryRequestMsg& r, const QueryContext& context) {
   if (r.kind == "box" && !(r.min.array() <= r.max.array()).all()) return Error{"box needs min <= max"};
   if (r.kind == "slice" && !(r.min.head<2>().array() < r.max.head<2>().array()).all())
     return Error{"slice needs min.xy < max.xy"};
-  if (!context.map && r.map.empty())
-    return Error{context.open_client_files ? "embedded map_query needs \"map\": a .bt or .ot file (or use --server)"
-                                           : "this cairnd keeps no world map (started with --no-map)"};
-  return Status();
+  return NeedsAMap("map_query", r.map, context);
 }
 
 MapQueryReplyMsg HandleMapQuery(const MapQueryRequestMsg& r, const perception::WorldModel& map) {
@@ -129,6 +138,33 @@ MapQueryReplyMsg Handle(const MapQueryRequestMsg& request, const QueryContext& c
     return reply;
   }
   return HandleMapQueryFile(request);  // Normalize resolved request.map under the file policy
+}
+
+Status Normalize(MapRequestMsg* r, const QueryContext& context) { return NormalizeMapFile(&r->map, context); }
+
+Status Validate(const MapRequestMsg& r, const QueryContext& context) { return NeedsAMap("map", r.map, context); }
+
+MapReplyMsg HandleMap(const MapRequestMsg& r, const perception::WorldModel& map) {
+  MapReplyMsg out;
+  out.id = r.id;
+  out.tree_id = "OcTree";
+  out.resolution = map.resolution();
+  out.binary = true;
+  out.data.bytes = map.BinaryBytes();
+  out.status = QueryStatus::kOk;
+  out.message = "binary OctoMap stream (maximum likelihood), " + std::to_string(out.data.bytes.size()) + " bytes";
+  return out;
+}
+
+MapReplyMsg Handle(const MapRequestMsg& request, const QueryContext& context) {
+  if (context.map) {
+    MapReplyMsg reply = context.map->Read([&](const perception::WorldModel& m) { return HandleMap(request, m); });
+    reply.seq = context.map->last_seq();
+    return reply;
+  }
+  auto map = perception::WorldModel::Read(request.map);  // resolved by Normalize
+  if (!map) return StatusReply<MapSnapshotQuery>(request.id, QueryStatus::kInvalidRequest, map.message());
+  return HandleMap(request, *map);
 }
 
 }  // namespace cairn::services

@@ -82,7 +82,7 @@ Status Validate(const StewartWorkspaceRequestMsg& request, const QueryContext&) 
   if (!(std::isfinite(request.resolution) && request.resolution > 0))
     return Error{"resolution must be finite and > 0, got " + FullPrecision(request.resolution)};
   if (request.box) {
-    const auto& [lo, hi] = *request.box;
+    const auto& [lo, hi] = *request.box;  // min, max
     if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() <= 0)
       return Error{"box must be finite with min < max on every axis"};
   }
@@ -172,7 +172,7 @@ StewartWorkspaceReplyMsg HandleStewartWorkspace(const StewartWorkspaceRequestMsg
   const auto& p = request.platform.platform;
   Eigen::Vector3d lo, hi;
   geometry::DefaultWorkspaceBox(p, &lo, &hi);
-  if (request.box) std::tie(lo, hi) = *request.box;
+  if (request.box) lo = request.box->min, hi = request.box->max;
   if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() <= 0) {
     reply.message = "box must be finite with min < max on every axis";
     return reply;

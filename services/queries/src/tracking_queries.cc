@@ -44,9 +44,8 @@ Status Validate(const InterceptRequestMsg& r, const QueryContext&) {
   const InterceptArmMsg& arm = *r.arm;
   if (Status e = geometry::ValidateChain(arm.chain.chain); !e.ok()) return Error{"arm.chain: " + e.message()};
   CAIRN_RETURN_IF_ERROR(geometry::ValidateJointVector(arm.chain.chain, arm.q, "arm.q"));
-  for (const Eigen::Vector3d* v : {&arm.base_position, &arm.base_rpy, &arm.tool_position, &arm.tool_rpy,
-                                   &arm.grasp_position, &arm.grasp_rpy})
-    if (!v->allFinite()) return Error{"arm base, tool and grasp poses must be finite"};
+  for (const PoseRpyMsg* pose : {&arm.base, &arm.tool, &arm.grasp})
+    if (!pose->position.allFinite() || !pose->rpy.allFinite()) return Error{"arm base, tool and grasp poses must be finite"};
   if (!(arm.max_joint_speed > 0) || !std::isfinite(arm.max_joint_speed))
     return Error{"arm.max_joint_speed must be positive, got " + FullPrecision(arm.max_joint_speed)};
   return Status();
@@ -89,9 +88,9 @@ InterceptReplyMsg InterceptWithArm(const InterceptRequestMsg& r, const perceptio
   planning::ArmInterceptProblem p;
   p.chain = arm.chain.chain;
   p.q_now = arm.q;
-  p.X_WS = geometry::PoseFromRpy(arm.base_position, arm.base_rpy);
-  p.X_MT = geometry::PoseFromRpy(arm.tool_position, arm.tool_rpy);
-  p.X_OG = geometry::PoseFromRpy(arm.grasp_position, arm.grasp_rpy);
+  p.X_WS = geometry::PoseFromRpy(arm.base.position, arm.base.rpy);
+  p.X_MT = geometry::PoseFromRpy(arm.tool.position, arm.tool.rpy);
+  p.X_OG = geometry::PoseFromRpy(arm.grasp.position, arm.grasp.rpy);
   p.max_joint_speed = arm.max_joint_speed;
   p.horizon = r.horizon;
   auto object_at = [&](double t) {

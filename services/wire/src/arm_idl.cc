@@ -95,30 +95,6 @@ ArmChainMsg FromIdl(const proto::ArmChain& c) {
 proto::DenseMatrix ToIdl(const Eigen::MatrixXd& m) { return M(m); }
 Eigen::MatrixXd FromIdl(const proto::DenseMatrix& m) { return E(m); }
 
-proto::StateTransferReply ToIdl(const StateTransferReplyMsg& m) {
-  proto::StateTransferReply r;
-  ReplyHeaderToIdl(m, &r);
-  Eigen::MatrixXd U(m.inputs.size(), m.inputs.empty() ? 0 : m.inputs[0].size());
-  for (size_t i = 0; i < m.inputs.size(); ++i) U.row(i) = m.inputs[i].transpose();
-  r.inputs(M(U));
-  r.Ad(M(m.Ad));
-  r.Bd(M(m.Bd));
-  r.rank(m.rank);
-  r.x_final(V(m.x_final));
-  return r;
-}
-StateTransferReplyMsg FromIdl(const proto::StateTransferReply& r) {
-  StateTransferReplyMsg m;
-  ReplyHeaderFromIdl(r, &m);
-  const Eigen::MatrixXd U = E(r.inputs());
-  for (int i = 0; i < U.rows(); ++i) m.inputs.push_back(U.row(i).transpose());
-  m.Ad = E(r.Ad());
-  m.Bd = E(r.Bd());
-  m.rank = r.rank();
-  m.x_final = V(r.x_final());
-  return m;
-}
-
 proto::BoxIdl ToIdl(const planning::BoxObstacle& b) {
   proto::BoxIdl p;
   p.center(ToIdl(Eigen::Vector3d(b.X_0B.translation())));

@@ -301,19 +301,6 @@ Status ParseWorkspaceMapRequest(std::string_view text, WorkspaceMapRequestMsg* o
   });
 }
 
-std::string StateTransferReplyToJson(const StateTransferReplyMsg& r) {
-  json j = Header(r.id, r.status, r.message);
-  if (r.status != QueryStatus::kInvalidRequest) {
-    j["inputs"] = json::array();
-    for (const auto& u : r.inputs) j["inputs"].push_back(detail::ToJson(u));
-    j["Ad"] = detail::ToJson(r.Ad);
-    j["Bd"] = detail::ToJson(r.Bd);
-    j["rank"] = r.rank;
-    j["x_final"] = detail::ToJson(r.x_final);
-  }
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
-}
-
 std::string SingularityReplyToJson(const SingularityReplyMsg& r) {
   json j = Header(r.id, r.status, r.message);
   if (r.status != QueryStatus::kOk) return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);

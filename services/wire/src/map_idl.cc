@@ -8,6 +8,9 @@
 
 namespace cairn::services::detail {
 
+std::vector<uint8_t> ToIdl(const ByteString& b) { return std::vector<uint8_t>(b.bytes.begin(), b.bytes.end()); }
+ByteString FromIdl(const std::vector<uint8_t>& octets) { return {std::string(octets.begin(), octets.end())}; }
+
 SensorSample FromIdl(const proto::PointCloudSample& m) {
   SensorSample s;
   s.kind = SampleKind::kCloud;

@@ -52,33 +52,6 @@ StewartPlatformMsg FromIdl(const proto::StewartPlatformSpec& s) {
 }
 
 
-proto::StewartWorkspaceRequest ToIdl(const StewartWorkspaceRequestMsg& m) {
-  proto::StewartWorkspaceRequest r;
-  r.id(m.id);
-  r.platform(ToIdl(m.platform));
-  r.rpy(ToIdl(m.rpy));
-  r.resolution(m.resolution);
-  r.has_box(m.box.has_value());
-  if (m.box) {
-    r.box_min(ToIdl(m.box->first));
-    r.box_max(ToIdl(m.box->second));
-  }
-  r.has_orientation_at(m.orientation_at.has_value());
-  if (m.orientation_at) r.orientation_at(ToIdl(*m.orientation_at));
-  return r;
-}
-
-StewartWorkspaceRequestMsg FromIdl(const proto::StewartWorkspaceRequest& r) {
-  StewartWorkspaceRequestMsg m;
-  m.id = r.id();
-  m.platform = FromIdl(r.platform());
-  m.rpy = FromIdl(r.rpy());
-  m.resolution = r.resolution();
-  if (r.has_box()) m.box = std::make_pair(FromIdl(r.box_min()), FromIdl(r.box_max()));
-  if (r.has_orientation_at()) m.orientation_at = FromIdl(r.orientation_at());
-  return m;
-}
-
 proto::StewartWorkspaceReply ToIdl(const StewartWorkspaceReplyMsg& m) {
   proto::StewartWorkspaceReply r;
   ReplyHeaderToIdl(m, &r);

@@ -68,22 +68,6 @@ StewartPlatformMsg Platform(const json& j) {
 
 }  // namespace
 
-Status ParseStewartWorkspaceRequest(std::string_view text, StewartWorkspaceRequestMsg* out) {
-  *out = StewartWorkspaceRequestMsg{};
-  return detail::ParseRequestObject(text, &out->id, [&](const json& j) {
-    detail::CheckKeys(j, {"type", "id", "platform", "rpy", "resolution", "box", "orientation_at"});
-    out->platform = Platform(RequireField(j, "platform", ""));
-    if (j.contains("rpy")) out->rpy = Vec3(j["rpy"], "rpy");
-    if (j.contains("resolution")) out->resolution = RequireNumber(j["resolution"], "resolution");
-    if (j.contains("box")) {
-      detail::CheckKeys(j["box"], {"min", "max"}, "box");
-      out->box = std::make_pair(Vec3(RequireField(j["box"], "min", "box"), "box.min"),
-                                Vec3(RequireField(j["box"], "max", "box"), "box.max"));
-    }
-    if (j.contains("orientation_at")) out->orientation_at = Vec3(j["orientation_at"], "orientation_at");
-  });
-}
-
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& r) {
   json j;
   j["id"] = r.id;

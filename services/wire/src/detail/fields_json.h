@@ -91,7 +91,9 @@ void ReadJsonObject(const nlohmann::json& j, T& v, const std::string& where,
                     std::initializer_list<std::string_view> extra_keys = {}) {
   if (!j.is_object()) throw JsonError{(where.empty() ? "request" : where) + " must be an object"};
   JsonKeyCollector keys;
-  keys.keys.assign(extra_keys.begin(), extra_keys.end());
+  // One at a time: GCC 12 sees a null memmove in vector::assign here once the key list of a
+  // one-field message (`map`'s request) is inlined (-Wnonnull, a false positive).
+  for (std::string_view k : extra_keys) keys.keys.push_back(k);
   FieldsOf<T>::Visit(keys, v);
   CheckKeys(j, keys.keys, where);
   JsonObjectReader reader{j, where};

@@ -3,6 +3,7 @@
 // defined in its family's `<family>_json.cc`.
 #include "cairn/perception/arc_length_filter.h"
 #include "cairn/services/arm_messages.h"
+#include "cairn/services/map_messages.h"
 #include "cairn/services/path_messages.h"
 #include "cairn/services/stewart_messages.h"
 #include "detail/fields_json.h"
@@ -63,6 +64,14 @@ struct JsonCustom<geometry::PlatformTrajectory> {
   static constexpr bool kCustom = true;
   static void Read(const nlohmann::json& j, geometry::PlatformTrajectory& v, const std::string& what);
   static nlohmann::json Write(const geometry::PlatformTrajectory& v);
+};
+
+/// Bytes as one base64 string (RFC 4648, padded): the `map` reply's OctoMap stream.
+template <>
+struct JsonCustom<ByteString> {
+  static constexpr bool kCustom = true;
+  static void Read(const nlohmann::json& j, ByteString& v, const std::string& what);
+  static nlohmann::json Write(const ByteString& v);
 };
 
 }  // namespace cairn::services::detail

@@ -209,6 +209,17 @@ CAIRN_FIELDS(StateTransferRequestMsg) {
   CAIRN_FIELD(inverse, DefaultWhenZero());
 }
 CAIRN_JSON_HAND_WRITTEN(StateTransferRequestMsg);
+/// Written for every status but INVALID_REQUEST: a NO_SOLUTION reply still shows the discrete
+/// system and its rank. IDL: `inputs` is a DenseMatrix, one row per input.
+CAIRN_FIELDS(StateTransferReplyMsg) {
+  CAIRN_REPLY_HEADER_FIELDS();
+  const bool shown = self.status != QueryStatus::kInvalidRequest;
+  CAIRN_FIELD(inputs, Always() | WrittenIf(shown));
+  CAIRN_FIELD(Ad, Always() | WrittenIf(shown));
+  CAIRN_FIELD(Bd, Always() | WrittenIf(shown));
+  CAIRN_FIELD(rank, Always() | WrittenIf(shown));
+  CAIRN_FIELD(x_final, Always() | WrittenIf(shown));
+}
 
 CAIRN_FIELDS(planning::ObstaclePoint) {
   CAIRN_FIELD(link);
@@ -316,7 +327,7 @@ inline Status ParseSingularityRequest(std::string_view json, SingularityRequestM
 }
 Status ParseWorkspaceMapRequest(std::string_view json, WorkspaceMapRequestMsg* out);
 
-std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply);
+inline std::string StateTransferReplyToJson(const StateTransferReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 inline std::string NullSpaceStepReplyToJson(const NullSpaceStepReplyMsg& reply) { return ReplyFieldsToJson(reply); }
 std::string SingularityReplyToJson(const SingularityReplyMsg& reply);
 std::string WorkspaceMapReplyToJson(const WorkspaceMapReplyMsg& reply);

@@ -233,6 +233,13 @@ std::vector<std::string> JsonOnlyFieldsSet(const Msg& m) {
 #define CAIRN_FIELD_FLAT(member, ...)                                                              \
   archive(#member, self.member, [](auto& m) -> decltype(m) { return m; }, [](auto&) {},            \
           ::cairn::services::Flat() | ::cairn::services::FieldRule{__VA_ARGS__})
+/// An optional struct that is an object of its own in JSON and whose fields sit in the parent IDL
+/// struct, present there when the boolean member `flag` is true (predict_intercept's arm).
+#define CAIRN_FIELD_IDL_FLAT_IF(key, member, flag, ...)                                            \
+  archive(#key, self.member, [](auto& m) -> decltype(m) { return m; },                             \
+          [](auto& m) -> decltype(m.flag()) { return m.flag(); },                                  \
+          ::cairn::services::IdlFlat() | ::cairn::services::IdlMember(#flag) |                     \
+              ::cairn::services::FieldRule{__VA_ARGS__})
 /// A struct that is an object of its own in JSON but whose fields sit in the parent IDL struct.
 #define CAIRN_FIELD_IDL_FLAT(key, member, ...)                                                     \
   archive(#key, self.member, [](auto& m) -> decltype(m) { return m; }, [](auto&) {},               \

@@ -120,4 +120,40 @@ CAIRN_FIELDS(MapQueryReplyMsg) {
 
 CAIRN_NAMED_JSON_CODECS(MapQuery)
 
+/// Bytes carried as they are: an IDL `sequence<octet>`, a base64 string (RFC 4648, padded) in
+/// JSON.
+struct ByteString {
+  std::string bytes;
+};
+
+/// `map`: the whole map as one binary OctoMap stream, as octomap_server's `octomap_binary`
+/// service answers (octomap_msgs/Octomap: id "OcTree", resolution, binary, data), with the
+/// sequence number of the last sensor sample in it. Embedded, `"map": "file.bt|.ot"` names the
+/// map; through cairnd the live map answers.
+struct MapRequestMsg {
+  std::string id;
+  std::string map;  // embedded only
+};
+struct MapReplyMsg : ReplyHeader {
+  std::string tree_id;  // "OcTree" (OctoMap's class id of the stream)
+  double resolution = 0;
+  bool binary = true;   // maximum-likelihood binary stream (OcTree::writeBinary), as `.bt` holds
+  ByteString data;      // the stream itself: `data` written to a file is a .bt file
+  uint64_t seq = 0;     // the last sensor sample applied (cairnd); 0 embedded
+};
+
+CAIRN_FIELDS(MapRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD_JSON_ONLY(map);
+}
+CAIRN_FIELDS(MapReplyMsg) {
+  CAIRN_REPLY_HEADER_FIELDS();
+  CAIRN_FIELD(tree_id);
+  CAIRN_FIELD(resolution);
+  CAIRN_FIELD(binary);
+  CAIRN_FIELD(data);
+  CAIRN_FIELD(seq);
+}
+CAIRN_NAMED_JSON_CODECS(Map)
+
 }  // namespace cairn::services

@@ -39,7 +39,8 @@ namespace cairn::services {
   X(WorkspaceMapQuery, "workspace_map", WorkspaceMap)          \
   X(MapQueryQuery, "map_query", MapQuery)                      \
   X(ArmFkQuery, "arm_fk", ArmFk)                              \
-  X(ArmPlanQuery, "arm_plan", ArmPlan)
+  X(ArmPlanQuery, "arm_plan", ArmPlan)                        \
+  X(MapSnapshotQuery, "map", Map)
 
 #define CAIRN_DECLARE_QUERY_TRAIT(Trait, name, Stem)                                          \
   struct Trait {                                                                              \

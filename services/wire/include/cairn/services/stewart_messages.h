@@ -65,7 +65,10 @@ struct StewartWorkspaceRequestMsg {
   StewartPlatformMsg platform;
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   double resolution = 0.05;
-  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> box;  // default: DefaultWorkspaceBox
+  struct Box {
+    Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+  };
+  std::optional<Box> box;  // default: DefaultWorkspaceBox
   std::optional<Eigen::Vector3d> orientation_at;  // also report the orientation range here
 };
 
@@ -160,7 +163,23 @@ CAIRN_NAMED_JSON_CODECS(StewartCalibrate)
 
 // The workspace query's JSON nests what its IDL flattens (box, cells, orientation_range): its
 // codecs stay hand-written.
-Status ParseStewartWorkspaceRequest(std::string_view json, StewartWorkspaceRequestMsg* out);
+/// JSON {"min": [x, y, z], "max": [x, y, z]}; IDL: the request's box_min and box_max, present
+/// when has_box.
+CAIRN_FIELDS(StewartWorkspaceRequestMsg::Box) {
+  CAIRN_FIELD_IDL(min, min, box_min, Required());
+  CAIRN_FIELD_IDL(max, max, box_max, Required());
+}
+CAIRN_FIELDS(StewartWorkspaceRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(platform, Required());
+  CAIRN_FIELD(rpy);
+  CAIRN_FIELD(resolution);
+  CAIRN_FIELD_IDL_FLAT_IF(box, box, has_box);
+  CAIRN_FIELD(orientation_at);
+}
+inline Status ParseStewartWorkspaceRequest(std::string_view json, StewartWorkspaceRequestMsg* out) {
+  return ParseRequestFields(json, out);
+}
 std::string StewartWorkspaceReplyToJson(const StewartWorkspaceReplyMsg& reply);
 /// Error reply for a document that could not be parsed.
 std::string QueryErrorToJson(const std::string& id, const std::string& message);

@@ -35,12 +35,14 @@ struct PredictReplyMsg : ReplyHeader {
 
 /// The arm of Allen et al.'s Figure 11: Base (W -> shoulder), Tool (flange -> gripper) and Grasp
 /// (object -> grasp frame) as position + rpy (R = Rz(yaw) Ry(pitch) Rx(roll)).
+struct PoseRpyMsg {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), rpy = Eigen::Vector3d::Zero();
+};
 struct InterceptArmMsg {
   ArmChainMsg chain;
   Eigen::VectorXd q;
-  Eigen::Vector3d base_position = Eigen::Vector3d::Zero(), base_rpy = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tool_position = Eigen::Vector3d::Zero(), tool_rpy = Eigen::Vector3d::Zero();
-  Eigen::Vector3d grasp_position = Eigen::Vector3d::Zero(), grasp_rpy = Eigen::Vector3d(M_PI, 0, 0);
+  PoseRpyMsg base, tool;
+  PoseRpyMsg grasp{Eigen::Vector3d::Zero(), Eigen::Vector3d(M_PI, 0, 0)};
   double max_joint_speed = 1.0;
 };
 
@@ -112,11 +114,33 @@ CAIRN_FIELDS(InterceptReplyMsg) {
   CAIRN_FIELD(joint_time, WrittenIf(self.arm));
 }
 
-/// The arm form nests poses ({"base": {"position", "rpy"}}); its reader stays hand-written.
-Status ParseInterceptRequest(std::string_view json, InterceptRequestMsg* out);
+/// JSON {"position": [x, y, z], "rpy": [r, p, y]}, each optional; IDL Pose6.
+CAIRN_FIELDS(PoseRpyMsg) {
+  CAIRN_FIELD(position);
+  CAIRN_FIELD(rpy);
+}
+/// JSON: the request's "arm" object; IDL: the request's own arm_chain, arm_q, base, tool, grasp
+/// and max_joint_speed members, present when has_arm.
+CAIRN_FIELDS(InterceptArmMsg) {
+  CAIRN_FIELD_IDL(chain, chain, arm_chain, Required());
+  CAIRN_FIELD_IDL(q, q, arm_q, Required() | MaxSize(64));
+  CAIRN_FIELD(base);
+  CAIRN_FIELD(tool);
+  CAIRN_FIELD(grasp);
+  CAIRN_FIELD(max_joint_speed);
+}
+/// `robot` and `max_speed` are needed without an arm (Validate: a cross-field rule).
+CAIRN_FIELDS(InterceptRequestMsg) {
+  CAIRN_FIELD(id);
+  CAIRN_FIELD(samples, Required());
+  CAIRN_FIELD(robot);
+  CAIRN_FIELD(max_speed);
+  CAIRN_FIELD(horizon, DefaultWhenNonPositive());
+  CAIRN_FIELD_IDL_FLAT_IF(arm, arm, has_arm);
+}
 
 CAIRN_NAMED_JSON_CODECS(ArcLength)
 CAIRN_NAMED_JSON_CODECS(Predict)
-inline std::string InterceptReplyToJson(const InterceptReplyMsg& reply) { return ReplyFieldsToJson(reply); }
+CAIRN_NAMED_JSON_CODECS(Intercept)
 
 }  // namespace cairn::services

@@ -4,6 +4,7 @@
 // when it has one, otherwise an empty IDL value (matrix, sequence, string) means "absent".
 // A type with a hand-written conversion (ToIdl/FromIdl overloads in idl_conversions.h) keeps it.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
@@ -137,6 +138,14 @@ void PutIdl(const T& v, U& out) {
   } else if constexpr (std::is_same_v<U, proto::Point2>) {
     out.x(v.x());
     out.y(v.y());
+  } else if constexpr (std::is_same_v<U, proto::DenseMatrix> && IsStdVector<T>::value) {
+    // A sequence of vectors (state_transfer's inputs) as the rows of one matrix; every vector a
+    // handler writes has the same length, and a shorter one would read back NaN-padded.
+    Eigen::Index cols = 0;
+    for (const auto& row : v) cols = std::max(cols, row.size());
+    Eigen::MatrixXd m = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(v.size()), cols, std::nan(""));
+    for (size_t i = 0; i < v.size(); ++i) m.row(static_cast<Eigen::Index>(i)).head(v[i].size()) = v[i].transpose();
+    out = ToIdl(m);
   } else if constexpr (std::is_same_v<U, proto::DenseMatrix>) {
     out = ToIdl(Eigen::MatrixXd(v));
   } else if constexpr (IsStdVector<U>::value && std::is_base_of_v<Eigen::EigenBase<T>, T>) {
@@ -171,6 +180,10 @@ void TakeIdl(const U& in, T& v) {
     v = FromIdl(in);
   } else if constexpr (std::is_same_v<U, proto::Point2>) {
     v = T(in.x(), in.y());
+  } else if constexpr (std::is_same_v<U, proto::DenseMatrix> && IsStdVector<T>::value) {
+    const Eigen::MatrixXd m = FromIdl(in);
+    v.clear();
+    for (Eigen::Index i = 0; i < m.rows(); ++i) v.push_back(m.row(i).transpose());
   } else if constexpr (std::is_same_v<U, proto::DenseMatrix>) {
     const Eigen::MatrixXd m = FromIdl(in);  // empty when data does not match rows x cols
     if constexpr (T::RowsAtCompileTime > 0 || T::ColsAtCompileTime > 0) {

@@ -55,6 +55,8 @@ SensorSample FromIdl(const proto::RangeSample& idl);
 SensorSample FromIdl(const proto::SkinSample& idl);
 /// Runs the Walsh matcher: an error for malformed images or cameras.
 Result<SensorSample> FromIdl(const proto::StereoSample& idl);
+std::vector<uint8_t> ToIdl(const ByteString& bytes);
+ByteString FromIdl(const std::vector<uint8_t>& octets);
 proto::PointCloudSample ToIdl(const CloudSample& c, const std::string& sample_id, double stamp);
 proto::RangeSample ToIdl(const SonarSample& r, const std::string& sample_id, double stamp);
 proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, double stamp);
@@ -65,10 +67,7 @@ proto::SkinSample ToIdl(const SkinRaySample& k, const std::string& sample_id, do
   proto::Stem ToIdl(const Stem##Msg& msg);        \
   Stem##Msg FromIdl(const proto::Stem& idl);
 CAIRN_HAND_WRITTEN_IDL(MovingObstacle)
-CAIRN_HAND_WRITTEN_IDL(StewartWorkspaceRequest)
 CAIRN_HAND_WRITTEN_IDL(StewartWorkspaceReply)
-CAIRN_HAND_WRITTEN_IDL(InterceptRequest)
-CAIRN_HAND_WRITTEN_IDL(StateTransferReply)
 CAIRN_HAND_WRITTEN_IDL(SingularityReply)
 CAIRN_HAND_WRITTEN_IDL(WorkspaceMapRequest)
 CAIRN_HAND_WRITTEN_IDL(WorkspaceMapReply)
