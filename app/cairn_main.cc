@@ -249,6 +249,10 @@ int Main(int argc, char** argv) {
                  "seconds before a sample still unacknowledged is published again with the same id (cairnd "
                  "acknowledges a repeat without applying it twice), until --ack-timeout")
       ->check(CLI::Range(0.01, 3600.0))->capture_default_str();
+  pl->add_option("--readers", play.readers,
+                 "readers of each sensor topic to wait for before the first sample (cairnd's; 2 with a `cairn "
+                 "record` beside it, which otherwise misses what goes out before it matches)")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   pl->add_option("--world-id", play.world_id, "world key of the crater sets in a log")->capture_default_str();
   pl->add_option("--regions", play.regions,
                  "region table of a sharded world (docs/scale.md): each sample goes to the shards whose tiles it "

@@ -413,7 +413,8 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   const auto shard_name = [&](size_t i) {
     return sharded ? " (shard " + sharded->table().regions()[i].name + ")" : std::string();
   };
-  // Volatile topics: cairnd's readers must be there before the first sample goes out.
+  // Volatile topics: cairnd's readers must be there before the first sample goes out (and a
+  // recorder's, with --readers 2: a sample written before a reader matched never reaches it).
   const auto wait = std::chrono::milliseconds(static_cast<int64_t>(a.ack_timeout * 1000));
   std::set<std::string> kinds;
   for (const auto& s : *samples) {
@@ -423,9 +424,10 @@ int RunPlay(const PlayArgs& a, const services::DdsConfig& dds) {
   }
   for (size_t i = 0; i < clients.size(); ++i)
     for (const auto& kind : kinds)
-      if (!clients[i]->WaitForSensorReaders(kind, 1, wait).ok())
-        return Fail("no cairnd is reading cairn/sensors/" + kind + shard_name(i) + " (waited " +
-                    std::to_string(a.ack_timeout) + " s)");
+      if (Status st = clients[i]->WaitForSensorReaders(kind, a.readers, wait); !st.ok())
+        return Fail(a.readers == 1 ? "no cairnd is reading cairn/sensors/" + kind + shard_name(i) + " (waited " +
+                                         std::to_string(a.ack_timeout) + " s)"
+                                   : st.message() + shard_name(i) + " (--readers " + std::to_string(a.readers) + ")");
   std::signal(SIGINT, StopPlay);
   std::signal(SIGTERM, StopPlay);
   const bool kinds_with_craters = std::any_of(samples->begin(), samples->end(), [](const services::SensorSample& s) {

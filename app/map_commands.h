@@ -74,6 +74,7 @@ struct PlayArgs {
   double resend_after = 5;       // seconds before an unacknowledged sample is published again (same id)
   std::string world_id = "runway";  // key of crater sets (log records of craters)
   std::string regions;           // region table of a sharded world: each sample to the shards it touches
+  int readers = 1;               // readers of each sensor topic to wait for (cairnd; 2 with a recorder)
 };
 int RunPlay(const PlayArgs& args, const services::DdsConfig& dds);
 

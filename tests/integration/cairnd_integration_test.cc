@@ -811,7 +811,10 @@ TEST_F(CairndTest, RecordingBesideAFullRatePlayKeepsEverySample) {
   auto probe = Client();
   for (const char* kind : {"pointcloud", "ultrasonic", "skin"})
     ASSERT_TRUE(cairn::testing::IsOk(probe->WaitForSensorReaders(kind, 2, 60s))) << kind;
-  auto [code, played] = RunCli("play " + std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog --rate 0" + domain,
+  // The play waits for both readers (cairnd and the recorder): it used to wait for cairnd only,
+  // and once (2026-12-25, -j3) the recorder matched the play's writers after the last sample.
+  auto [code, played] = RunCli("play " + std::string(CAIRN_SOURCE_DIR) + "/data/world/sensors.cairnlog --rate 0 --readers 2" +
+                                   domain,
                                true);
   ASSERT_EQ(code, 0) << played;
   std::string out;
