@@ -10,68 +10,37 @@
 
 namespace cairn::services::detail {
 
+// A JsonCustom specialisation: Read and Write defined in the family's `<family>_json.cc`.
+#define CAIRN_JSON_CUSTOM(...)                                                               \
+  template <>                                                                                \
+  struct JsonCustom<__VA_ARGS__> {                                                           \
+    static constexpr bool kCustom = true;                                                    \
+    static void Read(const nlohmann::json& j, __VA_ARGS__& v, const std::string& what);      \
+    static nlohmann::json Write(const __VA_ARGS__& v);                                       \
+  }
+
 /// A track sample as `[t, x, y, z]` (moving-object queries).
-template <>
-struct JsonCustom<perception::TrackSample> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, perception::TrackSample& v, const std::string& what);
-  static nlohmann::json Write(const perception::TrackSample& v);
-};
+CAIRN_JSON_CUSTOM(perception::TrackSample);
 
 /// A point `[x, y]`.
-template <>
-struct JsonCustom<geometry::Vec2> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, geometry::Vec2& v, const std::string& what);
-  static nlohmann::json Write(const geometry::Vec2& v);
-};
+CAIRN_JSON_CUSTOM(geometry::Vec2);
 
 /// Craters: `[[[x, y], ...], ...]`; errors name "crater i vertex k".
-template <>
-struct JsonCustom<std::vector<geometry::Ring>> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, std::vector<geometry::Ring>& v, const std::string& what);
-  static nlohmann::json Write(const std::vector<geometry::Ring>& v);
-};
+CAIRN_JSON_CUSTOM(std::vector<geometry::Ring>);
 
 /// `[{"id", "position": [x, y, z], "velocity", "curvature", "radius"}, ...]` (at most 1000).
-template <>
-struct JsonCustom<std::vector<MovingObstacleMsg>> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, std::vector<MovingObstacleMsg>& v, const std::string& what);
-  static nlohmann::json Write(const std::vector<MovingObstacleMsg>& v);
-};
+CAIRN_JSON_CUSTOM(std::vector<MovingObstacleMsg>);
 
 /// An arm chain: a preset name or {"dh": [...], "limits", "capsules"} (names allowed in DH entries).
-template <>
-struct JsonCustom<ArmChainMsg> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, ArmChainMsg& v, const std::string& what);
-  static nlohmann::json Write(const ArmChainMsg& v);
-};
+CAIRN_JSON_CUSTOM(ArmChainMsg);
 
 /// A platform preset name ("space_emulator") or a layout {"base", "plate", "leg_min", ...}.
-template <>
-struct JsonCustom<StewartPlatformMsg> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, StewartPlatformMsg& v, const std::string& what);
-  static nlohmann::json Write(const StewartPlatformMsg& v);
-};
+CAIRN_JSON_CUSTOM(StewartPlatformMsg);
 
 /// {"poses": [...]} or {"from", "to", "duration", "accel_time" (default duration / 4)}, "period".
-template <>
-struct JsonCustom<geometry::PlatformTrajectory> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, geometry::PlatformTrajectory& v, const std::string& what);
-  static nlohmann::json Write(const geometry::PlatformTrajectory& v);
-};
+CAIRN_JSON_CUSTOM(geometry::PlatformTrajectory);
 
 /// Bytes as one base64 string (RFC 4648, padded): the `map` reply's OctoMap stream.
-template <>
-struct JsonCustom<ByteString> {
-  static constexpr bool kCustom = true;
-  static void Read(const nlohmann::json& j, ByteString& v, const std::string& what);
-  static nlohmann::json Write(const ByteString& v);
-};
+CAIRN_JSON_CUSTOM(ByteString);
 
 }  // namespace cairn::services::detail
