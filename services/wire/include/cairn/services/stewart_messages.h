@@ -60,15 +60,18 @@ struct StewartCalibrateReplyMsg : ReplyHeader {
   int forward_solves = 0;
 };
 
+/// An axis-aligned box of plate positions (namespace scope, not nested: clang does not let
+/// std::optional default-construct a nested struct with member initialisers of its own).
+struct StewartBoxMsg {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
+};
+
 struct StewartWorkspaceRequestMsg {
   std::string id;
   StewartPlatformMsg platform;
   Eigen::Vector3d rpy = Eigen::Vector3d::Zero();
   double resolution = 0.05;
-  struct Box {
-    Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
-  };
-  std::optional<Box> box;  // default: DefaultWorkspaceBox
+  std::optional<StewartBoxMsg> box;  // default: DefaultWorkspaceBox
   std::optional<Eigen::Vector3d> orientation_at;  // also report the orientation range here
 };
 
@@ -165,7 +168,7 @@ CAIRN_NAMED_JSON_CODECS(StewartCalibrate)
 // codecs stay hand-written.
 /// JSON {"min": [x, y, z], "max": [x, y, z]}; IDL: the request's box_min and box_max, present
 /// when has_box.
-CAIRN_FIELDS(StewartWorkspaceRequestMsg::Box) {
+CAIRN_FIELDS(StewartBoxMsg) {
   CAIRN_FIELD_IDL(min, min, box_min, Required());
   CAIRN_FIELD_IDL(max, max, box_max, Required());
 }
