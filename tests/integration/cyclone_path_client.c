@@ -29,6 +29,61 @@ static dds_qos_t* reliable(int depth) {
   return q;
 }
 
+/* One participant with the path endpoints: 0, or 4 if DDS would not make them. */
+typedef struct {
+  dds_entity_t pp, writer, reader;
+} Client;
+
+static int join(dds_domainid_t domain, const char* name, Client* c) {
+  c->pp = dds_create_participant(domain, NULL, NULL);
+  if (c->pp < 0) {
+    fprintf(stderr, "cyclone_path_client: cannot create the participant: %s\n", dds_strretcode(c->pp));
+    return 4;
+  }
+  const dds_entity_t req_topic = dds_create_topic(c->pp, &cairn_proto_PathRequest_desc, "cairn/path/request", NULL, NULL);
+  char reply_topic[256] = "cairn/path/reply";
+  if (name) {
+    dds_guid_t guid;
+    if (dds_get_guid(c->pp, &guid) != DDS_RETCODE_OK) {
+      fprintf(stderr, "cyclone_path_client: cannot read the participant's GUID\n");
+      dds_delete(c->pp);
+      return 4;
+    }
+    int n = snprintf(reply_topic, sizeof reply_topic, "cairn/path/reply/%s/", name);
+    for (int i = 0; i < 12 && n > 0 && n < (int)sizeof reply_topic - 2; ++i, n += 2)
+      snprintf(reply_topic + n, sizeof reply_topic - (size_t)n, "%02x", guid.v[i]);
+  }
+  const dds_entity_t rep_topic = dds_create_topic(c->pp, &cairn_proto_PathReply_desc, reply_topic, NULL, NULL);
+  dds_qos_t* wq = reliable(64);
+  dds_qos_t* rq = reliable(256);
+  c->writer = req_topic < 0 ? req_topic : dds_create_writer(c->pp, req_topic, wq, NULL);
+  c->reader = rep_topic < 0 ? rep_topic : dds_create_reader(c->pp, rep_topic, rq, NULL);
+  dds_delete_qos(wq);
+  dds_delete_qos(rq);
+  if (c->writer < 0 || c->reader < 0) {
+    fprintf(stderr, "cyclone_path_client: cannot create the path endpoints: %s\n",
+            dds_strretcode(c->writer < 0 ? c->writer : c->reader));
+    dds_delete(c->pp);
+    return 4;
+  }
+  return 0;
+}
+
+/* cairnd's request reader matched (and, on the shared reply topic, its reply writer; cairnd makes
+ * the writer of a client's own reply topic at its first request). */
+static int matched(const Client* c, int own_topic) {
+  dds_publication_matched_status_t pub;
+  dds_subscription_matched_status_t sub;
+  return dds_get_publication_matched_status(c->writer, &pub) == DDS_RETCODE_OK && pub.current_count > 0 &&
+         (own_topic || (dds_get_subscription_matched_status(c->reader, &sub) == DDS_RETCODE_OK && sub.current_count > 0));
+}
+
+/* Under DDS Security a participant that has not matched cairnd after this long joins again, as a
+ * new participant: Cyclone DDS 0.10 ends its handshake 100 ms after sending its final message
+ * whether or not that message arrived, and then ignores Fast DDS's resent replies ("handshake not
+ * found"), so a final message lost once leaves cairnd waiting for it for good (docs/security.md). */
+#define REJOIN_AFTER_S 6
+
 int main(int argc, char** argv) {
   if (argc != 9 && argc != 10) {
     fprintf(stderr, "usage: cyclone_path_client DOMAIN ID SX SY GX GY RADIUS TIMEOUT_S [NAME]\n");
@@ -37,37 +92,9 @@ int main(int argc, char** argv) {
   const dds_domainid_t domain = (dds_domainid_t)atoi(argv[1]);
   const char* id = argv[2];
   const int timeout_s = atoi(argv[8]);
-  const dds_entity_t pp = dds_create_participant(domain, NULL, NULL);
-  if (pp < 0) {
-    fprintf(stderr, "cyclone_path_client: cannot create the participant: %s\n", dds_strretcode(pp));
-    return 4;
-  }
-  const dds_entity_t req_topic = dds_create_topic(pp, &cairn_proto_PathRequest_desc, "cairn/path/request", NULL, NULL);
-  char reply_topic[256] = "cairn/path/reply";
   const int own_topic = argc == 10;
-  if (own_topic) {
-    dds_guid_t guid;
-    if (dds_get_guid(pp, &guid) != DDS_RETCODE_OK) {
-      fprintf(stderr, "cyclone_path_client: cannot read the participant's GUID\n");
-      return 4;
-    }
-    int n = snprintf(reply_topic, sizeof reply_topic, "cairn/path/reply/%s/", argv[9]);
-    for (int i = 0; i < 12 && n > 0 && n < (int)sizeof reply_topic - 2; ++i, n += 2)
-      snprintf(reply_topic + n, sizeof reply_topic - (size_t)n, "%02x", guid.v[i]);
-  }
-  const dds_entity_t rep_topic = dds_create_topic(pp, &cairn_proto_PathReply_desc, reply_topic, NULL, NULL);
-  dds_qos_t* wq = reliable(64);
-  dds_qos_t* rq = reliable(256);
-  const dds_entity_t writer = req_topic < 0 ? req_topic : dds_create_writer(pp, req_topic, wq, NULL);
-  const dds_entity_t reader = rep_topic < 0 ? rep_topic : dds_create_reader(pp, rep_topic, rq, NULL);
-  dds_delete_qos(wq);
-  dds_delete_qos(rq);
-  if (writer < 0 || reader < 0) {
-    fprintf(stderr, "cyclone_path_client: cannot create the path endpoints: %s\n",
-            dds_strretcode(writer < 0 ? writer : reader));
-    dds_delete(pp);
-    return 4;
-  }
+  Client client;
+  if (join(domain, own_topic ? argv[9] : NULL, &client) != 0) return 4;
 
   cairn_proto_PathRequest request;
   memset(&request, 0, sizeof request);
@@ -79,23 +106,27 @@ int main(int argc, char** argv) {
   request.state_space = "";
 
   const dds_time_t deadline = dds_time() + DDS_SECS(timeout_s);
-  int matched = 0;
-  while (!matched && dds_time() < deadline) {
-    dds_publication_matched_status_t pub;
-    dds_subscription_matched_status_t sub;
-    /* cairnd makes the writer of a client's own reply topic at its first request: only the shared
-     * topic's is there before. */
-    matched = dds_get_publication_matched_status(writer, &pub) == DDS_RETCODE_OK && pub.current_count > 0 &&
-              (own_topic ||
-               (dds_get_subscription_matched_status(reader, &sub) == DDS_RETCODE_OK && sub.current_count > 0));
-    if (!matched) dds_sleepfor(DDS_MSECS(50));
+  dds_time_t rejoin_at = dds_time() + DDS_SECS(REJOIN_AFTER_S);
+  int joins = 1;
+  while (!matched(&client, own_topic) && dds_time() < deadline) {
+    if (dds_time() >= rejoin_at && deadline - dds_time() > DDS_SECS(REJOIN_AFTER_S)) {
+      fprintf(stderr, "cyclone_path_client: no cairnd matched within %d s; joining again as a new participant\n",
+              REJOIN_AFTER_S);
+      dds_delete(client.pp);
+      if (join(domain, own_topic ? argv[9] : NULL, &client) != 0) return 4;
+      ++joins;
+      rejoin_at = dds_time() + DDS_SECS(REJOIN_AFTER_S);
+    }
+    dds_sleepfor(DDS_MSECS(50));
   }
-  if (!matched) {
-    fprintf(stderr, "cyclone_path_client: no cairnd matched cairn/path/request%s within %d s\n",
-            own_topic ? "" : " and /reply", timeout_s);
-    dds_delete(pp);
+  if (!matched(&client, own_topic)) {
+    fprintf(stderr, "cyclone_path_client: no cairnd matched cairn/path/request%s within %d s (%d participant%s)\n",
+            own_topic ? "" : " and /reply", timeout_s, joins, joins == 1 ? "" : "s");
+    dds_delete(client.pp);
     return 2;
   }
+  if (joins > 1) fprintf(stderr, "cyclone_path_client: matched on participant %d\n", joins);
+  const dds_entity_t writer = client.writer, reader = client.reader, pp = client.pp;
 
   int code = 2;
   dds_time_t next_write = 0;

@@ -294,7 +294,8 @@ PY
       fi
       # Cyclone's whole trace (discovery, the handshake's state machine) beside the test's logs, so
       # that a failing run can be read afterwards (CAIRN_KEEP_FAILED keeps it).
-      local trace="<Tracing><Verbosity>finest</Verbosity><OutputFile>$WORK/cyclone-$(date +%s.%N).trace</OutputFile></Tracing>"
+      # (appended: a client that joins again as a new participant reopens the file)
+      local trace="<Tracing><Verbosity>finest</Verbosity><OutputFile>$WORK/cyclone-$(date +%s.%N).trace</OutputFile><AppendToFile>true</AppendToFile></Tracing>"
       echo "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"$1\"/></Interfaces>
 <AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>
 <Peers><Peer address=\"$2\"/></Peers></Discovery>$sec$trace</Domain></CycloneDDS>"
