@@ -14,8 +14,25 @@ hosts_up ds server operator
 DS="$(addr ds):11811"
 dep() { echo --profile deployment --interface "$(addr "$1")" --discovery-server "$DS"; }
 
+# The server announces a 2 s lease (every 0.5 s): after it dies, cairnd and the clients drop it
+# within 2 s, so the server that comes back is a new participant to them. With Fast DDS's default
+# 20 s lease a server restarted sooner kept its old GUID prefix to peers that still held its old
+# state: they ignored its acknowledgements until their counts passed the old ones, and never sent
+# again what the old server had acknowledged (a capture of a failing run, 2026-12-25: cairnd
+# resent seq 23 of its 23 endpoint announcements and never 1-22; docs/security.md, "Discovery
+# server").
+cat > "$WORK/ds.xml" <<'XML'
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <participant profile_name="discovery_server" is_default_profile="true"><rtps><builtin><discovery_config>
+    <discoveryProtocol>SERVER</discoveryProtocol>
+    <leaseDuration><sec>2</sec></leaseDuration>
+    <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+  </discovery_config></builtin></rtps></participant>
+</profiles></dds>
+XML
 start_ds() {
-  ip netns exec "${HOSTS_PREFIX}-ds" fast-discovery-server -i 0 -l "$(addr ds)" -p 11811 > "$WORK/ds.log" 2>&1 &
+  ip netns exec "${HOSTS_PREFIX}-ds" fast-discovery-server -i 0 -l "$(addr ds)" -p 11811 -x "$WORK/ds.xml" > "$WORK/ds.log" 2>&1 &
   DS_PID=$!
   PIDS+=($DS_PID)
   sleep 1
@@ -82,9 +99,9 @@ long_lived ds-down
 # long-lived client is still answered. (Not tested, because Fast DDS 2.9 does not do it: a cairnd
 # restart *after* a discovery-server restart. The restarted server has lost the endpoints of the
 # participants that outlived it, and they do not send them again; docs/security.md.)
-# Open defect (issue "No unexplained failure"): on 2026-12-24 new clients sometimes never matched
-# again after this restart: no match within 30 s in 3 of 6 whole-suite runs, and within 150 s in
-# one run with a longer bound (so a longer bound is no fix). Alone it matched in 6.9-11.9 s.
+# With Fast DDS's default 20 s lease, new clients sometimes never matched again after this
+# restart (3 of 6 whole-suite runs on 2026-12-24, 2 of 4 on 2026-12-25); the cause and the short
+# lease that removes it are at ds.xml above.
 t0=$(date +%s.%N)
 start_ds
 until ask 3000; do
