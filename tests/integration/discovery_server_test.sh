@@ -100,7 +100,7 @@ long_lived ds-down
 # restart *after* a discovery-server restart. The restarted server has lost the endpoints of the
 # participants that outlived it, and they do not send them again; docs/security.md.)
 # With Fast DDS's default 20 s lease, new clients sometimes never matched again after this
-# restart (3 of 6 whole-suite runs on 2026-12-24, 2 of 4 on 2026-12-25); the cause and the short
+# restart (3 of 6 whole-suite runs on 2026-12-24, 2 of 5 on 2026-12-25); the cause and the short
 # lease that removes it are at ds.xml above.
 t0=$(date +%s.%N)
 start_ds
