@@ -8,6 +8,7 @@
 #   fail MSG  prints MSG and the tail of every $WORK/*.log, exits 1; with CAIRN_KEEP_FAILED set
 #             (scripts/soak sets it), the whole of $WORK is copied there first, traces and all
 #   json FILE EXPR   evaluates a Python expression over the JSON in FILE (as d)
+#   bridge_capture FILE   every frame on the hosts' bridge into FILE (length-prefixed)
 #   DOMAIN    a free DDS domain for this run, and DOMAIN + 1 (namespace hosts cannot collide anyway)
 # On exit the namespace hosts are removed too, if netns_hosts.sh was sourced and hosts_up ran.
 CAIRN=${1:?usage: $0 CAIRN CAIRND SOURCE_DIR [CASE]}
@@ -42,3 +43,18 @@ fail() {
   exit 1
 }
 json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
+# Every frame on the namespace hosts' bridge into FILE, each after its length (4 bytes, little
+# endian), until the test ends; returns once the capture runs. Call after hosts_up.
+bridge_capture() {  # FILE
+  ip netns exec "${HOSTS_PREFIX}-br" python3 -c "
+import socket, sys
+s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
+with open(sys.argv[1], 'wb') as f:
+    while True:
+        frame = s.recv(65535)
+        f.write(len(frame).to_bytes(4, 'little') + frame); f.flush()" "$1" &
+  PIDS+=($!)
+  local _
+  for _ in $(seq 100); do [ -e "$1" ] && return 0; sleep 0.1; done
+  fail "the capture on the bridge did not start"
+}

@@ -68,15 +68,8 @@ shopt -s extglob
 
 # Every frame on the bridge, into the test's folder (kept with it when the test fails,
 # CAIRN_KEEP_FAILED): RTPS between cairnd, the clients and the server, to read why a match did or
-# did not come after the server's restart (a length-prefixed raw capture, as security_test.sh's).
-ip netns exec "${HOSTS_PREFIX}-br" python3 -c "
-import socket, sys
-s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
-with open(sys.argv[1], 'wb') as f:
-    while True:
-        frame = s.recv(65535)
-        f.write(len(frame).to_bytes(4, 'little') + frame); f.flush()" "$WORK/bridge.cap" &
-PIDS+=($!)
+# did not come after the server's restart.
+bridge_capture "$WORK/bridge.cap"
 start_ds
 start_cairnd
 ask 10000 || fail "query through the discovery server: $(cat "$WORK/q.err")"

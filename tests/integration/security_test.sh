@@ -236,15 +236,7 @@ with open(sys.argv[1], 'wb') as f:
     hosts_available || exit 77
     hosts_up server operator intruder
     # The hosts keep their multicast route: a participant announcing by multicast shows on the bridge.
-    ip netns exec "${HOSTS_PREFIX}-br" python3 -c "
-import socket, sys
-s = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(3))
-with open(sys.argv[1], 'wb') as f:
-    while True:
-        frame = s.recv(65535)
-        f.write(len(frame).to_bytes(4, 'little') + frame); f.flush()" "$WORK/peers.cap" &
-    PIDS+=($!)
-    sleep 0.5
+    bridge_capture "$WORK/peers.cap"
     uni() { echo --profile deployment --interface "$(addr "$1")" --peer "$2"; }
     start_cairnd on server $(uni server "$(addr operator)") --security "$WORK/sec/server"
     query on operator "$CAIRN" world publish "$CRATERS" --version 2 --domain "$DOMAIN" $(uni operator "$(addr server)") \
